@@ -1,0 +1,5 @@
+//! `fcl`: check, evaluate, format, convert, simulate and reproduce fuzzy-control models.
+
+fn main() {
+    println!("fcl");
+}

@@ -1,0 +1,4 @@
+//! The fcl compiler: checking, lowering to runtime types, backends and the tuner.
+//!
+//! The library does no I/O (files, terminal, plots): only the `fcl` binary does. That keeps
+//! every stage testable on strings and lets other front ends (an editor, a notebook) reuse it.

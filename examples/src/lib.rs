@@ -1,0 +1,1 @@
+//! Library half of the examples crate: shared helpers for the runnable examples.
