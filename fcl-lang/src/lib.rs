@@ -6,3 +6,4 @@
 //! text into the same AST; exporters write it back out.
 
 pub mod ast;
+pub mod diagnostic;
