@@ -1,1 +1,3 @@
 //! The workspace's one integration-test binary; one module per topic.
+
+mod shared;

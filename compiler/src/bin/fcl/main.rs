@@ -1,5 +1,48 @@
 //! `fcl`: check, evaluate, format, convert, simulate and reproduce fuzzy-control models.
+//!
+//! Only this binary touches files, the terminal, progress bars and plots; every command
+//! module turns validated arguments into calls on the `fcl_compiler` library.
 
-fn main() {
-    println!("fcl");
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+mod analyze;
+mod check;
+mod convert;
+mod eval;
+mod fmt;
+mod reproduce;
+mod simulate;
+
+/// Fuzzy control from text to firmware.
+#[derive(Parser)]
+#[command(name = "fcl", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    Check(check::Args),
+    Eval(eval::Args),
+    Fmt(fmt::Args),
+    Convert(convert::Args),
+    Simulate(simulate::Args),
+    Analyze(analyze::Args),
+    Reproduce(reproduce::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Check(args) => check::run(args),
+        Command::Eval(args) => eval::run(args),
+        Command::Fmt(args) => fmt::run(args),
+        Command::Convert(args) => convert::run(args),
+        Command::Simulate(args) => simulate::run(args),
+        Command::Analyze(args) => analyze::run(args),
+        Command::Reproduce(args) => reproduce::run(args),
+    }
 }
