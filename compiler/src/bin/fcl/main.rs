@@ -12,6 +12,7 @@ mod check;
 mod convert;
 mod eval;
 mod fmt;
+mod output;
 mod reproduce;
 mod simulate;
 
