@@ -2,3 +2,6 @@
 //!
 //! The library does no I/O (files, terminal, plots): only the `fcl` binary does. That keeps
 //! every stage testable on strings and lets other front ends (an editor, a notebook) reuse it.
+
+pub mod lower;
+pub mod units;

@@ -1,0 +1,3 @@
+//! Lowering checked ASTs to runtime types.
+
+pub mod experiment;
