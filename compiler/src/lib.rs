@@ -5,3 +5,5 @@
 
 pub mod lower;
 pub mod units;
+
+pub mod render;

@@ -1,0 +1,150 @@
+//! Rendering [`Diagnostic`]s as text, the way a compiler prints them.
+//!
+//! Libraries report problems as renderer-agnostic [`Diagnostic`]s; this module turns them
+//! into `file:line:col` headers, the offending source line and a caret under the span,
+//! with secondary labels and notes, using codespan-reporting. [`render_plain`] gives
+//! colourless text (stable, for snapshots and logs); [`render_coloured`] gives the same
+//! text with ANSI colour codes for a terminal. Neither touches the terminal itself: the
+//! caller decides where the text goes.
+
+use codespan_reporting::diagnostic::{
+    Diagnostic as CsDiagnostic, Label as CsLabel, Severity as CsSeverity,
+};
+use codespan_reporting::files::SimpleFile;
+use codespan_reporting::term::termcolor::Buffer;
+use codespan_reporting::term::{self, Config, Styles, StylesWriter};
+use fcl_lang::ast::Span;
+use fcl_lang::diagnostic::{Diagnostic, Severity};
+
+/// Renders `diagnostics` for the file `name` holding `source` as plain text, one after the
+/// other, each followed by a blank line.
+///
+/// Spans that reach past the end of `source` (a stale or foreign diagnostic) are clamped
+/// to the source, so rendering never fails.
+pub fn render_plain(name: &str, source: &str, diagnostics: &[Diagnostic]) -> String {
+    let file = SimpleFile::new(name, source);
+    let config = Config::default();
+    let mut out = String::new();
+    for diagnostic in diagnostics {
+        let converted = to_codespan(source, diagnostic);
+        // Rendering into a String can only fail on spans outside the file, which
+        // `to_codespan` has clamped away; fall back to the bare message just in case.
+        if term::emit_to_string(&mut out, &config, &file, &converted).is_err() {
+            out.push_str(&fallback(name, diagnostic));
+        }
+    }
+    out
+}
+
+/// Renders `diagnostics` like [`render_plain`], with ANSI colour escapes for a terminal.
+pub fn render_coloured(name: &str, source: &str, diagnostics: &[Diagnostic]) -> String {
+    let file = SimpleFile::new(name, source);
+    let config = Config::default();
+    let styles = Styles::default();
+    let mut buffer = Buffer::ansi();
+    let mut fallbacks = String::new();
+    for diagnostic in diagnostics {
+        let converted = to_codespan(source, diagnostic);
+        let mut writer = StylesWriter::new(&mut buffer, &styles);
+        if term::emit_to_write_style(&mut writer, &config, &file, &converted).is_err() {
+            fallbacks.push_str(&fallback(name, diagnostic));
+        }
+    }
+    let mut out = String::from_utf8_lossy(buffer.as_slice()).into_owned();
+    out.push_str(&fallbacks);
+    out
+}
+
+/// The line-free rendering used when codespan-reporting refuses a diagnostic.
+fn fallback(name: &str, diagnostic: &Diagnostic) -> String {
+    let severity = match diagnostic.severity {
+        Severity::Error => "error",
+        Severity::Warning => "warning",
+    };
+    format!(
+        "{severity}[{}]: {}\n  --> {name}\n\n",
+        diagnostic.code, diagnostic.message
+    )
+}
+
+/// Converts one diagnostic into codespan-reporting's form.
+fn to_codespan(source: &str, diagnostic: &Diagnostic) -> CsDiagnostic<()> {
+    let severity = match diagnostic.severity {
+        Severity::Error => CsSeverity::Error,
+        Severity::Warning => CsSeverity::Warning,
+    };
+    let mut labels =
+        vec![CsLabel::primary((), clamp(source, diagnostic.span)).with_message(&diagnostic.label)];
+    labels.extend(diagnostic.secondary.iter().map(|label| {
+        CsLabel::secondary((), clamp(source, label.span)).with_message(&label.message)
+    }));
+    CsDiagnostic::new(severity)
+        .with_code(diagnostic.code)
+        .with_message(&diagnostic.message)
+        .with_labels(labels)
+        .with_notes(diagnostic.notes.clone())
+}
+
+/// `span` limited to `source` and moved onto character boundaries.
+fn clamp(source: &str, span: Span) -> std::ops::Range<usize> {
+    let mut end = span.end.min(source.len());
+    let mut start = span.start.min(end);
+    while !source.is_char_boundary(start) {
+        start -= 1;
+    }
+    while !source.is_char_boundary(end) {
+        end += 1;
+    }
+    start..end
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample() -> (String, Vec<Diagnostic>) {
+        let source = "VAR_INPUT e : REAL;\nRULE 1 : IF e IS NX THEN u IS PB;\n".to_string();
+        let at = source.find("NX").unwrap();
+        let def = source.find('e').unwrap();
+        let d = Diagnostic::error(
+            "unresolved-name",
+            "unknown term `NX`",
+            Span::new(at, at + 2),
+        )
+        .with_label("expected a term of `e`")
+        .with_secondary(Span::new(def, def + 1), "`e` is declared here")
+        .with_note("did you mean `NB`?");
+        (source, vec![d])
+    }
+
+    #[test]
+    fn plain_rendering_has_location_caret_labels_and_notes() {
+        let (source, diags) = sample();
+        let text = render_plain("m.fcl", &source, &diags);
+        assert!(
+            text.contains("error[unresolved-name]: unknown term `NX`"),
+            "{text}"
+        );
+        assert!(text.contains("m.fcl:2:18"), "{text}");
+        assert!(text.contains("^^ expected a term of `e`"), "{text}");
+        assert!(text.contains("`e` is declared here"), "{text}");
+        assert!(text.contains("did you mean `NB`?"), "{text}");
+        assert!(!text.contains('\u{1b}'), "plain text has no escapes");
+    }
+
+    #[test]
+    fn coloured_rendering_has_escapes_and_the_same_words() {
+        let (source, diags) = sample();
+        let text = render_coloured("m.fcl", &source, &diags);
+        assert!(text.contains('\u{1b}'));
+        assert!(text.contains("unknown term `NX`"));
+    }
+
+    #[test]
+    fn spans_past_the_end_are_clamped_not_fatal() {
+        let source = "é";
+        let d = Diagnostic::warning("x", "late", Span::new(1, 99));
+        let text = render_plain("m.fcl", source, &[d]);
+        assert!(text.contains("warning[x]: late"), "{text}");
+    }
+}
