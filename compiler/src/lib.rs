@@ -7,3 +7,4 @@ pub mod render;
 pub mod lower;
 pub mod units;
 pub mod data;
+pub mod conformance;

@@ -1,0 +1,351 @@
+//! Comparing our outputs with another engine's recorded ones, and reporting the result.
+//!
+//! The conformance suite (the tests, and `fcl conformance`, which writes
+//! `docs/conformance.md`) evaluates models from fuzzylite and jFuzzyLogic on their own
+//! datasets and compares. The rules live here once, so the tests and the report cannot
+//! disagree about what "matches" means:
+//!
+//! - fuzzylite (`.fld`): every value within an absolute tolerance; `nan` only where `nan`
+//!   is expected, and an infinity only where the same infinity is expected.
+//! - jFuzzyLogic (`junit_*.txt`): values are stored ×100 and rounded with Java's
+//!   `Math.round` (half up); ours must round to the same integer.
+//!
+//! Nothing here reads files: the caller passes text or tables in.
+
+use fcl_runtime::evaluator::Evaluator;
+
+use crate::data::Table;
+
+/// The absolute error between an expected and an actual value, with `nan` and infinities
+/// compared by identity: `nan` vs `nan` and `inf` vs `inf` are exact (0); any other
+/// pairing involving a non-finite value is an infinite error.
+pub fn value_error(expected: f64, actual: f64) -> f64 {
+    if expected.is_nan() || actual.is_nan() {
+        return if expected.is_nan() && actual.is_nan() {
+            0.0
+        } else {
+            f64::INFINITY
+        };
+    }
+    if expected.is_infinite() || actual.is_infinite() {
+        return if expected == actual {
+            0.0
+        } else {
+            f64::INFINITY
+        };
+    }
+    (expected - actual).abs()
+}
+
+/// Java's `Math.round(x * 100)` as jFuzzyLogic's tests use it: half rounds up.
+/// `None` for `nan` and infinities, which Java would silently turn into 0 or a saturated
+/// integer; we treat them as a mismatch instead.
+pub fn round_times_100(x: f64) -> Option<i64> {
+    let scaled = (x * 100.0 + 0.5).floor();
+    // `as` saturates; anything this large is a mismatch against a table of percentages.
+    scaled.is_finite().then_some(scaled as i64)
+}
+
+/// One value that did not match.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mismatch {
+    /// 0-based data row (not counting the header).
+    pub row: usize,
+    /// The column's name.
+    pub column: String,
+    /// What the other engine wrote.
+    pub expected: f64,
+    /// What we computed.
+    pub actual: f64,
+}
+
+/// The outcome of comparing a whole table.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Comparison {
+    /// The largest [`value_error`] over every compared value (0 for an empty table).
+    pub max_error: f64,
+    /// Where the largest error occurred, if any value differs at all.
+    pub worst: Option<Mismatch>,
+    /// How many values were compared.
+    pub compared: usize,
+    /// How many values were outside the tolerance.
+    pub failures: usize,
+    /// The first few failures, in row order, for the message.
+    pub first_failures: Vec<Mismatch>,
+}
+
+impl Comparison {
+    /// Whether every value matched.
+    pub fn passed(&self) -> bool {
+        self.failures == 0
+    }
+}
+
+/// How many failures [`Comparison::first_failures`] keeps.
+const KEPT_FAILURES: usize = 5;
+
+/// Compares `actual[row][k]` with `expected.rows[row][columns[k]]` for every row, within
+/// `tolerance` (absolute). `actual` must have one row per expected row.
+pub fn compare_columns(
+    expected: &Table,
+    columns: &[usize],
+    actual: &[Vec<f64>],
+    tolerance: f64,
+) -> Comparison {
+    compare_with(expected, columns, actual, |e, a| {
+        let error = value_error(e, a);
+        (error, error <= tolerance)
+    })
+}
+
+/// Compares like jFuzzyLogic's JUnit tests: `expected` holds values ×100, rounded; a value
+/// matches when [`round_times_100`] of ours equals it. The reported error is in the
+/// original units (`|actual − expected/100|`).
+pub fn compare_columns_rounded_100(
+    expected: &Table,
+    columns: &[usize],
+    actual: &[Vec<f64>],
+) -> Comparison {
+    compare_with(expected, columns, actual, |e, a| {
+        let error = value_error(e / 100.0, a);
+        let matches = e.is_finite() && round_times_100(a) == Some(e as i64) && e.fract() == 0.0;
+        (error, matches)
+    })
+}
+
+fn compare_with(
+    expected: &Table,
+    columns: &[usize],
+    actual: &[Vec<f64>],
+    judge: impl Fn(f64, f64) -> (f64, bool),
+) -> Comparison {
+    let mut result = Comparison {
+        max_error: 0.0,
+        worst: None,
+        compared: 0,
+        failures: 0,
+        first_failures: Vec::new(),
+    };
+    for (row, (want, got)) in expected.rows.iter().zip(actual).enumerate() {
+        for (&column, &a) in columns.iter().zip(got) {
+            let e = want[column];
+            let (error, ok) = judge(e, a);
+            result.compared += 1;
+            let mismatch = || Mismatch {
+                row,
+                column: expected.header[column].clone(),
+                expected: e,
+                actual: a,
+            };
+            if error > result.max_error {
+                result.max_error = error;
+                result.worst = Some(mismatch());
+            }
+            if !ok {
+                result.failures += 1;
+                if result.first_failures.len() < KEPT_FAILURES {
+                    result.first_failures.push(mismatch());
+                }
+            }
+        }
+    }
+    // A length mismatch is a failure of every missing row, not a silent pass.
+    let missing = expected.rows.len().abs_diff(actual.len()) * columns.len();
+    result.failures += missing;
+    result
+}
+
+/// Evaluates `inputs` row by row on one evaluator, in order and without resetting it (so
+/// that fuzzylite's lock-previous sees the previous row), reading the evaluator's inputs
+/// from the table's columns `input_columns`. Returns one output row per input row.
+pub fn evaluate_rows(
+    evaluator: &mut dyn Evaluator,
+    inputs: &Table,
+    input_columns: &[usize],
+) -> Vec<Vec<f64>> {
+    let mut x = vec![0.0; evaluator.n_inputs()];
+    let mut rows = Vec::with_capacity(inputs.rows.len());
+    for row in &inputs.rows {
+        for (slot, &column) in x.iter_mut().zip(input_columns) {
+            *slot = row[column];
+        }
+        let mut y = vec![0.0; evaluator.n_outputs()];
+        evaluator.evaluate(&x, &mut y);
+        rows.push(y);
+    }
+    rows
+}
+
+/// The verdict on one corpus file, as the report lists it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Verdict {
+    /// Every value within the bound.
+    Pass,
+    /// Some value outside the bound; the text says which.
+    Fail(String),
+    /// Could not be checked because we do not support something it uses; the text says
+    /// what.
+    Unsupported(String),
+    /// Nothing to compare against (a model without a dataset): it was only loaded and
+    /// checked.
+    LoadedOnly,
+}
+
+/// One line of the conformance report.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReportEntry {
+    /// The file's path relative to the corpus root.
+    pub file: String,
+    /// What it was compared against (e.g. "fuzzylite 6.0 .fld", "jFuzzyLogic JUnit").
+    pub reference: String,
+    /// The verdict.
+    pub verdict: Verdict,
+    /// The largest error measured, when values were compared.
+    pub max_error: Option<f64>,
+    /// The bound the values were held to, when values were compared.
+    pub bound: Option<f64>,
+}
+
+/// Renders the report as Markdown: a summary, then one table row per entry, in the order
+/// given (callers sort by path so that the output is deterministic).
+pub fn render_report(title: &str, preamble: &str, entries: &[ReportEntry]) -> String {
+    let count = |f: fn(&Verdict) -> bool| entries.iter().filter(|e| f(&e.verdict)).count();
+    let passed = count(|v| matches!(v, Verdict::Pass));
+    let failed = count(|v| matches!(v, Verdict::Fail(_)));
+    let unsupported = count(|v| matches!(v, Verdict::Unsupported(_)));
+    let loaded = count(|v| matches!(v, Verdict::LoadedOnly));
+    let mut out = format!("# {title}\n\n");
+    if !preamble.is_empty() {
+        out.push_str(preamble.trim_end());
+        out.push_str("\n\n");
+    }
+    out.push_str(&format!(
+        "{} files: {passed} pass, {failed} fail, {unsupported} unsupported, {loaded} loaded and checked only (no reference values).\n\n",
+        entries.len()
+    ));
+    out.push_str("| file | reference | result | max error | bound | notes |\n");
+    out.push_str("|---|---|---|---|---|---|\n");
+    for e in entries {
+        let (result, note) = match &e.verdict {
+            Verdict::Pass => ("pass", String::new()),
+            Verdict::Fail(why) => ("FAIL", why.clone()),
+            Verdict::Unsupported(why) => ("unsupported", why.clone()),
+            Verdict::LoadedOnly => ("loaded", String::new()),
+        };
+        let number = |v: Option<f64>| v.map_or("–".to_string(), |v| format!("{v:.3e}"));
+        out.push_str(&format!(
+            "| `{}` | {} | {} | {} | {} | {} |\n",
+            e.file,
+            e.reference,
+            result,
+            number(e.max_error),
+            number(e.bound),
+            note.replace('|', "\\|").replace('\n', " ")
+        ));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn table(header: &[&str], rows: Vec<Vec<f64>>) -> Table {
+        Table {
+            header: header.iter().map(|s| s.to_string()).collect(),
+            rows,
+        }
+    }
+
+    #[test]
+    fn non_finite_values_match_only_themselves() {
+        assert_eq!(value_error(f64::NAN, f64::NAN), 0.0);
+        assert_eq!(value_error(f64::INFINITY, f64::INFINITY), 0.0);
+        assert_eq!(value_error(f64::NAN, 0.0), f64::INFINITY);
+        assert_eq!(value_error(0.5, f64::NAN), f64::INFINITY);
+        assert_eq!(value_error(f64::INFINITY, f64::NEG_INFINITY), f64::INFINITY);
+        assert_eq!(value_error(f64::INFINITY, 1e300), f64::INFINITY);
+        assert!((value_error(0.25, 0.2500001) - 1e-7).abs() < 1e-15);
+    }
+
+    #[test]
+    fn java_rounding_is_half_up() {
+        assert_eq!(round_times_100(0.125), Some(13));
+        assert_eq!(round_times_100(-0.125), Some(-12));
+        assert_eq!(round_times_100(0.6149), Some(61));
+        assert_eq!(round_times_100(f64::NAN), None);
+    }
+
+    #[test]
+    fn compares_selected_columns_and_finds_the_worst() {
+        let expected = table(&["x", "y"], vec![vec![0.0, 1.0], vec![1.0, f64::NAN]]);
+        let good = compare_columns(&expected, &[1], &[vec![1.0 + 5e-7], vec![f64::NAN]], 1e-6);
+        assert!(good.passed());
+        assert_eq!(good.compared, 2);
+        assert!((good.max_error - 5e-7).abs() < 1e-12);
+        let bad = compare_columns(&expected, &[1], &[vec![1.0], vec![0.0]], 1e-6);
+        assert_eq!(bad.failures, 1);
+        assert_eq!(bad.max_error, f64::INFINITY);
+        let worst = bad.worst.unwrap();
+        assert_eq!((worst.row, worst.column.as_str()), (1, "y"));
+        let short = compare_columns(&expected, &[1], &[vec![1.0]], 1e-6);
+        assert!(!short.passed(), "a missing row must fail");
+    }
+
+    #[test]
+    fn rounded_comparison_uses_percent_integers() {
+        let expected = table(&["x", "m"], vec![vec![0.0, 61.0]]);
+        assert!(compare_columns_rounded_100(&expected, &[1], &[vec![0.6149]]).passed());
+        assert!(!compare_columns_rounded_100(&expected, &[1], &[vec![0.6151]]).passed());
+        assert!(!compare_columns_rounded_100(&expected, &[1], &[vec![f64::NAN]]).passed());
+    }
+
+    struct Accumulator(f64);
+
+    impl Evaluator for Accumulator {
+        fn n_inputs(&self) -> usize {
+            1
+        }
+        fn n_outputs(&self) -> usize {
+            1
+        }
+        fn evaluate(&mut self, inputs: &[f64], outputs: &mut [f64]) {
+            self.0 += inputs[0];
+            outputs[0] = self.0;
+        }
+        fn boxed_clone(&self) -> Box<dyn Evaluator> {
+            Box::new(Accumulator(self.0))
+        }
+    }
+
+    #[test]
+    fn rows_run_in_order_on_one_evaluator() {
+        let inputs = table(&["out", "in"], vec![vec![9.0, 1.0], vec![9.0, 2.0]]);
+        let rows = evaluate_rows(&mut Accumulator(0.0), &inputs, &[1]);
+        assert_eq!(rows, [[1.0], [3.0]]);
+    }
+
+    #[test]
+    fn report_lists_every_verdict() {
+        let entries = [
+            ReportEntry {
+                file: "a.fll".into(),
+                reference: "fuzzylite".into(),
+                verdict: Verdict::Pass,
+                max_error: Some(0.0),
+                bound: Some(1e-6),
+            },
+            ReportEntry {
+                file: "b.fcl".into(),
+                reference: "jFuzzyLogic".into(),
+                verdict: Verdict::Unsupported("uses a | b".into()),
+                max_error: None,
+                bound: None,
+            },
+        ];
+        let text = render_report("Conformance", "", &entries);
+        assert!(text.contains("2 files: 1 pass, 0 fail, 1 unsupported"));
+        assert!(text.contains("| `a.fll` | fuzzylite | pass | 0.000e0 | 1.000e-6 |  |"));
+        assert!(text.contains("| `b.fcl` | jFuzzyLogic | unsupported | – | – | uses a \\| b |"));
+    }
+}
