@@ -8,3 +8,4 @@ pub mod lower;
 pub mod units;
 pub mod data;
 pub mod conformance;
+pub mod plot;
