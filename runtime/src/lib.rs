@@ -6,3 +6,4 @@
 //! code and simulation users link only what they run.
 
 pub mod evaluator;
+pub mod fuzzy;

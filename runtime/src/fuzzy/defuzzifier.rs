@@ -1,0 +1,97 @@
+//! Defuzzifiers: fuzzylite 6.0's integral (sampling) and weighted ones, plus an exact
+//! centroid for piecewise-linear aggregates.
+
+/// How an output's aggregate becomes a number.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Defuzzifier {
+    /// Centre of gravity, sampled at `resolution` midpoints of `[min, max]`.
+    Centroid {
+        /// Number of samples.
+        resolution: usize,
+    },
+    /// The point splitting the sampled area in two halves (fuzzylite's two-sided sweep).
+    Bisector {
+        /// Number of samples.
+        resolution: usize,
+    },
+    /// The first sample reaching the maximum.
+    SmallestOfMaximum {
+        /// Number of samples.
+        resolution: usize,
+    },
+    /// The last sample reaching the maximum.
+    LargestOfMaximum {
+        /// Number of samples.
+        resolution: usize,
+    },
+    /// The middle of the first plateau at the maximum.
+    MeanOfMaximum {
+        /// Number of samples.
+        resolution: usize,
+    },
+    /// `sum w z / sum w` over the activated terms.
+    WeightedAverage {
+        /// How `z` is obtained from each term.
+        kind: WeightedKind,
+    },
+    /// `sum w z` over the activated terms.
+    WeightedSum {
+        /// How `z` is obtained from each term.
+        kind: WeightedKind,
+    },
+    /// The centroid of the aggregate computed exactly by integrating its piecewise-linear
+    /// pieces; needs piecewise-linear terms, min or product implication and max
+    /// aggregation (checked when the engine is built).
+    ExactCentroid,
+}
+
+/// How a weighted defuzzifier turns an activated term into a value `z`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum WeightedKind {
+    /// Decided from the first activated term, as fuzzylite does: Takagi-Sugeno for
+    /// `Constant`, `Linear` and `Function` terms, Tsukamoto otherwise.
+    Automatic,
+    /// `z = membership(w)`: the term's value (Takagi-Sugeno).
+    TakagiSugeno,
+    /// `z = tsukamoto(w)`: the inverse of a monotonic term.
+    Tsukamoto,
+}
+
+impl Defuzzifier {
+    /// Whether the defuzzifier integrates (samples) the aggregate rather than weighting
+    /// terms.
+    pub fn is_integral(&self) -> bool {
+        !matches!(
+            self,
+            Defuzzifier::WeightedAverage { .. } | Defuzzifier::WeightedSum { .. }
+        )
+    }
+
+    /// The sampling resolution of an integral defuzzifier.
+    pub fn resolution(&self) -> Option<usize> {
+        match *self {
+            Defuzzifier::Centroid { resolution }
+            | Defuzzifier::Bisector { resolution }
+            | Defuzzifier::SmallestOfMaximum { resolution }
+            | Defuzzifier::LargestOfMaximum { resolution }
+            | Defuzzifier::MeanOfMaximum { resolution } => Some(resolution),
+            _ => None,
+        }
+    }
+
+    /// The kind of a weighted defuzzifier.
+    pub fn weighted_kind(&self) -> Option<WeightedKind> {
+        match *self {
+            Defuzzifier::WeightedAverage { kind } | Defuzzifier::WeightedSum { kind } => Some(kind),
+            _ => None,
+        }
+    }
+
+    /// Rejects a zero resolution.
+    pub fn validate(&self) -> Result<(), String> {
+        match self.resolution() {
+            Some(0) => Err("resolution must be at least 1".to_string()),
+            _ => Ok(()),
+        }
+    }
+}

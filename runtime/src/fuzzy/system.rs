@@ -1,0 +1,434 @@
+//! The lowered fuzzy system: plain public data that the compiler builds and the engine
+//! runs.
+//!
+//! Everything is referenced by index (variables, terms), so evaluation needs no name
+//! lookup and the compiler can check its lowering with [`FuzzySystem::validate`]. Optional
+//! operators are `Option`s because fuzzylite allows them to be absent (a Takagi-Sugeno
+//! block needs no implication; a single-rule output needs no aggregation); the engine then
+//! behaves as fuzzylite does when it meets the gap.
+
+use super::defuzzifier::{Defuzzifier, WeightedKind};
+use super::expr::Expr;
+use super::hedge::Hedge;
+use super::norm::{SNorm, TNorm};
+use super::term::{NamedTerm, Term};
+
+/// A whole fuzzy system (one function block).
+#[derive(Clone, Debug, PartialEq)]
+pub struct FuzzySystem {
+    /// The block's name (may be empty).
+    pub name: String,
+    /// Inputs in declaration order; `Engine::evaluate` reads them in this order.
+    pub inputs: Vec<InputVariable>,
+    /// Outputs in declaration order; they are defuzzified, and written, in this order.
+    pub outputs: Vec<OutputVariable>,
+    /// Rule blocks, activated in this order.
+    pub rule_blocks: Vec<RuleBlock>,
+}
+
+/// An input variable.
+///
+/// Values beyond `[min, max]` are used as given, as fuzzylite does (it does not clamp
+/// inputs), unless `lock_range` is set, in which case they are clamped to the range.
+#[derive(Clone, Debug, PartialEq)]
+pub struct InputVariable {
+    /// The variable's name.
+    pub name: String,
+    /// Lower end of the range.
+    pub min: f64,
+    /// Upper end of the range.
+    pub max: f64,
+    /// A disabled variable makes every proposition about it 0.
+    pub enabled: bool,
+    /// Clamp values into `[min, max]` (fuzzylite's `lock-range`).
+    pub lock_range: bool,
+    /// The terms.
+    pub terms: Vec<NamedTerm>,
+}
+
+/// An output variable.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OutputVariable {
+    /// The variable's name.
+    pub name: String,
+    /// Lower end of the range; integral defuzzifiers sample `[min, max]`.
+    pub min: f64,
+    /// Upper end of the range.
+    pub max: f64,
+    /// A disabled output is neither aggregated nor defuzzified; it keeps its value.
+    pub enabled: bool,
+    /// Clamp the defuzzified value into `[min, max]` (fuzzylite's `lock-range`).
+    pub lock_range: bool,
+    /// The terms.
+    pub terms: Vec<NamedTerm>,
+    /// How activated terms combine; `None` is fuzzylite's "none" (needed by integral
+    /// defuzzifiers whenever two or more terms are activated).
+    pub aggregation: Option<SNorm>,
+    /// How the aggregate becomes a number.
+    pub defuzzifier: Defuzzifier,
+    /// The value when no rule fired (NaN allowed).
+    pub default: f64,
+    /// When no rule fired, keep the last valid value instead of `default`
+    /// (fuzzylite's `lock-previous`).
+    pub lock_previous: bool,
+}
+
+/// A rule block: operators, activation method and rules.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RuleBlock {
+    /// The block's name (may be empty).
+    pub name: String,
+    /// A disabled block is skipped.
+    pub enabled: bool,
+    /// T-norm for `and`; required if a rule uses `and`.
+    pub conjunction: Option<TNorm>,
+    /// S-norm for `or`; required if a rule uses `or`.
+    pub disjunction: Option<SNorm>,
+    /// T-norm applied to a consequent term and its rule's activation degree; required by
+    /// integral defuzzifiers, unused by weighted ones.
+    pub implication: Option<TNorm>,
+    /// Which rules fire, and with which degree.
+    pub activation: Activation,
+    /// The rules in order.
+    pub rules: Vec<Rule>,
+}
+
+/// fuzzylite's rule activation methods.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Activation {
+    /// Every rule with a positive activation degree fires.
+    General,
+    /// Degrees are divided by their sum over the block before firing.
+    Proportional,
+    /// Rules fire whose degree satisfies `degree <comparison> value`.
+    Threshold {
+        /// The comparison.
+        comparison: Comparison,
+        /// The threshold.
+        value: f64,
+    },
+    /// The first `n` rules (in order) whose degree is at least `threshold` fire.
+    First {
+        /// How many rules.
+        n: usize,
+        /// Minimum degree.
+        threshold: f64,
+    },
+    /// The last `n` rules (in order) whose degree is at least `threshold` fire.
+    Last {
+        /// How many rules.
+        n: usize,
+        /// Minimum degree.
+        threshold: f64,
+    },
+    /// The `n` rules with the lowest degrees of at least `threshold` fire.
+    Lowest {
+        /// How many rules.
+        n: usize,
+        /// Minimum degree.
+        threshold: f64,
+    },
+    /// The `n` rules with the highest degrees of at least `threshold` fire.
+    Highest {
+        /// How many rules.
+        n: usize,
+        /// Minimum degree.
+        threshold: f64,
+    },
+}
+
+/// Comparison operators of [`Activation::Threshold`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Comparison {
+    /// `<`.
+    LessThan,
+    /// `<=`.
+    LessThanOrEqual,
+    /// `==`.
+    Equal,
+    /// `!=`.
+    NotEqual,
+    /// `>=`.
+    GreaterThanOrEqual,
+    /// `>`.
+    GreaterThan,
+}
+
+/// One rule: `if antecedent then consequents with weight`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Rule {
+    /// The condition.
+    pub antecedent: Antecedent,
+    /// What the rule concludes, in order.
+    pub consequents: Vec<Consequent>,
+    /// Multiplies the antecedent's degree (1 by default).
+    pub weight: f64,
+    /// A disabled rule never fires.
+    pub enabled: bool,
+}
+
+/// A rule's condition.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Antecedent {
+    /// `variable is [hedges] term`.
+    Proposition(Proposition),
+    /// `a and b` under the block's conjunction.
+    And(Box<Antecedent>, Box<Antecedent>),
+    /// `a or b` under the block's disjunction.
+    Or(Box<Antecedent>, Box<Antecedent>),
+    /// `not a` as `1 - a` (jFuzzyLogic's negated sub-expression).
+    Not(Box<Antecedent>),
+}
+
+/// Which variable a proposition is about.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum VariableRef {
+    /// Input `i`: its degree is the term's membership of the input's value.
+    Input(usize),
+    /// Output `i`: its degree is the term's aggregated activation so far (fuzzylite's
+    /// `Aggregated::activationDegree`), for chained blocks.
+    Output(usize),
+}
+
+/// `variable is [hedges] term`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Proposition {
+    /// The variable.
+    pub variable: VariableRef,
+    /// Index into the variable's terms; `None` only when the last hedge is `Any`.
+    pub term: Option<usize>,
+    /// Hedges as written; applied last to first.
+    pub hedges: Vec<Hedge>,
+}
+
+/// `output is [hedges] term`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Consequent {
+    /// Index into the system's outputs.
+    pub output: usize,
+    /// Index into that output's terms.
+    pub term: usize,
+    /// Hedges as written, applied last to first to the activation degree.
+    pub hedges: Vec<Hedge>,
+}
+
+/// fuzzylite's classification of an engine by its operators and terms.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum EngineType {
+    /// Integral defuzzifiers with a non-product implication.
+    Mamdani,
+    /// Integral defuzzifiers, algebraic product implication everywhere.
+    Larsen,
+    /// Weighted defuzzifiers over `Constant`, `Linear` and `Function` terms.
+    TakagiSugeno,
+    /// Weighted defuzzifiers over monotonic terms.
+    Tsukamoto,
+    /// Weighted defuzzifiers over other terms, inverted by evaluating them at the degree.
+    InverseTsukamoto,
+    /// Integral and weighted defuzzifiers mixed.
+    Hybrid,
+    /// No outputs.
+    Unknown,
+}
+
+impl FuzzySystem {
+    /// Checks every index and every operator the rules need, so that the compiler can
+    /// assert it lowered correctly and the engine never meets a gap at run time.
+    pub fn validate(&self) -> Result<(), String> {
+        for (i, v) in self.inputs.iter().enumerate() {
+            check_range(&format!("input {i} `{}`", v.name), v.min, v.max)?;
+            for t in &v.terms {
+                self.check_term(&format!("input `{}` term `{}`", v.name, t.name), &t.term)?;
+            }
+        }
+        for (i, v) in self.outputs.iter().enumerate() {
+            check_range(&format!("output {i} `{}`", v.name), v.min, v.max)?;
+            for t in &v.terms {
+                self.check_term(&format!("output `{}` term `{}`", v.name, t.name), &t.term)?;
+            }
+            v.defuzzifier
+                .validate()
+                .map_err(|e| format!("output `{}`: {e}", v.name))?;
+        }
+        for (b, block) in self.rule_blocks.iter().enumerate() {
+            if let Activation::Threshold { value, .. }
+            | Activation::First {
+                threshold: value, ..
+            }
+            | Activation::Last {
+                threshold: value, ..
+            }
+            | Activation::Lowest {
+                threshold: value, ..
+            }
+            | Activation::Highest {
+                threshold: value, ..
+            } = block.activation
+                && value.is_nan()
+            {
+                return Err(format!("rule block {b}: activation threshold is NaN"));
+            }
+            for (r, rule) in block.rules.iter().enumerate() {
+                let at = format!("rule block {b} `{}`, rule {r}", block.name);
+                if !rule.weight.is_finite() {
+                    return Err(format!("{at}: weight {} is not finite", rule.weight));
+                }
+                self.check_antecedent(&at, block, &rule.antecedent)?;
+                if rule.consequents.is_empty() {
+                    return Err(format!("{at}: no consequent"));
+                }
+                for c in &rule.consequents {
+                    let out = self
+                        .outputs
+                        .get(c.output)
+                        .ok_or_else(|| format!("{at}: output index {} out of range", c.output))?;
+                    if c.term >= out.terms.len() {
+                        return Err(format!(
+                            "{at}: term index {} out of range for output `{}`",
+                            c.term, out.name
+                        ));
+                    }
+                    if out.defuzzifier.is_integral() && block.implication.is_none() {
+                        return Err(format!(
+                            "{at}: output `{}` is defuzzified by integration and needs an \
+                             implication operator",
+                            out.name
+                        ));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn check_term(&self, at: &str, term: &Term) -> Result<(), String> {
+        match term {
+            Term::Discrete { points } | Term::Singletons { points } => {
+                if points.is_empty() {
+                    return Err(format!("{at}: no points"));
+                }
+                if points.iter().any(|p| p.0.is_nan() || p.1.is_nan()) {
+                    return Err(format!("{at}: a point is NaN"));
+                }
+                if matches!(term, Term::Discrete { .. })
+                    && points.windows(2).any(|w| w[0].0 > w[1].0)
+                {
+                    return Err(format!("{at}: points are not sorted by x"));
+                }
+            }
+            Term::Function { expr } => {
+                let mut bad = None;
+                expr.for_each_reference(&mut |e| match *e {
+                    Expr::Input(i) if i >= self.inputs.len() => bad = Some(format!("input {i}")),
+                    Expr::Output(i) if i >= self.outputs.len() => bad = Some(format!("output {i}")),
+                    _ => {}
+                });
+                if let Some(what) = bad {
+                    return Err(format!("{at}: reference to {what} out of range"));
+                }
+            }
+            _ => {}
+        }
+        Ok(())
+    }
+
+    fn check_antecedent(&self, at: &str, block: &RuleBlock, a: &Antecedent) -> Result<(), String> {
+        match a {
+            Antecedent::Proposition(p) => {
+                let (kind, terms) = match p.variable {
+                    VariableRef::Input(i) => (
+                        "input",
+                        self.inputs
+                            .get(i)
+                            .map(|v| v.terms.len())
+                            .ok_or_else(|| format!("{at}: input index {i} out of range"))?,
+                    ),
+                    VariableRef::Output(i) => (
+                        "output",
+                        self.outputs
+                            .get(i)
+                            .map(|v| v.terms.len())
+                            .ok_or_else(|| format!("{at}: output index {i} out of range"))?,
+                    ),
+                };
+                match p.term {
+                    Some(t) if t >= terms => {
+                        Err(format!("{at}: {kind} term index {t} out of range"))
+                    }
+                    None if p.hedges.last() != Some(&Hedge::Any) => Err(format!(
+                        "{at}: a proposition without a term must end with the `any` hedge"
+                    )),
+                    _ => Ok(()),
+                }
+            }
+            Antecedent::And(l, r) => {
+                if block.conjunction.is_none() {
+                    return Err(format!("{at}: `and` needs a conjunction operator"));
+                }
+                self.check_antecedent(at, block, l)?;
+                self.check_antecedent(at, block, r)
+            }
+            Antecedent::Or(l, r) => {
+                if block.disjunction.is_none() {
+                    return Err(format!("{at}: `or` needs a disjunction operator"));
+                }
+                self.check_antecedent(at, block, l)?;
+                self.check_antecedent(at, block, r)
+            }
+            Antecedent::Not(e) => self.check_antecedent(at, block, e),
+        }
+    }
+
+    /// fuzzylite's classification of the system (Mamdani, Larsen, Takagi-Sugeno, ...).
+    pub fn engine_type(&self) -> EngineType {
+        if self.outputs.is_empty() {
+            return EngineType::Unknown;
+        }
+        let integral = self.outputs.iter().all(|o| o.defuzzifier.is_integral());
+        if integral {
+            let larsen = !self.rule_blocks.is_empty()
+                && self
+                    .rule_blocks
+                    .iter()
+                    .all(|b| b.implication == Some(TNorm::AlgebraicProduct));
+            return if larsen {
+                EngineType::Larsen
+            } else {
+                EngineType::Mamdani
+            };
+        }
+        let weighted = self.outputs.iter().all(|o| !o.defuzzifier.is_integral());
+        if !weighted {
+            return EngineType::Hybrid;
+        }
+        let all_terms = || self.outputs.iter().flat_map(|o| o.terms.iter());
+        let sugeno = self.outputs.iter().all(|o| {
+            matches!(
+                o.defuzzifier.weighted_kind(),
+                Some(WeightedKind::Automatic | WeightedKind::TakagiSugeno)
+            )
+        }) && all_terms().all(|t| {
+            matches!(
+                t.term,
+                Term::Constant { .. } | Term::Linear { .. } | Term::Function { .. }
+            )
+        });
+        if sugeno {
+            return EngineType::TakagiSugeno;
+        }
+        if all_terms().all(|t| t.term.is_monotonic()) {
+            return EngineType::Tsukamoto;
+        }
+        EngineType::InverseTsukamoto
+    }
+}
+
+fn check_range(at: &str, min: f64, max: f64) -> Result<(), String> {
+    if min.is_nan() || max.is_nan() {
+        return Err(format!("{at}: range bound is NaN"));
+    }
+    if min > max {
+        return Err(format!("{at}: range ({min} .. {max}) is reversed"));
+    }
+    Ok(())
+}

@@ -1,0 +1,686 @@
+//! Membership functions: fuzzylite 6.0's 21 term types plus the jFuzzyLogic shapes whose
+//! formulas differ, each with fuzzylite's exact formula and edge cases.
+//!
+//! A [`Term`] is the shape at unit height; a [`NamedTerm`] adds the name and fuzzylite's
+//! height factor. Every shape maps a NaN argument to NaN. Degenerate parameters (zero
+//! widths, equal vertices, infinite vertices) behave as in fuzzylite: for instance a
+//! triangle whose first vertex is `-inf` is a left shoulder.
+
+use super::expr::Expr;
+use super::op;
+
+/// The values a term may read besides its argument: `Linear` and `Function` terms read the
+/// current input and output values.
+#[derive(Clone, Copy, Debug)]
+pub struct TermContext<'a> {
+    /// Current input values, in declaration order.
+    pub inputs: &'a [f64],
+    /// Current output values (last defuzzified), in declaration order.
+    pub outputs: &'a [f64],
+}
+
+impl TermContext<'_> {
+    /// A context without variables, for shapes that read none.
+    pub const EMPTY: TermContext<'static> = TermContext {
+        inputs: &[],
+        outputs: &[],
+    };
+}
+
+/// A membership-function shape at unit height.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Term {
+    /// Generalised bell `1 / (1 + |(x - center) / width|^(2 slope))` (also jFuzzyLogic's
+    /// `gbell a b mean` with `width = a`, `slope = b`, `center = mean`).
+    Bell {
+        /// Centre.
+        center: f64,
+        /// Half-width at 0.5.
+        width: f64,
+        /// Slope exponent.
+        slope: f64,
+    },
+    /// A step: 1 from `start` in the direction of `direction`, else 0.
+    Binary {
+        /// Where the step is.
+        start: f64,
+        /// A point on the side that is 1.
+        direction: f64,
+    },
+    /// `(end - inflection) / (2 end - inflection - x)` before `end` (increasing when
+    /// `inflection <= end`), mirrored when decreasing; 1 beyond.
+    Concave {
+        /// Where the membership is 0.5.
+        inflection: f64,
+        /// Where it reaches 1.
+        end: f64,
+    },
+    /// A constant value whatever `x` (a Takagi-Sugeno consequent).
+    Constant {
+        /// The value.
+        value: f64,
+    },
+    /// A raised cosine of `width` around `center`, 0 outside.
+    Cosine {
+        /// Centre.
+        center: f64,
+        /// Total width of the support.
+        width: f64,
+    },
+    /// Linear interpolation between points sorted by `x`; constant beyond the ends.
+    Discrete {
+        /// `(x, y)` points, sorted by `x`.
+        points: Vec<(f64, f64)>,
+    },
+    /// An expression of `x` and the current variable values.
+    Function {
+        /// The expression.
+        expr: Expr,
+    },
+    /// `exp(-(x - mean)² / (2 sd²))`.
+    Gaussian {
+        /// Mean.
+        mean: f64,
+        /// Standard deviation.
+        std_dev: f64,
+    },
+    /// fuzzylite's product of a left Gaussian (for `x < mean_a`) and a right one (for
+    /// `x > mean_b`).
+    GaussianProduct {
+        /// Mean of the left half.
+        mean_a: f64,
+        /// Standard deviation of the left half.
+        std_dev_a: f64,
+        /// Mean of the right half.
+        mean_b: f64,
+        /// Standard deviation of the right half.
+        std_dev_b: f64,
+    },
+    /// `sum_i c_i input_i (+ c_n)`: a Takagi-Sugeno consequent; one coefficient per input,
+    /// optionally followed by a constant.
+    Linear {
+        /// Coefficients in input order, then the optional constant.
+        coefficients: Vec<f64>,
+    },
+    /// Product of an S-shape rising from `bottom_left` to `top_left` and a Z-shape falling
+    /// from `top_right` to `bottom_right`.
+    PiShape {
+        /// Start of the rise.
+        bottom_left: f64,
+        /// End of the rise.
+        top_left: f64,
+        /// Start of the fall.
+        top_right: f64,
+        /// End of the fall.
+        bottom_right: f64,
+    },
+    /// 0 at `start`, 1 at `end`, linear between (either direction).
+    Ramp {
+        /// Where the membership is 0.
+        start: f64,
+        /// Where it is 1.
+        end: f64,
+    },
+    /// 1 on `[start, end]`, else 0.
+    Rectangle {
+        /// Left edge.
+        start: f64,
+        /// Right edge.
+        end: f64,
+    },
+    /// Smooth (quadratic spline) rise from 0 at `start` to 1 at `end`.
+    SShape {
+        /// Where the rise starts.
+        start: f64,
+        /// Where it ends.
+        end: f64,
+    },
+    /// `1 / (1 + exp(-slope (x - inflection)))`.
+    Sigmoid {
+        /// Where the membership is 0.5.
+        inflection: f64,
+        /// Slope; negative for a falling sigmoid.
+        slope: f64,
+    },
+    /// `|s(rising, left) - s(falling, right)|` of two sigmoids.
+    SigmoidDifference {
+        /// Inflection of the first sigmoid.
+        left: f64,
+        /// Slope of the first sigmoid.
+        rising: f64,
+        /// Slope of the second sigmoid.
+        falling: f64,
+        /// Inflection of the second sigmoid.
+        right: f64,
+    },
+    /// `s(rising, left) * s(falling, right)` of two sigmoids.
+    SigmoidProduct {
+        /// Inflection of the first sigmoid.
+        left: f64,
+        /// Slope of the first sigmoid.
+        rising: f64,
+        /// Slope of the second sigmoid.
+        falling: f64,
+        /// Inflection of the second sigmoid.
+        right: f64,
+    },
+    /// `exp(-|10 / width (x - center)|)`.
+    Spike {
+        /// Centre.
+        center: f64,
+        /// Width.
+        width: f64,
+    },
+    /// Trapezoid with vertices `a <= b <= c <= d`; infinite `a`/`d` make shoulders.
+    Trapezoid {
+        /// Left foot.
+        a: f64,
+        /// Left shoulder.
+        b: f64,
+        /// Right shoulder.
+        c: f64,
+        /// Right foot.
+        d: f64,
+    },
+    /// Triangle with vertices `a <= b <= c`; infinite `a`/`c` make shoulders.
+    Triangle {
+        /// Left foot.
+        a: f64,
+        /// Peak.
+        b: f64,
+        /// Right foot.
+        c: f64,
+    },
+    /// Smooth fall from 1 at `start` to 0 at `end` (mirror of [`Term::SShape`]).
+    ZShape {
+        /// Where the fall starts.
+        start: f64,
+        /// Where it ends.
+        end: f64,
+    },
+    /// jFuzzyLogic's `gauss2`: left Gaussian below `mean1`, right Gaussian above `mean2`,
+    /// 1 between. Differs from `GaussianProduct` when `mean1 > mean2`.
+    Gauss2 {
+        /// Mean of the left half.
+        mean1: f64,
+        /// Standard deviation of the left half.
+        std_dev1: f64,
+        /// Mean of the right half.
+        mean2: f64,
+        /// Standard deviation of the right half.
+        std_dev2: f64,
+    },
+    /// jFuzzyLogic's `dsigm`: signed difference `s(gain1, center1) - s(gain2, center2)`,
+    /// without fuzzylite's absolute value.
+    DifferenceSigmoidal {
+        /// Slope of the first sigmoid.
+        gain1: f64,
+        /// Inflection of the first sigmoid.
+        center1: f64,
+        /// Slope of the second sigmoid.
+        gain2: f64,
+        /// Inflection of the second sigmoid.
+        center2: f64,
+    },
+    /// IEC/jFuzzyLogic singletons: `y_i` exactly at `x_i`, 0 elsewhere. Sampling
+    /// defuzzifiers see them as 0 almost everywhere; use a weighted defuzzifier.
+    Singletons {
+        /// `(x, y)` pairs.
+        points: Vec<(f64, f64)>,
+    },
+}
+
+fn sigmoid(x: f64, slope: f64, inflection: f64) -> f64 {
+    1.0 / (1.0 + (-slope * (x - inflection)).exp())
+}
+
+fn gaussian(x: f64, mean: f64, sd: f64) -> f64 {
+    ((-(x - mean) * (x - mean)) / (2.0 * sd * sd)).exp()
+}
+
+impl Term {
+    /// fuzzylite's name for the term type (jFuzzyLogic's for the jFuzzyLogic-only ones).
+    pub fn kind_name(&self) -> &'static str {
+        match self {
+            Term::Bell { .. } => "Bell",
+            Term::Binary { .. } => "Binary",
+            Term::Concave { .. } => "Concave",
+            Term::Constant { .. } => "Constant",
+            Term::Cosine { .. } => "Cosine",
+            Term::Discrete { .. } => "Discrete",
+            Term::Function { .. } => "Function",
+            Term::Gaussian { .. } => "Gaussian",
+            Term::GaussianProduct { .. } => "GaussianProduct",
+            Term::Linear { .. } => "Linear",
+            Term::PiShape { .. } => "PiShape",
+            Term::Ramp { .. } => "Ramp",
+            Term::Rectangle { .. } => "Rectangle",
+            Term::SShape { .. } => "SShape",
+            Term::Sigmoid { .. } => "Sigmoid",
+            Term::SigmoidDifference { .. } => "SigmoidDifference",
+            Term::SigmoidProduct { .. } => "SigmoidProduct",
+            Term::Spike { .. } => "Spike",
+            Term::Trapezoid { .. } => "Trapezoid",
+            Term::Triangle { .. } => "Triangle",
+            Term::ZShape { .. } => "ZShape",
+            Term::Gauss2 { .. } => "gauss2",
+            Term::DifferenceSigmoidal { .. } => "dsigm",
+            Term::Singletons { .. } => "singletons",
+        }
+    }
+
+    /// Whether fuzzylite multiplies this shape by the term's height. Takagi-Sugeno
+    /// consequents (`Constant`, `Linear`, `Function`) are values, not degrees, and are not.
+    pub fn uses_height(&self) -> bool {
+        !matches!(
+            self,
+            Term::Constant { .. } | Term::Linear { .. } | Term::Function { .. }
+        )
+    }
+
+    /// Whether the membership is piecewise linear in `x` (a polyline, possibly with
+    /// jumps), so that the exact analytic centroid applies.
+    pub fn is_piecewise_linear(&self) -> bool {
+        matches!(
+            self,
+            Term::Triangle { .. }
+                | Term::Trapezoid { .. }
+                | Term::Rectangle { .. }
+                | Term::Ramp { .. }
+                | Term::Discrete { .. }
+        )
+    }
+
+    /// Whether fuzzylite treats the shape as monotonic, so that Tsukamoto inference may
+    /// invert it.
+    pub fn is_monotonic(&self) -> bool {
+        matches!(
+            self,
+            Term::Concave { .. }
+                | Term::Ramp { .. }
+                | Term::Sigmoid { .. }
+                | Term::SShape { .. }
+                | Term::ZShape { .. }
+        )
+    }
+
+    /// The membership degree at `x`, at unit height.
+    pub fn membership(&self, x: f64, ctx: TermContext<'_>) -> f64 {
+        match self {
+            Term::Constant { value } => return *value,
+            Term::Linear { coefficients } => return linear(coefficients, ctx.inputs),
+            Term::Function { expr } => return expr.eval(x, ctx.inputs, ctx.outputs),
+            _ => {}
+        }
+        if x.is_nan() {
+            return f64::NAN;
+        }
+        match *self {
+            Term::Bell {
+                center,
+                width,
+                slope,
+            } => 1.0 / (1.0 + ((x - center) / width).abs().powf(2.0 * slope)),
+            Term::Binary { start, direction } => {
+                if (direction > start && op::is_ge(x, start))
+                    || (direction < start && op::is_le(x, start))
+                {
+                    1.0
+                } else {
+                    0.0
+                }
+            }
+            Term::Concave { inflection, end } => {
+                if op::is_le(inflection, end) {
+                    if op::is_lt(x, end) {
+                        return (end - inflection) / (2.0 * end - inflection - x);
+                    }
+                } else if op::is_gt(x, end) {
+                    return (inflection - end) / (inflection - 2.0 * end + x);
+                }
+                1.0
+            }
+            Term::Cosine { center, width } => {
+                if op::is_lt(x, center - 0.5 * width) || op::is_gt(x, center + 0.5 * width) {
+                    0.0
+                } else {
+                    let pi = 4.0 * 1.0f64.atan();
+                    0.5 * (1.0 + (2.0 / width * pi * (x - center)).cos())
+                }
+            }
+            Term::Discrete { ref points } => discrete(points, x),
+            Term::Gaussian { mean, std_dev } => gaussian(x, mean, std_dev),
+            Term::GaussianProduct {
+                mean_a,
+                std_dev_a,
+                mean_b,
+                std_dev_b,
+            } => {
+                let a = if op::is_lt(x, mean_a) {
+                    gaussian(x, mean_a, std_dev_a)
+                } else {
+                    1.0
+                };
+                let b = if op::is_gt(x, mean_b) {
+                    gaussian(x, mean_b, std_dev_b)
+                } else {
+                    1.0
+                };
+                a * b
+            }
+            Term::PiShape {
+                bottom_left,
+                top_left,
+                top_right,
+                bottom_right,
+            } => {
+                let s = if op::is_le(x, bottom_left) {
+                    0.0
+                } else if op::is_le(x, 0.5 * (bottom_left + top_left)) {
+                    2.0 * ((x - bottom_left) / (top_left - bottom_left)).powi(2)
+                } else if op::is_lt(x, top_left) {
+                    1.0 - 2.0 * ((x - top_left) / (top_left - bottom_left)).powi(2)
+                } else {
+                    1.0
+                };
+                let z = if op::is_le(x, top_right) {
+                    1.0
+                } else if op::is_le(x, 0.5 * (top_right + bottom_right)) {
+                    1.0 - 2.0 * ((x - top_right) / (bottom_right - top_right)).powi(2)
+                } else if op::is_lt(x, bottom_right) {
+                    2.0 * ((x - bottom_right) / (bottom_right - top_right)).powi(2)
+                } else {
+                    0.0
+                };
+                s * z
+            }
+            Term::Ramp { start, end } => {
+                if op::is_eq(start, end) {
+                    0.0
+                } else if op::is_lt(start, end) {
+                    if op::is_le(x, start) {
+                        0.0
+                    } else if op::is_ge(x, end) {
+                        1.0
+                    } else {
+                        (x - start) / (end - start)
+                    }
+                } else if op::is_ge(x, start) {
+                    0.0
+                } else if op::is_le(x, end) {
+                    1.0
+                } else {
+                    (start - x) / (start - end)
+                }
+            }
+            Term::Rectangle { start, end } => {
+                if op::is_ge(x, start) && op::is_le(x, end) {
+                    1.0
+                } else {
+                    0.0
+                }
+            }
+            Term::SShape { start, end } => {
+                if op::is_le(x, start) {
+                    0.0
+                } else if op::is_le(x, 0.5 * (start + end)) {
+                    2.0 * ((x - start) / (end - start)).powi(2)
+                } else if op::is_lt(x, end) {
+                    1.0 - 2.0 * ((x - end) / (end - start)).powi(2)
+                } else {
+                    1.0
+                }
+            }
+            Term::Sigmoid { inflection, slope } => sigmoid(x, slope, inflection),
+            Term::SigmoidDifference {
+                left,
+                rising,
+                falling,
+                right,
+            } => (sigmoid(x, rising, left) - sigmoid(x, falling, right)).abs(),
+            Term::SigmoidProduct {
+                left,
+                rising,
+                falling,
+                right,
+            } => {
+                let a = 1.0 + (-rising * (x - left)).exp();
+                let b = 1.0 + (-falling * (x - right)).exp();
+                1.0 / (a * b)
+            }
+            Term::Spike { center, width } => (-(10.0 / width * (x - center)).abs()).exp(),
+            Term::Trapezoid { a, b, c, d } => trapezoid(a, b, c, d, x),
+            Term::Triangle { a, b, c } => triangle(a, b, c, x),
+            Term::ZShape { start, end } => {
+                if op::is_le(x, start) {
+                    1.0
+                } else if op::is_le(x, 0.5 * (start + end)) {
+                    1.0 - 2.0 * ((x - start) / (end - start)).powi(2)
+                } else if op::is_lt(x, end) {
+                    2.0 * ((x - end) / (end - start)).powi(2)
+                } else {
+                    0.0
+                }
+            }
+            Term::Gauss2 {
+                mean1,
+                std_dev1,
+                mean2,
+                std_dev2,
+            } => {
+                if x < mean1 {
+                    gaussian(x, mean1, std_dev1)
+                } else if x > mean2 {
+                    gaussian(x, mean2, std_dev2)
+                } else {
+                    1.0
+                }
+            }
+            Term::DifferenceSigmoidal {
+                gain1,
+                center1,
+                gain2,
+                center2,
+            } => sigmoid(x, gain1, center1) - sigmoid(x, gain2, center2),
+            Term::Singletons { ref points } => points
+                .iter()
+                .find(|(px, _)| *px == x)
+                .map_or(0.0, |(_, py)| *py),
+            Term::Constant { .. } | Term::Linear { .. } | Term::Function { .. } => {
+                unreachable!("handled above")
+            }
+        }
+    }
+
+    /// An interval outside which the membership is exactly 0, if the shape has one.
+    /// It is conservative (widened by fuzzylite's tolerance), so that skipping samples
+    /// outside it changes no sum.
+    pub fn support(&self) -> Option<(f64, f64)> {
+        let widen = |lo: f64, hi: f64| Some((lo - 4.0 * op::MACHEPS, hi + 4.0 * op::MACHEPS));
+        match *self {
+            Term::Triangle { a, c, .. } => widen(a, c),
+            Term::Trapezoid { a, d, .. } => widen(a, d),
+            Term::Rectangle { start, end } => widen(start, end),
+            Term::Cosine { center, width } => {
+                widen(center - 0.5 * width.abs(), center + 0.5 * width.abs())
+            }
+            Term::Discrete { ref points } => {
+                let (first, last) = (points.first()?, points.last()?);
+                (first.1 == 0.0 && last.1 == 0.0)
+                    .then_some(())
+                    .and_then(|_| widen(first.0, last.0))
+            }
+            _ => None,
+        }
+    }
+}
+
+/// fuzzylite's `Triangle::membership` at unit height.
+#[inline]
+pub fn triangle(a: f64, b: f64, c: f64, x: f64) -> f64 {
+    if x.is_nan() {
+        return f64::NAN;
+    }
+    if op::is_lt(x, a) || op::is_gt(x, c) {
+        return 0.0;
+    }
+    if op::is_eq(x, b) {
+        return 1.0;
+    }
+    if op::is_lt(x, b) {
+        if a == f64::NEG_INFINITY {
+            return 1.0;
+        }
+        return (x - a) / (b - a);
+    }
+    if c == f64::INFINITY {
+        return 1.0;
+    }
+    (c - x) / (c - b)
+}
+
+/// fuzzylite's `Trapezoid::membership` at unit height.
+#[inline]
+pub fn trapezoid(a: f64, b: f64, c: f64, d: f64, x: f64) -> f64 {
+    if x.is_nan() {
+        return f64::NAN;
+    }
+    if op::is_lt(x, a) || op::is_gt(x, d) {
+        return 0.0;
+    }
+    if op::is_lt(x, b) {
+        if a == f64::NEG_INFINITY {
+            return 1.0;
+        }
+        return op::min(1.0, (x - a) / (b - a));
+    }
+    if op::is_le(x, c) {
+        return 1.0;
+    }
+    if op::is_lt(x, d) {
+        if d == f64::INFINITY {
+            return 1.0;
+        }
+        return (d - x) / (d - c);
+    }
+    if d == f64::INFINITY {
+        return 1.0;
+    }
+    0.0
+}
+
+fn discrete(points: &[(f64, f64)], x: f64) -> f64 {
+    let (Some(first), Some(last)) = (points.first(), points.last()) else {
+        return f64::NAN;
+    };
+    if op::is_le(x, first.0) {
+        return first.1;
+    }
+    if op::is_ge(x, last.0) {
+        return last.1;
+    }
+    // First point with px >= x (std::lower_bound), then first with px > x.
+    let lower = points.partition_point(|p| p.0 < x);
+    if op::is_eq(x, points[lower].0) {
+        return points[lower].1;
+    }
+    let upper = points.partition_point(|p| p.0 <= x);
+    let (lo, hi) = (points[lower - 1], points[upper]);
+    op::scale(x, lo.0, hi.0, lo.1, hi.1)
+}
+
+fn linear(coefficients: &[f64], inputs: &[f64]) -> f64 {
+    let mut result = 0.0;
+    for (c, v) in coefficients.iter().zip(inputs) {
+        result += c * v;
+    }
+    if coefficients.len() > inputs.len() {
+        result += coefficients[coefficients.len() - 1];
+    }
+    result
+}
+
+/// A term as declared in a variable: its name, shape and fuzzylite's height factor.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NamedTerm {
+    /// The term's name, for messages and exports.
+    pub name: String,
+    /// The shape.
+    pub term: Term,
+    /// fuzzylite's height: the shape's degrees are multiplied by it (1 by default; ignored
+    /// by `Constant`, `Linear` and `Function`, as in fuzzylite).
+    pub height: f64,
+}
+
+impl NamedTerm {
+    /// A term of height 1.
+    pub fn new(name: impl Into<String>, term: Term) -> Self {
+        NamedTerm {
+            name: name.into(),
+            term,
+            height: 1.0,
+        }
+    }
+
+    /// The membership degree at `x`, height included.
+    #[inline]
+    pub fn membership(&self, x: f64, ctx: TermContext<'_>) -> f64 {
+        let mu = self.term.membership(x, ctx);
+        if self.term.uses_height() {
+            self.height * mu
+        } else {
+            mu
+        }
+    }
+
+    /// fuzzylite 6.0's Tsukamoto inversion: the `x` at which this (monotonic) term reaches
+    /// `degree`. Non-monotonic terms fall back to `membership(degree)`, as in fuzzylite.
+    pub fn tsukamoto(&self, degree: f64, minimum: f64, maximum: f64, ctx: TermContext<'_>) -> f64 {
+        let w = degree;
+        match self.term {
+            Term::Concave { inflection, end } => {
+                // fuzzylite 6.0 divides by membership(degree), not by the degree.
+                (inflection - end) / self.membership(w, ctx) + 2.0 * end - inflection
+            }
+            Term::Ramp { start, end } => op::scale(w, 0.0, 1.0, start, end),
+            Term::Sigmoid { inflection, slope } => {
+                if op::is_eq(w, 1.0) {
+                    if op::is_ge(slope, 0.0) {
+                        maximum
+                    } else {
+                        minimum
+                    }
+                } else if op::is_eq(w, 0.0) {
+                    if op::is_ge(slope, 0.0) {
+                        minimum
+                    } else {
+                        maximum
+                    }
+                } else {
+                    inflection + ((1.0 / w - 1.0).ln() / -slope)
+                }
+            }
+            Term::SShape { start, end } => {
+                let d = end - start;
+                let a = start + (0.5 * w * d * d).sqrt();
+                let b = end + (-0.5 * (w - 1.0) * d * d).sqrt();
+                if (w - self.membership(a, ctx)).abs() < (w - self.membership(b, ctx)).abs() {
+                    a
+                } else {
+                    b
+                }
+            }
+            Term::ZShape { start, end } => {
+                let d = end - start;
+                let a = start + (-0.5 * (w - 1.0) * d * d).sqrt();
+                let b = end + (0.5 * w * d * d).sqrt();
+                if (w - self.membership(a, ctx)).abs() < (w - self.membership(b, ctx)).abs() {
+                    a
+                } else {
+                    b
+                }
+            }
+            _ => self.membership(w, ctx),
+        }
+    }
+}
