@@ -1,3 +1,4 @@
 //! The workspace's one integration-test binary; one module per topic.
 
 mod shared;
+mod cli;

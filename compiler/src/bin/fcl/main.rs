@@ -9,6 +9,7 @@ use clap::{Parser, Subcommand};
 
 mod analyze;
 mod check;
+mod conformance;
 mod convert;
 mod eval;
 mod fmt;
@@ -26,10 +27,16 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Parse and check models; diagnostics with file:line:col; exit 1 on errors.
     Check(check::Args),
+    /// Evaluate a fuzzy system on --input values or a --data table.
     Eval(eval::Args),
+    /// Rewrite .fcl files in canonical form (atomically), or --check them.
     Fmt(fmt::Args),
+    /// Convert a model between .fcl, .fll (fuzzylite) and .fis (MATLAB).
     Convert(convert::Args),
+    /// Run the fuzzylite/jFuzzyLogic conformance corpus and write the report.
+    Conformance(conformance::Args),
     Simulate(simulate::Args),
     Analyze(analyze::Args),
     Reproduce(reproduce::Args),
@@ -42,6 +49,7 @@ fn main() -> ExitCode {
         Command::Eval(args) => eval::run(args),
         Command::Fmt(args) => fmt::run(args),
         Command::Convert(args) => convert::run(args),
+        Command::Conformance(args) => conformance::run(args),
         Command::Simulate(args) => simulate::run(args),
         Command::Analyze(args) => analyze::run(args),
         Command::Reproduce(args) => reproduce::run(args),
