@@ -7,3 +7,8 @@
 
 pub mod evaluator;
 pub mod fuzzy;
+pub mod control;
+pub mod metrics;
+pub mod road;
+pub mod sim;
+pub mod vehicle;

@@ -1,0 +1,166 @@
+//! The running state of the four corner controllers.
+
+use nalgebra::{Matrix4, SMatrix, SVector, Vector4};
+
+use super::{ControllerSpec, GainIncrementScale, InputScaling, PidGains};
+use crate::evaluator::Evaluator;
+use crate::vehicle::{FullCarModel, N_STATES};
+
+/// Four corner controllers with their integrators and (for fuzzy laws) their own
+/// evaluator clones. Built once per run; [`CornerControllers::update`] never allocates.
+pub struct CornerControllers {
+    law: Law,
+    integral: [f64; 4],
+    corner_velocity: SMatrix<f64, 4, N_STATES>,
+    corner_accel_state: SMatrix<f64, 4, N_STATES>,
+    corner_accel_force: Matrix4<f64>,
+    force_limit: Option<f64>,
+}
+
+enum Law {
+    Passive,
+    Skyhook(f64),
+    Pid {
+        gains: PidGains,
+        /// `(I + K_d H)⁻¹`, constant for fixed gains.
+        loop_inverse: Matrix4<f64>,
+    },
+    Fuzzy {
+        evaluators: [Box<dyn Evaluator>; 4],
+        scaling: InputScaling,
+        output_scale: f64,
+    },
+    FuzzyPid {
+        evaluators: [Box<dyn Evaluator>; 4],
+        gains: PidGains,
+        alpha: GainIncrementScale,
+        scaling: InputScaling,
+    },
+}
+
+/// The PID loop matrix `I + D H` could not be inverted (a negative effective `K_d`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SingularLoop {
+    /// The effective derivative gains that made it singular.
+    pub kd: [f64; 4],
+}
+
+impl CornerControllers {
+    /// Prepares the controllers of `spec` for `model`; forces are clamped to
+    /// `±force_limit` if given. `spec` must have passed [`ControllerSpec::validate`].
+    pub fn new(spec: &ControllerSpec, model: &FullCarModel, force_limit: Option<f64>) -> Self {
+        let h = model.corner_accel_force;
+        let law = match spec {
+            ControllerSpec::Passive => Law::Passive,
+            ControllerSpec::Skyhook { c_sky } => Law::Skyhook(*c_sky),
+            ControllerSpec::Pid(g) => Law::Pid {
+                gains: *g,
+                loop_inverse: (Matrix4::identity() + h * g.kd)
+                    .try_inverse()
+                    .expect("I + K_d H is invertible for K_d >= 0 (validated)"),
+            },
+            ControllerSpec::Fuzzy(z) => Law::Fuzzy {
+                evaluators: std::array::from_fn(|_| z.evaluator.boxed_clone()),
+                scaling: z.scaling,
+                output_scale: z.output_scale,
+            },
+            ControllerSpec::FuzzyPid(z) => Law::FuzzyPid {
+                evaluators: std::array::from_fn(|_| z.evaluator.boxed_clone()),
+                gains: z.gains,
+                alpha: z.alpha,
+                scaling: z.scaling,
+            },
+        };
+        CornerControllers {
+            law,
+            integral: [0.0; 4],
+            corner_velocity: model.corner_velocity,
+            corner_accel_state: model.corner_accel_state,
+            corner_accel_force: h,
+            force_limit,
+        }
+    }
+
+    /// One control step at the vehicle state `x` (the 14 states), with `f_prev` the force
+    /// held until now and `period` the control period (s). Writes the new, saturated forces.
+    pub fn update(
+        &mut self,
+        x: &SVector<f64, N_STATES>,
+        f_prev: &[f64; 4],
+        period: f64,
+        forces: &mut [f64; 4],
+    ) -> Result<(), SingularLoop> {
+        let e = self.corner_velocity * x;
+        let accel_free = self.corner_accel_state * x;
+        for (i, acc) in self.integral.iter_mut().enumerate() {
+            *acc += e[i] * period;
+        }
+        let integral = Vector4::from(self.integral);
+        let f = match &mut self.law {
+            Law::Passive => Vector4::zeros(),
+            Law::Skyhook(c) => -e * *c,
+            Law::Pid {
+                gains,
+                loop_inverse,
+            } => {
+                let rhs = e * gains.kp + integral * gains.ki + accel_free * gains.kd;
+                -(*loop_inverse * rhs)
+            }
+            Law::Fuzzy {
+                evaluators,
+                scaling,
+                output_scale,
+            } => {
+                let measured = accel_free + self.corner_accel_force * Vector4::from(*f_prev);
+                let mut out = Vector4::zeros();
+                for i in 0..4 {
+                    let inputs = scaled_inputs(scaling, e[i], measured[i]);
+                    let mut y = [0.0];
+                    evaluators[i].evaluate(&inputs, &mut y);
+                    out[i] = -*output_scale * y[0];
+                }
+                out
+            }
+            Law::FuzzyPid {
+                evaluators,
+                gains,
+                alpha,
+                scaling,
+            } => {
+                let measured = accel_free + self.corner_accel_force * Vector4::from(*f_prev);
+                let mut kp = Vector4::zeros();
+                let mut ki = Vector4::zeros();
+                let mut kd = Vector4::zeros();
+                for i in 0..4 {
+                    let inputs = scaled_inputs(scaling, e[i], measured[i]);
+                    let mut dk = [0.0; 3];
+                    evaluators[i].evaluate(&inputs, &mut dk);
+                    kp[i] = gains.kp + alpha.p * dk[0];
+                    ki[i] = gains.ki + alpha.i * dk[1];
+                    kd[i] = gains.kd + alpha.d * dk[2];
+                }
+                let system =
+                    Matrix4::identity() + Matrix4::from_diagonal(&kd) * self.corner_accel_force;
+                let rhs = e.component_mul(&kp)
+                    + integral.component_mul(&ki)
+                    + accel_free.component_mul(&kd);
+                match system.lu().solve(&rhs) {
+                    Some(f) if f.iter().all(|v| v.is_finite()) => -f,
+                    _ => return Err(SingularLoop { kd: kd.into() }),
+                }
+            }
+        };
+        for i in 0..4 {
+            forces[i] = match self.force_limit {
+                Some(limit) => f[i].clamp(-limit, limit),
+                None => f[i],
+            };
+        }
+        Ok(())
+    }
+}
+
+fn scaled_inputs(s: &InputScaling, e: f64, ec: f64) -> [f64; 2] {
+    let (lo, hi) = s.input_range;
+    [(s.k_e * e).clamp(lo, hi), (s.k_ec * ec).clamp(lo, hi)]
+}
