@@ -3,6 +3,8 @@
 //! The library does no I/O (files, terminal, plots): only the `fcl` binary does. That keeps
 //! every stage testable on strings and lets other front ends (an editor, a notebook) reuse it.
 
+pub mod check;
+pub mod expr;
 pub mod render;
 pub mod lower;
 pub mod units;

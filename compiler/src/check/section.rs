@@ -1,0 +1,606 @@
+//! `FUZZIFY`/`DEFUZZIFY` sections and `RULEBLOCK` settings: ranges, term shapes and the
+//! operator, method and option names.
+
+use fcl_lang::ast::{Expr, Ident, Point, Setting, Shape, Span, Term, Value, VarItem, VarKind};
+use fcl_lang::diagnostic::Diagnostic;
+use fcl_lang::vocab::{
+    self, Activation, Arity, DefuzzifierKind, Dialect, SNorm, TNorm, TermKind, WeightedType,
+};
+
+use super::codes;
+use super::number;
+use super::scope::{Scope, Var, is_key};
+use super::suggest::did_you_mean;
+
+/// Keys a `FUZZIFY` section accepts.
+const FUZZIFY_KEYS: &[&str] = &["RANGE", "PARTITION", "LOCK"];
+/// Keys a `DEFUZZIFY` section accepts.
+const DEFUZZIFY_KEYS: &[&str] = &[
+    "RANGE",
+    "PARTITION",
+    "METHOD",
+    "ACCU",
+    "DEFAULT",
+    "LOCK",
+    "RESOLUTION",
+    "WEIGHTED",
+];
+/// Keys a `RULEBLOCK` accepts.
+const RULEBLOCK_KEYS: &[&str] = &["AND", "OR", "ACT", "ACCU", "ACTIVATION"];
+
+/// Checks every variable's section: settings, range, terms.
+pub fn check_sections(scope: &Scope, diags: &mut Vec<Diagnostic>) {
+    let n_inputs = scope
+        .vars
+        .iter()
+        .filter(|v| v.kind == VarKind::Input)
+        .count();
+    for var in &scope.vars {
+        let range = var_range(var, diags);
+        let Some(section) = var.section else { continue };
+        let keys = if var.kind == VarKind::Input {
+            FUZZIFY_KEYS
+        } else {
+            DEFUZZIFY_KEYS
+        };
+        let mut has_partition = None;
+        for item in &section.items {
+            match item {
+                VarItem::Setting(setting) => {
+                    if is_key(&setting.key.segments, "PARTITION") {
+                        has_partition = Some(setting.span);
+                    }
+                    check_section_setting(setting, keys, diags);
+                }
+                VarItem::Term(term) => check_term(term, range, n_inputs, scope, diags),
+            }
+        }
+        if let (Some(at), None) = (has_partition, range) {
+            diags.push(
+                Diagnostic::error(
+                    codes::MISSING_RANGE,
+                    format!(
+                        "`{}` is partitioned but has no RANGE to partition",
+                        var.name()
+                    ),
+                    at,
+                )
+                .with_label("needs a RANGE")
+                .with_note(format!(
+                    "add `RANGE := (lo .. hi);` to the section of `{}`",
+                    var.name()
+                )),
+            );
+        }
+    }
+}
+
+/// The variable's checked range (from its section's `RANGE` or its declaration), if valid.
+fn var_range(var: &Var, diags: &mut Vec<Diagnostic>) -> Option<(f64, f64)> {
+    let mut found = None;
+    if let Some((lo, hi)) = &var.decl.range {
+        found = check_range(
+            lo,
+            hi,
+            number::expr_span(lo).join(number::expr_span(hi)),
+            diags,
+        );
+    }
+    if let Some(section) = var.section {
+        for item in &section.items {
+            if let VarItem::Setting(s) = item
+                && is_key(&s.key.segments, "RANGE")
+            {
+                match &s.value {
+                    Value::Range { lo, hi, span } => found = check_range(lo, hi, *span, diags),
+                    other => diags.push(invalid_setting(
+                        s,
+                        value_span(other),
+                        "expected a range `(lo .. hi)`",
+                    )),
+                }
+            }
+        }
+    }
+    found
+}
+
+fn check_range(
+    lo: &Expr,
+    hi: &Expr,
+    span: Span,
+    diags: &mut Vec<Diagnostic>,
+) -> Option<(f64, f64)> {
+    let ends = (
+        number::require_finite(lo, "a range end"),
+        number::require_finite(hi, "a range end"),
+    );
+    let (lo, hi) = match ends {
+        (Ok(lo), Ok(hi)) => (lo, hi),
+        (a, b) => {
+            diags.extend(a.err().map(|d| *d));
+            diags.extend(b.err().map(|d| *d));
+            return None;
+        }
+    };
+    if lo == hi {
+        diags.push(
+            Diagnostic::error(
+                codes::EMPTY_RANGE,
+                format!("the range ({lo} .. {hi}) is empty"),
+                span,
+            )
+            .with_label("lower and upper end are equal")
+            .with_note("a variable's range must have a positive width"),
+        );
+        return None;
+    }
+    if lo > hi {
+        diags.push(
+            Diagnostic::error(
+                codes::REVERSED_RANGE,
+                format!("the range ({lo} .. {hi}) is reversed"),
+                span,
+            )
+            .with_label("the lower end is above the upper end")
+            .with_note(format!("write `({hi} .. {lo})`")),
+        );
+        return None;
+    }
+    Some((lo, hi))
+}
+
+fn value_span(value: &Value) -> Span {
+    match value {
+        Value::Expr(e) => number::expr_span(e),
+        Value::Range { span, .. }
+        | Value::List { span, .. }
+        | Value::Tagged { span, .. }
+        | Value::Call { span, .. }
+        | Value::Alternatives { span, .. }
+        | Value::Str { span, .. } => *span,
+    }
+}
+
+fn invalid_setting(setting: &Setting, at: Span, expected: &str) -> Diagnostic {
+    let key = setting
+        .key
+        .segments
+        .iter()
+        .map(|s| s.name.as_str())
+        .collect::<Vec<_>>()
+        .join(".");
+    Diagnostic::error(
+        codes::INVALID_SETTING,
+        format!("invalid value for {key}"),
+        at,
+    )
+    .with_label(expected)
+}
+
+/// The single name a value consists of (`COG`, `MAX`), if it is one.
+fn value_name(value: &Value) -> Option<&Ident> {
+    match value {
+        Value::Expr(Expr::Path(p)) if p.segments.len() == 1 => Some(&p.segments[0]),
+        _ => None,
+    }
+}
+
+fn unknown_key(setting: &Setting, keys: &[&str], section: &str) -> Diagnostic {
+    let key = &setting.key.segments[0];
+    let d = Diagnostic::error(
+        codes::UNKNOWN_SETTING,
+        format!("`{}` is not a setting of a {section}", key.name),
+        setting.key.span,
+    )
+    .with_label("unknown setting");
+    let d = did_you_mean(d, &key.name, keys.iter().copied());
+    d.with_note(format!("a {section} accepts {}", keys.join(", ")))
+}
+
+fn check_section_setting(setting: &Setting, keys: &[&'static str], diags: &mut Vec<Diagnostic>) {
+    let section = if keys == FUZZIFY_KEYS {
+        "FUZZIFY section"
+    } else {
+        "DEFUZZIFY section"
+    };
+    let Some(key) = known_key(setting, keys) else {
+        diags.push(unknown_key(setting, keys, section));
+        return;
+    };
+    let value = &setting.value;
+    match key {
+        "RANGE" => {} // checked with the variable's range
+        "PARTITION" => {
+            let ok = matches!(value, Value::List { items, .. }
+                if items.len() >= 2 && items.iter().all(|i| value_name(i).is_some()));
+            if !ok {
+                diags.push(invalid_setting(
+                    setting,
+                    value_span(value),
+                    "expected two or more term names `(A, B, C)`",
+                ));
+            }
+        }
+        "METHOD" => check_name::<DefuzzifierKind>(
+            setting,
+            DefuzzifierKind::lookup,
+            DefuzzifierKind::ALL,
+            |m| m.fcl_name(),
+            codes::UNRESOLVED_METHOD,
+            "a defuzzification method",
+            diags,
+        ),
+        "ACCU" => check_name::<SNorm>(
+            setting,
+            SNorm::lookup,
+            SNorm::ALL,
+            |m| m.fcl_name(),
+            codes::UNRESOLVED_OPERATOR,
+            "an accumulation operator (an S-norm)",
+            diags,
+        ),
+        "WEIGHTED" => check_name::<WeightedType>(
+            setting,
+            WeightedType::lookup,
+            WeightedType::ALL,
+            |m| m.fcl_name(),
+            codes::UNRESOLVED_METHOD,
+            "a weighting type",
+            diags,
+        ),
+        "DEFAULT" => check_default(setting, diags),
+        "LOCK" => {
+            let names: Vec<Option<&Ident>> = match value {
+                Value::List { items, .. } | Value::Alternatives { items, .. } => {
+                    items.iter().map(value_name).collect()
+                }
+                other => vec![value_name(other)],
+            };
+            let ok = names.iter().all(|n| {
+                n.is_some_and(|n| {
+                    n.name.eq_ignore_ascii_case("RANGE") || n.name.eq_ignore_ascii_case("PREVIOUS")
+                })
+            });
+            if !ok {
+                diags.push(invalid_setting(
+                    setting,
+                    value_span(value),
+                    "expected `RANGE`, `PREVIOUS` or both",
+                ));
+            }
+        }
+        "RESOLUTION" => {
+            let ok = match value {
+                Value::Expr(e) => match number::eval(e) {
+                    Ok(r) => r.is_finite() && r >= 1.0 && r.fract() == 0.0,
+                    Err(d) => {
+                        diags.push(*d);
+                        return;
+                    }
+                },
+                _ => false,
+            };
+            if !ok {
+                diags.push(invalid_setting(
+                    setting,
+                    value_span(value),
+                    "expected a whole number of samples, at least 1",
+                ));
+            }
+        }
+        _ => unreachable!("every key in the section lists is handled"),
+    }
+}
+
+fn known_key(setting: &Setting, keys: &[&'static str]) -> Option<&'static str> {
+    keys.iter()
+        .copied()
+        .find(|k| is_key(&setting.key.segments, k))
+}
+
+/// Checks that a setting names a member of a vocabulary.
+#[allow(clippy::too_many_arguments)]
+fn check_name<T: Copy>(
+    setting: &Setting,
+    lookup: fn(&str) -> Option<T>,
+    all: &[T],
+    fcl_name: fn(T) -> &'static str,
+    code: &'static str,
+    what: &str,
+    diags: &mut Vec<Diagnostic>,
+) {
+    let Some(name) = value_name(&setting.value) else {
+        diags.push(invalid_setting(
+            setting,
+            value_span(&setting.value),
+            &format!("expected the name of {what}"),
+        ));
+        return;
+    };
+    if lookup(&name.name).is_some() {
+        return;
+    }
+    let known: Vec<&str> = all.iter().map(|m| fcl_name(*m)).collect();
+    let d = Diagnostic::error(code, format!("unknown {what}: `{}`", name.name), name.span)
+        .with_label(format!("expected {what}"));
+    let d = did_you_mean(d, &name.name, known.iter().copied());
+    diags.push(d.with_note(format!("known: {}", known.join(", "))));
+}
+
+/// `DEFAULT := number | NC` (NaN and infinities allowed: they are what an engine returns
+/// when no rule fires).
+fn check_default(setting: &Setting, diags: &mut Vec<Diagnostic>) {
+    let items: Vec<&Value> = match &setting.value {
+        Value::Alternatives { items, .. } => items.iter().collect(),
+        other => vec![other],
+    };
+    for item in items {
+        if value_name(item).is_some_and(|n| n.name.eq_ignore_ascii_case("NC")) {
+            continue;
+        }
+        match item {
+            Value::Expr(Expr::Path(_))
+            | Value::Expr(Expr::Call { .. })
+            | Value::Expr(Expr::Number { .. })
+            | Value::Expr(Expr::Unary { .. })
+            | Value::Expr(Expr::Binary { .. }) => {
+                let Value::Expr(e) = item else { unreachable!() };
+                if let Err(d) = number::eval(e) {
+                    diags.push(d.with_note("DEFAULT is a number (`nan` allowed), `NC` (keep the previous value), or both: `nan | NC`"));
+                }
+            }
+            other => diags.push(invalid_setting(
+                setting,
+                value_span(other),
+                "expected a number or `NC`",
+            )),
+        }
+    }
+}
+
+/// Checks one `RULEBLOCK` setting.
+pub fn check_ruleblock_setting(setting: &Setting, diags: &mut Vec<Diagnostic>) {
+    let Some(key) = known_key(setting, RULEBLOCK_KEYS) else {
+        diags.push(unknown_key(setting, RULEBLOCK_KEYS, "RULEBLOCK"));
+        return;
+    };
+    match key {
+        "AND" | "ACT" => check_name::<TNorm>(
+            setting,
+            TNorm::lookup,
+            TNorm::ALL,
+            |m| m.fcl_name(),
+            codes::UNRESOLVED_OPERATOR,
+            "a T-norm",
+            diags,
+        ),
+        "OR" | "ACCU" => check_name::<SNorm>(
+            setting,
+            SNorm::lookup,
+            SNorm::ALL,
+            |m| m.fcl_name(),
+            codes::UNRESOLVED_OPERATOR,
+            "an S-norm",
+            diags,
+        ),
+        "ACTIVATION" => check_name::<Activation>(
+            setting,
+            Activation::lookup,
+            Activation::ALL,
+            |m| m.fcl_name(),
+            codes::UNRESOLVED_METHOD,
+            "an activation method",
+            diags,
+        ),
+        _ => unreachable!("every RULEBLOCK key is handled"),
+    }
+}
+
+fn check_points(points: &[Point], range_check: bool, diags: &mut Vec<Diagnostic>) -> Vec<f64> {
+    let mut xs = Vec::with_capacity(points.len());
+    let mut previous: Option<(f64, Span)> = None;
+    for point in points {
+        let x = number::require_finite(&point.x, "a point's x");
+        let y = number::require_finite(&point.y, "a membership degree");
+        match &y {
+            Ok(y) if range_check && !(0.0..=1.0).contains(y) => diags.push(
+                Diagnostic::error(
+                    codes::INVALID_NUMBER,
+                    format!("membership degree {y} is outside [0, 1]"),
+                    number::expr_span(&point.y),
+                )
+                .with_label("expected a degree between 0 and 1"),
+            ),
+            Ok(_) => {}
+            Err(d) => diags.push((**d).clone()),
+        }
+        match x {
+            Ok(x) => {
+                if let Some((px, pspan)) = previous
+                    && x < px
+                {
+                    diags.push(
+                        Diagnostic::error(
+                            codes::UNORDERED_POINTS,
+                            format!("point x = {x} comes after x = {px}"),
+                            point.span,
+                        )
+                        .with_label("x goes backwards here")
+                        .with_secondary(pspan, "the previous point")
+                        .with_note("the points of a membership function must be ordered by x"),
+                    );
+                }
+                previous = Some((x, point.span));
+                xs.push(x);
+            }
+            Err(d) => diags.push(*d),
+        }
+    }
+    xs
+}
+
+/// The canonical parameters that are positions on the variable's axis, for the
+/// outside-the-range warning.
+fn axis_params(kind: TermKind) -> &'static [usize] {
+    use TermKind::*;
+    match kind {
+        Triangle => &[0, 1, 2],
+        Trapezoid | PiShape => &[0, 1, 2, 3],
+        Rectangle | Ramp | SShape | ZShape | Concave => &[0, 1],
+        Gaussian | Bell | Cosine | Spike | Sigmoid | Binary | HalfWidthCosine => &[0],
+        GaussianProduct => &[0, 2],
+        SigmoidDifference | SigmoidProduct => &[0, 3],
+        ClampedSigmoidDifference => &[1, 3],
+        Discrete | Singletons | Constant | Linear | Function => &[],
+    }
+}
+
+fn check_term(
+    term: &Term,
+    range: Option<(f64, f64)>,
+    n_inputs: usize,
+    scope: &Scope,
+    diags: &mut Vec<Diagnostic>,
+) {
+    let xs: Vec<f64> = match &term.shape {
+        Shape::Points(points) => check_points(points, true, diags),
+        Shape::Singletons(points) => check_points(points, false, diags),
+        Shape::Singleton(value) => match number::require_finite(value, "a singleton's position") {
+            Ok(v) => vec![v],
+            Err(d) => {
+                diags.push(*d);
+                Vec::new()
+            }
+        },
+        Shape::Function(expr) => {
+            let lookup = |name: &str| scope_ref(scope, name);
+            if let Err(d) = crate::expr::to_runtime(expr, &lookup) {
+                diags.push(*d);
+            }
+            Vec::new()
+        }
+        Shape::Named { kind, args } => check_named(term, kind, args, n_inputs, diags),
+    };
+    let Some((lo, hi)) = range else { return };
+    let slack = 1e-9 * (hi - lo);
+    let outside: Vec<f64> = xs
+        .into_iter()
+        .filter(|&x| x.is_finite() && (x < lo - slack || x > hi + slack))
+        .collect();
+    if let Some(worst) = outside.iter().copied().max_by(|a, b| {
+        (a - a.clamp(lo, hi))
+            .abs()
+            .total_cmp(&(b - b.clamp(lo, hi)).abs())
+    }) {
+        diags.push(
+            Diagnostic::warning(
+                codes::TERM_OUTSIDE_RANGE,
+                format!(
+                    "term `{}` reaches x = {worst}, outside the range ({lo} .. {hi})",
+                    term.name.name
+                ),
+                term.span,
+            )
+            .with_label("partly outside the variable's range")
+            .with_note(
+                "an integral defuzzifier only samples the range; the part outside is ignored",
+            ),
+        );
+    }
+}
+
+/// What a formula's variable name refers to.
+pub fn scope_ref(scope: &Scope, name: &str) -> Option<crate::expr::VarRef> {
+    let v = scope.var(name)?;
+    let kind = scope.vars[v].kind;
+    let index = scope.vars[..v].iter().filter(|w| w.kind == kind).count();
+    match kind {
+        VarKind::Input => Some(crate::expr::VarRef::Input(index)),
+        VarKind::Output => Some(crate::expr::VarRef::Output(index)),
+        VarKind::Local => None,
+    }
+}
+
+fn check_named(
+    term: &Term,
+    kind: &Ident,
+    args: &[Expr],
+    n_inputs: usize,
+    diags: &mut Vec<Diagnostic>,
+) -> Vec<f64> {
+    let Some(name) = vocab::lookup_term(&kind.name, Dialect::Fcl) else {
+        let known: Vec<&str> = TermKind::ALL.iter().map(|k| k.name()).collect();
+        let d = Diagnostic::error(
+            codes::UNRESOLVED_TERM_KIND,
+            format!("unknown membership function `{}`", kind.name),
+            kind.span,
+        )
+        .with_label("expected a membership-function kind");
+        let aliases = TermKind::ALL
+            .iter()
+            .flat_map(|k| k.aliases().iter().copied().chain([k.fcl_name()]));
+        let d = did_you_mean(d, &kind.name, known.iter().copied().chain(aliases));
+        diags.push(d.with_note(format!("known kinds: {}", known.join(", "))));
+        return Vec::new();
+    };
+    let n = args.len();
+    let (ok, expected) = match name.kind.arity() {
+        Arity::Fixed { params, height } => (
+            n == params || (height && n == params + 1),
+            if height {
+                format!("{params} parameters (or {} with a height)", params + 1)
+            } else {
+                format!("{params} parameters")
+            },
+        ),
+        Arity::Pairs { min_pairs, height } => (
+            n >= 2 * min_pairs && (n.is_multiple_of(2) || height),
+            format!("x y pairs (at least {min_pairs})"),
+        ),
+        Arity::Coefficients => (
+            n == n_inputs || n == n_inputs + 1,
+            format!("{n_inputs} coefficients, one per input, and optionally a constant"),
+        ),
+        Arity::Formula => (true, String::new()),
+    };
+    if !ok {
+        diags.push(
+            Diagnostic::error(
+                codes::SHAPE_ARITY,
+                format!("`{}` takes {expected}, but {n} are given", kind.name),
+                term.span,
+            )
+            .with_label(format!("{n} parameters"))
+            .with_secondary(kind.span, format!("a {} term", name.kind.name())),
+        );
+        return Vec::new();
+    }
+    let mut values = Vec::with_capacity(n);
+    // fuzzylite's Binary takes an infinite direction; Triangle/Trapezoid feet may be
+    // infinite (shoulders).
+    let infinite_ok = matches!(
+        name.kind,
+        TermKind::Binary | TermKind::Triangle | TermKind::Trapezoid
+    );
+    for arg in args {
+        let value = match number::eval(arg) {
+            Ok(v) if v.is_nan() || (v.is_infinite() && !infinite_ok) => {
+                Err(Box::new(number::non_finite(arg, v, "a shape parameter")))
+            }
+            other => other,
+        };
+        match value {
+            Ok(v) => values.push(v),
+            Err(d) => {
+                diags.push(*d);
+                return Vec::new();
+            }
+        }
+    }
+    let canonical = name.to_canonical(&values);
+    axis_params(name.kind)
+        .iter()
+        .filter_map(|&i| canonical.get(i).copied())
+        .collect()
+}
