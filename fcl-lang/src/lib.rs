@@ -7,4 +7,7 @@
 
 pub mod ast;
 pub mod diagnostic;
+mod parse;
 pub mod vocab;
+
+pub use parse::parse;

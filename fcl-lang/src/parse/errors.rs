@@ -1,0 +1,153 @@
+//! pest's first syntax error → a [`Diagnostic`] in plain words.
+//!
+//! pest reports the rules it tried at the furthest position it reached; each is described
+//! here as a reader would say it ("`END_FUZZIFY`", "a TERM", "a setting"), never by its rule
+//! name. The caret covers the offending token, or the end of the file.
+
+use pest::error::{Error, ErrorVariant, InputLocation};
+
+use super::Rule;
+use crate::ast::Span;
+use crate::diagnostic::Diagnostic;
+
+/// Converts a pest error on `source` into a `syntax` diagnostic.
+pub(crate) fn to_diagnostic(err: &Error<Rule>, source: &str) -> Diagnostic {
+    let pos = match err.location {
+        InputLocation::Pos(p) => p,
+        InputLocation::Span((s, _)) => s,
+    }
+    .min(source.len());
+    let span = token_at(source, pos);
+    let found = if span.start >= source.len() {
+        "end of file".to_string()
+    } else {
+        format!("`{}`", &source[span.range()])
+    };
+    let mut expected: Vec<&'static str> = Vec::new();
+    if let ErrorVariant::ParsingError { positives, .. } = &err.variant {
+        for r in positives {
+            if let Some(d) = describe(*r)
+                && !expected.contains(&d)
+            {
+                expected.push(d);
+            }
+        }
+    }
+    let message = if expected.is_empty() {
+        format!("unexpected {found}")
+    } else {
+        format!("expected {}", join_or(&expected))
+    };
+    Diagnostic::error("syntax", message, span).with_label(format!("found {found}"))
+}
+
+/// `a`, `a or b`, `a, b or c`.
+fn join_or(items: &[&str]) -> String {
+    match items {
+        [] => String::new(),
+        [one] => (*one).to_string(),
+        [init @ .., last] => format!("{} or {last}", init.join(", ")),
+    }
+}
+
+/// The span of the token starting at `pos`: a word, or one character; empty at the end.
+fn token_at(source: &str, pos: usize) -> Span {
+    let mut pos = pos;
+    while !source.is_char_boundary(pos) {
+        pos -= 1;
+    }
+    let rest = &source[pos..];
+    let Some(first) = rest.chars().next() else {
+        return Span::new(pos, pos);
+    };
+    let is_word = |c: char| c.is_ascii_alphanumeric() || c == '_' || c == '.';
+    let len = if is_word(first) {
+        rest.find(|c: char| !is_word(c)).unwrap_or(rest.len())
+    } else {
+        first.len_utf8()
+    };
+    Span::new(pos, pos + len)
+}
+
+/// How a reader would name what a rule matches; `None` for rules that never show up alone.
+fn describe(r: Rule) -> Option<&'static str> {
+    use Rule::*;
+    Some(match r {
+        EOI => "end of file",
+        ident | path => "a name",
+        rule_label => "a rule label",
+        number | quantity => "a number",
+        string | string_text => "a string",
+        kw_IMPORT => "`IMPORT`",
+        kw_FUNCTION_BLOCK => "`FUNCTION_BLOCK`",
+        kw_END_FUNCTION_BLOCK => "`END_FUNCTION_BLOCK`",
+        kw_VAR_INPUT => "`VAR_INPUT`",
+        kw_VAR_OUTPUT => "`VAR_OUTPUT`",
+        kw_VAR => "`VAR`",
+        kw_END_VAR => "`END_VAR`",
+        kw_RANGE | decl_range => "`RANGE`",
+        kw_FUZZIFY | fuzzify => "`FUZZIFY`",
+        kw_END_FUZZIFY => "`END_FUZZIFY`",
+        kw_DEFUZZIFY | defuzzify => "`DEFUZZIFY`",
+        kw_END_DEFUZZIFY => "`END_DEFUZZIFY`",
+        kw_TERM | term => "a TERM",
+        kw_SINGLETONS | singletons => "`SINGLETONS`",
+        kw_FUNCTION | function_shape => "`FUNCTION`",
+        kw_RULEBLOCK | rule_block => "`RULEBLOCK`",
+        kw_END_RULEBLOCK => "`END_RULEBLOCK`",
+        kw_RULE | rule => "a RULE",
+        kw_IF => "`IF`",
+        kw_THEN => "`THEN`",
+        kw_IS => "`IS`",
+        kw_AND => "`AND`",
+        kw_OR => "`OR`",
+        kw_NOT => "`NOT`",
+        kw_WITH => "`WITH`",
+        kw_RULETABLE | rule_table => "a RULETABLE",
+        kw_END_RULETABLE => "`END_RULETABLE`",
+        kw_OPTION | option_block => "`OPTION`",
+        kw_END_OPTION => "`END_OPTION`",
+        kw_VEHICLE | kw_ROAD | kw_CONTROLLER | kw_SIMULATION | kw_EXPERIMENT | kw_TUNE
+        | data_block => "a data block (`VEHICLE`, `ROAD`, `CONTROLLER`, ...)",
+        kw_END_VEHICLE => "`END_VEHICLE`",
+        kw_END_ROAD => "`END_ROAD`",
+        kw_END_CONTROLLER => "`END_CONTROLLER`",
+        kw_END_SIMULATION => "`END_SIMULATION`",
+        kw_END_EXPERIMENT => "`END_EXPERIMENT`",
+        kw_END_TUNE => "`END_TUNE`",
+        import => "`IMPORT`",
+        function_block => "`FUNCTION_BLOCK`",
+        var_block => "a VAR block",
+        var_decl => "a variable declaration (`name : REAL;`)",
+        points | point => "a point `(x, y)`",
+        named_shape | singleton => "a membership function",
+        setting => "a setting (`KEY := value;`)",
+        assign => "`:=`",
+        colon => "`:`",
+        condition | cond_and | cond_not | is_clause => "a condition (`var IS term`)",
+        conclusion => "a conclusion (`var IS term`)",
+        rule_name => "a variable, hedge or term name",
+        table_outputs => "the table's output variable",
+        table_header => "the column terms",
+        table_row => "a table row (`TERM: cell cell ...;`)",
+        table_cell | table_entry | table_empty => "a cell (a term or `-`)",
+        table_weight => "`WITH`",
+        statement | statement_keyword => "a statement",
+        expr_statement => "an expression",
+        value | list | value_call | tagged => "a value",
+        range => "a range `(lo .. hi)`",
+        expr | sum | product | unary | power | call | call_name => "an expression",
+        cmp_op => "a comparison",
+        add_op | mul_op | pow_op => "an operator",
+        prefix_op => "an expression",
+        unit | unit_factor | unit_symbol | unit_one => "a unit",
+        unit_op => "`*` or `/`",
+        unit_power => "a unit power",
+        // Silent helpers and whole-file rules never reach an error on their own.
+        file | COMMENT | WHITESPACE | paren_comment | c_comment | line_comment | ident_char
+        | block_end | rule_word | unit_word | fb_member_start | fb_member | shape | shape_arg
+        | rule_name_term | data_item | statement_arg | value_single | value_end | atom => {
+            return None;
+        }
+    })
+}
