@@ -12,9 +12,73 @@
 //!
 //! Nothing here reads files: the caller passes text or tables in.
 
+use fcl_lang::ast::{File, Span};
+use fcl_lang::diagnostic::Diagnostic;
 use fcl_runtime::evaluator::Evaluator;
 
 use crate::data::Table;
+
+/// The model formats the tools read, told apart by file extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ModelFormat {
+    /// Our language (a superset of IEC 61131-7 FCL, so also fuzzylite's and
+    /// jFuzzyLogic's `.fcl`).
+    Fcl,
+    /// fuzzylite's FuzzyLite Language.
+    Fll,
+    /// MATLAB's Fuzzy Logic Toolbox format.
+    Fis,
+}
+
+impl ModelFormat {
+    /// The format of a file with extension `ext` (case-insensitive), if it is a model.
+    pub fn from_extension(ext: &str) -> Option<ModelFormat> {
+        match ext.to_ascii_lowercase().as_str() {
+            "fcl" => Some(ModelFormat::Fcl),
+            "fll" => Some(ModelFormat::Fll),
+            "fis" => Some(ModelFormat::Fis),
+            _ => None,
+        }
+    }
+
+    /// The usual extension, without the dot.
+    pub fn extension(self) -> &'static str {
+        match self {
+            ModelFormat::Fcl => "fcl",
+            ModelFormat::Fll => "fll",
+            ModelFormat::Fis => "fis",
+        }
+    }
+}
+
+/// Reads model text of any format into the AST: parses `.fcl`, imports `.fll` and `.fis`.
+/// The diagnostics' spans point into `text`.
+pub fn read_model(text: &str, format: ModelFormat) -> Result<File, Vec<Diagnostic>> {
+    match format {
+        ModelFormat::Fcl => fcl_lang::parse(text).map_err(|d| vec![d]),
+        ModelFormat::Fll | ModelFormat::Fis => Err(vec![Diagnostic::error(
+            "unsupported-format",
+            format!(
+                "importing .{} files is not available yet",
+                format.extension()
+            ),
+            Span::default(),
+        )]),
+    }
+}
+
+/// Reads and checks model text: the parse or import diagnostics, or the checker's
+/// (errors and warnings, in source order). The tree is returned when it was read, even if
+/// the checker found errors.
+pub fn check_model(text: &str, format: ModelFormat) -> (Option<File>, Vec<Diagnostic>) {
+    match read_model(text, format) {
+        Ok(file) => {
+            let diagnostics = crate::check::check(&file);
+            (Some(file), diagnostics)
+        }
+        Err(diagnostics) => (None, diagnostics),
+    }
+}
 
 /// The absolute error between an expected and an actual value, with `nan` and infinities
 /// compared by identity: `nan` vs `nan` and `inf` vs `inf` are exact (0); any other

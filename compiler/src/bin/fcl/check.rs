@@ -1,7 +1,12 @@
 //! `fcl check`: parse and check models, printing diagnostics with file:line:col and a caret.
 
-use std::path::PathBuf;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+
+use fcl_compiler::conformance::{self, ModelFormat};
+use fcl_compiler::render;
+use fcl_lang::diagnostic::Diagnostic;
 
 /// Arguments of `fcl check`.
 #[derive(clap::Args)]
@@ -10,8 +15,8 @@ Examples:
   fcl check models/paper2018.fcl
   fcl check tipper.fll tipper.fis      # imported, then checked like .fcl
 
-Exits with 1 if any file has an error (warnings do not fail). Diagnostics are coloured on
-a terminal and plain otherwise; --color overrides.")]
+Exits with 1 if any file has an error (warnings do not fail). Diagnostics go to stderr,
+coloured on a terminal and plain otherwise; --color overrides.")]
 pub struct Args {
     /// The files to check: .fcl, .fll (fuzzylite) or .fis (MATLAB).
     #[arg(required = true, value_name = "FILE")]
@@ -32,8 +37,78 @@ pub enum Color {
     Never,
 }
 
+/// The format of `path`, from its extension, or a message saying which are known.
+pub fn model_format(path: &Path) -> Result<ModelFormat, String> {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .and_then(ModelFormat::from_extension)
+        .ok_or_else(|| {
+            format!(
+                "{}: unknown model format; expected a .fcl, .fll or .fis file",
+                path.display()
+            )
+        })
+}
+
+/// Reads `path` as text, with a message naming the file on failure.
+pub fn read_text(path: &Path) -> Result<String, String> {
+    std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))
+}
+
+/// Renders `diagnostics` about `source` (the text of `path`) for stderr.
+pub fn render_for_stderr(
+    path: &Path,
+    source: &str,
+    diagnostics: &[Diagnostic],
+    color: Color,
+) -> String {
+    let colour = match color {
+        Color::Always => true,
+        Color::Never => false,
+        Color::Auto => std::io::stderr().is_terminal(),
+    };
+    let name = path.display().to_string();
+    if colour {
+        render::render_coloured(&name, source, diagnostics)
+    } else {
+        render::render_plain(&name, source, diagnostics)
+    }
+}
+
 /// Runs `fcl check`.
-pub fn run(_args: Args) -> ExitCode {
-    eprintln!("fcl check: not implemented yet");
-    ExitCode::FAILURE
+pub fn run(args: Args) -> ExitCode {
+    let mut failed = false;
+    let (mut errors, mut warnings) = (0, 0);
+    for path in &args.files {
+        let (source, format) = match read_text(path).and_then(|s| Ok((s, model_format(path)?))) {
+            Ok(pair) => pair,
+            Err(message) => {
+                eprintln!("error: {message}");
+                failed = true;
+                continue;
+            }
+        };
+        let (_, diagnostics) = conformance::check_model(&source, format);
+        eprint!(
+            "{}",
+            render_for_stderr(path, &source, &diagnostics, args.color)
+        );
+        let file_errors = diagnostics.iter().filter(|d| d.is_error()).count();
+        errors += file_errors;
+        warnings += diagnostics.len() - file_errors;
+        failed |= file_errors > 0;
+    }
+    let files = args.files.len();
+    let plural = |n: usize, word: &str| format!("{n} {word}{}", if n == 1 { "" } else { "s" });
+    eprintln!(
+        "checked {}: {}, {}",
+        plural(files, "file"),
+        plural(errors, "error"),
+        plural(warnings, "warning")
+    );
+    if failed {
+        ExitCode::FAILURE
+    } else {
+        ExitCode::SUCCESS
+    }
 }
