@@ -6,6 +6,8 @@
 //! datasets fuzzylite 6.0 wrote.
 
 pub mod defuzzifier;
+pub mod engine;
+pub mod exact;
 pub mod expr;
 pub mod hedge;
 pub mod norm;
@@ -14,6 +16,7 @@ pub mod system;
 pub mod term;
 
 pub use defuzzifier::{Defuzzifier, WeightedKind};
+pub use engine::Engine;
 pub use hedge::Hedge;
 pub use norm::{SNorm, TNorm};
 pub use system::{

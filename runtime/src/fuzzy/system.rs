@@ -249,6 +249,15 @@ impl FuzzySystem {
             v.defuzzifier
                 .validate()
                 .map_err(|e| format!("output `{}`: {e}", v.name))?;
+            if v.defuzzifier.is_integral() && v.aggregation.is_none() {
+                return Err(format!(
+                    "output `{}`: an integral defuzzifier needs an aggregation operator",
+                    v.name
+                ));
+            }
+            if v.defuzzifier == Defuzzifier::ExactCentroid {
+                self.check_exact(i, v)?;
+            }
         }
         for (b, block) in self.rule_blocks.iter().enumerate() {
             if let Activation::Threshold { value, .. }
@@ -296,6 +305,55 @@ impl FuzzySystem {
                         ));
                     }
                 }
+            }
+        }
+        Ok(())
+    }
+
+    /// The exact centroid integrates polylines: it needs piecewise-linear terms, a finite
+    /// range, maximum aggregation and min or product implication.
+    fn check_exact(&self, o: usize, v: &OutputVariable) -> Result<(), String> {
+        let at = format!("output `{}` (exact centroid)", v.name);
+        if !(v.min.is_finite() && v.max.is_finite() && v.min < v.max) {
+            return Err(format!("{at}: needs a finite, non-empty range"));
+        }
+        if v.aggregation != Some(SNorm::Maximum) {
+            return Err(format!("{at}: needs Maximum aggregation"));
+        }
+        for t in &v.terms {
+            let infinite_vertex = match t.term {
+                Term::Triangle { a, b, c } => !b.is_finite() || a.is_nan() || c.is_nan(),
+                Term::Trapezoid { a, b, c, d } => {
+                    !(b.is_finite() && c.is_finite()) || a.is_nan() || d.is_nan()
+                }
+                Term::Rectangle { start, end } | Term::Ramp { start, end } => {
+                    !(start.is_finite() && end.is_finite())
+                }
+                _ => false,
+            };
+            if !t.term.is_piecewise_linear() || infinite_vertex || !t.height.is_finite() {
+                return Err(format!(
+                    "{at}: term `{}` ({}) is not piecewise linear with finite vertices",
+                    t.name,
+                    t.term.kind_name()
+                ));
+            }
+        }
+        for block in &self.rule_blocks {
+            let concludes_here = block
+                .rules
+                .iter()
+                .any(|r| r.consequents.iter().any(|c| c.output == o));
+            if concludes_here
+                && !matches!(
+                    block.implication,
+                    Some(TNorm::Minimum | TNorm::AlgebraicProduct)
+                )
+            {
+                return Err(format!(
+                    "{at}: rule block `{}` needs Minimum or AlgebraicProduct implication",
+                    block.name
+                ));
             }
         }
         Ok(())

@@ -1,0 +1,862 @@
+//! The inference engine: fuzzylite 6.0's `Engine::process`, with precomputed scratch so
+//! that evaluation does not allocate.
+//!
+//! Two paths compute the same numbers. [`Engine::evaluate_reference`] is a straight port
+//! of fuzzylite's algorithm. [`Engine::evaluate`] adds exact shortcuts: input memberships
+//! are computed once per term, rules that cannot fire (a zero membership under a
+//! minimum or product conjunction) are never visited, and integral defuzzifiers read
+//! membership tables sampled at build time, only over the support of the activated terms.
+//! Each shortcut only skips operations whose result is known to be 0 or reorders
+//! exact operations (`max`), so both paths agree bit for bit; a test checks it.
+//!
+//! Numeric inputs: values are used as given, even beyond the variable's range (fuzzylite
+//! does not clamp), unless the input has `lock_range`, which clamps. A NaN input gives NaN
+//! memberships, which fuzzylite's minimum and maximum then ignore; an infinite input lies
+//! outside every bounded term. Outputs whose rules did not fire take their `default`
+//! (NaN allowed), or with `lock_previous` their last finite value.
+
+use super::defuzzifier::{Defuzzifier, WeightedKind};
+use super::exact::{self, ActiveTerm, ExactScratch, Polyline};
+use super::hedge::Hedge;
+use super::norm::{SNorm, TNorm};
+use super::op;
+use super::system::{
+    Activation, Antecedent, Comparison, FuzzySystem, OutputVariable, Rule, RuleBlock, VariableRef,
+};
+use super::term::{Term, TermContext};
+use crate::evaluator::Evaluator;
+
+/// Largest number of table entries (terms × resolution) sampled at build time per output.
+const MAX_TABLE_ENTRIES: usize = 1 << 20;
+
+/// An activated consequent term: fuzzylite's `Activated`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Activated {
+    term: usize,
+    degree: f64,
+    implication: Option<TNorm>,
+}
+
+/// Memberships of one output's terms at the defuzzifier's sample points.
+#[derive(Clone, Debug)]
+struct SampleTable {
+    /// `values[t * resolution + i]`: term `t` at sample `i`.
+    values: Vec<f64>,
+    /// Per term, the sample range outside which it is exactly 0.
+    nonzero: Vec<(usize, usize)>,
+}
+
+/// A rule block whose rules are conjunctions of input propositions under a conjunction
+/// that maps 0 to 0, indexed so that only rules whose propositions are all non-zero are
+/// visited.
+#[derive(Clone, Debug)]
+struct RuleIndex {
+    /// Per rule: `(input, term)` of each proposition.
+    props: Vec<Vec<(usize, usize)>>,
+    /// Per `(input, term)` of a rule's first proposition: the rules, ascending.
+    by_first: Vec<Vec<Vec<usize>>>,
+}
+
+/// Evaluates a [`FuzzySystem`] with fuzzylite's semantics.
+#[derive(Clone, Debug)]
+pub struct Engine {
+    system: FuzzySystem,
+    inputs: Vec<f64>,
+    values: Vec<f64>,
+    previous: Vec<f64>,
+    activated: Vec<Vec<Activated>>,
+    /// Input memberships, flat: `membership[input_offset[i] + t]`.
+    membership: Vec<f64>,
+    input_offset: Vec<usize>,
+    /// Per input, the terms with a non-zero membership (bit `t`), for the rule index.
+    nonzero_terms: Vec<u64>,
+    degrees: Vec<f64>,
+    order: Vec<usize>,
+    rule_index: Vec<Option<RuleIndex>>,
+    tables: Vec<Option<SampleTable>>,
+    polylines: Vec<Option<Vec<Polyline>>>,
+    samples: Vec<f64>,
+    merged: Vec<Activated>,
+    active: Vec<ActiveTerm>,
+    exact: ExactScratch,
+}
+
+impl Engine {
+    /// Builds an engine for a valid system.
+    ///
+    /// # Panics
+    /// If [`FuzzySystem::validate`] fails: lowering must validate first; use
+    /// [`Engine::try_new`] to get the message as an error instead.
+    pub fn new(system: FuzzySystem) -> Engine {
+        match Engine::try_new(system) {
+            Ok(engine) => engine,
+            Err(e) => panic!("invalid fuzzy system: {e}"),
+        }
+    }
+
+    /// Builds an engine, or says why the system is invalid.
+    pub fn try_new(system: FuzzySystem) -> Result<Engine, String> {
+        system.validate()?;
+        let mut input_offset = Vec::with_capacity(system.inputs.len());
+        let mut n = 0;
+        for v in &system.inputs {
+            input_offset.push(n);
+            n += v.terms.len();
+        }
+        let max_rules = system.rule_blocks.iter().map(|b| b.rules.len()).max();
+        let mut consequents = vec![0; system.outputs.len()];
+        for rule in system.rule_blocks.iter().flat_map(|b| &b.rules) {
+            for c in &rule.consequents {
+                consequents[c.output] += 1;
+            }
+        }
+        let max_resolution = system
+            .outputs
+            .iter()
+            .filter_map(|o| o.defuzzifier.resolution())
+            .max();
+        let rule_index = system
+            .rule_blocks
+            .iter()
+            .map(|b| RuleIndex::build(&system, b))
+            .collect();
+        let tables = system.outputs.iter().map(SampleTable::build).collect();
+        let polylines = system
+            .outputs
+            .iter()
+            .map(|o| {
+                (o.defuzzifier == Defuzzifier::ExactCentroid).then(|| {
+                    o.terms
+                        .iter()
+                        .map(|t| {
+                            Polyline::of_term(t, o.min, o.max)
+                                .expect("validated: exact centroid terms are piecewise linear")
+                        })
+                        .collect()
+                })
+            })
+            .collect();
+        let max_terms = system.outputs.iter().map(|o| o.terms.len()).max();
+        Ok(Engine {
+            inputs: vec![f64::NAN; system.inputs.len()],
+            values: vec![f64::NAN; system.outputs.len()],
+            previous: vec![f64::NAN; system.outputs.len()],
+            activated: consequents.iter().map(|&c| Vec::with_capacity(c)).collect(),
+            membership: vec![0.0; n],
+            input_offset,
+            nonzero_terms: vec![0; system.inputs.len()],
+            degrees: vec![0.0; max_rules.unwrap_or(0)],
+            order: Vec::with_capacity(max_rules.unwrap_or(0)),
+            rule_index,
+            tables,
+            polylines,
+            samples: vec![0.0; max_resolution.unwrap_or(0)],
+            merged: Vec::with_capacity(consequents.iter().copied().max().unwrap_or(0)),
+            active: Vec::with_capacity(max_terms.unwrap_or(0)),
+            exact: ExactScratch::default(),
+            system,
+        })
+    }
+
+    /// The system this engine evaluates.
+    pub fn system(&self) -> &FuzzySystem {
+        &self.system
+    }
+
+    /// Forgets the previous output values that `lock_previous` keeps, as if the engine
+    /// were new.
+    pub fn reset(&mut self) {
+        self.values.fill(f64::NAN);
+        self.previous.fill(f64::NAN);
+        for a in &mut self.activated {
+            a.clear();
+        }
+    }
+
+    /// Evaluates the system: reads one value per input, writes one per output.
+    ///
+    /// # Panics
+    /// If the slice lengths differ from the numbers of inputs and outputs.
+    pub fn evaluate(&mut self, inputs: &[f64], outputs: &mut [f64]) {
+        self.process(inputs, outputs, true);
+    }
+
+    /// The same as [`Engine::evaluate`], by the straight port of fuzzylite's algorithm
+    /// without shortcuts: the reference the fast path is tested against.
+    pub fn evaluate_reference(&mut self, inputs: &[f64], outputs: &mut [f64]) {
+        self.process(inputs, outputs, false);
+    }
+
+    fn process(&mut self, inputs: &[f64], outputs: &mut [f64], fast: bool) {
+        assert_eq!(inputs.len(), self.system.inputs.len(), "number of inputs");
+        assert_eq!(
+            outputs.len(),
+            self.system.outputs.len(),
+            "number of outputs"
+        );
+        for ((slot, &x), v) in self.inputs.iter_mut().zip(inputs).zip(&self.system.inputs) {
+            *slot = if v.lock_range {
+                op::bound(x, v.min, v.max)
+            } else {
+                x
+            };
+        }
+        for a in &mut self.activated {
+            a.clear();
+        }
+        if fast {
+            self.cache_memberships();
+        }
+        for b in 0..self.system.rule_blocks.len() {
+            if self.system.rule_blocks[b].enabled {
+                self.activate_block(b, fast);
+            }
+        }
+        for o in 0..self.system.outputs.len() {
+            self.defuzzify(o, fast);
+        }
+        outputs.copy_from_slice(&self.values);
+    }
+
+    fn cache_memberships(&mut self) {
+        let ctx = TermContext {
+            inputs: &self.inputs,
+            outputs: &self.values,
+        };
+        for (i, v) in self.system.inputs.iter().enumerate() {
+            let base = self.input_offset[i];
+            let mut mask = 0u64;
+            for (t, term) in v.terms.iter().enumerate() {
+                let mu = term.membership(self.inputs[i], ctx);
+                self.membership[base + t] = mu;
+                if v.enabled && mu != 0.0 && t < 64 {
+                    mask |= 1 << t;
+                }
+            }
+            self.nonzero_terms[i] = mask;
+        }
+    }
+
+    fn activate_block(&mut self, b: usize, fast: bool) {
+        let block = &self.system.rule_blocks[b];
+        let rules = &block.rules;
+        macro_rules! degree {
+            ($rule:expr) => {
+                RuleContext {
+                    system: &self.system,
+                    inputs: &self.inputs,
+                    values: &self.values,
+                    membership: if fast { Some(&self.membership) } else { None },
+                    input_offset: &self.input_offset,
+                    activated: &self.activated,
+                }
+                .rule_degree(block, $rule)
+            };
+        }
+        macro_rules! trigger {
+            ($rule:expr, $d:expr) => {
+                trigger(&self.system.outputs, &mut self.activated, block, $rule, $d)
+            };
+        }
+        match block.activation {
+            Activation::General => {
+                if fast && let Some(index) = &self.rule_index[b] {
+                    self.order.clear();
+                    for (i, by_term) in index.by_first.iter().enumerate() {
+                        let mut mask = self.nonzero_terms[i];
+                        while mask != 0 {
+                            let t = mask.trailing_zeros() as usize;
+                            mask &= mask - 1;
+                            for &r in &by_term[t] {
+                                if index.props[r][1..]
+                                    .iter()
+                                    .all(|&(vi, vt)| self.nonzero_terms[vi] >> vt & 1 == 1)
+                                {
+                                    self.order.push(r);
+                                }
+                            }
+                        }
+                    }
+                    self.order.sort_unstable();
+                    for k in 0..self.order.len() {
+                        let rule = &rules[self.order[k]];
+                        let d = degree!(rule);
+                        trigger!(rule, d);
+                    }
+                } else {
+                    for rule in rules.iter().filter(|r| r.enabled) {
+                        let d = degree!(rule);
+                        trigger!(rule, d);
+                    }
+                }
+            }
+            Activation::Proportional => {
+                let mut sum = 0.0;
+                for (r, rule) in rules.iter().enumerate() {
+                    let d = degree!(rule);
+                    self.degrees[r] = d;
+                    sum += d;
+                }
+                for (r, rule) in rules.iter().enumerate() {
+                    let d = self.degrees[r] / sum;
+                    trigger!(rule, d);
+                }
+            }
+            Activation::Threshold { comparison, value } => {
+                for rule in rules {
+                    let d = degree!(rule);
+                    if compare(comparison, d, value) {
+                        trigger!(rule, d);
+                    }
+                }
+            }
+            Activation::First { n, threshold } | Activation::Last { n, threshold } => {
+                let last = matches!(block.activation, Activation::Last { .. });
+                let mut fired = 0;
+                for k in 0..rules.len() {
+                    let rule = &rules[if last { rules.len() - 1 - k } else { k }];
+                    let d = degree!(rule);
+                    if fired < n && op::is_gt(d, 0.0) && op::is_ge(d, threshold) {
+                        trigger!(rule, d);
+                        fired += 1;
+                    }
+                }
+            }
+            Activation::Highest { n, threshold } | Activation::Lowest { n, threshold } => {
+                let highest = matches!(block.activation, Activation::Highest { .. });
+                self.order.clear();
+                for (r, rule) in rules.iter().enumerate() {
+                    let d = degree!(rule);
+                    self.degrees[r] = d;
+                    if op::is_gt(d, 0.0) && op::is_ge(d, threshold) {
+                        self.order.push(r);
+                    }
+                }
+                let degrees = &self.degrees;
+                self.order.sort_by(|&a, &b| {
+                    let (da, db) = (degrees[a], degrees[b]);
+                    if highest {
+                        db.total_cmp(&da)
+                    } else {
+                        da.total_cmp(&db)
+                    }
+                });
+                for k in 0..self.order.len().min(n) {
+                    let r = self.order[k];
+                    trigger!(&rules[r], self.degrees[r]);
+                }
+            }
+        }
+    }
+
+    /// fuzzylite's `OutputVariable::defuzzify`.
+    fn defuzzify(&mut self, o: usize, fast: bool) {
+        let out = &self.system.outputs[o];
+        if !out.enabled {
+            return;
+        }
+        if self.values[o].is_finite() {
+            self.previous[o] = self.values[o];
+        }
+        let result = if self.activated[o].is_empty() {
+            if out.lock_previous && !self.previous[o].is_nan() {
+                self.previous[o]
+            } else {
+                out.default
+            }
+        } else {
+            match out.defuzzifier {
+                Defuzzifier::WeightedAverage { kind } => self.weighted(o, kind, true),
+                Defuzzifier::WeightedSum { kind } => self.weighted(o, kind, false),
+                Defuzzifier::ExactCentroid => self.exact_centroid(o),
+                d if fast && self.tables[o].is_some() => self.integral_from_table(o, d),
+                d => self.integral(o, d),
+            }
+        };
+        let out = &self.system.outputs[o];
+        self.values[o] = if out.lock_range {
+            op::bound(result, out.min, out.max)
+        } else {
+            result
+        };
+    }
+
+    fn ctx(&self) -> TermContext<'_> {
+        TermContext {
+            inputs: &self.inputs,
+            outputs: &self.values,
+        }
+    }
+
+    fn weighted(&self, o: usize, kind: WeightedKind, average: bool) -> f64 {
+        let out = &self.system.outputs[o];
+        let list = &self.activated[o];
+        let kind = match kind {
+            WeightedKind::Automatic => match out.terms[list[0].term].term {
+                Term::Constant { .. } | Term::Linear { .. } | Term::Function { .. } => {
+                    WeightedKind::TakagiSugeno
+                }
+                _ => WeightedKind::Tsukamoto,
+            },
+            k => k,
+        };
+        let ctx = self.ctx();
+        let (mut sum, mut weights) = (0.0, 0.0);
+        for a in list {
+            let w = a.degree;
+            let term = &out.terms[a.term];
+            let z = match kind {
+                WeightedKind::TakagiSugeno => term.membership(w, ctx),
+                _ => term.tsukamoto(w, out.min, out.max, ctx),
+            };
+            sum += w * z;
+            weights += w;
+        }
+        if average { sum / weights } else { sum }
+    }
+
+    /// The aggregate at `x`: fuzzylite's `Aggregated::membership` over `Activated` terms.
+    fn aggregate_at(&self, out: &OutputVariable, list: &[Activated], x: f64) -> f64 {
+        if x.is_nan() {
+            return f64::NAN;
+        }
+        let ctx = self.ctx();
+        let aggregation = out
+            .aggregation
+            .expect("validated: integral outputs aggregate");
+        let mut mu = 0.0;
+        for a in list {
+            let imp = a
+                .implication
+                .expect("validated: integral outputs have implication");
+            mu = aggregation.compute(
+                mu,
+                imp.compute(out.terms[a.term].membership(x, ctx), a.degree),
+            );
+        }
+        mu
+    }
+
+    /// fuzzylite's integral defuzzifiers, sampling the aggregate directly.
+    fn integral(&self, o: usize, d: Defuzzifier) -> f64 {
+        let out = &self.system.outputs[o];
+        let list = &self.activated[o];
+        let (min, max) = (out.min, out.max);
+        if !(min + max).is_finite() {
+            return f64::NAN;
+        }
+        let resolution = d.resolution().expect("integral defuzzifier");
+        let dx = (max - min) / resolution as f64;
+        let at = |i: usize| min + (i as f64 + 0.5) * dx;
+        match d {
+            Defuzzifier::Bisector { .. } => {
+                let (mut left, mut right) = (0usize, 0usize);
+                let (mut left_area, mut right_area) = (0.0, 0.0);
+                let (mut x_left, mut x_right) = (min, max);
+                for _ in 0..resolution {
+                    if op::is_le(left_area, right_area) {
+                        x_left = min + (left as f64 + 0.5) * dx;
+                        left_area += self.aggregate_at(out, list, x_left);
+                        left += 1;
+                    } else {
+                        x_right = max - (right as f64 + 0.5) * dx;
+                        right_area += self.aggregate_at(out, list, x_right);
+                        right += 1;
+                    }
+                }
+                (left_area * x_right + right_area * x_left) / (left_area + right_area)
+            }
+            _ => samples_defuzzify(d, resolution, (min, max), at, |i| {
+                self.aggregate_at(out, list, at(i))
+            }),
+        }
+    }
+
+    /// The integral defuzzifiers over the build-time membership tables. Under maximum
+    /// aggregation, repeated terms merge (exact for min and product implication) and the
+    /// centroid visits only the support of the activated terms.
+    fn integral_from_table(&mut self, o: usize, d: Defuzzifier) -> f64 {
+        let out = &self.system.outputs[o];
+        let table = self.tables[o].as_ref().expect("checked by caller");
+        let resolution = d.resolution().expect("integral defuzzifier");
+        let (min, max) = (out.min, out.max);
+        let dx = (max - min) / resolution as f64;
+        let aggregation = out
+            .aggregation
+            .expect("validated: integral outputs aggregate");
+        let centroid = matches!(d, Defuzzifier::Centroid { .. });
+        let y = &mut self.samples[..resolution];
+        let (mut lo, mut hi) = (0, resolution);
+        if aggregation == SNorm::Maximum {
+            self.merged.clear();
+            for a in &self.activated[o] {
+                let mergeable = matches!(
+                    a.implication,
+                    Some(TNorm::Minimum | TNorm::AlgebraicProduct)
+                );
+                match self
+                    .merged
+                    .iter_mut()
+                    .find(|m| mergeable && m.term == a.term && m.implication == a.implication)
+                {
+                    Some(m) => m.degree = op::max(m.degree, a.degree),
+                    None => self.merged.push(*a),
+                }
+            }
+            if centroid {
+                (lo, hi) = (resolution, 0);
+                for a in &self.merged {
+                    let (s, e) = table.nonzero[a.term];
+                    if s < e {
+                        lo = lo.min(s);
+                        hi = hi.max(e);
+                    }
+                }
+                if lo < hi {
+                    y[lo..hi].fill(0.0);
+                }
+            } else {
+                y.fill(0.0);
+            }
+            for a in &self.merged {
+                let imp = a
+                    .implication
+                    .expect("validated: integral outputs have implication");
+                let (s, e) = table.nonzero[a.term];
+                let row = a.term * resolution;
+                for (yi, &m) in y[s..e].iter_mut().zip(&table.values[row + s..row + e]) {
+                    *yi = op::max(*yi, imp.compute(m, a.degree));
+                }
+            }
+        } else {
+            y.fill(0.0);
+            for a in &self.activated[o] {
+                let imp = a
+                    .implication
+                    .expect("validated: integral outputs have implication");
+                let row = &table.values[a.term * resolution..(a.term + 1) * resolution];
+                for (yi, &m) in y.iter_mut().zip(row) {
+                    *yi = aggregation.compute(*yi, imp.compute(m, a.degree));
+                }
+            }
+        }
+        let at = |i: usize| min + (i as f64 + 0.5) * dx;
+        if centroid {
+            let (mut xc, mut area) = (0.0, 0.0);
+            for (i, &yi) in y.iter().enumerate().take(hi).skip(lo) {
+                xc += yi * at(i);
+                area += yi;
+            }
+            return xc / area;
+        }
+        samples_defuzzify(d, resolution, (min, max), at, |i| y[i])
+    }
+
+    fn exact_centroid(&mut self, o: usize) -> f64 {
+        let polylines = self.polylines[o].as_ref().expect("built for exact outputs");
+        self.active.clear();
+        for a in &self.activated[o] {
+            let implication = a
+                .implication
+                .expect("validated: exact outputs have implication");
+            match self
+                .active
+                .iter_mut()
+                .find(|m| m.term == a.term && m.implication == implication)
+            {
+                Some(m) => m.degree = op::max(m.degree, a.degree),
+                None => self.active.push(ActiveTerm {
+                    term: a.term,
+                    degree: a.degree,
+                    implication,
+                }),
+            }
+        }
+        exact::centroid(polylines, &self.active, &mut self.exact)
+    }
+}
+
+/// What a rule's antecedent reads while a block is activated.
+struct RuleContext<'a> {
+    system: &'a FuzzySystem,
+    inputs: &'a [f64],
+    values: &'a [f64],
+    /// The per-evaluation membership cache (fast path), or `None` to compute live.
+    membership: Option<&'a [f64]>,
+    input_offset: &'a [usize],
+    activated: &'a [Vec<Activated>],
+}
+
+impl RuleContext<'_> {
+    /// `weight * antecedent`, fuzzylite's `Rule::activateWith`.
+    fn rule_degree(&self, block: &RuleBlock, rule: &Rule) -> f64 {
+        rule.weight * self.degree(block, &rule.antecedent)
+    }
+
+    /// fuzzylite's `Antecedent::activationDegree`.
+    fn degree(&self, block: &RuleBlock, a: &Antecedent) -> f64 {
+        match a {
+            Antecedent::Proposition(p) => {
+                let enabled = match p.variable {
+                    VariableRef::Input(i) => self.system.inputs[i].enabled,
+                    VariableRef::Output(o) => self.system.outputs[o].enabled,
+                };
+                if !enabled {
+                    return 0.0;
+                }
+                if p.hedges.last() == Some(&Hedge::Any) {
+                    return Hedge::apply_all(&p.hedges, f64::NAN);
+                }
+                let t = p
+                    .term
+                    .expect("validated: a term unless the last hedge is any");
+                let mu = match (p.variable, self.membership) {
+                    (VariableRef::Input(i), Some(cache)) => cache[self.input_offset[i] + t],
+                    (VariableRef::Input(i), None) => self.system.inputs[i].terms[t].membership(
+                        self.inputs[i],
+                        TermContext {
+                            inputs: self.inputs,
+                            outputs: self.values,
+                        },
+                    ),
+                    (VariableRef::Output(o), _) => {
+                        let aggregation = self.system.outputs[o].aggregation;
+                        let mut result = 0.0;
+                        for act in self.activated[o].iter().filter(|act| act.term == t) {
+                            result = match aggregation {
+                                Some(s) => s.compute(result, act.degree),
+                                None => result + act.degree,
+                            };
+                        }
+                        result
+                    }
+                };
+                Hedge::apply_all(&p.hedges, mu)
+            }
+            Antecedent::And(l, r) => block
+                .conjunction
+                .expect("validated: `and` has a conjunction")
+                .compute(self.degree(block, l), self.degree(block, r)),
+            Antecedent::Or(l, r) => block
+                .disjunction
+                .expect("validated: `or` has a disjunction")
+                .compute(self.degree(block, l), self.degree(block, r)),
+            Antecedent::Not(e) => 1.0 - self.degree(block, e),
+        }
+    }
+}
+
+/// fuzzylite's `Rule::trigger` and `Consequent::modify`: hedges accumulate along the
+/// consequents, as in fuzzylite.
+fn trigger(
+    outputs: &[OutputVariable],
+    activated: &mut [Vec<Activated>],
+    block: &RuleBlock,
+    rule: &Rule,
+    degree: f64,
+) {
+    if !(rule.enabled && op::is_gt(degree, 0.0)) {
+        return;
+    }
+    let mut d = degree;
+    for c in &rule.consequents {
+        if outputs[c.output].enabled {
+            d = Hedge::apply_all(&c.hedges, d);
+            activated[c.output].push(Activated {
+                term: c.term,
+                degree: d,
+                implication: block.implication,
+            });
+        }
+    }
+}
+
+/// Centroid, smallest, largest and mean of maximum over samples `y(i)` at `x(i)`, as
+/// fuzzylite 6.0 computes them; `min` and `max` are its initial answers.
+fn samples_defuzzify(
+    d: Defuzzifier,
+    resolution: usize,
+    (min, max): (f64, f64),
+    x: impl Fn(usize) -> f64,
+    y: impl Fn(usize) -> f64,
+) -> f64 {
+    match d {
+        Defuzzifier::Centroid { .. } => {
+            let (mut xc, mut area) = (0.0, 0.0);
+            for i in 0..resolution {
+                let yi = y(i);
+                xc += yi * x(i);
+                area += yi;
+            }
+            xc / area
+        }
+        Defuzzifier::SmallestOfMaximum { .. } => {
+            let (mut ymax, mut smallest) = (-1.0, min);
+            for i in 0..resolution {
+                let yi = y(i);
+                if op::is_gt(yi, ymax) {
+                    smallest = x(i);
+                    ymax = yi;
+                }
+            }
+            smallest
+        }
+        Defuzzifier::LargestOfMaximum { .. } => {
+            let (mut ymax, mut largest) = (-1.0, max);
+            for i in 0..resolution {
+                let yi = y(i);
+                if op::is_ge(yi, ymax) {
+                    ymax = yi;
+                    largest = x(i);
+                }
+            }
+            largest
+        }
+        Defuzzifier::MeanOfMaximum { .. } => {
+            let (mut ymax, mut smallest, mut largest) = (-1.0, min, max);
+            let mut same_plateau = false;
+            for i in 0..resolution {
+                let yi = y(i);
+                if op::is_gt(yi, ymax) {
+                    ymax = yi;
+                    smallest = x(i);
+                    largest = x(i);
+                    same_plateau = true;
+                } else if same_plateau && op::is_eq(yi, ymax) {
+                    largest = x(i);
+                } else if op::is_lt(yi, ymax) {
+                    same_plateau = false;
+                }
+            }
+            0.5 * (largest + smallest)
+        }
+        _ => unreachable!("sampling defuzzifiers only"),
+    }
+}
+
+fn compare(c: Comparison, d: f64, v: f64) -> bool {
+    match c {
+        Comparison::LessThan => op::is_lt(d, v),
+        Comparison::LessThanOrEqual => op::is_le(d, v),
+        Comparison::Equal => op::is_eq(d, v),
+        Comparison::NotEqual => !op::is_eq(d, v),
+        Comparison::GreaterThanOrEqual => op::is_ge(d, v),
+        Comparison::GreaterThan => op::is_gt(d, v),
+    }
+}
+
+impl SampleTable {
+    fn build(out: &OutputVariable) -> Option<SampleTable> {
+        let resolution = out.defuzzifier.resolution()?;
+        let sampled = matches!(
+            out.defuzzifier,
+            Defuzzifier::Centroid { .. }
+                | Defuzzifier::SmallestOfMaximum { .. }
+                | Defuzzifier::LargestOfMaximum { .. }
+                | Defuzzifier::MeanOfMaximum { .. }
+        );
+        let static_terms = out.terms.iter().all(|t| {
+            !matches!(
+                t.term,
+                Term::Constant { .. } | Term::Linear { .. } | Term::Function { .. }
+            )
+        });
+        if !sampled
+            || !static_terms
+            || !(out.min + out.max).is_finite()
+            || out.terms.len().saturating_mul(resolution) > MAX_TABLE_ENTRIES
+        {
+            return None;
+        }
+        let dx = (out.max - out.min) / resolution as f64;
+        let mut values = Vec::with_capacity(out.terms.len() * resolution);
+        let mut nonzero = Vec::with_capacity(out.terms.len());
+        for t in &out.terms {
+            let start = values.len();
+            values.extend(
+                (0..resolution)
+                    .map(|i| t.membership(out.min + (i as f64 + 0.5) * dx, TermContext::EMPTY)),
+            );
+            let row = &values[start..];
+            let first = row.iter().position(|&m| m != 0.0);
+            let last = row.iter().rposition(|&m| m != 0.0);
+            nonzero.push(match (first, last) {
+                (Some(f), Some(l)) => (f, l + 1),
+                _ => (0, 0),
+            });
+        }
+        Some(SampleTable { values, nonzero })
+    }
+}
+
+impl RuleIndex {
+    fn build(system: &FuzzySystem, block: &RuleBlock) -> Option<RuleIndex> {
+        if block.activation != Activation::General
+            || !matches!(
+                block.conjunction,
+                None | Some(TNorm::Minimum | TNorm::AlgebraicProduct)
+            )
+            || system.inputs.iter().any(|v| v.terms.len() > 64)
+        {
+            return None;
+        }
+        let mut props = Vec::with_capacity(block.rules.len());
+        let mut by_first: Vec<Vec<Vec<usize>>> = system
+            .inputs
+            .iter()
+            .map(|v| vec![Vec::new(); v.terms.len()])
+            .collect();
+        for (r, rule) in block.rules.iter().enumerate() {
+            let mut p = Vec::new();
+            if !conjunctive_inputs(&rule.antecedent, &mut p) {
+                return None;
+            }
+            if rule.enabled {
+                by_first[p[0].0][p[0].1].push(r);
+            }
+            props.push(p);
+        }
+        Some(RuleIndex { props, by_first })
+    }
+}
+
+/// Collects the `(input, term)` propositions of an `and`-only antecedent whose hedges all
+/// map 0 to 0; false for anything else.
+fn conjunctive_inputs(a: &Antecedent, out: &mut Vec<(usize, usize)>) -> bool {
+    match a {
+        Antecedent::Proposition(p) => match (p.variable, p.term) {
+            (VariableRef::Input(i), Some(t))
+                if p.hedges.iter().all(|h| {
+                    matches!(
+                        h,
+                        Hedge::Very | Hedge::Extremely | Hedge::Somewhat | Hedge::Seldom
+                    )
+                }) =>
+            {
+                out.push((i, t));
+                true
+            }
+            _ => false,
+        },
+        Antecedent::And(l, r) => conjunctive_inputs(l, out) && conjunctive_inputs(r, out),
+        _ => false,
+    }
+}
+
+impl Evaluator for Engine {
+    fn n_inputs(&self) -> usize {
+        self.system.inputs.len()
+    }
+
+    fn n_outputs(&self) -> usize {
+        self.system.outputs.len()
+    }
+
+    fn evaluate(&mut self, inputs: &[f64], outputs: &mut [f64]) {
+        Engine::evaluate(self, inputs, outputs);
+    }
+
+    fn boxed_clone(&self) -> Box<dyn Evaluator> {
+        Box::new(self.clone())
+    }
+}
