@@ -24,21 +24,73 @@ pub(crate) fn to_diagnostic(err: &Error<Rule>, source: &str) -> Diagnostic {
         format!("`{}`", &source[span.range()])
     };
     let mut expected: Vec<&'static str> = Vec::new();
-    if let ErrorVariant::ParsingError { positives, .. } = &err.variant {
-        for r in positives {
-            if let Some(d) = describe(*r)
-                && !expected.contains(&d)
-            {
-                expected.push(d);
+    let mut add = |d: &'static str| {
+        if !expected.contains(&d) {
+            expected.push(d);
+        }
+    };
+    // Punctuation is not a rule, so pest names it only among the tokens it tried.
+    if let Some(attempts) = err.parse_attempts()
+        && attempts.max_position == pos
+    {
+        for token in attempts.expected_tokens() {
+            if let Some(d) = describe_punctuation(&token.to_string()) {
+                add(d);
             }
         }
     }
+    if let ErrorVariant::ParsingError { positives, .. } = &err.variant {
+        for r in positives {
+            for implied in implied_by(*r) {
+                add(implied);
+            }
+            if let Some(d) = describe(*r) {
+                add(d);
+            }
+        }
+    }
+    // Block ends read best last: "expected a TERM, a setting or `END_FUZZIFY`".
+    expected.sort_by_key(|d| d.starts_with("`END_"));
     let message = if expected.is_empty() {
         format!("unexpected {found}")
     } else {
         format!("expected {}", join_or(&expected))
     };
     Diagnostic::error("syntax", message, span).with_label(format!("found {found}"))
+}
+
+/// The punctuation worth naming in a message; the rest (`(`, `,`, operators) is implied
+/// by a rule description or would only add noise.
+fn describe_punctuation(token: &str) -> Option<&'static str> {
+    Some(match token {
+        ";" => "`;`",
+        ":" => "`:`",
+        ":=" => "`:=`",
+        ".." => "`..`",
+        "\\" => "`\\`",
+        _ => return None,
+    })
+}
+
+/// What else may stand where a block's end keyword may: pest names only the end keyword,
+/// because the items are guarded by a lookahead that pest does not report.
+fn implied_by(r: Rule) -> &'static [&'static str] {
+    use Rule::*;
+    match r {
+        kw_END_FUZZIFY | kw_END_DEFUZZIFY => &["a TERM", "a setting (`KEY := value;`)"],
+        kw_END_RULEBLOCK => &["a RULE", "a RULETABLE", "a setting (`KEY := value;`)"],
+        kw_END_OPTION => &["a setting (`KEY := value;`)"],
+        kw_END_VAR => &["a variable declaration (`name : REAL;`)"],
+        kw_END_VEHICLE | kw_END_ROAD | kw_END_CONTROLLER | kw_END_SIMULATION
+        | kw_END_EXPERIMENT | kw_END_TUNE => &["a setting (`KEY := value;`)", "a statement"],
+        // A failed top level reports only the whole file.
+        file => &[
+            "`FUNCTION_BLOCK`",
+            "`IMPORT`",
+            "a data block (`VEHICLE`, `ROAD`, `CONTROLLER`, ...)",
+        ],
+        _ => &[],
+    }
 }
 
 /// `a`, `a or b`, `a, b or c`.

@@ -30,6 +30,8 @@ pub(crate) struct FclParser;
 )]
 pub fn parse(source: &str) -> Result<ast::File, Diagnostic> {
     nesting::check(source).map_err(|d| *d)?;
+    // Detailed attempts let the error name expected punctuation (`;`, `:=`).
+    pest::set_error_detail(true);
     let mut pairs =
         FclParser::parse(Rule::file, source).map_err(|e| errors::to_diagnostic(&e, source))?;
     let file = pairs.next().expect("the file rule always yields one pair");
