@@ -45,7 +45,11 @@ pub struct Scenario {
 pub struct SimSettings {
     /// Simulated time including the discarded transient (s).
     pub duration: f64,
-    /// Plant step (s). 1 ms resolves the 11 Hz wheel hop with the exact ZOH integrator.
+    /// Plant step (s), at which the metrics sample too. The default 0.5 ms is half the
+    /// control period: the held force makes the accelerations ripple between control
+    /// updates, and a plant step equal to the control period would sample only the update
+    /// instants (PID roll acceleration RMS 1 % low). Halving 0.5 ms changes RMS values by
+    /// less than 0.5 % (tested).
     pub step: f64,
     /// Control period (s): an integer multiple of `step` (rounded to the nearest one).
     pub control_period: f64,
@@ -63,12 +67,12 @@ pub struct SimSettings {
 }
 
 impl Default for SimSettings {
-    /// 200 s at 1 ms plant and control steps, 5 s discarded, seed 2018, exact ZOH, no
+    /// 200 s, 0.5 ms plant step, 1 ms control period, 5 s discarded, seed 2018, exact ZOH, no
     /// history, divergence at 100 (m, rad, m/s, rad/s).
     fn default() -> Self {
         SimSettings {
             duration: 200.0,
-            step: 1e-3,
+            step: 0.5e-3,
             control_period: 1e-3,
             discard: 5.0,
             seed: 2018,

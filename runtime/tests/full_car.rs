@@ -1,0 +1,306 @@
+//! Physics and numerics of the full-car simulation: modes, roads, controllers, metrics.
+
+use fcl_runtime::control::{ControllerSpec, FuzzyPid, GainIncrementScale, InputScaling, PidGains};
+use fcl_runtime::evaluator::Evaluator;
+use fcl_runtime::road::{
+    BumpRoad, BumpShape, RandomRoad, RearModel, RoadSpec, SinePeriod, SineRoad, TrackRelation,
+};
+use fcl_runtime::sim::{Integrator, Scenario, SimError, SimResult, SimSettings, simulate};
+use fcl_runtime::vehicle::{FullCarModel, VehicleParams};
+
+fn scenario(road: RoadSpec, controller: ControllerSpec, duration: f64) -> Scenario {
+    Scenario {
+        vehicle: VehicleParams::paper2018(),
+        road,
+        speed: 20.0,
+        controller,
+        settings: SimSettings {
+            duration,
+            ..SimSettings::default()
+        },
+    }
+}
+
+fn run(s: &Scenario) -> SimResult {
+    simulate(s, &mut |_| {}).expect("run completes")
+}
+
+fn paper_road() -> RoadSpec {
+    RoadSpec::Random(RandomRoad::paper2018())
+}
+
+fn sine_road(frequency: f64) -> RoadSpec {
+    RoadSpec::Sine(SineRoad {
+        amplitude: 0.01,
+        period: SinePeriod::Frequency(frequency),
+        tracks: TrackRelation::LeftOnly,
+    })
+}
+
+/// An evaluator that always answers zero: isolates the fuzzy-PID loop from any inference.
+#[derive(Clone)]
+struct Zero(usize);
+
+impl Evaluator for Zero {
+    fn n_inputs(&self) -> usize {
+        2
+    }
+    fn n_outputs(&self) -> usize {
+        self.0
+    }
+    fn evaluate(&mut self, _inputs: &[f64], outputs: &mut [f64]) {
+        outputs.fill(0.0);
+    }
+    fn boxed_clone(&self) -> Box<dyn Evaluator> {
+        Box::new(self.clone())
+    }
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
+
+#[test]
+fn passive_natural_frequencies() {
+    let p = VehicleParams::paper2018();
+    let modes = FullCarModel::new(&p).modal_frequencies(&p);
+    println!("undamped (Hz): {:?}", modes.undamped_hz);
+    println!("damped (Hz, zeta): {:?}", modes.damped);
+    // |λ|/2π of the damped eigenvalues: three body modes, four wheel-hop modes.
+    assert_eq!(modes.damped.len(), 7);
+    for &(f, zeta) in &modes.damped[..3] {
+        assert!((1.45..1.95).contains(&f), "body mode {f} Hz");
+        assert!((0.2..0.7).contains(&zeta));
+    }
+    for &(f, _) in &modes.damped[3..] {
+        assert!((10.35..10.85).contains(&f), "wheel hop {f} Hz");
+    }
+    // Undamped rear wheel hop: sqrt((k + k_t)/m) = sqrt(153.2e3/30)/2π = 11.37 Hz.
+    let rear = (153_200.0f64 / 30.0).sqrt() / std::f64::consts::TAU;
+    assert!(rel(modes.undamped_hz[6], rear) < 0.005);
+}
+
+#[test]
+fn same_seed_same_numbers_other_seed_other_numbers() {
+    let mut s = scenario(
+        paper_road(),
+        ControllerSpec::Pid(PidGains::paper2018()),
+        20.0,
+    );
+    let a = run(&s);
+    let b = run(&s);
+    assert_eq!(a, b);
+    s.settings.seed += 1;
+    let c = run(&s);
+    assert_ne!(a.metrics.vertical_accel_rms, c.metrics.vertical_accel_rms);
+}
+
+#[test]
+fn skyhook_and_pid_reduce_body_acceleration() {
+    let passive = run(&scenario(paper_road(), ControllerSpec::Passive, 200.0)).metrics;
+    let sky = run(&scenario(
+        paper_road(),
+        ControllerSpec::Skyhook { c_sky: 3000.0 },
+        200.0,
+    ))
+    .metrics;
+    let pid = run(&scenario(
+        paper_road(),
+        ControllerSpec::Pid(PidGains::paper2018()),
+        200.0,
+    ))
+    .metrics;
+    println!("passive {passive:?}\nskyhook {sky:?}\npid {pid:?}");
+    for m in [&sky, &pid] {
+        assert!(m.vertical_accel_rms < 0.9 * passive.vertical_accel_rms);
+        assert!(m.pitch_accel_rms < passive.pitch_accel_rms);
+        assert!(m.roll_accel_rms < passive.roll_accel_rms);
+        assert!(m.weighted_vertical_accel_rms < passive.weighted_vertical_accel_rms);
+    }
+    assert!(passive.corners.iter().all(|c| c.force_rms == 0.0));
+    assert!(pid.corners.iter().all(|c| c.force_rms > 0.0));
+}
+
+#[test]
+fn fuzzy_pid_with_zero_increments_is_the_pid() {
+    let pid = run(&scenario(
+        paper_road(),
+        ControllerSpec::Pid(PidGains::paper2018()),
+        20.0,
+    ))
+    .metrics;
+    let fuzzy = ControllerSpec::FuzzyPid(FuzzyPid {
+        evaluator: Box::new(Zero(3)),
+        gains: PidGains::paper2018(),
+        alpha: GainIncrementScale {
+            p: 1000.0,
+            i: 10.0,
+            d: 10.0,
+        },
+        scaling: InputScaling {
+            k_e: 30.0,
+            k_ec: 0.5,
+            input_range: (-3.0, 3.0),
+        },
+    });
+    let fpid = run(&scenario(paper_road(), fuzzy, 20.0)).metrics;
+    assert!(rel(fpid.vertical_accel_rms, pid.vertical_accel_rms) < 1e-9);
+    assert!(rel(fpid.corners[2].force_rms, pid.corners[2].force_rms) < 1e-9);
+}
+
+#[test]
+fn bump_response_decays() {
+    let bump = RoadSpec::Bump(BumpRoad {
+        height: 0.05,
+        length: 0.5,
+        start: 1.0,
+        shape: BumpShape::OneMinusCos,
+        tracks: TrackRelation::LeftOnly,
+    });
+    for controller in [
+        ControllerSpec::Passive,
+        ControllerSpec::Pid(PidGains::paper2018()),
+    ] {
+        let mut s = scenario(bump.clone(), controller, 6.0);
+        s.settings.discard = 0.0;
+        s.settings.history_decimation = Some(1);
+        let h = run(&s).history.unwrap();
+        let peak = |from: f64, to: f64| {
+            h.time
+                .iter()
+                .zip(&h.body_accel)
+                .filter(|(t, _)| (from..to).contains(*t))
+                .map(|(_, a)| a[0].abs())
+                .fold(0.0, f64::max)
+        };
+        let early = peak(0.0, 1.0);
+        let late = peak(5.0, 6.0);
+        assert!(early > 0.5, "the bump excites the body: {early}");
+        assert!(late < 1e-3 * early, "response decays: {late} vs {early}");
+    }
+}
+
+#[test]
+fn halving_the_plant_step_changes_rms_by_less_than_half_a_percent() {
+    for road in [sine_road(1.5), sine_road(10.0)] {
+        let mut s = scenario(road, ControllerSpec::Pid(PidGains::paper2018()), 20.0);
+        let coarse = run(&s).metrics;
+        // Default: 0.5 ms plant step, 1 kHz control. The plant step halves; the controller
+        // stays a 1 kHz digital controller (its sample-and-hold is part of the model).
+        assert_eq!(s.settings.step, 0.5e-3);
+        s.settings.step /= 2.0;
+        let fine = run(&s).metrics;
+        s.settings.integrator = Integrator::Rk4;
+        let rk4 = run(&s).metrics;
+        for (a, b) in [
+            (coarse.vertical_accel_rms, fine.vertical_accel_rms),
+            (coarse.roll_accel_rms, fine.roll_accel_rms),
+            (
+                coarse.corners[0].tyre_load_rms,
+                fine.corners[0].tyre_load_rms,
+            ),
+        ] {
+            assert!(rel(a, b) < 0.005, "{a} vs {b}");
+        }
+        assert!(rel(rk4.vertical_accel_rms, fine.vertical_accel_rms) < 1e-6);
+    }
+}
+
+#[test]
+fn exact_delay_and_pade_rear_roads_agree_statistically() {
+    let mut road = RandomRoad::paper2018();
+    let pade = run(&scenario(
+        RoadSpec::Random(road),
+        ControllerSpec::Passive,
+        200.0,
+    ))
+    .metrics;
+    road.rear = RearModel::ExactDelay;
+    let exact = run(&scenario(
+        RoadSpec::Random(road),
+        ControllerSpec::Passive,
+        200.0,
+    ))
+    .metrics;
+    println!("pade {pade:?}\nexact {exact:?}");
+    // Same front road (same seed): the rear road differs only in phase.
+    assert!(
+        rel(
+            pade.corners[0].tyre_load_rms,
+            exact.corners[0].tyre_load_rms
+        ) < 0.02
+    );
+    assert!(rel(pade.vertical_accel_rms, exact.vertical_accel_rms) < 0.1);
+}
+
+#[test]
+fn divergence_is_an_error_naming_time_and_state() {
+    let s = scenario(
+        paper_road(),
+        ControllerSpec::Skyhook { c_sky: -50_000.0 },
+        20.0,
+    );
+    match simulate(&s, &mut |_| {}) {
+        Err(SimError::Diverged { time, variable, .. }) => {
+            assert!(time > 0.0 && time < 20.0);
+            assert!(!variable.is_empty());
+        }
+        other => panic!("expected divergence, got {other:?}"),
+    }
+}
+
+#[test]
+fn bad_input_is_an_error_not_a_panic() {
+    let mut s = scenario(paper_road(), ControllerSpec::Passive, 10.0);
+    s.speed = f64::NAN;
+    assert!(matches!(
+        simulate(&s, &mut |_| {}),
+        Err(SimError::InvalidConfig(_))
+    ));
+    let mut s = scenario(paper_road(), ControllerSpec::Passive, 10.0);
+    s.settings.discard = 10.0;
+    assert!(matches!(
+        simulate(&s, &mut |_| {}),
+        Err(SimError::InvalidConfig(_))
+    ));
+    let mut s = scenario(paper_road(), ControllerSpec::Passive, 10.0);
+    s.vehicle.corners[3].tyre = -1.0;
+    let err = simulate(&s, &mut |_| {}).unwrap_err();
+    assert!(err.to_string().contains("corners[3].tyre"), "{err}");
+    let s = scenario(
+        paper_road(),
+        ControllerSpec::FuzzyPid(FuzzyPid {
+            evaluator: Box::new(Zero(1)),
+            gains: PidGains::paper2018(),
+            alpha: GainIncrementScale {
+                p: 1.0,
+                i: 1.0,
+                d: 1.0,
+            },
+            scaling: InputScaling {
+                k_e: 1.0,
+                k_ec: 1.0,
+                input_range: (-3.0, 3.0),
+            },
+        }),
+        10.0,
+    );
+    assert!(matches!(
+        simulate(&s, &mut |_| {}),
+        Err(SimError::InvalidConfig(_))
+    ));
+}
+
+#[test]
+fn actuator_limit_bounds_the_force() {
+    let mut s = scenario(
+        paper_road(),
+        ControllerSpec::Pid(PidGains::paper2018()),
+        30.0,
+    );
+    s.vehicle.actuator_force_limit = Some(100.0);
+    let m = run(&s).metrics;
+    for c in &m.corners {
+        assert!(c.force_peak <= 100.0 && c.force_peak > 99.0, "{c:?}");
+    }
+}
