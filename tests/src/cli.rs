@@ -86,3 +86,72 @@ fn eval_rejects_a_malformed_input_with_a_message() {
         stderr(&out)
     );
 }
+
+/// A small valid model in jFuzzyLogic's dialect.
+const TIPPER: &str = "\
+FUNCTION_BLOCK tipper
+VAR_INPUT
+    service : REAL;
+END_VAR
+VAR_OUTPUT
+    tip : REAL;
+END_VAR
+FUZZIFY service
+    TERM poor := (0, 1) (4, 0);
+    TERM good := (1, 0) (4, 1) (6, 1) (9, 0);
+END_FUZZIFY
+DEFUZZIFY tip
+    TERM cheap := (0, 0) (5, 1) (10, 0);
+    TERM average := (10, 0) (15, 1) (20, 0);
+    METHOD : COG;
+    DEFAULT := 0;
+    RANGE := (0 .. 30);
+END_DEFUZZIFY
+RULEBLOCK No1
+    AND : MIN;
+    ACT : MIN;
+    ACCU : MAX;
+    RULE 1 : IF service IS poor THEN tip IS cheap;
+    RULE 2 : IF service IS good THEN tip IS average;
+END_RULEBLOCK
+END_FUNCTION_BLOCK
+";
+
+#[test]
+fn check_exit_codes() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("good.fcl"), TIPPER).unwrap();
+    let misspelt = TIPPER.replace("tip IS average", "tip IS averag");
+    std::fs::write(dir.path().join("bad.fcl"), misspelt).unwrap();
+    std::fs::write(dir.path().join("broken.fcl"), "FUNCTION_BLOCK x VAR_INPUT").unwrap();
+
+    let good = fcl(dir.path(), &["check", "good.fcl"]);
+    assert_eq!(good.status.code(), Some(0), "{}", stderr(&good));
+
+    let bad = fcl(dir.path(), &["check", "good.fcl", "bad.fcl"]);
+    assert_eq!(bad.status.code(), Some(1));
+    let text = stderr(&bad);
+    assert!(
+        text.contains("bad.fcl:"),
+        "diagnostic names the file:\n{text}"
+    );
+    assert!(
+        text.contains("averag"),
+        "diagnostic shows the line:\n{text}"
+    );
+    assert!(
+        !text.contains("\u{1b}["),
+        "no colour when stderr is not a terminal"
+    );
+
+    let broken = fcl(dir.path(), &["check", "broken.fcl"]);
+    assert_eq!(broken.status.code(), Some(1));
+    assert!(stderr(&broken).contains("syntax"), "{}", stderr(&broken));
+
+    let missing = fcl(dir.path(), &["check", "nowhere.fcl"]);
+    assert_eq!(missing.status.code(), Some(1));
+    assert!(stderr(&missing).contains("cannot read nowhere.fcl"));
+
+    let unknown = fcl(dir.path(), &["check", "good.txt"]);
+    assert_eq!(unknown.status.code(), Some(1));
+}
