@@ -304,3 +304,102 @@ fn actuator_limit_bounds_the_force() {
         assert!(c.force_peak <= 100.0 && c.force_peak > 99.0, "{c:?}");
     }
 }
+
+/// Averaged Hann-windowed periodogram of `x` (step `dt`) at frequency `f`, segments of `n`.
+fn psd_at(x: &[f64], dt: f64, f: f64, n: usize) -> f64 {
+    let window: Vec<f64> = (0..n)
+        .map(|k| 0.5 - 0.5 * (std::f64::consts::TAU * k as f64 / n as f64).cos())
+        .collect();
+    let norm: f64 = window.iter().map(|w| w * w).sum();
+    let mut total = 0.0;
+    let mut segments = 0;
+    for seg in x.chunks_exact(n) {
+        let (mut re, mut im) = (0.0, 0.0);
+        for (k, (&v, &w)) in seg.iter().zip(&window).enumerate() {
+            let phase = std::f64::consts::TAU * f * k as f64 * dt;
+            re += v * w * phase.cos();
+            im -= v * w * phase.sin();
+        }
+        total += (re * re + im * im) * dt / norm;
+        segments += 1;
+    }
+    2.0 * total / segments as f64 // one-sided
+}
+
+#[test]
+fn random_road_has_the_iso_variance_and_slope() {
+    use fcl_runtime::road::RandomRoadGenerator;
+    let road = RandomRoad::paper2018();
+    let p = VehicleParams::paper2018();
+    let (v, dt) = (30.0, 1e-3);
+    let mut generator = RandomRoadGenerator::new(&road, v, p.wheelbase(), p.front_track, dt, 7);
+    let n = 10_000_000; // 10 000 s
+    let skip = 20_000;
+    let mut sum_sq = [0.0; 4];
+    let mut left = Vec::with_capacity(n / 10);
+    for k in 0..n {
+        generator.advance();
+        let z = generator.heights();
+        if k >= skip {
+            for i in 0..4 {
+                sum_sq[i] += z[i] * z[i];
+            }
+        }
+        if k % 10 == 0 {
+            left.push(z[0]);
+        }
+    }
+    // π G_q n0² / (2 n00) = 4.021e-4 m² for class C.
+    let want = std::f64::consts::PI * 256e-6 * 0.01 / 0.02;
+    assert!(rel(road.displacement_variance(v), want) < 1e-12);
+    for (i, s) in sum_sq.iter().enumerate() {
+        let var = s / (n - skip) as f64;
+        println!("wheel {}: variance {var:.4e}, theory {want:.4e}", i + 1);
+        assert!(rel(var, want) < 0.03, "wheel {}: {var} vs {want}", i + 1);
+    }
+    // Slope of the PSD in 2–10 Hz (well above n00 v = 0.3 Hz), fitted in log-log.
+    let freqs = [2.0, 2.8, 4.0, 5.6, 8.0, 10.0];
+    let pts: Vec<(f64, f64)> = freqs
+        .iter()
+        .map(|&f| (f64::ln(f), psd_at(&left, 10.0 * dt, f, 2048).ln()))
+        .collect();
+    let mx = pts.iter().map(|p| p.0).sum::<f64>() / pts.len() as f64;
+    let my = pts.iter().map(|p| p.1).sum::<f64>() / pts.len() as f64;
+    let slope = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>()
+        / pts.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>();
+    println!("PSD slope {slope}");
+    assert!((slope + 2.0).abs() < 0.1, "slope {slope}");
+}
+
+#[test]
+fn the_simulation_drives_on_the_generators_road() {
+    use fcl_runtime::road::RandomRoadGenerator;
+    for rear in [RearModel::Pade1, RearModel::ExactDelay] {
+        let mut road = RandomRoad::paper2018();
+        road.rear = rear;
+        let mut s = scenario(RoadSpec::Random(road), ControllerSpec::Passive, 2.0);
+        s.settings.discard = 0.0;
+        s.settings.history_decimation = Some(1);
+        let h = run(&s).history.unwrap();
+        let p = &s.vehicle;
+        let mut generator = RandomRoadGenerator::new(
+            &road,
+            s.speed,
+            p.wheelbase(),
+            p.front_track,
+            s.settings.step,
+            s.settings.seed,
+        );
+        for z in &h.road {
+            let g = generator.heights();
+            for i in 0..4 {
+                assert!(
+                    (z[i] - g[i]).abs() <= 1e-12 * (1.0 + g[i].abs()),
+                    "{z:?} vs {g:?}"
+                );
+            }
+            generator.advance();
+        }
+        assert!(h.road.last().unwrap()[2].abs() > 0.0);
+    }
+}

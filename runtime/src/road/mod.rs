@@ -43,10 +43,12 @@
 mod delay;
 mod deterministic;
 mod filter;
+mod generator;
 
 pub use delay::DelayLine;
 pub use deterministic::DeterministicRoad;
 pub use filter::RoadFilter;
+pub use generator::RandomRoadGenerator;
 
 /// The road a scenario drives on.
 #[derive(Debug, Clone, PartialEq)]

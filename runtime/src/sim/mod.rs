@@ -13,6 +13,7 @@
 mod plant;
 
 pub use plant::Integrator;
+pub(crate) use plant::discretise;
 
 use nalgebra::SVector;
 use rand::{RngExt, SeedableRng};
