@@ -6,7 +6,9 @@
 //! text into the same AST; exporters write it back out.
 
 pub mod ast;
+pub mod desugar;
 pub mod diagnostic;
+pub mod interop;
 mod parse;
 pub mod vocab;
 

@@ -346,6 +346,15 @@ impl TermKind {
         }
     }
 
+    /// Whether fuzzylite has this kind (all but jFuzzyLogic's own shapes), so that FLL and
+    /// FIS can express it.
+    pub fn in_fuzzylite(self) -> bool {
+        !matches!(
+            self,
+            TermKind::HalfWidthCosine | TermKind::ClampedSigmoidDifference | TermKind::Singletons
+        )
+    }
+
     /// Whether terms of this kind are Takagi-Sugeno consequents (values computed from the
     /// inputs) rather than membership functions.
     pub fn is_takagi_sugeno(self) -> bool {

@@ -1,0 +1,659 @@
+//! FLL text to [`ast::File`].
+
+use super::super::draft::{BlockDraft, EngineDraft, VarDraft};
+use super::super::text::{
+    self, Word, ident, is_name, lines, number, parse_number, setting, word_value,
+};
+use super::super::{formula, rules};
+use crate::ast::{self, Expr, Point, Shape, Span, Term, Value};
+use crate::diagnostic::Diagnostic;
+use crate::vocab::{
+    self, Activation, DefuzzifierKind, Dialect, SNorm, TNorm, TermKind, WeightedType,
+};
+
+#[derive(Clone, Copy, PartialEq)]
+enum Section {
+    None,
+    Engine,
+    Input(usize),
+    Output(usize),
+    Block(usize),
+}
+
+/// Reads fuzzylite's FLL. Every problem found is reported, with spans into `source`.
+pub fn import(source: &str) -> Result<ast::File, Vec<Diagnostic>> {
+    let mut state = State {
+        engine: EngineDraft {
+            span: Span::new(0, source.len()),
+            ..EngineDraft::default()
+        },
+        lock_previous: Vec::new(),
+        section: Section::None,
+        errors: Vec::new(),
+    };
+    for line in lines(source) {
+        let content = match line.text.find('#') {
+            Some(at) => Word::new(&line.text[..at], line.span.start),
+            None => line,
+        }
+        .trim();
+        if content.text.is_empty() {
+            continue;
+        }
+        if let Err(d) = state.line(content) {
+            state.errors.push(d);
+        }
+    }
+    state.finish()
+}
+
+struct State {
+    engine: EngineDraft,
+    /// Per output: the span of a `lock-previous: true`.
+    lock_previous: Vec<Option<Span>>,
+    section: Section,
+    errors: Vec<Diagnostic>,
+}
+
+fn syntax(message: impl Into<String>, span: Span, label: &str) -> Diagnostic {
+    Diagnostic::error("import-syntax", message, span).with_label(label)
+}
+
+fn unknown(what: &str, word: Word<'_>, known: impl Iterator<Item = &'static str>) -> Diagnostic {
+    let list: Vec<&str> = known.collect();
+    Diagnostic::error(
+        "import-unknown",
+        format!("unknown {what} `{}`", word.text),
+        word.span,
+    )
+    .with_label(format!("not a fuzzylite {what}"))
+    .with_note(format!("known: {}", list.join(", ")))
+}
+
+fn parse_bool(value: Word<'_>) -> Result<bool, Diagnostic> {
+    match value.text {
+        "true" => Ok(true),
+        "false" => Ok(false),
+        _ => Err(syntax(
+            "expected `true` or `false`",
+            value.span,
+            "expected a boolean",
+        )),
+    }
+}
+
+fn parse_num(word: Word<'_>) -> Result<Expr, Diagnostic> {
+    parse_number(word.text)
+        .map(|v| number(v, word.span))
+        .ok_or_else(|| {
+            syntax(
+                format!("`{}` is not a number", word.text),
+                word.span,
+                "expected a number",
+            )
+        })
+}
+
+fn name_of(value: Word<'_>, what: &str) -> Result<ast::Ident, Diagnostic> {
+    if is_name(value.text) {
+        Ok(ident(value.text, value.span))
+    } else {
+        Err(syntax(
+            format!("expected {what} name, found `{}`", value.text),
+            value.span,
+            "expected a name: letters, digits and `_`",
+        ))
+    }
+}
+
+impl State {
+    fn line(&mut self, line: Word<'_>) -> Result<(), Diagnostic> {
+        let (key, value) = line
+            .split_once(':')
+            .ok_or_else(|| syntax("expected `key: value`", line.span, "no `:` on this line"))?;
+        let (key, value) = (key.trim(), value.trim());
+        let span = line.span;
+        match key.text {
+            "Engine" => {
+                if self.section != Section::None {
+                    return Err(syntax(
+                        "an FLL file holds one engine",
+                        key.span,
+                        "second `Engine:`",
+                    ));
+                }
+                self.section = Section::Engine;
+                if !value.text.is_empty() {
+                    self.engine.name = Some(name_of(value, "an engine")?);
+                }
+                Ok(())
+            }
+            "InputVariable" | "OutputVariable" => {
+                let draft = VarDraft {
+                    name: Some(name_of(value, "a variable")?),
+                    span,
+                    ..VarDraft::default()
+                };
+                if key.text == "InputVariable" {
+                    self.engine.inputs.push(draft);
+                    self.section = Section::Input(self.engine.inputs.len() - 1);
+                } else {
+                    self.engine.outputs.push(draft);
+                    self.lock_previous.push(None);
+                    self.section = Section::Output(self.engine.outputs.len() - 1);
+                }
+                Ok(())
+            }
+            "RuleBlock" => {
+                let name = if value.text.is_empty() {
+                    None
+                } else {
+                    Some(name_of(value, "a rule block")?)
+                };
+                self.engine.blocks.push(BlockDraft {
+                    name,
+                    span,
+                    ..BlockDraft::default()
+                });
+                self.section = Section::Block(self.engine.blocks.len() - 1);
+                Ok(())
+            }
+            _ => self.property(key, value, span),
+        }
+    }
+
+    fn property(&mut self, key: Word<'_>, value: Word<'_>, span: Span) -> Result<(), Diagnostic> {
+        let misplaced = |section: &str| {
+            syntax(
+                format!("`{}` belongs in {section}", key.text),
+                key.span,
+                "not valid in this section",
+            )
+        };
+        if key.text == "description" {
+            let s = setting(
+                "DESCRIPTION",
+                key.span,
+                false,
+                Value::Str {
+                    text: value.text.to_string(),
+                    span: value.span,
+                },
+                span,
+            );
+            match self.section {
+                Section::None => return Err(misplaced("a section")),
+                Section::Engine => self.engine.description = Some(s),
+                Section::Input(i) => self.engine.inputs[i].description = Some(s),
+                Section::Output(i) => self.engine.outputs[i].description = Some(s),
+                Section::Block(i) => self.engine.blocks[i].description = Some(s),
+            }
+            return self.extend(span);
+        }
+        if key.text == "enabled" {
+            let enabled = parse_bool(value)?;
+            let s = (!enabled).then(|| {
+                setting(
+                    "ENABLED",
+                    key.span,
+                    false,
+                    word_value("FALSE", value.span),
+                    span,
+                )
+            });
+            match self.section {
+                Section::None | Section::Engine => {
+                    return Err(misplaced("a variable or rule block"));
+                }
+                Section::Input(i) => self.engine.inputs[i].enabled = s,
+                Section::Output(i) => self.engine.outputs[i].enabled = s,
+                Section::Block(i) => self.engine.blocks[i].enabled = s,
+            }
+            return self.extend(span);
+        }
+        match self.section {
+            Section::Input(i) | Section::Output(i) => {
+                let output = matches!(self.section, Section::Output(_));
+                self.variable_property(i, output, key, value, span)?;
+            }
+            Section::Block(i) => self.block_property(i, key, value, span)?,
+            Section::None | Section::Engine => {
+                return Err(syntax(
+                    format!("unknown or misplaced property `{}`", key.text),
+                    key.span,
+                    "expected a section header (`InputVariable:`, `OutputVariable:`, `RuleBlock:`)",
+                ));
+            }
+        }
+        self.extend(span)
+    }
+
+    /// Grows the current section's span to cover `span`.
+    fn extend(&mut self, span: Span) -> Result<(), Diagnostic> {
+        match self.section {
+            Section::Input(i) => self.engine.inputs[i].span = self.engine.inputs[i].span.join(span),
+            Section::Output(i) => {
+                self.engine.outputs[i].span = self.engine.outputs[i].span.join(span)
+            }
+            Section::Block(i) => self.engine.blocks[i].span = self.engine.blocks[i].span.join(span),
+            Section::None | Section::Engine => {}
+        }
+        Ok(())
+    }
+
+    fn variable_property(
+        &mut self,
+        i: usize,
+        output: bool,
+        key: Word<'_>,
+        value: Word<'_>,
+        span: Span,
+    ) -> Result<(), Diagnostic> {
+        let only_output = |what: &str| {
+            syntax(
+                format!("`{what}` belongs in an OutputVariable"),
+                key.span,
+                "inputs have no such property",
+            )
+        };
+        let var = if output {
+            &mut self.engine.outputs[i]
+        } else {
+            &mut self.engine.inputs[i]
+        };
+        match key.text {
+            "range" => {
+                let words = value.words();
+                let [lo, hi] = words[..] else {
+                    return Err(syntax(
+                        "expected `range: minimum maximum`",
+                        value.span,
+                        "expected two numbers",
+                    ));
+                };
+                var.range = Some(setting(
+                    "RANGE",
+                    key.span,
+                    false,
+                    Value::Range {
+                        lo: parse_num(lo)?,
+                        hi: parse_num(hi)?,
+                        span: value.span,
+                    },
+                    span,
+                ));
+            }
+            "lock-range" => {
+                var.lock_range = parse_bool(value)?.then(|| {
+                    setting(
+                        "LOCK",
+                        key.span,
+                        true,
+                        word_value("RANGE", value.span),
+                        span,
+                    )
+                });
+            }
+            "term" => var.terms.push(parse_term(value, span)?),
+            "aggregation" | "accumulation" => {
+                if !output {
+                    return Err(only_output(key.text));
+                }
+                var.accu = if value.text == "none" {
+                    None
+                } else {
+                    let norm = SNorm::lookup(value.text).ok_or_else(|| {
+                        unknown("S-norm", value, SNorm::ALL.iter().map(|n| n.name()))
+                    })?;
+                    Some(setting(
+                        "ACCU",
+                        key.span,
+                        true,
+                        word_value(norm.fcl_name(), value.span),
+                        span,
+                    ))
+                };
+            }
+            "defuzzifier" => {
+                if !output {
+                    return Err(only_output(key.text));
+                }
+                defuzzifier(var, key, value, span)?;
+            }
+            "default" => {
+                if !output {
+                    return Err(only_output(key.text));
+                }
+                let v = parse_num(value)?;
+                var.default = Some(setting("DEFAULT", key.span, false, Value::Expr(v), span));
+            }
+            "lock-previous" => {
+                if !output {
+                    return Err(only_output(key.text));
+                }
+                self.lock_previous[i] = parse_bool(value)?.then_some(value.span);
+            }
+            _ => {
+                return Err(syntax(
+                    format!("unknown variable property `{}`", key.text),
+                    key.span,
+                    "expected range, lock-range, term, aggregation, defuzzifier, default or lock-previous",
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    fn block_property(
+        &mut self,
+        i: usize,
+        key: Word<'_>,
+        value: Word<'_>,
+        span: Span,
+    ) -> Result<(), Diagnostic> {
+        let block = &mut self.engine.blocks[i];
+        let tnorm = |value: Word<'_>| {
+            TNorm::lookup(value.text)
+                .ok_or_else(|| unknown("T-norm", value, TNorm::ALL.iter().map(|n| n.name())))
+        };
+        match key.text {
+            "conjunction" | "implication" => {
+                let s = if value.text == "none" {
+                    None
+                } else {
+                    let fcl = if key.text == "conjunction" {
+                        "AND"
+                    } else {
+                        "ACT"
+                    };
+                    Some(setting(
+                        fcl,
+                        key.span,
+                        true,
+                        word_value(tnorm(value)?.fcl_name(), value.span),
+                        span,
+                    ))
+                };
+                if key.text == "conjunction" {
+                    block.and = s;
+                } else {
+                    block.act = s;
+                }
+            }
+            "disjunction" => {
+                block.or = if value.text == "none" {
+                    None
+                } else {
+                    let norm = SNorm::lookup(value.text).ok_or_else(|| {
+                        unknown("S-norm", value, SNorm::ALL.iter().map(|n| n.name()))
+                    })?;
+                    Some(setting(
+                        "OR",
+                        key.span,
+                        true,
+                        word_value(norm.fcl_name(), value.span),
+                        span,
+                    ))
+                };
+            }
+            "activation" => {
+                let words = value.words();
+                let Some(&first) = words.first() else {
+                    return Err(syntax(
+                        "expected an activation method",
+                        value.span,
+                        "missing",
+                    ));
+                };
+                if first.text == "none" {
+                    block.activation = None;
+                } else if let Some(act) = Activation::lookup(first.text) {
+                    block.activation = Some(setting(
+                        "ACTIVATION",
+                        key.span,
+                        true,
+                        activation_value(act, first, &words[1..], value.span)?,
+                        span,
+                    ));
+                } else if let Some(norm) = TNorm::lookup(first.text) {
+                    // fuzzylite 5 called the implication operator "activation".
+                    block.act = Some(setting(
+                        "ACT",
+                        key.span,
+                        true,
+                        word_value(norm.fcl_name(), first.span),
+                        span,
+                    ));
+                } else {
+                    return Err(unknown(
+                        "activation method",
+                        first,
+                        Activation::ALL.iter().map(|a| a.name()),
+                    ));
+                }
+            }
+            "rule" => block
+                .rules
+                .push(rules::parse(value.text, value.span.start)?),
+            _ => {
+                return Err(syntax(
+                    format!("unknown rule block property `{}`", key.text),
+                    key.span,
+                    "expected conjunction, disjunction, implication, activation or rule",
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    fn finish(mut self) -> Result<ast::File, Vec<Diagnostic>> {
+        for (var, lock) in self.engine.outputs.iter_mut().zip(&self.lock_previous) {
+            let Some(lock_span) = *lock else { continue };
+            let (value, key_span, span) = match var.default.take() {
+                Some(s) => (s.value, s.key.span, s.span),
+                None => (
+                    Value::Expr(number(f64::NAN, lock_span)),
+                    lock_span,
+                    lock_span,
+                ),
+            };
+            let nc = word_value("NC", lock_span);
+            let alt_span = text::value_span(&value).join(lock_span);
+            var.default = Some(setting(
+                "DEFAULT",
+                key_span,
+                false,
+                Value::Alternatives {
+                    items: vec![value, nc],
+                    span: alt_span,
+                },
+                span,
+            ));
+        }
+        if self.section == Section::None && self.errors.is_empty() {
+            self.errors.push(syntax(
+                "not an FLL file: no `Engine:` line",
+                Span::new(0, 0),
+                "expected `Engine: name`",
+            ));
+        }
+        if self.errors.is_empty() {
+            Ok(self.engine.into_file())
+        } else {
+            Err(self.errors)
+        }
+    }
+}
+
+/// `ACTIVATION : General;`, `ACTIVATION : Highest 2;`, `ACTIVATION : First (1, 0.5);`,
+/// `ACTIVATION : Threshold (">=", 0.5);`.
+fn activation_value(
+    act: Activation,
+    name: Word<'_>,
+    params: &[Word<'_>],
+    span: Span,
+) -> Result<Value, Diagnostic> {
+    let tag = word_value(act.fcl_name(), name.span);
+    if params.is_empty() {
+        return Ok(tag);
+    }
+    if params.len() > act.params().len() {
+        return Err(syntax(
+            format!(
+                "{} takes at most {} parameter(s)",
+                act.name(),
+                act.params().len()
+            ),
+            params[act.params().len()].span,
+            "extra parameter",
+        ));
+    }
+    let mut items = Vec::new();
+    for p in params {
+        if act == Activation::Threshold && parse_number(p.text).is_none() {
+            items.push(Value::Str {
+                text: p.text.to_string(),
+                span: p.span,
+            });
+        } else {
+            items.push(Value::Expr(parse_num(*p)?));
+        }
+    }
+    let rest_span = params[0].span.join(params[params.len() - 1].span);
+    let value = if items.len() == 1 {
+        items.pop().expect("one item")
+    } else {
+        Value::List {
+            items,
+            span: rest_span,
+        }
+    };
+    Ok(Value::Tagged {
+        tag: ident(act.fcl_name(), name.span),
+        value: Box::new(value),
+        span,
+    })
+}
+
+fn defuzzifier(
+    var: &mut VarDraft,
+    key: Word<'_>,
+    value: Word<'_>,
+    span: Span,
+) -> Result<(), Diagnostic> {
+    let words = value.words();
+    let Some(&first) = words.first() else {
+        return Err(syntax("expected a defuzzifier", value.span, "missing"));
+    };
+    if first.text == "none" {
+        var.method = None;
+        return Ok(());
+    }
+    let kind = DefuzzifierKind::lookup(first.text).ok_or_else(|| {
+        unknown(
+            "defuzzifier",
+            first,
+            DefuzzifierKind::ALL.iter().map(|d| d.name()),
+        )
+    })?;
+    var.method = Some(setting(
+        "METHOD",
+        key.span,
+        true,
+        word_value(kind.fcl_name(), first.span),
+        span,
+    ));
+    var.resolution = None;
+    var.weighted = None;
+    match words[1..] {
+        [] => {}
+        [param] if kind.is_integral() => {
+            var.resolution = Some(setting(
+                "RESOLUTION",
+                param.span,
+                false,
+                Value::Expr(parse_num(param)?),
+                span,
+            ));
+        }
+        [param] if kind.is_weighted() => {
+            let w = WeightedType::lookup(param.text).ok_or_else(|| {
+                unknown(
+                    "weighted defuzzifier type",
+                    param,
+                    WeightedType::ALL.iter().map(|w| w.name()),
+                )
+            })?;
+            var.weighted = Some(setting(
+                "WEIGHTED",
+                param.span,
+                true,
+                word_value(w.fcl_name(), param.span),
+                span,
+            ));
+        }
+        _ => {
+            return Err(syntax(
+                format!("unexpected parameter of {}", kind.name()),
+                words[1].span.join(words[words.len() - 1].span),
+                "integral defuzzifiers take a resolution, weighted ones a type",
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// `name Kind params...` → a term. `Constant v` becomes a singleton, `Discrete` with
+/// `x y` pairs an IEC point list, `Function f` a formula.
+fn parse_term(value: Word<'_>, span: Span) -> Result<Term, Diagnostic> {
+    let words = value.words();
+    let [name, kind_word, ..] = words[..] else {
+        return Err(syntax(
+            "expected `term: name Kind parameters`",
+            value.span,
+            "missing the term's kind",
+        ));
+    };
+    let name = name_of(name, "a term")?;
+    let kind = vocab::lookup_term(kind_word.text, Dialect::Fll).ok_or_else(|| {
+        unknown(
+            "term kind",
+            kind_word,
+            TermKind::ALL
+                .iter()
+                .filter(|k| k.in_fuzzylite())
+                .map(|k| k.name()),
+        )
+    })?;
+    let params = &words[2..];
+    let shape = match kind.kind {
+        TermKind::Function => {
+            let start = kind_word.span.end - value.span.start;
+            let rest = Word::new(&value.text[start..], kind_word.span.end).trim();
+            Shape::Function(formula::parse(rest.text, rest.span.start)?)
+        }
+        TermKind::Constant if params.len() == 1 => Shape::Singleton(parse_num(params[0])?),
+        TermKind::Discrete if params.len() >= 2 && params.len().is_multiple_of(2) => {
+            let mut points = Vec::new();
+            for pair in params.chunks(2) {
+                points.push(Point {
+                    x: parse_num(pair[0])?,
+                    y: parse_num(pair[1])?,
+                    span: pair[0].span.join(pair[1].span),
+                });
+            }
+            Shape::Points(points)
+        }
+        _ => {
+            let args = params
+                .iter()
+                .map(|p| parse_num(*p))
+                .collect::<Result<Vec<_>, _>>()?;
+            Shape::Named {
+                kind: ident(kind.kind.name(), kind_word.span),
+                args: kind.to_canonical(&args),
+            }
+        }
+    };
+    Ok(Term { name, shape, span })
+}

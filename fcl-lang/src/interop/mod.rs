@@ -1,0 +1,21 @@
+//! Import from and export to other engines' formats, at the text level.
+//!
+//! - [`fll`]: fuzzylite's FuzzyLite Language.
+//!
+//! Importers build the same [`crate::ast::File`] the FCL parser does, with spans into the
+//! imported text, so the checker's diagnostics point into the original file. Exporters take
+//! a desugared tree ([`crate::desugar::desugar`]) and fail with a diagnostic on constructs
+//! the target format cannot express. docs/interop.md lists how each construct maps.
+
+// Importers and exporters return `Diagnostic` by value, as the rest of the pipeline does;
+// errors are the cold path, so a large `Err` costs nothing that matters.
+#![allow(clippy::result_large_err)]
+
+mod draft;
+pub mod fll;
+mod formula;
+mod read;
+mod rules;
+mod text;
+
+pub(crate) use text::literal_value;

@@ -1,0 +1,235 @@
+//! Text-level helpers shared by the importers and exporters: lines and words with byte
+//! spans, fuzzylite's number syntax, and small AST constructors.
+
+use crate::ast::{Expr, Ident, Path, Setting, Span, Value};
+
+/// A piece of the source text with its absolute byte span.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Word<'a> {
+    /// The text.
+    pub text: &'a str,
+    /// Where it is in the whole source.
+    pub span: Span,
+}
+
+impl<'a> Word<'a> {
+    /// `text` found at absolute byte `offset`.
+    pub fn new(text: &'a str, offset: usize) -> Self {
+        Word {
+            text,
+            span: Span::new(offset, offset + text.len()),
+        }
+    }
+
+    /// The word with surrounding whitespace removed, span adjusted.
+    pub fn trim(self) -> Self {
+        let start = self.text.len() - self.text.trim_start().len();
+        let trimmed = self.text.trim();
+        Word::new(trimmed, self.span.start + start)
+    }
+
+    /// Splits at the first `sep`, returning the parts before and after it.
+    pub fn split_once(self, sep: char) -> Option<(Word<'a>, Word<'a>)> {
+        let at = self.text.find(sep)?;
+        let before = Word::new(&self.text[..at], self.span.start);
+        let rest = at + sep.len_utf8();
+        let after = Word::new(&self.text[rest..], self.span.start + rest);
+        Some((before, after))
+    }
+
+    /// The whitespace-separated words inside this one.
+    pub fn words(self) -> Vec<Word<'a>> {
+        let mut out = Vec::new();
+        let mut start = None;
+        for (i, c) in self.text.char_indices() {
+            match (c.is_whitespace(), start) {
+                (true, Some(s)) => {
+                    out.push(Word::new(&self.text[s..i], self.span.start + s));
+                    start = None;
+                }
+                (false, None) => start = Some(i),
+                _ => {}
+            }
+        }
+        if let Some(s) = start {
+            out.push(Word::new(&self.text[s..], self.span.start + s));
+        }
+        out
+    }
+}
+
+/// The lines of `text` (without terminators), each with its offset.
+pub(crate) fn lines(text: &str) -> Vec<Word<'_>> {
+    let mut out = Vec::new();
+    let mut offset = 0;
+    for line in text.split('\n') {
+        let content = line.strip_suffix('\r').unwrap_or(line);
+        out.push(Word::new(content, offset));
+        offset += line.len() + 1;
+    }
+    out
+}
+
+/// Parses a number as fuzzylite writes them: decimals, exponents, `nan`, `inf`, `-inf`.
+pub(crate) fn parse_number(text: &str) -> Option<f64> {
+    let lower = text.to_ascii_lowercase();
+    match lower.as_str() {
+        "nan" | "+nan" | "-nan" => return Some(f64::NAN),
+        "inf" | "+inf" | "infinity" => return Some(f64::INFINITY),
+        "-inf" | "-infinity" => return Some(f64::NEG_INFINITY),
+        _ => {}
+    }
+    let ok = !lower.is_empty()
+        && lower
+            .chars()
+            .all(|c| c.is_ascii_digit() || matches!(c, '.' | 'e' | '+' | '-'))
+        && lower.chars().any(|c| c.is_ascii_digit());
+    if ok { lower.parse().ok() } else { None }
+}
+
+/// Writes a number so that [`parse_number`] reads back exactly the same value: the
+/// shortest round-tripping decimal, `nan`, `inf`, `-inf`.
+pub(crate) fn format_number(value: f64) -> String {
+    if value.is_nan() {
+        "nan".to_string()
+    } else if value.is_infinite() {
+        if value > 0.0 { "inf" } else { "-inf" }.to_string()
+    } else {
+        format!("{value}")
+    }
+}
+
+/// Whether `text` is a name every dialect accepts: `[A-Za-z_][A-Za-z0-9_]*`.
+pub(crate) fn is_name(text: &str) -> bool {
+    let mut chars = text.chars();
+    chars
+        .next()
+        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+}
+
+/// An identifier.
+pub(crate) fn ident(name: &str, span: Span) -> Ident {
+    Ident {
+        name: name.to_string(),
+        span,
+    }
+}
+
+/// A numeric literal without a unit.
+pub(crate) fn number(value: f64, span: Span) -> Expr {
+    Expr::Number {
+        value,
+        unit: None,
+        span,
+    }
+}
+
+/// A one-segment path.
+pub(crate) fn path(name: &str, span: Span) -> Path {
+    Path {
+        segments: vec![ident(name, span)],
+        span,
+    }
+}
+
+/// A bare word as a setting value (`MAX`, `RANGE`, `FALSE`).
+pub(crate) fn word_value(name: &str, span: Span) -> Value {
+    Value::Expr(Expr::Path(path(name, span)))
+}
+
+/// `KEY := value;` (or `KEY : value;` when `colon`).
+pub(crate) fn setting(key: &str, key_span: Span, colon: bool, value: Value, span: Span) -> Setting {
+    Setting {
+        key: path(key, key_span),
+        colon,
+        value,
+        span,
+    }
+}
+
+/// The numeric value of a literal expression: a number without unit, possibly signed,
+/// or the words `nan` / `inf`. `None` for anything else.
+pub(crate) fn literal_value(expr: &Expr) -> Option<f64> {
+    match expr {
+        Expr::Number {
+            value, unit: None, ..
+        } => Some(*value),
+        Expr::Unary { op, expr, .. } => {
+            let v = literal_value(expr)?;
+            match op {
+                crate::ast::UnaryOp::Neg => Some(-v),
+                crate::ast::UnaryOp::Plus => Some(v),
+                crate::ast::UnaryOp::Not => None,
+            }
+        }
+        Expr::Path(p) if p.segments.len() == 1 => {
+            let name = p.segments[0].name.to_ascii_lowercase();
+            match name.as_str() {
+                "nan" => Some(f64::NAN),
+                "inf" => Some(f64::INFINITY),
+                _ => None,
+            }
+        }
+        _ => None,
+    }
+}
+
+/// The span of an expression.
+pub(crate) fn expr_span(expr: &Expr) -> Span {
+    match expr {
+        Expr::Number { span, .. }
+        | Expr::Unary { span, .. }
+        | Expr::Binary { span, .. }
+        | Expr::Call { span, .. } => *span,
+        Expr::Path(p) => p.span,
+    }
+}
+
+/// The span of a value.
+pub(crate) fn value_span(value: &Value) -> Span {
+    match value {
+        Value::Expr(e) => expr_span(e),
+        Value::Range { span, .. }
+        | Value::List { span, .. }
+        | Value::Tagged { span, .. }
+        | Value::Call { span, .. }
+        | Value::Alternatives { span, .. }
+        | Value::Str { span, .. } => *span,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_round_trip_through_text() {
+        for v in [
+            0.5,
+            -20.0,
+            1e-7,
+            1e300,
+            0.1 + 0.2,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ] {
+            assert_eq!(parse_number(&format_number(v)), Some(v));
+        }
+        assert!(parse_number("nan").unwrap().is_nan());
+        assert_eq!(parse_number("0.500"), Some(0.5));
+        assert_eq!(parse_number("abc"), None);
+        assert_eq!(parse_number("-"), None);
+    }
+
+    #[test]
+    fn words_carry_absolute_spans() {
+        let w = Word::new("  ab  cd", 10).words();
+        assert_eq!(w[0].text, "ab");
+        assert_eq!(w[0].span, Span::new(12, 14));
+        assert_eq!(w[1].span, Span::new(16, 18));
+        let l = lines("a\r\nbc\n");
+        assert_eq!(l[1].text, "bc");
+        assert_eq!(l[1].span.start, 3);
+    }
+}
