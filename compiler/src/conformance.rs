@@ -56,7 +56,8 @@ impl ModelFormat {
 pub fn read_model(text: &str, format: ModelFormat) -> Result<File, Vec<Diagnostic>> {
     match format {
         ModelFormat::Fcl => fcl_lang::parse(text).map_err(|d| vec![d]),
-        ModelFormat::Fll | ModelFormat::Fis => Err(vec![Diagnostic::error(
+        ModelFormat::Fll => fcl_lang::interop::fll::import(text),
+        ModelFormat::Fis => Err(vec![Diagnostic::error(
             "unsupported-format",
             format!(
                 "importing .{} files is not available yet",

@@ -1,7 +1,19 @@
 //! `fcl convert`: translate a model between .fcl, .fll (fuzzylite) and .fis (MATLAB).
+//!
+//! The path is always through the AST: import (or parse) the input, check it, desugar it
+//! when the target cannot express our shorthands (rule tables, partitions), export. An
+//! `.fcl` target keeps the shorthands. The output is written atomically, so a failure at
+//! any step leaves an existing OUT as it was.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+
+use fcl_compiler::conformance::{self, ModelFormat};
+use fcl_lang::ast::File;
+use fcl_lang::diagnostic::Diagnostic;
+
+use crate::check::{self, Color};
+use crate::output::write_atomic;
 
 /// Arguments of `fcl convert`.
 #[derive(clap::Args)]
@@ -10,8 +22,8 @@ Examples:
   fcl convert tipper.fll tipper.fcl
   fcl convert tipper.fcl tipper.fis
 
-The formats come from the extensions. OUT is written atomically: if anything fails, an
-existing OUT is left as it was.")]
+The formats come from the extensions (.fcl, .fll, .fis). OUT is written atomically: if
+anything fails, an existing OUT is left as it was.")]
 pub struct Args {
     /// The model to read: .fcl, .fll or .fis.
     input: PathBuf,
@@ -19,8 +31,54 @@ pub struct Args {
     output: PathBuf,
 }
 
+/// Why a conversion failed: a message, or diagnostics about the input text.
+enum Failure {
+    Message(String),
+    Diagnostics(String, Vec<Diagnostic>),
+}
+
 /// Runs `fcl convert`.
-pub fn run(_args: Args) -> ExitCode {
-    eprintln!("fcl convert: not implemented yet");
-    ExitCode::FAILURE
+pub fn run(args: Args) -> ExitCode {
+    match convert(&args.input, &args.output) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::Message(message)) => {
+            eprintln!("error: {message}");
+            ExitCode::FAILURE
+        }
+        Err(Failure::Diagnostics(source, diagnostics)) => {
+            eprint!(
+                "{}",
+                check::render_for_stderr(&args.input, &source, &diagnostics, Color::Auto)
+            );
+            eprintln!("error: {} was not written", args.output.display());
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn convert(input: &Path, output: &Path) -> Result<(), Failure> {
+    let from = check::model_format(input).map_err(Failure::Message)?;
+    let to = check::model_format(output).map_err(Failure::Message)?;
+    let source = check::read_text(input).map_err(Failure::Message)?;
+    let (file, diagnostics) = conformance::check_model(&source, from);
+    let errors: Vec<Diagnostic> = diagnostics.into_iter().filter(|d| d.is_error()).collect();
+    let file = match file {
+        Some(file) if errors.is_empty() => file,
+        _ => return Err(Failure::Diagnostics(source, errors)),
+    };
+    let text = export(&file, to).map_err(|d| Failure::Diagnostics(source.clone(), vec![d]))?;
+    write_atomic(output, text.as_bytes())
+        .map_err(|e| Failure::Message(format!("cannot write {}: {e}", output.display())))
+}
+
+/// The tree as text in `format`.
+fn export(file: &File, format: ModelFormat) -> Result<String, Diagnostic> {
+    match format {
+        ModelFormat::Fll => fcl_lang::interop::fll::export(&fcl_lang::desugar::desugar(file)),
+        ModelFormat::Fcl | ModelFormat::Fis => Err(Diagnostic::error(
+            "unsupported-format",
+            format!("writing .{} files is not available yet", format.extension()),
+            fcl_lang::ast::Span::default(),
+        )),
+    }
 }

@@ -13,7 +13,6 @@ use std::path::Path;
 /// or (on any error) the previous file, if any, is left exactly as it was.
 ///
 /// The temporary file lives beside `path` and is removed on failure.
-#[allow(dead_code, reason = "used by the commands as they land")]
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
     let dir = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,
