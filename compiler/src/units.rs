@@ -202,7 +202,8 @@ mod tests {
 
     #[test]
     fn compound_units_convert_to_si() {
-        let cases: &[(&[(&str, i32)], f64, Dimension)] = &[
+        type Case<'a> = (&'a [(&'a str, i32)], f64, Dimension);
+        let cases: &[Case] = &[
             (&[("kN", 1), ("m", -1)], 1e3, Dimension::STIFFNESS),
             (&[("N", 1), ("s", 1), ("m", -1)], 1.0, Dimension::DAMPING),
             (&[("kN", 1), ("s", 1), ("m", -1)], 1e3, Dimension::DAMPING),

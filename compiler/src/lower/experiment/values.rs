@@ -165,7 +165,9 @@ pub fn quantity(value: &Value, dim: Dimension) -> Result<f64, Diagnostic> {
         return Err(not_a_number(value_span(value)));
     };
     let q = eval(expr)?;
-    if q.dim != dim {
+    // A number written without any unit is taken to be in SI units of the wanted
+    // dimension (`KP := 3000;`).
+    if q.dim != dim && (q.dim != Dimension::NONE || has_unit(expr)) {
         let written = if q.dim == Dimension::NONE {
             "a plain number".to_string()
         } else {
@@ -185,6 +187,16 @@ pub fn quantity(value: &Value, dim: Dimension) -> Result<f64, Diagnostic> {
         );
     }
     Ok(q.value)
+}
+
+/// Whether a unit is written anywhere in `expr`.
+fn has_unit(expr: &Expr) -> bool {
+    match expr {
+        Expr::Number { unit, .. } => unit.is_some(),
+        Expr::Unary { expr, .. } => has_unit(expr),
+        Expr::Binary { lhs, rhs, .. } => has_unit(lhs) || has_unit(rhs),
+        Expr::Path(_) | Expr::Call { .. } => false,
+    }
 }
 
 /// A finite quantity that must be strictly positive (masses, stiffnesses, durations).

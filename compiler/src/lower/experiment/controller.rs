@@ -1,0 +1,380 @@
+//! `CONTROLLER name ... END_CONTROLLER` → [`ControllerSpec`].
+//!
+//! One statement says which law runs at every corner (`PASSIVE;`, `SKYHOOK;`, `PID;`,
+//! `FUZZY USING fb;`, `FUZZY_PID USING fb;`); settings give its gains and scalings. Each
+//! law accepts only its own keys, so a `KP` on a passive controller is an error rather
+//! than a silently ignored number.
+
+use fcl_lang::ast::{DataBlock, Ident, Statement, Value};
+use fcl_lang::diagnostic::Diagnostic;
+use fcl_runtime::control::{
+    ControllerSpec, FuzzyForce, FuzzyPid, GainIncrementScale, InputScaling, PidGains,
+};
+
+use super::FunctionBlocks;
+use super::block::{Keys, ok};
+use super::suggest::closest;
+use super::values::{ident, non_negative, quantity, tagged, value_span};
+use crate::units::Dimension;
+
+/// Every key and statement a CONTROLLER block understands.
+pub const KEYS: &[&str] = &[
+    "PASSIVE",
+    "SKYHOOK",
+    "PID",
+    "FUZZY",
+    "FUZZY_PID",
+    "KP",
+    "KI",
+    "KD",
+    "ALPHA",
+    "SCALE",
+    "INPUT_RANGE",
+    "OUTPUT_SCALE",
+    "C_SKY",
+];
+
+const LAWS: &[&str] = &["PASSIVE", "SKYHOOK", "PID", "FUZZY", "FUZZY_PID"];
+
+/// The settings each law accepts.
+fn law_keys(law: &str) -> &'static [&'static str] {
+    match law {
+        "SKYHOOK" => &["C_SKY"],
+        "PID" => &["KP", "KI", "KD"],
+        "FUZZY" => &["SCALE", "INPUT_RANGE", "OUTPUT_SCALE"],
+        "FUZZY_PID" => &["KP", "KI", "KD", "ALPHA", "SCALE", "INPUT_RANGE"],
+        _ => &[],
+    }
+}
+
+/// Gain dimensions: force per velocity, per displacement, per acceleration.
+const KP_DIM: Dimension = Dimension::DAMPING;
+const KI_DIM: Dimension = Dimension::STIFFNESS;
+const KD_DIM: Dimension = Dimension::MASS;
+
+/// The universe both fuzzy inputs are clamped to unless `INPUT_RANGE` says otherwise: the
+/// paper's `[-3, 3]`.
+const DEFAULT_INPUT_RANGE: (f64, f64) = (-3.0, 3.0);
+
+/// Lowers one CONTROLLER block; errors go to `diags` and give `None`.
+pub fn lower(
+    block: &DataBlock,
+    fuzzy: &FunctionBlocks,
+    diags: &mut Vec<Diagnostic>,
+) -> Option<ControllerSpec> {
+    let before = diags.len();
+    let keys = Keys::new(block, KEYS, diags);
+    keys.report_unknown(diags);
+    let laws: Vec<&Statement> = keys
+        .statements()
+        .iter()
+        .copied()
+        .filter(|s| LAWS.iter().any(|l| l.eq_ignore_ascii_case(&s.keyword.name)))
+        .collect();
+    let statement = match laws.as_slice() {
+        [one] => *one,
+        [] => {
+            diags.push(
+                Diagnostic::error(
+                    "missing-key",
+                    format!("CONTROLLER `{}` has no control law", block.name.name),
+                    block.name.span,
+                )
+                .with_label("no control law in this controller")
+                .with_note(
+                        "write one of `PASSIVE;`, `SKYHOOK;`, `PID;`, `FUZZY USING fb;`, `FUZZY_PID USING fb;`",
+                    ),
+            );
+            return None;
+        }
+        [first, second, ..] => {
+            diags.push(
+                Diagnostic::error(
+                    "conflicting-keys",
+                    "a controller runs one control law",
+                    second.keyword.span,
+                )
+                .with_label("second control law")
+                .with_secondary(first.keyword.span, "first control law"),
+            );
+            return None;
+        }
+    };
+    let law = LAWS
+        .iter()
+        .copied()
+        .find(|l| l.eq_ignore_ascii_case(&statement.keyword.name))
+        .unwrap_or("PASSIVE");
+    // Settings that belong to another law.
+    for key in KEYS.iter().filter(|k| !LAWS.contains(k)) {
+        if !law_keys(law).contains(key)
+            && let Some(s) = keys.setting(key)
+        {
+            diags.push(
+                Diagnostic::error(
+                    "unknown-key",
+                    format!("`{key}` does not apply to a {law} controller"),
+                    s.key.span,
+                )
+                .with_label(format!("not a {law} setting"))
+                .with_secondary(statement.keyword.span, "the control law is chosen here"),
+            );
+        }
+    }
+    let using = if matches!(law, "FUZZY" | "FUZZY_PID") {
+        Some(using(statement, fuzzy, diags)?)
+    } else {
+        if let Some(arg) = statement.args.first() {
+            diags.push(
+                Diagnostic::error(
+                    "unexpected-argument",
+                    format!("`{law}` takes no arguments"),
+                    value_span(arg),
+                )
+                .with_label("remove this"),
+            );
+        }
+        None
+    };
+    let spec = match law {
+        "PASSIVE" => Some(ControllerSpec::Passive),
+        "SKYHOOK" => keys
+            .require("C_SKY", "skyhook damping in N*s/m", diags)
+            .and_then(|v| ok(non_negative(v, Dimension::DAMPING), diags))
+            .map(|c_sky| ControllerSpec::Skyhook { c_sky }),
+        "PID" => gains(&keys, diags).map(ControllerSpec::Pid),
+        "FUZZY" => {
+            let (name, evaluator) = using?;
+            let scaling = scaling(&keys, diags);
+            let output_scale = keys
+                .require("OUTPUT_SCALE", "force per unit fuzzy output, in N", diags)
+                .and_then(|v| ok(quantity(v, Dimension::FORCE), diags));
+            arity(&name, evaluator.n_inputs(), evaluator.n_outputs(), 1, diags)?;
+            Some(ControllerSpec::Fuzzy(FuzzyForce {
+                evaluator,
+                scaling: scaling?,
+                output_scale: output_scale?,
+            }))
+        }
+        _ => {
+            let (name, evaluator) = using?;
+            let gains = gains(&keys, diags);
+            let scaling = scaling(&keys, diags);
+            let alpha = alpha(&keys, diags);
+            arity(&name, evaluator.n_inputs(), evaluator.n_outputs(), 3, diags)?;
+            Some(ControllerSpec::FuzzyPid(FuzzyPid {
+                evaluator,
+                gains: gains?,
+                alpha: alpha?,
+                scaling: scaling?,
+            }))
+        }
+    };
+    if diags[before..].iter().any(Diagnostic::is_error) {
+        return None;
+    }
+    let spec = spec?;
+    if let Err(message) = spec.validate() {
+        diags.push(Diagnostic::error("out-of-range", message, block.name.span));
+        return None;
+    }
+    Some(spec)
+}
+
+/// Resolves `USING fb` to a fresh evaluator of that function block.
+fn using(
+    statement: &Statement,
+    fuzzy: &FunctionBlocks,
+    diags: &mut Vec<Diagnostic>,
+) -> Option<(Ident, Box<dyn fcl_runtime::evaluator::Evaluator>)> {
+    let law = &statement.keyword.name;
+    let name = match statement.args.as_slice() {
+        [Value::Expr(fcl_lang::ast::Expr::Path(p)), name]
+            if p.segments.len() == 1 && p.segments[0].name.eq_ignore_ascii_case("USING") =>
+        {
+            ok(ident(name), diags)?
+        }
+        _ => {
+            diags.push(
+                Diagnostic::error(
+                    "missing-key",
+                    format!("`{law}` needs a function block"),
+                    statement.span,
+                )
+                .with_label(format!("write `{law} USING name;`")),
+            );
+            return None;
+        }
+    };
+    match fuzzy.get(&name.name) {
+        Some(fb) => Some((name.clone(), fb.evaluator.boxed_clone())),
+        None => {
+            let d = Diagnostic::error(
+                "unresolved-name",
+                format!("no FUNCTION_BLOCK named `{}`", name.name),
+                name.span,
+            )
+            .with_label("not defined or imported");
+            diags.push(
+                match closest(&name.name, fuzzy.keys().map(String::as_str)) {
+                    Some(s) => {
+                        let d = d.with_note(format!("did you mean `{s}`?"));
+                        match fuzzy[s].defined_at {
+                            Some(span) => d.with_secondary(span, format!("`{s}` is defined here")),
+                            None => d,
+                        }
+                    }
+                    None if fuzzy.is_empty() => d.with_note(
+                        "no function blocks are in scope: define one or `IMPORT \"file.fcl\";`",
+                    ),
+                    None => d.with_note(format!(
+                        "function blocks in scope: {}",
+                        fuzzy.keys().cloned().collect::<Vec<_>>().join(", ")
+                    )),
+                },
+            );
+            None
+        }
+    }
+}
+
+fn arity(
+    name: &Ident,
+    inputs: usize,
+    outputs: usize,
+    want_outputs: usize,
+    diags: &mut Vec<Diagnostic>,
+) -> Option<()> {
+    if inputs == 2 && outputs == want_outputs {
+        return Some(());
+    }
+    let shape = if want_outputs == 1 {
+        "(e, ec) to one force output"
+    } else {
+        "(e, ec) to (dKp, dKi, dKd)"
+    };
+    diags.push(
+        Diagnostic::error(
+            "type-mismatch",
+            format!(
+                "function block `{}` maps {inputs} inputs to {outputs} outputs",
+                name.name
+            ),
+            name.span,
+        )
+        .with_label(format!("expected a map from {shape}")),
+    );
+    None
+}
+
+fn gains(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> Option<PidGains> {
+    let mut read = |key: &str, what: &str, dim: Dimension| {
+        keys.require(key, what, diags)
+            .and_then(|v| ok(quantity(v, dim), diags))
+    };
+    let kp = read("KP", "proportional gain in N*s/m", KP_DIM);
+    let ki = read("KI", "integral gain in N/m", KI_DIM);
+    let kd = read("KD", "derivative gain in kg", KD_DIM);
+    if let (Some(v), Some(kd)) = (keys.get("KD"), kd)
+        && kd < 0.0
+    {
+        diags.push(
+            Diagnostic::error("out-of-range", "KD must not be negative", value_span(v))
+                .with_label("a negative KD can make the corner loop singular"),
+        );
+        return None;
+    }
+    Some(PidGains {
+        kp: kp?,
+        ki: ki?,
+        kd: kd?,
+    })
+}
+
+fn alpha(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> Option<GainIncrementScale> {
+    let v = keys.require("ALPHA", "gain increments `(P .., I .., D ..)`", diags)?;
+    let tags = ok(tagged(v, &["P", "I", "D"]), diags)?;
+    let mut out = [None; 3];
+    for (tag, value, _) in tags {
+        let (i, dim) = match tag {
+            "P" => (0, KP_DIM),
+            "I" => (1, KI_DIM),
+            _ => (2, KD_DIM),
+        };
+        out[i] = ok(quantity(value, dim), diags);
+    }
+    incomplete(v, &out, &["P", "I", "D"], diags)?;
+    Some(GainIncrementScale {
+        p: out[0]?,
+        i: out[1]?,
+        d: out[2]?,
+    })
+}
+
+fn scaling(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> Option<InputScaling> {
+    let v = keys.require("SCALE", "input scaling `(E .., EC ..)`", diags)?;
+    let tags = ok(tagged(v, &["E", "EC"]), diags)?;
+    let mut out = [None; 2];
+    for (tag, value, _) in tags {
+        let (i, dim) = match tag {
+            "E" => (0, Dimension::new(0, -1, 1)),
+            _ => (1, Dimension::new(0, -1, 2)),
+        };
+        out[i] = ok(quantity(value, dim), diags);
+    }
+    incomplete(v, &out, &["E", "EC"], diags)?;
+    let input_range = match keys.get("INPUT_RANGE") {
+        None => DEFAULT_INPUT_RANGE,
+        Some(Value::Range { lo, hi, span }) => {
+            let lo = ok(quantity(&Value::Expr(lo.clone()), Dimension::NONE), diags)?;
+            let hi = ok(quantity(&Value::Expr(hi.clone()), Dimension::NONE), diags)?;
+            if lo >= hi {
+                diags.push(
+                    Diagnostic::error("out-of-range", "empty or reversed input range", *span)
+                        .with_label("expected `(low .. high)` with low < high"),
+                );
+                return None;
+            }
+            (lo, hi)
+        }
+        Some(other) => {
+            diags.push(
+                Diagnostic::error("type-mismatch", "expected a range", value_span(other))
+                    .with_label("expected `(low .. high)`"),
+            );
+            return None;
+        }
+    };
+    Some(InputScaling {
+        k_e: out[0]?,
+        k_ec: out[1]?,
+        input_range,
+    })
+}
+
+/// Reports the tags missing from a tagged list.
+fn incomplete(
+    v: &Value,
+    got: &[Option<f64>],
+    tags: &[&str],
+    diags: &mut Vec<Diagnostic>,
+) -> Option<()> {
+    let missing: Vec<&str> = tags
+        .iter()
+        .zip(got)
+        .filter(|(_, g)| g.is_none())
+        .map(|(t, _)| *t)
+        .collect();
+    if missing.is_empty() {
+        return Some(());
+    }
+    diags.push(
+        Diagnostic::error(
+            "missing-key",
+            format!("missing {}", missing.join(", ")),
+            value_span(v),
+        )
+        .with_label(format!("give all of {}", tags.join(", "))),
+    );
+    None
+}
