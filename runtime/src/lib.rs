@@ -7,6 +7,7 @@
 
 pub mod evaluator;
 pub mod fuzzy;
+pub mod analysis;
 pub mod control;
 pub mod metrics;
 pub mod road;

@@ -403,3 +403,35 @@ fn the_simulation_drives_on_the_generators_road() {
         assert!(h.road.last().unwrap()[2].abs() > 0.0);
     }
 }
+
+#[test]
+fn long_simulations_agree_with_the_lyapunov_solution() {
+    use fcl_runtime::analysis::stationary_rms;
+    for controller in [
+        ControllerSpec::Passive,
+        ControllerSpec::Skyhook { c_sky: 3000.0 },
+        ControllerSpec::Pid(PidGains::paper2018()),
+    ] {
+        let s = scenario(paper_road(), controller, 1000.0);
+        let exact = stationary_rms(&s).expect("linear scenario");
+        let sim = run(&s).metrics;
+        println!("{}: exact {exact:?}\n  sim {sim:?}", s.controller.name());
+        let pairs = [
+            (sim.vertical_accel_rms, exact.vertical_accel),
+            (sim.pitch_accel_rms, exact.pitch_accel),
+            (sim.roll_accel_rms, exact.roll_accel),
+            (sim.corners[0].deflection_rms, exact.deflection[0]),
+            (sim.corners[2].tyre_load_rms, exact.tyre_load[2]),
+        ];
+        for (got, want) in pairs {
+            assert!(
+                rel(got, want) < 0.03,
+                "{}: sim {got} vs exact {want}",
+                s.controller.name()
+            );
+        }
+        if s.controller.name() != "passive" {
+            assert!(rel(sim.corners[3].force_rms, exact.force[3]) < 0.03);
+        }
+    }
+}
