@@ -57,3 +57,6 @@ pub const UNUSED_TERM: &str = "unused-term";
 pub const COVERAGE_GAP: &str = "coverage-gap";
 /// A Function term's formula uses an unknown function or an operator formulas lack.
 pub const INVALID_FUNCTION: &str = "invalid-function";
+/// Something the checker accepts but the engine cannot represent (local variables,
+/// different weights on the conclusions of one rule). Reported by lowering.
+pub const UNSUPPORTED: &str = "unsupported";

@@ -4,9 +4,10 @@
 //! A pair of inputs is examined when a `RULETABLE` spans it, or when the block's plain
 //! rules over those two inputs cover at least half of their grid (the author evidently
 //! meant a complete rule set). A rule counts for a cell when its condition is a
-//! conjunction of plain `var IS term` clauses over those inputs (or a subset: `e IS PB`
-//! alone covers the whole `PB` row). Rules with `OR`, `NOT`, hedges or other variables are
-//! not counted, so a gap they fill is still reported: that errs towards a warning.
+//! combination of `var IS term` clauses over those inputs under `AND` and `OR` (a subset
+//! is enough: `e IS PB` alone covers the whole `PB` row; `e IS NOT PB` covers every other
+//! row). Rules with hedges, `NOT (...)` or other variables are not counted, so a gap they
+//! fill is still reported: that errs towards a warning.
 
 use fcl_lang::ast::{Condition, FbMember, FunctionBlock, RuleBlockItem, Span, VarKind};
 use fcl_lang::diagnostic::Diagnostic;
@@ -19,8 +20,9 @@ const MAX_GAPS: usize = 10;
 
 /// One rule as coverage sees it.
 struct Cover {
-    /// `(variable, term)` clauses of a pure conjunction; `None` if the condition is not one.
-    pattern: Option<Vec<(usize, usize)>>,
+    /// The condition as a disjunction of conjunctions of `(variable, term)` clauses;
+    /// `None` if it has a form coverage does not read.
+    pattern: Option<Vec<Vec<(usize, usize)>>>,
     /// The outputs it assigns.
     outputs: Vec<usize>,
 }
@@ -47,10 +49,8 @@ pub fn check_coverage(block: &FunctionBlock, scope: &Scope, diags: &mut Vec<Diag
             match item {
                 RuleBlockItem::Rule(rule) => {
                     plain_at.get_or_insert(rule_block.name.as_ref().map_or(rule.span, |n| n.span));
-                    let mut pattern = Some(Vec::new());
-                    collect_pattern(&rule.condition, scope, &mut pattern);
                     covers.push(Cover {
-                        pattern,
+                        pattern: dnf(&rule.condition, scope),
                         outputs: rule
                             .conclusions
                             .iter()
@@ -94,7 +94,7 @@ pub fn check_coverage(block: &FunctionBlock, scope: &Scope, diags: &mut Vec<Diag
                                 .filter_map(|(t, o)| t.as_ref().and(*o))
                                 .collect();
                             covers.push(Cover {
-                                pattern: Some(vec![(r, i), (c, j)]),
+                                pattern: Some(vec![vec![(r, i), (c, j)]]),
                                 outputs: written,
                             });
                         }
@@ -124,32 +124,39 @@ fn input(scope: &Scope, name: &str) -> Option<usize> {
         .filter(|&v| scope.vars[v].kind == VarKind::Input)
 }
 
-/// Reduces a condition to its `(var, term)` clauses, or sets `pattern` to `None`.
-fn collect_pattern(
-    condition: &Condition,
-    scope: &Scope,
-    pattern: &mut Option<Vec<(usize, usize)>>,
-) {
+/// The condition in disjunctive normal form over plain input clauses, if it has one.
+fn dnf(condition: &Condition, scope: &Scope) -> Option<Vec<Vec<(usize, usize)>>> {
     match condition {
         Condition::Is {
             var,
-            negated: false,
+            negated,
             hedges,
             term,
             ..
         } if hedges.is_empty() => {
-            let found =
-                input(scope, &var.name).and_then(|v| Some((v, scope.vars[v].term(&term.name)?)));
-            match (found, pattern.as_mut()) {
-                (Some(clause), Some(clauses)) => clauses.push(clause),
-                _ => *pattern = None,
+            let v = input(scope, &var.name)?;
+            let t = scope.vars[v].term(&term.name)?;
+            if *negated {
+                let others = (0..scope.vars[v].terms.len()).filter(|&o| o != t);
+                Some(others.map(|o| vec![(v, o)]).collect())
+            } else {
+                Some(vec![vec![(v, t)]])
             }
         }
         Condition::And(a, b, _) => {
-            collect_pattern(a, scope, pattern);
-            collect_pattern(b, scope, pattern);
+            let (a, b) = (dnf(a, scope)?, dnf(b, scope)?);
+            Some(
+                a.iter()
+                    .flat_map(|x| b.iter().map(move |y| x.iter().chain(y).copied().collect()))
+                    .collect(),
+            )
         }
-        _ => *pattern = None,
+        Condition::Or(a, b, _) => {
+            let mut a = dnf(a, scope)?;
+            a.extend(dnf(b, scope)?);
+            Some(a)
+        }
+        _ => None,
     }
 }
 
@@ -158,10 +165,12 @@ fn covers_cell(cover: &Cover, r: usize, i: usize, c: usize, j: usize) -> bool {
     let Some(pattern) = &cover.pattern else {
         return false;
     };
-    !pattern.is_empty()
-        && pattern
-            .iter()
-            .all(|&(v, t)| (v == r && t == i) || (v == c && t == j))
+    pattern.iter().any(|conjunction| {
+        !conjunction.is_empty()
+            && conjunction
+                .iter()
+                .all(|&(v, t)| (v == r && t == i) || (v == c && t == j))
+    })
 }
 
 /// Adds the pairs of inputs that plain rules evidently mean to cover completely.
@@ -185,7 +194,9 @@ fn add_plain_grids(scope: &Scope, covers: &[Cover], at: Span, grids: &mut Vec<Gr
                 .iter()
                 .filter(|cv| {
                     cv.pattern.as_ref().is_some_and(|p| {
-                        p.iter().any(|&(v, _)| v == r) && p.iter().any(|&(v, _)| v == c)
+                        p.iter().any(|conj| {
+                            conj.iter().any(|&(v, _)| v == r) && conj.iter().any(|&(v, _)| v == c)
+                        })
                     })
                 })
                 .collect();

@@ -54,7 +54,7 @@ pub mod scope;
 mod section;
 mod suggest;
 
-pub use section::scope_ref;
+pub use section::{defuzzifier, scope_ref};
 
 use fcl_lang::ast::{FbMember, File, Item, RuleBlockItem};
 use fcl_lang::diagnostic::Diagnostic;
@@ -89,3 +89,5 @@ pub fn check(file: &File) -> Vec<Diagnostic> {
 pub fn has_errors(diags: &[Diagnostic]) -> bool {
     diags.iter().any(Diagnostic::is_error)
 }
+#[cfg(test)]
+mod probe;

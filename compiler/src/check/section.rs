@@ -224,7 +224,7 @@ fn check_section_setting(setting: &Setting, keys: &[&'static str], diags: &mut V
         }
         "METHOD" => check_name::<DefuzzifierKind>(
             setting,
-            DefuzzifierKind::lookup,
+            defuzzifier,
             DefuzzifierKind::ALL,
             |m| m.fcl_name(),
             codes::UNRESOLVED_METHOD,
@@ -322,7 +322,7 @@ fn check_name<T: Copy>(
         return;
     }
     let known: Vec<&str> = all.iter().map(|m| fcl_name(*m)).collect();
-    let d = Diagnostic::error(code, format!("unknown {what}: `{}`", name.name), name.span)
+    let d = Diagnostic::error(code, format!("`{}` is not {what}", name.name), name.span)
         .with_label(format!("expected {what}"));
     let d = did_you_mean(d, &name.name, known.iter().copied());
     diags.push(d.with_note(format!("known: {}", known.join(", "))));
@@ -357,6 +357,16 @@ fn check_default(setting: &Setting, diags: &mut Vec<Diagnostic>) {
             )),
         }
     }
+}
+
+/// Looks a defuzzifier up by name. Besides the shared vocabulary it reads jFuzzyLogic's
+/// `COGF` ("centre of gravity for functions"), which is the weighted average of the
+/// FUNCTION terms' values, i.e. [`DefuzzifierKind::WeightedAverage`].
+pub fn defuzzifier(name: &str) -> Option<DefuzzifierKind> {
+    DefuzzifierKind::lookup(name).or_else(|| {
+        name.eq_ignore_ascii_case("COGF")
+            .then_some(DefuzzifierKind::WeightedAverage)
+    })
 }
 
 /// Checks one `RULEBLOCK` setting.
@@ -432,7 +442,9 @@ fn check_points(points: &[Point], range_check: bool, diags: &mut Vec<Diagnostic>
                     );
                 }
                 previous = Some((x, point.span));
-                xs.push(x);
+                if y.as_ref().is_ok_and(|&y| y > 0.0) {
+                    xs.push(x);
+                }
             }
             Err(d) => diags.push(*d),
         }
@@ -440,15 +452,18 @@ fn check_points(points: &[Point], range_check: bool, diags: &mut Vec<Diagnostic>
     xs
 }
 
-/// The canonical parameters that are positions on the variable's axis, for the
-/// outside-the-range warning.
-fn axis_params(kind: TermKind) -> &'static [usize] {
+/// The canonical parameters that mark where a shape is fully or mostly true (peaks,
+/// shoulders, centres), for the outside-the-range warning. Feet are left out on purpose:
+/// a foot beyond the range is the usual way to write a shoulder.
+fn core_params(kind: TermKind) -> &'static [usize] {
     use TermKind::*;
     match kind {
-        Triangle => &[0, 1, 2],
-        Trapezoid | PiShape => &[0, 1, 2, 3],
-        Rectangle | Ramp | SShape | ZShape | Concave => &[0, 1],
-        Gaussian | Bell | Cosine | Spike | Sigmoid | Binary | HalfWidthCosine => &[0],
+        Triangle => &[1],
+        Trapezoid | PiShape => &[1, 2],
+        Rectangle => &[0, 1],
+        Ramp | SShape => &[1],
+        ZShape => &[0],
+        Concave | Gaussian | Bell | Cosine | Spike | Sigmoid | Binary | HalfWidthCosine => &[0],
         GaussianProduct => &[0, 2],
         SigmoidDifference | SigmoidProduct => &[0, 3],
         ClampedSigmoidDifference => &[1, 3],
@@ -480,7 +495,7 @@ fn check_term(
             }
             Vec::new()
         }
-        Shape::Named { kind, args } => check_named(term, kind, args, n_inputs, diags),
+        Shape::Named { kind, args } => check_named(term, kind, args, n_inputs, scope, diags),
     };
     let Some((lo, hi)) = range else { return };
     let slack = 1e-9 * (hi - lo);
@@ -527,6 +542,7 @@ fn check_named(
     kind: &Ident,
     args: &[Expr],
     n_inputs: usize,
+    scope: &Scope,
     diags: &mut Vec<Diagnostic>,
 ) -> Vec<f64> {
     let Some(name) = vocab::lookup_term(&kind.name, Dialect::Fcl) else {
@@ -593,14 +609,32 @@ fn check_named(
         match value {
             Ok(v) => values.push(v),
             Err(d) => {
-                diags.push(*d);
+                diags.push(variable_parameter(arg, scope).unwrap_or(*d));
                 return Vec::new();
             }
         }
     }
     let canonical = name.to_canonical(&values);
-    axis_params(name.kind)
+    core_params(name.kind)
         .iter()
         .filter_map(|&i| canonical.get(i).copied())
         .collect()
+}
+
+/// The diagnostic for a shape parameter that names a variable (jFuzzyLogic lets a
+/// parameter follow an input at run time; our terms have constant parameters).
+fn variable_parameter(arg: &Expr, scope: &Scope) -> Option<Diagnostic> {
+    let Expr::Path(path) = arg else { return None };
+    let name = &path.segments.first()?.name;
+    let v = scope.var(name)?;
+    Some(
+        Diagnostic::error(
+            codes::INVALID_NUMBER,
+            format!("shape parameters must be constant numbers, but `{name}` is a variable"),
+            path.span,
+        )
+        .with_label("expected a number")
+        .with_secondary(scope.vars[v].decl.name.span, "declared here")
+        .with_note("jFuzzyLogic's variable membership-function parameters are not supported"),
+    )
 }
