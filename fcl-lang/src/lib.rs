@@ -10,6 +10,7 @@ pub mod desugar;
 pub mod diagnostic;
 pub mod interop;
 mod parse;
+mod spans;
 pub mod vocab;
 
 pub use parse::parse;
