@@ -89,5 +89,3 @@ pub fn check(file: &File) -> Vec<Diagnostic> {
 pub fn has_errors(diags: &[Diagnostic]) -> bool {
     diags.iter().any(Diagnostic::is_error)
 }
-#[cfg(test)]
-mod probe;
