@@ -24,3 +24,6 @@ pub use system::{
     OutputVariable, Proposition, Rule, RuleBlock, VariableRef,
 };
 pub use term::{NamedTerm, Term, TermContext};
+
+#[cfg(test)]
+mod tests;

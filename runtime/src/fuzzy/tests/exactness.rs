@@ -1,0 +1,189 @@
+//! The fast path agrees with the reference path bit for bit; the exact centroid agrees
+//! with a very fine sampled centroid.
+
+use super::build::*;
+use crate::fuzzy::*;
+use rand::{RngExt, SeedableRng};
+use rand_pcg::Pcg64Mcg;
+
+fn bits(v: &[f64]) -> Vec<u64> {
+    v.iter().map(|f| f.to_bits()).collect()
+}
+
+/// Evaluates both paths on `n` seeded random inputs (some beyond the ranges, a few NaN
+/// and infinite) and asserts identical outputs.
+fn assert_paths_agree(system: FuzzySystem, n: usize, seed: u64) {
+    let mut fast = Engine::new(system.clone());
+    let mut reference = Engine::new(system);
+    let mut rng = Pcg64Mcg::seed_from_u64(seed);
+    let n_in = fast.system().inputs.len();
+    let n_out = fast.system().outputs.len();
+    let (mut a, mut b) = (vec![0.0; n_out], vec![0.0; n_out]);
+    for k in 0..n {
+        let x: Vec<f64> = (0..n_in)
+            .map(|i| {
+                let v = &fast.system().inputs[i];
+                match k % 50 {
+                    0 => f64::NAN,
+                    1 => f64::INFINITY,
+                    2 => v.min,
+                    _ => {
+                        let span = v.max - v.min;
+                        v.min - 0.2 * span + 1.4 * span * rng.random::<f64>()
+                    }
+                }
+            })
+            .collect();
+        fast.evaluate(&x, &mut a);
+        reference.evaluate_reference(&x, &mut b);
+        assert_eq!(bits(&a), bits(&b), "at {x:?}: {a:?} vs {b:?}");
+    }
+}
+
+#[test]
+fn fast_path_matches_reference_for_every_integral_defuzzifier() {
+    for d in [
+        Defuzzifier::Centroid { resolution: 100 },
+        Defuzzifier::Bisector { resolution: 100 },
+        Defuzzifier::SmallestOfMaximum { resolution: 101 },
+        Defuzzifier::LargestOfMaximum { resolution: 100 },
+        Defuzzifier::MeanOfMaximum { resolution: 500 },
+        Defuzzifier::ExactCentroid,
+    ] {
+        assert_paths_agree(paper_system(d), 2000, 1);
+    }
+}
+
+#[test]
+fn fast_path_matches_reference_under_other_operators() {
+    let centroid = Defuzzifier::Centroid { resolution: 100 };
+    let mut product = paper_system(centroid);
+    product.rule_blocks[0].conjunction = Some(TNorm::AlgebraicProduct);
+    product.rule_blocks[0].implication = Some(TNorm::AlgebraicProduct);
+    assert_paths_agree(product, 2000, 2);
+    let mut sum = paper_system(centroid);
+    for o in &mut sum.outputs {
+        o.aggregation = Some(SNorm::AlgebraicSum);
+    }
+    sum.rule_blocks[0].implication = Some(TNorm::EinsteinProduct);
+    assert_paths_agree(sum, 2000, 3);
+    let mut hedged = paper_system(centroid);
+    for (r, rule) in hedged.rule_blocks[0].rules.iter_mut().enumerate() {
+        rule.weight = 0.5 + (r % 3) as f64 * 0.25;
+        if let Antecedent::And(l, _) = &mut rule.antecedent
+            && let Antecedent::Proposition(p) = l.as_mut()
+        {
+            p.hedges = vec![[Hedge::Very, Hedge::Somewhat, Hedge::Seldom][r % 3]];
+        }
+    }
+    assert_paths_agree(hedged, 2000, 4);
+    let mut weighted = paper_system(centroid);
+    for o in &mut weighted.outputs {
+        o.defuzzifier = Defuzzifier::WeightedAverage {
+            kind: WeightedKind::Tsukamoto,
+        };
+    }
+    assert_paths_agree(weighted, 2000, 5);
+}
+
+/// Random piecewise-linear terms on [0, 10]: triangles, trapezoids, ramps, point lists.
+fn random_terms(rng: &mut Pcg64Mcg, n: usize) -> Vec<NamedTerm> {
+    (0..n)
+        .map(|k| {
+            let mut v: Vec<f64> = (0..4).map(|_| rng.random::<f64>() * 12.0 - 1.0).collect();
+            v.sort_by(f64::total_cmp);
+            let term = match k % 4 {
+                0 => Term::Triangle {
+                    a: v[0],
+                    b: v[1],
+                    c: v[3],
+                },
+                1 => Term::Trapezoid {
+                    a: v[0],
+                    b: v[1],
+                    c: v[2],
+                    d: v[3],
+                },
+                2 => Term::Ramp {
+                    start: v[3],
+                    end: v[1],
+                },
+                _ => Term::Discrete {
+                    points: vec![(v[0], 0.0), (v[1], 0.7), (v[2], 0.3), (v[3], 1.0)],
+                },
+            };
+            let mut t = NamedTerm::new(format!("t{k}"), term);
+            t.height = 0.5 + 0.5 * rng.random::<f64>();
+            t
+        })
+        .collect()
+}
+
+#[test]
+fn exact_centroid_matches_a_million_samples() {
+    let mut rng = Pcg64Mcg::seed_from_u64(7);
+    for case in 0..12 {
+        let terms = random_terms(&mut rng, 5);
+        let input_terms: Vec<NamedTerm> = (0..5)
+            .map(|k| tri(&format!("i{k}"), k as f64 - 1.5, k as f64, k as f64 + 1.5))
+            .collect();
+        let implication = if case % 2 == 0 {
+            TNorm::Minimum
+        } else {
+            TNorm::AlgebraicProduct
+        };
+        let rules: Vec<Rule> = (0..5)
+            .map(|k| rule(is(0, k), vec![then(0, (k + case) % 5)]))
+            .collect();
+        let sys = |d| FuzzySystem {
+            name: "random".into(),
+            inputs: vec![input("x", 0.0, 4.0, input_terms.clone())],
+            outputs: vec![output(
+                "y",
+                0.0,
+                10.0,
+                terms.clone(),
+                Some(SNorm::Maximum),
+                d,
+            )],
+            rule_blocks: vec![block(Some(implication), rules.clone())],
+        };
+        let mut exact = Engine::new(sys(Defuzzifier::ExactCentroid));
+        let mut sampled = Engine::new(sys(Defuzzifier::Centroid {
+            resolution: 1_000_000,
+        }));
+        for _ in 0..3 {
+            let x = [rng.random::<f64>() * 4.0];
+            let (mut a, mut b) = ([0.0], [0.0]);
+            exact.evaluate(&x, &mut a);
+            sampled.evaluate(&x, &mut b);
+            assert!(
+                (a[0] - b[0]).abs() < 1e-6,
+                "case {case} at {x:?}: exact {} vs sampled {}",
+                a[0],
+                b[0]
+            );
+        }
+    }
+}
+
+#[test]
+fn exact_centroid_of_the_paper_system_matches_a_million_samples() {
+    let mut exact = Engine::new(paper_system(Defuzzifier::ExactCentroid));
+    let mut sampled = Engine::new(paper_system(Defuzzifier::Centroid {
+        resolution: 1_000_000,
+    }));
+    let mut rng = Pcg64Mcg::seed_from_u64(11);
+    for _ in 0..5 {
+        let x = [
+            rng.random::<f64>() * 6.0 - 3.0,
+            rng.random::<f64>() * 6.0 - 3.0,
+        ];
+        let (mut a, mut b) = ([0.0; 3], [0.0; 3]);
+        exact.evaluate(&x, &mut a);
+        sampled.evaluate(&x, &mut b);
+        for o in 0..3 {
+            assert!((a[o] - b[o]).abs() < 1e-6, "at {x:?}: {a:?} vs {b:?}");
+        }
+    }
+}

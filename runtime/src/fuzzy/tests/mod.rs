@@ -1,0 +1,9 @@
+//! Unit tests of the fuzzy engine: terms, norms, hedges, defuzzifiers, engine semantics,
+//! the exact centroid and the agreement of fast and reference paths.
+
+mod build;
+mod defuzzifiers;
+mod exactness;
+mod operators;
+mod semantics;
+mod terms;

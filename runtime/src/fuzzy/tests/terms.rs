@@ -1,0 +1,550 @@
+//! Each term type at hand-checked points, from fuzzylite's formulas.
+
+use crate::fuzzy::expr::{BinaryOp, Expr};
+use crate::fuzzy::{NamedTerm, Term, TermContext};
+
+fn mu(term: Term, x: f64) -> f64 {
+    term.membership(x, TermContext::EMPTY)
+}
+
+fn close(a: f64, b: f64) {
+    assert!((a - b).abs() < 1e-12, "{a} != {b}");
+}
+
+#[test]
+fn triangle_and_its_degenerate_cases() {
+    let t = || Term::Triangle {
+        a: 0.0,
+        b: 1.0,
+        c: 2.0,
+    };
+    close(mu(t(), 0.5), 0.5);
+    close(mu(t(), 1.0), 1.0);
+    close(mu(t(), 1.5), 0.5);
+    close(mu(t(), -1.0), 0.0);
+    close(mu(t(), 2.5), 0.0);
+    // Within fuzzylite's 1e-6 of the foot the formula still applies.
+    assert!(mu(t(), 2.0 + 1e-7) < 0.0);
+    let vertical = Term::Triangle {
+        a: 1.0,
+        b: 1.0,
+        c: 2.0,
+    };
+    close(mu(vertical.clone(), 1.0), 1.0);
+    close(mu(vertical, 0.9999999), 1.0);
+    let shoulder = Term::Triangle {
+        a: f64::NEG_INFINITY,
+        b: 0.0,
+        c: 1.0,
+    };
+    close(mu(shoulder.clone(), -5.0), 1.0);
+    close(mu(shoulder, f64::NEG_INFINITY), 1.0);
+}
+
+#[test]
+fn trapezoid_rectangle_ramp() {
+    let t = || Term::Trapezoid {
+        a: 0.0,
+        b: 1.0,
+        c: 2.0,
+        d: 3.0,
+    };
+    close(mu(t(), 0.5), 0.5);
+    close(mu(t(), 1.5), 1.0);
+    close(mu(t(), 2.5), 0.5);
+    close(mu(t(), 3.5), 0.0);
+    let square = Term::Trapezoid {
+        a: 0.0,
+        b: 0.0,
+        c: 1.0,
+        d: 1.0,
+    };
+    close(mu(square, 0.0), 1.0);
+    let r = || Term::Rectangle {
+        start: 0.0,
+        end: 1.0,
+    };
+    close(mu(r(), 0.5), 1.0);
+    close(mu(r(), 1.5), 0.0);
+    close(mu(r(), 1.0000001), 1.0);
+    close(
+        mu(
+            Term::Ramp {
+                start: 0.0,
+                end: 2.0,
+            },
+            1.0,
+        ),
+        0.5,
+    );
+    close(
+        mu(
+            Term::Ramp {
+                start: 2.0,
+                end: 0.0,
+            },
+            0.5,
+        ),
+        0.75,
+    );
+    close(
+        mu(
+            Term::Ramp {
+                start: 2.0,
+                end: 0.0,
+            },
+            -1.0,
+        ),
+        1.0,
+    );
+    close(
+        mu(
+            Term::Ramp {
+                start: 1.0,
+                end: 1.0,
+            },
+            1.0,
+        ),
+        0.0,
+    );
+}
+
+#[test]
+fn smooth_shapes() {
+    let bell = || Term::Bell {
+        center: 0.0,
+        width: 2.0,
+        slope: 3.0,
+    };
+    close(mu(bell(), 2.0), 0.5);
+    close(mu(bell(), 0.0), 1.0);
+    close(mu(bell(), 4.0), 1.0 / 65.0);
+    close(
+        mu(
+            Term::Gaussian {
+                mean: 0.0,
+                std_dev: 1.0,
+            },
+            1.0,
+        ),
+        (-0.5f64).exp(),
+    );
+    let gp = || Term::GaussianProduct {
+        mean_a: 0.0,
+        std_dev_a: 1.0,
+        mean_b: 2.0,
+        std_dev_b: 1.0,
+    };
+    close(mu(gp(), 1.0), 1.0);
+    close(mu(gp(), -1.0), (-0.5f64).exp());
+    close(mu(gp(), 3.0), (-0.5f64).exp());
+    let pi = || Term::PiShape {
+        bottom_left: 0.0,
+        top_left: 1.0,
+        top_right: 2.0,
+        bottom_right: 3.0,
+    };
+    close(mu(pi(), 0.5), 0.5);
+    close(mu(pi(), 1.5), 1.0);
+    close(mu(pi(), 2.5), 0.5);
+    close(mu(pi(), 0.25), 0.125);
+    let s = || Term::SShape {
+        start: 0.0,
+        end: 2.0,
+    };
+    close(mu(s(), 0.5), 0.125);
+    close(mu(s(), 1.0), 0.5);
+    close(mu(s(), 1.5), 0.875);
+    close(mu(s(), 3.0), 1.0);
+    let z = || Term::ZShape {
+        start: 0.0,
+        end: 2.0,
+    };
+    close(mu(z(), 0.5), 0.875);
+    close(mu(z(), 1.5), 0.125);
+    close(mu(z(), -1.0), 1.0);
+    let sig = || Term::Sigmoid {
+        inflection: 0.0,
+        slope: 1.0,
+    };
+    close(mu(sig(), 0.0), 0.5);
+    close(mu(sig(), 3f64.ln()), 0.75);
+    let s5 = |x: f64| 1.0 / (1.0 + (-5.0 * x).exp());
+    let diff = Term::SigmoidDifference {
+        left: -1.0,
+        rising: 5.0,
+        falling: 5.0,
+        right: 1.0,
+    };
+    close(mu(diff, 0.0), (s5(1.0) - s5(-1.0)).abs());
+    let prod = Term::SigmoidProduct {
+        left: -1.0,
+        rising: 5.0,
+        falling: -5.0,
+        right: 1.0,
+    };
+    close(mu(prod, 0.0), s5(1.0) * s5(1.0));
+    close(
+        mu(
+            Term::Spike {
+                center: 0.0,
+                width: 10.0,
+            },
+            1.0,
+        ),
+        (-1.0f64).exp(),
+    );
+    let cos = || Term::Cosine {
+        center: 0.0,
+        width: 2.0,
+    };
+    close(mu(cos(), 0.0), 1.0);
+    close(mu(cos(), 0.5), 0.5);
+    close(mu(cos(), 1.0), 0.0);
+    close(mu(cos(), 1.5), 0.0);
+}
+
+#[test]
+fn steps_and_concave() {
+    let up = || Term::Binary {
+        start: 0.0,
+        direction: 1.0,
+    };
+    close(mu(up(), 0.0), 1.0);
+    close(mu(up(), -1.0), 0.0);
+    let down = || Term::Binary {
+        start: 0.0,
+        direction: -1.0,
+    };
+    close(mu(down(), -1.0), 1.0);
+    close(mu(down(), 1.0), 0.0);
+    let inc = || Term::Concave {
+        inflection: 0.5,
+        end: 1.0,
+    };
+    close(mu(inc(), 0.0), 1.0 / 3.0);
+    close(mu(inc(), 0.5), 0.5);
+    close(mu(inc(), 2.0), 1.0);
+    let dec = || Term::Concave {
+        inflection: 1.0,
+        end: 0.5,
+    };
+    close(mu(dec(), 1.5), 1.0 / 3.0);
+    close(mu(dec(), 0.0), 1.0);
+}
+
+#[test]
+fn discrete_interpolates_and_holds_the_ends() {
+    let d = || Term::Discrete {
+        points: vec![(0.0, 0.0), (1.0, 1.0), (2.0, 0.5)],
+    };
+    close(mu(d(), 0.5), 0.5);
+    close(mu(d(), 1.5), 0.75);
+    close(mu(d(), 1.0), 1.0);
+    close(mu(d(), -1.0), 0.0);
+    close(mu(d(), 3.0), 0.5);
+}
+
+#[test]
+fn takagi_sugeno_terms_read_variables_and_ignore_height() {
+    let ctx = TermContext {
+        inputs: &[1.0, 2.0],
+        outputs: &[10.0],
+    };
+    let lin = Term::Linear {
+        coefficients: vec![2.0, 3.0, 1.0],
+    };
+    close(lin.membership(f64::NAN, ctx), 9.0);
+    let no_constant = Term::Linear {
+        coefficients: vec![2.0],
+    };
+    close(no_constant.membership(0.0, ctx), 2.0);
+    let f = Term::Function {
+        expr: Expr::Binary(
+            BinaryOp::Add,
+            Box::new(Expr::Binary(
+                BinaryOp::Mul,
+                Box::new(Expr::X),
+                Box::new(Expr::Number(2.0)),
+            )),
+            Box::new(Expr::Binary(
+                BinaryOp::Sub,
+                Box::new(Expr::Input(1)),
+                Box::new(Expr::Output(0)),
+            )),
+        ),
+    };
+    close(f.membership(3.0, ctx), 6.0 + 2.0 - 10.0);
+    let mut c = NamedTerm::new("c", Term::Constant { value: 3.5 });
+    c.height = 0.5;
+    close(c.membership(0.0, ctx), 3.5);
+    let mut t = NamedTerm::new(
+        "t",
+        Term::Triangle {
+            a: 0.0,
+            b: 1.0,
+            c: 2.0,
+        },
+    );
+    t.height = 0.5;
+    close(t.membership(1.0, ctx), 0.5);
+}
+
+#[test]
+fn jfuzzylogic_shapes_differ_where_documented() {
+    let g2 = Term::Gauss2 {
+        mean1: 1.0,
+        std_dev1: 1.0,
+        mean2: 0.0,
+        std_dev2: 1.0,
+    };
+    let gp = Term::GaussianProduct {
+        mean_a: 1.0,
+        std_dev_a: 1.0,
+        mean_b: 0.0,
+        std_dev_b: 1.0,
+    };
+    close(mu(g2, 0.5), (-0.125f64).exp());
+    close(mu(gp, 0.5), (-0.25f64).exp());
+    let ds = Term::DifferenceSigmoidal {
+        gain1: 5.0,
+        center1: 1.0,
+        gain2: 5.0,
+        center2: -1.0,
+    };
+    assert!(mu(ds, 0.0) < 0.0);
+    let s = || Term::Singletons {
+        points: vec![(1.0, 0.5), (2.0, 1.0)],
+    };
+    close(mu(s(), 1.0), 0.5);
+    close(mu(s(), 1.1), 0.0);
+}
+
+#[test]
+fn every_shape_maps_nan_to_nan() {
+    let shapes = vec![
+        Term::Bell {
+            center: 0.0,
+            width: 1.0,
+            slope: 1.0,
+        },
+        Term::Binary {
+            start: 0.0,
+            direction: 1.0,
+        },
+        Term::Concave {
+            inflection: 0.0,
+            end: 1.0,
+        },
+        Term::Cosine {
+            center: 0.0,
+            width: 1.0,
+        },
+        Term::Discrete {
+            points: vec![(0.0, 0.0), (1.0, 1.0)],
+        },
+        Term::Gaussian {
+            mean: 0.0,
+            std_dev: 1.0,
+        },
+        Term::GaussianProduct {
+            mean_a: 0.0,
+            std_dev_a: 1.0,
+            mean_b: 1.0,
+            std_dev_b: 1.0,
+        },
+        Term::PiShape {
+            bottom_left: 0.0,
+            top_left: 1.0,
+            top_right: 2.0,
+            bottom_right: 3.0,
+        },
+        Term::Ramp {
+            start: 0.0,
+            end: 1.0,
+        },
+        Term::Rectangle {
+            start: 0.0,
+            end: 1.0,
+        },
+        Term::SShape {
+            start: 0.0,
+            end: 1.0,
+        },
+        Term::Sigmoid {
+            inflection: 0.0,
+            slope: 1.0,
+        },
+        Term::SigmoidDifference {
+            left: 0.0,
+            rising: 1.0,
+            falling: 1.0,
+            right: 1.0,
+        },
+        Term::SigmoidProduct {
+            left: 0.0,
+            rising: 1.0,
+            falling: -1.0,
+            right: 1.0,
+        },
+        Term::Spike {
+            center: 0.0,
+            width: 1.0,
+        },
+        Term::Trapezoid {
+            a: 0.0,
+            b: 1.0,
+            c: 2.0,
+            d: 3.0,
+        },
+        Term::Triangle {
+            a: 0.0,
+            b: 1.0,
+            c: 2.0,
+        },
+        Term::ZShape {
+            start: 0.0,
+            end: 1.0,
+        },
+        Term::Gauss2 {
+            mean1: 0.0,
+            std_dev1: 1.0,
+            mean2: 1.0,
+            std_dev2: 1.0,
+        },
+        Term::DifferenceSigmoidal {
+            gain1: 1.0,
+            center1: 0.0,
+            gain2: 1.0,
+            center2: 1.0,
+        },
+        Term::Singletons {
+            points: vec![(0.0, 1.0)],
+        },
+    ];
+    for s in shapes {
+        assert!(mu(s.clone(), f64::NAN).is_nan(), "{}", s.kind_name());
+    }
+}
+
+#[test]
+fn tsukamoto_inversions_follow_fuzzylite() {
+    let ctx = TermContext::EMPTY;
+    let inv = |t: Term, w: f64| NamedTerm::new("t", t).tsukamoto(w, 0.0, 1.0, ctx);
+    close(
+        inv(
+            Term::Ramp {
+                start: 0.0,
+                end: 1.0,
+            },
+            0.25,
+        ),
+        0.25,
+    );
+    close(
+        inv(
+            Term::Ramp {
+                start: 0.6,
+                end: 0.4,
+            },
+            0.5,
+        ),
+        0.5,
+    );
+    close(
+        inv(
+            Term::Sigmoid {
+                inflection: 0.5,
+                slope: 30.0,
+            },
+            0.5,
+        ),
+        0.5,
+    );
+    close(
+        inv(
+            Term::Sigmoid {
+                inflection: 0.5,
+                slope: 30.0,
+            },
+            1.0,
+        ),
+        1.0,
+    );
+    close(
+        inv(
+            Term::Sigmoid {
+                inflection: 0.5,
+                slope: -30.0,
+            },
+            1.0,
+        ),
+        0.0,
+    );
+    // fuzzylite 6.0 divides by membership(w): (0.5 - 1) / 0.4 + 1.5.
+    close(
+        inv(
+            Term::Concave {
+                inflection: 0.5,
+                end: 1.0,
+            },
+            0.25,
+        ),
+        0.25,
+    );
+    close(
+        inv(
+            Term::SShape {
+                start: 0.0,
+                end: 1.0,
+            },
+            0.5,
+        ),
+        0.5,
+    );
+    close(
+        inv(
+            Term::ZShape {
+                start: 0.0,
+                end: 1.0,
+            },
+            0.5,
+        ),
+        0.5,
+    );
+}
+
+#[test]
+fn classification_of_shapes() {
+    assert!(
+        Term::Triangle {
+            a: 0.0,
+            b: 1.0,
+            c: 2.0
+        }
+        .is_piecewise_linear()
+    );
+    assert!(Term::Discrete { points: vec![] }.is_piecewise_linear());
+    assert!(
+        !Term::Gaussian {
+            mean: 0.0,
+            std_dev: 1.0
+        }
+        .is_piecewise_linear()
+    );
+    assert!(
+        Term::Ramp {
+            start: 0.0,
+            end: 1.0
+        }
+        .is_monotonic()
+    );
+    assert!(
+        !Term::Triangle {
+            a: 0.0,
+            b: 1.0,
+            c: 2.0
+        }
+        .is_monotonic()
+    );
+}
