@@ -15,6 +15,7 @@
 use fcl_lang::ast::{File, Span};
 use fcl_lang::diagnostic::Diagnostic;
 use fcl_runtime::evaluator::Evaluator;
+use fcl_runtime::fuzzy::{Engine, FuzzySystem, NamedTerm, TermContext};
 
 use crate::data::Table;
 
@@ -80,6 +81,50 @@ pub fn check_model(text: &str, format: ModelFormat) -> (Option<File>, Vec<Diagno
         Err(diagnostics) => (None, diagnostics),
     }
 }
+
+/// Reads, checks and lowers model text to the fuzzy system of function block `block`
+/// (by name), or of the first function block when `block` is `None`. Errors are the
+/// parse/import, checker or lowering diagnostics, with spans into `text`.
+pub fn load_system(
+    text: &str,
+    format: ModelFormat,
+    block: Option<&str>,
+) -> Result<FuzzySystem, Vec<Diagnostic>> {
+    let (file, diagnostics) = check_model(text, format);
+    let errors: Vec<Diagnostic> = diagnostics.into_iter().filter(|d| d.is_error()).collect();
+    match file {
+        Some(_) if errors.is_empty() => {
+            let _ = block;
+            Err(vec![Diagnostic::error(
+                "unsupported-format",
+                "lowering to a fuzzy system is not available yet",
+                Span::default(),
+            )])
+        }
+        _ => Err(errors),
+    }
+}
+
+/// The absolute bound a fuzzylite corpus model (path relative to the corpus root, e.g.
+/// `fuzzylite/mamdani/SimpleDimmer.fis`) is held to against its `.fld`.
+///
+/// `.fll` files carry fuzzylite's defuzzifier resolutions, so we must match to 1e-6 (the
+/// `.fld` has 9 decimals). The `.fcl` and `.fis` exports drop the resolution and our
+/// importer's default resolution applies instead; each such file's bound is set just
+/// above the error we measured for it, listed in [`EXPORT_BOUNDS`].
+pub fn fuzzylite_bound(relative: &str) -> f64 {
+    EXPORT_BOUNDS
+        .iter()
+        .find(|(path, _)| *path == relative)
+        .map_or(FLD_TOLERANCE, |&(_, bound)| bound)
+}
+
+/// The tolerance for models that state their own resolution: the `.fld` rounding.
+pub const FLD_TOLERANCE: f64 = 1e-6;
+
+/// Measured bounds for `.fcl`/`.fis` exports whose error exceeds [`FLD_TOLERANCE`], with
+/// the measured maximum error in the comment.
+pub const EXPORT_BOUNDS: &[(&str, f64)] = &[];
 
 /// The absolute error between an expected and an actual value, with `nan` and infinities
 /// compared by identity: `nan` vs `nan` and `inf` vs `inf` are exact (0); any other
@@ -241,6 +286,100 @@ pub fn evaluate_rows(
     rows
 }
 
+/// Checks `system` against a fuzzylite `.fld` dataset: the table's columns named after the
+/// system's inputs are fed row by row to one engine (in order, never reset, as fuzzylite
+/// writes them, so lock-previous carries over), and the columns named after its outputs
+/// are compared within `tolerance`. Every input and output must have a column.
+pub fn compare_fld(
+    system: FuzzySystem,
+    dataset: &Table,
+    tolerance: f64,
+) -> Result<Comparison, String> {
+    let inputs = columns_of(dataset, system.inputs.iter().map(|v| v.name.as_str()))?;
+    let outputs = columns_of(dataset, system.outputs.iter().map(|v| v.name.as_str()))?;
+    let mut engine = Engine::try_new(system)?;
+    let actual = evaluate_rows(&mut engine, dataset, &inputs);
+    Ok(compare_columns(dataset, &outputs, &actual, tolerance))
+}
+
+/// Checks `system` against one of jFuzzyLogic's JUnit tables (`junit_*.txt`), exactly as
+/// its `TestCaseJfuzzy`/`TestCaseTipper` do: every value in the table is ×100 and
+/// rounded, the first data row is skipped, inputs are the table's values / 100.
+///
+/// Two shapes of table exist. If every column after the first names a term of the input
+/// named by the first column, it is a membership table (`inVar poor good excellent`): the
+/// terms' membership degrees at the input are compared, without evaluating rules.
+/// Otherwise the columns are the system's inputs and outputs (`service food tip`), and
+/// the outputs of one engine evaluating the rows in order are compared.
+pub fn compare_junit(system: FuzzySystem, table: &Table) -> Result<Comparison, String> {
+    let rows = table.rows.iter().skip(1).cloned().collect();
+    let expected = Table {
+        header: table.header.clone(),
+        rows,
+    };
+    let scaled = Table {
+        header: expected.header.clone(),
+        rows: expected
+            .rows
+            .iter()
+            .map(|r| r.iter().map(|v| v / 100.0).collect())
+            .collect(),
+    };
+    let Some((first, rest)) = table.header.split_first() else {
+        return Err("the table has no columns".to_string());
+    };
+    let membership_input = system
+        .inputs
+        .iter()
+        .find(|v| &v.name == first && rest.iter().all(|t| v.terms.iter().any(|nt| &nt.name == t)));
+    if let Some(input) = membership_input.filter(|_| !rest.is_empty()) {
+        let terms: Vec<&NamedTerm> = rest
+            .iter()
+            .map(|t| {
+                input
+                    .terms
+                    .iter()
+                    .find(|nt| &nt.name == t)
+                    .expect("found above")
+            })
+            .collect();
+        let actual: Vec<Vec<f64>> = scaled
+            .rows
+            .iter()
+            .map(|r| {
+                terms
+                    .iter()
+                    .map(|t| t.membership(r[0], TermContext::EMPTY))
+                    .collect()
+            })
+            .collect();
+        let columns: Vec<usize> = (1..table.header.len()).collect();
+        return Ok(compare_columns_rounded_100(&expected, &columns, &actual));
+    }
+    let inputs = columns_of(table, system.inputs.iter().map(|v| v.name.as_str()))?;
+    let outputs = columns_of(table, system.outputs.iter().map(|v| v.name.as_str()))?;
+    let mut engine = Engine::try_new(system)?;
+    let actual = evaluate_rows(&mut engine, &scaled, &inputs);
+    Ok(compare_columns_rounded_100(&expected, &outputs, &actual))
+}
+
+/// The column of each name, or an error naming the first one missing.
+fn columns_of<'a>(
+    table: &Table,
+    names: impl Iterator<Item = &'a str>,
+) -> Result<Vec<usize>, String> {
+    names
+        .map(|name| {
+            table.column(name).ok_or_else(|| {
+                format!(
+                    "the dataset has no column `{name}` (it has: {})",
+                    table.header.join(" ")
+                )
+            })
+        })
+        .collect()
+}
+
 /// The verdict on one corpus file, as the report lists it.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Verdict {
@@ -388,6 +527,97 @@ mod tests {
         let inputs = table(&["out", "in"], vec![vec![9.0, 1.0], vec![9.0, 2.0]]);
         let rows = evaluate_rows(&mut Accumulator(0.0), &inputs, &[1]);
         assert_eq!(rows, [[1.0], [3.0]]);
+    }
+
+    /// `y = 0.2` where `x` is `low`, `0.8` where `high`, weighted average.
+    fn two_rule_system() -> FuzzySystem {
+        use fcl_runtime::fuzzy::{
+            Activation, Antecedent, Consequent, Defuzzifier, InputVariable, OutputVariable,
+            Proposition, Rule, RuleBlock, Term, VariableRef, WeightedKind,
+        };
+        let tri = |name: &str, a, b, c| NamedTerm::new(name, Term::Triangle { a, b, c });
+        let constant = |name: &str, value| NamedTerm::new(name, Term::Constant { value });
+        let rule = |term, out| Rule {
+            antecedent: Antecedent::Proposition(Proposition {
+                variable: VariableRef::Input(0),
+                term: Some(term),
+                hedges: vec![],
+            }),
+            consequents: vec![Consequent {
+                output: 0,
+                term: out,
+                hedges: vec![],
+            }],
+            weight: 1.0,
+            enabled: true,
+        };
+        FuzzySystem {
+            name: "two".into(),
+            inputs: vec![InputVariable {
+                name: "x".into(),
+                min: 0.0,
+                max: 1.0,
+                enabled: true,
+                lock_range: false,
+                terms: vec![tri("low", -1.0, 0.0, 1.0), tri("high", 0.0, 1.0, 2.0)],
+            }],
+            outputs: vec![OutputVariable {
+                name: "y".into(),
+                min: 0.0,
+                max: 1.0,
+                enabled: true,
+                lock_range: false,
+                terms: vec![constant("a", 0.2), constant("b", 0.8)],
+                aggregation: None,
+                defuzzifier: Defuzzifier::WeightedAverage {
+                    kind: WeightedKind::TakagiSugeno,
+                },
+                default: f64::NAN,
+                lock_previous: false,
+            }],
+            rule_blocks: vec![RuleBlock {
+                name: String::new(),
+                enabled: true,
+                conjunction: None,
+                disjunction: None,
+                implication: None,
+                activation: Activation::General,
+                rules: vec![rule(0, 0), rule(1, 1)],
+            }],
+        }
+    }
+
+    #[test]
+    fn fld_comparison_maps_columns_by_name() {
+        // Outputs first, inputs last: columns are found by name, not position.
+        let dataset = table(&["y", "x"], vec![vec![0.2, 0.0], vec![0.5, 0.5]]);
+        let ok = compare_fld(two_rule_system(), &dataset, 1e-9).unwrap();
+        assert!(ok.passed(), "{ok:?}");
+        assert_eq!(ok.compared, 2);
+        let wrong = table(&["x", "y"], vec![vec![0.5, 0.6]]);
+        let bad = compare_fld(two_rule_system(), &wrong, 1e-6).unwrap();
+        assert_eq!(bad.failures, 1);
+        assert!((bad.max_error - 0.1).abs() < 1e-12);
+        let missing = compare_fld(two_rule_system(), &table(&["x"], vec![]), 1e-6);
+        assert!(missing.unwrap_err().contains("no column `y`"));
+    }
+
+    #[test]
+    fn junit_tables_skip_the_first_row_and_scale_by_100() {
+        // Membership table: x = 25/100; low = 0.75, high = 0.25. The first row is
+        // skipped as jFuzzyLogic skips it (it would fail here).
+        let memberships = table(
+            &["x", "low", "high"],
+            vec![vec![0.0, 0.0, 0.0], vec![25.0, 75.0, 25.0]],
+        );
+        let ok = compare_junit(two_rule_system(), &memberships).unwrap();
+        assert!(ok.passed(), "{ok:?}");
+        assert_eq!(ok.compared, 2);
+        // Output table: y(0.5) = 0.5 → 50.
+        let outputs = table(&["x", "y"], vec![vec![999.0, 999.0], vec![50.0, 50.0]]);
+        assert!(compare_junit(two_rule_system(), &outputs).unwrap().passed());
+        let off = table(&["x", "y"], vec![vec![0.0, 0.0], vec![50.0, 51.0]]);
+        assert!(!compare_junit(two_rule_system(), &off).unwrap().passed());
     }
 
     #[test]
