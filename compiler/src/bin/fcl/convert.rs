@@ -66,19 +66,21 @@ fn convert(input: &Path, output: &Path) -> Result<(), Failure> {
         Some(file) if errors.is_empty() => file,
         _ => return Err(Failure::Diagnostics(source, errors)),
     };
-    let text = export(&file, to).map_err(|d| Failure::Diagnostics(source.clone(), vec![d]))?;
+    let text = export(&file, to).map_err(|d| Failure::Diagnostics(source.clone(), d))?;
     write_atomic(output, text.as_bytes())
         .map_err(|e| Failure::Message(format!("cannot write {}: {e}", output.display())))
 }
 
 /// The tree as text in `format`.
-fn export(file: &File, format: ModelFormat) -> Result<String, Diagnostic> {
+fn export(file: &File, format: ModelFormat) -> Result<String, Vec<Diagnostic>> {
     match format {
-        ModelFormat::Fll => fcl_lang::interop::fll::export(&fcl_lang::desugar::desugar(file)),
-        ModelFormat::Fcl | ModelFormat::Fis => Err(Diagnostic::error(
+        ModelFormat::Fll => {
+            fcl_lang::interop::fll::export(&fcl_lang::desugar::desugar(file)).map_err(|d| vec![d])
+        }
+        ModelFormat::Fcl | ModelFormat::Fis => Err(vec![Diagnostic::error(
             "unsupported-format",
             format!("writing .{} files is not available yet", format.extension()),
             fcl_lang::ast::Span::default(),
-        )),
+        )]),
     }
 }
