@@ -2,6 +2,7 @@
 //! the exact centroid and the agreement of fast and reference paths.
 
 mod build;
+mod conformance;
 mod defuzzifiers;
 mod exactness;
 mod operators;
