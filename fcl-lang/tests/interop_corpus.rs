@@ -1,10 +1,11 @@
-//! Every FLL and FIS model of the fuzzylite conformance corpus imports, and survives
-//! import → export → import unchanged.
+//! Every FLL and FIS model of the fuzzylite conformance corpus imports, survives
+//! import → export → import unchanged, and the FLL and FIS imports of one model agree.
 
 use std::path::{Path, PathBuf};
 
+use fcl_lang::ast::{FbMember, File, Item, Term, VarItem};
 use fcl_lang::diagnostic::Diagnostic;
-use fcl_lang::interop::fll;
+use fcl_lang::interop::{fis, fll};
 
 /// The corpus at `../shared/conformance/fuzzylite` relative to the workspace root, or
 /// `None` (with a notice) when it is absent outside CI.
@@ -37,6 +38,11 @@ fn files(ext: &str) -> Vec<PathBuf> {
     let mut out = Vec::new();
     if let Some(root) = corpus() {
         walk(&root, ext, &mut out);
+        assert!(
+            out.len() >= 18,
+            "expected the whole corpus, found {}",
+            out.len()
+        );
     }
     out.sort();
     out
@@ -46,23 +52,97 @@ fn show(path: &Path, errors: &[Diagnostic]) -> String {
     format!("{}: {errors:#?}", path.display())
 }
 
+type Import = fn(&str) -> Result<File, Vec<Diagnostic>>;
+type Export = fn(&File) -> Result<String, Diagnostic>;
+
+/// import → export → import gives the same tree, and exporting that gives the same text.
+fn round_trip(path: &Path, import: Import, export: Export) -> (File, String) {
+    let text = std::fs::read_to_string(path).expect("readable file");
+    let first = import(&text).unwrap_or_else(|e| panic!("{}", show(path, &e)));
+    let exported = export(&first).unwrap_or_else(|e| panic!("{}", show(path, &[e])));
+    let second = import(&exported).unwrap_or_else(|e| panic!("{}\n{exported}", show(path, &e)));
+    // Compared through Debug: `nan` literals (fuzzylite's default) are never `==`.
+    assert_eq!(
+        format!("{:?}", first.without_spans()),
+        format!("{:?}", second.without_spans()),
+        "{}\n{exported}",
+        path.display()
+    );
+    let again = export(&second).unwrap_or_else(|e| panic!("{}", show(path, &[e])));
+    assert_eq!(exported, again, "{}", path.display());
+    (first, exported)
+}
+
+/// FLL lines with comments dropped, whitespace removed and numbers in one spelling, so
+/// that fuzzylite's `0.500` and our `0.5` compare equal.
+fn normalized_fll(text: &str) -> Vec<String> {
+    text.lines()
+        .map(|l| l.split('#').next().unwrap_or("").trim())
+        .filter(|l| !l.is_empty())
+        .map(|l| {
+            l.split_whitespace()
+                .map(|w| match w.parse::<f64>() {
+                    Ok(v) => format!("{v:?}"),
+                    Err(_) => w.to_string(),
+                })
+                .collect::<String>()
+        })
+        .collect()
+}
+
 #[test]
-fn every_fll_file_imports_and_round_trips() {
-    let paths = files("fll");
-    if corpus().is_some() {
-        assert!(
-            paths.len() >= 19,
-            "expected the whole corpus, found {}",
-            paths.len()
+fn every_fll_file_round_trips_and_exports_as_fuzzylite_wrote_it() {
+    for path in files("fll") {
+        let (_, exported) = round_trip(&path, fll::import, fll::export);
+        let original = std::fs::read_to_string(&path).expect("readable file");
+        assert_eq!(
+            normalized_fll(&original),
+            normalized_fll(&exported),
+            "{}",
+            path.display()
         );
     }
-    for path in paths {
-        let text = std::fs::read_to_string(&path).expect("readable file");
-        let first = fll::import(&text).unwrap_or_else(|e| panic!("{}", show(&path, &e)));
-        let exported = fll::export(&first).unwrap_or_else(|e| panic!("{}", show(&path, &[e])));
-        let second =
-            fll::import(&exported).unwrap_or_else(|e| panic!("{}\n{exported}", show(&path, &e)));
-        let again = fll::export(&second).unwrap_or_else(|e| panic!("{}", show(&path, &[e])));
-        assert_eq!(exported, again, "{}", path.display());
+}
+
+#[test]
+fn every_fis_file_round_trips() {
+    for path in files("fis") {
+        round_trip(&path, fis::import, fis::export);
+    }
+}
+
+/// The terms of every variable, in order, spans removed.
+fn terms(file: &File) -> Vec<(String, Vec<Term>)> {
+    let Item::FunctionBlock(fb) = &file.without_spans().items[0] else {
+        panic!("importers make one function block");
+    };
+    fb.members
+        .iter()
+        .filter_map(|m| match m {
+            FbMember::Fuzzify(s) | FbMember::Defuzzify(s) => Some((
+                s.var.name.clone(),
+                s.items
+                    .iter()
+                    .filter_map(|i| match i {
+                        VarItem::Term(t) => Some(t.clone()),
+                        VarItem::Setting(_) => None,
+                    })
+                    .collect(),
+            )),
+            _ => None,
+        })
+        .collect()
+}
+
+#[test]
+fn fll_and_fis_imports_of_one_model_have_the_same_terms() {
+    // Checks every FIS parameter reordering against fuzzylite's own FLL of the same model.
+    for path in files("fis") {
+        let fll_path = path.with_extension("fll");
+        let fis_file = fis::import(&std::fs::read_to_string(&path).expect("readable"))
+            .unwrap_or_else(|e| panic!("{}", show(&path, &e)));
+        let fll_file = fll::import(&std::fs::read_to_string(&fll_path).expect("paired .fll"))
+            .unwrap_or_else(|e| panic!("{}", show(&fll_path, &e)));
+        assert_eq!(terms(&fis_file), terms(&fll_file), "{}", path.display());
     }
 }

@@ -1,6 +1,7 @@
 //! Import from and export to other engines' formats, at the text level.
 //!
 //! - [`fll`]: fuzzylite's FuzzyLite Language.
+//! - [`fis`]: MATLAB's Fuzzy Inference System format.
 //!
 //! Importers build the same [`crate::ast::File`] the FCL parser does, with spans into the
 //! imported text, so the checker's diagnostics point into the original file. Exporters take
@@ -12,6 +13,7 @@
 #![allow(clippy::result_large_err)]
 
 mod draft;
+pub mod fis;
 pub mod fll;
 mod formula;
 mod read;
