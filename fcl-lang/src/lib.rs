@@ -8,9 +8,11 @@
 pub mod ast;
 pub mod desugar;
 pub mod diagnostic;
+mod format;
 pub mod interop;
 mod parse;
 mod spans;
 pub mod vocab;
 
+pub use format::{format_file, format_source};
 pub use parse::parse;

@@ -31,6 +31,29 @@ impl File {
     }
 }
 
+impl Expr {
+    /// Where the expression was written.
+    pub fn span(&self) -> Span {
+        match self {
+            Expr::Number { span, .. }
+            | Expr::Unary { span, .. }
+            | Expr::Binary { span, .. }
+            | Expr::Call { span, .. } => *span,
+            Expr::Path(p) => p.span,
+        }
+    }
+}
+
+impl Condition {
+    /// Where the condition was written.
+    pub fn span(&self) -> Span {
+        match self {
+            Condition::Is { span, .. } => *span,
+            Condition::And(_, _, s) | Condition::Or(_, _, s) | Condition::Not(_, s) => *s,
+        }
+    }
+}
+
 /// Records a violation unless `span` is well-formed and inside `parent`.
 fn within(what: &str, span: Span, parent: Span, out: &mut Vec<String>) {
     if span.start > span.end || span.start < parent.start || span.end > parent.end {

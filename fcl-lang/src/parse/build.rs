@@ -21,10 +21,35 @@ pub(crate) const MAX_TREE_DEPTH: usize = 256;
 /// Boxed, because a `Diagnostic` is large and the error path is cold.
 type Result<T> = std::result::Result<T, Box<Diagnostic>>;
 
-/// The byte span of a pair.
+/// The byte span of a pair, without trailing blanks and comments.
+///
+/// pest skips blanks and comments before an optional element at the end of a rule (the
+/// `;` of a fuzzylite rule, a declaration's `RANGE`) even when the element is absent, so
+/// the raw span can run on over them; comments after a node must stay outside it.
 fn span(p: &Pair<'_, Rule>) -> Span {
     let s = p.as_span();
-    Span::new(s.start(), s.end())
+    let start = s.start();
+    let text = p.as_str();
+    let mut len = text.len();
+    let mut comments: Vec<(usize, usize)> = p
+        .clone()
+        .into_inner()
+        .filter(|c| c.as_rule() == Rule::COMMENT)
+        .map(|c| (c.as_span().start() - start, c.as_span().end() - start))
+        .collect();
+    loop {
+        len = text[..len]
+            .trim_end_matches([' ', '\t', '\r', '\n', '\u{FEFF}', '\u{0C}'])
+            .len();
+        match comments.last() {
+            Some(&(c_start, c_end)) if c_end == len => {
+                len = c_start;
+                comments.pop();
+            }
+            _ => break,
+        }
+    }
+    Span::new(start, start + len)
 }
 
 /// The children of a pair, without comments.
@@ -316,7 +341,7 @@ fn condition(p: Pair<'_, Rule>) -> Result<(Condition, usize)> {
         if depth > MAX_TREE_DEPTH {
             return Err(too_deep(sp, "condition"));
         }
-        let s = cond_span(&acc).join(cond_span(&rhs));
+        let s = Condition::span(&acc).join(Condition::span(&rhs));
         acc = Condition::Or(Box::new(acc), Box::new(rhs), s);
     }
     Ok((acc, depth))
@@ -332,7 +357,7 @@ fn cond_and(p: Pair<'_, Rule>) -> Result<(Condition, usize)> {
         if depth > MAX_TREE_DEPTH {
             return Err(too_deep(sp, "condition"));
         }
-        let s = cond_span(&acc).join(cond_span(&rhs));
+        let s = Condition::span(&acc).join(Condition::span(&rhs));
         acc = Condition::And(Box::new(acc), Box::new(rhs), s);
     }
     Ok((acc, depth))
@@ -359,13 +384,6 @@ fn cond_not(p: Pair<'_, Rule>) -> Result<(Condition, usize)> {
         acc = Condition::Not(Box::new(acc), Span::new(start, end));
     }
     Ok((acc, depth))
-}
-
-fn cond_span(c: &Condition) -> Span {
-    match c {
-        Condition::Is { span, .. } => *span,
-        Condition::And(_, _, s) | Condition::Or(_, _, s) | Condition::Not(_, s) => *s,
-    }
 }
 
 fn is_clause(p: Pair<'_, Rule>) -> Condition {
@@ -594,7 +612,7 @@ fn expr(p: Pair<'_, Rule>) -> Result<Expr> {
 
 fn binary(op: BinaryOp, lhs: (Expr, usize), rhs: (Expr, usize)) -> Result<(Expr, usize)> {
     let depth = lhs.1.max(rhs.1) + 1;
-    let sp = expr_span(&lhs.0).join(expr_span(&rhs.0));
+    let sp = Expr::span(&lhs.0).join(Expr::span(&rhs.0));
     if depth > MAX_TREE_DEPTH {
         return Err(too_deep(sp, "expression"));
     }
@@ -670,7 +688,7 @@ fn prefix(op: &Pair<'_, Rule>) -> UnaryOp {
 /// Applies prefix operators (written left to right) to an operand, innermost last.
 fn apply_prefixes(ops: Prefixes, operand: (Expr, usize)) -> Result<(Expr, usize)> {
     let (mut acc, mut depth) = operand;
-    let end = expr_span(&acc).end;
+    let end = Expr::span(&acc).end;
     for (op, start) in ops.into_iter().rev() {
         depth += 1;
         let sp = Span::new(start, end);
@@ -814,15 +832,4 @@ fn unit(p: Pair<'_, Rule>) -> Result<Unit> {
         }
     }
     Ok(Unit { factors, span: sp })
-}
-
-/// The span of an expression.
-pub(crate) fn expr_span(e: &Expr) -> Span {
-    match e {
-        Expr::Number { span, .. }
-        | Expr::Unary { span, .. }
-        | Expr::Binary { span, .. }
-        | Expr::Call { span, .. } => *span,
-        Expr::Path(p) => p.span,
-    }
 }
