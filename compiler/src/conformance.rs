@@ -15,6 +15,8 @@
 use fcl_lang::ast::{File, Span};
 use fcl_lang::diagnostic::Diagnostic;
 use fcl_runtime::evaluator::Evaluator;
+
+use crate::lower::{Compiled, lower_file};
 use fcl_runtime::fuzzy::{Engine, FuzzySystem, NamedTerm, TermContext};
 
 use crate::data::Table;
@@ -58,51 +60,67 @@ pub fn read_model(text: &str, format: ModelFormat) -> Result<File, Vec<Diagnosti
     match format {
         ModelFormat::Fcl => fcl_lang::parse(text).map_err(|d| vec![d]),
         ModelFormat::Fll => fcl_lang::interop::fll::import(text),
-        ModelFormat::Fis => Err(vec![Diagnostic::error(
-            "unsupported-format",
-            format!(
-                "importing .{} files is not available yet",
-                format.extension()
-            ),
-            Span::default(),
-        )]),
+        ModelFormat::Fis => fcl_lang::interop::fis::import(text),
     }
 }
 
-/// Reads and checks model text: the parse or import diagnostics, or the checker's
-/// (errors and warnings, in source order). The tree is returned when it was read, even if
-/// the checker found errors.
+/// Reads, checks and lowers model text, for `fcl check`: the tree (when it could be read)
+/// and every diagnostic of the parse or import, the checker and the lowering, errors and
+/// warnings in source order.
 pub fn check_model(text: &str, format: ModelFormat) -> (Option<File>, Vec<Diagnostic>) {
     match read_model(text, format) {
         Ok(file) => {
-            let diagnostics = crate::check::check(&file);
+            let diagnostics = match lower_file(&file) {
+                Ok(compiled) => compiled.warnings,
+                Err(diagnostics) => diagnostics,
+            };
             (Some(file), diagnostics)
         }
         Err(diagnostics) => (None, diagnostics),
     }
 }
 
-/// Reads, checks and lowers model text to the fuzzy system of function block `block`
-/// (by name), or of the first function block when `block` is `None`. Errors are the
-/// parse/import, checker or lowering diagnostics, with spans into `text`.
-pub fn load_system(
-    text: &str,
-    format: ModelFormat,
-    block: Option<&str>,
-) -> Result<FuzzySystem, Vec<Diagnostic>> {
-    let (file, diagnostics) = check_model(text, format);
-    let errors: Vec<Diagnostic> = diagnostics.into_iter().filter(|d| d.is_error()).collect();
-    match file {
-        Some(_) if errors.is_empty() => {
-            let _ = block;
-            Err(vec![Diagnostic::error(
-                "unsupported-format",
-                "lowering to a fuzzy system is not available yet",
-                Span::default(),
-            )])
-        }
-        _ => Err(errors),
+/// Reads, checks and lowers model text to one system per function block, in source
+/// order, with the warnings. Errors are the parse/import, checker or lowering
+/// diagnostics, with spans into `text`.
+pub fn load_systems(text: &str, format: ModelFormat) -> Result<Compiled, Vec<Diagnostic>> {
+    lower_file(&read_model(text, format)?)
+}
+
+/// The system of function block `block` (by name), or of the first one when `block` is
+/// `None`; `Err` with a message when the file has no function block or none of that name.
+pub fn pick_system(compiled: &Compiled, block: Option<&str>) -> Result<FuzzySystem, String> {
+    let names = || {
+        compiled
+            .systems
+            .iter()
+            .map(|s| format!("`{}`", s.name))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    match block {
+        Some(name) => compiled
+            .system(name)
+            .cloned()
+            .ok_or_else(|| format!("no FUNCTION_BLOCK `{name}` (the file has: {})", names())),
+        None => compiled
+            .systems
+            .first()
+            .cloned()
+            .ok_or_else(|| "the file has no FUNCTION_BLOCK".to_string()),
     }
+}
+
+/// [`load_systems`] then the first function block's system, as the corpus needs it.
+pub fn load_system(text: &str, format: ModelFormat) -> Result<FuzzySystem, Vec<Diagnostic>> {
+    let compiled = load_systems(text, format)?;
+    pick_system(&compiled, None).map_err(|message| {
+        vec![Diagnostic::error(
+            "no-function-block",
+            message,
+            Span::default(),
+        )]
+    })
 }
 
 /// The absolute bound a fuzzylite corpus model (path relative to the corpus root, e.g.

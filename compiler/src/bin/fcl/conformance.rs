@@ -137,7 +137,7 @@ fn judge(path: &Path, relative: &str) -> ReportEntry {
         Ok(text) => text,
         Err(message) => return entry(reference.name(), Verdict::Fail(message), None, None),
     };
-    let system = match load_system(&text, format, None) {
+    let system = match load_system(&text, format) {
         Ok(system) => system,
         Err(diagnostics) => {
             let why = diagnostics
