@@ -898,3 +898,6 @@ fn lower_rule(rule: &ast::Rule, scope: &Scope) -> Result<Rule, Diagnostic> {
         enabled: true,
     })
 }
+
+#[cfg(test)]
+mod tests;
