@@ -246,6 +246,7 @@ pub fn simulate(
     };
     let mut plant = Plant::new(&model, filter.as_ref(), exogenous, s.integrator, dt);
     let n_noise = filter.as_ref().map_or(0, RoadFilter::n_noise);
+    let nr = filter.as_ref().map_or(0, RoadFilter::n_states);
     let noise_std = filter.as_ref().map_or(0.0, |f| (f.intensity / dt).sqrt());
     // Road outputs from filter states, z_q = C_r r, as a row-major 4×nr array.
     let road_c: Option<Vec<f64>> = filter.as_ref().map(|f| {
@@ -285,7 +286,7 @@ pub fn simulate(
             return det.heights(t);
         }
         if let Some(c) = &road_c {
-            z = road_outputs(c, &plant.x.as_slice()[N_STATES..]);
+            z = road_outputs(c, &plant.x[N_STATES..N_STATES + nr]);
         }
         if let (Some(lines), Some(d)) = (lines, delay) {
             z[3] = lines[0].at(t - d);
@@ -299,7 +300,7 @@ pub fn simulate(
     }
     for k in 0..n_steps {
         let t = k as f64 * dt;
-        x.copy_from(&plant.x.rows(0, N_STATES));
+        x.copy_from_slice(&plant.x[..N_STATES]);
         if k % control_every == 0 {
             let previous = forces;
             controllers
@@ -373,7 +374,7 @@ pub fn simulate(
             }
         }
         if let (Some(lines), Some(c)) = (delay_lines.as_mut(), &road_c) {
-            let z = road_outputs(c, &plant.x.as_slice()[N_STATES..]);
+            let z = road_outputs(c, &plant.x[N_STATES..N_STATES + nr]);
             lines[0].push(z[0]);
             lines[1].push(z[1]);
         }

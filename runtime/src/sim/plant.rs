@@ -1,9 +1,22 @@
 //! The plant augmented with the road filter, discretised at the plant step.
+//!
+//! The hot loop is one dense matrix-vector product per step. The state is padded to a
+//! fixed [`MAX_STATES`] entries and matrices are stored as fixed-length columns, so the
+//! product is `Σ_j column_j · z_j` over fixed-size arrays, which the compiler unrolls and
+//! vectorises; nothing allocates after construction.
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DMatrix;
 
 use crate::road::RoadFilter;
 use crate::vehicle::{FullCarModel, N_STATES};
+
+/// Most plant states: 14 vehicle states and at most 5 road-filter states, padded to a
+/// multiple of 4 for vector registers.
+pub(crate) const MAX_STATES: usize = 20;
+/// Most plant inputs: 4 forces, 2 noise channels and 4 exogenous road heights.
+pub(crate) const MAX_INPUTS: usize = 10;
+
+type Column = [f64; MAX_STATES];
 
 /// How the plant is advanced over one step with its inputs held constant.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -22,16 +35,14 @@ pub enum Integrator {
 pub(crate) struct Plant {
     integrator: Integrator,
     step: f64,
-    a: DMatrix<f64>,
-    b: DMatrix<f64>,
-    phi: DMatrix<f64>,
-    gamma: DMatrix<f64>,
-    /// Current state and scratch, so that `advance` never allocates.
-    pub x: DVector<f64>,
-    next: DVector<f64>,
-    pub u: DVector<f64>,
-    k: [DVector<f64>; 4],
-    tmp: DVector<f64>,
+    n_inputs: usize,
+    /// Columns of `[Φ Γ]` (exact ZOH) or of `[A B]` (RK4), `n + m` of them.
+    columns: Vec<Column>,
+    n_states: usize,
+    /// Current state (padded with zeros).
+    pub x: Column,
+    /// Inputs held over the next step.
+    pub u: [f64; MAX_INPUTS],
 }
 
 impl Plant {
@@ -48,6 +59,10 @@ impl Plant {
         let nw = filter.map_or(0, RoadFilter::n_noise);
         let n = N_STATES + nr;
         let m = 4 + nw + exogenous.len();
+        assert!(
+            n <= MAX_STATES && m <= MAX_INPUTS,
+            "road filter larger than planned"
+        );
         let mut a = DMatrix::zeros(n, n);
         let mut b = DMatrix::zeros(n, m);
         for r in 0..N_STATES {
@@ -69,50 +84,63 @@ impl Plant {
             a.view_mut((N_STATES, N_STATES), (nr, nr)).copy_from(&f.a);
             b.view_mut((N_STATES, 4), (nr, nw)).copy_from(&f.b_noise);
         }
-        let (phi, gamma) = discretise(&a, &b, step);
+        let (first, second) = match integrator {
+            Integrator::ExactZoh => discretise(&a, &b, step),
+            Integrator::Rk4 => (a, b),
+        };
+        let column = |mat: &DMatrix<f64>, j: usize| -> Column {
+            std::array::from_fn(|i| if i < n { mat[(i, j)] } else { 0.0 })
+        };
+        let columns = (0..n)
+            .map(|j| column(&first, j))
+            .chain((0..m).map(|j| column(&second, j)))
+            .collect();
         Plant {
             integrator,
             step,
-            a,
-            b,
-            phi,
-            gamma,
-            x: DVector::zeros(n),
-            next: DVector::zeros(n),
-            u: DVector::zeros(m),
-            k: std::array::from_fn(|_| DVector::zeros(n)),
-            tmp: DVector::zeros(n),
+            n_inputs: m,
+            columns,
+            n_states: n,
+            x: [0.0; MAX_STATES],
+            u: [0.0; MAX_INPUTS],
         }
+    }
+
+    /// `first · x + second · u` for the stored column pair.
+    fn apply(&self, x: &Column) -> Column {
+        let mut y = [0.0; MAX_STATES];
+        let (state_cols, input_cols) = self.columns.split_at(self.n_states);
+        for (col, &xj) in state_cols.iter().zip(x.iter()) {
+            for (yi, ci) in y.iter_mut().zip(col) {
+                *yi += ci * xj;
+            }
+        }
+        for (col, &uj) in input_cols.iter().zip(&self.u[..self.n_inputs]) {
+            for (yi, ci) in y.iter_mut().zip(col) {
+                *yi += ci * uj;
+            }
+        }
+        y
     }
 
     /// Advances `x` by one step with `u` held.
     pub fn advance(&mut self) {
         match self.integrator {
-            Integrator::ExactZoh => {
-                self.next.gemv(1.0, &self.phi, &self.x, 0.0);
-                self.next.gemv(1.0, &self.gamma, &self.u, 1.0);
-            }
+            Integrator::ExactZoh => self.x = self.apply(&self.x),
             Integrator::Rk4 => {
                 let h = self.step;
-                // Bu is constant over the step: keep it in `next` meanwhile.
-                self.next.gemv(1.0, &self.b, &self.u, 0.0);
-                let stages = [0.0, 0.5, 0.5, 1.0];
-                for (s, &c) in stages.iter().enumerate() {
-                    self.tmp.copy_from(&self.x);
-                    if s > 0 {
-                        self.tmp.axpy(c * h, &self.k[s - 1], 1.0);
-                    }
-                    self.k[s].copy_from(&self.next);
-                    self.k[s].gemv(1.0, &self.a, &self.tmp, 1.0);
+                let offset = |x: &Column, k: &Column, c: f64| -> Column {
+                    std::array::from_fn(|i| x[i] + c * k[i])
+                };
+                let k1 = self.apply(&self.x);
+                let k2 = self.apply(&offset(&self.x, &k1, 0.5 * h));
+                let k3 = self.apply(&offset(&self.x, &k2, 0.5 * h));
+                let k4 = self.apply(&offset(&self.x, &k3, h));
+                for i in 0..MAX_STATES {
+                    self.x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
                 }
-                self.next.copy_from(&self.x);
-                self.next.axpy(h / 6.0, &self.k[0], 1.0);
-                self.next.axpy(h / 3.0, &self.k[1], 1.0);
-                self.next.axpy(h / 3.0, &self.k[2], 1.0);
-                self.next.axpy(h / 6.0, &self.k[3], 1.0);
             }
         }
-        std::mem::swap(&mut self.x, &mut self.next);
     }
 }
 
