@@ -159,8 +159,9 @@ vocabulary! {
         LargestOfMaximum => ("LargestOfMaximum", "RM", Some("lom"), []),
         /// Mean of the smallest and largest abscissae of the maximum.
         MeanOfMaximum => ("MeanOfMaximum", "MM", Some("mom"), []),
-        /// Weighted average of term values (Takagi-Sugeno, Tsukamoto; IEC "COGS").
-        WeightedAverage => ("WeightedAverage", "COGS", Some("wtaver"), []),
+        /// Weighted average of term values (Takagi-Sugeno, Tsukamoto; IEC "COGS";
+        /// jFuzzyLogic's `COGF` is the same average over `FUNCTION` terms).
+        WeightedAverage => ("WeightedAverage", "COGS", Some("wtaver"), ["COGF"]),
         /// Weighted sum of term values.
         WeightedSum => ("WeightedSum", "COGSS", Some("wtsum"), []),
         /// Centre of gravity computed analytically from the piecewise shapes (our
@@ -193,7 +194,7 @@ impl DefuzzifierKind {
 vocabulary! {
     /// How fuzzylite's weighted defuzzifiers read the terms: as Takagi-Sugeno values, as
     /// Tsukamoto monotonic functions, or decided from the terms. Our FCL writes it as
-    /// `WEIGHTED : TakagiSugeno;` in a `DEFUZZIFY` section.
+    /// `WEIGHTED : TAKAGI_SUGENO;` in a `DEFUZZIFY` section.
     pub enum WeightedType {
         /// Tsukamoto if every term is monotonic, else Takagi-Sugeno (fuzzylite's default).
         Automatic => ("Automatic", "AUTOMATIC", None, []),
@@ -250,7 +251,8 @@ pub enum Arity {
 
 vocabulary! {
     /// A membership-function (term) shape. The canonical parameter order is fuzzylite's;
-    /// [`lookup_term`] maps other dialects' names and orders onto it.
+    /// look names up with [`lookup_term`], which also gives the written parameter order
+    /// (`lookup` alone knows nothing of MATLAB's and jFuzzyLogic's orders).
     pub enum TermKind {
         /// `1 / (1 + |(x - center) / width|^(2 slope))`: center, width, slope.
         Bell => ("Bell", "BELL", Some("gbellmf"), []),

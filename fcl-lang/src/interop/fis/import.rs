@@ -205,7 +205,10 @@ impl<'a> State<'a> {
     }
 
     fn finish(mut self) -> Result<ast::File, Vec<Diagnostic>> {
-        if let Some(mut block) = self.block.take() {
+        // Rules refer to terms by index: with a broken variable every later index would
+        // be reported too, so rules are read only once all variables have been.
+        let variables_ok = self.errors.is_empty();
+        if let Some(mut block) = self.block.take().filter(|_| variables_ok) {
             for line in std::mem::take(&mut self.rule_lines) {
                 match rule(&self.engine, line) {
                     Ok(Some(r)) => block.rules.push(r),

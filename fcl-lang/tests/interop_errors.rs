@@ -1,0 +1,196 @@
+//! Bad FLL/FIS input gets diagnostics that point at the right line and column, and
+//! exporters refuse, with a diagnostic, what the target format cannot express.
+
+use fcl_lang::diagnostic::Diagnostic;
+use fcl_lang::interop::{fis, fll};
+
+/// 1-based line and column of a byte offset.
+fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset];
+    let line = before.matches('\n').count() + 1;
+    let col = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+    (line, col)
+}
+
+/// The single error's code, position and the text under its span.
+fn one_error<'a>(text: &'a str, errors: &[Diagnostic]) -> (&'static str, (usize, usize), &'a str) {
+    assert_eq!(errors.len(), 1, "{errors:#?}");
+    let d = &errors[0];
+    (d.code, line_col(text, d.span.start), &text[d.span.range()])
+}
+
+const FLL: &str = "Engine: e
+InputVariable: x
+  enabled: true
+  range: 0.000 1.000
+  term: low Triangle 0 0.5 1
+OutputVariable: y
+  range: 0 1
+  aggregation: Maximum
+  defuzzifier: Centroid 100
+  default: nan
+  term: a Triangle 0 0.5 1
+RuleBlock: rb
+  conjunction: Minimum
+  rule: if x is low then y is a
+";
+
+#[test]
+fn fll_errors_point_at_the_offending_text() {
+    let bad = FLL.replace("range: 0.000 1.000", "range: 0.000 one");
+    let e = fll::import(&bad).unwrap_err();
+    assert_eq!(one_error(&bad, &e), ("import-syntax", (4, 16), "one"));
+
+    let bad = FLL.replace("Triangle 0 0.5 1\nOutput", "Triangel 0 0.5 1\nOutput");
+    let e = fll::import(&bad).unwrap_err();
+    assert_eq!(one_error(&bad, &e), ("import-unknown", (5, 13), "Triangel"));
+
+    let bad = FLL.replace("aggregation: Maximum", "aggregation: Maxi");
+    let e = fll::import(&bad).unwrap_err();
+    assert_eq!(one_error(&bad, &e), ("import-unknown", (8, 16), "Maxi"));
+
+    let bad = FLL.replace("if x is low then", "if x is then");
+    let e = fll::import(&bad).unwrap_err();
+    assert_eq!(one_error(&bad, &e), ("import-syntax", (14, 17), "then"));
+
+    let bad = FLL.replace("  enabled: true\n", "  colour: blue\n");
+    let e = fll::import(&bad).unwrap_err();
+    assert_eq!(one_error(&bad, &e), ("import-syntax", (3, 3), "colour"));
+
+    // Every bad line is reported, not only the first.
+    let bad = FLL.replace("0 0.5 1", "0 x 1");
+    assert_eq!(fll::import(&bad).unwrap_err().len(), 2);
+    assert!(fll::import("no engine here").is_err());
+    assert!(fll::import("").is_err());
+}
+
+const FIS: &str = "[System]
+Name='e'
+AndMethod='min'
+OrMethod='max'
+ImpMethod='min'
+AggMethod='max'
+DefuzzMethod='centroid'
+
+[Input1]
+Name='x'
+Range=[0 1]
+NumMFs=2
+MF1='low':'trimf',[0 0.5 1]
+MF2='high':'gaussmf',[0.1 1]
+
+[Output1]
+Name='y'
+Range=[0 1]
+NumMFs=1
+MF1='a':'trimf',[0 0.5 1]
+
+[Rules]
+1 , 1 (1) : 1
+-2.2 , 1 (0.5) : 1
+";
+
+#[test]
+fn fis_imports_hedges_and_reorders_parameters() {
+    let file = fis::import(FIS).unwrap();
+    let fll_text = fll::export(&file).unwrap();
+    assert!(fll_text.contains("term: high Gaussian 1 0.1"), "{fll_text}");
+    assert!(
+        fll_text.contains("rule: if x is not very high then y is a with 0.5"),
+        "{fll_text}"
+    );
+    // And back: the hedge code and MATLAB order are restored.
+    let fis_text = fis::export(&file).unwrap();
+    assert!(
+        fis_text.contains("MF2='high':'gaussmf',[0.1 1]"),
+        "{fis_text}"
+    );
+    assert!(fis_text.contains("-2.2 , 1 (0.5) : 1"), "{fis_text}");
+}
+
+#[test]
+fn fis_errors_point_at_the_offending_text() {
+    let bad = FIS.replace("-2.2 , 1", "3 , 1");
+    let e = fis::import(&bad).unwrap_err();
+    assert_eq!(one_error(&bad, &e), ("import-syntax", (24, 1), "3"));
+
+    let bad = FIS.replace("-2.2 , 1", "1.7 , 1");
+    let e = fis::import(&bad).unwrap_err();
+    assert_eq!(one_error(&bad, &e), ("import-syntax", (24, 1), "1.7"));
+
+    let bad = FIS.replace("'gaussmf'", "'gausmf'");
+    let e = fis::import(&bad).unwrap_err();
+    assert_eq!(one_error(&bad, &e), ("import-unknown", (14, 13), "gausmf"));
+
+    let bad = FIS.replace("Range=[0 1]\nNumMFs=2", "Range=[0 1\nNumMFs=2");
+    let e = fis::import(&bad).unwrap_err();
+    assert_eq!(one_error(&bad, &e), ("import-syntax", (11, 7), "[0 1"));
+
+    let bad = FIS.replace("1 , 1 (1) : 1", "1 1 , 1 (1) : 1");
+    assert!(fis::import(&bad).is_err());
+    assert!(fis::import("").is_err());
+}
+
+#[test]
+fn exporters_refuse_what_the_target_cannot_express() {
+    let with = |from: &str, to: &str| fll::import(&FLL.replace(from, to)).unwrap();
+
+    // FIS has only fuzzylite's hedge codes: `somewhat very` has none.
+    let f = with("if x is low", "if x is somewhat very low");
+    let d = fis::export(&f).unwrap_err();
+    assert_eq!(d.code, "export-unsupported");
+    assert!(fll::export(&f).is_ok());
+
+    // FIS rules cannot mix AND and OR, nor test an output.
+    let f = with(
+        "if x is low then",
+        "if x is low or x is low and y is a then",
+    );
+    assert!(
+        fis::export(&f)
+            .unwrap_err()
+            .message
+            .contains("mixes AND and OR")
+    );
+    let f = with("if x is low then", "if y is a then");
+    assert!(
+        fis::export(&f)
+            .unwrap_err()
+            .message
+            .contains("not an input")
+    );
+
+    // FIS has one defuzzifier for the whole system.
+    let two = FLL.replace(
+        "RuleBlock:",
+        "OutputVariable: z\n  range: 0 1\n  defuzzifier: Bisector 100\n  term: b Triangle 0 0.5 1\nRuleBlock:",
+    );
+    let f = fll::import(&two).unwrap();
+    let d = fis::export(&f).unwrap_err();
+    assert!(d.message.contains("different defuzzifiers"), "{d:#?}");
+    assert_eq!(d.secondary.len(), 1);
+}
+
+#[test]
+fn exporters_refuse_unexpanded_shorthands() {
+    // A desugared PARTITION exports; an unexpanded one is refused with a hint.
+    let src = "FUNCTION_BLOCK f
+VAR_INPUT e : REAL; END_VAR
+VAR_OUTPUT u : REAL; END_VAR
+FUZZIFY e RANGE := (-3 .. 3); PARTITION := (N, Z, P); END_FUZZIFY
+DEFUZZIFY u RANGE := (-1 .. 1); PARTITION := (N, Z, P); METHOD : COG; END_DEFUZZIFY
+RULEBLOCK r
+  RULE 1 : IF e IS N THEN u IS P;
+END_RULEBLOCK
+END_FUNCTION_BLOCK
+";
+    let parsed = fcl_lang::parse(src).unwrap();
+    let d = fll::export(&parsed).unwrap_err();
+    assert!(d.notes.iter().any(|n| n.contains("desugar")), "{d:#?}");
+    let out = fll::export(&fcl_lang::desugar::desugar(&parsed)).unwrap();
+    assert!(out.contains("term: N Discrete -3 1 0 0"), "{out}");
+    assert!(out.contains("term: Z Triangle -3 0 3"), "{out}");
+    assert!(out.contains("term: P Discrete 0 0 1 1"), "{out}");
+    assert!(out.contains("rule: if e is N then u is P"), "{out}");
+    assert!(fis::export(&fcl_lang::desugar::desugar(&parsed)).is_ok());
+}
