@@ -212,12 +212,17 @@ pub(crate) fn condition(c: &Condition) -> String {
             out
         }
         // OR and AND associate to the left; AND binds tighter.
+        // An AND inside an OR gets parentheses it does not need, for the reader.
         Condition::Or(a, b, _) => {
+            let lhs = match **a {
+                Condition::And(..) => format!("({})", condition(a)),
+                _ => condition(a),
+            };
             let rhs = match **b {
-                Condition::Or(..) => format!("({})", condition(b)),
+                Condition::Or(..) | Condition::And(..) => format!("({})", condition(b)),
                 _ => condition(b),
             };
-            format!("{} OR {rhs}", condition(a))
+            format!("{lhs} OR {rhs}")
         }
         Condition::And(a, b, _) => {
             let lhs = match **a {
