@@ -146,3 +146,40 @@ fn fll_and_fis_imports_of_one_model_have_the_same_terms() {
         assert_eq!(terms(&fis_file), terms(&fll_file), "{}", path.display());
     }
 }
+
+/// The rules of every rule block, in order, spans removed.
+fn rules(file: &File) -> Vec<fcl_lang::ast::Rule> {
+    let Item::FunctionBlock(fb) = &file.without_spans().items[0] else {
+        panic!("importers make one function block");
+    };
+    fb.members
+        .iter()
+        .filter_map(|m| match m {
+            FbMember::RuleBlock(b) => Some(b.items.clone()),
+            _ => None,
+        })
+        .flatten()
+        .filter_map(|i| match i {
+            fcl_lang::ast::RuleBlockItem::Rule(r) => Some(r),
+            _ => None,
+        })
+        .collect()
+}
+
+#[test]
+fn fuzzylite_fcl_exports_to_the_terms_and_rules_of_its_fll() {
+    // fuzzylite's FCL of a model, parsed, desugared and exported to FLL, has the terms and
+    // rules of fuzzylite's FLL of the same model (FCL drops resolutions, so settings differ).
+    for path in files("fcl") {
+        let fcl_text = std::fs::read_to_string(&path).expect("readable");
+        let parsed = fcl_lang::parse(&fcl_text).unwrap_or_else(|e| panic!("{}", show(&path, &[e])));
+        let exported = fll::export(&fcl_lang::desugar::desugar(&parsed))
+            .unwrap_or_else(|e| panic!("{}", show(&path, &[e])));
+        let via_fcl = fll::import(&exported).unwrap_or_else(|e| panic!("{}", show(&path, &e)));
+        let fll_path = path.with_extension("fll");
+        let direct = fll::import(&std::fs::read_to_string(&fll_path).expect("paired .fll"))
+            .unwrap_or_else(|e| panic!("{}", show(&fll_path, &e)));
+        assert_eq!(terms(&via_fcl), terms(&direct), "{}", path.display());
+        assert_eq!(rules(&via_fcl), rules(&direct), "{}", path.display());
+    }
+}
