@@ -2,3 +2,4 @@
 
 mod shared;
 mod cli;
+mod paper_rules;
