@@ -13,7 +13,10 @@
 #![allow(clippy::result_large_err)]
 
 pub mod controller;
+pub mod program;
+pub mod report;
 pub mod road;
+pub mod run;
 pub mod simulation;
 pub mod vehicle;
 
