@@ -183,3 +183,25 @@ fn fuzzylite_fcl_exports_to_the_terms_and_rules_of_its_fll() {
         assert_eq!(rules(&via_fcl), rules(&direct), "{}", path.display());
     }
 }
+
+#[test]
+fn imported_trees_are_expressible_in_our_fcl() {
+    // The settings importers choose (RESOLUTION, WEIGHTED, DEFAULT := nan | NC, ...) print
+    // as FCL that parses back to the same tree.
+    let imports: [(&str, Import); 2] = [("fll", fll::import), ("fis", fis::import)];
+    for (ext, import) in imports {
+        for path in files(ext) {
+            let text = std::fs::read_to_string(&path).expect("readable");
+            let file = import(&text).unwrap_or_else(|e| panic!("{}", show(&path, &e)));
+            let fcl = fcl_lang::format_file(&file);
+            let back =
+                fcl_lang::parse(&fcl).unwrap_or_else(|e| panic!("{}\n{fcl}", show(&path, &[e])));
+            assert_eq!(
+                format!("{:?}", file.without_spans()),
+                format!("{:?}", back.without_spans()),
+                "{}\n{fcl}",
+                path.display()
+            );
+        }
+    }
+}
