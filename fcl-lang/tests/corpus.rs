@@ -36,6 +36,17 @@ fn every_conformance_fcl_file_parses() {
 }
 
 #[test]
+fn every_conformance_fcl_file_formats_to_the_same_tree() {
+    let Some(shared) = common::shared_dir() else {
+        return;
+    };
+    for path in common::files_with_ext(&shared.join("conformance"), "fcl") {
+        let src = std::fs::read_to_string(&path).expect("readable corpus file");
+        common::check_round_trip(&path, &src);
+    }
+}
+
+#[test]
 fn fuzzylite_rules_without_semicolons_are_read_one_by_one() {
     let Some(shared) = common::shared_dir() else {
         return;

@@ -6,15 +6,6 @@ mod common;
 
 use std::path::Path;
 
-/// Trees compared through `Debug`, because `nan` (a valid `DEFAULT`) is not equal to
-/// itself under `PartialEq`.
-fn tree(src: &str) -> String {
-    format!(
-        "{:?}",
-        fcl_lang::parse(src).expect("parses").without_spans()
-    )
-}
-
 fn name(path: &Path) -> String {
     path.file_stem()
         .expect("fixture has a name")
@@ -42,39 +33,8 @@ fn ok_fixtures_parse_with_nested_spans() {
 fn ok_fixtures_format_idempotently_to_the_same_tree() {
     for path in common::fixtures("ok") {
         let src = std::fs::read_to_string(&path).expect("readable fixture");
-        check_round_trip(&path, &src);
+        common::check_round_trip(&path, &src);
     }
-}
-
-/// Formatting keeps the tree and every comment, and a second pass changes nothing.
-pub fn check_round_trip(path: &Path, src: &str) {
-    let once = fcl_lang::format_source(src)
-        .unwrap_or_else(|d| panic!("{}: {}", path.display(), d.message));
-    let twice = fcl_lang::format_source(&once).unwrap_or_else(|d| {
-        panic!(
-            "{}: formatted text does not parse: {} at {:?}\n{once}",
-            path.display(),
-            d.message,
-            d.span
-        )
-    });
-    assert_eq!(
-        once,
-        twice,
-        "{}: formatting is not idempotent",
-        path.display()
-    );
-    assert_eq!(tree(src), tree(&once), "{}: tree changed", path.display());
-    let before = fcl_lang::parse(src).expect("parses").comments;
-    let after = fcl_lang::parse(&once).expect("parses").comments;
-    let texts =
-        |cs: &[fcl_lang::ast::Comment]| cs.iter().map(|c| c.text.clone()).collect::<Vec<_>>();
-    assert_eq!(
-        texts(&before),
-        texts(&after),
-        "{}: comments changed",
-        path.display()
-    );
 }
 
 #[test]

@@ -45,3 +45,43 @@ pub fn fixtures(kind: &str) -> Vec<PathBuf> {
         .join(kind);
     files_with_ext(&dir, "fcl")
 }
+
+/// Trees compared through `Debug`, because `nan` (a valid `DEFAULT`) is not equal to
+/// itself under `PartialEq`.
+pub fn tree(src: &str) -> String {
+    format!(
+        "{:?}",
+        fcl_lang::parse(src).expect("parses").without_spans()
+    )
+}
+
+/// Formatting keeps the tree and every comment, and a second pass changes nothing.
+pub fn check_round_trip(path: &Path, src: &str) {
+    let once = fcl_lang::format_source(src)
+        .unwrap_or_else(|d| panic!("{}: {}", path.display(), d.message));
+    let twice = fcl_lang::format_source(&once).unwrap_or_else(|d| {
+        panic!(
+            "{}: formatted text does not parse: {} at {:?}\n{once}",
+            path.display(),
+            d.message,
+            d.span
+        )
+    });
+    assert_eq!(
+        once,
+        twice,
+        "{}: formatting is not idempotent",
+        path.display()
+    );
+    assert_eq!(tree(src), tree(&once), "{}: tree changed", path.display());
+    let before = fcl_lang::parse(src).expect("parses").comments;
+    let after = fcl_lang::parse(&once).expect("parses").comments;
+    let texts =
+        |cs: &[fcl_lang::ast::Comment]| cs.iter().map(|c| c.text.clone()).collect::<Vec<_>>();
+    assert_eq!(
+        texts(&before),
+        texts(&after),
+        "{}: comments changed",
+        path.display()
+    );
+}
