@@ -3,3 +3,4 @@
 mod shared;
 mod cli;
 mod paper_rules;
+mod conformance_fuzzylite;
