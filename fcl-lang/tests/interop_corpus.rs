@@ -205,3 +205,76 @@ fn imported_trees_are_expressible_in_our_fcl() {
         }
     }
 }
+
+/// Every name the FLL importer takes from the text, with its span.
+fn written_names(file: &File) -> Vec<&fcl_lang::ast::Ident> {
+    use fcl_lang::ast::{Condition, RuleBlockItem};
+    fn condition<'a>(c: &'a Condition, out: &mut Vec<&'a fcl_lang::ast::Ident>) {
+        match c {
+            Condition::Is {
+                var, hedges, term, ..
+            } => {
+                out.push(var);
+                out.extend(hedges);
+                out.push(term);
+            }
+            Condition::And(a, b, _) | Condition::Or(a, b, _) => {
+                condition(a, out);
+                condition(b, out);
+            }
+            Condition::Not(a, _) => condition(a, out),
+        }
+    }
+    let mut out = Vec::new();
+    let Item::FunctionBlock(fb) = &file.items[0] else {
+        panic!("importers make one function block");
+    };
+    out.extend(&fb.name);
+    for m in &fb.members {
+        match m {
+            FbMember::Vars(vb) => out.extend(vb.decls.iter().map(|d| &d.name)),
+            FbMember::Fuzzify(s) | FbMember::Defuzzify(s) => {
+                out.push(&s.var);
+                for i in &s.items {
+                    if let VarItem::Term(t) = i {
+                        out.push(&t.name);
+                    }
+                }
+            }
+            FbMember::RuleBlock(rb) => {
+                out.extend(&rb.name);
+                for i in &rb.items {
+                    if let RuleBlockItem::Rule(r) = i {
+                        condition(&r.condition, &mut out);
+                        for c in &r.conclusions {
+                            out.push(&c.var);
+                            out.extend(&c.hedges);
+                            out.push(&c.term);
+                        }
+                    }
+                }
+            }
+            FbMember::Options(_) => {}
+        }
+    }
+    out
+}
+
+#[test]
+fn fll_import_spans_cover_the_names_they_stand_for() {
+    for path in files("fll") {
+        let text = std::fs::read_to_string(&path).expect("readable");
+        let file = fll::import(&text).unwrap_or_else(|e| panic!("{}", show(&path, &e)));
+        let names = written_names(&file);
+        assert!(names.len() > 5, "{}", path.display());
+        for ident in names {
+            assert_eq!(
+                &text[ident.span.range()],
+                ident.name,
+                "{} at {:?}",
+                path.display(),
+                ident.span
+            );
+        }
+    }
+}

@@ -194,3 +194,51 @@ END_FUNCTION_BLOCK
     assert!(out.contains("rule: if e is N then u is P"), "{out}");
     assert!(fis::export(&fcl_lang::desugar::desugar(&parsed)).is_ok());
 }
+
+mod never_panic {
+    use proptest::prelude::*;
+
+    use super::{FIS, FLL};
+    use fcl_lang::interop::{fis, fll};
+
+    /// Mutations of a valid file: a byte range replaced by arbitrary text.
+    fn mutated(base: &'static str) -> impl Strategy<Value = String> {
+        (0..base.len(), 0..12usize, "\\PC{0,12}").prop_map(move |(at, len, insert)| {
+            let mut at = at;
+            while !base.is_char_boundary(at) {
+                at -= 1;
+            }
+            let mut end = (at + len).min(base.len());
+            while !base.is_char_boundary(end) {
+                end -= 1;
+            }
+            format!("{}{insert}{}", &base[..at], &base[end..])
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(512))]
+
+        #[test]
+        fn fll_import_and_export_never_panic(text in mutated(FLL)) {
+            if let Ok(file) = fll::import(&text) {
+                let _ = fll::export(&file);
+                let _ = fis::export(&file);
+            }
+        }
+
+        #[test]
+        fn fis_import_and_export_never_panic(text in mutated(FIS)) {
+            if let Ok(file) = fis::import(&text) {
+                let _ = fis::export(&file);
+                let _ = fll::export(&file);
+            }
+        }
+
+        #[test]
+        fn arbitrary_text_never_panics(text in "\\PC{0,200}") {
+            let _ = fll::import(&text);
+            let _ = fis::import(&text);
+        }
+    }
+}

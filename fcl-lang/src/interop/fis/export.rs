@@ -79,17 +79,17 @@ pub fn export(file: &ast::File) -> Result<String, Diagnostic> {
         engine.outputs.iter().map(|v| (v.defuzzifier, v.name.span)),
         "defuzzifiers",
     )?;
-    for b in &engine.blocks {
+    for (i, b) in engine.blocks.iter().enumerate() {
         if let Some((act, _)) = &b.activation
             && *act != vocab::Activation::General
         {
             return Err(unsupported(
                 format!("the {} activation", act.name()),
-                block_span(0),
+                block_span(i),
             ));
         }
         if !b.enabled {
-            return Err(unsupported("a disabled rule block", block_span(0)));
+            return Err(unsupported("a disabled rule block", block_span(i)));
         }
     }
     let defuzz = defuzz.unwrap_or(DefuzzifierKind::Centroid);
