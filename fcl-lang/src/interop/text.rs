@@ -58,10 +58,15 @@ impl<'a> Word<'a> {
     }
 }
 
-/// The lines of `text` (without terminators), each with its offset.
+/// The lines of `text` (without terminators and without a leading byte-order mark), each
+/// with its offset.
 pub(crate) fn lines(text: &str) -> Vec<Word<'_>> {
     let mut out = Vec::new();
-    let mut offset = 0;
+    let bom = '\u{feff}';
+    let (text, mut offset) = match text.strip_prefix(bom) {
+        Some(rest) => (rest, bom.len_utf8()),
+        None => (text, 0),
+    };
     for line in text.split('\n') {
         let content = line.strip_suffix('\r').unwrap_or(line);
         out.push(Word::new(content, offset));
@@ -231,5 +236,8 @@ mod tests {
         let l = lines("a\r\nbc\n");
         assert_eq!(l[1].text, "bc");
         assert_eq!(l[1].span.start, 3);
+        let l = lines("\u{feff}ab");
+        assert_eq!(l[0].text, "ab");
+        assert_eq!(l[0].span, Span::new(3, 5));
     }
 }

@@ -179,7 +179,14 @@ impl<'a> State<'a> {
                     }
                     Ok(())
                 }
-                "Type" | "Version" | "NumInputs" | "NumOutputs" | "NumRules" | "NumMFs" => Ok(()),
+                // Redundant or MATLAB-only bookkeeping.
+                "Type"
+                | "Version"
+                | "NumInputs"
+                | "NumOutputs"
+                | "NumRules"
+                | "NumMFs"
+                | "DisableStructuralChecks" => Ok(()),
                 "AndMethod" | "OrMethod" | "ImpMethod" | "AggMethod" | "DefuzzMethod" => {
                     self.system.push((key, value, line.span));
                     Ok(())
