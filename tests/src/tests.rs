@@ -4,3 +4,4 @@ mod shared;
 mod cli;
 mod paper_rules;
 mod conformance_fuzzylite;
+mod conformance_jfuzzylogic;
