@@ -46,6 +46,7 @@
 //! returns when no rule fires); Triangle and Trapezoid feet and Binary's direction may be
 //! infinite (shoulders, fuzzylite's convention); everything else must be finite.
 
+pub mod activation;
 pub mod codes;
 pub mod coverage;
 pub mod number;
@@ -54,7 +55,7 @@ pub mod scope;
 mod section;
 mod suggest;
 
-pub use section::{defuzzifier, scope_ref};
+pub use section::{defuzzifier, disabled, scope_ref};
 
 use fcl_lang::ast::{FbMember, File, Item, RuleBlockItem};
 use fcl_lang::diagnostic::Diagnostic;

@@ -4,16 +4,17 @@
 use fcl_lang::ast::{Expr, Ident, Point, Setting, Shape, Span, Term, Value, VarItem, VarKind};
 use fcl_lang::diagnostic::Diagnostic;
 use fcl_lang::vocab::{
-    self, Activation, Arity, DefuzzifierKind, Dialect, SNorm, TNorm, TermKind, WeightedType,
+    self, Arity, DefuzzifierKind, Dialect, SNorm, TNorm, TermKind, WeightedType,
 };
 
+use super::activation::value_span;
 use super::codes;
 use super::number;
 use super::scope::{Scope, Var, is_key};
 use super::suggest::did_you_mean;
 
 /// Keys a `FUZZIFY` section accepts.
-const FUZZIFY_KEYS: &[&str] = &["RANGE", "PARTITION", "LOCK"];
+const FUZZIFY_KEYS: &[&str] = &["RANGE", "PARTITION", "LOCK", "DESCRIPTION", "ENABLED"];
 /// Keys a `DEFUZZIFY` section accepts.
 const DEFUZZIFY_KEYS: &[&str] = &[
     "RANGE",
@@ -24,9 +25,19 @@ const DEFUZZIFY_KEYS: &[&str] = &[
     "LOCK",
     "RESOLUTION",
     "WEIGHTED",
+    "DESCRIPTION",
+    "ENABLED",
 ];
 /// Keys a `RULEBLOCK` accepts.
-const RULEBLOCK_KEYS: &[&str] = &["AND", "OR", "ACT", "ACCU", "ACTIVATION"];
+const RULEBLOCK_KEYS: &[&str] = &[
+    "AND",
+    "OR",
+    "ACT",
+    "ACCU",
+    "ACTIVATION",
+    "DESCRIPTION",
+    "ENABLED",
+];
 
 /// Checks every variable's section: settings, range, terms.
 pub fn check_sections(scope: &Scope, diags: &mut Vec<Diagnostic>) {
@@ -148,18 +159,6 @@ fn check_range(
         return None;
     }
     Some((lo, hi))
-}
-
-fn value_span(value: &Value) -> Span {
-    match value {
-        Value::Expr(e) => number::expr_span(e),
-        Value::Range { span, .. }
-        | Value::List { span, .. }
-        | Value::Tagged { span, .. }
-        | Value::Call { span, .. }
-        | Value::Alternatives { span, .. }
-        | Value::Str { span, .. } => *span,
-    }
 }
 
 fn invalid_setting(setting: &Setting, at: Span, expected: &str) -> Diagnostic {
@@ -289,6 +288,7 @@ fn check_section_setting(setting: &Setting, keys: &[&'static str], diags: &mut V
                 ));
             }
         }
+        "DESCRIPTION" | "ENABLED" => check_common(key, setting, diags),
         _ => unreachable!("every key in the section lists is handled"),
     }
 }
@@ -369,6 +369,37 @@ pub fn defuzzifier(name: &str) -> Option<DefuzzifierKind> {
     })
 }
 
+/// `DESCRIPTION := "text";` and `ENABLED := TRUE | FALSE;`, accepted wherever fuzzylite
+/// has them (variables, rule blocks) so that imported FLL round-trips.
+fn check_common(key: &str, setting: &Setting, diags: &mut Vec<Diagnostic>) {
+    let ok = match key {
+        "DESCRIPTION" => matches!(setting.value, Value::Str { .. }),
+        _ => value_name(&setting.value).is_some_and(|n| {
+            n.name.eq_ignore_ascii_case("TRUE") || n.name.eq_ignore_ascii_case("FALSE")
+        }),
+    };
+    if !ok {
+        let expected = if key == "DESCRIPTION" {
+            "expected a string"
+        } else {
+            "expected TRUE or FALSE"
+        };
+        diags.push(invalid_setting(
+            setting,
+            value_span(&setting.value),
+            expected,
+        ));
+    }
+}
+
+/// Whether an `ENABLED` setting among `settings` says FALSE.
+pub fn disabled<'a>(mut settings: impl Iterator<Item = &'a Setting>) -> bool {
+    settings.any(|s| {
+        is_key(&s.key.segments, "ENABLED")
+            && value_name(&s.value).is_some_and(|n| n.name.eq_ignore_ascii_case("FALSE"))
+    })
+}
+
 /// Checks one `RULEBLOCK` setting.
 pub fn check_ruleblock_setting(setting: &Setting, diags: &mut Vec<Diagnostic>) {
     let Some(key) = known_key(setting, RULEBLOCK_KEYS) else {
@@ -394,15 +425,12 @@ pub fn check_ruleblock_setting(setting: &Setting, diags: &mut Vec<Diagnostic>) {
             "an S-norm",
             diags,
         ),
-        "ACTIVATION" => check_name::<Activation>(
-            setting,
-            Activation::lookup,
-            Activation::ALL,
-            |m| m.fcl_name(),
-            codes::UNRESOLVED_METHOD,
-            "an activation method",
-            diags,
-        ),
+        "ACTIVATION" => {
+            if let Err(d) = super::activation::activation(&setting.value) {
+                diags.push(*d);
+            }
+        }
+        "DESCRIPTION" | "ENABLED" => check_common(key, setting, diags),
         _ => unreachable!("every RULEBLOCK key is handled"),
     }
 }

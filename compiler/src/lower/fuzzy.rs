@@ -37,13 +37,13 @@ use fcl_lang::desugar::desugar;
 use fcl_lang::diagnostic::Diagnostic;
 use fcl_lang::vocab::{self, Arity, DefuzzifierKind, Dialect, TermKind, WeightedType};
 use fcl_runtime::fuzzy::{
-    Activation, Antecedent, Comparison, Consequent, Defuzzifier, FuzzySystem, Hedge, InputVariable,
-    NamedTerm, OutputVariable, Proposition, Rule, RuleBlock, SNorm, TNorm, Term, VariableRef,
-    WeightedKind,
+    Activation, Antecedent, Consequent, Defuzzifier, FuzzySystem, Hedge, InputVariable, NamedTerm,
+    OutputVariable, Proposition, Rule, RuleBlock, SNorm, TNorm, Term, VariableRef, WeightedKind,
 };
 
+use crate::check::activation::activation;
 use crate::check::scope::{Scope, Var, is_key};
-use crate::check::{self, codes, defuzzifier, number, scope_ref};
+use crate::check::{self, codes, defuzzifier, disabled, number, scope_ref};
 
 /// Resolution of integral defuzzifiers in sections with a `RANGE` (fuzzylite's default).
 pub const FUZZYLITE_RESOLUTION: usize = 100;
@@ -293,6 +293,16 @@ fn written_range(var: &Var) -> Option<(f64, f64)> {
     Some((number::eval(lo).ok()?, number::eval(hi).ok()?))
 }
 
+/// Whether the section of `var` says `ENABLED := FALSE;`.
+fn var_disabled(var: &Var) -> bool {
+    var.section.is_some_and(|s| {
+        disabled(s.items.iter().filter_map(|item| match item {
+            VarItem::Setting(s) => Some(s),
+            VarItem::Term(_) => None,
+        }))
+    })
+}
+
 fn lock_names(var: &Var) -> Vec<String> {
     var.section
         .and_then(|s| setting(&s.items, "LOCK"))
@@ -332,7 +342,7 @@ fn lower_input(var: &Var, scope: &Scope) -> Result<InputVariable, Diagnostic> {
         name: var.name().to_string(),
         min,
         max,
-        enabled: true,
+        enabled: !var_disabled(var),
         lock_range: lock_names(var).iter().any(|n| n == "RANGE"),
         terms,
     })
@@ -412,7 +422,7 @@ fn lower_output(
         name: var.name().to_string(),
         min,
         max,
-        enabled: true,
+        enabled: !var_disabled(var),
         lock_range: locks.iter().any(|n| n == "RANGE"),
         terms,
         aggregation,
@@ -718,30 +728,16 @@ fn lower_rule_block(rb: &ast::RuleBlock, scope: &Scope) -> Result<RuleBlock, Vec
         (None, None) => (TNorm::Minimum, SNorm::Maximum),
     };
     let implication = named("ACT").and_then(t_norm).unwrap_or(TNorm::Minimum);
-    let activation = match named("ACTIVATION").and_then(vocab::Activation::lookup) {
-        None | Some(vocab::Activation::General) => Activation::General,
-        Some(vocab::Activation::Proportional) => Activation::Proportional,
-        Some(vocab::Activation::Threshold) => Activation::Threshold {
-            comparison: Comparison::GreaterThan,
-            value: 0.0,
-        },
-        Some(vocab::Activation::First) => Activation::First {
-            n: 1,
-            threshold: 0.0,
-        },
-        Some(vocab::Activation::Last) => Activation::Last {
-            n: 1,
-            threshold: 0.0,
-        },
-        Some(vocab::Activation::Lowest) => Activation::Lowest {
-            n: 1,
-            threshold: 0.0,
-        },
-        Some(vocab::Activation::Highest) => Activation::Highest {
-            n: 1,
-            threshold: 0.0,
-        },
+    let settings = || {
+        rb.items.iter().filter_map(|item| match item {
+            RuleBlockItem::Setting(s) => Some(s),
+            _ => None,
+        })
     };
+    let activation = settings()
+        .rfind(|s| is_key(&s.key.segments, "ACTIVATION"))
+        .map_or(Ok(Activation::General), |s| activation(&s.value))
+        .map_err(|d| vec![*d])?;
     let mut rules = Vec::new();
     let mut errors = Vec::new();
     for item in &rb.items {
@@ -767,7 +763,7 @@ fn lower_rule_block(rb: &ast::RuleBlock, scope: &Scope) -> Result<RuleBlock, Vec
             .name
             .as_ref()
             .map_or_else(String::new, |n| n.name.clone()),
-        enabled: true,
+        enabled: !disabled(settings()),
         conjunction: Some(conjunction),
         disjunction: Some(disjunction),
         implication: Some(implication),

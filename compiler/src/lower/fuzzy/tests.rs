@@ -261,3 +261,34 @@ fn every_corpus_fcl_checks_and_lowers() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+#[test]
+fn activation_enabled_and_description_settings() {
+    let c = compile(
+        "FUNCTION_BLOCK f
+VAR_INPUT x : REAL; END_VAR
+VAR_OUTPUT z : REAL; END_VAR
+FUZZIFY x DESCRIPTION := \"light\"; ENABLED := FALSE; RANGE := (0 .. 1); TERM a := Ramp 0 1; END_FUZZIFY
+DEFUZZIFY z RANGE := (0 .. 1); TERM a := Ramp 0 1; METHOD : COG; END_DEFUZZIFY
+RULEBLOCK r ACTIVATION : Highest 2; ENABLED := FALSE; RULE 1 : IF x IS a THEN z IS a; END_RULEBLOCK
+RULEBLOCK s ACTIVATION : Threshold (\">\", 0.25); RULE 1 : IF x IS a THEN z IS a; END_RULEBLOCK
+END_FUNCTION_BLOCK",
+    );
+    let s = &c.systems[0];
+    assert!(!s.inputs[0].enabled && s.outputs[0].enabled);
+    assert!(!s.rule_blocks[0].enabled && s.rule_blocks[1].enabled);
+    assert_eq!(
+        s.rule_blocks[0].activation,
+        Activation::Highest {
+            n: 2,
+            threshold: 0.0
+        }
+    );
+    assert_eq!(
+        s.rule_blocks[1].activation,
+        Activation::Threshold {
+            comparison: fcl_runtime::fuzzy::Comparison::GreaterThan,
+            value: 0.25
+        }
+    );
+}
