@@ -195,7 +195,8 @@ fn rule_tables_keep_rows_columns_and_multi_output_cells() {
             .collect()
     };
     assert_eq!(cell(0, 0), [Some("P"), Some("N")]);
-    assert_eq!(cell(0, 1), [None]);
+    // A lone `-` is empty for every output.
+    assert_eq!(cell(0, 1), [None, None]);
     assert_eq!(cell(1, 0), [None, Some("Z")]);
     assert_eq!(number(t.weight.as_ref().expect("weight")), 0.5);
 }

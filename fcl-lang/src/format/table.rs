@@ -25,7 +25,7 @@ impl Layout {
                     .cells
                     .iter()
                     .map(|c| {
-                        if c.terms.is_empty() {
+                        if c.terms.iter().all(Option::is_none) {
                             return "-".to_string();
                         }
                         let parts: Vec<&str> = c

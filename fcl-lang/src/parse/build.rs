@@ -444,7 +444,7 @@ fn rule_table(p: Pair<'_, Rule>) -> Result<RuleTable> {
             Rule::table_outputs => outputs = kids(c).map(|o| ident(&o)).collect(),
             Rule::ident => vars.push(ident(&c)),
             Rule::table_header => columns = kids(c).map(|o| ident(&o)).collect(),
-            Rule::table_row => rows.push(table_row(c)),
+            Rule::table_row => rows.push(table_row(c, outputs.len())),
             Rule::table_weight => {
                 let e = kids(c)
                     .find(|e| e.as_rule() == Rule::expr)
@@ -466,7 +466,8 @@ fn rule_table(p: Pair<'_, Rule>) -> Result<RuleTable> {
     })
 }
 
-fn table_row(p: Pair<'_, Rule>) -> RuleTableRow {
+/// A row of a table with `outputs` outputs. A lone `-` is an empty cell for every output.
+fn table_row(p: Pair<'_, Rule>, outputs: usize) -> RuleTableRow {
     let sp = span(&p);
     let mut term = None;
     let mut cells = Vec::new();
@@ -475,12 +476,15 @@ fn table_row(p: Pair<'_, Rule>) -> RuleTableRow {
             Rule::ident => term = Some(ident(&c)),
             Rule::table_cell => {
                 let csp = span(&c);
-                let terms = kids(c)
+                let mut terms: Vec<Option<Ident>> = kids(c)
                     .map(|entry| {
                         let inner = entry.into_inner().next().expect("an entry has content");
                         (inner.as_rule() == Rule::rule_name).then(|| ident(&inner))
                     })
                     .collect();
+                if let [None] = terms.as_slice() {
+                    terms = vec![None; outputs.max(1)];
+                }
                 cells.push(RuleTableCell { terms, span: csp });
             }
             _ => {}
