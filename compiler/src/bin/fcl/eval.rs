@@ -1,9 +1,13 @@
 //! `fcl eval`: evaluate a fuzzy system on inputs given on the command line or in a table.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use fcl_compiler::conformance;
 use fcl_compiler::data::{self, Table, TableFormat};
+use fcl_runtime::fuzzy::Engine;
+
+use crate::check::{self, Color};
 
 /// Arguments of `fcl eval`.
 #[derive(clap::Args)]
@@ -124,12 +128,39 @@ pub struct Loaded {
     pub evaluator: Box<dyn fcl_runtime::evaluator::Evaluator>,
 }
 
-/// Loads `path` and builds an engine for `block` (or the first function block).
-fn load(path: &std::path::Path, _block: Option<&str>) -> Result<Loaded, String> {
-    Err(format!(
-        "{}: the inference engine is not wired into `fcl eval` yet",
-        path.display()
-    ))
+/// Loads `path` and builds an engine for `block` (or the first function block, saying so
+/// on stderr when there are several). Diagnostics are rendered into the message.
+fn load(path: &Path, block: Option<&str>) -> Result<Loaded, String> {
+    let format = check::model_format(path)?;
+    let source = check::read_text(path)?;
+    let compiled = conformance::load_systems(&source, format).map_err(|diagnostics| {
+        let errors: Vec<_> = diagnostics.into_iter().filter(|d| d.is_error()).collect();
+        format!(
+            "{}{} does not compile",
+            check::render_for_stderr(path, &source, &errors, Color::Auto),
+            path.display()
+        )
+    })?;
+    let system = conformance::pick_system(&compiled, block)
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    if block.is_none() && compiled.systems.len() > 1 {
+        let names: Vec<&str> = compiled.systems.iter().map(|s| s.name.as_str()).collect();
+        eprintln!(
+            "note: evaluating FUNCTION_BLOCK `{}`, the first of {} ({}); choose with --block",
+            system.name,
+            names.len(),
+            names.join(", ")
+        );
+    }
+    let loaded = Loaded {
+        block: system.name.clone(),
+        inputs: system.inputs.iter().map(|v| v.name.clone()).collect(),
+        outputs: system.outputs.iter().map(|v| v.name.clone()).collect(),
+        evaluator: Box::new(
+            Engine::try_new(system).map_err(|e| format!("{}: {e}", path.display()))?,
+        ),
+    };
+    Ok(loaded)
 }
 
 /// Runs `fcl eval`.
