@@ -278,3 +278,47 @@ fn fll_import_spans_cover_the_names_they_stand_for() {
         }
     }
 }
+
+#[test]
+fn fll_models_fis_can_express_keep_their_terms_and_rules_through_fis() {
+    // A rule weight of 1 is no weight in FIS.
+    fn normalized(mut rules: Vec<fcl_lang::ast::Rule>) -> Vec<fcl_lang::ast::Rule> {
+        for r in &mut rules {
+            if matches!(r.weight, Some(fcl_lang::ast::Expr::Number { value, .. }) if value == 1.0) {
+                r.weight = None;
+            }
+        }
+        rules
+    }
+    let mut exported = 0;
+    for path in files("fll") {
+        let fll_file = fll::import(&std::fs::read_to_string(&path).expect("readable"))
+            .unwrap_or_else(|e| panic!("{}", show(&path, &e)));
+        let text = match fis::export(&fll_file) {
+            Ok(text) => text,
+            Err(d) => {
+                // Only what FIS truly lacks: one defuzzifier for mixed Mamdani/Takagi-Sugeno
+                // outputs, conditions on output variables (chained systems).
+                assert!(
+                    d.message.contains("different defuzzifiers")
+                        || d.message.contains("not an input variable"),
+                    "{}: {d:#?}",
+                    path.display()
+                );
+                continue;
+            }
+        };
+        exported += 1;
+        let fis_file = fis::import(&text).unwrap_or_else(|e| panic!("{}\n{text}", show(&path, &e)));
+        assert_eq!(terms(&fis_file), terms(&fll_file), "{}", path.display());
+        assert_eq!(
+            normalized(rules(&fis_file)),
+            normalized(rules(&fll_file)),
+            "{}\n{text}",
+            path.display()
+        );
+    }
+    if corpus().is_some() {
+        assert!(exported >= 14, "only {exported} models exported to FIS");
+    }
+}
