@@ -428,7 +428,8 @@ pub struct Rule {
     pub condition: Condition,
     /// The consequents, in order.
     pub conclusions: Vec<Conclusion>,
-    /// The rule weight (`WITH w` after all conclusions).
+    /// The rule weight (`WITH w` after all conclusions). The parser reads a `WITH` after
+    /// the last conclusion as this, never as that conclusion's own weight.
     pub weight: Option<Expr>,
     /// Span of the whole rule.
     pub span: Span,
@@ -510,7 +511,8 @@ pub struct RuleTableRow {
 /// One cell of a [`RuleTable`]: a term per output; `None` where the cell is `-`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RuleTableCell {
-    /// One entry per output of the table.
+    /// One entry per output of the table. The parser turns a lone `-` into one `None` per
+    /// output.
     pub terms: Vec<Option<Ident>>,
     /// Span of the cell.
     pub span: Span,
@@ -553,7 +555,9 @@ pub enum DataItem {
 /// `KEYWORD arg arg ...;`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Statement {
-    /// The leading keyword.
+    /// The leading keyword. Empty (with an empty span at the statement's start) for a bare
+    /// expression statement such as the second constraint in
+    /// `SUBJECT_TO a <= b;  c <= d;`; its only argument is then the expression.
     pub keyword: Ident,
     /// The arguments, juxtaposed, in order.
     pub args: Vec<Value>,

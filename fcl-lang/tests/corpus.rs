@@ -20,6 +20,9 @@ fn every_conformance_fcl_file_parses() {
         let src = std::fs::read_to_string(path).expect("readable corpus file");
         match fcl_lang::parse(&src) {
             Ok(file) => {
+                for v in file.span_violations() {
+                    failures.push(format!("{}: {v}", path.display()));
+                }
                 let blocks = file
                     .items
                     .iter()
