@@ -144,7 +144,8 @@ impl CornerControllers {
                 let rhs = e.component_mul(&kp)
                     + integral.component_mul(&ki)
                     + accel_free.component_mul(&kd);
-                match system.lu().solve(&rhs) {
+                // The closed-form 4×4 inverse is several times faster than an LU here.
+                match system.try_inverse().map(|inv| inv * rhs) {
                     Some(f) if f.iter().all(|v| v.is_finite()) => -f,
                     _ => return Err(SingularLoop { kd: kd.into() }),
                 }

@@ -15,7 +15,7 @@ mod plant;
 pub use plant::Integrator;
 pub(crate) use plant::discretise;
 
-use nalgebra::SVector;
+use nalgebra::{SMatrix, SVector};
 use rand::{RngExt, SeedableRng};
 use rand_distr::StandardNormal;
 use rand_pcg::Pcg64Mcg;
@@ -298,6 +298,13 @@ pub fn simulate(
         lines[0].push(0.0);
         lines[1].push(0.0);
     }
+    // Body accelerations (rows 0..3) and deflections (rows 3..7) in one product.
+    let mut output_state = SMatrix::<f64, 7, N_STATES>::zeros();
+    output_state.fixed_rows_mut::<3>(0).copy_from(&model.body_accel_state);
+    output_state.fixed_rows_mut::<4>(3).copy_from(&model.deflection);
+    let mut output_force = SMatrix::<f64, 7, 4>::zeros();
+    output_force.fixed_rows_mut::<3>(0).copy_from(&model.body_accel_force);
+    let mut outputs = SVector::<f64, 7>::zeros();
     for k in 0..n_steps {
         let t = k as f64 * dt;
         x.copy_from_slice(&plant.x[..N_STATES]);
@@ -314,13 +321,12 @@ pub fn simulate(
             }
         }
         // Outputs at t.
-        let fv = nalgebra::Vector4::from(forces);
-        let body = model.body_accel_state * x + model.body_accel_force * fv;
-        let defl = model.deflection * x;
+        outputs.gemv(1.0, &output_state, &x, 0.0);
+        outputs.gemv(1.0, &output_force, &nalgebra::Vector4::from(forces), 1.0);
         let z_road = road_at(&plant, &delay_lines, t);
         let sample = Sample {
-            body_accel: [body[0], body[1], body[2]],
-            deflection: [defl[0], defl[1], defl[2], defl[3]],
+            body_accel: [outputs[0], outputs[1], outputs[2]],
+            deflection: [outputs[3], outputs[4], outputs[5], outputs[6]],
             tyre_load: std::array::from_fn(|i| model.tyre_stiffness[i] * (z_road[i] - x[3 + i])),
             force: forces,
         };

@@ -39,6 +39,8 @@ pub(crate) struct Plant {
     /// Columns of `[Φ Γ]` (exact ZOH) or of `[A B]` (RK4), `n + m` of them.
     columns: Vec<Column>,
     n_states: usize,
+    /// Whether the CPU has AVX (then the product runs 4 lanes wide; same results).
+    avx: bool,
     /// Current state (padded with zeros).
     pub x: Column,
     /// Inputs held over the next step.
@@ -101,6 +103,7 @@ impl Plant {
             n_inputs: m,
             columns,
             n_states: n,
+            avx: has_avx(),
             x: [0.0; MAX_STATES],
             u: [0.0; MAX_INPUTS],
         }
@@ -108,19 +111,13 @@ impl Plant {
 
     /// `first · x + second · u` for the stored column pair.
     fn apply(&self, x: &Column) -> Column {
-        let mut y = [0.0; MAX_STATES];
-        let (state_cols, input_cols) = self.columns.split_at(self.n_states);
-        for (col, &xj) in state_cols.iter().zip(x.iter()) {
-            for (yi, ci) in y.iter_mut().zip(col) {
-                *yi += ci * xj;
-            }
+        let u = &self.u[..self.n_inputs];
+        #[cfg(target_arch = "x86_64")]
+        if self.avx {
+            // SAFETY: `avx` is true only if the CPU reported AVX support at construction.
+            return unsafe { combine_avx(&self.columns, self.n_states, x, u) };
         }
-        for (col, &uj) in input_cols.iter().zip(&self.u[..self.n_inputs]) {
-            for (yi, ci) in y.iter_mut().zip(col) {
-                *yi += ci * uj;
-            }
-        }
-        y
+        combine(&self.columns, self.n_states, x, u)
     }
 
     /// Advances `x` by one step with `u` held.
@@ -144,6 +141,45 @@ impl Plant {
     }
 }
 
+/// `Σ_j columns[j] · z_j` with `z = [x[..n_states]; u]`. Each output element is summed in
+/// the same order whatever the vector width, and no fused multiply-add is used, so the
+/// generic and the AVX builds give bit-identical results (runs stay reproducible across
+/// machines).
+#[inline(always)]
+fn combine(columns: &[Column], n_states: usize, x: &Column, u: &[f64]) -> Column {
+    let mut y = [0.0; MAX_STATES];
+    let (state_cols, input_cols) = columns.split_at(n_states);
+    for (col, &xj) in state_cols.iter().zip(x.iter()) {
+        for (yi, ci) in y.iter_mut().zip(col) {
+            *yi += ci * xj;
+        }
+    }
+    for (col, &uj) in input_cols.iter().zip(u) {
+        for (yi, ci) in y.iter_mut().zip(col) {
+            *yi += ci * uj;
+        }
+    }
+    y
+}
+
+/// [`combine`] compiled for AVX (4 lanes instead of SSE2's 2).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn combine_avx(columns: &[Column], n_states: usize, x: &Column, u: &[f64]) -> Column {
+    combine(columns, n_states, x, u)
+}
+
+fn has_avx() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
 /// Zero-order-hold discretisation: `exp([[A, B], [0, 0]] h) = [[Φ, Γ], [0, I]]`.
 pub(crate) fn discretise(
     a: &DMatrix<f64>,
@@ -159,4 +195,28 @@ pub(crate) fn discretise(
         e.view((0, 0), (n, n)).into_owned(),
         e.view((0, n), (n, m)).into_owned(),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn avx_and_generic_products_are_bit_identical() {
+        let columns: Vec<Column> = (0..27)
+            .map(|j| std::array::from_fn(|i| ((i * 31 + j * 17) % 13) as f64 / 7.0 - 0.9))
+            .collect();
+        let x: Column = std::array::from_fn(|i| (i as f64 * 0.37).sin());
+        let u = [0.3, -1.7, 2.2, 0.01, 1e-3, -4.0, 0.5, 0.25];
+        let generic = combine(&columns, 19, &x, &u);
+        #[cfg(target_arch = "x86_64")]
+        if has_avx() {
+            // SAFETY: AVX support was just checked.
+            let avx = unsafe { combine_avx(&columns, 19, &x, &u) };
+            assert_eq!(generic, avx);
+        }
+        let direct: f64 = (0..19).map(|j| columns[j][5] * x[j]).sum::<f64>()
+            + (0..8).map(|j| columns[19 + j][5] * u[j]).sum::<f64>();
+        assert!((generic[5] - direct).abs() < 1e-12);
+    }
 }
