@@ -13,11 +13,13 @@
 #![allow(clippy::result_large_err)]
 
 pub mod controller;
+pub mod paper;
 pub mod program;
 pub mod report;
 pub mod road;
 pub mod run;
 pub mod simulation;
+pub mod stats;
 pub mod vehicle;
 
 pub(crate) mod block;

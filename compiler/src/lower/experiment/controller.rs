@@ -14,7 +14,7 @@ use fcl_runtime::control::{
 use super::FunctionBlocks;
 use super::block::{Keys, ok};
 use super::suggest::closest;
-use super::values::{ident, non_negative, quantity, tagged, value_span};
+use super::values::{choice, ident, non_negative, quantity, tagged, value_span};
 use crate::units::Dimension;
 
 /// Every key and statement a CONTROLLER block understands.
@@ -32,6 +32,7 @@ pub const KEYS: &[&str] = &[
     "INPUT_RANGE",
     "OUTPUT_SCALE",
     "C_SKY",
+    "ERROR",
 ];
 
 const LAWS: &[&str] = &["PASSIVE", "SKYHOOK", "PID", "FUZZY", "FUZZY_PID"];
@@ -41,8 +42,8 @@ fn law_keys(law: &str) -> &'static [&'static str] {
     match law {
         "SKYHOOK" => &["C_SKY"],
         "PID" => &["KP", "KI", "KD"],
-        "FUZZY" => &["SCALE", "INPUT_RANGE", "OUTPUT_SCALE"],
-        "FUZZY_PID" => &["KP", "KI", "KD", "ALPHA", "SCALE", "INPUT_RANGE"],
+        "FUZZY" => &["SCALE", "INPUT_RANGE", "OUTPUT_SCALE", "ERROR"],
+        "FUZZY_PID" => &["KP", "KI", "KD", "ALPHA", "SCALE", "INPUT_RANGE", "ERROR"],
         _ => &[],
     }
 }
@@ -55,6 +56,13 @@ const KD_DIM: Dimension = Dimension::MASS;
 /// The universe both fuzzy inputs are clamped to unless `INPUT_RANGE` says otherwise: the
 /// paper's `[-3, 3]`.
 const DEFAULT_INPUT_RANGE: (f64, f64) = (-3.0, 3.0);
+
+/// The two ways to define the error a fuzzy controller sees. Rule bases in the literature
+/// (the paper's Table 1 among them) are written for `e = setpoint − measured`; the
+/// runtime measures `e = ż_si − 0`. `SETPOINT_MINUS_MEASURED` (the default) negates the
+/// input scalings (and, for FUZZY, the output scale, so that a positive output still
+/// pushes towards the setpoint).
+const ERROR_CONVENTIONS: &[&str] = &["SETPOINT_MINUS_MEASURED", "MEASURED_MINUS_SETPOINT"];
 
 /// Lowers one CONTROLLER block; errors go to `diags` and give `None`.
 pub fn lower(
@@ -149,11 +157,13 @@ pub fn lower(
             let output_scale = keys
                 .require("OUTPUT_SCALE", "force per unit fuzzy output, in N", diags)
                 .and_then(|v| ok(quantity(v, Dimension::FORCE), diags));
+            let sign = error_sign(&keys, diags);
             arity(&name, evaluator.n_inputs(), evaluator.n_outputs(), 1, diags)?;
+            let sign = sign?;
             Some(ControllerSpec::Fuzzy(FuzzyForce {
                 evaluator,
-                scaling: scaling?,
-                output_scale: output_scale?,
+                scaling: signed(scaling?, sign),
+                output_scale: sign * output_scale?,
             }))
         }
         _ => {
@@ -161,12 +171,13 @@ pub fn lower(
             let gains = gains(&keys, diags);
             let scaling = scaling(&keys, diags);
             let alpha = alpha(&keys, diags);
+            let sign = error_sign(&keys, diags);
             arity(&name, evaluator.n_inputs(), evaluator.n_outputs(), 3, diags)?;
             Some(ControllerSpec::FuzzyPid(FuzzyPid {
                 evaluator,
                 gains: gains?,
                 alpha: alpha?,
-                scaling: scaling?,
+                scaling: signed(scaling?, sign?),
             }))
         }
     };
@@ -179,6 +190,26 @@ pub fn lower(
         return None;
     }
     Some(spec)
+}
+
+/// `-1.0` for the textbook `ERROR := SETPOINT_MINUS_MEASURED` (the default), `1.0` for the
+/// runtime's own convention.
+fn error_sign(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> Option<f64> {
+    match keys.get("ERROR") {
+        None => Some(-1.0),
+        Some(v) => ok(ident(v), diags)
+            .and_then(|n| ok(choice(n, "error convention", ERROR_CONVENTIONS), diags))
+            .map(|i| [-1.0, 1.0][i]),
+    }
+}
+
+/// The scaling with both factors multiplied by `sign`.
+fn signed(s: InputScaling, sign: f64) -> InputScaling {
+    InputScaling {
+        k_e: sign * s.k_e,
+        k_ec: sign * s.k_ec,
+        ..s
+    }
 }
 
 /// Resolves `USING fb` to a fresh evaluator of that function block.
