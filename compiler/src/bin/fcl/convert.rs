@@ -71,16 +71,16 @@ fn convert(input: &Path, output: &Path) -> Result<(), Failure> {
         .map_err(|e| Failure::Message(format!("cannot write {}: {e}", output.display())))
 }
 
-/// The tree as text in `format`.
+/// The tree as text in `format`: FLL and FIS get the desugared tree (they have no rule
+/// tables or partitions); FCL keeps the shorthands and the comments.
 fn export(file: &File, format: ModelFormat) -> Result<String, Vec<Diagnostic>> {
     match format {
+        ModelFormat::Fcl => Ok(fcl_lang::format_file(file)),
         ModelFormat::Fll => {
             fcl_lang::interop::fll::export(&fcl_lang::desugar::desugar(file)).map_err(|d| vec![d])
         }
-        ModelFormat::Fcl | ModelFormat::Fis => Err(vec![Diagnostic::error(
-            "unsupported-format",
-            format!("writing .{} files is not available yet", format.extension()),
-            fcl_lang::ast::Span::default(),
-        )]),
+        ModelFormat::Fis => {
+            fcl_lang::interop::fis::export(&fcl_lang::desugar::desugar(file)).map_err(|d| vec![d])
+        }
     }
 }
