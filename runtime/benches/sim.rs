@@ -73,6 +73,12 @@ fn bench(c: &mut Criterion) {
         });
     }
     group.finish();
+    // Construction alone (matrix exponential, controller set-up, two steps), to subtract.
+    let mut setup = scenario(ControllerSpec::Pid(PidGains::paper2018()));
+    setup.settings.duration = 1e-3;
+    c.bench_function("simulate_setup_only", |b| {
+        b.iter(|| simulate(std::hint::black_box(&setup), &mut |_| {}).unwrap())
+    });
 }
 
 criterion_group!(benches, bench);
