@@ -277,7 +277,9 @@ impl Engine {
                             }
                         }
                     }
-                    self.order.sort_unstable();
+                    if !self.order.is_sorted() {
+                        self.order.sort_unstable();
+                    }
                     for k in 0..self.order.len() {
                         let rule = &rules[self.order[k]];
                         let d = degree!(rule);
@@ -524,9 +526,7 @@ impl Engine {
                     .expect("validated: integral outputs have implication");
                 let (s, e) = table.nonzero[a.term];
                 let row = a.term * resolution;
-                for (yi, &m) in y[s..e].iter_mut().zip(&table.values[row + s..row + e]) {
-                    *yi = op::max(*yi, imp.compute(m, a.degree));
-                }
+                max_implied(&mut y[s..e], &table.values[row + s..row + e], imp, a.degree);
             }
         } else {
             y.fill(0.0);
@@ -667,6 +667,31 @@ fn trigger(
                 degree: d,
                 implication: block.implication,
             });
+        }
+    }
+}
+
+/// `y[i] = max(y[i], implication(mu[i], w))` with fuzzylite's NaN-ignoring `max` and
+/// `min`, in branch-free forms for min and product that compute the same values (`y` is
+/// never NaN: it starts at 0 and `max` ignores NaN operands; `w` is checked).
+fn max_implied(y: &mut [f64], mu: &[f64], implication: TNorm, w: f64) {
+    match implication {
+        TNorm::Minimum if !w.is_nan() => {
+            for (yi, &m) in y.iter_mut().zip(mu) {
+                let v = if m < w { m } else { w };
+                *yi = if *yi > v { *yi } else { v };
+            }
+        }
+        TNorm::AlgebraicProduct => {
+            for (yi, &m) in y.iter_mut().zip(mu) {
+                let v = m * w;
+                *yi = if *yi > v || v.is_nan() { *yi } else { v };
+            }
+        }
+        _ => {
+            for (yi, &m) in y.iter_mut().zip(mu) {
+                *yi = op::max(*yi, implication.compute(m, w));
+            }
         }
     }
 }

@@ -12,8 +12,9 @@ use super::op;
 use super::term::{NamedTerm, Term};
 
 /// A piecewise-linear membership function on `[lo, hi]`: vertices sorted by `x`, linear
-/// between neighbours; two vertices with the same `x` make a jump. The first vertex is at
-/// `lo`, the last at `hi`.
+/// between neighbours; two vertices with the same `x` make a jump. Only the support is
+/// kept (with its bounding zeros); the function is 0 elsewhere in `[lo, hi]`, and an
+/// empty list is a term that is 0 throughout.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Polyline {
     /// The vertices `(x, y)`.
@@ -94,7 +95,14 @@ impl Polyline {
             }
         }
         points.push((hi, h * at(hi)));
-        // A jump exactly at lo or hi does not change an integral; interior jumps were kept.
+        // Keep only the support and its bounding zeros: outside, the term is 0, and a
+        // jump exactly at lo or hi does not change an integral.
+        let first = points.iter().position(|p| p.1 != 0.0);
+        let last = points.iter().rposition(|p| p.1 != 0.0);
+        let points = match (first, last) {
+            (Some(f), Some(l)) => points[f.saturating_sub(1)..(l + 2).min(points.len())].to_vec(),
+            _ => Vec::new(),
+        };
         Some(Polyline { points })
     }
 }
@@ -130,8 +138,10 @@ pub struct ActiveTerm {
 /// Reusable buffers, so that evaluation does not allocate once they have grown.
 #[derive(Clone, Debug, Default)]
 pub struct ExactScratch {
+    /// Implied (clipped or scaled) polylines, flat; `spans[k]` is term `k`'s range.
+    points: Vec<(f64, f64)>,
+    spans: Vec<(usize, usize)>,
     xs: Vec<f64>,
-    cursors: Vec<usize>,
     lines: Vec<(f64, f64)>,
     cuts: Vec<f64>,
 }
@@ -141,27 +151,68 @@ pub fn supports_implication(t: TNorm) -> bool {
     matches!(t, TNorm::Minimum | TNorm::AlgebraicProduct)
 }
 
+/// Sorts a short, mostly ordered list (runs of sorted vertices) in place.
+fn insertion_sort(v: &mut [f64]) {
+    for i in 1..v.len() {
+        let x = v[i];
+        let mut j = i;
+        while j > 0 && v[j - 1] > x {
+            v[j] = v[j - 1];
+            j -= 1;
+        }
+        v[j] = x;
+    }
+}
+
+/// Adds the exact area and first moment of the segment `(u0, v0)`-`(u1, v1)`.
+#[inline]
+fn integrate(area: &mut f64, moment: &mut f64, (u0, v0): (f64, f64), (u1, v1): (f64, f64)) {
+    let du = u1 - u0;
+    *area += 0.5 * du * (v0 + v1);
+    *moment += du * (u0 * (2.0 * v0 + v1) + u1 * (v0 + 2.0 * v1)) / 6.0;
+}
+
+/// Appends `implication(term(x), w)` as a polyline: scaled vertices for the product;
+/// for the minimum, vertices capped at `w` plus the points where the term crosses `w`.
+/// A NaN degree behaves as fuzzylite's NaN-ignoring operators make it: no cap under
+/// the minimum, no contribution under the product.
+fn imply(pts: &[(f64, f64)], a: &ActiveTerm, out: &mut Vec<(f64, f64)>) {
+    let w = a.degree;
+    if a.implication == TNorm::AlgebraicProduct {
+        if !w.is_nan() {
+            out.extend(pts.iter().map(|&(x, y)| (x, y * w)));
+        }
+        return;
+    }
+    for (j, &(x, y)) in pts.iter().enumerate() {
+        if j > 0 {
+            let (x0, y0) = pts[j - 1];
+            if x > x0 && (y0 - w) * (y - w) < 0.0 {
+                out.push((x0 + (w - y0) / (y - y0) * (x - x0), w));
+            }
+        }
+        out.push((x, op::min(y, w)));
+    }
+}
+
 /// The centroid of `max_k implication(term_k(x), degree_k)` over the polylines' range,
 /// integrated exactly. NaN when the aggregate has zero area (as fuzzylite's `0 / 0`).
 pub fn centroid(polylines: &[Polyline], active: &[ActiveTerm], s: &mut ExactScratch) -> f64 {
+    s.points.clear();
+    s.spans.clear();
     s.xs.clear();
     for a in active {
-        let pts = &polylines[a.term].points;
-        for (k, &(x, y)) in pts.iter().enumerate() {
-            s.xs.push(x);
-            if a.implication == TNorm::Minimum
-                && let Some(&(x1, y1)) = pts.get(k + 1)
-                && x1 > x
-                && (y - a.degree) * (y1 - a.degree) < 0.0
-            {
-                s.xs.push(x + (a.degree - y) / (y1 - y) * (x1 - x));
-            }
+        let start = s.points.len();
+        imply(&polylines[a.term].points, a, &mut s.points);
+        if s.points.len() - start >= 2 {
+            s.spans.push((start, s.points.len()));
+            s.xs.extend(s.points[start..].iter().map(|p| p.0));
+        } else {
+            s.points.truncate(start);
         }
     }
-    s.xs.sort_unstable_by(f64::total_cmp);
+    insertion_sort(&mut s.xs);
     s.xs.dedup();
-    s.cursors.clear();
-    s.cursors.resize(active.len(), 0);
 
     let (mut area, mut moment) = (0.0, 0.0);
     for w in 1..s.xs.len() {
@@ -170,62 +221,67 @@ pub fn centroid(polylines: &[Polyline], active: &[ActiveTerm], s: &mut ExactScra
             continue;
         }
         s.lines.clear();
-        for (k, a) in active.iter().enumerate() {
-            let pts = &polylines[a.term].points;
-            let c = &mut s.cursors[k];
-            while *c + 2 < pts.len() && pts[*c + 1].0 <= xa {
-                *c += 1;
-            }
-            let (p0, p1) = (pts[*c], pts[*c + 1]);
-            if p1.0 <= p0.0 {
+        for span in s.spans.iter_mut() {
+            let (c, end) = *span;
+            if xb <= s.points[c].0 || xa >= s.points[end - 1].0 {
                 continue;
             }
+            // Advance to the segment [p0, p1] with p0.x <= xa < p1.x (the last vertex
+            // of a jump at xa, so the right limit).
+            let mut c = c;
+            while c + 2 < end && s.points[c + 1].0 <= xa {
+                c += 1;
+            }
+            span.0 = c;
+            let (p0, p1) = (s.points[c], s.points[c + 1]);
             let slope = (p1.1 - p0.1) / (p1.0 - p0.0);
-            let (mut ya, mut yb) = (p0.1 + slope * (xa - p0.0), p0.1 + slope * (xb - p0.0));
-            match a.implication {
-                TNorm::AlgebraicProduct => {
-                    ya *= a.degree;
-                    yb *= a.degree;
-                }
-                _ => {
-                    ya = op::min(ya, a.degree);
-                    yb = op::min(yb, a.degree);
-                }
-            }
-            if ya > 0.0 || yb > 0.0 {
-                s.lines.push((ya, yb));
+            let line = (p0.1 + slope * (xa - p0.0), p0.1 + slope * (xb - p0.0));
+            if line.0 > 0.0 || line.1 > 0.0 {
+                s.lines.push(line);
             }
         }
-        if s.lines.is_empty() {
-            continue;
-        }
-        s.cuts.clear();
-        s.cuts.push(xa);
-        s.cuts.push(xb);
-        for i in 0..s.lines.len() {
-            for j in i + 1..s.lines.len() {
-                let d0 = s.lines[i].0 - s.lines[j].0;
-                let d1 = s.lines[i].1 - s.lines[j].1;
-                if d0 * d1 < 0.0 {
-                    s.cuts.push(xa + (xb - xa) * d0 / (d0 - d1));
+        match s.lines.len() {
+            0 => {}
+            1 => integrate(
+                &mut area,
+                &mut moment,
+                (xa, s.lines[0].0),
+                (xb, s.lines[0].1),
+            ),
+            _ => {
+                // The envelope bends where two lines cross inside the interval.
+                s.cuts.clear();
+                s.cuts.push(xa);
+                for i in 0..s.lines.len() {
+                    for j in i + 1..s.lines.len() {
+                        let d0 = s.lines[i].0 - s.lines[j].0;
+                        let d1 = s.lines[i].1 - s.lines[j].1;
+                        if d0 * d1 < 0.0 {
+                            s.cuts.push(xa + (xb - xa) * d0 / (d0 - d1));
+                        }
+                    }
+                }
+                s.cuts.push(xb);
+                insertion_sort(&mut s.cuts);
+                let inv = 1.0 / (xb - xa);
+                let lines = &s.lines;
+                let envelope = |u: f64| {
+                    let t = (u - xa) * inv;
+                    lines
+                        .iter()
+                        .fold(0.0, |m: f64, &(ya, yb)| m.max(ya + (yb - ya) * t))
+                };
+                let mut p0 = (xa, lines.iter().fold(0.0, |m: f64, l| m.max(l.0)));
+                for &u1 in &s.cuts[1..] {
+                    let p1 = if u1 == xb {
+                        (xb, lines.iter().fold(0.0, |m: f64, l| m.max(l.1)))
+                    } else {
+                        (u1, envelope(u1))
+                    };
+                    integrate(&mut area, &mut moment, p0, p1);
+                    p0 = p1;
                 }
             }
-        }
-        s.cuts.sort_unstable_by(f64::total_cmp);
-        let envelope = |u: f64, lines: &[(f64, f64)]| {
-            let t = (u - xa) / (xb - xa);
-            lines
-                .iter()
-                .fold(0.0, |m: f64, &(ya, yb)| m.max(ya + (yb - ya) * t))
-        };
-        let mut u0 = s.cuts[0];
-        let mut v0 = envelope(u0, &s.lines);
-        for &u1 in &s.cuts[1..] {
-            let v1 = envelope(u1, &s.lines);
-            let du = u1 - u0;
-            area += 0.5 * du * (v0 + v1);
-            moment += du * (u0 * (2.0 * v0 + v1) + u1 * (v0 + 2.0 * v1)) / 6.0;
-            (u0, v0) = (u1, v1);
         }
     }
     moment / area

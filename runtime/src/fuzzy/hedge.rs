@@ -49,6 +49,7 @@ impl Hedge {
     }
 
     /// Applies `hedges` as written left to right, that is innermost (last) first.
+    #[inline]
     pub fn apply_all(hedges: &[Hedge], x: f64) -> f64 {
         hedges.iter().rev().fold(x, |acc, h| h.apply(acc))
     }

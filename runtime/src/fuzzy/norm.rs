@@ -50,6 +50,7 @@ pub enum SNorm {
 
 impl TNorm {
     /// Combines two degrees.
+    #[inline]
     pub fn compute(self, a: f64, b: f64) -> f64 {
         match self {
             TNorm::Minimum => op::min(a, b),
@@ -83,6 +84,7 @@ impl TNorm {
 
 impl SNorm {
     /// Combines two degrees.
+    #[inline]
     pub fn compute(self, a: f64, b: f64) -> f64 {
         match self {
             SNorm::Maximum => op::max(a, b),

@@ -345,10 +345,9 @@ impl FuzzySystem {
                 .iter()
                 .any(|r| r.consequents.iter().any(|c| c.output == o));
             if concludes_here
-                && !matches!(
-                    block.implication,
-                    Some(TNorm::Minimum | TNorm::AlgebraicProduct)
-                )
+                && !block
+                    .implication
+                    .is_some_and(super::exact::supports_implication)
             {
                 return Err(format!(
                     "{at}: rule block `{}` needs Minimum or AlgebraicProduct implication",
