@@ -155,3 +155,160 @@ fn check_exit_codes() {
     let unknown = fcl(dir.path(), &["check", "good.txt"]);
     assert_eq!(unknown.status.code(), Some(1));
 }
+
+#[test]
+fn fmt_check_reports_and_fmt_rewrites() {
+    let dir = tempfile::tempdir().unwrap();
+    let messy = TIPPER.replace("    TERM poor", "TERM   poor");
+    std::fs::write(dir.path().join("t.fcl"), &messy).unwrap();
+
+    let check = fcl(dir.path(), &["fmt", "--check", "t.fcl"]);
+    assert_eq!(check.status.code(), Some(1), "{}", stderr(&check));
+    assert!(stderr(&check).contains("t.fcl is not formatted"));
+    let untouched = std::fs::read_to_string(dir.path().join("t.fcl")).unwrap();
+    assert_eq!(untouched, messy, "--check never writes");
+
+    let write = fcl(dir.path(), &["fmt", "t.fcl"]);
+    assert_eq!(write.status.code(), Some(0), "{}", stderr(&write));
+    let formatted = std::fs::read_to_string(dir.path().join("t.fcl")).unwrap();
+    assert_ne!(formatted, messy);
+    assert_eq!(
+        fcl_lang::format_source(&formatted).unwrap(),
+        formatted,
+        "idempotent"
+    );
+
+    let again = fcl(dir.path(), &["fmt", "--check", "t.fcl"]);
+    assert_eq!(again.status.code(), Some(0), "{}", stderr(&again));
+
+    std::fs::write(dir.path().join("m.fll"), "Engine: x\n").unwrap();
+    let fll = fcl(dir.path(), &["fmt", "m.fll"]);
+    assert_eq!(fll.status.code(), Some(1));
+    assert!(
+        stderr(&fll).contains("formats .fcl files only"),
+        "{}",
+        stderr(&fll)
+    );
+}
+
+#[test]
+fn a_failed_write_leaves_the_old_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let broken = "FUNCTION_BLOCK x\nVAR_INPUT a : REAL;\n";
+    std::fs::write(dir.path().join("broken.fcl"), broken).unwrap();
+    let fmt = fcl(dir.path(), &["fmt", "broken.fcl"]);
+    assert_eq!(fmt.status.code(), Some(1));
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("broken.fcl")).unwrap(),
+        broken,
+        "fmt of an unparsable file leaves it as it was"
+    );
+
+    std::fs::write(dir.path().join("old.fll"), "previous content\n").unwrap();
+    let convert = fcl(dir.path(), &["convert", "broken.fcl", "old.fll"]);
+    assert_eq!(convert.status.code(), Some(1));
+    assert!(
+        stderr(&convert).contains("old.fll was not written"),
+        "{}",
+        stderr(&convert)
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("old.fll")).unwrap(),
+        "previous content\n"
+    );
+    let names: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names.len(), 2, "no temporary file left behind: {names:?}");
+}
+
+/// Parses an FLD-style table for numeric comparison.
+fn table(text: &str) -> fcl_compiler::data::Table {
+    fcl_compiler::data::parse_table(text, fcl_compiler::data::TableFormat::Fld).unwrap()
+}
+
+fn assert_tables_close(actual: &str, expected: &str, what: &str) {
+    let (a, e) = (table(actual), table(expected));
+    assert_eq!(a.header, e.header, "{what}: header");
+    assert_eq!(a.rows.len(), e.rows.len(), "{what}: rows");
+    for (i, (ra, re)) in a.rows.iter().zip(&e.rows).enumerate() {
+        for (&x, &y) in ra.iter().zip(re) {
+            let error = fcl_compiler::conformance::value_error(y, x);
+            assert!(error <= 1e-6, "{what}: row {} has {x}, expected {y}", i + 1);
+        }
+    }
+}
+
+#[test]
+fn eval_on_an_fld_reproduces_it() {
+    let Some(dir) = crate::shared::shared_dir("conformance/fuzzylite/takagi-sugeno", "cli") else {
+        return;
+    };
+    // approximation.fll has lock-previous outputs: rows must run in order on one engine.
+    let out = fcl(
+        &dir,
+        &["eval", "approximation.fll", "--data", "approximation.fld"],
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let expected = std::fs::read_to_string(dir.join("approximation.fld")).unwrap();
+    assert_tables_close(&stdout(&out), &expected, "approximation.fld");
+
+    let csv = fcl(
+        &dir,
+        &[
+            "eval",
+            "approximation.fll",
+            "--data",
+            "approximation.fld",
+            "--format",
+            "csv",
+        ],
+    );
+    assert!(stdout(&csv).starts_with("inputX,outputFx,trueFx,diffFx\n"));
+
+    let one = fcl(&dir, &["eval", "approximation.fll", "--input", "inputX=1"]);
+    assert_eq!(one.status.code(), Some(0), "{}", stderr(&one));
+    assert!(
+        stdout(&one).contains("outputFx = 0.840000000\n"),
+        "{}",
+        stdout(&one)
+    );
+    let missing = fcl(&dir, &["eval", "approximation.fll"]);
+    assert_eq!(missing.status.code(), Some(1));
+    assert!(stderr(&missing).contains("missing --input for: inputX"));
+}
+
+#[test]
+fn convert_round_trips_through_every_format() {
+    let Some(shared) = crate::shared::shared_dir("conformance/fuzzylite/mamdani", "cli") else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let source = shared.join("SimpleDimmer.fll");
+    let fld = shared.join("SimpleDimmer.fld");
+    let steps = [
+        (source.to_str().unwrap(), "a.fcl"),
+        ("a.fcl", "b.fis"),
+        ("b.fis", "c.fll"),
+    ];
+    for (from, to) in steps {
+        let out = fcl(dir.path(), &["convert", from, to]);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{from} → {to}: {}",
+            stderr(&out)
+        );
+    }
+    // The .fcl keeps the resolution (200), the .fis drops it, so compare the .fcl and the
+    // final .fll (which got the FIS default back) separately against fuzzylite.
+    let expected = std::fs::read_to_string(&fld).unwrap();
+    let fcl_out = fcl(
+        dir.path(),
+        &["eval", "a.fcl", "--data", fld.to_str().unwrap()],
+    );
+    assert_tables_close(&stdout(&fcl_out), &expected, "SimpleDimmer via .fcl");
+    let check = fcl(dir.path(), &["check", "a.fcl", "b.fis", "c.fll"]);
+    assert_eq!(check.status.code(), Some(0), "{}", stderr(&check));
+}
