@@ -435,3 +435,94 @@ fn long_simulations_agree_with_the_lyapunov_solution() {
         }
     }
 }
+
+#[test]
+fn iso_classes_and_noise_conventions() {
+    use fcl_runtime::road::{IsoClass, NoiseConvention, Roughness};
+    let classes = [
+        IsoClass::A,
+        IsoClass::B,
+        IsoClass::C,
+        IsoClass::D,
+        IsoClass::E,
+        IsoClass::F,
+        IsoClass::G,
+        IsoClass::H,
+    ];
+    for (k, c) in classes.iter().enumerate() {
+        assert!(rel(c.gq(), 16e-6 * 4f64.powi(k as i32)) < 1e-15);
+    }
+    assert_eq!(Roughness::Class(IsoClass::C).gq(), 256e-6);
+    // The Simulink convention equals the ISO one when the noise power is 1/(2v).
+    let mut road = RandomRoad::paper2018();
+    let iso = road.displacement_variance(20.0);
+    road.noise = NoiseConvention::SimulinkBandLimited {
+        noise_power: 1.0 / 40.0,
+    };
+    assert!(rel(road.displacement_variance(20.0), iso) < 1e-12);
+    let p = VehicleParams::paper2018();
+    let mut s = scenario(RoadSpec::Random(road), ControllerSpec::Passive, 1.0);
+    s.settings.discard = 0.0;
+    s.settings.history_decimation = Some(1);
+    let simulink = run(&s).history.unwrap();
+    // Same seed, same filter: the two conventions give the same road at that noise power.
+    let mut generator = fcl_runtime::road::RandomRoadGenerator::new(
+        &RandomRoad::paper2018(),
+        20.0,
+        p.wheelbase(),
+        p.front_track,
+        s.settings.step,
+        s.settings.seed,
+    );
+    for z in &simulink.road {
+        let g = generator.heights();
+        assert!((z[0] - g[0]).abs() <= 1e-12 * (1.0 + g[0].abs()));
+        generator.advance();
+    }
+}
+
+#[test]
+fn lateral_models_set_the_track_correlation() {
+    use fcl_runtime::road::{LateralModel, RandomRoadGenerator};
+    let p = VehicleParams::paper2018();
+    for (lateral, want) in [
+        (LateralModel::Identical, 1.0),
+        (LateralModel::Independent, 0.0),
+        (LateralModel::Coherence(0.36), 0.6),
+    ] {
+        let mut road = RandomRoad::paper2018();
+        road.lateral = lateral;
+        // 8000 s: the correlation estimate's standard error is about 0.01.
+        let mut g = RandomRoadGenerator::new(&road, 20.0, p.wheelbase(), p.front_track, 2e-3, 3);
+        let (mut ll, mut rr, mut lr) = (0.0, 0.0, 0.0);
+        for _ in 0..4_000_000 {
+            g.advance();
+            let z = g.heights();
+            ll += z[0] * z[0];
+            rr += z[1] * z[1];
+            lr += z[0] * z[1];
+        }
+        let corr = lr / (ll * rr).sqrt();
+        println!("{lateral:?}: correlation {corr}");
+        assert!((corr - want).abs() < 0.05, "{lateral:?}: {corr}");
+    }
+}
+
+#[test]
+fn sine_road_and_history_and_progress() {
+    let mut s = scenario(sine_road(2.0), ControllerSpec::Passive, 2.0);
+    s.settings.discard = 0.0;
+    s.settings.history_decimation = Some(4);
+    let mut calls = Vec::new();
+    let result = simulate(&s, &mut |p| calls.push(p.fraction)).unwrap();
+    let h = result.history.unwrap();
+    assert_eq!(h.time.len(), 1000);
+    assert!((h.time[1] - 4.0 * s.settings.step).abs() < 1e-15);
+    let peak = h.road.iter().map(|z| z[0].abs()).fold(0.0, f64::max);
+    assert!(rel(peak, 0.01) < 1e-3, "amplitude {peak}");
+    // Left only: the right track is flat; the rear left lags by L/v.
+    assert!(h.road.iter().all(|z| z[1] == 0.0 && z[2] == 0.0));
+    assert!(calls.len() >= 99 && calls.len() <= 101);
+    assert!(calls.windows(2).all(|w| w[0] < w[1]));
+    assert!((calls.last().unwrap() - 1.0).abs() < 1e-12);
+}
