@@ -44,6 +44,7 @@ fn fll_errors_point_at_the_offending_text() {
     let bad = FLL.replace("Triangle 0 0.5 1\nOutput", "Triangel 0 0.5 1\nOutput");
     let e = fll::import(&bad).unwrap_err();
     assert_eq!(one_error(&bad, &e), ("import-unknown", (5, 13), "Triangel"));
+    assert_eq!(e[0].notes, ["did you mean `Triangle`?"]);
 
     let bad = FLL.replace("aggregation: Maximum", "aggregation: Maxi");
     let e = fll::import(&bad).unwrap_err();
@@ -121,6 +122,11 @@ fn fis_errors_point_at_the_offending_text() {
     let bad = FIS.replace("'gaussmf'", "'gausmf'");
     let e = fis::import(&bad).unwrap_err();
     assert_eq!(one_error(&bad, &e), ("import-unknown", (14, 13), "gausmf"));
+    assert_eq!(e[0].notes, ["did you mean `gaussmf`?"]);
+
+    let bad = FIS.replace("'centroid'", "'centriod'");
+    let e = fis::import(&bad).unwrap_err();
+    assert_eq!(one_error(&bad, &e), ("import-unknown", (7, 15), "centriod"));
 
     let bad = FIS.replace("Range=[0 1]\nNumMFs=2", "Range=[0 1\nNumMFs=2");
     let e = fis::import(&bad).unwrap_err();

@@ -2,7 +2,9 @@
 
 use super::super::draft::{BlockDraft, EngineDraft, VarDraft};
 use super::super::formula;
-use super::super::text::{Word, ident, is_name, lines, number, parse_number, setting, word_value};
+use super::super::text::{
+    self, Word, ident, is_name, lines, number, parse_number, setting, word_value,
+};
 use super::HEDGE_CODES;
 use crate::ast::{self, Conclusion, Condition, Expr, Ident, Point, Rule, Shape, Span, Term, Value};
 use crate::diagnostic::Diagnostic;
@@ -250,12 +252,15 @@ impl<'a> State<'a> {
             return Ok(());
         }
         let unknown = |what: &str| {
-            Diagnostic::error(
-                "import-unknown",
-                format!("unknown {what} `{}`", value.text),
-                value.span,
-            )
-            .with_label(format!("not a FIS {what}"))
+            let known: Vec<&str> = match what {
+                "T-norm" => TNorm::ALL.iter().filter_map(|n| n.fis_name()).collect(),
+                "S-norm" => SNorm::ALL.iter().filter_map(|n| n.fis_name()).collect(),
+                _ => DefuzzifierKind::ALL
+                    .iter()
+                    .filter_map(|d| d.fis_name())
+                    .collect(),
+            };
+            text::unknown_name(what, "FIS", value, known)
         };
         let make = |fcl_key: &str, name: &str, colon| {
             setting(fcl_key, key.span, colon, word_value(name, value.span), span)
@@ -449,12 +454,11 @@ fn term(value: Word<'_>, span: Span) -> Result<Term, Diagnostic> {
     let spelling = vocab::lookup_term(kind.text, Dialect::Fis)
         .filter(|t| t.kind.in_fuzzylite())
         .ok_or_else(|| {
-            Diagnostic::error(
-                "import-unknown",
-                format!("unknown membership function `{}`", kind.text),
-                kind.span,
-            )
-            .with_label("not a FIS membership function")
+            let known = TermKind::ALL
+                .iter()
+                .filter(|k| k.in_fuzzylite())
+                .filter_map(|k| k.fis_name());
+            text::unknown_name("membership function", "FIS", kind, known)
         })?;
     let shape = match spelling.kind {
         TermKind::Function => Shape::Function(formula::parse(params.text, params.span.start)?),

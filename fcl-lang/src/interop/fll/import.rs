@@ -60,14 +60,7 @@ fn syntax(message: impl Into<String>, span: Span, label: &str) -> Diagnostic {
 }
 
 fn unknown(what: &str, word: Word<'_>, known: impl Iterator<Item = &'static str>) -> Diagnostic {
-    let list: Vec<&str> = known.collect();
-    Diagnostic::error(
-        "import-unknown",
-        format!("unknown {what} `{}`", word.text),
-        word.span,
-    )
-    .with_label(format!("not a fuzzylite {what}"))
-    .with_note(format!("known: {}", list.join(", ")))
+    text::unknown_name(what, "fuzzylite", word, known)
 }
 
 fn parse_bool(value: Word<'_>) -> Result<bool, Diagnostic> {
