@@ -137,3 +137,22 @@ fn syntax_errors_pass_through_format_source() {
     let d = fcl_lang::format_source("VEHICLE v A := ; END_VEHICLE").expect_err("fails");
     assert_eq!(d.code, "syntax");
 }
+
+#[test]
+fn a_name_after_a_number_on_the_next_line_stays_a_name() {
+    // On one line `3 u` is a quantity; across lines `u` is a separate argument, and the
+    // formatter must keep it one when it joins them.
+    for src in [
+        "FUNCTION_BLOCK f FUZZIFY x TERM a := Cosine 3\nu 2; END_FUZZIFY END_FUNCTION_BLOCK",
+        "TUNE t VARY x FROM 1000\nkg IN (0 .. 1); END_TUNE",
+    ] {
+        let text = fcl_lang::format_source(src).expect("formats");
+        assert_eq!(common::tree(src), common::tree(&text), "{text}");
+    }
+    let sketch = "TUNE t VARY a.b FROM 1000 IN (0 .. 4000); END_TUNE";
+    let text = fcl_lang::format_source(sketch).expect("formats");
+    assert!(
+        text.contains("VARY a.b FROM 1000 IN (0 .. 4000);"),
+        "{text}"
+    );
+}

@@ -172,14 +172,58 @@ pub(crate) fn shape(s: &Shape) -> String {
         Shape::Singleton(e) => expr(e),
         Shape::Named { kind, args } => {
             let mut out = kind.name.clone();
+            let mut prev = String::new();
             for a in args {
+                let mut text = atom(a);
+                if would_read_as_unit(&prev, &text) {
+                    text = format!("({text})");
+                }
                 out.push(' ');
-                out.push_str(&atom(a));
+                out.push_str(&text);
+                prev = text;
             }
             out
         }
         Shape::Function(e) => format!("FUNCTION {}", expr(e)),
     }
+}
+
+/// Whether `next`, written after `prev` with a blank between, would be read as the unit of
+/// a number that `prev` ends with (`Cosine 3 u` is the unit `u`, not the argument `u`).
+/// The caller then parenthesises `next`.
+pub(crate) fn would_read_as_unit(prev: &str, next: &str) -> bool {
+    let lower = prev.to_ascii_lowercase();
+    let ends_with_number = prev.ends_with(|c: char| c.is_ascii_digit())
+        || lower.ends_with("nan")
+        || lower.ends_with("inf");
+    if !ends_with_number {
+        return false;
+    }
+    let word_len = next
+        .find(|c: char| !c.is_ascii_alphabetic())
+        .unwrap_or(next.len());
+    let word = &next[..word_len];
+    let ends_word = !next[word_len..].starts_with(|c: char| c.is_ascii_alphanumeric() || c == '_');
+    const NEVER_UNITS: [&str; 17] = [
+        "FROM",
+        "IN",
+        "TO",
+        "BY",
+        "USING",
+        "STEP",
+        "IF",
+        "THEN",
+        "IS",
+        "AND",
+        "OR",
+        "NOT",
+        "WITH",
+        "RULE",
+        "RULETABLE",
+        "END_RULEBLOCK",
+        "END_RULETABLE",
+    ];
+    word_len > 0 && ends_word && !NEVER_UNITS.iter().any(|w| w.eq_ignore_ascii_case(word))
 }
 
 fn points(ps: &[Point]) -> String {

@@ -320,11 +320,18 @@ impl<'a> Printer<'a> {
             match item {
                 DataItem::Setting(s) => self.setting(s),
                 DataItem::Statement(st) => {
-                    let mut parts = Vec::new();
+                    let mut parts: Vec<String> = Vec::new();
                     if !st.keyword.name.is_empty() {
                         parts.push(st.keyword.name.clone());
                     }
-                    parts.extend(st.args.iter().map(expr::value));
+                    for arg in &st.args {
+                        let mut text = expr::value(arg);
+                        let prev = parts.last().map_or("", String::as_str);
+                        if matches!(arg, Value::Expr(_)) && expr::would_read_as_unit(prev, &text) {
+                            text = format!("({text})");
+                        }
+                        parts.push(text);
+                    }
                     self.line(st.span.start, st.span.end, format!("{};", parts.join(" ")));
                 }
             }
