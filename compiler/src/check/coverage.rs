@@ -85,6 +85,12 @@ pub fn check_coverage(block: &FunctionBlock, scope: &Scope, diags: &mut Vec<Diag
                             let Some(j) = *col else { continue };
                             locate[i * nc + j] = cell.span;
                             if cell.terms.len() != outputs.len() {
+                                // A malformed cell is reported as such; count it as
+                                // covering every output rather than report it twice.
+                                covers.push(Cover {
+                                    pattern: Some(vec![vec![(r, i), (c, j)]]),
+                                    outputs: outputs.iter().flatten().copied().collect(),
+                                });
                                 continue;
                             }
                             let written = cell

@@ -82,7 +82,7 @@ pub fn check(file: &File) -> Vec<Diagnostic> {
         rules::check_usage(&scope, &usage, &mut diags);
         coverage::check_coverage(block, &scope, &mut diags);
     }
-    diags.sort_by_key(|d| (d.span.start, d.span.end));
+    diags.sort_by_key(|d| (d.span.start, !d.is_error(), d.span.end));
     diags
 }
 

@@ -126,7 +126,7 @@ impl<'a> Scope<'a> {
                 .with_label(format!("{is} in a {keyword} section"))
                 .with_secondary(var.decl.name.span, "declared here"),
             );
-            return;
+            // Its terms still count, so that rules using them are not reported again.
         }
         if let Some(first) = var.section {
             diags.push(

@@ -540,15 +540,13 @@ fn check_term(
             Diagnostic::warning(
                 codes::TERM_OUTSIDE_RANGE,
                 format!(
-                    "term `{}` reaches x = {worst}, outside the range ({lo} .. {hi})",
+                    "term `{}` peaks at x = {worst}, outside the range ({lo} .. {hi})",
                     term.name.name
                 ),
                 term.span,
             )
-            .with_label("partly outside the variable's range")
-            .with_note(
-                "an integral defuzzifier only samples the range; the part outside is ignored",
-            ),
+            .with_label("mostly outside the variable's range")
+            .with_note("inputs rarely reach it, and integral defuzzifiers sample only the range"),
         );
     }
 }

@@ -116,7 +116,7 @@ fn lower_named(file: &File, unnamed: &str) -> Result<Compiled, Vec<Diagnostic>> 
         })
     } else {
         errors.extend(diags);
-        errors.sort_by_key(|d| (d.span.start, d.span.end));
+        errors.sort_by_key(|d| (d.span.start, !d.is_error(), d.span.end));
         Err(errors)
     }
 }
