@@ -5,3 +5,5 @@ mod cli;
 mod paper_rules;
 mod conformance_fuzzylite;
 mod conformance_jfuzzylogic;
+mod experiment;
+mod roundtrip;
