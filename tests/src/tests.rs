@@ -5,5 +5,4 @@ mod cli;
 mod paper_rules;
 mod conformance_fuzzylite;
 mod conformance_jfuzzylogic;
-mod experiment;
 mod roundtrip;
