@@ -248,3 +248,65 @@ mod never_panic {
         }
     }
 }
+
+#[test]
+fn jfuzzylogic_fcl_exports_with_fuzzylite_names_and_orders() {
+    let src = "FUNCTION_BLOCK tipper
+VAR_INPUT service : REAL; END_VAR
+VAR_OUTPUT tip : REAL; END_VAR
+FUZZIFY service
+  TERM poor := GBELL 2 4 5;
+  TERM good := SIGM 4 7;
+  TERM great := TRIAN 5 7.5 10;
+END_FUZZIFY
+DEFUZZIFY tip
+  TERM cheap := (0, 0) (5, 1) (10, 0);
+  METHOD : COG;
+  DEFAULT := 0;
+  RANGE := (0 .. 30);
+END_DEFUZZIFY
+RULEBLOCK No1
+  AND : MIN;
+  ACT : MIN;
+  ACCU : MAX;
+  RULE 1 : IF service IS poor OR service IS good THEN tip IS cheap;
+END_RULEBLOCK
+END_FUNCTION_BLOCK
+";
+    let file = fcl_lang::parse(src).unwrap();
+    let out = fll::export(&fcl_lang::desugar::desugar(&file)).unwrap();
+    for line in [
+        "term: poor Bell 5 2 4",
+        "term: good Sigmoid 7 4",
+        "term: great Triangle 5 7.5 10",
+        "term: cheap Discrete 0 0 5 1 10 0",
+        // jFuzzyLogic's ACCU in the rule block applies to the outputs.
+        "aggregation: Maximum",
+        "defuzzifier: Centroid\n",
+        "default: 0\n",
+        "range: 0 30",
+        // No range on the input: fuzzylite's unbounded default.
+        "range: -inf inf",
+        "conjunction: Minimum",
+        "disjunction: Maximum",
+        "implication: Minimum",
+        "rule: if service is poor or service is good then tip is cheap",
+    ] {
+        assert!(out.contains(line), "missing `{line}` in\n{out}");
+    }
+    // FIS has one code per input in a rule: `service` twice is refused ...
+    let d = fis::export(&fcl_lang::desugar::desugar(&file)).unwrap_err();
+    assert!(d.message.contains("two conditions on `service`"), "{d:#?}");
+    // ... and with one condition the terms go out in MATLAB's orders.
+    let one = fcl_lang::parse(&src.replace(" OR service IS good", "")).unwrap();
+    let fis_text = fis::export(&fcl_lang::desugar::desugar(&one)).unwrap();
+    for line in [
+        "MF1='poor':'gbellmf',[2 4 5]",
+        "MF2='good':'sigmf',[4 7]",
+        "MF1='cheap':'discretemf',[0 0 5 1 10 0]",
+        "Type='mamdani'",
+        "1 , 1 (1) : 1",
+    ] {
+        assert!(fis_text.contains(line), "missing `{line}` in\n{fis_text}");
+    }
+}
