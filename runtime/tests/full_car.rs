@@ -526,3 +526,55 @@ fn sine_road_and_history_and_progress() {
     assert!(calls.windows(2).all(|w| w[0] < w[1]));
     assert!((calls.last().unwrap() - 1.0).abs() < 1e-12);
 }
+
+/// `y = k · input[0]`: a fuzzy "controller" that is really a proportional one.
+#[derive(Clone)]
+struct Linear(f64);
+
+impl Evaluator for Linear {
+    fn n_inputs(&self) -> usize {
+        2
+    }
+    fn n_outputs(&self) -> usize {
+        1
+    }
+    fn evaluate(&mut self, inputs: &[f64], outputs: &mut [f64]) {
+        outputs[0] = self.0 * inputs[0];
+    }
+    fn boxed_clone(&self) -> Box<dyn Evaluator> {
+        Box::new(self.clone())
+    }
+}
+
+#[test]
+fn fuzzy_force_with_a_linear_map_is_skyhook_and_clamps_its_inputs() {
+    use fcl_runtime::control::FuzzyForce;
+    let fuzzy = |range: f64| {
+        ControllerSpec::Fuzzy(FuzzyForce {
+            evaluator: Box::new(Linear(1.0)),
+            scaling: InputScaling {
+                k_e: 10.0,
+                k_ec: 1.0,
+                input_range: (-range, range),
+            },
+            output_scale: 300.0,
+        })
+    };
+    let sky = run(&scenario(
+        paper_road(),
+        ControllerSpec::Skyhook { c_sky: 3000.0 },
+        20.0,
+    ));
+    let wide = run(&scenario(paper_road(), fuzzy(1e9), 20.0));
+    assert!(
+        rel(
+            wide.metrics.vertical_accel_rms,
+            sky.metrics.vertical_accel_rms
+        ) < 1e-12
+    );
+    // Inputs clamped to ±0.3: the force never exceeds 300 · 0.3 = 90 N.
+    let narrow = run(&scenario(paper_road(), fuzzy(0.3), 20.0));
+    for c in &narrow.metrics.corners {
+        assert!(c.force_peak <= 90.0 + 1e-9 && c.force_peak > 89.0, "{c:?}");
+    }
+}
