@@ -113,28 +113,46 @@ impl fmt::Display for Dimension {
     }
 }
 
-/// Every unit symbol the language knows: its SI factor and dimension.
-const SYMBOLS: &[(&str, f64, Dimension)] = &[
-    ("kg", 1.0, Dimension::MASS),
-    ("g", 1e-3, Dimension::MASS),
-    ("t", 1e3, Dimension::MASS),
-    ("N", 1.0, Dimension::FORCE),
-    ("kN", 1e3, Dimension::FORCE),
-    ("m", 1.0, Dimension::LENGTH),
-    ("mm", 1e-3, Dimension::LENGTH),
-    ("cm", 1e-2, Dimension::LENGTH),
-    ("km", 1e3, Dimension::LENGTH),
-    ("um", 1e-6, Dimension::LENGTH),
-    ("s", 1.0, Dimension::TIME),
-    ("ms", 1e-3, Dimension::TIME),
-    ("us", 1e-6, Dimension::TIME),
-    ("min", 60.0, Dimension::TIME),
-    ("h", 3600.0, Dimension::TIME),
-    ("Hz", 1.0, Dimension::FREQUENCY),
-    ("kHz", 1e3, Dimension::FREQUENCY),
-    ("rad", 1.0, Dimension::NONE),
-    ("deg", std::f64::consts::PI / 180.0, Dimension::NONE),
+/// Every unit symbol the language knows: its SI factor as `numerator / denominator`, and
+/// its dimension. Sub-units are kept as divisions so that `958 mm` converts to exactly
+/// the double nearest 0.958 (958 / 1000), not 958 × 0.001.
+const SYMBOLS: &[(&str, f64, f64, Dimension)] = &[
+    ("kg", 1.0, 1.0, Dimension::MASS),
+    ("g", 1.0, 1e3, Dimension::MASS),
+    ("t", 1e3, 1.0, Dimension::MASS),
+    ("N", 1.0, 1.0, Dimension::FORCE),
+    ("kN", 1e3, 1.0, Dimension::FORCE),
+    ("m", 1.0, 1.0, Dimension::LENGTH),
+    ("mm", 1.0, 1e3, Dimension::LENGTH),
+    ("cm", 1.0, 1e2, Dimension::LENGTH),
+    ("km", 1e3, 1.0, Dimension::LENGTH),
+    ("um", 1.0, 1e6, Dimension::LENGTH),
+    ("s", 1.0, 1.0, Dimension::TIME),
+    ("ms", 1.0, 1e3, Dimension::TIME),
+    ("us", 1.0, 1e6, Dimension::TIME),
+    ("min", 60.0, 1.0, Dimension::TIME),
+    ("h", 3600.0, 1.0, Dimension::TIME),
+    ("Hz", 1.0, 1.0, Dimension::FREQUENCY),
+    ("kHz", 1e3, 1.0, Dimension::FREQUENCY),
+    ("rad", 1.0, 1.0, Dimension::NONE),
+    ("deg", std::f64::consts::PI, 180.0, Dimension::NONE),
 ];
+
+/// A conversion to SI: multiply by `num`, then divide by `den`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Scale {
+    /// Multiplier.
+    pub num: f64,
+    /// Divisor.
+    pub den: f64,
+}
+
+impl Scale {
+    /// `value` in SI units.
+    pub fn apply(self, value: f64) -> f64 {
+        value * self.num / self.den
+    }
+}
 
 /// Why a unit could not be converted.
 #[derive(Clone, Debug, PartialEq)]
@@ -161,25 +179,28 @@ impl fmt::Display for UnitError {
 
 /// All known unit symbols, for help texts.
 pub fn known_symbols() -> impl Iterator<Item = &'static str> {
-    SYMBOLS.iter().map(|(s, _, _)| *s)
+    SYMBOLS.iter().map(|(s, _, _, _)| *s)
 }
 
-/// The SI factor and dimension of a written unit: `20.6 kN/m` is `20.6 * factor` N/m.
-/// Symbols are case-sensitive (`mm` is not `Mm`), as in SI.
-pub fn to_si(unit: &Unit) -> Result<(f64, Dimension), UnitError> {
-    let mut factor = 1.0;
+/// The conversion to SI and the dimension of a written unit: `20.6 kN/m` is
+/// `scale.apply(20.6)` N/m. Symbols are case-sensitive (`mm` is not `Mm`), as in SI.
+pub fn to_si(unit: &Unit) -> Result<(Scale, Dimension), UnitError> {
+    let mut scale = Scale { num: 1.0, den: 1.0 };
     let mut dim = Dimension::NONE;
     for f in &unit.factors {
-        let Some((_, scale, d)) = SYMBOLS.iter().find(|(s, _, _)| *s == f.symbol) else {
+        let Some((_, num, den, d)) = SYMBOLS.iter().find(|(s, _, _, _)| *s == f.symbol) else {
             return Err(UnitError::UnknownSymbol {
                 symbol: f.symbol.clone(),
                 suggestion: crate::lower::experiment::suggest::closest(&f.symbol, known_symbols()),
             });
         };
-        factor *= scale.powi(f.power);
+        let (n, d2) = if f.power >= 0 { (num, den) } else { (den, num) };
+        let p = f.power.abs();
+        scale.num *= n.powi(p);
+        scale.den *= d2.powi(p);
         dim = dim.mul_pow(*d, f.power).ok_or(UnitError::PowerTooLarge)?;
     }
-    Ok((factor, dim))
+    Ok((scale, dim))
 }
 
 #[cfg(test)]
@@ -217,7 +238,8 @@ mod tests {
             (&[("g", 1)], 1e-3, Dimension::MASS),
         ];
         for (factors, want_factor, want_dim) in cases {
-            let (factor, dim) = to_si(&unit(factors)).unwrap();
+            let (scale, dim) = to_si(&unit(factors)).unwrap();
+            let factor = scale.apply(1.0);
             assert!(
                 (factor - want_factor).abs() <= 1e-12 * want_factor.abs(),
                 "{factors:?}: {factor} != {want_factor}"
@@ -230,9 +252,17 @@ mod tests {
     fn newton_is_kilogram_metre_per_second_squared() {
         let (f1, d1) = to_si(&unit(&[("N", 1)])).unwrap();
         let (f2, d2) = to_si(&unit(&[("kg", 1), ("m", 1), ("s", -2)])).unwrap();
-        assert_eq!((f1, d1), (f2, d2));
+        assert_eq!((f1.apply(1.0), d1), (f2.apply(1.0), d2));
         let (f, d) = to_si(&unit(&[("Hz", 1)])).unwrap();
-        assert_eq!((f, d), (1.0, Dimension::new(0, 0, -1)));
+        assert_eq!((f.apply(1.0), d), (1.0, Dimension::new(0, 0, -1)));
+    }
+
+    #[test]
+    fn sub_units_convert_to_the_nearest_double() {
+        let mm = to_si(&unit(&[("mm", 1)])).unwrap().0;
+        assert_eq!(mm.apply(958.0), 0.958);
+        let kmh = to_si(&unit(&[("km", 1), ("h", -1)])).unwrap().0;
+        assert_eq!(kmh.apply(72.0), 20.0);
     }
 
     #[test]

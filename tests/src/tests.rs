@@ -6,3 +6,4 @@ mod paper_rules;
 mod conformance_fuzzylite;
 mod conformance_jfuzzylogic;
 mod roundtrip;
+mod experiment;

@@ -51,12 +51,12 @@ pub fn expr_span(expr: &Expr) -> Span {
 pub fn eval(expr: &Expr) -> Result<Quantity, Diagnostic> {
     match expr {
         Expr::Number { value, unit, span } => {
-            let (factor, dim) = match unit {
-                None => (1.0, Dimension::NONE),
+            let (scale, dim) = match unit {
+                None => (units::Scale { num: 1.0, den: 1.0 }, Dimension::NONE),
                 Some(u) => units::to_si(u).map_err(|e| unit_error(&e, u.span))?,
             };
             Ok(Quantity {
-                value: value * factor,
+                value: scale.apply(*value),
                 dim,
                 span: *span,
             })

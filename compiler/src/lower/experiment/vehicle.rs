@@ -125,33 +125,47 @@ fn tracks(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> (Option<f64>, Option<
 }
 
 fn corners(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> Option<[CornerParams; 4]> {
-    let mut fields = [[None::<f64>; 4]; 4];
     let mut failed = false;
-    for (corner, (corner_key, axle_key)) in CORNERS.iter().enumerate() {
-        // The axle's values first, then the corner's overrides.
-        for key in [axle_key, corner_key] {
-            let Some(value) = keys.get(key) else { continue };
-            let Some(tags) = ok(tagged(value, CORNER_TAGS), diags) else {
-                failed = true;
-                continue;
+    // Each axle and corner key is read once (so an error is reported once), then the
+    // corners take their axle's values and their own overrides, in that order.
+    let mut read = |key: &str| -> Option<[Option<f64>; 4]> {
+        let value = keys.get(key)?;
+        let Some(tags) = ok(tagged(value, CORNER_TAGS), diags) else {
+            failed = true;
+            return None;
+        };
+        let mut out = [None; 4];
+        for (tag, v, _) in tags {
+            let field = CORNER_TAGS.iter().position(|t| *t == tag).unwrap_or(0);
+            let read = match tag {
+                "UNSPRUNG" => positive(v, Dimension::MASS),
+                "SPRING" => positive(v, Dimension::STIFFNESS),
+                "DAMPER" => non_negative(v, Dimension::DAMPING),
+                _ => positive(v, Dimension::STIFFNESS),
             };
-            for (tag, v, _) in tags {
-                let field = CORNER_TAGS.iter().position(|t| *t == tag).unwrap_or(0);
-                let read = match tag {
-                    "UNSPRUNG" => positive(v, Dimension::MASS),
-                    "SPRING" => positive(v, Dimension::STIFFNESS),
-                    "DAMPER" => non_negative(v, Dimension::DAMPING),
-                    _ => positive(v, Dimension::STIFFNESS),
-                };
-                match ok(read, diags) {
-                    Some(x) => fields[corner][field] = Some(x),
-                    None => failed = true,
+            match ok(read, diags) {
+                Some(x) => out[field] = Some(x),
+                None => failed = true,
+            }
+        }
+        Some(out)
+    };
+    let front = read("FRONT");
+    let rear = read("REAR");
+    let own: Vec<Option<[Option<f64>; 4]>> = CORNERS.iter().map(|(c, _)| read(c)).collect();
+    if failed {
+        return None;
+    }
+    let mut fields = [[None::<f64>; 4]; 4];
+    for (corner, (_, axle_key)) in CORNERS.iter().enumerate() {
+        let axle = if *axle_key == "FRONT" { front } else { rear };
+        for source in [axle, own[corner]].into_iter().flatten() {
+            for (f, v) in fields[corner].iter_mut().zip(source) {
+                if v.is_some() {
+                    *f = v;
                 }
             }
         }
-    }
-    if failed {
-        return None;
     }
     let mut out = [CornerParams {
         unsprung_mass: 0.0,
