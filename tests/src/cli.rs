@@ -312,3 +312,47 @@ fn convert_round_trips_through_every_format() {
     let check = fcl(dir.path(), &["check", "a.fcl", "b.fis", "c.fll"]);
     assert_eq!(check.status.code(), Some(0), "{}", stderr(&check));
 }
+
+#[test]
+fn eval_picks_a_block_and_says_which() {
+    let dir = tempfile::tempdir().unwrap();
+    let second = TIPPER
+        .replace("FUNCTION_BLOCK tipper", "FUNCTION_BLOCK second")
+        .replace("(0, 0) (5, 1) (10, 0)", "(0, 0) (1, 1) (2, 0)");
+    std::fs::write(dir.path().join("two.fcl"), format!("{TIPPER}\n{second}")).unwrap();
+
+    let first = fcl(dir.path(), &["eval", "two.fcl", "-i", "service=1"]);
+    assert_eq!(first.status.code(), Some(0), "{}", stderr(&first));
+    assert!(
+        stderr(&first).contains("evaluating FUNCTION_BLOCK `tipper`, the first of 2"),
+        "{}",
+        stderr(&first)
+    );
+    let chosen = fcl(
+        dir.path(),
+        &["eval", "two.fcl", "-i", "service=1", "--block", "second"],
+    );
+    assert_eq!(chosen.status.code(), Some(0), "{}", stderr(&chosen));
+    assert!(stderr(&chosen).is_empty(), "{}", stderr(&chosen));
+    assert_ne!(stdout(&first), stdout(&chosen), "the blocks differ");
+    let unknown = fcl(
+        dir.path(),
+        &["eval", "two.fcl", "-i", "service=1", "--block", "x"],
+    );
+    assert_eq!(unknown.status.code(), Some(1));
+    assert!(stderr(&unknown).contains("no FUNCTION_BLOCK `x` (the file has: `tipper`, `second`)"));
+}
+
+#[test]
+fn check_colours_on_request() {
+    let dir = tempfile::tempdir().unwrap();
+    let misspelt = TIPPER.replace("tip IS average", "tip IS averag");
+    std::fs::write(dir.path().join("bad.fcl"), misspelt).unwrap();
+    let coloured = fcl(dir.path(), &["check", "--color", "always", "bad.fcl"]);
+    assert_eq!(coloured.status.code(), Some(1));
+    assert!(
+        stderr(&coloured).contains("\u{1b}["),
+        "{}",
+        stderr(&coloured)
+    );
+}
