@@ -87,6 +87,11 @@ fn constructed_values_that_need_care_read_back_unchanged() {
                 setting("TINY", Value::Expr(num(1.5e-9))),
                 setting("HUGE", Value::Expr(num(-2.5e20))),
                 setting("INF", Value::Expr(num(f64::NEG_INFINITY))),
+                DataItem::Statement(Statement {
+                    keyword: id("PAIR"),
+                    args: vec![Value::Expr(num(1.0)), Value::Expr(num(-5.0))],
+                    span: Span::default(),
+                }),
             ],
             span: Span::default(),
         })],
@@ -98,6 +103,7 @@ fn constructed_values_that_need_care_read_back_unchanged() {
     assert!(text.contains("ONE := (1,);"), "{text}");
     assert!(text.contains("CTOR := g (2);"), "{text}");
     assert!(text.contains("TINY := 1.5e-9;"), "{text}");
+    assert!(text.contains("PAIR 1 (-5);"), "{text}");
 }
 
 #[test]

@@ -324,13 +324,18 @@ impl<'a> Printer<'a> {
                     if !st.keyword.name.is_empty() {
                         parts.push(st.keyword.name.clone());
                     }
+                    let mut prev_is_expr = false;
                     for arg in &st.args {
                         let mut text = expr::value(arg);
+                        let is_expr = matches!(arg, Value::Expr(_));
                         let prev = parts.last().map_or("", String::as_str);
-                        if matches!(arg, Value::Expr(_)) && expr::would_read_as_unit(prev, &text) {
+                        // `1 -5` would read as one subtraction, `1000 kg` as one quantity.
+                        let joins = prev_is_expr && text.starts_with(['-', '+']);
+                        if is_expr && (joins || expr::would_read_as_unit(prev, &text)) {
                             text = format!("({text})");
                         }
                         parts.push(text);
+                        prev_is_expr = is_expr;
                     }
                     self.line(st.span.start, st.span.end, format!("{};", parts.join(" ")));
                 }
