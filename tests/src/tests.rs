@@ -7,3 +7,4 @@ mod conformance_fuzzylite;
 mod conformance_jfuzzylogic;
 mod roundtrip;
 mod experiment;
+mod paper;
