@@ -4,10 +4,10 @@
 //! every stage testable on strings and lets other front ends (an editor, a notebook) reuse it.
 
 pub mod check;
-pub mod expr;
-pub mod render;
-pub mod lower;
-pub mod units;
-pub mod data;
 pub mod conformance;
+pub mod data;
+pub mod expr;
+pub mod lower;
 pub mod plot;
+pub mod render;
+pub mod units;

@@ -10,7 +10,7 @@ use std::hint::black_box;
 use criterion::{Criterion, criterion_group, criterion_main};
 use fcl_runtime::fuzzy::{
     Activation, Antecedent, Consequent, Defuzzifier, Engine, FuzzySystem, InputVariable, NamedTerm,
-    OutputVariable, Proposition, Rule, RuleBlock, SNorm, TNorm, Term, VariableRef,
+    OutputVariable, Proposition, Rule, RuleBlock, SNorm, TNorm, Term, VariableRef, WeightedKind,
 };
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64Mcg;
@@ -149,6 +149,13 @@ fn bench(c: &mut Criterion) {
             false,
         ),
         ("exact centroid", Defuzzifier::ExactCentroid, true),
+        (
+            "weighted average (rule phase only)",
+            Defuzzifier::WeightedAverage {
+                kind: WeightedKind::Tsukamoto,
+            },
+            true,
+        ),
     ];
     for (name, defuzzifier, fast) in cases {
         let mut engine = Engine::new(paper_system(defuzzifier));

@@ -5,10 +5,10 @@
 //! depends on the language front end, the solver or the command line, so that generated
 //! code and simulation users link only what they run.
 
-pub mod evaluator;
-pub mod fuzzy;
 pub mod analysis;
 pub mod control;
+pub mod evaluator;
+pub mod fuzzy;
 pub mod metrics;
 pub mod road;
 pub mod sim;

@@ -420,6 +420,10 @@ fn long_simulations_agree_with_the_lyapunov_solution() {
             (sim.vertical_accel_rms, exact.vertical_accel),
             (sim.pitch_accel_rms, exact.pitch_accel),
             (sim.roll_accel_rms, exact.roll_accel),
+            (
+                sim.weighted_vertical_accel_rms,
+                exact.weighted_vertical_accel,
+            ),
             (sim.corners[0].deflection_rms, exact.deflection[0]),
             (sim.corners[2].tyre_load_rms, exact.tyre_load[2]),
         ];

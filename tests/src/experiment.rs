@@ -281,7 +281,9 @@ fn unknown_road_profile_suggests_the_closest() {
 #[test]
 fn simulate_is_deterministic_for_a_seed_and_changes_with_it() {
     let csv = |source: &str| {
-        let program = load(source).ok().expect("loads");
+        let Ok(program) = load(source) else {
+            panic!("the model loads")
+        };
         let results = run_all(&program.experiments, None, &|_, _| {});
         assert!(results.iter().all(|r| r.outcome.is_ok()));
         report::csv(&results)

@@ -90,3 +90,6 @@ pub fn check(file: &File) -> Vec<Diagnostic> {
 pub fn has_errors(diags: &[Diagnostic]) -> bool {
     diags.iter().any(Diagnostic::is_error)
 }
+
+#[cfg(test)]
+mod tests;

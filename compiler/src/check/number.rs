@@ -76,6 +76,10 @@ pub fn non_finite(expr: &Expr, value: f64, what: &str) -> Diagnostic {
         expr_span(expr),
     )
     .with_label("expected a finite number")
+    .with_note(
+        "non-finite values are allowed only in DEFAULT (`nan`, `inf`), as Triangle and \
+         Trapezoid feet (shoulders) and as Binary's direction",
+    )
 }
 
 /// The span of any expression.

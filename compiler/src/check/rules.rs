@@ -254,6 +254,10 @@ fn check_table(table: &RuleTable, scope: &Scope, usage: &mut Usage, diags: &mut 
             resolve_term(c, column, scope, usage, diags);
         }
     }
+    let outputs_span = match (table.outputs.first(), table.outputs.last()) {
+        (Some(first), Some(last)) => first.span.join(last.span),
+        _ => table.span,
+    };
     for row in &table.rows {
         if let Some(r) = row_var {
             resolve_term(r, &row.term, scope, usage, diags);
@@ -293,12 +297,7 @@ fn check_table(table: &RuleTable, scope: &Scope, usage: &mut Usage, diags: &mut 
                         "expected one term (or `-`) for each of {}",
                         names.join(", ")
                     ))
-                    .with_secondary(
-                        table.outputs[0]
-                            .span
-                            .join(table.outputs[table.outputs.len() - 1].span),
-                        "the outputs",
-                    ),
+                    .with_secondary(outputs_span, "the outputs"),
                 );
                 continue;
             }

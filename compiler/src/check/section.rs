@@ -28,6 +28,8 @@ const DEFUZZIFY_KEYS: &[&str] = &[
     "DESCRIPTION",
     "ENABLED",
 ];
+/// The largest `RESOLUTION` accepted: beyond it one evaluation takes seconds.
+const MAX_RESOLUTION: f64 = 1e7;
 /// Keys a `RULEBLOCK` accepts.
 const RULEBLOCK_KEYS: &[&str] = &[
     "AND",
@@ -186,14 +188,20 @@ fn value_name(value: &Value) -> Option<&Ident> {
 }
 
 fn unknown_key(setting: &Setting, keys: &[&str], section: &str) -> Diagnostic {
-    let key = &setting.key.segments[0];
+    let key: Vec<&str> = setting
+        .key
+        .segments
+        .iter()
+        .map(|s| s.name.as_str())
+        .collect();
+    let key = key.join(".");
     let d = Diagnostic::error(
         codes::UNKNOWN_SETTING,
-        format!("`{}` is not a setting of a {section}", key.name),
+        format!("`{key}` is not a setting of a {section}"),
         setting.key.span,
     )
     .with_label("unknown setting");
-    let d = did_you_mean(d, &key.name, keys.iter().copied());
+    let d = did_you_mean(d, &key, keys.iter().copied());
     d.with_note(format!("a {section} accepts {}", keys.join(", ")))
 }
 
@@ -272,7 +280,7 @@ fn check_section_setting(setting: &Setting, keys: &[&'static str], diags: &mut V
         "RESOLUTION" => {
             let ok = match value {
                 Value::Expr(e) => match number::eval(e) {
-                    Ok(r) => r.is_finite() && r >= 1.0 && r.fract() == 0.0,
+                    Ok(r) => (1.0..=MAX_RESOLUTION).contains(&r) && r.fract() == 0.0,
                     Err(d) => {
                         diags.push(*d);
                         return;
@@ -284,7 +292,7 @@ fn check_section_setting(setting: &Setting, keys: &[&'static str], diags: &mut V
                 diags.push(invalid_setting(
                     setting,
                     value_span(value),
-                    "expected a whole number of samples, at least 1",
+                    "expected a whole number of samples, from 1 to 10 000 000",
                 ));
             }
         }
@@ -641,6 +649,34 @@ fn check_named(
         }
     }
     let canonical = name.to_canonical(&values);
+    let vertices = match name.kind {
+        TermKind::Triangle => 3,
+        TermKind::Trapezoid => 4,
+        _ => 0,
+    };
+    if let Some(w) = canonical[..vertices.min(canonical.len())]
+        .windows(2)
+        .position(|w| w[0] > w[1])
+    {
+        let names = if vertices == 3 {
+            "a <= b <= c"
+        } else {
+            "a <= b <= c <= d"
+        };
+        diags.push(
+            Diagnostic::error(
+                codes::UNORDERED_POINTS,
+                format!("the vertices of this {} are out of order", name.kind.name()),
+                number::expr_span(&args[w + 1]),
+            )
+            .with_label(format!(
+                "{} is below the vertex before it",
+                canonical[w + 1]
+            ))
+            .with_secondary(number::expr_span(&args[w]), "the vertex before")
+            .with_note(format!("a {} is written {names}", name.kind.name())),
+        );
+    }
     core_params(name.kind)
         .iter()
         .filter_map(|&i| canonical.get(i).copied())

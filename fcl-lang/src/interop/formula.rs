@@ -1,6 +1,10 @@
 //! fuzzylite's formula syntax (the body of `Function` terms): parsing into [`Expr`] and
 //! writing back out. Operators, by increasing precedence: `+ -`, `* / %`, unary `- +`,
-//! `^` (right-associative); calls `f(a, b)`; names and numbers.
+//! `^` (right-associative), fuzzylite's negation `~` (tighter than `^`, as in fuzzylite);
+//! calls `f(a, b)`; names and numbers.
+//!
+//! fuzzylite treats `-` as binary only, so the writer negates with `~` on an operand that
+//! is a name, a call or parenthesised, and puts parentheses around every nested power.
 
 use super::text::{expr_span, format_number, ident, number, parse_number};
 use crate::ast::{BinaryOp, Expr, Path, Span, UnaryOp};
@@ -77,7 +81,7 @@ fn tokenize(text: &str, offset: usize) -> Result<Vec<(Tok<'_>, Span)>, Diagnosti
                 Tok::Name(&text[start..i]),
                 Span::new(offset + start, offset + i),
             ));
-        } else if "+-*/%^(),".contains(c) {
+        } else if "+-*/%^(),~".contains(c) {
             out.push((Tok::Sym(c), Span::new(offset + i, offset + i + 1)));
             i += 1;
         } else {
@@ -181,6 +185,16 @@ impl<'a> Parser<'a> {
     fn atom(&mut self) -> Result<Expr, Diagnostic> {
         let span = self.here();
         match self.peek() {
+            Some(Tok::Sym('~')) => {
+                self.pos += 1;
+                let expr = self.atom()?;
+                let span = span.join(expr_span(&expr));
+                Ok(Expr::Unary {
+                    op: UnaryOp::Neg,
+                    expr: Box::new(expr),
+                    span,
+                })
+            }
             Some(Tok::Num(v)) => {
                 self.pos += 1;
                 Ok(number(v, span))
@@ -261,9 +275,11 @@ fn write_prec(expr: &Expr, min: u8, out: &mut String) -> Result<(), Diagnostic> 
             if unit.is_some() {
                 return Err(unsupported("a number with a unit", *span));
             }
-            // A negative literal reads back as negation: give it unary precedence.
-            let p = if *value < 0.0 { 3 } else { 5 };
-            (p, format_number(*value))
+            if *value < 0.0 {
+                (5, format!("~{}", format_number(-value)))
+            } else {
+                (5, format_number(*value))
+            }
         }
         Expr::Path(p) => (
             5,
@@ -284,16 +300,20 @@ fn write_prec(expr: &Expr, min: u8, out: &mut String) -> Result<(), Diagnostic> 
             s.push(')');
             (5, s)
         }
-        Expr::Unary { op, expr, span } => {
-            let sign = match op {
-                UnaryOp::Neg => "-",
-                UnaryOp::Plus => "+",
-                UnaryOp::Not => return Err(unsupported("`not` in a formula", *span)),
-            };
-            let mut s = sign.to_string();
-            write_prec(expr, 3, &mut s)?;
-            (3, s)
-        }
+        Expr::Unary { op, expr, span } => match op {
+            UnaryOp::Neg => {
+                let mut s = "~".to_string();
+                write_prec(expr, 5, &mut s)?;
+                (5, s)
+            }
+            // fuzzylite has no unary plus; it changes nothing.
+            UnaryOp::Plus => {
+                let mut s = String::new();
+                write_prec(expr, min, &mut s)?;
+                (u8::MAX, s)
+            }
+            UnaryOp::Not => return Err(unsupported("`not` in a formula", *span)),
+        },
         Expr::Binary { op, lhs, rhs, span } => {
             let p = precedence(*op).ok_or_else(|| {
                 unsupported("comparisons and logic operators in a formula", *span)
@@ -310,7 +330,7 @@ fn write_prec(expr: &Expr, min: u8, out: &mut String) -> Result<(), Diagnostic> 
             if *op == BinaryOp::Pow {
                 write_prec(lhs, 5, &mut s)?;
                 s.push_str(sym);
-                write_prec(rhs, 3, &mut s)?;
+                write_prec(rhs, 5, &mut s)?;
             } else {
                 write_prec(lhs, p, &mut s)?;
                 s.push_str(sym);
@@ -351,10 +371,14 @@ mod tests {
         assert_eq!(round("fabs(outputFx-trueFx)"), "fabs(outputFx - trueFx)");
         assert_eq!(round("a-(b-c)"), "a - (b - c)");
         assert_eq!(round("(a-b)-c"), "a - b - c");
-        assert_eq!(round("-a^2"), "-a ^ 2");
-        assert_eq!(round("(-a)^2"), "(-a) ^ 2");
-        assert_eq!(round("2^3^2"), "2 ^ 3 ^ 2");
+        assert_eq!(round("-a^2"), "~(a ^ 2)");
+        assert_eq!(round("(-a)^2"), "~a ^ 2");
+        assert_eq!(round("~a^2"), "~a ^ 2");
+        assert_eq!(round("~(a+b)*c"), "~(a + b) * c");
+        assert_eq!(round("2^3^2"), "2 ^ (3 ^ 2)");
         assert_eq!(round("(2^3)^2"), "(2 ^ 3) ^ 2");
+        assert_eq!(round("+x - 1"), "x - 1");
+        assert_eq!(write(&number(-3.0, Span::default())).unwrap(), "~3");
         assert_eq!(round("pow(x, 2.5e-1) * 3"), "pow(x, 0.25) * 3");
         let e = parse("sin(x)/x", 100).unwrap();
         assert_eq!(expr_span(&e), Span::new(100, 108));

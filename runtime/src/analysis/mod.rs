@@ -21,6 +21,7 @@ pub use lyapunov::solve_lyapunov;
 use nalgebra::{DMatrix, DVector, Matrix4, SMatrix};
 
 use crate::control::ControllerSpec;
+use crate::metrics::WkStateSpace;
 use crate::road::{RearModel, RoadFilter, RoadSpec};
 use crate::sim::Scenario;
 use crate::vehicle::{FullCarModel, N_STATES};
@@ -34,6 +35,9 @@ pub struct StationaryRms {
     pub pitch_accel: f64,
     /// Roll angular acceleration (rad/s²).
     pub roll_accel: f64,
+    /// ISO 2631-1 Wk-weighted body vertical acceleration (m/s²), from the analog Wk
+    /// filter appended to the closed loop.
+    pub weighted_vertical_accel: f64,
     /// Suspension deflection per corner (m).
     pub deflection: [f64; 4],
     /// Dynamic tyre load per corner (N).
@@ -145,26 +149,53 @@ pub fn stationary_rms(scenario: &Scenario) -> Result<StationaryRms, AnalysisErro
     let mut b = DMatrix::zeros(n, filter.n_noise());
     b.view_mut((N_STATES, 0), (nr, filter.n_noise()))
         .copy_from(&filter.b_noise);
-    let q = &b * b.transpose() * filter.intensity;
-    let cov = solve_lyapunov(&a, &q).ok_or(AnalysisError::Unstable)?;
+    // Append the analog Wk filter driven by the body vertical acceleration.
+    let body = model.body_accel_state + model.body_accel_force * k;
+    let wk = WkStateSpace::new();
+    let total = n + 8;
+    let mut a_big = DMatrix::zeros(total, total);
+    a_big.view_mut((0, 0), (n, n)).copy_from(&a);
+    for r in 0..8 {
+        for c in 0..N_STATES {
+            a_big[(n + r, c)] = wk.b[r] * body[(0, c)];
+        }
+        for c in 0..8 {
+            a_big[(n + r, n + c)] = wk.a[(r, c)];
+        }
+    }
+    let mut b_big = DMatrix::zeros(total, b.ncols());
+    b_big.view_mut((0, 0), (n, b.ncols())).copy_from(&b);
+    let q = &b_big * b_big.transpose() * filter.intensity;
+    let cov = solve_lyapunov(&a_big, &q).ok_or(AnalysisError::Unstable)?;
     let rms = |row: &DVector<f64>| (row.dot(&(&cov * row))).max(0.0).sqrt();
     let vehicle_row = |m: &dyn Fn(usize) -> f64| {
-        DVector::from_fn(n, |j, _| if j < N_STATES { m(j) } else { 0.0 })
+        DVector::from_fn(total, |j, _| if j < N_STATES { m(j) } else { 0.0 })
     };
-    let body = model.body_accel_state + model.body_accel_force * k;
+    let weighted = DVector::from_fn(total, |j, _| {
+        if j < N_STATES {
+            wk.d * body[(0, j)]
+        } else if j >= n {
+            wk.c[(0, j - n)]
+        } else {
+            0.0
+        }
+    });
     let body_rms: [f64; 3] = std::array::from_fn(|i| rms(&vehicle_row(&|j| body[(i, j)])));
     Ok(StationaryRms {
         vertical_accel: body_rms[0],
         pitch_accel: body_rms[1],
         roll_accel: body_rms[2],
+        weighted_vertical_accel: rms(&weighted),
         deflection: std::array::from_fn(|i| rms(&vehicle_row(&|j| model.deflection[(i, j)]))),
         tyre_load: std::array::from_fn(|i| {
             let kt = model.tyre_stiffness[i];
-            let row = DVector::from_fn(n, |j, _| {
+            let row = DVector::from_fn(total, |j, _| {
                 if j < N_STATES {
                     if j == 3 + i { -kt } else { 0.0 }
-                } else {
+                } else if j < n {
                     kt * filter.c[(i, j - N_STATES)]
+                } else {
+                    0.0
                 }
             });
             rms(&row)

@@ -121,7 +121,7 @@ impl Engine {
             .map(|b| RuleIndex::build(&system, b))
             .collect();
         let tables = system.outputs.iter().map(SampleTable::build).collect();
-        let polylines = system
+        let polylines: Vec<Option<Vec<Polyline>>> = system
             .outputs
             .iter()
             .map(|o| {
@@ -136,7 +136,10 @@ impl Engine {
                 })
             })
             .collect();
-        let max_terms = system.outputs.iter().map(|o| o.terms.len()).max();
+        let exact = ExactScratch::with_capacity(
+            polylines.iter().flatten(),
+            consequents.iter().copied().max().unwrap_or(0),
+        );
         Ok(Engine {
             inputs: vec![f64::NAN; system.inputs.len()],
             values: vec![f64::NAN; system.outputs.len()],
@@ -152,8 +155,8 @@ impl Engine {
             polylines,
             samples: vec![0.0; max_resolution.unwrap_or(0)],
             merged: Vec::with_capacity(consequents.iter().copied().max().unwrap_or(0)),
-            active: Vec::with_capacity(max_terms.unwrap_or(0)),
-            exact: ExactScratch::default(),
+            active: Vec::with_capacity(consequents.iter().copied().max().unwrap_or(0)),
+            exact,
             system,
         })
     }
@@ -335,13 +338,16 @@ impl Engine {
                     }
                 }
                 let degrees = &self.degrees;
-                self.order.sort_by(|&a, &b| {
+                // Ties keep rule order; unstable sorting with the index as tie-break does
+                // not allocate.
+                self.order.sort_unstable_by(|&a, &b| {
                     let (da, db) = (degrees[a], degrees[b]);
-                    if highest {
+                    let by_degree = if highest {
                         db.total_cmp(&da)
                     } else {
                         da.total_cmp(&db)
-                    }
+                    };
+                    by_degree.then(a.cmp(&b))
                 });
                 for k in 0..self.order.len().min(n) {
                     let r = self.order[k];

@@ -146,6 +146,29 @@ pub struct ExactScratch {
     cuts: Vec<f64>,
 }
 
+impl ExactScratch {
+    /// Buffers large enough for any evaluation over these outputs' polylines with at most
+    /// `max_active` activated terms per output, so that evaluation never allocates.
+    pub fn with_capacity<'a>(
+        outputs: impl Iterator<Item = &'a Vec<Polyline>>,
+        max_active: usize,
+    ) -> ExactScratch {
+        // Each implied term has at most twice its vertices (one crossing per segment).
+        let longest = outputs
+            .flat_map(|o| o.iter().map(|p| p.points.len()))
+            .max()
+            .unwrap_or(0);
+        let points = 2 * longest * max_active;
+        ExactScratch {
+            points: Vec::with_capacity(points),
+            spans: Vec::with_capacity(max_active),
+            xs: Vec::with_capacity(points),
+            lines: Vec::with_capacity(max_active),
+            cuts: Vec::with_capacity(2 + max_active * max_active),
+        }
+    }
+}
+
 /// Whether the exact centroid supports an implication operator.
 pub fn supports_implication(t: TNorm) -> bool {
     matches!(t, TNorm::Minimum | TNorm::AlgebraicProduct)
@@ -234,8 +257,13 @@ pub fn centroid(polylines: &[Polyline], active: &[ActiveTerm], s: &mut ExactScra
             }
             span.0 = c;
             let (p0, p1) = (s.points[c], s.points[c + 1]);
-            let slope = (p1.1 - p0.1) / (p1.0 - p0.0);
-            let line = (p0.1 + slope * (xa - p0.0), p0.1 + slope * (xb - p0.0));
+            // Interpolate at both ends; the segment spans the interval.
+            let line = if p0.0 == xa && p1.0 == xb {
+                (p0.1, p1.1)
+            } else {
+                let slope = (p1.1 - p0.1) / (p1.0 - p0.0);
+                (p0.1 + slope * (xa - p0.0), p0.1 + slope * (xb - p0.0))
+            };
             if line.0 > 0.0 || line.1 > 0.0 {
                 s.lines.push(line);
             }

@@ -12,6 +12,8 @@
 
 use std::f64::consts::{SQRT_2, TAU};
 
+use nalgebra::{SMatrix, SVector};
+
 /// An analog second-order section `(b0 + b1 s + b2 s²) / (a0 + a1 s + a2 s²)`.
 #[derive(Debug, Clone, Copy)]
 struct AnalogSection {
@@ -65,6 +67,65 @@ pub fn wk_magnitude(frequency_hz: f64) -> f64 {
             (n / d).norm()
         })
         .product()
+}
+
+/// The analog Wk weighting as one state-space system `ẋ = A x + B u`, `y = C x + D u`
+/// (8 states: the four sections in series, each in controllable canonical form), for the
+/// exact stationary analysis of weighted acceleration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WkStateSpace {
+    /// State matrix.
+    pub a: SMatrix<f64, 8, 8>,
+    /// Input vector.
+    pub b: SVector<f64, 8>,
+    /// Output row.
+    pub c: SMatrix<f64, 1, 8>,
+    /// Direct feedthrough.
+    pub d: f64,
+}
+
+impl WkStateSpace {
+    /// Builds the realisation from the same sections as [`WkFilter`].
+    pub fn new() -> Self {
+        let mut out = WkStateSpace {
+            a: SMatrix::zeros(),
+            b: SVector::zeros(),
+            c: SMatrix::zeros(),
+            d: 1.0,
+        };
+        // Series connection, section by section: the new section's input is the
+        // cascade's output so far (C x + D u).
+        for (k, sec) in wk_sections().iter().enumerate() {
+            let a2 = sec.den[2];
+            let (al0, al1) = (sec.den[0] / a2, sec.den[1] / a2);
+            let (be0, be1, be2) = (sec.num[0] / a2, sec.num[1] / a2, sec.num[2] / a2);
+            let (c0, c1) = (be0 - be2 * al0, be1 - be2 * al1);
+            let i = 2 * k;
+            let prev_c = out.c;
+            let prev_d = out.d;
+            // x_i' = x_{i+1}; x_{i+1}' = −α0 x_i − α1 x_{i+1} + (C_prev x + D_prev u).
+            out.a[(i, i + 1)] = 1.0;
+            out.a[(i + 1, i)] = -al0;
+            out.a[(i + 1, i + 1)] = -al1;
+            for j in 0..i {
+                out.a[(i + 1, j)] += prev_c[(0, j)];
+            }
+            out.b[i + 1] = prev_d;
+            // y = c0 x_i + c1 x_{i+1} + β2 (C_prev x + D_prev u).
+            let mut c = prev_c * be2;
+            c[(0, i)] = c0;
+            c[(0, i + 1)] = c1;
+            out.c = c;
+            out.d = be2 * prev_d;
+        }
+        out
+    }
+}
+
+impl Default for WkStateSpace {
+    fn default() -> Self {
+        Self::new()
+    }
 }
 
 /// A digital biquad in direct form II transposed.
@@ -155,6 +216,19 @@ mod tests {
         for (f, w) in TABLE {
             let got = wk_magnitude(f) * 1000.0;
             assert!((got - w).abs() / w < 0.01, "Wk({f} Hz) = {got}, table {w}");
+        }
+    }
+
+    #[test]
+    fn state_space_realisation_has_the_weighting_gain() {
+        let ss = WkStateSpace::new();
+        for f in [0.5, 1.0, 4.0, 8.0, 16.0, 50.0] {
+            let s = nalgebra::Complex::new(0.0, TAU * f);
+            let m = ss.a.map(nalgebra::Complex::from);
+            let lhs = SMatrix::<nalgebra::Complex<f64>, 8, 8>::identity() * s - m;
+            let x = lhs.lu().solve(&ss.b.map(nalgebra::Complex::from)).unwrap();
+            let h = (ss.c.map(nalgebra::Complex::from) * x)[(0, 0)] + ss.d;
+            assert!((h.norm() - wk_magnitude(f)).abs() < 1e-9, "{f} Hz");
         }
     }
 

@@ -7,7 +7,7 @@
 
 mod iso2631;
 
-pub use iso2631::{WkFilter, wk_magnitude};
+pub use iso2631::{WkFilter, WkStateSpace, wk_magnitude};
 
 /// Per-corner metrics (wheels 1..4 = front left, front right, rear right, rear left).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

@@ -300,10 +300,16 @@ pub fn simulate(
     }
     // Body accelerations (rows 0..3) and deflections (rows 3..7) in one product.
     let mut output_state = SMatrix::<f64, 7, N_STATES>::zeros();
-    output_state.fixed_rows_mut::<3>(0).copy_from(&model.body_accel_state);
-    output_state.fixed_rows_mut::<4>(3).copy_from(&model.deflection);
+    output_state
+        .fixed_rows_mut::<3>(0)
+        .copy_from(&model.body_accel_state);
+    output_state
+        .fixed_rows_mut::<4>(3)
+        .copy_from(&model.deflection);
     let mut output_force = SMatrix::<f64, 7, 4>::zeros();
-    output_force.fixed_rows_mut::<3>(0).copy_from(&model.body_accel_force);
+    output_force
+        .fixed_rows_mut::<3>(0)
+        .copy_from(&model.body_accel_force);
     let mut outputs = SVector::<f64, 7>::zeros();
     for k in 0..n_steps {
         let t = k as f64 * dt;
