@@ -61,16 +61,50 @@ fn stderr(output: &Output) -> String {
     String::from_utf8_lossy(&output.stderr).into_owned()
 }
 
+/// Every subcommand of the binary; a new one must be added here to be held to the rules.
+const COMMANDS: [&str; 8] = [
+    "check",
+    "eval",
+    "fmt",
+    "convert",
+    "conformance",
+    "simulate",
+    "analyze",
+    "reproduce",
+];
+
 #[test]
 fn every_command_help_shows_an_example() {
     let dir = tempfile::tempdir().unwrap();
-    for command in ["check", "eval", "fmt", "convert", "conformance"] {
+    for command in COMMANDS {
         let out = fcl(dir.path(), &[command, "--help"]);
         assert!(out.status.success(), "fcl {command} --help failed");
         let text = stdout(&out);
+        let examples = text
+            .split_once("Examples:")
+            .unwrap_or_else(|| panic!("fcl {command} --help has no Examples:\n{text}"))
+            .1;
         assert!(
-            text.contains(&format!("fcl {command} ")),
-            "fcl {command} --help has no example:\n{text}"
+            examples.contains(&format!("fcl {command}")),
+            "fcl {command} --help has no example invocation:\n{text}"
+        );
+    }
+}
+
+#[test]
+fn every_command_has_a_summary_in_the_top_level_help() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = fcl(dir.path(), &["--help"]);
+    assert!(out.status.success(), "fcl --help failed");
+    let text = stdout(&out);
+    for command in COMMANDS {
+        let line = text
+            .lines()
+            .find(|line| line.split_whitespace().next() == Some(command))
+            .unwrap_or_else(|| panic!("fcl --help does not list {command}:\n{text}"));
+        assert!(
+            line.split_whitespace().count() > 2,
+            "fcl --help gives {command} no summary: {line:?}"
         );
     }
 }

@@ -37,8 +37,11 @@ enum Command {
     Convert(convert::Args),
     /// Run the fuzzylite/jFuzzyLogic conformance corpus and write the report.
     Conformance(conformance::Args),
+    /// Run the EXPERIMENT grids of a model on the 7-DOF car; table, CSV or JSON.
     Simulate(simulate::Args),
+    /// Exact stationary RMS of linear controllers (Lyapunov) beside the simulated RMS.
     Analyze(analyze::Args),
+    /// Reproduce Table 3 of Chen & Zhou (2018) beside the paper's values; CSV and SVG plots.
     Reproduce(reproduce::Args),
 }
 
