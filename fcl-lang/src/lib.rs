@@ -10,6 +10,7 @@ pub mod desugar;
 pub mod diagnostic;
 mod format;
 pub mod interop;
+pub mod suggest;
 mod parse;
 mod spans;
 pub mod vocab;

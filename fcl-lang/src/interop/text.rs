@@ -219,42 +219,10 @@ pub(crate) fn unknown_name<'k>(
         word.span,
     )
     .with_label(format!("not a {engine} {what}"));
-    match closest(word.text, &known) {
+    match crate::suggest::closest(word.text, known.iter().copied()) {
         Some(best) => d.with_note(format!("did you mean `{best}`?")),
         None => d.with_note(format!("known: {}", known.join(", "))),
     }
-}
-
-/// The candidate nearest to `name` by edit distance (ignoring case), if it is near enough
-/// to be a likely typo: at most a third of the name's length, and at least one edit.
-fn closest<'k>(name: &str, candidates: &[&'k str]) -> Option<&'k str> {
-    let limit = (name.chars().count() / 3).max(1);
-    candidates
-        .iter()
-        .map(|c| {
-            (
-                edit_distance(&name.to_ascii_lowercase(), &c.to_ascii_lowercase()),
-                *c,
-            )
-        })
-        .filter(|(d, _)| *d <= limit)
-        .min_by_key(|(d, _)| *d)
-        .map(|(_, c)| c)
-}
-
-fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut diagonal = row[0];
-        row[0] = i + 1;
-        for (j, cb) in b.iter().enumerate() {
-            let substitute = diagonal + usize::from(ca != *cb);
-            diagonal = row[j + 1];
-            row[j + 1] = substitute.min(row[j] + 1).min(row[j + 1] + 1);
-        }
-    }
-    row[b.len()]
 }
 
 #[cfg(test)]
@@ -278,17 +246,6 @@ mod tests {
         assert_eq!(parse_number("0.500"), Some(0.5));
         assert_eq!(parse_number("abc"), None);
         assert_eq!(parse_number("-"), None);
-    }
-
-    #[test]
-    fn typos_get_a_suggestion() {
-        assert_eq!(
-            closest("Triangel", &["Triangle", "Trapezoid"]),
-            Some("Triangle")
-        );
-        assert_eq!(closest("maxi", &["Maximum", "max"]), Some("max"));
-        assert_eq!(closest("Banana", &["Triangle", "Trapezoid"]), None);
-        assert_eq!(edit_distance("kitten", "sitting"), 3);
     }
 
     #[test]
