@@ -95,6 +95,7 @@ fn feedback_gain(
                     + corner_displacement * g.ki
                     + model.corner_accel_state * g.kd)))
         }
+        ControllerSpec::Lq(c) => Ok(c.gain.vehicle),
         ControllerSpec::Fuzzy(_) | ControllerSpec::FuzzyPid(_) => {
             Err(AnalysisError::NotLinear("fuzzy controllers are nonlinear"))
         }
@@ -138,25 +139,56 @@ pub fn stationary_rms(scenario: &Scenario) -> Result<StationaryRms, AnalysisErro
     let filter = RoadFilter::new(road, scenario.speed, p.wheelbase(), p.front_track);
     let nr = filter.n_states();
     let n = N_STATES + nr;
+    // An LQ law may also feed back the road-filter states: `f = K x + K_r r`.
+    let road_gain = match &scenario.controller {
+        ControllerSpec::Lq(c) => {
+            c.check_road_states(nr)
+                .map_err(AnalysisError::InvalidConfig)?;
+            if c.gain.road.ncols() == nr {
+                c.gain.road.clone()
+            } else {
+                DMatrix::zeros(4, nr)
+            }
+        }
+        _ => DMatrix::zeros(4, nr),
+    };
     let closed = model.a + model.b_force * k;
     let mut a = DMatrix::zeros(n, n);
     a.view_mut((0, 0), (N_STATES, N_STATES)).copy_from(&closed);
     let b_road = DMatrix::from_fn(N_STATES, 4, |r, c| model.b_road[(r, c)]);
+    let b_force_dyn = DMatrix::from_fn(N_STATES, 4, |r, c| model.b_force[(r, c)]);
     a.view_mut((0, N_STATES), (N_STATES, nr))
-        .copy_from(&(b_road * &filter.c));
+        .copy_from(&(b_road * &filter.c + b_force_dyn * &road_gain));
     a.view_mut((N_STATES, N_STATES), (nr, nr))
         .copy_from(&filter.a);
     let mut b = DMatrix::zeros(n, filter.n_noise());
     b.view_mut((N_STATES, 0), (nr, filter.n_noise()))
         .copy_from(&filter.b_noise);
     // Append the analog Wk filter driven by the body vertical acceleration.
-    let body = model.body_accel_state + model.body_accel_force * k;
+    // Body accelerations and forces over the closed-loop states `[x; r]`.
+    let body_vehicle = model.body_accel_state + model.body_accel_force * k;
+    let body_force_dyn = DMatrix::from_fn(3, 4, |r, c| model.body_accel_force[(r, c)]);
+    let body_road = body_force_dyn * &road_gain;
+    let body = DMatrix::from_fn(3, n, |r, c| {
+        if c < N_STATES {
+            body_vehicle[(r, c)]
+        } else {
+            body_road[(r, c - N_STATES)]
+        }
+    });
+    let force_gain = DMatrix::from_fn(4, n, |r, c| {
+        if c < N_STATES {
+            k[(r, c)]
+        } else {
+            road_gain[(r, c - N_STATES)]
+        }
+    });
     let wk = WkStateSpace::new();
     let total = n + 8;
     let mut a_big = DMatrix::zeros(total, total);
     a_big.view_mut((0, 0), (n, n)).copy_from(&a);
     for r in 0..8 {
-        for c in 0..N_STATES {
+        for c in 0..n {
             a_big[(n + r, c)] = wk.b[r] * body[(0, c)];
         }
         for c in 0..8 {
@@ -168,11 +200,10 @@ pub fn stationary_rms(scenario: &Scenario) -> Result<StationaryRms, AnalysisErro
     let q = &b_big * b_big.transpose() * filter.intensity;
     let cov = solve_lyapunov(&a_big, &q).ok_or(AnalysisError::Unstable)?;
     let rms = |row: &DVector<f64>| (row.dot(&(&cov * row))).max(0.0).sqrt();
-    let vehicle_row = |m: &dyn Fn(usize) -> f64| {
-        DVector::from_fn(total, |j, _| if j < N_STATES { m(j) } else { 0.0 })
-    };
+    let vehicle_row =
+        |m: &dyn Fn(usize) -> f64| DVector::from_fn(total, |j, _| if j < n { m(j) } else { 0.0 });
     let weighted = DVector::from_fn(total, |j, _| {
-        if j < N_STATES {
+        if j < n {
             wk.d * body[(0, j)]
         } else if j >= n {
             wk.c[(0, j - n)]
@@ -186,7 +217,15 @@ pub fn stationary_rms(scenario: &Scenario) -> Result<StationaryRms, AnalysisErro
         pitch_accel: body_rms[1],
         roll_accel: body_rms[2],
         weighted_vertical_accel: rms(&weighted),
-        deflection: std::array::from_fn(|i| rms(&vehicle_row(&|j| model.deflection[(i, j)]))),
+        deflection: std::array::from_fn(|i| {
+            rms(&vehicle_row(&|j| {
+                if j < N_STATES {
+                    model.deflection[(i, j)]
+                } else {
+                    0.0
+                }
+            }))
+        }),
         tyre_load: std::array::from_fn(|i| {
             let kt = model.tyre_stiffness[i];
             let row = DVector::from_fn(total, |j, _| {
@@ -200,6 +239,6 @@ pub fn stationary_rms(scenario: &Scenario) -> Result<StationaryRms, AnalysisErro
             });
             rms(&row)
         }),
-        force: std::array::from_fn(|i| rms(&vehicle_row(&|j| k[(i, j)]))),
+        force: std::array::from_fn(|i| rms(&vehicle_row(&|j| force_gain[(i, j)]))),
     })
 }

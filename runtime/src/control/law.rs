@@ -2,6 +2,7 @@
 
 use nalgebra::{Matrix4, SMatrix, SVector, Vector4};
 
+use super::lq::LqLaw;
 use super::{ControllerSpec, GainIncrementScale, InputScaling, PidGains};
 use crate::evaluator::Evaluator;
 use crate::vehicle::{FullCarModel, N_STATES};
@@ -36,6 +37,7 @@ enum Law {
         alpha: GainIncrementScale,
         scaling: InputScaling,
     },
+    Lq(Box<LqLaw>),
 }
 
 /// The PID loop matrix `I + D H` could not be inverted (a negative effective `K_d`).
@@ -70,6 +72,7 @@ impl CornerControllers {
                 alpha: z.alpha,
                 scaling: z.scaling,
             },
+            ControllerSpec::Lq(c) => Law::Lq(Box::new(LqLaw::new(c))),
         };
         CornerControllers {
             law,
@@ -81,11 +84,14 @@ impl CornerControllers {
         }
     }
 
-    /// One control step at the vehicle state `x` (the 14 states), with `f_prev` the force
-    /// held until now and `period` the control period (s). Writes the new, saturated forces.
+    /// One control step at the vehicle state `x` (the 14 states), with `road` the
+    /// road-filter states (empty on deterministic roads; only LQ laws read them), `f_prev`
+    /// the force held until now and `period` the control period (s). Writes the new,
+    /// saturated forces.
     pub fn update(
         &mut self,
         x: &SVector<f64, N_STATES>,
+        road: &[f64],
         f_prev: &[f64; 4],
         period: f64,
         forces: &mut [f64; 4],
@@ -99,6 +105,7 @@ impl CornerControllers {
         let f = match &mut self.law {
             Law::Passive => Vector4::zeros(),
             Law::Skyhook(c) => -e * *c,
+            Law::Lq(lq) => lq.force(x, road),
             Law::Pid {
                 gains,
                 loop_inverse,

@@ -27,8 +27,10 @@
 //! held), which avoids a loop through the fuzzy map.
 
 mod law;
+mod lq;
 
 pub use law::CornerControllers;
+pub use lq::{Information, LqController, LqGain, LqWeights};
 
 use crate::evaluator::Evaluator;
 
@@ -115,6 +117,8 @@ pub enum ControllerSpec {
     Fuzzy(FuzzyForce),
     /// The fuzzy increment PID (eq. 7).
     FuzzyPid(FuzzyPid),
+    /// Linear-quadratic state feedback on all four corners at once (see [`LqController`]).
+    Lq(Box<LqController>),
 }
 
 impl Clone for ControllerSpec {
@@ -134,6 +138,7 @@ impl Clone for ControllerSpec {
                 alpha: f.alpha,
                 scaling: f.scaling,
             }),
+            ControllerSpec::Lq(c) => ControllerSpec::Lq(c.clone()),
         }
     }
 }
@@ -154,12 +159,13 @@ impl std::fmt::Debug for ControllerSpec {
                 "FuzzyPid {{ gains: {:?}, alpha: {:?}, scaling: {:?} }}",
                 z.gains, z.alpha, z.scaling
             ),
+            ControllerSpec::Lq(c) => write!(f, "Lq({:?}, {:?})", c.information, c.weights),
         }
     }
 }
 
 impl ControllerSpec {
-    /// A short name for reports: `passive`, `skyhook`, `pid`, `fuzzy`, `fuzzy-pid`.
+    /// A short name for reports: `passive`, `skyhook`, `pid`, `fuzzy`, `fuzzy-pid`, `lq`.
     pub fn name(&self) -> &'static str {
         match self {
             ControllerSpec::Passive => "passive",
@@ -167,6 +173,7 @@ impl ControllerSpec {
             ControllerSpec::Pid(_) => "pid",
             ControllerSpec::Fuzzy(_) => "fuzzy",
             ControllerSpec::FuzzyPid(_) => "fuzzy-pid",
+            ControllerSpec::Lq(_) => "lq",
         }
     }
 
@@ -227,6 +234,7 @@ impl ControllerSpec {
                 finite("alpha.d", z.alpha.d)?;
                 arity(z.evaluator.as_ref(), 3)
             }
+            ControllerSpec::Lq(c) => c.validate(),
         }
     }
 }

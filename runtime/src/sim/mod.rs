@@ -182,6 +182,19 @@ impl Scenario {
         self.vehicle.validate().map_err(|e| bad(e.to_string()))?;
         self.road.validate().map_err(bad)?;
         self.controller.validate().map_err(bad)?;
+        if let ControllerSpec::Lq(lq) = &self.controller {
+            let road_states = match &self.road {
+                RoadSpec::Random(r) => RoadFilter::new(
+                    r,
+                    self.speed,
+                    self.vehicle.wheelbase(),
+                    self.vehicle.front_track,
+                )
+                .n_states(),
+                _ => 0,
+            };
+            lq.check_road_states(road_states).map_err(bad)?;
+        }
         let s = &self.settings;
         let positive = |name: &str, x: f64| {
             if x.is_finite() && x > 0.0 {
@@ -317,7 +330,13 @@ pub fn simulate(
         if k % control_every == 0 {
             let previous = forces;
             controllers
-                .update(&x, &previous, period, &mut forces)
+                .update(
+                    &x,
+                    &plant.x[N_STATES..N_STATES + nr],
+                    &previous,
+                    period,
+                    &mut forces,
+                )
                 .map_err(|e| SimError::SingularControlLoop { time: t, kd: e.kd })?;
             if let Some(i) = forces.iter().position(|f| !f.is_finite()) {
                 return Err(SimError::NonFiniteForce {
