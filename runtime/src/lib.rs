@@ -12,4 +12,5 @@ pub mod fuzzy;
 pub mod metrics;
 pub mod road;
 pub mod sim;
+pub mod table;
 pub mod vehicle;

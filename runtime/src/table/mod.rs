@@ -1,0 +1,304 @@
+//! Lookup tables: a fuzzy system (or any static map) sampled on a grid over its input box
+//! and interpolated multilinearly, so that a controller evaluates a few multiply-adds
+//! instead of running inference.
+//!
+//! # Layout
+//!
+//! One [`Table`] holds every output of a system over one input box. Values are stored
+//! row-major over the grid nodes, input 0 varying slowest and the last input fastest, and
+//! output-minor: the `m` outputs of a node are adjacent, so that one interpolation reads
+//! each corner's outputs from one cache line. The value of output `o` at node
+//! `(i_0, …, i_{n-1})` is `values[(i_0 s_0 + … + i_{n-1} s_{n-1}) m + o]` with strides
+//! `s_{n-1} = 1`, `s_k = s_{k+1} · len_{k+1}`.
+//!
+//! # Numeric inputs
+//!
+//! - Inputs outside an axis saturate: they are clamped to `[min, max]` of that axis, so the
+//!   table answers with its value on the nearest face of the box. (The exact engine instead
+//!   evaluates out-of-range inputs as given unless the variable has `LOCK : RANGE`; the
+//!   table's error bound holds inside the box only.)
+//! - Infinite inputs saturate like any other out-of-range value.
+//! - A NaN input makes every output NaN: there is no meaningful cell to read.
+//! - Table values may themselves be NaN (an output whose rules did not fire and whose
+//!   default is NaN); interpolation then gives NaN anywhere in a cell that has that node
+//!   as a corner (the cell's closed box), for that output.
+//!
+//! The binary `.fclt` file layout is described in [`format`].
+
+mod axis;
+pub mod format;
+
+#[cfg(test)]
+mod tests;
+
+use std::fmt;
+
+pub use axis::Axis;
+
+use crate::evaluator::Evaluator;
+
+/// Most inputs a table may have: interpolation visits `2^n` corners, and the per-input
+/// scratch lives on the stack so that evaluation does not allocate.
+pub const MAX_INPUTS: usize = 8;
+
+/// Longest input or output name, in bytes: the `.fclt` loader's guard against reading a
+/// garbage length, so every table that can be built can be saved and loaded.
+pub const MAX_NAME: usize = 4096;
+
+/// Why a table could not be built or loaded.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TableError {
+    /// An axis is unusable (too few points, not finite, not increasing).
+    Axis(String),
+    /// The shape is inconsistent (number of inputs, names, values).
+    Shape(String),
+    /// A `.fclt` file is malformed: what was wrong, and at which byte offset.
+    Format {
+        /// Byte offset where the problem was found.
+        offset: usize,
+        /// What was expected there.
+        message: String,
+    },
+}
+
+impl fmt::Display for TableError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            TableError::Axis(m) => write!(f, "bad table axis: {m}"),
+            TableError::Shape(m) => write!(f, "bad table shape: {m}"),
+            TableError::Format { offset, message } => {
+                write!(f, "bad .fclt table at byte {offset}: {message}")
+            }
+        }
+    }
+}
+
+impl std::error::Error for TableError {}
+
+/// A multilinearly interpolated lookup table from `n` inputs to `m` outputs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Table {
+    input_names: Vec<String>,
+    output_names: Vec<String>,
+    axes: Vec<Axis>,
+    /// Node strides, in nodes (multiply by the number of outputs for `values`).
+    strides: Vec<usize>,
+    values: Vec<f64>,
+}
+
+impl Table {
+    /// A table over `axes` (one per input, in input order) with `values` in the layout of
+    /// the module documentation (row-major nodes, outputs adjacent).
+    ///
+    /// # Errors
+    /// If there are no inputs or more than [`MAX_INPUTS`], no outputs, names that do not
+    /// match the axes or outputs, or `values.len()` is not nodes × outputs.
+    pub fn new(
+        input_names: Vec<String>,
+        output_names: Vec<String>,
+        axes: Vec<Axis>,
+        values: Vec<f64>,
+    ) -> Result<Table, TableError> {
+        if axes.is_empty() || axes.len() > MAX_INPUTS {
+            return Err(TableError::Shape(format!(
+                "a table has 1 to {MAX_INPUTS} inputs, got {}",
+                axes.len()
+            )));
+        }
+        if input_names.len() != axes.len() {
+            return Err(TableError::Shape(format!(
+                "{} input names for {} axes",
+                input_names.len(),
+                axes.len()
+            )));
+        }
+        if output_names.is_empty() {
+            return Err(TableError::Shape(
+                "a table needs at least one output".into(),
+            ));
+        }
+        if let Some(name) = input_names
+            .iter()
+            .chain(&output_names)
+            .find(|n| n.len() > MAX_NAME)
+        {
+            return Err(TableError::Shape(format!(
+                "a name is {} bytes long, more than {MAX_NAME}",
+                name.len()
+            )));
+        }
+        let nodes = node_count(&axes)
+            .ok_or_else(|| TableError::Shape("the grid has too many nodes".into()))?;
+        let expected = nodes
+            .checked_mul(output_names.len())
+            .ok_or_else(|| TableError::Shape("the grid has too many values".into()))?;
+        if values.len() != expected {
+            return Err(TableError::Shape(format!(
+                "expected {expected} values ({nodes} nodes × {} outputs), got {}",
+                output_names.len(),
+                values.len()
+            )));
+        }
+        let mut strides = vec![1; axes.len()];
+        for k in (0..axes.len() - 1).rev() {
+            strides[k] = strides[k + 1] * axes[k + 1].points().len();
+        }
+        Ok(Table {
+            input_names,
+            output_names,
+            axes,
+            strides,
+            values,
+        })
+    }
+
+    /// Samples `f` at every node, in layout order: the way a compiler fills a table.
+    /// `f(inputs, outputs)` gets the node's coordinates and writes its outputs.
+    ///
+    /// # Errors
+    /// As [`Table::new`].
+    pub fn from_fn(
+        input_names: Vec<String>,
+        output_names: Vec<String>,
+        axes: Vec<Axis>,
+        mut f: impl FnMut(&[f64], &mut [f64]),
+    ) -> Result<Table, TableError> {
+        let m = output_names.len();
+        let nodes = node_count(&axes)
+            .filter(|n| n.checked_mul(m).is_some())
+            .ok_or_else(|| TableError::Shape("the grid has too many values".into()))?;
+        let mut values = vec![0.0; nodes * m];
+        let mut x = vec![0.0; axes.len()];
+        for (node, out) in values.chunks_exact_mut(m.max(1)).enumerate() {
+            let mut rest = node;
+            for k in (0..axes.len()).rev() {
+                let len = axes[k].points().len();
+                x[k] = axes[k].points()[rest % len];
+                rest /= len;
+            }
+            f(&x, out);
+        }
+        Table::new(input_names, output_names, axes, values)
+    }
+
+    /// Input names, in input order.
+    pub fn input_names(&self) -> &[String] {
+        &self.input_names
+    }
+
+    /// Output names, in output order.
+    pub fn output_names(&self) -> &[String] {
+        &self.output_names
+    }
+
+    /// One axis per input.
+    pub fn axes(&self) -> &[Axis] {
+        &self.axes
+    }
+
+    /// The node values in the layout of the module documentation.
+    pub fn values(&self) -> &[f64] {
+        &self.values
+    }
+
+    /// Number of grid nodes (the product of the axis lengths).
+    pub fn nodes(&self) -> usize {
+        self.values.len() / self.output_names.len()
+    }
+
+    /// Interpolates every output at `inputs` (saturated to the box; NaN gives NaN outputs).
+    ///
+    /// # Panics
+    /// If the slice lengths differ from the numbers of inputs and outputs.
+    #[inline]
+    pub fn evaluate(&self, inputs: &[f64], outputs: &mut [f64]) {
+        assert_eq!(inputs.len(), self.axes.len(), "number of inputs");
+        assert_eq!(outputs.len(), self.output_names.len(), "number of outputs");
+        if inputs.iter().any(|x| x.is_nan()) {
+            outputs.fill(f64::NAN);
+            return;
+        }
+        if self.axes.len() == 2 {
+            self.evaluate_2(inputs[0], inputs[1], outputs);
+        } else {
+            self.evaluate_n(inputs, outputs);
+        }
+    }
+
+    /// Two inputs: the paper's case, unrolled (bilinear).
+    #[inline(always)]
+    fn evaluate_2(&self, x0: f64, x1: f64, outputs: &mut [f64]) {
+        let m = outputs.len();
+        let (i, t) = self.axes[0].locate(x0);
+        let (j, u) = self.axes[1].locate(x1);
+        let row = self.strides[0] * m;
+        let base = (i * self.strides[0] + j) * m;
+        let (Some(c00), Some(c01), Some(c10), Some(c11)) = (
+            self.values.get(base..base + m),
+            self.values.get(base + m..base + 2 * m),
+            self.values.get(base + row..base + row + m),
+            self.values.get(base + row + m..base + row + 2 * m),
+        ) else {
+            unreachable!("cells are located inside the grid");
+        };
+        for (o, out) in outputs.iter_mut().enumerate() {
+            let a = c00[o] + (c01[o] - c00[o]) * u;
+            let b = c10[o] + (c11[o] - c10[o]) * u;
+            *out = a + (b - a) * t;
+        }
+    }
+
+    /// Any number of inputs: sums the `2^n` corners of the cell with their weights.
+    fn evaluate_n(&self, inputs: &[f64], outputs: &mut [f64]) {
+        let n = self.axes.len();
+        let m = outputs.len();
+        let mut base = 0;
+        let mut frac = [0.0; MAX_INPUTS];
+        for (k, (axis, &x)) in self.axes.iter().zip(inputs).enumerate() {
+            let (i, t) = axis.locate(x);
+            base += i * self.strides[k];
+            frac[k] = t;
+        }
+        outputs.fill(0.0);
+        for corner in 0..1usize << n {
+            let mut weight = 1.0;
+            let mut node = base;
+            for (k, (&t, &stride)) in frac.iter().zip(&self.strides).enumerate() {
+                if corner >> (n - 1 - k) & 1 == 1 {
+                    weight *= t;
+                    node += stride;
+                } else {
+                    weight *= 1.0 - t;
+                }
+            }
+            let values = &self.values[node * m..node * m + m];
+            for (out, v) in outputs.iter_mut().zip(values) {
+                *out += weight * v;
+            }
+        }
+    }
+}
+
+/// The product of the axis lengths, or `None` on overflow.
+fn node_count(axes: &[Axis]) -> Option<usize> {
+    axes.iter()
+        .try_fold(1usize, |n, a| n.checked_mul(a.points().len()))
+}
+
+impl Evaluator for Table {
+    fn n_inputs(&self) -> usize {
+        self.axes.len()
+    }
+
+    fn n_outputs(&self) -> usize {
+        self.output_names.len()
+    }
+
+    fn evaluate(&mut self, inputs: &[f64], outputs: &mut [f64]) {
+        Table::evaluate(self, inputs, outputs);
+    }
+
+    fn boxed_clone(&self) -> Box<dyn Evaluator> {
+        Box::new(self.clone())
+    }
+}
