@@ -1,15 +1,22 @@
 //! The closed-loop cost per plant step: four corners, 1 kHz control, paper road.
 //!
 //! Each iteration simulates 10 s (20 000 plant steps at 0.5 ms, 10 000 control updates), so
-//! the figure divided by 20 000 is the loop cost per plant step. The fuzzy-PID case uses a
-//! trivial evaluator to isolate the loop from the inference engine.
+//! the figure divided by 20 000 is the loop cost per plant step and by 10 000 the cost per
+//! control step. The fuzzy-PID cases run the paper's controller (models/paper2018.fcl:
+//! base gains, alphas and scaling as written there) with a trivial evaluator, to isolate
+//! the loop, and with the exact engine on the paper's rule base (Centroid 100 and the
+//! exact centroid), four corners each.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use fcl_runtime::control::{ControllerSpec, FuzzyPid, GainIncrementScale, InputScaling, PidGains};
 use fcl_runtime::evaluator::Evaluator;
+use fcl_runtime::fuzzy::{Defuzzifier, Engine};
 use fcl_runtime::road::{RandomRoad, RoadSpec};
 use fcl_runtime::sim::{Scenario, SimSettings, simulate};
 use fcl_runtime::vehicle::VehicleParams;
+
+mod common;
+use common::paper_system;
 
 /// Constant increments: the cheapest possible evaluator.
 #[derive(Clone)]
@@ -46,9 +53,11 @@ fn scenario(controller: ControllerSpec) -> Scenario {
     }
 }
 
-fn bench(c: &mut Criterion) {
-    let fuzzy_pid = ControllerSpec::FuzzyPid(FuzzyPid {
-        evaluator: Box::new(Constant),
+/// The `fuzzy_pid` controller of models/paper2018.fcl around `evaluator`: the model's
+/// `ERROR := SETPOINT_MINUS_MEASURED` lowers to negative scaling factors.
+fn paper_fuzzy_pid(evaluator: Box<dyn Evaluator>) -> ControllerSpec {
+    ControllerSpec::FuzzyPid(FuzzyPid {
+        evaluator,
         gains: PidGains::paper2018(),
         alpha: GainIncrementScale {
             p: 1000.0,
@@ -56,19 +65,35 @@ fn bench(c: &mut Criterion) {
             d: 10.0,
         },
         scaling: InputScaling {
-            k_e: 30.0,
-            k_ec: 0.5,
+            k_e: -10.0,
+            k_ec: -1.0,
             input_range: (-3.0, 3.0),
         },
-    });
+    })
+}
+
+fn bench(c: &mut Criterion) {
+    let engine = |d| Box::new(Engine::new(paper_system(d)));
+    let cases = [
+        ("passive", ControllerSpec::Passive),
+        ("pid", ControllerSpec::Pid(PidGains::paper2018())),
+        (
+            "fuzzy_pid, trivial evaluator",
+            paper_fuzzy_pid(Box::new(Constant)),
+        ),
+        (
+            "fuzzy_pid, exact engine, centroid 100",
+            paper_fuzzy_pid(engine(Defuzzifier::Centroid { resolution: 100 })),
+        ),
+        (
+            "fuzzy_pid, exact engine, exact centroid",
+            paper_fuzzy_pid(engine(Defuzzifier::ExactCentroid)),
+        ),
+    ];
     let mut group = c.benchmark_group("simulate_10s_20000_steps");
-    for controller in [
-        ControllerSpec::Passive,
-        ControllerSpec::Pid(PidGains::paper2018()),
-        fuzzy_pid,
-    ] {
+    for (name, controller) in cases {
         let s = scenario(controller);
-        group.bench_function(s.controller.name(), |b| {
+        group.bench_function(name, |b| {
             b.iter(|| simulate(std::hint::black_box(&s), &mut |_| {}).unwrap())
         });
     }

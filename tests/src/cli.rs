@@ -390,3 +390,44 @@ fn check_colours_on_request() {
         stderr(&coloured)
     );
 }
+
+/// The paper's vehicle on a random road, passive, one short run with the given seed.
+fn random_road_experiment(seed: u64) -> String {
+    let models = crate::shared::workspace_root().join("models");
+    let paper = std::fs::read_to_string(models.join("paper2018.fcl")).unwrap();
+    let vehicle_start = paper.find("VEHICLE paper2018").unwrap();
+    let vehicle_end = paper.find("END_VEHICLE").unwrap() + "END_VEHICLE".len();
+    format!(
+        "{}\n\
+         ROAD rough\n  PROFILE := FILTERED_WHITE_NOISE (CLASS C);\nEND_ROAD\n\
+         CONTROLLER passive\n  PASSIVE;\nEND_CONTROLLER\n\
+         SIMULATION short\n  DURATION := 2 s;  DISCARD := 0.5 s;  SEED := {seed};\nEND_SIMULATION\n\
+         EXPERIMENT noisy\n  VEHICLE := paper2018;  SIMULATION := short;\n  \
+         ROADS := (rough);  SPEEDS := (20 m/s);  CONTROLLERS := (passive);\nEND_EXPERIMENT\n",
+        &paper[vehicle_start..vehicle_end]
+    )
+}
+
+#[test]
+fn simulate_prints_the_seed_and_the_seed_decides_the_road() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |seed: u64| {
+        let name = format!("seed{seed}.fcl");
+        std::fs::write(dir.path().join(&name), random_road_experiment(seed)).unwrap();
+        let out = fcl(dir.path(), &["simulate", &name, "--format", "csv"]);
+        assert!(
+            out.status.success(),
+            "fcl simulate failed:\n{}",
+            stderr(&out)
+        );
+        assert!(
+            stderr(&out).contains(&format!("noisy: random roads drawn from seed {seed}")),
+            "the seed is not printed:\n{}",
+            stderr(&out)
+        );
+        stdout(&out)
+    };
+    let (first, again, other) = (run(7), run(7), run(8));
+    assert_eq!(first, again, "the same seed must give the same results");
+    assert_ne!(first, other, "another seed must give another road");
+}

@@ -11,7 +11,7 @@ use fcl_runtime::sim::History;
 
 use crate::check::Color;
 use crate::output::write_atomic;
-use crate::simulate::{load, report_failures, run_with_progress};
+use crate::simulate::{load, report_failures, run_with_progress, seed_notice};
 
 /// Arguments of `fcl reproduce`.
 #[derive(clap::Args)]
@@ -23,7 +23,8 @@ Examples:
 Runs every EXPERIMENT of FILE (in parallel), prints each RMS and its reduction against the
 `passive` controller of the same road and speed beside Chen & Zhou's Table 3 (\"—\" where
 the paper has no value), and writes results.csv and SVG time histories into --out.
-White-noise rows also show the statistical error of the RMS (batch means).")]
+White-noise rows also show the statistical error of the RMS (batch means). The seed of the
+random roads is printed first; set it with SEED in the SIMULATION block.")]
 pub struct Args {
     /// The experiment file.
     #[arg(value_name = "FILE", default_value = "models/paper2018.fcl")]
@@ -58,6 +59,7 @@ pub fn run(args: Args) -> ExitCode {
         );
         return ExitCode::FAILURE;
     }
+    print!("{}", seed_notice(&program.experiments));
     let started = Instant::now();
     let results = run_with_progress(&program.experiments, Some(HISTORY_DECIMATION));
     let elapsed = started.elapsed().as_secs_f64();

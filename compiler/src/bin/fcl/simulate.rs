@@ -9,6 +9,7 @@ use std::process::ExitCode;
 use fcl_compiler::lower::experiment::program::{self, FileDiagnostics, Program};
 use fcl_compiler::lower::experiment::run::{CellResult, run_all};
 use fcl_compiler::lower::experiment::{Experiment, SourceLoader, report};
+use fcl_runtime::road::RoadSpec;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::check::{Color, read_text, render_for_stderr};
@@ -20,9 +21,11 @@ Examples:
   fcl simulate models/paper2018.fcl
   fcl simulate models/paper2018.fcl --experiment table3_sinusoidal --format csv > sine.csv
 
-Runs every cell (road x speed x controller) of the chosen EXPERIMENT blocks in parallel,
-each with its own seed derived from the experiment's SEED, so results are reproducible
-and independent of the number of threads. Progress goes to stderr; results to stdout.
+Runs every cell (road x speed x controller) of the chosen EXPERIMENT blocks in parallel.
+Each cell draws its road noise from a seed derived from the SEED of the SIMULATION block
+(printed on stderr; default 2018) and the cell's road and speed, so the controllers of
+one road and speed drive over the same road, and results do not depend on the number of
+threads. Progress goes to stderr; results to stdout.
 Exits with 1 if the file has errors or any run fails (for example, diverges).")]
 pub struct Args {
     /// The .fcl file holding the EXPERIMENT blocks.
@@ -62,6 +65,7 @@ pub fn run(args: Args) -> ExitCode {
             return ExitCode::FAILURE;
         }
     };
+    eprint!("{}", seed_notice(&experiments));
     let results = run_with_progress(&experiments, None);
     let text = match args.format {
         Format::Table => report::table(&results),
@@ -74,6 +78,25 @@ pub fn run(args: Args) -> ExitCode {
     } else {
         ExitCode::SUCCESS
     }
+}
+
+/// One line per experiment with a random road, naming the seed its noise is drawn from:
+/// a run is reproducible only if the reader can see (and set) the seed.
+pub fn seed_notice(experiments: &[Experiment]) -> String {
+    experiments
+        .iter()
+        .filter(|e| {
+            e.roads
+                .iter()
+                .any(|r| matches!(r.value, RoadSpec::Random(_)))
+        })
+        .map(|e| {
+            format!(
+                "{}: random roads drawn from seed {} (SEED in its SIMULATION block, mixed with each cell's road and speed)\n",
+                e.name, e.settings.seed
+            )
+        })
+        .collect()
 }
 
 /// Keeps the experiments named in `names` (all when empty), in source order.
