@@ -10,4 +10,5 @@ pub mod expr;
 pub mod lower;
 pub mod plot;
 pub mod render;
+pub mod tune;
 pub mod units;
