@@ -3,6 +3,7 @@
 //! The library does no I/O (files, terminal, plots): only the `fcl` binary does. That keeps
 //! every stage testable on strings and lets other front ends (an editor, a notebook) reuse it.
 
+pub mod backend;
 pub mod check;
 pub mod conformance;
 pub mod data;

@@ -241,10 +241,13 @@ impl Table {
         ) else {
             unreachable!("cells are located inside the grid");
         };
+        // `a (1 - t) + b t` rather than `a + (b - a) t`: exact at `t = 0` and `t = 1`, so
+        // the table returns its node values bit for bit.
+        let (u0, t0) = (1.0 - u, 1.0 - t);
         for (o, out) in outputs.iter_mut().enumerate() {
-            let a = c00[o] + (c01[o] - c00[o]) * u;
-            let b = c10[o] + (c11[o] - c10[o]) * u;
-            *out = a + (b - a) * t;
+            let a = c00[o] * u0 + c01[o] * u;
+            let b = c10[o] * u0 + c11[o] * u;
+            *out = a * t0 + b * t;
         }
     }
 

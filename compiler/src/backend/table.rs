@@ -1,0 +1,280 @@
+//! The lookup-table backend: samples a lowered system on a grid over its input box into a
+//! runtime [`Table`], and measures how far the table lies from the exact engine.
+//!
+//! [`build`] either takes a grid size ([`GridSize::Points`]) or searches the smallest grid
+//! whose measured error meets a bound ([`GridSize::MaxError`]). Either way the result
+//! carries the measured [`ErrorBound`] (see [`measure`] for what is checked and what that
+//! guarantees). [`artifact`] turns a result into the files the CLI writes, and [`q15`]
+//! quantises the values for cores without an FPU.
+
+pub mod artifact;
+pub mod grid;
+pub mod measure;
+pub mod q15;
+
+#[cfg(test)]
+mod tests;
+
+use std::fmt;
+
+use fcl_runtime::fuzzy::{Engine, FuzzySystem};
+use fcl_runtime::table::Table;
+
+pub use measure::ErrorBound;
+
+/// The seed of the random check points when none is given.
+pub const DEFAULT_SEED: u64 = 0x5EED_7AB1E;
+/// Sub-cells per table cell and axis on the dense check grid: the issue asks for a grid
+/// at least 4× denser than the table.
+pub const MIN_DENSITY: usize = 4;
+
+/// How the grid's points are placed on each input.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum GridKind {
+    /// Evenly spaced from the input's min to its max.
+    Uniform,
+    /// Through every corner of every piecewise-linear term of the input (and the range
+    /// ends), each interval split evenly (see [`grid::axes`]).
+    Breakpoints,
+}
+
+/// How big the grid is.
+#[derive(Clone, Debug, PartialEq)]
+pub enum GridSize {
+    /// Points per input: one count for all inputs, or one per input.
+    Points(Vec<usize>),
+    /// The smallest grid (the same count on every input) whose measured error is at most
+    /// this, searched up to [`TableOptions::max_points`].
+    MaxError(f64),
+}
+
+/// Everything that decides a table and its check.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TableOptions {
+    /// Node placement.
+    pub kind: GridKind,
+    /// Grid size or error bound.
+    pub size: GridSize,
+    /// Sub-cells per cell and axis on the dense check grid (at least [`MIN_DENSITY`]).
+    pub density: usize,
+    /// Number of seeded random check points.
+    pub random_points: usize,
+    /// Seed of the random check points (`Pcg64Mcg`); print it with the result.
+    pub seed: u64,
+    /// Largest count per input that a [`GridSize::MaxError`] search tries.
+    pub max_points: usize,
+}
+
+impl Default for TableOptions {
+    /// A uniform 33-point grid per input, checked 4× denser and on 10 000 random points.
+    fn default() -> Self {
+        TableOptions {
+            kind: GridKind::Uniform,
+            size: GridSize::Points(vec![33]),
+            density: MIN_DENSITY,
+            random_points: 10_000,
+            seed: DEFAULT_SEED,
+            max_points: 257,
+        }
+    }
+}
+
+/// Why no table was built.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TableBuildError {
+    /// The system cannot be evaluated (it fails validation).
+    System(String),
+    /// The options or the input ranges do not make a grid.
+    Grid(String),
+    /// No grid up to the size limit meets the bound; the best one found is stated.
+    BoundNotMet {
+        /// The requested bound.
+        bound: f64,
+        /// The largest count per input tried.
+        limit: usize,
+        /// The count per input with the smallest measured error.
+        best_points: usize,
+        /// Its measured error.
+        best_error: f64,
+    },
+}
+
+impl fmt::Display for TableBuildError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            TableBuildError::System(m) => write!(f, "cannot evaluate the system: {m}"),
+            TableBuildError::Grid(m) => write!(f, "{m}"),
+            TableBuildError::BoundNotMet {
+                bound,
+                limit,
+                best_points,
+                best_error,
+            } => write!(
+                f,
+                "no table grid up to {limit} points per input meets the error bound {bound:e}; \
+                 the best was {best_points} points per input with a measured error of {best_error:e}"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for TableBuildError {}
+
+/// One grid tried and its measured error: what a search reports as it goes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Candidate {
+    /// Points per input.
+    pub counts: Vec<usize>,
+    /// Its measured error.
+    pub max_abs: f64,
+}
+
+/// A built table with its measured bound.
+#[derive(Clone, Debug)]
+pub struct CompiledTable {
+    /// The table, ready to evaluate or save.
+    pub table: Table,
+    /// How far it lies from the exact engine.
+    pub bound: ErrorBound,
+    /// The options it was built with.
+    pub options: TableOptions,
+    /// Every grid measured, in order (one for [`GridSize::Points`]).
+    pub candidates: Vec<Candidate>,
+}
+
+/// Builds a table for `system` as `options` say, and measures its error.
+///
+/// # Errors
+/// An invalid system, an unusable grid, or (with [`GridSize::MaxError`]) no grid up to the
+/// limit that meets the bound.
+pub fn build(
+    system: &FuzzySystem,
+    options: &TableOptions,
+) -> Result<CompiledTable, TableBuildError> {
+    build_observed(system, options, &mut |_| {})
+}
+
+/// [`build`], calling `observe` after each grid is measured, so that a front end can show
+/// the progress of a long [`GridSize::MaxError`] search.
+///
+/// # Errors
+/// As [`build`].
+pub fn build_observed(
+    system: &FuzzySystem,
+    options: &TableOptions,
+    observe: &mut dyn FnMut(&Candidate),
+) -> Result<CompiledTable, TableBuildError> {
+    if options.density < MIN_DENSITY {
+        return Err(TableBuildError::Grid(format!(
+            "the check grid must be at least {MIN_DENSITY}× denser than the table, got {}×",
+            options.density
+        )));
+    }
+    let mut engine = Engine::try_new(system.clone()).map_err(TableBuildError::System)?;
+    let mut candidates = Vec::new();
+    let mut try_counts = |counts: Vec<usize>, engine: &mut Engine| {
+        let (table, bound) = sample_and_measure(system, engine, options, &counts)?;
+        let candidate = Candidate {
+            counts,
+            max_abs: bound.max_abs,
+        };
+        observe(&candidate);
+        candidates.push(candidate);
+        Ok::<_, TableBuildError>((table, bound))
+    };
+    let (table, bound) = match &options.size {
+        GridSize::Points(counts) => try_counts(counts.clone(), &mut engine)?,
+        GridSize::MaxError(bound) => {
+            if !(bound.is_finite() && *bound > 0.0) {
+                return Err(TableBuildError::Grid(format!(
+                    "the error bound must be a positive number, got {bound}"
+                )));
+            }
+            search(*bound, options.max_points, &mut |n| {
+                try_counts(vec![n], &mut engine)
+            })?
+        }
+    };
+    Ok(CompiledTable {
+        table,
+        bound,
+        options: options.clone(),
+        candidates,
+    })
+}
+
+/// Samples the engine at the grid's nodes (resetting it before each, as a table has no
+/// memory) and measures the result.
+fn sample_and_measure(
+    system: &FuzzySystem,
+    engine: &mut Engine,
+    options: &TableOptions,
+    counts: &[usize],
+) -> Result<(Table, ErrorBound), TableBuildError> {
+    let axes = grid::axes(system, options.kind, counts)?;
+    let table = Table::from_fn(
+        system.inputs.iter().map(|v| v.name.clone()).collect(),
+        system.outputs.iter().map(|v| v.name.clone()).collect(),
+        axes,
+        |x, out| {
+            engine.reset();
+            engine.evaluate(x, out);
+        },
+    )
+    .map_err(|e| TableBuildError::Grid(e.to_string()))?;
+    let bound = measure::measure(
+        &table,
+        engine,
+        options.density,
+        options.random_points,
+        options.seed,
+    );
+    Ok((table, bound))
+}
+
+/// The smallest count `n` in `2..=limit` whose table meets `bound`: counts `2^k + 1` are
+/// tried in turn until one passes, then the gap to the last failing count is bisected.
+/// The bisection assumes the error falls as the grid grows; every count it returns has
+/// been measured to meet the bound.
+fn search(
+    bound: f64,
+    limit: usize,
+    measure: &mut dyn FnMut(usize) -> Result<(Table, ErrorBound), TableBuildError>,
+) -> Result<(Table, ErrorBound), TableBuildError> {
+    let mut best: Option<(usize, f64)> = None;
+    let note = |n: usize, e: f64, best: &mut Option<(usize, f64)>| {
+        if best.is_none_or(|(_, b)| e < b) {
+            *best = Some((n, e));
+        }
+    };
+    let mut fail = 1;
+    let mut n = 2;
+    let mut pass = loop {
+        let (table, b) = measure(n)?;
+        note(n, b.max_abs, &mut best);
+        if b.meets(bound) {
+            break (n, table, b);
+        }
+        fail = n;
+        if n >= limit {
+            let (best_points, best_error) = best.unwrap_or((n, b.max_abs));
+            return Err(TableBuildError::BoundNotMet {
+                bound,
+                limit,
+                best_points,
+                best_error,
+            });
+        }
+        n = (2 * n - 1).min(limit);
+    };
+    while pass.0 - fail > 1 {
+        let mid = fail + (pass.0 - fail) / 2;
+        let (table, b) = measure(mid)?;
+        if b.meets(bound) {
+            pass = (mid, table, b);
+        } else {
+            fail = mid;
+        }
+    }
+    Ok((pass.1, pass.2))
+}
