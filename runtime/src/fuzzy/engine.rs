@@ -55,6 +55,10 @@ struct RuleIndex {
     props: Vec<Vec<(usize, usize)>>,
     /// Per `(input, term)` of a rule's first proposition: the rules, ascending.
     by_first: Vec<Vec<Vec<usize>>>,
+    /// Per rule: whether its antecedent is exactly `a AND b` of two unhedged input
+    /// propositions, whose degree is then `conjunction(mu_a, mu_b)` read straight from
+    /// the membership cache: the same operations as the recursive evaluation, without it.
+    pair: Vec<bool>,
 }
 
 /// Evaluates a [`FuzzySystem`] with fuzzylite's semantics.
@@ -284,8 +288,21 @@ impl Engine {
                         self.order.sort_unstable();
                     }
                     for k in 0..self.order.len() {
-                        let rule = &rules[self.order[k]];
-                        let d = degree!(rule);
+                        let r = self.order[k];
+                        let rule = &rules[r];
+                        let d = if index.pair[r] {
+                            let [(i0, t0), (i1, t1)] = [index.props[r][0], index.props[r][1]];
+                            let conjunction = block
+                                .conjunction
+                                .expect("validated: `and` has a conjunction");
+                            rule.weight
+                                * conjunction.compute(
+                                    self.membership[self.input_offset[i0] + t0],
+                                    self.membership[self.input_offset[i1] + t1],
+                                )
+                        } else {
+                            degree!(rule)
+                        };
                         trigger!(rule, d);
                     }
                 } else {
@@ -832,6 +849,7 @@ impl RuleIndex {
             return None;
         }
         let mut props = Vec::with_capacity(block.rules.len());
+        let mut pair = Vec::with_capacity(block.rules.len());
         let mut by_first: Vec<Vec<Vec<usize>>> = system
             .inputs
             .iter()
@@ -846,9 +864,23 @@ impl RuleIndex {
                 by_first[p[0].0][p[0].1].push(r);
             }
             props.push(p);
+            pair.push(is_unhedged_pair(&rule.antecedent));
         }
-        Some(RuleIndex { props, by_first })
+        Some(RuleIndex {
+            props,
+            by_first,
+            pair,
+        })
     }
+}
+
+/// Whether an antecedent is `a AND b` of two input propositions without hedges.
+fn is_unhedged_pair(a: &Antecedent) -> bool {
+    let plain = |p: &Antecedent| {
+        matches!(p, Antecedent::Proposition(p)
+            if matches!(p.variable, VariableRef::Input(_)) && p.term.is_some() && p.hedges.is_empty())
+    };
+    matches!(a, Antecedent::And(l, r) if plain(l) && plain(r))
 }
 
 /// Collects the `(input, term)` propositions of an `and`-only antecedent whose hedges all
