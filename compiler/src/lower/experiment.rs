@@ -13,6 +13,7 @@
 #![allow(clippy::result_large_err)]
 
 pub mod controller;
+pub mod overrides;
 pub mod paper;
 pub mod program;
 pub mod report;

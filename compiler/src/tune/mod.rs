@@ -13,6 +13,38 @@
 //! Like the rest of the library, nothing here does I/O; `fcl tune` does. docs/tuning.md is
 //! the user's guide.
 
+pub mod block;
+pub mod edit;
+pub mod experiment;
+pub mod metric;
 pub mod problem;
 pub mod qp;
 pub mod sqp;
+
+use crate::lower::experiment::SourceLoader;
+use crate::lower::experiment::program::{self, FileDiagnostics, Program};
+
+/// Loads an experiment file and lowers its TUNE blocks against its experiments. Errors in
+/// TUNE blocks are reported only once the rest of the file is free of errors.
+pub fn load(
+    name: &str,
+    source: &str,
+    loader: &dyn SourceLoader,
+) -> Result<(Program, Vec<block::TuneSpec>), Vec<FileDiagnostics>> {
+    let program = program::load(name, source, loader)?;
+    let file = fcl_lang::parse(source).map_err(|d| {
+        vec![FileDiagnostics {
+            name: name.to_string(),
+            source: source.to_string(),
+            diagnostics: vec![d],
+        }]
+    })?;
+    match block::lower(&file, &program.experiments) {
+        Ok(tunes) => Ok((program, tunes)),
+        Err(diagnostics) => Err(vec![FileDiagnostics {
+            name: name.to_string(),
+            source: source.to_string(),
+            diagnostics,
+        }]),
+    }
+}

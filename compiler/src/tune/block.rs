@@ -1,0 +1,1061 @@
+//! `TUNE name ... END_TUNE` → [`TuneSpec`]: what to vary, what to achieve, what to respect.
+//!
+//! ```text
+//! TUNE comfort
+//!   EXPERIMENT := tune_runs;            (* vehicle, roads, speeds, run settings *)
+//!   REFERENCE := passive;               (* what PASSIVE means (default: the passive law) *)
+//!   SEEDS := (1, 2);                    (* scenarios: roads x speeds x seeds *)
+//!   VARY fuzzy_pid.ALPHA.P FROM 1000 N*s/m IN (0 .. 4000 N*s/m);
+//!   TARGET RMS(vertical) <= 0.6 * PASSIVE WEIGHT 2;   (* or MINIMIZE a weighted sum *)
+//!   SUBJECT_TO RMS(deflection) <= 1.1 * PASSIVE;  RATIO(tyre_load) <= 1.1 * PASSIVE;
+//!   MAX_ITERATIONS := 20;
+//! END_TUNE
+//! ```
+//!
+//! The experiment is lowered first (by [`crate::lower::experiment`]); this module resolves
+//! the names a TUNE block uses against it and the file's CONTROLLER blocks, whose value
+//! spans it records so that `fcl tune` can write the tuned values back into the text.
+
+use fcl_lang::ast::{BinaryOp, DataBlock, Expr, File, Ident, Item, Span, UnaryOp, Value};
+use fcl_lang::diagnostic::Diagnostic;
+use fcl_runtime::control::ControllerSpec;
+
+use super::metric::{Metric, SIGNALS, STATISTICS};
+use super::sqp::Settings;
+use crate::lower::experiment::Experiment;
+use crate::lower::experiment::block::{Keys, ok};
+use crate::lower::experiment::overrides::{TUNABLES, Tunable};
+use crate::lower::experiment::suggest::closest;
+use crate::lower::experiment::values::{
+    choice, eval, expr_span, ident, list, positive, quantity, value_span, whole_number,
+};
+use crate::units::{self, Dimension};
+
+/// Keys and statement keywords of a TUNE block (`""` is a bare-expression statement, the
+/// continuation of the TARGET or SUBJECT_TO before it).
+const KEYS: &[&str] = &[
+    "EXPERIMENT",
+    "REFERENCE",
+    "SEEDS",
+    "VARY",
+    "TARGET",
+    "MINIMIZE",
+    "SUBJECT_TO",
+    "",
+    "MAX_ITERATIONS",
+    "STEP_TOLERANCE",
+    "OBJECTIVE_TOLERANCE",
+    "KKT_TOLERANCE",
+    "CONSTRAINT_TOLERANCE",
+    "TRUST_RADIUS",
+    "FD_STEP",
+    "DIFFERENCES",
+];
+
+/// A lowered TUNE block.
+#[derive(Clone, Debug)]
+pub struct TuneSpec {
+    /// The block's name.
+    pub name: String,
+    /// The experiment whose vehicle, roads, speeds and settings the scenarios use.
+    pub experiment: Experiment,
+    /// Index of the tuned controller in the experiment's controllers.
+    pub controller: usize,
+    /// Index of the reference controller (`PASSIVE` in bounds), if any.
+    pub reference: Option<usize>,
+    /// The tuned controller's `ERROR` sign (see [`crate::lower::experiment::overrides`]).
+    pub error_sign: f64,
+    /// Base seeds: one scenario per road × speed × seed.
+    pub seeds: Vec<u64>,
+    /// What is varied.
+    pub parameters: Vec<TunedParameter>,
+    /// What is achieved.
+    pub goal: Goal,
+    /// What is respected.
+    pub constraints: Vec<Limit>,
+    /// Solver settings.
+    pub settings: Settings,
+}
+
+/// One varied setting.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TunedParameter {
+    /// `fuzzy_pid.ALPHA.P`, as written.
+    pub path: String,
+    /// Which setting.
+    pub setting: Tunable,
+    /// Lower bound (SI, as written in the controller).
+    pub lower: f64,
+    /// Upper bound.
+    pub upper: f64,
+    /// Start value.
+    pub start: f64,
+    /// The span of the value in the CONTROLLER block, replaced when writing the tuned file.
+    pub value_span: Span,
+    /// The span of its unit and the unit's SI factor, when written as `number unit`.
+    pub unit: Option<(Span, f64)>,
+}
+
+/// A bound `constant + passive × (the reference's value of the same metric)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bound {
+    /// SI part.
+    pub constant: f64,
+    /// Coefficient of `PASSIVE`.
+    pub passive: f64,
+}
+
+/// An RMS target, one normalised residual per scenario.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Target {
+    /// The metric.
+    pub metric: Metric,
+    /// Its bound.
+    pub bound: Bound,
+    /// `==` (both sides count) rather than `<=`.
+    pub two_sided: bool,
+    /// Weight in the least-squares sum.
+    pub weight: f64,
+}
+
+/// One term of a weighted sum to minimise: `coefficient × metric [/ PASSIVE]`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Term {
+    /// Its coefficient.
+    pub coefficient: f64,
+    /// The metric.
+    pub metric: Metric,
+    /// Divided by the reference's value.
+    pub relative: bool,
+}
+
+/// The objective.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Goal {
+    /// Least squares of normalised target residuals.
+    Targets(Vec<Target>),
+    /// A weighted sum, averaged over scenarios.
+    Minimize(Vec<Term>),
+}
+
+/// A constraint `metric <= bound`, at every scenario (and every corner).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Limit {
+    /// The metric.
+    pub metric: Metric,
+    /// Its bound.
+    pub bound: Bound,
+}
+
+impl Bound {
+    /// The bound's value given the reference's value of the metric.
+    pub fn value(self, reference: f64) -> f64 {
+        self.constant + self.passive * reference
+    }
+}
+
+/// Lowers every TUNE block of `file` against its lowered `experiments`.
+pub fn lower(file: &File, experiments: &[Experiment]) -> Result<Vec<TuneSpec>, Vec<Diagnostic>> {
+    let mut diags = Vec::new();
+    let blocks: Vec<&DataBlock> = file
+        .items
+        .iter()
+        .filter_map(|i| match i {
+            Item::Data(b) => Some(b),
+            _ => None,
+        })
+        .collect();
+    let mut out = Vec::new();
+    for b in blocks
+        .iter()
+        .filter(|b| b.kind.name.eq_ignore_ascii_case("TUNE"))
+    {
+        if let Some(t) = lower_one(b, &blocks, experiments, &mut diags) {
+            out.push(t);
+        }
+    }
+    if diags.iter().any(Diagnostic::is_error) {
+        Err(diags)
+    } else {
+        Ok(out)
+    }
+}
+
+fn lower_one(
+    b: &DataBlock,
+    blocks: &[&DataBlock],
+    experiments: &[Experiment],
+    diags: &mut Vec<Diagnostic>,
+) -> Option<TuneSpec> {
+    let before = diags.len();
+    let keys = Keys::new(b, KEYS, diags);
+    keys.report_unknown(diags);
+    let experiment = keys
+        .require("EXPERIMENT", "the experiment to tune on", diags)
+        .and_then(|v| resolve_experiment(v, blocks, experiments, diags))?;
+    let settings = settings(&keys, diags);
+    let seeds = match keys.get("SEEDS") {
+        None => Some(vec![experiment.settings.seed]),
+        Some(v) => {
+            let items = list(v);
+            let seeds: Vec<u64> = items
+                .iter()
+                .filter_map(|s| ok(whole_number(s), diags))
+                .collect();
+            if items.is_empty() {
+                diags.push(
+                    Diagnostic::error("missing-key", "`SEEDS` is empty", value_span(v))
+                        .with_label("give at least one seed"),
+                );
+            }
+            (seeds.len() == items.len() && !seeds.is_empty()).then_some(seeds)
+        }
+    };
+    let reference = match keys.get("REFERENCE") {
+        Some(v) => {
+            ok(ident(v), diags).and_then(|n| controller_index(&experiment, n, diags).map(Some))
+        }
+        None => Some(
+            experiment
+                .controllers
+                .iter()
+                .position(|c| matches!(c.value, ControllerSpec::Passive)),
+        ),
+    };
+    let params = parameters(&keys, blocks, &experiment, diags);
+    let mut targets = Vec::new();
+    let mut terms: Option<(Vec<Term>, Span)> = None;
+    let mut limits = Vec::new();
+    let mut uses_passive: Option<Span> = None;
+    let mut last = "";
+    for s in keys.statements() {
+        let kw = s.keyword.name.to_ascii_uppercase();
+        let kind = if kw.is_empty() { last } else { kw.as_str() };
+        match kind {
+            "TARGET" => {
+                last = "TARGET";
+                if let Some(t) = target(&s.args, s.span, diags) {
+                    if t.bound.passive != 0.0 {
+                        uses_passive.get_or_insert(s.span);
+                    }
+                    targets.push((t, s.span));
+                }
+            }
+            "SUBJECT_TO" => {
+                last = "SUBJECT_TO";
+                if let Some((metric, bound, two_sided)) = comparison(&s.args, s.span, diags) {
+                    if two_sided {
+                        diags.push(
+                            Diagnostic::error(
+                                "tune-bound",
+                                "a constraint is an upper limit",
+                                s.span,
+                            )
+                            .with_label("write `metric <= bound`"),
+                        );
+                        continue;
+                    }
+                    if bound.passive != 0.0 {
+                        uses_passive.get_or_insert(s.span);
+                    }
+                    limits.push(Limit { metric, bound });
+                }
+            }
+            "MINIMIZE" => {
+                last = "MINIMIZE";
+                if let Some((_, first)) = &terms {
+                    diags.push(
+                        Diagnostic::error(
+                            "conflicting-keys",
+                            "a TUNE block minimises one sum",
+                            s.span,
+                        )
+                        .with_label("second MINIMIZE")
+                        .with_secondary(*first, "first MINIMIZE"),
+                    );
+                    continue;
+                }
+                let t = match s.args.as_slice() {
+                    [Value::Expr(e)] => ok(sum_terms(e), diags),
+                    _ => {
+                        diags.push(
+                            Diagnostic::error("type-mismatch", "expected one expression", s.span)
+                                .with_label("write `MINIMIZE RMS(vertical) / PASSIVE + ...;`"),
+                        );
+                        None
+                    }
+                };
+                if let Some(t) = t {
+                    if t.iter().any(|t| t.relative) {
+                        uses_passive.get_or_insert(s.span);
+                    }
+                    terms = Some((t, s.span));
+                }
+            }
+            "" => diags.push(
+                Diagnostic::error(
+                    "unknown-key",
+                    "a bare expression must follow TARGET or SUBJECT_TO",
+                    s.span,
+                )
+                .with_label("start the statement with TARGET, MINIMIZE or SUBJECT_TO"),
+            ),
+            _ => {}
+        }
+    }
+    let goal = match (targets.is_empty(), terms) {
+        (false, Some((_, m))) => {
+            diags.push(
+                Diagnostic::error(
+                    "conflicting-keys",
+                    "TARGET and MINIMIZE cannot be combined",
+                    m,
+                )
+                .with_label("MINIMIZE here")
+                .with_secondary(targets[0].1, "TARGET here")
+                .with_note("targets are met by least squares; a sum is minimised: choose one"),
+            );
+            None
+        }
+        (false, None) => Some(Goal::Targets(targets.into_iter().map(|(t, _)| t).collect())),
+        (true, Some((t, _))) => Some(Goal::Minimize(t)),
+        (true, None) => {
+            diags.push(keys.missing("TARGET", "an objective: `TARGET ...;` or `MINIMIZE ...;`"));
+            None
+        }
+    };
+    let reference = reference?;
+    if let (Some(at), None) = (uses_passive, reference) {
+        diags.push(
+            Diagnostic::error(
+                "tune-reference",
+                format!(
+                    "experiment `{}` has no passive controller to compare with",
+                    experiment.name
+                ),
+                at,
+            )
+            .with_label("PASSIVE used here")
+            .with_note("add a PASSIVE controller to the experiment or set `REFERENCE := name;`"),
+        );
+    }
+    if diags[before..].iter().any(Diagnostic::is_error) {
+        return None;
+    }
+    let (controller, error_sign, parameters) = params?;
+    if reference == Some(controller) {
+        diags.push(
+            Diagnostic::error(
+                "tune-reference",
+                "the reference is the tuned controller",
+                b.name.span,
+            )
+            .with_label("this TUNE block")
+            .with_note("PASSIVE must name a controller the tuner does not change"),
+        );
+        return None;
+    }
+    Some(TuneSpec {
+        name: b.name.name.clone(),
+        experiment,
+        controller,
+        reference,
+        error_sign,
+        seeds: seeds?,
+        parameters,
+        goal: goal?,
+        constraints: limits,
+        settings: settings?,
+    })
+}
+
+fn resolve_experiment(
+    v: &Value,
+    blocks: &[&DataBlock],
+    experiments: &[Experiment],
+    diags: &mut Vec<Diagnostic>,
+) -> Option<Experiment> {
+    let name = ok(ident(v), diags)?;
+    if let Some(e) = experiments.iter().find(|e| e.name == name.name) {
+        return Some(e.clone());
+    }
+    if let Some(b) = blocks.iter().find(|b| b.name.name == name.name) {
+        diags.push(
+            Diagnostic::error(
+                "wrong-kind",
+                format!("`{}` is a {}, not an EXPERIMENT", name.name, b.kind.name),
+                name.span,
+            )
+            .with_label("expected an EXPERIMENT")
+            .with_secondary(b.name.span, format!("`{}` is defined here", name.name)),
+        );
+        return None;
+    }
+    let d = Diagnostic::error(
+        "unresolved-name",
+        format!("no EXPERIMENT named `{}`", name.name),
+        name.span,
+    )
+    .with_label("no such EXPERIMENT");
+    diags.push(
+        match closest(&name.name, experiments.iter().map(|e| e.name.as_str())) {
+            Some(s) => d.with_note(format!("did you mean `{s}`?")),
+            None => d,
+        },
+    );
+    None
+}
+
+fn controller_index(e: &Experiment, name: &Ident, diags: &mut Vec<Diagnostic>) -> Option<usize> {
+    if let Some(i) = e.controllers.iter().position(|c| c.name == name.name) {
+        return Some(i);
+    }
+    let d = Diagnostic::error(
+        "unresolved-name",
+        format!("experiment `{}` runs no controller `{}`", e.name, name.name),
+        name.span,
+    )
+    .with_label("not in the experiment's CONTROLLERS");
+    diags.push(
+        match closest(&name.name, e.controllers.iter().map(|c| c.name.as_str())) {
+            Some(s) => d.with_note(format!("did you mean `{s}`?")),
+            None => d.with_note("add it to the experiment's CONTROLLERS"),
+        },
+    );
+    None
+}
+
+fn settings(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> Option<Settings> {
+    let mut s = Settings::default();
+    let before = diags.len();
+    if let Some(v) = keys.get("MAX_ITERATIONS") {
+        if let Some(n) = ok(whole_number(v), diags) {
+            s.max_iterations = n as usize;
+        }
+    }
+    let mut real = |key: &str, slot: &mut f64, max: f64| {
+        if let Some(v) = keys.get(key)
+            && let Some(x) = ok(positive(v, Dimension::NONE), diags)
+        {
+            if x > max {
+                diags.push(
+                    Diagnostic::error(
+                        "out-of-range",
+                        format!("`{key}` must be at most {max}"),
+                        value_span(v),
+                    )
+                    .with_label("in scaled units: the bounds map to [0, 1]"),
+                );
+            } else {
+                *slot = x;
+            }
+        }
+    };
+    real("STEP_TOLERANCE", &mut s.step_tolerance, 1.0);
+    real("OBJECTIVE_TOLERANCE", &mut s.objective_tolerance, 1.0);
+    real("KKT_TOLERANCE", &mut s.kkt_tolerance, f64::INFINITY);
+    real("CONSTRAINT_TOLERANCE", &mut s.constraint_tolerance, 1.0);
+    real("TRUST_RADIUS", &mut s.trust_radius, 1.0);
+    real("FD_STEP", &mut s.fd_step, 0.25);
+    if let Some(v) = keys.get("DIFFERENCES")
+        && let Some(i) = ok(ident(v), diags).and_then(|n| {
+            ok(
+                choice(n, "difference scheme", &["CENTRAL", "FORWARD"]),
+                diags,
+            )
+        })
+    {
+        s.central = i == 0;
+    }
+    (diags.len() == before).then_some(s)
+}
+
+/// The VARY statements: the tuned controller's index, its error sign and the parameters.
+fn parameters(
+    keys: &Keys<'_>,
+    blocks: &[&DataBlock],
+    experiment: &Experiment,
+    diags: &mut Vec<Diagnostic>,
+) -> Option<(usize, f64, Vec<TunedParameter>)> {
+    let before = diags.len();
+    let mut out: Vec<(TunedParameter, Span)> = Vec::new();
+    let mut tuned: Option<(usize, &Ident, f64)> = None;
+    let varies: Vec<_> = keys
+        .statements()
+        .iter()
+        .filter(|s| s.keyword.name.eq_ignore_ascii_case("VARY"))
+        .collect();
+    if varies.is_empty() {
+        diags.push(keys.missing("VARY", "at least one `VARY controller.KEY IN (lo .. hi);`"));
+        return None;
+    }
+    for s in varies {
+        let Some(Value::Expr(Expr::Path(path))) = s.args.first() else {
+            diags.push(
+                Diagnostic::error("type-mismatch", "expected a setting path", s.span)
+                    .with_label("write `VARY controller.KEY FROM start IN (lo .. hi);`"),
+            );
+            continue;
+        };
+        let segs = &path.segments;
+        if !(2..=3).contains(&segs.len()) {
+            diags.push(
+                Diagnostic::error(
+                    "tune-parameter",
+                    "expected `controller.KEY` or `controller.KEY.TAG`",
+                    path.span,
+                )
+                .with_label("not a controller setting"),
+            );
+            continue;
+        }
+        let Some(index) = controller_index(experiment, &segs[0], diags) else {
+            continue;
+        };
+        let Some(block) = blocks.iter().find(|b| {
+            b.kind.name.eq_ignore_ascii_case("CONTROLLER") && b.name.name == segs[0].name
+        }) else {
+            continue;
+        };
+        let sign = error_sign(block);
+        match tuned {
+            Some((i, first, _)) if i != index => {
+                diags.push(
+                    Diagnostic::error(
+                        "tune-parameter",
+                        "a TUNE block tunes one controller",
+                        segs[0].span,
+                    )
+                    .with_label("another controller")
+                    .with_secondary(first.span, "the tuned controller"),
+                );
+                continue;
+            }
+            None => tuned = Some((index, &segs[0], sign)),
+            _ => {}
+        }
+        let Some((setting, at, unit, current)) = locate(block, &segs[1..], path.span, diags) else {
+            continue;
+        };
+        let dim = setting.dimension();
+        let (mut start, mut range) = (Some(current), None);
+        let mut args = s.args[1..].iter();
+        while let Some(a) = args.next() {
+            match a {
+                Value::Expr(Expr::Path(p))
+                    if p.segments.len() == 1 && p.segments[0].name.eq_ignore_ascii_case("FROM") =>
+                {
+                    start = args.next().and_then(|v| ok(quantity(v, dim), diags));
+                }
+                Value::Expr(Expr::Path(p))
+                    if p.segments.len() == 1 && p.segments[0].name.eq_ignore_ascii_case("IN") =>
+                {
+                    range = match args.next() {
+                        Some(Value::Range { lo, hi, span }) => {
+                            let lo = ok(quantity(&Value::Expr(lo.clone()), dim), diags);
+                            let hi = ok(quantity(&Value::Expr(hi.clone()), dim), diags);
+                            match (lo, hi) {
+                                (Some(l), Some(h)) if l < h => Some((l, h, *span)),
+                                (Some(_), Some(_)) => {
+                                    diags.push(
+                                        Diagnostic::error(
+                                            "out-of-range",
+                                            "empty or reversed bounds",
+                                            *span,
+                                        )
+                                        .with_label("expected `(low .. high)` with low < high"),
+                                    );
+                                    None
+                                }
+                                _ => None,
+                            }
+                        }
+                        other => {
+                            diags.push(
+                                Diagnostic::error(
+                                    "type-mismatch",
+                                    "expected a range after IN",
+                                    other.map_or(s.span, value_span),
+                                )
+                                .with_label("expected `(low .. high)`"),
+                            );
+                            None
+                        }
+                    };
+                }
+                other => {
+                    diags.push(
+                        Diagnostic::error(
+                            "unexpected-argument",
+                            "unexpected argument",
+                            value_span(other),
+                        )
+                        .with_label("expected `FROM value` or `IN (low .. high)`"),
+                    );
+                }
+            }
+        }
+        let Some((lower, upper, range_span)) = range else {
+            if !diags[before..].iter().any(Diagnostic::is_error) {
+                diags.push(
+                    Diagnostic::error(
+                        "missing-key",
+                        format!("`{}` has no bounds", path_text(path)),
+                        s.span,
+                    )
+                    .with_label("add `IN (low .. high)`"),
+                );
+            }
+            continue;
+        };
+        let Some(start) = start else { continue };
+        if !(lower..=upper).contains(&start) {
+            diags.push(
+                Diagnostic::error(
+                    "out-of-range",
+                    format!("start value {start} lies outside the bounds"),
+                    range_span,
+                )
+                .with_label(format!("does not contain {start}")),
+            );
+            continue;
+        }
+        if setting == Tunable::Kd && lower < 0.0 {
+            diags.push(
+                Diagnostic::error("out-of-range", "KD must not be negative", range_span)
+                    .with_label("a negative KD can make the corner loop singular"),
+            );
+            continue;
+        }
+        let text = path_text(path);
+        if let Some((_, first)) = out.iter().find(|(p, _)| p.setting == setting) {
+            diags.push(
+                Diagnostic::error(
+                    "duplicate-key",
+                    format!("`{text}` is varied twice"),
+                    path.span,
+                )
+                .with_label("varied again here")
+                .with_secondary(*first, "first varied here"),
+            );
+            continue;
+        }
+        out.push((
+            TunedParameter {
+                path: text,
+                setting,
+                lower,
+                upper,
+                start,
+                value_span: at,
+                unit,
+            },
+            path.span,
+        ));
+    }
+    if diags[before..].iter().any(Diagnostic::is_error) {
+        return None;
+    }
+    let (index, _, sign) = tuned?;
+    Some((index, sign, out.into_iter().map(|(p, _)| p).collect()))
+}
+
+fn path_text(p: &fcl_lang::ast::Path) -> String {
+    p.segments
+        .iter()
+        .map(|s| s.name.as_str())
+        .collect::<Vec<_>>()
+        .join(".")
+}
+
+/// The controller block's `ERROR` sign, as lowering reads it.
+fn error_sign(block: &DataBlock) -> f64 {
+    let measured = block.items.iter().any(|i| match i {
+        fcl_lang::ast::DataItem::Setting(s) => {
+            s.key.segments.len() == 1
+                && s.key.segments[0].name.eq_ignore_ascii_case("ERROR")
+                && matches!(&s.value, Value::Expr(Expr::Path(p)) if p.segments.len() == 1
+                    && p.segments[0].name.eq_ignore_ascii_case("MEASURED_MINUS_SETPOINT"))
+        }
+        _ => false,
+    });
+    if measured { 1.0 } else { -1.0 }
+}
+
+/// Finds `KEY[.TAG]` in a CONTROLLER block: the setting, the value's span, its unit, and
+/// its current value.
+fn locate(
+    block: &DataBlock,
+    rest: &[Ident],
+    span: Span,
+    diags: &mut Vec<Diagnostic>,
+) -> Option<(Tunable, Span, Option<(Span, f64)>, f64)> {
+    let key = &rest[0];
+    let tag = rest.get(1);
+    let found = TUNABLES.iter().find(|(_, k, t)| {
+        k.eq_ignore_ascii_case(&key.name)
+            && match (t, tag) {
+                (Some(t), Some(g)) => t.eq_ignore_ascii_case(&g.name),
+                (None, None) => true,
+                _ => false,
+            }
+    });
+    let Some(&(setting, k, t)) = found else {
+        let names: Vec<String> = TUNABLES
+            .iter()
+            .map(|(_, k, t)| t.map_or_else(|| k.to_string(), |t| format!("{k}.{t}")))
+            .collect();
+        let written = rest
+            .iter()
+            .map(|s| s.name.as_str())
+            .collect::<Vec<_>>()
+            .join(".");
+        let d = Diagnostic::error(
+            "tune-parameter",
+            format!("`{written}` is not a tunable setting"),
+            span,
+        )
+        .with_label("not a numeric controller setting");
+        diags.push(match closest(&written, names.iter().map(String::as_str)) {
+            Some(s) => d.with_note(format!("did you mean `{s}`?")),
+            None => d.with_note(format!("tunable settings: {}", names.join(", "))),
+        });
+        return None;
+    };
+    let setting_item = block.items.iter().find_map(|i| match i {
+        fcl_lang::ast::DataItem::Setting(s)
+            if s.key.segments.len() == 1 && s.key.segments[0].name.eq_ignore_ascii_case(k) =>
+        {
+            Some(s)
+        }
+        _ => None,
+    });
+    let Some(setting_item) = setting_item else {
+        diags.push(
+            Diagnostic::error(
+                "tune-parameter",
+                format!("CONTROLLER `{}` does not set `{k}`", block.name.name),
+                span,
+            )
+            .with_label("nothing to tune here")
+            .with_secondary(block.name.span, "the controller")
+            .with_note(
+                "only settings written in the CONTROLLER block (and used by its law) can be tuned",
+            ),
+        );
+        return None;
+    };
+    let value = match t {
+        None => &setting_item.value,
+        Some(t) => {
+            let inner = list(&setting_item.value).iter().find_map(|v| match v {
+                Value::Tagged { tag, value, .. } if tag.name.eq_ignore_ascii_case(t) => {
+                    Some(&**value)
+                }
+                _ => None,
+            });
+            let Some(inner) = inner else {
+                diags.push(
+                    Diagnostic::error("tune-parameter", format!("`{k}` has no `{t}`"), span)
+                        .with_label("nothing to tune here")
+                        .with_secondary(value_span(&setting_item.value), "the setting"),
+                );
+                return None;
+            };
+            inner
+        }
+    };
+    let current = ok(quantity(value, setting.dimension()), diags)?;
+    let unit = match value {
+        Value::Expr(Expr::Number { unit: Some(u), .. }) => {
+            units::to_si(u).ok().map(|(s, _)| (u.span, s.apply(1.0)))
+        }
+        _ => None,
+    };
+    Some((setting, value_span(value), unit, current))
+}
+
+/// A metric call `RMS(vertical)`.
+fn metric(e: &Expr) -> Result<Metric, Diagnostic> {
+    let Expr::Call { name, args, span } = e else {
+        return Err(
+            Diagnostic::error("tune-metric", "expected a metric", expr_span(e))
+                .with_label("expected `RMS(signal)`, `PEAK(signal)` or `RATIO(tyre_load)`"),
+        );
+    };
+    let statistic = choice(name, "statistic", STATISTICS).map_err(|d| Diagnostic {
+        code: "tune-metric",
+        ..d
+    })?;
+    let signal = match args.as_slice() {
+        [Expr::Path(p)] if p.segments.len() == 1 => choice(&p.segments[0], "signal", SIGNALS)
+            .map_err(|d| Diagnostic {
+                code: "tune-metric",
+                ..d
+            })?,
+        _ => {
+            return Err(
+                Diagnostic::error("tune-metric", "expected one signal name", *span)
+                    .with_label(format!("signals: {}", SIGNALS.join(", "))),
+            );
+        }
+    };
+    Metric::new(statistic, signal)
+        .map_err(|why| Diagnostic::error("tune-metric", why, *span).with_label("no such metric"))
+}
+
+/// `metric <= bound` or `metric == bound`: the metric, the bound, and whether two-sided.
+fn comparison(
+    args: &[Value],
+    span: Span,
+    diags: &mut Vec<Diagnostic>,
+) -> Option<(Metric, Bound, bool)> {
+    let Some(Value::Expr(Expr::Binary {
+        op,
+        lhs,
+        rhs,
+        span: cmp,
+    })) = args.first()
+    else {
+        diags.push(
+            Diagnostic::error("type-mismatch", "expected a comparison", span)
+                .with_label("write `RMS(signal) <= bound`"),
+        );
+        return None;
+    };
+    let two_sided = match op {
+        BinaryOp::Le | BinaryOp::Lt => false,
+        BinaryOp::Eq => true,
+        _ => {
+            diags.push(
+                Diagnostic::error("tune-bound", "expected `<=` or `==`", *cmp).with_label(
+                    "targets and constraints are upper bounds (`<=`) or equalities (`==`)",
+                ),
+            );
+            return None;
+        }
+    };
+    let m = ok(metric(lhs), diags)?;
+    let b = ok(bound(rhs, m.dimension()), diags)?;
+    Some((m, b, two_sided))
+}
+
+/// `TARGET metric <= bound [WEIGHT w];`
+fn target(args: &[Value], span: Span, diags: &mut Vec<Diagnostic>) -> Option<Target> {
+    let (metric, bound, two_sided) = comparison(args, span, diags)?;
+    let weight = match &args[1..] {
+        [] => 1.0,
+        [Value::Expr(Expr::Path(p)), w]
+            if p.segments.len() == 1 && p.segments[0].name.eq_ignore_ascii_case("WEIGHT") =>
+        {
+            ok(positive(w, Dimension::NONE), diags)?
+        }
+        [other, ..] => {
+            diags.push(
+                Diagnostic::error(
+                    "unexpected-argument",
+                    "unexpected argument",
+                    value_span(other),
+                )
+                .with_label("expected `WEIGHT w` or the end of the target"),
+            );
+            return None;
+        }
+    };
+    Some(Target {
+        metric,
+        bound,
+        two_sided,
+        weight,
+    })
+}
+
+/// A bound: constants (in the metric's unit, or bare SI), `PASSIVE`, `+ - *` and `/` by a
+/// number.
+fn bound(e: &Expr, dim: Dimension) -> Result<Bound, Diagnostic> {
+    if !mentions_passive(e) {
+        let q = eval(e).map_err(|d| weight_hint(d, e))?;
+        if q.dim != dim && q.dim != Dimension::NONE {
+            return Err(Diagnostic::error(
+                "wrong-unit",
+                format!("expected a bound in {dim}, found {}", q.dim),
+                q.span,
+            )
+            .with_label(format!("expected {dim}")));
+        }
+        if !q.value.is_finite() {
+            return Err(
+                Diagnostic::error("invalid-number", "value must be finite", q.span)
+                    .with_label("NaN and infinity are not allowed here"),
+            );
+        }
+        return Ok(Bound {
+            constant: q.value,
+            passive: 0.0,
+        });
+    }
+    let number = |x: &Expr| -> Result<f64, Diagnostic> {
+        let q = eval(x)?;
+        if q.dim != Dimension::NONE {
+            return Err(
+                Diagnostic::error("wrong-unit", "expected a plain number", q.span)
+                    .with_label("a factor on PASSIVE has no unit"),
+            );
+        }
+        Ok(q.value)
+    };
+    match e {
+        Expr::Path(p)
+            if p.segments.len() == 1 && p.segments[0].name.eq_ignore_ascii_case("PASSIVE") =>
+        {
+            Ok(Bound {
+                constant: 0.0,
+                passive: 1.0,
+            })
+        }
+        Expr::Unary {
+            op: UnaryOp::Neg,
+            expr,
+            ..
+        } => {
+            let b = bound(expr, dim)?;
+            Ok(Bound {
+                constant: -b.constant,
+                passive: -b.passive,
+            })
+        }
+        Expr::Unary {
+            op: UnaryOp::Plus,
+            expr,
+            ..
+        } => bound(expr, dim),
+        Expr::Binary { op, lhs, rhs, span } => match op {
+            BinaryOp::Add | BinaryOp::Sub => {
+                let (a, b) = (bound(lhs, dim)?, bound(rhs, dim)?);
+                let s = if *op == BinaryOp::Add { 1.0 } else { -1.0 };
+                Ok(Bound {
+                    constant: a.constant + s * b.constant,
+                    passive: a.passive + s * b.passive,
+                })
+            }
+            BinaryOp::Mul if !mentions_passive(lhs) => scale(bound(rhs, dim)?, number(lhs)?),
+            BinaryOp::Mul if !mentions_passive(rhs) => scale(bound(lhs, dim)?, number(rhs)?),
+            BinaryOp::Div if !mentions_passive(rhs) => scale(bound(lhs, dim)?, 1.0 / number(rhs)?),
+            _ => Err(
+                Diagnostic::error("tune-bound", "a bound must be linear in PASSIVE", *span)
+                    .with_label("expected sums of numbers and `c * PASSIVE`"),
+            ),
+        },
+        other => Err(unknown_in_bound(other)),
+    }
+}
+
+fn scale(b: Bound, k: f64) -> Result<Bound, Diagnostic> {
+    Ok(Bound {
+        constant: k * b.constant,
+        passive: k * b.passive,
+    })
+}
+
+fn mentions_passive(e: &Expr) -> bool {
+    match e {
+        Expr::Path(p) => {
+            p.segments.len() == 1 && p.segments[0].name.eq_ignore_ascii_case("PASSIVE")
+        }
+        Expr::Unary { expr, .. } => mentions_passive(expr),
+        Expr::Binary { lhs, rhs, .. } => mentions_passive(lhs) || mentions_passive(rhs),
+        Expr::Number { .. } | Expr::Call { .. } => false,
+    }
+}
+
+fn unknown_in_bound(e: &Expr) -> Diagnostic {
+    let d = Diagnostic::error("tune-bound", "expected a number or PASSIVE", expr_span(e))
+        .with_label("not allowed in a bound");
+    match e {
+        Expr::Path(p) if closest(&path_text(p), ["PASSIVE"]).is_some() => {
+            d.with_note("did you mean `PASSIVE`?")
+        }
+        _ => d,
+    }
+}
+
+/// A bound written `0.8 WEIGHT 2` reads `WEIGHT` as the unit of 0.8: say so.
+fn weight_hint(d: Diagnostic, e: &Expr) -> Diagnostic {
+    let weight_unit = matches!(e, Expr::Number { unit: Some(u), .. }
+        if u.factors.iter().any(|f| f.symbol.eq_ignore_ascii_case("WEIGHT")));
+    let d = if d.code == "type-mismatch" {
+        unknown_in_bound(e)
+    } else {
+        d
+    };
+    if weight_unit {
+        d.with_note("a number reads the word after it as its unit: write the bound's unit (`0.8 m/s^2 WEIGHT 2`)")
+    } else {
+        d
+    }
+}
+
+/// The terms of a weighted sum: `RMS(vertical) / PASSIVE + 0.5 * RMS(pitch) / PASSIVE`.
+fn sum_terms(e: &Expr) -> Result<Vec<Term>, Diagnostic> {
+    let constant = |x: &Expr| -> Result<f64, Diagnostic> { eval(x).map(|q| q.value) };
+    let scaled = |terms: Vec<Term>, k: f64| -> Vec<Term> {
+        terms
+            .into_iter()
+            .map(|t| Term {
+                coefficient: k * t.coefficient,
+                ..t
+            })
+            .collect()
+    };
+    let has_metric = |x: &Expr| !matches!(eval(x), Ok(_)) && !matches!(x, Expr::Path(_));
+    match e {
+        Expr::Call { .. } => Ok(vec![Term {
+            coefficient: 1.0,
+            metric: metric(e)?,
+            relative: false,
+        }]),
+        Expr::Unary {
+            op: UnaryOp::Neg,
+            expr,
+            ..
+        } => Ok(scaled(sum_terms(expr)?, -1.0)),
+        Expr::Unary {
+            op: UnaryOp::Plus,
+            expr,
+            ..
+        } => sum_terms(expr),
+        Expr::Binary { op, lhs, rhs, span } => match op {
+            BinaryOp::Add => Ok([sum_terms(lhs)?, sum_terms(rhs)?].concat()),
+            BinaryOp::Sub => Ok([sum_terms(lhs)?, scaled(sum_terms(rhs)?, -1.0)].concat()),
+            BinaryOp::Mul if !has_metric(lhs) => Ok(scaled(sum_terms(rhs)?, constant(lhs)?)),
+            BinaryOp::Mul if !has_metric(rhs) => Ok(scaled(sum_terms(lhs)?, constant(rhs)?)),
+            BinaryOp::Div if mentions_passive(rhs) && matches!(&**rhs, Expr::Path(_)) => {
+                let terms = sum_terms(lhs)?;
+                if terms.iter().any(|t| t.relative) {
+                    return Err(
+                        Diagnostic::error("tune-bound", "divided by PASSIVE twice", *span)
+                            .with_label("each metric is divided by PASSIVE at most once"),
+                    );
+                }
+                Ok(terms
+                    .into_iter()
+                    .map(|t| Term {
+                        relative: true,
+                        ..t
+                    })
+                    .collect())
+            }
+            BinaryOp::Div if !has_metric(rhs) => Ok(scaled(sum_terms(lhs)?, 1.0 / constant(rhs)?)),
+            _ => Err(Diagnostic::error(
+                "tune-bound",
+                "a sum to minimise must be linear in the metrics",
+                *span,
+            )
+            .with_label("expected `w * METRIC`, `METRIC / PASSIVE` and sums of them")),
+        },
+        _ => Err(
+            Diagnostic::error("tune-metric", "expected a metric", expr_span(e))
+                .with_label("expected `RMS(signal)`, `PEAK(signal)` or `RATIO(tyre_load)`"),
+        ),
+    }
+}

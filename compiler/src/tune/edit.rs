@@ -1,0 +1,63 @@
+//! Writing tuned values back into the source text.
+//!
+//! Each varied setting's value is replaced by span in the original text (so comments and
+//! layout survive), in the unit it was written in, rounded to six significant digits;
+//! the result is then put through the canonical formatter.
+
+use fcl_lang::diagnostic::Diagnostic;
+
+use super::block::TunedParameter;
+
+/// `value` rounded to `digits` significant digits, printed in its shortest exact form.
+pub fn significant(value: f64, digits: usize) -> f64 {
+    if value == 0.0 || !value.is_finite() {
+        return value;
+    }
+    format!("{value:.*e}", digits.saturating_sub(1))
+        .parse()
+        .unwrap_or(value)
+}
+
+/// The value each parameter is written with: `values` rounded to six significant digits
+/// in the unit written in the source. Re-simulating the written file uses exactly these.
+pub fn written_values(params: &[TunedParameter], values: &[f64]) -> Vec<f64> {
+    params
+        .iter()
+        .zip(values)
+        .map(|(p, v)| {
+            let factor = p.unit.map_or(1.0, |(_, f)| f);
+            significant(v / factor, 6) * factor
+        })
+        .collect()
+}
+
+/// `source` with each parameter's value replaced by the matching entry of `values` (SI),
+/// then formatted.
+pub fn tuned_source(
+    source: &str,
+    params: &[TunedParameter],
+    values: &[f64],
+) -> Result<String, Diagnostic> {
+    let mut edits: Vec<(usize, usize, String)> = params
+        .iter()
+        .zip(values)
+        .map(|(p, v)| {
+            let span = p.value_span;
+            let text = match p.unit {
+                Some((unit, factor)) => format!(
+                    "{} {}",
+                    significant(v / factor, 6),
+                    &source[unit.start..unit.end]
+                ),
+                None => format!("{}", significant(*v, 6)),
+            };
+            (span.start, span.end, text)
+        })
+        .collect();
+    edits.sort_by_key(|e| std::cmp::Reverse(e.0));
+    let mut out = source.to_string();
+    for (start, end, text) in edits {
+        out.replace_range(start..end, &text);
+    }
+    fcl_lang::format_source(&out)
+}
