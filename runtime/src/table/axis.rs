@@ -103,6 +103,12 @@ impl Axis {
         self.points[self.points.len() - 1]
     }
 
+    /// Cells per unit of input (`(len - 1) / (max - min)`), the uniform cell search's
+    /// multiplier; only meaningful when [`Axis::is_uniform`].
+    pub fn cell_scale(&self) -> f64 {
+        (self.points.len() - 1) as f64 / (self.max() - self.min())
+    }
+
     /// Whether the points are evenly spaced (the one-multiply cell search).
     pub fn is_uniform(&self) -> bool {
         self.uniform_scale.is_some()

@@ -84,6 +84,19 @@ pub struct Table {
     /// Node strides, in nodes (multiply by the number of outputs for `values`).
     strides: Vec<usize>,
     values: Vec<f64>,
+    /// Two uniform axes: the paper's case, with everything the cell search needs inline.
+    uniform_2: Option<Uniform2>,
+}
+
+/// The fast path's constants for two uniform axes, so that evaluation reads no axis data.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Uniform2 {
+    min: [f64; 2],
+    max: [f64; 2],
+    /// Cells per unit input.
+    scale: [f64; 2],
+    /// Index of the last cell.
+    last: [usize; 2],
 }
 
 impl Table {
@@ -143,12 +156,22 @@ impl Table {
         for k in (0..axes.len() - 1).rev() {
             strides[k] = strides[k + 1] * axes[k + 1].points().len();
         }
+        let uniform_2 = match &axes[..] {
+            [a, b] if a.is_uniform() && b.is_uniform() => Some(Uniform2 {
+                min: [a.min(), b.min()],
+                max: [a.max(), b.max()],
+                scale: [a.cell_scale(), b.cell_scale()],
+                last: [a.points().len() - 2, b.points().len() - 2],
+            }),
+            _ => None,
+        };
         Ok(Table {
             input_names,
             output_names,
             axes,
             strides,
             values,
+            uniform_2,
         })
     }
 
@@ -214,6 +237,10 @@ impl Table {
     pub fn evaluate(&self, inputs: &[f64], outputs: &mut [f64]) {
         assert_eq!(inputs.len(), self.axes.len(), "number of inputs");
         assert_eq!(outputs.len(), self.output_names.len(), "number of outputs");
+        if let Some(g) = self.uniform_2 {
+            self.evaluate_uniform_2(g, inputs[0], inputs[1], outputs);
+            return;
+        }
         if inputs.iter().any(|x| x.is_nan()) {
             outputs.fill(f64::NAN);
             return;
@@ -225,29 +252,64 @@ impl Table {
         }
     }
 
-    /// Two inputs: the paper's case, unrolled (bilinear).
+    /// Two uniform inputs: the paper's case. A NaN input needs no test here: it survives
+    /// `clamp`, casts to cell 0 and makes the fraction, and so every output, NaN.
+    #[inline(always)]
+    fn evaluate_uniform_2(&self, g: Uniform2, x0: f64, x1: f64, outputs: &mut [f64]) {
+        let u0 = (x0.clamp(g.min[0], g.max[0]) - g.min[0]) * g.scale[0];
+        let u1 = (x1.clamp(g.min[1], g.max[1]) - g.min[1]) * g.scale[1];
+        // Casts saturate (NaN to 0); `min` keeps the upper end in the last cell.
+        let i = (u0 as usize).min(g.last[0]);
+        let j = (u1 as usize).min(g.last[1]);
+        self.bilinear(i, u0 - i as f64, j, u1 - j as f64, outputs);
+    }
+
+    /// Two inputs on any axes.
     #[inline(always)]
     fn evaluate_2(&self, x0: f64, x1: f64, outputs: &mut [f64]) {
-        let m = outputs.len();
         let (i, t) = self.axes[0].locate(x0);
         let (j, u) = self.axes[1].locate(x1);
-        let row = self.strides[0] * m;
-        let base = (i * self.strides[0] + j) * m;
-        let (Some(c00), Some(c01), Some(c10), Some(c11)) = (
-            self.values.get(base..base + m),
-            self.values.get(base + m..base + 2 * m),
-            self.values.get(base + row..base + row + m),
-            self.values.get(base + row + m..base + row + 2 * m),
+        self.bilinear(i, t, j, u, outputs);
+    }
+
+    /// Bilinear interpolation in cell `(i, j)` at fractions `(t, u)`, with the common
+    /// output counts unrolled.
+    #[inline(always)]
+    fn bilinear(&self, i: usize, t: f64, j: usize, u: f64, outputs: &mut [f64]) {
+        match outputs.len() {
+            1 => self.bilinear_m::<1>(i, t, j, u, outputs),
+            2 => self.bilinear_m::<2>(i, t, j, u, outputs),
+            3 => self.bilinear_m::<3>(i, t, j, u, outputs),
+            4 => self.bilinear_m::<4>(i, t, j, u, outputs),
+            _ => self.bilinear_any(outputs.len(), i, t, j, u, outputs),
+        }
+    }
+
+    #[inline(always)]
+    fn bilinear_m<const M: usize>(&self, i: usize, t: f64, j: usize, u: f64, outputs: &mut [f64]) {
+        self.bilinear_any(M, i, t, j, u, outputs);
+    }
+
+    #[inline(always)]
+    fn bilinear_any(&self, m: usize, i: usize, t: f64, j: usize, u: f64, outputs: &mut [f64]) {
+        let stride = self.strides[0];
+        let base = (i * stride + j) * m;
+        let top = base + stride * m;
+        let (Some(low), Some(high)) = (
+            self.values.get(base..base + 2 * m),
+            self.values.get(top..top + 2 * m),
         ) else {
             unreachable!("cells are located inside the grid");
         };
         // `a (1 - t) + b t` rather than `a + (b - a) t`: exact at `t = 0` and `t = 1`, so
         // the table returns its node values bit for bit.
         let (u0, t0) = (1.0 - u, 1.0 - t);
-        for (o, out) in outputs.iter_mut().enumerate() {
+        let (c00, c01) = low.split_at(m);
+        let (c10, c11) = high.split_at(m);
+        for o in 0..m.min(outputs.len()) {
             let a = c00[o] * u0 + c01[o] * u;
             let b = c10[o] * u0 + c11[o] * u;
-            *out = a * t0 + b * t;
+            outputs[o] = a * t0 + b * t;
         }
     }
 
