@@ -431,3 +431,46 @@ fn simulate_prints_the_seed_and_the_seed_decides_the_road() {
     assert_eq!(first, again, "the same seed must give the same results");
     assert_ne!(first, other, "another seed must give another road");
 }
+
+#[test]
+fn experiment_commands_explain_that_fll_and_fis_hold_no_experiment() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("m.fll"), "Engine: m\n").unwrap();
+    std::fs::write(dir.path().join("m.fis"), "[System]\nName='m'\n").unwrap();
+    for command in ["simulate", "analyze", "reproduce"] {
+        for file in ["m.fll", "m.fis"] {
+            let out = fcl(dir.path(), &[command, file]);
+            assert_eq!(out.status.code(), Some(1), "fcl {command} {file}");
+            let err = stderr(&out);
+            assert!(
+                err.contains("no EXPERIMENT") && err.contains(&format!("fcl convert {file}")),
+                "fcl {command} {file}: {err}"
+            );
+        }
+    }
+    assert!(
+        !dir.path().join("results").exists(),
+        "a failed reproduce writes nothing"
+    );
+}
+
+#[test]
+fn check_resolves_experiments_and_imports() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = random_road_experiment(7);
+    std::fs::write(dir.path().join("good.fcl"), &good).unwrap();
+    let out = fcl(dir.path(), &["check", "good.fcl"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let bad = good.replace("CONTROLLERS := (passive)", "CONTROLLERS := (pasive)");
+    std::fs::write(dir.path().join("bad.fcl"), bad).unwrap();
+    let out = fcl(dir.path(), &["check", "bad.fcl"]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = stderr(&out);
+    assert!(
+        err.contains("no CONTROLLER named `pasive`") && err.contains("bad.fcl:"),
+        "{err}"
+    );
+    std::fs::write(dir.path().join("imports.fcl"), "IMPORT \"missing.fcl\";\n").unwrap();
+    let out = fcl(dir.path(), &["check", "imports.fcl"]);
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+}

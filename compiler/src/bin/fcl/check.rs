@@ -5,8 +5,12 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use fcl_compiler::conformance::{self, ModelFormat};
+use fcl_compiler::lower::experiment::program;
 use fcl_compiler::render;
+use fcl_lang::ast::Item;
 use fcl_lang::diagnostic::Diagnostic;
+
+use crate::simulate::{FsLoader, print_diagnostics};
 
 /// Arguments of `fcl check`.
 #[derive(clap::Args)]
@@ -75,6 +79,30 @@ pub fn render_for_stderr(
     }
 }
 
+/// Whether an .fcl text has IMPORTs or data blocks (VEHICLE, ROAD, EXPERIMENT, ...), which
+/// only the experiment loader resolves and checks.
+fn has_program(source: &str) -> bool {
+    fcl_lang::parse(source).is_ok_and(|file| {
+        file.items
+            .iter()
+            .any(|item| matches!(item, Item::Import(_) | Item::Data(_)))
+    })
+}
+
+/// Checks an experiment file as `fcl simulate` loads it (imports, fuzzy and data blocks),
+/// renders its diagnostics, and returns the numbers of errors and warnings.
+fn check_program(path: &Path, source: &str, color: Color) -> (usize, usize) {
+    let name = path.display().to_string();
+    let files = match program::load(&name, source, &FsLoader::beside(path)) {
+        Ok(p) => p.warnings,
+        Err(files) => files,
+    };
+    print_diagnostics(path, &files, color);
+    let all = files.iter().flat_map(|f| &f.diagnostics);
+    let errors = all.clone().filter(|d| d.is_error()).count();
+    (errors, all.count() - errors)
+}
+
 /// Runs `fcl check`.
 pub fn run(args: Args) -> ExitCode {
     let mut failed = false;
@@ -88,14 +116,19 @@ pub fn run(args: Args) -> ExitCode {
                 continue;
             }
         };
-        let (_, diagnostics) = conformance::check_model(&source, format);
-        eprint!(
-            "{}",
-            render_for_stderr(path, &source, &diagnostics, args.color)
-        );
-        let file_errors = diagnostics.iter().filter(|d| d.is_error()).count();
+        let (file_errors, file_warnings) = if format == ModelFormat::Fcl && has_program(&source) {
+            check_program(path, &source, args.color)
+        } else {
+            let (_, diagnostics) = conformance::check_model(&source, format);
+            eprint!(
+                "{}",
+                render_for_stderr(path, &source, &diagnostics, args.color)
+            );
+            let file_errors = diagnostics.iter().filter(|d| d.is_error()).count();
+            (file_errors, diagnostics.len() - file_errors)
+        };
         errors += file_errors;
-        warnings += diagnostics.len() - file_errors;
+        warnings += file_warnings;
         failed |= file_errors > 0;
     }
     let files = args.files.len();

@@ -148,6 +148,16 @@ impl SourceLoader for FsLoader {
 /// Loads `path` with its imports; prints its diagnostics (warnings too) to stderr, and
 /// returns `None` if there were errors.
 pub fn load(path: &Path, color: Color) -> Option<Program> {
+    if let Some(format) = fuzzy_only_format(path) {
+        eprintln!(
+            "error: {} is a {format} model: it holds one fuzzy system and no EXPERIMENT. \
+             Experiments are written in .fcl; to use this system in one, run \
+             `fcl convert {} SYSTEM.fcl` and IMPORT \"SYSTEM.fcl\" from the experiment file.",
+            path.display(),
+            path.display()
+        );
+        return None;
+    }
     let source = match read_text(path) {
         Ok(s) => s,
         Err(e) => {
@@ -168,7 +178,18 @@ pub fn load(path: &Path, color: Color) -> Option<Program> {
     }
 }
 
-fn print_diagnostics(main: &Path, files: &[FileDiagnostics], color: Color) {
+/// The name of the foreign format of `path` (.fll, .fis), which cannot hold experiments.
+fn fuzzy_only_format(path: &Path) -> Option<&'static str> {
+    let extension = path.extension()?.to_str()?.to_ascii_lowercase();
+    match extension.as_str() {
+        "fll" => Some("fuzzylite (.fll)"),
+        "fis" => Some("MATLAB (.fis)"),
+        _ => None,
+    }
+}
+
+/// Renders the diagnostics of a file and its imports on stderr, each under its own name.
+pub fn print_diagnostics(main: &Path, files: &[FileDiagnostics], color: Color) {
     let dir = main.parent().unwrap_or(Path::new(""));
     for f in files {
         // Imported files are named relative to the main file; show them as found.
