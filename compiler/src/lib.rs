@@ -9,6 +9,7 @@ pub mod conformance;
 pub mod data;
 pub mod expr;
 pub mod lower;
+pub mod lq;
 pub mod plot;
 pub mod render;
 pub mod tune;

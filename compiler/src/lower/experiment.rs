@@ -128,8 +128,10 @@ impl Experiment {
     }
 
     /// The runtime scenario of one cell, with its own seed (see [`Experiment::cell_seed`]).
+    /// An LQ controller's gain is synthesised here for the cell's car, road and speed
+    /// (`crate::lq::prepare_scenario`).
     pub fn scenario(&self, cell: Cell) -> Scenario {
-        Scenario {
+        let mut scenario = Scenario {
             vehicle: self.vehicle.value.clone(),
             road: self.roads[cell.road].value.clone(),
             speed: self.speeds[cell.speed],
@@ -138,7 +140,9 @@ impl Experiment {
                 seed: self.cell_seed(cell),
                 ..self.settings.clone()
             },
-        }
+        };
+        crate::lq::prepare_scenario(&mut scenario);
+        scenario
     }
 
     /// The seed of one cell: the experiment's seed mixed with the road and speed indices,

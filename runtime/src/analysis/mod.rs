@@ -95,7 +95,14 @@ fn feedback_gain(
                     + corner_displacement * g.ki
                     + model.corner_accel_state * g.kd)))
         }
-        ControllerSpec::Lq(c) => Ok(c.gain.vehicle),
+        ControllerSpec::Lq(c) => {
+            c.gain
+                .as_ref()
+                .map(|g| g.vehicle)
+                .ok_or(AnalysisError::InvalidConfig(
+                    "the LQ gain is not synthesised".into(),
+                ))
+        }
         ControllerSpec::Fuzzy(_) | ControllerSpec::FuzzyPid(_) => {
             Err(AnalysisError::NotLinear("fuzzy controllers are nonlinear"))
         }
@@ -144,10 +151,9 @@ pub fn stationary_rms(scenario: &Scenario) -> Result<StationaryRms, AnalysisErro
         ControllerSpec::Lq(c) => {
             c.check_road_states(nr)
                 .map_err(AnalysisError::InvalidConfig)?;
-            if c.gain.road.ncols() == nr {
-                c.gain.road.clone()
-            } else {
-                DMatrix::zeros(4, nr)
+            match &c.gain {
+                Some(g) if g.road.ncols() == nr => g.road.clone(),
+                _ => DMatrix::zeros(4, nr),
             }
         }
         _ => DMatrix::zeros(4, nr),

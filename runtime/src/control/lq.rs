@@ -100,28 +100,36 @@ pub struct LqController {
     pub weights: LqWeights,
     /// Which states the gain may use.
     pub information: Information,
-    /// The gain for the scenario at hand (see the module documentation).
-    pub gain: LqGain,
+    /// The gain for the scenario at hand (see the module documentation); `None` until the
+    /// compiler has synthesised it for the car, road and speed. Running an unsynthesised
+    /// controller is an error, never a silent passive run.
+    pub gain: Option<LqGain>,
 }
 
 impl LqController {
     /// Checks the weights and that the gain is finite and shaped for its information set.
     pub fn validate(&self) -> Result<(), String> {
         self.weights.validate()?;
-        if self.gain.road.nrows() != 4 {
+        let Some(gain) = &self.gain else {
+            return Err(
+                "the LQ gain has not been synthesised for this car, road and speed \
+                 (fcl_compiler::lq::synthesise does it)"
+                    .into(),
+            );
+        };
+        if gain.road.nrows() != 4 {
             return Err(format!(
                 "LQ road gain has {} rows; expected 4",
-                self.gain.road.nrows()
+                gain.road.nrows()
             ));
         }
-        if self.information == Information::Vehicle && self.gain.road.ncols() != 0 {
+        if self.information == Information::Vehicle && gain.road.ncols() != 0 {
             return Err("a vehicle-states-only LQ gain must not feed back road states".into());
         }
-        if self
-            .gain
+        if gain
             .vehicle
             .iter()
-            .chain(self.gain.road.iter())
+            .chain(gain.road.iter())
             .any(|g| !g.is_finite())
         {
             return Err("LQ gain is not finite".into());
@@ -132,7 +140,7 @@ impl LqController {
     /// Checks that a full-information gain matches a road filter of `road_states` states
     /// (0 for deterministic roads). Vehicle-only gains fit every road.
     pub fn check_road_states(&self, road_states: usize) -> Result<(), String> {
-        let cols = self.gain.road.ncols();
+        let cols = self.gain.as_ref().map_or(0, |g| g.road.ncols());
         if self.information == Information::Full && cols != road_states {
             return Err(format!(
                 "the LQ full-information gain feeds back {cols} road states but the road \
@@ -153,14 +161,20 @@ pub(crate) struct LqLaw {
 }
 
 impl LqLaw {
-    /// Prepares `c` for a run.
+    /// Prepares `c` for a run; `c` must have passed [`LqController::validate`] (an
+    /// unsynthesised gain would run as zero).
     pub(crate) fn new(c: &LqController) -> Self {
-        let nr = c.gain.road.ncols();
+        let zero = LqGain {
+            vehicle: SMatrix::zeros(),
+            road: DMatrix::zeros(4, 0),
+        };
+        let gain = c.gain.as_ref().unwrap_or(&zero);
+        let nr = gain.road.ncols();
         LqLaw {
-            vehicle: c.gain.vehicle,
+            vehicle: gain.vehicle,
             road: (0..4)
                 .flat_map(|i| (0..nr).map(move |j| (i, j)))
-                .map(|(i, j)| c.gain.road[(i, j)])
+                .map(|(i, j)| gain.road[(i, j)])
                 .collect(),
             road_states: nr,
         }

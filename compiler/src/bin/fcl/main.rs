@@ -9,13 +9,16 @@ use clap::{Parser, Subcommand};
 
 mod analyze;
 mod check;
+mod compile;
 mod conformance;
 mod convert;
 mod eval;
 mod fmt;
+mod frontier;
 mod output;
 mod reproduce;
 mod simulate;
+mod tune;
 
 /// Fuzzy control from text to firmware.
 #[derive(Parser)]
@@ -37,12 +40,18 @@ enum Command {
     Convert(convert::Args),
     /// Run the fuzzylite/jFuzzyLogic conformance corpus and write the report.
     Conformance(conformance::Args),
+    /// Compile a fuzzy system to a lookup table or no_std Rust, with a measured error bound.
+    Compile(compile::Args),
     /// Run the EXPERIMENT grids of a model on the 7-DOF car; table, CSV or JSON.
     Simulate(simulate::Args),
     /// Exact stationary RMS of linear controllers (Lyapunov) beside the simulated RMS.
     Analyze(analyze::Args),
     /// Reproduce Table 3 of Chen & Zhou (2018) beside the paper's values; CSV and SVG plots.
     Reproduce(reproduce::Args),
+    /// Tune controller settings against a TUNE block's targets and constraints (SQP).
+    Tune(tune::Args),
+    /// The LQ ride-comfort limit per random road and speed, and each controller's distance.
+    Frontier(frontier::Args),
 }
 
 fn main() -> ExitCode {
@@ -53,8 +62,11 @@ fn main() -> ExitCode {
         Command::Fmt(args) => fmt::run(args),
         Command::Convert(args) => convert::run(args),
         Command::Conformance(args) => conformance::run(args),
+        Command::Compile(args) => compile::run(args),
         Command::Simulate(args) => simulate::run(args),
         Command::Analyze(args) => analyze::run(args),
         Command::Reproduce(args) => reproduce::run(args),
+        Command::Tune(args) => tune::run(args),
+        Command::Frontier(args) => frontier::run(args),
     }
 }

@@ -1,14 +1,15 @@
 //! `CONTROLLER name ... END_CONTROLLER` → [`ControllerSpec`].
 //!
 //! One statement says which law runs at every corner (`PASSIVE;`, `SKYHOOK;`, `PID;`,
-//! `FUZZY USING fb;`, `FUZZY_PID USING fb;`); settings give its gains and scalings. Each
+//! `FUZZY USING fb;`, `FUZZY_PID USING fb;`, `LQ;`); settings give its gains and scalings. Each
 //! law accepts only its own keys, so a `KP` on a passive controller is an error rather
 //! than a silently ignored number.
 
 use fcl_lang::ast::{DataBlock, Ident, Statement, Value};
 use fcl_lang::diagnostic::Diagnostic;
 use fcl_runtime::control::{
-    ControllerSpec, FuzzyForce, FuzzyPid, GainIncrementScale, InputScaling, PidGains,
+    ControllerSpec, FuzzyForce, FuzzyPid, GainIncrementScale, Information, InputScaling,
+    LqController, LqWeights, PidGains,
 };
 
 use super::FunctionBlocks;
@@ -24,6 +25,7 @@ pub const KEYS: &[&str] = &[
     "PID",
     "FUZZY",
     "FUZZY_PID",
+    "LQ",
     "KP",
     "KI",
     "KD",
@@ -33,9 +35,11 @@ pub const KEYS: &[&str] = &[
     "OUTPUT_SCALE",
     "C_SKY",
     "ERROR",
+    "WEIGHTS",
+    "INFORMATION",
 ];
 
-const LAWS: &[&str] = &["PASSIVE", "SKYHOOK", "PID", "FUZZY", "FUZZY_PID"];
+const LAWS: &[&str] = &["PASSIVE", "SKYHOOK", "PID", "FUZZY", "FUZZY_PID", "LQ"];
 
 /// The settings each law accepts.
 fn law_keys(law: &str) -> &'static [&'static str] {
@@ -44,6 +48,7 @@ fn law_keys(law: &str) -> &'static [&'static str] {
         "PID" => &["KP", "KI", "KD"],
         "FUZZY" => &["SCALE", "INPUT_RANGE", "OUTPUT_SCALE", "ERROR"],
         "FUZZY_PID" => &["KP", "KI", "KD", "ALPHA", "SCALE", "INPUT_RANGE", "ERROR"],
+        "LQ" => &["WEIGHTS", "INFORMATION"],
         _ => &[],
     }
 }
@@ -90,7 +95,7 @@ pub fn lower(
                 )
                 .with_label("no control law in this controller")
                 .with_note(
-                        "write one of `PASSIVE;`, `SKYHOOK;`, `PID;`, `FUZZY USING fb;`, `FUZZY_PID USING fb;`",
+                        "write one of `PASSIVE;`, `SKYHOOK;`, `PID;`, `FUZZY USING fb;`, `FUZZY_PID USING fb;`, `LQ;`",
                     ),
             );
             return None;
@@ -151,6 +156,7 @@ pub fn lower(
             .and_then(|v| ok(non_negative(v, Dimension::DAMPING), diags))
             .map(|c_sky| ControllerSpec::Skyhook { c_sky }),
         "PID" => gains(&keys, diags).map(ControllerSpec::Pid),
+        "LQ" => lq(&keys, diags).map(|c| ControllerSpec::Lq(Box::new(c))),
         "FUZZY" => {
             let (name, evaluator) = using?;
             let scaling = scaling(&keys, diags);
@@ -185,7 +191,12 @@ pub fn lower(
         return None;
     }
     let spec = spec?;
-    if let Err(message) = spec.validate() {
+    // An LQ gain is synthesised later, per car, road and speed (`crate::lq`).
+    let checked = match &spec {
+        ControllerSpec::Lq(c) => c.weights.validate(),
+        other => other.validate(),
+    };
+    if let Err(message) = checked {
         diags.push(Diagnostic::error("out-of-range", message, block.name.span));
         return None;
     }
@@ -319,6 +330,66 @@ fn gains(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> Option<PidGains> {
         kp: kp?,
         ki: ki?,
         kd: kd?,
+    })
+}
+
+/// The six LQ weight tags, in [`LqWeights`] order.
+const LQ_WEIGHTS: &[&str] = &["VERTICAL", "PITCH", "ROLL", "DEFLECTION", "TYRE", "FORCE"];
+
+/// `WEIGHTS := (VERTICAL .., PITCH .., ROLL .., DEFLECTION .., TYRE .., FORCE ..);` (bare
+/// SI numbers, missing tags 0 except FORCE, which must be positive) and
+/// `INFORMATION := FULL | VEHICLE;` (default FULL). The gain is left for `crate::lq`.
+fn lq(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> Option<LqController> {
+    let v = keys.require(
+        "WEIGHTS",
+        "LQ cost weights `(VERTICAL .., PITCH .., ROLL .., DEFLECTION .., TYRE .., FORCE ..)`",
+        diags,
+    )?;
+    let tags = ok(tagged(v, LQ_WEIGHTS), diags)?;
+    let mut w = [Some(0.0); 6];
+    let mut force_given = false;
+    for (tag, value, _) in tags {
+        let i = LQ_WEIGHTS.iter().position(|t| *t == tag).unwrap_or(0);
+        w[i] = ok(non_negative(value, Dimension::NONE), diags);
+        if tag == "FORCE" {
+            force_given = true;
+            if w[i] == Some(0.0) {
+                diags.push(
+                    Diagnostic::error(
+                        "out-of-range",
+                        "the FORCE weight must be positive",
+                        value_span(value),
+                    )
+                    .with_label("a free force makes the LQ problem singular"),
+                );
+                return None;
+            }
+        }
+    }
+    if !force_given {
+        diags.push(
+            Diagnostic::error("missing-key", "missing FORCE", value_span(v))
+                .with_label("give a positive FORCE weight (per N^2)"),
+        );
+        return None;
+    }
+    let information = match keys.get("INFORMATION") {
+        None => Information::Full,
+        Some(v) => ok(ident(v), diags)
+            .and_then(|n| ok(choice(n, "information set", &["FULL", "VEHICLE"]), diags))
+            .map(|i| [Information::Full, Information::Vehicle][i])?,
+    };
+    Some(LqController {
+        weights: LqWeights {
+            vertical: w[0]?,
+            pitch: w[1]?,
+            roll: w[2]?,
+            deflection: w[3]?,
+            tyre: w[4]?,
+            force: w[5]?,
+        },
+        information,
+        gain: None,
     })
 }
 

@@ -1,0 +1,449 @@
+//! The constrained optimum: the smallest body vertical RMS of any linear full-information
+//! state feedback whose other RMS values stay within limits, by dual ascent on the LQ
+//! weights.
+//!
+//! Over closed-loop covariances the problem is convex (an SDP), so Lagrangian duality is
+//! exact. With normalised constraints `h_j = s_j / c_j² − 1 ≤ 0` (`s_j` a variance, `c_j`
+//! its RMS limit) and objective `s_v / s_v⁰` (vertical variance over the passive one), the
+//! dual function
+//!
+//! `g(ν) = min_K  s_v(K)/s_v⁰ + Σ_j ν_j h_j(K)`
+//!
+//! is one LQ problem (weights `1/s_v⁰` on `z̈_s`, `ν_j/c_j²` on output `j`): one Riccati
+//! solve. Its gradient is `h(K_ν)`, the constraint residual, from one Lyapunov solve of the
+//! closed loop. `g` is concave; we maximise it over `ν ≥ 0` by projected Newton steps with
+//! a finite-difference Hessian on the free multipliers and an Armijo line search (each
+//! Hessian column is one more warm-started Riccati and Lyapunov solve, so a step costs
+//! about fifteen of them). Every `g(ν)` is a certified lower bound on the optimum (weak
+//! duality); `s_v(K_ν)` is an upper bound once `K_ν` is feasible. The result reports both,
+//! their gap, and the largest relative constraint violation in RMS.
+//!
+//! The force multipliers are kept at or above [`FORCE_MULTIPLIER_FLOOR`]: the force
+//! weights make `R` positive definite (the body accelerations cover only three of the four
+//! force directions; the fourth, warp, would otherwise cost nothing).
+
+use nalgebra::{DMatrix, DVector};
+
+use super::LqError;
+use super::plant::LqPlant;
+use super::riccati::MAX_STEPS;
+use super::synthesis::{LoopRms, OutputWeights, closed_loop_rms, optimal_gain};
+
+/// Newton–Kleinman steps allowed for a line-search trial: a trial that needs more is far
+/// from the current point, and halving the step is cheaper than finishing it.
+const TRIAL_STEPS: usize = 12;
+
+/// Number of constraints: pitch, roll, 4 deflections, 4 tyre loads, 4 forces.
+pub const N_CONSTRAINTS: usize = 14;
+
+/// Smallest force multiplier (normalised units).
+pub const FORCE_MULTIPLIER_FLOOR: f64 = 1e-9;
+
+/// The default tolerance: relative RMS violation and relative duality gap.
+pub const DEFAULT_TOLERANCE: f64 = 1e-6;
+
+/// RMS limits for the constrained optimum.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limits {
+    /// Pitch angular acceleration RMS (rad/s²).
+    pub pitch: f64,
+    /// Roll angular acceleration RMS (rad/s²).
+    pub roll: f64,
+    /// Suspension deflection RMS per corner (m).
+    pub deflection: [f64; 4],
+    /// Dynamic tyre load RMS per corner (N).
+    pub tyre_load: [f64; 4],
+    /// Actuator force RMS per corner (N).
+    pub force: [f64; 4],
+}
+
+impl Limits {
+    /// The "equal constraints" of `fcl frontier`: pitch, roll, every deflection and tyre
+    /// load at most the passive car's, every force at most `force_rms`.
+    pub fn equal_to_passive(passive: &LoopRms, force_rms: f64) -> Self {
+        Limits {
+            pitch: passive.body[1],
+            roll: passive.body[2],
+            deflection: passive.deflection,
+            tyre_load: passive.tyre_load,
+            force: [force_rms; 4],
+        }
+    }
+
+    /// The limits as one list, in constraint order.
+    pub fn to_array(&self) -> [f64; N_CONSTRAINTS] {
+        let mut out = [0.0; N_CONSTRAINTS];
+        out[0] = self.pitch;
+        out[1] = self.roll;
+        out[2..6].copy_from_slice(&self.deflection);
+        out[6..10].copy_from_slice(&self.tyre_load);
+        out[10..14].copy_from_slice(&self.force);
+        out
+    }
+}
+
+/// The RMS values of a closed loop in constraint order.
+pub fn constrained_values(rms: &LoopRms) -> [f64; N_CONSTRAINTS] {
+    Limits {
+        pitch: rms.body[1],
+        roll: rms.body[2],
+        deflection: rms.deflection,
+        tyre_load: rms.tyre_load,
+        force: rms.force,
+    }
+    .to_array()
+}
+
+/// The solution of one constrained problem.
+#[derive(Debug, Clone)]
+pub struct Optimum {
+    /// The RMS values of the optimal closed loop.
+    pub rms: LoopRms,
+    /// Its gain, `f = −K x` over `[vehicle; road]` states.
+    pub gain: DMatrix<f64>,
+    /// The normalised multipliers `ν` (constraint order, see [`Limits::to_array`]).
+    pub multipliers: [f64; N_CONSTRAINTS],
+    /// A certified lower bound on the optimal vertical RMS (m/s²): `sqrt(g(ν) s_v⁰)`.
+    pub lower_bound: f64,
+    /// `(upper − lower) / upper` in vertical variance: the relative duality gap.
+    pub duality_gap: f64,
+    /// Largest `rms_j / limit_j − 1` over the constraints (≤ 0 means feasible).
+    pub max_violation: f64,
+    /// Newton steps of the dual ascent.
+    pub steps: usize,
+    /// Riccati + Lyapunov evaluations in all.
+    pub evaluations: usize,
+}
+
+impl Optimum {
+    /// The optimal body vertical RMS (m/s²).
+    pub fn vertical(&self) -> f64 {
+        self.rms.body[0]
+    }
+}
+
+/// One evaluation of the dual function.
+#[derive(Clone)]
+struct Point {
+    nu: [f64; N_CONSTRAINTS],
+    k: DMatrix<f64>,
+    rms: LoopRms,
+    /// Normalised objective `s_v / s_v⁰`.
+    objective: f64,
+    /// Constraint residuals `h`.
+    h: [f64; N_CONSTRAINTS],
+    /// `g(ν)`.
+    dual: f64,
+}
+
+struct Problem<'a> {
+    plant: &'a LqPlant,
+    limits: [f64; N_CONSTRAINTS],
+    scale: f64,
+    evaluations: usize,
+}
+
+impl Problem<'_> {
+    fn lower(&self, j: usize) -> f64 {
+        if j >= 10 { FORCE_MULTIPLIER_FLOOR } else { 0.0 }
+    }
+
+    /// `−∂h/∂ν` by forward differences, symmetrised: one evaluation per multiplier.
+    fn curvature(&mut self, point: &Point) -> Result<DMatrix<f64>, LqError> {
+        let mut hess = DMatrix::zeros(N_CONSTRAINTS, N_CONSTRAINTS);
+        for j in 0..N_CONSTRAINTS {
+            let delta = 1e-6 * point.nu[j].max(1e-3);
+            let mut nu = point.nu;
+            nu[j] += delta;
+            let p = self.eval(nu, &point.k, MAX_STEPS)?;
+            for i in 0..N_CONSTRAINTS {
+                hess[(i, j)] = (point.h[i] - p.h[i]) / delta;
+            }
+        }
+        Ok((&hess + hess.transpose()) * 0.5)
+    }
+
+    /// Evaluates the dual at `nu` from the stabilising gain `warm`, in at most
+    /// `max_steps` Newton–Kleinman steps.
+    fn eval(
+        &mut self,
+        nu: [f64; N_CONSTRAINTS],
+        warm: &DMatrix<f64>,
+        max_steps: usize,
+    ) -> Result<Point, LqError> {
+        self.evaluations += 1;
+        let c = &self.limits;
+        let w = |j: usize| nu[j] / (c[j] * c[j]);
+        let weights = OutputWeights {
+            body: [1.0 / self.scale, w(0), w(1)],
+            deflection: std::array::from_fn(|i| w(2 + i)),
+            tyre_load: std::array::from_fn(|i| w(6 + i)),
+            force: std::array::from_fn(|i| w(10 + i)),
+        };
+        let care = optimal_gain(self.plant, &weights, Some(warm), max_steps)?;
+        let rms = closed_loop_rms(self.plant, &care.k)?;
+        let values = constrained_values(&rms);
+        let h: [f64; N_CONSTRAINTS] = std::array::from_fn(|j| (values[j] / c[j]).powi(2) - 1.0);
+        let objective = rms.body[0].powi(2) / self.scale;
+        let dual = objective + nu.iter().zip(&h).map(|(n, h)| n * h).sum::<f64>();
+        Ok(Point {
+            nu,
+            k: care.k,
+            rms,
+            objective,
+            h,
+            dual,
+        })
+    }
+}
+
+/// Solves `min vertical RMS subject to limits` on `plant` to relative tolerance `tol`
+/// (duality gap and RMS violation), starting from `start` (a previous optimum of the same
+/// plant, for sweeps) or from multipliers 0.01 and the passive gain.
+///
+/// The ascent runs to `tol / 20`. If it ends with a violation in `(0, tol / 20]`, every
+/// limit is tightened by twice that violation and the problem re-solved from there, so the returned gain is
+/// feasible for the original limits (`max_violation ≤ 0`); the lower bound and gap are
+/// then restated for the original limits (the multipliers rescaled to them).
+pub fn constrained_optimum(
+    plant: &LqPlant,
+    limits: &Limits,
+    tol: f64,
+    start: Option<&Optimum>,
+) -> Result<Optimum, LqError> {
+    let c = limits.to_array();
+    if let Some(j) = c.iter().position(|v| !(v.is_finite() && *v > 0.0)) {
+        return Err(LqError::InvalidInput(format!(
+            "RMS limit {} = {} must be finite and positive",
+            constraint_name(j),
+            c[j]
+        )));
+    }
+    let n = plant.n_states();
+    let passive = closed_loop_rms(plant, &DMatrix::zeros(4, n))?;
+    let scale = passive.body[0].powi(2);
+    // The ascent runs to a twentieth of the tolerance, so that the restoration below costs
+    // at most about a fifth of it in the gap.
+    let inner = tol / 20.0;
+    let first = dual_ascent(
+        plant,
+        c,
+        scale,
+        inner,
+        start.map(|s| (s.multipliers, s.gain.clone())),
+    )?;
+    if first.max_violation <= 0.0 {
+        return Ok(first);
+    }
+    let shrink = 1.0 - 2.0 * first.max_violation.max(inner);
+    let tight = c.map(|v| v * shrink);
+    let second = dual_ascent(
+        plant,
+        tight,
+        scale,
+        inner,
+        Some((first.multipliers, first.gain.clone())),
+    )?;
+    // Restate against the original limits: the same Lagrangian weights ν/c'² are μ/c²
+    // with μ = ν / shrink².
+    let mu = second.multipliers.map(|v| v / (shrink * shrink));
+    let values = constrained_values(&second.rms);
+    let h: [f64; N_CONSTRAINTS] = std::array::from_fn(|j| (values[j] / c[j]).powi(2) - 1.0);
+    let objective = second.rms.body[0].powi(2) / scale;
+    let dual = objective + mu.iter().zip(&h).map(|(m, h)| m * h).sum::<f64>();
+    Ok(Optimum {
+        multipliers: mu,
+        lower_bound: (dual.max(0.0) * scale).sqrt(),
+        duality_gap: (objective - dual) / objective,
+        max_violation: max_violation(&h),
+        steps: first.steps + second.steps,
+        evaluations: first.evaluations + second.evaluations,
+        ..second
+    })
+}
+
+/// The dual ascent itself on normalised limits `c`, objective scale `scale` (the passive
+/// vertical variance).
+fn dual_ascent(
+    plant: &LqPlant,
+    c: [f64; N_CONSTRAINTS],
+    scale: f64,
+    tol: f64,
+    start: Option<([f64; N_CONSTRAINTS], DMatrix<f64>)>,
+) -> Result<Optimum, LqError> {
+    let n = plant.n_states();
+    let mut problem = Problem {
+        plant,
+        limits: c,
+        scale,
+        evaluations: 0,
+    };
+    let (nu0, k0) = match start {
+        Some(s) => s,
+        None => (
+            std::array::from_fn(|j| problem.lower(j).max(0.01)),
+            DMatrix::zeros(4, n),
+        ),
+    };
+    let mut point = problem.eval(nu0, &k0, MAX_STEPS)?;
+    // −∇²g over all multipliers: from finite differences at the start and whenever the
+    // quasi-Newton model fails, BFGS updates in between.
+    let mut curvature: Option<DMatrix<f64>> = None;
+    let mut fresh = false;
+    const MAX_DUAL_STEPS: usize = 200;
+    for step in 0..MAX_DUAL_STEPS {
+        let violation = max_violation(&point.h);
+        let gap = (point.objective - point.dual).abs() / point.objective;
+        if violation <= tol && gap <= tol {
+            return Ok(finish(&point, &problem, step));
+        }
+        if point.nu.iter().any(|v| *v > 1e12) {
+            return Err(LqError::Infeasible);
+        }
+        let neg = match &curvature {
+            Some(c) => c.clone(),
+            None => {
+                fresh = true;
+                let c = problem.curvature(&point)?;
+                curvature = Some(c.clone());
+                c
+            }
+        };
+        // Free multipliers: positive, or at their bound with a rising gradient.
+        let free: Vec<usize> = (0..N_CONSTRAINTS)
+            .filter(|&j| point.nu[j] > problem.lower(j) * (1.0 + 1e-9) || point.h[j] > 0.0)
+            .collect();
+        let m = free.len();
+        let mut system = DMatrix::from_fn(m, m, |r, c| neg[(free[r], free[c])]);
+        let reg = 1e-10 * system.diagonal().abs().max().max(1e-12);
+        for i in 0..m {
+            system[(i, i)] += reg;
+        }
+        let rhs = DVector::from_iterator(m, free.iter().map(|&j| point.h[j]));
+        let direction = match system.clone().cholesky() {
+            Some(ch) => ch.solve(&rhs),
+            // Not numerically definite: a scaled gradient step.
+            None => &rhs / system.diagonal().abs().max().max(1e-12),
+        };
+        // Projected Armijo search on g, within a trust region: no multiplier grows by
+        // more than a factor of four (or by four, from near zero) in one step.
+        let mut t: f64 = 1.0;
+        for (idx, &j) in free.iter().enumerate() {
+            let cap = 3.0 * point.nu[j].max(1.0);
+            if direction[idx] > cap {
+                t = t.min(cap / direction[idx]);
+            }
+        }
+        let mut accepted = None;
+        for _ in 0..30 {
+            let mut nu = point.nu;
+            for (idx, &j) in free.iter().enumerate() {
+                nu[j] = (nu[j] + t * direction[idx]).max(problem.lower(j));
+            }
+            // A failed solve (a step far outside the region the warm start covers) is a
+            // rejected step.
+            let Ok(trial) = problem.eval(nu, &point.k, TRIAL_STEPS) else {
+                t *= 0.5;
+                continue;
+            };
+            let predicted: f64 = (0..N_CONSTRAINTS)
+                .map(|j| point.h[j] * (nu[j] - point.nu[j]))
+                .sum();
+            // Near the optimum g changes by less than its rounding error; a step that
+            // keeps g within that error and reduces the violation is progress too.
+            let noise = 1e-12 * point.dual.abs().max(1.0);
+            let ascent = trial.dual >= point.dual + 1e-4 * predicted.max(0.0);
+            let level = trial.dual >= point.dual - noise
+                && max_violation(&trial.h) < max_violation(&point.h);
+            if ascent || level {
+                accepted = Some(trial);
+                break;
+            }
+            t *= 0.5;
+        }
+        match accepted {
+            Some(p) => {
+                let s_vec: Vec<f64> = (0..N_CONSTRAINTS).map(|j| p.nu[j] - point.nu[j]).collect();
+                let y_vec: Vec<f64> = (0..N_CONSTRAINTS).map(|j| point.h[j] - p.h[j]).collect();
+                let sv = DVector::from_vec(s_vec);
+                let yv = DVector::from_vec(y_vec);
+                let sy = sv.dot(&yv);
+                if let Some(c) = curvature.as_mut()
+                    && sy > 1e-12 * sv.norm() * yv.norm()
+                {
+                    let bs = &*c * &sv;
+                    let sbs = sv.dot(&bs);
+                    if sbs > 0.0 {
+                        *c += &yv * yv.transpose() / sy - &bs * bs.transpose() / sbs;
+                    }
+                }
+                fresh = false;
+                point = p;
+            }
+            // The quasi-Newton model is stale: rebuild it once; if a fresh model finds
+            // no ascent either, the dual has converged as far as the arithmetic allows.
+            None if fresh => return Ok(finish(&point, &problem, step)),
+            None => curvature = None,
+        }
+    }
+    Ok(finish(&point, &problem, MAX_DUAL_STEPS))
+}
+
+/// Largest relative RMS violation `sqrt(1 + h) − 1`.
+fn max_violation(h: &[f64; N_CONSTRAINTS]) -> f64 {
+    h.iter()
+        .map(|h| (1.0 + h).max(0.0).sqrt() - 1.0)
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+fn finish(point: &Point, problem: &Problem<'_>, steps: usize) -> Optimum {
+    let lower = point.dual.max(0.0);
+    Optimum {
+        rms: point.rms,
+        gain: point.k.clone(),
+        multipliers: point.nu,
+        lower_bound: (lower * problem.scale).sqrt(),
+        duality_gap: (point.objective - point.dual) / point.objective,
+        max_violation: max_violation(&point.h),
+        steps,
+        evaluations: problem.evaluations,
+    }
+}
+
+/// A constraint's name in messages, in constraint order.
+pub fn constraint_name(j: usize) -> String {
+    match j {
+        0 => "pitch".into(),
+        1 => "roll".into(),
+        2..=5 => format!("deflection (wheel {})", j - 1),
+        6..=9 => format!("tyre load (wheel {})", j - 5),
+        _ => format!("force (wheel {})", j - 9),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fcl_runtime::road::RandomRoad;
+    use fcl_runtime::vehicle::VehicleParams;
+
+    fn paper_plant(speed: f64) -> LqPlant {
+        LqPlant::on_road(&VehicleParams::paper2018(), &RandomRoad::paper2018(), speed).unwrap()
+    }
+
+    #[test]
+    fn equal_constraints_optimum_is_feasible_with_a_small_gap() {
+        let plant = paper_plant(20.0);
+        let passive = closed_loop_rms(&plant, &DMatrix::zeros(4, plant.n_states())).unwrap();
+        let limits = Limits::equal_to_passive(&passive, 2000.0);
+        let opt = constrained_optimum(&plant, &limits, DEFAULT_TOLERANCE, None).unwrap();
+        assert!(opt.max_violation <= 0.0, "{}", opt.max_violation);
+        assert!(
+            opt.duality_gap.abs() <= DEFAULT_TOLERANCE,
+            "{}",
+            opt.duality_gap
+        );
+        assert!(opt.lower_bound <= opt.vertical() * (1.0 + 1e-9));
+        assert!(opt.vertical() < passive.body[0]);
+    }
+}
