@@ -16,6 +16,10 @@
 //! the names a TUNE block uses against it and the file's CONTROLLER blocks, whose value
 //! spans it records so that `fcl tune` can write the tuned values back into the text.
 
+// Diagnostics are the cold path and are returned by value throughout the compiler (see
+// lower/experiment.rs).
+#![allow(clippy::result_large_err)]
+
 use fcl_lang::ast::{BinaryOp, DataBlock, Expr, File, Ident, Item, Span, UnaryOp, Value};
 use fcl_lang::diagnostic::Diagnostic;
 use fcl_runtime::control::ControllerSpec;
@@ -428,10 +432,10 @@ fn controller_index(e: &Experiment, name: &Ident, diags: &mut Vec<Diagnostic>) -
 fn settings(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> Option<Settings> {
     let mut s = Settings::default();
     let before = diags.len();
-    if let Some(v) = keys.get("MAX_ITERATIONS") {
-        if let Some(n) = ok(whole_number(v), diags) {
-            s.max_iterations = n as usize;
-        }
+    if let Some(v) = keys.get("MAX_ITERATIONS")
+        && let Some(n) = ok(whole_number(v), diags)
+    {
+        s.max_iterations = n as usize;
     }
     let mut real = |key: &str, slot: &mut f64, max: f64| {
         if let Some(v) = keys.get(key)
@@ -682,6 +686,10 @@ fn error_sign(block: &DataBlock) -> f64 {
     if measured { 1.0 } else { -1.0 }
 }
 
+/// A setting found in a CONTROLLER block: which, its value's span, its unit (span and SI
+/// factor), and its current value.
+type Located = (Tunable, Span, Option<(Span, f64)>, f64);
+
 /// Finds `KEY[.TAG]` in a CONTROLLER block: the setting, the value's span, its unit, and
 /// its current value.
 fn locate(
@@ -689,7 +697,7 @@ fn locate(
     rest: &[Ident],
     span: Span,
     diags: &mut Vec<Diagnostic>,
-) -> Option<(Tunable, Span, Option<(Span, f64)>, f64)> {
+) -> Option<Located> {
     let key = &rest[0];
     let tag = rest.get(1);
     let found = TUNABLES.iter().find(|(_, k, t)| {
@@ -938,9 +946,11 @@ fn bound(e: &Expr, dim: Dimension) -> Result<Bound, Diagnostic> {
                     passive: a.passive + s * b.passive,
                 })
             }
-            BinaryOp::Mul if !mentions_passive(lhs) => scale(bound(rhs, dim)?, number(lhs)?),
-            BinaryOp::Mul if !mentions_passive(rhs) => scale(bound(lhs, dim)?, number(rhs)?),
-            BinaryOp::Div if !mentions_passive(rhs) => scale(bound(lhs, dim)?, 1.0 / number(rhs)?),
+            BinaryOp::Mul if !mentions_passive(lhs) => Ok(scale(bound(rhs, dim)?, number(lhs)?)),
+            BinaryOp::Mul if !mentions_passive(rhs) => Ok(scale(bound(lhs, dim)?, number(rhs)?)),
+            BinaryOp::Div if !mentions_passive(rhs) => {
+                Ok(scale(bound(lhs, dim)?, 1.0 / number(rhs)?))
+            }
             _ => Err(
                 Diagnostic::error("tune-bound", "a bound must be linear in PASSIVE", *span)
                     .with_label("expected sums of numbers and `c * PASSIVE`"),
@@ -950,11 +960,11 @@ fn bound(e: &Expr, dim: Dimension) -> Result<Bound, Diagnostic> {
     }
 }
 
-fn scale(b: Bound, k: f64) -> Result<Bound, Diagnostic> {
-    Ok(Bound {
+fn scale(b: Bound, k: f64) -> Bound {
+    Bound {
         constant: k * b.constant,
         passive: k * b.passive,
-    })
+    }
 }
 
 fn mentions_passive(e: &Expr) -> bool {
@@ -1007,7 +1017,7 @@ fn sum_terms(e: &Expr) -> Result<Vec<Term>, Diagnostic> {
             })
             .collect()
     };
-    let has_metric = |x: &Expr| !matches!(eval(x), Ok(_)) && !matches!(x, Expr::Path(_));
+    let has_metric = |x: &Expr| eval(x).is_err() && !matches!(x, Expr::Path(_));
     match e {
         Expr::Call { .. } => Ok(vec![Term {
             coefficient: 1.0,

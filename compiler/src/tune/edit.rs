@@ -33,6 +33,10 @@ pub fn written_values(params: &[TunedParameter], values: &[f64]) -> Vec<f64> {
 
 /// `source` with each parameter's value replaced by the matching entry of `values` (SI),
 /// then formatted.
+#[allow(
+    clippy::result_large_err,
+    reason = "the formatter returns a plain Diagnostic"
+)]
 pub fn tuned_source(
     source: &str,
     params: &[TunedParameter],

@@ -48,8 +48,8 @@ impl Model<'_> {
         let n = self.n;
         let dot = |row: &[f64]| row.iter().zip(d).map(|(a, b)| a * b).sum::<f64>();
         let mut v = 0.0;
-        for i in 0..n {
-            v += self.gradient[i] * d[i] + 0.5 * d[i] * dot(&self.hessian[i * n..(i + 1) * n]);
+        for (i, di) in d.iter().enumerate() {
+            v += self.gradient[i] * di + 0.5 * di * dot(&self.hessian[i * n..(i + 1) * n]);
         }
         let (r, j) = self.one_sided;
         for (i, ri) in r.iter().enumerate() {
