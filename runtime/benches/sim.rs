@@ -4,8 +4,9 @@
 //! the figure divided by 20 000 is the loop cost per plant step and by 10 000 the cost per
 //! control step. The fuzzy-PID cases run the paper's controller (models/paper2018.fcl:
 //! base gains, alphas and scaling as written there) with a trivial evaluator, to isolate
-//! the loop, and with the exact engine on the paper's rule base (Centroid 100 and the
-//! exact centroid), four corners each.
+//! the loop, with the exact engine on the paper's rule base (Centroid 100 and the exact
+//! centroid), and with a 65×65 lookup table of that engine (Centroid 100), four corners
+//! each.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use fcl_runtime::control::{ControllerSpec, FuzzyPid, GainIncrementScale, InputScaling, PidGains};
@@ -13,6 +14,7 @@ use fcl_runtime::evaluator::Evaluator;
 use fcl_runtime::fuzzy::{Defuzzifier, Engine};
 use fcl_runtime::road::{RandomRoad, RoadSpec};
 use fcl_runtime::sim::{Scenario, SimSettings, simulate};
+use fcl_runtime::table::{Axis, Table};
 use fcl_runtime::vehicle::VehicleParams;
 
 mod common;
@@ -72,6 +74,23 @@ fn paper_fuzzy_pid(evaluator: Box<dyn Evaluator>) -> ControllerSpec {
     })
 }
 
+/// The paper's system (Centroid 100) sampled on a uniform `n`×`n` grid of [-3, 3]², as
+/// the compiler's table backend fills it.
+fn paper_table(n: usize) -> Table {
+    let mut engine = Engine::new(paper_system(Defuzzifier::Centroid { resolution: 100 }));
+    let axis = || Axis::uniform(-3.0, 3.0, n).expect("a valid axis");
+    Table::from_fn(
+        vec!["e".into(), "ec".into()],
+        vec!["dKp".into(), "dKi".into(), "dKd".into()],
+        vec![axis(), axis()],
+        |x, out| {
+            engine.reset();
+            engine.evaluate(x, out);
+        },
+    )
+    .expect("a valid grid")
+}
+
 fn bench(c: &mut Criterion) {
     let engine = |d| Box::new(Engine::new(paper_system(d)));
     let cases = [
@@ -88,6 +107,10 @@ fn bench(c: &mut Criterion) {
         (
             "fuzzy_pid, exact engine, exact centroid",
             paper_fuzzy_pid(engine(Defuzzifier::ExactCentroid)),
+        ),
+        (
+            "fuzzy_pid, 65x65 table",
+            paper_fuzzy_pid(Box::new(paper_table(65))),
         ),
     ];
     let mut group = c.benchmark_group("simulate_10s_20000_steps");
