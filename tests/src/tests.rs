@@ -8,3 +8,4 @@ mod paper;
 mod paper_rules;
 mod roundtrip;
 mod shared;
+mod tune;

@@ -24,7 +24,7 @@ use fcl_lang::ast::{BinaryOp, DataBlock, Expr, File, Ident, Item, Span, UnaryOp,
 use fcl_lang::diagnostic::Diagnostic;
 use fcl_runtime::control::ControllerSpec;
 
-use super::metric::{Metric, SIGNALS, STATISTICS};
+use super::metric::{Metric, SIGNALS, STATISTICS, Signal, Statistic};
 use super::sqp::Settings;
 use crate::lower::experiment::Experiment;
 use crate::lower::experiment::block::{Keys, ok};
@@ -54,6 +54,7 @@ const KEYS: &[&str] = &[
     "TRUST_RADIUS",
     "FD_STEP",
     "DIFFERENCES",
+    "LQ_FORCE_RMS",
 ];
 
 /// A lowered TUNE block.
@@ -79,6 +80,8 @@ pub struct TuneSpec {
     pub constraints: Vec<Limit>,
     /// Solver settings.
     pub settings: Settings,
+    /// The force RMS allowance (N) of the LQ optimum, when a bound uses `LQ`.
+    pub lq_force_rms: Option<f64>,
 }
 
 /// One varied setting.
@@ -100,13 +103,16 @@ pub struct TunedParameter {
     pub unit: Option<(Span, f64)>,
 }
 
-/// A bound `constant + passive × (the reference's value of the same metric)`.
+/// A bound `constant + passive × (the reference's value of the same metric)
+/// + lq × (the equal-constraints LQ optimum of RMS(vertical))`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Bound {
     /// SI part.
     pub constant: f64,
     /// Coefficient of `PASSIVE`.
     pub passive: f64,
+    /// Coefficient of `LQ` (only on `RMS(vertical)`).
+    pub lq: f64,
 }
 
 /// An RMS target, one normalised residual per scenario.
@@ -152,9 +158,9 @@ pub struct Limit {
 }
 
 impl Bound {
-    /// The bound's value given the reference's value of the metric.
-    pub fn value(self, reference: f64) -> f64 {
-        self.constant + self.passive * reference
+    /// The bound's value given the reference's value of the metric and the LQ optimum.
+    pub fn value(self, reference: f64, lq: f64) -> f64 {
+        self.constant + self.passive * reference + self.lq * lq
     }
 }
 
@@ -231,6 +237,7 @@ fn lower_one(
     let mut terms: Option<(Vec<Term>, Span)> = None;
     let mut limits = Vec::new();
     let mut uses_passive: Option<Span> = None;
+    let mut uses_lq: Option<Span> = None;
     let mut last = "";
     for s in keys.statements() {
         let kw = s.keyword.name.to_ascii_uppercase();
@@ -241,6 +248,9 @@ fn lower_one(
                 if let Some(t) = target(&s.args, s.span, diags) {
                     if t.bound.passive != 0.0 {
                         uses_passive.get_or_insert(s.span);
+                    }
+                    if t.bound.lq != 0.0 {
+                        uses_lq.get_or_insert(s.span);
                     }
                     targets.push((t, s.span));
                 }
@@ -261,6 +271,9 @@ fn lower_one(
                     }
                     if bound.passive != 0.0 {
                         uses_passive.get_or_insert(s.span);
+                    }
+                    if bound.lq != 0.0 {
+                        uses_lq.get_or_insert(s.span);
                     }
                     limits.push(Limit { metric, bound });
                 }
@@ -328,6 +341,18 @@ fn lower_one(
             None
         }
     };
+    let lq_force_rms = keys
+        .get("LQ_FORCE_RMS")
+        .and_then(|v| ok(positive(v, Dimension::FORCE), diags));
+    if let (Some(at), None) = (uses_lq, keys.get("LQ_FORCE_RMS")) {
+        diags.push(
+            Diagnostic::error("missing-key", "LQ needs a force allowance", at)
+                .with_label("LQ used here")
+                .with_note(
+                    "add `LQ_FORCE_RMS := 500 N;`: the LQ optimum's RMS force limit per corner",
+                ),
+        );
+    }
     let reference = reference?;
     if let (Some(at), None) = (uses_passive, reference) {
         diags.push(
@@ -370,6 +395,7 @@ fn lower_one(
         goal: goal?,
         constraints: limits,
         settings: settings?,
+        lq_force_rms,
     })
 }
 
@@ -845,6 +871,18 @@ fn comparison(
     };
     let m = ok(metric(lhs), diags)?;
     let b = ok(bound(rhs, m.dimension()), diags)?;
+    if b.lq != 0.0 && (m.statistic != Statistic::Rms || m.signal != Signal::Vertical) {
+        diags.push(
+            Diagnostic::error(
+                "tune-bound",
+                "LQ is defined for RMS(vertical) only",
+                expr_span(rhs),
+            )
+            .with_label("LQ used here")
+            .with_note("LQ is the equal-constraints LQ optimum of the body vertical RMS"),
+        );
+        return None;
+    }
     Some((m, b, two_sided))
 }
 
@@ -881,7 +919,7 @@ fn target(args: &[Value], span: Span, diags: &mut Vec<Diagnostic>) -> Option<Tar
 /// A bound: constants (in the metric's unit, or bare SI), `PASSIVE`, `+ - *` and `/` by a
 /// number.
 fn bound(e: &Expr, dim: Dimension) -> Result<Bound, Diagnostic> {
-    if !mentions_passive(e) {
+    if !mentions_symbol(e) {
         let q = eval(e).map_err(|d| weight_hint(d, e))?;
         if q.dim != dim && q.dim != Dimension::NONE {
             return Err(Diagnostic::error(
@@ -900,6 +938,7 @@ fn bound(e: &Expr, dim: Dimension) -> Result<Bound, Diagnostic> {
         return Ok(Bound {
             constant: q.value,
             passive: 0.0,
+            lq: 0.0,
         });
     }
     let number = |x: &Expr| -> Result<f64, Diagnostic> {
@@ -907,30 +946,29 @@ fn bound(e: &Expr, dim: Dimension) -> Result<Bound, Diagnostic> {
         if q.dim != Dimension::NONE {
             return Err(
                 Diagnostic::error("wrong-unit", "expected a plain number", q.span)
-                    .with_label("a factor on PASSIVE has no unit"),
+                    .with_label("a factor on PASSIVE or LQ has no unit"),
             );
         }
         Ok(q.value)
     };
     match e {
-        Expr::Path(p)
-            if p.segments.len() == 1 && p.segments[0].name.eq_ignore_ascii_case("PASSIVE") =>
-        {
-            Ok(Bound {
-                constant: 0.0,
-                passive: 1.0,
-            })
-        }
+        Expr::Path(p) if symbol(p) == Some("PASSIVE") => Ok(Bound {
+            constant: 0.0,
+            passive: 1.0,
+            lq: 0.0,
+        }),
+        Expr::Path(p) if symbol(p) == Some("LQ") => Ok(Bound {
+            constant: 0.0,
+            passive: 0.0,
+            lq: 1.0,
+        }),
         Expr::Unary {
             op: UnaryOp::Neg,
             expr,
             ..
         } => {
             let b = bound(expr, dim)?;
-            Ok(Bound {
-                constant: -b.constant,
-                passive: -b.passive,
-            })
+            Ok(scale(b, -1.0))
         }
         Expr::Unary {
             op: UnaryOp::Plus,
@@ -944,17 +982,20 @@ fn bound(e: &Expr, dim: Dimension) -> Result<Bound, Diagnostic> {
                 Ok(Bound {
                     constant: a.constant + s * b.constant,
                     passive: a.passive + s * b.passive,
+                    lq: a.lq + s * b.lq,
                 })
             }
-            BinaryOp::Mul if !mentions_passive(lhs) => Ok(scale(bound(rhs, dim)?, number(lhs)?)),
-            BinaryOp::Mul if !mentions_passive(rhs) => Ok(scale(bound(lhs, dim)?, number(rhs)?)),
-            BinaryOp::Div if !mentions_passive(rhs) => {
+            BinaryOp::Mul if !mentions_symbol(lhs) => Ok(scale(bound(rhs, dim)?, number(lhs)?)),
+            BinaryOp::Mul if !mentions_symbol(rhs) => Ok(scale(bound(lhs, dim)?, number(rhs)?)),
+            BinaryOp::Div if !mentions_symbol(rhs) => {
                 Ok(scale(bound(lhs, dim)?, 1.0 / number(rhs)?))
             }
-            _ => Err(
-                Diagnostic::error("tune-bound", "a bound must be linear in PASSIVE", *span)
-                    .with_label("expected sums of numbers and `c * PASSIVE`"),
-            ),
+            _ => Err(Diagnostic::error(
+                "tune-bound",
+                "a bound must be linear in PASSIVE and LQ",
+                *span,
+            )
+            .with_label("expected sums of numbers, `c * PASSIVE` and `c * LQ`")),
         },
         other => Err(unknown_in_bound(other)),
     }
@@ -964,27 +1005,41 @@ fn scale(b: Bound, k: f64) -> Bound {
     Bound {
         constant: k * b.constant,
         passive: k * b.passive,
+        lq: k * b.lq,
     }
 }
 
-fn mentions_passive(e: &Expr) -> bool {
+/// `PASSIVE` or `LQ` (case-insensitive), the two symbols a bound may use.
+fn symbol(p: &fcl_lang::ast::Path) -> Option<&'static str> {
+    match p.segments.as_slice() {
+        [one] => ["PASSIVE", "LQ"]
+            .into_iter()
+            .find(|s| s.eq_ignore_ascii_case(&one.name)),
+        _ => None,
+    }
+}
+
+fn mentions_symbol(e: &Expr) -> bool {
     match e {
-        Expr::Path(p) => {
-            p.segments.len() == 1 && p.segments[0].name.eq_ignore_ascii_case("PASSIVE")
-        }
-        Expr::Unary { expr, .. } => mentions_passive(expr),
-        Expr::Binary { lhs, rhs, .. } => mentions_passive(lhs) || mentions_passive(rhs),
+        Expr::Path(p) => symbol(p).is_some(),
+        Expr::Unary { expr, .. } => mentions_symbol(expr),
+        Expr::Binary { lhs, rhs, .. } => mentions_symbol(lhs) || mentions_symbol(rhs),
         Expr::Number { .. } | Expr::Call { .. } => false,
     }
 }
 
 fn unknown_in_bound(e: &Expr) -> Diagnostic {
-    let d = Diagnostic::error("tune-bound", "expected a number or PASSIVE", expr_span(e))
-        .with_label("not allowed in a bound");
+    let d = Diagnostic::error(
+        "tune-bound",
+        "expected a number, PASSIVE or LQ",
+        expr_span(e),
+    )
+    .with_label("not allowed in a bound");
     match e {
-        Expr::Path(p) if closest(&path_text(p), ["PASSIVE"]).is_some() => {
-            d.with_note("did you mean `PASSIVE`?")
-        }
+        Expr::Path(p) => match closest(&path_text(p), ["PASSIVE", "LQ"]) {
+            Some(s) => d.with_note(format!("did you mean `{s}`?")),
+            None => d,
+        },
         _ => d,
     }
 }
@@ -1039,7 +1094,7 @@ fn sum_terms(e: &Expr) -> Result<Vec<Term>, Diagnostic> {
             BinaryOp::Sub => Ok([sum_terms(lhs)?, scaled(sum_terms(rhs)?, -1.0)].concat()),
             BinaryOp::Mul if !has_metric(lhs) => Ok(scaled(sum_terms(rhs)?, constant(lhs)?)),
             BinaryOp::Mul if !has_metric(rhs) => Ok(scaled(sum_terms(lhs)?, constant(rhs)?)),
-            BinaryOp::Div if mentions_passive(rhs) && matches!(&**rhs, Expr::Path(_)) => {
+            BinaryOp::Div if matches!(&**rhs, Expr::Path(p) if symbol(p) == Some("PASSIVE")) => {
                 let terms = sum_terms(lhs)?;
                 if terms.iter().any(|t| t.relative) {
                     return Err(

@@ -11,12 +11,14 @@ use std::sync::Mutex;
 use rayon::prelude::*;
 
 use fcl_runtime::metrics::Metrics;
+use fcl_runtime::road::RoadSpec;
 use fcl_runtime::sim::{Scenario, simulate};
 
 use super::block::{Bound, Goal, Limit, TuneSpec};
 use super::problem::{Evaluation, Objective, Parameter, Problem, Residual};
 use crate::lower::experiment::Cell;
 use crate::lower::experiment::overrides::{Tunable, with_overrides};
+use crate::lq::equal_constraints;
 
 /// One scenario: its label and the runs' set-up (the tuned controller at its start values).
 #[derive(Clone, Debug)]
@@ -42,6 +44,7 @@ pub struct ExperimentProblem {
     scenarios: Vec<Mutex<Scenario>>,
     labels: Vec<ScenarioLabel>,
     reference: Option<Vec<Metrics>>,
+    lq: Vec<f64>,
 }
 
 impl ExperimentProblem {
@@ -94,6 +97,7 @@ impl ExperimentProblem {
         } else {
             None
         };
+        let lq = lq_optima(spec, &scenarios)?;
         let params = spec
             .parameters
             .iter()
@@ -114,6 +118,7 @@ impl ExperimentProblem {
             scenarios: scenarios.into_iter().map(Mutex::new).collect(),
             labels,
             reference,
+            lq,
         })
     }
 
@@ -186,7 +191,7 @@ impl ExperimentProblem {
                 },
                 (true, None) => return Err("no reference run".into()),
             };
-            let v = b.value(r);
+            let v = b.value(r, self.lq.get(k).copied().unwrap_or(0.0));
             if v > 0.0 && v.is_finite() {
                 Ok(v)
             } else {
@@ -254,6 +259,29 @@ impl ExperimentProblem {
         }
         out
     }
+}
+
+/// The equal-constraints LQ optimum of RMS(vertical) per scenario (empty when no bound
+/// uses `LQ`), computed once per road and speed.
+fn lq_optima(spec: &TuneSpec, scenarios: &[Scenario]) -> Result<Vec<f64>, String> {
+    let Some(force_rms) = spec.lq_force_rms else {
+        return Ok(Vec::new());
+    };
+    let mut out: Vec<f64> = Vec::with_capacity(scenarios.len());
+    for (k, s) in scenarios.iter().enumerate() {
+        // Seeds are innermost: reuse the previous scenario's value on the same road and speed.
+        if k % spec.seeds.len() != 0 {
+            out.push(out[k - 1]);
+            continue;
+        }
+        let RoadSpec::Random(road) = &s.road else {
+            return Err("LQ is defined on random roads only".into());
+        };
+        let e = equal_constraints(&s.vehicle, road, s.speed, force_rms)
+            .map_err(|e| format!("LQ optimum at {} m/s: {e}", s.speed))?;
+        out.push(e.optimum.vertical());
+    }
+    Ok(out)
 }
 
 impl Problem for ExperimentProblem {

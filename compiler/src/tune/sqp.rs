@@ -205,6 +205,9 @@ impl Scaling {
     }
 }
 
+/// The largest ℓ1 penalty the steering rule uses.
+const MAX_PENALTY: f64 = 1e6;
+
 /// Minimises `problem` from its start point; `progress` sees every iteration (0 first).
 pub fn solve(
     problem: &dyn Problem,
@@ -276,39 +279,36 @@ pub fn solve(
         let (h, g, one_r, one_j) = smooth_model(&current, &lin, &hessian, n);
         let lower: Vec<f64> = u.iter().map(|u| (-radius).max(-u)).collect();
         let upper: Vec<f64> = u.iter().map(|u| radius.min(1.0 - u)).collect();
-        // Raise the penalty while the linearised constraints stay violated and a larger
-        // penalty still buys feasibility.
-        let mut step;
-        let mut model;
-        loop {
-            model = Model {
-                n,
-                hessian: &h,
-                gradient: &g,
-                one_sided: (&one_r, &one_j),
-                constraints: (&current.constraints, &lin.constraints),
-                penalty,
-                lower: &lower,
-                upper: &upper,
-            };
-            step = model.solve().map_err(TuneError::Subproblem)?;
-            let violation = linear_violation(&current.constraints, &lin.constraints, &step.d, n);
-            if violation <= settings.constraint_tolerance || penalty >= 1e6 {
-                break;
-            }
-            let harder = Model {
-                penalty: penalty * 10.0,
-                ..model
-            };
-            let trial = harder.solve().map_err(TuneError::Subproblem)?;
-            let better = linear_violation(&current.constraints, &lin.constraints, &trial.d, n);
-            if better < 0.99 * violation {
+        // Steering rule for the penalty: raise it (×10) until the step achieves at least
+        // 90 % of the reduction in linearised violation that any step in the trust region
+        // could achieve (found with a very large penalty). Raising it only when needed
+        // keeps the merit from being dominated by curvature of the constraints.
+        let model_at = |penalty: f64| Model {
+            n,
+            hessian: &h,
+            gradient: &g,
+            one_sided: (&one_r, &one_j),
+            constraints: (&current.constraints, &lin.constraints),
+            penalty,
+            lower: &lower,
+            upper: &upper,
+        };
+        let mut model = model_at(penalty);
+        let mut step = model.solve().map_err(TuneError::Subproblem)?;
+        let v0 = linear_violation(&current.constraints, &lin.constraints, &vec![0.0; n], n);
+        let mut v = linear_violation(&current.constraints, &lin.constraints, &step.d, n);
+        if v > settings.constraint_tolerance && penalty < MAX_PENALTY {
+            let best = model_at(MAX_PENALTY)
+                .solve()
+                .map_err(TuneError::Subproblem)?;
+            let v_min = linear_violation(&current.constraints, &lin.constraints, &best.d, n);
+            while v > v_min + 0.1 * (v0 - v_min) + 1e-12 && penalty < MAX_PENALTY {
                 penalty *= 10.0;
-                continue;
+                model = model_at(penalty);
+                step = model.solve().map_err(TuneError::Subproblem)?;
+                v = linear_violation(&current.constraints, &lin.constraints, &step.d, n);
             }
-            break;
         }
-        let model = Model { penalty, ..model };
         multipliers.clone_from(&step.multipliers);
         let mut full_gradient = g.clone();
         for (i, r) in one_r.iter().enumerate() {
@@ -341,11 +341,58 @@ pub fn solve(
             .pop()
             .unwrap_or_else(|| Err("no result".into()));
         evaluations += 1;
-        let trial = trial.ok().filter(|t| shape.matches(t));
-        let ratio = match &trial {
+        let mut trial = trial.ok().filter(|t| shape.matches(t));
+        let mut ratio = match &trial {
             Some(t) => (merit_here - merit(t, penalty)) / predicted,
             None => f64::NEG_INFINITY,
         };
+        let mut trial_u = trial_u;
+        // Second-order correction (the Maratos effect): when a step is rejected, re-solve
+        // with the constraints linearised through their values at the trial point,
+        // `c(u + d) + G (d' − d) ≤ 0`, and try `u + d'` once.
+        if ratio < 0.1
+            && let Some(t) = &trial
+            && !t.constraints.is_empty()
+        {
+            let shifted: Vec<f64> = t
+                .constraints
+                .iter()
+                .enumerate()
+                .map(|(i, c)| {
+                    c - lin.constraints[i * n..(i + 1) * n]
+                        .iter()
+                        .zip(&step.d)
+                        .map(|(a, b)| a * b)
+                        .sum::<f64>()
+                })
+                .collect();
+            let corrected = Model {
+                constraints: (&shifted, &lin.constraints),
+                ..model_at(penalty)
+            }
+            .solve()
+            .map_err(TuneError::Subproblem)?;
+            let soc_u: Vec<f64> = u
+                .iter()
+                .zip(&corrected.d)
+                .map(|(u, d)| (u + d).clamp(0.0, 1.0))
+                .collect();
+            let soc = problem
+                .evaluate_many(&[scaling.to_x(&soc_u)])
+                .pop()
+                .unwrap_or_else(|| Err("no result".into()));
+            evaluations += 1;
+            if let Ok(e) = soc
+                && shape.matches(&e)
+            {
+                let soc_ratio = (merit_here - merit(&e, penalty)) / predicted;
+                if soc_ratio >= 0.1 {
+                    ratio = soc_ratio;
+                    trial = Some(e);
+                    trial_u = soc_u;
+                }
+            }
+        }
         let accepted = ratio >= 0.1;
         if ratio < 0.25 {
             radius = 0.25 * step_norm.max(1e-12).min(radius);
