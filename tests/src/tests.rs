@@ -8,4 +8,5 @@ mod paper;
 mod paper_rules;
 mod roundtrip;
 mod shared;
+mod table_backend;
 mod tune;

@@ -17,8 +17,9 @@ mod tests;
 
 use std::fmt;
 
+use fcl_runtime::evaluator::Evaluator;
 use fcl_runtime::fuzzy::{Engine, FuzzySystem};
-use fcl_runtime::table::Table;
+use fcl_runtime::table::{Axis, Table};
 
 pub use measure::ErrorBound;
 
@@ -164,16 +165,97 @@ pub fn build_observed(
     options: &TableOptions,
     observe: &mut dyn FnMut(&Candidate),
 ) -> Result<CompiledTable, TableBuildError> {
+    let mut exact = exact_map(system)?;
+    let source = Source {
+        inputs: system.inputs.iter().map(|v| v.name.clone()).collect(),
+        outputs: system.outputs.iter().map(|v| v.name.clone()).collect(),
+        axes: &|counts| grid::axes(system, options.kind, counts),
+    };
+    run(&source, &mut exact, options, observe)
+}
+
+/// Tabulates any [`Evaluator`] (a function block already behind the trait, as an
+/// experiment's controller holds it) over the box `ranges`, one `(min, max)` per input.
+/// Only [`GridKind::Uniform`] applies: breakpoint grids need the system's terms. The
+/// evaluator is sampled as it is; one with memory (`lock_previous`) should be fresh.
+///
+/// # Errors
+/// As [`build`], and for a [`GridKind::Breakpoints`] grid or ranges that do not match the
+/// evaluator.
+pub fn build_for_evaluator(
+    evaluator: &mut dyn Evaluator,
+    input_names: Vec<String>,
+    output_names: Vec<String>,
+    ranges: &[(f64, f64)],
+    options: &TableOptions,
+) -> Result<CompiledTable, TableBuildError> {
+    if options.kind != GridKind::Uniform {
+        return Err(TableBuildError::Grid(
+            "a breakpoint grid needs the fuzzy system's terms; tabulate the system instead".into(),
+        ));
+    }
+    if ranges.len() != evaluator.n_inputs()
+        || input_names.len() != evaluator.n_inputs()
+        || output_names.len() != evaluator.n_outputs()
+    {
+        return Err(TableBuildError::Grid(format!(
+            "the evaluator maps {} inputs to {} outputs; got {} ranges, {} input and {} output names",
+            evaluator.n_inputs(),
+            evaluator.n_outputs(),
+            ranges.len(),
+            input_names.len(),
+            output_names.len()
+        )));
+    }
+    let source = Source {
+        inputs: input_names,
+        outputs: output_names,
+        axes: &|counts| grid::uniform_axes(ranges, counts),
+    };
+    run(
+        &source,
+        &mut |x, out| evaluator.evaluate(x, out),
+        options,
+        &mut |_| {},
+    )
+}
+
+/// The exact engine of `system` as a map, reset before every point so that
+/// `lock_previous` outputs do not depend on the order of the points (a table has no
+/// memory).
+fn exact_map(system: &FuzzySystem) -> Result<impl FnMut(&[f64], &mut [f64]), TableBuildError> {
+    let mut engine = Engine::try_new(system.clone()).map_err(TableBuildError::System)?;
+    Ok(move |x: &[f64], out: &mut [f64]| {
+        engine.reset();
+        engine.evaluate(x, out);
+    })
+}
+
+/// The axes of a grid of given counts per input.
+type AxesOf<'a> = &'a dyn Fn(&[usize]) -> Result<Vec<Axis>, TableBuildError>;
+
+/// What is tabulated: names, and where the grid's nodes go.
+struct Source<'a> {
+    inputs: Vec<String>,
+    outputs: Vec<String>,
+    axes: AxesOf<'a>,
+}
+
+fn run(
+    source: &Source<'_>,
+    exact: &mut dyn FnMut(&[f64], &mut [f64]),
+    options: &TableOptions,
+    observe: &mut dyn FnMut(&Candidate),
+) -> Result<CompiledTable, TableBuildError> {
     if options.density < MIN_DENSITY {
         return Err(TableBuildError::Grid(format!(
             "the check grid must be at least {MIN_DENSITY}× denser than the table, got {}×",
             options.density
         )));
     }
-    let mut engine = Engine::try_new(system.clone()).map_err(TableBuildError::System)?;
     let mut candidates = Vec::new();
-    let mut try_counts = |counts: Vec<usize>, engine: &mut Engine| {
-        let (table, bound) = sample_and_measure(system, engine, options, &counts)?;
+    let mut try_counts = |counts: Vec<usize>| {
+        let (table, bound) = sample_and_measure(source, exact, options, &counts)?;
         let candidate = Candidate {
             counts,
             max_abs: bound.max_abs,
@@ -183,16 +265,14 @@ pub fn build_observed(
         Ok::<_, TableBuildError>((table, bound))
     };
     let (table, bound) = match &options.size {
-        GridSize::Points(counts) => try_counts(counts.clone(), &mut engine)?,
+        GridSize::Points(counts) => try_counts(counts.clone())?,
         GridSize::MaxError(bound) => {
             if !(bound.is_finite() && *bound > 0.0) {
                 return Err(TableBuildError::Grid(format!(
                     "the error bound must be a positive number, got {bound}"
                 )));
             }
-            search(*bound, options.max_points, &mut |n| {
-                try_counts(vec![n], &mut engine)
-            })?
+            search(*bound, options.max_points, &mut |n| try_counts(vec![n]))?
         }
     };
     Ok(CompiledTable {
@@ -203,28 +283,23 @@ pub fn build_observed(
     })
 }
 
-/// Samples the engine at the grid's nodes (resetting it before each, as a table has no
-/// memory) and measures the result.
+/// Samples the exact map at the grid's nodes and measures the result.
 fn sample_and_measure(
-    system: &FuzzySystem,
-    engine: &mut Engine,
+    source: &Source<'_>,
+    exact: &mut dyn FnMut(&[f64], &mut [f64]),
     options: &TableOptions,
     counts: &[usize],
 ) -> Result<(Table, ErrorBound), TableBuildError> {
-    let axes = grid::axes(system, options.kind, counts)?;
     let table = Table::from_fn(
-        system.inputs.iter().map(|v| v.name.clone()).collect(),
-        system.outputs.iter().map(|v| v.name.clone()).collect(),
-        axes,
-        |x, out| {
-            engine.reset();
-            engine.evaluate(x, out);
-        },
+        source.inputs.clone(),
+        source.outputs.clone(),
+        (source.axes)(counts)?,
+        &mut *exact,
     )
     .map_err(|e| TableBuildError::Grid(e.to_string()))?;
     let bound = measure::measure(
         &table,
-        engine,
+        exact,
         options.density,
         options.random_points,
         options.seed,

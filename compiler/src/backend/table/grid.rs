@@ -48,6 +48,27 @@ pub fn axes(
         .collect()
 }
 
+/// Uniform axes over explicit ranges, one `(min, max)` per input: tables of evaluators
+/// whose box is given by their user (a controller's input range) rather than a system.
+pub fn uniform_axes(ranges: &[(f64, f64)], counts: &[usize]) -> Result<Vec<Axis>, TableBuildError> {
+    let n = ranges.len();
+    if counts.len() != 1 && counts.len() != n {
+        return Err(TableBuildError::Grid(format!(
+            "{} grid sizes given for {n} inputs (give one for all, or one per input)",
+            counts.len()
+        )));
+    }
+    ranges
+        .iter()
+        .enumerate()
+        .map(|(k, &(min, max))| {
+            let count = counts[if counts.len() == 1 { 0 } else { k }];
+            Axis::uniform(min, max, count)
+                .map_err(|e| TableBuildError::Grid(format!("input {k}: {e}")))
+        })
+        .collect()
+}
+
 fn check_range(input: &InputVariable) -> Result<(), TableBuildError> {
     if input.min.is_finite() && input.max.is_finite() && input.min < input.max {
         Ok(())

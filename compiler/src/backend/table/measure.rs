@@ -1,18 +1,23 @@
-//! The error bound: how far a table lies from the exact engine, measured, not estimated.
+//! The error bound: how far a table lies from the exact map, measured, not estimated.
 //!
-//! Two point sets are checked: a grid that splits every table cell into `density` equal
+//! Three point sets are checked: a grid that splits every table cell into `density` equal
 //! parts per axis (so it holds the table's nodes, the cell centres and `density - 1`
-//! interior lines per cell and axis), and `random` points drawn uniformly from the box with
-//! a seeded `Pcg64Mcg`. The bound is the largest absolute difference over both sets and
-//! all outputs. It is a measurement: between the checked points the error may be larger,
-//! by at most what the exact map varies within a sub-cell.
+//! interior lines per cell and axis); `random` points drawn uniformly from the box with a
+//! seeded `Pcg64Mcg`; and a local search from the [`CLIMBS`] worst points of both, which
+//! climbs the error surface (compass steps along the axes and the diagonals, halving down
+//! to a millionth of a cell) because the largest error of a cell seldom sits on a
+//! quarter-cell point. The bound is the largest absolute difference found, over all
+//! outputs. It is a measurement, not a proof: an error peak narrower than a check sub-cell
+//! that no random point lands near can be missed.
 
-use fcl_runtime::fuzzy::Engine;
 use fcl_runtime::table::{Axis, Table};
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 
-/// The measured distance between a table and the exact engine.
+/// How many of the worst checked points start a local search for a larger error.
+pub const CLIMBS: usize = 16;
+
+/// The measured distance between a table and the exact map.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ErrorBound {
     /// Largest absolute difference over all checked points and outputs (infinite when one
@@ -32,6 +37,8 @@ pub struct ErrorBound {
     pub random_points: usize,
     /// The seed of the random points.
     pub seed: u64,
+    /// Number of points evaluated by the local searches.
+    pub climb_points: usize,
 }
 
 impl ErrorBound {
@@ -50,12 +57,11 @@ pub fn distance(a: f64, b: f64) -> f64 {
     }
 }
 
-/// Measures `table` against `engine` on the dense grid and the random points. The engine
-/// is reset before every point, so that `lock_previous` outputs do not depend on the order
-/// of the points (a table has no memory).
+/// Measures `table` against `exact` (the map it approximates: inputs in, outputs out) on
+/// the dense grid, the random points and the local searches.
 pub fn measure(
     table: &Table,
-    engine: &mut Engine,
+    exact: &mut dyn FnMut(&[f64], &mut [f64]),
     density: usize,
     random: usize,
     seed: u64,
@@ -64,7 +70,7 @@ pub fn measure(
     let m = table.output_names().len();
     let mut check = Checker {
         table,
-        engine,
+        exact,
         got: vec![0.0; m],
         want: vec![0.0; m],
         bound: ErrorBound {
@@ -76,7 +82,9 @@ pub fn measure(
             dense_points: 0,
             random_points: random,
             seed,
+            climb_points: 0,
         },
+        starts: Vec::with_capacity(CLIMBS),
     };
     let dense: Vec<Vec<f64>> = table.axes().iter().map(|a| subdivide(a, density)).collect();
     let total = dense.iter().map(Vec::len).product::<usize>();
@@ -97,6 +105,10 @@ pub fn measure(
         }
         check.point(&x);
     }
+    let starts = std::mem::take(&mut check.starts);
+    for (error, start) in starts {
+        check.climb(error, start);
+    }
     check.bound
 }
 
@@ -115,19 +127,40 @@ fn subdivide(axis: &Axis, density: usize) -> Vec<f64> {
 
 struct Checker<'a> {
     table: &'a Table,
-    engine: &'a mut Engine,
+    exact: &'a mut dyn FnMut(&[f64], &mut [f64]),
     got: Vec<f64>,
     want: Vec<f64>,
     bound: ErrorBound,
+    /// The worst points so far, as `(error, input)`: where the local searches start.
+    starts: Vec<(f64, Vec<f64>)>,
 }
 
 impl Checker<'_> {
+    /// Checks one point, and keeps it as a search start if it is among the worst.
     fn point(&mut self, x: &[f64]) {
+        let error = self.evaluate(x);
+        if error > 0.0 {
+            if self.starts.len() < CLIMBS {
+                self.starts.push((error, x.to_vec()));
+            } else if let Some(least) = self
+                .starts
+                .iter_mut()
+                .min_by(|a, b| a.0.total_cmp(&b.0))
+                .filter(|least| least.0 < error)
+            {
+                least.0 = error;
+                least.1.copy_from_slice(x);
+            }
+        }
+    }
+
+    fn evaluate(&mut self, x: &[f64]) -> f64 {
         self.table.evaluate(x, &mut self.got);
-        self.engine.reset();
-        self.engine.evaluate(x, &mut self.want);
+        (self.exact)(x, &mut self.want);
+        let mut error: f64 = 0.0;
         for (o, (&g, &w)) in self.got.iter().zip(&self.want).enumerate() {
             let d = distance(g, w);
+            error = error.max(d);
             let slot = &mut self.bound.per_output[o];
             *slot = slot.max(d);
             if d > self.bound.max_abs {
@@ -136,5 +169,62 @@ impl Checker<'_> {
                 self.bound.worst_input.copy_from_slice(x);
             }
         }
+        error
     }
+
+    /// Compass search for a larger error from `x`: steps of a check sub-cell's half-width
+    /// along every axis and (up to 4 inputs) every diagonal, moving on any increase and
+    /// halving the step otherwise, inside the box.
+    fn climb(&mut self, mut error: f64, mut x: Vec<f64>) {
+        let n = x.len();
+        let axes = self.table.axes();
+        let widths: Vec<f64> = axes
+            .iter()
+            .map(|a| (a.max() - a.min()) / (a.points().len() - 1) as f64)
+            .collect();
+        let directions = directions(n);
+        let mut step = 0.5 / self.bound.density as f64;
+        let mut trial = vec![0.0; n];
+        while step > 1e-6 {
+            let mut moved = false;
+            for d in &directions {
+                for (k, t) in trial.iter_mut().enumerate() {
+                    *t = (x[k] + d[k] * step * widths[k]).clamp(axes[k].min(), axes[k].max());
+                }
+                self.bound.climb_points += 1;
+                let e = self.evaluate(&trial);
+                if e > error {
+                    error = e;
+                    x.copy_from_slice(&trial);
+                    moved = true;
+                }
+            }
+            if !moved {
+                step /= 2.0;
+            }
+        }
+    }
+}
+
+/// Unit steps of the compass search: `±e_k` for every axis, and every `(±1, …, ±1)`
+/// diagonal when there are at most 4 inputs (16 directions).
+fn directions(n: usize) -> Vec<Vec<f64>> {
+    let mut out = Vec::new();
+    for k in 0..n {
+        for s in [-1.0, 1.0] {
+            let mut d = vec![0.0; n];
+            d[k] = s;
+            out.push(d);
+        }
+    }
+    if (2..=4).contains(&n) {
+        for signs in 0..1usize << n {
+            out.push(
+                (0..n)
+                    .map(|k| if signs >> k & 1 == 1 { 1.0 } else { -1.0 })
+                    .collect(),
+            );
+        }
+    }
+    out
 }

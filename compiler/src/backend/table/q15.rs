@@ -9,7 +9,7 @@
 //! `f64`; fixed-point interpolation arithmetic in generated code adds its own rounding,
 //! which the code generator measures.
 
-use fcl_runtime::fuzzy::{Engine, FuzzySystem};
+use fcl_runtime::fuzzy::FuzzySystem;
 use fcl_runtime::table::Table;
 
 use super::measure::{self, ErrorBound};
@@ -77,9 +77,9 @@ pub fn quantise(
         decoded,
     )
     .map_err(|e| TableBuildError::Grid(e.to_string()))?;
-    let mut engine = Engine::try_new(system.clone()).map_err(TableBuildError::System)?;
+    let mut exact = super::exact_map(system)?;
     let o = &compiled.options;
-    let bound = measure::measure(&table, &mut engine, o.density, o.random_points, o.seed);
+    let bound = measure::measure(&table, &mut exact, o.density, o.random_points, o.seed);
     Ok(Q15Table {
         codes,
         offset,

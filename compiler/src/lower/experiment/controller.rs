@@ -15,7 +15,9 @@ use fcl_runtime::control::{
 use super::FunctionBlocks;
 use super::block::{Keys, ok};
 use super::suggest::closest;
-use super::values::{choice, ident, non_negative, quantity, tagged, value_span};
+use super::values::{
+    choice, ident, non_negative, positive, quantity, tagged, value_span, whole_number,
+};
 use crate::units::Dimension;
 
 /// Every key and statement a CONTROLLER block understands.
@@ -37,6 +39,7 @@ pub const KEYS: &[&str] = &[
     "ERROR",
     "WEIGHTS",
     "INFORMATION",
+    "EVALUATOR",
 ];
 
 const LAWS: &[&str] = &["PASSIVE", "SKYHOOK", "PID", "FUZZY", "FUZZY_PID", "LQ"];
@@ -46,8 +49,17 @@ fn law_keys(law: &str) -> &'static [&'static str] {
     match law {
         "SKYHOOK" => &["C_SKY"],
         "PID" => &["KP", "KI", "KD"],
-        "FUZZY" => &["SCALE", "INPUT_RANGE", "OUTPUT_SCALE", "ERROR"],
-        "FUZZY_PID" => &["KP", "KI", "KD", "ALPHA", "SCALE", "INPUT_RANGE", "ERROR"],
+        "FUZZY" => &["SCALE", "INPUT_RANGE", "OUTPUT_SCALE", "ERROR", "EVALUATOR"],
+        "FUZZY_PID" => &[
+            "KP",
+            "KI",
+            "KD",
+            "ALPHA",
+            "SCALE",
+            "INPUT_RANGE",
+            "ERROR",
+            "EVALUATOR",
+        ],
         "LQ" => &["WEIGHTS", "INFORMATION"],
         _ => &[],
     }
@@ -166,9 +178,11 @@ pub fn lower(
             let sign = error_sign(&keys, diags);
             arity(&name, evaluator.n_inputs(), evaluator.n_outputs(), 1, diags)?;
             let sign = sign?;
+            let scaling = scaling?;
+            let evaluator = table_evaluator(&keys, evaluator, scaling.input_range, diags)?;
             Some(ControllerSpec::Fuzzy(FuzzyForce {
                 evaluator,
-                scaling: signed(scaling?, sign),
+                scaling: signed(scaling, sign),
                 output_scale: sign * output_scale?,
             }))
         }
@@ -179,11 +193,13 @@ pub fn lower(
             let alpha = alpha(&keys, diags);
             let sign = error_sign(&keys, diags);
             arity(&name, evaluator.n_inputs(), evaluator.n_outputs(), 3, diags)?;
+            let scaling = scaling?;
+            let evaluator = table_evaluator(&keys, evaluator, scaling.input_range, diags)?;
             Some(ControllerSpec::FuzzyPid(FuzzyPid {
                 evaluator,
                 gains: gains?,
                 alpha: alpha?,
-                scaling: signed(scaling?, sign?),
+                scaling: signed(scaling, sign?),
             }))
         }
     };
@@ -479,4 +495,79 @@ fn incomplete(
         .with_label(format!("give all of {}", tags.join(", "))),
     );
     None
+}
+
+/// `EVALUATOR := EXACT` (the default) runs the function block's inference engine at every
+/// corner; `EVALUATOR := TABLE (GRID n)` or `TABLE (MAX_ERROR e)` runs a lookup table of it
+/// over the controller's input range (where the inputs are clamped anyway), built once
+/// here by [`crate::backend::table`] with its default check.
+fn table_evaluator(
+    keys: &Keys<'_>,
+    evaluator: Box<dyn fcl_runtime::evaluator::Evaluator>,
+    range: (f64, f64),
+    diags: &mut Vec<Diagnostic>,
+) -> Option<Box<dyn fcl_runtime::evaluator::Evaluator>> {
+    use crate::backend::table::{self, GridSize, TableOptions};
+    let Some(v) = keys.get("EVALUATOR") else {
+        return Some(evaluator);
+    };
+    let (name, args) = match v {
+        Value::Call { name, args, .. } => (name, args.as_slice()),
+        other => (ok(ident(other), diags)?, &[][..]),
+    };
+    if ok(choice(name, "evaluator", &["EXACT", "TABLE"]), diags)? == 0 {
+        return Some(evaluator);
+    }
+    let whole = Value::List {
+        items: args.to_vec(),
+        span: value_span(v),
+    };
+    let size = match ok(tagged(&whole, &["GRID", "MAX_ERROR"]), diags)?.as_slice() {
+        [("GRID", n, _)] => {
+            let n = ok(whole_number(n), diags)?;
+            if !(2..=4097).contains(&n) {
+                diags.push(
+                    Diagnostic::error(
+                        "out-of-range",
+                        "GRID must be 2 to 4097 points",
+                        value_span(v),
+                    )
+                    .with_label("points per input of the table"),
+                );
+                return None;
+            }
+            GridSize::Points(vec![n as usize])
+        }
+        [(_, e, _)] => GridSize::MaxError(ok(positive(e, Dimension::NONE), diags)?),
+        _ => {
+            diags.push(
+                Diagnostic::error("missing-key", "TABLE needs one grid setting", value_span(v))
+                    .with_label("write `TABLE (GRID 33)` or `TABLE (MAX_ERROR 0.05)`"),
+            );
+            return None;
+        }
+    };
+    let options = TableOptions {
+        size,
+        ..TableOptions::default()
+    };
+    let mut exact = evaluator;
+    let (n, m) = (exact.n_inputs(), exact.n_outputs());
+    let built = table::build_for_evaluator(
+        exact.as_mut(),
+        (0..n).map(|k| format!("input{k}")).collect(),
+        (0..m).map(|k| format!("output{k}")).collect(),
+        &vec![range; n],
+        &options,
+    );
+    match built {
+        Ok(compiled) => Some(Box::new(compiled.table)),
+        Err(e) => {
+            diags.push(
+                Diagnostic::error("out-of-range", e.to_string(), value_span(v))
+                    .with_label("no table for this setting"),
+            );
+            None
+        }
+    }
 }
