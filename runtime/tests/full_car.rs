@@ -206,8 +206,10 @@ fn halving_the_plant_step_changes_rms_by_less_than_half_a_percent() {
     }
 }
 
+/// Pitch and roll are not compared: the first-order Padé rear is a poor delay at the
+/// frequencies that drive them (roll RMS about 70 % apart, docs/paper2018.md §6.1).
 #[test]
-fn exact_delay_and_pade_rear_roads_agree_statistically() {
+fn exact_delay_and_pade_rear_roads_agree_on_vertical_and_tyre_load() {
     let mut road = RandomRoad::paper2018();
     let pade = run(&scenario(
         RoadSpec::Random(road),
