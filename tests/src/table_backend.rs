@@ -6,7 +6,13 @@
 use fcl_compiler::backend::table::{
     self, CompiledTable, GridKind, GridSize, TableBuildError, TableOptions, artifact, q15,
 };
+use fcl_compiler::lower::experiment::SourceLoader;
+use fcl_compiler::lower::experiment::program::{self, Program};
+use fcl_compiler::lower::experiment::run::run_all;
 use fcl_compiler::lower::fuzzy::compile_source;
+use fcl_compiler::render::render_plain;
+use fcl_runtime::control::ControllerSpec;
+use fcl_runtime::evaluator::Evaluator;
 use fcl_runtime::fuzzy::{Engine, FuzzySystem};
 use fcl_runtime::table::Table;
 use rand::{RngExt, SeedableRng};
@@ -182,5 +188,98 @@ fn grid_sizes_against_error_and_bytes() {
             q.value_bytes(),
             q.bound.max_abs,
         );
+    }
+}
+
+/// Reads IMPORTed files from models/.
+struct ModelsLoader;
+
+impl SourceLoader for ModelsLoader {
+    fn load(&self, path: &str) -> Result<String, String> {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../models");
+        std::fs::read_to_string(dir.join(path)).map_err(|e| e.to_string())
+    }
+}
+
+/// models/paper2018.fcl with `setting` added to the fuzzy-PID controller.
+fn paper2018_with(setting: &str) -> Result<Program, String> {
+    let source = include_str!("../../models/paper2018.fcl").replacen(
+        "  FUZZY_PID USING corner_gains;\n",
+        &format!("  FUZZY_PID USING corner_gains;\n  {setting}\n"),
+        1,
+    );
+    program::load("paper2018.fcl", &source, &ModelsLoader).map_err(|files| {
+        files
+            .iter()
+            .map(|f| render_plain(&f.name, &f.source, &f.diagnostics))
+            .collect()
+    })
+}
+
+fn fuzzy_pid_evaluator(program: &mut Program) -> &mut dyn Evaluator {
+    let c = &mut program.experiments[1].controllers[3];
+    assert_eq!(c.name, "fuzzy_pid");
+    let ControllerSpec::FuzzyPid(f) = &mut c.value else {
+        panic!("fuzzy_pid is not a FUZZY_PID controller");
+    };
+    f.evaluator.as_mut()
+}
+
+#[test]
+fn a_fuzzy_pid_controller_runs_on_a_table_and_stays_close_to_the_exact_one() {
+    let mut exact = paper2018_with("EVALUATOR := EXACT;").unwrap();
+    let mut tabled = paper2018_with("EVALUATOR := TABLE (GRID 65);").unwrap();
+    let mut by_max_error = paper2018_with("EVALUATOR := TABLE (MAX_ERROR 0.2);").unwrap();
+    let stated = compile(GridKind::Uniform, 65).bound.max_abs;
+    let (mut a, mut b, mut c) = ([0.0; 3], [0.0; 3], [0.0; 3]);
+    let mut rng = Pcg64Mcg::seed_from_u64(SEED);
+    let mut largest: f64 = 0.0;
+    for _ in 0..2000 {
+        let x = [rng.random_range(-3.0..=3.0), rng.random_range(-3.0..=3.0)];
+        fuzzy_pid_evaluator(&mut exact).evaluate(&x, &mut a);
+        fuzzy_pid_evaluator(&mut tabled).evaluate(&x, &mut b);
+        fuzzy_pid_evaluator(&mut by_max_error).evaluate(&x, &mut c);
+        for o in 0..3 {
+            largest = largest.max((a[o] - b[o]).abs());
+            assert!((a[o] - c[o]).abs() <= 0.2, "{x:?}: {a:?} vs {c:?}");
+        }
+    }
+    assert!(
+        largest > 0.0 && largest <= stated,
+        "{largest:e} vs {stated:e}"
+    );
+    // The sinusoidal Table 3 cells, both speeds: the comfort figures of the table-driven
+    // controller against the interpreted one.
+    let rms = |p: &Program| -> Vec<f64> {
+        run_all(&p.experiments[1..2], None, &|_, _| {})
+            .into_iter()
+            .filter(|r| r.label.mode == "fuzzy_pid")
+            .map(|r| r.outcome.expect("the run succeeds").0.vertical_accel_rms)
+            .collect()
+    };
+    let (want, got) = (rms(&exact), rms(&tabled));
+    println!("sinusoidal fuzzy-PID vertical RMS, exact {want:?}, table 65x65 {got:?}");
+    for (w, g) in want.iter().zip(&got) {
+        assert!((g - w).abs() <= 0.01 * w, "exact {w} vs table {g}");
+    }
+}
+
+#[test]
+fn bad_table_settings_are_reported_at_the_setting() {
+    for (setting, expected) in [
+        (
+            "EVALUATOR := TABLE (GRID 1);",
+            "GRID must be 2 to 4097 points",
+        ),
+        ("EVALUATOR := TABLE;", "TABLE needs one grid setting"),
+        (
+            "EVALUATOR := TABLE (MAX_ERROR 0);",
+            "value must be positive",
+        ),
+        ("EVALUATOR := TABEL (GRID 9);", "unknown evaluator `TABEL`"),
+    ] {
+        let err = paper2018_with(setting).err().expect("an error");
+        assert!(err.contains(expected), "{setting}: {err}");
+        assert!(err.contains("paper2018.fcl:"), "{err}");
     }
 }
