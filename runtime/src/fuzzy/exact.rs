@@ -187,12 +187,14 @@ fn insertion_sort(v: &mut [f64]) {
     }
 }
 
-/// Adds the exact area and first moment of the segment `(u0, v0)`-`(u1, v1)`.
+/// Adds twice the exact area and six times the first moment of the segment
+/// `(u0, v0)`-`(u1, v1)`: the constant factors are applied once, in [`centroid`], so that
+/// no division sits in the loop.
 #[inline]
-fn integrate(area: &mut f64, moment: &mut f64, (u0, v0): (f64, f64), (u1, v1): (f64, f64)) {
+fn integrate(area2: &mut f64, moment6: &mut f64, (u0, v0): (f64, f64), (u1, v1): (f64, f64)) {
     let du = u1 - u0;
-    *area += 0.5 * du * (v0 + v1);
-    *moment += du * (u0 * (2.0 * v0 + v1) + u1 * (v0 + 2.0 * v1)) / 6.0;
+    *area2 += du * (v0 + v1);
+    *moment6 += du * (u0 * (2.0 * v0 + v1) + u1 * (v0 + 2.0 * v1));
 }
 
 /// Appends `implication(term(x), w)` as a polyline: scaled vertices for the product;
@@ -237,7 +239,7 @@ pub fn centroid(polylines: &[Polyline], active: &[ActiveTerm], s: &mut ExactScra
     insertion_sort(&mut s.xs);
     s.xs.dedup();
 
-    let (mut area, mut moment) = (0.0, 0.0);
+    let (mut area2, mut moment6) = (0.0, 0.0);
     for w in 1..s.xs.len() {
         let (xa, xb) = (s.xs[w - 1], s.xs[w]);
         if xb <= xa {
@@ -271,8 +273,8 @@ pub fn centroid(polylines: &[Polyline], active: &[ActiveTerm], s: &mut ExactScra
         match s.lines.len() {
             0 => {}
             1 => integrate(
-                &mut area,
-                &mut moment,
+                &mut area2,
+                &mut moment6,
                 (xa, s.lines[0].0),
                 (xb, s.lines[0].1),
             ),
@@ -306,11 +308,12 @@ pub fn centroid(polylines: &[Polyline], active: &[ActiveTerm], s: &mut ExactScra
                     } else {
                         (u1, envelope(u1))
                     };
-                    integrate(&mut area, &mut moment, p0, p1);
+                    integrate(&mut area2, &mut moment6, p0, p1);
                     p0 = p1;
                 }
             }
         }
     }
-    moment / area
+    // moment / area = (moment6 / 6) / (area2 / 2).
+    moment6 / (3.0 * area2)
 }
