@@ -45,7 +45,7 @@ fn fcl_binary() -> &'static Path {
 }
 
 /// Runs `fcl args...` in `dir`.
-fn fcl(dir: &Path, args: &[&str]) -> Output {
+pub(crate) fn fcl(dir: &Path, args: &[&str]) -> Output {
     Command::new(fcl_binary())
         .current_dir(dir)
         .args(args)

@@ -1,8 +1,13 @@
 //! The tuner: the SQP solver on analytic problems with known optima, PID Kp against the
 //! Lyapunov analysis, the paper's fuzzy-PID re-simulated after tuning, and `fcl tune`.
 
+use fcl_compiler::lower::experiment::{Cell, SourceLoader};
+use fcl_compiler::render::render_plain;
+use fcl_compiler::tune::experiment::ExperimentProblem;
 use fcl_compiler::tune::problem::{Evaluation, Objective, Parameter, Problem, Residual};
 use fcl_compiler::tune::sqp::{Settings, Stop, solve};
+use fcl_runtime::analysis::stationary_rms;
+use fcl_runtime::control::{ControllerSpec, PidGains};
 
 /// `(x − 2)² + (y − 1)²` subject to `x² + y² ≤ 2`, `0 ≤ x ≤ 1.2`, `0 ≤ y ≤ 2`. The
 /// unconstrained minimum (2, 1) is outside the disc; the optimum is at the corner of the
@@ -122,4 +127,278 @@ fn sqp_is_deterministic() {
     let b = solve(&Circle::new(false), &Settings::default(), &mut |_| {}).unwrap();
     // Debug output compares NaN (the start's step ratio) as text.
     assert_eq!(format!("{:?}", a.history), format!("{:?}", b.history));
+}
+
+/// Reads sources from the workspace's models/ folder.
+struct Models;
+
+impl SourceLoader for Models {
+    fn load(&self, path: &str) -> Result<String, String> {
+        std::fs::read_to_string(crate::shared::workspace_root().join("models").join(path))
+            .map_err(|e| e.to_string())
+    }
+}
+
+fn model_text() -> String {
+    Models
+        .load("paper2018-tune.fcl")
+        .expect("models/paper2018-tune.fcl")
+}
+
+/// `text` with each `(from, to)` replaced once (each `from` must occur).
+fn edited(text: &str, edits: &[(&str, &str)]) -> String {
+    let mut out = text.to_string();
+    for (from, to) in edits {
+        assert!(out.contains(from), "no {from:?} in the model");
+        out = out.replacen(from, to, 1);
+    }
+    out
+}
+
+/// The paper's car with a PID whose KP is tuned: minimise the vertical RMS with every
+/// corner's deflection RMS at most 1.1 × passive. Runs are long (PID runs are cheap) so the
+/// sampled optimum is close to the stationary one.
+fn pid_source(duration: &str) -> String {
+    edited(
+        &model_text(),
+        &[
+            (
+                "CONTROLLER passive",
+                "CONTROLLER pid\n  PID;\n  KP := 500 N*s/m;  KI := 0 N/m;  KD := 0 kg;\nEND_CONTROLLER\n\nCONTROLLER passive",
+            ),
+            (
+                "CONTROLLERS := (passive, fuzzy_pid);",
+                "CONTROLLERS := (passive, pid);",
+            ),
+            ("DURATION := 30 s;", duration),
+            (
+                "  VARY fuzzy_pid.KP IN (0 N*s/m .. 8000 N*s/m);
+  VARY fuzzy_pid.ALPHA.P IN (0 N*s/m .. 3000 N*s/m);
+  VARY fuzzy_pid.ALPHA.D IN (0 kg .. 30 kg);
+  VARY fuzzy_pid.SCALE.E IN (1 s/m .. 30 s/m);
+  VARY fuzzy_pid.SCALE.EC IN (0.1 s^2/m .. 3 s^2/m);",
+                "  VARY pid.KP IN (0 N*s/m .. 10000 N*s/m);",
+            ),
+            ("  RATIO(tyre_load) <= 1.1 * PASSIVE;\n", ""),
+            ("DIFFERENCES := FORWARD;", "DIFFERENCES := CENTRAL;"),
+        ],
+    )
+}
+
+#[test]
+fn pid_kp_matches_the_lyapunov_optimum() {
+    // One seed, 600 s (595 s measured): the sampled RMS ratios are then within about 1 %
+    // of the stationary ones.
+    // 20 m/s only, where the constraint binds hardest. The optimum is pinned by the active
+    // constraint's value, not its gradient, so forward differences do.
+    let source = edited(
+        &pid_source("DURATION := 600 s;"),
+        &[
+            ("SEEDS := (2018, 2019);", "SEEDS := (2018);"),
+            ("SPEEDS := (20 m/s, 30 m/s);", "SPEEDS := (20 m/s);"),
+            ("DIFFERENCES := CENTRAL;", "DIFFERENCES := FORWARD;"),
+        ],
+    );
+    let (program, tunes) = fcl_compiler::tune::load("pid.fcl", &source, &Models)
+        .unwrap_or_else(|f| panic!("{}", rendered(&f)));
+    let spec = &tunes[0];
+    // The analytic optimum: the vertical RMS falls with KP over the range (checked below),
+    // so the optimum is where the largest corner deflection RMS reaches 1.1 × passive.
+    // At each speed, the vertical RMS falls with KP (checked), so the optimum is where the
+    // largest corner deflection RMS reaches 1.1 × passive; the tuner must respect the
+    // constraint at both speeds, so its optimum is the smaller of the two.
+    let e = &program.experiments[0];
+    let analytic = (0..e.speeds.len())
+        .map(|speed| {
+            let cell = |controller| Cell {
+                road: 0,
+                speed,
+                controller,
+            };
+            let passive = stationary_rms(&e.scenario(cell(0))).unwrap();
+            let at = |kp: f64| {
+                let mut s = e.scenario(cell(1));
+                s.controller = ControllerSpec::Pid(PidGains {
+                    kp,
+                    ki: 0.0,
+                    kd: 0.0,
+                });
+                stationary_rms(&s).unwrap()
+            };
+            let ratio = |kp: f64| {
+                let r = at(kp);
+                (0..4)
+                    .map(|i| r.deflection[i] / passive.deflection[i])
+                    .fold(0.0, f64::max)
+            };
+            assert!(at(2000.0).vertical_accel < at(1000.0).vertical_accel);
+            let (mut lo, mut hi) = (0.0, 10000.0);
+            assert!(ratio(lo) < 1.1 && ratio(hi) > 1.1);
+            for _ in 0..60 {
+                let mid = 0.5 * (lo + hi);
+                if ratio(mid) > 1.1 { hi = mid } else { lo = mid }
+            }
+            0.5 * (lo + hi)
+        })
+        .fold(f64::INFINITY, f64::min);
+    let problem = ExperimentProblem::new(spec).unwrap();
+    let outcome = solve(&problem, &spec.settings, &mut |_| {}).unwrap();
+    // Tolerance 5 %: the sampled deflection ratio differs from the stationary one by the
+    // sampling error of one 595 s run, which moves the KP where it binds by a few per
+    // cent (2.2 % when this test was written: 1816 against 1776 N*s/m).
+    assert!(
+        (outcome.x[0] - analytic).abs() < 0.05 * analytic,
+        "tuned KP {} after {:?}, analytic {analytic}",
+        outcome.x[0],
+        outcome.stop
+    );
+}
+
+fn rendered(files: &[fcl_compiler::lower::experiment::program::FileDiagnostics]) -> String {
+    files
+        .iter()
+        .map(|f| render_plain(&f.name, &f.source, &f.diagnostics))
+        .collect()
+}
+
+/// A short copy of models/paper2018-tune.fcl (10 s runs, KP and ALPHA.P only, 6 iterations) and the rule
+/// base it imports, in a fresh directory.
+fn short_model(dir: &std::path::Path, edits: &[(&str, &str)]) -> std::path::PathBuf {
+    let rules = Models.load("paper-fuzzy-pid.fcl").unwrap();
+    std::fs::write(dir.join("paper-fuzzy-pid.fcl"), rules).unwrap();
+    let mut all = vec![
+        (
+            "DURATION := 30 s;  DISCARD := 5 s;",
+            "DURATION := 10 s;  DISCARD := 2 s;",
+        ),
+        ("  VARY fuzzy_pid.ALPHA.D IN (0 kg .. 30 kg);\n", ""),
+        ("  VARY fuzzy_pid.SCALE.E IN (1 s/m .. 30 s/m);\n", ""),
+        ("  VARY fuzzy_pid.SCALE.EC IN (0.1 s^2/m .. 3 s^2/m);\n", ""),
+        ("MAX_ITERATIONS := 12;", "MAX_ITERATIONS := 6;"),
+    ];
+    all.extend_from_slice(edits);
+    let path = dir.join("short.fcl");
+    std::fs::write(&path, edited(&model_text(), &all)).unwrap();
+    path
+}
+
+/// `fcl simulate FILE --format json` as (mode, speed) → metrics.
+fn simulated(dir: &std::path::Path, file: &str) -> Vec<(String, f64, serde_json::Value)> {
+    let out = crate::cli::fcl(dir, &["simulate", file, "--format", "json"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let cells: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    cells
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| {
+            (
+                c["mode"].as_str().unwrap().to_string(),
+                c["speed"].as_f64().unwrap(),
+                c["metrics"].clone(),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn tuned_fuzzy_pid_beats_its_start_when_resimulated() {
+    let dir = tempfile::tempdir().unwrap();
+    short_model(dir.path(), &[]);
+    let original = std::fs::read_to_string(dir.path().join("short.fcl")).unwrap();
+    let out = crate::cli::fcl(
+        dir.path(),
+        &[
+            "tune",
+            "short.fcl",
+            "-o",
+            "tuned.fcl",
+            "--report",
+            "report.json",
+        ],
+    );
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("short.fcl")).unwrap(),
+        original
+    );
+    assert!(dir.path().join("tuned-objective.svg").is_file());
+    let report: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("report.json")).unwrap()).unwrap();
+    assert_eq!(report["feasible"], true);
+    // The comments of the source survive in the tuned file.
+    let tuned = std::fs::read_to_string(dir.path().join("tuned.fcl")).unwrap();
+    assert!(tuned.contains("(* Tuning the paper's fuzzy-PID"));
+    // Re-simulate both files the way `fcl simulate` does (seed 2018 is one of the tuner's).
+    let before = simulated(dir.path(), "short.fcl");
+    let after = simulated(dir.path(), "tuned.fcl");
+    for speed in [20.0, 30.0] {
+        let pick = |cells: &[(String, f64, serde_json::Value)], mode: &str| {
+            cells
+                .iter()
+                .find(|(m, s, _)| m == mode && *s == speed)
+                .map(|(_, _, v)| v.clone())
+                .unwrap()
+        };
+        let (start, end, passive) = (
+            pick(&before, "fuzzy_pid"),
+            pick(&after, "fuzzy_pid"),
+            pick(&after, "passive"),
+        );
+        let v = |m: &serde_json::Value, k: &str| m[k].as_f64().unwrap();
+        assert!(
+            v(&end, "vertical") < v(&start, "vertical"),
+            "{speed} m/s: tuned {} against start {}",
+            v(&end, "vertical"),
+            v(&start, "vertical")
+        );
+        for corner in 1..=4 {
+            for key in ["deflection_rms", "tyre_load_ratio"] {
+                let k = format!("{key}_{corner}");
+                // 1e-3 over the limit: the tuner's constraint tolerance (1e-4) plus the
+                // six-digit rounding of the values written to the file.
+                assert!(
+                    v(&end, &k) <= 1.1 * v(&passive, &k) * (1.0 + 1e-3),
+                    "{speed} m/s {k}: {} against passive {}",
+                    v(&end, &k),
+                    v(&passive, &k)
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn an_infeasible_target_exits_with_2_and_names_the_compromise() {
+    let dir = tempfile::tempdir().unwrap();
+    short_model(
+        dir.path(),
+        &[
+            (
+                "MINIMIZE RMS(vertical) / PASSIVE;",
+                "TARGET RMS(vertical) <= 0.2 * PASSIVE;",
+            ),
+            ("MAX_ITERATIONS := 6;", "MAX_ITERATIONS := 5;"),
+            ("  VARY fuzzy_pid.ALPHA.P IN (0 N*s/m .. 3000 N*s/m);\n", ""),
+        ],
+    );
+    let out = crate::cli::fcl(dir.path(), &["tune", "short.fcl", "-o", "tuned.fcl"]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stdout}\n{stderr}");
+    assert!(stderr.contains("infeasible"), "{stderr}");
+    assert!(stdout.contains("best compromise"), "{stdout}");
+    assert!(
+        stdout.contains("binding"),
+        "the deflection limit binds: {stdout}"
+    );
 }
