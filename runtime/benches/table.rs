@@ -65,6 +65,20 @@ fn bench(c: &mut Criterion) {
         ("uniform 65x65", table([uniform(65), uniform(65)])),
         ("non-uniform 33x33", table([graded_axis(), graded_axis()])),
     ];
+    // The loop around the evaluation (point fetch, black boxes) without it: the part of
+    // each figure below that is the harness's, not the table's.
+    {
+        let mut out = [0.0; 3];
+        let mut k = 0;
+        group.bench_function("harness only", |b| {
+            b.iter(|| {
+                let x = &points[k & 1023];
+                k += 1;
+                out[0] = black_box(x)[0];
+                black_box(out)
+            })
+        });
+    }
     for (name, t) in &cases {
         assert_eq!(t.axes()[0].is_uniform(), !name.starts_with("non"));
         let mut out = [0.0; 3];

@@ -120,14 +120,15 @@ impl Axis {
     pub fn locate(&self, x: f64) -> (usize, f64) {
         let last = self.points.len() - 2;
         let min = self.points[0];
-        let x = x.clamp(min, self.points[last + 1]);
+        let x = super::saturate(x, min, self.points[last + 1]);
         if let Some(scale) = self.uniform_scale {
             let u = (x - min) * scale;
-            // `u >= 0`, so the cast truncates towards the cell; `min` keeps `max` in range.
-            let i = (u as usize).min(last);
+            // `u >= 0`, so the (cheap, signed) cast truncates towards the cell; `min` keeps
+            // `max` in range.
+            let i = (u as i64 as usize).min(last);
             return (i, (u - i as f64).min(1.0));
         }
-        let b = (((x - min) * self.bucket_scale) as usize).min(self.buckets.len() - 1);
+        let b = (((x - min) * self.bucket_scale) as i64 as usize).min(self.buckets.len() - 1);
         let mut i = self.buckets[b] as usize;
         while i < last && self.points[i + 1] <= x {
             i += 1;

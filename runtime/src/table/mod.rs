@@ -256,11 +256,12 @@ impl Table {
     /// `clamp`, casts to cell 0 and makes the fraction, and so every output, NaN.
     #[inline(always)]
     fn evaluate_uniform_2(&self, g: Uniform2, x0: f64, x1: f64, outputs: &mut [f64]) {
-        let u0 = (x0.clamp(g.min[0], g.max[0]) - g.min[0]) * g.scale[0];
-        let u1 = (x1.clamp(g.min[1], g.max[1]) - g.min[1]) * g.scale[1];
-        // Casts saturate (NaN to 0); `min` keeps the upper end in the last cell.
-        let i = (u0 as usize).min(g.last[0]);
-        let j = (u1 as usize).min(g.last[1]);
+        let u0 = (saturate(x0, g.min[0], g.max[0]) - g.min[0]) * g.scale[0];
+        let u1 = (saturate(x1, g.min[1], g.max[1]) - g.min[1]) * g.scale[1];
+        // `u >= 0` or NaN; the signed cast is the cheap one and sends NaN to 0; `min`
+        // keeps the upper end in the last cell.
+        let i = (u0 as i64 as usize).min(g.last[0]);
+        let j = (u1 as i64 as usize).min(g.last[1]);
         self.bilinear(i, u0 - i as f64, j, u1 - j as f64, outputs);
     }
 
@@ -341,6 +342,18 @@ impl Table {
                 *out += weight * v;
             }
         }
+    }
+}
+
+/// `x` clamped to `[lo, hi]` (`lo <= hi`), NaN kept: `f64::clamp` without its assertion.
+#[inline(always)]
+fn saturate(x: f64, lo: f64, hi: f64) -> f64 {
+    if x < lo {
+        lo
+    } else if x > hi {
+        hi
+    } else {
+        x
     }
 }
 
