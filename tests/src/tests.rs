@@ -4,6 +4,7 @@ mod cli;
 mod conformance_fuzzylite;
 mod conformance_jfuzzylogic;
 mod experiment;
+mod lq;
 mod paper;
 mod paper_rules;
 mod roundtrip;

@@ -31,13 +31,13 @@ use super::synthesis::{LoopRms, OutputWeights, closed_loop_rms, optimal_gain};
 
 /// Newton–Kleinman steps allowed for a line-search trial: a trial that needs more is far
 /// from the current point, and halving the step is cheaper than finishing it.
-const TRIAL_STEPS: usize = 12;
+const TRIAL_STEPS: usize = 25;
 
 /// Number of constraints: pitch, roll, 4 deflections, 4 tyre loads, 4 forces.
 pub const N_CONSTRAINTS: usize = 14;
 
 /// Smallest force multiplier (normalised units).
-pub const FORCE_MULTIPLIER_FLOOR: f64 = 1e-9;
+pub const FORCE_MULTIPLIER_FLOOR: f64 = 1e-7;
 
 /// The default tolerance: relative RMS violation and relative duality gap.
 pub const DEFAULT_TOLERANCE: f64 = 1e-6;
@@ -199,9 +199,10 @@ impl Problem<'_> {
 
 /// Solves `min vertical RMS subject to limits` on `plant` to relative tolerance `tol`
 /// (duality gap and RMS violation), starting from `start` (a previous optimum of the same
-/// plant, for sweeps) or from multipliers 0.01 and the passive gain.
+/// plant, for sweeps) or from unit multipliers and the passive gain.
 ///
-/// The ascent runs to `tol / 20`. If it ends with a violation in `(0, tol / 20]`, every
+/// The ascent runs to a violation of `tol / 20` and a gap of `tol / 2`. If it ends with
+/// a violation in `(0, tol / 20]`, every
 /// limit is tightened by twice that violation and the problem re-solved from there, so the returned gain is
 /// feasible for the original limits (`max_violation ≤ 0`); the lower bound and gap are
 /// then restated for the original limits (the multipliers rescaled to them).
@@ -222,53 +223,66 @@ pub fn constrained_optimum(
     let n = plant.n_states();
     let passive = closed_loop_rms(plant, &DMatrix::zeros(4, n))?;
     let scale = passive.body[0].powi(2);
-    // The ascent runs to a twentieth of the tolerance, so that the restoration below costs
+    // The ascent runs to a twentieth of the tolerance in violation (half in the gap), so
+    // that the restoration below costs
     // at most about a fifth of it in the gap.
     let inner = tol / 20.0;
+    let gap_tol = tol / 2.0;
     let first = dual_ascent(
         plant,
         c,
         scale,
         inner,
+        gap_tol,
         start.map(|s| (s.multipliers, s.gain.clone())),
     )?;
-    if first.max_violation <= 0.0 {
-        return Ok(first);
+    // Tighten until the solution is feasible for the original limits (once is the rule;
+    // the loop covers a second pass that lands just outside again).
+    let mut shrink = 1.0;
+    let mut second = first;
+    for pass in 0..6 {
+        let violation = restated(&second, &c, scale, shrink).max_violation;
+        if violation <= 0.0 {
+            break;
+        }
+        // Twice the violation, doubling on every further pass.
+        shrink *= 1.0 - 2f64.powi(pass + 1) * violation.max(inner);
+        let tight = c.map(|v| v * shrink);
+        let warm = (second.multipliers, second.gain.clone());
+        let steps = (second.steps, second.evaluations);
+        second = dual_ascent(plant, tight, scale, inner, gap_tol, Some(warm))?;
+        second.steps += steps.0;
+        second.evaluations += steps.1;
     }
-    let shrink = 1.0 - 2.0 * first.max_violation.max(inner);
-    let tight = c.map(|v| v * shrink);
-    let second = dual_ascent(
-        plant,
-        tight,
-        scale,
-        inner,
-        Some((first.multipliers, first.gain.clone())),
-    )?;
-    // Restate against the original limits: the same Lagrangian weights ν/c'² are μ/c²
-    // with μ = ν / shrink².
-    let mu = second.multipliers.map(|v| v / (shrink * shrink));
-    let values = constrained_values(&second.rms);
+    Ok(restated(&second, &c, scale, shrink))
+}
+
+/// `o` (solved for the limits `c · shrink`) restated against the limits `c`: the same
+/// Lagrangian weights `ν/c'²` are `μ/c²` with `μ = ν / shrink²`, so the bound stays
+/// certified.
+fn restated(o: &Optimum, c: &[f64; N_CONSTRAINTS], scale: f64, shrink: f64) -> Optimum {
+    let mu = o.multipliers.map(|v| v / (shrink * shrink));
+    let values = constrained_values(&o.rms);
     let h: [f64; N_CONSTRAINTS] = std::array::from_fn(|j| (values[j] / c[j]).powi(2) - 1.0);
-    let objective = second.rms.body[0].powi(2) / scale;
+    let objective = o.rms.body[0].powi(2) / scale;
     let dual = objective + mu.iter().zip(&h).map(|(m, h)| m * h).sum::<f64>();
-    Ok(Optimum {
+    Optimum {
         multipliers: mu,
         lower_bound: (dual.max(0.0) * scale).sqrt(),
         duality_gap: (objective - dual) / objective,
         max_violation: max_violation(&h),
-        steps: first.steps + second.steps,
-        evaluations: first.evaluations + second.evaluations,
-        ..second
-    })
+        ..o.clone()
+    }
 }
 
 /// The dual ascent itself on normalised limits `c`, objective scale `scale` (the passive
-/// vertical variance).
+/// vertical variance): stops at a relative violation `tol` and a relative gap `gap_tol`.
 fn dual_ascent(
     plant: &LqPlant,
     c: [f64; N_CONSTRAINTS],
     scale: f64,
     tol: f64,
+    gap_tol: f64,
     start: Option<([f64; N_CONSTRAINTS], DMatrix<f64>)>,
 ) -> Result<Optimum, LqError> {
     let n = plant.n_states();
@@ -281,7 +295,7 @@ fn dual_ascent(
     let (nu0, k0) = match start {
         Some(s) => s,
         None => (
-            std::array::from_fn(|j| problem.lower(j).max(0.01)),
+            std::array::from_fn(|j| problem.lower(j).max(1.0)),
             DMatrix::zeros(4, n),
         ),
     };
@@ -290,29 +304,50 @@ fn dual_ascent(
     // quasi-Newton model fails, BFGS updates in between.
     let mut curvature: Option<DMatrix<f64>> = None;
     let mut fresh = false;
+    let mut use_gradient = false;
+    let mut history: Vec<f64> = Vec::new();
     const MAX_DUAL_STEPS: usize = 200;
     for step in 0..MAX_DUAL_STEPS {
         let violation = max_violation(&point.h);
         let gap = (point.objective - point.dual).abs() / point.objective;
-        if violation <= tol && gap <= tol {
+        if violation <= tol && gap <= gap_tol {
             return Ok(finish(&point, &problem, step));
         }
         if point.nu.iter().any(|v| *v > 1e12) {
             return Err(LqError::Infeasible);
         }
+        // A feasible point whose dual has stopped rising (less than 1e-10 relative over
+        // STALL steps) is as far as the arithmetic goes; the gap reported says how far.
+        const STALL: usize = 25;
+        history.push(point.dual);
+        if violation <= tol
+            && history.len() > STALL
+            && point.dual - history[history.len() - 1 - STALL] <= 1e-10 * point.dual.abs()
+        {
+            return Ok(finish(&point, &problem, step));
+        }
         let neg = match &curvature {
             Some(c) => c.clone(),
             None => {
                 fresh = true;
-                let c = problem.curvature(&point)?;
+                // A failed difference (a Riccati solve that does not settle) leaves the
+                // scaled gradient, with unit curvature.
+                let c = problem.curvature(&point).unwrap_or_else(|_| {
+                    use_gradient = true;
+                    DMatrix::identity(N_CONSTRAINTS, N_CONSTRAINTS)
+                });
                 curvature = Some(c.clone());
                 c
             }
         };
-        // Free multipliers: positive, or at their bound with a rising gradient.
-        let free: Vec<usize> = (0..N_CONSTRAINTS)
-            .filter(|&j| point.nu[j] > problem.lower(j) * (1.0 + 1e-9) || point.h[j] > 0.0)
+        // Multipliers within EPSILON of their bound whose gradient pushes them further
+        // down are bound (set to the bound); the others are free (Bertsekas' ε-active
+        // set, so that the projection cannot turn a Newton step into a descent).
+        const EPSILON: f64 = 1e-6;
+        let bound: Vec<usize> = (0..N_CONSTRAINTS)
+            .filter(|&j| point.nu[j] - problem.lower(j) <= EPSILON && point.h[j] < 0.0)
             .collect();
+        let free: Vec<usize> = (0..N_CONSTRAINTS).filter(|j| !bound.contains(j)).collect();
         let m = free.len();
         let mut system = DMatrix::from_fn(m, m, |r, c| neg[(free[r], free[c])]);
         let reg = 1e-10 * system.diagonal().abs().max().max(1e-12);
@@ -320,10 +355,17 @@ fn dual_ascent(
             system[(i, i)] += reg;
         }
         let rhs = DVector::from_iterator(m, free.iter().map(|&j| point.h[j]));
-        let direction = match system.clone().cholesky() {
-            Some(ch) => ch.solve(&rhs),
-            // Not numerically definite: a scaled gradient step.
-            None => &rhs / system.diagonal().abs().max().max(1e-12),
+        let gradient_step = |system: &DMatrix<f64>| {
+            DVector::from_iterator(m, (0..m).map(|i| rhs[i] / system[(i, i)].abs().max(1e-12)))
+        };
+        let direction = if use_gradient {
+            gradient_step(&system)
+        } else {
+            match system.clone().cholesky() {
+                Some(ch) => ch.solve(&rhs),
+                // Not numerically definite: a scaled gradient step.
+                None => gradient_step(&system),
+            }
         };
         // Projected Armijo search on g, within a trust region: no multiplier grows by
         // more than a factor of four (or by four, from near zero) in one step.
@@ -337,8 +379,19 @@ fn dual_ascent(
         let mut accepted = None;
         for _ in 0..30 {
             let mut nu = point.nu;
+            // The box [ν/4, 4ν] (from near zero: [bound, ν + 3]) keeps every trial close
+            // enough for a warm-started Riccati solve; it contains the current point, so
+            // the projected search still ascends for small steps.
             for (idx, &j) in free.iter().enumerate() {
-                nu[j] = (nu[j] + t * direction[idx]).max(problem.lower(j));
+                let floor = if point.nu[j] > EPSILON {
+                    point.nu[j] / 4.0
+                } else {
+                    problem.lower(j)
+                };
+                nu[j] = (nu[j] + t * direction[idx]).max(floor.max(problem.lower(j)));
+            }
+            for &j in &bound {
+                nu[j] = problem.lower(j);
             }
             // A failed solve (a step far outside the region the warm start covers) is a
             // rejected step.
@@ -378,11 +431,17 @@ fn dual_ascent(
                     }
                 }
                 fresh = false;
+                if use_gradient {
+                    use_gradient = false;
+                    curvature = None;
+                }
                 point = p;
             }
-            // The quasi-Newton model is stale: rebuild it once; if a fresh model finds
-            // no ascent either, the dual has converged as far as the arithmetic allows.
-            None if fresh => return Ok(finish(&point, &problem, step)),
+            // The quasi-Newton model is stale: rebuild it once; if a fresh model finds no
+            // ascent, try one scaled gradient step; if that fails too, the dual has
+            // converged as far as the arithmetic allows.
+            None if use_gradient => return Ok(finish(&point, &problem, step)),
+            None if fresh => use_gradient = true,
             None => curvature = None,
         }
     }

@@ -34,7 +34,9 @@ pub struct Care {
 /// Solves the Riccati equation for `(A, B, Q, N, R)` from the stabilising gain `k0`
 /// (`None` means `K₀ = 0`, which needs a Hurwitz `A`) in at most `max_steps` steps
 /// ([`MAX_STEPS`] is a safe default). Stops when `K` changes by less
-/// than `1e-11` relative (the Lyapunov solves are accurate to about `1e-13`).
+/// than `1e-11` relative (the Lyapunov solves are accurate to about `1e-13`), or below
+/// `1e-6` once the change stops shrinking (the rounding floor of an ill-conditioned
+/// problem).
 pub fn solve_care(
     a: &DMatrix<f64>,
     b: &DMatrix<f64>,
@@ -52,6 +54,7 @@ pub fn solve_care(
     let mut k = k0
         .cloned()
         .unwrap_or_else(|| DMatrix::zeros(b.ncols(), a.nrows()));
+    let mut previous = f64::INFINITY;
     for step in 1..=max_steps {
         let closed = a - b * &k;
         let nk = n * &k;
@@ -61,9 +64,13 @@ pub fn solve_care(
         let change = (&next - &k).norm();
         let size = next.norm();
         k = next;
-        if change <= 1e-11 * size.max(1e-300) {
+        let relative = change / size.max(1e-300);
+        // Converged; or, for ill-conditioned problems (very fast closed-loop poles),
+        // stalled at the Lyapunov solver's rounding level after quadratic convergence.
+        if relative <= 1e-11 || (relative <= 1e-6 && relative >= 0.5 * previous) {
             return Ok(Care { p, k, steps: step });
         }
+        previous = relative;
     }
     Err(LqError::NoConvergence("Newton–Kleinman iteration"))
 }

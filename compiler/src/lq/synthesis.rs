@@ -114,6 +114,21 @@ pub fn runtime_gain(k: &DMatrix<f64>) -> LqGain {
     }
 }
 
+/// The inverse of [`runtime_gain`]: `K` of `f = −K x` over a plant with `road_states`
+/// road-filter states (a gain without road columns, e.g. [`Information::Vehicle`], gets
+/// zeros there).
+pub fn plant_gain(g: &LqGain, road_states: usize) -> DMatrix<f64> {
+    DMatrix::from_fn(4, N_STATES + road_states, |i, j| {
+        if j < N_STATES {
+            -g.vehicle[(i, j)]
+        } else if j - N_STATES < g.road.ncols() {
+            -g.road[(i, j - N_STATES)]
+        } else {
+            0.0
+        }
+    })
+}
+
 /// Fills in the gain of an LQ controller for its car and, with full information, its
 /// road and speed (`road = None` on deterministic roads: there is no road model, and
 /// the law runs on the vehicle states, see `fcl_runtime::control`).
