@@ -402,3 +402,119 @@ fn an_infeasible_target_exits_with_2_and_names_the_compromise() {
         "the deflection limit binds: {stdout}"
     );
 }
+
+#[test]
+fn each_tune_diagnostic_renders() {
+    let cases: &[(&str, &str, &str)] = &[
+        (
+            "tune-parameter",
+            "VARY fuzzy_pid.ALPHA.P IN",
+            "VARY fuzzy_pid.ALPHA.Q IN",
+        ),
+        (
+            "tune-metric",
+            "MINIMIZE RMS(vertical)",
+            "MINIMIZE RMS(vertcal)",
+        ),
+        (
+            "tune-bound",
+            "RMS(deflection) <= 1.1",
+            "RMS(deflection) >= 1.1",
+        ),
+        (
+            "tune-reference",
+            "REFERENCE := passive;",
+            "REFERENCE := fuzzy_pid;",
+        ),
+        (
+            "unresolved-name",
+            "EXPERIMENT := tune_runs;",
+            "EXPERIMENT := tune_run;",
+        ),
+        (
+            "conflicting-keys",
+            "MINIMIZE RMS(vertical) / PASSIVE;",
+            "MINIMIZE RMS(vertical) / PASSIVE;\n  TARGET RMS(pitch) <= 0.5 * PASSIVE;",
+        ),
+        (
+            "out-of-range",
+            "VARY fuzzy_pid.KP IN (0 N*s/m .. 8000 N*s/m);",
+            "VARY fuzzy_pid.KP FROM 9000 N*s/m IN (0 N*s/m .. 8000 N*s/m);",
+        ),
+        (
+            "wrong-unit",
+            "VARY fuzzy_pid.ALPHA.D IN (0 kg .. 30 kg);",
+            "VARY fuzzy_pid.ALPHA.D IN (0 N .. 30 kg);",
+        ),
+        (
+            "missing-key",
+            "MINIMIZE RMS(vertical) / PASSIVE;",
+            "TARGET RMS(vertical) <= PASSIVE - 0.8 * (PASSIVE - LQ);",
+        ),
+        (
+            "lq-metric",
+            "RMS(deflection) <= 1.1 * PASSIVE;",
+            "RMS(deflection) <= LQ;",
+        ),
+    ];
+    for (class, from, to) in cases {
+        let source = edited(&model_text(), &[(from, to)]);
+        let files = match fcl_compiler::tune::load("paper2018-tune.fcl", &source, &Models) {
+            Ok(_) => panic!("{class}: no error"),
+            Err(f) => f,
+        };
+        let text = rendered(&files);
+        let code = if *class == "lq-metric" {
+            "tune-bound"
+        } else {
+            class
+        };
+        assert!(text.contains(&format!("[{code}]")), "{class}:\n{text}");
+        insta::assert_snapshot!(format!("tune_{class}"), text);
+    }
+}
+
+#[test]
+fn lq_fraction_targets_resolve_against_the_lq_optimum() {
+    let source = edited(
+        &model_text(),
+        &[
+            (
+                "MINIMIZE RMS(vertical) / PASSIVE;",
+                "TARGET RMS(vertical) <= PASSIVE - 0.5 * (PASSIVE - LQ);\n  LQ_FORCE_RMS := 500 N;",
+            ),
+            ("DURATION := 30 s;  DISCARD := 5 s;", "DURATION := 3 s;  DISCARD := 1 s;"),
+        ],
+    );
+    let (_, tunes) = fcl_compiler::tune::load("t.fcl", &source, &Models)
+        .unwrap_or_else(|f| panic!("{}", rendered(&f)));
+    let spec = &tunes[0];
+    let problem = ExperimentProblem::new(spec).unwrap();
+    let e = &spec.experiment;
+    let fcl_runtime::road::RoadSpec::Random(road) = &e.roads[0].value else {
+        panic!("white noise is random")
+    };
+    let start: Vec<f64> = spec.parameters.iter().map(|p| p.start).collect();
+    let metrics = problem.metrics(&start).unwrap();
+    let eval = problem.evaluation(&metrics).unwrap();
+    let Objective::LeastSquares(r) = &eval.objective else {
+        panic!("targets are least squares")
+    };
+    // Residual k is RMS / (passive − ½ (passive − lq)) − 1, the passive value simulated
+    // and lq from lq::equal_constraints at the scenario's speed.
+    for (k, residual) in r.iter().enumerate() {
+        let speed = problem.scenarios()[k].speed;
+        let lq = fcl_compiler::lq::equal_constraints(&e.vehicle.value, road, speed, 500.0)
+            .unwrap()
+            .optimum
+            .vertical();
+        let passive = problem.reference().unwrap()[k].vertical_accel_rms;
+        let want = metrics[k].vertical_accel_rms / (passive - 0.5 * (passive - lq)) - 1.0;
+        assert!(
+            (residual.value - want).abs() < 1e-12,
+            "{} against {want}",
+            residual.value
+        );
+        assert!(lq < passive);
+    }
+}

@@ -337,7 +337,19 @@ fn lower_one(
         (false, None) => Some(Goal::Targets(targets.into_iter().map(|(t, _)| t).collect())),
         (true, Some((t, _))) => Some(Goal::Minimize(t)),
         (true, None) => {
-            diags.push(keys.missing("TARGET", "an objective: `TARGET ...;` or `MINIMIZE ...;`"));
+            // An objective statement that failed to lower was reported already.
+            let written = keys.statements().iter().any(|s| {
+                ["TARGET", "MINIMIZE"]
+                    .iter()
+                    .any(|k| k.eq_ignore_ascii_case(&s.keyword.name))
+            });
+            if !written {
+                diags.push(missing_statement(
+                    b,
+                    "no objective",
+                    "add `TARGET RMS(vertical) <= 0.7 * PASSIVE;` or `MINIMIZE RMS(vertical) / PASSIVE;`",
+                ));
+            }
             None
         }
     };
@@ -377,9 +389,9 @@ fn lower_one(
             Diagnostic::error(
                 "tune-reference",
                 "the reference is the tuned controller",
-                b.name.span,
+                keys.get("REFERENCE").map_or(b.name.span, value_span),
             )
-            .with_label("this TUNE block")
+            .with_label("the tuned controller")
             .with_note("PASSIVE must name a controller the tuner does not change"),
         );
         return None;
@@ -397,6 +409,17 @@ fn lower_one(
         settings: settings?,
         lq_force_rms,
     })
+}
+
+/// A TUNE block without a required statement.
+fn missing_statement(b: &DataBlock, what: &str, fix: &str) -> Diagnostic {
+    Diagnostic::error(
+        "missing-key",
+        format!("TUNE `{}` has {what}", b.name.name),
+        b.name.span,
+    )
+    .with_label(format!("{what} in this block"))
+    .with_note(fix.to_string())
 }
 
 fn resolve_experiment(
@@ -516,7 +539,11 @@ fn parameters(
         .filter(|s| s.keyword.name.eq_ignore_ascii_case("VARY"))
         .collect();
     if varies.is_empty() {
-        diags.push(keys.missing("VARY", "at least one `VARY controller.KEY IN (lo .. hi);`"));
+        diags.push(missing_statement(
+            keys.block(),
+            "nothing to vary",
+            "add `VARY controller.KEY IN (low .. high);`",
+        ));
         return None;
     }
     for s in varies {
