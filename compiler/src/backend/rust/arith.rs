@@ -1,0 +1,308 @@
+//! The number types of generated code, each as an in-process model of its arithmetic.
+//!
+//! Each type's run-time helpers live in one file (`prelude_float.rs`, `prelude_fixed.rs`)
+//! that is compiled here and also copied into the generated module, so that evaluating a
+//! plan through [`Arith`] performs the very operations the generated `evaluate` performs.
+//! That is how the backend measures the error bound it states without compiling anything.
+
+#![allow(
+    clippy::excessive_precision,
+    reason = "the preludes are shared with generated code for f32 and f64 alike"
+)]
+
+/// The helpers of generated `f64` code.
+pub mod float64 {
+    /// The number type.
+    pub type F = f64;
+    include!("prelude_float.rs");
+}
+
+/// The helpers of generated `f32` code.
+pub mod float32 {
+    /// The number type.
+    pub type F = f32;
+    include!("prelude_float.rs");
+}
+
+/// The helpers of generated fixed-point (Q16.16 inside) code.
+pub mod fixed {
+    include!("prelude_fixed.rs");
+}
+
+/// One number type's arithmetic: the constants it can hold and the helpers of its
+/// prelude, so that the model ([`super::model`]) and the emitter share one definition.
+pub trait Arith {
+    /// The internal number type.
+    type T: Copy + PartialEq + std::fmt::Debug;
+    /// The running sums of a weighted output.
+    type Sums: Copy;
+    /// The prelude source copied into generated code.
+    const PRELUDE: &'static str;
+    /// The Rust name of [`Arith::T`].
+    const TYPE: &'static str;
+    /// The Rust expression of zero.
+    const ZERO_SUMS: &'static str;
+    /// Quantises a constant, or says why it cannot be represented.
+    fn constant(v: f64) -> Result<Self::T, String>;
+    /// Back to `f64`, for measuring errors.
+    fn real(v: Self::T) -> f64;
+    /// The Rust literal of a constant.
+    fn literal(v: Self::T) -> String;
+    /// Zero.
+    fn zero() -> Self::T;
+    /// Zero sums.
+    fn zero_sums() -> Self::Sums;
+    /// Whether a stored activation is positive (the term was activated).
+    fn positive(v: Self::T) -> bool;
+    /// Prelude helpers, one to one.
+    fn t_min(a: Self::T, b: Self::T) -> Self::T;
+    /// See the prelude.
+    fn t_prod(a: Self::T, b: Self::T) -> Self::T;
+    /// See the prelude.
+    fn s_max(a: Self::T, b: Self::T) -> Self::T;
+    /// See the prelude.
+    fn s_asum(a: Self::T, b: Self::T) -> Self::T;
+    /// See the prelude.
+    fn h_not(x: Self::T) -> Self::T;
+    /// See the prelude.
+    fn h_very(x: Self::T) -> Self::T;
+    /// See the prelude.
+    fn fires(d: Self::T) -> bool;
+    /// See the prelude.
+    fn bound(x: Self::T, lo: Self::T, hi: Self::T) -> Self::T;
+    /// See the prelude.
+    fn triangle(x: Self::T, a: Self::T, b: Self::T, c: Self::T) -> Self::T;
+    /// See the prelude.
+    fn trapezoid(x: Self::T, a: Self::T, b: Self::T, c: Self::T, d: Self::T) -> Self::T;
+    /// See the prelude.
+    fn rectangle(x: Self::T, s: Self::T, e: Self::T) -> Self::T;
+    /// See the prelude.
+    fn ramp(x: Self::T, s: Self::T, e: Self::T) -> Self::T;
+    /// See the prelude.
+    fn discrete(x: Self::T, points: &[(Self::T, Self::T)]) -> Self::T;
+    /// See the prelude.
+    fn imply_min(y: &mut [Self::T], mu: &[Self::T], w: Self::T);
+    /// See the prelude.
+    fn imply_prod(y: &mut [Self::T], mu: &[Self::T], w: Self::T);
+    /// See the prelude; `fallback` is the fixed-point answer for zero area (floats give
+    /// NaN, as the engine does).
+    fn centroid(y: &[Self::T], x: &[Self::T], lo: usize, hi: usize, fallback: Self::T) -> Self::T;
+    /// Whether the generated `centroid` call takes the fallback argument.
+    const CENTROID_FALLBACK: bool;
+    /// See the prelude.
+    fn linear(acc: Self::T, c: Self::T, x: Self::T) -> Self::T;
+    /// See the prelude.
+    fn weigh(sums: &mut Self::Sums, w: Self::T, z: Self::T);
+    /// See the prelude.
+    fn weighted_average(sums: Self::Sums) -> Self::T;
+    /// See the prelude.
+    fn weighted_sum(sums: Self::Sums) -> Self::T;
+}
+
+macro_rules! float_arith {
+    ($name:ident, $m:ident, $t:ty, $type:literal) => {
+        /// Floating-point arithmetic of this width, with the engine's formulas.
+        #[derive(Clone, Copy, Debug)]
+        pub struct $name;
+
+        impl Arith for $name {
+            type T = $t;
+            type Sums = ($t, $t);
+            const PRELUDE: &'static str = include_str!("prelude_float.rs");
+            const TYPE: &'static str = $type;
+            const ZERO_SUMS: &'static str = "(0.0, 0.0)";
+            const CENTROID_FALLBACK: bool = false;
+            fn constant(v: f64) -> Result<$t, String> {
+                Ok(v as $t)
+            }
+            fn real(v: $t) -> f64 {
+                v as f64
+            }
+            fn literal(v: $t) -> String {
+                if v.is_nan() {
+                    "F::NAN".to_string()
+                } else if v == <$t>::INFINITY {
+                    "F::INFINITY".to_string()
+                } else if v == <$t>::NEG_INFINITY {
+                    "F::NEG_INFINITY".to_string()
+                } else {
+                    format!("{v:?}")
+                }
+            }
+            fn zero() -> $t {
+                0.0
+            }
+            fn zero_sums() -> ($t, $t) {
+                (0.0, 0.0)
+            }
+            fn positive(v: $t) -> bool {
+                v > 0.0
+            }
+            fn t_min(a: $t, b: $t) -> $t {
+                $m::t_min(a, b)
+            }
+            fn t_prod(a: $t, b: $t) -> $t {
+                $m::t_prod(a, b)
+            }
+            fn s_max(a: $t, b: $t) -> $t {
+                $m::s_max(a, b)
+            }
+            fn s_asum(a: $t, b: $t) -> $t {
+                $m::s_asum(a, b)
+            }
+            fn h_not(x: $t) -> $t {
+                $m::h_not(x)
+            }
+            fn h_very(x: $t) -> $t {
+                $m::h_very(x)
+            }
+            fn fires(d: $t) -> bool {
+                $m::fires(d)
+            }
+            fn bound(x: $t, lo: $t, hi: $t) -> $t {
+                $m::bound(x, lo, hi)
+            }
+            fn triangle(x: $t, a: $t, b: $t, c: $t) -> $t {
+                $m::triangle(x, a, b, c)
+            }
+            fn trapezoid(x: $t, a: $t, b: $t, c: $t, d: $t) -> $t {
+                $m::trapezoid(x, a, b, c, d)
+            }
+            fn rectangle(x: $t, s: $t, e: $t) -> $t {
+                $m::rectangle(x, s, e)
+            }
+            fn ramp(x: $t, s: $t, e: $t) -> $t {
+                $m::ramp(x, s, e)
+            }
+            fn discrete(x: $t, points: &[($t, $t)]) -> $t {
+                $m::discrete(x, points)
+            }
+            fn imply_min(y: &mut [$t], mu: &[$t], w: $t) {
+                $m::imply_min(y, mu, w)
+            }
+            fn imply_prod(y: &mut [$t], mu: &[$t], w: $t) {
+                $m::imply_prod(y, mu, w)
+            }
+            fn centroid(y: &[$t], x: &[$t], lo: usize, hi: usize, _fallback: $t) -> $t {
+                $m::centroid(y, x, lo, hi)
+            }
+            fn linear(acc: $t, c: $t, x: $t) -> $t {
+                $m::linear(acc, c, x)
+            }
+            fn weigh(sums: &mut ($t, $t), w: $t, z: $t) {
+                $m::weigh(sums, w, z)
+            }
+            fn weighted_average(sums: ($t, $t)) -> $t {
+                $m::weighted_average(sums)
+            }
+            fn weighted_sum(sums: ($t, $t)) -> $t {
+                $m::weighted_sum(sums)
+            }
+        }
+    };
+}
+
+float_arith!(F64, float64, f64, "f64");
+float_arith!(F32, float32, f32, "f32");
+
+/// Q16.16 fixed-point arithmetic in `i32` (the inside of both q15 and q16.16 code).
+#[derive(Clone, Copy, Debug)]
+pub struct Fixed;
+
+/// The largest magnitude a Q16.16 constant may have.
+const FIXED_LIMIT: f64 = 32767.0;
+
+impl Arith for Fixed {
+    type T = i32;
+    type Sums = (i64, i64);
+    const PRELUDE: &'static str = include_str!("prelude_fixed.rs");
+    const TYPE: &'static str = "i32";
+    const ZERO_SUMS: &'static str = "(0, 0)";
+    const CENTROID_FALLBACK: bool = true;
+    fn constant(v: f64) -> Result<i32, String> {
+        if v.is_nan() {
+            return Err("NaN has no fixed-point value".to_string());
+        }
+        if v.abs() > FIXED_LIMIT {
+            return Err(format!(
+                "{v} is outside the Q16.16 range (±{FIXED_LIMIT}); rescale the variable"
+            ));
+        }
+        Ok((v * 65536.0).round() as i32)
+    }
+    fn real(v: i32) -> f64 {
+        v as f64 / 65536.0
+    }
+    fn literal(v: i32) -> String {
+        v.to_string()
+    }
+    fn zero() -> i32 {
+        0
+    }
+    fn zero_sums() -> (i64, i64) {
+        (0, 0)
+    }
+    fn positive(v: i32) -> bool {
+        v > 0
+    }
+    fn t_min(a: i32, b: i32) -> i32 {
+        fixed::t_min(a, b)
+    }
+    fn t_prod(a: i32, b: i32) -> i32 {
+        fixed::t_prod(a, b)
+    }
+    fn s_max(a: i32, b: i32) -> i32 {
+        fixed::s_max(a, b)
+    }
+    fn s_asum(a: i32, b: i32) -> i32 {
+        fixed::s_asum(a, b)
+    }
+    fn h_not(x: i32) -> i32 {
+        fixed::h_not(x)
+    }
+    fn h_very(x: i32) -> i32 {
+        fixed::h_very(x)
+    }
+    fn fires(d: i32) -> bool {
+        fixed::fires(d)
+    }
+    fn bound(x: i32, lo: i32, hi: i32) -> i32 {
+        fixed::bound(x, lo, hi)
+    }
+    fn triangle(x: i32, a: i32, b: i32, c: i32) -> i32 {
+        fixed::triangle(x, a, b, c)
+    }
+    fn trapezoid(x: i32, a: i32, b: i32, c: i32, d: i32) -> i32 {
+        fixed::trapezoid(x, a, b, c, d)
+    }
+    fn rectangle(x: i32, s: i32, e: i32) -> i32 {
+        fixed::rectangle(x, s, e)
+    }
+    fn ramp(x: i32, s: i32, e: i32) -> i32 {
+        fixed::ramp(x, s, e)
+    }
+    fn discrete(x: i32, points: &[(i32, i32)]) -> i32 {
+        fixed::discrete(x, points)
+    }
+    fn imply_min(y: &mut [i32], mu: &[i32], w: i32) {
+        fixed::imply_min(y, mu, w)
+    }
+    fn imply_prod(y: &mut [i32], mu: &[i32], w: i32) {
+        fixed::imply_prod(y, mu, w)
+    }
+    fn centroid(y: &[i32], x: &[i32], lo: usize, hi: usize, fallback: i32) -> i32 {
+        fixed::centroid(y, x, lo, hi, fallback)
+    }
+    fn linear(acc: i32, c: i32, x: i32) -> i32 {
+        fixed::linear(acc, c, x)
+    }
+    fn weigh(sums: &mut (i64, i64), w: i32, z: i32) {
+        fixed::weigh(sums, w, z)
+    }
+    fn weighted_average(sums: (i64, i64)) -> i32 {
+        fixed::weighted_average(sums)
+    }
+    fn weighted_sum(sums: (i64, i64)) -> i32 {
+        fixed::weighted_sum(sums)
+    }
+}

@@ -1,0 +1,525 @@
+//! Prints a plan as a self-contained Rust module: consts, one straight-line `evaluate`,
+//! one centroid function per integral output, and the number type's prelude.
+//!
+//! The statements mirror [`super::model::evaluate`] call for call. Rules are unrolled;
+//! consecutive rules that share a guard (a proposition whose zero makes them all zero)
+//! sit under one `if`, so only rules that can fire are visited, and a centroid samples
+//! only the terms that were activated, over their non-zero samples.
+
+use std::fmt::Write;
+
+use super::arith::Arith;
+use super::plan::{Cond, Method, Plan, PlanHedge, Shape, TsValue};
+use fcl_runtime::fuzzy::{SNorm, TNorm};
+
+/// How the module's inputs and outputs are represented, around the internal type.
+#[derive(Clone, Debug)]
+pub enum Io {
+    /// The internal type itself (`f32`, `f64`, Q16.16 `i32`).
+    Direct,
+    /// `i16` q15 with a power-of-two scale per variable: `real = q · 2^(e − 15)`.
+    Q15 {
+        /// Per input, the exponent `e`.
+        inputs: Vec<i32>,
+        /// Per output, the exponent `e`.
+        outputs: Vec<i32>,
+    },
+}
+
+/// What the emitter measured about the module's size.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Footprint {
+    /// Bytes of const tables (sample points, memberships, point lists).
+    pub const_bytes: usize,
+    /// Largest stack scratch of one centroid, in bytes.
+    pub stack_bytes: usize,
+}
+
+struct Emitter<'a, A: Arith> {
+    plan: &'a Plan<A::T>,
+    out: String,
+    footprint: Footprint,
+}
+
+fn lit<A: Arith>(v: A::T) -> String {
+    A::literal(v)
+}
+
+/// Emits the module body (everything after the header comment).
+pub fn module<A: Arith>(plan: &Plan<A::T>, io: &Io, one: A::T) -> (String, Footprint) {
+    let mut e = Emitter::<A> {
+        plan,
+        out: String::new(),
+        footprint: Footprint::default(),
+    };
+    e.api(io);
+    e.evaluate(io, one);
+    for (o, out) in plan.outputs.iter().enumerate() {
+        if let Method::Centroid { .. } = out.method {
+            e.centroid(o);
+        }
+    }
+    e.consts();
+    let size = std::mem::size_of::<A::T>();
+    let _ = size;
+    e.prelude(io);
+    (e.out, e.footprint)
+}
+
+impl<A: Arith> Emitter<'_, A> {
+    fn size(&self) -> usize {
+        match A::TYPE {
+            "f64" => 8,
+            _ => 4,
+        }
+    }
+
+    fn api(&mut self, io: &Io) {
+        let p = self.plan;
+        let (n, m) = (p.inputs.len(), p.outputs.len());
+        let num = match io {
+            Io::Direct => A::TYPE,
+            Io::Q15 { .. } => "i16",
+        };
+        let names = |v: Vec<&str>| {
+            v.iter()
+                .map(|s| format!("{s:?}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let o = &mut self.out;
+        let _ = writeln!(o, "/// The number type of inputs and outputs.");
+        let _ = writeln!(o, "pub type Num = {num};");
+        let _ = writeln!(o, "/// The internal number type.");
+        let _ = writeln!(o, "type F = {};", A::TYPE);
+        let _ = writeln!(o);
+        let _ = writeln!(o, "/// Input names, in the order `evaluate` reads them.");
+        let _ = writeln!(
+            o,
+            "pub const INPUTS: [&str; {n}] = [{}];",
+            names(p.inputs.iter().map(|v| v.name.as_str()).collect())
+        );
+        let _ = writeln!(o, "/// Output names, in the order `evaluate` writes them.");
+        let _ = writeln!(
+            o,
+            "pub const OUTPUTS: [&str; {m}] = [{}];",
+            names(p.outputs.iter().map(|v| v.name.as_str()).collect())
+        );
+        let ranges = |v: Vec<A::T>| v.into_iter().map(lit::<A>).collect::<Vec<_>>().join(", ");
+        let (lo, hi) = (
+            ranges(p.inputs.iter().map(|v| v.min).collect()),
+            ranges(p.inputs.iter().map(|v| v.max).collect()),
+        );
+        let (olo, ohi) = (
+            ranges(p.outputs.iter().map(|v| v.min).collect()),
+            ranges(p.outputs.iter().map(|v| v.max).collect()),
+        );
+        let internal = match io {
+            Io::Direct => "",
+            Io::Q15 { .. } => " (internal Q16.16 units)",
+        };
+        let _ = writeln!(o, "/// Lower ends of the input ranges{internal}.");
+        let _ = writeln!(o, "pub const INPUT_MIN: [F; {n}] = [{lo}];");
+        let _ = writeln!(o, "/// Upper ends of the input ranges{internal}.");
+        let _ = writeln!(o, "pub const INPUT_MAX: [F; {n}] = [{hi}];");
+        let _ = writeln!(o, "/// Lower ends of the output ranges{internal}.");
+        let _ = writeln!(o, "pub const OUTPUT_MIN: [F; {m}] = [{olo}];");
+        let _ = writeln!(o, "/// Upper ends of the output ranges{internal}.");
+        let _ = writeln!(o, "pub const OUTPUT_MAX: [F; {m}] = [{ohi}];");
+        if let Io::Q15 { inputs, outputs } = io {
+            let join = |v: &[i32]| v.iter().map(i32::to_string).collect::<Vec<_>>().join(", ");
+            let _ = writeln!(
+                o,
+                "/// Per input, the exponent `e` of its q15 scale: `real = q * 2^(e - 15)`."
+            );
+            let _ = writeln!(
+                o,
+                "pub const INPUT_EXPONENT: [i32; {n}] = [{}];",
+                join(inputs)
+            );
+            let _ = writeln!(
+                o,
+                "/// Per output, the exponent `e` of its q15 scale: `real = q * 2^(e - 15)`."
+            );
+            let _ = writeln!(
+                o,
+                "pub const OUTPUT_EXPONENT: [i32; {m}] = [{}];",
+                join(outputs)
+            );
+        }
+        let _ = writeln!(o);
+    }
+
+    fn evaluate(&mut self, io: &Io, one: A::T) {
+        let p = self.plan;
+        let (n, m) = (p.inputs.len(), p.outputs.len());
+        let mut o = String::new();
+        let _ = writeln!(
+            o,
+            "/// Evaluates the fuzzy system: one value per input in `INPUTS` order, one per"
+        );
+        let _ = writeln!(
+            o,
+            "/// output in `OUTPUTS` order. Never panics, never allocates."
+        );
+        let _ = writeln!(o, "pub fn evaluate(input: &[Num; {n}]) -> [Num; {m}] {{");
+        let raw: Vec<String> = (0..n).map(|i| format!("i{i}")).collect();
+        let _ = writeln!(o, "    let [{}] = *input;", raw.join(", "));
+        for (i, v) in p.inputs.iter().enumerate() {
+            let x = match io {
+                Io::Direct => format!("i{i}"),
+                Io::Q15 { inputs, .. } => {
+                    format!("(i{i} as i32) << {}", q15_shift(inputs[i]))
+                }
+            };
+            let x = if v.clamp {
+                format!("rt::bound({x}, {}, {})", lit::<A>(v.min), lit::<A>(v.max))
+            } else {
+                x
+            };
+            let _ = writeln!(o, "    let x{i}: F = {x};");
+        }
+        for (i, v) in p.inputs.iter().enumerate() {
+            let _ = writeln!(
+                o,
+                "    // {}: {}",
+                v.name,
+                v.terms
+                    .iter()
+                    .map(|t| t.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            );
+            let terms: Vec<String> = v
+                .terms
+                .iter()
+                .enumerate()
+                .map(|(t, term)| {
+                    let mu = match &term.shape {
+                        Shape::Triangle(a, b, c) => format!(
+                            "rt::triangle(x{i}, {}, {}, {})",
+                            lit::<A>(*a),
+                            lit::<A>(*b),
+                            lit::<A>(*c)
+                        ),
+                        Shape::Trapezoid(a, b, c, d) => format!(
+                            "rt::trapezoid(x{i}, {}, {}, {}, {})",
+                            lit::<A>(*a),
+                            lit::<A>(*b),
+                            lit::<A>(*c),
+                            lit::<A>(*d)
+                        ),
+                        Shape::Rectangle(s, e) => {
+                            format!("rt::rectangle(x{i}, {}, {})", lit::<A>(*s), lit::<A>(*e))
+                        }
+                        Shape::Ramp(s, e) => {
+                            format!("rt::ramp(x{i}, {}, {})", lit::<A>(*s), lit::<A>(*e))
+                        }
+                        Shape::Discrete(_) => format!("rt::discrete(x{i}, &P{i}_{t})"),
+                    };
+                    match term.height {
+                        Some(h) => format!("rt::t_prod({}, {mu})", lit::<A>(h)),
+                        None => mu,
+                    }
+                })
+                .collect();
+            let _ = writeln!(o, "    let m{i}: [F; {}] = [", terms.len());
+            for t in terms {
+                let _ = writeln!(o, "        {t},");
+            }
+            let _ = writeln!(o, "    ];");
+        }
+        for (k, out) in p.outputs.iter().enumerate() {
+            match &out.method {
+                Method::Centroid { rows, .. } => {
+                    let _ = writeln!(
+                        o,
+                        "    let mut w{k}: [F; {}] = [{}; {}];",
+                        rows.len(),
+                        lit::<A>(A::zero()),
+                        rows.len()
+                    );
+                }
+                Method::Weighted { .. } => {
+                    let _ = writeln!(o, "    let mut s{k} = {};", A::ZERO_SUMS);
+                }
+            }
+            let _ = writeln!(o, "    let mut fired{k} = false;");
+        }
+        let mut k = 0;
+        while k < p.rules.len() {
+            let guard = p.rules[k].guard;
+            let end = p.rules[k..]
+                .iter()
+                .position(|r| r.guard != guard || guard.is_none())
+                .map_or(p.rules.len(), |e| k + e.max(1));
+            let indent = if let Some((i, t)) = guard {
+                let _ = writeln!(o, "    if m{i}[{t}] != {} {{", lit::<A>(A::zero()));
+                "        "
+            } else {
+                "    "
+            };
+            for rule in &p.rules[k..end] {
+                let mut d = cond(&rule.cond);
+                if let Some(w) = rule.weight {
+                    d = format!("rt::t_prod({}, {d})", lit::<A>(w));
+                }
+                let _ = writeln!(o, "{indent}let d = {d};");
+                let _ = writeln!(o, "{indent}if rt::fires(d) {{");
+                for &(out, t) in &rule.consequents {
+                    let _ = writeln!(o, "{indent}    fired{out} = true;");
+                    match &p.outputs[out].method {
+                        Method::Centroid { .. } => {
+                            let _ =
+                                writeln!(o, "{indent}    w{out}[{t}] = rt::s_max(w{out}[{t}], d);");
+                        }
+                        Method::Weighted { values, .. } => {
+                            let z = ts_value::<A>(&values[t], n, one);
+                            let _ = writeln!(o, "{indent}    rt::weigh(&mut s{out}, d, {z});");
+                        }
+                    }
+                }
+                let _ = writeln!(o, "{indent}}}");
+            }
+            if guard.is_some() {
+                let _ = writeln!(o, "    }}");
+            }
+            k = end;
+        }
+        let mut results = Vec::new();
+        for (k, out) in p.outputs.iter().enumerate() {
+            let value = match &out.method {
+                Method::Centroid { .. } => format!("centroid{k}(&w{k})"),
+                Method::Weighted { average: true, .. } => format!("rt::weighted_average(s{k})"),
+                Method::Weighted { average: false, .. } => format!("rt::weighted_sum(s{k})"),
+            };
+            let _ = writeln!(
+                o,
+                "    let y{k}: F = if fired{k} {{ {value} }} else {{ {} }};",
+                lit::<A>(out.default)
+            );
+            if out.clamp {
+                let _ = writeln!(
+                    o,
+                    "    let y{k}: F = rt::bound(y{k}, {}, {});",
+                    lit::<A>(out.min),
+                    lit::<A>(out.max)
+                );
+            }
+            results.push(match io {
+                Io::Direct => format!("y{k}"),
+                Io::Q15 { outputs, .. } => format!("to_q15(y{k}, {})", q15_shift(outputs[k])),
+            });
+        }
+        let _ = writeln!(o, "    [{}]", results.join(", "));
+        let _ = writeln!(o, "}}");
+        let _ = writeln!(o);
+        self.out.push_str(&o);
+    }
+
+    fn centroid(&mut self, k: usize) {
+        let out = &self.plan.outputs[k];
+        let Method::Centroid {
+            implication,
+            xs,
+            rows,
+        } = &out.method
+        else {
+            return;
+        };
+        let res = xs.len();
+        self.footprint.stack_bytes = self.footprint.stack_bytes.max(res * self.size());
+        let imply = match implication {
+            TNorm::AlgebraicProduct => "rt::imply_prod",
+            _ => "rt::imply_min",
+        };
+        let o = &mut self.out;
+        let _ = writeln!(
+            o,
+            "/// `{}`: the centre of gravity of the activated terms over {res} samples.",
+            out.name
+        );
+        let _ = writeln!(o, "fn centroid{k}(w: &[F; {}]) -> F {{", rows.len());
+        let _ = writeln!(
+            o,
+            "    let mut y: [F; {res}] = [{}; {res}];",
+            lit::<A>(A::zero())
+        );
+        let _ = writeln!(o, "    let (mut lo, mut hi) = ({res}usize, 0usize);");
+        for (t, row) in rows.iter().enumerate() {
+            let Some(row) = row else { continue };
+            let end = row.start + row.values.len();
+            let _ = writeln!(o, "    if w[{t}] > {} {{", lit::<A>(A::zero()));
+            let _ = writeln!(
+                o,
+                "        if let Some(ys) = y.get_mut({}..{end}) {{",
+                row.start
+            );
+            let _ = writeln!(o, "            {imply}(ys, &T{k}_{t}, w[{t}]);");
+            let _ = writeln!(o, "        }}");
+            let _ = writeln!(
+                o,
+                "        lo = if lo < {0} {{ lo }} else {{ {0} }};",
+                row.start
+            );
+            let _ = writeln!(o, "        hi = if hi > {end} {{ hi }} else {{ {end} }};");
+            let _ = writeln!(o, "    }}");
+        }
+        let fallback = if A::CENTROID_FALLBACK {
+            format!(", {}", lit::<A>(out.default))
+        } else {
+            String::new()
+        };
+        let _ = writeln!(o, "    rt::centroid(&y, &X{k}, lo, hi{fallback})");
+        let _ = writeln!(o, "}}");
+        let _ = writeln!(o);
+    }
+
+    fn consts(&mut self) {
+        let size = self.size();
+        let p = self.plan;
+        let o = &mut self.out;
+        for (i, v) in p.inputs.iter().enumerate() {
+            for (t, term) in v.terms.iter().enumerate() {
+                if let Shape::Discrete(points) = &term.shape {
+                    self.footprint.const_bytes += 2 * size * points.len();
+                    let pts: Vec<String> = points
+                        .iter()
+                        .map(|(x, y)| format!("({}, {})", lit::<A>(*x), lit::<A>(*y)))
+                        .collect();
+                    let _ = writeln!(o, "/// `{}` is `{}`: its points.", v.name, term.name);
+                    let _ = writeln!(
+                        o,
+                        "const P{i}_{t}: [(F, F); {}] = [{}];",
+                        points.len(),
+                        pts.join(", ")
+                    );
+                }
+            }
+        }
+        for (k, out) in p.outputs.iter().enumerate() {
+            let Method::Centroid { xs, rows, .. } = &out.method else {
+                continue;
+            };
+            self.footprint.const_bytes += size * xs.len();
+            let _ = writeln!(o, "/// `{}`: the sample points.", out.name);
+            let _ = writeln!(o, "const X{k}: [F; {}] = [", xs.len());
+            array_body::<A>(o, xs);
+            let _ = writeln!(o, "];");
+            for (t, row) in rows.iter().enumerate() {
+                let Some(row) = row else { continue };
+                self.footprint.const_bytes += size * row.values.len();
+                let _ = writeln!(
+                    o,
+                    "/// `{}` term {t}: memberships at samples {}..{}.",
+                    out.name,
+                    row.start,
+                    row.start + row.values.len()
+                );
+                let _ = writeln!(o, "const T{k}_{t}: [F; {}] = [", row.values.len());
+                array_body::<A>(o, &row.values);
+                let _ = writeln!(o, "];");
+            }
+        }
+        let _ = writeln!(o);
+    }
+
+    fn prelude(&mut self, io: &Io) {
+        let o = &mut self.out;
+        if let Io::Q15 { .. } = io {
+            let _ = writeln!(
+                o,
+                "/// A Q16.16 value as q15 `i16` at scale `2^shift` Q16.16 units per q15 unit, \
+                 rounded and saturated."
+            );
+            let _ = writeln!(o, "fn to_q15(v: F, shift: u32) -> i16 {{");
+            let _ = writeln!(o, "    let r = rt::div_round(v as i64, 1i64 << shift);");
+            let _ = writeln!(
+                o,
+                "    if r > i16::MAX as i32 {{ i16::MAX }} else if r < i16::MIN as i32 {{ i16::MIN }} else {{ r as i16 }}"
+            );
+            let _ = writeln!(o, "}}");
+            let _ = writeln!(o);
+        }
+        let _ = writeln!(
+            o,
+            "/// The run-time helpers (the same source the compiler's model runs)."
+        );
+        let _ = writeln!(o, "#[allow(dead_code, clippy::all)]");
+        let _ = writeln!(o, "mod rt {{");
+        if A::TYPE != "i32" {
+            let _ = writeln!(o, "    use super::F;");
+        }
+        for line in A::PRELUDE.lines() {
+            if line.is_empty() {
+                let _ = writeln!(o);
+            } else {
+                let _ = writeln!(o, "    {line}");
+            }
+        }
+        let _ = writeln!(o, "}}");
+    }
+}
+
+/// The left shift from q15 at exponent `e` to Q16.16: `real = q · 2^(e − 15)` and
+/// Q16.16 is `real · 2^16`, so `q · 2^(e + 1)`.
+pub fn q15_shift(e: i32) -> u32 {
+    (e + 1).max(0) as u32
+}
+
+fn array_body<A: Arith>(o: &mut String, values: &[A::T]) {
+    for chunk in values.chunks(8) {
+        let line: Vec<String> = chunk.iter().map(|&v| lit::<A>(v)).collect();
+        let _ = writeln!(o, "    {},", line.join(", "));
+    }
+}
+
+fn cond(c: &Cond) -> String {
+    match c {
+        Cond::Is {
+            input,
+            term,
+            hedges,
+        } => hedges
+            .iter()
+            .rev()
+            .fold(format!("m{input}[{term}]"), |acc, h| match h {
+                PlanHedge::Not => format!("rt::h_not({acc})"),
+                PlanHedge::Very => format!("rt::h_very({acc})"),
+            }),
+        Cond::And(norm, l, r) => {
+            let f = match norm {
+                TNorm::AlgebraicProduct => "rt::t_prod",
+                _ => "rt::t_min",
+            };
+            format!("{f}({}, {})", cond(l), cond(r))
+        }
+        Cond::Or(norm, l, r) => {
+            let f = match norm {
+                SNorm::AlgebraicSum => "rt::s_asum",
+                _ => "rt::s_max",
+            };
+            format!("{f}({}, {})", cond(l), cond(r))
+        }
+        Cond::Not(e) => format!("rt::h_not({})", cond(e)),
+    }
+}
+
+fn ts_value<A: Arith>(v: &TsValue<A::T>, n: usize, one: A::T) -> String {
+    match v {
+        TsValue::Constant(c) => lit::<A>(*c),
+        TsValue::Linear(cs, c) => {
+            let acc = cs
+                .iter()
+                .enumerate()
+                .take(n)
+                .fold(lit::<A>(A::zero()), |acc, (i, &c)| {
+                    format!("rt::linear({acc}, {}, x{i})", lit::<A>(c))
+                });
+            match c {
+                Some(c) => format!("rt::linear({acc}, {}, {})", lit::<A>(one), lit::<A>(*c)),
+                None => acc,
+            }
+        }
+    }
+}

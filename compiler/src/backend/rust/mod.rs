@@ -1,0 +1,457 @@
+//! The `no_std` Rust backend: one self-contained module per fuzzy system, with no
+//! allocation, no dependencies and no panic paths, for firmware without an interpreter.
+//!
+//! # Pipeline
+//!
+//! [`plan::Plan::lower`] reduces the lowered system to the operations the generated code
+//! performs (refusing, by name, every feature it would not reproduce); the plan is
+//! quantised to the chosen number type; [`emit`] prints it; [`model`] runs the same plan
+//! in-process through the very helper source that is copied into the module
+//! (`prelude_float.rs`, `prelude_fixed.rs`). The stated error bound is measured on that
+//! model against the exact engine, so it describes the generated arithmetic without
+//! compiling anything (the test suite compiles the modules and checks that they agree).
+//!
+//! # Strategy `exact`
+//!
+//! Specialised inference: input memberships in closed form, rules unrolled and grouped
+//! under the membership that gates them (only rules that can fire are visited), the
+//! activation of each output term merged by maximum (exact for min and product
+//! implication), and each centroid sampling only the activated terms over their non-zero
+//! samples, from const tables. The defuzzification is the engine's: a sampled `Centroid`
+//! is sampled at the same points, so `f64` code is bit-identical to the engine.
+//!
+//! # Number types
+//!
+//! `f32` and `f64` run the engine's formulas (fuzzylite's 1e-6 tolerance included).
+//! `q16.16` is `i32` with 16 fraction bits throughout; `q15` is `i16` at the interface,
+//! with a power-of-two scale per variable (`real = q · 2^(e − 15)`, `e` the smallest with
+//! `2^e ≥` the largest magnitude of the range, at least −1; the top of a range may
+//! saturate to one unit below), and Q16.16 inside. Fixed-point inputs outside the range
+//! saturate at the representation's limits; a fixed-point centroid with zero area gives
+//! the output's `DEFAULT` (floats give NaN, as the engine).
+
+pub mod arith;
+pub mod emit;
+pub mod model;
+pub mod plan;
+
+use std::fmt::Write;
+
+use fcl_runtime::fuzzy::{Engine, FuzzySystem};
+use rand::{RngExt, SeedableRng};
+use rand_pcg::Pcg64Mcg;
+use sha2::{Digest, Sha256};
+
+use arith::{Arith, F32, F64, Fixed};
+use emit::{Footprint, Io, q15_shift};
+use plan::{Plan, Unsupported};
+
+/// How the generated module computes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Strategy {
+    /// Specialised inference (see the module docs).
+    Exact,
+}
+
+/// The number type of the generated module.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NumberType {
+    /// IEEE binary32.
+    F32,
+    /// IEEE binary64.
+    F64,
+    /// `i16` q15 at the interface, Q16.16 inside.
+    Q15,
+    /// `i32` Q16.16.
+    Q16_16,
+}
+
+impl NumberType {
+    /// The spelling of `--float`.
+    pub fn name(self) -> &'static str {
+        match self {
+            NumberType::F32 => "f32",
+            NumberType::F64 => "f64",
+            NumberType::Q15 => "q15",
+            NumberType::Q16_16 => "q16.16",
+        }
+    }
+}
+
+impl std::str::FromStr for NumberType {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "f32" => Ok(NumberType::F32),
+            "f64" => Ok(NumberType::F64),
+            "q15" => Ok(NumberType::Q15),
+            "q16.16" => Ok(NumberType::Q16_16),
+            _ => Err(format!(
+                "unknown number type `{s}` (expected f32, f64, q15 or q16.16)"
+            )),
+        }
+    }
+}
+
+/// What to generate, and what the header records about where it came from.
+#[derive(Clone, Debug)]
+pub struct RustOptions {
+    /// The strategy.
+    pub strategy: Strategy,
+    /// The number type.
+    pub number: NumberType,
+    /// The source file's name as given, for the header.
+    pub source_name: String,
+    /// The source text, hashed into the header.
+    pub source_text: String,
+    /// The seed of the random measurement points (printed in the header).
+    pub seed: u64,
+    /// Random measurement points on top of the grid.
+    pub random_points: usize,
+}
+
+impl RustOptions {
+    /// Options with the default measurement (seed 2018, 50 000 uniform and 50 000 near-face random points).
+    pub fn new(strategy: Strategy, number: NumberType, source_name: &str, source: &str) -> Self {
+        RustOptions {
+            strategy,
+            number,
+            source_name: source_name.to_string(),
+            source_text: source.to_string(),
+            seed: 2018,
+            random_points: 50_000,
+        }
+    }
+}
+
+/// A generated module and what was measured about it.
+#[derive(Clone, Debug)]
+pub struct Generated {
+    /// The Rust source.
+    pub code: String,
+    /// Per output, the largest `|generated - engine|` seen over the measurement points.
+    pub max_error: Vec<f64>,
+    /// Per output, the stated bound: `max_error` rounded up to two significant digits.
+    pub bound: Vec<f64>,
+    /// How many points were measured.
+    pub points: usize,
+    /// Static and stack sizes.
+    pub footprint: Footprint,
+    /// The in-process model of the generated code.
+    pub model: Model,
+}
+
+/// The generated arithmetic, run in-process: what the module computes, bit for bit.
+#[derive(Clone, Debug)]
+pub struct Model {
+    kind: ModelKind,
+}
+
+#[derive(Clone, Debug)]
+enum ModelKind {
+    F64(Plan<f64>),
+    F32(Plan<f32>),
+    Fixed(Plan<i32>, Io),
+}
+
+impl Model {
+    /// The interface value (`Num`, widened to `f64` exactly) of a real input `i`:
+    /// rounded to the type, saturated for fixed point.
+    pub fn raw_input(&self, i: usize, real: f64) -> f64 {
+        match &self.kind {
+            ModelKind::F64(_) => real,
+            ModelKind::F32(_) => real as f32 as f64,
+            ModelKind::Fixed(_, Io::Direct) => fixed_round(real * 65536.0, i32::MIN, i32::MAX),
+            ModelKind::Fixed(_, Io::Q15 { inputs, .. }) => {
+                let e = inputs[i];
+                fixed_round(real * 2f64.powi(15 - e), i16::MIN as i32, i16::MAX as i32)
+            }
+        }
+    }
+
+    /// A real output from its interface value.
+    pub fn real_output(&self, o: usize, raw: f64) -> f64 {
+        match &self.kind {
+            ModelKind::F64(_) | ModelKind::F32(_) => raw,
+            ModelKind::Fixed(_, Io::Direct) => raw / 65536.0,
+            ModelKind::Fixed(_, Io::Q15 { outputs, .. }) => raw * 2f64.powi(outputs[o] - 15),
+        }
+    }
+
+    /// The module's `evaluate` on interface values (each an exact `Num` value as `f64`).
+    pub fn evaluate_raw(&self, raw: &[f64]) -> Vec<f64> {
+        match &self.kind {
+            ModelKind::F64(p) => model::evaluate::<F64>(p, raw, 1.0),
+            ModelKind::F32(p) => {
+                let x: Vec<f32> = raw.iter().map(|&v| v as f32).collect();
+                model::evaluate::<F32>(p, &x, 1.0)
+                    .into_iter()
+                    .map(f64::from)
+                    .collect()
+            }
+            ModelKind::Fixed(p, io) => {
+                let x: Vec<i32> = raw
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &v)| match io {
+                        Io::Direct => v as i32,
+                        Io::Q15 { inputs, .. } => (v as i32) << q15_shift(inputs[i]),
+                    })
+                    .collect();
+                let y = model::evaluate::<Fixed>(p, &x, arith::fixed::ONE);
+                y.iter()
+                    .enumerate()
+                    .map(|(o, &v)| match io {
+                        Io::Direct => v as f64,
+                        Io::Q15 { outputs, .. } => {
+                            let r =
+                                arith::fixed::div_round(v as i64, 1i64 << q15_shift(outputs[o]));
+                            r.clamp(i16::MIN as i32, i16::MAX as i32) as f64
+                        }
+                    })
+                    .collect()
+            }
+        }
+    }
+
+    /// Real inputs in, real outputs out, through the interface representation.
+    pub fn evaluate(&self, real: &[f64]) -> Vec<f64> {
+        let raw: Vec<f64> = real
+            .iter()
+            .enumerate()
+            .map(|(i, &x)| self.raw_input(i, x))
+            .collect();
+        self.evaluate_raw(&raw)
+            .into_iter()
+            .enumerate()
+            .map(|(o, y)| self.real_output(o, y))
+            .collect()
+    }
+}
+
+fn fixed_round(v: f64, lo: i32, hi: i32) -> f64 {
+    v.round().clamp(lo as f64, hi as f64)
+}
+
+/// The q15 exponent of a range: the smallest `e >= -1` with `2^e >= max(|min|, |max|)`.
+fn q15_exponent(min: f64, max: f64) -> i32 {
+    let m = min.abs().max(max.abs());
+    let mut e = -1;
+    while 2f64.powi(e) < m && e < 15 {
+        e += 1;
+    }
+    e
+}
+
+/// Generates the module for `system`, measures its error against the exact engine, and
+/// writes the header.
+///
+/// # Errors
+/// When the system uses a feature the backend does not generate (named in the message),
+/// or a constant the number type cannot represent.
+pub fn generate(system: &FuzzySystem, options: &RustOptions) -> Result<Generated, Unsupported> {
+    let Strategy::Exact = options.strategy;
+    let plan = Plan::lower(system)?;
+    for v in &plan.inputs {
+        if !(v.min.is_finite() && v.max.is_finite()) {
+            return Err(Unsupported(format!(
+                "input `{}`: an infinite range (the error bound is measured over the input box)",
+                v.name
+            )));
+        }
+    }
+    let (model, body, footprint) = match options.number {
+        NumberType::F64 => {
+            let (body, fp) = emit::module::<F64>(&plan, &Io::Direct, 1.0);
+            (ModelKind::F64(plan.clone()), body, fp)
+        }
+        NumberType::F32 => {
+            let p = plan.map(&|v| F32::constant(v))?;
+            let (body, fp) = emit::module::<F32>(&p, &Io::Direct, 1.0);
+            (ModelKind::F32(p), body, fp)
+        }
+        NumberType::Q16_16 | NumberType::Q15 => {
+            let p = plan.map(&Fixed::constant)?;
+            let io = match options.number {
+                NumberType::Q15 => Io::Q15 {
+                    inputs: plan
+                        .inputs
+                        .iter()
+                        .map(|v| q15_exponent(v.min, v.max))
+                        .collect(),
+                    outputs: plan
+                        .outputs
+                        .iter()
+                        .map(|v| q15_exponent(v.min, v.max))
+                        .collect(),
+                },
+                _ => Io::Direct,
+            };
+            let (body, fp) = emit::module::<Fixed>(&p, &io, arith::fixed::ONE);
+            (ModelKind::Fixed(p, io), body, fp)
+        }
+    };
+    let model = Model { kind: model };
+    let (max_error, points, grid) = measure(system, &plan, &model, options)?;
+    let bound: Vec<f64> = max_error.iter().map(|&e| round_up(e)).collect();
+    let mut code = header(system, options, &bound, points, grid, footprint);
+    code.push_str(&body);
+    Ok(Generated {
+        code,
+        max_error,
+        bound,
+        points,
+        footprint,
+        model,
+    })
+}
+
+/// The largest error per output over a grid and seeded random points in the input box;
+/// also the number of points and the grid's points per axis.
+fn measure(
+    system: &FuzzySystem,
+    plan: &Plan<f64>,
+    model: &Model,
+    options: &RustOptions,
+) -> Result<(Vec<f64>, usize, usize), Unsupported> {
+    let mut engine = Engine::try_new(system.clone()).map_err(Unsupported)?;
+    let n = plan.inputs.len();
+    let per_axis = if n == 0 {
+        1
+    } else {
+        ((20_000f64).powf(1.0 / n as f64).floor() as usize).max(2)
+    };
+    let mut worst = vec![0.0f64; plan.outputs.len()];
+    let mut exact = vec![0.0; plan.outputs.len()];
+    let mut count = 0;
+    let mut check = |x: &[f64], worst: &mut [f64]| {
+        engine.reset();
+        engine.evaluate(x, &mut exact);
+        let got = model.evaluate(x);
+        for ((w, &e), &g) in worst.iter_mut().zip(&exact).zip(&got) {
+            *w = w.max(distance(e, g));
+        }
+    };
+    let mut x = vec![0.0; n];
+    let total = per_axis.pow(n as u32);
+    for k in 0..total {
+        let mut rest = k;
+        for (xi, v) in x.iter_mut().zip(&plan.inputs) {
+            let j = rest % per_axis;
+            rest /= per_axis;
+            *xi = v.min + (v.max - v.min) * j as f64 / (per_axis - 1).max(1) as f64;
+        }
+        check(&x, &mut worst);
+        count += 1;
+    }
+    // Uniform points, then as many again near the box's faces and corners (each input,
+    // with probability 1/2, within 1 % of the range from an end): there a shoulder term
+    // is nearly alone and rounding errors are largest.
+    let mut rng = Pcg64Mcg::seed_from_u64(options.seed);
+    for k in 0..2 * options.random_points {
+        for (xi, v) in x.iter_mut().zip(&plan.inputs) {
+            *xi = v.min + (v.max - v.min) * rng.random::<f64>();
+        }
+        if k >= options.random_points {
+            for (xi, v) in x.iter_mut().zip(&plan.inputs) {
+                if rng.random::<bool>() {
+                    let d = 0.01 * (v.max - v.min) * rng.random::<f64>();
+                    *xi = if rng.random::<bool>() {
+                        v.min + d
+                    } else {
+                        v.max - d
+                    };
+                }
+            }
+        }
+        check(&x, &mut worst);
+        count += 1;
+    }
+    Ok((worst, count, per_axis))
+}
+
+/// `|a - b|`, 0 when both are NaN, infinite when only one is.
+pub fn distance(a: f64, b: f64) -> f64 {
+    match (a.is_nan(), b.is_nan()) {
+        (true, true) => 0.0,
+        (false, false) if a == b => 0.0,
+        (false, false) => (a - b).abs(),
+        _ => f64::INFINITY,
+    }
+}
+
+/// Rounds a non-negative error up to two significant digits (0 stays 0).
+pub fn round_up(e: f64) -> f64 {
+    if e == 0.0 || !e.is_finite() {
+        return e;
+    }
+    let exp = e.log10().floor() as i32 - 1;
+    let mut digits = (e / 10f64.powi(exp)).ceil() as u64;
+    loop {
+        // Through the decimal text, so that the bound prints as its two digits.
+        let r: f64 = format!("{digits}e{exp}").parse().unwrap_or(f64::INFINITY);
+        if r >= e {
+            return r;
+        }
+        digits += 1;
+    }
+}
+
+fn header(
+    system: &FuzzySystem,
+    o: &RustOptions,
+    bound: &[f64],
+    points: usize,
+    grid: usize,
+    fp: Footprint,
+) -> String {
+    let hash = Sha256::digest(o.source_text.as_bytes());
+    let hex: String = hash.iter().map(|b| format!("{b:02x}")).collect();
+    let mut h = String::new();
+    let _ = writeln!(
+        h,
+        "// Generated by `fcl compile` (fcl-compiler {}); do not edit, regenerate.",
+        env!("CARGO_PKG_VERSION")
+    );
+    let _ = writeln!(h, "// source:  {} (sha256 {hex})", o.source_name);
+    let _ = writeln!(h, "// block:   {}", system.name);
+    let _ = writeln!(
+        h,
+        "// options: --target rust --strategy exact --float {}",
+        o.number.name()
+    );
+    let grid_text = vec![grid.to_string(); system.inputs.len()].join("x");
+    let _ = writeln!(
+        h,
+        "// error:   max |generated - exact engine| per output, measured on an in-process model"
+    );
+    let _ = writeln!(
+        h,
+        "//          of this arithmetic over {points} points ({grid_text} grid, {} seeded random and {} more",
+        o.random_points, o.random_points
+    );
+    let _ = writeln!(
+        h,
+        "//          within 1 % of a face, seed {}), inputs quantised to the number type;",
+        o.seed
+    );
+    let _ = writeln!(h, "//          rounded up to two digits:");
+    let b: Vec<String> = system
+        .outputs
+        .iter()
+        .zip(bound)
+        .map(|(v, e)| format!("{} <= {e:e}", v.name))
+        .collect();
+    let _ = writeln!(h, "//          {}", b.join(", "));
+    let _ = writeln!(
+        h,
+        "// memory:  {} bytes of const tables, {} bytes of stack scratch per centroid, no heap",
+        fp.const_bytes, fp.stack_bytes
+    );
+    let _ = writeln!(
+        h,
+        "// api:     INPUTS, OUTPUTS, INPUT_MIN/MAX, OUTPUT_MIN/MAX, evaluate(&[Num; N]) -> [Num; M]"
+    );
+    let _ = writeln!(h);
+    h
+}

@@ -1,0 +1,173 @@
+//! The in-process model of a generated `evaluate`: the plan run through the number type's
+//! prelude helpers in the order the emitted code calls them (see [`super::emit`]).
+
+use super::arith::Arith;
+use super::plan::{Cond, Method, Plan, PlanHedge, Shape, TsValue};
+use fcl_runtime::fuzzy::{SNorm, TNorm};
+
+/// The memberships of every input term, as the generated code computes them first.
+pub fn memberships<A: Arith>(plan: &Plan<A::T>, x: &[A::T]) -> Vec<Vec<A::T>> {
+    plan.inputs
+        .iter()
+        .zip(x)
+        .map(|(v, &x)| {
+            v.terms
+                .iter()
+                .map(|t| {
+                    let mu = match &t.shape {
+                        Shape::Triangle(a, b, c) => A::triangle(x, *a, *b, *c),
+                        Shape::Trapezoid(a, b, c, d) => A::trapezoid(x, *a, *b, *c, *d),
+                        Shape::Rectangle(s, e) => A::rectangle(x, *s, *e),
+                        Shape::Ramp(s, e) => A::ramp(x, *s, *e),
+                        Shape::Discrete(p) => A::discrete(x, p),
+                    };
+                    match t.height {
+                        Some(h) => A::t_prod(h, mu),
+                        None => mu,
+                    }
+                })
+                .collect()
+        })
+        .collect()
+}
+
+fn degree<A: Arith>(m: &[Vec<A::T>], c: &Cond) -> A::T {
+    match c {
+        Cond::Is {
+            input,
+            term,
+            hedges,
+        } => hedges
+            .iter()
+            .rev()
+            .fold(m[*input][*term], |acc, h| match h {
+                PlanHedge::Not => A::h_not(acc),
+                PlanHedge::Very => A::h_very(acc),
+            }),
+        Cond::And(norm, l, r) => {
+            let (a, b) = (degree::<A>(m, l), degree::<A>(m, r));
+            match norm {
+                TNorm::AlgebraicProduct => A::t_prod(a, b),
+                _ => A::t_min(a, b),
+            }
+        }
+        Cond::Or(norm, l, r) => {
+            let (a, b) = (degree::<A>(m, l), degree::<A>(m, r));
+            match norm {
+                SNorm::AlgebraicSum => A::s_asum(a, b),
+                _ => A::s_max(a, b),
+            }
+        }
+        Cond::Not(e) => A::h_not(degree::<A>(m, e)),
+    }
+}
+
+/// A Takagi-Sugeno value at the (clamped) inputs `x`.
+fn ts_value<A: Arith>(v: &TsValue<A::T>, x: &[A::T], one: A::T) -> A::T {
+    match v {
+        TsValue::Constant(c) => *c,
+        TsValue::Linear(cs, c) => {
+            let acc = cs
+                .iter()
+                .zip(x)
+                .fold(A::zero(), |acc, (&c, &x)| A::linear(acc, c, x));
+            match c {
+                Some(c) => A::linear(acc, one, *c),
+                None => acc,
+            }
+        }
+    }
+}
+
+/// Evaluates the plan on internal values, as the generated `evaluate` does between its
+/// input and output conversions.
+pub fn evaluate<A: Arith>(plan: &Plan<A::T>, input: &[A::T], one: A::T) -> Vec<A::T> {
+    let x: Vec<A::T> = plan
+        .inputs
+        .iter()
+        .zip(input)
+        .map(|(v, &x)| {
+            if v.clamp {
+                A::bound(x, v.min, v.max)
+            } else {
+                x
+            }
+        })
+        .collect();
+    let m = memberships::<A>(plan, &x);
+    let mut w: Vec<Vec<A::T>> = plan
+        .outputs
+        .iter()
+        .map(|o| match &o.method {
+            Method::Centroid { rows, .. } => vec![A::zero(); rows.len()],
+            Method::Weighted { .. } => Vec::new(),
+        })
+        .collect();
+    let mut sums = vec![A::zero_sums(); plan.outputs.len()];
+    let mut fired = vec![false; plan.outputs.len()];
+    for rule in &plan.rules {
+        if let Some((i, t)) = rule.guard
+            && m[i][t] == A::zero()
+        {
+            continue;
+        }
+        let mut d = degree::<A>(&m, &rule.cond);
+        if let Some(weight) = rule.weight {
+            d = A::t_prod(weight, d);
+        }
+        if !A::fires(d) {
+            continue;
+        }
+        for &(o, t) in &rule.consequents {
+            fired[o] = true;
+            match &plan.outputs[o].method {
+                Method::Centroid { .. } => w[o][t] = A::s_max(w[o][t], d),
+                Method::Weighted { values, .. } => {
+                    A::weigh(&mut sums[o], d, ts_value::<A>(&values[t], &x, one));
+                }
+            }
+        }
+    }
+    plan.outputs
+        .iter()
+        .enumerate()
+        .map(|(o, out)| {
+            let y = if !fired[o] {
+                out.default
+            } else {
+                match &out.method {
+                    Method::Centroid {
+                        implication,
+                        xs,
+                        rows,
+                    } => {
+                        let mut y = vec![A::zero(); xs.len()];
+                        let (mut lo, mut hi) = (xs.len(), 0);
+                        for (t, row) in rows.iter().enumerate() {
+                            let Some(row) = row else { continue };
+                            if !A::positive(w[o][t]) {
+                                continue;
+                            }
+                            let end = row.start + row.values.len();
+                            let ys = &mut y[row.start..end];
+                            match implication {
+                                TNorm::AlgebraicProduct => A::imply_prod(ys, &row.values, w[o][t]),
+                                _ => A::imply_min(ys, &row.values, w[o][t]),
+                            }
+                            lo = lo.min(row.start);
+                            hi = hi.max(end);
+                        }
+                        A::centroid(&y, xs, lo, hi, out.default)
+                    }
+                    Method::Weighted { average: true, .. } => A::weighted_average(sums[o]),
+                    Method::Weighted { average: false, .. } => A::weighted_sum(sums[o]),
+                }
+            };
+            if out.clamp {
+                A::bound(y, out.min, out.max)
+            } else {
+                y
+            }
+        })
+        .collect()
+}

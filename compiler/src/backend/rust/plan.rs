@@ -1,0 +1,618 @@
+//! The specialised program behind a generated module: a fuzzy system reduced to the
+//! operations the generated code performs, in the order it performs them.
+//!
+//! Lowering to a plan is where every unsupported feature is refused, with a message that
+//! names it, so that code is never generated for semantics it would get wrong. The plan
+//! is generic over the number type: it is built with `f64` constants (the engine's own
+//! values, including the sampled membership tables of integral outputs, computed by the
+//! runtime's term functions) and then quantised once, so that the emitter prints exactly
+//! the constants the in-process model computes with.
+
+use fcl_runtime::fuzzy::{
+    Activation, Antecedent, Defuzzifier, FuzzySystem, Hedge, NamedTerm, SNorm, TNorm, Term,
+    TermContext, VariableRef, WeightedKind,
+};
+
+/// A feature the Rust backend does not generate code for.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Unsupported(pub String);
+
+impl std::fmt::Display for Unsupported {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for Unsupported {}
+
+fn unsupported<T>(what: impl Into<String>) -> Result<T, Unsupported> {
+    Err(Unsupported(what.into()))
+}
+
+/// A piecewise-linear membership shape with its constants.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Shape<T> {
+    /// `triangle(x, a, b, c)`.
+    Triangle(T, T, T),
+    /// `trapezoid(x, a, b, c, d)`.
+    Trapezoid(T, T, T, T),
+    /// `rectangle(x, start, end)`.
+    Rectangle(T, T),
+    /// `ramp(x, start, end)`.
+    Ramp(T, T),
+    /// `discrete(x, points)`.
+    Discrete(Vec<(T, T)>),
+}
+
+/// An input term: its shape and, when not 1, fuzzylite's height factor.
+#[derive(Clone, Debug, PartialEq)]
+pub struct InputTerm<T> {
+    /// The term's name, for comments.
+    pub name: String,
+    /// The shape.
+    pub shape: Shape<T>,
+    /// The height factor, `None` for 1.
+    pub height: Option<T>,
+}
+
+/// An input variable.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Input<T> {
+    /// Its name.
+    pub name: String,
+    /// Its range.
+    pub min: T,
+    /// Its range.
+    pub max: T,
+    /// Clamp into the range first (`lock_range`).
+    pub clamp: bool,
+    /// The terms.
+    pub terms: Vec<InputTerm<T>>,
+}
+
+/// A hedge the generated code applies.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PlanHedge {
+    /// `1 - x`.
+    Not,
+    /// `x²`.
+    Very,
+}
+
+/// A rule's condition over input memberships.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Cond {
+    /// Membership of `term` of `input`, hedges applied last to first.
+    Is {
+        /// The input.
+        input: usize,
+        /// The term.
+        term: usize,
+        /// Hedges as written.
+        hedges: Vec<PlanHedge>,
+    },
+    /// Conjunction.
+    And(TNorm, Box<Cond>, Box<Cond>),
+    /// Disjunction.
+    Or(SNorm, Box<Cond>, Box<Cond>),
+    /// `1 - a`.
+    Not(Box<Cond>),
+}
+
+/// A rule: condition, weight, and the `(output, term)` pairs it concludes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanRule<T> {
+    /// The condition.
+    pub cond: Cond,
+    /// The weight, `None` for 1.
+    pub weight: Option<T>,
+    /// The consequents.
+    pub consequents: Vec<(usize, usize)>,
+    /// The `(input, term)` whose zero membership makes the rule's degree zero, when there
+    /// is one (a conjunction under min or product of propositions whose hedges keep 0).
+    pub guard: Option<(usize, usize)>,
+}
+
+/// A term's sampled memberships over the samples `start..start + values.len()`, the
+/// only ones that are not zero.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Row<T> {
+    /// First non-zero sample.
+    pub start: usize,
+    /// The memberships.
+    pub values: Vec<T>,
+}
+
+/// A Takagi-Sugeno consequent value.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TsValue<T> {
+    /// A constant.
+    Constant(T),
+    /// `sum c_i x_i (+ c)`: coefficients zipped with the inputs, then the constant.
+    Linear(Vec<T>, Option<T>),
+}
+
+/// How an output becomes a number.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Method<T> {
+    /// The engine's sampled centre of gravity under maximum aggregation.
+    Centroid {
+        /// Minimum clips, product scales.
+        implication: TNorm,
+        /// The sample points.
+        xs: Vec<T>,
+        /// Per term, its non-zero samples (`None` when it is zero at every sample).
+        rows: Vec<Option<Row<T>>>,
+    },
+    /// Weighted average or sum of Takagi-Sugeno values.
+    Weighted {
+        /// Average (divide by the sum of degrees) or sum.
+        average: bool,
+        /// Per term, its value.
+        values: Vec<TsValue<T>>,
+    },
+}
+
+/// An output variable.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Output<T> {
+    /// Its name.
+    pub name: String,
+    /// Its range.
+    pub min: T,
+    /// Its range.
+    pub max: T,
+    /// Clamp the result into the range (`lock_range`).
+    pub clamp: bool,
+    /// The value when no rule fired.
+    pub default: T,
+    /// Defuzzification.
+    pub method: Method<T>,
+}
+
+/// The whole specialised program.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plan<T> {
+    /// The function block's name.
+    pub name: String,
+    /// Inputs in order.
+    pub inputs: Vec<Input<T>>,
+    /// Outputs in order.
+    pub outputs: Vec<Output<T>>,
+    /// Rules in evaluation order.
+    pub rules: Vec<PlanRule<T>>,
+}
+
+impl Plan<f64> {
+    /// Reduces a validated system to a plan, or names the first feature that the
+    /// generated code would not reproduce.
+    pub fn lower(system: &FuzzySystem) -> Result<Plan<f64>, Unsupported> {
+        system
+            .validate()
+            .map_err(|e| Unsupported(format!("invalid system: {e}")))?;
+        let inputs = system
+            .inputs
+            .iter()
+            .map(|v| {
+                if !v.enabled {
+                    return unsupported(format!("disabled input `{}`", v.name));
+                }
+                let terms = v
+                    .terms
+                    .iter()
+                    .map(|t| input_term(&v.name, t))
+                    .collect::<Result<_, _>>()?;
+                Ok(Input {
+                    name: v.name.clone(),
+                    min: v.min,
+                    max: v.max,
+                    clamp: v.lock_range,
+                    terms,
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let mut rules = Vec::new();
+        let mut implication: Vec<Option<TNorm>> = vec![None; system.outputs.len()];
+        for block in system.rule_blocks.iter().filter(|b| b.enabled) {
+            if block.activation != Activation::General {
+                return unsupported(format!(
+                    "rule block `{}`: activation {:?} (only General is generated)",
+                    block.name, block.activation
+                ));
+            }
+            for rule in block.rules.iter().filter(|r| r.enabled) {
+                let cond = cond(block.conjunction, block.disjunction, &rule.antecedent)?;
+                let mut consequents = Vec::new();
+                for c in &rule.consequents {
+                    if !c.hedges.is_empty() {
+                        return unsupported(format!(
+                            "rule block `{}`: hedges on a consequent",
+                            block.name
+                        ));
+                    }
+                    if !system.outputs[c.output].enabled {
+                        return unsupported(format!(
+                            "disabled output `{}`",
+                            system.outputs[c.output].name
+                        ));
+                    }
+                    if system.outputs[c.output].defuzzifier.is_integral() {
+                        let imp = block.implication;
+                        match implication[c.output] {
+                            Some(prev) if Some(prev) != imp => {
+                                return unsupported(format!(
+                                    "output `{}`: rule blocks with different implications",
+                                    system.outputs[c.output].name
+                                ));
+                            }
+                            _ => implication[c.output] = imp,
+                        }
+                    }
+                    consequents.push((c.output, c.term));
+                }
+                let guard = guard(&cond);
+                rules.push(PlanRule {
+                    cond,
+                    weight: (rule.weight != 1.0).then_some(rule.weight),
+                    consequents,
+                    guard,
+                });
+            }
+        }
+        let outputs = system
+            .outputs
+            .iter()
+            .zip(&implication)
+            .map(|(o, imp)| output(system, o, *imp))
+            .collect::<Result<Vec<_>, _>>()?;
+        // Maximum aggregation is order-free, so when every output aggregates by maximum
+        // the rules may be grouped by their guard; weighted sums keep the source order
+        // (floating-point addition is not associative).
+        if outputs
+            .iter()
+            .all(|o| matches!(o.method, Method::Centroid { .. }))
+        {
+            rules.sort_by_key(|r| r.guard.map_or((usize::MAX, 0), |g| g));
+        }
+        Ok(Plan {
+            name: system.name.clone(),
+            inputs,
+            outputs,
+            rules,
+        })
+    }
+}
+
+impl Plan<f64> {
+    /// The same plan with every constant mapped by `q` (quantisation to a number type);
+    /// `q` fails on a constant the number type cannot represent.
+    pub fn map<U>(&self, q: &impl Fn(f64) -> Result<U, String>) -> Result<Plan<U>, Unsupported> {
+        let q = |v: f64, what: &str| q(v).map_err(|e| Unsupported(format!("{what}: {e}")));
+        let inputs = self
+            .inputs
+            .iter()
+            .map(|v| {
+                let at = format!("input `{}`", v.name);
+                let terms = v
+                    .terms
+                    .iter()
+                    .map(|t| {
+                        let at = format!("{at} term `{}`", t.name);
+                        let shape = match &t.shape {
+                            Shape::Triangle(a, b, c) => {
+                                Shape::Triangle(q(*a, &at)?, q(*b, &at)?, q(*c, &at)?)
+                            }
+                            Shape::Trapezoid(a, b, c, d) => {
+                                Shape::Trapezoid(q(*a, &at)?, q(*b, &at)?, q(*c, &at)?, q(*d, &at)?)
+                            }
+                            Shape::Rectangle(s, e) => Shape::Rectangle(q(*s, &at)?, q(*e, &at)?),
+                            Shape::Ramp(s, e) => Shape::Ramp(q(*s, &at)?, q(*e, &at)?),
+                            Shape::Discrete(p) => Shape::Discrete(
+                                p.iter()
+                                    .map(|&(x, y)| Ok((q(x, &at)?, q(y, &at)?)))
+                                    .collect::<Result<_, Unsupported>>()?,
+                            ),
+                        };
+                        Ok(InputTerm {
+                            name: t.name.clone(),
+                            shape,
+                            height: t.height.map(|h| q(h, &at)).transpose()?,
+                        })
+                    })
+                    .collect::<Result<_, Unsupported>>()?;
+                Ok(Input {
+                    name: v.name.clone(),
+                    min: q(v.min, &at)?,
+                    max: q(v.max, &at)?,
+                    clamp: v.clamp,
+                    terms,
+                })
+            })
+            .collect::<Result<_, Unsupported>>()?;
+        let outputs = self
+            .outputs
+            .iter()
+            .map(|o| {
+                let at = format!("output `{}`", o.name);
+                let method = match &o.method {
+                    Method::Centroid {
+                        implication,
+                        xs,
+                        rows,
+                    } => Method::Centroid {
+                        implication: *implication,
+                        xs: xs.iter().map(|&x| q(x, &at)).collect::<Result<_, _>>()?,
+                        rows: rows
+                            .iter()
+                            .map(|r| {
+                                r.as_ref()
+                                    .map(|r| {
+                                        Ok(Row {
+                                            start: r.start,
+                                            values: r
+                                                .values
+                                                .iter()
+                                                .map(|&v| q(v, &at))
+                                                .collect::<Result<_, Unsupported>>()?,
+                                        })
+                                    })
+                                    .transpose()
+                            })
+                            .collect::<Result<_, Unsupported>>()?,
+                    },
+                    Method::Weighted { average, values } => Method::Weighted {
+                        average: *average,
+                        values: values
+                            .iter()
+                            .map(|v| {
+                                Ok(match v {
+                                    TsValue::Constant(c) => TsValue::Constant(q(*c, &at)?),
+                                    TsValue::Linear(cs, c) => TsValue::Linear(
+                                        cs.iter().map(|&c| q(c, &at)).collect::<Result<_, _>>()?,
+                                        c.map(|c| q(c, &at)).transpose()?,
+                                    ),
+                                })
+                            })
+                            .collect::<Result<_, Unsupported>>()?,
+                    },
+                };
+                Ok(Output {
+                    name: o.name.clone(),
+                    min: q(o.min, &at)?,
+                    max: q(o.max, &at)?,
+                    clamp: o.clamp,
+                    default: q(o.default, &format!("{at} DEFAULT"))?,
+                    method,
+                })
+            })
+            .collect::<Result<_, Unsupported>>()?;
+        let rules = self
+            .rules
+            .iter()
+            .map(|r| {
+                Ok(PlanRule {
+                    cond: r.cond.clone(),
+                    weight: r.weight.map(|w| q(w, "rule weight")).transpose()?,
+                    consequents: r.consequents.clone(),
+                    guard: r.guard,
+                })
+            })
+            .collect::<Result<_, Unsupported>>()?;
+        Ok(Plan {
+            name: self.name.clone(),
+            inputs,
+            outputs,
+            rules,
+        })
+    }
+}
+
+fn input_term(var: &str, t: &NamedTerm) -> Result<InputTerm<f64>, Unsupported> {
+    let shape = match &t.term {
+        Term::Triangle { a, b, c } => Shape::Triangle(*a, *b, *c),
+        Term::Trapezoid { a, b, c, d } => Shape::Trapezoid(*a, *b, *c, *d),
+        Term::Rectangle { start, end } => Shape::Rectangle(*start, *end),
+        Term::Ramp { start, end } => Shape::Ramp(*start, *end),
+        Term::Discrete { points } => Shape::Discrete(points.clone()),
+        other => {
+            return unsupported(format!(
+                "input `{var}` term `{}`: {} terms (the Rust backend generates \
+                 piecewise-linear input terms: Triangle, Trapezoid, Rectangle, Ramp, Discrete)",
+                t.name,
+                other.kind_name()
+            ));
+        }
+    };
+    Ok(InputTerm {
+        name: t.name.clone(),
+        shape,
+        height: (t.height != 1.0).then_some(t.height),
+    })
+}
+
+fn cond(and: Option<TNorm>, or: Option<SNorm>, a: &Antecedent) -> Result<Cond, Unsupported> {
+    Ok(match a {
+        Antecedent::Proposition(p) => {
+            let VariableRef::Input(input) = p.variable else {
+                return unsupported("a proposition about an output variable (chained blocks)");
+            };
+            let Some(term) = p.term else {
+                return unsupported("the `any` hedge");
+            };
+            let hedges = p
+                .hedges
+                .iter()
+                .map(|h| match h {
+                    Hedge::Not => Ok(PlanHedge::Not),
+                    Hedge::Very => Ok(PlanHedge::Very),
+                    other => unsupported(format!("the `{other:?}` hedge (generated: not, very)")),
+                })
+                .collect::<Result<_, _>>()?;
+            Cond::Is {
+                input,
+                term,
+                hedges,
+            }
+        }
+        Antecedent::And(l, r) => {
+            let norm = and.expect("validated: `and` has a conjunction");
+            if !matches!(norm, TNorm::Minimum | TNorm::AlgebraicProduct) {
+                return unsupported(format!(
+                    "conjunction {norm:?} (generated: Minimum, AlgebraicProduct)"
+                ));
+            }
+            Cond::And(
+                norm,
+                Box::new(cond(and, or, l)?),
+                Box::new(cond(and, or, r)?),
+            )
+        }
+        Antecedent::Or(l, r) => {
+            let norm = or.expect("validated: `or` has a disjunction");
+            if !matches!(norm, SNorm::Maximum | SNorm::AlgebraicSum) {
+                return unsupported(format!(
+                    "disjunction {norm:?} (generated: Maximum, AlgebraicSum)"
+                ));
+            }
+            Cond::Or(
+                norm,
+                Box::new(cond(and, or, l)?),
+                Box::new(cond(and, or, r)?),
+            )
+        }
+        Antecedent::Not(e) => Cond::Not(Box::new(cond(and, or, e)?)),
+    })
+}
+
+/// The first proposition of a conjunction whose zero forces the whole degree to zero.
+fn guard(c: &Cond) -> Option<(usize, usize)> {
+    match c {
+        Cond::Is {
+            input,
+            term,
+            hedges,
+        } if hedges.iter().all(|h| *h == PlanHedge::Very) => Some((*input, *term)),
+        Cond::And(_, l, _) => guard(l),
+        _ => None,
+    }
+}
+
+fn output(
+    system: &FuzzySystem,
+    o: &fcl_runtime::fuzzy::OutputVariable,
+    implication: Option<TNorm>,
+) -> Result<Output<f64>, Unsupported> {
+    let at = format!("output `{}`", o.name);
+    if !o.enabled {
+        return unsupported(format!("disabled {at}"));
+    }
+    if o.lock_previous {
+        return unsupported(format!(
+            "{at}: lock-previous (the generated `evaluate` keeps no state)"
+        ));
+    }
+    let method = match o.defuzzifier {
+        Defuzzifier::Centroid { resolution } => {
+            if o.aggregation != Some(SNorm::Maximum) {
+                return unsupported(format!(
+                    "{at}: aggregation {:?} under the centroid (generated: Maximum)",
+                    o.aggregation
+                ));
+            }
+            if !(o.min.is_finite() && o.max.is_finite()) {
+                return unsupported(format!("{at}: an infinite range under the centroid"));
+            }
+            let implication = implication.unwrap_or(TNorm::Minimum);
+            if !matches!(implication, TNorm::Minimum | TNorm::AlgebraicProduct) {
+                return unsupported(format!(
+                    "{at}: implication {implication:?} (generated: Minimum, AlgebraicProduct)"
+                ));
+            }
+            if resolution > 1 << 14 {
+                return unsupported(format!(
+                    "{at}: centroid resolution {resolution} above 16384"
+                ));
+            }
+            let dx = (o.max - o.min) / resolution as f64;
+            let xs: Vec<f64> = (0..resolution)
+                .map(|i| o.min + (i as f64 + 0.5) * dx)
+                .collect();
+            let mut rows = Vec::new();
+            for t in &o.terms {
+                if matches!(
+                    t.term,
+                    Term::Constant { .. } | Term::Linear { .. } | Term::Function { .. }
+                ) {
+                    return unsupported(format!(
+                        "{at} term `{}`: a {} term under the centroid",
+                        t.name,
+                        t.term.kind_name()
+                    ));
+                }
+                let values: Vec<f64> = xs
+                    .iter()
+                    .map(|&x| t.membership(x, TermContext::EMPTY))
+                    .collect();
+                let first = values.iter().position(|&m| m != 0.0);
+                let last = values.iter().rposition(|&m| m != 0.0);
+                rows.push(match (first, last) {
+                    (Some(f), Some(l)) => Some(Row {
+                        start: f,
+                        values: values[f..=l].to_vec(),
+                    }),
+                    _ => None,
+                });
+            }
+            Method::Centroid {
+                implication,
+                xs,
+                rows,
+            }
+        }
+        Defuzzifier::WeightedAverage { kind } | Defuzzifier::WeightedSum { kind } => {
+            if !matches!(kind, WeightedKind::Automatic | WeightedKind::TakagiSugeno) {
+                return unsupported(format!(
+                    "{at}: {kind:?} weighting (generated: Takagi-Sugeno)"
+                ));
+            }
+            let values = o
+                .terms
+                .iter()
+                .map(|t| match &t.term {
+                    Term::Constant { value } => Ok(TsValue::Constant(*value)),
+                    Term::Linear { coefficients } => {
+                        let n = system.inputs.len();
+                        let zipped = coefficients.iter().take(n).copied().collect();
+                        let constant =
+                            (coefficients.len() > n).then(|| coefficients[coefficients.len() - 1]);
+                        Ok(TsValue::Linear(zipped, constant))
+                    }
+                    other => unsupported(format!(
+                        "{at} term `{}`: a {} term under a weighted defuzzifier \
+                         (generated: Constant, Linear)",
+                        t.name,
+                        other.kind_name()
+                    )),
+                })
+                .collect::<Result<_, _>>()?;
+            Method::Weighted {
+                average: matches!(o.defuzzifier, Defuzzifier::WeightedAverage { .. }),
+                values,
+            }
+        }
+        other => {
+            return unsupported(format!(
+                "{at}: the {other:?} defuzzifier (generated: sampled Centroid, \
+                 WeightedAverage, WeightedSum)"
+            ));
+        }
+    };
+    Ok(Output {
+        name: o.name.clone(),
+        min: o.min,
+        max: o.max,
+        clamp: o.lock_range,
+        default: o.default,
+        method,
+    })
+}

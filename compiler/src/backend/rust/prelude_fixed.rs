@@ -1,0 +1,243 @@
+// The run-time helpers of generated fixed-point code: every value is an `i32` in Q16.16
+// (`ONE` = 1.0), products and sums widen to `i64`.
+//
+// This file is both compiled into the compiler (as the in-process model that measures the
+// stated error bound) and copied verbatim into every generated module, so the model and
+// the firmware run the same integer operations. Integer arithmetic is exact, so the model
+// and the firmware agree bit for bit. Divisions go through `div_round`, which returns 0
+// instead of dividing by zero; shifts are by constants; products of two Q16.16 values
+// are formed in `i64` and saturated back, so no operation can panic or overflow.
+
+/// 1.0 in Q16.16.
+pub const ONE: i32 = 1 << 16;
+
+/// `n / d` rounded to the nearest integer (ties away from zero), saturated to `i32`; 0
+/// when `d` is 0.
+#[inline(always)]
+pub fn div_round(n: i64, d: i64) -> i32 {
+    let half = d / 2;
+    let biased = if (n < 0) == (d < 0) {
+        n.saturating_add(half)
+    } else {
+        n.saturating_sub(half)
+    };
+    match biased.checked_div(d) {
+        Some(q) => sat(q),
+        None => 0,
+    }
+}
+
+/// An `i64` saturated into `i32`.
+#[inline(always)]
+pub fn sat(v: i64) -> i32 {
+    if v > i32::MAX as i64 {
+        i32::MAX
+    } else if v < i32::MIN as i64 {
+        i32::MIN
+    } else {
+        v as i32
+    }
+}
+
+/// The product of two Q16.16 values, rounded to nearest and saturated.
+#[inline(always)]
+pub fn t_prod(a: i32, b: i32) -> i32 {
+    sat((a as i64 * b as i64 + (1 << 15)) >> 16)
+}
+
+/// The minimum t-norm.
+#[inline(always)]
+pub fn t_min(a: i32, b: i32) -> i32 {
+    if a < b { a } else { b }
+}
+
+/// The maximum s-norm.
+#[inline(always)]
+pub fn s_max(a: i32, b: i32) -> i32 {
+    if a > b { a } else { b }
+}
+
+/// The algebraic sum s-norm `a + b - a b`.
+#[inline(always)]
+pub fn s_asum(a: i32, b: i32) -> i32 {
+    sat(a as i64 + b as i64 - t_prod(a, b) as i64)
+}
+
+/// The `not` hedge and negation `1 - x`.
+#[inline(always)]
+pub fn h_not(x: i32) -> i32 {
+    sat(ONE as i64 - x as i64)
+}
+
+/// The `very` hedge `x²`.
+#[inline(always)]
+pub fn h_very(x: i32) -> i32 {
+    t_prod(x, x)
+}
+
+/// Whether a rule with activation degree `d` fires.
+#[inline(always)]
+pub fn fires(d: i32) -> bool {
+    d > 0
+}
+
+/// `x` clamped to `[lo, hi]`.
+#[inline(always)]
+pub fn bound(x: i32, lo: i32, hi: i32) -> i32 {
+    if x > hi {
+        hi
+    } else if x < lo {
+        lo
+    } else {
+        x
+    }
+}
+
+/// Linear interpolation of `x` from `[fa, fb]` onto `[ta, tb]`, rounded (`ta` when the
+/// source interval is empty).
+#[inline(always)]
+pub fn scale(x: i32, fa: i32, fb: i32, ta: i32, tb: i32) -> i32 {
+    let n = (tb as i64 - ta as i64).saturating_mul(x as i64 - fa as i64);
+    sat(ta as i64 + div_round(n, fb as i64 - fa as i64) as i64)
+}
+
+/// Triangle `a b c` (shoulders are written as `Discrete` point lists, or with `a == b`).
+#[inline(always)]
+pub fn triangle(x: i32, a: i32, b: i32, c: i32) -> i32 {
+    if x < a || x > c {
+        0
+    } else if x == b {
+        ONE
+    } else if x < b {
+        scale(x, a, b, 0, ONE)
+    } else {
+        scale(x, b, c, ONE, 0)
+    }
+}
+
+/// Trapezoid `a b c d`.
+#[inline(always)]
+pub fn trapezoid(x: i32, a: i32, b: i32, c: i32, d: i32) -> i32 {
+    if x < a || x > d {
+        0
+    } else if x < b {
+        scale(x, a, b, 0, ONE)
+    } else if x <= c {
+        ONE
+    } else if x < d {
+        scale(x, c, d, ONE, 0)
+    } else {
+        0
+    }
+}
+
+/// Rectangle: 1 on `[start, end]`, else 0.
+#[inline(always)]
+pub fn rectangle(x: i32, start: i32, end: i32) -> i32 {
+    if x >= start && x <= end { ONE } else { 0 }
+}
+
+/// Ramp from 0 at `start` to 1 at `end` (falling when `end < start`).
+#[inline(always)]
+pub fn ramp(x: i32, start: i32, end: i32) -> i32 {
+    if start == end {
+        0
+    } else if start < end {
+        if x <= start {
+            0
+        } else if x >= end {
+            ONE
+        } else {
+            scale(x, start, end, 0, ONE)
+        }
+    } else if x >= start {
+        0
+    } else if x <= end {
+        ONE
+    } else {
+        scale(x, end, start, ONE, 0)
+    }
+}
+
+/// A point list, interpolated linearly and constant beyond its ends.
+#[inline(always)]
+pub fn discrete(x: i32, points: &[(i32, i32)]) -> i32 {
+    let (Some(&first), Some(&last)) = (points.first(), points.last()) else {
+        return 0;
+    };
+    if x <= first.0 {
+        return first.1;
+    }
+    if x >= last.0 {
+        return last.1;
+    }
+    let mut previous = first;
+    for &p in points {
+        if p.0 >= x {
+            if p.0 == x {
+                return p.1;
+            }
+            return scale(x, previous.0, p.0, previous.1, p.1);
+        }
+        previous = p;
+    }
+    last.1
+}
+
+/// `y[i] = max(y[i], min(mu[i], w))` over a term's non-zero samples.
+#[inline(always)]
+pub fn imply_min(y: &mut [i32], mu: &[i32], w: i32) {
+    for (yi, &m) in y.iter_mut().zip(mu) {
+        *yi = s_max(*yi, t_min(m, w));
+    }
+}
+
+/// `y[i] = max(y[i], mu[i] w)` over a term's non-zero samples.
+#[inline(always)]
+pub fn imply_prod(y: &mut [i32], mu: &[i32], w: i32) {
+    for (yi, &m) in y.iter_mut().zip(mu) {
+        *yi = s_max(*yi, t_prod(m, w));
+    }
+}
+
+/// The sampled centre of gravity over samples `lo..hi`, rounded; `fallback` for zero
+/// area.
+#[inline(always)]
+pub fn centroid(y: &[i32], x: &[i32], lo: usize, hi: usize, fallback: i32) -> i32 {
+    let (mut moment, mut area) = (0i64, 0i64);
+    for (&yi, &xi) in y.iter().zip(x).take(hi).skip(lo) {
+        moment = moment.saturating_add(yi as i64 * xi as i64);
+        area = area.saturating_add(yi as i64);
+    }
+    if area == 0 {
+        fallback
+    } else {
+        div_round(moment, area)
+    }
+}
+
+/// One step of a linear Takagi-Sugeno term: `acc + c x`.
+#[inline(always)]
+pub fn linear(acc: i32, c: i32, x: i32) -> i32 {
+    sat(acc as i64 + t_prod(c, x) as i64)
+}
+
+/// Adds a fired rule's `(degree, value)` to a weighted output's running sums
+/// (`sum w z` in Q32.32, `sum w` in Q16.16).
+#[inline(always)]
+pub fn weigh(sums: &mut (i64, i64), w: i32, z: i32) {
+    sums.0 = sums.0.saturating_add(w as i64 * z as i64);
+    sums.1 = sums.1.saturating_add(w as i64);
+}
+
+/// The weighted average `sum w z / sum w`.
+#[inline(always)]
+pub fn weighted_average(sums: (i64, i64)) -> i32 {
+    div_round(sums.0, sums.1)
+}
+
+/// The weighted sum `sum w z`.
+#[inline(always)]
+pub fn weighted_sum(sums: (i64, i64)) -> i32 {
+    div_round(sums.0, 1 << 16)
+}

@@ -1,0 +1,289 @@
+// The run-time helpers of generated floating-point code, over the number type `F`.
+//
+// This file is both compiled into the compiler (as the in-process model that measures the
+// stated error bound) and copied verbatim into every generated module, so the model and
+// the firmware run the same operations in the same order. The formulas are the exact
+// engine's (fuzzylite 6.0's, with its 1e-6 tolerance and NaN-ignoring min/max); inlined
+// with constant arguments they specialise to straight-line code. Nothing here indexes,
+// unwraps or divides integers, so no panic path exists.
+
+/// fuzzylite's tolerance under which two values count as equal.
+pub const MACHEPS: F = 1e-6;
+
+/// `a == b` within [`MACHEPS`]; two NaNs are equal.
+#[inline(always)]
+pub fn is_eq(a: F, b: F) -> bool {
+    let d = a - b;
+    a == b || (if d < 0.0 { -d } else { d }) < MACHEPS || (a.is_nan() && b.is_nan())
+}
+
+/// `a < b` and not [`is_eq`].
+#[inline(always)]
+pub fn is_lt(a: F, b: F) -> bool {
+    !is_eq(a, b) && a < b
+}
+
+/// `a <= b` or [`is_eq`].
+#[inline(always)]
+pub fn is_le(a: F, b: F) -> bool {
+    is_eq(a, b) || a < b
+}
+
+/// `a > b` and not [`is_eq`].
+#[inline(always)]
+pub fn is_gt(a: F, b: F) -> bool {
+    !is_eq(a, b) && a > b
+}
+
+/// `a >= b` or [`is_eq`].
+#[inline(always)]
+pub fn is_ge(a: F, b: F) -> bool {
+    is_eq(a, b) || a > b
+}
+
+/// The smaller value, ignoring a NaN operand (the minimum t-norm).
+#[inline(always)]
+pub fn t_min(a: F, b: F) -> F {
+    if a.is_nan() {
+        b
+    } else if b.is_nan() || a < b {
+        a
+    } else {
+        b
+    }
+}
+
+/// The larger value, ignoring a NaN operand (the maximum s-norm).
+#[inline(always)]
+pub fn s_max(a: F, b: F) -> F {
+    if a.is_nan() {
+        b
+    } else if b.is_nan() || a > b {
+        a
+    } else {
+        b
+    }
+}
+
+/// The algebraic product t-norm (also a rule weight times its degree).
+#[inline(always)]
+pub fn t_prod(a: F, b: F) -> F {
+    a * b
+}
+
+/// The algebraic sum s-norm `a + b - a b`.
+#[inline(always)]
+pub fn s_asum(a: F, b: F) -> F {
+    a + b - (a * b)
+}
+
+/// The `not` hedge and negation `1 - x`.
+#[inline(always)]
+pub fn h_not(x: F) -> F {
+    1.0 - x
+}
+
+/// The `very` hedge `x²`.
+#[inline(always)]
+pub fn h_very(x: F) -> F {
+    x * x
+}
+
+/// Whether a rule with activation degree `d` fires (`d > 0` beyond the tolerance).
+#[inline(always)]
+pub fn fires(d: F) -> bool {
+    is_gt(d, 0.0)
+}
+
+/// `x` clamped to `[lo, hi]`; NaN stays NaN.
+#[inline(always)]
+pub fn bound(x: F, lo: F, hi: F) -> F {
+    if x > hi {
+        hi
+    } else if x < lo {
+        lo
+    } else {
+        x
+    }
+}
+
+/// Linear interpolation of `x` from `[fa, fb]` onto `[ta, tb]`.
+#[inline(always)]
+pub fn scale(x: F, fa: F, fb: F, ta: F, tb: F) -> F {
+    (tb - ta) / (fb - fa) * (x - fa) + ta
+}
+
+/// Triangle `a b c`; an infinite `a` or `c` makes a shoulder.
+#[inline(always)]
+pub fn triangle(x: F, a: F, b: F, c: F) -> F {
+    if x.is_nan() {
+        return F::NAN;
+    }
+    if is_lt(x, a) || is_gt(x, c) {
+        return 0.0;
+    }
+    if is_eq(x, b) {
+        return 1.0;
+    }
+    if is_lt(x, b) {
+        if a == F::NEG_INFINITY {
+            return 1.0;
+        }
+        return (x - a) / (b - a);
+    }
+    if c == F::INFINITY {
+        return 1.0;
+    }
+    (c - x) / (c - b)
+}
+
+/// Trapezoid `a b c d`; an infinite `a` or `d` makes a shoulder.
+#[inline(always)]
+pub fn trapezoid(x: F, a: F, b: F, c: F, d: F) -> F {
+    if x.is_nan() {
+        return F::NAN;
+    }
+    if is_lt(x, a) || is_gt(x, d) {
+        return 0.0;
+    }
+    if is_lt(x, b) {
+        if a == F::NEG_INFINITY {
+            return 1.0;
+        }
+        return t_min(1.0, (x - a) / (b - a));
+    }
+    if is_le(x, c) {
+        return 1.0;
+    }
+    if is_lt(x, d) {
+        if d == F::INFINITY {
+            return 1.0;
+        }
+        return (d - x) / (d - c);
+    }
+    if d == F::INFINITY {
+        return 1.0;
+    }
+    0.0
+}
+
+/// Rectangle: 1 on `[start, end]`, else 0.
+#[inline(always)]
+pub fn rectangle(x: F, start: F, end: F) -> F {
+    if x.is_nan() {
+        return F::NAN;
+    }
+    if is_ge(x, start) && is_le(x, end) {
+        1.0
+    } else {
+        0.0
+    }
+}
+
+/// Ramp from 0 at `start` to 1 at `end` (falling when `end < start`).
+#[inline(always)]
+pub fn ramp(x: F, start: F, end: F) -> F {
+    if x.is_nan() {
+        return F::NAN;
+    }
+    if is_eq(start, end) {
+        0.0
+    } else if is_lt(start, end) {
+        if is_le(x, start) {
+            0.0
+        } else if is_ge(x, end) {
+            1.0
+        } else {
+            (x - start) / (end - start)
+        }
+    } else if is_ge(x, start) {
+        0.0
+    } else if is_le(x, end) {
+        1.0
+    } else {
+        (start - x) / (start - end)
+    }
+}
+
+/// A point list, interpolated linearly and constant beyond its ends.
+#[inline(always)]
+pub fn discrete(x: F, points: &[(F, F)]) -> F {
+    if x.is_nan() {
+        return F::NAN;
+    }
+    let (Some(&first), Some(&last)) = (points.first(), points.last()) else {
+        return F::NAN;
+    };
+    if is_le(x, first.0) {
+        return first.1;
+    }
+    if is_ge(x, last.0) {
+        return last.1;
+    }
+    let mut previous = first;
+    for &p in points {
+        if p.0 >= x {
+            if is_eq(x, p.0) {
+                return p.1;
+            }
+            return scale(x, previous.0, p.0, previous.1, p.1);
+        }
+        previous = p;
+    }
+    last.1
+}
+
+/// `y[i] = max(y[i], min(mu[i], w))` over a term's non-zero samples (`w` is a fired,
+/// hence finite and positive, degree).
+#[inline(always)]
+pub fn imply_min(y: &mut [F], mu: &[F], w: F) {
+    for (yi, &m) in y.iter_mut().zip(mu) {
+        let v = if m < w { m } else { w };
+        *yi = if *yi > v { *yi } else { v };
+    }
+}
+
+/// `y[i] = max(y[i], mu[i] w)` over a term's non-zero samples.
+#[inline(always)]
+pub fn imply_prod(y: &mut [F], mu: &[F], w: F) {
+    for (yi, &m) in y.iter_mut().zip(mu) {
+        let v = m * w;
+        *yi = if *yi > v || v.is_nan() { *yi } else { v };
+    }
+}
+
+/// The sampled centre of gravity over samples `lo..hi` (NaN for zero area, as `0 / 0`).
+#[inline(always)]
+pub fn centroid(y: &[F], x: &[F], lo: usize, hi: usize) -> F {
+    let (mut moment, mut area): (F, F) = (0.0, 0.0);
+    for (&yi, &xi) in y.iter().zip(x).take(hi).skip(lo) {
+        moment += yi * xi;
+        area += yi;
+    }
+    moment / area
+}
+
+/// One step of a linear Takagi-Sugeno term: `acc + c x`.
+#[inline(always)]
+pub fn linear(acc: F, c: F, x: F) -> F {
+    acc + c * x
+}
+
+/// Adds a fired rule's `(degree, value)` to a weighted output's running sums.
+#[inline(always)]
+pub fn weigh(sums: &mut (F, F), w: F, z: F) {
+    sums.0 += w * z;
+    sums.1 += w;
+}
+
+/// The weighted average `sum w z / sum w`.
+#[inline(always)]
+pub fn weighted_average(sums: (F, F)) -> F {
+    sums.0 / sums.1
+}
+
+/// The weighted sum `sum w z`.
+#[inline(always)]
+pub fn weighted_sum(sums: (F, F)) -> F {
+    sums.0
+}

@@ -1,0 +1,271 @@
+//! The `no_std` Rust backend on the paper's controller: snapshots of the generated code,
+//! and each module compiled by rustc twice — as a `no_std` object that must hold no
+//! panic symbol, and linked into a harness whose outputs must equal the in-process model
+//! bit for bit and lie within the stated bound of the exact engine on 10 000 seeded
+//! points (a seed other than the one the bound was measured with).
+
+use std::path::Path;
+use std::process::{Command, Stdio};
+
+use fcl_compiler::backend::rust::{Generated, NumberType, RustOptions, Strategy, generate};
+use fcl_compiler::lower::compile_source;
+use fcl_runtime::fuzzy::{Engine, FuzzySystem};
+use object::{Object, ObjectSymbol};
+use rand::{RngExt, SeedableRng};
+use rand_pcg::Pcg64Mcg;
+
+use crate::shared::workspace_root;
+
+const MODEL: &str = "models/paper-fuzzy-pid.fcl";
+const NUMBER_TYPES: [NumberType; 4] = [
+    NumberType::F64,
+    NumberType::F32,
+    NumberType::Q16_16,
+    NumberType::Q15,
+];
+/// Points the compiled harness is checked on, and their seed (not the bound's).
+const HARNESS_POINTS: usize = 10_000;
+const HARNESS_SEED: u64 = 0x5eed_c0de;
+
+fn paper() -> (String, FuzzySystem) {
+    let source = std::fs::read_to_string(workspace_root().join(MODEL)).expect(MODEL);
+    let compiled = compile_source(MODEL, &source).expect("the paper's model compiles");
+    (source, compiled.systems[0].clone())
+}
+
+fn generated(number: NumberType) -> (FuzzySystem, Generated) {
+    let (source, system) = paper();
+    let g = generate(
+        &system,
+        &RustOptions::new(Strategy::Exact, number, MODEL, &source),
+    )
+    .expect("the paper's system is supported");
+    (system, g)
+}
+
+fn slug(number: NumberType) -> String {
+    number.name().replace('.', "_")
+}
+
+#[test]
+fn generated_code_snapshots() {
+    for number in NUMBER_TYPES {
+        let (_, g) = generated(number);
+        insta::assert_snapshot!(format!("rust_exact_{}", slug(number)), g.code);
+    }
+}
+
+#[test]
+fn f64_exact_is_bit_identical_to_the_engine() {
+    let (_, g) = generated(NumberType::F64);
+    assert!(g.points >= 10_000, "{} points", g.points);
+    assert_eq!(
+        g.max_error,
+        vec![0.0; 3],
+        "f64 exact code must equal the engine"
+    );
+}
+
+#[test]
+fn fixed_point_bounds_are_small_but_not_zero() {
+    for number in [NumberType::Q15, NumberType::Q16_16, NumberType::F32] {
+        let (_, g) = generated(number);
+        for &b in &g.bound {
+            assert!(b > 0.0 && b < 2e-3, "{}: bound {b}", number.name());
+        }
+    }
+}
+
+#[test]
+fn unsupported_features_are_named() {
+    let source = "FUNCTION_BLOCK f
+VAR_INPUT x : REAL; END_VAR
+VAR_OUTPUT y : REAL; END_VAR
+FUZZIFY x RANGE := (0 .. 1); TERM lo := gauss 0 0.2; TERM hi := gauss 1 0.2; END_FUZZIFY
+DEFUZZIFY y RANGE := (0 .. 1); TERM lo := (0, 1) (1, 0); TERM hi := (0, 0) (1, 1);
+  METHOD : COG; ACCU : MAX; DEFAULT := 0; END_DEFUZZIFY
+RULEBLOCK r AND : MIN; ACT : MIN; RULE 1 : IF x IS lo THEN y IS lo; END_RULEBLOCK
+END_FUNCTION_BLOCK";
+    let system = compile_source("f.fcl", source).expect("compiles").systems[0].clone();
+    let err = generate(
+        &system,
+        &RustOptions::new(Strategy::Exact, NumberType::F64, "f.fcl", source),
+    )
+    .expect_err("gaussian inputs are not generated");
+    assert!(err.0.contains("Gaussian"), "{err}");
+    assert!(err.0.contains("input `x` term `lo`"), "{err}");
+}
+
+fn rustc(args: &[&str], dir: &Path) {
+    let out = Command::new(std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into()))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("rustc runs");
+    assert!(
+        out.status.success(),
+        "rustc {args:?} failed:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// The symbols of a no_std object that would betray a panic path.
+fn panic_symbols(object_file: &Path) -> Vec<String> {
+    let bytes = std::fs::read(object_file).expect("object file");
+    let file = object::File::parse(&*bytes).expect("an object file");
+    file.symbols()
+        .filter_map(|s| s.name().ok().map(str::to_string))
+        .filter(|name| {
+            [
+                "panic",
+                "unwrap_failed",
+                "expect_failed",
+                "bounds_check",
+                "slice_index",
+                "unreachable",
+            ]
+            .iter()
+            .any(|p| name.contains(p))
+        })
+        .collect()
+}
+
+fn harness_source(number: NumberType) -> String {
+    let num = match number {
+        NumberType::F64 => "f64",
+        NumberType::F32 => "f32",
+        NumberType::Q16_16 => "i32",
+        NumberType::Q15 => "i16",
+    };
+    format!(
+        r#"#[allow(dead_code, clippy::all)]
+mod g {{
+    include!("gen.rs");
+}}
+fn main() {{
+    use std::io::{{BufRead, Write}};
+    let _: g::Num = 0 as {num};
+    let stdin = std::io::stdin();
+    let mut out = std::io::BufWriter::new(std::io::stdout());
+    for line in stdin.lock().lines() {{
+        let line = line.unwrap();
+        let v: Vec<f64> = line.split_whitespace().map(|t| t.parse().unwrap()).collect();
+        let input: [g::Num; 2] = [v[0] as g::Num, v[1] as g::Num];
+        let y = g::evaluate(&input);
+        writeln!(out, "{{:?}} {{:?}} {{:?}}", y[0] as f64, y[1] as f64, y[2] as f64).unwrap();
+    }}
+}}
+"#
+    )
+}
+
+#[test]
+fn compiled_modules_are_panic_free_and_match_the_engine() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let (system, _) = generated(NumberType::F64);
+    let mut engine = Engine::new(system);
+    let mut rng = Pcg64Mcg::seed_from_u64(HARNESS_SEED);
+    let points: Vec<[f64; 2]> = (0..HARNESS_POINTS)
+        .map(|_| [rng.random_range(-3.0..=3.0), rng.random_range(-3.0..=3.0)])
+        .collect();
+    let exact: Vec<[f64; 3]> = points
+        .iter()
+        .map(|x| {
+            let mut y = [0.0; 3];
+            engine.evaluate(x, &mut y);
+            y
+        })
+        .collect();
+    for number in NUMBER_TYPES {
+        let (_, g) = generated(number);
+        let sub = dir.path().join(slug(number));
+        std::fs::create_dir(&sub).unwrap();
+        std::fs::write(sub.join("gen.rs"), &g.code).unwrap();
+        std::fs::write(
+            sub.join("lib.rs"),
+            "#![no_std]\n#[allow(dead_code)]\nmod g {\n    include!(\"gen.rs\");\n}\npub use g::*;\n",
+        )
+        .unwrap();
+        std::fs::write(sub.join("main.rs"), harness_source(number)).unwrap();
+        let common = [
+            "--edition",
+            "2024",
+            "-C",
+            "opt-level=3",
+            "-C",
+            "panic=abort",
+        ];
+        let mut lib = common.to_vec();
+        lib.extend([
+            "--crate-type",
+            "lib",
+            "--emit",
+            "obj",
+            "-o",
+            "lib.o",
+            "lib.rs",
+        ]);
+        rustc(&lib, &sub);
+        let found = panic_symbols(&sub.join("lib.o"));
+        assert!(
+            found.is_empty(),
+            "{}: panic symbols {found:?}",
+            number.name()
+        );
+        let mut bin = common.to_vec();
+        bin.extend(["-o", "harness", "main.rs"]);
+        rustc(&bin, &sub);
+
+        let raw: Vec<Vec<f64>> = points
+            .iter()
+            .map(|x| vec![g.model.raw_input(0, x[0]), g.model.raw_input(1, x[1])])
+            .collect();
+        // Through a file: a pipe written in full before reading would deadlock once the
+        // harness's output fills the other pipe.
+        let text: String = raw
+            .iter()
+            .map(|r| format!("{:?} {:?}\n", r[0], r[1]))
+            .collect();
+        std::fs::write(sub.join("points.txt"), text).unwrap();
+        let out = Command::new(sub.join("harness"))
+            .stdin(Stdio::from(
+                std::fs::File::open(sub.join("points.txt")).unwrap(),
+            ))
+            .output()
+            .expect("harness runs");
+        assert!(out.status.success());
+        let lines: Vec<Vec<f64>> = String::from_utf8(out.stdout)
+            .unwrap()
+            .lines()
+            .map(|l| l.split(' ').map(|t| t.parse().unwrap()).collect())
+            .collect();
+        assert_eq!(lines.len(), HARNESS_POINTS);
+        let mut worst = [0.0f64; 3];
+        for ((r, got), want) in raw.iter().zip(&lines).zip(&exact) {
+            let model = g.model.evaluate_raw(r);
+            for o in 0..3 {
+                assert!(
+                    got[o].to_bits() == model[o].to_bits(),
+                    "{}: compiled {} != model {} at {r:?}",
+                    number.name(),
+                    got[o],
+                    model[o]
+                );
+                let e = (g.model.real_output(o, got[o]) - want[o]).abs();
+                worst[o] = worst[o].max(e);
+            }
+        }
+        for (o, (w, b)) in worst.iter().zip(&g.bound).enumerate() {
+            assert!(
+                w <= b,
+                "{} output {o}: error {w} above the stated bound {b}",
+                number.name()
+            );
+        }
+        eprintln!(
+            "{}: worst error on {HARNESS_POINTS} fresh points {worst:?}, stated {:?}",
+            number.name(),
+            g.bound
+        );
+    }
+}
