@@ -8,7 +8,7 @@
 
 use std::hint::black_box;
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use fcl_runtime::fuzzy::{Defuzzifier, Engine};
 use fcl_runtime::table::{Axis, Table};
 use rand::{RngExt, SeedableRng};
@@ -89,6 +89,24 @@ fn bench(c: &mut Criterion) {
                 k += 1;
                 t.evaluate(black_box(x), &mut out);
                 black_box(out)
+            })
+        });
+    }
+    group.finish();
+    // The same tables over all 1024 points per iteration: the per-call harness cost is
+    // amortised, so the figure (per evaluation) is the table's throughput.
+    let mut group = c.benchmark_group("paper table, 3 outputs, 1024 points per iteration");
+    group.throughput(Throughput::Elements(points.len() as u64));
+    for (name, t) in &cases {
+        group.bench_function(*name, |b| {
+            b.iter(|| {
+                let mut out = [0.0; 3];
+                let mut sum = 0.0;
+                for x in &points {
+                    t.evaluate(black_box(x), &mut out);
+                    sum += out[0] + out[1] + out[2];
+                }
+                black_box(sum)
             })
         });
     }

@@ -160,9 +160,9 @@ fn an_impossible_bound_fails_clearly_and_names_the_best_grid() {
 fn grid_sizes_against_error_and_bytes() {
     let system = paper();
     println!(
-        "| grid | nodes | .fclt bytes | f64 max abs error | q15 value bytes | q15 max abs error |"
+        "| grid | nodes | .fclt bytes | f64 max abs error | per output (dKp, dKi, dKd) | worst at (e, ec) | q15 value bytes | q15 max abs error |"
     );
-    println!("|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|");
     for (kind, n) in [
         (GridKind::Uniform, 17),
         (GridKind::Uniform, 33),
@@ -179,12 +179,18 @@ fn grid_sizes_against_error_and_bytes() {
             .iter()
             .map(|a| a.points().len().to_string())
             .collect();
+        let b = &compiled.bound;
         println!(
-            "| {kind:?} {} | {} | {} | {:.3e} | {} | {:.3e} |",
+            "| {kind:?} {} | {} | {} | {:.3e} | {:.2e}, {:.2e}, {:.2e} | ({:.3}, {:.3}) | {} | {:.3e} |",
             shape.join("×"),
             compiled.table.nodes(),
             compiled.table.byte_len(),
-            compiled.bound.max_abs,
+            b.max_abs,
+            b.per_output[0],
+            b.per_output[1],
+            b.per_output[2],
+            b.worst_input[0],
+            b.worst_input[1],
             q.value_bytes(),
             q.bound.max_abs,
         );
