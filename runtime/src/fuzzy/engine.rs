@@ -29,6 +29,9 @@ use crate::evaluator::Evaluator;
 /// Largest number of table entries (terms × resolution) sampled at build time per output.
 const MAX_TABLE_ENTRIES: usize = 1 << 20;
 
+/// Most outputs whose centroid sums [`Engine::fused_centroids`] interleaves.
+const MAX_FUSED: usize = 4;
+
 /// An activated consequent term: fuzzylite's `Activated`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Activated {
@@ -79,7 +82,13 @@ pub struct Engine {
     rule_index: Vec<Option<RuleIndex>>,
     tables: Vec<Option<SampleTable>>,
     polylines: Vec<Option<Vec<Polyline>>>,
+    /// Sample buffer: one row of the defuzzifier's resolution, or one row per output when
+    /// `fused` is set.
     samples: Vec<f64>,
+    /// Every output is an enabled tabled Centroid under maximum aggregation with the same
+    /// resolution (at most [`MAX_FUSED`] outputs): the fast path then sums all centroids
+    /// in one interleaved loop (see [`Engine::fused_centroids`]).
+    fused: bool,
     merged: Vec<Activated>,
     active: Vec<ActiveTerm>,
     exact: ExactScratch,
@@ -124,7 +133,20 @@ impl Engine {
             .iter()
             .map(|b| RuleIndex::build(&system, b))
             .collect();
-        let tables = system.outputs.iter().map(SampleTable::build).collect();
+        let tables: Vec<Option<SampleTable>> =
+            system.outputs.iter().map(SampleTable::build).collect();
+        let first_resolution = system
+            .outputs
+            .first()
+            .and_then(|o| o.defuzzifier.resolution());
+        let fused = (2..=MAX_FUSED).contains(&system.outputs.len())
+            && system.outputs.iter().zip(&tables).all(|(o, t)| {
+                o.enabled
+                    && t.is_some()
+                    && matches!(o.defuzzifier, Defuzzifier::Centroid { .. })
+                    && o.defuzzifier.resolution() == first_resolution
+                    && o.aggregation == Some(SNorm::Maximum)
+            });
         let polylines: Vec<Option<Vec<Polyline>>> = system
             .outputs
             .iter()
@@ -157,7 +179,11 @@ impl Engine {
             rule_index,
             tables,
             polylines,
-            samples: vec![0.0; max_resolution.unwrap_or(0)],
+            samples: vec![
+                0.0;
+                max_resolution.unwrap_or(0) * if fused { system.outputs.len() } else { 1 }
+            ],
+            fused,
             merged: Vec::with_capacity(consequents.iter().copied().max().unwrap_or(0)),
             active: Vec::with_capacity(consequents.iter().copied().max().unwrap_or(0)),
             exact,
@@ -219,8 +245,12 @@ impl Engine {
                 self.activate_block(b, fast);
             }
         }
-        for o in 0..self.system.outputs.len() {
-            self.defuzzify(o, fast);
+        if fast && self.fused {
+            self.fused_centroids();
+        } else {
+            for o in 0..self.system.outputs.len() {
+                self.defuzzify(o, fast);
+            }
         }
         outputs.copy_from_slice(&self.values);
     }
@@ -513,44 +543,7 @@ impl Engine {
         let y = &mut self.samples[..resolution];
         let (mut lo, mut hi) = (0, resolution);
         if aggregation == SNorm::Maximum {
-            self.merged.clear();
-            for a in &self.activated[o] {
-                let mergeable = matches!(
-                    a.implication,
-                    Some(TNorm::Minimum | TNorm::AlgebraicProduct)
-                );
-                match self
-                    .merged
-                    .iter_mut()
-                    .find(|m| mergeable && m.term == a.term && m.implication == a.implication)
-                {
-                    Some(m) => m.degree = op::max(m.degree, a.degree),
-                    None => self.merged.push(*a),
-                }
-            }
-            if centroid {
-                (lo, hi) = (resolution, 0);
-                for a in &self.merged {
-                    let (s, e) = table.nonzero[a.term];
-                    if s < e {
-                        lo = lo.min(s);
-                        hi = hi.max(e);
-                    }
-                }
-                if lo < hi {
-                    y[lo..hi].fill(0.0);
-                }
-            } else {
-                y.fill(0.0);
-            }
-            for a in &self.merged {
-                let imp = a
-                    .implication
-                    .expect("validated: integral outputs have implication");
-                let (s, e) = table.nonzero[a.term];
-                let row = a.term * resolution;
-                max_implied(&mut y[s..e], &table.values[row + s..row + e], imp, a.degree);
-            }
+            (lo, hi) = fill_max_implied(table, &self.activated[o], &mut self.merged, y, centroid);
         } else {
             y.fill(0.0);
             for a in &self.activated[o] {
@@ -573,6 +566,86 @@ impl Engine {
             return xc / area;
         }
         samples_defuzzify(d, resolution, (min, max), at, |i| y[i])
+    }
+
+    /// [`Engine::defuzzify`] for every output at once when `fused` is set. Each output's
+    /// aggregate is sampled into its own row as in [`Engine::integral_from_table`]; the
+    /// centroid sums, a chain of dependent additions per output, then run interleaved over
+    /// the union of the supports, so that the chains of different outputs overlap. Every
+    /// output still adds its samples in fuzzylite's order; the samples outside its own
+    /// support are zeros, whose addition changes nothing, so the results are the same bits.
+    fn fused_centroids(&mut self) {
+        let n = self.system.outputs.len();
+        let resolution = self.system.outputs[0]
+            .defuzzifier
+            .resolution()
+            .expect("fused outputs are centroids");
+        let mut ranges = [(0usize, 0usize); MAX_FUSED];
+        let mut live = [false; MAX_FUSED];
+        let (mut lo, mut hi) = (resolution, 0);
+        for o in 0..n {
+            if self.values[o].is_finite() {
+                self.previous[o] = self.values[o];
+            }
+            let out = &self.system.outputs[o];
+            if self.activated[o].is_empty() {
+                let result = if out.lock_previous && !self.previous[o].is_nan() {
+                    self.previous[o]
+                } else {
+                    out.default
+                };
+                self.values[o] = if out.lock_range {
+                    op::bound(result, out.min, out.max)
+                } else {
+                    result
+                };
+                continue;
+            }
+            let table = self.tables[o].as_ref().expect("fused outputs have tables");
+            let row = &mut self.samples[o * resolution..(o + 1) * resolution];
+            ranges[o] = fill_max_implied(table, &self.activated[o], &mut self.merged, row, true);
+            live[o] = true;
+            if ranges[o].0 < ranges[o].1 {
+                lo = lo.min(ranges[o].0);
+                hi = hi.max(ranges[o].1);
+            }
+        }
+        if lo >= hi {
+            (lo, hi) = (0, 0);
+        }
+        // Zeros outside each live output's support, and whole zero rows for the others.
+        for o in 0..n {
+            let row = &mut self.samples[o * resolution..(o + 1) * resolution];
+            let (s, e) = if live[o] && ranges[o].0 < ranges[o].1 {
+                ranges[o]
+            } else {
+                (hi, hi)
+            };
+            row[lo..s.max(lo)].fill(0.0);
+            row[e.max(lo).min(hi)..hi].fill(0.0);
+        }
+        let mut grid = [(0.0, 0.0); MAX_FUSED];
+        for (o, g) in grid.iter_mut().enumerate().take(n) {
+            let out = &self.system.outputs[o];
+            *g = (out.min, (out.max - out.min) / resolution as f64);
+        }
+        let rows = &self.samples[..n * resolution];
+        let (xc, area) = match n {
+            2 => interleaved_centroid_sums::<2>(rows, resolution, &grid, lo, hi),
+            3 => interleaved_centroid_sums::<3>(rows, resolution, &grid, lo, hi),
+            _ => interleaved_centroid_sums::<4>(rows, resolution, &grid, lo, hi),
+        };
+        for o in 0..n {
+            if live[o] {
+                let out = &self.system.outputs[o];
+                let result = xc[o] / area[o];
+                self.values[o] = if out.lock_range {
+                    op::bound(result, out.min, out.max)
+                } else {
+                    result
+                };
+            }
+        }
     }
 
     fn exact_centroid(&mut self, o: usize) -> f64 {
@@ -692,6 +765,81 @@ fn trigger(
             });
         }
     }
+}
+
+/// Samples the maximum-aggregated activated terms of one output into `y` from its table:
+/// repeated terms merge (exact for min and product implication); for the centroid only
+/// the support of the activated terms is written (and returned), else all of `y`.
+fn fill_max_implied(
+    table: &SampleTable,
+    activated: &[Activated],
+    merged: &mut Vec<Activated>,
+    y: &mut [f64],
+    centroid: bool,
+) -> (usize, usize) {
+    let resolution = y.len();
+    merged.clear();
+    for a in activated {
+        let mergeable = matches!(
+            a.implication,
+            Some(TNorm::Minimum | TNorm::AlgebraicProduct)
+        );
+        match merged
+            .iter_mut()
+            .find(|m| mergeable && m.term == a.term && m.implication == a.implication)
+        {
+            Some(m) => m.degree = op::max(m.degree, a.degree),
+            None => merged.push(*a),
+        }
+    }
+    let (mut lo, mut hi) = (0, resolution);
+    if centroid {
+        (lo, hi) = (resolution, 0);
+        for a in merged.iter() {
+            let (s, e) = table.nonzero[a.term];
+            if s < e {
+                lo = lo.min(s);
+                hi = hi.max(e);
+            }
+        }
+        if lo < hi {
+            y[lo..hi].fill(0.0);
+        }
+    } else {
+        y.fill(0.0);
+    }
+    for a in merged.iter() {
+        let imp = a
+            .implication
+            .expect("validated: integral outputs have implication");
+        let (s, e) = table.nonzero[a.term];
+        let row = a.term * resolution;
+        max_implied(&mut y[s..e], &table.values[row + s..row + e], imp, a.degree);
+    }
+    (lo, hi)
+}
+
+/// The centroid sums `(Σ y x, Σ y)` of `N` outputs over samples `lo..hi`, each in sample
+/// order as fuzzylite adds them, interleaved so that the `N` dependency chains overlap.
+/// `rows` holds one row of `resolution` samples per output; `grid[o]` is `(min, dx)`.
+fn interleaved_centroid_sums<const N: usize>(
+    rows: &[f64],
+    resolution: usize,
+    grid: &[(f64, f64); MAX_FUSED],
+    lo: usize,
+    hi: usize,
+) -> ([f64; MAX_FUSED], [f64; MAX_FUSED]) {
+    let mut xc = [0.0; MAX_FUSED];
+    let mut area = [0.0; MAX_FUSED];
+    for i in lo..hi {
+        for o in 0..N {
+            let yi = rows[o * resolution + i];
+            let (min, dx) = grid[o];
+            xc[o] += yi * (min + (i as f64 + 0.5) * dx);
+            area[o] += yi;
+        }
+    }
+    (xc, area)
 }
 
 /// `y[i] = max(y[i], implication(mu[i], w))` with fuzzylite's NaN-ignoring `max` and

@@ -86,6 +86,34 @@ fn fast_path_matches_reference_under_other_operators() {
     assert_paths_agree(weighted, 2000, 5);
 }
 
+#[test]
+fn interleaved_centroids_match_reference_with_mixed_ranges_locks_and_gaps() {
+    // Every output a tabled Centroid of the same resolution under maximum aggregation:
+    // the fast path sums the outputs' centroids in one interleaved loop.
+    let mut system = paper_system(Defuzzifier::Centroid { resolution: 100 });
+    system.outputs[1].min = -2.0;
+    system.outputs[1].max = 5.0;
+    system.outputs[1].lock_range = true;
+    system.outputs[2].lock_previous = true;
+    system.outputs[2].default = f64::NAN;
+    for (r, rule) in system.rule_blocks[0].rules.iter_mut().enumerate() {
+        // Holes in the rule base, so that some inputs fire no rule for some outputs.
+        if r % 4 == 0 {
+            rule.enabled = false;
+        }
+        if r % 5 == 0 {
+            rule.consequents.retain(|c| c.output != 0);
+        }
+    }
+    assert_paths_agree(system.clone(), 3000, 6);
+    let mut two = system;
+    two.outputs.truncate(2);
+    for rule in &mut two.rule_blocks[0].rules {
+        rule.consequents.retain(|c| c.output < 2);
+    }
+    assert_paths_agree(two, 3000, 7);
+}
+
 /// Random piecewise-linear terms on [0, 10]: triangles, trapezoids, ramps, point lists.
 fn random_terms(rng: &mut Pcg64Mcg, n: usize) -> Vec<NamedTerm> {
     (0..n)
