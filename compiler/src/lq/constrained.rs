@@ -199,7 +199,7 @@ impl Problem<'_> {
 
 /// Solves `min vertical RMS subject to limits` on `plant` to relative tolerance `tol`
 /// (duality gap and RMS violation), starting from `start` (a previous optimum of the same
-/// plant, for sweeps) or from unit multipliers and the passive gain.
+/// plant, for sweeps) or from multipliers 0.01 and the passive gain.
 ///
 /// The ascent runs to a violation of `tol / 20` and a gap of `tol / 2`. If it ends with
 /// a violation in `(0, tol / 20]`, every
@@ -295,7 +295,7 @@ fn dual_ascent(
     let (nu0, k0) = match start {
         Some(s) => s,
         None => (
-            std::array::from_fn(|j| problem.lower(j).max(1.0)),
+            std::array::from_fn(|j| problem.lower(j).max(0.01)),
             DMatrix::zeros(4, n),
         ),
     };

@@ -544,3 +544,44 @@ fn write_outputs(dir: &Path, cells: &[Cell]) -> Result<(), String> {
     }
     Ok(())
 }
+
+/// The LQ limit of every random road and speed of `experiments`, as lines for
+/// `fcl reproduce` to print beside Table 3 (the equal-constraints headline only; see
+/// `fcl frontier` for each controller's distance to it).
+pub fn lq_limit_summary(experiments: &[Experiment], force_rms: f64) -> String {
+    let mut out = String::new();
+    for e in experiments {
+        for road in &e.roads {
+            let RoadSpec::Random(r) = &road.value else {
+                continue;
+            };
+            for &speed in &e.speeds {
+                let line = match fcl_compiler::lq::equal_constraints(
+                    &e.vehicle.value,
+                    r,
+                    speed,
+                    force_rms,
+                ) {
+                    Ok(eq) => format!(
+                        "  {} at {speed} m/s: vertical {:.4} m/s^2 ({} vs passive {:.4}); \
+                         duality gap {:.1e}, feasible\n",
+                        road.name,
+                        eq.optimum.vertical(),
+                        pct(-eq.vertical_reduction()),
+                        eq.passive.body[0],
+                        eq.optimum.duality_gap,
+                    ),
+                    Err(err) => format!("  {} at {speed} m/s: no LQ limit ({err})\n", road.name),
+                };
+                out.push_str(&line);
+            }
+        }
+    }
+    if out.is_empty() {
+        return out;
+    }
+    format!(
+        "LQ limit (linear full-information feedback; pitch, roll, every travel and tyre load \
+         <= passive, every force RMS <= {force_rms} N; `fcl frontier` places each controller):\n{out}"
+    )
+}

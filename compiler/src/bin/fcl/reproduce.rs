@@ -65,6 +65,10 @@ pub fn run(args: Args) -> ExitCode {
     let elapsed = started.elapsed().as_secs_f64();
     let failed = report_failures(&results);
     print!("{}", table(&program.experiments, &results));
+    print!(
+        "{}",
+        crate::frontier::lq_limit_summary(&program.experiments, 2000.0)
+    );
     println!(
         "{} runs in {elapsed:.2} s wall on {} threads.",
         results.len(),
