@@ -483,7 +483,10 @@ fn lq_fraction_targets_resolve_against_the_lq_optimum() {
                 "MINIMIZE RMS(vertical) / PASSIVE;",
                 "TARGET RMS(vertical) <= PASSIVE - 0.5 * (PASSIVE - LQ);\n  LQ_FORCE_RMS := 500 N;",
             ),
-            ("DURATION := 30 s;  DISCARD := 5 s;", "DURATION := 3 s;  DISCARD := 1 s;"),
+            (
+                "DURATION := 30 s;  DISCARD := 5 s;",
+                "DURATION := 3 s;  DISCARD := 1 s;",
+            ),
         ],
     );
     let (_, tunes) = fcl_compiler::tune::load("t.fcl", &source, &Models)
@@ -517,4 +520,34 @@ fn lq_fraction_targets_resolve_against_the_lq_optimum() {
         );
         assert!(lq < passive);
     }
+}
+
+#[test]
+fn experiment_tuning_is_deterministic_and_batch_independent() {
+    let source = edited(
+        &model_text(),
+        &[
+            (
+                "DURATION := 30 s;  DISCARD := 5 s;",
+                "DURATION := 3 s;  DISCARD := 1 s;",
+            ),
+            ("MAX_ITERATIONS := 12;", "MAX_ITERATIONS := 2;"),
+        ],
+    );
+    let (_, tunes) = fcl_compiler::tune::load("t.fcl", &source, &Models)
+        .unwrap_or_else(|f| panic!("{}", rendered(&f)));
+    let spec = &tunes[0];
+    let problem = ExperimentProblem::new(spec).unwrap();
+    let x: Vec<f64> = spec.parameters.iter().map(|p| p.start).collect();
+    let mut y = x.clone();
+    y[0] *= 1.5;
+    // One point alone, or in a batch with others, in either order: the same numbers.
+    let alone = problem.evaluate(&x).unwrap();
+    let batch = problem.evaluate_many(&[y.clone(), x.clone(), y]);
+    assert_eq!(batch[1].as_ref().unwrap(), &alone);
+    assert_eq!(batch[0], batch[2]);
+    assert_ne!(batch[0].as_ref().unwrap(), &alone);
+    let a = solve(&problem, &spec.settings, &mut |_| {}).unwrap();
+    let b = solve(&problem, &spec.settings, &mut |_| {}).unwrap();
+    assert_eq!(format!("{:?}", a.history), format!("{:?}", b.history));
 }
