@@ -272,10 +272,11 @@ fn a_fuzzy_pid_controller_runs_on_a_table_and_stays_close_to_the_exact_one() {
 
 #[test]
 fn bad_table_settings_are_reported_at_the_setting() {
+    let mut rendered = String::new();
     for (setting, expected) in [
         (
             "EVALUATOR := TABLE (GRID 1);",
-            "GRID must be 2 to 4097 points",
+            "GRID must be 2 to 257 points",
         ),
         ("EVALUATOR := TABLE;", "TABLE needs one grid setting"),
         (
@@ -283,9 +284,17 @@ fn bad_table_settings_are_reported_at_the_setting() {
             "value must be positive",
         ),
         ("EVALUATOR := TABEL (GRID 9);", "unknown evaluator `TABEL`"),
+        (
+            "EVALUATOR := TABLE (MAX_ERROR 1e-3);",
+            "no table grid up to 257 points per input meets the error bound 1e-3",
+        ),
     ] {
-        let err = paper2018_with(setting).err().expect("an error");
+        let Err(err) = paper2018_with(setting) else {
+            panic!("{setting}: expected an error");
+        };
         assert!(err.contains(expected), "{setting}: {err}");
         assert!(err.contains("paper2018.fcl:"), "{err}");
+        rendered.push_str(&err);
     }
+    insta::assert_snapshot!("table_backend_bad_settings", rendered);
 }

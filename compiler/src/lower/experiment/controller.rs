@@ -525,11 +525,11 @@ fn table_evaluator(
     let size = match ok(tagged(&whole, &["GRID", "MAX_ERROR"]), diags)?.as_slice() {
         [("GRID", n, _)] => {
             let n = ok(whole_number(n), diags)?;
-            if !(2..=4097).contains(&n) {
+            if !(2..=257).contains(&n) {
                 diags.push(
                     Diagnostic::error(
                         "out-of-range",
-                        "GRID must be 2 to 4097 points",
+                        "GRID must be 2 to 257 points",
                         value_span(v),
                     )
                     .with_label("points per input of the table"),
