@@ -357,12 +357,8 @@ impl<A: Arith> Emitter<'_, A> {
             );
             let _ = writeln!(o, "            {imply}(ys, &T{k}_{t}, w[{t}]);");
             let _ = writeln!(o, "        }}");
-            let _ = writeln!(
-                o,
-                "        lo = if lo < {0} {{ lo }} else {{ {0} }};",
-                row.start
-            );
-            let _ = writeln!(o, "        hi = if hi > {end} {{ hi }} else {{ {end} }};");
+            let _ = writeln!(o, "        lo = core::cmp::min(lo, {});", row.start);
+            let _ = writeln!(o, "        hi = core::cmp::max(hi, {end});");
             let _ = writeln!(o, "    }}");
         }
         let fallback = if A::CENTROID_FALLBACK {

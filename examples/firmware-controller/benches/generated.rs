@@ -1,0 +1,62 @@
+//! Evaluation time of the generated gain schedulers against the interpreted engine, on
+//! seeded points spread over the input box (`cargo bench -p fcl-firmware-controller`).
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use fcl_compiler::lower::compile_source;
+use fcl_firmware_controller::{exact_f64, exact_q16_16, models_dir};
+use fcl_runtime::fuzzy::Engine;
+
+/// 1024 points of a fixed low-discrepancy sequence over [-3, 3]², the same for every case.
+fn points() -> Vec<[f64; 2]> {
+    (0..1024)
+        .map(|i| {
+            let u = (i as f64 * 0.618_033_988_749_895).fract();
+            let v = (i as f64 * 0.754_877_666_246_693).fract();
+            [6.0 * u - 3.0, 6.0 * v - 3.0]
+        })
+        .collect()
+}
+
+fn bench(c: &mut Criterion) {
+    let pts = points();
+    let q: Vec<[i32; 2]> = pts
+        .iter()
+        .map(|p| p.map(|v| (v * 65536.0).round() as i32))
+        .collect();
+    let mut g = c.benchmark_group("paper_fuzzy_pid_1024_points");
+    g.bench_function("generated_exact_f64", |b| {
+        b.iter(|| {
+            for p in &pts {
+                black_box(exact_f64::evaluate(black_box(p)));
+            }
+        })
+    });
+    g.bench_function("generated_exact_q16_16", |b| {
+        b.iter(|| {
+            for p in &q {
+                black_box(exact_q16_16::evaluate(black_box(p)));
+            }
+        })
+    });
+    let source = std::fs::read_to_string(models_dir().join("paper-fuzzy-pid.fcl")).unwrap();
+    let system = compile_source("paper-fuzzy-pid.fcl", &source)
+        .unwrap()
+        .systems
+        .remove(0);
+    let mut engine = Engine::new(system);
+    let mut y = [0.0; 3];
+    g.bench_function("interpreted_engine", |b| {
+        b.iter(|| {
+            for p in &pts {
+                engine.evaluate(black_box(p), &mut y);
+                black_box(y);
+            }
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

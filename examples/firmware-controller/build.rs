@@ -1,0 +1,28 @@
+//! Compiles models/paper-fuzzy-pid.fcl to Rust at build time, once per strategy and
+//! number type the crate uses, into `OUT_DIR`.
+
+use std::path::PathBuf;
+
+use fcl_compiler::backend::rust::{NumberType, RustOptions, Strategy, generate};
+use fcl_compiler::lower::compile_source;
+
+fn main() {
+    let manifest = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").expect("set by cargo"));
+    let model = manifest.join("../../models/paper-fuzzy-pid.fcl");
+    println!("cargo::rerun-if-changed={}", model.display());
+    let source = std::fs::read_to_string(&model).expect("models/paper-fuzzy-pid.fcl");
+    let system = compile_source("paper-fuzzy-pid.fcl", &source)
+        .unwrap_or_else(|d| panic!("paper-fuzzy-pid.fcl does not compile: {d:?}"))
+        .systems
+        .remove(0);
+    let out = PathBuf::from(std::env::var("OUT_DIR").expect("set by cargo"));
+    for (file, strategy, number) in [
+        ("exact_f64.rs", Strategy::Exact, NumberType::F64),
+        ("exact_q16_16.rs", Strategy::Exact, NumberType::Q16_16),
+    ] {
+        let options = RustOptions::new(strategy, number, "models/paper-fuzzy-pid.fcl", &source);
+        let generated =
+            generate(&system, &options).unwrap_or_else(|e| panic!("cannot generate {file}: {e}"));
+        std::fs::write(out.join(file), generated.code).expect("write OUT_DIR");
+    }
+}
