@@ -20,8 +20,10 @@
 //! - Infinite inputs saturate like any other out-of-range value.
 //! - A NaN input makes every output NaN: there is no meaningful cell to read.
 //! - Table values may themselves be NaN (an output whose rules did not fire and whose
-//!   default is NaN); interpolation then gives NaN anywhere in a cell that has that node
-//!   as a corner (the cell's closed box), for that output.
+//!   default is NaN); interpolation then gives NaN, for that output, anywhere in a cell
+//!   that has that node as a corner. A point on a cell boundary belongs to the cell above
+//!   it (except at the upper end of an axis), so it is NaN only when that cell holds the
+//!   node.
 //!
 //! The binary `.fclt` file layout is described in [`format`].
 

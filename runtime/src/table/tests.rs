@@ -310,3 +310,45 @@ fn the_table_is_an_evaluator_and_its_clone_is_independent() {
     c.evaluate(&[0.1, 0.2], &mut b);
     assert_eq!(a, b);
 }
+
+#[test]
+fn a_nan_node_spoils_only_the_cells_around_it_for_its_output() {
+    for axes in [
+        vec![
+            Axis::uniform(0.0, 4.0, 5).unwrap(),
+            Axis::uniform(0.0, 4.0, 5).unwrap(),
+        ],
+        vec![
+            Axis::uniform(0.0, 4.0, 5).unwrap(),
+            Axis::uniform(0.0, 4.0, 5).unwrap(),
+            Axis::uniform(0.0, 1.0, 2).unwrap(),
+        ],
+    ] {
+        let n = axes.len();
+        // Output 0 is NaN at node (2, 2, …); output 1 is 1 everywhere.
+        let t = Table::from_fn(names("x", n), names("y", 2), axes, |x, out| {
+            out[0] = if x[0] == 2.0 && x[1] == 2.0 {
+                f64::NAN
+            } else {
+                x[0]
+            };
+            out[1] = 1.0;
+        })
+        .unwrap();
+        let mut out = [0.0; 2];
+        let at = |a: f64, b: f64| -> Vec<f64> { [a, b, 0.5][..n].to_vec() };
+        for (x, spoiled) in [
+            (at(1.5, 2.5), true),
+            (at(2.0, 3.0), false),
+            (at(2.5, 2.0), true),
+            (at(0.5, 0.5), false),
+            (at(3.5, 0.2), false),
+        ] {
+            t.evaluate(&x, &mut out);
+            assert_eq!(out[0].is_nan(), spoiled, "{x:?}: {out:?}");
+            assert!((out[1] - 1.0).abs() < 1e-15, "{x:?}: {out:?}");
+        }
+        t.evaluate(&at(f64::NAN, 1.0), &mut out);
+        assert!(out.iter().all(|v| v.is_nan()), "{n} inputs: {out:?}");
+    }
+}
