@@ -115,3 +115,50 @@ fn table3_orderings() {
         failures.join("\n")
     );
 }
+
+/// The hand-built system the runtime's benches measure (runtime/benches/common), so that
+/// BENCHMARKS.md's figures are those of the real model.
+#[path = "../../runtime/benches/common/mod.rs"]
+mod bench_system;
+
+#[test]
+fn the_benches_measure_the_lowered_paper_model() {
+    use fcl_runtime::fuzzy::{Defuzzifier, Engine};
+    use rand::{RngExt, SeedableRng};
+
+    let path = workspace_root().join("models/paper-fuzzy-pid.fcl");
+    let source = std::fs::read_to_string(&path).expect("models/paper-fuzzy-pid.fcl");
+    let compiled = fcl_compiler::lower::compile_source("paper-fuzzy-pid.fcl", &source)
+        .unwrap_or_else(|d| panic!("{d:#?}"));
+    let lowered = compiled
+        .system("corner_gains")
+        .expect("FUNCTION_BLOCK corner_gains")
+        .clone();
+    let built = bench_system::paper_system(Defuzzifier::Centroid { resolution: 100 });
+    assert_eq!(lowered.outputs[0].defuzzifier, built.outputs[0].defuzzifier);
+    let count = |s: &fcl_runtime::fuzzy::FuzzySystem| {
+        s.rule_blocks.iter().map(|b| b.rules.len()).sum::<usize>()
+    };
+    assert_eq!(count(&lowered), count(&built), "same number of rules");
+    let (mut model, mut bench) = (Engine::new(lowered), Engine::new(built));
+    let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(2018);
+    let (mut a, mut b) = ([0.0; 3], [0.0; 3]);
+    for k in 0..5000 {
+        let x = if k < 49 {
+            // Every partition peak, where a single rule fires fully.
+            [-3.0 + (k / 7) as f64, -3.0 + (k % 7) as f64]
+        } else {
+            [
+                rng.random::<f64>() * 6.0 - 3.0,
+                rng.random::<f64>() * 6.0 - 3.0,
+            ]
+        };
+        model.evaluate(&x, &mut a);
+        bench.evaluate(&x, &mut b);
+        assert_eq!(
+            a.map(f64::to_bits),
+            b.map(f64::to_bits),
+            "at {x:?}: model {a:?}, bench {b:?}"
+        );
+    }
+}

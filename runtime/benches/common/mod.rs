@@ -65,8 +65,9 @@ const TABLE: [[[usize; 7]; 7]; 3] = [
     ],
 ];
 
-/// The 49-rule, three-output system of Table 1 with the given defuzzifier on every
-/// output: min/min/max, seven-term partitions on [-3, 3] and [-1, 1].
+/// The three-output system of Table 1 (49 cells per output) with the given defuzzifier
+/// on every output: min/min/max, seven-term partitions on [-3, 3] and [-1, 1]. A test
+/// (tests/src/paper.rs) checks that it evaluates to the same bits as the lowered model.
 pub fn paper_system(defuzzifier: Defuzzifier) -> FuzzySystem {
     let input = |name: &str| InputVariable {
         name: name.into(),
@@ -95,18 +96,18 @@ pub fn paper_system(defuzzifier: Defuzzifier) -> FuzzySystem {
             hedges: vec![],
         }))
     };
-    let rules = (0..49)
+    // Three RULETABLEs, one per output, each row by row: 147 single-consequent rules, as
+    // the desugaring writes them.
+    let rules = (0..3 * 49)
         .map(|k| {
-            let (e, ec) = (k / 7, k % 7);
+            let (o, e, ec) = (k / 49, k % 49 / 7, k % 7);
             Rule {
                 antecedent: Antecedent::And(is(0, e), is(1, ec)),
-                consequents: (0..3)
-                    .map(|o| Consequent {
-                        output: o,
-                        term: TABLE[o][e][ec],
-                        hedges: vec![],
-                    })
-                    .collect(),
+                consequents: vec![Consequent {
+                    output: o,
+                    term: TABLE[o][e][ec],
+                    hedges: vec![],
+                }],
                 weight: 1.0,
                 enabled: true,
             }
