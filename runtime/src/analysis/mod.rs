@@ -1,6 +1,6 @@
 //! Exact stationary statistics of linear closed loops on random roads.
 //!
-//! For the passive, skyhook and PID laws on a random road with Padé rear wheels, the
+//! For the passive, skyhook, PID and LQ laws on a random road with Padé rear wheels, the
 //! closed loop is a linear system `ẋ = A x + B w` driven by white noise of intensity `W`.
 //! Its stationary covariance solves the continuous Lyapunov equation
 //! `A P + P Aᵀ + B W Bᵀ = 0` ([`solve_lyapunov`]), and every metric's RMS follows as

@@ -195,3 +195,73 @@ impl LqLaw {
         f
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn weights() -> LqWeights {
+        LqWeights {
+            vertical: 1.0,
+            pitch: 0.0,
+            roll: 0.0,
+            deflection: 0.0,
+            tyre: 0.0,
+            force: 1e-8,
+        }
+    }
+
+    #[test]
+    fn the_law_adds_vehicle_and_road_feedback() {
+        let mut vehicle = SMatrix::<f64, 4, N_STATES>::zeros();
+        vehicle[(0, 7)] = -2.0;
+        vehicle[(3, 0)] = 5.0;
+        let road = DMatrix::from_row_slice(4, 2, &[1.0, 0.0, 0.0, 0.0, 0.0, 3.0, 0.0, 0.0]);
+        let c = LqController {
+            weights: weights(),
+            information: Information::Full,
+            gain: Some(LqGain { vehicle, road }),
+        };
+        assert!(c.validate().is_ok());
+        assert!(c.check_road_states(2).is_ok());
+        assert!(c.check_road_states(5).unwrap_err().contains("synthesise"));
+        let law = LqLaw::new(&c);
+        let mut x = nalgebra::SVector::<f64, N_STATES>::zeros();
+        x[7] = 0.5;
+        x[0] = 0.1;
+        // Padding after the designed road states is ignored.
+        let f = law.force(&x, &[0.2, -1.0, 99.0]);
+        assert_eq!(f, Vector4::new(-1.0 + 0.2, 0.0, -3.0, 0.5));
+    }
+
+    #[test]
+    fn invalid_controllers_are_refused() {
+        let zero = LqGain {
+            vehicle: SMatrix::zeros(),
+            road: DMatrix::zeros(4, 0),
+        };
+        let mut c = LqController {
+            weights: weights(),
+            information: Information::Vehicle,
+            gain: None,
+        };
+        assert!(c.validate().unwrap_err().contains("not been synthesised"));
+        c.gain = Some(zero.clone());
+        assert!(c.validate().is_ok());
+        c.weights.force = 0.0;
+        assert!(c.validate().unwrap_err().contains("positive"));
+        c.weights.force = 1.0;
+        c.weights.tyre = f64::NAN;
+        assert!(c.validate().unwrap_err().contains("tyre"));
+        c.weights.tyre = 0.0;
+        c.gain = Some(LqGain {
+            road: DMatrix::zeros(4, 3),
+            ..zero.clone()
+        });
+        assert!(c.validate().unwrap_err().contains("road states"));
+        let mut bad = zero;
+        bad.vehicle[(1, 1)] = f64::INFINITY;
+        c.gain = Some(bad);
+        assert!(c.validate().unwrap_err().contains("not finite"));
+    }
+}
