@@ -331,11 +331,7 @@ pub fn solve(
             stop = Stop::Kkt;
             break;
         }
-        let trial_u: Vec<f64> = u
-            .iter()
-            .zip(&step.d)
-            .map(|(u, d)| (u + d).clamp(0.0, 1.0))
-            .collect();
+        let trial_u: Vec<f64> = u.iter().zip(&step.d).map(|(u, d)| snap(u + d)).collect();
         let trial = problem
             .evaluate_many(&[scaling.to_x(&trial_u)])
             .pop()
@@ -375,7 +371,7 @@ pub fn solve(
             let soc_u: Vec<f64> = u
                 .iter()
                 .zip(&corrected.d)
-                .map(|(u, d)| (u + d).clamp(0.0, 1.0))
+                .map(|(u, d)| snap(u + d))
                 .collect();
             let soc = problem
                 .evaluate_many(&[scaling.to_x(&soc_u)])
@@ -485,6 +481,19 @@ impl Shape {
             Objective::Sum(_) => None,
         };
         residuals == self.residuals && e.constraints.len() == self.constraints
+    }
+}
+
+/// `u` clamped to `[0, 1]`, and onto a bound when within 1e-9 of it: interior-point steps
+/// stop a hair short of an active bound, which would otherwise print as `0.000001`.
+fn snap(u: f64) -> f64 {
+    let u = u.clamp(0.0, 1.0);
+    if u < 1e-9 {
+        0.0
+    } else if u > 1.0 - 1e-9 {
+        1.0
+    } else {
+        u
     }
 }
 

@@ -9,6 +9,7 @@ use fcl_compiler::plot::{Figure, Series, render_svg};
 use fcl_compiler::tune::block::{Goal, TuneSpec};
 use fcl_compiler::tune::edit::{tuned_source, written_values};
 use fcl_compiler::tune::experiment::ExperimentProblem;
+use fcl_compiler::tune::problem::Objective;
 use fcl_compiler::tune::sqp::{Iteration, Outcome, solve};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
@@ -124,7 +125,9 @@ fn tune(args: &Args) -> Result<ExitCode, String> {
         .map_err(|d| format!("cannot format the tuned model: {}", d.message))?;
     let feasible = outcome.feasible(spec.settings.constraint_tolerance);
     let status = constraint_status(&problem, &spec, &outcome);
-    print_summary(&spec, &outcome, &values, &status, feasible, elapsed);
+    print_summary(
+        &problem, &spec, &outcome, &values, &status, feasible, elapsed,
+    );
     write_atomic(&output, text.as_bytes())
         .map_err(|e| format!("cannot write {}: {e}", output.display()))?;
     eprintln!("fcl tune: wrote {}", output.display());
@@ -152,7 +155,10 @@ fn tune(args: &Args) -> Result<ExitCode, String> {
         .map_err(|e| format!("cannot write {}: {e}", plot.display()))?;
     eprintln!("fcl tune: wrote {}", plot.display());
     if let Some(path) = &args.report {
-        let report = report(&spec, &outcome, &values, &status, feasible, elapsed);
+        let targets = target_status(&problem, &spec, &outcome);
+        let report = report(
+            &spec, &outcome, &values, &status, &targets, feasible, elapsed,
+        );
         let text = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())? + "\n";
         write_atomic(path, text.as_bytes())
             .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
@@ -244,6 +250,7 @@ fn constraint_status(
 }
 
 fn print_summary(
+    problem: &ExperimentProblem,
     spec: &TuneSpec,
     outcome: &Outcome,
     values: &[f64],
@@ -296,9 +303,78 @@ fn print_summary(
             );
         }
     }
+    let targets = target_status(problem, spec, outcome);
+    if !targets.is_empty() {
+        println!(
+            "{:<22} {:<14} {:>8} {:>6} {:>10}",
+            "target", "road", "speed", "seed", "value/bound"
+        );
+        for t in &targets {
+            println!(
+                "{:<22} {:<14} {:>8} {:>6} {:>10.4}{}",
+                t.label,
+                t.road,
+                t.speed,
+                t.seed,
+                t.ratio,
+                if t.met { "" } else { "  MISSED" }
+            );
+        }
+    }
     if let (Goal::Targets(_), false) = (&spec.goal, feasible) {
         println!("targets not all met: this is the best compromise found");
     }
+}
+
+/// One row per target and scenario: the metric over its bound at the end.
+struct TargetRow {
+    label: String,
+    road: String,
+    speed: f64,
+    seed: u64,
+    ratio: f64,
+    met: bool,
+}
+
+/// Target rows from the final residuals `r = √w (m/b − 1)`, in the order the problem
+/// builds them (targets outer, scenarios inner).
+fn target_status(
+    problem: &ExperimentProblem,
+    spec: &TuneSpec,
+    outcome: &Outcome,
+) -> Vec<TargetRow> {
+    let (Goal::Targets(targets), Objective::LeastSquares(residuals)) =
+        (&spec.goal, &outcome.evaluation.objective)
+    else {
+        return Vec::new();
+    };
+    let scenarios = problem.scenarios();
+    let tol = spec.settings.constraint_tolerance;
+    residuals
+        .iter()
+        .enumerate()
+        .map(|(i, r)| {
+            let t = &targets[i / scenarios.len()];
+            let s = &scenarios[i % scenarios.len()];
+            let ratio = 1.0 + r.value / t.weight.sqrt();
+            TargetRow {
+                label: format!(
+                    "{} {}",
+                    t.metric.label(),
+                    if t.two_sided { "==" } else { "<=" }
+                ),
+                road: s.road.clone(),
+                speed: s.speed,
+                seed: s.seed,
+                ratio,
+                met: if t.two_sided {
+                    (ratio - 1.0).abs() <= tol
+                } else {
+                    ratio <= 1.0 + tol
+                },
+            }
+        })
+        .collect()
 }
 
 fn report(
@@ -306,6 +382,7 @@ fn report(
     outcome: &Outcome,
     values: &[f64],
     status: &[ConstraintRow],
+    targets: &[TargetRow],
     feasible: bool,
     elapsed: f64,
 ) -> serde_json::Value {
@@ -324,6 +401,10 @@ fn report(
         "max_violation": { "start": outcome.start.max_violation(), "end": outcome.evaluation.max_violation() },
         "parameters": spec.parameters.iter().zip(values).map(|(p, v)| json!({
             "path": p.path, "start": p.start, "end": v, "lower": p.lower, "upper": p.upper,
+        })).collect::<Vec<_>>(),
+        "targets": targets.iter().map(|t| json!({
+            "target": t.label, "road": t.road, "speed": t.speed, "seed": t.seed,
+            "value_over_bound": t.ratio, "met": t.met,
         })).collect::<Vec<_>>(),
         "constraints": status.iter().map(|r| json!({
             "metric": r.label, "road": r.road, "speed": r.speed, "seed": r.seed,
