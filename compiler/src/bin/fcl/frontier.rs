@@ -564,12 +564,13 @@ pub fn lq_limit_summary(experiments: &[Experiment], force_rms: f64) -> String {
                 ) {
                     Ok(eq) => format!(
                         "  {} at {speed} m/s: vertical {:.4} m/s^2 ({} vs passive {:.4}); \
-                         duality gap {:.1e}, feasible\n",
+                         duality gap {:.1e}, max constraint violation {:+.1e}\n",
                         road.name,
                         eq.optimum.vertical(),
                         pct(-eq.vertical_reduction()),
                         eq.passive.body[0],
                         eq.optimum.duality_gap,
+                        eq.optimum.max_violation,
                     ),
                     Err(err) => format!("  {} at {speed} m/s: no LQ limit ({err})\n", road.name),
                 };
