@@ -20,7 +20,7 @@ use crate::lower::experiment::Cell;
 use crate::lower::experiment::overrides::{Tunable, with_overrides};
 use crate::lq::equal_constraints;
 
-/// One scenario: its label and the runs' set-up (the tuned controller at its start values).
+/// What one scenario is: its road, speed and base seed (for reports).
 #[derive(Clone, Debug)]
 pub struct ScenarioLabel {
     /// ROAD block name.
