@@ -13,7 +13,7 @@ use fcl_compiler::lower::experiment::{Experiment, SourceLoader};
 use fcl_runtime::control::ControllerSpec;
 use fcl_runtime::evaluator::Evaluator;
 
-/// The exact strategy in `f64`: bit-identical to the engine.
+/// The exact strategy in `f64`: the engine's numbers to a few ulps.
 #[allow(clippy::all, clippy::pedantic, dead_code)]
 pub mod exact_f64 {
     include!(concat!(env!("OUT_DIR"), "/exact_f64.rs"));

@@ -3,9 +3,9 @@
 //! test fast; the comparison is paired (same roads, same seeds), so it needs no
 //! statistical margin.
 //!
-//! The exact `f64` module is bit-identical to the engine (its sampled centroid samples the
-//! same points in the same order), so its Table 3 equals the interpreted one to 1e-9
-//! relative (in fact exactly). Q16.16 differs from the engine by its measured bound (about
+//! The exact `f64` module computes the engine's sampled centroid at the same points; only
+//! the order of its sums differs (a few ulps per call), so its Table 3 equals the
+//! interpreted one to 1e-9 relative. Q16.16 differs from the engine by its measured bound (about
 //! 1e-4 on a gain increment scaled by α), which must move no RMS by more than 1 %.
 
 use fcl_firmware_controller::{Firmware, Row, table3};
@@ -63,6 +63,12 @@ fn generated_module_agrees_with_the_engine_at_a_point() {
     let mut y = [0.0; 3];
     for x in [[0.3, -1.7], [-3.0, 3.0], [2.2, 0.05]] {
         engine.evaluate(&x, &mut y);
-        assert_eq!(fcl_firmware_controller::exact_f64::evaluate(&x), y);
+        let got = fcl_firmware_controller::exact_f64::evaluate(&x);
+        for (g, w) in got.iter().zip(&y) {
+            assert!(
+                (g - w).abs() <= 1e-14,
+                "at {x:?}: generated {got:?}, engine {y:?}"
+            );
+        }
     }
 }

@@ -18,7 +18,8 @@
 //! activation of each output term merged by maximum (exact for min and product
 //! implication), and each centroid sampling only the activated terms over their non-zero
 //! samples, from const tables. The defuzzification is the engine's: a sampled `Centroid`
-//! is sampled at the same points, so `f64` code is bit-identical to the engine.
+//! is sampled at the same points, and `f64` code differs from the engine only in the order
+//! of the centroid's sums (four lanes, for speed): a few ulps.
 //!
 //! # Number types
 //!

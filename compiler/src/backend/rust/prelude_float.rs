@@ -253,14 +253,33 @@ pub fn imply_prod(y: &mut [F], mu: &[F], w: F) {
 }
 
 /// The sampled centre of gravity over samples `lo..hi` (NaN for zero area, as `0 / 0`).
+///
+/// The sums run in four interleaved lanes (samples `lo + 4k + j` in lane `j`), added
+/// pairwise at the end: four independent chains instead of one, so the loop is not bound
+/// by the latency of one addition. That is the one place the generated code reorders the
+/// engine's arithmetic (which sums in sample order); the difference is a few ulps.
 #[inline(always)]
 pub fn centroid(y: &[F], x: &[F], lo: usize, hi: usize) -> F {
-    let (mut moment, mut area): (F, F) = (0.0, 0.0);
-    for (&yi, &xi) in y.iter().zip(x).take(hi).skip(lo) {
-        moment += yi * xi;
-        area += yi;
+    let (Some(y), Some(x)) = (y.get(lo..hi), x.get(lo..hi)) else {
+        return F::NAN;
+    };
+    let mut moment: [F; 4] = [0.0; 4];
+    let mut area: [F; 4] = [0.0; 4];
+    let (yc, xc) = (y.chunks_exact(4), x.chunks_exact(4));
+    let (yr, xr) = (yc.remainder(), xc.remainder());
+    for (ys, xs) in yc.zip(xc) {
+        for (((m, a), &yi), &xi) in moment.iter_mut().zip(area.iter_mut()).zip(ys).zip(xs) {
+            *m += yi * xi;
+            *a += yi;
+        }
     }
-    moment / area
+    for (((m, a), &yi), &xi) in moment.iter_mut().zip(area.iter_mut()).zip(yr).zip(xr) {
+        *m += yi * xi;
+        *a += yi;
+    }
+    let [m0, m1, m2, m3] = moment;
+    let [a0, a1, a2, a3] = area;
+    ((m0 + m1) + (m2 + m3)) / ((a0 + a1) + (a2 + a3))
 }
 
 /// One step of a linear Takagi-Sugeno term: `acc + c x`.
