@@ -352,3 +352,26 @@ fn a_nan_node_spoils_only_the_cells_around_it_for_its_output() {
         assert!(out.iter().all(|v| v.is_nan()), "{n} inputs: {out:?}");
     }
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(512))]
+
+    /// Whatever the bytes, loading returns a table or an error; a good file with bytes
+    /// overwritten at random places never panics either, and if it still loads, it saves
+    /// back to the same bytes.
+    #[test]
+    fn loading_arbitrary_bytes_never_panics(
+        bytes in proptest::collection::vec(proptest::prelude::any::<u8>(), 0..256),
+        edits in proptest::collection::vec((0usize..1000, proptest::prelude::any::<u8>()), 1..8),
+    ) {
+        let _ = Table::from_bytes(&bytes);
+        let mut good = sample().to_bytes();
+        for (at, v) in edits {
+            let len = good.len();
+            good[at % len] = v;
+        }
+        if let Ok(t) = Table::from_bytes(&good) {
+            proptest::prop_assert_eq!(t.to_bytes(), good);
+        }
+    }
+}
