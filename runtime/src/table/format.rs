@@ -5,13 +5,13 @@
 //! |---|---|---|
 //! | 0 | 4 | magic `FCLT` (`46 43 4C 54`) |
 //! | 4 | 4 | version, `u32` = 1 |
-//! | 8 | 4 | `n`, number of inputs (`u32`, 1 to [`MAX_INPUTS`](super::MAX_INPUTS)) |
+//! | 8 | 4 | `n`, number of inputs (`u32`, 1 to [`MAX_INPUTS`]) |
 //! | 12 | 4 | `m`, number of outputs (`u32`, at least 1) |
 //! | 16 | … | `n` axes, each: name, then `u32` point count `k >= 2`, then `k` `f64` breakpoints (finite, strictly increasing) |
 //! | … | … | `m` output names |
 //! | … | 8 × nodes × `m` | the values, `f64`, in the [table layout](super) (row-major nodes, input 0 slowest, outputs adjacent) |
 //!
-//! A name is a `u32` byte length (at most [`MAX_NAME`](super::MAX_NAME)) followed by that many bytes of UTF-8. All
+//! A name is a `u32` byte length (at most [`MAX_NAME`]) followed by that many bytes of UTF-8. All
 //! integers and floats are little-endian; `f64` is IEEE 754 binary64. The file ends right
 //! after the last value: trailing bytes are an error. Axes whose breakpoints are exactly
 //! `min + (max - min) i / (k - 1)` (last point exactly `max`) are recognised as uniform on

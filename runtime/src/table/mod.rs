@@ -25,7 +25,7 @@
 //!   it (except at the upper end of an axis), so it is NaN only when that cell holds the
 //!   node.
 //!
-//! The binary `.fclt` file layout is described in [`format`].
+//! The binary `.fclt` file layout is described in [`format`](mod@format).
 
 mod axis;
 pub mod format;
