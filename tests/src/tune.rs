@@ -551,3 +551,95 @@ fn experiment_tuning_is_deterministic_and_batch_independent() {
     let b = solve(&problem, &spec.settings, &mut |_| {}).unwrap();
     assert_eq!(format!("{:?}", a.history), format!("{:?}", b.history));
 }
+
+/// `fcl check` on the short model with `edits`: exit code and stderr (plain, no colour).
+fn checked(edits: &[(&str, &str)]) -> (Option<i32>, String) {
+    let dir = tempfile::tempdir().unwrap();
+    short_model(dir.path(), edits);
+    let out = crate::cli::fcl(dir.path(), &["check", "short.fcl", "--color", "never"]);
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn fcl_check_reports_a_misspelt_tune_key_with_a_caret() {
+    let (code, stderr) = checked(&[("MAX_ITERATIONS := 6;", "MAX_ITERATIONZ := 6;")]);
+    assert_eq!(code, Some(1), "{stderr}");
+    assert!(
+        stderr.contains("unknown key `MAX_ITERATIONZ` in TUNE"),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("did you mean `MAX_ITERATIONS`?"),
+        "{stderr}"
+    );
+    let caret = stderr
+        .lines()
+        .skip_while(|l| !l.contains("MAX_ITERATIONZ :="))
+        .nth(1)
+        .unwrap_or_default();
+    assert!(caret.contains("^^^^^^^^^^^^^^"), "{stderr}");
+    let clean = checked(&[]);
+    assert_eq!(clean.0, Some(0), "{}", clean.1);
+}
+
+#[test]
+fn fcl_check_reports_tune_keys_in_the_same_pass_as_other_block_errors() {
+    let (code, stderr) = checked(&[
+        ("SPRUNG_MASS := 770 kg;", "SPRUNG_MAS := 770 kg;"),
+        (
+            "REFERENCE := passive;",
+            "REFERENCE := passive;  REFERENCE := passive;",
+        ),
+    ]);
+    assert_eq!(code, Some(1), "{stderr}");
+    assert!(stderr.contains("unknown key `SPRUNG_MAS`"), "{stderr}");
+    assert!(stderr.contains("`REFERENCE` is set twice"), "{stderr}");
+}
+
+#[test]
+fn a_dotted_key_in_a_tune_block_points_at_vary() {
+    let source = edited(
+        &model_text(),
+        &[(
+            "REFERENCE := passive;",
+            "REFERENCE := passive;\n  fuzzy_pid.KP := 900 N*s/m;",
+        )],
+    );
+    let files = match fcl_compiler::tune::load("paper2018-tune.fcl", &source, &Models) {
+        Ok(_) => panic!("a dotted key was accepted"),
+        Err(f) => f,
+    };
+    let text = rendered(&files);
+    assert!(text.contains("VARY controller.KEY"), "{text}");
+    insta::assert_snapshot!("tune_dotted-key", text);
+}
+
+#[test]
+fn fcl_tune_checks_the_output_directory_before_tuning() {
+    let dir = tempfile::tempdir().unwrap();
+    short_model(dir.path(), &[]);
+    for args in [
+        &["tune", "short.fcl", "-o", "missing_dir/x.fcl"][..],
+        &[
+            "tune",
+            "short.fcl",
+            "-o",
+            "x.fcl",
+            "--report",
+            "missing_dir/r.json",
+        ][..],
+    ] {
+        let started = std::time::Instant::now();
+        let out = crate::cli::fcl(dir.path(), args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{stderr}");
+        assert!(stderr.contains("missing_dir does not exist"), "{stderr}");
+        // No scenario was simulated: the tune never started.
+        assert!(!stderr.contains("scenarios"), "{stderr}");
+        assert!(started.elapsed().as_secs() < 5, "{stderr}");
+        assert!(!dir.path().join("x.fcl").exists());
+    }
+}

@@ -191,6 +191,20 @@ pub fn lower(file: &File, experiments: &[Experiment]) -> Result<Vec<TuneSpec>, V
     }
 }
 
+/// The key checks of every TUNE block of `file` (unknown, duplicate and dotted keys), which
+/// need no experiment: what [`lower`] reports first, for files whose other blocks fail.
+pub fn check_keys(file: &File) -> Vec<Diagnostic> {
+    let mut diags = Vec::new();
+    for item in &file.items {
+        if let Item::Data(b) = item
+            && b.kind.name.eq_ignore_ascii_case("TUNE")
+        {
+            Keys::new(b, KEYS, &mut diags).report_unknown(&mut diags);
+        }
+    }
+    diags
+}
+
 fn lower_one(
     b: &DataBlock,
     blocks: &[&DataBlock],

@@ -24,27 +24,38 @@ pub mod sqp;
 use crate::lower::experiment::SourceLoader;
 use crate::lower::experiment::program::{self, FileDiagnostics, Program};
 
-/// Loads an experiment file and lowers its TUNE blocks against its experiments. Errors in
-/// TUNE blocks are reported only once the rest of the file is free of errors.
+/// Loads an experiment file and lowers its TUNE blocks against its experiments. When the
+/// rest of the file has errors the TUNE blocks cannot be resolved, but their keys are still
+/// checked (unknown, duplicate and dotted keys), so that one pass reports as much as it can.
 pub fn load(
     name: &str,
     source: &str,
     loader: &dyn SourceLoader,
 ) -> Result<(Program, Vec<block::TuneSpec>), Vec<FileDiagnostics>> {
-    let program = program::load(name, source, loader)?;
-    let file = fcl_lang::parse(source).map_err(|d| {
-        vec![FileDiagnostics {
-            name: name.to_string(),
-            source: source.to_string(),
-            diagnostics: vec![d],
-        }]
-    })?;
+    let file_diagnostics = |diagnostics| FileDiagnostics {
+        name: name.to_string(),
+        source: source.to_string(),
+        diagnostics,
+    };
+    let program = match program::load(name, source, loader) {
+        Ok(p) => p,
+        Err(mut files) => {
+            let Ok(file) = fcl_lang::parse(source) else {
+                return Err(files);
+            };
+            let keys = block::check_keys(&file);
+            if !keys.is_empty() {
+                match files.iter_mut().find(|f| f.name == name) {
+                    Some(f) => f.diagnostics.extend(keys),
+                    None => files.push(file_diagnostics(keys)),
+                }
+            }
+            return Err(files);
+        }
+    };
+    let file = fcl_lang::parse(source).map_err(|d| vec![file_diagnostics(vec![d])])?;
     match block::lower(&file, &program.experiments) {
         Ok(tunes) => Ok((program, tunes)),
-        Err(diagnostics) => Err(vec![FileDiagnostics {
-            name: name.to_string(),
-            source: source.to_string(),
-            diagnostics,
-        }]),
+        Err(diagnostics) => Err(vec![file_diagnostics(diagnostics)]),
     }
 }

@@ -5,7 +5,6 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use fcl_compiler::conformance::{self, ModelFormat};
-use fcl_compiler::lower::experiment::program;
 use fcl_compiler::render;
 use fcl_lang::ast::Item;
 use fcl_lang::diagnostic::Diagnostic;
@@ -89,12 +88,12 @@ fn has_program(source: &str) -> bool {
     })
 }
 
-/// Checks an experiment file as `fcl simulate` loads it (imports, fuzzy and data blocks),
-/// renders its diagnostics, and returns the numbers of errors and warnings.
+/// Checks an experiment file as `fcl tune` loads it (imports, fuzzy and data blocks, TUNE
+/// blocks), renders its diagnostics, and returns the numbers of errors and warnings.
 fn check_program(path: &Path, source: &str, color: Color) -> (usize, usize) {
     let name = path.display().to_string();
-    let files = match program::load(&name, source, &FsLoader::beside(path)) {
-        Ok(p) => p.warnings,
+    let files = match fcl_compiler::tune::load(&name, source, &FsLoader::beside(path)) {
+        Ok((p, _)) => p.warnings,
         Err(files) => files,
     };
     print_diagnostics(path, &files, color);

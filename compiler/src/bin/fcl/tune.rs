@@ -93,6 +93,13 @@ fn tune(args: &Args) -> Result<ExitCode, String> {
     if output == args.file && !args.in_place {
         return Err("refusing to overwrite FILE: pass --in-place".into());
     }
+    let plot = sibling(&output, "-objective.svg");
+    for path in [Some(&output), Some(&plot), args.report.as_ref()]
+        .into_iter()
+        .flatten()
+    {
+        writable_location(path)?;
+    }
     eprintln!(
         "fcl tune: `{}`: {} parameters, {} scenarios ({} roads x {} speeds x seeds {:?})",
         spec.name,
@@ -131,7 +138,6 @@ fn tune(args: &Args) -> Result<ExitCode, String> {
     write_atomic(&output, text.as_bytes())
         .map_err(|e| format!("cannot write {}: {e}", output.display()))?;
     eprintln!("fcl tune: wrote {}", output.display());
-    let plot = sibling(&output, "-objective.svg");
     let points: Vec<(f64, f64)> = outcome
         .history
         .iter()
@@ -196,6 +202,29 @@ fn select(tunes: Vec<TuneSpec>, name: Option<&str>) -> Result<TuneSpec, String> 
             names.join(", ")
         )),
     }
+}
+
+/// Fails unless `path` can be written: its directory exists and `path` is not a directory.
+/// Checked before tuning starts, so that a mistyped `-o` does not waste a whole tune.
+fn writable_location(path: &Path) -> Result<(), String> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    if !dir.is_dir() {
+        return Err(format!(
+            "cannot write {}: directory {} does not exist",
+            path.display(),
+            dir.display()
+        ));
+    }
+    if path.is_dir() {
+        return Err(format!(
+            "cannot write {}: it is a directory",
+            path.display()
+        ));
+    }
+    Ok(())
 }
 
 /// `dir/stem{suffix}` for `dir/stem.fcl`.

@@ -39,7 +39,7 @@ impl<'a> Keys<'a> {
                                 s.key.span,
                             )
                             .with_label("expected a single key")
-                            .with_note("dotted paths name settings only inside TUNE blocks"),
+                            .with_note(dotted_key_hint(block)),
                         );
                         continue;
                     }
@@ -131,6 +131,16 @@ impl<'a> Keys<'a> {
                 diags.push(unknown_key(key, self.block, self.known));
             }
         }
+    }
+}
+
+/// Where a dotted path belongs: a TUNE block varies `controller.KEY` with a VARY statement,
+/// never by assigning to it.
+fn dotted_key_hint(block: &DataBlock) -> &'static str {
+    if block.kind.name.eq_ignore_ascii_case("TUNE") {
+        "a TUNE block varies a setting with a statement: `VARY controller.KEY IN (low .. high);`"
+    } else {
+        "keys are single names; dotted paths appear only in the VARY statements of TUNE blocks"
     }
 }
 
