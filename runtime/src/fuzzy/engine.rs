@@ -62,6 +62,10 @@ struct RuleIndex {
     /// propositions, whose degree is then `conjunction(mu_a, mu_b)` read straight from
     /// the membership cache: the same operations as the recursive evaluation, without it.
     pair: Vec<bool>,
+    /// When every enabled rule is such a pair over the same two inputs `(i0, i1)` (a rule
+    /// table): `(i0, i1, rules)` with `rules[t0 * n1 + t1]` the rules reading terms `t0`
+    /// and `t1`, ascending, so that the non-zero cells are visited without any check.
+    by_cell: Option<(usize, usize, Vec<Vec<usize>>)>,
 }
 
 /// Evaluates a [`FuzzySystem`] with fuzzylite's semantics.
@@ -299,7 +303,26 @@ impl Engine {
             Activation::General => {
                 if fast && let Some(index) = &self.rule_index[b] {
                     self.order.clear();
-                    for (i, by_term) in index.by_first.iter().enumerate() {
+                    if let Some((i0, i1, cells)) = &index.by_cell {
+                        let n1 = self.system.inputs[*i1].terms.len();
+                        let mut mask0 = self.nonzero_terms[*i0];
+                        while mask0 != 0 {
+                            let t0 = mask0.trailing_zeros() as usize;
+                            mask0 &= mask0 - 1;
+                            let mut mask1 = self.nonzero_terms[*i1];
+                            while mask1 != 0 {
+                                let t1 = mask1.trailing_zeros() as usize;
+                                mask1 &= mask1 - 1;
+                                self.order.extend_from_slice(&cells[t0 * n1 + t1]);
+                            }
+                        }
+                    }
+                    for (i, by_term) in index
+                        .by_first
+                        .iter()
+                        .enumerate()
+                        .filter(|_| index.by_cell.is_none())
+                    {
                         let mut mask = self.nonzero_terms[i];
                         while mask != 0 {
                             let t = mask.trailing_zeros() as usize;
@@ -1014,12 +1037,45 @@ impl RuleIndex {
             props.push(p);
             pair.push(is_unhedged_pair(&rule.antecedent));
         }
+        let by_cell = cell_index(system, block, &props, &pair);
         Some(RuleIndex {
             props,
             by_first,
             pair,
+            by_cell,
         })
     }
+}
+
+/// The cell index of a block whose enabled rules are all unhedged pairs over the same two
+/// distinct inputs, or `None`.
+fn cell_index(
+    system: &FuzzySystem,
+    block: &RuleBlock,
+    props: &[Vec<(usize, usize)>],
+    pair: &[bool],
+) -> Option<(usize, usize, Vec<Vec<usize>>)> {
+    let first = (0..block.rules.len()).find(|&r| block.rules[r].enabled)?;
+    if !pair[first] {
+        return None;
+    }
+    let (i0, i1) = (props[first][0].0, props[first][1].0);
+    if i0 == i1 {
+        return None;
+    }
+    let n1 = system.inputs[i1].terms.len();
+    let mut cells = vec![Vec::new(); system.inputs[i0].terms.len() * n1];
+    for (r, rule) in block.rules.iter().enumerate() {
+        if !rule.enabled {
+            continue;
+        }
+        let p = &props[r];
+        if !pair[r] || p[0].0 != i0 || p[1].0 != i1 {
+            return None;
+        }
+        cells[p[0].1 * n1 + p[1].1].push(r);
+    }
+    Some((i0, i1, cells))
 }
 
 /// Whether an antecedent is `a AND b` of two input propositions without hedges.
