@@ -4,6 +4,7 @@
 use std::path::PathBuf;
 
 use fcl_compiler::backend::rust::{NumberType, RustOptions, Strategy, generate};
+use fcl_compiler::backend::table::{GridSize, TableOptions};
 use fcl_compiler::lower::compile_source;
 
 fn main() {
@@ -19,6 +20,14 @@ fn main() {
     for (file, strategy, number) in [
         ("exact_f64.rs", Strategy::Exact, NumberType::F64),
         ("exact_q16_16.rs", Strategy::Exact, NumberType::Q16_16),
+        (
+            "table65_f64.rs",
+            Strategy::Table(TableOptions {
+                size: GridSize::Points(vec![65]),
+                ..TableOptions::default()
+            }),
+            NumberType::F64,
+        ),
     ] {
         let options = RustOptions::new(strategy, number, "models/paper-fuzzy-pid.fcl", &source);
         let generated =

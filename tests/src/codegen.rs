@@ -8,6 +8,7 @@ use std::path::Path;
 use std::process::{Command, Stdio};
 
 use fcl_compiler::backend::rust::{Generated, NumberType, RustOptions, Strategy, generate};
+use fcl_compiler::backend::table::{GridSize, TableOptions};
 use fcl_compiler::lower::compile_source;
 use fcl_runtime::fuzzy::{Engine, FuzzySystem};
 use object::{Object, ObjectSymbol};
@@ -33,14 +34,23 @@ fn paper() -> (String, FuzzySystem) {
     (source, compiled.systems[0].clone())
 }
 
-fn generated(number: NumberType) -> (FuzzySystem, Generated) {
+/// The table strategy as the tests use it: a uniform 17×17 grid (small snapshots).
+fn table_strategy() -> Strategy {
+    Strategy::Table(TableOptions {
+        size: GridSize::Points(vec![17]),
+        ..TableOptions::default()
+    })
+}
+
+fn generated_with(strategy: Strategy, number: NumberType) -> (FuzzySystem, Generated) {
     let (source, system) = paper();
-    let g = generate(
-        &system,
-        &RustOptions::new(Strategy::Exact, number, MODEL, &source),
-    )
-    .expect("the paper's system is supported");
+    let g = generate(&system, &RustOptions::new(strategy, number, MODEL, &source))
+        .expect("the paper's system is supported");
     (system, g)
+}
+
+fn generated(number: NumberType) -> (FuzzySystem, Generated) {
+    generated_with(Strategy::Exact, number)
 }
 
 fn slug(number: NumberType) -> String {
@@ -52,6 +62,8 @@ fn generated_code_snapshots() {
     for number in NUMBER_TYPES {
         let (_, g) = generated(number);
         insta::assert_snapshot!(format!("rust_exact_{}", slug(number)), g.code);
+        let (_, g) = generated_with(table_strategy(), number);
+        insta::assert_snapshot!(format!("rust_table17_{}", slug(number)), g.code);
     }
 }
 
@@ -175,9 +187,16 @@ fn compiled_modules_are_panic_free_and_match_the_engine() {
             y
         })
         .collect();
-    for number in NUMBER_TYPES {
-        let (_, g) = generated(number);
-        let sub = dir.path().join(slug(number));
+    let variants = NUMBER_TYPES.iter().flat_map(|&n| {
+        [
+            ("exact", Strategy::Exact, n),
+            ("table17", table_strategy(), n),
+        ]
+    });
+    for (strategy_name, strategy, number) in variants {
+        let (_, g) = generated_with(strategy, number);
+        let name = format!("{strategy_name} {}", number.name());
+        let sub = dir.path().join(format!("{strategy_name}_{}", slug(number)));
         std::fs::create_dir(&sub).unwrap();
         std::fs::write(sub.join("gen.rs"), &g.code).unwrap();
         std::fs::write(
@@ -206,11 +225,7 @@ fn compiled_modules_are_panic_free_and_match_the_engine() {
         ]);
         rustc(&lib, &sub);
         let found = panic_symbols(&sub.join("lib.o"));
-        assert!(
-            found.is_empty(),
-            "{}: panic symbols {found:?}",
-            number.name()
-        );
+        assert!(found.is_empty(), "{}: panic symbols {found:?}", name);
         let mut bin = common.to_vec();
         bin.extend(["-o", "harness", "main.rs"]);
         rustc(&bin, &sub);
@@ -246,7 +261,7 @@ fn compiled_modules_are_panic_free_and_match_the_engine() {
                 assert!(
                     got[o].to_bits() == model[o].to_bits(),
                     "{}: compiled {} != model {} at {r:?}",
-                    number.name(),
+                    name,
                     got[o],
                     model[o]
                 );
@@ -258,13 +273,12 @@ fn compiled_modules_are_panic_free_and_match_the_engine() {
             assert!(
                 w <= b,
                 "{} output {o}: error {w} above the stated bound {b}",
-                number.name()
+                name
             );
         }
         eprintln!(
             "{}: worst error on {HARNESS_POINTS} fresh points {worst:?}, stated {:?}",
-            number.name(),
-            g.bound
+            name, g.bound
         );
     }
 }

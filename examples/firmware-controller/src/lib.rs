@@ -25,6 +25,12 @@ pub mod exact_q16_16 {
     include!(concat!(env!("OUT_DIR"), "/exact_q16_16.rs"));
 }
 
+/// The table strategy in `f64`: a uniform 65×65 grid, interpolated bilinearly.
+#[allow(clippy::all, clippy::pedantic, dead_code)]
+pub mod table65_f64 {
+    include!(concat!(env!("OUT_DIR"), "/table65_f64.rs"));
+}
+
 /// Which generated controller stands in for the interpreted `corner_gains`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Firmware {
@@ -34,6 +40,8 @@ pub enum Firmware {
     ExactF64,
     /// [`exact_q16_16`], converted at the boundary (inputs rounded to 2^-16).
     ExactQ16,
+    /// [`table65_f64`].
+    Table65,
 }
 
 /// A generated `evaluate` behind the runtime's evaluator trait.
@@ -67,6 +75,7 @@ impl Evaluator for GeneratedGains {
         let x = [inputs[0], inputs[1]];
         let y = match self.firmware {
             Firmware::ExactF64 | Firmware::Interpreted => exact_f64::evaluate(&x),
+            Firmware::Table65 => table65_f64::evaluate(&x),
             Firmware::ExactQ16 => {
                 let q = x.map(|v| (v * 65536.0).round() as i32);
                 exact_q16_16::evaluate(&q).map(|v| f64::from(v) / 65536.0)

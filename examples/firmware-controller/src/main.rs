@@ -12,6 +12,7 @@ fn main() {
         ("interpreted", Firmware::Interpreted),
         ("exact f64", Firmware::ExactF64),
         ("exact q16.16", Firmware::ExactQ16),
+        ("table 65 f64", Firmware::Table65),
     ];
     let tables: Vec<_> = runs.iter().map(|&(_, f)| table3(f, duration)).collect();
     println!("input        speed  firmware       vertical   pitch      roll");

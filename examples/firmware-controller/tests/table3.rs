@@ -6,7 +6,9 @@
 //! The exact `f64` module computes the engine's sampled centroid at the same points; only
 //! the order of its sums differs (a few ulps per call), so its Table 3 equals the
 //! interpreted one to 1e-9 relative. Q16.16 differs from the engine by its measured bound (about
-//! 1e-4 on a gain increment scaled by α), which must move no RMS by more than 1 %.
+//! 1e-4 on a gain increment scaled by α), which must move no RMS by more than 1 %; so must
+//! the table strategy (65×65, bound about 0.1 on an increment, but only near the few
+//! places where the sampled centroid jumps).
 
 use fcl_firmware_controller::{Firmware, Row, table3};
 
@@ -47,6 +49,13 @@ fn fixed_point_is_within_one_percent_of_the_interpreted_table3() {
     // Not bit-identical: the fixed-point module, not the engine, was in the loop.
     assert!(largest > 0.0, "q16.16 run identical to the interpreted one");
     eprintln!("q16.16: largest relative difference {largest:e}");
+}
+
+#[test]
+fn table_strategy_is_within_one_percent_of_the_interpreted_table3() {
+    let largest = compare(Firmware::Table65, 0.01);
+    assert!(largest > 0.0, "table run identical to the interpreted one");
+    eprintln!("table 65: largest relative difference {largest:e}");
 }
 
 #[test]

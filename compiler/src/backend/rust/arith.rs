@@ -97,6 +97,15 @@ pub trait Arith {
     fn weighted_average(sums: Self::Sums) -> Self::T;
     /// See the prelude.
     fn weighted_sum(sums: Self::Sums) -> Self::T;
+    /// See the prelude.
+    fn cell(x: Self::T, axis: &[Self::T]) -> (usize, Self::T);
+    /// See the prelude.
+    fn interpolate(
+        values: &[Self::T],
+        strides: &[usize],
+        cells: &[(usize, Self::T)],
+        out: &mut [Self::T],
+    );
 }
 
 macro_rules! float_arith {
@@ -197,6 +206,17 @@ macro_rules! float_arith {
             }
             fn weighted_sum(sums: ($t, $t)) -> $t {
                 $m::weighted_sum(sums)
+            }
+            fn cell(x: $t, axis: &[$t]) -> (usize, $t) {
+                $m::cell(x, axis)
+            }
+            fn interpolate(
+                values: &[$t],
+                strides: &[usize],
+                cells: &[(usize, $t)],
+                out: &mut [$t],
+            ) {
+                $m::interpolate(values, strides, cells, out)
             }
         }
     };
@@ -304,5 +324,11 @@ impl Arith for Fixed {
     }
     fn weighted_sum(sums: (i64, i64)) -> i32 {
         fixed::weighted_sum(sums)
+    }
+    fn cell(x: i32, axis: &[i32]) -> (usize, i32) {
+        fixed::cell(x, axis)
+    }
+    fn interpolate(values: &[i32], strides: &[usize], cells: &[(usize, i32)], out: &mut [i32]) {
+        fixed::interpolate(values, strides, cells, out)
     }
 }

@@ -60,9 +60,7 @@ pub fn module<A: Arith>(plan: &Plan<A::T>, io: &Io, one: A::T) -> (String, Footp
         }
     }
     e.consts();
-    let size = std::mem::size_of::<A::T>();
-    let _ = size;
-    e.prelude(io);
+    e.out.push_str(&prelude::<A>(io));
     (e.out, e.footprint)
 }
 
@@ -419,42 +417,45 @@ impl<A: Arith> Emitter<'_, A> {
         }
         let _ = writeln!(o);
     }
+}
 
-    fn prelude(&mut self, io: &Io) {
-        let o = &mut self.out;
-        if let Io::Q15 { .. } = io {
-            let _ = writeln!(
-                o,
-                "/// A Q16.16 value as q15 `i16` at scale `2^shift` Q16.16 units per q15 unit, \
-                 rounded and saturated."
-            );
-            let _ = writeln!(o, "fn to_q15(v: F, shift: u32) -> i16 {{");
-            let _ = writeln!(o, "    let r = rt::div_round(v as i64, 1i64 << shift);");
-            let _ = writeln!(
-                o,
-                "    if r > i16::MAX as i32 {{ i16::MAX }} else if r < i16::MIN as i32 {{ i16::MIN }} else {{ r as i16 }}"
-            );
-            let _ = writeln!(o, "}}");
-            let _ = writeln!(o);
-        }
+/// The q15 conversion (for q15 modules) and the prelude, as a private `rt` module.
+pub fn prelude<A: Arith>(io: &Io) -> String {
+    let mut out = String::new();
+    let o = &mut out;
+    if let Io::Q15 { .. } = io {
         let _ = writeln!(
             o,
-            "/// The run-time helpers (the same source the compiler's model runs)."
+            "/// A Q16.16 value as q15 `i16` at scale `2^shift` Q16.16 units per q15 unit, \
+             rounded and saturated."
         );
-        let _ = writeln!(o, "#[allow(dead_code, clippy::all)]");
-        let _ = writeln!(o, "mod rt {{");
-        if A::TYPE != "i32" {
-            let _ = writeln!(o, "    use super::F;");
-        }
-        for line in A::PRELUDE.lines() {
-            if line.is_empty() {
-                let _ = writeln!(o);
-            } else {
-                let _ = writeln!(o, "    {line}");
-            }
-        }
+        let _ = writeln!(o, "fn to_q15(v: F, shift: u32) -> i16 {{");
+        let _ = writeln!(o, "    let r = rt::div_round(v as i64, 1i64 << shift);");
+        let _ = writeln!(
+            o,
+            "    if r > i16::MAX as i32 {{ i16::MAX }} else if r < i16::MIN as i32 {{ i16::MIN }} else {{ r as i16 }}"
+        );
         let _ = writeln!(o, "}}");
+        let _ = writeln!(o);
     }
+    let _ = writeln!(
+        o,
+        "/// The run-time helpers (the same source the compiler's model runs)."
+    );
+    let _ = writeln!(o, "#[allow(dead_code, clippy::all)]");
+    let _ = writeln!(o, "mod rt {{");
+    if A::TYPE != "i32" {
+        let _ = writeln!(o, "    use super::F;");
+    }
+    for line in A::PRELUDE.lines() {
+        if line.is_empty() {
+            let _ = writeln!(o);
+        } else {
+            let _ = writeln!(o, "    {line}");
+        }
+    }
+    let _ = writeln!(o, "}}");
+    out
 }
 
 /// The left shift from q15 at exponent `e` to Q16.16: `real = q · 2^(e − 15)` and

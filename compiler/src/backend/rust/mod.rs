@@ -35,6 +35,7 @@ pub mod arith;
 pub mod emit;
 pub mod model;
 pub mod plan;
+pub mod table;
 
 use std::fmt::Write;
 
@@ -48,10 +49,13 @@ use emit::{Footprint, Io, q15_shift};
 use plan::{Plan, Unsupported};
 
 /// How the generated module computes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Strategy {
     /// Specialised inference (see the module docs).
     Exact,
+    /// The table backend's grid as const arrays, interpolated multilinearly; inputs
+    /// saturate to the table's box.
+    Table(crate::backend::table::TableOptions),
 }
 
 /// The number type of the generated module.
@@ -150,9 +154,25 @@ pub struct Model {
 
 #[derive(Clone, Debug)]
 enum ModelKind {
-    F64(Plan<f64>),
-    F32(Plan<f32>),
-    Fixed(Plan<i32>, Io),
+    F64(Program<f64>),
+    F32(Program<f32>),
+    Fixed(Program<i32>, Io),
+}
+
+/// What a module computes: specialised inference or a table.
+#[derive(Clone, Debug)]
+enum Program<T> {
+    Exact(Plan<T>),
+    Table(table::TablePlan<T>),
+}
+
+impl<T> Program<T> {
+    fn run<A: Arith<T = T>>(&self, x: &[T], one: T) -> Vec<T> {
+        match self {
+            Program::Exact(p) => model::evaluate::<A>(p, x, one),
+            Program::Table(t) => table::evaluate::<A>(t, x),
+        }
+    }
 }
 
 impl Model {
@@ -182,13 +202,10 @@ impl Model {
     /// The module's `evaluate` on interface values (each an exact `Num` value as `f64`).
     pub fn evaluate_raw(&self, raw: &[f64]) -> Vec<f64> {
         match &self.kind {
-            ModelKind::F64(p) => model::evaluate::<F64>(p, raw, 1.0),
+            ModelKind::F64(p) => p.run::<F64>(raw, 1.0),
             ModelKind::F32(p) => {
                 let x: Vec<f32> = raw.iter().map(|&v| v as f32).collect();
-                model::evaluate::<F32>(p, &x, 1.0)
-                    .into_iter()
-                    .map(f64::from)
-                    .collect()
+                p.run::<F32>(&x, 1.0).into_iter().map(f64::from).collect()
             }
             ModelKind::Fixed(p, io) => {
                 let x: Vec<i32> = raw
@@ -199,7 +216,7 @@ impl Model {
                         Io::Q15 { inputs, .. } => (v as i32) << q15_shift(inputs[i]),
                     })
                     .collect();
-                let y = model::evaluate::<Fixed>(p, &x, arith::fixed::ONE);
+                let y = p.run::<Fixed>(&x, arith::fixed::ONE);
                 y.iter()
                     .enumerate()
                     .map(|(o, &v)| match io {
@@ -251,9 +268,7 @@ fn q15_exponent(min: f64, max: f64) -> i32 {
 /// When the system uses a feature the backend does not generate (named in the message),
 /// or a constant the number type cannot represent.
 pub fn generate(system: &FuzzySystem, options: &RustOptions) -> Result<Generated, Unsupported> {
-    let Strategy::Exact = options.strategy;
-    let plan = Plan::lower(system)?;
-    for v in &plan.inputs {
+    for v in &system.inputs {
         if !(v.min.is_finite() && v.max.is_finite()) {
             return Err(Unsupported(format!(
                 "input `{}`: an infinite range (the error bound is measured over the input box)",
@@ -261,39 +276,47 @@ pub fn generate(system: &FuzzySystem, options: &RustOptions) -> Result<Generated
             )));
         }
     }
+    let program = match &options.strategy {
+        Strategy::Exact => Program::Exact(Plan::lower(system)?),
+        Strategy::Table(t) => {
+            let compiled = crate::backend::table::build(system, t)
+                .map_err(|e| Unsupported(format!("table strategy: {e}")))?;
+            Program::Table(table::TablePlan::of(&compiled.table))
+        }
+    };
+    let io = match options.number {
+        NumberType::Q15 => Io::Q15 {
+            inputs: system
+                .inputs
+                .iter()
+                .map(|v| q15_exponent(v.min, v.max))
+                .collect(),
+            outputs: system
+                .outputs
+                .iter()
+                .map(|v| q15_exponent(v.min, v.max))
+                .collect(),
+        },
+        _ => Io::Direct,
+    };
     let (model, body, footprint) = match options.number {
         NumberType::F64 => {
-            let (body, fp) = emit::module::<F64>(&plan, &Io::Direct, 1.0);
-            (ModelKind::F64(plan.clone()), body, fp)
+            let (body, fp) = emit_program::<F64>(&program, &io, 1.0);
+            (ModelKind::F64(program), body, fp)
         }
         NumberType::F32 => {
-            let p = plan.map(&|v| F32::constant(v))?;
-            let (body, fp) = emit::module::<F32>(&p, &Io::Direct, 1.0);
+            let p = map_program(&program, &|v| F32::constant(v))?;
+            let (body, fp) = emit_program::<F32>(&p, &io, 1.0);
             (ModelKind::F32(p), body, fp)
         }
         NumberType::Q16_16 | NumberType::Q15 => {
-            let p = plan.map(&Fixed::constant)?;
-            let io = match options.number {
-                NumberType::Q15 => Io::Q15 {
-                    inputs: plan
-                        .inputs
-                        .iter()
-                        .map(|v| q15_exponent(v.min, v.max))
-                        .collect(),
-                    outputs: plan
-                        .outputs
-                        .iter()
-                        .map(|v| q15_exponent(v.min, v.max))
-                        .collect(),
-                },
-                _ => Io::Direct,
-            };
-            let (body, fp) = emit::module::<Fixed>(&p, &io, arith::fixed::ONE);
+            let p = map_program(&program, &Fixed::constant)?;
+            let (body, fp) = emit_program::<Fixed>(&p, &io, arith::fixed::ONE);
             (ModelKind::Fixed(p, io), body, fp)
         }
     };
     let model = Model { kind: model };
-    let (max_error, points, grid) = measure(system, &plan, &model, options)?;
+    let (max_error, points, grid) = measure(system, &model, options)?;
     let bound: Vec<f64> = max_error.iter().map(|&e| round_up(e)).collect();
     let mut code = header(system, options, &bound, points, grid, footprint);
     code.push_str(&body);
@@ -307,23 +330,43 @@ pub fn generate(system: &FuzzySystem, options: &RustOptions) -> Result<Generated
     })
 }
 
+fn map_program<U>(
+    p: &Program<f64>,
+    q: &impl Fn(f64) -> Result<U, String>,
+) -> Result<Program<U>, Unsupported> {
+    Ok(match p {
+        Program::Exact(plan) => Program::Exact(plan.map(q)?),
+        Program::Table(t) => Program::Table(t.map(q)?),
+    })
+}
+
+fn emit_program<A: Arith>(p: &Program<A::T>, io: &Io, one: A::T) -> (String, Footprint) {
+    match p {
+        Program::Exact(plan) => emit::module::<A>(plan, io, one),
+        Program::Table(t) => {
+            let (mut body, fp) = table::module::<A>(t, io);
+            body.push_str(&emit::prelude::<A>(io));
+            (body, fp)
+        }
+    }
+}
+
 /// The largest error per output over a grid and seeded random points in the input box;
 /// also the number of points and the grid's points per axis.
 fn measure(
     system: &FuzzySystem,
-    plan: &Plan<f64>,
     model: &Model,
     options: &RustOptions,
 ) -> Result<(Vec<f64>, usize, usize), Unsupported> {
     let mut engine = Engine::try_new(system.clone()).map_err(Unsupported)?;
-    let n = plan.inputs.len();
+    let n = system.inputs.len();
     let per_axis = if n == 0 {
         1
     } else {
         ((20_000f64).powf(1.0 / n as f64).floor() as usize).max(2)
     };
-    let mut worst = vec![0.0f64; plan.outputs.len()];
-    let mut exact = vec![0.0; plan.outputs.len()];
+    let mut worst = vec![0.0f64; system.outputs.len()];
+    let mut exact = vec![0.0; system.outputs.len()];
     let mut count = 0;
     let mut check = |x: &[f64], worst: &mut [f64]| {
         engine.reset();
@@ -337,7 +380,7 @@ fn measure(
     let total = per_axis.pow(n as u32);
     for k in 0..total {
         let mut rest = k;
-        for (xi, v) in x.iter_mut().zip(&plan.inputs) {
+        for (xi, v) in x.iter_mut().zip(&system.inputs) {
             let j = rest % per_axis;
             rest /= per_axis;
             *xi = v.min + (v.max - v.min) * j as f64 / (per_axis - 1).max(1) as f64;
@@ -350,11 +393,11 @@ fn measure(
     // is nearly alone and rounding errors are largest.
     let mut rng = Pcg64Mcg::seed_from_u64(options.seed);
     for k in 0..2 * options.random_points {
-        for (xi, v) in x.iter_mut().zip(&plan.inputs) {
+        for (xi, v) in x.iter_mut().zip(&system.inputs) {
             *xi = v.min + (v.max - v.min) * rng.random::<f64>();
         }
         if k >= options.random_points {
-            for (xi, v) in x.iter_mut().zip(&plan.inputs) {
+            for (xi, v) in x.iter_mut().zip(&system.inputs) {
                 if rng.random::<bool>() {
                     let d = 0.01 * (v.max - v.min) * rng.random::<f64>();
                     *xi = if rng.random::<bool>() {
@@ -418,7 +461,11 @@ fn header(
     let _ = writeln!(h, "// block:   {}", system.name);
     let _ = writeln!(
         h,
-        "// options: --target rust --strategy exact --float {}",
+        "// options: --target rust --strategy {} --float {}",
+        match &o.strategy {
+            Strategy::Exact => "exact".to_string(),
+            Strategy::Table(t) => format!("table ({})", table_options(t)),
+        },
         o.number.name()
     );
     let grid_text = vec![grid.to_string(); system.inputs.len()].join("x");
@@ -455,4 +502,20 @@ fn header(
     );
     let _ = writeln!(h);
     h
+}
+
+/// The grid of a table strategy, as the header states it.
+fn table_options(t: &crate::backend::table::TableOptions) -> String {
+    use crate::backend::table::{GridKind, GridSize};
+    let kind = match t.kind {
+        GridKind::Uniform => "uniform",
+        GridKind::Breakpoints => "breakpoints",
+    };
+    match &t.size {
+        GridSize::Points(c) => {
+            let c: Vec<String> = c.iter().map(usize::to_string).collect();
+            format!("{kind} grid {}", c.join(","))
+        }
+        GridSize::MaxError(e) => format!("{kind} grid for max error {e:e}"),
+    }
 }

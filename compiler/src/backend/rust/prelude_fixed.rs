@@ -241,3 +241,51 @@ pub fn weighted_average(sums: (i64, i64)) -> i32 {
 pub fn weighted_sum(sums: (i64, i64)) -> i32 {
     div_round(sums.0, 1 << 16)
 }
+
+/// The cell of `x` on a strictly increasing table axis and the fraction of the way
+/// through it (Q16.16); `x` saturates to the axis's ends.
+#[inline(always)]
+pub fn cell(x: i32, axis: &[i32]) -> (usize, i32) {
+    let (Some(&first), Some(&last)) = (axis.first(), axis.last()) else {
+        return (0, 0);
+    };
+    let x = bound(x, first, last);
+    let (mut k, mut lo, mut hi) = (0usize, first, last);
+    for (i, (&a, &b)) in axis.iter().zip(axis.iter().skip(1)).enumerate() {
+        if x >= a {
+            (k, lo, hi) = (i, a, b);
+        }
+    }
+    (
+        k,
+        div_round((x as i64 - lo as i64) << 16, hi as i64 - lo as i64),
+    )
+}
+
+/// Multilinear interpolation of a table (row-major nodes, input 0 slowest, outputs
+/// adjacent) at the given cells, added into `out` (which starts at zero).
+#[inline(always)]
+pub fn interpolate(values: &[i32], strides: &[usize], cells: &[(usize, i32)], out: &mut [i32]) {
+    let m = out.len();
+    let base = cells
+        .iter()
+        .zip(strides)
+        .fold(0usize, |acc, (c, &s)| acc.wrapping_add(c.0.wrapping_mul(s)));
+    let corners = 1usize.checked_shl(cells.len() as u32).unwrap_or(0);
+    for corner in 0..corners {
+        let (mut w, mut idx) = (ONE, base);
+        for (k, (c, &s)) in cells.iter().zip(strides).enumerate() {
+            if (corner >> k) & 1 == 1 {
+                w = t_prod(w, c.1);
+                idx = idx.wrapping_add(s);
+            } else {
+                w = t_prod(w, h_not(c.1));
+            }
+        }
+        for (o, y) in out.iter_mut().enumerate() {
+            if let Some(&v) = values.get(idx.wrapping_mul(m).wrapping_add(o)) {
+                *y = sat(*y as i64 + t_prod(w, v) as i64);
+            }
+        }
+    }
+}

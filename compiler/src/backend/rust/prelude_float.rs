@@ -306,3 +306,51 @@ pub fn weighted_average(sums: (F, F)) -> F {
 pub fn weighted_sum(sums: (F, F)) -> F {
     sums.0
 }
+
+/// The cell of `x` on a strictly increasing table axis and the fraction of the way
+/// through it; `x` saturates to the axis's ends, and NaN gives a NaN fraction.
+#[inline(always)]
+pub fn cell(x: F, axis: &[F]) -> (usize, F) {
+    let (Some(&first), Some(&last)) = (axis.first(), axis.last()) else {
+        return (0, F::NAN);
+    };
+    if x.is_nan() {
+        return (0, F::NAN);
+    }
+    let x = bound(x, first, last);
+    let (mut k, mut lo, mut hi) = (0usize, first, last);
+    for (i, (&a, &b)) in axis.iter().zip(axis.iter().skip(1)).enumerate() {
+        if x >= a {
+            (k, lo, hi) = (i, a, b);
+        }
+    }
+    (k, (x - lo) / (hi - lo))
+}
+
+/// Multilinear interpolation of a table (row-major nodes, input 0 slowest, outputs
+/// adjacent) at the given cells, added into `out` (which starts at zero).
+#[inline(always)]
+pub fn interpolate(values: &[F], strides: &[usize], cells: &[(usize, F)], out: &mut [F]) {
+    let m = out.len();
+    let base = cells
+        .iter()
+        .zip(strides)
+        .fold(0usize, |acc, (c, &s)| acc.wrapping_add(c.0.wrapping_mul(s)));
+    let corners = 1usize.checked_shl(cells.len() as u32).unwrap_or(0);
+    for corner in 0..corners {
+        let (mut w, mut idx): (F, usize) = (1.0, base);
+        for (k, (c, &s)) in cells.iter().zip(strides).enumerate() {
+            if (corner >> k) & 1 == 1 {
+                w *= c.1;
+                idx = idx.wrapping_add(s);
+            } else {
+                w *= 1.0 - c.1;
+            }
+        }
+        for (o, y) in out.iter_mut().enumerate() {
+            if let Some(&v) = values.get(idx.wrapping_mul(m).wrapping_add(o)) {
+                *y += w * v;
+            }
+        }
+    }
+}

@@ -18,6 +18,7 @@ use crate::output::write_atomic;
 Examples:
   fcl compile models/paper-fuzzy-pid.fcl --target rust -o gains.rs
   fcl compile models/paper-fuzzy-pid.fcl --target rust --float q15 -o gains_q15.rs
+  fcl compile models/paper-fuzzy-pid.fcl --target rust --strategy table --grid 65 -o lut.rs
   fcl compile models/paper-fuzzy-pid.fcl --target table --grid 33 -o gains.fclt
   fcl compile models/paper-fuzzy-pid.fcl --target table --max-error 1e-3 -o gains.fclt
 
@@ -43,7 +44,7 @@ pub struct Args {
     /// Table: the smallest uniform grid whose measured error is at most E.
     #[arg(long, value_name = "E")]
     max_error: Option<f64>,
-    /// Rust: how the module computes (exact: specialised inference).
+    /// Rust: how the module computes (exact: specialised inference; table: a grid).
     #[arg(long, value_enum, default_value = "exact")]
     strategy: StrategyArg,
     /// Rust: the number type (f32, f64, q15, q16.16).
@@ -74,6 +75,8 @@ enum Target {
 enum StrategyArg {
     /// Specialised inference: rules unrolled, only terms that can fire visited.
     Exact,
+    /// The table target's grid as const arrays, interpolated (sized by --grid/--max-error).
+    Table,
 }
 
 fn parse_number(s: &str) -> Result<NumberType, String> {
@@ -110,20 +113,38 @@ fn load(path: &Path, block: Option<&str>) -> Result<(String, FuzzySystem), Strin
     Ok((source, system))
 }
 
+/// The table grid that --grid / --max-error / --seed ask for (33 points per input by
+/// default).
+fn table_options(args: &Args) -> TableOptions {
+    let size = match (args.max_error, args.grid.is_empty()) {
+        (Some(e), _) => GridSize::MaxError(e),
+        (None, false) => GridSize::Points(args.grid.clone()),
+        (None, true) => TableOptions::default().size,
+    };
+    TableOptions {
+        size,
+        seed: args.seed,
+        ..TableOptions::default()
+    }
+}
+
 /// Does the work and returns the report for stdout.
 fn compile(args: &Args) -> Result<String, String> {
     let (source, system) = load(&args.file, args.block.as_deref())?;
     let name = args.file.display().to_string();
     match args.target {
         Target::Rust => {
-            if !args.grid.is_empty() || args.max_error.is_some() {
-                return Err(
-                    "--grid and --max-error size a table; --target rust --strategy exact has no grid"
-                        .to_string(),
-                );
-            }
-            let StrategyArg::Exact = args.strategy;
-            let mut options = RustOptions::new(Strategy::Exact, args.number, &name, &source);
+            let strategy = match args.strategy {
+                StrategyArg::Exact if !args.grid.is_empty() || args.max_error.is_some() => {
+                    return Err(
+                        "--grid and --max-error size a table; use them with --strategy table"
+                            .to_string(),
+                    );
+                }
+                StrategyArg::Exact => Strategy::Exact,
+                StrategyArg::Table => Strategy::Table(table_options(args)),
+            };
+            let mut options = RustOptions::new(strategy, args.number, &name, &source);
             options.seed = args.seed;
             let generated = rust::generate(&system, &options)
                 .map_err(|e| format!("{name}: cannot generate Rust: {e}"))?;
@@ -153,16 +174,7 @@ fn compile(args: &Args) -> Result<String, String> {
             if args.number != NumberType::F64 {
                 return Err("--float applies to --target rust; tables hold f64 values".to_string());
             }
-            let size = match (args.max_error, args.grid.is_empty()) {
-                (Some(e), _) => GridSize::MaxError(e),
-                (None, false) => GridSize::Points(args.grid.clone()),
-                (None, true) => TableOptions::default().size,
-            };
-            let options = TableOptions {
-                size,
-                seed: args.seed,
-                ..TableOptions::default()
-            };
+            let options = table_options(args);
             let compiled = table::build(&system, &options).map_err(|e| format!("{name}: {e}"))?;
             let header = artifact::header(&name, &source, &compiled);
             let csv = format!("{header}\n{}", artifact::csv(&compiled.table));
