@@ -4,8 +4,9 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use fcl_compiler::backend::rust::{NumberType, RustOptions, Strategy, generate};
 use fcl_compiler::lower::compile_source;
-use fcl_firmware_controller::{exact_f64, exact_q16_16, models_dir};
+use fcl_firmware_controller::{exact_f64, exact_q16_16, models_dir, table65_f64};
 use fcl_runtime::fuzzy::Engine;
 
 /// 1024 points of a fixed low-discrepancy sequence over [-3, 3]², the same for every case.
@@ -33,6 +34,13 @@ fn bench(c: &mut Criterion) {
             }
         })
     });
+    g.bench_function("generated_table65_f64", |b| {
+        b.iter(|| {
+            for p in &pts {
+                black_box(table65_f64::evaluate(black_box(p)));
+            }
+        })
+    });
     g.bench_function("generated_exact_q16_16", |b| {
         b.iter(|| {
             for p in &q {
@@ -55,6 +63,23 @@ fn bench(c: &mut Criterion) {
             }
         })
     });
+    g.finish();
+
+    // What `fcl compile --target rust` spends: lowering to a plan, emitting, and the
+    // bound measurement on 119 881 model evaluations (which dominates).
+    let system = compile_source("paper-fuzzy-pid.fcl", &source)
+        .unwrap()
+        .systems
+        .remove(0);
+    let mut g = c.benchmark_group("compile_paper_fuzzy_pid");
+    g.sample_size(10);
+    for (name, random_points) in [("exact_f64_with_bound", 50_000), ("exact_f64_grid_only", 0)] {
+        let mut options = RustOptions::new(Strategy::Exact, NumberType::F64, "m.fcl", &source);
+        options.random_points = random_points;
+        g.bench_function(name, |b| {
+            b.iter(|| black_box(generate(&system, &options).unwrap()))
+        });
+    }
     g.finish();
 }
 
