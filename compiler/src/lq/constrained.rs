@@ -204,7 +204,8 @@ impl Problem<'_> {
 /// The ascent runs to a violation of `tol / 20` and a gap of `tol / 2`. If it ends with
 /// a violation in `(0, tol / 20]`, every
 /// limit is tightened by twice that violation and the problem re-solved from there, so the returned gain is
-/// feasible for the original limits (`max_violation ≤ 0`); the lower bound and gap are
+/// feasible for the original limits (`max_violation ≤ 0`; if a re-solve fails, the last
+/// solution is returned with its positive violation); the lower bound and gap are
 /// then restated for the original limits (the multipliers rescaled to them).
 pub fn constrained_optimum(
     plant: &LqPlant,
@@ -239,9 +240,10 @@ pub fn constrained_optimum(
     // Tighten until the solution is feasible for the original limits (once is the rule;
     // the loop covers a second pass that lands just outside again).
     let mut shrink = 1.0;
+    let mut shrink_used = 1.0;
     let mut second = first;
     for pass in 0..6 {
-        let violation = restated(&second, &c, scale, shrink).max_violation;
+        let violation = restated(&second, &c, scale, shrink_used).max_violation;
         if violation <= 0.0 {
             break;
         }
@@ -250,11 +252,17 @@ pub fn constrained_optimum(
         let tight = c.map(|v| v * shrink);
         let warm = (second.multipliers, second.gain.clone());
         let steps = (second.steps, second.evaluations);
-        second = dual_ascent(plant, tight, scale, inner, gap_tol, Some(warm))?;
+        // A restoration pass that fails (an ill-conditioned, nearly cheap-control
+        // problem) leaves the previous solution, whose violation is then reported.
+        let Ok(next) = dual_ascent(plant, tight, scale, inner, gap_tol, Some(warm)) else {
+            break;
+        };
+        shrink_used = shrink;
+        second = next;
         second.steps += steps.0;
         second.evaluations += steps.1;
     }
-    Ok(restated(&second, &c, scale, shrink))
+    Ok(restated(&second, &c, scale, shrink_used))
 }
 
 /// `o` (solved for the limits `c · shrink`) restated against the limits `c`: the same

@@ -345,8 +345,19 @@ fn table(cells: &[Cell], force_rms: f64) -> String {
                 opt_num(r.frontier.as_ref().ok().map(|f| f.vertical), 4),
                 opt_num(r.fraction_of_attainable(p.body[0]), 3),
             ));
-            if let Err(e) = &r.frontier {
-                out.push_str(&format!("      no frontier value: {e}\n"));
+            match &r.frontier {
+                Err(e) => out.push_str(&format!("      no frontier value: {e}\n")),
+                Ok(f) => {
+                    if let Some(o) = &f.optimum
+                        && (o.duality_gap > 1e-5 || o.max_violation > 0.0)
+                    {
+                        out.push_str(&format!(
+                            "      frontier value not converged: duality gap {:.1e}, \
+                             max violation {:+.1e} (a feasible gain's value is an upper bound)\n",
+                            o.duality_gap, o.max_violation
+                        ));
+                    }
+                }
             }
         }
         out.push('\n');
