@@ -282,3 +282,62 @@ fn compiled_modules_are_panic_free_and_match_the_engine() {
         );
     }
 }
+
+#[test]
+fn fcl_compile_writes_the_module_and_prints_the_bound() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let model = workspace_root().join(MODEL);
+    let model = model.to_str().expect("utf-8 path");
+    let out = crate::cli::fcl(
+        dir.path(),
+        &[
+            "compile", model, "--target", "rust", "--float", "q16.16", "-o", "gains",
+        ],
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("dKd <= "), "{stdout}");
+    let code = std::fs::read_to_string(dir.path().join("gains.rs")).expect("gains.rs");
+    assert!(
+        code.contains("--strategy exact --float q16.16"),
+        "header: {code:.400}"
+    );
+    assert!(code.contains("pub fn evaluate(input: &[Num; 2]) -> [Num; 3]"));
+}
+
+#[test]
+fn fcl_compile_refuses_unsupported_systems_and_keeps_the_old_file() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    std::fs::write(
+        dir.path().join("g.fcl"),
+        "FUNCTION_BLOCK g
+VAR_INPUT x : REAL; END_VAR
+VAR_OUTPUT y : REAL; END_VAR
+FUZZIFY x RANGE := (0 .. 1); TERM lo := gauss 0 0.2; END_FUZZIFY
+DEFUZZIFY y RANGE := (0 .. 1); TERM lo := (0, 1) (1, 0);
+  METHOD : COG; ACCU : MAX; DEFAULT := 0; END_DEFUZZIFY
+RULEBLOCK r AND : MIN; ACT : MIN; RULE 1 : IF x IS lo THEN y IS lo; END_RULEBLOCK
+END_FUNCTION_BLOCK
+",
+    )
+    .unwrap();
+    std::fs::write(dir.path().join("g.rs"), "old").unwrap();
+    let out = crate::cli::fcl(
+        dir.path(),
+        &["compile", "g.fcl", "--target", "rust", "-o", "g.rs"],
+    );
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("cannot generate Rust") && stderr.contains("Gaussian"),
+        "{stderr}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("g.rs")).unwrap(),
+        "old"
+    );
+}
