@@ -163,21 +163,21 @@ fn pid_source(duration: &str) -> String {
         &model_text(),
         &[
             (
-                "CONTROLLER passive",
-                "CONTROLLER pid\n  PID;\n  KP := 500 N*s/m;  KI := 0 N/m;  KD := 0 kg;\nEND_CONTROLLER\n\nCONTROLLER passive",
+                "CONTROLLER tuned_fuzzy_pid",
+                "CONTROLLER pid_kp\n  PID;\n  KP := 500 N*s/m;  KI := 0 N/m;  KD := 0 kg;\nEND_CONTROLLER\n\nCONTROLLER tuned_fuzzy_pid",
             ),
             (
-                "CONTROLLERS := (passive, fuzzy_pid);",
-                "CONTROLLERS := (passive, pid);",
+                "CONTROLLERS := (passive, tuned_fuzzy_pid);",
+                "CONTROLLERS := (passive, pid_kp);",
             ),
             ("DURATION := 30 s;", duration),
             (
-                "  VARY fuzzy_pid.KP IN (0 N*s/m .. 8000 N*s/m);
-  VARY fuzzy_pid.ALPHA.P IN (0 N*s/m .. 3000 N*s/m);
-  VARY fuzzy_pid.ALPHA.D IN (0 kg .. 30 kg);
-  VARY fuzzy_pid.SCALE.E IN (1 s/m .. 30 s/m);
-  VARY fuzzy_pid.SCALE.EC IN (0.1 s^2/m .. 3 s^2/m);",
-                "  VARY pid.KP IN (0 N*s/m .. 10000 N*s/m);",
+                "  VARY tuned_fuzzy_pid.KP IN (0 N*s/m .. 8000 N*s/m);
+  VARY tuned_fuzzy_pid.ALPHA.P IN (0 N*s/m .. 3000 N*s/m);
+  VARY tuned_fuzzy_pid.ALPHA.D IN (0 kg .. 30 kg);
+  VARY tuned_fuzzy_pid.SCALE.E IN (1 s/m .. 30 s/m);
+  VARY tuned_fuzzy_pid.SCALE.EC IN (0.1 s^2/m .. 3 s^2/m);",
+                "  VARY pid_kp.KP IN (0 N*s/m .. 10000 N*s/m);",
             ),
             ("  RATIO(tyre_load) <= 1.1 * PASSIVE;\n", ""),
             ("DIFFERENCES := FORWARD;", "DIFFERENCES := CENTRAL;"),
@@ -261,19 +261,23 @@ fn rendered(files: &[fcl_compiler::lower::experiment::program::FileDiagnostics])
         .collect()
 }
 
-/// A short copy of models/paper2018-tune.fcl (10 s runs, KP and ALPHA.P only, 6 iterations) and the rule
-/// base it imports, in a fresh directory.
+/// A short copy of models/paper2018-tune.fcl (10 s runs, KP and ALPHA.P only, 6 iterations) and the
+/// files it imports, in a fresh directory.
 fn short_model(dir: &std::path::Path, edits: &[(&str, &str)]) -> std::path::PathBuf {
-    let rules = Models.load("paper-fuzzy-pid.fcl").unwrap();
-    std::fs::write(dir.join("paper-fuzzy-pid.fcl"), rules).unwrap();
+    for imported in ["paper2018.fcl", "paper-fuzzy-pid.fcl", "paper-fuzzy.fcl"] {
+        std::fs::write(dir.join(imported), Models.load(imported).unwrap()).unwrap();
+    }
     let mut all = vec![
         (
             "DURATION := 30 s;  DISCARD := 5 s;",
             "DURATION := 10 s;  DISCARD := 2 s;",
         ),
-        ("  VARY fuzzy_pid.ALPHA.D IN (0 kg .. 30 kg);\n", ""),
-        ("  VARY fuzzy_pid.SCALE.E IN (1 s/m .. 30 s/m);\n", ""),
-        ("  VARY fuzzy_pid.SCALE.EC IN (0.1 s^2/m .. 3 s^2/m);\n", ""),
+        ("  VARY tuned_fuzzy_pid.ALPHA.D IN (0 kg .. 30 kg);\n", ""),
+        ("  VARY tuned_fuzzy_pid.SCALE.E IN (1 s/m .. 30 s/m);\n", ""),
+        (
+            "  VARY tuned_fuzzy_pid.SCALE.EC IN (0.1 s^2/m .. 3 s^2/m);\n",
+            "",
+        ),
         ("MAX_ITERATIONS := 12;", "MAX_ITERATIONS := 6;"),
     ];
     all.extend_from_slice(edits);
@@ -350,8 +354,8 @@ fn tuned_fuzzy_pid_beats_its_start_when_resimulated() {
                 .unwrap()
         };
         let (start, end, passive) = (
-            pick(&before, "fuzzy_pid"),
-            pick(&after, "fuzzy_pid"),
+            pick(&before, "tuned_fuzzy_pid"),
+            pick(&after, "tuned_fuzzy_pid"),
             pick(&after, "passive"),
         );
         let v = |m: &serde_json::Value, k: &str| m[k].as_f64().unwrap();
@@ -388,7 +392,10 @@ fn an_infeasible_target_exits_with_2_and_names_the_compromise() {
                 "TARGET RMS(vertical) <= 0.2 * PASSIVE;",
             ),
             ("MAX_ITERATIONS := 6;", "MAX_ITERATIONS := 5;"),
-            ("  VARY fuzzy_pid.ALPHA.P IN (0 N*s/m .. 3000 N*s/m);\n", ""),
+            (
+                "  VARY tuned_fuzzy_pid.ALPHA.P IN (0 N*s/m .. 3000 N*s/m);\n",
+                "",
+            ),
         ],
     );
     let out = crate::cli::fcl(dir.path(), &["tune", "short.fcl", "-o", "tuned.fcl"]);
@@ -408,8 +415,8 @@ fn each_tune_diagnostic_renders() {
     let cases: &[(&str, &str, &str)] = &[
         (
             "tune-parameter",
-            "VARY fuzzy_pid.ALPHA.P IN",
-            "VARY fuzzy_pid.ALPHA.Q IN",
+            "VARY tuned_fuzzy_pid.ALPHA.P IN",
+            "VARY tuned_fuzzy_pid.ALPHA.Q IN",
         ),
         (
             "tune-metric",
@@ -424,7 +431,7 @@ fn each_tune_diagnostic_renders() {
         (
             "tune-reference",
             "REFERENCE := passive;",
-            "REFERENCE := fuzzy_pid;",
+            "REFERENCE := tuned_fuzzy_pid;",
         ),
         (
             "unresolved-name",
@@ -438,13 +445,13 @@ fn each_tune_diagnostic_renders() {
         ),
         (
             "out-of-range",
-            "VARY fuzzy_pid.KP IN (0 N*s/m .. 8000 N*s/m);",
-            "VARY fuzzy_pid.KP FROM 9000 N*s/m IN (0 N*s/m .. 8000 N*s/m);",
+            "VARY tuned_fuzzy_pid.KP IN (0 N*s/m .. 8000 N*s/m);",
+            "VARY tuned_fuzzy_pid.KP FROM 9000 N*s/m IN (0 N*s/m .. 8000 N*s/m);",
         ),
         (
             "wrong-unit",
-            "VARY fuzzy_pid.ALPHA.D IN (0 kg .. 30 kg);",
-            "VARY fuzzy_pid.ALPHA.D IN (0 N .. 30 kg);",
+            "VARY tuned_fuzzy_pid.ALPHA.D IN (0 kg .. 30 kg);",
+            "VARY tuned_fuzzy_pid.ALPHA.D IN (0 N .. 30 kg);",
         ),
         (
             "missing-key",
@@ -588,14 +595,17 @@ fn fcl_check_reports_a_misspelt_tune_key_with_a_caret() {
 #[test]
 fn fcl_check_reports_tune_keys_in_the_same_pass_as_other_block_errors() {
     let (code, stderr) = checked(&[
-        ("SPRUNG_MASS := 770 kg;", "SPRUNG_MAS := 770 kg;"),
+        (
+            "ERROR := SETPOINT_MINUS_MEASURED;",
+            "EROR := SETPOINT_MINUS_MEASURED;",
+        ),
         (
             "REFERENCE := passive;",
             "REFERENCE := passive;  REFERENCE := passive;",
         ),
     ]);
     assert_eq!(code, Some(1), "{stderr}");
-    assert!(stderr.contains("unknown key `SPRUNG_MAS`"), "{stderr}");
+    assert!(stderr.contains("unknown key `EROR`"), "{stderr}");
     assert!(stderr.contains("`REFERENCE` is set twice"), "{stderr}");
 }
 
@@ -605,7 +615,7 @@ fn a_dotted_key_in_a_tune_block_points_at_vary() {
         &model_text(),
         &[(
             "REFERENCE := passive;",
-            "REFERENCE := passive;\n  fuzzy_pid.KP := 900 N*s/m;",
+            "REFERENCE := passive;\n  tuned_fuzzy_pid.KP := 900 N*s/m;",
         )],
     );
     let files = match fcl_compiler::tune::load("paper2018-tune.fcl", &source, &Models) {
@@ -642,4 +652,85 @@ fn fcl_tune_checks_the_output_directory_before_tuning() {
         assert!(started.elapsed().as_secs() < 5, "{stderr}");
         assert!(!dir.path().join("x.fcl").exists());
     }
+}
+
+#[test]
+fn an_import_brings_in_data_blocks_but_runs_only_the_importers_experiments() {
+    let program = fcl_compiler::lower::experiment::program::load(
+        "paper2018-tune.fcl",
+        &model_text(),
+        &Models,
+    )
+    .unwrap_or_else(|f| panic!("{}", rendered(&f)));
+    let names = |e: &[fcl_compiler::lower::experiment::Experiment]| {
+        e.iter().map(|e| e.name.clone()).collect::<Vec<_>>()
+    };
+    assert_eq!(names(&program.experiments), ["tune_runs"]);
+    assert_eq!(
+        names(&program.imported),
+        ["table3_pulse", "table3_sinusoidal", "table3_white_noise"]
+    );
+    // The imported car and controller are paper2018.fcl's.
+    let table3 = &program.imported[2];
+    let run = &program.experiments[0];
+    assert_eq!(
+        format!("{:?}", run.vehicle.value),
+        format!("{:?}", table3.vehicle.value)
+    );
+    assert_eq!(run.controllers[0].name, "passive");
+    assert_eq!(run.roads[0].name, "white_noise");
+}
+
+#[test]
+fn a_block_defined_here_and_in_an_import_is_a_duplicate_naming_both_files() {
+    let source = edited(
+        &model_text(),
+        &[(
+            "CONTROLLER tuned_fuzzy_pid",
+            "CONTROLLER passive\n  PASSIVE;\nEND_CONTROLLER\n\nCONTROLLER tuned_fuzzy_pid",
+        )],
+    );
+    let files = match fcl_compiler::tune::load("paper2018-tune.fcl", &source, &Models) {
+        Ok(_) => panic!("a duplicate was accepted"),
+        Err(f) => f,
+    };
+    let text = rendered(&files);
+    assert!(text.contains("[duplicate-definition]"), "{text}");
+    assert!(text.contains("paper2018-tune.fcl:20:12"), "{text}");
+    assert!(text.contains("paper2018.fcl:49:12"), "{text}");
+    insta::assert_snapshot!("import_duplicate-definition", text);
+}
+
+#[test]
+fn a_tune_may_name_an_imported_experiment_but_not_tune_an_imported_controller() {
+    let source = edited(
+        &model_text(),
+        &[
+            (
+                "EXPERIMENT := tune_runs;",
+                "EXPERIMENT := table3_white_noise;",
+            ),
+            ("VARY tuned_fuzzy_pid.KP IN", "VARY fuzzy_pid.KP IN"),
+            (
+                "  VARY tuned_fuzzy_pid.ALPHA.P IN (0 N*s/m .. 3000 N*s/m);\n",
+                "",
+            ),
+            ("  VARY tuned_fuzzy_pid.ALPHA.D IN (0 kg .. 30 kg);\n", ""),
+            ("  VARY tuned_fuzzy_pid.SCALE.E IN (1 s/m .. 30 s/m);\n", ""),
+            (
+                "  VARY tuned_fuzzy_pid.SCALE.EC IN (0.1 s^2/m .. 3 s^2/m);\n",
+                "",
+            ),
+        ],
+    );
+    let files = match fcl_compiler::tune::load("paper2018-tune.fcl", &source, &Models) {
+        Ok(_) => panic!("an imported controller was tuned"),
+        Err(f) => f,
+    };
+    let text = rendered(&files);
+    assert!(
+        text.contains("CONTROLLER `fuzzy_pid` is not defined in this file"),
+        "{text}"
+    );
+    insta::assert_snapshot!("tune_imported-controller", text);
 }

@@ -72,6 +72,44 @@ pub struct FunctionBlockRef {
 /// The function blocks in scope, by name.
 pub type FunctionBlocks = BTreeMap<String, FunctionBlockRef>;
 
+/// The lowered value of a data block, whatever its kind.
+#[derive(Clone, Debug)]
+pub enum BlockValue {
+    /// A VEHICLE.
+    Vehicle(VehicleParams),
+    /// A ROAD.
+    Road(RoadSpec),
+    /// A CONTROLLER.
+    Controller(ControllerSpec),
+    /// A SIMULATION.
+    Simulation(SimSettings),
+    /// An EXPERIMENT (imported ones are not run, but TUNE blocks may name them).
+    Experiment(Box<Experiment>),
+}
+
+/// A data block brought in by IMPORT, lowered in its own file.
+#[derive(Clone, Debug)]
+pub struct ImportedBlock {
+    /// Its kind, upper-case (`VEHICLE`).
+    pub kind: &'static str,
+    /// Where it is defined, `file:line:col`, for diagnostics in the importing file, whose
+    /// spans cannot point into another source.
+    pub origin: String,
+    /// The lowered value.
+    pub value: BlockValue,
+}
+
+/// The data blocks a file imports, by name (one namespace, like the file's own blocks).
+pub type Imports = BTreeMap<String, ImportedBlock>;
+
+/// `file:line:col` of byte `offset` of `source` (1-based, columns in characters).
+pub fn origin(file: &str, source: &str, offset: usize) -> String {
+    let before = &source[..offset.min(source.len())];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    format!("{file}:{line}:{col}")
+}
+
 /// A lowered value with the name of the block it came from.
 #[derive(Clone, Debug)]
 pub struct Named<T> {
@@ -195,6 +233,20 @@ pub fn lower(
     fuzzy: &FunctionBlocks,
     loader: &dyn SourceLoader,
 ) -> Result<Vec<Experiment>, Vec<Diagnostic>> {
+    lower_in_scope(file, ("", ""), fuzzy, loader, &Imports::new()).map(|(e, _)| e)
+}
+
+/// [`lower`] for a file (`name`, `source`) that also sees the data blocks it `imports`:
+/// its names resolve to its own blocks first, then to imported ones; a name defined both
+/// here and in an import is an error. Returns the file's own experiments and everything
+/// it exports to an importer (its imports and its own blocks, with their origins).
+pub fn lower_in_scope(
+    file: &File,
+    (file_name, source): (&str, &str),
+    fuzzy: &FunctionBlocks,
+    loader: &dyn SourceLoader,
+    imports: &Imports,
+) -> Result<(Vec<Experiment>, Imports), Vec<Diagnostic>> {
     let mut diags = Vec::new();
     let blocks: Vec<&DataBlock> = file
         .items
@@ -227,6 +279,22 @@ pub fn lower(
                 .with_label("defined again here")
                 .with_secondary(first.name.span, "first defined here")
                 .with_note("data blocks of all kinds share one namespace"),
+            );
+            continue;
+        }
+        if let Some(first) = imports.get(&b.name.name) {
+            diags.push(
+                Diagnostic::error(
+                    "duplicate-definition",
+                    format!("`{}` is defined twice", b.name.name),
+                    b.name.span,
+                )
+                .with_label("defined again here")
+                .with_note(format!(
+                    "first defined (imported) as a {} at {}",
+                    first.kind, first.origin
+                ))
+                .with_note("data blocks of all kinds share one namespace, imports included"),
             );
             continue;
         }
@@ -263,8 +331,26 @@ pub fn lower(
             _ => {}
         }
     }
+    for (name, imported) in imports {
+        match &imported.value {
+            BlockValue::Vehicle(v) => {
+                vehicles.insert(name.as_str(), v.clone());
+            }
+            BlockValue::Road(r) => {
+                roads.insert(name.as_str(), r.clone());
+            }
+            BlockValue::Controller(c) => {
+                controllers.insert(name.as_str(), c.clone());
+            }
+            BlockValue::Simulation(s) => {
+                simulations.insert(name.as_str(), s.clone());
+            }
+            BlockValue::Experiment(_) => {}
+        }
+    }
     let lowered = Lowered {
         index: &index,
+        imports,
         vehicles: &vehicles,
         roads: &roads,
         controllers: &controllers,
@@ -284,12 +370,40 @@ pub fn lower(
     if diags.iter().any(Diagnostic::is_error) {
         return Err(diags);
     }
-    Ok(experiments)
+    let mut exported = imports.clone();
+    for (name, b) in &index {
+        let value = match b.kind.name.to_ascii_uppercase().as_str() {
+            "VEHICLE" => vehicles.get(name).cloned().map(BlockValue::Vehicle),
+            "ROAD" => roads.get(name).cloned().map(BlockValue::Road),
+            "CONTROLLER" => controllers.get(name).cloned().map(BlockValue::Controller),
+            "SIMULATION" => simulations.get(name).cloned().map(BlockValue::Simulation),
+            "EXPERIMENT" => experiments
+                .iter()
+                .find(|e| e.name == *name)
+                .map(|e| BlockValue::Experiment(Box::new(e.clone()))),
+            _ => None,
+        };
+        if let (Some(value), Some(kind)) = (
+            value,
+            KINDS.iter().find(|k| k.eq_ignore_ascii_case(&b.kind.name)),
+        ) {
+            exported.insert(
+                name.to_string(),
+                ImportedBlock {
+                    kind,
+                    origin: origin(file_name, source, b.name.span.start),
+                    value,
+                },
+            );
+        }
+    }
+    Ok((experiments, exported))
 }
 
 /// Every block lowered so far, for resolving an EXPERIMENT's names.
 struct Lowered<'a> {
     index: &'a BTreeMap<&'a str, &'a DataBlock>,
+    imports: &'a Imports,
     vehicles: &'a BTreeMap<&'a str, VehicleParams>,
     roads: &'a BTreeMap<&'a str, RoadSpec>,
     controllers: &'a BTreeMap<&'a str, ControllerSpec>,
@@ -406,12 +520,40 @@ impl Lowered<'_> {
                 );
                 None
             }
+            None if self.imports.contains_key(name.name.as_str()) => {
+                let imported = &self.imports[name.name.as_str()];
+                if imported.kind.eq_ignore_ascii_case(kind) {
+                    return lowered.get(name.name.as_str()).map(|v| Named {
+                        name: name.name.clone(),
+                        value: v.clone(),
+                    });
+                }
+                diags.push(
+                    Diagnostic::error(
+                        "wrong-kind",
+                        format!("`{}` is a {}, not a {kind}", name.name, imported.kind),
+                        name.span,
+                    )
+                    .with_label(format!("expected a {kind}"))
+                    .with_note(format!(
+                        "`{}` is defined (imported) at {}",
+                        name.name, imported.origin
+                    )),
+                );
+                None
+            }
             None => {
                 let same_kind = self
                     .index
                     .values()
                     .filter(|b| b.kind.name.eq_ignore_ascii_case(kind))
-                    .map(|b| b.name.name.as_str());
+                    .map(|b| b.name.name.as_str())
+                    .chain(
+                        self.imports
+                            .iter()
+                            .filter(|(_, b)| b.kind.eq_ignore_ascii_case(kind))
+                            .map(|(n, _)| n.as_str()),
+                    );
                 let d = Diagnostic::error(
                     "unresolved-name",
                     format!("no {kind} named `{}`", name.name),
@@ -419,9 +561,15 @@ impl Lowered<'_> {
                 )
                 .with_label(format!("no such {kind}"));
                 diags.push(match closest(&name.name, same_kind) {
-                    Some(s) => d
-                        .with_note(format!("did you mean `{s}`?"))
-                        .with_secondary(self.index[s].name.span, format!("`{s}` is defined here")),
+                    Some(s) => match self.index.get(s) {
+                        Some(b) => d
+                            .with_note(format!("did you mean `{s}`?"))
+                            .with_secondary(b.name.span, format!("`{s}` is defined here")),
+                        None => d.with_note(format!(
+                            "did you mean `{s}` (imported from {})?",
+                            self.imports[s].origin
+                        )),
+                    },
                     None => d,
                 });
                 None

@@ -586,6 +586,17 @@ fn parameters(
         let Some(block) = blocks.iter().find(|b| {
             b.kind.name.eq_ignore_ascii_case("CONTROLLER") && b.name.name == segs[0].name
         }) else {
+            diags.push(
+                Diagnostic::error(
+                    "tune-parameter",
+                    format!("CONTROLLER `{}` is not defined in this file", segs[0].name),
+                    segs[0].span,
+                )
+                .with_label("imported controller")
+                .with_note(
+                    "the tuned values are written into this file: define the controller here (under a new name)",
+                ),
+            );
             continue;
         };
         let sign = error_sign(block);

@@ -54,7 +54,12 @@ pub fn load(
         }
     };
     let file = fcl_lang::parse(source).map_err(|d| vec![file_diagnostics(vec![d])])?;
-    match block::lower(&file, &program.experiments) {
+    // A TUNE block may tune on an imported experiment (which `fcl simulate` does not run).
+    let experiments: Vec<_> = (program.experiments.iter())
+        .chain(&program.imported)
+        .cloned()
+        .collect();
+    match block::lower(&file, &experiments) {
         Ok(tunes) => Ok((program, tunes)),
         Err(diagnostics) => Err(vec![file_diagnostics(diagnostics)]),
     }

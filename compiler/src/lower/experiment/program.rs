@@ -1,8 +1,10 @@
 //! A whole experiment file: parse it, follow its `IMPORT`s, compile every function block
 //! and lower the data blocks.
 //!
-//! This is the entry point the `fcl simulate`, `analyze` and `reproduce` commands use. All
-//! file access goes through the caller's [`SourceLoader`] (paths relative to the main
+//! This is the entry point the `fcl simulate`, `analyze` and `reproduce` commands use. An
+//! IMPORT brings in the imported file's function blocks and data blocks (VEHICLE, ROAD,
+//! CONTROLLER, SIMULATION, EXPERIMENT); only the main file's own EXPERIMENTs run, while
+//! imported ones can be named (by a TUNE block's `EXPERIMENT`). All file access goes through the caller's [`SourceLoader`] (paths relative to the main
 //! file), so the pipeline runs on strings in tests. Diagnostics come back grouped by the
 //! file they point into, because spans are byte offsets into one source.
 
@@ -10,7 +12,7 @@ use fcl_lang::ast::{File, Item, Span};
 use fcl_lang::diagnostic::Diagnostic;
 use fcl_runtime::fuzzy::Engine;
 
-use super::{Experiment, FunctionBlockRef, FunctionBlocks, SourceLoader};
+use super::{BlockValue, Experiment, FunctionBlockRef, FunctionBlocks, Imports, SourceLoader};
 use crate::lower::lower_file;
 
 /// Diagnostics that point into one source file.
@@ -27,8 +29,11 @@ pub struct FileDiagnostics {
 /// The experiments of a file, and the warnings found on the way.
 #[derive(Debug)]
 pub struct Program {
-    /// Experiments in source order.
+    /// The main file's experiments in source order: the ones to run.
     pub experiments: Vec<Experiment>,
+    /// The experiments of imported files, by name order: not run, but a TUNE block may
+    /// tune on one.
+    pub imported: Vec<Experiment>,
     /// Warnings (e.g. rule-base coverage gaps), grouped by file.
     pub warnings: Vec<FileDiagnostics>,
 }
@@ -49,6 +54,7 @@ pub fn load(
     };
     let mut fuzzy = FunctionBlocks::new();
     let mut main_diags = Vec::new();
+    let mut scope = Imports::new();
     // Import paths are relative to the importing file; the loader's to the main file.
     let main_file = std::path::Path::new(name)
         .file_name()
@@ -61,6 +67,7 @@ pub fn load(
         &mut fuzzy,
         &mut main_diags,
         &mut report,
+        &mut scope,
     );
     match lower_file(&file) {
         Ok(compiled) => {
@@ -76,8 +83,8 @@ pub fn load(
     let experiments = if failed {
         None
     } else {
-        match super::lower(&file, &fuzzy, loader) {
-            Ok(e) => Some(e),
+        match super::lower_in_scope(&file, (name, source), &fuzzy, loader, &scope) {
+            Ok((e, _)) => Some(e),
             Err(d) => {
                 main_diags.extend(d);
                 None
@@ -88,6 +95,13 @@ pub fn load(
     match experiments {
         Some(experiments) if !report.failed => Ok(Program {
             experiments,
+            imported: scope
+                .into_values()
+                .filter_map(|b| match b.value {
+                    BlockValue::Experiment(e) => Some(*e),
+                    _ => None,
+                })
+                .collect(),
             warnings: report.files,
         }),
         _ => Err(report.files),
@@ -136,8 +150,10 @@ fn function_block_span(file: &File, name: &str) -> Option<Span> {
 }
 
 /// Follows the `IMPORT`s of `file` (named `name`): compiles the function blocks of each
-/// imported file (and of its imports) into `fuzzy`. Problems with an import statement go
-/// to `here`; problems inside an imported file go to `report` under that file's name.
+/// imported file (and of its imports) into `fuzzy` and lowers its data blocks into
+/// `scope`. Problems with an import statement go to `here`; problems inside an imported
+/// file go to `report` under that file's name.
+#[allow(clippy::too_many_arguments)]
 fn import_all(
     file: &File,
     name: &str,
@@ -146,6 +162,7 @@ fn import_all(
     fuzzy: &mut FunctionBlocks,
     here: &mut Vec<Diagnostic>,
     report: &mut Report,
+    scope: &mut Imports,
 ) {
     for item in &file.items {
         let Item::Import(import) = item else { continue };
@@ -181,6 +198,7 @@ fn import_all(
             }
         };
         let mut inner = Vec::new();
+        let mut inner_scope = Imports::new();
         import_all(
             &imported,
             &path,
@@ -189,6 +207,7 @@ fn import_all(
             fuzzy,
             &mut inner,
             report,
+            &mut inner_scope,
         );
         match lower_file(&imported) {
             Ok(compiled) => {
@@ -199,11 +218,60 @@ fn import_all(
             }
             Err(d) => inner.extend(d),
         }
+        if !inner.iter().any(Diagnostic::is_error) {
+            let beside = Beside {
+                importer: &path,
+                loader,
+            };
+            match super::lower_in_scope(&imported, (&path, &text), fuzzy, &beside, &inner_scope) {
+                Ok((_, exported)) => merge(scope, exported, import.span, here),
+                Err(d) => inner.extend(d),
+            }
+        }
         let inner_failed = inner.iter().any(Diagnostic::is_error);
         report.add(&path, &text, inner);
         if inner_failed {
             here.push(import_failed(import.span, &path));
         }
+    }
+}
+
+/// Adds the blocks one import exports to `scope`. The same block reached twice (two
+/// imports of one file) is one block; two different blocks of one name are an error at
+/// the import that brings in the second.
+fn merge(scope: &mut Imports, exported: Imports, at: Span, here: &mut Vec<Diagnostic>) {
+    for (name, block) in exported {
+        match scope.get(&name) {
+            Some(first) if first.origin == block.origin => {}
+            Some(first) => here.push(
+                Diagnostic::error(
+                    "duplicate-definition",
+                    format!("`{name}` is defined twice"),
+                    at,
+                )
+                .with_label(format!("brings in a second `{name}`"))
+                .with_note(format!(
+                    "first defined as a {} at {}; again as a {} at {}",
+                    first.kind, first.origin, block.kind, block.origin
+                ))
+                .with_note("data blocks of all kinds share one namespace, imports included"),
+            ),
+            None => {
+                scope.insert(name, block);
+            }
+        }
+    }
+}
+
+/// A loader for an imported file: its paths (CSV profiles) are relative to that file.
+struct Beside<'a> {
+    importer: &'a str,
+    loader: &'a dyn SourceLoader,
+}
+
+impl SourceLoader for Beside<'_> {
+    fn load(&self, path: &str) -> Result<String, String> {
+        self.loader.load(&relative_to(self.importer, path))
     }
 }
 
