@@ -341,3 +341,79 @@ END_FUNCTION_BLOCK
         "old"
     );
 }
+
+/// A Takagi-Sugeno system with what the paper's system does not use: product and
+/// algebraic-sum operators, `not` and `very`, a rule weight, Trapezoid, Ramp, Rectangle and
+/// Triangle inputs, Constant and Linear outputs, a weighted average. Rule 3 keeps the sum
+/// of weights away from 0 (where the weighted average jumps to the default, a rounding of
+/// the degrees in fixed point would cost the whole jump).
+const TAKAGI_SUGENO: &str = "FUNCTION_BLOCK ts
+VAR_INPUT a : REAL; b : REAL; END_VAR
+VAR_OUTPUT z : REAL; END_VAR
+FUZZIFY a RANGE := (0 .. 10); TERM low := Trapezoid 0 0 3 6; TERM high := Ramp 4 10; END_FUZZIFY
+FUZZIFY b RANGE := (-1 .. 1); TERM pos := Triangle -1 1 3; TERM neg := Rectangle -1 0; END_FUZZIFY
+DEFUZZIFY z RANGE := (-20 .. 40); TERM c := 2.5; TERM l := Linear 1.0 -2.0 0.5;
+  METHOD : COGS; DEFAULT := 0; END_DEFUZZIFY
+RULEBLOCK r AND : PROD; OR : ASUM;
+  RULE 1 : IF a IS low AND b IS NOT pos THEN z IS c;
+  RULE 2 : IF a IS very high OR b IS neg THEN z IS l WITH 0.5;
+  RULE 3 : IF b IS pos THEN z IS c WITH 0.25;
+END_RULEBLOCK
+END_FUNCTION_BLOCK
+";
+
+#[test]
+fn takagi_sugeno_systems_generate_and_compile_panic_free() {
+    let system = compile_source("ts.fcl", TAKAGI_SUGENO)
+        .expect("compiles")
+        .systems[0]
+        .clone();
+    for number in [NumberType::F64, NumberType::Q16_16] {
+        let g = generate(
+            &system,
+            &RustOptions::new(Strategy::Exact, number, "ts.fcl", TAKAGI_SUGENO),
+        )
+        .expect("supported");
+        if number == NumberType::F64 {
+            // The weighted sums run in rule order, as the engine's: the same bits.
+            assert_eq!(
+                g.max_error,
+                vec![0.0],
+                "f64 Takagi-Sugeno code differs from the engine"
+            );
+        } else {
+            assert!(g.bound[0] > 0.0 && g.bound[0] < 1e-2, "bound {:?}", g.bound);
+        }
+        let dir = tempfile::tempdir().expect("temp dir");
+        std::fs::write(dir.path().join("gen.rs"), &g.code).unwrap();
+        std::fs::write(
+            dir.path().join("lib.rs"),
+            "#![no_std]\n#[allow(dead_code)]\nmod g {\n    include!(\"gen.rs\");\n}\npub use g::*;\n",
+        )
+        .unwrap();
+        rustc(
+            &[
+                "--edition",
+                "2024",
+                "-C",
+                "opt-level=3",
+                "-C",
+                "panic=abort",
+                "--crate-type",
+                "lib",
+                "--emit",
+                "obj",
+                "-o",
+                "lib.o",
+                "lib.rs",
+            ],
+            dir.path(),
+        );
+        let found = panic_symbols(&dir.path().join("lib.o"));
+        assert!(
+            found.is_empty(),
+            "{}: panic symbols {found:?}",
+            number.name()
+        );
+    }
+}
