@@ -34,7 +34,9 @@ pub fn solve_lyapunov(a: &DMatrix<f64>, w: &DMatrix<f64>) -> Result<DMatrix<f64>
         let change = (&next - &z).abs().max();
         let size = next.abs().max();
         z = next;
-        if change <= 1e-13 * size {
+        // Quadratic convergence: a change of 1e-7 means the remaining error is about
+        // its square, at the rounding level, so no confirming step is needed.
+        if change <= 1e-7 * size {
             // Converged: Hurwitz iff sign(A) = −I.
             let off = (&z + DMatrix::<f64>::identity(n, n)).abs().max();
             if off > 1e-6 {
