@@ -43,13 +43,7 @@ pub fn load(
             let Ok(file) = fcl_lang::parse(source) else {
                 return Err(files);
             };
-            let keys = block::check_keys(&file);
-            if !keys.is_empty() {
-                match files.iter_mut().find(|f| f.name == name) {
-                    Some(f) => f.diagnostics.extend(keys),
-                    None => files.push(file_diagnostics(keys)),
-                }
-            }
+            add_to_main(&mut files, name, source, block::check_keys(&file));
             return Err(files);
         }
     };
@@ -61,6 +55,31 @@ pub fn load(
         .collect();
     match block::lower(&file, &experiments) {
         Ok(tunes) => Ok((program, tunes)),
-        Err(diagnostics) => Err(vec![file_diagnostics(diagnostics)]),
+        Err(diagnostics) => {
+            // Keep the warnings found on the way (e.g. rule-base coverage), as for any error.
+            let mut files = program.warnings;
+            add_to_main(&mut files, name, source, diagnostics);
+            Err(files)
+        }
+    }
+}
+
+/// Appends `diagnostics` about the main file `name` to its entry in `files`.
+fn add_to_main(
+    files: &mut Vec<FileDiagnostics>,
+    name: &str,
+    source: &str,
+    diagnostics: Vec<fcl_lang::diagnostic::Diagnostic>,
+) {
+    if diagnostics.is_empty() {
+        return;
+    }
+    match files.iter_mut().find(|f| f.name == name) {
+        Some(f) => f.diagnostics.extend(diagnostics),
+        None => files.push(FileDiagnostics {
+            name: name.to_string(),
+            source: source.to_string(),
+            diagnostics,
+        }),
     }
 }
