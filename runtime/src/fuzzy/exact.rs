@@ -138,33 +138,40 @@ pub struct ActiveTerm {
 /// Reusable buffers, so that evaluation does not allocate once they have grown.
 #[derive(Clone, Debug, Default)]
 pub struct ExactScratch {
-    /// Implied (clipped or scaled) polylines, flat; `spans[k]` is term `k`'s range.
-    points: Vec<(f64, f64)>,
-    spans: Vec<(usize, usize)>,
-    xs: Vec<f64>,
-    lines: Vec<(f64, f64)>,
-    cuts: Vec<f64>,
+    /// The current term's implied (clipped or scaled) polyline.
+    implied: Vec<(f64, f64)>,
+    /// The upper envelope of the terms merged so far, and the next one being built.
+    envelope: Vec<(f64, f64)>,
+    next: Vec<(f64, f64)>,
 }
 
 impl ExactScratch {
     /// Buffers large enough for any evaluation over these outputs' polylines with at most
     /// `max_active` activated terms per output, so that evaluation never allocates.
+    ///
+    /// The envelope of `k` implied polylines with `v` vertices in all has at most one
+    /// distinct abscissa per vertex plus, inside each of the `v - 1` intervals between
+    /// them where all `k` are linear, the `k - 1` bends of an upper envelope of lines;
+    /// each abscissa holds at most two points (a jump).
     pub fn with_capacity<'a>(
         outputs: impl Iterator<Item = &'a Vec<Polyline>>,
         max_active: usize,
     ) -> ExactScratch {
         // Each implied term has at most twice its vertices (one crossing per segment).
-        let longest = outputs
-            .flat_map(|o| o.iter().map(|p| p.points.len()))
-            .max()
-            .unwrap_or(0);
-        let points = 2 * longest * max_active;
+        // Active terms are distinct `(term, implication)` pairs of the two supported
+        // implications, so an output has at most twice as many as it has terms.
+        let (mut implied, mut envelope) = (0, 0);
+        for o in outputs {
+            let longest = o.iter().map(|p| 2 * p.points.len()).max().unwrap_or(0);
+            let k = max_active.min(2 * o.len());
+            let vertices = longest * k;
+            implied = implied.max(longest);
+            envelope = envelope.max(2 * (vertices + vertices * k.saturating_sub(1)) + 2);
+        }
         ExactScratch {
-            points: Vec::with_capacity(points),
-            spans: Vec::with_capacity(max_active),
-            xs: Vec::with_capacity(points),
-            lines: Vec::with_capacity(max_active),
-            cuts: Vec::with_capacity(2 + max_active * max_active),
+            implied: Vec::with_capacity(implied),
+            envelope: Vec::with_capacity(envelope),
+            next: Vec::with_capacity(envelope),
         }
     }
 }
@@ -172,19 +179,6 @@ impl ExactScratch {
 /// Whether the exact centroid supports an implication operator.
 pub fn supports_implication(t: TNorm) -> bool {
     matches!(t, TNorm::Minimum | TNorm::AlgebraicProduct)
-}
-
-/// Sorts a short, mostly ordered list (runs of sorted vertices) in place.
-fn insertion_sort(v: &mut [f64]) {
-    for i in 1..v.len() {
-        let x = v[i];
-        let mut j = i;
-        while j > 0 && v[j - 1] > x {
-            v[j] = v[j - 1];
-            j -= 1;
-        }
-        v[j] = x;
-    }
 }
 
 /// Adds twice the exact area and six times the first moment of the segment
@@ -220,99 +214,89 @@ fn imply(pts: &[(f64, f64)], a: &ActiveTerm, out: &mut Vec<(f64, f64)>) {
     }
 }
 
-/// The centroid of `max_k implication(term_k(x), degree_k)` over the polylines' range,
-/// integrated exactly. NaN when the aggregate has zero area (as fuzzylite's `0 / 0`).
-pub fn centroid(polylines: &[Polyline], active: &[ActiveTerm], s: &mut ExactScratch) -> f64 {
-    s.points.clear();
-    s.spans.clear();
-    s.xs.clear();
-    for a in active {
-        let start = s.points.len();
-        imply(&polylines[a.term].points, a, &mut s.points);
-        if s.points.len() - start >= 2 {
-            s.spans.push((start, s.points.len()));
-            s.xs.extend(s.points[start..].iter().map(|p| p.0));
-        } else {
-            s.points.truncate(start);
-        }
+/// The two ends `(y(xa+), y(xb-))` of a polyline's piece over `[xa, xb]`, an interval
+/// between consecutive distinct abscissas of a merge that includes all of the polyline's
+/// vertices, so that the polyline is linear on it; 0 outside the polyline. `c` is the
+/// index of the current segment, advanced monotonically over increasing intervals.
+#[inline]
+fn piece(p: &[(f64, f64)], c: &mut usize, xa: f64, xb: f64) -> (f64, f64) {
+    if xb <= p[0].0 || xa >= p[p.len() - 1].0 {
+        return (0.0, 0.0);
     }
-    insertion_sort(&mut s.xs);
-    s.xs.dedup();
+    // Advance to the segment [p0, p1] with p0.x <= xa < p1.x (the last vertex of a jump
+    // at xa, so the right limit); then p1.x >= xb, the next distinct abscissa.
+    while *c + 2 < p.len() && p[*c + 1].0 <= xa {
+        *c += 1;
+    }
+    let (p0, p1) = (p[*c], p[*c + 1]);
+    if p0.0 == xa && p1.0 == xb {
+        (p0.1, p1.1)
+    } else {
+        let slope = (p1.1 - p0.1) / (p1.0 - p0.0);
+        (p0.1 + slope * (xa - p0.0), p0.1 + slope * (xb - p0.0))
+    }
+}
 
-    let (mut area2, mut moment6) = (0.0, 0.0);
-    for w in 1..s.xs.len() {
-        let (xa, xb) = (s.xs[w - 1], s.xs[w]);
-        if xb <= xa {
+/// Writes the pointwise maximum of two polylines (each sorted by `x`, 0 outside) to
+/// `out`: one sweep over the merged abscissas, with both polylines linear between
+/// neighbours, plus the point where they cross inside an interval; a jump in the maximum
+/// becomes two points at the same `x`.
+fn max_merge(a: &[(f64, f64)], b: &[(f64, f64)], out: &mut Vec<(f64, f64)>) {
+    let (mut ia, mut ib) = (0, 0);
+    let (mut ca, mut cb) = (0, 0);
+    let mut xa = a[0].0.min(b[0].0);
+    loop {
+        while ia < a.len() && a[ia].0 <= xa {
+            ia += 1;
+        }
+        while ib < b.len() && b[ib].0 <= xa {
+            ib += 1;
+        }
+        let xb = match (a.get(ia), b.get(ib)) {
+            (Some(p), Some(q)) => p.0.min(q.0),
+            (Some(p), None) => p.0,
+            (None, Some(q)) => q.0,
+            (None, None) => break,
+        };
+        let la = piece(a, &mut ca, xa, xb);
+        let lb = piece(b, &mut cb, xa, xb);
+        let start = la.0.max(lb.0);
+        if out.last().is_none_or(|p| p.1 != start) {
+            out.push((xa, start));
+        }
+        let (d0, d1) = (la.0 - lb.0, la.1 - lb.1);
+        if d0 * d1 < 0.0 {
+            let t = d0 / (d0 - d1);
+            out.push((xa + (xb - xa) * t, la.0 + (la.1 - la.0) * t));
+        }
+        out.push((xb, la.1.max(lb.1)));
+        xa = xb;
+    }
+}
+
+/// The centroid of `max_k implication(term_k(x), degree_k)` over the polylines' range,
+/// integrated exactly: the implied polylines are merged into their upper envelope one
+/// by one, and the envelope, piecewise linear, is integrated segment by segment. NaN
+/// when the aggregate has zero area (as fuzzylite's `0 / 0`).
+pub fn centroid(polylines: &[Polyline], active: &[ActiveTerm], s: &mut ExactScratch) -> f64 {
+    s.envelope.clear();
+    for a in active {
+        s.implied.clear();
+        imply(&polylines[a.term].points, a, &mut s.implied);
+        if s.implied.len() < 2 {
             continue;
         }
-        s.lines.clear();
-        for span in s.spans.iter_mut() {
-            let (c, end) = *span;
-            if xb <= s.points[c].0 || xa >= s.points[end - 1].0 {
-                continue;
-            }
-            // Advance to the segment [p0, p1] with p0.x <= xa < p1.x (the last vertex
-            // of a jump at xa, so the right limit).
-            let mut c = c;
-            while c + 2 < end && s.points[c + 1].0 <= xa {
-                c += 1;
-            }
-            span.0 = c;
-            let (p0, p1) = (s.points[c], s.points[c + 1]);
-            // Interpolate at both ends; the segment spans the interval.
-            let line = if p0.0 == xa && p1.0 == xb {
-                (p0.1, p1.1)
-            } else {
-                let slope = (p1.1 - p0.1) / (p1.0 - p0.0);
-                (p0.1 + slope * (xa - p0.0), p0.1 + slope * (xb - p0.0))
-            };
-            if line.0 > 0.0 || line.1 > 0.0 {
-                s.lines.push(line);
-            }
+        if s.envelope.is_empty() {
+            s.envelope.extend_from_slice(&s.implied);
+        } else {
+            s.next.clear();
+            max_merge(&s.envelope, &s.implied, &mut s.next);
+            std::mem::swap(&mut s.envelope, &mut s.next);
         }
-        match s.lines.len() {
-            0 => {}
-            1 => integrate(
-                &mut area2,
-                &mut moment6,
-                (xa, s.lines[0].0),
-                (xb, s.lines[0].1),
-            ),
-            _ => {
-                // The envelope bends where two lines cross inside the interval.
-                s.cuts.clear();
-                s.cuts.push(xa);
-                for i in 0..s.lines.len() {
-                    for j in i + 1..s.lines.len() {
-                        let d0 = s.lines[i].0 - s.lines[j].0;
-                        let d1 = s.lines[i].1 - s.lines[j].1;
-                        if d0 * d1 < 0.0 {
-                            s.cuts.push(xa + (xb - xa) * d0 / (d0 - d1));
-                        }
-                    }
-                }
-                s.cuts.push(xb);
-                insertion_sort(&mut s.cuts);
-                let inv = 1.0 / (xb - xa);
-                let lines = &s.lines;
-                let envelope = |u: f64| {
-                    let t = (u - xa) * inv;
-                    lines
-                        .iter()
-                        .fold(0.0, |m: f64, &(ya, yb)| m.max(ya + (yb - ya) * t))
-                };
-                let mut p0 = (xa, lines.iter().fold(0.0, |m: f64, l| m.max(l.0)));
-                for &u1 in &s.cuts[1..] {
-                    let p1 = if u1 == xb {
-                        (xb, lines.iter().fold(0.0, |m: f64, l| m.max(l.1)))
-                    } else {
-                        (u1, envelope(u1))
-                    };
-                    integrate(&mut area2, &mut moment6, p0, p1);
-                    p0 = p1;
-                }
-            }
-        }
+    }
+    let (mut area2, mut moment6) = (0.0, 0.0);
+    for w in s.envelope.windows(2) {
+        integrate(&mut area2, &mut moment6, w[0], w[1]);
     }
     // moment / area = (moment6 / 6) / (area2 / 2).
     moment6 / (3.0 * area2)
