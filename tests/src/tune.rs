@@ -734,3 +734,75 @@ fn a_tune_may_name_an_imported_experiment_but_not_tune_an_imported_controller() 
     );
     insta::assert_snapshot!("tune_imported-controller", text);
 }
+
+/// In-memory files for the import tests, by path relative to the main file.
+struct Files(&'static [(&'static str, &'static str)]);
+
+impl SourceLoader for Files {
+    fn load(&self, path: &str) -> Result<String, String> {
+        self.0
+            .iter()
+            .find(|(p, _)| *p == path)
+            .map(|(_, t)| t.to_string())
+            .ok_or_else(|| format!("no file `{path}`"))
+    }
+}
+
+const IMPORTED_CAR: &str = "VEHICLE car
+  SPRUNG_MASS := 770 kg;  PITCH_INERTIA := 830 kg*m^2;  ROLL_INERTIA := 235 kg*m^2;
+  CG_TO_FRONT_AXLE := 0.958 m;  CG_TO_REAR_AXLE := 1.377 m;  TRACK := 1.36 m;
+  FRONT := (UNSPRUNG 35 kg, SPRING 20.6 kN/m, DAMPER 1570 N*s/m, TYRE 138 kN/m);
+  REAR := (UNSPRUNG 30 kg, SPRING 15.2 kN/m, DAMPER 1760 N*s/m, TYRE 138 kN/m);
+END_VEHICLE
+";
+
+#[test]
+fn an_imported_files_csv_profile_is_read_beside_it() {
+    let main = r#"IMPORT "sub/roads.fcl";
+CONTROLLER off
+  PASSIVE;
+END_CONTROLLER
+EXPERIMENT run
+  VEHICLE := car;  ROADS := (measured);  SPEEDS := (10 m/s);  CONTROLLERS := (off);
+  DURATION := 1 s;  DISCARD := 0 s;
+END_EXPERIMENT
+"#;
+    const ROADS: &str = r#"IMPORT "car.fcl";
+ROAD measured
+  PROFILE := CSV ("profile.csv");
+END_ROAD
+"#;
+    let files = Files(&[
+        ("sub/roads.fcl", ROADS),
+        ("sub/car.fcl", IMPORTED_CAR),
+        (
+            "sub/profile.csv",
+            "distance_m,height_m\n0,0\n10,0.01\n20,0\n",
+        ),
+    ]);
+    let program = fcl_compiler::lower::experiment::program::load("main.fcl", main, &files)
+        .unwrap_or_else(|f| panic!("{}", rendered(&f)));
+    assert_eq!(program.experiments.len(), 1);
+    assert_eq!(program.experiments[0].roads[0].name, "measured");
+    assert_eq!(program.experiments[0].vehicle.name, "car");
+}
+
+#[test]
+fn two_imports_defining_one_name_are_a_duplicate_at_the_second_import() {
+    let main = "IMPORT \"a.fcl\";\nIMPORT \"b.fcl\";\n";
+    let files = Files(&[
+        ("a.fcl", IMPORTED_CAR),
+        ("b.fcl", "\nCONTROLLER car\n  PASSIVE;\nEND_CONTROLLER\n"),
+    ]);
+    let text = match fcl_compiler::lower::experiment::program::load("main.fcl", main, &files) {
+        Ok(_) => panic!("two `car`s were accepted"),
+        Err(f) => rendered(&f),
+    };
+    assert!(text.contains("main.fcl:2:1"), "{text}");
+    assert!(
+        text.contains(
+            "first defined as a VEHICLE at a.fcl:1:9; again as a CONTROLLER at b.fcl:2:12"
+        ),
+        "{text}"
+    );
+}
