@@ -96,11 +96,13 @@ impl MetricsAccumulator {
 
     /// Runs the Wk filter on a sample without counting it (during the discarded transient,
     /// so the filter is settled when counting starts).
+    #[inline]
     pub fn warm_up(&mut self, s: &Sample) {
         self.wk.process(s.body_accel[0]);
     }
 
     /// Counts one sample.
+    #[inline]
     pub fn push(&mut self, s: &Sample) {
         self.count += 1;
         for j in 0..3 {

@@ -10,20 +10,22 @@
 //! exceeds `settings.divergence_bound` in magnitude (metres, radians, m/s, rad/s), so no
 //! metric is ever NaN.
 
+mod delay;
 mod plant;
 
 pub use plant::Integrator;
 pub(crate) use plant::discretise;
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::SVector;
 use rand::{RngExt, SeedableRng};
 use rand_distr::StandardNormal;
 use rand_pcg::Pcg64Mcg;
 
 use crate::control::{ControllerSpec, CornerControllers};
 use crate::metrics::{Metrics, MetricsAccumulator, Sample};
-use crate::road::{DelayLine, DeterministicRoad, RoadFilter, RoadSpec};
+use crate::road::{DeterministicRoad, RoadFilter, RoadSpec};
 use crate::vehicle::{FullCarModel, N_STATES, STATE_NAMES, VehicleParams};
+use delay::TwinDelay;
 use plant::Plant;
 
 /// Everything one run depends on.
@@ -267,12 +269,8 @@ pub fn simulate(
             .flat_map(|i| f.c.row(i).iter().copied().collect::<Vec<_>>())
             .collect()
     });
-    let mut delay_lines = delay.map(|d| {
-        [
-            DelayLine::new(d + 2.0 * dt, dt),
-            DelayLine::new(d + 2.0 * dt, dt),
-        ]
-    });
+    // The rear tracks (channels 0 and 1: wheels 4 and 3) are the front ones delayed.
+    let mut delay_line = delay.map(|d| TwinDelay::new(d + 2.0 * dt, dt));
     let mut controllers =
         CornerControllers::new(&scenario.controller, &model, vehicle.actuator_force_limit);
     let mut rng = Pcg64Mcg::seed_from_u64(s.seed);
@@ -292,43 +290,30 @@ pub fn simulate(
     });
     let progress_every = (n_steps / 100).max(1);
     let mut forces = [0.0; 4];
-    let mut x = SVector::<f64, N_STATES>::zeros();
-    let road_at = |plant: &Plant, lines: &Option<[DelayLine; 2]>, t: f64| -> [f64; 4] {
-        let mut z = [0.0; 4];
-        if let Some(det) = &deterministic {
-            return det.heights(t);
-        }
-        if let Some(c) = &road_c {
-            z = road_outputs(c, &plant.x[N_STATES..N_STATES + nr]);
-        }
-        if let (Some(lines), Some(d)) = (lines, delay) {
-            z[3] = lines[0].at(t - d);
-            z[2] = lines[1].at(t - d);
-        }
-        z
+    // With a delay only the front rows of `C_r` are read; the rear come from the delay.
+    let road_rows = if delay.is_some() { 2 } else { 4 };
+    // `C_r r` at the current plant state, computed once per step after the plant advance
+    // (it feeds both the delay line and the next step's tyre loads).
+    let mut road_now = match &road_c {
+        Some(c) => road_outputs(c, &plant.x[N_STATES..N_STATES + nr], road_rows),
+        None => [0.0; 4],
     };
-    if let Some(lines) = delay_lines.as_mut() {
-        lines[0].push(0.0);
-        lines[1].push(0.0);
+    if let Some(line) = delay_line.as_mut() {
+        line.push([0.0; 2]);
     }
-    // Body accelerations (rows 0..3) and deflections (rows 3..7) in one product.
-    let mut output_state = SMatrix::<f64, 7, N_STATES>::zeros();
-    output_state
-        .fixed_rows_mut::<3>(0)
-        .copy_from(&model.body_accel_state);
-    output_state
-        .fixed_rows_mut::<4>(3)
-        .copy_from(&model.deflection);
-    let mut output_force = SMatrix::<f64, 7, 4>::zeros();
-    output_force
-        .fixed_rows_mut::<3>(0)
-        .copy_from(&model.body_accel_force);
-    let mut outputs = SVector::<f64, 7>::zeros();
+    let outputs_matrix = OutputMatrix::new(&model);
+    let bound = s.divergence_bound;
+    // Countdowns instead of `k % n`: an integer division per test cost more than the
+    // metrics.
+    let mut to_control = 0;
+    let mut to_progress = progress_every;
+    let mut to_history = 0;
     for k in 0..n_steps {
         let t = k as f64 * dt;
-        x.copy_from_slice(&plant.x[..N_STATES]);
-        if k % control_every == 0 {
+        if to_control == 0 {
+            to_control = control_every;
             let previous = forces;
+            let x = SVector::<f64, N_STATES>::from_column_slice(&plant.x[..N_STATES]);
             controllers
                 .update(
                     &x,
@@ -345,14 +330,26 @@ pub fn simulate(
                 });
             }
         }
+        to_control -= 1;
         // Outputs at t.
-        outputs.gemv(1.0, &output_state, &x, 0.0);
-        outputs.gemv(1.0, &output_force, &nalgebra::Vector4::from(forces), 1.0);
-        let z_road = road_at(&plant, &delay_lines, t);
+        let outputs = outputs_matrix.apply(&plant.x, &forces);
+        let z_road = if let Some(det) = &deterministic {
+            det.heights(t)
+        } else {
+            let mut z = road_now;
+            if let (Some(line), Some(d)) = (&delay_line, delay) {
+                let rear = line.at(t - d);
+                z[3] = rear[0];
+                z[2] = rear[1];
+            }
+            z
+        };
         let sample = Sample {
             body_accel: [outputs[0], outputs[1], outputs[2]],
             deflection: [outputs[3], outputs[4], outputs[5], outputs[6]],
-            tyre_load: std::array::from_fn(|i| model.tyre_stiffness[i] * (z_road[i] - x[3 + i])),
+            tyre_load: std::array::from_fn(|i| {
+                model.tyre_stiffness[i] * (z_road[i] - plant.x[3 + i])
+            }),
             force: forces,
         };
         if k >= first_counted {
@@ -360,32 +357,30 @@ pub fn simulate(
         } else {
             metrics.warm_up(&sample);
         }
-        if let (Some(h), Some(d)) = (history.as_mut(), s.history_decimation)
-            && k % d == 0
-        {
-            h.time.push(t);
-            h.body_accel.push(sample.body_accel);
-            h.force.push(forces);
-            h.deflection.push(sample.deflection);
-            h.road.push(z_road);
+        if let Some(h) = history.as_mut() {
+            if to_history == 0 {
+                to_history = s.history_decimation.unwrap_or(1);
+                h.time.push(t);
+                h.body_accel.push(sample.body_accel);
+                h.force.push(forces);
+                h.deflection.push(sample.deflection);
+                h.road.push(z_road);
+            }
+            to_history -= 1;
         }
         // Inputs held over [t, t + dt).
-        for (i, f) in forces.iter().enumerate() {
-            plant.u[i] = *f;
-        }
+        plant.u[..4].copy_from_slice(&forces);
         for j in 0..n_noise {
             let w: f64 = rng.sample(StandardNormal);
             plant.u[4 + j] = noise_std * w;
         }
         if !exogenous.is_empty() {
             let mid = t + 0.5 * dt;
-            let heights = match (&deterministic, &delay_lines, delay) {
+            let heights = match (&deterministic, &delay_line, delay) {
                 (Some(det), _, _) => det.heights(mid),
-                (None, Some(lines), Some(d)) => {
-                    let mut z = [0.0; 4];
-                    z[3] = lines[0].at(mid - d);
-                    z[2] = lines[1].at(mid - d);
-                    z
+                (None, Some(line), Some(d)) => {
+                    let rear = line.at(mid - d);
+                    [0.0, 0.0, rear[1], rear[0]]
                 }
                 _ => [0.0; 4],
             };
@@ -395,21 +390,31 @@ pub fn simulate(
         }
         plant.advance();
         let t_next = t + dt;
-        for (i, value) in plant.x.iter().take(N_STATES).enumerate() {
-            if !value.is_finite() || value.abs() > s.divergence_bound {
-                return Err(SimError::Diverged {
-                    time: t_next,
-                    variable: STATE_NAMES[i],
-                    value: *value,
-                });
+        // One branch for all states; `!(|v| <= bound)` also catches NaN and infinities.
+        let within = plant.x[..N_STATES]
+            .iter()
+            .fold(true, |ok, v| ok & (v.abs() <= bound));
+        if !within {
+            let (i, value) = plant.x[..N_STATES]
+                .iter()
+                .enumerate()
+                .find(|(_, v)| !v.is_finite() || v.abs() > bound)
+                .expect("a state out of bounds");
+            return Err(SimError::Diverged {
+                time: t_next,
+                variable: STATE_NAMES[i],
+                value: *value,
+            });
+        }
+        if let Some(c) = &road_c {
+            road_now = road_outputs(c, &plant.x[N_STATES..N_STATES + nr], road_rows);
+            if let Some(line) = delay_line.as_mut() {
+                line.push([road_now[0], road_now[1]]);
             }
         }
-        if let (Some(lines), Some(c)) = (delay_lines.as_mut(), &road_c) {
-            let z = road_outputs(c, &plant.x[N_STATES..N_STATES + nr]);
-            lines[0].push(z[0]);
-            lines[1].push(z[1]);
-        }
-        if (k + 1) % progress_every == 0 {
+        to_progress -= 1;
+        if to_progress == 0 {
+            to_progress = progress_every;
             progress(Progress {
                 time: t_next,
                 fraction: (k + 1) as f64 / n_steps as f64,
@@ -422,10 +427,61 @@ pub fn simulate(
     })
 }
 
-/// `C_r r` for a row-major 4×nr `c`.
-fn road_outputs(c: &[f64], r: &[f64]) -> [f64; 4] {
+/// Body accelerations (rows 0..3) and suspension deflections (rows 3..7) as linear
+/// functions of the state and the held forces, stored by columns padded to 8 rows so that
+/// the product is two 4-wide vector updates per column.
+struct OutputMatrix {
+    state: [[f64; 8]; N_STATES],
+    force: [[f64; 8]; 4],
+}
+
+impl OutputMatrix {
+    fn new(model: &FullCarModel) -> Self {
+        let mut m = OutputMatrix {
+            state: [[0.0; 8]; N_STATES],
+            force: [[0.0; 8]; 4],
+        };
+        for (j, col) in m.state.iter_mut().enumerate() {
+            let accel = model.body_accel_state.column(j);
+            let deflection = model.deflection.column(j);
+            for (c, v) in col.iter_mut().zip(accel.iter().chain(deflection.iter())) {
+                *c = *v;
+            }
+        }
+        for (j, col) in m.force.iter_mut().enumerate() {
+            for (c, v) in col.iter_mut().zip(model.body_accel_force.column(j).iter()) {
+                *c = *v;
+            }
+        }
+        m
+    }
+
+    /// `S x + F f`, each output summed over the state columns in order and then the
+    /// forces in order (the order of the two `gemv` calls this replaces, so the same bits).
+    #[inline]
+    fn apply(&self, x: &[f64], f: &[f64; 4]) -> [f64; 8] {
+        let x = &x[..N_STATES];
+        // Arrays passed by value through the folds stay in registers.
+        let y: [f64; 8] = std::array::from_fn(|i| self.state[0][i] * x[0]);
+        let y = self.state[1..]
+            .iter()
+            .zip(&x[1..])
+            .fold(y, |y, (col, &xj)| {
+                std::array::from_fn(|i| y[i] + col[i] * xj)
+            });
+        self.force.iter().zip(f).fold(y, |y, (col, &fj)| {
+            std::array::from_fn(|i| y[i] + col[i] * fj)
+        })
+    }
+}
+
+/// The first `rows` entries of `C_r r` for a row-major 4×nr `c` (the rest zero).
+fn road_outputs(c: &[f64], r: &[f64], rows: usize) -> [f64; 4] {
     let nr = r.len();
     std::array::from_fn(|i| {
+        if i >= rows {
+            return 0.0;
+        }
         c[i * nr..(i + 1) * nr]
             .iter()
             .zip(r)

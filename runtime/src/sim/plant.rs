@@ -123,7 +123,16 @@ impl Plant {
     /// Advances `x` by one step with `u` held.
     pub fn advance(&mut self) {
         match self.integrator {
-            Integrator::ExactZoh => self.x = self.apply(&self.x),
+            Integrator::ExactZoh => {
+                let u = &self.u[..self.n_inputs];
+                #[cfg(target_arch = "x86_64")]
+                if self.avx {
+                    // SAFETY: `avx` is true only if the CPU reported AVX support.
+                    unsafe { combine_in_place_avx(&self.columns, self.n_states, &mut self.x, u) };
+                    return;
+                }
+                self.x = combine(&self.columns, self.n_states, &self.x, u);
+            }
             Integrator::Rk4 => {
                 let h = self.step;
                 let offset = |x: &Column, k: &Column, c: f64| -> Column {
@@ -167,6 +176,14 @@ fn combine(columns: &[Column], n_states: usize, x: &Column, u: &[f64]) -> Column
 #[target_feature(enable = "avx")]
 fn combine_avx(columns: &[Column], n_states: usize, x: &Column, u: &[f64]) -> Column {
     combine(columns, n_states, x, u)
+}
+
+/// [`combine_avx`] writing its result over `x`: the result stays in vector registers until
+/// the final store instead of going through a returned array and a `memcpy`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn combine_in_place_avx(columns: &[Column], n_states: usize, x: &mut Column, u: &[f64]) {
+    *x = combine(columns, n_states, x, u);
 }
 
 fn has_avx() -> bool {
