@@ -61,22 +61,47 @@ fn stderr(output: &Output) -> String {
     String::from_utf8_lossy(&output.stderr).into_owned()
 }
 
-/// Every subcommand of the binary; a new one must be added here to be held to the rules.
-const COMMANDS: [&str; 8] = [
-    "check",
-    "eval",
-    "fmt",
-    "convert",
-    "conformance",
-    "simulate",
-    "analyze",
-    "reproduce",
-];
+/// The commands and their summary lines, as `fcl --help` lists them (clap's "Commands:"
+/// section), so that a new subcommand is held to the rules below without being listed here.
+fn listed_commands(dir: &Path) -> Vec<(String, String)> {
+    let out = fcl(dir, &["--help"]);
+    assert!(out.status.success(), "fcl --help failed");
+    let text = stdout(&out);
+    let commands = text
+        .split_once("Commands:")
+        .unwrap_or_else(|| panic!("fcl --help lists no commands:\n{text}"))
+        .1;
+    commands
+        .lines()
+        .skip_while(|line| line.trim().is_empty())
+        .take_while(|line| line.starts_with("  "))
+        .filter_map(|line| {
+            let (name, summary) = line.trim().split_once(char::is_whitespace)?;
+            Some((name.to_string(), summary.trim().to_string()))
+        })
+        .filter(|(name, _)| name != "help")
+        .collect()
+}
 
 #[test]
 fn every_command_help_shows_an_example() {
     let dir = tempfile::tempdir().unwrap();
-    for command in COMMANDS {
+    let commands = listed_commands(dir.path());
+    for expected in [
+        "check",
+        "eval",
+        "fmt",
+        "convert",
+        "compile",
+        "simulate",
+        "reproduce",
+    ] {
+        assert!(
+            commands.iter().any(|(name, _)| name == expected),
+            "fcl --help does not list {expected}: {commands:?}"
+        );
+    }
+    for (command, _) in &commands {
         let out = fcl(dir.path(), &[command, "--help"]);
         assert!(out.status.success(), "fcl {command} --help failed");
         let text = stdout(&out);
@@ -94,17 +119,10 @@ fn every_command_help_shows_an_example() {
 #[test]
 fn every_command_has_a_summary_in_the_top_level_help() {
     let dir = tempfile::tempdir().unwrap();
-    let out = fcl(dir.path(), &["--help"]);
-    assert!(out.status.success(), "fcl --help failed");
-    let text = stdout(&out);
-    for command in COMMANDS {
-        let line = text
-            .lines()
-            .find(|line| line.split_whitespace().next() == Some(command))
-            .unwrap_or_else(|| panic!("fcl --help does not list {command}:\n{text}"));
+    for (command, summary) in listed_commands(dir.path()) {
         assert!(
-            line.split_whitespace().count() > 2,
-            "fcl --help gives {command} no summary: {line:?}"
+            summary.split_whitespace().count() > 2,
+            "fcl --help gives {command} no summary: {summary:?}"
         );
     }
 }
