@@ -16,7 +16,7 @@ use crate::simulate::{load, report_failures, run_with_progress, select};
 Examples:
   fcl analyze models/paper2018.fcl --experiment table3_white_noise
 
-For every cell whose controller is linear (passive, PID, skyhook) on a random road with a
+For every cell whose controller is linear (passive, PID, skyhook, LQ) on a random road with a
 Padé rear model, solves the continuous Lyapunov equation of the closed loop for the exact
 stationary RMS and prints it beside the simulated RMS and their difference; other cells
 show \"—\" and the reason. The difference is the simulation's statistical error (and the
