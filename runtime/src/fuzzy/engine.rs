@@ -66,6 +66,21 @@ struct RuleIndex {
     /// table): `(i0, i1, rules)` with `rules[t0 * n1 + t1]` the rules reading terms `t0`
     /// and `t1`, ascending, so that the non-zero cells are visited without any check.
     by_cell: Option<(usize, usize, Vec<Vec<usize>>)>,
+    /// For such a rule table whose rules have no consequent hedges and, per output, come
+    /// in cell order (as a RULETABLE writes them): per cell, what firing its rules does,
+    /// in rule order. Visiting the non-zero cells in order then appends every output's
+    /// activations in rule order, as the general path does, without collecting, sorting
+    /// or re-reading the rules.
+    cell_firings: Option<Vec<Vec<CellFiring>>>,
+}
+
+/// One consequent of a rule-table rule, reduced to what firing it does: push
+/// `weight * conjunction(mu_0, mu_1)` for `term` of `output` when it is positive.
+#[derive(Clone, Copy, Debug)]
+struct CellFiring {
+    weight: f64,
+    output: usize,
+    term: usize,
 }
 
 /// Evaluates a [`FuzzySystem`] with fuzzylite's semantics.
@@ -301,7 +316,39 @@ impl Engine {
         }
         match block.activation {
             Activation::General => {
-                if fast && let Some(index) = &self.rule_index[b] {
+                if fast
+                    && let Some(index) = &self.rule_index[b]
+                    && let (Some((i0, i1, _)), Some(firings)) =
+                        (&index.by_cell, &index.cell_firings)
+                {
+                    let conjunction = block
+                        .conjunction
+                        .expect("validated: `and` has a conjunction");
+                    let n1 = self.system.inputs[*i1].terms.len();
+                    let (base0, base1) = (self.input_offset[*i0], self.input_offset[*i1]);
+                    let mut mask0 = self.nonzero_terms[*i0];
+                    while mask0 != 0 {
+                        let t0 = mask0.trailing_zeros() as usize;
+                        mask0 &= mask0 - 1;
+                        let mu0 = self.membership[base0 + t0];
+                        let mut mask1 = self.nonzero_terms[*i1];
+                        while mask1 != 0 {
+                            let t1 = mask1.trailing_zeros() as usize;
+                            mask1 &= mask1 - 1;
+                            let mu = conjunction.compute(mu0, self.membership[base1 + t1]);
+                            for f in &firings[t0 * n1 + t1] {
+                                let d = f.weight * mu;
+                                if op::is_gt(d, 0.0) {
+                                    self.activated[f.output].push(Activated {
+                                        term: f.term,
+                                        degree: d,
+                                        implication: block.implication,
+                                    });
+                                }
+                            }
+                        }
+                    }
+                } else if fast && let Some(index) = &self.rule_index[b] {
                     self.order.clear();
                     if let Some((i0, i1, cells)) = &index.by_cell {
                         let n1 = self.system.inputs[*i1].terms.len();
@@ -1038,11 +1085,15 @@ impl RuleIndex {
             pair.push(is_unhedged_pair(&rule.antecedent));
         }
         let by_cell = cell_index(system, block, &props, &pair);
+        let cell_firings = by_cell
+            .as_ref()
+            .and_then(|(_, _, cells)| cell_firings(system, block, cells));
         Some(RuleIndex {
             props,
             by_first,
             pair,
             by_cell,
+            cell_firings,
         })
     }
 }
@@ -1076,6 +1127,56 @@ fn cell_index(
         cells[p[0].1 * n1 + p[1].1].push(r);
     }
     Some((i0, i1, cells))
+}
+
+/// The firings of a cell-indexed block (see [`RuleIndex::cell_firings`]), or `None` when
+/// a consequent has hedges or some output's rules are not in cell order, so that
+/// visiting cells in order would not trigger each output's rules in rule order.
+fn cell_firings(
+    system: &FuzzySystem,
+    block: &RuleBlock,
+    cells: &[Vec<usize>],
+) -> Option<Vec<Vec<CellFiring>>> {
+    // The cell of each rule; per output, the cell of its last rule so far.
+    let mut cell_of = vec![usize::MAX; block.rules.len()];
+    for (c, rules) in cells.iter().enumerate() {
+        for &r in rules {
+            cell_of[r] = c;
+        }
+    }
+    let mut last = vec![0; system.outputs.len()];
+    for (r, rule) in block.rules.iter().enumerate() {
+        if !rule.enabled {
+            continue;
+        }
+        for c in &rule.consequents {
+            if !c.hedges.is_empty() || cell_of[r] < last[c.output] {
+                return None;
+            }
+            last[c.output] = cell_of[r];
+        }
+    }
+    Some(
+        cells
+            .iter()
+            .map(|rules| {
+                rules
+                    .iter()
+                    .flat_map(|&r| {
+                        let rule = &block.rules[r];
+                        rule.consequents
+                            .iter()
+                            .filter(|c| system.outputs[c.output].enabled)
+                            .map(|c| CellFiring {
+                                weight: rule.weight,
+                                output: c.output,
+                                term: c.term,
+                            })
+                    })
+                    .collect()
+            })
+            .collect(),
+    )
 }
 
 /// Whether an antecedent is `a AND b` of two input propositions without hedges.
