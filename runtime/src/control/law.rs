@@ -1,6 +1,8 @@
 //! The running state of the four corner controllers.
 
-use nalgebra::{Matrix4, SMatrix, SVector, Vector4};
+mod inverse4;
+
+use nalgebra::{Matrix4, SVector, Vector4};
 
 use super::lq::LqLaw;
 use super::{ControllerSpec, GainIncrementScale, InputScaling, PidGains};
@@ -12,8 +14,9 @@ use crate::vehicle::{FullCarModel, N_STATES};
 pub struct CornerControllers {
     law: Law,
     integral: [f64; 4],
-    corner_velocity: SMatrix<f64, 4, N_STATES>,
-    corner_accel_state: SMatrix<f64, 4, N_STATES>,
+    /// Columns of `[corner_velocity; corner_accel_state]`: both corner signals in one pass
+    /// over the state.
+    corner_rates: [[f64; 8]; N_STATES],
     corner_accel_force: Matrix4<f64>,
     force_limit: Option<f64>,
 }
@@ -77,8 +80,15 @@ impl CornerControllers {
         CornerControllers {
             law,
             integral: [0.0; 4],
-            corner_velocity: model.corner_velocity,
-            corner_accel_state: model.corner_accel_state,
+            corner_rates: std::array::from_fn(|j| {
+                std::array::from_fn(|i| {
+                    if i < 4 {
+                        model.corner_velocity[(i, j)]
+                    } else {
+                        model.corner_accel_state[(i - 4, j)]
+                    }
+                })
+            }),
             corner_accel_force: h,
             force_limit,
         }
@@ -96,8 +106,7 @@ impl CornerControllers {
         period: f64,
         forces: &mut [f64; 4],
     ) -> Result<(), SingularLoop> {
-        let e = self.corner_velocity * x;
-        let accel_free = self.corner_accel_state * x;
+        let (e, accel_free) = corner_rates(&self.corner_rates, x);
         for (i, acc) in self.integral.iter_mut().enumerate() {
             *acc += e[i] * period;
         }
@@ -111,14 +120,15 @@ impl CornerControllers {
                 loop_inverse,
             } => {
                 let rhs = e * gains.kp + integral * gains.ki + accel_free * gains.kd;
-                -(*loop_inverse * rhs)
+                -mat4_vec(loop_inverse.as_slice(), &rhs)
             }
             Law::Fuzzy {
                 evaluators,
                 scaling,
                 output_scale,
             } => {
-                let measured = accel_free + self.corner_accel_force * Vector4::from(*f_prev);
+                let measured = accel_free
+                    + mat4_vec(self.corner_accel_force.as_slice(), &Vector4::from(*f_prev));
                 let mut out = Vector4::zeros();
                 for i in 0..4 {
                     let inputs = scaled_inputs(scaling, e[i], measured[i]);
@@ -134,7 +144,8 @@ impl CornerControllers {
                 alpha,
                 scaling,
             } => {
-                let measured = accel_free + self.corner_accel_force * Vector4::from(*f_prev);
+                let measured = accel_free
+                    + mat4_vec(self.corner_accel_force.as_slice(), &Vector4::from(*f_prev));
                 let mut kp = Vector4::zeros();
                 let mut ki = Vector4::zeros();
                 let mut kd = Vector4::zeros();
@@ -146,13 +157,19 @@ impl CornerControllers {
                     ki[i] = gains.ki + alpha.i * dk[1];
                     kd[i] = gains.kd + alpha.d * dk[2];
                 }
-                let system =
-                    Matrix4::identity() + Matrix4::from_diagonal(&kd) * self.corner_accel_force;
+                // `I + diag(K_d') H`, column-major (the same values as the matrix product:
+                // its other terms are exact zeros).
+                let h = self.corner_accel_force.as_slice();
+                let system: [f64; 16] = std::array::from_fn(|k| {
+                    let (i, j) = (k % 4, k / 4);
+                    let identity = if i == j { 1.0 } else { 0.0 };
+                    identity + kd[i] * h[k]
+                });
                 let rhs = e.component_mul(&kp)
                     + integral.component_mul(&ki)
                     + accel_free.component_mul(&kd);
                 // The closed-form 4×4 inverse is several times faster than an LU here.
-                match system.try_inverse().map(|inv| inv * rhs) {
+                match inverse4::inverse4(&system).map(|inv| mat4_vec(&inv, &rhs)) {
                     Some(f) if f.iter().all(|v| v.is_finite()) => -f,
                     _ => return Err(SingularLoop { kd: kd.into() }),
                 }
@@ -166,6 +183,36 @@ impl CornerControllers {
         }
         Ok(())
     }
+}
+
+/// `(corner_velocity x, corner_accel_state x)`, each entry summed over the state in column
+/// order (as nalgebra's matrix-vector product does, so the same bits).
+#[inline]
+fn corner_rates(
+    columns: &[[f64; 8]; N_STATES],
+    x: &SVector<f64, N_STATES>,
+) -> (Vector4<f64>, Vector4<f64>) {
+    let y: [f64; 8] = std::array::from_fn(|i| columns[0][i] * x[0]);
+    let y = columns[1..]
+        .iter()
+        .zip(x.iter().skip(1))
+        .fold(y, |y, (col, &xj)| {
+            std::array::from_fn(|i| y[i] + col[i] * xj)
+        });
+    (
+        Vector4::new(y[0], y[1], y[2], y[3]),
+        Vector4::new(y[4], y[5], y[6], y[7]),
+    )
+}
+
+/// `M v` for a column-major 4×4 `m`, summed in column order like nalgebra's product.
+#[inline]
+fn mat4_vec(m: &[f64], v: &Vector4<f64>) -> Vector4<f64> {
+    let y: [f64; 4] = std::array::from_fn(|i| m[i] * v[0]);
+    let y = (1..4).fold(y, |y, j| {
+        std::array::from_fn(|i| y[i] + m[4 * j + i] * v[j])
+    });
+    Vector4::from(y)
 }
 
 fn scaled_inputs(s: &InputScaling, e: f64, ec: f64) -> [f64; 2] {
