@@ -18,7 +18,9 @@ Examples:
   fcl check models/paper2018.fcl
   fcl check tipper.fll tipper.fis      # imported, then checked like .fcl
 
-Exits with 1 if any file has an error (warnings do not fail). Diagnostics go to stderr,
+Files with IMPORTs or data blocks are checked as `fcl simulate` and `fcl tune` load them
+(imported files, VEHICLE ... EXPERIMENT and TUNE blocks). Exits with 1 if any file has an
+error (warnings do not fail). Diagnostics go to stderr,
 coloured on a terminal and plain otherwise; --color overrides.")]
 pub struct Args {
     /// The files to check: .fcl, .fll (fuzzylite) or .fis (MATLAB).
