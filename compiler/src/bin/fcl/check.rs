@@ -20,8 +20,8 @@ Examples:
 
 Files with IMPORTs or data blocks are checked as `fcl simulate` and `fcl tune` load them
 (imported files, VEHICLE ... EXPERIMENT and TUNE blocks). Exits with 1 if any file has an
-error (warnings do not fail). Diagnostics go to stderr,
-coloured on a terminal and plain otherwise; --color overrides.")]
+error (warnings do not fail). Diagnostics go to stderr, coloured on a terminal and plain
+otherwise; --color overrides.")]
 pub struct Args {
     /// The files to check: .fcl, .fll (fuzzylite) or .fis (MATLAB).
     #[arg(required = true, value_name = "FILE")]
