@@ -310,6 +310,54 @@ fn fcl_compile_writes_the_module_and_prints_the_bound() {
 }
 
 #[test]
+fn fcl_compile_routes_q15_tables_to_generated_code() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let model = workspace_root().join(MODEL);
+    let model = model.to_str().expect("utf-8 path");
+    // The .fclt layout holds f64 nodes: the refusal names the route that works.
+    let refused = crate::cli::fcl(
+        dir.path(),
+        &[
+            "compile", model, "--target", "table", "--float", "q15", "-o", "t.fclt",
+        ],
+    );
+    assert!(!refused.status.success());
+    let stderr = String::from_utf8_lossy(&refused.stderr);
+    assert!(
+        stderr.contains("--target rust --strategy table --float q15"),
+        "{stderr}"
+    );
+    assert!(!dir.path().join("t.fclt").exists());
+    let out = crate::cli::fcl(
+        dir.path(),
+        &[
+            "compile",
+            model,
+            "--target",
+            "rust",
+            "--strategy",
+            "table",
+            "--grid",
+            "17",
+            "--float",
+            "q15",
+            "-o",
+            "lut_q15.rs",
+        ],
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("dKd <= "), "{stdout}");
+    let code = std::fs::read_to_string(dir.path().join("lut_q15.rs")).expect("lut_q15.rs");
+    assert!(code.contains("--float q15"), "header: {code:.600}");
+    assert!(code.contains("pub fn evaluate(input: &[Num; 2]) -> [Num; 3]"));
+}
+
+#[test]
 fn fcl_compile_refuses_unsupported_systems_and_keeps_the_old_file() {
     let dir = tempfile::tempdir().expect("temp dir");
     std::fs::write(
@@ -415,5 +463,32 @@ fn takagi_sugeno_systems_generate_and_compile_panic_free() {
             "{}: panic symbols {found:?}",
             number.name()
         );
+    }
+}
+
+/// The point budget of the stated bound: the bound measured with 5 000 to 200 000 random
+/// points per kind (uniform and near faces) on top of the grid, for each strategy and
+/// number type of the paper's system, printed for comparison (docs/backends.md records
+/// the figures). Slow (minutes): `cargo test --release -p fcl-tests -- --ignored
+/// codegen::point_budget_study --nocapture`.
+#[test]
+#[ignore]
+fn point_budget_study() {
+    let (source, system) = paper();
+    for strategy in [Strategy::Exact, table_strategy()] {
+        for number in NUMBER_TYPES {
+            for random_points in [0, 5_000, 15_000, 50_000, 200_000] {
+                let mut options = RustOptions::new(strategy.clone(), number, MODEL, &source);
+                options.random_points = random_points;
+                let g = generate(&system, &options).expect("supported");
+                eprintln!(
+                    "{:?} {} random {random_points}: max error {:?}, stated {:?}",
+                    matches!(strategy, Strategy::Exact),
+                    number.name(),
+                    g.max_error,
+                    g.bound
+                );
+            }
+        }
     }
 }

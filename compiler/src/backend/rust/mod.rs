@@ -42,6 +42,7 @@ use std::fmt::Write;
 use fcl_runtime::fuzzy::{Engine, FuzzySystem};
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64Mcg;
+use rayon::prelude::*;
 use sha2::{Digest, Sha256};
 
 use arith::{Arith, F32, F64, Fixed};
@@ -167,12 +168,25 @@ enum Program<T> {
 }
 
 impl<T> Program<T> {
-    fn run<A: Arith<T = T>>(&self, x: &[T], one: T) -> Vec<T> {
+    fn run<A: Arith<T = T>>(&self, x: &[T], one: T, s: &mut model::Scratch<A>, out: &mut Vec<T>) {
         match self {
-            Program::Exact(p) => model::evaluate::<A>(p, x, one),
-            Program::Table(t) => table::evaluate::<A>(t, x),
+            Program::Exact(p) => model::evaluate_into::<A>(p, x, one, s, out),
+            Program::Table(t) => {
+                out.clear();
+                out.extend(table::evaluate::<A>(t, x));
+            }
         }
     }
+}
+
+/// Reusable buffers for [`Model::evaluate_with`], one set per number type, so that the
+/// bound measurement does not allocate per point.
+#[derive(Clone, Debug, Default)]
+pub struct ModelScratch {
+    raw: Vec<f64>,
+    f64: (model::Scratch<F64>, Vec<f64>),
+    f32: (model::Scratch<F32>, Vec<f32>, Vec<f32>),
+    fixed: (model::Scratch<Fixed>, Vec<i32>, Vec<i32>),
 }
 
 impl Model {
@@ -201,49 +215,64 @@ impl Model {
 
     /// The module's `evaluate` on interface values (each an exact `Num` value as `f64`).
     pub fn evaluate_raw(&self, raw: &[f64]) -> Vec<f64> {
+        let mut out = Vec::new();
+        self.evaluate_raw_with(raw, &mut ModelScratch::default(), &mut out);
+        out
+    }
+
+    /// [`Model::evaluate_raw`] into `out`, with reusable buffers.
+    fn evaluate_raw_with(&self, raw: &[f64], s: &mut ModelScratch, out: &mut Vec<f64>) {
+        out.clear();
         match &self.kind {
-            ModelKind::F64(p) => p.run::<F64>(raw, 1.0),
+            ModelKind::F64(p) => {
+                let (scratch, y) = &mut s.f64;
+                p.run::<F64>(raw, 1.0, scratch, y);
+                out.extend_from_slice(y);
+            }
             ModelKind::F32(p) => {
-                let x: Vec<f32> = raw.iter().map(|&v| v as f32).collect();
-                p.run::<F32>(&x, 1.0).into_iter().map(f64::from).collect()
+                let (scratch, x, y) = &mut s.f32;
+                x.clear();
+                x.extend(raw.iter().map(|&v| v as f32));
+                p.run::<F32>(x, 1.0, scratch, y);
+                out.extend(y.iter().map(|&v| f64::from(v)));
             }
             ModelKind::Fixed(p, io) => {
-                let x: Vec<i32> = raw
-                    .iter()
-                    .enumerate()
-                    .map(|(i, &v)| match io {
-                        Io::Direct => v as i32,
-                        Io::Q15 { inputs, .. } => (v as i32) << q15_shift(inputs[i]),
-                    })
-                    .collect();
-                let y = p.run::<Fixed>(&x, arith::fixed::ONE);
-                y.iter()
-                    .enumerate()
-                    .map(|(o, &v)| match io {
-                        Io::Direct => v as f64,
-                        Io::Q15 { outputs, .. } => {
-                            let r =
-                                arith::fixed::div_round(v as i64, 1i64 << q15_shift(outputs[o]));
-                            r.clamp(i16::MIN as i32, i16::MAX as i32) as f64
-                        }
-                    })
-                    .collect()
+                let (scratch, x, y) = &mut s.fixed;
+                x.clear();
+                x.extend(raw.iter().enumerate().map(|(i, &v)| match io {
+                    Io::Direct => v as i32,
+                    Io::Q15 { inputs, .. } => (v as i32) << q15_shift(inputs[i]),
+                }));
+                p.run::<Fixed>(x, arith::fixed::ONE, scratch, y);
+                out.extend(y.iter().enumerate().map(|(o, &v)| match io {
+                    Io::Direct => v as f64,
+                    Io::Q15 { outputs, .. } => {
+                        let r = arith::fixed::div_round(v as i64, 1i64 << q15_shift(outputs[o]));
+                        r.clamp(i16::MIN as i32, i16::MAX as i32) as f64
+                    }
+                }));
             }
         }
     }
 
     /// Real inputs in, real outputs out, through the interface representation.
     pub fn evaluate(&self, real: &[f64]) -> Vec<f64> {
-        let raw: Vec<f64> = real
-            .iter()
-            .enumerate()
-            .map(|(i, &x)| self.raw_input(i, x))
-            .collect();
-        self.evaluate_raw(&raw)
-            .into_iter()
-            .enumerate()
-            .map(|(o, y)| self.real_output(o, y))
-            .collect()
+        let mut out = Vec::new();
+        self.evaluate_with(real, &mut ModelScratch::default(), &mut out);
+        out
+    }
+
+    /// [`Model::evaluate`] into `out`, with buffers reused across calls (no allocation
+    /// once they have grown).
+    pub fn evaluate_with(&self, real: &[f64], s: &mut ModelScratch, out: &mut Vec<f64>) {
+        let mut raw = std::mem::take(&mut s.raw);
+        raw.clear();
+        raw.extend(real.iter().enumerate().map(|(i, &x)| self.raw_input(i, x)));
+        self.evaluate_raw_with(&raw, s, out);
+        s.raw = raw;
+        for (o, y) in out.iter_mut().enumerate() {
+            *y = self.real_output(o, *y);
+        }
     }
 }
 
@@ -353,45 +382,40 @@ fn emit_program<A: Arith>(p: &Program<A::T>, io: &Io, one: A::T) -> (String, Foo
 
 /// The largest error per output over a grid and seeded random points in the input box;
 /// also the number of points and the grid's points per axis.
+///
+/// The points are generated sequentially from the seed (so the set does not depend on the
+/// thread count) and checked in parallel chunks, each with its own engine; the reduction
+/// is a maximum, which is independent of the order, so the result is deterministic.
 fn measure(
     system: &FuzzySystem,
     model: &Model,
     options: &RustOptions,
 ) -> Result<(Vec<f64>, usize, usize), Unsupported> {
-    let mut engine = Engine::try_new(system.clone()).map_err(Unsupported)?;
+    let engine = Engine::try_new(system.clone()).map_err(Unsupported)?;
     let n = system.inputs.len();
+    let outputs = system.outputs.len();
     let per_axis = if n == 0 {
         1
     } else {
         ((20_000f64).powf(1.0 / n as f64).floor() as usize).max(2)
     };
-    let mut worst = vec![0.0f64; system.outputs.len()];
-    let mut exact = vec![0.0; system.outputs.len()];
-    let mut count = 0;
-    let mut check = |x: &[f64], worst: &mut [f64]| {
-        engine.reset();
-        engine.evaluate(x, &mut exact);
-        let got = model.evaluate(x);
-        for ((w, &e), &g) in worst.iter_mut().zip(&exact).zip(&got) {
-            *w = w.max(distance(e, g));
-        }
-    };
-    let mut x = vec![0.0; n];
     let total = per_axis.pow(n as u32);
+    let count = total + 2 * options.random_points;
+    // Flat storage, one row of `n` inputs per point.
+    let mut points = Vec::with_capacity(count * n);
     for k in 0..total {
         let mut rest = k;
-        for (xi, v) in x.iter_mut().zip(&system.inputs) {
+        for v in &system.inputs {
             let j = rest % per_axis;
             rest /= per_axis;
-            *xi = v.min + (v.max - v.min) * j as f64 / (per_axis - 1).max(1) as f64;
+            points.push(v.min + (v.max - v.min) * j as f64 / (per_axis - 1).max(1) as f64);
         }
-        check(&x, &mut worst);
-        count += 1;
     }
     // Uniform points, then as many again near the box's faces and corners (each input,
     // with probability 1/2, within 1 % of the range from an end): there a shoulder term
     // is nearly alone and rounding errors are largest.
     let mut rng = Pcg64Mcg::seed_from_u64(options.seed);
+    let mut x = vec![0.0; n];
     for k in 0..2 * options.random_points {
         for (xi, v) in x.iter_mut().zip(&system.inputs) {
             *xi = v.min + (v.max - v.min) * rng.random::<f64>();
@@ -408,9 +432,31 @@ fn measure(
                 }
             }
         }
-        check(&x, &mut worst);
-        count += 1;
+        points.extend_from_slice(&x);
     }
+    let chunk = 4096 * n.max(1);
+    let worst = points
+        .par_chunks(chunk)
+        .map(|block| {
+            let mut engine = engine.clone();
+            let mut worst = vec![0.0f64; outputs];
+            let mut exact = vec![0.0; outputs];
+            let (mut scratch, mut got) = (ModelScratch::default(), Vec::with_capacity(outputs));
+            for x in block.chunks(n.max(1)) {
+                let x = &x[..n];
+                engine.reset();
+                engine.evaluate(x, &mut exact);
+                model.evaluate_with(x, &mut scratch, &mut got);
+                for ((w, &e), &g) in worst.iter_mut().zip(&exact).zip(&got) {
+                    *w = w.max(distance(e, g));
+                }
+            }
+            worst
+        })
+        .reduce(
+            || vec![0.0f64; outputs],
+            |a, b| a.iter().zip(&b).map(|(&a, &b)| a.max(b)).collect(),
+        );
     Ok((worst, count, per_axis))
 }
 

@@ -5,30 +5,51 @@ use super::arith::Arith;
 use super::plan::{Cond, Method, Plan, PlanHedge, Shape, TsValue};
 use fcl_runtime::fuzzy::{SNorm, TNorm};
 
-/// The memberships of every input term, as the generated code computes them first.
-pub fn memberships<A: Arith>(plan: &Plan<A::T>, x: &[A::T]) -> Vec<Vec<A::T>> {
-    plan.inputs
-        .iter()
-        .zip(x)
-        .map(|(v, &x)| {
-            v.terms
-                .iter()
-                .map(|t| {
-                    let mu = match &t.shape {
-                        Shape::Triangle(a, b, c) => A::triangle(x, *a, *b, *c),
-                        Shape::Trapezoid(a, b, c, d) => A::trapezoid(x, *a, *b, *c, *d),
-                        Shape::Rectangle(s, e) => A::rectangle(x, *s, *e),
-                        Shape::Ramp(s, e) => A::ramp(x, *s, *e),
-                        Shape::Discrete(p) => A::discrete(x, p),
-                    };
-                    match t.height {
-                        Some(h) => A::t_prod(h, mu),
-                        None => mu,
-                    }
-                })
-                .collect()
-        })
-        .collect()
+/// Buffers of one evaluation, reused from call to call so that measuring the stated
+/// bound over many points does not allocate per point.
+#[derive(Clone, Debug)]
+pub struct Scratch<A: Arith> {
+    x: Vec<A::T>,
+    m: Vec<Vec<A::T>>,
+    w: Vec<Vec<A::T>>,
+    sums: Vec<A::Sums>,
+    fired: Vec<bool>,
+    y: Vec<A::T>,
+}
+
+impl<A: Arith> Default for Scratch<A> {
+    fn default() -> Self {
+        Scratch {
+            x: Vec::new(),
+            m: Vec::new(),
+            w: Vec::new(),
+            sums: Vec::new(),
+            fired: Vec::new(),
+            y: Vec::new(),
+        }
+    }
+}
+
+/// The memberships of every input term, as the generated code computes them first,
+/// into `m` (one row per input).
+fn memberships_into<A: Arith>(plan: &Plan<A::T>, x: &[A::T], m: &mut Vec<Vec<A::T>>) {
+    m.resize_with(plan.inputs.len(), Vec::new);
+    for ((v, &x), row) in plan.inputs.iter().zip(x).zip(m.iter_mut()) {
+        row.clear();
+        row.extend(v.terms.iter().map(|t| {
+            let mu = match &t.shape {
+                Shape::Triangle(a, b, c) => A::triangle(x, *a, *b, *c),
+                Shape::Trapezoid(a, b, c, d) => A::trapezoid(x, *a, *b, *c, *d),
+                Shape::Rectangle(s, e) => A::rectangle(x, *s, *e),
+                Shape::Ramp(s, e) => A::ramp(x, *s, *e),
+                Shape::Discrete(p) => A::discrete(x, p),
+            };
+            match t.height {
+                Some(h) => A::t_prod(h, mu),
+                None => mu,
+            }
+        }));
+    }
 }
 
 fn degree<A: Arith>(m: &[Vec<A::T>], c: &Cond) -> A::T {
@@ -80,38 +101,43 @@ fn ts_value<A: Arith>(v: &TsValue<A::T>, x: &[A::T], one: A::T) -> A::T {
 }
 
 /// Evaluates the plan on internal values, as the generated `evaluate` does between its
-/// input and output conversions.
-pub fn evaluate<A: Arith>(plan: &Plan<A::T>, input: &[A::T], one: A::T) -> Vec<A::T> {
-    let x: Vec<A::T> = plan
-        .inputs
-        .iter()
-        .zip(input)
-        .map(|(v, &x)| {
-            if v.clamp {
-                A::bound(x, v.min, v.max)
-            } else {
-                x
-            }
-        })
-        .collect();
-    let m = memberships::<A>(plan, &x);
-    let mut w: Vec<Vec<A::T>> = plan
-        .outputs
-        .iter()
-        .map(|o| match &o.method {
-            Method::Centroid { rows, .. } => vec![A::zero(); rows.len()],
-            Method::Weighted { .. } => Vec::new(),
-        })
-        .collect();
-    let mut sums = vec![A::zero_sums(); plan.outputs.len()];
-    let mut fired = vec![false; plan.outputs.len()];
+/// input and output conversions; the outputs replace the contents of `out`.
+pub fn evaluate_into<A: Arith>(
+    plan: &Plan<A::T>,
+    input: &[A::T],
+    one: A::T,
+    s: &mut Scratch<A>,
+    out: &mut Vec<A::T>,
+) {
+    s.x.clear();
+    s.x.extend(plan.inputs.iter().zip(input).map(|(v, &x)| {
+        if v.clamp {
+            A::bound(x, v.min, v.max)
+        } else {
+            x
+        }
+    }));
+    memberships_into::<A>(plan, &s.x, &mut s.m);
+    let (m, x) = (&s.m, &s.x);
+    s.w.resize_with(plan.outputs.len(), Vec::new);
+    for (o, w) in plan.outputs.iter().zip(s.w.iter_mut()) {
+        w.clear();
+        if let Method::Centroid { rows, .. } = &o.method {
+            w.resize(rows.len(), A::zero());
+        }
+    }
+    s.sums.clear();
+    s.sums.resize(plan.outputs.len(), A::zero_sums());
+    s.fired.clear();
+    s.fired.resize(plan.outputs.len(), false);
+    let (w, sums, fired) = (&mut s.w, &mut s.sums, &mut s.fired);
     for rule in &plan.rules {
         if let Some((i, t)) = rule.guard
             && m[i][t] == A::zero()
         {
             continue;
         }
-        let mut d = degree::<A>(&m, &rule.cond);
+        let mut d = degree::<A>(m, &rule.cond);
         if let Some(weight) = rule.weight {
             d = A::t_prod(weight, d);
         }
@@ -123,51 +149,50 @@ pub fn evaluate<A: Arith>(plan: &Plan<A::T>, input: &[A::T], one: A::T) -> Vec<A
             match &plan.outputs[o].method {
                 Method::Centroid { .. } => w[o][t] = A::s_max(w[o][t], d),
                 Method::Weighted { values, .. } => {
-                    A::weigh(&mut sums[o], d, ts_value::<A>(&values[t], &x, one));
+                    A::weigh(&mut sums[o], d, ts_value::<A>(&values[t], x, one));
                 }
             }
         }
     }
-    plan.outputs
-        .iter()
-        .enumerate()
-        .map(|(o, out)| {
-            let y = if !fired[o] {
-                out.default
-            } else {
-                match &out.method {
-                    Method::Centroid {
-                        implication,
-                        xs,
-                        rows,
-                    } => {
-                        let mut y = vec![A::zero(); xs.len()];
-                        let (mut lo, mut hi) = (xs.len(), 0);
-                        for (t, row) in rows.iter().enumerate() {
-                            let Some(row) = row else { continue };
-                            if !A::positive(w[o][t]) {
-                                continue;
-                            }
-                            let end = row.start + row.values.len();
-                            let ys = &mut y[row.start..end];
-                            match implication {
-                                TNorm::AlgebraicProduct => A::imply_prod(ys, &row.values, w[o][t]),
-                                _ => A::imply_min(ys, &row.values, w[o][t]),
-                            }
-                            lo = lo.min(row.start);
-                            hi = hi.max(end);
+    out.clear();
+    for (o, output) in plan.outputs.iter().enumerate() {
+        let y = if !fired[o] {
+            output.default
+        } else {
+            match &output.method {
+                Method::Centroid {
+                    implication,
+                    xs,
+                    rows,
+                } => {
+                    let y = &mut s.y;
+                    y.clear();
+                    y.resize(xs.len(), A::zero());
+                    let (mut lo, mut hi) = (xs.len(), 0);
+                    for (t, row) in rows.iter().enumerate() {
+                        let Some(row) = row else { continue };
+                        if !A::positive(w[o][t]) {
+                            continue;
                         }
-                        A::centroid(&y, xs, lo, hi, out.default)
+                        let end = row.start + row.values.len();
+                        let ys = &mut y[row.start..end];
+                        match implication {
+                            TNorm::AlgebraicProduct => A::imply_prod(ys, &row.values, w[o][t]),
+                            _ => A::imply_min(ys, &row.values, w[o][t]),
+                        }
+                        lo = lo.min(row.start);
+                        hi = hi.max(end);
                     }
-                    Method::Weighted { average: true, .. } => A::weighted_average(sums[o]),
-                    Method::Weighted { average: false, .. } => A::weighted_sum(sums[o]),
+                    A::centroid(y, xs, lo, hi, output.default)
                 }
-            };
-            if out.clamp {
-                A::bound(y, out.min, out.max)
-            } else {
-                y
+                Method::Weighted { average: true, .. } => A::weighted_average(sums[o]),
+                Method::Weighted { average: false, .. } => A::weighted_sum(sums[o]),
             }
-        })
-        .collect()
+        };
+        out.push(if output.clamp {
+            A::bound(y, output.min, output.max)
+        } else {
+            y
+        });
+    }
 }

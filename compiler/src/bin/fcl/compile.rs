@@ -19,6 +19,7 @@ Examples:
   fcl compile models/paper-fuzzy-pid.fcl --target rust -o gains.rs
   fcl compile models/paper-fuzzy-pid.fcl --target rust --float q15 -o gains_q15.rs
   fcl compile models/paper-fuzzy-pid.fcl --target rust --strategy table --grid 65 -o lut.rs
+  fcl compile models/paper-fuzzy-pid.fcl --target rust --strategy table --float q15 -o lut_q15.rs
   fcl compile models/paper-fuzzy-pid.fcl --target table --grid 33 -o gains.fclt
   fcl compile models/paper-fuzzy-pid.fcl --target table --max-error 1e-3 -o gains.fclt
 
@@ -26,7 +27,8 @@ Examples:
 line, then the nodes); inputs outside the table's box saturate. --target rust writes
 one self-contained no_std module (OUT, given the extension .rs): `INPUTS`, `OUTPUTS`,
 the ranges and `evaluate(&[Num; N]) -> [Num; M]`. Both print the measured error bound,
-which is also in the file's header; the random check points are seeded (--seed).")]
+which is also in the file's header; the random check points are seeded (--seed).
+A q15 (or other fixed-point) table is generated code: --target rust --strategy table.")]
 pub struct Args {
     /// The model: .fcl, .fll (fuzzylite) or .fis (MATLAB).
     file: PathBuf,
@@ -172,7 +174,13 @@ fn compile(args: &Args) -> Result<String, String> {
         }
         Target::Table => {
             if args.number != NumberType::F64 {
-                return Err("--float applies to --target rust; tables hold f64 values".to_string());
+                // The `.fclt` layout holds f64 nodes; a q15 table is generated code.
+                return Err(format!(
+                    "--target table writes f64 nodes (the .fclt layout has no other number type); \
+                     for a {0} table use `--target rust --strategy table --float {0}`, which \
+                     states the error of the quantised table and its interpolation arithmetic",
+                    args.number.name()
+                ));
             }
             let options = table_options(args);
             let compiled = table::build(&system, &options).map_err(|e| format!("{name}: {e}"))?;
