@@ -384,9 +384,17 @@ fn tuned_fuzzy_pid_beats_its_start_when_resimulated() {
 #[test]
 fn an_infeasible_target_exits_with_2_and_names_the_compromise() {
     let dir = tempfile::tempdir().unwrap();
+    // Cheap on purpose (one 4 s scenario, about 8 evaluations): infeasibility and the
+    // binding deflection limit show on a single run as on many.
     short_model(
         dir.path(),
         &[
+            (
+                "DURATION := 10 s;  DISCARD := 2 s;",
+                "DURATION := 4 s;  DISCARD := 1 s;",
+            ),
+            ("SPEEDS := (20 m/s, 30 m/s);", "SPEEDS := (20 m/s);"),
+            ("SEEDS := (2018, 2019);", "SEEDS := (2018);"),
             (
                 "MINIMIZE RMS(vertical) / PASSIVE;",
                 "TARGET RMS(vertical) <= 0.2 * PASSIVE;",
