@@ -138,8 +138,9 @@ pub struct ActiveTerm {
 /// Reusable buffers, so that evaluation does not allocate once they have grown.
 #[derive(Clone, Debug, Default)]
 pub struct ExactScratch {
-    /// The current term's implied (clipped or scaled) polyline.
+    /// The implied (clipped or scaled) polylines, flat; `spans[k]` is term `k`'s range.
     implied: Vec<(f64, f64)>,
+    spans: Vec<(usize, usize)>,
     /// The upper envelope of the terms merged so far, and the next one being built.
     envelope: Vec<(f64, f64)>,
     next: Vec<(f64, f64)>,
@@ -165,11 +166,12 @@ impl ExactScratch {
             let longest = o.iter().map(|p| 2 * p.points.len()).max().unwrap_or(0);
             let k = max_active.min(2 * o.len());
             let vertices = longest * k;
-            implied = implied.max(longest);
+            implied = implied.max(vertices);
             envelope = envelope.max(2 * (vertices + vertices * k.saturating_sub(1)) + 2);
         }
         ExactScratch {
             implied: Vec::with_capacity(implied),
+            spans: Vec::with_capacity(max_active),
             envelope: Vec::with_capacity(envelope),
             next: Vec::with_capacity(envelope),
         }
@@ -203,11 +205,22 @@ fn imply(pts: &[(f64, f64)], a: &ActiveTerm, out: &mut Vec<(f64, f64)>) {
         }
         return;
     }
+    let start = out.len();
     for (j, &(x, y)) in pts.iter().enumerate() {
         if j > 0 {
             let (x0, y0) = pts[j - 1];
             if x > x0 && (y0 - w) * (y - w) < 0.0 {
                 out.push((x0 + (w - y0) / (y - y0) * (x - x0), w));
+            }
+            // A vertex above the cap, between a point at the cap and a next vertex
+            // further right (itself at the cap, or preceded by a crossing), lies inside
+            // a flat run: leave it out.
+            if y > w
+                && out.len() > start
+                && out[out.len() - 1].1 == w
+                && pts.get(j + 1).is_some_and(|p| p.0 > x)
+            {
+                continue;
             }
         }
         out.push((x, op::min(y, w)));
@@ -237,14 +250,16 @@ fn piece(p: &[(f64, f64)], c: &mut usize, xa: f64, xb: f64) -> (f64, f64) {
     }
 }
 
-/// Writes the pointwise maximum of two polylines (each sorted by `x`, 0 outside) to
-/// `out`: one sweep over the merged abscissas, with both polylines linear between
+/// Emits the pointwise maximum of two polylines (each sorted by `x`, 0 outside) point
+/// by point: one sweep over the merged abscissas, with both polylines linear between
 /// neighbours, plus the point where they cross inside an interval; a jump in the maximum
 /// becomes two points at the same `x`.
-fn max_merge(a: &[(f64, f64)], b: &[(f64, f64)], out: &mut Vec<(f64, f64)>) {
+#[inline]
+fn max_merge(a: &[(f64, f64)], b: &[(f64, f64)], mut emit: impl FnMut((f64, f64))) {
     let (mut ia, mut ib) = (0, 0);
     let (mut ca, mut cb) = (0, 0);
     let mut xa = a[0].0.min(b[0].0);
+    let mut last = None;
     loop {
         while ia < a.len() && a[ia].0 <= xa {
             ia += 1;
@@ -261,42 +276,63 @@ fn max_merge(a: &[(f64, f64)], b: &[(f64, f64)], out: &mut Vec<(f64, f64)>) {
         let la = piece(a, &mut ca, xa, xb);
         let lb = piece(b, &mut cb, xa, xb);
         let start = la.0.max(lb.0);
-        if out.last().is_none_or(|p| p.1 != start) {
-            out.push((xa, start));
+        if last != Some(start) {
+            emit((xa, start));
         }
         let (d0, d1) = (la.0 - lb.0, la.1 - lb.1);
         if d0 * d1 < 0.0 {
             let t = d0 / (d0 - d1);
-            out.push((xa + (xb - xa) * t, la.0 + (la.1 - la.0) * t));
+            emit((xa + (xb - xa) * t, la.0 + (la.1 - la.0) * t));
         }
-        out.push((xb, la.1.max(lb.1)));
+        let end = la.1.max(lb.1);
+        emit((xb, end));
+        last = Some(end);
         xa = xb;
     }
 }
 
 /// The centroid of `max_k implication(term_k(x), degree_k)` over the polylines' range,
 /// integrated exactly: the implied polylines are merged into their upper envelope one
-/// by one, and the envelope, piecewise linear, is integrated segment by segment. NaN
-/// when the aggregate has zero area (as fuzzylite's `0 / 0`).
+/// by one, and the envelope, piecewise linear, is integrated segment by segment as the
+/// last merge emits it. NaN when the aggregate has zero area (as fuzzylite's `0 / 0`).
 pub fn centroid(polylines: &[Polyline], active: &[ActiveTerm], s: &mut ExactScratch) -> f64 {
-    s.envelope.clear();
+    s.implied.clear();
+    s.spans.clear();
     for a in active {
-        s.implied.clear();
+        let start = s.implied.len();
         imply(&polylines[a.term].points, a, &mut s.implied);
-        if s.implied.len() < 2 {
-            continue;
-        }
-        if s.envelope.is_empty() {
-            s.envelope.extend_from_slice(&s.implied);
+        if s.implied.len() - start >= 2 {
+            s.spans.push((start, s.implied.len()));
         } else {
-            s.next.clear();
-            max_merge(&s.envelope, &s.implied, &mut s.next);
-            std::mem::swap(&mut s.envelope, &mut s.next);
+            s.implied.truncate(start);
         }
     }
     let (mut area2, mut moment6) = (0.0, 0.0);
-    for w in s.envelope.windows(2) {
-        integrate(&mut area2, &mut moment6, w[0], w[1]);
+    let mut previous: Option<(f64, f64)> = None;
+    let mut add = |p: (f64, f64)| {
+        if let Some(q) = previous {
+            integrate(&mut area2, &mut moment6, q, p);
+        }
+        previous = Some(p);
+    };
+    match s.spans.len() {
+        0 => {}
+        1 => s.implied.iter().for_each(|&p| add(p)),
+        n => {
+            let span = |k: usize| &s.implied[s.spans[k].0..s.spans[k].1];
+            if n == 2 {
+                max_merge(span(0), span(1), add);
+                return moment6 / (3.0 * area2);
+            }
+            s.envelope.clear();
+            max_merge(span(0), span(1), |p| s.envelope.push(p));
+            for k in 2..n - 1 {
+                s.next.clear();
+                max_merge(&s.envelope, span(k), |p| s.next.push(p));
+                std::mem::swap(&mut s.envelope, &mut s.next);
+            }
+            max_merge(&s.envelope, span(n - 1), add);
+        }
     }
     // moment / area = (moment6 / 6) / (area2 / 2).
     moment6 / (3.0 * area2)
