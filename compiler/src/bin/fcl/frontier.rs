@@ -556,39 +556,65 @@ fn write_outputs(dir: &Path, cells: &[Cell]) -> Result<(), String> {
     Ok(())
 }
 
-/// The LQ limit of every random road and speed of `experiments`, as lines for
-/// `fcl reproduce` to print beside Table 3 (the equal-constraints headline only; see
-/// `fcl frontier` for each controller's distance to it).
-pub fn lq_limit_summary(experiments: &[Experiment], force_rms: f64) -> String {
-    let mut out = String::new();
+/// One random road and speed of an experiment, with owned copies of what its LQ limit
+/// needs, so that it can be solved on another thread while the simulations run.
+pub struct LqCell {
+    road: String,
+    vehicle: fcl_runtime::vehicle::VehicleParams,
+    random: fcl_runtime::road::RandomRoad,
+    speed: f64,
+}
+
+/// Every random road and speed of `experiments`, in grid order.
+pub fn lq_cells(experiments: &[Experiment]) -> Vec<LqCell> {
+    let mut cells = Vec::new();
     for e in experiments {
         for road in &e.roads {
             let RoadSpec::Random(r) = &road.value else {
                 continue;
             };
             for &speed in &e.speeds {
-                let line = match fcl_compiler::lq::equal_constraints(
-                    &e.vehicle.value,
-                    r,
+                cells.push(LqCell {
+                    road: road.name.clone(),
+                    vehicle: e.vehicle.value.clone(),
+                    random: *r,
                     speed,
-                    force_rms,
-                ) {
-                    Ok(eq) => format!(
-                        "  {} at {speed} m/s: vertical {:.4} m/s^2 ({} vs passive {:.4}); \
-                         duality gap {:.1e}, max constraint violation {:+.1e}\n",
-                        road.name,
-                        eq.optimum.vertical(),
-                        pct(-eq.vertical_reduction()),
-                        eq.passive.body[0],
-                        eq.optimum.duality_gap,
-                        eq.optimum.max_violation,
-                    ),
-                    Err(err) => format!("  {} at {speed} m/s: no LQ limit ({err})\n", road.name),
-                };
-                out.push_str(&line);
+                });
             }
         }
     }
+    cells
+}
+
+/// The LQ limit of each cell, as lines for `fcl reproduce` to print beside Table 3 (the
+/// equal-constraints headline only; see `fcl frontier` for each controller's distance to
+/// it). The optima are independent: they are solved in parallel and printed in order.
+pub fn lq_limit_summary(cells: &[LqCell], force_rms: f64) -> String {
+    use rayon::prelude::*;
+    let out: String = cells
+        .par_iter()
+        .map(|c| {
+            let LqCell {
+                road,
+                vehicle,
+                random,
+                speed,
+            } = c;
+            match fcl_compiler::lq::equal_constraints(vehicle, random, *speed, force_rms) {
+                Ok(eq) => format!(
+                    "  {road} at {speed} m/s: vertical {:.4} m/s^2 ({} vs passive {:.4}); \
+                     duality gap {:.1e}, max constraint violation {:+.1e}\n",
+                    eq.optimum.vertical(),
+                    pct(-eq.vertical_reduction()),
+                    eq.passive.body[0],
+                    eq.optimum.duality_gap,
+                    eq.optimum.max_violation,
+                ),
+                Err(err) => format!("  {road} at {speed} m/s: no LQ limit ({err})\n"),
+            }
+        })
+        .collect::<Vec<_>>()
+        .concat();
     if out.is_empty() {
         return out;
     }

@@ -61,16 +61,23 @@ pub fn run(args: Args) -> ExitCode {
     }
     print!("{}", seed_notice(&program.experiments));
     let started = Instant::now();
-    let results = run_with_progress(&program.experiments, Some(HISTORY_DECIMATION));
+    // The LQ limits need no simulation: they are solved on a thread of their own while
+    // the runs go on.
+    let cells = crate::frontier::lq_cells(&program.experiments);
+    let (results, lq_limit) = std::thread::scope(|scope| {
+        let lq = scope.spawn(|| crate::frontier::lq_limit_summary(&cells, 2000.0));
+        let results = run_with_progress(&program.experiments, Some(HISTORY_DECIMATION));
+        let lq_limit = lq.join().unwrap_or_else(|_| {
+            "LQ limit: the solver thread panicked; run `fcl frontier` for the error\n".to_string()
+        });
+        (results, lq_limit)
+    });
     let elapsed = started.elapsed().as_secs_f64();
     let failed = report_failures(&results);
     print!("{}", table(&program.experiments, &results));
-    print!(
-        "{}",
-        crate::frontier::lq_limit_summary(&program.experiments, 2000.0)
-    );
+    print!("{lq_limit}");
     println!(
-        "{} runs in {elapsed:.2} s wall on {} threads.",
+        "{} runs and the LQ limits in {elapsed:.2} s wall on {} threads.",
         results.len(),
         rayon::current_num_threads()
     );
