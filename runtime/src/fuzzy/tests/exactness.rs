@@ -87,6 +87,30 @@ fn fast_path_matches_reference_under_other_operators() {
 }
 
 #[test]
+fn rule_tables_fire_in_rule_order_or_fall_back() {
+    // Cell firings need every output's rules in cell order and no consequent hedges;
+    // out of order (the weighted average's sums depend on it) or hedged, the fast path
+    // falls back to collecting and sorting the rules. The paper system's rules (one per
+    // cell, a consequent for each output), with weights, exercise the firings themselves.
+    let weighted = Defuzzifier::WeightedAverage {
+        kind: WeightedKind::Tsukamoto,
+    };
+    let mut reversed = paper_system(weighted);
+    reversed.rule_blocks[0].rules.reverse();
+    assert_paths_agree(reversed, 2000, 8);
+    let mut hedged = paper_system(weighted);
+    for (r, rule) in hedged.rule_blocks[0].rules.iter_mut().enumerate() {
+        rule.consequents[0].hedges = vec![[Hedge::Very, Hedge::Somewhat][r % 2]];
+    }
+    assert_paths_agree(hedged, 2000, 9);
+    let mut merged = paper_system(Defuzzifier::ExactCentroid);
+    for (r, rule) in merged.rule_blocks[0].rules.iter_mut().enumerate() {
+        rule.weight = 0.25 + (r % 4) as f64 * 0.25;
+    }
+    assert_paths_agree(merged, 2000, 10);
+}
+
+#[test]
 fn interleaved_centroids_match_reference_with_mixed_ranges_locks_and_gaps() {
     // Every output a tabled Centroid of the same resolution under maximum aggregation:
     // the fast path sums the outputs' centroids in one interleaved loop.
