@@ -1,5 +1,6 @@
-//! Cost of one evaluation of the paper's controller (2 inputs, 3 outputs, 49 rules,
-//! min/max/min), all three outputs, by the exact engine.
+//! Cost of one evaluation of the paper's controller (2 inputs, 3 outputs, three 7×7 rule
+//! tables lowered to 147 single-consequent rules; AND min, implication min, aggregation
+//! max), all three outputs, by the exact engine.
 //!
 //! The system is built by hand (benches/common), as the compiler lowers it. Inputs cycle through
 //! 1024 seeded random points of [-3, 3]², so that the figure is an average over the input
