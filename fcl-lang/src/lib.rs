@@ -10,9 +10,9 @@ pub mod desugar;
 pub mod diagnostic;
 mod format;
 pub mod interop;
-pub mod suggest;
 mod parse;
 mod spans;
+pub mod suggest;
 pub mod vocab;
 
 pub use format::{format_file, format_source};
