@@ -492,3 +492,30 @@ fn check_resolves_experiments_and_imports() {
     let out = fcl(dir.path(), &["check", "imports.fcl"]);
     assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
 }
+
+#[test]
+fn eval_json_keeps_inputs_then_outputs_in_declaration_order() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = crate::shared::workspace_root().join("models/paper-fuzzy-pid.fcl");
+    let out = fcl(
+        dir.path(),
+        &[
+            "eval",
+            model.to_str().unwrap(),
+            "-i",
+            "e=1",
+            "-i",
+            "ec=0.5",
+            "--format",
+            "json",
+        ],
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let text = stdout(&out);
+    let keys: Vec<&str> = text
+        .lines()
+        .filter_map(|line| line.trim().strip_prefix('"')?.split_once('"'))
+        .map(|(key, _)| key)
+        .collect();
+    assert_eq!(keys, ["e", "ec", "dKp", "dKi", "dKd"], "{text}");
+}
