@@ -298,6 +298,21 @@ fn simulate_is_deterministic_for_a_seed_and_changes_with_it() {
     // 12 cells, a header, and every RMS finite.
     assert_eq!(first.lines().count(), 13);
     assert!(!first.contains("NaN") && !first.contains("inf"));
+    // The road kind leads (as Table 3 names its rows); the blocks' names close each row.
+    let header = first.lines().next().unwrap_or_default();
+    assert!(
+        header.starts_with("input,speed,mode,vertical,pitch,roll,"),
+        "{header}"
+    );
+    assert!(header.ends_with(",experiment,road"), "{header}");
+    for road in ["rough", "bump", "measured"] {
+        assert!(
+            first
+                .lines()
+                .any(|row| row.ends_with(&format!(",grid,{road}"))),
+            "no row names ROAD {road}:\n{first}"
+        );
+    }
 }
 
 #[test]

@@ -47,7 +47,7 @@ pub struct Args {
 pub enum Format {
     /// An aligned table of the main metrics.
     Table,
-    /// `input,speed,mode,vertical,pitch,roll,...`, every metric.
+    /// `input,speed,mode,vertical,pitch,roll,...,experiment,road`, every metric.
     Csv,
     /// One object per cell, every metric, or the error.
     Json,

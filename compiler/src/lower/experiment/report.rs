@@ -54,12 +54,15 @@ pub fn metric_values(m: &Metrics) -> Vec<f64> {
     v
 }
 
-/// `input,speed,mode,vertical,pitch,roll,...` with one row per successful cell, in order.
+/// `input,speed,mode,vertical,pitch,roll,...,experiment,road` with one row per successful
+/// cell, in order. `input` is the kind of road (white_noise, sinusoidal, pulse, ...), as
+/// Table 3 names its rows; the last two columns name the EXPERIMENT and ROAD blocks, so
+/// that two roads of one kind stay apart.
 /// Units: m/s² (vertical), rad/s² (pitch, roll), m/s^1.75 (vdv), m, N, speeds in m/s.
 pub fn csv(results: &[CellResult]) -> String {
     let mut out = String::from("input,speed,mode,");
     out.push_str(&metric_columns().join(","));
-    out.push('\n');
+    out.push_str(",experiment,road\n");
     for r in results {
         let Ok((m, _)) = &r.outcome else { continue };
         let _ = write!(
@@ -72,7 +75,7 @@ pub fn csv(results: &[CellResult]) -> String {
         for v in metric_values(m) {
             let _ = write!(out, ",{v}");
         }
-        out.push('\n');
+        let _ = writeln!(out, ",{},{}", r.label.experiment, r.label.road);
     }
     out
 }
