@@ -2,9 +2,7 @@
 //! against the Lyapunov RMS, the two information sets, the constrained optimum by dual
 //! ascent, the `CONTROLLER ... LQ` language with its diagnostics, and `fcl frontier`.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-use std::sync::OnceLock;
+use crate::cli::fcl;
 
 use fcl_compiler::lower::experiment::program::{self, FileDiagnostics, Program};
 use fcl_compiler::lower::experiment::{Cell, SourceLoader};
@@ -397,40 +395,6 @@ fn each_lq_diagnostic_renders() {
     for (name, source) in &cases {
         insta::assert_snapshot!(*name, rendered(source));
     }
-}
-
-/// The path of the `fcl` binary, built once (as in `cli.rs`).
-fn fcl_binary() -> &'static Path {
-    static BINARY: OnceLock<PathBuf> = OnceLock::new();
-    BINARY.get_or_init(|| {
-        let exe = std::env::current_exe().expect("the test executable has a path");
-        let profile_dir = exe.parent().and_then(Path::parent).unwrap();
-        let release = profile_dir.file_name().is_some_and(|n| n == "release");
-        let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-        let mut build = Command::new(cargo);
-        build.current_dir(crate::shared::workspace_root()).args([
-            "build",
-            "--quiet",
-            "-p",
-            "fcl-compiler",
-            "--bin",
-            "fcl",
-        ]);
-        if release {
-            build.arg("--release");
-        }
-        build.env("CARGO_TARGET_DIR", profile_dir.parent().unwrap());
-        assert!(build.status().expect("cargo runs").success());
-        profile_dir.join(format!("fcl{}", std::env::consts::EXE_SUFFIX))
-    })
-}
-
-fn fcl(dir: &Path, args: &[&str]) -> Output {
-    Command::new(fcl_binary())
-        .current_dir(dir)
-        .args(args)
-        .output()
-        .expect("the fcl binary runs")
 }
 
 #[test]

@@ -1,15 +1,12 @@
 //! `fcl compile`: a fuzzy system to a lookup table (`.fclt` + CSV) or to a `no_std` Rust
 //! module, with the error bound measured against the exact engine.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use fcl_compiler::backend::rust::{self, NumberType, RustOptions, Strategy};
 use fcl_compiler::backend::table::{self, GridSize, TableOptions, artifact};
-use fcl_compiler::conformance;
-use fcl_runtime::fuzzy::FuzzySystem;
 
-use crate::check::{self, Color};
 use crate::output::write_atomic;
 
 /// Arguments of `fcl compile`.
@@ -99,22 +96,6 @@ pub fn run(args: Args) -> ExitCode {
     }
 }
 
-fn load(path: &Path, block: Option<&str>) -> Result<(String, FuzzySystem), String> {
-    let format = check::model_format(path)?;
-    let source = check::read_text(path)?;
-    let compiled = conformance::load_systems(&source, format).map_err(|diagnostics| {
-        let errors: Vec<_> = diagnostics.into_iter().filter(|d| d.is_error()).collect();
-        format!(
-            "{}{} does not compile",
-            check::render_for_stderr(path, &source, &errors, Color::Auto),
-            path.display()
-        )
-    })?;
-    let system = conformance::pick_system(&compiled, block)
-        .map_err(|e| format!("{}: {e}", path.display()))?;
-    Ok((source, system))
-}
-
 /// The table grid that --grid / --max-error / --seed ask for (33 points per input by
 /// default).
 fn table_options(args: &Args) -> TableOptions {
@@ -132,7 +113,7 @@ fn table_options(args: &Args) -> TableOptions {
 
 /// Does the work and returns the report for stdout.
 fn compile(args: &Args) -> Result<String, String> {
-    let (source, system) = load(&args.file, args.block.as_deref())?;
+    let (source, system) = crate::eval::load_system(&args.file, args.block.as_deref())?;
     let name = args.file.display().to_string();
     match args.target {
         Target::Rust => {

@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 use fcl_compiler::conformance;
 use fcl_compiler::data::{self, Table, TableFormat};
-use fcl_runtime::fuzzy::Engine;
+use fcl_runtime::fuzzy::{Engine, FuzzySystem};
 
 use crate::check::{self, Color};
 
@@ -131,6 +131,23 @@ pub struct Loaded {
 /// Loads `path` and builds an engine for `block` (or the first function block, saying so
 /// on stderr when there are several). Diagnostics are rendered into the message.
 fn load(path: &Path, block: Option<&str>) -> Result<Loaded, String> {
+    let (_, system) = load_system(path, block)?;
+    let loaded = Loaded {
+        block: system.name.clone(),
+        inputs: system.inputs.iter().map(|v| v.name.clone()).collect(),
+        outputs: system.outputs.iter().map(|v| v.name.clone()).collect(),
+        evaluator: Box::new(
+            Engine::try_new(system).map_err(|e| format!("{}: {e}", path.display()))?,
+        ),
+    };
+    Ok(loaded)
+}
+
+/// Reads any model format at `path`, compiles it and picks `block` (or the first function
+/// block, saying so on stderr when there are several): the front half of every command
+/// that works on one fuzzy system. Returns the source text with the system; diagnostics
+/// are rendered into the error message.
+pub fn load_system(path: &Path, block: Option<&str>) -> Result<(String, FuzzySystem), String> {
     let format = check::model_format(path)?;
     let source = check::read_text(path)?;
     let compiled = conformance::load_systems(&source, format).map_err(|diagnostics| {
@@ -152,15 +169,7 @@ fn load(path: &Path, block: Option<&str>) -> Result<Loaded, String> {
             names.join(", ")
         );
     }
-    let loaded = Loaded {
-        block: system.name.clone(),
-        inputs: system.inputs.iter().map(|v| v.name.clone()).collect(),
-        outputs: system.outputs.iter().map(|v| v.name.clone()).collect(),
-        evaluator: Box::new(
-            Engine::try_new(system).map_err(|e| format!("{}: {e}", path.display()))?,
-        ),
-    };
-    Ok(loaded)
+    Ok((source, system))
 }
 
 /// Runs `fcl eval`.
