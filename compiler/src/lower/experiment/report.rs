@@ -118,30 +118,51 @@ fn label_json(l: &CellLabel) -> serde_json::Map<String, serde_json::Value> {
     obj
 }
 
-/// An aligned table of the main metrics, for a terminal.
+/// An aligned table of the main metrics, for a terminal. The label columns are as wide as
+/// their longest entry, so long block or controller names never shift the numbers.
 pub fn table(results: &[CellResult]) -> String {
-    let mut out = format!(
-        "{:<20} {:<14} {:>6} {:<12} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}\n",
-        "experiment",
-        "road",
-        "m/s",
-        "mode",
-        "vertical",
-        "pitch",
-        "roll",
-        "defl_max",
-        "tyre_max",
-        "force_max"
-    );
-    out.push_str(&format!(
-        "{:<20} {:<14} {:>6} {:<12} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}\n",
-        "", "", "", "", "m/s^2", "rad/s^2", "rad/s^2", "mm", "ratio", "N rms"
-    ));
+    let width = |header: &str, field: fn(&CellLabel) -> String| {
+        results
+            .iter()
+            .map(|r| field(&r.label).chars().count())
+            .chain(std::iter::once(header.len()))
+            .max()
+            .unwrap_or(header.len())
+    };
+    let we = width("experiment", |l| l.experiment.clone());
+    let wr = width("road", |l| l.road.clone());
+    let ws = width("m/s", |l| l.speed.to_string());
+    let wm = width("mode", |l| l.mode.clone());
+    let mut out = String::new();
+    for units in [
+        [
+            "experiment",
+            "road",
+            "m/s",
+            "mode",
+            "vertical",
+            "pitch",
+            "roll",
+            "defl_max",
+            "tyre_max",
+            "force_max",
+        ],
+        [
+            "", "", "", "", "m/s^2", "rad/s^2", "rad/s^2", "mm", "ratio", "N rms",
+        ],
+    ] {
+        let [e, r, v, m, rest @ ..] = units;
+        let _ = write!(out, "{e:<we$} {r:<wr$} {v:>ws$} {m:<wm$}");
+        for h in rest {
+            let _ = write!(out, " {h:>9}");
+        }
+        out.push('\n');
+    }
     for r in results {
         let l = &r.label;
         let _ = write!(
             out,
-            "{:<20} {:<14} {:>6} {:<12} ",
+            "{:<we$} {:<wr$} {:>ws$} {:<wm$} ",
             l.experiment, l.road, l.speed, l.mode
         );
         match &r.outcome {
@@ -166,4 +187,43 @@ pub fn table(results: &[CellResult]) -> String {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lower::experiment::RoadKind;
+    use fcl_runtime::sim::{History, SimError};
+
+    fn cell(mode: &str, outcome: Result<(Metrics, Option<History>), SimError>) -> CellResult {
+        CellResult {
+            label: CellLabel {
+                experiment: "e".into(),
+                input: RoadKind::WhiteNoise,
+                road: "rough".into(),
+                speed: 20.0,
+                mode: mode.into(),
+            },
+            outcome,
+        }
+    }
+
+    #[test]
+    fn long_names_widen_their_column_and_the_numbers_stay_aligned() {
+        let results = [
+            cell("passive", Ok((Metrics::default(), None))),
+            cell(
+                "a_very_long_controller_name",
+                Ok((Metrics::default(), None)),
+            ),
+        ];
+        let text = table(&results);
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines.len(), 4);
+        let end = |line: &str, word: &str| line.find(word).map(|at| at + word.len());
+        let header = end(lines[0], "vertical").expect("the header names the column");
+        assert_eq!(end(lines[2], "0.0000"), Some(header), "{text}");
+        assert_eq!(end(lines[3], "0.0000"), Some(header), "{text}");
+        assert!(lines.iter().all(|l| l.len() == lines[0].len()), "{text}");
+    }
 }
