@@ -191,6 +191,56 @@ impl WkFilter {
     }
 }
 
+/// The four Wk sections side by side as one 4-lane update, each a sample behind the one
+/// before it: at step `n` section `k` filters sample `n − k`, taking as input the output
+/// that section `k − 1` produced at step `n − 1`. The four recurrences then advance
+/// together instead of one after the other (a chain of four dependent biquads per sample),
+/// and every section does exactly the arithmetic of [`WkFilter::process`], so the weighted
+/// samples are the same bits, only [`PIPELINE_DELAY`] steps later.
+#[derive(Debug, Clone)]
+pub(crate) struct PipelinedWk {
+    b: [[f64; 4]; 3],
+    a: [[f64; 4]; 2],
+    state: [[f64; 4]; 2],
+    /// Each section's latest output.
+    y: [f64; 4],
+}
+
+/// Steps between a raw sample entering [`PipelinedWk::step`] and its weighted value
+/// coming out.
+pub(crate) const PIPELINE_DELAY: usize = 3;
+
+impl PipelinedWk {
+    /// A filter for samples `dt` seconds apart, at rest.
+    pub fn new(dt: f64) -> Self {
+        let sections = WkFilter::new(dt).sections;
+        PipelinedWk {
+            b: std::array::from_fn(|j| std::array::from_fn(|k| sections[k].b[j])),
+            a: std::array::from_fn(|j| std::array::from_fn(|k| sections[k].a[j])),
+            state: [[0.0; 4]; 2],
+            y: [0.0; 4],
+        }
+    }
+
+    /// Feeds raw sample `n` and returns the weighted sample `n − PIPELINE_DELAY` (zero
+    /// for the first steps: the later sections start at rest on zero input, exactly as if
+    /// they had not run yet).
+    #[inline]
+    pub fn step(&mut self, x: f64) -> f64 {
+        let input = [x, self.y[0], self.y[1], self.y[2]];
+        let [b0, b1, b2] = &self.b;
+        let [a0, a1] = &self.a;
+        let [s0, s1] = &self.state;
+        let y: [f64; 4] = std::array::from_fn(|k| b0[k] * input[k] + s0[k]);
+        self.state = [
+            std::array::from_fn(|k| b1[k] * input[k] - a0[k] * y[k] + s1[k]),
+            std::array::from_fn(|k| b2[k] * input[k] - a1[k] * y[k]),
+        ];
+        self.y = y;
+        y[3]
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -229,6 +279,23 @@ mod tests {
             let x = lhs.lu().solve(&ss.b.map(nalgebra::Complex::from)).unwrap();
             let h = (ss.c.map(nalgebra::Complex::from) * x)[(0, 0)] + ss.d;
             assert!((h.norm() - wk_magnitude(f)).abs() < 1e-9, "{f} Hz");
+        }
+    }
+
+    #[test]
+    fn pipelined_filter_gives_the_same_bits_three_steps_later() {
+        let dt = 0.5e-3;
+        let mut serial = WkFilter::new(dt);
+        let mut pipelined = PipelinedWk::new(dt);
+        let input = |n: usize| (n as f64 * 0.031).sin() + 0.3 * (n as f64 * 0.47).cos();
+        let want: Vec<f64> = (0..5000).map(|n| serial.process(input(n))).collect();
+        for n in 0..5000 + PIPELINE_DELAY {
+            let got = pipelined.step(if n < 5000 { input(n) } else { 0.0 });
+            if n < PIPELINE_DELAY {
+                assert_eq!(got, 0.0);
+            } else {
+                assert_eq!(got.to_bits(), want[n - PIPELINE_DELAY].to_bits(), "n = {n}");
+            }
         }
     }
 

@@ -9,6 +9,8 @@ mod iso2631;
 
 pub use iso2631::{WkFilter, WkStateSpace, wk_magnitude};
 
+use iso2631::{PIPELINE_DELAY, PipelinedWk};
+
 /// Per-corner metrics (wheels 1..4 = front left, front right, rear right, rear left).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct CornerMetrics {
@@ -66,7 +68,10 @@ pub struct MetricsAccumulator {
     body_sq: [f64; 3],
     weighted_sq: f64,
     weighted_fourth: f64,
-    wk: WkFilter,
+    wk: PipelinedWk,
+    /// Bit `k`: whether the sample `k` samples back counts (the Wk filter's output lags
+    /// its input by [`PIPELINE_DELAY`] samples).
+    counted: u8,
     deflection_sq: [f64; 4],
     deflection_peak: [f64; 4],
     tyre_sq: [f64; 4],
@@ -84,7 +89,8 @@ impl MetricsAccumulator {
             body_sq: [0.0; 3],
             weighted_sq: 0.0,
             weighted_fourth: 0.0,
-            wk: WkFilter::new(dt),
+            wk: PipelinedWk::new(dt),
+            counted: 0,
             deflection_sq: [0.0; 4],
             deflection_peak: [0.0; 4],
             tyre_sq: [0.0; 4],
@@ -98,7 +104,7 @@ impl MetricsAccumulator {
     /// so the filter is settled when counting starts).
     #[inline]
     pub fn warm_up(&mut self, s: &Sample) {
-        self.wk.process(s.body_accel[0]);
+        self.weigh(s.body_accel[0], false);
     }
 
     /// Counts one sample.
@@ -108,10 +114,7 @@ impl MetricsAccumulator {
         for j in 0..3 {
             self.body_sq[j] += s.body_accel[j] * s.body_accel[j];
         }
-        let w = self.wk.process(s.body_accel[0]);
-        let w2 = w * w;
-        self.weighted_sq += w2;
-        self.weighted_fourth += w2 * w2;
+        self.weigh(s.body_accel[0], true);
         for i in 0..4 {
             self.deflection_sq[i] += s.deflection[i] * s.deflection[i];
             self.deflection_peak[i] = self.deflection_peak[i].max(s.deflection[i].abs());
@@ -121,8 +124,26 @@ impl MetricsAccumulator {
         }
     }
 
+    /// Feeds `z̈_s` to the Wk filter and sums the weighted sample that comes out, if that
+    /// sample (fed [`PIPELINE_DELAY`] calls ago) counts.
+    #[inline]
+    fn weigh(&mut self, accel: f64, counts: bool) {
+        self.counted = self.counted << 1 | u8::from(counts);
+        let w = self.wk.step(accel);
+        if self.counted >> PIPELINE_DELAY & 1 == 1 {
+            let w2 = w * w;
+            self.weighted_sq += w2;
+            self.weighted_fourth += w2 * w2;
+        }
+    }
+
     /// The metrics so far (all zero before the first sample).
     pub fn finish(&self) -> Metrics {
+        // The weighted samples still in the filter's pipeline: the newest fed samples.
+        let mut tail = self.clone();
+        for _ in 0..PIPELINE_DELAY {
+            tail.weigh(0.0, false);
+        }
         let n = self.count.max(1) as f64;
         let rms = |sum_sq: f64| (sum_sq / n).sqrt();
         Metrics {
@@ -130,8 +151,8 @@ impl MetricsAccumulator {
             vertical_accel_rms: rms(self.body_sq[0]),
             pitch_accel_rms: rms(self.body_sq[1]),
             roll_accel_rms: rms(self.body_sq[2]),
-            weighted_vertical_accel_rms: rms(self.weighted_sq),
-            vdv: (self.weighted_fourth * self.dt).powf(0.25),
+            weighted_vertical_accel_rms: rms(tail.weighted_sq),
+            vdv: (tail.weighted_fourth * self.dt).powf(0.25),
             corners: std::array::from_fn(|i| CornerMetrics {
                 deflection_rms: rms(self.deflection_sq[i]),
                 deflection_peak: self.deflection_peak[i],

@@ -303,6 +303,8 @@ pub fn simulate(
     }
     let outputs_matrix = OutputMatrix::new(&model);
     let bound = s.divergence_bound;
+    // At most `f64::MAX`, so that an overflowing sum of squares always fails the test.
+    let half_bound_sq = (0.5 * bound * (0.5 * bound)).min(f64::MAX);
     // Countdowns instead of `k % n`: an integer division per test cost more than the
     // metrics.
     let mut to_control = 0;
@@ -390,16 +392,16 @@ pub fn simulate(
         }
         plant.advance();
         let t_next = t + dt;
-        // One branch for all states; `!(|v| <= bound)` also catches NaN and infinities.
-        let within = plant.x[..N_STATES]
-            .iter()
-            .fold(true, |ok, v| ok & (v.abs() <= bound));
-        if !within {
-            let (i, value) = plant.x[..N_STATES]
+        // One branch on the sum of squares: below (bound/2)² every state is within the
+        // bound (each square is at most the sum), and NaN or infinities fail the test. Only
+        // then are the states checked one by one, against the bound itself.
+        let surely_within = squared_norm(&plant.x) <= half_bound_sq;
+        if !surely_within
+            && let Some((i, value)) = plant.x[..N_STATES]
                 .iter()
                 .enumerate()
                 .find(|(_, v)| !v.is_finite() || v.abs() > bound)
-                .expect("a state out of bounds");
+        {
             return Err(SimError::Diverged {
                 time: t_next,
                 variable: STATE_NAMES[i],
@@ -473,6 +475,14 @@ impl OutputMatrix {
             std::array::from_fn(|i| y[i] + col[i] * fj)
         })
     }
+}
+
+/// `Σ x_i²` over the vehicle states, in four partial sums.
+#[inline]
+fn squared_norm(x: &[f64; plant::MAX_STATES]) -> f64 {
+    let lanes: [f64; 4] =
+        std::array::from_fn(|i| (i..N_STATES).step_by(4).map(|j| x[j] * x[j]).sum::<f64>());
+    (lanes[0] + lanes[1]) + (lanes[2] + lanes[3])
 }
 
 /// The first `rows` entries of `C_r r` for a row-major 4×nr `c` (the rest zero).

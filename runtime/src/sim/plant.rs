@@ -39,8 +39,9 @@ pub(crate) struct Plant {
     /// Columns of `[Φ Γ]` (exact ZOH) or of `[A B]` (RK4), `n + m` of them.
     columns: Vec<Column>,
     n_states: usize,
-    /// Whether the CPU has AVX (then the product runs 4 lanes wide; same results).
-    avx: bool,
+    /// Whether the CPU has AVX and FMA (then the product runs 4 lanes wide with fused
+    /// instructions; same results).
+    fma: bool,
     /// Current state (padded with zeros).
     pub x: Column,
     /// Inputs held over the next step.
@@ -103,7 +104,7 @@ impl Plant {
             n_inputs: m,
             columns,
             n_states: n,
-            avx: has_avx(),
+            fma: has_fma(),
             x: [0.0; MAX_STATES],
             u: [0.0; MAX_INPUTS],
         }
@@ -113,9 +114,9 @@ impl Plant {
     fn apply(&self, x: &Column) -> Column {
         let u = &self.u[..self.n_inputs];
         #[cfg(target_arch = "x86_64")]
-        if self.avx {
-            // SAFETY: `avx` is true only if the CPU reported AVX support at construction.
-            return unsafe { combine_avx(&self.columns, self.n_states, x, u) };
+        if self.fma {
+            // SAFETY: `fma` is true only if the CPU reported AVX and FMA at construction.
+            return unsafe { combine_fma(&self.columns, self.n_states, x, u) };
         }
         combine(&self.columns, self.n_states, x, u)
     }
@@ -126,9 +127,9 @@ impl Plant {
             Integrator::ExactZoh => {
                 let u = &self.u[..self.n_inputs];
                 #[cfg(target_arch = "x86_64")]
-                if self.avx {
-                    // SAFETY: `avx` is true only if the CPU reported AVX support.
-                    unsafe { combine_in_place_avx(&self.columns, self.n_states, &mut self.x, u) };
+                if self.fma {
+                    // SAFETY: `fma` is true only if the CPU reported AVX and FMA.
+                    unsafe { combine_in_place_fma(&self.columns, self.n_states, &mut self.x, u) };
                     return;
                 }
                 self.x = combine(&self.columns, self.n_states, &self.x, u);
@@ -150,46 +151,64 @@ impl Plant {
     }
 }
 
-/// `Σ_j columns[j] · z_j` with `z = [x[..n_states]; u]`. Each output element is summed in
-/// the same order whatever the vector width, and no fused multiply-add is used, so the
-/// generic and the AVX builds give bit-identical results (runs stay reproducible across
-/// machines).
+/// `Σ_j columns[j] · z_j` with `z = [x[..n_states]; u]`, as two partial sums added at the
+/// end: the state columns alternate between them (`x_0` to the first, `x_1` to the
+/// second, …), and then the input columns do, again starting with the first. Each partial
+/// sum is accumulated in column order by fused multiply-adds.
+///
+/// Two partial sums halve the chain of dependent operations per output (a single chain of
+/// 27 additions kept the product latency-bound), and a fused multiply-add is one rounding
+/// instead of two. `f64::mul_add` is correctly rounded on every target (an instruction where
+/// the CPU has FMA, the C library's `fma` otherwise), and the summation order is fixed
+/// whatever the vector width, so the generic and the AVX + FMA builds give bit-identical
+/// results and runs stay reproducible across machines. Against the plain sequential sum,
+/// results differ in the last bits only.
 #[inline(always)]
 fn combine(columns: &[Column], n_states: usize, x: &Column, u: &[f64]) -> Column {
-    let mut y = [0.0; MAX_STATES];
     let (state_cols, input_cols) = columns.split_at(n_states);
-    for (col, &xj) in state_cols.iter().zip(x.iter()) {
-        for (yi, ci) in y.iter_mut().zip(col) {
-            *yi += ci * xj;
-        }
-    }
-    for (col, &uj) in input_cols.iter().zip(u) {
-        for (yi, ci) in y.iter_mut().zip(col) {
-            *yi += ci * uj;
-        }
-    }
-    y
+    let mut sums = [[0.0; MAX_STATES]; 2];
+    accumulate(&mut sums, state_cols, &x[..n_states]);
+    accumulate(&mut sums, &input_cols[..u.len()], u);
+    std::array::from_fn(|i| sums[0][i] + sums[1][i])
 }
 
-/// [`combine`] compiled for AVX (4 lanes instead of SSE2's 2).
+/// Adds `Σ_j columns[j] · z_j` to `sums`, even `j` to `sums[0]` and odd `j` to `sums[1]`.
+#[inline(always)]
+fn accumulate(sums: &mut [Column; 2], columns: &[Column], z: &[f64]) {
+    let mut pairs = columns.chunks_exact(2);
+    for (pair, zj) in (&mut pairs).zip(z.chunks_exact(2)) {
+        for i in 0..MAX_STATES {
+            sums[0][i] = pair[0][i].mul_add(zj[0], sums[0][i]);
+            sums[1][i] = pair[1][i].mul_add(zj[1], sums[1][i]);
+        }
+    }
+    if let ([last], [zj, ..]) = (pairs.remainder(), &z[columns.len() & !1..]) {
+        for i in 0..MAX_STATES {
+            sums[0][i] = last[i].mul_add(*zj, sums[0][i]);
+        }
+    }
+}
+
+/// [`combine`] compiled for AVX and FMA (4 lanes, one fused instruction per term).
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx")]
-fn combine_avx(columns: &[Column], n_states: usize, x: &Column, u: &[f64]) -> Column {
+#[target_feature(enable = "avx,fma")]
+fn combine_fma(columns: &[Column], n_states: usize, x: &Column, u: &[f64]) -> Column {
     combine(columns, n_states, x, u)
 }
 
-/// [`combine_avx`] writing its result over `x`: the result stays in vector registers until
+/// [`combine_fma`] writing its result over `x`: the result stays in vector registers until
 /// the final store instead of going through a returned array and a `memcpy`.
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx")]
-fn combine_in_place_avx(columns: &[Column], n_states: usize, x: &mut Column, u: &[f64]) {
+#[target_feature(enable = "avx,fma")]
+fn combine_in_place_fma(columns: &[Column], n_states: usize, x: &mut Column, u: &[f64]) {
     *x = combine(columns, n_states, x, u);
 }
 
-fn has_avx() -> bool {
+/// Whether the fast product can run: the CPU has AVX and FMA.
+fn has_fma() -> bool {
     #[cfg(target_arch = "x86_64")]
     {
-        std::arch::is_x86_feature_detected!("avx")
+        std::arch::is_x86_feature_detected!("avx") && std::arch::is_x86_feature_detected!("fma")
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
@@ -219,21 +238,32 @@ mod tests {
     use super::*;
 
     #[test]
-    fn avx_and_generic_products_are_bit_identical() {
-        let columns: Vec<Column> = (0..27)
+    fn fma_and_generic_products_are_bit_identical() {
+        let columns: Vec<Column> = (0..MAX_STATES + MAX_INPUTS)
             .map(|j| std::array::from_fn(|i| ((i * 31 + j * 17) % 13) as f64 / 7.0 - 0.9))
             .collect();
         let x: Column = std::array::from_fn(|i| (i as f64 * 0.37).sin());
-        let u = [0.3, -1.7, 2.2, 0.01, 1e-3, -4.0, 0.5, 0.25];
-        let generic = combine(&columns, 19, &x, &u);
-        #[cfg(target_arch = "x86_64")]
-        if has_avx() {
-            // SAFETY: AVX support was just checked.
-            let avx = unsafe { combine_avx(&columns, 19, &x, &u) };
-            assert_eq!(generic, avx);
+        let inputs = [0.3, -1.7, 2.2, 0.01, 1e-3, -4.0, 0.5, 0.25, 7.5, -0.125];
+        // An odd and an even number of columns (the remainder path and none), as the
+        // random roads (19 states + 8 inputs) and the deterministic ones (14 + 8) have.
+        for (n, m) in [(19, 8), (14, 8), (18, 10), (14, 4)] {
+            let u = &inputs[..m];
+            let generic = combine(&columns, n, &x, u);
+            #[cfg(target_arch = "x86_64")]
+            if has_fma() {
+                // SAFETY: AVX and FMA support were just checked.
+                let fast = unsafe { combine_fma(&columns, n, &x, u) };
+                assert_eq!(generic.map(f64::to_bits), fast.map(f64::to_bits));
+                let mut in_place = x;
+                // SAFETY: as above.
+                unsafe { combine_in_place_fma(&columns, n, &mut in_place, u) };
+                assert_eq!(generic.map(f64::to_bits), in_place.map(f64::to_bits));
+            }
+            for i in 0..MAX_STATES {
+                let direct: f64 = (0..n).map(|j| columns[j][i] * x[j]).sum::<f64>()
+                    + (0..m).map(|j| columns[n + j][i] * u[j]).sum::<f64>();
+                assert!((generic[i] - direct).abs() < 1e-12, "n = {n}, row {i}");
+            }
         }
-        let direct: f64 = (0..19).map(|j| columns[j][5] * x[j]).sum::<f64>()
-            + (0..8).map(|j| columns[19 + j][5] * u[j]).sum::<f64>();
-        assert!((generic[5] - direct).abs() < 1e-12);
     }
 }
