@@ -94,6 +94,10 @@ pub struct Engine {
     /// Input memberships, flat: `membership[input_offset[i] + t]`.
     membership: Vec<f64>,
     input_offset: Vec<usize>,
+    /// Per input term (flat as `membership`), the interval outside which its membership
+    /// is exactly 0 ([`super::term::NamedTerm::zero_outside`]): the fast path computes
+    /// only the terms whose interval holds the input (2 of 7 in a partition).
+    zero_outside: Vec<(f64, f64)>,
     /// Per input, the terms with a non-zero membership (bit `t`), for the rule index.
     nonzero_terms: Vec<u64>,
     degrees: Vec<f64>,
@@ -192,6 +196,11 @@ impl Engine {
             activated: consequents.iter().map(|&c| Vec::with_capacity(c)).collect(),
             membership: vec![0.0; n],
             input_offset,
+            zero_outside: system
+                .inputs
+                .iter()
+                .flat_map(|v| v.terms.iter().map(|t| t.zero_outside()))
+                .collect(),
             nonzero_terms: vec![0; system.inputs.len()],
             degrees: vec![0.0; max_rules.unwrap_or(0)],
             order: Vec::with_capacity(max_rules.unwrap_or(0)),
@@ -281,9 +290,16 @@ impl Engine {
         };
         for (i, v) in self.system.inputs.iter().enumerate() {
             let base = self.input_offset[i];
+            let x = self.inputs[i];
             let mut mask = 0u64;
             for (t, term) in v.terms.iter().enumerate() {
-                let mu = term.membership(self.inputs[i], ctx);
+                // False for a NaN input, whose memberships are NaN.
+                let (lo, hi) = self.zero_outside[base + t];
+                let mu = if x < lo || x > hi {
+                    0.0
+                } else {
+                    term.membership(x, ctx)
+                };
                 self.membership[base + t] = mu;
                 if v.enabled && mu != 0.0 && t < 64 {
                     mask |= 1 << t;

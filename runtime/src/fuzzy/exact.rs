@@ -227,56 +227,89 @@ fn imply(pts: &[(f64, f64)], a: &ActiveTerm, out: &mut Vec<(f64, f64)>) {
     }
 }
 
-/// The two ends `(y(xa+), y(xb-))` of a polyline's piece over `[xa, xb]`, an interval
-/// between consecutive distinct abscissas of a merge that includes all of the polyline's
-/// vertices, so that the polyline is linear on it; 0 outside the polyline. `c` is the
-/// index of the current segment, advanced monotonically over increasing intervals.
-#[inline]
-fn piece(p: &[(f64, f64)], c: &mut usize, xa: f64, xb: f64) -> (f64, f64) {
-    if xb <= p[0].0 || xa >= p[p.len() - 1].0 {
-        return (0.0, 0.0);
+/// One polyline's side of a merge sweep: `next` counts the vertices at or left of the
+/// current interval's start `xa`, so that on `[xa, xb]` the polyline is the segment
+/// `points[next - 1]`-`points[next]` (0 before the first and after the last vertex).
+/// The segment's slope is kept while the sweep stays on it: it is the same division
+/// whichever interval asks, so computing it once gives the same bits.
+struct Sweep<'a> {
+    points: &'a [(f64, f64)],
+    next: usize,
+    /// `next` for which `slope` holds (`usize::MAX`: none yet).
+    slope_of: usize,
+    slope: f64,
+}
+
+impl<'a> Sweep<'a> {
+    #[inline(always)]
+    fn new(points: &'a [(f64, f64)]) -> Self {
+        Sweep {
+            points,
+            next: 0,
+            slope_of: usize::MAX,
+            slope: 0.0,
+        }
     }
-    // Advance to the segment [p0, p1] with p0.x <= xa < p1.x (the last vertex of a jump
-    // at xa, so the right limit); then p1.x >= xb, the next distinct abscissa.
-    while *c + 2 < p.len() && p[*c + 1].0 <= xa {
-        *c += 1;
+
+    /// Moves past the vertices at or left of `xa` and returns the next abscissa
+    /// (infinite when there is none).
+    #[inline(always)]
+    fn advance(&mut self, xa: f64) -> f64 {
+        while self.next < self.points.len() && self.points[self.next].0 <= xa {
+            self.next += 1;
+        }
+        match self.points.get(self.next) {
+            Some(p) => p.0,
+            None => f64::INFINITY,
+        }
     }
-    let (p0, p1) = (p[*c], p[*c + 1]);
-    if p0.0 == xa && p1.0 == xb {
-        (p0.1, p1.1)
-    } else {
-        let slope = (p1.1 - p0.1) / (p1.0 - p0.0);
-        (p0.1 + slope * (xa - p0.0), p0.1 + slope * (xb - p0.0))
+
+    /// The two ends `(y(xa+), y(xb-))` of the polyline's piece over `[xa, xb]`, an
+    /// interval between consecutive distinct abscissas of the merge, after
+    /// [`Sweep::advance`] to `xa`: the segment's own vertex values when the interval is
+    /// the whole segment, else the segment interpolated at `xa` and `xb`.
+    #[inline(always)]
+    fn piece(&mut self, xa: f64, xb: f64) -> (f64, f64) {
+        let n = self.next;
+        if n == 0 || n == self.points.len() {
+            return (0.0, 0.0);
+        }
+        let (p0, p1) = (self.points[n - 1], self.points[n]);
+        if p0.0 == xa && p1.0 == xb {
+            (p0.1, p1.1)
+        } else {
+            if self.slope_of != n {
+                self.slope = (p1.1 - p0.1) / (p1.0 - p0.0);
+                self.slope_of = n;
+            }
+            (
+                p0.1 + self.slope * (xa - p0.0),
+                p0.1 + self.slope * (xb - p0.0),
+            )
+        }
     }
 }
 
 /// Emits the pointwise maximum of two polylines (each sorted by `x`, 0 outside) point
 /// by point: one sweep over the merged abscissas, with both polylines linear between
 /// neighbours, plus the point where they cross inside an interval; a jump in the maximum
-/// becomes two points at the same `x`.
-#[inline]
+/// becomes two points at the same `x`. Always inlined, so that a caller's integration
+/// sums stay in registers.
+#[inline(always)]
 fn max_merge(a: &[(f64, f64)], b: &[(f64, f64)], mut emit: impl FnMut((f64, f64))) {
-    let (mut ia, mut ib) = (0, 0);
-    let (mut ca, mut cb) = (0, 0);
+    let (mut sa, mut sb) = (Sweep::new(a), Sweep::new(b));
     let mut xa = a[0].0.min(b[0].0);
-    let mut last = None;
+    // The last emitted value (NaN: none yet; values are never NaN).
+    let mut last = f64::NAN;
     loop {
-        while ia < a.len() && a[ia].0 <= xa {
-            ia += 1;
+        let xb = sa.advance(xa).min(sb.advance(xa));
+        if xb == f64::INFINITY {
+            break;
         }
-        while ib < b.len() && b[ib].0 <= xa {
-            ib += 1;
-        }
-        let xb = match (a.get(ia), b.get(ib)) {
-            (Some(p), Some(q)) => p.0.min(q.0),
-            (Some(p), None) => p.0,
-            (None, Some(q)) => q.0,
-            (None, None) => break,
-        };
-        let la = piece(a, &mut ca, xa, xb);
-        let lb = piece(b, &mut cb, xa, xb);
+        let la = sa.piece(xa, xb);
+        let lb = sb.piece(xa, xb);
         let start = la.0.max(lb.0);
-        if last != Some(start) {
+        if last != start {
             emit((xa, start));
         }
         let (d0, d1) = (la.0 - lb.0, la.1 - lb.1);
@@ -286,7 +319,7 @@ fn max_merge(a: &[(f64, f64)], b: &[(f64, f64)], mut emit: impl FnMut((f64, f64)
         }
         let end = la.1.max(lb.1);
         emit((xb, end));
-        last = Some(end);
+        last = end;
         xa = xb;
     }
 }

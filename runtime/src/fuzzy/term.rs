@@ -622,6 +622,48 @@ impl NamedTerm {
         }
     }
 
+    /// An interval `(lo, hi)` outside which the membership is exactly `+0.0` for every
+    /// non-NaN `x`, so that the engine's fast path may skip computing it there;
+    /// `(-inf, inf)` when the shape gives no such guarantee. Triangle and trapezoid
+    /// bounds are widened well past fuzzylite's 1e-6 edge tolerance (and the rounding of
+    /// `x - a`), under which the formula still runs and may give a tiny non-zero value.
+    pub(crate) fn zero_outside(&self) -> (f64, f64) {
+        const EVERYWHERE: (f64, f64) = (f64::NEG_INFINITY, f64::INFINITY);
+        if !self.height.is_finite() || self.height < 0.0 {
+            return EVERYWHERE;
+        }
+        let margin = |v: f64| 1e-5 + 1e-12 * v.abs();
+        let widened = |a: f64, d: f64| {
+            if a.is_nan() || d.is_nan() {
+                EVERYWHERE
+            } else {
+                (a - margin(a), d + margin(d))
+            }
+        };
+        // `Discrete` returns its end values exactly beyond its first and last points.
+        let plus_zero = |y: f64| y.to_bits() == 0;
+        match self.term {
+            Term::Triangle { a, c, .. } => widened(a, c),
+            Term::Trapezoid { a, d, .. } => widened(a, d),
+            Term::Discrete { ref points } => match (points.first(), points.last()) {
+                (Some(first), Some(last)) if !first.0.is_nan() && !last.0.is_nan() => (
+                    if plus_zero(first.1) {
+                        first.0
+                    } else {
+                        f64::NEG_INFINITY
+                    },
+                    if plus_zero(last.1) {
+                        last.0
+                    } else {
+                        f64::INFINITY
+                    },
+                ),
+                _ => EVERYWHERE,
+            },
+            _ => EVERYWHERE,
+        }
+    }
+
     /// The membership degree at `x`, height included.
     #[inline]
     pub fn membership(&self, x: f64, ctx: TermContext<'_>) -> f64 {

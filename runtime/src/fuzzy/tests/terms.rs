@@ -548,3 +548,88 @@ fn classification_of_shapes() {
         .is_monotonic()
     );
 }
+
+#[test]
+fn memberships_are_exactly_zero_outside_their_zero_interval() {
+    // The engine's fast path writes +0.0 for the terms whose interval does not hold the
+    // input instead of computing them; the formula must give exactly that there, also
+    // just past the widened edges and at magnitudes where 1e-6 is below an ulp.
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(3);
+    for k in 0..4000 {
+        let scale = [1.0, 1e-3, 1e4, 1e12][k % 4];
+        let mut v: Vec<f64> = (0..4)
+            .map(|_| (rng.random::<f64>() - 0.5) * scale)
+            .collect();
+        v.sort_by(f64::total_cmp);
+        let term = match k / 4 % 4 {
+            0 => Term::Triangle {
+                a: v[0],
+                b: v[1],
+                c: v[3],
+            },
+            1 => Term::Trapezoid {
+                a: v[0],
+                b: v[1],
+                c: v[2],
+                d: v[3],
+            },
+            2 => Term::Discrete {
+                points: vec![(v[0], 0.0), (v[1], 1.0), (v[3], 0.0)],
+            },
+            _ => Term::Discrete {
+                points: vec![(v[0], 0.0), (v[2], 0.5), (v[3], 1.0)],
+            },
+        };
+        let mut named = NamedTerm::new("t", term);
+        named.height = rng.random::<f64>();
+        let (lo, hi) = named.zero_outside();
+        assert!(lo.is_finite() && lo <= v[0], "{named:?}: {lo}");
+        assert!(
+            hi.is_finite() == (k / 4 % 4 != 3) && hi >= v[3],
+            "{named:?}: {hi}"
+        );
+        let mut beyond = vec![f64::NEG_INFINITY, f64::INFINITY, v[0], v[3]];
+        for (edge, step) in [(lo, -1.0), (hi, 1.0)] {
+            let mut x = edge;
+            for _ in 0..4 {
+                x = if step < 0.0 {
+                    x.next_down()
+                } else {
+                    x.next_up()
+                };
+                beyond.push(x);
+            }
+            for _ in 0..4 {
+                beyond.push(edge + step * rng.random::<f64>() * 4e-5 * (1.0 + edge.abs()));
+            }
+        }
+        for x in beyond {
+            if x < lo || x > hi {
+                let m = named.membership(x, TermContext::EMPTY);
+                assert_eq!(m.to_bits(), 0, "{named:?} at {x}: {m}");
+            }
+        }
+    }
+    // No guarantee without a finite, non-negative height, or for shapes without a
+    // bounded support.
+    let mut negative = NamedTerm::new(
+        "n",
+        Term::Triangle {
+            a: 0.0,
+            b: 1.0,
+            c: 2.0,
+        },
+    );
+    negative.height = -1.0;
+    let everywhere = (f64::NEG_INFINITY, f64::INFINITY);
+    assert_eq!(negative.zero_outside(), everywhere);
+    let gauss = NamedTerm::new(
+        "g",
+        Term::Gaussian {
+            mean: 0.0,
+            std_dev: 1.0,
+        },
+    );
+    assert_eq!(gauss.zero_outside(), everywhere);
+}
