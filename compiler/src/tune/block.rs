@@ -15,17 +15,22 @@
 //! The experiment is lowered first (by [`crate::lower::experiment`]); this module resolves
 //! the names a TUNE block uses against it and the file's CONTROLLER blocks, whose value
 //! spans it records so that `fcl tune` can write the tuned values back into the text.
+//! Four-segment VARY paths name a number of a FUNCTION_BLOCK of the file
+//! ([`super::term`]).
 
 // Diagnostics are the cold path and are returned by value throughout the compiler (see
 // lower/experiment.rs).
 #![allow(clippy::result_large_err)]
 
-use fcl_lang::ast::{BinaryOp, DataBlock, Expr, File, Ident, Item, Span, UnaryOp, Value};
+use fcl_lang::ast::{
+    BinaryOp, DataBlock, Expr, File, FunctionBlock, Ident, Item, Span, UnaryOp, Value,
+};
 use fcl_lang::diagnostic::Diagnostic;
 use fcl_runtime::control::ControllerSpec;
 
 use super::metric::{Metric, SIGNALS, STATISTICS, Signal, Statistic};
 use super::sqp::Settings;
+use super::term::{self, Domain, FunctionBlockEdit, Located};
 use crate::lower::experiment::Experiment;
 use crate::lower::experiment::block::{Keys, ok};
 use crate::lower::experiment::overrides::{TUNABLES, Tunable};
@@ -74,6 +79,9 @@ pub struct TuneSpec {
     pub seeds: Vec<u64>,
     /// What is varied.
     pub parameters: Vec<TunedParameter>,
+    /// The tuned controller's function block, re-lowered at every evaluation, when a VARY
+    /// names one of its numbers.
+    pub function_block: Option<FunctionBlockEdit>,
     /// What is achieved.
     pub goal: Goal,
     /// What is respected.
@@ -90,17 +98,28 @@ pub struct TunedParameter {
     /// `fuzzy_pid.ALPHA.P`, as written.
     pub path: String,
     /// Which setting.
-    pub setting: Tunable,
+    pub setting: Varied,
     /// Lower bound (SI, as written in the controller).
     pub lower: f64,
     /// Upper bound.
     pub upper: f64,
     /// Start value.
     pub start: f64,
-    /// The span of the value in the CONTROLLER block, replaced when writing the tuned file.
+    /// The span of the value in the CONTROLLER or FUNCTION_BLOCK, replaced when writing
+    /// the tuned file.
     pub value_span: Span,
     /// The span of its unit and the unit's SI factor, when written as `number unit`.
     pub unit: Option<(Span, f64)>,
+}
+
+/// What a VARY statement changes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Varied {
+    /// A CONTROLLER setting, overridden in the lowered controller.
+    Controller(Tunable),
+    /// The k-th varied number of the tuned controller's function block (in VARY order),
+    /// set by [`FunctionBlockEdit::controller`].
+    FunctionBlock(usize),
 }
 
 /// A bound `constant + passive × (the reference's value of the same metric)
@@ -164,8 +183,13 @@ impl Bound {
     }
 }
 
-/// Lowers every TUNE block of `file` against its lowered `experiments`.
-pub fn lower(file: &File, experiments: &[Experiment]) -> Result<Vec<TuneSpec>, Vec<Diagnostic>> {
+/// Lowers every TUNE block of `file` (whose text is `source`) against its lowered
+/// `experiments`.
+pub fn lower(
+    file: &File,
+    source: &str,
+    experiments: &[Experiment],
+) -> Result<Vec<TuneSpec>, Vec<Diagnostic>> {
     let mut diags = Vec::new();
     let blocks: Vec<&DataBlock> = file
         .items
@@ -175,12 +199,25 @@ pub fn lower(file: &File, experiments: &[Experiment]) -> Result<Vec<TuneSpec>, V
             _ => None,
         })
         .collect();
+    let function_blocks: Vec<&FunctionBlock> = file
+        .items
+        .iter()
+        .filter_map(|i| match i {
+            Item::FunctionBlock(b) => Some(b),
+            _ => None,
+        })
+        .collect();
+    let file = InFile {
+        source,
+        blocks: &blocks,
+        function_blocks: &function_blocks,
+    };
     let mut out = Vec::new();
     for b in blocks
         .iter()
         .filter(|b| b.kind.name.eq_ignore_ascii_case("TUNE"))
     {
-        if let Some(t) = lower_one(b, &blocks, experiments, &mut diags) {
+        if let Some(t) = lower_one(b, &file, experiments, &mut diags) {
             out.push(t);
         }
     }
@@ -205,9 +242,16 @@ pub fn check_keys(file: &File) -> Vec<Diagnostic> {
     diags
 }
 
+/// What a TUNE block can see of its own file.
+struct InFile<'a> {
+    source: &'a str,
+    blocks: &'a [&'a DataBlock],
+    function_blocks: &'a [&'a FunctionBlock],
+}
+
 fn lower_one(
     b: &DataBlock,
-    blocks: &[&DataBlock],
+    file: &InFile<'_>,
     experiments: &[Experiment],
     diags: &mut Vec<Diagnostic>,
 ) -> Option<TuneSpec> {
@@ -216,7 +260,7 @@ fn lower_one(
     keys.report_unknown(diags);
     let experiment = keys
         .require("EXPERIMENT", "the experiment to tune on", diags)
-        .and_then(|v| resolve_experiment(v, blocks, experiments, diags))?;
+        .and_then(|v| resolve_experiment(v, file.blocks, experiments, diags))?;
     let settings = settings(&keys, diags);
     let seeds = match keys.get("SEEDS") {
         None => Some(vec![experiment.settings.seed]),
@@ -246,7 +290,7 @@ fn lower_one(
                 .position(|c| matches!(c.value, ControllerSpec::Passive)),
         ),
     };
-    let params = parameters(&keys, blocks, &experiment, diags);
+    let params = parameters(&keys, file, &experiment, diags);
     let mut targets = Vec::new();
     let mut terms: Option<(Vec<Term>, Span)> = None;
     let mut limits = Vec::new();
@@ -397,7 +441,27 @@ fn lower_one(
     if diags[before..].iter().any(Diagnostic::is_error) {
         return None;
     }
-    let (controller, error_sign, parameters) = params?;
+    let (controller, error_sign, parameters, function_block) = params?;
+    if let (Some(edit), Some(r)) = (&function_block, reference)
+        && let Some(used) = controller_block(file.blocks, &experiment.controllers[r].name)
+            .and_then(term::used_block)
+            .filter(|u| u.name == edit.block)
+    {
+        diags.push(
+            Diagnostic::error(
+                "tune-reference",
+                format!(
+                    "the reference `{}` uses FUNCTION_BLOCK `{}`, whose numbers are tuned",
+                    experiment.controllers[r].name, edit.block
+                ),
+                keys.get("REFERENCE").map_or(b.name.span, value_span),
+            )
+            .with_label("the reference")
+            .with_secondary(used.span, "uses the tuned function block")
+            .with_note("PASSIVE would change with the tuned numbers: compare with a controller that does not use it"),
+        );
+        return None;
+    }
     if reference == Some(controller) {
         diags.push(
             Diagnostic::error(
@@ -418,6 +482,7 @@ fn lower_one(
         error_sign,
         seeds: seeds?,
         parameters,
+        function_block,
         goal: goal?,
         constraints: limits,
         settings: settings?,
@@ -537,16 +602,32 @@ fn settings(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> Option<Settings> {
     (diags.len() == before).then_some(s)
 }
 
-/// The VARY statements: the tuned controller's index, its error sign and the parameters.
+/// The tuned controller's index, its error sign, the parameters and the function-block
+/// edit, if any number of a function block is varied.
+type Parameters = (usize, f64, Vec<TunedParameter>, Option<FunctionBlockEdit>);
+
+/// The CONTROLLER block called `name` in this file.
+fn controller_block<'a>(blocks: &[&'a DataBlock], name: &str) -> Option<&'a DataBlock> {
+    blocks
+        .iter()
+        .copied()
+        .find(|b| b.kind.name.eq_ignore_ascii_case("CONTROLLER") && b.name.name == name)
+}
+
+/// The VARY statements: the tuned controller's index, its error sign, the parameters and
+/// the function-block edit.
 fn parameters(
     keys: &Keys<'_>,
-    blocks: &[&DataBlock],
+    file: &InFile<'_>,
     experiment: &Experiment,
     diags: &mut Vec<Diagnostic>,
-) -> Option<(usize, f64, Vec<TunedParameter>)> {
+) -> Option<Parameters> {
+    let blocks = file.blocks;
     let before = diags.len();
     let mut out: Vec<(TunedParameter, Span)> = Vec::new();
-    let mut tuned: Option<(usize, &Ident, f64)> = None;
+    // Function-block numbers: where each is, and the span of its VARY range.
+    let mut located: Vec<(Located, Span)> = Vec::new();
+    let mut tuned: Option<(usize, Span, f64)> = None;
     let varies: Vec<_> = keys
         .statements()
         .iter()
@@ -560,6 +641,11 @@ fn parameters(
         ));
         return None;
     }
+    let controller_names: Vec<&str> = blocks
+        .iter()
+        .filter(|b| b.kind.name.eq_ignore_ascii_case("CONTROLLER"))
+        .map(|b| b.name.name.as_str())
+        .collect();
     for s in varies {
         let Some(Value::Expr(Expr::Path(path))) = s.args.first() else {
             diags.push(
@@ -569,57 +655,76 @@ fn parameters(
             continue;
         };
         let segs = &path.segments;
-        if !(2..=3).contains(&segs.len()) {
-            diags.push(
-                Diagnostic::error(
-                    "tune-parameter",
-                    "expected `controller.KEY` or `controller.KEY.TAG`",
-                    path.span,
-                )
-                .with_label("not a controller setting"),
-            );
-            continue;
-        }
-        let Some(index) = controller_index(experiment, &segs[0], diags) else {
-            continue;
-        };
-        let Some(block) = blocks.iter().find(|b| {
-            b.kind.name.eq_ignore_ascii_case("CONTROLLER") && b.name.name == segs[0].name
-        }) else {
-            diags.push(
-                Diagnostic::error(
-                    "tune-parameter",
-                    format!("CONTROLLER `{}` is not defined in this file", segs[0].name),
-                    segs[0].span,
-                )
-                .with_label("imported controller")
-                .with_note(
-                    "the tuned values are written into this file: define the controller here (under a new name)",
-                ),
-            );
-            continue;
-        };
-        let sign = error_sign(block);
-        match tuned {
-            Some((i, first, _)) if i != index => {
+        let (setting, at, unit, current, dim) = if segs.len() == 4 {
+            let Some(l) = term::locate(file.function_blocks, &controller_names, path, diags) else {
+                continue;
+            };
+            let (at, current) = (l.span, l.value);
+            located.push((l, path.span));
+            (
+                Varied::FunctionBlock(located.len() - 1),
+                at,
+                None,
+                current,
+                Dimension::NONE,
+            )
+        } else if (2..=3).contains(&segs.len()) {
+            let Some(index) = controller_index(experiment, &segs[0], diags) else {
+                continue;
+            };
+            let Some(block) = controller_block(blocks, &segs[0].name) else {
                 diags.push(
                     Diagnostic::error(
                         "tune-parameter",
-                        "a TUNE block tunes one controller",
+                        format!("CONTROLLER `{}` is not defined in this file", segs[0].name),
                         segs[0].span,
                     )
-                    .with_label("another controller")
-                    .with_secondary(first.span, "the tuned controller"),
+                    .with_label("imported controller")
+                    .with_note(
+                        "the tuned values are written into this file: define the controller here (under a new name)",
+                    ),
                 );
                 continue;
+            };
+            let sign = error_sign(block);
+            match tuned {
+                Some((i, first, _)) if i != index => {
+                    diags.push(
+                        Diagnostic::error(
+                            "tune-parameter",
+                            "a TUNE block tunes one controller",
+                            segs[0].span,
+                        )
+                        .with_label("another controller")
+                        .with_secondary(first, "the tuned controller"),
+                    );
+                    continue;
+                }
+                None => tuned = Some((index, segs[0].span, sign)),
+                _ => {}
             }
-            None => tuned = Some((index, &segs[0], sign)),
-            _ => {}
-        }
-        let Some((setting, at, unit, current)) = locate(block, &segs[1..], path.span, diags) else {
+            let Some((setting, at, unit, current)) = locate(block, &segs[1..], path.span, diags)
+            else {
+                continue;
+            };
+            (
+                Varied::Controller(setting),
+                at,
+                unit,
+                current,
+                setting.dimension(),
+            )
+        } else {
+            diags.push(
+                Diagnostic::error(
+                    "tune-parameter",
+                    "expected `controller.KEY`, `controller.KEY.TAG` or `block.variable.TERM.Pn`",
+                    path.span,
+                )
+                .with_label("not a controller setting or function-block number"),
+            );
             continue;
         };
-        let dim = setting.dimension();
         let (mut start, mut range) = (Some(current), None);
         let mut args = s.args[1..].iter();
         while let Some(a) = args.next() {
@@ -702,15 +807,18 @@ fn parameters(
             );
             continue;
         }
-        if setting == Tunable::Kd && lower < 0.0 {
+        if setting == Varied::Controller(Tunable::Kd) && lower < 0.0 {
             diags.push(
                 Diagnostic::error("out-of-range", "KD must not be negative", range_span)
                     .with_label("a negative KD can make the corner loop singular"),
             );
             continue;
         }
+        if let Varied::FunctionBlock(k) = setting {
+            located[k].1 = range_span;
+        }
         let text = path_text(path);
-        if let Some((_, first)) = out.iter().find(|(p, _)| p.setting == setting) {
+        if let Some((_, first)) = out.iter().find(|(p, _)| p.value_span == at) {
             diags.push(
                 Diagnostic::error(
                     "duplicate-key",
@@ -738,8 +846,190 @@ fn parameters(
     if diags[before..].iter().any(Diagnostic::is_error) {
         return None;
     }
-    let (index, _, sign) = tuned?;
-    Some((index, sign, out.into_iter().map(|(p, _)| p).collect()))
+    let params: Vec<TunedParameter> = out.into_iter().map(|(p, _)| p).collect();
+    if located.is_empty() {
+        let (index, _, sign) = tuned?;
+        return Some((index, sign, params, None));
+    }
+    let (index, sign, edit) =
+        function_block_edit(file, experiment, &params, &located, tuned, diags)?;
+    Some((index, sign, params, Some(edit)))
+}
+
+/// Checks the varied function-block numbers against their neighbours and domains, finds
+/// the controller that runs the block (the one whose settings are varied, or the only
+/// one of the experiment that uses it) and builds the edit.
+fn function_block_edit(
+    file: &InFile<'_>,
+    experiment: &Experiment,
+    params: &[TunedParameter],
+    located: &[(Located, Span)],
+    tuned: Option<(usize, Span, f64)>,
+    diags: &mut Vec<Diagnostic>,
+) -> Option<(usize, f64, FunctionBlockEdit)> {
+    let before = diags.len();
+    let fb_params: Vec<&TunedParameter> = params
+        .iter()
+        .filter(|p| matches!(p.setting, Varied::FunctionBlock(_)))
+        .collect();
+    let (first, first_span) = &located[0];
+    for (l, range_span) in &located[1..] {
+        if l.block != first.block {
+            diags.push(
+                Diagnostic::error(
+                    "tune-parameter",
+                    "a TUNE block tunes one controller and its one function block",
+                    *range_span,
+                )
+                .with_label(format!("a number of `{}`", l.block))
+                .with_secondary(*first_span, format!("a number of `{}`", first.block)),
+            );
+        }
+    }
+    for ((l, range_span), p) in located.iter().zip(&fb_params) {
+        let varied = |span: Span| located.iter().any(|(o, _)| o.span == span);
+        let fail = |message: String, label: String| {
+            Diagnostic::error("out-of-range", message, *range_span).with_label(label)
+        };
+        match l.domain {
+            Domain::Positive if p.lower <= 0.0 => diags.push(
+                fail(
+                    format!("`{}` is a width: its lower bound must be positive", p.path),
+                    format!("{} is not positive", p.lower),
+                )
+                .with_note("a width or standard deviation of zero or less has no shape"),
+            ),
+            Domain::Degree if p.lower < 0.0 || p.upper > 1.0 => diags.push(fail(
+                format!(
+                    "`{}` is a membership degree: its bounds must lie in [0, 1]",
+                    p.path
+                ),
+                "outside [0, 1]".into(),
+            )),
+            _ => {}
+        }
+        if let Some(n) = l.before.as_ref().filter(|n| !varied(n.span))
+            && (p.lower < n.value || (l.strict && p.lower == n.value))
+        {
+            diags.push(
+                fail(
+                    format!(
+                        "the lower bound {} of `{}` is below `{}` = {}",
+                        p.lower, p.path, n.path, n.value
+                    ),
+                    "reaches below its neighbour".into(),
+                )
+                .with_secondary(n.span, format!("`{}`", n.path))
+                .with_note(format!(
+                    "{}: raise the lower bound, or vary `{}` too",
+                    l.order_note, n.path
+                )),
+            );
+        }
+        if let Some(n) = l.after.as_ref().filter(|n| !varied(n.span))
+            && (p.upper > n.value || (l.strict && p.upper == n.value))
+        {
+            diags.push(
+                fail(
+                    format!(
+                        "the upper bound {} of `{}` is above `{}` = {}",
+                        p.upper, p.path, n.path, n.value
+                    ),
+                    "reaches above its neighbour".into(),
+                )
+                .with_secondary(n.span, format!("`{}`", n.path))
+                .with_note(format!(
+                    "{}: lower the upper bound, or vary `{}` too",
+                    l.order_note, n.path
+                )),
+            );
+        }
+    }
+    if diags.len() > before {
+        return None;
+    }
+    let block_name = first.block.as_str();
+    let uses = |name: &str| {
+        controller_block(file.blocks, name)
+            .and_then(term::used_block)
+            .is_some_and(|u| u.name == block_name)
+    };
+    let (index, sign) = match tuned {
+        Some((index, at, sign)) => {
+            let name = &experiment.controllers[index].name;
+            if !uses(name) {
+                diags.push(
+                    Diagnostic::error(
+                        "tune-parameter",
+                        format!("controller `{name}` does not use FUNCTION_BLOCK `{block_name}`"),
+                        *first_span,
+                    )
+                    .with_label("a number of another function block")
+                    .with_secondary(at, "the tuned controller")
+                    .with_note("a TUNE block tunes one controller and the function block it uses"),
+                );
+                return None;
+            }
+            (index, sign)
+        }
+        None => {
+            let users: Vec<usize> = (0..experiment.controllers.len())
+                .filter(|&i| uses(&experiment.controllers[i].name))
+                .collect();
+            match users.as_slice() {
+                [one] => {
+                    let block = controller_block(file.blocks, &experiment.controllers[*one].name)?;
+                    (*one, error_sign(block))
+                }
+                [] => {
+                    diags.push(
+                        Diagnostic::error(
+                            "tune-parameter",
+                            format!(
+                                "no controller of experiment `{}` uses FUNCTION_BLOCK `{block_name}`",
+                                experiment.name
+                            ),
+                            *first_span,
+                        )
+                        .with_label("nothing would change")
+                        .with_note(
+                            "add a controller defined in this file with `FUZZY USING` or `FUZZY_PID USING` it to the experiment's CONTROLLERS",
+                        ),
+                    );
+                    return None;
+                }
+                [a, b, ..] => {
+                    diags.push(
+                        Diagnostic::error(
+                            "tune-parameter",
+                            format!(
+                                "controllers `{}` and `{}` both use FUNCTION_BLOCK `{block_name}`",
+                                experiment.controllers[*a].name, experiment.controllers[*b].name
+                            ),
+                            *first_span,
+                        )
+                        .with_label("which controller is tuned?")
+                        .with_note(
+                            "a TUNE block tunes one controller: vary one of its settings too, or run only one of them in the experiment",
+                        ),
+                    );
+                    return None;
+                }
+            }
+        }
+    };
+    let fb = file
+        .function_blocks
+        .iter()
+        .find(|b| b.name.as_ref().is_some_and(|n| n.name == block_name))?;
+    let controller = controller_block(file.blocks, &experiment.controllers[index].name)?;
+    let literals: Vec<Located> = located.iter().map(|(l, _)| l.clone()).collect();
+    let paths: Vec<String> = fb_params.iter().map(|p| p.path.clone()).collect();
+    Some((
+        index,
+        sign,
+        term::edit(file.source, fb, &literals, &paths, controller),
+    ))
 }
 
 fn path_text(p: &fcl_lang::ast::Path) -> String {
@@ -766,7 +1056,7 @@ fn error_sign(block: &DataBlock) -> f64 {
 
 /// A setting found in a CONTROLLER block: which, its value's span, its unit (span and SI
 /// factor), and its current value.
-type Located = (Tunable, Span, Option<(Span, f64)>, f64);
+type Found = (Tunable, Span, Option<(Span, f64)>, f64);
 
 /// Finds `KEY[.TAG]` in a CONTROLLER block: the setting, the value's span, its unit, and
 /// its current value.
@@ -775,7 +1065,7 @@ fn locate(
     rest: &[Ident],
     span: Span,
     diags: &mut Vec<Diagnostic>,
-) -> Option<Located> {
+) -> Option<Found> {
     let key = &rest[0];
     let tag = rest.get(1);
     let found = TUNABLES.iter().find(|(_, k, t)| {

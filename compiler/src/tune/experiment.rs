@@ -3,6 +3,8 @@
 //! sampled objective is a smooth function of the parameters and finite differences work.
 //!
 //! The reference (passive) runs do not depend on the parameters and are simulated once.
+//! When a function block's numbers are varied, each point's controller is re-lowered once
+//! from the edited block ([`super::term::FunctionBlockEdit`]) and cloned into its runs.
 //! `evaluate_many` spreads points × scenarios over the rayon pool and then reduces each
 //! point's runs sequentially, in scenario order, so results do not depend on scheduling.
 
@@ -14,11 +16,13 @@ use fcl_runtime::metrics::Metrics;
 use fcl_runtime::road::RoadSpec;
 use fcl_runtime::sim::{Scenario, simulate};
 
-use super::block::{Bound, Goal, Limit, TuneSpec};
+use super::block::{Bound, Goal, Limit, TuneSpec, Varied};
 use super::problem::{Evaluation, Objective, Parameter, Problem, Residual};
+use super::term::FunctionBlockEdit;
 use crate::lower::experiment::Cell;
 use crate::lower::experiment::overrides::{Tunable, with_overrides};
 use crate::lq::equal_constraints;
+use fcl_runtime::control::ControllerSpec;
 
 /// What one scenario is: its road, speed and base seed (for reports).
 #[derive(Clone, Debug)]
@@ -40,7 +44,8 @@ pub struct ExperimentProblem {
     constraints: Vec<Limit>,
     error_sign: f64,
     params: Vec<Parameter>,
-    settings: Vec<Tunable>,
+    settings: Vec<Varied>,
+    function_block: Option<FunctionBlockEdit>,
     scenarios: Vec<Mutex<Scenario>>,
     labels: Vec<ScenarioLabel>,
     reference: Option<Vec<Metrics>>,
@@ -115,6 +120,7 @@ impl ExperimentProblem {
             error_sign: spec.error_sign,
             params,
             settings,
+            function_block: spec.function_block.clone(),
             scenarios: scenarios.into_iter().map(Mutex::new).collect(),
             labels,
             reference,
@@ -139,8 +145,27 @@ impl ExperimentProblem {
             .unwrap_or_else(|| Err("no result".into()))
     }
 
+    /// Each point's controller re-lowered from the edited function block (`None` without
+    /// one), built once per point in parallel.
+    fn rebuilt(&self, points: &[Vec<f64>]) -> Vec<Option<Result<Mutex<ControllerSpec>, String>>> {
+        points
+            .par_iter()
+            .map(|x| {
+                let edit = self.function_block.as_ref()?;
+                let values: Vec<f64> = self
+                    .settings
+                    .iter()
+                    .zip(x)
+                    .filter_map(|(s, v)| matches!(s, Varied::FunctionBlock(_)).then_some(*v))
+                    .collect();
+                Some(edit.controller(&values).map(Mutex::new))
+            })
+            .collect()
+    }
+
     fn run(&self, points: &[Vec<f64>]) -> Vec<Result<Vec<Metrics>, String>> {
         let s = self.scenarios.len();
+        let rebuilt = self.rebuilt(points);
         let jobs: Vec<(usize, usize)> = (0..points.len())
             .flat_map(|p| (0..s).map(move |k| (p, k)))
             .collect();
@@ -150,13 +175,23 @@ impl ExperimentProblem {
                 let overrides: Vec<(Tunable, f64)> = self
                     .settings
                     .iter()
-                    .copied()
                     .zip(points[p].iter().copied())
+                    .filter_map(|(s, v)| match s {
+                        Varied::Controller(t) => Some((*t, v)),
+                        Varied::FunctionBlock(_) => None,
+                    })
                     .collect();
                 let mut scenario = self.scenarios[k]
                     .lock()
                     .map_err(|_| "a scenario lock was poisoned".to_string())?
                     .clone();
+                if let Some(spec) = &rebuilt[p] {
+                    let spec = spec.as_ref().map_err(Clone::clone)?;
+                    scenario.controller = spec
+                        .lock()
+                        .map_err(|_| "a controller lock was poisoned".to_string())?
+                        .clone();
+                }
                 scenario.controller =
                     with_overrides(&scenario.controller, &overrides, self.error_sign)?;
                 simulate(&scenario, &mut |_| {})

@@ -6,6 +6,7 @@
 //! - [`qp`]: the clarabel subproblem;
 //! - [`sqp`]: the trust-region SQP loop and its stopping tests;
 //! - [`block`]: lowering a `TUNE` block against the file's experiments;
+//! - [`term`]: VARY paths into a FUNCTION_BLOCK's numbers, re-lowered at each evaluation;
 //! - [`experiment`]: a TUNE block as a [`problem::Problem`] (simulations with common
 //!   random numbers, in parallel);
 //! - [`edit`]: writing tuned values back into the source text.
@@ -20,6 +21,7 @@ pub mod metric;
 pub mod problem;
 pub mod qp;
 pub mod sqp;
+pub mod term;
 
 use crate::lower::experiment::SourceLoader;
 use crate::lower::experiment::program::{self, FileDiagnostics, Program};
@@ -53,7 +55,7 @@ pub fn load(
         .chain(&program.imported)
         .cloned()
         .collect();
-    match block::lower(&file, &experiments) {
+    match block::lower(&file, source, &experiments) {
         Ok(tunes) => Ok((program, tunes)),
         Err(diagnostics) => {
             // Keep the warnings found on the way (e.g. rule-base coverage), as for any error.
