@@ -625,8 +625,8 @@ fn parameters(
     let blocks = file.blocks;
     let before = diags.len();
     let mut out: Vec<(TunedParameter, Span)> = Vec::new();
-    // Function-block numbers: where each is, and the span of its VARY range.
-    let mut located: Vec<(Located, Span)> = Vec::new();
+    // Function-block numbers: where each is, and the spans of its VARY path and range.
+    let mut located: Vec<(Located, Span, Span)> = Vec::new();
     let mut tuned: Option<(usize, Span, f64)> = None;
     let varies: Vec<_> = keys
         .statements()
@@ -660,7 +660,7 @@ fn parameters(
                 continue;
             };
             let (at, current) = (l.span, l.value);
-            located.push((l, path.span));
+            located.push((l, path.span, path.span));
             (
                 Varied::FunctionBlock(located.len() - 1),
                 at,
@@ -815,7 +815,7 @@ fn parameters(
             continue;
         }
         if let Varied::FunctionBlock(k) = setting {
-            located[k].1 = range_span;
+            located[k].2 = range_span;
         }
         let text = path_text(path);
         if let Some((_, first)) = out.iter().find(|(p, _)| p.value_span == at) {
@@ -863,7 +863,7 @@ fn function_block_edit(
     file: &InFile<'_>,
     experiment: &Experiment,
     params: &[TunedParameter],
-    located: &[(Located, Span)],
+    located: &[(Located, Span, Span)],
     tuned: Option<(usize, Span, f64)>,
     diags: &mut Vec<Diagnostic>,
 ) -> Option<(usize, f64, FunctionBlockEdit)> {
@@ -872,22 +872,22 @@ fn function_block_edit(
         .iter()
         .filter(|p| matches!(p.setting, Varied::FunctionBlock(_)))
         .collect();
-    let (first, first_span) = &located[0];
-    for (l, range_span) in &located[1..] {
+    let (first, first_span, _) = &located[0];
+    for (l, path_span, _) in &located[1..] {
         if l.block != first.block {
             diags.push(
                 Diagnostic::error(
                     "tune-parameter",
                     "a TUNE block tunes one controller and its one function block",
-                    *range_span,
+                    *path_span,
                 )
                 .with_label(format!("a number of `{}`", l.block))
                 .with_secondary(*first_span, format!("a number of `{}`", first.block)),
             );
         }
     }
-    for ((l, range_span), p) in located.iter().zip(&fb_params) {
-        let varied = |span: Span| located.iter().any(|(o, _)| o.span == span);
+    for ((l, _, range_span), p) in located.iter().zip(&fb_params) {
+        let varied = |span: Span| located.iter().any(|(o, _, _)| o.span == span);
         let fail = |message: String, label: String| {
             Diagnostic::error("out-of-range", message, *range_span).with_label(label)
         };
@@ -1023,7 +1023,7 @@ fn function_block_edit(
         .iter()
         .find(|b| b.name.as_ref().is_some_and(|n| n.name == block_name))?;
     let controller = controller_block(file.blocks, &experiment.controllers[index].name)?;
-    let literals: Vec<Located> = located.iter().map(|(l, _)| l.clone()).collect();
+    let literals: Vec<Located> = located.iter().map(|(l, _, _)| l.clone()).collect();
     let paths: Vec<String> = fb_params.iter().map(|p| p.path.clone()).collect();
     Some((
         index,

@@ -699,9 +699,8 @@ fn resolved(
 }
 
 /// `.RANGE.LO` / `.RANGE.HI`: the section's RANGE setting (the last one), else the
-/// declaration's. Refused where the range has no effect on inference: an input whose
-/// terms are written out and that is not `LOCK : RANGE`, an output defuzzified by a
-/// weighted (non-integral) method.
+/// declaration's. Refused for an input whose terms are written out and that is not
+/// `LOCK : RANGE`: its range has no effect on inference.
 #[allow(clippy::too_many_arguments)]
 fn range(
     section: Option<&VarSection>,
@@ -764,31 +763,8 @@ fn range(
     };
     let partition = has("PARTITION", None);
     let locked = has("LOCK", Some("RANGE"));
-    let integral = match section.and_then(|s| setting(s, "METHOD")) {
-        None => true,
-        Some(s) => setting_names(&s.value)
-            .first()
-            .and_then(|n| crate::check::defuzzifier(n))
-            .is_none_or(|k| {
-                !matches!(
-                    k,
-                    vocab::DefuzzifierKind::WeightedAverage | vocab::DefuzzifierKind::WeightedSum
-                )
-            }),
-    };
-    let matters = partition
-        || locked
-        || match kind {
-            VarKind::Output => integral,
-            _ => false,
-        };
-    if !matters {
-        let why = match kind {
-            VarKind::Output => "a weighted defuzzifier does not read the range",
-            _ => {
-                "an input's range does not enter inference unless it places a PARTITION or is `LOCK : RANGE`"
-            }
-        };
+    // An output's range bounds the defuzzifier's integration (and Tsukamoto's inverse).
+    if !(partition || locked || kind == VarKind::Output) {
         diags.push(
             Diagnostic::error(
                 "tune-parameter",
@@ -797,7 +773,9 @@ fn range(
             )
             .with_label("tuning it would change nothing")
             .with_secondary(expr_span(expr), "this end")
-            .with_note(why.to_string()),
+            .with_note(
+                "an input's range does not enter inference unless it places a PARTITION or is `LOCK : RANGE`",
+            ),
         );
         return None;
     }
