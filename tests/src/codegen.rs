@@ -18,6 +18,8 @@ use rand_pcg::Pcg64Mcg;
 use crate::shared::workspace_root;
 
 const MODEL: &str = "models/paper-fuzzy-pid.fcl";
+/// The paper's controller with the analytic centroid (`COG_EXACT`) on every output.
+const EXACT_MODEL: &str = "models/paper-fuzzy-pid-exact.fcl";
 const NUMBER_TYPES: [NumberType; 4] = [
     NumberType::F64,
     NumberType::F32,
@@ -29,9 +31,21 @@ const HARNESS_POINTS: usize = 10_000;
 const HARNESS_SEED: u64 = 0x5eed_c0de;
 
 fn paper() -> (String, FuzzySystem) {
-    let source = std::fs::read_to_string(workspace_root().join(MODEL)).expect(MODEL);
-    let compiled = compile_source(MODEL, &source).expect("the paper's model compiles");
+    model(MODEL)
+}
+
+fn model(path: &str) -> (String, FuzzySystem) {
+    let source = std::fs::read_to_string(workspace_root().join(path)).expect(path);
+    let compiled = compile_source(path, &source).expect("the model compiles");
     (source, compiled.systems[0].clone())
+}
+
+/// The paper's controller with `COG_EXACT`, generated for `number`.
+fn generated_cog_exact(number: NumberType) -> Result<(FuzzySystem, Generated), String> {
+    let (source, system) = model(EXACT_MODEL);
+    let options = RustOptions::new(Strategy::Exact, number, EXACT_MODEL, &source);
+    let g = generate(&system, &options).map_err(|e| e.0)?;
+    Ok((system, g))
 }
 
 /// The table strategy as the tests use it: a uniform 17×17 grid (small snapshots).
@@ -64,6 +78,111 @@ fn generated_code_snapshots() {
         insta::assert_snapshot!(format!("rust_exact_{}", slug(number)), g.code);
         let (_, g) = generated_with(table_strategy(), number);
         insta::assert_snapshot!(format!("rust_table17_{}", slug(number)), g.code);
+    }
+    for number in [NumberType::F64, NumberType::F32] {
+        let (_, g) = generated_cog_exact(number).expect("COG_EXACT is generated in floats");
+        insta::assert_snapshot!(format!("rust_cog_exact_{}", slug(number)), g.code);
+    }
+}
+
+#[test]
+fn f64_analytic_centroid_agrees_with_the_engine_to_a_few_ulps() {
+    let (_, g) = generated_cog_exact(NumberType::F64).expect("generated");
+    assert!(g.points >= 10_000, "{} points", g.points);
+    for &e in &g.max_error {
+        // Outputs lie in [-1, 1]; the envelope is swept in term order, not merged in the
+        // engine's firing order, so crossings round differently.
+        assert!(
+            e <= 1e-14,
+            "f64 analytic centroid differs from the engine by {e}"
+        );
+    }
+    assert!(g.code.contains("rt::exact_centroid("));
+    assert!(!g.code.contains("rt::centroid("), "no sampled centroid");
+}
+
+#[test]
+fn fixed_point_refuses_the_analytic_centroid_by_name() {
+    for number in [NumberType::Q15, NumberType::Q16_16] {
+        let err = generated_cog_exact(number).expect_err("COG_EXACT is float only");
+        assert!(
+            err.contains("output `dKp`: COG_EXACT") && err.contains(number.name()),
+            "{err}"
+        );
+        assert!(
+            err.contains("f64") && err.contains("COG with a RESOLUTION"),
+            "{err}"
+        );
+    }
+}
+
+/// Output terms that overlap three and four deep, with jumps (Rectangle), plateaus
+/// (Trapezoid), a Ramp and a Discrete list, under both implications: the
+/// upper envelope of more than two implied terms, which the paper's partition never
+/// needs.
+fn overlapping_exact(implication: &str) -> String {
+    format!(
+        "FUNCTION_BLOCK ov
+VAR_INPUT a : REAL; b : REAL; END_VAR
+VAR_OUTPUT z : REAL; END_VAR
+FUZZIFY a RANGE := (0 .. 10); TERM low := Trapezoid 0 0 3 7; TERM mid := Triangle 2 5 8;
+  TERM high := Ramp 3 10; END_FUZZIFY
+FUZZIFY b RANGE := (-1 .. 1); TERM neg := Triangle -1 -1 0.5; TERM pos := Triangle -0.5 1 1;
+  END_FUZZIFY
+DEFUZZIFY z RANGE := (0 .. 10); TERM r := Rectangle 2 6; TERM t := Trapezoid 1 4 5 9;
+  TERM u := Ramp 3 8; TERM d := (0, 0) (2, 0.8) (5, 0.3) (7, 0.9) (10, 0);
+  TERM s := Triangle 4 6 10;
+  METHOD : COG_EXACT; ACCU : MAX; DEFAULT := 0; END_DEFUZZIFY
+RULEBLOCK r AND : MIN; ACT : {implication};
+  RULE 1 : IF a IS low THEN z IS r;
+  RULE 2 : IF a IS mid AND b IS neg THEN z IS t;
+  RULE 3 : IF a IS high THEN z IS u;
+  RULE 4 : IF b IS pos THEN z IS d;
+  RULE 5 : IF a IS mid AND b IS pos THEN z IS s;
+  RULE 6 : IF a IS high AND b IS neg THEN z IS r WITH 0.5;
+END_RULEBLOCK
+END_FUNCTION_BLOCK
+"
+    )
+}
+
+#[test]
+fn analytic_centroid_of_deeply_overlapping_terms_agrees_and_compiles_panic_free() {
+    for implication in ["MIN", "PROD"] {
+        let source = overlapping_exact(implication);
+        let system = compile_source("ov.fcl", &source).expect("compiles").systems[0].clone();
+        for number in [NumberType::F64, NumberType::F32] {
+            let g = generate(
+                &system,
+                &RustOptions::new(Strategy::Exact, number, "ov.fcl", &source),
+            )
+            .expect("supported");
+            // z in [0, 10]: a few ulps of 10 in f64, a few of f32's.
+            let limit = if number == NumberType::F64 {
+                1e-13
+            } else {
+                1e-5
+            };
+            assert!(
+                g.max_error[0] <= limit,
+                "ACT {implication} {}: error {:?}",
+                number.name(),
+                g.max_error
+            );
+            eprintln!(
+                "overlapping COG_EXACT, ACT {implication} {}: max error {:?}",
+                number.name(),
+                g.max_error
+            );
+            let dir = tempfile::tempdir().expect("temp dir");
+            std::fs::write(dir.path().join("gen.rs"), &g.code).unwrap();
+            no_std_object(dir.path());
+            let found = panic_symbols(&dir.path().join("lib.o"));
+            assert!(
+                found.is_empty(),
+                "ACT {implication}: panic symbols {found:?}"
+            );
+        }
     }
 }
 
@@ -170,16 +289,15 @@ fn main() {{
     )
 }
 
-#[test]
-fn compiled_modules_are_panic_free_and_match_the_engine() {
-    let dir = tempfile::tempdir().expect("temp dir");
-    let (system, _) = generated(NumberType::F64);
+/// Seeded points in the paper's input box (not the bound's seed) and the engine's
+/// outputs there.
+fn harness_points(system: FuzzySystem) -> (Vec<[f64; 2]>, Vec<[f64; 3]>) {
     let mut engine = Engine::new(system);
     let mut rng = Pcg64Mcg::seed_from_u64(HARNESS_SEED);
     let points: Vec<[f64; 2]> = (0..HARNESS_POINTS)
         .map(|_| [rng.random_range(-3.0..=3.0), rng.random_range(-3.0..=3.0)])
         .collect();
-    let exact: Vec<[f64; 3]> = points
+    let exact = points
         .iter()
         .map(|x| {
             let mut y = [0.0; 3];
@@ -187,6 +305,118 @@ fn compiled_modules_are_panic_free_and_match_the_engine() {
             y
         })
         .collect();
+    (points, exact)
+}
+
+const RUSTC_COMMON: [&str; 6] = [
+    "--edition",
+    "2024",
+    "-C",
+    "opt-level=3",
+    "-C",
+    "panic=abort",
+];
+
+/// Compiles `dir/gen.rs` as a `no_std` library object, `dir/lib.o`.
+fn no_std_object(dir: &Path) {
+    std::fs::write(
+        dir.join("lib.rs"),
+        "#![no_std]\n#[allow(dead_code)]\nmod g {\n    include!(\"gen.rs\");\n}\npub use g::*;\n",
+    )
+    .unwrap();
+    let mut lib = RUSTC_COMMON.to_vec();
+    lib.extend([
+        "--crate-type",
+        "lib",
+        "--emit",
+        "obj",
+        "-o",
+        "lib.o",
+        "lib.rs",
+    ]);
+    rustc(&lib, dir);
+}
+
+/// Compiles a generated module for the paper's interface as a `no_std` object (no panic
+/// symbols) and into a harness, runs the harness on `points`, and checks that it returns
+/// the model's bits and lies within the stated bound of the engine's `exact` outputs.
+fn check_compiled(
+    sub: &Path,
+    name: &str,
+    g: &Generated,
+    points: &[[f64; 2]],
+    exact: &[[f64; 3]],
+    number: NumberType,
+) {
+    std::fs::create_dir(sub).unwrap();
+    std::fs::write(sub.join("gen.rs"), &g.code).unwrap();
+    no_std_object(sub);
+    let found = panic_symbols(&sub.join("lib.o"));
+    assert!(found.is_empty(), "{}: panic symbols {found:?}", name);
+    std::fs::write(sub.join("main.rs"), harness_source(number)).unwrap();
+    let mut bin = RUSTC_COMMON.to_vec();
+    bin.extend(["-o", "harness", "main.rs"]);
+    rustc(&bin, sub);
+
+    let raw: Vec<Vec<f64>> = points
+        .iter()
+        .map(|x| vec![g.model.raw_input(0, x[0]), g.model.raw_input(1, x[1])])
+        .collect();
+    // Through a file: a pipe written in full before reading would deadlock once the
+    // harness's output fills the other pipe.
+    let text: String = raw
+        .iter()
+        .map(|r| format!("{:?} {:?}\n", r[0], r[1]))
+        .collect();
+    std::fs::write(sub.join("points.txt"), text).unwrap();
+    let out = Command::new(sub.join("harness"))
+        .stdin(Stdio::from(
+            std::fs::File::open(sub.join("points.txt")).unwrap(),
+        ))
+        .output()
+        .expect("harness runs");
+    assert!(out.status.success());
+    let lines: Vec<Vec<f64>> = String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| l.split(' ').map(|t| t.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(lines.len(), points.len());
+    let mut worst = [0.0f64; 3];
+    for ((r, got), want) in raw.iter().zip(&lines).zip(exact) {
+        let model = g.model.evaluate_raw(r);
+        for o in 0..3 {
+            assert!(
+                got[o].to_bits() == model[o].to_bits(),
+                "{}: compiled {} != model {} at {r:?}",
+                name,
+                got[o],
+                model[o]
+            );
+            let e = (g.model.real_output(o, got[o]) - want[o]).abs();
+            worst[o] = worst[o].max(e);
+        }
+    }
+    for (o, (w, b)) in worst.iter().zip(&g.bound).enumerate() {
+        assert!(
+            w <= b,
+            "{} output {o}: error {w} above the stated bound {b}",
+            name
+        );
+    }
+    eprintln!(
+        "{}: worst error on {} fresh points {worst:?}, stated {:?}",
+        name,
+        points.len(),
+        g.bound
+    );
+}
+
+#[test]
+fn compiled_modules_are_panic_free_and_match_the_engine() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let (_, system) = paper();
+    let (points, exact) = harness_points(system);
     let variants = NUMBER_TYPES.iter().flat_map(|&n| {
         [
             ("exact", Strategy::Exact, n),
@@ -197,89 +427,20 @@ fn compiled_modules_are_panic_free_and_match_the_engine() {
         let (_, g) = generated_with(strategy, number);
         let name = format!("{strategy_name} {}", number.name());
         let sub = dir.path().join(format!("{strategy_name}_{}", slug(number)));
-        std::fs::create_dir(&sub).unwrap();
-        std::fs::write(sub.join("gen.rs"), &g.code).unwrap();
-        std::fs::write(
-            sub.join("lib.rs"),
-            "#![no_std]\n#[allow(dead_code)]\nmod g {\n    include!(\"gen.rs\");\n}\npub use g::*;\n",
-        )
-        .unwrap();
-        std::fs::write(sub.join("main.rs"), harness_source(number)).unwrap();
-        let common = [
-            "--edition",
-            "2024",
-            "-C",
-            "opt-level=3",
-            "-C",
-            "panic=abort",
-        ];
-        let mut lib = common.to_vec();
-        lib.extend([
-            "--crate-type",
-            "lib",
-            "--emit",
-            "obj",
-            "-o",
-            "lib.o",
-            "lib.rs",
-        ]);
-        rustc(&lib, &sub);
-        let found = panic_symbols(&sub.join("lib.o"));
-        assert!(found.is_empty(), "{}: panic symbols {found:?}", name);
-        let mut bin = common.to_vec();
-        bin.extend(["-o", "harness", "main.rs"]);
-        rustc(&bin, &sub);
+        check_compiled(&sub, &name, &g, &points, &exact, number);
+    }
+}
 
-        let raw: Vec<Vec<f64>> = points
-            .iter()
-            .map(|x| vec![g.model.raw_input(0, x[0]), g.model.raw_input(1, x[1])])
-            .collect();
-        // Through a file: a pipe written in full before reading would deadlock once the
-        // harness's output fills the other pipe.
-        let text: String = raw
-            .iter()
-            .map(|r| format!("{:?} {:?}\n", r[0], r[1]))
-            .collect();
-        std::fs::write(sub.join("points.txt"), text).unwrap();
-        let out = Command::new(sub.join("harness"))
-            .stdin(Stdio::from(
-                std::fs::File::open(sub.join("points.txt")).unwrap(),
-            ))
-            .output()
-            .expect("harness runs");
-        assert!(out.status.success());
-        let lines: Vec<Vec<f64>> = String::from_utf8(out.stdout)
-            .unwrap()
-            .lines()
-            .map(|l| l.split(' ').map(|t| t.parse().unwrap()).collect())
-            .collect();
-        assert_eq!(lines.len(), HARNESS_POINTS);
-        let mut worst = [0.0f64; 3];
-        for ((r, got), want) in raw.iter().zip(&lines).zip(&exact) {
-            let model = g.model.evaluate_raw(r);
-            for o in 0..3 {
-                assert!(
-                    got[o].to_bits() == model[o].to_bits(),
-                    "{}: compiled {} != model {} at {r:?}",
-                    name,
-                    got[o],
-                    model[o]
-                );
-                let e = (g.model.real_output(o, got[o]) - want[o]).abs();
-                worst[o] = worst[o].max(e);
-            }
-        }
-        for (o, (w, b)) in worst.iter().zip(&g.bound).enumerate() {
-            assert!(
-                w <= b,
-                "{} output {o}: error {w} above the stated bound {b}",
-                name
-            );
-        }
-        eprintln!(
-            "{}: worst error on {HARNESS_POINTS} fresh points {worst:?}, stated {:?}",
-            name, g.bound
-        );
+#[test]
+fn compiled_analytic_centroid_modules_are_panic_free_and_match_the_engine() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let (_, system) = model(EXACT_MODEL);
+    let (points, exact) = harness_points(system);
+    for number in [NumberType::F64, NumberType::F32] {
+        let (_, g) = generated_cog_exact(number).expect("generated");
+        let name = format!("COG_EXACT {}", number.name());
+        let sub = dir.path().join(format!("cog_exact_{}", slug(number)));
+        check_compiled(&sub, &name, &g, &points, &exact, number);
     }
 }
 
@@ -434,29 +595,7 @@ fn takagi_sugeno_systems_generate_and_compile_panic_free() {
         }
         let dir = tempfile::tempdir().expect("temp dir");
         std::fs::write(dir.path().join("gen.rs"), &g.code).unwrap();
-        std::fs::write(
-            dir.path().join("lib.rs"),
-            "#![no_std]\n#[allow(dead_code)]\nmod g {\n    include!(\"gen.rs\");\n}\npub use g::*;\n",
-        )
-        .unwrap();
-        rustc(
-            &[
-                "--edition",
-                "2024",
-                "-C",
-                "opt-level=3",
-                "-C",
-                "panic=abort",
-                "--crate-type",
-                "lib",
-                "--emit",
-                "obj",
-                "-o",
-                "lib.o",
-                "lib.rs",
-            ],
-            dir.path(),
-        );
+        no_std_object(dir.path());
         let found = panic_symbols(&dir.path().join("lib.o"));
         assert!(
             found.is_empty(),

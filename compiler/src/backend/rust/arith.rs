@@ -89,6 +89,33 @@ pub trait Arith {
     fn centroid(y: &[Self::T], x: &[Self::T], lo: usize, hi: usize, fallback: Self::T) -> Self::T;
     /// Whether the generated `centroid` call takes the fallback argument.
     const CENTROID_FALLBACK: bool;
+    /// Whether the type has the analytic centroid (`COG_EXACT`); [`super::generate`]
+    /// refuses it for the others before quantising, so they never reach the helpers below.
+    const EXACT_CENTROID: bool;
+    /// One activated term of an analytic centroid (see the prelude's `Span`).
+    type Span: Copy + std::fmt::Debug;
+    /// An unused span.
+    const EMPTY_SPAN: Self::Span;
+    /// See the prelude.
+    fn imply_min_exact(
+        pts: &[(Self::T, Self::T)],
+        w: Self::T,
+        buf: &mut [(Self::T, Self::T)],
+        len: &mut usize,
+        spans: &mut [Self::Span],
+        n: &mut usize,
+    );
+    /// See the prelude.
+    fn imply_prod_exact(
+        pts: &[(Self::T, Self::T)],
+        w: Self::T,
+        buf: &mut [(Self::T, Self::T)],
+        len: &mut usize,
+        spans: &mut [Self::Span],
+        n: &mut usize,
+    );
+    /// See the prelude.
+    fn exact_centroid(buf: &[(Self::T, Self::T)], spans: &mut [Self::Span], n: usize) -> Self::T;
     /// See the prelude.
     fn linear(acc: Self::T, c: Self::T, x: Self::T) -> Self::T;
     /// See the prelude.
@@ -121,6 +148,32 @@ macro_rules! float_arith {
             const TYPE: &'static str = $type;
             const ZERO_SUMS: &'static str = "(0.0, 0.0)";
             const CENTROID_FALLBACK: bool = false;
+            const EXACT_CENTROID: bool = true;
+            type Span = $m::Span;
+            const EMPTY_SPAN: $m::Span = $m::Span::EMPTY;
+            fn imply_min_exact(
+                pts: &[($t, $t)],
+                w: $t,
+                buf: &mut [($t, $t)],
+                len: &mut usize,
+                spans: &mut [$m::Span],
+                n: &mut usize,
+            ) {
+                $m::imply_min_exact(pts, w, buf, len, spans, n)
+            }
+            fn imply_prod_exact(
+                pts: &[($t, $t)],
+                w: $t,
+                buf: &mut [($t, $t)],
+                len: &mut usize,
+                spans: &mut [$m::Span],
+                n: &mut usize,
+            ) {
+                $m::imply_prod_exact(pts, w, buf, len, spans, n)
+            }
+            fn exact_centroid(buf: &[($t, $t)], spans: &mut [$m::Span], n: usize) -> $t {
+                $m::exact_centroid(buf, spans, n)
+            }
             fn constant(v: f64) -> Result<$t, String> {
                 Ok(v as $t)
             }
@@ -239,6 +292,33 @@ impl Arith for Fixed {
     const TYPE: &'static str = "i32";
     const ZERO_SUMS: &'static str = "(0, 0)";
     const CENTROID_FALLBACK: bool = true;
+    // No analytic centroid in fixed point (its crossings and moments need divisions and
+    // ranges that Q16.16 does not hold to the engine's accuracy); `generate` refuses
+    // `COG_EXACT` for q15 and q16.16, so the three helpers below are never called.
+    const EXACT_CENTROID: bool = false;
+    type Span = ();
+    const EMPTY_SPAN: () = ();
+    fn imply_min_exact(
+        _: &[(i32, i32)],
+        _: i32,
+        _: &mut [(i32, i32)],
+        _: &mut usize,
+        _: &mut [()],
+        _: &mut usize,
+    ) {
+    }
+    fn imply_prod_exact(
+        _: &[(i32, i32)],
+        _: i32,
+        _: &mut [(i32, i32)],
+        _: &mut usize,
+        _: &mut [()],
+        _: &mut usize,
+    ) {
+    }
+    fn exact_centroid(_: &[(i32, i32)], _: &mut [()], _: usize) -> i32 {
+        0
+    }
     fn constant(v: f64) -> Result<i32, String> {
         if v.is_nan() {
             return Err("NaN has no fixed-point value".to_string());

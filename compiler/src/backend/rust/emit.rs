@@ -55,8 +55,10 @@ pub fn module<A: Arith>(plan: &Plan<A::T>, io: &Io, one: A::T) -> (String, Footp
     e.api(io);
     e.evaluate(io, one);
     for (o, out) in plan.outputs.iter().enumerate() {
-        if let Method::Centroid { .. } = out.method {
-            e.centroid(o);
+        match out.method {
+            Method::Centroid { .. } => e.centroid(o),
+            Method::ExactCentroid { .. } => e.exact_centroid(o),
+            Method::Weighted { .. } => {}
         }
     }
     e.consts();
@@ -238,6 +240,15 @@ impl<A: Arith> Emitter<'_, A> {
                         rows.len()
                     );
                 }
+                Method::ExactCentroid { polylines, .. } => {
+                    let _ = writeln!(
+                        o,
+                        "    let mut w{k}: [F; {}] = [{}; {}];",
+                        polylines.len(),
+                        lit::<A>(A::zero()),
+                        polylines.len()
+                    );
+                }
                 Method::Weighted { .. } => {
                     let _ = writeln!(o, "    let mut s{k} = {};", A::ZERO_SUMS);
                 }
@@ -267,7 +278,7 @@ impl<A: Arith> Emitter<'_, A> {
                 for &(out, t) in &rule.consequents {
                     let _ = writeln!(o, "{indent}    fired{out} = true;");
                     match &p.outputs[out].method {
-                        Method::Centroid { .. } => {
+                        Method::Centroid { .. } | Method::ExactCentroid { .. } => {
                             let _ =
                                 writeln!(o, "{indent}    w{out}[{t}] = rt::s_max(w{out}[{t}], d);");
                         }
@@ -287,7 +298,9 @@ impl<A: Arith> Emitter<'_, A> {
         let mut results = Vec::new();
         for (k, out) in p.outputs.iter().enumerate() {
             let value = match &out.method {
-                Method::Centroid { .. } => format!("centroid{k}(&w{k})"),
+                Method::Centroid { .. } | Method::ExactCentroid { .. } => {
+                    format!("centroid{k}(&w{k})")
+                }
                 Method::Weighted { average: true, .. } => format!("rt::weighted_average(s{k})"),
                 Method::Weighted { average: false, .. } => format!("rt::weighted_sum(s{k})"),
             };
@@ -369,6 +382,62 @@ impl<A: Arith> Emitter<'_, A> {
         let _ = writeln!(o);
     }
 
+    fn exact_centroid(&mut self, k: usize) {
+        let out = &self.plan.outputs[k];
+        let Method::ExactCentroid {
+            implication,
+            polylines,
+            capacity,
+        } = &out.method
+        else {
+            return;
+        };
+        let terms = polylines.len();
+        // The vertex buffer, and one span (four indices and two values) per term.
+        let stack = 2 * self.size() * capacity
+            + terms * (4 * std::mem::size_of::<usize>() + 2 * self.size());
+        self.footprint.stack_bytes = self.footprint.stack_bytes.max(stack);
+        let imply = match implication {
+            TNorm::AlgebraicProduct => "rt::imply_prod_exact",
+            _ => "rt::imply_min_exact",
+        };
+        let zero = lit::<A>(A::zero());
+        let o = &mut self.out;
+        let _ = writeln!(
+            o,
+            "/// `{}`: the exact centre of gravity of the activated terms' piecewise-linear",
+            out.name
+        );
+        let _ = writeln!(
+            o,
+            "/// aggregate, integrated analytically (at most {capacity} implied vertices)."
+        );
+        let _ = writeln!(o, "fn centroid{k}(w: &[F; {terms}]) -> F {{");
+        let _ = writeln!(
+            o,
+            "    let mut vertices: [(F, F); {capacity}] = [({zero}, {zero}); {capacity}];"
+        );
+        let _ = writeln!(
+            o,
+            "    let mut spans: [rt::Span; {terms}] = [rt::Span::EMPTY; {terms}];"
+        );
+        let _ = writeln!(o, "    let (mut len, mut n) = (0usize, 0usize);");
+        for (t, poly) in polylines.iter().enumerate() {
+            if poly.is_none() {
+                continue;
+            }
+            let _ = writeln!(o, "    if w[{t}] > {zero} {{");
+            let _ = writeln!(
+                o,
+                "        {imply}(&V{k}_{t}, w[{t}], &mut vertices, &mut len, &mut spans, &mut n);"
+            );
+            let _ = writeln!(o, "    }}");
+        }
+        let _ = writeln!(o, "    rt::exact_centroid(&vertices, &mut spans, n)");
+        let _ = writeln!(o, "}}");
+        let _ = writeln!(o);
+    }
+
     fn consts(&mut self) {
         let size = self.size();
         let p = self.plan;
@@ -392,6 +461,23 @@ impl<A: Arith> Emitter<'_, A> {
             }
         }
         for (k, out) in p.outputs.iter().enumerate() {
+            if let Method::ExactCentroid { polylines, .. } = &out.method {
+                for (t, poly) in polylines.iter().enumerate() {
+                    let Some(poly) = poly else { continue };
+                    self.footprint.const_bytes += 2 * size * poly.len();
+                    let pts: Vec<String> = poly
+                        .iter()
+                        .map(|(x, y)| format!("({}, {})", lit::<A>(*x), lit::<A>(*y)))
+                        .collect();
+                    let _ = writeln!(o, "/// `{}` term {t}: its polyline's vertices.", out.name);
+                    let _ = writeln!(
+                        o,
+                        "const V{k}_{t}: [(F, F); {}] = [{}];",
+                        poly.len(),
+                        pts.join(", ")
+                    );
+                }
+            }
             let Method::Centroid { xs, rows, .. } = &out.method else {
                 continue;
             };

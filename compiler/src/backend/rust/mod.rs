@@ -339,6 +339,7 @@ pub fn generate(system: &FuzzySystem, options: &RustOptions) -> Result<Generated
             (ModelKind::F32(p), body, fp)
         }
         NumberType::Q16_16 | NumberType::Q15 => {
+            refuse_exact_centroid::<Fixed>(&program, options.number)?;
             let p = map_program(&program, &Fixed::constant)?;
             let (body, fp) = emit_program::<Fixed>(&p, &io, arith::fixed::ONE);
             (ModelKind::Fixed(p, io), body, fp)
@@ -357,6 +358,31 @@ pub fn generate(system: &FuzzySystem, options: &RustOptions) -> Result<Generated
         footprint,
         model,
     })
+}
+
+/// Refuses `COG_EXACT` for a number type without the analytic centroid, naming the
+/// output and the types that have it.
+fn refuse_exact_centroid<A: Arith>(
+    p: &Program<f64>,
+    number: NumberType,
+) -> Result<(), Unsupported> {
+    let Program::Exact(plan) = p else {
+        return Ok(());
+    };
+    match plan
+        .outputs
+        .iter()
+        .find(|o| matches!(o.method, plan::Method::ExactCentroid { .. }))
+    {
+        Some(o) if !A::EXACT_CENTROID => Err(Unsupported(format!(
+            "output `{}`: COG_EXACT (the analytic centroid) is generated for --float f64 and \
+             f32 only, not {} (its crossings and moments need more range and precision than \
+             Q16.16 holds); use COG with a RESOLUTION for fixed point",
+            o.name,
+            number.name()
+        ))),
+        _ => Ok(()),
+    }
 }
 
 fn map_program<U>(

@@ -15,6 +15,8 @@ pub struct Scratch<A: Arith> {
     sums: Vec<A::Sums>,
     fired: Vec<bool>,
     y: Vec<A::T>,
+    vertices: Vec<(A::T, A::T)>,
+    spans: Vec<A::Span>,
 }
 
 impl<A: Arith> Default for Scratch<A> {
@@ -26,6 +28,8 @@ impl<A: Arith> Default for Scratch<A> {
             sums: Vec::new(),
             fired: Vec::new(),
             y: Vec::new(),
+            vertices: Vec::new(),
+            spans: Vec::new(),
         }
     }
 }
@@ -122,8 +126,10 @@ pub fn evaluate_into<A: Arith>(
     s.w.resize_with(plan.outputs.len(), Vec::new);
     for (o, w) in plan.outputs.iter().zip(s.w.iter_mut()) {
         w.clear();
-        if let Method::Centroid { rows, .. } = &o.method {
-            w.resize(rows.len(), A::zero());
+        match &o.method {
+            Method::Centroid { rows, .. } => w.resize(rows.len(), A::zero()),
+            Method::ExactCentroid { polylines, .. } => w.resize(polylines.len(), A::zero()),
+            Method::Weighted { .. } => {}
         }
     }
     s.sums.clear();
@@ -147,7 +153,9 @@ pub fn evaluate_into<A: Arith>(
         for &(o, t) in &rule.consequents {
             fired[o] = true;
             match &plan.outputs[o].method {
-                Method::Centroid { .. } => w[o][t] = A::s_max(w[o][t], d),
+                Method::Centroid { .. } | Method::ExactCentroid { .. } => {
+                    w[o][t] = A::s_max(w[o][t], d);
+                }
                 Method::Weighted { values, .. } => {
                     A::weigh(&mut sums[o], d, ts_value::<A>(&values[t], x, one));
                 }
@@ -184,6 +192,32 @@ pub fn evaluate_into<A: Arith>(
                         hi = hi.max(end);
                     }
                     A::centroid(y, xs, lo, hi, output.default)
+                }
+                Method::ExactCentroid {
+                    implication,
+                    polylines,
+                    capacity,
+                } => {
+                    // Fixed-size buffers, as the generated code declares them.
+                    let (buf, spans) = (&mut s.vertices, &mut s.spans);
+                    buf.clear();
+                    buf.resize(*capacity, (A::zero(), A::zero()));
+                    spans.clear();
+                    spans.resize(polylines.len(), A::EMPTY_SPAN);
+                    let (mut len, mut n) = (0, 0);
+                    for (t, poly) in polylines.iter().enumerate() {
+                        let Some(poly) = poly else { continue };
+                        if !A::positive(w[o][t]) {
+                            continue;
+                        }
+                        match implication {
+                            TNorm::AlgebraicProduct => {
+                                A::imply_prod_exact(poly, w[o][t], buf, &mut len, spans, &mut n);
+                            }
+                            _ => A::imply_min_exact(poly, w[o][t], buf, &mut len, spans, &mut n),
+                        }
+                    }
+                    A::exact_centroid(buf, spans, n)
                 }
                 Method::Weighted { average: true, .. } => A::weighted_average(sums[o]),
                 Method::Weighted { average: false, .. } => A::weighted_sum(sums[o]),

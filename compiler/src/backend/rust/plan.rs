@@ -8,6 +8,7 @@
 //! runtime's term functions) and then quantised once, so that the emitter prints exactly
 //! the constants the in-process model computes with.
 
+use fcl_runtime::fuzzy::exact::Polyline;
 use fcl_runtime::fuzzy::{
     Activation, Antecedent, Defuzzifier, FuzzySystem, Hedge, NamedTerm, SNorm, TNorm, Term,
     TermContext, VariableRef, WeightedKind,
@@ -144,6 +145,19 @@ pub enum Method<T> {
         /// Per term, its non-zero samples (`None` when it is zero at every sample).
         rows: Vec<Option<Row<T>>>,
     },
+    /// The engine's analytic centre of gravity (`COG_EXACT`) of the piecewise-linear
+    /// aggregate under maximum aggregation.
+    ExactCentroid {
+        /// Minimum clips, product scales.
+        implication: TNorm,
+        /// Per term, its polyline over the output range (the engine's
+        /// `Polyline::of_term`: the support and its bounding zeros), `None` when the term
+        /// is zero throughout.
+        polylines: Vec<Option<Vec<(T, T)>>>,
+        /// The most vertices the implied polylines of all terms can have together: the
+        /// size of the generated vertex buffer.
+        capacity: usize,
+    },
     /// Weighted average or sum of Takagi-Sugeno values.
     Weighted {
         /// Average (divide by the sum of degrees) or sum.
@@ -268,10 +282,12 @@ impl Plan<f64> {
         // Maximum aggregation is order-free, so when every output aggregates by maximum
         // the rules may be grouped by their guard; weighted sums keep the source order
         // (floating-point addition is not associative).
-        if outputs
-            .iter()
-            .all(|o| matches!(o.method, Method::Centroid { .. }))
-        {
+        if outputs.iter().all(|o| {
+            matches!(
+                o.method,
+                Method::Centroid { .. } | Method::ExactCentroid { .. }
+            )
+        }) {
             rules.sort_by_key(|r| r.guard.map_or((usize::MAX, 0), |g| g));
         }
         Ok(Plan {
@@ -359,6 +375,26 @@ impl Plan<f64> {
                                     .transpose()
                             })
                             .collect::<Result<_, Unsupported>>()?,
+                    },
+                    Method::ExactCentroid {
+                        implication,
+                        polylines,
+                        capacity,
+                    } => Method::ExactCentroid {
+                        implication: *implication,
+                        polylines: polylines
+                            .iter()
+                            .map(|p| {
+                                p.as_ref()
+                                    .map(|p| {
+                                        p.iter()
+                                            .map(|&(x, y)| Ok((q(x, &at)?, q(y, &at)?)))
+                                            .collect::<Result<Vec<_>, Unsupported>>()
+                                    })
+                                    .transpose()
+                            })
+                            .collect::<Result<_, Unsupported>>()?,
+                        capacity: *capacity,
                     },
                     Method::Weighted { average, values } => Method::Weighted {
                         average: *average,
@@ -569,6 +605,7 @@ fn output(
                 rows,
             }
         }
+        Defuzzifier::ExactCentroid => exact_centroid(o, implication)?,
         Defuzzifier::WeightedAverage { kind } | Defuzzifier::WeightedSum { kind } => {
             if !matches!(kind, WeightedKind::Automatic | WeightedKind::TakagiSugeno) {
                 return unsupported(format!(
@@ -614,5 +651,49 @@ fn output(
         clamp: o.lock_range,
         default: o.default,
         method,
+    })
+}
+
+/// The analytic centroid of an output: its terms' polylines, computed by the engine's
+/// own `Polyline::of_term`, so that the generated code integrates the same vertices.
+fn exact_centroid(
+    o: &fcl_runtime::fuzzy::OutputVariable,
+    implication: Option<TNorm>,
+) -> Result<Method<f64>, Unsupported> {
+    let at = format!("output `{}`", o.name);
+    if o.aggregation != Some(SNorm::Maximum) {
+        return unsupported(format!(
+            "{at}: aggregation {:?} under COG_EXACT (generated: Maximum)",
+            o.aggregation
+        ));
+    }
+    if !(o.min.is_finite() && o.max.is_finite()) {
+        return unsupported(format!("{at}: an infinite range under COG_EXACT"));
+    }
+    let implication = implication.unwrap_or(TNorm::Minimum);
+    if !matches!(implication, TNorm::Minimum | TNorm::AlgebraicProduct) {
+        return unsupported(format!(
+            "{at}: implication {implication:?} under COG_EXACT (generated: Minimum, \
+             AlgebraicProduct)"
+        ));
+    }
+    let mut polylines = Vec::new();
+    let mut capacity = 0;
+    for t in &o.terms {
+        let Some(p) = Polyline::of_term(t, o.min, o.max) else {
+            return unsupported(format!(
+                "{at} term `{}`: a {} term under COG_EXACT (piecewise-linear terms only)",
+                t.name,
+                t.term.kind_name()
+            ));
+        };
+        // The minimum adds at most one crossing of the cap per segment.
+        capacity += 2 * p.points.len();
+        polylines.push((!p.points.is_empty()).then_some(p.points));
+    }
+    Ok(Method::ExactCentroid {
+        implication,
+        polylines,
+        capacity,
     })
 }

@@ -354,3 +354,242 @@ pub fn interpolate(values: &[F], strides: &[usize], cells: &[(usize, F)], out: &
         }
     }
 }
+
+/// One activated term of an analytic centroid: the range of its implied polyline in the
+/// caller's vertex buffer, and the sweep's state over it.
+#[derive(Clone, Copy, Debug)]
+pub struct Span {
+    /// First vertex in the buffer.
+    start: usize,
+    /// One past the last vertex.
+    end: usize,
+    /// The first vertex (relative to `start`) strictly right of the sweep.
+    next: usize,
+    /// The segment cursor of [`piece`] (relative to `start`).
+    segment: usize,
+    /// The polyline's values at the two ends of the sweep's current interval.
+    ends: (F, F),
+}
+
+impl Span {
+    /// An unused slot, to initialise a fixed-size array of spans.
+    pub const EMPTY: Span = Span {
+        start: 0,
+        end: 0,
+        next: 0,
+        segment: 0,
+        ends: (0.0, 0.0),
+    };
+}
+
+/// Writes `p` at `*len` and advances `len`; the buffers are sized at generation time for
+/// the most vertices the implication can produce, so a full buffer is never reached.
+#[inline(always)]
+fn push_vertex(buf: &mut [(F, F)], len: &mut usize, p: (F, F)) {
+    if let Some(slot) = buf.get_mut(*len) {
+        *slot = p;
+        *len += 1;
+    }
+}
+
+/// Records the implied polyline `buf[start..len]` as the `n`-th span when it has at
+/// least two vertices (a shorter one has no area), else drops it.
+#[inline(always)]
+fn close_span(start: usize, len: &mut usize, spans: &mut [Span], n: &mut usize) {
+    let slot = if *len - start >= 2 {
+        spans.get_mut(*n)
+    } else {
+        None
+    };
+    match slot {
+        Some(s) => {
+            *s = Span {
+                start,
+                end: *len,
+                ..Span::EMPTY
+            };
+            *n += 1;
+        }
+        None => *len = start,
+    }
+}
+
+/// Appends `min(term(x), w)` to `buf[*len..]` as a polyline and records it as a span:
+/// the term's vertices capped at `w`, plus the points where it crosses `w`; a vertex
+/// above the cap inside a flat run at the cap is left out. At most `2 pts.len() - 1`
+/// vertices. `w` is a fired degree (finite, positive). The engine's `imply`
+/// (runtime/src/fuzzy/exact.rs), with `get` instead of indexing.
+#[inline(always)]
+pub fn imply_min_exact(
+    pts: &[(F, F)],
+    w: F,
+    buf: &mut [(F, F)],
+    len: &mut usize,
+    spans: &mut [Span],
+    n: &mut usize,
+) {
+    let start = *len;
+    let mut previous: Option<(F, F)> = None;
+    for (j, &(x, y)) in pts.iter().enumerate() {
+        if let Some((x0, y0)) = previous {
+            if x > x0 && (y0 - w) * (y - w) < 0.0 {
+                push_vertex(buf, len, (x0 + (w - y0) / (y - y0) * (x - x0), w));
+            }
+            let capped_before =
+                *len > start && buf.get(*len - 1).is_some_and(|p: &(F, F)| p.1 == w);
+            if y > w && capped_before && pts.get(j + 1).is_some_and(|p| p.0 > x) {
+                previous = Some((x, y));
+                continue;
+            }
+        }
+        push_vertex(buf, len, (x, t_min(y, w)));
+        previous = Some((x, y));
+    }
+    close_span(start, len, spans, n);
+}
+
+/// Appends `term(x) · w` to `buf[*len..]` (the scaled vertices) and records it as a span.
+#[inline(always)]
+pub fn imply_prod_exact(
+    pts: &[(F, F)],
+    w: F,
+    buf: &mut [(F, F)],
+    len: &mut usize,
+    spans: &mut [Span],
+    n: &mut usize,
+) {
+    let start = *len;
+    for &(x, y) in pts {
+        push_vertex(buf, len, (x, y * w));
+    }
+    close_span(start, len, spans, n);
+}
+
+/// Adds twice the exact area and six times the first moment of the segment
+/// `(u0, v0)`-`(u1, v1)` (the constant factors are applied once, at the end).
+#[inline(always)]
+fn integrate(area2: &mut F, moment6: &mut F, (u0, v0): (F, F), (u1, v1): (F, F)) {
+    let du = u1 - u0;
+    *area2 += du * (v0 + v1);
+    *moment6 += du * (u0 * (2.0 * v0 + v1) + u1 * (v0 + 2.0 * v1));
+}
+
+/// The two ends `(y(xa+), y(xb-))` of a polyline over `[xa, xb]`, an interval between
+/// consecutive distinct abscissas of a sweep that includes all of the polyline's
+/// vertices (so the polyline is linear on it); 0 outside the polyline. `c` is the
+/// current segment, advanced monotonically over increasing intervals. The engine's
+/// `piece`, with `get` instead of indexing.
+#[inline(always)]
+fn piece(p: &[(F, F)], c: &mut usize, xa: F, xb: F) -> (F, F) {
+    let (Some(&first), Some(&last)) = (p.first(), p.last()) else {
+        return (0.0, 0.0);
+    };
+    if xb <= first.0 || xa >= last.0 {
+        return (0.0, 0.0);
+    }
+    while *c + 2 < p.len() && p.get(*c + 1).is_some_and(|q| q.0 <= xa) {
+        *c += 1;
+    }
+    let (Some(&p0), Some(&p1)) = (p.get(*c), p.get(*c + 1)) else {
+        return (0.0, 0.0);
+    };
+    if p0.0 == xa && p1.0 == xb {
+        (p0.1, p1.1)
+    } else {
+        let slope = (p1.1 - p0.1) / (p1.0 - p0.0);
+        (p0.1 + slope * (xa - p0.0), p0.1 + slope * (xb - p0.0))
+    }
+}
+
+/// Integrates the upper envelope of the spans' lines over `[xa, xb]` (their values at
+/// the ends are in `ends`): from the highest line at `xa`, switching at each earliest
+/// point where a steeper line overtakes it. Each switch goes to a line that gains on the
+/// current one, so there are fewer switches than lines; with two lines it is the
+/// engine's `max_merge` step (start, crossing, end).
+#[inline(always)]
+fn envelope(spans: &[Span], xa: F, xb: F, area2: &mut F, moment6: &mut F) {
+    let mut current = (F::NEG_INFINITY, F::NEG_INFINITY);
+    let mut end = F::NEG_INFINITY;
+    for s in spans {
+        let e = s.ends;
+        if e.0 > current.0 || (e.0 == current.0 && e.1 > current.1) {
+            current = e;
+        }
+        end = s_max(end, e.1);
+    }
+    let (mut t, mut from) = (0.0, (xa, current.0));
+    for _ in 0..spans.len() {
+        let mut overtaker: Option<(F, (F, F))> = None;
+        for s in spans {
+            let (d0, d1) = (current.0 - s.ends.0, current.1 - s.ends.1);
+            if d1 < 0.0 && d0 - d1 > 0.0 {
+                let tc = d0 / (d0 - d1);
+                let earlier = match overtaker {
+                    None => true,
+                    Some((best, b)) => tc < best || (tc == best && s.ends.1 - s.ends.0 > b.1 - b.0),
+                };
+                if tc >= t && tc < 1.0 && earlier {
+                    overtaker = Some((tc, s.ends));
+                }
+            }
+        }
+        let Some((tc, line)) = overtaker else {
+            break;
+        };
+        let p = (
+            xa + (xb - xa) * tc,
+            current.0 + (current.1 - current.0) * tc,
+        );
+        integrate(area2, moment6, from, p);
+        (t, from, current) = (tc, p, line);
+    }
+    integrate(area2, moment6, from, (xb, end));
+}
+
+/// The exact centroid of the maximum of the first `n` spans' implied polylines in `buf`
+/// (0 outside each): one sweep over the distinct abscissas of all their vertices, the
+/// upper envelope integrated interval by interval. NaN when the aggregate has zero area
+/// (fuzzylite's `0 / 0`). The sweep visits each vertex once; it stops after as many
+/// steps as there are vertices, whatever the input.
+#[inline(always)]
+pub fn exact_centroid(buf: &[(F, F)], spans: &mut [Span], n: usize) -> F {
+    let spans = match spans.get_mut(..n) {
+        Some(s) => s,
+        None => return F::NAN,
+    };
+    let mut xa = F::INFINITY;
+    let mut vertices = 0;
+    for s in spans.iter_mut() {
+        (s.next, s.segment) = (0, 0);
+        if let Some(p) = buf.get(s.start) {
+            xa = if p.0 < xa { p.0 } else { xa };
+        }
+        vertices += s.end - s.start;
+    }
+    let (mut area2, mut moment6): (F, F) = (0.0, 0.0);
+    for _ in 0..vertices {
+        let mut xb = F::INFINITY;
+        let mut more = false;
+        for s in spans.iter_mut() {
+            let p = buf.get(s.start..s.end).unwrap_or(&[]);
+            while p.get(s.next).is_some_and(|q| q.0 <= xa) {
+                s.next += 1;
+            }
+            if let Some(q) = p.get(s.next) {
+                more = true;
+                xb = if q.0 < xb { q.0 } else { xb };
+            }
+        }
+        if !more {
+            break;
+        }
+        for s in spans.iter_mut() {
+            let p = buf.get(s.start..s.end).unwrap_or(&[]);
+            s.ends = piece(p, &mut s.segment, xa, xb);
+        }
+        envelope(spans, xa, xb, &mut area2, &mut moment6);
+        xa = xb;
+    }
+    // moment / area = (moment6 / 6) / (area2 / 2).
+    moment6 / (3.0 * area2)
+}
