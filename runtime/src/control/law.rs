@@ -1,6 +1,6 @@
 //! The running state of the four corner controllers.
 
-mod inverse4;
+mod loop_solve;
 
 use nalgebra::{Matrix4, SVector, Vector4};
 
@@ -8,6 +8,7 @@ use super::lq::LqLaw;
 use super::{ControllerSpec, GainIncrementScale, InputScaling, PidGains};
 use crate::evaluator::Evaluator;
 use crate::vehicle::{FullCarModel, N_STATES};
+use loop_solve::LoopSolver;
 
 /// Four corner controllers with their integrators and (for fuzzy laws) their own
 /// evaluator clones. Built once per run; [`CornerControllers::update`] never allocates.
@@ -30,15 +31,16 @@ enum Law {
         loop_inverse: Matrix4<f64>,
     },
     Fuzzy {
-        evaluators: [Box<dyn Evaluator>; 4],
+        maps: CornerMaps,
         scaling: InputScaling,
         output_scale: f64,
     },
     FuzzyPid {
-        evaluators: [Box<dyn Evaluator>; 4],
+        maps: CornerMaps,
         gains: PidGains,
         alpha: GainIncrementScale,
         scaling: InputScaling,
+        solver: LoopSolver,
     },
     Lq(Box<LqLaw>),
 }
@@ -65,15 +67,16 @@ impl CornerControllers {
                     .expect("I + K_d H is invertible for K_d >= 0 (validated)"),
             },
             ControllerSpec::Fuzzy(z) => Law::Fuzzy {
-                evaluators: std::array::from_fn(|_| z.evaluator.boxed_clone()),
+                maps: CornerMaps::new(z.evaluator.as_ref()),
                 scaling: z.scaling,
                 output_scale: z.output_scale,
             },
             ControllerSpec::FuzzyPid(z) => Law::FuzzyPid {
-                evaluators: std::array::from_fn(|_| z.evaluator.boxed_clone()),
+                maps: CornerMaps::new(z.evaluator.as_ref()),
                 gains: z.gains,
                 alpha: z.alpha,
                 scaling: z.scaling,
+                solver: LoopSolver::new(model),
             },
             ControllerSpec::Lq(c) => Law::Lq(Box::new(LqLaw::new(c))),
         };
@@ -123,55 +126,36 @@ impl CornerControllers {
                 -mat4_vec(loop_inverse.as_slice(), &rhs)
             }
             Law::Fuzzy {
-                evaluators,
+                maps,
                 scaling,
                 output_scale,
             } => {
                 let measured = accel_free
                     + mat4_vec(self.corner_accel_force.as_slice(), &Vector4::from(*f_prev));
-                let mut out = Vector4::zeros();
-                for i in 0..4 {
-                    let inputs = scaled_inputs(scaling, e[i], measured[i]);
-                    let mut y = [0.0];
-                    evaluators[i].evaluate(&inputs, &mut y);
-                    out[i] = -*output_scale * y[0];
-                }
-                out
+                let mut y = [[0.0]; 4];
+                maps.evaluate(&scaled_inputs(scaling, &e, &measured), &mut y);
+                Vector4::from(y.map(|y| -*output_scale * y[0]))
             }
             Law::FuzzyPid {
-                evaluators,
+                maps,
                 gains,
                 alpha,
                 scaling,
+                solver,
             } => {
                 let measured = accel_free
                     + mat4_vec(self.corner_accel_force.as_slice(), &Vector4::from(*f_prev));
-                let mut kp = Vector4::zeros();
-                let mut ki = Vector4::zeros();
-                let mut kd = Vector4::zeros();
-                for i in 0..4 {
-                    let inputs = scaled_inputs(scaling, e[i], measured[i]);
-                    let mut dk = [0.0; 3];
-                    evaluators[i].evaluate(&inputs, &mut dk);
-                    kp[i] = gains.kp + alpha.p * dk[0];
-                    ki[i] = gains.ki + alpha.i * dk[1];
-                    kd[i] = gains.kd + alpha.d * dk[2];
-                }
-                // `I + diag(K_d') H`, column-major (the same values as the matrix product:
-                // its other terms are exact zeros).
-                let h = self.corner_accel_force.as_slice();
-                let system: [f64; 16] = std::array::from_fn(|k| {
-                    let (i, j) = (k % 4, k / 4);
-                    let identity = if i == j { 1.0 } else { 0.0 };
-                    identity + kd[i] * h[k]
+                let mut dk = [[0.0; 3]; 4];
+                maps.evaluate(&scaled_inputs(scaling, &e, &measured), &mut dk);
+                let kp = dk.map(|d| gains.kp + alpha.p * d[0]);
+                let ki = dk.map(|d| gains.ki + alpha.i * d[1]);
+                let kd = dk.map(|d| gains.kd + alpha.d * d[2]);
+                let rhs: [f64; 4] = std::array::from_fn(|i| {
+                    e[i] * kp[i] + integral[i] * ki[i] + accel_free[i] * kd[i]
                 });
-                let rhs = e.component_mul(&kp)
-                    + integral.component_mul(&ki)
-                    + accel_free.component_mul(&kd);
-                // The closed-form 4×4 inverse is several times faster than an LU here.
-                match inverse4::inverse4(&system).map(|inv| mat4_vec(&inv, &rhs)) {
-                    Some(f) if f.iter().all(|v| v.is_finite()) => -f,
-                    _ => return Err(SingularLoop { kd: kd.into() }),
+                match solver.solve(&kd, &rhs) {
+                    Some(f) if f.iter().all(|v| v.is_finite()) => -Vector4::from(f),
+                    _ => return Err(SingularLoop { kd }),
                 }
             }
         };
@@ -185,37 +169,78 @@ impl CornerControllers {
     }
 }
 
-/// `(corner_velocity x, corner_accel_state x)`, each entry summed over the state in column
-/// order (as nalgebra's matrix-vector product does, so the same bits).
+/// The four corners' fuzzy maps: one shared instance evaluated in one batch when the map
+/// keeps no state between calls (a table), otherwise one clone per corner, so that each
+/// corner keeps its own history (the exact engine's `LOCK : PREVIOUS`).
+enum CornerMaps {
+    Shared(Box<dyn Evaluator>),
+    PerCorner([Box<dyn Evaluator>; 4]),
+}
+
+impl CornerMaps {
+    fn new(evaluator: &dyn Evaluator) -> Self {
+        if evaluator.is_stateless() {
+            CornerMaps::Shared(evaluator.boxed_clone())
+        } else {
+            CornerMaps::PerCorner(std::array::from_fn(|_| evaluator.boxed_clone()))
+        }
+    }
+
+    /// The `M` outputs of each corner's map at its two inputs (`inputs[2 i..2 i + 2]`).
+    #[inline]
+    fn evaluate<const M: usize>(&mut self, inputs: &[f64; 8], outputs: &mut [[f64; M]; 4]) {
+        match self {
+            CornerMaps::Shared(map) => map.evaluate_batch(inputs, outputs.as_flattened_mut()),
+            CornerMaps::PerCorner(maps) => {
+                for ((map, x), y) in maps.iter_mut().zip(inputs.chunks_exact(2)).zip(outputs) {
+                    map.evaluate(x, y);
+                }
+            }
+        }
+    }
+}
+
+// The state pairs up for the two partial sums of `corner_rates`.
+const _: () = assert!(N_STATES.is_multiple_of(2));
+
+/// `(corner_velocity x, corner_accel_state x)`, each entry as two partial sums over the
+/// even and the odd states (half the chain of dependent additions of one sum).
 #[inline]
 fn corner_rates(
     columns: &[[f64; 8]; N_STATES],
     x: &SVector<f64, N_STATES>,
 ) -> (Vector4<f64>, Vector4<f64>) {
-    let y: [f64; 8] = std::array::from_fn(|i| columns[0][i] * x[0]);
-    let y = columns[1..]
-        .iter()
-        .zip(x.iter().skip(1))
-        .fold(y, |y, (col, &xj)| {
-            std::array::from_fn(|i| y[i] + col[i] * xj)
-        });
+    let mut sums = [[0.0; 8]; 2];
+    for (pair, xj) in columns.chunks_exact(2).zip(x.as_slice().chunks_exact(2)) {
+        for i in 0..8 {
+            sums[0][i] += pair[0][i] * xj[0];
+            sums[1][i] += pair[1][i] * xj[1];
+        }
+    }
+    let y: [f64; 8] = std::array::from_fn(|i| sums[0][i] + sums[1][i]);
     (
         Vector4::new(y[0], y[1], y[2], y[3]),
         Vector4::new(y[4], y[5], y[6], y[7]),
     )
 }
 
-/// `M v` for a column-major 4×4 `m`, summed in column order like nalgebra's product.
+/// `M v` for a column-major 4×4 `m`, as two partial sums over the columns.
 #[inline]
 fn mat4_vec(m: &[f64], v: &Vector4<f64>) -> Vector4<f64> {
-    let y: [f64; 4] = std::array::from_fn(|i| m[i] * v[0]);
-    let y = (1..4).fold(y, |y, j| {
-        std::array::from_fn(|i| y[i] + m[4 * j + i] * v[j])
-    });
-    Vector4::from(y)
+    Vector4::from(std::array::from_fn(|i| {
+        (m[i] * v[0] + m[4 + i] * v[1]) + (m[8 + i] * v[2] + m[12 + i] * v[3])
+    }))
 }
 
-fn scaled_inputs(s: &InputScaling, e: f64, ec: f64) -> [f64; 2] {
+/// The four corners' scaled and clamped `(e, ec)`, back to back.
+fn scaled_inputs(s: &InputScaling, e: &Vector4<f64>, ec: &Vector4<f64>) -> [f64; 8] {
     let (lo, hi) = s.input_range;
-    [(s.k_e * e).clamp(lo, hi), (s.k_ec * ec).clamp(lo, hi)]
+    std::array::from_fn(|k| {
+        let (i, rate) = (k / 2, k % 2 == 1);
+        if rate {
+            (s.k_ec * ec[i]).clamp(lo, hi)
+        } else {
+            (s.k_e * e[i]).clamp(lo, hi)
+        }
+    })
 }

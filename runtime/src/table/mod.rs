@@ -254,6 +254,34 @@ impl Table {
         }
     }
 
+    /// Interpolates several points: `inputs` holds `n` points back to back and `outputs`
+    /// gets their outputs in the same order, the same values as `n` calls of
+    /// [`Table::evaluate`], with the length checks and the choice of path made once.
+    ///
+    /// # Panics
+    /// If the slices do not hold the same whole number of points.
+    #[inline]
+    pub fn evaluate_batch(&self, inputs: &[f64], outputs: &mut [f64]) {
+        let (n, m) = (self.axes.len(), self.output_names.len());
+        assert!(
+            inputs.len().is_multiple_of(n) && inputs.len() / n * m == outputs.len(),
+            "batch lengths"
+        );
+        let points = inputs.chunks_exact(n).zip(outputs.chunks_exact_mut(m));
+        match self.uniform_2 {
+            Some(g) => {
+                for (x, y) in points {
+                    self.evaluate_uniform_2(g, x[0], x[1], y);
+                }
+            }
+            None => {
+                for (x, y) in points {
+                    self.evaluate(x, y);
+                }
+            }
+        }
+    }
+
     /// Two uniform inputs: the paper's case. A NaN input needs no test here: it survives
     /// `clamp`, casts to cell 0 and makes the fraction, and so every output, NaN.
     #[inline(always)]
@@ -380,5 +408,13 @@ impl Evaluator for Table {
 
     fn boxed_clone(&self) -> Box<dyn Evaluator> {
         Box::new(self.clone())
+    }
+
+    fn is_stateless(&self) -> bool {
+        true
+    }
+
+    fn evaluate_batch(&mut self, inputs: &[f64], outputs: &mut [f64]) {
+        Table::evaluate_batch(self, inputs, outputs);
     }
 }

@@ -312,6 +312,106 @@ fn the_table_is_an_evaluator_and_its_clone_is_independent() {
 }
 
 #[test]
+fn a_batch_gives_the_bits_of_one_call_per_point_on_every_path() {
+    let wavy = |x: &[f64], out: &mut [f64]| {
+        for (o, v) in out.iter_mut().enumerate() {
+            *v = (x.iter().sum::<f64>() * (o + 1) as f64).sin();
+        }
+    };
+    let tables = [
+        // The uniform two-input fast path, with three outputs (the paper's gains) and one.
+        Table::from_fn(
+            names("x", 2),
+            names("y", 3),
+            vec![Axis::uniform(-3.0, 3.0, 9).unwrap(); 2],
+            wavy,
+        )
+        .unwrap(),
+        Table::from_fn(
+            names("x", 2),
+            names("y", 1),
+            vec![Axis::uniform(-3.0, 3.0, 5).unwrap(); 2],
+            wavy,
+        )
+        .unwrap(),
+        // Two non-uniform inputs, and three inputs.
+        Table::from_fn(
+            names("x", 2),
+            names("y", 2),
+            vec![Axis::new(vec![-3.0, -1.0, 0.5, 3.0]).unwrap(); 2],
+            wavy,
+        )
+        .unwrap(),
+        Table::from_fn(
+            names("x", 3),
+            names("y", 2),
+            vec![Axis::uniform(-3.0, 3.0, 4).unwrap(); 3],
+            wavy,
+        )
+        .unwrap(),
+    ];
+    let values = [
+        -2.9,
+        0.37,
+        3.0,
+        -3.0,
+        7.5,
+        -1e300,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NAN,
+        1.25,
+        -0.001,
+        2.2,
+    ];
+    for table in tables {
+        let (n, m) = (table.axes().len(), table.output_names().len());
+        let inputs: Vec<f64> = (0..4 * n)
+            .map(|k| values[(5 * k + 3) % values.len()])
+            .collect();
+        let mut want = vec![0.0; 4 * m];
+        for (x, y) in inputs.chunks(n).zip(want.chunks_mut(m)) {
+            table.evaluate(x, y);
+        }
+        let mut got = vec![0.0; 4 * m];
+        let mut boxed: Box<dyn Evaluator> = Box::new(table.clone());
+        assert!(boxed.is_stateless());
+        boxed.evaluate_batch(&inputs, &mut got);
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&got), bits(&want), "{n} inputs, {m} outputs");
+    }
+}
+
+/// An evaluator that counts its calls: the trait's default batch must call it per point, in
+/// order.
+struct Counter(f64);
+
+impl Evaluator for Counter {
+    fn n_inputs(&self) -> usize {
+        2
+    }
+    fn n_outputs(&self) -> usize {
+        1
+    }
+    fn evaluate(&mut self, inputs: &[f64], outputs: &mut [f64]) {
+        self.0 += 1.0;
+        outputs[0] = inputs[0] - inputs[1] + 10.0 * self.0;
+    }
+    fn boxed_clone(&self) -> Box<dyn Evaluator> {
+        Box::new(Counter(self.0))
+    }
+}
+
+#[test]
+fn the_default_batch_calls_evaluate_point_by_point_and_stateful_maps_say_so() {
+    let mut counter = Counter(0.0);
+    assert!(!counter.is_stateless());
+    let mut out = [0.0; 3];
+    counter.evaluate_batch(&[1.0, 2.0, 5.0, 1.0, 0.0, 0.5], &mut out);
+    assert_eq!(out, [9.0, 24.0, 29.5]);
+}
+
+#[test]
 fn a_nan_node_spoils_only_the_cells_around_it_for_its_output() {
     for axes in [
         vec![
