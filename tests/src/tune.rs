@@ -814,3 +814,299 @@ fn two_imports_defining_one_name_are_a_duplicate_at_the_second_import() {
         "{text}"
     );
 }
+
+/// models/damper-tune.fcl and the files it imports, with `edits`, in `dir` as `damper.fcl`.
+fn damper_model(dir: &std::path::Path, edits: &[(&str, &str)]) -> std::path::PathBuf {
+    for imported in ["paper2018.fcl", "paper-fuzzy-pid.fcl", "paper-fuzzy.fcl"] {
+        std::fs::write(dir.join(imported), Models.load(imported).unwrap()).unwrap();
+    }
+    let text = Models
+        .load("damper-tune.fcl")
+        .expect("models/damper-tune.fcl");
+    let path = dir.join("damper.fcl");
+    std::fs::write(&path, edited(&text, edits)).unwrap();
+    path
+}
+
+/// The short tune of the damper's two output peaks: one 20 m/s scenario of 5 s, no
+/// OUTPUT_SCALE, six iterations.
+const SHORT_DAMPER: &[(&str, &str)] = &[
+    (
+        "DURATION := 20 s;  DISCARD := 2 s;",
+        "DURATION := 5 s;  DISCARD := 1 s;",
+    ),
+    ("SPEEDS := (20 m/s, 30 m/s);", "SPEEDS := (20 m/s);"),
+    ("SEEDS := (2018, 2019);", "SEEDS := (2018);"),
+    (
+        "  VARY fuzzy_damper.OUTPUT_SCALE IN (200 N .. 3000 N);\n",
+        "",
+    ),
+    ("MAX_ITERATIONS := 12;", "MAX_ITERATIONS := 6;"),
+];
+
+#[test]
+fn tuned_membership_function_peaks_beat_the_start_when_resimulated() {
+    let dir = tempfile::tempdir().unwrap();
+    damper_model(dir.path(), SHORT_DAMPER);
+    let out = crate::cli::fcl(
+        dir.path(),
+        &[
+            "tune",
+            "damper.fcl",
+            "-o",
+            "tuned.fcl",
+            "--report",
+            "report.json",
+        ],
+    );
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}\n{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("report.json")).unwrap()).unwrap();
+    let end = |path: &str| {
+        report["parameters"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|p| p["path"] == path)
+            .unwrap_or_else(|| panic!("{path} in the report"))["end"]
+            .as_f64()
+            .unwrap()
+    };
+    let (n, p) = (end("damper.u.N.P2"), end("damper.u.P.P2"));
+    assert!(n != -0.2 && p != 0.2, "the peaks moved: {n}, {p}");
+    // The tuned numbers stand where the start's were, the other vertices and the comments
+    // untouched, and the tuned file checks clean.
+    let tuned = std::fs::read_to_string(dir.path().join("tuned.fcl")).unwrap();
+    assert!(
+        tuned.contains(&format!(
+            "TERM N := TRIAN -1 {n} 0; (* the peaks -0.2 and 0.2 are tuned *)"
+        )),
+        "{tuned}"
+    );
+    assert!(
+        tuned.contains(&format!("TERM P := TRIAN 0 {p} 1;")),
+        "{tuned}"
+    );
+    assert!(tuned.contains("TERM Z := TRIAN -0.2 0 0.2;"), "{tuned}");
+    assert!(tuned.contains("(* Tuning the membership functions"));
+    let check = crate::cli::fcl(dir.path(), &["check", "tuned.fcl"]);
+    assert!(
+        check.status.success(),
+        "{}",
+        String::from_utf8_lossy(&check.stderr)
+    );
+    // Re-simulated as `fcl simulate` runs it (seed 2018 is the tuner's), the tuned damper
+    // beats its start.
+    let vertical = |file: &str| {
+        simulated(dir.path(), file)
+            .iter()
+            .find(|(m, s, _)| m == "fuzzy_damper" && *s == 20.0)
+            .map(|(_, _, v)| v["vertical"].as_f64().unwrap())
+            .unwrap()
+    };
+    let (start, after) = (vertical("damper.fcl"), vertical("tuned.fcl"));
+    assert!(after < start, "tuned {after} against start {start}");
+    // The report's objective is the re-simulated RMS over passive, to the six-digit
+    // rounding of the written numbers.
+    let passive = simulated(dir.path(), "tuned.fcl")
+        .iter()
+        .find(|(m, _, _)| m == "passive")
+        .map(|(_, _, v)| v["vertical"].as_f64().unwrap())
+        .unwrap();
+    let objective = report["objective"]["end"].as_f64().unwrap();
+    assert!(
+        (after / passive - objective).abs() < 1e-4 * objective,
+        "re-simulated {} against the tuner's {objective}",
+        after / passive
+    );
+}
+
+/// The damper's `ec` terms are placed by a PARTITION over its RANGE, whose upper end is
+/// varied here (with OUTPUT_SCALE).
+#[test]
+fn a_varied_partition_range_moves_the_generated_terms_and_the_start_is_bit_identical() {
+    let source = edited(
+        &Models.load("damper-tune.fcl").unwrap(),
+        &[
+            (
+                "DURATION := 20 s;  DISCARD := 2 s;",
+                "DURATION := 2 s;  DISCARD := 0.5 s;",
+            ),
+            ("SPEEDS := (20 m/s, 30 m/s);", "SPEEDS := (20 m/s);"),
+            (
+                "  VARY damper.u.N.P2 IN (-0.95 .. -0.05);\n",
+                "  VARY damper.ec.RANGE.HI IN (1 .. 5);\n",
+            ),
+            ("  VARY damper.u.P.P2 IN (0.05 .. 0.95);\n", ""),
+        ],
+    );
+    let (program, tunes) = fcl_compiler::tune::load("damper.fcl", &source, &Models)
+        .unwrap_or_else(|f| panic!("{}", rendered(&f)));
+    let spec = &tunes[0];
+    assert!(spec.function_block.is_some());
+    let problem = ExperimentProblem::new(spec).unwrap();
+    let start: Vec<f64> = spec.parameters.iter().map(|p| p.start).collect();
+    assert_eq!(start, vec![3.0, 600.0]);
+    // At the start, re-lowering the edited block reproduces the ordinary runs exactly.
+    let e = &program.experiments[0];
+    let controller = e
+        .controllers
+        .iter()
+        .position(|c| c.name == "fuzzy_damper")
+        .unwrap();
+    for (k, seed) in spec.seeds.iter().enumerate() {
+        let mut seeded = e.clone();
+        seeded.settings.seed = *seed;
+        let ordinary = fcl_runtime::sim::simulate(
+            &seeded.scenario(Cell {
+                road: 0,
+                speed: 0,
+                controller,
+            }),
+            &mut |_| {},
+        )
+        .unwrap()
+        .metrics;
+        let tuned = &problem.metrics(&start).unwrap()[k];
+        assert_eq!(
+            format!("{:?}", tuned),
+            format!("{:?}", ordinary),
+            "seed {seed}"
+        );
+    }
+    // A wider ec range spreads the generated terms: the runs change.
+    let wider = problem.metrics(&[4.0, 600.0]).unwrap();
+    assert_ne!(
+        wider[0].vertical_accel_rms,
+        problem.metrics(&start).unwrap()[0].vertical_accel_rms
+    );
+}
+
+#[test]
+fn neighbours_varied_together_are_checked_at_each_evaluation() {
+    let source = edited(
+        &Models.load("damper-tune.fcl").unwrap(),
+        &[(
+            "  VARY damper.u.P.P2 IN (0.05 .. 0.95);\n",
+            "  VARY damper.u.P.P2 IN (0.05 .. 0.95);\n  VARY damper.u.P.P1 IN (0 .. 0.5);\n",
+        )],
+    );
+    let (_, tunes) = fcl_compiler::tune::load("damper.fcl", &source, &Models)
+        .unwrap_or_else(|f| panic!("{}", rendered(&f)));
+    let edit = tunes[0].function_block.as_ref().unwrap();
+    // Values in VARY order of the block's numbers: N.P2, P.P2, P.P1.
+    let err = edit.controller(&[-0.2, 0.3, 0.4]).err().unwrap();
+    assert_eq!(
+        err,
+        "`damper.u.P.P1` = 0.4 is above `damper.u.P.P2` = 0.3: \
+         the vertices of a triangle are written a <= b <= c"
+    );
+    assert!(edit.controller(&[-0.2, 0.3, 0.3]).is_ok());
+}
+
+#[test]
+fn each_function_block_vary_diagnostic_renders() {
+    let vary = "VARY damper.u.P.P2 IN (0.05 .. 0.95);";
+    let one = |to: &'static str| vec![(vary, to)];
+    let cases: Vec<(&str, Vec<(&str, &str)>)> = vec![
+        ("unknown-block", one("VARY dampr.u.P.P2 IN (0.05 .. 0.95);")),
+        (
+            "imported-block",
+            one("VARY corner_force.u.PB.P1 IN (0.05 .. 0.95);"),
+        ),
+        (
+            "unknown-variable",
+            one("VARY damper.v.P.P2 IN (0.05 .. 0.95);"),
+        ),
+        (
+            "unknown-term",
+            one("VARY damper.u.PB.P2 IN (0.05 .. 0.95);"),
+        ),
+        (
+            "unknown-index",
+            one("VARY damper.u.P.P4 IN (0.05 .. 0.95);"),
+        ),
+        (
+            "point-parameter",
+            one("VARY damper.e.N.P1 IN (0.05 .. 0.95);"),
+        ),
+        (
+            "partition-term",
+            one("VARY damper.ec.Z.P1 IN (0.05 .. 0.95);"),
+        ),
+        ("neighbour", one("VARY damper.u.P.P2 IN (0.05 .. 1.5);")),
+        ("degree", one("VARY damper.e.N.Y1 IN (0.5 .. 1.5);")),
+        (
+            "range-without-effect",
+            one("VARY damper.e.RANGE.HI IN (2 .. 4);"),
+        ),
+        (
+            "not-a-literal",
+            vec![("TERM P := TRIAN 0 0.2 1;", "TERM P := TRIAN 0 (0.1 * 2) 1;")],
+        ),
+        (
+            "unused-block",
+            vec![
+                (
+                    "CONTROLLERS := (passive, fuzzy_damper);",
+                    "CONTROLLERS := (passive, fuzzy);",
+                ),
+                (
+                    "  VARY fuzzy_damper.OUTPUT_SCALE IN (200 N .. 3000 N);\n",
+                    "",
+                ),
+            ],
+        ),
+        (
+            "two-users",
+            vec![
+                (
+                    "CONTROLLERS := (passive, fuzzy_damper);",
+                    "CONTROLLERS := (passive, fuzzy_damper, other_damper);",
+                ),
+                (
+                    "  VARY fuzzy_damper.OUTPUT_SCALE IN (200 N .. 3000 N);\n",
+                    "",
+                ),
+                ("EXPERIMENT damper_runs", OTHER_DAMPER),
+            ],
+        ),
+        (
+            "reference-uses-block",
+            vec![
+                (
+                    "CONTROLLERS := (passive, fuzzy_damper);",
+                    "CONTROLLERS := (passive, fuzzy_damper, other_damper);",
+                ),
+                ("REFERENCE := passive;", "REFERENCE := other_damper;"),
+                ("EXPERIMENT damper_runs", OTHER_DAMPER),
+            ],
+        ),
+    ];
+    let model = Models.load("damper-tune.fcl").unwrap();
+    for (class, edits) in &cases {
+        let source = edited(&model, edits);
+        let files = match fcl_compiler::tune::load("damper-tune.fcl", &source, &Models) {
+            Ok(_) => panic!("{class}: no error"),
+            Err(f) => f,
+        };
+        let text = rendered(&files);
+        assert!(text.contains("error["), "{class}:\n{text}");
+        insta::assert_snapshot!(format!("tune_fb_{class}"), text);
+    }
+}
+
+/// A second controller on the damper's function block, placed before the experiment.
+const OTHER_DAMPER: &str = "CONTROLLER other_damper
+  FUZZY USING damper;
+  SCALE := (E 5 s/m, EC 0.1 s^2/m);
+  OUTPUT_SCALE := 300 N;
+END_CONTROLLER
+
+EXPERIMENT damper_runs";

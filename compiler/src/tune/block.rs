@@ -442,6 +442,18 @@ fn lower_one(
         return None;
     }
     let (controller, error_sign, parameters, function_block) = params?;
+    if reference == Some(controller) {
+        diags.push(
+            Diagnostic::error(
+                "tune-reference",
+                "the reference is the tuned controller",
+                keys.get("REFERENCE").map_or(b.name.span, value_span),
+            )
+            .with_label("the tuned controller")
+            .with_note("PASSIVE must name a controller the tuner does not change"),
+        );
+        return None;
+    }
     if let (Some(edit), Some(r)) = (&function_block, reference)
         && let Some(used) = controller_block(file.blocks, &experiment.controllers[r].name)
             .and_then(term::used_block)
@@ -459,18 +471,6 @@ fn lower_one(
             .with_label("the reference")
             .with_secondary(used.span, "uses the tuned function block")
             .with_note("PASSIVE would change with the tuned numbers: compare with a controller that does not use it"),
-        );
-        return None;
-    }
-    if reference == Some(controller) {
-        diags.push(
-            Diagnostic::error(
-                "tune-reference",
-                "the reference is the tuned controller",
-                keys.get("REFERENCE").map_or(b.name.span, value_span),
-            )
-            .with_label("the tuned controller")
-            .with_note("PASSIVE must name a controller the tuner does not change"),
         );
         return None;
     }

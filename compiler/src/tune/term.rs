@@ -547,11 +547,11 @@ fn shape_literal(
             t.name.name,
             valid.join(", ")
         ));
+        // `P4` of a triangle is a count too far, not a misspelling of `P1`.
+        let letter_fits = parsed.is_some_and(|(l, _)| valid.iter().any(|v| v.starts_with(l)));
         diags.push(
             match closest(&param.name, valid.iter().map(String::as_str)) {
-                Some(s) if !s.eq_ignore_ascii_case(&param.name) => {
-                    d.with_note(format!("did you mean `{s}`?"))
-                }
+                Some(s) if !letter_fits => d.with_note(format!("did you mean `{s}`?")),
                 _ => d,
             },
         );
