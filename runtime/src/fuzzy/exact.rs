@@ -141,7 +141,9 @@ pub struct ExactScratch {
     /// The implied (clipped or scaled) polylines, flat; `spans[k]` is term `k`'s range.
     implied: Vec<(f64, f64)>,
     spans: Vec<(usize, usize)>,
-    /// The upper envelope of the terms merged so far, and the next one being built.
+    /// The upper envelope of the terms merged so far, and the next one being built:
+    /// storage written through a local count (see [`merge_into`]), whose length is only
+    /// ever grown.
     envelope: Vec<(f64, f64)>,
     next: Vec<(f64, f64)>,
 }
@@ -167,13 +169,14 @@ impl ExactScratch {
             let k = max_active.min(2 * o.len());
             let vertices = longest * k;
             implied = implied.max(vertices);
-            envelope = envelope.max(2 * (vertices + vertices * k.saturating_sub(1)) + 2);
+            let merged = 2 * (vertices + vertices * k.saturating_sub(1)) + 2;
+            envelope = envelope.max(merge_bound(merged, longest));
         }
         ExactScratch {
             implied: Vec::with_capacity(implied),
             spans: Vec::with_capacity(max_active),
-            envelope: Vec::with_capacity(envelope),
-            next: Vec::with_capacity(envelope),
+            envelope: vec![(0.0, 0.0); envelope],
+            next: vec![(0.0, 0.0); envelope],
         }
     }
 }
@@ -293,35 +296,100 @@ impl<'a> Sweep<'a> {
 /// Emits the pointwise maximum of two polylines (each sorted by `x`, 0 outside) point
 /// by point: one sweep over the merged abscissas, with both polylines linear between
 /// neighbours, plus the point where they cross inside an interval; a jump in the maximum
-/// becomes two points at the same `x`. Always inlined, so that a caller's integration
-/// sums stay in registers.
+/// becomes two points at the same `x`.
+///
+/// Where only one polyline has vertices (before the other starts, after the other
+/// ends), each interval is a whole segment of it and the other is 0 there: those runs
+/// go through [`lone_run`], which emits what the sweep would, without sweeping.
+/// Always inlined, so that the caller's point count stays in a register.
 #[inline(always)]
-fn max_merge(a: &[(f64, f64)], b: &[(f64, f64)], mut emit: impl FnMut((f64, f64))) {
-    let (mut sa, mut sb) = (Sweep::new(a), Sweep::new(b));
-    let mut xa = a[0].0.min(b[0].0);
+pub(super) fn max_merge(a: &[(f64, f64)], b: &[(f64, f64)], mut emit: impl FnMut((f64, f64))) {
     // The last emitted value (NaN: none yet; values are never NaN).
     let mut last = f64::NAN;
+    let (a0, b0) = (a[0].0, b[0].0);
+    let mut xa = a0.min(b0);
+    let (mut sa, mut sb) = (Sweep::new(a), Sweep::new(b));
+    // The segments of the polyline that starts first, up to the other's first vertex.
+    if a0 < b0 {
+        let end = lone_run(a, 1, b0, true, &mut last, &mut emit);
+        xa = a[end - 1].0;
+    } else if b0 < a0 {
+        let end = lone_run(b, 1, a0, false, &mut last, &mut emit);
+        xa = b[end - 1].0;
+    }
     loop {
-        let xb = sa.advance(xa).min(sb.advance(xa));
+        let (na, nb) = (sa.advance(xa), sb.advance(xa));
+        // One polyline is done and `xa` is a vertex of the other: the rest is its own.
+        if na == f64::INFINITY && sb.next > 0 && b[sb.next - 1].0 == xa {
+            lone_run(b, sb.next, f64::INFINITY, false, &mut last, &mut emit);
+            return;
+        }
+        if nb == f64::INFINITY && sa.next > 0 && a[sa.next - 1].0 == xa {
+            lone_run(a, sa.next, f64::INFINITY, true, &mut last, &mut emit);
+            return;
+        }
+        let xb = na.min(nb);
         if xb == f64::INFINITY {
-            break;
+            return;
         }
-        let la = sa.piece(xa, xb);
-        let lb = sb.piece(xa, xb);
-        let start = la.0.max(lb.0);
-        if last != start {
-            emit((xa, start));
-        }
-        let (d0, d1) = (la.0 - lb.0, la.1 - lb.1);
-        if d0 * d1 < 0.0 {
-            let t = d0 / (d0 - d1);
-            emit((xa + (xb - xa) * t, la.0 + (la.1 - la.0) * t));
-        }
-        let end = la.1.max(lb.1);
-        emit((xb, end));
-        last = end;
+        let (la, lb) = (sa.piece(xa, xb), sb.piece(xa, xb));
+        merge_step(xa, xb, la, lb, &mut last, &mut emit);
         xa = xb;
     }
+}
+
+/// What the merge emits for the interval `[xa, xb]` on which the polylines are the
+/// lines with ends `la` and `lb`: the start of the maximum unless it continues the last
+/// point, the crossing if the lines cross inside, and the end.
+#[inline(always)]
+fn merge_step(
+    xa: f64,
+    xb: f64,
+    la: (f64, f64),
+    lb: (f64, f64),
+    last: &mut f64,
+    emit: &mut impl FnMut((f64, f64)),
+) {
+    let start = la.0.max(lb.0);
+    if *last != start {
+        emit((xa, start));
+    }
+    let (d0, d1) = (la.0 - lb.0, la.1 - lb.1);
+    if d0 * d1 < 0.0 {
+        let t = d0 / (d0 - d1);
+        emit((xa + (xb - xa) * t, la.0 + (la.1 - la.0) * t));
+    }
+    let end = la.1.max(lb.1);
+    emit((xb, end));
+    *last = end;
+}
+
+/// The merge's steps over the segments `p[j - 1]`-`p[j]` of one polyline, from `j =
+/// from` while `p[j].x <= until`, where the other polyline (`p` is the merge's first
+/// when `first`) is 0 and has no vertex. Each segment of positive width is then an
+/// interval of the sweep, on which this polyline's piece is the segment's own vertex
+/// values; zero-width segments (jumps) are intervals of no sweep. Returns the `j` it
+/// stopped at.
+#[inline(always)]
+fn lone_run(
+    p: &[(f64, f64)],
+    from: usize,
+    until: f64,
+    first: bool,
+    last: &mut f64,
+    emit: &mut impl FnMut((f64, f64)),
+) -> usize {
+    let mut j = from;
+    while j < p.len() && p[j].0 <= until {
+        let (q0, q1) = (p[j - 1], p[j]);
+        if q1.0 > q0.0 {
+            let (own, zero) = ((q0.1, q1.1), (0.0, 0.0));
+            let (la, lb) = if first { (own, zero) } else { (zero, own) };
+            merge_step(q0.0, q1.0, la, lb, last, emit);
+        }
+        j += 1;
+    }
+    j
 }
 
 /// The centroid of `max_k implication(term_k(x), degree_k)` over the polylines' range,
@@ -340,32 +408,51 @@ pub fn centroid(polylines: &[Polyline], active: &[ActiveTerm], s: &mut ExactScra
             s.implied.truncate(start);
         }
     }
-    let (mut area2, mut moment6) = (0.0, 0.0);
-    let mut previous: Option<(f64, f64)> = None;
-    let mut add = |p: (f64, f64)| {
-        if let Some(q) = previous {
-            integrate(&mut area2, &mut moment6, q, p);
-        }
-        previous = Some(p);
-    };
     match s.spans.len() {
-        0 => {}
-        1 => s.implied.iter().for_each(|&p| add(p)),
+        0 => f64::NAN,
+        1 => integral(&s.implied),
         n => {
             let span = |k: usize| &s.implied[s.spans[k].0..s.spans[k].1];
-            if n == 2 {
-                max_merge(span(0), span(1), add);
-                return moment6 / (3.0 * area2);
-            }
-            s.envelope.clear();
-            max_merge(span(0), span(1), |p| s.envelope.push(p));
-            for k in 2..n - 1 {
-                s.next.clear();
-                max_merge(&s.envelope, span(k), |p| s.next.push(p));
+            let mut len = merge_into(span(0), span(1), &mut s.envelope);
+            for k in 2..n {
+                len = merge_into(&s.envelope[..len], span(k), &mut s.next);
                 std::mem::swap(&mut s.envelope, &mut s.next);
             }
-            max_merge(&s.envelope, span(n - 1), add);
+            integral(&s.envelope[..len])
         }
+    }
+}
+
+/// Most points [`max_merge`] emits for polylines of `a` and `b` vertices: up to three
+/// (start, crossing, end) per interval between distinct abscissas.
+fn merge_bound(a: usize, b: usize) -> usize {
+    3 * (a + b)
+}
+
+/// Writes the [`max_merge`] of `a` and `b` to the start of `out` and returns how many
+/// points it wrote. The count lives in a register rather than in a `Vec`'s length,
+/// which every push would store and reload. `out` grows first if it could be too
+/// short, which [`ExactScratch::with_capacity`] sizes it never to be.
+fn merge_into(a: &[(f64, f64)], b: &[(f64, f64)], out: &mut Vec<(f64, f64)>) -> usize {
+    let bound = merge_bound(a.len(), b.len());
+    if out.len() < bound {
+        out.resize(bound, (0.0, 0.0));
+    }
+    let mut len = 0;
+    max_merge(a, b, |p| {
+        out[len] = p;
+        len += 1;
+    });
+    len
+}
+
+/// The centroid of a polyline, integrated exactly segment by segment in order, in a
+/// loop of its own: no branch between the additions of the two sums, whose latency
+/// then bounds it. NaN for zero area (as fuzzylite's `0 / 0`).
+fn integral(points: &[(f64, f64)]) -> f64 {
+    let (mut area2, mut moment6) = (0.0, 0.0);
+    for w in points.windows(2) {
+        integrate(&mut area2, &mut moment6, w[0], w[1]);
     }
     // moment / area = (moment6 / 6) / (area2 / 2).
     moment6 / (3.0 * area2)

@@ -239,3 +239,98 @@ fn exact_centroid_of_the_paper_system_matches_a_million_samples() {
         }
     }
 }
+
+/// The envelope merge as a plain sweep over every interval (exact.rs before its
+/// one-sided runs): the oracle whose points `exact::max_merge` must emit, bit for bit.
+fn plain_max_merge(a: &[(f64, f64)], b: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let piece = |p: &[(f64, f64)], c: &mut usize, xa: f64, xb: f64| {
+        if xb <= p[0].0 || xa >= p[p.len() - 1].0 {
+            return (0.0, 0.0);
+        }
+        while *c + 2 < p.len() && p[*c + 1].0 <= xa {
+            *c += 1;
+        }
+        let (p0, p1): ((f64, f64), (f64, f64)) = (p[*c], p[*c + 1]);
+        if p0.0 == xa && p1.0 == xb {
+            (p0.1, p1.1)
+        } else {
+            let slope = (p1.1 - p0.1) / (p1.0 - p0.0);
+            (p0.1 + slope * (xa - p0.0), p0.1 + slope * (xb - p0.0))
+        }
+    };
+    let mut out = Vec::new();
+    let (mut ia, mut ib, mut ca, mut cb) = (0, 0, 0, 0);
+    let mut xa = a[0].0.min(b[0].0);
+    let mut last = None;
+    loop {
+        while ia < a.len() && a[ia].0 <= xa {
+            ia += 1;
+        }
+        while ib < b.len() && b[ib].0 <= xa {
+            ib += 1;
+        }
+        let xb = match (a.get(ia), b.get(ib)) {
+            (Some(p), Some(q)) => p.0.min(q.0),
+            (Some(p), None) => p.0,
+            (None, Some(q)) => q.0,
+            (None, None) => break,
+        };
+        let la = piece(a, &mut ca, xa, xb);
+        let lb = piece(b, &mut cb, xa, xb);
+        let start = la.0.max(lb.0);
+        if last != Some(start) {
+            out.push((xa, start));
+        }
+        let (d0, d1) = (la.0 - lb.0, la.1 - lb.1);
+        if d0 * d1 < 0.0 {
+            let t = d0 / (d0 - d1);
+            out.push((xa + (xb - xa) * t, la.0 + (la.1 - la.0) * t));
+        }
+        let end = la.1.max(lb.1);
+        out.push((xb, end));
+        last = Some(end);
+        xa = xb;
+    }
+    out
+}
+
+#[test]
+fn envelope_merge_emits_the_plain_sweeps_points() {
+    // Random polylines on a coarse grid, so that the two often share abscissas, start or
+    // end together, are disjoint or nested, jump (repeated abscissas, up to three) and
+    // go negative; the merge must emit exactly the plain sweep's points.
+    let mut rng = Pcg64Mcg::seed_from_u64(12);
+    let polyline = |rng: &mut Pcg64Mcg| {
+        let n = 2 + (rng.random::<u32>() % 6) as usize;
+        let offset = (rng.random::<u32>() % 12) as f64 * 0.25;
+        let mut x = offset;
+        (0..n)
+            .map(|k| {
+                if k > 0 && rng.random::<u32>() % 5 != 0 {
+                    x += (1 + rng.random::<u32>() % 4) as f64 * 0.25 * rng.random::<f64>();
+                }
+                let y = match rng.random::<u32>() % 6 {
+                    0 => 0.0,
+                    1 => -0.3 * rng.random::<f64>(),
+                    2 => 0.5,
+                    _ => rng.random::<f64>(),
+                };
+                (x, y)
+            })
+            .collect::<Vec<_>>()
+    };
+    let mut lone = 0;
+    for _ in 0..20_000 {
+        let (a, b) = (polyline(&mut rng), polyline(&mut rng));
+        let mut merged = Vec::new();
+        crate::fuzzy::exact::max_merge(&a, &b, |p| merged.push(p));
+        let expected = plain_max_merge(&a, &b);
+        let bits = |v: &[(f64, f64)]| -> Vec<(u64, u64)> {
+            v.iter().map(|p| (p.0.to_bits(), p.1.to_bits())).collect()
+        };
+        assert_eq!(bits(&merged), bits(&expected), "{a:?} and {b:?}");
+        lone += usize::from(a[0].0 != b[0].0 || a[a.len() - 1].0 != b[b.len() - 1].0);
+    }
+    // Most cases have one-sided runs.
+    assert!(lone > 10_000, "{lone}");
+}
