@@ -1,5 +1,6 @@
 //! Compiles models/paper-fuzzy-pid.fcl to Rust at build time, once per strategy and
-//! number type the crate uses, into `OUT_DIR`.
+//! number type the crate uses, into `OUT_DIR`; and models/paper-fuzzy-pid-exact.fcl (the
+//! same controller with the analytic centroid) in `f64`.
 
 use std::path::PathBuf;
 
@@ -34,4 +35,21 @@ fn main() {
             generate(&system, &options).unwrap_or_else(|e| panic!("cannot generate {file}: {e}"));
         std::fs::write(out.join(file), generated.code).expect("write OUT_DIR");
     }
+    // The same controller with the analytic centroid (COG_EXACT), generated in f64.
+    let exact_model = manifest.join("../../models/paper-fuzzy-pid-exact.fcl");
+    println!("cargo::rerun-if-changed={}", exact_model.display());
+    let source = std::fs::read_to_string(&exact_model).expect("models/paper-fuzzy-pid-exact.fcl");
+    let system = compile_source("paper-fuzzy-pid-exact.fcl", &source)
+        .unwrap_or_else(|d| panic!("paper-fuzzy-pid-exact.fcl does not compile: {d:?}"))
+        .systems
+        .remove(0);
+    let options = RustOptions::new(
+        Strategy::Exact,
+        NumberType::F64,
+        "models/paper-fuzzy-pid-exact.fcl",
+        &source,
+    );
+    let generated = generate(&system, &options)
+        .unwrap_or_else(|e| panic!("cannot generate cog_exact_f64.rs: {e}"));
+    std::fs::write(out.join("cog_exact_f64.rs"), generated.code).expect("write OUT_DIR");
 }

@@ -6,7 +6,7 @@ use std::hint::black_box;
 use criterion::{Criterion, criterion_group, criterion_main};
 use fcl_compiler::backend::rust::{NumberType, RustOptions, Strategy, generate};
 use fcl_compiler::lower::compile_source;
-use fcl_firmware_controller::{exact_f64, exact_q16_16, models_dir, table65_f64};
+use fcl_firmware_controller::{cog_exact_f64, exact_f64, exact_q16_16, models_dir, table65_f64};
 use fcl_runtime::fuzzy::Engine;
 
 /// 1024 points of a fixed low-discrepancy sequence over [-3, 3]², the same for every case.
@@ -31,6 +31,13 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             for p in &pts {
                 black_box(exact_f64::evaluate(black_box(p)));
+            }
+        })
+    });
+    g.bench_function("generated_cog_exact_f64", |b| {
+        b.iter(|| {
+            for p in &pts {
+                black_box(cog_exact_f64::evaluate(black_box(p)));
             }
         })
     });
@@ -59,6 +66,21 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             for p in &pts {
                 engine.evaluate(black_box(p), &mut y);
+                black_box(y);
+            }
+        })
+    });
+    let exact_source =
+        std::fs::read_to_string(models_dir().join("paper-fuzzy-pid-exact.fcl")).unwrap();
+    let exact_system = compile_source("paper-fuzzy-pid-exact.fcl", &exact_source)
+        .unwrap()
+        .systems
+        .remove(0);
+    let mut exact_engine = Engine::new(exact_system);
+    g.bench_function("interpreted_engine_cog_exact", |b| {
+        b.iter(|| {
+            for p in &pts {
+                exact_engine.evaluate(black_box(p), &mut y);
                 black_box(y);
             }
         })

@@ -31,6 +31,13 @@ pub mod table65_f64 {
     include!(concat!(env!("OUT_DIR"), "/table65_f64.rs"));
 }
 
+/// The paper's controller with the analytic centroid (models/paper-fuzzy-pid-exact.fcl,
+/// `COG_EXACT`), exact strategy in `f64`: the engine's exact centroid to a few ulps.
+#[allow(clippy::all, clippy::pedantic, dead_code)]
+pub mod cog_exact_f64 {
+    include!(concat!(env!("OUT_DIR"), "/cog_exact_f64.rs"));
+}
+
 /// Which generated controller stands in for the interpreted `corner_gains`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Firmware {

@@ -81,3 +81,34 @@ fn generated_module_agrees_with_the_engine_at_a_point() {
         }
     }
 }
+
+#[test]
+fn generated_analytic_centroid_agrees_with_the_engine_on_a_grid() {
+    use fcl_compiler::lower::compile_source;
+    use fcl_runtime::fuzzy::Engine;
+    let path = fcl_firmware_controller::models_dir().join("paper-fuzzy-pid-exact.fcl");
+    let source = std::fs::read_to_string(path).unwrap();
+    let system = compile_source("paper-fuzzy-pid-exact.fcl", &source)
+        .unwrap()
+        .systems
+        .remove(0);
+    let mut engine = Engine::new(system);
+    let mut y = [0.0; 3];
+    let mut worst = 0.0f64;
+    // 61 x 61 points over the input box, term corners (multiples of 1) included.
+    for i in 0..=60 {
+        for j in 0..=60 {
+            let x = [-3.0 + 0.1 * i as f64, -3.0 + 0.1 * j as f64];
+            engine.evaluate(&x, &mut y);
+            let got = fcl_firmware_controller::cog_exact_f64::evaluate(&x);
+            for (g, w) in got.iter().zip(&y) {
+                worst = worst.max((g - w).abs());
+                assert!(
+                    (g - w).abs() <= 1e-14,
+                    "at {x:?}: generated {got:?}, engine {y:?}"
+                );
+            }
+        }
+    }
+    eprintln!("COG_EXACT f64: worst difference from the engine on the grid {worst:e}");
+}

@@ -155,9 +155,9 @@ pub struct Model {
 
 #[derive(Clone, Debug)]
 enum ModelKind {
-    F64(Program<f64>),
-    F32(Program<f32>),
-    Fixed(Program<i32>, Io),
+    F64(Runner<f64>),
+    F32(Runner<f32>),
+    Fixed(Runner<i32>, Io),
 }
 
 /// What a module computes: specialised inference or a table.
@@ -167,11 +167,26 @@ enum Program<T> {
     Table(table::TablePlan<T>),
 }
 
-impl<T> Program<T> {
+/// A program as the model runs it: the exact strategy's plan specialised into flat
+/// arrays once, a table as it is.
+#[derive(Clone, Debug)]
+enum Runner<T> {
+    Exact(model::Specialised<T>),
+    Table(table::TablePlan<T>),
+}
+
+impl<T: Copy> Runner<T> {
+    fn of(p: Program<T>) -> Runner<T> {
+        match p {
+            Program::Exact(plan) => Runner::Exact(model::Specialised::new(plan)),
+            Program::Table(t) => Runner::Table(t),
+        }
+    }
+
     fn run<A: Arith<T = T>>(&self, x: &[T], one: T, s: &mut model::Scratch<A>, out: &mut Vec<T>) {
         match self {
-            Program::Exact(p) => model::evaluate_into::<A>(p, x, one, s, out),
-            Program::Table(t) => {
+            Runner::Exact(p) => model::evaluate_into::<A>(p, x, one, s, out),
+            Runner::Table(t) => {
                 out.clear();
                 out.extend(table::evaluate::<A>(t, x));
             }
@@ -331,18 +346,18 @@ pub fn generate(system: &FuzzySystem, options: &RustOptions) -> Result<Generated
     let (model, body, footprint) = match options.number {
         NumberType::F64 => {
             let (body, fp) = emit_program::<F64>(&program, &io, 1.0);
-            (ModelKind::F64(program), body, fp)
+            (ModelKind::F64(Runner::of(program)), body, fp)
         }
         NumberType::F32 => {
             let p = map_program(&program, &|v| F32::constant(v))?;
             let (body, fp) = emit_program::<F32>(&p, &io, 1.0);
-            (ModelKind::F32(p), body, fp)
+            (ModelKind::F32(Runner::of(p)), body, fp)
         }
         NumberType::Q16_16 | NumberType::Q15 => {
             refuse_exact_centroid::<Fixed>(&program, options.number)?;
             let p = map_program(&program, &Fixed::constant)?;
             let (body, fp) = emit_program::<Fixed>(&p, &io, arith::fixed::ONE);
-            (ModelKind::Fixed(p, io), body, fp)
+            (ModelKind::Fixed(Runner::of(p), io), body, fp)
         }
     };
     let model = Model { kind: model };

@@ -1,17 +1,160 @@
 //! The in-process model of a generated `evaluate`: the plan run through the number type's
 //! prelude helpers in the order the emitted code calls them (see [`super::emit`]).
+//!
+//! The bound measurement evaluates the model on about 120 000 points, so the plan is
+//! specialised once into flat arrays ([`Specialised`]): memberships in one row, rules in
+//! the emitter's guard groups with flat membership and activation indices, the common
+//! conditions (one proposition, or a conjunction of two, without hedges) as their own
+//! cases. Evaluating walks those arrays with reused buffers and allocates nothing.
 
 use super::arith::Arith;
 use super::plan::{Cond, Method, Plan, PlanHedge, Shape, TsValue};
 use fcl_runtime::fuzzy::{SNorm, TNorm};
+
+/// A rule's condition over the flat membership row.
+#[derive(Clone, Debug)]
+enum Condition {
+    /// One proposition without hedges: the membership itself.
+    Is(usize),
+    /// `t_min` of two propositions without hedges.
+    Min(usize, usize),
+    /// `t_prod` of two propositions without hedges.
+    Prod(usize, usize),
+    /// Anything else, walked as the plan's tree.
+    Tree(Cond),
+}
+
+/// One rule, flat.
+#[derive(Clone, Debug)]
+struct Rule<T> {
+    condition: Condition,
+    weight: Option<T>,
+    /// Range of [`Specialised::consequents`].
+    consequents: std::ops::Range<usize>,
+}
+
+/// Consecutive rules under one guard, as the emitter prints them under one `if`.
+#[derive(Clone, Debug)]
+struct Group {
+    /// The flat membership whose zero skips the group.
+    guard: Option<usize>,
+    /// Range of [`Specialised::rules`].
+    rules: std::ops::Range<usize>,
+}
+
+/// One consequent: the output, the term, and the flat index of its activation.
+#[derive(Clone, Copy, Debug)]
+struct Consequent {
+    output: usize,
+    term: usize,
+    activation: usize,
+}
+
+/// A plan specialised for repeated evaluation in-process.
+#[derive(Clone, Debug)]
+pub struct Specialised<T> {
+    plan: Plan<T>,
+    /// Per input, the start of its memberships in the flat row.
+    offsets: Vec<usize>,
+    groups: Vec<Group>,
+    rules: Vec<Rule<T>>,
+    consequents: Vec<Consequent>,
+    /// Per output, the start of its term activations in the flat activation row.
+    activation_offsets: Vec<usize>,
+    activations: usize,
+}
+
+fn proposition(c: &Cond, offsets: &[usize]) -> Option<usize> {
+    match c {
+        Cond::Is {
+            input,
+            term,
+            hedges,
+        } if hedges.is_empty() => Some(offsets[*input] + term),
+        _ => None,
+    }
+}
+
+impl<T: Copy> Specialised<T> {
+    /// Specialises a (quantised) plan.
+    pub fn new(plan: Plan<T>) -> Specialised<T> {
+        let mut offsets = Vec::with_capacity(plan.inputs.len());
+        let mut memberships = 0;
+        for v in &plan.inputs {
+            offsets.push(memberships);
+            memberships += v.terms.len();
+        }
+        let mut activation_offsets = Vec::with_capacity(plan.outputs.len());
+        let mut activations = 0;
+        for o in &plan.outputs {
+            activation_offsets.push(activations);
+            activations += match &o.method {
+                Method::Centroid { rows, .. } => rows.len(),
+                Method::ExactCentroid { polylines, .. } => polylines.len(),
+                Method::Weighted { .. } => 0,
+            };
+        }
+        let (mut groups, mut rules, mut consequents) =
+            (Vec::<Group>::new(), Vec::new(), Vec::new());
+        for r in &plan.rules {
+            let condition = match (&r.cond, proposition(&r.cond, &offsets)) {
+                (_, Some(a)) => Condition::Is(a),
+                (Cond::And(norm, l, rr), None) => {
+                    match (proposition(l, &offsets), proposition(rr, &offsets)) {
+                        (Some(a), Some(b)) if *norm == TNorm::AlgebraicProduct => {
+                            Condition::Prod(a, b)
+                        }
+                        (Some(a), Some(b)) => Condition::Min(a, b),
+                        _ => Condition::Tree(r.cond.clone()),
+                    }
+                }
+                (c, None) => Condition::Tree(c.clone()),
+            };
+            let start = consequents.len();
+            consequents.extend(r.consequents.iter().map(|&(output, term)| Consequent {
+                output,
+                term,
+                activation: activation_offsets[output] + term,
+            }));
+            let guard = r.guard.map(|(i, t)| offsets[i] + t);
+            let k = rules.len();
+            rules.push(Rule {
+                condition,
+                weight: r.weight,
+                consequents: start..consequents.len(),
+            });
+            match groups.last_mut() {
+                Some(g) if guard.is_some() && g.guard == guard => g.rules.end = k + 1,
+                _ => groups.push(Group {
+                    guard,
+                    rules: k..k + 1,
+                }),
+            }
+        }
+        Specialised {
+            plan,
+            offsets,
+            groups,
+            rules,
+            consequents,
+            activation_offsets,
+            activations,
+        }
+    }
+
+    /// The plan it was specialised from.
+    pub fn plan(&self) -> &Plan<T> {
+        &self.plan
+    }
+}
 
 /// Buffers of one evaluation, reused from call to call so that measuring the stated
 /// bound over many points does not allocate per point.
 #[derive(Clone, Debug)]
 pub struct Scratch<A: Arith> {
     x: Vec<A::T>,
-    m: Vec<Vec<A::T>>,
-    w: Vec<Vec<A::T>>,
+    m: Vec<A::T>,
+    w: Vec<A::T>,
     sums: Vec<A::Sums>,
     fired: Vec<bool>,
     y: Vec<A::T>,
@@ -35,12 +178,11 @@ impl<A: Arith> Default for Scratch<A> {
 }
 
 /// The memberships of every input term, as the generated code computes them first,
-/// into `m` (one row per input).
-fn memberships_into<A: Arith>(plan: &Plan<A::T>, x: &[A::T], m: &mut Vec<Vec<A::T>>) {
-    m.resize_with(plan.inputs.len(), Vec::new);
-    for ((v, &x), row) in plan.inputs.iter().zip(x).zip(m.iter_mut()) {
-        row.clear();
-        row.extend(v.terms.iter().map(|t| {
+/// into the flat row `m`.
+fn memberships_into<A: Arith>(s: &Specialised<A::T>, x: &[A::T], m: &mut Vec<A::T>) {
+    m.clear();
+    for (v, &x) in s.plan.inputs.iter().zip(x) {
+        m.extend(v.terms.iter().map(|t| {
             let mu = match &t.shape {
                 Shape::Triangle(a, b, c) => A::triangle(x, *a, *b, *c),
                 Shape::Trapezoid(a, b, c, d) => A::trapezoid(x, *a, *b, *c, *d),
@@ -56,7 +198,7 @@ fn memberships_into<A: Arith>(plan: &Plan<A::T>, x: &[A::T], m: &mut Vec<Vec<A::
     }
 }
 
-fn degree<A: Arith>(m: &[Vec<A::T>], c: &Cond) -> A::T {
+fn degree<A: Arith>(m: &[A::T], offsets: &[usize], c: &Cond) -> A::T {
     match c {
         Cond::Is {
             input,
@@ -65,25 +207,25 @@ fn degree<A: Arith>(m: &[Vec<A::T>], c: &Cond) -> A::T {
         } => hedges
             .iter()
             .rev()
-            .fold(m[*input][*term], |acc, h| match h {
+            .fold(m[offsets[*input] + term], |acc, h| match h {
                 PlanHedge::Not => A::h_not(acc),
                 PlanHedge::Very => A::h_very(acc),
             }),
         Cond::And(norm, l, r) => {
-            let (a, b) = (degree::<A>(m, l), degree::<A>(m, r));
+            let (a, b) = (degree::<A>(m, offsets, l), degree::<A>(m, offsets, r));
             match norm {
                 TNorm::AlgebraicProduct => A::t_prod(a, b),
                 _ => A::t_min(a, b),
             }
         }
         Cond::Or(norm, l, r) => {
-            let (a, b) = (degree::<A>(m, l), degree::<A>(m, r));
+            let (a, b) = (degree::<A>(m, offsets, l), degree::<A>(m, offsets, r));
             match norm {
                 SNorm::AlgebraicSum => A::s_asum(a, b),
                 _ => A::s_max(a, b),
             }
         }
-        Cond::Not(e) => A::h_not(degree::<A>(m, e)),
+        Cond::Not(e) => A::h_not(degree::<A>(m, offsets, e)),
     }
 }
 
@@ -104,15 +246,16 @@ fn ts_value<A: Arith>(v: &TsValue<A::T>, x: &[A::T], one: A::T) -> A::T {
     }
 }
 
-/// Evaluates the plan on internal values, as the generated `evaluate` does between its
-/// input and output conversions; the outputs replace the contents of `out`.
+/// Evaluates the specialised plan on internal values, as the generated `evaluate` does
+/// between its input and output conversions; the outputs replace the contents of `out`.
 pub fn evaluate_into<A: Arith>(
-    plan: &Plan<A::T>,
+    sp: &Specialised<A::T>,
     input: &[A::T],
     one: A::T,
     s: &mut Scratch<A>,
     out: &mut Vec<A::T>,
 ) {
+    let plan = &sp.plan;
     s.x.clear();
     s.x.extend(plan.inputs.iter().zip(input).map(|(v, &x)| {
         if v.clamp {
@@ -121,49 +264,54 @@ pub fn evaluate_into<A: Arith>(
             x
         }
     }));
-    memberships_into::<A>(plan, &s.x, &mut s.m);
+    memberships_into::<A>(sp, &s.x, &mut s.m);
     let (m, x) = (&s.m, &s.x);
-    s.w.resize_with(plan.outputs.len(), Vec::new);
-    for (o, w) in plan.outputs.iter().zip(s.w.iter_mut()) {
-        w.clear();
-        match &o.method {
-            Method::Centroid { rows, .. } => w.resize(rows.len(), A::zero()),
-            Method::ExactCentroid { polylines, .. } => w.resize(polylines.len(), A::zero()),
-            Method::Weighted { .. } => {}
-        }
-    }
+    s.w.clear();
+    s.w.resize(sp.activations, A::zero());
     s.sums.clear();
     s.sums.resize(plan.outputs.len(), A::zero_sums());
     s.fired.clear();
     s.fired.resize(plan.outputs.len(), false);
     let (w, sums, fired) = (&mut s.w, &mut s.sums, &mut s.fired);
-    for rule in &plan.rules {
-        if let Some((i, t)) = rule.guard
-            && m[i][t] == A::zero()
+    for g in &sp.groups {
+        if let Some(k) = g.guard
+            && m[k] == A::zero()
         {
             continue;
         }
-        let mut d = degree::<A>(m, &rule.cond);
-        if let Some(weight) = rule.weight {
-            d = A::t_prod(weight, d);
-        }
-        if !A::fires(d) {
-            continue;
-        }
-        for &(o, t) in &rule.consequents {
-            fired[o] = true;
-            match &plan.outputs[o].method {
-                Method::Centroid { .. } | Method::ExactCentroid { .. } => {
-                    w[o][t] = A::s_max(w[o][t], d);
-                }
-                Method::Weighted { values, .. } => {
-                    A::weigh(&mut sums[o], d, ts_value::<A>(&values[t], x, one));
+        for rule in &sp.rules[g.rules.clone()] {
+            let mut d = match &rule.condition {
+                Condition::Is(a) => m[*a],
+                Condition::Min(a, b) => A::t_min(m[*a], m[*b]),
+                Condition::Prod(a, b) => A::t_prod(m[*a], m[*b]),
+                Condition::Tree(c) => degree::<A>(m, &sp.offsets, c),
+            };
+            if let Some(weight) = rule.weight {
+                d = A::t_prod(weight, d);
+            }
+            if !A::fires(d) {
+                continue;
+            }
+            for c in &sp.consequents[rule.consequents.clone()] {
+                fired[c.output] = true;
+                match &plan.outputs[c.output].method {
+                    Method::Centroid { .. } | Method::ExactCentroid { .. } => {
+                        w[c.activation] = A::s_max(w[c.activation], d);
+                    }
+                    Method::Weighted { values, .. } => {
+                        A::weigh(
+                            &mut sums[c.output],
+                            d,
+                            ts_value::<A>(&values[c.term], x, one),
+                        );
+                    }
                 }
             }
         }
     }
     out.clear();
     for (o, output) in plan.outputs.iter().enumerate() {
+        let w = &w[sp.activation_offsets[o]..];
         let y = if !fired[o] {
             output.default
         } else {
@@ -179,14 +327,14 @@ pub fn evaluate_into<A: Arith>(
                     let (mut lo, mut hi) = (xs.len(), 0);
                     for (t, row) in rows.iter().enumerate() {
                         let Some(row) = row else { continue };
-                        if !A::positive(w[o][t]) {
+                        if !A::positive(w[t]) {
                             continue;
                         }
                         let end = row.start + row.values.len();
                         let ys = &mut y[row.start..end];
                         match implication {
-                            TNorm::AlgebraicProduct => A::imply_prod(ys, &row.values, w[o][t]),
-                            _ => A::imply_min(ys, &row.values, w[o][t]),
+                            TNorm::AlgebraicProduct => A::imply_prod(ys, &row.values, w[t]),
+                            _ => A::imply_min(ys, &row.values, w[t]),
                         }
                         lo = lo.min(row.start);
                         hi = hi.max(end);
@@ -207,14 +355,14 @@ pub fn evaluate_into<A: Arith>(
                     let (mut len, mut n) = (0, 0);
                     for (t, poly) in polylines.iter().enumerate() {
                         let Some(poly) = poly else { continue };
-                        if !A::positive(w[o][t]) {
+                        if !A::positive(w[t]) {
                             continue;
                         }
                         match implication {
                             TNorm::AlgebraicProduct => {
-                                A::imply_prod_exact(poly, w[o][t], buf, &mut len, spans, &mut n);
+                                A::imply_prod_exact(poly, w[t], buf, &mut len, spans, &mut n);
                             }
-                            _ => A::imply_min_exact(poly, w[o][t], buf, &mut len, spans, &mut n),
+                            _ => A::imply_min_exact(poly, w[t], buf, &mut len, spans, &mut n),
                         }
                     }
                     A::exact_centroid(buf, spans, n)
