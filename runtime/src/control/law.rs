@@ -15,9 +15,9 @@ use loop_solve::LoopSolver;
 pub struct CornerControllers {
     law: Law,
     integral: [f64; 4],
-    /// Columns of `[corner_velocity; corner_accel_state]`: both corner signals in one pass
-    /// over the state.
-    corner_rates: [[f64; 8]; N_STATES],
+    /// `[corner_velocity; corner_accel_state]`: both corner signals in one pass over the
+    /// state.
+    corner_rates: CornerRates,
     corner_accel_force: Matrix4<f64>,
     force_limit: Option<f64>,
 }
@@ -83,15 +83,7 @@ impl CornerControllers {
         CornerControllers {
             law,
             integral: [0.0; 4],
-            corner_rates: std::array::from_fn(|j| {
-                std::array::from_fn(|i| {
-                    if i < 4 {
-                        model.corner_velocity[(i, j)]
-                    } else {
-                        model.corner_accel_state[(i - 4, j)]
-                    }
-                })
-            }),
+            corner_rates: CornerRates::new(model),
             corner_accel_force: h,
             force_limit,
         }
@@ -109,7 +101,7 @@ impl CornerControllers {
         period: f64,
         forces: &mut [f64; 4],
     ) -> Result<(), SingularLoop> {
-        let (e, accel_free) = corner_rates(&self.corner_rates, x);
+        let (e, accel_free) = self.corner_rates.apply(x);
         for (i, acc) in self.integral.iter_mut().enumerate() {
             *acc += e[i] * period;
         }
@@ -200,28 +192,80 @@ impl CornerMaps {
     }
 }
 
-// The state pairs up for the two partial sums of `corner_rates`.
+/// The corner velocities and the force-free corner accelerations as one product: columns
+/// of `[corner_velocity; corner_accel_state]`, 8 rows, one per state.
+struct CornerRates {
+    columns: [[f64; 8]; N_STATES],
+    /// Whether the CPU has AVX and FMA.
+    fma: bool,
+}
+
+// The state pairs up for the two partial sums of `CornerRates::apply`.
 const _: () = assert!(N_STATES.is_multiple_of(2));
 
-/// `(corner_velocity x, corner_accel_state x)`, each entry as two partial sums over the
-/// even and the odd states (half the chain of dependent additions of one sum).
-#[inline]
-fn corner_rates(
-    columns: &[[f64; 8]; N_STATES],
-    x: &SVector<f64, N_STATES>,
-) -> (Vector4<f64>, Vector4<f64>) {
-    let mut sums = [[0.0; 8]; 2];
-    for (pair, xj) in columns.chunks_exact(2).zip(x.as_slice().chunks_exact(2)) {
-        for i in 0..8 {
-            sums[0][i] += pair[0][i] * xj[0];
-            sums[1][i] += pair[1][i] * xj[1];
+impl CornerRates {
+    fn new(model: &FullCarModel) -> Self {
+        CornerRates {
+            columns: std::array::from_fn(|j| {
+                std::array::from_fn(|i| {
+                    if i < 4 {
+                        model.corner_velocity[(i, j)]
+                    } else {
+                        model.corner_accel_state[(i - 4, j)]
+                    }
+                })
+            }),
+            fma: has_fma(),
         }
     }
-    let y: [f64; 8] = std::array::from_fn(|i| sums[0][i] + sums[1][i]);
-    (
-        Vector4::new(y[0], y[1], y[2], y[3]),
-        Vector4::new(y[4], y[5], y[6], y[7]),
-    )
+
+    /// `(corner_velocity x, corner_accel_state x)`, each entry as two partial sums of fused
+    /// multiply-adds over the even and the odd states (half the chain of dependent
+    /// operations of one sum, on the path from the state to the forces), added at the end.
+    /// `f64::mul_add` is correctly rounded everywhere, so the AVX + FMA build and the
+    /// generic one give the same bits.
+    #[inline]
+    fn apply(&self, x: &SVector<f64, N_STATES>) -> (Vector4<f64>, Vector4<f64>) {
+        #[cfg(target_arch = "x86_64")]
+        if self.fma {
+            // SAFETY: `fma` is true only if the CPU reported AVX and FMA.
+            return unsafe { self.apply_fma(x) };
+        }
+        self.apply_any(x)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx,fma")]
+    fn apply_fma(&self, x: &SVector<f64, N_STATES>) -> (Vector4<f64>, Vector4<f64>) {
+        self.apply_any(x)
+    }
+
+    #[inline(always)]
+    fn apply_any(&self, x: &SVector<f64, N_STATES>) -> (Vector4<f64>, Vector4<f64>) {
+        let (mut even, mut odd) = ([0.0; 8], [0.0; 8]);
+        for j in (0..N_STATES).step_by(2) {
+            let (a, b) = (&self.columns[j], &self.columns[j + 1]);
+            even = std::array::from_fn(|i| a[i].mul_add(x[j], even[i]));
+            odd = std::array::from_fn(|i| b[i].mul_add(x[j + 1], odd[i]));
+        }
+        let y: [f64; 8] = std::array::from_fn(|i| even[i] + odd[i]);
+        (
+            Vector4::new(y[0], y[1], y[2], y[3]),
+            Vector4::new(y[4], y[5], y[6], y[7]),
+        )
+    }
+}
+
+/// Whether the CPU has AVX and FMA, for the fused products.
+fn has_fma() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx") && std::arch::is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
 }
 
 /// `M v` for a column-major 4×4 `m`, as two partial sums over the columns.
@@ -243,4 +287,40 @@ fn scaled_inputs(s: &InputScaling, e: &Vector4<f64>, ec: &Vector4<f64>) -> [f64;
             (s.k_e * e[i]).clamp(lo, hi)
         }
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::vehicle::VehicleParams;
+
+    #[test]
+    fn the_fused_corner_rates_have_the_same_bits_with_and_without_fma_hardware() {
+        let model = FullCarModel::new(&VehicleParams::paper2018());
+        let rates = CornerRates::new(&model);
+        for case in 0..50 {
+            let x = SVector::<f64, N_STATES>::from_fn(|i, _| {
+                ((i * 5 + case * 11) as f64 * 0.29).cos() * 0.08
+            });
+            let generic = rates.apply_any(&x);
+            #[cfg(target_arch = "x86_64")]
+            if has_fma() {
+                // SAFETY: AVX and FMA support were just checked.
+                let fast = unsafe { rates.apply_fma(&x) };
+                assert!(
+                    generic
+                        .0
+                        .iter()
+                        .chain(&generic.1)
+                        .zip(fast.0.iter().chain(&fast.1))
+                        .all(|(a, b)| a.to_bits() == b.to_bits())
+                );
+            }
+            let (velocity, accel) = (model.corner_velocity * x, model.corner_accel_state * x);
+            for i in 0..4 {
+                assert!((generic.0[i] - velocity[i]).abs() <= 1e-13 * (1.0 + velocity[i].abs()));
+                assert!((generic.1[i] - accel[i]).abs() <= 1e-12 * (1.0 + accel[i].abs()));
+            }
+        }
+    }
 }

@@ -435,6 +435,8 @@ pub fn simulate(
 struct OutputMatrix {
     state: [[f64; 8]; N_STATES],
     force: [[f64; 8]; 4],
+    /// Whether the CPU has AVX and FMA.
+    fma: bool,
 }
 
 impl OutputMatrix {
@@ -442,6 +444,7 @@ impl OutputMatrix {
         let mut m = OutputMatrix {
             state: [[0.0; 8]; N_STATES],
             force: [[0.0; 8]; 4],
+            fma: plant::has_fma(),
         };
         for (j, col) in m.state.iter_mut().enumerate() {
             let accel = model.body_accel_state.column(j);
@@ -458,21 +461,34 @@ impl OutputMatrix {
         m
     }
 
-    /// `S x + F f`, each output summed over the state columns in order and then the
-    /// forces in order (the order of the two `gemv` calls this replaces, so the same bits).
+    /// `S x + F f`, each output summed over the state columns in order and then the forces
+    /// in order by fused multiply-adds: with AVX and FMA one instruction per column and
+    /// four rows, and the same bits without (see [`plant`]'s product).
     #[inline]
     fn apply(&self, x: &[f64], f: &[f64; 4]) -> [f64; 8] {
-        let x = &x[..N_STATES];
+        let x: &[f64; N_STATES] = x[..N_STATES].try_into().expect("a full state");
+        #[cfg(target_arch = "x86_64")]
+        if self.fma {
+            // SAFETY: `fma` is true only if the CPU reported AVX and FMA.
+            return unsafe { self.apply_fma(x, f) };
+        }
+        self.apply_any(x, f)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx,fma")]
+    fn apply_fma(&self, x: &[f64; N_STATES], f: &[f64; 4]) -> [f64; 8] {
+        self.apply_any(x, f)
+    }
+
+    #[inline(always)]
+    fn apply_any(&self, x: &[f64; N_STATES], f: &[f64; 4]) -> [f64; 8] {
         // Arrays passed by value through the folds stay in registers.
-        let y: [f64; 8] = std::array::from_fn(|i| self.state[0][i] * x[0]);
-        let y = self.state[1..]
-            .iter()
-            .zip(&x[1..])
-            .fold(y, |y, (col, &xj)| {
-                std::array::from_fn(|i| y[i] + col[i] * xj)
-            });
+        let y = self.state.iter().zip(x).fold([0.0; 8], |y, (col, &xj)| {
+            std::array::from_fn(|i| col[i].mul_add(xj, y[i]))
+        });
         self.force.iter().zip(f).fold(y, |y, (col, &fj)| {
-            std::array::from_fn(|i| y[i] + col[i] * fj)
+            std::array::from_fn(|i| col[i].mul_add(fj, y[i]))
         })
     }
 }
@@ -498,4 +514,37 @@ fn road_outputs(c: &[f64], r: &[f64], rows: usize) -> [f64; 4] {
             .map(|(a, b)| a * b)
             .sum()
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_fused_output_product_has_the_same_bits_with_and_without_fma_hardware() {
+        let model = FullCarModel::new(&VehicleParams::paper2018());
+        let outputs = OutputMatrix::new(&model);
+        for case in 0..50 {
+            let x: [f64; N_STATES] =
+                std::array::from_fn(|i| ((i * 7 + case * 13) as f64 * 0.37).sin() * 0.05);
+            let f: [f64; 4] = std::array::from_fn(|i| ((i + case) as f64 * 1.3).cos() * 900.0);
+            let generic = outputs.apply_any(&x, &f);
+            #[cfg(target_arch = "x86_64")]
+            if plant::has_fma() {
+                // SAFETY: AVX and FMA support were just checked.
+                let fast = unsafe { outputs.apply_fma(&x, &f) };
+                assert_eq!(generic.map(f64::to_bits), fast.map(f64::to_bits));
+            }
+            let xv = SVector::<f64, N_STATES>::from(x);
+            let fv = nalgebra::Vector4::from(f);
+            let accel = model.body_accel_state * xv + model.body_accel_force * fv;
+            let deflection = model.deflection * xv;
+            for (i, want) in accel.iter().chain(deflection.iter()).enumerate() {
+                assert!(
+                    (generic[i] - want).abs() <= 1e-12 * (1.0 + want.abs()),
+                    "row {i}"
+                );
+            }
+        }
+    }
 }

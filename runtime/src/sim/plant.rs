@@ -205,7 +205,7 @@ fn combine_in_place_fma(columns: &[Column], n_states: usize, x: &mut Column, u: 
 }
 
 /// Whether the fast product can run: the CPU has AVX and FMA.
-fn has_fma() -> bool {
+pub(super) fn has_fma() -> bool {
     #[cfg(target_arch = "x86_64")]
     {
         std::arch::is_x86_feature_detected!("avx") && std::arch::is_x86_feature_detected!("fma")

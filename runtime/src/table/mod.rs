@@ -267,32 +267,34 @@ impl Table {
             inputs.len().is_multiple_of(n) && inputs.len() / n * m == outputs.len(),
             "batch lengths"
         );
-        let points = inputs.chunks_exact(n).zip(outputs.chunks_exact_mut(m));
-        match self.uniform_2 {
-            Some(g) => {
-                for (x, y) in points {
-                    self.evaluate_uniform_2(g, x[0], x[1], y);
-                }
-            }
-            None => {
-                for (x, y) in points {
+        match (self.uniform_2, m) {
+            (Some(g), 1) => self.batch_uniform_2::<1>(g, inputs, outputs),
+            (Some(g), 2) => self.batch_uniform_2::<2>(g, inputs, outputs),
+            (Some(g), 3) => self.batch_uniform_2::<3>(g, inputs, outputs),
+            (Some(g), 4) => self.batch_uniform_2::<4>(g, inputs, outputs),
+            _ => {
+                for (x, y) in inputs.chunks_exact(n).zip(outputs.chunks_exact_mut(m)) {
                     self.evaluate(x, y);
                 }
             }
         }
     }
 
-    /// Two uniform inputs: the paper's case. A NaN input needs no test here: it survives
-    /// `clamp`, casts to cell 0 and makes the fraction, and so every output, NaN.
+    /// [`Table::evaluate_batch`] on two uniform axes with `M` outputs: the cell search and
+    /// the interpolation of [`Table::evaluate`] with the output count fixed at compile time.
+    #[inline(always)]
+    fn batch_uniform_2<const M: usize>(&self, g: Uniform2, inputs: &[f64], outputs: &mut [f64]) {
+        for (x, y) in inputs.chunks_exact(2).zip(outputs.chunks_exact_mut(M)) {
+            let (i, t, j, u) = g.locate(x[0], x[1]);
+            self.bilinear_m::<M>(i, t, j, u, y);
+        }
+    }
+
+    /// Two uniform inputs: the paper's case.
     #[inline(always)]
     fn evaluate_uniform_2(&self, g: Uniform2, x0: f64, x1: f64, outputs: &mut [f64]) {
-        let u0 = (saturate(x0, g.min[0], g.max[0]) - g.min[0]) * g.scale[0];
-        let u1 = (saturate(x1, g.min[1], g.max[1]) - g.min[1]) * g.scale[1];
-        // `u >= 0` or NaN; the signed cast is the cheap one and sends NaN to 0; `min`
-        // keeps the upper end in the last cell.
-        let i = (u0 as i64 as usize).min(g.last[0]);
-        let j = (u1 as i64 as usize).min(g.last[1]);
-        self.bilinear(i, u0 - i as f64, j, u1 - j as f64, outputs);
+        let (i, t, j, u) = g.locate(x0, x1);
+        self.bilinear(i, t, j, u, outputs);
     }
 
     /// Two inputs on any axes.
@@ -318,7 +320,21 @@ impl Table {
 
     #[inline(always)]
     fn bilinear_m<const M: usize>(&self, i: usize, t: f64, j: usize, u: f64, outputs: &mut [f64]) {
-        self.bilinear_any(M, i, t, j, u, outputs);
+        let stride = self.strides[0];
+        let base = (i * stride + j) * M;
+        let top = base + stride * M;
+        let (Some(low), Some(high)) = (
+            self.values.get(base..base + 2 * M),
+            self.values.get(top..top + 2 * M),
+        ) else {
+            unreachable!("cells are located inside the grid");
+        };
+        let (u0, t0) = (1.0 - u, 1.0 - t);
+        for (o, out) in outputs.iter_mut().take(M).enumerate() {
+            let a = low[o] * u0 + low[M + o] * u;
+            let b = high[o] * u0 + high[M + o] * u;
+            *out = a * t0 + b * t;
+        }
     }
 
     #[inline(always)]
@@ -372,6 +388,22 @@ impl Table {
                 *out += weight * v;
             }
         }
+    }
+}
+
+impl Uniform2 {
+    /// The cell `(i, j)` of `(x0, x1)`, saturated to the box, and the fractions `(t, u)`
+    /// within it. A NaN input needs no test: it survives the saturation, casts to cell 0
+    /// and makes the fraction, and so every interpolated output, NaN.
+    #[inline(always)]
+    fn locate(&self, x0: f64, x1: f64) -> (usize, f64, usize, f64) {
+        let u0 = (saturate(x0, self.min[0], self.max[0]) - self.min[0]) * self.scale[0];
+        let u1 = (saturate(x1, self.min[1], self.max[1]) - self.min[1]) * self.scale[1];
+        // `u >= 0` or NaN; the signed cast is the cheap one and sends NaN to 0; `min`
+        // keeps the upper end in the last cell.
+        let i = (u0 as i64 as usize).min(self.last[0]);
+        let j = (u1 as i64 as usize).min(self.last[1]);
+        (i, u0 - i as f64, j, u1 - j as f64)
     }
 }
 
