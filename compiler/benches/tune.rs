@@ -68,5 +68,52 @@ fn subproblem(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, subproblem, evaluation);
+/// Re-lowering the tuned controller from its edited function block: what each evaluated
+/// point costs on top of its simulations when a VARY names a function-block number
+/// (compiler/src/tune/term.rs). The damper of models/damper-tune.fcl (8 terms, 5 rules),
+/// and the paper's corner_gains (147 rules from three rule tables, PARTITION terms) with
+/// two RANGE ends varied.
+fn function_block_edit(c: &mut Criterion) {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../models");
+    let loader = Models(dir);
+    let paper = loader.load("paper-fuzzy-pid.fcl").expect("the rule base")
+        + "
+IMPORT \"paper2018.fcl\";
+CONTROLLER edited_pid
+  FUZZY_PID USING corner_gains;
+  KP := 800 N*s/m;  KI := 20 N/m;  KD := 30 kg;
+  ALPHA := (P 300 N*s/m, I 10 N/m, D 10 kg);
+  SCALE := (E 10 s/m, EC 1 s^2/m);
+END_CONTROLLER
+EXPERIMENT runs
+  VEHICLE := paper2018;  ROADS := (white_noise);  SPEEDS := (20 m/s);
+  CONTROLLERS := (passive, edited_pid);  DURATION := 2 s;  DISCARD := 1 s;
+END_EXPERIMENT
+TUNE ranges
+  EXPERIMENT := runs;
+  VARY corner_gains.dKp.RANGE.HI IN (0.5 .. 2);
+  VARY corner_gains.e.RANGE.HI IN (1 .. 5);
+  MINIMIZE RMS(vertical) / PASSIVE;
+END_TUNE
+";
+    let damper = loader.load("damper-tune.fcl").expect("the damper model");
+    let mut group = c.benchmark_group("tune");
+    for (name, source, values) in [
+        ("relower_damper_2_numbers", &damper, vec![-0.3, 0.3]),
+        ("relower_paper_fuzzy_pid_2_ranges", &paper, vec![1.5, 4.0]),
+    ] {
+        let (_, tunes) = fcl_compiler::tune::load("edit.fcl", source, &loader)
+            .unwrap_or_else(|_| panic!("{name}: the source has errors"));
+        let edit = tunes[0]
+            .function_block
+            .clone()
+            .expect("a function-block number is varied");
+        group.bench_function(name, |b| {
+            b.iter(|| edit.controller(&values).expect("lowers"))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, subproblem, evaluation, function_block_edit);
 criterion_main!(benches);

@@ -931,61 +931,68 @@ fn tuned_membership_function_peaks_beat_the_start_when_resimulated() {
 /// varied here (with OUTPUT_SCALE).
 #[test]
 fn a_varied_partition_range_moves_the_generated_terms_and_the_start_is_bit_identical() {
-    let source = edited(
-        &Models.load("damper-tune.fcl").unwrap(),
-        &[
-            (
-                "DURATION := 20 s;  DISCARD := 2 s;",
-                "DURATION := 2 s;  DISCARD := 0.5 s;",
-            ),
-            ("SPEEDS := (20 m/s, 30 m/s);", "SPEEDS := (20 m/s);"),
-            (
-                "  VARY damper.u.N.P2 IN (-0.95 .. -0.05);\n",
-                "  VARY damper.ec.RANGE.HI IN (1 .. 5);\n",
-            ),
-            ("  VARY damper.u.P.P2 IN (0.05 .. 0.95);\n", ""),
-        ],
-    );
-    let (program, tunes) = fcl_compiler::tune::load("damper.fcl", &source, &Models)
-        .unwrap_or_else(|f| panic!("{}", rendered(&f)));
-    let spec = &tunes[0];
-    assert!(spec.function_block.is_some());
-    let problem = ExperimentProblem::new(spec).unwrap();
-    let start: Vec<f64> = spec.parameters.iter().map(|p| p.start).collect();
-    assert_eq!(start, vec![3.0, 600.0]);
-    // At the start, re-lowering the edited block reproduces the ordinary runs exactly.
-    let e = &program.experiments[0];
-    let controller = e
-        .controllers
-        .iter()
-        .position(|c| c.name == "fuzzy_damper")
-        .unwrap();
-    for (k, seed) in spec.seeds.iter().enumerate() {
-        let mut seeded = e.clone();
-        seeded.settings.seed = *seed;
-        let ordinary = fcl_runtime::sim::simulate(
-            &seeded.scenario(Cell {
-                road: 0,
-                speed: 0,
-                controller,
-            }),
-            &mut |_| {},
-        )
-        .unwrap()
-        .metrics;
-        let tuned = &problem.metrics(&start).unwrap()[k];
-        assert_eq!(
-            format!("{:?}", tuned),
-            format!("{:?}", ordinary),
-            "seed {seed}"
+    // With the exact engine, and with a lookup table rebuilt from the edited block.
+    for evaluator in ["", "  EVALUATOR := TABLE (GRID 33);\n"] {
+        let source = edited(
+            &Models.load("damper-tune.fcl").unwrap(),
+            &[
+                (
+                    "DURATION := 20 s;  DISCARD := 2 s;",
+                    "DURATION := 2 s;  DISCARD := 0.5 s;",
+                ),
+                ("SPEEDS := (20 m/s, 30 m/s);", "SPEEDS := (20 m/s);"),
+                (
+                    "  VARY damper.u.N.P2 IN (-0.95 .. -0.05);\n",
+                    "  VARY damper.ec.RANGE.HI IN (1 .. 5);\n",
+                ),
+                ("  VARY damper.u.P.P2 IN (0.05 .. 0.95);\n", ""),
+                (
+                    "  OUTPUT_SCALE := 600 N;\n",
+                    &format!("  OUTPUT_SCALE := 600 N;\n{evaluator}"),
+                ),
+            ],
+        );
+        let (program, tunes) = fcl_compiler::tune::load("damper.fcl", &source, &Models)
+            .unwrap_or_else(|f| panic!("{}", rendered(&f)));
+        let spec = &tunes[0];
+        assert!(spec.function_block.is_some());
+        let problem = ExperimentProblem::new(spec).unwrap();
+        let start: Vec<f64> = spec.parameters.iter().map(|p| p.start).collect();
+        assert_eq!(start, vec![3.0, 600.0]);
+        // At the start, re-lowering the edited block reproduces the ordinary runs exactly.
+        let e = &program.experiments[0];
+        let controller = e
+            .controllers
+            .iter()
+            .position(|c| c.name == "fuzzy_damper")
+            .unwrap();
+        let at_start = problem.metrics(&start).unwrap();
+        for (k, seed) in spec.seeds.iter().enumerate() {
+            let mut seeded = e.clone();
+            seeded.settings.seed = *seed;
+            let ordinary = fcl_runtime::sim::simulate(
+                &seeded.scenario(Cell {
+                    road: 0,
+                    speed: 0,
+                    controller,
+                }),
+                &mut |_| {},
+            )
+            .unwrap()
+            .metrics;
+            assert_eq!(
+                format!("{:?}", at_start[k]),
+                format!("{:?}", ordinary),
+                "{evaluator:?} seed {seed}"
+            );
+        }
+        // A wider ec range spreads the generated terms: the runs change.
+        let wider = problem.metrics(&[4.0, 600.0]).unwrap();
+        assert_ne!(
+            wider[0].vertical_accel_rms, at_start[0].vertical_accel_rms,
+            "{evaluator:?}"
         );
     }
-    // A wider ec range spreads the generated terms: the runs change.
-    let wider = problem.metrics(&[4.0, 600.0]).unwrap();
-    assert_ne!(
-        wider[0].vertical_accel_rms,
-        problem.metrics(&start).unwrap()[0].vertical_accel_rms
-    );
 }
 
 #[test]

@@ -1,5 +1,6 @@
-//! `fcl tune`: tune a controller's settings against the targets and constraints of a TUNE
-//! block, and write the tuned model, a JSON report and a plot of the objective.
+//! `fcl tune`: tune a controller's settings (and its function block's numbers) against the
+//! targets and constraints of a TUNE block, and write the tuned model, a JSON report and a
+//! plot of the objective.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -24,6 +25,7 @@ use crate::simulate::FsLoader;
 Examples:
   fcl tune models/paper2018-tune.fcl -o tuned.fcl --report tune.json
   fcl tune models/paper2018-tune.fcl --tune comfort --seed 7
+  fcl tune models/damper-tune.fcl -o damper-tuned.fcl   # membership-function peaks
 
 Runs the TUNE block's SQP (trust region, clarabel subproblems) on simulations of every
 scenario (roads x speeds x seeds, the same seeds at every evaluation). Writes the tuned
