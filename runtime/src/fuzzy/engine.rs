@@ -98,6 +98,10 @@ pub struct Engine {
     /// is exactly 0 ([`super::term::NamedTerm::zero_outside`]): the fast path computes
     /// only the terms whose interval holds the input (2 of 7 in a partition).
     zero_outside: Vec<(f64, f64)>,
+    /// Per input, whether both ends of its terms' zero intervals are nondecreasing in
+    /// term order (a partition): the terms whose interval holds a (non-NaN) input are
+    /// then one contiguous run, found by a scan that stops at its end.
+    ordered_terms: Vec<bool>,
     /// Per input, the terms with a non-zero membership (bit `t`), for the rule index.
     nonzero_terms: Vec<u64>,
     degrees: Vec<f64>,
@@ -113,7 +117,12 @@ pub struct Engine {
     /// in one interleaved loop (see [`Engine::fused_centroids`]).
     fused: bool,
     merged: Vec<Activated>,
+    /// The exact centroid's activated terms, one per `(term, implication)`: storage of
+    /// the longest list, filled to a local count.
     active: Vec<ActiveTerm>,
+    /// Per output term, the index in `active` of its first entry (`u32::MAX`: none), so
+    /// that a repeated term is found without a search; reset after each output.
+    active_slot: Vec<u32>,
     exact: ExactScratch,
 }
 
@@ -201,6 +210,17 @@ impl Engine {
                 .iter()
                 .flat_map(|v| v.terms.iter().map(|t| t.zero_outside()))
                 .collect(),
+            ordered_terms: system
+                .inputs
+                .iter()
+                .map(|v| {
+                    v.terms.len() <= 64
+                        && v.terms.windows(2).all(|w| {
+                            let (l, r) = (w[0].zero_outside(), w[1].zero_outside());
+                            l.0 <= r.0 && l.1 <= r.1
+                        })
+                })
+                .collect(),
             nonzero_terms: vec![0; system.inputs.len()],
             degrees: vec![0.0; max_rules.unwrap_or(0)],
             order: Vec::with_capacity(max_rules.unwrap_or(0)),
@@ -213,7 +233,23 @@ impl Engine {
             ],
             fused,
             merged: Vec::with_capacity(consequents.iter().copied().max().unwrap_or(0)),
-            active: Vec::with_capacity(consequents.iter().copied().max().unwrap_or(0)),
+            active: vec![
+                ActiveTerm {
+                    term: 0,
+                    degree: 0.0,
+                    implication: TNorm::Minimum,
+                };
+                consequents.iter().copied().max().unwrap_or(0)
+            ],
+            active_slot: vec![
+                u32::MAX;
+                system
+                    .outputs
+                    .iter()
+                    .map(|o| o.terms.len())
+                    .max()
+                    .unwrap_or(0)
+            ],
             exact,
             system,
         })
@@ -292,20 +328,42 @@ impl Engine {
             let base = self.input_offset[i];
             let x = self.inputs[i];
             let mut mask = 0u64;
-            for (t, term) in v.terms.iter().enumerate() {
-                // False for a NaN input, whose memberships are NaN.
-                let (lo, hi) = self.zero_outside[base + t];
-                let mu = if x < lo || x > hi {
-                    0.0
-                } else {
-                    term.membership(x, ctx)
-                };
-                self.membership[base + t] = mu;
-                if v.enabled && mu != 0.0 && t < 64 {
-                    mask |= 1 << t;
+            if self.ordered_terms[i] && !x.is_nan() {
+                // Skip the terms that end before `x`, compute those that start at or
+                // before it; the rest start after it.
+                let n = v.terms.len();
+                let bounds = &self.zero_outside[base..base + n];
+                let slots = &mut self.membership[base..base + n];
+                let mut t = 0;
+                while t < n && bounds[t].1 < x {
+                    slots[t] = 0.0;
+                    t += 1;
+                }
+                while t < n && bounds[t].0 <= x {
+                    let mu = v.terms[t].membership(x, ctx);
+                    slots[t] = mu;
+                    if mu != 0.0 {
+                        mask |= 1 << t;
+                    }
+                    t += 1;
+                }
+                slots[t..].fill(0.0);
+            } else {
+                for (t, term) in v.terms.iter().enumerate() {
+                    // False for a NaN input, whose memberships are NaN.
+                    let (lo, hi) = self.zero_outside[base + t];
+                    let mu = if x < lo || x > hi {
+                        0.0
+                    } else {
+                        term.membership(x, ctx)
+                    };
+                    self.membership[base + t] = mu;
+                    if mu != 0.0 && t < 64 {
+                        mask |= 1 << t;
+                    }
                 }
             }
-            self.nonzero_terms[i] = mask;
+            self.nonzero_terms[i] = if v.enabled { mask } else { 0 };
         }
     }
 
@@ -736,25 +794,43 @@ impl Engine {
 
     fn exact_centroid(&mut self, o: usize) -> f64 {
         let polylines = self.polylines[o].as_ref().expect("built for exact outputs");
-        self.active.clear();
+        // Repeated `(term, implication)` pairs merge into their first entry by maximum,
+        // in activation order, as a search of the list would find them. The slot of a
+        // term names its first entry; only a term repeated under another implication
+        // (rule blocks with different implications) needs the search.
+        let mut len = 0;
         for a in &self.activated[o] {
             let implication = a
                 .implication
                 .expect("validated: exact outputs have implication");
-            match self
-                .active
-                .iter_mut()
-                .find(|m| m.term == a.term && m.implication == implication)
-            {
-                Some(m) => m.degree = op::max(m.degree, a.degree),
-                None => self.active.push(ActiveTerm {
+            let first = self.active_slot[a.term] as usize;
+            let k = if first >= len {
+                self.active_slot[a.term] = len as u32;
+                first.min(len)
+            } else if self.active[first].implication == implication {
+                first
+            } else {
+                (first..len)
+                    .find(|&k| {
+                        self.active[k].term == a.term && self.active[k].implication == implication
+                    })
+                    .unwrap_or(len)
+            };
+            if k == len {
+                self.active[len] = ActiveTerm {
                     term: a.term,
                     degree: a.degree,
                     implication,
-                }),
+                };
+                len += 1;
+            } else {
+                self.active[k].degree = op::max(self.active[k].degree, a.degree);
             }
         }
-        exact::centroid(polylines, &self.active, &mut self.exact)
+        for m in &self.active[..len] {
+            self.active_slot[m.term] = u32::MAX;
+        }
+        exact::centroid(polylines, &self.active[..len], &mut self.exact)
     }
 }
 

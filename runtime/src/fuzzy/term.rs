@@ -667,6 +667,11 @@ impl NamedTerm {
     /// The membership degree at `x`, height included.
     #[inline]
     pub fn membership(&self, x: f64, ctx: TermContext<'_>) -> f64 {
+        // The commonest shape first, inlined (the same formula as through
+        // `Term::membership`, whose dispatch costs as much as the triangle itself).
+        if let Term::Triangle { a, b, c } = self.term {
+            return self.height * triangle(a, b, c, x);
+        }
         let mu = self.term.membership(x, ctx);
         if self.term.uses_height() {
             self.height * mu

@@ -334,3 +334,142 @@ fn envelope_merge_emits_the_plain_sweeps_points() {
     // Most cases have one-sided runs.
     assert!(lone > 10_000, "{lone}");
 }
+
+#[test]
+fn input_memberships_skip_only_exact_zeros() {
+    // The fast path computes only the input terms whose zero interval holds the input:
+    // by a scan for ordered partitions (triangles with point-list shoulders, as
+    // PARTITION lowers them), by a check per term otherwise (terms out of order,
+    // overlapping three at a time, gaussians without a zero interval, point lists with
+    // non-zero ends, heights). Both must agree with the reference, also for NaN and
+    // infinite inputs and with a disabled input.
+    let partition = |lo: f64, hi: f64| {
+        let step = (hi - lo) / 6.0;
+        let peak = |k: usize| if k == 6 { hi } else { lo + k as f64 * step };
+        (0..7)
+            .map(|k| match k {
+                0 => NamedTerm::new(
+                    "s0",
+                    Term::Discrete {
+                        points: vec![(lo, 1.0), (peak(1), 0.0)],
+                    },
+                ),
+                6 => NamedTerm::new(
+                    "s6",
+                    Term::Discrete {
+                        points: vec![(peak(5), 0.0), (hi, 1.0)],
+                    },
+                ),
+                _ => tri(&format!("t{k}"), peak(k - 1), peak(k), peak(k + 1)),
+            })
+            .collect::<Vec<_>>()
+    };
+    let mut rng = Pcg64Mcg::seed_from_u64(13);
+    for case in 0..8 {
+        let mut scattered = random_terms(&mut rng, 6);
+        scattered.swap(0, 5);
+        scattered.push(NamedTerm::new(
+            "g",
+            Term::Gaussian {
+                mean: 5.0,
+                std_dev: 1.5,
+            },
+        ));
+        let first = if case % 2 == 0 {
+            partition(0.0, 10.0)
+        } else {
+            scattered.clone()
+        };
+        let second = if case % 4 < 2 {
+            partition(0.0, 10.0)
+        } else {
+            scattered
+        };
+        let (n0, n1) = (first.len(), second.len());
+        let rules: Vec<Rule> = (0..n0 * n1)
+            .map(|k| {
+                rule(
+                    and(is(0, k / n1), is(1, k % n1)),
+                    vec![then(0, k % 5), then(1, (k / 3) % 5)],
+                )
+            })
+            .collect();
+        let out_terms = random_terms(&mut rng, 5);
+        let mut system = FuzzySystem {
+            name: "memberships".into(),
+            inputs: vec![input("a", 0.0, 10.0, first), input("b", 0.0, 10.0, second)],
+            outputs: vec![
+                output(
+                    "y",
+                    0.0,
+                    10.0,
+                    out_terms.clone(),
+                    Some(SNorm::Maximum),
+                    Defuzzifier::Centroid { resolution: 100 },
+                ),
+                output(
+                    "z",
+                    0.0,
+                    10.0,
+                    out_terms,
+                    Some(SNorm::Maximum),
+                    Defuzzifier::ExactCentroid,
+                ),
+            ],
+            rule_blocks: vec![block(Some(TNorm::Minimum), rules)],
+        };
+        assert_paths_agree(system.clone(), 1000, 20 + case);
+        system.inputs[case as usize % 2].enabled = false;
+        assert_paths_agree(system, 300, 30 + case);
+    }
+}
+
+#[test]
+fn exact_centroid_merges_repeated_terms_per_implication() {
+    // Two rule blocks fire the same terms of one output, one clipping and one scaling:
+    // a term repeated under the same implication merges into its first entry, under the
+    // other it is a separate polyline. The reference path's sampled centroid, which
+    // merges nothing, checks the result.
+    let input_terms: Vec<NamedTerm> = (0..5)
+        .map(|k| tri(&format!("i{k}"), k as f64 - 1.5, k as f64, k as f64 + 1.5))
+        .collect();
+    let mut rng = Pcg64Mcg::seed_from_u64(14);
+    let terms = random_terms(&mut rng, 4);
+    let rules = |shift: usize| -> Vec<Rule> {
+        (0..5)
+            .map(|k| rule(is(0, k), vec![then(0, (k + shift) % 4)]))
+            .collect()
+    };
+    let sys = |d| FuzzySystem {
+        name: "two implications".into(),
+        inputs: vec![input("x", 0.0, 4.0, input_terms.clone())],
+        outputs: vec![output(
+            "y",
+            0.0,
+            10.0,
+            terms.clone(),
+            Some(SNorm::Maximum),
+            d,
+        )],
+        rule_blocks: vec![
+            block(Some(TNorm::Minimum), rules(0)),
+            block(Some(TNorm::AlgebraicProduct), rules(1)),
+        ],
+    };
+    let mut exact = Engine::new(sys(Defuzzifier::ExactCentroid));
+    let mut sampled = Engine::new(sys(Defuzzifier::Centroid {
+        resolution: 1_000_000,
+    }));
+    for k in 0..12 {
+        let x = [k as f64 / 3.0 + 0.05];
+        let (mut a, mut b) = ([0.0], [0.0]);
+        exact.evaluate(&x, &mut a);
+        sampled.evaluate_reference(&x, &mut b);
+        assert!(
+            (a[0] - b[0]).abs() < 1e-6,
+            "at {x:?}: exact {} vs sampled {}",
+            a[0],
+            b[0]
+        );
+    }
+}
