@@ -129,6 +129,53 @@ fn sqp_is_deterministic() {
     assert_eq!(format!("{:?}", a.history), format!("{:?}", b.history));
 }
 
+/// `(x − 2)²` on [0, 2], whose evaluation fails above x = 1.5 (as a trial point with
+/// varied function-block numbers out of order does).
+struct FailsAbove {
+    params: Vec<Parameter>,
+}
+
+impl Problem for FailsAbove {
+    fn parameters(&self) -> &[Parameter] {
+        &self.params
+    }
+
+    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+        if x[0] > 1.5 {
+            return Err(format!("x = {} is above 1.5", x[0]));
+        }
+        Ok(Evaluation {
+            objective: Objective::Sum((x[0] - 2.0).powi(2)),
+            constraints: Vec::new(),
+        })
+    }
+}
+
+#[test]
+fn sqp_rejects_a_trial_that_cannot_be_evaluated_and_records_why() {
+    let problem = FailsAbove {
+        params: vec![Parameter {
+            name: "x".into(),
+            lower: 0.0,
+            upper: 2.0,
+            start: 0.1,
+        }],
+    };
+    let outcome = solve(&problem, &Settings::default(), &mut |_| {}).unwrap();
+    let failed: Vec<_> = outcome
+        .history
+        .iter()
+        .filter(|i| i.failure.is_some())
+        .collect();
+    assert!(!failed.is_empty(), "{:?}", outcome.history);
+    for i in &failed {
+        assert!(!i.accepted);
+        assert!(i.failure.as_ref().unwrap().contains("is above 1.5"));
+    }
+    // The best point stays where the problem can be evaluated, near its edge.
+    assert!(outcome.x[0] <= 1.5 && outcome.x[0] > 1.2, "{:?}", outcome.x);
+}
+
 /// Reads sources from the workspace's models/ folder.
 struct Models;
 

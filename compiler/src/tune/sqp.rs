@@ -119,6 +119,9 @@ pub struct Iteration {
     pub kkt: f64,
     /// Evaluations so far.
     pub evaluations: usize,
+    /// Why the trial point could not be evaluated (a failed run, or varied
+    /// function-block numbers out of order), when it could not; it was then rejected.
+    pub failure: Option<String>,
 }
 
 /// The result of a run.
@@ -272,6 +275,7 @@ pub fn solve(
         accepted: true,
         kkt: f64::NAN,
         evaluations,
+        failure: None,
     }];
     progress(&history[0]);
     let mut stop = Stop::MaxIterations;
@@ -337,6 +341,7 @@ pub fn solve(
             .pop()
             .unwrap_or_else(|| Err("no result".into()));
         evaluations += 1;
+        let failure = trial.as_ref().err().cloned();
         let mut trial = trial.ok().filter(|t| shape.matches(t));
         let mut ratio = match &trial {
             Some(t) => (merit_here - merit(t, penalty)) / predicted,
@@ -427,6 +432,7 @@ pub fn solve(
             accepted,
             kkt,
             evaluations,
+            failure,
         };
         progress(&record);
         history.push(record);

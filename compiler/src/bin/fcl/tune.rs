@@ -446,7 +446,7 @@ fn report(
             "iteration": i.iteration, "x": i.x, "objective": i.objective,
             "max_violation": i.max_violation, "radius": i.radius, "step": i.step,
             "ratio": finite(i.ratio), "accepted": i.accepted, "kkt": finite(i.kkt),
-            "evaluations": i.evaluations,
+            "evaluations": i.evaluations, "failure": i.failure,
         })).collect::<Vec<_>>(),
     })
 }
