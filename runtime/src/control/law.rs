@@ -18,7 +18,6 @@ pub struct CornerControllers {
     /// `[corner_velocity; corner_accel_state]`: both corner signals in one pass over the
     /// state.
     corner_rates: CornerRates,
-    corner_accel_force: Matrix4<f64>,
     force_limit: Option<f64>,
 }
 
@@ -40,7 +39,7 @@ enum Law {
         gains: PidGains,
         alpha: GainIncrementScale,
         scaling: InputScaling,
-        solver: LoopSolver,
+        solver: Box<LoopSolver>,
     },
     Lq(Box<LqLaw>),
 }
@@ -76,7 +75,7 @@ impl CornerControllers {
                 gains: z.gains,
                 alpha: z.alpha,
                 scaling: z.scaling,
-                solver: LoopSolver::new(model),
+                solver: Box::new(LoopSolver::new(model)),
             },
             ControllerSpec::Lq(c) => Law::Lq(Box::new(LqLaw::new(c))),
         };
@@ -84,7 +83,6 @@ impl CornerControllers {
             law,
             integral: [0.0; 4],
             corner_rates: CornerRates::new(model),
-            corner_accel_force: h,
             force_limit,
         }
     }
@@ -101,7 +99,7 @@ impl CornerControllers {
         period: f64,
         forces: &mut [f64; 4],
     ) -> Result<(), SingularLoop> {
-        let (e, accel_free) = self.corner_rates.apply(x);
+        let (e, accel_free, measured) = self.corner_rates.apply(x, f_prev);
         for (i, acc) in self.integral.iter_mut().enumerate() {
             *acc += e[i] * period;
         }
@@ -122,8 +120,6 @@ impl CornerControllers {
                 scaling,
                 output_scale,
             } => {
-                let measured = accel_free
-                    + mat4_vec(self.corner_accel_force.as_slice(), &Vector4::from(*f_prev));
                 let mut y = [[0.0]; 4];
                 maps.evaluate(&scaled_inputs(scaling, &e, &measured), &mut y);
                 Vector4::from(y.map(|y| -*output_scale * y[0]))
@@ -135,8 +131,6 @@ impl CornerControllers {
                 scaling,
                 solver,
             } => {
-                let measured = accel_free
-                    + mat4_vec(self.corner_accel_force.as_slice(), &Vector4::from(*f_prev));
                 let mut dk = [[0.0; 3]; 4];
                 maps.evaluate(&scaled_inputs(scaling, &e, &measured), &mut dk);
                 let kp = dk.map(|d| gains.kp + alpha.p * d[0]);
@@ -196,6 +190,8 @@ impl CornerMaps {
 /// of `[corner_velocity; corner_accel_state]`, 8 rows, one per state.
 struct CornerRates {
     columns: [[f64; 8]; N_STATES],
+    /// Columns of `H`, the forces' share of the corner accelerations.
+    h: [[f64; 4]; 4],
     /// Whether the CPU has AVX and FMA.
     fma: bool,
 }
@@ -215,33 +211,36 @@ impl CornerRates {
                     }
                 })
             }),
+            h: std::array::from_fn(|j| std::array::from_fn(|i| model.corner_accel_force[(i, j)])),
             fma: has_fma(),
         }
     }
 
-    /// `(corner_velocity x, corner_accel_state x)`, each entry as two partial sums of fused
-    /// multiply-adds over the even and the odd states (half the chain of dependent
+    /// `(corner_velocity x, corner_accel_state x, corner_accel_state x + H f_prev)`: the
+    /// velocity error, the force-free corner acceleration, and the acceleration the sensor
+    /// measures while `f_prev` is still held. The state products are two partial sums of
+    /// fused multiply-adds over the even and the odd states (half the chain of dependent
     /// operations of one sum, on the path from the state to the forces), added at the end.
     /// `f64::mul_add` is correctly rounded everywhere, so the AVX + FMA build and the
     /// generic one give the same bits.
     #[inline]
-    fn apply(&self, x: &SVector<f64, N_STATES>) -> (Vector4<f64>, Vector4<f64>) {
+    fn apply(&self, x: &SVector<f64, N_STATES>, f_prev: &[f64; 4]) -> CornerSignals {
         #[cfg(target_arch = "x86_64")]
         if self.fma {
             // SAFETY: `fma` is true only if the CPU reported AVX and FMA.
-            return unsafe { self.apply_fma(x) };
+            return unsafe { self.apply_fma(x, f_prev) };
         }
-        self.apply_any(x)
+        self.apply_any(x, f_prev)
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx,fma")]
-    fn apply_fma(&self, x: &SVector<f64, N_STATES>) -> (Vector4<f64>, Vector4<f64>) {
-        self.apply_any(x)
+    fn apply_fma(&self, x: &SVector<f64, N_STATES>, f_prev: &[f64; 4]) -> CornerSignals {
+        self.apply_any(x, f_prev)
     }
 
     #[inline(always)]
-    fn apply_any(&self, x: &SVector<f64, N_STATES>) -> (Vector4<f64>, Vector4<f64>) {
+    fn apply_any(&self, x: &SVector<f64, N_STATES>, f_prev: &[f64; 4]) -> CornerSignals {
         let (mut even, mut odd) = ([0.0; 8], [0.0; 8]);
         for j in (0..N_STATES).step_by(2) {
             let (a, b) = (&self.columns[j], &self.columns[j + 1]);
@@ -249,15 +248,23 @@ impl CornerRates {
             odd = std::array::from_fn(|i| b[i].mul_add(x[j + 1], odd[i]));
         }
         let y: [f64; 8] = std::array::from_fn(|i| even[i] + odd[i]);
+        let free = [y[4], y[5], y[6], y[7]];
+        let measured = self.h.iter().zip(f_prev).fold(free, |m, (col, &f)| {
+            std::array::from_fn(|i| col[i].mul_add(f, m[i]))
+        });
         (
             Vector4::new(y[0], y[1], y[2], y[3]),
-            Vector4::new(y[4], y[5], y[6], y[7]),
+            Vector4::from(free),
+            Vector4::from(measured),
         )
     }
 }
 
+/// `(e, ec_free, ec_measured)` of [`CornerRates::apply`].
+type CornerSignals = (Vector4<f64>, Vector4<f64>, Vector4<f64>);
+
 /// Whether the CPU has AVX and FMA, for the fused products.
-fn has_fma() -> bool {
+pub(super) fn has_fma() -> bool {
     #[cfg(target_arch = "x86_64")]
     {
         std::arch::is_x86_feature_detected!("avx") && std::arch::is_x86_feature_detected!("fma")
@@ -268,12 +275,14 @@ fn has_fma() -> bool {
     }
 }
 
-/// `M v` for a column-major 4×4 `m`, as two partial sums over the columns.
+/// `M v` for a column-major 4×4 `m`, summed over the columns in order.
 #[inline]
 fn mat4_vec(m: &[f64], v: &Vector4<f64>) -> Vector4<f64> {
-    Vector4::from(std::array::from_fn(|i| {
-        (m[i] * v[0] + m[4 + i] * v[1]) + (m[8 + i] * v[2] + m[12 + i] * v[3])
-    }))
+    let y = (1..4).fold(
+        [m[0] * v[0], m[1] * v[0], m[2] * v[0], m[3] * v[0]],
+        |y, j| std::array::from_fn(|i| y[i] + m[4 * j + i] * v[j]),
+    );
+    Vector4::from(y)
 }
 
 /// The four corners' scaled and clamped `(e, ec)`, back to back.
@@ -302,22 +311,19 @@ mod tests {
             let x = SVector::<f64, N_STATES>::from_fn(|i, _| {
                 ((i * 5 + case * 11) as f64 * 0.29).cos() * 0.08
             });
-            let generic = rates.apply_any(&x);
+            let f_prev = [300.0, -150.0, 20.0, 999.0];
+            let generic = rates.apply_any(&x, &f_prev);
             #[cfg(target_arch = "x86_64")]
             if has_fma() {
                 // SAFETY: AVX and FMA support were just checked.
-                let fast = unsafe { rates.apply_fma(&x) };
-                assert!(
-                    generic
-                        .0
-                        .iter()
-                        .chain(&generic.1)
-                        .zip(fast.0.iter().chain(&fast.1))
-                        .all(|(a, b)| a.to_bits() == b.to_bits())
-                );
+                let fast = unsafe { rates.apply_fma(&x, &f_prev) };
+                let bits = |s: &CornerSignals| [s.0, s.1, s.2].map(|v| v.map(f64::to_bits));
+                assert_eq!(bits(&generic), bits(&fast));
             }
             let (velocity, accel) = (model.corner_velocity * x, model.corner_accel_state * x);
+            let measured = accel + model.corner_accel_force * nalgebra::Vector4::from(f_prev);
             for i in 0..4 {
+                assert!((generic.2[i] - measured[i]).abs() <= 1e-12 * (1.0 + measured[i].abs()));
                 assert!((generic.0[i] - velocity[i]).abs() <= 1e-13 * (1.0 + velocity[i].abs()));
                 assert!((generic.1[i] - accel[i]).abs() <= 1e-12 * (1.0 + accel[i].abs()));
             }

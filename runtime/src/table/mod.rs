@@ -320,15 +320,13 @@ impl Table {
 
     #[inline(always)]
     fn bilinear_m<const M: usize>(&self, i: usize, t: f64, j: usize, u: f64, outputs: &mut [f64]) {
-        let stride = self.strides[0];
-        let base = (i * stride + j) * M;
-        let top = base + stride * M;
-        let (Some(low), Some(high)) = (
-            self.values.get(base..base + 2 * M),
-            self.values.get(top..top + 2 * M),
-        ) else {
+        let row = self.strides[0] * M;
+        let base = i * row + j * M;
+        // The cell's two rows of two nodes, from its lowest node to its highest.
+        let Some(cell) = self.values.get(base..base + row + 2 * M) else {
             unreachable!("cells are located inside the grid");
         };
+        let (low, high) = (&cell[..2 * M], &cell[row..]);
         let (u0, t0) = (1.0 - u, 1.0 - t);
         for (o, out) in outputs.iter_mut().take(M).enumerate() {
             let a = low[o] * u0 + low[M + o] * u;
@@ -401,9 +399,10 @@ impl Uniform2 {
         let u1 = (saturate(x1, self.min[1], self.max[1]) - self.min[1]) * self.scale[1];
         // `u >= 0` or NaN; the signed cast is the cheap one and sends NaN to 0; `min`
         // keeps the upper end in the last cell.
-        let i = (u0 as i64 as usize).min(self.last[0]);
-        let j = (u1 as i64 as usize).min(self.last[1]);
-        (i, u0 - i as f64, j, u1 - j as f64)
+        // Signed throughout: one instruction each way between integer and float.
+        let i = (u0 as i64).min(self.last[0] as i64);
+        let j = (u1 as i64).min(self.last[1] as i64);
+        (i as usize, u0 - i as f64, j as usize, u1 - j as f64)
     }
 }
 
