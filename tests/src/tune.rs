@@ -1097,6 +1097,13 @@ fn each_function_block_vary_diagnostic_renders() {
         ("neighbour", one("VARY damper.u.P.P2 IN (0.05 .. 1.5);")),
         ("degree", one("VARY damper.e.N.Y1 IN (0.5 .. 1.5);")),
         (
+            "width",
+            vec![
+                ("TERM Z := TRIAN -3 0 3;", "TERM Z := GAUSSIAN 0 1;"),
+                (vary, "VARY damper.e.Z.P2 IN (-1 .. 2);"),
+            ],
+        ),
+        (
             "range-without-effect",
             one("VARY damper.e.RANGE.HI IN (2 .. 4);"),
         ),
