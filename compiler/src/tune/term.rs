@@ -18,8 +18,9 @@
 //! That is exactly what `fcl simulate` does with the tuned file, so every shape, written
 //! parameter order, height, PARTITION placed by a varied RANGE and `EVALUATOR := TABLE`
 //! (rebuilt) behaves as it will after tuning, and the checker validates every point.
-//! It costs about a millisecond per evaluated point (a table rebuild more), against
-//! seconds of simulation.
+//! It costs 0.4 ms per evaluated point for a small block and 2.6 ms for the paper's
+//! 147-rule one (BENCHMARKS.md; a table rebuild more), against about 0.1 s of CPU per
+//! simulated run.
 
 // Diagnostics are the cold path and are returned by value throughout the compiler.
 #![allow(clippy::result_large_err)]
@@ -108,16 +109,24 @@ pub struct FunctionBlockEdit {
 
 impl FunctionBlockEdit {
     /// The tuned controller with the varied literals set to `values` (in the order of
-    /// [`FunctionBlockEdit::new`]'s `literals`). `Err` names the numbers when the values
-    /// put two neighbours out of order or the edited block or controller does not lower.
+    /// [`edit`]'s `literals`). `Err` names the numbers when the values put two neighbours
+    /// out of order or the edited block or controller does not lower.
     pub fn controller(&self, values: &[f64]) -> Result<ControllerSpec, String> {
+        if values.len() != self.literals.len() {
+            return Err(format!(
+                "expected {} function-block values, got {}",
+                self.literals.len(),
+                values.len()
+            ));
+        }
         let value_of = |i: usize| format!("`{}` = {}", self.literals[i].1, values[i]);
         for o in &self.orders {
             let (a, b) = (values[o.first], values[o.second]);
             if a > b || (o.strict && a == b) {
                 return Err(format!(
-                    "{} is above {}: {}",
+                    "{} is {} {}: {}",
                     value_of(o.first),
+                    if a > b { "above" } else { "not below" },
                     value_of(o.second),
                     o.note
                 ));
