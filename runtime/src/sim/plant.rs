@@ -38,7 +38,7 @@ pub(crate) struct Plant {
     n_inputs: usize,
     /// Columns of `[Φ Γ]` (exact ZOH) or of `[A B]` (RK4), `n + m` of them.
     columns: Vec<Column>,
-    n_states: usize,
+    shape: Shape,
     /// Whether the CPU has AVX and FMA (then the product runs 4 lanes wide with fused
     /// instructions; same results).
     fma: bool,
@@ -94,16 +94,32 @@ impl Plant {
         let column = |mat: &DMatrix<f64>, j: usize| -> Column {
             std::array::from_fn(|i| if i < n { mat[(i, j)] } else { 0.0 })
         };
-        let columns = (0..n)
+        let columns: Vec<Column> = (0..n)
             .map(|j| column(&first, j))
             .chain((0..m).map(|j| column(&second, j)))
             .collect();
+        // The vehicle states and the forces do not reach the road filter, so their columns
+        // are exact zeros in the filter's rows (whatever the integrator); checked, not assumed.
+        let short = |cols: &[Column]| {
+            cols.iter()
+                .all(|c| c[SHORT_ROWS..].iter().all(|v| *v == 0.0))
+        };
+        let vehicle = N_STATES.min(n);
+        let shape = Shape {
+            n_states: n,
+            short_states: if short(&columns[..vehicle]) {
+                vehicle
+            } else {
+                0
+            },
+            short_inputs: if short(&columns[n..n + 4]) { 4 } else { 0 },
+        };
         Plant {
             integrator,
             step,
             n_inputs: m,
             columns,
-            n_states: n,
+            shape,
             fma: has_fma(),
             x: [0.0; MAX_STATES],
             u: [0.0; MAX_INPUTS],
@@ -116,9 +132,9 @@ impl Plant {
         #[cfg(target_arch = "x86_64")]
         if self.fma {
             // SAFETY: `fma` is true only if the CPU reported AVX and FMA at construction.
-            return unsafe { combine_fma(&self.columns, self.n_states, x, u) };
+            return unsafe { combine_fma(&self.columns, self.shape, x, u) };
         }
-        combine(&self.columns, self.n_states, x, u)
+        combine(&self.columns, self.shape, x, u)
     }
 
     /// Advances `x` by one step with `u` held.
@@ -129,10 +145,10 @@ impl Plant {
                 #[cfg(target_arch = "x86_64")]
                 if self.fma {
                     // SAFETY: `fma` is true only if the CPU reported AVX and FMA.
-                    unsafe { combine_in_place_fma(&self.columns, self.n_states, &mut self.x, u) };
+                    unsafe { combine_in_place_fma(&self.columns, self.shape, &mut self.x, u) };
                     return;
                 }
-                self.x = combine(&self.columns, self.n_states, &self.x, u);
+                self.x = combine(&self.columns, self.shape, &self.x, u);
             }
             Integrator::Rk4 => {
                 let h = self.step;
@@ -151,10 +167,28 @@ impl Plant {
     }
 }
 
+/// Rows from which on the short columns of a [`Shape`] are exact zeros: the road filter's
+/// rows (16 and up; rows 14 and 15 share a vector with vehicle rows).
+const SHORT_ROWS: usize = 16;
+
+/// Which columns of the product may skip their last vector of rows, being exact zeros
+/// there.
+#[derive(Debug, Clone, Copy)]
+struct Shape {
+    n_states: usize,
+    /// Leading state columns that are zero from row [`SHORT_ROWS`] on (the vehicle states).
+    short_states: usize,
+    /// Leading input columns that are zero from row [`SHORT_ROWS`] on (the forces).
+    short_inputs: usize,
+}
+
 /// `Σ_j columns[j] · z_j` with `z = [x[..n_states]; u]`, as two partial sums added at the
-/// end: the state columns alternate between them (`x_0` to the first, `x_1` to the
-/// second, …), and then the input columns do, again starting with the first. Each partial
-/// sum is accumulated in column order by fused multiply-adds.
+/// end. The terms go in four groups: the short state columns, the other state columns, the
+/// inputs after the forces (noise, exogenous heights), and the forces last (they come from
+/// the controller, so the other terms are summed by the time they arrive); within each
+/// group the columns alternate between the two sums, starting with the first, and each sum
+/// is accumulated in order by fused multiply-adds. Short columns skip the rows where they
+/// are exact zeros, which changes nothing but the sign of a zero.
 ///
 /// Two partial sums halve the chain of dependent operations per output (a single chain of
 /// 27 additions kept the product latency-bound), and a fused multiply-add is one rounding
@@ -164,27 +198,34 @@ impl Plant {
 /// results and runs stay reproducible across machines. Against the plain sequential sum,
 /// results differ in the last bits only.
 #[inline(always)]
-fn combine(columns: &[Column], n_states: usize, x: &Column, u: &[f64]) -> Column {
-    let (state_cols, input_cols) = columns.split_at(n_states);
+fn combine(columns: &[Column], shape: Shape, x: &Column, u: &[f64]) -> Column {
+    let (state_cols, input_cols) = columns.split_at(shape.n_states);
+    let input_cols = &input_cols[..u.len()];
+    let (short_x, long_x) = x[..shape.n_states].split_at(shape.short_states);
+    let (short_u, long_u) = u.split_at(shape.short_inputs);
     let mut sums = [[0.0; MAX_STATES]; 2];
-    accumulate(&mut sums, state_cols, &x[..n_states]);
-    accumulate(&mut sums, &input_cols[..u.len()], u);
+    accumulate::<SHORT_ROWS>(&mut sums, &state_cols[..shape.short_states], short_x);
+    accumulate::<MAX_STATES>(&mut sums, &state_cols[shape.short_states..], long_x);
+    accumulate::<MAX_STATES>(&mut sums, &input_cols[shape.short_inputs..], long_u);
+    accumulate::<SHORT_ROWS>(&mut sums, &input_cols[..shape.short_inputs], short_u);
     std::array::from_fn(|i| sums[0][i] + sums[1][i])
 }
 
-/// Adds `Σ_j columns[j] · z_j` to `sums`, even `j` to `sums[0]` and odd `j` to `sums[1]`.
+/// Adds `Σ_j columns[j][..R] · z_j` to `sums`, even `j` to `sums[0]` and odd `j` to
+/// `sums[1]`.
 #[inline(always)]
-fn accumulate(sums: &mut [Column; 2], columns: &[Column], z: &[f64]) {
+fn accumulate<const R: usize>(sums: &mut [Column; 2], columns: &[Column], z: &[f64]) {
+    let [even, odd] = sums;
     let mut pairs = columns.chunks_exact(2);
     for (pair, zj) in (&mut pairs).zip(z.chunks_exact(2)) {
-        for i in 0..MAX_STATES {
-            sums[0][i] = pair[0][i].mul_add(zj[0], sums[0][i]);
-            sums[1][i] = pair[1][i].mul_add(zj[1], sums[1][i]);
+        for i in 0..R {
+            even[i] = pair[0][i].mul_add(zj[0], even[i]);
+            odd[i] = pair[1][i].mul_add(zj[1], odd[i]);
         }
     }
     if let ([last], [zj, ..]) = (pairs.remainder(), &z[columns.len() & !1..]) {
-        for i in 0..MAX_STATES {
-            sums[0][i] = last[i].mul_add(*zj, sums[0][i]);
+        for i in 0..R {
+            even[i] = last[i].mul_add(*zj, even[i]);
         }
     }
 }
@@ -192,16 +233,16 @@ fn accumulate(sums: &mut [Column; 2], columns: &[Column], z: &[f64]) {
 /// [`combine`] compiled for AVX and FMA (4 lanes, one fused instruction per term).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx,fma")]
-fn combine_fma(columns: &[Column], n_states: usize, x: &Column, u: &[f64]) -> Column {
-    combine(columns, n_states, x, u)
+fn combine_fma(columns: &[Column], shape: Shape, x: &Column, u: &[f64]) -> Column {
+    combine(columns, shape, x, u)
 }
 
 /// [`combine_fma`] writing its result over `x`: the result stays in vector registers until
 /// the final store instead of going through a returned array and a `memcpy`.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx,fma")]
-fn combine_in_place_fma(columns: &[Column], n_states: usize, x: &mut Column, u: &[f64]) {
-    *x = combine(columns, n_states, x, u);
+fn combine_in_place_fma(columns: &[Column], shape: Shape, x: &mut Column, u: &[f64]) {
+    *x = combine(columns, shape, x, u);
 }
 
 /// Whether the fast product can run: the CPU has AVX and FMA.
@@ -238,8 +279,8 @@ mod tests {
     use super::*;
 
     #[test]
-    fn fma_and_generic_products_are_bit_identical() {
-        let columns: Vec<Column> = (0..MAX_STATES + MAX_INPUTS)
+    fn fma_and_generic_products_are_bit_identical_and_short_columns_change_nothing() {
+        let dense: Vec<Column> = (0..MAX_STATES + MAX_INPUTS)
             .map(|j| std::array::from_fn(|i| ((i * 31 + j * 17) % 13) as f64 / 7.0 - 0.9))
             .collect();
         let x: Column = std::array::from_fn(|i| (i as f64 * 0.37).sin());
@@ -247,18 +288,49 @@ mod tests {
         // An odd and an even number of columns (the remainder path and none), as the
         // random roads (19 states + 8 inputs) and the deterministic ones (14 + 8) have.
         for (n, m) in [(19, 8), (14, 8), (18, 10), (14, 4)] {
+            // The plant's structure: vehicle state and force columns zero from SHORT_ROWS.
+            let mut columns = dense.clone();
+            for (j, col) in columns.iter_mut().enumerate() {
+                if j < N_STATES || (n..n + 4).contains(&j) {
+                    col[SHORT_ROWS..].fill(0.0);
+                }
+            }
+            let short = Shape {
+                n_states: n,
+                short_states: N_STATES,
+                short_inputs: 4,
+            };
             let u = &inputs[..m];
-            let generic = combine(&columns, n, &x, u);
+            let generic = combine(&columns, short, &x, u);
             #[cfg(target_arch = "x86_64")]
             if has_fma() {
                 // SAFETY: AVX and FMA support were just checked.
-                let fast = unsafe { combine_fma(&columns, n, &x, u) };
+                let fast = unsafe { combine_fma(&columns, short, &x, u) };
                 assert_eq!(generic.map(f64::to_bits), fast.map(f64::to_bits));
                 let mut in_place = x;
                 // SAFETY: as above.
-                unsafe { combine_in_place_fma(&columns, n, &mut in_place, u) };
+                unsafe { combine_in_place_fma(&columns, short, &mut in_place, u) };
                 assert_eq!(generic.map(f64::to_bits), in_place.map(f64::to_bits));
             }
+            // Skipping the zero rows changes no value (the same groups over all rows), and
+            // nothing at all in the other rows.
+            let mut sums = [[0.0; MAX_STATES]; 2];
+            accumulate::<MAX_STATES>(&mut sums, &columns[..N_STATES], &x[..N_STATES]);
+            accumulate::<MAX_STATES>(&mut sums, &columns[N_STATES..n], &x[N_STATES..n]);
+            accumulate::<MAX_STATES>(&mut sums, &columns[n + 4..n + m], &u[4..]);
+            accumulate::<MAX_STATES>(&mut sums, &columns[n..n + 4], &u[..4]);
+            let everything: Column = std::array::from_fn(|i| sums[0][i] + sums[1][i]);
+            assert_eq!(generic, everything);
+            assert_eq!(
+                generic[..SHORT_ROWS]
+                    .iter()
+                    .map(|v| v.to_bits())
+                    .collect::<Vec<_>>(),
+                everything[..SHORT_ROWS]
+                    .iter()
+                    .map(|v| v.to_bits())
+                    .collect::<Vec<_>>()
+            );
             for i in 0..MAX_STATES {
                 let direct: f64 = (0..n).map(|j| columns[j][i] * x[j]).sum::<f64>()
                     + (0..m).map(|j| columns[n + j][i] * u[j]).sum::<f64>();
