@@ -393,9 +393,9 @@ impl<A: Arith> Emitter<'_, A> {
             return;
         };
         let terms = polylines.len();
-        // The vertex buffer, and one span (four indices and two values) per term.
-        let stack = 2 * self.size() * capacity
-            + terms * (4 * std::mem::size_of::<usize>() + 2 * self.size());
+        // The vertex buffer, and one span per term (its size on this host: five `usize`
+        // and three `F`, padded).
+        let stack = 2 * self.size() * capacity + terms * std::mem::size_of::<A::Span>();
         self.footprint.stack_bytes = self.footprint.stack_bytes.max(stack);
         let imply = match implication {
             TNorm::AlgebraicProduct => "rt::imply_prod_exact",

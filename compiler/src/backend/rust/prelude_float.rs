@@ -367,6 +367,13 @@ pub struct Span {
     next: usize,
     /// The segment cursor of [`piece`] (relative to `start`).
     segment: usize,
+    /// The segment whose slope is in `slope` (`usize::MAX` for none yet): a segment cut
+    /// by other terms' vertices into several intervals divides once.
+    slope_of: usize,
+    /// That segment's slope.
+    slope: F,
+    /// Whether the polyline covers the sweep's current interval.
+    live: bool,
     /// The polyline's values at the two ends of the sweep's current interval.
     ends: (F, F),
 }
@@ -378,6 +385,9 @@ impl Span {
         end: 0,
         next: 0,
         segment: 0,
+        slope_of: usize::MAX,
+        slope: 0.0,
+        live: false,
         ends: (0.0, 0.0),
     };
 }
@@ -477,10 +487,11 @@ fn integrate(area2: &mut F, moment6: &mut F, (u0, v0): (F, F), (u1, v1): (F, F))
 /// The two ends `(y(xa+), y(xb-))` of a polyline over `[xa, xb]`, an interval between
 /// consecutive distinct abscissas of a sweep that includes all of the polyline's
 /// vertices (so the polyline is linear on it); 0 outside the polyline. `c` is the
-/// current segment, advanced monotonically over increasing intervals. The engine's
-/// `piece`, with `get` instead of indexing.
+/// current segment, advanced monotonically over increasing intervals; `slope` caches
+/// the slope of segment `slope.0` (the same quotient the engine computes on each call).
+/// The engine's `piece`, with `get` instead of indexing.
 #[inline(always)]
-fn piece(p: &[(F, F)], c: &mut usize, xa: F, xb: F) -> (F, F) {
+fn piece(p: &[(F, F)], c: &mut usize, slope: &mut (usize, F), xa: F, xb: F) -> (F, F) {
     let (Some(&first), Some(&last)) = (p.first(), p.last()) else {
         return (0.0, 0.0);
     };
@@ -496,13 +507,16 @@ fn piece(p: &[(F, F)], c: &mut usize, xa: F, xb: F) -> (F, F) {
     if p0.0 == xa && p1.0 == xb {
         (p0.1, p1.1)
     } else {
-        let slope = (p1.1 - p0.1) / (p1.0 - p0.0);
-        (p0.1 + slope * (xa - p0.0), p0.1 + slope * (xb - p0.0))
+        if slope.0 != *c {
+            *slope = (*c, (p1.1 - p0.1) / (p1.0 - p0.0));
+        }
+        let k = slope.1;
+        (p0.1 + k * (xa - p0.0), p0.1 + k * (xb - p0.0))
     }
 }
 
-/// Integrates the upper envelope of the spans' lines over `[xa, xb]` (their values at
-/// the ends are in `ends`): from the highest line at `xa`, switching at each earliest
+/// Integrates the upper envelope of the live spans' lines over `[xa, xb]` (their values
+/// at the ends are in `ends`): from the highest line at `xa`, switching at each earliest
 /// point where a steeper line overtakes it. Each switch goes to a line that gains on the
 /// current one, so there are fewer switches than lines; with two lines it is the
 /// engine's `max_merge` step (start, crossing, end).
@@ -510,7 +524,7 @@ fn piece(p: &[(F, F)], c: &mut usize, xa: F, xb: F) -> (F, F) {
 fn envelope(spans: &[Span], xa: F, xb: F, area2: &mut F, moment6: &mut F) {
     let mut current = (F::NEG_INFINITY, F::NEG_INFINITY);
     let mut end = F::NEG_INFINITY;
-    for s in spans {
+    for s in spans.iter().filter(|s| s.live) {
         let e = s.ends;
         if e.0 > current.0 || (e.0 == current.0 && e.1 > current.1) {
             current = e;
@@ -520,7 +534,7 @@ fn envelope(spans: &[Span], xa: F, xb: F, area2: &mut F, moment6: &mut F) {
     let (mut t, mut from) = (0.0, (xa, current.0));
     for _ in 0..spans.len() {
         let mut overtaker: Option<(F, (F, F))> = None;
-        for s in spans {
+        for s in spans.iter().filter(|s| s.live) {
             let (d0, d1) = (current.0 - s.ends.0, current.1 - s.ends.1);
             if d1 < 0.0 && d0 - d1 > 0.0 {
                 let tc = d0 / (d0 - d1);
@@ -548,25 +562,34 @@ fn envelope(spans: &[Span], xa: F, xb: F, area2: &mut F, moment6: &mut F) {
 
 /// The exact centroid of the maximum of the first `n` spans' implied polylines in `buf`
 /// (0 outside each): one sweep over the distinct abscissas of all their vertices, the
-/// upper envelope integrated interval by interval. NaN when the aggregate has zero area
-/// (fuzzylite's `0 / 0`). The sweep visits each vertex once; it stops after as many
-/// steps as there are vertices, whatever the input.
-#[inline(always)]
+/// upper envelope integrated interval by interval over the polylines that cover the
+/// interval (the others are 0 there). NaN when the aggregate has zero area (fuzzylite's
+/// `0 / 0`). The sweep visits each vertex once; it stops after as many steps as there
+/// are vertices, whatever the input.
+#[inline(never)]
 pub fn exact_centroid(buf: &[(F, F)], spans: &mut [Span], n: usize) -> F {
     let spans = match spans.get_mut(..n) {
         Some(s) => s,
         None => return F::NAN,
     };
+    let (mut area2, mut moment6): (F, F) = (0.0, 0.0);
+    if let [only] = spans {
+        // One term: its polyline is the aggregate, integrated vertex to vertex.
+        let p = buf.get(only.start..only.end).unwrap_or(&[]);
+        for (&a, &b) in p.iter().zip(p.iter().skip(1)) {
+            integrate(&mut area2, &mut moment6, a, b);
+        }
+        return moment6 / (3.0 * area2);
+    }
     let mut xa = F::INFINITY;
     let mut vertices = 0;
     for s in spans.iter_mut() {
-        (s.next, s.segment) = (0, 0);
+        (s.next, s.segment, s.slope_of) = (0, 0, usize::MAX);
         if let Some(p) = buf.get(s.start) {
             xa = if p.0 < xa { p.0 } else { xa };
         }
         vertices += s.end - s.start;
     }
-    let (mut area2, mut moment6): (F, F) = (0.0, 0.0);
     for _ in 0..vertices {
         let mut xb = F::INFINITY;
         let mut more = false;
@@ -583,11 +606,26 @@ pub fn exact_centroid(buf: &[(F, F)], spans: &mut [Span], n: usize) -> F {
         if !more {
             break;
         }
+        // A polyline covers [xa, xb] when a vertex lies at or left of xa and one at or
+        // right of xb: it has passed its first vertex and not its last.
+        let mut live = 0;
+        let mut single = (0.0, 0.0);
         for s in spans.iter_mut() {
-            let p = buf.get(s.start..s.end).unwrap_or(&[]);
-            s.ends = piece(p, &mut s.segment, xa, xb);
+            s.live = s.next > 0 && s.next < s.end - s.start;
+            if s.live {
+                let p = buf.get(s.start..s.end).unwrap_or(&[]);
+                let mut slope = (s.slope_of, s.slope);
+                s.ends = piece(p, &mut s.segment, &mut slope, xa, xb);
+                (s.slope_of, s.slope) = slope;
+                live += 1;
+                single = s.ends;
+            }
         }
-        envelope(spans, xa, xb, &mut area2, &mut moment6);
+        match live {
+            0 => {}
+            1 => integrate(&mut area2, &mut moment6, (xa, single.0), (xb, single.1)),
+            _ => envelope(spans, xa, xb, &mut area2, &mut moment6),
+        }
         xa = xb;
     }
     // moment / area = (moment6 / 6) / (area2 / 2).
