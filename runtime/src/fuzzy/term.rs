@@ -579,6 +579,10 @@ fn discrete(points: &[(f64, f64)], x: f64) -> f64 {
     if op::is_ge(x, last.0) {
         return last.1;
     }
+    if points.len() == 2 {
+        // Strictly between the two points: both searches below would give 1.
+        return op::scale(x, first.0, last.0, first.1, last.1);
+    }
     // First point with px >= x (std::lower_bound), then first with px > x.
     let lower = points.partition_point(|p| p.0 < x);
     if op::is_eq(x, points[lower].0) {

@@ -633,3 +633,29 @@ fn memberships_are_exactly_zero_outside_their_zero_interval() {
     );
     assert_eq!(gauss.zero_outside(), everywhere);
 }
+
+#[test]
+fn two_point_lists_interpolate_as_the_search_does() {
+    // Two points skip the searches; a third point beyond the second makes the same
+    // interpolation go through them, bit for bit.
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(4);
+    for _ in 0..2000 {
+        let a = rng.random::<f64>() * 4.0 - 2.0;
+        let b = a + 1e-3 + rng.random::<f64>() * 3.0;
+        let (ya, yb) = (rng.random::<f64>(), rng.random::<f64>());
+        let two = Term::Discrete {
+            points: vec![(a, ya), (b, yb)],
+        };
+        let three = Term::Discrete {
+            points: vec![(a, ya), (b, yb), (b + 1.0, yb)],
+        };
+        for x in [a - 1.0, a, b, b + 0.5, a + (b - a) * rng.random::<f64>()] {
+            assert_eq!(
+                mu(two.clone(), x).to_bits(),
+                mu(three.clone(), x).to_bits(),
+                "{x}"
+            );
+        }
+    }
+}
