@@ -263,12 +263,6 @@ pub fn simulate(
     let n_noise = filter.as_ref().map_or(0, RoadFilter::n_noise);
     let nr = filter.as_ref().map_or(0, RoadFilter::n_states);
     let noise_std = filter.as_ref().map_or(0.0, |f| (f.intensity / dt).sqrt());
-    // Road outputs from filter states, z_q = C_r r, as a row-major 4×nr array.
-    let road_c: Option<Vec<f64>> = filter.as_ref().map(|f| {
-        (0..4)
-            .flat_map(|i| f.c.row(i).iter().copied().collect::<Vec<_>>())
-            .collect()
-    });
     // The rear tracks (channels 0 and 1: wheels 4 and 3) are the front ones delayed.
     let mut delay_line = delay.map(|d| TwinDelay::new(d + 2.0 * dt, dt));
     let mut controllers =
@@ -290,12 +284,15 @@ pub fn simulate(
     });
     let progress_every = (n_steps / 100).max(1);
     let mut forces = [0.0; 4];
-    // With a delay only the front rows of `C_r` are read; the rear come from the delay.
-    let road_rows = if delay.is_some() { 2 } else { 4 };
+    // Road outputs from filter states, z_q = C_r r. With a delay only the front rows are
+    // read; the rear come from the delay.
+    let road_c = filter
+        .as_ref()
+        .map(|f| RoadOutputs::new(f, if delay.is_some() { 2 } else { 4 }));
     // `C_r r` at the current plant state, computed once per step after the plant advance
     // (it feeds both the delay line and the next step's tyre loads).
     let mut road_now = match &road_c {
-        Some(c) => road_outputs(c, &plant.x[N_STATES..N_STATES + nr], road_rows),
+        Some(c) => c.apply(&plant.x),
         None => [0.0; 4],
     };
     if let Some(line) = delay_line.as_mut() {
@@ -409,7 +406,7 @@ pub fn simulate(
             });
         }
         if let Some(c) = &road_c {
-            road_now = road_outputs(c, &plant.x[N_STATES..N_STATES + nr], road_rows);
+            road_now = c.apply(&plant.x);
             if let Some(line) = delay_line.as_mut() {
                 line.push([road_now[0], road_now[1]]);
             }
@@ -501,19 +498,39 @@ fn squared_norm(x: &[f64; plant::MAX_STATES]) -> f64 {
     (lanes[0] + lanes[1]) + (lanes[2] + lanes[3])
 }
 
-/// The first `rows` entries of `C_r r` for a row-major 4×nr `c` (the rest zero).
-fn road_outputs(c: &[f64], r: &[f64], rows: usize) -> [f64; 4] {
-    let nr = r.len();
-    std::array::from_fn(|i| {
-        if i >= rows {
-            return 0.0;
+/// The road heights under the wheels as functions of the road-filter states, `C_r r`, by
+/// columns padded to the most filter states the plant holds: a fixed-size product over the
+/// padded state (whose padding is zero), without a loop bound that depends on the road.
+struct RoadOutputs {
+    columns: [[f64; 4]; plant::MAX_STATES - N_STATES],
+}
+
+impl RoadOutputs {
+    /// `C_r` of `filter`, keeping only its first `rows` rows (the others read as zero).
+    fn new(filter: &RoadFilter, rows: usize) -> Self {
+        let c = &filter.c;
+        RoadOutputs {
+            columns: std::array::from_fn(|j| {
+                std::array::from_fn(|i| {
+                    if i < rows && j < c.ncols() {
+                        c[(i, j)]
+                    } else {
+                        0.0
+                    }
+                })
+            }),
         }
-        c[i * nr..(i + 1) * nr]
-            .iter()
-            .zip(r)
-            .map(|(a, b)| a * b)
-            .sum()
-    })
+    }
+
+    /// `C_r r` for the plant state `x` (its filter states follow the vehicle's), each row
+    /// summed over the filter states in order.
+    #[inline]
+    fn apply(&self, x: &[f64; plant::MAX_STATES]) -> [f64; 4] {
+        let r = &x[N_STATES..];
+        self.columns.iter().zip(r).fold([0.0; 4], |y, (col, &rj)| {
+            std::array::from_fn(|i| y[i] + col[i] * rj)
+        })
+    }
 }
 
 #[cfg(test)]
