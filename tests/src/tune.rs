@@ -1039,6 +1039,18 @@ fn a_varied_partition_range_moves_the_generated_terms_and_the_start_is_bit_ident
             wider[0].vertical_accel_rms, at_start[0].vertical_accel_rms,
             "{evaluator:?}"
         );
+        // Written back, the RANGE end changes in ec's section only, beside its comment.
+        let tuned =
+            fcl_compiler::tune::edit::tuned_source(&source, &spec.parameters, &[4.0, 700.0])
+                .unwrap();
+        assert!(
+            tuned.contains(
+                "RANGE := (-3 .. 4);\n  PARTITION := (N, Z, P); (* generated terms: tune the RANGE, not the terms *)"
+            ),
+            "{tuned}"
+        );
+        assert_eq!(tuned.matches("RANGE := (-3 .. 3);").count(), 1, "{tuned}");
+        assert!(tuned.contains("OUTPUT_SCALE := 700 N;"), "{tuned}");
     }
 }
 
