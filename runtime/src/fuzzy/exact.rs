@@ -394,8 +394,9 @@ fn lone_run(
 
 /// The centroid of `max_k implication(term_k(x), degree_k)` over the polylines' range,
 /// integrated exactly: the implied polylines are merged into their upper envelope one
-/// by one, and the envelope, piecewise linear, is integrated segment by segment as the
-/// last merge emits it. NaN when the aggregate has zero area (as fuzzylite's `0 / 0`).
+/// by one (in activation order, which fixes the rounding), and the envelope, piecewise
+/// linear, is integrated segment by segment. NaN when the aggregate has zero area (as
+/// fuzzylite's `0 / 0`).
 pub fn centroid(polylines: &[Polyline], active: &[ActiveTerm], s: &mut ExactScratch) -> f64 {
     s.implied.clear();
     s.spans.clear();
@@ -430,9 +431,9 @@ fn merge_bound(a: usize, b: usize) -> usize {
 }
 
 /// Writes the [`max_merge`] of `a` and `b` to the start of `out` and returns how many
-/// points it wrote. The count lives in a register rather than in a `Vec`'s length,
-/// which every push would store and reload. `out` grows first if it could be too
-/// short, which [`ExactScratch::with_capacity`] sizes it never to be.
+/// points it wrote, through a local count rather than `Vec::push` (no length stored
+/// and reloaded per point). `out` grows first if it could be too short, which
+/// [`ExactScratch::with_capacity`] sizes it never to be.
 fn merge_into(a: &[(f64, f64)], b: &[(f64, f64)], out: &mut Vec<(f64, f64)>) -> usize {
     let bound = merge_bound(a.len(), b.len());
     if out.len() < bound {
@@ -446,9 +447,8 @@ fn merge_into(a: &[(f64, f64)], b: &[(f64, f64)], out: &mut Vec<(f64, f64)>) -> 
     len
 }
 
-/// The centroid of a polyline, integrated exactly segment by segment in order, in a
-/// loop of its own: no branch between the additions of the two sums, whose latency
-/// then bounds it. NaN for zero area (as fuzzylite's `0 / 0`).
+/// The centroid of a polyline, integrated exactly segment by segment from left to
+/// right. NaN for zero area (as fuzzylite's `0 / 0`).
 fn integral(points: &[(f64, f64)]) -> f64 {
     let (mut area2, mut moment6) = (0.0, 0.0);
     for w in points.windows(2) {
