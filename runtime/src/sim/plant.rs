@@ -104,15 +104,9 @@ impl Plant {
             cols.iter()
                 .all(|c| c[SHORT_ROWS..].iter().all(|v| *v == 0.0))
         };
-        let vehicle = N_STATES.min(n);
         let shape = Shape {
             n_states: n,
-            short_states: if short(&columns[..vehicle]) {
-                vehicle
-            } else {
-                0
-            },
-            short_inputs: if short(&columns[n..n + 4]) { 4 } else { 0 },
+            short: short(&columns[..N_STATES]) && short(&columns[n..n + 4]),
         };
         Plant {
             integrator,
@@ -176,19 +170,19 @@ const SHORT_ROWS: usize = 16;
 #[derive(Debug, Clone, Copy)]
 struct Shape {
     n_states: usize,
-    /// Leading state columns that are zero from row [`SHORT_ROWS`] on (the vehicle states).
-    short_states: usize,
-    /// Leading input columns that are zero from row [`SHORT_ROWS`] on (the forces).
-    short_inputs: usize,
+    /// Whether the vehicle-state columns and the force columns are zero from row
+    /// [`SHORT_ROWS`] on.
+    short: bool,
 }
 
 /// `Σ_j columns[j] · z_j` with `z = [x[..n_states]; u]`, as two partial sums added at the
-/// end. The terms go in four groups: the short state columns, the other state columns, the
-/// inputs after the forces (noise, exogenous heights), and the forces last (they come from
-/// the controller, so the other terms are summed by the time they arrive); within each
-/// group the columns alternate between the two sums, starting with the first, and each sum
-/// is accumulated in order by fused multiply-adds. Short columns skip the rows where they
-/// are exact zeros, which changes nothing but the sign of a zero.
+/// end. The terms go in four groups: the vehicle-state columns, the road-filter state
+/// columns, the inputs after the forces (noise, exogenous heights), and the forces last
+/// (they come from the controller, so the other terms are summed by the time they arrive);
+/// within each group the columns alternate between the two sums, starting with the first,
+/// and each sum is accumulated in order by fused multiply-adds. If the shape is short, the
+/// vehicle-state and force columns skip the rows where they are exact zeros, which changes
+/// nothing but the sign of a zero.
 ///
 /// Two partial sums halve the chain of dependent operations per output (a single chain of
 /// 27 additions kept the product latency-bound), and a fused multiply-add is one rounding
@@ -199,16 +193,45 @@ struct Shape {
 /// results differ in the last bits only.
 #[inline(always)]
 fn combine(columns: &[Column], shape: Shape, x: &Column, u: &[f64]) -> Column {
-    let (state_cols, input_cols) = columns.split_at(shape.n_states);
-    let input_cols = &input_cols[..u.len()];
-    let (short_x, long_x) = x[..shape.n_states].split_at(shape.short_states);
-    let (short_u, long_u) = u.split_at(shape.short_inputs);
+    let n = shape.n_states;
+    let (vehicle, rest) = columns.split_at(N_STATES);
+    let vehicle: &[Column; N_STATES] = vehicle.try_into().expect("the vehicle's columns");
+    let (filter, input_cols) = rest.split_at(n - N_STATES);
+    let (forces, others) = input_cols[..u.len()].split_at(4);
+    let forces: &[Column; 4] = forces.try_into().expect("four force columns");
+    let x_vehicle: &[f64; N_STATES] = x[..N_STATES].try_into().expect("the vehicle's states");
+    let u_forces: &[f64; 4] = u[..4].try_into().expect("four forces");
     let mut sums = [[0.0; MAX_STATES]; 2];
-    accumulate::<SHORT_ROWS>(&mut sums, &state_cols[..shape.short_states], short_x);
-    accumulate::<MAX_STATES>(&mut sums, &state_cols[shape.short_states..], long_x);
-    accumulate::<MAX_STATES>(&mut sums, &input_cols[shape.short_inputs..], long_u);
-    accumulate::<SHORT_ROWS>(&mut sums, &input_cols[..shape.short_inputs], short_u);
+    if shape.short {
+        accumulate_fixed::<SHORT_ROWS, N_STATES>(&mut sums, vehicle, x_vehicle);
+    } else {
+        accumulate_fixed::<MAX_STATES, N_STATES>(&mut sums, vehicle, x_vehicle);
+    }
+    accumulate::<MAX_STATES>(&mut sums, filter, &x[N_STATES..n]);
+    accumulate::<MAX_STATES>(&mut sums, others, &u[4..]);
+    if shape.short {
+        accumulate_fixed::<SHORT_ROWS, 4>(&mut sums, forces, u_forces);
+    } else {
+        accumulate_fixed::<MAX_STATES, 4>(&mut sums, forces, u_forces);
+    }
     std::array::from_fn(|i| sums[0][i] + sums[1][i])
+}
+
+/// [`accumulate`] over a fixed, even number of columns, so that the loops unroll.
+#[inline(always)]
+fn accumulate_fixed<const R: usize, const K: usize>(
+    sums: &mut [Column; 2],
+    columns: &[Column; K],
+    z: &[f64; K],
+) {
+    const { assert!(K.is_multiple_of(2)) };
+    let [even, odd] = sums;
+    for j in (0..K).step_by(2) {
+        for i in 0..R {
+            even[i] = columns[j][i].mul_add(z[j], even[i]);
+            odd[i] = columns[j + 1][i].mul_add(z[j + 1], odd[i]);
+        }
+    }
 }
 
 /// Adds `Σ_j columns[j][..R] · z_j` to `sums`, even `j` to `sums[0]` and odd `j` to
@@ -297,8 +320,7 @@ mod tests {
             }
             let short = Shape {
                 n_states: n,
-                short_states: N_STATES,
-                short_inputs: 4,
+                short: true,
             };
             let u = &inputs[..m];
             let generic = combine(&columns, short, &x, u);
