@@ -127,6 +127,8 @@ pub trait Arith {
     /// See the prelude.
     fn cell(x: Self::T, axis: &[Self::T]) -> (usize, Self::T);
     /// See the prelude.
+    fn cell_uniform(x: Self::T, axis: &[Self::T], scale: Self::T) -> (usize, Self::T);
+    /// See the prelude.
     fn interpolate(
         values: &[Self::T],
         strides: &[usize],
@@ -262,6 +264,9 @@ macro_rules! float_arith {
             }
             fn cell(x: $t, axis: &[$t]) -> (usize, $t) {
                 $m::cell(x, axis)
+            }
+            fn cell_uniform(x: $t, axis: &[$t], scale: $t) -> (usize, $t) {
+                $m::cell_uniform(x, axis, scale)
             }
             fn interpolate(
                 values: &[$t],
@@ -407,6 +412,9 @@ impl Arith for Fixed {
     }
     fn cell(x: i32, axis: &[i32]) -> (usize, i32) {
         fixed::cell(x, axis)
+    }
+    fn cell_uniform(x: i32, axis: &[i32], scale: i32) -> (usize, i32) {
+        fixed::cell_uniform(x, axis, scale)
     }
     fn interpolate(values: &[i32], strides: &[usize], cells: &[(usize, i32)], out: &mut [i32]) {
         fixed::interpolate(values, strides, cells, out)

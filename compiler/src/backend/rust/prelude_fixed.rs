@@ -262,6 +262,35 @@ pub fn cell(x: i32, axis: &[i32]) -> (usize, i32) {
     )
 }
 
+/// [`cell`] on an evenly spaced axis, found with one multiply: `scale` is the axis's
+/// cells per unit of input in Q16.16, and the guess moves at most a step either way for
+/// rounding, so the cell and the fraction are exactly [`cell`]'s.
+#[inline(always)]
+pub fn cell_uniform(x: i32, axis: &[i32], scale: i32) -> (usize, i32) {
+    let (Some(&first), Some(&last)) = (axis.first(), axis.last()) else {
+        return (0, 0);
+    };
+    let x = bound(x, first, last);
+    let top = axis.len().saturating_sub(2);
+    // Q16.16 times Q16.16 is cells in Q32.32; `x >= first`, so the guess is not negative.
+    let guess = ((x as i64 - first as i64).saturating_mul(scale as i64) >> 32).max(0);
+    let mut k = core::cmp::min(guess as usize, top);
+    while k > 0 && axis.get(k).is_some_and(|&a| x < a) {
+        k -= 1;
+    }
+    while k < top && axis.get(k + 1).is_some_and(|&a| x >= a) {
+        k += 1;
+    }
+    let (lo, hi) = match (axis.get(k), axis.get(k + 1)) {
+        (Some(&lo), Some(&hi)) => (lo, hi),
+        _ => (first, last),
+    };
+    (
+        k,
+        div_round((x as i64 - lo as i64) << 16, hi as i64 - lo as i64),
+    )
+}
+
 /// Multilinear interpolation of a table (row-major nodes, input 0 slowest, outputs
 /// adjacent) at the given cells, added into `out` (which starts at zero).
 #[inline(always)]

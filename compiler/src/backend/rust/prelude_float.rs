@@ -327,6 +327,34 @@ pub fn cell(x: F, axis: &[F]) -> (usize, F) {
     (k, (x - lo) / (hi - lo))
 }
 
+/// [`cell`] on an evenly spaced axis, found with one multiply: `scale` is the axis's
+/// cells per unit of input, and the guess moves at most a step either way for rounding,
+/// so the cell and the fraction are exactly [`cell`]'s.
+#[inline(always)]
+pub fn cell_uniform(x: F, axis: &[F], scale: F) -> (usize, F) {
+    let (Some(&first), Some(&last)) = (axis.first(), axis.last()) else {
+        return (0, F::NAN);
+    };
+    if x.is_nan() {
+        return (0, F::NAN);
+    }
+    let x = bound(x, first, last);
+    let top = axis.len().saturating_sub(2);
+    // `x >= first`, so the saturating cast truncates towards the cell.
+    let mut k = core::cmp::min(((x - first) * scale) as usize, top);
+    while k > 0 && axis.get(k).is_some_and(|&a| x < a) {
+        k -= 1;
+    }
+    while k < top && axis.get(k + 1).is_some_and(|&a| x >= a) {
+        k += 1;
+    }
+    let (lo, hi) = match (axis.get(k), axis.get(k + 1)) {
+        (Some(&lo), Some(&hi)) => (lo, hi),
+        _ => (first, last),
+    };
+    (k, (x - lo) / (hi - lo))
+}
+
 /// Multilinear interpolation of a table (row-major nodes, input 0 slowest, outputs
 /// adjacent) at the given cells, added into `out` (which starts at zero).
 #[inline(always)]

@@ -1,6 +1,7 @@
 //! The `table` strategy: the table backend's grid (`backend::table::build`) as const
 //! arrays, and `evaluate` as a cell search per input plus multilinear interpolation
-//! through the prelude's `cell` and `interpolate` (the same helpers the model runs).
+//! through the prelude's `cell` (`cell_uniform`, one multiply, on evenly spaced axes)
+//! and `interpolate` (the same helpers the model runs).
 //! Inputs outside the table's box saturate to its faces, as the runtime's tables do.
 
 use std::fmt::Write;
@@ -20,6 +21,9 @@ pub struct TablePlan<T> {
     pub outputs: Vec<String>,
     /// Per input, its breakpoints.
     pub axes: Vec<Vec<T>>,
+    /// Per input, its cells per unit of input when the axis is evenly spaced (the cell
+    /// is then found with one multiply), `None` otherwise.
+    pub uniform: Vec<Option<T>>,
     /// Node strides per input (in nodes).
     pub strides: Vec<usize>,
     /// The values, row-major nodes, outputs adjacent.
@@ -34,10 +38,16 @@ impl TablePlan<f64> {
         for k in (0..axes.len().saturating_sub(1)).rev() {
             strides[k] = strides[k + 1] * axes[k + 1].len();
         }
+        let uniform = table
+            .axes()
+            .iter()
+            .map(|a| a.is_uniform().then(|| a.cell_scale()))
+            .collect();
         TablePlan {
             inputs: table.input_names().to_vec(),
             outputs: table.output_names().to_vec(),
             axes,
+            uniform,
             strides,
             values: table.values().to_vec(),
         }
@@ -57,6 +67,12 @@ impl TablePlan<f64> {
                 .iter()
                 .map(|a| a.iter().map(|&v| q(v)).collect())
                 .collect::<Result<_, _>>()?,
+            // A scale the type cannot hold falls back to the linear search.
+            uniform: self
+                .uniform
+                .iter()
+                .map(|s| s.and_then(|s| q(s).ok()))
+                .collect(),
             strides: self.strides.clone(),
             values: self
                 .values
@@ -72,8 +88,12 @@ pub fn evaluate<A: Arith>(plan: &TablePlan<A::T>, x: &[A::T]) -> Vec<A::T> {
     let cells: Vec<(usize, A::T)> = plan
         .axes
         .iter()
+        .zip(&plan.uniform)
         .zip(x)
-        .map(|(a, &x)| A::cell(x, a))
+        .map(|((a, u), &x)| match u {
+            Some(scale) => A::cell_uniform(x, a, *scale),
+            None => A::cell(x, a),
+        })
         .collect();
     let mut out = vec![A::zero(); plan.outputs.len()];
     A::interpolate(&plan.values, &plan.strides, &cells, &mut out);
@@ -173,7 +193,18 @@ pub fn module<A: Arith>(plan: &TablePlan<A::T>, io: &Io) -> (String, Footprint) 
             Io::Direct => format!("i{i}"),
             Io::Q15 { inputs, .. } => format!("(i{i} as i32) << {}", q15_shift(inputs[i])),
         };
-        let _ = writeln!(o, "    let c{i} = rt::cell({x}, &AXIS{i});");
+        match plan.uniform[i] {
+            Some(scale) => {
+                let _ = writeln!(
+                    o,
+                    "    let c{i} = rt::cell_uniform({x}, &AXIS{i}, {});",
+                    A::literal(scale)
+                );
+            }
+            None => {
+                let _ = writeln!(o, "    let c{i} = rt::cell({x}, &AXIS{i});");
+            }
+        }
         cells.push(format!("c{i}"));
     }
     let _ = writeln!(
