@@ -81,7 +81,8 @@ pub struct GainIncrementScale {
 
 /// A fuzzy controller that outputs the force directly: `f = −output_scale · y(k_e e, k_ec ec)`.
 pub struct FuzzyForce {
-    /// A map from the two scaled inputs to one output; each corner uses its own clone.
+    /// A map from the two scaled inputs to one output; each corner uses its own clone, or
+    /// all four share one if it is stateless ([`Evaluator::is_stateless`]).
     pub evaluator: Box<dyn Evaluator>,
     /// Input scaling and clamping.
     pub scaling: InputScaling,
@@ -92,7 +93,8 @@ pub struct FuzzyForce {
 /// The paper's fuzzy increment controller (eq. 7): a PID whose gains are corrected at every
 /// control step by `(ΔK_p, ΔK_i, ΔK_d) = y(k_e e, k_ec ec)`.
 pub struct FuzzyPid {
-    /// A map from the two scaled inputs to `(ΔK_p, ΔK_i, ΔK_d)`; one clone per corner.
+    /// A map from the two scaled inputs to `(ΔK_p, ΔK_i, ΔK_d)`; one clone per corner, or
+    /// one shared by all four if it is stateless ([`Evaluator::is_stateless`]).
     pub evaluator: Box<dyn Evaluator>,
     /// Base gains `K`.
     pub gains: PidGains,
