@@ -19,7 +19,10 @@
 //! implication), and each centroid sampling only the activated terms over their non-zero
 //! samples, from const tables. The defuzzification is the engine's: a sampled `Centroid`
 //! is sampled at the same points, and `f64` code differs from the engine only in the order
-//! of the centroid's sums (four lanes, for speed): a few ulps.
+//! of the centroid's sums (four lanes, for speed): a few ulps. The analytic centroid
+//! (`COG_EXACT`, floats only) implies the activated terms' const polylines into a stack
+//! buffer sized at generation time and integrates their upper envelope in one sweep over
+//! the vertices (the engine merges pairwise, so the two agree to rounding).
 //!
 //! # Number types
 //!
