@@ -6,7 +6,8 @@
 //! base gains, alphas and scaling as written there) with a trivial evaluator, to isolate
 //! the loop, with the exact engine on the paper's rule base (Centroid 100 and the exact
 //! centroid), and with a 65×65 lookup table of that engine (Centroid 100), four corners
-//! each.
+//! each (the engine as four clones; the table, being stateless, as one instance evaluated
+//! for all four corners in one batch per control step).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use fcl_runtime::control::{ControllerSpec, FuzzyPid, GainIncrementScale, InputScaling, PidGains};
