@@ -588,6 +588,29 @@ fn envelope(spans: &[Span], xa: F, xb: F, area2: &mut F, moment6: &mut F) {
     integrate(area2, moment6, from, (xb, end));
 }
 
+/// [`envelope`] of two lines, `a` before `b` in span order, written out (the same
+/// operations): the higher at `xa`, and the crossing where the other overtakes it.
+#[inline(always)]
+fn two_lines(a: (F, F), b: (F, F), xa: F, xb: F, area2: &mut F, moment6: &mut F) {
+    let (high, low) = if b.0 > a.0 || (b.0 == a.0 && b.1 > a.1) {
+        (b, a)
+    } else {
+        (a, b)
+    };
+    let end = s_max(a.1, b.1);
+    let (d0, d1) = (high.0 - low.0, high.1 - low.1);
+    if d1 < 0.0 && d0 - d1 > 0.0 {
+        let tc = d0 / (d0 - d1);
+        if tc >= 0.0 && tc < 1.0 {
+            let p = (xa + (xb - xa) * tc, high.0 + (high.1 - high.0) * tc);
+            integrate(area2, moment6, (xa, high.0), p);
+            integrate(area2, moment6, p, (xb, end));
+            return;
+        }
+    }
+    integrate(area2, moment6, (xa, high.0), (xb, end));
+}
+
 /// The exact centroid of the maximum of the first `n` spans' implied polylines in `buf`
 /// (0 outside each): one sweep over the distinct abscissas of all their vertices, the
 /// upper envelope integrated interval by interval over the polylines that cover the
@@ -637,7 +660,7 @@ pub fn exact_centroid(buf: &[(F, F)], spans: &mut [Span], n: usize) -> F {
         // A polyline covers [xa, xb] when a vertex lies at or left of xa and one at or
         // right of xb: it has passed its first vertex and not its last.
         let mut live = 0;
-        let mut single = (0.0, 0.0);
+        let (mut single, mut other) = ((0.0, 0.0), (0.0, 0.0));
         for s in spans.iter_mut() {
             s.live = s.next > 0 && s.next < s.end - s.start;
             if s.live {
@@ -646,12 +669,14 @@ pub fn exact_centroid(buf: &[(F, F)], spans: &mut [Span], n: usize) -> F {
                 s.ends = piece(p, &mut s.segment, &mut slope, xa, xb);
                 (s.slope_of, s.slope) = slope;
                 live += 1;
+                other = single;
                 single = s.ends;
             }
         }
         match live {
             0 => {}
             1 => integrate(&mut area2, &mut moment6, (xa, single.0), (xb, single.1)),
+            2 => two_lines(other, single, xa, xb, &mut area2, &mut moment6),
             _ => envelope(spans, xa, xb, &mut area2, &mut moment6),
         }
         xa = xb;
