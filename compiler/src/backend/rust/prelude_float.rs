@@ -601,7 +601,7 @@ fn two_lines(a: (F, F), b: (F, F), xa: F, xb: F, area2: &mut F, moment6: &mut F)
     let (d0, d1) = (high.0 - low.0, high.1 - low.1);
     if d1 < 0.0 && d0 - d1 > 0.0 {
         let tc = d0 / (d0 - d1);
-        if tc >= 0.0 && tc < 1.0 {
+        if (0.0..1.0).contains(&tc) {
             let p = (xa + (xb - xa) * tc, high.0 + (high.1 - high.0) * tc);
             integrate(area2, moment6, (xa, high.0), p);
             integrate(area2, moment6, p, (xb, end));
