@@ -387,12 +387,12 @@ pub fn simulate(
                 plant.u[4 + n_noise + j] = heights[wheel];
             }
         }
-        plant.advance();
+        let norm = plant.advance();
         let t_next = t + dt;
         // One branch on the sum of squares: below (bound/2)² every state is within the
         // bound (each square is at most the sum), and NaN or infinities fail the test. Only
         // then are the states checked one by one, against the bound itself.
-        let surely_within = squared_norm(&plant.x) <= half_bound_sq;
+        let surely_within = norm <= half_bound_sq;
         if !surely_within
             && let Some((i, value)) = plant.x[..N_STATES]
                 .iter()
@@ -488,14 +488,6 @@ impl OutputMatrix {
             std::array::from_fn(|i| col[i].mul_add(fj, y[i]))
         })
     }
-}
-
-/// `Σ x_i²` over the vehicle states, in four partial sums.
-#[inline]
-fn squared_norm(x: &[f64; plant::MAX_STATES]) -> f64 {
-    let lanes: [f64; 4] =
-        std::array::from_fn(|i| (i..N_STATES).step_by(4).map(|j| x[j] * x[j]).sum::<f64>());
-    (lanes[0] + lanes[1]) + (lanes[2] + lanes[3])
 }
 
 /// The road heights under the wheels as functions of the road-filter states, `C_r r`, by

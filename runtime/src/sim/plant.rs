@@ -131,16 +131,18 @@ impl Plant {
         combine(&self.columns, self.shape, x, u)
     }
 
-    /// Advances `x` by one step with `u` held.
-    pub fn advance(&mut self) {
+    /// Advances `x` by one step with `u` held; returns [`vehicle_squared_norm`] of the new
+    /// state (computed while the state is still in registers), for the divergence check.
+    pub fn advance(&mut self) -> f64 {
         match self.integrator {
             Integrator::ExactZoh => {
                 let u = &self.u[..self.n_inputs];
                 #[cfg(target_arch = "x86_64")]
                 if self.fma {
                     // SAFETY: `fma` is true only if the CPU reported AVX and FMA.
-                    unsafe { combine_in_place_fma(&self.columns, self.shape, &mut self.x, u) };
-                    return;
+                    return unsafe {
+                        combine_in_place_fma(&self.columns, self.shape, &mut self.x, u)
+                    };
                 }
                 self.x = combine(&self.columns, self.shape, &self.x, u);
             }
@@ -158,7 +160,24 @@ impl Plant {
                 }
             }
         }
+        vehicle_squared_norm(&self.x)
     }
+}
+
+/// `Σ x_i²` over the vehicle states (the first [`N_STATES`] entries), in four lanes added
+/// pairwise.
+#[inline(always)]
+pub(super) fn vehicle_squared_norm(x: &Column) -> f64 {
+    const { assert!(N_STATES > 12 && N_STATES <= 16) };
+    let lanes: [f64; 4] = std::array::from_fn(|i| {
+        let last = if 12 + i < N_STATES {
+            x[12 + i] * x[12 + i]
+        } else {
+            0.0
+        };
+        ((x[i] * x[i] + x[4 + i] * x[4 + i]) + x[8 + i] * x[8 + i]) + last
+    });
+    (lanes[0] + lanes[1]) + (lanes[2] + lanes[3])
 }
 
 /// Rows from which on the short columns of a [`Shape`] are exact zeros: the road filter's
@@ -261,11 +280,13 @@ fn combine_fma(columns: &[Column], shape: Shape, x: &Column, u: &[f64]) -> Colum
 }
 
 /// [`combine_fma`] writing its result over `x`: the result stays in vector registers until
-/// the final store instead of going through a returned array and a `memcpy`.
+/// the final store instead of going through a returned array and a `memcpy`. Returns
+/// [`vehicle_squared_norm`] of the result.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx,fma")]
-fn combine_in_place_fma(columns: &[Column], shape: Shape, x: &mut Column, u: &[f64]) {
+fn combine_in_place_fma(columns: &[Column], shape: Shape, x: &mut Column, u: &[f64]) -> f64 {
     *x = combine(columns, shape, x, u);
+    vehicle_squared_norm(x)
 }
 
 /// Whether the fast product can run: the CPU has AVX and FMA.
@@ -331,7 +352,8 @@ mod tests {
                 assert_eq!(generic.map(f64::to_bits), fast.map(f64::to_bits));
                 let mut in_place = x;
                 // SAFETY: as above.
-                unsafe { combine_in_place_fma(&columns, short, &mut in_place, u) };
+                let norm = unsafe { combine_in_place_fma(&columns, short, &mut in_place, u) };
+                assert_eq!(norm.to_bits(), vehicle_squared_norm(&generic).to_bits());
                 assert_eq!(generic.map(f64::to_bits), in_place.map(f64::to_bits));
             }
             // Skipping the zero rows changes no value (the same groups over all rows), and
