@@ -519,6 +519,26 @@ fn fcl_compile_routes_q15_tables_to_generated_code() {
 }
 
 #[test]
+fn fcl_compile_refuses_the_analytic_centroid_in_fixed_point_and_writes_nothing() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let model = workspace_root().join(EXACT_MODEL);
+    let model = model.to_str().expect("utf-8 path");
+    let out = crate::cli::fcl(
+        dir.path(),
+        &[
+            "compile", model, "--target", "rust", "--float", "q16.16", "-o", "g.rs",
+        ],
+    );
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("COG_EXACT") && stderr.contains("q16.16"),
+        "{stderr}"
+    );
+    assert!(!dir.path().join("g.rs").exists());
+}
+
+#[test]
 fn fcl_compile_refuses_unsupported_systems_and_keeps_the_old_file() {
     let dir = tempfile::tempdir().expect("temp dir");
     std::fs::write(

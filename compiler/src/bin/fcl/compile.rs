@@ -15,6 +15,7 @@ use crate::output::write_atomic;
 Examples:
   fcl compile models/paper-fuzzy-pid.fcl --target rust -o gains.rs
   fcl compile models/paper-fuzzy-pid.fcl --target rust --float q15 -o gains_q15.rs
+  fcl compile models/paper-fuzzy-pid-exact.fcl --target rust -o gains_exact.rs
   fcl compile models/paper-fuzzy-pid.fcl --target rust --strategy table --grid 65 -o lut.rs
   fcl compile models/paper-fuzzy-pid.fcl --target rust --strategy table --float q15 -o lut_q15.rs
   fcl compile models/paper-fuzzy-pid.fcl --target table --grid 33 -o gains.fclt
@@ -25,6 +26,7 @@ line, then the nodes); inputs outside the table's box saturate. --target rust wr
 one self-contained no_std module (OUT, given the extension .rs): `INPUTS`, `OUTPUTS`,
 the ranges and `evaluate(&[Num; N]) -> [Num; M]`. Both print the measured error bound,
 which is also in the file's header; the random check points are seeded (--seed).
+Outputs with METHOD : COG_EXACT get the analytic centroid (--float f64 or f32 only).
 A q15 (or other fixed-point) table is generated code: --target rust --strategy table.")]
 pub struct Args {
     /// The model: .fcl, .fll (fuzzylite) or .fis (MATLAB).
