@@ -641,36 +641,44 @@ pub fn exact_centroid(buf: &[(F, F)], spans: &mut [Span], n: usize) -> F {
         }
         vertices += s.end - s.start;
     }
-    for _ in 0..vertices {
-        let mut xb = F::INFINITY;
-        let mut more = false;
-        for s in spans.iter_mut() {
-            let p = buf.get(s.start..s.end).unwrap_or(&[]);
-            while p.get(s.next).is_some_and(|q| q.0 <= xa) {
-                s.next += 1;
-            }
-            if let Some(q) = p.get(s.next) {
-                more = true;
-                xb = if q.0 < xb { q.0 } else { xb };
-            }
+    // The first interval's right end: the first vertex right of `xa`. Each span's `next`
+    // is the first of its vertices right of the current `xa`.
+    let mut xb = F::INFINITY;
+    for s in spans.iter_mut() {
+        let p = buf.get(s.start..s.end).unwrap_or(&[]);
+        while p.get(s.next).is_some_and(|q| q.0 <= xa) {
+            s.next += 1;
         }
-        if !more {
+        if let Some(q) = p.get(s.next) {
+            xb = if q.0 < xb { q.0 } else { xb };
+        }
+    }
+    for _ in 0..vertices {
+        if xb == F::INFINITY {
             break;
         }
-        // A polyline covers [xa, xb] when a vertex lies at or left of xa and one at or
-        // right of xb: it has passed its first vertex and not its last.
+        // One pass per interval: each span's piece on [xa, xb] (a span covers it when a
+        // vertex lies at or left of xa and one at or right of xb: it has passed its first
+        // vertex and not its last), then its advance past xb for the next interval.
         let mut live = 0;
         let (mut single, mut other) = ((0.0, 0.0), (0.0, 0.0));
+        let mut next_xb = F::INFINITY;
         for s in spans.iter_mut() {
-            s.live = s.next > 0 && s.next < s.end - s.start;
+            let p = buf.get(s.start..s.end).unwrap_or(&[]);
+            s.live = s.next > 0 && s.next < p.len();
             if s.live {
-                let p = buf.get(s.start..s.end).unwrap_or(&[]);
                 let mut slope = (s.slope_of, s.slope);
                 s.ends = piece(p, &mut s.segment, &mut slope, xa, xb);
                 (s.slope_of, s.slope) = slope;
                 live += 1;
                 other = single;
                 single = s.ends;
+            }
+            while p.get(s.next).is_some_and(|q| q.0 <= xb) {
+                s.next += 1;
+            }
+            if let Some(q) = p.get(s.next) {
+                next_xb = if q.0 < next_xb { q.0 } else { next_xb };
             }
         }
         match live {
@@ -679,7 +687,7 @@ pub fn exact_centroid(buf: &[(F, F)], spans: &mut [Span], n: usize) -> F {
             2 => two_lines(other, single, xa, xb, &mut area2, &mut moment6),
             _ => envelope(spans, xa, xb, &mut area2, &mut moment6),
         }
-        xa = xb;
+        (xa, xb) = (xb, next_xb);
     }
     // moment / area = (moment6 / 6) / (area2 / 2).
     moment6 / (3.0 * area2)
