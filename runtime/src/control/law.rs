@@ -133,6 +133,7 @@ impl CornerControllers {
             } => {
                 let mut dk = [[0.0; 3]; 4];
                 maps.evaluate(&scaled_inputs(scaling, &e, &measured), &mut dk);
+                let dk = scalar_reads(&dk);
                 let kp = dk.map(|d| gains.kp + alpha.p * d[0]);
                 let ki = dk.map(|d| gains.ki + alpha.i * d[1]);
                 let kd = dk.map(|d| gains.kd + alpha.d * d[2]);
@@ -273,6 +274,23 @@ pub(super) fn has_fma() -> bool {
     {
         false
     }
+}
+
+/// `values` read back one element at a time, just after the evaluator stored them.
+///
+/// Left to itself the compiler gathers these with overlapping 16-byte loads, each spanning
+/// two of the evaluator's stores (three outputs per corner, written as 16 + 8 bytes by the
+/// table), which the CPU cannot forward from its store buffer: every such load waits for
+/// the stores to reach the cache. Single-element (volatile) loads each lie inside one
+/// store and are forwarded.
+#[inline(always)]
+fn scalar_reads<const M: usize>(values: &[[f64; M]; 4]) -> [[f64; M]; 4] {
+    std::array::from_fn(|i| {
+        std::array::from_fn(|o| {
+            // SAFETY: a reference to an initialised `f64` is valid for reads and aligned.
+            unsafe { std::ptr::read_volatile(&values[i][o]) }
+        })
+    })
 }
 
 /// `M v` for a column-major 4×4 `m`, summed over the columns in order.
