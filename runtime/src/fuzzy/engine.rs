@@ -16,7 +16,8 @@
 //! (NaN allowed), or with `lock_previous` their last finite value.
 
 use super::defuzzifier::{Defuzzifier, WeightedKind};
-use super::exact::{self, ActiveTerm, ExactScratch, Polyline};
+use super::exact::{ActiveTerm, ExactScratch, Polyline};
+use super::exact_pairwise::{self, PairwiseTerms};
 use super::hedge::Hedge;
 use super::norm::{SNorm, TNorm};
 use super::op;
@@ -109,6 +110,9 @@ pub struct Engine {
     rule_index: Vec<Option<RuleIndex>>,
     tables: Vec<Option<SampleTable>>,
     polylines: Vec<Option<Vec<Polyline>>>,
+    /// Per exact output, its terms' pairwise structure when they overlap only as a
+    /// partition's neighbours: the centroid then needs no envelope merge.
+    pairwise: Vec<Option<PairwiseTerms>>,
     /// Sample buffer: one row of the defuzzifier's resolution, or one row per output when
     /// `fused` is set.
     samples: Vec<f64>,
@@ -194,6 +198,10 @@ impl Engine {
                 })
             })
             .collect();
+        let pairwise = polylines
+            .iter()
+            .map(|p| p.as_deref().and_then(PairwiseTerms::build))
+            .collect();
         let exact = ExactScratch::with_capacity(
             polylines.iter().flatten(),
             consequents.iter().copied().max().unwrap_or(0),
@@ -227,6 +235,7 @@ impl Engine {
             rule_index,
             tables,
             polylines,
+            pairwise,
             samples: vec![
                 0.0;
                 max_resolution.unwrap_or(0) * if fused { system.outputs.len() } else { 1 }
@@ -830,7 +839,12 @@ impl Engine {
         for m in &self.active[..len] {
             self.active_slot[m.term] = u32::MAX;
         }
-        exact::centroid(polylines, &self.active[..len], &mut self.exact)
+        exact_pairwise::centroid(
+            self.pairwise[o].as_ref(),
+            polylines,
+            &self.active[..len],
+            &mut self.exact,
+        )
     }
 }
 

@@ -146,6 +146,9 @@ pub struct ExactScratch {
     /// ever grown.
     envelope: Vec<(f64, f64)>,
     next: Vec<(f64, f64)>,
+    /// One degree per term for the closed form of pairwise-overlapping terms
+    /// ([`super::exact_pairwise`]), all zero between evaluations.
+    pub(super) degrees: Vec<f64>,
 }
 
 impl ExactScratch {
@@ -163,8 +166,9 @@ impl ExactScratch {
         // Each implied term has at most twice its vertices (one crossing per segment).
         // Active terms are distinct `(term, implication)` pairs of the two supported
         // implications, so an output has at most twice as many as it has terms.
-        let (mut implied, mut envelope) = (0, 0);
+        let (mut implied, mut envelope, mut terms) = (0, 0, 0);
         for o in outputs {
+            terms = terms.max(o.len());
             let longest = o.iter().map(|p| 2 * p.points.len()).max().unwrap_or(0);
             let k = max_active.min(2 * o.len());
             let vertices = longest * k;
@@ -177,7 +181,16 @@ impl ExactScratch {
             spans: Vec::with_capacity(max_active),
             envelope: vec![(0.0, 0.0); envelope],
             next: vec![(0.0, 0.0); envelope],
+            degrees: vec![0.0; terms],
         }
+    }
+}
+
+#[cfg(test)]
+impl ExactScratch {
+    /// Whether every degree slot of the closed form is back at zero.
+    pub(super) fn degrees_are_clear(&self) -> bool {
+        self.degrees.iter().all(|&d| d == 0.0)
     }
 }
 

@@ -8,6 +8,7 @@
 pub mod defuzzifier;
 pub mod engine;
 pub mod exact;
+pub mod exact_pairwise;
 pub mod expr;
 pub mod hedge;
 pub mod norm;

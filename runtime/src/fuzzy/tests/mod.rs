@@ -7,5 +7,6 @@ mod conformance;
 mod defuzzifiers;
 mod exactness;
 mod operators;
+mod pairwise;
 mod semantics;
 mod terms;

@@ -1,0 +1,181 @@
+//! The closed form for pairwise-overlapping terms (exact_pairwise.rs) against the
+//! envelope merge (exact.rs): both are exact, so they agree up to rounding.
+
+use crate::fuzzy::exact::{self, ActiveTerm, ExactScratch, Polyline};
+use crate::fuzzy::exact_pairwise::{self, PairwiseTerms};
+use crate::fuzzy::*;
+use rand::{RngExt, SeedableRng};
+use rand_pcg::Pcg64Mcg;
+
+/// A random partition of `[lo, hi]`: sorted peaks, triangles between neighbours'
+/// peaks, two-point shoulders at the ends, random heights; with `gaps`, every term
+/// ends before its neighbour's peak and some neighbours do not meet at all.
+fn partition(rng: &mut Pcg64Mcg, lo: f64, hi: f64, gaps: bool) -> Vec<Polyline> {
+    let n = 2 + (rng.random::<u32>() % 7) as usize;
+    let mut peaks: Vec<f64> = (0..n - 2)
+        .map(|_| lo + (hi - lo) * rng.random::<f64>())
+        .collect();
+    peaks.sort_by(f64::total_cmp);
+    peaks.insert(0, lo);
+    peaks.push(hi);
+    peaks.dedup();
+    let n = peaks.len();
+    let shrink = |rng: &mut Pcg64Mcg, from: f64, to: f64| {
+        let f = 0.2 + rng.random::<f64>();
+        if gaps && f < 1.0 {
+            from + (to - from) * f
+        } else {
+            to
+        }
+    };
+    (0..n)
+        .map(|k| {
+            let term = if k == 0 {
+                Term::Discrete {
+                    points: vec![(lo, 1.0), (shrink(rng, lo, peaks[1]), 0.0)],
+                }
+            } else if k == n - 1 {
+                Term::Discrete {
+                    points: vec![(shrink(rng, hi, peaks[k - 1]), 0.0), (hi, 1.0)],
+                }
+            } else {
+                Term::Triangle {
+                    a: shrink(rng, peaks[k], peaks[k - 1]),
+                    b: peaks[k],
+                    c: shrink(rng, peaks[k], peaks[k + 1]),
+                }
+            };
+            let mut t = NamedTerm::new(format!("t{k}"), term);
+            t.height = if rng.random::<u32>() % 3 == 0 {
+                0.3 + 0.7 * rng.random::<f64>()
+            } else {
+                1.0
+            };
+            Polyline::of_term(&t, lo, hi).expect("piecewise linear")
+        })
+        .collect()
+}
+
+#[test]
+fn closed_form_agrees_with_the_envelope_merge_to_a_few_ulps() {
+    let mut rng = Pcg64Mcg::seed_from_u64(2026);
+    let mut scratch = ExactScratch::default();
+    let (mut worst, mut same, mut cases) = (0.0f64, 0, 0);
+    for case in 0..20_000 {
+        let (lo, hi) = match case % 3 {
+            0 => (-1.0, 1.0),
+            1 => (-3.0, 3.0),
+            _ => (100.0, 100.0 + 50.0 * rng.random::<f64>() + 0.1),
+        };
+        let polylines = partition(&mut rng, lo, hi, case % 4 == 3);
+        let Some(pw) = PairwiseTerms::build(&polylines) else {
+            panic!("{polylines:?}")
+        };
+        let chosen: Vec<usize> = (0..polylines.len())
+            .filter(|_| rng.random::<u32>() % 3 != 0)
+            .collect();
+        let mut active: Vec<ActiveTerm> = chosen
+            .into_iter()
+            .map(|term| ActiveTerm {
+                term,
+                degree: match rng.random::<u32>() % 8 {
+                    0 => 1.0,
+                    1 => 1.0 + rng.random::<f64>(),
+                    _ => rng.random::<f64>() + 1e-9,
+                },
+                implication: TNorm::Minimum,
+            })
+            .collect();
+        if active.is_empty() {
+            continue;
+        }
+        // Activation order is arbitrary.
+        for k in (1..active.len()).rev() {
+            active.swap(k, rng.random::<u32>() as usize % (k + 1));
+        }
+        let merged = exact::centroid(&polylines, &active, &mut scratch);
+        let closed = exact_pairwise::centroid(Some(&pw), &polylines, &active, &mut scratch);
+        // Both are exact; each rounds a few dozen operations on abscissas of magnitude
+        // up to max(|lo|, |hi|), so they differ by a few ulps of that magnitude (at
+        // most 3.7 epsilons of it over these cases when this test was written; ranges
+        // far from 0 cancel most).
+        let ulps = (closed - merged).abs() / (f64::EPSILON * lo.abs().max(hi.abs()));
+        assert!(
+            ulps <= 8.0,
+            "case {case}: closed {closed} vs merge {merged} ({ulps} ulps), {polylines:?} {active:?}"
+        );
+        worst = worst.max(ulps);
+        same += usize::from(closed == merged);
+        cases += 1;
+    }
+    eprintln!("closed form vs merge: worst {worst} ulps, {same} of {cases} identical");
+    // The degree slots are left zeroed: a second call sees no stale degrees.
+    assert!(scratch.degrees_are_clear());
+}
+
+#[test]
+fn other_shapes_and_deep_overlaps_have_no_pairwise_structure() {
+    let poly = |term: Term| Polyline::of_term(&NamedTerm::new("t", term), 0.0, 10.0).unwrap();
+    let tri = |a, b, c| poly(Term::Triangle { a, b, c });
+    // Three deep: the first and third overlap.
+    assert!(
+        PairwiseTerms::build(&[tri(0.0, 2.0, 6.0), tri(1.0, 3.0, 5.0), tri(4.0, 6.0, 8.0)])
+            .is_none()
+    );
+    // Neighbours overlapping past a peak.
+    assert!(PairwiseTerms::build(&[tri(0.0, 4.0, 6.0), tri(3.0, 5.0, 8.0)]).is_none());
+    // A rectangle (vertical sides inside the range) and a multi-vertex list.
+    assert!(
+        PairwiseTerms::build(&[poly(Term::Rectangle {
+            start: 2.0,
+            end: 4.0
+        })])
+        .is_none()
+    );
+    assert!(
+        PairwiseTerms::build(&[poly(Term::Discrete {
+            points: vec![(0.0, 0.0), (2.0, 0.8), (5.0, 0.3), (7.0, 0.9), (10.0, 0.0)]
+        })])
+        .is_none()
+    );
+    // A partition with trapezoids and a disjoint term is pairwise.
+    let trap = poly(Term::Trapezoid {
+        a: 0.0,
+        b: 1.0,
+        c: 2.0,
+        d: 4.0,
+    });
+    assert!(PairwiseTerms::build(&[tri(3.0, 5.0, 6.0), trap, tri(7.0, 8.0, 9.0)]).is_some());
+}
+
+#[test]
+fn product_implication_nan_and_repeated_terms_take_the_merge_bit_for_bit() {
+    let mut rng = Pcg64Mcg::seed_from_u64(7);
+    let mut scratch = ExactScratch::default();
+    for case in 0..2_000 {
+        let polylines = partition(&mut rng, -1.0, 1.0, false);
+        let pw = PairwiseTerms::build(&polylines).unwrap();
+        let n = polylines.len();
+        let mut active: Vec<ActiveTerm> = (0..n)
+            .map(|term| ActiveTerm {
+                term,
+                degree: rng.random::<f64>(),
+                implication: TNorm::Minimum,
+            })
+            .collect();
+        let k = rng.random::<u32>() as usize % n;
+        match case % 4 {
+            0 => active[k].implication = TNorm::AlgebraicProduct,
+            1 => active[k].degree = f64::NAN,
+            2 => active[k].degree = 0.0,
+            _ => active.push(ActiveTerm {
+                implication: TNorm::AlgebraicProduct,
+                ..active[k]
+            }),
+        }
+        let merged = exact::centroid(&polylines, &active, &mut scratch);
+        let closed = exact_pairwise::centroid(Some(&pw), &polylines, &active, &mut scratch);
+        assert_eq!(closed.to_bits(), merged.to_bits(), "case {case}");
+        assert!(scratch.degrees_are_clear(), "case {case}");
+    }
+}
