@@ -97,8 +97,71 @@ fn f64_analytic_centroid_agrees_with_the_engine_to_a_few_ulps() {
             "f64 analytic centroid differs from the engine by {e}"
         );
     }
-    assert!(g.code.contains("rt::exact_centroid("));
+    // The paper's output terms overlap only their neighbours: the chain, never the sweep.
+    assert!(g.code.contains("rt::exact_centroid_chain("));
+    assert!(!g.code.contains("rt::exact_centroid(&"), "no general sweep");
     assert!(!g.code.contains("rt::centroid("), "no sampled centroid");
+}
+
+/// Output terms in a chain (each overlaps only its neighbours) with jumps (Rectangle),
+/// a plateau (Trapezoid), a Discrete list and a Ramp, and a term that never fires
+/// between two that do: the pair-by-pair centroid, which generation must pick here.
+fn chained_exact(implication: &str) -> String {
+    format!(
+        "FUNCTION_BLOCK ch
+VAR_INPUT a : REAL; b : REAL; END_VAR
+VAR_OUTPUT z : REAL; END_VAR
+FUZZIFY a RANGE := (0 .. 10); TERM low := Trapezoid 0 0 3 7; TERM mid := Triangle 2 5 8;
+  TERM high := Ramp 3 10; END_FUZZIFY
+FUZZIFY b RANGE := (-1 .. 1); TERM neg := Triangle -1 -1 0.5; TERM pos := Triangle -0.5 1 1;
+  END_FUZZIFY
+DEFUZZIFY z RANGE := (0 .. 10); TERM r := Rectangle 0 3; TERM t := Trapezoid 2 3 4 5;
+  TERM never := Triangle 3 4 6; TERM c := Triangle 5 6 8;
+  TERM d := (6, 0) (7, 0.8) (8, 0.3) (10, 1); TERM u := Ramp 8 10;
+  METHOD : COG_EXACT; ACCU : MAX; DEFAULT := 0; END_DEFUZZIFY
+RULEBLOCK r AND : MIN; ACT : {implication};
+  RULE 1 : IF a IS low THEN z IS r;
+  RULE 2 : IF a IS mid AND b IS neg THEN z IS t;
+  RULE 3 : IF a IS mid AND b IS pos THEN z IS d;
+  RULE 4 : IF a IS high THEN z IS c;
+  RULE 5 : IF a IS high AND b IS pos THEN z IS u WITH 0.5;
+  RULE 6 : IF b IS neg THEN z IS r WITH 0.3;
+END_RULEBLOCK
+END_FUNCTION_BLOCK
+"
+    )
+}
+
+#[test]
+fn analytic_centroid_of_chained_terms_takes_the_pairwise_path_and_agrees() {
+    for implication in ["MIN", "PROD"] {
+        let source = chained_exact(implication);
+        let system = compile_source("ch.fcl", &source).expect("compiles").systems[0].clone();
+        for number in [NumberType::F64, NumberType::F32] {
+            let g = generate(
+                &system,
+                &RustOptions::new(Strategy::Exact, number, "ch.fcl", &source),
+            )
+            .expect("supported");
+            assert!(g.code.contains("rt::exact_centroid_chain("), "chain path");
+            let limit = if number == NumberType::F64 {
+                1e-13
+            } else {
+                1e-5
+            };
+            assert!(
+                g.max_error[0] <= limit,
+                "ACT {implication} {}: error {:?}",
+                number.name(),
+                g.max_error
+            );
+            eprintln!(
+                "chained COG_EXACT, ACT {implication} {}: max error {:?}",
+                number.name(),
+                g.max_error
+            );
+        }
+    }
 }
 
 #[test]
@@ -157,6 +220,9 @@ fn analytic_centroid_of_deeply_overlapping_terms_agrees_and_compiles_panic_free(
                 &RustOptions::new(Strategy::Exact, number, "ov.fcl", &source),
             )
             .expect("supported");
+            // Three and four deep: the general sweep, not the pair-by-pair chain.
+            assert!(g.code.contains("rt::exact_centroid(&"), "general path");
+            assert!(!g.code.contains("rt::exact_centroid_chain("), "no chain");
             // z in [0, 10]: a few ulps of 10 in f64, a few of f32's.
             let limit = if number == NumberType::F64 {
                 1e-13

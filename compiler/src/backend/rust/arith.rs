@@ -117,6 +117,8 @@ pub trait Arith {
     /// See the prelude.
     fn exact_centroid(buf: &[(Self::T, Self::T)], spans: &mut [Self::Span], n: usize) -> Self::T;
     /// See the prelude.
+    fn exact_centroid_chain(buf: &[(Self::T, Self::T)], spans: &[Self::Span], n: usize) -> Self::T;
+    /// See the prelude.
     fn linear(acc: Self::T, c: Self::T, x: Self::T) -> Self::T;
     /// See the prelude.
     fn weigh(sums: &mut Self::Sums, w: Self::T, z: Self::T);
@@ -175,6 +177,9 @@ macro_rules! float_arith {
             }
             fn exact_centroid(buf: &[($t, $t)], spans: &mut [$m::Span], n: usize) -> $t {
                 $m::exact_centroid(buf, spans, n)
+            }
+            fn exact_centroid_chain(buf: &[($t, $t)], spans: &[$m::Span], n: usize) -> $t {
+                $m::exact_centroid_chain(buf, spans, n)
             }
             fn constant(v: f64) -> Result<$t, String> {
                 Ok(v as $t)
@@ -299,7 +304,7 @@ impl Arith for Fixed {
     const CENTROID_FALLBACK: bool = true;
     // No analytic centroid in fixed point (its crossings and moments need divisions and
     // ranges that Q16.16 does not hold to the engine's accuracy); `generate` refuses
-    // `COG_EXACT` for q15 and q16.16, so the three helpers below are never called.
+    // `COG_EXACT` for q15 and q16.16, so the four helpers below are never called.
     const EXACT_CENTROID: bool = false;
     type Span = ();
     const EMPTY_SPAN: () = ();
@@ -322,6 +327,9 @@ impl Arith for Fixed {
     ) {
     }
     fn exact_centroid(_: &[(i32, i32)], _: &mut [()], _: usize) -> i32 {
+        0
+    }
+    fn exact_centroid_chain(_: &[(i32, i32)], _: &[()], _: usize) -> i32 {
         0
     }
     fn constant(v: f64) -> Result<i32, String> {

@@ -388,6 +388,7 @@ impl<A: Arith> Emitter<'_, A> {
             implication,
             polylines,
             capacity,
+            chain,
         } = &out.method
         else {
             return;
@@ -412,6 +413,12 @@ impl<A: Arith> Emitter<'_, A> {
             o,
             "/// aggregate, integrated analytically (at most {capacity} implied vertices)."
         );
+        if *chain {
+            let _ = writeln!(
+                o,
+                "/// Its terms overlap only their neighbours, so it is integrated pair by pair."
+            );
+        }
         let _ = writeln!(o, "fn centroid{k}(w: &[F; {terms}]) -> F {{");
         let _ = writeln!(
             o,
@@ -433,7 +440,12 @@ impl<A: Arith> Emitter<'_, A> {
             );
             let _ = writeln!(o, "    }}");
         }
-        let _ = writeln!(o, "    rt::exact_centroid(&vertices, &mut spans, n)");
+        if *chain {
+            // Generation proved that the terms overlap only their neighbours.
+            let _ = writeln!(o, "    rt::exact_centroid_chain(&vertices, &spans, n)");
+        } else {
+            let _ = writeln!(o, "    rt::exact_centroid(&vertices, &mut spans, n)");
+        }
         let _ = writeln!(o, "}}");
         let _ = writeln!(o);
     }

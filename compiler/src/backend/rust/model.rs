@@ -345,6 +345,7 @@ pub fn evaluate_into<A: Arith>(
                     implication,
                     polylines,
                     capacity,
+                    chain,
                 } => {
                     // Fixed-size buffers, as the generated code declares them.
                     let (buf, spans) = (&mut s.vertices, &mut s.spans);
@@ -365,7 +366,11 @@ pub fn evaluate_into<A: Arith>(
                             _ => A::imply_min_exact(poly, w[t], buf, &mut len, spans, &mut n),
                         }
                     }
-                    A::exact_centroid(buf, spans, n)
+                    if *chain {
+                        A::exact_centroid_chain(buf, spans, n)
+                    } else {
+                        A::exact_centroid(buf, spans, n)
+                    }
                 }
                 Method::Weighted { average: true, .. } => A::weighted_average(sums[o]),
                 Method::Weighted { average: false, .. } => A::weighted_sum(sums[o]),

@@ -157,6 +157,10 @@ pub enum Method<T> {
         /// The most vertices the implied polylines of all terms can have together: the
         /// size of the generated vertex buffer.
         capacity: usize,
+        /// Whether the terms overlap only their neighbours ([`overlaps_only_neighbours`]),
+        /// so the generated code integrates the chain of consecutive pairs instead of
+        /// sweeping all activated terms at once.
+        chain: bool,
     },
     /// Weighted average or sum of Takagi-Sugeno values.
     Weighted {
@@ -380,7 +384,9 @@ impl Plan<f64> {
                         implication,
                         polylines,
                         capacity,
+                        chain,
                     } => Method::ExactCentroid {
+                        chain: *chain,
                         implication: *implication,
                         polylines: polylines
                             .iter()
@@ -691,9 +697,29 @@ fn exact_centroid(
         capacity += 2 * p.points.len();
         polylines.push((!p.points.is_empty()).then_some(p.points));
     }
+    let chain = overlaps_only_neighbours(&polylines);
     Ok(Method::ExactCentroid {
         implication,
         polylines,
         capacity,
+        chain,
     })
+}
+
+/// Whether, in term order, the terms' supports (first to last vertex) start and end no
+/// earlier than the previous term's, and each ends where the term after next starts or
+/// before: then any two activated terms that are consecutive among the activated ones
+/// overlap at most with each other, which the chain centroid relies on. A term zero
+/// throughout has no support and does not take part. Rounding to `f32` keeps the
+/// comparisons (it is monotonic).
+fn overlaps_only_neighbours(polylines: &[Option<Vec<(f64, f64)>>]) -> bool {
+    let supports: Vec<(f64, f64)> = polylines
+        .iter()
+        .flatten()
+        .filter_map(|p| Some((p.first()?.0, p.last()?.0)))
+        .collect();
+    let ordered = supports
+        .windows(2)
+        .all(|w| w[0].0 <= w[1].0 && w[0].1 <= w[1].1);
+    ordered && supports.windows(3).all(|w| w[0].1 <= w[2].0)
 }

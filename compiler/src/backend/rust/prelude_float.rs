@@ -692,3 +692,108 @@ pub fn exact_centroid(buf: &[(F, F)], spans: &mut [Span], n: usize) -> F {
     // moment / area = (moment6 / 6) / (area2 / 2).
     moment6 / (3.0 * area2)
 }
+
+/// Integrates the polyline `p` over `[lo, hi]`, where no other polyline is live: its
+/// segments inside whole (vertex to vertex, as the engine does), the ones cut by `lo` or
+/// `hi` through their slope ([`piece`]'s operations); vertical segments have no area.
+#[inline(always)]
+fn alone(p: &[(F, F)], lo: F, hi: F, area2: &mut F, moment6: &mut F) {
+    for (&a, &b) in p.iter().zip(p.iter().skip(1)) {
+        if b.0 <= lo || a.0 >= hi || b.0 <= a.0 {
+            continue;
+        }
+        if a.0 >= lo && b.0 <= hi {
+            integrate(area2, moment6, a, b);
+            continue;
+        }
+        let k = (b.1 - a.1) / (b.0 - a.0);
+        let u0 = if a.0 > lo { a.0 } else { lo };
+        let u1 = if b.0 < hi { b.0 } else { hi };
+        integrate(
+            area2,
+            moment6,
+            (u0, a.1 + k * (u0 - a.0)),
+            (u1, a.1 + k * (u1 - a.0)),
+        );
+    }
+}
+
+/// Integrates the maximum of the polylines `p` and `q` (0 outside each) over `[a, b]`,
+/// interval by interval between their distinct vertices inside it: each polyline's piece
+/// and [`two_lines`]. At most one step per vertex plus one, whatever the input.
+#[inline(always)]
+fn region(p: &[(F, F)], q: &[(F, F)], a: F, b: F, area2: &mut F, moment6: &mut F) {
+    let (mut cp, mut cq) = (0usize, 0usize);
+    let (mut sp, mut sq) = ((usize::MAX, 0.0), (usize::MAX, 0.0));
+    let (mut ip, mut iq) = (0usize, 0usize);
+    let mut xa = a;
+    for _ in 0..=(p.len() + q.len()) {
+        while p.get(ip).is_some_and(|v| v.0 <= xa) {
+            ip += 1;
+        }
+        while q.get(iq).is_some_and(|v| v.0 <= xa) {
+            iq += 1;
+        }
+        let mut xb = b;
+        if let Some(v) = p.get(ip) {
+            xb = if v.0 < xb { v.0 } else { xb };
+        }
+        if let Some(v) = q.get(iq) {
+            xb = if v.0 < xb { v.0 } else { xb };
+        }
+        if xb <= xa {
+            break;
+        }
+        let lp = piece(p, &mut cp, &mut sp, xa, xb);
+        let lq = piece(q, &mut cq, &mut sq, xa, xb);
+        two_lines(lp, lq, xa, xb, area2, moment6);
+        xa = xb;
+    }
+}
+
+/// [`exact_centroid`] for terms that generation proved overlap only their neighbours:
+/// in term order their supports' starts and ends do not decrease, and each term ends
+/// where the term after next starts or before. Then the spans, in order, cover the output
+/// in stretches where one polyline is alone and stretches where two consecutive ones
+/// overlap, and each is integrated over just those vertices (no sweep over all spans per
+/// interval). NaN when the aggregate has zero area.
+#[inline(never)]
+pub fn exact_centroid_chain(buf: &[(F, F)], spans: &[Span], n: usize) -> F {
+    let spans = spans.get(..n).unwrap_or(&[]);
+    let polyline = |k: usize| {
+        spans
+            .get(k)
+            .and_then(|s| buf.get(s.start..s.end))
+            .unwrap_or(&[])
+    };
+    let (mut area2, mut moment6): (F, F) = (0.0, 0.0);
+    // Where the previous polyline ends (its overlap with this one is integrated already).
+    let mut previous_end = F::NEG_INFINITY;
+    for k in 0..spans.len() {
+        let p = polyline(k);
+        let (Some(&first), Some(&last)) = (p.first(), p.last()) else {
+            continue;
+        };
+        let q = polyline(k + 1);
+        let next_start = q.first().map_or(F::INFINITY, |v| v.0);
+        let lo = if previous_end > first.0 {
+            previous_end
+        } else {
+            first.0
+        };
+        let hi = if next_start < last.0 {
+            next_start
+        } else {
+            last.0
+        };
+        if hi > lo {
+            alone(p, lo, hi, &mut area2, &mut moment6);
+        }
+        if next_start < last.0 {
+            region(p, q, next_start, last.0, &mut area2, &mut moment6);
+        }
+        previous_end = last.0;
+    }
+    // moment / area = (moment6 / 6) / (area2 / 2).
+    moment6 / (3.0 * area2)
+}
