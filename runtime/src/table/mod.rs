@@ -97,8 +97,8 @@ struct Uniform2 {
     max: [f64; 2],
     /// Cells per unit input.
     scale: [f64; 2],
-    /// Index of the last cell.
-    last: [usize; 2],
+    /// Index of the last cell, as a float: the cell search bounds its coordinate with it.
+    last_cell: [f64; 2],
 }
 
 impl Table {
@@ -163,7 +163,7 @@ impl Table {
                 min: [a.min(), b.min()],
                 max: [a.max(), b.max()],
                 scale: [a.cell_scale(), b.cell_scale()],
-                last: [a.points().len() - 2, b.points().len() - 2],
+                last_cell: [(a.points().len() - 2) as f64, (b.points().len() - 2) as f64],
             }),
             _ => None,
         };
@@ -397,13 +397,24 @@ impl Uniform2 {
     fn locate(&self, x0: f64, x1: f64) -> (usize, f64, usize, f64) {
         let u0 = (saturate(x0, self.min[0], self.max[0]) - self.min[0]) * self.scale[0];
         let u1 = (saturate(x1, self.min[1], self.max[1]) - self.min[1]) * self.scale[1];
-        // `u >= 0` or NaN; the signed cast is the cheap one and sends NaN to 0; `min`
-        // keeps the upper end in the last cell.
-        // Signed throughout: one instruction each way between integer and float.
-        let i = (u0 as i64).min(self.last[0] as i64);
-        let j = (u1 as i64).min(self.last[1] as i64);
+        let i = cell_index(u0, self.last_cell[0]);
+        let j = cell_index(u1, self.last_cell[1]);
         (i as usize, u0 - i as f64, j as usize, u1 - j as f64)
     }
+}
+
+/// The cell of the cell coordinate `u` (at least 0, or NaN): `trunc(u)`, at most `last`
+/// (an integer, so that the upper end stays in the last cell), and 0 for NaN. Both bounds
+/// are applied in floating point (`maxsd`, `minsd`), so the truncation needs none of the
+/// saturating cast's range and NaN fix-ups and no integer `min` follows.
+#[inline(always)]
+fn cell_index(u: f64, last: f64) -> i64 {
+    // `u >= 0` is false for NaN.
+    let at_least_0 = if u >= 0.0 { u } else { 0.0 };
+    let in_grid = if at_least_0 < last { at_least_0 } else { last };
+    // SAFETY: `in_grid` is in [0, last] and `last < u32::MAX` (the points of an axis are
+    // counted in `u32`), far inside the range of `i64`.
+    unsafe { in_grid.to_int_unchecked::<i64>() }
 }
 
 /// `x` clamped to `[lo, hi]` (`lo <= hi`), NaN kept: `f64::clamp` without its assertion.
