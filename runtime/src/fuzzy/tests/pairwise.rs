@@ -179,3 +179,79 @@ fn product_implication_nan_and_repeated_terms_take_the_merge_bit_for_bit() {
         assert!(scratch.degrees_are_clear(), "case {case}");
     }
 }
+
+#[test]
+fn the_lowered_paper_partition_takes_the_closed_form() {
+    // Seven terms on [-1, 1] as `PARTITION` lowers them (runtime/benches/common): shared
+    // peaks, triangles inside, two-point shoulders. Were they refused, COG_EXACT would
+    // fall back to the merge silently and only get slower. (Peaks computed separately
+    // per term, as `b - step` and `b + step`, can miss a neighbour's by an ulp: a real
+    // three-deep overlap, which is refused.)
+    let (lo, hi) = (-1.0, 1.0);
+    let step = (hi - lo) / 6.0;
+    let peak = |k: usize| if k == 6 { hi } else { lo + k as f64 * step };
+    let polylines: Vec<Polyline> = (0..7)
+        .map(|k| {
+            let term = match k {
+                0 => Term::Discrete {
+                    points: vec![(lo, 1.0), (peak(1), 0.0)],
+                },
+                6 => Term::Discrete {
+                    points: vec![(peak(5), 0.0), (hi, 1.0)],
+                },
+                _ => Term::Triangle {
+                    a: peak(k - 1),
+                    b: peak(k),
+                    c: peak(k + 1),
+                },
+            };
+            Polyline::of_term(&NamedTerm::new("t", term), lo, hi).expect("piecewise linear")
+        })
+        .collect();
+    assert!(PairwiseTerms::build(&polylines).is_some());
+}
+
+/// A polyline's value at `x` (0 outside its vertices), by search: the sampling oracle.
+fn value(points: &[(f64, f64)], x: f64) -> f64 {
+    match points.windows(2).find(|w| w[0].0 <= x && x <= w[1].0) {
+        Some(w) if w[1].0 > w[0].0 => w[0].1 + (w[1].1 - w[0].1) * (x - w[0].0) / (w[1].0 - w[0].0),
+        _ => 0.0,
+    }
+}
+
+#[test]
+fn closed_form_matches_a_million_samples() {
+    // Independent of the merge: the midpoint rule over 10^6 cells, whose error for a
+    // piecewise-linear aggregate with a few dozen kinks is far below 1e-7 of the range.
+    let mut rng = Pcg64Mcg::seed_from_u64(99);
+    let mut scratch = ExactScratch::default();
+    for case in 0..12 {
+        let (lo, hi) = (-3.0, 3.0);
+        let polylines = partition(&mut rng, lo, hi, case % 2 == 1);
+        let pw = PairwiseTerms::build(&polylines).expect("pairwise");
+        let active: Vec<ActiveTerm> = (0..polylines.len())
+            .map(|term| ActiveTerm {
+                term,
+                degree: 0.05 + rng.random::<f64>(),
+                implication: TNorm::Minimum,
+            })
+            .collect();
+        let closed = exact_pairwise::centroid(Some(&pw), &polylines, &active, &mut scratch);
+        let n = 1_000_000;
+        let (mut area, mut moment) = (0.0, 0.0);
+        for i in 0..n {
+            let x = lo + (hi - lo) * (i as f64 + 0.5) / n as f64;
+            let y = active
+                .iter()
+                .map(|a| value(&polylines[a.term].points, x).min(a.degree))
+                .fold(0.0, f64::max);
+            area += y;
+            moment += x * y;
+        }
+        let sampled = moment / area;
+        assert!(
+            (closed - sampled).abs() < 1e-7 * (hi - lo),
+            "case {case}: closed {closed} vs sampled {sampled}"
+        );
+    }
+}
