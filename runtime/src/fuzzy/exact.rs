@@ -5,7 +5,9 @@
 //! (product implication) and combined by maximum; the upper envelope is again
 //! piecewise linear, so its area and first moment integrate exactly, interval by
 //! interval, between the breakpoints of the terms, their clipping points and the points
-//! where two terms cross.
+//! where two terms cross. This is the general path: an output whose terms overlap only
+//! pairwise, as a partition's do, takes the merge-free closed form of
+//! [`super::exact_pairwise`] instead.
 
 use super::norm::TNorm;
 use super::op;
