@@ -718,36 +718,58 @@ fn alone(p: &[(F, F)], lo: F, hi: F, area2: &mut F, moment6: &mut F) {
     }
 }
 
-/// Integrates the maximum of the polylines `p` and `q` (0 outside each) over `[a, b]`,
-/// interval by interval between their distinct vertices inside it: each polyline's piece
-/// and [`two_lines`]. At most one step per vertex plus one, whatever the input.
+/// The ends `(y(xa), y(xb))` of the segment `p0`-`p1` (segment `at` of its polyline) over
+/// `[xa, xb]` inside it: [`piece`]'s operations, its slope computed once per segment.
 #[inline(always)]
-fn region(p: &[(F, F)], q: &[(F, F)], a: F, b: F, area2: &mut F, moment6: &mut F) {
-    let (mut cp, mut cq) = (0usize, 0usize);
+fn line(p0: (F, F), p1: (F, F), slope: &mut (usize, F), at: usize, xa: F, xb: F) -> (F, F) {
+    if p0.0 == xa && p1.0 == xb {
+        (p0.1, p1.1)
+    } else {
+        if slope.0 != at {
+            *slope = (at, (p1.1 - p0.1) / (p1.0 - p0.0));
+        }
+        let k = slope.1;
+        (p0.1 + k * (xa - p0.0), p0.1 + k * (xb - p0.0))
+    }
+}
+
+/// Advances the segment cursor `i` of `p` to the segment that holds `x` on its left
+/// (its last vertex at or left of `x`, the last segment at most), as [`piece`] does.
+#[inline(always)]
+fn segment_at(p: &[(F, F)], i: &mut usize, x: F) {
+    while *i + 2 < p.len() && p.get(*i + 1).is_some_and(|v| v.0 <= x) {
+        *i += 1;
+    }
+}
+
+/// Integrates the maximum of the polylines `p` and `q` over `[a, b]`, which both cover:
+/// interval by interval between their vertices, each polyline's line on it, and
+/// [`two_lines`]. The same intervals and operations as the sweep; at most one step per
+/// vertex plus one, whatever the input.
+#[inline(always)]
+fn overlap(p: &[(F, F)], q: &[(F, F)], a: F, b: F, area2: &mut F, moment6: &mut F) {
+    let (mut i, mut j) = (0usize, 0usize);
+    segment_at(p, &mut i, a);
+    segment_at(q, &mut j, a);
     let (mut sp, mut sq) = ((usize::MAX, 0.0), (usize::MAX, 0.0));
-    let (mut ip, mut iq) = (0usize, 0usize);
     let mut xa = a;
     for _ in 0..=(p.len() + q.len()) {
-        while p.get(ip).is_some_and(|v| v.0 <= xa) {
-            ip += 1;
-        }
-        while q.get(iq).is_some_and(|v| v.0 <= xa) {
-            iq += 1;
-        }
-        let mut xb = b;
-        if let Some(v) = p.get(ip) {
-            xb = if v.0 < xb { v.0 } else { xb };
-        }
-        if let Some(v) = q.get(iq) {
-            xb = if v.0 < xb { v.0 } else { xb };
-        }
+        let (Some(&p0), Some(&p1), Some(&q0), Some(&q1)) =
+            (p.get(i), p.get(i + 1), q.get(j), q.get(j + 1))
+        else {
+            break;
+        };
+        let xb = if p1.0 < q1.0 { p1.0 } else { q1.0 };
+        let xb = if b < xb { b } else { xb };
         if xb <= xa {
             break;
         }
-        let lp = piece(p, &mut cp, &mut sp, xa, xb);
-        let lq = piece(q, &mut cq, &mut sq, xa, xb);
+        let lp = line(p0, p1, &mut sp, i, xa, xb);
+        let lq = line(q0, q1, &mut sq, j, xa, xb);
         two_lines(lp, lq, xa, xb, area2, moment6);
         xa = xb;
+        segment_at(p, &mut i, xa);
+        segment_at(q, &mut j, xa);
     }
 }
 
@@ -790,7 +812,7 @@ pub fn exact_centroid_chain(buf: &[(F, F)], spans: &[Span], n: usize) -> F {
             alone(p, lo, hi, &mut area2, &mut moment6);
         }
         if next_start < last.0 {
-            region(p, q, next_start, last.0, &mut area2, &mut moment6);
+            overlap(p, q, next_start, last.0, &mut area2, &mut moment6);
         }
         previous_end = last.0;
     }
