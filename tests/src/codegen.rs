@@ -97,8 +97,10 @@ fn f64_analytic_centroid_agrees_with_the_engine_to_a_few_ulps() {
             "f64 analytic centroid differs from the engine by {e}"
         );
     }
-    // The paper's output terms overlap only their neighbours: the chain, never the sweep.
-    assert!(g.code.contains("rt::exact_centroid_chain("));
+    // The paper's output terms are triangles and shoulders that overlap only their
+    // neighbours: the closed form, neither the chain nor the sweep.
+    assert!(g.code.contains("rt::pairwise_term("));
+    assert!(!g.code.contains("rt::exact_centroid_chain(&"), "no chain");
     assert!(!g.code.contains("rt::exact_centroid(&"), "no general sweep");
     assert!(!g.code.contains("rt::centroid("), "no sampled centroid");
 }

@@ -116,6 +116,16 @@ pub trait Arith {
     );
     /// See the prelude.
     fn exact_centroid(buf: &[(Self::T, Self::T)], spans: &mut [Self::Span], n: usize) -> Self::T;
+    /// See the prelude (`shape` and `lens` are `Shape`'s fields in order).
+    fn pairwise_term(
+        sums: &mut (Self::T, Self::T),
+        previous: &mut Self::T,
+        d: Self::T,
+        shape: &[Self::T; 7],
+        lens: Option<&[Self::T; 5]>,
+    );
+    /// See the prelude.
+    fn pairwise_centroid(sums: (Self::T, Self::T)) -> Self::T;
     /// See the prelude.
     fn exact_centroid_chain(buf: &[(Self::T, Self::T)], spans: &[Self::Span], n: usize) -> Self::T;
     /// See the prelude.
@@ -177,6 +187,30 @@ macro_rules! float_arith {
             }
             fn exact_centroid(buf: &[($t, $t)], spans: &mut [$m::Span], n: usize) -> $t {
                 $m::exact_centroid(buf, spans, n)
+            }
+            fn pairwise_term(
+                sums: &mut ($t, $t),
+                previous: &mut $t,
+                d: $t,
+                shape: &[$t; 7],
+                lens: Option<&[$t; 5]>,
+            ) {
+                let [l, b, c, r, h, rise, fall] = *shape;
+                let lens = lens.map(|&[l, x, y, r, fall]| $m::Lens { l, x, y, r, fall });
+                let t = $m::Shape {
+                    l,
+                    b,
+                    c,
+                    r,
+                    h,
+                    rise,
+                    fall,
+                    lens,
+                };
+                $m::pairwise_term(sums, previous, d, &t)
+            }
+            fn pairwise_centroid(sums: ($t, $t)) -> $t {
+                $m::pairwise_centroid(sums)
             }
             fn exact_centroid_chain(buf: &[($t, $t)], spans: &[$m::Span], n: usize) -> $t {
                 $m::exact_centroid_chain(buf, spans, n)
@@ -304,7 +338,7 @@ impl Arith for Fixed {
     const CENTROID_FALLBACK: bool = true;
     // No analytic centroid in fixed point (its crossings and moments need divisions and
     // ranges that Q16.16 does not hold to the engine's accuracy); `generate` refuses
-    // `COG_EXACT` for q15 and q16.16, so the four helpers below are never called.
+    // `COG_EXACT` for q15 and q16.16, so the six helpers below are never called.
     const EXACT_CENTROID: bool = false;
     type Span = ();
     const EMPTY_SPAN: () = ();
@@ -327,6 +361,10 @@ impl Arith for Fixed {
     ) {
     }
     fn exact_centroid(_: &[(i32, i32)], _: &mut [()], _: usize) -> i32 {
+        0
+    }
+    fn pairwise_term(_: &mut (i32, i32), _: &mut i32, _: i32, _: &[i32; 7], _: Option<&[i32; 5]>) {}
+    fn pairwise_centroid(_: (i32, i32)) -> i32 {
         0
     }
     fn exact_centroid_chain(_: &[(i32, i32)], _: &[()], _: usize) -> i32 {

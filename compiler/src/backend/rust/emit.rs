@@ -382,6 +382,44 @@ impl<A: Arith> Emitter<'_, A> {
         let _ = writeln!(o);
     }
 
+    /// The closed-form analytic centroid of output `k`, whose `terms` are trapezoids
+    /// overlapping only their neighbours (`S{k}_{t}` consts).
+    fn pairwise_centroid(&mut self, k: usize, terms: usize) {
+        let out = &self.plan.outputs[k];
+        // The two sums and the previous degree.
+        self.footprint.stack_bytes = self.footprint.stack_bytes.max(3 * self.size());
+        let zero = lit::<A>(A::zero());
+        let o = &mut self.out;
+        let _ = writeln!(
+            o,
+            "/// `{}`: the exact centre of gravity of the activated terms' piecewise-linear",
+            out.name
+        );
+        let _ = writeln!(
+            o,
+            "/// aggregate in closed form: its terms are trapezoids that overlap only their"
+        );
+        let _ = writeln!(
+            o,
+            "/// neighbours, so max(A, B) = A + B - min(A, B): each clipped term less the clipped"
+        );
+        let _ = writeln!(o, "/// lens it shares with the previous one.");
+        let _ = writeln!(o, "fn centroid{k}(w: &[F; {terms}]) -> F {{");
+        let _ = writeln!(
+            o,
+            "    let (mut sums, mut previous): ((F, F), F) = (({zero}, {zero}), {zero});"
+        );
+        for t in 0..terms {
+            let _ = writeln!(
+                o,
+                "    rt::pairwise_term(&mut sums, &mut previous, w[{t}], &S{k}_{t});"
+            );
+        }
+        let _ = writeln!(o, "    rt::pairwise_centroid(sums)");
+        let _ = writeln!(o, "}}");
+        let _ = writeln!(o);
+    }
+
     fn exact_centroid(&mut self, k: usize) {
         let out = &self.plan.outputs[k];
         let Method::ExactCentroid {
@@ -389,10 +427,15 @@ impl<A: Arith> Emitter<'_, A> {
             polylines,
             capacity,
             chain,
+            pairwise,
         } = &out.method
         else {
             return;
         };
+        if let Some(shapes) = pairwise {
+            self.pairwise_centroid(k, shapes.len());
+            return;
+        }
         let terms = polylines.len();
         // The vertex buffer, and one span per term (its size on this host: five `usize`
         // and three `F`, padded).
@@ -473,7 +516,36 @@ impl<A: Arith> Emitter<'_, A> {
             }
         }
         for (k, out) in p.outputs.iter().enumerate() {
-            if let Method::ExactCentroid { polylines, .. } = &out.method {
+            if let Method::ExactCentroid {
+                pairwise: Some(shapes),
+                ..
+            } = &out.method
+            {
+                for (t, (shape, lens)) in shapes.iter().enumerate() {
+                    // Seven numbers, the lens's five and its tag (padded to a number).
+                    self.footprint.const_bytes += 13 * size;
+                    let [l, b, c, r, h, rise, fall] = shape.map(|v| lit::<A>(v));
+                    let lens = match lens {
+                        Some(v) => {
+                            let [l, x, y, r, fall] = v.map(|v| lit::<A>(v));
+                            format!(
+                                "Some(rt::Lens {{ l: {l}, x: {x}, y: {y}, r: {r}, fall: {fall} }})"
+                            )
+                        }
+                        None => "None".to_string(),
+                    };
+                    let _ = writeln!(
+                        o,
+                        "/// `{}` term {t}: its trapezoid, and its lens with the previous term if they overlap.",
+                        out.name
+                    );
+                    let _ = writeln!(
+                        o,
+                        "const S{k}_{t}: rt::Shape = rt::Shape {{ l: {l}, b: {b}, c: {c}, r: {r}, h: {h}, \
+                         rise: {rise}, fall: {fall}, lens: {lens} }};"
+                    );
+                }
+            } else if let Method::ExactCentroid { polylines, .. } = &out.method {
                 for (t, poly) in polylines.iter().enumerate() {
                     let Some(poly) = poly else { continue };
                     self.footprint.const_bytes += 2 * size * poly.len();

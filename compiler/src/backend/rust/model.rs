@@ -342,10 +342,22 @@ pub fn evaluate_into<A: Arith>(
                     A::centroid(y, xs, lo, hi, output.default)
                 }
                 Method::ExactCentroid {
+                    pairwise: Some(shapes),
+                    ..
+                } => {
+                    // The closed form: every term in order (inactive ones have degree 0).
+                    let (mut sums, mut previous) = ((A::zero(), A::zero()), A::zero());
+                    for (t, (shape, lens)) in shapes.iter().enumerate() {
+                        A::pairwise_term(&mut sums, &mut previous, w[t], shape, lens.as_ref());
+                    }
+                    A::pairwise_centroid(sums)
+                }
+                Method::ExactCentroid {
                     implication,
                     polylines,
                     capacity,
                     chain,
+                    pairwise: None,
                 } => {
                     // Fixed-size buffers, as the generated code declares them.
                     let (buf, spans) = (&mut s.vertices, &mut s.spans);
