@@ -134,6 +134,67 @@ END_FUNCTION_BLOCK
     )
 }
 
+/// A partition of a shoulder, trapezoids and a triangle on [0, 10]: the closed form
+/// under the minimum, the chain under the product.
+fn partition_exact(implication: &str) -> String {
+    format!(
+        "FUNCTION_BLOCK pa
+VAR_INPUT a : REAL; b : REAL; END_VAR
+VAR_OUTPUT z : REAL; END_VAR
+FUZZIFY a RANGE := (0 .. 10); TERM low := Trapezoid 0 0 3 7; TERM mid := Triangle 2 5 8;
+  TERM high := Ramp 3 10; END_FUZZIFY
+FUZZIFY b RANGE := (-1 .. 1); TERM neg := Triangle -1 -1 0.5; TERM pos := Triangle -0.5 1 1;
+  END_FUZZIFY
+DEFUZZIFY z RANGE := (0 .. 10); TERM s := Ramp 2 0; TERM t := Trapezoid 0 2 3 5;
+  TERM c := Triangle 3 5 7; TERM d := Trapezoid 5 7 8 10;
+  METHOD : COG_EXACT; ACCU : MAX; DEFAULT := 0; END_DEFUZZIFY
+RULEBLOCK r AND : MIN; ACT : {implication};
+  RULE 1 : IF a IS low THEN z IS s;
+  RULE 2 : IF a IS mid AND b IS neg THEN z IS t;
+  RULE 3 : IF a IS mid AND b IS pos THEN z IS c;
+  RULE 4 : IF a IS high THEN z IS d;
+  RULE 5 : IF b IS neg THEN z IS c WITH 0.4;
+END_RULEBLOCK
+END_FUNCTION_BLOCK
+"
+    )
+}
+
+#[test]
+fn analytic_centroid_of_a_partition_takes_the_closed_form_under_the_minimum_and_agrees() {
+    for (implication, call) in [
+        ("MIN", "rt::pairwise_term("),
+        ("PROD", "rt::exact_centroid_chain("),
+    ] {
+        let source = partition_exact(implication);
+        let system = compile_source("pa.fcl", &source).expect("compiles").systems[0].clone();
+        for number in [NumberType::F64, NumberType::F32] {
+            let g = generate(
+                &system,
+                &RustOptions::new(Strategy::Exact, number, "pa.fcl", &source),
+            )
+            .expect("supported");
+            assert!(g.code.contains(call), "ACT {implication}: {call}");
+            let limit = if number == NumberType::F64 {
+                1e-13
+            } else {
+                1e-5
+            };
+            assert!(
+                g.max_error[0] <= limit,
+                "ACT {implication} {}: error {:?}",
+                number.name(),
+                g.max_error
+            );
+            eprintln!(
+                "partition COG_EXACT, ACT {implication} {}: max error {:?}",
+                number.name(),
+                g.max_error
+            );
+        }
+    }
+}
+
 #[test]
 fn analytic_centroid_of_chained_terms_takes_the_pairwise_path_and_agrees() {
     for implication in ["MIN", "PROD"] {
