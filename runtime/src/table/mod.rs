@@ -86,9 +86,16 @@ pub struct Table {
     /// Node strides, in nodes (multiply by the number of outputs for `values`).
     strides: Vec<usize>,
     values: Vec<f64>,
+    /// With at most [`LANES`] outputs: each node's outputs padded with zeros to one
+    /// `[f64; LANES]`, so that the two-input interpolation works on whole nodes (one vector
+    /// operation where it would do one per output); empty otherwise.
+    lanes: Vec<[f64; LANES]>,
     /// Two uniform axes: the paper's case, with everything the cell search needs inline.
     uniform_2: Option<Uniform2>,
 }
+
+/// Outputs per padded node in [`Table::lanes`]: one 256-bit vector of `f64`.
+const LANES: usize = 4;
 
 /// The fast path's constants for two uniform axes, so that evaluation reads no axis data.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -167,12 +174,22 @@ impl Table {
             }),
             _ => None,
         };
+        let m = output_names.len();
+        let lanes = if m <= LANES {
+            values
+                .chunks_exact(m)
+                .map(|node| std::array::from_fn(|o| node.get(o).copied().unwrap_or(0.0)))
+                .collect()
+        } else {
+            Vec::new()
+        };
         Ok(Table {
             input_names,
             output_names,
             axes,
             strides,
             values,
+            lanes,
             uniform_2,
         })
     }
@@ -318,20 +335,24 @@ impl Table {
         }
     }
 
+    /// [`Table::bilinear`] for `M <= LANES` outputs, on the padded nodes: the same
+    /// operations per output as [`Table::bilinear_any`], done for the four lanes at once
+    /// (separate multiplies and adds, no fusing, so the bits are the same).
     #[inline(always)]
     fn bilinear_m<const M: usize>(&self, i: usize, t: f64, j: usize, u: f64, outputs: &mut [f64]) {
-        let row = self.strides[0] * M;
-        let base = i * row + j * M;
+        let row = self.strides[0];
+        let base = i * row + j;
         // The cell's two rows of two nodes, from its lowest node to its highest.
-        let Some(cell) = self.values.get(base..base + row + 2 * M) else {
+        let Some(cell) = self.lanes.get(base..base + row + 2) else {
             unreachable!("cells are located inside the grid");
         };
-        let (low, high) = (&cell[..2 * M], &cell[row..]);
+        let (low, high) = (&cell[..2], &cell[row..]);
         let (u0, t0) = (1.0 - u, 1.0 - t);
-        for (o, out) in outputs.iter_mut().take(M).enumerate() {
-            let a = low[o] * u0 + low[M + o] * u;
-            let b = high[o] * u0 + high[M + o] * u;
-            *out = a * t0 + b * t;
+        let a: [f64; LANES] = std::array::from_fn(|o| low[0][o] * u0 + low[1][o] * u);
+        let b: [f64; LANES] = std::array::from_fn(|o| high[0][o] * u0 + high[1][o] * u);
+        let y: [f64; LANES] = std::array::from_fn(|o| a[o] * t0 + b[o] * t);
+        for (out, v) in outputs.iter_mut().zip(&y[..M]) {
+            *out = *v;
         }
     }
 

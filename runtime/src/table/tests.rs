@@ -214,8 +214,16 @@ fn sample() -> Table {
 
 #[test]
 fn save_and_load_round_trip_bit_for_bit_including_the_uniform_flag() {
-    let mut t = sample();
-    t.values[3] = f64::NAN;
+    let s = sample();
+    let mut values = s.values().to_vec();
+    values[3] = f64::NAN;
+    let t = Table::new(
+        s.input_names().to_vec(),
+        s.output_names().to_vec(),
+        s.axes().to_vec(),
+        values,
+    )
+    .unwrap();
     let bytes = t.to_bytes();
     assert_eq!(bytes.len(), t.byte_len());
     assert_eq!(&bytes[..4], &MAGIC);
@@ -472,6 +480,38 @@ proptest::proptest! {
         }
         if let Ok(t) = Table::from_bytes(&good) {
             proptest::prop_assert_eq!(t.to_bytes(), good);
+        }
+    }
+}
+
+#[test]
+fn padded_nodes_interpolate_to_the_bits_of_the_per_output_formula() {
+    let wavy = |x: &[f64], out: &mut [f64]| {
+        for (o, v) in out.iter_mut().enumerate() {
+            *v = (x[0] * (o + 1) as f64).sin() + (x[1] - 0.3 * o as f64).cos();
+        }
+    };
+    for m in 1..=4 {
+        let table = Table::from_fn(
+            names("x", 2),
+            names("y", m),
+            vec![Axis::uniform(-3.0, 3.0, 17).unwrap(); 2],
+            wavy,
+        )
+        .unwrap();
+        let g = table.uniform_2.expect("two uniform axes take the fast path");
+        for k in 0..500 {
+            let x = [
+                -3.2 + 6.4 * ((k * 37 % 500) as f64 / 499.0),
+                -3.2 + 6.4 * ((k * 91 % 500) as f64 / 499.0),
+            ];
+            let mut got = vec![0.0; m];
+            table.evaluate(&x, &mut got);
+            let (i, t, j, u) = g.locate(x[0], x[1]);
+            let mut want = vec![0.0; m];
+            table.bilinear_any(m, i, t, j, u, &mut want);
+            let bits = |v: &[f64]| v.iter().map(|y| y.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&got), bits(&want), "{m} outputs at {x:?}");
         }
     }
 }
