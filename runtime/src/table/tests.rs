@@ -499,7 +499,9 @@ fn padded_nodes_interpolate_to_the_bits_of_the_per_output_formula() {
             wavy,
         )
         .unwrap();
-        let g = table.uniform_2.expect("two uniform axes take the fast path");
+        let g = table
+            .uniform_2
+            .expect("two uniform axes take the fast path");
         for k in 0..500 {
             let x = [
                 -3.2 + 6.4 * ((k * 37 % 500) as f64 / 499.0),
