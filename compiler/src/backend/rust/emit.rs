@@ -26,6 +26,30 @@ pub enum Io {
     },
 }
 
+impl Io {
+    /// The q15 modules' `INPUT_EXPONENT` and `OUTPUT_EXPONENT` consts (nothing for the
+    /// other types), shared by both strategies' emitters.
+    pub fn write_exponents(&self, o: &mut String) {
+        if let Io::Q15 { inputs, outputs } = self {
+            let join = |v: &[i32]| v.iter().map(i32::to_string).collect::<Vec<_>>().join(", ");
+            let doc = "the exponent `e` of its q15 scale: `real = q * 2^(e - 15)`.";
+            let (n, m) = (inputs.len(), outputs.len());
+            let _ = writeln!(o, "/// Per input, {doc}");
+            let _ = writeln!(
+                o,
+                "pub const INPUT_EXPONENT: [i32; {n}] = [{}];",
+                join(inputs)
+            );
+            let _ = writeln!(o, "/// Per output, {doc}");
+            let _ = writeln!(
+                o,
+                "pub const OUTPUT_EXPONENT: [i32; {m}] = [{}];",
+                join(outputs)
+            );
+        }
+    }
+}
+
 /// What the emitter measured about the module's size.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Footprint {
@@ -126,27 +150,7 @@ impl<A: Arith> Emitter<'_, A> {
         let _ = writeln!(o, "pub const OUTPUT_MIN: [F; {m}] = [{olo}];");
         let _ = writeln!(o, "/// Upper ends of the output ranges{internal}.");
         let _ = writeln!(o, "pub const OUTPUT_MAX: [F; {m}] = [{ohi}];");
-        if let Io::Q15 { inputs, outputs } = io {
-            let join = |v: &[i32]| v.iter().map(i32::to_string).collect::<Vec<_>>().join(", ");
-            let _ = writeln!(
-                o,
-                "/// Per input, the exponent `e` of its q15 scale: `real = q * 2^(e - 15)`."
-            );
-            let _ = writeln!(
-                o,
-                "pub const INPUT_EXPONENT: [i32; {n}] = [{}];",
-                join(inputs)
-            );
-            let _ = writeln!(
-                o,
-                "/// Per output, the exponent `e` of its q15 scale: `real = q * 2^(e - 15)`."
-            );
-            let _ = writeln!(
-                o,
-                "pub const OUTPUT_EXPONENT: [i32; {m}] = [{}];",
-                join(outputs)
-            );
-        }
+        io.write_exponents(o);
         let _ = writeln!(o);
     }
 

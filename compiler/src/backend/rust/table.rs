@@ -157,27 +157,7 @@ pub fn module<A: Arith>(plan: &TablePlan<A::T>, io: &Io) -> (String, Footprint) 
         "pub const INPUT_MAX: [F; {n}] = [{}];",
         ends(|a| a.last())
     );
-    if let Io::Q15 { inputs, outputs } = io {
-        let join = |v: &[i32]| v.iter().map(i32::to_string).collect::<Vec<_>>().join(", ");
-        let _ = writeln!(
-            o,
-            "/// Per input, the exponent `e` of its q15 scale: `real = q * 2^(e - 15)`."
-        );
-        let _ = writeln!(
-            o,
-            "pub const INPUT_EXPONENT: [i32; {n}] = [{}];",
-            join(inputs)
-        );
-        let _ = writeln!(
-            o,
-            "/// Per output, the exponent `e` of its q15 scale: `real = q * 2^(e - 15)`."
-        );
-        let _ = writeln!(
-            o,
-            "pub const OUTPUT_EXPONENT: [i32; {m}] = [{}];",
-            join(outputs)
-        );
-    }
+    io.write_exponents(&mut o);
     let _ = writeln!(o);
     let _ = writeln!(
         o,
