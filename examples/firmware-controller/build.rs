@@ -4,8 +4,8 @@
 
 use std::path::PathBuf;
 
-use fcl_compiler::backend::rust::{NumberType, RustOptions, Strategy, generate};
-use fcl_compiler::backend::table::{GridSize, TableOptions};
+use fcl_codegen::rust::{NumberType, RustOptions, Strategy, generate};
+use fcl_codegen::table::{GridSize, TableOptions};
 use fcl_compiler::lower::compile_source;
 
 fn main() {

@@ -23,14 +23,9 @@ fn fcl_binary() -> &'static Path {
         let release = profile_dir.file_name().is_some_and(|n| n == "release");
         let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
         let mut build = Command::new(cargo);
-        build.current_dir(crate::shared::workspace_root()).args([
-            "build",
-            "--quiet",
-            "-p",
-            "fcl-compiler",
-            "--bin",
-            "fcl",
-        ]);
+        build
+            .current_dir(crate::shared::workspace_root())
+            .args(["build", "--quiet", "-p", "fcl-cli", "--bin", "fcl"]);
         if release {
             build.arg("--release");
         }

@@ -7,8 +7,8 @@
 use std::path::Path;
 use std::process::{Command, Stdio};
 
-use fcl_compiler::backend::rust::{Generated, NumberType, RustOptions, Strategy, generate};
-use fcl_compiler::backend::table::{GridSize, TableOptions};
+use fcl_codegen::rust::{Generated, NumberType, RustOptions, Strategy, generate};
+use fcl_codegen::table::{GridSize, TableOptions};
 use fcl_compiler::lower::compile_source;
 use fcl_runtime::fuzzy::{Engine, FuzzySystem};
 use object::{Object, ObjectSymbol};

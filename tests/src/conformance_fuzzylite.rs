@@ -14,10 +14,9 @@
 
 use std::path::{Path, PathBuf};
 
-use fcl_compiler::conformance::{
-    self, ModelFormat, compare_fld, fuzzylite_bound, known_divergence, load_system,
-};
+use fcl_compiler::conformance::{self, compare_fld, fuzzylite_bound, known_divergence};
 use fcl_compiler::data::{TableFormat, parse_table};
+use fcl_compiler::model::{ModelFormat, load_system};
 
 use crate::shared::shared_dir;
 

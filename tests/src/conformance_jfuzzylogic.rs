@@ -11,8 +11,9 @@
 
 use std::path::{Path, PathBuf};
 
-use fcl_compiler::conformance::{ModelFormat, compare_junit, load_system};
+use fcl_compiler::conformance::compare_junit;
 use fcl_compiler::data::{TableFormat, parse_table};
+use fcl_compiler::model::{ModelFormat, load_system};
 
 use crate::shared::shared_dir;
 

@@ -7,10 +7,10 @@
 
 use std::collections::BTreeMap;
 
-use fcl_compiler::lower::experiment::program::{self, FileDiagnostics, Program};
-use fcl_compiler::lower::experiment::run::run_all;
-use fcl_compiler::lower::experiment::{SourceLoader, report};
 use fcl_compiler::render::render_plain;
+use fcl_experiment::program::{self, FileDiagnostics, Program};
+use fcl_experiment::run::run_all;
+use fcl_experiment::{SourceLoader, report};
 use fcl_runtime::control::ControllerSpec;
 use fcl_runtime::road::{BumpShape, LateralModel, RearModel, RoadSpec, Roughness, TrackRelation};
 use fcl_runtime::vehicle::VehicleParams;

@@ -4,16 +4,16 @@
 
 use crate::cli::fcl;
 
-use fcl_compiler::lower::experiment::program::{self, FileDiagnostics, Program};
-use fcl_compiler::lower::experiment::{Cell, SourceLoader};
-use fcl_compiler::lq::constrained::{Limits, constrained_optimum};
-use fcl_compiler::lq::frontier::dominance;
-use fcl_compiler::lq::riccati::care_residual;
-use fcl_compiler::lq::synthesis::{OutputWeights, cost_matrices, optimal_gain, plant_gain};
-use fcl_compiler::lq::{
+use fcl_compiler::render::render_plain;
+use fcl_experiment::program::{self, FileDiagnostics, Program};
+use fcl_experiment::{Cell, SourceLoader};
+use fcl_lq::constrained::{Limits, constrained_optimum};
+use fcl_lq::frontier::dominance;
+use fcl_lq::riccati::care_residual;
+use fcl_lq::synthesis::{OutputWeights, cost_matrices, optimal_gain, plant_gain};
+use fcl_lq::{
     DEFAULT_TOLERANCE, LqPlant, closed_loop_rms, equal_constraints, equal_constraints_on,
 };
-use fcl_compiler::render::render_plain;
 use fcl_runtime::analysis::stationary_rms;
 use fcl_runtime::control::{ControllerSpec, Information, LqController, LqWeights};
 use fcl_runtime::road::RandomRoad;
@@ -315,7 +315,7 @@ fn dominance_frontiers_bound_linear_controllers_and_an_lq_design_is_its_own_fron
             controller,
         }))
         .unwrap();
-        fcl_compiler::lq::LoopRms {
+        fcl_lq::LoopRms {
             body: [r.vertical_accel, r.pitch_accel, r.roll_accel],
             deflection: r.deflection,
             tyre_load: r.tyre_load,

@@ -11,9 +11,9 @@
 
 use std::path::PathBuf;
 
-use fcl_compiler::lower::experiment::SourceLoader;
-use fcl_compiler::lower::experiment::program;
-use fcl_compiler::lower::experiment::run::{CellResult, run_all};
+use fcl_experiment::SourceLoader;
+use fcl_experiment::program;
+use fcl_experiment::run::{CellResult, run_all};
 
 use crate::shared::workspace_root;
 

@@ -7,10 +7,9 @@
 
 use std::path::{Path, PathBuf};
 
-use fcl_compiler::conformance::{
-    ModelFormat, evaluate_rows, known_divergence, load_system, read_model,
-};
+use fcl_compiler::conformance::{evaluate_rows, known_divergence};
 use fcl_compiler::data::{TableFormat, parse_table};
+use fcl_compiler::model::{ModelFormat, load_system, read_model};
 use fcl_lang::ast::File;
 use fcl_lang::interop::{fis, fll};
 use fcl_runtime::fuzzy::Engine;

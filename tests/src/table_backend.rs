@@ -3,14 +3,14 @@
 //! which the builder's quarter-cell check grid never visits), the table read back from its
 //! `.fclt` bytes, and fuzzylite's reference algorithm instead of the engine's fast path.
 
-use fcl_compiler::backend::table::{
+use fcl_codegen::table::{
     self, CompiledTable, GridKind, GridSize, TableBuildError, TableOptions, artifact, q15,
 };
-use fcl_compiler::lower::experiment::SourceLoader;
-use fcl_compiler::lower::experiment::program::{self, Program};
-use fcl_compiler::lower::experiment::run::run_all;
-use fcl_compiler::lower::fuzzy::compile_source;
+use fcl_compiler::lower::compile_source;
 use fcl_compiler::render::render_plain;
+use fcl_experiment::SourceLoader;
+use fcl_experiment::program::{self, Program};
+use fcl_experiment::run::run_all;
 use fcl_runtime::control::ControllerSpec;
 use fcl_runtime::evaluator::Evaluator;
 use fcl_runtime::fuzzy::{Engine, FuzzySystem};

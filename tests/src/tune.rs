@@ -1,13 +1,13 @@
 //! The tuner: the SQP solver on analytic problems with known optima, PID Kp against the
 //! Lyapunov analysis, the paper's fuzzy-PID re-simulated after tuning, and `fcl tune`.
 
-use fcl_compiler::lower::experiment::{Cell, SourceLoader};
 use fcl_compiler::render::render_plain;
-use fcl_compiler::tune::experiment::ExperimentProblem;
-use fcl_compiler::tune::problem::{Evaluation, Objective, Parameter, Problem, Residual};
-use fcl_compiler::tune::sqp::{Settings, Stop, solve};
+use fcl_experiment::{Cell, SourceLoader};
 use fcl_runtime::analysis::stationary_rms;
 use fcl_runtime::control::{ControllerSpec, PidGains};
+use fcl_tune::experiment::ExperimentProblem;
+use fcl_tune::problem::{Evaluation, Objective, Parameter, Problem, Residual};
+use fcl_tune::sqp::{Settings, Stop, solve};
 
 /// `(x − 2)² + (y − 1)²` subject to `x² + y² ≤ 2`, `0 ≤ x ≤ 1.2`, `0 ≤ y ≤ 2`. The
 /// unconstrained minimum (2, 1) is outside the disc; the optimum is at the corner of the
@@ -246,8 +246,8 @@ fn pid_kp_matches_the_lyapunov_optimum() {
             ("DIFFERENCES := CENTRAL;", "DIFFERENCES := FORWARD;"),
         ],
     );
-    let (program, tunes) = fcl_compiler::tune::load("pid.fcl", &source, &Models)
-        .unwrap_or_else(|f| panic!("{}", rendered(&f)));
+    let (program, tunes) =
+        fcl_tune::load("pid.fcl", &source, &Models).unwrap_or_else(|f| panic!("{}", rendered(&f)));
     let spec = &tunes[0];
     // The analytic optimum: the vertical RMS falls with KP over the range (checked below),
     // so the optimum is where the largest corner deflection RMS reaches 1.1 × passive.
@@ -301,7 +301,7 @@ fn pid_kp_matches_the_lyapunov_optimum() {
     );
 }
 
-fn rendered(files: &[fcl_compiler::lower::experiment::program::FileDiagnostics]) -> String {
+fn rendered(files: &[fcl_experiment::program::FileDiagnostics]) -> String {
     files
         .iter()
         .map(|f| render_plain(&f.name, &f.source, &f.diagnostics))
@@ -521,7 +521,7 @@ fn each_tune_diagnostic_renders() {
     ];
     for (class, from, to) in cases {
         let source = edited(&model_text(), &[(from, to)]);
-        let files = match fcl_compiler::tune::load("paper2018-tune.fcl", &source, &Models) {
+        let files = match fcl_tune::load("paper2018-tune.fcl", &source, &Models) {
             Ok(_) => panic!("{class}: no error"),
             Err(f) => f,
         };
@@ -551,8 +551,8 @@ fn lq_fraction_targets_resolve_against_the_lq_optimum() {
             ),
         ],
     );
-    let (_, tunes) = fcl_compiler::tune::load("t.fcl", &source, &Models)
-        .unwrap_or_else(|f| panic!("{}", rendered(&f)));
+    let (_, tunes) =
+        fcl_tune::load("t.fcl", &source, &Models).unwrap_or_else(|f| panic!("{}", rendered(&f)));
     let spec = &tunes[0];
     let problem = ExperimentProblem::new(spec).unwrap();
     let e = &spec.experiment;
@@ -569,7 +569,7 @@ fn lq_fraction_targets_resolve_against_the_lq_optimum() {
     // and lq from lq::equal_constraints at the scenario's speed.
     for (k, residual) in r.iter().enumerate() {
         let speed = problem.scenarios()[k].speed;
-        let lq = fcl_compiler::lq::equal_constraints(&e.vehicle.value, road, speed, 500.0)
+        let lq = fcl_lq::equal_constraints(&e.vehicle.value, road, speed, 500.0)
             .unwrap()
             .optimum
             .vertical();
@@ -596,8 +596,8 @@ fn experiment_tuning_is_deterministic_and_batch_independent() {
             ("MAX_ITERATIONS := 12;", "MAX_ITERATIONS := 2;"),
         ],
     );
-    let (_, tunes) = fcl_compiler::tune::load("t.fcl", &source, &Models)
-        .unwrap_or_else(|f| panic!("{}", rendered(&f)));
+    let (_, tunes) =
+        fcl_tune::load("t.fcl", &source, &Models).unwrap_or_else(|f| panic!("{}", rendered(&f)));
     let spec = &tunes[0];
     let problem = ExperimentProblem::new(spec).unwrap();
     let x: Vec<f64> = spec.parameters.iter().map(|p| p.start).collect();
@@ -673,7 +673,7 @@ fn a_dotted_key_in_a_tune_block_points_at_vary() {
             "REFERENCE := passive;\n  tuned_fuzzy_pid.KP := 900 N*s/m;",
         )],
     );
-    let files = match fcl_compiler::tune::load("paper2018-tune.fcl", &source, &Models) {
+    let files = match fcl_tune::load("paper2018-tune.fcl", &source, &Models) {
         Ok(_) => panic!("a dotted key was accepted"),
         Err(f) => f,
     };
@@ -711,15 +711,10 @@ fn fcl_tune_checks_the_output_directory_before_tuning() {
 
 #[test]
 fn an_import_brings_in_data_blocks_but_runs_only_the_importers_experiments() {
-    let program = fcl_compiler::lower::experiment::program::load(
-        "paper2018-tune.fcl",
-        &model_text(),
-        &Models,
-    )
-    .unwrap_or_else(|f| panic!("{}", rendered(&f)));
-    let names = |e: &[fcl_compiler::lower::experiment::Experiment]| {
-        e.iter().map(|e| e.name.clone()).collect::<Vec<_>>()
-    };
+    let program = fcl_experiment::program::load("paper2018-tune.fcl", &model_text(), &Models)
+        .unwrap_or_else(|f| panic!("{}", rendered(&f)));
+    let names =
+        |e: &[fcl_experiment::Experiment]| e.iter().map(|e| e.name.clone()).collect::<Vec<_>>();
     assert_eq!(names(&program.experiments), ["tune_runs"]);
     assert_eq!(
         names(&program.imported),
@@ -745,7 +740,7 @@ fn a_block_defined_here_and_in_an_import_is_a_duplicate_naming_both_files() {
             "CONTROLLER passive\n  PASSIVE;\nEND_CONTROLLER\n\nCONTROLLER tuned_fuzzy_pid",
         )],
     );
-    let files = match fcl_compiler::tune::load("paper2018-tune.fcl", &source, &Models) {
+    let files = match fcl_tune::load("paper2018-tune.fcl", &source, &Models) {
         Ok(_) => panic!("a duplicate was accepted"),
         Err(f) => f,
     };
@@ -778,7 +773,7 @@ fn a_tune_may_name_an_imported_experiment_but_not_tune_an_imported_controller() 
             ),
         ],
     );
-    let files = match fcl_compiler::tune::load("paper2018-tune.fcl", &source, &Models) {
+    let files = match fcl_tune::load("paper2018-tune.fcl", &source, &Models) {
         Ok(_) => panic!("an imported controller was tuned"),
         Err(f) => f,
     };
@@ -835,7 +830,7 @@ END_ROAD
             "distance_m,height_m\n0,0\n10,0.01\n20,0\n",
         ),
     ]);
-    let program = fcl_compiler::lower::experiment::program::load("main.fcl", main, &files)
+    let program = fcl_experiment::program::load("main.fcl", main, &files)
         .unwrap_or_else(|f| panic!("{}", rendered(&f)));
     assert_eq!(program.experiments.len(), 1);
     assert_eq!(program.experiments[0].roads[0].name, "measured");
@@ -849,7 +844,7 @@ fn two_imports_defining_one_name_are_a_duplicate_at_the_second_import() {
         ("a.fcl", IMPORTED_CAR),
         ("b.fcl", "\nCONTROLLER car\n  PASSIVE;\nEND_CONTROLLER\n"),
     ]);
-    let text = match fcl_compiler::lower::experiment::program::load("main.fcl", main, &files) {
+    let text = match fcl_experiment::program::load("main.fcl", main, &files) {
         Ok(_) => panic!("two `car`s were accepted"),
         Err(f) => rendered(&f),
     };
@@ -999,7 +994,7 @@ fn a_varied_partition_range_moves_the_generated_terms_and_the_start_is_bit_ident
                 ),
             ],
         );
-        let (program, tunes) = fcl_compiler::tune::load("damper.fcl", &source, &Models)
+        let (program, tunes) = fcl_tune::load("damper.fcl", &source, &Models)
             .unwrap_or_else(|f| panic!("{}", rendered(&f)));
         let spec = &tunes[0];
         assert!(spec.function_block.is_some());
@@ -1040,9 +1035,7 @@ fn a_varied_partition_range_moves_the_generated_terms_and_the_start_is_bit_ident
             "{evaluator:?}"
         );
         // Written back, the RANGE end changes in ec's section only, beside its comment.
-        let tuned =
-            fcl_compiler::tune::edit::tuned_source(&source, &spec.parameters, &[4.0, 700.0])
-                .unwrap();
+        let tuned = fcl_tune::edit::tuned_source(&source, &spec.parameters, &[4.0, 700.0]).unwrap();
         assert!(
             tuned.contains(
                 "RANGE := (-3 .. 4);\n  PARTITION := (N, Z, P); (* generated terms: tune the RANGE, not the terms *)"
@@ -1063,7 +1056,7 @@ fn neighbours_varied_together_are_checked_at_each_evaluation() {
             "  VARY damper.u.P.P2 IN (0.05 .. 0.95);\n  VARY damper.u.P.P1 IN (0 .. 0.5);\n",
         )],
     );
-    let (_, tunes) = fcl_compiler::tune::load("damper.fcl", &source, &Models)
+    let (_, tunes) = fcl_tune::load("damper.fcl", &source, &Models)
         .unwrap_or_else(|f| panic!("{}", rendered(&f)));
     let edit = tunes[0].function_block.as_ref().unwrap();
     // Values in VARY order of the block's numbers: N.P2, P.P2, P.P1.
@@ -1165,7 +1158,7 @@ fn each_function_block_vary_diagnostic_renders() {
     let model = Models.load("damper-tune.fcl").unwrap();
     for (class, edits) in &cases {
         let source = edited(&model, edits);
-        let files = match fcl_compiler::tune::load("damper-tune.fcl", &source, &Models) {
+        let files = match fcl_tune::load("damper-tune.fcl", &source, &Models) {
             Ok(_) => panic!("{class}: no error"),
             Err(f) => f,
         };

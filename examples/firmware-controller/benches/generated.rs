@@ -4,7 +4,7 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use fcl_compiler::backend::rust::{NumberType, RustOptions, Strategy, generate};
+use fcl_codegen::rust::{NumberType, RustOptions, Strategy, generate};
 use fcl_compiler::lower::compile_source;
 use fcl_firmware_controller::{cog_exact_f64, exact_f64, exact_q16_16, models_dir, table65_f64};
 use fcl_runtime::fuzzy::Engine;

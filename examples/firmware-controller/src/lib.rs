@@ -7,9 +7,9 @@
 
 use std::path::PathBuf;
 
-use fcl_compiler::lower::experiment::program;
-use fcl_compiler::lower::experiment::run::{CellLabel, run_all};
-use fcl_compiler::lower::experiment::{Experiment, SourceLoader};
+use fcl_experiment::program;
+use fcl_experiment::run::{CellLabel, run_all};
+use fcl_experiment::{Experiment, SourceLoader};
 use fcl_runtime::control::ControllerSpec;
 use fcl_runtime::evaluator::Evaluator;
 

@@ -2,7 +2,7 @@
 //! controller could do on the same car and road.
 //!
 //! The runtime only applies a gain; it never computes one (the Riccati solver lives in the
-//! compiler, `fcl_compiler::lq`, so that the runtime stays free of dense solvers). The law
+//! compiler, `fcl_lq`, so that the runtime stays free of dense solvers). The law
 //! is `f = G_x x + G_r r` at all four corners at once, with `x` the 14 vehicle states and
 //! `r` the road-filter states of a random road ([`crate::road::RoadFilter`]), followed by
 //! the same actuator saturation as every other law.
@@ -113,7 +113,7 @@ impl LqController {
         let Some(gain) = &self.gain else {
             return Err(
                 "the LQ gain has not been synthesised for this car, road and speed \
-                 (fcl_compiler::lq::synthesise does it)"
+                 (fcl_lq::synthesise does it)"
                     .into(),
             );
         };

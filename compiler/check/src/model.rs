@@ -1,0 +1,134 @@
+//! Reading models of every format the tools accept (`.fcl`, fuzzylite's `.fll`, MATLAB's
+//! `.fis`) into the AST, checked and lowered: the one path by which the commands, the
+//! conformance suite and the editor support turn model text into fuzzy systems.
+//!
+//! Nothing here reads files: the caller passes text in, so every stage is testable on
+//! strings.
+
+use fcl_lang::ast::{File, Span};
+use fcl_lang::diagnostic::Diagnostic;
+use fcl_runtime::fuzzy::FuzzySystem;
+
+use crate::lower::{Compiled, lower_file};
+
+/// The model formats the tools read, told apart by file extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ModelFormat {
+    /// Our language (a superset of IEC 61131-7 FCL, so also fuzzylite's and
+    /// jFuzzyLogic's `.fcl`).
+    Fcl,
+    /// fuzzylite's FuzzyLite Language.
+    Fll,
+    /// MATLAB's Fuzzy Logic Toolbox format.
+    Fis,
+}
+
+impl ModelFormat {
+    /// The format of a file with extension `ext` (case-insensitive), if it is a model.
+    pub fn from_extension(ext: &str) -> Option<ModelFormat> {
+        match ext.to_ascii_lowercase().as_str() {
+            "fcl" => Some(ModelFormat::Fcl),
+            "fll" => Some(ModelFormat::Fll),
+            "fis" => Some(ModelFormat::Fis),
+            _ => None,
+        }
+    }
+
+    /// The usual extension, without the dot.
+    pub fn extension(self) -> &'static str {
+        match self {
+            ModelFormat::Fcl => "fcl",
+            ModelFormat::Fll => "fll",
+            ModelFormat::Fis => "fis",
+        }
+    }
+}
+
+/// Reads model text of any format into the AST: parses `.fcl`, imports `.fll` and `.fis`.
+/// The diagnostics' spans point into `text`.
+pub fn read_model(text: &str, format: ModelFormat) -> Result<File, Vec<Diagnostic>> {
+    match format {
+        ModelFormat::Fcl => fcl_lang::parse(text).map_err(|d| vec![d]),
+        ModelFormat::Fll => fcl_lang::interop::fll::import(text),
+        ModelFormat::Fis => fcl_lang::interop::fis::import(text),
+    }
+}
+
+/// Reads, checks and lowers model text, for `fcl check`: the tree (when it could be read)
+/// and every diagnostic of the parse or import, the checker and the lowering, errors and
+/// warnings in source order.
+pub fn check_model(text: &str, format: ModelFormat) -> (Option<File>, Vec<Diagnostic>) {
+    match read_model(text, format) {
+        Ok(file) => {
+            let diagnostics = match lower_file(&file) {
+                Ok(compiled) => compiled.warnings,
+                Err(diagnostics) => diagnostics,
+            };
+            (Some(file), diagnostics)
+        }
+        Err(diagnostics) => (None, diagnostics),
+    }
+}
+
+/// Reads, checks and lowers model text to one system per function block, in source
+/// order, with the warnings. Errors are the parse/import, checker or lowering
+/// diagnostics, with spans into `text`.
+pub fn load_systems(text: &str, format: ModelFormat) -> Result<Compiled, Vec<Diagnostic>> {
+    lower_file(&read_model(text, format)?)
+}
+
+/// Why [`pick_system`] found no system to return.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum PickError {
+    /// The file defines no function block at all.
+    #[error("the file has no FUNCTION_BLOCK")]
+    NoFunctionBlock,
+    /// No function block has the asked-for name; `available` lists those there are, for
+    /// the message.
+    #[error("no FUNCTION_BLOCK `{name}` (the file has: {available})", available = quoted(available))]
+    NoSuchBlock {
+        /// The name asked for.
+        name: String,
+        /// The function blocks of the file, in source order.
+        available: Vec<String>,
+    },
+}
+
+fn quoted(names: &[String]) -> String {
+    names
+        .iter()
+        .map(|n| format!("`{n}`"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The system of function block `block` (by name), or of the first one when `block` is
+/// `None`.
+pub fn pick_system(compiled: &Compiled, block: Option<&str>) -> Result<FuzzySystem, PickError> {
+    match block {
+        Some(name) => compiled
+            .system(name)
+            .cloned()
+            .ok_or_else(|| PickError::NoSuchBlock {
+                name: name.to_string(),
+                available: compiled.systems.iter().map(|s| s.name.clone()).collect(),
+            }),
+        None => compiled
+            .systems
+            .first()
+            .cloned()
+            .ok_or(PickError::NoFunctionBlock),
+    }
+}
+
+/// [`load_systems`] then the first function block's system, as the corpus needs it.
+pub fn load_system(text: &str, format: ModelFormat) -> Result<FuzzySystem, Vec<Diagnostic>> {
+    let compiled = load_systems(text, format)?;
+    pick_system(&compiled, None).map_err(|e| {
+        vec![Diagnostic::error(
+            "no-function-block",
+            e.to_string(),
+            Span::default(),
+        )]
+    })
+}

@@ -1,0 +1,148 @@
+//! `fcl check`: parse and check models, printing diagnostics with file:line:col and a caret.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use fcl_compiler::model::{self, ModelFormat};
+use fcl_compiler::render;
+use fcl_lang::ast::Item;
+use fcl_lang::diagnostic::Diagnostic;
+
+use crate::simulate::{FsLoader, print_diagnostics};
+
+/// Arguments of `fcl check`.
+#[derive(clap::Args)]
+#[command(after_help = "\
+Examples:
+  fcl check models/paper2018.fcl
+  fcl check tipper.fll tipper.fis      # imported, then checked like .fcl
+
+Files with IMPORTs or data blocks are checked as `fcl simulate` and `fcl tune` load them
+(imported files, VEHICLE ... EXPERIMENT and TUNE blocks). Exits with 1 if any file has an
+error (warnings do not fail). Diagnostics go to stderr, coloured on a terminal and plain
+otherwise; --color overrides.")]
+pub struct Args {
+    /// The files to check: .fcl, .fll (fuzzylite) or .fis (MATLAB).
+    #[arg(required = true, value_name = "FILE")]
+    files: Vec<PathBuf>,
+    /// When to colour diagnostics.
+    #[arg(long, value_enum, default_value_t = Color::Auto)]
+    color: Color,
+}
+
+/// When `fcl check` colours its output.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Color {
+    /// Colour when stderr is a terminal.
+    Auto,
+    /// Always colour.
+    Always,
+    /// Never colour.
+    Never,
+}
+
+/// The format of `path`, from its extension, or a message saying which are known.
+pub fn model_format(path: &Path) -> Result<ModelFormat, String> {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .and_then(ModelFormat::from_extension)
+        .ok_or_else(|| {
+            format!(
+                "{}: unknown model format; expected a .fcl, .fll or .fis file",
+                path.display()
+            )
+        })
+}
+
+/// Reads `path` as text, with a message naming the file on failure.
+pub fn read_text(path: &Path) -> Result<String, String> {
+    std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))
+}
+
+/// Renders `diagnostics` about `source` (the text of `path`) for stderr.
+pub fn render_for_stderr(
+    path: &Path,
+    source: &str,
+    diagnostics: &[Diagnostic],
+    color: Color,
+) -> String {
+    let colour = match color {
+        Color::Always => true,
+        Color::Never => false,
+        Color::Auto => std::io::stderr().is_terminal(),
+    };
+    let name = path.display().to_string();
+    if colour {
+        render::render_coloured(&name, source, diagnostics)
+    } else {
+        render::render_plain(&name, source, diagnostics)
+    }
+}
+
+/// Whether an .fcl text has IMPORTs or data blocks (VEHICLE, ROAD, EXPERIMENT, ...), which
+/// only the experiment loader resolves and checks.
+fn has_program(source: &str) -> bool {
+    fcl_lang::parse(source).is_ok_and(|file| {
+        file.items
+            .iter()
+            .any(|item| matches!(item, Item::Import(_) | Item::Data(_)))
+    })
+}
+
+/// Checks an experiment file as `fcl tune` loads it (imports, fuzzy and data blocks, TUNE
+/// blocks), renders its diagnostics, and returns the numbers of errors and warnings.
+fn check_program(path: &Path, source: &str, color: Color) -> (usize, usize) {
+    let name = path.display().to_string();
+    let files = match fcl_tune::load(&name, source, &FsLoader::beside(path)) {
+        Ok((p, _)) => p.warnings,
+        Err(files) => files,
+    };
+    print_diagnostics(path, &files, color);
+    let all = files.iter().flat_map(|f| &f.diagnostics);
+    let errors = all.clone().filter(|d| d.is_error()).count();
+    (errors, all.count() - errors)
+}
+
+/// Runs `fcl check`.
+pub fn run(args: Args) -> ExitCode {
+    let mut failed = false;
+    let (mut errors, mut warnings) = (0, 0);
+    for path in &args.files {
+        let (source, format) = match read_text(path).and_then(|s| Ok((s, model_format(path)?))) {
+            Ok(pair) => pair,
+            Err(message) => {
+                eprintln!("error: {message}");
+                failed = true;
+                continue;
+            }
+        };
+        let (file_errors, file_warnings) = if format == ModelFormat::Fcl && has_program(&source) {
+            check_program(path, &source, args.color)
+        } else {
+            let (_, diagnostics) = model::check_model(&source, format);
+            eprint!(
+                "{}",
+                render_for_stderr(path, &source, &diagnostics, args.color)
+            );
+            let file_errors = diagnostics.iter().filter(|d| d.is_error()).count();
+            (file_errors, diagnostics.len() - file_errors)
+        };
+        errors += file_errors;
+        warnings += file_warnings;
+        failed |= file_errors > 0;
+    }
+    let files = args.files.len();
+    let plural = |n: usize, word: &str| format!("{n} {word}{}", if n == 1 { "" } else { "s" });
+    eprintln!(
+        "checked {}: {}, {}",
+        plural(files, "file"),
+        plural(errors, "error"),
+        plural(warnings, "warning")
+    );
+    if failed {
+        ExitCode::FAILURE
+    } else {
+        ExitCode::SUCCESS
+    }
+}

@@ -1,0 +1,190 @@
+//! `fcl compile`: a fuzzy system to a lookup table (`.fclt` + CSV) or to a `no_std` Rust
+//! module, with the error bound measured against the exact engine.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use fcl_codegen::rust::{self, NumberType, RustOptions, Strategy};
+use fcl_codegen::table::{self, GridSize, TableOptions, artifact};
+
+use crate::output::write_atomic;
+
+/// Arguments of `fcl compile`.
+#[derive(clap::Args)]
+#[command(after_help = "\
+Examples:
+  fcl compile models/paper-fuzzy-pid.fcl --target rust -o gains.rs
+  fcl compile models/paper-fuzzy-pid.fcl --target rust --float q15 -o gains_q15.rs
+  fcl compile models/paper-fuzzy-pid-exact.fcl --target rust -o gains_exact.rs
+  fcl compile models/paper-fuzzy-pid.fcl --target rust --strategy table --grid 65 -o lut.rs
+  fcl compile models/paper-fuzzy-pid.fcl --target rust --strategy table --float q15 -o lut_q15.rs
+  fcl compile models/paper-fuzzy-pid.fcl --target table --grid 33 -o gains.fclt
+  fcl compile models/paper-fuzzy-pid.fcl --target table --max-error 1e-3 -o gains.fclt
+
+--target table writes OUT (the .fclt table) and OUT with the extension .csv (a header
+line, then the nodes); inputs outside the table's box saturate. --target rust writes
+one self-contained no_std module (OUT, given the extension .rs): `INPUTS`, `OUTPUTS`,
+the ranges and `evaluate(&[Num; N]) -> [Num; M]`. Both print the measured error bound,
+which is also in the file's header; the random check points are seeded (--seed).
+Outputs with METHOD : COG_EXACT get the analytic centroid (--float f64 or f32 only).
+A q15 (or other fixed-point) table is generated code: --target rust --strategy table.")]
+pub struct Args {
+    /// The model: .fcl, .fll (fuzzylite) or .fis (MATLAB).
+    file: PathBuf,
+    /// What to generate.
+    #[arg(long, value_enum)]
+    target: Target,
+    /// Table grid: points per input, one count for all or one per input (`33` or `33,17`).
+    #[arg(
+        long,
+        value_name = "N[,M...]",
+        value_delimiter = ',',
+        conflicts_with = "max_error"
+    )]
+    grid: Vec<usize>,
+    /// Table: the smallest uniform grid whose measured error is at most E.
+    #[arg(long, value_name = "E")]
+    max_error: Option<f64>,
+    /// Rust: how the module computes (exact: specialised inference; table: a grid).
+    #[arg(long, value_enum, default_value = "exact")]
+    strategy: StrategyArg,
+    /// Rust: the number type (f32, f64, q15, q16.16).
+    #[arg(long = "float", value_name = "TYPE", default_value = "f64", value_parser = parse_number)]
+    number: NumberType,
+    /// Which FUNCTION_BLOCK when the file has several (default: the first).
+    #[arg(long, value_name = "NAME")]
+    block: Option<String>,
+    /// Seed of the random check points.
+    #[arg(long, default_value_t = 2018)]
+    seed: u64,
+    /// Where to write.
+    #[arg(short = 'o', long = "output", value_name = "OUT")]
+    output: PathBuf,
+}
+
+/// What `fcl compile` generates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum Target {
+    /// A lookup table: `.fclt` and CSV.
+    Table,
+    /// A `no_std` Rust module.
+    Rust,
+}
+
+/// How a generated Rust module computes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum StrategyArg {
+    /// Specialised inference: rules unrolled, only terms that can fire visited.
+    Exact,
+    /// The table target's grid as const arrays, interpolated (sized by --grid/--max-error).
+    Table,
+}
+
+fn parse_number(s: &str) -> Result<NumberType, String> {
+    s.parse()
+}
+
+/// Runs `fcl compile`.
+pub fn run(args: Args) -> ExitCode {
+    match compile(&args) {
+        Ok(report) => {
+            print!("{report}");
+            ExitCode::SUCCESS
+        }
+        Err(message) => {
+            eprintln!("error: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// The table grid that --grid / --max-error / --seed ask for (33 points per input by
+/// default).
+fn table_options(args: &Args) -> TableOptions {
+    let size = match (args.max_error, args.grid.is_empty()) {
+        (Some(e), _) => GridSize::MaxError(e),
+        (None, false) => GridSize::Points(args.grid.clone()),
+        (None, true) => TableOptions::default().size,
+    };
+    TableOptions {
+        size,
+        seed: args.seed,
+        ..TableOptions::default()
+    }
+}
+
+/// Does the work and returns the report for stdout.
+fn compile(args: &Args) -> Result<String, String> {
+    let (source, system) = crate::eval::load_system(&args.file, args.block.as_deref())?;
+    let name = args.file.display().to_string();
+    match args.target {
+        Target::Rust => {
+            let strategy = match args.strategy {
+                StrategyArg::Exact if !args.grid.is_empty() || args.max_error.is_some() => {
+                    return Err(
+                        "--grid and --max-error size a table; use them with --strategy table"
+                            .to_string(),
+                    );
+                }
+                StrategyArg::Exact => Strategy::Exact,
+                StrategyArg::Table => Strategy::Table(table_options(args)),
+            };
+            let mut options = RustOptions::new(strategy, args.number, &name, &source);
+            options.seed = args.seed;
+            let generated = rust::generate(&system, &options)
+                .map_err(|e| format!("{name}: cannot generate Rust: {e}"))?;
+            let out = if args.output.extension().is_some_and(|e| e == "rs") {
+                args.output.clone()
+            } else {
+                args.output.with_extension("rs")
+            };
+            write_atomic(&out, generated.code.as_bytes())
+                .map_err(|e| format!("cannot write {}: {e}", out.display()))?;
+            let bounds: Vec<String> = system
+                .outputs
+                .iter()
+                .zip(&generated.bound)
+                .map(|(v, b)| format!("{} <= {b:e}", v.name))
+                .collect();
+            Ok(format!(
+                "wrote {} ({} bytes of const tables)\nmeasured error vs the exact engine on {} points (seed {}): {}\n",
+                out.display(),
+                generated.footprint.const_bytes,
+                generated.points,
+                args.seed,
+                bounds.join(", ")
+            ))
+        }
+        Target::Table => {
+            if args.number != NumberType::F64 {
+                // The `.fclt` layout holds f64 nodes; a q15 table is generated code.
+                return Err(format!(
+                    "--target table writes f64 nodes (the .fclt layout has no other number type); \
+                     for a {0} table use `--target rust --strategy table --float {0}`, which \
+                     states the error of the quantised table and its interpolation arithmetic",
+                    args.number.name()
+                ));
+            }
+            let options = table_options(args);
+            let compiled = table::build(&system, &options).map_err(|e| format!("{name}: {e}"))?;
+            let header = artifact::header(&name, &source, &compiled);
+            let csv = format!("{header}\n{}", artifact::csv(&compiled.table));
+            let csv_path = args.output.with_extension("csv");
+            if csv_path == args.output {
+                return Err(format!(
+                    "{}: the table and its CSV would be the same file; name the table .fclt",
+                    args.output.display()
+                ));
+            }
+            write_atomic(&args.output, &artifact::table_bytes(&compiled))
+                .map_err(|e| format!("cannot write {}: {e}", args.output.display()))?;
+            write_atomic(&csv_path, csv.as_bytes())
+                .map_err(|e| format!("cannot write {}: {e}", csv_path.display()))?;
+            Ok(format!(
+                "{header}\nwrote {} and {}\n",
+                args.output.display(),
+                csv_path.display()
+            ))
+        }
+    }
+}

@@ -1,0 +1,86 @@
+//! `fcl convert`: translate a model between .fcl, .fll (fuzzylite) and .fis (MATLAB).
+//!
+//! The path is always through the AST: import (or parse) the input, check it, desugar it
+//! when the target cannot express our shorthands (rule tables, partitions), export. An
+//! `.fcl` target keeps the shorthands. The output is written atomically, so a failure at
+//! any step leaves an existing OUT as it was.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use fcl_compiler::model::{self, ModelFormat};
+use fcl_lang::ast::File;
+use fcl_lang::diagnostic::Diagnostic;
+
+use crate::check::{self, Color};
+use crate::output::write_atomic;
+
+/// Arguments of `fcl convert`.
+#[derive(clap::Args)]
+#[command(after_help = "\
+Examples:
+  fcl convert tipper.fll tipper.fcl
+  fcl convert tipper.fcl tipper.fis
+
+The formats come from the extensions (.fcl, .fll, .fis). OUT is written atomically: if
+anything fails, an existing OUT is left as it was.")]
+pub struct Args {
+    /// The model to read: .fcl, .fll or .fis.
+    input: PathBuf,
+    /// Where to write it: .fcl, .fll or .fis.
+    output: PathBuf,
+}
+
+/// Why a conversion failed: a message, or diagnostics about the input text.
+enum Failure {
+    Message(String),
+    Diagnostics(String, Vec<Diagnostic>),
+}
+
+/// Runs `fcl convert`.
+pub fn run(args: Args) -> ExitCode {
+    match convert(&args.input, &args.output) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::Message(message)) => {
+            eprintln!("error: {message}");
+            ExitCode::FAILURE
+        }
+        Err(Failure::Diagnostics(source, diagnostics)) => {
+            eprint!(
+                "{}",
+                check::render_for_stderr(&args.input, &source, &diagnostics, Color::Auto)
+            );
+            eprintln!("error: {} was not written", args.output.display());
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn convert(input: &Path, output: &Path) -> Result<(), Failure> {
+    let from = check::model_format(input).map_err(Failure::Message)?;
+    let to = check::model_format(output).map_err(Failure::Message)?;
+    let source = check::read_text(input).map_err(Failure::Message)?;
+    let (file, diagnostics) = model::check_model(&source, from);
+    let errors: Vec<Diagnostic> = diagnostics.into_iter().filter(|d| d.is_error()).collect();
+    let file = match file {
+        Some(file) if errors.is_empty() => file,
+        _ => return Err(Failure::Diagnostics(source, errors)),
+    };
+    let text = export(&file, to).map_err(|d| Failure::Diagnostics(source.clone(), d))?;
+    write_atomic(output, text.as_bytes())
+        .map_err(|e| Failure::Message(format!("cannot write {}: {e}", output.display())))
+}
+
+/// The tree as text in `format`: FLL and FIS get the desugared tree (they have no rule
+/// tables or partitions); FCL keeps the shorthands and the comments.
+fn export(file: &File, format: ModelFormat) -> Result<String, Vec<Diagnostic>> {
+    match format {
+        ModelFormat::Fcl => Ok(fcl_lang::format_file(file)),
+        ModelFormat::Fll => {
+            fcl_lang::interop::fll::export(&fcl_lang::desugar::desugar(file)).map_err(|d| vec![d])
+        }
+        ModelFormat::Fis => {
+            fcl_lang::interop::fis::export(&fcl_lang::desugar::desugar(file)).map_err(|d| vec![d])
+        }
+    }
+}

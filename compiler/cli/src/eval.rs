@@ -1,0 +1,324 @@
+//! `fcl eval`: evaluate a fuzzy system on inputs given on the command line or in a table.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use fcl_compiler::data::{self, Table, TableFormat};
+use fcl_compiler::model;
+use fcl_runtime::fuzzy::{Engine, FuzzySystem};
+
+use crate::check::{self, Color};
+
+/// Arguments of `fcl eval`.
+#[derive(clap::Args)]
+#[command(after_help = "\
+Examples:
+  fcl eval tipper.fll --input service=3 --input food=7
+  fcl eval tipper.fll --data tipper.fld               # writes an .fld table to stdout
+  fcl eval controller.fcl --block corner --data grid.csv --format json
+
+Rows of --data are evaluated in order on one engine, so fuzzylite's lock-previous sees
+the previous row. Columns of --data that are not inputs (e.g. the outputs of an .fld)
+are ignored. Non-finite values: `nan` is written where no rule fired and the default is
+nan; JSON writes nan and infinities as the strings \"nan\", \"inf\", \"-inf\".")]
+pub struct Args {
+    /// The model: .fcl, .fll (fuzzylite) or .fis (MATLAB).
+    file: PathBuf,
+    /// One input value, NAME=VALUE; repeat for every input.
+    #[arg(long = "input", short = 'i', value_name = "NAME=VALUE", value_parser = parse_assignment, conflicts_with = "data")]
+    inputs: Vec<(String, f64)>,
+    /// A table of inputs with a header row: .fld (space-separated) or .csv.
+    #[arg(long, value_name = "INPUTS")]
+    data: Option<PathBuf>,
+    /// Output format; defaults to that of --data, or a `name = value` listing for --input.
+    #[arg(long, value_enum)]
+    format: Option<OutputFormat>,
+    /// Which FUNCTION_BLOCK to evaluate when the file has several (default: the first).
+    #[arg(long, value_name = "NAME")]
+    block: Option<String>,
+}
+
+/// What `fcl eval` writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum OutputFormat {
+    /// fuzzylite's FLD: header of inputs then outputs, space-separated, 9 decimals.
+    Fld,
+    /// Comma-separated, same columns and number format as FLD.
+    Csv,
+    /// An array of objects, one per row, keyed by variable name.
+    Json,
+    /// `name = value` lines (outputs only; rows separated by a blank line).
+    List,
+}
+
+/// Parses `NAME=VALUE` for `--input`.
+fn parse_assignment(text: &str) -> Result<(String, f64), String> {
+    let (name, value) = text
+        .split_once('=')
+        .ok_or_else(|| format!("`{text}` is not NAME=VALUE"))?;
+    let name = name.trim();
+    if name.is_empty() {
+        return Err(format!("`{text}` has no variable name before `=`"));
+    }
+    let value = data::parse_number(value)
+        .ok_or_else(|| format!("`{}` is not a number (nor nan, inf, -inf)", value.trim()))?;
+    Ok((name.to_string(), value))
+}
+
+/// Writes the evaluated rows (`inputs` columns then `outputs` columns) in `format`.
+fn render(
+    format: OutputFormat,
+    header: Vec<String>,
+    n_inputs: usize,
+    rows: Vec<Vec<f64>>,
+) -> String {
+    match format {
+        OutputFormat::Fld => data::write_table(&Table { header, rows }, TableFormat::Fld),
+        OutputFormat::Csv => data::write_table(&Table { header, rows }, TableFormat::Csv),
+        OutputFormat::Json => {
+            let json_rows: Vec<serde_json::Value> = rows
+                .iter()
+                .map(|row| {
+                    let object = header
+                        .iter()
+                        .zip(row)
+                        .map(|(name, &v)| (name.clone(), json_number(v)))
+                        .collect::<serde_json::Map<_, _>>();
+                    serde_json::Value::Object(object)
+                })
+                .collect();
+            let mut text =
+                serde_json::to_string_pretty(&json_rows).expect("a JSON value always serialises");
+            text.push('\n');
+            text
+        }
+        OutputFormat::List => {
+            let mut out = String::new();
+            for (i, row) in rows.iter().enumerate() {
+                if i > 0 {
+                    out.push('\n');
+                }
+                for (name, &v) in header.iter().zip(row).skip(n_inputs) {
+                    out.push_str(&format!("{name} = {}\n", data::format_fld_number(v)));
+                }
+            }
+            out
+        }
+    }
+}
+
+/// A JSON number, or the strings "nan"/"inf"/"-inf", which JSON numbers cannot express.
+fn json_number(v: f64) -> serde_json::Value {
+    match serde_json::Number::from_f64(v) {
+        Some(n) => serde_json::Value::Number(n),
+        None => serde_json::Value::String(data::format_fld_number(v)),
+    }
+}
+
+/// A fuzzy system ready to evaluate, with the names of its inputs and outputs in the
+/// order the evaluator reads and writes them.
+pub struct Loaded {
+    /// The FUNCTION_BLOCK's name (empty when the format has none).
+    pub block: String,
+    /// Input names, in evaluator order.
+    pub inputs: Vec<String>,
+    /// Output names, in evaluator order.
+    pub outputs: Vec<String>,
+    /// The engine.
+    pub evaluator: Box<dyn fcl_runtime::evaluator::Evaluator>,
+}
+
+/// Loads `path` and builds an engine for `block` (or the first function block, saying so
+/// on stderr when there are several). Diagnostics are rendered into the message.
+fn load(path: &Path, block: Option<&str>) -> Result<Loaded, String> {
+    let (_, system) = load_system(path, block)?;
+    let loaded = Loaded {
+        block: system.name.clone(),
+        inputs: system.inputs.iter().map(|v| v.name.clone()).collect(),
+        outputs: system.outputs.iter().map(|v| v.name.clone()).collect(),
+        evaluator: Box::new(
+            Engine::try_new(system).map_err(|e| format!("{}: {e}", path.display()))?,
+        ),
+    };
+    Ok(loaded)
+}
+
+/// Reads any model format at `path`, compiles it and picks `block` (or the first function
+/// block, saying so on stderr when there are several): the front half of every command
+/// that works on one fuzzy system. Returns the source text with the system; diagnostics
+/// are rendered into the error message.
+pub fn load_system(path: &Path, block: Option<&str>) -> Result<(String, FuzzySystem), String> {
+    let format = check::model_format(path)?;
+    let source = check::read_text(path)?;
+    let compiled = model::load_systems(&source, format).map_err(|diagnostics| {
+        let errors: Vec<_> = diagnostics.into_iter().filter(|d| d.is_error()).collect();
+        format!(
+            "{}{} does not compile",
+            check::render_for_stderr(path, &source, &errors, Color::Auto),
+            path.display()
+        )
+    })?;
+    let system =
+        model::pick_system(&compiled, block).map_err(|e| format!("{}: {e}", path.display()))?;
+    if block.is_none() && compiled.systems.len() > 1 {
+        let names: Vec<&str> = compiled.systems.iter().map(|s| s.name.as_str()).collect();
+        eprintln!(
+            "note: evaluating FUNCTION_BLOCK `{}`, the first of {} ({}); choose with --block",
+            system.name,
+            names.len(),
+            names.join(", ")
+        );
+    }
+    Ok((source, system))
+}
+
+/// Runs `fcl eval`.
+pub fn run(args: Args) -> ExitCode {
+    match eval(&args) {
+        Ok(text) => {
+            print!("{text}");
+            ExitCode::SUCCESS
+        }
+        Err(message) => {
+            eprintln!("error: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// Does the work of `fcl eval` and returns what goes to stdout.
+fn eval(args: &Args) -> Result<String, String> {
+    let (table, table_format) = match &args.data {
+        Some(path) => {
+            let format = path
+                .extension()
+                .and_then(|e| e.to_str())
+                .and_then(TableFormat::from_extension)
+                .ok_or_else(|| {
+                    format!(
+                        "{}: cannot tell the table format; use a .fld or .csv file",
+                        path.display()
+                    )
+                })?;
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+            let table =
+                data::parse_table(&text, format).map_err(|e| format!("{}: {e}", path.display()))?;
+            (Some(table), Some(format))
+        }
+        None => (None, None),
+    };
+    let mut model = load(&args.file, args.block.as_deref())?;
+    let inputs = match table {
+        Some(table) => table,
+        None => table_from_assignments(&model.inputs, &args.inputs)?,
+    };
+    let columns = model
+        .inputs
+        .iter()
+        .map(|name| {
+            inputs.column(name).ok_or_else(|| {
+                format!(
+                    "the inputs have no column `{name}` (block `{}` needs: {})",
+                    model.block,
+                    model.inputs.join(", ")
+                )
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let outputs =
+        fcl_compiler::conformance::evaluate_rows(model.evaluator.as_mut(), &inputs, &columns);
+    let rows = inputs
+        .rows
+        .iter()
+        .zip(outputs)
+        .map(|(row, out)| columns.iter().map(|&c| row[c]).chain(out).collect())
+        .collect();
+    let header = model.inputs.iter().chain(&model.outputs).cloned().collect();
+    let format = args.format.unwrap_or(match table_format {
+        Some(TableFormat::Fld) => OutputFormat::Fld,
+        Some(TableFormat::Csv) => OutputFormat::Csv,
+        None => OutputFormat::List,
+    });
+    Ok(render(format, header, model.inputs.len(), rows))
+}
+
+/// One row from `--input` assignments: every input exactly once, no unknown names.
+fn table_from_assignments(names: &[String], given: &[(String, f64)]) -> Result<Table, String> {
+    if let Some((unknown, _)) = given.iter().find(|(n, _)| !names.contains(n)) {
+        return Err(format!(
+            "`{unknown}` is not an input (inputs: {})",
+            names.join(", ")
+        ));
+    }
+    let mut row = Vec::with_capacity(names.len());
+    let mut missing = Vec::new();
+    for name in names {
+        let values: Vec<f64> = given
+            .iter()
+            .filter(|(n, _)| n == name)
+            .map(|&(_, v)| v)
+            .collect();
+        match values.as_slice() {
+            [v] => row.push(*v),
+            [] => missing.push(name.as_str()),
+            _ => return Err(format!("input `{name}` is given more than once")),
+        }
+    }
+    if !missing.is_empty() {
+        return Err(format!(
+            "missing --input for: {} (e.g. --input {}=0)",
+            missing.join(", "),
+            missing[0]
+        ));
+    }
+    Ok(Table {
+        header: names.to_vec(),
+        rows: vec![row],
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_assignments() {
+        assert_eq!(parse_assignment("food = 7.5"), Ok(("food".into(), 7.5)));
+        assert!(parse_assignment("x=nan").unwrap().1.is_nan());
+        assert!(parse_assignment("food").is_err());
+        assert!(parse_assignment("=1").is_err());
+        assert!(parse_assignment("x=seven").is_err());
+    }
+
+    #[test]
+    fn assignments_must_name_every_input_once() {
+        let names = vec!["a".to_string(), "b".to_string()];
+        let ok = table_from_assignments(&names, &[("b".into(), 2.0), ("a".into(), 1.0)]);
+        assert_eq!(ok.unwrap().rows, [[1.0, 2.0]]);
+        let missing = table_from_assignments(&names, &[("a".into(), 1.0)]).unwrap_err();
+        assert!(missing.contains("missing --input for: b"), "{missing}");
+        let unknown = table_from_assignments(&names, &[("c".into(), 1.0)]).unwrap_err();
+        assert!(unknown.contains("`c` is not an input"), "{unknown}");
+        let twice = table_from_assignments(&names, &[("a".into(), 1.0), ("a".into(), 2.0)]);
+        assert!(twice.is_err());
+    }
+
+    #[test]
+    fn renders_every_format() {
+        let header = vec!["x".to_string(), "y".to_string()];
+        let rows = vec![vec![1.0, f64::NAN], vec![2.0, 0.5]];
+        assert_eq!(
+            render(OutputFormat::Fld, header.clone(), 1, rows.clone()),
+            "x y\n1.000000000 nan\n2.000000000 0.500000000\n"
+        );
+        assert_eq!(
+            render(OutputFormat::List, header.clone(), 1, rows.clone()),
+            "y = nan\n\ny = 0.500000000\n"
+        );
+        let json: serde_json::Value =
+            serde_json::from_str(&render(OutputFormat::Json, header, 1, rows)).unwrap();
+        assert_eq!(json[0]["y"], "nan");
+        assert_eq!(json[1]["y"], 0.5);
+    }
+}

@@ -1,0 +1,470 @@
+//! `fcl tune`: tune a controller's settings (and its function block's numbers) against the
+//! targets and constraints of a TUNE block, and write the tuned model, a JSON report and a
+//! plot of the objective.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+use crate::plot::{Figure, Series, render_svg};
+use fcl_tune::block::{Goal, TuneSpec};
+use fcl_tune::edit::{tuned_source, written_values};
+use fcl_tune::experiment::ExperimentProblem;
+use fcl_tune::problem::Objective;
+use fcl_tune::sqp::{Iteration, Outcome, solve};
+use indicatif::{ProgressBar, ProgressStyle};
+use serde_json::json;
+
+use crate::check::{Color, read_text, render_for_stderr};
+use crate::output::write_atomic;
+use crate::simulate::FsLoader;
+
+/// Arguments of `fcl tune`.
+#[derive(clap::Args)]
+#[command(after_help = "\
+Examples:
+  fcl tune models/paper2018-tune.fcl -o tuned.fcl --report tune.json
+  fcl tune models/paper2018-tune.fcl --tune comfort --seed 7
+  fcl tune models/damper-tune.fcl -o damper-tuned.fcl   # membership-function peaks
+
+Runs the TUNE block's SQP (trust region, clarabel subproblems) on simulations of every
+scenario (roads x speeds x seeds, the same seeds at every evaluation). Writes the tuned
+model (FILE with the varied values replaced, formatted; never FILE itself unless
+--in-place), the objective per iteration as an SVG plot beside it, and, with --report, a
+JSON report. Exit code 0 when every target and constraint is met, 2 when the best
+compromise still misses a target or violates a constraint, 1 on errors.")]
+pub struct Args {
+    /// The .fcl file holding the TUNE block.
+    #[arg(value_name = "FILE")]
+    file: PathBuf,
+    /// The TUNE block to run; default: the only one in the file.
+    #[arg(long, value_name = "NAME")]
+    tune: Option<String>,
+    /// Where to write the tuned model; default: FILE with `-tuned` before `.fcl`.
+    #[arg(short, long, value_name = "TUNED.fcl")]
+    output: Option<PathBuf>,
+    /// Write the tuned values into FILE itself.
+    #[arg(long, conflicts_with = "output")]
+    in_place: bool,
+    /// Write a JSON report: start and end values, every iteration, constraint status.
+    #[arg(long, value_name = "REPORT.json")]
+    report: Option<PathBuf>,
+    /// Base seed: replaces the TUNE block's SEEDS by N, N+1, ... (same count).
+    #[arg(long, value_name = "N")]
+    seed: Option<u64>,
+    /// When to colour diagnostics.
+    #[arg(long, value_enum, default_value_t = Color::Auto)]
+    color: Color,
+}
+
+/// Runs `fcl tune`.
+pub fn run(args: Args) -> ExitCode {
+    match tune(&args) {
+        Ok(code) => code,
+        Err(message) => {
+            if !message.is_empty() {
+                eprintln!("fcl tune: {message}");
+            }
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn tune(args: &Args) -> Result<ExitCode, String> {
+    let source = read_text(&args.file)?;
+    let name = args.file.display().to_string();
+    let (program, tunes) = match fcl_tune::load(&name, &source, &FsLoader::beside(&args.file)) {
+        Ok(p) => p,
+        Err(files) => {
+            print_diagnostics(&args.file, &files, args.color);
+            return Err(String::new());
+        }
+    };
+    print_diagnostics(&args.file, &program.warnings, args.color);
+    let mut spec = select(tunes, args.tune.as_deref())?;
+    if let Some(seed) = args.seed {
+        let count = spec.seeds.len() as u64;
+        spec.seeds = (0..count).map(|i| seed.wrapping_add(i)).collect();
+    }
+    let output = match (&args.output, args.in_place) {
+        (_, true) => args.file.clone(),
+        (Some(o), false) => o.clone(),
+        (None, false) => sibling(&args.file, "-tuned.fcl"),
+    };
+    if output == args.file && !args.in_place {
+        return Err("refusing to overwrite FILE: pass --in-place".into());
+    }
+    let plot = sibling(&output, "-objective.svg");
+    for path in [Some(&output), Some(&plot), args.report.as_ref()]
+        .into_iter()
+        .flatten()
+    {
+        writable_location(path)?;
+    }
+    eprintln!(
+        "fcl tune: `{}`: {} parameters, {} scenarios ({} roads x {} speeds x seeds {:?})",
+        spec.name,
+        spec.parameters.len(),
+        spec.experiment.roads.len() * spec.experiment.speeds.len() * spec.seeds.len(),
+        spec.experiment.roads.len(),
+        spec.experiment.speeds.len(),
+        spec.seeds
+    );
+    let started = Instant::now();
+    let problem = ExperimentProblem::new(&spec)?;
+    let bar = ProgressBar::new(spec.settings.max_iterations as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} {elapsed_precise}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    let outcome = solve(&problem, &spec.settings, &mut |it: &Iteration| {
+        bar.set_position(it.iteration as u64);
+        bar.set_message(format!(
+            "iteration {} objective {:.4e} violation {:.2e}",
+            it.iteration, it.objective, it.max_violation
+        ));
+    })
+    .map_err(|e| e.to_string())?;
+    bar.finish_and_clear();
+    let elapsed = started.elapsed().as_secs_f64();
+    let values = written_values(&spec.parameters, &outcome.x);
+    let text = tuned_source(&source, &spec.parameters, &values)
+        .map_err(|d| format!("cannot format the tuned model: {}", d.message))?;
+    let feasible = outcome.feasible(spec.settings.constraint_tolerance);
+    let status = constraint_status(&problem, &spec, &outcome);
+    print_summary(
+        &problem, &spec, &outcome, &values, &status, feasible, elapsed,
+    );
+    write_atomic(&output, text.as_bytes())
+        .map_err(|e| format!("cannot write {}: {e}", output.display()))?;
+    eprintln!("fcl tune: wrote {}", output.display());
+    let points: Vec<(f64, f64)> = outcome
+        .history
+        .iter()
+        .map(|i| (i.iteration as f64, i.objective))
+        .collect();
+    let svg = render_svg(
+        &Figure {
+            title: &format!("fcl tune {}: objective per iteration", spec.name),
+            x_label: "iteration",
+            y_label: "objective",
+            series: vec![Series {
+                label: "objective",
+                points: &points,
+            }],
+        },
+        800,
+        500,
+    )
+    .map_err(|e| e.to_string())?;
+    write_atomic(&plot, svg.as_bytes())
+        .map_err(|e| format!("cannot write {}: {e}", plot.display()))?;
+    eprintln!("fcl tune: wrote {}", plot.display());
+    if let Some(path) = &args.report {
+        let targets = target_status(&problem, &spec, &outcome);
+        let report = report(
+            &spec, &outcome, &values, &status, &targets, feasible, elapsed,
+        );
+        let text = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())? + "\n";
+        write_atomic(path, text.as_bytes())
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        eprintln!("fcl tune: wrote {}", path.display());
+    }
+    if feasible {
+        Ok(ExitCode::SUCCESS)
+    } else {
+        eprintln!(
+            "fcl tune: infeasible: the best compromise misses a target or violates a constraint"
+        );
+        Ok(ExitCode::from(2))
+    }
+}
+
+fn select(tunes: Vec<TuneSpec>, name: Option<&str>) -> Result<TuneSpec, String> {
+    let names: Vec<String> = tunes.iter().map(|t| t.name.clone()).collect();
+    let mut tunes = tunes;
+    match name {
+        Some(n) => match tunes.iter().position(|t| t.name == n) {
+            Some(i) => Ok(tunes.swap_remove(i)),
+            None => Err(format!(
+                "no TUNE block named `{n}`; the file has: {}",
+                if names.is_empty() {
+                    "none".into()
+                } else {
+                    names.join(", ")
+                }
+            )),
+        },
+        None if tunes.len() == 1 => Ok(tunes.remove(0)),
+        None if tunes.is_empty() => Err("the file has no TUNE block".into()),
+        None => Err(format!(
+            "the file has several TUNE blocks ({}): choose one with --tune",
+            names.join(", ")
+        )),
+    }
+}
+
+/// Fails unless `path` can be written: its directory exists and `path` is not a directory.
+/// Checked before tuning starts, so that a mistyped `-o` does not waste a whole tune.
+fn writable_location(path: &Path) -> Result<(), String> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    if !dir.is_dir() {
+        return Err(format!(
+            "cannot write {}: directory {} does not exist",
+            path.display(),
+            dir.display()
+        ));
+    }
+    if path.is_dir() {
+        return Err(format!(
+            "cannot write {}: it is a directory",
+            path.display()
+        ));
+    }
+    Ok(())
+}
+
+/// `dir/stem{suffix}` for `dir/stem.fcl`.
+fn sibling(path: &Path, suffix: &str) -> PathBuf {
+    let stem = path
+        .file_stem()
+        .map_or_else(|| "tune".into(), |s| s.to_string_lossy().into_owned());
+    path.with_file_name(format!("{stem}{suffix}"))
+}
+
+/// One row per constraint and scenario: the worst value over corners against its bound.
+struct ConstraintRow {
+    label: String,
+    road: String,
+    speed: f64,
+    seed: u64,
+    ratio: f64,
+    binding: bool,
+}
+
+fn constraint_status(
+    problem: &ExperimentProblem,
+    spec: &TuneSpec,
+    outcome: &Outcome,
+) -> Vec<ConstraintRow> {
+    let labels = problem.constraint_labels();
+    let mut rows: Vec<ConstraintRow> = Vec::new();
+    let tol = spec.settings.constraint_tolerance;
+    for ((limit, scenario, _), c) in labels.iter().zip(&outcome.evaluation.constraints) {
+        let s = &problem.scenarios()[*scenario];
+        let label = spec.constraints[*limit].metric.label();
+        let ratio = 1.0 + c;
+        match rows.iter_mut().find(|r| {
+            r.label == label && r.road == s.road && r.speed == s.speed && r.seed == s.seed
+        }) {
+            Some(r) if ratio > r.ratio => {
+                r.ratio = ratio;
+                r.binding = *c >= -10.0 * tol;
+            }
+            Some(_) => {}
+            None => rows.push(ConstraintRow {
+                label,
+                road: s.road.clone(),
+                speed: s.speed,
+                seed: s.seed,
+                ratio,
+                binding: *c >= -10.0 * tol,
+            }),
+        }
+    }
+    rows
+}
+
+fn print_summary(
+    problem: &ExperimentProblem,
+    spec: &TuneSpec,
+    outcome: &Outcome,
+    values: &[f64],
+    status: &[ConstraintRow],
+    feasible: bool,
+    elapsed: f64,
+) {
+    println!(
+        "TUNE {}: {} after {} iterations, {} evaluations, {elapsed:.1} s",
+        spec.name,
+        outcome.stop.describe(),
+        outcome.history.len() - 1,
+        outcome.evaluations
+    );
+    println!(
+        "objective {:.6e} -> {:.6e}",
+        outcome.start.objective.value(),
+        outcome.objective
+    );
+    println!(
+        "{:<28} {:>14} {:>14}   bounds",
+        "parameter", "start", "tuned"
+    );
+    for (p, v) in spec.parameters.iter().zip(values) {
+        println!(
+            "{:<28} {:>14.6} {:>14.6}   [{}, {}]",
+            p.path, p.start, v, p.lower, p.upper
+        );
+    }
+    if !status.is_empty() {
+        println!(
+            "{:<22} {:<14} {:>8} {:>6} {:>10}",
+            "constraint", "road", "speed", "seed", "value/limit"
+        );
+        for r in status {
+            println!(
+                "{:<22} {:<14} {:>8} {:>6} {:>10.4}{}",
+                r.label,
+                r.road,
+                r.speed,
+                r.seed,
+                r.ratio,
+                if r.ratio > 1.0 + spec.settings.constraint_tolerance {
+                    "  VIOLATED"
+                } else if r.binding {
+                    "  binding"
+                } else {
+                    ""
+                }
+            );
+        }
+    }
+    let targets = target_status(problem, spec, outcome);
+    if !targets.is_empty() {
+        println!(
+            "{:<22} {:<14} {:>8} {:>6} {:>10}",
+            "target", "road", "speed", "seed", "value/bound"
+        );
+        for t in &targets {
+            println!(
+                "{:<22} {:<14} {:>8} {:>6} {:>10.4}{}",
+                t.label,
+                t.road,
+                t.speed,
+                t.seed,
+                t.ratio,
+                if t.met { "" } else { "  MISSED" }
+            );
+        }
+    }
+    if let (Goal::Targets(_), false) = (&spec.goal, feasible) {
+        println!("targets not all met: this is the best compromise found");
+    }
+}
+
+/// One row per target and scenario: the metric over its bound at the end.
+struct TargetRow {
+    label: String,
+    road: String,
+    speed: f64,
+    seed: u64,
+    ratio: f64,
+    met: bool,
+}
+
+/// Target rows from the final residuals `r = √w (m/b − 1)`, in the order the problem
+/// builds them (targets outer, scenarios inner).
+fn target_status(
+    problem: &ExperimentProblem,
+    spec: &TuneSpec,
+    outcome: &Outcome,
+) -> Vec<TargetRow> {
+    let (Goal::Targets(targets), Objective::LeastSquares(residuals)) =
+        (&spec.goal, &outcome.evaluation.objective)
+    else {
+        return Vec::new();
+    };
+    let scenarios = problem.scenarios();
+    let tol = spec.settings.constraint_tolerance;
+    residuals
+        .iter()
+        .enumerate()
+        .map(|(i, r)| {
+            let t = &targets[i / scenarios.len()];
+            let s = &scenarios[i % scenarios.len()];
+            let ratio = 1.0 + r.value / t.weight.sqrt();
+            TargetRow {
+                label: format!(
+                    "{} {}",
+                    t.metric.label(),
+                    if t.two_sided { "==" } else { "<=" }
+                ),
+                road: s.road.clone(),
+                speed: s.speed,
+                seed: s.seed,
+                ratio,
+                met: if t.two_sided {
+                    (ratio - 1.0).abs() <= tol
+                } else {
+                    ratio <= 1.0 + tol
+                },
+            }
+        })
+        .collect()
+}
+
+fn report(
+    spec: &TuneSpec,
+    outcome: &Outcome,
+    values: &[f64],
+    status: &[ConstraintRow],
+    targets: &[TargetRow],
+    feasible: bool,
+    elapsed: f64,
+) -> serde_json::Value {
+    let finite = |x: f64| if x.is_finite() { json!(x) } else { json!(null) };
+    json!({
+        "tune": spec.name,
+        "experiment": spec.experiment.name,
+        "controller": spec.experiment.controllers[spec.controller].name,
+        "seeds": spec.seeds,
+        "feasible": feasible,
+        "stop": outcome.stop.describe(),
+        "iterations": outcome.history.len() - 1,
+        "evaluations": outcome.evaluations,
+        "seconds": elapsed,
+        "objective": { "start": outcome.start.objective.value(), "end": outcome.objective },
+        "max_violation": { "start": outcome.start.max_violation(), "end": outcome.evaluation.max_violation() },
+        "parameters": spec.parameters.iter().zip(values).map(|(p, v)| json!({
+            "path": p.path, "start": p.start, "end": v, "lower": p.lower, "upper": p.upper,
+        })).collect::<Vec<_>>(),
+        "targets": targets.iter().map(|t| json!({
+            "target": t.label, "road": t.road, "speed": t.speed, "seed": t.seed,
+            "value_over_bound": t.ratio, "met": t.met,
+        })).collect::<Vec<_>>(),
+        "constraints": status.iter().map(|r| json!({
+            "metric": r.label, "road": r.road, "speed": r.speed, "seed": r.seed,
+            "value_over_limit": r.ratio, "binding": r.binding,
+            "met": r.ratio <= 1.0 + spec.settings.constraint_tolerance,
+        })).collect::<Vec<_>>(),
+        "history": outcome.history.iter().map(|i| json!({
+            "iteration": i.iteration, "x": i.x, "objective": i.objective,
+            "max_violation": i.max_violation, "radius": i.radius, "step": i.step,
+            "ratio": finite(i.ratio), "accepted": i.accepted, "kkt": finite(i.kkt),
+            "evaluations": i.evaluations, "failure": i.failure,
+        })).collect::<Vec<_>>(),
+    })
+}
+
+fn print_diagnostics(
+    main: &Path,
+    files: &[fcl_experiment::program::FileDiagnostics],
+    color: Color,
+) {
+    let dir = main.parent().unwrap_or(Path::new(""));
+    for f in files {
+        let shown = if f.name == main.display().to_string() {
+            main.to_path_buf()
+        } else {
+            dir.join(&f.name)
+        };
+        eprint!(
+            "{}",
+            render_for_stderr(&shown, &f.source, &f.diagnostics, color)
+        );
+    }
+}

@@ -1,0 +1,207 @@
+//! Grid placement, the measured bound, the search and the artifacts, on small systems
+//! lowered from source.
+
+use super::*;
+use fcl_compiler::lower::compile_source;
+
+const PAPER: &str = include_str!("../../../../models/paper-fuzzy-pid.fcl");
+
+fn paper() -> FuzzySystem {
+    compile_source("paper-fuzzy-pid.fcl", PAPER)
+        .unwrap()
+        .systems
+        .remove(0)
+}
+
+fn options(size: GridSize) -> TableOptions {
+    TableOptions {
+        size,
+        random_points: 500,
+        ..TableOptions::default()
+    }
+}
+
+#[test]
+fn breakpoint_grids_hold_every_term_corner_and_are_at_least_as_fine_as_uniform() {
+    let system = paper();
+    let axes = grid::axes(&system, GridKind::Breakpoints, &[17]).unwrap();
+    let points = axes[0].points();
+    for corner in [-3.0, -2.0, -1.0, 0.0, 1.0, 2.0, 3.0] {
+        assert!(points.contains(&corner), "{corner} missing from {points:?}");
+    }
+    let widest = points.windows(2).map(|w| w[1] - w[0]).fold(0.0, f64::max);
+    assert!(widest <= 6.0 / 16.0 + 1e-12, "{widest}");
+    assert_eq!(points.len(), 19, "3 parts per unit interval: {points:?}");
+    let uniform = grid::axes(&system, GridKind::Uniform, &[17, 5]).unwrap();
+    assert_eq!(
+        (uniform[0].points().len(), uniform[1].points().len()),
+        (17, 5)
+    );
+    assert!(grid::axes(&system, GridKind::Uniform, &[17, 5, 3]).is_err());
+    assert!(grid::axes(&system, GridKind::Uniform, &[1]).is_err());
+}
+
+#[test]
+fn the_table_agrees_with_the_engine_at_its_nodes_and_the_bound_is_the_worst_checked_point() {
+    let system = paper();
+    let compiled = build(&system, &options(GridSize::Points(vec![9]))).unwrap();
+    let mut engine = Engine::new(system.clone());
+    let mut want = [0.0; 3];
+    let mut got = [0.0; 3];
+    for &e in compiled.table.axes()[0].points() {
+        for &ec in compiled.table.axes()[1].points() {
+            engine.evaluate(&[e, ec], &mut want);
+            compiled.table.evaluate(&[e, ec], &mut got);
+            assert_eq!(want, got, "node ({e}, {ec})");
+        }
+    }
+    let b = &compiled.bound;
+    assert_eq!(b.dense_points, 33 * 33);
+    assert!(b.max_abs > 0.0 && b.max_abs == b.per_output[b.worst_output]);
+    compiled.table.evaluate(&b.worst_input, &mut got);
+    engine.evaluate(&b.worst_input, &mut want);
+    assert_eq!(
+        (got[b.worst_output] - want[b.worst_output]).abs(),
+        b.max_abs
+    );
+}
+
+#[test]
+fn finer_grids_measure_smaller_errors() {
+    let system = paper();
+    let coarse = build(&system, &options(GridSize::Points(vec![5]))).unwrap();
+    let fine = build(&system, &options(GridSize::Points(vec![33]))).unwrap();
+    assert!(
+        fine.bound.max_abs < coarse.bound.max_abs / 2.0,
+        "{} vs {}",
+        fine.bound.max_abs,
+        coarse.bound.max_abs
+    );
+}
+
+#[test]
+fn the_max_error_search_returns_a_grid_that_meets_the_bound_and_a_smaller_one_that_does_not() {
+    let system = paper();
+    let bound = 0.1;
+    let compiled = build(&system, &options(GridSize::MaxError(bound))).unwrap();
+    assert!(compiled.bound.meets(bound));
+    let n = compiled.table.axes()[0].points().len();
+    let failed: Vec<_> = compiled
+        .candidates
+        .iter()
+        .filter(|c| c.max_abs > bound)
+        .collect();
+    assert!(
+        failed.iter().any(|c| c.counts == vec![n - 1]),
+        "{:?}",
+        compiled.candidates
+    );
+}
+
+#[test]
+fn an_impossible_bound_fails_and_states_the_best_grid() {
+    let system = paper();
+    let o = TableOptions {
+        max_points: 9,
+        ..options(GridSize::MaxError(1e-9))
+    };
+    let err = build(&system, &o).unwrap_err();
+    let TableBuildError::BoundNotMet {
+        best_points,
+        best_error,
+        limit,
+        ..
+    } = &err
+    else {
+        panic!("{err:?}");
+    };
+    assert_eq!((*limit, *best_points), (9, 9));
+    assert!(*best_error > 1e-9);
+    assert!(
+        err.to_string()
+            .starts_with("no table grid up to 9 points per input meets the error bound 1e-9"),
+        "{err}"
+    );
+    for bad in [0.0, -1.0, f64::NAN] {
+        assert!(matches!(
+            build(&system, &options(GridSize::MaxError(bad))),
+            Err(TableBuildError::Grid(_))
+        ));
+    }
+    let sparse = TableOptions {
+        density: 3,
+        ..options(GridSize::Points(vec![5]))
+    };
+    assert!(build(&system, &sparse).is_err());
+}
+
+#[test]
+fn the_seed_decides_the_random_points() {
+    let system = paper();
+    let a = build(
+        &system,
+        &TableOptions {
+            density: 4,
+            ..options(GridSize::Points(vec![5]))
+        },
+    )
+    .unwrap();
+    let b = build(
+        &system,
+        &TableOptions {
+            seed: 7,
+            ..options(GridSize::Points(vec![5]))
+        },
+    )
+    .unwrap();
+    let again = build(&system, &options(GridSize::Points(vec![5]))).unwrap();
+    assert_eq!(a.bound, again.bound);
+    assert_eq!(b.bound.seed, 7);
+}
+
+#[test]
+fn csv_and_header_describe_the_table() {
+    let system = paper();
+    let compiled = build(&system, &options(GridSize::Points(vec![3, 2]))).unwrap();
+    let csv = artifact::csv(&compiled.table);
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines[0], "e,ec,dKp,dKi,dKd");
+    assert_eq!(lines.len(), 1 + 6);
+    assert!(lines[1].starts_with("-3,-3,"), "{}", lines[1]);
+    assert!(lines[2].starts_with("-3,3,"), "{}", lines[2]);
+    let row: Vec<f64> = lines[6].split(',').map(|v| v.parse().unwrap()).collect();
+    assert_eq!(&row[2..], &compiled.table.values()[15..18]);
+    let header = artifact::header("models/paper-fuzzy-pid.fcl", PAPER, &compiled);
+    assert!(
+        header.starts_with("# fcl table: source models/paper-fuzzy-pid.fcl sha256 "),
+        "{header}"
+    );
+    assert!(header.contains(&artifact::source_hash(PAPER)));
+    assert!(
+        header.contains("grid uniform 3x2 (from grid 3,2)"),
+        "{header}"
+    );
+    assert!(header.contains(&format!("seed {DEFAULT_SEED}")), "{header}");
+    assert!(
+        header.ends_with(&format!("{} bytes", artifact::table_bytes(&compiled).len())),
+        "{header}"
+    );
+    assert_eq!(
+        artifact::source_hash("abc"),
+        "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
+    );
+}
+
+#[test]
+fn q15_codes_decode_to_within_half_a_step_and_their_error_is_measured() {
+    let system = paper();
+    let compiled = build(&system, &options(GridSize::Points(vec![17]))).unwrap();
+    let q = q15::quantise(&system, &compiled).unwrap();
+    assert_eq!(q.codes.len(), compiled.table.values().len());
+    assert_eq!(q.value_bytes(), 2 * 17 * 17 * 3);
+    let step = 1.0 / 32768.0;
+    for (d, v) in q.table.values().iter().zip(compiled.table.values()) {
+        assert!((d - v).abs() <= step / 2.0 + 1e-15, "{d} vs {v}");
+    }
+    assert!((q.bound.max_abs - compiled.bound.max_abs).abs() <= step);
+}

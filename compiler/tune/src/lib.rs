@@ -1,0 +1,87 @@
+//! The tuner: SQP with a trust region over a [`problem::Problem`], each subproblem a QP
+//! solved by clarabel, and the experiment problem behind `fcl tune`.
+//!
+//! - [`problem`]: the interface the optimiser sees (bounded parameters, objective and
+//!   constraint values), so the algorithm is tested on analytic functions;
+//! - [`qp`]: the clarabel subproblem;
+//! - [`sqp`]: the trust-region SQP loop and its stopping tests;
+//! - [`block`]: lowering a `TUNE` block against the file's experiments;
+//! - [`term`]: VARY paths into a FUNCTION_BLOCK's numbers, re-lowered at each evaluation;
+//! - [`experiment`]: a TUNE block as a [`problem::Problem`] (simulations with common
+//!   random numbers, in parallel);
+//! - [`edit`]: writing tuned values back into the source text.
+//!
+//! Like the rest of the library, nothing here does I/O; `fcl tune` does. docs/tuning.md is
+//! the user's guide.
+
+pub mod block;
+pub mod edit;
+pub mod experiment;
+pub mod metric;
+pub mod problem;
+pub mod qp;
+pub mod sqp;
+pub mod term;
+
+use fcl_experiment::SourceLoader;
+use fcl_experiment::program::{self, FileDiagnostics, Program};
+
+/// Loads an experiment file and lowers its TUNE blocks against its experiments. When the
+/// rest of the file has errors the TUNE blocks cannot be resolved, but their keys are still
+/// checked (unknown, duplicate and dotted keys), so that one pass reports as much as it can.
+pub fn load(
+    name: &str,
+    source: &str,
+    loader: &dyn SourceLoader,
+) -> Result<(Program, Vec<block::TuneSpec>), Vec<FileDiagnostics>> {
+    let file_diagnostics = |diagnostics| FileDiagnostics {
+        name: name.to_string(),
+        source: source.to_string(),
+        diagnostics,
+    };
+    let program = match program::load(name, source, loader) {
+        Ok(p) => p,
+        Err(mut files) => {
+            let Ok(file) = fcl_lang::parse(source) else {
+                return Err(files);
+            };
+            add_to_main(&mut files, name, source, block::check_keys(&file));
+            return Err(files);
+        }
+    };
+    let file = fcl_lang::parse(source).map_err(|d| vec![file_diagnostics(vec![d])])?;
+    // A TUNE block may tune on an imported experiment (which `fcl simulate` does not run).
+    let experiments: Vec<_> = (program.experiments.iter())
+        .chain(&program.imported)
+        .cloned()
+        .collect();
+    match block::lower(&file, source, &experiments) {
+        Ok(tunes) => Ok((program, tunes)),
+        Err(diagnostics) => {
+            // Keep the warnings found on the way (e.g. rule-base coverage), as for any error.
+            let mut files = program.warnings;
+            add_to_main(&mut files, name, source, diagnostics);
+            Err(files)
+        }
+    }
+}
+
+/// Appends `diagnostics` about the main file `name` to its entry in `files`.
+fn add_to_main(
+    files: &mut Vec<FileDiagnostics>,
+    name: &str,
+    source: &str,
+    diagnostics: Vec<fcl_lang::diagnostic::Diagnostic>,
+) {
+    if diagnostics.is_empty() {
+        return;
+    }
+    match files.iter_mut().find(|f| f.name == name) {
+        Some(f) => f.diagnostics.extend(diagnostics),
+        None => files.push(FileDiagnostics {
+            name: name.to_string(),
+            source: source.to_string(),
+            diagnostics,
+        }),
+    }
+}

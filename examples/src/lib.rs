@@ -1,1 +1,0 @@
-//! Library half of the examples crate: shared helpers for the runnable examples.
