@@ -232,8 +232,10 @@ fn simulation_agrees_with_the_lyapunov_rms_within_3_percent() {
             controller,
         });
         let exact = stationary_rms(&scenario).unwrap();
-        // The compiler's own covariance (sign-function Lyapunov) agrees with the
-        // runtime's (Kronecker form) to solver precision.
+        // fcl-lq's covariance (its own assembly of the car and road filter, `LqPlant`)
+        // agrees with the runtime's analysis (assembled apart, from the scenario) to
+        // solver precision; both use the one Lyapunov solver, whose answer is checked
+        // against the Kronecker form in fcl_runtime::analysis::lyapunov's tests.
         let plant = paper_plant(20.0);
         let ControllerSpec::Lq(c) = &scenario.controller else {
             unreachable!()

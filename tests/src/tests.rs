@@ -5,6 +5,7 @@ mod codegen;
 mod conformance_fuzzylite;
 mod conformance_jfuzzylogic;
 mod experiment;
+mod layout;
 mod lq;
 mod paper;
 mod paper_rules;

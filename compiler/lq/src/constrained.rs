@@ -235,7 +235,10 @@ pub fn constrained_optimum(
         scale,
         inner,
         gap_tol,
-        start.map(|s| (s.multipliers, s.gain.clone())),
+        start.map(|s| WarmStart {
+            multipliers: s.multipliers,
+            gain: s.gain.clone(),
+        }),
     )?;
     // Tighten until the solution is feasible for the original limits (once is the rule;
     // the loop covers a second pass that lands just outside again).
@@ -250,7 +253,10 @@ pub fn constrained_optimum(
         // Twice the violation, doubling on every further pass.
         shrink *= 1.0 - 2f64.powi(pass + 1) * violation.max(inner);
         let tight = c.map(|v| v * shrink);
-        let warm = (second.multipliers, second.gain.clone());
+        let warm = WarmStart {
+            multipliers: second.multipliers,
+            gain: second.gain.clone(),
+        };
         let steps = (second.steps, second.evaluations);
         // A restoration pass that fails (an ill-conditioned, nearly cheap-control
         // problem) leaves the previous solution, whose violation is then reported.
@@ -283,6 +289,36 @@ fn restated(o: &Optimum, c: &[f64; N_CONSTRAINTS], scale: f64, shrink: f64) -> O
     }
 }
 
+/// Where a dual ascent starts: multipliers and the gain they gave (a previous optimum of
+/// the same plant, so the first Riccati solve is warm).
+struct WarmStart {
+    multipliers: [f64; N_CONSTRAINTS],
+    gain: DMatrix<f64>,
+}
+
+/// The quasi-Newton model of `−∇²g` over all multipliers: from finite differences at the
+/// start and whenever the model fails, BFGS updates in between.
+struct Curvature {
+    /// The current model; `None` when it must be rebuilt by differences.
+    model: Option<DMatrix<f64>>,
+    /// The model was rebuilt for the current point (so a failed step is not staleness).
+    fresh: bool,
+    /// Take scaled gradient steps (unit curvature) instead of Newton steps.
+    use_gradient: bool,
+}
+
+/// The most dual steps before the ascent reports what it has.
+const MAX_DUAL_STEPS: usize = 200;
+
+/// A feasible point whose dual rose by less than 1e-10 relative over this many steps is as
+/// far as the arithmetic goes.
+const STALL: usize = 25;
+
+/// Multipliers within this of their bound whose gradient pushes them further down are
+/// held at the bound (Bertsekas' ε-active set, so that the projection cannot turn a Newton
+/// step into a descent).
+const EPSILON: f64 = 1e-6;
+
 /// The dual ascent itself on normalised limits `c`, objective scale `scale` (the passive
 /// vertical variance): stops at a relative violation `tol` and a relative gap `gap_tol`.
 fn dual_ascent(
@@ -291,7 +327,7 @@ fn dual_ascent(
     scale: f64,
     tol: f64,
     gap_tol: f64,
-    start: Option<([f64; N_CONSTRAINTS], DMatrix<f64>)>,
+    start: Option<WarmStart>,
 ) -> Result<Optimum, LqError> {
     let n = plant.n_states();
     let mut problem = Problem {
@@ -300,21 +336,17 @@ fn dual_ascent(
         scale,
         evaluations: 0,
     };
-    let (nu0, k0) = match start {
-        Some(s) => s,
-        None => (
-            std::array::from_fn(|j| problem.lower(j).max(0.01)),
-            DMatrix::zeros(4, n),
-        ),
+    let start = start.unwrap_or_else(|| WarmStart {
+        multipliers: std::array::from_fn(|j| problem.lower(j).max(0.01)),
+        gain: DMatrix::zeros(4, n),
+    });
+    let mut point = problem.eval(start.multipliers, &start.gain, MAX_STEPS)?;
+    let mut curvature = Curvature {
+        model: None,
+        fresh: false,
+        use_gradient: false,
     };
-    let mut point = problem.eval(nu0, &k0, MAX_STEPS)?;
-    // −∇²g over all multipliers: from finite differences at the start and whenever the
-    // quasi-Newton model fails, BFGS updates in between.
-    let mut curvature: Option<DMatrix<f64>> = None;
-    let mut fresh = false;
-    let mut use_gradient = false;
     let mut history: Vec<f64> = Vec::new();
-    const MAX_DUAL_STEPS: usize = 200;
     for step in 0..MAX_DUAL_STEPS {
         let violation = max_violation(&point.h);
         let gap = (point.objective - point.dual).abs() / point.objective;
@@ -324,9 +356,8 @@ fn dual_ascent(
         if point.nu.iter().any(|v| *v > 1e12) {
             return Err(LqError::Infeasible);
         }
-        // A feasible point whose dual has stopped rising (less than 1e-10 relative over
-        // STALL steps) is as far as the arithmetic goes; the gap reported says how far.
-        const STALL: usize = 25;
+        // A feasible point whose dual has stopped rising is as far as the arithmetic
+        // goes; the gap reported says how far.
         history.push(point.dual);
         if violation <= tol
             && history.len() > STALL
@@ -334,28 +365,86 @@ fn dual_ascent(
         {
             return Ok(finish(&point, &problem, step));
         }
-        let neg = match &curvature {
-            Some(c) => c.clone(),
-            None => {
-                fresh = true;
-                // A failed difference (a Riccati solve that does not settle) leaves the
-                // scaled gradient, with unit curvature.
-                let c = problem.curvature(&point).unwrap_or_else(|_| {
-                    use_gradient = true;
-                    DMatrix::identity(N_CONSTRAINTS, N_CONSTRAINTS)
-                });
-                curvature = Some(c.clone());
-                c
+        let neg = curvature.model_at(&mut problem, &point);
+        let active = ActiveSet::at(&problem, &point);
+        let direction = active.direction(&neg, &point, curvature.use_gradient);
+        match line_search(&mut problem, &point, &active, &direction) {
+            Some(p) => {
+                curvature.update(&point, &p);
+                point = p;
             }
-        };
-        // Multipliers within EPSILON of their bound whose gradient pushes them further
-        // down are bound (set to the bound); the others are free (Bertsekas' ε-active
-        // set, so that the projection cannot turn a Newton step into a descent).
-        const EPSILON: f64 = 1e-6;
+            // The quasi-Newton model is stale: rebuild it once; if a fresh model finds no
+            // ascent, try one scaled gradient step; if that fails too, the dual has
+            // converged as far as the arithmetic allows.
+            None if curvature.use_gradient => return Ok(finish(&point, &problem, step)),
+            None if curvature.fresh => curvature.use_gradient = true,
+            None => curvature.model = None,
+        }
+    }
+    Ok(finish(&point, &problem, MAX_DUAL_STEPS))
+}
+
+impl Curvature {
+    /// The model at `point`, rebuilt by differences when there is none. A failed
+    /// difference (a Riccati solve that does not settle) leaves the scaled gradient, with
+    /// unit curvature.
+    fn model_at(&mut self, problem: &mut Problem<'_>, point: &Point) -> DMatrix<f64> {
+        if let Some(c) = &self.model {
+            return c.clone();
+        }
+        self.fresh = true;
+        let c = problem.curvature(point).unwrap_or_else(|_| {
+            self.use_gradient = true;
+            DMatrix::identity(N_CONSTRAINTS, N_CONSTRAINTS)
+        });
+        self.model = Some(c.clone());
+        c
+    }
+
+    /// After an accepted step from `from` to `to`: the BFGS update of the model (when the
+    /// step has positive curvature), and back to Newton steps after a gradient step.
+    fn update(&mut self, from: &Point, to: &Point) {
+        let sv = DVector::from_iterator(N_CONSTRAINTS, (0..N_CONSTRAINTS).map(|j| to.nu[j] - from.nu[j]));
+        let yv = DVector::from_iterator(N_CONSTRAINTS, (0..N_CONSTRAINTS).map(|j| from.h[j] - to.h[j]));
+        let sy = sv.dot(&yv);
+        if let Some(c) = self.model.as_mut()
+            && sy > 1e-12 * sv.norm() * yv.norm()
+        {
+            let bs = &*c * &sv;
+            let sbs = sv.dot(&bs);
+            if sbs > 0.0 {
+                *c += &yv * yv.transpose() / sy - &bs * bs.transpose() / sbs;
+            }
+        }
+        self.fresh = false;
+        if self.use_gradient {
+            self.use_gradient = false;
+            self.model = None;
+        }
+    }
+}
+
+/// The multipliers a step may move (`free`) and those held at their lower bound
+/// (`bound`), by the ε-active rule.
+struct ActiveSet {
+    free: Vec<usize>,
+    bound: Vec<usize>,
+}
+
+impl ActiveSet {
+    fn at(problem: &Problem<'_>, point: &Point) -> Self {
         let bound: Vec<usize> = (0..N_CONSTRAINTS)
             .filter(|&j| point.nu[j] - problem.lower(j) <= EPSILON && point.h[j] < 0.0)
             .collect();
-        let free: Vec<usize> = (0..N_CONSTRAINTS).filter(|j| !bound.contains(j)).collect();
+        let free = (0..N_CONSTRAINTS).filter(|j| !bound.contains(j)).collect();
+        ActiveSet { free, bound }
+    }
+
+    /// The ascent direction over the free multipliers: the Newton step of the model
+    /// `neg` (regularised), or a scaled gradient step when asked for or when the model is
+    /// not numerically definite.
+    fn direction(&self, neg: &DMatrix<f64>, point: &Point, use_gradient: bool) -> DVector<f64> {
+        let free = &self.free;
         let m = free.len();
         let mut system = DMatrix::from_fn(m, m, |r, c| neg[(free[r], free[c])]);
         let reg = 1e-10 * system.diagonal().abs().max().max(1e-12);
@@ -366,94 +455,74 @@ fn dual_ascent(
         let gradient_step = |system: &DMatrix<f64>| {
             DVector::from_iterator(m, (0..m).map(|i| rhs[i] / system[(i, i)].abs().max(1e-12)))
         };
-        let direction = if use_gradient {
+        if use_gradient {
             gradient_step(&system)
         } else {
             match system.clone().cholesky() {
                 Some(ch) => ch.solve(&rhs),
-                // Not numerically definite: a scaled gradient step.
                 None => gradient_step(&system),
             }
-        };
-        // Projected Armijo search on g, within a trust region: no multiplier grows by
-        // more than a factor of four (or by four, from near zero) in one step.
-        let mut t: f64 = 1.0;
-        for (idx, &j) in free.iter().enumerate() {
-            let cap = 3.0 * point.nu[j].max(1.0);
-            if direction[idx] > cap {
-                t = t.min(cap / direction[idx]);
-            }
-        }
-        let mut accepted = None;
-        for _ in 0..30 {
-            let mut nu = point.nu;
-            // The box [ν/4, 4ν] (from near zero: [bound, ν + 3]) keeps every trial close
-            // enough for a warm-started Riccati solve; it contains the current point, so
-            // the projected search still ascends for small steps.
-            for (idx, &j) in free.iter().enumerate() {
-                let floor = if point.nu[j] > EPSILON {
-                    point.nu[j] / 4.0
-                } else {
-                    problem.lower(j)
-                };
-                nu[j] = (nu[j] + t * direction[idx]).max(floor.max(problem.lower(j)));
-            }
-            for &j in &bound {
-                nu[j] = problem.lower(j);
-            }
-            // A failed solve (a step far outside the region the warm start covers) is a
-            // rejected step.
-            let Ok(trial) = problem.eval(nu, &point.k, TRIAL_STEPS) else {
-                t *= 0.5;
-                continue;
-            };
-            let predicted: f64 = (0..N_CONSTRAINTS)
-                .map(|j| point.h[j] * (nu[j] - point.nu[j]))
-                .sum();
-            // Near the optimum g changes by less than its rounding error; a step that
-            // keeps g within that error and reduces the violation is progress too.
-            let noise = 1e-12 * point.dual.abs().max(1.0);
-            let ascent = trial.dual >= point.dual + 1e-4 * predicted.max(0.0);
-            let level = trial.dual >= point.dual - noise
-                && max_violation(&trial.h) < max_violation(&point.h);
-            if ascent || level {
-                accepted = Some(trial);
-                break;
-            }
-            t *= 0.5;
-        }
-        match accepted {
-            Some(p) => {
-                let s_vec: Vec<f64> = (0..N_CONSTRAINTS).map(|j| p.nu[j] - point.nu[j]).collect();
-                let y_vec: Vec<f64> = (0..N_CONSTRAINTS).map(|j| point.h[j] - p.h[j]).collect();
-                let sv = DVector::from_vec(s_vec);
-                let yv = DVector::from_vec(y_vec);
-                let sy = sv.dot(&yv);
-                if let Some(c) = curvature.as_mut()
-                    && sy > 1e-12 * sv.norm() * yv.norm()
-                {
-                    let bs = &*c * &sv;
-                    let sbs = sv.dot(&bs);
-                    if sbs > 0.0 {
-                        *c += &yv * yv.transpose() / sy - &bs * bs.transpose() / sbs;
-                    }
-                }
-                fresh = false;
-                if use_gradient {
-                    use_gradient = false;
-                    curvature = None;
-                }
-                point = p;
-            }
-            // The quasi-Newton model is stale: rebuild it once; if a fresh model finds no
-            // ascent, try one scaled gradient step; if that fails too, the dual has
-            // converged as far as the arithmetic allows.
-            None if use_gradient => return Ok(finish(&point, &problem, step)),
-            None if fresh => use_gradient = true,
-            None => curvature = None,
         }
     }
-    Ok(finish(&point, &problem, MAX_DUAL_STEPS))
+}
+
+/// Projected Armijo search on `g` along `direction`, within a trust region: no multiplier
+/// grows by more than a factor of four (or by four, from near zero) in one step. `None`
+/// when thirty halvings find no acceptable point.
+fn line_search(
+    problem: &mut Problem<'_>,
+    point: &Point,
+    active: &ActiveSet,
+    direction: &DVector<f64>,
+) -> Option<Point> {
+    let mut t: f64 = 1.0;
+    for (idx, &j) in active.free.iter().enumerate() {
+        let cap = 3.0 * point.nu[j].max(1.0);
+        if direction[idx] > cap {
+            t = t.min(cap / direction[idx]);
+        }
+    }
+    for _ in 0..30 {
+        let mut nu = point.nu;
+        // The box [ν/4, 4ν] (from near zero: [bound, ν + 3]) keeps every trial close
+        // enough for a warm-started Riccati solve; it contains the current point, so
+        // the projected search still ascends for small steps.
+        for (idx, &j) in active.free.iter().enumerate() {
+            let floor = if point.nu[j] > EPSILON {
+                point.nu[j] / 4.0
+            } else {
+                problem.lower(j)
+            };
+            nu[j] = (nu[j] + t * direction[idx]).max(floor.max(problem.lower(j)));
+        }
+        for &j in &active.bound {
+            nu[j] = problem.lower(j);
+        }
+        // A failed solve (a step far outside the region the warm start covers) is a
+        // rejected step.
+        let Ok(trial) = problem.eval(nu, &point.k, TRIAL_STEPS) else {
+            t *= 0.5;
+            continue;
+        };
+        if acceptable(point, &trial) {
+            return Some(trial);
+        }
+        t *= 0.5;
+    }
+    None
+}
+
+/// Armijo's sufficient ascent of `g`, or, near the optimum where `g` changes by less than
+/// its rounding error, a step that keeps `g` within that error and reduces the violation.
+fn acceptable(point: &Point, trial: &Point) -> bool {
+    let predicted: f64 = (0..N_CONSTRAINTS)
+        .map(|j| point.h[j] * (trial.nu[j] - point.nu[j]))
+        .sum();
+    let noise = 1e-12 * point.dual.abs().max(1.0);
+    let ascent = trial.dual >= point.dual + 1e-4 * predicted.max(0.0);
+    let level =
+        trial.dual >= point.dual - noise && max_violation(&trial.h) < max_violation(&point.h);
+    ascent || level
 }
 
 /// Largest relative RMS violation `sqrt(1 + h) − 1`.
