@@ -4,6 +4,10 @@
 //! that point at byte spans. Only the `fcl` binary renders them (with codespan-reporting),
 //! so libraries stay free of terminal concerns and tests can snapshot the rendered text.
 
+mod code;
+
+pub use code::Code;
+
 use crate::ast::Span;
 
 /// How bad a diagnostic is.
@@ -29,9 +33,9 @@ pub struct Label {
 pub struct Diagnostic {
     /// Error or warning.
     pub severity: Severity,
-    /// A stable, kebab-case class name (`unresolved-name`, `syntax`, ...), used by tests
-    /// and by users who want to silence a class.
-    pub code: &'static str,
+    /// The class of the problem (printed as its stable kebab-case name, `syntax`,
+    /// `unresolved-name`, ...), used by tests and by users who want to select a class.
+    pub code: Code,
     /// One line saying what is wrong.
     pub message: String,
     /// The primary location; the caret goes here.
@@ -46,16 +50,17 @@ pub struct Diagnostic {
 
 impl Diagnostic {
     /// An error of class `code` at `span`.
-    pub fn error(code: &'static str, message: impl Into<String>, span: Span) -> Self {
+    pub fn error(code: Code, message: impl Into<String>, span: Span) -> Self {
         Self::new(Severity::Error, code, message, span)
     }
 
     /// A warning of class `code` at `span`.
-    pub fn warning(code: &'static str, message: impl Into<String>, span: Span) -> Self {
+    pub fn warning(code: Code, message: impl Into<String>, span: Span) -> Self {
         Self::new(Severity::Warning, code, message, span)
     }
 
-    fn new(severity: Severity, code: &'static str, message: impl Into<String>, span: Span) -> Self {
+    fn new(severity: Severity, code: Code, message: impl Into<String>, span: Span) -> Self {
+        debug_assert_eq!(severity, code.severity(), "`{code}` has one severity class");
         Diagnostic {
             severity,
             code,

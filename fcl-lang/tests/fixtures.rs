@@ -6,6 +6,8 @@ mod common;
 
 use std::path::Path;
 
+use fcl_lang::diagnostic::Code;
+
 fn name(path: &Path) -> String {
     path.file_stem()
         .expect("fixture has a name")
@@ -56,7 +58,7 @@ fn err_fixtures_fail_with_plain_syntax_diagnostics() {
             Ok(_) => panic!("{}: parsed, but should not", path.display()),
             Err(d) => d,
         };
-        assert_eq!(d.code, "syntax", "{}", path.display());
+        assert_eq!(d.code, Code::Syntax, "{}", path.display());
         assert!(d.span.start <= d.span.end && d.span.end <= src.len());
         for word in ["kw_", "_op", "rule_", "table_", "value_single", "expr_"] {
             assert!(

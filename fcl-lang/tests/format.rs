@@ -3,6 +3,7 @@
 mod common;
 
 use fcl_lang::ast::*;
+use fcl_lang::diagnostic::Code;
 
 fn num(value: f64) -> Expr {
     Expr::Number {
@@ -141,7 +142,7 @@ fn comments_stay_before_or_after_their_node() {
 #[test]
 fn syntax_errors_pass_through_format_source() {
     let d = fcl_lang::format_source("VEHICLE v A := ; END_VEHICLE").expect_err("fails");
-    assert_eq!(d.code, "syntax");
+    assert_eq!(d.code, Code::Syntax);
 }
 
 #[test]

@@ -1,7 +1,7 @@
 //! Bad FLL/FIS input gets diagnostics that point at the right line and column, and
 //! exporters refuse, with a diagnostic, what the target format cannot express.
 
-use fcl_lang::diagnostic::Diagnostic;
+use fcl_lang::diagnostic::{Code, Diagnostic};
 use fcl_lang::interop::{fis, fll};
 
 /// 1-based line and column of a byte offset.
@@ -16,7 +16,11 @@ fn line_col(text: &str, offset: usize) -> (usize, usize) {
 fn one_error<'a>(text: &'a str, errors: &[Diagnostic]) -> (&'static str, (usize, usize), &'a str) {
     assert_eq!(errors.len(), 1, "{errors:#?}");
     let d = &errors[0];
-    (d.code, line_col(text, d.span.start), &text[d.span.range()])
+    (
+        d.code.as_str(),
+        line_col(text, d.span.start),
+        &text[d.span.range()],
+    )
 }
 
 const FLL: &str = "Engine: e
@@ -144,7 +148,7 @@ fn exporters_refuse_what_the_target_cannot_express() {
     // FIS has only fuzzylite's hedge codes: `somewhat very` has none.
     let f = with("if x is low", "if x is somewhat very low");
     let d = fis::export(&f).unwrap_err();
-    assert_eq!(d.code, "export-unsupported");
+    assert_eq!(d.code, Code::ExportUnsupported);
     assert!(fll::export(&f).is_ok());
 
     // FIS rules cannot mix AND and OR, nor test an output.

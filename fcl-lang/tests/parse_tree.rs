@@ -1,6 +1,7 @@
 //! The trees the parser builds for each construct: what a checker will rely on.
 
 use fcl_lang::ast::*;
+use fcl_lang::diagnostic::Code;
 
 fn parse(src: &str) -> File {
     fcl_lang::parse(src).unwrap_or_else(|d| panic!("{} at {:?} in {src}", d.message, d.span))
@@ -438,7 +439,7 @@ fn spans_point_at_the_source_text() {
 fn overly_deep_trees_are_rejected_not_overflowed() {
     let long_sum = format!("VEHICLE v X := {}1; END_VEHICLE", "1 + ".repeat(400));
     let d = fcl_lang::parse(&long_sum).expect_err("too deep");
-    assert_eq!(d.code, "syntax");
+    assert_eq!(d.code, Code::Syntax);
     let fine = format!("VEHICLE v X := {}1; END_VEHICLE", "1 + ".repeat(100));
     assert!(fcl_lang::parse(&fine).is_ok());
     let long_rule = format!(
@@ -447,6 +448,6 @@ fn overly_deep_trees_are_rejected_not_overflowed() {
     );
     assert_eq!(
         fcl_lang::parse(&long_rule).expect_err("too deep").code,
-        "syntax"
+        Code::Syntax
     );
 }

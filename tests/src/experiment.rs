@@ -51,6 +51,9 @@ END_FUNCTION_BLOCK
 
 const PROFILE_CSV: &str = "distance_m,height_m\n0,0\n10,0.01\n20,0\n";
 
+/// A profile whose third line lacks its height.
+const SHORT_ROW_CSV: &str = "distance_m,height_m\n0,0\n10\n20,0\n";
+
 /// A complete, valid experiment file.
 const BASE: &str = r#"IMPORT "gains.fcl";
 
@@ -108,6 +111,7 @@ fn loader() -> MapLoader {
     MapLoader(BTreeMap::from([
         ("gains.fcl", GAINS_FCL),
         ("profile.csv", PROFILE_CSV),
+        ("short_row.csv", SHORT_ROW_CSV),
     ]))
 }
 
@@ -137,7 +141,7 @@ fn codes(source: &str) -> Vec<&'static str> {
         Ok(_) => Vec::new(),
         Err(files) => files
             .iter()
-            .flat_map(|f| f.diagnostics.iter().map(|d| d.code))
+            .flat_map(|f| f.diagnostics.iter().map(|d| d.code.as_str()))
             .collect(),
     }
 }
@@ -255,6 +259,10 @@ fn each_diagnostic_class_renders() {
         ),
         ("unexpected-argument", edit("PASSIVE;", "PASSIVE gains;")),
         ("io", edit("\"profile.csv\"", "\"missing.csv\"")),
+        (
+            "invalid-profile",
+            edit("\"profile.csv\"", "\"short_row.csv\""),
+        ),
         (
             "import",
             edit("IMPORT \"gains.fcl\";", "IMPORT \"gain.fcl\";"),

@@ -7,36 +7,9 @@
 //!
 //! # Diagnostic classes
 //!
-//! | code | severity | what |
-//! |---|---|---|
-//! | `syntax` | error | the parser could not read the file (reported by `fcl_lang::parse`) |
-//! | `unresolved-variable` | error | a name that should be a variable of the block is not |
-//! | `unresolved-term` | error | a name that should be a term of the variable is not |
-//! | `unresolved-hedge` | error | an unknown hedge in a rule |
-//! | `unresolved-operator` | error | `AND`/`OR`/`ACT`/`ACCU` names no known norm |
-//! | `unresolved-method` | error | `METHOD`/`WEIGHTED`/`ACTIVATION` names no known method |
-//! | `unresolved-term-kind` | error | a term's shape names no known membership function |
-//! | `unknown-setting` | error | a setting key that has no meaning in its section |
-//! | `invalid-setting` | error | a setting value of the wrong form (`RANGE := 3;`) |
-//! | `duplicate-variable` | error | a variable declared twice |
-//! | `duplicate-term` | error | a term defined twice for one variable |
-//! | `duplicate-section` | error | two `FUZZIFY`/`DEFUZZIFY` sections for one variable |
-//! | `wrong-section` | error | `FUZZIFY` of an output, `DEFUZZIFY` of an input |
-//! | `empty-range` | error | `RANGE := (a .. a)` |
-//! | `reversed-range` | error | `RANGE := (hi .. lo)` |
-//! | `missing-range` | error | `PARTITION` without a `RANGE` |
-//! | `unordered-points` | error | a point list whose x values go backwards |
-//! | `shape-arity` | error | a named shape with the wrong number of parameters |
-//! | `rule-reads-output` | error | a condition reads an output no earlier rule has written |
-//! | `rule-writes-input` | error | a conclusion assigns an input |
-//! | `ruletable-row-length` | error | a rule-table row with more or fewer cells than columns |
-//! | `ruletable-cell-arity` | error | a rule-table cell with more or fewer terms than outputs |
-//! | `unwritten-output` | error | an output that no rule writes (in a block with rules) |
-//! | `invalid-number` | error | NaN/inf, a unit or a name where a finite number is needed; weights outside [0, 1]; degrees outside [0, 1] |
-//! | `invalid-function` | error | a Function term with an unknown function or a non-arithmetic operator |
-//! | `term-outside-range` | warning | a term's defining points lie outside its variable's range |
-//! | `unused-term` | warning | a term no rule uses (in a block with rules) |
-//! | `coverage-gap` | warning | a combination of two inputs' terms no rule covers ([`coverage`]) |
+//! Every class the checker reports is a variant of [`fcl_lang::diagnostic::Code`], from
+//! `unresolved-variable` to `coverage-gap`; `docs/diagnostics.md` lists them all with
+//! their meaning and severity (it is generated from the type).
 //!
 //! Reading an output in a condition is legal *chaining* (fuzzylite reads the output's
 //! fuzzy value so far) once an earlier rule has written it; before that it is an error.
@@ -47,7 +20,6 @@
 //! infinite (shoulders, fuzzylite's convention); everything else must be finite.
 
 pub mod activation;
-pub mod codes;
 pub mod coverage;
 pub mod number;
 mod rules;

@@ -9,10 +9,9 @@
 //! one- and two-argument functions (`sin`, `fabs`, `pow`, `atan2`, `min`, ...).
 
 use fcl_lang::ast::{self, BinaryOp, UnaryOp};
-use fcl_lang::diagnostic::Diagnostic;
+use fcl_lang::diagnostic::{Code, Diagnostic};
 use fcl_runtime::fuzzy::expr::{self as rt, Function1, Function2};
 
-use crate::check::codes;
 use crate::check::number::expr_span;
 
 /// What a variable name in a formula refers to.
@@ -60,7 +59,7 @@ pub fn to_runtime(
                     _ => {
                         return Err(Box::new(
                             Diagnostic::error(
-                                codes::UNRESOLVED_VARIABLE,
+                                Code::UnresolvedVariable,
                                 format!("no variable `{}` in this function block", name.name),
                                 name.span,
                             )
@@ -158,7 +157,7 @@ fn invalid(
     message: impl Into<String>,
     label: impl Into<String>,
 ) -> Box<Diagnostic> {
-    Box::new(Diagnostic::error(codes::INVALID_FUNCTION, message, span).with_label(label))
+    Box::new(Diagnostic::error(Code::InvalidFunction, message, span).with_label(label))
 }
 
 /// The span of the formula, for callers reporting about it as a whole.
@@ -223,7 +222,7 @@ mod tests {
             rt::Expr::Number(std::f64::consts::PI)
         );
         let d = to_runtime(&name("nope"), &lookup).unwrap_err();
-        assert_eq!(d.code, codes::UNRESOLVED_VARIABLE);
+        assert_eq!(d.code, Code::UnresolvedVariable);
         let bad = Expr::Call {
             name: Ident {
                 name: "sinx".into(),
@@ -234,7 +233,7 @@ mod tests {
         };
         assert_eq!(
             to_runtime(&bad, &lookup).unwrap_err().code,
-            codes::INVALID_FUNCTION
+            Code::InvalidFunction
         );
     }
 }

@@ -34,7 +34,7 @@ use fcl_lang::ast::{
     Shape, Value, VarItem, VarKind,
 };
 use fcl_lang::desugar::desugar;
-use fcl_lang::diagnostic::Diagnostic;
+use fcl_lang::diagnostic::{Code, Diagnostic};
 use fcl_lang::vocab::{self, Arity, DefuzzifierKind, Dialect, TermKind, WeightedType};
 use fcl_runtime::fuzzy::{
     Activation, Antecedent, Consequent, Defuzzifier, FuzzySystem, Hedge, InputVariable, NamedTerm,
@@ -43,7 +43,7 @@ use fcl_runtime::fuzzy::{
 
 use crate::check::activation::activation;
 use crate::check::scope::{Scope, Var, is_key};
-use crate::check::{self, codes, defuzzifier, disabled, number, scope_ref};
+use crate::check::{self, defuzzifier, disabled, number, scope_ref};
 
 /// Resolution of integral defuzzifiers in sections with a `RANGE` (fuzzylite's default).
 pub const FUZZYLITE_RESOLUTION: usize = 100;
@@ -123,7 +123,7 @@ fn lower_named(file: &File, unnamed: &str) -> Result<Compiled, Vec<Diagnostic>> 
 
 /// An error about something the checker accepts but the runtime cannot represent.
 fn unsupported(span: ast::Span, message: impl Into<String>) -> Diagnostic {
-    Diagnostic::error(codes::UNSUPPORTED, message, span).with_label("not supported by the engine")
+    Diagnostic::error(Code::Unsupported, message, span).with_label("not supported by the engine")
 }
 
 /// Settings of a section by key (last one wins, as in every engine we follow).

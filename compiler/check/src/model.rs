@@ -6,7 +6,7 @@
 //! strings.
 
 use fcl_lang::ast::{File, Span};
-use fcl_lang::diagnostic::Diagnostic;
+use fcl_lang::diagnostic::{Code, Diagnostic};
 use fcl_runtime::fuzzy::FuzzySystem;
 
 use crate::lower::{Compiled, lower_file};
@@ -126,7 +126,7 @@ pub fn load_system(text: &str, format: ModelFormat) -> Result<FuzzySystem, Vec<D
     let compiled = load_systems(text, format)?;
     pick_system(&compiled, None).map_err(|e| {
         vec![Diagnostic::error(
-            "no-function-block",
+            Code::NoFunctionBlock,
             e.to_string(),
             Span::default(),
         )]

@@ -79,7 +79,7 @@ fn to_codespan(source: &str, diagnostic: &Diagnostic) -> CsDiagnostic<()> {
         CsLabel::secondary((), clamp(source, label.span)).with_message(&label.message)
     }));
     CsDiagnostic::new(severity)
-        .with_code(diagnostic.code)
+        .with_code(diagnostic.code.as_str())
         .with_message(&diagnostic.message)
         .with_labels(labels)
         .with_notes(diagnostic.notes.clone())
@@ -101,13 +101,14 @@ fn clamp(source: &str, span: Span) -> std::ops::Range<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use fcl_lang::diagnostic::Code;
 
     fn sample() -> (String, Vec<Diagnostic>) {
         let source = "VAR_INPUT e : REAL;\nRULE 1 : IF e IS NX THEN u IS PB;\n".to_string();
         let at = source.find("NX").unwrap();
         let def = source.find('e').unwrap();
         let d = Diagnostic::error(
-            "unresolved-name",
+            Code::UnresolvedName,
             "unknown term `NX`",
             Span::new(at, at + 2),
         )
@@ -143,8 +144,8 @@ mod tests {
     #[test]
     fn spans_past_the_end_are_clamped_not_fatal() {
         let source = "é";
-        let d = Diagnostic::warning("x", "late", Span::new(1, 99));
+        let d = Diagnostic::warning(Code::UnusedTerm, "late", Span::new(1, 99));
         let text = render_plain("m.fcl", source, &[d]);
-        assert!(text.contains("warning[x]: late"), "{text}");
+        assert!(text.contains("warning[unused-term]: late"), "{text}");
     }
 }

@@ -8,21 +8,30 @@ use std::path::{Path, PathBuf};
 
 use fcl_compiler::check::check;
 use fcl_compiler::lower::lower_file;
+use fcl_compiler::model::{ModelFormat, load_system, read_model};
 use fcl_compiler::render::render_plain;
 use fcl_lang::diagnostic::Diagnostic;
 use proptest::prelude::*;
 
-fn fixtures(kind: &str) -> Vec<PathBuf> {
+/// The fixtures in `fixtures/<kind>` with one of `extensions`, sorted.
+fn fixtures_with(kind: &str, extensions: &[&str]) -> Vec<PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/fixtures")
         .join(kind);
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
         .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
         .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "fcl"))
+        .filter(|p| {
+            p.extension()
+                .is_some_and(|e| extensions.iter().any(|x| e == *x))
+        })
         .collect();
     files.sort();
     files
+}
+
+fn fixtures(kind: &str) -> Vec<PathBuf> {
+    fixtures_with(kind, &["fcl"])
 }
 
 /// Everything the pipeline reports for `source`: the syntax error, or the checker's
@@ -55,12 +64,52 @@ fn every_class_renders_as_snapshotted() {
         let source = std::fs::read_to_string(&path).unwrap();
         let diags = diagnose(&source);
         assert!(
-            diags.iter().any(|d| d.code == class),
+            diags.iter().any(|d| d.code.as_str() == class),
             "err/{class}.fcl produced no `{class}` diagnostic: {diags:#?}"
         );
         let rendered = render_plain(&format!("err/{class}.fcl"), &source, &diags);
         insta::with_settings!({ snapshot_suffix => class.clone(), omit_expression => true, prepend_module_to_snapshot => false }, {
             insta::assert_snapshot!("diagnostic", rendered);
+        });
+    }
+}
+
+/// What converting a model file reports, as the conformance runner and `fcl convert` see
+/// it: the import, check or lowering errors of loading it as one fuzzy system, or, once
+/// it loads, why the other interchange format (FIS for `.fcl` and `.fll`, FLL for
+/// `.fis`) cannot express it.
+fn diagnose_model(source: &str, format: ModelFormat) -> Vec<Diagnostic> {
+    if let Err(errors) = load_system(source, format) {
+        return errors;
+    }
+    let file = fcl_lang::desugar::desugar(&read_model(source, format).unwrap());
+    let exported = match format {
+        ModelFormat::Fis => fcl_lang::interop::fll::export(&file),
+        ModelFormat::Fcl | ModelFormat::Fll => fcl_lang::interop::fis::export(&file),
+    };
+    exported.err().into_iter().collect()
+}
+
+/// The classes of model loading and interchange, one snapshot each like the checker's:
+/// `fixtures/model/<class>.<fcl|fll|fis>` must produce a diagnostic of class `<class>`.
+#[test]
+fn every_model_class_renders_as_snapshotted() {
+    let files = fixtures_with("model", &["fcl", "fll", "fis"]);
+    assert_eq!(files.len(), 4, "one fixture per class");
+    for path in files {
+        let class = path.file_stem().unwrap().to_string_lossy().into_owned();
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        let format = ModelFormat::from_extension(&path.extension().unwrap().to_string_lossy())
+            .expect("a model extension");
+        let source = std::fs::read_to_string(&path).unwrap();
+        let diags = diagnose_model(&source, format);
+        assert!(
+            diags.iter().any(|d| d.code.as_str() == class),
+            "model/{name} produced no `{class}` diagnostic: {diags:#?}"
+        );
+        let rendered = render_plain(&format!("model/{name}"), &source, &diags);
+        insta::with_settings!({ snapshot_suffix => class.clone(), omit_expression => true, prepend_module_to_snapshot => false }, {
+            insta::assert_snapshot!("model", rendered);
         });
     }
 }

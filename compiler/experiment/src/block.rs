@@ -6,7 +6,7 @@
 //! "unknown key, did you mean `SPRUNG_MASS`?" rather than a silently ignored line.
 
 use fcl_lang::ast::{DataBlock, DataItem, Ident, Setting, Statement, Value};
-use fcl_lang::diagnostic::Diagnostic;
+use fcl_lang::diagnostic::{Code, Diagnostic};
 
 use fcl_lang::suggest::closest;
 
@@ -34,7 +34,7 @@ impl<'a> Keys<'a> {
                     if s.key.segments.len() != 1 {
                         diags.push(
                             Diagnostic::error(
-                                "unknown-key",
+                                Code::UnknownKey,
                                 "dotted keys are not allowed here",
                                 s.key.span,
                             )
@@ -50,7 +50,7 @@ impl<'a> Keys<'a> {
                     {
                         diags.push(
                             Diagnostic::error(
-                                "duplicate-key",
+                                Code::DuplicateKey,
                                 format!("`{}` is set twice", key.name),
                                 key.span,
                             )
@@ -103,7 +103,7 @@ impl<'a> Keys<'a> {
     /// A "missing key" diagnostic for this block.
     pub fn missing(&self, key: &str, what: &str) -> Diagnostic {
         Diagnostic::error(
-            "missing-key",
+            Code::MissingKey,
             format!(
                 "{} `{}` has no `{key}`",
                 self.block.kind.name, self.block.name.name
@@ -146,7 +146,7 @@ fn dotted_key_hint(block: &DataBlock) -> &'static str {
 
 fn unknown_key(key: &Ident, block: &DataBlock, known: &[&'static str]) -> Diagnostic {
     let d = Diagnostic::error(
-        "unknown-key",
+        Code::UnknownKey,
         format!("unknown key `{}` in {}", key.name, block.kind.name),
         key.span,
     )

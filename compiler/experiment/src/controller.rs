@@ -6,7 +6,7 @@
 //! than a silently ignored number.
 
 use fcl_lang::ast::{DataBlock, Ident, Statement, Value};
-use fcl_lang::diagnostic::Diagnostic;
+use fcl_lang::diagnostic::{Code, Diagnostic};
 use fcl_runtime::control::{
     ControllerSpec, FuzzyForce, FuzzyPid, GainIncrementScale, Information, InputScaling,
     LqController, LqWeights, PidGains,
@@ -101,7 +101,7 @@ pub fn lower(
         [] => {
             diags.push(
                 Diagnostic::error(
-                    "missing-key",
+                    Code::MissingKey,
                     format!("CONTROLLER `{}` has no control law", block.name.name),
                     block.name.span,
                 )
@@ -115,7 +115,7 @@ pub fn lower(
         [first, second, ..] => {
             diags.push(
                 Diagnostic::error(
-                    "conflicting-keys",
+                    Code::ConflictingKeys,
                     "a controller runs one control law",
                     second.keyword.span,
                 )
@@ -137,7 +137,7 @@ pub fn lower(
         {
             diags.push(
                 Diagnostic::error(
-                    "unknown-key",
+                    Code::UnknownKey,
                     format!("`{key}` does not apply to a {law} controller"),
                     s.key.span,
                 )
@@ -152,7 +152,7 @@ pub fn lower(
         if let Some(arg) = statement.args.first() {
             diags.push(
                 Diagnostic::error(
-                    "unexpected-argument",
+                    Code::UnexpectedArgument,
                     format!("`{law}` takes no arguments"),
                     value_span(arg),
                 )
@@ -213,7 +213,11 @@ pub fn lower(
         other => other.validate(),
     };
     if let Err(message) = checked {
-        diags.push(Diagnostic::error("out-of-range", message, block.name.span));
+        diags.push(Diagnostic::error(
+            Code::OutOfRange,
+            message,
+            block.name.span,
+        ));
         return None;
     }
     Some(spec)
@@ -255,7 +259,7 @@ fn using(
         _ => {
             diags.push(
                 Diagnostic::error(
-                    "missing-key",
+                    Code::MissingKey,
                     format!("`{law}` needs a function block"),
                     statement.span,
                 )
@@ -268,7 +272,7 @@ fn using(
         Some(fb) => Some((name.clone(), fb.evaluator.boxed_clone())),
         None => {
             let d = Diagnostic::error(
-                "unresolved-name",
+                Code::UnresolvedName,
                 format!("no FUNCTION_BLOCK named `{}`", name.name),
                 name.span,
             )
@@ -313,7 +317,7 @@ fn arity(
     };
     diags.push(
         Diagnostic::error(
-            "type-mismatch",
+            Code::TypeMismatch,
             format!(
                 "function block `{}` maps {inputs} inputs to {outputs} outputs",
                 name.name
@@ -337,7 +341,7 @@ fn gains(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> Option<PidGains> {
         && kd < 0.0
     {
         diags.push(
-            Diagnostic::error("out-of-range", "KD must not be negative", value_span(v))
+            Diagnostic::error(Code::OutOfRange, "KD must not be negative", value_span(v))
                 .with_label("a negative KD can make the corner loop singular"),
         );
         return None;
@@ -372,7 +376,7 @@ fn lq(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> Option<LqController> {
             if w[i] == Some(0.0) {
                 diags.push(
                     Diagnostic::error(
-                        "out-of-range",
+                        Code::OutOfRange,
                         "the FORCE weight must be positive",
                         value_span(value),
                     )
@@ -384,7 +388,7 @@ fn lq(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> Option<LqController> {
     }
     if !force_given {
         diags.push(
-            Diagnostic::error("missing-key", "missing FORCE", value_span(v))
+            Diagnostic::error(Code::MissingKey, "missing FORCE", value_span(v))
                 .with_label("give a positive FORCE weight (per N^2)"),
         );
         return None;
@@ -448,7 +452,7 @@ fn scaling(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> Option<InputScaling>
             let hi = ok(quantity(&Value::Expr(hi.clone()), Dimension::NONE), diags)?;
             if lo >= hi {
                 diags.push(
-                    Diagnostic::error("out-of-range", "empty or reversed input range", *span)
+                    Diagnostic::error(Code::OutOfRange, "empty or reversed input range", *span)
                         .with_label("expected `(low .. high)` with low < high"),
                 );
                 return None;
@@ -457,7 +461,7 @@ fn scaling(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> Option<InputScaling>
         }
         Some(other) => {
             diags.push(
-                Diagnostic::error("type-mismatch", "expected a range", value_span(other))
+                Diagnostic::error(Code::TypeMismatch, "expected a range", value_span(other))
                     .with_label("expected `(low .. high)`"),
             );
             return None;
@@ -488,7 +492,7 @@ fn incomplete(
     }
     diags.push(
         Diagnostic::error(
-            "missing-key",
+            Code::MissingKey,
             format!("missing {}", missing.join(", ")),
             value_span(v),
         )
@@ -528,7 +532,7 @@ fn table_evaluator(
             if !(2..=257).contains(&n) {
                 diags.push(
                     Diagnostic::error(
-                        "out-of-range",
+                        Code::OutOfRange,
                         "GRID must be 2 to 257 points",
                         value_span(v),
                     )
@@ -541,8 +545,12 @@ fn table_evaluator(
         [(_, e, _)] => GridSize::MaxError(ok(positive(e, Dimension::NONE), diags)?),
         _ => {
             diags.push(
-                Diagnostic::error("missing-key", "TABLE needs one grid setting", value_span(v))
-                    .with_label("write `TABLE (GRID 33)` or `TABLE (MAX_ERROR 0.05)`"),
+                Diagnostic::error(
+                    Code::MissingKey,
+                    "TABLE needs one grid setting",
+                    value_span(v),
+                )
+                .with_label("write `TABLE (GRID 33)` or `TABLE (MAX_ERROR 0.05)`"),
             );
             return None;
         }
@@ -564,7 +572,7 @@ fn table_evaluator(
         Ok(compiled) => Some(Box::new(compiled.table)),
         Err(e) => {
             diags.push(
-                Diagnostic::error("out-of-range", e.to_string(), value_span(v))
+                Diagnostic::error(Code::OutOfRange, e.to_string(), value_span(v))
                     .with_label("no table for this setting"),
             );
             None

@@ -29,7 +29,7 @@ pub mod values;
 use std::collections::BTreeMap;
 
 use fcl_lang::ast::{DataBlock, File, Item, Span, Value};
-use fcl_lang::diagnostic::Diagnostic;
+use fcl_lang::diagnostic::{Code, Diagnostic};
 use fcl_runtime::control::ControllerSpec;
 use fcl_runtime::evaluator::Evaluator;
 use fcl_runtime::road::RoadSpec;
@@ -260,7 +260,7 @@ pub fn lower_in_scope(
         if !KINDS.iter().any(|k| k.eq_ignore_ascii_case(&b.kind.name)) {
             diags.push(
                 Diagnostic::error(
-                    "unknown-block",
+                    Code::UnknownBlock,
                     format!("unknown block kind `{}`", b.kind.name),
                     b.kind.span,
                 )
@@ -271,7 +271,7 @@ pub fn lower_in_scope(
         if let Some(first) = index.get(b.name.name.as_str()) {
             diags.push(
                 Diagnostic::error(
-                    "duplicate-definition",
+                    Code::DuplicateDefinition,
                     format!("`{}` is defined twice", b.name.name),
                     b.name.span,
                 )
@@ -284,7 +284,7 @@ pub fn lower_in_scope(
         if let Some(first) = imports.get(&b.name.name) {
             diags.push(
                 Diagnostic::error(
-                    "duplicate-definition",
+                    Code::DuplicateDefinition,
                     format!("`{}` is defined twice", b.name.name),
                     b.name.span,
                 )
@@ -427,7 +427,7 @@ impl Lowered<'_> {
                 if let Some(k) = inline.first() {
                     diags.push(
                         Diagnostic::error(
-                            "conflicting-keys",
+                            Code::ConflictingKeys,
                             format!("`{k}` is set both inline and by the SIMULATION block"),
                             keys.setting(k).map_or(b.name.span, |s| s.key.span),
                         )
@@ -482,7 +482,7 @@ impl Lowered<'_> {
             .collect();
         if items.is_empty() {
             diags.push(
-                Diagnostic::error("missing-key", format!("`{key}` is empty"), value_span(v))
+                Diagnostic::error(Code::MissingKey, format!("`{key}` is empty"), value_span(v))
                     .with_label(format!("name at least one {kind}")),
             );
             return None;
@@ -510,7 +510,7 @@ impl Lowered<'_> {
             Some(b) => {
                 diags.push(
                     Diagnostic::error(
-                        "wrong-kind",
+                        Code::WrongKind,
                         format!("`{}` is a {}, not a {kind}", name.name, b.kind.name),
                         name.span,
                     )
@@ -529,7 +529,7 @@ impl Lowered<'_> {
                 }
                 diags.push(
                     Diagnostic::error(
-                        "wrong-kind",
+                        Code::WrongKind,
                         format!("`{}` is a {}, not a {kind}", name.name, imported.kind),
                         name.span,
                     )
@@ -554,7 +554,7 @@ impl Lowered<'_> {
                             .map(|(n, _)| n.as_str()),
                     );
                 let d = Diagnostic::error(
-                    "unresolved-name",
+                    Code::UnresolvedName,
                     format!("no {kind} named `{}`", name.name),
                     name.span,
                 )

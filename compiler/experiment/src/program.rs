@@ -9,7 +9,7 @@
 //! file they point into, because spans are byte offsets into one source.
 
 use fcl_lang::ast::{File, Item, Span};
-use fcl_lang::diagnostic::Diagnostic;
+use fcl_lang::diagnostic::{Code, Diagnostic};
 use fcl_runtime::fuzzy::Engine;
 
 use super::{BlockValue, Experiment, FunctionBlockRef, FunctionBlocks, Imports, SourceLoader};
@@ -168,7 +168,7 @@ fn import_all(
         let Item::Import(import) = item else { continue };
         if depth >= MAX_IMPORT_DEPTH {
             here.push(
-                Diagnostic::error("import", "imports nest too deeply", import.span)
+                Diagnostic::error(Code::Import, "imports nest too deeply", import.span)
                     .with_label("probably an import cycle"),
             );
             return;
@@ -179,7 +179,7 @@ fn import_all(
             Err(e) => {
                 here.push(
                     Diagnostic::error(
-                        "import",
+                        Code::Import,
                         format!("cannot import `{}`: {e}", import.path),
                         import.span,
                     )
@@ -245,7 +245,7 @@ fn merge(scope: &mut Imports, exported: Imports, at: Span, here: &mut Vec<Diagno
             Some(first) if first.origin == block.origin => {}
             Some(first) => here.push(
                 Diagnostic::error(
-                    "duplicate-definition",
+                    Code::DuplicateDefinition,
                     format!("`{name}` is defined twice"),
                     at,
                 )
@@ -276,7 +276,7 @@ impl SourceLoader for Beside<'_> {
 }
 
 fn import_failed(span: Span, path: &str) -> Diagnostic {
-    Diagnostic::error("import", format!("`{path}` has errors"), span)
+    Diagnostic::error(Code::Import, format!("`{path}` has errors"), span)
         .with_label("imported here")
         .with_note("see the diagnostics of that file")
 }

@@ -6,7 +6,7 @@
 //! caller's [`SourceLoader`], so this module does no I/O.
 
 use fcl_lang::ast::{DataBlock, Value};
-use fcl_lang::diagnostic::Diagnostic;
+use fcl_lang::diagnostic::{Code, Diagnostic};
 use fcl_runtime::road::{
     BumpRoad, BumpShape, IsoClass, LateralModel, NoiseConvention, ProfileRoad, RandomRoad,
     RearModel, RoadSpec, Roughness, SinePeriod, SineRoad, TrackRelation,
@@ -79,7 +79,7 @@ pub fn lower(
             Err(_) => {
                 diags.push(
                     Diagnostic::error(
-                        "type-mismatch",
+                        Code::TypeMismatch,
                         "expected a road profile",
                         value_span(other),
                     )
@@ -113,7 +113,7 @@ pub fn lower(
             if let Some(s) = keys.setting(key) {
                 diags.push(
                     Diagnostic::error(
-                        "conflicting-keys",
+                        Code::ConflictingKeys,
                         format!("`{key}` applies only to FILTERED_WHITE_NOISE roads"),
                         s.key.span,
                     )
@@ -129,7 +129,7 @@ pub fn lower(
     let spec = spec?;
     if let Err(message) = spec.validate() {
         diags.push(Diagnostic::error(
-            "out-of-range",
+            Code::OutOfRange,
             message,
             value_span(profile),
         ));
@@ -173,7 +173,7 @@ fn random(keys: &Keys<'_>, args: &Value, diags: &mut Vec<Diagnostic>) -> Option<
         None => {
             diags.push(
                 Diagnostic::error(
-                    "missing-key",
+                    Code::MissingKey,
                     "a random road needs its roughness",
                     value_span(args),
                 )
@@ -205,7 +205,7 @@ fn conflicting(
 ) -> Option<(Roughness, fcl_lang::ast::Span)> {
     if let Some((_, first)) = old {
         diags.push(
-            Diagnostic::error("conflicting-keys", "roughness given twice", span)
+            Diagnostic::error(Code::ConflictingKeys, "roughness given twice", span)
                 .with_label("`CLASS` and `GQ` exclude each other")
                 .with_secondary(first, "roughness first given here"),
         );
@@ -227,7 +227,7 @@ fn random_lateral(v: &Value, diags: &mut Vec<Diagnostic>) -> Option<LateralModel
         _ => {
             let Some(arg) = args.first() else {
                 diags.push(
-                    Diagnostic::error("missing-key", "COHERENCE needs a value", name.span)
+                    Diagnostic::error(Code::MissingKey, "COHERENCE needs a value", name.span)
                         .with_label("write `COHERENCE (0.5)`: γ² in [0, 1]"),
                 );
                 return None;
@@ -236,7 +236,7 @@ fn random_lateral(v: &Value, diags: &mut Vec<Diagnostic>) -> Option<LateralModel
             if !(0.0..=1.0).contains(&c) {
                 diags.push(
                     Diagnostic::error(
-                        "out-of-range",
+                        Code::OutOfRange,
                         "coherence must lie in [0, 1]",
                         value_span(arg),
                     )
@@ -266,7 +266,7 @@ fn noise(v: &Value, diags: &mut Vec<Diagnostic>) -> Option<NoiseConvention> {
     let Some((_, p, _)) = tags.first() else {
         diags.push(
             Diagnostic::error(
-                "missing-key",
+                Code::MissingKey,
                 "SIMULINK_BAND_LIMITED needs a noise power",
                 name.span,
             )
@@ -319,7 +319,7 @@ fn sine(keys: &Keys<'_>, args: &Value, diags: &mut Vec<Diagnostic>) -> Option<Si
                 };
                 if period.is_some() {
                     diags.push(
-                        Diagnostic::error("conflicting-keys", "period given twice", span)
+                        Diagnostic::error(Code::ConflictingKeys, "period given twice", span)
                             .with_label("give either WAVELENGTH or FREQUENCY"),
                     );
                 }
@@ -331,7 +331,7 @@ fn sine(keys: &Keys<'_>, args: &Value, diags: &mut Vec<Diagnostic>) -> Option<Si
     let (Some(amplitude), Some(period)) = (amplitude, period) else {
         diags.push(
             Diagnostic::error(
-                "missing-key",
+                Code::MissingKey,
                 "a sine road needs an amplitude and a period",
                 value_span(args),
             )
@@ -364,7 +364,7 @@ fn bump(
     let (Some(height), Some(length), Some(start)) = (height, length, start) else {
         diags.push(
             Diagnostic::error(
-                "missing-key",
+                Code::MissingKey,
                 "a bump needs a height and a length",
                 value_span(args),
             )
@@ -390,8 +390,12 @@ fn csv_profile(
 ) -> Option<ProfileRoad> {
     let Some(path_value) = args.first() else {
         diags.push(
-            Diagnostic::error("missing-key", "CSV needs a file name", value_span(profile))
-                .with_label("write `CSV (\"profile.csv\")`"),
+            Diagnostic::error(
+                Code::MissingKey,
+                "CSV needs a file name",
+                value_span(profile),
+            )
+            .with_label("write `CSV (\"profile.csv\")`"),
         );
         return None;
     };
@@ -399,7 +403,7 @@ fn csv_profile(
     if keys.get("LEFT_RIGHT").is_some() {
         diags.push(
             Diagnostic::error(
-                "conflicting-keys",
+                Code::ConflictingKeys,
                 "a CSV profile gives its tracks itself",
                 value_span(keys.get("LEFT_RIGHT")?),
             )
@@ -413,7 +417,7 @@ fn csv_profile(
         Err(e) => {
             diags.push(
                 Diagnostic::error(
-                    "io",
+                    Code::Io,
                     format!("cannot read `{path}`: {e}"),
                     value_span(path_value),
                 )
@@ -428,7 +432,7 @@ fn csv_profile(
         Err(e) => {
             diags.push(
                 Diagnostic::error(
-                    "invalid-profile",
+                    Code::InvalidProfile,
                     format!("`{path}`: {e}"),
                     value_span(path_value),
                 )

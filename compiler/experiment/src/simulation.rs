@@ -4,7 +4,7 @@
 //! every experiment must state.
 
 use fcl_lang::ast::Span;
-use fcl_lang::diagnostic::Diagnostic;
+use fcl_lang::diagnostic::{Code, Diagnostic};
 use fcl_runtime::sim::{Integrator, SimSettings};
 
 use super::block::{Keys, ok};
@@ -36,7 +36,7 @@ pub fn lower(keys: &Keys<'_>, at: Span, diags: &mut Vec<Diagnostic>) -> Option<S
         None => {
             diags.push(
                 Diagnostic::error(
-                    "missing-key",
+                    Code::MissingKey,
                     format!(
                         "{} `{}` has no `DURATION`",
                         keys.block().kind.name,
@@ -57,7 +57,7 @@ pub fn lower(keys: &Keys<'_>, at: Span, diags: &mut Vec<Diagnostic>) -> Option<S
         (Some(rate), Some(period)) => {
             diags.push(
                 Diagnostic::error(
-                    "conflicting-keys",
+                    Code::ConflictingKeys,
                     "give either `CONTROL_RATE` or `CONTROL_STEP`",
                     period.key.span,
                 )
@@ -104,7 +104,7 @@ pub fn lower(keys: &Keys<'_>, at: Span, diags: &mut Vec<Diagnostic>) -> Option<S
             .map_or(at, |s| value_span(&s.value));
         diags.push(
             Diagnostic::error(
-                "out-of-range",
+                Code::OutOfRange,
                 "the control period must be a whole multiple of the plant step",
                 span,
             )
@@ -119,7 +119,7 @@ pub fn lower(keys: &Keys<'_>, at: Span, diags: &mut Vec<Diagnostic>) -> Option<S
         let span = keys.get("DISCARD").map_or(at, value_span);
         diags.push(
             Diagnostic::error(
-                "out-of-range",
+                Code::OutOfRange,
                 "the discarded transient is as long as the whole run",
                 span,
             )
@@ -132,7 +132,7 @@ pub fn lower(keys: &Keys<'_>, at: Span, diags: &mut Vec<Diagnostic>) -> Option<S
     }
     if settings.step > settings.duration {
         diags.push(Diagnostic::error(
-            "out-of-range",
+            Code::OutOfRange,
             "the plant step is longer than the run",
             keys.get("STEP").map_or(at, value_span),
         ));

@@ -6,7 +6,7 @@
 //! checked against the dimension the key wants.
 
 use fcl_lang::ast::{BinaryOp, Expr, Ident, Span, UnaryOp, Value};
-use fcl_lang::diagnostic::Diagnostic;
+use fcl_lang::diagnostic::{Code, Diagnostic};
 
 use fcl_compiler::units::{self, Dimension, UnitError};
 use fcl_lang::suggest::closest;
@@ -84,7 +84,7 @@ pub fn eval(expr: &Expr) -> Result<Quantity, Diagnostic> {
                 BinaryOp::Add | BinaryOp::Sub => {
                     if a.dim != b.dim {
                         return Err(Diagnostic::error(
-                            "wrong-unit",
+                            Code::WrongUnit,
                             format!("cannot add {} and {}", a.dim, b.dim),
                             *span,
                         )
@@ -102,7 +102,7 @@ pub fn eval(expr: &Expr) -> Result<Quantity, Diagnostic> {
                 BinaryOp::Pow => {
                     if b.dim != Dimension::NONE || b.value.fract() != 0.0 || b.value.abs() > 8.0 {
                         return Err(Diagnostic::error(
-                            "invalid-number",
+                            Code::InvalidNumber,
                             "exponent must be a small whole number",
                             b.span,
                         )
@@ -133,7 +133,7 @@ fn product(a: Quantity, b: Quantity, sign: i32, span: Span) -> Result<Dimension,
     ) {
         (Some(m), Some(l), Some(t)) => Ok(Dimension::new(m, l, t)),
         _ => Err(Diagnostic::error(
-            "wrong-unit",
+            Code::WrongUnit,
             "unit power too large",
             span,
         )),
@@ -141,12 +141,12 @@ fn product(a: Quantity, b: Quantity, sign: i32, span: Span) -> Result<Dimension,
 }
 
 fn not_a_number(span: Span) -> Diagnostic {
-    Diagnostic::error("type-mismatch", "expected a number", span)
+    Diagnostic::error(Code::TypeMismatch, "expected a number", span)
         .with_label("expected a number, optionally with a unit")
 }
 
 fn unit_error(err: &UnitError, span: Span) -> Diagnostic {
-    let d = Diagnostic::error("unknown-unit", err.to_string(), span).with_label("unknown unit");
+    let d = Diagnostic::error(Code::UnknownUnit, err.to_string(), span).with_label("unknown unit");
     match err {
         UnitError::UnknownSymbol {
             suggestion: Some(s),
@@ -174,7 +174,7 @@ pub fn quantity(value: &Value, dim: Dimension) -> Result<f64, Diagnostic> {
             q.dim.to_string()
         };
         return Err(Diagnostic::error(
-            "wrong-unit",
+            Code::WrongUnit,
             format!("expected a quantity in {dim}, found {written}"),
             q.span,
         )
@@ -182,7 +182,7 @@ pub fn quantity(value: &Value, dim: Dimension) -> Result<f64, Diagnostic> {
     }
     if !q.value.is_finite() {
         return Err(
-            Diagnostic::error("invalid-number", "value must be finite", q.span)
+            Diagnostic::error(Code::InvalidNumber, "value must be finite", q.span)
                 .with_label("NaN and infinity are not allowed here"),
         );
     }
@@ -205,10 +205,12 @@ pub fn positive(value: &Value, dim: Dimension) -> Result<f64, Diagnostic> {
     if v > 0.0 {
         Ok(v)
     } else {
-        Err(
-            Diagnostic::error("out-of-range", "value must be positive", value_span(value))
-                .with_label("expected a value greater than zero"),
+        Err(Diagnostic::error(
+            Code::OutOfRange,
+            "value must be positive",
+            value_span(value),
         )
+        .with_label("expected a value greater than zero"))
     }
 }
 
@@ -219,7 +221,7 @@ pub fn non_negative(value: &Value, dim: Dimension) -> Result<f64, Diagnostic> {
         Ok(v)
     } else {
         Err(Diagnostic::error(
-            "out-of-range",
+            Code::OutOfRange,
             "value must not be negative",
             value_span(value),
         )
@@ -234,7 +236,7 @@ pub fn whole_number(value: &Value) -> Result<u64, Diagnostic> {
         Ok(v as u64)
     } else {
         Err(Diagnostic::error(
-            "invalid-number",
+            Code::InvalidNumber,
             "expected a whole number",
             value_span(value),
         )
@@ -247,7 +249,7 @@ pub fn ident(value: &Value) -> Result<&Ident, Diagnostic> {
     match value {
         Value::Expr(Expr::Path(p)) if p.segments.len() == 1 => Ok(&p.segments[0]),
         _ => Err(
-            Diagnostic::error("type-mismatch", "expected a name", value_span(value))
+            Diagnostic::error(Code::TypeMismatch, "expected a name", value_span(value))
                 .with_label("expected a name"),
         ),
     }
@@ -258,7 +260,7 @@ pub fn string(value: &Value) -> Result<&str, Diagnostic> {
     match value {
         Value::Str { text, .. } => Ok(text),
         _ => Err(Diagnostic::error(
-            "type-mismatch",
+            Code::TypeMismatch,
             "expected a string in double quotes",
             value_span(value),
         )
@@ -283,7 +285,7 @@ pub fn choice(name: &Ident, what: &str, options: &[&'static str]) -> Result<usiz
         return Ok(i);
     }
     let d = Diagnostic::error(
-        "unknown-name",
+        Code::UnknownName,
         format!("unknown {what} `{}`", name.name),
         name.span,
     )
@@ -307,7 +309,7 @@ pub fn tagged<'a>(
         } = item
         else {
             return Err(Diagnostic::error(
-                "type-mismatch",
+                Code::TypeMismatch,
                 "expected `TAG value`",
                 value_span(item),
             )
@@ -319,7 +321,7 @@ pub fn tagged<'a>(
         let i = choice(tag, "field", allowed)?;
         if let Some((_, _, first)) = out.iter().find(|(t, _, _)| *t == allowed[i]) {
             return Err(Diagnostic::error(
-                "duplicate-key",
+                Code::DuplicateKey,
                 format!("`{}` given twice", allowed[i]),
                 tag.span,
             )

@@ -6,7 +6,7 @@
 //! `REAR_TRACK` set them separately.
 
 use fcl_lang::ast::DataBlock;
-use fcl_lang::diagnostic::Diagnostic;
+use fcl_lang::diagnostic::{Code, Diagnostic};
 use fcl_runtime::vehicle::{CornerParams, VehicleParams};
 
 use super::block::{Keys, ok};
@@ -79,7 +79,7 @@ pub fn lower(block: &DataBlock, diags: &mut Vec<Diagnostic>) -> Option<VehiclePa
     // Every value was checked above; the runtime's own check is a second line of defence.
     if let Err(e) = params.validate() {
         diags.push(Diagnostic::error(
-            "out-of-range",
+            Code::OutOfRange,
             e.to_string(),
             block.name.span,
         ));
@@ -102,7 +102,7 @@ fn tracks(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> (Option<f64>, Option<
             if let Some(other) = front.or(rear) {
                 diags.push(
                     Diagnostic::error(
-                        "conflicting-keys",
+                        Code::ConflictingKeys,
                         "`TRACK` sets both tracks; do not also set one of them",
                         value_span(other),
                     )

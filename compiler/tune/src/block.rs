@@ -25,7 +25,7 @@
 use fcl_lang::ast::{
     BinaryOp, DataBlock, Expr, File, FunctionBlock, Ident, Item, Span, UnaryOp, Value,
 };
-use fcl_lang::diagnostic::Diagnostic;
+use fcl_lang::diagnostic::{Code, Diagnostic};
 use fcl_runtime::control::ControllerSpec;
 
 use super::metric::{Metric, SIGNALS, STATISTICS, Signal, Statistic};
@@ -272,7 +272,7 @@ fn lower_one(
                 .collect();
             if items.is_empty() {
                 diags.push(
-                    Diagnostic::error("missing-key", "`SEEDS` is empty", value_span(v))
+                    Diagnostic::error(Code::MissingKey, "`SEEDS` is empty", value_span(v))
                         .with_label("give at least one seed"),
                 );
             }
@@ -319,7 +319,7 @@ fn lower_one(
                     if two_sided {
                         diags.push(
                             Diagnostic::error(
-                                "tune-bound",
+                                Code::TuneBound,
                                 "a constraint is an upper limit",
                                 s.span,
                             )
@@ -341,7 +341,7 @@ fn lower_one(
                 if let Some((_, first)) = &terms {
                     diags.push(
                         Diagnostic::error(
-                            "conflicting-keys",
+                            Code::ConflictingKeys,
                             "a TUNE block minimises one sum",
                             s.span,
                         )
@@ -354,8 +354,12 @@ fn lower_one(
                     [Value::Expr(e)] => ok(sum_terms(e), diags),
                     _ => {
                         diags.push(
-                            Diagnostic::error("type-mismatch", "expected one expression", s.span)
-                                .with_label("write `MINIMIZE RMS(vertical) / PASSIVE + ...;`"),
+                            Diagnostic::error(
+                                Code::TypeMismatch,
+                                "expected one expression",
+                                s.span,
+                            )
+                            .with_label("write `MINIMIZE RMS(vertical) / PASSIVE + ...;`"),
                         );
                         None
                     }
@@ -369,7 +373,7 @@ fn lower_one(
             }
             "" => diags.push(
                 Diagnostic::error(
-                    "unknown-key",
+                    Code::UnknownKey,
                     "a bare expression must follow TARGET or SUBJECT_TO",
                     s.span,
                 )
@@ -382,7 +386,7 @@ fn lower_one(
         (false, Some((_, m))) => {
             diags.push(
                 Diagnostic::error(
-                    "conflicting-keys",
+                    Code::ConflictingKeys,
                     "TARGET and MINIMIZE cannot be combined",
                     m,
                 )
@@ -416,7 +420,7 @@ fn lower_one(
         .and_then(|v| ok(positive(v, Dimension::FORCE), diags));
     if let (Some(at), None) = (uses_lq, keys.get("LQ_FORCE_RMS")) {
         diags.push(
-            Diagnostic::error("missing-key", "LQ needs a force allowance", at)
+            Diagnostic::error(Code::MissingKey, "LQ needs a force allowance", at)
                 .with_label("LQ used here")
                 .with_note(
                     "add `LQ_FORCE_RMS := 500 N;`: the LQ optimum's RMS force limit per corner",
@@ -427,7 +431,7 @@ fn lower_one(
     if let (Some(at), None) = (uses_passive, reference) {
         diags.push(
             Diagnostic::error(
-                "tune-reference",
+                Code::TuneReference,
                 format!(
                     "experiment `{}` has no passive controller to compare with",
                     experiment.name
@@ -445,7 +449,7 @@ fn lower_one(
     if reference == Some(controller) {
         diags.push(
             Diagnostic::error(
-                "tune-reference",
+                Code::TuneReference,
                 "the reference is the tuned controller",
                 keys.get("REFERENCE").map_or(b.name.span, value_span),
             )
@@ -461,7 +465,7 @@ fn lower_one(
     {
         diags.push(
             Diagnostic::error(
-                "tune-reference",
+                Code::TuneReference,
                 format!(
                     "the reference `{}` uses FUNCTION_BLOCK `{}`, whose numbers are tuned",
                     experiment.controllers[r].name, edit.block
@@ -493,7 +497,7 @@ fn lower_one(
 /// A TUNE block without a required statement.
 fn missing_statement(b: &DataBlock, what: &str, fix: &str) -> Diagnostic {
     Diagnostic::error(
-        "missing-key",
+        Code::MissingKey,
         format!("TUNE `{}` has {what}", b.name.name),
         b.name.span,
     )
@@ -514,7 +518,7 @@ fn resolve_experiment(
     if let Some(b) = blocks.iter().find(|b| b.name.name == name.name) {
         diags.push(
             Diagnostic::error(
-                "wrong-kind",
+                Code::WrongKind,
                 format!("`{}` is a {}, not an EXPERIMENT", name.name, b.kind.name),
                 name.span,
             )
@@ -524,7 +528,7 @@ fn resolve_experiment(
         return None;
     }
     let d = Diagnostic::error(
-        "unresolved-name",
+        Code::UnresolvedName,
         format!("no EXPERIMENT named `{}`", name.name),
         name.span,
     )
@@ -543,7 +547,7 @@ fn controller_index(e: &Experiment, name: &Ident, diags: &mut Vec<Diagnostic>) -
         return Some(i);
     }
     let d = Diagnostic::error(
-        "unresolved-name",
+        Code::UnresolvedName,
         format!("experiment `{}` runs no controller `{}`", e.name, name.name),
         name.span,
     )
@@ -572,7 +576,7 @@ fn settings(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> Option<Settings> {
             if x > max {
                 diags.push(
                     Diagnostic::error(
-                        "out-of-range",
+                        Code::OutOfRange,
                         format!("`{key}` must be at most {max}"),
                         value_span(v),
                     )
@@ -649,7 +653,7 @@ fn parameters(
     for s in varies {
         let Some(Value::Expr(Expr::Path(path))) = s.args.first() else {
             diags.push(
-                Diagnostic::error("type-mismatch", "expected a setting path", s.span)
+                Diagnostic::error(Code::TypeMismatch, "expected a setting path", s.span)
                     .with_label("write `VARY controller.KEY FROM start IN (lo .. hi);`"),
             );
             continue;
@@ -675,7 +679,7 @@ fn parameters(
             let Some(block) = controller_block(blocks, &segs[0].name) else {
                 diags.push(
                     Diagnostic::error(
-                        "tune-parameter",
+                        Code::TuneParameter,
                         format!("CONTROLLER `{}` is not defined in this file", segs[0].name),
                         segs[0].span,
                     )
@@ -691,7 +695,7 @@ fn parameters(
                 Some((i, first, _)) if i != index => {
                     diags.push(
                         Diagnostic::error(
-                            "tune-parameter",
+                            Code::TuneParameter,
                             "a TUNE block tunes one controller",
                             segs[0].span,
                         )
@@ -717,7 +721,7 @@ fn parameters(
         } else {
             diags.push(
                 Diagnostic::error(
-                    "tune-parameter",
+                    Code::TuneParameter,
                     "expected `controller.KEY`, `controller.KEY.TAG` or `block.variable.TERM.Pn`",
                     path.span,
                 )
@@ -746,7 +750,7 @@ fn parameters(
                                 (Some(_), Some(_)) => {
                                     diags.push(
                                         Diagnostic::error(
-                                            "out-of-range",
+                                            Code::OutOfRange,
                                             "empty or reversed bounds",
                                             *span,
                                         )
@@ -760,7 +764,7 @@ fn parameters(
                         other => {
                             diags.push(
                                 Diagnostic::error(
-                                    "type-mismatch",
+                                    Code::TypeMismatch,
                                     "expected a range after IN",
                                     other.map_or(s.span, value_span),
                                 )
@@ -773,7 +777,7 @@ fn parameters(
                 other => {
                     diags.push(
                         Diagnostic::error(
-                            "unexpected-argument",
+                            Code::UnexpectedArgument,
                             "unexpected argument",
                             value_span(other),
                         )
@@ -786,7 +790,7 @@ fn parameters(
             if !diags[before..].iter().any(Diagnostic::is_error) {
                 diags.push(
                     Diagnostic::error(
-                        "missing-key",
+                        Code::MissingKey,
                         format!("`{}` has no bounds", path_text(path)),
                         s.span,
                     )
@@ -799,7 +803,7 @@ fn parameters(
         if !(lower..=upper).contains(&start) {
             diags.push(
                 Diagnostic::error(
-                    "out-of-range",
+                    Code::OutOfRange,
                     format!("start value {start} lies outside the bounds"),
                     range_span,
                 )
@@ -809,7 +813,7 @@ fn parameters(
         }
         if setting == Varied::Controller(Tunable::Kd) && lower < 0.0 {
             diags.push(
-                Diagnostic::error("out-of-range", "KD must not be negative", range_span)
+                Diagnostic::error(Code::OutOfRange, "KD must not be negative", range_span)
                     .with_label("a negative KD can make the corner loop singular"),
             );
             continue;
@@ -821,7 +825,7 @@ fn parameters(
         if let Some((_, first)) = out.iter().find(|(p, _)| p.value_span == at) {
             diags.push(
                 Diagnostic::error(
-                    "duplicate-key",
+                    Code::DuplicateKey,
                     format!("`{text}` is varied twice"),
                     path.span,
                 )
@@ -877,7 +881,7 @@ fn function_block_edit(
         if l.block != first.block {
             diags.push(
                 Diagnostic::error(
-                    "tune-parameter",
+                    Code::TuneParameter,
                     "a TUNE block tunes one controller and its one function block",
                     *path_span,
                 )
@@ -889,7 +893,7 @@ fn function_block_edit(
     for ((l, _, range_span), p) in located.iter().zip(&fb_params) {
         let varied = |span: Span| located.iter().any(|(o, _, _)| o.span == span);
         let fail = |message: String, label: String| {
-            Diagnostic::error("out-of-range", message, *range_span).with_label(label)
+            Diagnostic::error(Code::OutOfRange, message, *range_span).with_label(label)
         };
         match l.domain {
             Domain::Positive if p.lower <= 0.0 => diags.push(
@@ -960,7 +964,7 @@ fn function_block_edit(
             if !uses(name) {
                 diags.push(
                     Diagnostic::error(
-                        "tune-parameter",
+                        Code::TuneParameter,
                         format!("controller `{name}` does not use FUNCTION_BLOCK `{block_name}`"),
                         *first_span,
                     )
@@ -984,7 +988,7 @@ fn function_block_edit(
                 [] => {
                     diags.push(
                         Diagnostic::error(
-                            "tune-parameter",
+                            Code::TuneParameter,
                             format!(
                                 "no controller of experiment `{}` uses FUNCTION_BLOCK `{block_name}`",
                                 experiment.name
@@ -1001,7 +1005,7 @@ fn function_block_edit(
                 [a, b, ..] => {
                     diags.push(
                         Diagnostic::error(
-                            "tune-parameter",
+                            Code::TuneParameter,
                             format!(
                                 "controllers `{}` and `{}` both use FUNCTION_BLOCK `{block_name}`",
                                 experiment.controllers[*a].name, experiment.controllers[*b].name
@@ -1087,7 +1091,7 @@ fn locate(
             .collect::<Vec<_>>()
             .join(".");
         let d = Diagnostic::error(
-            "tune-parameter",
+            Code::TuneParameter,
             format!("`{written}` is not a tunable setting"),
             span,
         )
@@ -1109,7 +1113,7 @@ fn locate(
     let Some(setting_item) = setting_item else {
         diags.push(
             Diagnostic::error(
-                "tune-parameter",
+                Code::TuneParameter,
                 format!("CONTROLLER `{}` does not set `{k}`", block.name.name),
                 span,
             )
@@ -1132,7 +1136,7 @@ fn locate(
             });
             let Some(inner) = inner else {
                 diags.push(
-                    Diagnostic::error("tune-parameter", format!("`{k}` has no `{t}`"), span)
+                    Diagnostic::error(Code::TuneParameter, format!("`{k}` has no `{t}`"), span)
                         .with_label("nothing to tune here")
                         .with_secondary(value_span(&setting_item.value), "the setting"),
                 );
@@ -1155,29 +1159,29 @@ fn locate(
 fn metric(e: &Expr) -> Result<Metric, Diagnostic> {
     let Expr::Call { name, args, span } = e else {
         return Err(
-            Diagnostic::error("tune-metric", "expected a metric", expr_span(e))
+            Diagnostic::error(Code::TuneMetric, "expected a metric", expr_span(e))
                 .with_label("expected `RMS(signal)`, `PEAK(signal)` or `RATIO(tyre_load)`"),
         );
     };
     let statistic = choice(name, "statistic", STATISTICS).map_err(|d| Diagnostic {
-        code: "tune-metric",
+        code: Code::TuneMetric,
         ..d
     })?;
     let signal = match args.as_slice() {
         [Expr::Path(p)] if p.segments.len() == 1 => choice(&p.segments[0], "signal", SIGNALS)
             .map_err(|d| Diagnostic {
-                code: "tune-metric",
+                code: Code::TuneMetric,
                 ..d
             })?,
         _ => {
             return Err(
-                Diagnostic::error("tune-metric", "expected one signal name", *span)
+                Diagnostic::error(Code::TuneMetric, "expected one signal name", *span)
                     .with_label(format!("signals: {}", SIGNALS.join(", "))),
             );
         }
     };
     Metric::new(statistic, signal)
-        .map_err(|why| Diagnostic::error("tune-metric", why, *span).with_label("no such metric"))
+        .map_err(|why| Diagnostic::error(Code::TuneMetric, why, *span).with_label("no such metric"))
 }
 
 /// `metric <= bound` or `metric == bound`: the metric, the bound, and whether two-sided.
@@ -1194,7 +1198,7 @@ fn comparison(
     })) = args.first()
     else {
         diags.push(
-            Diagnostic::error("type-mismatch", "expected a comparison", span)
+            Diagnostic::error(Code::TypeMismatch, "expected a comparison", span)
                 .with_label("write `RMS(signal) <= bound`"),
         );
         return None;
@@ -1204,7 +1208,7 @@ fn comparison(
         BinaryOp::Eq => true,
         _ => {
             diags.push(
-                Diagnostic::error("tune-bound", "expected `<=` or `==`", *cmp).with_label(
+                Diagnostic::error(Code::TuneBound, "expected `<=` or `==`", *cmp).with_label(
                     "targets and constraints are upper bounds (`<=`) or equalities (`==`)",
                 ),
             );
@@ -1216,7 +1220,7 @@ fn comparison(
     if b.lq != 0.0 && (m.statistic != Statistic::Rms || m.signal != Signal::Vertical) {
         diags.push(
             Diagnostic::error(
-                "tune-bound",
+                Code::TuneBound,
                 "LQ is defined for RMS(vertical) only",
                 expr_span(rhs),
             )
@@ -1241,7 +1245,7 @@ fn target(args: &[Value], span: Span, diags: &mut Vec<Diagnostic>) -> Option<Tar
         [other, ..] => {
             diags.push(
                 Diagnostic::error(
-                    "unexpected-argument",
+                    Code::UnexpectedArgument,
                     "unexpected argument",
                     value_span(other),
                 )
@@ -1265,7 +1269,7 @@ fn bound(e: &Expr, dim: Dimension) -> Result<Bound, Diagnostic> {
         let q = eval(e).map_err(|d| weight_hint(d, e))?;
         if q.dim != dim && q.dim != Dimension::NONE {
             return Err(Diagnostic::error(
-                "wrong-unit",
+                Code::WrongUnit,
                 format!("expected a bound in {dim}, found {}", q.dim),
                 q.span,
             )
@@ -1273,7 +1277,7 @@ fn bound(e: &Expr, dim: Dimension) -> Result<Bound, Diagnostic> {
         }
         if !q.value.is_finite() {
             return Err(
-                Diagnostic::error("invalid-number", "value must be finite", q.span)
+                Diagnostic::error(Code::InvalidNumber, "value must be finite", q.span)
                     .with_label("NaN and infinity are not allowed here"),
             );
         }
@@ -1287,7 +1291,7 @@ fn bound(e: &Expr, dim: Dimension) -> Result<Bound, Diagnostic> {
         let q = eval(x)?;
         if q.dim != Dimension::NONE {
             return Err(
-                Diagnostic::error("wrong-unit", "expected a plain number", q.span)
+                Diagnostic::error(Code::WrongUnit, "expected a plain number", q.span)
                     .with_label("a factor on PASSIVE or LQ has no unit"),
             );
         }
@@ -1333,7 +1337,7 @@ fn bound(e: &Expr, dim: Dimension) -> Result<Bound, Diagnostic> {
                 Ok(scale(bound(lhs, dim)?, 1.0 / number(rhs)?))
             }
             _ => Err(Diagnostic::error(
-                "tune-bound",
+                Code::TuneBound,
                 "a bound must be linear in PASSIVE and LQ",
                 *span,
             )
@@ -1372,7 +1376,7 @@ fn mentions_symbol(e: &Expr) -> bool {
 
 fn unknown_in_bound(e: &Expr) -> Diagnostic {
     let d = Diagnostic::error(
-        "tune-bound",
+        Code::TuneBound,
         "expected a number, PASSIVE or LQ",
         expr_span(e),
     )
@@ -1390,7 +1394,7 @@ fn unknown_in_bound(e: &Expr) -> Diagnostic {
 fn weight_hint(d: Diagnostic, e: &Expr) -> Diagnostic {
     let weight_unit = matches!(e, Expr::Number { unit: Some(u), .. }
         if u.factors.iter().any(|f| f.symbol.eq_ignore_ascii_case("WEIGHT")));
-    let d = if d.code == "type-mismatch" {
+    let d = if d.code == Code::TypeMismatch {
         unknown_in_bound(e)
     } else {
         d
@@ -1439,10 +1443,12 @@ fn sum_terms(e: &Expr) -> Result<Vec<Term>, Diagnostic> {
             BinaryOp::Div if matches!(&**rhs, Expr::Path(p) if symbol(p) == Some("PASSIVE")) => {
                 let terms = sum_terms(lhs)?;
                 if terms.iter().any(|t| t.relative) {
-                    return Err(
-                        Diagnostic::error("tune-bound", "divided by PASSIVE twice", *span)
-                            .with_label("each metric is divided by PASSIVE at most once"),
-                    );
+                    return Err(Diagnostic::error(
+                        Code::TuneBound,
+                        "divided by PASSIVE twice",
+                        *span,
+                    )
+                    .with_label("each metric is divided by PASSIVE at most once"));
                 }
                 Ok(terms
                     .into_iter()
@@ -1454,14 +1460,14 @@ fn sum_terms(e: &Expr) -> Result<Vec<Term>, Diagnostic> {
             }
             BinaryOp::Div if !has_metric(rhs) => Ok(scaled(sum_terms(lhs)?, 1.0 / constant(rhs)?)),
             _ => Err(Diagnostic::error(
-                "tune-bound",
+                Code::TuneBound,
                 "a sum to minimise must be linear in the metrics",
                 *span,
             )
             .with_label("expected `w * METRIC`, `METRIC / PASSIVE` and sums of them")),
         },
         _ => Err(
-            Diagnostic::error("tune-metric", "expected a metric", expr_span(e))
+            Diagnostic::error(Code::TuneMetric, "expected a metric", expr_span(e))
                 .with_label("expected `RMS(signal)`, `PEAK(signal)` or `RATIO(tyre_load)`"),
         ),
     }

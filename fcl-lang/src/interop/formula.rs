@@ -8,7 +8,7 @@
 
 use super::text::{expr_span, format_number, ident, number, parse_number};
 use crate::ast::{BinaryOp, Expr, Path, Span, UnaryOp};
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Code, Diagnostic};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Tok<'a> {
@@ -31,7 +31,7 @@ pub(crate) fn parse(text: &str, offset: usize) -> Result<Expr, Diagnostic> {
     let expr = p.sum()?;
     if let Some(&(_, span)) = p.toks.get(p.pos) {
         return Err(
-            Diagnostic::error("import-syntax", "unexpected text in formula", span)
+            Diagnostic::error(Code::ImportSyntax, "unexpected text in formula", span)
                 .with_label("expected an operator or the end of the formula"),
         );
     }
@@ -67,7 +67,7 @@ fn tokenize(text: &str, offset: usize) -> Result<Vec<(Tok<'_>, Span)>, Diagnosti
             }
             let span = Span::new(offset + start, offset + i);
             let value = parse_number(&text[start..i]).ok_or_else(|| {
-                Diagnostic::error("import-syntax", "malformed number in formula", span)
+                Diagnostic::error(Code::ImportSyntax, "malformed number in formula", span)
             })?;
             out.push((Tok::Num(value), span));
         } else if c.is_ascii_alphabetic() || c == '_' {
@@ -88,7 +88,7 @@ fn tokenize(text: &str, offset: usize) -> Result<Vec<(Tok<'_>, Span)>, Diagnosti
             let len = text[i..].chars().next().map_or(1, char::len_utf8);
             let span = Span::new(offset + i, offset + i + len);
             return Err(Diagnostic::error(
-                "import-syntax",
+                Code::ImportSyntax,
                 "unexpected character in formula",
                 span,
             )
@@ -245,7 +245,7 @@ impl<'a> Parser<'a> {
 
     fn expected(&self, what: &str) -> Diagnostic {
         Diagnostic::error(
-            "import-syntax",
+            Code::ImportSyntax,
             format!("expected {what} in formula"),
             self.here(),
         )
@@ -351,7 +351,7 @@ fn write_prec(expr: &Expr, min: u8, out: &mut String) -> Result<(), Diagnostic> 
 
 fn unsupported(what: &str, span: Span) -> Diagnostic {
     Diagnostic::error(
-        "export-unsupported",
+        Code::ExportUnsupported,
         format!("fuzzylite formulas cannot express {what}"),
         span,
     )

@@ -7,7 +7,7 @@ use crate::ast::{
     self, Condition, Expr, FbMember, Ident, Item, Rule, RuleBlockItem, Setting, Shape, Span, Value,
     VarItem, VarKind,
 };
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Code, Diagnostic};
 use crate::vocab::{
     self, Activation, DefuzzifierKind, Dialect, SNorm, TNorm, TermKind, WeightedType,
 };
@@ -82,7 +82,7 @@ impl Block<'_> {
 
 fn unsupported(format: &str, what: impl Into<String>, span: Span) -> Diagnostic {
     Diagnostic::error(
-        "export-unsupported",
+        Code::ExportUnsupported,
         format!("{format} cannot express {}", what.into()),
         span,
     )
@@ -128,7 +128,7 @@ impl Reader<'_> {
 
     fn bad_value(&self, s: &Setting, expected: &str, span: Span) -> Diagnostic {
         Diagnostic::error(
-            "export-unsupported",
+            Code::ExportUnsupported,
             format!("`{}` expects {expected} here", key(s)),
             span,
         )
@@ -188,7 +188,7 @@ fn resolve_term<'a>(r: &Reader<'_>, term: &'a ast::Term) -> Result<TermShape<'a>
         Shape::Named { kind, args } => {
             let name = vocab::lookup_term(&kind.name, Dialect::Fcl).ok_or_else(|| {
                 Diagnostic::error(
-                    "export-unsupported",
+                    Code::ExportUnsupported,
                     format!("unknown term kind `{}`", kind.name),
                     kind.span,
                 )
@@ -317,7 +317,7 @@ pub(crate) fn engine<'a>(file: &'a ast::File, format: &str) -> Result<Engine<'a>
                     .find(|v| v.name.name == sec.var.name)
                     .ok_or_else(|| {
                         Diagnostic::error(
-                            "export-unsupported",
+                            Code::ExportUnsupported,
                             format!(
                                 "`{}` has no {} declaration",
                                 sec.var.name,

@@ -8,7 +8,7 @@
 
 use super::text::{format_number, ident, literal_value, number, parse_number};
 use crate::ast::{Conclusion, Condition, Ident, Rule, Span};
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Code, Diagnostic};
 use crate::vocab::Hedge;
 
 struct Parser<'a> {
@@ -47,14 +47,14 @@ pub(crate) fn parse(text: &str, offset: usize) -> Result<Rule, Diagnostic> {
     if p.eat_keyword("with").is_some() {
         let (text, span) = p.next("a weight")?;
         let value = parse_number(text).ok_or_else(|| {
-            Diagnostic::error("import-syntax", "the rule weight is not a number", span)
+            Diagnostic::error(Code::ImportSyntax, "the rule weight is not a number", span)
                 .with_label("expected a number")
         })?;
         weight = Some(number(value, span));
     }
     if let Some(&(_, span)) = p.toks.get(p.pos) {
         return Err(
-            Diagnostic::error("import-syntax", "unexpected text after the rule", span)
+            Diagnostic::error(Code::ImportSyntax, "unexpected text after the rule", span)
                 .with_label("expected `and`, `with` or the end of the rule"),
         );
     }
@@ -104,7 +104,7 @@ impl<'a> Parser<'a> {
 
     fn expected(&self, what: &str) -> Diagnostic {
         Diagnostic::error(
-            "import-syntax",
+            Code::ImportSyntax,
             format!("expected {what} in rule"),
             self.here(),
         )
@@ -212,7 +212,7 @@ pub(crate) fn write(rule: &Rule) -> Result<String, Diagnostic> {
         }
         if c.weight.is_some() {
             return Err(Diagnostic::error(
-                "export-unsupported",
+                Code::ExportUnsupported,
                 "fuzzylite has no per-conclusion weights",
                 c.span,
             )
@@ -229,7 +229,7 @@ pub(crate) fn write(rule: &Rule) -> Result<String, Diagnostic> {
     if let Some(w) = &rule.weight {
         let value = literal_value(w).ok_or_else(|| {
             Diagnostic::error(
-                "export-unsupported",
+                Code::ExportUnsupported,
                 "the rule weight must be a number literal",
                 super::text::expr_span(w),
             )
@@ -309,7 +309,7 @@ fn write_condition(c: &Condition, level: u8, out: &mut String) -> Result<(), Dia
             }
             _ => {
                 return Err(Diagnostic::error(
-                    "export-unsupported",
+                    Code::ExportUnsupported,
                     "fuzzylite cannot negate a compound condition",
                     *span,
                 )

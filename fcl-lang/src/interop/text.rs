@@ -214,7 +214,7 @@ pub(crate) fn unknown_name<'k>(
 ) -> crate::diagnostic::Diagnostic {
     let known: Vec<&str> = known.into_iter().collect();
     let d = crate::diagnostic::Diagnostic::error(
-        "import-unknown",
+        crate::diagnostic::Code::ImportUnknown,
         format!("unknown {what} `{}`", word.text),
         word.span,
     )

@@ -13,7 +13,7 @@ use pest::iterators::Pair;
 
 use super::Rule;
 use crate::ast::*;
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Code, Diagnostic};
 
 /// The deepest expression or condition tree the parser builds.
 pub(crate) const MAX_TREE_DEPTH: usize = 256;
@@ -322,7 +322,7 @@ type Rule_ = crate::ast::Rule;
 fn too_deep(sp: Span, what: &str) -> Box<Diagnostic> {
     Box::new(
         Diagnostic::error(
-            "syntax",
+            Code::Syntax,
             format!("this {what} nests more than {MAX_TREE_DEPTH} levels deep"),
             sp,
         )
@@ -796,7 +796,7 @@ fn quantity(p: Pair<'_, Rule>) -> Result<Expr> {
         .parse::<f64>()
         .map_err(|_| {
             Box::new(
-                Diagnostic::error("syntax", "this number cannot be read", span(&num))
+                Diagnostic::error(Code::Syntax, "this number cannot be read", span(&num))
                     .with_label("not a number"),
             )
         })?;
@@ -821,8 +821,12 @@ fn unit(p: Pair<'_, Rule>) -> Result<Unit> {
                 let power = match it.next() {
                     Some(pw) => pw.as_str().parse::<i32>().map_err(|_| {
                         Box::new(
-                            Diagnostic::error("syntax", "this unit power is too large", span(&pw))
-                                .with_label("not a small integer"),
+                            Diagnostic::error(
+                                Code::Syntax,
+                                "this unit power is too large",
+                                span(&pw),
+                            )
+                            .with_label("not a small integer"),
                         )
                     })?,
                     None => 1,

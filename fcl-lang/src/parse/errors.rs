@@ -8,7 +8,7 @@ use pest::error::{Error, ErrorVariant, InputLocation};
 
 use super::Rule;
 use crate::ast::Span;
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Code, Diagnostic};
 
 /// Converts a pest error on `source` into a `syntax` diagnostic.
 pub(crate) fn to_diagnostic(err: &Error<Rule>, source: &str) -> Diagnostic {
@@ -56,7 +56,7 @@ pub(crate) fn to_diagnostic(err: &Error<Rule>, source: &str) -> Diagnostic {
     } else {
         format!("expected {}", join_or(&expected))
     };
-    Diagnostic::error("syntax", message, span).with_label(format!("found {found}"))
+    Diagnostic::error(Code::Syntax, message, span).with_label(format!("found {found}"))
 }
 
 /// The punctuation worth naming in a message; the rest (`(`, `,`, operators) is implied

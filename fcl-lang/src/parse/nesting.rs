@@ -5,7 +5,7 @@
 //! not a panic). Real programs nest a handful of levels; the bound is far above that.
 
 use crate::ast::Span;
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Code, Diagnostic};
 
 /// The deepest parenthesis nesting a source file may use.
 pub(crate) const MAX_PAREN_DEPTH: usize = 64;
@@ -44,7 +44,7 @@ pub(crate) fn check(source: &str) -> Result<(), Box<Diagnostic>> {
                     if depth > MAX_PAREN_DEPTH {
                         return Err(Box::new(
                             Diagnostic::error(
-                                "syntax",
+                                Code::Syntax,
                                 format!("parentheses nest more than {MAX_PAREN_DEPTH} levels deep"),
                                 Span::new(i, i + 1),
                             )
@@ -78,7 +78,7 @@ mod tests {
     fn shallow_nesting_passes_and_deep_nesting_is_rejected() {
         assert!(check(&"(".repeat(MAX_PAREN_DEPTH)).is_ok());
         let err = check(&"(".repeat(MAX_PAREN_DEPTH + 1)).unwrap_err();
-        assert_eq!(err.code, "syntax");
+        assert_eq!(err.code, Code::Syntax);
         assert_eq!(err.span, Span::new(MAX_PAREN_DEPTH, MAX_PAREN_DEPTH + 1));
     }
 

@@ -9,11 +9,10 @@
 //! the setting through [`activation`], so they cannot disagree.
 
 use fcl_lang::ast::{Expr, Span, Value};
-use fcl_lang::diagnostic::Diagnostic;
+use fcl_lang::diagnostic::{Code, Diagnostic};
 use fcl_lang::vocab::Activation as Method;
 use fcl_runtime::fuzzy::{Activation, Comparison};
 
-use super::codes;
 use super::number;
 use super::suggest::did_you_mean;
 
@@ -36,7 +35,7 @@ pub fn activation(value: &Value) -> Result<Activation, Box<Diagnostic>> {
     let Some(method) = Method::lookup(&name.name) else {
         let known: Vec<&str> = Method::ALL.iter().map(|m| m.name()).collect();
         let d = Diagnostic::error(
-            codes::UNRESOLVED_METHOD,
+            Code::UnresolvedMethod,
             format!("`{}` is not an activation method", name.name),
             name.span,
         )
@@ -136,7 +135,7 @@ fn comparison(value: &Value) -> Result<Comparison, Box<Diagnostic>> {
 
 fn bad(span: Span, label: &str) -> Box<Diagnostic> {
     Box::new(
-        Diagnostic::error(codes::INVALID_SETTING, "invalid value for ACTIVATION", span)
+        Diagnostic::error(Code::InvalidSetting, "invalid value for ACTIVATION", span)
             .with_label(label),
     )
 }

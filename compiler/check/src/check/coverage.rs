@@ -10,9 +10,8 @@
 //! fill is still reported: that errs towards a warning.
 
 use fcl_lang::ast::{Condition, FbMember, FunctionBlock, RuleBlockItem, Span, VarKind};
-use fcl_lang::diagnostic::Diagnostic;
+use fcl_lang::diagnostic::{Code, Diagnostic};
 
-use super::codes;
 use super::scope::Scope;
 
 /// At most this many gaps are reported per pair of inputs and output.
@@ -254,7 +253,7 @@ fn report(scope: &Scope, grid: &Grid, covers: &[Cover], diags: &mut Vec<Diagnost
         };
         for (n, &(i, j)) in gaps.iter().enumerate().take(MAX_GAPS) {
             let mut d = Diagnostic::warning(
-                codes::COVERAGE_GAP,
+                Code::CoverageGap,
                 format!(
                     "{subject} {} IS {} AND {} IS {}",
                     rv.name(),

@@ -6,9 +6,7 @@
 //! and leaves the NaN/inf policy to the caller ([`require_finite`]).
 
 use fcl_lang::ast::{BinaryOp, Expr, UnaryOp};
-use fcl_lang::diagnostic::Diagnostic;
-
-use super::codes;
+use fcl_lang::diagnostic::{Code, Diagnostic};
 
 /// Folds a constant expression to a number, or says why it is not one.
 pub fn eval(expr: &Expr) -> Result<f64, Box<Diagnostic>> {
@@ -16,7 +14,7 @@ pub fn eval(expr: &Expr) -> Result<f64, Box<Diagnostic>> {
         Expr::Number { value, unit, span } => match unit {
             None => Ok(*value),
             Some(unit) => Err(Box::new(Diagnostic::error(
-                codes::INVALID_NUMBER,
+                Code::InvalidNumber,
                 "units are not allowed in a fuzzy block",
                 unit.span,
             )
@@ -71,7 +69,7 @@ pub fn non_finite(expr: &Expr, value: f64, what: &str) -> Diagnostic {
         "-inf"
     };
     Diagnostic::error(
-        codes::INVALID_NUMBER,
+        Code::InvalidNumber,
         format!("{what} must be a finite number, not {shown}"),
         expr_span(expr),
     )
@@ -94,7 +92,7 @@ pub fn expr_span(expr: &Expr) -> fcl_lang::ast::Span {
 }
 
 fn not_a_number(span: fcl_lang::ast::Span) -> Diagnostic {
-    Diagnostic::error(codes::INVALID_NUMBER, "expected a number here", span)
+    Diagnostic::error(Code::InvalidNumber, "expected a number here", span)
         .with_label("expected a constant number")
 }
 
@@ -129,7 +127,7 @@ mod tests {
     #[test]
     fn non_finite_values_are_named() {
         let d = require_finite(&num(f64::NAN), "a term parameter").unwrap_err();
-        assert_eq!(d.code, codes::INVALID_NUMBER);
+        assert_eq!(d.code, Code::InvalidNumber);
         assert!(d.message.contains("not NaN"), "{}", d.message);
         let d = require_finite(&num(f64::NEG_INFINITY), "x").unwrap_err();
         assert!(d.message.contains("-inf"));

@@ -5,9 +5,8 @@ use fcl_lang::ast::{
     Conclusion, Condition, Expr, FbMember, FunctionBlock, Ident, RuleBlockItem, RuleTable, Span,
     VarKind,
 };
-use fcl_lang::diagnostic::Diagnostic;
+use fcl_lang::diagnostic::{Code, Diagnostic};
 
-use super::codes;
 use super::number;
 use super::scope::Scope;
 use super::suggest::did_you_mean;
@@ -100,7 +99,7 @@ fn check_hedges(hedges: &[Ident], diags: &mut Vec<Diagnostic>) {
         if Hedge::lookup(&hedge.name).is_none() {
             let known: Vec<&str> = Hedge::ALL.iter().map(|h| h.name()).collect();
             let d = Diagnostic::error(
-                codes::UNRESOLVED_HEDGE,
+                Code::UnresolvedHedge,
                 format!("unknown hedge `{}`", hedge.name),
                 hedge.span,
             )
@@ -129,7 +128,7 @@ fn check_condition(
             if info.kind == VarKind::Output && !usage.written[v] {
                 diags.push(
                     Diagnostic::error(
-                        codes::RULE_READS_OUTPUT,
+                        Code::RuleReadsOutput,
                         format!("this rule reads output `{}` before any rule has written it", var.name),
                         var.span,
                     )
@@ -178,7 +177,7 @@ fn check_written_var(v: usize, at: Span, scope: &Scope, diags: &mut Vec<Diagnost
     if info.kind == VarKind::Input {
         diags.push(
             Diagnostic::error(
-                codes::RULE_WRITES_INPUT,
+                Code::RuleWritesInput,
                 format!("a rule assigns input `{}`", info.name()),
                 at,
             )
@@ -194,7 +193,7 @@ fn check_weight(weight: &Expr, diags: &mut Vec<Diagnostic>) {
     match number::require_finite(weight, "a rule weight") {
         Ok(w) if !(0.0..=1.0).contains(&w) => diags.push(
             Diagnostic::error(
-                codes::INVALID_NUMBER,
+                Code::InvalidNumber,
                 format!("rule weight {w} is outside [0, 1]"),
                 number::expr_span(weight),
             )
@@ -227,7 +226,7 @@ fn check_table(table: &RuleTable, scope: &Scope, usage: &mut Usage, diags: &mut 
         {
             diags.push(
                 Diagnostic::error(
-                    codes::RULE_READS_OUTPUT,
+                    Code::RuleReadsOutput,
                     format!(
                         "a rule table's rows and columns are inputs, but `{}` is an output",
                         ident.name
@@ -267,7 +266,7 @@ fn check_table(table: &RuleTable, scope: &Scope, usage: &mut Usage, diags: &mut 
             let header = table.columns.last().map_or(header, |c| header.join(c.span));
             diags.push(
                 Diagnostic::error(
-                    codes::RULETABLE_ROW_LENGTH,
+                    Code::RuletableRowLength,
                     format!(
                         "row `{}` has {} cells, but the table has {} columns",
                         row.term.name,
@@ -285,7 +284,7 @@ fn check_table(table: &RuleTable, scope: &Scope, usage: &mut Usage, diags: &mut 
                 let names: Vec<&str> = table.outputs.iter().map(|o| o.name.as_str()).collect();
                 diags.push(
                     Diagnostic::error(
-                        codes::RULETABLE_CELL_ARITY,
+                        Code::RuletableCellArity,
                         format!(
                             "a cell of this table holds {} terms, but the table assigns {} outputs",
                             cell.terms.len(),
@@ -321,7 +320,7 @@ pub fn check_usage(scope: &Scope, usage: &Usage, diags: &mut Vec<Diagnostic>) {
         if var.kind == VarKind::Output && !usage.written[v] {
             diags.push(
                 Diagnostic::error(
-                    codes::UNWRITTEN_OUTPUT,
+                    Code::UnwrittenOutput,
                     format!("no rule writes output `{}`", var.name()),
                     var.decl.name.span,
                 )
@@ -339,7 +338,7 @@ pub fn check_usage(scope: &Scope, usage: &Usage, diags: &mut Vec<Diagnostic>) {
             if !usage.used[v][t] {
                 diags.push(
                     Diagnostic::warning(
-                        codes::UNUSED_TERM,
+                        Code::UnusedTerm,
                         format!(
                             "term `{}` of `{}` is not used by any rule",
                             term.name,

@@ -7,9 +7,8 @@
 use fcl_lang::ast::{
     Expr, FbMember, FunctionBlock, Ident, Span, Term, Value, VarDecl, VarItem, VarKind, VarSection,
 };
-use fcl_lang::diagnostic::Diagnostic;
+use fcl_lang::diagnostic::{Code, Diagnostic};
 
-use super::codes;
 use super::suggest::did_you_mean;
 
 /// One variable of a block.
@@ -64,7 +63,7 @@ impl<'a> Scope<'a> {
                         let first = scope.vars[first].decl.name.span;
                         diags.push(
                             Diagnostic::error(
-                                codes::DUPLICATE_VARIABLE,
+                                Code::DuplicateVariable,
                                 format!("variable `{}` is declared twice", decl.name.name),
                                 decl.name.span,
                             )
@@ -116,7 +115,7 @@ impl<'a> Scope<'a> {
             };
             diags.push(
                 Diagnostic::error(
-                    codes::WRONG_SECTION,
+                    Code::WrongSection,
                     format!(
                         "`{}` is {is}, so it is described by {wants}, not {keyword}",
                         section.var.name
@@ -131,7 +130,7 @@ impl<'a> Scope<'a> {
         if let Some(first) = var.section {
             diags.push(
                 Diagnostic::error(
-                    codes::DUPLICATE_SECTION,
+                    Code::DuplicateSection,
                     format!("`{}` has two {keyword} sections", section.var.name),
                     section.var.span,
                 )
@@ -162,7 +161,7 @@ impl<'a> Scope<'a> {
     /// "unknown variable" at `ident`, with a hint at the closest declared name.
     pub fn unresolved_variable(&self, ident: &Ident, expected: &str) -> Diagnostic {
         let d = Diagnostic::error(
-            codes::UNRESOLVED_VARIABLE,
+            Code::UnresolvedVariable,
             format!("no variable `{}` in this function block", ident.name),
             ident.span,
         )
@@ -174,7 +173,7 @@ impl<'a> Scope<'a> {
     pub fn unresolved_term(&self, var: usize, ident: &Ident) -> Diagnostic {
         let var = &self.vars[var];
         let mut d = Diagnostic::error(
-            codes::UNRESOLVED_TERM,
+            Code::UnresolvedTerm,
             format!("`{}` has no term `{}`", var.name(), ident.name),
             ident.span,
         )
@@ -206,7 +205,7 @@ fn add_term<'a>(
     if let Some(first) = var.term(&ident.name) {
         diags.push(
             Diagnostic::error(
-                codes::DUPLICATE_TERM,
+                Code::DuplicateTerm,
                 format!("`{}` defines term `{}` twice", var.name(), ident.name),
                 ident.span,
             )

@@ -2,13 +2,12 @@
 //! operator, method and option names.
 
 use fcl_lang::ast::{Expr, Ident, Point, Setting, Shape, Span, Term, Value, VarItem, VarKind};
-use fcl_lang::diagnostic::Diagnostic;
+use fcl_lang::diagnostic::{Code, Diagnostic};
 use fcl_lang::vocab::{
     self, Arity, DefuzzifierKind, Dialect, SNorm, TNorm, TermKind, WeightedType,
 };
 
 use super::activation::value_span;
-use super::codes;
 use super::number;
 use super::scope::{Scope, Var, is_key};
 use super::suggest::did_you_mean;
@@ -71,7 +70,7 @@ pub fn check_sections(scope: &Scope, diags: &mut Vec<Diagnostic>) {
         if let (Some(at), None) = (has_partition, range) {
             diags.push(
                 Diagnostic::error(
-                    codes::MISSING_RANGE,
+                    Code::MissingRange,
                     format!(
                         "`{}` is partitioned but has no RANGE to partition",
                         var.name()
@@ -139,7 +138,7 @@ fn check_range(
     if lo == hi {
         diags.push(
             Diagnostic::error(
-                codes::EMPTY_RANGE,
+                Code::EmptyRange,
                 format!("the range ({lo} .. {hi}) is empty"),
                 span,
             )
@@ -151,7 +150,7 @@ fn check_range(
     if lo > hi {
         diags.push(
             Diagnostic::error(
-                codes::REVERSED_RANGE,
+                Code::ReversedRange,
                 format!("the range ({lo} .. {hi}) is reversed"),
                 span,
             )
@@ -171,12 +170,8 @@ fn invalid_setting(setting: &Setting, at: Span, expected: &str) -> Diagnostic {
         .map(|s| s.name.as_str())
         .collect::<Vec<_>>()
         .join(".");
-    Diagnostic::error(
-        codes::INVALID_SETTING,
-        format!("invalid value for {key}"),
-        at,
-    )
-    .with_label(expected)
+    Diagnostic::error(Code::InvalidSetting, format!("invalid value for {key}"), at)
+        .with_label(expected)
 }
 
 /// The single name a value consists of (`COG`, `MAX`), if it is one.
@@ -196,7 +191,7 @@ fn unknown_key(setting: &Setting, keys: &[&str], section: &str) -> Diagnostic {
         .collect();
     let key = key.join(".");
     let d = Diagnostic::error(
-        codes::UNKNOWN_SETTING,
+        Code::UnknownSetting,
         format!("`{key}` is not a setting of a {section}"),
         setting.key.span,
     )
@@ -234,7 +229,7 @@ fn check_section_setting(setting: &Setting, keys: &[&'static str], diags: &mut V
             defuzzifier,
             DefuzzifierKind::ALL,
             |m| m.fcl_name(),
-            codes::UNRESOLVED_METHOD,
+            Code::UnresolvedMethod,
             "a defuzzification method",
             diags,
         ),
@@ -243,7 +238,7 @@ fn check_section_setting(setting: &Setting, keys: &[&'static str], diags: &mut V
             SNorm::lookup,
             SNorm::ALL,
             |m| m.fcl_name(),
-            codes::UNRESOLVED_OPERATOR,
+            Code::UnresolvedOperator,
             "an accumulation operator (an S-norm)",
             diags,
         ),
@@ -252,7 +247,7 @@ fn check_section_setting(setting: &Setting, keys: &[&'static str], diags: &mut V
             WeightedType::lookup,
             WeightedType::ALL,
             |m| m.fcl_name(),
-            codes::UNRESOLVED_METHOD,
+            Code::UnresolvedMethod,
             "a weighting type",
             diags,
         ),
@@ -314,7 +309,7 @@ fn check_name<T: Copy>(
     lookup: fn(&str) -> Option<T>,
     all: &[T],
     fcl_name: fn(T) -> &'static str,
-    code: &'static str,
+    code: Code,
     what: &str,
     diags: &mut Vec<Diagnostic>,
 ) {
@@ -420,7 +415,7 @@ pub fn check_ruleblock_setting(setting: &Setting, diags: &mut Vec<Diagnostic>) {
             TNorm::lookup,
             TNorm::ALL,
             |m| m.fcl_name(),
-            codes::UNRESOLVED_OPERATOR,
+            Code::UnresolvedOperator,
             "a T-norm",
             diags,
         ),
@@ -429,7 +424,7 @@ pub fn check_ruleblock_setting(setting: &Setting, diags: &mut Vec<Diagnostic>) {
             SNorm::lookup,
             SNorm::ALL,
             |m| m.fcl_name(),
-            codes::UNRESOLVED_OPERATOR,
+            Code::UnresolvedOperator,
             "an S-norm",
             diags,
         ),
@@ -452,7 +447,7 @@ fn check_points(points: &[Point], range_check: bool, diags: &mut Vec<Diagnostic>
         match &y {
             Ok(y) if range_check && !(0.0..=1.0).contains(y) => diags.push(
                 Diagnostic::error(
-                    codes::INVALID_NUMBER,
+                    Code::InvalidNumber,
                     format!("membership degree {y} is outside [0, 1]"),
                     number::expr_span(&point.y),
                 )
@@ -468,7 +463,7 @@ fn check_points(points: &[Point], range_check: bool, diags: &mut Vec<Diagnostic>
                 {
                     diags.push(
                         Diagnostic::error(
-                            codes::UNORDERED_POINTS,
+                            Code::UnorderedPoints,
                             format!("point x = {x} comes after x = {px}"),
                             point.span,
                         )
@@ -546,7 +541,7 @@ fn check_term(
     }) {
         diags.push(
             Diagnostic::warning(
-                codes::TERM_OUTSIDE_RANGE,
+                Code::TermOutsideRange,
                 format!(
                     "term `{}` peaks at x = {worst}, outside the range ({lo} .. {hi})",
                     term.name.name
@@ -582,7 +577,7 @@ fn check_named(
     let Some(name) = vocab::lookup_term(&kind.name, Dialect::Fcl) else {
         let known: Vec<&str> = TermKind::ALL.iter().map(|k| k.name()).collect();
         let d = Diagnostic::error(
-            codes::UNRESOLVED_TERM_KIND,
+            Code::UnresolvedTermKind,
             format!("unknown membership function `{}`", kind.name),
             kind.span,
         )
@@ -617,7 +612,7 @@ fn check_named(
     if !ok {
         diags.push(
             Diagnostic::error(
-                codes::SHAPE_ARITY,
+                Code::ShapeArity,
                 format!("`{}` takes {expected}, but {n} are given", kind.name),
                 term.span,
             )
@@ -665,7 +660,7 @@ fn check_named(
         };
         diags.push(
             Diagnostic::error(
-                codes::UNORDERED_POINTS,
+                Code::UnorderedPoints,
                 format!("the vertices of this {} are out of order", name.kind.name()),
                 number::expr_span(&args[w + 1]),
             )
@@ -691,7 +686,7 @@ fn variable_parameter(arg: &Expr, scope: &Scope) -> Option<Diagnostic> {
     let v = scope.var(name)?;
     Some(
         Diagnostic::error(
-            codes::INVALID_NUMBER,
+            Code::InvalidNumber,
             format!("shape parameters must be constant numbers, but `{name}` is a variable"),
             path.span,
         )

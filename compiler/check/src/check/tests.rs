@@ -2,8 +2,9 @@
 //! the finer points of each class.
 
 use super::*;
+use fcl_lang::diagnostic::Code;
 
-fn codes_of(source: &str) -> Vec<&'static str> {
+fn codes_of(source: &str) -> Vec<Code> {
     let file = fcl_lang::parse(source).unwrap_or_else(|d| panic!("{d:?}"));
     check(&file).into_iter().map(|d| d.code).collect()
 }
@@ -31,7 +32,7 @@ fn a_complete_grid_with_or_and_not_has_no_gaps() {
     // `e IS P` is reached only through `NOT N`, so P is reported unused; no cell is a gap.
     assert_eq!(
         codes_of(&block(E_TERMS, U_TERMS, rules)),
-        vec![codes::UNUSED_TERM]
+        vec![Code::UnusedTerm]
     );
 }
 
@@ -43,7 +44,7 @@ fn an_incomplete_grid_names_the_missing_cell() {
     let file = fcl_lang::parse(&block(E_TERMS, U_TERMS, rules)).unwrap();
     let diags = check(&file);
     assert_eq!(diags.len(), 1, "{diags:?}");
-    assert_eq!(diags[0].code, codes::COVERAGE_GAP);
+    assert_eq!(diags[0].code, Code::CoverageGap);
     assert_eq!(diags[0].message, "no rule covers e IS P AND ec IS P");
 }
 
@@ -62,7 +63,7 @@ RULEBLOCK r
   RULE 4 : IF x IS any THEN z IS hi WITH 0.25;
 END_RULEBLOCK
 END_FUNCTION_BLOCK";
-    assert_eq!(codes_of(source), Vec::<&str>::new());
+    assert_eq!(codes_of(source), Vec::<Code>::new());
 }
 
 #[test]
@@ -72,8 +73,8 @@ fn triangle_vertices_must_be_ordered_and_weights_in_range() {
         U_TERMS,
         "RULE 1 : IF e IS N THEN u IS P WITH 1.5; RULE 2 : IF e IS P THEN u IS N;",
     ));
-    assert!(codes.contains(&codes::UNORDERED_POINTS), "{codes:?}");
-    assert!(codes.contains(&codes::INVALID_NUMBER), "{codes:?}");
+    assert!(codes.contains(&Code::UnorderedPoints), "{codes:?}");
+    assert!(codes.contains(&Code::InvalidNumber), "{codes:?}");
 }
 
 #[test]
@@ -83,13 +84,13 @@ fn shoulders_may_be_infinite_but_peaks_may_not() {
         U_TERMS,
         "RULE 1 : IF e IS N THEN u IS P; RULE 2 : IF e IS P THEN u IS N;",
     ));
-    assert!(!ok.contains(&codes::INVALID_NUMBER), "{ok:?}");
+    assert!(!ok.contains(&Code::InvalidNumber), "{ok:?}");
     let bad = codes_of(&block(
         "TERM N := Gaussian inf 1; TERM P := Triangle 0 1 2;",
         U_TERMS,
         "RULE 1 : IF e IS N THEN u IS P; RULE 2 : IF e IS P THEN u IS N;",
     ));
-    assert!(bad.contains(&codes::INVALID_NUMBER), "{bad:?}");
+    assert!(bad.contains(&Code::InvalidNumber), "{bad:?}");
 }
 
 #[test]

@@ -166,7 +166,7 @@ fn unnamed_blocks_take_the_file_stem_and_errors_are_returned() {
         "FUNCTION_BLOCK b VAR_INPUT x : REAL; x : REAL; END_VAR END_FUNCTION_BLOCK",
     )
     .unwrap_err();
-    assert_eq!(err[0].code, codes::DUPLICATE_VARIABLE);
+    assert_eq!(err[0].code, Code::DuplicateVariable);
     let syntax = compile_source("t.fcl", "FUNCTION_BLOCK b VAR_INPUT x REAL; END_VAR").unwrap_err();
     assert!(syntax[0].is_error());
 }
@@ -200,10 +200,10 @@ fn paper_model_lowers_to_147_single_consequent_rules() {
 }
 
 /// The conformance corpus files that cannot be lowered, with the reason's class code.
-const CORPUS_EXCEPTIONS: &[(&str, &str)] = &[
+const CORPUS_EXCEPTIONS: &[(&str, Code)] = &[
     // `GAUSS meanGood stdGood`: jFuzzyLogic's membership-function parameters that follow
     // input variables at run time; our terms have constant parameters.
-    ("jfuzzylogic/fcl/cinthia.fcl", codes::INVALID_NUMBER),
+    ("jfuzzylogic/fcl/cinthia.fcl", Code::InvalidNumber),
 ];
 
 fn fcl_files(dir: &Path, out: &mut Vec<PathBuf>) {

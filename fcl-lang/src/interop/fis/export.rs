@@ -7,12 +7,12 @@ use super::super::text::format_number;
 use super::super::{formula, literal_value};
 use super::HEDGE_CODES;
 use crate::ast::{self, Condition, Ident, Rule, Span};
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Code, Diagnostic};
 use crate::vocab::{self, DefuzzifierKind, Hedge, SNorm, TNorm};
 
 fn unsupported(what: impl Into<String>, span: Span) -> Diagnostic {
     Diagnostic::error(
-        "export-unsupported",
+        Code::ExportUnsupported,
         format!("FIS cannot express {}", what.into()),
         span,
     )
@@ -238,7 +238,7 @@ fn code(
         None if term.name == "any" && parsed.is_empty() => "0.99".to_string(),
         None => {
             return Err(Diagnostic::error(
-                "export-unsupported",
+                Code::ExportUnsupported,
                 format!("`{}` has no term `{}`", var.name.name, term.name),
                 term.span,
             ));

@@ -7,11 +7,11 @@ use super::super::text::{
 };
 use super::HEDGE_CODES;
 use crate::ast::{self, Conclusion, Condition, Expr, Ident, Point, Rule, Shape, Span, Term, Value};
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Code, Diagnostic};
 use crate::vocab::{self, DefuzzifierKind, Dialect, SNorm, TNorm, TermKind};
 
 fn syntax(message: impl Into<String>, span: Span, label: &str) -> Diagnostic {
-    Diagnostic::error("import-syntax", message, span).with_label(label)
+    Diagnostic::error(Code::ImportSyntax, message, span).with_label(label)
 }
 
 #[derive(Clone, Copy, PartialEq)]

@@ -6,7 +6,7 @@ use super::super::read::{self, Engine, TermShape, Variable};
 use super::super::text::format_number;
 use super::super::{formula, rules};
 use crate::ast;
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Code, Diagnostic};
 use crate::vocab::{Activation, DefuzzifierKind, SNorm, TNorm, WeightedType};
 
 /// Writes the tree's one function block as FLL. The tree must be desugared. Settings that
@@ -105,7 +105,7 @@ fn variable(out: &mut String, v: &Variable<'_>, output: bool) -> Result<(), Diag
             None => out.push_str("  defuzzifier: none\n"),
             Some(DefuzzifierKind::ExactCentroid) => {
                 return Err(Diagnostic::error(
-                    "export-unsupported",
+                    Code::ExportUnsupported,
                     "fuzzylite has no exact centroid (COG_EXACT)",
                     v.name.span,
                 )
@@ -144,7 +144,7 @@ fn variable(out: &mut String, v: &Variable<'_>, output: bool) -> Result<(), Diag
             TermShape::Params { kind, params } => {
                 if !kind.in_fuzzylite() {
                     return Err(Diagnostic::error(
-                        "export-unsupported",
+                        Code::ExportUnsupported,
                         format!("fuzzylite has no {} term", kind.name()),
                         t.span,
                     ));

@@ -6,7 +6,7 @@ use super::super::text::{
 };
 use super::super::{formula, rules};
 use crate::ast::{self, Expr, Point, Shape, Span, Term, Value};
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Code, Diagnostic};
 use crate::vocab::{
     self, Activation, DefuzzifierKind, Dialect, SNorm, TNorm, TermKind, WeightedType,
 };
@@ -56,7 +56,7 @@ struct State {
 }
 
 fn syntax(message: impl Into<String>, span: Span, label: &str) -> Diagnostic {
-    Diagnostic::error("import-syntax", message, span).with_label(label)
+    Diagnostic::error(Code::ImportSyntax, message, span).with_label(label)
 }
 
 fn unknown(what: &str, word: Word<'_>, known: impl Iterator<Item = &'static str>) -> Diagnostic {
