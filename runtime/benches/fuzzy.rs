@@ -9,7 +9,7 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use fcl_runtime::fuzzy::{Defuzzifier, Engine, WeightedKind};
+use fcl_runtime::fuzzy::{Defuzzifier, Engine, EvaluationPath, WeightedKind};
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 
@@ -35,23 +35,27 @@ fn bench(c: &mut Criterion) {
         (
             "centroid 100, fast path",
             Defuzzifier::Centroid { resolution: 100 },
-            true,
+            EvaluationPath::Fast,
         ),
         (
             "centroid 100, reference path",
             Defuzzifier::Centroid { resolution: 100 },
-            false,
+            EvaluationPath::Reference,
         ),
-        ("exact centroid", Defuzzifier::ExactCentroid, true),
+        (
+            "exact centroid",
+            Defuzzifier::ExactCentroid,
+            EvaluationPath::Fast,
+        ),
         (
             "weighted average (rule phase only)",
             Defuzzifier::WeightedAverage {
                 kind: WeightedKind::Tsukamoto,
             },
-            true,
+            EvaluationPath::Fast,
         ),
     ];
-    for (name, defuzzifier, fast) in cases {
+    for (name, defuzzifier, path) in cases {
         let mut engine = Engine::new(paper_system(defuzzifier));
         let mut out = [0.0; 3];
         let mut k = 0;
@@ -59,11 +63,7 @@ fn bench(c: &mut Criterion) {
             b.iter(|| {
                 let x = &points[k & 1023];
                 k += 1;
-                if fast {
-                    engine.evaluate(black_box(x), &mut out);
-                } else {
-                    engine.evaluate_reference(black_box(x), &mut out);
-                }
+                engine.evaluate_by(path, black_box(x), &mut out);
                 black_box(out)
             })
         });

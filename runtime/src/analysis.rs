@@ -118,7 +118,7 @@ pub fn stationary_rms(scenario: &Scenario) -> Result<StationaryRms, AnalysisErro
     scenario
         .controller
         .validate()
-        .map_err(AnalysisError::InvalidConfig)?;
+        .map_err(|e| AnalysisError::InvalidConfig(e.to_string()))?;
     if !(scenario.speed.is_finite() && scenario.speed > 0.0) {
         return Err(AnalysisError::InvalidConfig(format!(
             "speed = {} must be finite and positive",
@@ -140,7 +140,7 @@ pub fn stationary_rms(scenario: &Scenario) -> Result<StationaryRms, AnalysisErro
     scenario
         .road
         .validate()
-        .map_err(AnalysisError::InvalidConfig)?;
+        .map_err(|e| AnalysisError::InvalidConfig(e.to_string()))?;
     let model = FullCarModel::new(p);
     let k = feedback_gain(&scenario.controller, &model)?;
     let filter = RoadFilter::new(road, scenario.speed, p.wheelbase(), p.front_track);
@@ -150,7 +150,7 @@ pub fn stationary_rms(scenario: &Scenario) -> Result<StationaryRms, AnalysisErro
     let road_gain = match &scenario.controller {
         ControllerSpec::Lq(c) => {
             c.check_road_states(nr)
-                .map_err(AnalysisError::InvalidConfig)?;
+                .map_err(|e| AnalysisError::InvalidConfig(e.to_string()))?;
             match &c.gain {
                 Some(g) if g.road.ncols() == nr => g.road.clone(),
                 _ => DMatrix::zeros(4, nr),

@@ -30,7 +30,7 @@ mod law;
 mod lq;
 
 pub use law::CornerControllers;
-pub use lq::{Information, LqController, LqGain, LqWeights};
+pub use lq::{Information, LqController, LqControllerError, LqGain, LqWeights};
 
 use crate::evaluator::Evaluator;
 
@@ -180,12 +180,12 @@ impl ControllerSpec {
     }
 
     /// Checks gains, scalings and the evaluators' input and output counts.
-    pub fn validate(&self) -> Result<(), String> {
-        let finite = |name: &str, x: f64| {
+    pub fn validate(&self) -> Result<(), ControllerError> {
+        let finite = |name: &'static str, x: f64| {
             if x.is_finite() {
                 Ok(())
             } else {
-                Err(format!("controller {name} = {x} must be finite"))
+                Err(ControllerError::NotFinite { name, value: x })
             }
         };
         let gains = |g: &PidGains| {
@@ -193,7 +193,7 @@ impl ControllerSpec {
             finite("ki", g.ki)?;
             finite("kd", g.kd)?;
             if g.kd < 0.0 {
-                return Err(format!("controller kd = {} must not be negative", g.kd));
+                return Err(ControllerError::NegativeKd(g.kd));
             }
             Ok(())
         };
@@ -202,19 +202,17 @@ impl ControllerSpec {
             finite("k_ec", s.k_ec)?;
             let (lo, hi) = s.input_range;
             if !(lo.is_finite() && hi.is_finite() && lo < hi) {
-                return Err(format!(
-                    "controller input range ({lo}, {hi}) must be finite and increasing"
-                ));
+                return Err(ControllerError::InputRange { lo, hi });
             }
             Ok(())
         };
         let arity = |e: &dyn Evaluator, outputs: usize| {
             if e.n_inputs() != 2 || e.n_outputs() != outputs {
-                Err(format!(
-                    "controller evaluator maps {} inputs to {} outputs; expected 2 to {outputs}",
-                    e.n_inputs(),
-                    e.n_outputs()
-                ))
+                Err(ControllerError::Arity {
+                    inputs: e.n_inputs(),
+                    outputs: e.n_outputs(),
+                    expected: outputs,
+                })
             } else {
                 Ok(())
             }
@@ -236,7 +234,47 @@ impl ControllerSpec {
                 finite("alpha.d", z.alpha.d)?;
                 arity(z.evaluator.as_ref(), 3)
             }
-            ControllerSpec::Lq(c) => c.validate(),
+            ControllerSpec::Lq(c) => Ok(c.validate()?),
         }
     }
+}
+
+/// Why a [`ControllerSpec`] cannot run.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ControllerError {
+    /// A gain, scaling or weight is infinite or NaN.
+    #[error("controller {name} = {value} must be finite")]
+    NotFinite {
+        /// The parameter, e.g. `kp` or `alpha.d`.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// A negative derivative gain: `I + D H` may then be singular (see the module
+    /// documentation).
+    #[error("controller kd = {0} must not be negative")]
+    NegativeKd(f64),
+    /// The fuzzy input range is not a finite increasing interval.
+    #[error("controller input range ({lo}, {hi}) must be finite and increasing")]
+    InputRange {
+        /// The range's start.
+        lo: f64,
+        /// The range's end.
+        hi: f64,
+    },
+    /// The evaluator does not map `(e, ec)` to the law's outputs.
+    #[error(
+        "controller evaluator maps {inputs} inputs to {outputs} outputs; expected 2 to {expected}"
+    )]
+    Arity {
+        /// The evaluator's inputs.
+        inputs: usize,
+        /// The evaluator's outputs.
+        outputs: usize,
+        /// The outputs the law reads (1 fuzzy, 3 fuzzy-PID).
+        expected: usize,
+    },
+    /// The LQ controller is invalid.
+    #[error(transparent)]
+    Lq(#[from] LqControllerError),
 }

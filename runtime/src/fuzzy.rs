@@ -16,13 +16,13 @@ pub mod op;
 pub mod system;
 pub mod term;
 
-pub use defuzzifier::{Defuzzifier, WeightedKind};
-pub use engine::Engine;
+pub use defuzzifier::{Defuzzifier, DefuzzifierError, WeightedKind};
+pub use engine::{Engine, EvaluationPath};
 pub use hedge::Hedge;
 pub use norm::{SNorm, TNorm};
 pub use system::{
     Activation, Antecedent, Comparison, Consequent, EngineType, FuzzySystem, InputVariable,
-    OutputVariable, Proposition, Rule, RuleBlock, VariableRef,
+    OutputVariable, Proposition, Rule, RuleBlock, SystemError, VariableRef,
 };
 pub use term::{NamedTerm, Term, TermContext};
 

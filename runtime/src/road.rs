@@ -264,19 +264,19 @@ impl ProfileRoad {
 
 impl RoadSpec {
     /// Checks that every parameter is finite and in range; the message names the field.
-    pub fn validate(&self) -> Result<(), String> {
-        let positive = |name: &str, x: f64| {
+    pub fn validate(&self) -> Result<(), RoadError> {
+        let positive = |name: &'static str, x: f64| {
             if x.is_finite() && x > 0.0 {
                 Ok(())
             } else {
-                Err(format!("road {name} = {x} must be finite and positive"))
+                Err(RoadError::NotPositive { name, value: x })
             }
         };
-        let finite = |name: &str, x: f64| {
+        let finite = |name: &'static str, x: f64| {
             if x.is_finite() {
                 Ok(())
             } else {
-                Err(format!("road {name} = {x} must be finite"))
+                Err(RoadError::NotFinite { name, value: x })
             }
         };
         match self {
@@ -290,7 +290,7 @@ impl RoadSpec {
                 if let LateralModel::Coherence(c) = r.lateral
                     && !(0.0..=1.0).contains(&c)
                 {
-                    return Err(format!("road coherence = {c} must lie in [0, 1]"));
+                    return Err(RoadError::Coherence(c));
                 }
                 Ok(())
             }
@@ -317,21 +317,63 @@ impl RoadSpec {
     }
 }
 
-fn check_profile(track: &str, samples: &[(f64, f64)]) -> Result<(), String> {
+fn check_profile(track: &'static str, samples: &[(f64, f64)]) -> Result<(), RoadError> {
     if samples.is_empty() {
-        return Err(format!("road profile ({track} track) has no samples"));
+        return Err(RoadError::NoSamples { track });
     }
     for (i, &(x, z)) in samples.iter().enumerate() {
         if !x.is_finite() || !z.is_finite() {
-            return Err(format!(
-                "road profile ({track} track) sample {i} is not finite"
-            ));
+            return Err(RoadError::SampleNotFinite { track, sample: i });
         }
         if i > 0 && x <= samples[i - 1].0 {
-            return Err(format!(
-                "road profile ({track} track) distance must increase strictly at sample {i}"
-            ));
+            return Err(RoadError::DistanceNotIncreasing { track, sample: i });
         }
     }
     Ok(())
+}
+
+/// Why a [`RoadSpec`] cannot be simulated; the message names the field.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum RoadError {
+    /// A length, frequency or spectral parameter that must be positive is not.
+    #[error("road {name} = {value} must be finite and positive")]
+    NotPositive {
+        /// The parameter, e.g. `n0` or `bump length`.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// An amplitude or offset is infinite or NaN.
+    #[error("road {name} = {value} must be finite")]
+    NotFinite {
+        /// The parameter, e.g. `amplitude`.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// The left-right coherence is not a correlation.
+    #[error("road coherence = {0} must lie in [0, 1]")]
+    Coherence(f64),
+    /// A profile track without samples.
+    #[error("road profile ({track} track) has no samples")]
+    NoSamples {
+        /// `left` or `right`.
+        track: &'static str,
+    },
+    /// A profile sample with an infinite or NaN coordinate.
+    #[error("road profile ({track} track) sample {sample} is not finite")]
+    SampleNotFinite {
+        /// `left` or `right`.
+        track: &'static str,
+        /// The sample's index.
+        sample: usize,
+    },
+    /// A profile sample at or before the previous one's distance.
+    #[error("road profile ({track} track) distance must increase strictly at sample {sample}")]
+    DistanceNotIncreasing {
+        /// `left` or `right`.
+        track: &'static str,
+        /// The sample's index.
+        sample: usize,
+    },
 }

@@ -182,8 +182,8 @@ impl Scenario {
     fn validate(&self) -> Result<usize, SimError> {
         let bad = SimError::InvalidConfig;
         self.vehicle.validate().map_err(|e| bad(e.to_string()))?;
-        self.road.validate().map_err(bad)?;
-        self.controller.validate().map_err(bad)?;
+        self.road.validate().map_err(|e| bad(e.to_string()))?;
+        self.controller.validate().map_err(|e| bad(e.to_string()))?;
         if let ControllerSpec::Lq(lq) = &self.controller {
             let road_states = match &self.road {
                 RoadSpec::Random(r) => RoadFilter::new(
@@ -195,7 +195,8 @@ impl Scenario {
                 .n_states(),
                 _ => 0,
             };
-            lq.check_road_states(road_states).map_err(bad)?;
+            lq.check_road_states(road_states)
+                .map_err(|e| bad(e.to_string()))?;
         }
         let s = &self.settings;
         let positive = |name: &str, x: f64| {

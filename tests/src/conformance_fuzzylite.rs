@@ -74,7 +74,7 @@ fn run(format: ModelFormat) -> Vec<String> {
         let bound = fuzzylite_bound(&relative);
         let outcome = load_system(&text, format)
             .map_err(|d| format!("does not load: {d:?}"))
-            .and_then(|system| compare_fld(system, &dataset, bound));
+            .and_then(|system| compare_fld(system, &dataset, bound).map_err(|e| e.to_string()));
         let problem = match &outcome {
             Ok(c) if c.passed() => None,
             Ok(c) => Some(format!(

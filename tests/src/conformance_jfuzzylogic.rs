@@ -75,7 +75,7 @@ fn junit_tables_match_as_jfuzzylogic_checks_them() {
         );
         let outcome = load_system(&model, ModelFormat::Fcl)
             .map_err(|d| format!("does not load: {d:?}"))
-            .and_then(|system| compare_junit(system, &table));
+            .and_then(|system| compare_junit(system, &table).map_err(|e| e.to_string()));
         match outcome {
             Ok(c) if c.passed() => {
                 // Membership tables have one input column; the tipper has two.

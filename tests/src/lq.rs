@@ -217,6 +217,7 @@ fn lq_controllers_lower_and_get_a_gain_per_cell() {
         unsynthesised
             .validate()
             .unwrap_err()
+            .to_string()
             .contains("synthesised")
     );
 }

@@ -14,7 +14,7 @@
 
 use fcl_runtime::evaluator::Evaluator;
 
-use fcl_runtime::fuzzy::{Engine, FuzzySystem, NamedTerm, TermContext};
+use fcl_runtime::fuzzy::{Engine, FuzzySystem, NamedTerm, SystemError, TermContext};
 
 use crate::data::Table;
 
@@ -271,7 +271,7 @@ pub fn compare_fld(
     system: FuzzySystem,
     dataset: &Table,
     tolerance: f64,
-) -> Result<Comparison, String> {
+) -> Result<Comparison, ComparisonError> {
     let inputs = columns_of(dataset, system.inputs.iter().map(|v| v.name.as_str()))?;
     let outputs = columns_of(dataset, system.outputs.iter().map(|v| v.name.as_str()))?;
     let mut engine = Engine::try_new(system)?;
@@ -288,7 +288,7 @@ pub fn compare_fld(
 /// terms' membership degrees at the input are compared, without evaluating rules.
 /// Otherwise the columns are the system's inputs and outputs (`service food tip`), and
 /// the outputs of one engine evaluating the rows in order are compared.
-pub fn compare_junit(system: FuzzySystem, table: &Table) -> Result<Comparison, String> {
+pub fn compare_junit(system: FuzzySystem, table: &Table) -> Result<Comparison, ComparisonError> {
     let rows = table.rows.iter().skip(1).cloned().collect();
     let expected = Table {
         header: table.header.clone(),
@@ -303,7 +303,7 @@ pub fn compare_junit(system: FuzzySystem, table: &Table) -> Result<Comparison, S
             .collect(),
     };
     let Some((first, rest)) = table.header.split_first() else {
-        return Err("the table has no columns".to_string());
+        return Err(ComparisonError::NoColumns);
     };
     let membership_input = system
         .inputs
@@ -344,17 +344,36 @@ pub fn compare_junit(system: FuzzySystem, table: &Table) -> Result<Comparison, S
 fn columns_of<'a>(
     table: &Table,
     names: impl Iterator<Item = &'a str>,
-) -> Result<Vec<usize>, String> {
+) -> Result<Vec<usize>, ComparisonError> {
     names
         .map(|name| {
-            table.column(name).ok_or_else(|| {
-                format!(
-                    "the dataset has no column `{name}` (it has: {})",
-                    table.header.join(" ")
-                )
-            })
+            table
+                .column(name)
+                .ok_or_else(|| ComparisonError::MissingColumn {
+                    name: name.to_string(),
+                    header: table.header.join(" "),
+                })
         })
         .collect()
+}
+
+/// Why a system cannot be compared with a reference table.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ComparisonError {
+    /// The table has no header at all.
+    #[error("the table has no columns")]
+    NoColumns,
+    /// A variable of the system has no column to read or compare.
+    #[error("the dataset has no column `{name}` (it has: {header})")]
+    MissingColumn {
+        /// The variable's name.
+        name: String,
+        /// The table's column names, space-separated.
+        header: String,
+    },
+    /// The system is invalid, so no engine runs it.
+    #[error(transparent)]
+    System(#[from] SystemError),
 }
 
 /// The verdict on one corpus file, as the report lists it.
@@ -581,7 +600,7 @@ mod tests {
         assert_eq!(bad.failures, 1);
         assert!((bad.max_error - 0.1).abs() < 1e-12);
         let missing = compare_fld(two_rule_system(), &table(&["x"], vec![]), 1e-6);
-        assert!(missing.unwrap_err().contains("no column `y`"));
+        assert!(missing.unwrap_err().to_string().contains("no column `y`"));
     }
 
     #[test]

@@ -80,7 +80,7 @@ enum StrategyArg {
     Table,
 }
 
-fn parse_number(s: &str) -> Result<NumberType, String> {
+fn parse_number(s: &str) -> Result<NumberType, fcl_codegen::rust::UnknownNumberType> {
     s.parse()
 }
 

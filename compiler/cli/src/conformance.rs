@@ -168,13 +168,15 @@ fn judge(path: &Path, relative: &str) -> ReportEntry {
         Reference::Fld(dataset) => {
             let bound = conformance::fuzzylite_bound(relative);
             (
-                read_table(dataset, TableFormat::Fld).and_then(|t| compare_fld(system, &t, bound)),
+                read_table(dataset, TableFormat::Fld)
+                    .and_then(|t| compare_fld(system, &t, bound).map_err(|e| e.to_string())),
                 Some(bound),
             )
         }
         // Matching after rounding ×100 allows errors up to half a hundredth.
         Reference::Junit(table) => (
-            read_table(table, TableFormat::Fld).and_then(|t| compare_junit(system, &t)),
+            read_table(table, TableFormat::Fld)
+                .and_then(|t| compare_junit(system, &t).map_err(|e| e.to_string())),
             Some(5e-3),
         ),
     };

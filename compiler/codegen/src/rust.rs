@@ -48,7 +48,7 @@ use rand_pcg::Pcg64Mcg;
 use rayon::prelude::*;
 use sha2::{Digest, Sha256};
 
-use arith::{Arith, F32, F64, Fixed};
+use arith::{Arith, ConstantError, F32, F64, Fixed};
 use emit::{Footprint, Io, q15_shift};
 use plan::{Plan, Unsupported};
 
@@ -88,19 +88,22 @@ impl NumberType {
 }
 
 impl std::str::FromStr for NumberType {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
+    type Err = UnknownNumberType;
+    fn from_str(s: &str) -> Result<Self, UnknownNumberType> {
         match s {
             "f32" => Ok(NumberType::F32),
             "f64" => Ok(NumberType::F64),
             "q15" => Ok(NumberType::Q15),
             "q16.16" => Ok(NumberType::Q16_16),
-            _ => Err(format!(
-                "unknown number type `{s}` (expected f32, f64, q15 or q16.16)"
-            )),
+            _ => Err(UnknownNumberType(s.to_string())),
         }
     }
 }
+
+/// A `--float` spelling that names no [`NumberType`].
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("unknown number type `{0}` (expected f32, f64, q15 or q16.16)")]
+pub struct UnknownNumberType(pub String);
 
 /// What to generate, and what the header records about where it came from.
 #[derive(Clone, Debug)]
@@ -405,7 +408,7 @@ fn refuse_exact_centroid<A: Arith>(
 
 fn map_program<U>(
     p: &Program<f64>,
-    q: &impl Fn(f64) -> Result<U, String>,
+    q: &impl Fn(f64) -> Result<U, ConstantError>,
 ) -> Result<Program<U>, Unsupported> {
     Ok(match p {
         Program::Exact(plan) => Program::Exact(plan.map(q)?),
@@ -435,7 +438,7 @@ fn measure(
     model: &Model,
     options: &RustOptions,
 ) -> Result<(Vec<f64>, usize, usize), Unsupported> {
-    let engine = Engine::try_new(system.clone()).map_err(Unsupported)?;
+    let engine = Engine::try_new(system.clone()).map_err(|e| Unsupported(e.to_string()))?;
     let n = system.inputs.len();
     let outputs = system.outputs.len();
     let per_axis = if n == 0 {

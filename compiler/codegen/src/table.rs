@@ -18,7 +18,7 @@ mod tests;
 use std::fmt;
 
 use fcl_runtime::evaluator::Evaluator;
-use fcl_runtime::fuzzy::{Engine, FuzzySystem};
+use fcl_runtime::fuzzy::{Engine, FuzzySystem, SystemError};
 use fcl_runtime::table::{Axis, Table};
 
 pub use measure::ErrorBound;
@@ -84,7 +84,7 @@ impl Default for TableOptions {
 #[derive(Clone, Debug, PartialEq)]
 pub enum TableBuildError {
     /// The system cannot be evaluated (it fails validation).
-    System(String),
+    System(SystemError),
     /// The options or the input ranges do not make a grid.
     Grid(String),
     /// No grid up to the size limit meets the bound; the best one found is stated.

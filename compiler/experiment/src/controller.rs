@@ -209,8 +209,8 @@ pub fn lower(
     let spec = spec?;
     // An LQ gain is synthesised later, per car, road and speed (`fcl_lq`).
     let checked = match &spec {
-        ControllerSpec::Lq(c) => c.weights.validate(),
-        other => other.validate(),
+        ControllerSpec::Lq(c) => c.weights.validate().map_err(|e| e.to_string()),
+        other => other.validate().map_err(|e| e.to_string()),
     };
     if let Err(message) = checked {
         diags.push(Diagnostic::error("out-of-range", message, block.name.span));

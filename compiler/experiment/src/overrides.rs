@@ -5,7 +5,7 @@
 //! [`ControllerSpec`]. Values are given as written in the CONTROLLER block (SI), and the
 //! block's `ERROR` convention is applied here exactly as lowering applies it.
 
-use fcl_runtime::control::ControllerSpec;
+use fcl_runtime::control::{ControllerError, ControllerSpec};
 
 use fcl_compiler::units::Dimension;
 
@@ -78,7 +78,7 @@ pub fn apply(
     setting: Tunable,
     value: f64,
     error_sign: f64,
-) -> Result<(), String> {
+) -> Result<(), OverrideError> {
     let v = if setting.signed() {
         error_sign * value
     } else {
@@ -101,10 +101,10 @@ pub fn apply(
         (ControllerSpec::Fuzzy(f), Tunable::ScaleEc) => &mut f.scaling.k_ec,
         (ControllerSpec::Fuzzy(f), Tunable::OutputScale) => &mut f.output_scale,
         (spec, setting) => {
-            return Err(format!(
-                "a {} controller has no setting {setting:?}",
-                spec.name()
-            ));
+            return Err(OverrideError::NoSetting {
+                controller: spec.name(),
+                setting,
+            });
         }
     };
     *slot = v;
@@ -116,11 +116,27 @@ pub fn with_overrides(
     spec: &ControllerSpec,
     overrides: &[(Tunable, f64)],
     error_sign: f64,
-) -> Result<ControllerSpec, String> {
+) -> Result<ControllerSpec, OverrideError> {
     let mut out = spec.clone();
     for &(setting, value) in overrides {
         apply(&mut out, setting, value, error_sign)?;
     }
     out.validate()?;
     Ok(out)
+}
+
+/// Why a controller setting cannot be overridden.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum OverrideError {
+    /// The controller's law has no such setting (e.g. `KD` of a fuzzy controller).
+    #[error("a {controller} controller has no setting {setting:?}")]
+    NoSetting {
+        /// The law's name ([`ControllerSpec::name`]).
+        controller: &'static str,
+        /// The setting asked for.
+        setting: Tunable,
+    },
+    /// The overridden controller does not validate.
+    #[error(transparent)]
+    Invalid(#[from] ControllerError),
 }

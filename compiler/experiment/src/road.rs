@@ -9,7 +9,7 @@ use fcl_lang::ast::{DataBlock, Value};
 use fcl_lang::diagnostic::Diagnostic;
 use fcl_runtime::road::{
     BumpRoad, BumpShape, IsoClass, LateralModel, NoiseConvention, ProfileRoad, RandomRoad,
-    RearModel, RoadSpec, Roughness, SinePeriod, SineRoad, TrackRelation,
+    RearModel, RoadError, RoadSpec, Roughness, SinePeriod, SineRoad, TrackRelation,
 };
 
 use super::SourceLoader;
@@ -127,7 +127,7 @@ pub fn lower(
         return None;
     }
     let spec = spec?;
-    if let Err(message) = spec.validate() {
+    if let Err(message) = spec.validate().map_err(|e| e.to_string()) {
         diags.push(Diagnostic::error(
             "out-of-range",
             message,
@@ -444,7 +444,7 @@ fn csv_profile(
 
 /// Parses `distance,height[,right_height]` rows (metres); a first row that is not numeric
 /// is a header; `#` starts a comment line.
-pub fn parse_profile_csv(text: &str) -> Result<ProfileRoad, String> {
+pub fn parse_profile_csv(text: &str) -> Result<ProfileRoad, ProfileCsvError> {
     let mut left = Vec::new();
     let mut right = Vec::new();
     let mut columns = None;
@@ -460,18 +460,17 @@ pub fn parse_profile_csv(text: &str) -> Result<ProfileRoad, String> {
                 columns = Some(cells.len());
                 continue;
             }
-            return Err(format!("line {}: not a number", n + 1));
+            return Err(ProfileCsvError::NotANumber { line: n + 1 });
         };
         let width = *columns.get_or_insert(numbers.len());
         if numbers.len() != width || !(2..=3).contains(&width) {
-            return Err(format!(
-                "line {}: expected 2 or 3 columns, found {}",
-                n + 1,
-                numbers.len()
-            ));
+            return Err(ProfileCsvError::Columns {
+                line: n + 1,
+                found: numbers.len(),
+            });
         }
         if numbers.iter().any(|x| !x.is_finite()) {
-            return Err(format!("line {}: values must be finite", n + 1));
+            return Err(ProfileCsvError::NotFinite { line: n + 1 });
         }
         left.push((numbers[0], numbers[1]));
         if width == 3 {
@@ -484,6 +483,34 @@ pub fn parse_profile_csv(text: &str) -> Result<ProfileRoad, String> {
     };
     RoadSpec::Profile(road.clone()).validate()?;
     Ok(road)
+}
+
+/// Why a CSV road profile cannot be read.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ProfileCsvError {
+    /// A row after the header with a cell that is not a number.
+    #[error("line {line}: not a number")]
+    NotANumber {
+        /// The 1-based line.
+        line: usize,
+    },
+    /// A row whose width differs from the first row's, or is neither 2 nor 3.
+    #[error("line {line}: expected 2 or 3 columns, found {found}")]
+    Columns {
+        /// The 1-based line.
+        line: usize,
+        /// The row's cells.
+        found: usize,
+    },
+    /// A row with an infinite or NaN value.
+    #[error("line {line}: values must be finite")]
+    NotFinite {
+        /// The 1-based line.
+        line: usize,
+    },
+    /// The samples do not make a valid profile (none, or distance not increasing).
+    #[error(transparent)]
+    Profile(#[from] RoadError),
 }
 
 #[cfg(test)]
@@ -502,18 +529,26 @@ mod tests {
         assert!(
             parse_profile_csv("0,0\n0,1\n")
                 .unwrap_err()
+                .to_string()
                 .contains("increase")
         );
         assert!(
             parse_profile_csv("0,0\n1,1,1\n")
                 .unwrap_err()
+                .to_string()
                 .contains("columns")
         );
         assert!(
             parse_profile_csv("0,0\n1,x\n")
                 .unwrap_err()
+                .to_string()
                 .contains("line 2")
         );
-        assert!(parse_profile_csv("").unwrap_err().contains("no samples"));
+        assert!(
+            parse_profile_csv("")
+                .unwrap_err()
+                .to_string()
+                .contains("no samples")
+        );
     }
 }

@@ -56,7 +56,7 @@ impl LqPlant {
             .map_err(|e| LqError::InvalidInput(e.to_string()))?;
         fcl_runtime::road::RoadSpec::Random(*road)
             .validate()
-            .map_err(LqError::InvalidInput)?;
+            .map_err(|e| LqError::InvalidInput(e.to_string()))?;
         if !(speed.is_finite() && speed > 0.0) {
             return Err(LqError::InvalidInput(format!(
                 "speed = {speed} must be finite and positive"

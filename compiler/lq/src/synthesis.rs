@@ -140,7 +140,7 @@ pub fn synthesise(
     controller
         .weights
         .validate()
-        .map_err(LqError::InvalidInput)?;
+        .map_err(|e| LqError::InvalidInput(e.to_string()))?;
     let plant = match (controller.information, road) {
         (Information::Full, Some((r, speed))) => LqPlant::on_road(vehicle, r, speed)?,
         _ => LqPlant::vehicle(vehicle)?,

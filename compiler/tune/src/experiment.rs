@@ -193,7 +193,8 @@ impl ExperimentProblem {
                         .clone();
                 }
                 scenario.controller =
-                    with_overrides(&scenario.controller, &overrides, self.error_sign)?;
+                    with_overrides(&scenario.controller, &overrides, self.error_sign)
+                        .map_err(|e| e.to_string())?;
                 simulate(&scenario, &mut |_| {})
                     .map(|r| r.metrics)
                     .map_err(|e| {

@@ -99,7 +99,11 @@ impl CornerControllers {
         period: f64,
         forces: &mut [f64; 4],
     ) -> Result<(), SingularLoop> {
-        let (e, accel_free, measured) = self.corner_rates.apply(x, f_prev);
+        let CornerSignals {
+            error: e,
+            accel_free,
+            accel_measured: measured,
+        } = self.corner_rates.apply(x, f_prev);
         for (i, acc) in self.integral.iter_mut().enumerate() {
             *acc += e[i] * period;
         }
@@ -253,16 +257,26 @@ impl CornerRates {
         let measured = self.h.iter().zip(f_prev).fold(free, |m, (col, &f)| {
             std::array::from_fn(|i| col[i].mul_add(f, m[i]))
         });
-        (
-            Vector4::new(y[0], y[1], y[2], y[3]),
-            Vector4::from(free),
-            Vector4::from(measured),
-        )
+        CornerSignals {
+            error: Vector4::new(y[0], y[1], y[2], y[3]),
+            accel_free: Vector4::from(free),
+            accel_measured: Vector4::from(measured),
+        }
     }
 }
 
-/// `(e, ec_free, ec_measured)` of [`CornerRates::apply`].
-type CornerSignals = (Vector4<f64>, Vector4<f64>, Vector4<f64>);
+/// What a control step reads at the four corners, from [`CornerRates::apply`].
+#[derive(Clone, Copy, Debug)]
+struct CornerSignals {
+    /// The velocity error `e = ż_si` (the body's corner velocities; the setpoint is 0).
+    error: Vector4<f64>,
+    /// The force-free corner accelerations `C_a x`: the PID laws' derivative term, whose
+    /// force share the algebraic loop solves exactly.
+    accel_free: Vector4<f64>,
+    /// The accelerations the sensor measures while `f_prev` is still held,
+    /// `C_a x + H f_prev`: the fuzzy laws' input `ec`.
+    accel_measured: Vector4<f64>,
+}
 
 /// Whether the CPU has AVX and FMA, for the fused products.
 pub(super) fn has_fma() -> bool {
@@ -335,15 +349,20 @@ mod tests {
             if has_fma() {
                 // SAFETY: AVX and FMA support were just checked.
                 let fast = unsafe { rates.apply_fma(&x, &f_prev) };
-                let bits = |s: &CornerSignals| [s.0, s.1, s.2].map(|v| v.map(f64::to_bits));
+                let bits = |s: &CornerSignals| {
+                    [s.error, s.accel_free, s.accel_measured].map(|v| v.map(f64::to_bits))
+                };
                 assert_eq!(bits(&generic), bits(&fast));
             }
             let (velocity, accel) = (model.corner_velocity * x, model.corner_accel_state * x);
             let measured = accel + model.corner_accel_force * nalgebra::Vector4::from(f_prev);
             for i in 0..4 {
-                assert!((generic.2[i] - measured[i]).abs() <= 1e-12 * (1.0 + measured[i].abs()));
-                assert!((generic.0[i] - velocity[i]).abs() <= 1e-13 * (1.0 + velocity[i].abs()));
-                assert!((generic.1[i] - accel[i]).abs() <= 1e-12 * (1.0 + accel[i].abs()));
+                let g = &generic;
+                assert!(
+                    (g.accel_measured[i] - measured[i]).abs() <= 1e-12 * (1.0 + measured[i].abs())
+                );
+                assert!((g.error[i] - velocity[i]).abs() <= 1e-13 * (1.0 + velocity[i].abs()));
+                assert!((g.accel_free[i] - accel[i]).abs() <= 1e-12 * (1.0 + accel[i].abs()));
             }
         }
     }

@@ -57,7 +57,7 @@ pub struct LqWeights {
 
 impl LqWeights {
     /// Checks that every weight is finite and non-negative and the force weight positive.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), LqControllerError> {
         let named = [
             ("vertical", self.vertical),
             ("pitch", self.pitch),
@@ -68,19 +68,56 @@ impl LqWeights {
         ];
         for (name, w) in named {
             if !(w.is_finite() && w >= 0.0) {
-                return Err(format!(
-                    "LQ weight {name} = {w} must be finite and non-negative"
-                ));
+                return Err(LqControllerError::Weight { name, weight: w });
             }
         }
         if self.force <= 0.0 {
-            return Err(format!(
-                "LQ weight force = {} must be positive (the force cost keeps the problem regular)",
-                self.force
-            ));
+            return Err(LqControllerError::ForceWeight(self.force));
         }
         Ok(())
     }
+}
+
+/// Why an [`LqController`] cannot run (or its weights cannot be synthesised).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum LqControllerError {
+    /// A cost weight is negative, infinite or NaN.
+    #[error("LQ weight {name} = {weight} must be finite and non-negative")]
+    Weight {
+        /// The weight's field in [`LqWeights`].
+        name: &'static str,
+        /// Its value.
+        weight: f64,
+    },
+    /// The force weight is zero: the Riccati problem would be singular.
+    #[error("LQ weight force = {0} must be positive (the force cost keeps the problem regular)")]
+    ForceWeight(f64),
+    /// The controller has no gain yet; running it would silently run passive.
+    #[error(
+        "the LQ gain has not been synthesised for this car, road and speed \
+         (fcl_lq::synthesise does it)"
+    )]
+    NotSynthesised,
+    /// The road gain does not have one row per actuator.
+    #[error("LQ road gain has {0} rows; expected 4")]
+    RoadGainRows(usize),
+    /// A vehicle-states-only gain with road-state columns.
+    #[error("a vehicle-states-only LQ gain must not feed back road states")]
+    VehicleGainReadsRoad,
+    /// A gain entry is infinite or NaN.
+    #[error("LQ gain is not finite")]
+    GainNotFinite,
+    /// A full-information gain synthesised for another road filter.
+    #[error(
+        "the LQ full-information gain feeds back {gain} road states but the road \
+         filter has {filter}: synthesise the gain for this road and speed"
+    )]
+    RoadStates {
+        /// The road states the gain feeds back.
+        gain: usize,
+        /// The road filter's states.
+        filter: usize,
+    },
 }
 
 /// A synthesised gain, `f = vehicle · x + road · r`.
@@ -108,23 +145,16 @@ pub struct LqController {
 
 impl LqController {
     /// Checks the weights and that the gain is finite and shaped for its information set.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), LqControllerError> {
         self.weights.validate()?;
         let Some(gain) = &self.gain else {
-            return Err(
-                "the LQ gain has not been synthesised for this car, road and speed \
-                 (fcl_lq::synthesise does it)"
-                    .into(),
-            );
+            return Err(LqControllerError::NotSynthesised);
         };
         if gain.road.nrows() != 4 {
-            return Err(format!(
-                "LQ road gain has {} rows; expected 4",
-                gain.road.nrows()
-            ));
+            return Err(LqControllerError::RoadGainRows(gain.road.nrows()));
         }
         if self.information == Information::Vehicle && gain.road.ncols() != 0 {
-            return Err("a vehicle-states-only LQ gain must not feed back road states".into());
+            return Err(LqControllerError::VehicleGainReadsRoad);
         }
         if gain
             .vehicle
@@ -132,20 +162,20 @@ impl LqController {
             .chain(gain.road.iter())
             .any(|g| !g.is_finite())
         {
-            return Err("LQ gain is not finite".into());
+            return Err(LqControllerError::GainNotFinite);
         }
         Ok(())
     }
 
     /// Checks that a full-information gain matches a road filter of `road_states` states
     /// (0 for deterministic roads). Vehicle-only gains fit every road.
-    pub fn check_road_states(&self, road_states: usize) -> Result<(), String> {
+    pub fn check_road_states(&self, road_states: usize) -> Result<(), LqControllerError> {
         let cols = self.gain.as_ref().map_or(0, |g| g.road.ncols());
         if self.information == Information::Full && cols != road_states {
-            return Err(format!(
-                "the LQ full-information gain feeds back {cols} road states but the road \
-                 filter has {road_states}: synthesise the gain for this road and speed"
-            ));
+            return Err(LqControllerError::RoadStates {
+                gain: cols,
+                filter: road_states,
+            });
         }
         Ok(())
     }
@@ -224,7 +254,12 @@ mod tests {
         };
         assert!(c.validate().is_ok());
         assert!(c.check_road_states(2).is_ok());
-        assert!(c.check_road_states(5).unwrap_err().contains("synthesise"));
+        assert!(
+            c.check_road_states(5)
+                .unwrap_err()
+                .to_string()
+                .contains("synthesise")
+        );
         let law = LqLaw::new(&c);
         let mut x = nalgebra::SVector::<f64, N_STATES>::zeros();
         x[7] = 0.5;
@@ -245,23 +280,33 @@ mod tests {
             information: Information::Vehicle,
             gain: None,
         };
-        assert!(c.validate().unwrap_err().contains("not been synthesised"));
+        assert!(
+            c.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("not been synthesised")
+        );
         c.gain = Some(zero.clone());
         assert!(c.validate().is_ok());
         c.weights.force = 0.0;
-        assert!(c.validate().unwrap_err().contains("positive"));
+        assert!(c.validate().unwrap_err().to_string().contains("positive"));
         c.weights.force = 1.0;
         c.weights.tyre = f64::NAN;
-        assert!(c.validate().unwrap_err().contains("tyre"));
+        assert!(c.validate().unwrap_err().to_string().contains("tyre"));
         c.weights.tyre = 0.0;
         c.gain = Some(LqGain {
             road: DMatrix::zeros(4, 3),
             ..zero.clone()
         });
-        assert!(c.validate().unwrap_err().contains("road states"));
+        assert!(
+            c.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("road states")
+        );
         let mut bad = zero;
         bad.vehicle[(1, 1)] = f64::INFINITY;
         c.gain = Some(bad);
-        assert!(c.validate().unwrap_err().contains("not finite"));
+        assert!(c.validate().unwrap_err().to_string().contains("not finite"));
     }
 }

@@ -88,10 +88,18 @@ impl Defuzzifier {
     }
 
     /// Rejects a zero resolution.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), DefuzzifierError> {
         match self.resolution() {
-            Some(0) => Err("resolution must be at least 1".to_string()),
+            Some(0) => Err(DefuzzifierError::ZeroResolution),
             _ => Ok(()),
         }
     }
+}
+
+/// Why a [`Defuzzifier`] cannot run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum DefuzzifierError {
+    /// An integral defuzzifier sampling its aggregate at no point.
+    #[error("resolution must be at least 1")]
+    ZeroResolution,
 }

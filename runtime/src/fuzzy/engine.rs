@@ -22,7 +22,8 @@ use super::hedge::Hedge;
 use super::norm::{SNorm, TNorm};
 use super::op;
 use super::system::{
-    Activation, Antecedent, Comparison, FuzzySystem, OutputVariable, Rule, RuleBlock, VariableRef,
+    Activation, Antecedent, Comparison, FuzzySystem, OutputVariable, Rule, RuleBlock, SystemError,
+    VariableRef,
 };
 use super::term::{Term, TermContext};
 use crate::evaluator::Evaluator;
@@ -82,6 +83,17 @@ struct CellFiring {
     weight: f64,
     output: usize,
     term: usize,
+}
+
+/// Which of the engine's two algorithms evaluates the system. They agree bit for bit; the
+/// reference exists so that the shortcuts can be tested (and measured) against it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EvaluationPath {
+    /// The exact shortcuts: cached input memberships, only the rules that can fire, the
+    /// build-time membership tables ([`Engine::evaluate`]).
+    Fast,
+    /// The straight port of fuzzylite's algorithm ([`Engine::evaluate_reference`]).
+    Reference,
 }
 
 /// Evaluates a [`FuzzySystem`] with fuzzylite's semantics.
@@ -144,7 +156,7 @@ impl Engine {
     }
 
     /// Builds an engine, or says why the system is invalid.
-    pub fn try_new(system: FuzzySystem) -> Result<Engine, String> {
+    pub fn try_new(system: FuzzySystem) -> Result<Engine, SystemError> {
         system.validate()?;
         let mut input_offset = Vec::with_capacity(system.inputs.len());
         let mut n = 0;
@@ -283,17 +295,24 @@ impl Engine {
     ///
     /// # Panics
     /// If the slice lengths differ from the numbers of inputs and outputs.
+    #[inline]
     pub fn evaluate(&mut self, inputs: &[f64], outputs: &mut [f64]) {
-        self.process(inputs, outputs, true);
+        self.evaluate_by(EvaluationPath::Fast, inputs, outputs);
     }
 
     /// The same as [`Engine::evaluate`], by the straight port of fuzzylite's algorithm
     /// without shortcuts: the reference the fast path is tested against.
+    #[inline]
     pub fn evaluate_reference(&mut self, inputs: &[f64], outputs: &mut [f64]) {
-        self.process(inputs, outputs, false);
+        self.evaluate_by(EvaluationPath::Reference, inputs, outputs);
     }
 
-    fn process(&mut self, inputs: &[f64], outputs: &mut [f64], fast: bool) {
+    /// [`Engine::evaluate`] or [`Engine::evaluate_reference`], as `path` says: for
+    /// callers that compare the two.
+    ///
+    /// # Panics
+    /// If the slice lengths differ from the numbers of inputs and outputs.
+    pub fn evaluate_by(&mut self, path: EvaluationPath, inputs: &[f64], outputs: &mut [f64]) {
         assert_eq!(inputs.len(), self.system.inputs.len(), "number of inputs");
         assert_eq!(
             outputs.len(),
@@ -310,19 +329,19 @@ impl Engine {
         for a in &mut self.activated {
             a.clear();
         }
-        if fast {
+        if path == EvaluationPath::Fast {
             self.cache_memberships();
         }
         for b in 0..self.system.rule_blocks.len() {
             if self.system.rule_blocks[b].enabled {
-                self.activate_block(b, fast);
+                self.activate_block(b, path);
             }
         }
-        if fast && self.fused {
+        if path == EvaluationPath::Fast && self.fused {
             self.fused_centroids();
         } else {
             for o in 0..self.system.outputs.len() {
-                self.defuzzify(o, fast);
+                self.defuzzify(o, path);
             }
         }
         outputs.copy_from_slice(&self.values);
@@ -376,7 +395,7 @@ impl Engine {
         }
     }
 
-    fn activate_block(&mut self, b: usize, fast: bool) {
+    fn activate_block(&mut self, b: usize, path: EvaluationPath) {
         let block = &self.system.rule_blocks[b];
         let rules = &block.rules;
         macro_rules! degree {
@@ -385,7 +404,10 @@ impl Engine {
                     system: &self.system,
                     inputs: &self.inputs,
                     values: &self.values,
-                    membership: if fast { Some(&self.membership) } else { None },
+                    membership: match path {
+                        EvaluationPath::Fast => Some(&self.membership),
+                        EvaluationPath::Reference => None,
+                    },
                     input_offset: &self.input_offset,
                     activated: &self.activated,
                 }
@@ -399,7 +421,7 @@ impl Engine {
         }
         match block.activation {
             Activation::General => {
-                if fast
+                if path == EvaluationPath::Fast
                     && let Some(index) = &self.rule_index[b]
                     && let (Some((i0, i1, _)), Some(firings)) =
                         (&index.by_cell, &index.cell_firings)
@@ -431,7 +453,9 @@ impl Engine {
                             }
                         }
                     }
-                } else if fast && let Some(index) = &self.rule_index[b] {
+                } else if path == EvaluationPath::Fast
+                    && let Some(index) = &self.rule_index[b]
+                {
                     self.order.clear();
                     if let Some((i0, i1, cells)) = &index.by_cell {
                         let n1 = self.system.inputs[*i1].terms.len();
@@ -558,7 +582,7 @@ impl Engine {
     }
 
     /// fuzzylite's `OutputVariable::defuzzify`.
-    fn defuzzify(&mut self, o: usize, fast: bool) {
+    fn defuzzify(&mut self, o: usize, path: EvaluationPath) {
         let out = &self.system.outputs[o];
         if !out.enabled {
             return;
@@ -577,7 +601,9 @@ impl Engine {
                 Defuzzifier::WeightedAverage { kind } => self.weighted(o, kind, true),
                 Defuzzifier::WeightedSum { kind } => self.weighted(o, kind, false),
                 Defuzzifier::ExactCentroid => self.exact_centroid(o),
-                d if fast && self.tables[o].is_some() => self.integral_from_table(o, d),
+                d if path == EvaluationPath::Fast && self.tables[o].is_some() => {
+                    self.integral_from_table(o, d)
+                }
                 d => self.integral(o, d),
             }
         };

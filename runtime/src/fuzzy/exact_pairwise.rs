@@ -16,14 +16,20 @@ use super::op;
 use std::cmp::Ordering;
 
 /// A trapezoid `(l, 0) (b, h) (c, h) (r, 0)` with `l <= b <= c <= r` and `l < r`;
-/// `l == b` or `c == r` is a vertical side (a jump at the range's end).
+/// `l == b` or `c == r` is a vertical side (a jump at the range's end). Generic over the
+/// number type so that generated code (fcl-codegen) can hold the same shape quantised.
 #[derive(Clone, Copy, Debug, PartialEq)]
-struct Trapezoid {
-    l: f64,
-    b: f64,
-    c: f64,
-    r: f64,
-    h: f64,
+pub struct Trapezoid<T = f64> {
+    /// Where the support starts.
+    pub l: T,
+    /// Where the top starts.
+    pub b: T,
+    /// Where the top ends.
+    pub c: T,
+    /// Where the support ends.
+    pub r: T,
+    /// The top's height.
+    pub h: T,
 }
 
 impl Trapezoid {
@@ -60,25 +66,67 @@ impl Trapezoid {
 /// The lens of two neighbours: `min` of the left term's falling edge and the right
 /// term's rising edge, the triangle `(l, 0) (x, y) (r, 0)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
-struct Lens {
-    l: f64,
-    x: f64,
-    y: f64,
-    r: f64,
+pub struct Lens<T = f64> {
+    /// Where it starts (the right term's `l`).
+    pub l: T,
+    /// The edges' crossing's abscissa.
+    pub x: T,
+    /// The edges' crossing's height.
+    pub y: T,
+    /// Where it ends (the left term's `r`).
+    pub r: T,
     /// The left term's `(r - c) / h`, for the lens's right side.
-    fall: f64,
+    pub fall: T,
 }
 
 /// One term in position order, with what clipping it needs.
 #[derive(Clone, Copy, Debug, PartialEq)]
-struct Slot {
-    shape: Trapezoid,
-    /// `(b - l) / h` and `(r - c) / h`: a clip at `w` cuts the sides at `l + w rise`
-    /// and `r - w fall`.
-    rise: f64,
-    fall: f64,
+pub struct Slot<T = f64> {
+    /// The term's trapezoid.
+    pub shape: Trapezoid<T>,
+    /// `(b - l) / h`: a clip at `w` cuts the rising side at `l + w rise`.
+    pub rise: T,
+    /// `(r - c) / h`: a clip at `w` cuts the falling side at `r - w fall`.
+    pub fall: T,
     /// The lens with the previous slot, if their supports overlap.
-    lens: Option<Lens>,
+    pub lens: Option<Lens<T>>,
+}
+
+impl<T: Copy> Slot<T> {
+    /// The same slot with every number converted by `f` (e.g. printed as a literal).
+    pub fn map<U>(&self, mut f: impl FnMut(T) -> U) -> Slot<U> {
+        match self.try_map(|v| Ok::<U, std::convert::Infallible>(f(v))) {
+            Ok(slot) => slot,
+            Err(never) => match never {},
+        }
+    }
+
+    /// The same slot with every number converted by `f` (e.g. quantised for generated
+    /// code), in field order; the first error stops it.
+    pub fn try_map<U, E>(&self, mut f: impl FnMut(T) -> Result<U, E>) -> Result<Slot<U>, E> {
+        let t = self.shape;
+        Ok(Slot {
+            shape: Trapezoid {
+                l: f(t.l)?,
+                b: f(t.b)?,
+                c: f(t.c)?,
+                r: f(t.r)?,
+                h: f(t.h)?,
+            },
+            rise: f(self.rise)?,
+            fall: f(self.fall)?,
+            lens: match self.lens {
+                Some(lens) => Some(Lens {
+                    l: f(lens.l)?,
+                    x: f(lens.x)?,
+                    y: f(lens.y)?,
+                    r: f(lens.r)?,
+                    fall: f(lens.fall)?,
+                }),
+                None => None,
+            },
+        })
+    }
 }
 
 /// An output's terms, checked at build time to overlap only pairwise (see the module
@@ -144,6 +192,17 @@ impl PairwiseTerms {
     /// How many terms the output has (the scratch's degree slots).
     pub(super) fn len(&self) -> usize {
         self.slots.len()
+    }
+
+    /// The slots in term order, when the terms are already in position order (as a
+    /// partition declares them), else `None`: what generated code, which visits the
+    /// terms in order, integrates.
+    pub fn in_term_order(&self) -> Option<&[Slot]> {
+        self.slot_of
+            .iter()
+            .enumerate()
+            .all(|(t, &k)| t == k)
+            .then_some(&self.slots[..])
     }
 }
 

@@ -13,6 +13,9 @@ use super::hedge::Hedge;
 use super::norm::{SNorm, TNorm};
 use super::term::{NamedTerm, Term};
 
+mod error;
+pub use error::SystemError;
+
 /// A whole fuzzy system (one function block).
 #[derive(Clone, Debug, PartialEq)]
 pub struct FuzzySystem {
@@ -234,7 +237,7 @@ pub enum EngineType {
 impl FuzzySystem {
     /// Checks every index and every operator the rules need, so that the compiler can
     /// assert it lowered correctly and the engine never meets a gap at run time.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), SystemError> {
         for (i, v) in self.inputs.iter().enumerate() {
             check_range(&format!("input {i} `{}`", v.name), v.min, v.max)?;
             for t in &v.terms {
@@ -248,12 +251,14 @@ impl FuzzySystem {
             }
             v.defuzzifier
                 .validate()
-                .map_err(|e| format!("output `{}`: {e}", v.name))?;
+                .map_err(|problem| SystemError::Defuzzifier {
+                    output: v.name.clone(),
+                    problem,
+                })?;
             if v.defuzzifier.is_integral() && v.aggregation.is_none() {
-                return Err(format!(
-                    "output `{}`: an integral defuzzifier needs an aggregation operator",
-                    v.name
-                ));
+                return Err(SystemError::NoAggregation {
+                    output: v.name.clone(),
+                });
             }
             if v.defuzzifier == Defuzzifier::ExactCentroid {
                 self.check_exact(i, v)?;
@@ -275,34 +280,40 @@ impl FuzzySystem {
             } = block.activation
                 && value.is_nan()
             {
-                return Err(format!("rule block {b}: activation threshold is NaN"));
+                return Err(SystemError::ThresholdNan { block: b });
             }
             for (r, rule) in block.rules.iter().enumerate() {
                 let at = format!("rule block {b} `{}`, rule {r}", block.name);
                 if !rule.weight.is_finite() {
-                    return Err(format!("{at}: weight {} is not finite", rule.weight));
+                    return Err(SystemError::WeightNotFinite {
+                        at,
+                        weight: rule.weight,
+                    });
                 }
                 self.check_antecedent(&at, block, &rule.antecedent)?;
                 if rule.consequents.is_empty() {
-                    return Err(format!("{at}: no consequent"));
+                    return Err(SystemError::NoConsequent { at });
                 }
                 for c in &rule.consequents {
-                    let out = self
-                        .outputs
-                        .get(c.output)
-                        .ok_or_else(|| format!("{at}: output index {} out of range", c.output))?;
+                    let out =
+                        self.outputs
+                            .get(c.output)
+                            .ok_or_else(|| SystemError::OutputIndex {
+                                at: at.clone(),
+                                index: c.output,
+                            })?;
                     if c.term >= out.terms.len() {
-                        return Err(format!(
-                            "{at}: term index {} out of range for output `{}`",
-                            c.term, out.name
-                        ));
+                        return Err(SystemError::ConsequentTerm {
+                            at,
+                            index: c.term,
+                            output: out.name.clone(),
+                        });
                     }
                     if out.defuzzifier.is_integral() && block.implication.is_none() {
-                        return Err(format!(
-                            "{at}: output `{}` is defuzzified by integration and needs an \
-                             implication operator",
-                            out.name
-                        ));
+                        return Err(SystemError::NoImplication {
+                            at,
+                            output: out.name.clone(),
+                        });
                     }
                 }
             }
@@ -312,13 +323,13 @@ impl FuzzySystem {
 
     /// The exact centroid integrates polylines: it needs piecewise-linear terms, a finite
     /// range, maximum aggregation and min or product implication.
-    fn check_exact(&self, o: usize, v: &OutputVariable) -> Result<(), String> {
-        let at = format!("output `{}` (exact centroid)", v.name);
+    fn check_exact(&self, o: usize, v: &OutputVariable) -> Result<(), SystemError> {
+        let output = || v.name.clone();
         if !(v.min.is_finite() && v.max.is_finite() && v.min < v.max) {
-            return Err(format!("{at}: needs a finite, non-empty range"));
+            return Err(SystemError::ExactRange { output: output() });
         }
         if v.aggregation != Some(SNorm::Maximum) {
-            return Err(format!("{at}: needs Maximum aggregation"));
+            return Err(SystemError::ExactAggregation { output: output() });
         }
         for t in &v.terms {
             let infinite_vertex = match t.term {
@@ -332,11 +343,11 @@ impl FuzzySystem {
                 _ => false,
             };
             if !t.term.is_piecewise_linear() || infinite_vertex || !t.height.is_finite() {
-                return Err(format!(
-                    "{at}: term `{}` ({}) is not piecewise linear with finite vertices",
-                    t.name,
-                    t.term.kind_name()
-                ));
+                return Err(SystemError::ExactTerm {
+                    output: output(),
+                    term: t.name.clone(),
+                    kind: t.term.kind_name(),
+                });
             }
         }
         for block in &self.rule_blocks {
@@ -349,39 +360,44 @@ impl FuzzySystem {
                     .implication
                     .is_some_and(super::exact::supports_implication)
             {
-                return Err(format!(
-                    "{at}: rule block `{}` needs Minimum or AlgebraicProduct implication",
-                    block.name
-                ));
+                return Err(SystemError::ExactImplication {
+                    output: output(),
+                    block: block.name.clone(),
+                });
             }
         }
         Ok(())
     }
 
-    fn check_term(&self, at: &str, term: &Term) -> Result<(), String> {
+    fn check_term(&self, at: &str, term: &Term) -> Result<(), SystemError> {
+        let at = || at.to_string();
         match term {
             Term::Discrete { points } | Term::Singletons { points } => {
                 if points.is_empty() {
-                    return Err(format!("{at}: no points"));
+                    return Err(SystemError::NoPoints { at: at() });
                 }
                 if points.iter().any(|p| p.0.is_nan() || p.1.is_nan()) {
-                    return Err(format!("{at}: a point is NaN"));
+                    return Err(SystemError::PointNan { at: at() });
                 }
                 if matches!(term, Term::Discrete { .. })
                     && points.windows(2).any(|w| w[0].0 > w[1].0)
                 {
-                    return Err(format!("{at}: points are not sorted by x"));
+                    return Err(SystemError::PointsUnsorted { at: at() });
                 }
             }
             Term::Function { expr } => {
                 let mut bad = None;
                 expr.for_each_reference(&mut |e| match *e {
-                    Expr::Input(i) if i >= self.inputs.len() => bad = Some(format!("input {i}")),
-                    Expr::Output(i) if i >= self.outputs.len() => bad = Some(format!("output {i}")),
+                    Expr::Input(i) if i >= self.inputs.len() => bad = Some(("input", i)),
+                    Expr::Output(i) if i >= self.outputs.len() => bad = Some(("output", i)),
                     _ => {}
                 });
-                if let Some(what) = bad {
-                    return Err(format!("{at}: reference to {what} out of range"));
+                if let Some((kind, index)) = bad {
+                    return Err(SystemError::Reference {
+                        at: at(),
+                        kind,
+                        index,
+                    });
                 }
             }
             _ => {}
@@ -389,45 +405,57 @@ impl FuzzySystem {
         Ok(())
     }
 
-    fn check_antecedent(&self, at: &str, block: &RuleBlock, a: &Antecedent) -> Result<(), String> {
+    fn check_antecedent(
+        &self,
+        at: &str,
+        block: &RuleBlock,
+        a: &Antecedent,
+    ) -> Result<(), SystemError> {
+        let at_ = || at.to_string();
         match a {
             Antecedent::Proposition(p) => {
                 let (kind, terms) = match p.variable {
                     VariableRef::Input(i) => (
                         "input",
-                        self.inputs
-                            .get(i)
-                            .map(|v| v.terms.len())
-                            .ok_or_else(|| format!("{at}: input index {i} out of range"))?,
+                        self.inputs.get(i).map(|v| v.terms.len()).ok_or_else(|| {
+                            SystemError::InputIndex {
+                                at: at_(),
+                                index: i,
+                            }
+                        })?,
                     ),
                     VariableRef::Output(i) => (
                         "output",
-                        self.outputs
-                            .get(i)
-                            .map(|v| v.terms.len())
-                            .ok_or_else(|| format!("{at}: output index {i} out of range"))?,
+                        self.outputs.get(i).map(|v| v.terms.len()).ok_or_else(|| {
+                            SystemError::OutputIndex {
+                                at: at_(),
+                                index: i,
+                            }
+                        })?,
                     ),
                 };
                 match p.term {
-                    Some(t) if t >= terms => {
-                        Err(format!("{at}: {kind} term index {t} out of range"))
+                    Some(t) if t >= terms => Err(SystemError::PropositionTerm {
+                        at: at_(),
+                        kind,
+                        index: t,
+                    }),
+                    None if p.hedges.last() != Some(&Hedge::Any) => {
+                        Err(SystemError::MissingTerm { at: at_() })
                     }
-                    None if p.hedges.last() != Some(&Hedge::Any) => Err(format!(
-                        "{at}: a proposition without a term must end with the `any` hedge"
-                    )),
                     _ => Ok(()),
                 }
             }
             Antecedent::And(l, r) => {
                 if block.conjunction.is_none() {
-                    return Err(format!("{at}: `and` needs a conjunction operator"));
+                    return Err(SystemError::NoConjunction { at: at_() });
                 }
                 self.check_antecedent(at, block, l)?;
                 self.check_antecedent(at, block, r)
             }
             Antecedent::Or(l, r) => {
                 if block.disjunction.is_none() {
-                    return Err(format!("{at}: `or` needs a disjunction operator"));
+                    return Err(SystemError::NoDisjunction { at: at_() });
                 }
                 self.check_antecedent(at, block, l)?;
                 self.check_antecedent(at, block, r)
@@ -480,12 +508,16 @@ impl FuzzySystem {
     }
 }
 
-fn check_range(at: &str, min: f64, max: f64) -> Result<(), String> {
+fn check_range(at: &str, min: f64, max: f64) -> Result<(), SystemError> {
     if min.is_nan() || max.is_nan() {
-        return Err(format!("{at}: range bound is NaN"));
+        return Err(SystemError::RangeNan { at: at.to_string() });
     }
     if min > max {
-        return Err(format!("{at}: range ({min} .. {max}) is reversed"));
+        return Err(SystemError::RangeReversed {
+            at: at.to_string(),
+            min,
+            max,
+        });
     }
     Ok(())
 }

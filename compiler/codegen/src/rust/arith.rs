@@ -29,6 +29,19 @@ pub mod fixed {
     include!("prelude_fixed.rs");
 }
 
+use fcl_runtime::fuzzy::exact_pairwise::{Lens, Slot, Trapezoid};
+
+/// Why a constant of the system has no value in the generated number type.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum ConstantError {
+    /// NaN, which fixed point cannot represent.
+    #[error("NaN has no fixed-point value")]
+    Nan,
+    /// A magnitude beyond what Q16.16 holds.
+    #[error("{0} is outside the Q16.16 range (±{limit}); rescale the variable", limit = FIXED_LIMIT)]
+    OutOfRange(f64),
+}
+
 /// One number type's arithmetic: the constants it can hold and the helpers of its
 /// prelude, so that the model ([`super::model`]) and the emitter share one definition.
 pub trait Arith {
@@ -43,7 +56,7 @@ pub trait Arith {
     /// The Rust expression of zero.
     const ZERO_SUMS: &'static str;
     /// Quantises a constant, or says why it cannot be represented.
-    fn constant(v: f64) -> Result<Self::T, String>;
+    fn constant(v: f64) -> Result<Self::T, ConstantError>;
     /// Back to `f64`, for measuring errors.
     fn real(v: Self::T) -> f64;
     /// The Rust literal of a constant.
@@ -116,13 +129,12 @@ pub trait Arith {
     );
     /// See the prelude.
     fn exact_centroid(buf: &[(Self::T, Self::T)], spans: &mut [Self::Span], n: usize) -> Self::T;
-    /// See the prelude (`shape` and `lens` are `Shape`'s fields in order).
+    /// See the prelude (`slot` is its `Shape`).
     fn pairwise_term(
         sums: &mut (Self::T, Self::T),
         previous: &mut Self::T,
         d: Self::T,
-        shape: &[Self::T; 7],
-        lens: Option<&[Self::T; 5]>,
+        slot: &Slot<Self::T>,
     );
     /// See the prelude.
     fn pairwise_centroid(sums: (Self::T, Self::T)) -> Self::T;
@@ -188,23 +200,19 @@ macro_rules! float_arith {
             fn exact_centroid(buf: &[($t, $t)], spans: &mut [$m::Span], n: usize) -> $t {
                 $m::exact_centroid(buf, spans, n)
             }
-            fn pairwise_term(
-                sums: &mut ($t, $t),
-                previous: &mut $t,
-                d: $t,
-                shape: &[$t; 7],
-                lens: Option<&[$t; 5]>,
-            ) {
-                let [l, b, c, r, h, rise, fall] = *shape;
-                let lens = lens.map(|&[l, x, y, r, fall]| $m::Lens { l, x, y, r, fall });
+            fn pairwise_term(sums: &mut ($t, $t), previous: &mut $t, d: $t, slot: &Slot<$t>) {
+                let Trapezoid { l, b, c, r, h } = slot.shape;
+                let lens = slot
+                    .lens
+                    .map(|Lens { l, x, y, r, fall }| $m::Lens { l, x, y, r, fall });
                 let t = $m::Shape {
                     l,
                     b,
                     c,
                     r,
                     h,
-                    rise,
-                    fall,
+                    rise: slot.rise,
+                    fall: slot.fall,
                     lens,
                 };
                 $m::pairwise_term(sums, previous, d, &t)
@@ -215,7 +223,7 @@ macro_rules! float_arith {
             fn exact_centroid_chain(buf: &[($t, $t)], spans: &[$m::Span], n: usize) -> $t {
                 $m::exact_centroid_chain(buf, spans, n)
             }
-            fn constant(v: f64) -> Result<$t, String> {
+            fn constant(v: f64) -> Result<$t, ConstantError> {
                 Ok(v as $t)
             }
             fn real(v: $t) -> f64 {
@@ -363,21 +371,19 @@ impl Arith for Fixed {
     fn exact_centroid(_: &[(i32, i32)], _: &mut [()], _: usize) -> i32 {
         0
     }
-    fn pairwise_term(_: &mut (i32, i32), _: &mut i32, _: i32, _: &[i32; 7], _: Option<&[i32; 5]>) {}
+    fn pairwise_term(_: &mut (i32, i32), _: &mut i32, _: i32, _: &Slot<i32>) {}
     fn pairwise_centroid(_: (i32, i32)) -> i32 {
         0
     }
     fn exact_centroid_chain(_: &[(i32, i32)], _: &[()], _: usize) -> i32 {
         0
     }
-    fn constant(v: f64) -> Result<i32, String> {
+    fn constant(v: f64) -> Result<i32, ConstantError> {
         if v.is_nan() {
-            return Err("NaN has no fixed-point value".to_string());
+            return Err(ConstantError::Nan);
         }
         if v.abs() > FIXED_LIMIT {
-            return Err(format!(
-                "{v} is outside the Q16.16 range (±{FIXED_LIMIT}); rescale the variable"
-            ));
+            return Err(ConstantError::OutOfRange(v));
         }
         Ok((v * 65536.0).round() as i32)
     }

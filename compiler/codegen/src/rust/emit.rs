@@ -10,6 +10,7 @@ use std::fmt::Write;
 
 use super::arith::Arith;
 use super::plan::{Cond, Method, Plan, PlanHedge, Shape, TsValue};
+use fcl_runtime::fuzzy::exact_pairwise::{Lens, Trapezoid};
 use fcl_runtime::fuzzy::{SNorm, TNorm};
 
 /// How the module's inputs and outputs are represented, around the internal type.
@@ -525,17 +526,16 @@ impl<A: Arith> Emitter<'_, A> {
                 ..
             } = &out.method
             {
-                for (t, (shape, lens)) in shapes.iter().enumerate() {
+                for (t, slot) in shapes.iter().enumerate() {
                     // Seven numbers, the lens's five and its tag (padded to a number).
                     self.footprint.const_bytes += 13 * size;
-                    let [l, b, c, r, h, rise, fall] = shape.map(|v| lit::<A>(v));
-                    let lens = match lens {
-                        Some(v) => {
-                            let [l, x, y, r, fall] = v.map(|v| lit::<A>(v));
-                            format!(
-                                "Some(rt::Lens {{ l: {l}, x: {x}, y: {y}, r: {r}, fall: {fall} }})"
-                            )
-                        }
+                    let slot = slot.map(|v| lit::<A>(v));
+                    let Trapezoid { l, b, c, r, h } = slot.shape;
+                    let (rise, fall) = (slot.rise, slot.fall);
+                    let lens = match slot.lens {
+                        Some(Lens { l, x, y, r, fall }) => format!(
+                            "Some(rt::Lens {{ l: {l}, x: {x}, y: {y}, r: {r}, fall: {fall} }})"
+                        ),
                         None => "None".to_string(),
                     };
                     let _ = writeln!(

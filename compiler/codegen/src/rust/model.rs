@@ -347,8 +347,8 @@ pub fn evaluate_into<A: Arith>(
                 } => {
                     // The closed form: every term in order (inactive ones have degree 0).
                     let (mut sums, mut previous) = ((A::zero(), A::zero()), A::zero());
-                    for (t, (shape, lens)) in shapes.iter().enumerate() {
-                        A::pairwise_term(&mut sums, &mut previous, w[t], shape, lens.as_ref());
+                    for (t, slot) in shapes.iter().enumerate() {
+                        A::pairwise_term(&mut sums, &mut previous, w[t], slot);
                     }
                     A::pairwise_centroid(sums)
                 }

@@ -8,7 +8,9 @@
 //! runtime's term functions) and then quantised once, so that the emitter prints exactly
 //! the constants the in-process model computes with.
 
+use super::arith::ConstantError;
 use fcl_runtime::fuzzy::exact::Polyline;
+use fcl_runtime::fuzzy::exact_pairwise::{PairwiseTerms, Slot};
 use fcl_runtime::fuzzy::{
     Activation, Antecedent, Defuzzifier, FuzzySystem, Hedge, NamedTerm, SNorm, TNorm, Term,
     TermContext, VariableRef, WeightedKind,
@@ -163,9 +165,9 @@ pub enum Method<T> {
         chain: bool,
         /// Under the minimum, when every term is a trapezoid and neighbours overlap only
         /// on the left one's falling and the right one's rising edge: per term, in order,
-        /// `[l, b, c, r, h, rise, fall]` and its lens with the previous term `[l, x, y, r,
-        /// fall]` (the engine's exact_pairwise slots), for the closed-form centroid.
-        pairwise: Option<Vec<PairwiseShape<T>>>,
+        /// the engine's exact_pairwise slot (its trapezoid, and its lens with the previous
+        /// term), for the closed-form centroid.
+        pairwise: Option<Vec<Slot<T>>>,
     },
     /// Weighted average or sum of Takagi-Sugeno values.
     Weighted {
@@ -311,7 +313,10 @@ impl Plan<f64> {
 impl Plan<f64> {
     /// The same plan with every constant mapped by `q` (quantisation to a number type);
     /// `q` fails on a constant the number type cannot represent.
-    pub fn map<U>(&self, q: &impl Fn(f64) -> Result<U, String>) -> Result<Plan<U>, Unsupported> {
+    pub fn map<U>(
+        &self,
+        q: &impl Fn(f64) -> Result<U, ConstantError>,
+    ) -> Result<Plan<U>, Unsupported> {
         let q = |v: f64, what: &str| q(v).map_err(|e| Unsupported(format!("{what}: {e}")));
         let inputs = self
             .inputs
@@ -398,29 +403,7 @@ impl Plan<f64> {
                             .map(|shapes| {
                                 shapes
                                     .iter()
-                                    .map(|(t, lens)| {
-                                        let t = t
-                                            .iter()
-                                            .map(|&v| q(v, &at))
-                                            .collect::<Result<Vec<_>, _>>()?;
-                                        let lens = lens
-                                            .map(|l| {
-                                                l.iter()
-                                                    .map(|&v| q(v, &at))
-                                                    .collect::<Result<Vec<_>, _>>()
-                                            })
-                                            .transpose()?;
-                                        let t: [U; 7] = t
-                                            .try_into()
-                                            .map_err(|_| Unsupported("shape".into()))?;
-                                        let lens = lens
-                                            .map(|l| {
-                                                <[U; 5]>::try_from(l)
-                                                    .map_err(|_| Unsupported("lens".into()))
-                                            })
-                                            .transpose()?;
-                                        Ok((t, lens))
-                                    })
+                                    .map(|slot| slot.try_map(|v| q(v, &at)))
                                     .collect::<Result<Vec<_>, Unsupported>>()
                             })
                             .transpose()?,
@@ -721,6 +704,7 @@ fn exact_centroid(
         ));
     }
     let mut polylines = Vec::new();
+    let mut terms = Vec::new();
     let mut capacity = 0;
     for t in &o.terms {
         let Some(p) = Polyline::of_term(t, o.min, o.max) else {
@@ -732,11 +716,13 @@ fn exact_centroid(
         };
         // The minimum adds at most one crossing of the cap per segment.
         capacity += 2 * p.points.len();
-        polylines.push((!p.points.is_empty()).then_some(p.points));
+        polylines.push((!p.points.is_empty()).then(|| p.points.clone()));
+        terms.push(p);
     }
     let chain = overlaps_only_neighbours(&polylines);
+    // In chain order the engine's position order is the term order.
     let pairwise = if chain && implication == TNorm::Minimum {
-        pairwise_shapes(&polylines)
+        PairwiseTerms::build(&terms).and_then(|pw| pw.in_term_order().map(<[Slot]>::to_vec))
     } else {
         None
     };
@@ -755,52 +741,6 @@ fn exact_centroid(
 /// overlap at most with each other, which the chain centroid relies on. A term zero
 /// throughout has no support and does not take part. Rounding to `f32` keeps the
 /// comparisons (it is monotonic).
-/// A term of a pairwise output: `[l, b, c, r, h, rise, fall]` and its lens with the
-/// previous term `[l, x, y, r, fall]` (see the prelude's `Shape`).
-pub type PairwiseShape<T> = ([T; 7], Option<[T; 5]>);
-
-/// The engine's exact_pairwise `PairwiseTerms::build` for terms already in order
-/// ([`overlaps_only_neighbours`] holds): every term a trapezoid `(l, 0) (b, h) (c, h)
-/// (r, 0)` (strictly increasing abscissas; a triangle when `b = c`, a shoulder when an end
-/// is not zero), neighbours overlapping only on the left one's falling and the right
-/// one's rising edge. `None` when a term does not qualify.
-fn pairwise_shapes(polylines: &[Option<Vec<(f64, f64)>>]) -> Option<Vec<PairwiseShape<f64>>> {
-    let mut shapes: Vec<PairwiseShape<f64>> = Vec::new();
-    for p in polylines {
-        let pts = p.as_ref()?;
-        if pts.len() < 2
-            || pts
-                .windows(2)
-                .any(|w| w[0].0.partial_cmp(&w[1].0) != Some(std::cmp::Ordering::Less))
-        {
-            return None;
-        }
-        let first = usize::from(pts[0].1 == 0.0);
-        let last = pts.len() - 1 - usize::from(pts[pts.len() - 1].1 == 0.0);
-        if first > last || last - first > 1 {
-            return None;
-        }
-        let h = pts[first].1;
-        if !(h > 0.0 && h.is_finite()) || pts[last].1 != h {
-            return None;
-        }
-        let (l, b, c, r) = (pts[0].0, pts[first].0, pts[last].0, pts[pts.len() - 1].0);
-        let lens = match shapes.last() {
-            Some(&([_, _, pc, pr, ph, _, _], _)) if pr > l => {
-                if !(pc <= l && pr <= b) {
-                    return None;
-                }
-                let (sp, ss) = (ph / (pr - pc), h / (b - l));
-                let t = sp / (sp + ss) * (pr - l);
-                Some([l, l + t, ss * t, pr, (pr - pc) / ph])
-            }
-            _ => None,
-        };
-        shapes.push(([l, b, c, r, h, (b - l) / h, (r - c) / h], lens));
-    }
-    Some(shapes)
-}
-
 fn overlaps_only_neighbours(polylines: &[Option<Vec<(f64, f64)>>]) -> bool {
     let supports: Vec<(f64, f64)> = polylines
         .iter()

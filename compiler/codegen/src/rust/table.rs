@@ -8,7 +8,7 @@ use std::fmt::Write;
 
 use fcl_runtime::table::Table;
 
-use super::arith::Arith;
+use super::arith::{Arith, ConstantError};
 use super::emit::{Footprint, Io, q15_shift};
 use super::plan::Unsupported;
 
@@ -56,7 +56,7 @@ impl TablePlan<f64> {
     /// The same table quantised by `q`.
     pub fn map<U>(
         &self,
-        q: &impl Fn(f64) -> Result<U, String>,
+        q: &impl Fn(f64) -> Result<U, ConstantError>,
     ) -> Result<TablePlan<U>, Unsupported> {
         let q = |v: f64| q(v).map_err(|e| Unsupported(format!("table value: {e}")));
         Ok(TablePlan {

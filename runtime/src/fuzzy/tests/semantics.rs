@@ -243,7 +243,7 @@ fn validation_names_the_problem() {
         mean: 0.0,
         std_dev: 1.0,
     };
-    let err = sys.validate().unwrap_err();
+    let err = sys.validate().unwrap_err().to_string();
     assert!(
         err.contains("not piecewise linear") && err.contains("dKi"),
         "{err}"
@@ -252,17 +252,42 @@ fn validation_names_the_problem() {
 
     let mut sys = paper_system(Defuzzifier::Centroid { resolution: 100 });
     sys.rule_blocks[0].rules[3].consequents[0].term = 7;
-    assert!(sys.validate().unwrap_err().contains("term index 7"));
+    assert!(
+        sys.validate()
+            .unwrap_err()
+            .to_string()
+            .contains("term index 7")
+    );
     let mut sys = paper_system(Defuzzifier::Centroid { resolution: 100 });
     sys.outputs[0].aggregation = None;
-    assert!(sys.validate().unwrap_err().contains("aggregation"));
+    assert!(
+        sys.validate()
+            .unwrap_err()
+            .to_string()
+            .contains("aggregation")
+    );
     let mut sys = paper_system(Defuzzifier::Centroid { resolution: 100 });
     sys.rule_blocks[0].conjunction = None;
-    assert!(sys.validate().unwrap_err().contains("conjunction"));
+    assert!(
+        sys.validate()
+            .unwrap_err()
+            .to_string()
+            .contains("conjunction")
+    );
     let mut sys = paper_system(Defuzzifier::Centroid { resolution: 0 });
-    assert!(sys.validate().unwrap_err().contains("resolution"));
+    assert!(
+        sys.validate()
+            .unwrap_err()
+            .to_string()
+            .contains("resolution")
+    );
     sys.outputs.clear();
-    assert!(sys.validate().unwrap_err().contains("out of range"));
+    assert!(
+        sys.validate()
+            .unwrap_err()
+            .to_string()
+            .contains("out of range")
+    );
 }
 
 #[test]
