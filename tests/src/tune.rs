@@ -6,7 +6,7 @@ use fcl_experiment::{Cell, SourceLoader};
 use fcl_runtime::analysis::stationary_rms;
 use fcl_runtime::control::{ControllerSpec, PidGains};
 use fcl_tune::experiment::ExperimentProblem;
-use fcl_tune::problem::{Evaluation, Objective, Parameter, Problem, Residual};
+use fcl_tune::problem::{Evaluation, EvaluationError, Objective, Parameter, Problem, Residual};
 use fcl_tune::sqp::{Settings, Stop, solve};
 
 /// `(x − 2)² + (y − 1)²` subject to `x² + y² ≤ 2`, `0 ≤ x ≤ 1.2`, `0 ≤ y ≤ 2`. The
@@ -38,7 +38,7 @@ impl Problem for Circle {
         &self.params
     }
 
-    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, EvaluationError> {
         let (a, b) = (x[0] - 2.0, x[1] - 1.0);
         let objective = if self.least_squares {
             // ½ Σ r² with r = √2 (x − 2), √2 (y − 1): the same function.
@@ -94,7 +94,7 @@ impl Problem for Unreachable {
         &self.params
     }
 
-    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, EvaluationError> {
         Ok(Evaluation {
             objective: Objective::LeastSquares(vec![Residual {
                 value: 3.0 / x[0].max(1e-9) - 1.0,
@@ -140,9 +140,9 @@ impl Problem for FailsAbove {
         &self.params
     }
 
-    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, EvaluationError> {
         if x[0] > 1.5 {
-            return Err(format!("x = {} is above 1.5", x[0]));
+            return Err(format!("x = {} is above 1.5", x[0]).into());
         }
         Ok(Evaluation {
             objective: Objective::Sum((x[0] - 2.0).powi(2)),
@@ -607,7 +607,7 @@ fn experiment_tuning_is_deterministic_and_batch_independent() {
     let alone = problem.evaluate(&x).unwrap();
     let batch = problem.evaluate_many(&[y.clone(), x.clone(), y]);
     assert_eq!(batch[1].as_ref().unwrap(), &alone);
-    assert_eq!(batch[0], batch[2]);
+    assert_eq!(batch[0].as_ref().unwrap(), batch[2].as_ref().unwrap());
     assert_ne!(batch[0].as_ref().unwrap(), &alone);
     let a = solve(&problem, &spec.settings, &mut |_| {}).unwrap();
     let b = solve(&problem, &spec.settings, &mut |_| {}).unwrap();
@@ -1062,7 +1062,7 @@ fn neighbours_varied_together_are_checked_at_each_evaluation() {
     // Values in VARY order of the block's numbers: N.P2, P.P2, P.P1.
     let err = edit.controller(&[-0.2, 0.3, 0.4]).err().unwrap();
     assert_eq!(
-        err,
+        err.to_string(),
         "`damper.u.P.P1` = 0.4 is above `damper.u.P.P2` = 0.3: \
          the vertices of a triangle are written a <= b <= c"
     );

@@ -111,7 +111,7 @@ fn tune(args: &Args) -> Result<ExitCode, String> {
         spec.seeds
     );
     let started = Instant::now();
-    let problem = ExperimentProblem::new(&spec)?;
+    let problem = ExperimentProblem::new(&spec).map_err(|e| e.to_string())?;
     let bar = ProgressBar::new(spec.settings.max_iterations as u64);
     bar.set_style(
         ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} {elapsed_precise}")

@@ -14,14 +14,15 @@ use rayon::prelude::*;
 
 use fcl_runtime::metrics::Metrics;
 use fcl_runtime::road::RoadSpec;
-use fcl_runtime::sim::{Scenario, simulate};
+use fcl_runtime::sim::{Scenario, SimError, simulate};
 
-use super::block::{Bound, Goal, Limit, TuneSpec, Varied};
-use super::problem::{Evaluation, Objective, Parameter, Problem, Residual};
-use super::term::FunctionBlockEdit;
+use super::block::{Bound, Goal, Limit, Target, Term, TuneSpec, Varied};
+use super::metric::Metric;
+use super::problem::{Evaluation, EvaluationError, Objective, Parameter, Problem, Residual};
+use super::term::{EditError, FunctionBlockEdit};
 use fcl_experiment::Cell;
 use fcl_experiment::overrides::{Tunable, with_overrides};
-use fcl_lq::equal_constraints;
+use fcl_lq::{LqError, equal_constraints};
 use fcl_runtime::control::ControllerSpec;
 
 /// What one scenario is: its road, speed and base seed (for reports).
@@ -33,6 +34,67 @@ pub struct ScenarioLabel {
     pub speed: f64,
     /// The base seed (the run's own seed is derived from it, the road and the speed).
     pub seed: u64,
+}
+
+/// Why a TUNE block's problem could not be set up: what does not depend on the
+/// parameters failed, so no point can be evaluated.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SetupError {
+    /// A run of the reference controller failed.
+    #[error("reference run: {0}")]
+    ReferenceRun(SimError),
+    /// A bound uses `LQ` on a road that is not random.
+    #[error("LQ is defined on random roads only")]
+    LqRoad,
+    /// The LQ optimum could not be computed at a speed.
+    #[error("LQ optimum at {speed} m/s: {error}")]
+    LqOptimum {
+        /// The scenario's speed (m/s).
+        speed: f64,
+        /// Why.
+        error: LqError,
+    },
+}
+
+/// Why one point could not be evaluated; the solver rejects the point.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum PointError {
+    /// The evaluation of a batch came back without this point (a tuner bug).
+    #[error("no result")]
+    NoResult,
+    /// Another run panicked while holding a scenario.
+    #[error("a scenario lock was poisoned")]
+    ScenarioLock,
+    /// Another run panicked while holding the point's rebuilt controller.
+    #[error("a controller lock was poisoned")]
+    ControllerLock,
+    /// The varied function-block numbers give no controller.
+    #[error(transparent)]
+    FunctionBlock(#[from] EditError),
+    /// The varied settings give no valid controller (the overrides' message).
+    #[error("{0}")]
+    Settings(String),
+    /// A run of the tuned controller failed.
+    #[error("{road} at {speed} m/s: {error}")]
+    Run {
+        /// The scenario's ROAD block.
+        road: String,
+        /// Its speed (m/s).
+        speed: f64,
+        /// Why.
+        error: SimError,
+    },
+    /// A bound or a term uses `PASSIVE` but no reference was run.
+    #[error("no reference run")]
+    NoReference,
+    /// A bound came out zero, negative or not finite, so no residual can be normalised.
+    #[error("the bound on {metric} is {value}, not positive")]
+    Bound {
+        /// The metric's label, `RMS(vertical)`.
+        metric: String,
+        /// The bound's value.
+        value: f64,
+    },
 }
 
 /// A TUNE block ready to evaluate.
@@ -55,54 +117,13 @@ pub struct ExperimentProblem {
 impl ExperimentProblem {
     /// Builds the scenarios and simulates the reference controller on each (in parallel).
     /// `Err` when a reference run fails.
-    pub fn new(spec: &TuneSpec) -> Result<Self, String> {
-        let e = &spec.experiment;
-        let mut scenarios = Vec::new();
-        let mut labels = Vec::new();
-        let mut reference_runs = Vec::new();
-        for (road, r) in e.roads.iter().enumerate() {
-            for (speed, v) in e.speeds.iter().enumerate() {
-                for &seed in &spec.seeds {
-                    let mut seeded = e.clone();
-                    seeded.settings.seed = seed;
-                    let cell = Cell {
-                        road,
-                        speed,
-                        controller: spec.controller,
-                    };
-                    scenarios.push(seeded.scenario(cell));
-                    if let Some(reference) = spec.reference {
-                        reference_runs.push(seeded.scenario(Cell {
-                            controller: reference,
-                            ..cell
-                        }));
-                    }
-                    labels.push(ScenarioLabel {
-                        road: r.name.clone(),
-                        speed: *v,
-                        seed,
-                    });
-                }
-            }
-        }
-        let reference = if spec.reference.is_some() {
-            let runs: Vec<Result<Metrics, String>> = reference_runs
-                .into_par_iter()
-                .map(|s| {
-                    simulate(&s, &mut |_| {})
-                        .map(|r| r.metrics)
-                        .map_err(|e| e.to_string())
-                })
-                .collect();
-            Some(
-                runs.into_iter()
-                    .collect::<Result<Vec<_>, _>>()
-                    .map_err(|e| format!("reference run: {e}"))?,
-            )
-        } else {
-            None
+    pub fn new(spec: &TuneSpec) -> Result<Self, SetupError> {
+        let scenarios = Scenarios::of(spec);
+        let reference = match spec.reference {
+            Some(_) => Some(simulate_references(scenarios.reference)?),
+            None => None,
         };
-        let lq = lq_optima(spec, &scenarios)?;
+        let lq = lq_optima(spec, &scenarios.tuned)?;
         let params = spec
             .parameters
             .iter()
@@ -121,8 +142,8 @@ impl ExperimentProblem {
             params,
             settings,
             function_block: spec.function_block.clone(),
-            scenarios: scenarios.into_iter().map(Mutex::new).collect(),
-            labels,
+            scenarios: scenarios.tuned.into_iter().map(Mutex::new).collect(),
+            labels: scenarios.labels,
             reference,
             lq,
         })
@@ -139,15 +160,18 @@ impl ExperimentProblem {
     }
 
     /// Simulates the tuned controller at `x` on every scenario (in parallel).
-    pub fn metrics(&self, x: &[f64]) -> Result<Vec<Metrics>, String> {
+    pub fn metrics(&self, x: &[f64]) -> Result<Vec<Metrics>, PointError> {
         self.run(&[x.to_vec()])
             .pop()
-            .unwrap_or_else(|| Err("no result".into()))
+            .unwrap_or(Err(PointError::NoResult))
     }
 
     /// Each point's controller re-lowered from the edited function block (`None` without
     /// one), built once per point in parallel.
-    fn rebuilt(&self, points: &[Vec<f64>]) -> Vec<Option<Result<Mutex<ControllerSpec>, String>>> {
+    fn rebuilt(
+        &self,
+        points: &[Vec<f64>],
+    ) -> Vec<Option<Result<Mutex<ControllerSpec>, EditError>>> {
         points
             .par_iter()
             .map(|x| {
@@ -163,46 +187,17 @@ impl ExperimentProblem {
             .collect()
     }
 
-    fn run(&self, points: &[Vec<f64>]) -> Vec<Result<Vec<Metrics>, String>> {
+    /// Every point's metrics on every scenario: points × scenarios spread over the pool,
+    /// then gathered per point in scenario order.
+    fn run(&self, points: &[Vec<f64>]) -> Vec<Result<Vec<Metrics>, PointError>> {
         let s = self.scenarios.len();
         let rebuilt = self.rebuilt(points);
         let jobs: Vec<(usize, usize)> = (0..points.len())
             .flat_map(|p| (0..s).map(move |k| (p, k)))
             .collect();
-        let runs: Vec<Result<Metrics, String>> = jobs
+        let runs: Vec<Result<Metrics, PointError>> = jobs
             .par_iter()
-            .map(|&(p, k)| {
-                let overrides: Vec<(Tunable, f64)> = self
-                    .settings
-                    .iter()
-                    .zip(points[p].iter().copied())
-                    .filter_map(|(s, v)| match s {
-                        Varied::Controller(t) => Some((*t, v)),
-                        Varied::FunctionBlock(_) => None,
-                    })
-                    .collect();
-                let mut scenario = self.scenarios[k]
-                    .lock()
-                    .map_err(|_| "a scenario lock was poisoned".to_string())?
-                    .clone();
-                if let Some(spec) = &rebuilt[p] {
-                    let spec = spec.as_ref().map_err(Clone::clone)?;
-                    scenario.controller = spec
-                        .lock()
-                        .map_err(|_| "a controller lock was poisoned".to_string())?
-                        .clone();
-                }
-                scenario.controller =
-                    with_overrides(&scenario.controller, &overrides, self.error_sign)?;
-                simulate(&scenario, &mut |_| {})
-                    .map(|r| r.metrics)
-                    .map_err(|e| {
-                        format!(
-                            "{} at {} m/s: {e}",
-                            self.labels[k].road, self.labels[k].speed
-                        )
-                    })
-            })
+            .map(|&(p, k)| self.run_one(&points[p], rebuilt[p].as_ref(), k))
             .collect();
         let mut runs = runs.into_iter();
         (0..points.len())
@@ -210,74 +205,143 @@ impl ExperimentProblem {
             .collect()
     }
 
+    /// Simulates scenario `k` at the point `x`, whose controller is `rebuilt` when a
+    /// function block is varied.
+    fn run_one(
+        &self,
+        x: &[f64],
+        rebuilt: Option<&Result<Mutex<ControllerSpec>, EditError>>,
+        k: usize,
+    ) -> Result<Metrics, PointError> {
+        let mut scenario = self.scenarios[k]
+            .lock()
+            .map_err(|_| PointError::ScenarioLock)?
+            .clone();
+        if let Some(spec) = rebuilt {
+            let spec = spec.as_ref().map_err(Clone::clone)?;
+            scenario.controller = spec.lock().map_err(|_| PointError::ControllerLock)?.clone();
+        }
+        scenario.controller =
+            with_overrides(&scenario.controller, &self.overrides(x), self.error_sign)
+                .map_err(PointError::Settings)?;
+        simulate(&scenario, &mut |_| {})
+            .map(|r| r.metrics)
+            .map_err(|error| PointError::Run {
+                road: self.labels[k].road.clone(),
+                speed: self.labels[k].speed,
+                error,
+            })
+    }
+
+    /// The CONTROLLER settings varied at `x`, as overrides.
+    fn overrides(&self, x: &[f64]) -> Vec<(Tunable, f64)> {
+        self.settings
+            .iter()
+            .zip(x.iter().copied())
+            .filter_map(|(s, v)| match s {
+                Varied::Controller(t) => Some((*t, v)),
+                Varied::FunctionBlock(_) => None,
+            })
+            .collect()
+    }
+
     /// The evaluation of a point from its runs' metrics.
-    pub fn evaluation(&self, metrics: &[Metrics]) -> Result<Evaluation, String> {
-        let reference = |k: usize| self.reference.as_ref().map(|r| &r[k]);
-        let bound = |b: Bound,
-                     m: super::metric::Metric,
-                     k: usize,
-                     corner: Option<usize>|
-         -> Result<f64, String> {
-            let r = match (b.passive != 0.0, reference(k)) {
-                (false, _) => 0.0,
-                (true, Some(r)) => match corner {
-                    Some(c) => m.values(r)[c],
-                    None => m.value(r),
-                },
-                (true, None) => return Err("no reference run".into()),
-            };
-            let v = b.value(r, self.lq.get(k).copied().unwrap_or(0.0));
-            if v > 0.0 && v.is_finite() {
-                Ok(v)
-            } else {
-                Err(format!("the bound on {} is {v}, not positive", m.label()))
-            }
-        };
+    pub fn evaluation(&self, metrics: &[Metrics]) -> Result<Evaluation, PointError> {
         let objective = match &self.goal {
-            Goal::Targets(targets) => {
-                let mut residuals = Vec::new();
-                for t in targets {
-                    for (k, m) in metrics.iter().enumerate() {
-                        let b = bound(t.bound, t.metric, k, None)?;
-                        residuals.push(Residual {
-                            value: t.weight.sqrt() * (t.metric.value(m) / b - 1.0),
-                            one_sided: !t.two_sided,
-                        });
-                    }
-                }
-                Objective::LeastSquares(residuals)
-            }
-            Goal::Minimize(terms) => {
-                let mut sum = 0.0;
-                for t in terms {
-                    for (k, m) in metrics.iter().enumerate() {
-                        let v = t.metric.value(m);
-                        let denominator = match (t.relative, reference(k)) {
-                            (false, _) => 1.0,
-                            (true, Some(r)) => t.metric.value(r),
-                            (true, None) => return Err("no reference run".into()),
-                        };
-                        sum += t.coefficient * v / denominator;
-                    }
-                }
-                Objective::Sum(sum / metrics.len() as f64)
-            }
+            Goal::Targets(targets) => Objective::LeastSquares(self.residuals(targets, metrics)?),
+            Goal::Minimize(terms) => Objective::Sum(self.sum(terms, metrics)?),
         };
+        Ok(Evaluation {
+            objective,
+            constraints: self.constraint_values(metrics)?,
+        })
+    }
+
+    /// The reference's metrics in scenario `k`, if there is a reference.
+    fn reference_at(&self, k: usize) -> Option<&Metrics> {
+        self.reference.as_ref().map(|r| &r[k])
+    }
+
+    /// The value of bound `b` on metric `m` in scenario `k` (at one corner of a
+    /// per-corner metric, or over the corners), which must be positive.
+    fn bound(
+        &self,
+        b: Bound,
+        m: Metric,
+        k: usize,
+        corner: Option<usize>,
+    ) -> Result<f64, PointError> {
+        let r = match (b.passive != 0.0, self.reference_at(k)) {
+            (false, _) => 0.0,
+            (true, Some(r)) => match corner {
+                Some(c) => m.values(r)[c],
+                None => m.value(r),
+            },
+            (true, None) => return Err(PointError::NoReference),
+        };
+        let v = b.value(r, self.lq.get(k).copied().unwrap_or(0.0));
+        if v > 0.0 && v.is_finite() {
+            Ok(v)
+        } else {
+            Err(PointError::Bound {
+                metric: m.label(),
+                value: v,
+            })
+        }
+    }
+
+    /// The weighted, normalised residuals of every target, target by target, scenario by
+    /// scenario.
+    fn residuals(
+        &self,
+        targets: &[Target],
+        metrics: &[Metrics],
+    ) -> Result<Vec<Residual>, PointError> {
+        let mut residuals = Vec::new();
+        for t in targets {
+            for (k, m) in metrics.iter().enumerate() {
+                let b = self.bound(t.bound, t.metric, k, None)?;
+                residuals.push(Residual {
+                    value: t.weight.sqrt() * (t.metric.value(m) / b - 1.0),
+                    one_sided: !t.two_sided,
+                });
+            }
+        }
+        Ok(residuals)
+    }
+
+    /// The weighted sum to minimise, averaged over the scenarios.
+    fn sum(&self, terms: &[Term], metrics: &[Metrics]) -> Result<f64, PointError> {
+        let mut sum = 0.0;
+        for t in terms {
+            for (k, m) in metrics.iter().enumerate() {
+                let v = t.metric.value(m);
+                let denominator = match (t.relative, self.reference_at(k)) {
+                    (false, _) => 1.0,
+                    (true, Some(r)) => t.metric.value(r),
+                    (true, None) => return Err(PointError::NoReference),
+                };
+                sum += t.coefficient * v / denominator;
+            }
+        }
+        Ok(sum / metrics.len() as f64)
+    }
+
+    /// The normalised constraints `value / bound − 1`, limit by limit, scenario by
+    /// scenario, corner by corner (the order of [`Self::constraint_labels`]).
+    fn constraint_values(&self, metrics: &[Metrics]) -> Result<Vec<f64>, PointError> {
         let mut constraints = Vec::new();
         for l in &self.constraints {
             for (k, m) in metrics.iter().enumerate() {
                 let values = l.metric.values(m);
                 let per_corner = values.len() > 1;
                 for (c, v) in values.iter().enumerate() {
-                    let b = bound(l.bound, l.metric, k, per_corner.then_some(c))?;
+                    let b = self.bound(l.bound, l.metric, k, per_corner.then_some(c))?;
                     constraints.push(v / b - 1.0);
                 }
             }
         }
-        Ok(Evaluation {
-            objective,
-            constraints,
-        })
+        Ok(constraints)
     }
 
     /// What each constraint value of an [`Evaluation`] is: limit index, scenario, corner.
@@ -296,9 +360,66 @@ impl ExperimentProblem {
     }
 }
 
+/// The scenarios of a TUNE block, roads × speeds × seeds with seeds innermost: the tuned
+/// controller's runs, the reference's (empty without one) and their labels.
+struct Scenarios {
+    tuned: Vec<Scenario>,
+    reference: Vec<Scenario>,
+    labels: Vec<ScenarioLabel>,
+}
+
+impl Scenarios {
+    fn of(spec: &TuneSpec) -> Self {
+        let e = &spec.experiment;
+        let mut out = Scenarios {
+            tuned: Vec::new(),
+            reference: Vec::new(),
+            labels: Vec::new(),
+        };
+        for (road, r) in e.roads.iter().enumerate() {
+            for (speed, v) in e.speeds.iter().enumerate() {
+                for &seed in &spec.seeds {
+                    let mut seeded = e.clone();
+                    seeded.settings.seed = seed;
+                    let cell = Cell {
+                        road,
+                        speed,
+                        controller: spec.controller,
+                    };
+                    out.tuned.push(seeded.scenario(cell));
+                    if let Some(reference) = spec.reference {
+                        out.reference.push(seeded.scenario(Cell {
+                            controller: reference,
+                            ..cell
+                        }));
+                    }
+                    out.labels.push(ScenarioLabel {
+                        road: r.name.clone(),
+                        speed: *v,
+                        seed,
+                    });
+                }
+            }
+        }
+        out
+    }
+}
+
+/// The reference controller's metrics on each of its `runs` (in parallel); the first
+/// failure in scenario order when any fails.
+fn simulate_references(runs: Vec<Scenario>) -> Result<Vec<Metrics>, SetupError> {
+    let runs: Vec<Result<Metrics, SimError>> = runs
+        .into_par_iter()
+        .map(|s| simulate(&s, &mut |_| {}).map(|r| r.metrics))
+        .collect();
+    runs.into_iter()
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(SetupError::ReferenceRun)
+}
+
 /// The equal-constraints LQ optimum of RMS(vertical) per scenario (empty when no bound
 /// uses `LQ`), computed once per road and speed.
-fn lq_optima(spec: &TuneSpec, scenarios: &[Scenario]) -> Result<Vec<f64>, String> {
+fn lq_optima(spec: &TuneSpec, scenarios: &[Scenario]) -> Result<Vec<f64>, SetupError> {
     let Some(force_rms) = spec.lq_force_rms else {
         return Ok(Vec::new());
     };
@@ -310,10 +431,14 @@ fn lq_optima(spec: &TuneSpec, scenarios: &[Scenario]) -> Result<Vec<f64>, String
             continue;
         }
         let RoadSpec::Random(road) = &s.road else {
-            return Err("LQ is defined on random roads only".into());
+            return Err(SetupError::LqRoad);
         };
-        let e = equal_constraints(&s.vehicle, road, s.speed, force_rms)
-            .map_err(|e| format!("LQ optimum at {} m/s: {e}", s.speed))?;
+        let e = equal_constraints(&s.vehicle, road, s.speed, force_rms).map_err(|error| {
+            SetupError::LqOptimum {
+                speed: s.speed,
+                error,
+            }
+        })?;
         out.push(e.optimum.vertical());
     }
     Ok(out)
@@ -324,16 +449,19 @@ impl Problem for ExperimentProblem {
         &self.params
     }
 
-    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, EvaluationError> {
         self.evaluate_many(&[x.to_vec()])
             .pop()
-            .unwrap_or_else(|| Err("no result".into()))
+            .unwrap_or_else(|| Err(PointError::NoResult.into()))
     }
 
-    fn evaluate_many(&self, points: &[Vec<f64>]) -> Vec<Result<Evaluation, String>> {
+    fn evaluate_many(&self, points: &[Vec<f64>]) -> Vec<Result<Evaluation, EvaluationError>> {
         self.run(points)
             .into_iter()
-            .map(|m| m.and_then(|m| self.evaluation(&m)))
+            .map(|m| {
+                m.and_then(|m| self.evaluation(&m))
+                    .map_err(EvaluationError::from)
+            })
             .collect()
     }
 }

@@ -77,6 +77,17 @@ impl Evaluation {
     }
 }
 
+/// Why a point could not be evaluated (a diverged run, numbers out of order): the
+/// problem's own typed error, boxed because each [`Problem`] has its own and the solver
+/// only records the message and rejects the point.
+pub type EvaluationError = Box<dyn std::error::Error + Send + Sync>;
+
+/// A batch evaluation that came back without one of its points: a bug of the
+/// [`Problem`], reported as that point's failure.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("no result")]
+pub struct NoResult;
+
 /// A problem the tuner can solve. `evaluate` must be deterministic (common random
 /// numbers: the same seeds at every point), or finite differences see noise.
 pub trait Problem: Sync {
@@ -84,12 +95,12 @@ pub trait Problem: Sync {
     fn parameters(&self) -> &[Parameter];
 
     /// Evaluates at the physical point `x`; an `Err` (a diverged run) rejects the point.
-    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String>;
+    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, EvaluationError>;
 
     /// Evaluates several points, in parallel. Results come back in the order of `points`,
     /// so nothing downstream depends on thread scheduling. Override this to parallelise
     /// at a finer grain (the experiment tuner spreads points × scenarios over the pool).
-    fn evaluate_many(&self, points: &[Vec<f64>]) -> Vec<Result<Evaluation, String>> {
+    fn evaluate_many(&self, points: &[Vec<f64>]) -> Vec<Result<Evaluation, EvaluationError>> {
         points.par_iter().map(|x| self.evaluate(x)).collect()
     }
 }

@@ -12,6 +12,21 @@ use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
 };
 
+/// Why clarabel gave no step. The elastic form should make these impossible short of
+/// numerical trouble, so the solver stops on them rather than shrinking the region.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum QpError {
+    /// clarabel rejected its settings (clarabel's message, as `Debug`).
+    #[error("clarabel settings: {0}")]
+    Settings(String),
+    /// clarabel rejected the problem data (clarabel's message, as `Debug`).
+    #[error("clarabel set-up: {0}")]
+    SetUp(String),
+    /// clarabel ran but found no solution.
+    #[error("the QP subproblem was not solved ({0:?})")]
+    NotSolved(SolverStatus),
+}
+
 /// The local model at the current point.
 pub struct Model<'a> {
     /// Number of step variables.
@@ -64,7 +79,7 @@ impl Model<'_> {
 
     /// Solves the QP. `Err` carries clarabel's status when it finds no solution (which
     /// the elastic form should make impossible short of numerical trouble).
-    pub fn solve(&self) -> Result<Step, String> {
+    pub fn solve(&self) -> Result<Step, QpError> {
         let n = self.n;
         let p = self.one_sided.0.len();
         let m = self.constraints.0.len();
@@ -113,14 +128,14 @@ impl Model<'_> {
             .verbose(false)
             .max_iter(200)
             .build()
-            .map_err(|e| format!("clarabel settings: {e:?}"))?;
+            .map_err(|e| QpError::Settings(format!("{e:?}")))?;
         let mut solver = DefaultSolver::new(&pm, &q, &am, &b, &cones, settings)
-            .map_err(|e| format!("clarabel set-up: {e:?}"))?;
+            .map_err(|e| QpError::SetUp(format!("{e:?}")))?;
         solver.solve();
         let s = &solver.solution;
         match s.status {
             SolverStatus::Solved | SolverStatus::AlmostSolved => {}
-            other => return Err(format!("the QP subproblem was not solved ({other:?})")),
+            other => return Err(QpError::NotSolved(other)),
         }
         // Clip the step into the box: interior-point solutions sit a hair inside or out.
         let d = (0..n)

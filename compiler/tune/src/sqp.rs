@@ -26,8 +26,10 @@
 //! Everything is deterministic: evaluations come back in a fixed order, and every sum
 //! runs sequentially over them.
 
-use super::problem::{Evaluation, Objective, Problem, Residual};
-use super::qp::Model;
+use super::problem::{
+    Evaluation, EvaluationError, NoResult, Objective, Parameter, Problem, Residual,
+};
+use super::qp::{Model, QpError, Step as QpStep};
 
 /// Solver settings (the TUNE block's keys of the same names).
 #[derive(Clone, Debug, PartialEq)]
@@ -158,27 +160,49 @@ impl Outcome {
 }
 
 /// Why tuning could not run.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Debug, thiserror::Error)]
 pub enum TuneError {
-    /// The problem is malformed (bounds, start, objective kinds); the message says how.
-    Invalid(String),
-    /// The start point, or both sides of a finite difference, could not be evaluated.
-    Evaluation(String),
+    /// The problem has no parameters.
+    #[error("invalid tuning problem: no parameters to vary")]
+    NoParameters,
+    /// A parameter's bounds are not finite or not increasing.
+    #[error("invalid tuning problem: `{name}` needs finite bounds with lower < upper")]
+    Bounds {
+        /// The parameter.
+        name: String,
+    },
+    /// A parameter starts outside its bounds.
+    #[error(
+        "invalid tuning problem: `{name}` starts at {start} outside its bounds [{lower}, {upper}]"
+    )]
+    StartOutsideBounds {
+        /// The parameter.
+        name: String,
+        /// Its start value.
+        start: f64,
+        /// Its lower bound.
+        lower: f64,
+        /// Its upper bound.
+        upper: f64,
+    },
+    /// Two evaluations returned different numbers of residuals or constraints.
+    #[error("invalid tuning problem: evaluations returned different numbers of values")]
+    ShapeChanged,
+    /// The start point could not be evaluated.
+    #[error("evaluation failed: at the start point: {0}")]
+    StartPoint(EvaluationError),
+    /// Neither side of a parameter's finite difference could be evaluated.
+    #[error("evaluation failed: finite difference of `{parameter}`: {cause}")]
+    FiniteDifference {
+        /// The parameter.
+        parameter: String,
+        /// Why the last side tried failed.
+        cause: EvaluationError,
+    },
     /// clarabel failed on a subproblem.
-    Subproblem(String),
+    #[error(transparent)]
+    Subproblem(#[from] QpError),
 }
-
-impl std::fmt::Display for TuneError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            TuneError::Invalid(m) => write!(f, "invalid tuning problem: {m}"),
-            TuneError::Evaluation(m) => write!(f, "evaluation failed: {m}"),
-            TuneError::Subproblem(m) => write!(f, "{m}"),
-        }
-    }
-}
-
-impl std::error::Error for TuneError {}
 
 /// Local derivative information at one point.
 struct Linearisation {
@@ -199,6 +223,13 @@ struct Scaling {
 }
 
 impl Scaling {
+    fn of(params: &[Parameter]) -> Self {
+        Scaling {
+            lower: params.iter().map(|p| p.lower).collect(),
+            width: params.iter().map(|p| p.upper - p.lower).collect(),
+        }
+    }
+
     fn to_x(&self, u: &[f64]) -> Vec<f64> {
         u.iter()
             .zip(&self.lower)
@@ -218,250 +249,452 @@ pub fn solve(
     progress: &mut dyn FnMut(&Iteration),
 ) -> Result<Outcome, TuneError> {
     let params = problem.parameters();
-    let n = params.len();
-    if n == 0 {
-        return Err(TuneError::Invalid("no parameters to vary".into()));
-    }
-    for p in params {
-        if !(p.lower.is_finite() && p.upper.is_finite() && p.lower < p.upper) {
-            return Err(TuneError::Invalid(format!(
-                "`{}` needs finite bounds with lower < upper",
-                p.name
-            )));
-        }
-        if !(p.start >= p.lower && p.start <= p.upper) {
-            return Err(TuneError::Invalid(format!(
-                "`{}` starts at {} outside its bounds [{}, {}]",
-                p.name, p.start, p.lower, p.upper
-            )));
-        }
-    }
-    let scaling = Scaling {
-        lower: params.iter().map(|p| p.lower).collect(),
-        width: params.iter().map(|p| p.upper - p.lower).collect(),
-    };
-    let mut evaluations = 0usize;
-    let mut u: Vec<f64> = params
+    validate(params)?;
+    let scaling = Scaling::of(params);
+    let u: Vec<f64> = params
         .iter()
         .map(|p| (p.start - p.lower) / (p.upper - p.lower))
         .collect();
-    let start = problem
-        .evaluate_many(&[scaling.to_x(&u)])
-        .pop()
-        .unwrap_or_else(|| Err("no result".into()))
-        .map_err(|e| TuneError::Evaluation(format!("at the start point: {e}")))?;
-    evaluations += 1;
-    let least_squares = matches!(start.objective, Objective::LeastSquares(_));
-    let shape = Shape::of(&start);
-    let mut current = start.clone();
-    let mut lin = linearise(problem, &scaling, &u, &current, settings, &shape)?;
-    evaluations += lin.evaluations;
-    let mut hessian = identity(n, 1.0);
-    if !least_squares {
-        let g = lin.gradient.iter().fold(0.0f64, |m, g| m.max(g.abs()));
-        hessian = identity(n, g.max(1e-6));
-    }
-    let mut penalty = 10.0;
-    let mut radius = settings.trust_radius.clamp(1e-6, 1.0);
-    let mut multipliers = vec![0.0; current.constraints.len()];
-    let mut history = vec![Iteration {
-        iteration: 0,
-        x: scaling.to_x(&u),
-        objective: current.objective.value(),
-        max_violation: current.max_violation(),
-        radius,
-        step: 0.0,
-        ratio: f64::NAN,
-        accepted: true,
-        kkt: f64::NAN,
-        evaluations,
-        failure: None,
-    }];
+    let start = evaluate_at(problem, &scaling.to_x(&u)).map_err(TuneError::StartPoint)?;
+    let mut solver = Solver::new(problem, settings, scaling, u, start.clone())?;
+    let mut history = vec![solver.start_record()];
     progress(&history[0]);
     let mut stop = Stop::MaxIterations;
     for iteration in 1..=settings.max_iterations {
-        let (h, g, one_r, one_j) = smooth_model(&current, &lin, &hessian, n);
-        let lower: Vec<f64> = u.iter().map(|u| (-radius).max(-u)).collect();
-        let upper: Vec<f64> = u.iter().map(|u| radius.min(1.0 - u)).collect();
-        // Steering rule for the penalty: raise it (×10) until the step achieves at least
-        // 90 % of the reduction in linearised violation that any step in the trust region
-        // could achieve (found with a very large penalty). Raising it only when needed
-        // keeps the merit from being dominated by curvature of the constraints.
-        let model_at = |penalty: f64| Model {
-            n,
-            hessian: &h,
-            gradient: &g,
-            one_sided: (&one_r, &one_j),
-            constraints: (&current.constraints, &lin.constraints),
-            penalty,
-            lower: &lower,
-            upper: &upper,
+        let (record, accepted, change) = match solver.iterate(iteration)? {
+            Iterated::Stopped(s) => {
+                stop = s;
+                break;
+            }
+            Iterated::Stepped {
+                record,
+                accepted,
+                change,
+            } => (record, accepted, change),
         };
-        let mut model = model_at(penalty);
-        let mut step = model.solve().map_err(TuneError::Subproblem)?;
-        let v0 = linear_violation(&current.constraints, &lin.constraints, &vec![0.0; n], n);
-        let mut v = linear_violation(&current.constraints, &lin.constraints, &step.d, n);
-        if v > settings.constraint_tolerance && penalty < MAX_PENALTY {
-            let best = model_at(MAX_PENALTY)
-                .solve()
-                .map_err(TuneError::Subproblem)?;
-            let v_min = linear_violation(&current.constraints, &lin.constraints, &best.d, n);
-            while v > v_min + 0.1 * (v0 - v_min) + 1e-12 && penalty < MAX_PENALTY {
-                penalty *= 10.0;
-                model = model_at(penalty);
-                step = model.solve().map_err(TuneError::Subproblem)?;
-                v = linear_violation(&current.constraints, &lin.constraints, &step.d, n);
-            }
+        progress(&record);
+        history.push(record);
+        if let Some(s) = solver.converged(accepted, change) {
+            stop = s;
+            break;
         }
-        multipliers.clone_from(&step.multipliers);
-        let mut full_gradient = g.clone();
-        for (i, r) in one_r.iter().enumerate() {
-            for k in 0..n {
-                full_gradient[k] += r.max(0.0) * one_j[i * n + k];
-            }
+    }
+    Ok(solver.outcome(start, history, stop))
+}
+
+/// `Err` when there is nothing to vary or a parameter's bounds or start are unusable.
+fn validate(params: &[Parameter]) -> Result<(), TuneError> {
+    if params.is_empty() {
+        return Err(TuneError::NoParameters);
+    }
+    for p in params {
+        if !(p.lower.is_finite() && p.upper.is_finite() && p.lower < p.upper) {
+            return Err(TuneError::Bounds {
+                name: p.name.clone(),
+            });
         }
-        let kkt = kkt_residual(&u, &full_gradient, &lin.constraints, &step.multipliers, n);
-        let merit_here = merit(&current, penalty);
+        if !(p.start >= p.lower && p.start <= p.upper) {
+            return Err(TuneError::StartOutsideBounds {
+                name: p.name.clone(),
+                start: p.start,
+                lower: p.lower,
+                upper: p.upper,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Evaluates one physical point (through `evaluate_many`, which problems parallelise).
+fn evaluate_at(problem: &dyn Problem, x: &[f64]) -> Result<Evaluation, EvaluationError> {
+    problem
+        .evaluate_many(&[x.to_vec()])
+        .pop()
+        .unwrap_or_else(|| Err(NoResult.into()))
+}
+
+/// What one iteration did: stopped before trying a step, or tried one.
+enum Iterated {
+    /// The current point is stationary (KKT, or no model descent).
+    Stopped(Stop),
+    /// A trial was evaluated and accepted or rejected.
+    Stepped {
+        /// The iteration's record.
+        record: Iteration,
+        /// Whether the trial was accepted.
+        accepted: bool,
+        /// The merit change of an accepted step (infinite otherwise).
+        change: f64,
+    },
+}
+
+/// The trust-region box on the step `d`: `[0, 1] ∩ [u − Δ, u + Δ]` shifted to `u`.
+struct TrustBox {
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+}
+
+impl TrustBox {
+    fn around(u: &[f64], radius: f64) -> Self {
+        TrustBox {
+            lower: u.iter().map(|u| (-radius).max(-u)).collect(),
+            upper: u.iter().map(|u| radius.min(1.0 - u)).collect(),
+        }
+    }
+}
+
+/// A trial point: where, its evaluation when it could be evaluated (and has the right
+/// shape), the merit ratio, and why it could not be evaluated.
+struct Trial {
+    u: Vec<f64>,
+    evaluation: Option<Evaluation>,
+    ratio: f64,
+    failure: Option<String>,
+}
+
+/// The solver's state between iterations.
+struct Solver<'a> {
+    problem: &'a dyn Problem,
+    settings: &'a Settings,
+    scaling: Scaling,
+    shape: Shape,
+    least_squares: bool,
+    /// The current point (scaled) and its evaluation and linearisation.
+    u: Vec<f64>,
+    current: Evaluation,
+    lin: Linearisation,
+    /// The damped-BFGS Hessian of the Lagrangian (weighted sums only).
+    hessian: Vec<f64>,
+    penalty: f64,
+    radius: f64,
+    multipliers: Vec<f64>,
+    evaluations: usize,
+}
+
+impl<'a> Solver<'a> {
+    /// The state at the evaluated start point: its linearisation, an identity Hessian
+    /// scaled to the gradient, penalty 10 and the settings' trust radius.
+    fn new(
+        problem: &'a dyn Problem,
+        settings: &'a Settings,
+        scaling: Scaling,
+        u: Vec<f64>,
+        start: Evaluation,
+    ) -> Result<Self, TuneError> {
+        let n = u.len();
+        let least_squares = matches!(start.objective, Objective::LeastSquares(_));
+        let shape = Shape::of(&start);
+        let lin = linearise(problem, &scaling, &u, &start, settings, &shape)?;
+        let mut hessian = identity(n, 1.0);
+        if !least_squares {
+            let g = lin.gradient.iter().fold(0.0f64, |m, g| m.max(g.abs()));
+            hessian = identity(n, g.max(1e-6));
+        }
+        Ok(Solver {
+            problem,
+            settings,
+            scaling,
+            shape,
+            least_squares,
+            multipliers: vec![0.0; start.constraints.len()],
+            evaluations: 1 + lin.evaluations,
+            u,
+            current: start,
+            lin,
+            hessian,
+            penalty: 10.0,
+            radius: settings.trust_radius.clamp(1e-6, 1.0),
+        })
+    }
+
+    fn n(&self) -> usize {
+        self.u.len()
+    }
+
+    /// Iteration 0: the start point.
+    fn start_record(&self) -> Iteration {
+        self.record(0, 0.0, f64::NAN, true, f64::NAN, None)
+    }
+
+    /// The record of an iteration at the current point.
+    fn record(
+        &self,
+        iteration: usize,
+        step: f64,
+        ratio: f64,
+        accepted: bool,
+        kkt: f64,
+        failure: Option<String>,
+    ) -> Iteration {
+        Iteration {
+            iteration,
+            x: self.scaling.to_x(&self.u),
+            objective: self.current.objective.value(),
+            max_violation: self.current.max_violation(),
+            radius: self.radius,
+            step,
+            ratio,
+            accepted,
+            kkt,
+            evaluations: self.evaluations,
+            failure,
+        }
+    }
+
+    /// The QP model at the current point with `penalty`.
+    fn model<'m>(&'m self, smooth: &'m Smooth, region: &'m TrustBox, penalty: f64) -> Model<'m> {
+        Model {
+            n: self.n(),
+            hessian: &smooth.hessian,
+            gradient: &smooth.gradient,
+            one_sided: (&smooth.one_sided, &smooth.one_sided_rows),
+            constraints: (&self.current.constraints, &self.lin.constraints),
+            penalty,
+            lower: &region.lower,
+            upper: &region.upper,
+        }
+    }
+
+    /// One iteration: the steered QP step, the stationarity tests, the trial (with a
+    /// second-order correction when rejected), the radius update and, on acceptance, the
+    /// move.
+    fn iterate(&mut self, iteration: usize) -> Result<Iterated, TuneError> {
+        let n = self.n();
+        let smooth = smooth_model(&self.current, &self.lin, &self.hessian, n);
+        let region = TrustBox::around(&self.u, self.radius);
+        let step = self.steered_step(&smooth, &region)?;
+        self.multipliers.clone_from(&step.multipliers);
+        let kkt = self.kkt(&smooth, &step);
+        let merit_here = merit(&self.current, self.penalty);
+        let model = self.model(&smooth, &region, self.penalty);
         let predicted = model.value(&vec![0.0; n]) - model.value(&step.d);
         let step_norm = step.d.iter().fold(0.0f64, |m, d| m.max(d.abs()));
-        let feasible_here = current.max_violation() <= settings.constraint_tolerance;
-        if feasible_here && kkt <= settings.kkt_tolerance {
-            stop = Stop::Kkt;
-            break;
+        let feasible_here = self.current.max_violation() <= self.settings.constraint_tolerance;
+        if feasible_here && kkt <= self.settings.kkt_tolerance {
+            return Ok(Iterated::Stopped(Stop::Kkt));
         }
         if predicted <= 1e-14 * merit_here.abs().max(1.0) {
             // The model sees no descent inside the trust region: first-order stationary
             // for the merit (possibly an infeasible compromise).
-            stop = Stop::Kkt;
-            break;
+            return Ok(Iterated::Stopped(Stop::Kkt));
         }
-        let trial_u: Vec<f64> = u.iter().zip(&step.d).map(|(u, d)| snap(u + d)).collect();
-        let trial = problem
-            .evaluate_many(&[scaling.to_x(&trial_u)])
-            .pop()
-            .unwrap_or_else(|| Err("no result".into()));
-        evaluations += 1;
-        let failure = trial.as_ref().err().cloned();
-        let mut trial = trial.ok().filter(|t| shape.matches(t));
-        let mut ratio = match &trial {
-            Some(t) => (merit_here - merit(t, penalty)) / predicted,
+        let mut trial = self.trial(&step.d, merit_here, predicted);
+        if trial.ratio < 0.1 {
+            self.second_order_correction(
+                &mut trial, &smooth, &region, &step, merit_here, predicted,
+            )?;
+        }
+        let accepted = trial.ratio >= 0.1;
+        self.update_radius(trial.ratio, step_norm);
+        let ratio = trial.ratio;
+        let failure = trial.failure.take();
+        let mut change = f64::INFINITY;
+        if let (true, Some(t)) = (accepted, trial.evaluation) {
+            change = (merit_here - merit(&t, self.penalty)).abs();
+            self.accept(trial.u, t, &step.multipliers)?;
+        }
+        Ok(Iterated::Stepped {
+            record: self.record(iteration, step_norm, ratio, accepted, kkt, failure),
+            accepted,
+            change,
+        })
+    }
+
+    /// The QP step with the penalty raised by the steering rule: ×10 until the step
+    /// achieves at least 90 % of the reduction in linearised violation that any step in
+    /// the trust region could achieve (found with a very large penalty). Raising it only
+    /// when needed keeps the merit from being dominated by curvature of the constraints.
+    fn steered_step(&mut self, smooth: &Smooth, region: &TrustBox) -> Result<QpStep, TuneError> {
+        let n = self.n();
+        let (c, g) = (&self.current.constraints, &self.lin.constraints);
+        let mut step = self.model(smooth, region, self.penalty).solve()?;
+        let v0 = linear_violation(c, g, &vec![0.0; n], n);
+        let mut v = linear_violation(c, g, &step.d, n);
+        if v > self.settings.constraint_tolerance && self.penalty < MAX_PENALTY {
+            let best = self.model(smooth, region, MAX_PENALTY).solve()?;
+            let v_min = linear_violation(c, g, &best.d, n);
+            let mut penalty = self.penalty;
+            while v > v_min + 0.1 * (v0 - v_min) + 1e-12 && penalty < MAX_PENALTY {
+                penalty *= 10.0;
+                step = self.model(smooth, region, penalty).solve()?;
+                v = linear_violation(c, g, &step.d, n);
+            }
+            self.penalty = penalty;
+        }
+        Ok(step)
+    }
+
+    /// The projected Lagrangian gradient at the current point, one-sided residuals that
+    /// are active included.
+    fn kkt(&self, smooth: &Smooth, step: &QpStep) -> f64 {
+        let n = self.n();
+        let mut full_gradient = smooth.gradient.clone();
+        let rows = smooth.one_sided_rows.chunks(n);
+        for (r, row) in smooth.one_sided.iter().zip(rows) {
+            for (g, j) in full_gradient.iter_mut().zip(row) {
+                *g += r.max(0.0) * j;
+            }
+        }
+        kkt_residual(
+            &self.u,
+            &full_gradient,
+            &self.lin.constraints,
+            &step.multipliers,
+            n,
+        )
+    }
+
+    /// Evaluates `u + d` (snapped onto the bounds) and its ratio of actual to
+    /// `predicted` merit decrease; a point that cannot be evaluated has ratio −∞.
+    fn trial(&mut self, d: &[f64], merit_here: f64, predicted: f64) -> Trial {
+        let u: Vec<f64> = self.u.iter().zip(d).map(|(u, d)| snap(u + d)).collect();
+        let result = evaluate_at(self.problem, &self.scaling.to_x(&u));
+        self.evaluations += 1;
+        let failure = result.as_ref().err().map(ToString::to_string);
+        let evaluation = result.ok().filter(|t| self.shape.matches(t));
+        let ratio = match &evaluation {
+            Some(t) => (merit_here - merit(t, self.penalty)) / predicted,
             None => f64::NEG_INFINITY,
         };
-        let mut trial_u = trial_u;
-        // Second-order correction (the Maratos effect): when a step is rejected, re-solve
-        // with the constraints linearised through their values at the trial point,
-        // `c(u + d) + G (d' − d) ≤ 0`, and try `u + d'` once.
-        if ratio < 0.1
-            && let Some(t) = &trial
-            && !t.constraints.is_empty()
-        {
-            let shifted: Vec<f64> = t
-                .constraints
-                .iter()
-                .enumerate()
-                .map(|(i, c)| {
-                    c - lin.constraints[i * n..(i + 1) * n]
-                        .iter()
-                        .zip(&step.d)
-                        .map(|(a, b)| a * b)
-                        .sum::<f64>()
-                })
-                .collect();
-            let corrected = Model {
-                constraints: (&shifted, &lin.constraints),
-                ..model_at(penalty)
-            }
-            .solve()
-            .map_err(TuneError::Subproblem)?;
-            let soc_u: Vec<f64> = u
-                .iter()
-                .zip(&corrected.d)
-                .map(|(u, d)| snap(u + d))
-                .collect();
-            let soc = problem
-                .evaluate_many(&[scaling.to_x(&soc_u)])
-                .pop()
-                .unwrap_or_else(|| Err("no result".into()));
-            evaluations += 1;
-            if let Ok(e) = soc
-                && shape.matches(&e)
-            {
-                let soc_ratio = (merit_here - merit(&e, penalty)) / predicted;
-                if soc_ratio >= 0.1 {
-                    ratio = soc_ratio;
-                    trial = Some(e);
-                    trial_u = soc_u;
-                }
-            }
-        }
-        let accepted = ratio >= 0.1;
-        if ratio < 0.25 {
-            radius = 0.25 * step_norm.max(1e-12).min(radius);
-        } else if ratio > 0.75 && step_norm >= 0.99 * radius {
-            radius = (2.0 * radius).min(1.0);
-        }
-        let mut change = f64::INFINITY;
-        if let (true, Some(t)) = (accepted, trial) {
-            change = (merit_here - merit(&t, penalty)).abs();
-            let new_lin = linearise(problem, &scaling, &trial_u, &t, settings, &shape)?;
-            evaluations += new_lin.evaluations;
-            if !least_squares {
-                let grad_l = |lin: &Linearisation| {
-                    lagrangian_gradient(&lin.gradient, &lin.constraints, &step.multipliers, n)
-                };
-                let s: Vec<f64> = trial_u.iter().zip(&u).map(|(a, b)| a - b).collect();
-                let y: Vec<f64> = grad_l(&new_lin)
-                    .iter()
-                    .zip(grad_l(&lin))
-                    .map(|(a, b)| a - b)
-                    .collect();
-                damped_bfgs(&mut hessian, &s, &y, n);
-            }
-            u = trial_u;
-            current = t;
-            lin = new_lin;
-        }
-        let record = Iteration {
-            iteration,
-            x: scaling.to_x(&u),
-            objective: current.objective.value(),
-            max_violation: current.max_violation(),
-            radius,
-            step: step_norm,
+        Trial {
+            u,
+            evaluation,
             ratio,
-            accepted,
-            kkt,
-            evaluations,
             failure,
-        };
-        progress(&record);
-        history.push(record);
-        let feasible = current.max_violation() <= settings.constraint_tolerance;
-        if least_squares && feasible && current.objective.value() == 0.0 {
-            stop = Stop::TargetsMet;
-            break;
-        }
-        if accepted
-            && change <= settings.objective_tolerance * merit(&current, penalty).abs().max(1.0)
-        {
-            stop = Stop::ObjectiveChange;
-            break;
-        }
-        if radius < settings.step_tolerance {
-            stop = Stop::Step;
-            break;
         }
     }
-    Ok(Outcome {
-        x: scaling.to_x(&u),
-        objective: current.objective.value(),
-        evaluation: current,
-        start,
-        history,
-        stop,
-        evaluations,
-        multipliers,
-    })
+
+    /// Second-order correction (the Maratos effect): when a step is rejected, re-solve
+    /// with the constraints linearised through their values at the trial point,
+    /// `c(u + d) + G (d' − d) ≤ 0`, and try `u + d'` once; it replaces the trial when
+    /// it would be accepted.
+    fn second_order_correction(
+        &mut self,
+        trial: &mut Trial,
+        smooth: &Smooth,
+        region: &TrustBox,
+        step: &QpStep,
+        merit_here: f64,
+        predicted: f64,
+    ) -> Result<(), TuneError> {
+        let Some(t) = trial
+            .evaluation
+            .as_ref()
+            .filter(|t| !t.constraints.is_empty())
+        else {
+            return Ok(());
+        };
+        let n = self.n();
+        let shifted: Vec<f64> = t
+            .constraints
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                c - self.lin.constraints[i * n..(i + 1) * n]
+                    .iter()
+                    .zip(&step.d)
+                    .map(|(a, b)| a * b)
+                    .sum::<f64>()
+            })
+            .collect();
+        let corrected = Model {
+            constraints: (&shifted, &self.lin.constraints),
+            ..self.model(smooth, region, self.penalty)
+        }
+        .solve()?;
+        let soc_u: Vec<f64> = (self.u.iter())
+            .zip(&corrected.d)
+            .map(|(u, d)| snap(u + d))
+            .collect();
+        let soc = evaluate_at(self.problem, &self.scaling.to_x(&soc_u));
+        self.evaluations += 1;
+        if let Ok(e) = soc
+            && self.shape.matches(&e)
+        {
+            let soc_ratio = (merit_here - merit(&e, self.penalty)) / predicted;
+            if soc_ratio >= 0.1 {
+                trial.ratio = soc_ratio;
+                trial.evaluation = Some(e);
+                trial.u = soc_u;
+            }
+        }
+        Ok(())
+    }
+
+    /// Shrinks the radius after a poor step, grows it after a good one at the boundary.
+    fn update_radius(&mut self, ratio: f64, step_norm: f64) {
+        if ratio < 0.25 {
+            self.radius = 0.25 * step_norm.max(1e-12).min(self.radius);
+        } else if ratio > 0.75 && step_norm >= 0.99 * self.radius {
+            self.radius = (2.0 * self.radius).min(1.0);
+        }
+    }
+
+    /// Moves to the accepted trial `u`: linearises there and, for a weighted sum,
+    /// updates the BFGS Hessian with the Lagrangian gradients at `multipliers`.
+    fn accept(
+        &mut self,
+        u: Vec<f64>,
+        evaluation: Evaluation,
+        multipliers: &[f64],
+    ) -> Result<(), TuneError> {
+        let n = self.n();
+        let new_lin = linearise(
+            self.problem,
+            &self.scaling,
+            &u,
+            &evaluation,
+            self.settings,
+            &self.shape,
+        )?;
+        self.evaluations += new_lin.evaluations;
+        if !self.least_squares {
+            let grad_l = |lin: &Linearisation| {
+                lagrangian_gradient(&lin.gradient, &lin.constraints, multipliers, n)
+            };
+            let s: Vec<f64> = u.iter().zip(&self.u).map(|(a, b)| a - b).collect();
+            let y: Vec<f64> = grad_l(&new_lin)
+                .iter()
+                .zip(grad_l(&self.lin))
+                .map(|(a, b)| a - b)
+                .collect();
+            damped_bfgs(&mut self.hessian, &s, &y, n);
+        }
+        self.u = u;
+        self.current = evaluation;
+        self.lin = new_lin;
+        Ok(())
+    }
+
+    /// The stopping tests after an iteration: targets met, objective change, step.
+    fn converged(&self, accepted: bool, change: f64) -> Option<Stop> {
+        let settings = self.settings;
+        let feasible = self.current.max_violation() <= settings.constraint_tolerance;
+        if self.least_squares && feasible && self.current.objective.value() == 0.0 {
+            return Some(Stop::TargetsMet);
+        }
+        if accepted
+            && change
+                <= settings.objective_tolerance * merit(&self.current, self.penalty).abs().max(1.0)
+        {
+            return Some(Stop::ObjectiveChange);
+        }
+        (self.radius < settings.step_tolerance).then_some(Stop::Step)
+    }
+
+    /// The result at the current point.
+    fn outcome(self, start: Evaluation, history: Vec<Iteration>, stop: Stop) -> Outcome {
+        Outcome {
+            x: self.scaling.to_x(&self.u),
+            objective: self.current.objective.value(),
+            evaluation: self.current,
+            start,
+            history,
+            stop,
+            evaluations: self.evaluations,
+            multipliers: self.multipliers,
+        }
+    }
 }
 
 /// The sizes every evaluation must share.
@@ -527,71 +760,24 @@ fn linearise(
     shape: &Shape,
 ) -> Result<Linearisation, TuneError> {
     let n = u.len();
-    let h = settings.fd_step;
-    // Per parameter: the offsets tried, one or two of +h, −h.
-    let offsets: Vec<Vec<f64>> = (0..n)
-        .map(|k| {
-            let up = u[k] + h <= 1.0;
-            let down = u[k] - h >= 0.0;
-            match (settings.central, up, down) {
-                (true, true, true) => vec![h, -h],
-                (_, true, _) => vec![h],
-                _ => vec![-h],
-            }
-        })
-        .collect();
-    let point = |k: usize, offset: f64| {
-        let mut v = u.to_vec();
-        v[k] += offset;
-        scaling.to_x(&v)
+    let differences = Differences {
+        problem,
+        scaling,
+        u,
+        shape,
     };
+    let offsets = differences.offsets(settings);
     let points: Vec<Vec<f64>> = offsets
         .iter()
         .enumerate()
-        .flat_map(|(k, o)| o.iter().map(move |&off| point(k, off)))
+        .flat_map(|(k, o)| o.iter().map(move |&off| differences.point(k, off)))
         .collect();
     let mut results = problem.evaluate_many(&points).into_iter();
-    let values = |e: &Evaluation| -> Vec<f64> {
-        let mut v: Vec<f64> = match &e.objective {
-            Objective::LeastSquares(r) => r.iter().map(|r: &Residual| r.value).collect(),
-            Objective::Sum(v) => vec![*v],
-        };
-        v.extend_from_slice(&e.constraints);
-        v
-    };
     let v0 = values(here);
     let mut evaluations = points.len();
     let mut columns: Vec<Vec<f64>> = Vec::with_capacity(n);
     for (k, o) in offsets.iter().enumerate() {
-        let mut sides: Vec<(f64, Vec<f64>)> = Vec::new();
-        let mut failure = None;
-        for &off in o {
-            match results.next() {
-                Some(Ok(e)) if shape.matches(&e) => sides.push((off, values(&e))),
-                Some(Ok(_)) => {
-                    return Err(TuneError::Invalid(
-                        "evaluations returned different numbers of values".into(),
-                    ));
-                }
-                Some(Err(e)) => failure = Some(e),
-                None => failure = Some("no result".into()),
-            }
-        }
-        if sides.is_empty() {
-            // Try the other side once.
-            let off = -o[0];
-            evaluations += 1;
-            match problem.evaluate_many(&[point(k, off)]).pop() {
-                Some(Ok(e)) if shape.matches(&e) => sides.push((off, values(&e))),
-                _ => {
-                    return Err(TuneError::Evaluation(format!(
-                        "finite difference of `{}`: {}",
-                        problem.parameters()[k].name,
-                        failure.unwrap_or_default()
-                    )));
-                }
-            }
-        }
+        let sides = differences.sides(k, o, &mut results, &mut evaluations)?;
         let column = match sides.as_slice() {
             [(a, va), (b, vb)] => va.iter().zip(vb).map(|(x, y)| (x - y) / (a - b)).collect(),
             [(a, va), ..] => va.iter().zip(&v0).map(|(x, y)| (x - y) / a).collect(),
@@ -599,19 +785,8 @@ fn linearise(
         };
         columns.push(column);
     }
-    let rows = v0.len();
-    let n_objective = rows - here.constraints.len();
-    let mut jacobian = vec![0.0; n_objective * n];
-    let mut constraints = vec![0.0; here.constraints.len() * n];
-    for (k, column) in columns.iter().enumerate() {
-        for (i, d) in column.iter().enumerate() {
-            if i < n_objective {
-                jacobian[i * n + k] = *d;
-            } else {
-                constraints[(i - n_objective) * n + k] = *d;
-            }
-        }
-    }
+    let n_objective = v0.len() - here.constraints.len();
+    let (jacobian, constraints) = split_rows(&columns, n_objective, here.constraints.len(), n);
     let gradient = if shape.residuals.is_none() {
         jacobian[..n].to_vec()
     } else {
@@ -625,15 +800,131 @@ fn linearise(
     })
 }
 
-/// The smooth part of the model: Hessian, gradient, and the one-sided residual rows.
-fn smooth_model(
-    e: &Evaluation,
-    lin: &Linearisation,
-    bfgs: &[f64],
+/// The differenced values of an evaluation: residuals (or the sum), then constraints.
+fn values(e: &Evaluation) -> Vec<f64> {
+    let mut v: Vec<f64> = match &e.objective {
+        Objective::LeastSquares(r) => r.iter().map(|r: &Residual| r.value).collect(),
+        Objective::Sum(v) => vec![*v],
+    };
+    v.extend_from_slice(&e.constraints);
+    v
+}
+
+/// The columns of derivatives (one per parameter) as two row-major Jacobians `× n`:
+/// the first `n_objective` rows (objective) and the `n_constraints` after them.
+fn split_rows(
+    columns: &[Vec<f64>],
+    n_objective: usize,
+    n_constraints: usize,
     n: usize,
-) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
+) -> (Vec<f64>, Vec<f64>) {
+    let mut jacobian = vec![0.0; n_objective * n];
+    let mut constraints = vec![0.0; n_constraints * n];
+    for (k, column) in columns.iter().enumerate() {
+        for (i, d) in column.iter().enumerate() {
+            if i < n_objective {
+                jacobian[i * n + k] = *d;
+            } else {
+                constraints[(i - n_objective) * n + k] = *d;
+            }
+        }
+    }
+    (jacobian, constraints)
+}
+
+/// The finite-difference points around `u`.
+#[derive(Clone, Copy)]
+struct Differences<'a> {
+    problem: &'a dyn Problem,
+    scaling: &'a Scaling,
+    u: &'a [f64],
+    shape: &'a Shape,
+}
+
+impl Differences<'_> {
+    /// Per parameter: the offsets tried, one or two of +h, −h.
+    fn offsets(&self, settings: &Settings) -> Vec<Vec<f64>> {
+        let h = settings.fd_step;
+        (0..self.u.len())
+            .map(|k| {
+                let up = self.u[k] + h <= 1.0;
+                let down = self.u[k] - h >= 0.0;
+                match (settings.central, up, down) {
+                    (true, true, true) => vec![h, -h],
+                    (_, true, _) => vec![h],
+                    _ => vec![-h],
+                }
+            })
+            .collect()
+    }
+
+    /// The physical point `u` with parameter `k` moved by `offset`.
+    fn point(&self, k: usize, offset: f64) -> Vec<f64> {
+        let mut v = self.u.to_vec();
+        v[k] += offset;
+        self.scaling.to_x(&v)
+    }
+
+    /// The evaluated sides `(offset, values)` of parameter `k`, read from the batch
+    /// `results` at `offsets`; when every side failed, the other side is tried once
+    /// (counted in `evaluations`).
+    fn sides(
+        &self,
+        k: usize,
+        offsets: &[f64],
+        results: &mut impl Iterator<Item = Result<Evaluation, EvaluationError>>,
+        evaluations: &mut usize,
+    ) -> Result<Vec<(f64, Vec<f64>)>, TuneError> {
+        let mut sides: Vec<(f64, Vec<f64>)> = Vec::new();
+        let mut failure: Option<EvaluationError> = None;
+        for &off in offsets {
+            match results.next() {
+                Some(Ok(e)) if self.shape.matches(&e) => sides.push((off, values(&e))),
+                Some(Ok(_)) => return Err(TuneError::ShapeChanged),
+                Some(Err(e)) => failure = Some(e),
+                None => failure = Some(NoResult.into()),
+            }
+        }
+        if sides.is_empty() {
+            // Try the other side once.
+            let off = -offsets[0];
+            *evaluations += 1;
+            match self.problem.evaluate_many(&[self.point(k, off)]).pop() {
+                Some(Ok(e)) if self.shape.matches(&e) => sides.push((off, values(&e))),
+                _ => {
+                    return Err(TuneError::FiniteDifference {
+                        parameter: self.problem.parameters()[k].name.clone(),
+                        cause: failure.unwrap_or_else(|| NoResult.into()),
+                    });
+                }
+            }
+        }
+        Ok(sides)
+    }
+}
+
+/// The smooth part of the model.
+struct Smooth {
+    /// Its Hessian (row-major `n × n`): Gauss-Newton `JᵀJ` of the two-sided residuals,
+    /// or the BFGS Hessian of a sum.
+    hessian: Vec<f64>,
+    /// Its gradient.
+    gradient: Vec<f64>,
+    /// The one-sided residuals, modelled apart as `max(0, r + J d)`.
+    one_sided: Vec<f64>,
+    /// Their Jacobian rows (row-major).
+    one_sided_rows: Vec<f64>,
+}
+
+/// The smooth part of the model: Hessian, gradient, and the one-sided residual rows.
+fn smooth_model(e: &Evaluation, lin: &Linearisation, bfgs: &[f64], n: usize) -> Smooth {
     match &e.objective {
-        Objective::Sum(_) => (bfgs.to_vec(), lin.gradient.clone(), Vec::new(), Vec::new()),
+        Objective::Sum(_) => Smooth {
+            hessian: bfgs.to_vec(),
+            gradient: lin.gradient.clone(),
+            one_sided: Vec::new(),
+            one_sided_rows: Vec::new(),
+        },
         Objective::LeastSquares(residuals) => {
             let mut h = vec![0.0; n * n];
             let mut g = vec![0.0; n];
@@ -652,7 +943,12 @@ fn smooth_model(
                     }
                 }
             }
-            (h, g, one_r, one_j)
+            Smooth {
+                hessian: h,
+                gradient: g,
+                one_sided: one_r,
+                one_sided_rows: one_j,
+            }
         }
     }
 }

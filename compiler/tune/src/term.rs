@@ -107,31 +107,141 @@ pub struct FunctionBlockEdit {
     controller: DataBlock,
 }
 
+/// Why a point's function-block numbers give no controller; the point is rejected.
+/// Every message but [`EditError::ValueCount`] names the point's numbers.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum EditError {
+    /// The caller passed the wrong number of values (a tuner bug, not the user's).
+    #[error("expected {expected} function-block values, got {got}")]
+    ValueCount {
+        /// How many literals are varied.
+        expected: usize,
+        /// How many values came.
+        got: usize,
+    },
+    /// Two varied neighbours out of order, e.g. "`b.u.P.P1` = 0.4 is above `b.u.P.P2` = 0.3".
+    #[error("{first} is {relation} {second}: {note}")]
+    OutOfOrder {
+        /// The number that must come first, as "`path` = value".
+        first: String,
+        /// "above", or "not below" for a strict order with equal values.
+        relation: &'static str,
+        /// The number that must come second, as "`path` = value".
+        second: String,
+        /// Why the order holds.
+        note: &'static str,
+    },
+    /// The edited block does not parse.
+    #[error("at {at}: {message}")]
+    Parse {
+        /// Every varied number, as "`path` = value, ...".
+        at: String,
+        /// The parser's message.
+        message: String,
+    },
+    /// The edited block does not check or lower.
+    #[error("at {at}: {messages}")]
+    Lower {
+        /// Every varied number, as "`path` = value, ...".
+        at: String,
+        /// The errors' messages, joined by "; ".
+        messages: String,
+    },
+    /// The lowered block was not found under its name (a tuner bug).
+    #[error("function block `{0}` vanished")]
+    Vanished(String),
+    /// The lowered block makes no engine.
+    #[error("at {at}: {message}")]
+    Engine {
+        /// Every varied number, as "`path` = value, ...".
+        at: String,
+        /// The engine's message.
+        message: String,
+    },
+    /// The tuned CONTROLLER block does not lower against the edited block.
+    #[error("at {at}: {messages}")]
+    Controller {
+        /// Every varied number, as "`path` = value, ...".
+        at: String,
+        /// The errors' messages, joined by "; ".
+        messages: String,
+    },
+}
+
 impl FunctionBlockEdit {
     /// The tuned controller with the varied literals set to `values` (in the order of
     /// [`edit`]'s `literals`). `Err` names the numbers when the values put two neighbours
     /// out of order or the edited block or controller does not lower.
-    pub fn controller(&self, values: &[f64]) -> Result<ControllerSpec, String> {
+    pub fn controller(&self, values: &[f64]) -> Result<ControllerSpec, EditError> {
         if values.len() != self.literals.len() {
-            return Err(format!(
-                "expected {} function-block values, got {}",
-                self.literals.len(),
-                values.len()
-            ));
+            return Err(EditError::ValueCount {
+                expected: self.literals.len(),
+                got: values.len(),
+            });
         }
-        let value_of = |i: usize| format!("`{}` = {}", self.literals[i].1, values[i]);
+        self.check_orders(values)?;
+        let text = self.edited_text(values);
+        let at = || {
+            (0..values.len())
+                .map(|i| self.value_of(values, i))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let file = fcl_lang::parse(&text).map_err(|d| EditError::Parse {
+            at: at(),
+            message: d.message,
+        })?;
+        let compiled = fcl_compiler::lower::lower_file(&file).map_err(|d| EditError::Lower {
+            at: at(),
+            messages: error_messages(&d),
+        })?;
+        let system = compiled
+            .systems
+            .into_iter()
+            .find(|s| s.name == self.block)
+            .ok_or_else(|| EditError::Vanished(self.block.clone()))?;
+        let engine =
+            Engine::try_new(system).map_err(|message| EditError::Engine { at: at(), message })?;
+        let mut blocks = FunctionBlocks::new();
+        blocks.insert(
+            self.block.clone(),
+            FunctionBlockRef {
+                evaluator: Box::new(engine),
+                defined_at: None,
+            },
+        );
+        let mut diags = Vec::new();
+        fcl_experiment::controller::lower(&self.controller, &blocks, &mut diags).ok_or_else(|| {
+            EditError::Controller {
+                at: at(),
+                messages: error_messages(&diags),
+            }
+        })
+    }
+
+    /// "`path` = value" of the `i`-th varied literal, for messages.
+    fn value_of(&self, values: &[f64], i: usize) -> String {
+        format!("`{}` = {}", self.literals[i].1, values[i])
+    }
+
+    /// `Err` on the first order between varied neighbours that `values` break.
+    fn check_orders(&self, values: &[f64]) -> Result<(), EditError> {
         for o in &self.orders {
             let (a, b) = (values[o.first], values[o.second]);
             if a > b || (o.strict && a == b) {
-                return Err(format!(
-                    "{} is {} {}: {}",
-                    value_of(o.first),
-                    if a > b { "above" } else { "not below" },
-                    value_of(o.second),
-                    o.note
-                ));
+                return Err(EditError::OutOfOrder {
+                    first: self.value_of(values, o.first),
+                    relation: if a > b { "above" } else { "not below" },
+                    second: self.value_of(values, o.second),
+                    note: o.note,
+                });
             }
         }
+        Ok(())
+    }
+
+    /// The block's text with the varied literals replaced by `values`.
+    fn edited_text(&self, values: &[f64]) -> String {
         let mut edits: Vec<(Span, f64)> = self
             .literals
             .iter()
@@ -146,41 +256,18 @@ impl FunctionBlockEdit {
                 &v.to_string(),
             );
         }
-        let all = || {
-            (0..values.len())
-                .map(value_of)
-                .collect::<Vec<_>>()
-                .join(", ")
-        };
-        let errors = |diags: &[Diagnostic]| {
-            diags
-                .iter()
-                .filter(|d| d.is_error())
-                .map(|d| d.message.clone())
-                .collect::<Vec<_>>()
-                .join("; ")
-        };
-        let file = fcl_lang::parse(&text).map_err(|d| format!("at {}: {}", all(), d.message))?;
-        let compiled = fcl_compiler::lower::lower_file(&file)
-            .map_err(|d| format!("at {}: {}", all(), errors(&d)))?;
-        let system = compiled
-            .systems
-            .into_iter()
-            .find(|s| s.name == self.block)
-            .ok_or_else(|| format!("function block `{}` vanished", self.block))?;
-        let engine = Engine::try_new(system).map_err(|e| format!("at {}: {e}", all()))?;
-        let mut blocks = FunctionBlocks::new();
-        blocks.insert(
-            self.block.clone(),
-            FunctionBlockRef {
-                evaluator: Box::new(engine),
-                defined_at: None,
-            },
-        );
-        let mut diags = Vec::new();
-        fcl_experiment::controller::lower(&self.controller, &blocks, &mut diags)
-            .ok_or_else(|| format!("at {}: {}", all(), errors(&diags)))
+        text
     }
+}
+
+/// The messages of the errors among `diags`, joined by "; ".
+fn error_messages(diags: &[Diagnostic]) -> String {
+    diags
+        .iter()
+        .filter(|d| d.is_error())
+        .map(|d| d.message.clone())
+        .collect::<Vec<_>>()
+        .join("; ")
 }
 
 /// Builds the edit of `block` (defined in `source`) for the varied `literals` (in value
