@@ -13,26 +13,7 @@ use fcl_experiment::values::{eval, expr_span};
 /// number.
 pub(super) fn bound(e: &Expr, dim: Dimension) -> Result<Bound, Diagnostic> {
     if !mentions_symbol(e) {
-        let q = eval(e).map_err(|d| weight_hint(d, e))?;
-        if q.dim != dim && q.dim != Dimension::NONE {
-            return Err(Diagnostic::error(
-                "wrong-unit",
-                format!("expected a bound in {dim}, found {}", q.dim),
-                q.span,
-            )
-            .with_label(format!("expected {dim}")));
-        }
-        if !q.value.is_finite() {
-            return Err(
-                Diagnostic::error("invalid-number", "value must be finite", q.span)
-                    .with_label("NaN and infinity are not allowed here"),
-            );
-        }
-        return Ok(Bound {
-            constant: q.value,
-            passive: 0.0,
-            lq: 0.0,
-        });
+        return constant(e, dim);
     }
     let number = |x: &Expr| -> Result<f64, Diagnostic> {
         let q = eval(x)?;
@@ -92,6 +73,30 @@ pub(super) fn bound(e: &Expr, dim: Dimension) -> Result<Bound, Diagnostic> {
         },
         other => Err(unknown_in_bound(other)),
     }
+}
+
+/// A bound without symbols: a finite constant in the metric's unit, or bare SI.
+fn constant(e: &Expr, dim: Dimension) -> Result<Bound, Diagnostic> {
+    let q = eval(e).map_err(|d| weight_hint(d, e))?;
+    if q.dim != dim && q.dim != Dimension::NONE {
+        return Err(Diagnostic::error(
+            "wrong-unit",
+            format!("expected a bound in {dim}, found {}", q.dim),
+            q.span,
+        )
+        .with_label(format!("expected {dim}")));
+    }
+    if !q.value.is_finite() {
+        return Err(
+            Diagnostic::error("invalid-number", "value must be finite", q.span)
+                .with_label("NaN and infinity are not allowed here"),
+        );
+    }
+    Ok(Bound {
+        constant: q.value,
+        passive: 0.0,
+        lq: 0.0,
+    })
 }
 
 /// `b` times `k`.
