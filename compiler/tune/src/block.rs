@@ -18,10 +18,10 @@
 //! Four-segment VARY paths name a number of a FUNCTION_BLOCK of the file
 //! ([`super::term`]).
 //!
-//! One submodule per part of the block: [`runs`] (EXPERIMENT, REFERENCE, SEEDS),
-//! [`settings`] (the solver's keys), [`vary`] (VARY statements against CONTROLLER blocks,
-//! [`controller`]) and [`function_block`] (VARY into a FUNCTION_BLOCK), [`objective`]
-//! (TARGET, MINIMIZE, SUBJECT_TO) and [`bound`] (their right-hand sides).
+//! One private submodule per part of the block: `runs` (EXPERIMENT, REFERENCE, SEEDS),
+//! `settings` (the solver's keys), `vary` (VARY statements, against CONTROLLER blocks in
+//! `controller` and into a FUNCTION_BLOCK in `function_block`), `objective` (TARGET,
+//! MINIMIZE, SUBJECT_TO) and `bound` (their right-hand sides).
 
 // Diagnostics are the cold path and are returned by value throughout the compiler (see
 // lower/experiment.rs).
