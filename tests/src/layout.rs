@@ -19,11 +19,23 @@ const ALLOWED: &[(&str, &[&str])] = &[
     ("fcl-lq", &["fcl-runtime"]),
     (
         "fcl-experiment",
-        &["fcl-lang", "fcl-runtime", "fcl-compiler", "fcl-codegen", "fcl-lq"],
+        &[
+            "fcl-lang",
+            "fcl-runtime",
+            "fcl-compiler",
+            "fcl-codegen",
+            "fcl-lq",
+        ],
     ),
     (
         "fcl-tune",
-        &["fcl-lang", "fcl-runtime", "fcl-compiler", "fcl-experiment", "fcl-lq"],
+        &[
+            "fcl-lang",
+            "fcl-runtime",
+            "fcl-compiler",
+            "fcl-experiment",
+            "fcl-lq",
+        ],
     ),
 ];
 
@@ -158,7 +170,18 @@ fn the_firmware_example_builds_without_solvers_plots_or_the_command_line() {
     let g = graph();
     let closure = g.closure("fcl-firmware-controller");
     assert!(closure.contains("fcl-codegen"), "{closure:?}");
-    for krate in ["clarabel", "faer", "plotters", "clap", "indicatif", "fcl-tune", "fcl-cli"] {
-        assert!(!closure.contains(krate), "the firmware example pulls in {krate}");
+    for krate in [
+        "clarabel",
+        "faer",
+        "plotters",
+        "clap",
+        "indicatif",
+        "fcl-tune",
+        "fcl-cli",
+    ] {
+        assert!(
+            !closure.contains(krate),
+            "the firmware example pulls in {krate}"
+        );
     }
 }

@@ -404,8 +404,14 @@ impl Curvature {
     /// After an accepted step from `from` to `to`: the BFGS update of the model (when the
     /// step has positive curvature), and back to Newton steps after a gradient step.
     fn update(&mut self, from: &Point, to: &Point) {
-        let sv = DVector::from_iterator(N_CONSTRAINTS, (0..N_CONSTRAINTS).map(|j| to.nu[j] - from.nu[j]));
-        let yv = DVector::from_iterator(N_CONSTRAINTS, (0..N_CONSTRAINTS).map(|j| from.h[j] - to.h[j]));
+        let sv = DVector::from_iterator(
+            N_CONSTRAINTS,
+            (0..N_CONSTRAINTS).map(|j| to.nu[j] - from.nu[j]),
+        );
+        let yv = DVector::from_iterator(
+            N_CONSTRAINTS,
+            (0..N_CONSTRAINTS).map(|j| from.h[j] - to.h[j]),
+        );
         let sy = sv.dot(&yv);
         if let Some(c) = self.model.as_mut()
             && sy > 1e-12 * sv.norm() * yv.norm()
