@@ -7,8 +7,14 @@ use fcl_experiment::Experiment;
 use fcl_experiment::run::CellResult;
 use fcl_runtime::analysis::{StationaryRms, stationary_rms};
 
-use crate::check::Color;
-use crate::simulate::{load, report_failures, run_with_progress, select};
+use crate::common::diagnostics::Color;
+use crate::common::experiments::{load, select};
+use crate::common::failures::report_failures;
+use crate::common::progress::run_with_progress;
+use crate::common::stderr::Stderr;
+
+/// What `fcl analyze` says on stderr besides the diagnostics.
+const STDERR: Stderr = Stderr::of("analyze");
 
 /// Arguments of `fcl analyze`.
 #[derive(clap::Args)]
@@ -35,20 +41,20 @@ pub struct Args {
 
 /// Runs `fcl analyze`.
 pub fn run(args: Args) -> ExitCode {
-    let Some(program) = load(&args.file, args.color) else {
+    let Some(program) = load(&args.file, args.color, STDERR) else {
         return ExitCode::FAILURE;
     };
     let experiments = match select(program.experiments, &args.experiment) {
         Ok(e) => e,
         Err(message) => {
-            eprintln!("fcl analyze: {message}");
+            STDERR.say(&message);
             return ExitCode::FAILURE;
         }
     };
     let exact = analyses(&experiments);
     let simulated = run_with_progress(&experiments, None);
     print!("{}", table(&exact, &simulated));
-    if report_failures(&simulated) {
+    if report_failures(&simulated, STDERR) {
         ExitCode::FAILURE
     } else {
         ExitCode::SUCCESS

@@ -1,15 +1,18 @@
 //! `fcl check`: parse and check models, printing diagnostics with file:line:col and a caret.
 
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use fcl_compiler::model::{self, ModelFormat};
-use fcl_compiler::render;
 use fcl_lang::ast::Item;
-use fcl_lang::diagnostic::Diagnostic;
 
-use crate::simulate::{FsLoader, print_diagnostics};
+use crate::common::diagnostics::{Color, print_diagnostics, render_for_stderr};
+use crate::common::files::{model_format, read_text};
+use crate::common::loader::FsLoader;
+use crate::common::stderr::Stderr;
+
+/// What `fcl check` says on stderr besides the diagnostics.
+const STDERR: Stderr = Stderr::of("check");
 
 /// Arguments of `fcl check`.
 #[derive(clap::Args)]
@@ -29,55 +32,6 @@ pub struct Args {
     /// When to colour diagnostics.
     #[arg(long, value_enum, default_value_t = Color::Auto)]
     color: Color,
-}
-
-/// When `fcl check` colours its output.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum Color {
-    /// Colour when stderr is a terminal.
-    Auto,
-    /// Always colour.
-    Always,
-    /// Never colour.
-    Never,
-}
-
-/// The format of `path`, from its extension, or a message saying which are known.
-pub fn model_format(path: &Path) -> Result<ModelFormat, String> {
-    path.extension()
-        .and_then(|e| e.to_str())
-        .and_then(ModelFormat::from_extension)
-        .ok_or_else(|| {
-            format!(
-                "{}: unknown model format; expected a .fcl, .fll or .fis file",
-                path.display()
-            )
-        })
-}
-
-/// Reads `path` as text, with a message naming the file on failure.
-pub fn read_text(path: &Path) -> Result<String, String> {
-    std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))
-}
-
-/// Renders `diagnostics` about `source` (the text of `path`) for stderr.
-pub fn render_for_stderr(
-    path: &Path,
-    source: &str,
-    diagnostics: &[Diagnostic],
-    color: Color,
-) -> String {
-    let colour = match color {
-        Color::Always => true,
-        Color::Never => false,
-        Color::Auto => std::io::stderr().is_terminal(),
-    };
-    let name = path.display().to_string();
-    if colour {
-        render::render_coloured(&name, source, diagnostics)
-    } else {
-        render::render_plain(&name, source, diagnostics)
-    }
 }
 
 /// Whether an .fcl text has IMPORTs or data blocks (VEHICLE, ROAD, EXPERIMENT, ...), which
@@ -112,7 +66,7 @@ pub fn run(args: Args) -> ExitCode {
         let (source, format) = match read_text(path).and_then(|s| Ok((s, model_format(path)?))) {
             Ok(pair) => pair,
             Err(message) => {
-                eprintln!("error: {message}");
+                STDERR.say(&message);
                 failed = true;
                 continue;
             }
@@ -134,12 +88,12 @@ pub fn run(args: Args) -> ExitCode {
     }
     let files = args.files.len();
     let plural = |n: usize, word: &str| format!("{n} {word}{}", if n == 1 { "" } else { "s" });
-    eprintln!(
+    STDERR.say(&format!(
         "checked {}: {}, {}",
         plural(files, "file"),
         plural(errors, "error"),
         plural(warnings, "warning")
-    );
+    ));
     if failed {
         ExitCode::FAILURE
     } else {

@@ -7,7 +7,12 @@ use std::process::ExitCode;
 use fcl_codegen::rust::{self, NumberType, RustOptions, Strategy};
 use fcl_codegen::table::{self, GridSize, TableOptions, artifact};
 
-use crate::output::write_atomic;
+use crate::common::output::write_atomic;
+use crate::common::stderr::{Failure, Stderr};
+use crate::common::system::load_system;
+
+/// What `fcl compile` says on stderr.
+const STDERR: Stderr = Stderr::of("compile");
 
 /// Arguments of `fcl compile`.
 #[derive(clap::Args)]
@@ -91,10 +96,7 @@ pub fn run(args: Args) -> ExitCode {
             print!("{report}");
             ExitCode::SUCCESS
         }
-        Err(message) => {
-            eprintln!("error: {message}");
-            ExitCode::FAILURE
-        }
+        Err(failure) => STDERR.fail(&failure),
     }
 }
 
@@ -114,17 +116,17 @@ fn table_options(args: &Args) -> TableOptions {
 }
 
 /// Does the work and returns the report for stdout.
-fn compile(args: &Args) -> Result<String, String> {
-    let (source, system) = crate::eval::load_system(&args.file, args.block.as_deref())?;
+fn compile(args: &Args) -> Result<String, Failure> {
+    let (source, system) = load_system(&args.file, args.block.as_deref(), STDERR)?;
     let name = args.file.display().to_string();
     match args.target {
         Target::Rust => {
             let strategy = match args.strategy {
                 StrategyArg::Exact if !args.grid.is_empty() || args.max_error.is_some() => {
-                    return Err(
+                    return Err(Failure::Message(
                         "--grid and --max-error size a table; use them with --strategy table"
                             .to_string(),
-                    );
+                    ));
                 }
                 StrategyArg::Exact => Strategy::Exact,
                 StrategyArg::Table => Strategy::Table(table_options(args)),
@@ -158,12 +160,12 @@ fn compile(args: &Args) -> Result<String, String> {
         Target::Table => {
             if args.number != NumberType::F64 {
                 // The `.fclt` layout holds f64 nodes; a q15 table is generated code.
-                return Err(format!(
+                return Err(Failure::Message(format!(
                     "--target table writes f64 nodes (the .fclt layout has no other number type); \
                      for a {0} table use `--target rust --strategy table --float {0}`, which \
                      states the error of the quantised table and its interpolation arithmetic",
                     args.number.name()
-                ));
+                )));
             }
             let options = table_options(args);
             let compiled = table::build(&system, &options).map_err(|e| format!("{name}: {e}"))?;
@@ -171,10 +173,10 @@ fn compile(args: &Args) -> Result<String, String> {
             let csv = format!("{header}\n{}", artifact::csv(&compiled.table));
             let csv_path = args.output.with_extension("csv");
             if csv_path == args.output {
-                return Err(format!(
+                return Err(Failure::Message(format!(
                     "{}: the table and its CSV would be the same file; name the table .fclt",
                     args.output.display()
-                ));
+                )));
             }
             write_atomic(&args.output, &artifact::table_bytes(&compiled))
                 .map_err(|e| format!("cannot write {}: {e}", args.output.display()))?;

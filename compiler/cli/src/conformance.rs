@@ -15,8 +15,12 @@ use fcl_compiler::conformance::{
 use fcl_compiler::data::{self, TableFormat};
 use fcl_compiler::model::{ModelFormat, load_system};
 
-use crate::check::read_text;
-use crate::output::write_atomic;
+use crate::common::files::read_text;
+use crate::common::output::write_atomic;
+use crate::common::stderr::Stderr;
+
+/// What `fcl conformance` says on stderr.
+const STDERR: Stderr = Stderr::of("conformance");
 
 /// Arguments of `fcl conformance`.
 #[derive(clap::Args)]
@@ -39,20 +43,20 @@ pub struct Args {
 /// Runs `fcl conformance`.
 pub fn run(args: Args) -> ExitCode {
     if !args.dir.is_dir() {
-        eprintln!("error: {} is not a directory", args.dir.display());
+        STDERR.say(&format!("{} is not a directory", args.dir.display()));
         return ExitCode::FAILURE;
     }
     let entries = match collect(&args.dir) {
         Ok(entries) => entries,
         Err(message) => {
-            eprintln!("error: {message}");
+            STDERR.say(&message);
             return ExitCode::FAILURE;
         }
     };
     let report = conformance::render_report("Conformance", PREAMBLE, &entries);
     if let Some(path) = &args.output {
         if let Err(e) = write_atomic(path, report.as_bytes()) {
-            eprintln!("error: cannot write {}: {e}", path.display());
+            STDERR.say(&format!("cannot write {}: {e}", path.display()));
             return ExitCode::FAILURE;
         }
     } else {
@@ -62,7 +66,7 @@ pub fn run(args: Args) -> ExitCode {
         .iter()
         .filter(|e| matches!(e.verdict, Verdict::Fail(_)))
         .count();
-    eprintln!("{} files, {failed} failed", entries.len());
+    STDERR.say(&format!("{} files, {failed} failed", entries.len()));
     if failed > 0 {
         ExitCode::FAILURE
     } else {

@@ -12,8 +12,13 @@ use fcl_compiler::model::{self, ModelFormat};
 use fcl_lang::ast::File;
 use fcl_lang::diagnostic::Diagnostic;
 
-use crate::check::{self, Color};
-use crate::output::write_atomic;
+use crate::common::diagnostics::{Color, render_for_stderr};
+use crate::common::files::{model_format, read_text};
+use crate::common::output::write_atomic;
+use crate::common::stderr::{Failure, Stderr};
+
+/// What `fcl convert` says on stderr besides the diagnostics.
+const STDERR: Stderr = Stderr::of("convert");
 
 /// Arguments of `fcl convert`.
 #[derive(clap::Args)]
@@ -31,42 +36,30 @@ pub struct Args {
     output: PathBuf,
 }
 
-/// Why a conversion failed: a message, or diagnostics about the input text.
-enum Failure {
-    Message(String),
-    Diagnostics(String, Vec<Diagnostic>),
-}
-
 /// Runs `fcl convert`.
 pub fn run(args: Args) -> ExitCode {
     match convert(&args.input, &args.output) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(Failure::Message(message)) => {
-            eprintln!("error: {message}");
-            ExitCode::FAILURE
-        }
-        Err(Failure::Diagnostics(source, diagnostics)) => {
-            eprint!(
-                "{}",
-                check::render_for_stderr(&args.input, &source, &diagnostics, Color::Auto)
-            );
-            eprintln!("error: {} was not written", args.output.display());
-            ExitCode::FAILURE
-        }
+        Err(failure) => STDERR.fail(&failure),
     }
 }
 
 fn convert(input: &Path, output: &Path) -> Result<(), Failure> {
-    let from = check::model_format(input).map_err(Failure::Message)?;
-    let to = check::model_format(output).map_err(Failure::Message)?;
-    let source = check::read_text(input).map_err(Failure::Message)?;
+    let from = model_format(input)?;
+    let to = model_format(output)?;
+    let source = read_text(input)?;
     let (file, diagnostics) = model::check_model(&source, from);
     let errors: Vec<Diagnostic> = diagnostics.into_iter().filter(|d| d.is_error()).collect();
+    // Both the input's errors and the exporter's refusals are about the input text.
+    let not_written = |diagnostics: &[Diagnostic]| Failure::Diagnostics {
+        rendered: render_for_stderr(input, &source, diagnostics, Color::Auto),
+        message: format!("{} was not written", output.display()),
+    };
     let file = match file {
         Some(file) if errors.is_empty() => file,
-        _ => return Err(Failure::Diagnostics(source, errors)),
+        _ => return Err(not_written(&errors)),
     };
-    let text = export(&file, to).map_err(|d| Failure::Diagnostics(source.clone(), d))?;
+    let text = export(&file, to).map_err(|d| not_written(&d))?;
     write_atomic(output, text.as_bytes())
         .map_err(|e| Failure::Message(format!("cannot write {}: {e}", output.display())))
 }

@@ -4,10 +4,14 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use fcl_compiler::data::{self, Table, TableFormat};
-use fcl_compiler::model;
-use fcl_runtime::fuzzy::{Engine, FuzzySystem};
+use fcl_runtime::fuzzy::Engine;
 
-use crate::check::{self, Color};
+use crate::common::files::read_text;
+use crate::common::stderr::{Failure, Stderr};
+use crate::common::system::load_system;
+
+/// What `fcl eval` says on stderr.
+const STDERR: Stderr = Stderr::of("eval");
 
 /// Arguments of `fcl eval`.
 #[derive(clap::Args)]
@@ -129,9 +133,9 @@ pub struct Loaded {
 }
 
 /// Loads `path` and builds an engine for `block` (or the first function block, saying so
-/// on stderr when there are several). Diagnostics are rendered into the message.
-fn load(path: &Path, block: Option<&str>) -> Result<Loaded, String> {
-    let (_, system) = load_system(path, block)?;
+/// on stderr when there are several).
+fn load(path: &Path, block: Option<&str>) -> Result<Loaded, Failure> {
+    let (_, system) = load_system(path, block, STDERR)?;
     let loaded = Loaded {
         block: system.name.clone(),
         inputs: system.inputs.iter().map(|v| v.name.clone()).collect(),
@@ -143,35 +147,6 @@ fn load(path: &Path, block: Option<&str>) -> Result<Loaded, String> {
     Ok(loaded)
 }
 
-/// Reads any model format at `path`, compiles it and picks `block` (or the first function
-/// block, saying so on stderr when there are several): the front half of every command
-/// that works on one fuzzy system. Returns the source text with the system; diagnostics
-/// are rendered into the error message.
-pub fn load_system(path: &Path, block: Option<&str>) -> Result<(String, FuzzySystem), String> {
-    let format = check::model_format(path)?;
-    let source = check::read_text(path)?;
-    let compiled = model::load_systems(&source, format).map_err(|diagnostics| {
-        let errors: Vec<_> = diagnostics.into_iter().filter(|d| d.is_error()).collect();
-        format!(
-            "{}{} does not compile",
-            check::render_for_stderr(path, &source, &errors, Color::Auto),
-            path.display()
-        )
-    })?;
-    let system =
-        model::pick_system(&compiled, block).map_err(|e| format!("{}: {e}", path.display()))?;
-    if block.is_none() && compiled.systems.len() > 1 {
-        let names: Vec<&str> = compiled.systems.iter().map(|s| s.name.as_str()).collect();
-        eprintln!(
-            "note: evaluating FUNCTION_BLOCK `{}`, the first of {} ({}); choose with --block",
-            system.name,
-            names.len(),
-            names.join(", ")
-        );
-    }
-    Ok((source, system))
-}
-
 /// Runs `fcl eval`.
 pub fn run(args: Args) -> ExitCode {
     match eval(&args) {
@@ -179,15 +154,12 @@ pub fn run(args: Args) -> ExitCode {
             print!("{text}");
             ExitCode::SUCCESS
         }
-        Err(message) => {
-            eprintln!("error: {message}");
-            ExitCode::FAILURE
-        }
+        Err(failure) => STDERR.fail(&failure),
     }
 }
 
 /// Does the work of `fcl eval` and returns what goes to stdout.
-fn eval(args: &Args) -> Result<String, String> {
+fn eval(args: &Args) -> Result<String, Failure> {
     let (table, table_format) = match &args.data {
         Some(path) => {
             let format = path
@@ -200,8 +172,7 @@ fn eval(args: &Args) -> Result<String, String> {
                         path.display()
                     )
                 })?;
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+            let text = read_text(path)?;
             let table =
                 data::parse_table(&text, format).map_err(|e| format!("{}: {e}", path.display()))?;
             (Some(table), Some(format))

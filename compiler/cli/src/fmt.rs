@@ -5,8 +5,13 @@ use std::process::ExitCode;
 
 use fcl_compiler::model::ModelFormat;
 
-use crate::check::{self, Color};
-use crate::output::write_atomic;
+use crate::common::diagnostics::{Color, render_for_stderr};
+use crate::common::files::{model_format, read_text};
+use crate::common::output::write_atomic;
+use crate::common::stderr::{Failure, Stderr};
+
+/// What `fcl fmt` says on stderr besides the diagnostics.
+const STDERR: Stderr = Stderr::of("fmt");
 
 /// Arguments of `fcl fmt`.
 #[derive(clap::Args)]
@@ -39,13 +44,13 @@ pub fn run(args: Args) -> ExitCode {
     for path in &args.files {
         match format_one(path, args.check) {
             Ok(Outcome::Unchanged) => {}
-            Ok(Outcome::Reformatted) => eprintln!("formatted {}", path.display()),
+            Ok(Outcome::Reformatted) => STDERR.say(&format!("formatted {}", path.display())),
             Ok(Outcome::WouldReformat) => {
-                eprintln!("{} is not formatted", path.display());
+                STDERR.say(&format!("{} is not formatted", path.display()));
                 failed = true;
             }
-            Err(message) => {
-                eprintln!("error: {message}");
+            Err(failure) => {
+                STDERR.report(&failure);
                 failed = true;
             }
         }
@@ -57,25 +62,23 @@ pub fn run(args: Args) -> ExitCode {
     }
 }
 
-fn format_one(path: &Path, check_only: bool) -> Result<Outcome, String> {
-    let format = check::model_format(path)?;
+fn format_one(path: &Path, check_only: bool) -> Result<Outcome, Failure> {
+    let format = model_format(path)?;
     if format != ModelFormat::Fcl {
-        return Err(format!(
+        return Err(Failure::Message(format!(
             "{}: fcl fmt formats .fcl files only; to get formatted fcl from a .{} model, run \
              `fcl convert {} OUT.fcl`",
             path.display(),
             format.extension(),
             path.display()
-        ));
+        )));
     }
-    let source = check::read_text(path)?;
-    let formatted = fcl_lang::format_source(&source).map_err(|diagnostic| {
-        format!(
-            "{}{} was not formatted",
-            check::render_for_stderr(path, &source, &[diagnostic], Color::Auto),
-            path.display()
-        )
-    })?;
+    let source = read_text(path)?;
+    let formatted =
+        fcl_lang::format_source(&source).map_err(|diagnostic| Failure::Diagnostics {
+            rendered: render_for_stderr(path, &source, &[diagnostic], Color::Auto),
+            message: format!("{} was not formatted", path.display()),
+        })?;
     if formatted == source {
         Ok(Outcome::Unchanged)
     } else if check_only {

@@ -11,12 +11,17 @@ use fcl_lq::{LoopRms, LqPlant};
 use fcl_runtime::analysis::stationary_rms;
 use fcl_runtime::metrics::Metrics;
 use fcl_runtime::road::{RearModel, RoadSpec};
-use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 
-use crate::check::Color;
-use crate::output::write_atomic;
-use crate::simulate::{load, report_failures, run_with_progress, select};
+use crate::common::diagnostics::Color;
+use crate::common::experiments::{load, select};
+use crate::common::failures::report_failures;
+use crate::common::output::write_atomic;
+use crate::common::progress::{bar, run_with_progress};
+use crate::common::stderr::Stderr;
+
+/// What `fcl frontier` says on stderr besides the diagnostics.
+const STDERR: Stderr = Stderr::of("frontier");
 
 /// Output format of `fcl frontier`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -80,19 +85,19 @@ struct Cell {
 /// Runs `fcl frontier`.
 pub fn run(args: Args) -> ExitCode {
     if !(args.force_rms.is_finite() && args.force_rms > 0.0) {
-        eprintln!(
-            "fcl frontier: --force-rms {} must be a positive number of newtons",
+        STDERR.say(&format!(
+            "--force-rms {} must be a positive number of newtons",
             args.force_rms
-        );
+        ));
         return ExitCode::FAILURE;
     }
-    let Some(program) = load(&args.file, args.color) else {
+    let Some(program) = load(&args.file, args.color, STDERR) else {
         return ExitCode::FAILURE;
     };
     let experiments = match select(program.experiments, &args.experiment) {
         Ok(e) => e,
         Err(message) => {
-            eprintln!("fcl frontier: {message}");
+            STDERR.say(&message);
             return ExitCode::FAILURE;
         }
     };
@@ -105,19 +110,19 @@ pub fn run(args: Args) -> ExitCode {
             .filter(|r| match &r.value {
                 RoadSpec::Random(rr) if rr.rear == RearModel::Pade1 => true,
                 RoadSpec::Random(_) => {
-                    eprintln!(
-                        "fcl frontier: skipping road `{}` of `{}`: an exact rear delay has no \
-                         finite state (use REAR := PADE1)",
+                    STDERR.say(&format!(
+                        "skipping road `{}` of `{}`: an exact rear delay has no finite state \
+                         (use REAR := PADE1)",
                         r.name, e.name
-                    );
+                    ));
                     false
                 }
                 _ => {
-                    eprintln!(
-                        "fcl frontier: skipping road `{}` of `{}`: only random (white-noise) \
-                         roads have a covariance, and so an LQ, meaning",
+                    STDERR.say(&format!(
+                        "skipping road `{}` of `{}`: only random (white-noise) roads have a \
+                         covariance, and so an LQ, meaning",
                         r.name, e.name
-                    );
+                    ));
                     false
                 }
             })
@@ -128,17 +133,15 @@ pub fn run(args: Args) -> ExitCode {
         }
     }
     if stochastic.is_empty() {
-        eprintln!("fcl frontier: no random road in the selected experiments; nothing to do");
+        STDERR.say("no random road in the selected experiments; nothing to do");
         return ExitCode::FAILURE;
     }
     let Some(own) = own_values(&stochastic) else {
         return ExitCode::FAILURE;
     };
-    let bar = ProgressBar::new(own.len() as u64);
-    bar.set_style(
-        ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} {elapsed_precise}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar())
-            .progress_chars("=> "),
+    let bar = bar(
+        own.len() as u64,
+        "{msg} [{bar:40}] {pos}/{len} {elapsed_precise}",
     );
     bar.set_message("constrained LQ optima");
     let mut cells = Vec::new();
@@ -167,10 +170,10 @@ pub fn run(args: Args) -> ExitCode {
             }),
             Err(err) => {
                 bar.finish_and_clear();
-                eprintln!(
-                    "fcl frontier: {} / {} at {speed} m/s: {err}",
+                STDERR.say(&format!(
+                    "{} / {} at {speed} m/s: {err}",
                     e.name, e.roads[ri].name
-                );
+                ));
                 return ExitCode::FAILURE;
             }
         }
@@ -185,7 +188,7 @@ pub fn run(args: Args) -> ExitCode {
     if let Some(dir) = &args.out
         && let Err(message) = write_outputs(dir, &cells)
     {
-        eprintln!("fcl frontier: {message}");
+        STDERR.say(&message);
         return ExitCode::FAILURE;
     }
     ExitCode::SUCCESS
@@ -238,7 +241,7 @@ fn own_values(experiments: &[Experiment]) -> Option<OwnValues> {
             })
             .collect();
         let results = run_with_progress(&singles, None);
-        if report_failures(&results) {
+        if report_failures(&results, STDERR) {
             return None;
         }
         for (&(ei, cell), r) in need_sim.iter().zip(results) {
@@ -552,72 +555,4 @@ fn write_outputs(dir: &Path, cells: &[Cell]) -> Result<(), String> {
         write_atomic(&path, &bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     }
     Ok(())
-}
-
-/// One random road and speed of an experiment, with owned copies of what its LQ limit
-/// needs, so that it can be solved on another thread while the simulations run.
-pub struct LqCell {
-    road: String,
-    vehicle: fcl_runtime::vehicle::VehicleParams,
-    random: fcl_runtime::road::RandomRoad,
-    speed: f64,
-}
-
-/// Every random road and speed of `experiments`, in grid order.
-pub fn lq_cells(experiments: &[Experiment]) -> Vec<LqCell> {
-    let mut cells = Vec::new();
-    for e in experiments {
-        for road in &e.roads {
-            let RoadSpec::Random(r) = &road.value else {
-                continue;
-            };
-            for &speed in &e.speeds {
-                cells.push(LqCell {
-                    road: road.name.clone(),
-                    vehicle: e.vehicle.value.clone(),
-                    random: *r,
-                    speed,
-                });
-            }
-        }
-    }
-    cells
-}
-
-/// The LQ limit of each cell, as lines for `fcl reproduce` to print beside Table 3 (the
-/// equal-constraints headline only; see `fcl frontier` for each controller's distance to
-/// it). The optima are independent: they are solved in parallel and printed in order.
-pub fn lq_limit_summary(cells: &[LqCell], force_rms: f64) -> String {
-    use rayon::prelude::*;
-    let out: String = cells
-        .par_iter()
-        .map(|c| {
-            let LqCell {
-                road,
-                vehicle,
-                random,
-                speed,
-            } = c;
-            match fcl_lq::equal_constraints(vehicle, random, *speed, force_rms) {
-                Ok(eq) => format!(
-                    "  {road} at {speed} m/s: vertical {:.4} m/s^2 ({} vs passive {:.4}); \
-                     duality gap {:.1e}, max constraint violation {:+.1e}\n",
-                    eq.optimum.vertical(),
-                    pct(-eq.vertical_reduction()),
-                    eq.passive.body[0],
-                    eq.optimum.duality_gap,
-                    eq.optimum.max_violation,
-                ),
-                Err(err) => format!("  {road} at {speed} m/s: no LQ limit ({err})\n"),
-            }
-        })
-        .collect::<Vec<_>>()
-        .concat();
-    if out.is_empty() {
-        return out;
-    }
-    format!(
-        "LQ limit (linear full-information feedback; pitch, roll, every travel and tyre load \
-         <= passive, every force RMS <= {force_rms} N; `fcl frontier` places each controller):\n{out}"
-    )
 }

@@ -2,21 +2,25 @@
 //!
 //! Only this package touches files, the terminal, progress bars and plots; every command
 //! module turns validated arguments into calls on the fcl libraries (`fcl_compiler`,
-//! `fcl_codegen`, `fcl_experiment`, `fcl_lq`, `fcl_tune`).
+//! `fcl_codegen`, `fcl_experiment`, `fcl_lq`, `fcl_tune`). What the commands share is in
+//! `common`; no command module imports another.
 
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::error::ErrorKind;
+use clap::{CommandFactory, Parser, Subcommand};
+
+use crate::common::stderr::prefixed;
 
 mod analyze;
 mod check;
+mod common;
 mod compile;
 mod conformance;
 mod convert;
 mod eval;
 mod fmt;
 mod frontier;
-mod output;
 mod plot;
 mod reproduce;
 mod simulate;
@@ -57,7 +61,10 @@ enum Command {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(error) => return usage_error(&error),
+    };
     match cli.command {
         Command::Check(args) => check::run(args),
         Command::Eval(args) => eval::run(args),
@@ -71,4 +78,39 @@ fn main() -> ExitCode {
         Command::Tune(args) => tune::run(args),
         Command::Frontier(args) => frontier::run(args),
     }
+}
+
+/// Help and version go out as clap writes them; a usage error (unknown flag, bad value,
+/// missing argument) is said in the one error style, `fcl <command>: ` before each line
+/// (`fcl: ` before a command is known), with clap's exit code (2).
+fn usage_error(error: &clap::Error) -> ExitCode {
+    if matches!(
+        error.kind(),
+        ErrorKind::DisplayHelp
+            | ErrorKind::DisplayVersion
+            | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+    ) {
+        error.exit();
+    }
+    let text = error.render().to_string();
+    let message = text.strip_prefix("error: ").unwrap_or(&text);
+    let speaker = match command_named_in_arguments() {
+        Some(command) => format!("fcl {command}"),
+        None => "fcl".to_string(),
+    };
+    eprint!("{}", prefixed(&speaker, message));
+    ExitCode::from(u8::try_from(error.exit_code()).unwrap_or(2))
+}
+
+/// The subcommand the arguments name: the first argument that is not a flag, when it is
+/// one of the commands (`fcl` itself takes no option with a value).
+fn command_named_in_arguments() -> Option<String> {
+    let first = std::env::args_os()
+        .skip(1)
+        .find(|a| !a.to_string_lossy().starts_with('-'))?;
+    let first = first.to_str()?;
+    Cli::command()
+        .get_subcommands()
+        .any(|c| c.get_name() == first)
+        .then(|| first.to_string())
 }

@@ -9,9 +9,16 @@ use fcl_experiment::run::CellResult;
 use fcl_experiment::{Experiment, RoadKind, paper, report, stats};
 use fcl_runtime::sim::History;
 
-use crate::check::Color;
-use crate::output::write_atomic;
-use crate::simulate::{load, report_failures, run_with_progress, seed_notice};
+use crate::common::diagnostics::Color;
+use crate::common::experiments::{load, seed_notice};
+use crate::common::failures::report_failures;
+use crate::common::lq_limit::{lq_cells, lq_limit_summary};
+use crate::common::output::write_atomic;
+use crate::common::progress::run_with_progress;
+use crate::common::stderr::Stderr;
+
+/// What `fcl reproduce` says on stderr besides the diagnostics.
+const STDERR: Stderr = Stderr::of("reproduce");
 
 /// Arguments of `fcl reproduce`.
 #[derive(clap::Args)]
@@ -49,23 +56,20 @@ const BATCHES: usize = 20;
 
 /// Runs `fcl reproduce`.
 pub fn run(args: Args) -> ExitCode {
-    let Some(program) = load(&args.file, args.color) else {
+    let Some(program) = load(&args.file, args.color, STDERR) else {
         return ExitCode::FAILURE;
     };
     if program.experiments.is_empty() {
-        eprintln!(
-            "fcl reproduce: {} has no EXPERIMENT block",
-            args.file.display()
-        );
+        STDERR.say(&format!("{} has no EXPERIMENT block", args.file.display()));
         return ExitCode::FAILURE;
     }
     print!("{}", seed_notice(&program.experiments));
     let started = Instant::now();
     // The LQ limits need no simulation: they are solved on a thread of their own while
     // the runs go on.
-    let cells = crate::frontier::lq_cells(&program.experiments);
+    let cells = lq_cells(&program.experiments);
     let (results, lq_limit) = std::thread::scope(|scope| {
-        let lq = scope.spawn(|| crate::frontier::lq_limit_summary(&cells, 2000.0));
+        let lq = scope.spawn(|| lq_limit_summary(&cells, 2000.0));
         let results = run_with_progress(&program.experiments, Some(HISTORY_DECIMATION));
         let lq_limit = lq.join().unwrap_or_else(|_| {
             "LQ limit: the solver thread panicked; run `fcl frontier` for the error\n".to_string()
@@ -73,7 +77,7 @@ pub fn run(args: Args) -> ExitCode {
         (results, lq_limit)
     });
     let elapsed = started.elapsed().as_secs_f64();
-    let failed = report_failures(&results);
+    let failed = report_failures(&results, STDERR);
     print!("{}", table(&program.experiments, &results));
     print!("{lq_limit}");
     println!(
@@ -84,7 +88,7 @@ pub fn run(args: Args) -> ExitCode {
     match write_outputs(&args.out, &program.experiments, &results) {
         Ok(n) => println!("wrote results.csv and {n} plots to {}", args.out.display()),
         Err(e) => {
-            eprintln!("fcl reproduce: {e}");
+            STDERR.say(&e);
             return ExitCode::FAILURE;
         }
     }

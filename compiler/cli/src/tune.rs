@@ -12,12 +12,17 @@ use fcl_tune::edit::{tuned_source, written_values};
 use fcl_tune::experiment::ExperimentProblem;
 use fcl_tune::problem::Objective;
 use fcl_tune::sqp::{Iteration, Outcome, solve};
-use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 
-use crate::check::{Color, read_text, render_for_stderr};
-use crate::output::write_atomic;
-use crate::simulate::FsLoader;
+use crate::common::diagnostics::{Color, print_diagnostics};
+use crate::common::files::read_text;
+use crate::common::loader::FsLoader;
+use crate::common::output::write_atomic;
+use crate::common::progress::bar;
+use crate::common::stderr::{Failure, Stderr};
+
+/// What `fcl tune` says on stderr besides the diagnostics.
+const STDERR: Stderr = Stderr::of("tune");
 
 /// Arguments of `fcl tune`.
 #[derive(clap::Args)]
@@ -59,25 +64,17 @@ pub struct Args {
 
 /// Runs `fcl tune`.
 pub fn run(args: Args) -> ExitCode {
-    match tune(&args) {
-        Ok(code) => code,
-        Err(message) => {
-            if !message.is_empty() {
-                eprintln!("fcl tune: {message}");
-            }
-            ExitCode::FAILURE
-        }
-    }
+    tune(&args).unwrap_or_else(|failure| STDERR.fail(&failure))
 }
 
-fn tune(args: &Args) -> Result<ExitCode, String> {
+fn tune(args: &Args) -> Result<ExitCode, Failure> {
     let source = read_text(&args.file)?;
     let name = args.file.display().to_string();
     let (program, tunes) = match fcl_tune::load(&name, &source, &FsLoader::beside(&args.file)) {
         Ok(p) => p,
         Err(files) => {
             print_diagnostics(&args.file, &files, args.color);
-            return Err(String::new());
+            return Err(Failure::Reported);
         }
     };
     print_diagnostics(&args.file, &program.warnings, args.color);
@@ -92,7 +89,9 @@ fn tune(args: &Args) -> Result<ExitCode, String> {
         (None, false) => sibling(&args.file, "-tuned.fcl"),
     };
     if output == args.file && !args.in_place {
-        return Err("refusing to overwrite FILE: pass --in-place".into());
+        return Err(Failure::Message(
+            "refusing to overwrite FILE: pass --in-place".into(),
+        ));
     }
     let plot = sibling(&output, "-objective.svg");
     for path in [Some(&output), Some(&plot), args.report.as_ref()]
@@ -101,22 +100,20 @@ fn tune(args: &Args) -> Result<ExitCode, String> {
     {
         writable_location(path)?;
     }
-    eprintln!(
-        "fcl tune: `{}`: {} parameters, {} scenarios ({} roads x {} speeds x seeds {:?})",
+    STDERR.say(&format!(
+        "`{}`: {} parameters, {} scenarios ({} roads x {} speeds x seeds {:?})",
         spec.name,
         spec.parameters.len(),
         spec.experiment.roads.len() * spec.experiment.speeds.len() * spec.seeds.len(),
         spec.experiment.roads.len(),
         spec.experiment.speeds.len(),
         spec.seeds
-    );
+    ));
     let started = Instant::now();
     let problem = ExperimentProblem::new(&spec)?;
-    let bar = ProgressBar::new(spec.settings.max_iterations as u64);
-    bar.set_style(
-        ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} {elapsed_precise}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar())
-            .progress_chars("=> "),
+    let bar = bar(
+        spec.settings.max_iterations as u64,
+        "{msg} [{bar:30}] {pos}/{len} {elapsed_precise}",
     );
     let outcome = solve(&problem, &spec.settings, &mut |it: &Iteration| {
         bar.set_position(it.iteration as u64);
@@ -138,7 +135,7 @@ fn tune(args: &Args) -> Result<ExitCode, String> {
     );
     write_atomic(&output, text.as_bytes())
         .map_err(|e| format!("cannot write {}: {e}", output.display()))?;
-    eprintln!("fcl tune: wrote {}", output.display());
+    STDERR.say(&format!("wrote {}", output.display()));
     let points: Vec<(f64, f64)> = outcome
         .history
         .iter()
@@ -160,7 +157,7 @@ fn tune(args: &Args) -> Result<ExitCode, String> {
     .map_err(|e| e.to_string())?;
     write_atomic(&plot, svg.as_bytes())
         .map_err(|e| format!("cannot write {}: {e}", plot.display()))?;
-    eprintln!("fcl tune: wrote {}", plot.display());
+    STDERR.say(&format!("wrote {}", plot.display()));
     if let Some(path) = &args.report {
         let targets = target_status(&problem, &spec, &outcome);
         let report = report(
@@ -169,14 +166,12 @@ fn tune(args: &Args) -> Result<ExitCode, String> {
         let text = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())? + "\n";
         write_atomic(path, text.as_bytes())
             .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-        eprintln!("fcl tune: wrote {}", path.display());
+        STDERR.say(&format!("wrote {}", path.display()));
     }
     if feasible {
         Ok(ExitCode::SUCCESS)
     } else {
-        eprintln!(
-            "fcl tune: infeasible: the best compromise misses a target or violates a constraint"
-        );
+        STDERR.say("infeasible: the best compromise misses a target or violates a constraint");
         Ok(ExitCode::from(2))
     }
 }
@@ -448,23 +443,4 @@ fn report(
             "evaluations": i.evaluations, "failure": i.failure,
         })).collect::<Vec<_>>(),
     })
-}
-
-fn print_diagnostics(
-    main: &Path,
-    files: &[fcl_experiment::program::FileDiagnostics],
-    color: Color,
-) {
-    let dir = main.parent().unwrap_or(Path::new(""));
-    for f in files {
-        let shown = if f.name == main.display().to_string() {
-            main.to_path_buf()
-        } else {
-            dir.join(&f.name)
-        };
-        eprint!(
-            "{}",
-            render_for_stderr(&shown, &f.source, &f.diagnostics, color)
-        );
-    }
 }

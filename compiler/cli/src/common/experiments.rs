@@ -1,0 +1,102 @@
+//! Experiment files for the commands that run them (`simulate`, `analyze`, `frontier`,
+//! `reproduce`): loading a file with its imports, choosing experiments by name, and the
+//! notice naming the seed of the random roads.
+
+use std::path::Path;
+
+use fcl_experiment::Experiment;
+use fcl_experiment::program::{self, Program};
+use fcl_runtime::road::RoadSpec;
+
+use super::diagnostics::{Color, print_diagnostics};
+use super::files::read_text;
+use super::loader::FsLoader;
+use super::stderr::Stderr;
+
+/// Loads `path` with its imports; prints its diagnostics (warnings too) to stderr, and
+/// returns `None` if there were errors (said on `stderr` when there is no diagnostic).
+pub fn load(path: &Path, color: Color, stderr: Stderr) -> Option<Program> {
+    if let Some(format) = fuzzy_only_format(path) {
+        stderr.say(&format!(
+            "{} is a {format} model: it holds one fuzzy system and no EXPERIMENT. \
+             Experiments are written in .fcl; to use this system in one, run \
+             `fcl convert {} SYSTEM.fcl` and IMPORT \"SYSTEM.fcl\" from the experiment file.",
+            path.display(),
+            path.display()
+        ));
+        return None;
+    }
+    let source = match read_text(path) {
+        Ok(s) => s,
+        Err(e) => {
+            stderr.say(&e);
+            return None;
+        }
+    };
+    let name = path.display().to_string();
+    match program::load(&name, &source, &FsLoader::beside(path)) {
+        Ok(p) => {
+            print_diagnostics(path, &p.warnings, color);
+            Some(p)
+        }
+        Err(files) => {
+            print_diagnostics(path, &files, color);
+            None
+        }
+    }
+}
+
+/// The name of the foreign format of `path` (.fll, .fis), which cannot hold experiments.
+fn fuzzy_only_format(path: &Path) -> Option<&'static str> {
+    let extension = path.extension()?.to_str()?.to_ascii_lowercase();
+    match extension.as_str() {
+        "fll" => Some("fuzzylite (.fll)"),
+        "fis" => Some("MATLAB (.fis)"),
+        _ => None,
+    }
+}
+
+/// Keeps the experiments named in `names` (all when empty), in source order.
+pub fn select(experiments: Vec<Experiment>, names: &[String]) -> Result<Vec<Experiment>, String> {
+    if let Some(missing) = names
+        .iter()
+        .find(|n| !experiments.iter().any(|e| &e.name == *n))
+    {
+        let known: Vec<&str> = experiments.iter().map(|e| e.name.as_str()).collect();
+        return Err(format!(
+            "no EXPERIMENT named `{missing}`; the file has: {}",
+            if known.is_empty() {
+                "none".to_string()
+            } else {
+                known.join(", ")
+            }
+        ));
+    }
+    let chosen: Vec<Experiment> = experiments
+        .into_iter()
+        .filter(|e| names.is_empty() || names.contains(&e.name))
+        .collect();
+    if chosen.is_empty() {
+        return Err("the file has no EXPERIMENT block".to_string());
+    }
+    Ok(chosen)
+}
+
+/// One line per experiment with a random road, naming the seed its noise is drawn from:
+/// a run is reproducible only if the reader can see (and set) the seed.
+pub fn seed_notice(experiments: &[Experiment]) -> String {
+    experiments
+        .iter()
+        .filter(|e| {
+            e.roads
+                .iter()
+                .any(|r| matches!(r.value, RoadSpec::Random(_)))
+        })
+        .map(|e| {
+            format!(
+                "{}: random roads drawn from seed {} (SEED in its SIMULATION block, mixed with each cell's road and speed)\n",
+                e.name, e.settings.seed
+            )
+        })
+        .collect()
+}
