@@ -1,5 +1,6 @@
 //! The `fcl` binary end to end: exit codes, `fmt --check`, atomic writes, `eval` on an
-//! `.fld`, `convert` round trips.
+//! `.fld`, `convert` round trips, the one error style of every command, and the rule that
+//! no command module of compiler/cli/src imports another.
 //!
 //! The binary belongs to another package, so Cargo does not build it for this test
 //! binary. The first test to need it runs `cargo build --bin fcl` once, with the same
@@ -513,4 +514,350 @@ fn eval_json_keeps_inputs_then_outputs_in_declaration_order() {
         .map(|(key, _)| key)
         .collect();
     assert_eq!(keys, ["e", "ec", "dKp", "dKi", "dKd"], "{text}");
+}
+
+/// What a failed command wrote on stderr, once every line has been read as one of the two
+/// shapes the error style allows.
+#[derive(Debug, Default)]
+struct StderrStyle {
+    /// `fcl <command>: ...` lines.
+    messages: usize,
+    /// Rendered diagnostic blocks.
+    diagnostics: usize,
+}
+
+/// Reads `stderr` as the style requires: each non-empty line is `<speaker>: <message>`
+/// (`speaker` being `fcl <command>`, or `fcl` before a command is known), whose message
+/// does not start with a second prefix, or belongs to a rendered diagnostic: an
+/// `error[code]: ...` or `warning[code]: ...` header, a `┌─ file:line:col` line, and
+/// everything up to the blank line that closes the block.
+fn stderr_style(stderr: &str, speaker: &str) -> Result<StderrStyle, String> {
+    let prefix = format!("{speaker}: ");
+    let mut style = StderrStyle::default();
+    let mut lines = stderr.lines();
+    while let Some(line) = lines.next() {
+        if line.trim().is_empty() {
+            continue;
+        }
+        if let Some(message) = line.strip_prefix(&prefix) {
+            let doubled = ["error", "warning", "note:", "fcl "]
+                .iter()
+                .any(|p| message.starts_with(p));
+            if doubled {
+                return Err(format!("two prefixes on one line: {line:?}"));
+            }
+            style.messages += 1;
+        } else if is_diagnostic_header(line) {
+            let location = lines.next().unwrap_or_default();
+            if !has_file_line_col(location) {
+                return Err(format!(
+                    "diagnostic {line:?} has no file:line:col after it: {location:?}"
+                ));
+            }
+            lines.by_ref().take_while(|l| !l.trim().is_empty()).count();
+            style.diagnostics += 1;
+        } else {
+            return Err(format!(
+                "{line:?} is neither `{prefix}...` nor part of a rendered diagnostic"
+            ));
+        }
+    }
+    Ok(style)
+}
+
+/// `error[code]: message` or `warning[code]: message`.
+fn is_diagnostic_header(line: &str) -> bool {
+    ["error[", "warning["].iter().any(|severity| {
+        line.strip_prefix(severity)
+            .and_then(|rest| rest.split_once("]: "))
+            .is_some_and(|(code, _)| !code.is_empty())
+    })
+}
+
+/// `  ┌─ path/to/file.fcl:12:3`.
+fn has_file_line_col(line: &str) -> bool {
+    let Some((_, location)) = line.split_once("┌─ ") else {
+        return false;
+    };
+    let mut parts = location.trim().rsplitn(3, ':');
+    let numeric =
+        |p: Option<&str>| p.is_some_and(|p| !p.is_empty() && p.bytes().all(|b| b.is_ascii_digit()));
+    numeric(parts.next()) && numeric(parts.next()) && parts.next().is_some_and(|f| !f.is_empty())
+}
+
+#[test]
+fn stderr_style_tells_messages_from_diagnostics_and_refuses_the_rest() {
+    let diagnostic = "error[unresolved-term]: `tip` has no term `averag`\n   ┌─ bad.fcl:25:33\n   │\n25 │     RULE 2 : x\n   │              ^^^^^^ no such term\n\n";
+    let ok = stderr_style(
+        &format!("{diagnostic}fcl eval: bad.fcl does not compile\n"),
+        "fcl eval",
+    );
+    let ok = ok.unwrap();
+    assert_eq!((ok.messages, ok.diagnostics), (1, 1));
+    for wrong in [
+        "error: cannot read x.fcl\n",
+        "fcl eval: error[syntax]: x\n",
+        "error: fcl eval: x\n",
+        "fcl check: x\n",
+        "checked 1 file\n",
+        "error[syntax]: no location\nsomething\n",
+    ] {
+        assert!(stderr_style(wrong, "fcl eval").is_err(), "{wrong:?} passed");
+    }
+}
+
+/// A failing invocation: the arguments, the exit code, and whether a rendered diagnostic
+/// must be among what it writes.
+struct Failing {
+    args: &'static [&'static str],
+    code: i32,
+    diagnostic: bool,
+}
+
+/// Usage errors (clap's) exit with 2, every other failure with 1.
+const fn failing(args: &'static [&'static str], code: i32, diagnostic: bool) -> Failing {
+    Failing {
+        args,
+        code,
+        diagnostic,
+    }
+}
+
+/// At least one failing invocation per command: a missing file, a bad flag value, a model
+/// with an error, a bad block or experiment name, ...
+const FAILING: &[Failing] = &[
+    failing(&["check", "nowhere.fcl"], 1, false),
+    failing(&["check", "notes.txt"], 1, false),
+    failing(&["check", "bad.fcl"], 1, true),
+    failing(&["check", "--color", "sometimes", "good.fcl"], 2, false),
+    failing(&["eval", "nowhere.fcl", "-i", "service=1"], 1, false),
+    failing(&["eval", "bad.fcl", "-i", "service=1"], 1, true),
+    failing(
+        &["eval", "two.fcl", "-i", "service=1", "--block", "x"],
+        1,
+        false,
+    ),
+    failing(&["eval", "good.fcl", "--input", "service"], 2, false),
+    failing(&["eval", "good.fcl"], 1, false),
+    failing(&["eval", "good.fcl", "--data", "notes.txt"], 1, false),
+    failing(&["fmt", "nowhere.fcl"], 1, false),
+    failing(&["fmt", "broken.fcl"], 1, true),
+    failing(&["fmt", "m.fll"], 1, false),
+    failing(&["fmt", "--check", "messy.fcl"], 1, false),
+    failing(&["convert", "nowhere.fcl", "out.fll"], 1, false),
+    failing(&["convert", "bad.fcl", "out.fll"], 1, true),
+    failing(&["convert", "good.fcl", "out.txt"], 1, false),
+    failing(&["conformance", "nowhere"], 1, false),
+    failing(&["conformance", "--output"], 2, false),
+    failing(
+        &["compile", "nowhere.fcl", "--target", "rust", "-o", "g.rs"],
+        1,
+        false,
+    ),
+    failing(
+        &["compile", "bad.fcl", "--target", "rust", "-o", "g.rs"],
+        1,
+        true,
+    ),
+    failing(
+        &[
+            "compile", "two.fcl", "--target", "rust", "--block", "x", "-o", "g.rs",
+        ],
+        1,
+        false,
+    ),
+    failing(
+        &[
+            "compile", "good.fcl", "--target", "rust", "--float", "q99", "-o", "g.rs",
+        ],
+        2,
+        false,
+    ),
+    failing(
+        &[
+            "compile", "good.fcl", "--target", "table", "--float", "q15", "-o", "t.fclt",
+        ],
+        1,
+        false,
+    ),
+    failing(&["simulate", "nowhere.fcl"], 1, false),
+    failing(&["simulate", "m.fll"], 1, false),
+    failing(&["simulate", "bad-experiment.fcl"], 1, true),
+    failing(
+        &["simulate", "experiment.fcl", "--experiment", "nope"],
+        1,
+        false,
+    ),
+    failing(&["simulate", "experiment.fcl", "--format", "xml"], 2, false),
+    failing(&["analyze", "nowhere.fcl"], 1, false),
+    failing(&["analyze", "bad-experiment.fcl"], 1, true),
+    failing(
+        &["analyze", "experiment.fcl", "--experiment", "nope"],
+        1,
+        false,
+    ),
+    failing(&["frontier", "nowhere.fcl"], 1, false),
+    failing(&["frontier", "bad-experiment.fcl"], 1, true),
+    failing(&["frontier", "experiment.fcl", "--force-rms=-1"], 1, false),
+    failing(
+        &["frontier", "experiment.fcl", "--experiment", "nope"],
+        1,
+        false,
+    ),
+    failing(&["frontier", "experiment.fcl", "--format", "xml"], 2, false),
+    failing(&["reproduce", "nowhere.fcl", "--out", "r"], 1, false),
+    failing(&["reproduce", "bad-experiment.fcl", "--out", "r"], 1, true),
+    failing(&["reproduce", "good.fcl", "--out", "r"], 1, false),
+    failing(&["tune", "nowhere.fcl"], 1, false),
+    failing(&["tune", "bad-experiment.fcl"], 1, true),
+    failing(&["tune", "experiment.fcl"], 1, false),
+    failing(&["tune", "experiment.fcl", "--tune", "x"], 1, false),
+    failing(&["tune", "experiment.fcl", "--seed", "abc"], 2, false),
+];
+
+#[test]
+fn every_failure_of_every_command_speaks_in_one_style() {
+    let dir = tempfile::tempdir().unwrap();
+    let misspelt = TIPPER.replace("tip IS average", "tip IS averag");
+    let second = TIPPER.replace("FUNCTION_BLOCK tipper", "FUNCTION_BLOCK second");
+    let experiment = random_road_experiment(7);
+    let bad_experiment = experiment.replace("CONTROLLERS := (passive)", "CONTROLLERS := (pasive)");
+    for (name, text) in [
+        ("good.fcl", TIPPER.to_string()),
+        ("bad.fcl", misspelt),
+        ("two.fcl", format!("{TIPPER}\n{second}")),
+        ("broken.fcl", "FUNCTION_BLOCK x VAR_INPUT".to_string()),
+        ("messy.fcl", TIPPER.replace("    TERM poor", "TERM   poor")),
+        ("m.fll", "Engine: m\n".to_string()),
+        ("notes.txt", "not a model\n".to_string()),
+        ("experiment.fcl", experiment),
+        ("bad-experiment.fcl", bad_experiment),
+    ] {
+        std::fs::write(dir.path().join(name), text).unwrap();
+    }
+    for (command, _) in listed_commands(dir.path()) {
+        assert!(
+            FAILING.iter().any(|f| f.args[0] == command),
+            "no failing invocation of `fcl {command}` is checked"
+        );
+    }
+    for case in FAILING {
+        let out = fcl(dir.path(), case.args);
+        let err = stderr(&out);
+        let shown = format!("fcl {}:\n{err}", case.args.join(" "));
+        assert_eq!(out.status.code(), Some(case.code), "{shown}");
+        let style = stderr_style(&err, &format!("fcl {}", case.args[0]))
+            .unwrap_or_else(|why| panic!("{why}\n{shown}"));
+        assert!(
+            style.messages + style.diagnostics > 0,
+            "says nothing: {shown}"
+        );
+        assert!(
+            !case.diagnostic || style.diagnostics > 0,
+            "no rendered diagnostic: {shown}"
+        );
+    }
+    let unknown = fcl(dir.path(), &["frobnicate", "good.fcl"]);
+    assert_eq!(unknown.status.code(), Some(2));
+    let style = stderr_style(&stderr(&unknown), "fcl").unwrap_or_else(|why| panic!("{why}"));
+    assert!(style.messages > 0, "{}", stderr(&unknown));
+    assert!(
+        !dir.path().join("r").exists() && !dir.path().join("g.rs").exists(),
+        "a failed command writes nothing"
+    );
+}
+
+/// The first segment of every `crate::` path in `source`, the items of a grouped
+/// `use crate::{a::x, b}` included.
+fn crate_paths(source: &str) -> Vec<String> {
+    let ident = |s: &str| -> String {
+        s.trim_start()
+            .chars()
+            .take_while(|c| c.is_alphanumeric() || *c == '_')
+            .collect()
+    };
+    let mut found = Vec::new();
+    for (at, _) in source.match_indices("crate::") {
+        let rest = &source[at + "crate::".len()..];
+        let Some(group) = rest.strip_prefix('{') else {
+            found.push(ident(rest));
+            continue;
+        };
+        let (mut depth, mut item_start) = (0usize, 0);
+        for (i, c) in group.char_indices() {
+            match c {
+                '{' => depth += 1,
+                '}' if depth == 0 => {
+                    found.push(ident(&group[item_start..i]));
+                    break;
+                }
+                '}' => depth -= 1,
+                ',' if depth == 0 => {
+                    found.push(ident(&group[item_start..i]));
+                    item_start = i + 1;
+                }
+                _ => {}
+            }
+        }
+    }
+    found.retain(|name| !name.is_empty());
+    found
+}
+
+#[test]
+fn crate_paths_reads_plain_and_grouped_paths() {
+    let source = "use crate::{check::{self, Color}, common::x,\n    eval};\nlet a = crate::simulate::load();";
+    assert_eq!(crate_paths(source), ["check", "common", "eval", "simulate"]);
+}
+
+/// The source files of the module of `fcl <command>`: `src/<command>.rs` and everything
+/// under `src/<command>/`.
+fn command_module_files(src: &Path, command: &str) -> Vec<PathBuf> {
+    fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
+        for entry in std::fs::read_dir(dir).into_iter().flatten().flatten() {
+            let path = entry.path();
+            if path.is_dir() {
+                walk(&path, out);
+            } else if path.extension().is_some_and(|e| e == "rs") {
+                out.push(path);
+            }
+        }
+    }
+    let module = command.replace('-', "_");
+    let mut files = Vec::new();
+    let file = src.join(format!("{module}.rs"));
+    if file.is_file() {
+        files.push(file);
+    }
+    walk(&src.join(&module), &mut files);
+    files
+}
+
+#[test]
+fn no_command_module_imports_another() {
+    let dir = tempfile::tempdir().unwrap();
+    let modules: Vec<String> = listed_commands(dir.path())
+        .into_iter()
+        .map(|(name, _)| name.replace('-', "_"))
+        .collect();
+    let src = crate::shared::workspace_root().join("compiler/cli/src");
+    for module in &modules {
+        let files = command_module_files(&src, module);
+        assert!(
+            !files.is_empty(),
+            "`fcl {module}` has no module in {}",
+            src.display()
+        );
+        for file in files {
+            let source = std::fs::read_to_string(&file).unwrap();
+            for used in crate_paths(&source) {
+                assert!(
+                    used == *module || !modules.contains(&used),
+                    "{} uses `crate::{used}`: what two commands share belongs in \
+                     compiler/cli/src/common/ (or a library), not in a command module",
+                    file.display()
+                );
+            }
+        }
+    }
 }
