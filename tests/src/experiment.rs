@@ -19,11 +19,13 @@ use fcl_runtime::vehicle::VehicleParams;
 struct MapLoader(BTreeMap<&'static str, &'static str>);
 
 impl SourceLoader for MapLoader {
-    fn load(&self, path: &str) -> Result<String, String> {
-        self.0
-            .get(path)
-            .map(|s| s.to_string())
-            .ok_or_else(|| "No such file or directory (os error 2)".to_string())
+    fn load(&self, path: &str) -> std::io::Result<String> {
+        self.0.get(path).map(|s| s.to_string()).ok_or_else(|| {
+            std::io::Error::new(
+                std::io::ErrorKind::NotFound,
+                "No such file or directory (os error 2)",
+            )
+        })
     }
 }
 

@@ -141,8 +141,11 @@ END_EXPERIMENT
 struct NoFiles;
 
 impl SourceLoader for NoFiles {
-    fn load(&self, path: &str) -> Result<String, String> {
-        Err(format!("{path}: no such file"))
+    fn load(&self, path: &str) -> std::io::Result<String> {
+        Err(std::io::Error::new(
+            std::io::ErrorKind::NotFound,
+            format!("{path}: no such file"),
+        ))
     }
 }
 

@@ -201,9 +201,9 @@ fn grid_sizes_against_error_and_bytes() {
 struct ModelsLoader;
 
 impl SourceLoader for ModelsLoader {
-    fn load(&self, path: &str) -> Result<String, String> {
+    fn load(&self, path: &str) -> std::io::Result<String> {
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../models");
-        std::fs::read_to_string(dir.join(path)).map_err(|e| e.to_string())
+        std::fs::read_to_string(dir.join(path))
     }
 }
 

@@ -180,9 +180,8 @@ fn sqp_rejects_a_trial_that_cannot_be_evaluated_and_records_why() {
 struct Models;
 
 impl SourceLoader for Models {
-    fn load(&self, path: &str) -> Result<String, String> {
+    fn load(&self, path: &str) -> std::io::Result<String> {
         std::fs::read_to_string(crate::shared::workspace_root().join("models").join(path))
-            .map_err(|e| e.to_string())
     }
 }
 
@@ -789,12 +788,14 @@ fn a_tune_may_name_an_imported_experiment_but_not_tune_an_imported_controller() 
 struct Files(&'static [(&'static str, &'static str)]);
 
 impl SourceLoader for Files {
-    fn load(&self, path: &str) -> Result<String, String> {
+    fn load(&self, path: &str) -> std::io::Result<String> {
         self.0
             .iter()
             .find(|(p, _)| *p == path)
             .map(|(_, t)| t.to_string())
-            .ok_or_else(|| format!("no file `{path}`"))
+            .ok_or_else(|| {
+                std::io::Error::new(std::io::ErrorKind::NotFound, format!("no file `{path}`"))
+            })
     }
 }
 

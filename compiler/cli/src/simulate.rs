@@ -140,8 +140,8 @@ impl FsLoader {
 }
 
 impl SourceLoader for FsLoader {
-    fn load(&self, path: &str) -> Result<String, String> {
-        std::fs::read_to_string(self.dir.join(path)).map_err(|e| e.to_string())
+    fn load(&self, path: &str) -> std::io::Result<String> {
+        std::fs::read_to_string(self.dir.join(path))
     }
 }
 

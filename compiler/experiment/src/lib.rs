@@ -46,16 +46,21 @@ use fcl_compiler::units::Dimension;
 
 /// Reads a file named in the source (a CSV profile), relative to the `.fcl` file.
 pub trait SourceLoader {
-    /// The file's text, or a message saying why it cannot be read.
-    fn load(&self, path: &str) -> Result<String, String>;
+    /// The file's text, or the I/O error saying why it cannot be read (its message goes
+    /// into the diagnostic as it is; a loader without a file system makes one with
+    /// `std::io::Error::new`).
+    fn load(&self, path: &str) -> std::io::Result<String>;
 }
 
 /// A loader for sources that name no files: every load fails.
 pub struct NoFiles;
 
 impl SourceLoader for NoFiles {
-    fn load(&self, path: &str) -> Result<String, String> {
-        Err(format!("no file access here (asked for `{path}`)"))
+    fn load(&self, path: &str) -> std::io::Result<String> {
+        Err(std::io::Error::new(
+            std::io::ErrorKind::Unsupported,
+            format!("no file access here (asked for `{path}`)"),
+        ))
     }
 }
 

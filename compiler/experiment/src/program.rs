@@ -270,7 +270,7 @@ struct Beside<'a> {
 }
 
 impl SourceLoader for Beside<'_> {
-    fn load(&self, path: &str) -> Result<String, String> {
+    fn load(&self, path: &str) -> std::io::Result<String> {
         self.loader.load(&relative_to(self.importer, path))
     }
 }

@@ -16,8 +16,8 @@ use fcl_tune::qp::Model;
 struct Models(PathBuf);
 
 impl SourceLoader for Models {
-    fn load(&self, path: &str) -> Result<String, String> {
-        std::fs::read_to_string(self.0.join(path)).map_err(|e| e.to_string())
+    fn load(&self, path: &str) -> std::io::Result<String> {
+        std::fs::read_to_string(self.0.join(path))
     }
 }
 

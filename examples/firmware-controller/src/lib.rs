@@ -99,8 +99,8 @@ impl Evaluator for GeneratedGains {
 struct ModelsDir(PathBuf);
 
 impl SourceLoader for ModelsDir {
-    fn load(&self, path: &str) -> Result<String, String> {
-        std::fs::read_to_string(self.0.join(path)).map_err(|e| e.to_string())
+    fn load(&self, path: &str) -> std::io::Result<String> {
+        std::fs::read_to_string(self.0.join(path))
     }
 }
 

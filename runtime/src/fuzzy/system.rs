@@ -370,19 +370,19 @@ impl FuzzySystem {
     }
 
     fn check_term(&self, at: &str, term: &Term) -> Result<(), SystemError> {
-        let at = || at.to_string();
+        let here = || at.to_string();
         match term {
             Term::Discrete { points } | Term::Singletons { points } => {
                 if points.is_empty() {
-                    return Err(SystemError::NoPoints { at: at() });
+                    return Err(SystemError::NoPoints { at: here() });
                 }
                 if points.iter().any(|p| p.0.is_nan() || p.1.is_nan()) {
-                    return Err(SystemError::PointNan { at: at() });
+                    return Err(SystemError::PointNan { at: here() });
                 }
                 if matches!(term, Term::Discrete { .. })
                     && points.windows(2).any(|w| w[0].0 > w[1].0)
                 {
-                    return Err(SystemError::PointsUnsorted { at: at() });
+                    return Err(SystemError::PointsUnsorted { at: here() });
                 }
             }
             Term::Function { expr } => {
@@ -394,7 +394,7 @@ impl FuzzySystem {
                 });
                 if let Some((kind, index)) = bad {
                     return Err(SystemError::Reference {
-                        at: at(),
+                        at: here(),
                         kind,
                         index,
                     });
@@ -411,7 +411,7 @@ impl FuzzySystem {
         block: &RuleBlock,
         a: &Antecedent,
     ) -> Result<(), SystemError> {
-        let at_ = || at.to_string();
+        let here = || at.to_string();
         match a {
             Antecedent::Proposition(p) => {
                 let (kind, terms) = match p.variable {
@@ -419,7 +419,7 @@ impl FuzzySystem {
                         "input",
                         self.inputs.get(i).map(|v| v.terms.len()).ok_or_else(|| {
                             SystemError::InputIndex {
-                                at: at_(),
+                                at: here(),
                                 index: i,
                             }
                         })?,
@@ -428,7 +428,7 @@ impl FuzzySystem {
                         "output",
                         self.outputs.get(i).map(|v| v.terms.len()).ok_or_else(|| {
                             SystemError::OutputIndex {
-                                at: at_(),
+                                at: here(),
                                 index: i,
                             }
                         })?,
@@ -436,26 +436,26 @@ impl FuzzySystem {
                 };
                 match p.term {
                     Some(t) if t >= terms => Err(SystemError::PropositionTerm {
-                        at: at_(),
+                        at: here(),
                         kind,
                         index: t,
                     }),
                     None if p.hedges.last() != Some(&Hedge::Any) => {
-                        Err(SystemError::MissingTerm { at: at_() })
+                        Err(SystemError::MissingTerm { at: here() })
                     }
                     _ => Ok(()),
                 }
             }
             Antecedent::And(l, r) => {
                 if block.conjunction.is_none() {
-                    return Err(SystemError::NoConjunction { at: at_() });
+                    return Err(SystemError::NoConjunction { at: here() });
                 }
                 self.check_antecedent(at, block, l)?;
                 self.check_antecedent(at, block, r)
             }
             Antecedent::Or(l, r) => {
                 if block.disjunction.is_none() {
-                    return Err(SystemError::NoDisjunction { at: at_() });
+                    return Err(SystemError::NoDisjunction { at: here() });
                 }
                 self.check_antecedent(at, block, l)?;
                 self.check_antecedent(at, block, r)

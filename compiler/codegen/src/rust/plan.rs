@@ -704,7 +704,7 @@ fn exact_centroid(
         ));
     }
     let mut polylines = Vec::new();
-    let mut terms = Vec::new();
+    let mut term_polylines = Vec::new();
     let mut capacity = 0;
     for t in &o.terms {
         let Some(p) = Polyline::of_term(t, o.min, o.max) else {
@@ -717,12 +717,13 @@ fn exact_centroid(
         // The minimum adds at most one crossing of the cap per segment.
         capacity += 2 * p.points.len();
         polylines.push((!p.points.is_empty()).then(|| p.points.clone()));
-        terms.push(p);
+        term_polylines.push(p);
     }
     let chain = overlaps_only_neighbours(&polylines);
     // In chain order the engine's position order is the term order.
     let pairwise = if chain && implication == TNorm::Minimum {
-        PairwiseTerms::build(&terms).and_then(|pw| pw.in_term_order().map(<[Slot]>::to_vec))
+        PairwiseTerms::build(&term_polylines)
+            .and_then(|pw| pw.in_term_order().map(<[Slot]>::to_vec))
     } else {
         None
     };
