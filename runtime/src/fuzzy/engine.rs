@@ -312,6 +312,7 @@ impl Engine {
     ///
     /// # Panics
     /// If the slice lengths differ from the numbers of inputs and outputs.
+    #[inline]
     pub fn evaluate_by(&mut self, path: EvaluationPath, inputs: &[f64], outputs: &mut [f64]) {
         assert_eq!(inputs.len(), self.system.inputs.len(), "number of inputs");
         assert_eq!(
