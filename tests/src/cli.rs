@@ -199,6 +199,12 @@ fn check_exit_codes() {
     let missing = fcl(dir.path(), &["check", "nowhere.fcl"]);
     assert_eq!(missing.status.code(), Some(1));
     assert!(stderr(&missing).contains("cannot read nowhere.fcl"));
+    // An unreadable file is not a clean one: the summary counts it apart.
+    assert!(
+        stderr(&missing).contains("checked 0 of 1 file (1 could not be read): 0 errors"),
+        "{}",
+        stderr(&missing)
+    );
 
     let unknown = fcl(dir.path(), &["check", "good.txt"]);
     assert_eq!(unknown.status.code(), Some(1));

@@ -61,13 +61,14 @@ fn check_program(path: &Path, source: &str, color: Color) -> (usize, usize) {
 /// Runs `fcl check`.
 pub fn run(args: Args) -> ExitCode {
     let mut failed = false;
-    let (mut errors, mut warnings) = (0, 0);
+    let (mut errors, mut warnings, mut unread) = (0, 0, 0);
     for path in &args.files {
         let (source, format) = match read_text(path).and_then(|s| Ok((s, model_format(path)?))) {
             Ok(pair) => pair,
             Err(message) => {
                 STDERR.say(&message);
                 failed = true;
+                unread += 1;
                 continue;
             }
         };
@@ -88,9 +89,19 @@ pub fn run(args: Args) -> ExitCode {
     }
     let files = args.files.len();
     let plural = |n: usize, word: &str| format!("{n} {word}{}", if n == 1 { "" } else { "s" });
+    // A file that could not be read was not checked: the summary says so instead of
+    // counting it as a clean file.
+    let checked = if unread > 0 {
+        format!(
+            "{} of {} ({unread} could not be read)",
+            files - unread,
+            plural(files, "file")
+        )
+    } else {
+        plural(files, "file")
+    };
     STDERR.say(&format!(
-        "checked {}: {}, {}",
-        plural(files, "file"),
+        "checked {checked}: {}, {}",
         plural(errors, "error"),
         plural(warnings, "warning")
     ));
