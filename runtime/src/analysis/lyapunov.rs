@@ -47,20 +47,51 @@ pub fn solve_lyapunov(a: &DMatrix<f64>, w: &DMatrix<f64>) -> Option<DMatrix<f64>
     None
 }
 
-/// `(Z⁻¹, |det Z|)` by a partial-pivoting LU; `None` if singular or not finite. The
-/// determinant is summed in logarithms, so a well-conditioned but large-scaled matrix
-/// (tyre stiffness 2e5 on the diagonal of a 19×19) does not overflow on the way.
+/// `(Z⁻¹, |det Z|)` by Gauss–Jordan elimination with partial pivoting; `None` if singular
+/// or not finite. Written out rather than taken from a library's LU because this is the
+/// inner loop of every LQ computation: one pass on column-major storage, no copies of the
+/// factors, and the determinant from the pivots for free (summed in logarithms, so a
+/// large-scaled matrix, tyre stiffness 2e5 on the diagonal, does not overflow on the way).
 fn invert(z: &DMatrix<f64>) -> Option<(DMatrix<f64>, f64)> {
-    let lu = z.clone().lu();
+    let n = z.nrows();
+    let mut a = z.clone();
+    let mut inv = DMatrix::<f64>::identity(n, n);
+    let mut factors = vec![0.0; n];
     let mut log_det = 0.0;
-    for d in lu.u().diagonal().iter() {
-        let d = d.abs();
-        if d == 0.0 || !d.is_finite() {
+    for k in 0..n {
+        let (mut pivot_row, mut pivot) = (k, a[(k, k)].abs());
+        for i in k + 1..n {
+            if a[(i, k)].abs() > pivot {
+                (pivot_row, pivot) = (i, a[(i, k)].abs());
+            }
+        }
+        if pivot == 0.0 || !pivot.is_finite() {
             return None;
         }
-        log_det += d.ln();
+        if pivot_row != k {
+            a.swap_rows(k, pivot_row);
+            inv.swap_rows(k, pivot_row);
+        }
+        log_det += pivot.ln();
+        let scale = 1.0 / a[(k, k)];
+        for i in 0..n {
+            factors[i] = if i == k { 0.0 } else { a[(i, k)] };
+        }
+        // Row k scaled, then subtracted from every other row, one column at a time (the
+        // storage is column-major, so each inner loop runs over contiguous memory).
+        for m in [&mut a, &mut inv] {
+            let data = m.as_mut_slice();
+            for column in data.chunks_exact_mut(n) {
+                column[k] *= scale;
+                let top = column[k];
+                if top != 0.0 {
+                    for (x, f) in column.iter_mut().zip(&factors) {
+                        *x -= f * top;
+                    }
+                }
+            }
+        }
     }
-    let inv = lu.try_inverse()?;
     inv.iter()
         .all(|v| v.is_finite())
         .then_some((inv, log_det.exp()))
