@@ -5,8 +5,8 @@
 //! For Hurwitz `A` the Newton iteration `Z ← (c Z + (c Z)⁻¹)/2` converges quadratically to
 //! `sign(A) = −I`, and the companion `Y ← (c Y + Z⁻¹ Y Z⁻ᵀ / c)/2` to `2X` (Roberts 1971;
 //! `c = |det Z|^(−1/n)` is Byers' determinant scaling, which cuts the iterations to about
-//! ten). Each step is one dense inversion (partial-pivoting LU) and two products: O(n³) for
-//! the car's n ≤ 25, against O(n⁶) for the Kronecker (vectorised) form.
+//! ten). Each step is one dense inversion (Gauss–Jordan, partial pivoting) and two products:
+//! O(n³) for the car's n ≤ 25, against O(n⁶) for the Kronecker (vectorised) form.
 
 use nalgebra::DMatrix;
 
