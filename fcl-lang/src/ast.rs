@@ -59,6 +59,25 @@ pub struct File {
     pub comments: Vec<Comment>,
 }
 
+impl File {
+    /// The function blocks, in source order: what the checker, the lowering and the
+    /// exporters walk, without matching on every [`Item`] themselves.
+    pub fn function_blocks(&self) -> impl Iterator<Item = &FunctionBlock> {
+        self.items.iter().filter_map(|i| match i {
+            Item::FunctionBlock(b) => Some(b),
+            _ => None,
+        })
+    }
+
+    /// The data blocks (`VEHICLE`, `ROAD`, ..., `TUNE`), in source order.
+    pub fn data_blocks(&self) -> impl Iterator<Item = &DataBlock> {
+        self.items.iter().filter_map(|i| match i {
+            Item::Data(b) => Some(b),
+            _ => None,
+        })
+    }
+}
+
 /// A comment, with its text including the delimiters (`(* *)`, `/* */` or `//`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Comment {

@@ -4,6 +4,7 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::process::Command;
+use std::sync::OnceLock;
 
 use serde_json::Value;
 
@@ -65,7 +66,13 @@ fn host_triple() -> String {
         .to_string()
 }
 
-fn graph() -> Graph {
+/// The graph, read once for all the tests of this module (one `cargo metadata` run).
+fn graph() -> &'static Graph {
+    static GRAPH: OnceLock<Graph> = OnceLock::new();
+    GRAPH.get_or_init(read_graph)
+}
+
+fn read_graph() -> Graph {
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let host = host_triple();
     let output = Command::new(cargo)

@@ -29,16 +29,13 @@ mod suggest;
 
 pub use section::{defuzzifier, disabled, scope_ref};
 
-use fcl_lang::ast::{FbMember, File, Item, RuleBlockItem};
+use fcl_lang::ast::{FbMember, File, RuleBlockItem};
 use fcl_lang::diagnostic::Diagnostic;
 
 /// Checks every function block of `file`; errors and warnings in source order.
 pub fn check(file: &File) -> Vec<Diagnostic> {
     let mut diags = Vec::new();
-    for item in &file.items {
-        let Item::FunctionBlock(block) = item else {
-            continue;
-        };
+    for block in file.function_blocks() {
         let scope = scope::Scope::build(block, &mut diags);
         section::check_sections(&scope, &mut diags);
         for member in &block.members {

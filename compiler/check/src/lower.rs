@@ -30,8 +30,8 @@
 )]
 
 use fcl_lang::ast::{
-    self, Condition, Expr, FbMember, File, FunctionBlock, Item, Point, RuleBlockItem, Setting,
-    Shape, Value, VarItem, VarKind,
+    self, Condition, Expr, FbMember, File, FunctionBlock, Point, RuleBlockItem, Setting, Shape,
+    Value, VarItem, VarKind,
 };
 use fcl_lang::desugar::desugar;
 use fcl_lang::diagnostic::{Code, Diagnostic};
@@ -93,10 +93,7 @@ fn lower_named(file: &File, unnamed: &str) -> Result<Compiled, Vec<Diagnostic>> 
     let desugared = desugar(file);
     let mut systems = Vec::new();
     let mut errors = Vec::new();
-    for item in &desugared.items {
-        let Item::FunctionBlock(block) = item else {
-            continue;
-        };
+    for block in desugared.function_blocks() {
         match lower_block(block, unnamed) {
             Ok(system) => {
                 debug_assert_eq!(

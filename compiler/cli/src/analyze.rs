@@ -8,7 +8,7 @@ use fcl_experiment::run::CellResult;
 use fcl_runtime::analysis::{StationaryRms, stationary_rms};
 
 use crate::common::diagnostics::Color;
-use crate::common::experiments::{load, select};
+use crate::common::experiments::load_selected;
 use crate::common::failures::report_failures;
 use crate::common::progress::run_with_progress;
 use crate::common::stderr::Stderr;
@@ -41,15 +41,8 @@ pub struct Args {
 
 /// Runs `fcl analyze`.
 pub fn run(args: Args) -> ExitCode {
-    let Some(program) = load(&args.file, args.color, STDERR) else {
+    let Some(experiments) = load_selected(&args.file, &args.experiment, args.color, STDERR) else {
         return ExitCode::FAILURE;
-    };
-    let experiments = match select(program.experiments, &args.experiment) {
-        Ok(e) => e,
-        Err(message) => {
-            STDERR.say(&message);
-            return ExitCode::FAILURE;
-        }
     };
     let exact = analyses(&experiments);
     let simulated = run_with_progress(&experiments, None);

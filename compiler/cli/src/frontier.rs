@@ -14,7 +14,7 @@ use fcl_runtime::road::{RearModel, RoadSpec};
 use serde_json::json;
 
 use crate::common::diagnostics::Color;
-use crate::common::experiments::{load, select};
+use crate::common::experiments::load_selected;
 use crate::common::failures::report_failures;
 use crate::common::output::write_atomic;
 use crate::common::progress::{bar, run_with_progress};
@@ -91,15 +91,8 @@ pub fn run(args: Args) -> ExitCode {
         ));
         return ExitCode::FAILURE;
     }
-    let Some(program) = load(&args.file, args.color, STDERR) else {
+    let Some(experiments) = load_selected(&args.file, &args.experiment, args.color, STDERR) else {
         return ExitCode::FAILURE;
-    };
-    let experiments = match select(program.experiments, &args.experiment) {
-        Ok(e) => e,
-        Err(message) => {
-            STDERR.say(&message);
-            return ExitCode::FAILURE;
-        }
     };
     // Keep only the roads with a covariance meaning.
     let mut stochastic = Vec::new();

@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use fcl_experiment::report;
 
 use crate::common::diagnostics::Color;
-use crate::common::experiments::{load, seed_notice, select};
+use crate::common::experiments::{load_selected, seed_notice};
 use crate::common::failures::report_failures;
 use crate::common::progress::run_with_progress;
 use crate::common::stderr::Stderr;
@@ -55,15 +55,8 @@ pub enum Format {
 
 /// Runs `fcl simulate`.
 pub fn run(args: Args) -> ExitCode {
-    let Some(program) = load(&args.file, args.color, STDERR) else {
+    let Some(experiments) = load_selected(&args.file, &args.experiment, args.color, STDERR) else {
         return ExitCode::FAILURE;
-    };
-    let experiments = match select(program.experiments, &args.experiment) {
-        Ok(e) => e,
-        Err(message) => {
-            STDERR.say(&message);
-            return ExitCode::FAILURE;
-        }
     };
     STDERR.say(&seed_notice(&experiments));
     let results = run_with_progress(&experiments, None);

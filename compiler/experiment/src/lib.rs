@@ -28,7 +28,7 @@ pub mod values;
 
 use std::collections::BTreeMap;
 
-use fcl_lang::ast::{DataBlock, File, Item, Span, Value};
+use fcl_lang::ast::{DataBlock, File, Span, Value};
 use fcl_lang::diagnostic::{Code, Diagnostic};
 use fcl_runtime::control::ControllerSpec;
 use fcl_runtime::evaluator::Evaluator;
@@ -252,14 +252,7 @@ pub fn lower_in_scope(
     imports: &Imports,
 ) -> Result<(Vec<Experiment>, Imports), Vec<Diagnostic>> {
     let mut diags = Vec::new();
-    let blocks: Vec<&DataBlock> = file
-        .items
-        .iter()
-        .filter_map(|i| match i {
-            Item::Data(b) => Some(b),
-            _ => None,
-        })
-        .collect();
+    let blocks: Vec<&DataBlock> = file.data_blocks().collect();
     let mut index: BTreeMap<&str, &DataBlock> = BTreeMap::new();
     for b in &blocks {
         if !KINDS.iter().any(|k| k.eq_ignore_ascii_case(&b.kind.name)) {

@@ -198,22 +198,8 @@ pub fn lower(
     experiments: &[Experiment],
 ) -> Result<Vec<TuneSpec>, Vec<Diagnostic>> {
     let mut diags = Vec::new();
-    let blocks: Vec<&DataBlock> = file
-        .items
-        .iter()
-        .filter_map(|i| match i {
-            Item::Data(b) => Some(b),
-            _ => None,
-        })
-        .collect();
-    let function_blocks: Vec<&FunctionBlock> = file
-        .items
-        .iter()
-        .filter_map(|i| match i {
-            Item::FunctionBlock(b) => Some(b),
-            _ => None,
-        })
-        .collect();
+    let blocks: Vec<&DataBlock> = file.data_blocks().collect();
+    let function_blocks: Vec<&FunctionBlock> = file.function_blocks().collect();
     let file = InFile {
         source,
         blocks: &blocks,

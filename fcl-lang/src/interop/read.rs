@@ -208,10 +208,7 @@ fn resolve_term<'a>(r: &Reader<'_>, term: &'a ast::Term) -> Result<TermShape<'a>
 /// Reads the one function block of `file` for export to `format` (named in messages).
 pub(crate) fn engine<'a>(file: &'a ast::File, format: &str) -> Result<Engine<'a>, Diagnostic> {
     let r = Reader { format };
-    let mut blocks = file.items.iter().filter_map(|i| match i {
-        Item::FunctionBlock(fb) => Some(fb),
-        _ => None,
-    });
+    let mut blocks = file.function_blocks();
     for item in &file.items {
         match item {
             Item::FunctionBlock(_) => {}

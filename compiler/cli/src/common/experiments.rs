@@ -46,6 +46,21 @@ pub fn load(path: &Path, color: Color, stderr: Stderr) -> Option<Program> {
     }
 }
 
+/// [`load`] then [`select`]: the experiments of `path` named in `names` (all when empty),
+/// or `None` once the reason is on stderr. What `simulate`, `analyze` and `frontier` start
+/// with.
+pub fn load_selected(
+    path: &Path,
+    names: &[String],
+    color: Color,
+    stderr: Stderr,
+) -> Option<Vec<Experiment>> {
+    let program = load(path, color, stderr)?;
+    select(program.experiments, names)
+        .map_err(|message| stderr.say(&message))
+        .ok()
+}
+
 /// The name of the foreign format of `path` (.fll, .fis), which cannot hold experiments.
 fn fuzzy_only_format(path: &Path) -> Option<&'static str> {
     let extension = path.extension()?.to_str()?.to_ascii_lowercase();
@@ -57,7 +72,7 @@ fn fuzzy_only_format(path: &Path) -> Option<&'static str> {
 }
 
 /// Keeps the experiments named in `names` (all when empty), in source order.
-pub fn select(experiments: Vec<Experiment>, names: &[String]) -> Result<Vec<Experiment>, String> {
+fn select(experiments: Vec<Experiment>, names: &[String]) -> Result<Vec<Experiment>, String> {
     if let Some(missing) = names
         .iter()
         .find(|n| !experiments.iter().any(|e| &e.name == *n))
