@@ -7,6 +7,7 @@
 mod build;
 mod errors;
 mod nesting;
+mod scan;
 
 use pest::Parser as _;
 

@@ -58,7 +58,12 @@ fn err_fixtures_fail_with_plain_syntax_diagnostics() {
             Ok(_) => panic!("{}: parsed, but should not", path.display()),
             Err(d) => d,
         };
-        assert_eq!(d.code, Code::Syntax, "{}", path.display());
+        assert!(
+            matches!(d.code, Code::Syntax | Code::Unterminated),
+            "{}: {}",
+            path.display(),
+            d.code
+        );
         assert!(d.span.start <= d.span.end && d.span.end <= src.len());
         for word in ["kw_", "_op", "rule_", "table_", "value_single", "expr_"] {
             assert!(
@@ -71,12 +76,16 @@ fn err_fixtures_fail_with_plain_syntax_diagnostics() {
         assert!(fcl_lang::format_source(&src).is_err());
         let line = src[..d.span.start].matches('\n').count() + 1;
         let col = d.span.start - src[..d.span.start].rfind('\n').map_or(0, |p| p + 1) + 1;
-        let rendered = format!(
-            "{line}:{col}: {}\n  under `{}`: {}\n",
+        let mut rendered = format!(
+            "{line}:{col}: {} [{}]\n  under `{}`: {}\n",
             d.message,
+            d.code,
             &src[d.span.range()],
             d.label
         );
+        for note in &d.notes {
+            rendered.push_str(&format!("  note: {note}\n"));
+        }
         insta::assert_snapshot!(format!("err__{}", name(&path)), rendered);
     }
 }

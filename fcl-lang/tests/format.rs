@@ -100,7 +100,8 @@ fn constructed_values_that_need_care_read_back_unchanged() {
     };
     let text = fcl_lang::format_file(&file);
     assert_eq!(format!("{:?}", file), common::tree(&text), "{text}");
-    assert!(text.contains("NEG := -(5);"), "{text}");
+    // A blank, not parentheses: a chain of signs must not become a tower of them.
+    assert!(text.contains("NEG := - 5;"), "{text}");
     assert!(text.contains("ONE := (1,);"), "{text}");
     assert!(text.contains("CTOR := g (2);"), "{text}");
     assert!(text.contains("TINY := 1.5e-9;"), "{text}");

@@ -437,14 +437,16 @@ fn spans_point_at_the_source_text() {
 
 #[test]
 fn overly_deep_trees_are_rejected_not_overflowed() {
-    let long_sum = format!("VEHICLE v X := {}1; END_VEHICLE", "1 + ".repeat(400));
+    let long_sum = format!("VEHICLE v X := {}1; END_VEHICLE", "1 + ".repeat(1100));
     let d = fcl_lang::parse(&long_sum).expect_err("too deep");
     assert_eq!(d.code, Code::Syntax);
-    let fine = format!("VEHICLE v X := {}1; END_VEHICLE", "1 + ".repeat(100));
+    // A chain is no nesting: the message must not call it that.
+    assert!(d.message.contains("chained"), "{}", d.message);
+    let fine = format!("VEHICLE v X := {}1; END_VEHICLE", "1 + ".repeat(1000));
     assert!(fcl_lang::parse(&fine).is_ok());
     let long_rule = format!(
         "FUNCTION_BLOCK f RULEBLOCK r RULE 1 : IF {}a IS b THEN c IS d; END_RULEBLOCK END_FUNCTION_BLOCK",
-        "a IS b OR ".repeat(400)
+        "a IS b OR ".repeat(1100)
     );
     assert_eq!(
         fcl_lang::parse(&long_rule).expect_err("too deep").code,

@@ -56,6 +56,9 @@ codes! {
     /// The parser could not read the file: an unexpected token, an unterminated block or
     /// string, or input nested too deeply (reported by `fcl_lang::parse`).
     Syntax = "syntax", Error;
+    /// A `(*` or `/*` comment that is never closed, or a string with no closing `"` on its
+    /// line; reported at its start, where the reader must look.
+    Unterminated = "unterminated", Error;
 
     /// A name that should denote a variable of the function block does not (in a rule, a
     /// section header, a Function term's formula).
@@ -87,6 +90,13 @@ codes! {
     EmptyRange = "empty-range", Error;
     /// A range whose lower end is above its upper end: `RANGE := (hi .. lo)`.
     ReversedRange = "reversed-range", Error;
+    /// A range with an end beyond ±1e150 (`RANGE := (-1e308 .. 1e308)`): defuzzification
+    /// sums would overflow and every output would be nan.
+    RangeTooWide = "range-too-wide", Error;
+    /// An output term with no width (`TRIAN 1 1 1`, `GAUSS 5 0`) under a method that
+    /// divides by the area (`COG`, `COA`, `COG_EXACT`): when it alone fires, the result is
+    /// 0/0, and `DEFAULT` does not apply.
+    ZeroWidthTerm = "zero-width-term", Error;
     /// `PARTITION` on a variable without a `RANGE` to partition.
     MissingRange = "missing-range", Error;
     /// A point list whose x values go backwards.
@@ -184,6 +194,10 @@ codes! {
     /// `==`, not linear in `PASSIVE` and `LQ`, `LQ` of a metric other than
     /// `RMS(vertical)`, or a limit that is no number, `PASSIVE` or `LQ`.
     TuneBound = "tune-bound", Error;
+    /// A constant divisor in a `TUNE` block's objective or bound that is zero (or so small
+    /// that its reciprocal overflows): `MINIMIZE RMS(vertical) / 0`; the weight it gives
+    /// would be infinite.
+    DivisionByZero = "division-by-zero", Error;
     /// A `TUNE` block's metric that is none of the known statistics of a known signal.
     TuneMetric = "tune-metric", Error;
     /// A `TUNE` block's comparison with a reference controller that cannot be made: the

@@ -60,11 +60,18 @@ pub(crate) fn expr(e: &Expr) -> String {
                 UnaryOp::Plus => "+",
                 UnaryOp::Not => "!",
             };
-            // `-5` would read back as the literal -5, not as negation of 5.
-            if matches!(**inner, Expr::Number { .. }) {
-                format!("{sign}({})", expr(inner))
+            // Prefix operators stack without parentheses (`- -x`), so that a chain of
+            // them never becomes a tower of parentheses past the nesting bound.
+            let text = match &**inner {
+                Expr::Unary { .. } => expr(inner),
+                _ => expr_at(inner, Prec::Power),
+            };
+            // `-5`, `-5 kg ^ 2` and `-inf` would read back with the sign in the literal,
+            // not as negation: a blank keeps the sign an operator.
+            if *op != UnaryOp::Not && starts_a_literal(&text) {
+                format!("{sign} {text}")
             } else {
-                format!("{sign}{}", expr_at(inner, Prec::Power))
+                format!("{sign}{text}")
             }
         }
         Expr::Binary { op, lhs, rhs, .. } => {
@@ -87,6 +94,15 @@ pub(crate) fn expr(e: &Expr) -> String {
             format!("{} {sym} {}", expr_at(lhs, l), expr_at(rhs, r))
         }
     }
+}
+
+/// Whether a sign written directly before `text` would be read as part of a number
+/// literal (the grammar's `prefix_op` rule, mirrored): a digit, a `.` or a whole `inf`.
+fn starts_a_literal(text: &str) -> bool {
+    let lower = text.to_ascii_lowercase();
+    text.starts_with(|c: char| c.is_ascii_digit() || c == '.')
+        || (lower.starts_with("inf")
+            && !lower[3..].starts_with(|c: char| c.is_ascii_alphanumeric() || c == '_'))
 }
 
 /// An expression where only an atom may stand (a named shape's argument).
@@ -204,7 +220,9 @@ pub(crate) fn would_read_as_unit(prev: &str, next: &str) -> bool {
         .unwrap_or(next.len());
     let word = &next[..word_len];
     let ends_word = !next[word_len..].starts_with(|c: char| c.is_ascii_alphanumeric() || c == '_');
-    const NEVER_UNITS: [&str; 17] = [
+    const NEVER_UNITS: [&str; 19] = [
+        "INF",
+        "NAN",
         "FROM",
         "IN",
         "TO",
@@ -235,7 +253,17 @@ fn points(ps: &[Point]) -> String {
 }
 
 /// A rule antecedent.
+///
+/// Only the parentheses the parser needs are written, and one pair more for the reader:
+/// around an AND inside an OR, when neither needs any of its own. So the output never
+/// nests deeper than the input did (or one level, for a flat condition), and formatting
+/// cannot push a valid rule past the nesting bound.
 pub(crate) fn condition(c: &Condition) -> String {
+    condition_in(c, true)
+}
+
+/// `c` printed; `top` says whether no parentheses enclose it yet.
+fn condition_in(c: &Condition, top: bool) -> String {
     match c {
         Condition::Is {
             var,
@@ -256,33 +284,44 @@ pub(crate) fn condition(c: &Condition) -> String {
             out
         }
         // OR and AND associate to the left; AND binds tighter.
-        // An AND inside an OR gets parentheses it does not need, for the reader.
         Condition::Or(a, b, _) => {
             let lhs = match **a {
-                Condition::And(..) => format!("({})", condition(a)),
-                _ => condition(a),
+                Condition::And(..) if top && flat(a) => format!("({})", condition_in(a, false)),
+                _ => condition_in(a, top),
             };
             let rhs = match **b {
-                Condition::Or(..) | Condition::And(..) => format!("({})", condition(b)),
-                _ => condition(b),
+                Condition::Or(..) => format!("({})", condition_in(b, false)),
+                Condition::And(..) if top && flat(b) => format!("({})", condition_in(b, false)),
+                _ => condition_in(b, top),
             };
             format!("{lhs} OR {rhs}")
         }
         Condition::And(a, b, _) => {
             let lhs = match **a {
-                Condition::Or(..) => format!("({})", condition(a)),
-                _ => condition(a),
+                Condition::Or(..) => format!("({})", condition_in(a, false)),
+                _ => condition_in(a, top),
             };
             let rhs = match **b {
-                Condition::Or(..) | Condition::And(..) => format!("({})", condition(b)),
-                _ => condition(b),
+                Condition::Or(..) | Condition::And(..) => format!("({})", condition_in(b, false)),
+                _ => condition_in(b, top),
             };
             format!("{lhs} AND {rhs}")
         }
         Condition::Not(a, _) => match **a {
-            Condition::Is { .. } | Condition::Not(..) => format!("NOT {}", condition(a)),
-            _ => format!("NOT ({})", condition(a)),
+            Condition::Is { .. } | Condition::Not(..) => format!("NOT {}", condition_in(a, top)),
+            _ => format!("NOT ({})", condition_in(a, false)),
         },
+    }
+}
+
+/// Whether `c` prints without parentheses of its own: a left-leaning chain of ANDs over
+/// clauses and NOT clauses.
+fn flat(c: &Condition) -> bool {
+    match c {
+        Condition::Is { .. } => true,
+        Condition::And(a, b, _) => flat(a) && matches!(**b, Condition::Is { .. } | Condition::Not(..)) && flat(b),
+        Condition::Not(a, _) => matches!(**a, Condition::Is { .. } | Condition::Not(..)) && flat(a),
+        Condition::Or(..) => false,
     }
 }
 

@@ -7,7 +7,9 @@
 //! Long operator chains (`a + b + ...`, `x IS a OR y IS b OR ...`) are folded iteratively,
 //! but they still give deep trees, and every later pass (and `Drop`) walks trees
 //! recursively. So the builder tracks each expression's and condition's depth and rejects
-//! trees deeper than [`MAX_TREE_DEPTH`].
+//! trees deeper than [`MAX_TREE_DEPTH`]. A chain is not nesting to a reader, so the bound
+//! is high enough for any chain a person writes (a flat rule of a thousand AND'd clauses),
+//! and the message says that chained operators count.
 
 use pest::iterators::Pair;
 
@@ -16,7 +18,7 @@ use crate::ast::*;
 use crate::diagnostic::{Code, Diagnostic};
 
 /// The deepest expression or condition tree the parser builds.
-pub(crate) const MAX_TREE_DEPTH: usize = 256;
+pub(crate) const MAX_TREE_DEPTH: usize = 1024;
 
 /// Boxed, because a `Diagnostic` is large and the error path is cold.
 type Result<T> = std::result::Result<T, Box<Diagnostic>>;
@@ -323,10 +325,13 @@ fn too_deep(sp: Span, what: &str) -> Box<Diagnostic> {
     Box::new(
         Diagnostic::error(
             Code::Syntax,
-            format!("this {what} nests more than {MAX_TREE_DEPTH} levels deep"),
+            format!(
+                "this {what} is more than {MAX_TREE_DEPTH} operators deep \
+                 (nested and chained operators both count)"
+            ),
             sp,
         )
-        .with_label("too deeply nested")
+        .with_label("too deep a tree of operators")
         .with_note("split it into several rules or settings"),
     )
 }

@@ -2,11 +2,14 @@
 //!
 //! pest reports the rules it tried at the furthest position it reached; each is described
 //! here as a reader would say it ("`END_FUZZIFY`", "a TERM", "a setting"), never by its rule
-//! name. The caret covers the offending token, or the end of the file.
+//! name. The caret covers the offending token, or the end of the file; a forgotten `;`
+//! is shown just after the statement it ends, an unterminated comment or string at its
+//! start, and a misspelt keyword gets a "did you mean".
 
 use pest::error::{Error, ErrorVariant, InputLocation};
 
 use super::Rule;
+use super::scan::{self, Piece};
 use crate::ast::Span;
 use crate::diagnostic::{Code, Diagnostic};
 
@@ -17,6 +20,9 @@ pub(crate) fn to_diagnostic(err: &Error<Rule>, source: &str) -> Diagnostic {
         InputLocation::Span((s, _)) => s,
     }
     .min(source.len());
+    if let Some(d) = unterminated(source, pos) {
+        return d;
+    }
     let span = token_at(source, pos);
     let found = if span.start >= source.len() {
         "end of file".to_string()
@@ -56,8 +62,121 @@ pub(crate) fn to_diagnostic(err: &Error<Rule>, source: &str) -> Diagnostic {
     } else {
         format!("expected {}", join_or(&expected))
     };
-    Diagnostic::error(Code::Syntax, message, span).with_label(format!("found {found}"))
+    if let Some(d) = misspelt_key_keyword(source, span, &expected) {
+        return d;
+    }
+    let mut d = match missing_semicolon_at(source, span, &expected) {
+        Some((end, next)) => Diagnostic::error(Code::Syntax, message, Span::new(end, end))
+            .with_label(format!("`;` missing here? next comes `{next}`")),
+        None => Diagnostic::error(Code::Syntax, message, span).with_label(format!("found {found}")),
+    };
+    if let Some(keyword) = misspelt_keyword(&source[span.range()]) {
+        d = d.with_note(format!("did you mean `{keyword}`?"));
+    }
+    d
 }
+
+/// An unclosed comment or string at or before the error: pest reports where it gave up,
+/// but the mistake is where the comment or string began.
+fn unterminated(source: &str, pos: usize) -> Option<Diagnostic> {
+    let (start, len, message, label) = match scan::unclosed_before(source, pos)? {
+        Piece::UnclosedComment(s) => {
+            let closer = if source[s..].starts_with("(*") { "*)" } else { "*/" };
+            (
+                s,
+                2,
+                "unterminated comment".to_string(),
+                format!("this comment has no closing `{closer}`"),
+            )
+        }
+        Piece::UnclosedStr(s) => (
+            s,
+            1,
+            "unterminated string".to_string(),
+            "this string has no closing `\"` on its line".to_string(),
+        ),
+        _ => return None,
+    };
+    Some(
+        Diagnostic::error(Code::Unterminated, message, Span::new(start, start + len))
+            .with_label(label),
+    )
+}
+
+/// Where a forgotten `;` belongs, and the token that follows it: just after the last
+/// token before the error, when pest expected a `;` and only met the next token on a
+/// later line (the statement ended at the end of its line, the usual way to forget one).
+/// When the next line is a setting (`METHOD : COG;`), pest has read its key as part of
+/// the statement and stops at the `:`; the `;` then belongs before the key.
+fn missing_semicolon_at<'s>(
+    source: &'s str,
+    span: Span,
+    expected: &[&str],
+) -> Option<(usize, &'s str)> {
+    if !expected.contains(&"`;`") {
+        return None;
+    }
+    let found = &source[span.range()];
+    let next = if found == ":" || found == ":=" {
+        word_before(source, span.start)?
+    } else {
+        span
+    };
+    let end = scan::last_token_end(source, next.start)?;
+    source[end..next.start]
+        .contains('\n')
+        .then(|| (end, &source[next.range()]))
+}
+
+/// The word (a name or keyword) that ends just before `pos`, blanks and comments between.
+fn word_before(source: &str, pos: usize) -> Option<Span> {
+    let end = scan::last_token_end(source, pos)?;
+    let is_word = |c: char| c.is_ascii_alphanumeric() || c == '_';
+    let start = source[..end]
+        .char_indices()
+        .rev()
+        .take_while(|&(_, c)| is_word(c))
+        .last()
+        .map(|(i, _)| i)?;
+    Some(Span::new(start, end))
+}
+
+/// A misspelt keyword read as a setting key: `END_FUZIFY` is a name to the grammar, so
+/// pest reports a missing `:=` on the next line. When the key is one edit or so from a
+/// keyword, the mistake is the key: say so there.
+fn misspelt_key_keyword(source: &str, span: Span, expected: &[&str]) -> Option<Diagnostic> {
+    if !(expected.contains(&"`:=`") || expected.contains(&"`:`")) {
+        return None;
+    }
+    let key = word_before(source, span.start)?;
+    let word = &source[key.range()];
+    let keyword = misspelt_keyword(word)?;
+    Some(
+        Diagnostic::error(Code::Syntax, format!("`{word}` is not a keyword"), key)
+            .with_label("read as the key of a setting, but no `:=` follows")
+            .with_note(format!("did you mean `{keyword}`?")),
+    )
+}
+
+/// The keyword a word that is not one most likely misspells (`END_FUZIFY`). Words under
+/// four letters are left alone: too many short names are one edit from `IS` or `OR`.
+fn misspelt_keyword(word: &str) -> Option<&'static str> {
+    let is_word = word.len() >= 4 && word.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+    if !is_word || KEYWORDS.iter().any(|k| k.eq_ignore_ascii_case(word)) {
+        return None;
+    }
+    crate::suggest::closest(word, KEYWORDS.iter().copied())
+}
+
+/// Every keyword of the grammar (the `kw_` rules), for "did you mean".
+const KEYWORDS: &[&str] = &[
+    "IMPORT", "FUNCTION_BLOCK", "END_FUNCTION_BLOCK", "VAR_INPUT", "VAR_OUTPUT", "VAR",
+    "END_VAR", "RANGE", "FUZZIFY", "END_FUZZIFY", "DEFUZZIFY", "END_DEFUZZIFY", "TERM",
+    "SINGLETONS", "FUNCTION", "RULEBLOCK", "END_RULEBLOCK", "RULE", "IF", "THEN", "IS", "AND",
+    "OR", "NOT", "WITH", "RULETABLE", "END_RULETABLE", "OPTION", "END_OPTION", "VEHICLE",
+    "END_VEHICLE", "ROAD", "END_ROAD", "CONTROLLER", "END_CONTROLLER", "SIMULATION",
+    "END_SIMULATION", "EXPERIMENT", "END_EXPERIMENT", "TUNE", "END_TUNE",
+];
 
 /// The punctuation worth naming in a message; the rest (`(`, `,`, operators) is implied
 /// by a rule description or would only add noise.

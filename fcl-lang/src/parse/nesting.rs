@@ -4,6 +4,7 @@
 //! pass walk the tree recursively, so unbounded nesting could overflow the stack (an abort,
 //! not a panic). Real programs nest a handful of levels; the bound is far above that.
 
+use super::scan::{self, Piece};
 use crate::ast::Span;
 use crate::diagnostic::{Code, Diagnostic};
 
@@ -15,59 +16,30 @@ pub(crate) const MAX_PAREN_DEPTH: usize = 64;
 pub(crate) fn check(source: &str) -> Result<(), Box<Diagnostic>> {
     let bytes = source.as_bytes();
     let mut depth = 0usize;
-    let mut i = 0;
-    while i < bytes.len() {
-        let rest = &bytes[i..];
-        let comment_end = if rest.starts_with(b"(*") {
-            find_end(bytes, i + 2, b"*)")
-        } else if rest.starts_with(b"/*") {
-            find_end(bytes, i + 2, b"*/")
-        } else {
-            None
+    for piece in scan::pieces(source) {
+        // An unclosed comment opener is no comment to the grammar either: its `(` counts.
+        let (Piece::Byte(i) | Piece::UnclosedComment(i)) = piece else {
+            continue;
         };
-        if let Some(end) = comment_end {
-            i = end;
-        } else if rest.starts_with(b"//") {
-            i = bytes[i..]
-                .iter()
-                .position(|&b| b == b'\n')
-                .map_or(bytes.len(), |p| i + p);
-        } else if bytes[i] == b'"' {
-            i = bytes[i + 1..]
-                .iter()
-                .position(|&b| b == b'"' || b == b'\n')
-                .map_or(bytes.len(), |p| i + 1 + p + 1);
-        } else {
-            match bytes[i] {
-                b'(' => {
-                    depth += 1;
-                    if depth > MAX_PAREN_DEPTH {
-                        return Err(Box::new(
-                            Diagnostic::error(
-                                Code::Syntax,
-                                format!("parentheses nest more than {MAX_PAREN_DEPTH} levels deep"),
-                                Span::new(i, i + 1),
-                            )
-                            .with_label("too deeply nested"),
-                        ));
-                    }
+        match bytes[i] {
+            b'(' => {
+                depth += 1;
+                if depth > MAX_PAREN_DEPTH {
+                    return Err(Box::new(
+                        Diagnostic::error(
+                            Code::Syntax,
+                            format!("parentheses nest more than {MAX_PAREN_DEPTH} levels deep"),
+                            Span::new(i, i + 1),
+                        )
+                        .with_label("too deeply nested"),
+                    ));
                 }
-                b')' => depth = depth.saturating_sub(1),
-                _ => {}
             }
-            i += 1;
+            b')' => depth = depth.saturating_sub(1),
+            _ => {}
         }
     }
     Ok(())
-}
-
-/// The offset just past the next `end` at or after `from`. An unclosed comment is no
-/// comment to the grammar either, so `None` makes the caller count its parentheses.
-fn find_end(bytes: &[u8], from: usize, end: &[u8]) -> Option<usize> {
-    bytes[from.min(bytes.len())..]
-        .windows(end.len())
-        .position(|w| w == end)
-        .map(|p| from + p + end.len())
 }
 
 #[cfg(test)]
