@@ -21,6 +21,7 @@
 
 pub mod activation;
 pub mod coverage;
+mod degenerate;
 pub mod number;
 mod rules;
 pub mod scope;

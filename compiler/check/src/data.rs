@@ -110,12 +110,20 @@ pub fn format_fld_number(value: f64) -> String {
     }
 }
 
-/// Reads a table in `format`. Blank lines are skipped; the first non-blank line is the
-/// header; a row with a different number of fields than the header is an error.
+/// `text` without a leading UTF-8 byte-order mark, which spreadsheet programs write and
+/// which would otherwise stick to the first column's name (or make a first numeric row
+/// look like a header).
+pub fn strip_bom(text: &str) -> &str {
+    text.strip_prefix('\u{FEFF}').unwrap_or(text)
+}
+
+/// Reads a table in `format`. A leading byte-order mark and blank lines are skipped; the
+/// first non-blank line is the header, whose names must be distinct; a row with a
+/// different number of fields than the header is an error.
 pub fn parse_table(text: &str, format: TableFormat) -> Result<Table, DataError> {
     let mut header: Option<Vec<String>> = None;
     let mut rows = Vec::new();
-    for (index, line) in text.lines().enumerate() {
+    for (index, line) in strip_bom(text).lines().enumerate() {
         let line_no = index + 1;
         let line = line.trim_end_matches('\r');
         if line.trim().is_empty() {
@@ -130,6 +138,9 @@ pub fn parse_table(text: &str, format: TableFormat) -> Result<Table, DataError> 
                         field: pos + 1,
                         message: "empty column name in the header".to_string(),
                     });
+                }
+                if let Some(e) = duplicate_column(&fields, line_no) {
+                    return Err(e);
                 }
                 header = Some(fields.into_iter().map(str::to_string).collect());
             }
@@ -164,6 +175,19 @@ pub fn parse_table(text: &str, format: TableFormat) -> Result<Table, DataError> 
         message: "the table is empty: expected a header of column names".to_string(),
     })?;
     Ok(Table { header, rows })
+}
+
+/// The error for the first header name that repeats an earlier one: a lookup by name
+/// would silently use only the first of the two columns.
+fn duplicate_column(names: &[&str], line: usize) -> Option<DataError> {
+    names.iter().enumerate().find_map(|(i, name)| {
+        let first = names[..i].iter().position(|n| n == name)?;
+        Some(DataError {
+            line,
+            field: i + 1,
+            message: format!("column `{name}` appears twice in the header (columns {} and {})", first + 1, i + 1),
+        })
+    })
 }
 
 fn split_fields(line: &str, format: TableFormat) -> Vec<&str> {
@@ -236,6 +260,24 @@ mod tests {
         );
         assert!(parse_table("\n\n", TableFormat::Csv).is_err());
         assert!(parse_table("a,,b\n", TableFormat::Csv).is_err());
+    }
+
+    #[test]
+    fn a_byte_order_mark_is_not_part_of_the_first_column() {
+        let t = parse_table("\u{FEFF}speed,error\n1,2\n", TableFormat::Csv).unwrap();
+        assert_eq!(t.column("speed"), Some(0));
+        let t = parse_table("\u{FEFF}X Y\n1 2\n", TableFormat::Fld).unwrap();
+        assert_eq!(t.header, ["X", "Y"]);
+    }
+
+    #[test]
+    fn a_repeated_column_name_is_an_error() {
+        let e = parse_table("a b a\n1 2 3\n", TableFormat::Fld).unwrap_err();
+        assert_eq!((e.line, e.field), (1, 3));
+        assert_eq!(
+            e.to_string(),
+            "line 1, field 3: column `a` appears twice in the header (columns 1 and 3)"
+        );
     }
 
     #[test]

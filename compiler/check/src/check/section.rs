@@ -8,6 +8,7 @@ use fcl_lang::vocab::{
 };
 
 use super::activation::value_span;
+use super::degenerate;
 use super::number;
 use super::scope::{Scope, Var, is_key};
 use super::suggest::did_you_mean;
@@ -67,6 +68,7 @@ pub fn check_sections(scope: &Scope, diags: &mut Vec<Diagnostic>) {
                 VarItem::Term(term) => check_term(term, range, n_inputs, scope, diags),
             }
         }
+        degenerate::check_output_widths(var, diags);
         if let (Some(at), None) = (has_partition, range) {
             diags.push(
                 Diagnostic::error(
@@ -157,6 +159,10 @@ fn check_range(
             .with_label("the lower end is above the upper end")
             .with_note(format!("write `({hi} .. {lo})`")),
         );
+        return None;
+    }
+    if let Some(d) = degenerate::range_too_wide(lo, hi, span) {
+        diags.push(d);
         return None;
     }
     Some((lo, hi))

@@ -292,3 +292,65 @@ END_FUNCTION_BLOCK",
         }
     );
 }
+
+/// A flat rule of a thousand AND'd clauses (the parser's bound is 1024 operators): checked,
+/// lowered and evaluated without exhausting a test thread's stack, with the right result.
+#[test]
+fn a_flat_rule_of_a_thousand_clauses_checks_lowers_and_evaluates() {
+    let clauses = vec!["x IS hi"; 1000].join(" AND ");
+    let source = format!(
+        "FUNCTION_BLOCK b
+VAR_INPUT x : REAL; END_VAR
+VAR_OUTPUT z : REAL; END_VAR
+FUZZIFY x RANGE := (0 .. 1); TERM hi := TRIAN 0 1 1; END_FUZZIFY
+DEFUZZIFY z RANGE := (0 .. 1); TERM a := 0.25; METHOD : COGS; DEFAULT := 0; END_DEFUZZIFY
+RULEBLOCK r
+  AND : MIN;
+  RULE 1 : IF {clauses} THEN z IS a;
+END_RULEBLOCK
+END_FUNCTION_BLOCK
+"
+    );
+    let compiled = compile(&source);
+    let mut engine = fcl_runtime::fuzzy::Engine::new(compiled.systems[0].clone());
+    let mut out = [0.0];
+    engine.evaluate(&[0.5], &mut out);
+    assert_eq!(out[0], 0.25);
+}
+
+/// The widest range the checker allows (ends at ±1e150, see `check/degenerate.rs`) still
+/// gives finite centroids: the sums of x·µ·dx stay far below f64's limit.
+#[test]
+fn the_widest_allowed_range_gives_finite_centroids() {
+    let source = "FUNCTION_BLOCK b
+VAR_INPUT x : REAL; END_VAR
+VAR_OUTPUT z : REAL; END_VAR
+FUZZIFY x RANGE := (0 .. 1); TERM lo := TRIAN 0 0 1; TERM hi := TRIAN 0 1 1; END_FUZZIFY
+DEFUZZIFY z
+  RANGE := (-1e150 .. 1e150);
+  TERM neg := TRIAN -1e150 -1e150 0;
+  TERM pos := TRIAN 0 1e150 1e150;
+  METHOD : COG;
+END_DEFUZZIFY
+RULEBLOCK r
+  RULE 1 : IF x IS lo THEN z IS neg;
+  RULE 2 : IF x IS hi THEN z IS pos;
+END_RULEBLOCK
+END_FUNCTION_BLOCK
+";
+    let compiled = compile(source);
+    let mut engine = fcl_runtime::fuzzy::Engine::new(compiled.systems[0].clone());
+    let mut out = [0.0];
+    for (x, sign) in [(0.1, -1.0), (0.9, 1.0)] {
+        engine.evaluate(&[x], &mut out);
+        assert!(out[0].is_finite(), "x = {x}: {}", out[0]);
+        assert_eq!(out[0].signum(), sign, "x = {x}: {}", out[0]);
+        assert!(out[0].abs() > 1e148, "x = {x}: {}", out[0]);
+    }
+    let too_wide = source.replace("(-1e150 .. 1e150)", "(-1e151 .. 1e151)");
+    let diags = compile_source("t.fcl", &too_wide).unwrap_err();
+    assert!(
+        diags.iter().any(|d| d.code == fcl_lang::diagnostic::Code::RangeTooWide),
+        "{diags:?}"
+    );
+}
