@@ -201,10 +201,25 @@ fn check_exit_codes() {
     assert!(stderr(&missing).contains("cannot read nowhere.fcl"));
     // An unreadable file is not a clean one: the summary counts it apart.
     assert!(
-        stderr(&missing).contains("checked 0 of 1 file (1 could not be read): 0 errors"),
+        stderr(&missing).contains("checked 0 of 1 file (1 could not be read): 1 error,"),
         "{}",
         stderr(&missing)
     );
+
+    // Not UTF-8: the byte offset of the first bad byte, and never "0 errors".
+    std::fs::write(
+        dir.path().join("latin1.fcl"),
+        b"VEHICLE v\n  MASS := 3 kg; \xff\n",
+    )
+    .unwrap();
+    let latin1 = fcl(dir.path(), &["check", "latin1.fcl"]);
+    assert_eq!(latin1.status.code(), Some(1));
+    let text = stderr(&latin1);
+    assert!(
+        text.contains("not UTF-8 text: byte 0xFF at byte offset 26 (line 2, column 17)"),
+        "{text}"
+    );
+    assert!(!text.contains("0 errors"), "{text}");
 
     let unknown = fcl(dir.path(), &["check", "good.txt"]);
     assert_eq!(unknown.status.code(), Some(1));
@@ -243,6 +258,20 @@ fn fmt_check_reports_and_fmt_rewrites() {
         "{}",
         stderr(&fll)
     );
+
+    // A file that does not parse: one rendered diagnostic, never wrapped in a second
+    // `error:` prefix, and the caret just after the statement that lacks its `;`.
+    std::fs::write(
+        dir.path().join("b.fcl"),
+        "VEHICLE v\n  MASS := 3 kg\nEND_VEHICLE\n",
+    )
+    .unwrap();
+    let broken = fcl(dir.path(), &["fmt", "b.fcl"]);
+    assert_eq!(broken.status.code(), Some(1));
+    let text = stderr(&broken);
+    assert!(!text.contains("error: error["), "{text}");
+    assert!(text.contains("error[syntax]"), "{text}");
+    assert!(text.contains("b.fcl:2:15"), "{text}");
 }
 
 #[test]

@@ -269,9 +269,21 @@ fn each_diagnostic_class_renders() {
             "import",
             edit("IMPORT \"gains.fcl\";", "IMPORT \"gain.fcl\";"),
         ),
+        // A negative value in a tagged list is the key's range error, not a form error.
+        (
+            "out-of-range-negative-tagged",
+            edit("DAMPER 1570 N*s/m", "DAMPER -1570 N*s/m"),
+        ),
+        // An empty speed list runs nothing: an error, as an empty road list is.
+        (
+            "missing-key-empty-speeds",
+            edit("SPEEDS := (72 km/h, 30 m/s);", "SPEEDS := ();"),
+        ),
     ];
     for (class, source) in &cases {
-        let code = class.split("-function-block").next().unwrap_or(class);
+        let code = ["-function-block", "-negative-tagged", "-empty-speeds"]
+            .iter()
+            .fold(*class, |c, suffix| c.split(suffix).next().unwrap_or(c));
         let got = codes(source);
         assert!(
             got.contains(&code),

@@ -513,6 +513,11 @@ fn each_tune_diagnostic_renders() {
             "TARGET RMS(vertical) <= PASSIVE - 0.8 * (PASSIVE - LQ);",
         ),
         (
+            "division-by-zero",
+            "MINIMIZE RMS(vertical) / PASSIVE;",
+            "MINIMIZE RMS(vertical) / 0;",
+        ),
+        (
             "lq-metric",
             "RMS(deflection) <= 1.1 * PASSIVE;",
             "RMS(deflection) <= LQ;",

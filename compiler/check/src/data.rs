@@ -185,7 +185,11 @@ fn duplicate_column(names: &[&str], line: usize) -> Option<DataError> {
         Some(DataError {
             line,
             field: i + 1,
-            message: format!("column `{name}` appears twice in the header (columns {} and {})", first + 1, i + 1),
+            message: format!(
+                "column `{name}` appears twice in the header (columns {} and {})",
+                first + 1,
+                i + 1
+            ),
         })
     })
 }

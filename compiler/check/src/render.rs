@@ -179,10 +179,15 @@ mod tests {
         assert!(text.contains("…1 + 1 + "), "{text}");
         assert!(text.contains("oops;"), "{text}");
         let caret_line = text.lines().find(|l| l.contains("^^^^")).expect("a caret");
-        let code_line = text.lines().find(|l| l.contains("oops;")).expect("the line");
+        let code_line = text
+            .lines()
+            .find(|l| l.contains("oops;"))
+            .expect("the line");
         assert_eq!(
             caret_line.chars().position(|c| c == '^'),
-            code_line.find("oops").map(|p| code_line[..p].chars().count()),
+            code_line
+                .find("oops")
+                .map(|p| code_line[..p].chars().count()),
             "the caret sits under the span:\n{text}"
         );
     }

@@ -69,6 +69,8 @@ pub fn run(args: Args) -> ExitCode {
                 STDERR.say(&message);
                 failed = true;
                 unread += 1;
+                // A file that cannot be read is an error, not a clean file.
+                errors += 1;
                 continue;
             }
         };

@@ -98,6 +98,15 @@ pub enum TableBuildError {
         /// Its measured error.
         best_error: f64,
     },
+    /// The measured error is infinite: at `input` the exact engine and the table disagree
+    /// on whether `output` is NaN (a region where the exact map is NaN, which a table
+    /// cannot follow). A table there would carry no bound at all, so none is built.
+    Unbounded {
+        /// The output where it was found.
+        output: String,
+        /// The input where it was found.
+        input: Vec<f64>,
+    },
 }
 
 impl fmt::Display for TableBuildError {
@@ -114,6 +123,12 @@ impl fmt::Display for TableBuildError {
                 f,
                 "no table grid up to {limit} points per input meets the error bound {bound:e}; \
                  the best was {best_points} points per input with a measured error of {best_error:e}"
+            ),
+            TableBuildError::Unbounded { output, input } => write!(
+                f,
+                "the table's error cannot be bounded: at input {input:?} output `{output}` is \
+                 NaN on one side (the exact engine or the table) and a number on the other; \
+                 the exact map is NaN there (see docs/numbers.md for where the engine gives NaN)"
             ),
         }
     }
@@ -304,6 +319,12 @@ fn sample_and_measure(
         options.random_points,
         options.seed,
     );
+    if !bound.max_abs.is_finite() {
+        return Err(TableBuildError::Unbounded {
+            output: source.outputs[bound.worst_output].clone(),
+            input: bound.worst_input.clone(),
+        });
+    }
     Ok((table, bound))
 }
 

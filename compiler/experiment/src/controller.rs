@@ -369,6 +369,8 @@ fn lq(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> Option<LqController> {
     let mut w = [Some(0.0); 6];
     let mut force_given = false;
     for (tag, value, _) in tags {
+        // A borrowed or a rebuilt (negated) value: see `values::tagged`.
+        let value: &Value = &value;
         let i = LQ_WEIGHTS.iter().position(|t| *t == tag).unwrap_or(0);
         w[i] = ok(non_negative(value, Dimension::NONE), diags);
         if tag == "FORCE" {
@@ -418,6 +420,8 @@ fn alpha(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> Option<GainIncrementSc
     let tags = ok(tagged(v, &["P", "I", "D"]), diags)?;
     let mut out = [None; 3];
     for (tag, value, _) in tags {
+        // A borrowed or a rebuilt (negated) value: see `values::tagged`.
+        let value: &Value = &value;
         let (i, dim) = match tag {
             "P" => (0, KP_DIM),
             "I" => (1, KI_DIM),
@@ -438,6 +442,8 @@ fn scaling(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> Option<InputScaling>
     let tags = ok(tagged(v, &["E", "EC"]), diags)?;
     let mut out = [None; 2];
     for (tag, value, _) in tags {
+        // A borrowed or a rebuilt (negated) value: see `values::tagged`.
+        let value: &Value = &value;
         let (i, dim) = match tag {
             "E" => (0, Dimension::new(0, -1, 1)),
             _ => (1, Dimension::new(0, -1, 2)),

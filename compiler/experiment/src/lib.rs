@@ -443,6 +443,7 @@ impl Lowered<'_> {
             self.resolve_list(&keys, "CONTROLLERS", "CONTROLLER", self.controllers, diags);
         let speeds = keys
             .require("SPEEDS", "a list of speeds", diags)
+            .filter(|v| non_empty(v, "SPEEDS", "speed", diags))
             .and_then(|v| {
                 let items = list(v);
                 let speeds: Vec<f64> = items
@@ -478,11 +479,7 @@ impl Lowered<'_> {
             .iter()
             .filter_map(|item| self.resolve(item, kind, lowered, diags))
             .collect();
-        if items.is_empty() {
-            diags.push(
-                Diagnostic::error(Code::MissingKey, format!("`{key}` is empty"), value_span(v))
-                    .with_label(format!("name at least one {kind}")),
-            );
+        if !non_empty(v, key, kind, diags) {
             return None;
         }
         (out.len() == items.len()).then_some(out)
@@ -573,4 +570,17 @@ impl Lowered<'_> {
             }
         }
     }
+}
+
+/// Whether the list `v` of `key` has an item; an empty one (`SPEEDS := ();`) is an
+/// error, since an experiment over no speed or no road would run nothing and succeed.
+fn non_empty(v: &Value, key: &str, what: &str, diags: &mut Vec<Diagnostic>) -> bool {
+    let empty = list(v).is_empty();
+    if empty {
+        diags.push(
+            Diagnostic::error(Code::MissingKey, format!("`{key}` is empty"), value_span(v))
+                .with_label(format!("give at least one {what}")),
+        );
+    }
+    !empty
 }

@@ -144,6 +144,8 @@ fn random(keys: &Keys<'_>, args: &Value, diags: &mut Vec<Diagnostic>) -> Option<
     let mut road = paper;
     let mut roughness = None;
     for (tag, v, span) in tags {
+        // A borrowed or a rebuilt (negated) value: see `values::tagged`.
+        let v: &Value = &v;
         match tag {
             "CLASS" => {
                 let class = ok(ident(v), diags)
@@ -309,6 +311,8 @@ fn sine(keys: &Keys<'_>, args: &Value, diags: &mut Vec<Diagnostic>) -> Option<Si
     let mut amplitude = None;
     let mut period = None;
     for (tag, v, span) in tags {
+        // A borrowed or a rebuilt (negated) value: see `values::tagged`.
+        let v: &Value = &v;
         match tag {
             "AMPLITUDE" => amplitude = ok(positive(v, Dimension::LENGTH), diags),
             "WAVELENGTH" | "FREQUENCY" => {
@@ -355,6 +359,8 @@ fn bump(
     let tags = ok(tagged(args, &["HEIGHT", "LENGTH", "START"]), diags)?;
     let (mut height, mut length, mut start) = (None, None, Some(0.0));
     for (tag, v, _) in tags {
+        // A borrowed or a rebuilt (negated) value: see `values::tagged`.
+        let v: &Value = &v;
         match tag {
             "HEIGHT" => height = ok(quantity(v, Dimension::LENGTH), diags),
             "LENGTH" => length = ok(positive(v, Dimension::LENGTH), diags),
@@ -447,12 +453,13 @@ fn csv_profile(
 }
 
 /// Parses `distance,height[,right_height]` rows (metres); a first row that is not numeric
-/// is a header; `#` starts a comment line.
+/// is a header; `#` starts a comment line; a leading byte-order mark is skipped (with it,
+/// a first numeric row would pass for a header and be lost).
 pub fn parse_profile_csv(text: &str) -> Result<ProfileRoad, ProfileCsvError> {
     let mut left = Vec::new();
     let mut right = Vec::new();
     let mut columns = None;
-    for (n, line) in text.lines().enumerate() {
+    for (n, line) in fcl_compiler::data::strip_bom(text).lines().enumerate() {
         let line = line.trim();
         if line.is_empty() || line.starts_with('#') {
             continue;
@@ -520,6 +527,12 @@ pub enum ProfileCsvError {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_byte_order_mark_does_not_hide_the_first_row() {
+        let p = parse_profile_csv("\u{FEFF}0,0\n1,0.01\n2,0\n").unwrap();
+        assert_eq!(p.left, vec![(0.0, 0.0), (1.0, 0.01), (2.0, 0.0)]);
+    }
 
     #[test]
     fn csv_with_header_and_two_tracks() {

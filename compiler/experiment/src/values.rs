@@ -5,6 +5,8 @@
 //! units already (`KP := 3000;`); written units are converted by [`fcl_compiler::units`] and
 //! checked against the dimension the key wants.
 
+use std::borrow::Cow;
+
 use fcl_lang::ast::{BinaryOp, Expr, Ident, Span, UnaryOp, Value};
 use fcl_lang::diagnostic::{Code, Diagnostic};
 
@@ -298,25 +300,35 @@ pub fn choice(name: &Ident, what: &str, options: &[&'static str]) -> Result<usiz
 
 /// The `TAG value` pairs of a tagged list such as `(UNSPRUNG 35 kg, SPRING 20.6 kN/m)`,
 /// checked against the allowed tags (unknown tags and duplicates are errors).
+///
+/// `DAMPER -15700 N*s/m` reads as the difference `DAMPER - 15700 N*s/m` to the grammar,
+/// and `PITCH (-0.5)` as a constructor call; a tag is neither a value nor a constructor,
+/// so both are the tag with its (negative) value, and the key's own range check says
+/// what is wrong with it.
 pub fn tagged<'a>(
     value: &'a Value,
     allowed: &[&'static str],
-) -> Result<Vec<(&'static str, &'a Value, Span)>, Diagnostic> {
-    let mut out: Vec<(&'static str, &'a Value, Span)> = Vec::new();
+) -> Result<Vec<(&'static str, Cow<'a, Value>, Span)>, Diagnostic> {
+    let mut out: Vec<(&'static str, Cow<'a, Value>, Span)> = Vec::new();
     for item in list(value) {
-        let Value::Tagged {
-            tag, value, span, ..
-        } = item
-        else {
-            return Err(Diagnostic::error(
-                Code::TypeMismatch,
-                "expected `TAG value`",
-                value_span(item),
-            )
-            .with_label(format!(
-                "expected one of {} and a value",
-                allowed.join(", ")
-            )));
+        let (tag, value, span) = match item {
+            Value::Tagged {
+                tag, value, span, ..
+            } => (tag, Cow::Borrowed(&**value), *span),
+            _ => match misread_tagged(item, allowed) {
+                Some(found) => found,
+                None => {
+                    return Err(Diagnostic::error(
+                        Code::TypeMismatch,
+                        "expected `TAG value`",
+                        value_span(item),
+                    )
+                    .with_label(format!(
+                        "expected one of {} and a value",
+                        allowed.join(", ")
+                    )));
+                }
+            },
         };
         let i = choice(tag, "field", allowed)?;
         if let Some((_, _, first)) = out.iter().find(|(t, _, _)| *t == allowed[i]) {
@@ -328,7 +340,55 @@ pub fn tagged<'a>(
             .with_label("given again here")
             .with_secondary(*first, "first given here"));
         }
-        out.push((allowed[i], value, *span));
+        out.push((allowed[i], value, span));
     }
     Ok(out)
+}
+
+/// A tagged pair the grammar read as something else, with a known tag: `TAG - value`
+/// (as it reads `TAG -value`) is the tag and the negated value, `TAG (value)` the tag and
+/// the value.
+fn misread_tagged<'a>(
+    item: &'a Value,
+    allowed: &[&'static str],
+) -> Option<(&'a Ident, Cow<'a, Value>, Span)> {
+    let known = |tag: &Ident| allowed.iter().any(|a| a.eq_ignore_ascii_case(&tag.name));
+    let (lhs, rhs, span) = match item {
+        Value::Call { name, args, span } => {
+            return match args.as_slice() {
+                [one] if known(name) => Some((name, Cow::Borrowed(one), *span)),
+                _ => None,
+            };
+        }
+        Value::Expr(Expr::Binary {
+            op: BinaryOp::Sub,
+            lhs,
+            rhs,
+            span,
+        }) => (lhs, rhs, span),
+        _ => return None,
+    };
+    let Expr::Path(path) = &**lhs else {
+        return None;
+    };
+    let [tag] = path.segments.as_slice() else {
+        return None;
+    };
+    known(tag).then_some(())?;
+    // The caret of a later range error goes under the value, where the sign was meant.
+    let span_of_value = expr_span(rhs);
+    let negated = match &**rhs {
+        // A number keeps its unit: `-15700 N*s/m`.
+        Expr::Number { value, unit, .. } => Expr::Number {
+            value: -value,
+            unit: unit.clone(),
+            span: span_of_value,
+        },
+        other => Expr::Unary {
+            op: UnaryOp::Neg,
+            expr: Box::new(other.clone()),
+            span: span_of_value,
+        },
+    };
+    Some((tag, Cow::Owned(Value::Expr(negated)), *span))
 }

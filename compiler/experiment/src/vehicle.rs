@@ -5,7 +5,7 @@
 //! asymmetric car is a one-line change. `TRACK` sets both tracks; `FRONT_TRACK` and
 //! `REAR_TRACK` set them separately.
 
-use fcl_lang::ast::DataBlock;
+use fcl_lang::ast::{DataBlock, Value};
 use fcl_lang::diagnostic::{Code, Diagnostic};
 use fcl_runtime::vehicle::{CornerParams, VehicleParams};
 
@@ -136,6 +136,8 @@ fn corners(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> Option<[CornerParams
         };
         let mut out = [None; 4];
         for (tag, v, _) in tags {
+            // A borrowed or a rebuilt (negated) value: see `values::tagged`.
+            let v: &Value = &v;
             let field = CORNER_TAGS.iter().position(|t| *t == tag).unwrap_or(0);
             let read = match tag {
                 "UNSPRUNG" => positive(v, Dimension::MASS),

@@ -63,6 +63,15 @@ pub enum LqError {
     Infeasible,
     /// A parameter is out of range; the message names it.
     InvalidInput(String),
+    /// No gain could be computed for these weights: the solver failed (`cause`), which for
+    /// weights that are each valid means they lie too far apart for double precision
+    /// (the cost matrices overflow or lose the force weight to rounding).
+    Weights {
+        /// The weights, as the language writes them.
+        weights: String,
+        /// What the solver reported.
+        cause: Box<LqError>,
+    },
 }
 
 impl std::fmt::Display for LqError {
@@ -75,6 +84,12 @@ impl std::fmt::Display for LqError {
                 "no linear full-information controller meets these RMS limits"
             ),
             LqError::InvalidInput(m) => write!(f, "{m}"),
+            LqError::Weights { weights, cause } => write!(
+                f,
+                "no LQ gain for the weights ({weights}): {cause}; weights this far apart \
+                 (or this large or small) are beyond double precision, so bring them closer \
+                 together, e.g. by rescaling all of them by one factor (see docs/numbers.md)"
+            ),
         }
     }
 }

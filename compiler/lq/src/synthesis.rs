@@ -146,7 +146,99 @@ pub fn synthesise(
         _ => LqPlant::vehicle(vehicle)?,
     };
     let w = OutputWeights::from_lq(&controller.weights, &plant.tyre_stiffness);
-    let care = optimal_gain(&plant, &w, None, MAX_STEPS)?;
-    controller.gain = Some(runtime_gain(&care.k));
+    let weights_error = |cause: LqError| LqError::Weights {
+        weights: weights_text(&controller.weights),
+        cause: Box::new(cause),
+    };
+    let care = optimal_gain(&plant, &w, None, MAX_STEPS).map_err(weights_error)?;
+    let gain = runtime_gain(&care.k);
+    // Rounding can leave a "converged" gain with non-finite entries; that is no gain.
+    if care.k.iter().any(|v| !v.is_finite()) {
+        return Err(weights_error(LqError::NoConvergence(
+            "the gain (not finite)",
+        )));
+    }
+    controller.gain = Some(gain);
     Ok(())
+}
+
+/// `VERTICAL 1, PITCH 0.5, ...`: the weights as a `WEIGHTS :=` list writes them.
+fn weights_text(w: &LqWeights) -> String {
+    format!(
+        "VERTICAL {:e}, PITCH {:e}, ROLL {:e}, DEFLECTION {:e}, TYRE {:e}, FORCE {:e}",
+        w.vertical, w.pitch, w.roll, w.deflection, w.tyre, w.force
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fcl_runtime::vehicle::VehicleParams;
+
+    fn controller(weights: LqWeights) -> LqController {
+        LqController {
+            weights,
+            information: Information::Vehicle,
+            gain: None,
+        }
+    }
+
+    const USUAL: LqWeights = LqWeights {
+        vertical: 1.0,
+        pitch: 0.5,
+        roll: 0.5,
+        deflection: 1e4,
+        tyre: 1e5,
+        force: 1e-7,
+    };
+
+    #[test]
+    fn extreme_weights_give_a_finite_gain_or_the_weights_error() {
+        let car = VehicleParams::paper2018();
+        let mut usual = controller(USUAL);
+        synthesise(&mut usual, &car, None).unwrap();
+        let extremes = [
+            LqWeights {
+                vertical: 1e300,
+                ..USUAL
+            },
+            LqWeights {
+                force: 1e-300,
+                ..USUAL
+            },
+            LqWeights {
+                force: 1e300,
+                ..USUAL
+            },
+            LqWeights {
+                deflection: 1e250,
+                tyre: 1e250,
+                ..USUAL
+            },
+            LqWeights {
+                vertical: f64::MAX,
+                pitch: f64::MAX,
+                roll: f64::MAX,
+                ..USUAL
+            },
+        ];
+        let mut refused = 0;
+        for w in extremes {
+            let mut c = controller(w);
+            match synthesise(&mut c, &car, None) {
+                Ok(()) => assert!(c.validate().is_ok(), "{w:?}: {:?}", c.gain),
+                Err(e @ LqError::Weights { .. }) => {
+                    refused += 1;
+                    let text = e.to_string();
+                    assert!(
+                        text.starts_with("no LQ gain for the weights (VERTICAL"),
+                        "{text}"
+                    );
+                    assert!(text.contains("double precision"), "{text}");
+                }
+                Err(e) => panic!("{w:?}: untyped failure {e:?}"),
+            }
+        }
+        assert!(refused > 0, "no extreme weight was refused");
+    }
 }

@@ -234,7 +234,13 @@ fn sigmoid(x: f64, slope: f64, inflection: f64) -> f64 {
     1.0 / (1.0 + (-slope * (x - inflection)).exp())
 }
 
+/// `exp(-(x - mean)² / 2sd²)`. A zero `sd` is the limit of narrowing Gaussians, a spike:
+/// 1 at the mean and 0 elsewhere, as a triangle `m m m` (the formula alone gives `0/0`
+/// at the mean, which would leave the term unable to fire at all).
 fn gaussian(x: f64, mean: f64, sd: f64) -> f64 {
+    if sd == 0.0 && !x.is_nan() {
+        return if x == mean { 1.0 } else { 0.0 };
+    }
     ((-(x - mean) * (x - mean)) / (2.0 * sd * sd)).exp()
 }
 

@@ -60,9 +60,7 @@ pub fn check_output_widths(var: &Var, diags: &mut Vec<Diagnostic>) {
                     "when only this term fires, the centroid is 0/0 = nan (fuzzylite's \
                      result), and DEFAULT applies only when no rule fires",
                 )
-                .with_note(
-                    "give the term a width, or make it a singleton with METHOD : COGS",
-                ),
+                .with_note("give the term a width, or make it a singleton with METHOD : COGS"),
             );
         }
     }
@@ -71,18 +69,24 @@ pub fn check_output_widths(var: &Var, diags: &mut Vec<Diagnostic>) {
 /// Whether the output's method (its `METHOD`, or `COG` when it has none) divides by the
 /// aggregate's area.
 fn divides_by_area(var: &Var) -> bool {
-    let method = var.section.into_iter().flat_map(|s| &s.items).find_map(|item| match item {
-        VarItem::Setting(s) if is_key(&s.key.segments, "METHOD") => match &s.value {
-            fcl_lang::ast::Value::Expr(Expr::Path(p)) if p.segments.len() == 1 => {
-                Some(defuzzifier(&p.segments[0].name))
-            }
-            _ => Some(None),
-        },
-        _ => None,
-    });
+    let method = var
+        .section
+        .into_iter()
+        .flat_map(|s| &s.items)
+        .find_map(|item| match item {
+            VarItem::Setting(s) if is_key(&s.key.segments, "METHOD") => match &s.value {
+                fcl_lang::ast::Value::Expr(Expr::Path(p)) if p.segments.len() == 1 => {
+                    Some(defuzzifier(&p.segments[0].name))
+                }
+                _ => Some(None),
+            },
+            _ => None,
+        });
     matches!(
         method.unwrap_or(Some(DefuzzifierKind::Centroid)),
-        Some(DefuzzifierKind::Centroid | DefuzzifierKind::Bisector | DefuzzifierKind::ExactCentroid)
+        Some(
+            DefuzzifierKind::Centroid | DefuzzifierKind::Bisector | DefuzzifierKind::ExactCentroid
+        )
     )
 }
 
@@ -94,7 +98,10 @@ fn zero_width(term: &Term) -> Option<&'static str> {
         return None;
     };
     let name = vocab::lookup_term(&kind.name, Dialect::Fcl)?;
-    let values: Vec<f64> = args.iter().map(|a| number::eval(a).ok()).collect::<Option<_>>()?;
+    let values: Vec<f64> = args
+        .iter()
+        .map(|a| number::eval(a).ok())
+        .collect::<Option<_>>()?;
     let p = name.to_canonical(&values);
     let (first, last, why) = match name.kind {
         TermKind::Triangle if p.len() >= 3 => (p[0], p[2], "its three vertices coincide"),

@@ -350,7 +350,9 @@ END_FUNCTION_BLOCK
     let too_wide = source.replace("(-1e150 .. 1e150)", "(-1e151 .. 1e151)");
     let diags = compile_source("t.fcl", &too_wide).unwrap_err();
     assert!(
-        diags.iter().any(|d| d.code == fcl_lang::diagnostic::Code::RangeTooWide),
+        diags
+            .iter()
+            .any(|d| d.code == fcl_lang::diagnostic::Code::RangeTooWide),
         "{diags:?}"
     );
 }

@@ -42,7 +42,9 @@ impl<'a> Excerpt<'a> {
         let mut lines = Vec::new();
         let mut start = 0;
         loop {
-            let end = source[start..].find('\n').map_or(source.len(), |p| start + p);
+            let end = source[start..]
+                .find('\n')
+                .map_or(source.len(), |p| start + p);
             let shown_start = shown.len();
             let window = (end - start > MAX_LINE).then(|| window(source, start..end, points));
             match &window {
@@ -56,7 +58,9 @@ impl<'a> Excerpt<'a> {
                 }
                 None => shown.push_str(&source[start..end]),
             }
-            let prefix = window.as_ref().map_or(0, |w| if w.start > start { ELLIPSIS.len() } else { 0 });
+            let prefix = window
+                .as_ref()
+                .map_or(0, |w| if w.start > start { ELLIPSIS.len() } else { 0 });
             lines.push(Line {
                 source: start..end,
                 shown_start,
@@ -101,7 +105,11 @@ impl<'a> Excerpt<'a> {
         let len = match &line.window {
             None => line.source.len(),
             Some((w, prefix)) => {
-                let after = if w.end < line.source.end { ELLIPSIS.len() } else { 0 };
+                let after = if w.end < line.source.end {
+                    ELLIPSIS.len()
+                } else {
+                    0
+                };
                 prefix + w.len() + after
             }
         };
@@ -113,10 +121,19 @@ impl<'a> Excerpt<'a> {
 /// to [`CONTEXT`] after its last (the line's start when no point is on it), on character
 /// boundaries.
 fn window(source: &str, line: Range<usize>, points: &[usize]) -> Range<usize> {
-    let on_line = points.iter().copied().filter(|p| line.contains(p) || *p == line.end);
-    let (first, last) = on_line.fold((None, None), |(lo, hi): (Option<usize>, Option<usize>), p| {
-        (Some(lo.map_or(p, |l| l.min(p))), Some(hi.map_or(p, |h| h.max(p))))
-    });
+    let on_line = points
+        .iter()
+        .copied()
+        .filter(|p| line.contains(p) || *p == line.end);
+    let (first, last) = on_line.fold(
+        (None, None),
+        |(lo, hi): (Option<usize>, Option<usize>), p| {
+            (
+                Some(lo.map_or(p, |l| l.min(p))),
+                Some(hi.map_or(p, |h| h.max(p))),
+            )
+        },
+    );
     let first = first.unwrap_or(line.start);
     let last = last.unwrap_or(line.start);
     let mut start = first.saturating_sub(CONTEXT).max(line.start);
@@ -144,7 +161,11 @@ impl<'a> Files<'a> for Excerpt<'a> {
     }
 
     fn line_index(&'a self, (): (), byte_index: usize) -> Result<usize, Error> {
-        Ok(self.lines.partition_point(|l| l.shown_start <= byte_index).max(1) - 1)
+        Ok(self
+            .lines
+            .partition_point(|l| l.shown_start <= byte_index)
+            .max(1)
+            - 1)
     }
 
     fn line_range(&'a self, (): (), line_index: usize) -> Result<Range<usize>, Error> {

@@ -205,3 +205,45 @@ fn q15_codes_decode_to_within_half_a_step_and_their_error_is_measured() {
     }
     assert!((q.bound.max_abs - compiled.bound.max_abs).abs() <= step);
 }
+
+/// An output term that lies outside its range (a warning, not an error) has no area there,
+/// so the exact centroid is NaN wherever only it fires: a table cannot carry a bound.
+const NAN_REGION: &str = "
+FUNCTION_BLOCK f
+VAR_INPUT x : REAL; END_VAR
+VAR_OUTPUT y : REAL; END_VAR
+FUZZIFY x
+  RANGE := (0 .. 1);
+  TERM lo := TRIAN 0 0 0.6;
+  TERM hi := TRIAN 0.4 1 1;
+END_FUZZIFY
+DEFUZZIFY y
+  RANGE := (0 .. 1);
+  TERM a := TRIAN 0 0.5 1;
+  TERM far := TRIAN 5 6 7;
+  METHOD : COG;
+  DEFAULT := 0;
+END_DEFUZZIFY
+RULEBLOCK r
+  RULE 1 : IF x IS lo THEN y IS a;
+  RULE 2 : IF x IS hi THEN y IS far;
+END_RULEBLOCK
+END_FUNCTION_BLOCK
+";
+
+#[test]
+fn a_nan_region_is_an_error_not_an_infinite_bound() {
+    let system = compile_source("nan.fcl", NAN_REGION)
+        .unwrap()
+        .systems
+        .remove(0);
+    for size in [GridSize::Points(vec![9]), GridSize::MaxError(1e-3)] {
+        let err = build(&system, &options(size)).unwrap_err();
+        let TableBuildError::Unbounded { output, input } = &err else {
+            panic!("{err:?}");
+        };
+        assert_eq!(output, "y");
+        assert_eq!(input.len(), 1, "{input:?}");
+        assert!(err.to_string().contains("cannot be bounded"), "{err}");
+    }
+}

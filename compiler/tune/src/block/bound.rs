@@ -23,7 +23,7 @@ pub(super) fn bound(e: &Expr, dim: Dimension) -> Result<Bound, Diagnostic> {
                     .with_label("a factor on PASSIVE or LQ has no unit"),
             );
         }
-        Ok(q.value)
+        factor(q.value, q.span, false)
     };
     match e {
         Expr::Path(p) if symbol(p) == Some("PASSIVE") => Ok(Bound {
@@ -62,7 +62,9 @@ pub(super) fn bound(e: &Expr, dim: Dimension) -> Result<Bound, Diagnostic> {
             BinaryOp::Mul if !mentions_symbol(lhs) => Ok(scale(bound(rhs, dim)?, number(lhs)?)),
             BinaryOp::Mul if !mentions_symbol(rhs) => Ok(scale(bound(lhs, dim)?, number(rhs)?)),
             BinaryOp::Div if !mentions_symbol(rhs) => {
-                Ok(scale(bound(lhs, dim)?, 1.0 / number(rhs)?))
+                let divisor = number(rhs)?;
+                let k = factor(divisor, expr_span(rhs), true)?;
+                Ok(scale(bound(lhs, dim)?, k))
             }
             _ => Err(Diagnostic::error(
                 Code::TuneBound,
@@ -97,6 +99,41 @@ fn constant(e: &Expr, dim: Dimension) -> Result<Bound, Diagnostic> {
         passive: 0.0,
         lq: 0.0,
     })
+}
+
+/// A constant factor `value` (written at `span`) of a bound or an objective, as the
+/// multiplier it stands for: itself, or its reciprocal when it is a `divisor`. Refused
+/// unless the multiplier is finite, so that the solver never sees an infinite or NaN
+/// coefficient (`RMS(vertical) / 0` once ended in "QP subproblem was not solved").
+pub(super) fn factor(
+    value: f64,
+    span: fcl_lang::ast::Span,
+    divisor: bool,
+) -> Result<f64, Diagnostic> {
+    if !value.is_finite() {
+        return Err(
+            Diagnostic::error(Code::InvalidNumber, "value must be finite", span)
+                .with_label("NaN and infinity are not allowed here"),
+        );
+    }
+    if divisor && value == 0.0 {
+        return Err(
+            Diagnostic::error(Code::DivisionByZero, "division by zero", span)
+                .with_label("this divisor is 0")
+                .with_note("the weight of what it divides would be infinite; see docs/numbers.md"),
+        );
+    }
+    let k = if divisor { 1.0 / value } else { value };
+    if !k.is_finite() {
+        return Err(Diagnostic::error(
+            Code::DivisionByZero,
+            "division by a number too small",
+            span,
+        )
+        .with_label(format!("1 / {value:e} overflows"))
+        .with_note("the weight of what it divides would be infinite; see docs/numbers.md"));
+    }
+    Ok(k)
 }
 
 /// `b` times `k`.

@@ -4,7 +4,7 @@
 use fcl_lang::ast::{BinaryOp, Expr, Span, Statement, UnaryOp, Value};
 use fcl_lang::diagnostic::{Code, Diagnostic};
 
-use super::bound::{bound, symbol};
+use super::bound::{bound, factor, symbol};
 use super::{Bound, Goal, Limit, Target, Term, missing_statement};
 use crate::metric::{Metric, SIGNALS, STATISTICS, Signal, Statistic};
 use fcl_compiler::units::Dimension;
@@ -285,7 +285,12 @@ fn target(args: &[Value], span: Span, diags: &mut Vec<Diagnostic>) -> Option<Tar
 
 /// The terms of a weighted sum: `RMS(vertical) / PASSIVE + 0.5 * RMS(pitch) / PASSIVE`.
 fn sum_terms(e: &Expr) -> Result<Vec<Term>, Diagnostic> {
-    let constant = |x: &Expr| -> Result<f64, Diagnostic> { eval(x).map(|q| q.value) };
+    let constant = |x: &Expr| -> Result<f64, Diagnostic> {
+        eval(x).and_then(|q| factor(q.value, q.span, false))
+    };
+    let reciprocal = |x: &Expr| -> Result<f64, Diagnostic> {
+        eval(x).and_then(|q| factor(q.value, q.span, true))
+    };
     let scaled = |terms: Vec<Term>, k: f64| -> Vec<Term> {
         terms
             .into_iter()
@@ -335,7 +340,7 @@ fn sum_terms(e: &Expr) -> Result<Vec<Term>, Diagnostic> {
                     })
                     .collect())
             }
-            BinaryOp::Div if !has_metric(rhs) => Ok(scaled(sum_terms(lhs)?, 1.0 / constant(rhs)?)),
+            BinaryOp::Div if !has_metric(rhs) => Ok(scaled(sum_terms(lhs)?, reciprocal(rhs)?)),
             _ => Err(Diagnostic::error(
                 Code::TuneBound,
                 "a sum to minimise must be linear in the metrics",

@@ -659,3 +659,24 @@ fn two_point_lists_interpolate_as_the_search_does() {
         }
     }
 }
+
+#[test]
+fn a_gaussian_of_zero_spread_is_a_spike_at_its_mean() {
+    let spike = || Term::Gaussian {
+        mean: 5.0,
+        std_dev: 0.0,
+    };
+    assert_eq!(mu(spike(), 5.0), 1.0, "fires fully at the mean");
+    assert_eq!(mu(spike(), 5.0 + 1e-9), 0.0);
+    assert_eq!(mu(spike(), 4.0), 0.0);
+    assert!(mu(spike(), f64::NAN).is_nan());
+    // The product form inherits it on each side.
+    let gp = Term::GaussianProduct {
+        mean_a: 5.0,
+        std_dev_a: 0.0,
+        mean_b: 6.0,
+        std_dev_b: 1.0,
+    };
+    assert_eq!(mu(gp.clone(), 4.0), 0.0);
+    assert_eq!(mu(gp, 5.5), 1.0, "between the means");
+}
