@@ -103,7 +103,11 @@ fn expr_text() -> impl Strategy<Value = String> {
     leaf.prop_recursive(6, 64, 4, |inner| {
         prop_oneof![
             (0usize..80, inner.clone()).prop_map(|(n, e)| format!("{}{e}", "- ".repeat(n))),
-            (inner.clone(), prop::sample::select(vec!["+", "-", "*", "/", "^", "%"]), inner.clone())
+            (
+                inner.clone(),
+                prop::sample::select(vec!["+", "-", "*", "/", "^", "%"]),
+                inner.clone()
+            )
                 .prop_map(|(a, op, b)| format!("{a} {op} {b}")),
             inner.clone().prop_map(|e| format!("({e})")),
             (inner.clone(), inner.clone()).prop_map(|(a, b)| format!("max({a}, {b})")),
@@ -121,7 +125,11 @@ fn condition_text() -> impl Strategy<Value = String> {
     ];
     clause.prop_recursive(8, 64, 3, |inner| {
         prop_oneof![
-            (inner.clone(), prop::sample::select(vec!["AND", "OR"]), inner.clone())
+            (
+                inner.clone(),
+                prop::sample::select(vec!["AND", "OR"]),
+                inner.clone()
+            )
                 .prop_map(|(a, op, b)| format!("{a} {op} {b}")),
             inner.clone().prop_map(|c| format!("({c})")),
             inner.clone().prop_map(|c| format!("NOT ({c})")),
@@ -176,7 +184,12 @@ proptest! {
 #[test]
 fn inf_and_nan_after_a_number_are_numbers_not_units() {
     use fcl_lang::ast::{FbMember, Item, Shape, VarItem};
-    for (args, n) in [("0 5 inf", 3), ("0 2 inf inf", 4), ("0 nan 1", 3), ("-inf 0 5", 3)] {
+    for (args, n) in [
+        ("0 5 inf", 3),
+        ("0 2 inf inf", 4),
+        ("0 nan 1", 3),
+        ("-inf 0 5", 3),
+    ] {
         let src = format!(
             "FUNCTION_BLOCK f\nFUZZIFY v\n  TERM t := TRAPE {args};\nEND_FUZZIFY\nEND_FUNCTION_BLOCK\n"
         );

@@ -319,7 +319,9 @@ fn condition_in(c: &Condition, top: bool) -> String {
 fn flat(c: &Condition) -> bool {
     match c {
         Condition::Is { .. } => true,
-        Condition::And(a, b, _) => flat(a) && matches!(**b, Condition::Is { .. } | Condition::Not(..)) && flat(b),
+        Condition::And(a, b, _) => {
+            flat(a) && matches!(**b, Condition::Is { .. } | Condition::Not(..)) && flat(b)
+        }
         Condition::Not(a, _) => matches!(**a, Condition::Is { .. } | Condition::Not(..)) && flat(a),
         Condition::Or(..) => false,
     }

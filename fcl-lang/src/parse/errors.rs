@@ -81,7 +81,11 @@ pub(crate) fn to_diagnostic(err: &Error<Rule>, source: &str) -> Diagnostic {
 fn unterminated(source: &str, pos: usize) -> Option<Diagnostic> {
     let (start, len, message, label) = match scan::unclosed_before(source, pos)? {
         Piece::UnclosedComment(s) => {
-            let closer = if source[s..].starts_with("(*") { "*)" } else { "*/" };
+            let closer = if source[s..].starts_with("(*") {
+                "*)"
+            } else {
+                "*/"
+            };
             (
                 s,
                 2,
@@ -170,12 +174,47 @@ fn misspelt_keyword(word: &str) -> Option<&'static str> {
 
 /// Every keyword of the grammar (the `kw_` rules), for "did you mean".
 const KEYWORDS: &[&str] = &[
-    "IMPORT", "FUNCTION_BLOCK", "END_FUNCTION_BLOCK", "VAR_INPUT", "VAR_OUTPUT", "VAR",
-    "END_VAR", "RANGE", "FUZZIFY", "END_FUZZIFY", "DEFUZZIFY", "END_DEFUZZIFY", "TERM",
-    "SINGLETONS", "FUNCTION", "RULEBLOCK", "END_RULEBLOCK", "RULE", "IF", "THEN", "IS", "AND",
-    "OR", "NOT", "WITH", "RULETABLE", "END_RULETABLE", "OPTION", "END_OPTION", "VEHICLE",
-    "END_VEHICLE", "ROAD", "END_ROAD", "CONTROLLER", "END_CONTROLLER", "SIMULATION",
-    "END_SIMULATION", "EXPERIMENT", "END_EXPERIMENT", "TUNE", "END_TUNE",
+    "IMPORT",
+    "FUNCTION_BLOCK",
+    "END_FUNCTION_BLOCK",
+    "VAR_INPUT",
+    "VAR_OUTPUT",
+    "VAR",
+    "END_VAR",
+    "RANGE",
+    "FUZZIFY",
+    "END_FUZZIFY",
+    "DEFUZZIFY",
+    "END_DEFUZZIFY",
+    "TERM",
+    "SINGLETONS",
+    "FUNCTION",
+    "RULEBLOCK",
+    "END_RULEBLOCK",
+    "RULE",
+    "IF",
+    "THEN",
+    "IS",
+    "AND",
+    "OR",
+    "NOT",
+    "WITH",
+    "RULETABLE",
+    "END_RULETABLE",
+    "OPTION",
+    "END_OPTION",
+    "VEHICLE",
+    "END_VEHICLE",
+    "ROAD",
+    "END_ROAD",
+    "CONTROLLER",
+    "END_CONTROLLER",
+    "SIMULATION",
+    "END_SIMULATION",
+    "EXPERIMENT",
+    "END_EXPERIMENT",
+    "TUNE",
+    "END_TUNE",
 ];
 
 /// The punctuation worth naming in a message; the rest (`(`, `,`, operators) is implied

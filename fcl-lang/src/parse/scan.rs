@@ -168,7 +168,10 @@ mod tests {
             unclosed_before("X (* never", 5),
             Some(Piece::UnclosedComment(2))
         );
-        assert_eq!(unclosed_before("IMPORT \"a;\n", 7), Some(Piece::UnclosedStr(7)));
+        assert_eq!(
+            unclosed_before("IMPORT \"a;\n", 7),
+            Some(Piece::UnclosedStr(7))
+        );
         assert_eq!(unclosed_before("a \"b\" (* c *)", 20), None);
     }
 
