@@ -136,7 +136,7 @@ fn eval_rejects_a_malformed_input_with_a_message() {
 }
 
 /// A small valid model in jFuzzyLogic's dialect.
-const TIPPER: &str = "\
+pub(crate) const TIPPER: &str = "\
 FUNCTION_BLOCK tipper
 VAR_INPUT
     service : REAL;

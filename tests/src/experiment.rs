@@ -114,6 +114,8 @@ fn loader() -> MapLoader {
         ("gains.fcl", GAINS_FCL),
         ("profile.csv", PROFILE_CSV),
         ("short_row.csv", SHORT_ROW_CSV),
+        ("cycle/a.fcl", "IMPORT \"b.fcl\";\n"),
+        ("cycle/b.fcl", "IMPORT \"./a.fcl\";\n"),
     ]))
 }
 
@@ -269,6 +271,13 @@ fn each_diagnostic_class_renders() {
             "import",
             edit("IMPORT \"gains.fcl\";", "IMPORT \"gain.fcl\";"),
         ),
+        (
+            "import-cycle",
+            edit(
+                "IMPORT \"gains.fcl\";",
+                "IMPORT \"gains.fcl\"; IMPORT \"cycle/a.fcl\";",
+            ),
+        ),
     ];
     for (class, source) in &cases {
         let code = class.split("-function-block").next().unwrap_or(class);
@@ -279,6 +288,32 @@ fn each_diagnostic_class_renders() {
         );
         insta::assert_snapshot!(format!("experiment_{class}"), rendered(source));
     }
+}
+
+#[test]
+fn an_import_cycle_is_reported_once_with_its_chain() {
+    let src = edit(
+        "IMPORT \"gains.fcl\";",
+        "IMPORT \"gains.fcl\"; IMPORT \"cycle/a.fcl\";",
+    );
+    let got = codes(&src);
+    let cycles = got.iter().filter(|c| **c == "import-cycle").count();
+    assert_eq!(cycles, 1, "{got:?}");
+    assert!(!got.contains(&"import") || got.len() <= 4, "{got:?}");
+    let text = rendered(&src);
+    assert!(
+        text.contains("import cycle: cycle/a.fcl -> cycle/b.fcl -> cycle/a.fcl"),
+        "{text}"
+    );
+    let own = edit(
+        "IMPORT \"gains.fcl\";",
+        "IMPORT \"gains.fcl\"; IMPORT \"./test.fcl\";",
+    );
+    let text = rendered(&own);
+    assert!(
+        text.contains("import cycle: test.fcl -> test.fcl"),
+        "{text}"
+    );
 }
 
 #[test]

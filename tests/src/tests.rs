@@ -5,6 +5,7 @@ mod codegen;
 mod conformance_fuzzylite;
 mod conformance_jfuzzylogic;
 mod experiment;
+mod file_safety;
 mod layout;
 mod lq;
 mod paper;

@@ -309,7 +309,7 @@ fn rendered(files: &[fcl_experiment::program::FileDiagnostics]) -> String {
 
 /// A short copy of models/paper2018-tune.fcl (10 s runs, KP and ALPHA.P only, 6 iterations) and the
 /// files it imports, in a fresh directory.
-fn short_model(dir: &std::path::Path, edits: &[(&str, &str)]) -> std::path::PathBuf {
+pub(crate) fn short_model(dir: &std::path::Path, edits: &[(&str, &str)]) -> std::path::PathBuf {
     for imported in ["paper2018.fcl", "paper-fuzzy-pid.fcl", "paper-fuzzy.fcl"] {
         std::fs::write(dir.join(imported), Models.load(imported).unwrap()).unwrap();
     }

@@ -11,6 +11,7 @@ use crate::common::diagnostics::Color;
 use crate::common::experiments::load_selected;
 use crate::common::failures::report_failures;
 use crate::common::progress::run_with_progress;
+use crate::common::run_length::RunLimit;
 use crate::common::stderr::Stderr;
 
 /// What `fcl analyze` says on stderr besides the diagnostics.
@@ -37,11 +38,16 @@ pub struct Args {
     /// When to colour diagnostics.
     #[arg(long, value_enum, default_value_t = Color::Auto)]
     color: Color,
+    /// The step limit and its flag.
+    #[command(flatten)]
+    limit: RunLimit,
 }
 
 /// Runs `fcl analyze`.
 pub fn run(args: Args) -> ExitCode {
-    let Some(experiments) = load_selected(&args.file, &args.experiment, args.color, STDERR) else {
+    let Some(experiments) =
+        load_selected(&args.file, &args.experiment, args.color, args.limit, STDERR)
+    else {
         return ExitCode::FAILURE;
     };
     let exact = analyses(&experiments);

@@ -9,12 +9,15 @@
 //! - [`stderr`]: the one error style, `fcl <command>: <message>` lines and [`Failure`].
 //! - [`diagnostics`]: rendering diagnostics (`error[code]: ...` with file:line:col and a
 //!   caret) for stderr, and [`Color`].
-//! - [`files`]: reading a source text, a model's format from its extension.
-//! - [`output`]: writing every file atomically.
+//! - [`files`]: reading every input (regular files, size-limited), a model's format from
+//!   its extension.
+//! - [`output`]: every file a command writes: checked against the inputs by identity,
+//!   through links, atomically, with the mode kept.
 //! - [`loader`]: resolving IMPORTs from disk ([`FsLoader`]).
 //! - [`system`]: one fuzzy system from a model file of any format.
 //! - [`experiments`]: an experiment file with its imports, choosing experiments, the seed
 //!   notice.
+//! - [`run_length`]: the step limit of every command that simulates, and its flag.
 //! - [`progress`]: progress bars, and running experiment grids under one.
 //! - [`failures`]: the failed cells of a run, one line each.
 //! - [`lq_limit`]: the LQ ride-comfort limit of every random road and speed, as lines.
@@ -31,5 +34,6 @@ pub mod loader;
 pub mod lq_limit;
 pub mod output;
 pub mod progress;
+pub mod run_length;
 pub mod stderr;
 pub mod system;

@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use fcl_codegen::rust::{self, NumberType, RustOptions, Strategy};
 use fcl_codegen::table::{self, GridSize, TableOptions, artifact};
 
-use crate::common::output::write_atomic;
+use crate::common::output::Outputs;
 use crate::common::stderr::{Failure, Stderr};
 use crate::common::system::load_system;
 
@@ -118,6 +118,7 @@ fn table_options(args: &Args) -> TableOptions {
 /// Does the work and returns the report for stdout.
 fn compile(args: &Args) -> Result<String, Failure> {
     let (source, system) = load_system(&args.file, args.block.as_deref(), STDERR)?;
+    let mut outputs = Outputs::reading(&[&args.file]);
     let name = args.file.display().to_string();
     match args.target {
         Target::Rust => {
@@ -140,8 +141,8 @@ fn compile(args: &Args) -> Result<String, Failure> {
             } else {
                 args.output.with_extension("rs")
             };
-            write_atomic(&out, generated.code.as_bytes())
-                .map_err(|e| format!("cannot write {}: {e}", out.display()))?;
+            let destination = outputs.plan(&out)?;
+            destination.write(generated.code.as_bytes())?;
             let bounds: Vec<String> = system
                 .outputs
                 .iter()
@@ -167,10 +168,6 @@ fn compile(args: &Args) -> Result<String, Failure> {
                     args.number.name()
                 )));
             }
-            let options = table_options(args);
-            let compiled = table::build(&system, &options).map_err(|e| format!("{name}: {e}"))?;
-            let header = artifact::header(&name, &source, &compiled);
-            let csv = format!("{header}\n{}", artifact::csv(&compiled.table));
             let csv_path = args.output.with_extension("csv");
             if csv_path == args.output {
                 return Err(Failure::Message(format!(
@@ -178,10 +175,14 @@ fn compile(args: &Args) -> Result<String, Failure> {
                     args.output.display()
                 )));
             }
-            write_atomic(&args.output, &artifact::table_bytes(&compiled))
-                .map_err(|e| format!("cannot write {}: {e}", args.output.display()))?;
-            write_atomic(&csv_path, csv.as_bytes())
-                .map_err(|e| format!("cannot write {}: {e}", csv_path.display()))?;
+            let table_out = outputs.plan(&args.output)?;
+            let csv_out = outputs.plan(&csv_path)?;
+            let options = table_options(args);
+            let compiled = table::build(&system, &options).map_err(|e| format!("{name}: {e}"))?;
+            let header = artifact::header(&name, &source, &compiled);
+            let csv = format!("{header}\n{}", artifact::csv(&compiled.table));
+            table_out.write(&artifact::table_bytes(&compiled))?;
+            csv_out.write(csv.as_bytes())?;
             Ok(format!(
                 "{header}\nwrote {} and {}\n",
                 args.output.display(),

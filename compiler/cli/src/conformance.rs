@@ -16,7 +16,7 @@ use fcl_compiler::data::{self, TableFormat};
 use fcl_compiler::model::{ModelFormat, load_system};
 
 use crate::common::files::read_text;
-use crate::common::output::write_atomic;
+use crate::common::output::Outputs;
 use crate::common::stderr::Stderr;
 
 /// What `fcl conformance` says on stderr.
@@ -55,8 +55,11 @@ pub fn run(args: Args) -> ExitCode {
     };
     let report = conformance::render_report("Conformance", PREAMBLE, &entries);
     if let Some(path) = &args.output {
-        if let Err(e) = write_atomic(path, report.as_bytes()) {
-            STDERR.say(&format!("cannot write {}: {e}", path.display()));
+        let written = Outputs::reading(&[&args.dir])
+            .plan(path)
+            .and_then(|d| d.write(report.as_bytes()));
+        if let Err(message) = written {
+            STDERR.say(&message);
             return ExitCode::FAILURE;
         }
     } else {

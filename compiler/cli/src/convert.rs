@@ -14,7 +14,7 @@ use fcl_lang::diagnostic::Diagnostic;
 
 use crate::common::diagnostics::{Color, render_for_stderr};
 use crate::common::files::{model_format, read_text};
-use crate::common::output::write_atomic;
+use crate::common::output::Outputs;
 use crate::common::stderr::{Failure, Stderr};
 
 /// What `fcl convert` says on stderr besides the diagnostics.
@@ -47,6 +47,7 @@ pub fn run(args: Args) -> ExitCode {
 fn convert(input: &Path, output: &Path) -> Result<(), Failure> {
     let from = model_format(input)?;
     let to = model_format(output)?;
+    let destination = Outputs::reading(&[input]).plan(output)?;
     let source = read_text(input)?;
     let (file, diagnostics) = model::check_model(&source, from);
     let errors: Vec<Diagnostic> = diagnostics.into_iter().filter(|d| d.is_error()).collect();
@@ -60,8 +61,7 @@ fn convert(input: &Path, output: &Path) -> Result<(), Failure> {
         _ => return Err(not_written(&errors)),
     };
     let text = export(&file, to).map_err(|d| not_written(&d))?;
-    write_atomic(output, text.as_bytes())
-        .map_err(|e| Failure::Message(format!("cannot write {}: {e}", output.display())))
+    Ok(destination.write(text.as_bytes())?)
 }
 
 /// The tree as text in `format`: FLL and FIS get the desugared tree (they have no rule

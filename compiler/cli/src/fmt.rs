@@ -7,7 +7,7 @@ use fcl_compiler::model::ModelFormat;
 
 use crate::common::diagnostics::{Color, render_for_stderr};
 use crate::common::files::{model_format, read_text};
-use crate::common::output::write_atomic;
+use crate::common::output::Outputs;
 use crate::common::stderr::{Failure, Stderr};
 
 /// What `fcl fmt` says on stderr besides the diagnostics.
@@ -84,8 +84,9 @@ fn format_one(path: &Path, check_only: bool) -> Result<Outcome, Failure> {
     } else if check_only {
         Ok(Outcome::WouldReformat)
     } else {
-        write_atomic(path, formatted.as_bytes())
-            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        Outputs::reading(&[path])
+            .plan_in_place(path)?
+            .write(formatted.as_bytes())?;
         Ok(Outcome::Reformatted)
     }
 }

@@ -16,8 +16,9 @@ use serde_json::json;
 use crate::common::diagnostics::Color;
 use crate::common::experiments::load_selected;
 use crate::common::failures::report_failures;
-use crate::common::output::write_atomic;
+use crate::common::output::Outputs;
 use crate::common::progress::{bar, run_with_progress};
+use crate::common::run_length::RunLimit;
 use crate::common::stderr::Stderr;
 
 /// What `fcl frontier` says on stderr besides the diagnostics.
@@ -72,6 +73,9 @@ pub struct Args {
     /// When to colour diagnostics.
     #[arg(long, value_enum, default_value_t = Color::Auto)]
     color: Color,
+    /// The step limit and its flag.
+    #[command(flatten)]
+    limit: RunLimit,
 }
 
 /// One road and speed of one experiment, with its report.
@@ -91,7 +95,9 @@ pub fn run(args: Args) -> ExitCode {
         ));
         return ExitCode::FAILURE;
     }
-    let Some(experiments) = load_selected(&args.file, &args.experiment, args.color, STDERR) else {
+    let Some(experiments) =
+        load_selected(&args.file, &args.experiment, args.color, args.limit, STDERR)
+    else {
         return ExitCode::FAILURE;
     };
     // Keep only the roads with a covariance meaning.
@@ -179,7 +185,7 @@ pub fn run(args: Args) -> ExitCode {
     };
     print!("{text}");
     if let Some(dir) = &args.out
-        && let Err(message) = write_outputs(dir, &cells)
+        && let Err(message) = write_outputs(dir, &args.file, &cells)
     {
         STDERR.say(&message);
         return ExitCode::FAILURE;
@@ -528,7 +534,7 @@ fn marker(x: f64, y: f64, dx: f64, dy: f64) -> Vec<(f64, f64)> {
     vec![(x - dx, y), (x + dx, y), (x, y), (x, y + dy), (x, y - dy)]
 }
 
-fn write_outputs(dir: &Path, cells: &[Cell]) -> Result<(), String> {
+fn write_outputs(dir: &Path, input: &Path, cells: &[Cell]) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     let mut files = vec![
         (
@@ -544,8 +550,13 @@ fn write_outputs(dir: &Path, cells: &[Cell]) -> Result<(), String> {
         let name = format!("frontier_{}_{}_{}.svg", c.experiment, c.road, c.speed);
         files.push((dir.join(name), plot(c)?.into_bytes()));
     }
-    for (path, bytes) in files {
-        write_atomic(&path, &bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    let mut outputs = Outputs::reading(&[input]);
+    let planned = files
+        .iter()
+        .map(|(path, _)| outputs.plan(path))
+        .collect::<Result<Vec<_>, String>>()?;
+    for (destination, (_, bytes)) in planned.iter().zip(&files) {
+        destination.write(bytes)?;
     }
     Ok(())
 }

@@ -13,8 +13,9 @@ use crate::common::diagnostics::Color;
 use crate::common::experiments::{load, seed_notice};
 use crate::common::failures::report_failures;
 use crate::common::lq_limit::{lq_cells, lq_limit_summary};
-use crate::common::output::write_atomic;
+use crate::common::output::Outputs;
 use crate::common::progress::run_with_progress;
+use crate::common::run_length::RunLimit;
 use crate::common::stderr::Stderr;
 
 /// What `fcl reproduce` says on stderr besides the diagnostics.
@@ -42,6 +43,9 @@ pub struct Args {
     /// When to colour diagnostics.
     #[arg(long, value_enum, default_value_t = Color::Auto)]
     color: Color,
+    /// The step limit and its flag.
+    #[command(flatten)]
+    limit: RunLimit,
 }
 
 /// History sample spacing, in plant steps: 5 ms at the default 0.5 ms step, fine enough
@@ -61,6 +65,10 @@ pub fn run(args: Args) -> ExitCode {
     };
     if program.experiments.is_empty() {
         STDERR.say(&format!("{} has no EXPERIMENT block", args.file.display()));
+        return ExitCode::FAILURE;
+    }
+    if let Err(message) = args.limit.check(&program.experiments, 1.0) {
+        STDERR.say(&message);
         return ExitCode::FAILURE;
     }
     print!("{}", seed_notice(&program.experiments));
@@ -85,7 +93,7 @@ pub fn run(args: Args) -> ExitCode {
         results.len(),
         rayon::current_num_threads()
     );
-    match write_outputs(&args.out, &program.experiments, &results) {
+    match write_outputs(&args.out, &args.file, &program.experiments, &results) {
         Ok(n) => println!("wrote results.csv and {n} plots to {}", args.out.display()),
         Err(e) => {
             STDERR.say(&e);
@@ -203,15 +211,13 @@ fn statistical_error(experiments: &[Experiment], r: &CellResult) -> Option<f64> 
 /// returns the number of plots.
 fn write_outputs(
     dir: &Path,
+    input: &Path,
     experiments: &[Experiment],
     results: &[CellResult],
 ) -> Result<usize, String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-    let write = |name: &str, text: &str| {
-        let path = dir.join(name);
-        write_atomic(&path, text.as_bytes())
-            .map_err(|e| format!("cannot write {}: {e}", path.display()))
-    };
+    let mut outputs = Outputs::reading(&[input]);
+    let mut write = |name: &str, text: &str| outputs.plan(&dir.join(name))?.write(text.as_bytes());
     write("results.csv", &report::csv(results))?;
     let mut plots = 0;
     let mut used: Vec<String> = Vec::new();

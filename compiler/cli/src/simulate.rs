@@ -9,6 +9,7 @@ use crate::common::diagnostics::Color;
 use crate::common::experiments::{load_selected, seed_notice};
 use crate::common::failures::report_failures;
 use crate::common::progress::run_with_progress;
+use crate::common::run_length::RunLimit;
 use crate::common::stderr::Stderr;
 
 /// What `fcl simulate` says on stderr besides the diagnostics.
@@ -40,6 +41,9 @@ pub struct Args {
     /// When to colour diagnostics.
     #[arg(long, value_enum, default_value_t = Color::Auto)]
     color: Color,
+    /// The step limit and its flag.
+    #[command(flatten)]
+    limit: RunLimit,
 }
 
 /// How `fcl simulate` prints its results.
@@ -55,7 +59,9 @@ pub enum Format {
 
 /// Runs `fcl simulate`.
 pub fn run(args: Args) -> ExitCode {
-    let Some(experiments) = load_selected(&args.file, &args.experiment, args.color, STDERR) else {
+    let Some(experiments) =
+        load_selected(&args.file, &args.experiment, args.color, args.limit, STDERR)
+    else {
         return ExitCode::FAILURE;
     };
     STDERR.say(&seed_notice(&experiments));

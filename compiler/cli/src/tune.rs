@@ -17,8 +17,9 @@ use serde_json::json;
 use crate::common::diagnostics::{Color, print_diagnostics};
 use crate::common::files::read_text;
 use crate::common::loader::FsLoader;
-use crate::common::output::write_atomic;
+use crate::common::output::Outputs;
 use crate::common::progress::bar;
+use crate::common::run_length::RunLimit;
 use crate::common::stderr::{Failure, Stderr};
 
 /// What `fcl tune` says on stderr besides the diagnostics.
@@ -60,6 +61,9 @@ pub struct Args {
     /// When to colour diagnostics.
     #[arg(long, value_enum, default_value_t = Color::Auto)]
     color: Color,
+    /// The step limit and its flag.
+    #[command(flatten)]
+    limit: RunLimit,
 }
 
 /// Runs `fcl tune`.
@@ -88,18 +92,20 @@ fn tune(args: &Args) -> Result<ExitCode, Failure> {
         (Some(o), false) => o.clone(),
         (None, false) => sibling(&args.file, "-tuned.fcl"),
     };
-    if output == args.file && !args.in_place {
-        return Err(Failure::Message(
-            "refusing to overwrite FILE: pass --in-place".into(),
-        ));
-    }
+    // Every iteration simulates each scenario at least once.
+    let repeats = spec.seeds.len() as f64 * spec.settings.max_iterations as f64;
+    args.limit.check([&spec.experiment], repeats)?;
+    let mut outputs = Outputs::reading(&[&args.file]);
+    let model_out = if args.in_place {
+        outputs.plan_in_place(&output)
+    } else {
+        outputs
+            .plan(&output)
+            .map_err(|e| format!("{e} (pass --in-place to rewrite it)"))
+    }?;
     let plot = sibling(&output, "-objective.svg");
-    for path in [Some(&output), Some(&plot), args.report.as_ref()]
-        .into_iter()
-        .flatten()
-    {
-        writable_location(path)?;
-    }
+    let plot_out = outputs.plan(&plot)?;
+    let report_out = args.report.as_ref().map(|p| outputs.plan(p)).transpose()?;
     STDERR.say(&format!(
         "`{}`: {} parameters, {} scenarios ({} roads x {} speeds x seeds {:?})",
         spec.name,
@@ -133,8 +139,7 @@ fn tune(args: &Args) -> Result<ExitCode, Failure> {
     print_summary(
         &problem, &spec, &outcome, &values, &status, feasible, elapsed,
     );
-    write_atomic(&output, text.as_bytes())
-        .map_err(|e| format!("cannot write {}: {e}", output.display()))?;
+    model_out.write(text.as_bytes())?;
     STDERR.say(&format!("wrote {}", output.display()));
     let points: Vec<(f64, f64)> = outcome
         .history
@@ -155,18 +160,16 @@ fn tune(args: &Args) -> Result<ExitCode, Failure> {
         500,
     )
     .map_err(|e| e.to_string())?;
-    write_atomic(&plot, svg.as_bytes())
-        .map_err(|e| format!("cannot write {}: {e}", plot.display()))?;
+    plot_out.write(svg.as_bytes())?;
     STDERR.say(&format!("wrote {}", plot.display()));
-    if let Some(path) = &args.report {
+    if let Some(report_out) = &report_out {
         let targets = target_status(&problem, &spec, &outcome);
         let report = report(
             &spec, &outcome, &values, &status, &targets, feasible, elapsed,
         );
         let text = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())? + "\n";
-        write_atomic(path, text.as_bytes())
-            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-        STDERR.say(&format!("wrote {}", path.display()));
+        report_out.write(text.as_bytes())?;
+        STDERR.say(&format!("wrote {}", report_out.path().display()));
     }
     if feasible {
         Ok(ExitCode::SUCCESS)
@@ -198,29 +201,6 @@ fn select(tunes: Vec<TuneSpec>, name: Option<&str>) -> Result<TuneSpec, String> 
             names.join(", ")
         )),
     }
-}
-
-/// Fails unless `path` can be written: its directory exists and `path` is not a directory.
-/// Checked before tuning starts, so that a mistyped `-o` does not waste a whole tune.
-fn writable_location(path: &Path) -> Result<(), String> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    if !dir.is_dir() {
-        return Err(format!(
-            "cannot write {}: directory {} does not exist",
-            path.display(),
-            dir.display()
-        ));
-    }
-    if path.is_dir() {
-        return Err(format!(
-            "cannot write {}: it is a directory",
-            path.display()
-        ));
-    }
-    Ok(())
 }
 
 /// `dir/stem{suffix}` for `dir/stem.fcl`.

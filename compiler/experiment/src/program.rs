@@ -38,7 +38,7 @@ pub struct Program {
     pub warnings: Vec<FileDiagnostics>,
 }
 
-/// Imports nested deeper than this are reported as a probable cycle.
+/// Imports nested deeper than this are refused (a cycle is found before, by its chain).
 const MAX_IMPORT_DEPTH: usize = 16;
 
 /// Loads the experiment file `name` with text `source`. On failure, every diagnostic
@@ -63,7 +63,7 @@ pub fn load(
         &file,
         &main_file,
         loader,
-        0,
+        &[normalized(&main_file)],
         &mut fuzzy,
         &mut main_diags,
         &mut report,
@@ -149,16 +149,18 @@ fn function_block_span(file: &File, name: &str) -> Option<Span> {
     })
 }
 
-/// Follows the `IMPORT`s of `file` (named `name`): compiles the function blocks of each
-/// imported file (and of its imports) into `fuzzy` and lowers its data blocks into
-/// `scope`. Problems with an import statement go to `here`; problems inside an imported
-/// file go to `report` under that file's name.
+/// Follows the `IMPORT`s of `file` (named `name`, reached through the files of `chain`,
+/// main file first, `name` last): compiles the function blocks of each imported file (and
+/// of its imports) into `fuzzy` and lowers its data blocks into `scope`. Problems with an
+/// import statement go to `here`; problems inside an imported file go to `report` under
+/// that file's name. An import of a file already on the chain is a cycle, reported once,
+/// at the import that closes it, and not followed.
 #[allow(clippy::too_many_arguments)]
 fn import_all(
     file: &File,
     name: &str,
     loader: &dyn SourceLoader,
-    depth: usize,
+    chain: &[String],
     fuzzy: &mut FunctionBlocks,
     here: &mut Vec<Diagnostic>,
     report: &mut Report,
@@ -166,14 +168,18 @@ fn import_all(
 ) {
     for item in &file.items {
         let Item::Import(import) = item else { continue };
-        if depth >= MAX_IMPORT_DEPTH {
+        let path = relative_to(name, &import.path);
+        if let Some(at) = chain.iter().position(|c| *c == normalized(&path)) {
+            here.push(import_cycle(import.span, &chain[at..], &import.path));
+            continue;
+        }
+        if chain.len() > MAX_IMPORT_DEPTH {
             here.push(
                 Diagnostic::error(Code::Import, "imports nest too deeply", import.span)
-                    .with_label("probably an import cycle"),
+                    .with_label(format!("more than {MAX_IMPORT_DEPTH} files deep")),
             );
             return;
         }
-        let path = relative_to(name, &import.path);
         let text = match loader.load(&path) {
             Ok(t) => t,
             Err(e) => {
@@ -203,7 +209,7 @@ fn import_all(
             &imported,
             &path,
             loader,
-            depth + 1,
+            &[chain, &[normalized(&path)]].concat(),
             fuzzy,
             &mut inner,
             report,
@@ -273,6 +279,41 @@ impl SourceLoader for Beside<'_> {
     fn load(&self, path: &str) -> std::io::Result<String> {
         self.loader.load(&relative_to(self.importer, path))
     }
+}
+
+/// The cycle `cycle[0] -> ... -> cycle[0]`, closed by the import of `written` (its path as
+/// the import spells it) at `span`.
+fn import_cycle(span: Span, cycle: &[String], written: &str) -> Diagnostic {
+    let mut steps: Vec<&str> = cycle.iter().map(String::as_str).collect();
+    steps.push(&cycle[0]);
+    Diagnostic::error(
+        Code::ImportCycle,
+        format!("import cycle: {}", steps.join(" -> ")),
+        span,
+    )
+    .with_label(format!("`{written}` is already being imported"))
+    .with_note("a file cannot import itself, directly or through other files; move what both need into a third file")
+}
+
+/// `path` with `.` and `dir/..` steps removed, so that two spellings of one relative path
+/// compare equal (the loader, not this library, knows about links).
+fn normalized(path: &str) -> String {
+    use std::path::Component;
+    let mut parts: Vec<Component> = Vec::new();
+    for c in std::path::Path::new(path).components() {
+        match c {
+            Component::CurDir => {}
+            Component::ParentDir if matches!(parts.last(), Some(Component::Normal(_))) => {
+                parts.pop();
+            }
+            other => parts.push(other),
+        }
+    }
+    parts
+        .iter()
+        .collect::<std::path::PathBuf>()
+        .to_string_lossy()
+        .into_owned()
 }
 
 fn import_failed(span: Span, path: &str) -> Diagnostic {

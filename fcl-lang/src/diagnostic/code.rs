@@ -168,9 +168,12 @@ codes! {
     /// A data block whose kind is none of the known ones; the grammar admits only known
     /// kinds, so only a syntax tree built by other means than the parser can have one.
     UnknownBlock = "unknown-block", Error;
-    /// An `IMPORT` that cannot be used: the file cannot be read or has errors, or imports
-    /// nest too deeply (a cycle).
+    /// An `IMPORT` that cannot be used: the file cannot be read (missing, not a regular
+    /// file, over the input size limit) or has errors, or imports nest too deeply.
     Import = "import", Error;
+    /// An `IMPORT` of a file that is already being imported (a imports b imports a):
+    /// reported once, at the import that closes the cycle, with the whole chain.
+    ImportCycle = "import-cycle", Error;
     /// A file a data block refers to (a road profile CSV) that cannot be read.
     Io = "io", Error;
     /// A road profile CSV file whose contents are not a valid profile.

@@ -11,6 +11,7 @@ use fcl_runtime::road::RoadSpec;
 use super::diagnostics::{Color, print_diagnostics};
 use super::files::read_text;
 use super::loader::FsLoader;
+use super::run_length::RunLimit;
 use super::stderr::Stderr;
 
 /// Loads `path` with its imports; prints its diagnostics (warnings too) to stderr, and
@@ -46,17 +47,19 @@ pub fn load(path: &Path, color: Color, stderr: Stderr) -> Option<Program> {
     }
 }
 
-/// [`load`] then [`select`]: the experiments of `path` named in `names` (all when empty),
-/// or `None` once the reason is on stderr. What `simulate`, `analyze` and `frontier` start
-/// with.
+/// [`load`] then [`select`] and the step limit: the experiments of `path` named in `names`
+/// (all when empty), or `None` once the reason is on stderr. What `simulate`, `analyze`
+/// and `frontier` start with.
 pub fn load_selected(
     path: &Path,
     names: &[String],
     color: Color,
+    limit: RunLimit,
     stderr: Stderr,
 ) -> Option<Vec<Experiment>> {
     let program = load(path, color, stderr)?;
     select(program.experiments, names)
+        .and_then(|chosen| limit.check(&chosen, 1.0).map(|()| chosen))
         .map_err(|message| stderr.say(&message))
         .ok()
 }

@@ -1,9 +1,12 @@
 //! Resolving the IMPORTs of a file from disk, for every command that loads an experiment
-//! or TUNE file (the libraries see only the [`SourceLoader`] trait and do no I/O).
+//! or TUNE file (the libraries see only the [`SourceLoader`] trait and do no I/O), with
+//! the limits of every input (regular files, at most 64 MiB).
 
 use std::path::{Path, PathBuf};
 
 use fcl_experiment::SourceLoader;
+
+use super::files::read_limited;
 
 /// Reads files relative to the directory of the main file.
 pub struct FsLoader {
@@ -21,6 +24,6 @@ impl FsLoader {
 
 impl SourceLoader for FsLoader {
     fn load(&self, path: &str) -> std::io::Result<String> {
-        std::fs::read_to_string(self.dir.join(path))
+        read_limited(&self.dir.join(path))
     }
 }

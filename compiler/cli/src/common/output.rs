@@ -1,66 +1,125 @@
-//! Atomic file writing, shared by every command that writes a file.
+//! Every file a command writes goes through here, so that no command overwrites or
+//! damages a user's file.
 //!
-//! A command that fails half-way must leave whatever was at the destination untouched:
-//! `fcl fmt` rewriting a source file, `fcl convert` overwriting a model, a report being
-//! regenerated. So every write goes to a temporary file in the destination's own
-//! directory (a rename across file systems is not atomic), is flushed to disk, and only
-//! then renamed over the destination.
+//! A command first names its inputs ([`Outputs::reading`]) and plans each output
+//! ([`Outputs::plan`]) before doing the work, so that a refusal costs nothing. Then:
+//!
+//! - Outputs are compared with the inputs and with each other by identity (device and
+//!   inode after following symbolic links; for a file that does not exist yet, its
+//!   directory's identity and its name), never by spelling: `-o ./x.fcl`, a link to the
+//!   input and `--report X -o X` are all caught. Only [`Outputs::plan_in_place`] (`fmt`,
+//!   `tune --in-place`) may name an input.
+//! - A symbolic link is written through: its target is replaced, atomically (a temporary
+//!   file in the target's own directory, flushed, renamed), and the link stays a link.
+//! - An existing output that is not a regular file (a FIFO, a device, a directory) is
+//!   refused with a message saying what it is.
+//! - A file without any write permission bit, or one this process may not open for
+//!   writing, is refused: a rename needs only the directory's permission, so this is
+//!   checked first.
+//! - A replaced file keeps its mode; a new file gets `0666` less the umask.
+//! - A file with more than one hard link is written in place, so that every link sees the
+//!   new content (a rename would split them): the content is first staged and flushed
+//!   beside it, then copied in; that copy is not atomic, and if it fails the staged copy
+//!   is kept and named. docs/limits.md states the choice.
 
-use std::io::{self, Write};
-use std::path::Path;
+mod target;
+mod write;
 
-/// Writes `bytes` to `path` atomically: either the whole new content is there afterwards,
-/// or (on any error) the previous file, if any, is left exactly as it was.
-///
-/// The temporary file lives beside `path` and is removed on failure.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    let file_name = path.file_name().ok_or_else(|| {
-        io::Error::new(
-            io::ErrorKind::InvalidInput,
-            format!("{} does not name a file", path.display()),
-        )
-    })?;
-    let mut prefix = std::ffi::OsString::from(".");
-    prefix.push(file_name);
-    prefix.push(".");
-    let mut tmp = tempfile::Builder::new()
-        .prefix(&prefix)
-        .suffix(".tmp")
-        .tempfile_in(dir)?;
-    tmp.write_all(bytes)?;
-    tmp.as_file().sync_all()?;
-    // Keep the destination's permissions when replacing an existing file.
-    if let Ok(meta) = std::fs::metadata(path) {
-        std::fs::set_permissions(tmp.path(), meta.permissions())?;
+use std::path::{Path, PathBuf};
+
+use target::{Identity, Target, input_identity};
+
+pub use target::kind;
+
+/// The files one command reads and writes, checked against each other.
+pub struct Outputs {
+    inputs: Vec<(PathBuf, Identity)>,
+    planned: Vec<(PathBuf, Identity)>,
+}
+
+/// An output that passed the checks: write it with [`Destination::write`].
+#[derive(Debug)]
+pub struct Destination {
+    path: PathBuf,
+}
+
+impl Outputs {
+    /// The planner for a command that reads `inputs` (they may not be written, except
+    /// through [`Outputs::plan_in_place`]).
+    pub fn reading<P: AsRef<Path>>(inputs: &[P]) -> Self {
+        let mut outputs = Outputs {
+            inputs: Vec::new(),
+            planned: Vec::new(),
+        };
+        for path in inputs {
+            outputs.add_input(path.as_ref());
+        }
+        outputs
     }
-    tmp.persist(path).map_err(|e| e.error)?;
-    Ok(())
+
+    /// Adds one more input (an imported file, a data file) after the fact.
+    pub fn add_input(&mut self, path: &Path) {
+        if let Some(id) = input_identity(path) {
+            self.inputs.push((path.to_path_buf(), id));
+        }
+    }
+
+    /// Checks that `path` may be written: not an input, not another output, a regular
+    /// file (or none yet) that the user may write, in a directory that exists.
+    pub fn plan(&mut self, path: &Path) -> Result<Destination, String> {
+        let id = self.checked(path)?;
+        if let Some((input, _)) = self.inputs.iter().find(|(_, i)| *i == id) {
+            return Err(format!(
+                "refusing to write {}: it is the input {}",
+                path.display(),
+                input.display()
+            ));
+        }
+        self.planned.push((path.to_path_buf(), id));
+        Ok(Destination {
+            path: path.to_path_buf(),
+        })
+    }
+
+    /// Like [`Outputs::plan`], for a command whose point is to rewrite its input.
+    pub fn plan_in_place(&mut self, path: &Path) -> Result<Destination, String> {
+        let id = self.checked(path)?;
+        self.planned.push((path.to_path_buf(), id));
+        Ok(Destination {
+            path: path.to_path_buf(),
+        })
+    }
+
+    fn checked(&self, path: &Path) -> Result<Identity, String> {
+        let cannot = |e: std::io::Error| format!("cannot write {}: {e}", path.display());
+        let target = Target::resolve(path).map_err(cannot)?;
+        write::check(&target).map_err(cannot)?;
+        let id = target.identity().map_err(cannot)?;
+        if let Some((other, _)) = self.planned.iter().find(|(_, i)| *i == id) {
+            return Err(format!(
+                "refusing to write {} twice: it is also the output {}",
+                path.display(),
+                other.display()
+            ));
+        }
+        Ok(id)
+    }
+}
+
+impl Destination {
+    /// The path as the user gave it.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Writes `bytes` by the rules of this module (the target is resolved again: the
+    /// file system may have changed since the plan).
+    pub fn write(&self, bytes: &[u8]) -> Result<(), String> {
+        let cannot = |e: std::io::Error| format!("cannot write {}: {e}", self.path.display());
+        let target = Target::resolve(&self.path).map_err(cannot)?;
+        write::write(&target, bytes).map_err(cannot)
+    }
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn replaces_existing_content() {
-        let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("a.txt");
-        std::fs::write(&path, "old").unwrap();
-        write_atomic(&path, b"new").unwrap();
-        assert_eq!(std::fs::read_to_string(&path).unwrap(), "new");
-        let leftovers: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
-        assert_eq!(leftovers.len(), 1, "temporary file left behind");
-    }
-
-    #[test]
-    fn failure_leaves_nothing_behind() {
-        let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("missing-dir").join("a.txt");
-        assert!(write_atomic(&path, b"new").is_err());
-        assert!(!path.exists());
-    }
-}
+mod tests;
