@@ -299,7 +299,9 @@ fn an_import_cycle_is_reported_once_with_its_chain() {
     let got = codes(&src);
     let cycles = got.iter().filter(|c| **c == "import-cycle").count();
     assert_eq!(cycles, 1, "{got:?}");
-    assert!(!got.contains(&"import") || got.len() <= 4, "{got:?}");
+    // The cycle once, and one "has errors" at each import leading to it: not one error per
+    // level of a depth limit.
+    assert_eq!(got, ["import-cycle", "import", "import"], "{got:?}");
     let text = rendered(&src);
     assert!(
         text.contains("import cycle: cycle/a.fcl -> cycle/b.fcl -> cycle/a.fcl"),

@@ -220,3 +220,18 @@ fn inputs_must_be_regular_files_within_the_size_limit() {
     fs::rename(d.join("big.fld"), d.join("big.fcl")).unwrap();
     refused(d, &["check", "big.fcl"], "larger than the 64 MiB limit");
 }
+
+#[test]
+fn runs_above_the_step_limit_are_refused_before_any_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    crate::tune::short_model(d, &[("DURATION := 10 s;", "DURATION := 1e9 s;")]);
+    for command in ["tune", "simulate", "analyze", "reproduce"] {
+        let started = std::time::Instant::now();
+        let args = [command, "short.fcl"];
+        refused(d, &args, "plant steps per run, above the limit of 2e6");
+        let text = stderr(&fcl(d, &args));
+        assert!(text.contains("--no-step-limit"), "{text}");
+        assert!(started.elapsed().as_secs() < 20, "{command} did work first");
+    }
+}

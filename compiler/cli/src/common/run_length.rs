@@ -36,7 +36,7 @@ impl RunLimit {
         let mut total = 0.0;
         for e in experiments {
             let steps = (e.settings.duration / e.settings.step).ceil();
-            if !(steps <= MAX_STEPS_PER_RUN) {
+            if steps.is_nan() || steps > MAX_STEPS_PER_RUN {
                 return Err(format!(
                     "EXPERIMENT {}: DURATION {} s at a {} s step is {steps:.3e} plant steps per \
                      run, above the limit of {MAX_STEPS_PER_RUN:.0e}; shorten DURATION, or pass \
