@@ -114,6 +114,8 @@ fn loader() -> MapLoader {
         ("gains.fcl", GAINS_FCL),
         ("profile.csv", PROFILE_CSV),
         ("short_row.csv", SHORT_ROW_CSV),
+        ("cycle/a.fcl", "IMPORT \"b.fcl\";\n"),
+        ("cycle/b.fcl", "IMPORT \"./a.fcl\";\n"),
     ]))
 }
 
@@ -279,6 +281,13 @@ fn each_diagnostic_class_renders() {
             "missing-key-empty-speeds",
             edit("SPEEDS := (72 km/h, 30 m/s);", "SPEEDS := ();"),
         ),
+        (
+            "import-cycle",
+            edit(
+                "IMPORT \"gains.fcl\";",
+                "IMPORT \"gains.fcl\"; IMPORT \"cycle/a.fcl\";",
+            ),
+        ),
     ];
     for (class, source) in &cases {
         let code = ["-function-block", "-negative-tagged", "-empty-speeds"]
@@ -291,6 +300,34 @@ fn each_diagnostic_class_renders() {
         );
         insta::assert_snapshot!(format!("experiment_{class}"), rendered(source));
     }
+}
+
+#[test]
+fn an_import_cycle_is_reported_once_with_its_chain() {
+    let src = edit(
+        "IMPORT \"gains.fcl\";",
+        "IMPORT \"gains.fcl\"; IMPORT \"cycle/a.fcl\";",
+    );
+    let got = codes(&src);
+    let cycles = got.iter().filter(|c| **c == "import-cycle").count();
+    assert_eq!(cycles, 1, "{got:?}");
+    // The cycle once, and one "has errors" at each import leading to it: not one error per
+    // level of a depth limit.
+    assert_eq!(got, ["import-cycle", "import", "import"], "{got:?}");
+    let text = rendered(&src);
+    assert!(
+        text.contains("import cycle: cycle/a.fcl -> cycle/b.fcl -> cycle/a.fcl"),
+        "{text}"
+    );
+    let own = edit(
+        "IMPORT \"gains.fcl\";",
+        "IMPORT \"gains.fcl\"; IMPORT \"./test.fcl\";",
+    );
+    let text = rendered(&own);
+    assert!(
+        text.contains("import cycle: test.fcl -> test.fcl"),
+        "{text}"
+    );
 }
 
 #[test]
