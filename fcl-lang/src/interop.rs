@@ -21,3 +21,13 @@ mod rules;
 mod text;
 
 pub(crate) use text::literal_value;
+
+/// An imported tree with the warnings of its import: constructs the source format accepts
+/// that our FCL would reject or read differently, resolved the way the source's engine does.
+#[derive(Debug)]
+pub struct Imported {
+    /// The tree, in the layout every importer builds.
+    pub file: crate::ast::File,
+    /// Warnings, in source order, with spans into the imported text.
+    pub warnings: Vec<crate::diagnostic::Diagnostic>,
+}

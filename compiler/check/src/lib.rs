@@ -14,6 +14,7 @@
 pub mod check;
 pub mod conformance;
 pub mod data;
+pub mod explicit;
 pub mod expr;
 pub mod lower;
 pub mod model;

@@ -7,6 +7,7 @@
 
 use fcl_lang::ast::{File, Span};
 use fcl_lang::diagnostic::{Code, Diagnostic};
+use fcl_lang::interop::Imported;
 use fcl_runtime::fuzzy::FuzzySystem;
 
 use crate::lower::{Compiled, lower_file};
@@ -47,10 +48,19 @@ impl ModelFormat {
 /// Reads model text of any format into the AST: parses `.fcl`, imports `.fll` and `.fis`.
 /// The diagnostics' spans point into `text`.
 pub fn read_model(text: &str, format: ModelFormat) -> Result<File, Vec<Diagnostic>> {
+    read_imported(text, format).map(|imported| imported.file)
+}
+
+/// [`read_model`] with the import's warnings (FLL's repeated term names).
+fn read_imported(text: &str, format: ModelFormat) -> Result<Imported, Vec<Diagnostic>> {
+    let plain = |file| Imported {
+        file,
+        warnings: Vec::new(),
+    };
     match format {
-        ModelFormat::Fcl => fcl_lang::parse(text).map_err(|d| vec![d]),
-        ModelFormat::Fll => fcl_lang::interop::fll::import(text),
-        ModelFormat::Fis => fcl_lang::interop::fis::import(text),
+        ModelFormat::Fcl => fcl_lang::parse(text).map(plain).map_err(|d| vec![d]),
+        ModelFormat::Fll => fcl_lang::interop::fll::import_with_warnings(text),
+        ModelFormat::Fis => fcl_lang::interop::fis::import(text).map(plain),
     }
 }
 
@@ -58,12 +68,13 @@ pub fn read_model(text: &str, format: ModelFormat) -> Result<File, Vec<Diagnosti
 /// and every diagnostic of the parse or import, the checker and the lowering, errors and
 /// warnings in source order.
 pub fn check_model(text: &str, format: ModelFormat) -> (Option<File>, Vec<Diagnostic>) {
-    match read_model(text, format) {
-        Ok(file) => {
-            let diagnostics = match lower_file(&file) {
+    match read_imported(text, format) {
+        Ok(Imported { file, warnings }) => {
+            let mut diagnostics = match lower_file(&file) {
                 Ok(compiled) => compiled.warnings,
                 Err(diagnostics) => diagnostics,
             };
+            merge(&mut diagnostics, warnings);
             (Some(file), diagnostics)
         }
         Err(diagnostics) => (None, diagnostics),
@@ -74,7 +85,18 @@ pub fn check_model(text: &str, format: ModelFormat) -> (Option<File>, Vec<Diagno
 /// order, with the warnings. Errors are the parse/import, checker or lowering
 /// diagnostics, with spans into `text`.
 pub fn load_systems(text: &str, format: ModelFormat) -> Result<Compiled, Vec<Diagnostic>> {
-    lower_file(&read_model(text, format)?)
+    let Imported { file, warnings } = read_imported(text, format)?;
+    let mut compiled = lower_file(&file)?;
+    merge(&mut compiled.warnings, warnings);
+    Ok(compiled)
+}
+
+/// Adds the import's warnings to the checker's diagnostics, in source order.
+fn merge(diagnostics: &mut Vec<Diagnostic>, import_warnings: Vec<Diagnostic>) {
+    if !import_warnings.is_empty() {
+        diagnostics.extend(import_warnings);
+        diagnostics.sort_by_key(|d| d.span.start);
+    }
 }
 
 /// Why [`pick_system`] found no system to return.

@@ -7,8 +7,9 @@
 use std::path::{Path, PathBuf};
 
 use fcl_compiler::check::check;
+use fcl_compiler::explicit::spell_out;
 use fcl_compiler::lower::lower_file;
-use fcl_compiler::model::{ModelFormat, load_system, read_model};
+use fcl_compiler::model::{ModelFormat, load_system, load_systems, read_model};
 use fcl_compiler::render::render_plain;
 use fcl_lang::diagnostic::Diagnostic;
 use proptest::prelude::*;
@@ -76,18 +77,29 @@ fn every_class_renders_as_snapshotted() {
 
 /// What converting a model file reports, as the conformance runner and `fcl convert` see
 /// it: the import, check or lowering errors of loading it as one fuzzy system, or, once
-/// it loads, why the other interchange format (FIS for `.fcl` and `.fll`, FLL for
-/// `.fis`) cannot express it.
+/// it loads, its warnings and why the other interchange format (FIS for `.fcl` and
+/// `.fll`, FLL for `.fis`) cannot express it, after the derived settings are written out
+/// as `fcl convert` does.
 fn diagnose_model(source: &str, format: ModelFormat) -> Vec<Diagnostic> {
     if let Err(errors) = load_system(source, format) {
         return errors;
     }
-    let file = fcl_lang::desugar::desugar(&read_model(source, format).unwrap());
+    let compiled = load_systems(source, format).expect("it loads");
+    let mut diags = compiled.warnings.clone();
+    let desugared = fcl_lang::desugar::desugar(&read_model(source, format).unwrap());
+    let file = match spell_out(&desugared, &compiled) {
+        Ok(file) => file,
+        Err(errors) => {
+            diags.extend(errors);
+            return diags;
+        }
+    };
     let exported = match format {
         ModelFormat::Fis => fcl_lang::interop::fll::export(&file),
         ModelFormat::Fcl | ModelFormat::Fll => fcl_lang::interop::fis::export(&file),
     };
-    exported.err().into_iter().collect()
+    diags.extend(exported.err());
+    diags
 }
 
 /// The classes of model loading and interchange, one snapshot each like the checker's:
@@ -95,7 +107,7 @@ fn diagnose_model(source: &str, format: ModelFormat) -> Vec<Diagnostic> {
 #[test]
 fn every_model_class_renders_as_snapshotted() {
     let files = fixtures_with("model", &["fcl", "fll", "fis"]);
-    assert_eq!(files.len(), 4, "one fixture per class");
+    assert_eq!(files.len(), 6, "one fixture per class");
     for path in files {
         let class = path.file_stem().unwrap().to_string_lossy().into_owned();
         let name = path.file_name().unwrap().to_string_lossy().into_owned();

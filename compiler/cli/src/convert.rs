@@ -1,13 +1,16 @@
 //! `fcl convert`: translate a model between .fcl, .fll (fuzzylite) and .fis (MATLAB).
 //!
 //! The path is always through the AST: import (or parse) the input, check it, desugar it
-//! when the target cannot express our shorthands (rule tables, partitions), export. An
-//! `.fcl` target keeps the shorthands. The output is written atomically, so a failure at
-//! any step leaves an existing OUT as it was.
+//! when the target cannot express our shorthands (rule tables, partitions), write out the
+//! ranges, resolutions and accumulations the lowering derived (FLL and FIS state them;
+//! [`fcl_compiler::explicit`]), export. An `.fcl` target keeps the shorthands. The text is
+//! read back before it is written: a file fcl itself could not load is never written. The
+//! output is written atomically, so a failure at any step leaves an existing OUT as it was.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use fcl_compiler::lower::{Compiled, FUZZYLITE_RESOLUTION};
 use fcl_compiler::model::{self, ModelFormat};
 use fcl_lang::ast::File;
 use fcl_lang::diagnostic::Diagnostic;
@@ -59,21 +62,54 @@ fn convert(input: &Path, output: &Path) -> Result<(), Failure> {
         Some(file) if errors.is_empty() => file,
         _ => return Err(not_written(&errors)),
     };
-    let text = export(&file, to).map_err(|d| not_written(&d))?;
+    let compiled = model::load_systems(&source, from).map_err(|d| not_written(&d))?;
+    let text = export(&file, &compiled, to).map_err(|d| not_written(&d))?;
+    if let Err(diagnostics) = model::load_systems(&text, to) {
+        return Err(Failure::Diagnostics {
+            rendered: render_for_stderr(output, &text, &diagnostics, Color::Auto),
+            message: format!(
+                "{} was not written: fcl could not read the converted text back (a bug in \
+                 convert; the errors above are about that text)",
+                output.display()
+            ),
+        });
+    }
+    if to == ModelFormat::Fis {
+        warn_resolutions(&compiled);
+    }
     write_atomic(output, text.as_bytes())
         .map_err(|e| Failure::Message(format!("cannot write {}: {e}", output.display())))
 }
 
 /// The tree as text in `format`: FLL and FIS get the desugared tree (they have no rule
-/// tables or partitions); FCL keeps the shorthands and the comments.
-fn export(file: &File, format: ModelFormat) -> Result<String, Vec<Diagnostic>> {
+/// tables or partitions) with the derived settings written out; FCL keeps the shorthands
+/// and the comments.
+fn export(
+    file: &File,
+    compiled: &Compiled,
+    format: ModelFormat,
+) -> Result<String, Vec<Diagnostic>> {
+    let explicit =
+        || fcl_compiler::explicit::spell_out(&fcl_lang::desugar::desugar(file), compiled);
     match format {
         ModelFormat::Fcl => Ok(fcl_lang::format_file(file)),
-        ModelFormat::Fll => {
-            fcl_lang::interop::fll::export(&fcl_lang::desugar::desugar(file)).map_err(|d| vec![d])
-        }
-        ModelFormat::Fis => {
-            fcl_lang::interop::fis::export(&fcl_lang::desugar::desugar(file)).map_err(|d| vec![d])
+        ModelFormat::Fll => fcl_lang::interop::fll::export(&explicit()?).map_err(|d| vec![d]),
+        ModelFormat::Fis => fcl_lang::interop::fis::export(&explicit()?).map_err(|d| vec![d]),
+    }
+}
+
+/// FIS has no place for an integral defuzzifier's resolution: it is read back as
+/// fuzzylite's default, 100. Says so for every output that had another.
+fn warn_resolutions(compiled: &Compiled) {
+    for output in compiled.systems.iter().flat_map(|s| &s.outputs) {
+        if let Some(r) = output.defuzzifier.resolution()
+            && r != FUZZYLITE_RESOLUTION
+        {
+            STDERR.say(&format!(
+                "warning: FIS cannot state resolutions: output `{}` is sampled at {r} points, \
+                 the .fis will be read with {FUZZYLITE_RESOLUTION}",
+                output.name
+            ));
         }
     }
 }

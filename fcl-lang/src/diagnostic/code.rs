@@ -85,6 +85,14 @@ codes! {
     WrongSection = "wrong-section", Error;
     /// A range whose ends are equal: `RANGE := (a .. a)`.
     EmptyRange = "empty-range", Error;
+    /// An empty range on an output whose defuzzifier never reads it (a weighted average
+    /// or sum, with the range unlocked), as fuzzylite's MATLAB exports write
+    /// `range: 0 0` for Takagi-Sugeno outputs: accepted, since it changes no value.
+    UnusedEmptyRange = "unused-empty-range", Warning;
+    /// `fcl convert` to FLL or FIS of a variable without a `RANGE` whose terms give no
+    /// range of positive width (FLL and FIS state every range; ours would be read back
+    /// differently or not at all).
+    UnderivableRange = "underivable-range", Error;
     /// A range whose lower end is above its upper end: `RANGE := (hi .. lo)`.
     ReversedRange = "reversed-range", Error;
     /// `PARTITION` on a variable without a `RANGE` to partition.
@@ -125,6 +133,9 @@ codes! {
     /// An FLL or FIS name (membership function, norm, defuzzifier, hedge) that the
     /// importer does not know.
     ImportUnknown = "import-unknown", Error;
+    /// An FLL variable defining a term name twice, as fuzzylite's MATLAB exports do:
+    /// the first definition is used (as fuzzylite does) and the later ones are dropped.
+    RepeatedImportTerm = "repeated-import-term", Warning;
     /// A model the target format (FLL or FIS) cannot express: a hedge, rule form, weight,
     /// defuzzifier, shorthand or setting without an equivalent there, or a rule naming a
     /// variable or term the model does not declare.

@@ -9,4 +9,4 @@ mod export;
 mod import;
 
 pub use export::export;
-pub use import::import;
+pub use import::{import, import_with_warnings};

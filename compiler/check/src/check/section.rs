@@ -90,11 +90,13 @@ pub fn check_sections(scope: &Scope, diags: &mut Vec<Diagnostic>) {
 /// The variable's checked range (from its section's `RANGE` or its declaration), if valid.
 fn var_range(var: &Var, diags: &mut Vec<Diagnostic>) -> Option<(f64, f64)> {
     let mut found = None;
+    let unused = range_unused(var);
     if let Some((lo, hi)) = &var.decl.range {
         found = check_range(
             lo,
             hi,
             number::expr_span(lo).join(number::expr_span(hi)),
+            unused,
             diags,
         );
     }
@@ -104,7 +106,9 @@ fn var_range(var: &Var, diags: &mut Vec<Diagnostic>) -> Option<(f64, f64)> {
                 && is_key(&s.key.segments, "RANGE")
             {
                 match &s.value {
-                    Value::Range { lo, hi, span } => found = check_range(lo, hi, *span, diags),
+                    Value::Range { lo, hi, span } => {
+                        found = check_range(lo, hi, *span, unused, diags);
+                    }
                     other => diags.push(invalid_setting(
                         s,
                         value_span(other),
@@ -117,10 +121,39 @@ fn var_range(var: &Var, diags: &mut Vec<Diagnostic>) -> Option<(f64, f64)> {
     found
 }
 
+/// Whether no evaluation reads the variable's range: an output defuzzified by a weighted
+/// average or sum (which never samples the range) whose range is not locked (not clamped).
+fn range_unused(var: &Var) -> bool {
+    let Some(section) = var.section.filter(|_| var.kind == VarKind::Output) else {
+        return false;
+    };
+    let settings = || {
+        section.items.iter().filter_map(|item| match item {
+            VarItem::Setting(s) => Some(s),
+            VarItem::Term(_) => None,
+        })
+    };
+    let weighted = settings()
+        .filter(|s| is_key(&s.key.segments, "METHOD"))
+        .filter_map(|s| value_name(&s.value))
+        .any(|n| defuzzifier(&n.name).is_some_and(DefuzzifierKind::is_weighted));
+    let locked = settings()
+        .filter(|s| is_key(&s.key.segments, "LOCK"))
+        .any(|s| match &s.value {
+            Value::List { items, .. } | Value::Alternatives { items, .. } => items
+                .iter()
+                .filter_map(value_name)
+                .any(|n| n.name.eq_ignore_ascii_case("RANGE")),
+            other => value_name(other).is_some_and(|n| n.name.eq_ignore_ascii_case("RANGE")),
+        });
+    weighted && !locked
+}
+
 fn check_range(
     lo: &Expr,
     hi: &Expr,
     span: Span,
+    unused: bool,
     diags: &mut Vec<Diagnostic>,
 ) -> Option<(f64, f64)> {
     let ends = (
@@ -135,6 +168,22 @@ fn check_range(
             return None;
         }
     };
+    if lo == hi && unused {
+        diags.push(
+            Diagnostic::warning(
+                Code::UnusedEmptyRange,
+                format!("the range ({lo} .. {hi}) is empty, but nothing reads it"),
+                span,
+            )
+            .with_label("lower and upper end are equal")
+            .with_note(
+                "a weighted defuzzifier never samples the range of an unlocked output; \
+                 fuzzylite's MATLAB exports write such ranges",
+            ),
+        );
+        // No range to hold the terms against: they are not sampled.
+        return None;
+    }
     if lo == hi {
         diags.push(
             Diagnostic::error(

@@ -4,7 +4,7 @@ use super::super::draft::{BlockDraft, EngineDraft, VarDraft};
 use super::super::text::{
     self, Word, ident, is_name, lines, number, parse_number, setting, word_value,
 };
-use super::super::{formula, rules};
+use super::super::{Imported, formula, rules};
 use crate::ast::{self, Expr, Point, Shape, Span, Term, Value};
 use crate::diagnostic::{Code, Diagnostic};
 use crate::vocab::{
@@ -20,8 +20,17 @@ enum Section {
     Block(usize),
 }
 
-/// Reads fuzzylite's FLL. Every problem found is reported, with spans into `source`.
+/// Reads fuzzylite's FLL. Every problem found is reported, with spans into `source`; the
+/// warnings of [`import_with_warnings`] are dropped.
 pub fn import(source: &str) -> Result<ast::File, Vec<Diagnostic>> {
+    import_with_warnings(source).map(|imported| imported.file)
+}
+
+/// Reads fuzzylite's FLL like [`import`], keeping the warnings about what fuzzylite accepts
+/// and our FCL would not: a term name repeated in one variable (MATLAB exports do this)
+/// keeps its first definition, as fuzzylite's `Variable::getTerm` finds the first, and the
+/// later ones are dropped with a `repeated-import-term` warning.
+pub fn import_with_warnings(source: &str) -> Result<Imported, Vec<Diagnostic>> {
     let mut state = State {
         engine: EngineDraft {
             span: Span::new(0, source.len()),
@@ -30,6 +39,7 @@ pub fn import(source: &str) -> Result<ast::File, Vec<Diagnostic>> {
         lock_previous: Vec::new(),
         section: Section::None,
         errors: Vec::new(),
+        warnings: Vec::new(),
     };
     for line in lines(source) {
         let content = match line.text.find('#') {
@@ -53,6 +63,7 @@ struct State {
     lock_previous: Vec<Option<Span>>,
     section: Section,
     errors: Vec<Diagnostic>,
+    warnings: Vec<Diagnostic>,
 }
 
 fn syntax(message: impl Into<String>, span: Span, label: &str) -> Diagnostic {
@@ -287,7 +298,13 @@ impl State {
                     )
                 });
             }
-            "term" => var.terms.push(parse_term(value, span)?),
+            "term" => {
+                let term = parse_term(value, span)?;
+                match var.terms.iter().find(|t| t.name.name == term.name.name) {
+                    Some(first) => self.warnings.push(repeated_term(first, &term)),
+                    None => var.terms.push(term),
+                }
+            }
             "aggregation" | "accumulation" => {
                 if !output {
                     return Err(only_output(key.text));
@@ -439,7 +456,7 @@ impl State {
         Ok(())
     }
 
-    fn finish(mut self) -> Result<ast::File, Vec<Diagnostic>> {
+    fn finish(mut self) -> Result<Imported, Vec<Diagnostic>> {
         for (var, lock) in self.engine.outputs.iter_mut().zip(&self.lock_previous) {
             let Some(lock_span) = *lock else { continue };
             let (value, key_span, span) = match var.default.take() {
@@ -471,7 +488,10 @@ impl State {
             ));
         }
         if self.errors.is_empty() {
-            Ok(self.engine.into_file())
+            Ok(Imported {
+                file: self.engine.into_file(),
+                warnings: self.warnings,
+            })
         } else {
             Err(self.errors)
         }
@@ -598,6 +618,21 @@ fn defuzzifier(
 
 /// `name Kind params...` → a term. `Constant v` becomes a singleton, `Discrete` with
 /// `x y` pairs an IEC point list, `Function f` a formula.
+/// The warning for a term whose name an earlier term of the variable already has.
+fn repeated_term(first: &Term, again: &Term) -> Diagnostic {
+    Diagnostic::warning(
+        Code::RepeatedImportTerm,
+        format!(
+            "term `{}` is defined again; fuzzylite uses the first definition",
+            again.name.name
+        ),
+        again.name.span,
+    )
+    .with_label("ignored: a term of this name is defined above")
+    .with_secondary(first.name.span, "this definition is used")
+    .with_note("rules naming the term use the first one, as fuzzylite does")
+}
+
 fn parse_term(value: Word<'_>, span: Span) -> Result<Term, Diagnostic> {
     let words = value.words();
     let [name, kind_word, ..] = words[..] else {
