@@ -1,9 +1,10 @@
-//! `fcl compile`: a fuzzy system to a lookup table (`.fclt` + CSV) or to a `no_std` Rust
-//! module, with the error bound measured against the exact engine.
+//! `fcl compile`: a fuzzy system to a lookup table (`.fclt` + CSV), a `no_std` Rust
+//! module or a C99 header and source, with the error bound measured against the exact engine.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use fcl_codegen::c;
 use fcl_codegen::rust::{self, NumberType, RustOptions, Strategy};
 use fcl_codegen::table::{self, GridSize, TableOptions, artifact};
 
@@ -23,13 +24,16 @@ Examples:
   fcl compile models/paper-fuzzy-pid-exact.fcl --target rust -o gains_exact.rs
   fcl compile models/paper-fuzzy-pid.fcl --target rust --strategy table --grid 65 -o lut.rs
   fcl compile models/paper-fuzzy-pid.fcl --target rust --strategy table --float q15 -o lut_q15.rs
+  fcl compile models/paper-fuzzy-pid.fcl --target c --float f32 -o gen/
   fcl compile models/paper-fuzzy-pid.fcl --target table --grid 33 -o gains.fclt
   fcl compile models/paper-fuzzy-pid.fcl --target table --max-error 1e-3 -o gains.fclt
 
 --target table writes OUT (the .fclt table) and OUT with the extension .csv (a header
 line, then the nodes); inputs outside the table's box saturate. --target rust writes
 one self-contained no_std module (OUT, given the extension .rs): `INPUTS`, `OUTPUTS`,
-the ranges and `evaluate(&[Num; N]) -> [Num; M]`. Both print the measured error bound,
+the ranges and `evaluate(&[Num; N]) -> [Num; M]`. --target c writes OUT/<block>.h and
+OUT/<block>.c (C99, <stdint.h>, <math.h> for floats only): `<block>_evaluate(input,
+output)` with the same plan and bound as the Rust module. All print the measured error bound,
 which is also in the file's header; the random check points are seeded (--seed).
 Outputs with METHOD : COG_EXACT get the analytic centroid (--float f64 or f32 only).
 A q15 (or other fixed-point) table is generated code: --target rust --strategy table.")]
@@ -50,10 +54,10 @@ pub struct Args {
     /// Table: the smallest uniform grid whose measured error is at most E.
     #[arg(long, value_name = "E")]
     max_error: Option<f64>,
-    /// Rust: how the module computes (exact: specialised inference; table: a grid).
+    /// Rust and C: how the module computes (exact: specialised inference; table: a grid).
     #[arg(long, value_enum, default_value = "exact")]
     strategy: StrategyArg,
-    /// Rust: the number type (f32, f64, q15, q16.16).
+    /// Rust and C: the number type (f32, f64, q15, q16.16).
     #[arg(long = "float", value_name = "TYPE", default_value = "f64", value_parser = parse_number)]
     number: NumberType,
     /// Which FUNCTION_BLOCK when the file has several (default: the first).
@@ -74,6 +78,8 @@ enum Target {
     Table,
     /// A `no_std` Rust module.
     Rust,
+    /// A C99 header and source (`OUT/<block>.h`, `OUT/<block>.c`).
+    C,
 }
 
 /// How a generated Rust module computes.
@@ -120,7 +126,7 @@ fn compile(args: &Args) -> Result<String, Failure> {
     let (source, system) = load_system(&args.file, args.block.as_deref(), STDERR)?;
     let name = args.file.display().to_string();
     match args.target {
-        Target::Rust => {
+        Target::Rust | Target::C => {
             let strategy = match args.strategy {
                 StrategyArg::Exact if !args.grid.is_empty() || args.max_error.is_some() => {
                     return Err(Failure::Message(
@@ -133,26 +139,22 @@ fn compile(args: &Args) -> Result<String, Failure> {
             };
             let mut options = RustOptions::new(strategy, args.number, &name, &source);
             options.seed = args.seed;
-            let generated = rust::generate(&system, &options)
-                .map_err(|e| format!("{name}: cannot generate Rust: {e}"))?;
-            let out = if args.output.extension().is_some_and(|e| e == "rs") {
-                args.output.clone()
+            let written = if args.target == Target::C {
+                write_c(args, &name, &system, &options)?
             } else {
-                args.output.with_extension("rs")
+                write_rust(args, &name, &system, &options)?
             };
-            write_atomic(&out, generated.code.as_bytes())
-                .map_err(|e| format!("cannot write {}: {e}", out.display()))?;
             let bounds: Vec<String> = system
                 .outputs
                 .iter()
-                .zip(&generated.bound)
+                .zip(&written.bound)
                 .map(|(v, b)| format!("{} <= {b:e}", v.name))
                 .collect();
             Ok(format!(
                 "wrote {} ({} bytes of const tables)\nmeasured error vs the exact engine on {} points (seed {}): {}\n",
-                out.display(),
-                generated.footprint.const_bytes,
-                generated.points,
+                written.files,
+                written.const_bytes,
+                written.points,
                 args.seed,
                 bounds.join(", ")
             ))
@@ -189,4 +191,66 @@ fn compile(args: &Args) -> Result<String, Failure> {
             ))
         }
     }
+}
+
+/// What a code backend wrote and measured.
+struct Written {
+    /// The files, for the report.
+    files: String,
+    /// Bytes of const tables.
+    const_bytes: usize,
+    /// Points measured.
+    points: usize,
+    /// The bound per output.
+    bound: Vec<f64>,
+}
+
+/// `--target rust`: one module, OUT with the extension `.rs`.
+fn write_rust(
+    args: &Args,
+    name: &str,
+    system: &fcl_runtime::fuzzy::FuzzySystem,
+    options: &RustOptions,
+) -> Result<Written, Failure> {
+    let generated = rust::generate(system, options)
+        .map_err(|e| format!("{name}: cannot generate Rust: {e}"))?;
+    let out = if args.output.extension().is_some_and(|e| e == "rs") {
+        args.output.clone()
+    } else {
+        args.output.with_extension("rs")
+    };
+    write_atomic(&out, generated.code.as_bytes())
+        .map_err(|e| format!("cannot write {}: {e}", out.display()))?;
+    Ok(Written {
+        files: out.display().to_string(),
+        const_bytes: generated.footprint.const_bytes,
+        points: generated.points,
+        bound: generated.bound,
+    })
+}
+
+/// `--target c`: `OUT/<block>.h` and `OUT/<block>.c`, OUT a directory (created).
+fn write_c(
+    args: &Args,
+    name: &str,
+    system: &fcl_runtime::fuzzy::FuzzySystem,
+    options: &RustOptions,
+) -> Result<Written, Failure> {
+    let generated =
+        c::generate(system, options).map_err(|e| format!("{name}: cannot generate C: {e}"))?;
+    let dir = &args.output;
+    std::fs::create_dir_all(dir)
+        .map_err(|e| format!("cannot create the directory {}: {e}", dir.display()))?;
+    let h = dir.join(format!("{}.h", generated.prefix));
+    let c = dir.join(format!("{}.c", generated.prefix));
+    for (path, text) in [(&h, &generated.header), (&c, &generated.source)] {
+        write_atomic(path, text.as_bytes())
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    }
+    Ok(Written {
+        files: format!("{} and {}", h.display(), c.display()),
+        const_bytes: generated.footprint.const_bytes,
+        points: generated.points,
+        bound: generated.bound,
+    })
 }

@@ -168,8 +168,10 @@ enum ModelKind {
 
 /// What a module computes: specialised inference or a table.
 #[derive(Clone, Debug)]
-enum Program<T> {
+pub(crate) enum Program<T> {
+    /// Specialised inference.
     Exact(Plan<T>),
+    /// A table.
     Table(table::TablePlan<T>),
 }
 
@@ -311,13 +313,43 @@ fn q15_exponent(min: f64, max: f64) -> i32 {
     e
 }
 
-/// Generates the module for `system`, measures its error against the exact engine, and
-/// writes the header.
+/// A program quantised to one number type: what every backend prints.
+#[derive(Clone, Debug)]
+pub(crate) enum Typed {
+    /// `f64`.
+    F64(Program<f64>),
+    /// `f32`.
+    F32(Program<f32>),
+    /// Q16.16 inside (also q15 at the interface).
+    Fixed(Program<i32>),
+}
+
+/// A system lowered, quantised and measured once, so that the Rust and the C backend
+/// print one plan and state one bound for it.
+#[derive(Clone, Debug)]
+pub(crate) struct Prepared {
+    /// The program in the chosen number type.
+    pub typed: Typed,
+    /// The interface representation.
+    pub io: Io,
+    /// The in-process model of the program.
+    pub model: Model,
+    /// Per output, the largest error seen.
+    pub max_error: Vec<f64>,
+    /// Per output, the stated bound.
+    pub bound: Vec<f64>,
+    /// Points measured.
+    pub points: usize,
+    /// Grid points per axis of the measurement.
+    pub grid: usize,
+}
+
+/// Lowers `system` to a program, quantises it and measures its model against the engine.
 ///
 /// # Errors
-/// When the system uses a feature the backend does not generate (named in the message),
+/// When the system uses a feature the backends do not generate (named in the message),
 /// or a constant the number type cannot represent.
-pub fn generate(system: &FuzzySystem, options: &RustOptions) -> Result<Generated, Unsupported> {
+pub(crate) fn prepare(system: &FuzzySystem, options: &RustOptions) -> Result<Prepared, Unsupported> {
     for v in &system.inputs {
         if !(v.min.is_finite() && v.max.is_finite()) {
             return Err(Unsupported(format!(
@@ -349,35 +381,64 @@ pub fn generate(system: &FuzzySystem, options: &RustOptions) -> Result<Generated
         },
         _ => Io::Direct,
     };
-    let (model, body, footprint) = match options.number {
-        NumberType::F64 => {
-            let (body, fp) = emit_program::<F64>(&program, &io, 1.0);
-            (ModelKind::F64(Runner::of(program)), body, fp)
-        }
+    let (typed, model) = match options.number {
+        NumberType::F64 => (
+            Typed::F64(program.clone()),
+            ModelKind::F64(Runner::of(program)),
+        ),
         NumberType::F32 => {
             let p = map_program(&program, &|v| F32::constant(v))?;
-            let (body, fp) = emit_program::<F32>(&p, &io, 1.0);
-            (ModelKind::F32(Runner::of(p)), body, fp)
+            (Typed::F32(p.clone()), ModelKind::F32(Runner::of(p)))
         }
         NumberType::Q16_16 | NumberType::Q15 => {
             refuse_exact_centroid::<Fixed>(&program, options.number)?;
             let p = map_program(&program, &Fixed::constant)?;
-            let (body, fp) = emit_program::<Fixed>(&p, &io, arith::fixed::ONE);
-            (ModelKind::Fixed(Runner::of(p), io), body, fp)
+            (
+                Typed::Fixed(p.clone()),
+                ModelKind::Fixed(Runner::of(p), io.clone()),
+            )
         }
     };
     let model = Model { kind: model };
     let (max_error, points, grid) = measure(system, &model, options)?;
     let bound: Vec<f64> = max_error.iter().map(|&e| round_up(e)).collect();
-    let mut code = header(system, options, &bound, points, grid, footprint);
-    code.push_str(&body);
-    Ok(Generated {
-        code,
+    Ok(Prepared {
+        typed,
+        io,
+        model,
         max_error,
         bound,
         points,
+        grid,
+    })
+}
+
+/// Generates the module for `system`, measures its error against the exact engine, and
+/// writes the header.
+///
+/// # Errors
+/// When the system uses a feature the backend does not generate (named in the message),
+/// or a constant the number type cannot represent.
+pub fn generate(system: &FuzzySystem, options: &RustOptions) -> Result<Generated, Unsupported> {
+    let p = prepare(system, options)?;
+    let (body, footprint) = match &p.typed {
+        Typed::F64(program) => emit_program::<F64>(program, &p.io, 1.0),
+        Typed::F32(program) => emit_program::<F32>(program, &p.io, 1.0),
+        Typed::Fixed(program) => emit_program::<Fixed>(program, &p.io, arith::fixed::ONE),
+    };
+    let target = HeaderTarget {
+        name: "rust",
+        api: "INPUTS, OUTPUTS, INPUT_MIN/MAX, OUTPUT_MIN/MAX, evaluate(&[Num; N]) -> [Num; M]",
+    };
+    let mut code = header(system, options, &p, footprint, &target);
+    code.push_str(&body);
+    Ok(Generated {
+        code,
+        max_error: p.max_error,
+        bound: p.bound,
+        points: p.points,
         footprint,
-        model,
+        model: p.model,
     })
 }
 
@@ -534,14 +595,23 @@ pub fn round_up(e: f64) -> f64 {
     }
 }
 
-fn header(
+/// What the header says about the backend: its `--target` and its API in one line.
+pub(crate) struct HeaderTarget {
+    /// The `--target` spelling.
+    pub name: &'static str,
+    /// The API summary.
+    pub api: &'static str,
+}
+
+/// The header comment shared by the backends (`//` comments are C99 and Rust alike).
+pub(crate) fn header(
     system: &FuzzySystem,
     o: &RustOptions,
-    bound: &[f64],
-    points: usize,
-    grid: usize,
+    p: &Prepared,
     fp: Footprint,
+    target: &HeaderTarget,
 ) -> String {
+    let (bound, points, grid) = (&p.bound, p.points, p.grid);
     let hash = Sha256::digest(o.source_text.as_bytes());
     let hex: String = hash.iter().map(|b| format!("{b:02x}")).collect();
     let mut h = String::new();
@@ -554,7 +624,8 @@ fn header(
     let _ = writeln!(h, "// block:   {}", system.name);
     let _ = writeln!(
         h,
-        "// options: --target rust --strategy {} --float {}",
+        "// options: --target {} --strategy {} --float {}",
+        target.name,
         match &o.strategy {
             Strategy::Exact => "exact".to_string(),
             Strategy::Table(t) => format!("table ({})", table_options(t)),
@@ -589,10 +660,7 @@ fn header(
         "// memory:  {} bytes of const tables, {} bytes of stack scratch per centroid, no heap",
         fp.const_bytes, fp.stack_bytes
     );
-    let _ = writeln!(
-        h,
-        "// api:     INPUTS, OUTPUTS, INPUT_MIN/MAX, OUTPUT_MIN/MAX, evaluate(&[Num; N]) -> [Num; M]"
-    );
+    let _ = writeln!(h, "// api:     {}", target.api);
     let _ = writeln!(h);
     h
 }

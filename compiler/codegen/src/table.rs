@@ -290,10 +290,13 @@ fn sample_and_measure(
     options: &TableOptions,
     counts: &[usize],
 ) -> Result<(Table, ErrorBound), TableBuildError> {
+    let axes = (source.axes)(counts)?;
+    let lens: Vec<usize> = axes.iter().map(|a| a.points().len()).collect();
+    grid::check_size(&lens, source.outputs.len(), options.density)?;
     let table = Table::from_fn(
         source.inputs.clone(),
         source.outputs.clone(),
-        (source.axes)(counts)?,
+        axes,
         &mut *exact,
     )
     .map_err(|e| TableBuildError::Grid(e.to_string()))?;

@@ -191,6 +191,8 @@ pub struct Output<T> {
     pub clamp: bool,
     /// The value when no rule fired.
     pub default: T,
+    /// Its terms' names, for comments.
+    pub terms: Vec<String>,
     /// Defuzzification.
     pub method: Method<T>,
 }
@@ -307,6 +309,50 @@ impl Plan<f64> {
             outputs,
             rules,
         })
+    }
+}
+
+impl<T: Copy + std::fmt::Debug> Plan<T> {
+    /// A rule as source-like text (`IF e IS NB AND ec IS ZE THEN dKp IS PB`), for the
+    /// comment beside the code that evaluates it.
+    pub fn rule_text(&self, rule: &PlanRule<T>) -> String {
+        let then: Vec<String> = rule
+            .consequents
+            .iter()
+            .map(|&(o, t)| {
+                let out = &self.outputs[o];
+                format!("{} IS {}", out.name, out.terms[t])
+            })
+            .collect();
+        let weight = rule.weight.map_or(String::new(), |w| format!(" WITH {w:?}"));
+        format!(
+            "IF {} THEN {}{weight}",
+            self.cond_text(&rule.cond),
+            then.join(", ")
+        )
+    }
+
+    fn cond_text(&self, c: &Cond) -> String {
+        match c {
+            Cond::Is {
+                input,
+                term,
+                hedges,
+            } => {
+                let v = &self.inputs[*input];
+                let h: String = hedges
+                    .iter()
+                    .map(|h| match h {
+                        PlanHedge::Not => "not ",
+                        PlanHedge::Very => "very ",
+                    })
+                    .collect();
+                format!("{} IS {h}{}", v.name, v.terms[*term].name)
+            }
+            Cond::And(_, l, r) => format!("{} AND {}", self.cond_text(l), self.cond_text(r)),
+            Cond::Or(_, l, r) => format!("({} OR {})", self.cond_text(l), self.cond_text(r)),
+            Cond::Not(e) => format!("NOT ({})", self.cond_text(e)),
+        }
     }
 }
 
@@ -444,6 +490,7 @@ impl Plan<f64> {
                     max: q(o.max, &at)?,
                     clamp: o.clamp,
                     default: q(o.default, &format!("{at} DEFAULT"))?,
+                    terms: o.terms.clone(),
                     method,
                 })
             })
@@ -676,6 +723,7 @@ fn output(
         max: o.max,
         clamp: o.lock_range,
         default: o.default,
+        terms: o.terms.iter().map(|t| t.name.clone()).collect(),
         method,
     })
 }

@@ -10,6 +10,43 @@ use fcl_runtime::table::Axis;
 
 use super::{GridKind, TableBuildError};
 
+/// The most values (nodes times outputs) a table may hold: 2^22 = 4 194 304, 32 MiB of
+/// `f64`. Above it `build` refuses before allocating anything (a million points per
+/// axis of a two-input system would need 8 TB); the check grid, `density`× denser per
+/// axis, is bounded by [`MAX_CHECK_POINTS`].
+pub const MAX_TABLE_VALUES: usize = 1 << 22;
+
+/// The most points of the dense check grid: 2^28, about 268 million engine evaluations.
+pub const MAX_CHECK_POINTS: usize = 1 << 28;
+
+/// Refuses a grid of `lens` points per axis (and `outputs` outputs, checked `density`×
+/// denser) above [`MAX_TABLE_VALUES`] or [`MAX_CHECK_POINTS`]; the products are checked,
+/// so no count overflows. The one place table sizes are computed before allocating.
+pub fn check_size(lens: &[usize], outputs: usize, density: usize) -> Result<(), TableBuildError> {
+    let too_big = || {
+        TableBuildError::Grid(format!(
+            "a grid of {} points per input with {outputs} outputs is above the limit of \
+             {MAX_TABLE_VALUES} table values (nodes times outputs) or {MAX_CHECK_POINTS} check \
+             points ({density}× denser per input); use fewer points",
+            lens.iter().map(usize::to_string).collect::<Vec<_>>().join("x")
+        ))
+    };
+    lens.iter()
+        .try_fold(outputs.max(1), |acc, &n| acc.checked_mul(n))
+        .filter(|&v| v <= MAX_TABLE_VALUES)
+        .ok_or_else(too_big)?;
+    lens.iter()
+        .try_fold(1usize, |acc, &n| {
+            n.checked_sub(1)?
+                .checked_mul(density)?
+                .checked_add(1)
+                .and_then(|d| acc.checked_mul(d))
+        })
+        .filter(|&v| v <= MAX_CHECK_POINTS)
+        .ok_or_else(too_big)?;
+    Ok(())
+}
+
 /// The axes of a grid of `counts[k]` points on input `k` (one count for all inputs when
 /// `counts` has one element). For [`GridKind::Breakpoints`] the count sets the spacing:
 /// each interval between consecutive corners is split into the fewest equal parts no
@@ -39,6 +76,7 @@ pub fn axes(
                 )));
             }
             check_range(input)?;
+            check_size(&[count], 1, 1)?;
             let axis = match kind {
                 GridKind::Uniform => Axis::uniform(input.min, input.max, count),
                 GridKind::Breakpoints => Axis::new(aligned_points(input, count)),
@@ -63,6 +101,7 @@ pub fn uniform_axes(ranges: &[(f64, f64)], counts: &[usize]) -> Result<Vec<Axis>
         .enumerate()
         .map(|(k, &(min, max))| {
             let count = counts[if counts.len() == 1 { 0 } else { k }];
+            check_size(&[count], 1, 1)?;
             Axis::uniform(min, max, count)
                 .map_err(|e| TableBuildError::Grid(format!("input {k}: {e}")))
         })

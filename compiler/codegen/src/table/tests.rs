@@ -205,3 +205,18 @@ fn q15_codes_decode_to_within_half_a_step_and_their_error_is_measured() {
     }
     assert!((q.bound.max_abs - compiled.bound.max_abs).abs() <= step);
 }
+
+#[test]
+fn grids_above_the_size_limit_are_refused_before_allocating() {
+    use super::grid::{MAX_TABLE_VALUES, check_size};
+    // A million points per axis of two inputs: 10^12 values.
+    let err = check_size(&[1_000_000, 1_000_000], 1, 4).expect_err("too big");
+    assert!(err.to_string().contains("above the limit"), "{err}");
+    // A count whose product overflows usize is refused, not wrapped.
+    assert!(check_size(&[usize::MAX, 3], 2, 4).is_err());
+    assert!(check_size(&[4_294_967_297], 1, 1).is_err());
+    // At the limit it passes; one more value does not.
+    assert!(check_size(&[MAX_TABLE_VALUES], 1, 1).is_ok());
+    assert!(check_size(&[MAX_TABLE_VALUES + 1], 1, 1).is_err());
+    assert!(check_size(&[257, 257], 3, 4).is_ok());
+}

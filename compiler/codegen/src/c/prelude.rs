@@ -1,0 +1,812 @@
+//! The C run-time helpers: the Rust preludes (`rust/prelude_float.rs`,
+//! `rust/prelude_fixed.rs`) operation for operation in C99, one `static` function per
+//! helper, so that a C module computes what the in-process model computes, bit for bit.
+//!
+//! Each helper names the helpers it calls; a module gets the closure of the ones its code
+//! uses and nothing else (an unused `static` function is a warning under `-Wall`). The
+//! float helpers are written once over `F` with `@` as the literal suffix (`f` for
+//! `float`, none for `double`). No helper shifts a negative value, converts an
+//! out-of-range float to an integer or overflows a signed integer: products are formed
+//! in `int64_t` and saturated, right shifts of signed values go through `rt_asr`.
+
+use std::collections::BTreeSet;
+
+/// One helper: its name, the helpers it calls, and its C source.
+pub struct Helper {
+    /// The function's name (without the `rt_` prefix of the C name).
+    pub name: &'static str,
+    /// Helpers it calls.
+    pub deps: &'static [&'static str],
+    /// The C source.
+    pub code: &'static str,
+}
+
+/// The source of the helpers in `set` that `used` names, with everything they call, in
+/// `set`'s order (which lists every helper after the ones it calls); `suffix` replaces
+/// `@` (the float literal suffix).
+pub fn source(set: &[Helper], used: &BTreeSet<&'static str>, suffix: &str) -> String {
+    let mut need: BTreeSet<&str> = used.clone();
+    // The table is ordered callee first, so one backward pass closes the set.
+    for h in set.iter().rev() {
+        if need.contains(h.name) {
+            need.extend(h.deps.iter().copied());
+        }
+    }
+    let mut out = String::new();
+    for h in set.iter().filter(|h| need.contains(h.name)) {
+        out.push_str(&h.code.replace('@', suffix));
+        out.push('\n');
+    }
+    out
+}
+
+/// The helpers of `float` and `double` modules (the Rust float prelude's formulas).
+pub const FLOAT: &[Helper] = &[
+    Helper {
+        name: "is_eq",
+        deps: &[],
+        code: "/* a == b within fuzzylite's tolerance 1e-6; two NaNs are equal. */
+static int rt_is_eq(F a, F b) {
+    F d = a - b;
+    return a == b || (d < 0.0@ ? -d : d) < 1e-6@ || (a != a && b != b);
+}
+",
+    },
+    Helper {
+        name: "is_lt",
+        deps: &["is_eq"],
+        code: "static int rt_is_lt(F a, F b) { return !rt_is_eq(a, b) && a < b; }
+",
+    },
+    Helper {
+        name: "is_le",
+        deps: &["is_eq"],
+        code: "static int rt_is_le(F a, F b) { return rt_is_eq(a, b) || a < b; }
+",
+    },
+    Helper {
+        name: "is_gt",
+        deps: &["is_eq"],
+        code: "static int rt_is_gt(F a, F b) { return !rt_is_eq(a, b) && a > b; }
+",
+    },
+    Helper {
+        name: "is_ge",
+        deps: &["is_eq"],
+        code: "static int rt_is_ge(F a, F b) { return rt_is_eq(a, b) || a > b; }
+",
+    },
+    Helper {
+        name: "t_min",
+        deps: &[],
+        code: "/* The minimum t-norm, ignoring a NaN operand. */
+static F rt_t_min(F a, F b) {
+    if (a != a) { return b; }
+    if (b != b || a < b) { return a; }
+    return b;
+}
+",
+    },
+    Helper {
+        name: "s_max",
+        deps: &[],
+        code: "/* The maximum s-norm, ignoring a NaN operand. */
+static F rt_s_max(F a, F b) {
+    if (a != a) { return b; }
+    if (b != b || a > b) { return a; }
+    return b;
+}
+",
+    },
+    Helper {
+        name: "t_prod",
+        deps: &[],
+        code: "static F rt_t_prod(F a, F b) { return a * b; }
+",
+    },
+    Helper {
+        name: "s_asum",
+        deps: &[],
+        code: "static F rt_s_asum(F a, F b) { return a + b - (a * b); }
+",
+    },
+    Helper {
+        name: "h_not",
+        deps: &[],
+        code: "static F rt_h_not(F x) { return 1.0@ - x; }
+",
+    },
+    Helper {
+        name: "h_very",
+        deps: &[],
+        code: "static F rt_h_very(F x) { return x * x; }
+",
+    },
+    Helper {
+        name: "fires",
+        deps: &["is_gt"],
+        code: "/* Whether a rule with degree d fires (d > 0 beyond the tolerance). */
+static int rt_fires(F d) { return rt_is_gt(d, 0.0@); }
+",
+    },
+    Helper {
+        name: "bound",
+        deps: &[],
+        code: "/* x clamped to [lo, hi]; NaN stays NaN. */
+static F rt_bound(F x, F lo, F hi) {
+    if (x > hi) { return hi; }
+    if (x < lo) { return lo; }
+    return x;
+}
+",
+    },
+    Helper {
+        name: "scale",
+        deps: &[],
+        code: "static F rt_scale(F x, F fa, F fb, F ta, F tb) { return (tb - ta) / (fb - fa) * (x - fa) + ta; }
+",
+    },
+    Helper {
+        name: "triangle",
+        deps: &["is_lt", "is_gt", "is_eq"],
+        code: "static F rt_triangle(F x, F a, F b, F c) {
+    if (x != x) { return NAN; }
+    if (rt_is_lt(x, a) || rt_is_gt(x, c)) { return 0.0@; }
+    if (rt_is_eq(x, b)) { return 1.0@; }
+    if (rt_is_lt(x, b)) {
+        if (a == -INFINITY) { return 1.0@; }
+        return (x - a) / (b - a);
+    }
+    if (c == INFINITY) { return 1.0@; }
+    return (c - x) / (c - b);
+}
+",
+    },
+    Helper {
+        name: "trapezoid",
+        deps: &["is_lt", "is_gt", "is_le", "t_min"],
+        code: "static F rt_trapezoid(F x, F a, F b, F c, F d) {
+    if (x != x) { return NAN; }
+    if (rt_is_lt(x, a) || rt_is_gt(x, d)) { return 0.0@; }
+    if (rt_is_lt(x, b)) {
+        if (a == -INFINITY) { return 1.0@; }
+        return rt_t_min(1.0@, (x - a) / (b - a));
+    }
+    if (rt_is_le(x, c)) { return 1.0@; }
+    if (rt_is_lt(x, d)) {
+        if (d == INFINITY) { return 1.0@; }
+        return (d - x) / (d - c);
+    }
+    if (d == INFINITY) { return 1.0@; }
+    return 0.0@;
+}
+",
+    },
+    Helper {
+        name: "rectangle",
+        deps: &["is_ge", "is_le"],
+        code: "static F rt_rectangle(F x, F start, F end) {
+    if (x != x) { return NAN; }
+    return (rt_is_ge(x, start) && rt_is_le(x, end)) ? 1.0@ : 0.0@;
+}
+",
+    },
+    Helper {
+        name: "ramp",
+        deps: &["is_eq", "is_lt", "is_le", "is_ge"],
+        code: "static F rt_ramp(F x, F start, F end) {
+    if (x != x) { return NAN; }
+    if (rt_is_eq(start, end)) { return 0.0@; }
+    if (rt_is_lt(start, end)) {
+        if (rt_is_le(x, start)) { return 0.0@; }
+        if (rt_is_ge(x, end)) { return 1.0@; }
+        return (x - start) / (end - start);
+    }
+    if (rt_is_ge(x, start)) { return 0.0@; }
+    if (rt_is_le(x, end)) { return 1.0@; }
+    return (start - x) / (start - end);
+}
+",
+    },
+    Helper {
+        name: "discrete",
+        deps: &["is_le", "is_ge", "is_eq", "scale"],
+        code: "/* A point list (x0, y0, x1, y1, ...), interpolated, constant beyond its ends. */
+static F rt_discrete(F x, const F *p, uint32_t n) {
+    uint32_t i;
+    F px, py;
+    if (x != x || n == 0u) { return NAN; }
+    if (rt_is_le(x, p[0])) { return p[1]; }
+    if (rt_is_ge(x, p[2u * n - 2u])) { return p[2u * n - 1u]; }
+    px = p[0];
+    py = p[1];
+    for (i = 0u; i < n; ++i) {
+        F qx = p[2u * i];
+        F qy = p[2u * i + 1u];
+        if (qx >= x) {
+            if (rt_is_eq(x, qx)) { return qy; }
+            return rt_scale(x, px, qx, py, qy);
+        }
+        px = qx;
+        py = qy;
+    }
+    return p[2u * n - 1u];
+}
+",
+    },
+    Helper {
+        name: "imply_min",
+        deps: &[],
+        code: "/* y[i] = max(y[i], min(mu[i], w)) over a term's non-zero samples. */
+static void rt_imply_min(F *y, const F *mu, uint32_t n, F w) {
+    uint32_t i;
+    for (i = 0u; i < n; ++i) {
+        F v = mu[i] < w ? mu[i] : w;
+        y[i] = y[i] > v ? y[i] : v;
+    }
+}
+",
+    },
+    Helper {
+        name: "imply_prod",
+        deps: &[],
+        code: "/* y[i] = max(y[i], mu[i] w) over a term's non-zero samples. */
+static void rt_imply_prod(F *y, const F *mu, uint32_t n, F w) {
+    uint32_t i;
+    for (i = 0u; i < n; ++i) {
+        F v = mu[i] * w;
+        y[i] = (y[i] > v || v != v) ? y[i] : v;
+    }
+}
+",
+    },
+    Helper {
+        name: "centroid",
+        deps: &[],
+        code: "/* The sampled centre of gravity over samples lo..hi (NaN for zero area), summed in
+   four interleaved lanes added pairwise at the end, as the Rust module does. */
+static F rt_centroid(const F *y, const F *x, uint32_t lo, uint32_t hi) {
+    F m[4] = {0.0@, 0.0@, 0.0@, 0.0@};
+    F a[4] = {0.0@, 0.0@, 0.0@, 0.0@};
+    uint32_t i, j;
+    if (lo > hi) { return NAN; }
+    for (i = lo; hi - i >= 4u; i += 4u) {
+        for (j = 0u; j < 4u; ++j) {
+            m[j] += y[i + j] * x[i + j];
+            a[j] += y[i + j];
+        }
+    }
+    for (j = 0u; i < hi; ++i, ++j) {
+        m[j] += y[i] * x[i];
+        a[j] += y[i];
+    }
+    return ((m[0] + m[1]) + (m[2] + m[3])) / ((a[0] + a[1]) + (a[2] + a[3]));
+}
+",
+    },
+    Helper {
+        name: "linear",
+        deps: &[],
+        code: "static F rt_linear(F acc, F c, F x) { return acc + c * x; }
+",
+    },
+    Helper {
+        name: "sums",
+        deps: &[],
+        code: "/* The running sums of a weighted output: sum w z and sum w. */
+typedef struct { F wz; F w; } rt_sums;
+",
+    },
+    Helper {
+        name: "weigh",
+        deps: &["sums"],
+        code: "static void rt_weigh(rt_sums *s, F w, F z) {
+    s->wz += w * z;
+    s->w += w;
+}
+",
+    },
+    Helper {
+        name: "weighted_average",
+        deps: &["sums"],
+        code: "static F rt_weighted_average(rt_sums s) { return s.wz / s.w; }
+",
+    },
+    Helper {
+        name: "weighted_sum",
+        deps: &["sums"],
+        code: "static F rt_weighted_sum(rt_sums s) { return s.wz; }
+",
+    },
+    Helper {
+        name: "cell",
+        deps: &["bound"],
+        code: "/* The cell of x on a strictly increasing axis and the fraction through it; x
+   saturates to the axis's ends, NaN gives a NaN fraction. */
+static uint32_t rt_cell(F x, const F *axis, uint32_t len, F *frac) {
+    uint32_t i, k = 0u;
+    F lo, hi;
+    if (len == 0u || x != x) { *frac = NAN; return 0u; }
+    lo = axis[0];
+    hi = axis[len - 1u];
+    x = rt_bound(x, axis[0], axis[len - 1u]);
+    for (i = 0u; i + 1u < len; ++i) {
+        if (x >= axis[i]) { k = i; lo = axis[i]; hi = axis[i + 1u]; }
+    }
+    *frac = (x - lo) / (hi - lo);
+    return k;
+}
+",
+    },
+    Helper {
+        name: "cell_uniform",
+        deps: &["bound"],
+        code: "/* rt_cell on an evenly spaced axis, found with one multiply (scale: cells per unit
+   of input), the guess corrected by at most a step either way: rt_cell's answer. */
+static uint32_t rt_cell_uniform(F x, const F *axis, uint32_t len, F scale, F *frac) {
+    uint32_t k, top;
+    F g, lo, hi;
+    if (len == 0u || x != x) { *frac = NAN; return 0u; }
+    x = rt_bound(x, axis[0], axis[len - 1u]);
+    top = len >= 2u ? len - 2u : 0u;
+    g = (x - axis[0]) * scale;
+    k = g >= (F)top ? top : (g > 0.0@ ? (uint32_t)g : 0u);
+    while (k > 0u && x < axis[k]) { --k; }
+    while (k < top && x >= axis[k + 1u]) { ++k; }
+    if (k + 1u < len) { lo = axis[k]; hi = axis[k + 1u]; } else { lo = axis[0]; hi = axis[len - 1u]; }
+    *frac = (x - lo) / (hi - lo);
+    return k;
+}
+",
+    },
+    Helper {
+        name: "interpolate",
+        deps: &[],
+        code: "/* Multilinear interpolation of a table (row-major nodes, input 0 slowest, outputs
+   adjacent) at the given cells, added into out (which starts at zero). */
+static void rt_interpolate(const F *values, uint32_t nvalues, const uint32_t *strides,
+                           const uint32_t *cells, const F *fracs, uint32_t n, F *out, uint32_t m) {
+    uint32_t base = 0u, corner, corners, k, o;
+    for (k = 0u; k < n; ++k) { base += cells[k] * strides[k]; }
+    corners = n < 32u ? (1u << n) : 0u;
+    for (corner = 0u; corner < corners; ++corner) {
+        F w = 1.0@;
+        uint32_t idx = base;
+        for (k = 0u; k < n; ++k) {
+            if (((corner >> k) & 1u) == 1u) {
+                w *= fracs[k];
+                idx += strides[k];
+            } else {
+                w *= 1.0@ - fracs[k];
+            }
+        }
+        for (o = 0u; o < m; ++o) {
+            uint32_t at = idx * m + o;
+            if (at < nvalues) { out[o] += w * values[at]; }
+        }
+    }
+}
+",
+    },
+    Helper {
+        name: "shape",
+        deps: &[],
+        code: "/* The lens under a term and its left neighbour: from l over the edges' crossing
+   (x, y) to r; fall is the neighbour's falling edge per unit of degree. */
+typedef struct { F l; F x; F y; F r; F fall; } rt_lens;
+/* A trapezoid term (l, 0) (b, h) (c, h) (r, 0) of a fuzzy partition, its edges per unit
+   of degree, and its lens with the previous term when has_lens. */
+typedef struct { F l; F b; F c; F r; F h; F rise; F fall; int has_lens; rt_lens lens; } rt_shape;
+",
+    },
+    Helper {
+        name: "add_trapezoid",
+        deps: &[],
+        code: "/* Adds twice the area and six times the first moment of (l, 0) (p, m) (q, m) (r, 0). */
+static void rt_add_trapezoid(F *area2, F *moment6, F l, F p, F q, F r, F m) {
+    F du0 = p - l, du1 = q - p, du2 = r - q;
+    *area2 += m * (du0 + 2.0@ * du1 + du2);
+    *moment6 += m * (du0 * (l + 2.0@ * p) + 3.0@ * du1 * (p + q) + du2 * (2.0@ * q + r));
+}
+",
+    },
+    Helper {
+        name: "pairwise_term",
+        deps: &["shape", "add_trapezoid", "t_min"],
+        code: "/* Adds term t clipped at degree d, less the clipped lens it shares with the previous
+   term (max(A, B) = A + B - min(A, B)); d becomes the previous degree. */
+static void rt_pairwise_term(F *area2, F *moment6, F *previous, F d, const rt_shape *t) {
+    if (d > 0.0@) {
+        if (d >= t->h) {
+            rt_add_trapezoid(area2, moment6, t->l, t->b, t->c, t->r, t->h);
+        } else {
+            rt_add_trapezoid(area2, moment6, t->l, t->l + d * t->rise, t->r - d * t->fall, t->r, d);
+        }
+        if (t->has_lens && *previous > 0.0@) {
+            F m = rt_t_min(*previous, d);
+            F cut_a = 0.0@, cut_m = 0.0@;
+            if (m >= t->lens.y) {
+                rt_add_trapezoid(&cut_a, &cut_m, t->lens.l, t->lens.x, t->lens.x, t->lens.r, t->lens.y);
+            } else {
+                rt_add_trapezoid(&cut_a, &cut_m, t->lens.l, t->lens.l + m * t->rise,
+                                 t->lens.r - m * t->lens.fall, t->lens.r, m);
+            }
+            *area2 -= cut_a;
+            *moment6 -= cut_m;
+        }
+    }
+    *previous = d;
+}
+",
+    },
+    Helper {
+        name: "pairwise_centroid",
+        deps: &[],
+        code: "static F rt_pairwise_centroid(F area2, F moment6) { return moment6 / (3.0@ * area2); }
+",
+    },
+];
+
+/// The helpers of fixed-point modules: `int32_t` Q16.16 (the Rust fixed prelude's
+/// operations; integer arithmetic is exact, so C and model agree bit for bit).
+pub const FIXED: &[Helper] = &[
+    Helper {
+        name: "sat",
+        deps: &[],
+        code: "/* An int64_t saturated into int32_t. */
+static int32_t rt_sat(int64_t v) {
+    if (v > (int64_t)INT32_MAX) { return INT32_MAX; }
+    if (v < (int64_t)INT32_MIN) { return INT32_MIN; }
+    return (int32_t)v;
+}
+",
+    },
+    Helper {
+        name: "add64",
+        deps: &[],
+        code: "/* Saturating int64_t addition and subtraction. */
+static int64_t rt_add64(int64_t a, int64_t b) {
+    if (b > 0 && a > INT64_MAX - b) { return INT64_MAX; }
+    if (b < 0 && a < INT64_MIN - b) { return INT64_MIN; }
+    return a + b;
+}
+static int64_t rt_sub64(int64_t a, int64_t b) {
+    if (b < 0 && a > INT64_MAX + b) { return INT64_MAX; }
+    if (b > 0 && a < INT64_MIN + b) { return INT64_MIN; }
+    return a - b;
+}
+",
+    },
+    Helper {
+        name: "mul64",
+        deps: &[],
+        code: "/* Saturating int64_t multiplication. */
+static int64_t rt_mul64(int64_t a, int64_t b) {
+    if (a > 0) {
+        if (b > 0) { if (a > INT64_MAX / b) { return INT64_MAX; } }
+        else if (b < INT64_MIN / a) { return INT64_MIN; }
+    } else if (b > 0) {
+        if (a < INT64_MIN / b) { return INT64_MIN; }
+    } else if (a != 0 && b < INT64_MAX / a) {
+        return INT64_MAX;
+    }
+    return a * b;
+}
+",
+    },
+    Helper {
+        name: "asr",
+        deps: &[],
+        code: "/* v >> s rounded towards minus infinity, without shifting a negative value. */
+static int64_t rt_asr(int64_t v, int s) {
+    return v >= 0 ? v >> s : -((-(v + 1)) >> s) - 1;
+}
+",
+    },
+    Helper {
+        name: "div_round",
+        deps: &["sat", "add64"],
+        code: "/* n / d rounded to nearest (ties away from zero), saturated; 0 when d is 0. */
+static int32_t rt_div_round(int64_t n, int64_t d) {
+    int64_t half = d / 2;
+    int64_t biased = ((n < 0) == (d < 0)) ? rt_add64(n, half) : rt_sub64(n, half);
+    if (d == 0 || (biased == INT64_MIN && d == -1)) { return 0; }
+    return rt_sat(biased / d);
+}
+",
+    },
+    Helper {
+        name: "t_prod",
+        deps: &["sat", "asr"],
+        code: "/* The product of two Q16.16 values, rounded to nearest and saturated. */
+static int32_t rt_t_prod(int32_t a, int32_t b) {
+    return rt_sat(rt_asr((int64_t)a * (int64_t)b + 32768, 16));
+}
+",
+    },
+    Helper {
+        name: "t_min",
+        deps: &[],
+        code: "static int32_t rt_t_min(int32_t a, int32_t b) { return a < b ? a : b; }
+",
+    },
+    Helper {
+        name: "s_max",
+        deps: &[],
+        code: "static int32_t rt_s_max(int32_t a, int32_t b) { return a > b ? a : b; }
+",
+    },
+    Helper {
+        name: "s_asum",
+        deps: &["sat", "t_prod"],
+        code: "static int32_t rt_s_asum(int32_t a, int32_t b) {
+    return rt_sat((int64_t)a + (int64_t)b - (int64_t)rt_t_prod(a, b));
+}
+",
+    },
+    Helper {
+        name: "h_not",
+        deps: &["sat"],
+        code: "static int32_t rt_h_not(int32_t x) { return rt_sat((int64_t)65536 - (int64_t)x); }
+",
+    },
+    Helper {
+        name: "h_very",
+        deps: &["t_prod"],
+        code: "static int32_t rt_h_very(int32_t x) { return rt_t_prod(x, x); }
+",
+    },
+    Helper {
+        name: "fires",
+        deps: &[],
+        code: "static int rt_fires(int32_t d) { return d > 0; }
+",
+    },
+    Helper {
+        name: "bound",
+        deps: &[],
+        code: "static int32_t rt_bound(int32_t x, int32_t lo, int32_t hi) {
+    if (x > hi) { return hi; }
+    if (x < lo) { return lo; }
+    return x;
+}
+",
+    },
+    Helper {
+        name: "scale",
+        deps: &["sat", "mul64", "div_round"],
+        code: "/* Linear interpolation of x from [fa, fb] onto [ta, tb], rounded. */
+static int32_t rt_scale(int32_t x, int32_t fa, int32_t fb, int32_t ta, int32_t tb) {
+    int64_t n = rt_mul64((int64_t)tb - (int64_t)ta, (int64_t)x - (int64_t)fa);
+    return rt_sat((int64_t)ta + (int64_t)rt_div_round(n, (int64_t)fb - (int64_t)fa));
+}
+",
+    },
+    Helper {
+        name: "triangle",
+        deps: &["scale"],
+        code: "static int32_t rt_triangle(int32_t x, int32_t a, int32_t b, int32_t c) {
+    if (x < a || x > c) { return 0; }
+    if (x == b) { return 65536; }
+    if (x < b) { return rt_scale(x, a, b, 0, 65536); }
+    return rt_scale(x, b, c, 65536, 0);
+}
+",
+    },
+    Helper {
+        name: "trapezoid",
+        deps: &["scale"],
+        code: "static int32_t rt_trapezoid(int32_t x, int32_t a, int32_t b, int32_t c, int32_t d) {
+    if (x < a || x > d) { return 0; }
+    if (x < b) { return rt_scale(x, a, b, 0, 65536); }
+    if (x <= c) { return 65536; }
+    if (x < d) { return rt_scale(x, c, d, 65536, 0); }
+    return 0;
+}
+",
+    },
+    Helper {
+        name: "rectangle",
+        deps: &[],
+        code: "static int32_t rt_rectangle(int32_t x, int32_t start, int32_t end) {
+    return (x >= start && x <= end) ? 65536 : 0;
+}
+",
+    },
+    Helper {
+        name: "ramp",
+        deps: &["scale"],
+        code: "static int32_t rt_ramp(int32_t x, int32_t start, int32_t end) {
+    if (start == end) { return 0; }
+    if (start < end) {
+        if (x <= start) { return 0; }
+        if (x >= end) { return 65536; }
+        return rt_scale(x, start, end, 0, 65536);
+    }
+    if (x >= start) { return 0; }
+    if (x <= end) { return 65536; }
+    return rt_scale(x, end, start, 65536, 0);
+}
+",
+    },
+    Helper {
+        name: "discrete",
+        deps: &["scale"],
+        code: "/* A point list (x0, y0, x1, y1, ...), interpolated, constant beyond its ends. */
+static int32_t rt_discrete(int32_t x, const int32_t *p, uint32_t n) {
+    uint32_t i;
+    int32_t px, py;
+    if (n == 0u) { return 0; }
+    if (x <= p[0]) { return p[1]; }
+    if (x >= p[2u * n - 2u]) { return p[2u * n - 1u]; }
+    px = p[0];
+    py = p[1];
+    for (i = 0u; i < n; ++i) {
+        int32_t qx = p[2u * i];
+        int32_t qy = p[2u * i + 1u];
+        if (qx >= x) {
+            if (qx == x) { return qy; }
+            return rt_scale(x, px, qx, py, qy);
+        }
+        px = qx;
+        py = qy;
+    }
+    return p[2u * n - 1u];
+}
+",
+    },
+    Helper {
+        name: "imply_min",
+        deps: &["s_max", "t_min"],
+        code: "static void rt_imply_min(int32_t *y, const int32_t *mu, uint32_t n, int32_t w) {
+    uint32_t i;
+    for (i = 0u; i < n; ++i) { y[i] = rt_s_max(y[i], rt_t_min(mu[i], w)); }
+}
+",
+    },
+    Helper {
+        name: "imply_prod",
+        deps: &["s_max", "t_prod"],
+        code: "static void rt_imply_prod(int32_t *y, const int32_t *mu, uint32_t n, int32_t w) {
+    uint32_t i;
+    for (i = 0u; i < n; ++i) { y[i] = rt_s_max(y[i], rt_t_prod(mu[i], w)); }
+}
+",
+    },
+    Helper {
+        name: "centroid",
+        deps: &["add64", "div_round"],
+        code: "/* The sampled centre of gravity over samples lo..hi, rounded; fallback for zero area. */
+static int32_t rt_centroid(const int32_t *y, const int32_t *x, uint32_t lo, uint32_t hi,
+                           int32_t fallback) {
+    int64_t moment = 0, area = 0;
+    uint32_t i;
+    for (i = lo; i < hi; ++i) {
+        moment = rt_add64(moment, (int64_t)y[i] * (int64_t)x[i]);
+        area = rt_add64(area, (int64_t)y[i]);
+    }
+    return area == 0 ? fallback : rt_div_round(moment, area);
+}
+",
+    },
+    Helper {
+        name: "linear",
+        deps: &["sat", "t_prod"],
+        code: "static int32_t rt_linear(int32_t acc, int32_t c, int32_t x) {
+    return rt_sat((int64_t)acc + (int64_t)rt_t_prod(c, x));
+}
+",
+    },
+    Helper {
+        name: "sums",
+        deps: &[],
+        code: "/* The running sums of a weighted output: sum w z (Q32.32) and sum w (Q16.16). */
+typedef struct { int64_t wz; int64_t w; } rt_sums;
+",
+    },
+    Helper {
+        name: "weigh",
+        deps: &["sums", "add64"],
+        code: "static void rt_weigh(rt_sums *s, int32_t w, int32_t z) {
+    s->wz = rt_add64(s->wz, (int64_t)w * (int64_t)z);
+    s->w = rt_add64(s->w, (int64_t)w);
+}
+",
+    },
+    Helper {
+        name: "weighted_average",
+        deps: &["sums", "div_round"],
+        code: "static int32_t rt_weighted_average(rt_sums s) { return rt_div_round(s.wz, s.w); }
+",
+    },
+    Helper {
+        name: "weighted_sum",
+        deps: &["sums", "div_round"],
+        code: "static int32_t rt_weighted_sum(rt_sums s) { return rt_div_round(s.wz, 65536); }
+",
+    },
+    Helper {
+        name: "cell",
+        deps: &["bound", "div_round"],
+        code: "/* The cell of x on a strictly increasing axis and the Q16.16 fraction through it. */
+static uint32_t rt_cell(int32_t x, const int32_t *axis, uint32_t len, int32_t *frac) {
+    uint32_t i, k = 0u;
+    int32_t lo, hi;
+    if (len == 0u) { *frac = 0; return 0u; }
+    lo = axis[0];
+    hi = axis[len - 1u];
+    x = rt_bound(x, axis[0], axis[len - 1u]);
+    for (i = 0u; i + 1u < len; ++i) {
+        if (x >= axis[i]) { k = i; lo = axis[i]; hi = axis[i + 1u]; }
+    }
+    *frac = rt_div_round(((int64_t)x - (int64_t)lo) * 65536, (int64_t)hi - (int64_t)lo);
+    return k;
+}
+",
+    },
+    Helper {
+        name: "cell_uniform",
+        deps: &["bound", "div_round", "mul64", "asr"],
+        code: "/* rt_cell on an evenly spaced axis, found with one multiply (scale: cells per unit
+   of input in Q16.16), corrected by at most a step either way: rt_cell's answer. */
+static uint32_t rt_cell_uniform(int32_t x, const int32_t *axis, uint32_t len, int32_t scale,
+                                int32_t *frac) {
+    uint32_t k, top;
+    int64_t guess;
+    int32_t lo, hi;
+    if (len == 0u) { *frac = 0; return 0u; }
+    x = rt_bound(x, axis[0], axis[len - 1u]);
+    top = len >= 2u ? len - 2u : 0u;
+    guess = rt_asr(rt_mul64((int64_t)x - (int64_t)axis[0], (int64_t)scale), 32);
+    k = guess > (int64_t)top ? top : (guess > 0 ? (uint32_t)guess : 0u);
+    while (k > 0u && x < axis[k]) { --k; }
+    while (k < top && x >= axis[k + 1u]) { ++k; }
+    if (k + 1u < len) { lo = axis[k]; hi = axis[k + 1u]; } else { lo = axis[0]; hi = axis[len - 1u]; }
+    *frac = rt_div_round(((int64_t)x - (int64_t)lo) * 65536, (int64_t)hi - (int64_t)lo);
+    return k;
+}
+",
+    },
+    Helper {
+        name: "interpolate",
+        deps: &["sat", "t_prod", "h_not"],
+        code: "/* Multilinear interpolation of a table (row-major nodes, input 0 slowest, outputs
+   adjacent) at the given cells, added into out (which starts at zero). */
+static void rt_interpolate(const int32_t *values, uint32_t nvalues, const uint32_t *strides,
+                           const uint32_t *cells, const int32_t *fracs, uint32_t n, int32_t *out,
+                           uint32_t m) {
+    uint32_t base = 0u, corner, corners, k, o;
+    for (k = 0u; k < n; ++k) { base += cells[k] * strides[k]; }
+    corners = n < 32u ? (1u << n) : 0u;
+    for (corner = 0u; corner < corners; ++corner) {
+        int32_t w = 65536;
+        uint32_t idx = base;
+        for (k = 0u; k < n; ++k) {
+            if (((corner >> k) & 1u) == 1u) {
+                w = rt_t_prod(w, fracs[k]);
+                idx += strides[k];
+            } else {
+                w = rt_t_prod(w, rt_h_not(fracs[k]));
+            }
+        }
+        for (o = 0u; o < m; ++o) {
+            uint32_t at = idx * m + o;
+            if (at < nvalues) { out[o] = rt_sat((int64_t)out[o] + (int64_t)rt_t_prod(w, values[at])); }
+        }
+    }
+}
+",
+    },
+    Helper {
+        name: "to_q15",
+        deps: &["div_round"],
+        code: "/* A Q16.16 value as q15 at 2^shift Q16.16 units per q15 unit, rounded, saturated. */
+static int16_t rt_to_q15(int32_t v, int shift) {
+    int32_t r = rt_div_round((int64_t)v, (int64_t)1 << shift);
+    if (r > 32767) { return (int16_t)32767; }
+    if (r < -32768) { return (int16_t)-32768; }
+    return (int16_t)r;
+}
+",
+    },
+];
