@@ -1,7 +1,7 @@
 //! The workspace's one integration-test binary; one module per topic.
 
-mod cli;
 mod cgen;
+mod cli;
 mod codegen;
 mod conformance_fuzzylite;
 mod conformance_jfuzzylogic;

@@ -149,13 +149,9 @@ pub fn generate(system: &FuzzySystem, options: &RustOptions) -> Result<Generated
     let parts = match &p.typed {
         Typed::F64(program) => emit_program::<F64>(system, program, &p, &prefix, 1.0),
         Typed::F32(program) => emit_program::<F32>(system, program, &p, &prefix, 1.0),
-        Typed::Fixed(program) => emit_program::<Fixed>(
-            system,
-            program,
-            &p,
-            &prefix,
-            crate::rust::arith::fixed::ONE,
-        ),
+        Typed::Fixed(program) => {
+            emit_program::<Fixed>(system, program, &p, &prefix, crate::rust::arith::fixed::ONE)
+        }
     };
     let target = HeaderTarget {
         name: "c",

@@ -349,7 +349,10 @@ pub(crate) struct Prepared {
 /// # Errors
 /// When the system uses a feature the backends do not generate (named in the message),
 /// or a constant the number type cannot represent.
-pub(crate) fn prepare(system: &FuzzySystem, options: &RustOptions) -> Result<Prepared, Unsupported> {
+pub(crate) fn prepare(
+    system: &FuzzySystem,
+    options: &RustOptions,
+) -> Result<Prepared, Unsupported> {
     for v in &system.inputs {
         if !(v.min.is_finite() && v.max.is_finite()) {
             return Err(Unsupported(format!(

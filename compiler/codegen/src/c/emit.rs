@@ -10,9 +10,9 @@ use fcl_runtime::fuzzy::exact_pairwise::{Lens, Trapezoid};
 use fcl_runtime::fuzzy::{FuzzySystem, SNorm, TNorm};
 
 use super::{CArith, Parts, interface_type, prelude};
+use crate::rust::Prepared;
 use crate::rust::emit::{Footprint, Io, q15_shift};
 use crate::rust::plan::{Cond, Method, Plan, PlanHedge, Shape, TsValue};
-use crate::rust::Prepared;
 
 /// The interface of a module, the same for both strategies: the header's declarations
 /// and the source's definitions of names, ranges and (fixed point) conversions.
@@ -155,7 +155,10 @@ impl Api {
         let mut pre = String::new();
         let _ = writeln!(pre, "#include \"{prefix}.h\"");
         if A::MATH_H {
-            let _ = writeln!(pre, "#include <math.h> /* NAN and INFINITY only, no libm call */");
+            let _ = writeln!(
+                pre,
+                "#include <math.h> /* NAN and INFINITY only, no libm call */"
+            );
         }
         let _ = writeln!(pre);
         let _ = writeln!(pre, "/* The internal number type. */");
@@ -227,14 +230,14 @@ fn conversions(
     );
     let _ = writeln!(d, "{num} {prefix}_input_from_float(uint32_t i, float v) {{");
     let _ = writeln!(d, "    float s;");
-    let _ = writeln!(d, "    if (i >= {upper}_N_INPUTS || v != v) {{ return 0; }}");
+    let _ = writeln!(
+        d,
+        "    if (i >= {upper}_N_INPUTS || v != v) {{ return 0; }}"
+    );
     let _ = writeln!(d, "    s = v * IN_SCALE[i];");
     let _ = writeln!(d, "    if (s <= {lo}) {{ return ({num}){lo}; }}");
     let _ = writeln!(d, "    if (s >= {hi}) {{ return ({num}){hi}; }}");
-    let _ = writeln!(
-        d,
-        "    return ({num})(s >= 0.0f ? s + 0.5f : s - 0.5f);"
-    );
+    let _ = writeln!(d, "    return ({num})(s >= 0.0f ? s + 0.5f : s - 0.5f);");
     let _ = writeln!(d, "}}");
     let _ = writeln!(d, "float {prefix}_output_to_float(uint32_t o, {num} v) {{");
     let _ = writeln!(d, "    if (o >= {upper}_N_OUTPUTS) {{ return 0.0f; }}");
@@ -456,7 +459,11 @@ impl<A: CArith> Emitter<'_, A> {
                 "    "
             };
             for rule in &p.rules[k..end] {
-                let _ = writeln!(o, "{indent}/* {} */", p.rule_text(rule).replace("*/", "* /"));
+                let _ = writeln!(
+                    o,
+                    "{indent}/* {} */",
+                    p.rule_text(rule).replace("*/", "* /")
+                );
                 let mut d = self.cond(&rule.cond);
                 if let Some(w) = rule.weight {
                     d = format!("{}({}, {d})", self.call("t_prod"), Self::lit(w));
@@ -582,7 +589,11 @@ impl<A: CArith> Emitter<'_, A> {
                 row.start,
                 row.values.len()
             );
-            let _ = writeln!(o, "        if (lo > {}u) {{ lo = {}u; }}", row.start, row.start);
+            let _ = writeln!(
+                o,
+                "        if (lo > {}u) {{ lo = {}u; }}",
+                row.start, row.start
+            );
             let _ = writeln!(o, "        if (hi < {end}u) {{ hi = {end}u; }}");
             let _ = writeln!(o, "    }}");
         }
@@ -669,7 +680,13 @@ impl<A: CArith> Emitter<'_, A> {
                         self.footprint.const_bytes += 13 * size;
                         let Trapezoid { l: a, b, c, r, h } = slot.shape;
                         let lens = match slot.lens {
-                            Some(Lens { l: ll, x, y, r, fall }) => format!(
+                            Some(Lens {
+                                l: ll,
+                                x,
+                                y,
+                                r,
+                                fall,
+                            }) => format!(
                                 "1, {{{}, {}, {}, {}, {}}}",
                                 l(ll),
                                 l(x),

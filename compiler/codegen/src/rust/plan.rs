@@ -324,7 +324,9 @@ impl<T: Copy + std::fmt::Debug> Plan<T> {
                 format!("{} IS {}", out.name, out.terms[t])
             })
             .collect();
-        let weight = rule.weight.map_or(String::new(), |w| format!(" WITH {w:?}"));
+        let weight = rule
+            .weight
+            .map_or(String::new(), |w| format!(" WITH {w:?}"));
         format!(
             "IF {} THEN {}{weight}",
             self.cond_text(&rule.cond),

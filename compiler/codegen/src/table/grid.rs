@@ -28,7 +28,10 @@ pub fn check_size(lens: &[usize], outputs: usize, density: usize) -> Result<(), 
             "a grid of {} points per input with {outputs} outputs is above the limit of \
              {MAX_TABLE_VALUES} table values (nodes times outputs) or {MAX_CHECK_POINTS} check \
              points ({density}× denser per input); use fewer points",
-            lens.iter().map(usize::to_string).collect::<Vec<_>>().join("x")
+            lens.iter()
+                .map(usize::to_string)
+                .collect::<Vec<_>>()
+                .join("x")
         ))
     };
     lens.iter()
