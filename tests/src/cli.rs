@@ -12,7 +12,7 @@ use std::process::{Command, Output};
 use std::sync::OnceLock;
 
 /// The path of a freshly built `fcl` binary.
-fn fcl_binary() -> &'static Path {
+pub(crate) fn fcl_binary() -> &'static Path {
     static BINARY: OnceLock<PathBuf> = OnceLock::new();
     BINARY.get_or_init(|| {
         // This executable is target/<profile>/deps/tests-<hash>.

@@ -38,6 +38,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
             "fcl-lq",
         ],
     ),
+    ("fcl-lsp", &["fcl-lang", "fcl-runtime", "fcl-compiler"]),
 ];
 
 /// Heavy crates and the one workspace package allowed to depend on each directly.
@@ -46,6 +47,7 @@ const HEAVY: &[(&str, &str)] = &[
     ("indicatif", "fcl-cli"),
     ("plotters", "fcl-cli"),
     ("clarabel", "fcl-tune"),
+    ("lsp-server", "fcl-lsp"),
 ];
 
 /// The dependency graph: package name → names of its normal and build dependencies.
@@ -185,6 +187,7 @@ fn the_firmware_example_builds_without_solvers_plots_or_the_command_line() {
         "indicatif",
         "fcl-tune",
         "fcl-cli",
+        "fcl-lsp",
     ] {
         assert!(
             !closure.contains(krate),

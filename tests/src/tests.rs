@@ -7,6 +7,7 @@ mod conformance_jfuzzylogic;
 mod experiment;
 mod layout;
 mod lq;
+mod lsp;
 mod paper;
 mod paper_rules;
 mod roundtrip;

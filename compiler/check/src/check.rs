@@ -27,7 +27,7 @@ pub mod scope;
 mod section;
 mod suggest;
 
-pub use section::{defuzzifier, disabled, scope_ref};
+pub use section::{DEFUZZIFY_KEYS, FUZZIFY_KEYS, RULEBLOCK_KEYS, defuzzifier, disabled, scope_ref};
 
 use fcl_lang::ast::{FbMember, File, RuleBlockItem};
 use fcl_lang::diagnostic::Diagnostic;

@@ -21,6 +21,7 @@ mod convert;
 mod eval;
 mod fmt;
 mod frontier;
+mod lsp;
 mod plot;
 mod reproduce;
 mod simulate;
@@ -58,6 +59,8 @@ enum Command {
     Tune(tune::Args),
     /// The LQ ride-comfort limit per random road and speed, and each controller's distance.
     Frontier(frontier::Args),
+    /// The language server for editors, on stdio (docs/editor.md).
+    Lsp(lsp::Args),
 }
 
 fn main() -> ExitCode {
@@ -77,6 +80,7 @@ fn main() -> ExitCode {
         Command::Reproduce(args) => reproduce::run(args),
         Command::Tune(args) => tune::run(args),
         Command::Frontier(args) => frontier::run(args),
+        Command::Lsp(args) => lsp::run(args),
     }
 }
 

@@ -12,10 +12,10 @@ use super::number;
 use super::scope::{Scope, Var, is_key};
 use super::suggest::did_you_mean;
 
-/// Keys a `FUZZIFY` section accepts.
-const FUZZIFY_KEYS: &[&str] = &["RANGE", "PARTITION", "LOCK", "DESCRIPTION", "ENABLED"];
-/// Keys a `DEFUZZIFY` section accepts.
-const DEFUZZIFY_KEYS: &[&str] = &[
+/// Keys a `FUZZIFY` section accepts (also what an editor completes there).
+pub const FUZZIFY_KEYS: &[&str] = &["RANGE", "PARTITION", "LOCK", "DESCRIPTION", "ENABLED"];
+/// Keys a `DEFUZZIFY` section accepts (also what an editor completes there).
+pub const DEFUZZIFY_KEYS: &[&str] = &[
     "RANGE",
     "PARTITION",
     "METHOD",
@@ -29,8 +29,8 @@ const DEFUZZIFY_KEYS: &[&str] = &[
 ];
 /// The largest `RESOLUTION` accepted: beyond it one evaluation takes seconds.
 const MAX_RESOLUTION: f64 = 1e7;
-/// Keys a `RULEBLOCK` accepts.
-const RULEBLOCK_KEYS: &[&str] = &[
+/// Keys a `RULEBLOCK` accepts (also what an editor completes there).
+pub const RULEBLOCK_KEYS: &[&str] = &[
     "AND",
     "OR",
     "ACT",
