@@ -11,6 +11,7 @@ mod file_safety;
 mod fuzzylite_exports;
 mod layout;
 mod lq;
+mod lsp;
 mod paper;
 mod paper_rules;
 mod roundtrip;
