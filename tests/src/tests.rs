@@ -5,6 +5,7 @@ mod codegen;
 mod conformance_fuzzylite;
 mod conformance_jfuzzylogic;
 mod experiment;
+mod language_docs;
 mod layout;
 mod lq;
 mod paper;

@@ -1039,7 +1039,7 @@ fn a_varied_partition_range_moves_the_generated_terms_and_the_start_is_bit_ident
         let tuned = fcl_tune::edit::tuned_source(&source, &spec.parameters, &[4.0, 700.0]).unwrap();
         assert!(
             tuned.contains(
-                "RANGE := (-3 .. 4);\n  PARTITION := (N, Z, P); (* generated terms: tune the RANGE, not the terms *)"
+                "RANGE := (-3 .. 4);\n  PARTITION := (N, Z, P);   (* generated terms: tune the RANGE, not the terms *)"
             ),
             "{tuned}"
         );
@@ -1177,3 +1177,60 @@ const OTHER_DAMPER: &str = "CONTROLLER other_damper
 END_CONTROLLER
 
 EXPERIMENT damper_runs";
+
+#[test]
+fn the_tuned_file_keeps_every_byte_but_the_tuned_numbers() {
+    // Odd layout the formatter would change: lower-case keywords, a comment inside the
+    // setting, extra blanks, two settings on one line, a trailing comment.
+    let source = edited(
+        &Models.load("damper-tune.fcl").unwrap(),
+        &[
+            (
+                "  OUTPUT_SCALE := 600 N;\n",
+                "  output_scale   :=   600 N ;   // tuned\n",
+            ),
+            (
+                "  TERM N := TRIAN -1 -0.2 0;   (* the peaks -0.2 and 0.2 are tuned *)\n",
+                "  TERM N := TRIAN -1 (* peak: *) -0.2 0;   (* the peaks -0.2 and 0.2 are tuned *)\n\n\n",
+            ),
+        ],
+    );
+    let (_, tunes) = fcl_tune::load("damper.fcl", &source, &Models)
+        .unwrap_or_else(|f| panic!("{}", rendered(&f)));
+    let spec = &tunes[0];
+    let values: Vec<f64> = spec
+        .parameters
+        .iter()
+        .map(|p| p.start * 1.5 + 0.125)
+        .collect();
+    let tuned = fcl_tune::edit::tuned_source(&source, &spec.parameters, &values).unwrap();
+    // Outside the value spans (found again in the tuned text), the text is the
+    // source's, byte for byte.
+    let (_, again) = fcl_tune::load("damper.fcl", &tuned, &Models)
+        .unwrap_or_else(|f| panic!("{}", rendered(&f)));
+    let outside = |text: &str, params: &[fcl_tune::block::TunedParameter]| {
+        let mut spans: Vec<_> = params.iter().map(|p| p.value_span).collect();
+        spans.sort_by_key(|s| s.start);
+        let mut pieces = Vec::new();
+        let mut at = 0;
+        for span in spans {
+            pieces.push(text[at..span.start].to_string());
+            at = span.end;
+        }
+        pieces.push(text[at..].to_string());
+        pieces
+    };
+    assert_eq!(
+        outside(&tuned, &again[0].parameters),
+        outside(&source, &spec.parameters)
+    );
+    assert!(
+        tuned.contains("  output_scale   :=   900.125 N ;   // tuned\n"),
+        "{tuned}"
+    );
+    assert!(
+        tuned.contains("TRIAN -1 (* peak: *) -0.175 0;   (* the peaks"),
+        "{tuned}"
+    );
+    assert_ne!(tuned, source, "the numbers changed");
+}

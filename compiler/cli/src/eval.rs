@@ -23,7 +23,9 @@ Examples:
 
 Rows of --data are evaluated in order on one engine, so fuzzylite's lock-previous sees
 the previous row. Columns of --data that are not inputs (e.g. the outputs of an .fld)
-are ignored. Non-finite values: `nan` is written where no rule fired and the default is
+are ignored. An input outside its variable's range is evaluated where it lies (as
+fuzzylite does), with a warning on stderr; --clamp clamps it into the range first (the
+clamped value is what the output shows). Non-finite values: `nan` is written where no rule fired and the default is
 nan; JSON writes nan and infinities as the strings \"nan\", \"inf\", \"-inf\".")]
 pub struct Args {
     /// The model: .fcl, .fll (fuzzylite) or .fis (MATLAB).
@@ -40,6 +42,9 @@ pub struct Args {
     /// Which FUNCTION_BLOCK to evaluate when the file has several (default: the first).
     #[arg(long, value_name = "NAME")]
     block: Option<String>,
+    /// Clamp inputs outside their variable's range into it (instead of warning).
+    #[arg(long)]
+    clamp: bool,
 }
 
 /// What `fcl eval` writes.
@@ -126,6 +131,9 @@ pub struct Loaded {
     pub block: String,
     /// Input names, in evaluator order.
     pub inputs: Vec<String>,
+    /// The range `[min, max]` of each input, or `None` when the variable clamps itself
+    /// (fuzzylite's lock-range), in evaluator order.
+    pub input_ranges: Vec<Option<[f64; 2]>>,
     /// Output names, in evaluator order.
     pub outputs: Vec<String>,
     /// The engine.
@@ -139,6 +147,11 @@ fn load(path: &Path, block: Option<&str>) -> Result<Loaded, Failure> {
     let loaded = Loaded {
         block: system.name.clone(),
         inputs: system.inputs.iter().map(|v| v.name.clone()).collect(),
+        input_ranges: system
+            .inputs
+            .iter()
+            .map(|v| (!v.lock_range).then_some([v.min, v.max]))
+            .collect(),
         outputs: system.outputs.iter().map(|v| v.name.clone()).collect(),
         evaluator: Box::new(
             Engine::try_new(system).map_err(|e| format!("{}: {e}", path.display()))?,
@@ -180,7 +193,7 @@ fn eval(args: &Args) -> Result<String, Failure> {
         None => (None, None),
     };
     let mut model = load(&args.file, args.block.as_deref())?;
-    let inputs = match table {
+    let mut inputs = match table {
         Some(table) => table,
         None => table_from_assignments(&model.inputs, &args.inputs)?,
     };
@@ -197,6 +210,15 @@ fn eval(args: &Args) -> Result<String, Failure> {
             })
         })
         .collect::<Result<Vec<_>, _>>()?;
+    for warning in out_of_range(
+        &mut inputs,
+        &columns,
+        &model.inputs,
+        &model.input_ranges,
+        args.clamp,
+    ) {
+        STDERR.say(&warning);
+    }
     let outputs =
         fcl_compiler::conformance::evaluate_rows(model.evaluator.as_mut(), &inputs, &columns);
     let rows = inputs
@@ -212,6 +234,56 @@ fn eval(args: &Args) -> Result<String, Failure> {
         None => OutputFormat::List,
     });
     Ok(render(format, header, model.inputs.len(), rows))
+}
+
+/// Finds the inputs outside their variable's range: one warning per such variable, or,
+/// with `clamp`, clamps them into the range and says how many were clamped.
+fn out_of_range(
+    inputs: &mut Table,
+    columns: &[usize],
+    names: &[String],
+    ranges: &[Option<[f64; 2]>],
+    clamp: bool,
+) -> Vec<String> {
+    let mut said = Vec::new();
+    let n_rows = inputs.rows.len();
+    for ((name, range), &column) in names.iter().zip(ranges).zip(columns) {
+        let Some([min, max]) = *range else { continue };
+        let mut outside = 0;
+        let mut first = None;
+        for row in &mut inputs.rows {
+            let v = row[column];
+            if v < min || v > max {
+                outside += 1;
+                if first.is_none() {
+                    first = Some(v);
+                }
+                if clamp {
+                    row[column] = v.clamp(min, max);
+                }
+            }
+        }
+        let Some(first) = first else { continue };
+        let rows = if n_rows == 1 {
+            String::new()
+        } else {
+            format!(" in {outside} of {n_rows} rows (first: {first})")
+        };
+        let value = if n_rows == 1 {
+            format!(" = {first}")
+        } else {
+            String::new()
+        };
+        said.push(if clamp {
+            format!("clamped input `{name}`{value} into its range [{min}, {max}]{rows}")
+        } else {
+            format!(
+                "warning: input `{name}`{value} lies outside its range [{min}, {max}]{rows}; \
+                 evaluated there as given (--clamp clamps it into the range)"
+            )
+        });
+    }
+    said
 }
 
 /// One row from `--input` assignments: every input exactly once, no unknown names.
@@ -273,6 +345,33 @@ mod tests {
         assert!(unknown.contains("`c` is not an input"), "{unknown}");
         let twice = table_from_assignments(&names, &[("a".into(), 1.0), ("a".into(), 2.0)]);
         assert!(twice.is_err());
+    }
+
+    #[test]
+    fn warns_or_clamps_outside_the_range() {
+        let names = ["x0".to_string(), "x1".to_string()];
+        let ranges = [Some([0.0, 10.0]), None];
+        let rows = vec![vec![12.0, 99.0], vec![5.0, -99.0], vec![-1.0, 0.0]];
+        let mut table = Table {
+            header: vec!["x0".into(), "x1".into()],
+            rows: rows.clone(),
+        };
+        let warned = out_of_range(&mut table, &[0, 1], &names, &ranges, false);
+        assert_eq!(warned.len(), 1, "{warned:?}");
+        assert!(
+            warned[0].contains("`x0` lies outside its range [0, 10] in 2 of 3 rows (first: 12)"),
+            "{}",
+            warned[0]
+        );
+        assert_eq!(table.rows, rows, "warning leaves the values as given");
+        let clamped = out_of_range(&mut table, &[0, 1], &names, &ranges, true);
+        assert!(
+            clamped[0].starts_with("clamped input `x0`"),
+            "{}",
+            clamped[0]
+        );
+        assert_eq!(table.rows, [[10.0, 99.0], [5.0, -99.0], [0.0, 0.0]]);
+        assert!(out_of_range(&mut table, &[0, 1], &names, &ranges, false).is_empty());
     }
 
     #[test]

@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use crate::plot::{Figure, Series, render_svg};
 use fcl_experiment::{Experiment, Named};
-use fcl_lq::frontier::{CellReport, ControllerReport, Source, cell_report, default_sweep};
+use fcl_lq::frontier::{CellReport, ControllerReport, Source, cell_report, sweep_covering};
 use fcl_lq::{LoopRms, LqPlant};
 use fcl_runtime::analysis::stationary_rms;
 use fcl_runtime::metrics::Metrics;
@@ -51,8 +51,9 @@ other metric) and the fraction of the attainable reduction it achieves. Every op
 is solved by dual ascent on the LQ weights to a relative duality gap and constraint
 violation of 1e-6, both printed. Sine, bump and profile roads have no covariance
 meaning and are skipped with a notice. --out DIR writes frontier.json, the trade-off
-curve frontier_curve.csv (travel 0.6x..1.5x passive, force 250..3000 N) and one SVG plot
-per road and speed with every controller as a point.")]
+curve frontier_curve.csv (travel 0.6x..1.5x passive; force 250..3000 N, widened to span
+every controller's force) and one SVG plot per road and speed: the curve, every controller
+at its own force and vertical RMS, and below each its frontier value.")]
 pub struct Args {
     /// The .fcl file holding the EXPERIMENT blocks.
     #[arg(value_name = "FILE")]
@@ -145,14 +146,15 @@ pub fn run(args: Args) -> ExitCode {
             continue;
         };
         let speed = e.speeds[si];
-        let report = LqPlant::on_road(&e.vehicle.value, road, speed).and_then(|plant| {
-            cell_report(
-                &plant,
-                args.force_rms,
-                controllers,
-                &default_sweep(args.force_rms),
-            )
-        });
+        // The force sweep reaches below and above every controller's force, so that
+        // the plotted curve spans the controllers placed on it.
+        let forces: Vec<f64> = controllers
+            .iter()
+            .map(|(_, rms, _)| rms.force.iter().copied().fold(0.0, f64::max))
+            .collect();
+        let sweep = sweep_covering(args.force_rms, &forces);
+        let report = LqPlant::on_road(&e.vehicle.value, road, speed)
+            .and_then(|plant| cell_report(&plant, args.force_rms, controllers, &sweep));
         bar.inc(1);
         match report {
             Ok(report) => cells.push(Cell {
@@ -356,8 +358,20 @@ fn table(cells: &[Cell], force_rms: f64) -> String {
         }
         out.push('\n');
     }
+    if !cells.is_empty() {
+        out.push_str(TABLE_NOTE);
+    }
     out
 }
+
+/// What the controller columns of the table mean, printed under it.
+const TABLE_NOTE: &str = "\
+travel/p, tyre/p: the controller's largest corner suspension travel and dynamic tyre load
+RMS over the passive car's. frontier: the smallest body vertical RMS (m/s^2) of any LQ
+controller no worse than this one on pitch, roll, every travel, tyre load and force RMS.
+fraction: (passive - own) / (passive - frontier), the share of the reduction attainable
+under the controller's own constraints that it achieves (1 = on the frontier, 0 = passive).
+";
 
 fn controller_json(r: &ControllerReport, passive_vertical: f64) -> serde_json::Value {
     let frontier = r.frontier.as_ref().ok();
@@ -490,42 +504,38 @@ fn plot(c: &Cell) -> Result<String, String> {
         .filter(|p| p.sweep == fcl_lq::frontier::Sweep::Force)
         .filter_map(|p| p.optimum.as_ref().ok().map(|o| (p.force_rms, o.vertical())))
         .collect();
-    let markers: Vec<(String, Vec<(f64, f64)>)> = c
+    let largest_force = |r: &ControllerReport| r.values.force.iter().copied().fold(0.0, f64::max);
+    let own: Vec<(String, [(f64, f64); 1])> = c
         .report
         .controllers
         .iter()
-        .map(|r| {
-            let x = r.values.force.iter().copied().fold(0.0, f64::max);
-            let y = r.values.body[0];
-            (r.name.clone(), marker(x, y, 40.0, 0.01 * y.max(1e-6)))
-        })
+        .map(|r| (r.name.clone(), [(largest_force(r), r.values.body[0])]))
+        .collect();
+    let frontier: Vec<(f64, f64)> = c
+        .report
+        .controllers
+        .iter()
+        .filter_map(|r| Some((largest_force(r), r.frontier.as_ref().ok()?.vertical)))
         .collect();
     let title = format!(
-        "LQ frontier: {} at {} m/s (travel and tyre load <= passive)",
+        "{} at {} m/s: body vertical RMS against force RMS",
         c.road, c.speed
     );
-    let mut series = vec![Series {
-        label: "LQ limit",
-        points: &curve,
-    }];
-    for (name, points) in &markers {
-        series.push(Series {
-            label: name,
-            points,
-        });
+    let mut series = vec![
+        Series::line("LQ, travel+tyre <= passive", &curve),
+        Series::points("LQ no worse on any metric", &frontier),
+    ];
+    for (name, points) in &own {
+        series.push(Series::points(name, points));
     }
     let figure = Figure {
         title: &title,
-        x_label: "force RMS per actuator (N)",
+        x_label: "largest force RMS of the four actuators (N)",
         y_label: "body vertical RMS (m/s^2)",
         series,
+        difference_from: None,
     };
-    render_svg(&figure, 800, 500).map_err(|e| e.to_string())
-}
-
-/// A small "+" drawn as one polyline, so that the line-plot helper shows a point.
-fn marker(x: f64, y: f64, dx: f64, dy: f64) -> Vec<(f64, f64)> {
-    vec![(x - dx, y), (x + dx, y), (x, y), (x, y + dy), (x, y - dy)]
+    render_svg(&figure, 900, 500).map_err(|e| e.to_string())
 }
 
 fn write_outputs(dir: &Path, cells: &[Cell]) -> Result<(), String> {

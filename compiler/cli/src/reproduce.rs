@@ -24,7 +24,7 @@ const STDERR: Stderr = Stderr::of("reproduce");
 #[derive(clap::Args)]
 #[command(after_help = "\
 Examples:
-  fcl reproduce                         # models/paper2018.fcl, results in results/
+  fcl reproduce                         # models/paper2018.fcl (from any folder), results in results/
   fcl reproduce my-variant.fcl --out variant-results
 
 Runs every EXPERIMENT of FILE (in parallel), prints each RMS and its reduction against the
@@ -33,9 +33,10 @@ the paper has no value), and writes results.csv and SVG time histories into --ou
 White-noise rows also show the statistical error of the RMS (batch means). The seed of the
 random roads is printed first; set it with SEED in the SIMULATION block.")]
 pub struct Args {
-    /// The experiment file.
-    #[arg(value_name = "FILE", default_value = "models/paper2018.fcl")]
-    file: PathBuf,
+    /// The experiment file [default: models/paper2018.fcl in the current folder, else the
+    /// one of the workspace fcl was built from].
+    #[arg(value_name = "FILE")]
+    file: Option<PathBuf>,
     /// Folder for results.csv and the plots (created if missing).
     #[arg(long, value_name = "DIR", default_value = "results")]
     out: PathBuf,
@@ -56,11 +57,21 @@ const BATCHES: usize = 20;
 
 /// Runs `fcl reproduce`.
 pub fn run(args: Args) -> ExitCode {
-    let Some(program) = load(&args.file, args.color, STDERR) else {
+    let file = match args.file {
+        Some(file) => file,
+        None => match default_model(Path::new(".")) {
+            Ok(file) => file,
+            Err(message) => {
+                STDERR.say(&message);
+                return ExitCode::FAILURE;
+            }
+        },
+    };
+    let Some(program) = load(&file, args.color, STDERR) else {
         return ExitCode::FAILURE;
     };
     if program.experiments.is_empty() {
-        STDERR.say(&format!("{} has no EXPERIMENT block", args.file.display()));
+        STDERR.say(&format!("{} has no EXPERIMENT block", file.display()));
         return ExitCode::FAILURE;
     }
     print!("{}", seed_notice(&program.experiments));
@@ -79,7 +90,10 @@ pub fn run(args: Args) -> ExitCode {
     let elapsed = started.elapsed().as_secs_f64();
     let failed = report_failures(&results, STDERR);
     print!("{}", table(&program.experiments, &results));
-    print!("{lq_limit}");
+    print!("{TABLE_NOTE}");
+    if !lq_limit.is_empty() {
+        print!("{lq_limit}{LQ_NOTE}");
+    }
     println!(
         "{} runs and the LQ limits in {elapsed:.2} s wall on {} threads.",
         results.len(),
@@ -98,6 +112,47 @@ pub fn run(args: Args) -> ExitCode {
         ExitCode::SUCCESS
     }
 }
+
+/// The paper's model, relative to a workspace root.
+const DEFAULT_MODEL: &str = "models/paper2018.fcl";
+
+/// The model `fcl reproduce` runs without a FILE: `models/paper2018.fcl` under `cwd`,
+/// else the one in the workspace this binary was built from (found at build time), else
+/// an error naming both places and how to pass a file.
+fn default_model(cwd: &Path) -> Result<PathBuf, String> {
+    // compiler/cli is two folders below the workspace root.
+    let workspace = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .ancestors()
+        .nth(2)
+        .unwrap_or(Path::new("."));
+    let candidates = [cwd.join(DEFAULT_MODEL), workspace.join(DEFAULT_MODEL)];
+    candidates
+        .iter()
+        .find(|p| p.is_file())
+        .map(|p| p.components().collect::<PathBuf>())
+        .ok_or_else(|| {
+            format!(
+                "no FILE given, and the default model is in neither {} nor {}; \
+                 pass one: fcl reproduce path/to/paper2018.fcl",
+                candidates[0].display(),
+                candidates[1].display()
+            )
+        })
+}
+
+/// Why the table's absolute values are not the paper's, printed under it.
+const TABLE_NOTE: &str = "\
+Absolute values differ from the paper's: it leaves the road's noise convention and several
+car and controller settings open, and no single road roughness matches all three of its
+columns; compare the changes against passive. Why, cell by cell: docs/paper2018.md.
+";
+
+/// Why the passive value of the LQ lines is not the table's passive row.
+const LQ_NOTE: &str = "\
+The passive value above is exact and stationary (Lyapunov equation); the table's passive
+row is simulated over a finite road, so it differs by about its statistical error (stat.
+err column).
+";
 
 /// The passive cell of the same experiment, road and speed as `r`, if it ran.
 fn passive_of<'a>(results: &'a [CellResult], r: &CellResult) -> Option<&'a CellResult> {
@@ -260,17 +315,24 @@ fn write_outputs(
                             (*mode, points)
                         })
                         .collect();
-                    let title = format!("{}: {quantity}, {} at {speed} m/s", e.name, road.name);
+                    let title = format!(
+                        "{}: {quantity}, {} at {speed} m/s, same road for every controller",
+                        e.name, road.name
+                    );
+                    // The active controllers overlap: a lower panel shows the others
+                    // minus the first of them.
+                    let first_active = lines.iter().position(|(mode, _)| *mode != "passive");
                     let figure = Figure {
                         title: &title,
                         x_label: "time (s)",
                         y_label: unit,
                         series: lines
                             .iter()
-                            .map(|(label, points)| Series { label, points })
+                            .map(|(label, points)| Series::line(label, points))
                             .collect(),
+                        difference_from: first_active,
                     };
-                    let svg = render_svg(&figure, 900, 420).map_err(|e| e.to_string())?;
+                    let svg = render_svg(&figure, 900, 560).map_err(|e| e.to_string())?;
                     write(&format!("{stem}_{quantity}.svg"), &svg)?;
                     plots += 1;
                 }
@@ -278,4 +340,25 @@ fn write_outputs(
         }
     }
     Ok(plots)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_default_model_is_found_from_any_folder() {
+        let elsewhere = tempfile::tempdir().unwrap();
+        let found = default_model(elsewhere.path()).unwrap();
+        assert!(found.ends_with(DEFAULT_MODEL), "{}", found.display());
+        assert!(found.is_file(), "{}", found.display());
+        let here = tempfile::tempdir().unwrap();
+        std::fs::create_dir(here.path().join("models")).unwrap();
+        std::fs::write(here.path().join(DEFAULT_MODEL), "").unwrap();
+        assert_eq!(
+            default_model(here.path()).unwrap(),
+            here.path().join(DEFAULT_MODEL),
+            "the current folder's model comes first"
+        );
+    }
 }

@@ -34,9 +34,9 @@ Examples:
 
 Runs the TUNE block's SQP (trust region, clarabel subproblems) on simulations of every
 scenario (roads x speeds x seeds, the same seeds at every evaluation). Writes the tuned
-model (FILE with the varied values replaced, formatted; never FILE itself unless
---in-place), the objective per iteration as an SVG plot beside it, and, with --report, a
-JSON report. Exit code 0 when every target and constraint is met, 2 when the best
+model (FILE with only the varied numbers replaced, every comment and space kept; never
+FILE itself unless --in-place), the objective per iteration as an SVG plot beside it,
+and, with --report, a JSON report. Exit code 0 when every target and constraint is met, 2 when the best
 compromise still misses a target or violates a constraint, 1 on errors.")]
 pub struct Args {
     /// The .fcl file holding the TUNE block.
@@ -127,7 +127,7 @@ fn tune(args: &Args) -> Result<ExitCode, Failure> {
     let elapsed = started.elapsed().as_secs_f64();
     let values = written_values(&spec.parameters, &outcome.x);
     let text = tuned_source(&source, &spec.parameters, &values)
-        .map_err(|d| format!("cannot format the tuned model: {}", d.message))?;
+        .map_err(|d| format!("the tuned model does not parse: {}", d.message))?;
     let feasible = outcome.feasible(spec.settings.constraint_tolerance);
     let status = constraint_status(&problem, &spec, &outcome);
     print_summary(
@@ -146,10 +146,8 @@ fn tune(args: &Args) -> Result<ExitCode, Failure> {
             title: &format!("fcl tune {}: objective per iteration", spec.name),
             x_label: "iteration",
             y_label: "objective",
-            series: vec![Series {
-                label: "objective",
-                points: &points,
-            }],
+            series: vec![Series::line("objective", &points)],
+            difference_from: None,
         },
         800,
         500,

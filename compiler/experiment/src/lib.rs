@@ -6,7 +6,8 @@
 //! `VEHICLE := c_grade;` where `c_grade` is a ROAD is reported at the use, with the
 //! definition as a secondary label. Function blocks are a separate namespace, given by the
 //! caller as ready [`Evaluator`]s. Files (CSV profiles) are read through a
-//! [`SourceLoader`], so this module does no I/O. The key reference is docs/experiments.md.
+//! [`SourceLoader`], so this module does no I/O. The key reference is docs/language.md,
+//! whose key table is generated from [`BLOCK_KEYS`].
 
 // Diagnostics are the cold path of lowering and are returned by value everywhere in the
 // compiler; boxing them only here would buy nothing measurable.
@@ -214,8 +215,8 @@ const KINDS: &[&str] = &[
     "TUNE",
 ];
 
-/// Keys of an EXPERIMENT besides the inline simulation keys.
-const EXPERIMENT_KEYS: &[&str] = &[
+/// Keys of an EXPERIMENT: the blocks it names, its grid and the inline simulation keys.
+pub const EXPERIMENT_KEYS: &[&str] = &[
     "VEHICLE",
     "SIMULATION",
     "CONTROLLERS",
@@ -228,6 +229,42 @@ const EXPERIMENT_KEYS: &[&str] = &[
     "DISCARD",
     "SEED",
     "INTEGRATOR",
+];
+
+/// The setting keys and statement keywords one kind of data block takes: the list its
+/// lowering checks keys against (and suggests from), so that docs/language.md can print
+/// it and never drift from it.
+#[derive(Debug, Clone, Copy)]
+pub struct BlockKeys {
+    /// The block kind, as written (`VEHICLE`).
+    pub kind: &'static str,
+    /// Its keys and statement keywords, in the order the lowering declares them.
+    pub keys: &'static [&'static str],
+}
+
+/// The keys of every data-block kind lowered here (TUNE blocks are fcl-tune's:
+/// `fcl_tune::block::KEYS`).
+pub const BLOCK_KEYS: [BlockKeys; 5] = [
+    BlockKeys {
+        kind: "VEHICLE",
+        keys: vehicle::KEYS,
+    },
+    BlockKeys {
+        kind: "ROAD",
+        keys: road::KEYS,
+    },
+    BlockKeys {
+        kind: "CONTROLLER",
+        keys: controller::KEYS,
+    },
+    BlockKeys {
+        kind: "SIMULATION",
+        keys: simulation::KEYS,
+    },
+    BlockKeys {
+        kind: "EXPERIMENT",
+        keys: EXPERIMENT_KEYS,
+    },
 ];
 
 /// Lowers every data block of `file` and returns its experiments in source order, or all

@@ -140,15 +140,15 @@ pub fn table(results: &[CellResult]) -> String {
             "road",
             "m/s",
             "mode",
-            "vertical",
-            "pitch",
-            "roll",
-            "defl_max",
-            "tyre_max",
-            "force_max",
+            "vert RMS",
+            "pitch RMS",
+            "roll RMS",
+            "defl RMS",
+            "tyre RMS",
+            "force RMS",
         ],
         [
-            "", "", "", "", "m/s^2", "rad/s^2", "rad/s^2", "mm", "ratio", "N rms",
+            "", "", "", "", "m/s^2", "rad/s^2", "rad/s^2", "mm, max", "/static", "N, max",
         ],
     ] {
         let [e, r, v, m, rest @ ..] = units;
@@ -186,8 +186,16 @@ pub fn table(results: &[CellResult]) -> String {
             }
         }
     }
+    out.push_str(TABLE_NOTE);
     out
 }
+
+/// What the columns of [`table`] are, printed under it.
+pub const TABLE_NOTE: &str = "\
+RMS over the run after the discarded transient (peaks: --format csv or json). defl, tyre
+and force: the largest of the four corners' RMS; tyre: the dynamic tyre load over the
+static load (above about 1/3 the wheel often unloads).
+";
 
 #[cfg(test)]
 mod tests {
@@ -219,11 +227,17 @@ mod tests {
         ];
         let text = table(&results);
         let lines: Vec<&str> = text.lines().collect();
-        assert_eq!(lines.len(), 4);
+        let (rows, note) = lines.split_at(4);
+        assert_eq!(note.join("\n") + "\n", TABLE_NOTE, "{text}");
         let end = |line: &str, word: &str| line.find(word).map(|at| at + word.len());
-        let header = end(lines[0], "vertical").expect("the header names the column");
-        assert_eq!(end(lines[2], "0.0000"), Some(header), "{text}");
-        assert_eq!(end(lines[3], "0.0000"), Some(header), "{text}");
-        assert!(lines.iter().all(|l| l.len() == lines[0].len()), "{text}");
+        let header = end(rows[0], "vert RMS").expect("the header names the column");
+        assert_eq!(end(rows[2], "0.0000"), Some(header), "{text}");
+        assert_eq!(end(rows[3], "0.0000"), Some(header), "{text}");
+        assert!(rows.iter().all(|l| l.len() == rows[0].len()), "{text}");
+        assert_eq!(
+            rows[0].matches(" RMS").count(),
+            6,
+            "every metric says RMS: {text}"
+        );
     }
 }

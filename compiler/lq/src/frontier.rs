@@ -125,6 +125,23 @@ pub fn default_sweep(force_rms: f64) -> Vec<(Sweep, f64, f64)> {
         .collect()
 }
 
+/// The default sweep with the force range widened to cover `forces` (each controller's
+/// largest actuator force RMS, N): from 0.8× the smallest non-zero one (if below 250 N) to
+/// 1.1× the largest (if above 3000 N), so that a plot of the curve spans every controller
+/// placed on it.
+pub fn sweep_covering(force_rms: f64, forces: &[f64]) -> Vec<(Sweep, f64, f64)> {
+    let active = forces.iter().copied().filter(|f| f.is_finite() && *f > 0.0);
+    let lo = active.clone().fold(250.0, |lo: f64, f| lo.min(0.8 * f));
+    let hi = active.fold(3000.0, |hi: f64, f| hi.max(1.1 * f));
+    let n = 10;
+    let lerp = |a: f64, b: f64, i: usize| a + (b - a) * i as f64 / (n - 1) as f64;
+    default_sweep(force_rms)
+        .into_iter()
+        .filter(|(sweep, _, _)| *sweep == Sweep::Travel)
+        .chain((0..n).map(|i| (Sweep::Force, 1.0, lerp(lo, hi, i))))
+        .collect()
+}
+
 /// The smallest body vertical RMS of an LQ controller no worse than `values` on pitch,
 /// roll, every corner's travel and tyre load and every force RMS.
 pub fn dominance(
@@ -204,4 +221,30 @@ pub fn cell_report(
         controllers,
         curve,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_force_sweep_covers_every_controller() {
+        let force = |sweep: &[(Sweep, f64, f64)]| -> Vec<f64> {
+            sweep
+                .iter()
+                .filter(|p| p.0 == Sweep::Force)
+                .map(|p| p.2)
+                .collect()
+        };
+        let default = force(&sweep_covering(2000.0, &[0.0, 900.0]));
+        assert_eq!((default[0], default[9]), (250.0, 3000.0));
+        let wide = force(&sweep_covering(2000.0, &[0.0, 100.0, 5000.0]));
+        assert_eq!(wide.len(), 10);
+        assert!(
+            (wide[0] - 80.0).abs() < 1e-9 && (wide[9] - 5500.0).abs() < 1e-9,
+            "{wide:?}"
+        );
+        let travel = sweep_covering(2000.0, &[100.0]);
+        assert_eq!(travel.iter().filter(|p| p.0 == Sweep::Travel).count(), 10);
+    }
 }

@@ -49,7 +49,7 @@ use fcl_experiment::values::positive;
 
 /// Keys and statement keywords of a TUNE block (`""` is a bare-expression statement, the
 /// continuation of the TARGET or SUBJECT_TO before it).
-const KEYS: &[&str] = &[
+pub const KEYS: &[&str] = &[
     "EXPERIMENT",
     "REFERENCE",
     "SEEDS",

@@ -1,8 +1,9 @@
 //! Writing tuned values back into the source text.
 //!
-//! Each varied setting's value is replaced by span in the original text (so comments and
-//! layout survive), in the unit it was written in, rounded to six significant digits;
-//! the result is then put through the canonical formatter.
+//! Each varied setting's value is replaced by span in the original text, in the unit it
+//! was written in, rounded to six significant digits. Nothing else changes: comments,
+//! blank lines, spacing, keyword case and the order of items stay byte for byte as the
+//! user wrote them (the file is not put through the formatter).
 
 use fcl_lang::diagnostic::Diagnostic;
 
@@ -32,10 +33,11 @@ pub fn written_values(params: &[TunedParameter], values: &[f64]) -> Vec<f64> {
 }
 
 /// `source` with each parameter's value replaced by the matching entry of `values` (SI),
-/// then formatted.
+/// and every other byte kept. The result is parsed once more, so that an edit that broke
+/// the file is an error here rather than a file that no longer loads.
 #[allow(
     clippy::result_large_err,
-    reason = "the formatter returns a plain Diagnostic"
+    reason = "the parser returns a plain Diagnostic"
 )]
 pub fn tuned_source(
     source: &str,
@@ -63,5 +65,6 @@ pub fn tuned_source(
     for (start, end, text) in edits {
         out.replace_range(start..end, &text);
     }
-    fcl_lang::format_source(&out)
+    fcl_lang::parse(&out)?;
+    Ok(out)
 }
