@@ -9,6 +9,7 @@ mod convert_corpus;
 mod experiment;
 mod file_safety;
 mod fuzzylite_exports;
+mod language_docs;
 mod layout;
 mod lq;
 mod lsp;
