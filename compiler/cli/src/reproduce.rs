@@ -107,7 +107,7 @@ pub fn run(args: Args) -> ExitCode {
         results.len(),
         rayon::current_num_threads()
     );
-    match write_outputs(&args.out, &args.file, &program.experiments, &results) {
+    match write_outputs(&args.out, &file, &program.experiments, &results) {
         Ok(n) => println!("wrote results.csv and {n} plots to {}", args.out.display()),
         Err(e) => {
             STDERR.say(&e);
