@@ -8,8 +8,8 @@
 /// One lexical piece of a source, in order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Piece {
-    /// A closed comment (`(* *)`, `/* */`, `//` to the end of the line), with its span.
-    Comment(usize, usize),
+    /// A closed comment (`(* *)`, `/* */`, `//` to the end of the line), at its start.
+    Comment(usize),
     /// A closed string literal, quotes included.
     Str(usize, usize),
     /// A comment opener (`(*` or `/*`) that is never closed, at its offset. The grammar
@@ -45,7 +45,7 @@ pub(crate) fn pieces(source: &str) -> impl Iterator<Item = Piece> + '_ {
             match find(bytes, i + 2, closer) {
                 Some(end) => {
                     i = end;
-                    Piece::Comment(start, end)
+                    Piece::Comment(start)
                 }
                 None => {
                     i += 1;
@@ -57,7 +57,7 @@ pub(crate) fn pieces(source: &str) -> impl Iterator<Item = Piece> + '_ {
                 .iter()
                 .position(|&b| b == b'\n' || b == b'\r')
                 .map_or(bytes.len(), |p| start + p);
-            Piece::Comment(start, i)
+            Piece::Comment(start)
         } else if bytes[i] == b'"' {
             match rest[1..].iter().position(|&b| b == b'"' || b == b'\n') {
                 Some(p) if rest[1 + p] == b'"' => {
@@ -134,7 +134,7 @@ pub(crate) fn unclosed_before(source: &str, pos: usize) -> Option<Piece> {
 
 fn start_of(p: Piece) -> usize {
     match p {
-        Piece::Comment(s, _)
+        Piece::Comment(s)
         | Piece::Str(s, _)
         | Piece::UnclosedComment(s)
         | Piece::UnclosedStr(s)
@@ -154,9 +154,9 @@ mod tests {
             got,
             vec![
                 Piece::Byte(0),
-                Piece::Comment(2, 11),
+                Piece::Comment(2),
                 Piece::Str(12, 16),
-                Piece::Comment(17, 21),
+                Piece::Comment(17),
                 Piece::Byte(22),
             ]
         );

@@ -297,7 +297,7 @@ END_FUNCTION_BLOCK",
 /// lowered and evaluated without exhausting a test thread's stack, with the right result.
 #[test]
 fn a_flat_rule_of_a_thousand_clauses_checks_lowers_and_evaluates() {
-    let clauses = vec!["x IS hi"; 1000].join(" AND ");
+    let clauses = ["x IS hi"; 1000].join(" AND ");
     let source = format!(
         "FUNCTION_BLOCK b
 VAR_INPUT x : REAL; END_VAR
