@@ -8,6 +8,7 @@ use fcl_lang::ast::{
     Expr, FbMember, FunctionBlock, Ident, Span, Term, Value, VarDecl, VarItem, VarKind, VarSection,
 };
 use fcl_lang::diagnostic::{Code, Diagnostic};
+use std::collections::HashMap;
 
 use super::suggest::did_you_mean;
 
@@ -21,6 +22,9 @@ pub struct Var<'a> {
     pub section: Option<&'a VarSection>,
     /// Its terms in definition order, duplicates removed.
     pub terms: Vec<TermName<'a>>,
+    /// The index in `terms` of each name: a lookup per rule clause and per term must not
+    /// scan every term (that made checking quadratic in the number of terms).
+    index: HashMap<&'a str, usize>,
 }
 
 /// A term name and where it was defined.
@@ -47,7 +51,7 @@ impl<'a> Var<'a> {
 
     /// Index of the term called `name`.
     pub fn term(&self, name: &str) -> Option<usize> {
-        self.terms.iter().position(|t| t.name == name)
+        self.index.get(name).copied()
     }
 }
 
@@ -77,6 +81,7 @@ impl<'a> Scope<'a> {
                         kind: vars.kind,
                         section: None,
                         terms: Vec::new(),
+                        index: HashMap::new(),
                     });
                 }
             }
@@ -214,6 +219,7 @@ fn add_term<'a>(
         );
         return;
     }
+    var.index.insert(&ident.name, var.terms.len());
     var.terms.push(TermName {
         name: &ident.name,
         span: ident.span,
