@@ -719,6 +719,9 @@ const FAILING: &[Failing] = &[
     failing(&["tune", "experiment.fcl"], 1, false),
     failing(&["tune", "experiment.fcl", "--tune", "x"], 1, false),
     failing(&["tune", "experiment.fcl", "--seed", "abc"], 2, false),
+    // No client on stdin: the initialize handshake cannot happen.
+    failing(&["lsp"], 1, false),
+    failing(&["lsp", "extra"], 2, false),
 ];
 
 #[test]

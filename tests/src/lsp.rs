@@ -174,14 +174,12 @@ fn a_half_typed_file_gets_diagnostics_and_completion_and_never_a_crash() {
     assert_eq!(labels, ["N", "Z", "P"]);
     // Every prefix of the paper's rule base, with every request at its end.
     let full = model("paper-fuzzy-pid.fcl");
-    let mut version = 2;
-    for cut in (0..full.len())
+    let cuts = (0..full.len())
         .step_by(211)
-        .filter(|&c| full.is_char_boundary(c))
-    {
+        .filter(|&c| full.is_char_boundary(c));
+    for (i, cut) in cuts.enumerate() {
         let text = &full[..cut];
-        client.change(&u, version, text);
-        version += 1;
+        client.change(&u, i as i64 + 2, text);
         let here = text_position(&u, text, cut);
         for method in [
             "textDocument/hover",

@@ -76,6 +76,13 @@ pub fn run(_args: Args) -> ExitCode {
     let joined = threads.join();
     match (served, joined) {
         (Ok(()), Ok(())) => ExitCode::SUCCESS,
+        (Err(fcl_lsp::ServeError::Protocol(e)), _) if e.channel_is_disconnected() => {
+            STDERR.say(
+                "stdin closed before an LSP client said `initialize` \
+                 (an editor starts `fcl lsp` and speaks LSP to it; see docs/editor.md)",
+            );
+            ExitCode::FAILURE
+        }
         (Err(e), _) => {
             STDERR.say(&e.to_string());
             ExitCode::FAILURE

@@ -8,6 +8,11 @@
 //! (files with IMPORTs or data blocks, whose loader lives in packages above this one), so
 //! every part is testable in memory.
 
+// `lsp_types::Uri` holds a lazily filled cell, which clippy takes for interior mutability of
+// a map key; its order and hash are those of its text, which never changes (rust-analyzer
+// allows the lint for the same reason).
+#![allow(clippy::mutable_key_type)]
+
 mod actions;
 mod analysis;
 mod completion;
