@@ -181,7 +181,7 @@ fn draw_legend_marker(
 }
 
 /// The finite points of a series.
-fn finite<'p>(points: &'p [(f64, f64)]) -> impl Iterator<Item = (f64, f64)> + 'p {
+fn finite(points: &[(f64, f64)]) -> impl Iterator<Item = (f64, f64)> + '_ {
     points
         .iter()
         .copied()
