@@ -923,12 +923,12 @@ fn tuned_membership_function_peaks_beat_the_start_when_resimulated() {
     };
     let (n, p) = (end("damper.u.N.P2"), end("damper.u.P.P2"));
     assert!(n != -0.2 && p != 0.2, "the peaks moved: {n}, {p}");
-    // The tuned numbers stand where the start's were, the other vertices and the comments
-    // untouched, and the tuned file checks clean.
+    // The tuned numbers stand where the start's were, the other vertices, the comments
+    // and their spacing untouched, and the tuned file checks clean.
     let tuned = std::fs::read_to_string(dir.path().join("tuned.fcl")).unwrap();
     assert!(
         tuned.contains(&format!(
-            "TERM N := TRIAN -1 {n} 0; (* the peaks -0.2 and 0.2 are tuned *)"
+            "TERM N := TRIAN -1 {n} 0;   (* the peaks -0.2 and 0.2 are tuned *)"
         )),
         "{tuned}"
     );
