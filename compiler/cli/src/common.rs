@@ -1,7 +1,7 @@
 //! What the `fcl` commands share, in one place.
 //!
-//! Every command module (`check`, `eval`, `simulate`, ...) imports from here, from `plot`
-//! and from the libraries, and never from another command module: a command can then be
+//! Every command module (`check`, `eval`, `simulate`, ...) imports from here and from the
+//! libraries, and never from another command module: a command can then be
 //! changed, or removed, without reading the others, and what two commands share has a
 //! name that says what it is rather than "the part of `simulate` that `reproduce` uses".
 //! `tests/src/cli.rs` holds the rule (`no_command_module_imports_another`).
@@ -21,6 +21,8 @@
 //! - [`progress`]: progress bars, and running experiment grids under one.
 //! - [`failures`]: the failed cells of a run, one line each.
 //! - [`lq_limit`]: the LQ ride-comfort limit of every random road and speed, as lines.
+//! - [`plot`]: time-history plots as SVG (simulate, reproduce, frontier, tune) and the
+//!   embedded font every plot uses.
 //!
 //! [`Failure`]: stderr::Failure
 //! [`Color`]: diagnostics::Color
@@ -33,6 +35,7 @@ pub mod files;
 pub mod loader;
 pub mod lq_limit;
 pub mod output;
+pub mod plot;
 pub mod progress;
 pub mod run_length;
 pub mod stderr;

@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use crate::plot::{Figure, Series, render_svg};
+use crate::common::plot::{Figure, Series, render_svg};
 use fcl_experiment::{Experiment, Named};
 use fcl_lq::frontier::{CellReport, ControllerReport, Source, cell_report, sweep_covering};
 use fcl_lq::{LoopRms, LqPlant};

@@ -22,7 +22,6 @@ mod eval;
 mod fmt;
 mod frontier;
 mod lsp;
-mod plot;
 mod reproduce;
 mod simulate;
 mod tune;

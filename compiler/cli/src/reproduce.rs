@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
-use crate::plot::{Figure, Series, render_svg};
+use crate::common::plot::{Figure, Series, render_svg};
 use fcl_experiment::run::CellResult;
 use fcl_experiment::{Experiment, RoadKind, paper, report, stats};
 use fcl_runtime::sim::History;

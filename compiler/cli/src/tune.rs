@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
-use crate::plot::{Figure, Series, render_svg};
+use crate::common::plot::{Figure, Series, render_svg};
 use fcl_tune::block::{Goal, TuneSpec};
 use fcl_tune::edit::{tuned_source, written_values};
 use fcl_tune::experiment::ExperimentProblem;
