@@ -15,6 +15,7 @@ mod lq;
 mod lsp;
 mod paper;
 mod paper_rules;
+mod plot;
 mod roundtrip;
 mod shared;
 mod table_backend;

@@ -22,6 +22,7 @@ mod eval;
 mod fmt;
 mod frontier;
 mod lsp;
+mod plot;
 mod reproduce;
 mod simulate;
 mod tune;
@@ -60,6 +61,8 @@ enum Command {
     Frontier(frontier::Args),
     /// The language server for editors, on stdio (docs/editor.md).
     Lsp(lsp::Args),
+    /// Plot every variable's terms and every output's control surface (SVG or PNG).
+    Plot(plot::Args),
 }
 
 fn main() -> ExitCode {
@@ -70,6 +73,7 @@ fn main() -> ExitCode {
     match cli.command {
         Command::Check(args) => check::run(args),
         Command::Eval(args) => eval::run(args),
+        Command::Plot(args) => plot::run(args),
         Command::Fmt(args) => fmt::run(args),
         Command::Convert(args) => convert::run(args),
         Command::Conformance(args) => conformance::run(args),

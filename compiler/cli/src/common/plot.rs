@@ -13,10 +13,20 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::{FontStyle, register_font};
 
-/// The embedded font, registered under this family name.
-const FONT_FAMILY: &str = "sans-serif";
+/// The embedded font, registered under this family name (by [`register_embedded_font`]).
+pub const FONT_FAMILY: &str = "sans-serif";
 static FONT: &[u8] = include_bytes!("plot/DejaVuSansMono.ttf");
 static REGISTER: Once = Once::new();
+
+/// Registers the embedded font under [`FONT_FAMILY`], once per process, so that every
+/// plot (time histories, `fcl plot`) lays out text the same on every machine.
+pub fn register_embedded_font() {
+    REGISTER.call_once(|| {
+        // The bytes are a valid TrueType font checked in with the source; failure here
+        // would show up as a text-layout error when drawing, which is reported, not a panic.
+        let _ = register_font(FONT_FAMILY, FontStyle::Normal, FONT);
+    });
+}
 
 /// How a series is drawn.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -277,11 +287,7 @@ fn draw_legend(
 /// under the data when asked for. Non-finite points are skipped (they would break the
 /// axis range); an empty figure gets unit axes.
 pub fn render_svg(figure: &Figure<'_>, width: u32, height: u32) -> Result<String, PlotError> {
-    REGISTER.call_once(|| {
-        // The bytes are a valid TrueType font checked in with the source; failure here
-        // would show up as a text-layout error below, which is reported, not a panic.
-        let _ = register_font(FONT_FAMILY, FontStyle::Normal, FONT);
-    });
+    register_embedded_font();
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();

@@ -1,0 +1,154 @@
+//! `fcl plot`: what a model says, drawn. For every function block (or the one named), one
+//! plot per variable with all its terms, and a control surface per output over each pair
+//! of inputs (a curve for a one-input system), the values computed by the engine
+//! (`fcl_runtime`), so that the picture is what `fcl eval` would answer.
+
+mod render;
+mod surface;
+mod terms;
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use fcl_compiler::model;
+use fcl_runtime::evaluator::Evaluator;
+use fcl_runtime::fuzzy::{Engine, FuzzySystem};
+
+use crate::common::diagnostics::{Color, render_for_stderr};
+use crate::common::files::{model_format, read_text};
+use crate::common::output::Outputs;
+use crate::common::stderr::{Failure, Stderr};
+
+use render::{Format, Picture};
+
+const STDERR: Stderr = Stderr::of("plot");
+
+/// Grid points per input axis of a surface (and of a one-input curve, times four).
+const GRID: usize = 61;
+
+/// Arguments of `fcl plot`.
+#[derive(Debug, clap::Args)]
+#[command(after_help = "\
+Files are named <block>_<variable>.<ext> (terms) and <block>_<output>_surface.<ext>
+(control surface over the two inputs, or a curve over the one input). With more than two
+inputs, one surface per pair: <block>_<output>_<a>_<b>.<ext>, the other inputs at their
+range midpoints (stated in the title).")]
+pub struct Args {
+    /// The model: .fcl, .fll (fuzzylite) or .fis (MATLAB).
+    file: PathBuf,
+    /// Plot only this FUNCTION_BLOCK (default: every block).
+    #[arg(long, value_name = "NAME")]
+    block: Option<String>,
+    /// The directory the plots are written to (it must exist).
+    #[arg(long, value_name = "DIR", default_value = ".")]
+    out: PathBuf,
+    /// Picture format.
+    #[arg(long, value_enum, default_value_t = Format::Svg)]
+    format: Format,
+}
+
+/// Runs `fcl plot`.
+pub fn run(args: Args) -> ExitCode {
+    match plot(&args) {
+        Ok(written) => {
+            for path in written {
+                println!("{}", path.display());
+            }
+            ExitCode::SUCCESS
+        }
+        Err(failure) => STDERR.fail(&failure),
+    }
+}
+
+/// Loads the systems to draw: every block, or the one named.
+fn systems(path: &Path, block: Option<&str>) -> Result<Vec<FuzzySystem>, Failure> {
+    let format = model_format(path)?;
+    let source = read_text(path)?;
+    let compiled = model::load_systems(&source, format).map_err(|diagnostics| {
+        let errors: Vec<_> = diagnostics.into_iter().filter(|d| d.is_error()).collect();
+        Failure::Diagnostics {
+            rendered: render_for_stderr(path, &source, &errors, Color::Auto),
+            message: format!("{} does not compile", path.display()),
+        }
+    })?;
+    match block {
+        Some(_) => Ok(vec![
+            model::pick_system(&compiled, block).map_err(|e| format!("{}: {e}", path.display()))?,
+        ]),
+        None => Ok(compiled.systems),
+    }
+}
+
+/// Draws everything, plans every file before writing any, and returns the paths written.
+fn plot(args: &Args) -> Result<Vec<PathBuf>, Failure> {
+    let systems = systems(&args.file, args.block.as_deref())?;
+    let mut pictures = Vec::new();
+    for system in &systems {
+        pictures.extend(pictures_of(system, &args.file)?);
+    }
+    let mut outputs = Outputs::reading(&[&args.file]);
+    let mut planned = Vec::new();
+    for picture in &pictures {
+        let path = args
+            .out
+            .join(format!("{}.{}", picture.stem(), args.format.extension()));
+        planned.push(outputs.plan(&path)?);
+    }
+    for (picture, destination) in pictures.iter().zip(&planned) {
+        let bytes = picture
+            .render(args.format)
+            .map_err(|e| format!("{}: {e}", destination.path().display()))?;
+        destination.write(&bytes)?;
+    }
+    Ok(planned.iter().map(|d| d.path().to_path_buf()).collect())
+}
+
+/// A name usable in a file name: the block's (or `block` when it has none), with
+/// anything but letters, digits, `-` and `_` replaced by `_`.
+fn file_name_part(name: &str) -> String {
+    let name = if name.is_empty() { "block" } else { name };
+    name.chars()
+        .map(|c| {
+            if c.is_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+/// The pictures of one system: its variables' terms, then its outputs' surfaces.
+fn pictures_of(system: &FuzzySystem, path: &Path) -> Result<Vec<Picture>, Failure> {
+    let block = file_name_part(&system.name);
+    let mut pictures = Vec::new();
+    let inputs = system.inputs.iter().map(|v| (v, "input"));
+    let variables = inputs
+        .map(|(v, kind)| (v.name.as_str(), kind, v.min, v.max, &v.terms))
+        .chain(
+            system
+                .outputs
+                .iter()
+                .map(|v| (v.name.as_str(), "output", v.min, v.max, &v.terms)),
+        );
+    for (name, kind, min, max, terms) in variables {
+        pictures.push(Picture::Terms(terms::VariablePlot {
+            stem: format!("{block}_{}", file_name_part(name)),
+            title: format!("{}: {name} ({kind})", system.name),
+            name: name.to_string(),
+            min,
+            max,
+            terms: terms.clone(),
+        }));
+    }
+    let engine = Engine::try_new(system.clone()).map_err(|e| format!("{}: {e}", path.display()))?;
+    pictures.extend(surface::surfaces(system, engine, &block));
+    Ok(pictures)
+}
+
+/// Evaluates `engine` at `inputs` and returns its outputs.
+fn evaluate(engine: &mut dyn Evaluator, inputs: &[f64]) -> Vec<f64> {
+    let mut outputs = vec![f64::NAN; engine.n_outputs()];
+    engine.evaluate(inputs, &mut outputs);
+    outputs
+}
