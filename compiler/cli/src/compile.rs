@@ -248,7 +248,10 @@ fn write_c(
     // Both are planned before either is written, so a refused second file leaves the
     // first as it was.
     let destinations = [outputs.plan(&h)?, outputs.plan(&c)?];
-    for (destination, text) in destinations.iter().zip([&generated.header, &generated.source]) {
+    for (destination, text) in destinations
+        .iter()
+        .zip([&generated.header, &generated.source])
+    {
         destination.write(text.as_bytes())?;
     }
     Ok(Written {

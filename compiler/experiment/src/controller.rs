@@ -15,7 +15,7 @@ use fcl_runtime::control::{
 use super::FunctionBlocks;
 use super::block::{Keys, ok};
 use super::values::{
-    choice, ident, non_negative, positive, quantity, tagged, value_span, whole_number,
+    Tagged, choice, ident, non_negative, positive, quantity, tagged, value_span, whole_number,
 };
 use fcl_compiler::units::Dimension;
 use fcl_lang::suggest::closest;
@@ -368,7 +368,7 @@ fn lq(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> Option<LqController> {
     let tags = ok(tagged(v, LQ_WEIGHTS), diags)?;
     let mut w = [Some(0.0); 6];
     let mut force_given = false;
-    for (tag, value, _) in tags {
+    for Tagged { tag, value, .. } in tags {
         // A borrowed or a rebuilt (negated) value: see `values::tagged`.
         let value: &Value = &value;
         let i = LQ_WEIGHTS.iter().position(|t| *t == tag).unwrap_or(0);
@@ -419,7 +419,7 @@ fn alpha(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> Option<GainIncrementSc
     let v = keys.require("ALPHA", "gain increments `(P .., I .., D ..)`", diags)?;
     let tags = ok(tagged(v, &["P", "I", "D"]), diags)?;
     let mut out = [None; 3];
-    for (tag, value, _) in tags {
+    for Tagged { tag, value, .. } in tags {
         // A borrowed or a rebuilt (negated) value: see `values::tagged`.
         let value: &Value = &value;
         let (i, dim) = match tag {
@@ -441,7 +441,7 @@ fn scaling(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> Option<InputScaling>
     let v = keys.require("SCALE", "input scaling `(E .., EC ..)`", diags)?;
     let tags = ok(tagged(v, &["E", "EC"]), diags)?;
     let mut out = [None; 2];
-    for (tag, value, _) in tags {
+    for Tagged { tag, value, .. } in tags {
         // A borrowed or a rebuilt (negated) value: see `values::tagged`.
         let value: &Value = &value;
         let (i, dim) = match tag {
@@ -533,7 +533,13 @@ fn table_evaluator(
         span: value_span(v),
     };
     let size = match ok(tagged(&whole, &["GRID", "MAX_ERROR"]), diags)?.as_slice() {
-        [("GRID", n, _)] => {
+        [
+            Tagged {
+                tag: "GRID",
+                value: n,
+                ..
+            },
+        ] => {
             let n = ok(whole_number(n), diags)?;
             if !(2..=257).contains(&n) {
                 diags.push(
@@ -548,7 +554,7 @@ fn table_evaluator(
             }
             GridSize::Points(vec![n as usize])
         }
-        [(_, e, _)] => GridSize::MaxError(ok(positive(e, Dimension::NONE), diags)?),
+        [Tagged { value: e, .. }] => GridSize::MaxError(ok(positive(e, Dimension::NONE), diags)?),
         _ => {
             diags.push(
                 Diagnostic::error(

@@ -14,7 +14,7 @@ use fcl_runtime::road::{
 
 use super::SourceLoader;
 use super::block::{Keys, ok};
-use super::values::{choice, ident, positive, quantity, string, tagged, value_span};
+use super::values::{Tagged, choice, ident, positive, quantity, string, tagged, value_span};
 use fcl_compiler::units::Dimension;
 
 /// Every key a ROAD block understands.
@@ -143,7 +143,12 @@ fn random(keys: &Keys<'_>, args: &Value, diags: &mut Vec<Diagnostic>) -> Option<
     let tags = ok(tagged(args, &["CLASS", "GQ", "N0", "N00"]), diags)?;
     let mut road = paper;
     let mut roughness = None;
-    for (tag, v, span) in tags {
+    for Tagged {
+        tag,
+        value: v,
+        span,
+    } in tags
+    {
         // A borrowed or a rebuilt (negated) value: see `values::tagged`.
         let v: &Value = &v;
         match tag {
@@ -265,7 +270,7 @@ fn noise(v: &Value, diags: &mut Vec<Diagnostic>) -> Option<NoiseConvention> {
         span: value_span(v),
     };
     let tags = ok(tagged(&whole, &["POWER"]), diags)?;
-    let Some((_, p, _)) = tags.first() else {
+    let Some(Tagged { value: p, .. }) = tags.first() else {
         diags.push(
             Diagnostic::error(
                 Code::MissingKey,
@@ -310,7 +315,12 @@ fn sine(keys: &Keys<'_>, args: &Value, diags: &mut Vec<Diagnostic>) -> Option<Si
     )?;
     let mut amplitude = None;
     let mut period = None;
-    for (tag, v, span) in tags {
+    for Tagged {
+        tag,
+        value: v,
+        span,
+    } in tags
+    {
         // A borrowed or a rebuilt (negated) value: see `values::tagged`.
         let v: &Value = &v;
         match tag {
@@ -358,7 +368,7 @@ fn bump(
 ) -> Option<BumpRoad> {
     let tags = ok(tagged(args, &["HEIGHT", "LENGTH", "START"]), diags)?;
     let (mut height, mut length, mut start) = (None, None, Some(0.0));
-    for (tag, v, _) in tags {
+    for Tagged { tag, value: v, .. } in tags {
         // A borrowed or a rebuilt (negated) value: see `values::tagged`.
         let v: &Value = &v;
         match tag {

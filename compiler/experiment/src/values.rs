@@ -298,6 +298,18 @@ pub fn choice(name: &Ident, what: &str, options: &[&'static str]) -> Result<usiz
     })
 }
 
+/// One `TAG value` pair of a tagged list, with the tag spelt as declared.
+#[derive(Clone, Debug)]
+pub struct Tagged<'a> {
+    /// The tag as the caller declared it (the source may spell it in another case).
+    pub tag: &'static str,
+    /// The value: borrowed from the tree, or rebuilt when the grammar read a negative
+    /// value as a difference (see [`tagged`]).
+    pub value: Cow<'a, Value>,
+    /// The whole pair, for diagnostics.
+    pub span: Span,
+}
+
 /// The `TAG value` pairs of a tagged list such as `(UNSPRUNG 35 kg, SPRING 20.6 kN/m)`,
 /// checked against the allowed tags (unknown tags and duplicates are errors).
 ///
@@ -308,8 +320,8 @@ pub fn choice(name: &Ident, what: &str, options: &[&'static str]) -> Result<usiz
 pub fn tagged<'a>(
     value: &'a Value,
     allowed: &[&'static str],
-) -> Result<Vec<(&'static str, Cow<'a, Value>, Span)>, Diagnostic> {
-    let mut out: Vec<(&'static str, Cow<'a, Value>, Span)> = Vec::new();
+) -> Result<Vec<Tagged<'a>>, Diagnostic> {
+    let mut out: Vec<Tagged<'a>> = Vec::new();
     for item in list(value) {
         let (tag, value, span) = match item {
             Value::Tagged {
@@ -331,16 +343,20 @@ pub fn tagged<'a>(
             },
         };
         let i = choice(tag, "field", allowed)?;
-        if let Some((_, _, first)) = out.iter().find(|(t, _, _)| *t == allowed[i]) {
+        if let Some(first) = out.iter().find(|t| t.tag == allowed[i]).map(|t| t.span) {
             return Err(Diagnostic::error(
                 Code::DuplicateKey,
                 format!("`{}` given twice", allowed[i]),
                 tag.span,
             )
             .with_label("given again here")
-            .with_secondary(*first, "first given here"));
+            .with_secondary(first, "first given here"));
         }
-        out.push((allowed[i], value, span));
+        out.push(Tagged {
+            tag: allowed[i],
+            value,
+            span,
+        });
     }
     Ok(out)
 }

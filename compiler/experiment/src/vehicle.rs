@@ -10,7 +10,7 @@ use fcl_lang::diagnostic::{Code, Diagnostic};
 use fcl_runtime::vehicle::{CornerParams, VehicleParams};
 
 use super::block::{Keys, ok};
-use super::values::{non_negative, positive, tagged, value_span};
+use super::values::{Tagged, non_negative, positive, tagged, value_span};
 use fcl_compiler::units::Dimension;
 
 /// Every key a VEHICLE block understands.
@@ -135,7 +135,7 @@ fn corners(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> Option<[CornerParams
             return None;
         };
         let mut out = [None; 4];
-        for (tag, v, _) in tags {
+        for Tagged { tag, value: v, .. } in tags {
             // A borrowed or a rebuilt (negated) value: see `values::tagged`.
             let v: &Value = &v;
             let field = CORNER_TAGS.iter().position(|t| *t == tag).unwrap_or(0);
