@@ -748,6 +748,11 @@ const FAILING: &[Failing] = &[
     failing(&["tune", "experiment.fcl"], 1, false),
     failing(&["tune", "experiment.fcl", "--tune", "x"], 1, false),
     failing(&["tune", "experiment.fcl", "--seed", "abc"], 2, false),
+    failing(&["plot", "nowhere.fcl"], 1, false),
+    failing(&["plot", "bad.fcl"], 1, true),
+    failing(&["plot", "good.fcl", "--block", "nope"], 1, false),
+    failing(&["plot", "good.fcl", "--format", "gif"], 2, false),
+    failing(&["plot", "good.fcl", "--out", "missing/dir"], 1, false),
     // No client on stdin: the initialize handshake cannot happen.
     failing(&["lsp"], 1, false),
     failing(&["lsp", "extra"], 2, false),

@@ -29,6 +29,10 @@ const GRID: usize = 61;
 /// Arguments of `fcl plot`.
 #[derive(Debug, clap::Args)]
 #[command(after_help = "\
+Examples:
+  fcl plot models/paper-fuzzy-pid.fcl --out plots
+  fcl plot controller.fcl --block corner --format png
+
 Files are named <block>_<variable>.<ext> (terms) and <block>_<output>_surface.<ext>
 (control surface over the two inputs, or a curve over the one input). With more than two
 inputs, one surface per pair: <block>_<output>_<a>_<b>.<ext>, the other inputs at their
