@@ -752,7 +752,7 @@ const FAILING: &[Failing] = &[
     failing(&["plot", "bad.fcl"], 1, true),
     failing(&["plot", "good.fcl", "--block", "nope"], 1, false),
     failing(&["plot", "good.fcl", "--format", "gif"], 2, false),
-    failing(&["plot", "good.fcl", "--out", "missing/dir"], 1, false),
+    failing(&["plot", "good.fcl", "--out", "good.fcl"], 1, false),
     // No client on stdin: the initialize handshake cannot happen.
     failing(&["lsp"], 1, false),
     failing(&["lsp", "extra"], 2, false),

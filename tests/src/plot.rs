@@ -137,14 +137,28 @@ fn plot_errors_are_in_the_one_style() {
     let model = model.to_str().unwrap();
     fails_with(dir.path(), &["plot", model, "--block", "nope"], "nope");
     fails_with(dir.path(), &["plot", model, "--format", "gif"], "gif");
-    fails_with(
-        dir.path(),
-        &["plot", model, "--out", "missing/dir"],
-        "missing",
-    );
     assert_eq!(
         std::fs::read_dir(dir.path()).unwrap().count(),
         0,
         "nothing written"
     );
+    // An --out that is a file, not a directory, is refused and left as it was.
+    std::fs::write(dir.path().join("taken"), "keep").unwrap();
+    fails_with(dir.path(), &["plot", model, "--out", "taken"], "taken");
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("taken")).unwrap(),
+        "keep"
+    );
+}
+
+#[test]
+fn a_missing_out_directory_is_created() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = workspace_root().join("models/paper-fuzzy-pid.fcl");
+    let out = fcl(
+        dir.path(),
+        &["plot", model.to_str().unwrap(), "--out", "new/plots"],
+    );
+    assert!(out.status.success(), "{out:?}");
+    assert!(dir.path().join("new/plots/corner_gains_e.svg").is_file());
 }

@@ -43,7 +43,7 @@ pub struct Args {
     /// Plot only this FUNCTION_BLOCK (default: every block).
     #[arg(long, value_name = "NAME")]
     block: Option<String>,
-    /// The directory the plots are written to (it must exist).
+    /// The directory the plots are written to (created if missing).
     #[arg(long, value_name = "DIR", default_value = ".")]
     out: PathBuf,
     /// Picture format.
@@ -90,6 +90,10 @@ fn plot(args: &Args) -> Result<Vec<PathBuf>, Failure> {
     for system in &systems {
         pictures.extend(pictures_of(system, &args.file)?);
     }
+    // Created only once every picture has been drawn, so a model that fails leaves no
+    // empty folder behind (as `reproduce --out` does).
+    std::fs::create_dir_all(&args.out)
+        .map_err(|e| format!("cannot create the directory {}: {e}", args.out.display()))?;
     let mut outputs = Outputs::reading(&[&args.file]);
     let mut planned = Vec::new();
     for picture in &pictures {
