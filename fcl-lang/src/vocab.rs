@@ -459,6 +459,54 @@ pub fn fis_term_name(kind: TermKind) -> Option<(&'static str, TermName)> {
     Some((fis, name))
 }
 
+/// Every keyword of the grammar, in one list for the parser's "did you mean" and the
+/// language server's completion, so the two cannot disagree on what a keyword is.
+pub const KEYWORDS: &[&str] = &[
+    "IMPORT",
+    "FUNCTION_BLOCK",
+    "END_FUNCTION_BLOCK",
+    "VAR_INPUT",
+    "VAR_OUTPUT",
+    "VAR",
+    "END_VAR",
+    "REAL",
+    "RANGE",
+    "FUZZIFY",
+    "END_FUZZIFY",
+    "DEFUZZIFY",
+    "END_DEFUZZIFY",
+    "TERM",
+    "SINGLETONS",
+    "FUNCTION",
+    "RULEBLOCK",
+    "END_RULEBLOCK",
+    "RULE",
+    "IF",
+    "THEN",
+    "IS",
+    "AND",
+    "OR",
+    "NOT",
+    "WITH",
+    "RULETABLE",
+    "END_RULETABLE",
+    "OPTION",
+    "END_OPTION",
+    "VEHICLE",
+    "END_VEHICLE",
+    "ROAD",
+    "END_ROAD",
+    "CONTROLLER",
+    "END_CONTROLLER",
+    "SIMULATION",
+    "END_SIMULATION",
+    "EXPERIMENT",
+    "END_EXPERIMENT",
+    "TUNE",
+    "END_TUNE",
+    "USING",
+];
+
 #[cfg(test)]
 mod tests {
     use super::*;

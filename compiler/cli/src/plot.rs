@@ -14,10 +14,9 @@ use fcl_compiler::model;
 use fcl_runtime::evaluator::Evaluator;
 use fcl_runtime::fuzzy::{Engine, FuzzySystem};
 
-use crate::common::diagnostics::{Color, render_for_stderr};
-use crate::common::files::{model_format, read_text};
 use crate::common::output::Outputs;
 use crate::common::stderr::{Failure, Stderr};
+use crate::common::system::load_systems;
 
 use render::{Format, Picture};
 
@@ -66,15 +65,7 @@ pub fn run(args: Args) -> ExitCode {
 
 /// Loads the systems to draw: every block, or the one named.
 fn systems(path: &Path, block: Option<&str>) -> Result<Vec<FuzzySystem>, Failure> {
-    let format = model_format(path)?;
-    let source = read_text(path)?;
-    let compiled = model::load_systems(&source, format).map_err(|diagnostics| {
-        let errors: Vec<_> = diagnostics.into_iter().filter(|d| d.is_error()).collect();
-        Failure::Diagnostics {
-            rendered: render_for_stderr(path, &source, &errors, Color::Auto),
-            message: format!("{} does not compile", path.display()),
-        }
-    })?;
+    let (_, compiled) = load_systems(path)?;
     match block {
         Some(_) => Ok(vec![
             model::pick_system(&compiled, block).map_err(|e| format!("{}: {e}", path.display()))?,

@@ -9,50 +9,6 @@ use lsp_types::{CompletionItem, CompletionItemKind};
 
 use scan::{Names, Word, blank_comments, is_name_char, words};
 
-/// Keywords offered where a statement or block may start.
-const KEYWORDS: &[&str] = &[
-    "FUNCTION_BLOCK",
-    "END_FUNCTION_BLOCK",
-    "VAR_INPUT",
-    "VAR_OUTPUT",
-    "VAR",
-    "END_VAR",
-    "REAL",
-    "FUZZIFY",
-    "END_FUZZIFY",
-    "DEFUZZIFY",
-    "END_DEFUZZIFY",
-    "RULEBLOCK",
-    "END_RULEBLOCK",
-    "RULE",
-    "IF",
-    "THEN",
-    "IS",
-    "NOT",
-    "AND",
-    "OR",
-    "WITH",
-    "TERM",
-    "RULETABLE",
-    "END_RULETABLE",
-    "OPTION",
-    "END_OPTION",
-    "IMPORT",
-    "VEHICLE",
-    "END_VEHICLE",
-    "ROAD",
-    "END_ROAD",
-    "CONTROLLER",
-    "END_CONTROLLER",
-    "SIMULATION",
-    "END_SIMULATION",
-    "EXPERIMENT",
-    "END_EXPERIMENT",
-    "TUNE",
-    "END_TUNE",
-    "USING",
-];
-
 /// Hedges, which may stand between `IS` and the term.
 const HEDGES: &[&str] = &["very", "somewhat", "extremely", "seldom", "not", "any"];
 
@@ -96,7 +52,10 @@ pub fn complete(text: &str, offset: usize) -> Vec<CompletionItem> {
         section_keys(&before).iter().copied(),
         CompletionItemKind::PROPERTY,
     );
-    out.extend(items(KEYWORDS.iter().copied(), CompletionItemKind::KEYWORD));
+    out.extend(items(
+        fcl_lang::vocab::KEYWORDS.iter().copied(),
+        CompletionItemKind::KEYWORD,
+    ));
     out.extend(items(
         names.vars.iter().map(String::as_str),
         CompletionItemKind::VARIABLE,

@@ -166,56 +166,15 @@ fn misspelt_key_keyword(source: &str, span: Span, expected: &[&str]) -> Option<D
 /// four letters are left alone: too many short names are one edit from `IS` or `OR`.
 fn misspelt_keyword(word: &str) -> Option<&'static str> {
     let is_word = word.len() >= 4 && word.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
-    if !is_word || KEYWORDS.iter().any(|k| k.eq_ignore_ascii_case(word)) {
+    if !is_word
+        || crate::vocab::KEYWORDS
+            .iter()
+            .any(|k| k.eq_ignore_ascii_case(word))
+    {
         return None;
     }
-    crate::suggest::closest(word, KEYWORDS.iter().copied())
+    crate::suggest::closest(word, crate::vocab::KEYWORDS.iter().copied())
 }
-
-/// Every keyword of the grammar (the `kw_` rules), for "did you mean".
-const KEYWORDS: &[&str] = &[
-    "IMPORT",
-    "FUNCTION_BLOCK",
-    "END_FUNCTION_BLOCK",
-    "VAR_INPUT",
-    "VAR_OUTPUT",
-    "VAR",
-    "END_VAR",
-    "RANGE",
-    "FUZZIFY",
-    "END_FUZZIFY",
-    "DEFUZZIFY",
-    "END_DEFUZZIFY",
-    "TERM",
-    "SINGLETONS",
-    "FUNCTION",
-    "RULEBLOCK",
-    "END_RULEBLOCK",
-    "RULE",
-    "IF",
-    "THEN",
-    "IS",
-    "AND",
-    "OR",
-    "NOT",
-    "WITH",
-    "RULETABLE",
-    "END_RULETABLE",
-    "OPTION",
-    "END_OPTION",
-    "VEHICLE",
-    "END_VEHICLE",
-    "ROAD",
-    "END_ROAD",
-    "CONTROLLER",
-    "END_CONTROLLER",
-    "SIMULATION",
-    "END_SIMULATION",
-    "EXPERIMENT",
-    "END_EXPERIMENT",
-    "TUNE",
-    "END_TUNE",
-];
 
 /// The punctuation worth naming in a message; the rest (`(`, `,`, operators) is implied
 /// by a rule description or would only add noise.

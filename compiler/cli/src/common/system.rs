@@ -1,8 +1,10 @@
 //! One fuzzy system from a model file of any format: the front half of every command that
-//! works on a single FUNCTION_BLOCK (`fcl eval`, `fcl compile`).
+//! works on a single FUNCTION_BLOCK (`fcl eval`, `fcl compile`) or on all of them
+//! (`fcl plot`).
 
 use std::path::Path;
 
+use fcl_compiler::lower::Compiled;
 use fcl_compiler::model;
 use fcl_runtime::fuzzy::FuzzySystem;
 
@@ -18,15 +20,7 @@ pub fn load_system(
     block: Option<&str>,
     stderr: Stderr,
 ) -> Result<(String, FuzzySystem), Failure> {
-    let format = model_format(path)?;
-    let source = read_text(path)?;
-    let compiled = model::load_systems(&source, format).map_err(|diagnostics| {
-        let errors: Vec<_> = diagnostics.into_iter().filter(|d| d.is_error()).collect();
-        Failure::Diagnostics {
-            rendered: render_for_stderr(path, &source, &errors, Color::Auto),
-            message: format!("{} does not compile", path.display()),
-        }
-    })?;
+    let (source, compiled) = load_systems(path)?;
     let system =
         model::pick_system(&compiled, block).map_err(|e| format!("{}: {e}", path.display()))?;
     if block.is_none() && compiled.systems.len() > 1 {
@@ -39,4 +33,19 @@ pub fn load_system(
         ));
     }
     Ok((source, system))
+}
+
+/// Reads any model format at `path` and compiles every function block; returns the source
+/// text with them, or the model's rendered errors.
+pub fn load_systems(path: &Path) -> Result<(String, Compiled), Failure> {
+    let format = model_format(path)?;
+    let source = read_text(path)?;
+    let compiled = model::load_systems(&source, format).map_err(|diagnostics| {
+        let errors: Vec<_> = diagnostics.into_iter().filter(|d| d.is_error()).collect();
+        Failure::Diagnostics {
+            rendered: render_for_stderr(path, &source, &errors, Color::Auto),
+            message: format!("{} does not compile", path.display()),
+        }
+    })?;
+    Ok((source, compiled))
 }
