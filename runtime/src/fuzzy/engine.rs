@@ -28,6 +28,14 @@ use super::system::{
 use super::term::{Term, TermContext};
 use crate::evaluator::Evaluator;
 
+mod explain;
+pub use explain::{
+    AGGREGATE_SAMPLES, ActivatedTerm, Aggregate, AggregateSource, Breakpoint, Cell, DefaultReason,
+    DefaultTaken,
+    Explanation, OutputExplanation, PropositionDegree, RuleExplanation,
+};
+use explain::TraceEvent;
+
 /// Largest number of table entries (terms × resolution) sampled at build time per output.
 const MAX_TABLE_ENTRIES: usize = 1 << 20;
 
@@ -140,6 +148,8 @@ pub struct Engine {
     /// that a repeated term is found without a search; reset after each output.
     active_slot: Vec<u32>,
     exact: ExactScratch,
+    /// While [`Engine::explain`] runs: every rule degree and firing of the evaluation.
+    trace: Option<Vec<TraceEvent>>,
 }
 
 impl Engine {
@@ -272,6 +282,7 @@ impl Engine {
                     .unwrap_or(0)
             ],
             exact,
+            trace: None,
             system,
         })
     }
@@ -400,8 +411,9 @@ impl Engine {
         let block = &self.system.rule_blocks[b];
         let rules = &block.rules;
         macro_rules! degree {
-            ($rule:expr) => {
-                RuleContext {
+            ($rule:expr) => {{
+                let rule: &Rule = $rule;
+                let d = RuleContext {
                     system: &self.system,
                     inputs: &self.inputs,
                     values: &self.values,
@@ -412,13 +424,21 @@ impl Engine {
                     input_offset: &self.input_offset,
                     activated: &self.activated,
                 }
-                .rule_degree(block, $rule)
-            };
+                .rule_degree(block, rule);
+                if let Some(trace) = &mut self.trace {
+                    trace.push(TraceEvent::degree(b, rules, rule, d));
+                }
+                d
+            }};
         }
         macro_rules! trigger {
-            ($rule:expr, $d:expr) => {
-                trigger(&self.system.outputs, &mut self.activated, block, $rule, $d)
-            };
+            ($rule:expr, $d:expr) => {{
+                let (rule, d): (&Rule, f64) = ($rule, $d);
+                let fired = trigger(&self.system.outputs, &mut self.activated, block, rule, d);
+                if fired && let Some(trace) = &mut self.trace {
+                    trace.push(TraceEvent::fired(b, rules, rule, d));
+                }
+            }};
         }
         match block.activation {
             Activation::General => {
@@ -946,16 +966,16 @@ impl RuleContext<'_> {
 }
 
 /// fuzzylite's `Rule::trigger` and `Consequent::modify`: hedges accumulate along the
-/// consequents, as in fuzzylite.
+/// consequents, as in fuzzylite. Returns whether the rule fired.
 fn trigger(
     outputs: &[OutputVariable],
     activated: &mut [Vec<Activated>],
     block: &RuleBlock,
     rule: &Rule,
     degree: f64,
-) {
+) -> bool {
     if !(rule.enabled && op::is_gt(degree, 0.0)) {
-        return;
+        return false;
     }
     let mut d = degree;
     for c in &rule.consequents {
@@ -968,6 +988,7 @@ fn trigger(
             });
         }
     }
+    true
 }
 
 /// Samples the maximum-aggregated activated terms of one output into `y` from its table:

@@ -6,6 +6,7 @@ mod build;
 mod conformance;
 mod defuzzifiers;
 mod exactness;
+mod explain;
 mod operators;
 mod pairwise;
 mod semantics;
