@@ -18,6 +18,10 @@
 //! (no or non-literal range, fewer than two names, a cell/column count mismatch) is left
 //! as written for the checker to report; desugaring never fails and never panics.
 
+mod origin;
+
+pub use origin::{RuleOrigin, RuleSource, rule_sources};
+
 use crate::ast::{
     Conclusion, Condition, Expr, FbMember, File, Ident, Item, Point, Rule, RuleBlockItem,
     RuleTable, Setting, Shape, Span, Term, Value, VarItem, VarSection,
@@ -182,6 +186,22 @@ pub fn partition_terms(names: &[Ident], lo: f64, hi: f64) -> Option<Vec<Term>> {
 
 /// The rules of a table, or `None` when its shape is inconsistent (left to the checker).
 fn expand_table(table: &RuleTable) -> Option<Vec<Rule>> {
+    table_cells(table).map(|cells| cells.into_iter().map(|c| c.rule).collect())
+}
+
+/// The rule of one non-empty RULETABLE cell, with the cell's position.
+struct CellRule {
+    /// Row index (0-based) in the table.
+    row: usize,
+    /// Column index (0-based).
+    column: usize,
+    /// The rule the cell expands into.
+    rule: Rule,
+}
+
+/// The rules of a table with their cells, row by row, or `None` when its shape is
+/// inconsistent (left to the checker).
+fn table_cells(table: &RuleTable) -> Option<Vec<CellRule>> {
     if table.outputs.is_empty()
         || table.rows.iter().any(|r| {
             r.cells.len() != table.columns.len()
@@ -191,8 +211,8 @@ fn expand_table(table: &RuleTable) -> Option<Vec<Rule>> {
         return None;
     }
     let mut rules = Vec::new();
-    for row in &table.rows {
-        for (col, cell) in table.columns.iter().zip(&row.cells) {
+    for (r, row) in table.rows.iter().enumerate() {
+        for (c, (col, cell)) in table.columns.iter().zip(&row.cells).enumerate() {
             let conclusions: Vec<Conclusion> = table
                 .outputs
                 .iter()
@@ -222,12 +242,16 @@ fn expand_table(table: &RuleTable) -> Option<Vec<Rule>> {
                 Box::new(is(&table.col_var, col)),
                 cell.span,
             );
-            rules.push(Rule {
-                label: None,
-                condition,
-                conclusions,
-                weight: table.weight.clone(),
-                span: cell.span,
+            rules.push(CellRule {
+                row: r,
+                column: c,
+                rule: Rule {
+                    label: None,
+                    condition,
+                    conclusions,
+                    weight: table.weight.clone(),
+                    span: cell.span,
+                },
             });
         }
     }

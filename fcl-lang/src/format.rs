@@ -32,6 +32,26 @@ pub fn format_file(file: &File) -> String {
     Printer::new(file, None).file(file)
 }
 
+/// One rule as `fcl fmt` writes it, without the `;`: `IF e IS ZE AND ec IS NM THEN dKp IS
+/// PM` (a label as `RULE 1 : ...`). For showing a rule alone, as `fcl eval --explain` does
+/// with the rules a RULETABLE expands into.
+pub fn format_rule(r: &Rule) -> String {
+    let mut text = String::new();
+    if let Some(l) = &r.label {
+        text.push_str(&format!("RULE {} : ", l.name));
+    }
+    text.push_str("IF ");
+    text.push_str(&expr::condition(&r.condition));
+    text.push_str(" THEN ");
+    let concl: Vec<String> = r.conclusions.iter().map(expr::conclusion).collect();
+    text.push_str(&concl.join(", "));
+    if let Some(w) = &r.weight {
+        text.push_str(" WITH ");
+        text.push_str(&expr::weight(w));
+    }
+    text
+}
+
 const INDENT: &str = "  ";
 
 /// Builds the output line by line, interleaving comments by their source spans.
@@ -263,19 +283,7 @@ impl<'a> Printer<'a> {
     }
 
     fn rule(&mut self, r: &crate::ast::Rule) {
-        let mut text = String::new();
-        if let Some(l) = &r.label {
-            text.push_str(&format!("RULE {} : ", l.name));
-        }
-        text.push_str("IF ");
-        text.push_str(&expr::condition(&r.condition));
-        text.push_str(" THEN ");
-        let concl: Vec<String> = r.conclusions.iter().map(expr::conclusion).collect();
-        text.push_str(&concl.join(", "));
-        if let Some(w) = &r.weight {
-            text.push_str(" WITH ");
-            text.push_str(&expr::weight(w));
-        }
+        let mut text = format_rule(r);
         text.push(';');
         self.line(r.span.start, r.span.end, text);
     }

@@ -15,5 +15,5 @@ mod spans;
 pub mod suggest;
 pub mod vocab;
 
-pub use format::{format_file, format_source};
+pub use format::{format_file, format_rule, format_source};
 pub use parse::parse;

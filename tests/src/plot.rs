@@ -10,7 +10,7 @@ use crate::shared::workspace_root;
 /// Checks that `svg` is well-formed XML as far as elements go: every start tag is closed,
 /// in order, and the document is one `<svg>` element. (No XML parser is a dependency; a
 /// truncated or interleaved document fails here.)
-fn assert_well_formed(svg: &str, name: &str) {
+pub(crate) fn assert_well_formed(svg: &str, name: &str) {
     let body = svg.trim();
     assert!(body.starts_with("<svg"), "{name}: does not start with <svg");
     let mut open: Vec<&str> = Vec::new();

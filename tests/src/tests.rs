@@ -7,6 +7,7 @@ mod conformance_fuzzylite;
 mod conformance_jfuzzylogic;
 mod convert_corpus;
 mod experiment;
+mod explain;
 mod file_safety;
 mod fuzzylite_exports;
 mod language_docs;

@@ -19,4 +19,5 @@ pub mod expr;
 pub mod lower;
 pub mod model;
 pub mod render;
+pub mod sources;
 pub mod units;

@@ -1,4 +1,7 @@
-//! `fcl eval`: evaluate a fuzzy system on inputs given on the command line or in a table.
+//! `fcl eval`: evaluate a fuzzy system on inputs given on the command line or in a table;
+//! with `--explain`, say why each output has its value (`explain`).
+
+mod explain;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -20,13 +23,23 @@ Examples:
   fcl eval tipper.fll --input service=3 --input food=7
   fcl eval tipper.fll --data tipper.fld               # writes an .fld table to stdout
   fcl eval controller.fcl --block corner --data grid.csv --format json
+  fcl eval models/paper-fuzzy-pid.fcl -i e=0.3 -i ec=-1.6 --explain
+  fcl eval models/paper-fuzzy-pid.fcl --data points.csv --explain --format json --plot why
 
 Rows of --data are evaluated in order on one engine, so fuzzylite's lock-previous sees
 the previous row. Columns of --data that are not inputs (e.g. the outputs of an .fld)
 are ignored. An input outside its variable's range is evaluated where it lies (as
 fuzzylite does), with a warning on stderr; --clamp clamps it into the range first (the
 clamped value is what the output shows). Non-finite values: `nan` is written where no rule fired and the default is
-nan; JSON writes nan and infinities as the strings \"nan\", \"inf\", \"-inf\".")]
+nan; JSON writes nan and infinities as the strings \"nan\", \"inf\", \"-inf\".
+
+--explain says, per point: every rule that fired with its degree and where it was written
+(the RULETABLE cell or the written rule), each output's activated terms, its aggregated
+fuzzy set as breakpoints (exact for piecewise-linear terms, sampled otherwise, and said)
+and its value, and, when an output took its DEFAULT, why: the cells at this point that
+have no rule, or the rules that exist and their degree 0. --format json gives every rule
+(fired or not) in one JSON array of points; --plot DIR draws one SVG per output per point
+(<block>_<output>_point<N>.svg): the activated terms, the aggregate shaded, the value.")]
 pub struct Args {
     /// The model: .fcl, .fll (fuzzylite) or .fis (MATLAB).
     file: PathBuf,
@@ -45,6 +58,12 @@ pub struct Args {
     /// Clamp inputs outside their variable's range into it (instead of warning).
     #[arg(long)]
     clamp: bool,
+    /// Say why each output has its value: rules and degrees, aggregates, defaults.
+    #[arg(long)]
+    explain: bool,
+    /// With --explain: draw each output's aggregate per point as SVG into DIR.
+    #[arg(long, value_name = "DIR", requires = "explain")]
+    plot: Option<PathBuf>,
 }
 
 /// What `fcl eval` writes.
@@ -58,6 +77,8 @@ pub enum OutputFormat {
     Json,
     /// `name = value` lines (outputs only; rows separated by a blank line).
     List,
+    /// The explanation in words (the default of --explain); without --explain, as list.
+    Text,
 }
 
 /// Parses `NAME=VALUE` for `--input`.
@@ -101,7 +122,7 @@ fn render(
             text.push('\n');
             text
         }
-        OutputFormat::List => {
+        OutputFormat::List | OutputFormat::Text => {
             let mut out = String::new();
             for (i, row) in rows.iter().enumerate() {
                 if i > 0 {
@@ -137,13 +158,15 @@ pub struct Loaded {
     /// Output names, in evaluator order.
     pub outputs: Vec<String>,
     /// The engine.
-    pub evaluator: Box<dyn fcl_runtime::evaluator::Evaluator>,
+    pub engine: Engine,
+    /// The model's text (for the lines --explain names).
+    pub source: String,
 }
 
 /// Loads `path` and builds an engine for `block` (or the first function block, saying so
 /// on stderr when there are several).
 fn load(path: &Path, block: Option<&str>) -> Result<Loaded, Failure> {
-    let (_, system) = load_system(path, block, STDERR)?;
+    let (source, system) = load_system(path, block, STDERR)?;
     let loaded = Loaded {
         block: system.name.clone(),
         inputs: system.inputs.iter().map(|v| v.name.clone()).collect(),
@@ -153,9 +176,8 @@ fn load(path: &Path, block: Option<&str>) -> Result<Loaded, Failure> {
             .map(|v| (!v.lock_range).then_some([v.min, v.max]))
             .collect(),
         outputs: system.outputs.iter().map(|v| v.name.clone()).collect(),
-        evaluator: Box::new(
-            Engine::try_new(system).map_err(|e| format!("{}: {e}", path.display()))?,
-        ),
+        engine: Engine::try_new(system).map_err(|e| format!("{}: {e}", path.display()))?,
+        source,
     };
     Ok(loaded)
 }
@@ -219,8 +241,31 @@ fn eval(args: &Args) -> Result<String, Failure> {
     ) {
         STDERR.say(&warning);
     }
-    let outputs =
-        fcl_compiler::conformance::evaluate_rows(model.evaluator.as_mut(), &inputs, &columns);
+    if args.explain {
+        let format = match args.format {
+            None | Some(OutputFormat::Text) => explain::Format::Text,
+            Some(OutputFormat::Json) => explain::Format::Json,
+            Some(other) => {
+                return Err(format!(
+                    "--explain writes --format text or json, not {}",
+                    clap::ValueEnum::to_possible_value(&other)
+                        .map_or_else(String::new, |v| v.get_name().to_string())
+                )
+                .into());
+            }
+        };
+        return explain::explain(
+            &mut model,
+            explain::Request {
+                path: &args.file,
+                inputs: &inputs,
+                columns: &columns,
+                format,
+                plot: args.plot.as_deref(),
+            },
+        );
+    }
+    let outputs = fcl_compiler::conformance::evaluate_rows(&mut model.engine, &inputs, &columns);
     let rows = inputs
         .rows
         .iter()

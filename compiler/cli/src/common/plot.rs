@@ -100,7 +100,7 @@ impl std::error::Error for PlotError {}
 
 /// The Okabe–Ito colours (told apart with every common colour-vision deficiency), yellow
 /// left out as too pale on white; series `i` takes colour `i`.
-const COLOURS: [RGBColor; 7] = [
+pub const COLOURS: [RGBColor; 7] = [
     RGBColor(0x00, 0x00, 0x00),
     RGBColor(0x00, 0x72, 0xb2),
     RGBColor(0xd5, 0x5e, 0x00),
