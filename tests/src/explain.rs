@@ -43,7 +43,15 @@ fn four_cells_of_each_table_fire_with_the_hand_computed_degrees() {
     let dir = tempfile::tempdir().unwrap();
     let model = paper();
     let args = [
-        "eval", &model, "-i", "e=0.3", "-i", "ec=-1.6", "--explain", "--format", "json",
+        "eval",
+        &model,
+        "-i",
+        "e=0.3",
+        "-i",
+        "ec=-1.6",
+        "--explain",
+        "--format",
+        "json",
     ];
     let doc = run_json(dir.path(), &args);
     let points = doc.as_array().expect("an array of points");
@@ -51,7 +59,10 @@ fn four_cells_of_each_table_fire_with_the_hand_computed_degrees() {
     let point = &points[0];
     // Seven terms on [-3, 3]: peaks one apart. e = 0.3 is ZE (-1, 0, 1) and PS (0, 1, 2);
     // ec = -1.6 is NM (-3, -2, -1) and NS (-2, -1, 0).
-    let e = [("ZE", triangle(-1.0, 0.0, 1.0, 0.3)), ("PS", triangle(0.0, 1.0, 2.0, 0.3))];
+    let e = [
+        ("ZE", triangle(-1.0, 0.0, 1.0, 0.3)),
+        ("PS", triangle(0.0, 1.0, 2.0, 0.3)),
+    ];
     let ec = [
         ("NM", triangle(-3.0, -2.0, -1.0, -1.6)),
         ("NS", triangle(-2.0, -1.0, 0.0, -1.6)),
@@ -77,14 +88,20 @@ fn four_cells_of_each_table_fire_with_the_hand_computed_degrees() {
             let origin = &rule["origin"];
             assert_eq!(origin["kind"], "cell");
             assert_eq!(origin["outputs"], serde_json::json!([output]));
-            assert_eq!((origin["row_var"].as_str(), origin["column_var"].as_str()), (Some("e"), Some("ec")));
+            assert_eq!(
+                (origin["row_var"].as_str(), origin["column_var"].as_str()),
+                (Some("e"), Some("ec"))
+            );
             assert_eq!(origin["row_term"], row, "{rule}");
             assert_eq!(origin["column_term"], column, "{rule}");
             let degree = rule["degree"].as_f64().unwrap();
             assert!((degree - mu_row.min(mu_column)).abs() < 1e-12, "{rule}");
             let text = format!("IF e IS {row} AND ec IS {column} THEN {output} IS ");
             assert!(rule["text"].as_str().unwrap().starts_with(&text), "{rule}");
-            assert!(origin["line"].as_u64().unwrap() > 80, "the table's line in the model");
+            assert!(
+                origin["line"].as_u64().unwrap() > 80,
+                "the table's line in the model"
+            );
         }
         // Every other rule of the table has degree 0.
         assert!(
@@ -97,7 +114,9 @@ fn four_cells_of_each_table_fire_with_the_hand_computed_degrees() {
     // The values are plain `fcl eval`'s, bit for bit (both printed from the same f64).
     let plain = run_json(
         dir.path(),
-        &["eval", &model, "-i", "e=0.3", "-i", "ec=-1.6", "--format", "json"],
+        &[
+            "eval", &model, "-i", "e=0.3", "-i", "ec=-1.6", "--format", "json",
+        ],
     );
     let outputs = point["outputs"].as_array().unwrap();
     assert_eq!(outputs.len(), 3);
@@ -112,7 +131,10 @@ fn four_cells_of_each_table_fire_with_the_hand_computed_degrees() {
         assert_eq!((xs[0], xs[xs.len() - 1]), (-1.0, 1.0));
         assert!(xs.windows(2).all(|w| w[0] <= w[1]));
         // The highest activation, 0.6, is the aggregate's top.
-        let top = aggregate.iter().map(|p| p[1].as_f64().unwrap()).fold(0.0, f64::max);
+        let top = aggregate
+            .iter()
+            .map(|p| p[1].as_f64().unwrap())
+            .fold(0.0, f64::max);
         assert!((top - 0.6).abs() < 1e-12, "{name}: top {top}");
     }
 }
@@ -121,13 +143,19 @@ fn four_cells_of_each_table_fire_with_the_hand_computed_degrees() {
 fn the_text_lists_the_fired_cells() {
     let dir = tempfile::tempdir().unwrap();
     let model = paper();
-    let out = fcl(dir.path(), &["eval", &model, "-i", "e=0.3", "-i", "ec=-1.6", "--explain"]);
+    let out = fcl(
+        dir.path(),
+        &["eval", &model, "-i", "e=0.3", "-i", "ec=-1.6", "--explain"],
+    );
     assert!(out.status.success());
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("point 1: e = 0.3, ec = -1.6"), "{text}");
     assert!(text.contains("e is ZE (0.7) or PS (0.3)"), "{text}");
     assert!(text.contains("rules fired: 12 of 147"), "{text}");
-    assert!(text.contains("degree 0.6  RULETABLE 1 (dKp) cell (e ZE, ec NM), line "), "{text}");
+    assert!(
+        text.contains("degree 0.6  RULETABLE 1 (dKp) cell (e ZE, ec NM), line "),
+        "{text}"
+    );
     assert!(text.contains("aggregate (exact, "), "{text}");
 }
 
@@ -154,20 +182,52 @@ END_FUNCTION_BLOCK
 fn the_default_names_the_cell_without_a_rule() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("gap.fcl"), GAP).unwrap();
-    let args = ["eval", "gap.fcl", "-i", "a=0", "-i", "b=1", "--explain", "--format", "json"];
+    let args = [
+        "eval",
+        "gap.fcl",
+        "-i",
+        "a=0",
+        "-i",
+        "b=1",
+        "--explain",
+        "--format",
+        "json",
+    ];
     let doc = run_json(dir.path(), &args);
     let out = &doc[0]["outputs"][0];
     assert_eq!(out["value"], 0.5);
     let reason = &out["default_reason"];
     assert_eq!(reason["taken"], "default");
-    assert_eq!(reason["cells_without_rule"], serde_json::json!([{"a": "lo", "b": "hi"}]));
+    assert_eq!(
+        reason["cells_without_rule"],
+        serde_json::json!([{"a": "lo", "b": "hi"}])
+    );
     assert_eq!(reason["rules"], serde_json::json!([1, 2, 3]));
     let text = fcl(dir.path(), &args[..7]);
     let text = String::from_utf8_lossy(&text.stdout);
-    assert!(text.contains("y = 0.500000000  (its DEFAULT: no rule fired)"), "{text}");
-    assert!(text.contains("no rule for the cell at this point: (a lo, b hi)"), "{text}");
+    assert!(
+        text.contains("y = 0.500000000  (its DEFAULT: no rule fired)"),
+        "{text}"
+    );
+    assert!(
+        text.contains("no rule for the cell at this point: (a lo, b hi)"),
+        "{text}"
+    );
     // Off the gap, a rule fires and no reason is given.
-    let doc = run_json(dir.path(), &["eval", "gap.fcl", "-i", "a=1", "-i", "b=1", "--explain", "--format", "json"]);
+    let doc = run_json(
+        dir.path(),
+        &[
+            "eval",
+            "gap.fcl",
+            "-i",
+            "a=1",
+            "-i",
+            "b=1",
+            "--explain",
+            "--format",
+            "json",
+        ],
+    );
     assert_eq!(doc[0]["outputs"][0]["default_reason"], Value::Null);
 }
 
@@ -177,7 +237,15 @@ fn rows_of_a_table_are_explained_in_order_and_plotted() {
     std::fs::write(dir.path().join("gap.fcl"), GAP).unwrap();
     std::fs::write(dir.path().join("points.csv"), "a,b\n0,1\n0.25,0.5\n").unwrap();
     let args = [
-        "eval", "gap.fcl", "--data", "points.csv", "--explain", "--format", "json", "--plot", "why",
+        "eval",
+        "gap.fcl",
+        "--data",
+        "points.csv",
+        "--explain",
+        "--format",
+        "json",
+        "--plot",
+        "why",
     ];
     let doc = run_json(dir.path(), &args);
     assert_eq!(doc.as_array().unwrap().len(), 2);
@@ -189,12 +257,31 @@ fn rows_of_a_table_are_explained_in_order_and_plotted() {
         crate::plot::assert_well_formed(&svg, &path.display().to_string());
         assert!(svg.contains(&format!("at point {n}")), "{}", path.display());
     }
-    assert!(svg_contains(&dir.path().join("why/gap_y_point2.svg"), "aggregate"));
+    assert!(svg_contains(
+        &dir.path().join("why/gap_y_point2.svg"),
+        "aggregate"
+    ));
     // A table format is refused in the one error style.
-    let out = fcl(dir.path(), &["eval", "gap.fcl", "-i", "a=0", "-i", "b=1", "--explain", "--format", "csv"]);
+    let out = fcl(
+        dir.path(),
+        &[
+            "eval",
+            "gap.fcl",
+            "-i",
+            "a=0",
+            "-i",
+            "b=1",
+            "--explain",
+            "--format",
+            "csv",
+        ],
+    );
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.starts_with("fcl eval: --explain writes --format text or json"), "{err}");
+    assert!(
+        err.starts_with("fcl eval: --explain writes --format text or json"),
+        "{err}"
+    );
 }
 
 fn svg_contains(path: &Path, text: &str) -> bool {

@@ -22,7 +22,10 @@ pub struct SystemRules {
 pub fn rule_sources(file: &File) -> Vec<SystemRules> {
     file.function_blocks()
         .map(|fb| SystemRules {
-            name: fb.name.as_ref().map_or_else(String::new, |n| n.name.clone()),
+            name: fb
+                .name
+                .as_ref()
+                .map_or_else(String::new, |n| n.name.clone()),
             blocks: fb
                 .members
                 .iter()

@@ -121,8 +121,10 @@ mod tests {
         let Item::FunctionBlock(fb) = &file.items[0] else {
             unreachable!()
         };
-        let Some(FbMember::RuleBlock(rb)) =
-            fb.members.iter().find(|m| matches!(m, FbMember::RuleBlock(_)))
+        let Some(FbMember::RuleBlock(rb)) = fb
+            .members
+            .iter()
+            .find(|m| matches!(m, FbMember::RuleBlock(_)))
         else {
             unreachable!()
         };
@@ -149,15 +151,21 @@ mod tests {
         ));
         assert!(matches!(
             &sources[4].origin,
-            RuleOrigin::Written { number: 2, label: None, .. }
+            RuleOrigin::Written {
+                number: 2,
+                label: None,
+                ..
+            }
         ));
         // The same rules, in the same order, as the desugared block.
         let desugared = crate::desugar::desugar(&file);
         let Item::FunctionBlock(fb) = &desugared.items[0] else {
             unreachable!()
         };
-        let Some(FbMember::RuleBlock(rb)) =
-            fb.members.iter().find(|m| matches!(m, FbMember::RuleBlock(_)))
+        let Some(FbMember::RuleBlock(rb)) = fb
+            .members
+            .iter()
+            .find(|m| matches!(m, FbMember::RuleBlock(_)))
         else {
             unreachable!()
         };

@@ -29,12 +29,11 @@ use super::term::{Term, TermContext};
 use crate::evaluator::Evaluator;
 
 mod explain;
+use explain::TraceEvent;
 pub use explain::{
     AGGREGATE_SAMPLES, ActivatedTerm, Aggregate, AggregateSource, Breakpoint, Cell, DefaultReason,
-    DefaultTaken,
-    Explanation, OutputExplanation, PropositionDegree, RuleExplanation,
+    DefaultTaken, Explanation, OutputExplanation, PropositionDegree, RuleExplanation,
 };
-use explain::TraceEvent;
 
 /// Largest number of table entries (terms × resolution) sampled at build time per output.
 const MAX_TABLE_ENTRIES: usize = 1 << 20;

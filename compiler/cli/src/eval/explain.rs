@@ -110,11 +110,7 @@ pub fn explain(model: &mut Loaded, request: Request<'_>) -> Result<String, Failu
 }
 
 /// The sources of `system`'s rules, flat in rule order.
-fn sources_of(
-    source: &str,
-    path: &Path,
-    system: &FuzzySystem,
-) -> Result<Vec<RuleSource>, Failure> {
+fn sources_of(source: &str, path: &Path, system: &FuzzySystem) -> Result<Vec<RuleSource>, Failure> {
     let format = model_format(path)?;
     let file = read_model(source, format)
         .map_err(|_| format!("{}: cannot read the model again", path.display()))?;
@@ -139,7 +135,11 @@ fn sources_of(
 }
 
 /// Where plots go: planned against the model (never overwritten) and each other.
-fn plan(dir: &Path, model: &Path, names: &[String]) -> Result<Vec<crate::common::output::Destination>, Failure> {
+fn plan(
+    dir: &Path,
+    model: &Path,
+    names: &[String],
+) -> Result<Vec<crate::common::output::Destination>, Failure> {
     std::fs::create_dir_all(dir)
         .map_err(|e| format!("cannot create the directory {}: {e}", dir.display()))?;
     let mut outputs = Outputs::reading(&[model]);
@@ -156,5 +156,9 @@ pub fn short(v: f64) -> String {
     }
     let text = format!("{v:.6}");
     let text = text.trim_end_matches('0').trim_end_matches('.');
-    if text == "-0" { "0".into() } else { text.to_string() }
+    if text == "-0" {
+        "0".into()
+    } else {
+        text.to_string()
+    }
 }

@@ -169,10 +169,7 @@ impl Engine {
                     default::reason(&self.system, o, taken, &memberships, &rules)
                 });
                 OutputExplanation {
-                    aggregate: out
-                        .enabled
-                        .then(|| aggregate::aggregate(self, o))
-                        .flatten(),
+                    aggregate: out.enabled.then(|| aggregate::aggregate(self, o)).flatten(),
                     activated: std::mem::take(&mut activated[o]),
                     value: values[o],
                     default,
@@ -270,7 +267,11 @@ impl Engine {
 
     /// Per output, the activated terms with the rule that activated each: the firings in
     /// the trace are in the order `trigger` pushed the terms.
-    fn attribute(&self, trace: &[TraceEvent], rules: &[RuleExplanation]) -> Vec<Vec<ActivatedTerm>> {
+    fn attribute(
+        &self,
+        trace: &[TraceEvent],
+        rules: &[RuleExplanation],
+    ) -> Vec<Vec<ActivatedTerm>> {
         let flat = |block: usize, rule: usize| {
             rules
                 .iter()

@@ -47,7 +47,10 @@ fn four_cells_fire_with_the_triangles_degrees() {
     assert_eq!(got.len(), 4, "{got:?}");
     for ((rule, degree), (want_rule, want)) in got.iter().zip(expected) {
         assert_eq!(*rule, want_rule);
-        assert!((degree - want).abs() < 1e-12, "rule {rule}: {degree} vs {want}");
+        assert!(
+            (degree - want).abs() < 1e-12,
+            "rule {rule}: {degree} vs {want}"
+        );
     }
     // 0.6, 0.4, 0.3, 0.3 by hand.
     assert!((expected[0].1 - 0.6).abs() < 1e-12 && (expected[3].1 - 0.3).abs() < 1e-12);
@@ -86,7 +89,12 @@ fn explained_values_are_the_evaluated_values() {
             let x = [-3.5 + 0.037 * k as f64, 3.2 - 0.031 * k as f64];
             let mut want = [0.0; 3];
             fast.evaluate(&x, &mut want);
-            let got: Vec<f64> = explaining.explain(&x).outputs.iter().map(|o| o.value).collect();
+            let got: Vec<f64> = explaining
+                .explain(&x)
+                .outputs
+                .iter()
+                .map(|o| o.value)
+                .collect();
             assert_eq!(bits(&got), bits(&want), "{d:?} at {x:?}");
         }
     }
@@ -114,7 +122,9 @@ fn aggregate_at(out: &OutputVariable, activated: &[engine::ActivatedTerm], x: f6
 
 /// The breakpoints' linear interpolation at `x` (right value at a jump).
 fn interpolate(points: &[engine::Breakpoint], x: f64) -> f64 {
-    let j = points.partition_point(|p| p.x <= x).clamp(1, points.len() - 1);
+    let j = points
+        .partition_point(|p| p.x <= x)
+        .clamp(1, points.len() - 1);
     let (a, b) = (points[j - 1], points[j]);
     a.mu + (b.mu - a.mu) * (x - a.x) / (b.x - a.x)
 }
@@ -133,7 +143,11 @@ fn the_aggregate_is_exact_for_triangles_and_integrates_to_the_exact_centroid() {
             assert_eq!((points[0].x, points[points.len() - 1].x), (-1.0, 1.0));
             assert!(points.windows(2).all(|w| w[0].x <= w[1].x));
             let c = centroid(points);
-            assert!((c - out.value).abs() < 1e-9, "{c} vs {} at {x:?}", out.value);
+            assert!(
+                (c - out.value).abs() < 1e-9,
+                "{c} vs {} at {x:?}",
+                out.value
+            );
             for s in 0..=400 {
                 let at = -1.0 + s as f64 * 0.005;
                 let want = aggregate_at(&system.outputs[o], &out.activated, at);
@@ -160,7 +174,10 @@ fn curved_terms_are_sampled_and_say_so() {
     assert_eq!(aggregate.source, AggregateSource::Sampled);
     assert_eq!(aggregate.points.len(), engine::AGGREGATE_SAMPLES);
     let top = aggregate.points.iter().map(|p| p.mu).fold(0.0, f64::max);
-    assert!((top - 1.0).abs() < 1e-12, "the Gaussian at its mean, clipped at 1");
+    assert!(
+        (top - 1.0).abs() < 1e-12,
+        "the Gaussian at its mean, clipped at 1"
+    );
     assert_eq!(
         explanation.outputs[1].aggregate.as_ref().unwrap().source,
         AggregateSource::Exact

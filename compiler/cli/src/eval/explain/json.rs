@@ -82,7 +82,10 @@ fn origin(p: &Point<'_>, k: usize) -> Value {
             number,
             label,
             span,
-        } => (json!({"kind": "rule", "number": number, "label": label}), *span),
+        } => (
+            json!({"kind": "rule", "number": number, "label": label}),
+            *span,
+        ),
         RuleOrigin::TableCell {
             table,
             outputs,

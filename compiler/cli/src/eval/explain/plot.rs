@@ -45,7 +45,13 @@ pub fn write_all(dir: &Path, model: &Path, points: &[Point<'_>]) -> Result<usize
 fn file_part(name: &str) -> String {
     let name = if name.is_empty() { "block" } else { name };
     name.chars()
-        .map(|c| if c.is_alphanumeric() || c == '-' || c == '_' { c } else { '_' })
+        .map(|c| {
+            if c.is_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
         .collect()
 }
 
@@ -60,7 +66,10 @@ fn draw(p: &Point<'_>, o: usize, x: &OutputExplanation) -> Result<String, PlotEr
     let var = &p.system.outputs[o];
     let (lo, hi) = (var.min, var.max);
     if !(lo.is_finite() && hi.is_finite() && lo < hi) {
-        return Err(PlotError(format!("output `{}` has no finite range", var.name)));
+        return Err(PlotError(format!(
+            "output `{}` has no finite range",
+            var.name
+        )));
     }
     let inputs: Vec<String> = p
         .system
@@ -74,7 +83,11 @@ fn draw(p: &Point<'_>, o: usize, x: &OutputExplanation) -> Result<String, PlotEr
         p.system.name,
         var.name,
         short(x.value),
-        if x.default.is_some() { " (DEFAULT)" } else { "" },
+        if x.default.is_some() {
+            " (DEFAULT)"
+        } else {
+            ""
+        },
         p.number,
         inputs.join(", ")
     );
@@ -116,7 +129,11 @@ fn draw(p: &Point<'_>, o: usize, x: &OutputExplanation) -> Result<String, PlotEr
         }
         for (k, a) in x.activated.iter().enumerate() {
             // Colour by term, so one term activated by several rules keeps its colour.
-            let first = x.activated.iter().position(|b| b.term == a.term).unwrap_or(k);
+            let first = x
+                .activated
+                .iter()
+                .position(|b| b.term == a.term)
+                .unwrap_or(k);
             let colour = COLOURS[(1 + distinct_before(x, first)) % COLOURS.len()];
             let term = &var.terms[a.term];
             let line: Vec<(f64, f64)> = (0..SAMPLES)
@@ -131,7 +148,12 @@ fn draw(p: &Point<'_>, o: usize, x: &OutputExplanation) -> Result<String, PlotEr
             chart
                 .draw_series(LineSeries::new(line, colour.stroke_width(2)))
                 .map_err(|e| err(&e))?
-                .label(format!("{} {} (rule {})", term.name, short(a.degree), a.rule + 1))
+                .label(format!(
+                    "{} {} (rule {})",
+                    term.name,
+                    short(a.degree),
+                    a.rule + 1
+                ))
                 .legend(move |(x, y)| {
                     PathElement::new([(x, y), (x + 18, y)], colour.stroke_width(2))
                 });
@@ -139,7 +161,10 @@ fn draw(p: &Point<'_>, o: usize, x: &OutputExplanation) -> Result<String, PlotEr
         if x.value.is_finite() && x.value >= lo - pad && x.value <= hi + pad {
             let v = x.value;
             chart
-                .draw_series(LineSeries::new([(v, 0.0), (v, 1.05)], BLACK.stroke_width(2)))
+                .draw_series(LineSeries::new(
+                    [(v, 0.0), (v, 1.05)],
+                    BLACK.stroke_width(2),
+                ))
                 .map_err(|e| err(&e))?
                 .label(format!("{} = {}", var.name, short(v)))
                 .legend(|(x, y)| PathElement::new([(x, y), (x + 18, y)], BLACK.stroke_width(2)));

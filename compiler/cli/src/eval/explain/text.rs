@@ -38,7 +38,9 @@ pub fn origin(p: &Point<'_>, k: usize) -> String {
             label,
             span,
         } => {
-            let label = label.as_ref().map_or_else(String::new, |l| format!(" `RULE {l}`"));
+            let label = label
+                .as_ref()
+                .map_or_else(String::new, |l| format!(" `RULE {l}`"));
             format!("written rule {number}{label}{}", line(*span))
         }
         RuleOrigin::TableCell {
@@ -71,7 +73,9 @@ fn point(out: &mut String, p: &Point<'_>) {
     for (v, mu) in p.system.inputs.iter().zip(&e.memberships) {
         let _ = writeln!(out, "  {} is {}", v.name, live_terms(&v.terms, mu));
     }
-    let fired: Vec<usize> = (0..e.rules.len()).filter(|&k| e.rules[k].fired.is_some()).collect();
+    let fired: Vec<usize> = (0..e.rules.len())
+        .filter(|&k| e.rules[k].fired.is_some())
+        .collect();
     let _ = writeln!(
         out,
         "rules fired: {} of {}{}",
@@ -140,7 +144,14 @@ fn output(out: &mut String, p: &Point<'_>, o: usize, x: &OutputExplanation) {
     let activated: Vec<String> = x
         .activated
         .iter()
-        .map(|a| format!("{} {} (rule {})", var.terms[a.term].name, short(a.degree), a.rule + 1))
+        .map(|a| {
+            format!(
+                "{} {} (rule {})",
+                var.terms[a.term].name,
+                short(a.degree),
+                a.rule + 1
+            )
+        })
         .collect();
     if !activated.is_empty() {
         let _ = writeln!(out, "  activated: {}", activated.join(", "));
@@ -175,7 +186,11 @@ fn output(out: &mut String, p: &Point<'_>, o: usize, x: &OutputExplanation) {
 fn default_reason(out: &mut String, p: &Point<'_>, o: usize, reason: &DefaultReason) {
     let e = &p.explanation;
     if reason.rules.is_empty() {
-        let _ = writeln!(out, "  no enabled rule concludes {}", p.system.outputs[o].name);
+        let _ = writeln!(
+            out,
+            "  no enabled rule concludes {}",
+            p.system.outputs[o].name
+        );
         return;
     }
     for &i in &reason.outside {
@@ -240,7 +255,11 @@ fn default_reason(out: &mut String, p: &Point<'_>, o: usize, reason: &DefaultRea
             .take(SILENT_RULES)
             .map(|&k| format!("rule {} ({})", k + 1, zero_propositions(p, k)))
             .collect();
-        let _ = writeln!(out, "  every concluding rule has degree 0: {}", zero.join(", "));
+        let _ = writeln!(
+            out,
+            "  every concluding rule has degree 0: {}",
+            zero.join(", ")
+        );
     }
 }
 

@@ -236,7 +236,14 @@ mod tests {
         let xy: Vec<(f64, f64)> = env.iter().map(|p| (p.x, p.mu)).collect();
         // Up to 0.6 at x = 0.6, flat to x = 1.4, down to 0.3 at x = 1.7 (the first
         // triangle's falling side meets the second's clip), flat to 2.7, down to 0 at 3.
-        let expected = [(0.0, 0.0), (0.6, 0.6), (1.4, 0.6), (1.7, 0.3), (2.7, 0.3), (3.0, 0.0)];
+        let expected = [
+            (0.0, 0.0),
+            (0.6, 0.6),
+            (1.4, 0.6),
+            (1.7, 0.3),
+            (2.7, 0.3),
+            (3.0, 0.0),
+        ];
         assert_eq!(xy.len(), expected.len(), "{xy:?}");
         for ((x, y), (ex, ey)) in xy.iter().zip(expected) {
             assert!((x - ex).abs() < 1e-12 && (y - ey).abs() < 1e-12, "{xy:?}");

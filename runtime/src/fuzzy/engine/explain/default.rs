@@ -77,7 +77,11 @@ pub(super) fn reason(
     dimensions.dedup();
     let live: Vec<Vec<usize>> = dimensions
         .iter()
-        .map(|&i| (0..memberships[i].len()).filter(|&t| memberships[i][t] > 0.0).collect())
+        .map(|&i| {
+            (0..memberships[i].len())
+                .filter(|&t| memberships[i][t] > 0.0)
+                .collect()
+        })
         .collect();
     let outside = dimensions
         .iter()
@@ -86,7 +90,10 @@ pub(super) fn reason(
         .map(|(&i, _)| i)
         .collect();
     let mut uncovered = Vec::new();
-    let count = live.iter().map(Vec::len).try_fold(1usize, usize::checked_mul);
+    let count = live
+        .iter()
+        .map(Vec::len)
+        .try_fold(1usize, usize::checked_mul);
     let truncated = count.is_none_or(|n| n > MAX_CELLS);
     for n in 0..count.unwrap_or(usize::MAX).min(MAX_CELLS) {
         // The n-th cell, the last dimension varying fastest.
