@@ -134,22 +134,40 @@ fn an_impossible_bound_fails_clearly_and_names_the_best_grid() {
         random_points: 1000,
         ..TableOptions::default()
     };
-    let err = table::build(&paper(), &options).unwrap_err();
+    let mut tried = Vec::new();
+    let err =
+        table::build_observed(&paper(), &options, &mut |c| tried.push(c.clone())).unwrap_err();
     let TableBuildError::BoundNotMet {
         best_points,
         best_error,
+        worst_output,
+        worst_input,
         ..
     } = &err
     else {
         panic!("expected BoundNotMet, got {err:?}");
     };
-    assert_eq!(*best_points, 33);
+    // The best is the smallest error among the grids tried (the error is not monotone
+    // in the grid, so it need not be the largest grid).
+    let best = tried
+        .iter()
+        .min_by(|a, b| a.max_abs.total_cmp(&b.max_abs))
+        .expect("grids were tried");
+    assert_eq!(
+        (vec![*best_points], *best_error),
+        (best.counts.clone(), best.max_abs)
+    );
+    assert!(tried.iter().any(|c| c.counts == vec![33]), "{tried:?}");
     let msg = err.to_string();
     assert!(
-        msg.starts_with("no table grid up to 33 points per input meets the error bound 1e-6; the best was 33 points per input with a measured error of "),
+        msg.starts_with(&format!(
+            "no table grid up to 33 points per input meets the error bound 1e-6; the best was \
+             {best_points} points per input with a measured error of {best_error:e}, largest in \
+             output `{worst_output}` at input {worst_input:?}"
+        )),
         "{msg}"
     );
-    assert!(msg.ends_with(&format!("{best_error:e}")), "{msg}");
+    assert!(["dKp", "dKi", "dKd"].contains(&worst_output.as_str()));
 }
 
 /// The figures of BENCHMARKS.md's "Lookup tables" section: grid size against measured

@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use fcl_codegen::c;
 use fcl_codegen::rust::{self, NumberType, RustOptions, Strategy};
-use fcl_codegen::table::{self, GridSize, TableOptions, artifact};
+use fcl_codegen::table::{self, GridKind, GridSize, TableOptions, artifact};
 
 use crate::common::output::Outputs;
 use crate::common::stderr::{Failure, Stderr};
@@ -27,6 +27,7 @@ Examples:
   fcl compile models/paper-fuzzy-pid.fcl --target c --float f32 -o gen/
   fcl compile models/paper-fuzzy-pid.fcl --target table --grid 33 -o gains.fclt
   fcl compile models/paper-fuzzy-pid.fcl --target table --max-error 1e-3 -o gains.fclt
+  fcl compile models/paper-fuzzy-pid.fcl --target table --grid-kind breakpoints --grid 17 -o bp.fclt
 
 --target table writes OUT (the .fclt table) and OUT with the extension .csv (a header
 line, then the nodes); inputs outside the table's box saturate. --target rust writes
@@ -51,9 +52,15 @@ pub struct Args {
         conflicts_with = "max_error"
     )]
     grid: Vec<usize>,
-    /// Table: the smallest uniform grid whose measured error is at most E.
+    /// Table: the smallest grid whose measured error is at most E (the smallest that
+    /// passes among the counts tried; the error need not fall as the grid grows).
     #[arg(long, value_name = "E")]
     max_error: Option<f64>,
+    /// Table: where the grid's nodes go. `breakpoints` puts nodes on every corner of the
+    /// input's terms (the kinks that cause most of the error) and splits each interval
+    /// evenly, so an axis has at least the --grid count.
+    #[arg(long, value_enum, value_name = "KIND", default_value = "uniform")]
+    grid_kind: GridKindArg,
     /// Rust and C: how the module computes (exact: specialised inference; table: a grid).
     #[arg(long, value_enum, default_value = "exact")]
     strategy: StrategyArg,
@@ -80,6 +87,15 @@ enum Target {
     Rust,
     /// A C99 header and source (`OUT/<block>.h`, `OUT/<block>.c`).
     C,
+}
+
+/// Where a table's nodes go.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum GridKindArg {
+    /// Evenly spaced from each input's min to its max.
+    Uniform,
+    /// On the corners of the input's piecewise-linear terms, intervals split evenly.
+    Breakpoints,
 }
 
 /// How a generated Rust module computes.
@@ -114,11 +130,36 @@ fn table_options(args: &Args) -> TableOptions {
         (None, false) => GridSize::Points(args.grid.clone()),
         (None, true) => TableOptions::default().size,
     };
+    let kind = match args.grid_kind {
+        GridKindArg::Uniform => GridKind::Uniform,
+        GridKindArg::Breakpoints => GridKind::Breakpoints,
+    };
     TableOptions {
+        kind,
         size,
         seed: args.seed,
         ..TableOptions::default()
     }
+}
+
+/// Where a table's measured error is largest, for the report: `worst error 1.6e-1 in
+/// `dKd` at e = 3, ec = -3`.
+fn worst_point(system: &fcl_runtime::fuzzy::FuzzySystem, bound: &table::ErrorBound) -> String {
+    let at: Vec<String> = system
+        .inputs
+        .iter()
+        .zip(&bound.worst_input)
+        .map(|(v, x)| format!("{} = {x}", v.name))
+        .collect();
+    let output = system
+        .outputs
+        .get(bound.worst_output)
+        .map_or("?", |v| v.name.as_str());
+    format!(
+        "worst error {:e} in `{output}` at {}",
+        bound.max_abs,
+        at.join(", ")
+    )
 }
 
 /// Does the work and returns the report for stdout.
@@ -129,9 +170,14 @@ fn compile(args: &Args) -> Result<String, Failure> {
     match args.target {
         Target::Rust | Target::C => {
             let strategy = match args.strategy {
-                StrategyArg::Exact if !args.grid.is_empty() || args.max_error.is_some() => {
+                StrategyArg::Exact
+                    if !args.grid.is_empty()
+                        || args.max_error.is_some()
+                        || args.grid_kind != GridKindArg::Uniform =>
+                {
                     return Err(Failure::Message(
-                        "--grid and --max-error size a table; use them with --strategy table"
+                        "--grid, --max-error and --grid-kind shape a table; use them with \
+                         --strategy table"
                             .to_string(),
                     ));
                 }
@@ -186,7 +232,8 @@ fn compile(args: &Args) -> Result<String, Failure> {
             table_out.write(&artifact::table_bytes(&compiled))?;
             csv_out.write(csv.as_bytes())?;
             Ok(format!(
-                "{header}\nwrote {} and {}\n",
+                "{header}\n{}\nwrote {} and {}\n",
+                worst_point(&system, &compiled.bound),
                 args.output.display(),
                 csv_path.display()
             ))

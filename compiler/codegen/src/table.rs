@@ -97,6 +97,10 @@ pub enum TableBuildError {
         best_points: usize,
         /// Its measured error.
         best_error: f64,
+        /// The output where that grid's error is largest.
+        worst_output: String,
+        /// The input point where it is largest.
+        worst_input: Vec<f64>,
     },
     /// The measured error is infinite: at `input` the exact engine and the table disagree
     /// on whether `output` is NaN (a region where the exact map is NaN, which a table
@@ -119,10 +123,13 @@ impl fmt::Display for TableBuildError {
                 limit,
                 best_points,
                 best_error,
+                worst_output,
+                worst_input,
             } => write!(
                 f,
                 "no table grid up to {limit} points per input meets the error bound {bound:e}; \
-                 the best was {best_points} points per input with a measured error of {best_error:e}"
+                 the best was {best_points} points per input with a measured error of \
+                 {best_error:e}, largest in output `{worst_output}` at input {worst_input:?}"
             ),
             TableBuildError::Unbounded { output, input } => write!(
                 f,
@@ -287,7 +294,20 @@ fn run(
                     "the error bound must be a positive number, got {bound}"
                 )));
             }
-            search(*bound, options.max_points, &mut |n| try_counts(vec![n]))?
+            let limit = options.max_points;
+            let pass =
+                search(*bound, limit, &mut |n| try_counts(vec![n])).map_err(|e| match e {
+                    SearchError::Build(e) => e,
+                    SearchError::NotMet(best) => TableBuildError::BoundNotMet {
+                        bound: *bound,
+                        limit,
+                        best_points: best.n,
+                        best_error: best.bound.max_abs,
+                        worst_output: source.outputs[best.bound.worst_output].clone(),
+                        worst_input: best.bound.worst_input,
+                    },
+                })?;
+            (pass.table, pass.bound)
         }
     };
     Ok(CompiledTable {
@@ -331,49 +351,120 @@ fn sample_and_measure(
     Ok((table, bound))
 }
 
-/// The smallest count `n` in `2..=limit` whose table meets `bound`: counts `2^k + 1` are
-/// tried in turn until one passes, then the gap to the last failing count is bisected.
-/// The bisection assumes the error falls as the grid grows; every count it returns has
-/// been measured to meet the bound.
+/// Levels of the breadth-first probe of the last octave when no count `2^k + 1` up to the
+/// limit meets the bound: level `l` tries the `2^(l-1)` odd multiples of `1/2^l` of the
+/// octave, so three levels try 7 counts.
+const PROBE_LEVELS: u32 = 3;
+
+/// Why a search found no grid.
+#[derive(Debug)]
+enum SearchError {
+    /// A grid could not be built or measured.
+    Build(TableBuildError),
+    /// No count tried met the bound; the one with the smallest error.
+    NotMet(Pass),
+}
+
+impl From<TableBuildError> for SearchError {
+    fn from(e: TableBuildError) -> Self {
+        SearchError::Build(e)
+    }
+}
+
+/// A count per input with its table and measured error: the search's answer (or, when
+/// nothing met the bound, its best).
+#[derive(Debug)]
+struct Pass {
+    n: usize,
+    table: Table,
+    bound: ErrorBound,
+}
+
+/// The smallest count `n` in `2..=limit` among those tried whose table meets `bound`.
+///
+/// The error does not fall monotonically as the grid grows (nodes that land on a term's
+/// corner remove a kink's error, nodes beside it do not: a tipper with trapezoid inputs
+/// measured 0.098 at 241 points, 0.187 at 249 and 0.119 at 257), so no step assumes it
+/// does. Counts `2, 3, 5, …, 2^k + 1` and the limit are tried until one passes; when
+/// none does, the last octave (between the last two of them) is probed breadth-first,
+/// [`PROBE_LEVELS`] levels deep. From the first passing count, the gap down to the
+/// largest failing count tried below it is bisected; a passing midpoint replaces the
+/// answer. The answer is the smallest passing count tried, and it has been measured.
 fn search(
     bound: f64,
     limit: usize,
     measure: &mut dyn FnMut(usize) -> Result<(Table, ErrorBound), TableBuildError>,
-) -> Result<(Table, ErrorBound), TableBuildError> {
-    let mut best: Option<(usize, f64)> = None;
-    let note = |n: usize, e: f64, best: &mut Option<(usize, f64)>| {
-        if best.is_none_or(|(_, b)| e < b) {
-            *best = Some((n, e));
-        }
-    };
-    let mut fail = 1;
-    let mut n = 2;
-    let mut pass = loop {
+) -> Result<Pass, SearchError> {
+    // Every count tried: its measured error and whether it met the bound.
+    let mut tried: Vec<(usize, f64, bool)> = Vec::new();
+    let mut best: Option<Pass> = None;
+    let mut try_n = |n: usize, tried: &mut Vec<(usize, f64, bool)>, best: &mut Option<Pass>| {
         let (table, b) = measure(n)?;
-        note(n, b.max_abs, &mut best);
-        if b.meets(bound) {
-            break (n, table, b);
+        let met = b.meets(bound);
+        tried.push((n, b.max_abs, met));
+        let p = Pass { n, table, bound: b };
+        if met {
+            return Ok::<_, SearchError>(Some(p));
         }
-        fail = n;
+        if best
+            .as_ref()
+            .is_none_or(|q| p.bound.max_abs < q.bound.max_abs)
+        {
+            *best = Some(p);
+        }
+        Ok(None)
+    };
+    let mut pass = None;
+    let mut n = 2;
+    while pass.is_none() {
+        pass = try_n(n, &mut tried, &mut best)?;
         if n >= limit {
-            let (best_points, best_error) = best.unwrap_or((n, b.max_abs));
-            return Err(TableBuildError::BoundNotMet {
-                bound,
-                limit,
-                best_points,
-                best_error,
-            });
+            break;
         }
         n = (2 * n - 1).min(limit);
-    };
-    while pass.0 - fail > 1 {
-        let mid = fail + (pass.0 - fail) / 2;
-        let (table, b) = measure(mid)?;
-        if b.meets(bound) {
-            pass = (mid, table, b);
-        } else {
-            fail = mid;
+    }
+    if pass.is_none() {
+        let below: Vec<usize> = tried.iter().map(|t| t.0).filter(|&t| t < limit).collect();
+        let lo = below.last().copied().unwrap_or(limit);
+        'probe: for level in 1..=PROBE_LEVELS {
+            let parts = 1usize << level;
+            for k in (1..parts).step_by(2) {
+                let m = lo + (limit - lo) * k / parts;
+                if tried.iter().any(|t| t.0 == m) {
+                    continue;
+                }
+                if let Some(p) = try_n(m, &mut tried, &mut best)? {
+                    pass = Some(p);
+                    break 'probe;
+                }
+            }
         }
     }
-    Ok((pass.1, pass.2))
+    let Some(mut pass) = pass else {
+        // At least the first count was tried and failed, so there is a best.
+        return Err(best.map_or(
+            SearchError::Build(TableBuildError::Grid("no grid was tried".into())),
+            SearchError::NotMet,
+        ));
+    };
+    let largest_fail_below = |n: usize, tried: &[(usize, f64, bool)]| {
+        tried
+            .iter()
+            .filter(|t| t.0 < n && !t.2)
+            .map(|t| t.0)
+            .max()
+            .unwrap_or(1)
+    };
+    let mut fail = largest_fail_below(pass.n, &tried);
+    while pass.n - fail > 1 {
+        let mid = fail + (pass.n - fail) / 2;
+        match try_n(mid, &mut tried, &mut best)? {
+            Some(p) => {
+                pass = p;
+                fail = largest_fail_below(pass.n, &tried);
+            }
+            None => fail = mid,
+        }
+    }
+    Ok(pass)
 }

@@ -98,6 +98,57 @@ fn the_max_error_search_returns_a_grid_that_meets_the_bound_and_a_smaller_one_th
     );
 }
 
+/// A search over a made-up error profile: the tipper with trapezoid inputs of issue 12,
+/// where 241 points per input measured 0.098, 249 measured 0.187 and 257 measured 0.119,
+/// and every other count stays above 0.1. The search must find 241 for a bound of 0.1
+/// although the error does not fall with the grid (the limit, 257, fails).
+#[test]
+fn the_max_error_search_finds_a_passing_grid_below_a_failing_limit_when_the_error_is_not_monotone()
+{
+    let tiny = build(&paper(), &options(GridSize::Points(vec![2]))).unwrap();
+    let profile = |n: usize| match n {
+        241 => 0.098,
+        249 => 0.187,
+        257 => 0.119,
+        _ => 0.1 + 10.0 / n as f64,
+    };
+    let mut tried = Vec::new();
+    let mut measure = |n: usize| {
+        tried.push(n);
+        let bound = ErrorBound {
+            max_abs: profile(n),
+            ..tiny.bound.clone()
+        };
+        Ok((tiny.table.clone(), bound))
+    };
+    let pass = search(0.1, 257, &mut measure).expect("241 meets the bound");
+    assert_eq!(pass.n, 241, "tried {tried:?}");
+    assert_eq!(pass.bound.max_abs, 0.098);
+    assert!(tried.contains(&257) && tried.contains(&240), "{tried:?}");
+    // With a passing count at the limit as well, the answer is still the smallest tried.
+    let mut tried = Vec::new();
+    let mut measure = |n: usize| {
+        tried.push(n);
+        let e = if n == 257 || n == 241 {
+            0.05
+        } else {
+            profile(n)
+        };
+        let bound = ErrorBound {
+            max_abs: e,
+            ..tiny.bound.clone()
+        };
+        Ok((tiny.table.clone(), bound))
+    };
+    let pass = search(0.1, 257, &mut measure).expect("257 meets the bound");
+    let smallest = tried
+        .iter()
+        .filter(|&&n| n == 241 || n == 257)
+        .min()
+        .copied();
+    assert_eq!(Some(pass.n), smallest, "tried {tried:?}");
+}
+
 #[test]
 fn an_impossible_bound_fails_and_states_the_best_grid() {
     let system = paper();
@@ -105,7 +156,8 @@ fn an_impossible_bound_fails_and_states_the_best_grid() {
         max_points: 9,
         ..options(GridSize::MaxError(1e-9))
     };
-    let err = build(&system, &o).unwrap_err();
+    let mut tried = Vec::new();
+    let err = build_observed(&system, &o, &mut |c| tried.push(c.clone())).unwrap_err();
     let TableBuildError::BoundNotMet {
         best_points,
         best_error,
@@ -115,7 +167,15 @@ fn an_impossible_bound_fails_and_states_the_best_grid() {
     else {
         panic!("{err:?}");
     };
-    assert_eq!((*limit, *best_points), (9, 9));
+    // The best is the smallest error tried, wherever it is: for the paper's system 8
+    // points per input measured less than the limit, 9.
+    let best = tried
+        .iter()
+        .min_by(|a, b| a.max_abs.total_cmp(&b.max_abs))
+        .expect("grids were tried");
+    assert_eq!(*limit, 9);
+    assert_eq!((vec![*best_points], *best_error), (best.counts.clone(), best.max_abs));
+    assert!(tried.iter().any(|c| c.counts == vec![9]), "{tried:?}");
     assert!(*best_error > 1e-9);
     assert!(
         err.to_string()
