@@ -85,6 +85,37 @@ fn generated_code_snapshots() {
     }
 }
 
+/// Every helper function a module carries is called: the prelude is pruned to what the
+/// code uses (a table module has no membership helpers, a module without ramps no ramp).
+#[test]
+fn generated_modules_carry_no_uncalled_helper_function() {
+    for number in NUMBER_TYPES {
+        for strategy in [Strategy::Exact, table_strategy()] {
+            let (_, g) = generated_with(strategy, number);
+            for line in g.code.lines() {
+                let t = line.trim_start();
+                let Some(rest) = t.strip_prefix("pub fn ").or_else(|| t.strip_prefix("fn ")) else {
+                    continue;
+                };
+                let name: String = rest
+                    .chars()
+                    .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+                    .collect();
+                if name == "evaluate" || name.ends_with("_f32") {
+                    continue; // the API
+                }
+                let uses = g.code.matches(&format!("{name}(")).count();
+                assert!(uses >= 2, "{}: `{name}` is never called", number.name());
+            }
+            assert!(
+                !g.code.contains("fn ramp("),
+                "{}: no ramp term",
+                number.name()
+            );
+        }
+    }
+}
+
 #[test]
 fn f64_analytic_centroid_agrees_with_the_engine_to_a_few_ulps() {
     let (_, g) = generated_cog_exact(NumberType::F64).expect("generated");
@@ -396,6 +427,24 @@ fn harness_source(number: NumberType) -> String {
         NumberType::Q16_16 => "i32",
         NumberType::Q15 => "i16",
     };
+    // The fixed-point API: ranges in the interface type, conversions to and from f32
+    // (q15: e and ec at exponent 2, outputs at 0; Q16.16: 65536 per unit).
+    let api = match number {
+        NumberType::Q15 | NumberType::Q16_16 => format!(
+            "assert_eq!(g::input_from_f32(0, -3.0), g::INPUT_MIN[0]);
+    assert_eq!(g::input_from_f32(1, 3.0), g::INPUT_MAX[1]);
+    assert_eq!(g::input_from_f32(0, f32::NAN), 0);
+    assert_eq!(g::input_from_f32(2, 1.0), 0);
+    assert_eq!(g::input_from_f32(0, 1e9), {num}::MAX);
+    assert_eq!(g::output_to_f32(0, 16384), {});",
+            if number == NumberType::Q15 {
+                "0.5"
+            } else {
+                "0.25"
+            }
+        ),
+        _ => String::new(),
+    };
     format!(
         r#"#[allow(dead_code, clippy::all)]
 mod g {{
@@ -404,6 +453,8 @@ mod g {{
 fn main() {{
     use std::io::{{BufRead, Write}};
     let _: g::Num = 0 as {num};
+    let _: [g::Num; 2] = g::INPUT_MIN;
+    {api}
     let stdin = std::io::stdin();
     let mut out = std::io::BufWriter::new(std::io::stdout());
     for line in stdin.lock().lines() {{
@@ -597,6 +648,88 @@ fn fcl_compile_writes_the_module_and_prints_the_bound() {
         "header: {code:.400}"
     );
     assert!(code.contains("pub fn evaluate(input: &[Num; 2]) -> [Num; 3]"));
+}
+
+/// One grid, one bound: the table strategy states at least what `--target table` measures
+/// on the same grid (its dense grid, random points and local search), and the model of
+/// the generated arithmetic is also measured at that check's worst point.
+#[test]
+fn the_table_strategy_states_the_bound_the_table_target_measures_on_the_same_grid() {
+    let (_, system) = paper();
+    let Strategy::Table(options) = table_strategy() else {
+        unreachable!("table_strategy is a table")
+    };
+    let table = fcl_codegen::table::build(&system, &options).expect("the table builds");
+    for number in [NumberType::F64, NumberType::Q15] {
+        let (_, g) = generated_with(table_strategy(), number);
+        for (o, (&e, &t)) in g.max_error.iter().zip(&table.bound.per_output).enumerate() {
+            assert!(
+                e >= t,
+                "{} output {o}: {e} below the table's {t}",
+                number.name()
+            );
+        }
+        if number == NumberType::F64 {
+            // f64 interpolates the same nodes: the table's check decides the bound.
+            let worst = g.max_error.iter().copied().fold(0.0, f64::max);
+            assert_eq!(worst, table.bound.max_abs, "one measurement, one number");
+        }
+    }
+}
+
+#[test]
+fn fcl_compile_puts_table_nodes_on_term_corners_and_says_where_the_worst_error_is() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let model = workspace_root().join(MODEL);
+    let model = model.to_str().expect("utf-8 path");
+    let out = crate::cli::fcl(
+        dir.path(),
+        &[
+            "compile",
+            model,
+            "--target",
+            "table",
+            "--grid-kind",
+            "breakpoints",
+            "--grid",
+            "17",
+            "-o",
+            "bp.fclt",
+        ],
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.contains("grid breakpoints 19x19 (from grid 17)"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("worst error ") && stdout.contains(" at e = "),
+        "{stdout}"
+    );
+    let refused = crate::cli::fcl(
+        dir.path(),
+        &[
+            "compile",
+            model,
+            "--target",
+            "rust",
+            "--grid-kind",
+            "breakpoints",
+            "-o",
+            "x.rs",
+        ],
+    );
+    let stderr = String::from_utf8_lossy(&refused.stderr);
+    assert_eq!(refused.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("use them with --strategy table"),
+        "{stderr}"
+    );
 }
 
 #[test]

@@ -38,6 +38,7 @@ pub mod arith;
 pub mod emit;
 pub mod model;
 pub mod plan;
+pub mod prune;
 pub mod table;
 
 use std::fmt::Write;
@@ -361,11 +362,15 @@ pub(crate) fn prepare(
             )));
         }
     }
+    // A table's own measurement (the one `--target table` states), kept so that both
+    // routes to the same grid state one bound.
+    let mut table_bound = None;
     let program = match &options.strategy {
         Strategy::Exact => Program::Exact(Plan::lower(system)?),
         Strategy::Table(t) => {
             let compiled = crate::table::build(system, t)
                 .map_err(|e| Unsupported(format!("table strategy: {e}")))?;
+            table_bound = Some(compiled.bound.clone());
             Program::Table(table::TablePlan::of(&compiled.table))
         }
     };
@@ -403,7 +408,15 @@ pub(crate) fn prepare(
         }
     };
     let model = Model { kind: model };
-    let (max_error, points, grid) = measure(system, &model, options)?;
+    // The model is also measured where the table's own check found its worst error.
+    let extra = table_bound.as_ref().map_or(&[][..], |b| &b.worst_input[..]);
+    let (mut max_error, points, grid) = measure(system, &model, options, extra)?;
+    if let Some(t) = &table_bound {
+        // One bound per grid: never below what `--target table` states for it.
+        for (e, &f) in max_error.iter_mut().zip(&t.per_output) {
+            *e = e.max(f);
+        }
+    }
     let bound: Vec<f64> = max_error.iter().map(|&e| round_up(e)).collect();
     Ok(Prepared {
         typed,
@@ -485,7 +498,8 @@ fn emit_program<A: Arith>(p: &Program<A::T>, io: &Io, one: A::T) -> (String, Foo
         Program::Exact(plan) => emit::module::<A>(plan, io, one),
         Program::Table(t) => {
             let (mut body, fp) = table::module::<A>(t, io);
-            body.push_str(&emit::prelude::<A>(io));
+            let prelude = emit::prelude::<A>(io, &body);
+            body.push_str(&prelude);
             (body, fp)
         }
     }
@@ -501,6 +515,7 @@ fn measure(
     system: &FuzzySystem,
     model: &Model,
     options: &RustOptions,
+    extra: &[f64],
 ) -> Result<(Vec<f64>, usize, usize), Unsupported> {
     let engine = Engine::try_new(system.clone()).map_err(|e| Unsupported(e.to_string()))?;
     let n = system.inputs.len();
@@ -511,7 +526,7 @@ fn measure(
         ((20_000f64).powf(1.0 / n as f64).floor() as usize).max(2)
     };
     let total = per_axis.pow(n as u32);
-    let count = total + 2 * options.random_points;
+    let count = total + 2 * options.random_points + extra.len() / n.max(1);
     // Flat storage, one row of `n` inputs per point.
     let mut points = Vec::with_capacity(count * n);
     for k in 0..total {
@@ -545,6 +560,7 @@ fn measure(
         }
         points.extend_from_slice(&x);
     }
+    points.extend_from_slice(extra);
     let chunk = 4096 * n.max(1);
     let worst = points
         .par_chunks(chunk)
@@ -650,6 +666,16 @@ pub(crate) fn header(
         "//          within 1 % of a face, seed {}), inputs quantised to the number type;",
         o.seed
     );
+    if matches!(o.strategy, Strategy::Table(_)) {
+        let _ = writeln!(
+            h,
+            "//          and at the worst point of the table's own check; per output the larger of"
+        );
+        let _ = writeln!(
+            h,
+            "//          this and that check (the bound `--target table` states for this grid);"
+        );
+    }
     let _ = writeln!(h, "//          rounded up to two digits:");
     let b: Vec<String> = system
         .outputs

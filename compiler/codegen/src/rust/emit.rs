@@ -28,6 +28,77 @@ pub enum Io {
 }
 
 impl Io {
+    /// A range end as the module's interface constant (of type `Num`, as `evaluate` takes
+    /// it): the internal literal, or for q15 the code at variable `k`'s exponent, rounded
+    /// and saturated.
+    pub fn range_literal<A: Arith>(&self, v: A::T, input: bool, k: usize) -> String {
+        match self {
+            Io::Direct => A::literal(v),
+            Io::Q15 { inputs, outputs } => {
+                let e = if input { inputs[k] } else { outputs[k] };
+                let q = (A::real(v) * 2f64.powi(15 - e)).round();
+                format!(
+                    "{}",
+                    q.clamp(f64::from(i16::MIN), f64::from(i16::MAX)) as i32
+                )
+            }
+        }
+    }
+
+    /// The fixed-point modules' conversions between `f32` and `Num` (`input_from_f32`,
+    /// `output_to_f32`), shared by both strategies' emitters; nothing for float modules,
+    /// whose `Num` is already a float.
+    pub fn write_conversions<A: Arith>(&self, o: &mut String, n: usize, m: usize) {
+        if A::TYPE != "i32" {
+            return;
+        }
+        let scales = |e: &[i32]| {
+            e.iter()
+                .map(|&e| format!("{:?}", 2f32.powi(15 - e)))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let (ins, outs) = match self {
+            Io::Q15 { inputs, outputs } => (scales(inputs), scales(outputs)),
+            Io::Direct => (vec!["65536.0"; n].join(", "), vec!["65536.0"; m].join(", ")),
+        };
+        let _ = writeln!(o, "/// Per input, interface units per real unit.");
+        let _ = writeln!(o, "const IN_SCALE: [f32; {n}] = [{ins}];");
+        let _ = writeln!(o, "/// Per output, interface units per real unit.");
+        let _ = writeln!(o, "const OUT_SCALE: [f32; {m}] = [{outs}];");
+        let _ = writeln!(
+            o,
+            "/// A real value of input `i` as the `Num` that `evaluate` takes: rounded to nearest"
+        );
+        let _ = writeln!(
+            o,
+            "/// and saturated; NaN gives 0, and so does an index out of range."
+        );
+        let _ = writeln!(o, "pub fn input_from_f32(i: usize, v: f32) -> Num {{");
+        let _ = writeln!(
+            o,
+            "    let Some(&scale) = IN_SCALE.get(i) else {{ return 0 }};"
+        );
+        let _ = writeln!(o, "    let s = v * scale;");
+        let _ = writeln!(
+            o,
+            "    // `as` saturates and maps NaN to 0.\n    (if s >= 0.0 {{ s + 0.5 }} else {{ s - 0.5 }}) as Num"
+        );
+        let _ = writeln!(o, "}}");
+        let _ = writeln!(
+            o,
+            "/// Output `o`'s value `v` (as `evaluate` returns it) as a real number; 0 for an"
+        );
+        let _ = writeln!(o, "/// index out of range.");
+        let _ = writeln!(o, "pub fn output_to_f32(o: usize, v: Num) -> f32 {{");
+        let _ = writeln!(
+            o,
+            "    let Some(&scale) = OUT_SCALE.get(o) else {{ return 0.0 }};"
+        );
+        let _ = writeln!(o, "    v as f32 / scale");
+        let _ = writeln!(o, "}}");
+    }
+
     /// The q15 modules' `INPUT_EXPONENT` and `OUTPUT_EXPONENT` consts (nothing for the
     /// other types), shared by both strategies' emitters.
     pub fn write_exponents(&self, o: &mut String) {
@@ -87,7 +158,8 @@ pub fn module<A: Arith>(plan: &Plan<A::T>, io: &Io, one: A::T) -> (String, Footp
         }
     }
     e.consts();
-    e.out.push_str(&prelude::<A>(io));
+    let prelude = prelude::<A>(io, &e.out);
+    e.out.push_str(&prelude);
     (e.out, e.footprint)
 }
 
@@ -130,28 +202,43 @@ impl<A: Arith> Emitter<'_, A> {
             "pub const OUTPUTS: [&str; {m}] = [{}];",
             names(p.outputs.iter().map(|v| v.name.as_str()).collect())
         );
-        let ranges = |v: Vec<A::T>| v.into_iter().map(lit::<A>).collect::<Vec<_>>().join(", ");
+        let ranges = |v: Vec<A::T>, input: bool| {
+            v.into_iter()
+                .enumerate()
+                .map(|(k, v)| io.range_literal::<A>(v, input, k))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
         let (lo, hi) = (
-            ranges(p.inputs.iter().map(|v| v.min).collect()),
-            ranges(p.inputs.iter().map(|v| v.max).collect()),
+            ranges(p.inputs.iter().map(|v| v.min).collect(), true),
+            ranges(p.inputs.iter().map(|v| v.max).collect(), true),
         );
         let (olo, ohi) = (
-            ranges(p.outputs.iter().map(|v| v.min).collect()),
-            ranges(p.outputs.iter().map(|v| v.max).collect()),
+            ranges(p.outputs.iter().map(|v| v.min).collect(), false),
+            ranges(p.outputs.iter().map(|v| v.max).collect(), false),
         );
-        let internal = match io {
-            Io::Direct => "",
-            Io::Q15 { .. } => " (internal Q16.16 units)",
-        };
-        let _ = writeln!(o, "/// Lower ends of the input ranges{internal}.");
-        let _ = writeln!(o, "pub const INPUT_MIN: [F; {n}] = [{lo}];");
-        let _ = writeln!(o, "/// Upper ends of the input ranges{internal}.");
-        let _ = writeln!(o, "pub const INPUT_MAX: [F; {n}] = [{hi}];");
-        let _ = writeln!(o, "/// Lower ends of the output ranges{internal}.");
-        let _ = writeln!(o, "pub const OUTPUT_MIN: [F; {m}] = [{olo}];");
-        let _ = writeln!(o, "/// Upper ends of the output ranges{internal}.");
-        let _ = writeln!(o, "pub const OUTPUT_MAX: [F; {m}] = [{ohi}];");
+        let _ = writeln!(
+            o,
+            "/// Lower ends of the input ranges, as `evaluate` takes them."
+        );
+        let _ = writeln!(o, "pub const INPUT_MIN: [Num; {n}] = [{lo}];");
+        let _ = writeln!(
+            o,
+            "/// Upper ends of the input ranges, as `evaluate` takes them."
+        );
+        let _ = writeln!(o, "pub const INPUT_MAX: [Num; {n}] = [{hi}];");
+        let _ = writeln!(
+            o,
+            "/// Lower ends of the output ranges, as `evaluate` returns them."
+        );
+        let _ = writeln!(o, "pub const OUTPUT_MIN: [Num; {m}] = [{olo}];");
+        let _ = writeln!(
+            o,
+            "/// Upper ends of the output ranges, as `evaluate` returns them."
+        );
+        let _ = writeln!(o, "pub const OUTPUT_MAX: [Num; {m}] = [{ohi}];");
         io.write_exponents(o);
+        io.write_conversions::<A>(o, n, m);
         let _ = writeln!(o);
     }
 
@@ -593,8 +680,9 @@ impl<A: Arith> Emitter<'_, A> {
     }
 }
 
-/// The q15 conversion (for q15 modules) and the prelude, as a private `rt` module.
-pub fn prelude<A: Arith>(io: &Io) -> String {
+/// The q15 conversion (for q15 modules) and the prelude, as a private `rt` module, with
+/// only the helpers that `code` (the module so far) calls ([`super::prune`]).
+pub fn prelude<A: Arith>(io: &Io, code: &str) -> String {
     let mut out = String::new();
     let o = &mut out;
     if let Io::Q15 { .. } = io {
@@ -621,7 +709,9 @@ pub fn prelude<A: Arith>(io: &Io) -> String {
     if A::TYPE != "i32" {
         let _ = writeln!(o, "    use super::F;");
     }
-    for line in A::PRELUDE.lines() {
+    let mut calling = code.to_string();
+    calling.push_str(o);
+    for line in super::prune::prune(A::PRELUDE, &calling).lines() {
         if line.is_empty() {
             let _ = writeln!(o);
         } else {

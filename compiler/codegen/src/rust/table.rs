@@ -118,7 +118,10 @@ pub fn module<A: Arith>(plan: &TablePlan<A::T>, io: &Io) -> (String, Footprint) 
     let ends = |f: fn(&Vec<A::T>) -> Option<&A::T>| {
         plan.axes
             .iter()
-            .map(|a| f(a).map_or_else(|| "0".to_string(), |&v| A::literal(v)))
+            .enumerate()
+            .map(|(k, a)| {
+                f(a).map_or_else(|| "0".to_string(), |&v| io.range_literal::<A>(v, true, k))
+            })
             .collect::<Vec<_>>()
             .join(", ")
     };
@@ -145,7 +148,7 @@ pub fn module<A: Arith>(plan: &TablePlan<A::T>, io: &Io) -> (String, Footprint) 
     );
     let _ = writeln!(
         o,
-        "pub const INPUT_MIN: [F; {n}] = [{}];",
+        "pub const INPUT_MIN: [Num; {n}] = [{}];",
         ends(|a| a.first())
     );
     let _ = writeln!(
@@ -154,10 +157,11 @@ pub fn module<A: Arith>(plan: &TablePlan<A::T>, io: &Io) -> (String, Footprint) 
     );
     let _ = writeln!(
         o,
-        "pub const INPUT_MAX: [F; {n}] = [{}];",
+        "pub const INPUT_MAX: [Num; {n}] = [{}];",
         ends(|a| a.last())
     );
     io.write_exponents(&mut o);
+    io.write_conversions::<A>(&mut o, n, m);
     let _ = writeln!(o);
     let _ = writeln!(
         o,
