@@ -46,7 +46,7 @@ fn model(path: &str) -> (String, FuzzySystem) {
 }
 
 /// Whether `tool --version` runs; under `CI=true` a missing `required` tool fails.
-fn have(tool: &str, required: bool, test: &str) -> bool {
+pub(crate) fn have(tool: &str, required: bool, test: &str) -> bool {
     let ok = Command::new(tool)
         .arg("--version")
         .stdout(Stdio::null())

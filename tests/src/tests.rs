@@ -16,6 +16,7 @@ mod lsp;
 mod paper;
 mod paper_rules;
 mod plot;
+mod qemu;
 mod roundtrip;
 mod shared;
 mod table_backend;
