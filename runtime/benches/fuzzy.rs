@@ -48,6 +48,11 @@ fn bench(c: &mut Criterion) {
             EvaluationPath::Fast,
         ),
         (
+            "exact centroid, general path (no cell plan)",
+            Defuzzifier::ExactCentroid,
+            EvaluationPath::Fast,
+        ),
+        (
             "weighted average (rule phase only)",
             Defuzzifier::WeightedAverage {
                 kind: WeightedKind::Tsukamoto,
@@ -57,6 +62,9 @@ fn bench(c: &mut Criterion) {
     ];
     for (name, defuzzifier, path) in cases {
         let mut engine = Engine::new(paper_system(defuzzifier));
+        if name.contains("no cell plan") {
+            engine = engine.without_cell_plan();
+        }
         let mut out = [0.0; 3];
         let mut k = 0;
         group.bench_function(name, |b| {

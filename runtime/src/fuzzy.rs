@@ -5,6 +5,7 @@
 //! including its 1e-6 comparison tolerance, so that our outputs agree with the `.fld`
 //! datasets fuzzylite 6.0 wrote.
 
+pub mod cells;
 pub mod defuzzifier;
 pub mod engine;
 pub mod exact;

@@ -15,6 +15,7 @@
 //! outside every bounded term. Outputs whose rules did not fire take their `default`
 //! (NaN allowed), or with `lock_previous` their last finite value.
 
+use super::cells::CellPlan;
 use super::defuzzifier::{Defuzzifier, WeightedKind};
 use super::exact::{ActiveTerm, ExactScratch, Polyline};
 use super::exact_pairwise::{self, PairwiseTerms};
@@ -140,6 +141,9 @@ pub struct Engine {
     /// that a repeated term is found without a search; reset after each output.
     active_slot: Vec<u32>,
     exact: ExactScratch,
+    /// The per-cell plan of a two-input exact rule table ([`CellPlan`]), which the fast
+    /// path then takes instead of activation lists.
+    cells: Option<CellPlan>,
 }
 
 impl Engine {
@@ -210,10 +214,11 @@ impl Engine {
                 })
             })
             .collect();
-        let pairwise = polylines
+        let pairwise: Vec<Option<PairwiseTerms>> = polylines
             .iter()
             .map(|p| p.as_deref().and_then(PairwiseTerms::build))
             .collect();
+        let cells = CellPlan::build(&system, &pairwise);
         let exact = ExactScratch::with_capacity(
             polylines.iter().flatten(),
             consequents.iter().copied().max().unwrap_or(0),
@@ -272,6 +277,7 @@ impl Engine {
                     .unwrap_or(0)
             ],
             exact,
+            cells,
             system,
         })
     }
@@ -279,6 +285,19 @@ impl Engine {
     /// The system this engine evaluates.
     pub fn system(&self) -> &FuzzySystem {
         &self.system
+    }
+
+    /// Whether the fast path evaluates by a per-cell plan ([`CellPlan`]): the system
+    /// qualifies and [`Engine::without_cell_plan`] was not called.
+    pub fn has_cell_plan(&self) -> bool {
+        self.cells.is_some()
+    }
+
+    /// The same engine with its fast path on the general activation lists even where a
+    /// cell plan applies: what the plan is tested and measured against.
+    pub fn without_cell_plan(mut self) -> Engine {
+        self.cells = None;
+        self
     }
 
     /// Forgets the previous output values that `lock_previous` keeps, as if the engine
@@ -329,6 +348,18 @@ impl Engine {
         }
         for a in &mut self.activated {
             a.clear();
+        }
+        if path == EvaluationPath::Fast
+            && let Some(plan) = &mut self.cells
+            && plan.evaluate(
+                &self.system,
+                &self.inputs,
+                &mut self.values,
+                &mut self.previous,
+            )
+        {
+            outputs.copy_from_slice(&self.values);
+            return;
         }
         if path == EvaluationPath::Fast {
             self.cache_memberships();

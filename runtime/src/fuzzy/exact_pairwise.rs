@@ -194,6 +194,11 @@ impl PairwiseTerms {
         self.slots.len()
     }
 
+    /// The slot (position order) of term `t`.
+    pub(super) fn slot_of(&self, t: usize) -> usize {
+        self.slot_of[t]
+    }
+
     /// The slots in term order, when the terms are already in position order (as a
     /// partition declares them), else `None`: what generated code, which visits the
     /// terms in order, integrates.
@@ -261,9 +266,16 @@ fn closed_form(pw: &PairwiseTerms, active: &[ActiveTerm], degrees: &mut Vec<f64>
         }
         return None;
     }
+    Some(slot_sums(pw, &mut degrees[lo..=hi], lo))
+}
+
+/// The closed-form centroid of the slots `first..first + degrees.len()` clipped at
+/// `degrees` (in slot order; zero: not activated, every other degree positive and not
+/// NaN), which it sets back to zero. NaN for zero area.
+pub(super) fn slot_sums(pw: &PairwiseTerms, degrees: &mut [f64], first: usize) -> f64 {
     let mut sums = (0.0, 0.0);
     let mut previous = 0.0;
-    for (slot, degree) in pw.slots[lo..=hi].iter().zip(&mut degrees[lo..=hi]) {
+    for (slot, degree) in pw.slots[first..first + degrees.len()].iter().zip(degrees) {
         let d = std::mem::take(degree);
         if d > 0.0 {
             let t = slot.shape;
@@ -297,5 +309,5 @@ fn closed_form(pw: &PairwiseTerms, active: &[ActiveTerm], degrees: &mut Vec<f64>
         previous = d;
     }
     // moment / area = (moment6 / 6) / (area2 / 2).
-    Some(sums.1 / (3.0 * sums.0))
+    sums.1 / (3.0 * sums.0)
 }

@@ -3,6 +3,7 @@
 
 mod allocation;
 mod build;
+mod cells;
 mod conformance;
 mod defuzzifiers;
 mod exactness;

@@ -164,3 +164,41 @@ pub fn paper_system(defuzzifier: Defuzzifier) -> FuzzySystem {
         rule_blocks: vec![block(Some(TNorm::Minimum), rules)],
     }
 }
+
+/// Seven terms on `[lo, hi]` as `PARTITION` lowers them (runtime/benches/common): shared
+/// peaks, triangles inside, two-point shoulders.
+pub fn partition_terms(lo: f64, hi: f64) -> Vec<NamedTerm> {
+    let step = (hi - lo) / 6.0;
+    let peak = |k: usize| if k == 6 { hi } else { lo + k as f64 * step };
+    (0..7)
+        .map(|k| {
+            let term = match k {
+                0 => Term::Discrete {
+                    points: vec![(lo, 1.0), (peak(1), 0.0)],
+                },
+                6 => Term::Discrete {
+                    points: vec![(peak(5), 0.0), (hi, 1.0)],
+                },
+                _ => Term::Triangle {
+                    a: peak(k - 1),
+                    b: peak(k),
+                    c: peak(k + 1),
+                },
+            };
+            NamedTerm::new(["NB", "NM", "NS", "ZE", "PS", "PM", "PB"][k], term)
+        })
+        .collect()
+}
+
+/// [`paper_system`] with every variable's terms as `PARTITION` lowers them
+/// ([`partition_terms`]): the system models/paper-fuzzy-pid.fcl lowers to.
+pub fn lowered_paper_system(defuzzifier: Defuzzifier) -> FuzzySystem {
+    let mut s = paper_system(defuzzifier);
+    for v in &mut s.inputs {
+        v.terms = partition_terms(v.min, v.max);
+    }
+    for v in &mut s.outputs {
+        v.terms = partition_terms(v.min, v.max);
+    }
+    s
+}

@@ -1,0 +1,404 @@
+//! The exact centroid of a two-input rule table, planned per input cell at build time.
+//!
+//! Each input's line is cut at the ends of its terms' zero intervals
+//! ([`super::term::NamedTerm::zero_outside`]) into cells; in a cell only the terms listed
+//! for it can be non-zero (two of seven in a partition). For each pair of cells the plan
+//! holds, in rule order, the firings of the rules whose two terms are both listed:
+//! which memberships to conjoin, the rule's weight and the output slot it clips. At run
+//! time one evaluation finds the two cells (a binary search each), computes the listed
+//! memberships, runs the pair's firings into per-slot degrees and integrates each output
+//! in the closed form of [`super::exact_pairwise`]. It skips the general path's
+//! activation lists and their merge, not any arithmetic: every membership, conjunction,
+//! weight product, maximum and sum is the same operation on the same operands, so the
+//! results are the same bits (a test checks it against the reference path).
+//!
+//! Which systems qualify ([`CellPlan::build`], else the engine takes its general path):
+//! - one enabled rule block, `General` activation, conjunction minimum or product (both
+//!   map a zero membership to 0), implication minimum;
+//! - every enabled rule is `a IS s AND b IS t` over the same two distinct enabled inputs,
+//!   without hedges on either side;
+//! - every output is enabled, `COG_EXACT`, aggregated by maximum, and its terms overlap
+//!   only as a partition's neighbours (a [`PairwiseTerms`] structure);
+//! - the plan fits in [`MAX_PLAN_BYTES`].
+//!
+//! Input terms may be of any shape: a cell lists every term whose zero interval meets
+//! it, and a term with no bounded zero interval (a Gaussian) is listed everywhere. A NaN
+//! input (whose NaN memberships the minimum ignores, so that every rule reads the other
+//! input) takes the general path.
+
+use super::exact_pairwise::{self, PairwiseTerms};
+use super::norm::{SNorm, TNorm};
+use super::op;
+use super::system::{
+    Activation, Antecedent, FuzzySystem, InputVariable, Rule, RuleBlock, VariableRef,
+};
+use super::term::TermContext;
+use super::Defuzzifier;
+
+/// Largest plan (firings, cell tables, scratch) in bytes: 1 MiB. A rule table of 49
+/// rules over two partitions of 7 triangles takes about 20 kB.
+pub const MAX_PLAN_BYTES: usize = 1 << 20;
+
+/// One input's cells: the sorted distinct finite ends of its terms' zero intervals cut
+/// the line into `breaks.len() + 1` closed cells.
+#[derive(Clone, Debug)]
+struct InputCells {
+    /// Which input of the system.
+    input: usize,
+    breaks: Vec<f64>,
+    /// Cell `c` lists `terms[starts[c]..starts[c + 1]]`.
+    starts: Vec<u32>,
+    terms: Vec<u32>,
+    /// Per term of the input, its zero interval: outside, the membership is 0 without
+    /// computing it, as the general path does.
+    bounds: Vec<(f64, f64)>,
+}
+
+impl InputCells {
+    fn build(input: usize, v: &InputVariable) -> InputCells {
+        let bounds: Vec<(f64, f64)> = v.terms.iter().map(|t| t.zero_outside()).collect();
+        let mut breaks: Vec<f64> = bounds
+            .iter()
+            .flat_map(|&(lo, hi)| [lo, hi])
+            .filter(|b| b.is_finite())
+            .collect();
+        breaks.sort_by(f64::total_cmp);
+        breaks.dedup();
+        let (mut starts, mut terms) = (vec![0], Vec::new());
+        for c in 0..=breaks.len() {
+            let lo = c.checked_sub(1).map_or(f64::NEG_INFINITY, |k| breaks[k]);
+            let hi = breaks.get(c).copied().unwrap_or(f64::INFINITY);
+            for (t, &(a, b)) in bounds.iter().enumerate() {
+                // A term whose zero interval is NaN-free and misses the cell is 0 in it.
+                if !(a > hi || b < lo) {
+                    terms.push(t as u32);
+                }
+            }
+            starts.push(terms.len() as u32);
+        }
+        InputCells {
+            input,
+            breaks,
+            starts,
+            terms,
+            bounds,
+        }
+    }
+
+    fn cells(&self) -> usize {
+        self.breaks.len() + 1
+    }
+
+    fn listed(&self, c: usize) -> &[u32] {
+        &self.terms[self.starts[c] as usize..self.starts[c + 1] as usize]
+    }
+
+    /// Most terms listed in one cell.
+    fn widest(&self) -> usize {
+        (0..self.cells())
+            .map(|c| self.listed(c).len())
+            .max()
+            .unwrap_or(0)
+    }
+
+    /// The cell holding `x` (not NaN): at a break, the cell left of it, which lists
+    /// every term the one right of it lists that is non-zero there.
+    #[inline]
+    fn cell(&self, x: f64) -> usize {
+        self.breaks.partition_point(|&b| b < x)
+    }
+
+    /// Writes the memberships of cell `c`'s listed terms at `x` to `mu`.
+    #[inline]
+    fn memberships(&self, v: &InputVariable, c: usize, x: f64, ctx: TermContext, mu: &mut [f64]) {
+        for (m, &t) in mu.iter_mut().zip(self.listed(c)) {
+            let (lo, hi) = self.bounds[t as usize];
+            *m = if x < lo || x > hi {
+                0.0
+            } else {
+                v.terms[t as usize].membership(x, ctx)
+            };
+        }
+    }
+}
+
+/// One rule consequent in a pair of cells: `weight * conjunction(mu[a], mu[b])` clips
+/// `degrees[slot]` of `output` when it is positive.
+#[derive(Clone, Copy, Debug)]
+struct Firing {
+    weight: f64,
+    /// Positions in the evaluation's membership buffer: the first input's listed terms
+    /// from 0, the second's from [`CellPlan::second`]; in the rule's operand order.
+    a: u16,
+    b: u16,
+    output: u16,
+    /// Index into the flat per-slot degrees.
+    slot: u32,
+}
+
+/// The per-cell plan of a qualifying system (see the module documentation).
+#[derive(Clone, Debug)]
+pub struct CellPlan {
+    conjunction: TNorm,
+    inputs: [InputCells; 2],
+    /// Firings of cell pair `(c0, c1)`: `firings[starts[p]..starts[p + 1]]` with
+    /// `p = c0 * inputs[1].cells() + c1`.
+    starts: Vec<u32>,
+    firings: Vec<Firing>,
+    /// Offset of the second input's memberships in `mu`.
+    second: usize,
+    pairwise: Vec<PairwiseTerms>,
+    /// Per output, its first entry in `degrees`.
+    degree_offset: Vec<usize>,
+    /// Scratch: per output slot, the degree (0: not activated); zero between calls.
+    degrees: Vec<f64>,
+    /// Scratch: per output, the lowest and highest activated slot.
+    span: Vec<(usize, usize)>,
+    /// Scratch: the listed memberships of both cells.
+    mu: Vec<f64>,
+}
+
+impl CellPlan {
+    /// The plan of `system` (valid), with `pairwise` its outputs' structures as the
+    /// engine built them, or `None` when the system does not qualify.
+    pub fn build(system: &FuzzySystem, pairwise: &[Option<PairwiseTerms>]) -> Option<CellPlan> {
+        let mut enabled = system.rule_blocks.iter().filter(|b| b.enabled);
+        let block = enabled.next()?;
+        if enabled.next().is_some()
+            || block.activation != Activation::General
+            || block.implication != Some(TNorm::Minimum)
+        {
+            return None;
+        }
+        let conjunction = block.conjunction?;
+        if !matches!(conjunction, TNorm::Minimum | TNorm::AlgebraicProduct) {
+            return None;
+        }
+        let outputs_qualify = system.outputs.iter().all(|o| {
+            o.enabled
+                && o.defuzzifier == Defuzzifier::ExactCentroid
+                && o.aggregation == Some(SNorm::Maximum)
+        });
+        let pairwise: Vec<PairwiseTerms> = pairwise.iter().cloned().collect::<Option<_>>()?;
+        if !outputs_qualify || pairwise.len() != system.outputs.len() {
+            return None;
+        }
+        let pairs = rule_pairs(block)?;
+        let [(i0, _), (i1, _)] = pairs.iter().flatten().next()?.props;
+        if i0 == i1
+            || !system.inputs[i0].enabled
+            || !system.inputs[i1].enabled
+            || pairs
+                .iter()
+                .flatten()
+                .any(|p| p.props[0].0 != i0 || p.props[1].0 != i1)
+        {
+            return None;
+        }
+        let inputs = [
+            InputCells::build(i0, &system.inputs[i0]),
+            InputCells::build(i1, &system.inputs[i1]),
+        ];
+        let second = inputs[0].widest();
+        let mut degree_offset = Vec::with_capacity(pairwise.len());
+        let mut slots = 0;
+        for pw in &pairwise {
+            degree_offset.push(slots);
+            slots += pw.len();
+        }
+        let pairs_of_cells = inputs[0].cells() * inputs[1].cells();
+        let fixed = pairs_of_cells * 4
+            + (second + inputs[1].widest()) * 8
+            + (inputs[0].terms.len() + inputs[1].terms.len()) * 4
+            + slots * 8;
+        let budget = MAX_PLAN_BYTES.checked_sub(fixed)? / size_of::<Firing>();
+        if second + inputs[1].widest() > usize::from(u16::MAX) || system.outputs.len() > 1 << 16
+        {
+            return None;
+        }
+        let mut plan = CellPlan {
+            conjunction,
+            starts: Vec::with_capacity(pairs_of_cells + 1),
+            firings: Vec::new(),
+            second,
+            degrees: vec![0.0; slots],
+            span: vec![(usize::MAX, 0); pairwise.len()],
+            mu: vec![0.0; second + inputs[1].widest()],
+            inputs,
+            pairwise,
+            degree_offset,
+        };
+        plan.starts.push(0);
+        for c0 in 0..plan.inputs[0].cells() {
+            for c1 in 0..plan.inputs[1].cells() {
+                plan.add_firings(block, &pairs, c0, c1, budget)?;
+                plan.starts.push(plan.firings.len() as u32);
+            }
+        }
+        plan.firings.shrink_to_fit();
+        Some(plan)
+    }
+
+    /// Appends the firings of cell pair `(c0, c1)` in rule order; `None` beyond `budget`
+    /// firings in all.
+    fn add_firings(
+        &mut self,
+        block: &RuleBlock,
+        pairs: &[Option<RulePair>],
+        c0: usize,
+        c1: usize,
+        budget: usize,
+    ) -> Option<()> {
+        let position = |k: usize, c: usize, t: usize| {
+            self.inputs[k]
+                .listed(c)
+                .iter()
+                .position(|&u| u as usize == t)
+        };
+        let mut new = Vec::new();
+        for (rule, pair) in block.rules.iter().zip(pairs) {
+            let Some(RulePair {
+                props: [(_, t0), (_, t1)],
+                swapped,
+            }) = *pair
+            else {
+                continue;
+            };
+            let (Some(p0), Some(p1)) = (position(0, c0, t0), position(1, c1, t1)) else {
+                continue;
+            };
+            let (mut a, mut b) = (p0 as u16, (self.second + p1) as u16);
+            if swapped {
+                (a, b) = (b, a);
+            }
+            for c in &rule.consequents {
+                new.push(Firing {
+                    weight: rule.weight,
+                    a,
+                    b,
+                    output: c.output as u16,
+                    slot: (self.degree_offset[c.output] + self.pairwise[c.output].slot_of(c.term))
+                        as u32,
+                });
+            }
+        }
+        if self.firings.len() + new.len() > budget {
+            return None;
+        }
+        self.firings.extend(new);
+        Some(())
+    }
+
+    /// Evaluates every output into `values` (keeping `previous` as the general path
+    /// does) from `inputs` (already clamped where locked), or returns `false`, touching
+    /// nothing, when an input the rules read is NaN.
+    #[inline]
+    pub fn evaluate(
+        &mut self,
+        system: &FuzzySystem,
+        inputs: &[f64],
+        values: &mut [f64],
+        previous: &mut [f64],
+    ) -> bool {
+        let [ref first, ref second] = self.inputs;
+        let (x0, x1) = (inputs[first.input], inputs[second.input]);
+        if x0.is_nan() || x1.is_nan() {
+            return false;
+        }
+        let (c0, c1) = (first.cell(x0), second.cell(x1));
+        let ctx = TermContext {
+            inputs,
+            outputs: values,
+        };
+        let (mu0, mu1) = self.mu.split_at_mut(self.second);
+        first.memberships(&system.inputs[first.input], c0, x0, ctx, mu0);
+        second.memberships(&system.inputs[second.input], c1, x1, ctx, mu1);
+        let p = c0 * second.cells() + c1;
+        let fired = &self.firings[self.starts[p] as usize..self.starts[p + 1] as usize];
+        for f in fired {
+            let d = f.weight
+                * self
+                    .conjunction
+                    .compute(self.mu[usize::from(f.a)], self.mu[usize::from(f.b)]);
+            if op::is_gt(d, 0.0) {
+                let slot = f.slot as usize;
+                self.degrees[slot] = op::max(self.degrees[slot], d);
+                let span = &mut self.span[usize::from(f.output)];
+                *span = (span.0.min(slot), span.1.max(slot));
+            }
+        }
+        for (o, out) in system.outputs.iter().enumerate() {
+            if values[o].is_finite() {
+                previous[o] = values[o];
+            }
+            let (lo, hi) = std::mem::replace(&mut self.span[o], (usize::MAX, 0));
+            let result = if lo > hi {
+                if out.lock_previous && !previous[o].is_nan() {
+                    previous[o]
+                } else {
+                    out.default
+                }
+            } else {
+                let first = self.degree_offset[o];
+                exact_pairwise::slot_sums(
+                    &self.pairwise[o],
+                    &mut self.degrees[lo..=hi],
+                    lo - first,
+                )
+            };
+            values[o] = if out.lock_range {
+                op::bound(result, out.min, out.max)
+            } else {
+                result
+            };
+        }
+        true
+    }
+}
+
+/// An enabled rule of a qualifying block: its propositions as `(input, term)` in the
+/// order of the plan's inputs, and whether the rule names them the other way round (its
+/// firing then conjoins in the rule's own operand order, as the general path does).
+#[derive(Clone, Copy, Debug)]
+struct RulePair {
+    props: [(usize, usize); 2],
+    swapped: bool,
+}
+
+/// Per rule its [`RulePair`] (`None` for a disabled rule), with the inputs in the order
+/// the first enabled rule names them, or `None` when an enabled rule is not an unhedged
+/// `a AND b` of input propositions or has consequent hedges.
+fn rule_pairs(block: &RuleBlock) -> Option<Vec<Option<RulePair>>> {
+    let mut order = None;
+    block
+        .rules
+        .iter()
+        .map(|rule| {
+            if !rule.enabled {
+                return Some(None);
+            }
+            let [l, r] = operands(rule)?;
+            if rule.consequents.iter().any(|c| !c.hedges.is_empty()) {
+                return None;
+            }
+            let swapped = l.0 != *order.get_or_insert(l.0);
+            let props = if swapped { [r, l] } else { [l, r] };
+            Some(Some(RulePair { props, swapped }))
+        })
+        .collect()
+}
+
+/// `[(input, term); 2]` of an unhedged `a AND b` of input propositions, in operand order.
+fn operands(rule: &Rule) -> Option<[(usize, usize); 2]> {
+    let plain = |p: &Antecedent| match p {
+        Antecedent::Proposition(p) if p.hedges.is_empty() => match (p.variable, p.term) {
+            (VariableRef::Input(i), Some(t)) => Some((i, t)),
+            _ => None,
+        },
+        _ => None,
+    };
+    match &rule.antecedent {
+        Antecedent::And(l, r) => Some([plain(l)?, plain(r)?]),
+        _ => None,
+    }
+}

@@ -1,0 +1,186 @@
+//! The per-cell plan ([`crate::fuzzy::cells`]): which systems get one, and that it gives
+//! the same bits as the general fast path and the reference path, on seeded points and
+//! on every edge (breakpoints and their margins, range ends, out of range, ±inf, NaN).
+
+use super::build::*;
+use crate::fuzzy::*;
+use rand::{RngExt, SeedableRng};
+use rand_pcg::Pcg64Mcg;
+
+fn bits(v: &[f64]) -> Vec<u64> {
+    v.iter().map(|f| f.to_bits()).collect()
+}
+
+/// Values of one input worth testing: every finite end of its terms' zero intervals and
+/// of its terms' parameters, each nudged by one ulp both ways, the range ends, values
+/// beyond them, the infinities and NaN.
+fn edges(v: &InputVariable) -> Vec<f64> {
+    let mut xs = vec![
+        v.min,
+        v.max,
+        v.min - 1.0,
+        v.max + 1.0,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NAN,
+        0.0,
+    ];
+    for t in &v.terms {
+        let (lo, hi) = t.zero_outside();
+        xs.extend([lo, hi]);
+        match &t.term {
+            Term::Triangle { a, b, c } => xs.extend([*a, *b, *c]),
+            Term::Trapezoid { a, b, c, d } => xs.extend([*a, *b, *c, *d]),
+            Term::Discrete { points } => xs.extend(points.iter().map(|p| p.0)),
+            _ => {}
+        }
+    }
+    let finite: Vec<f64> = xs.iter().copied().filter(|x| x.is_finite()).collect();
+    for x in finite {
+        xs.extend([x.next_up(), x.next_down()]);
+    }
+    xs
+}
+
+/// Evaluates the plan, the general fast path and the reference path on `n` seeded
+/// points (a tenth beyond the ranges) and on every pair of edge values, and asserts
+/// the same bits, output by output, including `lock_previous` state along the way.
+fn assert_plan_agrees(system: FuzzySystem, n: usize, seed: u64) {
+    let mut plan = Engine::new(system.clone());
+    assert!(plan.has_cell_plan(), "{} should qualify", system.name);
+    let mut general = Engine::new(system.clone()).without_cell_plan();
+    let mut reference = Engine::new(system.clone());
+    let (e0, e1) = (edges(&system.inputs[0]), edges(&system.inputs[1]));
+    let mut rng = Pcg64Mcg::seed_from_u64(seed);
+    let mut points: Vec<[f64; 2]> = (0..n)
+        .map(|_| {
+            let mut x = |v: &InputVariable| {
+                let span = v.max - v.min;
+                v.min - 0.05 * span + 1.1 * span * rng.random::<f64>()
+            };
+            [x(&system.inputs[0]), x(&system.inputs[1])]
+        })
+        .collect();
+    for &a in &e0 {
+        for &b in &e1 {
+            points.push([a, b]);
+        }
+    }
+    let k = system.outputs.len();
+    let (mut a, mut b, mut c) = (vec![0.0; k], vec![0.0; k], vec![0.0; k]);
+    let mut inputs = vec![0.0; system.inputs.len()];
+    for p in &points {
+        inputs[..2].copy_from_slice(p);
+        plan.evaluate(&inputs, &mut a);
+        general.evaluate(&inputs, &mut b);
+        reference.evaluate_reference(&inputs, &mut c);
+        assert_eq!(bits(&a), bits(&b), "plan vs general at {p:?}: {a:?} vs {b:?}");
+        assert_eq!(bits(&a), bits(&c), "plan vs reference at {p:?}: {a:?} vs {c:?}");
+    }
+}
+
+#[test]
+fn paper_system_agrees_bit_for_bit_on_seeded_and_edge_points() {
+    assert_plan_agrees(lowered_paper_system(Defuzzifier::ExactCentroid), 20_000, 2018);
+}
+
+#[test]
+fn variants_agree_bit_for_bit() {
+    let exact = || lowered_paper_system(Defuzzifier::ExactCentroid);
+    let mut product = exact();
+    product.rule_blocks[0].conjunction = Some(TNorm::AlgebraicProduct);
+    assert_plan_agrees(product, 5_000, 1);
+
+    // Rules naming `ec` first, weights below 1, a disabled rule, and a hole in the table
+    // (cells where nothing fires for an output: its DEFAULT, or its previous value).
+    let mut mixed = exact();
+    for (r, rule) in mixed.rule_blocks[0].rules.iter_mut().enumerate() {
+        if r % 3 == 0
+            && let Antecedent::And(l, rr) = &mut rule.antecedent
+        {
+            std::mem::swap(l, rr);
+        }
+        rule.weight = [1.0, 0.75, 0.5, 0.9][r % 4];
+    }
+    mixed.rule_blocks[0].rules[24].enabled = false;
+    mixed.rule_blocks[0].rules.retain(|r| {
+        let c = &r.consequents[0];
+        !(c.output == 1 && c.term >= 5)
+    });
+    mixed.outputs[1].default = 0.25;
+    mixed.outputs[2].lock_previous = true;
+    mixed.outputs[2].lock_range = true;
+    mixed.rule_blocks[0].rules.retain(|r| {
+        let c = &r.consequents[0];
+        !(c.output == 2 && c.term == 3)
+    });
+    mixed.inputs[1].lock_range = true;
+    assert_plan_agrees(mixed, 5_000, 2);
+
+    // Input terms of other shapes: a Gaussian (no bounded zero interval, listed in every
+    // cell), a trapezoid and a rectangle (a jump) among triangles.
+    let mut shapes = exact();
+    shapes.inputs[0].terms[3] = NamedTerm::new(
+        "ZE",
+        Term::Gaussian {
+            mean: 0.0,
+            std_dev: 0.4,
+        },
+    );
+    shapes.inputs[1].terms[2] = NamedTerm::new(
+        "NS",
+        Term::Trapezoid {
+            a: -2.0,
+            b: -1.2,
+            c: -0.8,
+            d: 0.0,
+        },
+    );
+    shapes.inputs[1].terms[4] = NamedTerm::new(
+        "PS",
+        Term::Rectangle {
+            start: 0.5,
+            end: 1.5,
+        },
+    );
+    assert_plan_agrees(shapes, 5_000, 3);
+}
+
+#[test]
+fn systems_outside_the_plan_take_the_general_path() {
+    let qualifies = |s: FuzzySystem| Engine::new(s).has_cell_plan();
+    let exact = || lowered_paper_system(Defuzzifier::ExactCentroid);
+    assert!(qualifies(exact()));
+    assert!(!qualifies(lowered_paper_system(Defuzzifier::Centroid {
+        resolution: 100
+    })));
+    // Output peaks computed per term (`b ± step`) miss their neighbours' by an ulp: a
+    // three-deep overlap, no pairwise closed form, so no plan.
+    assert!(!qualifies(paper_system(Defuzzifier::ExactCentroid)));
+    let mut bounded = exact();
+    bounded.rule_blocks[0].conjunction = Some(TNorm::BoundedDifference);
+    assert!(!qualifies(bounded));
+    let mut product = exact();
+    product.rule_blocks[0].implication = Some(TNorm::AlgebraicProduct);
+    assert!(!qualifies(product));
+    let mut two_blocks = exact();
+    two_blocks.rule_blocks.push(two_blocks.rule_blocks[0].clone());
+    assert!(!qualifies(two_blocks.clone()));
+    two_blocks.rule_blocks[1].enabled = false;
+    assert!(qualifies(two_blocks));
+    let mut hedged = exact();
+    hedged.rule_blocks[0].rules[5].consequents[0]
+        .hedges
+        .push(Hedge::Very);
+    assert!(!qualifies(hedged));
+    let mut single = exact();
+    single.rule_blocks[0].rules[7].antecedent = is(0, 1);
+    assert!(!qualifies(single));
+    let mut same_input = exact();
+    same_input.rule_blocks[0].rules[7].antecedent = and(is(0, 1), is(0, 2));
+    assert!(!qualifies(same_input));
+    // Overlapping output terms (not a partition): no closed form, no plan.
+    let mut overlapping = exact();
+    overlapping.outputs[0].terms[3] = tri("ZE", -0.9, 0.0, 0.9);
+    assert!(!qualifies(overlapping));
+}
