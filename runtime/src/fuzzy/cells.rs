@@ -26,6 +26,7 @@
 //! input (whose NaN memberships the minimum ignores, so that every rule reads the other
 //! input) takes the general path.
 
+use super::Defuzzifier;
 use super::exact_pairwise::{self, PairwiseTerms};
 use super::norm::{SNorm, TNorm};
 use super::op;
@@ -33,14 +34,13 @@ use super::system::{
     Activation, Antecedent, FuzzySystem, InputVariable, Rule, RuleBlock, VariableRef,
 };
 use super::term::TermContext;
-use super::Defuzzifier;
 
 /// Largest plan (firings, cell tables, scratch) in bytes: 1 MiB. A rule table of 49
 /// rules over two partitions of 7 triangles takes about 20 kB.
 pub const MAX_PLAN_BYTES: usize = 1 << 20;
 
 /// One input's cells: the sorted distinct finite ends of its terms' zero intervals cut
-/// the line into `breaks.len() + 1` closed cells.
+/// the line into `breaks.len() + 1` open intervals and the breaks themselves.
 #[derive(Clone, Debug)]
 struct InputCells {
     /// Which input of the system.
@@ -65,12 +65,23 @@ impl InputCells {
         breaks.sort_by(f64::total_cmp);
         breaks.dedup();
         let (mut starts, mut terms) = (vec![0], Vec::new());
-        for c in 0..=breaks.len() {
-            let lo = c.checked_sub(1).map_or(f64::NEG_INFINITY, |k| breaks[k]);
-            let hi = breaks.get(c).copied().unwrap_or(f64::INFINITY);
-            for (t, &(a, b)) in bounds.iter().enumerate() {
-                // A term whose zero interval is NaN-free and misses the cell is 0 in it.
-                if !(a > hi || b < lo) {
+        // Cell 2j is the open interval between breaks j - 1 and j (unbounded at the ends,
+        // where it also holds the infinity); cell 2j + 1 is break j itself. A term is
+        // listed where its closed zero interval meets the cell.
+        let (inf, neg_inf) = (f64::INFINITY, f64::NEG_INFINITY);
+        for c in 0..2 * breaks.len() + 1 {
+            let j = c / 2;
+            let meets = |(a, b): (f64, f64)| {
+                if c % 2 == 1 {
+                    a <= breaks[j] && b >= breaks[j]
+                } else {
+                    let lo = j.checked_sub(1).map_or(neg_inf, |k| breaks[k]);
+                    let hi = breaks.get(j).copied().unwrap_or(inf);
+                    (a < hi || (hi == inf && a <= hi)) && (b > lo || (lo == neg_inf && b >= lo))
+                }
+            };
+            for (t, &bounds) in bounds.iter().enumerate() {
+                if meets(bounds) {
                     terms.push(t as u32);
                 }
             }
@@ -86,7 +97,7 @@ impl InputCells {
     }
 
     fn cells(&self) -> usize {
-        self.breaks.len() + 1
+        2 * self.breaks.len() + 1
     }
 
     fn listed(&self, c: usize) -> &[u32] {
@@ -101,11 +112,12 @@ impl InputCells {
             .unwrap_or(0)
     }
 
-    /// The cell holding `x` (not NaN): at a break, the cell left of it, which lists
-    /// every term the one right of it lists that is non-zero there.
+    /// The cell holding `x` (not NaN): the break it equals, or the open interval
+    /// between breaks it lies in.
     #[inline]
     fn cell(&self, x: f64) -> usize {
-        self.breaks.partition_point(|&b| b < x)
+        let j = self.breaks.partition_point(|&b| b < x);
+        2 * j + usize::from(self.breaks.get(j) == Some(&x))
     }
 
     /// Writes the memberships of cell `c`'s listed terms at `x` to `mu`.
@@ -132,6 +144,8 @@ struct Firing {
     a: u16,
     b: u16,
     output: u16,
+    /// The slot within its output (below 64: a bit of [`CellPlan::fired`]).
+    local: u8,
     /// Index into the flat per-slot degrees.
     slot: u32,
 }
@@ -152,8 +166,8 @@ pub struct CellPlan {
     degree_offset: Vec<usize>,
     /// Scratch: per output slot, the degree (0: not activated); zero between calls.
     degrees: Vec<f64>,
-    /// Scratch: per output, the lowest and highest activated slot.
-    span: Vec<(usize, usize)>,
+    /// Scratch: per output, its activated slots (bit `k`: slot `k`); zero between calls.
+    fired: Vec<u64>,
     /// Scratch: the listed memberships of both cells.
     mu: Vec<f64>,
 }
@@ -212,7 +226,9 @@ impl CellPlan {
             + (inputs[0].terms.len() + inputs[1].terms.len()) * 4
             + slots * 8;
         let budget = MAX_PLAN_BYTES.checked_sub(fixed)? / size_of::<Firing>();
-        if second + inputs[1].widest() > usize::from(u16::MAX) || system.outputs.len() > 1 << 16
+        if second + inputs[1].widest() > usize::from(u16::MAX)
+            || system.outputs.len() > 1 << 16
+            || pairwise.iter().any(|pw| pw.len() > 64)
         {
             return None;
         }
@@ -222,7 +238,7 @@ impl CellPlan {
             firings: Vec::new(),
             second,
             degrees: vec![0.0; slots],
-            span: vec![(usize::MAX, 0); pairwise.len()],
+            fired: vec![0; pairwise.len()],
             mu: vec![0.0; second + inputs[1].widest()],
             inputs,
             pairwise,
@@ -277,6 +293,7 @@ impl CellPlan {
                     a,
                     b,
                     output: c.output as u16,
+                    local: self.pairwise[c.output].slot_of(c.term) as u8,
                     slot: (self.degree_offset[c.output] + self.pairwise[c.output].slot_of(c.term))
                         as u32,
                 });
@@ -313,37 +330,43 @@ impl CellPlan {
         let (mu0, mu1) = self.mu.split_at_mut(self.second);
         first.memberships(&system.inputs[first.input], c0, x0, ctx, mu0);
         second.memberships(&system.inputs[second.input], c1, x1, ctx, mu1);
+        // NaN memberships (a term's own formula) are left to the general path, whose
+        // NaN-ignoring operators then apply; without them the plain forms below compute
+        // the same values as `op::min`, `op::max` and `op::is_gt(d, 0.0)`.
+        if mu0[..first.listed(c0).len()]
+            .iter()
+            .chain(&mu1[..second.listed(c1).len()])
+            .any(|m| m.is_nan())
+        {
+            return false;
+        }
         let p = c0 * second.cells() + c1;
-        let fired = &self.firings[self.starts[p] as usize..self.starts[p + 1] as usize];
-        for f in fired {
-            let d = f.weight
-                * self
-                    .conjunction
-                    .compute(self.mu[usize::from(f.a)], self.mu[usize::from(f.b)]);
-            if op::is_gt(d, 0.0) {
-                let slot = f.slot as usize;
-                self.degrees[slot] = op::max(self.degrees[slot], d);
-                let span = &mut self.span[usize::from(f.output)];
-                *span = (span.0.min(slot), span.1.max(slot));
-            }
+        let span = self.starts[p] as usize..self.starts[p + 1] as usize;
+        match self.conjunction {
+            TNorm::AlgebraicProduct => self.fire(span, |a, b| a * b),
+            _ => self.fire(span, |a, b| if a < b { a } else { b }),
         }
         for (o, out) in system.outputs.iter().enumerate() {
             if values[o].is_finite() {
                 previous[o] = values[o];
             }
-            let (lo, hi) = std::mem::replace(&mut self.span[o], (usize::MAX, 0));
-            let result = if lo > hi {
+            let fired = std::mem::take(&mut self.fired[o]);
+            let result = if fired == 0 {
                 if out.lock_previous && !previous[o].is_nan() {
                     previous[o]
                 } else {
                     out.default
                 }
             } else {
+                let (lo, hi) = (
+                    fired.trailing_zeros() as usize,
+                    63 - fired.leading_zeros() as usize,
+                );
                 let first = self.degree_offset[o];
                 exact_pairwise::slot_sums(
                     &self.pairwise[o],
-                    &mut self.degrees[lo..=hi],
-                    lo - first,
+                    &mut self.degrees[first + lo..=first + hi],
+                    lo,
                 )
             };
             values[o] = if out.lock_range {
@@ -353,6 +376,21 @@ impl CellPlan {
             };
         }
         true
+    }
+
+    /// Runs the firings `span` into the slot degrees and fired masks, branch-free: a
+    /// firing below fuzzylite's threshold (`d >= 1e-6` is `op::is_gt(d, 0.0)`, and false
+    /// for NaN) raises its slot by `max(degree, 0)`, which leaves it as it is.
+    #[inline(always)]
+    fn fire(&mut self, span: std::ops::Range<usize>, conjunction: impl Fn(f64, f64) -> f64) {
+        for f in &self.firings[span] {
+            let d = f.weight * conjunction(self.mu[usize::from(f.a)], self.mu[usize::from(f.b)]);
+            let on = d >= op::MACHEPS;
+            let v = if on { d } else { 0.0 };
+            let slot = &mut self.degrees[f.slot as usize];
+            *slot = if *slot > v { *slot } else { v };
+            self.fired[usize::from(f.output)] |= u64::from(on) << f.local;
+        }
     }
 }
 

@@ -74,14 +74,26 @@ fn assert_plan_agrees(system: FuzzySystem, n: usize, seed: u64) {
         plan.evaluate(&inputs, &mut a);
         general.evaluate(&inputs, &mut b);
         reference.evaluate_reference(&inputs, &mut c);
-        assert_eq!(bits(&a), bits(&b), "plan vs general at {p:?}: {a:?} vs {b:?}");
-        assert_eq!(bits(&a), bits(&c), "plan vs reference at {p:?}: {a:?} vs {c:?}");
+        assert_eq!(
+            bits(&a),
+            bits(&b),
+            "plan vs general at {p:?}: {a:?} vs {b:?}"
+        );
+        assert_eq!(
+            bits(&a),
+            bits(&c),
+            "plan vs reference at {p:?}: {a:?} vs {c:?}"
+        );
     }
 }
 
 #[test]
 fn paper_system_agrees_bit_for_bit_on_seeded_and_edge_points() {
-    assert_plan_agrees(lowered_paper_system(Defuzzifier::ExactCentroid), 20_000, 2018);
+    assert_plan_agrees(
+        lowered_paper_system(Defuzzifier::ExactCentroid),
+        20_000,
+        2018,
+    );
 }
 
 #[test]
@@ -164,7 +176,9 @@ fn systems_outside_the_plan_take_the_general_path() {
     product.rule_blocks[0].implication = Some(TNorm::AlgebraicProduct);
     assert!(!qualifies(product));
     let mut two_blocks = exact();
-    two_blocks.rule_blocks.push(two_blocks.rule_blocks[0].clone());
+    two_blocks
+        .rule_blocks
+        .push(two_blocks.rule_blocks[0].clone());
     assert!(!qualifies(two_blocks.clone()));
     two_blocks.rule_blocks[1].enabled = false;
     assert!(qualifies(two_blocks));
