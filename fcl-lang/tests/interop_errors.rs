@@ -314,3 +314,77 @@ END_FUNCTION_BLOCK
         assert!(fis_text.contains(line), "missing `{line}` in\n{fis_text}");
     }
 }
+
+/// An FLL engine with a repeated term name, a Centroid without a resolution and the
+/// rule block's `activation` line given as `ACTIVATION`.
+const FLL8: &str = "Engine: e
+InputVariable: x
+  enabled: true
+  range: 0.000 1.000
+  term: low Triangle 0 0.5 1
+OutputVariable: y
+  enabled: true
+  range: 0.000 1.000
+  aggregation: Maximum
+  defuzzifier: Centroid
+  term: k Triangle 0 0.2 0.4
+  term: k Triangle 0.6 0.8 1
+RuleBlock: r
+  implication: Minimum
+  ACTIVATION
+  rule: if x is low then y is k
+";
+
+/// The debug rendering of the one output's terms and settings, for comparisons.
+fn output_of(imported: &fcl_lang::interop::Imported) -> String {
+    format!("{:?}", imported.file.without_spans())
+}
+
+#[test]
+fn fuzzylite8_keeps_the_last_repeated_term_and_states_resolution_1000() {
+    let text = FLL8.replace("  ACTIVATION\n", "");
+    let six = fll::import_as(&text, fll::Compat::Fuzzylite6).unwrap();
+    let eight = fll::import_as(&text, fll::Compat::Fuzzylite8).unwrap();
+    let (six, eight) = (output_of(&six), output_of(&eight));
+    assert!(six.contains("0.2") && !six.contains("0.8"), "{six}");
+    assert!(eight.contains("0.8") && !eight.contains("0.2"), "{eight}");
+    assert!(
+        eight.contains("RESOLUTION") && eight.contains("1000"),
+        "{eight}"
+    );
+    assert!(!six.contains("RESOLUTION"), "{six}");
+    // The warning points at the definition each version uses.
+    let warned = fll::import_as(&text, fll::Compat::Fuzzylite8)
+        .unwrap()
+        .warnings;
+    assert_eq!(warned.len(), 1);
+    assert_eq!(warned[0].code, Code::RepeatedImportTerm);
+    assert_eq!(line_col(&text, warned[0].span.start), (12, 9));
+    assert!(warned[0].message.contains("fuzzylite 8 uses the last"));
+    // A `# fcl: compat` line before `Engine:` says it in the file.
+    let declared = format!("# fcl: compat fuzzylite8\n{text}");
+    let read = fll::import_with_warnings(&declared).unwrap();
+    assert!(output_of(&read).contains("0.8"));
+}
+
+#[test]
+fn fuzzylite8_refuses_activation_none_and_accumulation() {
+    for (line, at) in [
+        ("  activation: none\n", "none"),
+        ("  accumulation: Maximum\n", "accumulation"),
+    ] {
+        let text = if line.contains("accumulation") {
+            FLL8.replace("  ACTIVATION\n", "")
+                .replace("  aggregation: Maximum\n", line)
+        } else {
+            FLL8.replace("  ACTIVATION\n", line)
+        };
+        assert!(
+            fll::import_as(&text, fll::Compat::Fuzzylite6).is_ok(),
+            "{line}"
+        );
+        let errors = fll::import_as(&text, fll::Compat::Fuzzylite8).unwrap_err();
+        let (code, _, under) = one_error(&text, &errors);
+        assert_eq!((code, under), ("compat-refused", at), "{line}");
+    }
+}

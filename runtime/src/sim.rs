@@ -11,7 +11,10 @@
 //! metric is ever NaN.
 
 mod delay;
+mod history;
 mod plant;
+
+pub use history::{History, HistoryPlan, MAX_HISTORY_SAMPLES, SAMPLE_BYTES};
 
 pub use plant::Integrator;
 pub(crate) use plant::discretise;
@@ -26,6 +29,7 @@ use crate::metrics::{Metrics, MetricsAccumulator, Sample};
 use crate::road::{DeterministicRoad, RoadFilter, RoadSpec};
 use crate::vehicle::{FullCarModel, N_STATES, STATE_NAMES, VehicleParams};
 use delay::TwinDelay;
+use history::Recorder;
 use plant::Plant;
 
 /// Everything one run depends on.
@@ -63,8 +67,9 @@ pub struct SimSettings {
     pub seed: u64,
     /// Plant integrator.
     pub integrator: Integrator,
-    /// Record every `n`-th plant sample into [`SimResult::history`]; `None` records nothing.
-    pub history_decimation: Option<usize>,
+    /// What to record into [`SimResult::history`] (a bounded window and batch means);
+    /// `None` records nothing.
+    pub history: Option<HistoryPlan>,
     /// Largest magnitude a vehicle state may reach before the run counts as diverged.
     pub divergence_bound: f64,
 }
@@ -80,7 +85,7 @@ impl Default for SimSettings {
             discard: 5.0,
             seed: 2018,
             integrator: Integrator::ExactZoh,
-            history_decimation: None,
+            history: None,
             divergence_bound: 100.0,
         }
     }
@@ -93,21 +98,6 @@ pub struct Progress {
     pub time: f64,
     /// Fraction of the run done, in [0, 1].
     pub fraction: f64,
-}
-
-/// Decimated time histories for plots.
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct History {
-    /// Sample times (s).
-    pub time: Vec<f64>,
-    /// `(z̈_s, θ̈, φ̈)`.
-    pub body_accel: Vec<[f64; 3]>,
-    /// Actuator forces (N).
-    pub force: Vec<[f64; 4]>,
-    /// Suspension deflections (m).
-    pub deflection: Vec<[f64; 4]>,
-    /// Road heights under the wheels (m).
-    pub road: Vec<[f64; 4]>,
 }
 
 /// The outcome of a run.
@@ -217,8 +207,8 @@ impl Scenario {
                 s.discard, s.duration
             )));
         }
-        if s.history_decimation == Some(0) {
-            return Err(bad("history decimation must be at least 1".into()));
+        if let Some(problem) = s.history.and_then(|h| h.problem(n_steps(s), s.step)) {
+            return Err(bad(problem));
         }
         let ratio = (s.control_period / s.step).round();
         if ratio < 1.0 {
@@ -229,6 +219,11 @@ impl Scenario {
         }
         Ok(ratio as usize)
     }
+}
+
+/// The number of plant steps of a run with settings `s`.
+fn n_steps(s: &SimSettings) -> usize {
+    (s.duration / s.step).round() as usize
 }
 
 /// Runs `scenario`, calling `progress` about a hundred times along the way.
@@ -270,19 +265,12 @@ pub fn simulate(
         CornerControllers::new(&scenario.controller, &model, vehicle.actuator_force_limit);
     let mut rng = Pcg64Mcg::seed_from_u64(s.seed);
     let mut metrics = MetricsAccumulator::new(dt, vehicle.static_tyre_loads());
-    let n_steps = (s.duration / dt).round() as usize;
+    let n_steps = n_steps(s);
     let first_counted = (s.discard / dt).ceil() as usize;
     let period = control_every as f64 * dt;
-    let mut history = s.history_decimation.map(|d| {
-        let cap = n_steps / d + 1;
-        History {
-            time: Vec::with_capacity(cap),
-            body_accel: Vec::with_capacity(cap),
-            force: Vec::with_capacity(cap),
-            deflection: Vec::with_capacity(cap),
-            road: Vec::with_capacity(cap),
-        }
-    });
+    let mut history = s
+        .history
+        .map(|plan| Recorder::new(plan, n_steps, dt, s.discard));
     let progress_every = (n_steps / 100).max(1);
     let mut forces = [0.0; 4];
     // Road outputs from filter states, z_q = C_r r. With a delay only the front rows are
@@ -307,7 +295,6 @@ pub fn simulate(
     // metrics.
     let mut to_control = 0;
     let mut to_progress = progress_every;
-    let mut to_history = 0;
     for k in 0..n_steps {
         let t = k as f64 * dt;
         if to_control == 0 {
@@ -358,15 +345,7 @@ pub fn simulate(
             metrics.warm_up(&sample);
         }
         if let Some(h) = history.as_mut() {
-            if to_history == 0 {
-                to_history = s.history_decimation.unwrap_or(1);
-                h.time.push(t);
-                h.body_accel.push(sample.body_accel);
-                h.force.push(forces);
-                h.deflection.push(sample.deflection);
-                h.road.push(z_road);
-            }
-            to_history -= 1;
+            h.push(t, &sample, z_road);
         }
         // Inputs held over [t, t + dt).
         plant.u[..4].copy_from_slice(&forces);
@@ -423,7 +402,7 @@ pub fn simulate(
     }
     Ok(SimResult {
         metrics: metrics.finish(),
-        history,
+        history: history.map(Recorder::finish),
     })
 }
 

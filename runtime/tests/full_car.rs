@@ -5,7 +5,9 @@ use fcl_runtime::evaluator::Evaluator;
 use fcl_runtime::road::{
     BumpRoad, BumpShape, RandomRoad, RearModel, RoadSpec, SinePeriod, SineRoad, TrackRelation,
 };
-use fcl_runtime::sim::{Integrator, Scenario, SimError, SimResult, SimSettings, simulate};
+use fcl_runtime::sim::{
+    HistoryPlan, Integrator, Scenario, SimError, SimResult, SimSettings, simulate,
+};
 use fcl_runtime::vehicle::{FullCarModel, VehicleParams};
 
 fn scenario(road: RoadSpec, controller: ControllerSpec, duration: f64) -> Scenario {
@@ -163,7 +165,7 @@ fn bump_response_decays() {
     ] {
         let mut s = scenario(bump.clone(), controller, 6.0);
         s.settings.discard = 0.0;
-        s.settings.history_decimation = Some(1);
+        s.settings.history = Some(HistoryPlan::whole_run(1));
         let h = run(&s).history.unwrap();
         let peak = |from: f64, to: f64| {
             h.time
@@ -381,7 +383,7 @@ fn the_simulation_drives_on_the_generators_road() {
         road.rear = rear;
         let mut s = scenario(RoadSpec::Random(road), ControllerSpec::Passive, 2.0);
         s.settings.discard = 0.0;
-        s.settings.history_decimation = Some(1);
+        s.settings.history = Some(HistoryPlan::whole_run(1));
         let h = run(&s).history.unwrap();
         let p = &s.vehicle;
         let mut generator = RandomRoadGenerator::new(
@@ -469,7 +471,7 @@ fn iso_classes_and_noise_conventions() {
     let p = VehicleParams::paper2018();
     let mut s = scenario(RoadSpec::Random(road), ControllerSpec::Passive, 1.0);
     s.settings.discard = 0.0;
-    s.settings.history_decimation = Some(1);
+    s.settings.history = Some(HistoryPlan::whole_run(1));
     let simulink = run(&s).history.unwrap();
     // Same seed, same filter: the two conventions give the same road at that noise power.
     let mut generator = fcl_runtime::road::RandomRoadGenerator::new(
@@ -518,7 +520,7 @@ fn lateral_models_set_the_track_correlation() {
 fn sine_road_and_history_and_progress() {
     let mut s = scenario(sine_road(2.0), ControllerSpec::Passive, 2.0);
     s.settings.discard = 0.0;
-    s.settings.history_decimation = Some(4);
+    s.settings.history = Some(HistoryPlan::whole_run(4));
     let mut calls = Vec::new();
     let result = simulate(&s, &mut |p| calls.push(p.fraction)).unwrap();
     let h = result.history.unwrap();

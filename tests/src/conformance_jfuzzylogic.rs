@@ -16,6 +16,7 @@ use fcl_compiler::data::{TableFormat, parse_table};
 use fcl_compiler::model::{ModelFormat, load_system};
 
 use crate::shared::shared_dir;
+use fcl_lang::diagnostic::Code;
 
 /// jFuzzyLogic programs we do not load, and why.
 const NOT_LOADING: &[(&str, &str)] = &[(
@@ -132,8 +133,40 @@ fn every_other_jfuzzylogic_program_loads() {
             (Ok(_), true) => {
                 failures.push(format!("{relative} now loads: remove it from NOT_LOADING"))
             }
-            _ => {}
+            (Err(d), true) => {
+                // Refused by the construct's own class, not a generic error.
+                if !d.iter().any(|d| d.code == Code::VariableParameter) {
+                    failures.push(format!(
+                        "{relative}: not refused as variable-parameter: {d:?}"
+                    ));
+                }
+            }
+            (Ok(_), false) => {}
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// The one refused construct of cinthia.fcl is its variable parameters: with numbers in
+/// their place (edited in memory), the rest, a jFuzzyLogic `FUNCTION` term and `COGS`
+/// included, loads and evaluates as jFuzzyLogic defines it.
+#[test]
+fn cinthia_loads_once_its_variable_parameters_are_numbers() {
+    let Some(root) = shared_dir("conformance/jfuzzylogic", "conformance_jfuzzylogic") else {
+        return;
+    };
+    let text = std::fs::read_to_string(root.join("fcl/cinthia.fcl")).expect("readable model");
+    assert!(
+        text.contains("GAUSS meanGood stdGood"),
+        "the corpus file as expected"
+    );
+    let edited = text.replace("GAUSS meanGood stdGood", "GAUSS 5 2");
+    let system = load_system(&edited, ModelFormat::Fcl).expect("loads");
+    let mut engine = fcl_runtime::fuzzy::Engine::new(system);
+    // inVar = 1: only `poor` (GAUSS 1 2) fires, fully, writing `low = inVar * 3.5`; COGS
+    // of one function term is its value.
+    let x = [0.0, 0.0, 1.0];
+    let mut y = [f64::NAN];
+    engine.evaluate(&x, &mut y);
+    assert!((y[0] - 3.5).abs() < 1e-12, "{y:?}");
 }

@@ -198,6 +198,69 @@ fn tune_compares_its_outputs_by_identity_before_tuning() {
 }
 
 #[test]
+fn every_file_a_model_reads_is_an_input_no_output_may_replace() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    crate::tune::short_model(d, &[]);
+    fs::create_dir(d.join("elsewhere")).unwrap();
+    let imported = fs::read_to_string(d.join("paper-fuzzy.fcl")).unwrap();
+    for (args, expected) in [
+        (
+            &["tune", "short.fcl", "-o", "paper2018.fcl"][..],
+            "it is the input paper2018.fcl",
+        ),
+        (
+            &["tune", "short.fcl", "-o", "./paper-fuzzy.fcl"][..],
+            "it is the input",
+        ),
+        (
+            &[
+                "tune",
+                "short.fcl",
+                "--report",
+                "elsewhere/../paper-fuzzy-pid.fcl",
+            ][..],
+            "it is the input",
+        ),
+        (
+            &["tune", "short.fcl", "-o", "elsewhere/tuned.fcl"][..],
+            "which do not resolve from elsewhere",
+        ),
+    ] {
+        refused(d, args, expected);
+        let text = stderr(&fcl(d, args));
+        assert!(
+            !text.contains("scenarios"),
+            "{args:?} started tuning: {text}"
+        );
+    }
+    assert_eq!(
+        fs::read_to_string(d.join("paper-fuzzy.fcl")).unwrap(),
+        imported
+    );
+    assert!(!d.join("elsewhere/tuned.fcl").exists());
+    // `check --list-inputs` names the file and everything it imports, each once.
+    let out = fcl(d, &["check", "--list-inputs", "short.fcl"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let mut listed: Vec<String> = String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| l.trim_start_matches("./").to_string())
+        .collect();
+    assert_eq!(listed.first().map(String::as_str), Some("short.fcl"));
+    listed.sort();
+    assert_eq!(
+        listed,
+        [
+            "paper-fuzzy-pid.fcl",
+            "paper-fuzzy.fcl",
+            "paper2018.fcl",
+            "short.fcl"
+        ]
+    );
+}
+
+#[test]
 fn inputs_must_be_regular_files_within_the_size_limit() {
     let dir = with_model();
     let d = dir.path();

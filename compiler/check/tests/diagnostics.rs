@@ -107,7 +107,7 @@ fn diagnose_model(source: &str, format: ModelFormat) -> Vec<Diagnostic> {
 #[test]
 fn every_model_class_renders_as_snapshotted() {
     let files = fixtures_with("model", &["fcl", "fll", "fis"]);
-    assert_eq!(files.len(), 6, "one fixture per class");
+    assert_eq!(files.len(), 7, "one fixture per class");
     for path in files {
         let class = path.file_stem().unwrap().to_string_lossy().into_owned();
         let name = path.file_name().unwrap().to_string_lossy().into_owned();

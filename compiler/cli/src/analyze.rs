@@ -48,7 +48,7 @@ pub struct Args {
 
 /// Runs `fcl analyze`.
 pub fn run(args: Args) -> ExitCode {
-    let Some(experiments) =
+    let Some((experiments, _)) =
         load_selected(&args.file, &args.experiment, args.color, args.limit, STDERR)
     else {
         return ExitCode::FAILURE;

@@ -20,6 +20,7 @@ const STDERR: Stderr = Stderr::of("check");
 Examples:
   fcl check models/paper2018.fcl
   fcl check tipper.fll tipper.fis      # imported, then checked like .fcl
+  fcl check --list-inputs tune.fcl     # and print every file it reads
 
 Files with IMPORTs or data blocks are checked as `fcl simulate` and `fcl tune` load them
 (imported files, VEHICLE ... EXPERIMENT and TUNE blocks). Exits with 1 if any file has an
@@ -32,6 +33,10 @@ pub struct Args {
     /// When to colour diagnostics.
     #[arg(long, value_enum, default_value_t = Color::Auto)]
     color: Color,
+    /// Print every file each FILE reads (itself, its IMPORTs, CSV road profiles), one a
+    /// line on stdout: the dependency list a build system needs.
+    #[arg(long)]
+    list_inputs: bool,
 }
 
 /// Whether an .fcl text has IMPORTs or data blocks (VEHICLE, ROAD, EXPERIMENT, ...), which
@@ -45,13 +50,21 @@ fn has_program(source: &str) -> bool {
 }
 
 /// Checks an experiment file as `fcl tune` loads it (imports, fuzzy and data blocks, TUNE
-/// blocks), renders its diagnostics, and returns the numbers of errors and warnings.
-fn check_program(path: &Path, source: &str, color: Color) -> (usize, usize) {
+/// blocks), renders its diagnostics, and returns the numbers of errors and warnings. The
+/// files it read besides `path` go into `inputs`.
+fn check_program(
+    path: &Path,
+    source: &str,
+    color: Color,
+    inputs: &mut Vec<PathBuf>,
+) -> (usize, usize) {
     let name = path.display().to_string();
-    let files = match fcl_tune::load(&name, source, &FsLoader::beside(path)) {
+    let loader = FsLoader::beside(path);
+    let files = match fcl_tune::load(&name, source, &loader) {
         Ok((p, _)) => p.warnings,
         Err(files) => files,
     };
+    inputs.extend(loader.paths());
     print_diagnostics(path, &files, color);
     let all = files.iter().flat_map(|f| &f.diagnostics);
     let errors = all.clone().filter(|d| d.is_error()).count();
@@ -74,8 +87,9 @@ pub fn run(args: Args) -> ExitCode {
                 continue;
             }
         };
+        let mut inputs = vec![path.clone()];
         let (file_errors, file_warnings) = if format == ModelFormat::Fcl && has_program(&source) {
-            check_program(path, &source, args.color)
+            check_program(path, &source, args.color, &mut inputs)
         } else {
             let (_, diagnostics) = model::check_model(&source, format);
             eprint!(
@@ -85,6 +99,11 @@ pub fn run(args: Args) -> ExitCode {
             let file_errors = diagnostics.iter().filter(|d| d.is_error()).count();
             (file_errors, diagnostics.len() - file_errors)
         };
+        if args.list_inputs {
+            for input in inputs {
+                println!("{}", input.display());
+            }
+        }
         errors += file_errors;
         warnings += file_warnings;
         failed |= file_errors > 0;

@@ -96,7 +96,7 @@ pub fn run(args: Args) -> ExitCode {
         ));
         return ExitCode::FAILURE;
     }
-    let Some(experiments) =
+    let Some((experiments, inputs)) =
         load_selected(&args.file, &args.experiment, args.color, args.limit, STDERR)
     else {
         return ExitCode::FAILURE;
@@ -187,7 +187,7 @@ pub fn run(args: Args) -> ExitCode {
     };
     print!("{text}");
     if let Some(dir) = &args.out
-        && let Err(message) = write_outputs(dir, &args.file, &cells)
+        && let Err(message) = write_outputs(dir, &inputs, &cells)
     {
         STDERR.say(&message);
         return ExitCode::FAILURE;
@@ -544,7 +544,7 @@ fn plot(c: &Cell) -> Result<String, String> {
     render_svg(&figure, 900, 500).map_err(|e| e.to_string())
 }
 
-fn write_outputs(dir: &Path, input: &Path, cells: &[Cell]) -> Result<(), String> {
+fn write_outputs(dir: &Path, inputs: &[PathBuf], cells: &[Cell]) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     let mut files = vec![
         (
@@ -560,7 +560,7 @@ fn write_outputs(dir: &Path, input: &Path, cells: &[Cell]) -> Result<(), String>
         let name = format!("frontier_{}_{}_{}.svg", c.experiment, c.road, c.speed);
         files.push((dir.join(name), plot(c)?.into_bytes()));
     }
-    let mut outputs = Outputs::reading(&[input]);
+    let mut outputs = Outputs::reading(inputs);
     let planned = files
         .iter()
         .map(|(path, _)| outputs.plan(path))

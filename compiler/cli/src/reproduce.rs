@@ -5,7 +5,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use crate::common::plot::{Figure, Series, render_svg};
-use fcl_experiment::run::CellResult;
+use fcl_experiment::run::{CellResult, Recording};
 use fcl_experiment::{Experiment, RoadKind, paper, report, stats};
 use fcl_runtime::sim::History;
 
@@ -71,7 +71,7 @@ pub fn run(args: Args) -> ExitCode {
             }
         },
     };
-    let Some(program) = load(&file, args.color, STDERR) else {
+    let Some((program, inputs)) = load(&file, args.color, STDERR) else {
         return ExitCode::FAILURE;
     };
     if program.experiments.is_empty() {
@@ -89,7 +89,14 @@ pub fn run(args: Args) -> ExitCode {
     let cells = lq_cells(&program.experiments);
     let (results, lq_limit) = std::thread::scope(|scope| {
         let lq = scope.spawn(|| lq_limit_summary(&cells, 2000.0));
-        let results = run_with_progress(&program.experiments, Some(HISTORY_DECIMATION));
+        let results = run_with_progress(
+            &program.experiments,
+            Some(Recording {
+                every: HISTORY_DECIMATION,
+                window: PLOT_WINDOW,
+                batches: BATCHES,
+            }),
+        );
         let lq_limit = lq.join().unwrap_or_else(|_| {
             "LQ limit: the solver thread panicked; run `fcl frontier` for the error\n".to_string()
         });
@@ -97,7 +104,7 @@ pub fn run(args: Args) -> ExitCode {
     });
     let elapsed = started.elapsed().as_secs_f64();
     let failed = report_failures(&results, STDERR);
-    print!("{}", table(&program.experiments, &results));
+    print!("{}", table(&results));
     print!("{TABLE_NOTE}");
     if !lq_limit.is_empty() {
         print!("{lq_limit}{LQ_NOTE}");
@@ -107,7 +114,7 @@ pub fn run(args: Args) -> ExitCode {
         results.len(),
         rayon::current_num_threads()
     );
-    match write_outputs(&args.out, &file, &program.experiments, &results) {
+    match write_outputs(&args.out, &inputs, &program.experiments, &results) {
         Ok(n) => println!("wrote results.csv and {n} plots to {}", args.out.display()),
         Err(e) => {
             STDERR.say(&e);
@@ -180,7 +187,7 @@ fn rms3(r: &CellResult) -> Option<[f64; 3]> {
 }
 
 /// The comparison table: ours and the paper's, each with its reduction against passive.
-fn table(experiments: &[Experiment], results: &[CellResult]) -> String {
+fn table(results: &[CellResult]) -> String {
     let mut out = String::new();
     out.push_str(
         "Table 3: RMS body accelerations (vertical m/s^2, pitch and roll rad/s^2) and the change\n\
@@ -224,7 +231,7 @@ fn table(experiments: &[Experiment], results: &[CellResult]) -> String {
                 change(theirs.map(|t| t[k]), theirs_base.map(|b| b[k]), &l.mode),
             ));
         }
-        let err = statistical_error(experiments, r);
+        let err = statistical_error(r);
         out.push_str(&format!(
             " {:>7}\n",
             err.map_or("—".to_string(), |e| format!("±{:.1}%", 100.0 * e))
@@ -245,19 +252,17 @@ fn change(value: Option<f64>, base: Option<f64>, mode: &str) -> String {
 
 /// The largest relative standard error of the three RMS values of a random-road cell,
 /// from batch means over its history after the transient; `None` for deterministic roads.
-fn statistical_error(experiments: &[Experiment], r: &CellResult) -> Option<f64> {
+fn statistical_error(r: &CellResult) -> Option<f64> {
     if r.label.input != RoadKind::WhiteNoise {
         return None;
     }
-    let e = experiments.iter().find(|e| e.name == r.label.experiment)?;
     let (_, Some(h)) = r.outcome.as_ref().ok()? else {
         return None;
     };
-    let first = h.time.iter().position(|t| *t >= e.settings.discard)?;
     (0..3)
         .map(|k| {
-            let x: Vec<f64> = h.body_accel[first..].iter().map(|a| a[k]).collect();
-            stats::rms_relative_error(&x, BATCHES)
+            let means: Vec<f64> = h.batch_mean_squares.iter().map(|m| m[k]).collect();
+            stats::rms_relative_error_of_batches(&means)
         })
         .try_fold(0.0f64, |acc, e| e.map(|e| acc.max(e)))
 }
@@ -266,12 +271,12 @@ fn statistical_error(experiments: &[Experiment], r: &CellResult) -> Option<f64> 
 /// returns the number of plots.
 fn write_outputs(
     dir: &Path,
-    input: &Path,
+    inputs: &[PathBuf],
     experiments: &[Experiment],
     results: &[CellResult],
 ) -> Result<usize, String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-    let mut outputs = Outputs::reading(&[input]);
+    let mut outputs = Outputs::reading(inputs);
     let mut write = |name: &str, text: &str| outputs.plan(&dir.join(name))?.write(text.as_bytes());
     write("results.csv", &report::csv(results))?;
     let mut plots = 0;

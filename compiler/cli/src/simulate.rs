@@ -59,7 +59,7 @@ pub enum Format {
 
 /// Runs `fcl simulate`.
 pub fn run(args: Args) -> ExitCode {
-    let Some(experiments) =
+    let Some((experiments, _)) =
         load_selected(&args.file, &args.experiment, args.color, args.limit, STDERR)
     else {
         return ExitCode::FAILURE;

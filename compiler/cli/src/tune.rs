@@ -66,6 +66,39 @@ pub struct Args {
     limit: RunLimit,
 }
 
+/// Refuses to write the tuned model where the files it reads (IMPORTs, CSV profiles) by
+/// relative paths would not be found, and warns where they would be other files.
+fn check_references(loader: &FsLoader, input: &Path, output: &Path) -> Result<(), String> {
+    let folder = |p: &Path| match p.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let moved = loader.moved_to(&folder(output));
+    let list = |paths: &[String]| paths.join(", ");
+    if !moved.different.is_empty() {
+        STDERR.say(&format!(
+            "warning: from {}, {} names other files than from {} ({}); the tuned model \
+             will read those",
+            folder(output).display(),
+            list(&moved.different),
+            folder(input).display(),
+            input.display()
+        ));
+    }
+    if moved.missing.is_empty() {
+        return Ok(());
+    }
+    Err(format!(
+        "refusing to write {}: {} reads {} by paths relative to its folder, which do not \
+         resolve from {}; write the tuned model beside {} or copy those files",
+        output.display(),
+        input.display(),
+        list(&moved.missing),
+        folder(output).display(),
+        input.display()
+    ))
+}
+
 /// Runs `fcl tune`.
 pub fn run(args: Args) -> ExitCode {
     tune(&args).unwrap_or_else(|failure| STDERR.fail(&failure))
@@ -74,7 +107,8 @@ pub fn run(args: Args) -> ExitCode {
 fn tune(args: &Args) -> Result<ExitCode, Failure> {
     let source = read_text(&args.file)?;
     let name = args.file.display().to_string();
-    let (program, tunes) = match fcl_tune::load(&name, &source, &FsLoader::beside(&args.file)) {
+    let loader = FsLoader::beside(&args.file);
+    let (program, tunes) = match fcl_tune::load(&name, &source, &loader) {
         Ok(p) => p,
         Err(files) => {
             print_diagnostics(&args.file, &files, args.color);
@@ -95,7 +129,9 @@ fn tune(args: &Args) -> Result<ExitCode, Failure> {
     // Every iteration simulates each scenario at least once.
     let repeats = spec.seeds.len() as f64 * spec.settings.max_iterations as f64;
     args.limit.check([&spec.experiment], repeats)?;
-    let mut outputs = Outputs::reading(&[&args.file]);
+    let mut inputs = vec![args.file.clone()];
+    inputs.extend(loader.paths());
+    let mut outputs = Outputs::reading(&inputs);
     let model_out = if args.in_place {
         outputs.plan_in_place(&output)
     } else {
@@ -103,6 +139,7 @@ fn tune(args: &Args) -> Result<ExitCode, Failure> {
             .plan(&output)
             .map_err(|e| format!("{e} (pass --in-place to rewrite it)"))
     }?;
+    check_references(&loader, &args.file, &output)?;
     let plot = sibling(&output, "-objective.svg");
     let plot_out = outputs.plan(&plot)?;
     let report_out = args.report.as_ref().map(|p| outputs.plan(p)).transpose()?;

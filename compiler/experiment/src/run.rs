@@ -9,7 +9,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use rayon::prelude::*;
 
 use fcl_runtime::metrics::Metrics;
-use fcl_runtime::sim::{History, Scenario, SimError, simulate};
+use fcl_runtime::sim::{History, HistoryPlan, Scenario, SimError, simulate};
 
 use super::{Cell, Experiment, RoadKind};
 
@@ -37,14 +37,39 @@ pub struct CellResult {
     pub outcome: Result<(Metrics, Option<History>), SimError>,
 }
 
-/// Runs every cell of `experiments` (in parallel), recording a history sample every
-/// `history_decimation` plant steps when given. `progress(done, total)` is called from
+/// What to record of each run besides its metrics: a window after the discarded
+/// transient, and batch means over the whole run (so that memory does not grow with the
+/// run's length; see [`HistoryPlan`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Recording {
+    /// Record every `every`-th plant sample.
+    pub every: usize,
+    /// Length of the stored window, from the end of the transient (s).
+    pub window: f64,
+    /// Batches for the batch means of the body accelerations' mean squares.
+    pub batches: usize,
+}
+
+impl Recording {
+    /// The plan of a run whose transient ends at `discard` seconds.
+    pub fn plan(&self, discard: f64) -> HistoryPlan {
+        HistoryPlan {
+            every: self.every,
+            start: discard,
+            end: discard + self.window,
+            batches: self.batches,
+        }
+    }
+}
+
+/// Runs every cell of `experiments` (in parallel), recording what `recording` asks for
+/// when given. `progress(done, total)` is called from
 /// worker threads whenever a cell advances, with the number of percent-steps done over all
 /// cells, so that a bar can show the whole batch. Results come back in grid order
 /// (experiments in order, then [`Experiment::cells`] order).
 pub fn run_all(
     experiments: &[Experiment],
-    history_decimation: Option<usize>,
+    recording: Option<Recording>,
     progress: &(dyn Fn(u64, u64) + Sync),
 ) -> Vec<CellResult> {
     // Scenarios own their evaluators (`Send` but not `Sync`), so they are built here and
@@ -54,7 +79,7 @@ pub fn run_all(
         .flat_map(|e| {
             e.cells().into_iter().map(move |cell| {
                 let mut scenario = e.scenario(cell);
-                scenario.settings.history_decimation = history_decimation;
+                scenario.settings.history = recording.map(|r| r.plan(scenario.settings.discard));
                 (label(e, cell), scenario)
             })
         })

@@ -6,19 +6,13 @@
 //! their standard deviation over `sqrt(b)`. The RMS's relative error is half the mean
 //! square's (first-order propagation through the square root).
 
-/// The relative standard error of the RMS of `samples` (equally spaced, transient already
-/// removed), by `batches` batch means. `None` with fewer than two batches, fewer than two
-/// samples per batch, or an all-zero signal.
-pub fn rms_relative_error(samples: &[f64], batches: usize) -> Option<f64> {
-    if batches < 2 || samples.len() < 2 * batches {
+/// The relative standard error of an RMS from the mean squares of its batches (as a run
+/// accumulates them, [`fcl_runtime::sim::History::batch_mean_squares`], so that no history
+/// is stored). `None` with fewer than two batches or an all-zero signal.
+pub fn rms_relative_error_of_batches(means: &[f64]) -> Option<f64> {
+    if means.len() < 2 {
         return None;
     }
-    let per = samples.len() / batches;
-    let means: Vec<f64> = samples
-        .chunks_exact(per)
-        .take(batches)
-        .map(|c| c.iter().map(|x| x * x).sum::<f64>() / per as f64)
-        .collect();
     let b = means.len() as f64;
     let mean = means.iter().sum::<f64>() / b;
     if mean <= 0.0 {
@@ -31,6 +25,21 @@ pub fn rms_relative_error(samples: &[f64], batches: usize) -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The relative error from `batches` equal batches of `samples` (the remainder left
+    /// out), as a run accumulates them; `None` with fewer than two samples per batch.
+    fn rms_relative_error(samples: &[f64], batches: usize) -> Option<f64> {
+        if batches == 0 || samples.len() < 2 * batches {
+            return None;
+        }
+        let per = samples.len() / batches;
+        let means: Vec<f64> = samples
+            .chunks_exact(per)
+            .take(batches)
+            .map(|c| c.iter().map(|x| x * x).sum::<f64>() / per as f64)
+            .collect();
+        rms_relative_error_of_batches(&means)
+    }
 
     #[test]
     fn a_steady_sine_has_no_batch_spread() {

@@ -125,6 +125,11 @@ codes! {
     /// weight or degree outside [0, 1]; in data and TUNE blocks, a fraction where a whole
     /// number is required or an exponent that is not a small whole number.
     InvalidNumber = "invalid-number", Error;
+    /// A membership-function parameter that names a variable (jFuzzyLogic's on-line
+    /// parameters, `TERM good := GAUSS mean sd;` with `mean` an input): jFuzzyLogic reads
+    /// the variable's current value at every evaluation, but fcl's terms are fixed when
+    /// the system is lowered (tables, generated code and error bounds depend on it).
+    VariableParameter = "variable-parameter", Error;
     /// A Function term's formula uses an unknown function or an operator formulas lack.
     InvalidFunction = "invalid-function", Error;
     /// Something the checker accepts but the engine cannot represent (local variables,
@@ -146,6 +151,10 @@ codes! {
     /// An FLL variable defining a term name twice, as fuzzylite's MATLAB exports do:
     /// the first definition is used (as fuzzylite does) and the later ones are dropped.
     RepeatedImportTerm = "repeated-import-term", Warning;
+    /// An FLL construct that the fuzzylite version the file is read as refuses: under
+    /// `--compat fuzzylite8` (or a `# fcl: compat fuzzylite8` line), `activation: none`
+    /// and fuzzylite 5's `accumulation:`. fuzzylite 6, the default, reads both.
+    CompatRefused = "compat-refused", Error;
     /// A model the target format (FLL or FIS) cannot express: a hedge, rule form, weight,
     /// defuzzifier, shorthand or setting without an equivalent there, or a rule naming a
     /// variable or term the model does not declare.

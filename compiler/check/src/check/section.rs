@@ -741,12 +741,17 @@ fn variable_parameter(arg: &Expr, scope: &Scope) -> Option<Diagnostic> {
     let v = scope.var(name)?;
     Some(
         Diagnostic::error(
-            Code::InvalidNumber,
+            Code::VariableParameter,
             format!("shape parameters must be constant numbers, but `{name}` is a variable"),
             path.span,
         )
         .with_label("expected a number")
         .with_secondary(scope.vars[v].decl.name.span, "declared here")
-        .with_note("jFuzzyLogic's variable membership-function parameters are not supported"),
+        .with_note(
+            "jFuzzyLogic reads a variable parameter's current value at every evaluation; \
+             fcl fixes every term when the system is lowered (tables, generated code and \
+             their error bounds depend on it), so write the number, or vary it with a \
+             TUNE block",
+        ),
     )
 }

@@ -2,7 +2,7 @@
 //! `reproduce`): loading a file with its imports, choosing experiments by name, and the
 //! notice naming the seed of the random roads.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use fcl_experiment::Experiment;
 use fcl_experiment::program::{self, Program};
@@ -16,7 +16,9 @@ use super::stderr::Stderr;
 
 /// Loads `path` with its imports; prints its diagnostics (warnings too) to stderr, and
 /// returns `None` if there were errors (said on `stderr` when there is no diagnostic).
-pub fn load(path: &Path, color: Color, stderr: Stderr) -> Option<Program> {
+/// With the program come the paths of every file it read, `path` first, which no output
+/// of the command may replace.
+pub fn load(path: &Path, color: Color, stderr: Stderr) -> Option<(Program, Vec<PathBuf>)> {
     if let Some(format) = fuzzy_only_format(path) {
         stderr.say(&format!(
             "{} is a {format} model: it holds one fuzzy system and no EXPERIMENT. \
@@ -35,10 +37,13 @@ pub fn load(path: &Path, color: Color, stderr: Stderr) -> Option<Program> {
         }
     };
     let name = path.display().to_string();
-    match program::load(&name, &source, &FsLoader::beside(path)) {
+    let loader = FsLoader::beside(path);
+    match program::load(&name, &source, &loader) {
         Ok(p) => {
             print_diagnostics(path, &p.warnings, color);
-            Some(p)
+            let mut inputs = vec![path.to_path_buf()];
+            inputs.extend(loader.paths());
+            Some((p, inputs))
         }
         Err(files) => {
             print_diagnostics(path, &files, color);
@@ -49,17 +54,17 @@ pub fn load(path: &Path, color: Color, stderr: Stderr) -> Option<Program> {
 
 /// [`load`] then [`select`] and the step limit: the experiments of `path` named in `names`
 /// (all when empty), or `None` once the reason is on stderr. What `simulate`, `analyze`
-/// and `frontier` start with.
+/// and `frontier` start with; with them, the paths of every file read (see [`load`]).
 pub fn load_selected(
     path: &Path,
     names: &[String],
     color: Color,
     limit: RunLimit,
     stderr: Stderr,
-) -> Option<Vec<Experiment>> {
-    let program = load(path, color, stderr)?;
+) -> Option<(Vec<Experiment>, Vec<PathBuf>)> {
+    let (program, inputs) = load(path, color, stderr)?;
     select(program.experiments, names)
-        .and_then(|chosen| limit.check(&chosen, 1.0).map(|()| chosen))
+        .and_then(|chosen| limit.check(&chosen, 1.0).map(|()| (chosen, inputs)))
         .map_err(|message| stderr.say(&message))
         .ok()
 }

@@ -2,7 +2,7 @@
 //! running experiment grids under one.
 
 use fcl_experiment::Experiment;
-use fcl_experiment::run::{CellResult, run_all};
+use fcl_experiment::run::{CellResult, Recording, run_all};
 use indicatif::{ProgressBar, ProgressStyle};
 
 /// A bar of `length` steps drawn with the indicatif `template`.
@@ -19,12 +19,12 @@ pub fn bar(length: u64, template: &str) -> ProgressBar {
 /// Runs every cell of `experiments` with a progress bar on stderr.
 pub fn run_with_progress(
     experiments: &[Experiment],
-    history_decimation: Option<usize>,
+    recording: Option<Recording>,
 ) -> Vec<CellResult> {
     let cells: usize = experiments.iter().map(|e| e.cells().len()).sum();
     let bar = bar(100, "{msg} [{bar:40}] {percent:>3}% {elapsed_precise}");
     bar.set_message(format!("simulating {cells} runs"));
-    let results = run_all(experiments, history_decimation, &|done, total| {
+    let results = run_all(experiments, recording, &|done, total| {
         bar.set_length(total);
         bar.set_position(done);
     });

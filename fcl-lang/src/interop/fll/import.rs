@@ -5,6 +5,7 @@ use super::super::text::{
     self, Word, ident, is_name, lines, number, parse_number, setting, word_value,
 };
 use super::super::{Imported, formula, rules};
+use super::Compat;
 use crate::ast::{self, Expr, Point, Shape, Span, Term, Value};
 use crate::diagnostic::{Code, Diagnostic};
 use crate::vocab::{
@@ -31,7 +32,16 @@ pub fn import(source: &str) -> Result<ast::File, Vec<Diagnostic>> {
 /// keeps its first definition, as fuzzylite's `Variable::getTerm` finds the first, and the
 /// later ones are dropped with a `repeated-import-term` warning.
 pub fn import_with_warnings(source: &str) -> Result<Imported, Vec<Diagnostic>> {
+    import_as(source, Compat::Fuzzylite6)
+}
+
+/// Reads fuzzylite's FLL as the fuzzylite version `compat` reads it (see [`Compat`]); a
+/// file may ask for a version itself with a comment line `# fcl: compat fuzzylite8`,
+/// which wins over `compat`.
+pub fn import_as(source: &str, compat: Compat) -> Result<Imported, Vec<Diagnostic>> {
+    let compat = Compat::declared_in(source).unwrap_or(compat);
     let mut state = State {
+        compat,
         engine: EngineDraft {
             span: Span::new(0, source.len()),
             ..EngineDraft::default()
@@ -58,6 +68,7 @@ pub fn import_with_warnings(source: &str) -> Result<Imported, Vec<Diagnostic>> {
 }
 
 struct State {
+    compat: Compat,
     engine: EngineDraft,
     /// Per output: the span of a `lock-previous: true`.
     lock_previous: Vec<Option<Span>>,
@@ -300,10 +311,23 @@ impl State {
             }
             "term" => {
                 let term = parse_term(value, span)?;
-                match var.terms.iter().find(|t| t.name.name == term.name.name) {
-                    Some(first) => self.warnings.push(repeated_term(first, &term)),
+                let compat = self.compat;
+                match var.terms.iter_mut().find(|t| t.name.name == term.name.name) {
+                    Some(kept) if compat.last_term_wins() => {
+                        self.warnings.push(repeated_term(compat, &term, kept));
+                        *kept = term;
+                    }
+                    Some(first) => self.warnings.push(repeated_term(compat, first, &term)),
                     None => var.terms.push(term),
                 }
+            }
+            "accumulation" if self.compat == Compat::Fuzzylite8 => {
+                return Err(refused(
+                    self.compat,
+                    key,
+                    "fuzzylite 5's `accumulation:`",
+                    "fuzzylite 8 names it `aggregation:`",
+                ));
             }
             "aggregation" | "accumulation" => {
                 if !output {
@@ -328,7 +352,7 @@ impl State {
                 if !output {
                     return Err(only_output(key.text));
                 }
-                defuzzifier(var, key, value, span)?;
+                defuzzifier(var, key, value, span, self.compat)?;
             }
             "default" => {
                 if !output {
@@ -415,7 +439,15 @@ impl State {
                         "missing",
                     ));
                 };
-                if first.text == "none" {
+                if first.text == "none" && self.compat == Compat::Fuzzylite8 {
+                    return Err(refused(
+                        self.compat,
+                        value,
+                        "`activation: none`",
+                        "fuzzylite 8 needs an activation method (`General` is fuzzylite 6's \
+                         meaning of `none`)",
+                    ));
+                } else if first.text == "none" {
                     block.activation = None;
                 } else if let Some(act) = Activation::lookup(first.text) {
                     block.activation = Some(setting(
@@ -553,6 +585,7 @@ fn defuzzifier(
     key: Word<'_>,
     value: Word<'_>,
     span: Span,
+    compat: Compat,
 ) -> Result<(), Diagnostic> {
     let words = value.words();
     let Some(&first) = words.first() else {
@@ -579,6 +612,16 @@ fn defuzzifier(
     var.resolution = None;
     var.weighted = None;
     match words[1..] {
+        [] if kind.is_integral() && compat == Compat::Fuzzylite8 => {
+            // Stated, so that lowering does not apply fuzzylite 6's default of 100.
+            var.resolution = Some(setting(
+                "RESOLUTION",
+                first.span,
+                false,
+                Value::Expr(number(Compat::FUZZYLITE8_RESOLUTION, first.span)),
+                span,
+            ));
+        }
         [] => {}
         [param] if kind.is_integral() => {
             var.resolution = Some(setting(
@@ -618,19 +661,49 @@ fn defuzzifier(
 
 /// `name Kind params...` → a term. `Constant v` becomes a singleton, `Discrete` with
 /// `x y` pairs an IEC point list, `Function f` a formula.
-/// The warning for a term whose name an earlier term of the variable already has.
-fn repeated_term(first: &Term, again: &Term) -> Diagnostic {
+/// The warning for a term whose name another term of the variable already has: `used` is
+/// the definition kept (the first for fuzzylite 6, the last for fuzzylite 8), `dropped`
+/// the other.
+fn repeated_term(compat: Compat, used: &Term, dropped: &Term) -> Diagnostic {
+    if !compat.last_term_wins() {
+        return Diagnostic::warning(
+            Code::RepeatedImportTerm,
+            format!(
+                "term `{}` is defined again; fuzzylite uses the first definition",
+                dropped.name.name
+            ),
+            dropped.name.span,
+        )
+        .with_label("ignored: a term of this name is defined above")
+        .with_secondary(used.name.span, "this definition is used")
+        .with_note("rules naming the term use the first one, as fuzzylite does");
+    }
     Diagnostic::warning(
         Code::RepeatedImportTerm,
         format!(
-            "term `{}` is defined again; fuzzylite uses the first definition",
-            again.name.name
+            "term `{}` is defined again; {compat} uses the last definition",
+            used.name.name
         ),
-        again.name.span,
+        used.name.span,
     )
-    .with_label("ignored: a term of this name is defined above")
-    .with_secondary(first.name.span, "this definition is used")
-    .with_note("rules naming the term use the first one, as fuzzylite does")
+    .with_label("used: it replaces the definition above")
+    .with_secondary(dropped.name.span, "this definition is ignored")
+    .with_note(format!(
+        "rules naming the term use the last one, as {compat} does"
+    ))
+}
+
+/// The error for a construct that fuzzylite version `compat` refuses.
+fn refused(compat: Compat, at: Word<'_>, what: &str, why: &str) -> Diagnostic {
+    Diagnostic::error(
+        Code::CompatRefused,
+        format!("{compat} does not read {what}"),
+        at.span,
+    )
+    .with_label(why.to_string())
+    .with_note(format!(
+        "read as {compat} (the file's `# fcl: compat` line); fuzzylite 6 accepts it"
+    ))
 }
 
 fn parse_term(value: Word<'_>, span: Span) -> Result<Term, Diagnostic> {
