@@ -17,6 +17,7 @@ mod paper;
 mod paper_rules;
 mod plot;
 mod roundtrip;
+mod ruletune;
 mod shared;
 mod table_backend;
 mod tune;

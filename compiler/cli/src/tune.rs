@@ -2,6 +2,8 @@
 //! targets and constraints of a TUNE block, and write the tuned model, a JSON report and a
 //! plot of the objective.
 
+mod rule_table;
+
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -10,7 +12,7 @@ use crate::common::plot::{Figure, Series, render_svg};
 use fcl_tune::block::{Goal, TuneSpec};
 use fcl_tune::edit::{tuned_source, written_values};
 use fcl_tune::experiment::ExperimentProblem;
-use fcl_tune::problem::Objective;
+use fcl_tune::problem::{Evaluation, Objective};
 use fcl_tune::sqp::{Iteration, Outcome, solve};
 use serde_json::json;
 
@@ -58,6 +60,9 @@ pub struct Args {
     /// Base seed: replaces the TUNE block's SEEDS by N, N+1, ... (same count).
     #[arg(long, value_name = "N")]
     seed: Option<u64>,
+    /// The rule-table search's seed (the order cells are visited in): replaces SEARCH_SEED.
+    #[arg(long, value_name = "N")]
+    search_seed: Option<u64>,
     /// When to colour diagnostics.
     #[arg(long, value_enum, default_value_t = Color::Auto)]
     color: Color,
@@ -87,13 +92,24 @@ fn tune(args: &Args) -> Result<ExitCode, Failure> {
         let count = spec.seeds.len() as u64;
         spec.seeds = (0..count).map(|i| seed.wrapping_add(i)).collect();
     }
+    match (args.search_seed, spec.rule_table.as_mut()) {
+        (Some(seed), Some(table)) => table.seed = seed,
+        (Some(_), None) => {
+            return Err(String::from(
+                "--search-seed applies to a TUNE block that varies rule-table cells",
+            )
+            .into());
+        }
+        _ => {}
+    }
     let output = match (&args.output, args.in_place) {
         (_, true) => args.file.clone(),
         (Some(o), false) => o.clone(),
         (None, false) => sibling(&args.file, "-tuned.fcl"),
     };
-    // Every iteration simulates each scenario at least once.
-    let repeats = spec.seeds.len() as f64 * spec.settings.max_iterations as f64;
+    // Every iteration (every evaluation of a rule-table search) simulates each scenario.
+    let rounds = (spec.rule_table.as_ref()).map_or(spec.settings.max_iterations, |t| t.evaluations);
+    let repeats = spec.seeds.len() as f64 * rounds as f64;
     args.limit.check([&spec.experiment], repeats)?;
     let mut outputs = Outputs::reading(&[&args.file]);
     let model_out = if args.in_place {
@@ -107,9 +123,14 @@ fn tune(args: &Args) -> Result<ExitCode, Failure> {
     let plot_out = outputs.plan(&plot)?;
     let report_out = args.report.as_ref().map(|p| outputs.plan(p)).transpose()?;
     STDERR.say(&format!(
-        "`{}`: {} parameters, {} scenarios ({} roads x {} speeds x seeds {:?})",
+        "`{}`: {} {}, {} scenarios ({} roads x {} speeds x seeds {:?})",
         spec.name,
-        spec.parameters.len(),
+        (spec.rule_table.as_ref()).map_or(spec.parameters.len(), |t| t.edit.cells.len()),
+        if spec.rule_table.is_some() {
+            "rule-table cells"
+        } else {
+            "parameters"
+        },
         spec.experiment.roads.len() * spec.experiment.speeds.len() * spec.seeds.len(),
         spec.experiment.roads.len(),
         spec.experiment.speeds.len(),
@@ -117,6 +138,15 @@ fn tune(args: &Args) -> Result<ExitCode, Failure> {
     ));
     let started = Instant::now();
     let problem = ExperimentProblem::new(&spec).map_err(|e| e.to_string())?;
+    if let Some(table) = &spec.rule_table {
+        let out = rule_table::Destinations {
+            model: &model_out,
+            model_path: &output,
+            plot: &plot_out,
+            report: report_out.as_ref(),
+        };
+        return rule_table::run(&spec, table, &problem, &source, &out);
+    }
     let bar = bar(
         spec.settings.max_iterations as u64,
         "{msg} [{bar:30}] {pos}/{len} {elapsed_precise}",
@@ -135,7 +165,7 @@ fn tune(args: &Args) -> Result<ExitCode, Failure> {
     let text = tuned_source(&source, &spec.parameters, &values)
         .map_err(|d| format!("the tuned model does not parse: {}", d.message))?;
     let feasible = outcome.feasible(spec.settings.constraint_tolerance);
-    let status = constraint_status(&problem, &spec, &outcome);
+    let status = constraint_status(&problem, &spec, &outcome.evaluation);
     print_summary(
         &problem, &spec, &outcome, &values, &status, feasible, elapsed,
     );
@@ -219,15 +249,26 @@ struct ConstraintRow {
     binding: bool,
 }
 
+impl ConstraintRow {
+    /// The row in the JSON report.
+    fn json(&self, spec: &TuneSpec) -> serde_json::Value {
+        json!({
+            "metric": self.label, "road": self.road, "speed": self.speed, "seed": self.seed,
+            "value_over_limit": self.ratio, "binding": self.binding,
+            "met": self.ratio <= 1.0 + spec.settings.constraint_tolerance,
+        })
+    }
+}
+
 fn constraint_status(
     problem: &ExperimentProblem,
     spec: &TuneSpec,
-    outcome: &Outcome,
+    evaluation: &Evaluation,
 ) -> Vec<ConstraintRow> {
     let labels = problem.constraint_labels();
     let mut rows: Vec<ConstraintRow> = Vec::new();
     let tol = spec.settings.constraint_tolerance;
-    for ((limit, scenario, _), c) in labels.iter().zip(&outcome.evaluation.constraints) {
+    for ((limit, scenario, _), c) in labels.iter().zip(&evaluation.constraints) {
         let s = &problem.scenarios()[*scenario];
         let label = spec.constraints[*limit].metric.label();
         let ratio = 1.0 + c;
@@ -283,6 +324,32 @@ fn print_summary(
             p.path, p.start, v, p.lower, p.upper
         );
     }
+    print_constraints(spec, status);
+    let targets = target_status(problem, spec, outcome);
+    if !targets.is_empty() {
+        println!(
+            "{:<22} {:<14} {:>8} {:>6} {:>10}",
+            "target", "road", "speed", "seed", "value/bound"
+        );
+        for t in &targets {
+            println!(
+                "{:<22} {:<14} {:>8} {:>6} {:>10.4}{}",
+                t.label,
+                t.road,
+                t.speed,
+                t.seed,
+                t.ratio,
+                if t.met { "" } else { "  MISSED" }
+            );
+        }
+    }
+    if let (Goal::Targets(_), false) = (&spec.goal, feasible) {
+        println!("targets not all met: this is the best compromise found");
+    }
+}
+
+/// The constraint rows, with VIOLATED and binding marks.
+fn print_constraints(spec: &TuneSpec, status: &[ConstraintRow]) {
     if !status.is_empty() {
         println!(
             "{:<22} {:<14} {:>8} {:>6} {:>10}",
@@ -305,27 +372,6 @@ fn print_summary(
                 }
             );
         }
-    }
-    let targets = target_status(problem, spec, outcome);
-    if !targets.is_empty() {
-        println!(
-            "{:<22} {:<14} {:>8} {:>6} {:>10}",
-            "target", "road", "speed", "seed", "value/bound"
-        );
-        for t in &targets {
-            println!(
-                "{:<22} {:<14} {:>8} {:>6} {:>10.4}{}",
-                t.label,
-                t.road,
-                t.speed,
-                t.seed,
-                t.ratio,
-                if t.met { "" } else { "  MISSED" }
-            );
-        }
-    }
-    if let (Goal::Targets(_), false) = (&spec.goal, feasible) {
-        println!("targets not all met: this is the best compromise found");
     }
 }
 
@@ -409,11 +455,7 @@ fn report(
             "target": t.label, "road": t.road, "speed": t.speed, "seed": t.seed,
             "value_over_bound": t.ratio, "met": t.met,
         })).collect::<Vec<_>>(),
-        "constraints": status.iter().map(|r| json!({
-            "metric": r.label, "road": r.road, "speed": r.speed, "seed": r.seed,
-            "value_over_limit": r.ratio, "binding": r.binding,
-            "met": r.ratio <= 1.0 + spec.settings.constraint_tolerance,
-        })).collect::<Vec<_>>(),
+        "constraints": status.iter().map(|r| r.json(spec)).collect::<Vec<_>>(),
         "history": outcome.history.iter().map(|i| json!({
             "iteration": i.iteration, "x": i.x, "objective": i.objective,
             "max_violation": i.max_violation, "radius": i.radius, "step": i.step,

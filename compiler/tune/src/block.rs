@@ -31,6 +31,7 @@ mod bound;
 mod controller;
 mod function_block;
 mod objective;
+mod rule_table;
 mod runs;
 mod settings;
 mod vary;
@@ -67,6 +68,8 @@ pub const KEYS: &[&str] = &[
     "FD_STEP",
     "DIFFERENCES",
     "LQ_FORCE_RMS",
+    "EVALUATIONS",
+    "SEARCH_SEED",
 ];
 
 /// A lowered TUNE block.
@@ -97,6 +100,9 @@ pub struct TuneSpec {
     pub settings: Settings,
     /// The force RMS allowance (N) of the LQ optimum, when a bound uses `LQ`.
     pub lq_force_rms: Option<f64>,
+    /// The search over rule-table cells, when the VARY statements name them (then
+    /// `parameters` is empty).
+    pub rule_table: Option<crate::ruletable::TableTune>,
 }
 
 /// One varied setting.
@@ -287,6 +293,7 @@ fn lower_one(
         seeds: seeds?,
         parameters: params.parameters,
         function_block: params.function_block,
+        rule_table: params.rule_table,
         goal: goal?,
         constraints: limits,
         settings: settings?,

@@ -190,8 +190,36 @@ impl ExperimentProblem {
     /// Every point's metrics on every scenario: points × scenarios spread over the pool,
     /// then gathered per point in scenario order.
     fn run(&self, points: &[Vec<f64>]) -> Vec<Result<Vec<Metrics>, PointError>> {
+        self.run_rebuilt(points, self.rebuilt(points))
+    }
+
+    /// Evaluates each of `controllers` (built elsewhere, e.g. from candidate rule tables)
+    /// on every scenario, with no CONTROLLER setting varied: the rule-table search's hook.
+    pub fn evaluate_controllers(
+        &self,
+        controllers: Vec<Result<ControllerSpec, EditError>>,
+    ) -> Vec<Result<Evaluation, EvaluationError>> {
+        let points = vec![Vec::new(); controllers.len()];
+        let rebuilt = controllers
+            .into_iter()
+            .map(|c| Some(c.map(Mutex::new)))
+            .collect();
+        self.run_rebuilt(&points, rebuilt)
+            .into_iter()
+            .map(|m| {
+                m.and_then(|m| self.evaluation(&m))
+                    .map_err(EvaluationError::from)
+            })
+            .collect()
+    }
+
+    /// [`Self::run`] with each point's controller given (`None`: the scenario's own).
+    fn run_rebuilt(
+        &self,
+        points: &[Vec<f64>],
+        rebuilt: Vec<Option<Result<Mutex<ControllerSpec>, EditError>>>,
+    ) -> Vec<Result<Vec<Metrics>, PointError>> {
         let s = self.scenarios.len();
-        let rebuilt = self.rebuilt(points);
         let jobs: Vec<(usize, usize)> = (0..points.len())
             .flat_map(|p| (0..s).map(move |k| (p, k)))
             .collect();

@@ -9,7 +9,9 @@
 //! - [`term`]: VARY paths into a FUNCTION_BLOCK's numbers, re-lowered at each evaluation;
 //! - [`experiment`]: a TUNE block as a [`problem::Problem`] (simulations with common
 //!   random numbers, in parallel);
-//! - [`edit`]: writing tuned values back into the source text.
+//! - [`edit`]: writing tuned values back into the source text;
+//! - [`ruletable`]: VARY over a RULETABLE's consequents, a discrete space searched by
+//!   seeded coordinate descent within an evaluation budget.
 //!
 //! Like the rest of the library, nothing here does I/O; `fcl tune` does. docs/tuning.md is
 //! the user's guide.
@@ -20,6 +22,7 @@ pub mod experiment;
 pub mod metric;
 pub mod problem;
 pub mod qp;
+pub mod ruletable;
 pub mod sqp;
 pub mod term;
 

@@ -28,11 +28,12 @@
 mod path;
 
 pub use path::locate;
+pub(crate) use path::{partition_names, setting};
 
 use fcl_lang::ast::{DataBlock, Expr, FunctionBlock, Ident, Span, Value};
 use fcl_lang::diagnostic::Diagnostic;
 use fcl_runtime::control::ControllerSpec;
-use fcl_runtime::fuzzy::{Engine, SystemError};
+use fcl_runtime::fuzzy::{Engine, FuzzySystem, SystemError};
 
 use fcl_experiment::{FunctionBlockRef, FunctionBlocks};
 
@@ -186,36 +187,7 @@ impl FunctionBlockEdit {
                 .collect::<Vec<_>>()
                 .join(", ")
         };
-        let file = fcl_lang::parse(&text).map_err(|d| EditError::Parse {
-            at: at(),
-            message: d.message,
-        })?;
-        let compiled = fcl_compiler::lower::lower_file(&file).map_err(|d| EditError::Lower {
-            at: at(),
-            messages: error_messages(&d),
-        })?;
-        let system = compiled
-            .systems
-            .into_iter()
-            .find(|s| s.name == self.block)
-            .ok_or_else(|| EditError::Vanished(self.block.clone()))?;
-        let engine =
-            Engine::try_new(system).map_err(|message| EditError::Engine { at: at(), message })?;
-        let mut blocks = FunctionBlocks::new();
-        blocks.insert(
-            self.block.clone(),
-            FunctionBlockRef {
-                evaluator: Box::new(engine),
-                defined_at: None,
-            },
-        );
-        let mut diags = Vec::new();
-        fcl_experiment::controller::lower(&self.controller, &blocks, &mut diags).ok_or_else(|| {
-            EditError::Controller {
-                at: at(),
-                messages: error_messages(&diags),
-            }
-        })
+        relower(&self.block, &text, &self.controller, &at)
     }
 
     /// "`path` = value" of the `i`-th varied literal, for messages.
@@ -267,6 +239,58 @@ fn error_messages(diags: &[Diagnostic]) -> String {
         .map(|d| d.message.clone())
         .collect::<Vec<_>>()
         .join("; ")
+}
+
+/// Function block `block` parsed, checked and lowered from its edited `text` (`at` names
+/// the edited values in messages).
+pub(crate) fn lower_system(
+    block: &str,
+    text: &str,
+    at: &dyn Fn() -> String,
+) -> Result<FuzzySystem, EditError> {
+    let file = fcl_lang::parse(text).map_err(|d| EditError::Parse {
+        at: at(),
+        message: d.message,
+    })?;
+    let compiled = fcl_compiler::lower::lower_file(&file).map_err(|d| EditError::Lower {
+        at: at(),
+        messages: error_messages(&d),
+    })?;
+    compiled
+        .systems
+        .into_iter()
+        .find(|s| s.name == block)
+        .ok_or_else(|| EditError::Vanished(block.to_string()))
+}
+
+/// The CONTROLLER block `controller` lowered against function block `block`, parsed,
+/// checked and lowered from its edited `text`: what `fcl simulate` does with the tuned
+/// file. `at` names the edited values in messages. Shared by the number edits here and the
+/// rule-table edits ([`crate::ruletable`]).
+pub(crate) fn relower(
+    block: &str,
+    text: &str,
+    controller: &DataBlock,
+    at: &dyn Fn() -> String,
+) -> Result<ControllerSpec, EditError> {
+    let system = lower_system(block, text, at)?;
+    let engine =
+        Engine::try_new(system).map_err(|message| EditError::Engine { at: at(), message })?;
+    let mut blocks = FunctionBlocks::new();
+    blocks.insert(
+        block.to_string(),
+        FunctionBlockRef {
+            evaluator: Box::new(engine),
+            defined_at: None,
+        },
+    );
+    let mut diags = Vec::new();
+    fcl_experiment::controller::lower(controller, &blocks, &mut diags).ok_or_else(|| {
+        EditError::Controller {
+            at: at(),
+            messages: error_messages(&diags),
+        }
+    })
 }
 
 /// Builds the edit of `block` (defined in `source`) for the varied `literals` (in value

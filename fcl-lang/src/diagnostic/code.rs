@@ -217,6 +217,15 @@ codes! {
     /// A `TUNE` block's comparison with a reference controller that cannot be made: the
     /// experiment has no passive controller, or the reference is (or uses) what is tuned.
     TuneReference = "tune-reference", Error;
+    /// A `TUNE` block's `VARY fb.output.TABLE` or `VARY fb.output.CELL (row, column)`
+    /// that names no rule-table entry of this file: no RULETABLE assigns the output, the
+    /// table has no such row or column, the cell is `-` for the output, or two tables hold
+    /// the cell.
+    TuneTable = "tune-table", Error;
+    /// A `TUNE` block's choice of consequent terms for a rule-table cell that cannot be
+    /// searched: a term the output does not define, a term listed twice, fewer than two
+    /// choices, or a cell whose written term is not among its choices.
+    TuneTerm = "tune-term", Error;
 }
 
 impl fmt::Display for Code {

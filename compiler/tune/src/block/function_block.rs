@@ -62,6 +62,7 @@ pub(super) fn parameters(
         error_sign: sign,
         parameters,
         function_block: Some(edit),
+        rule_table: None,
     })
 }
 
@@ -155,7 +156,7 @@ fn check_bounds(
 /// The controller that runs `block_name` (whose first number is varied at `first`),
 /// index and error sign: the `tuned` one, which must use the block, or else the only one
 /// of the experiment that does.
-fn running_controller(
+pub(super) fn running_controller(
     file: &InFile<'_>,
     experiment: &Experiment,
     block_name: &str,

@@ -142,17 +142,19 @@ pub(super) fn check_reference(
         );
         return None;
     }
-    if let (Some(edit), Some(r)) = (&params.function_block, reference)
+    let tuned_block = (params.function_block.as_ref().map(|e| e.block.as_str()))
+        .or_else(|| params.rule_table.as_ref().map(|t| t.edit.block.as_str()));
+    if let (Some(tuned_block), Some(r)) = (tuned_block, reference)
         && let Some(used) = controller_block(file.blocks, &experiment.controllers[r].name)
             .and_then(term::used_block)
-            .filter(|u| u.name == edit.block)
+            .filter(|u| u.name == tuned_block)
     {
         diags.push(
             Diagnostic::error(
                 Code::TuneReference,
                 format!(
                     "the reference `{}` uses FUNCTION_BLOCK `{}`, whose numbers are tuned",
-                    experiment.controllers[r].name, edit.block
+                    experiment.controllers[r].name, tuned_block
                 ),
                 keys.get("REFERENCE").map_or(b.name.span, value_span),
             )

@@ -6,8 +6,11 @@ use fcl_lang::diagnostic::{Code, Diagnostic};
 
 use super::controller::{Found, controller_block, error_sign, locate};
 use super::function_block::{self, VariedNumber};
+use super::rule_table::{Cells, check_unused_search_keys};
 use super::runs::controller_index;
 use super::{FunctionBlockEdit, InFile, TunedParameter, Varied, missing_statement, path_text};
+use crate::ruletable::TableTune;
+use crate::ruletable::locate::is_table_path;
 use crate::term;
 use fcl_compiler::units::Dimension;
 use fcl_experiment::Experiment;
@@ -25,6 +28,8 @@ pub(super) struct Parameters {
     pub(super) parameters: Vec<TunedParameter>,
     /// The tuned controller's function block, when a VARY names one of its numbers.
     pub(super) function_block: Option<FunctionBlockEdit>,
+    /// The rule-table search, when the VARY statements name rule-table cells.
+    pub(super) rule_table: Option<TableTune>,
 }
 
 /// The controller whose settings a VARY names: the one a TUNE block tunes.
@@ -66,6 +71,8 @@ struct Reader<'f> {
     numbers: Vec<VariedNumber>,
     /// The controller whose settings are varied, once a VARY names one.
     tuned: Option<TunedController>,
+    /// The rule-table cells varied so far.
+    tables: Cells,
 }
 
 /// The VARY statements: the tuned controller, the parameters and the function-block edit.
@@ -101,11 +108,12 @@ pub(super) fn parameters(
         out: Vec::new(),
         numbers: Vec::new(),
         tuned: None,
+        tables: Cells::default(),
     };
     for s in varies {
         reader.statement(s, diags);
     }
-    reader.finish(diags)
+    reader.finish(keys, diags)
 }
 
 impl Reader<'_> {
@@ -118,6 +126,9 @@ impl Reader<'_> {
             );
             return None;
         };
+        if is_table_path(path) {
+            return self.tables.read(s, path, self.file, diags);
+        }
         let named = self.named(path, diags)?;
         let (start, range) = start_and_range(s, named.current, named.dimension, diags);
         let Some((lower, upper, range_span)) = range else {
@@ -262,7 +273,14 @@ impl Reader<'_> {
     }
 
     /// The parameters, once every VARY is read; `None` when any was in error.
-    fn finish(self, diags: &mut Vec<Diagnostic>) -> Option<Parameters> {
+    fn finish(self, keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> Option<Parameters> {
+        if diags[self.before..].iter().any(Diagnostic::is_error) {
+            return None;
+        }
+        if !self.tables.is_empty() {
+            return self.finish_tables(keys, diags);
+        }
+        check_unused_search_keys(keys, diags);
         if diags[self.before..].iter().any(Diagnostic::is_error) {
             return None;
         }
@@ -274,6 +292,7 @@ impl Reader<'_> {
                 error_sign: tuned.error_sign,
                 parameters,
                 function_block: None,
+                rule_table: None,
             });
         }
         function_block::parameters(
@@ -284,6 +303,38 @@ impl Reader<'_> {
             self.tuned,
             diags,
         )
+    }
+}
+
+impl Reader<'_> {
+    /// The parameters of a block whose VARY statements name rule-table cells, which must
+    /// be all of them: the search over cells and the SQP over numbers are not mixed.
+    fn finish_tables(self, keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> Option<Parameters> {
+        if let Some((p, at)) = self.out.first() {
+            diags.push(
+                Diagnostic::error(
+                    Code::TuneParameter,
+                    "a TUNE block varies rule-table cells or numbers, not both",
+                    *at,
+                )
+                .with_label(format!("`{}` is a number", p.path))
+                .with_secondary(self.tables.first().unwrap_or(*at), "a rule-table cell")
+                .with_note(
+                    "tune the numbers in one TUNE block and the table in another, one after the other",
+                ),
+            );
+            return None;
+        }
+        let (controller, error_sign, table) =
+            self.tables
+                .finish(keys, self.file, self.experiment, diags)?;
+        Some(Parameters {
+            controller,
+            error_sign,
+            parameters: Vec::new(),
+            function_block: None,
+            rule_table: Some(table),
+        })
     }
 }
 

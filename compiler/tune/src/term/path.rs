@@ -192,7 +192,10 @@ fn written_term<'a>(
 }
 
 /// The last setting `key` of a section.
-fn setting<'a>(section: &'a VarSection, key: &str) -> Option<&'a fcl_lang::ast::Setting> {
+pub(crate) fn setting<'a>(
+    section: &'a VarSection,
+    key: &str,
+) -> Option<&'a fcl_lang::ast::Setting> {
     section.items.iter().rev().find_map(|i| match i {
         VarItem::Setting(s)
             if s.key.segments.len() == 1 && s.key.segments[0].name.eq_ignore_ascii_case(key) =>
@@ -204,7 +207,7 @@ fn setting<'a>(section: &'a VarSection, key: &str) -> Option<&'a fcl_lang::ast::
 }
 
 /// The names a PARTITION lists.
-fn partition_names(v: &Value) -> Vec<&str> {
+pub(crate) fn partition_names(v: &Value) -> Vec<&str> {
     match v {
         Value::List { items, .. } => items
             .iter()
