@@ -20,6 +20,7 @@ mod paper_rules;
 mod plot;
 mod qemu;
 mod roundtrip;
+mod ruletune;
 mod shared;
 mod table_backend;
 mod tune;
