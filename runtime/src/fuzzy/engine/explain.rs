@@ -169,7 +169,11 @@ impl Engine {
                     default::reason(&self.system, o, taken, &memberships, &rules)
                 });
                 OutputExplanation {
-                    aggregate: out.enabled.then(|| aggregate::aggregate(self, o)).flatten(),
+                    aggregate: if out.enabled {
+                        aggregate::aggregate(self, o)
+                    } else {
+                        None
+                    },
                     activated: std::mem::take(&mut activated[o]),
                     value: values[o],
                     default,

@@ -49,7 +49,7 @@ pub enum AggregateSource {
 pub(super) fn aggregate(engine: &Engine, o: usize) -> Option<Aggregate> {
     let out = &engine.system.outputs[o];
     let (lo, hi) = (out.min, out.max);
-    if !out.defuzzifier.is_integral() || !(lo.is_finite() && hi.is_finite() && lo < hi) {
+    if !(out.defuzzifier.is_integral() && lo.is_finite() && hi.is_finite() && lo < hi) {
         return None;
     }
     let list = &engine.activated[o];
