@@ -361,8 +361,8 @@ const PROBE_LEVELS: u32 = 3;
 enum SearchError {
     /// A grid could not be built or measured.
     Build(TableBuildError),
-    /// No count tried met the bound; the one with the smallest error.
-    NotMet(Pass),
+    /// No count tried met the bound; the one with the smallest error (boxed: a table).
+    NotMet(Box<Pass>),
 }
 
 impl From<TableBuildError> for SearchError {
@@ -444,7 +444,7 @@ fn search(
         // At least the first count was tried and failed, so there is a best.
         return Err(best.map_or(
             SearchError::Build(TableBuildError::Grid("no grid was tried".into())),
-            SearchError::NotMet,
+            |b| SearchError::NotMet(Box::new(b)),
         ));
     };
     let largest_fail_below = |n: usize, tried: &[(usize, f64, bool)]| {
