@@ -174,7 +174,10 @@ fn an_impossible_bound_fails_and_states_the_best_grid() {
         .min_by(|a, b| a.max_abs.total_cmp(&b.max_abs))
         .expect("grids were tried");
     assert_eq!(*limit, 9);
-    assert_eq!((vec![*best_points], *best_error), (best.counts.clone(), best.max_abs));
+    assert_eq!(
+        (vec![*best_points], *best_error),
+        (best.counts.clone(), best.max_abs)
+    );
     assert!(tried.iter().any(|c| c.counts == vec![9]), "{tried:?}");
     assert!(*best_error > 1e-9);
     assert!(
