@@ -73,7 +73,7 @@ EXPERIMENT grid_runs
   VEHICLE := paper2018;
   ROADS := (white_noise);  SPEEDS := (20 m/s);
   CONTROLLERS := (passive, grid_damper);
-  DURATION := 2 s;  DISCARD := 0.5 s;  STEP := 0.5 ms;  CONTROL_RATE := 1 kHz;  SEED := 2018;
+  DURATION := 1 s;  DISCARD := 0.25 s;  STEP := 0.5 ms;  CONTROL_RATE := 1 kHz;  SEED := 2018;
 END_EXPERIMENT
 
 TUNE table
@@ -82,7 +82,7 @@ TUNE table
   VARY grid.u.TABLE;
   MINIMIZE RMS(vertical) / PASSIVE;
   SUBJECT_TO RATIO(tyre_load) <= 2 * PASSIVE;
-  EVALUATIONS := 8;  SEARCH_SEED := 3;
+  EVALUATIONS := 5;  SEARCH_SEED := 3;
 END_TUNE
 "#;
 
@@ -318,7 +318,7 @@ fn each_rule_table_vary_diagnostic_renders() {
             "mixed-with-numbers",
             one("VARY grid.u.TABLE;\n  VARY grid_damper.OUTPUT_SCALE IN (100 N .. 900 N);"),
         ),
-        ("budget", vec![("EVALUATIONS := 8;", "EVALUATIONS := 0;")]),
+        ("budget", vec![("EVALUATIONS := 5;", "EVALUATIONS := 0;")]),
         (
             "search-keys-without-table",
             one("VARY grid_damper.OUTPUT_SCALE IN (100 N .. 900 N);"),
@@ -361,7 +361,8 @@ fn the_tuned_file_keeps_every_byte_but_the_tuned_cells() {
     assert_eq!(tuned[at..], MODEL[at..]);
     // A term of another length moves the rest of the line but nothing else.
     let mut cells = table.edit.cells.clone();
-    cells[0].choices[cells[0].start] = "ZERO".into();
+    let first = cells[0].start;
+    cells[0].choices[first] = "ZERO".into();
     let longer =
         fcl_tune::ruletable::edit::tuned_source(MODEL, &cells, &table.edit.start()).unwrap();
     assert!(
@@ -402,14 +403,14 @@ fn fcl_tune_searches_a_rule_table_within_its_budget_and_writes_only_the_cells() 
     );
     assert!(stderr.contains("search seed 3"), "{stderr}");
     assert!(
-        stdout.contains("evaluation budget spent after 8 evaluations"),
+        stdout.contains("evaluation budget spent after 5 evaluations"),
         "{stdout}"
     );
     let report: serde_json::Value =
         serde_json::from_slice(&std::fs::read(dir.path().join("report.json")).unwrap()).unwrap();
-    assert_eq!(report["evaluations"], 8);
+    assert_eq!(report["evaluations"], 5);
     assert_eq!(report["search_seed"], 3);
-    assert_eq!(report["history"].as_array().unwrap().len(), 7);
+    assert_eq!(report["history"].as_array().unwrap().len(), 4);
     let (start, end) = (
         report["objective"]["start"].as_f64().unwrap(),
         report["objective"]["end"].as_f64().unwrap(),

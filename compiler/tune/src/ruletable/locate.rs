@@ -387,6 +387,12 @@ pub fn term_list(value: Option<&Value>, at: Span) -> Result<(Vec<&Ident>, Span),
     {
         return Ok((names, *span));
     }
+    // `IN (PS)` parses as a parenthesised name: a list of one, which the caller rejects.
+    if let Some(v @ Value::Expr(Expr::Path(_))) = value
+        && let Some(n) = name(v)
+    {
+        return Ok((vec![n], n.span));
+    }
     Err(
         Diagnostic::error(Code::TypeMismatch, "expected a list of terms after IN", at)
             .with_label("write `IN (NS, ZE, PS)`: the terms the cells may take"),
