@@ -103,6 +103,9 @@ pub enum Item {
 pub struct Import {
     /// The path as written, without quotes.
     pub path: String,
+    /// Span of the path's text between the quotes, so that a tool moving the file (`fcl
+    /// tune -o elsewhere/`) can rewrite the path and keep every other byte.
+    pub path_span: Span,
     /// Span of the whole item.
     pub span: Span,
 }

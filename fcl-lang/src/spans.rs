@@ -114,14 +114,20 @@ impl Spanned for Ident {
 impl Spanned for Item {
     fn zero(&mut self) {
         match self {
-            Item::Import(i) => i.span = Span::default(),
+            Item::Import(i) => {
+                i.span = Span::default();
+                i.path_span = Span::default();
+            }
             Item::FunctionBlock(fb) => fb.zero(),
             Item::Data(d) => d.zero(),
         }
     }
     fn check(&self, parent: Span, out: &mut Vec<String>) {
         match self {
-            Item::Import(i) => within("IMPORT", i.span, parent, out),
+            Item::Import(i) => {
+                within("IMPORT", i.span, parent, out);
+                within("IMPORT path", i.path_span, i.span, out);
+            }
             Item::FunctionBlock(fb) => fb.check(parent, out),
             Item::Data(d) => d.check(parent, out),
         }

@@ -504,6 +504,8 @@ pub const KEYWORDS: &[&str] = &[
     "END_EXPERIMENT",
     "TUNE",
     "END_TUNE",
+    "COMPARE",
+    "END_COMPARE",
     "USING",
 ];
 

@@ -20,3 +20,5 @@ mod roundtrip;
 mod shared;
 mod table_backend;
 mod tune;
+mod tune_compare;
+mod tune_imports;

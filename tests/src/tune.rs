@@ -177,7 +177,7 @@ fn sqp_rejects_a_trial_that_cannot_be_evaluated_and_records_why() {
 }
 
 /// Reads sources from the workspace's models/ folder.
-struct Models;
+pub(crate) struct Models;
 
 impl SourceLoader for Models {
     fn load(&self, path: &str) -> std::io::Result<String> {
@@ -192,7 +192,7 @@ fn model_text() -> String {
 }
 
 /// `text` with each `(from, to)` replaced once (each `from` must occur).
-fn edited(text: &str, edits: &[(&str, &str)]) -> String {
+pub(crate) fn edited(text: &str, edits: &[(&str, &str)]) -> String {
     let mut out = text.to_string();
     for (from, to) in edits {
         assert!(out.contains(from), "no {from:?} in the model");
@@ -300,7 +300,7 @@ fn pid_kp_matches_the_lyapunov_optimum() {
     );
 }
 
-fn rendered(files: &[fcl_experiment::program::FileDiagnostics]) -> String {
+pub(crate) fn rendered(files: &[fcl_experiment::program::FileDiagnostics]) -> String {
     files
         .iter()
         .map(|f| render_plain(&f.name, &f.source, &f.diagnostics))
@@ -1041,7 +1041,8 @@ fn a_varied_partition_range_moves_the_generated_terms_and_the_start_is_bit_ident
             "{evaluator:?}"
         );
         // Written back, the RANGE end changes in ec's section only, beside its comment.
-        let tuned = fcl_tune::edit::tuned_source(&source, &spec.parameters, &[4.0, 700.0]).unwrap();
+        let tuned =
+            fcl_tune::edit::tuned_source(&source, &spec.parameters, &[4.0, 700.0], &[]).unwrap();
         assert!(
             tuned.contains(
                 "RANGE := (-3 .. 4);\n  PARTITION := (N, Z, P);   (* generated terms: tune the RANGE, not the terms *)"
@@ -1208,7 +1209,7 @@ fn the_tuned_file_keeps_every_byte_but_the_tuned_numbers() {
         .iter()
         .map(|p| p.start * 1.5 + 0.125)
         .collect();
-    let tuned = fcl_tune::edit::tuned_source(&source, &spec.parameters, &values).unwrap();
+    let tuned = fcl_tune::edit::tuned_source(&source, &spec.parameters, &values, &[]).unwrap();
     // Outside the value spans (found again in the tuned text), the text is the
     // source's, byte for byte.
     let (_, again) = fcl_tune::load("damper.fcl", &tuned, &Models)

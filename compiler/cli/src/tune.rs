@@ -2,6 +2,9 @@
 //! targets and constraints of a TUNE block, and write the tuned model, a JSON report and a
 //! plot of the objective.
 
+mod compare;
+mod imports;
+
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -32,12 +35,15 @@ Examples:
   fcl tune models/paper2018-tune.fcl -o tuned.fcl --report tune.json
   fcl tune models/paper2018-tune.fcl --tune comfort --seed 7
   fcl tune models/damper-tune.fcl -o damper-tuned.fcl   # membership-function peaks
+  fcl tune models/paper2018-compare.fcl -o compared.fcl --report compare.json
 
 Runs the TUNE block's SQP (trust region, clarabel subproblems) on simulations of every
 scenario (roads x speeds x seeds, the same seeds at every evaluation). Writes the tuned
 model (FILE with only the varied numbers replaced, every comment and space kept; never
 FILE itself unless --in-place), the objective per iteration as an SVG plot beside it,
-and, with --report, a JSON report. Exit code 0 when every target and constraint is met, 2 when the best
+and, with --report, a JSON report. A file with a COMPARE block tunes each of its TUNE
+blocks under the same rules (multi-start, nested starts), validates every result on fresh
+roads and prints a comparison table (--tune NAME still tunes one block). Exit code 0 when every target and constraint is met, 2 when the best
 compromise still misses a target or violates a constraint, 1 on errors.")]
 pub struct Args {
     /// The .fcl file holding the TUNE block.
@@ -58,6 +64,12 @@ pub struct Args {
     /// Base seed: replaces the TUNE block's SEEDS by N, N+1, ... (same count).
     #[arg(long, value_name = "N")]
     seed: Option<u64>,
+    /// The COMPARE block to run; default: the only one in the file.
+    #[arg(long, value_name = "NAME", conflicts_with = "tune")]
+    compare: Option<String>,
+    /// Replaces the COMPARE block's START_SEED (the seed of the multi-start's points).
+    #[arg(long, value_name = "N")]
+    start_seed: Option<u64>,
     /// When to colour diagnostics.
     #[arg(long, value_enum, default_value_t = Color::Auto)]
     color: Color,
@@ -74,24 +86,48 @@ pub fn run(args: Args) -> ExitCode {
 fn tune(args: &Args) -> Result<ExitCode, Failure> {
     let source = read_text(&args.file)?;
     let name = args.file.display().to_string();
-    let (program, tunes) = match fcl_tune::load(&name, &source, &FsLoader::beside(&args.file)) {
+    let loaded = match fcl_tune::load_all(&name, &source, &FsLoader::beside(&args.file)) {
         Ok(p) => p,
         Err(files) => {
             print_diagnostics(&args.file, &files, args.color);
             return Err(Failure::Reported);
         }
     };
-    print_diagnostics(&args.file, &program.warnings, args.color);
-    let mut spec = select(tunes, args.tune.as_deref())?;
-    if let Some(seed) = args.seed {
-        let count = spec.seeds.len() as u64;
-        spec.seeds = (0..count).map(|i| seed.wrapping_add(i)).collect();
-    }
+    print_diagnostics(&args.file, &loaded.program.warnings, args.color);
     let output = match (&args.output, args.in_place) {
         (_, true) => args.file.clone(),
         (Some(o), false) => o.clone(),
         (None, false) => sibling(&args.file, "-tuned.fcl"),
     };
+    if args.tune.is_none() && (args.compare.is_some() || !loaded.comparisons.is_empty()) {
+        let chosen = select_compare(loaded.comparisons, args.compare.as_deref())?;
+        args.limit.check(
+            chosen.tunes.iter().map(|&t| &loaded.tunes[t].experiment),
+            (chosen.starts * loaded.tunes[chosen.tunes[0]].settings.max_iterations) as f64,
+        )?;
+        let request = compare::Request {
+            file: &args.file,
+            source: &source,
+            output,
+            in_place: args.in_place,
+            report: args.report.as_deref(),
+            seed: args.seed,
+            start_seed: args.start_seed,
+        };
+        return compare::compare(&request, chosen, loaded.tunes);
+    }
+    if args.start_seed.is_some() {
+        return Err(
+            "--start-seed applies to a COMPARE block, and this run tunes one TUNE block"
+                .to_string()
+                .into(),
+        );
+    }
+    let mut spec = select(loaded.tunes, args.tune.as_deref())?;
+    if let Some(seed) = args.seed {
+        let count = spec.seeds.len() as u64;
+        spec.seeds = (0..count).map(|i| seed.wrapping_add(i)).collect();
+    }
     // Every iteration simulates each scenario at least once.
     let repeats = spec.seeds.len() as f64 * spec.settings.max_iterations as f64;
     args.limit.check([&spec.experiment], repeats)?;
@@ -106,6 +142,7 @@ fn tune(args: &Args) -> Result<ExitCode, Failure> {
     let plot = sibling(&output, "-objective.svg");
     let plot_out = outputs.plan(&plot)?;
     let report_out = args.report.as_ref().map(|p| outputs.plan(p)).transpose()?;
+    let moved_imports = imports::rewrites(&source, &args.file, &output)?;
     STDERR.say(&format!(
         "`{}`: {} parameters, {} scenarios ({} roads x {} speeds x seeds {:?})",
         spec.name,
@@ -132,7 +169,7 @@ fn tune(args: &Args) -> Result<ExitCode, Failure> {
     bar.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
     let values = written_values(&spec.parameters, &outcome.x);
-    let text = tuned_source(&source, &spec.parameters, &values)
+    let text = tuned_source(&source, &spec.parameters, &values, &moved_imports)
         .map_err(|d| format!("the tuned model does not parse: {}", d.message))?;
     let feasible = outcome.feasible(spec.settings.constraint_tolerance);
     let status = constraint_status(&problem, &spec, &outcome);
@@ -196,6 +233,33 @@ fn select(tunes: Vec<TuneSpec>, name: Option<&str>) -> Result<TuneSpec, String> 
         None if tunes.is_empty() => Err("the file has no TUNE block".into()),
         None => Err(format!(
             "the file has several TUNE blocks ({}): choose one with --tune",
+            names.join(", ")
+        )),
+    }
+}
+
+fn select_compare(
+    comparisons: Vec<fcl_tune::compare::CompareSpec>,
+    name: Option<&str>,
+) -> Result<fcl_tune::compare::CompareSpec, String> {
+    let names: Vec<String> = comparisons.iter().map(|c| c.name.clone()).collect();
+    let mut comparisons = comparisons;
+    match name {
+        Some(n) => match comparisons.iter().position(|c| c.name == n) {
+            Some(i) => Ok(comparisons.swap_remove(i)),
+            None => Err(format!(
+                "no COMPARE block named `{n}`; the file has: {}",
+                if names.is_empty() {
+                    "none".into()
+                } else {
+                    names.join(", ")
+                }
+            )),
+        },
+        None if comparisons.len() == 1 => Ok(comparisons.remove(0)),
+        None => Err(format!(
+            "the file has several COMPARE blocks ({}): choose one with --compare, or a TUNE \
+             block with --tune",
             names.join(", ")
         )),
     }

@@ -213,6 +213,7 @@ const KINDS: &[&str] = &[
     "SIMULATION",
     "EXPERIMENT",
     "TUNE",
+    "COMPARE",
 ];
 
 /// Keys of an EXPERIMENT: the blocks it names, its grid and the inline simulation keys.

@@ -201,19 +201,43 @@ pub fn lower(
     let blocks: Vec<&DataBlock> = file.data_blocks().collect();
     let function_blocks: Vec<&FunctionBlock> = file.function_blocks().collect();
     let file = InFile {
+        source_file: file,
         source,
         blocks: &blocks,
         function_blocks: &function_blocks,
     };
+    let shared = super::compare::shared_items(file.source_file);
     let mut out = Vec::new();
     for b in blocks
         .iter()
         .filter(|b| b.kind.name.eq_ignore_ascii_case("TUNE"))
     {
-        if let Some(t) = lower_one(b, &file, experiments, &mut diags) {
+        // A TUNE block listed in a COMPARE block is lowered with the COMPARE's shared
+        // items first (a key it sets again is a duplicate).
+        let merged = shared
+            .iter()
+            .find(|(n, _)| *n == b.name.name)
+            .map(|(_, items)| {
+                let mut m = (*b).clone();
+                m.items = items
+                    .iter()
+                    .cloned()
+                    .chain(b.items.iter().cloned())
+                    .collect();
+                m
+            });
+        if let Some(t) = lower_one(merged.as_ref().unwrap_or(b), &file, experiments, &mut diags) {
             out.push(t);
         }
     }
+    // The shared items' errors are found once per TUNE block that shares them.
+    let mut seen = Vec::new();
+    diags.retain(|d| {
+        let key = (d.code, d.span, d.message.clone());
+        let new = !seen.contains(&key);
+        seen.push(key);
+        new
+    });
     if diags.iter().any(Diagnostic::is_error) {
         Err(diags)
     } else {
@@ -237,6 +261,7 @@ pub fn check_keys(file: &File) -> Vec<Diagnostic> {
 
 /// What a TUNE block can see of its own file.
 struct InFile<'a> {
+    source_file: &'a File,
     source: &'a str,
     blocks: &'a [&'a DataBlock],
     function_blocks: &'a [&'a FunctionBlock],

@@ -5,6 +5,7 @@
 //! blank lines, spacing, keyword case and the order of items stay byte for byte as the
 //! user wrote them (the file is not put through the formatter).
 
+use fcl_lang::ast::{Item, Span};
 use fcl_lang::diagnostic::Diagnostic;
 
 use super::block::TunedParameter;
@@ -32,9 +33,42 @@ pub fn written_values(params: &[TunedParameter], values: &[f64]) -> Vec<f64> {
         .collect()
 }
 
+/// An `IMPORT` of the tuned file whose path is written anew, because the tuned file goes to
+/// another folder than the file it was tuned from and relative paths would no longer
+/// resolve.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ImportRewrite {
+    /// The path's text between the quotes in the original source.
+    pub span: Span,
+    /// The path to write instead (it must not contain `"` or a line break).
+    pub path: String,
+}
+
+/// Every `IMPORT` of `source`: the path as written and the span of its text, for the
+/// caller to decide which to rewrite (the library does no file-system work).
+#[allow(
+    clippy::result_large_err,
+    reason = "the parser returns a plain Diagnostic"
+)]
+pub fn imports(source: &str) -> Result<Vec<ImportRewrite>, Diagnostic> {
+    let file = fcl_lang::parse(source)?;
+    Ok(file
+        .items
+        .iter()
+        .filter_map(|item| match item {
+            Item::Import(i) => Some(ImportRewrite {
+                span: i.path_span,
+                path: i.path.clone(),
+            }),
+            _ => None,
+        })
+        .collect())
+}
+
 /// `source` with each parameter's value replaced by the matching entry of `values` (SI),
-/// and every other byte kept. The result is parsed once more, so that an edit that broke
-/// the file is an error here rather than a file that no longer loads.
+/// each import in `imports` given its new path, and every other byte kept. The result is
+/// parsed once more, so that an edit that broke the file is an error here rather than a
+/// file that no longer loads.
 #[allow(
     clippy::result_large_err,
     reason = "the parser returns a plain Diagnostic"
@@ -43,7 +77,11 @@ pub fn tuned_source(
     source: &str,
     params: &[TunedParameter],
     values: &[f64],
+    imports: &[ImportRewrite],
 ) -> Result<String, Diagnostic> {
+    let rewrites = imports
+        .iter()
+        .map(|i| (i.span.start, i.span.end, i.path.clone()));
     let mut edits: Vec<(usize, usize, String)> = params
         .iter()
         .zip(values)
@@ -59,6 +97,7 @@ pub fn tuned_source(
             };
             (span.start, span.end, text)
         })
+        .chain(rewrites)
         .collect();
     edits.sort_by_key(|e| std::cmp::Reverse(e.0));
     let mut out = source.to_string();

@@ -312,7 +312,13 @@ impl ExperimentProblem {
 
     /// The weighted sum to minimise, averaged over the scenarios.
     fn sum(&self, terms: &[Term], metrics: &[Metrics]) -> Result<f64, PointError> {
-        let mut sum = 0.0;
+        let sums = self.sums(terms, metrics)?;
+        Ok(sums.iter().sum::<f64>() / metrics.len() as f64)
+    }
+
+    /// The weighted sum to minimise in each scenario.
+    fn sums(&self, terms: &[Term], metrics: &[Metrics]) -> Result<Vec<f64>, PointError> {
+        let mut sums = vec![0.0; metrics.len()];
         for t in terms {
             for (k, m) in metrics.iter().enumerate() {
                 let v = t.metric.value(m);
@@ -321,10 +327,45 @@ impl ExperimentProblem {
                     (true, Some(r)) => t.metric.value(r),
                     (true, None) => return Err(PointError::NoReference),
                 };
-                sum += t.coefficient * v / denominator;
+                sums[k] += t.coefficient * v / denominator;
             }
         }
-        Ok(sum / metrics.len() as f64)
+        Ok(sums)
+    }
+
+    /// The objective's share of each scenario, from the runs' `metrics`: the weighted sum
+    /// of a MINIMIZE (whose mean over the scenarios is the objective), or a target's
+    /// `½ Σ r²` over the targets; for validation statistics across seeds.
+    pub fn scenario_objectives(&self, metrics: &[Metrics]) -> Result<Vec<f64>, PointError> {
+        match &self.goal {
+            Goal::Minimize(terms) => self.sums(terms, metrics),
+            Goal::Targets(targets) => {
+                let residuals = self.residuals(targets, metrics)?;
+                let mut out = vec![0.0; metrics.len()];
+                for (i, r) in residuals.iter().enumerate() {
+                    out[i % metrics.len()] += 0.5 * r.effective().powi(2);
+                }
+                Ok(out)
+            }
+        }
+    }
+
+    /// The worst constraint value over corners, `value / bound`, of every limit (outer)
+    /// in every scenario (inner), from the runs' `metrics`.
+    pub fn scenario_constraints(&self, metrics: &[Metrics]) -> Result<Vec<Vec<f64>>, PointError> {
+        let values = self.constraint_values(metrics)?;
+        let labels = self.constraint_labels();
+        let mut out = vec![vec![f64::NEG_INFINITY; metrics.len()]; self.constraints.len()];
+        for ((limit, k, _), c) in labels.iter().zip(values) {
+            out[*limit][*k] = out[*limit][*k].max(1.0 + c);
+        }
+        Ok(out)
+    }
+
+    /// The equal-constraints LQ optimum of the body vertical RMS per scenario, when a bound
+    /// uses `LQ` (empty otherwise).
+    pub fn lq_optima(&self) -> &[f64] {
+        &self.lq
     }
 
     /// The normalised constraints `value / bound − 1`, limit by limit, scenario by

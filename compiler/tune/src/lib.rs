@@ -9,12 +9,15 @@
 //! - [`term`]: VARY paths into a FUNCTION_BLOCK's numbers, re-lowered at each evaluation;
 //! - [`experiment`]: a TUNE block as a [`problem::Problem`] (simulations with common
 //!   random numbers, in parallel);
-//! - [`edit`]: writing tuned values back into the source text.
+//! - [`edit`]: writing tuned values back into the source text;
+//! - [`compare`]: COMPARE blocks, several TUNE blocks tuned under one set of rules with
+//!   multi-starts and nested starts, then validated on fresh roads.
 //!
 //! Like the rest of the library, nothing here does I/O; `fcl tune` does. docs/tuning.md is
 //! the user's guide.
 
 pub mod block;
+pub mod compare;
 pub mod edit;
 pub mod experiment;
 pub mod metric;
@@ -26,6 +29,16 @@ pub mod term;
 use fcl_experiment::SourceLoader;
 use fcl_experiment::program::{self, FileDiagnostics, Program};
 
+/// A loaded TUNE file: its program, TUNE blocks and COMPARE blocks.
+pub struct Loaded {
+    /// The experiments and everything they use.
+    pub program: Program,
+    /// The lowered TUNE blocks, in file order.
+    pub tunes: Vec<block::TuneSpec>,
+    /// The lowered COMPARE blocks (indexing `tunes`), in file order.
+    pub comparisons: Vec<compare::CompareSpec>,
+}
+
 /// Loads an experiment file and lowers its TUNE blocks against its experiments. When the
 /// rest of the file has errors the TUNE blocks cannot be resolved, but their keys are still
 /// checked (unknown, duplicate and dotted keys), so that one pass reports as much as it can.
@@ -34,6 +47,15 @@ pub fn load(
     source: &str,
     loader: &dyn SourceLoader,
 ) -> Result<(Program, Vec<block::TuneSpec>), Vec<FileDiagnostics>> {
+    load_all(name, source, loader).map(|l| (l.program, l.tunes))
+}
+
+/// [`load`], and the file's COMPARE blocks lowered against its TUNE blocks.
+pub fn load_all(
+    name: &str,
+    source: &str,
+    loader: &dyn SourceLoader,
+) -> Result<Loaded, Vec<FileDiagnostics>> {
     let file_diagnostics = |diagnostics| FileDiagnostics {
         name: name.to_string(),
         source: source.to_string(),
@@ -45,7 +67,9 @@ pub fn load(
             let Ok(file) = fcl_lang::parse(source) else {
                 return Err(files);
             };
-            add_to_main(&mut files, name, source, block::check_keys(&file));
+            let mut keys = block::check_keys(&file);
+            keys.extend(compare::check_keys(&file));
+            add_to_main(&mut files, name, source, keys);
             return Err(files);
         }
     };
@@ -55,8 +79,14 @@ pub fn load(
         .chain(&program.imported)
         .cloned()
         .collect();
-    match block::lower(&file, source, &experiments) {
-        Ok(tunes) => Ok((program, tunes)),
+    let lowered = block::lower(&file, source, &experiments)
+        .and_then(|tunes| compare::lower(&file, &tunes).map(|c| (tunes, c)));
+    match lowered {
+        Ok((tunes, comparisons)) => Ok(Loaded {
+            program,
+            tunes,
+            comparisons,
+        }),
         Err(diagnostics) => {
             // Keep the warnings found on the way (e.g. rule-base coverage), as for any error.
             let mut files = program.warnings;

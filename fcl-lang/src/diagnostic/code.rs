@@ -217,6 +217,14 @@ codes! {
     /// A `TUNE` block's comparison with a reference controller that cannot be made: the
     /// experiment has no passive controller, or the reference is (or uses) what is tuned.
     TuneReference = "tune-reference", Error;
+    /// A `COMPARE` block whose `TUNES` cannot be compared: a name that is no TUNE block,
+    /// a TUNE block listed twice or in two comparisons, two TUNE blocks tuning the same
+    /// controller, or validation seeds that are also tuning seeds.
+    CompareTunes = "compare-tunes", Error;
+    /// A `COMPARE` block's nested start `START tune FROM other;` that cannot be made: not
+    /// of that form, a name not among the TUNES, a TUNE block that is not tuned before
+    /// the one starting from it, or two nested starts for one block.
+    CompareStart = "compare-start", Error;
 }
 
 impl fmt::Display for Code {

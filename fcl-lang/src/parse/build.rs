@@ -92,11 +92,17 @@ pub(crate) fn file(p: Pair<'_, Rule>) -> Result<File> {
 
 fn import(p: Pair<'_, Rule>) -> Import {
     let sp = span(&p);
-    let path = kids(p)
-        .find(|c| c.as_rule() == Rule::string)
-        .map(|s| string_text(&s))
-        .unwrap_or_default();
-    Import { path, span: sp }
+    let string = kids(p).find(|c| c.as_rule() == Rule::string);
+    let path = string.as_ref().map(string_text).unwrap_or_default();
+    // The text between the quotes (the string has no escapes).
+    let path_span = string.map_or(sp, |s| {
+        Span::new(s.as_span().start() + 1, s.as_span().end() - 1)
+    });
+    Import {
+        path,
+        path_span,
+        span: sp,
+    }
 }
 
 fn string_text(p: &Pair<'_, Rule>) -> String {

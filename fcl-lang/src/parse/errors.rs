@@ -199,7 +199,9 @@ fn implied_by(r: Rule) -> &'static [&'static str] {
         kw_END_OPTION => &["a setting (`KEY := value;`)"],
         kw_END_VAR => &["a variable declaration (`name : REAL;`)"],
         kw_END_VEHICLE | kw_END_ROAD | kw_END_CONTROLLER | kw_END_SIMULATION
-        | kw_END_EXPERIMENT | kw_END_TUNE => &["a setting (`KEY := value;`)", "a statement"],
+        | kw_END_EXPERIMENT | kw_END_TUNE | kw_END_COMPARE => {
+            &["a setting (`KEY := value;`)", "a statement"]
+        }
         // A failed top level reports only the whole file.
         file => &[
             "`FUNCTION_BLOCK`",
@@ -277,13 +279,14 @@ fn describe(r: Rule) -> Option<&'static str> {
         kw_OPTION | option_block => "`OPTION`",
         kw_END_OPTION => "`END_OPTION`",
         kw_VEHICLE | kw_ROAD | kw_CONTROLLER | kw_SIMULATION | kw_EXPERIMENT | kw_TUNE
-        | data_block => "a data block (`VEHICLE`, `ROAD`, `CONTROLLER`, ...)",
+        | kw_COMPARE | data_block => "a data block (`VEHICLE`, `ROAD`, `CONTROLLER`, ...)",
         kw_END_VEHICLE => "`END_VEHICLE`",
         kw_END_ROAD => "`END_ROAD`",
         kw_END_CONTROLLER => "`END_CONTROLLER`",
         kw_END_SIMULATION => "`END_SIMULATION`",
         kw_END_EXPERIMENT => "`END_EXPERIMENT`",
         kw_END_TUNE => "`END_TUNE`",
+        kw_END_COMPARE => "`END_COMPARE`",
         import => "`IMPORT`",
         function_block => "`FUNCTION_BLOCK`",
         var_block => "a VAR block",

@@ -1,0 +1,325 @@
+//! `fcl tune FILE` on a file with a COMPARE block: every listed TUNE block tuned under the
+//! same rules (one progress bar per controller), validated on fresh roads, a comparison
+//! table on stdout, one tuned file with every controller's values, and a JSON report.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+use fcl_runtime::control::ControllerSpec;
+use fcl_tune::block::TuneSpec;
+use fcl_tune::block::TunedParameter;
+use fcl_tune::compare::CompareSpec;
+use fcl_tune::compare::run::{Progress, Tuned, run};
+use fcl_tune::compare::validation::{Estimate, estimate};
+use fcl_tune::edit::{tuned_source, written_values};
+use indicatif::{MultiProgress, ProgressBar};
+use serde_json::json;
+
+use super::{STDERR, imports};
+use crate::common::output::Outputs;
+use crate::common::progress::bar;
+use crate::common::stderr::Failure;
+
+/// What the comparison needs from the command line.
+pub struct Request<'a> {
+    /// The file holding the COMPARE block.
+    pub file: &'a Path,
+    /// Its text.
+    pub source: &'a str,
+    /// The tuned model's path.
+    pub output: PathBuf,
+    /// Write into FILE itself.
+    pub in_place: bool,
+    /// The JSON report's path.
+    pub report: Option<&'a Path>,
+    /// Replaces every TUNE block's SEEDS by `N, N+1, ...`.
+    pub seed: Option<u64>,
+    /// Replaces the COMPARE block's START_SEED.
+    pub start_seed: Option<u64>,
+}
+
+/// Runs the comparison `compare` of the file's lowered `tunes`.
+pub fn compare(
+    request: &Request<'_>,
+    mut compare: CompareSpec,
+    mut tunes: Vec<TuneSpec>,
+) -> Result<ExitCode, Failure> {
+    if let Some(seed) = request.seed {
+        for t in &mut tunes {
+            t.seeds = (0..t.seeds.len() as u64)
+                .map(|i| seed.wrapping_add(i))
+                .collect();
+        }
+        let tuning = &tunes[compare.tunes[0]].seeds;
+        if let Some(s) = compare.validation_seeds.iter().find(|s| tuning.contains(s)) {
+            return Err(format!(
+                "--seed {seed} makes validation seed {s} a tuning seed; choose another"
+            )
+            .into());
+        }
+    }
+    if let Some(s) = request.start_seed {
+        compare.start_seed = s;
+    }
+    let mut outputs = Outputs::reading(&[request.file]);
+    let model_out = if request.in_place {
+        outputs.plan_in_place(&request.output)
+    } else {
+        outputs
+            .plan(&request.output)
+            .map_err(|e| format!("{e} (pass --in-place to rewrite it)"))
+    }?;
+    let report_out = request.report.map(|p| outputs.plan(p)).transpose()?;
+    let moved_imports = imports::rewrites(request.source, request.file, &request.output)?;
+    let first = &tunes[compare.tunes[0]];
+    STDERR.say(&format!(
+        "COMPARE `{}`: {} controllers, {} starts each (START_SEED {}), {} scenarios (seeds {:?}); \
+         validation on seeds {:?}, {} s runs",
+        compare.name,
+        compare.tunes.len(),
+        compare.starts,
+        compare.start_seed,
+        first.experiment.roads.len() * first.experiment.speeds.len() * first.seeds.len(),
+        first.seeds,
+        compare.validation_seeds,
+        compare.validation_duration
+    ));
+    let started = Instant::now();
+    let tuned = with_bars(&compare, &tunes)?;
+    let elapsed = started.elapsed().as_secs_f64();
+    let written: Vec<(&TuneSpec, Vec<f64>)> = tuned
+        .iter()
+        .map(|t| {
+            let spec = &tunes[t.tune];
+            (spec, written_values(&spec.parameters, &t.outcome().x))
+        })
+        .collect();
+    let params: Vec<TunedParameter> = written
+        .iter()
+        .flat_map(|(s, _)| s.parameters.iter().cloned())
+        .collect();
+    let values: Vec<f64> = written
+        .iter()
+        .flat_map(|(_, v)| v.iter().copied())
+        .collect();
+    let text = tuned_source(request.source, &params, &values, &moved_imports)
+        .map_err(|d| format!("the tuned model does not parse: {}", d.message))?;
+    print_table(&compare, &tunes, &tuned, elapsed);
+    model_out.write(text.as_bytes())?;
+    STDERR.say(&format!("wrote {}", request.output.display()));
+    if let Some(out) = &report_out {
+        let report = report(&compare, &tunes, &tuned, &written, elapsed);
+        let text = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())? + "\n";
+        out.write(text.as_bytes())?;
+        STDERR.say(&format!("wrote {}", out.path().display()));
+    }
+    let feasible = tuned.iter().all(|t| {
+        t.outcome()
+            .feasible(tunes[t.tune].settings.constraint_tolerance)
+    });
+    if feasible {
+        Ok(ExitCode::SUCCESS)
+    } else {
+        STDERR.say("infeasible: a controller's best compromise violates a constraint");
+        Ok(ExitCode::from(2))
+    }
+}
+
+/// Runs the comparison with one progress bar per controller.
+fn with_bars(compare: &CompareSpec, tunes: &[TuneSpec]) -> Result<Vec<Tuned>, Failure> {
+    let bars = MultiProgress::new();
+    let per: Vec<ProgressBar> = compare
+        .tunes
+        .iter()
+        .map(|&t| {
+            let length = (compare.starts * (tunes[t].settings.max_iterations + 1)) as u64;
+            let b = bars.add(bar(
+                length,
+                "{prefix:<18} {msg} [{bar:24}] {pos}/{len} {elapsed_precise}",
+            ));
+            b.set_prefix(tunes[t].name.clone());
+            b.set_message("waiting");
+            b
+        })
+        .collect();
+    let mut done = vec![0u64; per.len()];
+    let result = run(compare, tunes, &mut |p: Progress<'_>| {
+        let b = &per[p.position];
+        let steps = (tunes[compare.tunes[p.position]].settings.max_iterations + 1) as u64;
+        match p.iteration {
+            Some(it) => {
+                done[p.position] = p.start as u64 * steps + it.iteration as u64;
+                b.set_position(done[p.position]);
+                b.set_message(format!(
+                    "start {} objective {:.4} violation {:.1e}",
+                    p.start + 1,
+                    it.objective,
+                    it.max_violation
+                ));
+            }
+            None => {
+                b.set_message(format!("validating (best: start {})", p.start + 1));
+            }
+        }
+    });
+    for b in &per {
+        b.finish_and_clear();
+    }
+    result.map_err(|e| Failure::from(e.to_string()))
+}
+
+/// The controller kind the report names.
+fn kind(spec: &TuneSpec) -> &'static str {
+    match &spec.experiment.controllers[spec.controller].value {
+        ControllerSpec::Passive => "PASSIVE",
+        ControllerSpec::Skyhook { .. } => "SKYHOOK",
+        ControllerSpec::Pid(_) => "PID",
+        ControllerSpec::Fuzzy(_) => "FUZZY",
+        ControllerSpec::FuzzyPid(_) => "FUZZY_PID",
+        ControllerSpec::Lq(_) => "LQ",
+    }
+}
+
+/// `mean ± error` for a table cell.
+fn pm(e: Estimate) -> String {
+    format!("{:.4} ± {:.4}", e.mean, e.std_error)
+}
+
+fn print_table(compare: &CompareSpec, tunes: &[TuneSpec], tuned: &[Tuned], elapsed: f64) {
+    println!(
+        "COMPARE {}: {} controllers in {elapsed:.1} s; validation objective: mean ± standard \
+         error across {} seeds",
+        compare.name,
+        tuned.len(),
+        compare.validation_seeds.len()
+    );
+    println!(
+        "{:<18} {:<10} {:>6} {:>6} {:>10} {:>9} {:>19} {:>19}",
+        "controller", "kind", "params", "start", "tuning", "feasible", "validation", "LQ fraction"
+    );
+    for t in tuned {
+        let spec = &tunes[t.tune];
+        let o = t.outcome();
+        let lq = t.validation.lq_fraction.as_slice();
+        println!(
+            "{:<18} {:<10} {:>6} {:>6} {:>10.4} {:>9} {:>19} {:>19}",
+            spec.experiment.controllers[spec.controller].name,
+            kind(spec),
+            spec.parameters.len(),
+            t.best + 1,
+            o.objective,
+            if o.feasible(spec.settings.constraint_tolerance) {
+                "yes"
+            } else {
+                "NO"
+            },
+            pm(t.validation.objective()),
+            if lq.len() > 1 {
+                pm(estimate(lq))
+            } else {
+                "-".into()
+            },
+        );
+    }
+    println!("paired differences of the validation objective (row − column), same roads:");
+    print!("{:<18}", "");
+    for t in tuned {
+        print!(
+            " {:>19}",
+            tunes[t.tune].experiment.controllers[tunes[t.tune].controller].name
+        );
+    }
+    println!();
+    for a in tuned {
+        print!(
+            "{:<18}",
+            tunes[a.tune].experiment.controllers[tunes[a.tune].controller].name
+        );
+        for b in tuned {
+            if a.tune == b.tune {
+                print!(" {:>19}", "-");
+            } else {
+                print!(" {:>19}", pm(a.validation.difference(&b.validation)));
+            }
+        }
+        println!();
+    }
+}
+
+fn report(
+    compare: &CompareSpec,
+    tunes: &[TuneSpec],
+    tuned: &[Tuned],
+    written: &[(&TuneSpec, Vec<f64>)],
+    elapsed: f64,
+) -> serde_json::Value {
+    let est = |e: Estimate| json!({ "value": finite(e.mean), "std_error": finite(e.std_error) });
+    let name = |t: &Tuned| {
+        tunes[t.tune].experiment.controllers[tunes[t.tune].controller]
+            .name
+            .clone()
+    };
+    let controllers: Vec<serde_json::Value> = tuned
+        .iter()
+        .zip(written)
+        .map(|(t, (spec, values))| {
+            let o = t.outcome();
+            let v = &t.validation;
+            let objective = v.objective();
+            json!({
+                "name": name(t),
+                "tune": spec.name,
+                "kind": kind(spec),
+                "parameters": spec.parameters.iter().zip(values)
+                    .map(|(p, x)| (p.path.clone(), json!(x)))
+                    .collect::<serde_json::Map<_, _>>(),
+                "objective": o.objective,
+                "feasible": o.feasible(spec.settings.constraint_tolerance),
+                "max_violation": o.evaluation.max_violation(),
+                "best_start": t.best,
+                "starts": t.runs.iter().map(|r| json!({
+                    "kind": r.kind, "start": r.start, "end": r.outcome.x,
+                    "objective": r.outcome.objective,
+                    "max_violation": r.outcome.evaluation.max_violation(),
+                    "iterations": r.outcome.history.len() - 1,
+                    "evaluations": r.outcome.evaluations,
+                    "stop": r.outcome.stop.describe(),
+                })).collect::<Vec<_>>(),
+                "validation": {
+                    "objective": finite(objective.mean),
+                    "std_error": finite(objective.std_error),
+                    "per_seed": v.objective,
+                    "metrics": v.metrics.iter().map(|(l, x)| (l.clone(), est(estimate(x))))
+                        .collect::<serde_json::Map<_, _>>(),
+                    "constraints": v.constraints.iter().map(|(l, x)| (l.clone(), est(estimate(x))))
+                        .collect::<serde_json::Map<_, _>>(),
+                    "paired_differences": tuned.iter().filter(|o| o.tune != t.tune)
+                        .map(|o| (name(o), est(v.difference(&o.validation))))
+                        .collect::<serde_json::Map<_, _>>(),
+                },
+                "lq_fraction": if v.lq_fraction.len() > 1 { est(estimate(&v.lq_fraction)) } else { json!(null) },
+            })
+        })
+        .collect();
+    let first = &tunes[compare.tunes[0]];
+    json!({
+        "compare": compare.name,
+        "experiment": first.experiment.name,
+        "seeds": first.seeds,
+        "starts": compare.starts,
+        "start_seed": compare.start_seed,
+        "validation": {
+            "seeds": compare.validation_seeds,
+            "duration": compare.validation_duration,
+            "errors": "standard error across validation seeds (independent roads); paired differences on the same roads",
+        },
+        "seconds": elapsed,
+        "controllers": controllers,
+    })
+}
+
+/// `x`, or null when it is not finite (JSON has no NaN).
+fn finite(x: f64) -> serde_json::Value {
+    if x.is_finite() { json!(x) } else { json!(null) }
+}

@@ -1,0 +1,386 @@
+//! Running a comparison: each TUNE block in `TUNES` order, from every start of its
+//! multi-start (the written or nested start, then Latin-hypercube points), keeping the best
+//! result; then every tuned controller re-simulated on the validation seeds and durations.
+
+use fcl_runtime::metrics::Metrics;
+
+use super::CompareSpec;
+use super::starts::latin_hypercube;
+use super::validation::{Estimate, estimate, paired, per_seed};
+use crate::block::{Goal, TuneSpec, Varied};
+use crate::experiment::{ExperimentProblem, PointError, SetupError};
+use crate::metric::{Metric, Signal, Statistic};
+use crate::problem::{Evaluation, EvaluationError, Parameter, Problem};
+use crate::sqp::{Iteration, Outcome, TuneError, solve};
+
+/// Why a comparison could not be run.
+#[derive(Debug, thiserror::Error)]
+pub enum CompareError {
+    /// Setting up a TUNE block's scenarios failed (a reference run, the LQ optimum).
+    #[error("TUNE `{tune}`: {error}")]
+    Setup {
+        /// The TUNE block.
+        tune: String,
+        /// What failed.
+        error: SetupError,
+    },
+    /// The solver failed (e.g. the start point could not be evaluated).
+    #[error("TUNE `{tune}`, start {start}: {error}")]
+    Solve {
+        /// The TUNE block.
+        tune: String,
+        /// Which start (0 = the written or nested one).
+        start: usize,
+        /// What failed.
+        error: TuneError,
+    },
+    /// A validation run of a tuned controller failed.
+    #[error("TUNE `{tune}`, validation: {error}")]
+    Validation {
+        /// The TUNE block.
+        tune: String,
+        /// What failed.
+        error: PointError,
+    },
+}
+
+/// Where one SQP run of a multi-start began and where it ended.
+#[derive(Clone, Debug)]
+pub struct StartRun {
+    /// The start point (SI).
+    pub start: Vec<f64>,
+    /// `written`, `nested from NAME` or `latin hypercube k`.
+    pub kind: String,
+    /// The run's result.
+    pub outcome: Outcome,
+}
+
+/// One tuned controller of a comparison.
+#[derive(Clone, Debug)]
+pub struct Tuned {
+    /// Index of the TUNE block among the file's.
+    pub tune: usize,
+    /// Every start's run, in order.
+    pub runs: Vec<StartRun>,
+    /// Which run is the result: the feasible one with the lowest objective, else the one
+    /// with the smallest violation.
+    pub best: usize,
+    /// Its validation on fresh roads.
+    pub validation: Validation,
+}
+
+impl Tuned {
+    /// The best run's outcome.
+    pub fn outcome(&self) -> &Outcome {
+        &self.runs[self.best].outcome
+    }
+}
+
+/// A tuned controller re-simulated on the validation seeds, per seed (means over roads and
+/// speeds), so that statistics are taken across independent roads.
+#[derive(Clone, Debug)]
+pub struct Validation {
+    /// The objective per validation seed.
+    pub objective: Vec<f64>,
+    /// Per metric of the objective and constraints (label, per-seed mean over scenarios of
+    /// the metric over the reference's, or the metric itself without a reference).
+    pub metrics: Vec<(String, Vec<f64>)>,
+    /// Per constraint (label, per-seed worst value over its limit).
+    pub constraints: Vec<(String, Vec<f64>)>,
+    /// Per seed, the fraction of the attainable reduction of RMS(vertical) from the
+    /// reference to the equal-constraints LQ optimum, `(P − C) / (P − LQ)`; empty
+    /// without `LQ_FORCE_RMS`.
+    pub lq_fraction: Vec<f64>,
+}
+
+impl Validation {
+    /// The objective's mean across seeds and its standard error.
+    pub fn objective(&self) -> Estimate {
+        estimate(&self.objective)
+    }
+
+    /// The paired difference of this objective to `other`'s (same roads).
+    pub fn difference(&self, other: &Validation) -> Estimate {
+        paired(&self.objective, &other.objective)
+    }
+}
+
+/// What a comparison reports while it runs.
+pub struct Progress<'a> {
+    /// Position in `TUNES`.
+    pub position: usize,
+    /// Which start of the multi-start.
+    pub start: usize,
+    /// The solver's latest iteration (`None` while validating).
+    pub iteration: Option<&'a Iteration>,
+}
+
+/// Tunes and validates every TUNE block of `compare` (`tunes`: the file's lowered TUNE
+/// blocks), in TUNES order.
+pub fn run(
+    compare: &CompareSpec,
+    tunes: &[TuneSpec],
+    progress: &mut dyn FnMut(Progress<'_>),
+) -> Result<Vec<Tuned>, CompareError> {
+    let mut out: Vec<Tuned> = Vec::new();
+    for (position, &t) in compare.tunes.iter().enumerate() {
+        let spec = &tunes[t];
+        let setup = |error| CompareError::Setup {
+            tune: spec.name.clone(),
+            error,
+        };
+        let problem = ExperimentProblem::new(spec).map_err(setup)?;
+        let nested = compare.start_from[position].map(|p| {
+            let from = &out[p];
+            (
+                tunes[from.tune].name.clone(),
+                nested_start(spec, &tunes[from.tune], &from.outcome().x),
+            )
+        });
+        let starts = start_points(compare, position, spec, nested);
+        let mut runs = Vec::new();
+        for (start, (kind, x)) in starts.into_iter().enumerate() {
+            let started = StartedAt::new(&problem, &x);
+            let outcome = solve(&started, &spec.settings, &mut |it| {
+                progress(Progress {
+                    position,
+                    start,
+                    iteration: Some(it),
+                });
+            })
+            .map_err(|error| CompareError::Solve {
+                tune: spec.name.clone(),
+                start,
+                error,
+            })?;
+            runs.push(StartRun {
+                start: x,
+                kind,
+                outcome,
+            });
+        }
+        let best = best(&runs, spec.settings.constraint_tolerance);
+        progress(Progress {
+            position,
+            start: best,
+            iteration: None,
+        });
+        let validation = validate(compare, spec, &runs[best].outcome.x)?;
+        out.push(Tuned {
+            tune: t,
+            runs,
+            best,
+            validation,
+        });
+    }
+    Ok(out)
+}
+
+/// The start points of the TUNE block at `position`: its written start (with the gains
+/// of a nested start replaced), then `STARTS − 1` Latin-hypercube points in its bounds,
+/// seeded by `START_SEED` and the position.
+fn start_points(
+    compare: &CompareSpec,
+    position: usize,
+    spec: &TuneSpec,
+    nested: Option<(String, Vec<f64>)>,
+) -> Vec<(String, Vec<f64>)> {
+    let first = match nested {
+        Some((from, x)) => (format!("nested from {from}"), x),
+        None => (
+            "written".to_string(),
+            spec.parameters.iter().map(|p| p.start).collect(),
+        ),
+    };
+    let seed = compare.start_seed.wrapping_add(position as u64);
+    let lhs = latin_hypercube(compare.starts - 1, spec.parameters.len(), seed);
+    std::iter::once(first)
+        .chain(lhs.into_iter().enumerate().map(|(k, u)| {
+            let x = spec
+                .parameters
+                .iter()
+                .zip(u)
+                .map(|(p, u)| p.lower + u * (p.upper - p.lower))
+                .collect();
+            (format!("latin hypercube {}", k + 1), x)
+        }))
+        .collect()
+}
+
+/// The written start of `spec` with every CONTROLLER setting that `from` also varies set
+/// to `from`'s optimum `x` (clamped into this block's bounds): the fuzzy-PID starts at the
+/// PID's tuned gains (with its α as written, e.g. `FROM 0`).
+fn nested_start(spec: &TuneSpec, from: &TuneSpec, x: &[f64]) -> Vec<f64> {
+    spec.parameters
+        .iter()
+        .map(|p| {
+            let theirs = from.parameters.iter().zip(x).find(|(q, _)| {
+                matches!(p.setting, Varied::Controller(_)) && q.setting == p.setting
+            });
+            theirs.map_or(p.start, |(_, v)| v.clamp(p.lower, p.upper))
+        })
+        .collect()
+}
+
+/// The index of the best run: feasible with the lowest objective, else the smallest
+/// violation (the first on ties, so that the result is deterministic).
+fn best(runs: &[StartRun], tolerance: f64) -> usize {
+    let key = |r: &StartRun| {
+        let o = &r.outcome;
+        if o.feasible(tolerance) {
+            (0.0, o.objective)
+        } else {
+            (o.evaluation.max_violation(), f64::INFINITY)
+        }
+    };
+    let mut best = 0;
+    for (i, r) in runs.iter().enumerate().skip(1) {
+        if key(r) < key(&runs[best]) {
+            best = i;
+        }
+    }
+    best
+}
+
+/// The tuned controller at `x` on the validation seeds and duration.
+fn validate(compare: &CompareSpec, spec: &TuneSpec, x: &[f64]) -> Result<Validation, CompareError> {
+    let mut v = spec.clone();
+    v.seeds = compare.validation_seeds.clone();
+    v.experiment.settings.duration = compare.validation_duration;
+    let failed = |error| CompareError::Validation {
+        tune: spec.name.clone(),
+        error,
+    };
+    let problem = ExperimentProblem::new(&v).map_err(|error| CompareError::Setup {
+        tune: spec.name.clone(),
+        error,
+    })?;
+    let metrics = problem.metrics(x).map_err(failed)?;
+    let seeds = v.seeds.len();
+    let objective = per_seed(
+        &problem.scenario_objectives(&metrics).map_err(failed)?,
+        seeds,
+    );
+    let constraints = problem
+        .scenario_constraints(&metrics)
+        .map_err(failed)?
+        .into_iter()
+        .zip(&v.constraints)
+        .map(|(values, l)| (l.metric.label(), worst_per_seed(&values, seeds)))
+        .collect();
+    Ok(Validation {
+        objective,
+        metrics: metric_values(&v, problem.reference(), &metrics),
+        constraints,
+        lq_fraction: lq_fraction(&problem, &metrics),
+    })
+}
+
+/// The largest of each seed's values.
+fn worst_per_seed(values: &[f64], seeds: usize) -> Vec<f64> {
+    let mut out = vec![f64::NEG_INFINITY; seeds];
+    for (k, v) in values.iter().enumerate() {
+        out[k % seeds] = out[k % seeds].max(*v);
+    }
+    out
+}
+
+/// Every metric the objective and constraints use, per seed: over the reference's value
+/// when there is a reference.
+fn metric_values(
+    spec: &TuneSpec,
+    reference: Option<&[Metrics]>,
+    metrics: &[Metrics],
+) -> Vec<(String, Vec<f64>)> {
+    let mut used: Vec<Metric> = match &spec.goal {
+        Goal::Minimize(terms) => terms.iter().map(|t| t.metric).collect(),
+        Goal::Targets(targets) => targets.iter().map(|t| t.metric).collect(),
+    };
+    used.extend(spec.constraints.iter().map(|l| l.metric));
+    let mut out: Vec<(String, Vec<f64>)> = Vec::new();
+    for m in used {
+        let label = match reference {
+            Some(_) => format!("{} / PASSIVE", m.label()),
+            None => m.label(),
+        };
+        if out.iter().any(|(l, _)| *l == label) {
+            continue;
+        }
+        let values: Vec<f64> = metrics
+            .iter()
+            .enumerate()
+            .map(|(k, r)| match reference {
+                Some(p) => m.value(r) / m.value(&p[k]),
+                None => m.value(r),
+            })
+            .collect();
+        out.push((label, per_seed(&values, spec.seeds.len())));
+    }
+    out
+}
+
+/// `(P − C) / (P − LQ)` of RMS(vertical) per seed, when the LQ optimum is known.
+fn lq_fraction(problem: &ExperimentProblem, metrics: &[Metrics]) -> Vec<f64> {
+    let (lq, Some(reference)) = (problem.lq_optima(), problem.reference()) else {
+        return Vec::new();
+    };
+    if lq.len() != metrics.len() {
+        return Vec::new();
+    }
+    let seeds = problem
+        .scenarios()
+        .iter()
+        .map(|s| s.seed)
+        .collect::<std::collections::BTreeSet<_>>()
+        .len();
+    let vertical = Metric {
+        statistic: Statistic::Rms,
+        signal: Signal::Vertical,
+    };
+    let fractions: Vec<f64> = metrics
+        .iter()
+        .zip(reference)
+        .zip(lq)
+        .map(|((c, p), l)| {
+            let p = vertical.value(p);
+            (p - vertical.value(c)) / (p - l)
+        })
+        .collect();
+    per_seed(&fractions, seeds)
+}
+
+/// A problem seen from another start point: the same evaluations (and the reference runs
+/// made once), other `start` values.
+struct StartedAt<'a> {
+    inner: &'a ExperimentProblem,
+    params: Vec<Parameter>,
+}
+
+impl<'a> StartedAt<'a> {
+    fn new(inner: &'a ExperimentProblem, start: &[f64]) -> Self {
+        let params = inner
+            .parameters()
+            .iter()
+            .zip(start)
+            .map(|(p, s)| Parameter {
+                start: *s,
+                ..p.clone()
+            })
+            .collect();
+        StartedAt { inner, params }
+    }
+}
+
+impl Problem for StartedAt<'_> {
+    fn parameters(&self) -> &[Parameter] {
+        &self.params
+    }
+
+    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, EvaluationError> {
+        self.inner.evaluate(x)
+    }
+
+    fn evaluate_many(&self, points: &[Vec<f64>]) -> Vec<Result<Evaluation, EvaluationError>> {
+        self.inner.evaluate_many(points)
+    }
+}
