@@ -18,7 +18,11 @@ fn keys_table() -> String {
         kind: "TUNE",
         keys: fcl_tune::block::KEYS,
     };
-    for block in fcl_experiment::BLOCK_KEYS.iter().chain([&tune]) {
+    let compare = fcl_experiment::BlockKeys {
+        kind: "COMPARE",
+        keys: fcl_tune::compare::KEYS,
+    };
+    for block in fcl_experiment::BLOCK_KEYS.iter().chain([&tune, &compare]) {
         let keys: Vec<String> = block
             .keys
             .iter()

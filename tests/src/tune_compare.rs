@@ -159,6 +159,13 @@ fn short_compare(dir: &std::path::Path) {
             ),
         ],
     );
+    // The TUNE blocks no longer compared would lack the shared rules.
+    let mut text = text;
+    for unused in ["TUNE skyhook_tune", "TUNE fuzzy_pd_tune"] {
+        let start = text.find(unused).unwrap();
+        let end = start + text[start..].find("END_TUNE\n").unwrap() + "END_TUNE\n".len();
+        text.replace_range(start..end, "");
+    }
     std::fs::write(dir.join("short-compare.fcl"), text).unwrap();
 }
 

@@ -62,16 +62,6 @@ pub const KEYS: &[&str] = &[
     "LQ_FORCE_RMS",
 ];
 
-/// The keys that are the COMPARE block's own (not handed to its TUNE blocks).
-const OWN: &[&str] = &[
-    "TUNES",
-    "STARTS",
-    "START_SEED",
-    "START",
-    "VALIDATION_SEEDS",
-    "VALIDATION_DURATION",
-];
-
 /// The number of validation seeds when `VALIDATION_SEEDS` is not written.
 pub const DEFAULT_VALIDATION_SEEDS: u64 = 8;
 
@@ -108,8 +98,13 @@ pub fn shared_items(file: &File) -> Vec<(String, Vec<DataItem>)> {
             .items
             .iter()
             .filter(|i| {
-                !OWN.iter()
-                    .any(|k| k.eq_ignore_ascii_case(&item_key(i).name))
+                // Only TUNE keys: the COMPARE block's own and unknown keys are reported by
+                // its own lowering, as keys of a COMPARE block.
+                let key = &item_key(i).name;
+                !key.eq_ignore_ascii_case("VARY")
+                    && super::block::KEYS
+                        .iter()
+                        .any(|k| k.eq_ignore_ascii_case(key))
             })
             .cloned()
             .collect();
@@ -136,6 +131,31 @@ pub fn check_keys(file: &File) -> Vec<Diagnostic> {
     let mut diags = Vec::new();
     for c in compare_blocks(file) {
         Keys::new(c, KEYS, &mut diags).report_unknown(&mut diags);
+    }
+    diags
+}
+
+/// The TUNES entries of every COMPARE block of `file` that name no TUNE block of the file:
+/// checked also when the TUNE blocks have errors, since a misspelt entry leaves its TUNE
+/// block without the shared rules (and so with errors of its own).
+pub fn check_names(file: &File) -> Vec<Diagnostic> {
+    let mut diags = Vec::new();
+    for c in compare_blocks(file) {
+        let Some(DataItem::Setting(tunes)) = c
+            .items
+            .iter()
+            .find(|i| item_key(i).name.eq_ignore_ascii_case("TUNES"))
+        else {
+            continue;
+        };
+        for name in list(&tunes.value).iter().filter_map(|v| ident(v).ok()) {
+            let is_tune = file
+                .data_blocks()
+                .any(|b| b.kind.name.eq_ignore_ascii_case("TUNE") && b.name.name == name.name);
+            if !is_tune {
+                diags.push(unknown_tune(name, file));
+            }
+        }
     }
     diags
 }
@@ -497,6 +517,16 @@ fn position(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The keys that are the COMPARE block's own (not handed to its TUNE blocks).
+    const OWN: &[&str] = &[
+        "TUNES",
+        "STARTS",
+        "START_SEED",
+        "START",
+        "VALIDATION_SEEDS",
+        "VALIDATION_DURATION",
+    ];
 
     #[test]
     fn a_compare_block_takes_every_tune_key_but_vary() {

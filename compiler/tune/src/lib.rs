@@ -80,6 +80,10 @@ pub fn load_all(
         .cloned()
         .collect();
     let lowered = block::lower(&file, source, &experiments)
+        .map_err(|mut d| {
+            d.extend(compare::check_names(&file));
+            d
+        })
         .and_then(|tunes| compare::lower(&file, &tunes).map(|c| (tunes, c)));
     match lowered {
         Ok((tunes, comparisons)) => Ok(Loaded {
