@@ -201,7 +201,23 @@ fn tune_compares_its_outputs_by_identity_before_tuning() {
 fn every_file_a_model_reads_is_an_input_no_output_may_replace() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    crate::tune::short_model(d, &[]);
+    // A road read from a CSV profile beside the model: IMPORTs are rewritten for another
+    // output folder, but a profile is read as written, so `-o elsewhere/…` is refused.
+    crate::tune::short_model(
+        d,
+        &[(
+            "ROADS := (white_noise);",
+            "ROADS := (white_noise, measured);",
+        )],
+    );
+    let short = fs::read_to_string(d.join("short.fcl")).unwrap();
+    let road = "ROAD measured\n  PROFILE := CSV (\"profile.csv\");\nEND_ROAD\n";
+    fs::write(d.join("short.fcl"), format!("{short}\n{road}")).unwrap();
+    fs::write(
+        d.join("profile.csv"),
+        "distance_m,height_m\n0,0\n10,0.01\n20,0\n",
+    )
+    .unwrap();
     fs::create_dir(d.join("elsewhere")).unwrap();
     let imported = fs::read_to_string(d.join("paper-fuzzy.fcl")).unwrap();
     for (args, expected) in [
@@ -224,7 +240,7 @@ fn every_file_a_model_reads_is_an_input_no_output_may_replace() {
         ),
         (
             &["tune", "short.fcl", "-o", "elsewhere/tuned.fcl"][..],
-            "which do not resolve from elsewhere",
+            "the tuned model would not load (it reads",
         ),
     ] {
         refused(d, args, expected);
@@ -255,6 +271,7 @@ fn every_file_a_model_reads_is_an_input_no_output_may_replace() {
             "paper-fuzzy-pid.fcl",
             "paper-fuzzy.fcl",
             "paper2018.fcl",
+            "profile.csv",
             "short.fcl"
         ]
     );

@@ -24,3 +24,5 @@ mod ruletune;
 mod shared;
 mod table_backend;
 mod tune;
+mod tune_compare;
+mod tune_imports;

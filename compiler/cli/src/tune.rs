@@ -2,6 +2,9 @@
 //! targets and constraints of a TUNE block, and write the tuned model, a JSON report and a
 //! plot of the objective.
 
+mod compare;
+mod imports;
+mod references;
 mod rule_table;
 
 use std::path::{Path, PathBuf};
@@ -34,12 +37,15 @@ Examples:
   fcl tune models/paper2018-tune.fcl -o tuned.fcl --report tune.json
   fcl tune models/paper2018-tune.fcl --tune comfort --seed 7
   fcl tune models/damper-tune.fcl -o damper-tuned.fcl   # membership-function peaks
+  fcl tune models/paper2018-compare.fcl -o compared.fcl --report compare.json
 
 Runs the TUNE block's SQP (trust region, clarabel subproblems) on simulations of every
 scenario (roads x speeds x seeds, the same seeds at every evaluation). Writes the tuned
 model (FILE with only the varied numbers replaced, every comment and space kept; never
 FILE itself unless --in-place), the objective per iteration as an SVG plot beside it,
-and, with --report, a JSON report. Exit code 0 when every target and constraint is met, 2 when the best
+and, with --report, a JSON report. A file with a COMPARE block tunes each of its TUNE
+blocks under the same rules (multi-start, nested starts), validates every result on fresh
+roads and prints a comparison table (--tune NAME still tunes one block). Exit code 0 when every target and constraint is met, 2 when the best
 compromise still misses a target or violates a constraint, 1 on errors.")]
 pub struct Args {
     /// The .fcl file holding the TUNE block.
@@ -63,45 +69,18 @@ pub struct Args {
     /// The rule-table search's seed (the order cells are visited in): replaces SEARCH_SEED.
     #[arg(long, value_name = "N")]
     search_seed: Option<u64>,
+    /// The COMPARE block to run; default: the only one in the file.
+    #[arg(long, value_name = "NAME", conflicts_with = "tune")]
+    compare: Option<String>,
+    /// Replaces the COMPARE block's START_SEED (the seed of the multi-start's points).
+    #[arg(long, value_name = "N")]
+    start_seed: Option<u64>,
     /// When to colour diagnostics.
     #[arg(long, value_enum, default_value_t = Color::Auto)]
     color: Color,
     /// The step limit and its flag.
     #[command(flatten)]
     limit: RunLimit,
-}
-
-/// Refuses to write the tuned model where the files it reads (IMPORTs, CSV profiles) by
-/// relative paths would not be found, and warns where they would be other files.
-fn check_references(loader: &FsLoader, input: &Path, output: &Path) -> Result<(), String> {
-    let folder = |p: &Path| match p.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let moved = loader.moved_to(&folder(output));
-    let list = |paths: &[String]| paths.join(", ");
-    if !moved.different.is_empty() {
-        STDERR.say(&format!(
-            "warning: from {}, {} names other files than from {} ({}); the tuned model \
-             will read those",
-            folder(output).display(),
-            list(&moved.different),
-            folder(input).display(),
-            input.display()
-        ));
-    }
-    if moved.missing.is_empty() {
-        return Ok(());
-    }
-    Err(format!(
-        "refusing to write {}: {} reads {} by paths relative to its folder, which do not \
-         resolve from {}; write the tuned model beside {} or copy those files",
-        output.display(),
-        input.display(),
-        list(&moved.missing),
-        folder(output).display(),
-        input.display()
-    ))
 }
 
 /// Runs `fcl tune`.
@@ -113,15 +92,45 @@ fn tune(args: &Args) -> Result<ExitCode, Failure> {
     let source = read_text(&args.file)?;
     let name = args.file.display().to_string();
     let loader = FsLoader::beside(&args.file);
-    let (program, tunes) = match fcl_tune::load(&name, &source, &loader) {
+    let loaded = match fcl_tune::load_all(&name, &source, &loader) {
         Ok(p) => p,
         Err(files) => {
             print_diagnostics(&args.file, &files, args.color);
             return Err(Failure::Reported);
         }
     };
-    print_diagnostics(&args.file, &program.warnings, args.color);
-    let mut spec = select(tunes, args.tune.as_deref())?;
+    print_diagnostics(&args.file, &loaded.program.warnings, args.color);
+    let output = match (&args.output, args.in_place) {
+        (_, true) => args.file.clone(),
+        (Some(o), false) => o.clone(),
+        (None, false) => sibling(&args.file, "-tuned.fcl"),
+    };
+    if args.tune.is_none() && (args.compare.is_some() || !loaded.comparisons.is_empty()) {
+        let chosen = select_compare(loaded.comparisons, args.compare.as_deref())?;
+        args.limit.check(
+            chosen.tunes.iter().map(|&t| &loaded.tunes[t].experiment),
+            (chosen.starts * loaded.tunes[chosen.tunes[0]].settings.max_iterations) as f64,
+        )?;
+        let request = compare::Request {
+            file: &args.file,
+            read: loader.paths(),
+            source: &source,
+            output,
+            in_place: args.in_place,
+            report: args.report.as_deref(),
+            seed: args.seed,
+            start_seed: args.start_seed,
+        };
+        return compare::compare(&request, chosen, loaded.tunes);
+    }
+    if args.start_seed.is_some() {
+        return Err(
+            "--start-seed applies to a COMPARE block, and this run tunes one TUNE block"
+                .to_string()
+                .into(),
+        );
+    }
+    let mut spec = select(loaded.tunes, args.tune.as_deref())?;
     if let Some(seed) = args.seed {
         let count = spec.seeds.len() as u64;
         spec.seeds = (0..count).map(|i| seed.wrapping_add(i)).collect();
@@ -136,11 +145,6 @@ fn tune(args: &Args) -> Result<ExitCode, Failure> {
         }
         _ => {}
     }
-    let output = match (&args.output, args.in_place) {
-        (_, true) => args.file.clone(),
-        (Some(o), false) => o.clone(),
-        (None, false) => sibling(&args.file, "-tuned.fcl"),
-    };
     // Every iteration (every evaluation of a rule-table search) simulates each scenario.
     let rounds = (spec.rule_table.as_ref()).map_or(spec.settings.max_iterations, |t| t.evaluations);
     let repeats = spec.seeds.len() as f64 * rounds as f64;
@@ -155,10 +159,17 @@ fn tune(args: &Args) -> Result<ExitCode, Failure> {
             .plan(&output)
             .map_err(|e| format!("{e} (pass --in-place to rewrite it)"))
     }?;
-    check_references(&loader, &args.file, &output)?;
     let plot = sibling(&output, "-objective.svg");
     let plot_out = outputs.plan(&plot)?;
     let report_out = args.report.as_ref().map(|p| outputs.plan(p)).transpose()?;
+    let moved_imports = imports::rewrites(&source, &args.file, &output)?;
+    references::check(
+        &source,
+        &moved_imports,
+        &loader.paths(),
+        &args.file,
+        &output,
+    )?;
     STDERR.say(&format!(
         "`{}`: {} {}, {} scenarios ({} roads x {} speeds x seeds {:?})",
         spec.name,
@@ -179,6 +190,7 @@ fn tune(args: &Args) -> Result<ExitCode, Failure> {
         let out = rule_table::Destinations {
             model: &model_out,
             model_path: &output,
+            input: &args.file,
             plot: &plot_out,
             report: report_out.as_ref(),
         };
@@ -199,7 +211,7 @@ fn tune(args: &Args) -> Result<ExitCode, Failure> {
     bar.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
     let values = written_values(&spec.parameters, &outcome.x);
-    let text = tuned_source(&source, &spec.parameters, &values)
+    let text = tuned_source(&source, &spec.parameters, &values, &moved_imports)
         .map_err(|d| format!("the tuned model does not parse: {}", d.message))?;
     let feasible = outcome.feasible(spec.settings.constraint_tolerance);
     let status = constraint_status(&problem, &spec, &outcome.evaluation);
@@ -263,6 +275,33 @@ fn select(tunes: Vec<TuneSpec>, name: Option<&str>) -> Result<TuneSpec, String> 
         None if tunes.is_empty() => Err("the file has no TUNE block".into()),
         None => Err(format!(
             "the file has several TUNE blocks ({}): choose one with --tune",
+            names.join(", ")
+        )),
+    }
+}
+
+fn select_compare(
+    comparisons: Vec<fcl_tune::compare::CompareSpec>,
+    name: Option<&str>,
+) -> Result<fcl_tune::compare::CompareSpec, String> {
+    let names: Vec<String> = comparisons.iter().map(|c| c.name.clone()).collect();
+    let mut comparisons = comparisons;
+    match name {
+        Some(n) => match comparisons.iter().position(|c| c.name == n) {
+            Some(i) => Ok(comparisons.swap_remove(i)),
+            None => Err(format!(
+                "no COMPARE block named `{n}`; the file has: {}",
+                if names.is_empty() {
+                    "none".into()
+                } else {
+                    names.join(", ")
+                }
+            )),
+        },
+        None if comparisons.len() == 1 => Ok(comparisons.remove(0)),
+        None => Err(format!(
+            "the file has several COMPARE blocks ({}): choose one with --compare, or a TUNE \
+             block with --tune",
             names.join(", ")
         )),
     }

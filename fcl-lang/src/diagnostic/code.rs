@@ -235,6 +235,14 @@ codes! {
     /// searched: a term the output does not define, a term listed twice, fewer than two
     /// choices, or a cell whose written term is not among its choices.
     TuneTerm = "tune-term", Error;
+    /// A `COMPARE` block whose `TUNES` cannot be compared: a name that is no TUNE block,
+    /// a TUNE block listed twice or in two comparisons, two TUNE blocks tuning the same
+    /// controller, or validation seeds that are also tuning seeds.
+    CompareTunes = "compare-tunes", Error;
+    /// A `COMPARE` block's nested start `START tune FROM other;` that cannot be made: not
+    /// of that form, a name not among the TUNES, a TUNE block that is not tuned before
+    /// the one starting from it, or two nested starts for one block.
+    CompareStart = "compare-start", Error;
 }
 
 impl fmt::Display for Code {

@@ -13,17 +13,7 @@ use super::files::read_limited;
 /// Reads files relative to the directory of the main file, and remembers which.
 pub struct FsLoader {
     dir: PathBuf,
-    read: RefCell<Vec<Read>>,
-}
-
-/// One file a model read besides itself.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Read {
-    /// The path as the model names it, relative to the main file's folder (an IMPORT's
-    /// path, a `CSV (...)` profile; nested imports already composed with their importer's).
-    pub written: String,
-    /// Where it was found.
-    pub path: PathBuf,
+    read: RefCell<Vec<PathBuf>>,
 }
 
 impl FsLoader {
@@ -39,35 +29,7 @@ impl FsLoader {
     /// first read. A file that could not be read is not listed (its error stops the
     /// command).
     pub fn paths(&self) -> Vec<PathBuf> {
-        self.read.borrow().iter().map(|r| r.path.clone()).collect()
-    }
-}
-
-/// What becomes of a model's file references if the model is written into another folder.
-#[derive(Debug, Default, PartialEq)]
-pub struct Moved {
-    /// Paths (as written) that name no file from the new folder.
-    pub missing: Vec<String>,
-    /// Paths (as written) that name a different file from the new folder.
-    pub different: Vec<String>,
-}
-
-impl FsLoader {
-    /// Which of the files read would not be the same file when the main file's text is
-    /// written into `dir` instead (its relative paths then resolve from there): compared by
-    /// device and inode after following links, so `dir` may be spelled any way.
-    pub fn moved_to(&self, dir: &Path) -> Moved {
-        use std::os::unix::fs::MetadataExt;
-        let id = |p: &Path| std::fs::metadata(p).ok().map(|m| (m.dev(), m.ino()));
-        let mut moved = Moved::default();
-        for r in self.read.borrow().iter() {
-            match (id(&dir.join(&r.written)), id(&r.path)) {
-                (None, _) => moved.missing.push(r.written.clone()),
-                (a, b) if a != b => moved.different.push(r.written.clone()),
-                _ => {}
-            }
-        }
-        moved
+        self.read.borrow().clone()
     }
 }
 
@@ -76,11 +38,8 @@ impl SourceLoader for FsLoader {
         let full = self.dir.join(path);
         let text = read_limited(&full)?;
         let mut read = self.read.borrow_mut();
-        if !read.iter().any(|r| r.path == full) {
-            read.push(Read {
-                written: path.to_string(),
-                path: full,
-            });
+        if !read.contains(&full) {
+            read.push(full);
         }
         Ok(text)
     }
@@ -102,25 +61,9 @@ mod tests {
         assert!(loader.load("sub/b.fcl").is_ok());
         assert!(loader.load("missing.fcl").is_err());
         assert_eq!(
-            *loader.read.borrow(),
-            [
-                Read {
-                    written: "sub/b.fcl".into(),
-                    path: dir.join("sub/b.fcl")
-                },
-                Read {
-                    written: "road.csv".into(),
-                    path: dir.join("road.csv")
-                }
-            ]
+            loader.paths(),
+            [dir.join("sub/b.fcl"), dir.join("road.csv")]
         );
-        // From `dir` itself nothing moves; from `sub/` both paths break, one of them
-        // onto a different file once `sub/road.csv` exists.
-        assert_eq!(loader.moved_to(&dir.join("sub/..")), Moved::default());
-        std::fs::write(dir.join("sub/road.csv"), "t,z\n").unwrap();
-        let moved = loader.moved_to(&dir.join("sub"));
-        assert_eq!(moved.missing, ["sub/b.fcl"]);
-        assert_eq!(moved.different, ["road.csv"]);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -25,8 +25,10 @@ use fcl_tune::ruletable::search::{SearchOutcome, SearchSettings, search};
 pub(super) struct Destinations<'a> {
     /// The tuned model.
     pub(super) model: &'a Destination,
-    /// Its path, for messages.
+    /// Its path, for messages and for the IMPORTs rewritten to resolve from its folder.
     pub(super) model_path: &'a Path,
+    /// The file tuned, whose folder its IMPORTs resolve from.
+    pub(super) input: &'a Path,
     /// The plot of the best objective per evaluation.
     pub(super) plot: &'a Destination,
     /// The JSON report, when asked for.
@@ -79,7 +81,11 @@ pub(super) fn run(
     let status = constraint_status(problem, spec, &outcome.evaluation);
     let feasible = outcome.evaluation.max_violation() <= spec.settings.constraint_tolerance;
     print_summary(spec, table, &outcome, &status, elapsed);
-    let text = tuned_source(source, &table.edit.cells, &outcome.best)
+    let cells = tuned_source(source, &table.edit.cells, &outcome.best)
+        .map_err(|d| format!("the tuned model does not parse: {}", d.message))?;
+    // The import spans are found in the edited text, so that the cell edits cannot move them.
+    let moved = super::imports::rewrites(&cells, out.input, out.model_path)?;
+    let text = fcl_tune::edit::tuned_source(&cells, &[], &[], &moved)
         .map_err(|d| format!("the tuned model does not parse: {}", d.message))?;
     out.model.write(text.as_bytes())?;
     STDERR.say(&format!("wrote {}", out.model_path.display()));
