@@ -60,6 +60,8 @@ pub const KEYS: &[&str] = &[
     "FD_STEP",
     "DIFFERENCES",
     "LQ_FORCE_RMS",
+    "EVALUATIONS",
+    "SEARCH_SEED",
 ];
 
 /// The number of validation seeds when `VALIDATION_SEEDS` is not written.

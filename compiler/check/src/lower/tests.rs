@@ -202,8 +202,8 @@ fn paper_model_lowers_to_147_single_consequent_rules() {
 /// The conformance corpus files that cannot be lowered, with the reason's class code.
 const CORPUS_EXCEPTIONS: &[(&str, Code)] = &[
     // `GAUSS meanGood stdGood`: jFuzzyLogic's membership-function parameters that follow
-    // input variables at run time; our terms have constant parameters.
-    ("jfuzzylogic/fcl/cinthia.fcl", Code::InvalidNumber),
+    // input variables at run time; our terms have constant parameters (refused by name).
+    ("jfuzzylogic/fcl/cinthia.fcl", Code::VariableParameter),
 ];
 
 fn fcl_files(dir: &Path, out: &mut Vec<PathBuf>) {

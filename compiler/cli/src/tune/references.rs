@@ -9,8 +9,8 @@ use std::path::{Path, PathBuf};
 
 use fcl_tune::edit::{ImportRewrite, tuned_source};
 
-use crate::common::loader::FsLoader;
 use super::STDERR;
+use crate::common::loader::FsLoader;
 
 /// Refuses (an error naming the files) when `source` with `imports` rewritten would not
 /// load from the folder of `output`, and warns when it would load but read other files than
