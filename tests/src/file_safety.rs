@@ -250,6 +250,9 @@ fn every_file_a_model_reads_is_an_input_no_output_may_replace() {
             "{args:?} started tuning: {text}"
         );
     }
+    // `--in-place` rewrites the model, not an import: no hint to pass it for an import.
+    let text = stderr(&fcl(d, &["tune", "short.fcl", "-o", "./paper-fuzzy.fcl"]));
+    assert!(!text.contains("--in-place"), "{text}");
     assert_eq!(
         fs::read_to_string(d.join("paper-fuzzy.fcl")).unwrap(),
         imported

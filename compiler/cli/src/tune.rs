@@ -83,6 +83,16 @@ pub struct Args {
     limit: RunLimit,
 }
 
+/// `e` with a hint to pass `--in-place` when what it refuses is writing over `file`, the
+/// model itself (not one of its imports, and not a folder or permission problem).
+fn in_place_hint(e: String, file: &Path) -> String {
+    if e.ends_with(&format!("it is the input {}", file.display())) {
+        format!("{e} (pass --in-place to rewrite it)")
+    } else {
+        e
+    }
+}
+
 /// Runs `fcl tune`.
 pub fn run(args: Args) -> ExitCode {
     tune(&args).unwrap_or_else(|failure| STDERR.fail(&failure))
@@ -157,7 +167,7 @@ fn tune(args: &Args) -> Result<ExitCode, Failure> {
     } else {
         outputs
             .plan(&output)
-            .map_err(|e| format!("{e} (pass --in-place to rewrite it)"))
+            .map_err(|e| in_place_hint(e, &args.file))
     }?;
     let plot = sibling(&output, "-objective.svg");
     let plot_out = outputs.plan(&plot)?;

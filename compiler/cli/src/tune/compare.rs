@@ -72,7 +72,7 @@ pub fn compare(
     } else {
         outputs
             .plan(&request.output)
-            .map_err(|e| format!("{e} (pass --in-place to rewrite it)"))
+            .map_err(|e| super::in_place_hint(e, request.file))
     }?;
     let report_out = request.report.map(|p| outputs.plan(p)).transpose()?;
     let moved_imports = imports::rewrites(request.source, request.file, &request.output)?;
