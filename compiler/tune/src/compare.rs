@@ -36,33 +36,45 @@ use super::block::TuneSpec;
 use fcl_experiment::block::{Keys, ok};
 use fcl_experiment::values::{ident, list, positive, value_span, whole_number};
 
-/// A COMPARE block's own keys, then every TUNE key but VARY (shared with its TUNE blocks).
-pub const KEYS: &[&str] = &[
+/// A COMPARE block's own keys (not handed to its TUNE blocks).
+const OWN: [&str; 6] = [
     "TUNES",
     "STARTS",
     "START_SEED",
     "START",
     "VALIDATION_SEEDS",
     "VALIDATION_DURATION",
-    "EXPERIMENT",
-    "REFERENCE",
-    "SEEDS",
-    "TARGET",
-    "MINIMIZE",
-    "SUBJECT_TO",
-    "",
-    "MAX_ITERATIONS",
-    "STEP_TOLERANCE",
-    "OBJECTIVE_TOLERANCE",
-    "KKT_TOLERANCE",
-    "CONSTRAINT_TOLERANCE",
-    "TRUST_RADIUS",
-    "FD_STEP",
-    "DIFFERENCES",
-    "LQ_FORCE_RMS",
-    "EVALUATIONS",
-    "SEARCH_SEED",
 ];
+
+/// A COMPARE block's own keys, then every TUNE key but VARY (shared with its TUNE blocks):
+/// derived from [`super::block::KEYS`], so a key the TUNE block gains is shared at once.
+pub const KEYS: &[&str] = &SHARED_KEYS;
+
+/// [`KEYS`] as an array (its length is fixed at compile time).
+const SHARED_KEYS: [&str; OWN.len() + super::block::KEYS.len() - 1] = own_then_tune_keys();
+
+/// [`OWN`], then [`super::block::KEYS`] without `VARY` (a compile error unless the TUNE
+/// keys hold `VARY` exactly once).
+const fn own_then_tune_keys() -> [&'static str; OWN.len() + super::block::KEYS.len() - 1] {
+    let tune = super::block::KEYS;
+    let mut out = [""; OWN.len() + super::block::KEYS.len() - 1];
+    let mut i = 0;
+    while i < OWN.len() {
+        out[i] = OWN[i];
+        i += 1;
+    }
+    let (mut j, mut k) = (0, OWN.len());
+    while j < tune.len() {
+        if !tune[j].eq_ignore_ascii_case("VARY") {
+            assert!(k < out.len(), "the TUNE keys hold VARY more than once");
+            out[k] = tune[j];
+            k += 1;
+        }
+        j += 1;
+    }
+    assert!(k == out.len(), "the TUNE keys do not hold VARY");
+    out
+}
 
 /// The number of validation seeds when `VALIDATION_SEEDS` is not written.
 pub const DEFAULT_VALIDATION_SEEDS: u64 = 8;
@@ -520,23 +532,13 @@ fn position(
 mod tests {
     use super::*;
 
-    /// The keys that are the COMPARE block's own (not handed to its TUNE blocks).
-    const OWN: &[&str] = &[
-        "TUNES",
-        "STARTS",
-        "START_SEED",
-        "START",
-        "VALIDATION_SEEDS",
-        "VALIDATION_DURATION",
-    ];
-
     #[test]
     fn a_compare_block_takes_every_tune_key_but_vary() {
         for k in crate::block::KEYS.iter().filter(|k| **k != "VARY") {
             assert!(KEYS.contains(k), "{k}");
         }
         assert!(!KEYS.contains(&"VARY"));
-        for k in OWN {
+        for k in &OWN {
             assert!(KEYS.contains(k) && !crate::block::KEYS.contains(k), "{k}");
         }
     }
