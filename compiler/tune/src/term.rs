@@ -25,7 +25,7 @@
 // Diagnostics are the cold path and are returned by value throughout the compiler.
 #![allow(clippy::result_large_err)]
 
-mod path;
+pub(crate) mod path;
 
 pub use path::locate;
 pub(crate) use path::{partition_names, setting};

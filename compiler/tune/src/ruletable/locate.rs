@@ -9,6 +9,7 @@ use fcl_lang::diagnostic::{Code, Diagnostic};
 use fcl_lang::suggest::closest;
 
 use super::TunedCell;
+use crate::term::path::function_block;
 use crate::term::{partition_names, setting};
 
 /// Which entries a path names.
@@ -47,7 +48,9 @@ pub fn locate(
         return None;
     };
     let before = diags.len();
-    let block = function_block(blocks, fb, diags)?;
+    let why_here = "`fcl tune` writes the tuned table into this file: the FUNCTION_BLOCK must \
+                    be defined here (copy an imported one under a new name)";
+    let block = function_block(blocks, &[], fb, Code::TuneTable, why_here, diags)?;
     let terms = output_terms(block, fb, output, diags)?;
     let choices = match choices {
         None => terms.clone(),
@@ -105,39 +108,6 @@ pub fn locate(
         });
     }
     (diags.len() == before).then(|| (fb.name.clone(), cells))
-}
-
-/// The function block `fb` names among the file's.
-fn function_block<'a>(
-    blocks: &[&'a FunctionBlock],
-    fb: &Ident,
-    diags: &mut Vec<Diagnostic>,
-) -> Option<&'a FunctionBlock> {
-    if let Some(b) = blocks
-        .iter()
-        .find(|b| b.name.as_ref().is_some_and(|n| n.name == fb.name))
-    {
-        return Some(b);
-    }
-    let d = Diagnostic::error(
-        Code::TuneTable,
-        format!("no FUNCTION_BLOCK named `{}` in this file", fb.name),
-        fb.span,
-    )
-    .with_label("not a function block of this file");
-    let names = blocks
-        .iter()
-        .filter_map(|b| b.name.as_ref())
-        .map(|n| n.name.as_str());
-    let d = match closest(&fb.name, names) {
-        Some(s) => d.with_note(format!("did you mean `{s}`?")),
-        None => d,
-    };
-    diags.push(d.with_note(
-        "`fcl tune` writes the tuned table into this file: the FUNCTION_BLOCK must be defined here \
-         (copy an imported one under a new name)",
-    ));
-    None
 }
 
 /// The terms of output `output` of `block`, in the order they are written (TERM lines,

@@ -33,7 +33,17 @@ pub fn locate(
     let [fb, var, term, param] = path.segments.as_slice() else {
         return None;
     };
-    let block = function_block(blocks, controllers, fb, diags)?;
+    let why_here = "`fcl tune` writes the tuned numbers into this file: a FUNCTION_BLOCK tuned \
+                    by `block.variable.TERM.Pn` must be defined here (copy an imported one \
+                    under a new name)";
+    let block = function_block(
+        blocks,
+        controllers,
+        fb,
+        Code::TuneParameter,
+        why_here,
+        diags,
+    )?;
     let block_name = fb.name.as_str();
     let declared = variable(block, fb, var, diags)?;
     let section = block.members.iter().find_map(|m| match m {
@@ -53,11 +63,15 @@ pub fn locate(
     })
 }
 
-/// The function block `fb` names among the file's.
-fn function_block<'a>(
+/// The function block `fb` names among the file's; when there is none, an error of class
+/// `code` with a did-you-mean (or, for the name of one of `controllers`, how to tune a
+/// controller's settings) and `why_here`, why the block must be defined in this file.
+pub(crate) fn function_block<'a>(
     blocks: &[&'a FunctionBlock],
     controllers: &[&str],
     fb: &Ident,
+    code: Code,
+    why_here: &str,
     diags: &mut Vec<Diagnostic>,
 ) -> Option<&'a FunctionBlock> {
     if let Some(block) = blocks
@@ -67,7 +81,7 @@ fn function_block<'a>(
         return Some(block);
     }
     let d = Diagnostic::error(
-        Code::TuneParameter,
+        code,
         format!("no FUNCTION_BLOCK named `{}` in this file", fb.name),
         fb.span,
     )
@@ -84,10 +98,7 @@ fn function_block<'a>(
         )),
         None => d,
     };
-    diags.push(d.with_note(
-        "`fcl tune` writes the tuned numbers into this file: a FUNCTION_BLOCK tuned by \
-         `block.variable.TERM.Pn` must be defined here (copy an imported one under a new name)",
-    ));
+    diags.push(d.with_note(why_here));
     None
 }
 
