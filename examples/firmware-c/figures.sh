@@ -19,12 +19,22 @@
 #              by 144.
 #
 #   figures.sh [--grid N]      (the table strategy's grid; default 33, fcl's default)
+#   figures.sh --cog-exact     (only the exact strategy of models/paper-fuzzy-pid-exact.fcl,
+#                               the analytic centroid, in f32, q15 and q16.16)
 #
 # fcl as in build.sh ($FCL, or the release binary). Takes a few minutes (the logged runs).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
-grid=33
-[ "${1:-}" != "--grid" ] || grid=${2:?--grid needs a value}
+root=$(cd "$here/../.." && pwd)
+grid=33 floats="f32 q15 q16.16 f64" strategies="exact table" label_exact=exact
+case "${1:-}" in
+    --grid) grid=${2:?--grid needs a value} ;;
+    --cog-exact)
+        export MODEL="$root/models/paper-fuzzy-pid-exact.fcl"
+        floats="f32 q15 q16.16" strategies=exact label_exact="exact, COG_EXACT" ;;
+    "") ;;
+    *) echo "figures.sh: unknown option $1" >&2; exit 2 ;;
+esac
 points=144
 cpu=(-mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard)
 work=$(mktemp -d)
@@ -39,8 +49,8 @@ count() {
 
 echo "| \`--float\` | strategy | opt | flash (bytes) | RAM (bytes) | linked evaluate (bytes) | frame (bytes) | stack (bytes) | instructions / evaluation |"
 echo "|---|---|---|---|---|---|---|---|---|"
-for float in f32 q15 q16.16 f64; do
-    for strategy in exact table; do
+for float in $floats; do
+    for strategy in $strategies; do
         for opt in -O2 -Os; do
             dir="$work/$float-$strategy$opt"
             extra=()
@@ -59,7 +69,7 @@ for float in f32 q15 q16.16 f64; do
             n0=$(count "$dir/null-0.elf") n1=$(count "$dir/null-1.elf")
             insns=$(awk -v a="$b0" -v b="$b1" -v c="$n0" -v d="$n1" -v p="$points" \
                 'BEGIN { printf "%.0f", ((b - a) - (d - c)) / p }')
-            label=$strategy
+            label=$label_exact
             [ "$strategy" = exact ] || label="table $grid×$grid"
             echo "| $float | $label | $opt | $text | $((data + bss)) | $linked | $frame | $stack | $insns |"
         done

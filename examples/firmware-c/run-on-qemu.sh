@@ -8,7 +8,9 @@
 # -mfloat-abi=hard, default --float f32), runs it in `qemu-system-arm -M mps2-an386` with
 # semihosting, and prints on stdout one CSV row `e,ec,dKp,dKi,dKd` (header first) per
 # point of POINTS.csv: the firmware reads the file itself through semihosting. POINTS.csv
-# holds `e,ec` rows of real numbers, with an optional header line.
+# holds `e,ec` rows of real numbers, with an optional header line. The model is $MODEL as
+# in build.sh (default models/paper-fuzzy-pid.fcl; models/paper-fuzzy-pid-exact.fcl for
+# the analytic centroid, in every --float).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 
@@ -16,7 +18,7 @@ build_args=() points=""
 while [ $# -gt 0 ]; do
     case "$1" in
         --float | --strategy | --grid) build_args+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
-        -h | --help) sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+        -h | --help) sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
         -*) echo "run-on-qemu.sh: unknown option $1" >&2; exit 2 ;;
         *) points=$1; shift ;;
     esac

@@ -1,5 +1,5 @@
 //! The C99 backend on the paper's controller: every number type and strategy (and the
-//! analytic centroid for the float types) generated, compiled with gcc under
+//! analytic centroid, `COG_EXACT`, in every number type) generated, compiled with gcc under
 //! `-std=c99 -Wall -Wextra -Werror -pedantic -Wconversion -Wshadow` (and clang when it is
 //! installed), run on 10 000 seeded points, and required to return the in-process
 //! model's bits (so the stated bound holds for it) and to lie within the stated bound of
@@ -248,7 +248,7 @@ fn c_modules_build_warning_free_and_equal_the_model() {
         variants.push(("exact", MODEL, Strategy::Exact, n));
         variants.push(("table17", MODEL, table17(), n));
     }
-    for n in [NumberType::F64, NumberType::F32] {
+    for n in numbers {
         variants.push(("cog_exact", EXACT_MODEL, Strategy::Exact, n));
     }
     for (label, path, strategy, number) in variants {

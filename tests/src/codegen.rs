@@ -79,8 +79,8 @@ fn generated_code_snapshots() {
         let (_, g) = generated_with(table_strategy(), number);
         insta::assert_snapshot!(format!("rust_table17_{}", slug(number)), g.code);
     }
-    for number in [NumberType::F64, NumberType::F32] {
-        let (_, g) = generated_cog_exact(number).expect("COG_EXACT is generated in floats");
+    for number in NUMBER_TYPES {
+        let (_, g) = generated_cog_exact(number).expect("COG_EXACT is generated");
         insta::assert_snapshot!(format!("rust_cog_exact_{}", slug(number)), g.code);
     }
 }
@@ -258,17 +258,71 @@ fn analytic_centroid_of_chained_terms_takes_the_pairwise_path_and_agrees() {
     }
 }
 
+/// Fixed point has the analytic centroid in closed form for a fuzzy partition under the
+/// minimum; the systems whose aggregate it cannot bound are refused, saying why.
 #[test]
-fn fixed_point_refuses_the_analytic_centroid_by_name() {
+fn fixed_point_refuses_the_analytic_centroids_it_cannot_bound_and_says_why() {
     for number in [NumberType::Q15, NumberType::Q16_16] {
-        let err = generated_cog_exact(number).expect_err("COG_EXACT is float only");
+        for (source, why) in [
+            (
+                overlapping_exact("MIN"),
+                "not trapezoids overlapping only their neighbours",
+            ),
+            (partition_exact("PROD"), "implication is the product"),
+        ] {
+            let system = compile_source("x.fcl", &source).expect("compiles").systems[0].clone();
+            let err = generate(
+                &system,
+                &RustOptions::new(Strategy::Exact, number, "x.fcl", &source),
+            )
+            .expect_err("not bounded")
+            .0;
+            assert!(
+                err.contains("output `z`: COG_EXACT in fixed point")
+                    && err.contains(number.name())
+                    && err.contains(why)
+                    && err.contains("COG with a RESOLUTION"),
+                "{err}"
+            );
+        }
+    }
+}
+
+/// A partition of a shoulder, trapezoids and a triangle on [0, 10] under the minimum, in
+/// fixed point: the closed form with the range analysis's scaling, close to the engine.
+#[test]
+fn fixed_point_analytic_centroid_of_a_partition_is_generated_close_to_the_engine() {
+    let source = partition_exact("MIN");
+    let system = compile_source("pa.fcl", &source).expect("compiles").systems[0].clone();
+    for number in [NumberType::Q15, NumberType::Q16_16] {
+        let g = generate(
+            &system,
+            &RustOptions::new(Strategy::Exact, number, "pa.fcl", &source),
+        )
+        .expect("a partition under the minimum is bounded");
+        assert!(g.code.contains("rt::fx_term(&mut sums"), "the closed form");
         assert!(
-            err.contains("output `dKp`: COG_EXACT") && err.contains(number.name()),
-            "{err}"
+            g.code.contains("positions in units of 2^-"),
+            "the scaling is stated"
         );
+        // z in [0, 10]: a few Q16.16 units of degree, times the range; q15 at exponent 4
+        // has a unit of 2^-11.
+        let limit = if number == NumberType::Q15 {
+            2e-3
+        } else {
+            2e-3
+        };
         assert!(
-            err.contains("f64") && err.contains("COG with a RESOLUTION"),
-            "{err}"
+            g.max_error[0] > 0.0 && g.max_error[0] <= limit,
+            "{}: error {:?}",
+            number.name(),
+            g.max_error
+        );
+        eprintln!(
+            "partition COG_EXACT {}: max error {:?}, stated {:?}",
+            number.name(),
+            g.max_error,
+            g.bound
         );
     }
 }
@@ -616,7 +670,7 @@ fn compiled_analytic_centroid_modules_are_panic_free_and_match_the_engine() {
     let dir = tempfile::tempdir().expect("temp dir");
     let (_, system) = model(EXACT_MODEL);
     let (points, exact) = harness_points(system);
-    for number in [NumberType::F64, NumberType::F32] {
+    for number in NUMBER_TYPES {
         let (_, g) = generated_cog_exact(number).expect("generated");
         let name = format!("COG_EXACT {}", number.name());
         let sub = dir.path().join(format!("cog_exact_{}", slug(number)));
@@ -781,7 +835,7 @@ fn fcl_compile_routes_q15_tables_to_generated_code() {
 }
 
 #[test]
-fn fcl_compile_refuses_the_analytic_centroid_in_fixed_point_and_writes_nothing() {
+fn fcl_compile_generates_the_fixed_point_analytic_centroid_and_refuses_what_it_cannot_bound() {
     let dir = tempfile::tempdir().expect("temp dir");
     let model = workspace_root().join(EXACT_MODEL);
     let model = model.to_str().expect("utf-8 path");
@@ -791,13 +845,26 @@ fn fcl_compile_refuses_the_analytic_centroid_in_fixed_point_and_writes_nothing()
             "compile", model, "--target", "rust", "--float", "q16.16", "-o", "g.rs",
         ],
     );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    let code = std::fs::read_to_string(dir.path().join("g.rs")).expect("g.rs");
+    assert!(code.contains("rt::fx_centroid("), "{code:.600}");
+    std::fs::write(dir.path().join("ov.fcl"), overlapping_exact("MIN")).unwrap();
+    let out = crate::cli::fcl(
+        dir.path(),
+        &[
+            "compile", "ov.fcl", "--target", "c", "--float", "q15", "-o", "gen",
+        ],
+    );
     assert!(!out.status.success());
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(
-        stderr.contains("COG_EXACT") && stderr.contains("q16.16"),
+        stderr.contains("fcl compile: ")
+            && stderr.contains("COG_EXACT in fixed point (--float q15)")
+            && stderr.contains("general sweep"),
         "{stderr}"
     );
-    assert!(!dir.path().join("g.rs").exists());
+    assert!(!dir.path().join("gen").exists(), "nothing is written");
 }
 
 #[test]

@@ -32,7 +32,8 @@ use crate::rust::arith::{Arith, F32, F64, Fixed};
 use crate::rust::emit::{Footprint, Io};
 use crate::rust::plan::{Method, Plan, Unsupported};
 use crate::rust::{
-    HeaderTarget, Model, Prepared, Program, RustOptions, Strategy, Typed, header, prepare,
+    HeaderTarget, Model, NumberType, Prepared, Program, RustOptions, Strategy, Typed, header,
+    prepare,
 };
 
 /// A number type as C spells it.
@@ -141,7 +142,9 @@ pub fn prefix(block: &str) -> String {
 /// What [`crate::rust::generate`] refuses, and the analytic centroid of outputs whose
 /// terms are not a trapezoid partition (C has the closed form only, not the sweep).
 pub fn generate(system: &FuzzySystem, options: &RustOptions) -> Result<GeneratedC, Unsupported> {
-    if options.strategy == Strategy::Exact {
+    // Fixed point has its own refusals (`rust::plan::fixed_exact`), made by `prepare`.
+    let fixed = matches!(options.number, NumberType::Q15 | NumberType::Q16_16);
+    if options.strategy == Strategy::Exact && !fixed {
         refuse_sweep(&Plan::lower(system)?)?;
     }
     let p = prepare(system, options)?;

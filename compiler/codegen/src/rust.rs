@@ -20,9 +20,12 @@
 //! samples, from const tables. The defuzzification is the engine's: a sampled `Centroid`
 //! is sampled at the same points, and `f64` code differs from the engine only in the order
 //! of the centroid's sums (four lanes, for speed): a few ulps. The analytic centroid
-//! (`COG_EXACT`, floats only) implies the activated terms' const polylines into a stack
-//! buffer sized at generation time and integrates their upper envelope in one sweep over
-//! the vertices (the engine merges pairwise, so the two agree to rounding).
+//! (`COG_EXACT`) implies the activated terms' const polylines into a stack buffer sized
+//! at generation time and integrates their upper envelope in one sweep over the vertices
+//! (the engine merges pairwise, so the two agree to rounding); a fuzzy partition under the
+//! minimum takes the closed form. In fixed point only the closed form is generated, with
+//! the scaling of [`plan::fixed_exact`]'s range analysis (other systems are refused,
+//! saying why).
 //!
 //! # Number types
 //!
@@ -399,7 +402,7 @@ pub(crate) fn prepare(
             (Typed::F32(p.clone()), ModelKind::F32(Runner::of(p)))
         }
         NumberType::Q16_16 | NumberType::Q15 => {
-            refuse_exact_centroid::<Fixed>(&program, options.number)?;
+            let program = fixed_exact_centroids(program, options.number)?;
             let p = map_program(&program, &Fixed::constant)?;
             (
                 Typed::Fixed(p.clone()),
@@ -458,28 +461,16 @@ pub fn generate(system: &FuzzySystem, options: &RustOptions) -> Result<Generated
     })
 }
 
-/// Refuses `COG_EXACT` for a number type without the analytic centroid, naming the
-/// output and the types that have it.
-fn refuse_exact_centroid<A: Arith>(
-    p: &Program<f64>,
-    number: NumberType,
-) -> Result<(), Unsupported> {
-    let Program::Exact(plan) = p else {
-        return Ok(());
-    };
-    match plan
-        .outputs
-        .iter()
-        .find(|o| matches!(o.method, plan::Method::ExactCentroid { .. }))
-    {
-        Some(o) if !A::EXACT_CENTROID => Err(Unsupported(format!(
-            "output `{}`: COG_EXACT (the analytic centroid) is generated for --float f64 and \
-             f32 only, not {} (its crossings and moments need more range and precision than \
-             Q16.16 holds); use COG with a RESOLUTION for fixed point",
-            o.name,
-            number.name()
-        ))),
-        _ => Ok(()),
+/// The fixed-point form of every `COG_EXACT` output ([`plan::fixed_exact`]), or the
+/// reason one cannot be bounded.
+fn fixed_exact_centroids(p: Program<f64>, number: NumberType) -> Result<Program<f64>, Unsupported> {
+    match p {
+        Program::Exact(mut plan) => {
+            plan::fixed_exact::convert(&mut plan, number.name())
+                .map_err(|e| Unsupported(e.to_string()))?;
+            Ok(Program::Exact(plan))
+        }
+        table => Ok(table),
     }
 }
 

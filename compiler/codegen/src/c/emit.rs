@@ -3,6 +3,8 @@
 //! straight-line `<p>_evaluate`, statement for statement the Rust emitter's
 //! (`rust/emit.rs`), each rule under a comment that quotes it.
 
+mod fixed_exact;
+
 use std::collections::BTreeSet;
 use std::fmt::Write;
 
@@ -287,6 +289,7 @@ pub fn module<A: CArith>(plan: &Plan<A::T>, io: &Io, api: &Api, one: A::T) -> Pa
         match out.method {
             Method::Centroid { .. } => e.centroid(k),
             Method::ExactCentroid { .. } => e.pairwise_centroid(k),
+            Method::FixedExact(_) => e.fixed_exact(k),
             Method::Weighted { .. } => {}
         }
     }
@@ -400,6 +403,10 @@ impl<A: CArith> Emitter<'_, A> {
                     let zeros = vec![zero.clone(); polylines.len()].join(", ");
                     let _ = writeln!(o, "    F w{k}[{}] = {{{zeros}}};", polylines.len());
                 }
+                Method::FixedExact(c) => {
+                    let zeros = vec![zero.clone(); c.terms.len()].join(", ");
+                    let _ = writeln!(o, "    F w{k}[{}] = {{{zeros}}};", c.terms.len());
+                }
                 Method::Weighted { .. } => {
                     self.used.insert("sums");
                     let _ = writeln!(o, "    rt_sums s{k} = {{0, 0}};");
@@ -413,7 +420,7 @@ impl<A: CArith> Emitter<'_, A> {
         self.rules(&mut o, one);
         for (k, out) in p.outputs.iter().enumerate() {
             let value = match &out.method {
-                Method::Centroid { .. } | Method::ExactCentroid { .. } => {
+                Method::Centroid { .. } | Method::ExactCentroid { .. } | Method::FixedExact(_) => {
                     format!("centroid{k}(w{k})")
                 }
                 Method::Weighted { average: true, .. } => {
@@ -474,7 +481,9 @@ impl<A: CArith> Emitter<'_, A> {
                 for &(out, t) in &rule.consequents {
                     let _ = writeln!(o, "{indent}    fired{out} = 1;");
                     match &p.outputs[out].method {
-                        Method::Centroid { .. } | Method::ExactCentroid { .. } => {
+                        Method::Centroid { .. }
+                        | Method::ExactCentroid { .. }
+                        | Method::FixedExact(_) => {
                             let f = self.call("s_max");
                             let _ = writeln!(o, "{indent}    w{out}[{t}] = {f}(w{out}[{t}], d);");
                         }
@@ -607,6 +616,25 @@ impl<A: CArith> Emitter<'_, A> {
         let _ = writeln!(o);
     }
 
+    /// The fixed-point analytic centroid of output `k` ([`fixed_exact`]).
+    fn fixed_exact(&mut self, k: usize) {
+        let out = &self.plan.outputs[k];
+        let Method::FixedExact(c) = &out.method else {
+            return;
+        };
+        // The two int64_t sums, the previous degree and a lens's two sums.
+        self.footprint.stack_bytes = self.footprint.stack_bytes.max(4 * 8 + 4);
+        let helpers = (self.call("fx_term"), self.call("fx_centroid"));
+        let text = fixed_exact::centroid(
+            k,
+            &out.name,
+            c,
+            &Self::lit(out.default),
+            (&helpers.0, &helpers.1),
+        );
+        self.out.push_str(&text);
+    }
+
     fn pairwise_centroid(&mut self, k: usize) {
         let out = &self.plan.outputs[k];
         let Method::ExactCentroid {
@@ -716,6 +744,12 @@ impl<A: CArith> Emitter<'_, A> {
                             l(slot.fall)
                         );
                     }
+                }
+                Method::FixedExact(c) => {
+                    self.used.insert("trap");
+                    let (text, bytes) = fixed_exact::consts(k, &out.name, &out.terms, c);
+                    self.footprint.const_bytes += bytes;
+                    o.push_str(&text);
                 }
                 Method::Centroid { xs, rows, .. } => {
                     self.footprint.const_bytes += size * xs.len();

@@ -798,6 +798,90 @@ static void rt_interpolate(const int32_t *values, uint32_t nvalues, const uint32
 ",
     },
     Helper {
+        name: "trap",
+        deps: &[],
+        code: "/* An output term of the fixed-point analytic centroid: the trapezoid (l, 0) (b, h)
+   (c, h) (r, 0) in the output's position units, h in Q16.16, the edges' runs per unit of
+   degree, and the lens (l, 0) (x, y) (r, 0) with the previous term when they overlap. */
+typedef struct { int64_t l, x; int32_t y; int64_t r, fall; } rt_trap_lens;
+typedef struct {
+    int64_t l, b, c, r;
+    int32_t h;
+    int64_t rise, fall;
+    int has_lens;
+    rt_trap_lens lens;
+} rt_trap;
+",
+    },
+    Helper {
+        name: "fx_add",
+        deps: &[],
+        code: "/* How far an edge of per position units per unit of degree runs at degree d,
+   rounded; d and per are non-negative and d is below the edge's height, for which
+   generation checked that the product fits. */
+static int64_t rt_fx_run(int32_t d, int64_t per) { return ((int64_t)d * per + 32768) >> 16; }
+/* Adds twice the area and six times the first moment of (l, 0) (p, m) (q, m) (r, 0),
+   0 <= l <= p <= q <= r, 0 < m <= h: at most 2 h (r - l) and 6 h (r - l) r, whose sums
+   over the output's terms and lenses generation checked to fit int64_t. */
+static void rt_fx_add(int64_t *area2, int64_t *moment6, int64_t l, int64_t p, int64_t q,
+                      int64_t r, int32_t m) {
+    int64_t du0 = p - l, du1 = q - p, du2 = r - q, mm = (int64_t)m;
+    *area2 += mm * (du0 + 2 * du1 + du2);
+    *moment6 += mm * (du0 * (l + 2 * p) + 3 * du1 * (p + q) + du2 * (2 * q + r));
+}
+",
+    },
+    Helper {
+        name: "fx_term",
+        deps: &["trap", "fx_add", "t_min"],
+        code: "/* Adds term t clipped at degree d, less the clipped lens it shares with the previous
+   term (max(A, B) = A + B - min(A, B)); d becomes the previous degree. The clipped edges
+   are clamped to the top, so that rounding keeps p <= q. */
+static void rt_fx_term(int64_t *area2, int64_t *moment6, int32_t *previous, int32_t d,
+                       const rt_trap *t) {
+    if (d > 0) {
+        if (d >= t->h) {
+            rt_fx_add(area2, moment6, t->l, t->b, t->c, t->r, t->h);
+        } else {
+            int64_t p = t->l + rt_fx_run(d, t->rise), q = t->r - rt_fx_run(d, t->fall);
+            if (p > t->b) { p = t->b; }
+            if (q < t->c) { q = t->c; }
+            rt_fx_add(area2, moment6, t->l, p, q, t->r, d);
+        }
+        if (t->has_lens && *previous > 0) {
+            int32_t m = rt_t_min(*previous, d);
+            int64_t cut_a = 0, cut_m = 0;
+            if (m >= t->lens.y) {
+                rt_fx_add(&cut_a, &cut_m, t->lens.l, t->lens.x, t->lens.x, t->lens.r, t->lens.y);
+            } else {
+                int64_t left = t->lens.l + rt_fx_run(m, t->rise);
+                int64_t right = t->lens.r - rt_fx_run(m, t->lens.fall);
+                if (left > t->lens.x) { left = t->lens.x; }
+                if (right < t->lens.x) { right = t->lens.x; }
+                rt_fx_add(&cut_a, &cut_m, t->lens.l, left, right, t->lens.r, m);
+            }
+            *area2 -= cut_a;
+            *moment6 -= cut_m;
+        }
+    }
+    *previous = d;
+}
+",
+    },
+    Helper {
+        name: "fx_centroid",
+        deps: &["sat", "div_round"],
+        code: "/* The centroid from rt_fx_term's sums in Q16.16: origin + num moment6 / (3 area2 den),
+   the division rounded once (num / den = 2^(16 - frac); the divisor checked at generation
+   to fit, the quotient at most the span); fallback when the area is not positive. */
+static int32_t rt_fx_centroid(int64_t area2, int64_t moment6, int32_t origin, int64_t num,
+                              int64_t den, int32_t fallback) {
+    if (area2 <= 0) { return fallback; }
+    return rt_sat((int64_t)origin + (int64_t)rt_div_round(moment6, area2 * (3 * den)) * num);
+}
+",
+    },
+    Helper {
         name: "to_q15",
         deps: &["div_round"],
         code: "/* A Q16.16 value as q15 at 2^shift Q16.16 units per q15 unit, rounded, saturated. */

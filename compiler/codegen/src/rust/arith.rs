@@ -29,6 +29,7 @@ pub mod fixed {
     include!("prelude_fixed.rs");
 }
 
+use super::plan::fixed_exact::FixedExact;
 use fcl_runtime::fuzzy::exact_pairwise::{Lens, Slot, Trapezoid};
 
 /// Why a constant of the system has no value in the generated number type.
@@ -102,9 +103,6 @@ pub trait Arith {
     fn centroid(y: &[Self::T], x: &[Self::T], lo: usize, hi: usize, fallback: Self::T) -> Self::T;
     /// Whether the generated `centroid` call takes the fallback argument.
     const CENTROID_FALLBACK: bool;
-    /// Whether the type has the analytic centroid (`COG_EXACT`); [`super::generate`]
-    /// refuses it for the others before quantising, so they never reach the helpers below.
-    const EXACT_CENTROID: bool;
     /// One activated term of an analytic centroid (see the prelude's `Span`).
     type Span: Copy + std::fmt::Debug;
     /// An unused span.
@@ -140,6 +138,9 @@ pub trait Arith {
     fn pairwise_centroid(sums: (Self::T, Self::T)) -> Self::T;
     /// See the prelude.
     fn exact_centroid_chain(buf: &[(Self::T, Self::T)], spans: &[Self::Span], n: usize) -> Self::T;
+    /// The fixed-point analytic centroid of the degrees `w` (the prelude's `fx_term` over
+    /// every term, then `fx_centroid`); `fallback` for zero area.
+    fn fixed_exact(c: &FixedExact, w: &[Self::T], fallback: Self::T) -> Self::T;
     /// See the prelude.
     fn linear(acc: Self::T, c: Self::T, x: Self::T) -> Self::T;
     /// See the prelude.
@@ -174,7 +175,6 @@ macro_rules! float_arith {
             const TYPE: &'static str = $type;
             const ZERO_SUMS: &'static str = "(0.0, 0.0)";
             const CENTROID_FALLBACK: bool = false;
-            const EXACT_CENTROID: bool = true;
             type Span = $m::Span;
             const EMPTY_SPAN: $m::Span = $m::Span::EMPTY;
             fn imply_min_exact(
@@ -222,6 +222,11 @@ macro_rules! float_arith {
             }
             fn exact_centroid_chain(buf: &[($t, $t)], spans: &[$m::Span], n: usize) -> $t {
                 $m::exact_centroid_chain(buf, spans, n)
+            }
+            // `Method::FixedExact` is built for the fixed-point types only (`prepare`
+            // converts `COG_EXACT` only for them), so a float plan never reaches this.
+            fn fixed_exact(_: &FixedExact, _: &[$t], _: $t) -> $t {
+                <$t>::NAN
             }
             fn constant(v: f64) -> Result<$t, ConstantError> {
                 Ok(v as $t)
@@ -344,10 +349,9 @@ impl Arith for Fixed {
     const TYPE: &'static str = "i32";
     const ZERO_SUMS: &'static str = "(0, 0)";
     const CENTROID_FALLBACK: bool = true;
-    // No analytic centroid in fixed point (its crossings and moments need divisions and
-    // ranges that Q16.16 does not hold to the engine's accuracy); `generate` refuses
-    // `COG_EXACT` for q15 and q16.16, so the six helpers below are never called.
-    const EXACT_CENTROID: bool = false;
+    // The float forms of the analytic centroid are not generated in fixed point: `prepare`
+    // turns every `COG_EXACT` output into `Method::FixedExact` (or refuses it) before
+    // quantising, so the six helpers below are never called; `fixed_exact` is the form.
     type Span = ();
     const EMPTY_SPAN: () = ();
     fn imply_min_exact(
@@ -449,6 +453,13 @@ impl Arith for Fixed {
     }
     fn centroid(y: &[i32], x: &[i32], lo: usize, hi: usize, fallback: i32) -> i32 {
         fixed::centroid(y, x, lo, hi, fallback)
+    }
+    fn fixed_exact(c: &FixedExact, w: &[i32], fallback: i32) -> i32 {
+        let (mut sums, mut previous) = ((0i64, 0i64), 0i32);
+        for (t, &d) in c.terms.iter().zip(w) {
+            fixed::fx_term(&mut sums, &mut previous, d, t);
+        }
+        fixed::fx_centroid(sums, c.origin, c.num, c.den, fallback)
     }
     fn linear(acc: i32, c: i32, x: i32) -> i32 {
         fixed::linear(acc, c, x)

@@ -6,6 +6,8 @@
 //! sit under one `if`, so only rules that can fire are visited, and a centroid samples
 //! only the terms that were activated, over their non-zero samples.
 
+pub mod fixed_exact;
+
 use std::fmt::Write;
 
 use super::arith::Arith;
@@ -154,6 +156,7 @@ pub fn module<A: Arith>(plan: &Plan<A::T>, io: &Io, one: A::T) -> (String, Footp
         match out.method {
             Method::Centroid { .. } => e.centroid(o),
             Method::ExactCentroid { .. } => e.exact_centroid(o),
+            Method::FixedExact(_) => e.fixed_exact(o),
             Method::Weighted { .. } => {}
         }
     }
@@ -341,6 +344,14 @@ impl<A: Arith> Emitter<'_, A> {
                         polylines.len()
                     );
                 }
+                Method::FixedExact(c) => {
+                    let n = c.terms.len();
+                    let _ = writeln!(
+                        o,
+                        "    let mut w{k}: [F; {n}] = [{}; {n}];",
+                        lit::<A>(A::zero())
+                    );
+                }
                 Method::Weighted { .. } => {
                     let _ = writeln!(o, "    let mut s{k} = {};", A::ZERO_SUMS);
                 }
@@ -370,7 +381,9 @@ impl<A: Arith> Emitter<'_, A> {
                 for &(out, t) in &rule.consequents {
                     let _ = writeln!(o, "{indent}    fired{out} = true;");
                     match &p.outputs[out].method {
-                        Method::Centroid { .. } | Method::ExactCentroid { .. } => {
+                        Method::Centroid { .. }
+                        | Method::ExactCentroid { .. }
+                        | Method::FixedExact(_) => {
                             let _ =
                                 writeln!(o, "{indent}    w{out}[{t}] = rt::s_max(w{out}[{t}], d);");
                         }
@@ -390,7 +403,7 @@ impl<A: Arith> Emitter<'_, A> {
         let mut results = Vec::new();
         for (k, out) in p.outputs.iter().enumerate() {
             let value = match &out.method {
-                Method::Centroid { .. } | Method::ExactCentroid { .. } => {
+                Method::Centroid { .. } | Method::ExactCentroid { .. } | Method::FixedExact(_) => {
                     format!("centroid{k}(&w{k})")
                 }
                 Method::Weighted { average: true, .. } => format!("rt::weighted_average(s{k})"),
@@ -510,6 +523,19 @@ impl<A: Arith> Emitter<'_, A> {
         let _ = writeln!(o, "    rt::pairwise_centroid(sums)");
         let _ = writeln!(o, "}}");
         let _ = writeln!(o);
+    }
+
+    /// The fixed-point analytic centroid of output `k` ([`fixed_exact`]).
+    fn fixed_exact(&mut self, k: usize) {
+        let out = &self.plan.outputs[k];
+        let Method::FixedExact(c) = &out.method else {
+            return;
+        };
+        // The two i64 sums, the previous degree and a lens's two sums.
+        self.footprint.stack_bytes = self.footprint.stack_bytes.max(4 * 8 + 4);
+        let default = lit::<A>(out.default);
+        self.out
+            .push_str(&fixed_exact::centroid(k, &out.name, c, &default));
     }
 
     fn exact_centroid(&mut self, k: usize) {
@@ -636,6 +662,10 @@ impl<A: Arith> Emitter<'_, A> {
                          rise: {rise}, fall: {fall}, lens: {lens} }};"
                     );
                 }
+            } else if let Method::FixedExact(c) = &out.method {
+                let (text, bytes) = fixed_exact::consts(k, &out.name, &out.terms, c);
+                self.footprint.const_bytes += bytes;
+                o.push_str(&text);
             } else if let Method::ExactCentroid { polylines, .. } = &out.method {
                 for (t, poly) in polylines.iter().enumerate() {
                     let Some(poly) = poly else { continue };

@@ -91,6 +91,7 @@ impl<T: Copy> Specialised<T> {
             activations += match &o.method {
                 Method::Centroid { rows, .. } => rows.len(),
                 Method::ExactCentroid { polylines, .. } => polylines.len(),
+                Method::FixedExact(c) => c.terms.len(),
                 Method::Weighted { .. } => 0,
             };
         }
@@ -295,7 +296,9 @@ pub fn evaluate_into<A: Arith>(
             for c in &sp.consequents[rule.consequents.clone()] {
                 fired[c.output] = true;
                 match &plan.outputs[c.output].method {
-                    Method::Centroid { .. } | Method::ExactCentroid { .. } => {
+                    Method::Centroid { .. }
+                    | Method::ExactCentroid { .. }
+                    | Method::FixedExact(_) => {
                         w[c.activation] = A::s_max(w[c.activation], d);
                     }
                     Method::Weighted { values, .. } => {
@@ -384,6 +387,7 @@ pub fn evaluate_into<A: Arith>(
                         A::exact_centroid(buf, spans, n)
                     }
                 }
+                Method::FixedExact(c) => A::fixed_exact(c, &w[..c.terms.len()], output.default),
                 Method::Weighted { average: true, .. } => A::weighted_average(sums[o]),
                 Method::Weighted { average: false, .. } => A::weighted_sum(sums[o]),
             }

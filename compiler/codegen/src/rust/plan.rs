@@ -8,6 +8,8 @@
 //! runtime's term functions) and then quantised once, so that the emitter prints exactly
 //! the constants the in-process model computes with.
 
+pub mod fixed_exact;
+
 use super::arith::ConstantError;
 use fcl_runtime::fuzzy::exact::Polyline;
 use fcl_runtime::fuzzy::exact_pairwise::{PairwiseTerms, Slot};
@@ -169,6 +171,10 @@ pub enum Method<T> {
         /// term), for the closed-form centroid.
         pairwise: Option<Vec<Slot<T>>>,
     },
+    /// The analytic centroid in fixed point: a `COG_EXACT` partition scaled by the range
+    /// analysis of [`fixed_exact`] (integer constants, the same in every fixed-point
+    /// type, so quantisation copies it).
+    FixedExact(fixed_exact::FixedExact),
     /// Weighted average or sum of Takagi-Sugeno values.
     Weighted {
         /// Average (divide by the sum of degrees) or sum.
@@ -298,7 +304,7 @@ impl Plan<f64> {
         if outputs.iter().all(|o| {
             matches!(
                 o.method,
-                Method::Centroid { .. } | Method::ExactCentroid { .. }
+                Method::Centroid { .. } | Method::ExactCentroid { .. } | Method::FixedExact(_)
             )
         }) {
             rules.sort_by_key(|r| r.guard.map_or((usize::MAX, 0), |g| g));
@@ -470,6 +476,7 @@ impl Plan<f64> {
                             .collect::<Result<_, Unsupported>>()?,
                         capacity: *capacity,
                     },
+                    Method::FixedExact(fixed) => Method::FixedExact(fixed.clone()),
                     Method::Weighted { average, values } => Method::Weighted {
                         average: *average,
                         values: values

@@ -318,3 +318,120 @@ pub fn interpolate(values: &[i32], strides: &[usize], cells: &[(usize, i32)], ou
         }
     }
 }
+
+/// An output term of the fixed-point analytic centroid: the trapezoid `(l, 0) (b, h)
+/// (c, h) (r, 0)` of an output whose terms overlap only their neighbours (a fuzzy
+/// partition). Positions are in the output's position units, `u = (x - origin) 2^frac`
+/// with `origin` the leftmost support start, so every position lies in `0..=U`; `h` is
+/// Q16.16; `rise = (b - l) / h` and `fall = (r - c) / h` are the edges' runs per unit of
+/// degree in position units. Generation chose `frac` so that the sums of [`fx_term`]
+/// provably fit `i64` (the bound is stated beside the generated constants).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Trap {
+    /// Where the support starts.
+    pub l: i64,
+    /// Where the top starts.
+    pub b: i64,
+    /// Where the top ends.
+    pub c: i64,
+    /// Where the support ends.
+    pub r: i64,
+    /// The top's height (Q16.16).
+    pub h: i32,
+    /// The rising edge's run per unit of degree.
+    pub rise: i64,
+    /// The falling edge's run per unit of degree.
+    pub fall: i64,
+    /// The lens with the left neighbour, when their supports overlap.
+    pub lens: Option<TrapLens>,
+}
+
+/// The lens `min` of a term and its left neighbour: the triangle `(l, 0) (x, y) (r, 0)`
+/// (positions in position units, `y` in Q16.16); `fall` is the neighbour's run per unit
+/// of degree.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrapLens {
+    /// Where it starts (the term's `l`).
+    pub l: i64,
+    /// The edges' crossing.
+    pub x: i64,
+    /// The crossing's height (Q16.16).
+    pub y: i32,
+    /// Where it ends (the neighbour's `r`).
+    pub r: i64,
+    /// The neighbour's falling edge per unit of degree.
+    pub fall: i64,
+}
+
+/// How far an edge of `per` position units per unit of degree runs at degree `d`
+/// (Q16.16), rounded to nearest. Both are non-negative and `d` is below the edge's
+/// height, for which generation checked that `h per + 2^15` fits `i64`: nothing wraps.
+#[inline(always)]
+fn fx_run(d: i32, per: i64) -> i64 {
+    (d as i64).wrapping_mul(per).wrapping_add(1 << 15) >> 16
+}
+
+/// Adds twice the area and six times the first moment (about the origin, in Q16.16 times
+/// position units) of the trapezoid `(l, 0) (p, m) (q, m) (r, 0)`, with `0 <= l <= p <= q
+/// <= r` and `0 < m <= h`. Proof that nothing wraps: the area term is at most `2 h (r -
+/// l)`, the moment term at most `6 h (r - l) r` (each position is at most `r`, and the
+/// bracket's three products sum to at most `6 r (r - l)`), and generation checked that
+/// the sum of these over all terms and lenses of the output fits `i64`.
+#[inline(always)]
+fn fx_add(sums: &mut (i64, i64), l: i64, p: i64, q: i64, r: i64, m: i32) {
+    use core::num::Wrapping as W;
+    let (l, p, q, r, m) = (W(l), W(p), W(q), W(r), W(m as i64));
+    let (du0, du1, du2) = (p - l, q - p, r - q);
+    let (two, three) = (W(2i64), W(3i64));
+    let area2 = m * (du0 + two * du1 + du2);
+    let moment6 = m * (du0 * (l + two * p) + three * du1 * (p + q) + du2 * (two * q + r));
+    sums.0 = (W(sums.0) + area2).0;
+    sums.1 = (W(sums.1) + moment6).0;
+}
+
+/// Adds term `t` clipped at its degree `d` to `sums` (twice the area, six times the
+/// moment), less the clipped lens it shares with the previous term (`max(A, B) = A + B -
+/// min(A, B)`), and makes `d` the previous degree; called for every term in order, `d = 0`
+/// for the inactive ones. The float prelude's `pairwise_term` in integers; the clipped
+/// edges are clamped to the top so that rounding keeps `p <= q`. The partial sums stay
+/// within the bounds [`fx_add`] states (the lenses' terms are counted there too).
+#[inline(always)]
+pub fn fx_term(sums: &mut (i64, i64), previous: &mut i32, d: i32, t: &Trap) {
+    if d > 0 {
+        if d >= t.h {
+            fx_add(sums, t.l, t.b, t.c, t.r, t.h);
+        } else {
+            let p = core::cmp::min(t.l.wrapping_add(fx_run(d, t.rise)), t.b);
+            let q = core::cmp::max(t.r.wrapping_sub(fx_run(d, t.fall)), t.c);
+            fx_add(sums, t.l, p, q, t.r, d);
+        }
+        if let (Some(lens), true) = (t.lens, *previous > 0) {
+            let m = t_min(*previous, d);
+            let mut cut = (0i64, 0i64);
+            if m >= lens.y {
+                fx_add(&mut cut, lens.l, lens.x, lens.x, lens.r, lens.y);
+            } else {
+                let left = core::cmp::min(lens.l.wrapping_add(fx_run(m, t.rise)), lens.x);
+                let right = core::cmp::max(lens.r.wrapping_sub(fx_run(m, lens.fall)), lens.x);
+                fx_add(&mut cut, lens.l, left, right, lens.r, m);
+            }
+            sums.0 = sums.0.wrapping_sub(cut.0);
+            sums.1 = sums.1.wrapping_sub(cut.1);
+        }
+    }
+    *previous = d;
+}
+
+/// The centroid from [`fx_term`]'s sums in Q16.16: `origin + num moment6 / (3 area2
+/// den)` with the division rounded to nearest once (`num / den = 2^(16 - frac)` turns
+/// position units into Q16.16; generation checked that the divisor fits `i64`, and the
+/// quotient is at most the span, which fits Q16.16, so the product does not wrap);
+/// `fallback` when the area is not positive (no term fired, or rounding ate a sliver).
+#[inline(always)]
+pub fn fx_centroid(sums: (i64, i64), origin: i32, num: i64, den: i64, fallback: i32) -> i32 {
+    if sums.0 <= 0 {
+        return fallback;
+    }
+    let offset = div_round(sums.1, sums.0.wrapping_mul(3 * den)) as i64;
+    sat((origin as i64).wrapping_add(offset.wrapping_mul(num)))
+}
