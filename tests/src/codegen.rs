@@ -305,12 +305,12 @@ fn fixed_point_analytic_centroid_of_a_partition_is_generated_close_to_the_engine
             g.code.contains("positions in units of 2^-"),
             "the scaling is stated"
         );
-        // z in [0, 10]: a few Q16.16 units of degree, times the range; q15 at exponent 4
-        // has a unit of 2^-11.
+        // z in [0, 10]: Q16.16 degrees and inputs give 1.7e-4; q15 at exponent 4 has
+        // an interface unit of 2^-11 (4.9e-4) on the inputs and the output: 1.5e-3.
         let limit = if number == NumberType::Q15 {
             2e-3
         } else {
-            2e-3
+            3e-4
         };
         assert!(
             g.max_error[0] > 0.0 && g.max_error[0] <= limit,
