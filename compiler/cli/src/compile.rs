@@ -36,7 +36,8 @@ the ranges and `evaluate(&[Num; N]) -> [Num; M]`. --target c writes OUT/<block>.
 OUT/<block>.c (C99, <stdint.h>, <math.h> for floats only): `<block>_evaluate(input,
 output)` with the same plan and bound as the Rust module. All print the measured error bound,
 which is also in the file's header; the random check points are seeded (--seed).
-Outputs with METHOD : COG_EXACT get the analytic centroid (--float f64 or f32 only).
+Outputs with METHOD : COG_EXACT get the analytic centroid (in q15 and q16.16 for fuzzy
+partitions under the minimum, with a range analysis that bounds its sums; others refused).
 A q15 (or other fixed-point) table is generated code: --target rust --strategy table.")]
 pub struct Args {
     /// The model: .fcl, .fll (fuzzylite) or .fis (MATLAB).

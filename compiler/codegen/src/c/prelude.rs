@@ -7,7 +7,9 @@
 //! float helpers are written once over `F` with `@` as the literal suffix (`f` for
 //! `float`, none for `double`). No helper shifts a negative value, converts an
 //! out-of-range float to an integer or overflows a signed integer: products are formed
-//! in `int64_t` and saturated, right shifts of signed values go through `rt_asr`.
+//! in `int64_t` and saturated, right shifts of signed values go through `rt_asr`; the
+//! analytic centroid's `rt_fx_*` sums are plain `int64_t`, which the generation-time
+//! analysis (`rust/plan/fixed_exact.rs`) proves cannot overflow.
 
 use std::collections::BTreeSet;
 
