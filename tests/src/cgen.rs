@@ -393,3 +393,78 @@ fn oversized_grids_are_refused_with_a_clear_error_not_an_abort() {
     let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
     assert!(left.is_empty(), "nothing is written: {left:?}");
 }
+
+/// The per-cell path of the float C modules on the edge points of the Rust test
+/// ([`crate::codegen::cell_edge_points`]: breaks, tolerance bands, range ends, beyond,
+/// ±inf, NaN): the model's bits, and for the analytic centroid in `double` the engine's
+/// (the stated bound is measured inside the range and not checked here).
+#[test]
+fn c_per_cell_path_matches_at_breaks_range_ends_infinities_and_nan() {
+    let test = "c_per_cell_path_matches_at_breaks_range_ends_infinities_and_nan";
+    if !have("gcc", true, test) {
+        return;
+    }
+    let dir = tempfile::tempdir().expect("temp dir");
+    let pts = crate::codegen::cell_edge_points();
+    for (label, path) in [("cog100", MODEL), ("cog_exact", EXACT_MODEL)] {
+        let (source, system) = model(path);
+        let mut engine = Engine::new(system.clone());
+        let exact: Vec<[f64; 3]> = pts
+            .iter()
+            .map(|x| {
+                let mut y = [0.0; 3];
+                engine.evaluate(x, &mut y);
+                y
+            })
+            .collect();
+        for number in [NumberType::F64, NumberType::F32] {
+            let options = RustOptions::new(Strategy::Exact, number, path, &source);
+            let g = generate(&system, &options).expect("generated");
+            assert!(
+                g.source.contains("evaluate_cells("),
+                "{label}: no per-cell path"
+            );
+            let name = format!("cells {label} {}", number.name());
+            let sub = dir.path().join(format!("{label}_{}", number.name()));
+            std::fs::create_dir(&sub).unwrap();
+            std::fs::write(sub.join(format!("{}.h", g.prefix)), &g.header).unwrap();
+            std::fs::write(sub.join(format!("{}.c", g.prefix)), &g.source).unwrap();
+            std::fs::write(sub.join("main.c"), harness(number)).unwrap();
+            build("gcc", &sub, &["-O2"], "harness");
+            let raw: Vec<Vec<f64>> = pts
+                .iter()
+                .map(|x| vec![g.model.raw_input(0, x[0]), g.model.raw_input(1, x[1])])
+                .collect();
+            let got = run(&sub, "harness", &raw, number);
+            for (r, (got, model)) in raw.iter().zip(got.iter().zip(&model_outputs(&g, &raw))) {
+                for o in 0..3 {
+                    let same = got[o].to_bits() == model[o].to_bits()
+                        || (got[o].is_nan() && model[o].is_nan());
+                    assert!(same, "{name}: C {} != model {} at {r:?}", got[o], model[o]);
+                }
+            }
+            if label == "cog_exact" && number == NumberType::F64 {
+                for (r, (got, want)) in raw.iter().zip(got.iter().zip(&exact)) {
+                    for o in 0..3 {
+                        assert!(
+                            got[o].to_bits() == want[o].to_bits(),
+                            "{name}: C {} != engine {} at {r:?}",
+                            got[o],
+                            want[o]
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The model's outputs at the raw points.
+fn model_outputs(g: &GeneratedC, raw: &[Vec<f64>]) -> Vec<[f64; 3]> {
+    raw.iter()
+        .map(|r| {
+            let y = g.model.evaluate_raw(r);
+            [y[0], y[1], y[2]]
+        })
+        .collect()
+}

@@ -519,13 +519,14 @@ fn no_std_object(dir: &Path) {
 
 /// Compiles a generated module for the paper's interface as a `no_std` object (no panic
 /// symbols) and into a harness, runs the harness on `points`, and checks that it returns
-/// the model's bits and lies within the stated bound of the engine's `exact` outputs.
+/// the model's bits and, given the engine's `exact` outputs at points the bound was
+/// stated for, lies within the stated bound of them.
 fn check_compiled(
     sub: &Path,
     name: &str,
     g: &Generated,
     points: &[[f64; 2]],
-    exact: &[[f64; 3]],
+    exact: Option<&[[f64; 3]]>,
     number: NumberType,
 ) {
     std::fs::create_dir(sub).unwrap();
@@ -562,8 +563,7 @@ fn check_compiled(
         .map(|l| l.split(' ').map(|t| t.parse().unwrap()).collect())
         .collect();
     assert_eq!(lines.len(), points.len());
-    let mut worst = [0.0f64; 3];
-    for ((r, got), want) in raw.iter().zip(&lines).zip(exact) {
+    for (r, got) in raw.iter().zip(&lines) {
         let model = g.model.evaluate_raw(r);
         for o in 0..3 {
             assert!(
@@ -573,6 +573,13 @@ fn check_compiled(
                 got[o],
                 model[o]
             );
+        }
+    }
+    // The bound is checked only on points it was stated for.
+    let Some(exact) = exact else { return };
+    let mut worst = [0.0f64; 3];
+    for (got, want) in lines.iter().zip(exact) {
+        for o in 0..3 {
             let e = (g.model.real_output(o, got[o]) - want[o]).abs();
             worst[o] = worst[o].max(e);
         }
@@ -607,7 +614,7 @@ fn compiled_modules_are_panic_free_and_match_the_engine() {
         let (_, g) = generated_with(strategy, number);
         let name = format!("{strategy_name} {}", number.name());
         let sub = dir.path().join(format!("{strategy_name}_{}", slug(number)));
-        check_compiled(&sub, &name, &g, &points, &exact, number);
+        check_compiled(&sub, &name, &g, &points, Some(&exact), number);
     }
 }
 
@@ -620,7 +627,7 @@ fn compiled_analytic_centroid_modules_are_panic_free_and_match_the_engine() {
         let (_, g) = generated_cog_exact(number).expect("generated");
         let name = format!("COG_EXACT {}", number.name());
         let sub = dir.path().join(format!("cog_exact_{}", slug(number)));
-        check_compiled(&sub, &name, &g, &points, &exact, number);
+        check_compiled(&sub, &name, &g, &points, Some(&exact), number);
     }
 }
 
@@ -909,6 +916,81 @@ fn point_budget_study() {
                     g.max_error,
                     g.bound
                 );
+            }
+        }
+    }
+}
+
+/// Inputs where the per-cell path changes cell: every integer corner of the paper's
+/// partitions and points just inside and outside fuzzylite's 1e-6 tolerance and the
+/// cell breaks (1e-5 and a little more beyond each corner), the range ends and beyond,
+/// ±inf and NaN; every pair of them.
+pub(crate) fn cell_edge_points() -> Vec<[f64; 2]> {
+    let mut xs = Vec::new();
+    for k in -3..=3 {
+        let k = f64::from(k);
+        for d in [0.0, 1e-7, 1e-6, 9e-6, 1e-5, 1.00001e-5, 1.3e-5, 2e-5, 0.5] {
+            xs.extend([k - d, k + d]);
+        }
+    }
+    xs.extend([
+        -3.5,
+        3.5,
+        -1e9,
+        1e9,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NAN,
+    ]);
+    xs.iter()
+        .flat_map(|&a| xs.iter().map(move |&b| [a, b]))
+        .collect()
+}
+
+/// The per-cell path of the float modules (both paper models qualify) on the edge
+/// points: compiled, it returns the model's bits (the general path's) and, for the
+/// analytic centroid in `f64`, the engine's bits. (The stated bound is not checked
+/// here: it is measured inside the range, and the sampled centroid's four-lane sums
+/// differ from the engine by a few ulps more at some corners, on both paths alike.)
+#[test]
+fn per_cell_path_matches_at_breaks_range_ends_infinities_and_nan() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let points = cell_edge_points();
+    assert!(points.len() >= 6000);
+    for (label, path) in [("cog100", MODEL), ("cog_exact", EXACT_MODEL)] {
+        let (source, system) = model(path);
+        let mut engine = Engine::new(system.clone());
+        let exact: Vec<[f64; 3]> = points
+            .iter()
+            .map(|x| {
+                let mut y = [0.0; 3];
+                engine.evaluate(x, &mut y);
+                y
+            })
+            .collect();
+        for number in [NumberType::F64, NumberType::F32] {
+            let options = RustOptions::new(Strategy::Exact, number, path, &source);
+            let g = generate(&system, &options).expect("generated");
+            assert!(
+                g.code.contains("fn evaluate_cells("),
+                "{label}: no per-cell path"
+            );
+            let name = format!("cells {label} {}", number.name());
+            let sub = dir.path().join(format!("{label}_{}", slug(number)));
+            check_compiled(&sub, &name, &g, &points, None, number);
+            if label == "cog_exact" && number == NumberType::F64 {
+                for (x, want) in points.iter().zip(&exact) {
+                    let got = g.model.evaluate_raw(&[x[0], x[1]]);
+                    for o in 0..3 {
+                        assert!(
+                            got[o].to_bits() == want[o].to_bits()
+                                || (got[o].is_nan() && want[o].is_nan()),
+                            "{name}: {} != engine {} at {x:?}",
+                            got[o],
+                            want[o]
+                        );
+                    }
+                }
             }
         }
     }

@@ -684,9 +684,14 @@ pub(crate) fn header(
         .map(|(v, e)| format!("{} <= {e:e}", v.name))
         .collect();
     let _ = writeln!(h, "//          {}", b.join(", "));
+    let plan = if fp.plan_bytes > 0 {
+        format!(" ({} of them the per-cell plan)", fp.plan_bytes)
+    } else {
+        String::new()
+    };
     let _ = writeln!(
         h,
-        "// memory:  {} bytes of const tables, {} bytes of stack scratch per centroid, no heap",
+        "// memory:  {} bytes of const tables{plan}, {} bytes of stack scratch per centroid, no heap",
         fp.const_bytes, fp.stack_bytes
     );
     let _ = writeln!(h, "// api:     {}", target.api);

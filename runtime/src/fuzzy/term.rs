@@ -637,7 +637,7 @@ impl NamedTerm {
     /// `(-inf, inf)` when the shape gives no such guarantee. Triangle and trapezoid
     /// bounds are widened well past fuzzylite's 1e-6 edge tolerance (and the rounding of
     /// `x - a`), under which the formula still runs and may give a tiny non-zero value.
-    pub(crate) fn zero_outside(&self) -> (f64, f64) {
+    pub fn zero_outside(&self) -> (f64, f64) {
         const EVERYWHERE: (f64, f64) = (f64::NEG_INFINITY, f64::INFINITY);
         if !self.height.is_finite() || self.height < 0.0 {
             return EVERYWHERE;

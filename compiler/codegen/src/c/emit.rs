@@ -3,6 +3,8 @@
 //! straight-line `<p>_evaluate`, statement for statement the Rust emitter's
 //! (`rust/emit.rs`), each rule under a comment that quotes it.
 
+mod cells;
+
 use std::collections::BTreeSet;
 use std::fmt::Write;
 
@@ -12,7 +14,7 @@ use fcl_runtime::fuzzy::{FuzzySystem, SNorm, TNorm};
 use super::{CArith, Parts, interface_type, prelude};
 use crate::rust::Prepared;
 use crate::rust::emit::{Footprint, Io, q15_shift};
-use crate::rust::plan::{Cond, Method, Plan, PlanHedge, Shape, TsValue};
+use crate::rust::plan::{Cond, InputTerm, Method, Plan, PlanHedge, Shape, TsValue};
 
 /// The interface of a module, the same for both strategies: the header's declarations
 /// and the source's definitions of names, ranges and (fixed point) conversions.
@@ -290,6 +292,9 @@ pub fn module<A: CArith>(plan: &Plan<A::T>, io: &Io, api: &Api, one: A::T) -> Pa
             Method::Weighted { .. } => {}
         }
     }
+    if let Some(c) = crate::rust::emit::per_cell::<A>(plan, io) {
+        e.cells(c, one);
+    }
     e.evaluate(io, api, one);
     if let Io::Q15 { .. } = io {
         e.used.insert("to_q15");
@@ -314,6 +319,37 @@ fn size<A: CArith>() -> usize {
 impl<A: CArith> Emitter<'_, A> {
     fn lit(v: A::T) -> String {
         A::c_literal(v)
+    }
+
+    /// Term `t` of input `i` at `x{i}`, as the helper call that computes its membership.
+    fn membership(&mut self, i: usize, t: usize, term: &InputTerm<A::T>) -> String {
+        let l = Self::lit;
+        let mu = match &term.shape {
+            Shape::Triangle(a, b, c) => {
+                let f = self.call("triangle");
+                format!("{f}(x{i}, {}, {}, {})", l(*a), l(*b), l(*c))
+            }
+            Shape::Trapezoid(a, b, c, d) => {
+                let f = self.call("trapezoid");
+                format!("{f}(x{i}, {}, {}, {}, {})", l(*a), l(*b), l(*c), l(*d))
+            }
+            Shape::Rectangle(s, e) => {
+                let f = self.call("rectangle");
+                format!("{f}(x{i}, {}, {})", l(*s), l(*e))
+            }
+            Shape::Ramp(s, e) => {
+                let f = self.call("ramp");
+                format!("{f}(x{i}, {}, {})", l(*s), l(*e))
+            }
+            Shape::Discrete(points) => {
+                let f = self.call("discrete");
+                format!("{f}(x{i}, P{i}_{t}, {}u)", points.len())
+            }
+        };
+        match term.height {
+            Some(h) => format!("{}({}, {mu})", self.call("t_prod"), l(h)),
+            None => mu,
+        }
     }
 
     fn call(&mut self, helper: &'static str) -> String {
@@ -346,6 +382,9 @@ impl<A: CArith> Emitter<'_, A> {
             };
             let _ = writeln!(o, "    const F x{i} = {x};");
         }
+        if let Some(c) = crate::rust::emit::per_cell::<A>(p, io) {
+            o.push_str(&cells::dispatch(c));
+        }
         for (i, v) in p.inputs.iter().enumerate() {
             let _ = writeln!(
                 o,
@@ -359,33 +398,7 @@ impl<A: CArith> Emitter<'_, A> {
             );
             let _ = writeln!(o, "    F m{i}[{}];", v.terms.len());
             for (t, term) in v.terms.iter().enumerate() {
-                let l = Self::lit;
-                let mu = match &term.shape {
-                    Shape::Triangle(a, b, c) => {
-                        let f = self.call("triangle");
-                        format!("{f}(x{i}, {}, {}, {})", l(*a), l(*b), l(*c))
-                    }
-                    Shape::Trapezoid(a, b, c, d) => {
-                        let f = self.call("trapezoid");
-                        format!("{f}(x{i}, {}, {}, {}, {})", l(*a), l(*b), l(*c), l(*d))
-                    }
-                    Shape::Rectangle(s, e) => {
-                        let f = self.call("rectangle");
-                        format!("{f}(x{i}, {}, {})", l(*s), l(*e))
-                    }
-                    Shape::Ramp(s, e) => {
-                        let f = self.call("ramp");
-                        format!("{f}(x{i}, {}, {})", l(*s), l(*e))
-                    }
-                    Shape::Discrete(points) => {
-                        let f = self.call("discrete");
-                        format!("{f}(x{i}, P{i}_{t}, {}u)", points.len())
-                    }
-                };
-                let mu = match term.height {
-                    Some(h) => format!("{}({}, {mu})", self.call("t_prod"), l(h)),
-                    None => mu,
-                };
+                let mu = self.membership(i, t, term);
                 let _ = writeln!(o, "    m{i}[{t}] = {mu};");
             }
         }
@@ -458,10 +471,10 @@ impl<A: CArith> Emitter<'_, A> {
             } else {
                 "    "
             };
-            for rule in &p.rules[k..end] {
+            for (r, rule) in p.rules.iter().enumerate().take(end).skip(k) {
                 let _ = writeln!(
                     o,
-                    "{indent}/* {} */",
+                    "{indent}/* {} (rule {r}) */",
                     p.rule_text(rule).replace("*/", "* /")
                 );
                 let mut d = self.cond(&rule.cond);

@@ -445,6 +445,26 @@ static void rt_pairwise_term(F *area2, F *moment6, F *previous, F d, const rt_sh
         code: "static F rt_pairwise_centroid(F area2, F moment6) { return moment6 / (3.0@ * area2); }
 ",
     },
+    Helper {
+        name: "cell_of",
+        deps: &[],
+        code: "/* The cell of x (not NaN) among the n ascending breaks of the per-cell plan: 2j for
+   the open interval below break j, 2j + 1 for break j itself (a binary search). */
+static unsigned rt_cell_of(F x, const F *breaks, unsigned n) {
+    unsigned lo = 0u, len = n;
+    while (len > 0u) {
+        const unsigned half = len / 2u;
+        if (breaks[lo + half] < x) {
+            lo += half + 1u;
+            len -= half + 1u;
+        } else {
+            len = half;
+        }
+    }
+    return 2u * lo + (lo < n && breaks[lo] == x ? 1u : 0u);
+}
+",
+    },
 ];
 
 /// The helpers of fixed-point modules: `int32_t` Q16.16 (the Rust fixed prelude's

@@ -6,10 +6,12 @@
 //! sit under one `if`, so only rules that can fire are visited, and a centroid samples
 //! only the terms that were activated, over their non-zero samples.
 
+mod cells;
+
 use std::fmt::Write;
 
 use super::arith::Arith;
-use super::plan::{Cond, Method, Plan, PlanHedge, Shape, TsValue};
+use super::plan::{Cond, InputTerm, Method, Plan, PlanHedge, Shape, TsValue};
 use fcl_runtime::fuzzy::exact_pairwise::{Lens, Trapezoid};
 use fcl_runtime::fuzzy::{SNorm, TNorm};
 
@@ -129,6 +131,8 @@ pub struct Footprint {
     pub const_bytes: usize,
     /// Largest stack scratch of one centroid, in bytes.
     pub stack_bytes: usize,
+    /// Of `const_bytes`, the per-cell plan's tables (0 without one).
+    pub plan_bytes: usize,
 }
 
 struct Emitter<'a, A: Arith> {
@@ -149,7 +153,13 @@ pub fn module<A: Arith>(plan: &Plan<A::T>, io: &Io, one: A::T) -> (String, Footp
         footprint: Footprint::default(),
     };
     e.api(io);
-    e.evaluate(io, one);
+    let cells = per_cell::<A>(plan, io);
+    e.evaluate(io, one, cells);
+    if let Some(c) = cells {
+        let size = e.size();
+        let code = cells::module::<A>(plan, c, size, one, &mut e.footprint);
+        e.out.push_str(&code);
+    }
     for (o, out) in plan.outputs.iter().enumerate() {
         match out.method {
             Method::Centroid { .. } => e.centroid(o),
@@ -161,6 +171,18 @@ pub fn module<A: Arith>(plan: &Plan<A::T>, io: &Io, one: A::T) -> (String, Footp
     let prelude = prelude::<A>(io, &e.out);
     e.out.push_str(&prelude);
     (e.out, e.footprint)
+}
+
+/// The plan's per-cell path when the module gets one: float number types only (the
+/// fixed-point types keep the general path), with the interface type the internal one.
+pub(crate) fn per_cell<'p, A: Arith>(
+    plan: &'p Plan<A::T>,
+    io: &Io,
+) -> Option<&'p super::plan::cells::CellPlan<A::T>> {
+    let float = matches!(A::TYPE, "f32" | "f64");
+    plan.cells
+        .as_ref()
+        .filter(|_| float && matches!(io, Io::Direct))
 }
 
 impl<A: Arith> Emitter<'_, A> {
@@ -242,7 +264,7 @@ impl<A: Arith> Emitter<'_, A> {
         let _ = writeln!(o);
     }
 
-    fn evaluate(&mut self, io: &Io, one: A::T) {
+    fn evaluate(&mut self, io: &Io, one: A::T, cells: Option<&super::plan::cells::CellPlan<A::T>>) {
         let p = self.plan;
         let (n, m) = (p.inputs.len(), p.outputs.len());
         let mut o = String::new();
@@ -254,6 +276,15 @@ impl<A: Arith> Emitter<'_, A> {
             o,
             "/// output in `OUTPUTS` order. Never panics, never allocates."
         );
+        if matches!(A::TYPE, "f32" | "f64") {
+            let _ = writeln!(
+                o,
+                "///\n/// As the engine (docs/numbers.md): an input beyond its range is used as given\n\
+                 /// (clamped to it when its range is locked); a NaN input gives NaN memberships,\n\
+                 /// which the minimum and maximum ignore, so the rules read the other inputs; an\n\
+                 /// output no rule fires on is its `DEFAULT`."
+            );
+        }
         let _ = writeln!(o, "pub fn evaluate(input: &[Num; {n}]) -> [Num; {m}] {{");
         let raw: Vec<String> = (0..n).map(|i| format!("i{i}")).collect();
         let _ = writeln!(o, "    let [{}] = *input;", raw.join(", "));
@@ -271,6 +302,9 @@ impl<A: Arith> Emitter<'_, A> {
             };
             let _ = writeln!(o, "    let x{i}: F = {x};");
         }
+        if let Some(c) = cells {
+            o.push_str(&cells::dispatch(c));
+        }
         for (i, v) in p.inputs.iter().enumerate() {
             let _ = writeln!(
                 o,
@@ -286,34 +320,7 @@ impl<A: Arith> Emitter<'_, A> {
                 .terms
                 .iter()
                 .enumerate()
-                .map(|(t, term)| {
-                    let mu = match &term.shape {
-                        Shape::Triangle(a, b, c) => format!(
-                            "rt::triangle(x{i}, {}, {}, {})",
-                            lit::<A>(*a),
-                            lit::<A>(*b),
-                            lit::<A>(*c)
-                        ),
-                        Shape::Trapezoid(a, b, c, d) => format!(
-                            "rt::trapezoid(x{i}, {}, {}, {}, {})",
-                            lit::<A>(*a),
-                            lit::<A>(*b),
-                            lit::<A>(*c),
-                            lit::<A>(*d)
-                        ),
-                        Shape::Rectangle(s, e) => {
-                            format!("rt::rectangle(x{i}, {}, {})", lit::<A>(*s), lit::<A>(*e))
-                        }
-                        Shape::Ramp(s, e) => {
-                            format!("rt::ramp(x{i}, {}, {})", lit::<A>(*s), lit::<A>(*e))
-                        }
-                        Shape::Discrete(_) => format!("rt::discrete(x{i}, &P{i}_{t})"),
-                    };
-                    match term.height {
-                        Some(h) => format!("rt::t_prod({}, {mu})", lit::<A>(h)),
-                        None => mu,
-                    }
-                })
+                .map(|(t, term)| membership::<A>(i, t, term))
                 .collect();
             let _ = writeln!(o, "    let m{i}: [F; {}] = [", terms.len());
             for t in terms {
@@ -360,7 +367,8 @@ impl<A: Arith> Emitter<'_, A> {
             } else {
                 "    "
             };
-            for rule in &p.rules[k..end] {
+            for (r, rule) in p.rules.iter().enumerate().take(end).skip(k) {
+                let _ = writeln!(o, "{indent}// {} (rule {r})", p.rule_text(rule));
                 let mut d = cond(&rule.cond);
                 if let Some(w) = rule.weight {
                     d = format!("rt::t_prod({}, {d})", lit::<A>(w));
@@ -732,6 +740,34 @@ fn array_body<A: Arith>(o: &mut String, values: &[A::T]) {
     for chunk in values.chunks(8) {
         let line: Vec<String> = chunk.iter().map(|&v| lit::<A>(v)).collect();
         let _ = writeln!(o, "    {},", line.join(", "));
+    }
+}
+
+/// Term `t` of input `i` at `x{i}`, as the rt call that computes its membership.
+pub(crate) fn membership<A: Arith>(i: usize, t: usize, term: &InputTerm<A::T>) -> String {
+    let mu = match &term.shape {
+        Shape::Triangle(a, b, c) => format!(
+            "rt::triangle(x{i}, {}, {}, {})",
+            lit::<A>(*a),
+            lit::<A>(*b),
+            lit::<A>(*c)
+        ),
+        Shape::Trapezoid(a, b, c, d) => format!(
+            "rt::trapezoid(x{i}, {}, {}, {}, {})",
+            lit::<A>(*a),
+            lit::<A>(*b),
+            lit::<A>(*c),
+            lit::<A>(*d)
+        ),
+        Shape::Rectangle(s, e) => {
+            format!("rt::rectangle(x{i}, {}, {})", lit::<A>(*s), lit::<A>(*e))
+        }
+        Shape::Ramp(s, e) => format!("rt::ramp(x{i}, {}, {})", lit::<A>(*s), lit::<A>(*e)),
+        Shape::Discrete(_) => format!("rt::discrete(x{i}, &P{i}_{t})"),
+    };
+    match term.height {
+        Some(h) => format!("rt::t_prod({}, {mu})", lit::<A>(h)),
+        None => mu,
     }
 }
 

@@ -8,6 +8,8 @@
 //! runtime's term functions) and then quantised once, so that the emitter prints exactly
 //! the constants the in-process model computes with.
 
+pub mod cells;
+
 use super::arith::ConstantError;
 use fcl_runtime::fuzzy::exact::Polyline;
 use fcl_runtime::fuzzy::exact_pairwise::{PairwiseTerms, Slot};
@@ -208,6 +210,8 @@ pub struct Plan<T> {
     pub outputs: Vec<Output<T>>,
     /// Rules in evaluation order.
     pub rules: Vec<PlanRule<T>>,
+    /// The per-cell plan, when the system qualifies ([`cells`]).
+    pub cells: Option<cells::CellPlan<T>>,
 }
 
 impl Plan<f64> {
@@ -303,11 +307,13 @@ impl Plan<f64> {
         }) {
             rules.sort_by_key(|r| r.guard.map_or((usize::MAX, 0), |g| g));
         }
+        let cells = cells::CellPlan::build(system, &rules, &outputs, widen);
         Ok(Plan {
             name: system.name.clone(),
             inputs,
             outputs,
             rules,
+            cells,
         })
     }
 }
@@ -514,8 +520,21 @@ impl Plan<f64> {
             inputs,
             outputs,
             rules,
+            cells: self
+                .cells
+                .as_ref()
+                .and_then(|c| c.map(|v| q(v, "cell break"))),
         })
     }
+}
+
+/// A zero interval's end moved outward (`upper`: up) by a millionth of its magnitude,
+/// far more than `f32` rounding moves it (and than the rounding of `x - a` in `f32`
+/// against the terms' 1e-6 tolerance), so that the per-cell listing of terms that can be
+/// non-zero stays true for the quantised terms; infinite and zero ends stay.
+fn widen(v: f64, upper: bool) -> f64 {
+    let m = 1e-6 * v.abs();
+    if upper { v + m } else { v - m }
 }
 
 fn input_term(var: &str, t: &NamedTerm) -> Result<InputTerm<f64>, Unsupported> {

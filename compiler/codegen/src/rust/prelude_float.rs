@@ -902,3 +902,27 @@ pub fn pairwise_term(sums: &mut (F, F), previous: &mut F, d: F, t: &Shape) {
 pub fn pairwise_centroid(sums: (F, F)) -> F {
     sums.1 / (3.0 * sums.0)
 }
+
+/// The cell of `x` (not NaN) among the ascending `breaks` of the per-cell plan: `2j` for
+/// the open interval below break `j`, `2j + 1` for break `j` itself (the last cell, above
+/// every break, also holds `+inf`).
+#[inline(always)]
+pub fn cell_of(x: F, breaks: &[F]) -> usize {
+    let j = breaks.partition_point(|&b| b < x);
+    2 * j + usize::from(breaks.get(j).is_some_and(|&b| b == x))
+}
+
+/// [`pairwise_centroid`] of the terms whose degrees are `w` (in order, with `shapes`),
+/// running [`pairwise_term`] only from the lowest to the highest term set in `fired`:
+/// the terms outside are inactive, and an inactive term adds nothing and leaves a zero
+/// previous degree, so the sums are the same bits as over every term.
+#[inline(always)]
+pub fn pairwise_fired(w: &[F], fired: u64, shapes: &[Shape]) -> F {
+    let lo = fired.trailing_zeros() as usize;
+    let hi = 64 - fired.leading_zeros() as usize;
+    let (mut sums, mut previous): ((F, F), F) = ((0.0, 0.0), 0.0);
+    for (&d, t) in w.iter().zip(shapes).take(hi).skip(lo) {
+        pairwise_term(&mut sums, &mut previous, d, t);
+    }
+    pairwise_centroid(sums)
+}
