@@ -181,7 +181,7 @@ pub(crate) fn per_cell<'p, A: Arith>(
 ) -> Option<&'p super::plan::cells::CellPlan<A::T>> {
     let float = matches!(A::TYPE, "f32" | "f64");
     plan.cells
-        .as_ref()
+        .as_deref()
         .filter(|_| float && matches!(io, Io::Direct))
 }
 

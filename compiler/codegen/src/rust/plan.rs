@@ -211,7 +211,7 @@ pub struct Plan<T> {
     /// Rules in evaluation order.
     pub rules: Vec<PlanRule<T>>,
     /// The per-cell plan, when the system qualifies ([`cells`]).
-    pub cells: Option<cells::CellPlan<T>>,
+    pub cells: Option<Box<cells::CellPlan<T>>>,
 }
 
 impl Plan<f64> {
@@ -307,7 +307,7 @@ impl Plan<f64> {
         }) {
             rules.sort_by_key(|r| r.guard.map_or((usize::MAX, 0), |g| g));
         }
-        let cells = cells::CellPlan::build(system, &rules, &outputs, widen);
+        let cells = cells::CellPlan::build(system, &rules, &outputs, widen).map(Box::new);
         Ok(Plan {
             name: system.name.clone(),
             inputs,
@@ -523,7 +523,8 @@ impl Plan<f64> {
             cells: self
                 .cells
                 .as_ref()
-                .and_then(|c| c.map(|v| q(v, "cell break"))),
+                .and_then(|c| c.map(|v| q(v, "cell break")))
+                .map(Box::new),
         })
     }
 }

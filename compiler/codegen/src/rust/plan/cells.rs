@@ -26,8 +26,9 @@ use fcl_runtime::fuzzy::{FuzzySystem, TNorm};
 use super::{Cond, Method, Output, PlanRule};
 
 /// Largest plan tables (breaks, listings, pair starts, firings) in bytes: 64 KiB, so
-/// that a module for a microcontroller never grows past what its flash can spare; the
-/// paper's 49-rule table over two partitions of 7 takes about 6 kB.
+/// that a module for a microcontroller does not grow without bound; the paper's 147
+/// rules over two partitions of 7 take 49 kB (25 cells per input, 11 907 firings of
+/// 4 bytes), which is what the per-cell path costs in flash.
 pub const MAX_PLAN_BYTES: usize = 1 << 16;
 
 /// One input's cells: its sorted distinct breaks cut the line into open intervals and
@@ -105,11 +106,11 @@ impl CellPlan<f64> {
         let mut conjunction = None;
         let mut pairs_of_rules = Vec::with_capacity(rules.len());
         for rule in rules {
-            let (norm, l, r) = operands(&rule.cond)?;
+            let Operands { norm, left, right } = operands(&rule.cond)?;
             if *conjunction.get_or_insert(norm) != norm {
                 return None;
             }
-            pairs_of_rules.push((l, r));
+            pairs_of_rules.push((left, right));
         }
         let &((i0, _), (i1, _)) = pairs_of_rules.first()?;
         if i0 == i1 {
@@ -249,9 +250,16 @@ impl<T> CellPlan<T> {
     }
 }
 
-/// `(conjunction, (input, term), (input, term))` of an unhedged `a AND b` of input
-/// propositions.
-fn operands(c: &Cond) -> Option<(TNorm, (usize, usize), (usize, usize))> {
+/// An unhedged `a AND b` of input propositions: its conjunction and, in operand order,
+/// each proposition's `(input, term)`.
+struct Operands {
+    norm: TNorm,
+    left: (usize, usize),
+    right: (usize, usize),
+}
+
+/// The [`Operands`] of a rule's condition, if it has that form.
+fn operands(c: &Cond) -> Option<Operands> {
     let plain = |c: &Cond| match c {
         Cond::Is {
             input,
@@ -261,9 +269,11 @@ fn operands(c: &Cond) -> Option<(TNorm, (usize, usize), (usize, usize))> {
         _ => None,
     };
     match c {
-        Cond::And(norm @ (TNorm::Minimum | TNorm::AlgebraicProduct), l, r) => {
-            Some((*norm, plain(l)?, plain(r)?))
-        }
+        Cond::And(norm @ (TNorm::Minimum | TNorm::AlgebraicProduct), l, r) => Some(Operands {
+            norm: *norm,
+            left: plain(l)?,
+            right: plain(r)?,
+        }),
         _ => None,
     }
 }
