@@ -16,7 +16,9 @@
 //!   all under one conjunction, minimum or product (both map a zero membership to 0);
 //! - every output is a centroid (`COG` sampled or `COG_EXACT`) aggregated by maximum, with
 //!   at most 64 terms;
-//! - the tables fit in [`MAX_PLAN_BYTES`].
+//! - the tables fit in [`MAX_PLAN_BYTES`];
+//! - the number type is `f32` or `f64` (the emitters' `per_cell`: fixed point keeps the
+//!   general path).
 //!
 //! A NaN input the rules read is left to the general path (the minimum ignores a NaN
 //! membership, so every rule then reads the other input), which stays in the module.
