@@ -1,6 +1,7 @@
 //! Compiles models/paper-fuzzy-pid.fcl to Rust at build time, once per strategy and
 //! number type the crate uses, into `OUT_DIR`; and models/paper-fuzzy-pid-exact.fcl (the
-//! same controller with the analytic centroid) in `f64`.
+//! same controller with the analytic centroid) in `f64`. The two `f64` exact modules are
+//! also written with the per-cell plan (`fcl compile --cell-plan`), `*_cells.rs`.
 
 use std::path::PathBuf;
 
@@ -18,9 +19,10 @@ fn main() {
         .systems
         .remove(0);
     let out = PathBuf::from(std::env::var("OUT_DIR").expect("set by cargo"));
-    for (file, strategy, number) in [
-        ("exact_f64.rs", Strategy::Exact, NumberType::F64),
-        ("exact_q16_16.rs", Strategy::Exact, NumberType::Q16_16),
+    for (file, strategy, number, cell_plan) in [
+        ("exact_f64.rs", Strategy::Exact, NumberType::F64, false),
+        ("exact_f64_cells.rs", Strategy::Exact, NumberType::F64, true),
+        ("exact_q16_16.rs", Strategy::Exact, NumberType::Q16_16, false),
         (
             "table65_f64.rs",
             Strategy::Table(TableOptions {
@@ -28,9 +30,12 @@ fn main() {
                 ..TableOptions::default()
             }),
             NumberType::F64,
+            false,
         ),
     ] {
-        let options = RustOptions::new(strategy, number, "models/paper-fuzzy-pid.fcl", &source);
+        let mut options =
+            RustOptions::new(strategy, number, "models/paper-fuzzy-pid.fcl", &source);
+        options.cell_plan = cell_plan;
         let generated =
             generate(&system, &options).unwrap_or_else(|e| panic!("cannot generate {file}: {e}"));
         std::fs::write(out.join(file), generated.code).expect("write OUT_DIR");
@@ -43,13 +48,16 @@ fn main() {
         .unwrap_or_else(|d| panic!("paper-fuzzy-pid-exact.fcl does not compile: {d:?}"))
         .systems
         .remove(0);
-    let options = RustOptions::new(
-        Strategy::Exact,
-        NumberType::F64,
-        "models/paper-fuzzy-pid-exact.fcl",
-        &source,
-    );
-    let generated = generate(&system, &options)
-        .unwrap_or_else(|e| panic!("cannot generate cog_exact_f64.rs: {e}"));
-    std::fs::write(out.join("cog_exact_f64.rs"), generated.code).expect("write OUT_DIR");
+    for (file, cell_plan) in [("cog_exact_f64.rs", false), ("cog_exact_f64_cells.rs", true)] {
+        let mut options = RustOptions::new(
+            Strategy::Exact,
+            NumberType::F64,
+            "models/paper-fuzzy-pid-exact.fcl",
+            &source,
+        );
+        options.cell_plan = cell_plan;
+        let generated =
+            generate(&system, &options).unwrap_or_else(|e| panic!("cannot generate {file}: {e}"));
+        std::fs::write(out.join(file), generated.code).expect("write OUT_DIR");
+    }
 }

@@ -418,7 +418,8 @@ fn c_per_cell_path_matches_at_breaks_range_ends_infinities_and_nan() {
             })
             .collect();
         for number in [NumberType::F64, NumberType::F32] {
-            let options = RustOptions::new(Strategy::Exact, number, path, &source);
+            let mut options = RustOptions::new(Strategy::Exact, number, path, &source);
+            options.cell_plan = true;
             let g = generate(&system, &options).expect("generated");
             assert!(
                 g.source.contains("evaluate_cells("),

@@ -711,6 +711,38 @@ fn fcl_compile_writes_the_module_and_prints_the_bound() {
     assert!(code.contains("pub fn evaluate(input: &[Num; 2]) -> [Num; 3]"));
 }
 
+/// `--cell-plan` is opt-in (its tables cost flash): without it the module has no per-cell
+/// path; with it the header records the option and the module carries `evaluate_cells`.
+#[test]
+fn fcl_compile_emits_the_per_cell_plan_only_when_asked() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let model = workspace_root().join(EXACT_MODEL);
+    let model = model.to_str().expect("utf-8 path");
+    for (flag, out_name) in [(None, "plain"), (Some("--cell-plan"), "cells")] {
+        let mut args = vec!["compile", model, "--target", "rust", "-o", out_name];
+        args.extend(flag);
+        let out = crate::cli::fcl(dir.path(), &args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let code = std::fs::read_to_string(dir.path().join(format!("{out_name}.rs")))
+            .expect("module written");
+        assert_eq!(
+            code.contains("fn evaluate_cells("),
+            flag.is_some(),
+            "{out_name}: per-cell path present = {}",
+            code.contains("fn evaluate_cells(")
+        );
+        assert_eq!(
+            code.contains("--float f64 --cell-plan"),
+            flag.is_some(),
+            "header: {code:.400}"
+        );
+    }
+}
+
 /// One grid, one bound: the table strategy states at least what `--target table` measures
 /// on the same grid (its dense grid, random points and local search), and the model of
 /// the generated arithmetic is also measured at that check's worst point.
@@ -1036,7 +1068,8 @@ fn per_cell_path_matches_at_breaks_range_ends_infinities_and_nan() {
             })
             .collect();
         for number in [NumberType::F64, NumberType::F32] {
-            let options = RustOptions::new(Strategy::Exact, number, path, &source);
+            let mut options = RustOptions::new(Strategy::Exact, number, path, &source);
+            options.cell_plan = true;
             let g = generate(&system, &options).expect("generated");
             assert!(
                 g.code.contains("fn evaluate_cells("),

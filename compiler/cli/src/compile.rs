@@ -25,6 +25,7 @@ Examples:
   fcl compile models/paper-fuzzy-pid.fcl --target rust --strategy table --grid 65 -o lut.rs
   fcl compile models/paper-fuzzy-pid.fcl --target rust --strategy table --float q15 -o lut_q15.rs
   fcl compile models/paper-fuzzy-pid.fcl --target c --float f32 -o gen/
+  fcl compile models/paper-fuzzy-pid-exact.fcl --target c --cell-plan -o gen/
   fcl compile models/paper-fuzzy-pid.fcl --target table --grid 33 -o gains.fclt
   fcl compile models/paper-fuzzy-pid.fcl --target table --max-error 1e-3 -o gains.fclt
   fcl compile models/paper-fuzzy-pid.fcl --target table --grid-kind breakpoints --grid 17 -o bp.fclt
@@ -68,6 +69,12 @@ pub struct Args {
     /// Rust and C: the number type (f32, f64, q15, q16.16).
     #[arg(long = "float", value_name = "TYPE", default_value = "f64", value_parser = parse_number)]
     number: NumberType,
+    /// Rust and C, exact strategy, f32/f64: emit the per-cell plan (find each input's cell,
+    /// evaluate only the rules that can fire there). Faster, same numbers, but its tables
+    /// cost flash (the header's memory line states how much); ignored when the system does
+    /// not qualify (docs/backends.md).
+    #[arg(long)]
+    cell_plan: bool,
     /// Which FUNCTION_BLOCK when the file has several (default: the first).
     #[arg(long, value_name = "NAME")]
     block: Option<String>,
@@ -187,6 +194,7 @@ fn compile(args: &Args) -> Result<String, Failure> {
             };
             let mut options = RustOptions::new(strategy, args.number, &name, &source);
             options.seed = args.seed;
+            options.cell_plan = args.cell_plan;
             let written = if args.target == Target::C {
                 write_c(args, &mut outputs, &name, &system, &options)?
             } else {

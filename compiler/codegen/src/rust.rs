@@ -124,6 +124,9 @@ pub struct RustOptions {
     pub seed: u64,
     /// Random measurement points on top of the grid.
     pub random_points: usize,
+    /// Emit the per-cell plan ([`plan::cells`]) when the system qualifies: faster on the
+    /// host, but its tables cost flash (49 kB for the paper's system), so firmware opts in.
+    pub cell_plan: bool,
 }
 
 impl RustOptions {
@@ -136,6 +139,7 @@ impl RustOptions {
             source_text: source.to_string(),
             seed: 2018,
             random_points: 50_000,
+            cell_plan: false,
         }
     }
 }
@@ -369,7 +373,13 @@ pub(crate) fn prepare(
     // routes to the same grid state one bound.
     let mut table_bound = None;
     let program = match &options.strategy {
-        Strategy::Exact => Program::Exact(Plan::lower(system)?),
+        Strategy::Exact => {
+            let mut plan = Plan::lower(system)?;
+            if !options.cell_plan {
+                plan.cells = None;
+            }
+            Program::Exact(plan)
+        }
         Strategy::Table(t) => {
             let compiled = crate::table::build(system, t)
                 .map_err(|e| Unsupported(format!("table strategy: {e}")))?;
@@ -634,13 +644,14 @@ pub(crate) fn header(
     let _ = writeln!(h, "// block:   {}", system.name);
     let _ = writeln!(
         h,
-        "// options: --target {} --strategy {} --float {}",
+        "// options: --target {} --strategy {} --float {}{}",
         target.name,
         match &o.strategy {
             Strategy::Exact => "exact".to_string(),
             Strategy::Table(t) => format!("table ({})", table_options(t)),
         },
-        o.number.name()
+        o.number.name(),
+        if o.cell_plan { " --cell-plan" } else { "" }
     );
     let grid_text = vec![grid.to_string(); system.inputs.len()].join("x");
     let _ = writeln!(

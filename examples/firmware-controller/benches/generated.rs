@@ -6,7 +6,10 @@ use std::hint::black_box;
 use criterion::{Criterion, criterion_group, criterion_main};
 use fcl_codegen::rust::{NumberType, RustOptions, Strategy, generate};
 use fcl_compiler::lower::compile_source;
-use fcl_firmware_controller::{cog_exact_f64, exact_f64, exact_q16_16, models_dir, table65_f64};
+use fcl_firmware_controller::{
+    cog_exact_f64, cog_exact_f64_cells, exact_f64, exact_f64_cells, exact_q16_16, models_dir,
+    table65_f64,
+};
 use fcl_runtime::fuzzy::Engine;
 
 /// 1024 points of a fixed low-discrepancy sequence over [-3, 3]², the same for every case.
@@ -38,6 +41,20 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             for p in &pts {
                 black_box(cog_exact_f64::evaluate(black_box(p)));
+            }
+        })
+    });
+    g.bench_function("generated_exact_f64_cells", |b| {
+        b.iter(|| {
+            for p in &pts {
+                black_box(exact_f64_cells::evaluate(black_box(p)));
+            }
+        })
+    });
+    g.bench_function("generated_cog_exact_f64_cells", |b| {
+        b.iter(|| {
+            for p in &pts {
+                black_box(cog_exact_f64_cells::evaluate(black_box(p)));
             }
         })
     });

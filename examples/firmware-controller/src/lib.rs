@@ -38,6 +38,19 @@ pub mod cog_exact_f64 {
     include!(concat!(env!("OUT_DIR"), "/cog_exact_f64.rs"));
 }
 
+/// [`exact_f64`] with the per-cell plan (`fcl compile --cell-plan`): the same numbers,
+/// faster, about 49 kB more tables.
+#[allow(clippy::all, clippy::pedantic, dead_code)]
+pub mod exact_f64_cells {
+    include!(concat!(env!("OUT_DIR"), "/exact_f64_cells.rs"));
+}
+
+/// [`cog_exact_f64`] with the per-cell plan (`fcl compile --cell-plan`).
+#[allow(clippy::all, clippy::pedantic, dead_code)]
+pub mod cog_exact_f64_cells {
+    include!(concat!(env!("OUT_DIR"), "/cog_exact_f64_cells.rs"));
+}
+
 /// Which generated controller stands in for the interpreted `corner_gains`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Firmware {
