@@ -35,6 +35,9 @@ use super::system::{
 };
 use super::term::TermContext;
 
+mod layout;
+pub use layout::{FiringLayout, InputLayout, PlanLayout};
+
 /// Largest plan (firings, cell tables, scratch) in bytes: 1 MiB. A rule table of 49
 /// rules over two partitions of 7 triangles takes about 20 kB.
 pub const MAX_PLAN_BYTES: usize = 1 << 20;
@@ -150,6 +153,16 @@ struct Firing {
     slot: u32,
 }
 
+/// Where a [`Firing`] comes from, for [`CellPlan::layout`] only (kept apart so that the
+/// evaluation's firings stay small).
+#[derive(Clone, Copy, Debug)]
+struct FiringOrigin {
+    /// The rule's index in its block.
+    rule: u32,
+    /// The output term the consequent names.
+    term: u32,
+}
+
 /// The per-cell plan of a qualifying system (see the module documentation).
 #[derive(Clone, Debug)]
 pub struct CellPlan {
@@ -159,6 +172,8 @@ pub struct CellPlan {
     /// `p = c0 * inputs[1].cells() + c1`.
     starts: Vec<u32>,
     firings: Vec<Firing>,
+    /// Per firing, its rule and output term.
+    origins: Vec<FiringOrigin>,
     /// Offset of the second input's memberships in `mu`.
     second: usize,
     pairwise: Vec<PairwiseTerms>,
@@ -236,6 +251,7 @@ impl CellPlan {
             conjunction,
             starts: Vec::with_capacity(pairs_of_cells + 1),
             firings: Vec::new(),
+            origins: Vec::new(),
             second,
             degrees: vec![0.0; slots],
             fired: vec![0; pairwise.len()],
@@ -252,6 +268,7 @@ impl CellPlan {
             }
         }
         plan.firings.shrink_to_fit();
+        plan.origins.shrink_to_fit();
         Some(plan)
     }
 
@@ -271,8 +288,8 @@ impl CellPlan {
                 .iter()
                 .position(|&u| u as usize == t)
         };
-        let mut new = Vec::new();
-        for (rule, pair) in block.rules.iter().zip(pairs) {
+        let (mut new, mut origins) = (Vec::new(), Vec::new());
+        for (r, (rule, pair)) in block.rules.iter().zip(pairs).enumerate() {
             let Some(RulePair {
                 props: [(_, t0), (_, t1)],
                 swapped,
@@ -288,6 +305,10 @@ impl CellPlan {
                 (a, b) = (b, a);
             }
             for c in &rule.consequents {
+                origins.push(FiringOrigin {
+                    rule: r as u32,
+                    term: c.term as u32,
+                });
                 new.push(Firing {
                     weight: rule.weight,
                     a,
@@ -303,6 +324,7 @@ impl CellPlan {
             return None;
         }
         self.firings.extend(new);
+        self.origins.extend(origins);
         Some(())
     }
 

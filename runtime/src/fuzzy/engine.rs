@@ -303,6 +303,12 @@ impl Engine {
         self.cells.is_some()
     }
 
+    /// The per-cell plan the fast path evaluates by, if any: read its
+    /// [`CellPlan::layout`] to emit the same evaluation elsewhere.
+    pub fn cell_plan(&self) -> Option<&CellPlan> {
+        self.cells.as_ref()
+    }
+
     /// The same engine with its fast path on the general activation lists even where a
     /// cell plan applies: what the plan is tested and measured against.
     pub fn without_cell_plan(mut self) -> Engine {

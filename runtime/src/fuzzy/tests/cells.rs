@@ -198,3 +198,99 @@ fn systems_outside_the_plan_take_the_general_path() {
     overlapping.outputs[0].terms[3] = tri("ZE", -0.9, 0.0, 0.9);
     assert!(!qualifies(overlapping));
 }
+
+/// The layout describes the plan: every rule whose two terms are non-zero at a point is
+/// among the firings of the point's cell pair, with its own terms, weight, output term
+/// and operand order, in rule order; and every listed term outside a cell is 0 in it.
+#[test]
+fn layout_lists_every_rule_that_can_fire_in_each_cell_pair() {
+    let mut system = lowered_paper_system(Defuzzifier::ExactCentroid);
+    for (r, rule) in system.rule_blocks[0].rules.iter_mut().enumerate() {
+        if r % 5 == 0
+            && let Antecedent::And(l, rr) = &mut rule.antecedent
+        {
+            std::mem::swap(l, rr);
+        }
+    }
+    let engine = Engine::new(system.clone());
+    let layout = engine.cell_plan().expect("qualifies").layout();
+    let block = &system.rule_blocks[0];
+    let operands = |r: usize| match &block.rules[r].antecedent {
+        Antecedent::And(l, rr) => [l, rr].map(|p| match &**p {
+            Antecedent::Proposition(p) => (p.variable, p.term.expect("a term")),
+            _ => unreachable!("a rule table"),
+        }),
+        _ => unreachable!("a rule table"),
+    };
+    let cell_of = |k: usize, x: f64| {
+        let b = &layout.inputs[k].breaks;
+        let j = b.partition_point(|&v| v < x);
+        2 * j + usize::from(b.get(j) == Some(&x))
+    };
+    let mut rng = Pcg64Mcg::seed_from_u64(7);
+    let mut points: Vec<[f64; 2]> = (0..2_000)
+        .map(|_| {
+            [
+                rng.random::<f64>() * 7.0 - 3.5,
+                rng.random::<f64>() * 7.0 - 3.5,
+            ]
+        })
+        .collect();
+    points.extend(
+        layout.inputs[0]
+            .breaks
+            .iter()
+            .zip(&layout.inputs[1].breaks)
+            .map(|(&a, &b)| [a, b]),
+    );
+    let ctx = TermContext::EMPTY;
+    for p in points {
+        let (c0, c1) = (cell_of(0, p[0]), cell_of(1, p[1]));
+        let mu = |k: usize, t: usize| {
+            system.inputs[layout.inputs[k].input].terms[t].membership(p[k], ctx)
+        };
+        for k in 0..2 {
+            let listed = &layout.inputs[k].cells[[c0, c1][k]];
+            for t in 0..system.inputs[layout.inputs[k].input].terms.len() {
+                assert!(
+                    listed.contains(&t) || mu(k, t) == 0.0,
+                    "{p:?}: term {t} of input {k}"
+                );
+            }
+        }
+        let firings = &layout.pairs[c0 * layout.inputs[1].cells.len() + c1];
+        assert!(
+            firings.windows(2).all(|w| w[0].rule <= w[1].rule),
+            "rule order"
+        );
+        for f in firings {
+            let rule = &block.rules[f.rule];
+            let [l, r] = operands(f.rule);
+            assert_eq!(f.swapped, l.0 == VariableRef::Input(layout.inputs[1].input));
+            let (first, second) = if f.swapped { (r, l) } else { (l, r) };
+            assert_eq!([first.1, second.1], f.terms);
+            assert_eq!(f.weight, rule.weight);
+            assert!(
+                rule.consequents
+                    .iter()
+                    .any(|c| (c.output, c.term) == (f.output, f.term)),
+                "rule {}'s consequent",
+                f.rule
+            );
+        }
+        for (r, rule) in block.rules.iter().enumerate() {
+            let [l, rr] = operands(r);
+            let (first, second) = if l.0 == VariableRef::Input(layout.inputs[0].input) {
+                (l, rr)
+            } else {
+                (rr, l)
+            };
+            if rule.enabled && mu(0, first.1) != 0.0 && mu(1, second.1) != 0.0 {
+                assert!(
+                    firings.iter().any(|f| f.rule == r),
+                    "{p:?}: rule {r} missing"
+                );
+            }
+        }
+    }
+}
