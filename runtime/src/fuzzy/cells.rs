@@ -1,4 +1,4 @@
-//! The exact centroid of a two-input rule table, planned per input cell at build time.
+//! The centroid of a two-input rule table, planned per input cell at build time.
 //!
 //! Each input's line is cut at the ends of its terms' zero intervals
 //! ([`super::term::NamedTerm::zero_outside`]) into cells; in a cell only the terms listed
@@ -6,19 +6,23 @@
 //! holds, in rule order, the firings of the rules whose two terms are both listed:
 //! which memberships to conjoin, the rule's weight and the output slot it clips. At run
 //! time one evaluation finds the two cells (a binary search each), computes the listed
-//! memberships, runs the pair's firings into per-slot degrees and integrates each output
-//! in the closed form of [`super::exact_pairwise`]. It skips the general path's
-//! activation lists and their merge, not any arithmetic: every membership, conjunction,
-//! weight product, maximum and sum is the same operation on the same operands, so the
-//! results are the same bits (a test checks it against the reference path).
+//! memberships, runs the pair's firings into per-slot degrees and defuzzifies each
+//! output: `COG_EXACT` in the closed form of [`super::exact_pairwise`], `COG` (sampled,
+//! any resolution) over only the samples where a fired term is non-zero
+//! ([`sampled`]). It skips the general path's activation lists and their merge, not any
+//! arithmetic: every membership, conjunction, weight product, maximum and sum is the same
+//! operation on the same operands, so the results are the same bits (tests check it
+//! against the general and the reference path).
 //!
 //! Which systems qualify ([`CellPlan::build`], else the engine takes its general path):
 //! - one enabled rule block, `General` activation, conjunction minimum or product (both
 //!   map a zero membership to 0), implication minimum;
 //! - every enabled rule is `a IS s AND b IS t` over the same two distinct enabled inputs,
 //!   without hedges on either side;
-//! - every output is enabled, `COG_EXACT`, aggregated by maximum, and its terms overlap
-//!   only as a partition's neighbours (a [`PairwiseTerms`] structure);
+//! - every output is enabled and aggregated by maximum, and either `COG_EXACT` with terms
+//!   that overlap only as a partition's neighbours (a [`PairwiseTerms`] structure) or
+//!   `COG` with a build-time sample table (static terms, a finite range) and at most 64
+//!   terms; the other defuzzifiers (bisector, maxima, weighted) take the general path;
 //! - the plan fits in [`MAX_PLAN_BYTES`].
 //!
 //! Input terms may be of any shape: a cell lists every term whose zero interval meets
@@ -27,19 +31,24 @@
 //! input) takes the general path.
 
 use super::Defuzzifier;
+use super::engine::SampleTable;
 use super::exact_pairwise::{self, PairwiseTerms};
 use super::norm::{SNorm, TNorm};
 use super::op;
 use super::system::{
-    Activation, Antecedent, FuzzySystem, InputVariable, Rule, RuleBlock, VariableRef,
+    Activation, Antecedent, FuzzySystem, InputVariable, OutputVariable, Rule, RuleBlock,
+    VariableRef,
 };
 use super::term::TermContext;
 
 mod layout;
+mod sampled;
 pub use layout::{FiringLayout, InputLayout, PlanLayout};
+use sampled::{MAX_INTERLEAVED, SampledTerms};
 
-/// Largest plan (firings, cell tables, scratch) in bytes: 1 MiB. A rule table of 49
-/// rules over two partitions of 7 triangles takes about 20 kB.
+/// Largest plan (firings, cell tables, sample tables, scratch) in bytes: 1 MiB. A rule
+/// table of 49 rules over two partitions of 7 triangles takes about 20 kB, and 20 kB more
+/// for three `COG` outputs of resolution 100.
 pub const MAX_PLAN_BYTES: usize = 1 << 20;
 
 /// One input's cells: the sorted distinct finite ends of its terms' zero intervals cut
@@ -163,6 +172,53 @@ struct FiringOrigin {
     term: u32,
 }
 
+/// How one output of a plan is defuzzified.
+#[derive(Clone, Debug)]
+enum OutputPlan {
+    /// `COG_EXACT` in closed form; slots in position order.
+    Exact(PairwiseTerms),
+    /// `COG` over samples; slots are term indices.
+    Sampled(SampledTerms),
+}
+
+impl OutputPlan {
+    fn build(
+        out: &OutputVariable,
+        pairwise: Option<&PairwiseTerms>,
+        table: Option<&SampleTable>,
+    ) -> Option<OutputPlan> {
+        if !out.enabled || out.aggregation != Some(SNorm::Maximum) {
+            return None;
+        }
+        match out.defuzzifier {
+            Defuzzifier::ExactCentroid => pairwise.cloned().map(OutputPlan::Exact),
+            _ => SampledTerms::build(out, table).map(OutputPlan::Sampled),
+        }
+    }
+
+    /// Degree slots (one per term).
+    fn slots(&self) -> usize {
+        match self {
+            OutputPlan::Exact(pw) => pw.len(),
+            OutputPlan::Sampled(s) => s.terms(),
+        }
+    }
+
+    fn slot_of(&self, term: usize) -> usize {
+        match self {
+            OutputPlan::Exact(pw) => pw.slot_of(term),
+            OutputPlan::Sampled(_) => term,
+        }
+    }
+
+    fn sampled(&self) -> Option<&SampledTerms> {
+        match self {
+            OutputPlan::Sampled(s) => Some(s),
+            OutputPlan::Exact(_) => None,
+        }
+    }
+}
+
 /// The per-cell plan of a qualifying system (see the module documentation).
 #[derive(Clone, Debug)]
 pub struct CellPlan {
@@ -176,9 +232,15 @@ pub struct CellPlan {
     origins: Vec<FiringOrigin>,
     /// Offset of the second input's memberships in `mu`.
     second: usize,
-    pairwise: Vec<PairwiseTerms>,
+    outputs: Vec<OutputPlan>,
     /// Per output, its first entry in `degrees`.
     degree_offset: Vec<usize>,
+    /// When every output is `COG` of the same resolution and there are 2 to
+    /// [`MAX_INTERLEAVED`] of them: their number, and their sums run interleaved; else 0.
+    interleaved: usize,
+    /// Scratch: per sampled output a row of its resolution (at its `row_offset`).
+    samples: Vec<f64>,
+    row_offset: Vec<usize>,
     /// Scratch: per output slot, the degree (0: not activated); zero between calls.
     degrees: Vec<f64>,
     /// Scratch: per output, its activated slots (bit `k`: slot `k`); zero between calls.
@@ -188,9 +250,14 @@ pub struct CellPlan {
 }
 
 impl CellPlan {
-    /// The plan of `system` (valid), with `pairwise` its outputs' structures as the
-    /// engine built them, or `None` when the system does not qualify.
-    pub fn build(system: &FuzzySystem, pairwise: &[Option<PairwiseTerms>]) -> Option<CellPlan> {
+    /// The plan of `system` (valid), with `pairwise` and `tables` its outputs' closed-form
+    /// structures and sample tables as the engine built them, or `None` when the system
+    /// does not qualify.
+    pub(super) fn build(
+        system: &FuzzySystem,
+        pairwise: &[Option<PairwiseTerms>],
+        tables: &[Option<SampleTable>],
+    ) -> Option<CellPlan> {
         let mut enabled = system.rule_blocks.iter().filter(|b| b.enabled);
         let block = enabled.next()?;
         if enabled.next().is_some()
@@ -203,15 +270,14 @@ impl CellPlan {
         if !matches!(conjunction, TNorm::Minimum | TNorm::AlgebraicProduct) {
             return None;
         }
-        let outputs_qualify = system.outputs.iter().all(|o| {
-            o.enabled
-                && o.defuzzifier == Defuzzifier::ExactCentroid
-                && o.aggregation == Some(SNorm::Maximum)
-        });
-        let pairwise: Vec<PairwiseTerms> = pairwise.iter().cloned().collect::<Option<_>>()?;
-        if !outputs_qualify || pairwise.len() != system.outputs.len() {
-            return None;
-        }
+        let outputs: Vec<OutputPlan> = system
+            .outputs
+            .iter()
+            .enumerate()
+            .map(|(o, out)| {
+                OutputPlan::build(out, pairwise.get(o)?.as_ref(), tables.get(o)?.as_ref())
+            })
+            .collect::<Option<_>>()?;
         let pairs = rule_pairs(block)?;
         let [(i0, _), (i1, _)] = pairs.iter().flatten().next()?.props;
         if i0 == i1
@@ -229,21 +295,40 @@ impl CellPlan {
             InputCells::build(i1, &system.inputs[i1]),
         ];
         let second = inputs[0].widest();
-        let mut degree_offset = Vec::with_capacity(pairwise.len());
-        let mut slots = 0;
-        for pw in &pairwise {
+        let mut degree_offset = Vec::with_capacity(outputs.len());
+        let mut row_offset = Vec::with_capacity(outputs.len());
+        let (mut slots, mut samples, mut tables_bytes) = (0, 0, 0);
+        for out in &outputs {
             degree_offset.push(slots);
-            slots += pw.len();
+            slots += out.slots();
+            row_offset.push(samples);
+            if let Some(s) = out.sampled() {
+                samples += s.resolution();
+                tables_bytes += s.bytes();
+            }
         }
+        let resolution = outputs[0].sampled().map(SampledTerms::resolution);
+        let interleaved = if (2..=MAX_INTERLEAVED).contains(&outputs.len())
+            && resolution.is_some()
+            && outputs
+                .iter()
+                .all(|o| o.sampled().map(SampledTerms::resolution) == resolution)
+        {
+            outputs.len()
+        } else {
+            0
+        };
         let pairs_of_cells = inputs[0].cells() * inputs[1].cells();
         let fixed = pairs_of_cells * 4
             + (second + inputs[1].widest()) * 8
             + (inputs[0].terms.len() + inputs[1].terms.len()) * 4
-            + slots * 8;
+            + slots * 8
+            + samples * 8
+            + tables_bytes;
         let budget = MAX_PLAN_BYTES.checked_sub(fixed)? / size_of::<Firing>();
         if second + inputs[1].widest() > usize::from(u16::MAX)
             || system.outputs.len() > 1 << 16
-            || pairwise.iter().any(|pw| pw.len() > 64)
+            || outputs.iter().any(|o| o.slots() > 64)
         {
             return None;
         }
@@ -254,11 +339,14 @@ impl CellPlan {
             origins: Vec::new(),
             second,
             degrees: vec![0.0; slots],
-            fired: vec![0; pairwise.len()],
+            fired: vec![0; outputs.len()],
             mu: vec![0.0; second + inputs[1].widest()],
             inputs,
-            pairwise,
+            outputs,
             degree_offset,
+            interleaved,
+            samples: vec![0.0; samples],
+            row_offset,
         };
         plan.starts.push(0);
         for c0 in 0..plan.inputs[0].cells() {
@@ -314,8 +402,8 @@ impl CellPlan {
                     a,
                     b,
                     output: c.output as u16,
-                    local: self.pairwise[c.output].slot_of(c.term) as u8,
-                    slot: (self.degree_offset[c.output] + self.pairwise[c.output].slot_of(c.term))
+                    local: self.outputs[c.output].slot_of(c.term) as u8,
+                    slot: (self.degree_offset[c.output] + self.outputs[c.output].slot_of(c.term))
                         as u32,
                 });
             }
@@ -368,11 +456,23 @@ impl CellPlan {
             TNorm::AlgebraicProduct => self.fire(span, |a, b| a * b),
             _ => self.fire(span, |a, b| if a < b { a } else { b }),
         }
+        self.defuzzify(system, values, previous);
+        true
+    }
+
+    /// Defuzzifies every output from the fired slots (leaving the scratch zeroed): a
+    /// `COG_EXACT` output in closed form, a `COG` output over its samples, interleaved
+    /// with the others when `interleaved` is set; an output without a firing takes its
+    /// default or previous value, as the general path's.
+    #[inline]
+    fn defuzzify(&mut self, system: &FuzzySystem, values: &mut [f64], previous: &mut [f64]) {
+        let mut ranges = [(0usize, 0usize); MAX_INTERLEAVED];
         for (o, out) in system.outputs.iter().enumerate() {
             if values[o].is_finite() {
                 previous[o] = values[o];
             }
             let fired = std::mem::take(&mut self.fired[o]);
+            let first = self.degree_offset[o];
             let result = if fired == 0 {
                 if out.lock_previous && !previous[o].is_nan() {
                     previous[o]
@@ -380,24 +480,95 @@ impl CellPlan {
                     out.default
                 }
             } else {
-                let (lo, hi) = (
-                    fired.trailing_zeros() as usize,
-                    63 - fired.leading_zeros() as usize,
-                );
-                let first = self.degree_offset[o];
-                exact_pairwise::slot_sums(
-                    &self.pairwise[o],
-                    &mut self.degrees[first + lo..=first + hi],
-                    lo,
-                )
+                match &self.outputs[o] {
+                    OutputPlan::Exact(pw) => {
+                        let (lo, hi) = (
+                            fired.trailing_zeros() as usize,
+                            63 - fired.leading_zeros() as usize,
+                        );
+                        exact_pairwise::slot_sums(
+                            pw,
+                            &mut self.degrees[first + lo..=first + hi],
+                            lo,
+                        )
+                    }
+                    OutputPlan::Sampled(terms) => {
+                        let row = &mut self.samples[self.row_offset[o]..][..terms.resolution()];
+                        let range = terms.aggregate(
+                            &mut self.degrees[first..first + terms.terms()],
+                            fired,
+                            row,
+                        );
+                        if self.interleaved > 0 {
+                            ranges[o] = range;
+                            continue;
+                        }
+                        terms.centroid(row, range)
+                    }
+                }
             };
-            values[o] = if out.lock_range {
-                op::bound(result, out.min, out.max)
-            } else {
-                result
-            };
+            if self.interleaved > 0 {
+                // Marks the output as done: its row takes no part in the sums.
+                ranges[o] = (usize::MAX, 0);
+            }
+            values[o] = bound(out, result);
         }
-        true
+        if self.interleaved > 0 {
+            self.interleaved_centroids(system, &ranges, values);
+        }
+    }
+
+    /// The centroids of the interleaved outputs that fired (`ranges[o]`, their samples;
+    /// `(usize::MAX, 0)` for those already done): each row is zeroed outside its own
+    /// range within the union, so that every output adds its own samples in order and
+    /// zeros elsewhere (which change nothing, see [`sampled`]).
+    fn interleaved_centroids(
+        &mut self,
+        system: &FuzzySystem,
+        ranges: &[(usize, usize); MAX_INTERLEAVED],
+        values: &mut [f64],
+    ) {
+        let n = self.interleaved;
+        let live = |o: usize| ranges[o].0 != usize::MAX;
+        let (mut lo, mut hi) = (usize::MAX, 0);
+        for &(s, e) in ranges[..n].iter().filter(|r| r.0 < r.1) {
+            lo = lo.min(s);
+            hi = hi.max(e);
+        }
+        if lo >= hi {
+            (lo, hi) = (0, 0);
+        }
+        let resolution = self.samples.len() / n;
+        for (row, &range) in self.samples.chunks_exact_mut(resolution).zip(ranges) {
+            let (s, e) = if range.0 < range.1 { range } else { (hi, hi) };
+            row[lo..s.max(lo)].fill(0.0);
+            row[e.max(lo).min(hi)..hi].fill(0.0);
+        }
+        let terms = |o: usize| {
+            self.outputs[o]
+                .sampled()
+                .expect("interleaved outputs are sampled")
+        };
+        let mut sums = ([0.0; MAX_INTERLEAVED], [0.0; MAX_INTERLEAVED]);
+        macro_rules! run {
+            ($n:literal) => {{
+                let (xc, area) = sampled::interleaved_sums::<$n>(
+                    &self.samples,
+                    std::array::from_fn(terms),
+                    (lo, hi),
+                );
+                sums.0[..$n].copy_from_slice(&xc);
+                sums.1[..$n].copy_from_slice(&area);
+            }};
+        }
+        match n {
+            2 => run!(2),
+            3 => run!(3),
+            _ => run!(4),
+        }
+        for (o, out) in system.outputs.iter().enumerate().filter(|&(o, _)| live(o)) {
+            values[o] = bound(out, sums.0[o] / sums.1[o]);
+        }
     }
 
     /// Runs the firings `span` into the slot degrees and fired masks, branch-free: a
@@ -413,6 +584,15 @@ impl CellPlan {
             *slot = if *slot > v { *slot } else { v };
             self.fired[usize::from(f.output)] |= u64::from(on) << f.local;
         }
+    }
+}
+
+/// `result` within the output's range when it has `lock_range`.
+fn bound(out: &OutputVariable, result: f64) -> f64 {
+    if out.lock_range {
+        op::bound(result, out.min, out.max)
+    } else {
+        result
     }
 }
 

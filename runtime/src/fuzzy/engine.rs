@@ -52,11 +52,11 @@ struct Activated {
 
 /// Memberships of one output's terms at the defuzzifier's sample points.
 #[derive(Clone, Debug)]
-struct SampleTable {
+pub(super) struct SampleTable {
     /// `values[t * resolution + i]`: term `t` at sample `i`.
-    values: Vec<f64>,
+    pub(super) values: Vec<f64>,
     /// Per term, the sample range outside which it is exactly 0.
-    nonzero: Vec<(usize, usize)>,
+    pub(super) nonzero: Vec<(usize, usize)>,
 }
 
 /// A rule block whose rules are conjunctions of input propositions under a conjunction
@@ -227,7 +227,7 @@ impl Engine {
             .iter()
             .map(|p| p.as_deref().and_then(PairwiseTerms::build))
             .collect();
-        let cells = CellPlan::build(&system, &pairwise);
+        let cells = CellPlan::build(&system, &pairwise, &tables);
         let exact = ExactScratch::with_capacity(
             polylines.iter().flatten(),
             consequents.iter().copied().max().unwrap_or(0),

@@ -97,8 +97,81 @@ fn paper_system_agrees_bit_for_bit_on_seeded_and_edge_points() {
 }
 
 #[test]
+fn sampled_paper_systems_agree_bit_for_bit_on_seeded_and_edge_points() {
+    let cog = Defuzzifier::Centroid { resolution: 100 };
+    assert_plan_agrees(lowered_paper_system(cog), 20_000, 2018);
+    // The benchmark's system: peaks `b ± step` that miss their neighbours' by an ulp.
+    assert_plan_agrees(paper_system(cog), 20_000, 2019);
+}
+
+#[test]
 fn variants_agree_bit_for_bit() {
-    let exact = || lowered_paper_system(Defuzzifier::ExactCentroid);
+    variants_agree(Defuzzifier::ExactCentroid);
+}
+
+#[test]
+fn sampled_variants_agree_bit_for_bit() {
+    variants_agree(Defuzzifier::Centroid { resolution: 100 });
+    variants_agree(Defuzzifier::Centroid { resolution: 37 });
+}
+
+/// Outputs of both kinds in one plan (not interleaved), a single output, and an
+/// output range off centre.
+#[test]
+fn mixed_and_single_sampled_outputs_agree_bit_for_bit() {
+    let mut mixed = lowered_paper_system(Defuzzifier::Centroid { resolution: 100 });
+    mixed.outputs[1].defuzzifier = Defuzzifier::ExactCentroid;
+    mixed.outputs[2].defuzzifier = Defuzzifier::Centroid { resolution: 51 };
+    assert_plan_agrees(mixed, 5_000, 4);
+    let mut single = lowered_paper_system(Defuzzifier::Centroid { resolution: 200 });
+    single.outputs.truncate(1);
+    single.outputs[0].min = -2.5;
+    single.outputs[0].max = 4.0;
+    for rule in &mut single.rule_blocks[0].rules {
+        rule.consequents.retain(|c| c.output == 0);
+    }
+    single.rule_blocks[0]
+        .rules
+        .retain(|r| !r.consequents.is_empty());
+    assert_plan_agrees(single, 5_000, 5);
+}
+
+/// Output terms that are -0.0 over some samples: the aggregate there is a zero of
+/// either sign, depending on the order of the maxima; the plan skips those samples,
+/// which must still give the same bits as the general path's sums over them.
+#[test]
+fn negative_zero_memberships_are_skipped_without_changing_a_bit() {
+    let mut system = lowered_paper_system(Defuzzifier::Centroid { resolution: 100 });
+    for out in &mut system.outputs {
+        let (lo, step) = (out.min, (out.max - out.min) / 6.0);
+        // A -0.0 plateau between the humps, and -0.0 ends.
+        out.terms[3] = NamedTerm::new(
+            "ZE",
+            Term::Discrete {
+                points: vec![
+                    (lo + 2.0 * step, -0.0),
+                    (lo + 2.5 * step, 1.0),
+                    (lo + 2.8 * step, -0.0),
+                    (lo + 3.2 * step, -0.0),
+                    (lo + 3.5 * step, 0.7),
+                    (lo + 4.0 * step, -0.0),
+                ],
+            },
+        );
+    }
+    // Outside its points a discrete term takes its end values: -0.0 at most samples.
+    let out = &system.outputs[0];
+    let dx = (out.max - out.min) / 100.0;
+    let negative_zeros = (0..100)
+        .map(|i| out.terms[3].membership(out.min + (i as f64 + 0.5) * dx, TermContext::EMPTY))
+        .filter(|m| m.to_bits() == (-0.0f64).to_bits())
+        .count();
+    assert!(negative_zeros > 50, "{negative_zeros} samples are -0.0");
+    assert_plan_agrees(system, 5_000, 6);
+}
+
+fn variants_agree(defuzzifier: Defuzzifier) {
+    let exact = || lowered_paper_system(defuzzifier);
     let mut product = exact();
     product.rule_blocks[0].conjunction = Some(TNorm::AlgebraicProduct);
     assert_plan_agrees(product, 5_000, 1);
@@ -163,9 +236,21 @@ fn systems_outside_the_plan_take_the_general_path() {
     let qualifies = |s: FuzzySystem| Engine::new(s).has_cell_plan();
     let exact = || lowered_paper_system(Defuzzifier::ExactCentroid);
     assert!(qualifies(exact()));
-    assert!(!qualifies(lowered_paper_system(Defuzzifier::Centroid {
+    assert!(qualifies(lowered_paper_system(Defuzzifier::Centroid {
         resolution: 100
     })));
+    for other in [
+        Defuzzifier::Bisector { resolution: 100 },
+        Defuzzifier::MeanOfMaximum { resolution: 100 },
+        Defuzzifier::WeightedAverage {
+            kind: WeightedKind::Automatic,
+        },
+    ] {
+        assert!(!qualifies(lowered_paper_system(other)), "{other:?}");
+    }
+    let mut summed = lowered_paper_system(Defuzzifier::Centroid { resolution: 100 });
+    summed.outputs[0].aggregation = Some(SNorm::AlgebraicSum);
+    assert!(!qualifies(summed));
     // Output peaks computed per term (`b ± step`) miss their neighbours' by an ulp: a
     // three-deep overlap, no pairwise closed form, so no plan.
     assert!(!qualifies(paper_system(Defuzzifier::ExactCentroid)));
