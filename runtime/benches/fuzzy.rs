@@ -4,7 +4,9 @@
 //!
 //! The system is built by hand (benches/common), as the compiler lowers it. Inputs cycle through
 //! 1024 seeded random points of [-3, 3]², so that the figure is an average over the input
-//! space rather than one lucky branch pattern.
+//! space rather than one lucky branch pattern. The "general path (no cell plan)" cases
+//! measure the same system without the per-cell plan (runtime/src/fuzzy/cells.rs), for
+//! an A/B in one run: `cargo bench -p fcl-runtime --bench fuzzy -- centroid`.
 
 use std::hint::black_box;
 
@@ -34,6 +36,11 @@ fn bench(c: &mut Criterion) {
     let cases = [
         (
             "centroid 100, fast path",
+            Defuzzifier::Centroid { resolution: 100 },
+            EvaluationPath::Fast,
+        ),
+        (
+            "centroid 100, general path (no cell plan)",
             Defuzzifier::Centroid { resolution: 100 },
             EvaluationPath::Fast,
         ),
