@@ -238,12 +238,16 @@ pub struct CellPlan {
     /// When every output is `COG` of the same resolution and there are 2 to
     /// [`MAX_INTERLEAVED`] of them: their number, and their sums run interleaved; else 0.
     interleaved: usize,
+    /// Whether all outputs' slots together number at most 64, so that one word holds
+    /// every fired slot ([`CellPlan::fire_word`]).
+    one_word: bool,
     /// Scratch: per sampled output a row of its resolution (at its `row_offset`).
     samples: Vec<f64>,
     row_offset: Vec<usize>,
     /// Scratch: per output slot, the degree (0: not activated); zero between calls.
     degrees: Vec<f64>,
-    /// Scratch: per output, its activated slots (bit `k`: slot `k`); zero between calls.
+    /// Scratch: per output, its activated slots (bit `k`: slot `k`); zero between calls;
+    /// unused when `one_word`.
     fired: Vec<u64>,
     /// Scratch: the listed memberships of both cells.
     mu: Vec<f64>,
@@ -345,6 +349,7 @@ impl CellPlan {
             outputs,
             degree_offset,
             interleaved,
+            one_word: slots <= 64,
             samples: vec![0.0; samples],
             row_offset,
         };
@@ -452,11 +457,15 @@ impl CellPlan {
         }
         let p = c0 * second.cells() + c1;
         let span = self.starts[p] as usize..self.starts[p + 1] as usize;
-        match self.conjunction {
-            TNorm::AlgebraicProduct => self.fire(span, |a, b| a * b),
-            _ => self.fire(span, |a, b| if a < b { a } else { b }),
-        }
-        self.defuzzify(system, values, previous);
+        let product = |a: f64, b: f64| a * b;
+        let minimum = |a: f64, b: f64| if a < b { a } else { b };
+        let word = match (self.conjunction, self.one_word) {
+            (TNorm::AlgebraicProduct, true) => self.fire::<true>(span, product),
+            (_, true) => self.fire::<true>(span, minimum),
+            (TNorm::AlgebraicProduct, false) => self.fire::<false>(span, product),
+            _ => self.fire::<false>(span, minimum),
+        };
+        self.defuzzify(system, self.one_word.then_some(word), values, previous);
         true
     }
 
@@ -465,14 +474,23 @@ impl CellPlan {
     /// with the others when `interleaved` is set; an output without a firing takes its
     /// default or previous value, as the general path's.
     #[inline]
-    fn defuzzify(&mut self, system: &FuzzySystem, values: &mut [f64], previous: &mut [f64]) {
+    fn defuzzify(
+        &mut self,
+        system: &FuzzySystem,
+        word: Option<u64>,
+        values: &mut [f64],
+        previous: &mut [f64],
+    ) {
         let mut ranges = [(0usize, 0usize); MAX_INTERLEAVED];
         for (o, out) in system.outputs.iter().enumerate() {
             if values[o].is_finite() {
                 previous[o] = values[o];
             }
-            let fired = std::mem::take(&mut self.fired[o]);
             let first = self.degree_offset[o];
+            let fired = match word {
+                Some(w) => (w >> first) & (u64::MAX >> (64 - self.outputs[o].slots().max(1))),
+                None => std::mem::take(&mut self.fired[o]),
+            };
             let result = if fired == 0 {
                 if out.lock_previous && !previous[o].is_nan() {
                     previous[o]
@@ -571,19 +589,32 @@ impl CellPlan {
         }
     }
 
-    /// Runs the firings `span` into the slot degrees and fired masks, branch-free: a
+    /// Runs the firings `span` into the slot degrees and the fired slots, branch-free: a
     /// firing below fuzzylite's threshold (`d >= 1e-6` is `op::is_gt(d, 0.0)`, and false
-    /// for NaN) raises its slot by `max(degree, 0)`, which leaves it as it is.
+    /// for NaN) raises its slot by `max(degree, 0)`, which leaves it as it is. With
+    /// `ONE_WORD` (all outputs' slots fit in 64 bits, `one_word`) the fired slots are
+    /// returned as bits of the flat slot index, accumulated in a register; otherwise they
+    /// go to the per-output masks `fired` (and 0 is returned).
     #[inline(always)]
-    fn fire(&mut self, span: std::ops::Range<usize>, conjunction: impl Fn(f64, f64) -> f64) {
+    fn fire<const ONE_WORD: bool>(
+        &mut self,
+        span: std::ops::Range<usize>,
+        conjunction: impl Fn(f64, f64) -> f64,
+    ) -> u64 {
+        let mut word = 0;
         for f in &self.firings[span] {
             let d = f.weight * conjunction(self.mu[usize::from(f.a)], self.mu[usize::from(f.b)]);
             let on = d >= op::MACHEPS;
             let v = if on { d } else { 0.0 };
             let slot = &mut self.degrees[f.slot as usize];
             *slot = if *slot > v { *slot } else { v };
-            self.fired[usize::from(f.output)] |= u64::from(on) << f.local;
+            if ONE_WORD {
+                word |= u64::from(on) << f.slot;
+            } else {
+                self.fired[usize::from(f.output)] |= u64::from(on) << f.local;
+            }
         }
+        word
     }
 }
 

@@ -134,6 +134,16 @@ fn mixed_and_single_sampled_outputs_agree_bit_for_bit() {
         .rules
         .retain(|r| !r.consequents.is_empty());
     assert_plan_agrees(single, 5_000, 5);
+    // More than 64 slots in all (unreferenced extra terms): per-output fired masks
+    // instead of one word.
+    let mut wide = lowered_paper_system(Defuzzifier::Centroid { resolution: 100 });
+    for out in &mut wide.outputs {
+        for k in 0..20 {
+            let c = -3.0 + 0.3 * k as f64;
+            out.terms.push(tri(&format!("X{k}"), c - 0.5, c, c + 0.5));
+        }
+    }
+    assert_plan_agrees(wide, 5_000, 7);
 }
 
 /// Output terms that are -0.0 over some samples: the aggregate there is a zero of
