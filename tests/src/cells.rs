@@ -1,6 +1,7 @@
 //! The engine's per-cell plan (runtime/src/fuzzy/cells.rs) on real systems: every model
 //! in models/ and the fuzzylite conformance corpus, each put under the plan's operators
-//! (AND min, implication min, aggregation max, `COG_EXACT`) where its shapes allow. A
+//! (AND min, implication min, aggregation max) with each defuzzifier the plan serves
+//! (`COG_EXACT`, and `COG` at the output's own resolution or 100) where its shapes allow. A
 //! system that then gets a plan must give the same bits by the plan, by the general
 //! fast path and by the reference path on 10 000 seeded points (a tenth beyond the
 //! ranges) and on its inputs' edges (range ends, ±inf, NaN).
@@ -17,10 +18,18 @@ use crate::shared::{shared_dir, workspace_root};
 
 const POINTS: usize = 10_000;
 
-/// `system` under the plan's operators, if the engine accepts it so.
-fn under_plan_operators(mut system: FuzzySystem) -> Option<Engine> {
+/// The defuzzifiers the plan serves, by name: what [`under_plan_operators`] sets.
+const KINDS: [&str; 2] = ["COG_EXACT", "COG"];
+
+/// `system` under the plan's operators with every output's defuzzifier of kind `kind`
+/// (one of [`KINDS`]), if the engine accepts it so.
+fn under_plan_operators(mut system: FuzzySystem, kind: &str) -> Option<Engine> {
     for o in &mut system.outputs {
-        o.defuzzifier = Defuzzifier::ExactCentroid;
+        o.defuzzifier = match (kind, o.defuzzifier) {
+            ("COG_EXACT", _) => Defuzzifier::ExactCentroid,
+            (_, d @ Defuzzifier::Centroid { .. }) => d,
+            _ => Defuzzifier::Centroid { resolution: 100 },
+        };
         o.aggregation = Some(SNorm::Maximum);
     }
     for b in &mut system.rule_blocks {
@@ -100,19 +109,33 @@ fn the_models_get_a_plan_that_agrees_bit_for_bit() {
             continue;
         };
         for system in compiled.systems {
-            let label = format!("{name}/{}", system.name);
-            if let Some(engine) = under_plan_operators(system) {
-                assert_agrees(&label, engine, 0xce11);
-                planned.push(label);
+            if name == "paper-fuzzy-pid.fcl" {
+                // As written (`METHOD : COG`): what the fuzzy-PID tune evaluates.
+                assert!(
+                    Engine::new(system.clone()).has_cell_plan(),
+                    "{name}/{} should get a plan as written",
+                    system.name
+                );
+            }
+            for kind in KINDS {
+                let label = format!("{name}/{} ({kind})", system.name);
+                if let Some(engine) = under_plan_operators(system.clone(), kind) {
+                    assert_agrees(&label, engine, 0xce11);
+                    planned.push(label);
+                }
             }
         }
     }
     eprintln!("systems with a cell plan: {planned:?}");
     for must in ["paper-fuzzy-pid.fcl", "paper-fuzzy-pid-exact.fcl"] {
-        assert!(
-            planned.iter().any(|p| p.starts_with(must)),
-            "{must} should get a plan: {planned:?}"
-        );
+        for kind in KINDS {
+            assert!(
+                planned
+                    .iter()
+                    .any(|p| p.starts_with(must) && p.ends_with(&format!("({kind})"))),
+                "{must} should get a {kind} plan: {planned:?}"
+            );
+        }
     }
 }
 
@@ -152,10 +175,12 @@ fn check_corpus_file(path: &Path) -> Vec<String> {
     };
     let mut planned = Vec::new();
     for system in compiled.systems {
-        let label = format!("{}/{}", path.display(), system.name);
-        if let Some(engine) = under_plan_operators(system) {
-            assert_agrees(&label, engine, 0xc0de);
-            planned.push(label);
+        for kind in KINDS {
+            let label = format!("{}/{} ({kind})", path.display(), system.name);
+            if let Some(engine) = under_plan_operators(system.clone(), kind) {
+                assert_agrees(&label, engine, 0xc0de);
+                planned.push(label);
+            }
         }
     }
     planned

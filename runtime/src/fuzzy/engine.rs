@@ -150,8 +150,8 @@ pub struct Engine {
     exact: ExactScratch,
     /// While [`Engine::explain`] runs: every rule degree and firing of the evaluation.
     trace: Option<Vec<TraceEvent>>,
-    /// The per-cell plan of a two-input exact rule table ([`CellPlan`]), which the fast
-    /// path then takes instead of activation lists.
+    /// The per-cell plan of a two-input rule table with `COG_EXACT` or `COG` outputs
+    /// ([`CellPlan`]), which the fast path then takes instead of activation lists.
     cells: Option<CellPlan>,
 }
 
