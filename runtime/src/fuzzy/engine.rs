@@ -52,11 +52,11 @@ struct Activated {
 
 /// Memberships of one output's terms at the defuzzifier's sample points.
 #[derive(Clone, Debug)]
-struct SampleTable {
+pub(super) struct SampleTable {
     /// `values[t * resolution + i]`: term `t` at sample `i`.
-    values: Vec<f64>,
+    pub(super) values: Vec<f64>,
     /// Per term, the sample range outside which it is exactly 0.
-    nonzero: Vec<(usize, usize)>,
+    pub(super) nonzero: Vec<(usize, usize)>,
 }
 
 /// A rule block whose rules are conjunctions of input propositions under a conjunction
@@ -150,8 +150,8 @@ pub struct Engine {
     exact: ExactScratch,
     /// While [`Engine::explain`] runs: every rule degree and firing of the evaluation.
     trace: Option<Vec<TraceEvent>>,
-    /// The per-cell plan of a two-input exact rule table ([`CellPlan`]), which the fast
-    /// path then takes instead of activation lists.
+    /// The per-cell plan of a two-input rule table with `COG_EXACT` or `COG` outputs
+    /// ([`CellPlan`]), which the fast path then takes instead of activation lists.
     cells: Option<CellPlan>,
 }
 
@@ -227,7 +227,7 @@ impl Engine {
             .iter()
             .map(|p| p.as_deref().and_then(PairwiseTerms::build))
             .collect();
-        let cells = CellPlan::build(&system, &pairwise);
+        let cells = CellPlan::build(&system, &pairwise, &tables);
         let exact = ExactScratch::with_capacity(
             polylines.iter().flatten(),
             consequents.iter().copied().max().unwrap_or(0),
@@ -301,6 +301,12 @@ impl Engine {
     /// qualifies and [`Engine::without_cell_plan`] was not called.
     pub fn has_cell_plan(&self) -> bool {
         self.cells.is_some()
+    }
+
+    /// The per-cell plan the fast path evaluates by, if any: read its
+    /// [`CellPlan::layout`] to emit the same evaluation elsewhere.
+    pub fn cell_plan(&self) -> Option<&CellPlan> {
+        self.cells.as_ref()
     }
 
     /// The same engine with its fast path on the general activation lists even where a

@@ -97,8 +97,91 @@ fn paper_system_agrees_bit_for_bit_on_seeded_and_edge_points() {
 }
 
 #[test]
+fn sampled_paper_systems_agree_bit_for_bit_on_seeded_and_edge_points() {
+    let cog = Defuzzifier::Centroid { resolution: 100 };
+    assert_plan_agrees(lowered_paper_system(cog), 20_000, 2018);
+    // The benchmark's system: peaks `b ± step` that miss their neighbours' by an ulp.
+    assert_plan_agrees(paper_system(cog), 20_000, 2019);
+}
+
+#[test]
 fn variants_agree_bit_for_bit() {
-    let exact = || lowered_paper_system(Defuzzifier::ExactCentroid);
+    variants_agree(Defuzzifier::ExactCentroid);
+}
+
+#[test]
+fn sampled_variants_agree_bit_for_bit() {
+    variants_agree(Defuzzifier::Centroid { resolution: 100 });
+    variants_agree(Defuzzifier::Centroid { resolution: 37 });
+}
+
+/// Outputs of both kinds in one plan (not interleaved), a single output, and an
+/// output range off centre.
+#[test]
+fn mixed_and_single_sampled_outputs_agree_bit_for_bit() {
+    let mut mixed = lowered_paper_system(Defuzzifier::Centroid { resolution: 100 });
+    mixed.outputs[1].defuzzifier = Defuzzifier::ExactCentroid;
+    mixed.outputs[2].defuzzifier = Defuzzifier::Centroid { resolution: 51 };
+    assert_plan_agrees(mixed, 5_000, 4);
+    let mut single = lowered_paper_system(Defuzzifier::Centroid { resolution: 200 });
+    single.outputs.truncate(1);
+    single.outputs[0].min = -2.5;
+    single.outputs[0].max = 4.0;
+    for rule in &mut single.rule_blocks[0].rules {
+        rule.consequents.retain(|c| c.output == 0);
+    }
+    single.rule_blocks[0]
+        .rules
+        .retain(|r| !r.consequents.is_empty());
+    assert_plan_agrees(single, 5_000, 5);
+    // More than 64 slots in all (unreferenced extra terms): per-output fired masks
+    // instead of one word.
+    let mut wide = lowered_paper_system(Defuzzifier::Centroid { resolution: 100 });
+    for out in &mut wide.outputs {
+        for k in 0..20 {
+            let c = -3.0 + 0.3 * k as f64;
+            out.terms.push(tri(&format!("X{k}"), c - 0.5, c, c + 0.5));
+        }
+    }
+    assert_plan_agrees(wide, 5_000, 7);
+}
+
+/// Output terms that are -0.0 over some samples: the aggregate there is a zero of
+/// either sign, depending on the order of the maxima; the plan skips those samples,
+/// which must still give the same bits as the general path's sums over them.
+#[test]
+fn negative_zero_memberships_are_skipped_without_changing_a_bit() {
+    let mut system = lowered_paper_system(Defuzzifier::Centroid { resolution: 100 });
+    for out in &mut system.outputs {
+        let (lo, step) = (out.min, (out.max - out.min) / 6.0);
+        // A -0.0 plateau between the humps, and -0.0 ends.
+        out.terms[3] = NamedTerm::new(
+            "ZE",
+            Term::Discrete {
+                points: vec![
+                    (lo + 2.0 * step, -0.0),
+                    (lo + 2.5 * step, 1.0),
+                    (lo + 2.8 * step, -0.0),
+                    (lo + 3.2 * step, -0.0),
+                    (lo + 3.5 * step, 0.7),
+                    (lo + 4.0 * step, -0.0),
+                ],
+            },
+        );
+    }
+    // Outside its points a discrete term takes its end values: -0.0 at most samples.
+    let out = &system.outputs[0];
+    let dx = (out.max - out.min) / 100.0;
+    let negative_zeros = (0..100)
+        .map(|i| out.terms[3].membership(out.min + (i as f64 + 0.5) * dx, TermContext::EMPTY))
+        .filter(|m| m.to_bits() == (-0.0f64).to_bits())
+        .count();
+    assert!(negative_zeros > 50, "{negative_zeros} samples are -0.0");
+    assert_plan_agrees(system, 5_000, 6);
+}
+
+fn variants_agree(defuzzifier: Defuzzifier) {
+    let exact = || lowered_paper_system(defuzzifier);
     let mut product = exact();
     product.rule_blocks[0].conjunction = Some(TNorm::AlgebraicProduct);
     assert_plan_agrees(product, 5_000, 1);
@@ -163,9 +246,21 @@ fn systems_outside_the_plan_take_the_general_path() {
     let qualifies = |s: FuzzySystem| Engine::new(s).has_cell_plan();
     let exact = || lowered_paper_system(Defuzzifier::ExactCentroid);
     assert!(qualifies(exact()));
-    assert!(!qualifies(lowered_paper_system(Defuzzifier::Centroid {
+    assert!(qualifies(lowered_paper_system(Defuzzifier::Centroid {
         resolution: 100
     })));
+    for other in [
+        Defuzzifier::Bisector { resolution: 100 },
+        Defuzzifier::MeanOfMaximum { resolution: 100 },
+        Defuzzifier::WeightedAverage {
+            kind: WeightedKind::Automatic,
+        },
+    ] {
+        assert!(!qualifies(lowered_paper_system(other)), "{other:?}");
+    }
+    let mut summed = lowered_paper_system(Defuzzifier::Centroid { resolution: 100 });
+    summed.outputs[0].aggregation = Some(SNorm::AlgebraicSum);
+    assert!(!qualifies(summed));
     // Output peaks computed per term (`b ± step`) miss their neighbours' by an ulp: a
     // three-deep overlap, no pairwise closed form, so no plan.
     assert!(!qualifies(paper_system(Defuzzifier::ExactCentroid)));
@@ -197,4 +292,100 @@ fn systems_outside_the_plan_take_the_general_path() {
     let mut overlapping = exact();
     overlapping.outputs[0].terms[3] = tri("ZE", -0.9, 0.0, 0.9);
     assert!(!qualifies(overlapping));
+}
+
+/// The layout describes the plan: every rule whose two terms are non-zero at a point is
+/// among the firings of the point's cell pair, with its own terms, weight, output term
+/// and operand order, in rule order; and every listed term outside a cell is 0 in it.
+#[test]
+fn layout_lists_every_rule_that_can_fire_in_each_cell_pair() {
+    let mut system = lowered_paper_system(Defuzzifier::ExactCentroid);
+    for (r, rule) in system.rule_blocks[0].rules.iter_mut().enumerate() {
+        if r % 5 == 0
+            && let Antecedent::And(l, rr) = &mut rule.antecedent
+        {
+            std::mem::swap(l, rr);
+        }
+    }
+    let engine = Engine::new(system.clone());
+    let layout = engine.cell_plan().expect("qualifies").layout();
+    let block = &system.rule_blocks[0];
+    let operands = |r: usize| match &block.rules[r].antecedent {
+        Antecedent::And(l, rr) => [l, rr].map(|p| match &**p {
+            Antecedent::Proposition(p) => (p.variable, p.term.expect("a term")),
+            _ => unreachable!("a rule table"),
+        }),
+        _ => unreachable!("a rule table"),
+    };
+    let cell_of = |k: usize, x: f64| {
+        let b = &layout.inputs[k].breaks;
+        let j = b.partition_point(|&v| v < x);
+        2 * j + usize::from(b.get(j) == Some(&x))
+    };
+    let mut rng = Pcg64Mcg::seed_from_u64(7);
+    let mut points: Vec<[f64; 2]> = (0..2_000)
+        .map(|_| {
+            [
+                rng.random::<f64>() * 7.0 - 3.5,
+                rng.random::<f64>() * 7.0 - 3.5,
+            ]
+        })
+        .collect();
+    points.extend(
+        layout.inputs[0]
+            .breaks
+            .iter()
+            .zip(&layout.inputs[1].breaks)
+            .map(|(&a, &b)| [a, b]),
+    );
+    let ctx = TermContext::EMPTY;
+    for p in points {
+        let (c0, c1) = (cell_of(0, p[0]), cell_of(1, p[1]));
+        let mu = |k: usize, t: usize| {
+            system.inputs[layout.inputs[k].input].terms[t].membership(p[k], ctx)
+        };
+        for k in 0..2 {
+            let listed = &layout.inputs[k].cells[[c0, c1][k]];
+            for t in 0..system.inputs[layout.inputs[k].input].terms.len() {
+                assert!(
+                    listed.contains(&t) || mu(k, t) == 0.0,
+                    "{p:?}: term {t} of input {k}"
+                );
+            }
+        }
+        let firings = &layout.pairs[c0 * layout.inputs[1].cells.len() + c1];
+        assert!(
+            firings.windows(2).all(|w| w[0].rule <= w[1].rule),
+            "rule order"
+        );
+        for f in firings {
+            let rule = &block.rules[f.rule];
+            let [l, r] = operands(f.rule);
+            assert_eq!(f.swapped, l.0 == VariableRef::Input(layout.inputs[1].input));
+            let (first, second) = if f.swapped { (r, l) } else { (l, r) };
+            assert_eq!([first.1, second.1], f.terms);
+            assert_eq!(f.weight, rule.weight);
+            assert!(
+                rule.consequents
+                    .iter()
+                    .any(|c| (c.output, c.term) == (f.output, f.term)),
+                "rule {}'s consequent",
+                f.rule
+            );
+        }
+        for (r, rule) in block.rules.iter().enumerate() {
+            let [l, rr] = operands(r);
+            let (first, second) = if l.0 == VariableRef::Input(layout.inputs[0].input) {
+                (l, rr)
+            } else {
+                (rr, l)
+            };
+            if rule.enabled && mu(0, first.1) != 0.0 && mu(1, second.1) != 0.0 {
+                assert!(
+                    firings.iter().any(|f| f.rule == r),
+                    "{p:?}: rule {r} missing"
+                );
+            }
+        }
+    }
 }
