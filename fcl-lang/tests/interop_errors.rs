@@ -388,3 +388,40 @@ fn fuzzylite8_refuses_activation_none_and_accumulation() {
         assert_eq!((code, under), ("compat-refused", at), "{line}");
     }
 }
+
+#[test]
+fn the_command_line_compat_wins_over_the_file_with_a_warning() {
+    let text = format!(
+        "# fcl: compat fuzzylite8\n{}",
+        FLL8.replace("  ACTIVATION\n", "")
+    );
+    // No --compat: the file's line decides (the last `k` wins), without a new warning.
+    let read = fll::import_with_compat(&text, None).unwrap();
+    assert!(output_of(&read).contains("0.8"));
+    assert!(
+        read.warnings
+            .iter()
+            .all(|w| w.code != Code::CompatOverridden)
+    );
+    // --compat fuzzylite6 against the line: fuzzylite 6's reading, and the line is named.
+    let six = fll::import_with_compat(&text, Some(fll::Compat::Fuzzylite6)).unwrap();
+    assert!(output_of(&six).contains("0.2") && !output_of(&six).contains("0.8"));
+    let overridden: Vec<_> = six
+        .warnings
+        .iter()
+        .filter(|w| w.code == Code::CompatOverridden)
+        .collect();
+    assert_eq!(overridden.len(), 1, "{:?}", six.warnings);
+    assert_eq!(line_col(&text, overridden[0].span.start), (1, 1));
+    assert_eq!(
+        &text[overridden[0].span.start..overridden[0].span.end],
+        "# fcl: compat fuzzylite8"
+    );
+    // Agreeing with the line: no warning.
+    let same = fll::import_with_compat(&text, Some(fll::Compat::Fuzzylite8)).unwrap();
+    assert!(
+        same.warnings
+            .iter()
+            .all(|w| w.code != Code::CompatOverridden)
+    );
+}

@@ -147,7 +147,7 @@ fn corpus_systems_with_a_plan_agree_bit_for_bit() {
 /// The labels of the systems of one corpus file that got a plan (and agreed).
 fn check_corpus_file(path: &Path) -> Vec<String> {
     let text = std::fs::read_to_string(path).expect("corpus file");
-    let Ok(compiled) = load_systems(&text, ModelFormat::Fll) else {
+    let Ok(compiled) = load_systems(&text, ModelFormat::Fll(None)) else {
         return Vec::new();
     };
     let mut planned = Vec::new();

@@ -108,7 +108,7 @@ fn assert_all_pass(format: ModelFormat) {
 
 #[test]
 fn fll_models_match_fuzzylite_within_1e_6() {
-    assert_all_pass(ModelFormat::Fll);
+    assert_all_pass(ModelFormat::Fll(None));
 }
 
 #[test]

@@ -18,7 +18,7 @@ fn data(name: &str) -> String {
 }
 
 fn load() -> (FuzzySystem, Vec<String>) {
-    let compiled = load_systems(&data("matlab_export.fll"), ModelFormat::Fll)
+    let compiled = load_systems(&data("matlab_export.fll"), ModelFormat::Fll(None))
         .unwrap_or_else(|d| panic!("the MATLAB-style export loads: {d:?}"));
     let codes = compiled
         .warnings

@@ -30,7 +30,7 @@ fn models(dir: &Path, ext: &str, out: &mut Vec<PathBuf>) {
 fn export(file: &File, format: ModelFormat) -> String {
     let desugared = fcl_lang::desugar::desugar(file);
     match format {
-        ModelFormat::Fll => fll::export(&desugared),
+        ModelFormat::Fll(_) => fll::export(&desugared),
         ModelFormat::Fis => fis::export(&desugared),
         ModelFormat::Fcl => unreachable!("only .fll and .fis are round-tripped here"),
     }
@@ -138,7 +138,7 @@ fn round_trip(format: ModelFormat) {
 
 #[test]
 fn fll_import_export_import_is_the_same_system() {
-    round_trip(ModelFormat::Fll);
+    round_trip(ModelFormat::Fll(None));
 }
 
 #[test]

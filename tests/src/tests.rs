@@ -10,6 +10,7 @@ mod convert_corpus;
 mod experiment;
 mod explain;
 mod file_safety;
+mod fuzzylite8;
 mod fuzzylite_exports;
 mod language_docs;
 mod layout;

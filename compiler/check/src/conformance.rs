@@ -12,6 +12,8 @@
 //!
 //! Nothing here reads files: the caller passes text or tables in.
 
+pub mod fuzzylite8;
+
 use fcl_runtime::evaluator::Evaluator;
 
 use fcl_runtime::fuzzy::{Engine, FuzzySystem, NamedTerm, SystemError, TermContext};
@@ -407,6 +409,22 @@ pub struct ReportEntry {
     pub max_error: Option<f64>,
     /// The bound the values were held to, when values were compared.
     pub bound: Option<f64>,
+    /// For an FLL model: the file read as pyfuzzylite 8 reads it, against pyfuzzylite 8's
+    /// outputs ([`fuzzylite8`]); `None` for the other formats.
+    pub fuzzylite8: Option<fuzzylite8::Outcome>,
+}
+
+impl Verdict {
+    /// The report's word for the verdict, and its reason (empty when it passed).
+    fn cells(&self) -> (&'static str, String) {
+        match self {
+            Verdict::Pass => ("pass", String::new()),
+            Verdict::Fail(why) => ("FAIL", why.clone()),
+            Verdict::Unsupported(why) => ("unsupported", why.clone()),
+            Verdict::LoadedOnly => ("loaded", String::new()),
+            Verdict::KnownFailure(why) => ("known failure", why.clone()),
+        }
+    }
 }
 
 /// Renders the report as Markdown: a summary, then one table row per entry, in the order
@@ -427,24 +445,46 @@ pub fn render_report(title: &str, preamble: &str, entries: &[ReportEntry]) -> St
         "{} files: {passed} pass, {failed} fail, {known} known failures (reason given), {unsupported} unsupported, {loaded} loaded and checked only (no reference values).\n\n",
         entries.len()
     ));
-    out.push_str("| file | reference | result | max error | bound | notes |\n");
-    out.push_str("|---|---|---|---|---|---|\n");
+    let eight: Vec<&Verdict> = entries
+        .iter()
+        .filter_map(|e| e.fuzzylite8.as_ref().map(|o| &o.verdict))
+        .collect();
+    let count8 = |f: fn(&Verdict) -> bool| eight.iter().filter(|v| f(v)).count();
+    out.push_str(&format!(
+        "Read as fuzzylite 8 (`--compat fuzzylite8`), against pyfuzzylite 8: {} files, {} pass, {} fail, {} known failures, {} unsupported.\n\n",
+        eight.len(),
+        count8(|v| matches!(v, Verdict::Pass)),
+        count8(|v| matches!(v, Verdict::Fail(_))),
+        count8(|v| matches!(v, Verdict::KnownFailure(_))),
+        count8(|v| matches!(v, Verdict::Unsupported(_))),
+    ));
+    out.push_str(
+        "| file | reference | result | max error | bound | fuzzylite 8 | fuzzylite 8 max error | notes |\n",
+    );
+    out.push_str("|---|---|---|---|---|---|---|---|\n");
+    let number = |v: Option<f64>| v.map_or("–".to_string(), |v| format!("{v:.3e}"));
     for e in entries {
-        let (result, note) = match &e.verdict {
-            Verdict::Pass => ("pass", String::new()),
-            Verdict::Fail(why) => ("FAIL", why.clone()),
-            Verdict::Unsupported(why) => ("unsupported", why.clone()),
-            Verdict::LoadedOnly => ("loaded", String::new()),
-            Verdict::KnownFailure(why) => ("known failure", why.clone()),
+        let (result, mut note) = e.verdict.cells();
+        let (result8, error8) = match &e.fuzzylite8 {
+            Some(o) => {
+                let (word, why) = o.verdict.cells();
+                if !why.is_empty() {
+                    let sep = if note.is_empty() { "" } else { "; " };
+                    note = format!("{note}{sep}fuzzylite 8: {why}");
+                }
+                (word, number(o.max_error))
+            }
+            None => ("–", "–".to_string()),
         };
-        let number = |v: Option<f64>| v.map_or("–".to_string(), |v| format!("{v:.3e}"));
         out.push_str(&format!(
-            "| `{}` | {} | {} | {} | {} | {} |\n",
+            "| `{}` | {} | {} | {} | {} | {} | {} | {} |\n",
             e.file,
             e.reference,
             result,
             number(e.max_error),
             number(e.bound),
+            result8,
+            error8,
             note.replace('|', "\\|").replace('\n', " ")
         ));
     }
@@ -630,6 +670,10 @@ mod tests {
                 verdict: Verdict::Pass,
                 max_error: Some(0.0),
                 bound: Some(1e-6),
+                fuzzylite8: Some(fuzzylite8::Outcome {
+                    verdict: Verdict::Fail("differs".into()),
+                    max_error: Some(0.5),
+                }),
             },
             ReportEntry {
                 file: "b.fcl".into(),
@@ -637,6 +681,7 @@ mod tests {
                 verdict: Verdict::Unsupported("uses a | b".into()),
                 max_error: None,
                 bound: None,
+                fuzzylite8: None,
             },
         ];
         let text = render_report("Conformance", "", &entries);
@@ -645,7 +690,12 @@ mod tests {
                 "2 files: 1 pass, 0 fail, 0 known failures (reason given), 1 unsupported"
             )
         );
-        assert!(text.contains("| `a.fll` | fuzzylite | pass | 0.000e0 | 1.000e-6 |  |"));
-        assert!(text.contains("| `b.fcl` | jFuzzyLogic | unsupported | – | – | uses a \\| b |"));
+        assert!(text.contains(
+            "| `a.fll` | fuzzylite | pass | 0.000e0 | 1.000e-6 | FAIL | 5.000e-1 | fuzzylite 8: differs |"
+        ));
+        assert!(
+            text.contains("| `b.fcl` | jFuzzyLogic | unsupported | – | – | – | – | uses a \\| b |")
+        );
+        assert!(text.contains("against pyfuzzylite 8: 1 files, 0 pass, 1 fail"));
     }
 }

@@ -8,6 +8,7 @@
 use fcl_lang::ast::{File, Span};
 use fcl_lang::diagnostic::{Code, Diagnostic};
 use fcl_lang::interop::Imported;
+use fcl_lang::interop::fll::Compat;
 use fcl_runtime::fuzzy::FuzzySystem;
 
 use crate::lower::{Compiled, lower_file};
@@ -18,8 +19,10 @@ pub enum ModelFormat {
     /// Our language (a superset of IEC 61131-7 FCL, so also fuzzylite's and
     /// jFuzzyLogic's `.fcl`).
     Fcl,
-    /// fuzzylite's FuzzyLite Language.
-    Fll,
+    /// fuzzylite's FuzzyLite Language, read as the fuzzylite version asked for
+    /// (`--compat`, which wins over the file's `# fcl: compat` line), or as the file says
+    /// when `None` (fuzzylite 6 when it says nothing).
+    Fll(Option<Compat>),
     /// MATLAB's Fuzzy Logic Toolbox format.
     Fis,
 }
@@ -29,7 +32,7 @@ impl ModelFormat {
     pub fn from_extension(ext: &str) -> Option<ModelFormat> {
         match ext.to_ascii_lowercase().as_str() {
             "fcl" => Some(ModelFormat::Fcl),
-            "fll" => Some(ModelFormat::Fll),
+            "fll" => Some(ModelFormat::Fll(None)),
             "fis" => Some(ModelFormat::Fis),
             _ => None,
         }
@@ -39,8 +42,17 @@ impl ModelFormat {
     pub fn extension(self) -> &'static str {
         match self {
             ModelFormat::Fcl => "fcl",
-            ModelFormat::Fll => "fll",
+            ModelFormat::Fll(_) => "fll",
             ModelFormat::Fis => "fis",
+        }
+    }
+
+    /// This format read as fuzzylite version `asked` (FLL only: the other formats have
+    /// one reading); `None` leaves the choice to the file.
+    pub fn with_compat(self, asked: Option<Compat>) -> ModelFormat {
+        match self {
+            ModelFormat::Fll(_) => ModelFormat::Fll(asked),
+            other => other,
         }
     }
 }
@@ -59,7 +71,7 @@ fn read_imported(text: &str, format: ModelFormat) -> Result<Imported, Vec<Diagno
     };
     match format {
         ModelFormat::Fcl => fcl_lang::parse(text).map(plain).map_err(|d| vec![d]),
-        ModelFormat::Fll => fcl_lang::interop::fll::import_with_warnings(text),
+        ModelFormat::Fll(asked) => fcl_lang::interop::fll::import_with_compat(text, asked),
         ModelFormat::Fis => fcl_lang::interop::fis::import(text).map(plain),
     }
 }

@@ -12,6 +12,7 @@ use fcl_compiler::lower::lower_file;
 use fcl_compiler::model::{ModelFormat, load_system, load_systems, read_model};
 use fcl_compiler::render::render_plain;
 use fcl_lang::diagnostic::Diagnostic;
+use fcl_lang::interop::fll::Compat;
 use proptest::prelude::*;
 
 /// The fixtures in `fixtures/<kind>` with one of `extensions`, sorted.
@@ -96,7 +97,7 @@ fn diagnose_model(source: &str, format: ModelFormat) -> Vec<Diagnostic> {
     };
     let exported = match format {
         ModelFormat::Fis => fcl_lang::interop::fll::export(&file),
-        ModelFormat::Fcl | ModelFormat::Fll => fcl_lang::interop::fis::export(&file),
+        ModelFormat::Fcl | ModelFormat::Fll(_) => fcl_lang::interop::fis::export(&file),
     };
     diags.extend(exported.err());
     diags
@@ -107,12 +108,18 @@ fn diagnose_model(source: &str, format: ModelFormat) -> Vec<Diagnostic> {
 #[test]
 fn every_model_class_renders_as_snapshotted() {
     let files = fixtures_with("model", &["fcl", "fll", "fis"]);
-    assert_eq!(files.len(), 7, "one fixture per class");
+    assert_eq!(files.len(), 8, "one fixture per class");
     for path in files {
         let class = path.file_stem().unwrap().to_string_lossy().into_owned();
         let name = path.file_name().unwrap().to_string_lossy().into_owned();
         let format = ModelFormat::from_extension(&path.extension().unwrap().to_string_lossy())
             .expect("a model extension");
+        // The one class that needs a command-line choice: `--compat fuzzylite6` against
+        // the fixture's `# fcl: compat fuzzylite8` line.
+        let format = match class.as_str() {
+            "compat-overridden" => format.with_compat(Some(Compat::Fuzzylite6)),
+            _ => format,
+        };
         let source = std::fs::read_to_string(&path).unwrap();
         let diags = diagnose_model(&source, format);
         assert!(

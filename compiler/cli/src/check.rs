@@ -6,8 +6,9 @@ use std::process::ExitCode;
 use fcl_compiler::model::{self, ModelFormat};
 use fcl_lang::ast::Item;
 
+use crate::common::compat::CompatArg;
 use crate::common::diagnostics::{Color, print_diagnostics, render_for_stderr};
-use crate::common::files::{model_format, read_text};
+use crate::common::files::read_text;
 use crate::common::loader::FsLoader;
 use crate::common::stderr::Stderr;
 
@@ -37,6 +38,8 @@ pub struct Args {
     /// line on stdout: the dependency list a build system needs.
     #[arg(long)]
     list_inputs: bool,
+    #[command(flatten)]
+    compat: CompatArg,
 }
 
 /// Whether an .fcl text has IMPORTs or data blocks (VEHICLE, ROAD, EXPERIMENT, ...), which
@@ -76,17 +79,18 @@ pub fn run(args: Args) -> ExitCode {
     let mut failed = false;
     let (mut errors, mut warnings, mut unread) = (0, 0, 0);
     for path in &args.files {
-        let (source, format) = match read_text(path).and_then(|s| Ok((s, model_format(path)?))) {
-            Ok(pair) => pair,
-            Err(message) => {
-                STDERR.say(&message);
-                failed = true;
-                unread += 1;
-                // A file that cannot be read is an error, not a clean file.
-                errors += 1;
-                continue;
-            }
-        };
+        let (source, format) =
+            match read_text(path).and_then(|s| Ok((s, args.compat.format(path)?))) {
+                Ok(pair) => pair,
+                Err(message) => {
+                    STDERR.say(&message);
+                    failed = true;
+                    unread += 1;
+                    // A file that cannot be read is an error, not a clean file.
+                    errors += 1;
+                    continue;
+                }
+            };
         let mut inputs = vec![path.clone()];
         let (file_errors, file_warnings) = if format == ModelFormat::Fcl && has_program(&source) {
             check_program(path, &source, args.color, &mut inputs)

@@ -9,6 +9,7 @@
 //! - [`stderr`]: the one error style, `fcl <command>: <message>` lines and [`Failure`].
 //! - [`diagnostics`]: rendering diagnostics (`error[code]: ...` with file:line:col and a
 //!   caret) for stderr, and [`Color`].
+//! - [`compat`]: `--compat`, which fuzzylite an `.fll` model is read as.
 //! - [`files`]: reading every input (regular files, size-limited), a model's format from
 //!   its extension.
 //! - [`output`]: every file a command writes: checked against the inputs by identity,
@@ -28,6 +29,7 @@
 //! [`Color`]: diagnostics::Color
 //! [`FsLoader`]: loader::FsLoader
 
+pub mod compat;
 pub mod diagnostics;
 pub mod experiments;
 pub mod failures;

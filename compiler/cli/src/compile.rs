@@ -8,6 +8,7 @@ use fcl_codegen::c;
 use fcl_codegen::rust::{self, NumberType, RustOptions, Strategy};
 use fcl_codegen::table::{self, GridKind, GridSize, TableOptions, artifact};
 
+use crate::common::compat::CompatArg;
 use crate::common::output::Outputs;
 use crate::common::stderr::{Failure, Stderr};
 use crate::common::system::load_system;
@@ -76,6 +77,8 @@ pub struct Args {
     /// Where to write.
     #[arg(short = 'o', long = "output", value_name = "OUT")]
     output: PathBuf,
+    #[command(flatten)]
+    compat: CompatArg,
 }
 
 /// What `fcl compile` generates.
@@ -164,7 +167,7 @@ fn worst_point(system: &fcl_runtime::fuzzy::FuzzySystem, bound: &table::ErrorBou
 
 /// Does the work and returns the report for stdout.
 fn compile(args: &Args) -> Result<String, Failure> {
-    let (source, system) = load_system(&args.file, args.block.as_deref(), STDERR)?;
+    let (source, system) = load_system(&args.file, args.compat, args.block.as_deref(), STDERR)?;
     let mut outputs = Outputs::reading(&[&args.file]);
     let name = args.file.display().to_string();
     match args.target {

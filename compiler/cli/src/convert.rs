@@ -15,6 +15,7 @@ use fcl_compiler::model::{self, ModelFormat};
 use fcl_lang::ast::File;
 use fcl_lang::diagnostic::Diagnostic;
 
+use crate::common::compat::CompatArg;
 use crate::common::diagnostics::{Color, render_for_stderr};
 use crate::common::files::{model_format, read_text};
 use crate::common::output::Outputs;
@@ -37,18 +38,22 @@ pub struct Args {
     input: PathBuf,
     /// Where to write it: .fcl, .fll or .fis.
     output: PathBuf,
+    #[command(flatten)]
+    compat: CompatArg,
 }
 
 /// Runs `fcl convert`.
 pub fn run(args: Args) -> ExitCode {
-    match convert(&args.input, &args.output) {
+    match convert(&args.input, &args.output, args.compat) {
         Ok(()) => ExitCode::SUCCESS,
         Err(failure) => STDERR.fail(&failure),
     }
 }
 
-fn convert(input: &Path, output: &Path) -> Result<(), Failure> {
-    let from = model_format(input)?;
+/// Converts `input` (an `.fll` read as `compat` says) to `output`. The FLL written is what
+/// fuzzylite 6 reads, every resolution stated, so it is read back as the file says.
+fn convert(input: &Path, output: &Path, compat: CompatArg) -> Result<(), Failure> {
+    let from = compat.format(input)?;
     let to = model_format(output)?;
     let destination = Outputs::reading(&[input]).plan(output)?;
     let source = read_text(input)?;
@@ -93,7 +98,7 @@ fn export(
         || fcl_compiler::explicit::spell_out(&fcl_lang::desugar::desugar(file), compiled);
     match format {
         ModelFormat::Fcl => Ok(fcl_lang::format_file(file)),
-        ModelFormat::Fll => fcl_lang::interop::fll::export(&explicit()?).map_err(|d| vec![d]),
+        ModelFormat::Fll(_) => fcl_lang::interop::fll::export(&explicit()?).map_err(|d| vec![d]),
         ModelFormat::Fis => fcl_lang::interop::fis::export(&explicit()?).map_err(|d| vec![d]),
     }
 }

@@ -9,6 +9,7 @@ use std::process::ExitCode;
 use fcl_compiler::data::{self, Table, TableFormat};
 use fcl_runtime::fuzzy::Engine;
 
+use crate::common::compat::CompatArg;
 use crate::common::files::read_text;
 use crate::common::stderr::{Failure, Stderr};
 use crate::common::system::load_system;
@@ -64,6 +65,8 @@ pub struct Args {
     /// With --explain: draw each output's aggregate per point as SVG into DIR.
     #[arg(long, value_name = "DIR", requires = "explain")]
     plot: Option<PathBuf>,
+    #[command(flatten)]
+    compat: CompatArg,
 }
 
 /// What `fcl eval` writes.
@@ -165,8 +168,8 @@ pub struct Loaded {
 
 /// Loads `path` and builds an engine for `block` (or the first function block, saying so
 /// on stderr when there are several).
-fn load(path: &Path, block: Option<&str>) -> Result<Loaded, Failure> {
-    let (source, system) = load_system(path, block, STDERR)?;
+fn load(path: &Path, compat: CompatArg, block: Option<&str>) -> Result<Loaded, Failure> {
+    let (source, system) = load_system(path, compat, block, STDERR)?;
     let loaded = Loaded {
         block: system.name.clone(),
         inputs: system.inputs.iter().map(|v| v.name.clone()).collect(),
@@ -214,7 +217,7 @@ fn eval(args: &Args) -> Result<String, Failure> {
         }
         None => (None, None),
     };
-    let mut model = load(&args.file, args.block.as_deref())?;
+    let mut model = load(&args.file, args.compat, args.block.as_deref())?;
     let mut inputs = match table {
         Some(table) => table,
         None => table_from_assignments(&model.inputs, &args.inputs)?,
@@ -258,6 +261,7 @@ fn eval(args: &Args) -> Result<String, Failure> {
             &mut model,
             explain::Request {
                 path: &args.file,
+                compat: args.compat,
                 inputs: &inputs,
                 columns: &columns,
                 format,

@@ -14,6 +14,7 @@ use fcl_compiler::model;
 use fcl_runtime::evaluator::Evaluator;
 use fcl_runtime::fuzzy::{Engine, FuzzySystem};
 
+use crate::common::compat::CompatArg;
 use crate::common::output::Outputs;
 use crate::common::stderr::{Failure, Stderr};
 use crate::common::system::load_systems;
@@ -48,6 +49,8 @@ pub struct Args {
     /// Picture format.
     #[arg(long, value_enum, default_value_t = Format::Svg)]
     format: Format,
+    #[command(flatten)]
+    compat: CompatArg,
 }
 
 /// Runs `fcl plot`.
@@ -64,8 +67,12 @@ pub fn run(args: Args) -> ExitCode {
 }
 
 /// Loads the systems to draw: every block, or the one named.
-fn systems(path: &Path, block: Option<&str>) -> Result<Vec<FuzzySystem>, Failure> {
-    let (_, compiled) = load_systems(path)?;
+fn systems(
+    path: &Path,
+    compat: CompatArg,
+    block: Option<&str>,
+) -> Result<Vec<FuzzySystem>, Failure> {
+    let (_, compiled) = load_systems(path, compat)?;
     match block {
         Some(_) => Ok(vec![
             model::pick_system(&compiled, block).map_err(|e| format!("{}: {e}", path.display()))?,
@@ -76,7 +83,7 @@ fn systems(path: &Path, block: Option<&str>) -> Result<Vec<FuzzySystem>, Failure
 
 /// Draws everything, plans every file before writing any, and returns the paths written.
 fn plot(args: &Args) -> Result<Vec<PathBuf>, Failure> {
-    let systems = systems(&args.file, args.block.as_deref())?;
+    let systems = systems(&args.file, args.compat, args.block.as_deref())?;
     let mut pictures = Vec::new();
     for system in &systems {
         pictures.extend(pictures_of(system, &args.file)?);

@@ -155,6 +155,10 @@ codes! {
     /// `--compat fuzzylite8` (or a `# fcl: compat fuzzylite8` line), `activation: none`
     /// and fuzzylite 5's `accumulation:`. fuzzylite 6, the default, reads both.
     CompatRefused = "compat-refused", Error;
+    /// An FLL file's `# fcl: compat NAME` line naming another version than `--compat`:
+    /// the command line wins (it is the user's choice for this run), and the line is
+    /// pointed at so that the disagreement is seen.
+    CompatOverridden = "compat-overridden", Warning;
     /// A model the target format (FLL or FIS) cannot express: a hedge, rule form, weight,
     /// defuzzifier, shorthand or setting without an equivalent there, or a rule naming a
     /// variable or term the model does not declare.

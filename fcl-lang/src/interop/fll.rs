@@ -10,7 +10,9 @@ mod export;
 mod import;
 
 pub use export::export;
-pub use import::{import, import_as, import_with_warnings};
+pub use import::{import, import_as, import_with_compat, import_with_warnings};
+
+use crate::ast::Span;
 
 /// Which fuzzylite an FLL file is read as: the two differ on files both accept.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -45,14 +47,15 @@ impl Compat {
     /// The version a file asks for with a comment line `# fcl: compat NAME` before its
     /// `Engine:` line, so that a file carries how it is meant to be read.
     pub fn declared_in(source: &str) -> Option<Compat> {
-        source
-            .lines()
-            .map(str::trim)
-            .take_while(|l| !l.starts_with("Engine:"))
-            .filter_map(|l| l.strip_prefix('#'))
-            .filter_map(|l| l.trim().strip_prefix("fcl:"))
-            .filter_map(|l| l.trim().strip_prefix("compat"))
-            .find_map(|l| Compat::lookup(l.trim()))
+        Declared::find(source).map(|d| d.compat)
+    }
+
+    /// The name `--compat` and the `# fcl: compat` line spell this version with.
+    pub fn name(self) -> &'static str {
+        match self {
+            Compat::Fuzzylite6 => Compat::NAMES[0],
+            Compat::Fuzzylite8 => Compat::NAMES[1],
+        }
     }
 
     /// Whether a repeated term name keeps its last definition (else its first).
@@ -67,5 +70,43 @@ impl std::fmt::Display for Compat {
             Compat::Fuzzylite6 => "fuzzylite 6",
             Compat::Fuzzylite8 => "fuzzylite 8",
         })
+    }
+}
+
+/// A file's own `# fcl: compat NAME` line: the version it names and where, so that a
+/// command-line choice that differs can point at it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Declared {
+    /// The version the line names.
+    pub compat: Compat,
+    /// The line's span (without its line break).
+    pub span: Span,
+}
+
+impl Declared {
+    /// The first `# fcl: compat NAME` line before `Engine:` naming a known version.
+    pub fn find(source: &str) -> Option<Declared> {
+        let mut start = 0;
+        for raw in source.split_inclusive('\n') {
+            let line = raw.trim_end_matches(['\n', '\r']);
+            let at = start;
+            start += raw.len();
+            let trimmed = line.trim();
+            if trimmed.starts_with("Engine:") {
+                return None;
+            }
+            let compat = trimmed
+                .strip_prefix('#')
+                .and_then(|l| l.trim().strip_prefix("fcl:"))
+                .and_then(|l| l.trim().strip_prefix("compat"))
+                .and_then(|l| Compat::lookup(l.trim()));
+            if let Some(compat) = compat {
+                return Some(Declared {
+                    compat,
+                    span: Span::new(at, at + line.len()),
+                });
+            }
+        }
+        None
     }
 }

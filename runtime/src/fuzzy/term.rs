@@ -210,8 +210,9 @@ pub enum Term {
         /// Standard deviation of the right half.
         std_dev2: f64,
     },
-    /// jFuzzyLogic's `dsigm`: signed difference `s(gain1, center1) - s(gain2, center2)`,
-    /// without fuzzylite's absolute value.
+    /// jFuzzyLogic's `DSIGM`: `max(0, s(gain1, center1) - s(gain2, center2))`, as its
+    /// `MembershipFunctionDifferenceSigmoidal` computes it: clamped at 0 where the second
+    /// sigmoid is the higher, where fuzzylite's `SigmoidDifference` takes `|s1 - s2|`.
     DifferenceSigmoidal {
         /// Slope of the first sigmoid.
         gain1: f64,
@@ -487,7 +488,11 @@ impl Term {
                 center1,
                 gain2,
                 center2,
-            } => sigmoid(x, gain1, center1) - sigmoid(x, gain2, center2),
+            } => {
+                // Not `f64::max`, which turns a NaN into 0; Java's `Math.max` keeps NaN.
+                let difference = sigmoid(x, gain1, center1) - sigmoid(x, gain2, center2);
+                if difference < 0.0 { 0.0 } else { difference }
+            }
             Term::Singletons { ref points } => points
                 .iter()
                 .find(|(px, _)| *px == x)

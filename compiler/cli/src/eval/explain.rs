@@ -15,7 +15,7 @@ use fcl_runtime::fuzzy::FuzzySystem;
 use fcl_runtime::fuzzy::engine::Explanation;
 
 use super::{Loaded, STDERR};
-use crate::common::files::model_format;
+use crate::common::compat::CompatArg;
 use crate::common::output::Outputs;
 use crate::common::stderr::Failure;
 
@@ -32,6 +32,8 @@ pub enum Format {
 pub struct Request<'a> {
     /// The model file (for messages and the rules' sources).
     pub path: &'a Path,
+    /// How an `.fll` model file is read (as when it was loaded).
+    pub compat: CompatArg,
     /// The points, one per row.
     pub inputs: &'a Table,
     /// The column of each input in `inputs`, in the system's input order.
@@ -80,7 +82,7 @@ impl Point<'_> {
 /// evaluates them) and returns what goes to stdout; writes the plots.
 pub fn explain(model: &mut Loaded, request: Request<'_>) -> Result<String, Failure> {
     let system = model.engine.system().clone();
-    let sources = sources_of(&model.source, request.path, &system)?;
+    let sources = sources_of(&model.source, request.path, request.compat, &system)?;
     let mut x = vec![0.0; system.inputs.len()];
     let mut points = Vec::with_capacity(request.inputs.rows.len());
     for (k, row) in request.inputs.rows.iter().enumerate() {
@@ -110,8 +112,13 @@ pub fn explain(model: &mut Loaded, request: Request<'_>) -> Result<String, Failu
 }
 
 /// The sources of `system`'s rules, flat in rule order.
-fn sources_of(source: &str, path: &Path, system: &FuzzySystem) -> Result<Vec<RuleSource>, Failure> {
-    let format = model_format(path)?;
+fn sources_of(
+    source: &str,
+    path: &Path,
+    compat: CompatArg,
+    system: &FuzzySystem,
+) -> Result<Vec<RuleSource>, Failure> {
+    let format = compat.format(path)?;
     let file = read_model(source, format)
         .map_err(|_| format!("{}: cannot read the model again", path.display()))?;
     let rules = rule_sources(&file)

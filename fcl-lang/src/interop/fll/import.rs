@@ -5,7 +5,7 @@ use super::super::text::{
     self, Word, ident, is_name, lines, number, parse_number, setting, word_value,
 };
 use super::super::{Imported, formula, rules};
-use super::Compat;
+use super::{Compat, Declared};
 use crate::ast::{self, Expr, Point, Shape, Span, Term, Value};
 use crate::diagnostic::{Code, Diagnostic};
 use crate::vocab::{
@@ -40,6 +40,51 @@ pub fn import_with_warnings(source: &str) -> Result<Imported, Vec<Diagnostic>> {
 /// which wins over `compat`.
 pub fn import_as(source: &str, compat: Compat) -> Result<Imported, Vec<Diagnostic>> {
     let compat = Compat::declared_in(source).unwrap_or(compat);
+    read(source, compat, Vec::new())
+}
+
+/// Reads fuzzylite's FLL as the command line asks: `asked` (`--compat`) wins over the
+/// file's `# fcl: compat` line, with a `compat-overridden` warning at that line when the
+/// two differ; without `asked` the file's line decides, else fuzzylite 6.
+pub fn import_with_compat(
+    source: &str,
+    asked: Option<Compat>,
+) -> Result<Imported, Vec<Diagnostic>> {
+    let declared = Declared::find(source);
+    let Some(asked) = asked else {
+        return read(
+            source,
+            declared.map_or(Compat::default(), |d| d.compat),
+            Vec::new(),
+        );
+    };
+    let warnings = declared
+        .filter(|d| d.compat != asked)
+        .map(|d| overridden(d, asked))
+        .into_iter()
+        .collect();
+    read(source, asked, warnings)
+}
+
+/// The warning for a `# fcl: compat` line that `--compat` overrides.
+fn overridden(declared: Declared, asked: Compat) -> Diagnostic {
+    Diagnostic::warning(
+        Code::CompatOverridden,
+        format!(
+            "the file asks to be read as {}, but --compat reads it as {asked}",
+            declared.compat
+        ),
+        declared.span,
+    )
+    .with_label(format!("ignored: --compat {} wins", asked.name()))
+    .with_note("the command line wins over the file; drop --compat to read it as the file says")
+}
+
+fn read(
+    source: &str,
+    compat: Compat,
+    warnings: Vec<Diagnostic>,
+) -> Result<Imported, Vec<Diagnostic>> {
     let mut state = State {
         compat,
         engine: EngineDraft {
@@ -49,7 +94,7 @@ pub fn import_as(source: &str, compat: Compat) -> Result<Imported, Vec<Diagnosti
         lock_previous: Vec::new(),
         section: Section::None,
         errors: Vec::new(),
-        warnings: Vec::new(),
+        warnings,
     };
     for line in lines(source) {
         let content = match line.text.find('#') {
@@ -702,7 +747,8 @@ fn refused(compat: Compat, at: Word<'_>, what: &str, why: &str) -> Diagnostic {
     )
     .with_label(why.to_string())
     .with_note(format!(
-        "read as {compat} (the file's `# fcl: compat` line); fuzzylite 6 accepts it"
+        "read as {compat} (by --compat or the file's `# fcl: compat` line); fuzzylite 6 \
+         accepts it"
     ))
 }
 

@@ -312,7 +312,20 @@ fn jfuzzylogic_shapes_differ_where_documented() {
         gain2: 5.0,
         center2: -1.0,
     };
-    assert!(mu(ds, 0.0) < 0.0);
+    // jFuzzyLogic's MembershipFunctionDifferenceSigmoidal: max(0, s1 - s2). At x = 0 the
+    // second sigmoid (centre -1) is the higher: s1 = 1/(1+e^5), s2 = 1/(1+e^-5), so 0.
+    assert_eq!(mu(ds.clone(), 0.0), 0.0);
+    // Where the first is the higher (gains of opposite sign: a bump), the difference.
+    let bump = Term::DifferenceSigmoidal {
+        gain1: 5.0,
+        center1: -1.0,
+        gain2: 5.0,
+        center2: 1.0,
+    };
+    let s = |x: f64, a: f64, c: f64| 1.0 / (1.0 + (-a * (x - c)).exp());
+    close(mu(bump.clone(), 0.0), s(0.0, 5.0, -1.0) - s(0.0, 5.0, 1.0));
+    close(mu(bump, 0.5), s(0.5, 5.0, -1.0) - s(0.5, 5.0, 1.0));
+    assert_eq!(mu(ds, -3.0), 0.0);
     let s = || Term::Singletons {
         points: vec![(1.0, 0.5), (2.0, 1.0)],
     };
