@@ -97,3 +97,57 @@ fn fuzzylite8_mode_reproduces_pyfuzzylite_8_within_1e_6() {
     };
     assert_eq!(known, expected_known, "every known divergence was seen");
 }
+
+/// `fcl eval FILE -i x=-0.9 EXTRA...` in `dir`: the `z = ...` line and stderr.
+fn eval_z(dir: &Path, file: &str, extra: &[&str]) -> (String, String) {
+    let mut args = vec!["eval", file, "-i", "x=-0.9"];
+    args.extend_from_slice(extra);
+    let out = crate::cli::fcl(dir, &args);
+    assert!(out.status.success(), "{args:?}: {out:?}");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let line = stdout
+        .lines()
+        .find(|l| l.starts_with("z = "))
+        .unwrap_or_else(|| panic!("no z in {stdout}"))
+        .to_string();
+    (line, String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+/// `fcl eval` on our repeated-term model at x = -0.9, where only the rule on `neg` fires:
+/// `z is a` is 0.2 read as fuzzylite 6 (the first `a`) and 0.9 as fuzzylite 8 (the last).
+#[test]
+fn the_compat_flag_reaches_eval_and_wins_over_the_file_with_a_warning() {
+    let dir = tempfile::tempdir().unwrap();
+    let dir = dir.path();
+    let model = workspace_root().join("tests/data/fuzzylite8/models/repeated_terms.fll");
+    let text = std::fs::read_to_string(&model).unwrap();
+    std::fs::write(dir.join("plain.fll"), &text).unwrap();
+    let declared = format!("# fcl: compat fuzzylite8\n{text}");
+    std::fs::write(dir.join("declared.fll"), declared).unwrap();
+    let (six, eight) = ("z = 0.200000000", "z = 0.900000000");
+    assert_eq!(eval_z(dir, "plain.fll", &[]).0, six);
+    assert_eq!(eval_z(dir, "plain.fll", &["--compat", "fuzzylite6"]).0, six);
+    assert_eq!(
+        eval_z(dir, "plain.fll", &["--compat", "fuzzylite8"]).0,
+        eight
+    );
+    // The file's line decides without the flag, silently.
+    let (line, stderr) = eval_z(dir, "declared.fll", &[]);
+    assert_eq!(line, eight);
+    assert!(!stderr.contains("compat-overridden"), "{stderr}");
+    // The flag wins over the line, and says so at the line.
+    let (line, stderr) = eval_z(dir, "declared.fll", &["--compat", "fuzzylite6"]);
+    assert_eq!(line, six);
+    assert!(
+        stderr.contains("warning[compat-overridden]") && stderr.contains("declared.fll:1:1"),
+        "{stderr}"
+    );
+    // A wrong value: clap's error with the values and the nearest one.
+    let out = crate::cli::fcl(dir, &["check", "--compat", "fuzzylite7", "plain.fll"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(
+        stderr.contains("fuzzylite6, fuzzylite8") && stderr.contains("a similar value exists"),
+        "{stderr}"
+    );
+}
