@@ -128,7 +128,7 @@ fn convert_never_writes_a_file_fcl_cannot_read_and_keeps_the_numbers() {
     paths.sort();
     assert!(paths.len() >= 100, "the whole corpus, got {}", paths.len());
     let dir = tempfile::tempdir().unwrap();
-    let targets = [ModelFormat::Fcl, ModelFormat::Fll, ModelFormat::Fis];
+    let targets = [ModelFormat::Fcl, ModelFormat::Fll(None), ModelFormat::Fis];
     let mut tallies: Vec<Tally> = targets.iter().map(|_| Tally::default()).collect();
     let mut from_jfuzzylogic_to_fll = 0;
     for path in &paths {
@@ -189,7 +189,7 @@ fn convert_never_writes_a_file_fcl_cannot_read_and_keeps_the_numbers() {
                     "{relative} -> {target:?}: the converted model evaluates differently, {at}\n{text}"
                 );
             }
-            if relative.starts_with("jfuzzylogic") && *target == ModelFormat::Fll {
+            if relative.starts_with("jfuzzylogic") && *target == ModelFormat::Fll(None) {
                 from_jfuzzylogic_to_fll += 1;
             }
             tally.converted += 1;
