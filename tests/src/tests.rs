@@ -26,3 +26,4 @@ mod table_backend;
 mod tune;
 mod tune_compare;
 mod tune_imports;
+mod tune_stationary;

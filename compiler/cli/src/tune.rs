@@ -12,7 +12,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use crate::common::plot::{Figure, Series, render_svg};
-use fcl_tune::block::{Goal, TuneSpec};
+use fcl_tune::block::{Goal, Method, TuneSpec};
 use fcl_tune::edit::{tuned_source, written_values};
 use fcl_tune::experiment::ExperimentProblem;
 use fcl_tune::problem::{Evaluation, Objective};
@@ -158,7 +158,10 @@ fn tune(args: &Args) -> Result<ExitCode, Failure> {
     // Every iteration (every evaluation of a rule-table search) simulates each scenario.
     let rounds = (spec.rule_table.as_ref()).map_or(spec.settings.max_iterations, |t| t.evaluations);
     let repeats = spec.seeds.len() as f64 * rounds as f64;
-    args.limit.check([&spec.experiment], repeats)?;
+    // The stationary analysis simulates nothing, so the step limits do not apply to it.
+    if spec.method == Method::Simulation {
+        args.limit.check([&spec.experiment], repeats)?;
+    }
     let mut inputs = vec![args.file.clone()];
     inputs.extend(loader.paths());
     let mut outputs = Outputs::reading(&inputs);
@@ -181,7 +184,7 @@ fn tune(args: &Args) -> Result<ExitCode, Failure> {
         &output,
     )?;
     STDERR.say(&format!(
-        "`{}`: {} {}, {} scenarios ({} roads x {} speeds x seeds {:?})",
+        "`{}`: {} {}, {} scenarios ({} roads x {} speeds x seeds {:?}){}",
         spec.name,
         (spec.rule_table.as_ref()).map_or(spec.parameters.len(), |t| t.edit.cells.len()),
         if spec.rule_table.is_some() {
@@ -192,7 +195,11 @@ fn tune(args: &Args) -> Result<ExitCode, Failure> {
         spec.experiment.roads.len() * spec.experiment.speeds.len() * spec.seeds.len(),
         spec.experiment.roads.len(),
         spec.experiment.speeds.len(),
-        spec.seeds
+        spec.seeds,
+        match spec.method {
+            Method::Simulation => "",
+            Method::Stationary => ", from the exact stationary analysis (no runs)",
+        }
     ));
     let started = Instant::now();
     let problem = ExperimentProblem::new(&spec).map_err(|e| e.to_string())?;
@@ -527,6 +534,7 @@ fn report(
         "experiment": spec.experiment.name,
         "controller": spec.experiment.controllers[spec.controller].name,
         "seeds": spec.seeds,
+        "method": method_name(spec.method),
         "feasible": feasible,
         "stop": outcome.stop.describe(),
         "iterations": outcome.history.len() - 1,
@@ -549,4 +557,12 @@ fn report(
             "evaluations": i.evaluations, "failure": i.failure,
         })).collect::<Vec<_>>(),
     })
+}
+
+/// The method as written in a TUNE block, for reports.
+pub(crate) fn method_name(method: Method) -> &'static str {
+    match method {
+        Method::Simulation => "SIMULATION",
+        Method::Stationary => "STATIONARY",
+    }
 }

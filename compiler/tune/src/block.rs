@@ -30,6 +30,7 @@
 mod bound;
 mod controller;
 mod function_block;
+mod method;
 mod objective;
 mod rule_table;
 mod runs;
@@ -70,6 +71,7 @@ pub const KEYS: &[&str] = &[
     "LQ_FORCE_RMS",
     "EVALUATIONS",
     "SEARCH_SEED",
+    "METHOD",
 ];
 
 /// A lowered TUNE block.
@@ -103,6 +105,19 @@ pub struct TuneSpec {
     /// The search over rule-table cells, when the VARY statements name them (then
     /// `parameters` is empty).
     pub rule_table: Option<crate::ruletable::TableTune>,
+    /// Where the objective and constraints come from.
+    pub method: Method,
+}
+
+/// Where a TUNE block's objective and constraints come from (`METHOD := ...;`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Method {
+    /// Simulated runs of every scenario (the default): any controller, road and metric.
+    #[default]
+    Simulation,
+    /// The exact stationary (Lyapunov) analysis of each road and speed, for linear
+    /// controllers on random roads: no sampling noise, and thousands of times faster.
+    Stationary,
 }
 
 /// One varied setting.
@@ -298,6 +313,10 @@ fn lower_one(
         uses_passive,
         uses_lq,
     } = objective::Statements::read(&keys, diags);
+    let metrics: Vec<Metric> = (targets.iter().map(|(t, _)| t.metric))
+        .chain(terms.iter().flat_map(|(t, _)| t.iter().map(|t| t.metric)))
+        .chain(limits.iter().map(|l| l.metric))
+        .collect();
     let goal = objective::goal(targets, terms, &keys, diags);
     let lq_force_rms = lq_force_rms(&keys, uses_lq, diags);
     let reference = reference?;
@@ -309,6 +328,7 @@ fn lower_one(
     }
     let params = params?;
     runs::check_reference(&keys, file, &experiment, reference, &params, diags)?;
+    let method = method::method(&keys, &experiment, reference, &params, &metrics, diags)?;
     Some(TuneSpec {
         name: b.name.name.clone(),
         experiment,
@@ -323,6 +343,7 @@ fn lower_one(
         constraints: limits,
         settings: settings?,
         lq_force_rms,
+        method,
     })
 }
 

@@ -23,6 +23,7 @@
 // Diagnostics are the cold path and are returned by value throughout the compiler.
 #![allow(clippy::result_large_err)]
 
+pub mod lq_limit;
 pub mod run;
 pub mod starts;
 pub mod validation;

@@ -5,6 +5,9 @@
 //! The reference (passive) runs do not depend on the parameters and are simulated once.
 //! When a function block's numbers are varied, each point's controller is re-lowered once
 //! from the edited block ([`super::term::FunctionBlockEdit`]) and cloned into its runs.
+//! With `METHOD := STATIONARY` every run is replaced by the exact stationary analysis of
+//! its road and speed ([`super::stationary`]), the reference's too, so both sides of every
+//! ratio are computed the same way.
 //! `evaluate_many` spreads points × scenarios over the rayon pool and then reduces each
 //! point's runs sequentially, in scenario order, so results do not depend on scheduling.
 
@@ -16,13 +19,14 @@ use fcl_runtime::metrics::Metrics;
 use fcl_runtime::road::RoadSpec;
 use fcl_runtime::sim::{Scenario, SimError, simulate};
 
-use super::block::{Bound, Goal, Limit, Target, Term, TuneSpec, Varied};
+use super::block::{Bound, Goal, Limit, Method, Target, Term, TuneSpec, Varied};
 use super::metric::Metric;
 use super::problem::{Evaluation, EvaluationError, Objective, Parameter, Problem, Residual};
 use super::term::{EditError, FunctionBlockEdit};
 use fcl_experiment::Cell;
 use fcl_experiment::overrides::{OverrideError, Tunable, with_overrides};
 use fcl_lq::{LqError, equal_constraints};
+use fcl_runtime::analysis::AnalysisError;
 use fcl_runtime::control::ControllerSpec;
 
 /// What one scenario is: its road, speed and base seed (for reports).
@@ -43,6 +47,9 @@ pub enum SetupError {
     /// A run of the reference controller failed.
     #[error("reference run: {0}")]
     ReferenceRun(SimError),
+    /// The stationary analysis of the reference controller failed.
+    #[error("reference: {0}")]
+    ReferenceAnalysis(AnalysisError),
     /// A bound uses `LQ` on a road that is not random.
     #[error("LQ is defined on random roads only")]
     LqRoad,
@@ -84,6 +91,16 @@ pub enum PointError {
         /// Why.
         error: SimError,
     },
+    /// The stationary analysis of the tuned controller failed (e.g. an unstable loop).
+    #[error("{road} at {speed} m/s: {error}")]
+    Analysis {
+        /// The scenario's ROAD block.
+        road: String,
+        /// Its speed (m/s).
+        speed: f64,
+        /// Why.
+        error: AnalysisError,
+    },
     /// A bound or a term uses `PASSIVE` but no reference was run.
     #[error("no reference run")]
     NoReference,
@@ -112,6 +129,7 @@ pub struct ExperimentProblem {
     labels: Vec<ScenarioLabel>,
     reference: Option<Vec<Metrics>>,
     lq: Vec<f64>,
+    method: Method,
 }
 
 impl ExperimentProblem {
@@ -120,7 +138,7 @@ impl ExperimentProblem {
     pub fn new(spec: &TuneSpec) -> Result<Self, SetupError> {
         let scenarios = Scenarios::of(spec);
         let reference = match spec.reference {
-            Some(_) => Some(simulate_references(scenarios.reference)?),
+            Some(_) => Some(reference_metrics(scenarios.reference, spec.method)?),
             None => None,
         };
         let lq = lq_optima(spec, &scenarios.tuned)?;
@@ -146,6 +164,7 @@ impl ExperimentProblem {
             labels: scenarios.labels,
             reference,
             lq,
+            method: spec.method,
         })
     }
 
@@ -252,13 +271,14 @@ impl ExperimentProblem {
         scenario.controller =
             with_overrides(&scenario.controller, &self.overrides(x), self.error_sign)
                 .map_err(PointError::Settings)?;
-        simulate(&scenario, &mut |_| {})
-            .map(|r| r.metrics)
-            .map_err(|error| PointError::Run {
-                road: self.labels[k].road.clone(),
-                speed: self.labels[k].speed,
-                error,
-            })
+        let (road, speed) = (self.labels[k].road.clone(), self.labels[k].speed);
+        match self.method {
+            Method::Simulation => simulate(&scenario, &mut |_| {})
+                .map(|r| r.metrics)
+                .map_err(|error| PointError::Run { road, speed, error }),
+            Method::Stationary => super::stationary::metrics(&scenario)
+                .map_err(|error| PointError::Analysis { road, speed, error }),
+        }
     }
 
     /// The CONTROLLER settings varied at `x`, as overrides.
@@ -474,16 +494,23 @@ impl Scenarios {
     }
 }
 
-/// The reference controller's metrics on each of its `runs` (in parallel); the first
-/// failure in scenario order when any fails.
-fn simulate_references(runs: Vec<Scenario>) -> Result<Vec<Metrics>, SetupError> {
-    let runs: Vec<Result<Metrics, SimError>> = runs
-        .into_par_iter()
-        .map(|s| simulate(&s, &mut |_| {}).map(|r| r.metrics))
-        .collect();
-    runs.into_iter()
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(SetupError::ReferenceRun)
+/// The reference controller's metrics on each of its `runs` (simulated in parallel, or
+/// analysed); the first failure in scenario order when any fails.
+fn reference_metrics(runs: Vec<Scenario>, method: Method) -> Result<Vec<Metrics>, SetupError> {
+    match method {
+        Method::Simulation => {
+            let runs: Vec<Result<Metrics, SimError>> = runs
+                .into_par_iter()
+                .map(|s| simulate(&s, &mut |_| {}).map(|r| r.metrics))
+                .collect();
+            runs.into_iter()
+                .collect::<Result<Vec<_>, _>>()
+                .map_err(SetupError::ReferenceRun)
+        }
+        Method::Stationary => (runs.iter())
+            .map(|s| super::stationary::metrics(s).map_err(SetupError::ReferenceAnalysis))
+            .collect(),
+    }
 }
 
 /// The equal-constraints LQ optimum of RMS(vertical) per scenario (empty when no bound

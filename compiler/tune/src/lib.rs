@@ -9,6 +9,8 @@
 //! - [`term`]: VARY paths into a FUNCTION_BLOCK's numbers, re-lowered at each evaluation;
 //! - [`experiment`]: a TUNE block as a [`problem::Problem`] (simulations with common
 //!   random numbers, in parallel);
+//! - [`stationary`]: `METHOD := STATIONARY`, a scenario's metrics from the exact
+//!   stationary analysis instead of a run;
 //! - [`edit`]: writing tuned values back into the source text;
 //! - [`ruletable`]: VARY over a RULETABLE's consequents, a discrete space searched by
 //!   seeded coordinate descent within an evaluation budget.
@@ -27,6 +29,7 @@ pub mod problem;
 pub mod qp;
 pub mod ruletable;
 pub mod sqp;
+pub mod stationary;
 pub mod term;
 
 use fcl_experiment::SourceLoader;

@@ -235,6 +235,11 @@ codes! {
     /// searched: a term the output does not define, a term listed twice, fewer than two
     /// choices, or a cell whose written term is not among its choices.
     TuneTerm = "tune-term", Error;
+    /// A `TUNE` block's `METHOD := STATIONARY;` that the exact stationary analysis cannot
+    /// serve: the tuned or reference controller is not linear (fuzzy, fuzzy-PID), a road is
+    /// not a random road with the Padé rear model, the car's actuator force is limited, a
+    /// metric has no stationary value (`PEAK`), or the block searches a rule table.
+    TuneMethod = "tune-method", Error;
     /// A `COMPARE` block whose `TUNES` cannot be compared: a name that is no TUNE block,
     /// a TUNE block listed twice or in two comparisons, two TUNE blocks tuning the same
     /// controller, or validation seeds that are also tuning seeds.

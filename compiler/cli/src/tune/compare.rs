@@ -233,6 +233,22 @@ fn print_table(compare: &CompareSpec, tunes: &[TuneSpec], tuned: &[Tuned], elaps
             },
         );
     }
+    if let Some(t) = tuned.first() {
+        match &t.validation.lq_limit {
+            Ok(m) => println!(
+                "LQ fraction: of the reduction attainable by LQ under the same constraints ({}; \
+                 force: {}; not constrained: {})",
+                m.mapped.join(", "),
+                m.force,
+                if m.unconstrained.is_empty() {
+                    "nothing".to_string()
+                } else {
+                    m.unconstrained.join(", ")
+                }
+            ),
+            Err(why) => println!("LQ fraction: none, {why}"),
+        }
+    }
     println!("paired differences of the validation objective (row − column), same roads:");
     print!("{:<18}", "");
     for t in tuned {
@@ -282,6 +298,7 @@ fn report(
                 "name": name(t),
                 "tune": spec.name,
                 "kind": kind(spec),
+                "method": super::method_name(spec.method),
                 "parameters": spec.parameters.iter().zip(values)
                     .map(|(p, x)| (p.path.clone(), json!(x)))
                     .collect::<serde_json::Map<_, _>>(),
@@ -310,6 +327,12 @@ fn report(
                         .collect::<serde_json::Map<_, _>>(),
                 },
                 "lq_fraction": if v.lq_fraction.len() > 1 { est(estimate(&v.lq_fraction)) } else { json!(null) },
+                "lq_limit": match &v.lq_limit {
+                    Ok(m) => json!({
+                        "constraints": m.mapped, "force": m.force, "unconstrained": m.unconstrained,
+                    }),
+                    Err(why) => json!({ "none": why.to_string() }),
+                },
             })
         })
         .collect();

@@ -3,11 +3,13 @@
 //! result; then every tuned controller re-simulated on the validation seeds and durations.
 
 use fcl_runtime::metrics::Metrics;
+use fcl_runtime::road::RoadSpec;
 
 use super::CompareSpec;
+use super::lq_limit::{self, Mapping, NoLimit};
 use super::starts::latin_hypercube;
 use super::validation::{Estimate, estimate, paired, per_seed};
-use crate::block::{Goal, TuneSpec, Varied};
+use crate::block::{Goal, Method, TuneSpec, Varied};
 use crate::experiment::{ExperimentProblem, PointError, SetupError};
 use crate::metric::{Metric, Signal, Statistic};
 use crate::problem::{Evaluation, EvaluationError, Parameter, Problem};
@@ -88,9 +90,11 @@ pub struct Validation {
     /// Per constraint (label, per-seed worst value over its limit).
     pub constraints: Vec<(String, Vec<f64>)>,
     /// Per seed, the fraction of the attainable reduction of RMS(vertical) from the
-    /// reference to the equal-constraints LQ optimum, `(P − C) / (P − LQ)`; empty
-    /// without `LQ_FORCE_RMS`.
+    /// reference to the LQ optimum under the same constraints ([`super::lq_limit`]),
+    /// `(P − C) / (P − LQ)`; empty when there is no such limit (`lq_limit` says why).
     pub lq_fraction: Vec<f64>,
+    /// Which constraints the LQ limit maps, or why there is none.
+    pub lq_limit: Result<Mapping, NoLimit>,
 }
 
 impl Validation {
@@ -245,6 +249,8 @@ fn best(runs: &[StartRun], tolerance: f64) -> usize {
 /// The tuned controller at `x` on the validation seeds and duration.
 fn validate(compare: &CompareSpec, spec: &TuneSpec, x: &[f64]) -> Result<Validation, CompareError> {
     let mut v = spec.clone();
+    // Validation is re-simulation, also for a controller tuned on the stationary analysis.
+    v.method = Method::Simulation;
     v.seeds = compare.validation_seeds.clone();
     v.experiment.settings.duration = compare.validation_duration;
     let failed = |error| CompareError::Validation {
@@ -268,11 +274,16 @@ fn validate(compare: &CompareSpec, spec: &TuneSpec, x: &[f64]) -> Result<Validat
         .zip(&v.constraints)
         .map(|(values, l)| (l.metric.label(), worst_per_seed(&values, seeds)))
         .collect();
+    let (lq_limit, lq_fraction) = match same_constraints_lq(&v) {
+        Ok((mapping, lq)) => (Ok(mapping), lq_fraction(&problem, &lq, &metrics)),
+        Err(why) => (Err(why), Vec::new()),
+    };
     Ok(Validation {
         objective,
         metrics: metric_values(&v, problem.reference(), &metrics),
         constraints,
-        lq_fraction: lq_fraction(&problem, &metrics),
+        lq_fraction,
+        lq_limit,
     })
 }
 
@@ -319,9 +330,27 @@ fn metric_values(
     out
 }
 
-/// `(P − C) / (P − LQ)` of RMS(vertical) per seed, when the LQ optimum is known.
-fn lq_fraction(problem: &ExperimentProblem, metrics: &[Metrics]) -> Vec<f64> {
-    let (lq, Some(reference)) = (problem.lq_optima(), problem.reference()) else {
+/// The LQ optimum of RMS(vertical) under `spec`'s constraints per scenario (computed
+/// once per road and speed; seeds are innermost), and which constraints it maps.
+fn same_constraints_lq(spec: &TuneSpec) -> Result<(Mapping, Vec<f64>), NoLimit> {
+    let mapping = lq_limit::mapping(spec)?;
+    let e = &spec.experiment;
+    let mut out = Vec::new();
+    for r in &e.roads {
+        let RoadSpec::Random(road) = &r.value else {
+            return Err(NoLimit::Road(r.name.clone()));
+        };
+        for &speed in &e.speeds {
+            let v = lq_limit::optimum(spec, &e.vehicle.value, road, speed)?;
+            out.extend(std::iter::repeat_n(v, spec.seeds.len()));
+        }
+    }
+    Ok((mapping, out))
+}
+
+/// `(P − C) / (P − LQ)` of RMS(vertical) per seed, with `lq` the LQ optimum per scenario.
+fn lq_fraction(problem: &ExperimentProblem, lq: &[f64], metrics: &[Metrics]) -> Vec<f64> {
+    let Some(reference) = problem.reference() else {
         return Vec::new();
     };
     if lq.len() != metrics.len() {
