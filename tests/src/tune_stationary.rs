@@ -13,18 +13,14 @@ use fcl_tune::compare::lq_limit::{self, NoLimit};
 
 use crate::tune::{Models, edited, rendered};
 
-/// models/paper2018-compare.fcl with `METHOD := STATIONARY;` in `pid_tune`.
+/// models/paper2018-compare.fcl, whose `pid_tune` and `skyhook_tune` are
+/// `METHOD := STATIONARY;`.
 fn stationary_compare() -> String {
     let text = Models
         .load("paper2018-compare.fcl")
         .expect("models/paper2018-compare.fcl");
-    edited(
-        &text,
-        &[(
-            "TUNE pid_tune\n",
-            "TUNE pid_tune\n  METHOD := STATIONARY;\n",
-        )],
-    )
+    assert!(text.contains("TUNE pid_tune\n  METHOD := STATIONARY;\n"));
+    text
 }
 
 /// The limit of the problem's constraints: every corner's deflection RMS and tyre-load
@@ -307,10 +303,16 @@ fn the_lq_limit_takes_the_comparisons_own_constraints() {
 
 #[test]
 fn a_constraint_the_lq_cannot_take_leaves_no_lq_limit_and_says_why() {
-    let loaded = compare_loaded(&[(
-        "RATIO(tyre_load) <= 1.1 * PASSIVE;",
-        "RATIO(tyre_load) <= 1.1 * PASSIVE;\n  PEAK(deflection) <= 1.5 * PASSIVE;",
-    )]);
+    // Simulated (a PEAK has no stationary value).
+    let stationary = "  METHOD := STATIONARY;\n";
+    let loaded = compare_loaded(&[
+        (stationary, ""),
+        (stationary, ""),
+        (
+            "RATIO(tyre_load) <= 1.1 * PASSIVE;",
+            "RATIO(tyre_load) <= 1.1 * PASSIVE;\n  PEAK(deflection) <= 1.5 * PASSIVE;",
+        ),
+    ]);
     let spec = &loaded.tunes[loaded.comparisons[0].tunes[0]];
     let why = lq_limit::mapping(spec).unwrap_err();
     assert_eq!(why, NoLimit::Unmapped("PEAK(deflection)".into()));
