@@ -22,7 +22,12 @@ fn main() {
     for (file, strategy, number, cell_plan) in [
         ("exact_f64.rs", Strategy::Exact, NumberType::F64, false),
         ("exact_f64_cells.rs", Strategy::Exact, NumberType::F64, true),
-        ("exact_q16_16.rs", Strategy::Exact, NumberType::Q16_16, false),
+        (
+            "exact_q16_16.rs",
+            Strategy::Exact,
+            NumberType::Q16_16,
+            false,
+        ),
         (
             "table65_f64.rs",
             Strategy::Table(TableOptions {
@@ -33,8 +38,7 @@ fn main() {
             false,
         ),
     ] {
-        let mut options =
-            RustOptions::new(strategy, number, "models/paper-fuzzy-pid.fcl", &source);
+        let mut options = RustOptions::new(strategy, number, "models/paper-fuzzy-pid.fcl", &source);
         options.cell_plan = cell_plan;
         let generated =
             generate(&system, &options).unwrap_or_else(|e| panic!("cannot generate {file}: {e}"));
@@ -48,7 +52,10 @@ fn main() {
         .unwrap_or_else(|d| panic!("paper-fuzzy-pid-exact.fcl does not compile: {d:?}"))
         .systems
         .remove(0);
-    for (file, cell_plan) in [("cog_exact_f64.rs", false), ("cog_exact_f64_cells.rs", true)] {
+    for (file, cell_plan) in [
+        ("cog_exact_f64.rs", false),
+        ("cog_exact_f64_cells.rs", true),
+    ] {
         let mut options = RustOptions::new(
             Strategy::Exact,
             NumberType::F64,
