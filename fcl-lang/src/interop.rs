@@ -2,6 +2,7 @@
 //!
 //! - [`fll`]: fuzzylite's FuzzyLite Language.
 //! - [`fis`]: MATLAB's Fuzzy Inference System format.
+//! - [`jfuzzylogic`]: jFuzzyLogic's `.fcl` dialect, rewritten into our FCL after parsing.
 //!
 //! Importers build the same [`crate::ast::File`] the FCL parser does, with spans into the
 //! imported text, so the checker's diagnostics point into the original file. Exporters take
@@ -16,6 +17,7 @@ mod draft;
 pub mod fis;
 pub mod fll;
 mod formula;
+pub mod jfuzzylogic;
 mod read;
 mod rules;
 mod text;
