@@ -32,7 +32,9 @@ fn export(file: &File, format: ModelFormat) -> String {
     match format {
         ModelFormat::Fll(_) => fll::export(&desugared),
         ModelFormat::Fis => fis::export(&desugared),
-        ModelFormat::Fcl => unreachable!("only .fll and .fis are round-tripped here"),
+        ModelFormat::Fcl | ModelFormat::JFuzzyLogic => {
+            unreachable!("only .fll and .fis are round-tripped here")
+        }
     }
     .unwrap_or_else(|d| panic!("export failed: {d:?}"))
 }

@@ -9,6 +9,7 @@ use fcl_lang::ast::{File, Span};
 use fcl_lang::diagnostic::{Code, Diagnostic};
 use fcl_lang::interop::Imported;
 use fcl_lang::interop::fll::Compat;
+use fcl_lang::interop::jfuzzylogic;
 use fcl_runtime::fuzzy::FuzzySystem;
 
 use crate::lower::{Compiled, lower_file};
@@ -25,6 +26,10 @@ pub enum ModelFormat {
     Fll(Option<Compat>),
     /// MATLAB's Fuzzy Logic Toolbox format.
     Fis,
+    /// jFuzzyLogic's `.fcl` (`--compat jfuzzylogic`): parsed as [`ModelFormat::Fcl`], then
+    /// the shapes jFuzzyLogic means differently (`COSINE`) rewritten into ours. A plain
+    /// [`ModelFormat::Fcl`] file reads so too when it says `(* fcl: compat jfuzzylogic *)`.
+    JFuzzyLogic,
 }
 
 impl ModelFormat {
@@ -41,7 +46,7 @@ impl ModelFormat {
     /// The usual extension, without the dot.
     pub fn extension(self) -> &'static str {
         match self {
-            ModelFormat::Fcl => "fcl",
+            ModelFormat::Fcl | ModelFormat::JFuzzyLogic => "fcl",
             ModelFormat::Fll(_) => "fll",
             ModelFormat::Fis => "fis",
         }
@@ -70,7 +75,13 @@ fn read_imported(text: &str, format: ModelFormat) -> Result<Imported, Vec<Diagno
         warnings: Vec::new(),
     };
     match format {
-        ModelFormat::Fcl => fcl_lang::parse(text).map(plain).map_err(|d| vec![d]),
+        ModelFormat::Fcl | ModelFormat::JFuzzyLogic => {
+            let mut file = fcl_lang::parse(text).map_err(|d| vec![d])?;
+            if format == ModelFormat::JFuzzyLogic || jfuzzylogic::declared_in(&file).is_some() {
+                jfuzzylogic::to_fcl(&mut file);
+            }
+            Ok(plain(file))
+        }
         ModelFormat::Fll(asked) => fcl_lang::interop::fll::import_with_compat(text, asked),
         ModelFormat::Fis => fcl_lang::interop::fis::import(text).map(plain),
     }
@@ -165,4 +176,73 @@ pub fn load_system(text: &str, format: ModelFormat) -> Result<FuzzySystem, Vec<D
             Span::default(),
         )]
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use fcl_runtime::fuzzy::TermContext;
+
+    use super::*;
+
+    /// A jFuzzyLogic `COSINE net_max offset`: half-width 2 around 5.
+    const COSINE: &str = "FUNCTION_BLOCK b
+VAR_INPUT x : REAL; END_VAR
+VAR_OUTPUT y : REAL; END_VAR
+FUZZIFY x RANGE := (0 .. 10); TERM c := COSINE 2 5; END_FUZZIFY
+DEFUZZIFY y RANGE := (0 .. 1); TERM t := TRIAN 0 0.5 1; METHOD : COG; END_DEFUZZIFY
+RULEBLOCK r AND : MIN; ACT : MIN; ACCU : MAX; RULE 1 : IF x IS c THEN y IS t; END_RULEBLOCK
+END_FUNCTION_BLOCK
+";
+
+    /// Degrees of the term at `xs`.
+    fn degrees(text: &str, format: ModelFormat, xs: &[f64]) -> Vec<f64> {
+        let system = load_system(text, format).expect("loads");
+        let term = &system.inputs[0].terms[0];
+        xs.iter()
+            .map(|&x| term.membership(x, TermContext::EMPTY))
+            .collect()
+    }
+
+    fn assert_close(got: &[f64], want: &[f64]) {
+        for (g, w) in got.iter().zip(want) {
+            assert!((g - w).abs() < 1e-12, "{got:?} != {want:?}");
+        }
+    }
+
+    /// jFuzzyLogic's `MembershipFunctionCosine`: `(cos(π (x − offset) / net_max) + 1) / 2`
+    /// on `|x − offset| ≤ net_max`, else 0; worked by hand at x = 5, 6, 4.5, 3, 7, 7.5, 2.
+    const JFUZZYLOGIC: [f64; 7] = [
+        1.0,
+        0.5,
+        0.853_553_390_593_273_8, // (cos(π/4) + 1) / 2
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ];
+    const XS: [f64; 7] = [5.0, 6.0, 4.5, 3.0, 7.0, 7.5, 2.0];
+
+    #[test]
+    fn the_flag_reads_cosine_as_jfuzzylogic_defines_it() {
+        assert_close(
+            &degrees(COSINE, ModelFormat::JFuzzyLogic, &XS),
+            &JFUZZYLOGIC,
+        );
+    }
+
+    #[test]
+    fn the_comment_reads_cosine_as_jfuzzylogic_defines_it() {
+        let declared = format!("(* fcl: compat jfuzzylogic *)\n{COSINE}");
+        assert_close(&degrees(&declared, ModelFormat::Fcl, &XS), &JFUZZYLOGIC);
+    }
+
+    /// Without either, `COSINE 2 5` is fuzzylite's `Cosine center width`: width 5 around
+    /// 2, `(cos(2π (x − 2) / 5) + 1) / 2` on `|x − 2| ≤ 2.5`; 1 at 2, 0.5 at 3.25, 0 at 5.
+    #[test]
+    fn plain_fcl_keeps_fuzzylites_cosine() {
+        assert_close(
+            &degrees(COSINE, ModelFormat::Fcl, &[2.0, 3.25, 5.0]),
+            &[1.0, 0.5, 0.0],
+        );
+    }
 }

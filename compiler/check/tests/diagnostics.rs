@@ -97,7 +97,9 @@ fn diagnose_model(source: &str, format: ModelFormat) -> Vec<Diagnostic> {
     };
     let exported = match format {
         ModelFormat::Fis => fcl_lang::interop::fll::export(&file),
-        ModelFormat::Fcl | ModelFormat::Fll(_) => fcl_lang::interop::fis::export(&file),
+        ModelFormat::Fcl | ModelFormat::Fll(_) | ModelFormat::JFuzzyLogic => {
+            fcl_lang::interop::fis::export(&file)
+        }
     };
     diags.extend(exported.err());
     diags

@@ -97,7 +97,7 @@ fn export(
     let explicit =
         || fcl_compiler::explicit::spell_out(&fcl_lang::desugar::desugar(file), compiled);
     match format {
-        ModelFormat::Fcl => Ok(fcl_lang::format_file(file)),
+        ModelFormat::Fcl | ModelFormat::JFuzzyLogic => Ok(fcl_lang::format_file(file)),
         ModelFormat::Fll(_) => fcl_lang::interop::fll::export(&explicit()?).map_err(|d| vec![d]),
         ModelFormat::Fis => fcl_lang::interop::fis::export(&explicit()?).map_err(|d| vec![d]),
     }
