@@ -205,14 +205,15 @@ fn judge8(path: &Path, relative: &str, references: &Path) -> Option<Outcome> {
     })
 }
 
-/// The verdict on one model file (an `.fll` read as `compat` says).
+/// The verdict on one model file (an `.fll`, or with `jfuzzylogic` an `.fcl`, read as
+/// `compat` says).
 fn judge(path: &Path, relative: &str, compat: CompatArg) -> ReportEntry {
-    let format = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .and_then(ModelFormat::from_extension)
-        .expect("walk keeps model files only")
-        .with_compat(compat.asked());
+    let format = compat.within(
+        path.extension()
+            .and_then(|e| e.to_str())
+            .and_then(ModelFormat::from_extension)
+            .expect("walk keeps model files only"),
+    );
     let entry = |reference: &str, verdict, max_error, bound| ReportEntry {
         file: relative.to_string(),
         reference: reference.to_string(),
