@@ -401,3 +401,43 @@ fn path_text(p: &fcl_lang::ast::Path) -> String {
         .collect::<Vec<_>>()
         .join(".")
 }
+
+/// The CONTROLLER setting of `controller` (a CONTROLLER block of `file`) that `like` (a
+/// varied CONTROLLER setting of another block, e.g. `cmp_fuzzy_pid.KP`) names, as a tuned
+/// parameter of `controller` starting (and bounded) at `value`: the gains a COMPARE's
+/// nested start hands a rule-table search, written back into that controller. `None`
+/// (reported at `at`) when `controller` does not write that setting.
+pub(crate) fn same_setting(
+    file: &File,
+    controller: &str,
+    like: &TunedParameter,
+    value: f64,
+    at: Span,
+    diags: &mut Vec<Diagnostic>,
+) -> Option<TunedParameter> {
+    let blocks: Vec<&DataBlock> = file.data_blocks().collect();
+    let block = controller::controller_block(&blocks, controller)?;
+    let rest: Vec<fcl_lang::ast::Ident> = like
+        .path
+        .split('.')
+        .skip(1)
+        .map(|s| fcl_lang::ast::Ident {
+            name: s.to_string(),
+            span: at,
+        })
+        .collect();
+    let found = controller::locate(block, &rest, at, diags)?;
+    let path = std::iter::once(controller)
+        .chain(like.path.split('.').skip(1))
+        .collect::<Vec<_>>()
+        .join(".");
+    Some(TunedParameter {
+        path,
+        setting: Varied::Controller(found.setting),
+        lower: value,
+        upper: value,
+        start: value,
+        value_span: found.value_span,
+        unit: found.unit,
+    })
+}

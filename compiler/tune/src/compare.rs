@@ -23,6 +23,7 @@
 // Diagnostics are the cold path and are returned by value throughout the compiler.
 #![allow(clippy::result_large_err)]
 
+mod gains;
 pub mod lq_limit;
 pub mod run;
 pub mod starts;
@@ -33,7 +34,7 @@ use fcl_lang::ast::{DataBlock, DataItem, Expr, File, Ident, Span, Value};
 use fcl_lang::diagnostic::{Code, Diagnostic};
 use fcl_lang::suggest::closest;
 
-use super::block::TuneSpec;
+use super::block::{TuneSpec, TunedParameter};
 use fcl_experiment::block::{Keys, ok};
 use fcl_experiment::values::{ident, list, positive, value_span, whole_number};
 
@@ -102,7 +103,15 @@ pub struct CompareSpec {
     pub validation_seeds: Vec<u64>,
     /// The validation runs' DURATION (s); DISCARD stays the experiment's.
     pub validation_duration: f64,
+    /// Per entry of `tunes`: for a rule-table search with a nested start, the CONTROLLER
+    /// settings of the block it starts from, located in its own controller (the gains the
+    /// search runs at, and writes back); empty otherwise.
+    pub gains: Vec<Vec<TunedParameter>>,
 }
+
+/// TUNE keys a COMPARE block does not share: a rule-table search's budget and seed belong
+/// to its own TUNE block (the other blocks, over numbers, have no use for them).
+const NOT_SHARED: [&str; 2] = ["EVALUATIONS", "SEARCH_SEED"];
 
 /// The items of each COMPARE block of `file` that its TUNE blocks share, by TUNE name:
 /// what [`block::lower`] lowers a listed TUNE block with.
@@ -117,6 +126,7 @@ pub fn shared_items(file: &File) -> Vec<(String, Vec<DataItem>)> {
                 // its own lowering, as keys of a COMPARE block.
                 let key = &item_key(i).name;
                 !key.eq_ignore_ascii_case("VARY")
+                    && !NOT_SHARED.iter().any(|k| k.eq_ignore_ascii_case(key))
                     && super::block::KEYS
                         .iter()
                         .any(|k| k.eq_ignore_ascii_case(key))
@@ -236,12 +246,16 @@ fn lower_one(
             .map(|s| ok(whole_number(s), diags))
             .collect::<Option<Vec<u64>>>()
     });
+    not_shared(&keys, diags);
     let names = names?;
     let start_from = start_from(&keys, &names, diags);
     if diags[before..].iter().any(Diagnostic::is_error) {
         return None;
     }
     let indices: Vec<usize> = names.iter().map(|(i, _)| *i).collect();
+    let spans: Vec<Span> = names.iter().map(|(_, s)| *s).collect();
+    let start_from = start_from?;
+    let gains = gains::table_gains(file, tunes, &indices, &start_from, &spans, diags)?;
     let first = &tunes[indices[0]];
     let validation_seeds = match validation_seeds {
         Some(s) => validation_seeds_apart(s?, first, keys.get("VALIDATION_SEEDS"), diags)?,
@@ -267,10 +281,31 @@ fn lower_one(
         tunes: indices,
         starts: starts? as usize,
         start_seed: start_seed?,
-        start_from: start_from?,
+        start_from,
         validation_seeds,
         validation_duration,
+        gains,
     })
+}
+
+/// `EVALUATIONS` or `SEARCH_SEED` written in a COMPARE block: an error (they go in the
+/// rule-table TUNE block they bound and seed).
+fn not_shared(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) {
+    for key in NOT_SHARED {
+        if let Some(s) = keys.setting(key) {
+            diags.push(
+                Diagnostic::error(
+                    Code::ConflictingKeys,
+                    format!("`{key}` belongs in the rule-table TUNE block"),
+                    s.span,
+                )
+                .with_label("not shared by a COMPARE block")
+                .with_note(
+                    "a rule-table search's `EVALUATIONS` and `SEARCH_SEED` are set in its own                      TUNE block, next to its `VARY fb.output.TABLE`; the COMPARE block shares                      the SQP's `MAX_ITERATIONS` with the blocks over numbers",
+                ),
+            );
+        }
+    }
 }
 
 /// `n` when it is at least 1.

@@ -79,9 +79,26 @@ pub fn tuned_source(
     values: &[f64],
     imports: &[ImportRewrite],
 ) -> Result<String, Diagnostic> {
+    tuned_source_with_terms(source, params, values, imports, &[])
+}
+
+/// [`tuned_source`] that also replaces each span of `terms` (rule-table cells' terms, in
+/// the original text) by its term: a COMPARE block's tuned file holds numbers and tables.
+#[allow(
+    clippy::result_large_err,
+    reason = "the parser returns a plain Diagnostic"
+)]
+pub fn tuned_source_with_terms(
+    source: &str,
+    params: &[TunedParameter],
+    values: &[f64],
+    imports: &[ImportRewrite],
+    terms: &[(Span, String)],
+) -> Result<String, Diagnostic> {
     let rewrites = imports
         .iter()
-        .map(|i| (i.span.start, i.span.end, i.path.clone()));
+        .map(|i| (i.span.start, i.span.end, i.path.clone()))
+        .chain(terms.iter().map(|(s, t)| (s.start, s.end, t.clone())));
     let mut edits: Vec<(usize, usize, String)> = params
         .iter()
         .zip(values)

@@ -213,23 +213,36 @@ impl ExperimentProblem {
     }
 
     /// Evaluates each of `controllers` (built elsewhere, e.g. from candidate rule tables)
-    /// on every scenario, with no CONTROLLER setting varied: the rule-table search's hook.
+    /// on every scenario, with the varied CONTROLLER settings at `x` (one value per
+    /// parameter; none when the block varies only the table, or the gains a COMPARE's
+    /// nested start hands a rule-table search): the rule-table search's hook.
     pub fn evaluate_controllers(
         &self,
+        x: &[f64],
         controllers: Vec<Result<ControllerSpec, EditError>>,
     ) -> Vec<Result<Evaluation, EvaluationError>> {
-        let points = vec![Vec::new(); controllers.len()];
-        let rebuilt = controllers
-            .into_iter()
-            .map(|c| Some(c.map(Mutex::new)))
-            .collect();
-        self.run_rebuilt(&points, rebuilt)
+        self.controllers_metrics(x, controllers)
             .into_iter()
             .map(|m| {
                 m.and_then(|m| self.evaluation(&m))
                     .map_err(EvaluationError::from)
             })
             .collect()
+    }
+
+    /// Every one of `controllers`' metrics on every scenario, with the varied CONTROLLER
+    /// settings at `x`: a tuned rule table's validation runs.
+    pub fn controllers_metrics(
+        &self,
+        x: &[f64],
+        controllers: Vec<Result<ControllerSpec, EditError>>,
+    ) -> Vec<Result<Vec<Metrics>, PointError>> {
+        let points = vec![x.to_vec(); controllers.len()];
+        let rebuilt = controllers
+            .into_iter()
+            .map(|c| Some(c.map(Mutex::new)))
+            .collect();
+        self.run_rebuilt(&points, rebuilt)
     }
 
     /// [`Self::run`] with each point's controller given (`None`: the scenario's own).

@@ -65,6 +65,7 @@ pub(super) fn run(
         &TableProblem {
             experiment: problem,
             edit: &table.edit,
+            at: &[],
         },
         &settings,
         &mut |p| {

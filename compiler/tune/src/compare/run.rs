@@ -1,6 +1,8 @@
 //! Running a comparison: each TUNE block in `TUNES` order, from every start of its
 //! multi-start (the written or nested start, then Latin-hypercube points), keeping the best
-//! result; then every tuned controller re-simulated on the validation seeds and durations.
+//! result — or, for a block over rule-table cells, one seeded search from the written table
+//! at the gains of the block it starts from —; then every tuned controller re-simulated on
+//! the validation seeds and durations.
 
 use fcl_runtime::metrics::Metrics;
 use fcl_runtime::road::RoadSpec;
@@ -9,7 +11,15 @@ use super::CompareSpec;
 use super::lq_limit::{self, Mapping, NoLimit};
 use super::starts::latin_hypercube;
 use super::validation::{Estimate, estimate, paired, per_seed};
-use crate::block::{Goal, Method, TuneSpec, Varied};
+use crate::block::{Goal, Method, TuneSpec, TunedParameter, Varied};
+use crate::edit::written_values;
+use crate::ruletable::TableTune;
+use crate::ruletable::problem::TableProblem;
+use crate::ruletable::search::{
+    Progress as TableProgress, SearchError, SearchOutcome, SearchSettings, search,
+};
+use crate::term::EditError;
+use fcl_runtime::control::ControllerSpec;
 use crate::experiment::{ExperimentProblem, PointError, SetupError};
 use crate::metric::{Metric, Signal, Statistic};
 use crate::problem::{Evaluation, EvaluationError, Parameter, Problem};
@@ -35,6 +45,14 @@ pub enum CompareError {
         start: usize,
         /// What failed.
         error: TuneError,
+    },
+    /// The rule-table search failed (the written table could not be evaluated).
+    #[error("TUNE `{tune}`: {error}")]
+    Search {
+        /// The TUNE block.
+        tune: String,
+        /// What failed.
+        error: SearchError,
     },
     /// A validation run of a tuned controller failed.
     #[error("TUNE `{tune}`, validation: {error}")]
@@ -62,19 +80,65 @@ pub struct StartRun {
 pub struct Tuned {
     /// Index of the TUNE block among the file's.
     pub tune: usize,
-    /// Every start's run, in order.
-    pub runs: Vec<StartRun>,
-    /// Which run is the result: the feasible one with the lowest objective, else the one
-    /// with the smallest violation.
-    pub best: usize,
+    /// How it was tuned, and the result.
+    pub search: Search,
     /// Its validation on fresh roads.
     pub validation: Validation,
 }
 
+/// How a compared controller was tuned.
+#[derive(Clone, Debug)]
+pub enum Search {
+    /// The SQP over numbers, from every start of the multi-start.
+    Numbers {
+        /// Every start's run, in order.
+        runs: Vec<StartRun>,
+        /// Which run is the result: the feasible one with the lowest objective, else the
+        /// one with the smallest violation.
+        best: usize,
+    },
+    /// The rule-table search: one run from the written table (a discrete search has no
+    /// Latin-hypercube starts, so `STARTS` does not apply).
+    Table(TableRun),
+}
+
+/// A rule-table search of a comparison.
+#[derive(Clone, Debug)]
+pub struct TableRun {
+    /// The CONTROLLER settings it ran at (a nested start's gains; empty for the written
+    /// gains), in the table's own controller.
+    pub gains: Vec<TunedParameter>,
+    /// Their values (SI), as the block started from tuned them.
+    pub values: Vec<f64>,
+    /// The search's result.
+    pub outcome: SearchOutcome,
+}
+
 impl Tuned {
-    /// The best run's outcome.
-    pub fn outcome(&self) -> &Outcome {
-        &self.runs[self.best].outcome
+    /// The best run's outcome, for a controller tuned over numbers.
+    pub fn outcome(&self) -> Option<&Outcome> {
+        match &self.search {
+            Search::Numbers { runs, best } => Some(&runs[*best].outcome),
+            Search::Table(_) => None,
+        }
+    }
+
+    /// The result's evaluation on the tuning scenarios.
+    pub fn evaluation(&self) -> &Evaluation {
+        match &self.search {
+            Search::Numbers { runs, best } => &runs[*best].outcome.evaluation,
+            Search::Table(t) => &t.outcome.evaluation,
+        }
+    }
+
+    /// The result's objective on the tuning scenarios.
+    pub fn objective(&self) -> f64 {
+        self.evaluation().objective.value()
+    }
+
+    /// Whether the result meets every constraint within `tolerance`.
+    pub fn feasible(&self, tolerance: f64) -> bool {
+        self.evaluation().max_violation() <= tolerance
     }
 }
 
@@ -115,8 +179,10 @@ pub struct Progress<'a> {
     pub position: usize,
     /// Which start of the multi-start.
     pub start: usize,
-    /// The solver's latest iteration (`None` while validating).
+    /// The solver's latest iteration (`None` while validating or searching a table).
     pub iteration: Option<&'a Iteration>,
+    /// The rule-table search's progress (`None` while validating or running the SQP).
+    pub table: Option<&'a TableProgress>,
 }
 
 /// Tunes and validates every TUNE block of `compare` (`tunes`: the file's lowered TUNE
@@ -129,55 +195,168 @@ pub fn run(
     let mut out: Vec<Tuned> = Vec::new();
     for (position, &t) in compare.tunes.iter().enumerate() {
         let spec = &tunes[t];
-        let setup = |error| CompareError::Setup {
-            tune: spec.name.clone(),
-            error,
+        let tuned = match &spec.rule_table {
+            Some(table) => tune_table(compare, position, tunes, table, &out, progress)?,
+            None => tune_numbers(compare, position, tunes, &out, progress)?,
         };
-        let problem = ExperimentProblem::new(spec).map_err(setup)?;
-        let nested = compare.start_from[position].map(|p| {
-            let from = &out[p];
-            (
-                tunes[from.tune].name.clone(),
-                nested_start(spec, &tunes[from.tune], &from.outcome().x),
-            )
-        });
-        let starts = start_points(compare, position, spec, nested);
-        let mut runs = Vec::new();
-        for (start, (kind, x)) in starts.into_iter().enumerate() {
-            let started = StartedAt::new(&problem, &x);
-            let outcome = solve(&started, &spec.settings, &mut |it| {
-                progress(Progress {
-                    position,
-                    start,
-                    iteration: Some(it),
-                });
-            })
-            .map_err(|error| CompareError::Solve {
-                tune: spec.name.clone(),
-                start,
-                error,
-            })?;
-            runs.push(StartRun {
-                start: x,
-                kind,
-                outcome,
-            });
-        }
-        let best = best(&runs, spec.settings.constraint_tolerance);
-        progress(Progress {
-            position,
-            start: best,
-            iteration: None,
-        });
-        let validation = validate(compare, spec, &runs[best].outcome.x)?;
-        out.push(Tuned {
-            tune: t,
-            runs,
-            best,
-            validation,
-        });
+        out.push(tuned);
     }
     Ok(out)
+}
+
+/// The SQP of the TUNE block at `position` from every start, then its validation; `done`
+/// holds the entries tuned before it.
+fn tune_numbers(
+    compare: &CompareSpec,
+    position: usize,
+    tunes: &[TuneSpec],
+    done: &[Tuned],
+    progress: &mut dyn FnMut(Progress<'_>),
+) -> Result<Tuned, CompareError> {
+    let t = compare.tunes[position];
+    let spec = &tunes[t];
+    let problem = ExperimentProblem::new(spec).map_err(|error| CompareError::Setup {
+        tune: spec.name.clone(),
+        error,
+    })?;
+    let nested = compare.start_from[position].and_then(|p| {
+        let from = &done[p];
+        let x = &from.outcome()?.x;
+        Some((
+            tunes[from.tune].name.clone(),
+            nested_start(spec, &tunes[from.tune], x),
+        ))
+    });
+    let starts = start_points(compare, position, spec, nested);
+    let mut runs = Vec::new();
+    for (start, (kind, x)) in starts.into_iter().enumerate() {
+        let started = StartedAt::new(&problem, &x);
+        let outcome = solve(&started, &spec.settings, &mut |it| {
+            progress(Progress {
+                position,
+                start,
+                iteration: Some(it),
+                table: None,
+            });
+        })
+        .map_err(|error| CompareError::Solve {
+            tune: spec.name.clone(),
+            start,
+            error,
+        })?;
+        runs.push(StartRun {
+            start: x,
+            kind,
+            outcome,
+        });
+    }
+    let best = best(&runs, spec.settings.constraint_tolerance);
+    progress(Progress {
+        position,
+        start: best,
+        iteration: None,
+        table: None,
+    });
+    let validation = validate(compare, spec, &runs[best].outcome.x, None)?;
+    Ok(Tuned {
+        tune: t,
+        search: Search::Numbers { runs, best },
+        validation,
+    })
+}
+
+/// The rule-table search of the TUNE block at `position` (`spec`, over `table`), at the
+/// gains of the block it starts from when it has a nested start, then its validation.
+fn tune_table(
+    compare: &CompareSpec,
+    position: usize,
+    tunes: &[TuneSpec],
+    table: &TableTune,
+    done: &[Tuned],
+    progress: &mut dyn FnMut(Progress<'_>),
+) -> Result<Tuned, CompareError> {
+    let spec = &tunes[compare.tunes[position]];
+    let (gains, values) = inherited_gains(compare, position, tunes, done);
+    let mut at = spec.clone();
+    at.parameters = gains.clone();
+    let problem = ExperimentProblem::new(&at).map_err(|error| CompareError::Setup {
+        tune: spec.name.clone(),
+        error,
+    })?;
+    let settings = SearchSettings {
+        evaluations: table.evaluations,
+        seed: table.seed,
+        constraint_tolerance: spec.settings.constraint_tolerance,
+    };
+    let tables = TableProblem {
+        experiment: &problem,
+        edit: &table.edit,
+        at: &values,
+    };
+    let outcome = search(&tables, &settings, &mut |p| {
+        progress(Progress {
+            position,
+            start: 0,
+            iteration: None,
+            table: Some(p),
+        });
+    })
+    .map_err(|error| CompareError::Search {
+        tune: spec.name.clone(),
+        error,
+    })?;
+    progress(Progress {
+        position,
+        start: 0,
+        iteration: None,
+        table: None,
+    });
+    let controller = table.edit.controller(&outcome.best);
+    let validation = validate(compare, &at, &values, Some(controller))?;
+    Ok(Tuned {
+        tune: compare.tunes[position],
+        search: Search::Table(TableRun {
+            gains,
+            values,
+            outcome,
+        }),
+        validation,
+    })
+}
+
+/// The gains the rule-table search at `position` runs at: the CONTROLLER settings
+/// [`CompareSpec::gains`] locates, at the tuned values of the block it starts from (as
+/// they are written into the tuned file, so that re-simulating it reproduces the search);
+/// none without a nested start.
+fn inherited_gains(
+    compare: &CompareSpec,
+    position: usize,
+    tunes: &[TuneSpec],
+    done: &[Tuned],
+) -> (Vec<TunedParameter>, Vec<f64>) {
+    let from = compare.start_from[position].map(|p| &done[p]);
+    let Some((from, x)) = from.and_then(|f| Some((&tunes[f.tune], &f.outcome()?.x))) else {
+        return (Vec::new(), Vec::new());
+    };
+    let raw: Vec<f64> = from
+        .parameters
+        .iter()
+        .zip(x)
+        .filter(|(p, _)| matches!(p.setting, Varied::Controller(_)))
+        .map(|(_, v)| *v)
+        .collect();
+    let gains: Vec<TunedParameter> = compare.gains[position]
+        .iter()
+        .zip(&raw)
+        .map(|(g, v)| TunedParameter {
+            lower: *v,
+            upper: *v,
+            start: *v,
+            ..g.clone()
+        })
+        .collect();
+    let values = written_values(&gains, &raw);
+    (gains, values)
 }
 
 /// The start points of the TUNE block at `position`: its written start (with the gains
@@ -246,8 +425,14 @@ fn best(runs: &[StartRun], tolerance: f64) -> usize {
     best
 }
 
-/// The tuned controller at `x` on the validation seeds and duration.
-fn validate(compare: &CompareSpec, spec: &TuneSpec, x: &[f64]) -> Result<Validation, CompareError> {
+/// The tuned controller at `x` on the validation seeds and duration; `controller` is the
+/// controller to run (a tuned rule table's), or `None` for the spec's own.
+fn validate(
+    compare: &CompareSpec,
+    spec: &TuneSpec,
+    x: &[f64],
+    controller: Option<Result<ControllerSpec, EditError>>,
+) -> Result<Validation, CompareError> {
     let mut v = spec.clone();
     // Validation is re-simulation, also for a controller tuned on the stationary analysis.
     v.method = Method::Simulation;
@@ -261,7 +446,12 @@ fn validate(compare: &CompareSpec, spec: &TuneSpec, x: &[f64]) -> Result<Validat
         tune: spec.name.clone(),
         error,
     })?;
-    let metrics = problem.metrics(x).map_err(failed)?;
+    let metrics = match controller {
+        None => problem.metrics(x),
+        Some(c) => (problem.controllers_metrics(x, vec![c]).pop())
+            .unwrap_or(Err(PointError::NoResult)),
+    }
+    .map_err(failed)?;
     let seeds = v.seeds.len();
     let objective = per_seed(
         &problem.scenario_objectives(&metrics).map_err(failed)?,

@@ -15,6 +15,9 @@ pub struct TableProblem<'a> {
     pub experiment: &'a ExperimentProblem,
     /// The varied cells and the block they are written into.
     pub edit: &'a TableEdit,
+    /// The values of `experiment`'s varied CONTROLLER settings every table runs at (empty
+    /// for a TUNE block alone; a COMPARE's nested start gives the gains of another block).
+    pub at: &'a [f64],
 }
 
 impl DiscreteProblem for TableProblem<'_> {
@@ -31,6 +34,6 @@ impl DiscreteProblem for TableProblem<'_> {
             .par_iter()
             .map(|c| self.edit.controller(c))
             .collect();
-        self.experiment.evaluate_controllers(controllers)
+        self.experiment.evaluate_controllers(self.at, controllers)
     }
 }
