@@ -32,10 +32,19 @@ fn the_compare_block_gives_every_tune_the_same_rules() {
             "pid_tune",
             "skyhook_tune",
             "fuzzy_pd_tune",
-            "fuzzy_pid_tune"
+            "fuzzy_pid_tune",
+            "table_tune"
         ]
     );
-    assert_eq!(c.start_from, [None, None, None, Some(0)]);
+    assert_eq!(c.start_from, [None, None, None, Some(0), Some(3)]);
+    // The table search runs at the fuzzy-PID's gains, located in its own controller.
+    let gains: Vec<&str> = c.gains[4].iter().map(|g| g.path.as_str()).collect();
+    assert_eq!(gains.len(), 8);
+    assert_eq!(gains[0], "cmp_table_fuzzy_pid.KP");
+    assert!(c.gains[..4].iter().all(Vec::is_empty));
+    let table = loaded.tunes[c.tunes[4]].rule_table.as_ref().unwrap();
+    assert_eq!(table.edit.cells.len(), 147);
+    assert_eq!(table.evaluations, 150);
     let first = &loaded.tunes[c.tunes[0]];
     for &t in &c.tunes {
         let t = &loaded.tunes[t];
@@ -53,7 +62,7 @@ fn the_compare_block_gives_every_tune_the_same_rules() {
         .iter()
         .map(|&t| loaded.tunes[t].parameters.len())
         .collect();
-    assert_eq!(counts, [3, 1, 3, 8]);
+    assert_eq!(counts, [3, 1, 3, 8, 0]);
     assert!(c.validation_seeds.iter().all(|s| !first.seeds.contains(s)));
     assert_eq!(c.validation_duration, 120.0);
 }
@@ -105,12 +114,38 @@ fn each_compare_diagnostic_renders() {
         ),
         ("unknown_key", "unknown-key", "STARTS := 2;", "STRATS := 2;"),
         (
+            "search_key_shared",
+            "conflicting-keys",
+            "STARTS := 2;",
+            "STARTS := 2;  EVALUATIONS := 10;",
+        ),
+        (
             "starts_zero",
             "out-of-range",
             "STARTS := 2;",
             "STARTS := 0;",
         ),
     ];
+    // A nested start from a rule-table search, which tunes no numbers to hand on.
+    let from_table = edited(
+        &compare_text(),
+        &[
+            (
+                "fuzzy_pid_tune, table_tune);",
+                "table_tune, fuzzy_pid_tune);",
+            ),
+            (
+                "START fuzzy_pid_tune FROM pid_tune;\n  START table_tune FROM fuzzy_pid_tune;",
+                "START fuzzy_pid_tune FROM table_tune;",
+            ),
+        ],
+    );
+    let Err(f) = fcl_tune::load_all("paper2018-compare.fcl", &from_table, &Models) else {
+        panic!("start_from_table: no error")
+    };
+    let text = rendered(&f);
+    assert_eq!(text.matches("[compare-start]").count(), 1, "{text}");
+    insta::assert_snapshot!("compare_start_from_table", text);
     for (name, code, from, to) in cases {
         let source = edited(&compare_text(), &[(from, to)]);
         let files = match fcl_tune::load_all("paper2018-compare.fcl", &source, &Models) {
@@ -144,9 +179,10 @@ fn short_compare(dir: &std::path::Path) {
                 "DURATION := 3 s;  DISCARD := 1 s;",
             ),
             (
-                "TUNES := (pid_tune, skyhook_tune, fuzzy_pd_tune, fuzzy_pid_tune);",
-                "TUNES := (pid_tune, fuzzy_pid_tune);",
+                "TUNES := (pid_tune, skyhook_tune, fuzzy_pd_tune, fuzzy_pid_tune, table_tune);",
+                "TUNES := (pid_tune, fuzzy_pid_tune, table_tune);",
             ),
+            ("EVALUATIONS := 150;", "EVALUATIONS := 4;"),
             ("SEEDS := (2018, 2019);", "SEEDS := (2018);"),
             ("MAX_ITERATIONS := 12;", "MAX_ITERATIONS := 2;"),
             (
@@ -197,8 +233,13 @@ fn fcl_tune_compares_controllers_with_nested_starts_and_validates_them() {
         .iter()
         .map(|c| c["name"].as_str().unwrap())
         .collect();
-    assert_eq!(names, ["cmp_pid", "cmp_fuzzy_pid"], "{stdout}");
-    let (pid, fpid) = (&controllers[0], &controllers[1]);
+    assert_eq!(
+        names,
+        ["cmp_pid", "cmp_fuzzy_pid", "cmp_table_fuzzy_pid"],
+        "{stdout}"
+    );
+    let (pid, fpid, table) = (&controllers[0], &controllers[1], &controllers[2]);
+    table_entry(table, fpid, &stdout);
     assert_eq!(pid["kind"], "PID");
     assert_eq!(fpid["kind"], "FUZZY_PID");
     assert_eq!(pid["starts"].as_array().unwrap().len(), 2);
@@ -239,6 +280,11 @@ fn fcl_tune_compares_controllers_with_nested_starts_and_validates_them() {
         .as_f64()
         .unwrap();
     assert!((ab + ba).abs() < 1e-12, "{ab} {ba}");
+    assert!(
+        table["validation"]["paired_differences"]["cmp_fuzzy_pid"]["value"]
+            .as_f64()
+            .is_some()
+    );
     let direct = pid["validation"]["objective"].as_f64().unwrap()
         - fpid["validation"]["objective"].as_f64().unwrap();
     assert!((ab - direct).abs() < 1e-12);
@@ -249,4 +295,58 @@ fn fcl_tune_compares_controllers_with_nested_starts_and_validates_them() {
         "{}",
         String::from_utf8_lossy(&check.stderr)
     );
+}
+
+/// The rule-table entry of the short comparison: a search of four evaluations from Table 1
+/// at the fuzzy-PID's tuned gains (as written into the tuned file), reported with its kind,
+/// its changed cells and the same validation as the others.
+fn table_entry(table: &serde_json::Value, fpid: &serde_json::Value, stdout: &str) {
+    assert_eq!(table["kind"], "FUZZY_PID");
+    assert_eq!(table["rule_table"], true);
+    assert_eq!(fpid["rule_table"], false);
+    assert!(stdout.contains("FUZZY_PID+table"), "{stdout}");
+    assert_eq!(table["starts"].as_array().unwrap().len(), 0);
+    let search = &table["search"];
+    assert_eq!(search["evaluation_budget"], 4);
+    assert!(search["evaluations"].as_u64().unwrap() <= 4);
+    assert_eq!(search["cells"], 147);
+    // The gains are the fuzzy-PID's tuned ones, under the table controller's names.
+    let params = table["parameters"].as_object().unwrap();
+    for key in [
+        "KP", "KI", "KD", "ALPHA.P", "ALPHA.I", "ALPHA.D", "SCALE.E", "SCALE.EC",
+    ] {
+        let ours = params[&format!("cmp_table_fuzzy_pid.{key}")]
+            .as_f64()
+            .unwrap();
+        let theirs = fpid["parameters"][&format!("cmp_fuzzy_pid.{key}")]
+            .as_f64()
+            .unwrap();
+        assert!(
+            (ours - theirs).abs() <= 1e-5 * theirs.abs().max(1e-9),
+            "{key}: {ours} {theirs}"
+        );
+    }
+    let changed = search["cells_changed"].as_u64().unwrap() as usize;
+    assert_eq!(params.len(), 8 + changed);
+    // The search starts at Table 1, which is the fuzzy-PID's table at the same gains: its
+    // start objective is the fuzzy-PID's tuned objective, and it ends no worse.
+    let start = search["objective"]["start"].as_f64().unwrap();
+    let fpid_objective = fpid["objective"].as_f64().unwrap();
+    // (Within 1e-4: the table runs at the gains as written, to six significant digits.)
+    assert!(
+        (start - fpid_objective).abs() <= 1e-4 * fpid_objective,
+        "{start} {fpid_objective}"
+    );
+    let violation = &search["max_violation"];
+    let (v0, v1) = (
+        violation["start"].as_f64().unwrap(),
+        violation["end"].as_f64().unwrap(),
+    );
+    assert!(v1 <= v0, "{v0} {v1}");
+    if v1 == v0 {
+        assert!(table["objective"].as_f64().unwrap() <= start);
+    }
+    let v = &table["validation"];
+    assert_eq!(v["per_seed"].as_array().unwrap().len(), 3);
+    assert!(table["lq_fraction"]["value"].as_f64().is_some());
 }

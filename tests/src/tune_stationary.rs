@@ -150,7 +150,7 @@ fn a_stationary_tuned_pid_lands_within_1_percent_of_the_constrained_optimum() {
     compare.validation_duration = 60.0;
     let tuned = fcl_tune::compare::run::run(&compare, &loaded.tunes, &mut |_| {})
         .unwrap_or_else(|e| panic!("{e}"));
-    let outcome = tuned[0].outcome();
+    let outcome = tuned[0].outcome().expect("tuned over numbers");
     assert!(outcome.feasible(spec.settings.constraint_tolerance));
 
     let e = &spec.experiment;

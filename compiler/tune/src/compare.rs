@@ -301,7 +301,9 @@ fn not_shared(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) {
                 )
                 .with_label("not shared by a COMPARE block")
                 .with_note(
-                    "a rule-table search's `EVALUATIONS` and `SEARCH_SEED` are set in its own                      TUNE block, next to its `VARY fb.output.TABLE`; the COMPARE block shares                      the SQP's `MAX_ITERATIONS` with the blocks over numbers",
+                    "a rule-table search's `EVALUATIONS` and `SEARCH_SEED` are set in its own \
+                     TUNE block, next to its `VARY fb.output.TABLE`; the COMPARE block shares \
+                     the SQP's `MAX_ITERATIONS` with the blocks over numbers",
                 ),
             );
         }

@@ -175,7 +175,9 @@ codes! {
     /// A key set twice in one data block.
     DuplicateKey = "duplicate-key", Error;
     /// Keys or statements of one data block that exclude each other (`TRACK` with
-    /// `REAR_TRACK`, `CLASS` with `GQ`, two control laws, `TARGET` with `MINIMIZE`).
+    /// `REAR_TRACK`, `CLASS` with `GQ`, two control laws, `TARGET` with `MINIMIZE`), or
+    /// a key in a block it does not belong in (`EVALUATIONS` in a TUNE block over numbers
+    /// or in a COMPARE block).
     ConflictingKeys = "conflicting-keys", Error;
     /// A quantity whose unit has the wrong dimension for its key (`SPRING 20.6 kg`).
     WrongUnit = "wrong-unit", Error;
@@ -250,7 +252,8 @@ codes! {
     CompareTunes = "compare-tunes", Error;
     /// A `COMPARE` block's nested start `START tune FROM other;` that cannot be made: not
     /// of that form, a name not among the TUNES, a TUNE block that is not tuned before
-    /// the one starting from it, or two nested starts for one block.
+    /// the one starting from it, two nested starts for one block, or a start from a
+    /// rule-table search (which tunes no numbers to hand on).
     CompareStart = "compare-start", Error;
 }
 

@@ -6,13 +6,14 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
+use fcl_lang::ast::Span;
 use fcl_runtime::control::ControllerSpec;
 use fcl_tune::block::TuneSpec;
 use fcl_tune::block::TunedParameter;
 use fcl_tune::compare::CompareSpec;
-use fcl_tune::compare::run::{Progress, Tuned, run};
+use fcl_tune::compare::run::{Progress, Search, Tuned, run};
 use fcl_tune::compare::validation::{Estimate, estimate};
-use fcl_tune::edit::{tuned_source, written_values};
+use fcl_tune::edit::{tuned_source_with_terms, written_values};
 use indicatif::{MultiProgress, ProgressBar};
 use serde_json::json;
 
@@ -99,22 +100,21 @@ pub fn compare(
     let started = Instant::now();
     let tuned = with_bars(&compare, &tunes)?;
     let elapsed = started.elapsed().as_secs_f64();
-    let written: Vec<(&TuneSpec, Vec<f64>)> = tuned
-        .iter()
-        .map(|t| {
-            let spec = &tunes[t.tune];
-            (spec, written_values(&spec.parameters, &t.outcome().x))
-        })
-        .collect();
+    let written: Vec<Written<'_>> = tuned.iter().map(|t| Written::of(t, &tunes)).collect();
     let params: Vec<TunedParameter> = written
         .iter()
-        .flat_map(|(s, _)| s.parameters.iter().cloned())
+        .flat_map(|w| w.params.iter().cloned())
         .collect();
     let values: Vec<f64> = written
         .iter()
-        .flat_map(|(_, v)| v.iter().copied())
+        .flat_map(|w| w.values.iter().copied())
         .collect();
-    let text = tuned_source(request.source, &params, &values, &moved_imports)
+    let terms: Vec<(Span, String)> = written
+        .iter()
+        .flat_map(|w| w.cells.iter().filter(|c| c.changed()))
+        .map(|c| (c.span, c.end.clone()))
+        .collect();
+    let text = tuned_source_with_terms(request.source, &params, &values, &moved_imports, &terms)
         .map_err(|d| format!("the tuned model does not parse: {}", d.message))?;
     print_table(&compare, &tunes, &tuned, elapsed);
     model_out.write(text.as_bytes())?;
@@ -125,15 +125,76 @@ pub fn compare(
         out.write(text.as_bytes())?;
         STDERR.say(&format!("wrote {}", out.path().display()));
     }
-    let feasible = tuned.iter().all(|t| {
-        t.outcome()
-            .feasible(tunes[t.tune].settings.constraint_tolerance)
-    });
+    let feasible = tuned
+        .iter()
+        .all(|t| t.feasible(tunes[t.tune].settings.constraint_tolerance));
     if feasible {
         Ok(ExitCode::SUCCESS)
     } else {
         STDERR.say("infeasible: a controller's best compromise violates a constraint");
         Ok(ExitCode::from(2))
+    }
+}
+
+/// What a compared controller writes into the tuned file.
+struct Written<'a> {
+    /// Its TUNE block.
+    spec: &'a TuneSpec,
+    /// The CONTROLLER settings written (a table's: the gains it ran at).
+    params: Vec<TunedParameter>,
+    /// Their values, as written.
+    values: Vec<f64>,
+    /// A rule-table search's cells (none for a block over numbers).
+    cells: Vec<Cell>,
+}
+
+/// One rule-table cell of a search's result.
+struct Cell {
+    /// `gains.dKp.CELL(NB, PS)`.
+    path: String,
+    /// The written term's span.
+    span: Span,
+    /// The term written in the file.
+    start: String,
+    /// The term found.
+    end: String,
+}
+
+impl Cell {
+    /// Whether the search changed it.
+    fn changed(&self) -> bool {
+        self.start != self.end
+    }
+}
+
+impl<'a> Written<'a> {
+    /// What `t` (one of the comparison's results; `tunes` the file's TUNE blocks) writes.
+    fn of(t: &Tuned, tunes: &'a [TuneSpec]) -> Self {
+        let spec = &tunes[t.tune];
+        match (&t.search, &spec.rule_table) {
+            (Search::Table(run), Some(table)) => Written {
+                spec,
+                params: run.gains.clone(),
+                values: run.values.clone(),
+                cells: (table.edit.cells.iter().zip(&run.outcome.best))
+                    .map(|(c, b)| Cell {
+                        path: c.path.clone(),
+                        span: c.span,
+                        start: c.choices[c.start].clone(),
+                        end: c.choices[*b].clone(),
+                    })
+                    .collect(),
+            },
+            _ => Written {
+                spec,
+                params: spec.parameters.clone(),
+                values: t
+                    .outcome()
+                    .map(|o| written_values(&spec.parameters, &o.x))
+                    .unwrap_or_default(),
+                cells: Vec::new(),
+            },
+        }
     }
 }
 
@@ -144,7 +205,10 @@ fn with_bars(compare: &CompareSpec, tunes: &[TuneSpec]) -> Result<Vec<Tuned>, Fa
         .tunes
         .iter()
         .map(|&t| {
-            let length = (compare.starts * (tunes[t].settings.max_iterations + 1)) as u64;
+            let length = match &tunes[t].rule_table {
+                Some(table) => table.evaluations as u64,
+                None => (compare.starts * (tunes[t].settings.max_iterations + 1)) as u64,
+            };
             let b = bars.add(bar(
                 length,
                 "{prefix:<18} {msg} [{bar:24}] {pos}/{len} {elapsed_precise}",
@@ -158,8 +222,15 @@ fn with_bars(compare: &CompareSpec, tunes: &[TuneSpec]) -> Result<Vec<Tuned>, Fa
     let result = run(compare, tunes, &mut |p: Progress<'_>| {
         let b = &per[p.position];
         let steps = (tunes[compare.tunes[p.position]].settings.max_iterations + 1) as u64;
-        match p.iteration {
-            Some(it) => {
+        match (p.iteration, p.table) {
+            (_, Some(t)) => {
+                b.set_position(t.evaluations as u64);
+                b.set_message(format!(
+                    "sweep {} objective {:.4} violation {:.1e}",
+                    t.sweep, t.best.objective, t.best.violation
+                ));
+            }
+            (Some(it), None) => {
                 done[p.position] = p.start as u64 * steps + it.iteration as u64;
                 b.set_position(done[p.position]);
                 b.set_message(format!(
@@ -169,7 +240,7 @@ fn with_bars(compare: &CompareSpec, tunes: &[TuneSpec]) -> Result<Vec<Tuned>, Fa
                     it.max_violation
                 ));
             }
-            None => {
+            (None, None) => {
                 b.set_message(format!("validating (best: start {})", p.start + 1));
             }
         }
@@ -180,7 +251,8 @@ fn with_bars(compare: &CompareSpec, tunes: &[TuneSpec]) -> Result<Vec<Tuned>, Fa
     result.map_err(|e| Failure::from(e.to_string()))
 }
 
-/// The controller kind the report names.
+/// The controller kind the report names (a rule-table search's is its controller's, with
+/// `rule_table: true` beside it in the report and `+table` in the terminal table).
 fn kind(spec: &TuneSpec) -> &'static str {
     match &spec.experiment.controllers[spec.controller].value {
         ControllerSpec::Passive => "PASSIVE",
@@ -206,21 +278,32 @@ fn print_table(compare: &CompareSpec, tunes: &[TuneSpec], tuned: &[Tuned], elaps
         compare.validation_seeds.len()
     );
     println!(
-        "{:<18} {:<10} {:>6} {:>6} {:>10} {:>9} {:>19} {:>19}",
+        "{:<18} {:<15} {:>6} {:>6} {:>10} {:>9} {:>19} {:>19}",
         "controller", "kind", "params", "start", "tuning", "feasible", "validation", "LQ fraction"
     );
     for t in tuned {
         let spec = &tunes[t.tune];
-        let o = t.outcome();
         let lq = t.validation.lq_fraction.as_slice();
+        let (kind, params, start) = match &t.search {
+            Search::Numbers { best, .. } => (
+                kind(spec).to_string(),
+                spec.parameters.len(),
+                format!("{}", best + 1),
+            ),
+            Search::Table(_) => (
+                format!("{}+table", kind(spec)),
+                spec.rule_table.as_ref().map_or(0, |r| r.edit.cells.len()),
+                "-".to_string(),
+            ),
+        };
         println!(
-            "{:<18} {:<10} {:>6} {:>6} {:>10.4} {:>9} {:>19} {:>19}",
+            "{:<18} {:<15} {:>6} {:>6} {:>10.4} {:>9} {:>19} {:>19}",
             spec.experiment.controllers[spec.controller].name,
-            kind(spec),
-            spec.parameters.len(),
-            t.best + 1,
-            o.objective,
-            if o.feasible(spec.settings.constraint_tolerance) {
+            kind,
+            params,
+            start,
+            t.objective(),
+            if t.feasible(spec.settings.constraint_tolerance) {
                 "yes"
             } else {
                 "NO"
@@ -278,7 +361,7 @@ fn report(
     compare: &CompareSpec,
     tunes: &[TuneSpec],
     tuned: &[Tuned],
-    written: &[(&TuneSpec, Vec<f64>)],
+    written: &[Written<'_>],
     elapsed: f64,
 ) -> serde_json::Value {
     let est = |e: Estimate| json!({ "value": finite(e.mean), "std_error": finite(e.std_error) });
@@ -290,30 +373,23 @@ fn report(
     let controllers: Vec<serde_json::Value> = tuned
         .iter()
         .zip(written)
-        .map(|(t, (spec, values))| {
-            let o = t.outcome();
+        .map(|(t, w)| {
+            let spec = w.spec;
             let v = &t.validation;
             let objective = v.objective();
             json!({
                 "name": name(t),
                 "tune": spec.name,
                 "kind": kind(spec),
+                "rule_table": spec.rule_table.is_some(),
                 "method": super::method_name(spec.method),
-                "parameters": spec.parameters.iter().zip(values)
-                    .map(|(p, x)| (p.path.clone(), json!(x)))
-                    .collect::<serde_json::Map<_, _>>(),
-                "objective": o.objective,
-                "feasible": o.feasible(spec.settings.constraint_tolerance),
-                "max_violation": o.evaluation.max_violation(),
-                "best_start": t.best,
-                "starts": t.runs.iter().map(|r| json!({
-                    "kind": r.kind, "start": r.start, "end": r.outcome.x,
-                    "objective": r.outcome.objective,
-                    "max_violation": r.outcome.evaluation.max_violation(),
-                    "iterations": r.outcome.history.len() - 1,
-                    "evaluations": r.outcome.evaluations,
-                    "stop": r.outcome.stop.describe(),
-                })).collect::<Vec<_>>(),
+                "parameters": parameters(w),
+                "objective": t.objective(),
+                "feasible": t.feasible(spec.settings.constraint_tolerance),
+                "max_violation": t.evaluation().max_violation(),
+                "best_start": t.outcome().map(|_| best_start(t)),
+                "starts": starts(t),
+                "search": table_search(t, w),
                 "validation": {
                     "objective": finite(objective.mean),
                     "std_error": finite(objective.std_error),
@@ -350,6 +426,62 @@ fn report(
         },
         "seconds": elapsed,
         "controllers": controllers,
+    })
+}
+
+/// The index of the best start, for a controller tuned over numbers.
+fn best_start(t: &Tuned) -> Option<usize> {
+    match &t.search {
+        Search::Numbers { best, .. } => Some(*best),
+        Search::Table(_) => None,
+    }
+}
+
+/// The report's `parameters`: every written CONTROLLER setting's value, then each rule-table
+/// cell the search changed, with its term (`{"start": "PS", "end": "PM"}`).
+fn parameters(w: &Written<'_>) -> serde_json::Map<String, serde_json::Value> {
+    let numbers = (w.params.iter().zip(&w.values)).map(|(p, x)| (p.path.clone(), json!(x)));
+    let cells = (w.cells.iter().filter(|c| c.changed()))
+        .map(|c| (c.path.clone(), json!({ "start": c.start, "end": c.end })));
+    numbers.chain(cells).collect()
+}
+
+/// The report's `starts`: every SQP start's run (empty for a rule-table search).
+fn starts(t: &Tuned) -> Vec<serde_json::Value> {
+    let Search::Numbers { runs, .. } = &t.search else {
+        return Vec::new();
+    };
+    runs.iter()
+        .map(|r| {
+            json!({
+                "kind": r.kind, "start": r.start, "end": r.outcome.x,
+                "objective": r.outcome.objective,
+                "max_violation": r.outcome.evaluation.max_violation(),
+                "iterations": r.outcome.history.len() - 1,
+                "evaluations": r.outcome.evaluations,
+                "stop": r.outcome.stop.describe(),
+            })
+        })
+        .collect()
+}
+
+/// The report's `search`: a rule-table search's budget, seed, stop and cells (null for a
+/// block over numbers).
+fn table_search(t: &Tuned, w: &Written<'_>) -> serde_json::Value {
+    let (Search::Table(run), Some(table)) = (&t.search, &w.spec.rule_table) else {
+        return json!(null);
+    };
+    let o = &run.outcome;
+    json!({
+        "search_seed": table.seed,
+        "evaluation_budget": table.evaluations,
+        "evaluations": o.evaluations,
+        "sweeps": o.sweeps,
+        "stop": o.stop.describe(),
+        "objective": { "start": o.start.objective.value(), "end": o.evaluation.objective.value() },
+        "max_violation": { "start": o.start.max_violation(), "end": o.evaluation.max_violation() },
+        "cells_changed": w.cells.iter().filter(|c| c.changed()).count(),
+        "cells": w.cells.len(),
     })
 }
 

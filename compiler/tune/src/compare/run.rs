@@ -13,17 +13,17 @@ use super::starts::latin_hypercube;
 use super::validation::{Estimate, estimate, paired, per_seed};
 use crate::block::{Goal, Method, TuneSpec, TunedParameter, Varied};
 use crate::edit::written_values;
+use crate::experiment::{ExperimentProblem, PointError, SetupError};
+use crate::metric::{Metric, Signal, Statistic};
+use crate::problem::{Evaluation, EvaluationError, Parameter, Problem};
 use crate::ruletable::TableTune;
 use crate::ruletable::problem::TableProblem;
 use crate::ruletable::search::{
     Progress as TableProgress, SearchError, SearchOutcome, SearchSettings, search,
 };
+use crate::sqp::{Iteration, Outcome, TuneError, solve};
 use crate::term::EditError;
 use fcl_runtime::control::ControllerSpec;
-use crate::experiment::{ExperimentProblem, PointError, SetupError};
-use crate::metric::{Metric, Signal, Statistic};
-use crate::problem::{Evaluation, EvaluationError, Parameter, Problem};
-use crate::sqp::{Iteration, Outcome, TuneError, solve};
 
 /// Why a comparison could not be run.
 #[derive(Debug, thiserror::Error)]
@@ -448,8 +448,9 @@ fn validate(
     })?;
     let metrics = match controller {
         None => problem.metrics(x),
-        Some(c) => (problem.controllers_metrics(x, vec![c]).pop())
-            .unwrap_or(Err(PointError::NoResult)),
+        Some(c) => {
+            (problem.controllers_metrics(x, vec![c]).pop()).unwrap_or(Err(PointError::NoResult))
+        }
     }
     .map_err(failed)?;
     let seeds = v.seeds.len();
