@@ -17,17 +17,11 @@ use fcl_runtime::fuzzy::{Engine, FuzzySystem};
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 
+use crate::backend_points::{
+    EXACT_MODEL, MODEL, cell_edge_points, engine_outputs, harness_points, model,
+};
 use crate::shared::workspace_root;
 
-const MODEL: &str = "models/paper-fuzzy-pid.fcl";
-const EXACT_MODEL: &str = "models/paper-fuzzy-pid-exact.fcl";
-const POINTS: usize = 10_000;
-/// The fresh points of the Rust backend's harness (tests/src/codegen.rs), so that both
-/// backends are checked on the same points. (With seed 0x5eed_0c99 the q15 exact
-/// module, Rust and C alike since they return the same bits, exceeds its stated bound
-/// on output 0 by 5 %: 1.005e-4 against 9.6e-5. The bound is the largest error on
-/// 100 000 seeded points, not a proof; reported to the integrator.)
-const SEED: u64 = 0x5eed_c0de;
 /// The warning flags the generated code must pass.
 const WARNINGS: [&str; 7] = [
     "-std=c99",
@@ -38,12 +32,6 @@ const WARNINGS: [&str; 7] = [
     "-Wconversion",
     "-Wshadow",
 ];
-
-fn model(path: &str) -> (String, FuzzySystem) {
-    let source = std::fs::read_to_string(workspace_root().join(path)).expect(path);
-    let compiled = compile_source(path, &source).expect("the model compiles");
-    (source, compiled.systems[0].clone())
-}
 
 /// Whether `tool --version` runs; under `CI=true` a missing `required` tool fails.
 pub(crate) fn have(tool: &str, required: bool, test: &str) -> bool {
@@ -202,23 +190,6 @@ fn check(
     worst
 }
 
-fn points(system: &FuzzySystem) -> (Vec<[f64; 2]>, Vec<[f64; 3]>) {
-    let mut engine = Engine::new(system.clone());
-    let mut rng = Pcg64Mcg::seed_from_u64(SEED);
-    let points: Vec<[f64; 2]> = (0..POINTS)
-        .map(|_| [rng.random_range(-3.0..=3.0), rng.random_range(-3.0..=3.0)])
-        .collect();
-    let exact = points
-        .iter()
-        .map(|x| {
-            let mut y = [0.0; 3];
-            engine.evaluate(x, &mut y);
-            y
-        })
-        .collect();
-    (points, exact)
-}
-
 fn table17() -> Strategy {
     Strategy::Table(TableOptions {
         size: GridSize::Points(vec![17]),
@@ -253,7 +224,7 @@ fn c_modules_build_warning_free_and_equal_the_model() {
     }
     for (label, path, strategy, number) in variants {
         let (source, system) = model(path);
-        let (pts, exact) = points(&system);
+        let (pts, exact) = harness_points(&system);
         let options = RustOptions::new(strategy, number, path, &source);
         let g = generate(&system, &options).expect("the paper's system is generated in C");
         let name = format!("{label} {}", number.name());
@@ -395,7 +366,7 @@ fn oversized_grids_are_refused_with_a_clear_error_not_an_abort() {
 }
 
 /// The per-cell path of the float C modules on the edge points of the Rust test
-/// ([`crate::codegen::cell_edge_points`]: breaks, tolerance bands, range ends, beyond,
+/// ([`cell_edge_points`]: breaks, tolerance bands, range ends, beyond,
 /// ±inf, NaN): the model's bits, and for the analytic centroid in `double` the engine's
 /// (the stated bound is measured inside the range and not checked here).
 #[test]
@@ -405,18 +376,10 @@ fn c_per_cell_path_matches_at_breaks_range_ends_infinities_and_nan() {
         return;
     }
     let dir = tempfile::tempdir().expect("temp dir");
-    let pts = crate::codegen::cell_edge_points();
+    let pts = cell_edge_points();
     for (label, path) in [("cog100", MODEL), ("cog_exact", EXACT_MODEL)] {
         let (source, system) = model(path);
-        let mut engine = Engine::new(system.clone());
-        let exact: Vec<[f64; 3]> = pts
-            .iter()
-            .map(|x| {
-                let mut y = [0.0; 3];
-                engine.evaluate(x, &mut y);
-                y
-            })
-            .collect();
+        let exact = engine_outputs(&system, &pts);
         for number in [NumberType::F64, NumberType::F32] {
             let mut options = RustOptions::new(Strategy::Exact, number, path, &source);
             options.cell_plan = true;

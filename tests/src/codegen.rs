@@ -15,29 +15,20 @@ use object::{Object, ObjectSymbol};
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 
+use crate::backend_points::{
+    EXACT_MODEL, MODEL, cell_edge_points, engine_outputs, harness_points, model,
+};
 use crate::shared::workspace_root;
 
-const MODEL: &str = "models/paper-fuzzy-pid.fcl";
-/// The paper's controller with the analytic centroid (`COG_EXACT`) on every output.
-const EXACT_MODEL: &str = "models/paper-fuzzy-pid-exact.fcl";
 const NUMBER_TYPES: [NumberType; 4] = [
     NumberType::F64,
     NumberType::F32,
     NumberType::Q16_16,
     NumberType::Q15,
 ];
-/// Points the compiled harness is checked on, and their seed (not the bound's).
-const HARNESS_POINTS: usize = 10_000;
-const HARNESS_SEED: u64 = 0x5eed_c0de;
 
 fn paper() -> (String, FuzzySystem) {
     model(MODEL)
-}
-
-fn model(path: &str) -> (String, FuzzySystem) {
-    let source = std::fs::read_to_string(workspace_root().join(path)).expect(path);
-    let compiled = compile_source(path, &source).expect("the model compiles");
-    (source, compiled.systems[0].clone())
 }
 
 /// The paper's controller with `COG_EXACT`, generated for `number`.
@@ -523,25 +514,6 @@ fn main() {{
     )
 }
 
-/// Seeded points in the paper's input box (not the bound's seed) and the engine's
-/// outputs there.
-fn harness_points(system: FuzzySystem) -> (Vec<[f64; 2]>, Vec<[f64; 3]>) {
-    let mut engine = Engine::new(system);
-    let mut rng = Pcg64Mcg::seed_from_u64(HARNESS_SEED);
-    let points: Vec<[f64; 2]> = (0..HARNESS_POINTS)
-        .map(|_| [rng.random_range(-3.0..=3.0), rng.random_range(-3.0..=3.0)])
-        .collect();
-    let exact = points
-        .iter()
-        .map(|x| {
-            let mut y = [0.0; 3];
-            engine.evaluate(x, &mut y);
-            y
-        })
-        .collect();
-    (points, exact)
-}
-
 const RUSTC_COMMON: [&str; 6] = [
     "--edition",
     "2024",
@@ -657,7 +629,7 @@ fn check_compiled(
 fn compiled_modules_are_panic_free_and_match_the_engine() {
     let dir = tempfile::tempdir().expect("temp dir");
     let (_, system) = paper();
-    let (points, exact) = harness_points(system);
+    let (points, exact) = harness_points(&system);
     let variants = NUMBER_TYPES.iter().flat_map(|&n| {
         [
             ("exact", Strategy::Exact, n),
@@ -676,7 +648,7 @@ fn compiled_modules_are_panic_free_and_match_the_engine() {
 fn compiled_analytic_centroid_modules_are_panic_free_and_match_the_engine() {
     let dir = tempfile::tempdir().expect("temp dir");
     let (_, system) = model(EXACT_MODEL);
-    let (points, exact) = harness_points(system);
+    let (points, exact) = harness_points(&system);
     for number in NUMBER_TYPES {
         let (_, g) = generated_cog_exact(number).expect("generated");
         let name = format!("COG_EXACT {}", number.name());
@@ -1020,32 +992,6 @@ fn point_budget_study() {
     }
 }
 
-/// Inputs where the per-cell path changes cell: every integer corner of the paper's
-/// partitions and points just inside and outside fuzzylite's 1e-6 tolerance and the
-/// cell breaks (1e-5 and a little more beyond each corner), the range ends and beyond,
-/// ±inf and NaN; every pair of them.
-pub(crate) fn cell_edge_points() -> Vec<[f64; 2]> {
-    let mut xs = Vec::new();
-    for k in -3..=3 {
-        let k = f64::from(k);
-        for d in [0.0, 1e-7, 1e-6, 9e-6, 1e-5, 1.00001e-5, 1.3e-5, 2e-5, 0.5] {
-            xs.extend([k - d, k + d]);
-        }
-    }
-    xs.extend([
-        -3.5,
-        3.5,
-        -1e9,
-        1e9,
-        f64::NEG_INFINITY,
-        f64::INFINITY,
-        f64::NAN,
-    ]);
-    xs.iter()
-        .flat_map(|&a| xs.iter().map(move |&b| [a, b]))
-        .collect()
-}
-
 /// The per-cell path of the float modules (both paper models qualify) on the edge
 /// points: compiled, it returns the model's bits (the general path's) and, for the
 /// analytic centroid in `f64`, the engine's bits. (The stated bound is not checked
@@ -1058,15 +1004,7 @@ fn per_cell_path_matches_at_breaks_range_ends_infinities_and_nan() {
     assert!(points.len() >= 6000);
     for (label, path) in [("cog100", MODEL), ("cog_exact", EXACT_MODEL)] {
         let (source, system) = model(path);
-        let mut engine = Engine::new(system.clone());
-        let exact: Vec<[f64; 3]> = points
-            .iter()
-            .map(|x| {
-                let mut y = [0.0; 3];
-                engine.evaluate(x, &mut y);
-                y
-            })
-            .collect();
+        let exact = engine_outputs(&system, &points);
         for number in [NumberType::F64, NumberType::F32] {
             let mut options = RustOptions::new(Strategy::Exact, number, path, &source);
             options.cell_plan = true;

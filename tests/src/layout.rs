@@ -39,6 +39,10 @@ const ALLOWED: &[(&str, &[&str])] = &[
         ],
     ),
     ("fcl-lsp", &["fcl-lang", "fcl-runtime", "fcl-compiler"]),
+    (
+        "fcl-codegen-bench",
+        &["fcl-lang", "fcl-runtime", "fcl-compiler", "fcl-codegen"],
+    ),
 ];
 
 /// Heavy crates and the one workspace package allowed to depend on each directly.

@@ -1,5 +1,6 @@
 //! The workspace's one integration-test binary; one module per topic.
 
+mod backend_points;
 mod cells;
 mod cgen;
 mod cli;

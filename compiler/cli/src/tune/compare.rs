@@ -201,6 +201,13 @@ impl<'a> Written<'a> {
 /// Runs the comparison with one progress bar per controller.
 fn with_bars(compare: &CompareSpec, tunes: &[TuneSpec]) -> Result<Vec<Tuned>, Failure> {
     let bars = MultiProgress::new();
+    // Every name in full, the bars aligned (rule-table blocks' names run long).
+    let width = (compare.tunes.iter())
+        .map(|&t| tunes[t].name.chars().count())
+        .max()
+        .unwrap_or(0);
+    let template =
+        format!("{{prefix:<{width}}} {{msg}} [{{bar:24}}] {{pos}}/{{len}} {{elapsed_precise}}");
     let per: Vec<ProgressBar> = compare
         .tunes
         .iter()
@@ -209,17 +216,20 @@ fn with_bars(compare: &CompareSpec, tunes: &[TuneSpec]) -> Result<Vec<Tuned>, Fa
                 Some(table) => table.evaluations as u64,
                 None => (compare.starts * (tunes[t].settings.max_iterations + 1)) as u64,
             };
-            let b = bars.add(bar(
-                length,
-                "{prefix:<18} {msg} [{bar:24}] {pos}/{len} {elapsed_precise}",
-            ));
+            let b = bars.add(bar(length, &template));
             b.set_prefix(tunes[t].name.clone());
             b.set_message("waiting");
             b
         })
         .collect();
-    let mut done = vec![0u64; per.len()];
+    // The start each controller validates (its best), once its tuning is done.
+    let mut best: Vec<Option<usize>> = vec![None; per.len()];
     let result = run(compare, tunes, &mut |p: Progress<'_>| {
+        // Controllers run in TUNES order: an event of this one means the one before has
+        // been validated.
+        if let Some(previous) = p.position.checked_sub(1) {
+            finish(&per[previous], best[previous]);
+        }
         let b = &per[p.position];
         let steps = (tunes[compare.tunes[p.position]].settings.max_iterations + 1) as u64;
         match (p.iteration, p.table) {
@@ -231,8 +241,8 @@ fn with_bars(compare: &CompareSpec, tunes: &[TuneSpec]) -> Result<Vec<Tuned>, Fa
                 ));
             }
             (Some(it), None) => {
-                done[p.position] = p.start as u64 * steps + it.iteration as u64;
-                b.set_position(done[p.position]);
+                // Iteration 0 is the start point: steps done, not the step's index.
+                b.set_position(p.start as u64 * steps + it.iteration as u64 + 1);
                 b.set_message(format!(
                     "start {} objective {:.4} violation {:.1e}",
                     p.start + 1,
@@ -241,7 +251,11 @@ fn with_bars(compare: &CompareSpec, tunes: &[TuneSpec]) -> Result<Vec<Tuned>, Fa
                 ));
             }
             (None, None) => {
+                // The search is over (a start that converged, or a table search at a
+                // local optimum, ends before its budget): the bar is full.
+                b.set_position(b.length().unwrap_or(0));
                 b.set_message(format!("validating (best: start {})", p.start + 1));
+                best[p.position] = Some(p.start);
             }
         }
     });
@@ -249,6 +263,14 @@ fn with_bars(compare: &CompareSpec, tunes: &[TuneSpec]) -> Result<Vec<Tuned>, Fa
         b.finish_and_clear();
     }
     result.map_err(|e| Failure::from(e.to_string()))
+}
+
+/// Marks a controller's bar validated (once; `best` is the start it validated).
+fn finish(bar: &ProgressBar, best: Option<usize>) {
+    if !bar.is_finished() {
+        let best = best.map_or(String::new(), |s| format!(" (best: start {})", s + 1));
+        bar.finish_with_message(format!("validated{best}"));
+    }
 }
 
 /// The controller kind the report names (a rule-table search's is its controller's, with

@@ -1,0 +1,99 @@
+//! The cases of the comparison, shared by the criterion bench (`benches/compare.rs`) and
+//! the instruction counter (`examples/instructions.rs`), so that both time the same code:
+//! each case is one form of the paper's controller and one pass evaluates it at every
+//! one of the seeded [`points`].
+
+use std::hint::black_box;
+
+use fcl_codegen_bench::{Centroid, c, engine, points, points_f32};
+use fcl_firmware_controller::{cog_exact_f64, cog_exact_f64_cells, exact_f64, exact_f64_cells};
+
+/// One form of the controller.
+pub struct Case {
+    /// Its name in the bench's output.
+    pub name: &'static str,
+    /// Evaluates it at every point once.
+    pub pass: Box<dyn FnMut()>,
+}
+
+/// A case evaluating `evaluate` at each of `pts` per pass.
+fn over<P: 'static, Y>(
+    name: &'static str,
+    pts: Vec<P>,
+    mut evaluate: impl FnMut(&P) -> Y + 'static,
+) -> Case {
+    Case {
+        name,
+        pass: Box::new(move || {
+            for p in &pts {
+                black_box(evaluate(black_box(p)));
+            }
+        }),
+    }
+}
+
+/// The exact engine of `centroid` as a case.
+fn engine_case(centroid: Centroid) -> Case {
+    let mut engine = engine(centroid);
+    over("engine", points(), move |p| {
+        let mut y = [0.0; 3];
+        engine.evaluate(p, &mut y);
+        y
+    })
+}
+
+/// The forms of `centroid`: the engine, the generated Rust, the generated C and, for
+/// Centroid 100 when libfuzzylite was found, fuzzylite 6.0 (it has no analytic centroid).
+pub fn cases(centroid: Centroid) -> Vec<Case> {
+    let pts = points();
+    let pts32 = points_f32(&pts);
+    let mut cases = vec![engine_case(centroid)];
+    match centroid {
+        Centroid::Exact => cases.extend([
+            over("rust f64", pts.clone(), cog_exact_f64::evaluate),
+            over(
+                "rust f64 cell plan",
+                pts.clone(),
+                cog_exact_f64_cells::evaluate,
+            ),
+            over("c f64", pts.clone(), c::cog_exact_f64::evaluate),
+            over("c f64 cell plan", pts, c::cog_exact_f64_cells::evaluate),
+            over("c f32", pts32.clone(), c::cog_exact_f32::evaluate),
+            over("c f32 cell plan", pts32, c::cog_exact_f32_cells::evaluate),
+        ]),
+        Centroid::Sampled100 => {
+            cases.extend([
+                over("rust f64", pts.clone(), exact_f64::evaluate),
+                over("rust f64 cell plan", pts.clone(), exact_f64_cells::evaluate),
+                over("c f64", pts.clone(), c::cog100_f64::evaluate),
+                over(
+                    "c f64 cell plan",
+                    pts.clone(),
+                    c::cog100_f64_cells::evaluate,
+                ),
+                over("c f32", pts32.clone(), c::cog100_f32::evaluate),
+                over("c f32 cell plan", pts32, c::cog100_f32_cells::evaluate),
+            ]);
+            cases.extend(fuzzylite_case(pts));
+        }
+    }
+    cases
+}
+
+/// fuzzylite 6.0 on the FLL of the paper's model (Centroid 100).
+#[cfg(fuzzylite)]
+fn fuzzylite_case(pts: Vec<[f64; 2]>) -> Option<Case> {
+    use fcl_codegen_bench::PAPER_FLL;
+    use fcl_codegen_bench::fuzzylite::Fuzzylite;
+    let mut fl = Fuzzylite::<2, 3>::load(PAPER_FLL).expect("fuzzylite loads the paper's FLL");
+    Some(over("fuzzylite 6.0", pts, move |p| {
+        fl.evaluate(p).expect("fuzzylite evaluates")
+    }))
+}
+
+/// Without libfuzzylite (build.rs warned), the case is left out, saying so.
+#[cfg(not(fuzzylite))]
+fn fuzzylite_case(_: Vec<[f64; 2]>) -> Option<Case> {
+    eprintln!("fuzzylite 6.0: skipped, libfuzzylite was not found when this crate was built");
+    None
+}
