@@ -224,13 +224,18 @@ fn with_bars(compare: &CompareSpec, tunes: &[TuneSpec]) -> Result<Vec<Tuned>, Fa
         .collect();
     // The start each controller validates (its best), once its tuning is done.
     let mut best: Vec<Option<usize>> = vec![None; per.len()];
+    let mut started = vec![false; per.len()];
     let result = run(compare, tunes, &mut |p: Progress<'_>| {
-        // Controllers run in TUNES order: an event of this one means the one before has
-        // been validated.
-        if let Some(previous) = p.position.checked_sub(1) {
-            finish(&per[previous], best[previous]);
-        }
         let b = &per[p.position];
+        if !started[p.position] {
+            // Controllers run in TUNES order: the first event of this one means the one
+            // before has been validated. Its clock starts now, not at the first bar's.
+            started[p.position] = true;
+            if let Some(previous) = p.position.checked_sub(1) {
+                finish(&per[previous], best[previous]);
+            }
+            b.reset_elapsed();
+        }
         let steps = (tunes[compare.tunes[p.position]].settings.max_iterations + 1) as u64;
         match (p.iteration, p.table) {
             (_, Some(t)) => {
@@ -254,8 +259,13 @@ fn with_bars(compare: &CompareSpec, tunes: &[TuneSpec]) -> Result<Vec<Tuned>, Fa
                 // The search is over (a start that converged, or a table search at a
                 // local optimum, ends before its budget): the bar is full.
                 b.set_position(b.length().unwrap_or(0));
-                b.set_message(format!("validating (best: start {})", p.start + 1));
-                best[p.position] = Some(p.start);
+                // A rule-table search has one run, no starts to choose from.
+                let multi_start = tunes[compare.tunes[p.position]].rule_table.is_none();
+                best[p.position] = multi_start.then_some(p.start);
+                b.set_message(match best[p.position] {
+                    Some(s) => format!("validating (best: start {})", s + 1),
+                    None => "validating".to_string(),
+                });
             }
         }
     });
