@@ -12,10 +12,6 @@ use std::process::{Command, Stdio};
 use fcl_codegen::c::{GeneratedC, generate};
 use fcl_codegen::rust::{NumberType, RustOptions, Strategy};
 use fcl_codegen::table::{GridSize, TableOptions};
-use fcl_compiler::lower::compile_source;
-use fcl_runtime::fuzzy::{Engine, FuzzySystem};
-use rand::{RngExt, SeedableRng};
-use rand_pcg::Pcg64Mcg;
 
 use crate::backend_points::{
     EXACT_MODEL, MODEL, cell_edge_points, engine_outputs, harness_points, model,
