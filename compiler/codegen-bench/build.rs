@@ -227,14 +227,13 @@ fn build_fuzzylite_shim(shim: &Path, out: &Path) {
     let mut build = cc::Build::new();
     build.cpp(true).opt_level(2).warnings(false);
     if let Err(why) = probe_fuzzylite(&build, out) {
-        let message = format!(
-            "libfuzzylite 6.0 not usable ({why}); the fuzzylite cases are skipped \
-             (Debian: apt-get install libfuzzylite-dev g++)"
+        let missing = format!(
+            "libfuzzylite 6.0 not usable ({why}; Debian: apt-get install libfuzzylite-dev g++)"
         );
         if std::env::var("CI").is_ok_and(|v| v == "true") {
-            panic!("{message}, and CI=true");
+            panic!("{missing}, and CI=true: the fuzzylite comparison must run");
         }
-        println!("cargo::warning={message}");
+        println!("cargo::warning={missing}; the fuzzylite cases are skipped");
         return;
     }
     build.file(shim).compile("fcl_fuzzylite_shim");
@@ -264,9 +263,8 @@ fn probe_fuzzylite(build: &cc::Build, out: &Path) -> Result<(), String> {
         return Ok(());
     }
     let stderr = String::from_utf8_lossy(&output.stderr);
-    Err(stderr
-        .lines()
-        .next()
-        .unwrap_or("the probe failed")
-        .to_string())
+    Err(match stderr.lines().next() {
+        Some(line) => line.to_string(),
+        None => format!("the probe's build failed, {}", output.status),
+    })
 }
