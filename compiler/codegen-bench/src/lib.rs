@@ -77,8 +77,9 @@ pub fn engine(centroid: Centroid) -> Engine {
     Engine::new(system)
 }
 
-/// models/paper-fuzzy-pid.fcl as FLL, written by build.rs as `fcl convert` writes it
-/// (every resolution stated, so fuzzylite reads Centroid 100).
+/// models/paper-fuzzy-pid.fcl as FLL, written by build.rs as `fcl convert` writes it. Its
+/// outputs say `defuzzifier: Centroid` with no resolution, which fuzzylite reads as its
+/// default, 100: the model's (tests/agree.rs would see another resolution's error).
 pub const PAPER_FLL: &str = include_str!(concat!(env!("OUT_DIR"), "/paper-fuzzy-pid.fll"));
 
 /// The generated C modules (build.rs): `cog_exact_*` from models/paper-fuzzy-pid-exact.fcl,
