@@ -118,6 +118,9 @@ vocabulary! {
     pub enum Activation {
         /// Every rule fires with its own degree (fuzzylite's default).
         General => ("General", "GENERAL", None, []),
+        /// pyfuzzylite 8's `General`: every rule whose degree is above 0 fires, compared
+        /// exactly (fuzzylite 6 drops degrees within its 1e-6 tolerance of 0).
+        GeneralExact => ("GeneralExact", "GENERAL_EXACT", None, []),
         /// Degrees are normalised to sum to one.
         Proportional => ("Proportional", "PROPORTIONAL", None, []),
         /// Only rules whose degree passes a comparison with a threshold fire.
@@ -134,11 +137,30 @@ vocabulary! {
 }
 
 impl Activation {
+    /// The method pyfuzzylite 8 computes under this fuzzylite class name, where it differs
+    /// from fuzzylite 6's: its `General` compares degrees with 0 exactly. The FLL importer
+    /// reads the names so in fuzzylite 8 mode.
+    pub fn as_fuzzylite8(self) -> Activation {
+        match self {
+            Activation::General => Activation::GeneralExact,
+            other => other,
+        }
+    }
+
+    /// The fuzzylite class name under which pyfuzzylite 8 (but not fuzzylite 6) computes
+    /// this method: the inverse of [`Activation::as_fuzzylite8`].
+    pub fn fuzzylite8_class(self) -> Option<&'static str> {
+        match self {
+            Activation::GeneralExact => Some(Activation::General.name()),
+            _ => None,
+        }
+    }
+
     /// The names of the parameters the method takes after its name, in order; all are
     /// optional in fuzzylite (defaults: one rule, threshold 0, comparison `>`).
     pub fn params(self) -> &'static [&'static str] {
         match self {
-            Activation::General | Activation::Proportional => &[],
+            Activation::General | Activation::GeneralExact | Activation::Proportional => &[],
             Activation::Threshold => &["comparison", "threshold"],
             Activation::First | Activation::Last => &["rules", "threshold"],
             Activation::Lowest | Activation::Highest => &["rules"],
@@ -167,6 +189,13 @@ vocabulary! {
         /// Centre of gravity computed analytically from the piecewise shapes (our
         /// extension): no resolution, no sampling error.
         ExactCentroid => ("ExactCentroid", "COG_EXACT", None, []),
+        /// pyfuzzylite 8's `MeanOfMaximum`: the mean of every sampled abscissa at the
+        /// maximum, plateaus apart included (fuzzylite 6's `MM` takes the middle of the
+        /// first plateau only).
+        MeanOfAllMaxima => ("MeanOfAllMaxima", "MM_ALL", None, []),
+        /// pyfuzzylite 8's `Bisector`: the mean of the sampled abscissae whose cumulative
+        /// area is nearest half the total (fuzzylite 6's `COA` sweeps from both ends).
+        NearestBisector => ("NearestBisector", "COA_NEAREST", None, []),
     }
 }
 
@@ -180,6 +209,28 @@ impl DefuzzifierKind {
                 | DefuzzifierKind::WeightedSum
                 | DefuzzifierKind::ExactCentroid
         )
+    }
+
+    /// The method pyfuzzylite 8 computes under this fuzzylite class name, where it differs
+    /// from fuzzylite 6's: `MeanOfMaximum` and `Bisector` changed their rules in
+    /// fuzzylite 7. The FLL importer reads the names so in fuzzylite 8 mode.
+    pub fn as_fuzzylite8(self) -> DefuzzifierKind {
+        match self {
+            DefuzzifierKind::MeanOfMaximum => DefuzzifierKind::MeanOfAllMaxima,
+            DefuzzifierKind::Bisector => DefuzzifierKind::NearestBisector,
+            other => other,
+        }
+    }
+
+    /// The fuzzylite class name under which pyfuzzylite 8 (but not fuzzylite 6) computes
+    /// this method, for the methods only fuzzylite 8 has: the inverse of
+    /// [`DefuzzifierKind::as_fuzzylite8`].
+    pub fn fuzzylite8_class(self) -> Option<&'static str> {
+        match self {
+            DefuzzifierKind::MeanOfAllMaxima => Some(DefuzzifierKind::MeanOfMaximum.name()),
+            DefuzzifierKind::NearestBisector => Some(DefuzzifierKind::Bisector.name()),
+            _ => None,
+        }
     }
 
     /// Whether the method weights term values (and so takes a [`WeightedType`]).
@@ -298,6 +349,12 @@ vocabulary! {
         Triangle => ("Triangle", "TRIANGLE", Some("trimf"), ["trian", "triang"]),
         /// Smooth step from 1 at `start` to 0 at `end`: start, end.
         ZShape => ("ZShape", "Z_SHAPE", Some("zmf"), []),
+        /// pyfuzzylite 8's quarter circle from 0 at `start` to 1 at `end` (either
+        /// direction), 1 beyond `end`: start, end.
+        Arc => ("Arc", "ARC", None, []),
+        /// pyfuzzylite 8's half ellipse over `[start, end]` (in either order), peaking at
+        /// the middle: start, end.
+        SemiEllipse => ("SemiEllipse", "SEMI_ELLIPSE", None, []),
         /// jFuzzyLogic's `COSINE`: raised cosine written as half-width then center,
         /// i.e. `Cosine(center, 2·halfWidth)`. Only a jFuzzyLogic-dialect lookup reads
         /// `COSINE` this way; our FCL writes `HALF_WIDTH_COSINE`.
@@ -323,8 +380,8 @@ impl TermKind {
                 params: 1,
                 height: false,
             },
-            Binary | Concave | Cosine | Gaussian | Ramp | Rectangle | SShape | Sigmoid | Spike
-            | ZShape => fixed(2),
+            Arc | Binary | Concave | Cosine | Gaussian | Ramp | Rectangle | SemiEllipse | SShape
+            | Sigmoid | Spike | ZShape => fixed(2),
             Bell | Triangle => fixed(3),
             GaussianProduct | PiShape | SigmoidDifference | SigmoidProduct | Trapezoid => fixed(4),
             HalfWidthCosine => Arity::Fixed {

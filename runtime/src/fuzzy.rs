@@ -25,7 +25,7 @@ pub use system::{
     Activation, Antecedent, Comparison, Consequent, EngineType, FuzzySystem, InputVariable,
     OutputVariable, Proposition, Rule, RuleBlock, SystemError, VariableRef,
 };
-pub use term::{NamedTerm, Term, TermContext};
+pub use term::{NamedTerm, ParameterSlot, Term, TermContext, VariableParameter};
 
 #[cfg(test)]
 mod tests;

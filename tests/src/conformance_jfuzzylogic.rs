@@ -16,14 +16,10 @@ use fcl_compiler::data::{TableFormat, parse_table};
 use fcl_compiler::model::{ModelFormat, load_system};
 
 use crate::shared::shared_dir;
-use fcl_lang::diagnostic::Code;
 
-/// jFuzzyLogic programs we do not load, and why.
-const NOT_LOADING: &[(&str, &str)] = &[(
-    "fcl/cinthia.fcl",
-    "term parameters given as variables (`meanGood`): jFuzzyLogic's optimisation demo; \
-     our terms take constant numbers",
-)];
+/// jFuzzyLogic programs we do not load, and why: none since cinthia.fcl's on-line
+/// parameters (`GAUSS meanGood stdGood`) load.
+const NOT_LOADING: &[(&str, &str)] = &[];
 
 fn fcl_files(dir: &Path, out: &mut Vec<PathBuf>) {
     for entry in std::fs::read_dir(dir).expect("readable corpus folder") {
@@ -133,25 +129,21 @@ fn every_other_jfuzzylogic_program_loads() {
             (Ok(_), true) => {
                 failures.push(format!("{relative} now loads: remove it from NOT_LOADING"))
             }
-            (Err(d), true) => {
-                // Refused by the construct's own class, not a generic error.
-                if !d.iter().any(|d| d.code == Code::VariableParameter) {
-                    failures.push(format!(
-                        "{relative}: not refused as variable-parameter: {d:?}"
-                    ));
-                }
-            }
+            (Err(_), true) => {}
             (Ok(_), false) => {}
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
-/// The one refused construct of cinthia.fcl is its variable parameters: with numbers in
-/// their place (edited in memory), the rest, a jFuzzyLogic `FUNCTION` term and `COGS`
-/// included, loads and evaluates as jFuzzyLogic defines it.
+/// cinthia.fcl as written: `good := GAUSS meanGood stdGood` takes the inputs' current
+/// values at every evaluation, as jFuzzyLogic's `MembershipFunctionGaussian` reads its
+/// `Variable` parameters: `exp(-(x - mean)² / (2 sd²))`, worked by hand at inVar = 6
+/// (mean 4, sd 2: `exp(-4 / 8) = exp(-0.5)`; mean 6: 1; sd 1: `exp(-2)`). Its one rule
+/// (`poor`, GAUSS 1 2, fully true at inVar = 1) writes the `FUNCTION` term
+/// `inVar * 3.5`, and COGS of one function term is its value.
 #[test]
-fn cinthia_loads_once_its_variable_parameters_are_numbers() {
+fn cinthia_reads_its_variable_parameters_at_every_evaluation() {
     let Some(root) = shared_dir("conformance/jfuzzylogic", "conformance_jfuzzylogic") else {
         return;
     };
@@ -160,13 +152,22 @@ fn cinthia_loads_once_its_variable_parameters_are_numbers() {
         text.contains("GAUSS meanGood stdGood"),
         "the corpus file as expected"
     );
-    let edited = text.replace("GAUSS meanGood stdGood", "GAUSS 5 2");
-    let system = load_system(&edited, ModelFormat::Fcl).expect("loads");
+    let system = load_system(&text, ModelFormat::Fcl).expect("loads");
+    let names: Vec<&str> = system.inputs.iter().map(|v| v.name.as_str()).collect();
+    assert_eq!(names, ["meanGood", "stdGood", "inVar"]);
     let mut engine = fcl_runtime::fuzzy::Engine::new(system);
-    // inVar = 1: only `poor` (GAUSS 1 2) fires, fully, writing `low = inVar * 3.5`; COGS
-    // of one function term is its value.
-    let x = [0.0, 0.0, 1.0];
+    let good = |engine: &mut fcl_runtime::fuzzy::Engine, mean: f64, sd: f64| {
+        engine.explain(&[mean, sd, 6.0]).memberships[2][1]
+    };
+    let close = |a: f64, b: f64| assert!((a - b).abs() < 1e-15, "{a} != {b}");
+    close(good(&mut engine, 4.0, 2.0), (-0.5f64).exp());
+    close(good(&mut engine, 6.0, 2.0), 1.0);
+    close(good(&mut engine, 4.0, 1.0), (-2.0f64).exp());
+    // The fast path reads them too, and the output is the function term's value.
     let mut y = [f64::NAN];
-    engine.evaluate(&x, &mut y);
-    assert!((y[0] - 3.5).abs() < 1e-12, "{y:?}");
+    engine.evaluate(&[5.0, 2.0, 1.0], &mut y);
+    close(y[0], 3.5);
+    let mut reference = [f64::NAN];
+    engine.evaluate_reference(&[5.0, 2.0, 1.0], &mut reference);
+    assert_eq!(y[0].to_bits(), reference[0].to_bits());
 }

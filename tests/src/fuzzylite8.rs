@@ -83,10 +83,11 @@ fn fuzzylite8_mode_reproduces_pyfuzzylite_8_within_1e_6() {
     );
     assert!(failures.is_empty(), "{}", failures.join("\n"));
     // Our own models are always there; the corpus's when ../shared is.
-    assert!(passed >= 2 && refused >= 1, "too few references checked");
+    assert!(passed >= 5 && refused >= 1, "too few references checked");
     if corpus.is_some() {
-        // 19 corpus files less 4 known divergences, and no_resolution, repeated_terms.
-        assert_eq!(passed, 15 + 2, "every corpus .fll and two of our models");
+        // 19 corpus files less the 2 known divergences, and our arc, bisector,
+        // no_resolution, repeated_terms and semi_ellipse.
+        assert_eq!(passed, 17 + 5, "every corpus .fll and five of our models");
     }
     let expected_known = match corpus {
         Some(_) => KNOWN_DIVERGENCES.len(),

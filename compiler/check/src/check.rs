@@ -23,6 +23,7 @@ pub mod activation;
 pub mod coverage;
 mod degenerate;
 pub mod number;
+pub(crate) mod online;
 mod rules;
 pub mod scope;
 mod section;

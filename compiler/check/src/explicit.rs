@@ -197,6 +197,8 @@ fn method(d: &Defuzzifier) -> DefuzzifierKind {
         Defuzzifier::SmallestOfMaximum { .. } => DefuzzifierKind::SmallestOfMaximum,
         Defuzzifier::LargestOfMaximum { .. } => DefuzzifierKind::LargestOfMaximum,
         Defuzzifier::MeanOfMaximum { .. } => DefuzzifierKind::MeanOfMaximum,
+        Defuzzifier::MeanOfAllMaxima { .. } => DefuzzifierKind::MeanOfAllMaxima,
+        Defuzzifier::NearestBisector { .. } => DefuzzifierKind::NearestBisector,
         Defuzzifier::WeightedAverage { .. } => DefuzzifierKind::WeightedAverage,
         Defuzzifier::WeightedSum { .. } => DefuzzifierKind::WeightedSum,
         Defuzzifier::ExactCentroid => DefuzzifierKind::ExactCentroid,

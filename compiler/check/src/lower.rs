@@ -45,6 +45,8 @@ use crate::check::activation::activation;
 use crate::check::scope::{Scope, Var, is_key};
 use crate::check::{self, defuzzifier, disabled, number, scope_ref};
 
+mod online;
+
 /// Resolution of integral defuzzifiers in sections with a `RANGE` (fuzzylite's default).
 pub const FUZZYLITE_RESOLUTION: usize = 100;
 /// Resolution of integral defuzzifiers in sections without a `RANGE` (jFuzzyLogic samples
@@ -67,11 +69,11 @@ impl Compiled {
     }
 }
 
-/// Parses, checks and lowers every `FUNCTION_BLOCK` of `source`. `name` is the source's
+/// Parses (as [`crate::model::parse_fcl`]), checks and lowers every `FUNCTION_BLOCK` of `source`. `name` is the source's
 /// file name: it names unnamed blocks (by its stem). On failure the diagnostics hold every
 /// error and warning, in source order.
 pub fn compile_source(name: &str, source: &str) -> Result<Compiled, Vec<Diagnostic>> {
-    let file = fcl_lang::parse(source).map_err(|d| vec![d])?;
+    let file = crate::model::parse_fcl(source).map_err(|d| vec![d])?;
     let stem = std::path::Path::new(name)
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
@@ -384,6 +386,8 @@ fn lower_output(
         DefuzzifierKind::SmallestOfMaximum => Defuzzifier::SmallestOfMaximum { resolution },
         DefuzzifierKind::LargestOfMaximum => Defuzzifier::LargestOfMaximum { resolution },
         DefuzzifierKind::MeanOfMaximum => Defuzzifier::MeanOfMaximum { resolution },
+        DefuzzifierKind::MeanOfAllMaxima => Defuzzifier::MeanOfAllMaxima { resolution },
+        DefuzzifierKind::NearestBisector => Defuzzifier::NearestBisector { resolution },
         DefuzzifierKind::WeightedAverage => Defuzzifier::WeightedAverage { kind },
         DefuzzifierKind::WeightedSum => Defuzzifier::WeightedSum { kind },
         DefuzzifierKind::ExactCentroid => Defuzzifier::ExactCentroid,
@@ -487,6 +491,8 @@ fn universe(terms: &[NamedTerm]) -> (f64, f64) {
             Term::Binary { start, .. } => extend(*start, *start),
             Term::Concave { inflection, end } => extend(*inflection, *end),
             Term::Ramp { start, end }
+            | Term::Arc { start, end }
+            | Term::SemiEllipse { start, end }
             | Term::Rectangle { start, end }
             | Term::SShape { start, end }
             | Term::ZShape { start, end } => {
@@ -553,10 +559,22 @@ fn lower_term(
                     format!("unknown membership function `{}`", kind.name),
                 ));
             };
-            let written: Vec<f64> = args
-                .iter()
-                .map(|a| number::eval(a).map_err(|d| *d))
-                .collect::<Result<_, _>>()?;
+            // A parameter naming an input (jFuzzyLogic's on-line parameter, checked by
+            // `check::online`) is NaN until the engine writes the input's value into it.
+            let mut read: Vec<Option<usize>> = Vec::with_capacity(args.len());
+            let mut written: Vec<f64> = Vec::with_capacity(args.len());
+            for a in args {
+                match check::online::input_read(a, scope) {
+                    Some(input) => {
+                        read.push(Some(input));
+                        written.push(f64::NAN);
+                    }
+                    None => {
+                        read.push(None);
+                        written.push(number::eval(a).map_err(|d| *d)?);
+                    }
+                }
+            }
             let params = spelling.to_canonical(&written);
             let (shape, height) =
                 named_shape(spelling.kind, &params, n_inputs).ok_or_else(|| {
@@ -569,6 +587,7 @@ fn lower_term(
                 name,
                 term: shape,
                 height,
+                variable_parameters: online::parameters(spelling, &read),
             });
         }
     };
@@ -665,6 +684,14 @@ fn named_shape(kind: TermKind, p: &[f64], n_inputs: usize) -> Option<(Term, f64)
                     c: p[2],
                 },
                 TermKind::ZShape => Term::ZShape {
+                    start: p[0],
+                    end: p[1],
+                },
+                TermKind::Arc => Term::Arc {
+                    start: p[0],
+                    end: p[1],
+                },
+                TermKind::SemiEllipse => Term::SemiEllipse {
                     start: p[0],
                     end: p[1],
                 },

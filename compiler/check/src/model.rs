@@ -75,16 +75,32 @@ fn read_imported(text: &str, format: ModelFormat) -> Result<Imported, Vec<Diagno
         warnings: Vec::new(),
     };
     match format {
-        ModelFormat::Fcl | ModelFormat::JFuzzyLogic => {
+        ModelFormat::Fcl => parse_fcl(text).map(plain).map_err(|d| vec![d]),
+        ModelFormat::JFuzzyLogic => {
             let mut file = fcl_lang::parse(text).map_err(|d| vec![d])?;
-            if format == ModelFormat::JFuzzyLogic || jfuzzylogic::declared_in(&file).is_some() {
-                jfuzzylogic::to_fcl(&mut file);
-            }
+            jfuzzylogic::to_fcl(&mut file);
             Ok(plain(file))
         }
         ModelFormat::Fll(asked) => fcl_lang::interop::fll::import_with_compat(text, asked),
         ModelFormat::Fis => fcl_lang::interop::fis::import(text).map(plain),
     }
+}
+
+/// Parses our FCL as every command reads it: a file that declares itself jFuzzyLogic's
+/// with `(* fcl: compat jfuzzylogic *)` has the shapes jFuzzyLogic means differently
+/// rewritten into ours ([`jfuzzylogic::to_fcl`]). The one parse of `.fcl` text for
+/// `check`, `eval`, the experiment loader and the tuner, so that the comment means the
+/// same to all of them.
+#[allow(
+    clippy::result_large_err,
+    reason = "the parser returns a plain Diagnostic"
+)]
+pub fn parse_fcl(text: &str) -> Result<File, Diagnostic> {
+    let mut file = fcl_lang::parse(text)?;
+    if jfuzzylogic::declared_in(&file).is_some() {
+        jfuzzylogic::to_fcl(&mut file);
+    }
+    Ok(file)
 }
 
 /// Reads, checks and lowers model text, for `fcl check`: the tree (when it could be read)

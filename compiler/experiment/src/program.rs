@@ -49,7 +49,7 @@ pub fn load(
     loader: &dyn SourceLoader,
 ) -> Result<Program, Vec<FileDiagnostics>> {
     let mut report = Report::default();
-    let Ok(file) = fcl_lang::parse(source).map_err(|d| report.add(name, source, vec![d])) else {
+    let Ok(file) = fcl_compiler::model::parse_fcl(source).map_err(|d| report.add(name, source, vec![d])) else {
         return Err(report.files);
     };
     let mut fuzzy = FunctionBlocks::new();
@@ -195,7 +195,7 @@ fn import_all(
                 continue;
             }
         };
-        let imported = match fcl_lang::parse(&text) {
+        let imported = match fcl_compiler::model::parse_fcl(&text) {
             Ok(f) => f,
             Err(d) => {
                 report.add(&path, &text, vec![d]);

@@ -70,7 +70,7 @@ pub fn load_all(
     let program = match program::load(name, source, loader) {
         Ok(p) => p,
         Err(mut files) => {
-            let Ok(file) = fcl_lang::parse(source) else {
+            let Ok(file) = fcl_compiler::model::parse_fcl(source) else {
                 return Err(files);
             };
             let mut keys = block::check_keys(&file);
@@ -79,7 +79,7 @@ pub fn load_all(
             return Err(files);
         }
     };
-    let file = fcl_lang::parse(source).map_err(|d| vec![file_diagnostics(vec![d])])?;
+    let file = fcl_compiler::model::parse_fcl(source).map_err(|d| vec![file_diagnostics(vec![d])])?;
     // A TUNE block may tune on an imported experiment (which `fcl simulate` does not run).
     let experiments: Vec<_> = (program.experiments.iter())
         .chain(&program.imported)

@@ -248,7 +248,7 @@ pub(crate) fn lower_system(
     text: &str,
     at: &dyn Fn() -> String,
 ) -> Result<FuzzySystem, EditError> {
-    let file = fcl_lang::parse(text).map_err(|d| EditError::Parse {
+    let file = fcl_compiler::model::parse_fcl(text).map_err(|d| EditError::Parse {
         at: at(),
         message: d.message,
     })?;

@@ -125,11 +125,15 @@ codes! {
     /// weight or degree outside [0, 1]; in data and TUNE blocks, a fraction where a whole
     /// number is required or an exponent that is not a small whole number.
     InvalidNumber = "invalid-number", Error;
-    /// A membership-function parameter that names a variable (jFuzzyLogic's on-line
-    /// parameters, `TERM good := GAUSS mean sd;` with `mean` an input): jFuzzyLogic reads
-    /// the variable's current value at every evaluation, but fcl's terms are fixed when
-    /// the system is lowered (tables, generated code and error bounds depend on it).
+    /// A membership-function parameter that names a variable where fcl cannot read one.
+    /// jFuzzyLogic's on-line parameters (`TERM good := GAUSS mean sd;` with `mean` and
+    /// `sd` inputs) take an input's current value at every evaluation; an output or a local
+    /// variable has no value before the rules run, output terms are tabulated once, and
+    /// point lists and coefficients take numbers.
     VariableParameter = "variable-parameter", Error;
+    /// A term whose parameter names the variable the term belongs to (`FUZZIFY x ... TERM
+    /// t := GAUSS x 1;`): its degree at `x` would move with `x`.
+    VariableParameterCycle = "variable-parameter-cycle", Error;
     /// A Function term's formula uses an unknown function or an operator formulas lack.
     InvalidFunction = "invalid-function", Error;
     /// Something the checker accepts but the engine cannot represent (local variables,

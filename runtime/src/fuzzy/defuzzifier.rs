@@ -1,4 +1,5 @@
-//! Defuzzifiers: fuzzylite 6.0's integral (sampling) and weighted ones, plus an exact
+//! Defuzzifiers: fuzzylite 6.0's integral (sampling) and weighted ones, pyfuzzylite 8's
+//! two integral ones whose rules changed (mean of maximum, bisector), plus an exact
 //! centroid for piecewise-linear aggregates.
 
 /// How an output's aggregate becomes a number.
@@ -26,6 +27,19 @@ pub enum Defuzzifier {
     },
     /// The middle of the first plateau at the maximum.
     MeanOfMaximum {
+        /// Number of samples.
+        resolution: usize,
+    },
+    /// pyfuzzylite 8's `MeanOfMaximum`: the mean abscissa of every sample at the maximum
+    /// (compared exactly, and above 0), however many plateaus reach it; NaN when none
+    /// does.
+    MeanOfAllMaxima {
+        /// Number of samples.
+        resolution: usize,
+    },
+    /// pyfuzzylite 8's `Bisector`: the mean abscissa of the samples whose cumulative area
+    /// (from the left, divided by the total) is nearest one half; NaN for an empty area.
+    NearestBisector {
         /// Number of samples.
         resolution: usize,
     },
@@ -74,7 +88,9 @@ impl Defuzzifier {
             | Defuzzifier::Bisector { resolution }
             | Defuzzifier::SmallestOfMaximum { resolution }
             | Defuzzifier::LargestOfMaximum { resolution }
-            | Defuzzifier::MeanOfMaximum { resolution } => Some(resolution),
+            | Defuzzifier::MeanOfMaximum { resolution }
+            | Defuzzifier::MeanOfAllMaxima { resolution }
+            | Defuzzifier::NearestBisector { resolution } => Some(resolution),
             _ => None,
         }
     }

@@ -119,6 +119,9 @@ pub struct Engine {
     /// is exactly 0 ([`super::term::NamedTerm::zero_outside`]): the fast path computes
     /// only the terms whose interval holds the input (2 of 7 in a partition).
     zero_outside: Vec<(f64, f64)>,
+    /// The input terms (variable, term) with parameters that follow inputs, rewritten
+    /// from the inputs before every evaluation (jFuzzyLogic's on-line parameters).
+    variable_terms: Vec<(usize, usize)>,
     /// Per input, whether both ends of its terms' zero intervals are nondecreasing in
     /// term order (a partition): the terms whose interval holds a (non-NaN) input are
     /// then one contiguous run, found by a scan that stops at its end.
@@ -244,6 +247,13 @@ impl Engine {
                 .iter()
                 .flat_map(|v| v.terms.iter().map(|t| t.zero_outside()))
                 .collect(),
+            variable_terms: (system.inputs.iter().enumerate())
+                .flat_map(|(v, var)| {
+                    (var.terms.iter().enumerate())
+                        .filter(|(_, t)| t.has_variable_parameters())
+                        .map(move |(t, _)| (v, t))
+                })
+                .collect(),
             ordered_terms: system
                 .inputs
                 .iter()
@@ -361,6 +371,9 @@ impl Engine {
             } else {
                 x
             };
+        }
+        for &(v, t) in &self.variable_terms {
+            self.system.inputs[v].terms[t].read_variable_parameters(&self.inputs);
         }
         for a in &mut self.activated {
             a.clear();
@@ -573,6 +586,18 @@ impl Engine {
                     for rule in rules.iter().filter(|r| r.enabled) {
                         let d = degree!(rule);
                         trigger!(rule, d);
+                    }
+                }
+            }
+            Activation::GeneralExact => {
+                for rule in rules.iter().filter(|r| r.enabled) {
+                    let d = degree!(rule);
+                    // `d > 0.0` exactly: not fuzzylite 6's tolerant comparison.
+                    if d > 0.0 {
+                        fire(&self.system.outputs, &mut self.activated, block, rule, d);
+                        if let Some(trace) = &mut self.trace {
+                            trace.push(TraceEvent::fired(b, rules, rule, d));
+                        }
                     }
                 }
             }
@@ -1013,6 +1038,19 @@ fn trigger(
     if !(rule.enabled && op::is_gt(degree, 0.0)) {
         return false;
     }
+    fire(outputs, activated, block, rule, degree);
+    true
+}
+
+/// Fires `rule` at `degree` whatever the degree: its consequents' activated terms, with
+/// the hedges accumulating along them as in fuzzylite.
+fn fire(
+    outputs: &[OutputVariable],
+    activated: &mut [Vec<Activated>],
+    block: &RuleBlock,
+    rule: &Rule,
+    degree: f64,
+) {
     let mut d = degree;
     for c in &rule.consequents {
         if outputs[c.output].enabled {
@@ -1024,7 +1062,6 @@ fn trigger(
             });
         }
     }
-    true
 }
 
 /// Samples the maximum-aggregated activated terms of one output into `y` from its table:
@@ -1186,8 +1223,61 @@ fn samples_defuzzify(
             }
             0.5 * (largest + smallest)
         }
+        Defuzzifier::MeanOfAllMaxima { .. } => mean_of_all_maxima(resolution, x, y),
+        Defuzzifier::NearestBisector { .. } => nearest_bisector(resolution, x, y),
         _ => unreachable!("sampling defuzzifiers only"),
     }
+}
+
+/// pyfuzzylite 8's `MeanOfMaximum` over samples `y(i)` at `x(i)`: the maximum compared
+/// exactly (numpy's `y == y.max()`, a NaN sample making it NaN), samples at 0 excluded.
+fn mean_of_all_maxima(
+    resolution: usize,
+    x: impl Fn(usize) -> f64,
+    y: impl Fn(usize) -> f64,
+) -> f64 {
+    let mut ymax = f64::NEG_INFINITY;
+    for i in 0..resolution {
+        let yi = y(i);
+        if yi.is_nan() {
+            return f64::NAN;
+        }
+        ymax = ymax.max(yi);
+    }
+    let (mut sum, mut count) = (0.0, 0usize);
+    for i in 0..resolution {
+        let yi = y(i);
+        if yi > 0.0 && yi == ymax {
+            sum += x(i);
+            count += 1;
+        }
+    }
+    sum / count as f64
+}
+
+/// pyfuzzylite 8's `Bisector` over samples `y(i)` at `x(i)`: the running sum (NaN samples
+/// counted as 0, as `nancumsum` does) divided by the total, its distance to one half, and
+/// the mean abscissa of the samples at the least distance (exact ties). An empty area
+/// divides 0 by 0 and gives NaN, as pyfuzzylite does.
+fn nearest_bisector(resolution: usize, x: impl Fn(usize) -> f64, y: impl Fn(usize) -> f64) -> f64 {
+    let summand = |i: usize| {
+        let yi = y(i);
+        if yi.is_nan() { 0.0 } else { yi }
+    };
+    let total = (0..resolution).fold(0.0, |area, i| area + summand(i));
+    let (mut area, mut nearest) = (0.0, f64::INFINITY);
+    let (mut sum, mut count) = (0.0, 0usize);
+    for i in 0..resolution {
+        area += summand(i);
+        let distance = (area / total - 0.5).abs();
+        if distance < nearest {
+            (nearest, sum, count) = (distance, x(i), 1);
+        } else if distance == nearest {
+            sum += x(i);
+            count += 1;
+        }
+    }
+    sum / count as f64
 }
 
 fn compare(c: Comparison, d: f64, v: f64) -> bool {
@@ -1210,6 +1300,8 @@ impl SampleTable {
                 | Defuzzifier::SmallestOfMaximum { .. }
                 | Defuzzifier::LargestOfMaximum { .. }
                 | Defuzzifier::MeanOfMaximum { .. }
+                | Defuzzifier::MeanOfAllMaxima { .. }
+                | Defuzzifier::NearestBisector { .. }
         );
         let static_terms = out.terms.iter().all(|t| {
             !matches!(

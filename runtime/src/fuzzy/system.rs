@@ -11,7 +11,7 @@ use super::defuzzifier::{Defuzzifier, WeightedKind};
 use super::expr::Expr;
 use super::hedge::Hedge;
 use super::norm::{SNorm, TNorm};
-use super::term::{NamedTerm, Term};
+use super::term::{NamedTerm, ParameterSlot, Term};
 
 mod error;
 pub use error::SystemError;
@@ -99,8 +99,13 @@ pub struct RuleBlock {
 /// fuzzylite's rule activation methods.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Activation {
-    /// Every rule with a positive activation degree fires.
+    /// Every rule with a positive activation degree fires (fuzzylite 6: positive beyond
+    /// its 1e-6 tolerance).
     General,
+    /// pyfuzzylite 8's `General`: every rule whose degree is above 0, compared exactly,
+    /// fires; fuzzylite 6's drops degrees within 1e-6 of 0, which under some norms
+    /// (Einstein's) move the result by a few millionths.
+    GeneralExact,
     /// Degrees are divided by their sum over the block before firing.
     Proportional,
     /// Rules fire whose degree satisfies `degree <comparison> value`.
@@ -242,12 +247,21 @@ impl FuzzySystem {
             check_range(&format!("input {i} `{}`", v.name), v.min, v.max)?;
             for t in &v.terms {
                 self.check_term(&format!("input `{}` term `{}`", v.name, t.name), &t.term)?;
+                self.check_variable_parameters(v, t)?;
             }
         }
         for (i, v) in self.outputs.iter().enumerate() {
             check_range(&format!("output {i} `{}`", v.name), v.min, v.max)?;
             for t in &v.terms {
                 self.check_term(&format!("output `{}` term `{}`", v.name, t.name), &t.term)?;
+                if !t.variable_parameters.is_empty() {
+                    return Err(SystemError::VariableParameter {
+                        at: format!("output `{}` term `{}`", v.name, t.name),
+                        why: "output terms take constant parameters (their samples are \
+                              tabulated once)"
+                            .to_string(),
+                    });
+                }
             }
             v.defuzzifier
                 .validate()
@@ -364,6 +378,34 @@ impl FuzzySystem {
                     output: output(),
                     block: block.name.clone(),
                 });
+            }
+        }
+        Ok(())
+    }
+
+    /// Every variable parameter of input term `t` of `v` reads an existing input into a
+    /// parameter the shape has.
+    fn check_variable_parameters(
+        &self,
+        v: &InputVariable,
+        t: &NamedTerm,
+    ) -> Result<(), SystemError> {
+        let bad = |why: String| SystemError::VariableParameter {
+            at: format!("input `{}` term `{}`", v.name, t.name),
+            why,
+        };
+        let mut shape = t.term.clone();
+        for p in &t.variable_parameters {
+            if p.input >= self.inputs.len() {
+                return Err(bad(format!("reads input {} of {}", p.input, self.inputs.len())));
+            }
+            if let ParameterSlot::Shape(i) = p.slot
+                && shape.parameter_mut(i).is_none()
+            {
+                return Err(bad(format!(
+                    "a {} has no parameter {i} to read",
+                    t.term.kind_name()
+                )));
             }
         }
         Ok(())

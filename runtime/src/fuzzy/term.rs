@@ -1,5 +1,6 @@
-//! Membership functions: fuzzylite 6.0's 21 term types plus the jFuzzyLogic shapes whose
-//! formulas differ, each with fuzzylite's exact formula and edge cases.
+//! Membership functions: fuzzylite 6.0's 21 term types, pyfuzzylite 8's two new ones (Arc,
+//! SemiEllipse), and the jFuzzyLogic shapes whose formulas differ, each with its engine's
+//! exact formula and edge cases.
 //!
 //! A [`Term`] is the shape at unit height; a [`NamedTerm`] adds the name and fuzzylite's
 //! height factor. Every shape maps a NaN argument to NaN. Degenerate parameters (zero
@@ -8,6 +9,10 @@
 
 use super::expr::Expr;
 use super::op;
+
+mod parameters;
+
+pub use parameters::{ParameterSlot, VariableParameter};
 
 /// The values a term may read besides its argument: `Linear` and `Function` terms read the
 /// current input and output values.
@@ -198,6 +203,25 @@ pub enum Term {
         /// Where it ends.
         end: f64,
     },
+    /// pyfuzzylite 8's `Arc`: a quarter circle of radius `r = end - start` centred on
+    /// `end`, `sqrt(r² - (x - end)²) / |r|` between `start` and `end`, 1 beyond `end`,
+    /// 0 before `start` (compared exactly, as pyfuzzylite does); 0 everywhere when
+    /// `start == end`.
+    Arc {
+        /// Where the membership is 0.
+        start: f64,
+        /// Where it reaches 1.
+        end: f64,
+    },
+    /// pyfuzzylite 8's `SemiEllipse`: `sqrt(r² - (x - c)²) / r` on `[s, e]` (the
+    /// parameters in either order, `r` half the width, `c` the middle), 0 outside; NaN at
+    /// the point of a zero-width one, as pyfuzzylite's `0 / 0`.
+    SemiEllipse {
+        /// One end of the support.
+        start: f64,
+        /// The other end.
+        end: f64,
+    },
     /// jFuzzyLogic's `gauss2`: left Gaussian below `mean1`, right Gaussian above `mean2`,
     /// 1 between. Differs from `GaussianProduct` when `mean1 > mean2`.
     Gauss2 {
@@ -270,6 +294,8 @@ impl Term {
             Term::Trapezoid { .. } => "Trapezoid",
             Term::Triangle { .. } => "Triangle",
             Term::ZShape { .. } => "ZShape",
+            Term::Arc { .. } => "Arc",
+            Term::SemiEllipse { .. } => "SemiEllipse",
             Term::Gauss2 { .. } => "gauss2",
             Term::DifferenceSigmoidal { .. } => "dsigm",
             Term::Singletons { .. } => "singletons",
@@ -303,7 +329,8 @@ impl Term {
     pub fn is_monotonic(&self) -> bool {
         matches!(
             self,
-            Term::Concave { .. }
+            Term::Arc { .. }
+                | Term::Concave { .. }
                 | Term::Ramp { .. }
                 | Term::Sigmoid { .. }
                 | Term::SShape { .. }
@@ -469,6 +496,8 @@ impl Term {
                     0.0
                 }
             }
+            Term::Arc { start, end } => arc(start, end, x),
+            Term::SemiEllipse { start, end } => semi_ellipse(start, end, x),
             Term::Gauss2 {
                 mean1,
                 std_dev1,
@@ -515,6 +544,7 @@ impl Term {
             Term::Cosine { center, width } => {
                 widen(center - 0.5 * width.abs(), center + 0.5 * width.abs())
             }
+            Term::SemiEllipse { start, end } => widen(start.min(end), start.max(end)),
             Term::Discrete { ref points } => {
                 let (first, last) = (points.first()?, points.last()?);
                 (first.1 == 0.0 && last.1 == 0.0)
@@ -523,6 +553,35 @@ impl Term {
             }
             _ => None,
         }
+    }
+}
+
+/// pyfuzzylite 8's `Arc::membership` at unit height, with its operations in its order:
+/// `r = e - s`, `c = s + r`, the root on the closed arc, 1 past `end`, else 0.
+fn arc(start: f64, end: f64, x: f64) -> f64 {
+    let r = end - start;
+    let c = start + r;
+    let (left, right) = (start > end, start < end);
+    if (left && c <= x && x <= start) || (right && start <= x && x <= c) {
+        (r * r - (x - c) * (x - c)).sqrt() / r.abs()
+    } else if (left && x < end) || (right && x > end) {
+        1.0
+    } else {
+        0.0
+    }
+}
+
+/// pyfuzzylite 8's `SemiEllipse::membership` at unit height: `r = (e - s) / 2`,
+/// `c = s + r` over the sorted ends.
+fn semi_ellipse(start: f64, end: f64, x: f64) -> f64 {
+    // Python's min and max: the first argument when they compare equal (or either is NaN).
+    let (s, e) = if end < start { (end, start) } else { (start, end) };
+    let r = (e - s) / 2.0;
+    let c = s + r;
+    if x >= s && x <= e {
+        (r * r - (x - c) * (x - c)).sqrt() / r
+    } else {
+        0.0
     }
 }
 
@@ -625,6 +684,10 @@ pub struct NamedTerm {
     /// fuzzylite's height: the shape's degrees are multiplied by it (1 by default; ignored
     /// by `Constant`, `Linear` and `Function`, as in fuzzylite).
     pub height: f64,
+    /// The parameters that take an input variable's current value at every evaluation
+    /// (jFuzzyLogic's on-line parameters; empty for a constant term, as almost all are).
+    /// Only input terms have them: output terms are tabulated once.
+    pub variable_parameters: Vec<VariableParameter>,
 }
 
 impl NamedTerm {
@@ -634,6 +697,7 @@ impl NamedTerm {
             name: name.into(),
             term,
             height: 1.0,
+            variable_parameters: Vec::new(),
         }
     }
 
@@ -644,7 +708,8 @@ impl NamedTerm {
     /// `x - a`), under which the formula still runs and may give a tiny non-zero value.
     pub fn zero_outside(&self) -> (f64, f64) {
         const EVERYWHERE: (f64, f64) = (f64::NEG_INFINITY, f64::INFINITY);
-        if !self.height.is_finite() || self.height < 0.0 {
+        // Parameters that follow inputs move the interval at every evaluation.
+        if self.has_variable_parameters() || !self.height.is_finite() || self.height < 0.0 {
             return EVERYWHERE;
         }
         let margin = |v: f64| 1e-5 + 1e-12 * v.abs();
@@ -660,6 +725,13 @@ impl NamedTerm {
         match self.term {
             Term::Triangle { a, c, .. } => widened(a, c),
             Term::Trapezoid { a, d, .. } => widened(a, d),
+            // pyfuzzylite compares exactly: 0 strictly outside the sorted ends.
+            Term::SemiEllipse { start, end } if !start.is_nan() && !end.is_nan() => {
+                (start.min(end), start.max(end))
+            }
+            // 0 before `start` (on the side away from `end`) only.
+            Term::Arc { start, end } if start < end => (start, f64::INFINITY),
+            Term::Arc { start, end } if start > end => (f64::NEG_INFINITY, start),
             Term::Discrete { ref points } => match (points.first(), points.last()) {
                 (Some(first), Some(last)) if !first.0.is_nan() && !last.0.is_nan() => (
                     if plus_zero(first.1) {
@@ -741,6 +813,15 @@ impl NamedTerm {
                 } else {
                     b
                 }
+            }
+            Term::Arc { start, end } => {
+                // pyfuzzylite 8's `Arc::tsukamoto` (fuzzylite 6 has no Arc): the abscissa
+                // `c ± sqrt(r² - (w r / h)²)` on the arc, toward `start`.
+                let r = end - start;
+                let c = start + r;
+                let sign = if start < end { -1.0 } else { 1.0 };
+                let scaled = w * r / self.height;
+                c + sign * (r * r - scaled * scaled).sqrt()
             }
             _ => self.membership(w, ctx),
         }

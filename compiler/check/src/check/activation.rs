@@ -77,6 +77,7 @@ pub fn activation(value: &Value) -> Result<Activation, Box<Diagnostic>> {
     };
     Ok(match method {
         Method::General => Activation::General,
+        Method::GeneralExact => Activation::GeneralExact,
         Method::Proportional => Activation::Proportional,
         Method::Threshold => {
             // A single parameter is the threshold; two are comparison then threshold.

@@ -85,7 +85,10 @@ fn divides_by_area(var: &Var) -> bool {
     matches!(
         method.unwrap_or(Some(DefuzzifierKind::Centroid)),
         Some(
-            DefuzzifierKind::Centroid | DefuzzifierKind::Bisector | DefuzzifierKind::ExactCentroid
+            DefuzzifierKind::Centroid
+                | DefuzzifierKind::Bisector
+                | DefuzzifierKind::NearestBisector
+                | DefuzzifierKind::ExactCentroid
         )
     )
 }

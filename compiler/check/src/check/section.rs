@@ -10,6 +10,7 @@ use fcl_lang::vocab::{
 use super::activation::value_span;
 use super::degenerate;
 use super::number;
+use super::online;
 use super::scope::{Scope, Var, is_key};
 use super::suggest::did_you_mean;
 
@@ -65,7 +66,7 @@ pub fn check_sections(scope: &Scope, diags: &mut Vec<Diagnostic>) {
                     }
                     check_section_setting(setting, keys, diags);
                 }
-                VarItem::Term(term) => check_term(term, range, n_inputs, scope, diags),
+                VarItem::Term(term) => check_term(term, var, range, n_inputs, scope, diags),
             }
         }
         degenerate::check_output_widths(var, diags);
@@ -547,7 +548,8 @@ fn core_params(kind: TermKind) -> &'static [usize] {
         Triangle => &[1],
         Trapezoid | PiShape => &[1, 2],
         Rectangle => &[0, 1],
-        Ramp | SShape => &[1],
+        Arc | Ramp | SShape => &[1],
+        SemiEllipse => &[0, 1],
         ZShape => &[0],
         Concave | Gaussian | Bell | Cosine | Spike | Sigmoid | Binary | HalfWidthCosine => &[0],
         GaussianProduct => &[0, 2],
@@ -559,6 +561,7 @@ fn core_params(kind: TermKind) -> &'static [usize] {
 
 fn check_term(
     term: &Term,
+    owner: &Var,
     range: Option<(f64, f64)>,
     n_inputs: usize,
     scope: &Scope,
@@ -581,7 +584,9 @@ fn check_term(
             }
             Vec::new()
         }
-        Shape::Named { kind, args } => check_named(term, kind, args, n_inputs, scope, diags),
+        Shape::Named { kind, args } => {
+            check_named(term, owner, kind, args, n_inputs, scope, diags)
+        }
     };
     let Some((lo, hi)) = range else { return };
     let slack = 1e-9 * (hi - lo);
@@ -623,6 +628,7 @@ pub fn scope_ref(scope: &Scope, name: &str) -> Option<crate::expr::VarRef> {
 
 fn check_named(
     term: &Term,
+    owner: &Var,
     kind: &Ident,
     args: &[Expr],
     n_inputs: usize,
@@ -683,6 +689,9 @@ fn check_named(
         name.kind,
         TermKind::Binary | TermKind::Triangle | TermKind::Trapezoid
     );
+    // A parameter that follows an input has no value to check vertex order or the range
+    // against: the term's other checks are the engine's at run time.
+    let mut follows_input = false;
     for arg in args {
         let value = match number::eval(arg) {
             Ok(v) if v.is_nan() || (v.is_infinite() && !infinite_ok) => {
@@ -692,11 +701,21 @@ fn check_named(
         };
         match value {
             Ok(v) => values.push(v),
-            Err(d) => {
-                diags.push(variable_parameter(arg, scope).unwrap_or(*d));
-                return Vec::new();
-            }
+            Err(d) => match online::check_parameter(arg, name.kind, owner, scope) {
+                Some(Ok(())) => follows_input = true,
+                Some(Err(error)) => {
+                    diags.push(error);
+                    return Vec::new();
+                }
+                None => {
+                    diags.push(*d);
+                    return Vec::new();
+                }
+            },
         }
+    }
+    if follows_input {
+        return Vec::new();
     }
     let canonical = name.to_canonical(&values);
     let vertices = match name.kind {
@@ -733,25 +752,3 @@ fn check_named(
         .collect()
 }
 
-/// The diagnostic for a shape parameter that names a variable (jFuzzyLogic lets a
-/// parameter follow an input at run time; our terms have constant parameters).
-fn variable_parameter(arg: &Expr, scope: &Scope) -> Option<Diagnostic> {
-    let Expr::Path(path) = arg else { return None };
-    let name = &path.segments.first()?.name;
-    let v = scope.var(name)?;
-    Some(
-        Diagnostic::error(
-            Code::VariableParameter,
-            format!("shape parameters must be constant numbers, but `{name}` is a variable"),
-            path.span,
-        )
-        .with_label("expected a number")
-        .with_secondary(scope.vars[v].decl.name.span, "declared here")
-        .with_note(
-            "jFuzzyLogic reads a variable parameter's current value at every evaluation; \
-             fcl fixes every term when the system is lowered (tables, generated code and \
-             their error bounds depend on it), so write the number, or vary it with a \
-             TUNE block",
-        ),
-    )
-}

@@ -24,32 +24,15 @@ pub const TOLERANCE: f64 = 1e-6;
 /// stem (see [`reference_stem`]), with the reason. The test holds every other reference
 /// to [`TOLERANCE`] and reports a listed one that starts matching.
 pub const KNOWN_DIVERGENCES: &[(&str, &str)] = &[
-    ("corpus/mamdani/Laundry", MEAN_OF_MAXIMUM),
-    (
-        "corpus/mamdani/octave/investment_portfolio",
-        "4 of 202 values differ by up to 4.6e-6 (Centroid 200 with Einstein norms); the \
-         cause is not found yet",
-    ),
     ("corpus/tsukamoto/tsukamoto", TSUKAMOTO),
     ("corpus/tsukamoto-v6.0/tsukamoto", TSUKAMOTO),
-    (
-        "models/bisector",
-        "pyfuzzylite 8's Bisector takes the midpoint sample(s) where the cumulative area is \
-         nearest half the total (mean of ties); fcl follows fuzzylite 6's bisector, up to a \
-         sample width away",
-    ),
-    (
-        "models/semi_ellipse",
-        "pyfuzzylite 8's SemiEllipse and Arc terms are not in fcl's vocabulary: fcl refuses \
-         the file (import-unknown) in either mode",
-    ),
 ];
 
-const MEAN_OF_MAXIMUM: &str = "pyfuzzylite 8's MeanOfMaximum averages every sample at the \
-     maximum; fcl follows fuzzylite 6 (the mean of the first and last), so they differ where \
-     the maximum is reached on separate plateaus";
 const TSUKAMOTO: &str = "pyfuzzylite 8 computes fuzzylite 7's Tsukamoto (its values hold inf, \
-     as the corpus's fuzzylite 7 .fld does); fcl's engine follows fuzzylite 6";
+     as the corpus's fuzzylite 7 .fld does): activations of one term grouped by the \
+     aggregation, the type inferred from every activated term, and inversions that divide \
+     by the term's height (Concave, SShape, ZShape differ in form); fcl's engine follows \
+     fuzzylite 6";
 
 /// Where the reference of a corpus model is, relative to [`REFERENCE_DIR`] and without
 /// its extension: `fuzzylite/mamdani/SimpleDimmer.fll` has `corpus/mamdani/SimpleDimmer`.

@@ -199,12 +199,10 @@ fn paper_model_lowers_to_147_single_consequent_rules() {
     assert_eq!(s.validate(), Ok(()));
 }
 
-/// The conformance corpus files that cannot be lowered, with the reason's class code.
-const CORPUS_EXCEPTIONS: &[(&str, Code)] = &[
-    // `GAUSS meanGood stdGood`: jFuzzyLogic's membership-function parameters that follow
-    // input variables at run time; our terms have constant parameters (refused by name).
-    ("jfuzzylogic/fcl/cinthia.fcl", Code::VariableParameter),
-];
+/// The conformance corpus files that cannot be lowered, with the reason's class code:
+/// none since cinthia.fcl's `GAUSS meanGood stdGood` (jFuzzyLogic's on-line parameters)
+/// lowers to a term whose parameters follow those inputs.
+const CORPUS_EXCEPTIONS: &[(&str, Code)] = &[];
 
 fn fcl_files(dir: &Path, out: &mut Vec<PathBuf>) {
     let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)

@@ -545,6 +545,14 @@ fn widen(v: f64, upper: bool) -> f64 {
 }
 
 fn input_term(var: &str, t: &NamedTerm) -> Result<InputTerm<f64>, Unsupported> {
+    if t.has_variable_parameters() {
+        return unsupported(format!(
+            "input `{var}` term `{}`: its parameters follow input variables (jFuzzyLogic's \
+             on-line parameters); the Rust and C backends generate terms of constant \
+             parameters (the table backend samples such systems)",
+            t.name
+        ));
+    }
     let shape = match &t.term {
         Term::Triangle { a, b, c } => Shape::Triangle(*a, *b, *c),
         Term::Trapezoid { a, b, c, d } => Shape::Trapezoid(*a, *b, *c, *d),

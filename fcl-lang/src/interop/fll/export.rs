@@ -5,27 +5,38 @@ use std::fmt::Write;
 use super::super::read::{self, Engine, TermShape, Variable};
 use super::super::text::format_number;
 use super::super::{formula, rules};
-use crate::ast;
+use crate::ast::{self, Span};
 use crate::diagnostic::{Code, Diagnostic};
+use super::Compat;
 use crate::vocab::{Activation, DefuzzifierKind, SNorm, TNorm, WeightedType};
 
 /// Writes the tree's one function block as FLL. The tree must be desugared. Settings that
 /// are absent get fuzzylite's reading of IEC defaults: `Minimum`/`Maximum` for AND/OR when a
 /// rule uses them, `Minimum` implication and `Maximum` aggregation for outputs with an
 /// integral defuzzifier, `none` otherwise; `default: nan`; `activation: General`.
+///
+/// An output with a method only pyfuzzylite 8 computes (`MM_ALL`, `COA_NEAREST`) is written
+/// under pyfuzzylite 8's class name, and the file then starts with `# fcl: compat
+/// fuzzylite8` and states every integral resolution, so that fcl and pyfuzzylite 8 read it
+/// back as written; fuzzylite 6's `MM` or `COA` in the same file cannot be told apart from
+/// them in FLL and is refused.
 pub fn export(file: &ast::File) -> Result<String, Diagnostic> {
     let engine = read::engine(file, "FLL")?;
     let mut out = String::new();
+    let dialect = Dialect::of(&engine)?;
+    if dialect == Dialect::Fuzzylite8 {
+        writeln!(out, "# fcl: compat {}", Compat::Fuzzylite8.name()).expect("write to String");
+    }
     let name = engine.name.map_or("", |n| n.name.as_str());
     writeln!(out, "Engine: {name}").expect("write to String");
     if let Some(d) = engine.description {
         writeln!(out, "description: {}", one_line(d)).expect("write to String");
     }
     for v in &engine.inputs {
-        variable(&mut out, v, false)?;
+        variable(&mut out, v, false, dialect)?;
     }
     for v in &engine.outputs {
-        variable(&mut out, v, true)?;
+        variable(&mut out, v, true, dialect)?;
     }
     for b in &engine.blocks {
         let name = b.name.map_or("", |n| n.name.as_str());
@@ -49,7 +60,8 @@ pub fn export(file: &ast::File) -> Result<String, Diagnostic> {
             .activation
             .clone()
             .unwrap_or((Activation::General, Vec::new()));
-        write!(out, "  activation: {}", activation.name()).expect("write to String");
+        let name = activation.fuzzylite8_class().unwrap_or(activation.name());
+        write!(out, "  activation: {name}").expect("write to String");
         for p in params {
             write!(out, " {p}").expect("write to String");
         }
@@ -78,7 +90,93 @@ fn one_line(text: &str) -> String {
     text.replace(['\n', '\r'], " ")
 }
 
-fn variable(out: &mut String, v: &Variable<'_>, output: bool) -> Result<(), Diagnostic> {
+/// Which fuzzylite the exported file is for: fuzzylite 6 unless a method only pyfuzzylite
+/// 8 computes is used.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Dialect {
+    Fuzzylite6,
+    Fuzzylite8,
+}
+
+impl Dialect {
+    /// The dialect the engine's outputs and rule blocks need; an error when they need
+    /// both.
+    fn of(engine: &Engine<'_>) -> Result<Dialect, Diagnostic> {
+        let method = |v: &&Variable<'_>| v.defuzzifier;
+        let eight = engine
+            .outputs
+            .iter()
+            .find(|v| method(v).and_then(DefuzzifierKind::fuzzylite8_class).is_some());
+        let exact = |b: &read::Block<'_>| {
+            b.activation
+                .as_ref()
+                .is_some_and(|(a, _)| a.fuzzylite8_class().is_some())
+        };
+        let general = |b: &read::Block<'_>| {
+            b.activation
+                .as_ref()
+                .is_none_or(|(a, _)| *a == Activation::General)
+        };
+        let blocks_eight = engine.blocks.iter().any(exact);
+        if eight.is_none() && !blocks_eight {
+            return Ok(Dialect::Fuzzylite6);
+        }
+        if let Some(six) = engine.blocks.iter().find(|b| general(b)) {
+            if blocks_eight || eight.is_some() {
+                let span = six.name.map_or(Span::new(0, 0), |n| n.span);
+                return Err(Diagnostic::error(
+                    Code::ExportUnsupported,
+                    "FLL cannot hold fuzzylite 6's GENERAL activation beside pyfuzzylite 8's \
+                     methods in one file",
+                    span,
+                )
+                .with_note(
+                    "a file is read as one fuzzylite: write ACTIVATION : GENERAL_EXACT \
+                     (pyfuzzylite 8's General) or use fuzzylite 6's methods throughout",
+                ));
+            }
+        }
+        let Some(eight) = eight else {
+            return Ok(Dialect::Fuzzylite8);
+        };
+        let clash = engine.outputs.iter().find(|v| {
+            method(v).is_some_and(|d| d != d.as_fuzzylite8())
+        });
+        match clash {
+            None => Ok(Dialect::Fuzzylite8),
+            Some(six) => {
+                let (d6, d8) = (six.defuzzifier, eight.defuzzifier);
+                let name = |d: Option<DefuzzifierKind>| d.map_or("", DefuzzifierKind::fcl_name);
+                Err(Diagnostic::error(
+                    Code::ExportUnsupported,
+                    format!(
+                        "FLL cannot hold fuzzylite 6's {} and pyfuzzylite 8's {} in one file",
+                        name(d6),
+                        name(d8)
+                    ),
+                    six.name.span,
+                )
+                .with_note(format!(
+                    "both are written `{}`; a file is read as one fuzzylite",
+                    d6.map_or("", DefuzzifierKind::name)
+                )))
+            }
+        }
+    }
+}
+
+/// The resolution fcl's lowering gives an integral method that states none: fuzzylite's
+/// 100 where the variable has a range, jFuzzyLogic's 1000 where it has not.
+fn implied_resolution(v: &Variable<'_>) -> f64 {
+    if v.range.is_some() { 100.0 } else { 1000.0 }
+}
+
+fn variable(
+    out: &mut String,
+    v: &Variable<'_>,
+    output: bool,
+    dialect: Dialect,
+) -> Result<(), Diagnostic> {
     let header = if output {
         "OutputVariable"
     } else {
@@ -112,8 +210,13 @@ fn variable(out: &mut String, v: &Variable<'_>, output: bool) -> Result<(), Diag
                 .with_note("use COG with a RESOLUTION"));
             }
             Some(d) => {
-                write!(out, "  defuzzifier: {}", d.name()).expect("write to String");
-                if let (true, Some(res)) = (d.is_integral(), v.resolution) {
+                let name = d.fuzzylite8_class().unwrap_or(d.name());
+                write!(out, "  defuzzifier: {name}").expect("write to String");
+                let resolution = match dialect {
+                    Dialect::Fuzzylite8 => Some(v.resolution.unwrap_or(implied_resolution(v))),
+                    Dialect::Fuzzylite6 => v.resolution,
+                };
+                if let (true, Some(res)) = (d.is_integral(), resolution) {
                     write!(out, " {}", format_number(res)).expect("write to String");
                 }
                 if d.is_weighted() {

@@ -495,6 +495,10 @@ impl State {
                 } else if first.text == "none" {
                     block.activation = None;
                 } else if let Some(act) = Activation::lookup(first.text) {
+                    let act = match self.compat {
+                        Compat::Fuzzylite8 => act.as_fuzzylite8(),
+                        Compat::Fuzzylite6 => act,
+                    };
                     block.activation = Some(setting(
                         "ACTIVATION",
                         key.span,
@@ -647,6 +651,10 @@ fn defuzzifier(
             DefuzzifierKind::ALL.iter().map(|d| d.name()),
         )
     })?;
+    let kind = match compat {
+        Compat::Fuzzylite8 => kind.as_fuzzylite8(),
+        Compat::Fuzzylite6 => kind,
+    };
     var.method = Some(setting(
         "METHOD",
         key.span,

@@ -178,6 +178,15 @@ pub enum SystemError {
         /// The term.
         at: String,
     },
+    /// A term parameter read from a variable ([`crate::fuzzy::VariableParameter`]) that
+    /// names no parameter of the shape, no input, or sits on an output term.
+    #[error("{at}: {why}")]
+    VariableParameter {
+        /// The term.
+        at: String,
+        /// What is wrong with it.
+        why: String,
+    },
     /// A function term reading a variable that does not exist.
     #[error("{at}: reference to {kind} {index} out of range")]
     Reference {

@@ -208,3 +208,68 @@ fn weighted_average_and_sum() {
     ];
     close(sugeno(avg, ramps), (0.25 + 1.0) / 1.5, 1e-12);
 }
+
+/// Two plateaus at the maximum: `[0.5, 1]` and `[3, 3.9]`, sampled at 400 midpoints of
+/// `[0, 4]` (0.005, 0.015, ...): 50 samples of mean 0.75 and 90 of mean 3.45.
+fn two_plateaus() -> Term {
+    Term::Discrete {
+        points: vec![
+            (0.0, 0.0),
+            (0.5, 1.0),
+            (1.0, 1.0),
+            (1.5, 0.0),
+            (2.5, 0.0),
+            (3.0, 1.0),
+            (3.9, 1.0),
+            (4.0, 0.0),
+        ],
+    }
+}
+
+#[test]
+fn pyfuzzylite_8s_mean_of_maximum_averages_every_plateau() {
+    let six = Defuzzifier::MeanOfMaximum { resolution: 400 };
+    let eight = Defuzzifier::MeanOfAllMaxima { resolution: 400 };
+    // fuzzylite 6: the middle of the first plateau only.
+    close(run(&mut single(two_plateaus(), 0.0, 4.0, six, 1.0)), 0.75, 1e-12);
+    // pyfuzzylite 8: (50 · 0.75 + 90 · 3.45) / 140.
+    let mean = (50.0 * 0.75 + 90.0 * 3.45) / 140.0;
+    close(run(&mut single(two_plateaus(), 0.0, 4.0, eight, 1.0)), mean, 1e-12);
+    // One plateau: both are its middle.
+    close(run(&mut single(PLATEAU, 0.0, 4.0, eight, 1.0)), 2.0, 1e-12);
+}
+
+#[test]
+fn pyfuzzylite_8s_bisector_takes_the_sample_nearest_half_the_area() {
+    let bisector = |resolution| Defuzzifier::NearestBisector { resolution };
+    // A falling ramp on [0, 1] has half its area left of 1 - 1/√2; the nearest sample is
+    // within one sample width of it.
+    let ramp = Term::Triangle {
+        a: 0.0,
+        b: 0.0,
+        c: 1.0,
+    };
+    let half = 1.0 - 0.5f64.sqrt();
+    close(run(&mut single(ramp, 0.0, 1.0, bisector(1000), 1.0)), half, 1e-3);
+    // Four samples 0.5, 1.5, 2.5, 3.5 of degrees 1, 0, 0, 1: the running share of the
+    // area is 1/2 at the first three, which tie; their mean is 1.5.
+    let ends = Term::Discrete {
+        points: vec![
+            (0.0, 1.0),
+            (1.0, 1.0),
+            (1.1, 0.0),
+            (2.9, 0.0),
+            (3.0, 1.0),
+            (4.0, 1.0),
+        ],
+    };
+    close(
+        run(&mut single(ends.clone(), 0.0, 4.0, bisector(4), 1.0)),
+        1.5,
+        1e-12,
+    );
+    // fuzzylite 6's two-sided sweep on the same samples: left 0.5 (area 1), right 3.5
+    // (area 1), left 1.5 and 2.5 (area still 1); (1 · 3.5 + 1 · 2.5) / 2 = 3.
+    let six = Defuzzifier::Bisector { resolution: 4 };
+    close(run(&mut single(ends, 0.0, 4.0, six, 1.0)), 3.0, 1e-12);
+}

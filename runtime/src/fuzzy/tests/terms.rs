@@ -693,3 +693,92 @@ fn a_gaussian_of_zero_spread_is_a_spike_at_its_mean() {
     assert_eq!(mu(gp.clone(), 4.0), 0.0);
     assert_eq!(mu(gp, 5.5), 1.0, "between the means");
 }
+
+/// pyfuzzylite 8's `Arc` and `SemiEllipse` (term.py), worked by hand: a rising arc of
+/// radius 2 from 0 to 2 is `sqrt(4 - (x - 2)²) / 2` (√3/2 at 1), 1 beyond 2, 0 before 0.
+#[test]
+fn pyfuzzylite_8s_arc_and_semi_ellipse() {
+    let rising = Term::Arc {
+        start: 0.0,
+        end: 2.0,
+    };
+    let falling = Term::Arc {
+        start: 2.0,
+        end: 0.0,
+    };
+    let half_root_three = 3f64.sqrt() / 2.0;
+    for (x, want) in [(-1.0, 0.0), (0.0, 0.0), (1.0, half_root_three), (2.0, 1.0), (3.0, 1.0)] {
+        close(mu(rising.clone(), x), want);
+    }
+    for (x, want) in [(-1.0, 1.0), (0.0, 1.0), (1.0, half_root_three), (2.0, 0.0), (3.0, 0.0)] {
+        close(mu(falling.clone(), x), want);
+    }
+    // pyfuzzylite's `np.where` on neither side: 0 everywhere for a zero-length arc.
+    let point = Term::Arc {
+        start: 1.0,
+        end: 1.0,
+    };
+    for x in [0.0, 1.0, 2.0] {
+        assert_eq!(mu(point.clone(), x).to_bits(), 0);
+    }
+    // A half ellipse over [0, 4]: radius 2 around 2, either parameter order.
+    for (start, end) in [(0.0, 4.0), (4.0, 0.0)] {
+        let ellipse = Term::SemiEllipse { start, end };
+        for (x, want) in [(-1.0, 0.0), (0.0, 0.0), (1.0, half_root_three), (2.0, 1.0), (5.0, 0.0)] {
+            close(mu(ellipse.clone(), x), want);
+        }
+    }
+    // Zero width: pyfuzzylite's 0 / 0 at the point, 0 elsewhere.
+    let flat = Term::SemiEllipse {
+        start: 1.0,
+        end: 1.0,
+    };
+    assert!(mu(flat.clone(), 1.0).is_nan());
+    assert_eq!(mu(flat, 2.0).to_bits(), 0);
+    // The height scales both; NaN stays NaN.
+    let mut tall = NamedTerm::new("a", rising.clone());
+    tall.height = 0.5;
+    close(tall.membership(1.0, TermContext::EMPTY), 0.5 * half_root_three);
+    assert!(mu(rising.clone(), f64::NAN).is_nan());
+    assert!(rising.is_monotonic() && falling.is_monotonic());
+    assert!(!Term::SemiEllipse { start: 0.0, end: 1.0 }.is_monotonic());
+    // pyfuzzylite 8's `Arc::tsukamoto`: `c ± sqrt(r² - (w r / h)²)`, the inverse on the arc.
+    let inv = |t: &NamedTerm, w: f64| t.tsukamoto(w, 0.0, 2.0, TermContext::EMPTY);
+    close(inv(&NamedTerm::new("r", rising), half_root_three), 1.0);
+    close(inv(&NamedTerm::new("f", falling), half_root_three), 1.0);
+    close(inv(&tall, 0.5 * half_root_three), 1.0);
+}
+
+/// The engine's fast path may skip a term outside `zero_outside`: the new shapes give
+/// exactly +0 there, at the edges' neighbouring doubles and far away.
+#[test]
+fn arcs_and_semi_ellipses_are_exactly_zero_outside_their_zero_interval() {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(8);
+    for k in 0..2000 {
+        let scale = [1.0, 1e-3, 1e4, 1e12][k % 4];
+        let (a, b) = (
+            (rng.random::<f64>() - 0.5) * scale,
+            (rng.random::<f64>() - 0.5) * scale,
+        );
+        let term = match k / 4 % 3 {
+            0 => Term::SemiEllipse { start: a, end: b },
+            1 => Term::Arc { start: a, end: b },
+            _ => Term::Arc { start: b, end: a },
+        };
+        let mut named = NamedTerm::new("t", term);
+        named.height = rng.random::<f64>();
+        let (lo, hi) = named.zero_outside();
+        assert!(lo <= a.min(b) && hi >= a.min(b), "{named:?}: ({lo}, {hi})");
+        let mut beyond = vec![f64::NEG_INFINITY, f64::INFINITY];
+        for edge in [lo, hi].into_iter().filter(|e| e.is_finite()) {
+            beyond.extend([edge.next_down(), edge.next_up(), edge - scale, edge + scale]);
+        }
+        for x in beyond {
+            if x < lo || x > hi {
+                let m = named.membership(x, TermContext::EMPTY);
+                assert_eq!(m.to_bits(), 0, "{named:?} at {x}: {m}");
+            }
+        }
+    }
+}
