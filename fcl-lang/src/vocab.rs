@@ -196,6 +196,14 @@ vocabulary! {
         /// pyfuzzylite 8's `Bisector`: the mean of the sampled abscissae whose cumulative
         /// area is nearest half the total (fuzzylite 6's `COA` sweeps from both ends).
         NearestBisector => ("NearestBisector", "COA_NEAREST", None, []),
+        /// pyfuzzylite 8's `WeightedAverage`: the activations of one term first combined
+        /// by the aggregation operator (sum without one), the Takagi-Sugeno or Tsukamoto
+        /// reading inferred from every activated term, and its height-scaled Tsukamoto
+        /// inversions (fuzzylite 6's `COGS` weights each activation apart and decides from
+        /// the first term).
+        GroupedWeightedAverage => ("GroupedWeightedAverage", "COGS_GROUPED", None, []),
+        /// pyfuzzylite 8's `WeightedSum`, grouped as [`DefuzzifierKind::GroupedWeightedAverage`].
+        GroupedWeightedSum => ("GroupedWeightedSum", "COGSS_GROUPED", None, []),
     }
 }
 
@@ -207,6 +215,8 @@ impl DefuzzifierKind {
             self,
             DefuzzifierKind::WeightedAverage
                 | DefuzzifierKind::WeightedSum
+                | DefuzzifierKind::GroupedWeightedAverage
+                | DefuzzifierKind::GroupedWeightedSum
                 | DefuzzifierKind::ExactCentroid
         )
     }
@@ -218,6 +228,8 @@ impl DefuzzifierKind {
         match self {
             DefuzzifierKind::MeanOfMaximum => DefuzzifierKind::MeanOfAllMaxima,
             DefuzzifierKind::Bisector => DefuzzifierKind::NearestBisector,
+            DefuzzifierKind::WeightedAverage => DefuzzifierKind::GroupedWeightedAverage,
+            DefuzzifierKind::WeightedSum => DefuzzifierKind::GroupedWeightedSum,
             other => other,
         }
     }
@@ -229,6 +241,10 @@ impl DefuzzifierKind {
         match self {
             DefuzzifierKind::MeanOfAllMaxima => Some(DefuzzifierKind::MeanOfMaximum.name()),
             DefuzzifierKind::NearestBisector => Some(DefuzzifierKind::Bisector.name()),
+            DefuzzifierKind::GroupedWeightedAverage => {
+                Some(DefuzzifierKind::WeightedAverage.name())
+            }
+            DefuzzifierKind::GroupedWeightedSum => Some(DefuzzifierKind::WeightedSum.name()),
             _ => None,
         }
     }
@@ -237,7 +253,10 @@ impl DefuzzifierKind {
     pub fn is_weighted(self) -> bool {
         matches!(
             self,
-            DefuzzifierKind::WeightedAverage | DefuzzifierKind::WeightedSum
+            DefuzzifierKind::WeightedAverage
+                | DefuzzifierKind::WeightedSum
+                | DefuzzifierKind::GroupedWeightedAverage
+                | DefuzzifierKind::GroupedWeightedSum
         )
     }
 }

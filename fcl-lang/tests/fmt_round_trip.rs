@@ -138,11 +138,25 @@ fn condition_text() -> impl Strategy<Value = String> {
     })
 }
 
-/// Arguments of a named shape: numbers, `inf`, `nan`, signed and parenthesised values.
+/// A named shape's kind, pyfuzzylite 8's and jFuzzyLogic's spellings included.
+fn shape_kind() -> impl Strategy<Value = &'static str> {
+    prop::sample::select(vec![
+        "Trapezoid",
+        "ARC",
+        "Arc",
+        "SEMI_ELLIPSE",
+        "SemiEllipse",
+        "GAUSS",
+        "COSINE",
+    ])
+}
+
+/// Arguments of a named shape: numbers, `inf`, `nan`, signed and parenthesised values,
+/// and names (jFuzzyLogic's parameters that follow input variables).
 fn shape_args() -> impl Strategy<Value = Vec<String>> {
     prop::collection::vec(
         prop::sample::select(vec![
-            "0", "5", "-2", "inf", "-inf", "nan", "(-x)", "(1 + 2)", "1e-300", "x",
+            "0", "5", "-2", "inf", "-inf", "nan", "(-x)", "(1 + 2)", "1e-300", "x", "meanGood",
         ]),
         1..6,
     )
@@ -172,9 +186,9 @@ proptest! {
     }
 
     #[test]
-    fn random_shapes_format_to_the_same_tree(args in shape_args()) {
+    fn random_shapes_format_to_the_same_tree(kind in shape_kind(), args in shape_args()) {
         let src = format!(
-            "FUNCTION_BLOCK f\nFUZZIFY v\n  TERM t := Trapezoid {};\nEND_FUZZIFY\nEND_FUNCTION_BLOCK\n",
+            "FUNCTION_BLOCK f\nFUZZIFY v\n  TERM t := {kind} {};\nEND_FUZZIFY\nEND_FUNCTION_BLOCK\n",
             args.join(" ")
         );
         round_trip(&src);

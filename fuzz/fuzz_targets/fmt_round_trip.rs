@@ -1,6 +1,7 @@
 //! Valid sources built from the fuzzer's bytes: expressions with prefix chains, powers,
-//! signed literals, units and parentheses, and rule conditions with AND, OR, NOT and
-//! parentheses, all within the nesting bound. Whatever parses must format to text that
+//! signed literals, units and parentheses, named shapes of every spelling the formatter
+//! keeps (pyfuzzylite 8's Arc and SemiEllipse included) with expression arguments, and
+//! rule conditions with AND, OR, NOT and parentheses, all within the nesting bound. Whatever parses must format to text that
 //! parses back to the same tree, stably. Random bytes seldom make such deep valid input;
 //! this target does, and found the class where 66 signs became 66 parentheses.
 
@@ -52,11 +53,25 @@ fn condition(b: &mut Bytes<'_>, depth: usize) -> String {
     }
 }
 
+/// A named shape with arguments from the bytes: every kind of a fixed number of
+/// parameters whose spelling the formatter must keep (pyfuzzylite 8's `ARC` and
+/// `SEMI_ELLIPSE` included), and names among the arguments (parameters that follow
+/// input variables).
+fn shape(b: &mut Bytes<'_>) -> String {
+    const KINDS: [&str; 8] = [
+        "TRIAN", "Trapezoid", "ARC", "Arc", "SEMI_ELLIPSE", "SemiEllipse", "GAUSS", "COSINE",
+    ];
+    let kind = KINDS[b.next(KINDS.len() as u8) as usize];
+    let args: Vec<String> = (0..1 + b.next(5)).map(|_| expr(b, 2)).collect();
+    format!("{kind} {}", args.join(" "))
+}
+
 fuzz_target!(|data: &[u8]| {
     let mut b = Bytes(data.iter());
     let src = format!(
-        "VEHICLE v\n  X := {};\nEND_VEHICLE\nFUNCTION_BLOCK f\nRULEBLOCK r\n  RULE 1 : IF {} THEN y IS z WITH ({});\nEND_RULEBLOCK\nEND_FUNCTION_BLOCK\n",
+        "VEHICLE v\n  X := {};\nEND_VEHICLE\nFUNCTION_BLOCK f\nFUZZIFY x\n  TERM t := {};\nEND_FUZZIFY\nRULEBLOCK r\n  RULE 1 : IF {} THEN y IS z WITH ({});\nEND_RULEBLOCK\nEND_FUNCTION_BLOCK\n",
         expr(&mut b, 8),
+        shape(&mut b),
         condition(&mut b, 12),
         expr(&mut b, 4)
     );

@@ -200,6 +200,8 @@ fn method(d: &Defuzzifier) -> DefuzzifierKind {
         Defuzzifier::MeanOfAllMaxima { .. } => DefuzzifierKind::MeanOfAllMaxima,
         Defuzzifier::NearestBisector { .. } => DefuzzifierKind::NearestBisector,
         Defuzzifier::WeightedAverage { .. } => DefuzzifierKind::WeightedAverage,
+        Defuzzifier::GroupedWeightedAverage { .. } => DefuzzifierKind::GroupedWeightedAverage,
+        Defuzzifier::GroupedWeightedSum { .. } => DefuzzifierKind::GroupedWeightedSum,
         Defuzzifier::WeightedSum { .. } => DefuzzifierKind::WeightedSum,
         Defuzzifier::ExactCentroid => DefuzzifierKind::ExactCentroid,
     }

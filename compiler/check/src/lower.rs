@@ -390,6 +390,8 @@ fn lower_output(
         DefuzzifierKind::NearestBisector => Defuzzifier::NearestBisector { resolution },
         DefuzzifierKind::WeightedAverage => Defuzzifier::WeightedAverage { kind },
         DefuzzifierKind::WeightedSum => Defuzzifier::WeightedSum { kind },
+        DefuzzifierKind::GroupedWeightedAverage => Defuzzifier::GroupedWeightedAverage { kind },
+        DefuzzifierKind::GroupedWeightedSum => Defuzzifier::GroupedWeightedSum { kind },
         DefuzzifierKind::ExactCentroid => Defuzzifier::ExactCentroid,
     };
     let section_accu = setting(items, "ACCU")

@@ -53,6 +53,23 @@ pub enum Defuzzifier {
         /// How `z` is obtained from each term.
         kind: WeightedKind,
     },
+    /// pyfuzzylite 8's `WeightedAverage`: `sum w z / sum w` over the activated *terms*,
+    /// each term's activations combined by the output's aggregation (a sum without one),
+    /// `Automatic` inferred from every such term (Takagi-Sugeno if all are
+    /// `Constant`/`Linear`/`Function`, Tsukamoto if all are monotonic, the membership at
+    /// `w` if none is monotonic, NaN for a mixture, which pyfuzzylite refuses), and
+    /// pyfuzzylite 8's Tsukamoto inversions ([`super::NamedTerm::tsukamoto_fuzzylite8`]).
+    GroupedWeightedAverage {
+        /// How `z` is obtained from each term.
+        kind: WeightedKind,
+    },
+    /// pyfuzzylite 8's `WeightedSum`, grouped as
+    /// [`Defuzzifier::GroupedWeightedAverage`]; NaN when the weights sum to 0, as
+    /// pyfuzzylite's `(sum / weights) * weights`.
+    GroupedWeightedSum {
+        /// How `z` is obtained from each term.
+        kind: WeightedKind,
+    },
     /// The centroid of the aggregate computed exactly by integrating its piecewise-linear
     /// pieces; needs piecewise-linear terms, min or product implication and max
     /// aggregation (checked when the engine is built).
@@ -77,7 +94,10 @@ impl Defuzzifier {
     pub fn is_integral(&self) -> bool {
         !matches!(
             self,
-            Defuzzifier::WeightedAverage { .. } | Defuzzifier::WeightedSum { .. }
+            Defuzzifier::WeightedAverage { .. }
+                | Defuzzifier::WeightedSum { .. }
+                | Defuzzifier::GroupedWeightedAverage { .. }
+                | Defuzzifier::GroupedWeightedSum { .. }
         )
     }
 
@@ -98,7 +118,10 @@ impl Defuzzifier {
     /// The kind of a weighted defuzzifier.
     pub fn weighted_kind(&self) -> Option<WeightedKind> {
         match *self {
-            Defuzzifier::WeightedAverage { kind } | Defuzzifier::WeightedSum { kind } => Some(kind),
+            Defuzzifier::WeightedAverage { kind }
+            | Defuzzifier::WeightedSum { kind }
+            | Defuzzifier::GroupedWeightedAverage { kind }
+            | Defuzzifier::GroupedWeightedSum { kind } => Some(kind),
             _ => None,
         }
     }

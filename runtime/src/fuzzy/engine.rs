@@ -30,6 +30,7 @@ use super::term::{Term, TermContext};
 use crate::evaluator::Evaluator;
 
 mod explain;
+mod weighted8;
 use explain::TraceEvent;
 pub use explain::{
     AGGREGATE_SAMPLES, ActivatedTerm, Aggregate, AggregateSource, Breakpoint, Cell, DefaultReason,
@@ -682,6 +683,12 @@ impl Engine {
             match out.defuzzifier {
                 Defuzzifier::WeightedAverage { kind } => self.weighted(o, kind, true),
                 Defuzzifier::WeightedSum { kind } => self.weighted(o, kind, false),
+                Defuzzifier::GroupedWeightedAverage { kind } => {
+                    weighted8::defuzzify(out, &self.activated[o], kind, true, self.ctx())
+                }
+                Defuzzifier::GroupedWeightedSum { kind } => {
+                    weighted8::defuzzify(out, &self.activated[o], kind, false, self.ctx())
+                }
                 Defuzzifier::ExactCentroid => self.exact_centroid(o),
                 d if path == EvaluationPath::Fast && self.tables[o].is_some() => {
                     self.integral_from_table(o, d)

@@ -767,6 +767,36 @@ impl NamedTerm {
         }
     }
 
+    /// pyfuzzylite 8's Tsukamoto inversion (`Term.tsukamoto` in its term.py): the `x` at
+    /// which this monotonic term, height included, reaches `y`. Its formulas differ from
+    /// fuzzylite 6's ([`NamedTerm::tsukamoto`]): they divide by the height, `Concave`
+    /// divides by the degree, and `SShape`/`ZShape` pick their branch by `y ≤ h/2`.
+    /// pyfuzzylite raises for a term that is not monotonic; here that is NaN.
+    pub fn tsukamoto_fuzzylite8(&self, y: f64) -> f64 {
+        let h = self.height;
+        match self.term {
+            Term::Arc { .. } => self.tsukamoto(y, f64::NAN, f64::NAN, TermContext::EMPTY),
+            Term::Concave { inflection, end } => h * (inflection - end) / y + 2.0 * end - inflection,
+            Term::Ramp { start, end } => start + (end - start) * y / h,
+            Term::Sigmoid { inflection, slope } => inflection + (h / y - 1.0).ln() / -slope,
+            Term::SShape { start, end } => {
+                if y <= h / 2.0 {
+                    start + (end - start) * (y / (2.0 * h)).sqrt()
+                } else {
+                    end - (end - start) * ((h - y) / (2.0 * h)).sqrt()
+                }
+            }
+            Term::ZShape { start, end } => {
+                if y <= h / 2.0 {
+                    end - (end - start) * (y / (2.0 * h)).sqrt()
+                } else {
+                    start + (end - start) * ((h - y) / (2.0 * h)).sqrt()
+                }
+            }
+            _ => f64::NAN,
+        }
+    }
+
     /// fuzzylite 6.0's Tsukamoto inversion: the `x` at which this (monotonic) term reaches
     /// `degree`. Non-monotonic terms fall back to `membership(degree)`, as in fuzzylite.
     pub fn tsukamoto(&self, degree: f64, minimum: f64, maximum: f64, ctx: TermContext<'_>) -> f64 {
