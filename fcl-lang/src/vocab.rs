@@ -399,8 +399,8 @@ impl TermKind {
                 params: 1,
                 height: false,
             },
-            Arc | Binary | Concave | Cosine | Gaussian | Ramp | Rectangle | SemiEllipse | SShape
-            | Sigmoid | Spike | ZShape => fixed(2),
+            Arc | Binary | Concave | Cosine | Gaussian | Ramp | Rectangle | SemiEllipse
+            | SShape | Sigmoid | Spike | ZShape => fixed(2),
             Bell | Triangle => fixed(3),
             GaussianProduct | PiShape | SigmoidDifference | SigmoidProduct | Trapezoid => fixed(4),
             HalfWidthCosine => Arity::Fixed {

@@ -36,7 +36,9 @@ fn expr(b: &mut Bytes<'_>, depth: usize) -> String {
 }
 
 fn leaf(b: &mut Bytes<'_>) -> String {
-    ["0", "5", "-2.5", "3 kg", "inf", "-inf", "nan", "x", "a.b", "1e300", ".5"][b.next(11) as usize]
+    [
+        "0", "5", "-2.5", "3 kg", "inf", "-inf", "nan", "x", "a.b", "1e300", ".5",
+    ][b.next(11) as usize]
         .to_string()
 }
 
@@ -45,7 +47,11 @@ fn condition(b: &mut Bytes<'_>, depth: usize) -> String {
         return ["v IS a", "w IS NOT b", "v IS very a"][b.next(3) as usize].to_string();
     }
     match b.next(5) {
-        0 => format!("{} AND {}", condition(b, depth - 1), condition(b, depth - 1)),
+        0 => format!(
+            "{} AND {}",
+            condition(b, depth - 1),
+            condition(b, depth - 1)
+        ),
         1 => format!("{} OR {}", condition(b, depth - 1), condition(b, depth - 1)),
         2 => format!("({})", condition(b, depth - 1)),
         3 => format!("NOT ({})", condition(b, depth - 1)),
@@ -59,7 +65,14 @@ fn condition(b: &mut Bytes<'_>, depth: usize) -> String {
 /// input variables).
 fn shape(b: &mut Bytes<'_>) -> String {
     const KINDS: [&str; 8] = [
-        "TRIAN", "Trapezoid", "ARC", "Arc", "SEMI_ELLIPSE", "SemiEllipse", "GAUSS", "COSINE",
+        "TRIAN",
+        "Trapezoid",
+        "ARC",
+        "Arc",
+        "SEMI_ELLIPSE",
+        "SemiEllipse",
+        "GAUSS",
+        "COSINE",
     ];
     let kind = KINDS[b.next(KINDS.len() as u8) as usize];
     let args: Vec<String> = (0..1 + b.next(5)).map(|_| expr(b, 2)).collect();

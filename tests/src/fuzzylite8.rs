@@ -85,9 +85,9 @@ fn fuzzylite8_mode_reproduces_pyfuzzylite_8_within_1e_6() {
     // Our own models are always there; the corpus's when ../shared is.
     assert!(passed >= 5 && refused >= 1, "too few references checked");
     if corpus.is_some() {
-        // 19 corpus files less the 2 known divergences, and our arc, bisector,
-        // no_resolution, repeated_terms and semi_ellipse.
-        assert_eq!(passed, 17 + 5, "every corpus .fll and five of our models");
+        // The 19 corpus files, and our arc, bisector, no_resolution, repeated_terms and
+        // semi_ellipse.
+        assert_eq!(passed, 19 + 5, "every corpus .fll and five of our models");
     }
     let expected_known = match corpus {
         Some(_) => KNOWN_DIVERGENCES.len(),

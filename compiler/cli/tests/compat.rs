@@ -62,10 +62,16 @@ fn eval_reads_jfuzzylogics_cosine_with_the_flag_or_the_comment() {
     );
     assert_eq!(eval_y(dir, "declared.fcl", &[]), jfuzzylogic);
     // The flag is for .fcl models only.
-    let out = fcl(dir, &["eval", "plain.fcl", "-i", "x=6", "--compat", "fuzzylite8"]);
+    let out = fcl(
+        dir,
+        &["eval", "plain.fcl", "-i", "x=6", "--compat", "fuzzylite8"],
+    );
     assert!(!out.status.success());
     let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(stderr.contains("--compat fuzzylite8 is for .fll models"), "{stderr}");
+    assert!(
+        stderr.contains("--compat fuzzylite8 is for .fll models"),
+        "{stderr}"
+    );
 }
 
 /// `COSINE 20 5` read as fuzzylite's peaks at 20, outside the range 0 .. 10 (a

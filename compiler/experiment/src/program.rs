@@ -49,7 +49,9 @@ pub fn load(
     loader: &dyn SourceLoader,
 ) -> Result<Program, Vec<FileDiagnostics>> {
     let mut report = Report::default();
-    let Ok(file) = fcl_compiler::model::parse_fcl(source).map_err(|d| report.add(name, source, vec![d])) else {
+    let Ok(file) =
+        fcl_compiler::model::parse_fcl(source).map_err(|d| report.add(name, source, vec![d]))
+    else {
         return Err(report.files);
     };
     let mut fuzzy = FunctionBlocks::new();

@@ -79,7 +79,8 @@ pub fn load_all(
             return Err(files);
         }
     };
-    let file = fcl_compiler::model::parse_fcl(source).map_err(|d| vec![file_diagnostics(vec![d])])?;
+    let file =
+        fcl_compiler::model::parse_fcl(source).map_err(|d| vec![file_diagnostics(vec![d])])?;
     // A TUNE block may tune on an imported experiment (which `fcl simulate` does not run).
     let experiments: Vec<_> = (program.experiments.iter())
         .chain(&program.imported)

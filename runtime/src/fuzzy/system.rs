@@ -397,7 +397,11 @@ impl FuzzySystem {
         let mut shape = t.term.clone();
         for p in &t.variable_parameters {
             if p.input >= self.inputs.len() {
-                return Err(bad(format!("reads input {} of {}", p.input, self.inputs.len())));
+                return Err(bad(format!(
+                    "reads input {} of {}",
+                    p.input,
+                    self.inputs.len()
+                )));
             }
             if let ParameterSlot::Shape(i) = p.slot
                 && shape.parameter_mut(i).is_none()

@@ -575,7 +575,11 @@ fn arc(start: f64, end: f64, x: f64) -> f64 {
 /// `c = s + r` over the sorted ends.
 fn semi_ellipse(start: f64, end: f64, x: f64) -> f64 {
     // Python's min and max: the first argument when they compare equal (or either is NaN).
-    let (s, e) = if end < start { (end, start) } else { (start, end) };
+    let (s, e) = if end < start {
+        (end, start)
+    } else {
+        (start, end)
+    };
     let r = (e - s) / 2.0;
     let c = s + r;
     if x >= s && x <= e {
@@ -776,7 +780,9 @@ impl NamedTerm {
         let h = self.height;
         match self.term {
             Term::Arc { .. } => self.tsukamoto(y, f64::NAN, f64::NAN, TermContext::EMPTY),
-            Term::Concave { inflection, end } => h * (inflection - end) / y + 2.0 * end - inflection,
+            Term::Concave { inflection, end } => {
+                h * (inflection - end) / y + 2.0 * end - inflection
+            }
             Term::Ramp { start, end } => start + (end - start) * y / h,
             Term::Sigmoid { inflection, slope } => inflection + (h / y - 1.0).ln() / -slope,
             Term::SShape { start, end } => {

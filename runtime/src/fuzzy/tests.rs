@@ -8,6 +8,7 @@ mod conformance;
 mod defuzzifiers;
 mod exactness;
 mod explain;
+mod fuzzylite8;
 mod operators;
 mod pairwise;
 mod semantics;

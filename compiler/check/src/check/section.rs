@@ -584,9 +584,7 @@ fn check_term(
             }
             Vec::new()
         }
-        Shape::Named { kind, args } => {
-            check_named(term, owner, kind, args, n_inputs, scope, diags)
-        }
+        Shape::Named { kind, args } => check_named(term, owner, kind, args, n_inputs, scope, diags),
     };
     let Some((lo, hi)) = range else { return };
     let slack = 1e-9 * (hi - lo);
@@ -751,4 +749,3 @@ fn check_named(
         .filter_map(|&i| canonical.get(i).copied())
         .collect()
 }
-

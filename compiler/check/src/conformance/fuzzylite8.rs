@@ -23,16 +23,7 @@ pub const TOLERANCE: f64 = 1e-6;
 /// Models that are known to differ from pyfuzzylite 8 in fuzzylite 8 mode, by reference
 /// stem (see [`reference_stem`]), with the reason. The test holds every other reference
 /// to [`TOLERANCE`] and reports a listed one that starts matching.
-pub const KNOWN_DIVERGENCES: &[(&str, &str)] = &[
-    ("corpus/tsukamoto/tsukamoto", TSUKAMOTO),
-    ("corpus/tsukamoto-v6.0/tsukamoto", TSUKAMOTO),
-];
-
-const TSUKAMOTO: &str = "pyfuzzylite 8 computes fuzzylite 7's Tsukamoto (its values hold inf, \
-     as the corpus's fuzzylite 7 .fld does): activations of one term grouped by the \
-     aggregation, the type inferred from every activated term, and inversions that divide \
-     by the term's height (Concave, SShape, ZShape differ in form); fcl's engine follows \
-     fuzzylite 6";
+pub const KNOWN_DIVERGENCES: &[(&str, &str)] = &[];
 
 /// Where the reference of a corpus model is, relative to [`REFERENCE_DIR`] and without
 /// its extension: `fuzzylite/mamdani/SimpleDimmer.fll` has `corpus/mamdani/SimpleDimmer`.

@@ -5,9 +5,9 @@ use std::fmt::Write;
 use super::super::read::{self, Engine, TermShape, Variable};
 use super::super::text::format_number;
 use super::super::{formula, rules};
+use super::Compat;
 use crate::ast::{self, Span};
 use crate::diagnostic::{Code, Diagnostic};
-use super::Compat;
 use crate::vocab::{Activation, DefuzzifierKind, SNorm, TNorm, WeightedType};
 
 /// Writes the tree's one function block as FLL. The tree must be desugared. Settings that
@@ -103,10 +103,11 @@ impl Dialect {
     /// both.
     fn of(engine: &Engine<'_>) -> Result<Dialect, Diagnostic> {
         let method = |v: &&Variable<'_>| v.defuzzifier;
-        let eight = engine
-            .outputs
-            .iter()
-            .find(|v| method(v).and_then(DefuzzifierKind::fuzzylite8_class).is_some());
+        let eight = engine.outputs.iter().find(|v| {
+            method(v)
+                .and_then(DefuzzifierKind::fuzzylite8_class)
+                .is_some()
+        });
         let exact = |b: &read::Block<'_>| {
             b.activation
                 .as_ref()
@@ -139,9 +140,10 @@ impl Dialect {
         let Some(eight) = eight else {
             return Ok(Dialect::Fuzzylite8);
         };
-        let clash = engine.outputs.iter().find(|v| {
-            method(v).is_some_and(|d| d != d.as_fuzzylite8())
-        });
+        let clash = engine
+            .outputs
+            .iter()
+            .find(|v| method(v).is_some_and(|d| d != d.as_fuzzylite8()));
         match clash {
             None => Ok(Dialect::Fuzzylite8),
             Some(six) => {

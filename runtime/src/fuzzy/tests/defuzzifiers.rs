@@ -231,10 +231,18 @@ fn pyfuzzylite_8s_mean_of_maximum_averages_every_plateau() {
     let six = Defuzzifier::MeanOfMaximum { resolution: 400 };
     let eight = Defuzzifier::MeanOfAllMaxima { resolution: 400 };
     // fuzzylite 6: the middle of the first plateau only.
-    close(run(&mut single(two_plateaus(), 0.0, 4.0, six, 1.0)), 0.75, 1e-12);
+    close(
+        run(&mut single(two_plateaus(), 0.0, 4.0, six, 1.0)),
+        0.75,
+        1e-12,
+    );
     // pyfuzzylite 8: (50 · 0.75 + 90 · 3.45) / 140.
     let mean = (50.0 * 0.75 + 90.0 * 3.45) / 140.0;
-    close(run(&mut single(two_plateaus(), 0.0, 4.0, eight, 1.0)), mean, 1e-12);
+    close(
+        run(&mut single(two_plateaus(), 0.0, 4.0, eight, 1.0)),
+        mean,
+        1e-12,
+    );
     // One plateau: both are its middle.
     close(run(&mut single(PLATEAU, 0.0, 4.0, eight, 1.0)), 2.0, 1e-12);
 }
@@ -250,7 +258,11 @@ fn pyfuzzylite_8s_bisector_takes_the_sample_nearest_half_the_area() {
         c: 1.0,
     };
     let half = 1.0 - 0.5f64.sqrt();
-    close(run(&mut single(ramp, 0.0, 1.0, bisector(1000), 1.0)), half, 1e-3);
+    close(
+        run(&mut single(ramp, 0.0, 1.0, bisector(1000), 1.0)),
+        half,
+        1e-3,
+    );
     // Four samples 0.5, 1.5, 2.5, 3.5 of degrees 1, 0, 0, 1: the running share of the
     // area is 1/2 at the first three, which tie; their mean is 1.5.
     let ends = Term::Discrete {

@@ -707,10 +707,22 @@ fn pyfuzzylite_8s_arc_and_semi_ellipse() {
         end: 0.0,
     };
     let half_root_three = 3f64.sqrt() / 2.0;
-    for (x, want) in [(-1.0, 0.0), (0.0, 0.0), (1.0, half_root_three), (2.0, 1.0), (3.0, 1.0)] {
+    for (x, want) in [
+        (-1.0, 0.0),
+        (0.0, 0.0),
+        (1.0, half_root_three),
+        (2.0, 1.0),
+        (3.0, 1.0),
+    ] {
         close(mu(rising.clone(), x), want);
     }
-    for (x, want) in [(-1.0, 1.0), (0.0, 1.0), (1.0, half_root_three), (2.0, 0.0), (3.0, 0.0)] {
+    for (x, want) in [
+        (-1.0, 1.0),
+        (0.0, 1.0),
+        (1.0, half_root_three),
+        (2.0, 0.0),
+        (3.0, 0.0),
+    ] {
         close(mu(falling.clone(), x), want);
     }
     // pyfuzzylite's `np.where` on neither side: 0 everywhere for a zero-length arc.
@@ -724,7 +736,13 @@ fn pyfuzzylite_8s_arc_and_semi_ellipse() {
     // A half ellipse over [0, 4]: radius 2 around 2, either parameter order.
     for (start, end) in [(0.0, 4.0), (4.0, 0.0)] {
         let ellipse = Term::SemiEllipse { start, end };
-        for (x, want) in [(-1.0, 0.0), (0.0, 0.0), (1.0, half_root_three), (2.0, 1.0), (5.0, 0.0)] {
+        for (x, want) in [
+            (-1.0, 0.0),
+            (0.0, 0.0),
+            (1.0, half_root_three),
+            (2.0, 1.0),
+            (5.0, 0.0),
+        ] {
             close(mu(ellipse.clone(), x), want);
         }
     }
@@ -738,10 +756,19 @@ fn pyfuzzylite_8s_arc_and_semi_ellipse() {
     // The height scales both; NaN stays NaN.
     let mut tall = NamedTerm::new("a", rising.clone());
     tall.height = 0.5;
-    close(tall.membership(1.0, TermContext::EMPTY), 0.5 * half_root_three);
+    close(
+        tall.membership(1.0, TermContext::EMPTY),
+        0.5 * half_root_three,
+    );
     assert!(mu(rising.clone(), f64::NAN).is_nan());
     assert!(rising.is_monotonic() && falling.is_monotonic());
-    assert!(!Term::SemiEllipse { start: 0.0, end: 1.0 }.is_monotonic());
+    assert!(
+        !Term::SemiEllipse {
+            start: 0.0,
+            end: 1.0
+        }
+        .is_monotonic()
+    );
     // pyfuzzylite 8's `Arc::tsukamoto`: `c ± sqrt(r² - (w r / h)²)`, the inverse on the arc.
     let inv = |t: &NamedTerm, w: f64| t.tsukamoto(w, 0.0, 2.0, TermContext::EMPTY);
     close(inv(&NamedTerm::new("r", rising), half_root_three), 1.0);
