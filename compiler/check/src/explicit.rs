@@ -197,7 +197,11 @@ fn method(d: &Defuzzifier) -> DefuzzifierKind {
         Defuzzifier::SmallestOfMaximum { .. } => DefuzzifierKind::SmallestOfMaximum,
         Defuzzifier::LargestOfMaximum { .. } => DefuzzifierKind::LargestOfMaximum,
         Defuzzifier::MeanOfMaximum { .. } => DefuzzifierKind::MeanOfMaximum,
+        Defuzzifier::MeanOfAllMaxima { .. } => DefuzzifierKind::MeanOfAllMaxima,
+        Defuzzifier::NearestBisector { .. } => DefuzzifierKind::NearestBisector,
         Defuzzifier::WeightedAverage { .. } => DefuzzifierKind::WeightedAverage,
+        Defuzzifier::GroupedWeightedAverage { .. } => DefuzzifierKind::GroupedWeightedAverage,
+        Defuzzifier::GroupedWeightedSum { .. } => DefuzzifierKind::GroupedWeightedSum,
         Defuzzifier::WeightedSum { .. } => DefuzzifierKind::WeightedSum,
         Defuzzifier::ExactCentroid => DefuzzifierKind::ExactCentroid,
     }

@@ -1,4 +1,5 @@
-//! Defuzzifiers: fuzzylite 6.0's integral (sampling) and weighted ones, plus an exact
+//! Defuzzifiers: fuzzylite 6.0's integral (sampling) and weighted ones, pyfuzzylite 8's
+//! two integral ones whose rules changed (mean of maximum, bisector), plus an exact
 //! centroid for piecewise-linear aggregates.
 
 /// How an output's aggregate becomes a number.
@@ -29,6 +30,19 @@ pub enum Defuzzifier {
         /// Number of samples.
         resolution: usize,
     },
+    /// pyfuzzylite 8's `MeanOfMaximum`: the mean abscissa of every sample at the maximum
+    /// (compared exactly, and above 0), however many plateaus reach it; NaN when none
+    /// does.
+    MeanOfAllMaxima {
+        /// Number of samples.
+        resolution: usize,
+    },
+    /// pyfuzzylite 8's `Bisector`: the mean abscissa of the samples whose cumulative area
+    /// (from the left, divided by the total) is nearest one half; NaN for an empty area.
+    NearestBisector {
+        /// Number of samples.
+        resolution: usize,
+    },
     /// `sum w z / sum w` over the activated terms.
     WeightedAverage {
         /// How `z` is obtained from each term.
@@ -36,6 +50,23 @@ pub enum Defuzzifier {
     },
     /// `sum w z` over the activated terms.
     WeightedSum {
+        /// How `z` is obtained from each term.
+        kind: WeightedKind,
+    },
+    /// pyfuzzylite 8's `WeightedAverage`: `sum w z / sum w` over the activated *terms*,
+    /// each term's activations combined by the output's aggregation (a sum without one),
+    /// `Automatic` inferred from every such term (Takagi-Sugeno if all are
+    /// `Constant`/`Linear`/`Function`, Tsukamoto if all are monotonic, the membership at
+    /// `w` if none is monotonic, NaN for a mixture, which pyfuzzylite refuses), and
+    /// pyfuzzylite 8's Tsukamoto inversions ([`super::NamedTerm::tsukamoto_fuzzylite8`]).
+    GroupedWeightedAverage {
+        /// How `z` is obtained from each term.
+        kind: WeightedKind,
+    },
+    /// pyfuzzylite 8's `WeightedSum`, grouped as
+    /// [`Defuzzifier::GroupedWeightedAverage`]; NaN when the weights sum to 0, as
+    /// pyfuzzylite's `(sum / weights) * weights`.
+    GroupedWeightedSum {
         /// How `z` is obtained from each term.
         kind: WeightedKind,
     },
@@ -63,7 +94,10 @@ impl Defuzzifier {
     pub fn is_integral(&self) -> bool {
         !matches!(
             self,
-            Defuzzifier::WeightedAverage { .. } | Defuzzifier::WeightedSum { .. }
+            Defuzzifier::WeightedAverage { .. }
+                | Defuzzifier::WeightedSum { .. }
+                | Defuzzifier::GroupedWeightedAverage { .. }
+                | Defuzzifier::GroupedWeightedSum { .. }
         )
     }
 
@@ -74,7 +108,9 @@ impl Defuzzifier {
             | Defuzzifier::Bisector { resolution }
             | Defuzzifier::SmallestOfMaximum { resolution }
             | Defuzzifier::LargestOfMaximum { resolution }
-            | Defuzzifier::MeanOfMaximum { resolution } => Some(resolution),
+            | Defuzzifier::MeanOfMaximum { resolution }
+            | Defuzzifier::MeanOfAllMaxima { resolution }
+            | Defuzzifier::NearestBisector { resolution } => Some(resolution),
             _ => None,
         }
     }
@@ -82,7 +118,10 @@ impl Defuzzifier {
     /// The kind of a weighted defuzzifier.
     pub fn weighted_kind(&self) -> Option<WeightedKind> {
         match *self {
-            Defuzzifier::WeightedAverage { kind } | Defuzzifier::WeightedSum { kind } => Some(kind),
+            Defuzzifier::WeightedAverage { kind }
+            | Defuzzifier::WeightedSum { kind }
+            | Defuzzifier::GroupedWeightedAverage { kind }
+            | Defuzzifier::GroupedWeightedSum { kind } => Some(kind),
             _ => None,
         }
     }
