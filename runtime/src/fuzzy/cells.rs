@@ -1,12 +1,15 @@
 //! The centroid of a two-input rule table, planned per input cell at build time.
 //!
 //! Each input's line is cut at the ends of its terms' zero intervals
-//! ([`super::term::NamedTerm::zero_outside`]) into cells; in a cell only the terms listed
-//! for it can be non-zero (two of seven in a partition). For each pair of cells the plan
-//! holds, in rule order, the firings of the rules whose two terms are both listed:
-//! which memberships to conjoin, the rule's weight and the output slot it clips. At run
-//! time one evaluation finds the two cells (a binary search each), computes the listed
-//! memberships, runs the pair's firings into per-slot degrees and defuzzifies each
+//! ([`super::term::NamedTerm::zero_outside`]) and at the tolerance margins of their
+//! vertices ([`piece`]) into cells; in a cell only the terms listed for it can be
+//! non-zero (two of seven in a partition), and in most cells each listed membership is
+//! one fixed formula ([`Piece`]: a triangle's edge, a constant). For each pair of cells
+//! the plan holds, in rule order, the firings of the rules whose two terms are both
+//! listed: which memberships to conjoin, the rule's weight and the output slot it
+//! clips. At run time one evaluation finds the two cells (a binary search each),
+//! computes the listed memberships (by their pieces where the cell has them, else by
+//! the general formulas), runs the pair's firings into per-slot degrees and defuzzifies each
 //! output: `COG_EXACT` in the closed form of [`super::exact_pairwise`], `COG` (sampled,
 //! any resolution) over only the samples where a fired term is non-zero
 //! ([`sampled`]). It skips the general path's activation lists and their merge, not any
@@ -42,8 +45,10 @@ use super::system::{
 use super::term::TermContext;
 
 mod layout;
+mod piece;
 mod sampled;
 pub use layout::{FiringLayout, InputLayout, PlanLayout};
+pub use piece::Piece;
 use sampled::{MAX_INTERLEAVED, SampledTerms};
 
 /// Largest plan (firings, cell tables, sample tables, scratch) in bytes: 1 MiB. A rule
@@ -51,8 +56,9 @@ use sampled::{MAX_INTERLEAVED, SampledTerms};
 /// for three `COG` outputs of resolution 100.
 pub const MAX_PLAN_BYTES: usize = 1 << 20;
 
-/// One input's cells: the sorted distinct finite ends of its terms' zero intervals cut
-/// the line into `breaks.len() + 1` open intervals and the breaks themselves.
+/// One input's cells: the sorted distinct finite ends of its terms' zero intervals and
+/// their vertices' margins ([`piece::branch_breaks`]) cut the line into
+/// `breaks.len() + 1` open intervals and the breaks themselves.
 #[derive(Clone, Debug)]
 struct InputCells {
     /// Which input of the system.
@@ -64,6 +70,9 @@ struct InputCells {
     /// Per term of the input, its zero interval: outside, the membership is 0 without
     /// computing it, as the general path does.
     bounds: Vec<(f64, f64)>,
+    /// Per cell whose every listed term has one [`Piece`] there, those pieces (aligned
+    /// with `terms`, at `starts[c]`); `None` for a cell that keeps the general formulas.
+    pieces: Vec<Option<Vec<Piece>>>,
 }
 
 impl InputCells {
@@ -72,6 +81,7 @@ impl InputCells {
         let mut breaks: Vec<f64> = bounds
             .iter()
             .flat_map(|&(lo, hi)| [lo, hi])
+            .chain(v.terms.iter().flat_map(piece::branch_breaks))
             .filter(|b| b.is_finite())
             .collect();
         breaks.sort_by(f64::total_cmp);
@@ -99,12 +109,45 @@ impl InputCells {
             }
             starts.push(terms.len() as u32);
         }
-        InputCells {
+        let mut cells = InputCells {
             input,
             breaks,
             starts,
             terms,
             bounds,
+            pieces: Vec::new(),
+        };
+        cells.pieces = (0..cells.cells())
+            .map(|c| {
+                let (lo, hi) = cells.extent(c);
+                let pieces: Option<Vec<Piece>> = cells
+                    .listed(c)
+                    .iter()
+                    .map(|&t| Piece::of(&v.terms[t as usize], lo, hi))
+                    .collect();
+                // A NaN constant (an infinite height times 0) is left to the general
+                // path, as a NaN membership is.
+                pieces.filter(|p| {
+                    p.iter()
+                        .all(|p| !matches!(p, Piece::Constant(v) if v.is_nan()))
+                })
+            })
+            .collect();
+        cells
+    }
+
+    /// Cell `c`'s ends: `(lo, hi)` of the open interval (infinite at the line's ends), or
+    /// `(b, b)` for a break `b`.
+    fn extent(&self, c: usize) -> (f64, f64) {
+        let j = c / 2;
+        if c % 2 == 1 {
+            (self.breaks[j], self.breaks[j])
+        } else {
+            (
+                j.checked_sub(1)
+                    .map_or(f64::NEG_INFINITY, |k| self.breaks[k]),
+                self.breaks.get(j).copied().unwrap_or(f64::INFINITY),
+            )
         }
     }
 
@@ -132,10 +175,26 @@ impl InputCells {
         2 * j + usize::from(self.breaks.get(j) == Some(&x))
     }
 
-    /// Writes the memberships of cell `c`'s listed terms at `x` to `mu`.
+    /// Writes the memberships of cell `c`'s listed terms at `x` to `mu`; whether none is
+    /// NaN. A cell's pieces give no NaN for an `x` of the cell that is not NaN (their
+    /// formulas are finite there, and a NaN constant keeps the general formulas).
     #[inline]
-    fn memberships(&self, v: &InputVariable, c: usize, x: f64, ctx: TermContext, mu: &mut [f64]) {
-        for (m, &t) in mu.iter_mut().zip(self.listed(c)) {
+    fn memberships(
+        &self,
+        v: &InputVariable,
+        c: usize,
+        x: f64,
+        ctx: TermContext,
+        mu: &mut [f64],
+    ) -> bool {
+        if let Some(pieces) = &self.pieces[c] {
+            for (m, piece) in mu.iter_mut().zip(pieces) {
+                *m = piece.at(x);
+            }
+            return true;
+        }
+        let listed = self.listed(c);
+        for (m, &t) in mu.iter_mut().zip(listed) {
             let (lo, hi) = self.bounds[t as usize];
             *m = if x < lo || x > hi {
                 0.0
@@ -143,6 +202,7 @@ impl InputCells {
                 v.terms[t as usize].membership(x, ctx)
             };
         }
+        !mu[..listed.len()].iter().any(|m| m.is_nan())
     }
 }
 
@@ -443,16 +503,12 @@ impl CellPlan {
             outputs: values,
         };
         let (mu0, mu1) = self.mu.split_at_mut(self.second);
-        first.memberships(&system.inputs[first.input], c0, x0, ctx, mu0);
-        second.memberships(&system.inputs[second.input], c1, x1, ctx, mu1);
         // NaN memberships (a term's own formula) are left to the general path, whose
         // NaN-ignoring operators then apply; without them the plain forms below compute
         // the same values as `op::min`, `op::max` and `op::is_gt(d, 0.0)`.
-        if mu0[..first.listed(c0).len()]
-            .iter()
-            .chain(&mu1[..second.listed(c1).len()])
-            .any(|m| m.is_nan())
-        {
+        let clean0 = first.memberships(&system.inputs[first.input], c0, x0, ctx, mu0);
+        let clean1 = second.memberships(&system.inputs[second.input], c1, x1, ctx, mu1);
+        if !(clean0 && clean1) {
             return false;
         }
         let p = c0 * second.cells() + c1;

@@ -526,6 +526,13 @@ impl Term {
     }
 }
 
+/// How far past a vertex `v` fuzzylite's 1e-6 edge tolerance (and the rounding of `x - v`)
+/// can still change a triangle's or trapezoid's branch: [`NamedTerm::zero_outside`]
+/// widens by it, and the per-cell plan cuts its cells there (`cells/piece.rs`).
+pub(crate) fn edge_margin(v: f64) -> f64 {
+    1e-5 + 1e-12 * v.abs()
+}
+
 /// fuzzylite's `Triangle::membership` at unit height.
 #[inline]
 pub fn triangle(a: f64, b: f64, c: f64, x: f64) -> f64 {
@@ -647,7 +654,7 @@ impl NamedTerm {
         if !self.height.is_finite() || self.height < 0.0 {
             return EVERYWHERE;
         }
-        let margin = |v: f64| 1e-5 + 1e-12 * v.abs();
+        let margin = edge_margin;
         let widened = |a: f64, d: f64| {
             if a.is_nan() || d.is_nan() {
                 EVERYWHERE

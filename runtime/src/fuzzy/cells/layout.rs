@@ -10,7 +10,7 @@
 //! activates them in.
 
 use super::super::norm::TNorm;
-use super::CellPlan;
+use super::{CellPlan, Piece};
 
 /// The plan of a system, as [`CellPlan::layout`] describes it.
 #[derive(Clone, Debug, PartialEq)]
@@ -28,11 +28,16 @@ pub struct PlanLayout {
 pub struct InputLayout {
     /// Which input of the system.
     pub input: usize,
-    /// The sorted distinct finite ends of the input's terms' zero intervals.
+    /// The sorted distinct finite ends of the input's terms' zero intervals and of their
+    /// vertices' tolerance margins (where a [`Piece`] may change).
     pub breaks: Vec<f64>,
     /// Per cell (see the module documentation), the terms (indices into the input's
     /// terms, ascending) that can be non-zero in it; the others are exactly 0 there.
     pub cells: Vec<Vec<usize>>,
+    /// Per cell, when every listed term takes one branch of its formula throughout the
+    /// cell, that branch per listed term (aligned with `cells[c]`): generated code that
+    /// computes it gets the plan's bits. `None` where the general formulas stay.
+    pub pieces: Vec<Option<Vec<Piece>>>,
 }
 
 /// One rule consequent fired in a cell pair: the output term's degree is raised to
@@ -68,6 +73,7 @@ impl CellPlan {
             cells: (0..c.cells())
                 .map(|k| c.listed(k).iter().map(|&t| t as usize).collect())
                 .collect(),
+            pieces: c.pieces.clone(),
         });
         let n1 = inputs[1].cells.len();
         let pairs = (0..self.starts.len() - 1)

@@ -3,6 +3,7 @@
 //! on every edge (breakpoints and their margins, range ends, out of range, ±inf, NaN).
 
 use super::build::*;
+use crate::fuzzy::op::MACHEPS;
 use crate::fuzzy::*;
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64Mcg;
@@ -37,7 +38,11 @@ fn edges(v: &InputVariable) -> Vec<f64> {
     }
     let finite: Vec<f64> = xs.iter().copied().filter(|x| x.is_finite()).collect();
     for x in finite {
-        xs.extend([x.next_up(), x.next_down()]);
+        // fuzzylite's `is_eq` tolerance, where a term's branch changes (the plan's
+        // pieces, cells/piece.rs, are proved to keep one branch up to it).
+        for y in [x, x - MACHEPS, x + MACHEPS] {
+            xs.extend([y, y.next_up(), y.next_down()]);
+        }
     }
     xs
 }
@@ -94,6 +99,64 @@ fn paper_system_agrees_bit_for_bit_on_seeded_and_edge_points() {
         20_000,
         2018,
     );
+}
+
+/// The paper's partitions get a fixed formula ([`crate::fuzzy::cells::Piece`]) in every cell but those within
+/// fuzzylite's tolerance of a vertex, and each piece is the general formula's value at
+/// seeded points of its cell, bit for bit.
+#[test]
+fn pieces_cover_every_cell_away_from_the_vertices_and_match_the_formulas() {
+    for system in [
+        lowered_paper_system(Defuzzifier::ExactCentroid),
+        paper_system(Defuzzifier::Centroid { resolution: 100 }),
+    ] {
+        let engine = Engine::new(system.clone());
+        let layout = engine.cell_plan().expect("qualifies").layout();
+        let mut rng = Pcg64Mcg::seed_from_u64(11);
+        for input in &layout.inputs {
+            let v = &system.inputs[input.input];
+            let b = &input.breaks;
+            for (c, pieces) in input.pieces.iter().enumerate() {
+                let (lo, hi) = if c % 2 == 1 {
+                    (b[c / 2], b[c / 2])
+                } else {
+                    (
+                        c.checked_sub(2).map_or(f64::NEG_INFINITY, |k| b[k / 2]),
+                        b.get(c / 2).copied().unwrap_or(f64::INFINITY),
+                    )
+                };
+                let wide = hi - lo > 1e-4;
+                let Some(pieces) = pieces else {
+                    assert!(
+                        !wide && lo != hi,
+                        "{}: cell {c} ({lo}, {hi}) has no pieces",
+                        v.name
+                    );
+                    continue;
+                };
+                let (from, to) = (lo.max(v.min - 1.0), hi.min(v.max + 1.0));
+                for _ in 0..50 {
+                    let x = if lo == hi {
+                        lo
+                    } else {
+                        from + (to - from) * rng.random::<f64>()
+                    };
+                    if !(x > lo && x < hi) && lo != hi {
+                        continue;
+                    }
+                    for (&t, piece) in input.cells[c].iter().zip(pieces) {
+                        let general = v.terms[t].membership(x, TermContext::EMPTY);
+                        assert_eq!(
+                            piece.at(x).to_bits(),
+                            general.to_bits(),
+                            "{} term {t} at {x} in cell {c}: {piece:?}",
+                            v.name
+                        );
+                    }
+                }
+            }
+        }
+    }
 }
 
 #[test]
