@@ -48,7 +48,7 @@ mod layout;
 mod piece;
 mod sampled;
 pub use layout::{FiringLayout, InputLayout, PlanLayout};
-pub use piece::Piece;
+pub use piece::{Piece, branch_breaks};
 use sampled::{MAX_INTERLEAVED, SampledTerms};
 
 /// Largest plan (firings, cell tables, sample tables, scratch) in bytes: 1 MiB. A rule
@@ -81,7 +81,12 @@ impl InputCells {
         let mut breaks: Vec<f64> = bounds
             .iter()
             .flat_map(|&(lo, hi)| [lo, hi])
-            .chain(v.terms.iter().flat_map(piece::branch_breaks))
+            .chain(
+                v.terms
+                    .iter()
+                    .flat_map(piece::branch_breaks)
+                    .flat_map(|(lo, hi)| [lo, hi]),
+            )
             .filter(|b| b.is_finite())
             .collect();
         breaks.sort_by(f64::total_cmp);

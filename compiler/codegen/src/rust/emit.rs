@@ -6,7 +6,7 @@
 //! sit under one `if`, so only rules that can fire are visited, and a centroid samples
 //! only the terms that were activated, over their non-zero samples.
 
-mod cells;
+pub(crate) mod cells;
 pub mod fixed_exact;
 
 use std::fmt::Write;

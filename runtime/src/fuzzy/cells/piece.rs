@@ -139,11 +139,11 @@ impl Piece {
     }
 }
 
-/// Where `term`'s formula may change branch, each vertex widened both ways by
-/// [`edge_margin`] (past fuzzylite's tolerance): cutting the cells there too leaves the
-/// changes in cells of that width around the vertices, so that [`Piece::of`] finds a
-/// piece everywhere else. Empty for the shapes it has no pieces for.
-pub(super) fn branch_breaks(term: &NamedTerm) -> Vec<f64> {
+/// Where `term`'s formula may change branch: per finite vertex `v`, `(v - margin, v +
+/// margin)` with [`edge_margin`] (past fuzzylite's tolerance). Cutting the cells there
+/// too leaves the changes in cells of that width around the vertices, so that
+/// [`Piece::of`] finds a piece everywhere else. Empty for the shapes it has no pieces for.
+pub fn branch_breaks(term: &NamedTerm) -> Vec<(f64, f64)> {
     let vertices: Vec<f64> = match term.term {
         Term::Triangle { a, b, c } => vec![a, b, c],
         Term::Discrete { ref points } if points.len() == 2 => vec![points[0].0, points[1].0],
@@ -152,7 +152,7 @@ pub(super) fn branch_breaks(term: &NamedTerm) -> Vec<f64> {
     vertices
         .into_iter()
         .filter(|v| v.is_finite())
-        .flat_map(|v| [v - edge_margin(v), v + edge_margin(v)])
+        .map(|v| (v - edge_margin(v), v + edge_margin(v)))
         .collect()
 }
 

@@ -6,8 +6,10 @@
 use std::fmt::Write;
 
 use super::{CArith, Emitter};
+use crate::rust::emit::cells::piece_exprs;
 use crate::rust::plan::cells::CellPlan;
 use fcl_runtime::fuzzy::TNorm;
+use fcl_runtime::fuzzy::cells::Piece;
 
 /// The lines at the top of `<p>_evaluate` (after the inputs `x{i}`) that hand inputs
 /// that are not NaN to the per-cell path.
@@ -63,6 +65,7 @@ impl<A: CArith> Emitter<'_, A> {
             "static void listed{k}(unsigned c, F x{i}, F mu[{width}]) {{"
         );
         let _ = writeln!(o, "    unsigned j;");
+        o.push_str(&piece_cases::<A>(&axis.pieces, i, width));
         let _ = writeln!(o, "    for (j = 0u; j < {width}u; j++) {{");
         let _ = writeln!(o, "        switch (L{k}[c][j]) {{");
         o.push_str(&arms);
@@ -256,4 +259,38 @@ impl<A: CArith> Emitter<'_, A> {
         let _ = writeln!(o, "}};");
         let _ = writeln!(o);
     }
+}
+
+/// For `double` code, the `switch` that sets the listed memberships of each cell with
+/// [`Piece`]s by their one branch (the Rust emitter's expressions, so the engine's bits)
+/// and returns; the other cells fall through to the general formulas.
+fn piece_cases<A: CArith>(pieces: &[Option<Vec<Piece>>], i: usize, width: usize) -> String {
+    let mut o = String::new();
+    if A::TYPE != "f64" || pieces.iter().all(Option::is_none) {
+        return o;
+    }
+    let num = |v: f64| A::constant(v).ok().map(A::c_literal);
+    let _ = writeln!(
+        o,
+        "    /* Cells where each listed term takes one branch of its formula: that branch. */"
+    );
+    let _ = writeln!(o, "    switch (c) {{");
+    for (c, ps) in pieces.iter().enumerate() {
+        let Some(mut exprs) = ps
+            .as_ref()
+            .and_then(|ps| piece_exprs(ps, &format!("x{i}"), num))
+        else {
+            continue;
+        };
+        exprs.resize(width, A::c_literal(A::zero()));
+        let sets: Vec<String> = exprs
+            .iter()
+            .enumerate()
+            .map(|(j, e)| format!("mu[{j}] = {e};"))
+            .collect();
+        let _ = writeln!(o, "    case {c}u: {} return;", sets.join(" "));
+    }
+    let _ = writeln!(o, "    default: break;");
+    let _ = writeln!(o, "    }}");
+    o
 }

@@ -10,6 +10,7 @@ use crate::rust::arith::Arith;
 use crate::rust::plan::cells::CellPlan;
 use crate::rust::plan::{Method, Plan};
 use fcl_runtime::fuzzy::TNorm;
+use fcl_runtime::fuzzy::cells::Piece;
 
 /// The lines at the top of `evaluate` (after the inputs `x{i}`) that hand inputs that
 /// are not NaN to the per-cell path.
@@ -44,6 +45,7 @@ pub fn module<A: Arith>(
         );
         let _ = writeln!(o, "#[inline(always)]");
         let _ = writeln!(o, "fn listed{k}(c: usize, x{i}: F) -> [F; {width}] {{");
+        o.push_str(&piece_arms::<A>(&axis.pieces, i, width));
         let _ = writeln!(
             o,
             "    let mut mu: [F; {width}] = [{}; {width}];",
@@ -75,6 +77,70 @@ pub fn module<A: Arith>(
         .stack_bytes
         .max(cells.scratch_bytes(plan.outputs.len(), size));
     o
+}
+
+/// For `f64` code, the `match` that computes the listed memberships of each cell with
+/// [`Piece`]s by their one branch, straight-line (the engine's formulas, so its bits);
+/// the other cells fall through to the general formulas. Empty for other number types.
+fn piece_arms<A: Arith>(pieces: &[Option<Vec<Piece>>], i: usize, width: usize) -> String {
+    let mut o = String::new();
+    if A::TYPE != "f64" || pieces.iter().all(Option::is_none) {
+        return o;
+    }
+    let num = |v: f64| A::constant(v).ok().map(lit::<A>);
+    let _ = writeln!(
+        o,
+        "    // Cells where each listed term takes one branch of its formula: that branch."
+    );
+    let _ = writeln!(o, "    match c {{");
+    for (c, ps) in pieces.iter().enumerate() {
+        let Some(mut exprs) = ps
+            .as_ref()
+            .and_then(|ps| piece_exprs(ps, &format!("x{i}"), num))
+        else {
+            continue;
+        };
+        exprs.resize(width, lit::<A>(A::zero()));
+        let _ = writeln!(o, "        {c} => return [{}],", exprs.join(", "));
+    }
+    let _ = writeln!(o, "        _ => {{}}");
+    let _ = writeln!(o, "    }}");
+    o
+}
+
+/// A cell's pieces as expressions in `x` (the same text in Rust and C: operators and
+/// literals), each literal printed by `num`; `None` when one cannot be.
+pub(crate) fn piece_exprs(
+    pieces: &[Piece],
+    x: &str,
+    num: impl Fn(f64) -> Option<String>,
+) -> Option<Vec<String>> {
+    pieces
+        .iter()
+        .map(|p| {
+            Some(match *p {
+                Piece::Rise { a, span, height } => {
+                    format!("{} * (({x} - {}) / {})", num(height)?, num(a)?, num(span)?)
+                }
+                Piece::Fall { c, span, height } => {
+                    format!("{} * (({} - {x}) / {})", num(height)?, num(c)?, num(span)?)
+                }
+                Piece::Scale {
+                    slope,
+                    x0,
+                    y0,
+                    height,
+                } => format!(
+                    "{} * ({} * ({x} - {}) + {})",
+                    num(height)?,
+                    num(slope)?,
+                    num(x0)?,
+                    num(y0)?
+                ),
+                Piece::Constant(v) => num(v)?,
+            })
+        })
+        .collect()
 }
 
 fn evaluate_cells<A: Arith>(o: &mut String, plan: &Plan<A::T>, cells: &CellPlan<A::T>) {

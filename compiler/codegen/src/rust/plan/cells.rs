@@ -23,15 +23,17 @@
 //! A NaN input the rules read is left to the general path (the minimum ignores a NaN
 //! membership, so every rule then reads the other input), which stays in the module.
 
+use fcl_runtime::fuzzy::cells::{Piece, branch_breaks};
 use fcl_runtime::fuzzy::{FuzzySystem, TNorm};
 
 use super::{Cond, Method, Output, PlanRule};
 
-/// Largest plan tables (breaks, listings, pair starts, firings) in bytes: 64 KiB, so
-/// that a module for a microcontroller does not grow without bound; the paper's 147
-/// rules over two partitions of 7 take 49 kB (25 cells per input, 11 907 firings of
-/// 4 bytes), which is what the per-cell path costs in flash.
-pub const MAX_PLAN_BYTES: usize = 1 << 16;
+/// Largest plan tables (breaks, listings, pair starts, firings) in bytes: 128 KiB, so
+/// that a module for a microcontroller does not grow without bound. The paper's 147
+/// rules over two partitions of 7 take about 80 kB: 33 cells per input (the zero
+/// intervals' ends and the vertices' tolerance margins, where the engine's cell plan
+/// cuts), about 20 000 firings of 4 bytes; that is what the per-cell path costs in flash.
+pub const MAX_PLAN_BYTES: usize = 1 << 17;
 
 /// One input's cells: its sorted distinct breaks cut the line into open intervals and
 /// the breaks themselves: cell `2j` lies below break `j` (above break `j - 1`), cell
@@ -44,6 +46,11 @@ pub struct Axis<T> {
     pub breaks: Vec<T>,
     /// Per cell, the terms that can be non-zero in it, ascending.
     pub listed: Vec<Vec<usize>>,
+    /// Per cell, when each listed term takes one branch of its formula throughout it (in
+    /// `f64`), that branch ([`Piece`], the engine's cell plan's own), aligned with
+    /// `listed`; `None` where the general formulas stay. Only `f64` code may use them:
+    /// the proofs are of `f64` arithmetic.
+    pub pieces: Vec<Option<Vec<Piece>>>,
 }
 
 impl<T> Axis<T> {
@@ -182,6 +189,7 @@ impl CellPlan<f64> {
                 input: a.input,
                 breaks: a.breaks.iter().map(|&b| q(b).ok()).collect::<Option<_>>()?,
                 listed: a.listed.clone(),
+                pieces: a.pieces.clone(),
             })
         };
         let pairs = self
@@ -293,15 +301,24 @@ fn axis(system: &FuzzySystem, i: usize, widen: &impl Fn(f64, bool) -> f64) -> Op
             (widen(lo, false), widen(hi, true))
         })
         .collect();
+    // The engine's cells ([`branch_breaks`]: a vertex's tolerance margins) widened as the
+    // zero intervals are, so that a margin that is also a zero interval's end stays one
+    // break.
+    let margins = v
+        .terms
+        .iter()
+        .flat_map(branch_breaks)
+        .flat_map(|(lo, hi)| [widen(lo, false), widen(hi, true)]);
     let mut breaks: Vec<f64> = bounds
         .iter()
         .flat_map(|&(lo, hi)| [lo, hi])
+        .chain(margins)
         .filter(|b| b.is_finite())
         .collect();
     breaks.sort_by(f64::total_cmp);
     breaks.dedup();
     let (inf, neg_inf) = (f64::INFINITY, f64::NEG_INFINITY);
-    let listed = (0..2 * breaks.len() + 1)
+    let listed: Vec<Vec<usize>> = (0..2 * breaks.len() + 1)
         .map(|c| {
             let j = c / 2;
             let meets = |&(a, b): &(f64, f64)| {
@@ -316,9 +333,33 @@ fn axis(system: &FuzzySystem, i: usize, widen: &impl Fn(f64, bool) -> f64) -> Op
             (0..bounds.len()).filter(|&t| meets(&bounds[t])).collect()
         })
         .collect();
+    let pieces = listed
+        .iter()
+        .enumerate()
+        .map(|(c, terms)| {
+            let j = c / 2;
+            let (lo, hi) = if c % 2 == 1 {
+                (breaks[j], breaks[j])
+            } else {
+                (
+                    j.checked_sub(1).map_or(neg_inf, |k| breaks[k]),
+                    breaks.get(j).copied().unwrap_or(inf),
+                )
+            };
+            let pieces: Option<Vec<Piece>> = terms
+                .iter()
+                .map(|&t| Piece::of(&v.terms[t], lo, hi))
+                .collect();
+            pieces.filter(|p| {
+                p.iter()
+                    .all(|p| !matches!(p, Piece::Constant(v) if !v.is_finite()))
+            })
+        })
+        .collect();
     Some(Axis {
         input: i,
         breaks,
         listed,
+        pieces,
     })
 }
