@@ -39,7 +39,7 @@ pub mod cog_exact_f64 {
 }
 
 /// [`exact_f64`] with the per-cell plan (`fcl compile --cell-plan`): the same numbers,
-/// faster, about 49 kB more tables.
+/// faster, about 78 kB more tables.
 #[allow(clippy::all, clippy::pedantic, dead_code)]
 pub mod exact_f64_cells {
     include!(concat!(env!("OUT_DIR"), "/exact_f64_cells.rs"));

@@ -3,6 +3,10 @@
 //! generated `evaluate` finds the two cells (a binary search each), computes only the
 //! listed memberships and runs only the pair's firings.
 //!
+//! The cells are the engine's (its cell plan's cuts, [`branch_breaks`], widened as the
+//! zero intervals are) and carry its [`Piece`]s: in `f64`, a cell's listed memberships
+//! are computed by the one branch of their formulas that holds throughout the cell.
+//!
 //! It changes which operations run, not the operations: a membership that is not listed
 //! is `+0.0` there, so a rule it gates has degree 0 and does not fire, and the maximum
 //! aggregation is order-free; every listed membership, conjunction, weight product and
