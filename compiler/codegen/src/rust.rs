@@ -125,7 +125,7 @@ pub struct RustOptions {
     /// Random measurement points on top of the grid.
     pub random_points: usize,
     /// Emit the per-cell plan ([`plan::cells`]) when the system qualifies: faster on the
-    /// host, but its tables cost flash (49 kB for the paper's system), so firmware opts in.
+    /// host, but its tables cost flash (78 kB for the paper's system), so firmware opts in.
     pub cell_plan: bool,
 }
 
