@@ -46,6 +46,15 @@ mod sampled;
 pub use layout::{FiringLayout, InputLayout, PlanLayout};
 use sampled::{MAX_INTERLEAVED, SampledTerms};
 
+/// How far a plan's sampled centroid (`COG`) may lie from the general path's, relative
+/// to the output's scale: `|plan − general| ≤ SAMPLED_SUMS_BOUND · max(|min|, |max|)`.
+/// The plan sums the same samples by runs, in another order (see
+/// `cells/sampled/runs.rs`), so only the rounding of `Σ y_i x_i` and `Σ y_i` differs,
+/// which grows with the resolution and with the positions' magnitude (both sums are
+/// rounded at the scale of `x`): the tests check it on random outputs at resolutions 2 to
+/// 1000, where the worst seen is below 1e-13 of the scale.
+pub const SAMPLED_SUMS_BOUND: f64 = 1e-12;
+
 /// Largest plan (firings, cell tables, sample tables, scratch) in bytes: 1 MiB. A rule
 /// table of 49 rules over two partitions of 7 triangles takes about 20 kB, and 20 kB more
 /// for three `COG` outputs of resolution 100.
@@ -511,6 +520,14 @@ impl CellPlan {
                         )
                     }
                     OutputPlan::Sampled(terms) => {
+                        let degrees = &mut self.degrees[first..first + terms.terms()];
+                        if let Some(sums) = terms.run_sums(degrees, fired) {
+                            if self.interleaved > 0 {
+                                ranges[o] = (usize::MAX, 0);
+                            }
+                            values[o] = bound(out, sums.centroid());
+                            continue;
+                        }
                         let row = &mut self.samples[self.row_offset[o]..][..terms.resolution()];
                         let range = terms.aggregate(
                             &mut self.degrees[first..first + terms.terms()],
@@ -548,6 +565,9 @@ impl CellPlan {
     ) {
         let n = self.interleaved;
         let live = |o: usize| ranges[o].0 != usize::MAX;
+        if !(0..n).any(live) {
+            return;
+        }
         let (mut lo, mut hi) = (usize::MAX, 0);
         for &(s, e) in ranges[..n].iter().filter(|r| r.0 < r.1) {
             lo = lo.min(s);

@@ -1202,7 +1202,9 @@ fn compare(c: Comparison, d: f64, v: f64) -> bool {
 }
 
 impl SampleTable {
-    fn build(out: &OutputVariable) -> Option<SampleTable> {
+    /// The table of `out`, or `None` when it has no resolution, non-static terms, an
+    /// infinite range or too many entries.
+    pub(super) fn build(out: &OutputVariable) -> Option<SampleTable> {
         let resolution = out.defuzzifier.resolution()?;
         let sampled = matches!(
             out.defuzzifier,

@@ -1,18 +1,29 @@
-//! The sampled centroid (`COG` with a resolution) of one output in a cell plan: only the
-//! samples where some fired term is non-zero are aggregated and summed.
+//! The sampled centroid (`COG` with a resolution) of one output in a cell plan.
 //!
-//! Bit equality with the engine's general path (`integral_from_table`, `fused_centroids`)
-//! and so with the reference path: the samples and their positions
-//! `min + (i + 0.5) * dx` are the build-time table's, each sample is
-//! `max_t min(term_t(x_i), degree_t)` in the same branch-free forms, and the sums
-//! `Σ y_i x_i` and `Σ y_i` run in sample order. A skipped sample has `y_i = ±0`: both
-//! accumulators start at +0 and a round-to-nearest sum is -0 only when both operands are,
-//! so neither is ever -0 and adding `±0` (or `±0 · x_i`) leaves it as it is. The sign of a
-//! zero sample, which the order of the maxima can flip, therefore changes nothing either.
+//! Two ways to the sums `Σ y_i x_i` and `Σ y_i`, over the same samples `y_i`:
+//! - by runs ([`runs`]): when the fired terms are unimodal and overlap only as a
+//!   partition's neighbours, the samples split into runs of one formula each (a term's
+//!   row, or its clip level), summed from build-time cumulative sums or in closed form, at
+//!   a cost independent of the resolution. The samples are the sequential code's numbers;
+//!   only the rounding of the sums differs, within [`crate::fuzzy::SAMPLED_SUMS_BOUND`]
+//!   of the general path's sequential sums;
+//! - sample by sample otherwise: only the samples where some fired term is non-zero are
+//!   aggregated and summed, bit for bit as the engine's general path
+//!   (`integral_from_table`, `fused_centroids`) and so the reference path: the samples
+//!   and their positions `min + (i + 0.5) * dx` are the build-time table's, each sample
+//!   is `max_t min(term_t(x_i), degree_t)` in the same branch-free forms, and the sums run
+//!   in sample order. A skipped sample has `y_i = ±0`: both accumulators start at +0 and a
+//!   round-to-nearest sum is -0 only when both operands are, so neither is ever -0 and
+//!   adding `±0` (or `±0 · x_i`) leaves it as it is. The sign of a zero sample, which the
+//!   order of the maxima can flip, therefore changes nothing either.
 
 use super::super::defuzzifier::Defuzzifier;
 use super::super::engine::SampleTable;
 use super::super::system::OutputVariable;
+
+mod runs;
+pub(super) use runs::Sums;
+use runs::RunSums;
 
 /// Most outputs whose sums run interleaved (the general path's `MAX_FUSED`).
 pub(super) const MAX_INTERLEAVED: usize = 4;
@@ -27,6 +38,8 @@ pub(super) struct SampledTerms {
     nonzero: Vec<(u32, u32)>,
     /// Sample `i`'s position, as the general path computes it.
     xs: Vec<f64>,
+    /// The sums by runs, when some term is unimodal ([`runs`]).
+    runs: Option<RunSums>,
 }
 
 impl SampledTerms {
@@ -41,17 +54,19 @@ impl SampledTerms {
             return None;
         }
         let dx = (out.max - out.min) / resolution as f64;
+        let xs: Vec<f64> = (0..resolution)
+            .map(|i| out.min + (i as f64 + 0.5) * dx)
+            .collect();
         Some(SampledTerms {
             resolution,
+            runs: RunSums::build(&table.values, &table.nonzero, &xs, (out.min, dx)),
             rows: table.values.clone(),
             nonzero: table
                 .nonzero
                 .iter()
                 .map(|&(s, e)| (s as u32, e as u32))
                 .collect(),
-            xs: (0..resolution)
-                .map(|i| out.min + (i as f64 + 0.5) * dx)
-                .collect(),
+            xs,
         })
     }
 
@@ -67,7 +82,18 @@ impl SampledTerms {
 
     /// Bytes of the tables.
     pub(super) fn bytes(&self) -> usize {
-        (self.rows.len() + self.xs.len()) * 8 + self.nonzero.len() * 8
+        (self.rows.len() + self.xs.len()) * 8
+            + self.nonzero.len() * 8
+            + self.runs.as_ref().map_or(0, RunSums::bytes)
+    }
+
+    /// The centroid sums of the fired terms (bit `t` of `fired`, degree `degrees[t]`,
+    /// which it sets back to 0) by runs ([`runs`]), or `None`, touching nothing, when
+    /// the fired set is not of the shape they need: then [`SampledTerms::aggregate`] and
+    /// the sequential sums apply.
+    #[inline]
+    pub(super) fn run_sums(&self, degrees: &mut [f64], fired: u64) -> Option<Sums> {
+        self.runs.as_ref()?.sums(&self.rows, degrees, fired)
     }
 
     /// Writes the aggregate of the fired terms (bit `t` of `fired`, degree `degrees[t]`,
@@ -142,3 +168,6 @@ pub(super) fn interleaved_sums<const N: usize>(
     }
     (xc, area)
 }
+
+#[cfg(test)]
+mod tests;
