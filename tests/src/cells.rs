@@ -3,14 +3,15 @@
 //! (AND min, implication min, aggregation max) with each defuzzifier the plan serves
 //! (`COG_EXACT`, and `COG` at the output's own resolution or 100) where its shapes allow. A
 //! system that then gets a plan must give the same bits by the plan, by the general
-//! fast path and by the reference path on 10 000 seeded points (a tenth beyond the
-//! ranges) and on its inputs' edges (range ends, ±inf, NaN).
+//! fast path and by the reference path (a sampled centroid: within
+//! `SAMPLED_SUMS_BOUND`, as the plan sums its samples by runs) on 10 000 seeded points (a
+//! tenth beyond the ranges) and on its inputs' edges (range ends, ±inf, NaN).
 
 use std::path::Path;
 
 use fcl_compiler::lower::compile_source;
 use fcl_compiler::model::{ModelFormat, load_systems};
-use fcl_runtime::fuzzy::{Defuzzifier, Engine, FuzzySystem, SNorm, TNorm};
+use fcl_runtime::fuzzy::{Defuzzifier, Engine, FuzzySystem, SAMPLED_SUMS_BOUND, SNorm, TNorm};
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 
@@ -41,8 +42,17 @@ fn under_plan_operators(mut system: FuzzySystem, kind: &str) -> Option<Engine> {
     Engine::try_new(system).ok().filter(Engine::has_cell_plan)
 }
 
-fn bits(v: &[f64]) -> Vec<u64> {
-    v.iter().map(|f| f.to_bits()).collect()
+/// Asserts a plan's outputs `a` against another path's `b`: the same bits, except that a
+/// sampled centroid (`COG`) may lie within [`SAMPLED_SUMS_BOUND`] of its scale, as the
+/// plan sums its samples by runs when the fired terms allow.
+fn assert_outputs_agree(system: &FuzzySystem, a: &[f64], b: &[f64], what: &str) {
+    for (o, out) in system.outputs.iter().enumerate() {
+        let same = a[o].to_bits() == b[o].to_bits();
+        let scale = out.min.abs().max(out.max.abs());
+        let near = matches!(out.defuzzifier, Defuzzifier::Centroid { .. })
+            && (a[o] - b[o]).abs() <= SAMPLED_SUMS_BOUND * scale;
+        assert!(same || near, "{what}: output {o}: {a:?} vs {b:?}");
+    }
 }
 
 /// Asserts that plan, general path and reference agree bit for bit (see the module
@@ -83,13 +93,23 @@ fn assert_agrees(name: &str, plan: Engine, seed: u64) {
         plan.evaluate(&x, &mut a);
         general.evaluate(&x, &mut b);
         reference.evaluate_reference(&x, &mut c);
-        assert_eq!(bits(&a), bits(&b), "{name}: plan vs general at {x:?}");
-        assert_eq!(bits(&a), bits(&c), "{name}: plan vs reference at {x:?}");
+        assert_outputs_agree(
+            &system,
+            &a,
+            &b,
+            &format!("{name}: plan vs general at {x:?}"),
+        );
+        assert_outputs_agree(
+            &system,
+            &a,
+            &c,
+            &format!("{name}: plan vs reference at {x:?}"),
+        );
     }
 }
 
 #[test]
-fn the_models_get_a_plan_that_agrees_bit_for_bit() {
+fn the_models_get_a_plan_that_agrees() {
     let mut planned = Vec::new();
     let dir = workspace_root().join("models");
     let mut files: Vec<_> = std::fs::read_dir(&dir)
@@ -140,11 +160,8 @@ fn the_models_get_a_plan_that_agrees_bit_for_bit() {
 }
 
 #[test]
-fn corpus_systems_with_a_plan_agree_bit_for_bit() {
-    let Some(dir) = shared_dir(
-        "conformance/fuzzylite",
-        "corpus_systems_with_a_plan_agree_bit_for_bit",
-    ) else {
+fn corpus_systems_with_a_plan_agree() {
+    let Some(dir) = shared_dir("conformance/fuzzylite", "corpus_systems_with_a_plan_agree") else {
         return;
     };
     let mut planned = Vec::new();

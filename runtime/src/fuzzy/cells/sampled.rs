@@ -22,8 +22,8 @@ use super::super::engine::SampleTable;
 use super::super::system::OutputVariable;
 
 mod runs;
-pub(super) use runs::Sums;
 use runs::RunSums;
+pub(super) use runs::Sums;
 
 /// Most outputs whose sums run interleaved (the general path's `MAX_FUSED`).
 pub(super) const MAX_INTERLEAVED: usize = 4;

@@ -1,15 +1,12 @@
 //! The per-cell plan ([`crate::fuzzy::cells`]): which systems get one, and that it gives
-//! the same bits as the general fast path and the reference path, on seeded points and
-//! on every edge (breakpoints and their margins, range ends, out of range, ±inf, NaN).
+//! the same bits as the general fast path and the reference path (a sampled centroid:
+//! within [`SAMPLED_SUMS_BOUND`]), on seeded points and on every edge (breakpoints and
+//! their margins, range ends, out of range, ±inf, NaN).
 
 use super::build::*;
 use crate::fuzzy::*;
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64Mcg;
-
-fn bits(v: &[f64]) -> Vec<u64> {
-    v.iter().map(|f| f.to_bits()).collect()
-}
 
 /// Values of one input worth testing: every finite end of its terms' zero intervals and
 /// of its terms' parameters, each nudged by one ulp both ways, the range ends, values
@@ -40,6 +37,19 @@ fn edges(v: &InputVariable) -> Vec<f64> {
         xs.extend([x.next_up(), x.next_down()]);
     }
     xs
+}
+
+/// Asserts a plan's outputs `a` against another path's `b`: the same bits, except that a
+/// sampled centroid (`COG`) may lie within [`SAMPLED_SUMS_BOUND`] of its scale, as the
+/// plan sums its samples by runs (cells/sampled/runs.rs) when the fired terms allow.
+fn assert_outputs_agree(system: &FuzzySystem, a: &[f64], b: &[f64], what: &str) {
+    for (o, out) in system.outputs.iter().enumerate() {
+        let same = a[o].to_bits() == b[o].to_bits();
+        let scale = out.min.abs().max(out.max.abs());
+        let near = matches!(out.defuzzifier, Defuzzifier::Centroid { .. })
+            && (a[o] - b[o]).abs() <= SAMPLED_SUMS_BOUND * scale;
+        assert!(same || near, "{what}: output {o}: {a:?} vs {b:?}");
+    }
 }
 
 /// Evaluates the plan, the general fast path and the reference path on `n` seeded
@@ -74,16 +84,8 @@ fn assert_plan_agrees(system: FuzzySystem, n: usize, seed: u64) {
         plan.evaluate(&inputs, &mut a);
         general.evaluate(&inputs, &mut b);
         reference.evaluate_reference(&inputs, &mut c);
-        assert_eq!(
-            bits(&a),
-            bits(&b),
-            "plan vs general at {p:?}: {a:?} vs {b:?}"
-        );
-        assert_eq!(
-            bits(&a),
-            bits(&c),
-            "plan vs reference at {p:?}: {a:?} vs {c:?}"
-        );
+        assert_outputs_agree(&system, &a, &b, &format!("plan vs general at {p:?}"));
+        assert_outputs_agree(&system, &a, &c, &format!("plan vs reference at {p:?}"));
     }
 }
 
@@ -97,7 +99,7 @@ fn paper_system_agrees_bit_for_bit_on_seeded_and_edge_points() {
 }
 
 #[test]
-fn sampled_paper_systems_agree_bit_for_bit_on_seeded_and_edge_points() {
+fn sampled_paper_systems_agree_within_the_bound_on_seeded_and_edge_points() {
     let cog = Defuzzifier::Centroid { resolution: 100 };
     assert_plan_agrees(lowered_paper_system(cog), 20_000, 2018);
     // The benchmark's system: peaks `b ± step` that miss their neighbours' by an ulp.
@@ -110,7 +112,7 @@ fn variants_agree_bit_for_bit() {
 }
 
 #[test]
-fn sampled_variants_agree_bit_for_bit() {
+fn sampled_variants_agree_within_the_bound() {
     variants_agree(Defuzzifier::Centroid { resolution: 100 });
     variants_agree(Defuzzifier::Centroid { resolution: 37 });
 }
@@ -118,7 +120,7 @@ fn sampled_variants_agree_bit_for_bit() {
 /// Outputs of both kinds in one plan (not interleaved), a single output, and an
 /// output range off centre.
 #[test]
-fn mixed_and_single_sampled_outputs_agree_bit_for_bit() {
+fn mixed_and_single_sampled_outputs_agree_within_the_bound() {
     let mut mixed = lowered_paper_system(Defuzzifier::Centroid { resolution: 100 });
     mixed.outputs[1].defuzzifier = Defuzzifier::ExactCentroid;
     mixed.outputs[2].defuzzifier = Defuzzifier::Centroid { resolution: 51 };

@@ -181,12 +181,14 @@ impl RunSums {
             if self.empty[t] {
                 continue;
             }
-            let shape = self.shapes[t]?;
+            let shape = self.shapes[t].as_ref()?;
             let row = &rows[t * resolution..(t + 1) * resolution];
             let w = degrees[t];
             let mut own_start = shape.start;
             if let Some(p) = previous {
-                if shape.start < p.shape.start || shape.end < p.shape.end || shape.start < before_end
+                if shape.start < p.shape.start
+                    || shape.end < p.shape.end
+                    || shape.start < before_end
                 {
                     return None;
                 }
@@ -195,7 +197,7 @@ impl RunSums {
                     if shape.start < p.shape.peak_first || p.shape.end > shape.peak_last + 1 {
                         return None;
                     }
-                    own_start = crossing(&p, row, w, &shape);
+                    own_start = crossing(&p, row, w, shape);
                     sums.add(self.own_sums(&p, p.own_start, own_start));
                 } else {
                     sums.add(self.own_sums(&p, p.own_start, p.shape.end));
@@ -206,7 +208,7 @@ impl RunSums {
                 shape,
                 row,
                 w,
-                clip: clip(row, w, &shape),
+                clip: clip(row, w, shape),
                 own_start,
             });
         }
@@ -225,7 +227,7 @@ impl RunSums {
     /// the clip, the clip level on `clip`.
     fn own_sums(&self, f: &Fired, a: usize, b: usize) -> Sums {
         let (p, q) = (f.clip.0.clamp(a, b), f.clip.1.clamp(a, b));
-        let mut sums = self.row_sums(&f.shape, a, p);
+        let mut sums = self.row_sums(f.shape, a, p);
         let n = (q - p) as f64;
         // Σ x_i over p..q: n (min + dx (p + q) / 2).
         let xs = n * (self.min + self.dx * (0.5 * (p + q) as f64));
@@ -233,7 +235,7 @@ impl RunSums {
             moment: f.w * xs,
             area: f.w * n,
         });
-        sums.add(self.row_sums(&f.shape, q, b));
+        sums.add(self.row_sums(f.shape, q, b));
         sums
     }
 
@@ -272,7 +274,7 @@ impl RunSums {
 /// A fired term during [`RunSums::sums`].
 #[derive(Clone, Copy)]
 struct Fired<'a> {
-    shape: Shape,
+    shape: &'a Shape,
     row: &'a [f64],
     w: f64,
     /// The samples `clip.0..clip.1` where the minimum takes `w` (`row >= w`).
@@ -297,7 +299,7 @@ fn clip(row: &[f64], w: f64, shape: &Shape) -> (usize, usize) {
     let p = first_true(
         shape.start,
         peak,
-        shape.rise.index_of(w).ceil(),
+        shape.rise.index_of(w),
         // `!(row < w)`, the minimum's choice of `w`: the rows are finite (checked at
         // build) and `w` a fired degree, so no NaN makes the two differ.
         |i| row[i] >= w,
@@ -305,7 +307,7 @@ fn clip(row: &[f64], w: f64, shape: &Shape) -> (usize, usize) {
     let q = first_true(
         shape.peak_last,
         shape.end,
-        shape.fall.index_of(w).floor() + 1.0,
+        shape.fall.index_of(w) + 1.0,
         |i| row[i] < w,
     );
     (p, q)
@@ -319,11 +321,11 @@ fn crossing(left: &Fired, row: &[f64], w: f64, next: &Shape) -> usize {
     let at = (r.at_zero - l.at_zero) / (l.slope - r.slope);
     let level = r.at_zero + r.slope * at;
     let guess = if level <= w.min(left.w) {
-        at.ceil()
+        at
     } else if w <= left.w {
-        l.index_of(w).floor() + 1.0
+        l.index_of(w) + 1.0
     } else {
-        r.index_of(left.w).ceil()
+        r.index_of(left.w)
     };
     first_true(next.start, left.shape.end, guess, |i| {
         clipped(row[i], w) > clipped(left.row[i], left.w)
@@ -331,15 +333,12 @@ fn crossing(left: &Fired, row: &[f64], w: f64, next: &Shape) -> usize {
 }
 
 /// The first `i` in `lo..hi` where `pred` holds (`hi` if none), for a `pred` that is false
-/// and then true on `lo..hi`: from `guess` (clamped; NaN starts at `lo`), stepping while
-/// the predicate says the boundary lies further.
+/// and then true on `lo..hi`: from `guess` (clamped and truncated, NaN to `lo`: only a
+/// start, so no `floor` or `ceil`, which baseline x86-64 calls out of line for), stepping
+/// while the predicate says the boundary lies further.
 #[inline(always)]
 fn first_true(lo: usize, hi: usize, guess: f64, pred: impl Fn(usize) -> bool) -> usize {
-    let mut i = if guess >= lo as f64 {
-        (guess as usize).min(hi)
-    } else {
-        lo
-    };
+    let mut i = guess.max(lo as f64).min(hi as f64) as usize;
     while i > lo && pred(i - 1) {
         i -= 1;
     }

@@ -185,5 +185,8 @@ fn sums_by_runs_agree_with_the_sequential_sums_within_the_bound() {
         partitions_by_runs * 10 >= partitions * 9,
         "{partitions_by_runs} of {partitions} partitions by runs"
     );
-    assert!(by_runs > partitions_by_runs, "free triangles also take the runs at times");
+    assert!(
+        by_runs > partitions_by_runs,
+        "free triangles also take the runs at times"
+    );
 }
