@@ -6,7 +6,9 @@
 //! 1024 seeded random points of [-3, 3]², so that the figure is an average over the input
 //! space rather than one lucky branch pattern. The "general path (no cell plan)" cases
 //! measure the same system without the per-cell plan (runtime/src/fuzzy/cells.rs), for
-//! an A/B in one run: `cargo bench -p fcl-runtime --bench fuzzy -- centroid`.
+//! an A/B in one run: `cargo bench -p fcl-runtime --bench fuzzy -- centroid`. Centroid
+//! 1000 (fuzzylite 8's default resolution) shows what the plan's sums by runs make of the
+//! resolution.
 
 use std::hint::black_box;
 
@@ -37,6 +39,16 @@ fn bench(c: &mut Criterion) {
         (
             "centroid 100, fast path",
             Defuzzifier::Centroid { resolution: 100 },
+            EvaluationPath::Fast,
+        ),
+        (
+            "centroid 1000, fast path",
+            Defuzzifier::Centroid { resolution: 1000 },
+            EvaluationPath::Fast,
+        ),
+        (
+            "centroid 1000, general path (no cell plan)",
+            Defuzzifier::Centroid { resolution: 1000 },
             EvaluationPath::Fast,
         ),
         (
@@ -71,6 +83,11 @@ fn bench(c: &mut Criterion) {
         let mut engine = Engine::new(paper_system(defuzzifier));
         if name.contains("no cell plan") {
             engine = engine.without_cell_plan();
+        } else if name.starts_with("centroid") && name.contains("fast path") {
+            assert!(
+                engine.has_cell_plan(),
+                "{name}: the system should get a cell plan"
+            );
         }
         let mut out = [0.0; 3];
         let mut k = 0;

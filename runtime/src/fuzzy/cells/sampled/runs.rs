@@ -225,6 +225,7 @@ impl RunSums {
 
     /// The sums of a fired term's samples `a..b`, where it is the maximum: its row below
     /// the clip, the clip level on `clip`.
+    #[inline(always)]
     fn own_sums(&self, f: &Fired, a: usize, b: usize) -> Sums {
         let (p, q) = (f.clip.0.clamp(a, b), f.clip.1.clamp(a, b));
         let mut sums = self.row_sums(f.shape, a, p);
@@ -239,34 +240,18 @@ impl RunSums {
         sums
     }
 
-    /// `Σ row[i] x_i` and `Σ row[i]` over `a..b` from the cumulative sums: prefix sums up
-    /// to the first peak sample, suffix sums from it.
+    /// `Σ row[i] x_i` and `Σ row[i]` over `a..b` (`a <= b`) from the cumulative sums:
+    /// prefix sums up to the first peak sample, suffix sums from it. Without branches: the
+    /// part on the other side of the peak is then an exact zero (`c - c`).
+    #[inline(always)]
     fn row_sums(&self, shape: &Shape, a: usize, b: usize) -> Sums {
-        if a >= b {
-            return Sums::default();
-        }
         let c = &self.cumulative[shape.offset..=shape.offset + (shape.end - shape.start)];
-        let (ja, jb, jm) = (
-            a - shape.start,
-            b - shape.start,
-            shape.peak_first - shape.start,
-        );
-        let before = |j0: usize, j1: usize| Sums {
-            moment: c[j1].moment_before - c[j0].moment_before,
-            area: c[j1].area_before - c[j0].area_before,
-        };
-        let after = |j0: usize, j1: usize| Sums {
-            moment: c[j0].moment_after - c[j1].moment_after,
-            area: c[j0].area_after - c[j1].area_after,
-        };
-        if jb <= jm {
-            before(ja, jb)
-        } else if ja >= jm {
-            after(ja, jb)
-        } else {
-            let mut sums = before(ja, jm);
-            sums.add(after(jm, jb));
-            sums
+        let (ja, jb) = (a - shape.start, b - shape.start);
+        let jm = (shape.peak_first - shape.start).clamp(ja, jb);
+        Sums {
+            moment: (c[jm].moment_before - c[ja].moment_before)
+                + (c[jm].moment_after - c[jb].moment_after),
+            area: (c[jm].area_before - c[ja].area_before) + (c[jm].area_after - c[jb].area_after),
         }
     }
 }
@@ -291,6 +276,7 @@ fn clipped(m: f64, w: f64) -> f64 {
 
 /// The samples where `min(row, w)` is `w` (`row >= w`): an interval around the peak,
 /// empty (at the first peak sample) when the maximum is below `w`.
+#[inline(always)]
 fn clip(row: &[f64], w: f64, shape: &Shape) -> (usize, usize) {
     let peak = shape.peak_first;
     if row[peak] < w {
@@ -316,6 +302,7 @@ fn clip(row: &[f64], w: f64, shape: &Shape) -> (usize, usize) {
 /// The first sample of the overlap `next.start..left.shape.end` where the right term's
 /// clipped row exceeds the left one's (`max` then takes the right one): the left one is
 /// non-increasing and the right one non-decreasing there, so the comparison changes once.
+#[inline(always)]
 fn crossing(left: &Fired, row: &[f64], w: f64, next: &Shape) -> usize {
     let (l, r) = (left.shape.fall, next.rise);
     let at = (r.at_zero - l.at_zero) / (l.slope - r.slope);
@@ -333,12 +320,18 @@ fn crossing(left: &Fired, row: &[f64], w: f64, next: &Shape) -> usize {
 }
 
 /// The first `i` in `lo..hi` where `pred` holds (`hi` if none), for a `pred` that is false
-/// and then true on `lo..hi`: from `guess` (clamped and truncated, NaN to `lo`: only a
+/// and then true on `lo..hi`: from `guess` (truncated and clamped, NaN to `lo`: only a
 /// start, so no `floor` or `ceil`, which baseline x86-64 calls out of line for), stepping
 /// while the predicate says the boundary lies further.
 #[inline(always)]
 fn first_true(lo: usize, hi: usize, guess: f64, pred: impl Fn(usize) -> bool) -> usize {
-    let mut i = guess.max(lo as f64).min(hi as f64) as usize;
+    let mut i = ((guess as isize).max(lo as isize) as usize).min(hi);
+    // One step each way without a branch (the guess is mostly within a sample of the
+    // boundary), at indices clamped into `lo..hi` (or `lo`, which every caller's row has);
+    // the loops then rarely run.
+    let last = hi.saturating_sub(1).max(lo);
+    i -= usize::from((i > lo) & pred(i.max(lo + 1) - 1));
+    i += usize::from((i < hi) & !pred(i.min(last)));
     while i > lo && pred(i - 1) {
         i -= 1;
     }
