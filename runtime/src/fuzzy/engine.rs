@@ -7,7 +7,9 @@
 //! minimum or product conjunction) are never visited, and integral defuzzifiers read
 //! membership tables sampled at build time, only over the support of the activated terms.
 //! Each shortcut only skips operations whose result is known to be 0 or reorders
-//! exact operations (`max`), so both paths agree bit for bit; a test checks it.
+//! exact operations (`max`), so both paths agree bit for bit; a test checks it. The one
+//! exception: a sampled centroid (`COG`) that a [`CellPlan`] sums by runs adds the same
+//! samples in another order, within [`super::SAMPLED_SUMS_BOUND`] of its scale.
 //!
 //! Numeric inputs: values are used as given, even beyond the variable's range (fuzzylite
 //! does not clamp), unless the input has `lock_range`, which clamps. A NaN input gives NaN
@@ -93,8 +95,9 @@ struct CellFiring {
     term: usize,
 }
 
-/// Which of the engine's two algorithms evaluates the system. They agree bit for bit; the
-/// reference exists so that the shortcuts can be tested (and measured) against it.
+/// Which of the engine's two algorithms evaluates the system. They agree bit for bit
+/// (a sampled centroid summed by runs in a cell plan: within
+/// [`super::SAMPLED_SUMS_BOUND`]); the reference exists so that the shortcuts can be tested (and measured) against it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum EvaluationPath {
     /// The exact shortcuts: cached input memberships, only the rules that can fire, the
