@@ -1,6 +1,7 @@
 //! Unit tests of the fuzzy engine: terms, norms, hedges, defuzzifiers, engine semantics,
 //! the exact centroid and the agreement of fast and reference paths.
 
+mod agree;
 mod allocation;
 mod build;
 mod cells;

@@ -117,7 +117,9 @@ pub struct OutputExplanation {
     /// finite range; `None` for weighted (Takagi-Sugeno, Tsukamoto) outputs and disabled
     /// ones.
     pub aggregate: Option<Aggregate>,
-    /// The output's value: what [`Engine::evaluate`] gives.
+    /// The output's value: what [`Engine::evaluate`] gives (a sampled centroid that the
+    /// cell plan sums by runs: within [`crate::fuzzy::SAMPLED_SUMS_BOUND`] of it, as this
+    /// is the reference path's).
     pub value: f64,
     /// Why the output took its default, when no rule activated it.
     pub default: Option<DefaultReason>,
@@ -137,8 +139,9 @@ pub struct ActivatedTerm {
 }
 
 impl Engine {
-    /// Evaluates `inputs` as [`Engine::evaluate`] does (the same values, the same state
-    /// kept for `lock_previous`) and says why: see [`Explanation`].
+    /// Evaluates `inputs` as [`Engine::evaluate`] does (the same values but for a sampled
+    /// centroid summed by runs, see [`OutputExplanation::value`]; the same state kept for
+    /// `lock_previous`) and says why: see [`Explanation`].
     ///
     /// # Panics
     /// If `inputs` has not one value per input.

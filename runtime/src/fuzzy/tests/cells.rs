@@ -3,6 +3,7 @@
 //! within [`SAMPLED_SUMS_BOUND`]), on seeded points and on every edge (breakpoints and
 //! their margins, range ends, out of range, ±inf, NaN).
 
+use super::agree::assert_outputs_agree;
 use super::build::*;
 use crate::fuzzy::*;
 use rand::{RngExt, SeedableRng};
@@ -37,19 +38,6 @@ fn edges(v: &InputVariable) -> Vec<f64> {
         xs.extend([x.next_up(), x.next_down()]);
     }
     xs
-}
-
-/// Asserts a plan's outputs `a` against another path's `b`: the same bits, except that a
-/// sampled centroid (`COG`) may lie within [`SAMPLED_SUMS_BOUND`] of its scale, as the
-/// plan sums its samples by runs (cells/sampled/runs.rs) when the fired terms allow.
-fn assert_outputs_agree(system: &FuzzySystem, a: &[f64], b: &[f64], what: &str) {
-    for (o, out) in system.outputs.iter().enumerate() {
-        let same = a[o].to_bits() == b[o].to_bits();
-        let scale = out.min.abs().max(out.max.abs());
-        let near = matches!(out.defuzzifier, Defuzzifier::Centroid { .. })
-            && (a[o] - b[o]).abs() <= SAMPLED_SUMS_BOUND * scale;
-        assert!(same || near, "{what}: output {o}: {a:?} vs {b:?}");
-    }
 }
 
 /// Evaluates the plan, the general fast path and the reference path on `n` seeded

@@ -1,17 +1,15 @@
-//! The fast path agrees with the reference path bit for bit; the exact centroid agrees
-//! with a very fine sampled centroid.
+//! The fast path agrees with the reference path bit for bit (a sampled centroid that the
+//! cell plan sums by runs: within `SAMPLED_SUMS_BOUND`); the exact centroid agrees with a
+//! very fine sampled centroid.
 
+use super::agree::assert_outputs_agree;
 use super::build::*;
 use crate::fuzzy::*;
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 
-fn bits(v: &[f64]) -> Vec<u64> {
-    v.iter().map(|f| f.to_bits()).collect()
-}
-
 /// Evaluates both paths on `n` seeded random inputs (some beyond the ranges, a few NaN
-/// and infinite) and asserts identical outputs.
+/// and infinite) and asserts identical outputs ([`assert_outputs_agree`]).
 fn assert_paths_agree(system: FuzzySystem, n: usize, seed: u64) {
     let mut fast = Engine::new(system.clone());
     let mut reference = Engine::new(system);
@@ -36,7 +34,7 @@ fn assert_paths_agree(system: FuzzySystem, n: usize, seed: u64) {
             .collect();
         fast.evaluate(&x, &mut a);
         reference.evaluate_reference(&x, &mut b);
-        assert_eq!(bits(&a), bits(&b), "at {x:?}: {a:?} vs {b:?}");
+        assert_outputs_agree(fast.system(), &a, &b, &format!("at {x:?}"));
     }
 }
 

@@ -1,6 +1,7 @@
 //! `Engine::explain`: the degrees against hand computations from the triangle formulas,
 //! the values against `evaluate`, the aggregate against the terms, the default reason.
 
+use super::agree::assert_outputs_agree;
 use super::build::*;
 use crate::fuzzy::engine::{AggregateSource, DefaultTaken, Explanation};
 use crate::fuzzy::*;
@@ -72,10 +73,6 @@ fn four_cells_fire_with_the_triangles_degrees() {
     }
 }
 
-fn bits(v: &[f64]) -> Vec<u64> {
-    v.iter().map(|x| x.to_bits()).collect()
-}
-
 #[test]
 fn explained_values_are_the_evaluated_values() {
     for d in [
@@ -95,7 +92,7 @@ fn explained_values_are_the_evaluated_values() {
                 .iter()
                 .map(|o| o.value)
                 .collect();
-            assert_eq!(bits(&got), bits(&want), "{d:?} at {x:?}");
+            assert_outputs_agree(fast.system(), &got, &want, &format!("{d:?} at {x:?}"));
         }
     }
 }

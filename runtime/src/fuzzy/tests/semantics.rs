@@ -1,6 +1,7 @@
 //! Engine semantics: defaults, lock-previous, ranges, NaN and infinite inputs, activation
 //! methods, chained outputs, hedges in rules, validation and classification.
 
+use super::agree::assert_outputs_agree;
 use super::build::*;
 use crate::evaluator::Evaluator;
 use crate::fuzzy::*;
@@ -47,11 +48,11 @@ fn eval(engine: &mut Engine, x: &[f64]) -> Vec<f64> {
     let mut reference = vec![0.0; y.len()];
     let mut twin = engine.clone();
     twin.evaluate_reference(x, &mut reference);
-    let bits = |v: &[f64]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
-    assert_eq!(
-        bits(&y),
-        bits(&reference),
-        "fast and reference paths at {x:?}"
+    assert_outputs_agree(
+        engine.system(),
+        &y,
+        &reference,
+        &format!("fast and reference paths at {x:?}"),
     );
     y
 }
