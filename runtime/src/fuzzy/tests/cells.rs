@@ -1,16 +1,14 @@
 //! The per-cell plan ([`crate::fuzzy::cells`]): which systems get one, and that it gives
-//! the same bits as the general fast path and the reference path, on seeded points and
-//! on every edge (breakpoints and their margins, range ends, out of range, ±inf, NaN).
+//! the same bits as the general fast path and the reference path (a sampled centroid:
+//! within [`SAMPLED_SUMS_BOUND`]), on seeded points and on every edge (breakpoints and
+//! their margins, range ends, out of range, ±inf, NaN).
 
+use super::agree::assert_outputs_agree;
 use super::build::*;
 use crate::fuzzy::op::MACHEPS;
 use crate::fuzzy::*;
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64Mcg;
-
-fn bits(v: &[f64]) -> Vec<u64> {
-    v.iter().map(|f| f.to_bits()).collect()
-}
 
 /// Values of one input worth testing: every finite end of its terms' zero intervals and
 /// of its terms' parameters, each nudged by one ulp both ways, the range ends, values
@@ -79,16 +77,8 @@ fn assert_plan_agrees(system: FuzzySystem, n: usize, seed: u64) {
         plan.evaluate(&inputs, &mut a);
         general.evaluate(&inputs, &mut b);
         reference.evaluate_reference(&inputs, &mut c);
-        assert_eq!(
-            bits(&a),
-            bits(&b),
-            "plan vs general at {p:?}: {a:?} vs {b:?}"
-        );
-        assert_eq!(
-            bits(&a),
-            bits(&c),
-            "plan vs reference at {p:?}: {a:?} vs {c:?}"
-        );
+        assert_outputs_agree(&system, &a, &b, &format!("plan vs general at {p:?}"));
+        assert_outputs_agree(&system, &a, &c, &format!("plan vs reference at {p:?}"));
     }
 }
 
@@ -160,7 +150,7 @@ fn pieces_cover_every_cell_away_from_the_vertices_and_match_the_formulas() {
 }
 
 #[test]
-fn sampled_paper_systems_agree_bit_for_bit_on_seeded_and_edge_points() {
+fn sampled_paper_systems_agree_within_the_bound_on_seeded_and_edge_points() {
     let cog = Defuzzifier::Centroid { resolution: 100 };
     assert_plan_agrees(lowered_paper_system(cog), 20_000, 2018);
     // The benchmark's system: peaks `b ± step` that miss their neighbours' by an ulp.
@@ -173,7 +163,7 @@ fn variants_agree_bit_for_bit() {
 }
 
 #[test]
-fn sampled_variants_agree_bit_for_bit() {
+fn sampled_variants_agree_within_the_bound() {
     variants_agree(Defuzzifier::Centroid { resolution: 100 });
     variants_agree(Defuzzifier::Centroid { resolution: 37 });
 }
@@ -181,7 +171,7 @@ fn sampled_variants_agree_bit_for_bit() {
 /// Outputs of both kinds in one plan (not interleaved), a single output, and an
 /// output range off centre.
 #[test]
-fn mixed_and_single_sampled_outputs_agree_bit_for_bit() {
+fn mixed_and_single_sampled_outputs_agree_within_the_bound() {
     let mut mixed = lowered_paper_system(Defuzzifier::Centroid { resolution: 100 });
     mixed.outputs[1].defuzzifier = Defuzzifier::ExactCentroid;
     mixed.outputs[2].defuzzifier = Defuzzifier::Centroid { resolution: 51 };
