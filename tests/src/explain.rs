@@ -111,7 +111,9 @@ fn four_cells_of_each_table_fire_with_the_hand_computed_degrees() {
                 .all(|r| r["degree"] == 0.0)
         );
     }
-    // The values are plain `fcl eval`'s, bit for bit (both printed from the same f64).
+    // The values are plain `fcl eval`'s: explain's come from the reference path, eval's
+    // from the cell plan, which sums a sampled centroid by runs, so within
+    // `SAMPLED_SUMS_BOUND` of the outputs' scale (1: their ranges are [-1, 1]).
     let plain = run_json(
         dir.path(),
         &[
@@ -122,7 +124,14 @@ fn four_cells_of_each_table_fire_with_the_hand_computed_degrees() {
     assert_eq!(outputs.len(), 3);
     for out in outputs {
         let name = out["name"].as_str().unwrap();
-        assert_eq!(out["value"], plain[0][name], "{name}");
+        let (explained, evaluated) = (
+            out["value"].as_f64().expect("a number"),
+            plain[0][name].as_f64().expect("a number"),
+        );
+        assert!(
+            (explained - evaluated).abs() <= fcl_runtime::fuzzy::SAMPLED_SUMS_BOUND,
+            "{name}: {explained} explained, {evaluated} evaluated"
+        );
         assert_eq!(out["default_reason"], Value::Null);
         assert_eq!(out["aggregate_exact"], true);
         assert_eq!(out["activated"].as_array().unwrap().len(), 4);

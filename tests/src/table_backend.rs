@@ -110,11 +110,12 @@ fn the_stated_bound_holds_on_independent_points_and_is_not_inflated() {
 #[test]
 fn the_table_reads_the_engine_at_its_nodes_and_saturates_outside_the_box() {
     let compiled = compile(GridKind::Uniform, 9);
-    let mut engine = Engine::new(paper());
     let mut want = [0.0; 3];
     let mut got = [0.0; 3];
     for x in [[-3.0, -3.0], [0.75, -1.5], [3.0, 3.0]] {
-        engine.evaluate_reference(&x, &mut want);
+        // The nodes are `Engine::evaluate`'s (its cell plan sums a sampled centroid by
+        // runs, a few ulps from the reference path), from a fresh engine each.
+        Engine::new(paper()).evaluate(&x, &mut want);
         compiled.table.evaluate(&x, &mut got);
         assert_eq!(got, want, "node {x:?}");
     }
