@@ -92,6 +92,7 @@ fn terms(rng: &mut impl Rng, family: Family, min: f64, max: f64, res: usize) -> 
             } else {
                 1.0
             },
+            variable_parameters: Vec::new(),
         })
         .collect()
 }
