@@ -26,7 +26,8 @@ pub struct CompatArg {
     /// Read .fll models as this fuzzylite reads them: fuzzylite6 (the default: Centroid
     /// without a resolution samples 100 points, the first of repeated term names wins) or
     /// fuzzylite8 (pyfuzzylite 8: 1000 points, the last name wins, `activation: none`
-    /// refused); wins over a `# fcl: compat` line in the file, with a warning when they
+    /// refused, its MeanOfMaximum, Bisector, weighted and General rules); wins over a
+    /// `# fcl: compat` line in the file, with a warning when they
     /// differ. Read .fcl models as jFuzzyLogic does with jfuzzylogic (`COSINE net_max
     /// offset`). A value for another format is an error.
     #[arg(long, value_enum, value_name = "VERSION")]

@@ -123,19 +123,17 @@ impl Dialect {
             return Ok(Dialect::Fuzzylite6);
         }
         if let Some(six) = engine.blocks.iter().find(|b| general(b)) {
-            if blocks_eight || eight.is_some() {
-                let span = six.name.map_or(Span::new(0, 0), |n| n.span);
-                return Err(Diagnostic::error(
-                    Code::ExportUnsupported,
-                    "FLL cannot hold fuzzylite 6's GENERAL activation beside pyfuzzylite 8's \
-                     methods in one file",
-                    span,
-                )
-                .with_note(
-                    "a file is read as one fuzzylite: write ACTIVATION : GENERAL_EXACT \
-                     (pyfuzzylite 8's General) or use fuzzylite 6's methods throughout",
-                ));
-            }
+            let span = six.name.map_or(Span::new(0, 0), |n| n.span);
+            return Err(Diagnostic::error(
+                Code::ExportUnsupported,
+                "FLL cannot hold fuzzylite 6's GENERAL activation beside pyfuzzylite 8's \
+                 methods in one file",
+                span,
+            )
+            .with_note(
+                "a file is read as one fuzzylite: write ACTIVATION : GENERAL_EXACT \
+                 (pyfuzzylite 8's General) or use fuzzylite 6's methods throughout",
+            ));
         }
         let Some(eight) = eight else {
             return Ok(Dialect::Fuzzylite8);
