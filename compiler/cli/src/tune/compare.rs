@@ -309,8 +309,19 @@ fn print_table(compare: &CompareSpec, tunes: &[TuneSpec], tuned: &[Tuned], elaps
         tuned.len(),
         compare.validation_seeds.len()
     );
+    let name = |t: &Tuned| {
+        tunes[t.tune].experiment.controllers[tunes[t.tune].controller]
+            .name
+            .as_str()
+    };
+    // Columns as wide as the longest controller name, so that long names stay aligned.
+    let width = tuned
+        .iter()
+        .map(|t| name(t).len())
+        .fold("controller".len(), usize::max);
+    let cell = width.max(19);
     println!(
-        "{:<18} {:<15} {:>6} {:>6} {:>10} {:>9} {:>19} {:>19}",
+        "{:<width$} {:<15} {:>6} {:>6} {:>10} {:>9} {:>19} {:>19}",
         "controller", "kind", "params", "start", "tuning", "feasible", "validation", "LQ fraction"
     );
     for t in tuned {
@@ -329,8 +340,8 @@ fn print_table(compare: &CompareSpec, tunes: &[TuneSpec], tuned: &[Tuned], elaps
             ),
         };
         println!(
-            "{:<18} {:<15} {:>6} {:>6} {:>10.4} {:>9} {:>19} {:>19}",
-            spec.experiment.controllers[spec.controller].name,
+            "{:<width$} {:<15} {:>6} {:>6} {:>10.4} {:>9} {:>19} {:>19}",
+            name(t),
             kind,
             params,
             start,
@@ -365,24 +376,18 @@ fn print_table(compare: &CompareSpec, tunes: &[TuneSpec], tuned: &[Tuned], elaps
         }
     }
     println!("paired differences of the validation objective (row − column), same roads:");
-    print!("{:<18}", "");
+    print!("{:<width$}", "");
     for t in tuned {
-        print!(
-            " {:>19}",
-            tunes[t.tune].experiment.controllers[tunes[t.tune].controller].name
-        );
+        print!(" {:>cell$}", name(t));
     }
     println!();
     for a in tuned {
-        print!(
-            "{:<18}",
-            tunes[a.tune].experiment.controllers[tunes[a.tune].controller].name
-        );
+        print!("{:<width$}", name(a));
         for b in tuned {
             if a.tune == b.tune {
-                print!(" {:>19}", "-");
+                print!(" {:>cell$}", "-");
             } else {
-                print!(" {:>19}", pm(a.validation.difference(&b.validation)));
+                print!(" {:>cell$}", pm(a.validation.difference(&b.validation)));
             }
         }
         println!();
