@@ -17,7 +17,7 @@ pub mod op;
 pub mod system;
 pub mod term;
 
-pub use cells::SAMPLED_SUMS_BOUND;
+pub use cells::{SAMPLED_SUMS_BOUND, first_disagreement};
 pub use defuzzifier::{Defuzzifier, DefuzzifierError, WeightedKind};
 pub use engine::{Engine, EvaluationPath};
 pub use hedge::Hedge;

@@ -11,7 +11,7 @@ use std::path::Path;
 
 use fcl_compiler::lower::compile_source;
 use fcl_compiler::model::{ModelFormat, load_systems};
-use fcl_runtime::fuzzy::{Defuzzifier, Engine, FuzzySystem, SAMPLED_SUMS_BOUND, SNorm, TNorm};
+use fcl_runtime::fuzzy::{Defuzzifier, Engine, FuzzySystem, SNorm, TNorm, first_disagreement};
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 
@@ -42,16 +42,12 @@ fn under_plan_operators(mut system: FuzzySystem, kind: &str) -> Option<Engine> {
     Engine::try_new(system).ok().filter(Engine::has_cell_plan)
 }
 
-/// Asserts a plan's outputs `a` against another path's `b`: the same bits, except that a
-/// sampled centroid (`COG`) may lie within [`SAMPLED_SUMS_BOUND`] of its scale, as the
-/// plan sums its samples by runs when the fired terms allow.
+/// Asserts a plan's outputs `a` against another path's `b` by the engine's contract
+/// ([`first_disagreement`]: the same bits, or within `SAMPLED_SUMS_BOUND` for a `COG`
+/// output, as the plan sums its samples by runs when the fired terms allow).
 fn assert_outputs_agree(system: &FuzzySystem, a: &[f64], b: &[f64], what: &str) {
-    for (o, out) in system.outputs.iter().enumerate() {
-        let same = a[o].to_bits() == b[o].to_bits();
-        let scale = out.min.abs().max(out.max.abs());
-        let near = matches!(out.defuzzifier, Defuzzifier::Centroid { .. })
-            && (a[o] - b[o]).abs() <= SAMPLED_SUMS_BOUND * scale;
-        assert!(same || near, "{what}: output {o}: {a:?} vs {b:?}");
+    if let Some(o) = first_disagreement(system, a, b) {
+        panic!("{what}: output {o}: {a:?} vs {b:?}");
     }
 }
 

@@ -18,17 +18,6 @@ use crate::backend_points::{
 };
 use crate::shared::workspace_root;
 
-/// The warning flags the generated code must pass.
-const WARNINGS: [&str; 7] = [
-    "-std=c99",
-    "-Wall",
-    "-Wextra",
-    "-Werror",
-    "-pedantic",
-    "-Wconversion",
-    "-Wshadow",
-];
-
 /// Whether `tool --version` runs; under `CI=true` a missing `required` tool fails.
 pub(crate) fn have(tool: &str, required: bool, test: &str) -> bool {
     let ok = Command::new(tool)
@@ -93,7 +82,7 @@ int main(void) {{
 /// Compiles the generated files and the harness in `dir` with `cc` and `flags`.
 fn build(cc: &str, dir: &Path, flags: &[&str], exe: &str) {
     let out = Command::new(cc)
-        .args(WARNINGS)
+        .args(fcl_codegen::c::WARNING_FLAGS)
         .args(flags)
         .args(["-o", exe, "corner_gains.c", "main.c"])
         .current_dir(dir)

@@ -26,6 +26,19 @@ pub mod emit;
 pub mod prelude;
 pub mod table;
 
+/// The flags the generated C is written to build under without a warning (errors with
+/// `-Werror`): the test suite and the comparison bench compile with exactly these, so a
+/// firmware team can copy them into its own build and expect the same.
+pub const WARNING_FLAGS: [&str; 7] = [
+    "-std=c99",
+    "-Wall",
+    "-Wextra",
+    "-Werror",
+    "-pedantic",
+    "-Wconversion",
+    "-Wshadow",
+];
+
 use fcl_runtime::fuzzy::FuzzySystem;
 
 use crate::rust::arith::{Arith, F32, F64, Fixed};

@@ -60,6 +60,25 @@ use sampled::{MAX_INTERLEAVED, SampledTerms};
 /// 1000, where the worst seen is below 1e-13 of the scale.
 pub const SAMPLED_SUMS_BOUND: f64 = 1e-12;
 
+/// The first output at which `a` and `b`, two evaluation paths' outputs of `system`,
+/// differ beyond what the paths promise each other, or `None`: the same bits, except that
+/// a sampled centroid (`COG`) may lie within [`SAMPLED_SUMS_BOUND`] of its scale, as the
+/// cell plan sums its samples by runs; slices of different lengths disagree at the
+/// shorter one's end. One statement of the contract, for the tests of every path and for
+/// whoever compares generated code with the engine.
+pub fn first_disagreement(system: &FuzzySystem, a: &[f64], b: &[f64]) -> Option<usize> {
+    if a.len() != b.len() {
+        return Some(a.len().min(b.len()));
+    }
+    system.outputs.iter().enumerate().position(|(o, out)| {
+        let same = a[o].to_bits() == b[o].to_bits();
+        let scale = out.min.abs().max(out.max.abs());
+        let near = matches!(out.defuzzifier, Defuzzifier::Centroid { .. })
+            && (a[o] - b[o]).abs() <= SAMPLED_SUMS_BOUND * scale;
+        !(same || near)
+    })
+}
+
 /// Largest plan (firings, cell tables, sample tables, scratch) in bytes: 1 MiB. A rule
 /// table of 49 rules over two partitions of 7 triangles takes about 20 kB, and 20 kB more
 /// for three `COG` outputs of resolution 100.
