@@ -198,6 +198,7 @@ fn compile(args: &Args) -> Result<String, Failure> {
             let mut options = RustOptions::new(strategy, args.number, &name, &source);
             options.seed = args.seed;
             options.cell_plan = args.cell_plan;
+            options.compat = args.compat.flag().map(str::to_string);
             let written = if args.target == Target::C {
                 write_c(args, &mut outputs, &name, &system, &options)?
             } else {

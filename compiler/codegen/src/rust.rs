@@ -127,6 +127,9 @@ pub struct RustOptions {
     /// Emit the per-cell plan ([`plan::cells`]) when the system qualifies: faster on the
     /// host, but its tables cost flash (78 kB for the paper's system), so firmware opts in.
     pub cell_plan: bool,
+    /// The `--compat` value the model was read with (`fuzzylite8`: pyfuzzylite 8's
+    /// semantics, e.g. exact firing), for the header's options line; `None` without one.
+    pub compat: Option<String>,
 }
 
 impl RustOptions {
@@ -140,6 +143,7 @@ impl RustOptions {
             seed: 2018,
             random_points: 50_000,
             cell_plan: false,
+            compat: None,
         }
     }
 }
@@ -644,14 +648,17 @@ pub(crate) fn header(
     let _ = writeln!(h, "// block:   {}", system.name);
     let _ = writeln!(
         h,
-        "// options: --target {} --strategy {} --float {}{}",
+        "// options: --target {} --strategy {} --float {}{}{}",
         target.name,
         match &o.strategy {
             Strategy::Exact => "exact".to_string(),
             Strategy::Table(t) => format!("table ({})", table_options(t)),
         },
         o.number.name(),
-        if o.cell_plan { " --cell-plan" } else { "" }
+        if o.cell_plan { " --cell-plan" } else { "" },
+        o.compat
+            .as_ref()
+            .map_or(String::new(), |c| format!(" --compat {c}"))
     );
     let grid_text = vec![grid.to_string(); system.inputs.len()].join("x");
     let _ = writeln!(

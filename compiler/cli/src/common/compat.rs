@@ -65,6 +65,12 @@ impl Version {
 }
 
 impl CompatArg {
+    /// The value as given on the command line, if any (for a generated header's
+    /// options line).
+    pub fn flag(self) -> Option<&'static str> {
+        self.compat.map(Version::name)
+    }
+
     /// The fuzzylite version asked for, if any (`None` for `jfuzzylogic`).
     fn asked(self) -> Option<Compat> {
         match self.compat? {

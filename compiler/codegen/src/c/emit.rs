@@ -488,7 +488,7 @@ impl<A: CArith> Emitter<'_, A> {
                     d = format!("{}({}, {d})", self.call("t_prod"), Self::lit(w));
                 }
                 let _ = writeln!(o, "{indent}d = {d};");
-                let fires = self.call("fires");
+                let fires = self.call(A::fires_helper(rule.firing));
                 let _ = writeln!(o, "{indent}if ({fires}(d)) {{");
                 for &(out, t) in &rule.consequents {
                     let _ = writeln!(o, "{indent}    fired{out} = 1;");

@@ -132,6 +132,14 @@ static int rt_fires(F d) { return rt_is_gt(d, 0.0@); }
 ",
     },
     Helper {
+        name: "fires_exact",
+        deps: &[],
+        code: "/* Whether a rule with degree d fires under pyfuzzylite 8's General (GENERAL_EXACT):
+   d > 0 compared exactly. */
+static int rt_fires_exact(F d) { return d > 0.0@; }
+",
+    },
+    Helper {
         name: "bound",
         deps: &[],
         code: "/* x clamped to [lo, hi]; NaN stays NaN. */
@@ -581,7 +589,9 @@ static int32_t rt_t_prod(int32_t a, int32_t b) {
     Helper {
         name: "fires",
         deps: &[],
-        code: "static int rt_fires(int32_t d) { return d > 0; }
+        code: "/* Whether a rule with degree d fires, under either test: the least positive
+   Q16.16 degree (2^-16) is beyond the 1e-6 tolerance, so d > 0 is exact and tolerant. */
+static int rt_fires(int32_t d) { return d > 0; }
 ",
     },
     Helper {

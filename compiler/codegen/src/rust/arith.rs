@@ -29,6 +29,7 @@ pub mod fixed {
     include!("prelude_fixed.rs");
 }
 
+use super::plan::FiringTest;
 use super::plan::fixed_exact::FixedExact;
 use fcl_runtime::fuzzy::exact_pairwise::{Lens, Slot, Trapezoid};
 
@@ -80,8 +81,12 @@ pub trait Arith {
     fn h_not(x: Self::T) -> Self::T;
     /// See the prelude.
     fn h_very(x: Self::T) -> Self::T;
-    /// See the prelude.
-    fn fires(d: Self::T) -> bool;
+    /// The prelude helper that decides whether a rule fires under `test`: the function
+    /// the emitters call (`rt::NAME` in Rust, `rt_NAME` in C) and [`Arith::fires`] runs.
+    fn fires_helper(test: FiringTest) -> &'static str;
+    /// Whether a rule with degree `d` fires under `test`: the prelude helper that
+    /// [`Arith::fires_helper`] names.
+    fn fires(test: FiringTest, d: Self::T) -> bool;
     /// See the prelude.
     fn bound(x: Self::T, lo: Self::T, hi: Self::T) -> Self::T;
     /// See the prelude.
@@ -272,8 +277,17 @@ macro_rules! float_arith {
             fn h_very(x: $t) -> $t {
                 $m::h_very(x)
             }
-            fn fires(d: $t) -> bool {
-                $m::fires(d)
+            fn fires_helper(test: FiringTest) -> &'static str {
+                match test {
+                    FiringTest::Tolerant => "fires",
+                    FiringTest::Exact => "fires_exact",
+                }
+            }
+            fn fires(test: FiringTest, d: $t) -> bool {
+                match test {
+                    FiringTest::Tolerant => $m::fires(d),
+                    FiringTest::Exact => $m::fires_exact(d),
+                }
             }
             fn bound(x: $t, lo: $t, hi: $t) -> $t {
                 $m::bound(x, lo, hi)
@@ -424,7 +438,12 @@ impl Arith for Fixed {
     fn h_very(x: i32) -> i32 {
         fixed::h_very(x)
     }
-    fn fires(d: i32) -> bool {
+    /// One helper for both tests: `d > 0` on the Q16.16 integer is exact, and its least
+    /// positive value is beyond the tolerance (the prelude's `fires`).
+    fn fires_helper(_: FiringTest) -> &'static str {
+        "fires"
+    }
+    fn fires(_: FiringTest, d: i32) -> bool {
         fixed::fires(d)
     }
     fn bound(x: i32, lo: i32, hi: i32) -> i32 {

@@ -384,7 +384,8 @@ impl<A: Arith> Emitter<'_, A> {
                     d = format!("rt::t_prod({}, {d})", lit::<A>(w));
                 }
                 let _ = writeln!(o, "{indent}let d = {d};");
-                let _ = writeln!(o, "{indent}if rt::fires(d) {{");
+                let fires = A::fires_helper(rule.firing);
+                let _ = writeln!(o, "{indent}if rt::{fires}(d) {{");
                 for &(out, t) in &rule.consequents {
                     let _ = writeln!(o, "{indent}    fired{out} = true;");
                     match &p.outputs[out].method {

@@ -8,7 +8,7 @@
 //! cases. Evaluating walks those arrays with reused buffers and allocates nothing.
 
 use super::arith::Arith;
-use super::plan::{Cond, Method, Plan, PlanHedge, Shape, TsValue};
+use super::plan::{Cond, FiringTest, Method, Plan, PlanHedge, Shape, TsValue};
 use fcl_runtime::fuzzy::{SNorm, TNorm};
 
 /// A rule's condition over the flat membership row.
@@ -28,6 +28,8 @@ enum Condition {
 #[derive(Clone, Debug)]
 struct Rule<T> {
     condition: Condition,
+    /// The plan rule's firing test.
+    firing: FiringTest,
     weight: Option<T>,
     /// Range of [`Specialised::consequents`].
     consequents: std::ops::Range<usize>,
@@ -121,6 +123,7 @@ impl<T: Copy> Specialised<T> {
             let k = rules.len();
             rules.push(Rule {
                 condition,
+                firing: r.firing,
                 weight: r.weight,
                 consequents: start..consequents.len(),
             });
@@ -290,7 +293,7 @@ pub fn evaluate_into<A: Arith>(
             if let Some(weight) = rule.weight {
                 d = A::t_prod(weight, d);
             }
-            if !A::fires(d) {
+            if !A::fires(rule.firing, d) {
                 continue;
             }
             for c in &sp.consequents[rule.consequents.clone()] {

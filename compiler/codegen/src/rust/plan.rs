@@ -105,11 +105,55 @@ pub enum Cond {
     Not(Box<Cond>),
 }
 
+/// How a rule's degree is compared with 0 to decide whether the rule fires: its rule
+/// block's activation. The two differ only for degrees in `(0, 1e-6)` (a product of two
+/// small memberships, an input just inside a term's support): fuzzylite 6 drops them,
+/// pyfuzzylite 8 fires them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FiringTest {
+    /// `d > 0` beyond fuzzylite's 1e-6 tolerance (`General`, fuzzylite 6): the prelude's
+    /// `fires`.
+    Tolerant,
+    /// `d > 0` compared exactly (`GeneralExact`, pyfuzzylite 8's `General`): the float
+    /// prelude's `fires_exact`; in fixed point the same `fires`, whose `d > 0` on the
+    /// integer is already exact (see `prelude_fixed.rs`).
+    Exact,
+}
+
+impl FiringTest {
+    /// The test of a rule block's activation, or `None` for the activations the
+    /// backends do not generate.
+    fn of(activation: Activation) -> Option<FiringTest> {
+        match activation {
+            Activation::General => Some(FiringTest::Tolerant),
+            Activation::GeneralExact => Some(FiringTest::Exact),
+            _ => None,
+        }
+    }
+}
+
+/// The name the FCL `ACTIVATION` setting gives an activation, for messages.
+fn activation_name(activation: Activation) -> &'static str {
+    match activation {
+        Activation::General => "General",
+        Activation::GeneralExact => "GeneralExact",
+        Activation::Proportional => "Proportional",
+        Activation::Threshold { .. } => "Threshold",
+        Activation::First { .. } => "First",
+        Activation::Last { .. } => "Last",
+        Activation::Lowest { .. } => "Lowest",
+        Activation::Highest { .. } => "Highest",
+    }
+}
+
 /// A rule: condition, weight, and the `(output, term)` pairs it concludes.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlanRule<T> {
     /// The condition.
     pub cond: Cond,
+    /// Whether the degree must exceed 0 beyond the tolerance or exactly to fire (the
+    /// rule block's activation; rules of several blocks are merged into one list).
+    pub firing: FiringTest,
     /// The weight, `None` for 1.
     pub weight: Option<T>,
     /// The consequents.
@@ -250,12 +294,14 @@ impl Plan<f64> {
         let mut rules = Vec::new();
         let mut implication: Vec<Option<TNorm>> = vec![None; system.outputs.len()];
         for block in system.rule_blocks.iter().filter(|b| b.enabled) {
-            if block.activation != Activation::General {
+            let Some(firing) = FiringTest::of(block.activation) else {
                 return unsupported(format!(
-                    "rule block `{}`: activation {:?} (only General is generated)",
-                    block.name, block.activation
+                    "rule block `{}`: activation {} (generated: General, and GeneralExact, \
+                     pyfuzzylite 8's General)",
+                    block.name,
+                    activation_name(block.activation)
                 ));
-            }
+            };
             for rule in block.rules.iter().filter(|r| r.enabled) {
                 let cond = cond(block.conjunction, block.disjunction, &rule.antecedent)?;
                 let mut consequents = Vec::new();
@@ -289,6 +335,7 @@ impl Plan<f64> {
                 let guard = guard(&cond);
                 rules.push(PlanRule {
                     cond,
+                    firing,
                     weight: (rule.weight != 1.0).then_some(rule.weight),
                     consequents,
                     guard,
@@ -515,6 +562,7 @@ impl Plan<f64> {
             .map(|r| {
                 Ok(PlanRule {
                     cond: r.cond.clone(),
+                    firing: r.firing,
                     weight: r.weight.map(|w| q(w, "rule weight")).transpose()?,
                     consequents: r.consequents.clone(),
                     guard: r.guard,

@@ -75,7 +75,10 @@ pub fn h_very(x: i32) -> i32 {
     t_prod(x, x)
 }
 
-/// Whether a rule with activation degree `d` fires.
+/// Whether a rule with activation degree `d` fires, under either firing test: the least
+/// positive Q16.16 degree, 2^-16 (about 1.5e-5), is beyond fuzzylite 6's 1e-6 tolerance,
+/// so `d > 0` on the integer is both the tolerant test (`GENERAL`) and the exact one
+/// (`GENERAL_EXACT`, pyfuzzylite 8's `General`): one definition for both.
 #[inline(always)]
 pub fn fires(d: i32) -> bool {
     d > 0

@@ -95,6 +95,13 @@ pub fn fires(d: F) -> bool {
     is_gt(d, 0.0)
 }
 
+/// Whether a rule with activation degree `d` fires under pyfuzzylite 8's `General`
+/// (`GENERAL_EXACT`): `d > 0` compared exactly, so a degree in `(0, 1e-6)` fires too.
+#[inline(always)]
+pub fn fires_exact(d: F) -> bool {
+    d > 0.0
+}
+
 /// `x` clamped to `[lo, hi]`; NaN stays NaN.
 #[inline(always)]
 pub fn bound(x: F, lo: F, hi: F) -> F {

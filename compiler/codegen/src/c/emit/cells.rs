@@ -86,7 +86,7 @@ impl<A: CArith> Emitter<'_, A> {
             TNorm::AlgebraicProduct => self.call("t_prod"),
             _ => self.call("t_min"),
         };
-        let (fires, s_max) = (self.call("fires"), self.call("s_max"));
+        let (fires, s_max) = (self.call(A::fires_helper(cells.firing)), self.call("s_max"));
         let weight = cells.weighted().then(|| self.call("t_prod"));
         let bound = plan
             .outputs

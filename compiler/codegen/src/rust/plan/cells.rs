@@ -17,7 +17,9 @@
 //! Which systems qualify ([`CellPlan::build`], else the module keeps the general path
 //! alone):
 //! - every rule is `a IS s AND b IS t` over the same two distinct inputs, without hedges,
-//!   all under one conjunction, minimum or product (both map a zero membership to 0);
+//!   all under one conjunction, minimum or product (both map a zero membership to 0),
+//!   and one firing test ([`FiringTest`]: tolerant or exact, both false for 0, so an
+//!   unlisted membership fires nothing under either);
 //! - every output is a centroid (`COG` sampled or `COG_EXACT`) aggregated by maximum, with
 //!   at most 64 terms;
 //! - the tables fit in [`MAX_PLAN_BYTES`];
@@ -30,7 +32,7 @@
 use fcl_runtime::fuzzy::cells::{Piece, branch_breaks};
 use fcl_runtime::fuzzy::{FuzzySystem, TNorm};
 
-use super::{Cond, Method, Output, PlanRule};
+use super::{Cond, FiringTest, Method, Output, PlanRule};
 
 /// Largest plan tables (breaks, listings, pair starts, firings) in bytes: 128 KiB, so
 /// that a module for a microcontroller does not grow without bound. The paper's 147
@@ -87,6 +89,8 @@ pub struct Firing<T> {
 pub struct CellPlan<T> {
     /// The conjunction of every rule.
     pub conjunction: TNorm,
+    /// The firing test of every rule, the general path's.
+    pub firing: FiringTest,
     /// The two inputs the rules read, in the order of the first rule.
     pub axes: [Axis<T>; 2],
     /// Per pair of cells `(c0, c1)`, at `c0 * cells1 + c1`, its firings.
@@ -116,11 +120,13 @@ impl CellPlan<f64> {
         if !centroids || terms > 64 {
             return None;
         }
-        let mut conjunction = None;
+        let (mut conjunction, mut firing) = (None, None);
         let mut pairs_of_rules = Vec::with_capacity(rules.len());
         for rule in rules {
             let Operands { norm, left, right } = operands(&rule.cond)?;
-            if *conjunction.get_or_insert(norm) != norm {
+            if *conjunction.get_or_insert(norm) != norm
+                || *firing.get_or_insert(rule.firing) != rule.firing
+            {
                 return None;
             }
             pairs_of_rules.push((left, right));
@@ -142,6 +148,7 @@ impl CellPlan<f64> {
         let axes = [axis(system, i0, &widen)?, axis(system, i1, &widen)?];
         let mut plan = CellPlan {
             conjunction: conjunction?,
+            firing: firing?,
             pairs: Vec::new(),
             terms,
             axes,
@@ -219,6 +226,7 @@ impl CellPlan<f64> {
             .collect::<Option<_>>()?;
         Some(CellPlan {
             conjunction: self.conjunction,
+            firing: self.firing,
             axes: [axis(&self.axes[0])?, axis(&self.axes[1])?],
             pairs,
             terms: self.terms,
