@@ -12,9 +12,11 @@ use std::process::{Command, Stdio};
 use fcl_codegen::c::{GeneratedC, generate};
 use fcl_codegen::rust::{NumberType, RustOptions, Strategy};
 use fcl_codegen::table::{GridSize, TableOptions};
+use fcl_runtime::fuzzy::first_disagreement;
 
 use crate::backend_points::{
-    EXACT_MODEL, MODEL, cell_edge_points, engine_outputs, harness_points, model,
+    EXACT_MODEL, MODEL, cell_edge_points, engine_outputs, exact_firing_points, fuzzylite8_model,
+    harness_points, model,
 };
 use crate::shared::workspace_root;
 
@@ -416,4 +418,71 @@ fn model_outputs(g: &GeneratedC, raw: &[Vec<f64>]) -> Vec<[f64; 3]> {
             [y[0], y[1], y[2]]
         })
         .collect()
+}
+
+/// The paper's controller read as pyfuzzylite 8 reads it (`GENERAL_EXACT`), generated in
+/// C for `double` and `float`, with and without the per-cell path, built warning-free
+/// and run on seeded points and on points where degrees lie in `(0, 1e-6)` (where
+/// fuzzylite 6's `General` gives other outputs, [`exact_firing_points`]): the model's
+/// bits; in `double` the engine's as two of its paths agree ([`first_disagreement`]), in
+/// `float` within the stated bound. The modules call `rt_fires_exact`, and carry no
+/// tolerant `rt_fires`.
+#[test]
+fn c_fuzzylite8_exact_firing_matches_the_engine() {
+    let test = "c_fuzzylite8_exact_firing_matches_the_engine";
+    if !have("gcc", true, test) {
+        return;
+    }
+    let dir = tempfile::tempdir().expect("temp dir");
+    let (source, path, system) = fuzzylite8_model(dir.path());
+    let (pts, exact) = exact_firing_points(&system);
+    for number in [NumberType::F64, NumberType::F32] {
+        for cell_plan in [false, true] {
+            let mut options = RustOptions::new(Strategy::Exact, number, &path, &source);
+            options.cell_plan = cell_plan;
+            let g = generate(&system, &options).expect("GENERAL_EXACT is generated in C");
+            assert!(g.source.contains("rt_fires_exact(d)"), "exact firing");
+            assert!(!g.source.contains("rt_fires("), "no tolerant firing");
+            assert_eq!(g.source.contains("evaluate_cells("), cell_plan);
+            let name = format!(
+                "fuzzylite8 {}{}",
+                number.name(),
+                if cell_plan { " cells" } else { "" }
+            );
+            let sub = dir
+                .path()
+                .join(format!("fl8_{}_{cell_plan}", number.name()));
+            std::fs::create_dir(&sub).unwrap();
+            std::fs::write(sub.join(format!("{}.h", g.prefix)), &g.header).unwrap();
+            std::fs::write(sub.join(format!("{}.c", g.prefix)), &g.source).unwrap();
+            std::fs::write(sub.join("main.c"), harness(number)).unwrap();
+            build("gcc", &sub, &["-O2"], "harness");
+            let raw: Vec<Vec<f64>> = pts
+                .iter()
+                .map(|x| vec![g.model.raw_input(0, x[0]), g.model.raw_input(1, x[1])])
+                .collect();
+            let got = run(&sub, "harness", &raw, number);
+            if number == NumberType::F32 {
+                // The model's bits, and within the stated bound of the engine.
+                check(&name, &g, &raw, &got, &exact);
+                continue;
+            }
+            for ((r, got), want) in raw.iter().zip(&got).zip(&exact) {
+                let model = g.model.evaluate_raw(r);
+                for o in 0..3 {
+                    assert!(
+                        got[o].to_bits() == model[o].to_bits(),
+                        "{name}: C {} != model {} at {r:?}",
+                        got[o],
+                        model[o]
+                    );
+                }
+                assert_eq!(
+                    first_disagreement(&system, got, want),
+                    None,
+                    "{name}: C {got:?} != engine {want:?} at {r:?}"
+                );
+            }
+        }
+    }
 }

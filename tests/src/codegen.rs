@@ -10,11 +10,12 @@ use std::process::{Command, Stdio};
 use fcl_codegen::rust::{Generated, NumberType, RustOptions, Strategy, generate};
 use fcl_codegen::table::{GridSize, TableOptions};
 use fcl_compiler::lower::compile_source;
-use fcl_runtime::fuzzy::FuzzySystem;
+use fcl_runtime::fuzzy::{FuzzySystem, first_disagreement};
 use object::{Object, ObjectSymbol};
 
 use crate::backend_points::{
-    EXACT_MODEL, MODEL, cell_edge_points, engine_outputs, harness_points, model,
+    EXACT_MODEL, MODEL, cell_edge_points, engine_outputs, exact_firing_points, fuzzylite8_model,
+    harness_points, model,
 };
 use crate::shared::workspace_root;
 
@@ -1028,6 +1029,63 @@ fn per_cell_path_matches_at_breaks_range_ends_infinities_and_nan() {
                     }
                 }
             }
+        }
+    }
+}
+
+/// The paper's controller read as pyfuzzylite 8 reads it (`GENERAL_EXACT`: a rule fires
+/// when its degree is above 0, compared exactly), generated in `f64` and `f32`, with and
+/// without the per-cell path, compiled: the module returns its model's bits on seeded
+/// points and on points where degrees lie in `(0, 1e-6)` (where fuzzylite 6's `General`
+/// gives other outputs, [`exact_firing_points`]); in `f64` the model agrees with the
+/// engine as two of its paths do ([`first_disagreement`]), in `f32` within the stated
+/// bound. The modules fire with `fires_exact`, never the tolerant `fires`.
+#[test]
+fn fuzzylite8_exact_firing_is_generated_and_matches_the_engine() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let (source, name, system) = fuzzylite8_model(dir.path());
+    let (points, exact) = exact_firing_points(&system);
+    for number in [NumberType::F64, NumberType::F32] {
+        for cell_plan in [false, true] {
+            let mut options = RustOptions::new(Strategy::Exact, number, &name, &source);
+            options.cell_plan = cell_plan;
+            let g = generate(&system, &options).expect("GENERAL_EXACT is generated");
+            assert!(g.code.contains("rt::fires_exact(d)"), "exact firing");
+            assert!(!g.code.contains("fn fires("), "no tolerant firing");
+            assert_eq!(g.code.contains("fn evaluate_cells("), cell_plan);
+            let label = format!(
+                "fuzzylite8 {}{}",
+                number.name(),
+                if cell_plan { " cells" } else { "" }
+            );
+            let sub = dir.path().join(format!("fl8_{}_{cell_plan}", slug(number)));
+            check_compiled(&sub, &label, &g, &points, None, number);
+            let mut worst = [0.0f64; 3];
+            for (x, want) in points.iter().zip(&exact) {
+                let got = g
+                    .model
+                    .evaluate_raw(&[g.model.raw_input(0, x[0]), g.model.raw_input(1, x[1])]);
+                let got: Vec<f64> = (0..3).map(|o| g.model.real_output(o, got[o])).collect();
+                if number == NumberType::F64 {
+                    assert_eq!(
+                        first_disagreement(&system, &got, want),
+                        None,
+                        "{label}: {got:?} != engine {want:?} at {x:?}"
+                    );
+                }
+                for o in 0..3 {
+                    worst[o] = worst[o].max((got[o] - want[o]).abs());
+                }
+            }
+            if number == NumberType::F32 {
+                for (o, (w, b)) in worst.iter().zip(&g.bound).enumerate() {
+                    assert!(
+                        w <= b,
+                        "{label} output {o}: error {w} above the stated bound {b}"
+                    );
+                }
+            }
+            eprintln!("{label}: worst error {worst:?}, stated {:?}", g.bound);
         }
     }
 }

@@ -2,7 +2,9 @@
 //! `fcl` binary Cargo built for this test: `eval` and `check` read a `.fcl` file's `COSINE
 //! net_max offset` as jFuzzyLogic defines it when asked by either, and as fuzzylite's
 //! `Cosine center width` otherwise; `check` of an experiment file (which goes through the
-//! experiment loader, as `simulate` and `tune` do) honours the comment too.
+//! experiment loader, as `simulate` and `tune` do) honours the comment too. `compile
+//! --compat fuzzylite8` generates pyfuzzylite 8's exact firing (`GENERAL_EXACT`) and says
+//! so in the header; the activations it does not generate are refused by name.
 
 use std::path::Path;
 use std::process::{Command, Output};
@@ -123,4 +125,116 @@ fn the_experiment_loader_honours_the_comment() {
     let declared = stderr("declared.fcl");
     assert!(plain.contains("warning[term-outside-range]"), "{plain}");
     assert!(!declared.contains("term-outside-range"), "{declared}");
+}
+
+/// A fuzzylite rule block under `ACTIVATION`, one input of two ramps, one sampled
+/// centroid.
+fn fll_model(activation: &str) -> String {
+    format!(
+        "Engine: m
+InputVariable: x
+  enabled: true
+  range: 0 1
+  lock-range: false
+  term: lo Ramp 1 0
+  term: hi Ramp 0 1
+OutputVariable: y
+  enabled: true
+  range: 0 1
+  lock-range: false
+  aggregation: Maximum
+  defuzzifier: Centroid 100
+  default: 0
+  lock-previous: false
+  term: lo Triangle 0 0.25 0.5
+  term: hi Triangle 0.5 0.75 1
+RuleBlock: r
+  enabled: true
+  conjunction: none
+  disjunction: none
+  implication: Minimum
+  activation: {activation}
+  rule: if x is lo then y is lo
+  rule: if x is hi then y is hi
+"
+    )
+}
+
+/// `fcl compile m.fll --compat fuzzylite8 --target c` writes the module (it used to refuse
+/// every model read so): the header's options line states the flag and the rules fire by
+/// the exact test; read as fuzzylite 6 (the default) they fire by the tolerant one.
+#[test]
+fn compile_generates_fuzzylite8_exact_firing_and_the_header_says_so() {
+    let dir = tempfile::tempdir().unwrap();
+    let dir = dir.path();
+    std::fs::write(dir.join("m.fll"), fll_model("General")).unwrap();
+    let out = fcl(
+        dir,
+        &[
+            "compile",
+            "m.fll",
+            "--compat",
+            "fuzzylite8",
+            "--target",
+            "c",
+            "-o",
+            "eight",
+        ],
+    );
+    assert!(out.status.success(), "{out:?}");
+    let header = std::fs::read_to_string(dir.join("eight/m.h")).unwrap();
+    assert!(
+        header.contains("// options: --target c --strategy exact --float f64 --compat fuzzylite8"),
+        "{header:.600}"
+    );
+    let source = std::fs::read_to_string(dir.join("eight/m.c")).unwrap();
+    assert!(source.contains("if (rt_fires_exact(d))"), "{source}");
+    assert!(!source.contains("rt_fires("), "{source}");
+    let out = fcl(dir, &["compile", "m.fll", "--target", "c", "-o", "six"]);
+    assert!(out.status.success(), "{out:?}");
+    let header = std::fs::read_to_string(dir.join("six/m.h")).unwrap();
+    assert!(!header.contains("--compat"), "{header:.600}");
+    let source = std::fs::read_to_string(dir.join("six/m.c")).unwrap();
+    assert!(source.contains("if (rt_fires(d))"), "{source}");
+    assert!(!source.contains("rt_fires_exact"), "{source}");
+}
+
+/// The activations the backends do not generate are refused by name, with the ones they
+/// do, and nothing is written.
+#[test]
+fn compile_refuses_other_activations_by_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let dir = dir.path();
+    for (activation, name) in [
+        ("Proportional", "Proportional"),
+        ("Highest 1", "Highest"),
+        ("Threshold >= 0.5", "Threshold"),
+    ] {
+        std::fs::write(dir.join("m.fll"), fll_model(activation)).unwrap();
+        for target in ["rust", "c"] {
+            let out = fcl(
+                dir,
+                &[
+                    "compile",
+                    "m.fll",
+                    "--compat",
+                    "fuzzylite8",
+                    "--target",
+                    target,
+                    "-o",
+                    "gen",
+                ],
+            );
+            let stderr = String::from_utf8_lossy(&out.stderr);
+            assert!(!out.status.success(), "{activation} {target}: {stderr}");
+            assert!(
+                stderr.contains(&format!(
+                    "rule block `r`: activation {name} (generated: General, and GeneralExact, \
+                     pyfuzzylite 8's General)"
+                )),
+                "{activation} {target}: {stderr}"
+            );
+        }
+    }
+    assert!(!dir.join("gen").exists() && !dir.join("gen.rs").exists());
 }

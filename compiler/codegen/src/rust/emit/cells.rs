@@ -208,7 +208,11 @@ fn evaluate_cells<A: Arith>(o: &mut String, plan: &Plan<A::T>, cells: &CellPlan<
         o,
         "        // Branch-free: a degree that does not fire raises nothing."
     );
-    let _ = writeln!(o, "        let on = rt::{}(d);", A::fires_helper(cells.firing));
+    let _ = writeln!(
+        o,
+        "        let on = rt::{}(d);",
+        A::fires_helper(cells.firing)
+    );
     let _ = writeln!(
         o,
         "        let (k, t) = (usize::from(f.out), usize::from(f.term));"
