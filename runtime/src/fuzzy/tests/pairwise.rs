@@ -5,6 +5,8 @@ use crate::fuzzy::exact::{self, ActiveTerm, ExactScratch, Polyline};
 use crate::fuzzy::exact_pairwise::{self, PairwiseTerms};
 use crate::fuzzy::*;
 use rand::{RngExt, SeedableRng};
+use num_rational::BigRational;
+use num_traits::ToPrimitive;
 use rand_pcg::Pcg64Mcg;
 
 /// A random partition of `[lo, hi]`: sorted peaks, triangles between neighbours'
@@ -254,4 +256,119 @@ fn closed_form_matches_a_million_samples() {
             "case {case}: closed {closed} vs sampled {sampled}"
         );
     }
+}
+
+/// Twice the area and six times the first moment of the trapezoid `(l, 0) (p, m) (q, m)
+/// (r, 0)`, exactly: the rational reference's one formula.
+fn exact_trapezoid(
+    l: &BigRational,
+    p: &BigRational,
+    q: &BigRational,
+    r: &BigRational,
+    m: &BigRational,
+) -> [BigRational; 2] {
+    let (two, three) = (BigRational::from_integer(2.into()), BigRational::from_integer(3.into()));
+    let (du0, du1, du2) = (p - l, q - p, r - q);
+    let area2 = m * (&du0 + &two * &du1 + &du2);
+    let moment6 = m * (&du0 * (l + &two * p) + &three * &du1 * (p + q) + &du2 * (&two * q + r));
+    [area2, moment6]
+}
+
+/// The exact centroid of `max_k min(term_k, d_k)` over the slots of a pairwise
+/// partition, in rational arithmetic from the slots' corners and heights (not from their
+/// rounded edge slopes or lenses): `Σ clipped terms − Σ clipped lenses`, as `max(A, B) = A +
+/// B − min(A, B)` holds exactly for neighbours that overlap on one falling and one rising
+/// edge.
+fn exact_centroid(slots: &[exact_pairwise::Slot], degrees: &[f64]) -> f64 {
+    let q = |v: f64| BigRational::from_float(v).expect("finite");
+    let zero = BigRational::from_integer(0.into());
+    let (mut area2, mut moment6) = (zero.clone(), zero.clone());
+    for (k, (slot, &d)) in slots.iter().zip(degrees).enumerate() {
+        if d <= 0.0 {
+            continue;
+        }
+        let t = slot.shape;
+        let (l, b, c, r, h) = (q(t.l), q(t.b), q(t.c), q(t.r), q(t.h));
+        let m = q(d.min(t.h));
+        let p = &l + &m * (&b - &l) / &h;
+        let pr = &r - &m * (&r - &c) / &h;
+        let [a, mo] = exact_trapezoid(&l, &p, &pr, &r, &m);
+        area2 += a;
+        moment6 += mo;
+        if slot.lens.is_none() || degrees[k - 1] <= 0.0 {
+            continue;
+        }
+        // The lens under the previous term's falling and this term's rising edge.
+        let n = slots[k - 1].shape;
+        let (nc, nr, nh) = (q(n.c), q(n.r), q(n.h));
+        let m = q(degrees[k - 1].min(d).min(n.h).min(t.h));
+        // Rising: y = h (x − l) / (b − l); falling: y = nh (nr − x) / (nr − nc).
+        let (sr, sf) = (&h / (&b - &l), &nh / (&nr - &nc));
+        let x = (&sr * &l + &sf * &nr) / (&sr + &sf);
+        let y = &sr * (&x - &l);
+        let [a, mo] = if m >= y {
+            exact_trapezoid(&l, &x, &x, &nr, &y)
+        } else {
+            exact_trapezoid(&l, &(&l + &m / &sr), &(&nr - &m / &sf), &nr, &m)
+        };
+        area2 -= a;
+        moment6 -= mo;
+    }
+    (moment6 / (BigRational::from_integer(3.into()) * area2))
+        .to_f64()
+        .expect("finite")
+}
+
+#[test]
+fn closed_form_is_within_a_few_ulps_of_the_exact_integral() {
+    // Rational reference on random partitions, ranges near 0 and far from it (where the
+    // moments about 0 cancel most), degrees below, at and above the terms' heights. The
+    // error is measured in epsilons of max(|lo|, |hi|): the centroid's own rounding unit
+    // for an abscissa of that size.
+    let mut rng = Pcg64Mcg::seed_from_u64(11);
+    let mut scratch = ExactScratch::default();
+    let (mut worst_closed, mut worst_merge) = ([0.0f64; 4], [0.0f64; 4]);
+    for case in 0..4_000 {
+        let (lo, hi) = match case % 4 {
+            0 => (-1.0, 1.0),
+            1 => (-3.0, 7.0),
+            2 => (100.0, 100.0 + 50.0 * rng.random::<f64>() + 0.1),
+            _ => (1000.0, 1000.0 + rng.random::<f64>() + 0.01),
+        };
+        let polylines = partition(&mut rng, lo, hi, case % 3 == 2);
+        let pw = PairwiseTerms::build(&polylines).expect("pairwise");
+        let slots = pw.in_term_order().expect("a partition is in position order");
+        let degrees: Vec<f64> = (0..polylines.len())
+            .map(|_| match rng.random::<u32>() % 8 {
+                0 => 0.0,
+                1 => 1.0,
+                2 => 1.0 + rng.random::<f64>(),
+                _ => rng.random::<f64>() + 1e-9,
+            })
+            .collect();
+        let active: Vec<ActiveTerm> = (0..polylines.len())
+            .filter(|&t| degrees[t] > 0.0)
+            .map(|term| ActiveTerm {
+                term,
+                degree: degrees[term],
+                implication: TNorm::Minimum,
+            })
+            .collect();
+        if active.is_empty() {
+            continue;
+        }
+        let exact = exact_centroid(slots, &degrees);
+        let closed = exact_pairwise::centroid(Some(&pw), &polylines, &active, &mut scratch);
+        let merged = exact::centroid(&polylines, &active, &mut scratch);
+        let unit = f64::EPSILON * lo.abs().max(hi.abs());
+        let (e_closed, e_merge) = ((closed - exact).abs() / unit, (merged - exact).abs() / unit);
+        assert!(
+            e_closed <= 4.0,
+            "case {case}: closed {closed} vs exact {exact} ({e_closed} eps), {polylines:?} {degrees:?}"
+        );
+        let range = case % 4;
+        worst_closed[range] = worst_closed[range].max(e_closed);
+        worst_merge[range] = worst_merge[range].max(e_merge);
+    }
+    eprintln!("worst error in eps of max(|lo|, |hi|) per range kind: closed form {worst_closed:?}, merge {worst_merge:?}");
 }
