@@ -7,12 +7,24 @@
 //! `max(A, B) = A + B - min(A, B)` pair by pair: the area and first moment of each
 //! clipped term, less those of the clipped lens `min` of each activated neighbour pair,
 //! which is a triangle fixed at build time clipped at the smaller degree. That is exact
-//! (no sampling), like the envelope merge, and needs no merge at all; the sums are in
-//! another order, so the last bits differ from [`super::exact::centroid`].
+//! (no sampling), like the envelope merge, and needs no merge at all.
+//!
+//! A clipped trapezoid's twice-area and six-times first moment are polynomials in the
+//! clip degree (quadratic and cubic, [`ClipSums`]), and so are a clipped lens's; their
+//! coefficients are set up per slot at build time, so that [`slot_sums`] takes per slot
+//! two minimums and two Horner evaluations, without a branch. The sums are in another
+//! order and form than the envelope merge's, so the last bits differ from
+//! [`super::exact::centroid`]: both lie within a few epsilons of `max(|lo|, |hi|)` of
+//! the exact integral (the rational reference of `tests/pairwise.rs`, 4 000 random
+//! partitions: at most 3.1 for this form and for the merge, 2.6 for the corner form this
+//! replaced, each worst on ranges far from 0, where the moments about 0 cancel). The
+//! polynomial's own cancellation, `m0 + w m1` at a clip near the top, loses at most one
+//! bit, since `w (rise + fall) <= r - l`; correctly rounded coefficients were tried and
+//! gain nothing, the rounding is in the evaluation. Moments about a point of the range
+//! instead of 0 would remove it, at the price of an origin in every caller's API.
 
 use super::exact::{self, ActiveTerm, ExactScratch, Polyline};
 use super::norm::TNorm;
-use super::op;
 use std::cmp::Ordering;
 
 /// A trapezoid `(l, 0) (b, h) (c, h) (r, 0)` with `l <= b <= c <= r` and `l < r`;
@@ -79,6 +91,65 @@ pub struct Lens<T = f64> {
     pub fall: T,
 }
 
+/// Twice the area and six times the first moment of a shape from `l` to `r` whose sides
+/// run `rise` and `fall` per unit of height, clipped at a degree `w` in `[0, top]`, as
+/// polynomials in `w`: `area2 = w (a0 + w a1)`, `moment6 = w (m0 + w (m1 + w m2))`, where
+/// the clip is the trapezoid `(l, 0) (l + w rise, w) (r - w fall, w) (r, 0)`. Above `top`
+/// the clip is the whole shape, so the degree is first capped at `top`. All zero (with
+/// `top` zero) for a lens that does not exist: its sums are then zero at every degree.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ClipSums<T = f64> {
+    /// The degree at which the clip is the whole shape (its height).
+    pub top: T,
+    /// `2 (r - l)`.
+    pub a0: T,
+    /// `-(rise + fall)`.
+    pub a1: T,
+    /// `3 (r - l) (r + l)`, i.e. `3 (r² - l²)` without its cancellation.
+    pub m0: T,
+    /// `-3 (l rise + r fall)`.
+    pub m1: T,
+    /// `(fall - rise) (fall + rise)`, i.e. `fall² - rise²`.
+    pub m2: T,
+}
+
+impl ClipSums {
+    /// No shape: zero sums at every degree.
+    pub const NONE: ClipSums = ClipSums {
+        top: 0.0,
+        a0: 0.0,
+        a1: 0.0,
+        m0: 0.0,
+        m1: 0.0,
+        m2: 0.0,
+    };
+
+    /// The coefficients of the shape from `l` to `r` with sides `rise` and `fall` per
+    /// unit of height, whole at `top`. (Expanding the trapezoid's segment sums
+    /// `m (du0 + 2 du1 + du2)` and `m (du0 (l + 2p) + 3 du1 (p + q) + du2 (2q + r))` with
+    /// `p = l + w rise`, `q = r - w fall`, `m = w` gives these.)
+    fn of(l: f64, r: f64, rise: f64, fall: f64, top: f64) -> ClipSums {
+        ClipSums {
+            top,
+            a0: 2.0 * (r - l),
+            a1: -(rise + fall),
+            m0: 3.0 * (r - l) * (r + l),
+            m1: -3.0 * (l * rise + r * fall),
+            m2: (fall - rise) * (fall + rise),
+        }
+    }
+
+    /// Twice the area and six times the moment of the clip at `w` (not NaN, at least 0,
+    /// at most `top`), in Horner form.
+    #[inline(always)]
+    fn at(&self, w: f64) -> [f64; 2] {
+        [
+            w * (self.a0 + w * self.a1),
+            w * (self.m0 + w * (self.m1 + w * self.m2)),
+        ]
+    }
+}
+
 /// One term in position order, with what clipping it needs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Slot<T = f64> {
@@ -90,6 +161,12 @@ pub struct Slot<T = f64> {
     pub fall: T,
     /// The lens with the previous slot, if their supports overlap.
     pub lens: Option<Lens<T>>,
+    /// The term's clipped sums as polynomials in its degree (capped at `h`): what
+    /// [`slot_sums`] and generated floating-point code evaluate.
+    pub term_sums: ClipSums<T>,
+    /// The lens's clipped sums as polynomials in `min(previous degree, degree)` (capped
+    /// at the lens's `y`), [`ClipSums::NONE`] without a lens.
+    pub lens_sums: ClipSums<T>,
 }
 
 impl<T: Copy> Slot<T> {
@@ -125,6 +202,22 @@ impl<T: Copy> Slot<T> {
                 }),
                 None => None,
             },
+            term_sums: self.term_sums.try_map(&mut f)?,
+            lens_sums: self.lens_sums.try_map(&mut f)?,
+        })
+    }
+}
+
+impl<T: Copy> ClipSums<T> {
+    /// The same coefficients converted by `f`, in field order; the first error stops it.
+    fn try_map<U, E>(&self, f: &mut impl FnMut(T) -> Result<U, E>) -> Result<ClipSums<U>, E> {
+        Ok(ClipSums {
+            top: f(self.top)?,
+            a0: f(self.a0)?,
+            a1: f(self.a1)?,
+            m0: f(self.m0)?,
+            m1: f(self.m1)?,
+            m2: f(self.m2)?,
         })
     }
 }
@@ -175,11 +268,18 @@ impl PairwiseTerms {
                 }
                 _ => None,
             };
+            let (rise, fall) = ((s.b - s.l) / s.h, (s.r - s.c) / s.h);
             slots.push(Slot {
                 shape: s,
-                rise: (s.b - s.l) / s.h,
-                fall: (s.r - s.c) / s.h,
+                rise,
+                fall,
                 lens,
+                term_sums: ClipSums::of(s.l, s.r, rise, fall, s.h),
+                // The lens's sides are the neighbours' edges: this term's rising one and
+                // the previous term's falling one.
+                lens_sums: lens.map_or(ClipSums::NONE, |lens| {
+                    ClipSums::of(lens.l, lens.r, rise, lens.fall, lens.y)
+                }),
             });
         }
         let mut slot_of = vec![0; shapes.len()];
@@ -209,15 +309,6 @@ impl PairwiseTerms {
             .all(|(t, &k)| t == k)
             .then_some(&self.slots[..])
     }
-}
-
-/// Adds twice the area and six times the first moment of the trapezoid `(l, 0) (p, m)
-/// (q, m) (r, 0)`, segment by segment as [`exact`]'s integration does.
-#[inline(always)]
-fn trapezoid(sums: &mut (f64, f64), l: f64, p: f64, q: f64, r: f64, m: f64) {
-    let (du0, du1, du2) = (p - l, q - p, r - q);
-    sums.0 += m * (du0 + 2.0 * du1 + du2);
-    sums.1 += m * (du0 * (l + 2.0 * p) + 3.0 * du1 * (p + q) + du2 * (2.0 * q + r));
 }
 
 /// The exact centroid of `max_k min(term_k, degree_k)` when every activated term is
@@ -272,42 +363,26 @@ fn closed_form(pw: &PairwiseTerms, active: &[ActiveTerm], degrees: &mut Vec<f64>
 /// The closed-form centroid of the slots `first..first + degrees.len()` clipped at
 /// `degrees` (in slot order; zero: not activated, every other degree positive and not
 /// NaN), which it sets back to zero. NaN for zero area.
+///
+/// Per slot: the term clipped at its degree, less the lens clipped at the smaller of its
+/// and the previous slot's degree (`max(A, B) = A + B - min(A, B)`). A zero degree gives
+/// zero sums and so needs no test, nor does a missing lens ([`ClipSums::NONE`]).
+/// Generated floating-point code runs the same operations in the same order (the
+/// codegen preludes' `pairwise_term`), so its `f64` results are these bits.
 pub(super) fn slot_sums(pw: &PairwiseTerms, degrees: &mut [f64], first: usize) -> f64 {
-    let mut sums = (0.0, 0.0);
+    // Degrees are not NaN here, so the plain minimum is `op::min`.
+    let min = |a: f64, b: f64| if a < b { a } else { b };
+    let (mut area2, mut moment6) = (0.0, 0.0);
     let mut previous = 0.0;
     for (slot, degree) in pw.slots[first..first + degrees.len()].iter().zip(degrees) {
         let d = std::mem::take(degree);
-        if d > 0.0 {
-            let t = slot.shape;
-            if d >= t.h {
-                trapezoid(&mut sums, t.l, t.b, t.c, t.r, t.h);
-            } else {
-                trapezoid(
-                    &mut sums,
-                    t.l,
-                    t.l + d * slot.rise,
-                    t.r - d * slot.fall,
-                    t.r,
-                    d,
-                );
-            }
-            if let Some(lens) = slot.lens.filter(|_| previous > 0.0) {
-                // max(A, B) = A + B - min(A, B): take the clipped lens off again.
-                let m = op::min(previous, d);
-                let mut cut = (0.0, 0.0);
-                if m >= lens.y {
-                    trapezoid(&mut cut, lens.l, lens.x, lens.x, lens.r, lens.y);
-                } else {
-                    // The lens's sides are the neighbours' edges: cut where they reach m.
-                    let (left, right) = (lens.l + m * slot.rise, lens.r - m * lens.fall);
-                    trapezoid(&mut cut, lens.l, left, right, lens.r, m);
-                }
-                sums.0 -= cut.0;
-                sums.1 -= cut.1;
-            }
-        }
+        let [term_area, term_moment] = slot.term_sums.at(min(d, slot.term_sums.top));
+        let lens_degree = min(min(previous, d), slot.lens_sums.top);
+        let [lens_area, lens_moment] = slot.lens_sums.at(lens_degree);
+        area2 += term_area - lens_area;
+        moment6 += term_moment - lens_moment;
         previous = d;
     }
     // moment / area = (moment6 / 6) / (area2 / 2).
-    sums.1 / (3.0 * sums.0)
+    moment6 / (3.0 * area2)
 }

@@ -9,7 +9,7 @@ mod fixed_exact;
 use std::collections::BTreeSet;
 use std::fmt::Write;
 
-use fcl_runtime::fuzzy::exact_pairwise::{Lens, Trapezoid};
+use fcl_runtime::fuzzy::exact_pairwise::ClipSums;
 use fcl_runtime::fuzzy::{FuzzySystem, SNorm, TNorm};
 
 use super::{CArith, Parts, interface_type, prelude};
@@ -717,43 +717,28 @@ impl<A: CArith> Emitter<'_, A> {
                 } => {
                     self.used.insert("shape");
                     for (t, slot) in shapes.iter().enumerate() {
-                        self.footprint.const_bytes += 13 * size;
-                        let Trapezoid { l: a, b, c, r, h } = slot.shape;
-                        let lens = match slot.lens {
-                            Some(Lens {
-                                l: ll,
-                                x,
-                                y,
-                                r,
-                                fall,
-                            }) => format!(
-                                "1, {{{}, {}, {}, {}, {}}}",
-                                l(ll),
-                                l(x),
-                                l(y),
-                                l(r),
-                                l(fall)
-                            ),
-                            None => {
-                                let z = l(A::zero());
-                                format!("0, {{{z}, {z}, {z}, {z}, {z}}}")
-                            }
+                        self.footprint.const_bytes += 12 * size;
+                        let clip = |c: &ClipSums<A::T>| {
+                            format!(
+                                "{{{}, {}, {}, {}, {}, {}}}",
+                                l(c.top),
+                                l(c.a0),
+                                l(c.a1),
+                                l(c.m0),
+                                l(c.m1),
+                                l(c.m2)
+                            )
                         };
                         let _ = writeln!(
                             o,
-                            "/* `{}` is `{}`: its trapezoid, edges per degree, lens with the previous term. */",
+                            "/* `{}` is `{}`: its clipped sums, and its lens's with the previous term. */",
                             out.name, out.terms[t]
                         );
                         let _ = writeln!(
                             o,
-                            "static const rt_shape S{k}_{t} = {{{}, {}, {}, {}, {}, {}, {}, {lens}}};",
-                            l(a),
-                            l(b),
-                            l(c),
-                            l(r),
-                            l(h),
-                            l(slot.rise),
-                            l(slot.fall)
+                            "static const rt_shape S{k}_{t} = {{{}, {}}};",
+                            clip(&slot.term_sums),
+                            clip(&slot.lens_sums)
                         );
                     }
                 }

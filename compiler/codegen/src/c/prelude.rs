@@ -393,51 +393,39 @@ static void rt_interpolate(const F *values, uint32_t nvalues, const uint32_t *st
     Helper {
         name: "shape",
         deps: &[],
-        code: "/* The lens under a term and its left neighbour: from l over the edges' crossing
-   (x, y) to r; fall is the neighbour's falling edge per unit of degree. */
-typedef struct { F l; F x; F y; F r; F fall; } rt_lens;
-/* A trapezoid term (l, 0) (b, h) (c, h) (r, 0) of a fuzzy partition, its edges per unit
-   of degree, and its lens with the previous term when has_lens. */
-typedef struct { F l; F b; F c; F r; F h; F rise; F fall; int has_lens; rt_lens lens; } rt_shape;
+        code: "/* Twice the area and six times the first moment of a shape clipped at a degree w in
+   [0, top], as polynomials in w: area2 = w (a0 + w a1), moment6 = w (m0 + w (m1 + w m2));
+   all zero for a lens that does not exist. */
+typedef struct { F top; F a0; F a1; F m0; F m1; F m2; } rt_clip;
+/* A trapezoid term of a fuzzy partition: its clipped sums, and those of the lens under it
+   and its left neighbour. */
+typedef struct { rt_clip term; rt_clip lens; } rt_shape;
 ",
     },
     Helper {
-        name: "add_trapezoid",
-        deps: &[],
-        code: "/* Adds twice the area and six times the first moment of (l, 0) (p, m) (q, m) (r, 0). */
-static void rt_add_trapezoid(F *area2, F *moment6, F l, F p, F q, F r, F m) {
-    F du0 = p - l, du1 = q - p, du2 = r - q;
-    *area2 += m * (du0 + 2.0@ * du1 + du2);
-    *moment6 += m * (du0 * (l + 2.0@ * p) + 3.0@ * du1 * (p + q) + du2 * (2.0@ * q + r));
+        name: "clip_sums",
+        deps: &["shape"],
+        code: "/* Adds twice the area and six times the moment of c clipped at w (capped at its top),
+   less those of l clipped at v (capped at its top). */
+static void rt_clip_sums(F *area2, F *moment6, const rt_clip *c, F w, const rt_clip *l, F v) {
+    F cw = w < c->top ? w : c->top, lv = v < l->top ? v : l->top;
+    F term_area = cw * (c->a0 + cw * c->a1), term_moment = cw * (c->m0 + cw * (c->m1 + cw * c->m2));
+    F lens_area = lv * (l->a0 + lv * l->a1), lens_moment = lv * (l->m0 + lv * (l->m1 + lv * l->m2));
+    *area2 += term_area - lens_area;
+    *moment6 += term_moment - lens_moment;
 }
 ",
     },
     Helper {
         name: "pairwise_term",
-        deps: &["shape", "add_trapezoid", "t_min"],
+        deps: &["shape", "clip_sums"],
         code: "/* Adds term t clipped at degree d, less the clipped lens it shares with the previous
-   term (max(A, B) = A + B - min(A, B)); d becomes the previous degree. */
+   term (max(A, B) = A + B - min(A, B)); d becomes the previous degree. A degree that is not
+   positive, or NaN, counts as 0. The engine's exact_pairwise slot_sums, one term at a time. */
 static void rt_pairwise_term(F *area2, F *moment6, F *previous, F d, const rt_shape *t) {
-    if (d > 0.0@) {
-        if (d >= t->h) {
-            rt_add_trapezoid(area2, moment6, t->l, t->b, t->c, t->r, t->h);
-        } else {
-            rt_add_trapezoid(area2, moment6, t->l, t->l + d * t->rise, t->r - d * t->fall, t->r, d);
-        }
-        if (t->has_lens && *previous > 0.0@) {
-            F m = rt_t_min(*previous, d);
-            F cut_a = 0.0@, cut_m = 0.0@;
-            if (m >= t->lens.y) {
-                rt_add_trapezoid(&cut_a, &cut_m, t->lens.l, t->lens.x, t->lens.x, t->lens.r, t->lens.y);
-            } else {
-                rt_add_trapezoid(&cut_a, &cut_m, t->lens.l, t->lens.l + m * t->rise,
-                                 t->lens.r - m * t->lens.fall, t->lens.r, m);
-            }
-            *area2 -= cut_a;
-            *moment6 -= cut_m;
-        }
-    }
-    *previous = d;
+    F w = d > 0.0@ ? d : 0.0@;
+    rt_clip_sums(area2, moment6, &t->term, w, &t->lens, *previous < w ? *previous : w);
+    *previous = w;
 }
 ",
     },

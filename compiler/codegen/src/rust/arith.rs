@@ -30,7 +30,7 @@ pub mod fixed {
 }
 
 use super::plan::fixed_exact::FixedExact;
-use fcl_runtime::fuzzy::exact_pairwise::{Lens, Slot, Trapezoid};
+use fcl_runtime::fuzzy::exact_pairwise::{ClipSums, Slot};
 
 /// Why a constant of the system has no value in the generated number type.
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
@@ -201,19 +201,17 @@ macro_rules! float_arith {
                 $m::exact_centroid(buf, spans, n)
             }
             fn pairwise_term(sums: &mut ($t, $t), previous: &mut $t, d: $t, slot: &Slot<$t>) {
-                let Trapezoid { l, b, c, r, h } = slot.shape;
-                let lens = slot
-                    .lens
-                    .map(|Lens { l, x, y, r, fall }| $m::Lens { l, x, y, r, fall });
+                let clip = |c: &ClipSums<$t>| $m::Clip {
+                    top: c.top,
+                    a0: c.a0,
+                    a1: c.a1,
+                    m0: c.m0,
+                    m1: c.m1,
+                    m2: c.m2,
+                };
                 let t = $m::Shape {
-                    l,
-                    b,
-                    c,
-                    r,
-                    h,
-                    rise: slot.rise,
-                    fall: slot.fall,
-                    lens,
+                    term: clip(&slot.term_sums),
+                    lens: clip(&slot.lens_sums),
                 };
                 $m::pairwise_term(sums, previous, d, &t)
             }

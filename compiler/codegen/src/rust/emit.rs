@@ -13,7 +13,7 @@ use std::fmt::Write;
 
 use super::arith::Arith;
 use super::plan::{Cond, InputTerm, Method, Plan, PlanHedge, Shape, TsValue};
-use fcl_runtime::fuzzy::exact_pairwise::{Lens, Trapezoid};
+use fcl_runtime::fuzzy::exact_pairwise::ClipSums;
 use fcl_runtime::fuzzy::{SNorm, TNorm};
 
 /// How the module's inputs and outputs are represented, around the internal type.
@@ -647,26 +647,25 @@ impl<A: Arith> Emitter<'_, A> {
             } = &out.method
             {
                 for (t, slot) in shapes.iter().enumerate() {
-                    // Seven numbers, the lens's five and its tag (padded to a number).
-                    self.footprint.const_bytes += 13 * size;
+                    // Twelve numbers: the term's and the lens's six coefficients.
+                    self.footprint.const_bytes += 12 * size;
                     let slot = slot.map(|v| lit::<A>(v));
-                    let Trapezoid { l, b, c, r, h } = slot.shape;
-                    let (rise, fall) = (slot.rise, slot.fall);
-                    let lens = match slot.lens {
-                        Some(Lens { l, x, y, r, fall }) => format!(
-                            "Some(rt::Lens {{ l: {l}, x: {x}, y: {y}, r: {r}, fall: {fall} }})"
-                        ),
-                        None => "None".to_string(),
+                    let clip = |c: &ClipSums<String>| {
+                        format!(
+                            "rt::Clip {{ top: {}, a0: {}, a1: {}, m0: {}, m1: {}, m2: {} }}",
+                            c.top, c.a0, c.a1, c.m0, c.m1, c.m2
+                        )
                     };
                     let _ = writeln!(
                         o,
-                        "/// `{}` term {t}: its trapezoid, and its lens with the previous term if they overlap.",
+                        "/// `{}` term {t}: its clipped sums, and its lens's with the previous term (zero if they do not overlap).",
                         out.name
                     );
                     let _ = writeln!(
                         o,
-                        "const S{k}_{t}: rt::Shape = rt::Shape {{ l: {l}, b: {b}, c: {c}, r: {r}, h: {h}, \
-                         rise: {rise}, fall: {fall}, lens: {lens} }};"
+                        "const S{k}_{t}: rt::Shape = rt::Shape {{ term: {}, lens: {} }};",
+                        clip(&slot.term_sums),
+                        clip(&slot.lens_sums)
                     );
                 }
             } else if let Method::FixedExact(c) = &out.method {

@@ -820,79 +820,59 @@ pub fn exact_centroid_chain(buf: &[(F, F)], spans: &[Span], n: usize) -> F {
     moment6 / (3.0 * area2)
 }
 
-/// A trapezoid term `(l, 0) (b, h) (c, h) (r, 0)` of an output whose terms overlap only
-/// their neighbours, each over its left neighbour's falling and its own rising edge (a
-/// fuzzy partition): what the closed-form centroid needs, computed at generation time.
+/// Twice the area and six times the first moment of a shape clipped at a degree `w` in
+/// `[0, top]`, as polynomials in `w`: `area2 = w (a0 + w a1)`, `moment6 = w (m0 + w (m1 +
+/// w m2))` (the engine's exact_pairwise `ClipSums`, computed at generation time); all
+/// zero for a lens that does not exist.
+#[derive(Clone, Copy, Debug)]
+pub struct Clip {
+    /// The degree at which the clip is the whole shape.
+    pub top: F,
+    /// The area's constant coefficient.
+    pub a0: F,
+    /// The area's linear coefficient.
+    pub a1: F,
+    /// The moment's constant coefficient.
+    pub m0: F,
+    /// The moment's linear coefficient.
+    pub m1: F,
+    /// The moment's quadratic coefficient.
+    pub m2: F,
+}
+
+/// A trapezoid term of an output whose terms overlap only their neighbours, each over
+/// its left neighbour's falling and its own rising edge (a fuzzy partition): its clipped
+/// sums, and those of the lens `min` of it and its left neighbour.
 #[derive(Clone, Copy, Debug)]
 pub struct Shape {
-    /// The support's start, the plateau's ends, the support's end.
-    pub l: F,
-    /// The plateau's start.
-    pub b: F,
-    /// The plateau's end.
-    pub c: F,
-    /// The support's end.
-    pub r: F,
-    /// The height.
-    pub h: F,
-    /// `(b - l) / h`: how far the rising edge runs per unit of degree.
-    pub rise: F,
-    /// `(r - c) / h`: the same for the falling edge.
-    pub fall: F,
-    /// The lens `min` of this term and its left neighbour, when they overlap.
-    pub lens: Option<Lens>,
+    /// The term clipped at its degree.
+    pub term: Clip,
+    /// The lens clipped at the smaller of the two degrees.
+    pub lens: Clip,
 }
 
-/// The triangle under both of two neighbouring terms: from `l` (this term's start) over
-/// the edges' crossing `(x, y)` to `r` (the neighbour's end); `fall` is the neighbour's.
-#[derive(Clone, Copy, Debug)]
-pub struct Lens {
-    /// Where it starts.
-    pub l: F,
-    /// The crossing's abscissa.
-    pub x: F,
-    /// The crossing's height.
-    pub y: F,
-    /// Where it ends.
-    pub r: F,
-    /// The neighbour's falling edge per unit of degree.
-    pub fall: F,
-}
-
-/// Adds twice the area and six times the first moment of the trapezoid `(l, 0) (p, m)
-/// (q, m) (r, 0)` (the engine's exact_pairwise `trapezoid`).
+/// Twice the area and six times the moment of `c` clipped at `w` (capped at its top).
 #[inline(always)]
-fn add_trapezoid(sums: &mut (F, F), l: F, p: F, q: F, r: F, m: F) {
-    let (du0, du1, du2) = (p - l, q - p, r - q);
-    sums.0 += m * (du0 + 2.0 * du1 + du2);
-    sums.1 += m * (du0 * (l + 2.0 * p) + 3.0 * du1 * (p + q) + du2 * (2.0 * q + r));
+fn clip_sums(c: &Clip, w: F) -> (F, F) {
+    let w = if w < c.top { w } else { c.top };
+    (
+        w * (c.a0 + w * c.a1),
+        w * (c.m0 + w * (c.m1 + w * c.m2)),
+    )
 }
 
 /// Adds term `t` clipped at its degree `d` to `sums`, less the clipped lens it shares
 /// with the previous term (`max(A, B) = A + B - min(A, B)`), and makes `d` the previous
-/// degree; called for every term in order, `d = 0` for the inactive ones. The engine's
-/// exact_pairwise `closed_form`, one term at a time.
+/// degree; called for every term in order, `d = 0` for the inactive ones (a degree that
+/// is not positive, or NaN, counts as 0). The engine's exact_pairwise `slot_sums`, one
+/// term at a time, with the same operations in the same order.
 #[inline(always)]
 pub fn pairwise_term(sums: &mut (F, F), previous: &mut F, d: F, t: &Shape) {
-    if d > 0.0 {
-        if d >= t.h {
-            add_trapezoid(sums, t.l, t.b, t.c, t.r, t.h);
-        } else {
-            add_trapezoid(sums, t.l, t.l + d * t.rise, t.r - d * t.fall, t.r, d);
-        }
-        if let (Some(lens), true) = (t.lens, *previous > 0.0) {
-            let m = t_min(*previous, d);
-            let mut cut = (0.0, 0.0);
-            if m >= lens.y {
-                add_trapezoid(&mut cut, lens.l, lens.x, lens.x, lens.r, lens.y);
-            } else {
-                let (left, right) = (lens.l + m * t.rise, lens.r - m * lens.fall);
-                add_trapezoid(&mut cut, lens.l, left, right, lens.r, m);
-            }
-            sums.0 -= cut.0;
-            sums.1 -= cut.1;
-        }
-    }
+    let d = if d > 0.0 { d } else { 0.0 };
+    let (term_area, term_moment) = clip_sums(&t.term, d);
+    let (lens_area, lens_moment) = clip_sums(&t.lens, if *previous < d { *previous } else { d });
+    sums.0 += term_area - lens_area;
+    sums.1 += term_moment - lens_moment;
     *previous = d;
 }
 
