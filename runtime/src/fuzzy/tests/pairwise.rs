@@ -4,9 +4,9 @@
 use crate::fuzzy::exact::{self, ActiveTerm, ExactScratch, Polyline};
 use crate::fuzzy::exact_pairwise::{self, PairwiseTerms};
 use crate::fuzzy::*;
-use rand::{RngExt, SeedableRng};
 use num_rational::BigRational;
 use num_traits::ToPrimitive;
+use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 
 /// A random partition of `[lo, hi]`: sorted peaks, triangles between neighbours'
@@ -99,8 +99,9 @@ fn closed_form_agrees_with_the_envelope_merge_to_a_few_ulps() {
         let closed = exact_pairwise::centroid(Some(&pw), &polylines, &active, &mut scratch);
         // Both are exact; each rounds a few dozen operations on abscissas of magnitude
         // up to max(|lo|, |hi|), so they differ by a few ulps of that magnitude (at
-        // most 3.7 epsilons of it over these cases when this test was written; ranges
-        // far from 0 cancel most).
+        // most 3.7 epsilons of it over these cases when this test was written with the
+        // corner form, 4.4 with the polynomial form; ranges far from 0 cancel most).
+        // Each one's distance to the exact integral is bounded below.
         let ulps = (closed - merged).abs() / (f64::EPSILON * lo.abs().max(hi.abs()));
         assert!(
             ulps <= 8.0,
@@ -267,7 +268,10 @@ fn exact_trapezoid(
     r: &BigRational,
     m: &BigRational,
 ) -> [BigRational; 2] {
-    let (two, three) = (BigRational::from_integer(2.into()), BigRational::from_integer(3.into()));
+    let (two, three) = (
+        BigRational::from_integer(2.into()),
+        BigRational::from_integer(3.into()),
+    );
     let (du0, du1, du2) = (p - l, q - p, r - q);
     let area2 = m * (&du0 + &two * &du1 + &du2);
     let moment6 = m * (&du0 * (l + &two * p) + &three * &du1 * (p + q) + &du2 * (&two * q + r));
@@ -337,7 +341,9 @@ fn closed_form_is_within_a_few_ulps_of_the_exact_integral() {
         };
         let polylines = partition(&mut rng, lo, hi, case % 3 == 2);
         let pw = PairwiseTerms::build(&polylines).expect("pairwise");
-        let slots = pw.in_term_order().expect("a partition is in position order");
+        let slots = pw
+            .in_term_order()
+            .expect("a partition is in position order");
         let degrees: Vec<f64> = (0..polylines.len())
             .map(|_| match rng.random::<u32>() % 8 {
                 0 => 0.0,
@@ -370,5 +376,7 @@ fn closed_form_is_within_a_few_ulps_of_the_exact_integral() {
         worst_closed[range] = worst_closed[range].max(e_closed);
         worst_merge[range] = worst_merge[range].max(e_merge);
     }
-    eprintln!("worst error in eps of max(|lo|, |hi|) per range kind: closed form {worst_closed:?}, merge {worst_merge:?}");
+    eprintln!(
+        "worst error in eps of max(|lo|, |hi|) per range kind: closed form {worst_closed:?}, merge {worst_merge:?}"
+    );
 }
