@@ -49,12 +49,12 @@ mod piece;
 mod sampled;
 pub use layout::{FiringLayout, InputLayout, PlanLayout};
 pub use piece::{Piece, branch_breaks};
-use sampled::{MAX_INTERLEAVED, SampledTerms};
+use sampled::SampledTerms;
 
 /// How far a plan's sampled centroid (`COG`) may lie from the general path's, relative
 /// to the output's scale: `|plan − general| ≤ SAMPLED_SUMS_BOUND · max(|min|, |max|)`.
-/// The plan sums the same samples by runs, in another order (see
-/// `cells/sampled/runs.rs`), so only the rounding of `Σ y_i x_i` and `Σ y_i` differs,
+/// The plan sums the same samples in another order (four lanes, or by runs: see
+/// `cells/sampled.rs`), so only the rounding of `Σ y_i x_i` and `Σ y_i` differs,
 /// which grows with the resolution and with the positions' magnitude (both sums are
 /// rounded at the scale of `x`): the tests check it on random outputs at resolutions 2 to
 /// 1000, where the worst seen is below 1e-13 of the scale.
@@ -63,7 +63,7 @@ pub const SAMPLED_SUMS_BOUND: f64 = 1e-12;
 /// The first output at which `a` and `b`, two evaluation paths' outputs of `system`,
 /// differ beyond what the paths promise each other, or `None`: the same bits, except that
 /// a sampled centroid (`COG`) may lie within [`SAMPLED_SUMS_BOUND`] of its scale, as the
-/// cell plan sums its samples by runs; slices of different lengths disagree at the
+/// cell plan sums its samples in another order; slices of different lengths disagree at the
 /// shorter one's end. One statement of the contract, for the tests of every path and for
 /// whoever compares generated code with the engine.
 pub fn first_disagreement(system: &FuzzySystem, a: &[f64], b: &[f64]) -> Option<usize> {
@@ -328,15 +328,9 @@ pub struct CellPlan {
     outputs: Vec<OutputPlan>,
     /// Per output, its first entry in `degrees`.
     degree_offset: Vec<usize>,
-    /// When every output is `COG` of the same resolution and there are 2 to
-    /// [`MAX_INTERLEAVED`] of them: their number, and their sums run interleaved; else 0.
-    interleaved: usize,
     /// Whether all outputs' slots together number at most 64, so that one word holds
     /// every fired slot ([`CellPlan::fire_word`]).
     one_word: bool,
-    /// Scratch: per sampled output a row of its resolution (at its `row_offset`).
-    samples: Vec<f64>,
-    row_offset: Vec<usize>,
     /// Scratch: per output slot, the degree (0: not activated); zero between calls.
     degrees: Vec<f64>,
     /// Scratch: per output, its activated slots (bit `k`: slot `k`); zero between calls;
@@ -393,34 +387,19 @@ impl CellPlan {
         ];
         let second = inputs[0].widest();
         let mut degree_offset = Vec::with_capacity(outputs.len());
-        let mut row_offset = Vec::with_capacity(outputs.len());
-        let (mut slots, mut samples, mut tables_bytes) = (0, 0, 0);
+        let (mut slots, mut tables_bytes) = (0, 0);
         for out in &outputs {
             degree_offset.push(slots);
             slots += out.slots();
-            row_offset.push(samples);
             if let Some(s) = out.sampled() {
-                samples += s.resolution();
                 tables_bytes += s.bytes();
             }
         }
-        let resolution = outputs[0].sampled().map(SampledTerms::resolution);
-        let interleaved = if (2..=MAX_INTERLEAVED).contains(&outputs.len())
-            && resolution.is_some()
-            && outputs
-                .iter()
-                .all(|o| o.sampled().map(SampledTerms::resolution) == resolution)
-        {
-            outputs.len()
-        } else {
-            0
-        };
         let pairs_of_cells = inputs[0].cells() * inputs[1].cells();
         let fixed = pairs_of_cells * 4
             + (second + inputs[1].widest()) * 8
             + (inputs[0].terms.len() + inputs[1].terms.len()) * 4
             + slots * 8
-            + samples * 8
             + tables_bytes;
         let budget = MAX_PLAN_BYTES.checked_sub(fixed)? / size_of::<Firing>();
         if second + inputs[1].widest() > usize::from(u16::MAX)
@@ -441,10 +420,7 @@ impl CellPlan {
             inputs,
             outputs,
             degree_offset,
-            interleaved,
             one_word: slots <= 64,
-            samples: vec![0.0; samples],
-            row_offset,
         };
         plan.starts.push(0);
         for c0 in 0..plan.inputs[0].cells() {
@@ -559,9 +535,8 @@ impl CellPlan {
     }
 
     /// Defuzzifies every output from the fired slots (leaving the scratch zeroed): a
-    /// `COG_EXACT` output in closed form, a `COG` output over its samples, interleaved
-    /// with the others when `interleaved` is set; an output without a firing takes its
-    /// default or previous value, as the general path's.
+    /// `COG_EXACT` output in closed form, a `COG` output over its samples; an output
+    /// without a firing takes its default or previous value, as the general path's.
     #[inline]
     fn defuzzify(
         &mut self,
@@ -570,7 +545,6 @@ impl CellPlan {
         values: &mut [f64],
         previous: &mut [f64],
     ) {
-        let mut ranges = [(0usize, 0usize); MAX_INTERLEAVED];
         for (o, out) in system.outputs.iter().enumerate() {
             if values[o].is_finite() {
                 previous[o] = values[o];
@@ -599,93 +573,12 @@ impl CellPlan {
                             lo,
                         )
                     }
-                    OutputPlan::Sampled(terms) => {
-                        let degrees = &mut self.degrees[first..first + terms.terms()];
-                        if let Some(sums) = terms.run_sums(degrees, fired) {
-                            if self.interleaved > 0 {
-                                ranges[o] = (usize::MAX, 0);
-                            }
-                            values[o] = bound(out, sums.centroid());
-                            continue;
-                        }
-                        let row = &mut self.samples[self.row_offset[o]..][..terms.resolution()];
-                        let range = terms.aggregate(
-                            &mut self.degrees[first..first + terms.terms()],
-                            fired,
-                            row,
-                        );
-                        if self.interleaved > 0 {
-                            ranges[o] = range;
-                            continue;
-                        }
-                        terms.centroid(row, range)
-                    }
+                    OutputPlan::Sampled(terms) => terms
+                        .sums(&mut self.degrees[first..first + terms.terms()], fired)
+                        .centroid(),
                 }
             };
-            if self.interleaved > 0 {
-                // Marks the output as done: its row takes no part in the sums.
-                ranges[o] = (usize::MAX, 0);
-            }
             values[o] = bound(out, result);
-        }
-        if self.interleaved > 0 {
-            self.interleaved_centroids(system, &ranges, values);
-        }
-    }
-
-    /// The centroids of the interleaved outputs that fired (`ranges[o]`, their samples;
-    /// `(usize::MAX, 0)` for those already done): each row is zeroed outside its own
-    /// range within the union, so that every output adds its own samples in order and
-    /// zeros elsewhere (which change nothing, see [`sampled`]).
-    fn interleaved_centroids(
-        &mut self,
-        system: &FuzzySystem,
-        ranges: &[(usize, usize); MAX_INTERLEAVED],
-        values: &mut [f64],
-    ) {
-        let n = self.interleaved;
-        let live = |o: usize| ranges[o].0 != usize::MAX;
-        if !(0..n).any(live) {
-            return;
-        }
-        let (mut lo, mut hi) = (usize::MAX, 0);
-        for &(s, e) in ranges[..n].iter().filter(|r| r.0 < r.1) {
-            lo = lo.min(s);
-            hi = hi.max(e);
-        }
-        if lo >= hi {
-            (lo, hi) = (0, 0);
-        }
-        let resolution = self.samples.len() / n;
-        for (row, &range) in self.samples.chunks_exact_mut(resolution).zip(ranges) {
-            let (s, e) = if range.0 < range.1 { range } else { (hi, hi) };
-            row[lo..s.max(lo)].fill(0.0);
-            row[e.max(lo).min(hi)..hi].fill(0.0);
-        }
-        let terms = |o: usize| {
-            self.outputs[o]
-                .sampled()
-                .expect("interleaved outputs are sampled")
-        };
-        let mut sums = ([0.0; MAX_INTERLEAVED], [0.0; MAX_INTERLEAVED]);
-        macro_rules! run {
-            ($n:literal) => {{
-                let (xc, area) = sampled::interleaved_sums::<$n>(
-                    &self.samples,
-                    std::array::from_fn(terms),
-                    (lo, hi),
-                );
-                sums.0[..$n].copy_from_slice(&xc);
-                sums.1[..$n].copy_from_slice(&area);
-            }};
-        }
-        match n {
-            2 => run!(2),
-            3 => run!(3),
-            _ => run!(4),
-        }
-        for (o, out) in system.outputs.iter().enumerate().filter(|&(o, _)| live(o)) {
-            values[o] = bound(out, sums.0[o] / sums.1[o]);
         }
     }
 

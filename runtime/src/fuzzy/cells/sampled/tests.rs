@@ -1,4 +1,5 @@
-//! The sums by runs against the sequential sums, on seeded random outputs: partitions of
+//! The lane-wise sums and the sums by runs against the sequential sums, on seeded random
+//! outputs: partitions of
 //! triangles and trapezoids (with heights, vertical edges, breakpoints and peaks exactly
 //! on samples), free triangles that overlap anyhow, and Gaussians; resolutions 2 to 1000;
 //! degrees that tie with a sample exactly, fuzzylite's threshold and 1.
@@ -10,6 +11,7 @@ use super::super::super::engine::SampleTable;
 use super::super::super::system::OutputVariable;
 use super::super::super::{Defuzzifier, NamedTerm, SAMPLED_SUMS_BOUND, SNorm, Term, op};
 use super::SampledTerms;
+use super::runs::{RunSums, Sums};
 
 /// How an output's terms are drawn.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -109,8 +111,42 @@ fn degree(rng: &mut impl Rng, table: &SampleTable, t: usize, res: usize) -> f64 
     }
 }
 
+/// The general path's sums of the fired terms, in sample order: each sample
+/// `max_t min(row_t[i], w_t)` in its branch-free forms, at `min + (i + 0.5) dx`.
+fn sequential(out: &OutputVariable, table: &SampleTable, degrees: &[f64], fired: u64) -> f64 {
+    let Defuzzifier::Centroid { resolution } = out.defuzzifier else {
+        unreachable!("a COG output")
+    };
+    let dx = (out.max - out.min) / resolution as f64;
+    let (mut moment, mut area) = (0.0, 0.0);
+    for i in 0..resolution {
+        let mut y = 0.0;
+        for (t, &w) in degrees.iter().enumerate() {
+            if fired >> t & 1 == 1 {
+                let m = table.values[t * resolution + i];
+                let v = if m < w { m } else { w };
+                y = if y > v { y } else { v };
+            }
+        }
+        moment += y * (out.min + (i as f64 + 0.5) * dx);
+        area += y;
+    }
+    moment / area
+}
+
+/// How far `fast` lies from `sequential`, relative to the output's scale (0 when both are
+/// NaN, infinite when only one is).
+fn deviation(fast: Sums, sequential: f64, (min, max): (f64, f64)) -> f64 {
+    let centroid = fast.centroid();
+    match (centroid.is_nan(), sequential.is_nan()) {
+        (true, true) => 0.0,
+        (false, false) => (centroid - sequential).abs() / min.abs().max(max.abs()),
+        _ => f64::INFINITY,
+    }
+}
+
 #[test]
-fn sums_by_runs_agree_with_the_sequential_sums_within_the_bound() {
+fn lane_and_run_sums_agree_with_the_sequential_sums_within_the_bound() {
     let mut rng = Pcg64Mcg::seed_from_u64(0x5a3f_1e5d);
     let (mut by_runs, mut partitions, mut partitions_by_runs, mut worst) = (0, 0, 0, 0.0f64);
     for case in 0..6000 {
@@ -136,6 +172,12 @@ fn sums_by_runs_agree_with_the_sequential_sums_within_the_bound() {
         };
         let table = SampleTable::build(&out).expect("a static output has a table");
         let plan = SampledTerms::build(&out, Some(&table)).expect("a COG output");
+        // The runs at every resolution, not only above the lanes' limit.
+        let dx = (max - min) / resolution as f64;
+        let xs: Vec<f64> = (0..resolution)
+            .map(|i| min + (i as f64 + 0.5) * dx)
+            .collect();
+        let runs = RunSums::build(&table.values, &table.nonzero, &xs, (min, dx));
         let n = out.terms.len();
         for _ in 0..20 {
             let fired = rng.random::<u64>() & (u64::MAX >> (64 - n));
@@ -148,37 +190,47 @@ fn sums_by_runs_agree_with_the_sequential_sums_within_the_bound() {
                     *d = degree(&mut rng, &table, t, resolution);
                 }
             }
-            let mut sequential_degrees = degrees.clone();
-            let mut y = vec![0.0; resolution];
-            let range = plan.aggregate(&mut sequential_degrees, fired, &mut y);
-            let sequential = plan.centroid(&y, range);
-            let fast = plan.run_sums(&mut degrees, fired);
+            let sequential = sequential(&out, &table, &degrees, fired);
+            let context = format!(
+                "case {case} ({family:?}, resolution {resolution}, fired {fired:b}): \
+                 sequential {sequential}"
+            );
+            let mut plan_degrees = degrees.clone();
+            let lanes = plan.lanes.sums(&mut plan_degrees, fired);
+            assert!(plan_degrees.iter().all(|&d| d == 0.0), "degrees reset");
+            let mut plan_degrees = degrees.clone();
+            let chosen = plan.sums(&mut plan_degrees, fired);
+            assert!(plan_degrees.iter().all(|&d| d == 0.0), "degrees reset");
+            let fast = runs
+                .as_ref()
+                .and_then(|r| r.sums(plan.lanes.rows(), &mut degrees, fired));
             if family == Family::Partition {
                 partitions += 1;
                 partitions_by_runs += usize::from(fast.is_some());
             }
-            let Some(fast) = fast else {
-                continue;
-            };
-            by_runs += 1;
-            assert!(degrees.iter().all(|&d| d == 0.0), "degrees reset");
-            let centroid = fast.centroid();
-            if sequential.is_nan() {
-                assert!(centroid.is_nan(), "case {case}: {centroid} for NaN");
-                continue;
+            for (way, sums) in [
+                ("lanes", Some(lanes)),
+                ("plan", Some(chosen)),
+                ("runs", fast),
+            ] {
+                let Some(sums) = sums else { continue };
+                let error = deviation(sums, sequential, (min, max));
+                worst = worst.max(error);
+                assert!(
+                    error <= SAMPLED_SUMS_BOUND,
+                    "{context}, {way} {}: {error:e} of the scale",
+                    sums.centroid()
+                );
             }
-            let error = (centroid - sequential).abs() / min.abs().max(max.abs());
-            worst = worst.max(error);
-            assert!(
-                error <= SAMPLED_SUMS_BOUND,
-                "case {case} ({family:?}, resolution {resolution}, fired {fired:b}): \
-                 {centroid} by runs vs {sequential} sequential, {error:e} of the scale"
-            );
+            if fast.is_some() {
+                by_runs += 1;
+                assert!(degrees.iter().all(|&d| d == 0.0), "degrees reset");
+            }
         }
     }
     eprintln!(
         "sums by runs: {by_runs} fired sets ({partitions_by_runs} of {partitions} on \
-         partitions), worst deviation {worst:e} of the scale"
+         partitions); worst deviation of either way {worst:e} of the scale"
     );
     // A partition's terms overlap only as neighbours, unless its random points coincide
     // (three terms then meet at one sample, which the runs leave to the sequential sums).
