@@ -18,6 +18,8 @@ use super::Sums;
 
 mod group;
 use group::Group;
+#[cfg(target_arch = "x86_64")]
+use group::GroupAvx;
 
 /// Independent accumulators (and samples per group).
 pub(super) const LANES: usize = 4;
@@ -35,6 +37,10 @@ pub(super) struct LaneRows {
     /// Per term, the groups `start..end` that hold its non-zero samples (empty when it has
     /// none).
     groups: Vec<(u32, u32)>,
+    /// Whether this processor has AVX (detected at build): the sums of up to four fired
+    /// terms then run in AVX registers.
+    #[cfg(target_arch = "x86_64")]
+    avx: bool,
 }
 
 impl LaneRows {
@@ -53,6 +59,8 @@ impl LaneRows {
         let mut positions = vec![0.0; stride];
         positions[..resolution].copy_from_slice(xs);
         LaneRows {
+            #[cfg(target_arch = "x86_64")]
+            avx: std::arch::is_x86_feature_detected!("avx"),
             stride,
             rows: padded,
             xs: positions,
@@ -89,12 +97,24 @@ impl LaneRows {
         let mut bits = fired;
         let mut fixed = || self.take(degrees, &mut bits, &range);
         match fired.count_ones() {
-            1 => grouped_sums::<1>(std::array::from_fn(|_| fixed()), xs),
-            2 => grouped_sums::<2>(std::array::from_fn(|_| fixed()), xs),
-            3 => grouped_sums::<3>(std::array::from_fn(|_| fixed()), xs),
-            4 => grouped_sums::<4>(std::array::from_fn(|_| fixed()), xs),
+            1 => self.fixed::<1>(std::array::from_fn(|_| fixed()), xs),
+            2 => self.fixed::<2>(std::array::from_fn(|_| fixed()), xs),
+            3 => self.fixed::<3>(std::array::from_fn(|_| fixed()), xs),
+            4 => self.fixed::<4>(std::array::from_fn(|_| fixed()), xs),
             _ => self.many_sums(degrees, fired, range),
         }
+    }
+
+    /// The sums of `K` fired terms ([`grouped_sums`]), in AVX registers where the
+    /// processor has them: the same operations lane for lane, so the same bits.
+    #[inline(always)]
+    fn fixed<const K: usize>(&self, terms: [(&[f64], f64); K], xs: &[f64]) -> Sums {
+        #[cfg(target_arch = "x86_64")]
+        if self.avx {
+            // SAFETY: `avx` is set only where the processor has AVX.
+            return unsafe { grouped_sums_avx(terms, xs) };
+        }
+        grouped_sums(terms, xs)
     }
 
     /// The samples the fired terms cover, widened to whole groups (empty when none has a
@@ -154,23 +174,58 @@ impl LaneRows {
     }
 }
 
-/// The sums of `K` fired terms' aggregate over samples at positions `xs` (whole
-/// groups), each term a row over the same samples and its degree.
-#[inline(always)]
-fn grouped_sums<const K: usize>(terms: [(&[f64], f64); K], xs: &[f64]) -> Sums {
-    let n = xs.len() / LANES * LANES;
-    let terms = terms.map(|(row, w)| (&row[..n], Group::splat(w)));
-    let xs = &xs[..n];
-    let mut sums = Accumulators::default();
-    for g in 0..n / LANES {
-        let i = g * LANES;
-        let mut y = Group::zero();
-        for &(row, w) in &terms {
-            y = aggregate(y, Group::load(row, i), w);
+/// Writes a function that sums `K` fired terms' aggregate over samples at positions `xs`
+/// (whole groups), each term a row over the same samples and its degree, with one group
+/// type (and the attributes that compile it for that type's instructions).
+macro_rules! grouped_sums {
+    ($(#[$attr:meta])* $name:ident, $group:ident) => {
+        $(#[$attr])*
+        fn $name<const K: usize>(terms: [(&[f64], f64); K], xs: &[f64]) -> Sums {
+            let n = xs.len() / LANES * LANES;
+            let xs = &xs[..n];
+            let mut rows: [&[f64]; K] = [&[]; K];
+            let mut degrees = [$group::zero(); K];
+            for k in 0..K {
+                rows[k] = &terms[k].0[..n];
+                degrees[k] = $group::splat(terms[k].1);
+            }
+            let (mut moment, mut area) = ($group::zero(), $group::zero());
+            for g in 0..n / LANES {
+                let i = g * LANES;
+                let mut y = $group::zero();
+                for k in 0..K {
+                    // The general path's `max_implied` under the minimum.
+                    y = y.max($group::load(rows[k], i).min(degrees[k]));
+                }
+                moment = moment.add(y.mul($group::load(xs, i)));
+                area = area.add(y);
+            }
+            Sums {
+                moment: pairwise(moment.lanes()),
+                area: pairwise(area.lanes()),
+            }
         }
-        sums.add(y, Group::load(xs, i));
-    }
-    sums.total()
+    };
+}
+
+grouped_sums!(
+    #[inline(always)]
+    grouped_sums,
+    Group
+);
+
+#[cfg(target_arch = "x86_64")]
+grouped_sums!(
+    #[inline]
+    #[target_feature(enable = "avx")]
+    grouped_sums_avx,
+    GroupAvx
+);
+
+/// The lanes of a sum added pairwise.
+#[inline(always)]
+fn pairwise(a: [f64; LANES]) -> f64 {
+    (a[0] + a[1]) + (a[2] + a[3])
 }
 
 /// A group's aggregate `y` raised by a term's clipped samples `min(row, w)`, in the
@@ -206,10 +261,71 @@ impl Accumulators {
     /// The sums, lanes added pairwise.
     #[inline(always)]
     fn total(&self) -> Sums {
-        let pairwise = |a: [f64; LANES]| (a[0] + a[1]) + (a[2] + a[3]);
         Sums {
             moment: pairwise(self.moment.lanes()),
             area: pairwise(self.area.lanes()),
+        }
+    }
+}
+
+#[cfg(all(test, target_arch = "x86_64"))]
+mod tests {
+    use rand::{RngExt, SeedableRng};
+    use rand_pcg::Pcg64Mcg;
+
+    use super::{LANES, grouped_sums, grouped_sums_avx};
+
+    /// The AVX sums are the SSE2 sums, bit for bit (so results do not depend on the
+    /// processor), on seeded random rows with zeros, ties with the degree and both signs
+    /// of positions.
+    #[test]
+    fn avx_and_sse2_sums_are_the_same_bits() {
+        if !std::arch::is_x86_feature_detected!("avx") {
+            eprintln!("no AVX on this processor: only SSE2 runs here");
+            return;
+        }
+        let mut rng = Pcg64Mcg::seed_from_u64(0x1a9e5);
+        for case in 0..2000 {
+            let n = LANES * rng.random_range(0..30);
+            let w: [f64; 4] = std::array::from_fn(|_| rng.random::<f64>());
+            let rows: Vec<Vec<f64>> = (0..4)
+                .map(|k| {
+                    (0..n)
+                        .map(|_| match rng.random_range(0..4) {
+                            0 => 0.0,
+                            1 => w[k],
+                            _ => rng.random::<f64>(),
+                        })
+                        .collect()
+                })
+                .collect();
+            let xs: Vec<f64> = (0..n).map(|_| rng.random::<f64>() * 4.0 - 2.0).collect();
+            let term = |k: usize| (rows[k].as_slice(), w[k]);
+            // SAFETY (each `unsafe`): AVX was detected above.
+            let pairs = [
+                (grouped_sums::<1>([term(0)], &xs), unsafe {
+                    grouped_sums_avx::<1>([term(0)], &xs)
+                }),
+                (grouped_sums::<2>([term(0), term(1)], &xs), unsafe {
+                    grouped_sums_avx::<2>([term(0), term(1)], &xs)
+                }),
+                (
+                    grouped_sums::<3>([term(0), term(1), term(2)], &xs),
+                    unsafe { grouped_sums_avx::<3>([term(0), term(1), term(2)], &xs) },
+                ),
+                (
+                    grouped_sums::<4>([term(0), term(1), term(2), term(3)], &xs),
+                    unsafe { grouped_sums_avx::<4>([term(0), term(1), term(2), term(3)], &xs) },
+                ),
+            ];
+            for (k, (sse2, avx)) in pairs.into_iter().enumerate() {
+                assert_eq!(
+                    (sse2.moment.to_bits(), sse2.area.to_bits()),
+                    (avx.moment.to_bits(), avx.area.to_bits()),
+                    "case {case}, {} terms over {n} samples",
+                    k + 1
+                );
+            }
         }
     }
 }

@@ -1,7 +1,8 @@
 //! A group of [`LANES`] samples and the lane-wise operations the sums need, each lane
 //! computed exactly as the scalar forms say (no fused multiply-add), so that every target
 //! gives the same bits: two SSE2 registers on x86-64 (every x86-64 processor has SSE2),
-//! a plain array elsewhere.
+//! a plain array elsewhere; and on x86-64 processors that have AVX, one AVX register
+//! ([`GroupAvx`], for code compiled with that feature).
 
 use super::LANES;
 
@@ -9,6 +10,11 @@ use super::LANES;
 use core::arch::x86_64::{
     __m128d, _mm_add_pd, _mm_cvtsd_f64, _mm_loadu_pd, _mm_max_pd, _mm_min_pd, _mm_mul_pd,
     _mm_set1_pd, _mm_setzero_pd, _mm_unpackhi_pd,
+};
+#[cfg(target_arch = "x86_64")]
+use core::arch::x86_64::{
+    __m256d, _mm256_add_pd, _mm256_loadu_pd, _mm256_max_pd, _mm256_min_pd, _mm256_mul_pd,
+    _mm256_set1_pd, _mm256_setzero_pd, _mm256_storeu_pd,
 };
 
 /// Four samples: lanes 0 and 1 in the first register, 2 and 3 in the second.
@@ -70,6 +76,76 @@ impl Group {
         let lane = |r: __m128d| unsafe { [_mm_cvtsd_f64(r), _mm_cvtsd_f64(_mm_unpackhi_pd(r, r))] };
         let ([a, b], [c, d]) = (lane(self.0), lane(self.1));
         [a, b, c, d]
+    }
+}
+
+/// Four samples in one AVX register, lane `l` the same as [`Group`]'s: its functions may
+/// only run where AVX is (they are compiled for it).
+#[cfg(target_arch = "x86_64")]
+#[derive(Clone, Copy)]
+pub(super) struct GroupAvx(__m256d);
+
+#[cfg(target_arch = "x86_64")]
+impl GroupAvx {
+    /// Every lane +0.
+    #[inline]
+    #[target_feature(enable = "avx")]
+    pub(super) fn zero() -> GroupAvx {
+        GroupAvx(_mm256_setzero_pd())
+    }
+
+    /// Every lane `v`.
+    #[inline]
+    #[target_feature(enable = "avx")]
+    pub(super) fn splat(v: f64) -> GroupAvx {
+        GroupAvx(_mm256_set1_pd(v))
+    }
+
+    /// The values `v[i..i + LANES]`.
+    #[inline]
+    #[target_feature(enable = "avx")]
+    pub(super) fn load(v: &[f64], i: usize) -> GroupAvx {
+        let v = &v[i..i + LANES];
+        // SAFETY: `v` holds the four values read.
+        GroupAvx(unsafe { _mm256_loadu_pd(v.as_ptr()) })
+    }
+
+    /// Lane-wise `if a < b { a } else { b }` (`vminpd`).
+    #[inline]
+    #[target_feature(enable = "avx")]
+    pub(super) fn min(self, b: GroupAvx) -> GroupAvx {
+        GroupAvx(_mm256_min_pd(self.0, b.0))
+    }
+
+    /// Lane-wise `if a > b { a } else { b }` (`vmaxpd`).
+    #[inline]
+    #[target_feature(enable = "avx")]
+    pub(super) fn max(self, b: GroupAvx) -> GroupAvx {
+        GroupAvx(_mm256_max_pd(self.0, b.0))
+    }
+
+    /// Lane-wise `a + b`.
+    #[inline]
+    #[target_feature(enable = "avx")]
+    pub(super) fn add(self, b: GroupAvx) -> GroupAvx {
+        GroupAvx(_mm256_add_pd(self.0, b.0))
+    }
+
+    /// Lane-wise `a * b`.
+    #[inline]
+    #[target_feature(enable = "avx")]
+    pub(super) fn mul(self, b: GroupAvx) -> GroupAvx {
+        GroupAvx(_mm256_mul_pd(self.0, b.0))
+    }
+
+    /// The lanes.
+    #[inline]
+    #[target_feature(enable = "avx")]
+    pub(super) fn lanes(self) -> [f64; LANES] {
+        let mut out = [0.0; LANES];
+        // SAFETY: `out` has room for the four values written.
+        unsafe { _mm256_storeu_pd(out.as_mut_ptr(), self.0) };
+        out
     }
 }
 
