@@ -22,7 +22,7 @@
 //! is a few table reads per fired term, whatever the resolution.
 //!
 //! A fired set outside this shape (a term not unimodal, three terms overlapping, a term
-//! inside another) is left to the sequential sums ([`RunSums::sums`] returns `None`).
+//! inside another) is left to the lane-wise sums ([`RunSums::sums`] returns `None`).
 
 /// A straight line `at_zero + slope · i` in the sample index `i`, through an edge's end
 /// samples: only a guess of where a value is reached (NaN for an edge of one sample,
@@ -99,7 +99,7 @@ impl Sums {
 }
 
 /// Largest cumulative tables of one output, in bytes (256 kB): beyond, the output keeps
-/// the sequential sums only, so that the plan's budget is not spent on them.
+/// the lane-wise sums only, so that the plan's budget is not spent on them.
 const MAX_RUN_TABLE_BYTES: usize = 1 << 18;
 
 /// An output's terms as runs sum them (see the module documentation).
@@ -161,6 +161,8 @@ impl RunSums {
     /// The sums over every sample of the fired terms (bit `t` of `fired`, degree
     /// `degrees[t]`, which it sets back to 0), or `None`, touching nothing, when the fired
     /// set is not of the shape the runs need (the caller then sums sample by sample).
+    /// `rows` holds one row per term, all of one length (the lane-wise sums' padded
+    /// rows).
     #[inline]
     pub(in super::super) fn sums(
         &self,
