@@ -6,11 +6,11 @@
 //!   models/paper-fuzzy-pid.fcl (`COG`, RESOLUTION 100) and
 //!   models/paper-fuzzy-pid-exact.fcl (the same controller with `COG_EXACT`; `fcl compile`
 //!   has no option to change a defuzzifier, so the variant is that file, not text derived
-//!   here), in `double` and `float`, each with and without the per-cell plan
-//!   (`--cell-plan`). The files are compiled by the `cc` crate at `-O2` under the
+//!   here), in `double` and `float`, each without and with the per-cell plan, as tables
+//!   (`--cell-plan`) and unrolled (`--unroll`). The files are compiled by the `cc` crate at `-O2` under the
 //!   backend's documented flags (`-std=c99 -Wall -Wextra -Werror -pedantic -Wconversion
 //!   -Wshadow`, docs/backends.md), so a warning fails the build. Each variant's function
-//!   block is renamed before generation (`paper_<variant>`) so that the eight modules'
+//!   block is renamed before generation (`paper_<variant>`) so that the twelve modules'
 //!   symbols do not collide in one library; the name is only the identifier prefix.
 //!   `OUT_DIR/c_modules.rs` declares them for Rust, with each one's stated bound.
 //! - **FLL** of models/paper-fuzzy-pid.fcl (as `fcl convert` writes it: desugared, every
@@ -35,6 +35,8 @@ struct Variant {
     name: &'static str,
     number: NumberType,
     cell_plan: bool,
+    /// The per-cell plan unrolled (`--unroll`) rather than as tables.
+    unroll: bool,
 }
 
 const VARIANTS: &[Variant] = &[
@@ -43,48 +45,84 @@ const VARIANTS: &[Variant] = &[
         name: "cog_exact_f64",
         number: NumberType::F64,
         cell_plan: false,
+        unroll: false,
     },
     Variant {
         model: "paper-fuzzy-pid-exact.fcl",
         name: "cog_exact_f64_cells",
         number: NumberType::F64,
         cell_plan: true,
+        unroll: false,
     },
     Variant {
         model: "paper-fuzzy-pid-exact.fcl",
         name: "cog_exact_f32",
         number: NumberType::F32,
         cell_plan: false,
+        unroll: false,
     },
     Variant {
         model: "paper-fuzzy-pid-exact.fcl",
         name: "cog_exact_f32_cells",
         number: NumberType::F32,
         cell_plan: true,
+        unroll: false,
     },
     Variant {
         model: "paper-fuzzy-pid.fcl",
         name: "cog100_f64",
         number: NumberType::F64,
         cell_plan: false,
+        unroll: false,
     },
     Variant {
         model: "paper-fuzzy-pid.fcl",
         name: "cog100_f64_cells",
         number: NumberType::F64,
         cell_plan: true,
+        unroll: false,
     },
     Variant {
         model: "paper-fuzzy-pid.fcl",
         name: "cog100_f32",
         number: NumberType::F32,
         cell_plan: false,
+        unroll: false,
     },
     Variant {
         model: "paper-fuzzy-pid.fcl",
         name: "cog100_f32_cells",
         number: NumberType::F32,
         cell_plan: true,
+        unroll: false,
+    },
+    Variant {
+        model: "paper-fuzzy-pid-exact.fcl",
+        name: "cog_exact_f64_unrolled",
+        number: NumberType::F64,
+        cell_plan: false,
+        unroll: true,
+    },
+    Variant {
+        model: "paper-fuzzy-pid-exact.fcl",
+        name: "cog_exact_f32_unrolled",
+        number: NumberType::F32,
+        cell_plan: false,
+        unroll: true,
+    },
+    Variant {
+        model: "paper-fuzzy-pid.fcl",
+        name: "cog100_f64_unrolled",
+        number: NumberType::F64,
+        cell_plan: false,
+        unroll: true,
+    },
+    Variant {
+        model: "paper-fuzzy-pid.fcl",
+        name: "cog100_f32_unrolled",
+        number: NumberType::F32,
+        cell_plan: false,
+        unroll: true,
     },
 ];
 
@@ -126,6 +164,7 @@ fn generate_c(models: &Path, out: &Path) {
         let model_name = format!("models/{}", v.model);
         let mut options = RustOptions::new(Strategy::Exact, v.number, &model_name, &source);
         options.cell_plan = v.cell_plan;
+        options.unroll = v.unroll;
         let g = c::generate(&system, &options)
             .unwrap_or_else(|e| panic!("cannot generate C for {}: {e}", v.name));
         let c_file = dir.join(format!("{}.c", g.prefix));
@@ -151,7 +190,9 @@ fn declare(rust: &mut String, v: &Variant, g: &c::GeneratedC, inputs: usize, out
     } else {
         "Centroid 100 (`COG`)"
     };
-    let plan = if v.cell_plan {
+    let plan = if v.unroll {
+        ", with the per-cell plan unrolled (`--unroll`)"
+    } else if v.cell_plan {
         ", with the per-cell plan (`--cell-plan`)"
     } else {
         ""

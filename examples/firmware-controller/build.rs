@@ -1,7 +1,8 @@
 //! Compiles models/paper-fuzzy-pid.fcl to Rust at build time, once per strategy and
 //! number type the crate uses, into `OUT_DIR`; and models/paper-fuzzy-pid-exact.fcl (the
 //! same controller with the analytic centroid) in `f64`. The two `f64` exact modules are
-//! also written with the per-cell plan (`fcl compile --cell-plan`), `*_cells.rs`.
+//! also written with the per-cell plan (`fcl compile --cell-plan`), `*_cells.rs`, and
+//! unrolled (`fcl compile --unroll`), `*_unrolled.rs`.
 
 use std::path::PathBuf;
 
@@ -23,6 +24,12 @@ fn main() {
         ("exact_f64.rs", Strategy::Exact, NumberType::F64, false),
         ("exact_f64_cells.rs", Strategy::Exact, NumberType::F64, true),
         (
+            "exact_f64_unrolled.rs",
+            Strategy::Exact,
+            NumberType::F64,
+            true,
+        ),
+        (
             "exact_q16_16.rs",
             Strategy::Exact,
             NumberType::Q16_16,
@@ -40,6 +47,7 @@ fn main() {
     ] {
         let mut options = RustOptions::new(strategy, number, "models/paper-fuzzy-pid.fcl", &source);
         options.cell_plan = cell_plan;
+        options.unroll = file.ends_with("_unrolled.rs");
         let generated =
             generate(&system, &options).unwrap_or_else(|e| panic!("cannot generate {file}: {e}"));
         std::fs::write(out.join(file), generated.code).expect("write OUT_DIR");
@@ -55,6 +63,7 @@ fn main() {
     for (file, cell_plan) in [
         ("cog_exact_f64.rs", false),
         ("cog_exact_f64_cells.rs", true),
+        ("cog_exact_f64_unrolled.rs", true),
     ] {
         let mut options = RustOptions::new(
             Strategy::Exact,
@@ -63,6 +72,7 @@ fn main() {
             &source,
         );
         options.cell_plan = cell_plan;
+        options.unroll = file.ends_with("_unrolled.rs");
         let generated =
             generate(&system, &options).unwrap_or_else(|e| panic!("cannot generate {file}: {e}"));
         std::fs::write(out.join(file), generated.code).expect("write OUT_DIR");

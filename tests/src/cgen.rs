@@ -361,20 +361,29 @@ fn c_per_cell_path_matches_at_breaks_range_ends_infinities_and_nan() {
         return;
     }
     let dir = tempfile::tempdir().expect("temp dir");
-    let pts = cell_edge_points();
     for (label, path) in [("cog100", MODEL), ("cog_exact", EXACT_MODEL)] {
         let (source, system) = model(path);
+        // The edge points and 10 000 seeded ones inside the box, where the unrolled
+        // form's pairs of wide cells answer.
+        let mut pts = cell_edge_points();
+        pts.extend(harness_points(&system).0);
         let exact = engine_outputs(&system, &pts);
-        for number in [NumberType::F64, NumberType::F32] {
+        for (number, unroll) in [NumberType::F64, NumberType::F32]
+            .into_iter()
+            .flat_map(|n| [(n, false), (n, true)])
+        {
             let mut options = RustOptions::new(Strategy::Exact, number, path, &source);
-            options.cell_plan = true;
+            options.cell_plan = !unroll;
+            options.unroll = unroll;
             let g = generate(&system, &options).expect("generated");
-            assert!(
-                g.source.contains("evaluate_cells("),
-                "{label}: no per-cell path"
-            );
-            let name = format!("cells {label} {}", number.name());
-            let sub = dir.path().join(format!("{label}_{}", number.name()));
+            let (form, entry) = if unroll {
+                ("unrolled", "evaluate_pairs(")
+            } else {
+                ("cells", "evaluate_cells(")
+            };
+            assert!(g.source.contains(entry), "{label}: no {form} path");
+            let name = format!("{form} {label} {}", number.name());
+            let sub = dir.path().join(format!("{form}_{label}_{}", number.name()));
             std::fs::create_dir(&sub).unwrap();
             std::fs::write(sub.join(format!("{}.h", g.prefix)), &g.header).unwrap();
             std::fs::write(sub.join(format!("{}.c", g.prefix)), &g.source).unwrap();

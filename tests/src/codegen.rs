@@ -998,21 +998,30 @@ fn point_budget_study() {
 #[test]
 fn per_cell_path_matches_at_breaks_range_ends_infinities_and_nan() {
     let dir = tempfile::tempdir().expect("temp dir");
-    let points = cell_edge_points();
-    assert!(points.len() >= 6000);
     for (label, path) in [("cog100", MODEL), ("cog_exact", EXACT_MODEL)] {
         let (source, system) = model(path);
+        // The edge points and 10 000 seeded ones inside the box, where the unrolled
+        // form's pairs of wide cells answer.
+        let mut points = cell_edge_points();
+        assert!(points.len() >= 6000);
+        points.extend(harness_points(&system).0);
         let exact = engine_outputs(&system, &points);
-        for number in [NumberType::F64, NumberType::F32] {
+        for (number, unroll) in [NumberType::F64, NumberType::F32]
+            .into_iter()
+            .flat_map(|n| [(n, false), (n, true)])
+        {
             let mut options = RustOptions::new(Strategy::Exact, number, path, &source);
-            options.cell_plan = true;
+            options.cell_plan = !unroll;
+            options.unroll = unroll;
             let g = generate(&system, &options).expect("generated");
-            assert!(
-                g.code.contains("fn evaluate_cells("),
-                "{label}: no per-cell path"
-            );
-            let name = format!("cells {label} {}", number.name());
-            let sub = dir.path().join(format!("{label}_{}", slug(number)));
+            let (form, entry) = if unroll {
+                ("unrolled", "fn evaluate_pairs(")
+            } else {
+                ("cells", "fn evaluate_cells(")
+            };
+            assert!(g.code.contains(entry), "{label}: no {form} path");
+            let name = format!("{form} {label} {}", number.name());
+            let sub = dir.path().join(format!("{form}_{label}_{}", slug(number)));
             check_compiled(&sub, &name, &g, &points, None, number);
             if label == "cog_exact" && number == NumberType::F64 {
                 for (x, want) in points.iter().zip(&exact) {

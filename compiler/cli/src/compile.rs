@@ -27,6 +27,7 @@ Examples:
   fcl compile models/paper-fuzzy-pid.fcl --target rust --strategy table --float q15 -o lut_q15.rs
   fcl compile models/paper-fuzzy-pid.fcl --target c --float f32 -o gen/
   fcl compile models/paper-fuzzy-pid-exact.fcl --target c --cell-plan -o gen/
+  fcl compile models/paper-fuzzy-pid-exact.fcl --target rust --unroll -o gains_fast.rs
   fcl compile models/paper-fuzzy-pid.fcl --target table --grid 33 -o gains.fclt
   fcl compile models/paper-fuzzy-pid.fcl --target table --max-error 1e-3 -o gains.fclt
   fcl compile models/paper-fuzzy-pid.fcl --target table --grid-kind breakpoints --grid 17 -o bp.fclt
@@ -76,6 +77,14 @@ pub struct Args {
     /// not qualify (docs/backends.md).
     #[arg(long)]
     cell_plan: bool,
+    /// Rust and C, exact strategy, f32/f64: the per-cell plan unrolled, straight-line code
+    /// for each pair of wide input cells and no firing tables (the cells around the terms'
+    /// vertices take the general path). Fastest, same numbers; its cost is code, about
+    /// 90 kB for the paper's system (the header states the pairs, firings and slot sums);
+    /// refused above a size limit, ignored when the system does not qualify
+    /// (docs/backends.md).
+    #[arg(long)]
+    unroll: bool,
     /// Which FUNCTION_BLOCK when the file has several (default: the first).
     #[arg(long, value_name = "NAME")]
     block: Option<String>,
@@ -198,6 +207,7 @@ fn compile(args: &Args) -> Result<String, Failure> {
             let mut options = RustOptions::new(strategy, args.number, &name, &source);
             options.seed = args.seed;
             options.cell_plan = args.cell_plan;
+            options.unroll = args.unroll;
             let written = if args.target == Target::C {
                 write_c(args, &mut outputs, &name, &system, &options)?
             } else {

@@ -1,8 +1,8 @@
 //! The forms the comparison bench times compute the same system, on the bench's own
 //! points, so that the bench cannot silently compare different controllers:
 //!
-//! - exact centroid: generated C in `double` (both paths) and the generated Rust equal the
-//!   engine bit for bit (the backends' stated bound is 0);
+//! - exact centroid: generated C in `double` (every path: general, tables, unrolled) and
+//!   the generated Rust equal the engine bit for bit (the backends' stated bound is 0);
 //! - Centroid 100: generated C in `double` equals the generated Rust bit for bit (one plan,
 //!   docs/backends.md), and both lie within the generator's stated bound of the engine;
 //! - `float` C: within its stated bound of the engine;
@@ -10,7 +10,10 @@
 //!   tolerance for FLL models (`fcl_compiler::conformance::FLD_TOLERANCE`) of the engine.
 
 use fcl_codegen_bench::{Centroid, c, engine, points, points_f32};
-use fcl_firmware_controller::{cog_exact_f64, cog_exact_f64_cells, exact_f64, exact_f64_cells};
+use fcl_firmware_controller::{
+    cog_exact_f64, cog_exact_f64_cells, cog_exact_f64_unrolled, exact_f64, exact_f64_cells,
+    exact_f64_unrolled,
+};
 use fcl_runtime::fuzzy::Engine;
 
 /// The engine's outputs at every point.
@@ -89,6 +92,18 @@ fn exact_centroid_forms_equal_the_engine_bit_for_bit() {
         &want,
         cog_exact_f64_cells::evaluate,
     );
+    assert_bits(
+        "c f64 unrolled",
+        &pts,
+        &want,
+        c::cog_exact_f64_unrolled::evaluate,
+    );
+    assert_bits(
+        "rust f64 unrolled",
+        &pts,
+        &want,
+        cog_exact_f64_unrolled::evaluate,
+    );
 }
 
 #[test]
@@ -103,6 +118,18 @@ fn centroid_100_c_equals_the_generated_rust_and_both_are_within_the_bound() {
         c::cog100_f64_cells::evaluate,
     );
     assert_bits("rust f64 cell plan", &pts, &rust, exact_f64_cells::evaluate);
+    assert_bits(
+        "c f64 unrolled",
+        &pts,
+        &rust,
+        c::cog100_f64_unrolled::evaluate,
+    );
+    assert_bits(
+        "rust f64 unrolled",
+        &pts,
+        &rust,
+        exact_f64_unrolled::evaluate,
+    );
     let want = reference(&mut engine(Centroid::Sampled100), &pts);
     assert_within("rust f64", &pts, &want, &rust, &c::cog100_f64::BOUND);
 }
@@ -138,6 +165,18 @@ fn float_c_is_within_its_stated_bound_of_the_engine() {
             "c f32 COG cell plan",
             c::cog100_f32_cells::evaluate,
             c::cog100_f32_cells::BOUND,
+        ),
+        (
+            Centroid::Exact,
+            "c f32 COG_EXACT unrolled",
+            c::cog_exact_f32_unrolled::evaluate,
+            c::cog_exact_f32_unrolled::BOUND,
+        ),
+        (
+            Centroid::Sampled100,
+            "c f32 COG unrolled",
+            c::cog100_f32_unrolled::evaluate,
+            c::cog100_f32_unrolled::BOUND,
         ),
     ] {
         let want = reference(&mut engine(centroid), &seen);

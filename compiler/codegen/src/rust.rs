@@ -127,6 +127,10 @@ pub struct RustOptions {
     /// Emit the per-cell plan ([`plan::cells`]) when the system qualifies: faster on the
     /// host, but its tables cost flash (78 kB for the paper's system), so firmware opts in.
     pub cell_plan: bool,
+    /// Emit the per-cell plan unrolled ([`plan::unrolled`]): straight-line code per pair
+    /// of wide cells, no firing tables; faster than [`RustOptions::cell_plan`], its cost
+    /// is code (the header's memory line states how much). Wins over `cell_plan`.
+    pub unroll: bool,
 }
 
 impl RustOptions {
@@ -140,6 +144,7 @@ impl RustOptions {
             seed: 2018,
             random_points: 50_000,
             cell_plan: false,
+            unroll: false,
         }
     }
 }
@@ -357,6 +362,30 @@ pub(crate) struct Prepared {
 /// # Errors
 /// When the system uses a feature the backends do not generate (named in the message),
 /// or a constant the number type cannot represent.
+/// Marks `plan`'s per-cell plan, if it has one, for the unrolled form, or refuses when
+/// its code would exceed [`plan::unrolled::MAX_UNROLLED_OPS`].
+fn unroll(plan: &mut Plan<f64>) -> Result<(), Unsupported> {
+    let outputs = plan.outputs.len();
+    let Some(cells) = plan.cells.as_deref_mut() else {
+        return Ok(());
+    };
+    let pairs = plan::unrolled::unrolled_pairs(cells, outputs);
+    let size = plan::unrolled::unrolled_size(cells, &pairs);
+    if size.ops() > plan::unrolled::MAX_UNROLLED_OPS {
+        return Err(Unsupported(format!(
+            "--unroll: {} pairs of cells with {} firings and {} slot sums is {} operations of \
+             straight-line code, above the limit of {}; use --cell-plan (tables) instead",
+            size.pairs,
+            size.firings,
+            size.slots,
+            size.ops(),
+            plan::unrolled::MAX_UNROLLED_OPS
+        )));
+    }
+    cells.form = plan::cells::CellForm::Unrolled;
+    Ok(())
+}
+
 pub(crate) fn prepare(
     system: &FuzzySystem,
     options: &RustOptions,
@@ -375,7 +404,9 @@ pub(crate) fn prepare(
     let program = match &options.strategy {
         Strategy::Exact => {
             let mut plan = Plan::lower(system)?;
-            if !options.cell_plan {
+            if options.unroll {
+                unroll(&mut plan)?;
+            } else if !options.cell_plan {
                 plan.cells = None;
             }
             Program::Exact(plan)
@@ -651,7 +682,13 @@ pub(crate) fn header(
             Strategy::Table(t) => format!("table ({})", table_options(t)),
         },
         o.number.name(),
-        if o.cell_plan { " --cell-plan" } else { "" }
+        if o.unroll {
+            " --unroll"
+        } else if o.cell_plan {
+            " --cell-plan"
+        } else {
+            ""
+        }
     );
     let grid_text = vec![grid.to_string(); system.inputs.len()].join("x");
     let _ = writeln!(
@@ -686,10 +723,14 @@ pub(crate) fn header(
         .map(|(v, e)| format!("{} <= {e:e}", v.name))
         .collect();
     let _ = writeln!(h, "//          {}", b.join(", "));
-    let plan = if fp.plan_bytes > 0 {
-        format!(" ({} of them the per-cell plan)", fp.plan_bytes)
-    } else {
-        String::new()
+    let plan = match (fp.unrolled, fp.plan_bytes) {
+        (Some(u), bytes) => format!(
+            " ({bytes} of them the cell breaks) and the unrolled per-cell path's code: {} pairs \
+             of cells, {} firings, {} slot sums",
+            u.pairs, u.firings, u.slots
+        ),
+        (None, 0) => String::new(),
+        (None, bytes) => format!(" ({bytes} of them the per-cell plan)"),
     };
     let _ = writeln!(
         h,

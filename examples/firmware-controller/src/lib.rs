@@ -51,6 +51,19 @@ pub mod cog_exact_f64_cells {
     include!(concat!(env!("OUT_DIR"), "/cog_exact_f64_cells.rs"));
 }
 
+/// [`exact_f64`] with the per-cell plan unrolled (`fcl compile --unroll`): the same
+/// numbers, straight-line code per pair of wide cells instead of the tables.
+#[allow(clippy::all, clippy::pedantic, dead_code)]
+pub mod exact_f64_unrolled {
+    include!(concat!(env!("OUT_DIR"), "/exact_f64_unrolled.rs"));
+}
+
+/// [`cog_exact_f64`] with the per-cell plan unrolled (`fcl compile --unroll`).
+#[allow(clippy::all, clippy::pedantic, dead_code)]
+pub mod cog_exact_f64_unrolled {
+    include!(concat!(env!("OUT_DIR"), "/cog_exact_f64_unrolled.rs"));
+}
+
 /// Which generated controller stands in for the interpreted `corner_gains`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Firmware {

@@ -6,7 +6,10 @@
 use std::hint::black_box;
 
 use fcl_codegen_bench::{Centroid, c, engine, points, points_f32};
-use fcl_firmware_controller::{cog_exact_f64, cog_exact_f64_cells, exact_f64, exact_f64_cells};
+use fcl_firmware_controller::{
+    cog_exact_f64, cog_exact_f64_cells, cog_exact_f64_unrolled, exact_f64, exact_f64_cells,
+    exact_f64_unrolled,
+};
 
 /// One form of the controller.
 pub struct Case {
@@ -56,23 +59,53 @@ pub fn cases(centroid: Centroid) -> Vec<Case> {
                 pts.clone(),
                 cog_exact_f64_cells::evaluate,
             ),
+            over(
+                "rust f64 unrolled",
+                pts.clone(),
+                cog_exact_f64_unrolled::evaluate,
+            ),
             over("c f64", pts.clone(), c::cog_exact_f64::evaluate),
-            over("c f64 cell plan", pts, c::cog_exact_f64_cells::evaluate),
+            over(
+                "c f64 cell plan",
+                pts.clone(),
+                c::cog_exact_f64_cells::evaluate,
+            ),
+            over("c f64 unrolled", pts, c::cog_exact_f64_unrolled::evaluate),
             over("c f32", pts32.clone(), c::cog_exact_f32::evaluate),
-            over("c f32 cell plan", pts32, c::cog_exact_f32_cells::evaluate),
+            over(
+                "c f32 cell plan",
+                pts32.clone(),
+                c::cog_exact_f32_cells::evaluate,
+            ),
+            over("c f32 unrolled", pts32, c::cog_exact_f32_unrolled::evaluate),
         ]),
         Centroid::Sampled100 => {
             cases.extend([
                 over("rust f64", pts.clone(), exact_f64::evaluate),
                 over("rust f64 cell plan", pts.clone(), exact_f64_cells::evaluate),
+                over(
+                    "rust f64 unrolled",
+                    pts.clone(),
+                    exact_f64_unrolled::evaluate,
+                ),
                 over("c f64", pts.clone(), c::cog100_f64::evaluate),
                 over(
                     "c f64 cell plan",
                     pts.clone(),
                     c::cog100_f64_cells::evaluate,
                 ),
+                over(
+                    "c f64 unrolled",
+                    pts.clone(),
+                    c::cog100_f64_unrolled::evaluate,
+                ),
                 over("c f32", pts32.clone(), c::cog100_f32::evaluate),
-                over("c f32 cell plan", pts32, c::cog100_f32_cells::evaluate),
+                over(
+                    "c f32 cell plan",
+                    pts32.clone(),
+                    c::cog100_f32_cells::evaluate,
+                ),
+                over("c f32 unrolled", pts32, c::cog100_f32_unrolled::evaluate),
             ]);
             cases.extend(fuzzylite_case(pts));
         }

@@ -5,6 +5,7 @@
 
 mod cells;
 mod fixed_exact;
+mod unrolled;
 
 use std::collections::BTreeSet;
 use std::fmt::Write;
@@ -15,6 +16,7 @@ use fcl_runtime::fuzzy::{FuzzySystem, SNorm, TNorm};
 use super::{CArith, Parts, interface_type, prelude};
 use crate::rust::Prepared;
 use crate::rust::emit::{Footprint, Io, q15_shift};
+use crate::rust::plan::cells::CellForm;
 use crate::rust::plan::{Cond, InputTerm, Method, Plan, PlanHedge, Shape, TsValue};
 
 /// The interface of a module, the same for both strategies: the header's declarations
@@ -295,7 +297,10 @@ pub fn module<A: CArith>(plan: &Plan<A::T>, io: &Io, api: &Api, one: A::T) -> Pa
         }
     }
     if let Some(c) = crate::rust::emit::per_cell::<A>(plan, io) {
-        e.cells(c, one);
+        match c.form {
+            CellForm::Tables => e.cells(c, one),
+            CellForm::Unrolled => e.unrolled(c),
+        }
     }
     e.evaluate(io, api, one);
     if let Io::Q15 { .. } = io {
@@ -385,7 +390,10 @@ impl<A: CArith> Emitter<'_, A> {
             let _ = writeln!(o, "    const F x{i} = {x};");
         }
         if let Some(c) = crate::rust::emit::per_cell::<A>(p, io) {
-            o.push_str(&cells::dispatch(c));
+            o.push_str(&match c.form {
+                CellForm::Tables => cells::dispatch(c),
+                CellForm::Unrolled => unrolled::dispatch(c),
+            });
         }
         for (i, v) in p.inputs.iter().enumerate() {
             let _ = writeln!(

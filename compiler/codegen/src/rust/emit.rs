@@ -8,10 +8,12 @@
 
 pub(crate) mod cells;
 pub mod fixed_exact;
+mod unrolled;
 
 use std::fmt::Write;
 
 use super::arith::Arith;
+use super::plan::cells::CellForm;
 use super::plan::{Cond, InputTerm, Method, Plan, PlanHedge, Shape, TsValue};
 use fcl_runtime::fuzzy::exact_pairwise::{Lens, Trapezoid};
 use fcl_runtime::fuzzy::{SNorm, TNorm};
@@ -134,6 +136,8 @@ pub struct Footprint {
     pub stack_bytes: usize,
     /// Of `const_bytes`, the per-cell plan's tables (0 without one).
     pub plan_bytes: usize,
+    /// The unrolled per-cell path's size, when the module has one (`--unroll`).
+    pub unrolled: Option<super::plan::unrolled::UnrolledSize>,
 }
 
 struct Emitter<'a, A: Arith> {
@@ -158,7 +162,10 @@ pub fn module<A: Arith>(plan: &Plan<A::T>, io: &Io, one: A::T) -> (String, Footp
     e.evaluate(io, one, cells);
     if let Some(c) = cells {
         let size = e.size();
-        let code = cells::module::<A>(plan, c, size, one, &mut e.footprint);
+        let code = match c.form {
+            CellForm::Tables => cells::module::<A>(plan, c, size, one, &mut e.footprint),
+            CellForm::Unrolled => unrolled::module::<A>(plan, c, size, &mut e.footprint),
+        };
         e.out.push_str(&code);
     }
     for (o, out) in plan.outputs.iter().enumerate() {
@@ -305,7 +312,10 @@ impl<A: Arith> Emitter<'_, A> {
             let _ = writeln!(o, "    let x{i}: F = {x};");
         }
         if let Some(c) = cells {
-            o.push_str(&cells::dispatch(c));
+            o.push_str(&match c.form {
+                CellForm::Tables => cells::dispatch(c),
+                CellForm::Unrolled => unrolled::dispatch(c),
+            });
         }
         for (i, v) in p.inputs.iter().enumerate() {
             let _ = writeln!(

@@ -157,6 +157,27 @@ impl<A: CArith> Emitter<'_, A> {
         let _ = writeln!(o);
     }
 
+    /// The two inputs' cell breaks `B0`, `B1`, which `rt_cell_of` searches.
+    pub(super) fn cell_breaks(&mut self, cells: &CellPlan<A::T>) {
+        let plan = self.plan;
+        let o = &mut self.consts;
+        for (k, axis) in cells.axes.iter().enumerate() {
+            let v = &plan.inputs[axis.input];
+            let breaks: Vec<String> = axis.breaks.iter().map(|&b| A::c_literal(b)).collect();
+            let _ = writeln!(
+                o,
+                "/* `{}`'s cell breaks: ends of its terms' zero intervals, ascending. */",
+                v.name
+            );
+            let _ = writeln!(
+                o,
+                "static const F B{k}[{}] = {{{}}};",
+                breaks.len(),
+                breaks.join(", ")
+            );
+        }
+    }
+
     fn cell_tables(&mut self, cells: &CellPlan<A::T>, one: A::T) {
         let plan = self.plan;
         let weighted = cells.weighted();
@@ -175,20 +196,10 @@ impl<A: CArith> Emitter<'_, A> {
             o,
             "typedef struct {{ uint8_t a, b, out, term;{weight} }} cell_firing;"
         );
+        self.cell_breaks(cells);
+        let o = &mut self.consts;
         for (k, axis) in cells.axes.iter().enumerate() {
             let v = &plan.inputs[axis.input];
-            let breaks: Vec<String> = axis.breaks.iter().map(|&b| A::c_literal(b)).collect();
-            let _ = writeln!(
-                o,
-                "/* `{}`'s cell breaks: ends of its terms' zero intervals, ascending. */",
-                v.name
-            );
-            let _ = writeln!(
-                o,
-                "static const F B{k}[{}] = {{{}}};",
-                breaks.len(),
-                breaks.join(", ")
-            );
             let width = axis.width();
             let _ = writeln!(
                 o,

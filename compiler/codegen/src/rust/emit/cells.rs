@@ -259,6 +259,25 @@ fn evaluate_cells<A: Arith>(o: &mut String, plan: &Plan<A::T>, cells: &CellPlan<
     let _ = writeln!(o);
 }
 
+/// The two inputs' cell breaks `B0`, `B1`, which `rt::cell_of` searches.
+pub(crate) fn breaks<A: Arith>(o: &mut String, plan: &Plan<A::T>, cells: &CellPlan<A::T>) {
+    for (k, axis) in cells.axes.iter().enumerate() {
+        let v = &plan.inputs[axis.input];
+        let _ = writeln!(
+            o,
+            "/// `{}`'s cell breaks: ends of its terms' zero intervals, ascending.",
+            v.name
+        );
+        let breaks: Vec<String> = axis.breaks.iter().map(|&b| lit::<A>(b)).collect();
+        let _ = writeln!(
+            o,
+            "const B{k}: [F; {}] = [{}];",
+            breaks.len(),
+            breaks.join(", ")
+        );
+    }
+}
+
 fn tables<A: Arith>(o: &mut String, plan: &Plan<A::T>, cells: &CellPlan<A::T>, one: A::T) {
     let weighted = cells.weighted();
     let _ = writeln!(
@@ -280,20 +299,9 @@ fn tables<A: Arith>(o: &mut String, plan: &Plan<A::T>, cells: &CellPlan<A::T>, o
     }
     let _ = writeln!(o, "}}");
     let _ = writeln!(o);
+    breaks::<A>(o, plan, cells);
     for (k, axis) in cells.axes.iter().enumerate() {
         let v = &plan.inputs[axis.input];
-        let _ = writeln!(
-            o,
-            "/// `{}`'s cell breaks: ends of its terms' zero intervals, ascending.",
-            v.name
-        );
-        let breaks: Vec<String> = axis.breaks.iter().map(|&b| lit::<A>(b)).collect();
-        let _ = writeln!(
-            o,
-            "const B{k}: [F; {}] = [{}];",
-            breaks.len(),
-            breaks.join(", ")
-        );
         let width = axis.width();
         let _ = writeln!(
             o,

@@ -93,6 +93,19 @@ pub struct CellPlan<T> {
     pub pairs: Vec<Vec<Firing<T>>>,
     /// Most terms of one output: the width of the degree matrix.
     pub terms: usize,
+    /// How the module prints the plan.
+    pub form: CellForm,
+}
+
+/// How a module prints its per-cell plan.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum CellForm {
+    /// Const tables (listings, pair offsets, firings) read by one loop (`--cell-plan`).
+    #[default]
+    Tables,
+    /// Straight-line code per pair of wide cells, the other pairs on the general path
+    /// (`--unroll`, [`super::unrolled`]).
+    Unrolled,
 }
 
 impl CellPlan<f64> {
@@ -145,6 +158,7 @@ impl CellPlan<f64> {
             pairs: Vec::new(),
             terms,
             axes,
+            form: CellForm::Tables,
         };
         for c0 in 0..plan.axes[0].listed.len() {
             for c1 in 0..plan.axes[1].listed.len() {
@@ -222,6 +236,7 @@ impl CellPlan<f64> {
             axes: [axis(&self.axes[0])?, axis(&self.axes[1])?],
             pairs,
             terms: self.terms,
+            form: self.form,
         })
     }
 }

@@ -1,0 +1,145 @@
+//! The unrolled form of the per-cell plan (`--unroll`): which pairs of input cells get
+//! their own straight-line code, and what that code computes, shared by the Rust and the
+//! C emitters (`rust/emit/unrolled.rs`, `c/emit/unrolled.rs`), so that both print the same
+//! operations.
+//!
+//! A pair is unrolled when both of its cells are open intervals whose listed memberships
+//! each take one branch of their formula throughout ([`Axis::pieces`]): the wide cells
+//! between the terms' vertices, where nearly every input lands. Its code computes the
+//! memberships its firings read (in `f64` by their [`fcl_runtime::fuzzy::cells::Piece`],
+//! constants folded; in `f32` by the general formulas), the firings in rule order into one
+//! local per fired slot (output, term), and per output only the slots that can fire there,
+//! in slot order, through the prelude's closed-form slot sums. Every other pair (a cell
+//! around a vertex, within its tolerance band, or an input exactly on a break) takes the
+//! module's general path, so no firing table is stored.
+//!
+//! Same bits as the general path: the operations are the tabled per-cell path's
+//! ([`super::cells`]) on the same operands; a slot that cannot fire in the pair has degree
+//! `+0`, and the closed form's term for a zero degree adds nothing and only resets the
+//! previous degree, which the code does explicitly at every gap between the pair's slots.
+
+use super::cells::{Axis, CellPlan, Firing};
+
+/// Most firings plus slot sums the unrolled code may hold: each is a few instructions
+/// (a conjunction, a firing test and a maximum; a slot's closed-form term, about 40
+/// instructions once inlined), so the limit keeps the code near 256 KiB of x86-64 at
+/// `-O2` (the paper's system, 100 pairs, 1 200 firings and 700 slot sums, takes about a
+/// tenth of that budget; docs/backends.md). Above it, `--unroll` is refused.
+pub const MAX_UNROLLED_OPS: usize = 8192;
+
+/// How much unrolled code a module has, known before it is printed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct UnrolledSize {
+    /// Pairs of cells with their own code.
+    pub pairs: usize,
+    /// Rule firings over all those pairs.
+    pub firings: usize,
+    /// Closed-form (or sampled) slot terms over all those pairs and outputs.
+    pub slots: usize,
+}
+
+impl UnrolledSize {
+    /// Firings plus slot sums, the figure [`MAX_UNROLLED_OPS`] limits.
+    pub fn ops(&self) -> usize {
+        self.firings + self.slots
+    }
+}
+
+/// One pair of cells with its own straight-line code.
+#[derive(Clone, Debug, PartialEq)]
+pub struct UnrolledPair {
+    /// The pair's index in [`CellPlan::pairs`]: `c0 * cells1 + c1`, the dispatch's key.
+    pub index: usize,
+    /// The two cells.
+    pub cells: [usize; 2],
+    /// Per input, the positions in its cell's listing that the firings read, ascending.
+    pub read: [Vec<usize>; 2],
+    /// Per output, the terms that some firing of the pair raises, ascending.
+    pub slots: Vec<Vec<usize>>,
+}
+
+impl UnrolledPair {
+    /// Per output, the slot runs: the slots in order, split wherever a term between two
+    /// of them cannot fire in the pair (its degree is `+0`, so the closed form's previous
+    /// degree restarts at 0 there).
+    pub fn runs(&self, output: usize) -> Vec<&[usize]> {
+        let slots = &self.slots[output];
+        let mut runs = Vec::new();
+        let mut start = 0;
+        for i in 1..=slots.len() {
+            if i == slots.len() || slots[i] != slots[i - 1] + 1 {
+                runs.push(&slots[start..i]);
+                start = i;
+            }
+        }
+        runs
+    }
+}
+
+/// The firings of one rule in a pair: they share the conjunction of the same two
+/// memberships (and the weight), so the code computes its degree once.
+pub struct RuleFirings<'p, T> {
+    /// The rule's first firing (positions, weight, rule number).
+    pub first: &'p Firing<T>,
+    /// Every firing of the rule in the pair, in consequent order.
+    pub all: &'p [Firing<T>],
+}
+
+/// A pair's firings grouped by rule, in rule order.
+pub fn by_rule<T>(firings: &[Firing<T>]) -> Vec<RuleFirings<'_, T>> {
+    firings
+        .chunk_by(|x, y| x.rule == y.rule)
+        .map(|all| RuleFirings {
+            first: &all[0],
+            all,
+        })
+        .collect()
+}
+
+/// Whether cell `c` of `axis` is a wide cell: an open interval (even index) whose listed
+/// memberships all have a [`fcl_runtime::fuzzy::cells::Piece`].
+fn wide<T>(axis: &Axis<T>, c: usize) -> bool {
+    c.is_multiple_of(2) && axis.pieces.get(c).is_some_and(Option::is_some)
+}
+
+/// The pairs of `plan` that get their own code (see the module documentation), in
+/// dispatch order, with `outputs` outputs.
+pub fn unrolled_pairs<T>(plan: &CellPlan<T>, outputs: usize) -> Vec<UnrolledPair> {
+    let cells1 = plan.axes[1].listed.len();
+    let mut pairs = Vec::new();
+    for (index, firings) in plan.pairs.iter().enumerate() {
+        let cells = [index / cells1, index % cells1];
+        if !(wide(&plan.axes[0], cells[0]) && wide(&plan.axes[1], cells[1])) {
+            continue;
+        }
+        let mut read = [Vec::new(), Vec::new()];
+        let mut slots = vec![Vec::new(); outputs];
+        for f in firings {
+            read[0].push(f.a);
+            read[1].push(f.b);
+            if let Some(s) = slots.get_mut(f.output) {
+                s.push(f.term);
+            }
+        }
+        for list in read.iter_mut().chain(slots.iter_mut()) {
+            list.sort_unstable();
+            list.dedup();
+        }
+        pairs.push(UnrolledPair {
+            index,
+            cells,
+            read,
+            slots,
+        });
+    }
+    pairs
+}
+
+/// The size of the unrolled code of `pairs` (of `plan`).
+pub fn unrolled_size<T>(plan: &CellPlan<T>, pairs: &[UnrolledPair]) -> UnrolledSize {
+    UnrolledSize {
+        pairs: pairs.len(),
+        firings: pairs.iter().map(|p| plan.pairs[p.index].len()).sum(),
+        slots: pairs.iter().flat_map(|p| &p.slots).map(Vec::len).sum(),
+    }
+}
