@@ -681,14 +681,19 @@ fn fcl_compile_writes_the_module_and_prints_the_bound() {
     assert!(code.contains("pub fn evaluate(input: &[Num; 2]) -> [Num; 3]"));
 }
 
-/// `--cell-plan` is opt-in (its tables cost flash): without it the module has no per-cell
-/// path; with it the header records the option and the module carries `evaluate_cells`.
+/// `--cell-plan` and `--unroll` are opt-in (tables or code cost flash): without them the
+/// module has no per-cell path; with one the header records it and the module carries
+/// `evaluate_cells` (tables) or `evaluate_pairs` (unrolled), not the other.
 #[test]
 fn fcl_compile_emits_the_per_cell_plan_only_when_asked() {
     let dir = tempfile::tempdir().expect("temp dir");
     let model = workspace_root().join(EXACT_MODEL);
     let model = model.to_str().expect("utf-8 path");
-    for (flag, out_name) in [(None, "plain"), (Some("--cell-plan"), "cells")] {
+    for (flag, out_name) in [
+        (None, "plain"),
+        (Some("--cell-plan"), "cells"),
+        (Some("--unroll"), "unrolled"),
+    ] {
         let mut args = vec!["compile", model, "--target", "rust", "-o", out_name];
         args.extend(flag);
         let out = crate::cli::fcl(dir.path(), &args);
@@ -699,17 +704,19 @@ fn fcl_compile_emits_the_per_cell_plan_only_when_asked() {
         );
         let code = std::fs::read_to_string(dir.path().join(format!("{out_name}.rs")))
             .expect("module written");
-        assert_eq!(
-            code.contains("fn evaluate_cells("),
-            flag.is_some(),
-            "{out_name}: per-cell path present = {}",
-            code.contains("fn evaluate_cells(")
-        );
-        assert_eq!(
-            code.contains("--float f64 --cell-plan"),
-            flag.is_some(),
-            "header: {code:.400}"
-        );
+        for (entry, asked) in [
+            ("fn evaluate_cells(", Some("--cell-plan")),
+            ("fn evaluate_pairs(", Some("--unroll")),
+        ] {
+            assert_eq!(
+                code.contains(entry),
+                flag == asked,
+                "{out_name}: {entry} present = {}",
+                code.contains(entry)
+            );
+            let option = format!("--float f64 {}", asked.unwrap_or_default());
+            assert_eq!(code.contains(&option), flag == asked, "header: {code:.400}");
+        }
     }
 }
 
@@ -1039,4 +1046,48 @@ fn per_cell_path_matches_at_breaks_range_ends_infinities_and_nan() {
             }
         }
     }
+}
+
+/// `--unroll` refuses, saying why and what to use instead, a system whose unrolled code
+/// would exceed the stated limit (`MAX_UNROLLED_OPS`): two partitions of 25 terms and a
+/// full rule table give about 800 pairs of wide cells; without `--unroll` the same system
+/// is generated.
+#[test]
+fn unroll_refuses_above_its_code_size_limit() {
+    let names: Vec<String> = (0..25).map(|t| format!("T{t}")).collect();
+    let list = names.join(", ");
+    let mut rules = String::new();
+    for (i, a) in names.iter().enumerate() {
+        for (j, b) in names.iter().enumerate() {
+            let y = ["LO", "MID", "HI"][(i + j) % 3];
+            rules.push_str(&format!(
+                "    RULE r{i}_{j} : IF x IS {a} AND z IS {b} THEN y IS {y};\n"
+            ));
+        }
+    }
+    let source = format!(
+        "FUNCTION_BLOCK big\nVAR_INPUT\n  x : REAL;\n  z : REAL;\nEND_VAR\nVAR_OUTPUT\n  y : REAL;\nEND_VAR\n\
+         FUZZIFY x\n  RANGE := (-12 .. 12);\n  PARTITION := ({list});\nEND_FUZZIFY\n\
+         FUZZIFY z\n  RANGE := (-12 .. 12);\n  PARTITION := ({list});\nEND_FUZZIFY\n\
+         DEFUZZIFY y\n  RANGE := (-1 .. 1);\n  PARTITION := (LO, MID, HI);\n  METHOD : COG_EXACT;\n  ACCU : MAX;\n  DEFAULT := 0;\nEND_DEFUZZIFY\n\
+         RULEBLOCK rules\n  AND : MIN;\n  ACT : MIN;\n{rules}END_RULEBLOCK\nEND_FUNCTION_BLOCK\n"
+    );
+    let system = compile_source("big.fcl", &source)
+        .expect("the system compiles")
+        .systems
+        .remove(0);
+    let mut options = RustOptions::new(Strategy::Exact, NumberType::F64, "big.fcl", &source);
+    options.random_points = 100;
+    options.unroll = true;
+    let err = generate(&system, &options).expect_err("above the limit");
+    let text = err.to_string();
+    assert!(
+        text.contains("--unroll")
+            && text.contains("above the limit of 2048")
+            && text.contains("--cell-plan"),
+        "{text}"
+    );
+    options.unroll = false;
+    let g = generate(&system, &options).expect("the general path is generated");
+    assert!(!g.code.contains("fn evaluate_pairs("), "no unrolled path");
 }

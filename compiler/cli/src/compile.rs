@@ -80,7 +80,7 @@ pub struct Args {
     /// Rust and C, exact strategy, f32/f64: the per-cell plan unrolled, straight-line code
     /// for each pair of wide input cells and no firing tables (the cells around the terms'
     /// vertices take the general path). Fastest, same numbers; its cost is code, about
-    /// 90 kB for the paper's system (the header states the pairs, firings and slot sums);
+    /// 210 kB for the paper's system (the header states the pairs, firings and slot sums);
     /// refused above a size limit, ignored when the system does not qualify
     /// (docs/backends.md).
     #[arg(long)]

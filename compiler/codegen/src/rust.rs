@@ -404,9 +404,13 @@ pub(crate) fn prepare(
     let program = match &options.strategy {
         Strategy::Exact => {
             let mut plan = Plan::lower(system)?;
+            let tables_fit = plan
+                .cells
+                .as_ref()
+                .is_some_and(|c| c.bytes(8) <= plan::cells::MAX_PLAN_BYTES);
             if options.unroll {
                 unroll(&mut plan)?;
-            } else if !options.cell_plan {
+            } else if !(options.cell_plan && tables_fit) {
                 plan.cells = None;
             }
             Program::Exact(plan)

@@ -20,7 +20,10 @@
 //!   all under one conjunction, minimum or product (both map a zero membership to 0);
 //! - every output is a centroid (`COG` sampled or `COG_EXACT`) aggregated by maximum, with
 //!   at most 64 terms;
-//! - the tables fit in [`MAX_PLAN_BYTES`];
+//! - the indices fit the tables' integer types (`fits`); as tables
+//!   ([`CellForm::Tables`]) the plan must also fit in [`MAX_PLAN_BYTES`] (`rust::prepare`
+//!   drops it otherwise), unrolled it must stay under
+//!   [`super::unrolled::MAX_UNROLLED_OPS`] (else `--unroll` is refused);
 //! - the number type is `f32` or `f64` (the emitters' `per_cell`: fixed point keeps the
 //!   general path).
 //!
@@ -167,7 +170,7 @@ impl CellPlan<f64> {
             }
         }
         let any = plan.pairs.iter().any(|p| !p.is_empty());
-        (any && plan.bytes(8) <= MAX_PLAN_BYTES && plan.fits()).then_some(plan)
+        (any && plan.fits()).then_some(plan)
     }
 
     /// The firings of cell pair `(c0, c1)`, in rule order.

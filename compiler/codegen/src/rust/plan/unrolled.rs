@@ -20,12 +20,13 @@
 
 use super::cells::{Axis, CellPlan, Firing};
 
-/// Most firings plus slot sums the unrolled code may hold: each is a few instructions
-/// (a conjunction, a firing test and a maximum; a slot's closed-form term, about 40
-/// instructions once inlined), so the limit keeps the code near 256 KiB of x86-64 at
-/// `-O2` (the paper's system, 100 pairs, 1 200 firings and 700 slot sums, takes about a
-/// tenth of that budget; docs/backends.md). Above it, `--unroll` is refused.
-pub const MAX_UNROLLED_OPS: usize = 8192;
+/// Most firings plus slot sums the unrolled code may hold, 2 048: a firing is a
+/// conjunction, a firing test and a maximum, a slot's closed-form term a few dozen
+/// instructions once inlined; the paper's system (100 pairs, 972 firings and 591 slot
+/// sums, 1 563 in all) compiles to 209 kB of x86-64 code (gcc 12 `-O2`, `double`), about
+/// 134 bytes per operation, so the limit keeps a module's unrolled path near 270 kB.
+/// Above it, `--unroll` is refused (the tables of `--cell-plan` still serve).
+pub const MAX_UNROLLED_OPS: usize = 2048;
 
 /// How much unrolled code a module has, known before it is printed.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
