@@ -350,7 +350,8 @@ fn oversized_grids_are_refused_with_a_clear_error_not_an_abort() {
     assert!(left.is_empty(), "nothing is written: {left:?}");
 }
 
-/// The per-cell path of the float C modules on the edge points of the Rust test
+/// The per-cell path of the float C modules, as tables and unrolled, on 10 000 seeded
+/// points in the box and the edge points of the Rust test
 /// ([`cell_edge_points`]: breaks, tolerance bands, range ends, beyond,
 /// ±inf, NaN): the model's bits, and for the analytic centroid in `double` the engine's
 /// (the stated bound is measured inside the range and not checked here).

@@ -997,8 +997,9 @@ fn point_budget_study() {
     }
 }
 
-/// The per-cell path of the float modules (both paper models qualify) on the edge
-/// points: compiled, it returns the model's bits (the general path's) and, for the
+/// The per-cell path of the float modules (both paper models qualify), as tables
+/// (`--cell-plan`) and unrolled (`--unroll`), on the edge points and 10 000 seeded points
+/// in the box: compiled, it returns the model's bits (the general path's) and, for the
 /// analytic centroid in `f64`, the engine's bits. (The stated bound is not checked
 /// here: it is measured inside the range, and the sampled centroid's four-lane sums
 /// differ from the engine by a few ulps more at some corners, on both paths alike.)
