@@ -407,7 +407,7 @@ pub(crate) fn prepare(
             let tables_fit = plan
                 .cells
                 .as_ref()
-                .is_some_and(|c| c.bytes(8) <= plan::cells::MAX_PLAN_BYTES);
+                .is_some_and(|c| c.fits() && c.bytes(8) <= plan::cells::MAX_PLAN_BYTES);
             if options.unroll {
                 unroll(&mut plan)?;
             } else if !(options.cell_plan && tables_fit) {

@@ -20,9 +20,9 @@
 //!   all under one conjunction, minimum or product (both map a zero membership to 0);
 //! - every output is a centroid (`COG` sampled or `COG_EXACT`) aggregated by maximum, with
 //!   at most 64 terms;
-//! - the indices fit the tables' integer types (`fits`); as tables
-//!   ([`CellForm::Tables`]) the plan must also fit in [`MAX_PLAN_BYTES`] (`rust::prepare`
-//!   drops it otherwise), unrolled it must stay under
+//! - as tables ([`CellForm::Tables`]) the indices must fit the tables' integer types
+//!   (`CellPlan::fits`) and the tables [`MAX_PLAN_BYTES`] (`rust::prepare` drops the
+//!   plan otherwise); unrolled it must stay under
 //!   [`super::unrolled::MAX_UNROLLED_OPS`] (else `--unroll` is refused);
 //! - the number type is `f32` or `f64` (the emitters' `per_cell`: fixed point keeps the
 //!   general path).
@@ -170,7 +170,7 @@ impl CellPlan<f64> {
             }
         }
         let any = plan.pairs.iter().any(|p| !p.is_empty());
-        (any && plan.fits()).then_some(plan)
+        any.then_some(plan)
     }
 
     /// The firings of cell pair `(c0, c1)`, in rule order.
@@ -247,7 +247,7 @@ impl CellPlan<f64> {
 impl<T> CellPlan<T> {
     /// Whether the indices fit the generated tables' integer types: positions and terms
     /// in `u8`, firing offsets in `u16`.
-    fn fits(&self) -> bool {
+    pub(crate) fn fits(&self) -> bool {
         let firings: usize = self.pairs.iter().map(Vec::len).sum();
         self.axes
             .iter()
