@@ -374,7 +374,7 @@ fn unroll(plan: &mut Plan<f64>) -> Result<(), Unsupported> {
     if size.ops() > plan::unrolled::MAX_UNROLLED_OPS {
         return Err(Unsupported(format!(
             "--unroll: {} pairs of cells with {} firings and {} slot sums is {} operations of \
-             straight-line code, above the limit of {}; use --cell-plan (tables) instead",
+             straight-line code, above the limit of {}; use --cell-plan (tables, within their own 128 KiB) or neither",
             size.pairs,
             size.firings,
             size.slots,

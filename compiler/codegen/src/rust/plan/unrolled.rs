@@ -25,7 +25,7 @@ use super::cells::{Axis, CellPlan, Firing};
 /// instructions once inlined; the paper's system (100 pairs, 972 firings and 591 slot
 /// sums, 1 563 in all) compiles to 209 kB of x86-64 code (gcc 12 `-O2`, `double`), about
 /// 134 bytes per operation, so the limit keeps a module's unrolled path near 270 kB.
-/// Above it, `--unroll` is refused (the tables of `--cell-plan` still serve).
+/// Above it, `--unroll` is refused (`--cell-plan`'s tables may serve, within their own limit).
 pub const MAX_UNROLLED_OPS: usize = 2048;
 
 /// How much unrolled code a module has, known before it is printed.
