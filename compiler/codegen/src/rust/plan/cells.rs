@@ -22,7 +22,10 @@
 //!   unlisted membership fires nothing under either);
 //! - every output is a centroid (`COG` sampled or `COG_EXACT`) aggregated by maximum, with
 //!   at most 64 terms;
-//! - the tables fit in [`MAX_PLAN_BYTES`];
+//! - as tables ([`CellForm::Tables`]) the indices must fit the tables' integer types
+//!   (`CellPlan::fits`) and the tables [`MAX_PLAN_BYTES`] (`rust::prepare` drops the
+//!   plan otherwise); unrolled it must stay under
+//!   [`super::unrolled::MAX_UNROLLED_OPS`] (else `--unroll` is refused);
 //! - the number type is `f32` or `f64` (the emitters' `per_cell`: fixed point keeps the
 //!   general path).
 //!
@@ -97,6 +100,19 @@ pub struct CellPlan<T> {
     pub pairs: Vec<Vec<Firing<T>>>,
     /// Most terms of one output: the width of the degree matrix.
     pub terms: usize,
+    /// How the module prints the plan.
+    pub form: CellForm,
+}
+
+/// How a module prints its per-cell plan.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum CellForm {
+    /// Const tables (listings, pair offsets, firings) read by one loop (`--cell-plan`).
+    #[default]
+    Tables,
+    /// Straight-line code per pair of wide cells, the other pairs on the general path
+    /// (`--unroll`, [`super::unrolled`]).
+    Unrolled,
 }
 
 impl CellPlan<f64> {
@@ -152,6 +168,7 @@ impl CellPlan<f64> {
             pairs: Vec::new(),
             terms,
             axes,
+            form: CellForm::Tables,
         };
         for c0 in 0..plan.axes[0].listed.len() {
             for c1 in 0..plan.axes[1].listed.len() {
@@ -160,7 +177,7 @@ impl CellPlan<f64> {
             }
         }
         let any = plan.pairs.iter().any(|p| !p.is_empty());
-        (any && plan.bytes(8) <= MAX_PLAN_BYTES && plan.fits()).then_some(plan)
+        any.then_some(plan)
     }
 
     /// The firings of cell pair `(c0, c1)`, in rule order.
@@ -230,6 +247,7 @@ impl CellPlan<f64> {
             axes: [axis(&self.axes[0])?, axis(&self.axes[1])?],
             pairs,
             terms: self.terms,
+            form: self.form,
         })
     }
 }
@@ -237,7 +255,7 @@ impl CellPlan<f64> {
 impl<T> CellPlan<T> {
     /// Whether the indices fit the generated tables' integer types: positions and terms
     /// in `u8`, firing offsets in `u16`.
-    fn fits(&self) -> bool {
+    pub(crate) fn fits(&self) -> bool {
         let firings: usize = self.pairs.iter().map(Vec::len).sum();
         self.axes
             .iter()
