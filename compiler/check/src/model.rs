@@ -130,6 +130,23 @@ pub fn load_systems(text: &str, format: ModelFormat) -> Result<Compiled, Vec<Dia
     Ok(compiled)
 }
 
+/// A checked tree as text in `format`, what `fcl convert` writes: FLL and FIS get the
+/// desugared tree (they have no rule tables or partitions) with the settings `compiled`
+/// derived written out; FCL keeps the shorthands and the comments. Errors are the
+/// exporters' refusals (what the format cannot say), with spans into the tree's text.
+pub fn export(
+    file: &File,
+    compiled: &Compiled,
+    format: ModelFormat,
+) -> Result<String, Vec<Diagnostic>> {
+    let explicit = || crate::explicit::spell_out(&fcl_lang::desugar::desugar(file), compiled);
+    match format {
+        ModelFormat::Fcl | ModelFormat::JFuzzyLogic => Ok(fcl_lang::format_file(file)),
+        ModelFormat::Fll(_) => fcl_lang::interop::fll::export(&explicit()?).map_err(|d| vec![d]),
+        ModelFormat::Fis => fcl_lang::interop::fis::export(&explicit()?).map_err(|d| vec![d]),
+    }
+}
+
 /// Adds the import's warnings to the checker's diagnostics, in source order.
 fn merge(diagnostics: &mut Vec<Diagnostic>, import_warnings: Vec<Diagnostic>) {
     if !import_warnings.is_empty() {

@@ -12,7 +12,6 @@ use std::process::ExitCode;
 
 use fcl_compiler::lower::{Compiled, FUZZYLITE_RESOLUTION};
 use fcl_compiler::model::{self, ModelFormat};
-use fcl_lang::ast::File;
 use fcl_lang::diagnostic::Diagnostic;
 
 use crate::common::compat::CompatArg;
@@ -69,7 +68,7 @@ fn convert(input: &Path, output: &Path, compat: CompatArg) -> Result<(), Failure
         _ => return Err(not_written(&errors)),
     };
     let compiled = model::load_systems(&source, from).map_err(|d| not_written(&d))?;
-    let text = export(&file, &compiled, to).map_err(|d| not_written(&d))?;
+    let text = model::export(&file, &compiled, to).map_err(|d| not_written(&d))?;
     if let Err(diagnostics) = model::load_systems(&text, to) {
         return Err(Failure::Diagnostics {
             rendered: render_for_stderr(output, &text, &diagnostics, Color::Auto),
@@ -84,23 +83,6 @@ fn convert(input: &Path, output: &Path, compat: CompatArg) -> Result<(), Failure
         warn_resolutions(&compiled);
     }
     Ok(destination.write(text.as_bytes())?)
-}
-
-/// The tree as text in `format`: FLL and FIS get the desugared tree (they have no rule
-/// tables or partitions) with the derived settings written out; FCL keeps the shorthands
-/// and the comments.
-fn export(
-    file: &File,
-    compiled: &Compiled,
-    format: ModelFormat,
-) -> Result<String, Vec<Diagnostic>> {
-    let explicit =
-        || fcl_compiler::explicit::spell_out(&fcl_lang::desugar::desugar(file), compiled);
-    match format {
-        ModelFormat::Fcl | ModelFormat::JFuzzyLogic => Ok(fcl_lang::format_file(file)),
-        ModelFormat::Fll(_) => fcl_lang::interop::fll::export(&explicit()?).map_err(|d| vec![d]),
-        ModelFormat::Fis => fcl_lang::interop::fis::export(&explicit()?).map_err(|d| vec![d]),
-    }
 }
 
 /// FIS has no place for an integral defuzzifier's resolution: it is read back as
