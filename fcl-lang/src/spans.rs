@@ -10,9 +10,8 @@ impl File {
     pub fn without_spans(&self) -> File {
         let mut f = self.clone();
         f.comments.clear();
-        for item in &mut f.items {
-            item.zero();
-        }
+        let mut zero = |_: &dyn Fn() -> String, span: &mut Span, _: Span| *span = Span::default();
+        f.items.visit(Span::default(), &mut zero);
         f
     }
 
@@ -20,12 +19,21 @@ impl File {
     /// readable line; empty for trees built by the parser.
     pub fn span_violations(&self) -> Vec<String> {
         let mut out = Vec::new();
+        let mut check = |what: &dyn Fn() -> String, span: &mut Span, parent: Span| {
+            if span.start > span.end || span.start < parent.start || span.end > parent.end {
+                out.push(format!(
+                    "{} at {span:?} is not inside its parent at {parent:?}",
+                    what()
+                ));
+            }
+        };
+        // The visit takes the tree mutably (one walk serves both erasing and checking);
+        // checking leaves the spans as they are, on a copy.
+        let mut copy = self.clone();
         let whole = Span::new(0, usize::MAX);
-        for item in &self.items {
-            item.check(whole, &mut out);
-        }
-        for c in &self.comments {
-            within("comment", c.span, whole, &mut out);
+        copy.items.visit(whole, &mut check);
+        for c in &mut copy.comments {
+            check(&|| "comment".into(), &mut c.span, whole);
         }
         out
     }
@@ -54,407 +62,216 @@ impl Condition {
     }
 }
 
-/// Records a violation unless `span` is well-formed and inside `parent`.
-fn within(what: &str, span: Span, parent: Span, out: &mut Vec<String>) {
-    if span.start > span.end || span.start < parent.start || span.end > parent.end {
-        out.push(format!(
-            "{what} at {span:?} is not inside its parent at {parent:?}"
-        ));
-    }
+/// What a walk does with each span: called with the node's name (made only when needed),
+/// its span and its parent's span, before the node's children are visited.
+type SpanVisitor<'a> = dyn FnMut(&dyn Fn() -> String, &mut Span, Span) + 'a;
+
+/// Hands `span` to the visitor as the span of node `what` under `parent`, and returns the
+/// span as it was, the parent of the node's children.
+fn node(f: &mut SpanVisitor, what: &'static str, span: &mut Span, parent: Span) -> Span {
+    let own = *span;
+    f(&|| what.to_string(), span, parent);
+    own
 }
 
-/// A node whose spans can be erased and checked.
+/// A node whose spans can be walked: every span in it, each with its parent's, children
+/// after their parent. One walk serves [`File::without_spans`] and [`File::span_violations`],
+/// so the two cannot disagree about which spans a node has.
 trait Spanned {
-    /// Zeroes every span in the node.
-    fn zero(&mut self);
-    /// Checks the node's spans against its parent's span.
-    fn check(&self, parent: Span, out: &mut Vec<String>);
+    /// Visits every span in the node; `parent` is the span of the node that holds it.
+    fn visit(&mut self, parent: Span, f: &mut SpanVisitor);
 }
 
 impl<T: Spanned> Spanned for Vec<T> {
-    fn zero(&mut self) {
-        self.iter_mut().for_each(Spanned::zero);
-    }
-    fn check(&self, parent: Span, out: &mut Vec<String>) {
-        self.iter().for_each(|x| x.check(parent, out));
+    fn visit(&mut self, parent: Span, f: &mut SpanVisitor) {
+        self.iter_mut().for_each(|x| x.visit(parent, f));
     }
 }
 
 impl<T: Spanned> Spanned for Option<T> {
-    fn zero(&mut self) {
+    fn visit(&mut self, parent: Span, f: &mut SpanVisitor) {
         if let Some(x) = self {
-            x.zero();
-        }
-    }
-    fn check(&self, parent: Span, out: &mut Vec<String>) {
-        if let Some(x) = self {
-            x.check(parent, out);
+            x.visit(parent, f);
         }
     }
 }
 
 impl<T: Spanned> Spanned for Box<T> {
-    fn zero(&mut self) {
-        (**self).zero();
-    }
-    fn check(&self, parent: Span, out: &mut Vec<String>) {
-        (**self).check(parent, out);
+    fn visit(&mut self, parent: Span, f: &mut SpanVisitor) {
+        (**self).visit(parent, f);
     }
 }
 
 impl Spanned for Ident {
-    fn zero(&mut self) {
-        self.span = Span::default();
+    fn visit(&mut self, parent: Span, f: &mut SpanVisitor) {
+        let name = &self.name;
+        f(&|| format!("name `{name}`"), &mut self.span, parent);
     }
-    fn check(&self, parent: Span, out: &mut Vec<String>) {
-        within(&format!("name `{}`", self.name), self.span, parent, out);
-    }
+}
+
+/// `Spanned` for a struct with a `span` field: the node named `$what`, whose listed
+/// fields are its children.
+macro_rules! spanned_struct {
+    ($($ty:ty: $what:literal => $($field:ident),*;)*) => {$(
+        impl Spanned for $ty {
+            fn visit(&mut self, parent: Span, f: &mut SpanVisitor) {
+                let _own = node(f, $what, &mut self.span, parent);
+                $(self.$field.visit(_own, f);)*
+            }
+        }
+    )*};
+}
+
+spanned_struct! {
+    FunctionBlock: "FUNCTION_BLOCK" => name, members;
+    VarSection: "FUZZIFY/DEFUZZIFY" => var, items;
+    Term: "TERM" => name, shape;
+    Point: "point" => x, y;
+    Setting: "setting" => key, value;
+    Path: "path" => segments;
+    RuleBlock: "RULEBLOCK" => name, items;
+    Rule: "RULE" => label, condition, conclusions, weight;
+    Conclusion: "conclusion" => var, hedges, term, weight;
+    RuleTable: "RULETABLE" => outputs, row_var, col_var, columns, rows, weight;
+    RuleTableRow: "table row" => term, cells;
+    RuleTableCell: "table cell" => terms;
+    DataBlock: "data block" => kind, name, items;
 }
 
 impl Spanned for Item {
-    fn zero(&mut self) {
+    fn visit(&mut self, parent: Span, f: &mut SpanVisitor) {
         match self {
             Item::Import(i) => {
-                i.span = Span::default();
-                i.path_span = Span::default();
+                let own = node(f, "IMPORT", &mut i.span, parent);
+                node(f, "IMPORT path", &mut i.path_span, own);
             }
-            Item::FunctionBlock(fb) => fb.zero(),
-            Item::Data(d) => d.zero(),
+            Item::FunctionBlock(fb) => fb.visit(parent, f),
+            Item::Data(d) => d.visit(parent, f),
         }
-    }
-    fn check(&self, parent: Span, out: &mut Vec<String>) {
-        match self {
-            Item::Import(i) => {
-                within("IMPORT", i.span, parent, out);
-                within("IMPORT path", i.path_span, i.span, out);
-            }
-            Item::FunctionBlock(fb) => fb.check(parent, out),
-            Item::Data(d) => d.check(parent, out),
-        }
-    }
-}
-
-impl Spanned for FunctionBlock {
-    fn zero(&mut self) {
-        self.span = Span::default();
-        self.name.zero();
-        self.members.zero();
-    }
-    fn check(&self, parent: Span, out: &mut Vec<String>) {
-        within("FUNCTION_BLOCK", self.span, parent, out);
-        self.name.check(self.span, out);
-        self.members.check(self.span, out);
     }
 }
 
 impl Spanned for FbMember {
-    fn zero(&mut self) {
+    fn visit(&mut self, parent: Span, f: &mut SpanVisitor) {
         match self {
             FbMember::Vars(v) => {
-                v.span = Span::default();
-                v.decls.zero();
+                let own = node(f, "VAR block", &mut v.span, parent);
+                v.decls.visit(own, f);
             }
-            FbMember::Fuzzify(s) | FbMember::Defuzzify(s) => s.zero(),
-            FbMember::RuleBlock(rb) => rb.zero(),
+            FbMember::Fuzzify(s) | FbMember::Defuzzify(s) => s.visit(parent, f),
+            FbMember::RuleBlock(rb) => rb.visit(parent, f),
             FbMember::Options(o) => {
-                o.span = Span::default();
-                o.settings.zero();
-            }
-        }
-    }
-    fn check(&self, parent: Span, out: &mut Vec<String>) {
-        match self {
-            FbMember::Vars(v) => {
-                within("VAR block", v.span, parent, out);
-                v.decls.check(v.span, out);
-            }
-            FbMember::Fuzzify(s) | FbMember::Defuzzify(s) => s.check(parent, out),
-            FbMember::RuleBlock(rb) => rb.check(parent, out),
-            FbMember::Options(o) => {
-                within("OPTION block", o.span, parent, out);
-                o.settings.check(o.span, out);
+                let own = node(f, "OPTION block", &mut o.span, parent);
+                o.settings.visit(own, f);
             }
         }
     }
 }
 
 impl Spanned for VarDecl {
-    fn zero(&mut self) {
-        self.span = Span::default();
-        self.name.zero();
-        self.ty.zero();
+    fn visit(&mut self, parent: Span, f: &mut SpanVisitor) {
+        let own = node(f, "declaration", &mut self.span, parent);
+        self.name.visit(own, f);
+        self.ty.visit(own, f);
         if let Some((lo, hi)) = &mut self.range {
-            lo.zero();
-            hi.zero();
+            lo.visit(own, f);
+            hi.visit(own, f);
         }
-    }
-    fn check(&self, parent: Span, out: &mut Vec<String>) {
-        within("declaration", self.span, parent, out);
-        self.name.check(self.span, out);
-        self.ty.check(self.span, out);
-        if let Some((lo, hi)) = &self.range {
-            lo.check(self.span, out);
-            hi.check(self.span, out);
-        }
-    }
-}
-
-impl Spanned for VarSection {
-    fn zero(&mut self) {
-        self.span = Span::default();
-        self.var.zero();
-        self.items.zero();
-    }
-    fn check(&self, parent: Span, out: &mut Vec<String>) {
-        within("FUZZIFY/DEFUZZIFY", self.span, parent, out);
-        self.var.check(self.span, out);
-        self.items.check(self.span, out);
     }
 }
 
 impl Spanned for VarItem {
-    fn zero(&mut self) {
+    fn visit(&mut self, parent: Span, f: &mut SpanVisitor) {
         match self {
-            VarItem::Term(t) => t.zero(),
-            VarItem::Setting(s) => s.zero(),
+            VarItem::Term(t) => t.visit(parent, f),
+            VarItem::Setting(s) => s.visit(parent, f),
         }
-    }
-    fn check(&self, parent: Span, out: &mut Vec<String>) {
-        match self {
-            VarItem::Term(t) => t.check(parent, out),
-            VarItem::Setting(s) => s.check(parent, out),
-        }
-    }
-}
-
-impl Spanned for Term {
-    fn zero(&mut self) {
-        self.span = Span::default();
-        self.name.zero();
-        self.shape.zero();
-    }
-    fn check(&self, parent: Span, out: &mut Vec<String>) {
-        within("TERM", self.span, parent, out);
-        self.name.check(self.span, out);
-        self.shape.check(self.span, out);
     }
 }
 
 impl Spanned for Shape {
-    fn zero(&mut self) {
+    fn visit(&mut self, parent: Span, f: &mut SpanVisitor) {
         match self {
-            Shape::Points(p) | Shape::Singletons(p) => p.zero(),
-            Shape::Singleton(e) | Shape::Function(e) => e.zero(),
+            Shape::Points(p) | Shape::Singletons(p) => p.visit(parent, f),
+            Shape::Singleton(e) | Shape::Function(e) => e.visit(parent, f),
             Shape::Named { kind, args } => {
-                kind.zero();
-                args.zero();
+                kind.visit(parent, f);
+                args.visit(parent, f);
             }
         }
-    }
-    fn check(&self, parent: Span, out: &mut Vec<String>) {
-        match self {
-            Shape::Points(p) | Shape::Singletons(p) => p.check(parent, out),
-            Shape::Singleton(e) | Shape::Function(e) => e.check(parent, out),
-            Shape::Named { kind, args } => {
-                kind.check(parent, out);
-                args.check(parent, out);
-            }
-        }
-    }
-}
-
-impl Spanned for Point {
-    fn zero(&mut self) {
-        self.span = Span::default();
-        self.x.zero();
-        self.y.zero();
-    }
-    fn check(&self, parent: Span, out: &mut Vec<String>) {
-        within("point", self.span, parent, out);
-        self.x.check(self.span, out);
-        self.y.check(self.span, out);
-    }
-}
-
-impl Spanned for Setting {
-    fn zero(&mut self) {
-        self.span = Span::default();
-        self.key.zero();
-        self.value.zero();
-    }
-    fn check(&self, parent: Span, out: &mut Vec<String>) {
-        within("setting", self.span, parent, out);
-        self.key.check(self.span, out);
-        self.value.check(self.span, out);
-    }
-}
-
-impl Spanned for Path {
-    fn zero(&mut self) {
-        self.span = Span::default();
-        self.segments.zero();
-    }
-    fn check(&self, parent: Span, out: &mut Vec<String>) {
-        within("path", self.span, parent, out);
-        self.segments.check(self.span, out);
     }
 }
 
 impl Spanned for Value {
-    fn zero(&mut self) {
+    fn visit(&mut self, parent: Span, f: &mut SpanVisitor) {
         match self {
-            Value::Expr(e) => e.zero(),
+            Value::Expr(e) => e.visit(parent, f),
             Value::Range { lo, hi, span } => {
-                *span = Span::default();
-                lo.zero();
-                hi.zero();
+                let own = node(f, "range", span, parent);
+                lo.visit(own, f);
+                hi.visit(own, f);
             }
             Value::List { items, span } | Value::Alternatives { items, span } => {
-                *span = Span::default();
-                items.zero();
+                let own = node(f, "list", span, parent);
+                items.visit(own, f);
             }
             Value::Tagged { tag, value, span } => {
-                *span = Span::default();
-                tag.zero();
-                value.zero();
+                let own = node(f, "tagged value", span, parent);
+                tag.visit(own, f);
+                value.visit(own, f);
             }
             Value::Call { name, args, span } => {
-                *span = Span::default();
-                name.zero();
-                args.zero();
+                let own = node(f, "call", span, parent);
+                name.visit(own, f);
+                args.visit(own, f);
             }
-            Value::Str { span, .. } => *span = Span::default(),
-        }
-    }
-    fn check(&self, parent: Span, out: &mut Vec<String>) {
-        match self {
-            Value::Expr(e) => e.check(parent, out),
-            Value::Range { lo, hi, span } => {
-                within("range", *span, parent, out);
-                lo.check(*span, out);
-                hi.check(*span, out);
+            Value::Str { span, .. } => {
+                node(f, "string", span, parent);
             }
-            Value::List { items, span } | Value::Alternatives { items, span } => {
-                within("list", *span, parent, out);
-                items.check(*span, out);
-            }
-            Value::Tagged { tag, value, span } => {
-                within("tagged value", *span, parent, out);
-                tag.check(*span, out);
-                value.check(*span, out);
-            }
-            Value::Call { name, args, span } => {
-                within("call", *span, parent, out);
-                name.check(*span, out);
-                args.check(*span, out);
-            }
-            Value::Str { span, .. } => within("string", *span, parent, out),
         }
     }
 }
 
 impl Spanned for Expr {
-    fn zero(&mut self) {
+    fn visit(&mut self, parent: Span, f: &mut SpanVisitor) {
         match self {
             Expr::Number { unit, span, .. } => {
-                *span = Span::default();
+                let own = node(f, "number", span, parent);
                 if let Some(u) = unit {
-                    u.span = Span::default();
+                    node(f, "unit", &mut u.span, own);
                 }
             }
-            Expr::Path(p) => p.zero(),
+            Expr::Path(p) => p.visit(parent, f),
             Expr::Unary { expr, span, .. } => {
-                *span = Span::default();
-                expr.zero();
+                let own = node(f, "unary expression", span, parent);
+                expr.visit(own, f);
             }
             Expr::Binary { lhs, rhs, span, .. } => {
-                *span = Span::default();
-                lhs.zero();
-                rhs.zero();
+                let own = node(f, "binary expression", span, parent);
+                lhs.visit(own, f);
+                rhs.visit(own, f);
             }
             Expr::Call { name, args, span } => {
-                *span = Span::default();
-                name.zero();
-                args.zero();
+                let own = node(f, "call", span, parent);
+                name.visit(own, f);
+                args.visit(own, f);
             }
         }
-    }
-    fn check(&self, parent: Span, out: &mut Vec<String>) {
-        match self {
-            Expr::Number { unit, span, .. } => {
-                within("number", *span, parent, out);
-                if let Some(u) = unit {
-                    within("unit", u.span, *span, out);
-                }
-            }
-            Expr::Path(p) => p.check(parent, out),
-            Expr::Unary { expr, span, .. } => {
-                within("unary expression", *span, parent, out);
-                expr.check(*span, out);
-            }
-            Expr::Binary { lhs, rhs, span, .. } => {
-                within("binary expression", *span, parent, out);
-                lhs.check(*span, out);
-                rhs.check(*span, out);
-            }
-            Expr::Call { name, args, span } => {
-                within("call", *span, parent, out);
-                name.check(*span, out);
-                args.check(*span, out);
-            }
-        }
-    }
-}
-
-impl Spanned for RuleBlock {
-    fn zero(&mut self) {
-        self.span = Span::default();
-        self.name.zero();
-        self.items.zero();
-    }
-    fn check(&self, parent: Span, out: &mut Vec<String>) {
-        within("RULEBLOCK", self.span, parent, out);
-        self.name.check(self.span, out);
-        self.items.check(self.span, out);
     }
 }
 
 impl Spanned for RuleBlockItem {
-    fn zero(&mut self) {
+    fn visit(&mut self, parent: Span, f: &mut SpanVisitor) {
         match self {
-            RuleBlockItem::Setting(s) => s.zero(),
-            RuleBlockItem::Rule(r) => r.zero(),
-            RuleBlockItem::RuleTable(t) => t.zero(),
+            RuleBlockItem::Setting(s) => s.visit(parent, f),
+            RuleBlockItem::Rule(r) => r.visit(parent, f),
+            RuleBlockItem::RuleTable(t) => t.visit(parent, f),
         }
-    }
-    fn check(&self, parent: Span, out: &mut Vec<String>) {
-        match self {
-            RuleBlockItem::Setting(s) => s.check(parent, out),
-            RuleBlockItem::Rule(r) => r.check(parent, out),
-            RuleBlockItem::RuleTable(t) => t.check(parent, out),
-        }
-    }
-}
-
-impl Spanned for Rule {
-    fn zero(&mut self) {
-        self.span = Span::default();
-        self.label.zero();
-        self.condition.zero();
-        self.conclusions.zero();
-        self.weight.zero();
-    }
-    fn check(&self, parent: Span, out: &mut Vec<String>) {
-        within("RULE", self.span, parent, out);
-        self.label.check(self.span, out);
-        self.condition.check(self.span, out);
-        self.conclusions.check(self.span, out);
-        self.weight.check(self.span, out);
     }
 }
 
 impl Spanned for Condition {
-    fn zero(&mut self) {
+    fn visit(&mut self, parent: Span, f: &mut SpanVisitor) {
         match self {
             Condition::Is {
                 var,
@@ -463,144 +280,88 @@ impl Spanned for Condition {
                 span,
                 ..
             } => {
-                *span = Span::default();
-                var.zero();
-                hedges.zero();
-                term.zero();
+                let own = node(f, "IS clause", span, parent);
+                var.visit(own, f);
+                hedges.visit(own, f);
+                term.visit(own, f);
             }
             Condition::And(a, b, span) | Condition::Or(a, b, span) => {
-                *span = Span::default();
-                a.zero();
-                b.zero();
+                let own = node(f, "AND/OR condition", span, parent);
+                a.visit(own, f);
+                b.visit(own, f);
             }
             Condition::Not(a, span) => {
-                *span = Span::default();
-                a.zero();
+                let own = node(f, "NOT condition", span, parent);
+                a.visit(own, f);
             }
         }
-    }
-    fn check(&self, parent: Span, out: &mut Vec<String>) {
-        match self {
-            Condition::Is {
-                var,
-                hedges,
-                term,
-                span,
-                ..
-            } => {
-                within("IS clause", *span, parent, out);
-                var.check(*span, out);
-                hedges.check(*span, out);
-                term.check(*span, out);
-            }
-            Condition::And(a, b, span) | Condition::Or(a, b, span) => {
-                within("AND/OR condition", *span, parent, out);
-                a.check(*span, out);
-                b.check(*span, out);
-            }
-            Condition::Not(a, span) => {
-                within("NOT condition", *span, parent, out);
-                a.check(*span, out);
-            }
-        }
-    }
-}
-
-impl Spanned for Conclusion {
-    fn zero(&mut self) {
-        self.span = Span::default();
-        self.var.zero();
-        self.hedges.zero();
-        self.term.zero();
-        self.weight.zero();
-    }
-    fn check(&self, parent: Span, out: &mut Vec<String>) {
-        within("conclusion", self.span, parent, out);
-        self.var.check(self.span, out);
-        self.hedges.check(self.span, out);
-        self.term.check(self.span, out);
-        self.weight.check(self.span, out);
-    }
-}
-
-impl Spanned for RuleTable {
-    fn zero(&mut self) {
-        self.span = Span::default();
-        self.outputs.zero();
-        self.row_var.zero();
-        self.col_var.zero();
-        self.columns.zero();
-        self.rows.zero();
-        self.weight.zero();
-    }
-    fn check(&self, parent: Span, out: &mut Vec<String>) {
-        within("RULETABLE", self.span, parent, out);
-        self.outputs.check(self.span, out);
-        self.row_var.check(self.span, out);
-        self.col_var.check(self.span, out);
-        self.columns.check(self.span, out);
-        self.rows.check(self.span, out);
-        self.weight.check(self.span, out);
-    }
-}
-
-impl Spanned for RuleTableRow {
-    fn zero(&mut self) {
-        self.span = Span::default();
-        self.term.zero();
-        for cell in &mut self.cells {
-            cell.span = Span::default();
-            for t in cell.terms.iter_mut().flatten() {
-                t.zero();
-            }
-        }
-    }
-    fn check(&self, parent: Span, out: &mut Vec<String>) {
-        within("table row", self.span, parent, out);
-        self.term.check(self.span, out);
-        for cell in &self.cells {
-            within("table cell", cell.span, self.span, out);
-            for t in cell.terms.iter().flatten() {
-                t.check(cell.span, out);
-            }
-        }
-    }
-}
-
-impl Spanned for DataBlock {
-    fn zero(&mut self) {
-        self.span = Span::default();
-        self.kind.zero();
-        self.name.zero();
-        self.items.zero();
-    }
-    fn check(&self, parent: Span, out: &mut Vec<String>) {
-        within("data block", self.span, parent, out);
-        self.kind.check(self.span, out);
-        self.name.check(self.span, out);
-        self.items.check(self.span, out);
     }
 }
 
 impl Spanned for DataItem {
-    fn zero(&mut self) {
+    fn visit(&mut self, parent: Span, f: &mut SpanVisitor) {
         match self {
-            DataItem::Setting(s) => s.zero(),
+            DataItem::Setting(s) => s.visit(parent, f),
             DataItem::Statement(st) => {
-                st.span = Span::default();
-                st.keyword.zero();
-                st.args.zero();
+                let own = node(f, "statement", &mut st.span, parent);
+                st.keyword.visit(own, f);
+                st.args.visit(own, f);
             }
         }
     }
-    fn check(&self, parent: Span, out: &mut Vec<String>) {
-        match self {
-            DataItem::Setting(s) => s.check(parent, out),
-            DataItem::Statement(st) => {
-                within("statement", st.span, parent, out);
-                st.keyword.check(st.span, out);
-                st.args.check(st.span, out);
-            }
-        }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::ast::{FbMember, Item, Span, VarItem};
+
+    const SOURCE: &str = "FUNCTION_BLOCK t\nVAR_INPUT x : REAL; END_VAR\nFUZZIFY x\n  TERM low := (0, 1) (1, 0);\nEND_FUZZIFY\nEND_FUNCTION_BLOCK\n";
+
+    /// The first term of the first FUZZIFY block, to move its span.
+    fn first_term(file: &mut crate::ast::File) -> &mut crate::ast::Term {
+        let Item::FunctionBlock(fb) = &mut file.items[0] else {
+            panic!("a function block");
+        };
+        fb.members
+            .iter_mut()
+            .find_map(|m| match m {
+                FbMember::Fuzzify(v) => v.items.iter_mut().find_map(|i| match i {
+                    VarItem::Term(t) => Some(t),
+                    VarItem::Setting(_) => None,
+                }),
+                _ => None,
+            })
+            .expect("a term")
+    }
+
+    #[test]
+    fn a_parsed_tree_has_no_violation_and_a_moved_span_is_reported_by_name() {
+        let mut file = crate::parse(SOURCE).expect("parses");
+        assert_eq!(file.span_violations(), Vec::<String>::new());
+        let term = first_term(&mut file);
+        term.name.span = Span::new(term.span.end, term.span.end + 3);
+        let violations = file.span_violations();
+        assert_eq!(violations.len(), 1, "{violations:?}");
+        assert!(
+            violations[0].starts_with("name `low` at "),
+            "{violations:?}"
+        );
+    }
+
+    #[test]
+    fn without_spans_zeroes_every_span_and_keeps_the_program() {
+        let file = crate::parse(SOURCE).expect("parses");
+        let bare = file.without_spans();
+        let moved = crate::parse(&SOURCE.replace("  TERM", "      TERM")).expect("parses");
+        assert_ne!(format!("{file:?}"), format!("{moved:?}"));
+        assert_eq!(format!("{bare:?}"), format!("{:?}", moved.without_spans()));
+        let mut bare = bare;
+        let mut seen = 0;
+        let mut count = |_: &dyn Fn() -> String, span: &mut Span, _: Span| {
+            assert_eq!(*span, Span::default());
+            seen += 1;
+        };
+        super::Spanned::visit(&mut bare.items, Span::default(), &mut count);
+        assert!(seen > 10, "the walk reached {seen} spans");
     }
 }
