@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs the paper's fuzzy system (models/paper-fuzzy-pid.fcl) on an emulated Cortex-M4F.
 #
-#   run-on-qemu.sh [--float f32|q15|q16.16|f64] [--strategy exact|table] [--grid N] POINTS.csv
+#   run-on-qemu.sh [--float f32|q15|q16.16|f64] [--strategy exact|table] [--grid N]
+#                  [--form plain|cell-plan|unroll] POINTS.csv
 #
 # Generates the controller with `fcl compile --target c` (see build.sh for which fcl),
 # builds the firmware for Cortex-M4F hard float (-mcpu=cortex-m4 -mfpu=fpv4-sp-d16
@@ -17,8 +18,8 @@ here=$(cd "$(dirname "$0")" && pwd)
 build_args=() points=""
 while [ $# -gt 0 ]; do
     case "$1" in
-        --float | --strategy | --grid) build_args+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
-        -h | --help) sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+        --float | --strategy | --grid | --form) build_args+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
+        -h | --help) awk 'NR > 1 && !/^#/ { exit } NR > 1' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
         -*) echo "run-on-qemu.sh: unknown option $1" >&2; exit 2 ;;
         *) points=$1; shift ;;
     esac
