@@ -153,6 +153,34 @@ pub(crate) fn setting(key: &str, key_span: Span, colon: bool, value: Value, span
     }
 }
 
+/// `RANGE := lo .. hi;`, a variable's range as both importers write it, the range
+/// spanning the value's text.
+pub(crate) fn range_setting(
+    lo: Expr,
+    hi: Expr,
+    key_span: Span,
+    value_span: Span,
+    span: Span,
+) -> Setting {
+    let value = Value::Range {
+        lo,
+        hi,
+        span: value_span,
+    };
+    setting("RANGE", key_span, false, value, span)
+}
+
+/// `LOCK : RANGE;`, a locked range as both importers write it.
+pub(crate) fn lock_range_setting(key_span: Span, value_span: Span, span: Span) -> Setting {
+    setting(
+        "LOCK",
+        key_span,
+        true,
+        word_value("RANGE", value_span),
+        span,
+    )
+}
+
 /// The numeric value of a literal expression: a number without unit, possibly signed,
 /// or the words `nan` / `inf`. `None` for anything else.
 pub(crate) fn literal_value(expr: &Expr) -> Option<f64> {

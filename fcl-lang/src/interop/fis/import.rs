@@ -3,7 +3,8 @@
 use super::super::draft::{BlockDraft, EngineDraft, VarDraft};
 use super::super::formula;
 use super::super::text::{
-    self, Word, ident, is_name, lines, number, parse_number, setting, word_value,
+    self, Word, ident, is_name, lines, lock_range_setting, number, parse_number, range_setting,
+    setting, word_value,
 };
 use super::HEDGE_CODES;
 use crate::ast::{self, Conclusion, Condition, Expr, Ident, Point, Rule, Shape, Span, Term, Value};
@@ -326,15 +327,11 @@ fn variable_line(
                     "expected two numbers",
                 ));
             };
-            var.range = Some(setting(
-                "RANGE",
+            var.range = Some(range_setting(
+                parse_num(lo)?,
+                parse_num(hi)?,
                 key.span,
-                false,
-                Value::Range {
-                    lo: parse_num(lo)?,
-                    hi: parse_num(hi)?,
-                    span: value.span,
-                },
+                value.span,
                 span,
             ));
         }
@@ -350,15 +347,7 @@ fn variable_line(
             });
         }
         "LockRange" if output => {
-            var.lock_range = flag(value)?.then(|| {
-                setting(
-                    "LOCK",
-                    key.span,
-                    true,
-                    word_value("RANGE", value.span),
-                    span,
-                )
-            });
+            var.lock_range = flag(value)?.then(|| lock_range_setting(key.span, value.span, span));
         }
         "Default" if output => {
             var.default = Some(merge_default(

@@ -2,7 +2,8 @@
 
 use super::super::draft::{BlockDraft, EngineDraft, VarDraft};
 use super::super::text::{
-    self, Word, ident, is_name, lines, number, parse_number, setting, word_value,
+    self, Word, ident, is_name, lines, lock_range_setting, number, parse_number, range_setting,
+    setting, word_value,
 };
 use super::super::{Imported, formula, rules};
 use super::{Compat, Declared};
@@ -120,6 +121,23 @@ struct State {
     section: Section,
     errors: Vec<Diagnostic>,
     warnings: Vec<Diagnostic>,
+}
+
+/// `FCL : NORM;` for an S-norm property (`aggregation`, `disjunction`), or `None` for
+/// fuzzylite's `none`; an unknown norm is an error listing the known ones.
+fn snorm_setting(
+    fcl: &str,
+    key: Word<'_>,
+    value: Word<'_>,
+    span: Span,
+) -> Result<Option<ast::Setting>, Diagnostic> {
+    if value.text == "none" {
+        return Ok(None);
+    }
+    let norm = SNorm::lookup(value.text)
+        .ok_or_else(|| unknown("S-norm", value, SNorm::ALL.iter().map(|n| n.name())))?;
+    let name = word_value(norm.fcl_name(), value.span);
+    Ok(Some(setting(fcl, key.span, true, name, span)))
 }
 
 fn syntax(message: impl Into<String>, span: Span, label: &str) -> Diagnostic {
@@ -331,28 +349,17 @@ impl State {
                         "expected two numbers",
                     ));
                 };
-                var.range = Some(setting(
-                    "RANGE",
+                var.range = Some(range_setting(
+                    parse_num(lo)?,
+                    parse_num(hi)?,
                     key.span,
-                    false,
-                    Value::Range {
-                        lo: parse_num(lo)?,
-                        hi: parse_num(hi)?,
-                        span: value.span,
-                    },
+                    value.span,
                     span,
                 ));
             }
             "lock-range" => {
-                var.lock_range = parse_bool(value)?.then(|| {
-                    setting(
-                        "LOCK",
-                        key.span,
-                        true,
-                        word_value("RANGE", value.span),
-                        span,
-                    )
-                });
+                var.lock_range =
+                    parse_bool(value)?.then(|| lock_range_setting(key.span, value.span, span));
             }
             "term" => {
                 let term = parse_term(value, span)?;
@@ -378,20 +385,7 @@ impl State {
                 if !output {
                     return Err(only_output(key.text));
                 }
-                var.accu = if value.text == "none" {
-                    None
-                } else {
-                    let norm = SNorm::lookup(value.text).ok_or_else(|| {
-                        unknown("S-norm", value, SNorm::ALL.iter().map(|n| n.name()))
-                    })?;
-                    Some(setting(
-                        "ACCU",
-                        key.span,
-                        true,
-                        word_value(norm.fcl_name(), value.span),
-                        span,
-                    ))
-                };
+                var.accu = snorm_setting("ACCU", key, value, span)?;
             }
             "defuzzifier" => {
                 if !output {
@@ -460,20 +454,7 @@ impl State {
                 }
             }
             "disjunction" => {
-                block.or = if value.text == "none" {
-                    None
-                } else {
-                    let norm = SNorm::lookup(value.text).ok_or_else(|| {
-                        unknown("S-norm", value, SNorm::ALL.iter().map(|n| n.name()))
-                    })?;
-                    Some(setting(
-                        "OR",
-                        key.span,
-                        true,
-                        word_value(norm.fcl_name(), value.span),
-                        span,
-                    ))
-                };
+                block.or = snorm_setting("OR", key, value, span)?;
             }
             "activation" => {
                 let words = value.words();
