@@ -44,10 +44,13 @@ use super::system::{
 };
 use super::term::TermContext;
 
+mod grid;
 mod layout;
 mod piece;
 mod sampled;
+use grid::CellGrid;
 pub use layout::{FiringLayout, InputLayout, PlanLayout};
+use piece::Affine;
 pub use piece::{Piece, branch_breaks};
 use sampled::SampledTerms;
 
@@ -101,6 +104,16 @@ struct InputCells {
     /// Per cell whose every listed term has one [`Piece`] there, those pieces (aligned
     /// with `terms`, at `starts[c]`); `None` for a cell that keeps the general formulas.
     pieces: Vec<Option<Vec<Piece>>>,
+    /// The same pieces as one formula each ([`Affine`]), `width` per cell (padded with
+    /// zeros), for a finite `x`: cell `c`'s at `affine[c * width..]`.
+    affine: Vec<Affine>,
+    /// Most terms listed in one cell ([`InputCells::widest`]).
+    width: usize,
+    /// Per cell, whether it has pieces (its `affine` row is then its memberships).
+    by_pieces: Vec<bool>,
+    /// The uniform-grid index of `breaks`, when the breaks allow one; else `cell`
+    /// searches `breaks` by bisection.
+    grid: Option<CellGrid>,
 }
 
 impl InputCells {
@@ -149,6 +162,10 @@ impl InputCells {
             terms,
             bounds,
             pieces: Vec::new(),
+            affine: Vec::new(),
+            width: 0,
+            by_pieces: Vec::new(),
+            grid: None,
         };
         cells.pieces = (0..cells.cells())
             .map(|c| {
@@ -166,6 +183,16 @@ impl InputCells {
                 })
             })
             .collect();
+        let widest = cells.widest();
+        cells.width = widest;
+        for pieces in &cells.pieces {
+            let row = pieces.iter().flatten().map(|&p| Affine::of(p));
+            cells
+                .affine
+                .extend(row.chain(std::iter::repeat(Affine::ZERO)).take(widest));
+            cells.by_pieces.push(pieces.is_some());
+        }
+        cells.grid = CellGrid::build(&cells.breaks);
         cells
     }
 
@@ -188,6 +215,7 @@ impl InputCells {
         2 * self.breaks.len() + 1
     }
 
+    #[inline(always)]
     fn listed(&self, c: usize) -> &[u32] {
         &self.terms[self.starts[c] as usize..self.starts[c + 1] as usize]
     }
@@ -201,18 +229,55 @@ impl InputCells {
     }
 
     /// The cell holding `x` (not NaN): the break it equals, or the open interval
-    /// between breaks it lies in.
-    #[inline]
+    /// between breaks it lies in (by the grid where there is one, the same cell).
+    #[inline(always)]
     fn cell(&self, x: f64) -> usize {
+        match &self.grid {
+            Some(grid) => grid.cell(x),
+            None => self.search(x),
+        }
+    }
+
+    /// [`InputCells::cell`] by bisection of the breaks.
+    fn search(&self, x: f64) -> usize {
         let j = self.breaks.partition_point(|&b| b < x);
         2 * j + usize::from(self.breaks.get(j) == Some(&x))
     }
 
+    /// Bytes of the cells' run-time tables beyond the lists, for the plan's budget.
+    fn table_bytes(&self) -> usize {
+        self.affine.len() * size_of::<Affine>()
+            + self.by_pieces.len()
+            + self.grid.as_ref().map_or(0, CellGrid::bytes)
+    }
+
     /// Writes the memberships of cell `c`'s listed terms at `x` to `mu`; whether none is
-    /// NaN. A cell's pieces give no NaN for an `x` of the cell that is not NaN (their
-    /// formulas are finite there, and a NaN constant keeps the general formulas).
-    #[inline]
+    /// NaN. A cell's pieces give no NaN for an `x` of the cell that
+    /// is not NaN (their formulas are finite there, and a NaN constant keeps the general
+    /// formulas).
+    #[inline(always)]
     fn memberships(
+        &self,
+        v: &InputVariable,
+        c: usize,
+        x: f64,
+        ctx: TermContext,
+        mu: &mut [f64],
+    ) -> bool {
+        if self.by_pieces[c] && x.is_finite() {
+            let (row, n) = (c * self.width, self.listed(c).len());
+            for (m, f) in mu.iter_mut().zip(&self.affine[row..row + n]) {
+                *m = f.at(x);
+            }
+            return true;
+        }
+        self.memberships_by_formulas(v, c, x, ctx, mu)
+    }
+
+    /// [`InputCells::memberships`] where the affine rows do not apply: an infinite `x`
+    /// (by the pieces) or a cell without pieces (by the general formulas).
+    #[inline(never)]
+    fn memberships_by_formulas(
         &self,
         v: &InputVariable,
         c: usize,
@@ -246,8 +311,8 @@ struct Firing {
     weight: f64,
     /// Positions in the evaluation's membership buffer: the first input's listed terms
     /// from 0, the second's from [`CellPlan::second`]; in the rule's operand order.
-    a: u16,
-    b: u16,
+    a: u8,
+    b: u8,
     output: u16,
     /// The slot within its output (below 64: a bit of [`CellPlan::fired`]).
     local: u8,
@@ -337,8 +402,16 @@ pub struct CellPlan {
     /// unused when `one_word`.
     fired: Vec<u64>,
     /// Scratch: the listed memberships of both cells.
-    mu: Vec<f64>,
+    mu: Box<[f64; MU_SLOTS]>,
 }
+
+/// The membership buffer's length: both cells' listed terms together fit in it (else the
+/// system gets no plan), so that a firing's `u8` operands index it without a bounds check.
+const MU_SLOTS: usize = 256;
+
+/// The one-word slot degrees' length: with at most 64 slots in all (`one_word`), a
+/// firing's slot indexes them masked, without a bounds check.
+const WORD_SLOTS: usize = 64;
 
 impl CellPlan {
     /// The plan of `system` (valid), with `pairwise` and `tables` its outputs' closed-form
@@ -397,12 +470,14 @@ impl CellPlan {
         }
         let pairs_of_cells = inputs[0].cells() * inputs[1].cells();
         let fixed = pairs_of_cells * 4
-            + (second + inputs[1].widest()) * 8
+            + inputs[0].table_bytes()
+            + inputs[1].table_bytes()
+            + MU_SLOTS * 8
             + (inputs[0].terms.len() + inputs[1].terms.len()) * 4
-            + slots * 8
+            + slots.max(WORD_SLOTS) * 8
             + tables_bytes;
         let budget = MAX_PLAN_BYTES.checked_sub(fixed)? / size_of::<Firing>();
-        if second + inputs[1].widest() > usize::from(u16::MAX)
+        if second + inputs[1].widest() > MU_SLOTS
             || system.outputs.len() > 1 << 16
             || outputs.iter().any(|o| o.slots() > 64)
         {
@@ -414,9 +489,9 @@ impl CellPlan {
             firings: Vec::new(),
             origins: Vec::new(),
             second,
-            degrees: vec![0.0; slots],
+            degrees: vec![0.0; slots.max(WORD_SLOTS)],
             fired: vec![0; outputs.len()],
-            mu: vec![0.0; second + inputs[1].widest()],
+            mu: Box::new([0.0; MU_SLOTS]),
             inputs,
             outputs,
             degree_offset,
@@ -462,7 +537,7 @@ impl CellPlan {
             let (Some(p0), Some(p1)) = (position(0, c0, t0), position(1, c1, t1)) else {
                 continue;
             };
-            let (mut a, mut b) = (p0 as u16, (self.second + p1) as u16);
+            let (mut a, mut b) = (p0 as u8, (self.second + p1) as u8);
             if swapped {
                 (a, b) = (b, a);
             }
@@ -512,6 +587,7 @@ impl CellPlan {
             outputs: values,
         };
         let (mu0, mu1) = self.mu.split_at_mut(self.second);
+        let mu1 = &mut mu1[..second.width];
         // NaN memberships (a term's own formula) are left to the general path, whose
         // NaN-ignoring operators then apply; without them the plain forms below compute
         // the same values as `op::min`, `op::max` and `op::is_gt(d, 0.0)`.
@@ -586,24 +662,38 @@ impl CellPlan {
     /// firing below fuzzylite's threshold (`d >= 1e-6` is `op::is_gt(d, 0.0)`, and false
     /// for NaN) raises its slot by `max(degree, 0)`, which leaves it as it is. With
     /// `ONE_WORD` (all outputs' slots fit in 64 bits, `one_word`) the fired slots are
-    /// returned as bits of the flat slot index, accumulated in a register; otherwise they
-    /// go to the per-output masks `fired` (and 0 is returned).
+    /// returned as bits of the flat slot index, accumulated in a register, and the slots
+    /// are indexed within a fixed 64; otherwise they go to the per-output masks `fired`
+    /// (and 0 is returned).
     #[inline(always)]
     fn fire<const ONE_WORD: bool>(
         &mut self,
         span: std::ops::Range<usize>,
         conjunction: impl Fn(f64, f64) -> f64,
     ) -> u64 {
-        let mut word = 0;
-        for f in &self.firings[span] {
-            let d = f.weight * conjunction(self.mu[usize::from(f.a)], self.mu[usize::from(f.b)]);
+        let mu = &*self.mu;
+        // The degree a firing raises its slot to, and whether it fired.
+        let degree = |f: &Firing| {
+            let d = f.weight * conjunction(mu[usize::from(f.a)], mu[usize::from(f.b)]);
             let on = d >= op::MACHEPS;
-            let v = if on { d } else { 0.0 };
-            let slot = &mut self.degrees[f.slot as usize];
-            *slot = if *slot > v { *slot } else { v };
-            if ONE_WORD {
+            (if on { d } else { 0.0 }, on)
+        };
+        let raise = |slot: &mut f64, v: f64| *slot = if *slot > v { *slot } else { v };
+        let firings = &self.firings[span];
+        let mut word = 0;
+        if ONE_WORD {
+            let slots: &mut [f64; WORD_SLOTS] = (&mut self.degrees[..WORD_SLOTS])
+                .try_into()
+                .expect("a one-word plan has 64 degree slots");
+            for f in firings {
+                let (v, on) = degree(f);
+                raise(&mut slots[f.slot as usize % WORD_SLOTS], v);
                 word |= u64::from(on) << f.slot;
-            } else {
+            }
+        } else {
+            for f in firings {
+                let (v, on) = degree(f);
+                raise(&mut self.degrees[f.slot as usize], v);
                 self.fired[usize::from(f.output)] |= u64::from(on) << f.local;
             }
         }

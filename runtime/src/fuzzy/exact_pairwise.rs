@@ -369,6 +369,7 @@ fn closed_form(pw: &PairwiseTerms, active: &[ActiveTerm], degrees: &mut Vec<f64>
 /// zero sums and so needs no test, nor does a missing lens ([`ClipSums::NONE`]).
 /// Generated floating-point code runs the same operations in the same order (the
 /// codegen preludes' `pairwise_term`), so its `f64` results are these bits.
+#[inline(always)]
 pub(super) fn slot_sums(pw: &PairwiseTerms, degrees: &mut [f64], first: usize) -> f64 {
     // Degrees are not NaN here, so the plain minimum is `op::min`.
     let min = |a: f64, b: f64| if a < b { a } else { b };

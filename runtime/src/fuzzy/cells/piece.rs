@@ -144,6 +144,66 @@ impl Piece {
     }
 }
 
+/// A [`Piece`] as one formula for every shape, `height * ((x - at) * by / over + plus)`,
+/// so that a cell's memberships are computed without a `match` per listed term (whose
+/// branch, for random inputs, the processor mispredicts). For a finite `x` it gives the
+/// piece's bits, except that a zero may come out as `+0` where the piece gives `-0`:
+/// - `Rise`: `(x - a) * 1 / span + 0` is `(x - a) / span`;
+/// - `Fall`: `(x - c) * -1` is `c - x` (rounding is symmetric), then `/ span + 0`;
+/// - `Scale`: `(x - x0) * slope / 1 + y0` is `slope * (x - x0) + y0`;
+/// - `Constant(v)`: `(x - 0) * 0 / 1 + v` is `v` (`±0 + v`), height 1.
+///
+/// A zero membership of either sign gives a rule degree of zero or below, under the
+/// minimum as under the product, which fires nothing, so the plan's outputs keep their
+/// bits. An infinite `x` (where `x * 0` is NaN) takes [`Piece::at`] instead.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Affine {
+    at: f64,
+    by: f64,
+    over: f64,
+    plus: f64,
+    height: f64,
+}
+
+impl Affine {
+    /// The formula of `piece`.
+    pub fn of(piece: Piece) -> Affine {
+        let (at, by, over, plus, height) = match piece {
+            Piece::Rise { a, span, height } => (a, 1.0, span, 0.0, height),
+            Piece::Fall { c, span, height } => (c, -1.0, span, 0.0, height),
+            Piece::Scale {
+                slope,
+                x0,
+                y0,
+                height,
+            } => (x0, slope, 1.0, y0, height),
+            Piece::Constant(v) => (0.0, 0.0, 1.0, v, 1.0),
+        };
+        Affine {
+            at,
+            by,
+            over,
+            plus,
+            height,
+        }
+    }
+
+    /// A membership of 0: what pads a cell's row to the input's widest cell.
+    pub const ZERO: Affine = Affine {
+        at: 0.0,
+        by: 0.0,
+        over: 1.0,
+        plus: 0.0,
+        height: 1.0,
+    };
+
+    /// The membership at a finite `x` of the piece's cell.
+    #[inline(always)]
+    pub fn at(&self, x: f64) -> f64 {
+        self.height * ((x - self.at) * self.by / self.over + self.plus)
+    }
+}
+
 /// Where `term`'s formula may change branch: per finite vertex `v`, `(v - margin, v +
 /// margin)` with [`edge_margin`] (past fuzzylite's tolerance). Cutting the cells there
 /// too leaves the changes in cells of that width around the vertices, so that
