@@ -44,7 +44,7 @@ use super::system::{
 };
 use super::term::TermContext;
 
-mod grid;
+pub(crate) mod grid;
 mod layout;
 mod piece;
 mod sampled;
@@ -109,8 +109,9 @@ struct InputCells {
     affine: Vec<Affine>,
     /// Most terms listed in one cell ([`InputCells::widest`]).
     width: usize,
-    /// Per cell, whether it has pieces (its `affine` row is then its memberships).
-    by_pieces: Vec<bool>,
+    /// Per cell with pieces, how many terms it lists (its `affine` row's first entries
+    /// are then its memberships); `None` for a cell without pieces.
+    by_pieces: Vec<Option<u32>>,
     /// The uniform-grid index of `breaks`, when the breaks allow one; else `cell`
     /// searches `breaks` by bisection.
     grid: Option<CellGrid>,
@@ -190,7 +191,9 @@ impl InputCells {
             cells
                 .affine
                 .extend(row.chain(std::iter::repeat(Affine::ZERO)).take(widest));
-            cells.by_pieces.push(pieces.is_some());
+            cells
+                .by_pieces
+                .push(pieces.as_ref().map(|p| p.len() as u32));
         }
         cells.grid = CellGrid::build(&cells.breaks);
         cells
@@ -234,20 +237,14 @@ impl InputCells {
     fn cell(&self, x: f64) -> usize {
         match &self.grid {
             Some(grid) => grid.cell(x),
-            None => self.search(x),
+            None => grid::search(&self.breaks, x),
         }
-    }
-
-    /// [`InputCells::cell`] by bisection of the breaks.
-    fn search(&self, x: f64) -> usize {
-        let j = self.breaks.partition_point(|&b| b < x);
-        2 * j + usize::from(self.breaks.get(j) == Some(&x))
     }
 
     /// Bytes of the cells' run-time tables beyond the lists, for the plan's budget.
     fn table_bytes(&self) -> usize {
         self.affine.len() * size_of::<Affine>()
-            + self.by_pieces.len()
+            + self.by_pieces.len() * size_of::<Option<u32>>()
             + self.grid.as_ref().map_or(0, CellGrid::bytes)
     }
 
@@ -264,9 +261,11 @@ impl InputCells {
         ctx: TermContext,
         mu: &mut [f64],
     ) -> bool {
-        if self.by_pieces[c] && x.is_finite() {
-            let (row, n) = (c * self.width, self.listed(c).len());
-            for (m, f) in mu.iter_mut().zip(&self.affine[row..row + n]) {
+        if let Some(n) = self.by_pieces[c]
+            && x.is_finite()
+        {
+            let row = c * self.width;
+            for (m, f) in mu.iter_mut().zip(&self.affine[row..row + n as usize]) {
                 *m = f.at(x);
             }
             return true;
@@ -393,6 +392,9 @@ pub struct CellPlan {
     outputs: Vec<OutputPlan>,
     /// Per output, its first entry in `degrees`.
     degree_offset: Vec<usize>,
+    /// Per output, the mask of its slots' bits (its slot count's low bits), for taking
+    /// them out of the one fired word.
+    slot_mask: Vec<u64>,
     /// Whether all outputs' slots together number at most 64, so that one word holds
     /// every fired slot ([`CellPlan::fire_word`]).
     one_word: bool,
@@ -483,8 +485,13 @@ impl CellPlan {
         {
             return None;
         }
+        let slot_mask = outputs
+            .iter()
+            .map(|o| u64::MAX >> (64 - o.slots().max(1)))
+            .collect();
         let mut plan = CellPlan {
             conjunction,
+            slot_mask,
             starts: Vec::with_capacity(pairs_of_cells + 1),
             firings: Vec::new(),
             origins: Vec::new(),
@@ -621,23 +628,25 @@ impl CellPlan {
         values: &mut [f64],
         previous: &mut [f64],
     ) {
-        for (o, out) in system.outputs.iter().enumerate() {
-            if values[o].is_finite() {
-                previous[o] = values[o];
+        let per_output = (system.outputs.iter().zip(&self.outputs))
+            .zip(self.degree_offset.iter().zip(&self.slot_mask))
+            .zip(values.iter_mut().zip(previous.iter_mut()));
+        for (o, (((out, plan), (&first, &mask)), (value, previous))) in per_output.enumerate() {
+            if value.is_finite() {
+                *previous = *value;
             }
-            let first = self.degree_offset[o];
             let fired = match word {
-                Some(w) => (w >> first) & (u64::MAX >> (64 - self.outputs[o].slots().max(1))),
+                Some(w) => (w >> first) & mask,
                 None => std::mem::take(&mut self.fired[o]),
             };
             let result = if fired == 0 {
-                if out.lock_previous && !previous[o].is_nan() {
-                    previous[o]
+                if out.lock_previous && !previous.is_nan() {
+                    *previous
                 } else {
                     out.default
                 }
             } else {
-                match &self.outputs[o] {
+                match plan {
                     OutputPlan::Exact(pw) => {
                         let (lo, hi) = (
                             fired.trailing_zeros() as usize,
@@ -654,7 +663,7 @@ impl CellPlan {
                         .centroid(),
                 }
             };
-            values[o] = bound(out, result);
+            *value = bound(out, result);
         }
     }
 

@@ -14,6 +14,13 @@
 //! for every `x` that is not NaN (tests/cells.rs's grid test checks it on breaks, margins,
 //! their neighbours, the infinities and random points).
 
+/// The cell holding `x` (not NaN) by bisection of `breaks`: the definition the grid
+/// keeps, and the search of inputs whose breaks have no grid.
+pub fn search(breaks: &[f64], x: f64) -> usize {
+    let j = breaks.partition_point(|&b| b < x);
+    2 * j + usize::from(breaks.get(j) == Some(&x))
+}
+
 /// How many breaks one bucket may hold: the comparisons per search.
 pub const SCAN: usize = 4;
 

@@ -442,3 +442,84 @@ fn layout_lists_every_rule_that_can_fire_in_each_cell_pair() {
         }
     }
 }
+
+/// The uniform-grid index ([`crate::fuzzy::cells::grid`]) finds the bisection's cell for
+/// every input: on the paper systems' breaks (which must get a grid), on seeded break
+/// sets with clusters closer than a bucket and gaps wider than many, at every break, its
+/// tolerance margins and their neighbours by one ulp, far outside, ±0, ±inf, the
+/// largest finite values and random points.
+#[test]
+fn grid_cells_are_the_bisections_cells() {
+    use crate::fuzzy::cells::grid::{CellGrid, search};
+    let mut sets: Vec<Vec<f64>> = Vec::new();
+    for system in [
+        lowered_paper_system(Defuzzifier::ExactCentroid),
+        paper_system(Defuzzifier::Centroid { resolution: 100 }),
+    ] {
+        let layout = Engine::new(system).cell_plan().expect("qualifies").layout();
+        for input in layout.inputs {
+            assert!(
+                CellGrid::build(&input.breaks).is_some(),
+                "the paper's breaks get a grid: {:?}",
+                input.breaks
+            );
+            sets.push(input.breaks);
+        }
+    }
+    let mut rng = Pcg64Mcg::seed_from_u64(12);
+    for n in 1..60 {
+        let scale = [1e-3, 1.0, 1e3, 1e12][n % 4];
+        let mut breaks: Vec<f64> = Vec::new();
+        while breaks.len() < n {
+            let b = scale * (rng.random::<f64>() * 20.0 - 10.0);
+            // Clusters: a break's margins, or its neighbours by an ulp.
+            match rng.random_range(0..4) {
+                0 => breaks.extend([b - MACHEPS, b, b + MACHEPS]),
+                1 => breaks.extend([b.next_down(), b, b.next_up()]),
+                _ => breaks.push(b),
+            }
+        }
+        breaks.sort_by(f64::total_cmp);
+        breaks.dedup();
+        sets.push(breaks);
+    }
+    sets.push(vec![0.0]);
+    sets.push(vec![-f64::MAX, f64::MAX]);
+    let mut built = 0;
+    for breaks in &sets {
+        let Some(grid) = CellGrid::build(breaks) else {
+            continue;
+        };
+        built += 1;
+        let (lo, hi) = (breaks[0], breaks[breaks.len() - 1]);
+        let span = (hi - lo).max(1.0);
+        let mut xs = vec![
+            0.0,
+            -0.0,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MAX,
+            -f64::MAX,
+            lo - span,
+            hi + span,
+        ];
+        for &b in breaks {
+            for y in [b, b - MACHEPS, b + MACHEPS] {
+                xs.extend([y, y.next_up(), y.next_down()]);
+            }
+        }
+        xs.extend((0..2000).map(|_| lo - 0.1 * span + 1.2 * span * rng.random::<f64>()));
+        for x in xs {
+            assert_eq!(
+                grid.cell(x),
+                search(breaks, x),
+                "x = {x:e} in breaks {breaks:?}"
+            );
+        }
+    }
+    assert!(
+        built > sets.len() / 2,
+        "{built} of {} sets got a grid",
+        sets.len()
+    );
+}
