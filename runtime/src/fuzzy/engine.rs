@@ -379,9 +379,8 @@ impl Engine {
         for &(v, t) in &self.variable_terms {
             self.system.inputs[v].terms[t].read_variable_parameters(&self.inputs);
         }
-        for a in &mut self.activated {
-            a.clear();
-        }
+        // The plan reads no activation lists, so they are cleared only for the general
+        // path (and stay as the last general evaluation left them after a plan's).
         if path == EvaluationPath::Fast
             && let Some(plan) = &mut self.cells
             && plan.evaluate(
@@ -393,6 +392,9 @@ impl Engine {
         {
             outputs.copy_from_slice(&self.values);
             return;
+        }
+        for a in &mut self.activated {
+            a.clear();
         }
         if path == EvaluationPath::Fast {
             self.cache_memberships();

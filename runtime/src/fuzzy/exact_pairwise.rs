@@ -229,6 +229,9 @@ pub struct PairwiseTerms {
     slots: Vec<Slot>,
     /// Per term index, its slot (position order).
     slot_of: Vec<usize>,
+    /// Whether every lens coefficient is finite, so that a lens clipped at degree 0 has
+    /// sums of zero (of either sign), which [`slot_sums`] then skips for the first slot.
+    zero_lenses_vanish: bool,
 }
 
 impl PairwiseTerms {
@@ -286,7 +289,17 @@ impl PairwiseTerms {
         for (k, &t) in order.iter().enumerate() {
             slot_of[t] = k;
         }
-        Some(PairwiseTerms { slots, slot_of })
+        let zero_lenses_vanish = slots.iter().all(|s| {
+            let c = s.lens_sums;
+            [c.top, c.a0, c.a1, c.m0, c.m1, c.m2]
+                .iter()
+                .all(|v| v.is_finite())
+        });
+        Some(PairwiseTerms {
+            slots,
+            slot_of,
+            zero_lenses_vanish,
+        })
     }
 
     /// How many terms the output has (the scratch's degree slots).
@@ -368,14 +381,27 @@ fn closed_form(pw: &PairwiseTerms, active: &[ActiveTerm], degrees: &mut Vec<f64>
 /// and the previous slot's degree (`max(A, B) = A + B - min(A, B)`). A zero degree gives
 /// zero sums and so needs no test, nor does a missing lens ([`ClipSums::NONE`]).
 /// Generated floating-point code runs the same operations in the same order (the
-/// codegen preludes' `pairwise_term`), so its `f64` results are these bits.
+/// codegen preludes' `pairwise_term`), so its `f64` results are these bits; except that
+/// here the first slot's lens is skipped when its coefficients are finite: it is clipped
+/// at `min(0, d) = 0`, so its sums are zeros, and `0 + (t - ±0)` is `0 + t` (`+0` for
+/// a zero `t` of either sign), the same bits.
 #[inline(always)]
 pub(super) fn slot_sums(pw: &PairwiseTerms, degrees: &mut [f64], first: usize) -> f64 {
     // Degrees are not NaN here, so the plain minimum is `op::min`.
     let min = |a: f64, b: f64| if a < b { a } else { b };
     let (mut area2, mut moment6) = (0.0, 0.0);
     let mut previous = 0.0;
-    for (slot, degree) in pw.slots[first..first + degrees.len()].iter().zip(degrees) {
+    let mut slots = pw.slots[first..first + degrees.len()].iter().zip(degrees);
+    if pw.zero_lenses_vanish
+        && let Some((slot, degree)) = slots.next()
+    {
+        let d = std::mem::take(degree);
+        let [term_area, term_moment] = slot.term_sums.at(min(d, slot.term_sums.top));
+        area2 += term_area;
+        moment6 += term_moment;
+        previous = d;
+    }
+    for (slot, degree) in slots {
         let d = std::mem::take(degree);
         let [term_area, term_moment] = slot.term_sums.at(min(d, slot.term_sums.top));
         let lens_degree = min(min(previous, d), slot.lens_sums.top);
