@@ -7,15 +7,20 @@
 //! one fixed formula ([`Piece`]: a triangle's edge, a constant). For each pair of cells
 //! the plan holds, in rule order, the firings of the rules whose two terms are both
 //! listed: which memberships to conjoin, the rule's weight and the output slot it
-//! clips. At run time one evaluation finds the two cells (a binary search each),
-//! computes the listed memberships (by their pieces where the cell has them, else by
-//! the general formulas), runs the pair's firings into per-slot degrees and defuzzifies each
-//! output: `COG_EXACT` in the closed form of [`super::exact_pairwise`], `COG` (sampled,
-//! any resolution) over only the samples where a fired term is non-zero
-//! ([`sampled`]). It skips the general path's activation lists and their merge, not any
-//! arithmetic: every membership, conjunction, weight product, maximum and sum is the same
-//! operation on the same operands, so the results are the same bits (tests check it
-//! against the general and the reference path).
+//! clips. At run time one evaluation finds the two cells (a uniform-grid lookup and
+//! four comparisons each where the breaks allow, [`grid`], else a binary search),
+//! computes the listed memberships (by their pieces where the cell has them, each as one
+//! affine formula so that no `match` picks the shape; else by the general formulas), runs
+//! the pair's firings into per-slot degrees (fixed-size buffers that the firings' indices
+//! cannot overrun, so without bounds checks) and defuzzifies each output: `COG_EXACT` in
+//! the closed form of [`super::exact_pairwise`], `COG` (sampled, any resolution) over only
+//! the samples where a fired term is non-zero ([`sampled`]). It skips the general path's
+//! activation lists and their merge, not any arithmetic: every membership, conjunction,
+//! weight product, maximum and sum is the same operation on the same operands (an affine
+//! membership multiplies by 1, divides by 1 or adds 0 where its piece does not, which
+//! changes at most the sign of a zero membership, and a zero fires nothing), so the
+//! results are the same bits (tests check it against the general and the reference
+//! path).
 //!
 //! Which systems qualify ([`CellPlan::build`], else the engine takes its general path):
 //! - one enabled rule block, `General` activation, conjunction minimum or product (both
@@ -26,7 +31,8 @@
 //!   that overlap only as a partition's neighbours (a [`PairwiseTerms`] structure) or
 //!   `COG` with a build-time sample table (static terms, a finite range) and at most 64
 //!   terms; the other defuzzifiers (bisector, maxima, weighted) take the general path;
-//! - the plan fits in [`MAX_PLAN_BYTES`].
+//! - the plan fits in [`MAX_PLAN_BYTES`], and no two cells list more than 256 terms
+//!   together (the membership buffer's `u8` index).
 //!
 //! Input terms may be of any shape: a cell lists every term whose zero interval meets
 //! it, and a term with no bounded zero interval (a Gaussian) is listed everywhere. A NaN
