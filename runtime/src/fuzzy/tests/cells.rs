@@ -523,3 +523,20 @@ fn grid_cells_are_the_bisections_cells() {
         sets.len()
     );
 }
+
+/// An input whose breaks crowd more than [`crate::fuzzy::cells::grid::SCAN`] into any
+/// bucket (a triangle narrower than its vertices' tolerance margins) gets no grid, and
+/// its plan, searching the breaks by bisection, still agrees bit for bit.
+#[test]
+fn plans_without_a_grid_search_by_bisection_and_agree() {
+    use crate::fuzzy::cells::grid::CellGrid;
+    let mut system = lowered_paper_system(Defuzzifier::ExactCentroid);
+    system.inputs[0].terms[3] = tri("ZE", -1e-7, 0.0, 1e-7);
+    let layout = Engine::new(system.clone())
+        .cell_plan()
+        .expect("qualifies")
+        .layout();
+    assert!(CellGrid::build(&layout.inputs[0].breaks).is_none());
+    assert!(CellGrid::build(&layout.inputs[1].breaks).is_some());
+    assert_plan_agrees(system, 5_000, 7);
+}
