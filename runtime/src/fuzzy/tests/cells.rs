@@ -524,14 +524,15 @@ fn grid_cells_are_the_bisections_cells() {
     );
 }
 
-/// An input whose breaks crowd more than [`crate::fuzzy::cells::grid::SCAN`] into any
-/// bucket (a triangle narrower than its vertices' tolerance margins) gets no grid, and
-/// its plan, searching the breaks by bisection, still agrees bit for bit.
+/// An input whose breaks crowd more than [`crate::fuzzy::cells::grid::SCAN`] into a
+/// bucket at every bucket count (a triangle narrower than its vertices' tolerance
+/// margins: six breaks within 2e-5, off the span's midpoints) gets no grid, and its
+/// plan, searching the breaks by bisection, still agrees bit for bit.
 #[test]
 fn plans_without_a_grid_search_by_bisection_and_agree() {
     use crate::fuzzy::cells::grid::CellGrid;
     let mut system = lowered_paper_system(Defuzzifier::ExactCentroid);
-    system.inputs[0].terms[3] = tri("ZE", -1e-7, 0.0, 1e-7);
+    system.inputs[0].terms[3] = tri("ZE", 0.3 - 1e-7, 0.3, 0.3 + 1e-7);
     let layout = Engine::new(system.clone())
         .cell_plan()
         .expect("qualifies")
