@@ -7,15 +7,20 @@
 //! one fixed formula ([`Piece`]: a triangle's edge, a constant). For each pair of cells
 //! the plan holds, in rule order, the firings of the rules whose two terms are both
 //! listed: which memberships to conjoin, the rule's weight and the output slot it
-//! clips. At run time one evaluation finds the two cells (a binary search each),
-//! computes the listed memberships (by their pieces where the cell has them, else by
-//! the general formulas), runs the pair's firings into per-slot degrees and defuzzifies each
-//! output: `COG_EXACT` in the closed form of [`super::exact_pairwise`], `COG` (sampled,
-//! any resolution) over only the samples where a fired term is non-zero
-//! ([`sampled`]). It skips the general path's activation lists and their merge, not any
-//! arithmetic: every membership, conjunction, weight product, maximum and sum is the same
-//! operation on the same operands, so the results are the same bits (tests check it
-//! against the general and the reference path).
+//! clips. At run time one evaluation finds the two cells (a uniform-grid lookup and
+//! four comparisons each where the breaks allow, [`grid`], else a binary search),
+//! computes the listed memberships (by their pieces where the cell has them, each as one
+//! affine formula so that no `match` picks the shape; else by the general formulas), runs
+//! the pair's firings into per-slot degrees (fixed-size buffers that the firings' indices
+//! cannot overrun, so without bounds checks) and defuzzifies each output: `COG_EXACT` in
+//! the closed form of [`super::exact_pairwise`], `COG` (sampled, any resolution) over only
+//! the samples where a fired term is non-zero ([`sampled`]). It skips the general path's
+//! activation lists and their merge, not any arithmetic: every membership, conjunction,
+//! weight product, maximum and sum is the same operation on the same operands (an affine
+//! membership multiplies by 1, divides by 1 or adds 0 where its piece does not, which
+//! changes at most the sign of a zero membership, and a zero fires nothing), so the
+//! results are the same bits (tests check it against the general and the reference
+//! path).
 //!
 //! Which systems qualify ([`CellPlan::build`], else the engine takes its general path):
 //! - one enabled rule block, `General` activation, conjunction minimum or product (both
@@ -26,7 +31,8 @@
 //!   that overlap only as a partition's neighbours (a [`PairwiseTerms`] structure) or
 //!   `COG` with a build-time sample table (static terms, a finite range) and at most 64
 //!   terms; the other defuzzifiers (bisector, maxima, weighted) take the general path;
-//! - the plan fits in [`MAX_PLAN_BYTES`].
+//! - the plan fits in [`MAX_PLAN_BYTES`], and no two cells list more than 256 terms
+//!   together (the membership buffer's `u8` index).
 //!
 //! Input terms may be of any shape: a cell lists every term whose zero interval meets
 //! it, and a term with no bounded zero interval (a Gaussian) is listed everywhere. A NaN
@@ -44,10 +50,13 @@ use super::system::{
 };
 use super::term::TermContext;
 
+pub(crate) mod grid;
 mod layout;
 mod piece;
 mod sampled;
+use grid::CellGrid;
 pub use layout::{FiringLayout, InputLayout, PlanLayout};
+use piece::Affine;
 pub use piece::{Piece, branch_breaks};
 use sampled::SampledTerms;
 
@@ -101,6 +110,17 @@ struct InputCells {
     /// Per cell whose every listed term has one [`Piece`] there, those pieces (aligned
     /// with `terms`, at `starts[c]`); `None` for a cell that keeps the general formulas.
     pieces: Vec<Option<Vec<Piece>>>,
+    /// The same pieces as one formula each ([`Affine`]), `width` per cell (padded with
+    /// zeros), for a finite `x`: cell `c`'s at `affine[c * width..]`.
+    affine: Vec<Affine>,
+    /// Most terms listed in one cell ([`InputCells::widest`]).
+    width: usize,
+    /// Per cell with pieces, how many terms it lists (its `affine` row's first entries
+    /// are then its memberships); `None` for a cell without pieces.
+    by_pieces: Vec<Option<u32>>,
+    /// The uniform-grid index of `breaks`, when the breaks allow one; else `cell`
+    /// searches `breaks` by bisection.
+    grid: Option<CellGrid>,
 }
 
 impl InputCells {
@@ -149,6 +169,10 @@ impl InputCells {
             terms,
             bounds,
             pieces: Vec::new(),
+            affine: Vec::new(),
+            width: 0,
+            by_pieces: Vec::new(),
+            grid: None,
         };
         cells.pieces = (0..cells.cells())
             .map(|c| {
@@ -166,6 +190,18 @@ impl InputCells {
                 })
             })
             .collect();
+        let widest = cells.widest();
+        cells.width = widest;
+        for pieces in &cells.pieces {
+            let row = pieces.iter().flatten().map(|&p| Affine::of(p));
+            cells
+                .affine
+                .extend(row.chain(std::iter::repeat(Affine::ZERO)).take(widest));
+            cells
+                .by_pieces
+                .push(pieces.as_ref().map(|p| p.len() as u32));
+        }
+        cells.grid = CellGrid::build(&cells.breaks);
         cells
     }
 
@@ -188,6 +224,7 @@ impl InputCells {
         2 * self.breaks.len() + 1
     }
 
+    #[inline(always)]
     fn listed(&self, c: usize) -> &[u32] {
         &self.terms[self.starts[c] as usize..self.starts[c + 1] as usize]
     }
@@ -201,18 +238,51 @@ impl InputCells {
     }
 
     /// The cell holding `x` (not NaN): the break it equals, or the open interval
-    /// between breaks it lies in.
-    #[inline]
+    /// between breaks it lies in (by the grid where there is one, the same cell).
+    #[inline(always)]
     fn cell(&self, x: f64) -> usize {
-        let j = self.breaks.partition_point(|&b| b < x);
-        2 * j + usize::from(self.breaks.get(j) == Some(&x))
+        match &self.grid {
+            Some(grid) => grid.cell(x),
+            None => grid::search(&self.breaks, x),
+        }
+    }
+
+    /// Bytes of the cells' run-time tables beyond the lists, for the plan's budget.
+    fn table_bytes(&self) -> usize {
+        self.affine.len() * size_of::<Affine>()
+            + self.by_pieces.len() * size_of::<Option<u32>>()
+            + self.grid.as_ref().map_or(0, CellGrid::bytes)
     }
 
     /// Writes the memberships of cell `c`'s listed terms at `x` to `mu`; whether none is
-    /// NaN. A cell's pieces give no NaN for an `x` of the cell that is not NaN (their
-    /// formulas are finite there, and a NaN constant keeps the general formulas).
-    #[inline]
+    /// NaN. A cell's pieces give no NaN for an `x` of the cell that
+    /// is not NaN (their formulas are finite there, and a NaN constant keeps the general
+    /// formulas).
+    #[inline(always)]
     fn memberships(
+        &self,
+        v: &InputVariable,
+        c: usize,
+        x: f64,
+        ctx: TermContext,
+        mu: &mut [f64],
+    ) -> bool {
+        if let Some(n) = self.by_pieces[c]
+            && x.is_finite()
+        {
+            let row = c * self.width;
+            for (m, f) in mu.iter_mut().zip(&self.affine[row..row + n as usize]) {
+                *m = f.at(x);
+            }
+            return true;
+        }
+        self.memberships_by_formulas(v, c, x, ctx, mu)
+    }
+
+    /// [`InputCells::memberships`] where the affine rows do not apply: an infinite `x`
+    /// (by the pieces) or a cell without pieces (by the general formulas).
+    #[inline(never)]
+    fn memberships_by_formulas(
         &self,
         v: &InputVariable,
         c: usize,
@@ -246,8 +316,8 @@ struct Firing {
     weight: f64,
     /// Positions in the evaluation's membership buffer: the first input's listed terms
     /// from 0, the second's from [`CellPlan::second`]; in the rule's operand order.
-    a: u16,
-    b: u16,
+    a: u8,
+    b: u8,
     output: u16,
     /// The slot within its output (below 64: a bit of [`CellPlan::fired`]).
     local: u8,
@@ -328,6 +398,9 @@ pub struct CellPlan {
     outputs: Vec<OutputPlan>,
     /// Per output, its first entry in `degrees`.
     degree_offset: Vec<usize>,
+    /// Per output, the mask of its slots' bits (its slot count's low bits), for taking
+    /// them out of the one fired word.
+    slot_mask: Vec<u64>,
     /// Whether all outputs' slots together number at most 64, so that one word holds
     /// every fired slot ([`CellPlan::fire_word`]).
     one_word: bool,
@@ -337,8 +410,16 @@ pub struct CellPlan {
     /// unused when `one_word`.
     fired: Vec<u64>,
     /// Scratch: the listed memberships of both cells.
-    mu: Vec<f64>,
+    mu: Box<[f64; MU_SLOTS]>,
 }
+
+/// The membership buffer's length: both cells' listed terms together fit in it (else the
+/// system gets no plan), so that a firing's `u8` operands index it without a bounds check.
+const MU_SLOTS: usize = 256;
+
+/// The one-word slot degrees' length: with at most 64 slots in all (`one_word`), a
+/// firing's slot indexes them masked, without a bounds check.
+const WORD_SLOTS: usize = 64;
 
 impl CellPlan {
     /// The plan of `system` (valid), with `pairwise` and `tables` its outputs' closed-form
@@ -397,26 +478,33 @@ impl CellPlan {
         }
         let pairs_of_cells = inputs[0].cells() * inputs[1].cells();
         let fixed = pairs_of_cells * 4
-            + (second + inputs[1].widest()) * 8
+            + inputs[0].table_bytes()
+            + inputs[1].table_bytes()
+            + MU_SLOTS * 8
             + (inputs[0].terms.len() + inputs[1].terms.len()) * 4
-            + slots * 8
+            + slots.max(WORD_SLOTS) * 8
             + tables_bytes;
         let budget = MAX_PLAN_BYTES.checked_sub(fixed)? / size_of::<Firing>();
-        if second + inputs[1].widest() > usize::from(u16::MAX)
+        if second + inputs[1].widest() > MU_SLOTS
             || system.outputs.len() > 1 << 16
             || outputs.iter().any(|o| o.slots() > 64)
         {
             return None;
         }
+        let slot_mask = outputs
+            .iter()
+            .map(|o| u64::MAX >> (64 - o.slots().max(1)))
+            .collect();
         let mut plan = CellPlan {
             conjunction,
+            slot_mask,
             starts: Vec::with_capacity(pairs_of_cells + 1),
             firings: Vec::new(),
             origins: Vec::new(),
             second,
-            degrees: vec![0.0; slots],
+            degrees: vec![0.0; slots.max(WORD_SLOTS)],
             fired: vec![0; outputs.len()],
-            mu: vec![0.0; second + inputs[1].widest()],
+            mu: Box::new([0.0; MU_SLOTS]),
             inputs,
             outputs,
             degree_offset,
@@ -462,7 +550,7 @@ impl CellPlan {
             let (Some(p0), Some(p1)) = (position(0, c0, t0), position(1, c1, t1)) else {
                 continue;
             };
-            let (mut a, mut b) = (p0 as u16, (self.second + p1) as u16);
+            let (mut a, mut b) = (p0 as u8, (self.second + p1) as u8);
             if swapped {
                 (a, b) = (b, a);
             }
@@ -512,6 +600,7 @@ impl CellPlan {
             outputs: values,
         };
         let (mu0, mu1) = self.mu.split_at_mut(self.second);
+        let mu1 = &mut mu1[..second.width];
         // NaN memberships (a term's own formula) are left to the general path, whose
         // NaN-ignoring operators then apply; without them the plain forms below compute
         // the same values as `op::min`, `op::max` and `op::is_gt(d, 0.0)`.
@@ -545,23 +634,25 @@ impl CellPlan {
         values: &mut [f64],
         previous: &mut [f64],
     ) {
-        for (o, out) in system.outputs.iter().enumerate() {
-            if values[o].is_finite() {
-                previous[o] = values[o];
+        let per_output = (system.outputs.iter().zip(&self.outputs))
+            .zip(self.degree_offset.iter().zip(&self.slot_mask))
+            .zip(values.iter_mut().zip(previous.iter_mut()));
+        for (o, (((out, plan), (&first, &mask)), (value, previous))) in per_output.enumerate() {
+            if value.is_finite() {
+                *previous = *value;
             }
-            let first = self.degree_offset[o];
             let fired = match word {
-                Some(w) => (w >> first) & (u64::MAX >> (64 - self.outputs[o].slots().max(1))),
+                Some(w) => (w >> first) & mask,
                 None => std::mem::take(&mut self.fired[o]),
             };
             let result = if fired == 0 {
-                if out.lock_previous && !previous[o].is_nan() {
-                    previous[o]
+                if out.lock_previous && !previous.is_nan() {
+                    *previous
                 } else {
                     out.default
                 }
             } else {
-                match &self.outputs[o] {
+                match plan {
                     OutputPlan::Exact(pw) => {
                         let (lo, hi) = (
                             fired.trailing_zeros() as usize,
@@ -578,7 +669,7 @@ impl CellPlan {
                         .centroid(),
                 }
             };
-            values[o] = bound(out, result);
+            *value = bound(out, result);
         }
     }
 
@@ -586,24 +677,38 @@ impl CellPlan {
     /// firing below fuzzylite's threshold (`d >= 1e-6` is `op::is_gt(d, 0.0)`, and false
     /// for NaN) raises its slot by `max(degree, 0)`, which leaves it as it is. With
     /// `ONE_WORD` (all outputs' slots fit in 64 bits, `one_word`) the fired slots are
-    /// returned as bits of the flat slot index, accumulated in a register; otherwise they
-    /// go to the per-output masks `fired` (and 0 is returned).
+    /// returned as bits of the flat slot index, accumulated in a register, and the slots
+    /// are indexed within a fixed 64; otherwise they go to the per-output masks `fired`
+    /// (and 0 is returned).
     #[inline(always)]
     fn fire<const ONE_WORD: bool>(
         &mut self,
         span: std::ops::Range<usize>,
         conjunction: impl Fn(f64, f64) -> f64,
     ) -> u64 {
-        let mut word = 0;
-        for f in &self.firings[span] {
-            let d = f.weight * conjunction(self.mu[usize::from(f.a)], self.mu[usize::from(f.b)]);
+        let mu = &*self.mu;
+        // The degree a firing raises its slot to, and whether it fired.
+        let degree = |f: &Firing| {
+            let d = f.weight * conjunction(mu[usize::from(f.a)], mu[usize::from(f.b)]);
             let on = d >= op::MACHEPS;
-            let v = if on { d } else { 0.0 };
-            let slot = &mut self.degrees[f.slot as usize];
-            *slot = if *slot > v { *slot } else { v };
-            if ONE_WORD {
+            (if on { d } else { 0.0 }, on)
+        };
+        let raise = |slot: &mut f64, v: f64| *slot = if *slot > v { *slot } else { v };
+        let firings = &self.firings[span];
+        let mut word = 0;
+        if ONE_WORD {
+            let slots: &mut [f64; WORD_SLOTS] = (&mut self.degrees[..WORD_SLOTS])
+                .try_into()
+                .expect("a one-word plan has 64 degree slots");
+            for f in firings {
+                let (v, on) = degree(f);
+                raise(&mut slots[f.slot as usize % WORD_SLOTS], v);
                 word |= u64::from(on) << f.slot;
-            } else {
+            }
+        } else {
+            for f in firings {
+                let (v, on) = degree(f);
+                raise(&mut self.degrees[f.slot as usize], v);
                 self.fired[usize::from(f.output)] |= u64::from(on) << f.local;
             }
         }
