@@ -13,24 +13,21 @@
 mod delay;
 mod history;
 mod plant;
+mod road_inputs;
 
 pub use history::{History, HistoryPlan, MAX_HISTORY_SAMPLES, SAMPLE_BYTES};
 
 pub use plant::Integrator;
+pub use road_inputs::RoadRecord;
 pub(crate) use plant::discretise;
 
 use nalgebra::SVector;
-use rand::{RngExt, SeedableRng};
-use rand_distr::StandardNormal;
-use rand_pcg::Pcg64Mcg;
 
 use crate::control::{ControllerSpec, CornerControllers};
 use crate::metrics::{Metrics, MetricsAccumulator, Sample};
-use crate::road::{DeterministicRoad, RoadFilter, RoadSpec};
+use crate::road::{RoadFilter, RoadSpec};
 use crate::vehicle::{FullCarModel, N_STATES, STATE_NAMES, VehicleParams};
-use delay::TwinDelay;
 use history::Recorder;
-use plant::Plant;
 
 /// Everything one run depends on.
 #[derive(Debug, Clone)]
@@ -231,39 +228,37 @@ pub fn simulate(
     scenario: &Scenario,
     progress: &mut dyn FnMut(Progress),
 ) -> Result<SimResult, SimError> {
+    run(scenario, None, progress)
+}
+
+/// [`simulate`] on the road recorded in `road` (see [`RoadRecord`]) instead of generating
+/// it again: the same result, bit for bit. `Err` if `road` was recorded for another road,
+/// car, speed, step, duration or seed.
+pub fn simulate_recorded(
+    scenario: &Scenario,
+    road: &RoadRecord,
+    progress: &mut dyn FnMut(Progress),
+) -> Result<SimResult, SimError> {
+    road.check(scenario)?;
+    run(scenario, Some(road), progress)
+}
+
+/// The run itself, on the live road or on `record`.
+fn run(
+    scenario: &Scenario,
+    record: Option<&RoadRecord>,
+    progress: &mut dyn FnMut(Progress),
+) -> Result<SimResult, SimError> {
     let control_every = scenario.validate()?;
     let s = &scenario.settings;
     let vehicle = &scenario.vehicle;
     let model = FullCarModel::new(vehicle);
-    let v = scenario.speed;
     let dt = s.step;
-    let (filter, deterministic) = match &scenario.road {
-        RoadSpec::Random(r) => (
-            Some(RoadFilter::new(
-                r,
-                v,
-                vehicle.wheelbase(),
-                vehicle.front_track,
-            )),
-            None,
-        ),
-        other => (None, DeterministicRoad::new(other, v, vehicle.wheelbase())),
-    };
-    let delay = filter.as_ref().and_then(|f| f.delay);
-    let exogenous: &[usize] = match (&filter, delay) {
-        (None, _) => &[0, 1, 2, 3],
-        (Some(_), Some(_)) => &[2, 3],
-        (Some(_), None) => &[],
-    };
-    let mut plant = Plant::new(&model, filter.as_ref(), exogenous, s.integrator, dt);
-    let n_noise = filter.as_ref().map_or(0, RoadFilter::n_noise);
-    let nr = filter.as_ref().map_or(0, RoadFilter::n_states);
-    let noise_std = filter.as_ref().map_or(0.0, |f| (f.intensity / dt).sqrt());
-    // The rear tracks (channels 0 and 1: wheels 4 and 3) are the front ones delayed.
-    let mut delay_line = delay.map(|d| TwinDelay::new(d + 2.0 * dt, dt));
+    let (mut plant, mut road) = road_inputs::setup(scenario, &model);
+    let road_inputs = 4..4 + road.n_inputs();
+    let nr = plant.n_states() - N_STATES;
     let mut controllers =
         CornerControllers::new(&scenario.controller, &model, vehicle.actuator_force_limit);
-    let mut rng = Pcg64Mcg::seed_from_u64(s.seed);
     let mut metrics = MetricsAccumulator::new(dt, vehicle.static_tyre_loads());
     let n_steps = n_steps(s);
     let first_counted = (s.discard / dt).ceil() as usize;
@@ -273,20 +268,6 @@ pub fn simulate(
         .map(|plan| Recorder::new(plan, n_steps, dt, s.discard));
     let progress_every = (n_steps / 100).max(1);
     let mut forces = [0.0; 4];
-    // Road outputs from filter states, z_q = C_r r. With a delay only the front rows are
-    // read; the rear come from the delay.
-    let road_c = filter
-        .as_ref()
-        .map(|f| RoadOutputs::new(f, if delay.is_some() { 2 } else { 4 }));
-    // `C_r r` at the current plant state, computed once per step after the plant advance
-    // (it feeds both the delay line and the next step's tyre loads).
-    let mut road_now = match &road_c {
-        Some(c) => c.apply(&plant.x),
-        None => [0.0; 4],
-    };
-    if let Some(line) = delay_line.as_mut() {
-        line.push([0.0; 2]);
-    }
     let outputs_matrix = OutputMatrix::new(&model);
     let bound = s.divergence_bound;
     // At most `f64::MAX`, so that an overflowing sum of squares always fails the test.
@@ -320,16 +301,9 @@ pub fn simulate(
         to_control -= 1;
         // Outputs at t.
         let outputs = outputs_matrix.apply(&plant.x, &forces);
-        let z_road = if let Some(det) = &deterministic {
-            det.heights(t)
-        } else {
-            let mut z = road_now;
-            if let (Some(line), Some(d)) = (&delay_line, delay) {
-                let rear = line.at(t - d);
-                z[3] = rear[0];
-                z[2] = rear[1];
-            }
-            z
+        let z_road = match record {
+            Some(r) => r.heights(k),
+            None => road.heights(t),
         };
         let sample = Sample {
             body_accel: [outputs[0], outputs[1], outputs[2]],
@@ -349,23 +323,9 @@ pub fn simulate(
         }
         // Inputs held over [t, t + dt).
         plant.u[..4].copy_from_slice(&forces);
-        for j in 0..n_noise {
-            let w: f64 = rng.sample(StandardNormal);
-            plant.u[4 + j] = noise_std * w;
-        }
-        if !exogenous.is_empty() {
-            let mid = t + 0.5 * dt;
-            let heights = match (&deterministic, &delay_line, delay) {
-                (Some(det), _, _) => det.heights(mid),
-                (None, Some(line), Some(d)) => {
-                    let rear = line.at(mid - d);
-                    [0.0, 0.0, rear[1], rear[0]]
-                }
-                _ => [0.0; 4],
-            };
-            for (j, &wheel) in exogenous.iter().enumerate() {
-                plant.u[4 + n_noise + j] = heights[wheel];
-            }
+        match record {
+            Some(r) => plant.u[road_inputs.clone()].copy_from_slice(r.inputs(k)),
+            None => road.inputs(t, dt, &mut plant.u[road_inputs.clone()]),
         }
         let norm = plant.advance();
         let t_next = t + dt;
@@ -385,11 +345,8 @@ pub fn simulate(
                 value: *value,
             });
         }
-        if let Some(c) = &road_c {
-            road_now = c.apply(&plant.x);
-            if let Some(line) = delay_line.as_mut() {
-                line.push([road_now[0], road_now[1]]);
-            }
+        if record.is_none() {
+            road.advanced(&plant.x);
         }
         to_progress -= 1;
         if to_progress == 0 {
@@ -472,41 +429,6 @@ impl OutputMatrix {
         });
         self.force.iter().zip(f).fold(y, |y, (col, &fj)| {
             std::array::from_fn(|i| col[i].mul_add(fj, y[i]))
-        })
-    }
-}
-
-/// The road heights under the wheels as functions of the road-filter states, `C_r r`, by
-/// columns padded to the most filter states the plant holds: a fixed-size product over the
-/// padded state (whose padding is zero), without a loop bound that depends on the road.
-struct RoadOutputs {
-    columns: [[f64; 4]; plant::MAX_STATES - N_STATES],
-}
-
-impl RoadOutputs {
-    /// `C_r` of `filter`, keeping only its first `rows` rows (the others read as zero).
-    fn new(filter: &RoadFilter, rows: usize) -> Self {
-        let c = &filter.c;
-        RoadOutputs {
-            columns: std::array::from_fn(|j| {
-                std::array::from_fn(|i| {
-                    if i < rows && j < c.ncols() {
-                        c[(i, j)]
-                    } else {
-                        0.0
-                    }
-                })
-            }),
-        }
-    }
-
-    /// `C_r r` for the plant state `x` (its filter states follow the vehicle's), each row
-    /// summed over the filter states in order.
-    #[inline]
-    fn apply(&self, x: &[f64; plant::MAX_STATES]) -> [f64; 4] {
-        let r = &x[N_STATES..];
-        self.columns.iter().zip(r).fold([0.0; 4], |y, (col, &rj)| {
-            std::array::from_fn(|i| y[i] + col[i] * rj)
         })
     }
 }

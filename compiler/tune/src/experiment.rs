@@ -8,6 +8,8 @@
 //! With `METHOD := STATIONARY` every run is replaced by the exact stationary analysis of
 //! its road and speed ([`super::stationary`]), the reference's too, so both sides of every
 //! ratio are computed the same way.
+//! Each scenario's road is recorded once ([`RoadRecord`]) and replayed in every run: the
+//! same bits as generating it again, without drawing the noise each time.
 //! `evaluate_many` spreads points × scenarios over the rayon pool and then reduces each
 //! point's runs sequentially, in scenario order, so results do not depend on scheduling.
 
@@ -17,7 +19,7 @@ use rayon::prelude::*;
 
 use fcl_runtime::metrics::Metrics;
 use fcl_runtime::road::RoadSpec;
-use fcl_runtime::sim::{Scenario, SimError, simulate};
+use fcl_runtime::sim::{RoadRecord, Scenario, SimError, simulate, simulate_recorded};
 
 use super::block::{Bound, Goal, Limit, Method, Target, Term, TuneSpec, Varied};
 use super::metric::Metric;
@@ -126,6 +128,9 @@ pub struct ExperimentProblem {
     settings: Vec<Varied>,
     function_block: Option<FunctionBlockEdit>,
     scenarios: Vec<Mutex<Scenario>>,
+    /// Each scenario's road, recorded once and replayed in every run (`None` where the
+    /// road cannot be recorded, or with `METHOD := STATIONARY`, which simulates nothing).
+    roads: Vec<Option<RoadRecord>>,
     labels: Vec<ScenarioLabel>,
     reference: Option<Vec<Metrics>>,
     lq: Vec<f64>,
@@ -153,6 +158,15 @@ impl ExperimentProblem {
             })
             .collect();
         let settings = spec.parameters.iter().map(|p| p.setting).collect();
+        let roads = match spec.method {
+            // An invalid scenario gets no record; its runs then fail with the reason.
+            Method::Simulation => scenarios
+                .tuned
+                .iter()
+                .map(|s| RoadRecord::new(s).ok().flatten())
+                .collect(),
+            Method::Stationary => vec![None; scenarios.tuned.len()],
+        };
         Ok(ExperimentProblem {
             goal: spec.goal.clone(),
             constraints: spec.constraints.clone(),
@@ -161,6 +175,7 @@ impl ExperimentProblem {
             settings,
             function_block: spec.function_block.clone(),
             scenarios: scenarios.tuned.into_iter().map(Mutex::new).collect(),
+            roads,
             labels: scenarios.labels,
             reference,
             lq,
@@ -273,21 +288,38 @@ impl ExperimentProblem {
         rebuilt: Option<&Result<Mutex<ControllerSpec>, EditError>>,
         k: usize,
     ) -> Result<Metrics, PointError> {
-        let mut scenario = self.scenarios[k]
+        let overrides = self.overrides(x);
+        let base = self.scenarios[k]
             .lock()
-            .map_err(|_| PointError::ScenarioLock)?
-            .clone();
-        if let Some(spec) = rebuilt {
-            let spec = spec.as_ref().map_err(Clone::clone)?;
-            scenario.controller = spec.lock().map_err(|_| PointError::ControllerLock)?.clone();
+            .map_err(|_| PointError::ScenarioLock)?;
+        // The run's controller is the overridden copy of the scenario's (or the rebuilt)
+        // one, made straight from the borrowed original: each copy clones the evaluator
+        // (for the engine, its whole cell plan), and the simulation clones it once more
+        // per corner.
+        let controller = match rebuilt {
+            Some(spec) => {
+                let spec = spec.as_ref().map_err(Clone::clone)?;
+                let spec = spec.lock().map_err(|_| PointError::ControllerLock)?;
+                with_overrides(&spec, &overrides, self.error_sign)
+            }
+            None => with_overrides(&base.controller, &overrides, self.error_sign),
         }
-        scenario.controller =
-            with_overrides(&scenario.controller, &self.overrides(x), self.error_sign)
-                .map_err(PointError::Settings)?;
+        .map_err(PointError::Settings)?;
+        let scenario = Scenario {
+            vehicle: base.vehicle.clone(),
+            road: base.road.clone(),
+            speed: base.speed,
+            controller,
+            settings: base.settings.clone(),
+        };
+        drop(base);
         let (road, speed) = (self.labels[k].road.clone(), self.labels[k].speed);
         match self.method {
-            Method::Simulation => simulate(&scenario, &mut |_| {})
-                .map(|r| r.metrics)
+            Method::Simulation => match &self.roads[k] {
+                Some(road) => simulate_recorded(&scenario, road, &mut |_| {}),
+                None => simulate(&scenario, &mut |_| {}),
+            }
+            .map(|r| r.metrics)
                 .map_err(|error| PointError::Run { road, speed, error }),
             Method::Stationary => super::stationary::metrics(&scenario)
                 .map_err(|error| PointError::Analysis { road, speed, error }),

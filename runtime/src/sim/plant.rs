@@ -120,6 +120,24 @@ impl Plant {
         }
     }
 
+    /// Vehicle and road-filter states.
+    pub fn n_states(&self) -> usize {
+        self.shape.n_states
+    }
+
+    /// Whether the road-filter rows of the product are exact zeros in the vehicle-state
+    /// and force columns, so that the filter states evolve the same whatever the car and
+    /// its controller do (a road can then be recorded once and replayed).
+    pub fn road_is_autonomous(&self) -> bool {
+        let n = self.shape.n_states;
+        let car_columns = self.columns[..N_STATES]
+            .iter()
+            .chain(&self.columns[n..n + 4]);
+        car_columns
+            .into_iter()
+            .all(|c| c[N_STATES..n].iter().all(|v| *v == 0.0))
+    }
+
     /// `first · x + second · u` for the stored column pair.
     fn apply(&self, x: &Column) -> Column {
         let u = &self.u[..self.n_inputs];
