@@ -18,8 +18,8 @@ mod road_inputs;
 pub use history::{History, HistoryPlan, MAX_HISTORY_SAMPLES, SAMPLE_BYTES};
 
 pub use plant::Integrator;
-pub use road_inputs::RoadRecord;
 pub(crate) use plant::discretise;
+pub use road_inputs::RoadRecord;
 
 use nalgebra::SVector;
 

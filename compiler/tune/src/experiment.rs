@@ -320,7 +320,7 @@ impl ExperimentProblem {
                 None => simulate(&scenario, &mut |_| {}),
             }
             .map(|r| r.metrics)
-                .map_err(|error| PointError::Run { road, speed, error }),
+            .map_err(|error| PointError::Run { road, speed, error }),
             Method::Stationary => super::stationary::metrics(&scenario)
                 .map_err(|error| PointError::Analysis { road, speed, error }),
         }

@@ -281,3 +281,104 @@ impl RoadOutputs {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::{Integrator, SimSettings, simulate, simulate_recorded};
+    use super::*;
+    use crate::control::{ControllerSpec, PidGains};
+    use crate::road::{LateralModel, RandomRoad, RearModel, SinePeriod, SineRoad, TrackRelation};
+
+    fn scenario(road: RoadSpec, controller: ControllerSpec, integrator: Integrator) -> Scenario {
+        Scenario {
+            vehicle: VehicleParams::paper2018(),
+            road,
+            speed: 20.0,
+            controller,
+            settings: SimSettings {
+                duration: 3.0,
+                discard: 0.5,
+                seed: 7,
+                integrator,
+                ..SimSettings::default()
+            },
+        }
+    }
+
+    fn roads() -> Vec<RoadSpec> {
+        let paper = RandomRoad::paper2018();
+        let delayed = RandomRoad {
+            rear: RearModel::ExactDelay,
+            ..paper
+        };
+        let independent = RandomRoad {
+            lateral: LateralModel::Independent,
+            rear: RearModel::ExactDelay,
+            ..paper
+        };
+        let sine = SineRoad {
+            amplitude: 0.01,
+            period: SinePeriod::Frequency(1.5),
+            tracks: TrackRelation::LeftOnly,
+        };
+        vec![
+            RoadSpec::Random(paper),
+            RoadSpec::Random(delayed),
+            RoadSpec::Random(independent),
+            RoadSpec::Sine(sine),
+        ]
+    }
+
+    #[test]
+    fn a_replayed_road_gives_the_live_runs_bits_for_active_controllers() {
+        let controllers = [
+            ControllerSpec::Pid(PidGains::paper2018()),
+            ControllerSpec::Skyhook { c_sky: 2500.0 },
+            ControllerSpec::Passive,
+        ];
+        for integrator in [Integrator::ExactZoh, Integrator::Rk4] {
+            for road in roads() {
+                // Recorded with one controller, replayed under others: the road is the
+                // car's input, not its output.
+                let base = scenario(road.clone(), ControllerSpec::Passive, integrator);
+                let record = RoadRecord::new(&base)
+                    .expect("a valid scenario")
+                    .expect("the road rows do not depend on the car");
+                for controller in &controllers {
+                    let s = scenario(road.clone(), controller.clone(), integrator);
+                    let live = simulate(&s, &mut |_| {}).expect("live run");
+                    let replayed = simulate_recorded(&s, &record, &mut |_| {}).expect("replay");
+                    assert_eq!(
+                        format!("{:?}", live.metrics),
+                        format!("{:?}", replayed.metrics),
+                        "{road:?}, {controller:?}, {integrator:?}"
+                    );
+                    assert_eq!(live, replayed);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_record_is_refused_for_another_seed_speed_or_duration() {
+        let road = roads().remove(1);
+        let base = scenario(road, ControllerSpec::Passive, Integrator::ExactZoh);
+        let record = RoadRecord::new(&base).unwrap().unwrap();
+        let mut seed = base.clone();
+        seed.settings.seed += 1;
+        let mut speed = base.clone();
+        speed.speed = 30.0;
+        let mut duration = base.clone();
+        duration.settings.duration = 4.0;
+        for other in [seed, speed, duration] {
+            assert!(matches!(
+                simulate_recorded(&other, &record, &mut |_| {}),
+                Err(SimError::InvalidConfig(_))
+            ));
+        }
+        // The discard and the controller are not the road's: the record still fits.
+        let mut discard = base.clone();
+        discard.settings.discard = 1.0;
+        assert!(simulate_recorded(&discard, &record, &mut |_| {}).is_ok());
+    }
+}
