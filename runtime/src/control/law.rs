@@ -161,8 +161,9 @@ impl CornerControllers {
 }
 
 /// The four corners' fuzzy maps: one shared instance evaluated in one batch when the map
-/// keeps no state between calls (a table), otherwise one clone per corner, so that each
-/// corner keeps its own history (the exact engine's `LOCK : PREVIOUS`).
+/// keeps no state between calls (a table, an engine without `LOCK : PREVIOUS` or terms
+/// that read outputs), otherwise one clone per corner, so that each corner keeps its own
+/// history.
 enum CornerMaps {
     Shared(Box<dyn Evaluator>),
     PerCorner([Box<dyn Evaluator>; 4]),

@@ -1523,4 +1523,32 @@ impl Evaluator for Engine {
     fn boxed_clone(&self) -> Box<dyn Evaluator> {
         Box::new(self.clone())
     }
+
+    /// Stateless unless an output keeps its previous value (`LOCK : PREVIOUS`, fuzzylite's
+    /// lock-previous) or a `Function` term reads an output (the value the output had after
+    /// the previous evaluation, until it is defuzzified again): everything else an
+    /// evaluation reads is set from its inputs first (the clamped inputs, the on-line
+    /// parameters, the activation lists, the outputs' aggregates). So the four corners of
+    /// a car share one engine, and its tables stay in cache once instead of four times.
+    fn is_stateless(&self) -> bool {
+        let reads_outputs = |t: &super::term::NamedTerm| match &t.term {
+            Term::Function { expr } => {
+                let mut reads = false;
+                expr.for_each_reference(&mut |e| {
+                    reads |= matches!(e, super::expr::Expr::Output(_));
+                });
+                reads
+            }
+            _ => false,
+        };
+        let outputs = &self.system.outputs;
+        !outputs.iter().any(|o| o.lock_previous)
+            && !self
+                .system
+                .inputs
+                .iter()
+                .flat_map(|v| &v.terms)
+                .chain(outputs.iter().flat_map(|v| &v.terms))
+                .any(reads_outputs)
+    }
 }

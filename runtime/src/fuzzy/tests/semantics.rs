@@ -81,6 +81,40 @@ fn lock_previous_keeps_the_last_value_until_reset() {
     assert!(eval(&mut e, &[0.5])[0].is_nan());
 }
 
+/// One engine may serve several corners only when no evaluation reads an earlier one:
+/// not with `LOCK : PREVIOUS`, not with a `Function` term that reads an output; an input
+/// `Function` term and chained rules (which read this evaluation's aggregate) keep it
+/// stateless, and a stateless engine gives the same outputs shared as cloned.
+#[test]
+fn an_engine_is_stateless_unless_it_keeps_or_reads_previous_outputs() {
+    use crate::fuzzy::expr::Expr;
+    let sys = two_rules(Activation::General);
+    let shared = Engine::new(sys.clone());
+    assert!(shared.is_stateless());
+    let mut locked = sys.clone();
+    locked.outputs[0].lock_previous = true;
+    assert!(!Engine::new(locked).is_stateless());
+    let function = |expr| NamedTerm::new("f", Term::Function { expr });
+    let mut reads_input = sys.clone();
+    reads_input.inputs[0].terms.push(function(Expr::Input(0)));
+    assert!(Engine::new(reads_input).is_stateless());
+    let mut reads_output = sys.clone();
+    reads_output.inputs[0]
+        .terms
+        .push(function(Expr::Neg(Box::new(Expr::Output(0)))));
+    assert!(!Engine::new(reads_output).is_stateless());
+    // Shared in one batch or called one point at a time on separate clones: the same bits.
+    let points = [0.25, 0.5, 0.75, 0.1, 0.9, 0.6, 0.3, 0.5];
+    let mut batch = [0.0; 8];
+    let mut one = shared.boxed_clone();
+    one.evaluate_batch(&points, &mut batch);
+    for (x, y) in points.iter().zip(batch) {
+        let mut fresh = Engine::new(sys.clone());
+        let want = eval(&mut fresh, &[*x])[0];
+        assert!(want.to_bits() == y.to_bits(), "at {x}: {y} != {want}");
+    }
+}
+
 #[test]
 fn ranges_clamp_only_when_locked() {
     let mut sys = two_rules(Activation::General);
