@@ -463,6 +463,64 @@ static unsigned rt_cell_of(F x, const F *breaks, unsigned n) {
 }
 ",
     },
+    Helper {
+        name: "grid_cell",
+        deps: &[],
+        code: "/* rt_cell_of by a uniform grid over the n breaks: x's bin, floor((x - lo) * inv_h)
+   within [0, bins - 1] (non-decreasing in x), gives from start the first of the width
+   breaks to compare with x; the generator proved that the breaks before it are below
+   every x of the bin and those after the width above it (rust/plan/unrolled/grid.rs).
+   x is not NaN. */
+static unsigned rt_grid_cell(F x, const F *breaks, unsigned n, F lo, F inv_h,
+                             const unsigned char *start, unsigned bins, unsigned width) {
+    const F t = (x - lo) * inv_h;
+    const unsigned k = t > 0.0@ ? (t < (F)(bins - 1u) ? (unsigned)t : bins - 1u) : 0u;
+    const unsigned s = start[k];
+    unsigned j = s, i;
+    for (i = 0u; i < width; ++i) { j += breaks[s + i] < x ? 1u : 0u; }
+    return 2u * j + (j < n && breaks[j] == x ? 1u : 0u);
+}
+",
+    },
+    Helper {
+        name: "min_num",
+        deps: &[],
+        code: "/* The smaller of two numbers that are not NaN: rt_t_min's value on an unrolled
+   arm's finite memberships. */
+static F rt_min_num(F a, F b) { return a < b ? a : b; }
+",
+    },
+    Helper {
+        name: "max_num",
+        deps: &[],
+        code: "/* The larger of two numbers that are not NaN: rt_s_max's value on an unrolled
+   arm's degrees. */
+static F rt_max_num(F a, F b) { return a > b ? a : b; }
+",
+    },
+    Helper {
+        name: "fired_or_zero",
+        deps: &[],
+        code: "/* A rule's contribution from its degree d (not NaN, >= 0) under the General test:
+   d when it fires (rt_fires, which for such a d is d >= 1e-6), else 0. */
+static F rt_fired_or_zero(F d) { return d >= 1e-6@ ? d : 0.0@; }
+",
+    },
+    Helper {
+        name: "fired_or_zero_exact",
+        deps: &[],
+        code: "/* rt_fired_or_zero under GENERAL_EXACT (rt_fires_exact: d > 0). */
+static F rt_fired_or_zero_exact(F d) { return d > 0.0@ ? d : 0.0@; }
+",
+    },
+    Helper {
+        name: "if_fired",
+        deps: &[],
+        code: "/* value when m, the largest degree of an output's slots in an unrolled arm (each 0
+   or a fired degree), is positive, i.e. some rule fired on the output; else its default. */
+static F rt_if_fired(F m, F value, F dflt) { return m > 0.0@ ? value : dflt; }
+",
+    },
 ];
 
 /// The helpers of fixed-point modules: `int32_t` Q16.16 (the Rust fixed prelude's

@@ -158,6 +158,9 @@ pub trait Arith {
     fn cell(x: Self::T, axis: &[Self::T]) -> (usize, Self::T);
     /// See the prelude.
     fn cell_uniform(x: Self::T, axis: &[Self::T], scale: Self::T) -> (usize, Self::T);
+    /// The prelude's `grid_bin` (the unrolled path's uniform cell grid), `None` for a
+    /// number type without one (fixed point has no unrolled path).
+    fn grid_bin(x: Self::T, lo: Self::T, inv_h: Self::T, last: usize) -> Option<usize>;
     /// See the prelude.
     fn interpolate(
         values: &[Self::T],
@@ -329,6 +332,9 @@ macro_rules! float_arith {
             fn cell(x: $t, axis: &[$t]) -> (usize, $t) {
                 $m::cell(x, axis)
             }
+            fn grid_bin(x: $t, lo: $t, inv_h: $t, last: usize) -> Option<usize> {
+                Some($m::grid_bin(x, lo, inv_h, last))
+            }
             fn cell_uniform(x: $t, axis: &[$t], scale: $t) -> (usize, $t) {
                 $m::cell_uniform(x, axis, scale)
             }
@@ -492,6 +498,9 @@ impl Arith for Fixed {
     }
     fn cell(x: i32, axis: &[i32]) -> (usize, i32) {
         fixed::cell(x, axis)
+    }
+    fn grid_bin(_: i32, _: i32, _: i32, _: usize) -> Option<usize> {
+        None
     }
     fn cell_uniform(x: i32, axis: &[i32], scale: i32) -> (usize, i32) {
         fixed::cell_uniform(x, axis, scale)

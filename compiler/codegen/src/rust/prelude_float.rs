@@ -899,6 +899,71 @@ pub fn cell_of(x: F, breaks: &[F]) -> usize {
     2 * j + usize::from(breaks.get(j).is_some_and(|&b| b == x))
 }
 
+/// The bin of `x` in a uniform grid from `lo` with `inv_h` bins per unit:
+/// `floor((x - lo) * inv_h)` within `[0, last]`, non-decreasing in `x` (the
+/// precondition of [`grid_cell`]); the generator computes every break's bin with it.
+#[inline(always)]
+pub fn grid_bin(x: F, lo: F, inv_h: F, last: usize) -> usize {
+    let k = ((x - lo) * inv_h) as usize;
+    if k < last { k } else { last }
+}
+
+/// [`cell_of`] by a uniform grid over the `breaks`: `x`'s [`grid_bin`] gives, from
+/// `start`, the first of the `width` breaks to compare with `x`; the generator proved that
+/// the breaks before it are below every `x` of the bin and those after the `width` above
+/// it, so the count is `cell_of`'s (module rust/plan/unrolled/grid.rs). `x` is not NaN.
+#[inline(always)]
+pub fn grid_cell(x: F, breaks: &[F], lo: F, inv_h: F, start: &[u8], width: usize) -> usize {
+    let s = match start.get(grid_bin(x, lo, inv_h, start.len().saturating_sub(1))) {
+        Some(&s) => usize::from(s),
+        None => return cell_of(x, breaks),
+    };
+    let Some(near) = breaks.get(s..s + width) else {
+        return cell_of(x, breaks);
+    };
+    let mut j = s;
+    for &b in near {
+        j += usize::from(b < x);
+    }
+    2 * j + usize::from(breaks.get(j).is_some_and(|&b| b == x))
+}
+
+/// The smaller of two numbers that are not NaN (`a < b ? a : b`): [`t_min`]'s value
+/// where neither operand is NaN, as in an unrolled arm, whose memberships are finite.
+#[inline(always)]
+pub fn min_num(a: F, b: F) -> F {
+    if a < b { a } else { b }
+}
+
+/// The larger of two numbers that are not NaN (`a > b ? a : b`): [`s_max`]'s value where
+/// neither operand is NaN, as for an unrolled arm's degrees.
+#[inline(always)]
+pub fn max_num(a: F, b: F) -> F {
+    if a > b { a } else { b }
+}
+
+/// A rule's contribution from its degree `d` (not NaN, `>= 0`) under the `General`
+/// firing test: `d` when it fires ([`fires`]: `d > 0` beyond the tolerance, which for
+/// such a `d` is `d >= MACHEPS`), else `0`.
+#[inline(always)]
+pub fn fired_or_zero(d: F) -> F {
+    if d >= MACHEPS { d } else { 0.0 }
+}
+
+/// [`fired_or_zero`] under `GENERAL_EXACT` ([`fires_exact`]: `d > 0`).
+#[inline(always)]
+pub fn fired_or_zero_exact(d: F) -> F {
+    if d > 0.0 { d } else { 0.0 }
+}
+
+/// `value` when `m`, the largest degree of an output's slots in an unrolled arm (each
+/// `0` or a fired degree), is positive, i.e. some rule fired on the output; else its
+/// `default`.
+#[inline(always)]
+pub fn if_fired(m: F, value: F, default: F) -> F {
+    if m > 0.0 { value } else { default }
+}
+
 /// [`pairwise_centroid`] of the terms whose degrees are `w` (in order, with `shapes`),
 /// running [`pairwise_term`] only from the lowest to the highest term set in `fired`:
 /// the terms outside are inactive, and an inactive term adds nothing and leaves a zero

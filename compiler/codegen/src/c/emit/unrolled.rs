@@ -4,14 +4,16 @@
 //! `<p>_evaluate` calls when no input the rules read is NaN; the other pairs return 0 and
 //! take the general path.
 
+use std::collections::BTreeSet;
 use std::fmt::Write;
 
 use super::{CArith, Emitter};
 use crate::rust::emit::cells::piece_exprs;
 use crate::rust::plan::Method;
 use crate::rust::plan::cells::CellPlan;
-use crate::rust::plan::unrolled::{UnrolledPair, by_rule, unrolled_pairs, unrolled_size};
-use fcl_runtime::fuzzy::TNorm;
+use crate::rust::plan::unrolled::arm::{self, Syntax, Value};
+use crate::rust::plan::unrolled::grid::Grid;
+use crate::rust::plan::unrolled::{UnrolledPair, rule_numbers, unrolled_pairs, unrolled_size};
 
 /// The lines at the top of `<p>_evaluate` (after the inputs `x{i}`) that hand inputs
 /// that are not NaN to the unrolled path, which answers for the pairs of wide cells.
@@ -37,7 +39,41 @@ impl<A: CArith> Emitter<'_, A> {
         let [a, b] = [cells.axes[0].input, cells.axes[1].input];
         let (n0, n1) = (cells.axes[0].breaks.len(), cells.axes[1].breaks.len());
         let cells1 = cells.axes[1].listed.len();
-        let cell = self.call("cell_of");
+        let grids: Vec<Option<Grid<A::T>>> = cells
+            .axes
+            .iter()
+            .map(|axis| Grid::build::<A>(&axis.breaks))
+            .collect();
+        let mut find = Vec::new();
+        for (k, (grid, (i, n))) in grids.iter().zip([(a, n0), (b, n1)]).enumerate() {
+            find.push(match grid {
+                Some(g) => format!(
+                    "{}(x{i}, B{k}, {n}u, {}, {}, G{k}, {}u, {}u)",
+                    self.call("grid_cell"),
+                    Self::lit(g.lo),
+                    Self::lit(g.inv_h),
+                    g.start.len(),
+                    g.width
+                ),
+                None => format!("{}(x{i}, B{k}, {n}u)", self.call("cell_of")),
+            });
+        }
+        for (k, grid) in grids.iter().enumerate() {
+            let Some(g) = grid else { continue };
+            let start: Vec<String> = g.start.iter().map(|s| format!("{s}u")).collect();
+            let _ = writeln!(
+                self.consts,
+                "/* Per bin of `{}`'s uniform grid, the first of the {} breaks rt_grid_cell compares. */",
+                plan.inputs[cells.axes[k].input].name.replace("*/", "* /"),
+                g.width
+            );
+            let _ = writeln!(
+                self.consts,
+                "static const unsigned char G{k}[{}] = {{{}}};",
+                start.len(),
+                start.join(", ")
+            );
+        }
         let mut body = String::new();
         for pair in &pairs {
             self.case(&mut body, cells, pair);
@@ -64,7 +100,9 @@ impl<A: CArith> Emitter<'_, A> {
         let _ = writeln!(o, "static int evaluate_pairs(F x{a}, F x{b}, F y[{m}]) {{");
         let _ = writeln!(
             o,
-            "    switch ({cell}(x{a}, B0, {n0}u) * {cells1}u + {cell}(x{b}, B1, {n1}u)) {{"
+            "    switch ({} * {cells1}u + {}) {{",
+            find[0],
+            find[1]
         );
         o.push_str(&body);
         let _ = writeln!(o, "    default: return 0;");
@@ -72,7 +110,8 @@ impl<A: CArith> Emitter<'_, A> {
         let _ = writeln!(o, "}}");
         let _ = writeln!(o);
         let size = super::size::<A>();
-        let bytes: usize = cells.axes.iter().map(|a| a.breaks.len() * size).sum();
+        let bytes: usize = cells.axes.iter().map(|a| a.breaks.len() * size).sum::<usize>()
+            + grids.iter().flatten().map(Grid::bytes).sum::<usize>();
         self.footprint.const_bytes += bytes;
         self.footprint.plan_bytes = bytes;
         self.footprint.unrolled = Some(unrolled_size(cells, &pairs));
@@ -82,10 +121,10 @@ impl<A: CArith> Emitter<'_, A> {
     /// One pair's `case`.
     fn case(&mut self, o: &mut String, cells: &CellPlan<A::T>, pair: &UnrolledPair) {
         let plan = self.plan;
-        let zero = Self::lit(A::zero());
-        let firings = &cells.pairs[pair.index];
-        let rules = by_rule(firings);
-        let numbers: Vec<String> = rules.iter().map(|r| r.first.rule.to_string()).collect();
+        let numbers: Vec<String> = rule_numbers(cells, pair)
+            .iter()
+            .map(usize::to_string)
+            .collect();
         let _ = writeln!(
             o,
             "    /* cells ({}, {}): rules {} */",
@@ -122,49 +161,15 @@ impl<A: CArith> Emitter<'_, A> {
                 );
             }
         }
-        for (k, slots) in pair.slots.iter().enumerate() {
-            for t in slots {
-                let _ = writeln!(o, "        F w{k}_{t} = {zero};");
-            }
-            if !slots.is_empty() {
-                let _ = writeln!(o, "        int f{k} = 0;");
-            }
-        }
-        let conjoin = match cells.conjunction {
-            TNorm::AlgebraicProduct => self.call("t_prod"),
-            _ => self.call("t_min"),
-        };
-        let (fires, s_max) = (self.call(A::fires_helper(cells.firing)), self.call("s_max"));
-        for r in &rules {
-            let f = r.first;
-            let d = format!("{conjoin}(a{}, b{})", f.a, f.b);
-            let d = match f.weight {
-                Some(w) => format!("{}({}, {d})", self.call("t_prod"), Self::lit(w)),
-                None => d,
-            };
-            let _ = writeln!(o, "        {{ /* rule {} */", f.rule);
-            let _ = writeln!(o, "            const F d = {d};");
-            let _ = writeln!(o, "            const int on = {fires}(d);");
-            for g in r.all {
-                let (k, t) = (g.output, g.term);
-                let _ = writeln!(
-                    o,
-                    "            w{k}_{t} = {s_max}(w{k}_{t}, on ? d : {zero});"
-                );
-                let _ = writeln!(o, "            f{k} |= on;");
-            }
-            let _ = writeln!(o, "        }}");
-        }
+        let degrees = arm::degrees(cells, pair, &mut CSyntax::<A>::new(&mut self.used));
+        consts(o, &degrees);
         for (k, out) in plan.outputs.iter().enumerate() {
             let default = Self::lit(out.default);
             if pair.slots[k].is_empty() {
                 let _ = writeln!(o, "        y[{k}] = {default};");
             } else {
-                let sums = self.slot_sums(k, &out.method, out.terms.len(), pair);
-                let _ = writeln!(
-                    o,
-                    "        if (f{k}) {{ {sums} }} else {{ y[{k}] = {default}; }}"
-                );
+                let sums = self.slot_sums(o, k, &out.method, out.terms.len(), pair, &default);
+                let _ = writeln!(o, "        {sums}");
             }
             if out.clamp {
                 let bound = self.call("bound");
@@ -180,34 +185,30 @@ impl<A: CArith> Emitter<'_, A> {
         let _ = writeln!(o, "    }}");
     }
 
-    /// The statements that set `y[k]` from the pair's slot locals: the closed form over
-    /// the pair's slots (run by run, the previous degree restarting at 0 at a gap), or
-    /// the output's own centroid function on its `n` degrees, the others zero.
+    /// The statements that set `y[k]` from the pair's slot degrees (`default` when no rule
+    /// fired on the output): the closed form over the pair's slots ([`arm::exact_sums`],
+    /// whose values go to `o`), or the output's own centroid function on its `n` degrees,
+    /// the others zero.
     fn slot_sums(
         &mut self,
+        o: &mut String,
         k: usize,
         method: &Method<A::T>,
         n: usize,
         pair: &UnrolledPair,
+        default: &str,
     ) -> String {
         let zero = Self::lit(A::zero());
         if let Method::ExactCentroid {
-            pairwise: Some(_), ..
+            pairwise: Some(shapes),
+            ..
         } = method
         {
-            let term = self.call("pairwise_term");
-            let finish = self.call("pairwise_centroid");
-            let mut s = format!("F area2 = {zero}, moment6 = {zero}, previous;");
-            for run in pair.runs(k) {
-                s.push_str(&format!(" previous = {zero};"));
-                for t in run {
-                    s.push_str(&format!(
-                        " {term}(&area2, &moment6, &previous, w{k}_{t}, &S{k}_{t});"
-                    ));
-                }
-            }
-            s.push_str(&format!(" y[{k}] = {finish}(area2, moment6);"));
-            return s;
+            let mut syntax = CSyntax::<A>::new(&mut self.used);
+            let (values, centroid) = arm::exact_sums(k, shapes, pair, &mut syntax);
+            let pick = syntax.call("if_fired");
+            consts(o, &values);
+            return format!("y[{k}] = {pick}(m{k}, {centroid}, {default});");
         }
         let degrees: Vec<String> = (0..n)
             .map(|t| {
@@ -219,8 +220,51 @@ impl<A: CArith> Emitter<'_, A> {
             })
             .collect();
         format!(
-            "const F w{k}[{n}] = {{{}}}; y[{k}] = centroid{k}(w{k});",
+            "if (m{k} > {zero}) {{ const F w{k}[{n}] = {{{}}}; y[{k}] = centroid{k}(w{k}); }} else {{ y[{k}] = {default}; }}",
             degrees.join(", ")
         )
+    }
+}
+
+/// The C spelling of an arm's literals and helpers; records the helpers it names.
+struct CSyntax<'u, A> {
+    used: &'u mut BTreeSet<&'static str>,
+    arith: std::marker::PhantomData<A>,
+}
+
+impl<'u, A> CSyntax<'u, A> {
+    fn new(used: &'u mut BTreeSet<&'static str>) -> Self {
+        CSyntax {
+            used,
+            arith: std::marker::PhantomData,
+        }
+    }
+}
+
+impl<A: CArith> Syntax<A::T> for CSyntax<'_, A> {
+    fn lit(&self, v: A::T) -> String {
+        A::c_literal(v)
+    }
+    fn number(&self, v: f64) -> String {
+        match A::constant(v) {
+            Ok(c) => A::c_literal(c),
+            Err(_) => format!("((F){v:?})"),
+        }
+    }
+    fn call(&mut self, name: &'static str) -> String {
+        self.used.insert(name);
+        format!("rt_{name}")
+    }
+}
+
+/// Prints `values` as `const F` lines.
+fn consts(o: &mut String, values: &[Value]) {
+    for v in values {
+        let note = v
+            .note
+            .as_ref()
+            .map(|n| format!(" /* {n} */"))
+            .unwrap_or_default();
+        let _ = writeln!(o, "        const F {} = {};{note}", v.name, v.expr);
     }
 }

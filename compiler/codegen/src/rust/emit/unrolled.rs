@@ -9,9 +9,10 @@ use super::cells::{breaks, piece_exprs};
 use super::{Footprint, lit, membership};
 use crate::rust::arith::Arith;
 use crate::rust::plan::cells::CellPlan;
-use crate::rust::plan::unrolled::{UnrolledPair, by_rule, unrolled_pairs, unrolled_size};
+use crate::rust::plan::unrolled::arm::{self, Syntax, Value};
+use crate::rust::plan::unrolled::grid::Grid;
+use crate::rust::plan::unrolled::{UnrolledPair, rule_numbers, unrolled_pairs, unrolled_size};
 use crate::rust::plan::{Method, Plan};
-use fcl_runtime::fuzzy::TNorm;
 
 /// The lines at the top of `evaluate` (after the inputs `x{i}`) that hand inputs that
 /// are not NaN to the unrolled path, which answers for the pairs of wide cells.
@@ -59,10 +60,23 @@ pub fn module<A: Arith>(
         o,
         "fn evaluate_pairs(x{a}: F, x{b}: F) -> Option<[F; {m}]> {{"
     );
-    let _ = writeln!(
-        o,
-        "    let p = rt::cell_of(x{a}, &B0) * {cells1} + rt::cell_of(x{b}, &B1);"
-    );
+    let grids: Vec<Option<Grid<A::T>>> =
+        cells.axes.iter().map(|axis| Grid::build::<A>(&axis.breaks)).collect();
+    let find: Vec<String> = grids
+        .iter()
+        .zip([a, b])
+        .enumerate()
+        .map(|(k, (grid, i))| match grid {
+            Some(g) => format!(
+                "rt::grid_cell(x{i}, &B{k}, {}, {}, &G{k}, {})",
+                lit::<A>(g.lo),
+                lit::<A>(g.inv_h),
+                g.width
+            ),
+            None => format!("rt::cell_of(x{i}, &B{k})"),
+        })
+        .collect();
+    let _ = writeln!(o, "    let p = {} * {cells1} + {};", find[0], find[1]);
     let _ = writeln!(o, "    Some(match p {{");
     for pair in &pairs {
         arm::<A>(&mut o, plan, cells, pair);
@@ -72,8 +86,19 @@ pub fn module<A: Arith>(
     let _ = writeln!(o, "}}");
     let _ = writeln!(o);
     breaks::<A>(&mut o, plan, cells);
+    for (k, grid) in grids.iter().enumerate() {
+        let Some(g) = grid else { continue };
+        let start: Vec<String> = g.start.iter().map(u8::to_string).collect();
+        let _ = writeln!(
+            o,
+            "/// Per bin of `{}`'s uniform grid, the first of the {} breaks `rt::grid_cell` compares.",
+            plan.inputs[cells.axes[k].input].name, g.width
+        );
+        let _ = writeln!(o, "const G{k}: [u8; {}] = [{}];", start.len(), start.join(", "));
+    }
     let _ = writeln!(o);
-    let bytes: usize = cells.axes.iter().map(|a| a.breaks.len() * size).sum();
+    let bytes: usize = cells.axes.iter().map(|a| a.breaks.len() * size).sum::<usize>()
+        + grids.iter().flatten().map(Grid::bytes).sum::<usize>();
     footprint.const_bytes += bytes;
     footprint.plan_bytes = bytes;
     footprint.unrolled = Some(unrolled_size(cells, &pairs));
@@ -81,12 +106,39 @@ pub fn module<A: Arith>(
     o
 }
 
+/// The Rust spelling of an arm's literals and helpers.
+struct RustSyntax<A>(std::marker::PhantomData<A>);
+
+impl<A: Arith> Syntax<A::T> for RustSyntax<A> {
+    fn lit(&self, v: A::T) -> String {
+        lit::<A>(v)
+    }
+    fn number(&self, v: f64) -> String {
+        match A::constant(v) {
+            Ok(c) => lit::<A>(c),
+            Err(_) => format!("({v:?} as F)"),
+        }
+    }
+    fn call(&mut self, name: &'static str) -> String {
+        format!("rt::{name}")
+    }
+}
+
+/// Prints `values` as `let` lines.
+fn lets(o: &mut String, values: &[Value]) {
+    for v in values {
+        let note = v.note.as_ref().map(|n| format!(" // {n}")).unwrap_or_default();
+        let _ = writeln!(o, "            let {}: F = {};{note}", v.name, v.expr);
+    }
+}
+
 /// One pair's `match` arm.
 fn arm<A: Arith>(o: &mut String, plan: &Plan<A::T>, cells: &CellPlan<A::T>, pair: &UnrolledPair) {
-    let zero = lit::<A>(A::zero());
-    let firings = &cells.pairs[pair.index];
-    let rules = by_rule(firings);
-    let numbers: Vec<String> = rules.iter().map(|r| r.first.rule.to_string()).collect();
+    let mut syntax = RustSyntax::<A>(std::marker::PhantomData);
+    let numbers: Vec<String> = rule_numbers(cells, pair)
+        .iter()
+        .map(usize::to_string)
+        .collect();
     let _ = writeln!(
         o,
         "        // cells ({}, {}): rules {}",
@@ -122,48 +174,15 @@ fn arm<A: Arith>(o: &mut String, plan: &Plan<A::T>, cells: &CellPlan<A::T>, pair
             );
         }
     }
-    for (k, slots) in pair.slots.iter().enumerate() {
-        for t in slots {
-            let _ = writeln!(o, "            let mut w{k}_{t}: F = {zero};");
-        }
-        if !slots.is_empty() {
-            let _ = writeln!(o, "            let mut f{k} = false;");
-        }
-    }
-    let conjoin = match cells.conjunction {
-        TNorm::AlgebraicProduct => "rt::t_prod",
-        _ => "rt::t_min",
-    };
-    for r in &rules {
-        let f = r.first;
-        let d = format!("{conjoin}(a{}, b{})", f.a, f.b);
-        let d = match f.weight {
-            Some(w) => format!("rt::t_prod({}, {d})", lit::<A>(w)),
-            None => d,
-        };
-        let _ = writeln!(o, "            // rule {}", f.rule);
-        let _ = writeln!(
-            o,
-            "            let (d, on) = {{ let d = {d}; (d, rt::{}(d)) }};",
-            A::fires_helper(cells.firing)
-        );
-        for g in r.all {
-            let (k, t) = (g.output, g.term);
-            let _ = writeln!(
-                o,
-                "            w{k}_{t} = rt::s_max(w{k}_{t}, if on {{ d }} else {{ {zero} }});"
-            );
-            let _ = writeln!(o, "            f{k} |= on;");
-        }
-    }
+    lets(o, &arm::degrees(cells, pair, &mut syntax));
     let mut results = Vec::new();
     for (k, out) in plan.outputs.iter().enumerate() {
         let default = lit::<A>(out.default);
         let value = if pair.slots[k].is_empty() {
             default
         } else {
-            let sums = slot_sums::<A>(k, &out.method, out.terms.len(), pair);
-            format!("if f{k} {{ {sums} }} else {{ {default} }}")
+            let sums = slot_sums::<A>(o, k, &out.method, out.terms.len(), pair, &mut syntax);
+            format!("rt::if_fired(m{k}, {sums}, {default})")
         };
         let value = if out.clamp {
             format!(
@@ -181,26 +200,26 @@ fn arm<A: Arith>(o: &mut String, plan: &Plan<A::T>, cells: &CellPlan<A::T>, pair
     let _ = writeln!(o, "        }}");
 }
 
-/// Output `k`'s value from the pair's slot locals: the closed form over the pair's slots
-/// (run by run, the previous degree restarting at 0 at a gap), or the output's own
-/// centroid function on its `n` degrees, the others zero.
-fn slot_sums<A: Arith>(k: usize, method: &Method<A::T>, n: usize, pair: &UnrolledPair) -> String {
+/// Output `k`'s value from the pair's slot degrees: the closed form over the pair's
+/// slots ([`arm::exact_sums`], whose values go to `o`), or the output's own centroid
+/// function on its `n` degrees, the others zero.
+fn slot_sums<A: Arith>(
+    o: &mut String,
+    k: usize,
+    method: &Method<A::T>,
+    n: usize,
+    pair: &UnrolledPair,
+    syntax: &mut RustSyntax<A>,
+) -> String {
     let zero = lit::<A>(A::zero());
     if let Method::ExactCentroid {
-        pairwise: Some(_), ..
+        pairwise: Some(shapes),
+        ..
     } = method
     {
-        let mut s = format!("let mut s: (F, F) = ({zero}, {zero}); let mut q: F;");
-        for run in pair.runs(k) {
-            s.push_str(&format!(" q = {zero};"));
-            for t in run {
-                s.push_str(&format!(
-                    " rt::pairwise_term(&mut s, &mut q, w{k}_{t}, &S{k}_{t});"
-                ));
-            }
-        }
-        s.push_str(" rt::pairwise_centroid(s)");
-        return s;
+        let (values, centroid) = arm::exact_sums(k, shapes, pair, syntax);
+        lets(o, &values);
+        return centroid;
     }
     let degrees: Vec<String> = (0..n)
         .map(|t| {

@@ -13,12 +13,19 @@
 //! around a vertex, within its tolerance band, or an input exactly on a break) takes the
 //! module's general path, so no firing table is stored.
 //!
+//! The arm's values after its memberships come from [`arm`] (its conjunctions, slot
+//! degrees and slot sums, in the plain forms its operands allow), and each input's cell
+//! from a uniform [`grid`] over its breaks where they allow one (else the binary search).
+//!
 //! Same bits as the general path: the operations are the tabled per-cell path's
 //! ([`super::cells`]) on the same operands; a slot that cannot fire in the pair has degree
 //! `+0`, and the closed form's term for a zero degree adds nothing and only resets the
 //! previous degree, which the code does explicitly at every gap between the pair's slots.
 
-use super::cells::{Axis, CellPlan, Firing};
+pub mod arm;
+pub mod grid;
+
+use super::cells::{Axis, CellPlan};
 
 /// Most firings plus slot sums the unrolled code may hold, 2 048: a firing is a
 /// conjunction, a firing test and a maximum, a slot's closed-form term a few dozen
@@ -77,24 +84,11 @@ impl UnrolledPair {
     }
 }
 
-/// The firings of one rule in a pair: they share the conjunction of the same two
-/// memberships (and the weight), so the code computes its degree once.
-pub struct RuleFirings<'p, T> {
-    /// The rule's first firing (positions, weight, rule number).
-    pub first: &'p Firing<T>,
-    /// Every firing of the rule in the pair, in consequent order.
-    pub all: &'p [Firing<T>],
-}
-
-/// A pair's firings grouped by rule, in rule order.
-pub fn by_rule<T>(firings: &[Firing<T>]) -> Vec<RuleFirings<'_, T>> {
-    firings
-        .chunk_by(|x, y| x.rule == y.rule)
-        .map(|all| RuleFirings {
-            first: &all[0],
-            all,
-        })
-        .collect()
+/// The rules that fire in `pair` (of `plan`), in rule order, for the arm's comment.
+pub fn rule_numbers<T>(plan: &CellPlan<T>, pair: &UnrolledPair) -> Vec<usize> {
+    let mut rules: Vec<usize> = plan.pairs[pair.index].iter().map(|f| f.rule).collect();
+    rules.dedup();
+    rules
 }
 
 /// Whether cell `c` of `axis` is a wide cell: an open interval (even index) whose listed
