@@ -471,8 +471,8 @@ static unsigned rt_cell_of(F x, const F *breaks, unsigned n) {
    breaks to compare with x; the generator proved that the breaks before it are below
    every x of the bin and those after the width above it (rust/plan/unrolled/grid.rs).
    x is not NaN. */
-static unsigned rt_grid_cell(F x, const F *breaks, unsigned n, F lo, F inv_h,
-                             const unsigned char *start, unsigned bins, unsigned width) {
+static inline unsigned rt_grid_cell(F x, const F *breaks, unsigned n, F lo, F inv_h,
+                                    const unsigned char *start, unsigned bins, unsigned width) {
     const F t = (x - lo) * inv_h;
     const unsigned k = t > 0.0@ ? (t < (F)(bins - 1u) ? (unsigned)t : bins - 1u) : 0u;
     const unsigned s = start[k];

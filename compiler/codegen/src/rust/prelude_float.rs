@@ -904,8 +904,13 @@ pub fn cell_of(x: F, breaks: &[F]) -> usize {
 /// precondition of [`grid_cell`]); the generator computes every break's bin with it.
 #[inline(always)]
 pub fn grid_bin(x: F, lo: F, inv_h: F, last: usize) -> usize {
-    let k = ((x - lo) * inv_h) as usize;
-    if k < last { k } else { last }
+    let t = (x - lo) * inv_h;
+    // Capped in the float first, so the conversion is one truncation: the same function
+    // as flooring and capping the integer (`t` is not NaN: `x` is not, `lo` and `inv_h`
+    // are finite).
+    let top = last as F;
+    let t = if t > 0.0 { t } else { 0.0 };
+    (if t < top { t } else { top }) as u32 as usize
 }
 
 /// [`cell_of`] by a uniform grid over the `breaks`: `x`'s [`grid_bin`] gives, from
