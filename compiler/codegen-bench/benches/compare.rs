@@ -4,6 +4,8 @@
 //! per-cell plan) and fuzzylite 6.0 (Centroid 100 only: fuzzylite has no analytic
 //! centroid). One group per defuzzifier; each iteration evaluates the same 1024 seeded
 //! points ([`fcl_codegen_bench::points`]), and the throughput is per evaluation.
+//! A third group runs the engine and the unrolled exact-centroid forms on a slowly varying
+//! trajectory ([`fcl_codegen_bench::trajectory`]), where their dispatch is predicted.
 //! `tests/agree.rs` checks that the forms compute the same system on those points.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
@@ -23,6 +25,12 @@ fn bench(c: &mut Criterion) {
         }
         g.finish();
     }
+    let mut g = c.benchmark_group("exact centroid (COG_EXACT), trajectory");
+    g.throughput(Throughput::Elements(POINTS as u64));
+    for mut case in cases::trajectory_cases() {
+        g.bench_function(case.name, |b| b.iter(&mut case.pass));
+    }
+    g.finish();
 }
 
 criterion_group!(benches, bench);

@@ -3,7 +3,7 @@
 //!
 //! ```text
 //! valgrind --tool=callgrind --callgrind-out-file=/dev/null \
-//!     target/release/examples/instructions exact|cog100 'c f64' PASSES
+//!     target/release/examples/instructions exact|cog100|trajectory 'c f64' PASSES
 //! ```
 //!
 //! The instructions per evaluation are the difference of the counts at PASSES and at 0
@@ -17,14 +17,15 @@ mod cases;
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let [group, name, passes] = args.as_slice() else {
-        eprintln!("usage: instructions exact|cog100 CASE PASSES");
+        eprintln!("usage: instructions exact|cog100|trajectory CASE PASSES");
         std::process::exit(2);
     };
     let centroid = match group.as_str() {
-        "exact" => Centroid::Exact,
-        "cog100" => Centroid::Sampled100,
+        "exact" => Some(Centroid::Exact),
+        "cog100" => Some(Centroid::Sampled100),
+        "trajectory" => None,
         other => {
-            eprintln!("instructions: the group is exact or cog100, not {other}");
+            eprintln!("instructions: the group is exact, cog100 or trajectory, not {other}");
             std::process::exit(2);
         }
     };
@@ -32,7 +33,10 @@ fn main() {
         eprintln!("instructions: PASSES must be a count, not {passes}");
         std::process::exit(2);
     };
-    let mut cases = cases::cases(centroid);
+    let mut cases = match centroid {
+        Some(centroid) => cases::cases(centroid),
+        None => cases::trajectory_cases(),
+    };
     let names: Vec<&str> = cases.iter().map(|c| c.name).collect();
     let Some(case) = cases.iter_mut().find(|c| c.name == name.as_str()) else {
         eprintln!("instructions: no case {name:?}; the cases are {names:?}");

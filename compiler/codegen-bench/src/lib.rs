@@ -36,6 +36,20 @@ pub fn points() -> Vec<[f64; 2]> {
         .collect()
 }
 
+/// [`POINTS`] points of a slowly varying trajectory through the input box: a Lissajous
+/// curve (`e = 2.9 sin(3 u)`, `ec = 2.9 sin(2 u + 1)`, `u` one turn over the points), so
+/// that consecutive points mostly share their pair of cells, as a controller's inputs do
+/// from one sample to the next; the unrolled path's dispatch is then predicted, where on
+/// the random [`points`] it is not.
+pub fn trajectory() -> Vec<[f64; 2]> {
+    (0..POINTS)
+        .map(|i| {
+            let u = std::f64::consts::TAU * i as f64 / POINTS as f64;
+            [2.9 * (3.0 * u).sin(), 2.9 * (2.0 * u + 1.0).sin()]
+        })
+        .collect()
+}
+
 /// The two model files the forms are built from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Centroid {

@@ -5,7 +5,7 @@
 
 use std::hint::black_box;
 
-use fcl_codegen_bench::{Centroid, c, engine, points, points_f32};
+use fcl_codegen_bench::{Centroid, c, engine, points, points_f32, trajectory};
 use fcl_firmware_controller::{
     cog_exact_f64, cog_exact_f64_cells, cog_exact_f64_unrolled, exact_f64, exact_f64_cells,
     exact_f64_unrolled,
@@ -35,10 +35,10 @@ fn over<P: 'static, Y>(
     }
 }
 
-/// The exact engine of `centroid` as a case.
-fn engine_case(centroid: Centroid) -> Case {
+/// The exact engine of `centroid` as a case, on `pts`.
+fn engine_case(centroid: Centroid, pts: Vec<[f64; 2]>) -> Case {
     let mut engine = engine(centroid);
-    over("engine", points(), move |p| {
+    over("engine", pts, move |p| {
         let mut y = [0.0; 3];
         engine.evaluate(p, &mut y);
         y
@@ -50,7 +50,7 @@ fn engine_case(centroid: Centroid) -> Case {
 pub fn cases(centroid: Centroid) -> Vec<Case> {
     let pts = points();
     let pts32 = points_f32(&pts);
-    let mut cases = vec![engine_case(centroid)];
+    let mut cases = vec![engine_case(centroid, pts.clone())];
     match centroid {
         Centroid::Exact => cases.extend([
             over("rust f64", pts.clone(), cog_exact_f64::evaluate),
@@ -111,6 +111,23 @@ pub fn cases(centroid: Centroid) -> Vec<Case> {
         }
     }
     cases
+}
+
+/// The engine and the unrolled exact-centroid forms on the slowly varying
+/// [`trajectory`] instead of the random points (whose unrolled dispatch is mispredicted).
+pub fn trajectory_cases() -> Vec<Case> {
+    let pts = trajectory();
+    let pts32 = points_f32(&pts);
+    vec![
+        engine_case(Centroid::Exact, pts.clone()),
+        over(
+            "rust f64 unrolled",
+            pts.clone(),
+            cog_exact_f64_unrolled::evaluate,
+        ),
+        over("c f64 unrolled", pts, c::cog_exact_f64_unrolled::evaluate),
+        over("c f32 unrolled", pts32, c::cog_exact_f32_unrolled::evaluate),
+    ]
 }
 
 /// fuzzylite 6.0 on the FLL of the paper's model (Centroid 100).

@@ -466,19 +466,25 @@ static unsigned rt_cell_of(F x, const F *breaks, unsigned n) {
     Helper {
         name: "grid_cell",
         deps: &[],
-        code: "/* rt_cell_of by a uniform grid over the n breaks: x's bin, floor((x - lo) * inv_h)
+        code: "/* rt_cell_of by a uniform grid over the breaks: x's bin, floor((x - lo) * inv_h)
    within [0, bins - 1] (non-decreasing in x), gives from start the first of the width
    breaks to compare with x; the generator proved that the breaks before it are below
    every x of the bin and those after the width above it (rust/plan/unrolled/grid.rs).
-   x is not NaN. */
-static inline unsigned rt_grid_cell(F x, const F *breaks, unsigned n, F lo, F inv_h,
+   rt_cell_of's 2j + (breaks[j] == x) is the count of breaks below x plus the count at or
+   below it; a break equal to x has x's bin. x is not NaN. */
+static inline unsigned rt_grid_cell(F x, const F *breaks, F lo, F inv_h,
                                     const unsigned char *start, unsigned bins, unsigned width) {
-    const F t = (x - lo) * inv_h;
-    const unsigned k = t > 0.0@ ? (t < (F)(bins - 1u) ? (unsigned)t : bins - 1u) : 0u;
-    const unsigned s = start[k];
-    unsigned j = s, i;
-    for (i = 0u; i < width; ++i) { j += breaks[s + i] < x ? 1u : 0u; }
-    return 2u * j + (j < n && breaks[j] == x ? 1u : 0u);
+    const F top = (F)(bins - 1u);
+    F t = (x - lo) * inv_h;
+    unsigned s, c, i;
+    t = t > 0.0@ ? t : 0.0@;
+    t = t < top ? t : top;
+    s = start[(unsigned)t];
+    c = 2u * s;
+    for (i = 0u; i < width; ++i) {
+        c += (breaks[s + i] < x ? 1u : 0u) + (breaks[s + i] <= x ? 1u : 0u);
+    }
+    return c;
 }
 ",
     },

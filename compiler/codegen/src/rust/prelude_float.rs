@@ -926,11 +926,13 @@ pub fn grid_cell(x: F, breaks: &[F], lo: F, inv_h: F, start: &[u8], width: usize
     let Some(near) = breaks.get(s..s + width) else {
         return cell_of(x, breaks);
     };
-    let mut j = s;
+    // `cell_of`'s `2j + (breaks[j] == x)` is the count of breaks below `x` plus the count
+    // of breaks at or below it; a break equal to `x` has `x`'s bin, so lies in the window.
+    let mut c = 2 * s;
     for &b in near {
-        j += usize::from(b < x);
+        c += usize::from(b < x) + usize::from(b <= x);
     }
-    2 * j + usize::from(breaks.get(j).is_some_and(|&b| b == x))
+    c
 }
 
 /// The smaller of two numbers that are not NaN (`a < b ? a : b`): [`t_min`]'s value

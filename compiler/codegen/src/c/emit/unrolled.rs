@@ -48,7 +48,7 @@ impl<A: CArith> Emitter<'_, A> {
         for (k, (grid, (i, n))) in grids.iter().zip([(a, n0), (b, n1)]).enumerate() {
             find.push(match grid {
                 Some(g) => format!(
-                    "{}(x{i}, B{k}, {n}u, {}, {}, G{k}, {}u, {}u)",
+                    "{}(x{i}, B{k}, {}, {}, G{k}, {}u, {}u)",
                     self.call("grid_cell"),
                     Self::lit(g.lo),
                     Self::lit(g.inv_h),
@@ -98,19 +98,18 @@ impl<A: CArith> Emitter<'_, A> {
             "   general path's operations on them, so the same bits; returns 1 when it wrote y. */"
         );
         let _ = writeln!(o, "static int evaluate_pairs(F x{a}, F x{b}, F y[{m}]) {{");
-        let _ = writeln!(
-            o,
-            "    switch ({} * {cells1}u + {}) {{",
-            find[0],
-            find[1]
-        );
+        let _ = writeln!(o, "    switch ({} * {cells1}u + {}) {{", find[0], find[1]);
         o.push_str(&body);
         let _ = writeln!(o, "    default: return 0;");
         let _ = writeln!(o, "    }}");
         let _ = writeln!(o, "}}");
         let _ = writeln!(o);
         let size = super::size::<A>();
-        let bytes: usize = cells.axes.iter().map(|a| a.breaks.len() * size).sum::<usize>()
+        let bytes: usize = cells
+            .axes
+            .iter()
+            .map(|a| a.breaks.len() * size)
+            .sum::<usize>()
             + grids.iter().flatten().map(Grid::bytes).sum::<usize>();
         self.footprint.const_bytes += bytes;
         self.footprint.plan_bytes = bytes;

@@ -60,8 +60,11 @@ pub fn module<A: Arith>(
         o,
         "fn evaluate_pairs(x{a}: F, x{b}: F) -> Option<[F; {m}]> {{"
     );
-    let grids: Vec<Option<Grid<A::T>>> =
-        cells.axes.iter().map(|axis| Grid::build::<A>(&axis.breaks)).collect();
+    let grids: Vec<Option<Grid<A::T>>> = cells
+        .axes
+        .iter()
+        .map(|axis| Grid::build::<A>(&axis.breaks))
+        .collect();
     let find: Vec<String> = grids
         .iter()
         .zip([a, b])
@@ -94,10 +97,19 @@ pub fn module<A: Arith>(
             "/// Per bin of `{}`'s uniform grid, the first of the {} breaks `rt::grid_cell` compares.",
             plan.inputs[cells.axes[k].input].name, g.width
         );
-        let _ = writeln!(o, "const G{k}: [u8; {}] = [{}];", start.len(), start.join(", "));
+        let _ = writeln!(
+            o,
+            "const G{k}: [u8; {}] = [{}];",
+            start.len(),
+            start.join(", ")
+        );
     }
     let _ = writeln!(o);
-    let bytes: usize = cells.axes.iter().map(|a| a.breaks.len() * size).sum::<usize>()
+    let bytes: usize = cells
+        .axes
+        .iter()
+        .map(|a| a.breaks.len() * size)
+        .sum::<usize>()
         + grids.iter().flatten().map(Grid::bytes).sum::<usize>();
     footprint.const_bytes += bytes;
     footprint.plan_bytes = bytes;
@@ -127,7 +139,11 @@ impl<A: Arith> Syntax<A::T> for RustSyntax<A> {
 /// Prints `values` as `let` lines.
 fn lets(o: &mut String, values: &[Value]) {
     for v in values {
-        let note = v.note.as_ref().map(|n| format!(" // {n}")).unwrap_or_default();
+        let note = v
+            .note
+            .as_ref()
+            .map(|n| format!(" // {n}"))
+            .unwrap_or_default();
         let _ = writeln!(o, "            let {}: F = {};{note}", v.name, v.expr);
     }
 }

@@ -27,11 +27,12 @@ pub mod grid;
 
 use super::cells::{Axis, CellPlan};
 
-/// Most firings plus slot sums the unrolled code may hold, 2 048: a firing is a
-/// conjunction, a firing test and a maximum, a slot's closed-form term a few dozen
-/// instructions once inlined; the paper's system (100 pairs, 972 firings and 591 slot
-/// sums, 1 563 in all) compiles to 209 kB of x86-64 code (gcc 12 `-O2`, `double`), about
-/// 134 bytes per operation, so the limit keeps a module's unrolled path near 270 kB.
+/// Most firings plus slot sums the unrolled code may hold, 2 048: a firing is at most a
+/// conjunction, a firing test and a maximum (firings that share a conjunction share it),
+/// a slot's closed-form sums a dozen floating-point operations with their constants
+/// folded; the paper's system (100 pairs, 972 firings and 591 slot sums, 1 563 in all)
+/// compiles to 98 kB of x86-64 code (gcc 12 `-O2`, `double`), about 63 bytes per
+/// operation, so the limit keeps a module's unrolled path near 130 kB.
 /// Above it, `--unroll` is refused (`--cell-plan`'s tables may serve, within their own limit).
 pub const MAX_UNROLLED_OPS: usize = 2048;
 

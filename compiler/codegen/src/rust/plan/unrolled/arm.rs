@@ -185,10 +185,7 @@ pub fn exact_sums<T: Copy>(
                     let l = format!("l{k}_{t}");
                     out.push(Value {
                         name: l.clone(),
-                        expr: format!(
-                            "{min}({min}(w{k}_{p}, w{k}_{t}), {})",
-                            syntax.lit(lens.top)
-                        ),
+                        expr: format!("{min}({min}(w{k}_{p}, w{k}_{t}), {})", syntax.lit(lens.top)),
                         note: None,
                     });
                     l

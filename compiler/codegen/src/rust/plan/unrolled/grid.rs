@@ -12,8 +12,10 @@
 //! and every break whose bin is above `k` is above `x`; only the breaks of bin `k` itself
 //! need a compare. The table holds per bin the index `s` of the first break to compare,
 //! `width` compares `breaks[s + i] < x` count the rest (breaks before bin `k`'s own that
-//! are compared are below `x` and count too, those after are above it and do not), and the
-//! equality test of `cell_of` follows.
+//! are compared are below `x` and count too, those after are above it and do not); the
+//! cell, `cell_of`'s `2j + (breaks[j] == x)`, is that count plus the same count for
+//! `breaks[s + i] <= x` (a break equal to `x` has `x`'s bin, so it is in the window), with
+//! no branch and no further load.
 
 use crate::rust::arith::Arith;
 
@@ -106,7 +108,14 @@ mod tests {
     /// Every break, the tolerance margins' breaks of the paper's axes, their neighbours,
     /// the range ends, ±inf and seeded random points: `grid_cell` is `cell_of`.
     fn points(breaks: &[f64]) -> Vec<f64> {
-        let mut xs = vec![f64::INFINITY, f64::NEG_INFINITY, 0.0, -0.0, f64::MAX, f64::MIN];
+        let mut xs = vec![
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            0.0,
+            -0.0,
+            f64::MAX,
+            f64::MIN,
+        ];
         for &b in breaks {
             let mut x = b;
             let mut y = b;
@@ -119,7 +128,9 @@ mod tests {
         }
         let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
         for _ in 0..20_000 {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             let u = (state >> 11) as f64 / (1u64 << 53) as f64;
             xs.push(-8.0 + 16.0 * u);
         }
@@ -181,7 +192,10 @@ mod tests {
 
     #[test]
     fn breaks_too_close_for_any_grid_keep_the_binary_search() {
-        let breaks: Vec<f64> = (0..5).map(|i| 1.0 + f64::from(i) * 1e-15).chain([100.0]).collect();
+        let breaks: Vec<f64> = (0..5)
+            .map(|i| 1.0 + f64::from(i) * 1e-15)
+            .chain([100.0])
+            .collect();
         assert_eq!(Grid::build::<F64>(&breaks), None);
     }
 }
