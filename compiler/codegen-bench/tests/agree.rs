@@ -5,6 +5,7 @@
 //!   the generated Rust equal the engine bit for bit (the backends' stated bound is 0);
 //! - Centroid 100: generated C in `double` equals the generated Rust bit for bit (one plan,
 //!   docs/backends.md), and both lie within the generator's stated bound of the engine;
+//!   unrolled, within the engine's sampled sums' contract (`SAMPLED_SUMS_BOUND`);
 //! - `float` C: within its stated bound of the engine;
 //! - fuzzylite 6.0 on the FLL `fcl convert` writes: within the conformance suite's
 //!   tolerance for FLL models (`fcl_compiler::conformance::FLD_TOLERANCE`) of the engine.
@@ -118,20 +119,21 @@ fn centroid_100_c_equals_the_generated_rust_and_both_are_within_the_bound() {
         c::cog100_f64_cells::evaluate,
     );
     assert_bits("rust f64 cell plan", &pts, &rust, exact_f64_cells::evaluate);
+    // The unrolled code sums its samples lane-wise (the engine's order), not as the
+    // general path: C and Rust agree with each other, and with the engine within the sums'
+    // contract.
+    let unrolled: Vec<[f64; 3]> = pts.iter().map(exact_f64_unrolled::evaluate).collect();
     assert_bits(
         "c f64 unrolled",
         &pts,
-        &rust,
+        &unrolled,
         c::cog100_f64_unrolled::evaluate,
-    );
-    assert_bits(
-        "rust f64 unrolled",
-        &pts,
-        &rust,
-        exact_f64_unrolled::evaluate,
     );
     let want = reference(&mut engine(Centroid::Sampled100), &pts);
     assert_within("rust f64", &pts, &want, &rust, &c::cog100_f64::BOUND);
+    // The outputs' range is [-1, 1], so the contract's scale is 1.
+    let contract = [fcl_runtime::fuzzy::SAMPLED_SUMS_BOUND; 3];
+    assert_within("rust f64 unrolled", &pts, &want, &unrolled, &contract);
 }
 
 #[test]

@@ -41,12 +41,13 @@ pub mod arith;
 pub mod emit;
 pub mod model;
 pub mod plan;
+pub mod proven;
 pub mod prune;
 pub mod table;
 
 use std::fmt::Write;
 
-use fcl_runtime::fuzzy::{Engine, FuzzySystem};
+use fcl_runtime::fuzzy::{Defuzzifier, Engine, FuzzySystem};
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 use rayon::prelude::*;
@@ -200,7 +201,7 @@ enum Runner<T> {
     Table(table::TablePlan<T>),
 }
 
-impl<T: Copy> Runner<T> {
+impl<T: Copy + Default> Runner<T> {
     fn of(p: Program<T>) -> Runner<T> {
         match p {
             Program::Exact(plan) => Runner::Exact(model::Specialised::new(plan)),
@@ -727,18 +728,56 @@ pub(crate) fn header(
         );
     }
     let _ = writeln!(h, "//          rounded up to two digits:");
-    let b: Vec<String> = system
-        .outputs
-        .iter()
-        .zip(bound)
-        .map(|(v, e)| format!("{} <= {e:e}", v.name))
-        .collect();
-    let _ = writeln!(h, "//          {}", b.join(", "));
+    let proven = proven_bounds(system, o);
+    if proven.iter().all(Option::is_none) {
+        let b: Vec<String> = system
+            .outputs
+            .iter()
+            .zip(bound)
+            .map(|(v, e)| format!("{} <= {e:e}", v.name))
+            .collect();
+        let _ = writeln!(h, "//          {}", b.join(", "));
+        let _ = writeln!(
+            h,
+            "//          (measured, not proven: no bound is proven for this {})",
+            if o.number == NumberType::F64 {
+                "strategy or defuzzifier"
+            } else {
+                "number type"
+            }
+        );
+    } else {
+        for ((v, e), p) in system.outputs.iter().zip(bound).zip(&proven) {
+            let _ = match p {
+                Some(p) => writeln!(
+                    h,
+                    "//          {} <= {e:e} measured, <= {:e} proven (its {} samples' sums in any \
+                     order), <= {:e} by the engine's contract (SAMPLED_SUMS_BOUND)",
+                    v.name, p.proof, p.resolution, p.contract
+                ),
+                None => writeln!(h, "//          {} <= {e:e} measured", v.name),
+            };
+        }
+        let _ = writeln!(
+            h,
+            "//          (proofs: docs/backends.md, \"Number types and the stated bound\")"
+        );
+    }
     let plan = match (fp.unrolled, fp.plan_bytes) {
         (Some(u), bytes) => format!(
-            " ({bytes} of them the cell breaks) and the unrolled per-cell path's code: {} pairs \
+            " ({bytes} of them the cell breaks{}) and the unrolled per-cell path's code: {} pairs \
              of cells, {} firings, {} slot sums",
-            u.pairs, u.firings, u.slots
+            if fp.lane_bytes > 0 {
+                format!(
+                    ", {} the padded sample rows of its lane-wise sums",
+                    fp.lane_bytes
+                )
+            } else {
+                String::new()
+            },
+            u.pairs,
+            u.firings,
+            u.slots
         ),
         (None, 0) => String::new(),
         (None, bytes) => format!(" ({bytes} of them the per-cell plan)"),
@@ -751,6 +790,37 @@ pub(crate) fn header(
     let _ = writeln!(h, "// api:     {}", target.api);
     let _ = writeln!(h);
     h
+}
+
+/// What the header states beside the measured bound of a sampled centroid (`COG`) of the
+/// exact strategy in `f64`, both figures rounded up to two digits.
+struct ProvenBound {
+    /// The output's samples.
+    resolution: usize,
+    /// The proven bound against the engine ([`proven::sums_bound`]).
+    proof: f64,
+    /// The engine's contract: `SAMPLED_SUMS_BOUND` of the output's scale.
+    contract: f64,
+}
+
+/// Per output, its [`ProvenBound`], `None` for every output that has none.
+fn proven_bounds(system: &FuzzySystem, o: &RustOptions) -> Vec<Option<ProvenBound>> {
+    let proves = o.number == NumberType::F64 && matches!(o.strategy, Strategy::Exact);
+    system
+        .outputs
+        .iter()
+        .map(|v| match v.defuzzifier {
+            Defuzzifier::Centroid { resolution } if proves => {
+                let scale = v.min.abs().max(v.max.abs());
+                Some(ProvenBound {
+                    resolution,
+                    proof: round_up(proven::sums_bound(resolution, scale)),
+                    contract: round_up(fcl_runtime::fuzzy::SAMPLED_SUMS_BOUND * scale),
+                })
+            }
+            _ => None,
+        })
+        .collect()
 }
 
 /// The grid of a table strategy, as the header states it.

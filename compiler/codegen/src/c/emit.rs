@@ -5,6 +5,7 @@
 
 mod cells;
 mod fixed_exact;
+mod sampled;
 mod unrolled;
 
 use std::collections::BTreeSet;

@@ -295,6 +295,87 @@ static F rt_centroid(const F *y, const F *x, uint32_t lo, uint32_t hi) {
 ",
     },
     Helper {
+        name: "lanes1",
+        deps: &[],
+        code: "/* Adds a stretch of a sampled centroid's samples that one term covers to its lane
+   sums (s[0..4] the moment, s[4..8] the area): sample j is min(r0[j], w0) (rt_imply_min's
+   form; the maximum with the +0 the sample starts from changes no bit) at position x[j],
+   into lane j % 4; n is a whole number of groups of four and the stretch starts on one,
+   as the Rust module's rt::lanes_min. */
+static void rt_lanes1(F s[8], const F *r0, F w0, const F *x, uint32_t n) {
+    F m0 = s[0], m1 = s[1], m2 = s[2], m3 = s[3], a0 = s[4], a1 = s[5], a2 = s[6], a3 = s[7];
+    uint32_t i;
+    for (i = 0u; i + 4u <= n; i += 4u) {
+        const F y0 = r0[i] < w0 ? r0[i] : w0;
+        const F y1 = r0[i + 1u] < w0 ? r0[i + 1u] : w0;
+        const F y2 = r0[i + 2u] < w0 ? r0[i + 2u] : w0;
+        const F y3 = r0[i + 3u] < w0 ? r0[i + 3u] : w0;
+        m0 += y0 * x[i]; a0 += y0;
+        m1 += y1 * x[i + 1u]; a1 += y1;
+        m2 += y2 * x[i + 2u]; a2 += y2;
+        m3 += y3 * x[i + 3u]; a3 += y3;
+    }
+    s[0] = m0; s[1] = m1; s[2] = m2; s[3] = m3; s[4] = a0; s[5] = a1; s[6] = a2; s[7] = a3;
+}
+",
+    },
+    Helper {
+        name: "lanes2",
+        deps: &[],
+        code: "/* rt_lanes1 for a stretch two terms cover: sample j is
+   max(min(r0[j], w0), min(r1[j], w1)), in that order. */
+static void rt_lanes2(F s[8], const F *r0, F w0, const F *r1, F w1, const F *x, uint32_t n) {
+    F m0 = s[0], m1 = s[1], m2 = s[2], m3 = s[3], a0 = s[4], a1 = s[5], a2 = s[6], a3 = s[7];
+    uint32_t i;
+    for (i = 0u; i + 4u <= n; i += 4u) {
+        const F u0 = r0[i] < w0 ? r0[i] : w0, v0 = r1[i] < w1 ? r1[i] : w1;
+        const F u1 = r0[i + 1u] < w0 ? r0[i + 1u] : w0, v1 = r1[i + 1u] < w1 ? r1[i + 1u] : w1;
+        const F u2 = r0[i + 2u] < w0 ? r0[i + 2u] : w0, v2 = r1[i + 2u] < w1 ? r1[i + 2u] : w1;
+        const F u3 = r0[i + 3u] < w0 ? r0[i + 3u] : w0, v3 = r1[i + 3u] < w1 ? r1[i + 3u] : w1;
+        const F y0 = u0 > v0 ? u0 : v0, y1 = u1 > v1 ? u1 : v1;
+        const F y2 = u2 > v2 ? u2 : v2, y3 = u3 > v3 ? u3 : v3;
+        m0 += y0 * x[i]; a0 += y0;
+        m1 += y1 * x[i + 1u]; a1 += y1;
+        m2 += y2 * x[i + 2u]; a2 += y2;
+        m3 += y3 * x[i + 3u]; a3 += y3;
+    }
+    s[0] = m0; s[1] = m1; s[2] = m2; s[3] = m3; s[4] = a0; s[5] = a1; s[6] = a2; s[7] = a3;
+}
+",
+    },
+    Helper {
+        name: "lanes_n",
+        deps: &[],
+        code: "/* rt_lanes1 for a stretch k terms cover (rows[t], degrees w[t]): sample j is the
+   maximum over t < k of min(rows[t][j], w[t]), in that order. */
+static void rt_lanes_n(F s[8], const F *const *rows, const F *w, uint32_t k, const F *x,
+                       uint32_t n) {
+    uint32_t i, j, t;
+    for (i = 0u; i + 4u <= n; i += 4u) {
+        for (j = 0u; j < 4u; ++j) {
+            F y = rows[0][i + j] < w[0] ? rows[0][i + j] : w[0];
+            for (t = 1u; t < k; ++t) {
+                const F v = rows[t][i + j] < w[t] ? rows[t][i + j] : w[t];
+                y = y > v ? y : v;
+            }
+            s[j] += y * x[i + j];
+            s[4u + j] += y;
+        }
+    }
+}
+",
+    },
+    Helper {
+        name: "lanes_centroid",
+        deps: &[],
+        code: "/* The centre of gravity from rt_lanes1's (rt_lanes2's, rt_lanes_n's) sums, the lanes added pairwise (NaN for
+   zero area). */
+static F rt_lanes_centroid(const F s[8]) {
+    return ((s[0] + s[1]) + (s[2] + s[3])) / ((s[4] + s[5]) + (s[6] + s[7]));
+}
+",
+    },
+    Helper {
         name: "linear",
         deps: &[],
         code: "static F rt_linear(F acc, F c, F x) { return acc + c * x; }

@@ -108,6 +108,13 @@ pub trait Arith {
     fn centroid(y: &[Self::T], x: &[Self::T], lo: usize, hi: usize, fallback: Self::T) -> Self::T;
     /// Whether the generated `centroid` call takes the fallback argument.
     const CENTROID_FALLBACK: bool;
+    /// The unrolled path's sampled centroid of the aggregated samples `y` at positions `x`
+    /// (both whole groups of four from sample 0): the prelude's `lanes_min` over them (as
+    /// one term clipped at infinity, which leaves every sample as it is), then
+    /// `lanes_centroid`, so the same sums as the unrolled code's stretch by stretch.
+    fn lanes_centroid(y: &[Self::T], x: &[Self::T]) -> Self::T;
+    /// See the prelude.
+    fn cell_of(x: Self::T, breaks: &[Self::T]) -> usize;
     /// One activated term of an analytic centroid (see the prelude's `Span`).
     type Span: Copy + std::fmt::Debug;
     /// An unused span.
@@ -329,6 +336,14 @@ macro_rules! float_arith {
             fn cell(x: $t, axis: &[$t]) -> (usize, $t) {
                 $m::cell(x, axis)
             }
+            fn lanes_centroid(y: &[$t], x: &[$t]) -> $t {
+                let mut sums = [[0.0; 4]; 2];
+                $m::lanes_min(&mut sums, [y], [<$t>::INFINITY], x);
+                $m::lanes_centroid(&sums)
+            }
+            fn cell_of(x: $t, breaks: &[$t]) -> usize {
+                $m::cell_of(x, breaks)
+            }
             fn cell_uniform(x: $t, axis: &[$t], scale: $t) -> (usize, $t) {
                 $m::cell_uniform(x, axis, scale)
             }
@@ -392,6 +407,14 @@ impl Arith for Fixed {
         0
     }
     fn exact_centroid_chain(_: &[(i32, i32)], _: &[()], _: usize) -> i32 {
+        0
+    }
+    // Nor is the per-cell path (`emit::per_cell` keeps it to the float types), whose
+    // unrolled sampled centroid and cell search these two are.
+    fn lanes_centroid(_: &[i32], _: &[i32]) -> i32 {
+        0
+    }
+    fn cell_of(_: i32, _: &[i32]) -> usize {
         0
     }
     fn constant(v: f64) -> Result<i32, ConstantError> {

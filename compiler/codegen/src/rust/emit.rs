@@ -8,6 +8,7 @@
 
 pub(crate) mod cells;
 pub mod fixed_exact;
+mod sampled;
 mod unrolled;
 
 use std::fmt::Write;
@@ -136,6 +137,9 @@ pub struct Footprint {
     pub stack_bytes: usize,
     /// Of `const_bytes`, the per-cell plan's tables (0 without one).
     pub plan_bytes: usize,
+    /// Of `const_bytes`, the unrolled path's padded sample rows (and positions) of its
+    /// lane-wise sampled centroids (0 without them).
+    pub lane_bytes: usize,
     /// The unrolled per-cell path's size, when the module has one (`--unroll`).
     pub unrolled: Option<super::plan::unrolled::UnrolledSize>,
 }

@@ -8,6 +8,9 @@
 //! cases. Evaluating walks those arrays with reused buffers and allocates nothing.
 
 use super::arith::Arith;
+use super::plan::cells::CellForm;
+use super::plan::sampled::sampled_output;
+use super::plan::unrolled::unrolled_pairs;
 use super::plan::{Cond, FiringTest, Method, Plan, PlanHedge, Shape, TsValue};
 use fcl_runtime::fuzzy::{SNorm, TNorm};
 
@@ -64,6 +67,60 @@ pub struct Specialised<T> {
     /// Per output, the start of its term activations in the flat activation row.
     activation_offsets: Vec<usize>,
     activations: usize,
+    /// The unrolled per-cell path's pairs, when the plan has one (`--unroll`).
+    unrolled: Option<UnrolledPairs<T>>,
+}
+
+/// Where the unrolled code answers (the pairs of wide cells) and what its sampled
+/// centroids read: the model sums a point's samples lane-wise there
+/// ([`super::plan::sampled`]), as the unrolled code does.
+#[derive(Clone, Debug)]
+struct UnrolledPairs<T> {
+    /// The two inputs, in the plan's axis order.
+    inputs: [usize; 2],
+    /// Their cell breaks.
+    breaks: [Vec<T>; 2],
+    /// Cells of the second input.
+    cells1: usize,
+    /// By pair index, whether the pair has its own code.
+    own_code: Vec<bool>,
+    /// Per output, the sample positions padded to whole groups of four (`None` for an
+    /// output that the unrolled code does not sum lane-wise).
+    positions: Vec<Option<Vec<T>>>,
+}
+
+impl<T: Copy + Default> UnrolledPairs<T> {
+    /// The unrolled pairs of `plan`, if its per-cell plan is in that form (positions padded
+    /// with `T::default()`, the number types' zero).
+    fn of(plan: &Plan<T>) -> Option<UnrolledPairs<T>> {
+        let zero = T::default();
+        let cells = plan.cells.as_deref()?;
+        if cells.form != CellForm::Unrolled {
+            return None;
+        }
+        let mut own_code = vec![false; cells.pairs.len()];
+        for p in unrolled_pairs(cells, plan.outputs.len()) {
+            own_code[p.index] = true;
+        }
+        let positions = plan
+            .outputs
+            .iter()
+            .map(|o| {
+                let s = sampled_output(&o.method, zero)?;
+                let Method::Centroid { xs, .. } = &o.method else {
+                    return None;
+                };
+                Some(s.padded_positions.unwrap_or_else(|| xs.clone()))
+            })
+            .collect();
+        Some(UnrolledPairs {
+            inputs: [cells.axes[0].input, cells.axes[1].input],
+            breaks: [cells.axes[0].breaks.clone(), cells.axes[1].breaks.clone()],
+            cells1: cells.axes[1].listed.len(),
+            own_code,
+            positions,
+        })
+    }
 }
 
 fn proposition(c: &Cond, offsets: &[usize]) -> Option<usize> {
@@ -77,7 +134,7 @@ fn proposition(c: &Cond, offsets: &[usize]) -> Option<usize> {
     }
 }
 
-impl<T: Copy> Specialised<T> {
+impl<T: Copy + Default> Specialised<T> {
     /// Specialises a (quantised) plan.
     pub fn new(plan: Plan<T>) -> Specialised<T> {
         let mut offsets = Vec::with_capacity(plan.inputs.len());
@@ -136,13 +193,14 @@ impl<T: Copy> Specialised<T> {
             }
         }
         Specialised {
-            plan,
             offsets,
             groups,
             rules,
             consequents,
             activation_offsets,
             activations,
+            unrolled: UnrolledPairs::of(&plan),
+            plan,
         }
     }
 
@@ -270,6 +328,17 @@ pub fn evaluate_into<A: Arith>(
     }));
     memberships_into::<A>(sp, &s.x, &mut s.m);
     let (m, x) = (&s.m, &s.x);
+    // The unrolled code answers for inputs that are not NaN in a pair of wide cells.
+    let unrolled = sp.unrolled.as_ref().filter(|u| {
+        let [a, b] = u.inputs.map(|i| x[i]);
+        #[allow(clippy::eq_op, reason = "NaN is the one value unequal to itself")]
+        let numbers = a == a && b == b;
+        numbers
+            && u.own_code
+                .get(A::cell_of(a, &u.breaks[0]) * u.cells1 + A::cell_of(b, &u.breaks[1]))
+                .copied()
+                .unwrap_or(false)
+    });
     s.w.clear();
     s.w.resize(sp.activations, A::zero());
     s.sums.clear();
@@ -345,7 +414,13 @@ pub fn evaluate_into<A: Arith>(
                         lo = lo.min(row.start);
                         hi = hi.max(end);
                     }
-                    A::centroid(y, xs, lo, hi, output.default)
+                    match unrolled.and_then(|u| u.positions[o].as_deref()) {
+                        Some(positions) => {
+                            y.resize(positions.len(), A::zero());
+                            A::lanes_centroid(y, positions)
+                        }
+                        None => A::centroid(y, xs, lo, hi, output.default),
+                    }
                 }
                 Method::ExactCentroid {
                     pairwise: Some(shapes),

@@ -10,6 +10,7 @@
 
 pub mod cells;
 pub mod fixed_exact;
+pub mod sampled;
 pub mod unrolled;
 
 use super::arith::ConstantError;

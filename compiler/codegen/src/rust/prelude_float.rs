@@ -289,6 +289,47 @@ pub fn centroid(y: &[F], x: &[F], lo: usize, hi: usize) -> F {
     ((m0 + m1) + (m2 + m3)) / ((a0 + a1) + (a2 + a3))
 }
 
+/// Adds a stretch of a sampled centroid's samples to its lane sums `sums` (`[moment,
+/// area]`, four lanes each), the unrolled path's form: sample `j` of the stretch is
+/// `max_k min(rows[k][j], w[k])` (from `+0`, `imply_min`'s forms) at position `x[j]`, into
+/// lane `j % 4`. The stretch starts on a whole group of four, and `x` and every row hold
+/// the same whole number of groups, so a sample always lands in the lane the engine's
+/// lane-wise sums give it.
+#[inline(always)]
+pub fn lanes_min<const K: usize>(sums: &mut [[F; 4]; 2], rows: [&[F]; K], w: [F; K], x: &[F]) {
+    const { assert!(K > 0, "a stretch has a term") };
+    let n = x.len() / 4 * 4;
+    let rows = rows.map(|r| &r[..n]);
+    for (g, xs) in x[..n].chunks_exact(4).enumerate() {
+        for (l, &xi) in xs.iter().enumerate() {
+            let i = 4 * g + l;
+            // The maximum with the `+0` a sample starts from changes no bit of the first
+            // term's clip (`+0 > v` is false for any `v >= -0`), so it starts there.
+            let mut y = clip(rows[0][i], w[0]);
+            for (row, &wk) in rows.iter().zip(&w).skip(1) {
+                let v = clip(row[i], wk);
+                y = if y > v { y } else { v };
+            }
+            sums[0][l] += y * xi;
+            sums[1][l] += y;
+        }
+    }
+}
+
+/// `imply_min`'s clip of a membership `m` at a degree `w`.
+#[inline(always)]
+fn clip(m: F, w: F) -> F {
+    if m < w { m } else { w }
+}
+
+/// The centre of gravity from [`lanes_min`]'s sums, the lanes added pairwise (NaN for
+/// zero area, as `0 / 0`).
+#[inline(always)]
+pub fn lanes_centroid(sums: &[[F; 4]; 2]) -> F {
+    let [m, a] = sums;
+    ((m[0] + m[1]) + (m[2] + m[3])) / ((a[0] + a[1]) + (a[2] + a[3]))
+}
+
 /// One step of a linear Takagi-Sugeno term: `acc + c x`.
 #[inline(always)]
 pub fn linear(acc: F, c: F, x: F) -> F {

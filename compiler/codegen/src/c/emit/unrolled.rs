@@ -34,6 +34,7 @@ impl<A: CArith> Emitter<'_, A> {
         let m = plan.outputs.len();
         let pairs = unrolled_pairs(cells, m);
         self.cell_breaks(cells);
+        self.lane_tables();
         let [a, b] = [cells.axes[0].input, cells.axes[1].input];
         let (n0, n1) = (cells.axes[0].breaks.len(), cells.axes[1].breaks.len());
         let cells1 = cells.axes[1].listed.len();
@@ -182,7 +183,9 @@ impl<A: CArith> Emitter<'_, A> {
 
     /// The statements that set `y[k]` from the pair's slot locals: the closed form over
     /// the pair's slots (run by run, the previous degree restarting at 0 at a gap), or
-    /// the output's own centroid function on its `n` degrees, the others zero.
+    /// the output's own centroid function on its `n` degrees, the others zero, unless its
+    /// samples can be summed lane-wise over what the pair's slots cover
+    /// ([`Emitter::lane_sums`]).
     fn slot_sums(
         &mut self,
         k: usize,
@@ -207,6 +210,9 @@ impl<A: CArith> Emitter<'_, A> {
                 }
             }
             s.push_str(&format!(" y[{k}] = {finish}(area2, moment6);"));
+            return s;
+        }
+        if let Some(s) = self.lane_sums(k, method, pair) {
             return s;
         }
         let degrees: Vec<String> = (0..n)

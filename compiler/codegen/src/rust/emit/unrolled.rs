@@ -6,6 +6,7 @@
 use std::fmt::Write;
 
 use super::cells::{breaks, piece_exprs};
+use super::sampled;
 use super::{Footprint, lit, membership};
 use crate::rust::arith::Arith;
 use crate::rust::plan::cells::CellPlan;
@@ -73,6 +74,7 @@ pub fn module<A: Arith>(
     let _ = writeln!(o);
     breaks::<A>(&mut o, plan, cells);
     let _ = writeln!(o);
+    o.push_str(&sampled::tables::<A>(plan, size, footprint));
     let bytes: usize = cells.axes.iter().map(|a| a.breaks.len() * size).sum();
     footprint.const_bytes += bytes;
     footprint.plan_bytes = bytes;
@@ -183,7 +185,8 @@ fn arm<A: Arith>(o: &mut String, plan: &Plan<A::T>, cells: &CellPlan<A::T>, pair
 
 /// Output `k`'s value from the pair's slot locals: the closed form over the pair's slots
 /// (run by run, the previous degree restarting at 0 at a gap), or the output's own
-/// centroid function on its `n` degrees, the others zero.
+/// centroid function on its `n` degrees, the others zero, unless its samples can be summed
+/// lane-wise over what the pair's slots cover ([`sampled::slot_sums`]).
 fn slot_sums<A: Arith>(k: usize, method: &Method<A::T>, n: usize, pair: &UnrolledPair) -> String {
     let zero = lit::<A>(A::zero());
     if let Method::ExactCentroid {
@@ -200,6 +203,9 @@ fn slot_sums<A: Arith>(k: usize, method: &Method<A::T>, n: usize, pair: &Unrolle
             }
         }
         s.push_str(" rt::pairwise_centroid(s)");
+        return s;
+    }
+    if let Some(s) = sampled::slot_sums::<A>(k, method, pair) {
         return s;
     }
     let degrees: Vec<String> = (0..n)

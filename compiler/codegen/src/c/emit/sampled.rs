@@ -1,0 +1,102 @@
+//! Prints the unrolled path's sampled centroids ([`crate::rust::plan::sampled`]) as C,
+//! call for call the Rust emitter's (`rust/emit/sampled.rs`): each output's padded rows
+//! (`Z{k}_{t}`, and `ZX{k}` when the resolution is not a multiple of four), and per pair
+//! and output one `rt_lanes1` / `rt_lanes2` / `rt_lanes_n` call per stretch (by how many terms cover
+//! it: C has no const generics, and gcc 12 `-O2` neither inlines nor unrolls the general one,
+//! which executed 2.3x the instructions of the fixed ones on the paper's system) of samples, then `rt_lanes_centroid`.
+
+use std::fmt::Write;
+
+use super::{CArith, Emitter, array_body};
+use crate::rust::plan::Method;
+use crate::rust::plan::sampled::{sampled_output, stretches};
+use crate::rust::plan::unrolled::UnrolledPair;
+
+impl<A: CArith> Emitter<'_, A> {
+    /// The padded tables of every output the lane-wise sums serve, into the consts; adds
+    /// their bytes to the footprint.
+    pub(super) fn lane_tables(&mut self) {
+        let size = super::size::<A>();
+        let plan = self.plan;
+        let o = &mut self.consts;
+        for (k, out) in plan.outputs.iter().enumerate() {
+            let Some(s) = sampled_output(&out.method, A::zero()) else {
+                continue;
+            };
+            self.footprint.const_bytes += s.elements() * size;
+            self.footprint.lane_bytes += s.elements() * size;
+            if let Some(p) = &s.padded_positions {
+                let _ = writeln!(
+                    o,
+                    "/* `{}`: the sample points, zeros to a whole group of four. */",
+                    out.name
+                );
+                let _ = writeln!(o, "static const F ZX{k}[{}] = {{", p.len());
+                array_body::<A>(o, p);
+                let _ = writeln!(o, "}};");
+            }
+            for (t, row) in s.rows.iter().enumerate() {
+                let Some(row) = row else { continue };
+                let samples = row.samples();
+                let _ = writeln!(
+                    o,
+                    "/* `{}` is `{}`: memberships at samples {}..{} (whole groups of four). */",
+                    out.name, out.terms[t], samples.start, samples.end
+                );
+                let _ = writeln!(o, "static const F Z{k}_{t}[{}] = {{", row.values.len());
+                array_body::<A>(o, &row.values);
+                let _ = writeln!(o, "}};");
+            }
+        }
+    }
+
+    /// The statements that set `y[k]` in `pair` from the slot locals `w{k}_{t}`,
+    /// lane-wise over the samples the pair's slots cover; `None` when the output's method
+    /// has no lane-wise form.
+    pub(super) fn lane_sums(
+        &mut self,
+        k: usize,
+        method: &Method<A::T>,
+        pair: &UnrolledPair,
+    ) -> Option<String> {
+        let out = sampled_output(method, A::zero())?;
+        let positions = if out.padded_positions.is_some() {
+            format!("ZX{k}")
+        } else {
+            format!("X{k}")
+        };
+        let mut s = format!("F l[8] = {{{}}};", Self::lit(A::zero()));
+        for stretch in stretches(&out, &pair.slots[k]) {
+            let (lo, hi) = (stretch.samples.start, stretch.samples.end);
+            let terms: Vec<(String, String)> = stretch
+                .slots
+                .iter()
+                .map(|&t| {
+                    let start = out.rows[t].as_ref().map_or(0, |r| r.start);
+                    (format!("&Z{k}_{t}[{}]", lo - start), format!("w{k}_{t}"))
+                })
+                .collect();
+            let call = match terms.len() {
+                1 | 2 => {
+                    let add = self.call(if terms.len() == 1 { "lanes1" } else { "lanes2" });
+                    let args: Vec<String> =
+                        terms.iter().map(|(r, w)| format!("{r}, {w}")).collect();
+                    format!("{add}(l, {}", args.join(", "))
+                }
+                n => {
+                    let add = self.call("lanes_n");
+                    let (rows, degrees): (Vec<String>, Vec<String>) = terms.into_iter().unzip();
+                    format!(
+                        "{add}(l, (const F *const[]){{{}}}, (const F[]){{{}}}, {n}u",
+                        rows.join(", "),
+                        degrees.join(", ")
+                    )
+                }
+            };
+            let _ = write!(s, " {call}, &{positions}[{lo}], {}u);", hi - lo);
+        }
+        let finish = self.call("lanes_centroid");
+        let _ = write!(s, " y[{k}] = {finish}(l);");
+        Some(s)
+    }
+}
