@@ -68,7 +68,7 @@ pub struct Specialised<T> {
     activation_offsets: Vec<usize>,
     activations: usize,
     /// The unrolled per-cell path's pairs, when the plan has one (`--unroll`).
-    unrolled: Option<UnrolledPairs<T>>,
+    unrolled: Option<Box<UnrolledPairs<T>>>,
 }
 
 /// Where the unrolled code answers (the pairs of wide cells) and what its sampled
@@ -199,7 +199,7 @@ impl<T: Copy + Default> Specialised<T> {
             consequents,
             activation_offsets,
             activations,
-            unrolled: UnrolledPairs::of(&plan),
+            unrolled: UnrolledPairs::of(&plan).map(Box::new),
             plan,
         }
     }

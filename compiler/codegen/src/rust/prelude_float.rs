@@ -291,29 +291,37 @@ pub fn centroid(y: &[F], x: &[F], lo: usize, hi: usize) -> F {
 
 /// Adds a stretch of a sampled centroid's samples to its lane sums `sums` (`[moment,
 /// area]`, four lanes each), the unrolled path's form: sample `j` of the stretch is
-/// `max_k min(rows[k][j], w[k])` (from `+0`, `imply_min`'s forms) at position `x[j]`, into
-/// lane `j % 4`. The stretch starts on a whole group of four, and `x` and every row hold
-/// the same whole number of groups, so a sample always lands in the lane the engine's
-/// lane-wise sums give it.
+/// `max_k min(rows[k][j], w[k])` (`imply_min`'s forms; the maximum with the `+0` a sample
+/// starts from changes no bit of the first term's clip, so it starts there) at position
+/// `x[j]`, into lane `j % 4`. The stretch starts on a whole group of four, and `x` and
+/// every row hold the same whole number of groups (the generator's stretches; a row too
+/// short ends the sums there), so a sample always lands in the lane the engine's lane-wise
+/// sums give it. Plain index loops and local accumulators: the iterator adapters of a
+/// first version were not folded inside the large unrolled `evaluate` (BENCHMARKS.md,
+/// "Generated Centroid 100").
 #[inline(always)]
 pub fn lanes_min<const K: usize>(sums: &mut [[F; 4]; 2], rows: [&[F]; K], w: [F; K], x: &[F]) {
     const { assert!(K > 0, "a stretch has a term") };
-    let n = x.len() / 4 * 4;
-    let rows = rows.map(|r| &r[..n]);
-    for (g, xs) in x[..n].chunks_exact(4).enumerate() {
-        for (l, &xi) in xs.iter().enumerate() {
-            let i = 4 * g + l;
-            // The maximum with the `+0` a sample starts from changes no bit of the first
-            // term's clip (`+0 > v` is false for any `v >= -0`), so it starts there.
-            let mut y = clip(rows[0][i], w[0]);
-            for (row, &wk) in rows.iter().zip(&w).skip(1) {
-                let v = clip(row[i], wk);
-                y = if y > v { y } else { v };
+    let [mut m, mut a] = *sums;
+    for (g, xs) in x.chunks_exact(4).enumerate() {
+        let i = 4 * g;
+        let mut y: [F; 4] = [0.0; 4];
+        for (k, row) in rows.iter().enumerate() {
+            let Some(r) = row.get(i..i + 4) else {
+                break;
+            };
+            for l in 0..4 {
+                let v = clip(r[l], w[k]);
+                // `if y > v { y } else { v }`, the first term's clip as it is.
+                y[l] = if k == 0 || y[l] <= v { v } else { y[l] };
             }
-            sums[0][l] += y * xi;
-            sums[1][l] += y;
+        }
+        for l in 0..4 {
+            m[l] += y[l] * xs[l];
+            a[l] += y[l];
         }
     }
+    *sums = [m, a];
 }
 
 /// `imply_min`'s clip of a membership `m` at a degree `w`.
