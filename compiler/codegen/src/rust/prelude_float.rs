@@ -289,6 +289,55 @@ pub fn centroid(y: &[F], x: &[F], lo: usize, hi: usize) -> F {
     ((m0 + m1) + (m2 + m3)) / ((a0 + a1) + (a2 + a3))
 }
 
+/// Adds a stretch of a sampled centroid's samples to its lane sums `sums` (`[moment,
+/// area]`, four lanes each), the unrolled path's form: sample `j` of the stretch is
+/// `max_k min(rows[k][j], w[k])` (`imply_min`'s forms; the maximum with the `+0` a sample
+/// starts from changes no bit of the first term's clip, so it starts there) at position
+/// `x[j]`, into lane `j % 4`. The stretch starts on a whole group of four, and `x` and
+/// every row hold the same whole number of groups (the generator's stretches; a row too
+/// short ends the sums there), so a sample always lands in the lane the engine's lane-wise
+/// sums give it. Plain index loops and local accumulators: the iterator adapters of a
+/// first version were not folded inside the large unrolled `evaluate` (BENCHMARKS.md,
+/// "Generated Centroid 100").
+#[inline(always)]
+pub fn lanes_min<const K: usize>(sums: &mut [[F; 4]; 2], rows: [&[F]; K], w: [F; K], x: &[F]) {
+    const { assert!(K > 0, "a stretch has a term") };
+    let [mut m, mut a] = *sums;
+    for (g, xs) in x.chunks_exact(4).enumerate() {
+        let i = 4 * g;
+        let mut y: [F; 4] = [0.0; 4];
+        for (k, row) in rows.iter().enumerate() {
+            let Some(r) = row.get(i..i + 4) else {
+                break;
+            };
+            for l in 0..4 {
+                let v = clip(r[l], w[k]);
+                // `if y > v { y } else { v }`, the first term's clip as it is.
+                y[l] = if k == 0 || y[l] <= v { v } else { y[l] };
+            }
+        }
+        for l in 0..4 {
+            m[l] += y[l] * xs[l];
+            a[l] += y[l];
+        }
+    }
+    *sums = [m, a];
+}
+
+/// `imply_min`'s clip of a membership `m` at a degree `w`.
+#[inline(always)]
+fn clip(m: F, w: F) -> F {
+    if m < w { m } else { w }
+}
+
+/// The centre of gravity from [`lanes_min`]'s sums, the lanes added pairwise (NaN for
+/// zero area, as `0 / 0`).
+#[inline(always)]
+pub fn lanes_centroid(sums: &[[F; 4]; 2]) -> F {
+    let [m, a] = sums;
+    ((m[0] + m[1]) + (m[2] + m[3])) / ((a[0] + a[1]) + (a[2] + a[3]))
+}
+
 /// One step of a linear Takagi-Sugeno term: `acc + c x`.
 #[inline(always)]
 pub fn linear(acc: F, c: F, x: F) -> F {

@@ -36,6 +36,7 @@ impl<A: CArith> Emitter<'_, A> {
         let m = plan.outputs.len();
         let pairs = unrolled_pairs(cells, m);
         self.cell_breaks(cells);
+        self.lane_tables();
         let [a, b] = [cells.axes[0].input, cells.axes[1].input];
         let (n0, n1) = (cells.axes[0].breaks.len(), cells.axes[1].breaks.len());
         let cells1 = cells.axes[1].listed.len();
@@ -186,8 +187,9 @@ impl<A: CArith> Emitter<'_, A> {
 
     /// The statements that set `y[k]` from the pair's slot degrees (`default` when no rule
     /// fired on the output): the closed form over the pair's slots ([`arm::exact_sums`],
-    /// whose values go to `o`), or the output's own centroid function on its `n` degrees,
-    /// the others zero.
+    /// whose values go to `o`), lane-wise sums over the samples the pair's slots cover
+    /// ([`Emitter::lane_sums`]), or else the output's own centroid function on its `n`
+    /// degrees, the others zero.
     fn slot_sums(
         &mut self,
         o: &mut String,
@@ -208,6 +210,9 @@ impl<A: CArith> Emitter<'_, A> {
             let pick = syntax.call("if_fired");
             consts(o, &values);
             return format!("y[{k}] = {pick}(m{k}, {centroid}, {default});");
+        }
+        if let Some(s) = self.lane_sums(k, method, pair) {
+            return format!("if (m{k} > {zero}) {{ {s} }} else {{ y[{k}] = {default}; }}");
         }
         let degrees: Vec<String> = (0..n)
             .map(|t| {

@@ -6,6 +6,7 @@
 use std::fmt::Write;
 
 use super::cells::{breaks, piece_exprs};
+use super::sampled;
 use super::{Footprint, lit, membership};
 use crate::rust::arith::Arith;
 use crate::rust::plan::cells::CellPlan;
@@ -105,6 +106,7 @@ pub fn module<A: Arith>(
         );
     }
     let _ = writeln!(o);
+    o.push_str(&sampled::tables::<A>(plan, size, footprint));
     let bytes: usize = cells
         .axes
         .iter()
@@ -216,9 +218,10 @@ fn arm<A: Arith>(o: &mut String, plan: &Plan<A::T>, cells: &CellPlan<A::T>, pair
     let _ = writeln!(o, "        }}");
 }
 
-/// Output `k`'s value from the pair's slot degrees: the closed form over the pair's
-/// slots ([`arm::exact_sums`], whose values go to `o`), or the output's own centroid
-/// function on its `n` degrees, the others zero.
+/// Output `k`'s value from the pair's slot degrees, as one expression: the closed form
+/// over the pair's slots ([`arm::exact_sums`], whose values go to `o`), lane-wise sums over
+/// the samples the pair's slots cover ([`sampled::slot_sums`], in a block), or else the
+/// output's own centroid function on its `n` degrees, the others zero.
 fn slot_sums<A: Arith>(
     o: &mut String,
     k: usize,
@@ -236,6 +239,9 @@ fn slot_sums<A: Arith>(
         let (values, centroid) = arm::exact_sums(k, shapes, pair, syntax);
         lets(o, &values);
         return centroid;
+    }
+    if let Some(s) = sampled::slot_sums::<A>(k, method, pair) {
+        return format!("{{ {s} }}");
     }
     let degrees: Vec<String> = (0..n)
         .map(|t| {
