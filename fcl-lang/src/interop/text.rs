@@ -2,6 +2,7 @@
 //! spans, fuzzylite's number syntax, and small AST constructors.
 
 use crate::ast::{Expr, Ident, Path, Setting, Span, Value};
+use crate::diagnostic::{Code, Diagnostic};
 
 /// A piece of the source text with its absolute byte span.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -90,6 +91,26 @@ pub(crate) fn parse_number(text: &str) -> Option<f64> {
             .all(|c| c.is_ascii_digit() || matches!(c, '.' | 'e' | '+' | '-'))
         && lower.chars().any(|c| c.is_ascii_digit());
     if ok { lower.parse().ok() } else { None }
+}
+
+/// An [`Code::ImportSyntax`] error with its label: the one shape of error both importers
+/// give for text they cannot read, so that FIS and FLL input read alike.
+pub(crate) fn syntax(message: impl Into<String>, span: Span, label: &str) -> Diagnostic {
+    Diagnostic::error(Code::ImportSyntax, message, span).with_label(label)
+}
+
+/// The word as a numeric literal ([`parse_number`]'s syntax), or an error saying it is not
+/// a number.
+pub(crate) fn number_literal(word: Word<'_>) -> Result<Expr, Diagnostic> {
+    parse_number(word.text)
+        .map(|v| number(v, word.span))
+        .ok_or_else(|| {
+            syntax(
+                format!("`{}` is not a number", word.text),
+                word.span,
+                "expected a number",
+            )
+        })
 }
 
 /// Writes a number so that [`parse_number`] reads back exactly the same value: the

@@ -3,17 +3,13 @@
 use super::super::draft::{BlockDraft, EngineDraft, VarDraft};
 use super::super::formula;
 use super::super::text::{
-    self, Word, ident, is_name, lines, lock_range_setting, number, parse_number, range_setting,
-    setting, word_value,
+    self, Word, ident, is_name, lines, lock_range_setting, number, number_literal, parse_number,
+    range_setting, setting, syntax, word_value,
 };
 use super::HEDGE_CODES;
 use crate::ast::{self, Conclusion, Condition, Expr, Ident, Point, Rule, Shape, Span, Term, Value};
-use crate::diagnostic::{Code, Diagnostic};
+use crate::diagnostic::Diagnostic;
 use crate::vocab::{self, DefuzzifierKind, Dialect, SNorm, TNorm, TermKind};
-
-fn syntax(message: impl Into<String>, span: Span, label: &str) -> Diagnostic {
-    Diagnostic::error(Code::ImportSyntax, message, span).with_label(label)
-}
 
 #[derive(Clone, Copy, PartialEq)]
 enum Section {
@@ -86,18 +82,6 @@ fn name_of(w: Word<'_>) -> Result<Ident, Diagnostic> {
             "names need letters, digits and `_` only",
         ))
     }
-}
-
-fn parse_num(w: Word<'_>) -> Result<Expr, Diagnostic> {
-    parse_number(w.text)
-        .map(|v| number(v, w.span))
-        .ok_or_else(|| {
-            syntax(
-                format!("`{}` is not a number", w.text),
-                w.span,
-                "expected a number",
-            )
-        })
 }
 
 /// The words of a `[a b c]` list.
@@ -328,8 +312,8 @@ fn variable_line(
                 ));
             };
             var.range = Some(range_setting(
-                parse_num(lo)?,
-                parse_num(hi)?,
+                number_literal(lo)?,
+                number_literal(hi)?,
                 key.span,
                 value.span,
                 span,
@@ -352,7 +336,7 @@ fn variable_line(
         "Default" if output => {
             var.default = Some(merge_default(
                 var.default.take(),
-                Some(parse_num(value)?),
+                Some(number_literal(value)?),
                 None,
                 key.span,
                 span,
@@ -455,7 +439,7 @@ fn term(value: Word<'_>, span: Span) -> Result<Term, Diagnostic> {
             let args = params
                 .words()
                 .into_iter()
-                .map(parse_num)
+                .map(number_literal)
                 .collect::<Result<Vec<_>, _>>()?;
             match spelling.kind {
                 TermKind::Constant if args.len() == 1 => {
@@ -641,7 +625,7 @@ fn rule(engine: &EngineDraft, line: Word<'_>) -> Result<Option<Rule>, Diagnostic
                 .and_then(|t| t.strip_suffix(')'))
                 .ok_or_else(|| bad("malformed weight"))?;
             let inner = Word::new(inner, w.span.start + 1).trim();
-            let v = parse_num(inner)?;
+            let v = number_literal(inner)?;
             (super::super::text::literal_value(&v) != Some(1.0)).then_some(v)
         }
     };

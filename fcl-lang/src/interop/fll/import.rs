@@ -2,12 +2,12 @@
 
 use super::super::draft::{BlockDraft, EngineDraft, VarDraft};
 use super::super::text::{
-    self, Word, ident, is_name, lines, lock_range_setting, number, parse_number, range_setting,
-    setting, word_value,
+    self, Word, ident, is_name, lines, lock_range_setting, number, number_literal, parse_number,
+    range_setting, setting, syntax, word_value,
 };
 use super::super::{Imported, formula, rules};
 use super::{Compat, Declared};
-use crate::ast::{self, Expr, Point, Shape, Span, Term, Value};
+use crate::ast::{self, Point, Shape, Span, Term, Value};
 use crate::diagnostic::{Code, Diagnostic};
 use crate::vocab::{
     self, Activation, DefuzzifierKind, Dialect, SNorm, TNorm, TermKind, WeightedType,
@@ -140,10 +140,6 @@ fn snorm_setting(
     Ok(Some(setting(fcl, key.span, true, name, span)))
 }
 
-fn syntax(message: impl Into<String>, span: Span, label: &str) -> Diagnostic {
-    Diagnostic::error(Code::ImportSyntax, message, span).with_label(label)
-}
-
 fn unknown(what: &str, word: Word<'_>, known: impl Iterator<Item = &'static str>) -> Diagnostic {
     text::unknown_name(what, "fuzzylite", word, known)
 }
@@ -158,18 +154,6 @@ fn parse_bool(value: Word<'_>) -> Result<bool, Diagnostic> {
             "expected a boolean",
         )),
     }
-}
-
-fn parse_num(word: Word<'_>) -> Result<Expr, Diagnostic> {
-    parse_number(word.text)
-        .map(|v| number(v, word.span))
-        .ok_or_else(|| {
-            syntax(
-                format!("`{}` is not a number", word.text),
-                word.span,
-                "expected a number",
-            )
-        })
 }
 
 fn name_of(value: Word<'_>, what: &str) -> Result<ast::Ident, Diagnostic> {
@@ -350,8 +334,8 @@ impl State {
                     ));
                 };
                 var.range = Some(range_setting(
-                    parse_num(lo)?,
-                    parse_num(hi)?,
+                    number_literal(lo)?,
+                    number_literal(hi)?,
                     key.span,
                     value.span,
                     span,
@@ -397,7 +381,7 @@ impl State {
                 if !output {
                     return Err(only_output(key.text));
                 }
-                let v = parse_num(value)?;
+                let v = number_literal(value)?;
                 var.default = Some(setting("DEFAULT", key.span, false, Value::Expr(v), span));
             }
             "lock-previous" => {
@@ -591,7 +575,7 @@ fn activation_value(
                 span: p.span,
             });
         } else {
-            items.push(Value::Expr(parse_num(*p)?));
+            items.push(Value::Expr(number_literal(*p)?));
         }
     }
     let rest_span = params[0].span.join(params[params.len() - 1].span);
@@ -662,7 +646,7 @@ fn defuzzifier(
                 "RESOLUTION",
                 param.span,
                 false,
-                Value::Expr(parse_num(param)?),
+                Value::Expr(number_literal(param)?),
                 span,
             ));
         }
@@ -768,13 +752,13 @@ fn parse_term(value: Word<'_>, span: Span) -> Result<Term, Diagnostic> {
             let rest = Word::new(&value.text[start..], kind_word.span.end).trim();
             Shape::Function(formula::parse(rest.text, rest.span.start)?)
         }
-        TermKind::Constant if params.len() == 1 => Shape::Singleton(parse_num(params[0])?),
+        TermKind::Constant if params.len() == 1 => Shape::Singleton(number_literal(params[0])?),
         TermKind::Discrete if params.len() >= 2 && params.len().is_multiple_of(2) => {
             let mut points = Vec::new();
             for pair in params.chunks(2) {
                 points.push(Point {
-                    x: parse_num(pair[0])?,
-                    y: parse_num(pair[1])?,
+                    x: number_literal(pair[0])?,
+                    y: number_literal(pair[1])?,
                     span: pair[0].span.join(pair[1].span),
                 });
             }
@@ -783,7 +767,7 @@ fn parse_term(value: Word<'_>, span: Span) -> Result<Term, Diagnostic> {
         _ => {
             let args = params
                 .iter()
-                .map(|p| parse_num(*p))
+                .map(|p| number_literal(*p))
                 .collect::<Result<Vec<_>, _>>()?;
             Shape::Named {
                 kind: ident(kind.kind.name(), kind_word.span),
