@@ -22,7 +22,7 @@ use serde_json::json;
 use crate::common::diagnostics::{Color, print_diagnostics};
 use crate::common::files::read_text;
 use crate::common::loader::FsLoader;
-use crate::common::output::Outputs;
+use crate::common::output::{Destination, Outputs};
 use crate::common::progress::bar;
 use crate::common::run_length::RunLimit;
 use crate::common::stderr::{Failure, Stderr};
@@ -100,39 +100,120 @@ pub fn run(args: Args) -> ExitCode {
 
 fn tune(args: &Args) -> Result<ExitCode, Failure> {
     let source = read_text(&args.file)?;
-    let name = args.file.display().to_string();
     let loader = FsLoader::beside(&args.file);
-    let loaded = match fcl_tune::load_all(&name, &source, &loader) {
-        Ok(p) => p,
-        Err(files) => {
-            print_diagnostics(&args.file, &files, args.color);
-            return Err(Failure::Reported);
-        }
-    };
-    print_diagnostics(&args.file, &loaded.program.warnings, args.color);
+    let loaded = load(args, &source, &loader)?;
     let output = match (&args.output, args.in_place) {
         (_, true) => args.file.clone(),
         (Some(o), false) => o.clone(),
         (None, false) => sibling(&args.file, "-tuned.fcl"),
     };
     if args.tune.is_none() && (args.compare.is_some() || !loaded.comparisons.is_empty()) {
-        let chosen = select_compare(loaded.comparisons, args.compare.as_deref())?;
-        args.limit.check(
-            chosen.tunes.iter().map(|&t| &loaded.tunes[t].experiment),
-            (chosen.starts * loaded.tunes[chosen.tunes[0]].settings.max_iterations) as f64,
-        )?;
-        let request = compare::Request {
-            file: &args.file,
-            read: loader.paths(),
-            source: &source,
-            output,
-            in_place: args.in_place,
-            report: args.report.as_deref(),
-            seed: args.seed,
-            start_seed: args.start_seed,
-        };
-        return compare::compare(&request, chosen, loaded.tunes);
+        return run_compare(args, &source, &loader, loaded, output);
     }
+    let spec = chosen_tune(args, loaded.tunes)?;
+    // Every iteration (every evaluation of a rule-table search) simulates each scenario.
+    let rounds = (spec.rule_table.as_ref()).map_or(spec.settings.max_iterations, |t| t.evaluations);
+    // The stationary analysis simulates nothing, so the step limits do not apply to it.
+    if spec.method == Method::Simulation {
+        args.limit
+            .check([&spec.experiment], spec.seeds.len() as f64 * rounds as f64)?;
+    }
+    let files = Planned::of(args, &loader, output)?;
+    let moved_imports = imports::rewrites(&source, &args.file, &files.model_path)?;
+    references::check(
+        &source,
+        &moved_imports,
+        &loader.paths(),
+        &args.file,
+        &files.model_path,
+    )?;
+    STDERR.say(&describe(&spec));
+    let started = Instant::now();
+    let problem = ExperimentProblem::new(&spec).map_err(|e| e.to_string())?;
+    if let Some(table) = &spec.rule_table {
+        let out = rule_table::Destinations {
+            model: &files.model,
+            model_path: &files.model_path,
+            input: &args.file,
+            plot: &files.plot,
+            report: files.report.as_ref(),
+        };
+        return rule_table::run(&spec, table, &problem, &source, &out);
+    }
+    let outcome = solve_with_progress(&problem, &spec)?;
+    let elapsed = started.elapsed().as_secs_f64();
+    let values = written_values(&spec.parameters, &outcome.x);
+    let text = tuned_source(&source, &spec.parameters, &values, &moved_imports)
+        .map_err(|d| format!("the tuned model does not parse: {}", d.message))?;
+    let feasible = outcome.feasible(spec.settings.constraint_tolerance);
+    let status = constraint_status(&problem, &spec, &outcome.evaluation);
+    print_summary(
+        &problem, &spec, &outcome, &values, &status, feasible, elapsed,
+    );
+    files.model.write(text.as_bytes())?;
+    STDERR.say(&format!("wrote {}", files.model_path.display()));
+    write_objective_plot(&spec, &outcome, &files.plot)?;
+    if let Some(report_out) = &files.report {
+        let targets = target_status(&problem, &spec, &outcome);
+        let report = report(
+            &spec, &outcome, &values, &status, &targets, feasible, elapsed,
+        );
+        let text = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())? + "\n";
+        report_out.write(text.as_bytes())?;
+        STDERR.say(&format!("wrote {}", report_out.path().display()));
+    }
+    if feasible {
+        Ok(ExitCode::SUCCESS)
+    } else {
+        STDERR.say("infeasible: the best compromise misses a target or violates a constraint");
+        Ok(ExitCode::from(2))
+    }
+}
+
+/// The file with its imports, lowered; its warnings printed, its errors reported.
+fn load(args: &Args, source: &str, loader: &FsLoader) -> Result<fcl_tune::Loaded, Failure> {
+    let name = args.file.display().to_string();
+    match fcl_tune::load_all(&name, source, loader) {
+        Ok(loaded) => {
+            print_diagnostics(&args.file, &loaded.program.warnings, args.color);
+            Ok(loaded)
+        }
+        Err(files) => {
+            print_diagnostics(&args.file, &files, args.color);
+            Err(Failure::Reported)
+        }
+    }
+}
+
+/// Runs the chosen COMPARE block: every TUNE block it names under the same rules.
+fn run_compare(
+    args: &Args,
+    source: &str,
+    loader: &FsLoader,
+    loaded: fcl_tune::Loaded,
+    output: PathBuf,
+) -> Result<ExitCode, Failure> {
+    let chosen = select_compare(loaded.comparisons, args.compare.as_deref())?;
+    args.limit.check(
+        chosen.tunes.iter().map(|&t| &loaded.tunes[t].experiment),
+        (chosen.starts * loaded.tunes[chosen.tunes[0]].settings.max_iterations) as f64,
+    )?;
+    let request = compare::Request {
+        file: &args.file,
+        read: loader.paths(),
+        source,
+        output,
+        in_place: args.in_place,
+        report: args.report.as_deref(),
+        seed: args.seed,
+        start_seed: args.start_seed,
+    };
+    compare::compare(&request, chosen, loaded.tunes)
+}
+
+/// The TUNE block to run, with the command line's seeds applied; the flags that apply
+/// only to other kinds of run are refused here, before any work.
+fn chosen_tune(args: &Args, tunes: Vec<TuneSpec>) -> Result<TuneSpec, Failure> {
     if args.start_seed.is_some() {
         return Err(
             "--start-seed applies to a COMPARE block, and this run tunes one TUNE block"
@@ -140,7 +221,7 @@ fn tune(args: &Args) -> Result<ExitCode, Failure> {
                 .into(),
         );
     }
-    let mut spec = select(loaded.tunes, args.tune.as_deref())?;
+    let mut spec = select(tunes, args.tune.as_deref())?;
     if let Some(seed) = args.seed {
         let count = spec.seeds.len() as u64;
         spec.seeds = (0..count).map(|i| seed.wrapping_add(i)).collect();
@@ -155,69 +236,72 @@ fn tune(args: &Args) -> Result<ExitCode, Failure> {
         }
         _ => {}
     }
-    // Every iteration (every evaluation of a rule-table search) simulates each scenario.
-    let rounds = (spec.rule_table.as_ref()).map_or(spec.settings.max_iterations, |t| t.evaluations);
-    let repeats = spec.seeds.len() as f64 * rounds as f64;
-    // The stationary analysis simulates nothing, so the step limits do not apply to it.
-    if spec.method == Method::Simulation {
-        args.limit.check([&spec.experiment], repeats)?;
-    }
-    let mut inputs = vec![args.file.clone()];
-    inputs.extend(loader.paths());
-    let mut outputs = Outputs::reading(&inputs);
-    let model_out = if args.in_place {
-        outputs.plan_in_place(&output)
-    } else {
-        outputs
-            .plan(&output)
-            .map_err(|e| in_place_hint(e, &args.file))
-    }?;
-    let plot = sibling(&output, "-objective.svg");
-    let plot_out = outputs.plan(&plot)?;
-    let report_out = args.report.as_ref().map(|p| outputs.plan(p)).transpose()?;
-    let moved_imports = imports::rewrites(&source, &args.file, &output)?;
-    references::check(
-        &source,
-        &moved_imports,
-        &loader.paths(),
-        &args.file,
-        &output,
-    )?;
-    STDERR.say(&format!(
-        "`{}`: {} {}, {} scenarios ({} roads x {} speeds x seeds {:?}){}",
-        spec.name,
-        (spec.rule_table.as_ref()).map_or(spec.parameters.len(), |t| t.edit.cells.len()),
-        if spec.rule_table.is_some() {
-            "rule-table cells"
+    Ok(spec)
+}
+
+/// The files one TUNE run writes, all checked before the run (none is an input, none is
+/// planned twice), so that a refusal costs no simulation.
+struct Planned {
+    /// The tuned model.
+    model: Destination,
+    /// Its path as given (or derived from FILE).
+    model_path: PathBuf,
+    /// The objective-per-iteration plot beside the tuned model.
+    plot: Destination,
+    /// The JSON report, when asked for.
+    report: Option<Destination>,
+}
+
+impl Planned {
+    fn of(args: &Args, loader: &FsLoader, model_path: PathBuf) -> Result<Planned, String> {
+        let mut inputs = vec![args.file.clone()];
+        inputs.extend(loader.paths());
+        let mut outputs = Outputs::reading(&inputs);
+        let model = if args.in_place {
+            outputs.plan_in_place(&model_path)
         } else {
-            "parameters"
-        },
-        spec.experiment.roads.len() * spec.experiment.speeds.len() * spec.seeds.len(),
-        spec.experiment.roads.len(),
-        spec.experiment.speeds.len(),
+            outputs
+                .plan(&model_path)
+                .map_err(|e| in_place_hint(e, &args.file))
+        }?;
+        let plot = outputs.plan(&sibling(&model_path, "-objective.svg"))?;
+        let report = args.report.as_ref().map(|p| outputs.plan(p)).transpose()?;
+        Ok(Planned {
+            model,
+            model_path,
+            plot,
+            report,
+        })
+    }
+}
+
+/// The line that says what the run will vary and simulate.
+fn describe(spec: &TuneSpec) -> String {
+    let (count, what) = match &spec.rule_table {
+        Some(table) => (table.edit.cells.len(), "rule-table cells"),
+        None => (spec.parameters.len(), "parameters"),
+    };
+    let roads = spec.experiment.roads.len();
+    let speeds = spec.experiment.speeds.len();
+    format!(
+        "`{}`: {count} {what}, {} scenarios ({roads} roads x {speeds} speeds x seeds {:?}){}",
+        spec.name,
+        roads * speeds * spec.seeds.len(),
         spec.seeds,
         match spec.method {
             Method::Simulation => "",
             Method::Stationary => ", from the exact stationary analysis (no runs)",
         }
-    ));
-    let started = Instant::now();
-    let problem = ExperimentProblem::new(&spec).map_err(|e| e.to_string())?;
-    if let Some(table) = &spec.rule_table {
-        let out = rule_table::Destinations {
-            model: &model_out,
-            model_path: &output,
-            input: &args.file,
-            plot: &plot_out,
-            report: report_out.as_ref(),
-        };
-        return rule_table::run(&spec, table, &problem, &source, &out);
-    }
+    )
+}
+
+/// The SQP run with a progress bar of its iterations.
+fn solve_with_progress(problem: &ExperimentProblem, spec: &TuneSpec) -> Result<Outcome, String> {
     let bar = bar(
         spec.settings.max_iterations as u64,
         "{msg} [{bar:30}] {pos}/{len} {elapsed_precise}",
     );
-    let outcome = solve(&problem, &spec.settings, &mut |it: &Iteration| {
+    let outcome = solve(problem, &spec.settings, &mut |it: &Iteration| {
         bar.set_position(it.iteration as u64);
         bar.set_message(format!(
             "iteration {} objective {:.4e} violation {:.2e}",
@@ -226,17 +310,15 @@ fn tune(args: &Args) -> Result<ExitCode, Failure> {
     })
     .map_err(|e| e.to_string())?;
     bar.finish_and_clear();
-    let elapsed = started.elapsed().as_secs_f64();
-    let values = written_values(&spec.parameters, &outcome.x);
-    let text = tuned_source(&source, &spec.parameters, &values, &moved_imports)
-        .map_err(|d| format!("the tuned model does not parse: {}", d.message))?;
-    let feasible = outcome.feasible(spec.settings.constraint_tolerance);
-    let status = constraint_status(&problem, &spec, &outcome.evaluation);
-    print_summary(
-        &problem, &spec, &outcome, &values, &status, feasible, elapsed,
-    );
-    model_out.write(text.as_bytes())?;
-    STDERR.say(&format!("wrote {}", output.display()));
+    Ok(outcome)
+}
+
+/// The objective per iteration, as SVG.
+fn write_objective_plot(
+    spec: &TuneSpec,
+    outcome: &Outcome,
+    plot: &Destination,
+) -> Result<(), String> {
     let points: Vec<(f64, f64)> = outcome
         .history
         .iter()
@@ -254,23 +336,9 @@ fn tune(args: &Args) -> Result<ExitCode, Failure> {
         500,
     )
     .map_err(|e| e.to_string())?;
-    plot_out.write(svg.as_bytes())?;
-    STDERR.say(&format!("wrote {}", plot.display()));
-    if let Some(report_out) = &report_out {
-        let targets = target_status(&problem, &spec, &outcome);
-        let report = report(
-            &spec, &outcome, &values, &status, &targets, feasible, elapsed,
-        );
-        let text = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())? + "\n";
-        report_out.write(text.as_bytes())?;
-        STDERR.say(&format!("wrote {}", report_out.path().display()));
-    }
-    if feasible {
-        Ok(ExitCode::SUCCESS)
-    } else {
-        STDERR.say("infeasible: the best compromise misses a target or violates a constraint");
-        Ok(ExitCode::from(2))
-    }
+    plot.write(svg.as_bytes())?;
+    STDERR.say(&format!("wrote {}", plot.path().display()));
+    Ok(())
 }
 
 fn select(tunes: Vec<TuneSpec>, name: Option<&str>) -> Result<TuneSpec, String> {
