@@ -4,8 +4,8 @@
 
 use super::text::{expr_span, literal_value, value_span};
 use crate::ast::{
-    self, Condition, Expr, FbMember, Ident, Item, Rule, RuleBlockItem, Setting, Shape, Span, Value,
-    VarItem, VarKind,
+    self, Condition, Expr, FbMember, FunctionBlock, Ident, Item, Rule, RuleBlock, RuleBlockItem,
+    Setting, Shape, Span, Value, VarItem, VarKind, VarSection,
 };
 use crate::diagnostic::{Code, Diagnostic};
 use crate::vocab::{
@@ -208,82 +208,9 @@ fn resolve_term<'a>(r: &Reader<'_>, term: &'a ast::Term) -> Result<TermShape<'a>
 /// Reads the one function block of `file` for export to `format` (named in messages).
 pub(crate) fn engine<'a>(file: &'a ast::File, format: &str) -> Result<Engine<'a>, Diagnostic> {
     let r = Reader { format };
-    let mut blocks = file.function_blocks();
-    for item in &file.items {
-        match item {
-            Item::FunctionBlock(_) => {}
-            Item::Import(i) => {
-                return Err(unsupported(
-                    format,
-                    "imports; export the resolved file",
-                    i.span,
-                ));
-            }
-            Item::Data(d) => {
-                return Err(
-                    unsupported(format, format!("{} blocks", d.kind.name), d.span)
-                        .with_note("export a file that holds only the function block"),
-                );
-            }
-        }
-    }
-    let fb = blocks
-        .next()
-        .ok_or_else(|| unsupported(format, "a file without a FUNCTION_BLOCK", Span::new(0, 0)))?;
-    if let Some(second) = blocks.next() {
-        return Err(
-            unsupported(format, "more than one function block", second.span)
-                .with_secondary(fb.span, "the first one"),
-        );
-    }
-    let mut engine = Engine {
-        name: fb.name.as_ref(),
-        description: None,
-        inputs: Vec::new(),
-        outputs: Vec::new(),
-        blocks: Vec::new(),
-    };
+    let fb = only_function_block(file, format)?;
     // Declarations first, so that sections can be matched to them in any order.
-    let mut inline_ranges = Vec::new();
-    for m in &fb.members {
-        if let FbMember::Vars(vb) = m {
-            for d in &vb.decls {
-                let var = Variable {
-                    name: &d.name,
-                    description: None,
-                    enabled: true,
-                    range: None,
-                    lock_range: false,
-                    terms: Vec::new(),
-                    defuzzifier: None,
-                    resolution: None,
-                    weighted: None,
-                    aggregation: None,
-                    default: None,
-                    lock_previous: false,
-                };
-                if let Some((lo, hi)) = &d.range {
-                    inline_ranges.push((d.name.name.as_str(), (r.literal(lo)?, r.literal(hi)?)));
-                }
-                match vb.kind {
-                    VarKind::Input => engine.inputs.push(var),
-                    VarKind::Output => engine.outputs.push(var),
-                    VarKind::Local => {
-                        return Err(unsupported(format, "local (VAR) variables", d.span));
-                    }
-                }
-            }
-        }
-    }
-    for (name, range) in inline_ranges {
-        let var = engine
-            .inputs
-            .iter_mut()
-            .chain(engine.outputs.iter_mut())
-            .find(|v| v.name.name == name)
-            .expect("declared above");
-        var.range = Some(range);
-    }
+    let mut engine = declarations(&r, fb)?;
     let mut block_accu: Option<SNorm> = None;
     for m in &fb.members {
         match m {
@@ -302,73 +229,19 @@ pub(crate) fn engine<'a>(file: &'a ast::File, format: &str) -> Result<Engine<'a>
                     }
                 }
             }
-            FbMember::Fuzzify(sec) | FbMember::Defuzzify(sec) => {
-                let output = matches!(m, FbMember::Defuzzify(_));
-                let list = if output {
-                    &mut engine.outputs
-                } else {
-                    &mut engine.inputs
-                };
-                let var = list
-                    .iter_mut()
-                    .find(|v| v.name.name == sec.var.name)
-                    .ok_or_else(|| {
-                        Diagnostic::error(
-                            Code::ExportUnsupported,
-                            format!(
-                                "`{}` has no {} declaration",
-                                sec.var.name,
-                                if output { "VAR_OUTPUT" } else { "VAR_INPUT" }
-                            ),
-                            sec.var.span,
-                        )
-                    })?;
-                section(&r, var, &sec.items, output)?;
-            }
-            FbMember::RuleBlock(rb) => {
-                let mut block = Block {
-                    name: rb.name.as_ref(),
-                    description: None,
-                    enabled: true,
-                    conjunction: None,
-                    disjunction: None,
-                    implication: None,
-                    activation: None,
-                    rules: Vec::new(),
-                };
-                for item in &rb.items {
-                    match item {
-                        RuleBlockItem::Rule(rule) => block.rules.push(rule),
-                        RuleBlockItem::RuleTable(t) => {
-                            return Err(unsupported(format, "a RULETABLE", t.span)
-                                .with_note("desugar the tree first (fcl_lang::desugar::desugar)"));
-                        }
-                        RuleBlockItem::Setting(s) => match key(s).as_str() {
-                            "AND" => {
-                                block.conjunction = Some(r.named(s, TNorm::lookup, "a T-norm")?)
-                            }
-                            "OR" => {
-                                block.disjunction = Some(r.named(s, SNorm::lookup, "an S-norm")?)
-                            }
-                            "ACT" => {
-                                block.implication = Some(r.named(s, TNorm::lookup, "a T-norm")?)
-                            }
-                            "ACCU" => block_accu = Some(r.named(s, SNorm::lookup, "an S-norm")?),
-                            "ACTIVATION" => block.activation = Some(activation(&r, s)?),
-                            "ENABLED" => block.enabled = r.flag(s)?,
-                            "DESCRIPTION" => block.description = Some(r.text(s)?),
-                            _ => {
-                                return Err(unsupported(
-                                    format,
-                                    format!("the rule block setting `{}`", key(s)),
-                                    s.span,
-                                ));
-                            }
-                        },
-                    }
-                }
-                engine.blocks.push(block);
-            }
+            FbMember::Fuzzify(sec) => section(
+                &r,
+                declared(&mut engine.inputs, sec, false)?,
+                &sec.items,
+                false,
+            )?,
+            FbMember::Defuzzify(sec) => section(
+                &r,
+                declared(&mut engine.outputs, sec, true)?,
+                &sec.items,
+                true,
+            )?,
+            FbMember::RuleBlock(rb) => engine.blocks.push(rule_block(&r, rb, &mut block_accu)?),
         }
     }
     // jFuzzyLogic writes ACCU in the rule block: it applies to outputs without their own.
@@ -378,6 +251,153 @@ pub(crate) fn engine<'a>(file: &'a ast::File, format: &str) -> Result<Engine<'a>
         }
     }
     Ok(engine)
+}
+
+/// The file's function block, when it is all the file holds: exports write one system,
+/// resolved, so imports, data blocks and further blocks are refused.
+fn only_function_block<'a>(
+    file: &'a ast::File,
+    format: &str,
+) -> Result<&'a FunctionBlock, Diagnostic> {
+    for item in &file.items {
+        match item {
+            Item::FunctionBlock(_) => {}
+            Item::Import(i) => {
+                return Err(unsupported(
+                    format,
+                    "imports; export the resolved file",
+                    i.span,
+                ));
+            }
+            Item::Data(d) => {
+                return Err(
+                    unsupported(format, format!("{} blocks", d.kind.name), d.span)
+                        .with_note("export a file that holds only the function block"),
+                );
+            }
+        }
+    }
+    let mut blocks = file.function_blocks();
+    let fb = blocks
+        .next()
+        .ok_or_else(|| unsupported(format, "a file without a FUNCTION_BLOCK", Span::new(0, 0)))?;
+    if let Some(second) = blocks.next() {
+        return Err(
+            unsupported(format, "more than one function block", second.span)
+                .with_secondary(fb.span, "the first one"),
+        );
+    }
+    Ok(fb)
+}
+
+/// The engine with its inputs and outputs as declared (inline ranges included) and
+/// nothing else yet.
+fn declarations<'a>(r: &Reader<'_>, fb: &'a FunctionBlock) -> Result<Engine<'a>, Diagnostic> {
+    let mut engine = Engine {
+        name: fb.name.as_ref(),
+        description: None,
+        inputs: Vec::new(),
+        outputs: Vec::new(),
+        blocks: Vec::new(),
+    };
+    for m in &fb.members {
+        if let FbMember::Vars(vb) = m {
+            for d in &vb.decls {
+                let range = match &d.range {
+                    Some((lo, hi)) => Some((r.literal(lo)?, r.literal(hi)?)),
+                    None => None,
+                };
+                let var = Variable {
+                    name: &d.name,
+                    description: None,
+                    enabled: true,
+                    range,
+                    lock_range: false,
+                    terms: Vec::new(),
+                    defuzzifier: None,
+                    resolution: None,
+                    weighted: None,
+                    aggregation: None,
+                    default: None,
+                    lock_previous: false,
+                };
+                match vb.kind {
+                    VarKind::Input => engine.inputs.push(var),
+                    VarKind::Output => engine.outputs.push(var),
+                    VarKind::Local => {
+                        return Err(unsupported(r.format, "local (VAR) variables", d.span));
+                    }
+                }
+            }
+        }
+    }
+    Ok(engine)
+}
+
+/// The declared variable a FUZZIFY (or, for an `output`, DEFUZZIFY) section is about.
+fn declared<'v, 'a>(
+    list: &'v mut [Variable<'a>],
+    sec: &VarSection,
+    output: bool,
+) -> Result<&'v mut Variable<'a>, Diagnostic> {
+    list.iter_mut()
+        .find(|v| v.name.name == sec.var.name)
+        .ok_or_else(|| {
+            Diagnostic::error(
+                Code::ExportUnsupported,
+                format!(
+                    "`{}` has no {} declaration",
+                    sec.var.name,
+                    if output { "VAR_OUTPUT" } else { "VAR_INPUT" }
+                ),
+                sec.var.span,
+            )
+        })
+}
+
+/// One RULEBLOCK with its settings; its `ACCU` (jFuzzyLogic's place for it) goes to
+/// `block_accu`, applied to the outputs once every block is read.
+fn rule_block<'a>(
+    r: &Reader<'_>,
+    rb: &'a RuleBlock,
+    block_accu: &mut Option<SNorm>,
+) -> Result<Block<'a>, Diagnostic> {
+    let mut block = Block {
+        name: rb.name.as_ref(),
+        description: None,
+        enabled: true,
+        conjunction: None,
+        disjunction: None,
+        implication: None,
+        activation: None,
+        rules: Vec::new(),
+    };
+    for item in &rb.items {
+        match item {
+            RuleBlockItem::Rule(rule) => block.rules.push(rule),
+            RuleBlockItem::RuleTable(t) => {
+                return Err(unsupported(r.format, "a RULETABLE", t.span)
+                    .with_note("desugar the tree first (fcl_lang::desugar::desugar)"));
+            }
+            RuleBlockItem::Setting(s) => match key(s).as_str() {
+                "AND" => block.conjunction = Some(r.named(s, TNorm::lookup, "a T-norm")?),
+                "OR" => block.disjunction = Some(r.named(s, SNorm::lookup, "an S-norm")?),
+                "ACT" => block.implication = Some(r.named(s, TNorm::lookup, "a T-norm")?),
+                "ACCU" => *block_accu = Some(r.named(s, SNorm::lookup, "an S-norm")?),
+                "ACTIVATION" => block.activation = Some(activation(r, s)?),
+                "ENABLED" => block.enabled = r.flag(s)?,
+                "DESCRIPTION" => block.description = Some(r.text(s)?),
+                _ => {
+                    return Err(unsupported(
+                        r.format,
+                        format!("the rule block setting `{}`", key(s)),
+                        s.span,
+                    ));
+                }
+            },
+        }
+    }
+    Ok(block)
 }
 
 fn activation(r: &Reader<'_>, s: &Setting) -> Result<(Activation, Vec<String>), Diagnostic> {
