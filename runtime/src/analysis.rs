@@ -22,7 +22,7 @@ use nalgebra::{DMatrix, DVector, Matrix4, SMatrix};
 
 use crate::control::ControllerSpec;
 use crate::metrics::WkStateSpace;
-use crate::road::{RearModel, RoadFilter, RoadSpec};
+use crate::road::{RandomRoad, RearModel, RoadFilter, RoadSpec};
 use crate::sim::Scenario;
 use crate::vehicle::{FullCarModel, N_STATES};
 
@@ -109,23 +109,20 @@ fn feedback_gain(
     }
 }
 
-/// The stationary RMS of every metric of `scenario`, exactly, from the Lyapunov equation.
-/// Only the vehicle, road, speed and controller are used (not the numerical settings).
-pub fn stationary_rms(scenario: &Scenario) -> Result<StationaryRms, AnalysisError> {
-    let p = &scenario.vehicle;
-    p.validate()
-        .map_err(|e| AnalysisError::InvalidConfig(e.to_string()))?;
-    scenario
-        .controller
-        .validate()
-        .map_err(|e| AnalysisError::InvalidConfig(e.to_string()))?;
+/// The scenario's random road, once the scenario is checked to be one the stationary
+/// analysis holds for: valid parts, a finite positive speed, no actuator saturation, and
+/// a road with a finite state (random, with the Padé rear model or none).
+fn linear_random_road(scenario: &Scenario) -> Result<&RandomRoad, AnalysisError> {
+    let invalid = |e: &dyn std::fmt::Display| AnalysisError::InvalidConfig(e.to_string());
+    scenario.vehicle.validate().map_err(|e| invalid(&e))?;
+    scenario.controller.validate().map_err(|e| invalid(&e))?;
     if !(scenario.speed.is_finite() && scenario.speed > 0.0) {
         return Err(AnalysisError::InvalidConfig(format!(
             "speed = {} must be finite and positive",
             scenario.speed
         )));
     }
-    if p.actuator_force_limit.is_some() {
+    if scenario.vehicle.actuator_force_limit.is_some() {
         return Err(AnalysisError::NotLinear("actuator saturation is nonlinear"));
     }
     let road = match &scenario.road {
@@ -137,27 +134,37 @@ pub fn stationary_rms(scenario: &Scenario) -> Result<StationaryRms, AnalysisErro
             "an exact delay has no finite state; use the Padé rear model",
         ));
     }
-    scenario
-        .road
-        .validate()
-        .map_err(|e| AnalysisError::InvalidConfig(e.to_string()))?;
+    scenario.road.validate().map_err(|e| invalid(&e))?;
+    Ok(road)
+}
+
+/// The gain on the road filter's `nr` states (`f = K x + K_r r`): an LQ law's, when it was
+/// synthesised with them; zero for every other controller.
+fn road_state_gain(controller: &ControllerSpec, nr: usize) -> Result<DMatrix<f64>, AnalysisError> {
+    match controller {
+        ControllerSpec::Lq(c) => {
+            c.check_road_states(nr)
+                .map_err(|e| AnalysisError::InvalidConfig(e.to_string()))?;
+            Ok(match &c.gain {
+                Some(g) if g.road.ncols() == nr => g.road.clone(),
+                _ => DMatrix::zeros(4, nr),
+            })
+        }
+        _ => Ok(DMatrix::zeros(4, nr)),
+    }
+}
+
+/// The stationary RMS of every metric of `scenario`, exactly, from the Lyapunov equation.
+/// Only the vehicle, road, speed and controller are used (not the numerical settings).
+pub fn stationary_rms(scenario: &Scenario) -> Result<StationaryRms, AnalysisError> {
+    let road = linear_random_road(scenario)?;
+    let p = &scenario.vehicle;
     let model = FullCarModel::new(p);
     let k = feedback_gain(&scenario.controller, &model)?;
     let filter = RoadFilter::new(road, scenario.speed, p.wheelbase(), p.front_track);
     let nr = filter.n_states();
     let n = N_STATES + nr;
-    // An LQ law may also feed back the road-filter states: `f = K x + K_r r`.
-    let road_gain = match &scenario.controller {
-        ControllerSpec::Lq(c) => {
-            c.check_road_states(nr)
-                .map_err(|e| AnalysisError::InvalidConfig(e.to_string()))?;
-            match &c.gain {
-                Some(g) if g.road.ncols() == nr => g.road.clone(),
-                _ => DMatrix::zeros(4, nr),
-            }
-        }
-        _ => DMatrix::zeros(4, nr),
-    };
+    let road_gain = road_state_gain(&scenario.controller, nr)?;
     let closed = model.a + model.b_force * k;
     let mut a = DMatrix::zeros(n, n);
     a.view_mut((0, 0), (N_STATES, N_STATES)).copy_from(&closed);
@@ -170,7 +177,6 @@ pub fn stationary_rms(scenario: &Scenario) -> Result<StationaryRms, AnalysisErro
     let mut b = DMatrix::zeros(n, filter.n_noise());
     b.view_mut((N_STATES, 0), (nr, filter.n_noise()))
         .copy_from(&filter.b_noise);
-    // Append the analog Wk filter driven by the body vertical acceleration.
     // Body accelerations and forces over the closed-loop states `[x; r]`.
     let body_vehicle = model.body_accel_state + model.body_accel_force * k;
     let body_force_dyn = DMatrix::from_fn(3, 4, |r, c| model.body_accel_force[(r, c)]);
@@ -189,6 +195,7 @@ pub fn stationary_rms(scenario: &Scenario) -> Result<StationaryRms, AnalysisErro
             road_gain[(r, c - N_STATES)]
         }
     });
+    // Append the analog Wk filter driven by the body vertical acceleration.
     let wk = WkStateSpace::new();
     let total = n + 8;
     let mut a_big = DMatrix::zeros(total, total);
@@ -211,10 +218,8 @@ pub fn stationary_rms(scenario: &Scenario) -> Result<StationaryRms, AnalysisErro
     let weighted = DVector::from_fn(total, |j, _| {
         if j < n {
             wk.d * body[(0, j)]
-        } else if j >= n {
-            wk.c[(0, j - n)]
         } else {
-            0.0
+            wk.c[(0, j - n)]
         }
     });
     let body_rms: [f64; 3] = std::array::from_fn(|i| rms(&vehicle_row(&|j| body[(i, j)])));

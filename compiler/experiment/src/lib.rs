@@ -291,105 +291,16 @@ pub fn lower_in_scope(
 ) -> Result<(Vec<Experiment>, Imports), Vec<Diagnostic>> {
     let mut diags = Vec::new();
     let blocks: Vec<&DataBlock> = file.data_blocks().collect();
-    let mut index: BTreeMap<&str, &DataBlock> = BTreeMap::new();
-    for b in &blocks {
-        if !KINDS.iter().any(|k| k.eq_ignore_ascii_case(&b.kind.name)) {
-            diags.push(
-                Diagnostic::error(
-                    Code::UnknownBlock,
-                    format!("unknown block kind `{}`", b.kind.name),
-                    b.kind.span,
-                )
-                .with_label("not a data block"),
-            );
-            continue;
-        }
-        if let Some(first) = index.get(b.name.name.as_str()) {
-            diags.push(
-                Diagnostic::error(
-                    Code::DuplicateDefinition,
-                    format!("`{}` is defined twice", b.name.name),
-                    b.name.span,
-                )
-                .with_label("defined again here")
-                .with_secondary(first.name.span, "first defined here")
-                .with_note("data blocks of all kinds share one namespace"),
-            );
-            continue;
-        }
-        if let Some(first) = imports.get(&b.name.name) {
-            diags.push(
-                Diagnostic::error(
-                    Code::DuplicateDefinition,
-                    format!("`{}` is defined twice", b.name.name),
-                    b.name.span,
-                )
-                .with_label("defined again here")
-                .with_note(format!(
-                    "first defined (imported) as a {} at {}",
-                    first.kind, first.origin
-                ))
-                .with_note("data blocks of all kinds share one namespace, imports included"),
-            );
-            continue;
-        }
-        index.insert(&b.name.name, b);
-    }
-    let mut vehicles = BTreeMap::new();
-    let mut roads = BTreeMap::new();
-    let mut controllers = BTreeMap::new();
-    let mut simulations = BTreeMap::new();
-    for (name, b) in &index {
-        match b.kind.name.to_ascii_uppercase().as_str() {
-            "VEHICLE" => {
-                if let Some(v) = vehicle::lower(b, &mut diags) {
-                    vehicles.insert(*name, v);
-                }
-            }
-            "ROAD" => {
-                if let Some(r) = road::lower(b, loader, &mut diags) {
-                    roads.insert(*name, r);
-                }
-            }
-            "CONTROLLER" => {
-                if let Some(c) = controller::lower(b, fuzzy, &mut diags) {
-                    controllers.insert(*name, c);
-                }
-            }
-            "SIMULATION" => {
-                let keys = Keys::new(b, simulation::KEYS, &mut diags);
-                keys.report_unknown(&mut diags);
-                if let Some(s) = simulation::lower(&keys, b.name.span, &mut diags) {
-                    simulations.insert(*name, s);
-                }
-            }
-            _ => {}
-        }
-    }
-    for (name, imported) in imports {
-        match &imported.value {
-            BlockValue::Vehicle(v) => {
-                vehicles.insert(name.as_str(), v.clone());
-            }
-            BlockValue::Road(r) => {
-                roads.insert(name.as_str(), r.clone());
-            }
-            BlockValue::Controller(c) => {
-                controllers.insert(name.as_str(), c.clone());
-            }
-            BlockValue::Simulation(s) => {
-                simulations.insert(name.as_str(), s.clone());
-            }
-            BlockValue::Experiment(_) => {}
-        }
-    }
+    let index = index(&blocks, imports, &mut diags);
+    let mut values = Values::own(&index, fuzzy, loader, &mut diags);
+    values.add(imports);
     let lowered = Lowered {
         index: &index,
         imports,
-        vehicles: &vehicles,
-        roads: &roads,
-        controllers: &controllers,
-        simulations: &simulations,
+        vehicles: &values.vehicles,
+        roads: &values.roads,
+        controllers: &values.controllers,
+        simulations: &values.simulations,
     };
     let mut experiments = Vec::new();
     for b in &blocks {
@@ -407,19 +318,8 @@ pub fn lower_in_scope(
     }
     let mut exported = imports.clone();
     for (name, b) in &index {
-        let value = match b.kind.name.to_ascii_uppercase().as_str() {
-            "VEHICLE" => vehicles.get(name).cloned().map(BlockValue::Vehicle),
-            "ROAD" => roads.get(name).cloned().map(BlockValue::Road),
-            "CONTROLLER" => controllers.get(name).cloned().map(BlockValue::Controller),
-            "SIMULATION" => simulations.get(name).cloned().map(BlockValue::Simulation),
-            "EXPERIMENT" => experiments
-                .iter()
-                .find(|e| e.name == *name)
-                .map(|e| BlockValue::Experiment(Box::new(e.clone()))),
-            _ => None,
-        };
         if let (Some(value), Some(kind)) = (
-            value,
+            values.exported(name, b, &experiments),
             KINDS.iter().find(|k| k.eq_ignore_ascii_case(&b.kind.name)),
         ) {
             exported.insert(
@@ -433,6 +333,159 @@ pub fn lower_in_scope(
         }
     }
     Ok((experiments, exported))
+}
+
+/// The file's data blocks by name, each name once across the file and its imports; an
+/// unknown kind or a name defined twice is reported and left out.
+fn index<'f>(
+    blocks: &[&'f DataBlock],
+    imports: &Imports,
+    diags: &mut Vec<Diagnostic>,
+) -> BTreeMap<&'f str, &'f DataBlock> {
+    let mut index: BTreeMap<&str, &DataBlock> = BTreeMap::new();
+    for b in blocks {
+        if !KINDS.iter().any(|k| k.eq_ignore_ascii_case(&b.kind.name)) {
+            diags.push(
+                Diagnostic::error(
+                    Code::UnknownBlock,
+                    format!("unknown block kind `{}`", b.kind.name),
+                    b.kind.span,
+                )
+                .with_label("not a data block"),
+            );
+        } else if let Some(first) = index.get(b.name.name.as_str()) {
+            diags.push(
+                Diagnostic::error(
+                    Code::DuplicateDefinition,
+                    format!("`{}` is defined twice", b.name.name),
+                    b.name.span,
+                )
+                .with_label("defined again here")
+                .with_secondary(first.name.span, "first defined here")
+                .with_note("data blocks of all kinds share one namespace"),
+            );
+        } else if let Some(first) = imports.get(&b.name.name) {
+            diags.push(
+                Diagnostic::error(
+                    Code::DuplicateDefinition,
+                    format!("`{}` is defined twice", b.name.name),
+                    b.name.span,
+                )
+                .with_label("defined again here")
+                .with_note(format!(
+                    "first defined (imported) as a {} at {}",
+                    first.kind, first.origin
+                ))
+                .with_note("data blocks of all kinds share one namespace, imports included"),
+            );
+        } else {
+            index.insert(&b.name.name, b);
+        }
+    }
+    index
+}
+
+/// The VEHICLE, ROAD, CONTROLLER and SIMULATION blocks in scope, lowered, by name.
+struct Values<'a> {
+    vehicles: BTreeMap<&'a str, VehicleParams>,
+    roads: BTreeMap<&'a str, RoadSpec>,
+    controllers: BTreeMap<&'a str, ControllerSpec>,
+    simulations: BTreeMap<&'a str, SimSettings>,
+}
+
+impl<'a> Values<'a> {
+    /// The file's own blocks; those with errors are reported and left out.
+    fn own(
+        index: &BTreeMap<&'a str, &DataBlock>,
+        fuzzy: &FunctionBlocks,
+        loader: &dyn SourceLoader,
+        diags: &mut Vec<Diagnostic>,
+    ) -> Values<'a> {
+        let mut values = Values {
+            vehicles: BTreeMap::new(),
+            roads: BTreeMap::new(),
+            controllers: BTreeMap::new(),
+            simulations: BTreeMap::new(),
+        };
+        for (name, b) in index {
+            match b.kind.name.to_ascii_uppercase().as_str() {
+                "VEHICLE" => {
+                    if let Some(v) = vehicle::lower(b, diags) {
+                        values.vehicles.insert(*name, v);
+                    }
+                }
+                "ROAD" => {
+                    if let Some(r) = road::lower(b, loader, diags) {
+                        values.roads.insert(*name, r);
+                    }
+                }
+                "CONTROLLER" => {
+                    if let Some(c) = controller::lower(b, fuzzy, diags) {
+                        values.controllers.insert(*name, c);
+                    }
+                }
+                "SIMULATION" => {
+                    let keys = Keys::new(b, simulation::KEYS, diags);
+                    keys.report_unknown(diags);
+                    if let Some(s) = simulation::lower(&keys, b.name.span, diags) {
+                        values.simulations.insert(*name, s);
+                    }
+                }
+                _ => {}
+            }
+        }
+        values
+    }
+
+    /// The imported blocks (their names do not clash with the file's: [`index`] saw to it).
+    fn add(&mut self, imports: &'a Imports) {
+        for (name, imported) in imports {
+            let name = name.as_str();
+            match &imported.value {
+                BlockValue::Vehicle(v) => {
+                    self.vehicles.insert(name, v.clone());
+                }
+                BlockValue::Road(r) => {
+                    self.roads.insert(name, r.clone());
+                }
+                BlockValue::Controller(c) => {
+                    self.controllers.insert(name, c.clone());
+                }
+                BlockValue::Simulation(s) => {
+                    self.simulations.insert(name, s.clone());
+                }
+                BlockValue::Experiment(_) => {}
+            }
+        }
+    }
+
+    /// What the file's block `b` named `name` gives an importer, if it lowered.
+    fn exported(
+        &self,
+        name: &str,
+        b: &DataBlock,
+        experiments: &[Experiment],
+    ) -> Option<BlockValue> {
+        match b.kind.name.to_ascii_uppercase().as_str() {
+            "VEHICLE" => self.vehicles.get(name).cloned().map(BlockValue::Vehicle),
+            "ROAD" => self.roads.get(name).cloned().map(BlockValue::Road),
+            "CONTROLLER" => self
+                .controllers
+                .get(name)
+                .cloned()
+                .map(BlockValue::Controller),
+            "SIMULATION" => self
+                .simulations
+                .get(name)
+                .cloned()
+                .map(BlockValue::Simulation),
+            "EXPERIMENT" => experiments
+                .iter()
+                .find(|e| e.name == name)
+                .map(|e| BlockValue::Experiment(Box::new(e.clone()))),
+            _ => None,
+        }
+    }
 }
 
 /// Every block lowered so far, for resolving an EXPERIMENT's names.
