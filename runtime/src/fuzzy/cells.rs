@@ -52,9 +52,11 @@ use super::term::TermContext;
 
 pub(crate) mod grid;
 mod layout;
+mod padded;
 mod piece;
 mod sampled;
 use grid::CellGrid;
+use padded::PaddedPairs;
 pub use layout::{FiringLayout, InputLayout, PlanLayout};
 use piece::Affine;
 pub use piece::{Piece, branch_breaks};
@@ -411,6 +413,9 @@ pub struct CellPlan {
     fired: Vec<u64>,
     /// Scratch: the listed memberships of both cells.
     mu: Box<[f64; MU_SLOTS]>,
+    /// The pairs of wide cells padded to one shape for a branch-free kernel
+    /// (`cells/padded.rs`), when the system allows it: every output `COG_EXACT`.
+    padded: Option<PaddedPairs>,
 }
 
 /// The membership buffer's length: both cells' listed terms together fit in it (else the
@@ -509,6 +514,7 @@ impl CellPlan {
             outputs,
             degree_offset,
             one_word: slots <= 64,
+            padded: None,
         };
         plan.starts.push(0);
         for c0 in 0..plan.inputs[0].cells() {
@@ -519,7 +525,15 @@ impl CellPlan {
         }
         plan.firings.shrink_to_fit();
         plan.origins.shrink_to_fit();
+        plan.padded = PaddedPairs::build(&plan);
         Some(plan)
+    }
+
+    /// Whether the plan evaluates its pairs of wide cells by the padded, branch-free
+    /// kernel (`cells/padded.rs`), and the padded tables' size in bytes: for tests and
+    /// the docs' figures.
+    pub fn padded_bytes(&self) -> Option<usize> {
+        self.padded.as_ref().map(PaddedPairs::bytes)
     }
 
     /// Appends the firings of cell pair `(c0, c1)` in rule order; `None` beyond `budget`
@@ -595,6 +609,14 @@ impl CellPlan {
             return false;
         }
         let (c0, c1) = (first.cell(x0), second.cell(x1));
+        if let Some(padded) = &self.padded
+            && let Some(pair) = padded.pair(c0, c1)
+            && x0.is_finite()
+            && x1.is_finite()
+        {
+            padded.evaluate(&system.outputs, pair, [x0, x1], values, previous);
+            return true;
+        }
         let ctx = TermContext {
             inputs,
             outputs: values,
@@ -646,11 +668,7 @@ impl CellPlan {
                 None => std::mem::take(&mut self.fired[o]),
             };
             let result = if fired == 0 {
-                if out.lock_previous && !previous.is_nan() {
-                    *previous
-                } else {
-                    out.default
-                }
+                fallback(out, *previous)
             } else {
                 match plan {
                     OutputPlan::Exact(pw) => {
@@ -713,6 +731,17 @@ impl CellPlan {
             }
         }
         word
+    }
+}
+
+/// The value of an output none of whose rules fired: its previous value where it locks
+/// it and has one, else its default.
+#[inline(always)]
+fn fallback(out: &OutputVariable, previous: f64) -> f64 {
+    if out.lock_previous && !previous.is_nan() {
+        previous
+    } else {
+        out.default
     }
 }
 

@@ -142,7 +142,7 @@ impl ClipSums {
     /// Twice the area and six times the moment of the clip at `w` (not NaN, at least 0,
     /// at most `top`), in Horner form.
     #[inline(always)]
-    fn at(&self, w: f64) -> [f64; 2] {
+    pub(super) fn at(&self, w: f64) -> [f64; 2] {
         [
             w * (self.a0 + w * self.a1),
             w * (self.m0 + w * (self.m1 + w * self.m2)),
@@ -310,6 +310,22 @@ impl PairwiseTerms {
     /// The slot (position order) of term `t`.
     pub(super) fn slot_of(&self, t: usize) -> usize {
         self.slot_of[t]
+    }
+
+    /// Per slot (position order) its term's and its lens's clipped sums, when every
+    /// coefficient of both is finite (so that either, clipped at degree 0, sums to a zero
+    /// of either sign), else `None`: what the cell plan's padded pairs
+    /// (`cells/padded.rs`) evaluate, which clip slots that did not fire as well.
+    pub(super) fn finite_clip_sums(&self) -> Option<Vec<[ClipSums; 2]>> {
+        let finite = |c: &ClipSums| {
+            [c.top, c.a0, c.a1, c.m0, c.m1, c.m2]
+                .iter()
+                .all(|v| v.is_finite())
+        };
+        self.slots
+            .iter()
+            .map(|s| (finite(&s.term_sums) && finite(&s.lens_sums)).then_some([s.term_sums, s.lens_sums]))
+            .collect()
     }
 
     /// The slots in term order, when the terms are already in position order (as a
