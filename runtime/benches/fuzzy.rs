@@ -8,7 +8,10 @@
 //! measure the same system without the per-cell plan (runtime/src/fuzzy/cells.rs), for
 //! an A/B in one run: `cargo bench -p fcl-runtime --bench fuzzy -- centroid`. Centroid
 //! 1000 (fuzzylite 8's default resolution) shows what the plan's sums by runs make of the
-//! resolution.
+//! resolution. The "trajectory" group evaluates the cell plan on a slowly varying
+//! trajectory instead (the codegen bench's Lissajous curve), where consecutive points
+//! mostly share their pair of cells, so that the difference to the random points is what
+//! mispredicted branches cost.
 
 use std::hint::black_box;
 
@@ -30,6 +33,45 @@ fn inputs() -> Vec<[f64; 2]> {
             ]
         })
         .collect()
+}
+
+/// 1024 points of a slowly varying trajectory through the input box, as the codegen
+/// bench's (`e = 2.9 sin(3 u)`, `ec = 2.9 sin(2 u + 1)`, `u` one turn over the points).
+fn trajectory() -> Vec<[f64; 2]> {
+    (0..1024)
+        .map(|i| {
+            let u = std::f64::consts::TAU * i as f64 / 1024.0;
+            [2.9 * (3.0 * u).sin(), 2.9 * (2.0 * u + 1.0).sin()]
+        })
+        .collect()
+}
+
+/// The cell plan on [`trajectory`].
+fn bench_trajectory(c: &mut Criterion) {
+    let points = trajectory();
+    let mut group = c.benchmark_group("paper controller, 3 outputs, trajectory");
+    let cases = [
+        ("exact centroid", Defuzzifier::ExactCentroid),
+        ("centroid 100", Defuzzifier::Centroid { resolution: 100 }),
+    ];
+    for (name, defuzzifier) in cases {
+        let mut engine = Engine::new(paper_system(defuzzifier));
+        assert!(
+            engine.has_cell_plan(),
+            "{name}: the system should get a cell plan"
+        );
+        let mut out = [0.0; 3];
+        let mut k = 0;
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                let x = &points[k & 1023];
+                k += 1;
+                engine.evaluate(black_box(x), &mut out);
+                black_box(out)
+            })
+        });
+    }
+    group.finish();
 }
 
 fn bench(c: &mut Criterion) {
@@ -103,5 +145,5 @@ fn bench(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench);
+criterion_group!(benches, bench, bench_trajectory);
 criterion_main!(benches);

@@ -324,7 +324,9 @@ impl PairwiseTerms {
         };
         self.slots
             .iter()
-            .map(|s| (finite(&s.term_sums) && finite(&s.lens_sums)).then_some([s.term_sums, s.lens_sums]))
+            .map(|s| {
+                (finite(&s.term_sums) && finite(&s.lens_sums)).then_some([s.term_sums, s.lens_sums])
+            })
             .collect()
     }
 

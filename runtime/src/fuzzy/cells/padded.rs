@@ -62,6 +62,11 @@ use super::super::system::OutputVariable;
 use super::piece::Affine;
 use super::{CellPlan, OutputPlan, bound, fallback};
 
+mod select;
+mod two;
+use select::{at_least_or_zero, if_positive, max, min};
+use two::{ClipPoly, Two};
+
 /// Most terms a cell may list for its pairs to be padded: the two neighbours of a
 /// partition.
 pub const TERMS: usize = 2;
@@ -72,6 +77,10 @@ pub const CONJUNCTIONS: usize = TERMS * TERMS;
 /// Most entries (distinct slots) one output may fire in a padded pair: each conjunction
 /// raises one slot per output.
 const ENTRIES: usize = CONJUNCTIONS;
+
+// The masks of `PairOutput` are rows of the 4-wide `ONE_HOT`; the kernel spells out the
+// two memberships per input.
+const _: () = assert!(CONJUNCTIONS == 4 && ENTRIES == 4);
 
 /// A cell's wide index when it is not wide.
 const NOT_WIDE: u8 = u8::MAX;
@@ -94,11 +103,12 @@ pub(super) struct PaddedPairs {
     outputs: usize,
     /// Per wide pair `w0 * wide_second + w1`, per output, its record.
     records: Vec<PairOutput>,
-    /// The slots' term and lens sums: entry 0 is the padding slot (all zero), then each
-    /// output's slots in position order.
-    sums: Vec<[ClipSums; 2]>,
-    /// Entries per output and pair: the kernel's `E`.
-    entries: usize,
+    /// The slots' term and lens sums (`[term, lens]`): entry 0 is the padding slot (all
+    /// zero), then each output's slots in position order.
+    sums: Vec<[ClipPoly; 2]>,
+    /// Per output, its entries per pair: the most distinct slots its rules fire in one
+    /// pair (1 to 4), the closed form's `E`.
+    entries: Vec<u8>,
     /// The rule block's conjunction (minimum or algebraic product).
     conjunction: TNorm,
 }
@@ -110,13 +120,14 @@ struct PairOutput {
     /// Per conjunction (first input's term `i`, second's `j`: `i * TERMS + j`), the
     /// weight of the output's rule reading it, 0 for none.
     weight: [f64; CONJUNCTIONS],
-    /// Per conjunction, the entry its firing raises.
+    /// Per conjunction, the entry its firing raises (0 where it has none: its weight is
+    /// then 0).
     entry: [u8; CONJUNCTIONS],
     /// Per entry, its slot's index in [`PaddedPairs::sums`] (0: padding).
     sums: [u16; ENTRIES],
-    /// Per entry, whether the entry before is the slot before (whose degree clips this
-    /// slot's lens); false for the first entry and padding.
-    linked: [bool; ENTRIES],
+    /// Bit `e`: the entry before entry `e` is the slot before it (whose degree clips
+    /// this slot's lens); clear for the first entry and padding. A row of [`ONE_HOT`].
+    linked: u8,
 }
 
 impl PairOutput {
@@ -124,22 +135,45 @@ impl PairOutput {
         weight: [0.0; CONJUNCTIONS],
         entry: [0; CONJUNCTIONS],
         sums: [0; ENTRIES],
-        linked: [false; ENTRIES],
+        linked: 0,
     };
 }
+
+/// Per 4-bit mask `m`, `ONE_HOT[m][k]` is 1 where bit `k` of `m` is set, else 0: the
+/// kernel selects a lens's previous degree by multiplying (`v · 1 = v`, `v · 0 = +0` for
+/// a degree `v >= +0`), as a select on an integer condition would compile to a branch on
+/// baseline x86-64 (no `blendv`).
+const ONE_HOT: [[f64; 4]; 16] = {
+    let mut table = [[0.0; 4]; 16];
+    let mut m = 0;
+    while m < 16 {
+        let mut k = 0;
+        while k < 4 {
+            table[m][k] = ((m >> k) & 1) as f64;
+            k += 1;
+        }
+        m += 1;
+    }
+    table
+};
 
 impl PaddedPairs {
     /// The padded pairs of `plan`, or `None` when its system does not qualify (see the
     /// module documentation).
     pub(super) fn build(plan: &CellPlan) -> Option<PaddedPairs> {
-        let mut sums = vec![[ClipSums::NONE; 2]];
+        let mut sums = vec![[ClipPoly::of(&ClipSums::NONE); 2]];
         let mut sums_base = Vec::with_capacity(plan.outputs.len());
         for out in &plan.outputs {
             let OutputPlan::Exact(pw) = out else {
                 return None;
             };
             sums_base.push(sums.len());
-            sums.extend(pw.finite_clip_sums()?);
+            let slots = pw.finite_clip_sums()?;
+            sums.extend(
+                slots
+                    .iter()
+                    .map(|[t, l]| [ClipPoly::of(t), ClipPoly::of(l)]),
+            );
         }
         if sums.len() > usize::from(u16::MAX) {
             return None;
@@ -148,7 +182,9 @@ impl PaddedPairs {
         let mut memberships = [Vec::new(), Vec::new()];
         for (k, cells) in plan.inputs.iter().enumerate() {
             for c in 0..cells.cells() {
-                let Some(n) = cells.by_pieces[c].map(|n| n as usize).filter(|&n| n <= TERMS)
+                let Some(n) = cells.by_pieces[c]
+                    .map(|n| n as usize)
+                    .filter(|&n| n <= TERMS)
                 else {
                     wide[k].push(NOT_WIDE);
                     continue;
@@ -167,7 +203,7 @@ impl PaddedPairs {
         let wide_pairs = memberships[0].len() * memberships[1].len();
         let bytes = wide_pairs * outputs * size_of::<PairOutput>()
             + (memberships[0].len() + memberships[1].len()) * size_of::<[Affine; TERMS]>()
-            + sums.len() * size_of::<[ClipSums; 2]>();
+            + sums.len() * size_of::<[ClipPoly; 2]>();
         if wide_pairs == 0 || bytes > MAX_PADDED_BYTES {
             return None;
         }
@@ -178,7 +214,7 @@ impl PaddedPairs {
             outputs,
             records: vec![PairOutput::EMPTY; wide_pairs * outputs],
             sums,
-            entries: 1,
+            entries: vec![1; outputs],
             conjunction: plan.conjunction,
         };
         let cells_second = plan.inputs[1].cells();
@@ -195,13 +231,7 @@ impl PaddedPairs {
 
     /// Fills wide pair `pair`'s records from the plan's firings of cell pair `p`; `None`
     /// when two firings of one output read the same conjunction.
-    fn fill(
-        &mut self,
-        plan: &CellPlan,
-        p: usize,
-        pair: usize,
-        sums_base: &[usize],
-    ) -> Option<()> {
+    fn fill(&mut self, plan: &CellPlan, p: usize, pair: usize, sums_base: &[usize]) -> Option<()> {
         let records = &mut self.records[pair * self.outputs..(pair + 1) * self.outputs];
         let mut used = vec![[false; CONJUNCTIONS]; self.outputs];
         // Per output, per conjunction, the slot its firing raises.
@@ -232,14 +262,16 @@ impl PaddedPairs {
                 .collect();
             fired.sort_unstable();
             fired.dedup();
-            self.entries = self.entries.max(fired.len());
+            self.entries[o] = self.entries[o].max(fired.len() as u8);
             for c in (0..CONJUNCTIONS).filter(|&c| used[o][c]) {
                 let entry = fired.iter().position(|&k| k == slot[o][c]);
                 record.entry[c] = entry.expect("a fired slot is an entry") as u8;
             }
             for (e, &k) in fired.iter().enumerate() {
                 record.sums[e] = (sums_base[o] + k) as u16;
-                record.linked[e] = e > 0 && fired[e - 1] + 1 == k;
+                if e > 0 && fired[e - 1] + 1 == k {
+                    record.linked |= 1 << e;
+                }
             }
         }
         Some(())
@@ -257,11 +289,11 @@ impl PaddedPairs {
     /// Bytes of the padded tables, for [`CellPlan::padded_bytes`].
     pub(super) fn bytes(&self) -> usize {
         self.records.len() * size_of::<PairOutput>()
-            + (self.memberships[0].len() + self.memberships[1].len())
-                * size_of::<[Affine; TERMS]>()
-            + self.sums.len() * size_of::<[ClipSums; 2]>()
+            + (self.memberships[0].len() + self.memberships[1].len()) * size_of::<[Affine; TERMS]>()
+            + self.sums.len() * size_of::<[ClipPoly; 2]>()
             + self.wide[0].len()
             + self.wide[1].len()
+            + self.entries.len()
     }
 
     /// Evaluates every output at `x` (both finite) in wide pair `pair` into `values`
@@ -276,24 +308,17 @@ impl PaddedPairs {
         previous: &mut [f64],
     ) {
         let product = |a: f64, b: f64| a * b;
-        let minimum = |a: f64, b: f64| if a < b { a } else { b };
         let out = (values, previous);
-        match (self.conjunction, self.entries) {
-            (TNorm::AlgebraicProduct, 1) => self.kernel::<1>(outputs, pair, x, out, product),
-            (TNorm::AlgebraicProduct, 2) => self.kernel::<2>(outputs, pair, x, out, product),
-            (TNorm::AlgebraicProduct, 3) => self.kernel::<3>(outputs, pair, x, out, product),
-            (TNorm::AlgebraicProduct, _) => self.kernel::<4>(outputs, pair, x, out, product),
-            (_, 1) => self.kernel::<1>(outputs, pair, x, out, minimum),
-            (_, 2) => self.kernel::<2>(outputs, pair, x, out, minimum),
-            (_, 3) => self.kernel::<3>(outputs, pair, x, out, minimum),
-            _ => self.kernel::<4>(outputs, pair, x, out, minimum),
+        match self.conjunction {
+            TNorm::AlgebraicProduct => self.kernel(outputs, pair, x, out, product),
+            _ => self.kernel(outputs, pair, x, out, min),
         }
     }
 
-    /// The kernel for `E` entries per output (see the module documentation): constant
-    /// trip counts, selects instead of branches; writes `(values, previous)`.
+    /// The kernel (see the module documentation): constant trip counts per output,
+    /// selects instead of branches; writes `(values, previous)`.
     #[inline(always)]
-    fn kernel<const E: usize>(
+    fn kernel(
         &self,
         outputs: &[OutputVariable],
         pair: WidePair,
@@ -306,62 +331,74 @@ impl PaddedPairs {
             &self.memberships[1][pair.wide[1]],
         );
         let pair = pair.index(self.wide_second);
-        let mu0: [f64; TERMS] = std::array::from_fn(|i| m0[i].at(x0));
-        let mu1: [f64; TERMS] = std::array::from_fn(|j| m1[j].at(x1));
-        let conjunctions: [f64; CONJUNCTIONS] =
-            std::array::from_fn(|c| conjunction(mu0[c / TERMS], mu1[c % TERMS]));
+        let mu0 = [m0[0].at(x0), m0[1].at(x0)];
+        let mu1 = [m1[0].at(x1), m1[1].at(x1)];
+        let conjunctions = [
+            conjunction(mu0[0], mu1[0]),
+            conjunction(mu0[0], mu1[1]),
+            conjunction(mu0[1], mu1[0]),
+            conjunction(mu0[1], mu1[1]),
+        ];
         let records = &self.records[pair * self.outputs..(pair + 1) * self.outputs];
-        // Degrees are not NaN here, so the plain forms are `op::min` and `op::max`.
-        let min = |a: f64, b: f64| if a < b { a } else { b };
-        let max = |a: f64, b: f64| if a > b { a } else { b };
-        let per_output = records.iter().zip(outputs).zip(values.iter_mut().zip(previous));
-        for ((record, out), (value, previous)) in per_output {
-            let mut degrees = [0.0; E];
-            for (c, &conjoined) in conjunctions.iter().enumerate() {
-                let d = record.weight[c] * conjoined;
-                // The `General` firing test (`op::is_gt(d, 0.0)` on a degree that is not
-                // NaN): below it the firing raises nothing.
-                let raise = if d >= op::MACHEPS { d } else { 0.0 };
-                for (e, degree) in degrees.iter_mut().enumerate() {
-                    let raise = if usize::from(record.entry[c]) == e {
-                        raise
-                    } else {
-                        0.0
-                    };
-                    *degree = max(*degree, raise);
-                }
-            }
-            let (mut area2, mut moment6) = (0.0, 0.0);
-            let mut largest = 0.0;
-            for e in 0..E {
-                let d = degrees[e];
-                let [term, lens] = &self.sums[usize::from(record.sums[e])];
-                let [term_area, term_moment] = term.at(min(d, term.top));
-                if e == 0 {
-                    // The lowest candidate slot: the slot before it fires nothing here,
-                    // so its lens is clipped at 0 and sums to zeros (the general path
-                    // skips it too).
-                    area2 += term_area;
-                    moment6 += term_moment;
-                } else {
-                    let before = if record.linked[e] { degrees[e - 1] } else { 0.0 };
-                    let [lens_area, lens_moment] = lens.at(min(min(before, d), lens.top));
-                    area2 += term_area - lens_area;
-                    moment6 += term_moment - lens_moment;
-                }
-                largest = max(largest, d);
-            }
+        let per_output =
+            (records.iter().zip(&self.entries).zip(outputs)).zip(values.iter_mut().zip(previous));
+        for (((record, &entries), out), (value, previous)) in per_output {
+            // The same entry count for this output at every call: a predicted branch.
+            let (largest, centroid) = match entries {
+                1 => self.centroid::<1>(record, &conjunctions),
+                2 => self.centroid::<2>(record, &conjunctions),
+                3 => self.centroid::<3>(record, &conjunctions),
+                _ => self.centroid::<4>(record, &conjunctions),
+            };
             if value.is_finite() {
                 *previous = *value;
             }
-            let centroid = moment6 / (3.0 * area2);
-            let result = if largest > 0.0 {
-                centroid
-            } else {
-                fallback(out, *previous)
-            };
+            let result = if_positive(largest, centroid, fallback(out, *previous));
             *value = bound(out, result);
         }
+    }
+
+    /// One output's largest slot degree and closed-form centroid (NaN for zero area)
+    /// from the pair's `conjunctions`, over `E` entries.
+    #[inline(always)]
+    fn centroid<const E: usize>(
+        &self,
+        record: &PairOutput,
+        conjunctions: &[f64; CONJUNCTIONS],
+    ) -> (f64, f64) {
+        // Degrees are not NaN here, so the plain forms (`select.rs`) are `op::min` and
+        // `op::max`; each entry's degree is the largest of its firings' (an order-free
+        // maximum: none is NaN or `-0`).
+        let mut degrees = [0.0; ENTRIES];
+        for (c, &conjoined) in conjunctions.iter().enumerate() {
+            // The `General` firing test (`op::is_gt(d, 0.0)` on a degree that is not
+            // NaN): below it a firing raises nothing.
+            let raise = at_least_or_zero(record.weight[c] * conjoined, op::MACHEPS);
+            let degree = &mut degrees[usize::from(record.entry[c]) % ENTRIES];
+            *degree = max(*degree, raise);
+        }
+        let linked = &ONE_HOT[usize::from(record.linked & 15)];
+        let mut sums = Two::splat(0.0);
+        let mut largest = 0.0;
+        for e in 0..E {
+            let d = degrees[e];
+            let [term, lens] = &self.sums[usize::from(record.sums[e])];
+            let term_sums = term.at(min(d, term.top));
+            if e == 0 {
+                // The lowest candidate slot: the slot before it fires nothing here, so
+                // its lens is clipped at 0 and sums to zeros (the general path skips it
+                // too).
+                sums = sums.add(term_sums);
+            } else {
+                let before = degrees[e - 1] * linked[e];
+                let lens_sums = lens.at(min(min(before, d), lens.top));
+                sums = sums.add(term_sums.sub(lens_sums));
+            }
+            largest = max(largest, d);
+        }
+        let [area2, moment6] = sums.lanes();
+        // moment / area = (moment6 / 6) / (area2 / 2).
+        (largest, moment6 / (3.0 * area2))
     }
 }
 
