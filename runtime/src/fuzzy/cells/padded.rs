@@ -4,8 +4,8 @@
 //! (the listed terms, the firings, the slots from the lowest to the highest fired): on
 //! random inputs each mispredicts, and consecutive evaluations cannot overlap. Here every
 //! pair of *wide* cells (cells whose listed terms each have one affine [`Piece`] there,
-//! at most [`TERMS`] of them: in a partition, every cell away from the vertices'
-//! tolerance bands) is padded at build time to the same shape, so that one kernel with
+//! at most [`TERMS`] of them, and an open interval rather than a break: in a partition,
+//! every cell away from the vertices' tolerance bands) is padded at build time to the same shape, so that one kernel with
 //! constant trip counts and selects instead of branches evaluates any of them:
 //! - per input exactly [`TERMS`] memberships (an absent term is [`Affine::ZERO`],
 //!   `0 · x + 0`), so [`CONJUNCTIONS`] conjunctions, one per membership pair, shared by
@@ -182,10 +182,10 @@ impl PaddedPairs {
         let mut memberships = [Vec::new(), Vec::new()];
         for (k, cells) in plan.inputs.iter().enumerate() {
             for c in 0..cells.cells() {
-                let Some(n) = cells.by_pieces[c]
-                    .map(|n| n as usize)
-                    .filter(|&n| n <= TERMS)
-                else {
+                // Open intervals only (even cells): a break is one point, which random
+                // inputs do not meet, so it keeps the general plan and its table space.
+                let n = cells.by_pieces[c].map(|n| n as usize);
+                let Some(n) = n.filter(|&n| n <= TERMS && c % 2 == 0) else {
                     wide[k].push(NOT_WIDE);
                     continue;
                 };
@@ -417,3 +417,6 @@ impl WidePair {
         self.wide[0] * wide_second + self.wide[1]
     }
 }
+
+#[cfg(test)]
+mod tests;

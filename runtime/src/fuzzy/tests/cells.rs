@@ -541,3 +541,129 @@ fn plans_without_a_grid_search_by_bisection_and_agree() {
     assert!(CellGrid::build(&layout.inputs[1].breaks).is_some());
     assert_plan_agrees(system, 5_000, 7);
 }
+
+/// Triangles with the given peaks, each from the previous peak to the next (the ends'
+/// feet one step beyond): a partition with uneven spacing.
+fn uneven_partition(peaks: &[f64]) -> Vec<NamedTerm> {
+    (0..peaks.len())
+        .map(|k| {
+            let a = if k == 0 { peaks[0] - 1.0 } else { peaks[k - 1] };
+            let c = peaks.get(k + 1).copied().unwrap_or(peaks[k] + 1.0);
+            tri(&format!("T{k}"), a, peaks[k], c)
+        })
+        .collect()
+}
+
+/// A rule table over uneven partitions: 3 and 5 input terms, 4 and 6 output terms, holes
+/// (input pairs without a rule for an output), rules with several consequents and
+/// weights below 1, and a rule naming the second input first.
+fn uneven_system() -> FuzzySystem {
+    let e = input("e", -2.0, 2.0, uneven_partition(&[-2.0, -0.3, 2.0]));
+    let ec = input(
+        "ec",
+        -1.0,
+        3.0,
+        uneven_partition(&[-1.0, 0.1, 0.5, 1.7, 3.0]),
+    );
+    let exact = Defuzzifier::ExactCentroid;
+    let max = Some(SNorm::Maximum);
+    let mut u = output(
+        "u",
+        -1.0,
+        1.0,
+        uneven_partition(&[-1.0, -0.2, 0.4, 1.0]),
+        max,
+        exact,
+    );
+    u.default = 0.0;
+    let mut v = output(
+        "v",
+        0.0,
+        5.0,
+        uneven_partition(&[0.0, 1.0, 1.5, 2.0, 4.0, 5.0]),
+        max,
+        exact,
+    );
+    v.lock_previous = true;
+    let mut rules = Vec::new();
+    for i in 0..3 {
+        for j in 0..5 {
+            let mut consequents = vec![then(0, (i + j) % 4)];
+            if (i * 5 + j) % 4 != 1 {
+                consequents.push(then(1, (2 * i + 3 * j) % 6));
+            }
+            if (i, j) == (1, 2) {
+                continue;
+            }
+            let antecedent = if (i + j) % 5 == 0 {
+                and(is(1, j), is(0, i))
+            } else {
+                and(is(0, i), is(1, j))
+            };
+            let mut r = rule(antecedent, consequents);
+            r.weight = [1.0, 0.8, 0.55][(i + j) % 3];
+            rules.push(r);
+        }
+    }
+    FuzzySystem {
+        name: "uneven".into(),
+        inputs: vec![e, ec],
+        outputs: vec![u, v],
+        rule_blocks: vec![block(Some(TNorm::Minimum), rules)],
+    }
+}
+
+/// The padded bytes of a system's plan (`None`: no plan, or the general plan only).
+fn padded_bytes(system: FuzzySystem) -> Option<usize> {
+    Engine::new(system).cell_plan()?.padded_bytes()
+}
+
+#[test]
+fn the_paper_systems_exact_centroid_takes_padded_pairs_that_fit_in_l1() {
+    let bytes = padded_bytes(lowered_paper_system(Defuzzifier::ExactCentroid));
+    let bytes = bytes.expect("the paper's exact system has padded pairs");
+    // 64 pairs × 3 outputs × 48 bytes, the memberships and the slot sums.
+    eprintln!("padded pairs of the paper's system: {bytes} bytes");
+    assert!(bytes <= 16 << 10, "{bytes} bytes");
+    let mut product = lowered_paper_system(Defuzzifier::ExactCentroid);
+    product.rule_blocks[0].conjunction = Some(TNorm::AlgebraicProduct);
+    assert!(padded_bytes(product).is_some());
+    // The sampled centroid keeps the general plan.
+    let sampled = lowered_paper_system(Defuzzifier::Centroid { resolution: 100 });
+    assert_eq!(padded_bytes(sampled), None);
+}
+
+#[test]
+fn uneven_partitions_take_padded_pairs_and_agree_bit_for_bit() {
+    assert!(padded_bytes(uneven_system()).is_some());
+    assert_plan_agrees(uneven_system(), 20_000, 11);
+    let mut product = uneven_system();
+    product.rule_blocks[0].conjunction = Some(TNorm::AlgebraicProduct);
+    assert_plan_agrees(product, 20_000, 12);
+}
+
+#[test]
+fn systems_the_padded_pairs_cannot_hold_keep_the_general_plan_and_agree() {
+    // Two rules of one output reading the same pair of terms: one weight per
+    // conjunction cannot hold them.
+    let mut twice = uneven_system();
+    let mut extra = rule(and(is(0, 0), is(1, 0)), vec![then(0, 3)]);
+    extra.weight = 0.6;
+    twice.rule_blocks[0].rules.push(extra);
+    assert_eq!(padded_bytes(twice.clone()), None);
+    assert_plan_agrees(twice, 5_000, 13);
+    // Gaussian input terms: every cell lists all of them, more than a padded pair holds.
+    let mut gaussians = uneven_system();
+    for (k, t) in gaussians.inputs[1].terms.iter_mut().enumerate() {
+        t.term = Term::Gaussian {
+            mean: -1.0 + k as f64,
+            std_dev: 0.5,
+        };
+    }
+    assert_eq!(padded_bytes(gaussians.clone()), None);
+    assert_plan_agrees(gaussians, 5_000, 14);
+    // A sampled output next to an exact one.
+    let mut mixed = uneven_system();
+    mixed.outputs[1].defuzzifier = Defuzzifier::Centroid { resolution: 200 };
+    assert_eq!(padded_bytes(mixed), None);
+}
