@@ -14,7 +14,11 @@
 //! the pair's firings into per-slot degrees (fixed-size buffers that the firings' indices
 //! cannot overrun, so without bounds checks) and defuzzifies each output: `COG_EXACT` in
 //! the closed form of [`super::exact_pairwise`], `COG` (sampled, any resolution) over only
-//! the samples where a fired term is non-zero ([`sampled`]). It skips the general path's
+//! the samples where a fired term is non-zero ([`sampled`]). Where every output is
+//! `COG_EXACT`, a pair of wide cells (open intervals of at most two listed terms with
+//! pieces) takes instead a kernel without data-dependent branches over the pair padded
+//! to the system's fixed shape at build time ([`padded`]), so that its cost does not
+//! depend on which cells the point is in. It skips the general path's
 //! activation lists and their merge, not any arithmetic: every membership, conjunction,
 //! weight product, maximum and sum is the same operation on the same operands (an affine
 //! membership multiplies by 1, divides by 1 or adds 0 where its piece does not, which

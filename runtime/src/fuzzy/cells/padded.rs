@@ -5,8 +5,9 @@
 //! random inputs each mispredicts, and consecutive evaluations cannot overlap. Here every
 //! pair of *wide* cells (cells whose listed terms each have one affine [`Piece`] there,
 //! at most [`TERMS`] of them, and an open interval rather than a break: in a partition,
-//! every cell away from the vertices' tolerance bands) is padded at build time to the same shape, so that one kernel with
-//! constant trip counts and selects instead of branches evaluates any of them:
+//! every cell away from the vertices' tolerance bands) is padded at build time to the
+//! same shape, so that one kernel with constant trip counts and selects instead of
+//! branches evaluates any of them:
 //! - per input exactly [`TERMS`] memberships (an absent term is [`Affine::ZERO`],
 //!   `0 · x + 0`), so [`CONJUNCTIONS`] conjunctions, one per membership pair, shared by
 //!   every rule (consequent) that reads that pair;
@@ -14,14 +15,18 @@
 //!   (0 where none does: `0 · c` is a zero, below the firing threshold, so it fires
 //!   nothing) and which of the output's entries it raises;
 //! - per output exactly `E` entries, the distinct slots its rules can fire in the pair in
-//!   position order, padded with a slot of zero coefficients (`E` is the most any output
-//!   needs in any pair of the system, a const parameter of the kernel);
-//! - the slots' closed-form coefficients ([`ClipSums`]) as data, one table per plan.
+//!   position order, padded with a slot of zero coefficients (`E`, 1 to 4, is the most
+//!   that output needs in any pair of the system, a const parameter of its closed form,
+//!   so the branch choosing it goes the same way for that output at every call);
+//! - the slots' closed-form coefficients ([`ClipSums`]) as data, one table per plan,
+//!   evaluated two lanes (area, moment) at a time (`padded/two.rs`, the same bits), and
+//!   the minima, maxima and selects as SSE2 instructions on x86-64 (`padded/select.rs`),
+//!   since LLVM compiles a select on an integer condition to a branch there.
 //!
 //! One record per pair of wide cells and output ([`PairOutput`], 48 bytes), the pair's
 //! records contiguous and found from the two cells' wide indices; for the paper's system
 //! (8 wide cells per input, 3 outputs) 64 pairs, 9 216 bytes, with 4 kB of memberships
-//! and slot sums: within L1.
+//! and slot sums, 13 381 bytes in all: within L1.
 //!
 //! **Why the result is the general path's bits.** The general plan sums, for an output
 //! that fired, the slots from the lowest fired one `lo` to the highest `hi`: `0.0 +` the
