@@ -14,7 +14,11 @@
 //! the pair's firings into per-slot degrees (fixed-size buffers that the firings' indices
 //! cannot overrun, so without bounds checks) and defuzzifies each output: `COG_EXACT` in
 //! the closed form of [`super::exact_pairwise`], `COG` (sampled, any resolution) over only
-//! the samples where a fired term is non-zero ([`sampled`]). It skips the general path's
+//! the samples where a fired term is non-zero ([`sampled`]). Where every output is
+//! `COG_EXACT`, a pair of wide cells (open intervals of at most two listed terms with
+//! pieces) takes instead a kernel without data-dependent branches over the pair padded
+//! to the system's fixed shape at build time ([`padded`]), so that its cost does not
+//! depend on which cells the point is in. It skips the general path's
 //! activation lists and their merge, not any arithmetic: every membership, conjunction,
 //! weight product, maximum and sum is the same operation on the same operands (an affine
 //! membership multiplies by 1, divides by 1 or adds 0 where its piece does not, which
@@ -52,10 +56,12 @@ use super::term::TermContext;
 
 pub(crate) mod grid;
 mod layout;
+mod padded;
 mod piece;
 mod sampled;
 use grid::CellGrid;
 pub use layout::{FiringLayout, InputLayout, PlanLayout};
+use padded::PaddedPairs;
 use piece::Affine;
 pub use piece::{Piece, branch_breaks};
 use sampled::SampledTerms;
@@ -411,6 +417,9 @@ pub struct CellPlan {
     fired: Vec<u64>,
     /// Scratch: the listed memberships of both cells.
     mu: Box<[f64; MU_SLOTS]>,
+    /// The pairs of wide cells padded to one shape for a branch-free kernel
+    /// (`cells/padded.rs`), when the system allows it: every output `COG_EXACT`.
+    padded: Option<PaddedPairs>,
 }
 
 /// The membership buffer's length: both cells' listed terms together fit in it (else the
@@ -509,6 +518,7 @@ impl CellPlan {
             outputs,
             degree_offset,
             one_word: slots <= 64,
+            padded: None,
         };
         plan.starts.push(0);
         for c0 in 0..plan.inputs[0].cells() {
@@ -519,7 +529,15 @@ impl CellPlan {
         }
         plan.firings.shrink_to_fit();
         plan.origins.shrink_to_fit();
+        plan.padded = PaddedPairs::build(&plan);
         Some(plan)
+    }
+
+    /// Whether the plan evaluates its pairs of wide cells by the padded, branch-free
+    /// kernel (`cells/padded.rs`), and the padded tables' size in bytes: for tests and
+    /// the docs' figures.
+    pub fn padded_bytes(&self) -> Option<usize> {
+        self.padded.as_ref().map(PaddedPairs::bytes)
     }
 
     /// Appends the firings of cell pair `(c0, c1)` in rule order; `None` beyond `budget`
@@ -595,6 +613,14 @@ impl CellPlan {
             return false;
         }
         let (c0, c1) = (first.cell(x0), second.cell(x1));
+        if let Some(padded) = &self.padded
+            && let Some(pair) = padded.pair(c0, c1)
+            && x0.is_finite()
+            && x1.is_finite()
+        {
+            padded.evaluate(&system.outputs, pair, [x0, x1], values, previous);
+            return true;
+        }
         let ctx = TermContext {
             inputs,
             outputs: values,
@@ -646,11 +672,7 @@ impl CellPlan {
                 None => std::mem::take(&mut self.fired[o]),
             };
             let result = if fired == 0 {
-                if out.lock_previous && !previous.is_nan() {
-                    *previous
-                } else {
-                    out.default
-                }
+                fallback(out, *previous)
             } else {
                 match plan {
                     OutputPlan::Exact(pw) => {
@@ -713,6 +735,17 @@ impl CellPlan {
             }
         }
         word
+    }
+}
+
+/// The value of an output none of whose rules fired: its previous value where it locks
+/// it and has one, else its default.
+#[inline(always)]
+fn fallback(out: &OutputVariable, previous: f64) -> f64 {
+    if out.lock_previous && !previous.is_nan() {
+        previous
+    } else {
+        out.default
     }
 }
 
