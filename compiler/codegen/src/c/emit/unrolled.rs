@@ -13,7 +13,9 @@ use crate::rust::plan::Method;
 use crate::rust::plan::cells::CellPlan;
 use crate::rust::plan::unrolled::arm::{self, Syntax, Value};
 use crate::rust::plan::unrolled::grid::Grid;
-use crate::rust::plan::unrolled::{UnrolledPair, rule_numbers, unrolled_pairs, unrolled_size};
+use crate::rust::plan::unrolled::{
+    UnrolledPair, pair_comment, shared_bodies, unrolled_pairs, unrolled_size,
+};
 
 /// The lines at the top of `<p>_evaluate` (after the inputs `x{i}`) that hand inputs
 /// that are not NaN to the unrolled path, which answers for the pairs of wide cells.
@@ -75,9 +77,19 @@ impl<A: CArith> Emitter<'_, A> {
                 start.join(", ")
             );
         }
+        let bodies: Vec<String> = pairs.iter().map(|p| self.case(cells, p)).collect();
         let mut body = String::new();
-        for pair in &pairs {
-            self.case(&mut body, cells, pair);
+        for group in shared_bodies(&bodies) {
+            for &i in &group {
+                let _ = writeln!(body, "    /* {} */", pair_comment(cells, &pairs[i]));
+            }
+            let keys: Vec<String> = group
+                .iter()
+                .map(|&i| format!("case {}u:", pairs[i].index))
+                .collect();
+            let _ = writeln!(body, "    {} {{", keys.join(" "));
+            body.push_str(&bodies[group[0]]);
+            let _ = writeln!(body, "    }}");
         }
         let o = &mut self.out;
         let _ = writeln!(
@@ -118,25 +130,11 @@ impl<A: CArith> Emitter<'_, A> {
         self.footprint.stack_bytes = self.footprint.stack_bytes.max(3 * size);
     }
 
-    /// One pair's `case`.
-    fn case(&mut self, o: &mut String, cells: &CellPlan<A::T>, pair: &UnrolledPair) {
+    /// The body of one pair's `case` (the lines inside its braces).
+    fn case(&mut self, cells: &CellPlan<A::T>, pair: &UnrolledPair) -> String {
         let plan = self.plan;
-        let numbers: Vec<String> = rule_numbers(cells, pair)
-            .iter()
-            .map(usize::to_string)
-            .collect();
-        let _ = writeln!(
-            o,
-            "    /* cells ({}, {}): rules {} */",
-            pair.cells[0],
-            pair.cells[1],
-            if numbers.is_empty() {
-                "none".to_string()
-            } else {
-                numbers.join(" ")
-            }
-        );
-        let _ = writeln!(o, "    case {}u: {{", pair.index);
+        let mut body = String::new();
+        let o = &mut body;
         for (k, name) in ["a", "b"].into_iter().enumerate() {
             let axis = &cells.axes[k];
             let i = axis.input;
@@ -182,7 +180,7 @@ impl<A: CArith> Emitter<'_, A> {
             }
         }
         let _ = writeln!(o, "        return 1;");
-        let _ = writeln!(o, "    }}");
+        body
     }
 
     /// The statements that set `y[k]` from the pair's slot degrees (`default` when no rule

@@ -12,7 +12,9 @@ use crate::rust::arith::Arith;
 use crate::rust::plan::cells::CellPlan;
 use crate::rust::plan::unrolled::arm::{self, Syntax, Value};
 use crate::rust::plan::unrolled::grid::Grid;
-use crate::rust::plan::unrolled::{UnrolledPair, rule_numbers, unrolled_pairs, unrolled_size};
+use crate::rust::plan::unrolled::{
+    UnrolledPair, pair_comment, shared_bodies, unrolled_pairs, unrolled_size,
+};
 use crate::rust::plan::{Method, Plan};
 
 /// The lines at the top of `evaluate` (after the inputs `x{i}`) that hand inputs that
@@ -82,8 +84,15 @@ pub fn module<A: Arith>(
         .collect();
     let _ = writeln!(o, "    let p = {} * {cells1} + {};", find[0], find[1]);
     let _ = writeln!(o, "    Some(match p {{");
-    for pair in &pairs {
-        arm::<A>(&mut o, plan, cells, pair);
+    let bodies: Vec<String> = pairs.iter().map(|p| arm::<A>(plan, cells, p)).collect();
+    for group in shared_bodies(&bodies) {
+        for &i in &group {
+            let _ = writeln!(o, "        // {}", pair_comment(cells, &pairs[i]));
+        }
+        let keys: Vec<String> = group.iter().map(|&i| pairs[i].index.to_string()).collect();
+        let _ = writeln!(o, "        {} => {{", keys.join(" | "));
+        o.push_str(&bodies[group[0]]);
+        let _ = writeln!(o, "        }}");
     }
     let _ = writeln!(o, "        _ => return None,");
     let _ = writeln!(o, "    }})");
@@ -150,25 +159,11 @@ fn lets(o: &mut String, values: &[Value]) {
     }
 }
 
-/// One pair's `match` arm.
-fn arm<A: Arith>(o: &mut String, plan: &Plan<A::T>, cells: &CellPlan<A::T>, pair: &UnrolledPair) {
+/// The body of one pair's `match` arm (the lines inside its braces).
+fn arm<A: Arith>(plan: &Plan<A::T>, cells: &CellPlan<A::T>, pair: &UnrolledPair) -> String {
+    let mut body = String::new();
+    let o = &mut body;
     let mut syntax = RustSyntax::<A>(std::marker::PhantomData);
-    let numbers: Vec<String> = rule_numbers(cells, pair)
-        .iter()
-        .map(usize::to_string)
-        .collect();
-    let _ = writeln!(
-        o,
-        "        // cells ({}, {}): rules {}",
-        pair.cells[0],
-        pair.cells[1],
-        if numbers.is_empty() {
-            "none".to_string()
-        } else {
-            numbers.join(" ")
-        }
-    );
-    let _ = writeln!(o, "        {} => {{", pair.index);
     for (k, name) in ["a", "b"].into_iter().enumerate() {
         let axis = &cells.axes[k];
         let i = axis.input;
@@ -215,7 +210,7 @@ fn arm<A: Arith>(o: &mut String, plan: &Plan<A::T>, cells: &CellPlan<A::T>, pair
         results.push(format!("y{k}"));
     }
     let _ = writeln!(o, "            [{}]", results.join(", "));
-    let _ = writeln!(o, "        }}");
+    body
 }
 
 /// Output `k`'s value from the pair's slot degrees, as one expression: the closed form

@@ -85,11 +85,45 @@ impl UnrolledPair {
     }
 }
 
-/// The rules that fire in `pair` (of `plan`), in rule order, for the arm's comment.
-pub fn rule_numbers<T>(plan: &CellPlan<T>, pair: &UnrolledPair) -> Vec<usize> {
-    let mut rules: Vec<usize> = plan.pairs[pair.index].iter().map(|f| f.rule).collect();
+/// The arm's comment for `pair` (of `plan`): its cells and the rules that fire there,
+/// in rule order.
+pub fn pair_comment<T>(plan: &CellPlan<T>, pair: &UnrolledPair) -> String {
+    let mut rules: Vec<String> = plan.pairs[pair.index]
+        .iter()
+        .map(|f| f.rule.to_string())
+        .collect();
     rules.dedup();
-    rules
+    let rules = if rules.is_empty() {
+        "none".to_string()
+    } else {
+        rules.join(" ")
+    };
+    format!(
+        "cells ({}, {}): rules {rules}",
+        pair.cells[0], pair.cells[1]
+    )
+}
+
+/// The pairs whose printed arm bodies (`bodies`, one per pair in dispatch order) are the
+/// same text, grouped in the order of each group's first pair: one arm serves them all
+/// (`8 | 10 =>`, `case 8u: case 10u:`), which shrinks the code (the paper's system: 100
+/// pairs, 64 distinct bodies) without changing an operation. Two pairs have the same
+/// body when their cells list the same pieces (the cells on both sides of a narrow
+/// cell around a vertex that no listed membership changes branch at, e.g.) and the same
+/// rules fire.
+pub fn shared_bodies(bodies: &[String]) -> Vec<Vec<usize>> {
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    let mut first: std::collections::HashMap<&str, usize> = std::collections::HashMap::new();
+    for (i, body) in bodies.iter().enumerate() {
+        match first.get(body.as_str()) {
+            Some(&g) => groups[g].push(i),
+            None => {
+                first.insert(body, groups.len());
+                groups.push(vec![i]);
+            }
+        }
+    }
+    groups
 }
 
 /// Whether cell `c` of `axis` is a wide cell: an open interval (even index) whose listed
