@@ -202,9 +202,9 @@ enum Runner<T> {
 }
 
 impl<T: Copy + Default> Runner<T> {
-    fn of(p: Program<T>) -> Runner<T> {
+    fn of<A: Arith<T = T>>(p: Program<T>) -> Runner<T> {
         match p {
-            Program::Exact(plan) => Runner::Exact(model::Specialised::new(plan)),
+            Program::Exact(plan) => Runner::Exact(model::Specialised::new::<A>(plan)),
             Program::Table(t) => Runner::Table(t),
         }
     }
@@ -445,18 +445,18 @@ pub(crate) fn prepare(
     let (typed, model) = match options.number {
         NumberType::F64 => (
             Typed::F64(program.clone()),
-            ModelKind::F64(Runner::of(program)),
+            ModelKind::F64(Runner::of::<F64>(program)),
         ),
         NumberType::F32 => {
             let p = map_program(&program, &|v| F32::constant(v))?;
-            (Typed::F32(p.clone()), ModelKind::F32(Runner::of(p)))
+            (Typed::F32(p.clone()), ModelKind::F32(Runner::of::<F32>(p)))
         }
         NumberType::Q16_16 | NumberType::Q15 => {
             let program = fixed_exact_centroids(program, options.number)?;
             let p = map_program(&program, &Fixed::constant)?;
             (
                 Typed::Fixed(p.clone()),
-                ModelKind::Fixed(Runner::of(p), io.clone()),
+                ModelKind::Fixed(Runner::of::<Fixed>(p), io.clone()),
             )
         }
     };
@@ -771,6 +771,13 @@ pub(crate) fn header(
                 format!(
                     ", {} the padded sample rows of its lane-wise sums",
                     fp.lane_bytes
+                )
+            } else {
+                String::new()
+            } + &if fp.run_bytes > 0 {
+                format!(
+                    ", {} the cumulative sums of its closed-form runs",
+                    fp.run_bytes
                 )
             } else {
                 String::new()

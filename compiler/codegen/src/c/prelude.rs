@@ -376,6 +376,53 @@ static F rt_lanes_centroid(const F s[8]) {
 ",
     },
     Helper {
+        name: "lanes_runs_centroid",
+        deps: &[],
+        code: "/* rt_lanes_centroid with the sums of closed-form runs (r[0] the moment, r[1] the
+   area, from rt_run_sums) added after the lanes, as the Rust module's
+   rt::lanes_runs_centroid. */
+static F rt_lanes_runs_centroid(const F s[8], const F r[2]) {
+    return (((s[0] + s[1]) + (s[2] + s[3])) + r[0]) / (((s[4] + s[5]) + (s[6] + s[7])) + r[1]);
+}
+",
+    },
+    Helper {
+        name: "run_level",
+        deps: &[],
+        code: "/* A run's clip level: the degree w, at most the row's maximum. */
+static F rt_run_level(F w, F peak) { return w < peak ? w : peak; }
+",
+    },
+    Helper {
+        name: "run_index",
+        deps: &[],
+        code: "/* Where a run's clip starts (ends) at level v: origin + (v - base) * inverse_slope,
+   clamped to lo..hi (NaN to lo) before it is truncated, so the conversion is defined. */
+static uint32_t rt_run_index(F v, F base, F inverse_slope, F origin, F lo, F hi) {
+    const F z = origin + (v - base) * inverse_slope;
+    return (uint32_t)(z > hi ? hi : (z >= lo ? z : lo));
+}
+",
+    },
+    Helper {
+        name: "run_sums",
+        deps: &[],
+        code: "/* Adds a closed-form run's moment and area to r: samples p..q at level v (their
+   positions' sum n (x[p] + x[q - 1]) / 2), the others the row, from its cumulative
+   entries c[j - start] (area, moment) less the entries at the stretch's ends (o: area
+   and moment at its start, then at its end), as the Rust module's rt::run_sums. */
+static void rt_run_sums(F r[2], F v, uint32_t p, uint32_t q, const F (*c)[2], uint32_t start,
+                        const F o[4], const F *x) {
+    const F n = (F)(q - p);
+    const F *before = c[p - start];
+    const F *after = c[q - start];
+    const F clip_x = (F)0.5 * n * (x[p] + x[q > 0u ? q - 1u : 0u]);
+    r[0] += ((before[1] - o[1]) + v * clip_x) + (after[1] - o[3]);
+    r[1] += ((before[0] - o[0]) + v * n) + (after[0] - o[2]);
+}
+",
+    },
+    Helper {
         name: "linear",
         deps: &[],
         code: "static F rt_linear(F acc, F c, F x) { return acc + c * x; }

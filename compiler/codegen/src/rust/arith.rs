@@ -31,6 +31,7 @@ pub mod fixed {
 
 use super::plan::FiringTest;
 use super::plan::fixed_exact::FixedExact;
+use super::plan::sampled::runs::{Piece, RunIndex, RunTables};
 use fcl_runtime::fuzzy::exact_pairwise::{ClipSums, Slot};
 
 /// Why a constant of the system has no value in the generated number type.
@@ -108,11 +109,19 @@ pub trait Arith {
     fn centroid(y: &[Self::T], x: &[Self::T], lo: usize, hi: usize, fallback: Self::T) -> Self::T;
     /// Whether the generated `centroid` call takes the fallback argument.
     const CENTROID_FALLBACK: bool;
-    /// The unrolled path's sampled centroid of the aggregated samples `y` at positions `x`
-    /// (both whole groups of four from sample 0): the prelude's `lanes_min` over them (as
-    /// one term clipped at infinity, which leaves every sample as it is), then
-    /// `lanes_centroid`, so the same sums as the unrolled code's stretch by stretch.
-    fn lanes_centroid(y: &[Self::T], x: &[Self::T]) -> Self::T;
+    /// The unrolled path's sampled centroid in one pair, piece by piece as its code sums
+    /// it ([`crate::rust::plan::sampled::runs::pieces`]): the aggregated samples `y` at
+    /// positions `x` (both whole groups of four from sample 0) of a lane-wise piece through
+    /// the prelude's `lanes_min` (as one term clipped at infinity, which leaves every
+    /// sample as it is), a run through `run_level`, `run_index` and `run_sums` at its
+    /// slot's degree in `w`, then `lanes_runs_centroid`: the unrolled code's operations.
+    fn pieces_centroid(
+        y: &[Self::T],
+        x: &[Self::T],
+        w: &[Self::T],
+        pieces: &[Piece<Self::T>],
+        runs: &RunTables<Self::T>,
+    ) -> Self::T;
     /// See the prelude.
     fn cell_of(x: Self::T, breaks: &[Self::T]) -> usize;
     /// One activated term of an analytic centroid (see the prelude's `Span`).
@@ -342,10 +351,54 @@ macro_rules! float_arith {
             fn grid_bin(x: $t, lo: $t, inv_h: $t, last: usize) -> Option<usize> {
                 Some($m::grid_bin(x, lo, inv_h, last))
             }
-            fn lanes_centroid(y: &[$t], x: &[$t]) -> $t {
+            fn pieces_centroid(
+                y: &[$t],
+                x: &[$t],
+                w: &[$t],
+                pieces: &[Piece<$t>],
+                runs: &RunTables<$t>,
+            ) -> $t {
                 let mut sums = [[0.0; 4]; 2];
-                $m::lanes_min(&mut sums, [y], [<$t>::INFINITY], x);
-                $m::lanes_centroid(&sums)
+                let mut c = [0.0; 2];
+                for piece in pieces {
+                    match piece {
+                        Piece::Lanes(s) => {
+                            let r = s.samples.clone();
+                            $m::lanes_min(&mut sums, [&y[r.clone()]], [<$t>::INFINITY], &x[r]);
+                        }
+                        Piece::Run(run) => {
+                            let Some(term) = &runs.terms[run.slot] else {
+                                continue;
+                            };
+                            let v = $m::run_level(w[run.slot], term.peak);
+                            let index = |i: &RunIndex<$t>| match *i {
+                                RunIndex::Fixed(j) => j,
+                                RunIndex::Edge { edge, lo, hi } => $m::run_index(
+                                    v,
+                                    [
+                                        edge.base,
+                                        edge.inverse_slope,
+                                        edge.origin,
+                                        lo as $t,
+                                        hi as $t,
+                                    ],
+                                ),
+                            };
+                            let (p, q) = (index(&run.clip_start), index(&run.clip_end));
+                            $m::run_sums(
+                                &mut c,
+                                v,
+                                p,
+                                q,
+                                &term.cumulative,
+                                term.start,
+                                run.outer,
+                                x,
+                            );
+                        }
+                    }
+                }
+                $m::lanes_runs_centroid(&sums, &c)
             }
             fn cell_of(x: $t, breaks: &[$t]) -> usize {
                 $m::cell_of(x, breaks)
@@ -417,7 +470,13 @@ impl Arith for Fixed {
     }
     // Nor is the per-cell path (`emit::per_cell` keeps it to the float types), whose
     // unrolled sampled centroid and cell search these two are.
-    fn lanes_centroid(_: &[i32], _: &[i32]) -> i32 {
+    fn pieces_centroid(
+        _: &[i32],
+        _: &[i32],
+        _: &[i32],
+        _: &[Piece<i32>],
+        _: &RunTables<i32>,
+    ) -> i32 {
         0
     }
     fn cell_of(_: i32, _: &[i32]) -> usize {

@@ -9,6 +9,7 @@
 
 use super::arith::Arith;
 use super::plan::cells::CellForm;
+use super::plan::sampled::runs::{Piece, RunTables, pieces, run_tables};
 use super::plan::sampled::sampled_output;
 use super::plan::unrolled::unrolled_pairs;
 use super::plan::{Cond, FiringTest, Method, Plan, PlanHedge, Shape, TsValue};
@@ -87,20 +88,47 @@ struct UnrolledPairs<T> {
     /// Per output, the sample positions padded to whole groups of four (`None` for an
     /// output that the unrolled code does not sum lane-wise).
     positions: Vec<Option<Vec<T>>>,
+    /// Per output, the closed-form runs' tables (beside `positions`).
+    runs: Vec<Option<RunTables<T>>>,
+    /// By pair index, then output, the pieces the pair's code sums (empty for a pair
+    /// without its own code or an output without lane-wise sums).
+    pieces: Vec<Vec<Vec<Piece<T>>>>,
 }
 
 impl<T: Copy + Default> UnrolledPairs<T> {
     /// The unrolled pairs of `plan`, if its per-cell plan is in that form (positions padded
     /// with `T::default()`, the number types' zero).
-    fn of(plan: &Plan<T>) -> Option<UnrolledPairs<T>> {
+    fn of<A: Arith<T = T>>(plan: &Plan<T>) -> Option<UnrolledPairs<T>> {
         let zero = T::default();
         let cells = plan.cells.as_deref()?;
         if cells.form != CellForm::Unrolled {
             return None;
         }
+        let runs: Vec<Option<RunTables<T>>> = plan
+            .outputs
+            .iter()
+            .map(|o| {
+                let s = sampled_output(&o.method, zero)?;
+                let Method::Centroid { xs, .. } = &o.method else {
+                    return None;
+                };
+                Some(run_tables::<A>(&s, xs))
+            })
+            .collect();
         let mut own_code = vec![false; cells.pairs.len()];
+        let mut pair_pieces = vec![Vec::new(); cells.pairs.len()];
         for p in unrolled_pairs(cells, plan.outputs.len()) {
             own_code[p.index] = true;
+            pair_pieces[p.index] = plan
+                .outputs
+                .iter()
+                .zip(&runs)
+                .enumerate()
+                .map(|(k, (o, r))| match (sampled_output(&o.method, zero), r) {
+                    (Some(s), Some(r)) => pieces(&s, r, &p.slots[k]),
+                    _ => Vec::new(),
+                })
+                .collect();
         }
         let positions = plan
             .outputs
@@ -119,6 +147,8 @@ impl<T: Copy + Default> UnrolledPairs<T> {
             cells1: cells.axes[1].listed.len(),
             own_code,
             positions,
+            runs,
+            pieces: pair_pieces,
         })
     }
 }
@@ -135,8 +165,8 @@ fn proposition(c: &Cond, offsets: &[usize]) -> Option<usize> {
 }
 
 impl<T: Copy + Default> Specialised<T> {
-    /// Specialises a (quantised) plan.
-    pub fn new(plan: Plan<T>) -> Specialised<T> {
+    /// Specialises a (quantised) plan, for the arithmetic `A`.
+    pub fn new<A: Arith<T = T>>(plan: Plan<T>) -> Specialised<T> {
         let mut offsets = Vec::with_capacity(plan.inputs.len());
         let mut memberships = 0;
         for v in &plan.inputs {
@@ -199,7 +229,7 @@ impl<T: Copy + Default> Specialised<T> {
             consequents,
             activation_offsets,
             activations,
-            unrolled: UnrolledPairs::of(&plan).map(Box::new),
+            unrolled: UnrolledPairs::of::<A>(&plan).map(Box::new),
             plan,
         }
     }
@@ -329,15 +359,12 @@ pub fn evaluate_into<A: Arith>(
     memberships_into::<A>(sp, &s.x, &mut s.m);
     let (m, x) = (&s.m, &s.x);
     // The unrolled code answers for inputs that are not NaN in a pair of wide cells.
-    let unrolled = sp.unrolled.as_ref().filter(|u| {
+    let unrolled = sp.unrolled.as_ref().and_then(|u| {
         let [a, b] = u.inputs.map(|i| x[i]);
         #[allow(clippy::eq_op, reason = "NaN is the one value unequal to itself")]
         let numbers = a == a && b == b;
-        numbers
-            && u.own_code
-                .get(A::cell_of(a, &u.breaks[0]) * u.cells1 + A::cell_of(b, &u.breaks[1]))
-                .copied()
-                .unwrap_or(false)
+        let pair = A::cell_of(a, &u.breaks[0]) * u.cells1 + A::cell_of(b, &u.breaks[1]);
+        (numbers && u.own_code.get(pair).copied().unwrap_or(false)).then_some((u, pair))
     });
     s.w.clear();
     s.w.resize(sp.activations, A::zero());
@@ -414,10 +441,17 @@ pub fn evaluate_into<A: Arith>(
                         lo = lo.min(row.start);
                         hi = hi.max(end);
                     }
-                    match unrolled.and_then(|u| u.positions[o].as_deref()) {
-                        Some(positions) => {
+                    let lanes = unrolled.and_then(|(u, pair)| {
+                        Some((
+                            u.positions[o].as_deref()?,
+                            u.runs[o].as_ref()?,
+                            &u.pieces[pair][o],
+                        ))
+                    });
+                    match lanes {
+                        Some((positions, runs, pieces)) => {
                             y.resize(positions.len(), A::zero());
-                            A::lanes_centroid(y, positions)
+                            A::pieces_centroid(y, positions, w, pieces, runs)
                         }
                         None => A::centroid(y, xs, lo, hi, output.default),
                     }

@@ -338,6 +338,64 @@ pub fn lanes_centroid(sums: &[[F; 4]; 2]) -> F {
     ((m[0] + m[1]) + (m[2] + m[3])) / ((a[0] + a[1]) + (a[2] + a[3]))
 }
 
+/// [`lanes_centroid`] with the sums of closed-form runs (`runs`, `[moment, area]`, from
+/// [`run_sums`]) added after the lanes.
+#[inline(always)]
+pub fn lanes_runs_centroid(sums: &[[F; 4]; 2], runs: &[F; 2]) -> F {
+    let [m, a] = sums;
+    (((m[0] + m[1]) + (m[2] + m[3])) + runs[0]) / (((a[0] + a[1]) + (a[2] + a[3])) + runs[1])
+}
+
+/// A run's clip level: its slot's degree `w`, at most the row's maximum `peak` (so that
+/// the plateau at the maximum is the clip level whatever `w`).
+#[inline(always)]
+pub fn run_level(w: F, peak: F) -> F {
+    if w < peak { w } else { peak }
+}
+
+/// Where a run's clip starts (ends) at level `v`: the edge's line read backwards,
+/// `origin + (v - base) * inverse_slope`, clamped to `lo..=hi` (a NaN to `lo`) and
+/// truncated (`edge` is `[base, inverse_slope, origin, lo, hi]`).
+#[inline(always)]
+pub fn run_index(v: F, edge: [F; 5]) -> usize {
+    let [base, inverse_slope, origin, lo, hi] = edge;
+    let z = origin + (v - base) * inverse_slope;
+    let z = if z > hi {
+        hi
+    } else if z >= lo {
+        z
+    } else {
+        lo
+    };
+    z as usize
+}
+
+/// Adds a closed-form run's `[moment, area]` to `runs`: its samples `p..q` at the clip
+/// level `v` (their positions' sum the arithmetic series `n (x[p] + x[q - 1]) / 2`),
+/// the others its row, from the row's cumulative entries (`cumulative[j - start]`, see
+/// the generator's `RunTerm`) less the entries at the stretch's ends (`outer`: area and
+/// moment at its start, then at its end).
+#[inline(always)]
+#[allow(clippy::too_many_arguments, reason = "each argument a constant of the generated arm")]
+pub fn run_sums(
+    runs: &mut [F; 2],
+    v: F,
+    p: usize,
+    q: usize,
+    cumulative: &[[F; 2]],
+    start: usize,
+    outer: [F; 4],
+    x: &[F],
+) {
+    let n = (q - p) as F;
+    let before = cumulative[p - start];
+    let after = cumulative[q - start];
+    let last = if q > 0 { q - 1 } else { 0 };
+    let clip_x = 0.5 * n * (x[p] + x[last]);
+    runs[0] += ((before[1] - outer[1]) + v * clip_x) + (after[1] - outer[3]);
+    runs[1] += ((before[0] - outer[0]) + v * n) + (after[0] - outer[2]);
+}
+
 /// One step of a linear Takagi-Sugeno term: `acc + c x`.
 #[inline(always)]
 pub fn linear(acc: F, c: F, x: F) -> F {

@@ -9,7 +9,8 @@ use std::fmt::Write;
 
 use super::{CArith, Emitter, array_body};
 use crate::rust::plan::Method;
-use crate::rust::plan::sampled::{sampled_output, stretches};
+use crate::rust::plan::sampled::runs::{Piece, Run, RunIndex, RunTables, pieces, run_tables};
+use crate::rust::plan::sampled::sampled_output;
 use crate::rust::plan::unrolled::UnrolledPair;
 
 impl<A: CArith> Emitter<'_, A> {
@@ -47,6 +48,33 @@ impl<A: CArith> Emitter<'_, A> {
                 array_body::<A>(o, &row.values);
                 let _ = writeln!(o, "}};");
             }
+            let Method::Centroid { xs, .. } = &out.method else {
+                continue;
+            };
+            let runs = run_tables::<A>(&s, xs);
+            self.footprint.const_bytes += runs.elements() * size;
+            self.footprint.run_bytes += runs.elements() * size;
+            for (t, term) in runs.terms.iter().enumerate() {
+                let Some(term) = term else { continue };
+                let _ = writeln!(
+                    o,
+                    "/* `{}` is `{}`: area and moment of its row before each sample {}..={} up to \
+                     its peak, after it beyond the peak. */",
+                    out.name,
+                    out.terms[t].replace("*/", "* /"),
+                    term.start,
+                    term.end
+                );
+                let _ = writeln!(
+                    o,
+                    "static const F C{k}_{t}[{}][2] = {{",
+                    term.cumulative.len()
+                );
+                for c in &term.cumulative {
+                    let _ = writeln!(o, "    {{{}, {}}},", Self::lit(c[0]), Self::lit(c[1]));
+                }
+                let _ = writeln!(o, "}};");
+            }
         }
     }
 
@@ -60,13 +88,25 @@ impl<A: CArith> Emitter<'_, A> {
         pair: &UnrolledPair,
     ) -> Option<String> {
         let out = sampled_output(method, A::zero())?;
+        let Method::Centroid { xs, .. } = method else {
+            return None;
+        };
+        let runs = run_tables::<A>(&out, xs);
         let positions = if out.padded_positions.is_some() {
             format!("ZX{k}")
         } else {
             format!("X{k}")
         };
-        let mut s = format!("F l[8] = {{{}}};", Self::lit(A::zero()));
-        for stretch in stretches(&out, &pair.slots[k]) {
+        let mut s = format!("F l[8] = {{{0}}}; F c[2] = {{{0}}};", Self::lit(A::zero()));
+        for piece in pieces(&out, &runs, &pair.slots[k]) {
+            let stretch = match piece {
+                Piece::Lanes(stretch) => stretch,
+                Piece::Run(run) => {
+                    let statement = self.run_statement(k, &run, &runs, &positions);
+                    s.push_str(&statement);
+                    continue;
+                }
+            };
             let (lo, hi) = (stretch.samples.start, stretch.samples.end);
             let terms: Vec<(String, String)> = stretch
                 .slots
@@ -95,8 +135,44 @@ impl<A: CArith> Emitter<'_, A> {
             };
             let _ = write!(s, " {call}, &{positions}[{lo}], {}u);", hi - lo);
         }
-        let finish = self.call("lanes_centroid");
-        let _ = write!(s, " y[{k}] = {finish}(l);");
+        let finish = self.call("lanes_runs_centroid");
+        let _ = write!(s, " y[{k}] = {finish}(l, c);");
         Some(s)
+    }
+
+    /// A run's statements (the Rust emitter's `run_statement`): its clip level, its two
+    /// indices and its sums into `c`.
+    fn run_statement(
+        &mut self,
+        k: usize,
+        run: &Run<A::T>,
+        runs: &RunTables<A::T>,
+        positions: &str,
+    ) -> String {
+        let t = run.slot;
+        let term = runs.terms[t].as_ref().expect("a run's slot has its tables");
+        let bound = |j: usize| A::constant(j as f64).map_or_else(|_| format!("{j}"), Self::lit);
+        let mut index = |i: &RunIndex<A::T>| match *i {
+            RunIndex::Fixed(j) => format!("{j}u"),
+            RunIndex::Edge { edge, lo, hi } => format!(
+                "{}(v, {}, {}, {}, {}, {})",
+                self.call("run_index"),
+                Self::lit(edge.base),
+                Self::lit(edge.inverse_slope),
+                Self::lit(edge.origin),
+                bound(lo),
+                bound(hi)
+            ),
+        };
+        let (p, q) = (index(&run.clip_start), index(&run.clip_end));
+        let outer: Vec<String> = run.outer.iter().map(|&v| Self::lit(v)).collect();
+        let level = self.call("run_level");
+        let sums = self.call("run_sums");
+        format!(
+            " {{ const F v = {level}(w{k}_{t}, {}); const F o[4] = {{{}}}; {sums}(c, v, {p}, {q}, C{k}_{t}, {}u, o, {positions}); }}",
+            Self::lit(term.peak),
+            outer.join(", "),
+            term.start
+        )
     }
 }

@@ -1,14 +1,18 @@
 //! Prints the unrolled path's sampled centroids ([`crate::rust::plan::sampled`]) as Rust:
 //! each output's padded rows (`Z{k}_{t}`, and `ZX{k}`, the positions padded, when the
-//! resolution is not a multiple of four), and per pair and output one `rt::lanes_min`
-//! call per stretch of samples with the stretch's rows and degrees, then
-//! `rt::lanes_centroid`. (The per-cell path, hence this, exists for the float types only.)
+//! resolution is not a multiple of four) and the cumulative sums of the rows that runs
+//! read (`C{k}_{t}`), and per pair and output one piece per stretch of samples
+//! ([`crate::rust::plan::sampled::runs::pieces`]): an `rt::lanes_min` call with the
+//! stretch's rows and degrees, or a closed-form run (`rt::run_level`, `rt::run_index`,
+//! `rt::run_sums`), then `rt::lanes_runs_centroid`. (The per-cell path, hence this, exists
+//! for the float types only.)
 
 use std::fmt::Write;
 
 use super::{Footprint, array_body};
 use crate::rust::arith::Arith;
-use crate::rust::plan::sampled::{SampledOutput, sampled_output, stretches};
+use crate::rust::plan::sampled::runs::{Edge, Piece, Run, RunIndex, RunTables, pieces, run_tables};
+use crate::rust::plan::sampled::{SampledOutput, sampled_output};
 use crate::rust::plan::unrolled::UnrolledPair;
 use crate::rust::plan::{Method, Plan};
 
@@ -44,6 +48,26 @@ pub fn tables<A: Arith>(plan: &Plan<A::T>, size: usize, footprint: &mut Footprin
             array_body::<A>(&mut o, &row.values);
             let _ = writeln!(o, "];");
         }
+        let Method::Centroid { xs, .. } = &out.method else {
+            continue;
+        };
+        let runs = run_tables::<A>(&s, xs);
+        footprint.const_bytes += runs.elements() * size;
+        footprint.run_bytes += runs.elements() * size;
+        for (t, term) in runs.terms.iter().enumerate() {
+            let Some(term) = term else { continue };
+            let _ = writeln!(
+                o,
+                "/// `{}` term {t}: `[area, moment]` of its row before each sample {}..={} up to its \
+                 peak, after it beyond the peak.",
+                out.name, term.start, term.end
+            );
+            let _ = writeln!(o, "const C{k}_{t}: [[F; 2]; {}] = [", term.cumulative.len());
+            for c in &term.cumulative {
+                let _ = writeln!(o, "    [{}, {}],", A::literal(c[0]), A::literal(c[1]));
+            }
+            let _ = writeln!(o, "];");
+        }
     }
     o
 }
@@ -52,18 +76,35 @@ pub fn tables<A: Arith>(plan: &Plan<A::T>, size: usize, footprint: &mut Footprin
 /// samples the pair's slots cover; `None` when the output's method has no lane-wise form.
 pub fn slot_sums<A: Arith>(k: usize, method: &Method<A::T>, pair: &UnrolledPair) -> Option<String> {
     let out = sampled_output(method, A::zero())?;
-    Some(sums(k, &out, pair))
+    let Method::Centroid { xs, .. } = method else {
+        return None;
+    };
+    let runs = run_tables::<A>(&out, xs);
+    Some(sums::<A>(k, &out, &runs, pair))
 }
 
-/// The lane-wise statements and the centroid (see [`slot_sums`]).
-fn sums<T>(k: usize, out: &SampledOutput<T>, pair: &UnrolledPair) -> String {
+/// The pieces' statements and the centroid (see [`slot_sums`]).
+fn sums<A: Arith>(
+    k: usize,
+    out: &SampledOutput<A::T>,
+    runs: &RunTables<A::T>,
+    pair: &UnrolledPair,
+) -> String {
     let positions = if out.padded_positions.is_some() {
         format!("ZX{k}")
     } else {
         format!("X{k}")
     };
-    let mut s = String::from("let mut l: [[F; 4]; 2] = [[0.0; 4]; 2];");
-    for stretch in stretches(out, &pair.slots[k]) {
+    let mut s =
+        String::from("let mut l: [[F; 4]; 2] = [[0.0; 4]; 2]; let mut c: [F; 2] = [0.0; 2];");
+    for piece in pieces(out, runs, &pair.slots[k]) {
+        let stretch = match piece {
+            Piece::Lanes(stretch) => stretch,
+            Piece::Run(run) => {
+                s.push_str(&run_statement::<A>(k, &run, runs, &positions));
+                continue;
+            }
+        };
         let (lo, hi) = (stretch.samples.start, stretch.samples.end);
         let mut rows = Vec::new();
         let mut degrees = Vec::new();
@@ -79,6 +120,45 @@ fn sums<T>(k: usize, out: &SampledOutput<T>, pair: &UnrolledPair) -> String {
             degrees.join(", ")
         );
     }
-    s.push_str(" rt::lanes_centroid(&l)");
+    s.push_str(" rt::lanes_runs_centroid(&l, &c)");
     s
+}
+
+/// A run's statements: its clip level, its two indices and its sums into `c`.
+fn run_statement<A: Arith>(
+    k: usize,
+    run: &Run<A::T>,
+    runs: &RunTables<A::T>,
+    positions: &str,
+) -> String {
+    let t = run.slot;
+    let term = runs.terms[t].as_ref().expect("a run's slot has its tables");
+    let index = |i: &RunIndex<A::T>| match *i {
+        RunIndex::Fixed(j) => j.to_string(),
+        RunIndex::Edge { edge, lo, hi } => {
+            format!("rt::run_index(v, {})", edge_literal::<A>(edge, lo, hi))
+        }
+    };
+    let outer: Vec<String> = run.outer.iter().map(|&v| A::literal(v)).collect();
+    format!(
+        " {{ let v = rt::run_level(w{k}_{t}, {}); let p = {}; let q = {}; rt::run_sums(&mut c, v, p, q, &C{k}_{t}, {}, [{}], &{positions}); }}",
+        A::literal(term.peak),
+        index(&run.clip_start),
+        index(&run.clip_end),
+        term.start,
+        outer.join(", ")
+    )
+}
+
+/// An edge and its clamp as `rt::run_index`'s array.
+fn edge_literal<A: Arith>(edge: Edge<A::T>, lo: usize, hi: usize) -> String {
+    let bound = |j: usize| A::constant(j as f64).map_or_else(|_| j.to_string(), A::literal);
+    format!(
+        "[{}, {}, {}, {}, {}]",
+        A::literal(edge.base),
+        A::literal(edge.inverse_slope),
+        A::literal(edge.origin),
+        bound(lo),
+        bound(hi)
+    )
 }

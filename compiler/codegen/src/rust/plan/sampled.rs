@@ -18,6 +18,8 @@
 
 use std::ops::Range;
 
+pub mod runs;
+
 use super::Method;
 use fcl_runtime::fuzzy::TNorm;
 
