@@ -728,7 +728,7 @@ pub(crate) fn header(
         );
     }
     let _ = writeln!(h, "//          rounded up to two digits:");
-    let proven = proven_bounds(system, o);
+    let proven = proven_bounds(system, o, &p.typed);
     if proven.iter().all(Option::is_none) {
         let b: Vec<String> = system
             .outputs
@@ -752,8 +752,16 @@ pub(crate) fn header(
                 Some(p) => writeln!(
                     h,
                     "//          {} <= {e:e} measured, <= {:e} proven (its {} samples' sums in any \
-                     order), <= {:e} by the engine's contract (SAMPLED_SUMS_BOUND)",
-                    v.name, p.proof, p.resolution, p.contract
+                     order{}), <= {:e} by the engine's contract (SAMPLED_SUMS_BOUND)",
+                    v.name,
+                    p.proof,
+                    p.resolution,
+                    if p.runs {
+                        ", and its closed-form runs"
+                    } else {
+                        ""
+                    },
+                    p.contract
                 ),
                 None => writeln!(h, "//          {} <= {e:e} measured", v.name),
             };
@@ -804,24 +812,38 @@ pub(crate) fn header(
 struct ProvenBound {
     /// The output's samples.
     resolution: usize,
-    /// The proven bound against the engine ([`proven::sums_bound`]).
+    /// The proven bound against the engine ([`proven::sums_bound`], or
+    /// [`proven::runs_bound`] when the unrolled code sums some stretches in closed form).
     proof: f64,
+    /// Whether the unrolled code sums closed-form runs for the output.
+    runs: bool,
     /// The engine's contract: `SAMPLED_SUMS_BOUND` of the output's scale.
     contract: f64,
 }
 
 /// Per output, its [`ProvenBound`], `None` for every output that has none.
-fn proven_bounds(system: &FuzzySystem, o: &RustOptions) -> Vec<Option<ProvenBound>> {
+fn proven_bounds(system: &FuzzySystem, o: &RustOptions, typed: &Typed) -> Vec<Option<ProvenBound>> {
     let proves = o.number == NumberType::F64 && matches!(o.strategy, Strategy::Exact);
+    let plan = match typed {
+        Typed::F64(Program::Exact(plan)) => Some(plan),
+        _ => None,
+    };
     system
         .outputs
         .iter()
-        .map(|v| match v.defuzzifier {
+        .enumerate()
+        .map(|(k, v)| match v.defuzzifier {
             Defuzzifier::Centroid { resolution } if proves => {
                 let scale = v.min.abs().max(v.max.abs());
+                let runs = plan.and_then(|plan| plan::sampled::runs::runs_proof(plan, k));
+                let proof = match runs {
+                    Some(r) => proven::runs_bound(resolution, scale, r),
+                    None => proven::sums_bound(resolution, scale),
+                };
                 Some(ProvenBound {
                     resolution,
-                    proof: round_up(proven::sums_bound(resolution, scale)),
+                    proof: round_up(proof),
+                    runs: runs.is_some(),
                     contract: round_up(fcl_runtime::fuzzy::SAMPLED_SUMS_BOUND * scale),
                 })
             }

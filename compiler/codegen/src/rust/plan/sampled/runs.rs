@@ -15,18 +15,30 @@
 
 use std::ops::Range;
 
-use super::{SampledOutput, Stretch, stretches};
-use crate::rust::arith::Arith;
+use super::super::cells::CellForm;
+use super::super::unrolled::unrolled_pairs;
+use super::super::{Method, Plan};
+use super::{SampledOutput, Stretch, sampled_output, stretches};
+use crate::rust::arith::{Arith, F64};
+use crate::rust::proven::RunsProof;
 
 /// Shortest stretch summed in closed form: below it the lane-wise sums of its one or two
 /// groups cost about what the two indices and four table reads do.
 pub const MIN_RUN_SAMPLES: usize = 8;
 
-/// Largest [`RunTerm::misassignment`] a row may have to be summed in closed form.
-const MAX_MISASSIGNMENT: f64 = 1e-9;
+/// Largest [`RunTerm::misassignment`] a row may have to be summed in closed form, in units
+/// of the number type's unit roundoff (about 1.2e-10 in `f64`, 0.06 in `f32`).
+const MAX_MISASSIGNMENT_UNITS: f64 = (1u64 << 20) as f64;
 
-/// The unit roundoff of `f64`.
-const UNIT_ROUNDOFF: f64 = f64::EPSILON / 2.0;
+/// The unit roundoff of `A`'s number type: the largest power of two `u` for which `1 + u`
+/// rounds to 1 (`2^-53` in `f64`, `2^-24` in `f32`).
+fn unit_roundoff<A: Arith>() -> f64 {
+    let mut u = 0.5;
+    while u > f64::EPSILON / 4.0 && A::constant(1.0 + u).is_ok_and(|v| A::real(v) != 1.0) {
+        u /= 2.0;
+    }
+    u
+}
 
 /// An edge's straight line read backwards: the first sample at or beyond the clip level
 /// `v` is `origin + (v - base) * inverse_slope`, truncated, within the clamp the piece
@@ -132,11 +144,12 @@ fn run_term<A: Arith>(first: usize, values: &[f64], xs: &[f64]) -> Option<RunTer
     let (start, end) = (first + lo, first + hi);
     let rise_samples: Vec<(usize, f64)> = (0..k).map(|j| (start + j, v[j])).collect();
     let fall_samples: Vec<(usize, f64)> = (k2 + 1..v.len()).map(|j| (start + j, v[j])).collect();
-    let rise = edge::<A>(&rise_samples, (start + k, peak), true)?;
-    let fall = edge::<A>(&fall_samples, (start + k2, peak), false)?;
+    let unit = unit_roundoff::<A>();
+    let rise = edge::<A>(&rise_samples, (start + k, peak), true, unit)?;
+    let fall = edge::<A>(&fall_samples, (start + k2, peak), false, unit)?;
     let misassignment = rise.map_or(0.0, |e| e.1) + fall.map_or(0.0, |e| e.1);
     let error = rise.map_or(0.0, |e| e.2).max(fall.map_or(0.0, |e| e.2));
-    if misassignment > MAX_MISASSIGNMENT {
+    if misassignment > MAX_MISASSIGNMENT_UNITS * unit {
         return None;
     }
     let mut cumulative = vec![[0.0f64; 2]; v.len() + 1];
@@ -168,8 +181,9 @@ fn run_term<A: Arith>(first: usize, values: &[f64], xs: &[f64]) -> Option<RunTer
 }
 
 /// An edge's line (through its end samples, or through its one sample and the peak),
-/// its misassignment term and its error (see [`RunTerm`]); `Ok(None)`-like `Some(None)`
-/// for an edge without samples, `None` when the line cannot serve.
+/// its misassignment term and its error (see [`RunTerm`]) with the number type's unit
+/// roundoff `unit`: `Some(None)` for an edge without samples, `None` when the line cannot
+/// serve.
 #[allow(
     clippy::type_complexity,
     reason = "a private triple, named at its one use"
@@ -178,6 +192,7 @@ fn edge<A: Arith>(
     samples: &[(usize, f64)],
     peak: (usize, f64),
     rising: bool,
+    unit: f64,
 ) -> Option<Option<(Edge<A::T>, f64, f64)>> {
     let (Some(&first), Some(&last)) = (samples.first(), samples.last()) else {
         return Some(None);
@@ -201,11 +216,11 @@ fn edge<A: Arith>(
         .iter()
         .map(|&(i, v)| {
             let l = bf + (i as f64 - a.0 as f64) / kf;
-            (v - l).abs() + 4.0 * UNIT_ROUNDOFF * (v.abs() + l.abs() + bf.abs())
+            (v - l).abs() + 4.0 * unit * (v.abs() + l.abs() + bf.abs())
         })
         .fold(0.0, f64::max);
     // The index's own rounding, as a level: 3u (V |κ| + i + 2) / |κ|.
-    let index = 3.0 * UNIT_ROUNDOFF * (peak.1 + (peak.0.max(last.0) as f64 + 2.0) / kf.abs());
+    let index = 3.0 * unit * (peak.1 + (peak.0.max(last.0) as f64 + 2.0) / kf.abs());
     let error = fit + index;
     let smallest = samples.iter().map(|s| s.1).fold(f64::INFINITY, f64::min);
     if smallest <= 2.0 * error {
@@ -332,6 +347,37 @@ fn run<T: Copy>(slot: usize, term: &RunTerm<T>, samples: Range<usize>) -> Run<T>
     }
 }
 
+/// What the proven bound needs of output `k`'s runs in `plan`'s unrolled pairs
+/// ([`crate::rust::proven::runs_bound`]); `None` when no pair sums a run for it.
+pub fn runs_proof(plan: &Plan<f64>, k: usize) -> Option<RunsProof> {
+    let cells = plan.cells.as_deref()?;
+    if cells.form != CellForm::Unrolled {
+        return None;
+    }
+    let out = &plan.outputs.get(k)?.method;
+    let s = sampled_output(out, 0.0)?;
+    let Method::Centroid { xs, .. } = out else {
+        return None;
+    };
+    let tables = run_tables::<F64>(&s, xs);
+    let runs_per_pair = unrolled_pairs(cells, plan.outputs.len())
+        .iter()
+        .map(|p| {
+            pieces(&s, &tables, &p.slots[k])
+                .iter()
+                .filter(|piece| matches!(piece, Piece::Run(_)))
+                .count()
+        })
+        .max()
+        .filter(|&r| r > 0)?;
+    let terms = tables.terms.iter().flatten();
+    Some(RunsProof {
+        misassignment: terms.clone().map(|t| t.misassignment).sum(),
+        longest_edge: terms.map(|t| t.longest_edge).max().unwrap_or(1),
+        runs_per_pair,
+    })
+}
+
 /// Every run of `out`'s pieces over the pairs' slot sets, for tests.
 #[cfg(test)]
 fn all_runs<T: Copy>(out: &SampledOutput<T>, runs: &RunTables<T>, slots: &[usize]) -> usize {
@@ -350,7 +396,8 @@ mod tests {
     use fcl_runtime::fuzzy::TNorm;
 
     /// A triangle sampled at midpoints: rising, one peak, falling; the runs split where
-    /// one slot alone covers, and the index lands on the sample the comparison picks.
+    /// one slot alone covers, and the index lands on the sample the comparison picks but
+    /// within the row's error of the level.
     #[test]
     fn a_triangle_row_is_a_run_with_exact_indices() {
         let n = 40;
@@ -375,7 +422,9 @@ mod tests {
         let Piece::Run(run) = &pieces(&out, &tables, &[0])[0] else {
             panic!("a run")
         };
-        for w in [0.05, 0.3, 0.5, 0.77, 0.999] {
+        for degree in [0.05f64, 0.3, 0.5, 0.77, 0.999, 0.0, 2.0] {
+            // The level: at most the maximum, whose samples it then leaves as they are.
+            let w = degree.min(term.peak);
             let at = |i: &RunIndex<f64>| match *i {
                 RunIndex::Fixed(s) => s,
                 RunIndex::Edge { edge, lo, hi } => {
@@ -385,8 +434,14 @@ mod tests {
             };
             let (p, q) = (at(&run.clip_start), at(&run.clip_end));
             for (i, &v) in values.iter().enumerate().take(end).skip(start) {
+                // The line may put a sample on the wrong side only within the row's
+                // error of the level.
                 let clipped = (p..q).contains(&i);
-                assert_eq!(clipped, v >= w, "sample {i} ({v}) at {w}: clip {p}..{q}");
+                assert!(
+                    clipped == (v >= w) || (v - w).abs() <= term.error,
+                    "sample {i} ({v}) at {w}: clip {p}..{q}, error {:e}",
+                    term.error
+                );
             }
         }
     }
