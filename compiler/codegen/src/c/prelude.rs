@@ -397,8 +397,9 @@ static F rt_run_level(F w, F peak) { return w < peak ? w : peak; }
         name: "run_index",
         deps: &[],
         code: "/* Where a run's clip starts (ends) at level v: origin + (v - base) * inverse_slope,
-   clamped to lo..hi (NaN to lo) before it is truncated, so the conversion is defined. */
-static uint32_t rt_run_index(F v, F base, F inverse_slope, F origin, F lo, F hi) {
+   clamped to lo..hi (NaN to lo) before it is truncated, so the conversion is defined.
+   inline, as rt_run_sums: gcc 12 -O2 then folds the constants of each call. */
+static inline uint32_t rt_run_index(F v, F base, F inverse_slope, F origin, F lo, F hi) {
     const F z = origin + (v - base) * inverse_slope;
     return (uint32_t)(z > hi ? hi : (z >= lo ? z : lo));
 }
@@ -410,8 +411,10 @@ static uint32_t rt_run_index(F v, F base, F inverse_slope, F origin, F lo, F hi)
         code: "/* Adds a closed-form run's moment and area to r: samples p..q at level v (their
    positions' sum n (x[p] + x[q - 1]) / 2), the others the row, from its cumulative
    entries c[j - start] (area, moment) less the entries at the stretch's ends (o: area
-   and moment at its start, then at its end), as the Rust module's rt::run_sums. */
-static void rt_run_sums(F r[2], F v, uint32_t p, uint32_t q, const F (*c)[2], uint32_t start,
+   and moment at its start, then at its end), as the Rust module's rt::run_sums. inline:
+   gcc 12 -O2 did not inline it otherwise, and inlined it takes 8 % fewer instructions
+   and less code on the paper's system (BENCHMARKS.md). */
+static inline void rt_run_sums(F r[2], F v, uint32_t p, uint32_t q, const F (*c)[2], uint32_t start,
                         const F o[4], const F *x) {
     const F n = (F)(q - p);
     const F *before = c[p - start];

@@ -387,11 +387,13 @@ pub fn run_sums(
     outer: [F; 4],
     x: &[F],
 ) {
-    let n = (q - p) as F;
-    let before = cumulative[p - start];
-    let after = cumulative[q - start];
-    let last = if q > 0 { q - 1 } else { 0 };
-    let clip_x = 0.5 * n * (x[p] + x[last]);
+    // The indices lie in the tables by construction (the generator's clamps); `get`
+    // keeps the module free of panic paths all the same.
+    let n = q.saturating_sub(p) as F;
+    let entry = |j: usize| cumulative.get(j.wrapping_sub(start)).copied().unwrap_or([0.0; 2]);
+    let (before, after) = (entry(p), entry(q));
+    let at = |i: usize| x.get(i).copied().unwrap_or(0.0);
+    let clip_x = 0.5 * n * (at(p) + at(q.saturating_sub(1)));
     runs[0] += ((before[1] - outer[1]) + v * clip_x) + (after[1] - outer[3]);
     runs[1] += ((before[0] - outer[0]) + v * n) + (after[0] - outer[2]);
 }

@@ -21,9 +21,9 @@
 //! samples either, and [`runs_bound`] is their figure. Against the exact sums of the
 //! engine's samples the generated `Â` and `M̂` differ by, relative to `A` and to `X A`:
 //! - the samples the line's index puts on the wrong side of the clip: each within the
-//!   row's `error` of the level and at least its edge's smallest sample less that error,
-//!   so together at most `μ A` (`μ` the output's terms' `misassignment`, summed), `μ X A`
-//!   in the moment;
+//!   row's `error` of the level, which is then at least the sample less that error, so
+//!   that the aggregate's area is at least the slot's row clipped there; together at
+//!   most `μ A` (`μ` the output's terms' `misassignment`, summed), `μ X A` in the moment;
 //! - the lane-wise pieces' sums: `γ_n`, as above;
 //! - per run, two differences of cumulative sums (built in sample order, `γ_L` each,
 //!   `L` the longest edge plus one), each over samples `i` of the slot's edge below the

@@ -95,9 +95,16 @@ fn sums<A: Arith>(
     } else {
         format!("X{k}")
     };
-    let mut s =
-        String::from("let mut l: [[F; 4]; 2] = [[0.0; 4]; 2]; let mut c: [F; 2] = [0.0; 2];");
-    for piece in pieces(out, runs, &pair.slots[k]) {
+    let pieces = pieces(out, runs, &pair.slots[k]);
+    let is_run = |p: &Piece<A::T>| matches!(p, Piece::Run(_));
+    // Only the sums a piece adds to are mutable (no `unused_mut` in the module).
+    let mutable = |m: bool| if m { "mut " } else { "" };
+    let mut s = format!(
+        "let {}l: [[F; 4]; 2] = [[0.0; 4]; 2]; let {}c: [F; 2] = [0.0; 2];",
+        mutable(!pieces.iter().all(is_run)),
+        mutable(pieces.iter().any(is_run))
+    );
+    for piece in pieces {
         let stretch = match piece {
             Piece::Lanes(stretch) => stretch,
             Piece::Run(run) => {

@@ -9,8 +9,9 @@
 //! wrong side, which the proven bound counts, `rust/proven.rs`).
 //!
 //! A row takes this form only where the line predicts it well: finite, non-negative,
-//! unimodal samples, each edge within a small fraction of its smallest sample of the
-//! line ([`RunTerm::misassignment`]); other rows, and stretches that two slots cover,
+//! unimodal samples, each edge so close to its line that a misplaced sample changes the
+//! area by a tiny fraction ([`RunTerm::misassignment`]); other rows, and stretches that
+//! two slots cover,
 //! keep the lane-wise sums ([`super::stretches`]).
 
 use std::ops::Range;
@@ -76,9 +77,10 @@ pub struct RunTerm<T> {
     /// on the plateau between (never read), summed in sample order in `f64`.
     pub cumulative: Vec<[T; 2]>,
     /// Per edge, the most samples within [`RunTerm::error`] of one level, times that
-    /// error, over the edge's smallest sample less the error, summed over both edges:
-    /// a bound on the relative change of the aggregate's area from samples the line puts
-    /// on the wrong side of the clip (see `rust/proven.rs`).
+    /// error, over the least area of the row clipped at a level such a sample can have
+    /// (its value less the error), summed over both edges: a bound on the relative change
+    /// of the aggregate's area from samples the line puts on the wrong side of the clip
+    /// (see `rust/proven.rs`).
     pub misassignment: f64,
     /// The largest distance from a sample to the level at which the line's index puts it
     /// on the other side of the clip, in membership.
@@ -145,8 +147,8 @@ fn run_term<A: Arith>(first: usize, values: &[f64], xs: &[f64]) -> Option<RunTer
     let rise_samples: Vec<(usize, f64)> = (0..k).map(|j| (start + j, v[j])).collect();
     let fall_samples: Vec<(usize, f64)> = (k2 + 1..v.len()).map(|j| (start + j, v[j])).collect();
     let unit = unit_roundoff::<A>();
-    let rise = edge::<A>(&rise_samples, (start + k, peak), true, unit)?;
-    let fall = edge::<A>(&fall_samples, (start + k2, peak), false, unit)?;
+    let rise = edge::<A>(&rise_samples, v, (start + k, peak), true, unit)?;
+    let fall = edge::<A>(&fall_samples, v, (start + k2, peak), false, unit)?;
     let misassignment = rise.map_or(0.0, |e| e.1) + fall.map_or(0.0, |e| e.1);
     let error = rise.map_or(0.0, |e| e.2).max(fall.map_or(0.0, |e| e.2));
     if misassignment > MAX_MISASSIGNMENT_UNITS * unit {
@@ -190,6 +192,7 @@ fn run_term<A: Arith>(first: usize, values: &[f64], xs: &[f64]) -> Option<RunTer
 )]
 fn edge<A: Arith>(
     samples: &[(usize, f64)],
+    row: &[f64],
     peak: (usize, f64),
     rising: bool,
     unit: f64,
@@ -236,7 +239,15 @@ fn edge<A: Arith>(
         }
         most = most.max(i - j + 1);
     }
-    let misassignment = most as f64 * error / (smallest - error);
+    // A sample put on the wrong side lies within `error` of the level `v`, so `v` is at
+    // least its value less the error, and the aggregate's area at least the slot's row
+    // clipped there: `Σ_j min(row[j], v)`, smallest at the edge's smallest candidate.
+    let area = |level: f64| row.iter().map(|&r| r.min(level)).sum::<f64>();
+    let least = samples
+        .iter()
+        .map(|s| area(s.1 - error))
+        .fold(f64::INFINITY, f64::min);
+    let misassignment = most as f64 * error / (least * (1.0 - 2.0 * row.len() as f64 * unit));
     Some(Some((
         Edge {
             base,
