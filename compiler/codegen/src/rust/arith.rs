@@ -382,6 +382,7 @@ macro_rules! float_arith {
                                         lo as $t,
                                         hi as $t,
                                     ],
+                                    [lo, hi],
                                 ),
                             };
                             let (p, q) = (index(&run.clip_start), index(&run.clip_end));

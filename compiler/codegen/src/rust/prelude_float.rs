@@ -355,9 +355,11 @@ pub fn run_level(w: F, peak: F) -> F {
 
 /// Where a run's clip starts (ends) at level `v`: the edge's line read backwards,
 /// `origin + (v - base) * inverse_slope`, clamped to `lo..=hi` (a NaN to `lo`) and
-/// truncated (`edge` is `[base, inverse_slope, origin, lo, hi]`).
+/// truncated (`edge` is `[base, inverse_slope, origin, lo, hi]`), then clamped again as
+/// an integer (`range`, the same bounds: a no-op that tells the compiler the index's
+/// range, so that the table reads need no bounds check).
 #[inline(always)]
-pub fn run_index(v: F, edge: [F; 5]) -> usize {
+pub fn run_index(v: F, edge: [F; 5], range: [usize; 2]) -> usize {
     let [base, inverse_slope, origin, lo, hi] = edge;
     let z = origin + (v - base) * inverse_slope;
     let z = if z > hi {
@@ -367,7 +369,7 @@ pub fn run_index(v: F, edge: [F; 5]) -> usize {
     } else {
         lo
     };
-    z as usize
+    (z as usize).clamp(range[0], range[1])
 }
 
 /// Adds a closed-form run's `[moment, area]` to `runs`: its samples `p..q` at the clip
@@ -387,13 +389,11 @@ pub fn run_sums(
     outer: [F; 4],
     x: &[F],
 ) {
-    // The indices lie in the tables by construction (the generator's clamps); `get`
-    // keeps the module free of panic paths all the same.
+    // The indices lie in the tables by construction (the generator's clamps, which
+    // `run_index` repeats in integers so that the compiler drops the bounds checks).
     let n = q.saturating_sub(p) as F;
-    let entry = |j: usize| cumulative.get(j.wrapping_sub(start)).copied().unwrap_or([0.0; 2]);
-    let (before, after) = (entry(p), entry(q));
-    let at = |i: usize| x.get(i).copied().unwrap_or(0.0);
-    let clip_x = 0.5 * n * (at(p) + at(q.saturating_sub(1)));
+    let (before, after) = (cumulative[p - start], cumulative[q - start]);
+    let clip_x = 0.5 * n * (x[p] + x[q.saturating_sub(1)]);
     runs[0] += ((before[1] - outer[1]) + v * clip_x) + (after[1] - outer[3]);
     runs[1] += ((before[0] - outer[0]) + v * n) + (after[0] - outer[2]);
 }

@@ -143,7 +143,10 @@ fn run_statement<A: Arith>(
     let index = |i: &RunIndex<A::T>| match *i {
         RunIndex::Fixed(j) => j.to_string(),
         RunIndex::Edge { edge, lo, hi } => {
-            format!("rt::run_index(v, {})", edge_literal::<A>(edge, lo, hi))
+            format!(
+                "rt::run_index(v, {}, [{lo}, {hi}])",
+                edge_literal::<A>(edge, lo, hi)
+            )
         }
     };
     let outer: Vec<String> = run.outer.iter().map(|&v| A::literal(v)).collect();
