@@ -202,9 +202,9 @@ enum Runner<T> {
 }
 
 impl<T: Copy + Default> Runner<T> {
-    fn of(p: Program<T>) -> Runner<T> {
+    fn of<A: Arith<T = T>>(p: Program<T>) -> Runner<T> {
         match p {
-            Program::Exact(plan) => Runner::Exact(model::Specialised::new(plan)),
+            Program::Exact(plan) => Runner::Exact(model::Specialised::new::<A>(plan)),
             Program::Table(t) => Runner::Table(t),
         }
     }
@@ -445,18 +445,18 @@ pub(crate) fn prepare(
     let (typed, model) = match options.number {
         NumberType::F64 => (
             Typed::F64(program.clone()),
-            ModelKind::F64(Runner::of(program)),
+            ModelKind::F64(Runner::of::<F64>(program)),
         ),
         NumberType::F32 => {
             let p = map_program(&program, &|v| F32::constant(v))?;
-            (Typed::F32(p.clone()), ModelKind::F32(Runner::of(p)))
+            (Typed::F32(p.clone()), ModelKind::F32(Runner::of::<F32>(p)))
         }
         NumberType::Q16_16 | NumberType::Q15 => {
             let program = fixed_exact_centroids(program, options.number)?;
             let p = map_program(&program, &Fixed::constant)?;
             (
                 Typed::Fixed(p.clone()),
-                ModelKind::Fixed(Runner::of(p), io.clone()),
+                ModelKind::Fixed(Runner::of::<Fixed>(p), io.clone()),
             )
         }
     };
@@ -728,7 +728,7 @@ pub(crate) fn header(
         );
     }
     let _ = writeln!(h, "//          rounded up to two digits:");
-    let proven = proven_bounds(system, o);
+    let proven = proven_bounds(system, o, &p.typed);
     if proven.iter().all(Option::is_none) {
         let b: Vec<String> = system
             .outputs
@@ -752,8 +752,16 @@ pub(crate) fn header(
                 Some(p) => writeln!(
                     h,
                     "//          {} <= {e:e} measured, <= {:e} proven (its {} samples' sums in any \
-                     order), <= {:e} by the engine's contract (SAMPLED_SUMS_BOUND)",
-                    v.name, p.proof, p.resolution, p.contract
+                     order{}), <= {:e} by the engine's contract (SAMPLED_SUMS_BOUND)",
+                    v.name,
+                    p.proof,
+                    p.resolution,
+                    if p.runs {
+                        ", and its closed-form runs"
+                    } else {
+                        ""
+                    },
+                    p.contract
                 ),
                 None => writeln!(h, "//          {} <= {e:e} measured", v.name),
             };
@@ -771,6 +779,13 @@ pub(crate) fn header(
                 format!(
                     ", {} the padded sample rows of its lane-wise sums",
                     fp.lane_bytes
+                )
+            } else {
+                String::new()
+            } + &if fp.run_bytes > 0 {
+                format!(
+                    ", {} the cumulative sums of its closed-form runs",
+                    fp.run_bytes
                 )
             } else {
                 String::new()
@@ -797,24 +812,38 @@ pub(crate) fn header(
 struct ProvenBound {
     /// The output's samples.
     resolution: usize,
-    /// The proven bound against the engine ([`proven::sums_bound`]).
+    /// The proven bound against the engine ([`proven::sums_bound`], or
+    /// [`proven::runs_bound`] when the unrolled code sums some stretches in closed form).
     proof: f64,
+    /// Whether the unrolled code sums closed-form runs for the output.
+    runs: bool,
     /// The engine's contract: `SAMPLED_SUMS_BOUND` of the output's scale.
     contract: f64,
 }
 
 /// Per output, its [`ProvenBound`], `None` for every output that has none.
-fn proven_bounds(system: &FuzzySystem, o: &RustOptions) -> Vec<Option<ProvenBound>> {
+fn proven_bounds(system: &FuzzySystem, o: &RustOptions, typed: &Typed) -> Vec<Option<ProvenBound>> {
     let proves = o.number == NumberType::F64 && matches!(o.strategy, Strategy::Exact);
+    let plan = match typed {
+        Typed::F64(Program::Exact(plan)) => Some(plan),
+        _ => None,
+    };
     system
         .outputs
         .iter()
-        .map(|v| match v.defuzzifier {
+        .enumerate()
+        .map(|(k, v)| match v.defuzzifier {
             Defuzzifier::Centroid { resolution } if proves => {
                 let scale = v.min.abs().max(v.max.abs());
+                let runs = plan.and_then(|plan| plan::sampled::runs::runs_proof(plan, k));
+                let proof = match runs {
+                    Some(r) => proven::runs_bound(resolution, scale, r),
+                    None => proven::sums_bound(resolution, scale),
+                };
                 Some(ProvenBound {
                     resolution,
-                    proof: round_up(proven::sums_bound(resolution, scale)),
+                    proof: round_up(proof),
+                    runs: runs.is_some(),
                     contract: round_up(fcl_runtime::fuzzy::SAMPLED_SUMS_BOUND * scale),
                 })
             }
