@@ -158,9 +158,7 @@ fn tune(args: &Args) -> Result<ExitCode, Failure> {
         let report = report(
             &spec, &outcome, &values, &status, &targets, feasible, elapsed,
         );
-        let text = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())? + "\n";
-        report_out.write(text.as_bytes())?;
-        STDERR.say(&format!("wrote {}", report_out.path().display()));
+        write_report(report_out, &report)?;
     }
     if feasible {
         Ok(ExitCode::SUCCESS)
@@ -311,6 +309,15 @@ fn solve_with_progress(problem: &ExperimentProblem, spec: &TuneSpec) -> Result<O
     .map_err(|e| e.to_string())?;
     bar.finish_and_clear();
     Ok(outcome)
+}
+
+/// Writes a JSON report (pretty-printed, ending in a newline) and says where: one format
+/// for every kind of run (a TUNE block, a rule-table search, a COMPARE block).
+fn write_report(out: &Destination, report: &serde_json::Value) -> Result<(), String> {
+    let text = serde_json::to_string_pretty(report).map_err(|e| e.to_string())? + "\n";
+    out.write(text.as_bytes())?;
+    STDERR.say(&format!("wrote {}", out.path().display()));
+    Ok(())
 }
 
 /// The objective per iteration, as SVG.

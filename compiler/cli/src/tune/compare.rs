@@ -121,9 +121,7 @@ pub fn compare(
     STDERR.say(&format!("wrote {}", request.output.display()));
     if let Some(out) = &report_out {
         let report = report(&compare, &tunes, &tuned, &written, elapsed);
-        let text = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())? + "\n";
-        out.write(text.as_bytes())?;
-        STDERR.say(&format!("wrote {}", out.path().display()));
+        super::write_report(out, &report)?;
     }
     let feasible = tuned
         .iter()

@@ -94,9 +94,7 @@ pub(super) fn run(
     STDERR.say(&format!("wrote {}", out.plot.path().display()));
     if let Some(report_out) = out.report {
         let report = report(spec, table, &outcome, &status, feasible, elapsed);
-        let text = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())? + "\n";
-        report_out.write(text.as_bytes())?;
-        STDERR.say(&format!("wrote {}", report_out.path().display()));
+        super::write_report(report_out, &report)?;
     }
     if feasible {
         Ok(ExitCode::SUCCESS)
