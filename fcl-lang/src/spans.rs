@@ -52,6 +52,22 @@ impl Expr {
     }
 }
 
+impl Value {
+    /// Where the value was written: for an expression its own span, else the span of the
+    /// whole range, list, tagged value, call, alternatives or string.
+    pub fn span(&self) -> Span {
+        match self {
+            Value::Expr(e) => e.span(),
+            Value::Range { span, .. }
+            | Value::List { span, .. }
+            | Value::Tagged { span, .. }
+            | Value::Call { span, .. }
+            | Value::Alternatives { span, .. }
+            | Value::Str { span, .. } => *span,
+        }
+    }
+}
+
 impl Condition {
     /// Where the condition was written.
     pub fn span(&self) -> Span {

@@ -12,8 +12,6 @@ use fcl_lang::ast::{self, BinaryOp, UnaryOp};
 use fcl_lang::diagnostic::{Code, Diagnostic};
 use fcl_runtime::fuzzy::expr::{self as rt, Function1, Function2};
 
-use crate::check::number::expr_span;
-
 /// What a variable name in a formula refers to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum VarRef {
@@ -162,7 +160,7 @@ fn invalid(
 
 /// The span of the formula, for callers reporting about it as a whole.
 pub fn span(expr: &ast::Expr) -> ast::Span {
-    expr_span(expr)
+    expr.span()
 }
 
 #[cfg(test)]

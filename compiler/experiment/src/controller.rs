@@ -15,7 +15,7 @@ use fcl_runtime::control::{
 use super::FunctionBlocks;
 use super::block::{Keys, ok};
 use super::values::{
-    Tagged, choice, ident, non_negative, positive, quantity, tagged, value_span, whole_number,
+    Tagged, choice, ident, non_negative, positive, quantity, tagged, whole_number,
 };
 use fcl_compiler::units::Dimension;
 use fcl_lang::suggest::closest;
@@ -154,7 +154,7 @@ pub fn lower(
                 Diagnostic::error(
                     Code::UnexpectedArgument,
                     format!("`{law}` takes no arguments"),
-                    value_span(arg),
+                    arg.span(),
                 )
                 .with_label("remove this"),
             );
@@ -341,7 +341,7 @@ fn gains(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> Option<PidGains> {
         && kd < 0.0
     {
         diags.push(
-            Diagnostic::error(Code::OutOfRange, "KD must not be negative", value_span(v))
+            Diagnostic::error(Code::OutOfRange, "KD must not be negative", v.span())
                 .with_label("a negative KD can make the corner loop singular"),
         );
         return None;
@@ -380,7 +380,7 @@ fn lq(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> Option<LqController> {
                     Diagnostic::error(
                         Code::OutOfRange,
                         "the FORCE weight must be positive",
-                        value_span(value),
+                        value.span(),
                     )
                     .with_label("a free force makes the LQ problem singular"),
                 );
@@ -390,7 +390,7 @@ fn lq(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> Option<LqController> {
     }
     if !force_given {
         diags.push(
-            Diagnostic::error(Code::MissingKey, "missing FORCE", value_span(v))
+            Diagnostic::error(Code::MissingKey, "missing FORCE", v.span())
                 .with_label("give a positive FORCE weight (per N^2)"),
         );
         return None;
@@ -467,7 +467,7 @@ fn scaling(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> Option<InputScaling>
         }
         Some(other) => {
             diags.push(
-                Diagnostic::error(Code::TypeMismatch, "expected a range", value_span(other))
+                Diagnostic::error(Code::TypeMismatch, "expected a range", other.span())
                     .with_label("expected `(low .. high)`"),
             );
             return None;
@@ -500,7 +500,7 @@ fn incomplete(
         Diagnostic::error(
             Code::MissingKey,
             format!("missing {}", missing.join(", ")),
-            value_span(v),
+            v.span(),
         )
         .with_label(format!("give all of {}", tags.join(", "))),
     );
@@ -530,7 +530,7 @@ fn table_evaluator(
     }
     let whole = Value::List {
         items: args.to_vec(),
-        span: value_span(v),
+        span: v.span(),
     };
     let size = match ok(tagged(&whole, &["GRID", "MAX_ERROR"]), diags)?.as_slice() {
         [
@@ -543,12 +543,8 @@ fn table_evaluator(
             let n = ok(whole_number(n), diags)?;
             if !(2..=257).contains(&n) {
                 diags.push(
-                    Diagnostic::error(
-                        Code::OutOfRange,
-                        "GRID must be 2 to 257 points",
-                        value_span(v),
-                    )
-                    .with_label("points per input of the table"),
+                    Diagnostic::error(Code::OutOfRange, "GRID must be 2 to 257 points", v.span())
+                        .with_label("points per input of the table"),
                 );
                 return None;
             }
@@ -557,12 +553,8 @@ fn table_evaluator(
         [Tagged { value: e, .. }] => GridSize::MaxError(ok(positive(e, Dimension::NONE), diags)?),
         _ => {
             diags.push(
-                Diagnostic::error(
-                    Code::MissingKey,
-                    "TABLE needs one grid setting",
-                    value_span(v),
-                )
-                .with_label("write `TABLE (GRID 33)` or `TABLE (MAX_ERROR 0.05)`"),
+                Diagnostic::error(Code::MissingKey, "TABLE needs one grid setting", v.span())
+                    .with_label("write `TABLE (GRID 33)` or `TABLE (MAX_ERROR 0.05)`"),
             );
             return None;
         }
@@ -584,7 +576,7 @@ fn table_evaluator(
         Ok(compiled) => Some(Box::new(compiled.table)),
         Err(e) => {
             diags.push(
-                Diagnostic::error(Code::OutOfRange, e.to_string(), value_span(v))
+                Diagnostic::error(Code::OutOfRange, e.to_string(), v.span())
                     .with_label("no table for this setting"),
             );
             None

@@ -39,7 +39,7 @@ use fcl_runtime::vehicle::VehicleParams;
 
 use block::{Keys, ok};
 use fcl_lang::suggest::closest;
-use values::{ident, list, positive, value_span};
+use values::{ident, list, positive};
 
 pub use road::RoadKind;
 
@@ -669,7 +669,7 @@ fn non_empty(v: &Value, key: &str, what: &str, diags: &mut Vec<Diagnostic>) -> b
     let empty = list(v).is_empty();
     if empty {
         diags.push(
-            Diagnostic::error(Code::MissingKey, format!("`{key}` is empty"), value_span(v))
+            Diagnostic::error(Code::MissingKey, format!("`{key}` is empty"), v.span())
                 .with_label(format!("give at least one {what}")),
         );
     }

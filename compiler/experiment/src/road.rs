@@ -14,7 +14,7 @@ use fcl_runtime::road::{
 
 use super::SourceLoader;
 use super::block::{Keys, ok};
-use super::values::{Tagged, choice, ident, positive, quantity, string, tagged, value_span};
+use super::values::{Tagged, choice, ident, positive, quantity, string, tagged};
 use fcl_compiler::units::Dimension;
 
 /// Every key a ROAD block understands.
@@ -78,13 +78,9 @@ pub fn lower(
             Ok(name) => (name, &[][..]),
             Err(_) => {
                 diags.push(
-                    Diagnostic::error(
-                        Code::TypeMismatch,
-                        "expected a road profile",
-                        value_span(other),
-                    )
-                    .with_label("expected e.g. `FILTERED_WHITE_NOISE (CLASS C)`")
-                    .with_note(format!("road profiles: {}", PROFILES.join(", "))),
+                    Diagnostic::error(Code::TypeMismatch, "expected a road profile", other.span())
+                        .with_label("expected e.g. `FILTERED_WHITE_NOISE (CLASS C)`")
+                        .with_note(format!("road profiles: {}", PROFILES.join(", "))),
                 );
                 return None;
             }
@@ -93,7 +89,7 @@ pub fn lower(
     let kind = ok(choice(name, "road profile", PROFILES), diags)?;
     let whole = Value::List {
         items: args.to_vec(),
-        span: value_span(profile),
+        span: profile.span(),
     };
     let spec = match PROFILES[kind] {
         "FILTERED_WHITE_NOISE" => random(&keys, &whole, diags).map(RoadSpec::Random),
@@ -128,11 +124,7 @@ pub fn lower(
     }
     let spec = spec?;
     if let Err(message) = spec.validate().map_err(|e| e.to_string()) {
-        diags.push(Diagnostic::error(
-            Code::OutOfRange,
-            message,
-            value_span(profile),
-        ));
+        diags.push(Diagnostic::error(Code::OutOfRange, message, profile.span()));
         return None;
     }
     Some(spec)
@@ -182,7 +174,7 @@ fn random(keys: &Keys<'_>, args: &Value, diags: &mut Vec<Diagnostic>) -> Option<
                 Diagnostic::error(
                     Code::MissingKey,
                     "a random road needs its roughness",
-                    value_span(args),
+                    args.span(),
                 )
                 .with_label("add `CLASS C` or `GQ 256e-6 m^3`"),
             );
@@ -242,12 +234,8 @@ fn random_lateral(v: &Value, diags: &mut Vec<Diagnostic>) -> Option<LateralModel
             let c = ok(quantity(arg, Dimension::NONE), diags)?;
             if !(0.0..=1.0).contains(&c) {
                 diags.push(
-                    Diagnostic::error(
-                        Code::OutOfRange,
-                        "coherence must lie in [0, 1]",
-                        value_span(arg),
-                    )
-                    .with_label("expected γ² between 0 and 1"),
+                    Diagnostic::error(Code::OutOfRange, "coherence must lie in [0, 1]", arg.span())
+                        .with_label("expected γ² between 0 and 1"),
                 );
                 return None;
             }
@@ -267,7 +255,7 @@ fn noise(v: &Value, diags: &mut Vec<Diagnostic>) -> Option<NoiseConvention> {
     }
     let whole = Value::List {
         items: args.to_vec(),
-        span: value_span(v),
+        span: v.span(),
     };
     let tags = ok(tagged(&whole, &["POWER"]), diags)?;
     let Some(Tagged { value: p, .. }) = tags.first() else {
@@ -347,7 +335,7 @@ fn sine(keys: &Keys<'_>, args: &Value, diags: &mut Vec<Diagnostic>) -> Option<Si
             Diagnostic::error(
                 Code::MissingKey,
                 "a sine road needs an amplitude and a period",
-                value_span(args),
+                args.span(),
             )
             .with_label("write e.g. `SINE (AMPLITUDE 10 mm, WAVELENGTH 15 m)`"),
         );
@@ -382,7 +370,7 @@ fn bump(
             Diagnostic::error(
                 Code::MissingKey,
                 "a bump needs a height and a length",
-                value_span(args),
+                args.span(),
             )
             .with_label("write e.g. `BUMP (HEIGHT 40 mm, LENGTH 5 m, START 10 m)`"),
         );
@@ -406,12 +394,8 @@ fn csv_profile(
 ) -> Option<ProfileRoad> {
     let Some(path_value) = args.first() else {
         diags.push(
-            Diagnostic::error(
-                Code::MissingKey,
-                "CSV needs a file name",
-                value_span(profile),
-            )
-            .with_label("write `CSV (\"profile.csv\")`"),
+            Diagnostic::error(Code::MissingKey, "CSV needs a file name", profile.span())
+                .with_label("write `CSV (\"profile.csv\")`"),
         );
         return None;
     };
@@ -421,7 +405,7 @@ fn csv_profile(
             Diagnostic::error(
                 Code::ConflictingKeys,
                 "a CSV profile gives its tracks itself",
-                value_span(keys.get("LEFT_RIGHT")?),
+                keys.get("LEFT_RIGHT")?.span(),
             )
             .with_label("not used by CSV roads")
             .with_note("a third CSV column is the right track; without it both tracks are equal"),
@@ -435,7 +419,7 @@ fn csv_profile(
                 Diagnostic::error(
                     Code::Io,
                     format!("cannot read `{path}`: {e}"),
-                    value_span(path_value),
+                    path_value.span(),
                 )
                 .with_label("this file")
                 .with_note("the path is relative to the .fcl file"),
@@ -450,7 +434,7 @@ fn csv_profile(
                 Diagnostic::error(
                     Code::InvalidProfile,
                     format!("`{path}`: {e}"),
-                    value_span(path_value),
+                    path_value.span(),
                 )
                 .with_label("in this file")
                 .with_note(

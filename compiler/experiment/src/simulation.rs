@@ -3,12 +3,12 @@
 //! step, 1 kHz control, 5 s discarded, seed 2018, exact ZOH), except `DURATION`, which
 //! every experiment must state.
 
-use fcl_lang::ast::Span;
+use fcl_lang::ast::{Span, Value};
 use fcl_lang::diagnostic::{Code, Diagnostic};
 use fcl_runtime::sim::{Integrator, SimSettings};
 
 use super::block::{Keys, ok};
-use super::values::{choice, ident, non_negative, positive, value_span, whole_number};
+use super::values::{choice, ident, non_negative, positive, whole_number};
 use fcl_compiler::units::Dimension;
 
 /// The keys that describe a run, in a SIMULATION block or inline in an EXPERIMENT.
@@ -101,7 +101,7 @@ pub fn lower(keys: &Keys<'_>, at: Span, diags: &mut Vec<Diagnostic>) -> Option<S
         let span = keys
             .setting("CONTROL_RATE")
             .or(keys.setting("CONTROL_STEP"))
-            .map_or(at, |s| value_span(&s.value));
+            .map_or(at, |s| s.value.span());
         diags.push(
             Diagnostic::error(
                 Code::OutOfRange,
@@ -116,7 +116,7 @@ pub fn lower(keys: &Keys<'_>, at: Span, diags: &mut Vec<Diagnostic>) -> Option<S
         return None;
     }
     if settings.discard >= settings.duration {
-        let span = keys.get("DISCARD").map_or(at, value_span);
+        let span = keys.get("DISCARD").map_or(at, Value::span);
         diags.push(
             Diagnostic::error(
                 Code::OutOfRange,
@@ -134,7 +134,7 @@ pub fn lower(keys: &Keys<'_>, at: Span, diags: &mut Vec<Diagnostic>) -> Option<S
         diags.push(Diagnostic::error(
             Code::OutOfRange,
             "the plant step is longer than the run",
-            keys.get("STEP").map_or(at, value_span),
+            keys.get("STEP").map_or(at, Value::span),
         ));
         return None;
     }

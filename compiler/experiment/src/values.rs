@@ -24,30 +24,6 @@ pub struct Quantity {
     pub span: Span,
 }
 
-/// The span of any value.
-pub fn value_span(value: &Value) -> Span {
-    match value {
-        Value::Expr(e) => expr_span(e),
-        Value::Range { span, .. }
-        | Value::List { span, .. }
-        | Value::Tagged { span, .. }
-        | Value::Call { span, .. }
-        | Value::Alternatives { span, .. }
-        | Value::Str { span, .. } => *span,
-    }
-}
-
-/// The span of any expression.
-pub fn expr_span(expr: &Expr) -> Span {
-    match expr {
-        Expr::Number { span, .. }
-        | Expr::Unary { span, .. }
-        | Expr::Binary { span, .. }
-        | Expr::Call { span, .. } => *span,
-        Expr::Path(p) => p.span,
-    }
-}
-
 /// Evaluates a constant expression with units: numbers, `+ - * /`, and `^` with an
 /// integer exponent. Names are not constants here.
 pub fn eval(expr: &Expr) -> Result<Quantity, Diagnostic> {
@@ -164,7 +140,7 @@ fn unit_error(err: &UnitError, span: Span) -> Diagnostic {
 /// A finite quantity of dimension `dim`, e.g. a stiffness in N/m.
 pub fn quantity(value: &Value, dim: Dimension) -> Result<f64, Diagnostic> {
     let Value::Expr(expr) = value else {
-        return Err(not_a_number(value_span(value)));
+        return Err(not_a_number(value.span()));
     };
     let q = eval(expr)?;
     // A number written without any unit is taken to be in SI units of the wanted
@@ -207,12 +183,10 @@ pub fn positive(value: &Value, dim: Dimension) -> Result<f64, Diagnostic> {
     if v > 0.0 {
         Ok(v)
     } else {
-        Err(Diagnostic::error(
-            Code::OutOfRange,
-            "value must be positive",
-            value_span(value),
+        Err(
+            Diagnostic::error(Code::OutOfRange, "value must be positive", value.span())
+                .with_label("expected a value greater than zero"),
         )
-        .with_label("expected a value greater than zero"))
     }
 }
 
@@ -222,12 +196,10 @@ pub fn non_negative(value: &Value, dim: Dimension) -> Result<f64, Diagnostic> {
     if v >= 0.0 {
         Ok(v)
     } else {
-        Err(Diagnostic::error(
-            Code::OutOfRange,
-            "value must not be negative",
-            value_span(value),
+        Err(
+            Diagnostic::error(Code::OutOfRange, "value must not be negative", value.span())
+                .with_label("expected zero or more"),
         )
-        .with_label("expected zero or more"))
     }
 }
 
@@ -237,12 +209,10 @@ pub fn whole_number(value: &Value) -> Result<u64, Diagnostic> {
     if v >= 0.0 && v.fract() == 0.0 && v < 2f64.powi(53) {
         Ok(v as u64)
     } else {
-        Err(Diagnostic::error(
-            Code::InvalidNumber,
-            "expected a whole number",
-            value_span(value),
+        Err(
+            Diagnostic::error(Code::InvalidNumber, "expected a whole number", value.span())
+                .with_label("expected a non-negative integer below 2^53"),
         )
-        .with_label("expected a non-negative integer below 2^53"))
     }
 }
 
@@ -251,7 +221,7 @@ pub fn ident(value: &Value) -> Result<&Ident, Diagnostic> {
     match value {
         Value::Expr(Expr::Path(p)) if p.segments.len() == 1 => Ok(&p.segments[0]),
         _ => Err(
-            Diagnostic::error(Code::TypeMismatch, "expected a name", value_span(value))
+            Diagnostic::error(Code::TypeMismatch, "expected a name", value.span())
                 .with_label("expected a name"),
         ),
     }
@@ -264,7 +234,7 @@ pub fn string(value: &Value) -> Result<&str, Diagnostic> {
         _ => Err(Diagnostic::error(
             Code::TypeMismatch,
             "expected a string in double quotes",
-            value_span(value),
+            value.span(),
         )
         .with_label("expected \"...\"")),
     }
@@ -333,7 +303,7 @@ pub fn tagged<'a>(
                     return Err(Diagnostic::error(
                         Code::TypeMismatch,
                         "expected `TAG value`",
-                        value_span(item),
+                        item.span(),
                     )
                     .with_label(format!(
                         "expected one of {} and a value",
@@ -392,7 +362,7 @@ fn misread_tagged<'a>(
     };
     known(tag).then_some(())?;
     // The caret of a later range error goes under the value, where the sign was meant.
-    let span_of_value = expr_span(rhs);
+    let span_of_value = rhs.span();
     let negated = match &**rhs {
         // A number keeps its unit: `-15700 N*s/m`.
         Expr::Number { value, unit, .. } => Expr::Number {

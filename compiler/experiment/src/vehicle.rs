@@ -10,7 +10,7 @@ use fcl_lang::diagnostic::{Code, Diagnostic};
 use fcl_runtime::vehicle::{CornerParams, VehicleParams};
 
 use super::block::{Keys, ok};
-use super::values::{Tagged, non_negative, positive, tagged, value_span};
+use super::values::{Tagged, non_negative, positive, tagged};
 use fcl_compiler::units::Dimension;
 
 /// Every key a VEHICLE block understands.
@@ -104,7 +104,7 @@ fn tracks(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> (Option<f64>, Option<
                     Diagnostic::error(
                         Code::ConflictingKeys,
                         "`TRACK` sets both tracks; do not also set one of them",
-                        value_span(other),
+                        other.span(),
                     )
                     .with_label("this track is already set")
                     .with_secondary(both.span, "both tracks set here"),

@@ -36,7 +36,7 @@ use fcl_lang::suggest::closest;
 
 use super::block::{TuneSpec, TunedParameter};
 use fcl_experiment::block::{Keys, ok};
-use fcl_experiment::values::{ident, list, positive, value_span, whole_number};
+use fcl_experiment::values::{ident, list, positive, whole_number};
 
 /// A COMPARE block's own keys (not handed to its TUNE blocks).
 const OWN: [&str; 6] = [
@@ -316,12 +316,8 @@ fn at_least_one(n: u64, v: &Value, diags: &mut Vec<Diagnostic>) -> Option<u64> {
         return Some(n);
     }
     diags.push(
-        Diagnostic::error(
-            Code::OutOfRange,
-            "`STARTS` must be at least 1",
-            value_span(v),
-        )
-        .with_label("the number of SQP runs per controller"),
+        Diagnostic::error(Code::OutOfRange, "`STARTS` must be at least 1", v.span())
+            .with_label("the number of SQP runs per controller"),
     );
     None
 }
@@ -333,7 +329,7 @@ fn validation_seeds_apart(
     at: Option<&Value>,
     diags: &mut Vec<Diagnostic>,
 ) -> Option<Vec<u64>> {
-    let span = at.map_or_else(Span::default, value_span);
+    let span = at.map_or_else(Span::default, Value::span);
     if seeds.len() < 2 {
         diags.push(
             Diagnostic::error(
@@ -418,7 +414,7 @@ fn tune_names(
     }
     if out.is_empty() && diags.len() == before {
         diags.push(
-            Diagnostic::error(Code::CompareTunes, "nothing to compare", value_span(v))
+            Diagnostic::error(Code::CompareTunes, "nothing to compare", v.span())
                 .with_label("name the TUNE blocks: `TUNES := (pid_tune, fuzzy_tune);`"),
         );
     }

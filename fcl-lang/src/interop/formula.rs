@@ -6,7 +6,7 @@
 //! fuzzylite treats `-` as binary only, so the writer negates with `~` on an operand that
 //! is a name, a call or parenthesised, and puts parentheses around every nested power.
 
-use super::text::{expr_span, format_number, ident, number, parse_number};
+use super::text::{format_number, ident, number, parse_number};
 use crate::ast::{BinaryOp, Expr, Path, Span, UnaryOp};
 use crate::diagnostic::{Code, Diagnostic};
 
@@ -118,7 +118,7 @@ impl<'a> Parser<'a> {
     }
 
     fn binary(op: BinaryOp, lhs: Expr, rhs: Expr) -> Expr {
-        let span = expr_span(&lhs).join(expr_span(&rhs));
+        let span = lhs.span().join(rhs.span());
         Expr::Binary {
             op,
             lhs: Box::new(lhs),
@@ -165,7 +165,7 @@ impl<'a> Parser<'a> {
         let start = self.here();
         self.pos += 1;
         let expr = self.unary()?;
-        let span = start.join(expr_span(&expr));
+        let span = start.join(expr.span());
         Ok(Expr::Unary {
             op,
             expr: Box::new(expr),
@@ -188,7 +188,7 @@ impl<'a> Parser<'a> {
             Some(Tok::Sym('~')) => {
                 self.pos += 1;
                 let expr = self.atom()?;
-                let span = span.join(expr_span(&expr));
+                let span = span.join(expr.span());
                 Ok(Expr::Unary {
                     op: UnaryOp::Neg,
                     expr: Box::new(expr),
@@ -381,7 +381,7 @@ mod tests {
         assert_eq!(write(&number(-3.0, Span::default())).unwrap(), "~3");
         assert_eq!(round("pow(x, 2.5e-1) * 3"), "pow(x, 0.25) * 3");
         let e = parse("sin(x)/x", 100).unwrap();
-        assert_eq!(expr_span(&e), Span::new(100, 108));
+        assert_eq!(e.span(), Span::new(100, 108));
     }
 
     #[test]

@@ -2,7 +2,7 @@
 //! reporting what no exporter can express (several function blocks, unexpanded
 //! `RULETABLE`/`PARTITION`, non-literal parameters, unknown settings).
 
-use super::text::{expr_span, literal_value, value_span};
+use super::text::literal_value;
 use crate::ast::{
     self, Condition, Expr, FbMember, FunctionBlock, Ident, Item, Rule, RuleBlock, RuleBlockItem,
     Setting, Shape, Span, Value, VarItem, VarKind, VarSection,
@@ -114,7 +114,7 @@ impl Reader<'_> {
             unsupported(
                 self.format,
                 "a parameter that is not a number literal",
-                expr_span(expr),
+                expr.span(),
             )
         })
     }
@@ -122,7 +122,7 @@ impl Reader<'_> {
     fn text<'a>(&self, s: &'a Setting) -> Result<&'a str, Diagnostic> {
         match &s.value {
             Value::Str { text, .. } => Ok(text),
-            v => Err(self.bad_value(s, "a string", value_span(v))),
+            v => Err(self.bad_value(s, "a string", v.span())),
         }
     }
 
@@ -139,7 +139,7 @@ impl Reader<'_> {
         match word(&s.value).map(str::to_ascii_uppercase).as_deref() {
             Some("TRUE") => Ok(true),
             Some("FALSE") => Ok(false),
-            _ => Err(self.bad_value(s, "TRUE or FALSE", value_span(&s.value))),
+            _ => Err(self.bad_value(s, "TRUE or FALSE", s.value.span())),
         }
     }
 
@@ -151,7 +151,7 @@ impl Reader<'_> {
     ) -> Result<T, Diagnostic> {
         word(&s.value)
             .and_then(lookup)
-            .ok_or_else(|| self.bad_value(s, what, value_span(&s.value)))
+            .ok_or_else(|| self.bad_value(s, what, s.value.span()))
     }
 }
 
@@ -401,7 +401,7 @@ fn rule_block<'a>(
 }
 
 fn activation(r: &Reader<'_>, s: &Setting) -> Result<(Activation, Vec<String>), Diagnostic> {
-    let bad = || r.bad_value(s, "an activation method", value_span(&s.value));
+    let bad = || r.bad_value(s, "an activation method", s.value.span());
     let (tag, value) = match &s.value {
         Value::Tagged { tag, value, .. } => (tag.name.as_str(), Some(value.as_ref())),
         v => (word(v).ok_or_else(bad)?, None),
@@ -418,7 +418,7 @@ fn activation(r: &Reader<'_>, s: &Setting) -> Result<(Activation, Vec<String>), 
             Value::Str { text, .. } => params.push(text.clone()),
             Value::Expr(e) => params.push(super::text::format_number(r.literal(e)?)),
             other => {
-                return Err(r.bad_value(s, "numbers or a quoted comparison", value_span(other)));
+                return Err(r.bad_value(s, "numbers or a quoted comparison", other.span()));
             }
         }
     }
@@ -447,7 +447,7 @@ fn section<'a>(
         match (k.as_str(), output) {
             ("RANGE", _) => match &s.value {
                 Value::Range { lo, hi, .. } => var.range = Some((r.literal(lo)?, r.literal(hi)?)),
-                v => return Err(r.bad_value(s, "a range `(lo .. hi)`", value_span(v))),
+                v => return Err(r.bad_value(s, "a range `(lo .. hi)`", v.span())),
             },
             ("LOCK", _) => {
                 let words: Vec<&str> = match &s.value {
@@ -458,7 +458,7 @@ fn section<'a>(
                     match w.to_ascii_uppercase().as_str() {
                         "RANGE" => var.lock_range = true,
                         "PREVIOUS" if output => var.lock_previous = true,
-                        _ => return Err(r.bad_value(s, "RANGE or PREVIOUS", value_span(&s.value))),
+                        _ => return Err(r.bad_value(s, "RANGE or PREVIOUS", s.value.span())),
                     }
                 }
             }
@@ -469,7 +469,7 @@ fn section<'a>(
             }
             ("RESOLUTION", true) => match &s.value {
                 Value::Expr(e) => var.resolution = Some(r.literal(e)?),
-                v => return Err(r.bad_value(s, "a number", value_span(v))),
+                v => return Err(r.bad_value(s, "a number", v.span())),
             },
             ("WEIGHTED", true) => {
                 var.weighted = Some(r.named(s, WeightedType::lookup, "a weighted type")?)
@@ -491,7 +491,7 @@ fn section<'a>(
                 }
                 match value {
                     Value::Expr(e) => var.default = Some(r.literal(e)?),
-                    v => return Err(r.bad_value(s, "a number, optionally `| NC`", value_span(v))),
+                    v => return Err(r.bad_value(s, "a number, optionally `| NC`", v.span())),
                 }
                 var.lock_previous |= nc;
             }

@@ -231,7 +231,7 @@ pub(crate) fn write(rule: &Rule) -> Result<String, Diagnostic> {
             Diagnostic::error(
                 Code::ExportUnsupported,
                 "the rule weight must be a number literal",
-                super::text::expr_span(w),
+                w.span(),
             )
         })?;
         out.push_str(" with ");

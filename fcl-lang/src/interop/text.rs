@@ -229,30 +229,6 @@ pub(crate) fn literal_value(expr: &Expr) -> Option<f64> {
     }
 }
 
-/// The span of an expression.
-pub(crate) fn expr_span(expr: &Expr) -> Span {
-    match expr {
-        Expr::Number { span, .. }
-        | Expr::Unary { span, .. }
-        | Expr::Binary { span, .. }
-        | Expr::Call { span, .. } => *span,
-        Expr::Path(p) => p.span,
-    }
-}
-
-/// The span of a value.
-pub(crate) fn value_span(value: &Value) -> Span {
-    match value {
-        Value::Expr(e) => expr_span(e),
-        Value::Range { span, .. }
-        | Value::List { span, .. }
-        | Value::Tagged { span, .. }
-        | Value::Call { span, .. }
-        | Value::Alternatives { span, .. }
-        | Value::Str { span, .. } => *span,
-    }
-}
-
 /// An `import-unknown` error for `word`, which is not one of `known` (the `what`s of
 /// `engine`), with a "did you mean" hint when one is close.
 pub(crate) fn unknown_name<'k>(

@@ -27,7 +27,7 @@ pub fn activation(value: &Value) -> Result<Activation, Box<Diagnostic>> {
         Value::Call { name, args, .. } => (name, args.iter().collect()),
         other => {
             return Err(bad(
-                value_span(other),
+                other.span(),
                 "expected an activation method, e.g. `General` or `Highest 2`",
             ));
         }
@@ -48,7 +48,7 @@ pub fn activation(value: &Value) -> Result<Activation, Box<Diagnostic>> {
     let wanted = method.params();
     if params.len() > wanted.len() {
         return Err(bad(
-            value_span(params[wanted.len()]),
+            params[wanted.len()].span(),
             &format!(
                 "{} takes at most {} parameter(s): {}",
                 method.name(),
@@ -61,7 +61,7 @@ pub fn activation(value: &Value) -> Result<Activation, Box<Diagnostic>> {
         match params.get(i) {
             None => Ok(default),
             Some(Value::Expr(e)) => number::require_finite(e, "an activation parameter"),
-            Some(other) => Err(bad(value_span(other), "expected a number")),
+            Some(other) => Err(bad(other.span(), "expected a number")),
         }
     };
     let rules_at = |i: usize| -> Result<usize, Box<Diagnostic>> {
@@ -69,10 +69,7 @@ pub fn activation(value: &Value) -> Result<Activation, Box<Diagnostic>> {
         if n >= 0.0 && n.fract() == 0.0 {
             Ok(n as usize)
         } else {
-            Err(bad(
-                value_span(params[i]),
-                "expected a whole number of rules",
-            ))
+            Err(bad(params[i].span(), "expected a whole number of rules"))
         }
     };
     Ok(match method {
@@ -113,7 +110,7 @@ fn comparison(value: &Value) -> Result<Comparison, Box<Diagnostic>> {
         Value::Str { text, .. } => text.as_str(),
         other => {
             return Err(bad(
-                value_span(other),
+                other.span(),
                 "expected a comparison: <, <=, ==, !=, >= or >",
             ));
         }
@@ -127,7 +124,7 @@ fn comparison(value: &Value) -> Result<Comparison, Box<Diagnostic>> {
         ">" => Comparison::GreaterThan,
         _ => {
             return Err(bad(
-                value_span(value),
+                value.span(),
                 "expected a comparison: <, <=, ==, !=, >= or >",
             ));
         }
@@ -139,17 +136,4 @@ fn bad(span: Span, label: &str) -> Box<Diagnostic> {
         Diagnostic::error(Code::InvalidSetting, "invalid value for ACTIVATION", span)
             .with_label(label),
     )
-}
-
-/// The span of a value.
-pub fn value_span(value: &Value) -> Span {
-    match value {
-        Value::Expr(e) => number::expr_span(e),
-        Value::Range { span, .. }
-        | Value::List { span, .. }
-        | Value::Tagged { span, .. }
-        | Value::Call { span, .. }
-        | Value::Alternatives { span, .. }
-        | Value::Str { span, .. } => *span,
-    }
 }

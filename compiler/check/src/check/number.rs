@@ -71,24 +71,13 @@ pub fn non_finite(expr: &Expr, value: f64, what: &str) -> Diagnostic {
     Diagnostic::error(
         Code::InvalidNumber,
         format!("{what} must be a finite number, not {shown}"),
-        expr_span(expr),
+        expr.span(),
     )
     .with_label("expected a finite number")
     .with_note(
         "non-finite values are allowed only in DEFAULT (`nan`, `inf`), as Triangle and \
          Trapezoid feet (shoulders) and as Binary's direction",
     )
-}
-
-/// The span of any expression.
-pub fn expr_span(expr: &Expr) -> fcl_lang::ast::Span {
-    match expr {
-        Expr::Number { span, .. }
-        | Expr::Unary { span, .. }
-        | Expr::Binary { span, .. }
-        | Expr::Call { span, .. } => *span,
-        Expr::Path(path) => path.span,
-    }
 }
 
 fn not_a_number(span: fcl_lang::ast::Span) -> Diagnostic {

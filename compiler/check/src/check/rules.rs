@@ -195,7 +195,7 @@ fn check_weight(weight: &Expr, diags: &mut Vec<Diagnostic>) {
             Diagnostic::error(
                 Code::InvalidNumber,
                 format!("rule weight {w} is outside [0, 1]"),
-                number::expr_span(weight),
+                weight.span(),
             )
             .with_label("expected a weight between 0 and 1"),
         ),

@@ -7,7 +7,6 @@ use fcl_lang::vocab::{
     self, Arity, DefuzzifierKind, Dialect, SNorm, TNorm, TermKind, WeightedType,
 };
 
-use super::activation::value_span;
 use super::degenerate;
 use super::number;
 use super::online;
@@ -95,13 +94,7 @@ fn var_range(var: &Var, diags: &mut Vec<Diagnostic>) -> Option<(f64, f64)> {
     let mut found = None;
     let unused = range_unused(var);
     if let Some((lo, hi)) = &var.decl.range {
-        found = check_range(
-            lo,
-            hi,
-            number::expr_span(lo).join(number::expr_span(hi)),
-            unused,
-            diags,
-        );
+        found = check_range(lo, hi, lo.span().join(hi.span()), unused, diags);
     }
     if let Some(section) = var.section {
         for item in &section.items {
@@ -114,7 +107,7 @@ fn var_range(var: &Var, diags: &mut Vec<Diagnostic>) -> Option<(f64, f64)> {
                     }
                     other => diags.push(invalid_setting(
                         s,
-                        value_span(other),
+                        other.span(),
                         "expected a range `(lo .. hi)`",
                     )),
                 }
@@ -275,7 +268,7 @@ fn check_section_setting(setting: &Setting, keys: &[&'static str], diags: &mut V
             if !ok {
                 diags.push(invalid_setting(
                     setting,
-                    value_span(value),
+                    value.span(),
                     "expected two or more term names `(A, B, C)`",
                 ));
             }
@@ -323,7 +316,7 @@ fn check_section_setting(setting: &Setting, keys: &[&'static str], diags: &mut V
             if !ok {
                 diags.push(invalid_setting(
                     setting,
-                    value_span(value),
+                    value.span(),
                     "expected `RANGE`, `PREVIOUS` or both",
                 ));
             }
@@ -342,7 +335,7 @@ fn check_section_setting(setting: &Setting, keys: &[&'static str], diags: &mut V
             if !ok {
                 diags.push(invalid_setting(
                     setting,
-                    value_span(value),
+                    value.span(),
                     "expected a whole number of samples, from 1 to 10 000 000",
                 ));
             }
@@ -372,7 +365,7 @@ fn check_name<T: Copy>(
     let Some(name) = value_name(&setting.value) else {
         diags.push(invalid_setting(
             setting,
-            value_span(&setting.value),
+            setting.value.span(),
             &format!("expected the name of {what}"),
         ));
         return;
@@ -411,7 +404,7 @@ fn check_default(setting: &Setting, diags: &mut Vec<Diagnostic>) {
             }
             other => diags.push(invalid_setting(
                 setting,
-                value_span(other),
+                other.span(),
                 "expected a number or `NC`",
             )),
         }
@@ -443,11 +436,7 @@ fn check_common(key: &str, setting: &Setting, diags: &mut Vec<Diagnostic>) {
         } else {
             "expected TRUE or FALSE"
         };
-        diags.push(invalid_setting(
-            setting,
-            value_span(&setting.value),
-            expected,
-        ));
+        diags.push(invalid_setting(setting, setting.value.span(), expected));
     }
 }
 
@@ -505,7 +494,7 @@ fn check_points(points: &[Point], range_check: bool, diags: &mut Vec<Diagnostic>
                 Diagnostic::error(
                     Code::InvalidNumber,
                     format!("membership degree {y} is outside [0, 1]"),
-                    number::expr_span(&point.y),
+                    point.y.span(),
                 )
                 .with_label("expected a degree between 0 and 1"),
             ),
@@ -734,13 +723,13 @@ fn check_named(
             Diagnostic::error(
                 Code::UnorderedPoints,
                 format!("the vertices of this {} are out of order", name.kind.name()),
-                number::expr_span(&args[w + 1]),
+                args[w + 1].span(),
             )
             .with_label(format!(
                 "{} is below the vertex before it",
                 canonical[w + 1]
             ))
-            .with_secondary(number::expr_span(&args[w]), "the vertex before")
+            .with_secondary(args[w].span(), "the vertex before")
             .with_note(format!("a {} is written {names}", name.kind.name())),
         );
     }

@@ -7,7 +7,7 @@ use fcl_lang::suggest::closest;
 
 use super::{Bound, path_text};
 use fcl_compiler::units::Dimension;
-use fcl_experiment::values::{eval, expr_span};
+use fcl_experiment::values::eval;
 
 /// A bound: constants (in the metric's unit, or bare SI), `PASSIVE`, `+ - *` and `/` by a
 /// number.
@@ -63,7 +63,7 @@ pub(super) fn bound(e: &Expr, dim: Dimension) -> Result<Bound, Diagnostic> {
             BinaryOp::Mul if !mentions_symbol(rhs) => Ok(scale(bound(lhs, dim)?, number(rhs)?)),
             BinaryOp::Div if !mentions_symbol(rhs) => {
                 let divisor = number(rhs)?;
-                let k = factor(divisor, expr_span(rhs), true)?;
+                let k = factor(divisor, rhs.span(), true)?;
                 Ok(scale(bound(lhs, dim)?, k))
             }
             _ => Err(Diagnostic::error(
@@ -170,7 +170,7 @@ fn unknown_in_bound(e: &Expr) -> Diagnostic {
     let d = Diagnostic::error(
         Code::TuneBound,
         "expected a number, PASSIVE or LQ",
-        expr_span(e),
+        e.span(),
     )
     .with_label("not allowed in a bound");
     match e {

@@ -8,7 +8,7 @@ use fcl_lang::suggest::closest;
 use fcl_compiler::units;
 use fcl_experiment::block::ok;
 use fcl_experiment::overrides::{TUNABLES, Tunable};
-use fcl_experiment::values::{list, quantity, value_span};
+use fcl_experiment::values::{list, quantity};
 
 /// A setting found in a CONTROLLER block, ready to become a tuned parameter.
 pub(super) struct Found {
@@ -66,7 +66,7 @@ pub(super) fn locate(
     };
     Some(Found {
         setting,
-        value_span: value_span(value),
+        value_span: value.span(),
         unit,
         current,
     })
@@ -161,7 +161,7 @@ fn tagged_value<'a>(
         diags.push(
             Diagnostic::error(Code::TuneParameter, format!("`{k}` has no `{t}`"), span)
                 .with_label("nothing to tune here")
-                .with_secondary(value_span(&setting_item.value), "the setting"),
+                .with_secondary(setting_item.value.span(), "the setting"),
         );
     }
     inner

@@ -10,7 +10,7 @@ use super::vary::Parameters;
 use crate::metric::{Metric, Statistic};
 use fcl_experiment::Experiment;
 use fcl_experiment::block::{Keys, ok};
-use fcl_experiment::values::{choice, ident, value_span};
+use fcl_experiment::values::{choice, ident};
 
 /// The block's method (default [`Method::Simulation`]); `None` (reported) when it is not a
 /// method, or when `STATIONARY` is asked of a block the analysis cannot serve.
@@ -33,7 +33,7 @@ pub(super) fn method(
     if i == 0 {
         return Some(Method::Simulation);
     }
-    let at = value_span(v);
+    let at = v.span();
     let refusal = refusal(experiment, reference, params, metrics);
     match refusal {
         None => Some(Method::Stationary),

@@ -9,7 +9,7 @@ use super::{Bound, Goal, Limit, Target, Term, missing_statement};
 use crate::metric::{Metric, SIGNALS, STATISTICS, Signal, Statistic};
 use fcl_compiler::units::Dimension;
 use fcl_experiment::block::{Keys, ok};
-use fcl_experiment::values::{choice, eval, expr_span, positive, value_span};
+use fcl_experiment::values::{choice, eval, positive};
 
 /// What the objective and constraint statements say, in statement order.
 pub(super) struct Statements {
@@ -180,7 +180,7 @@ pub(super) fn goal(
 fn metric(e: &Expr) -> Result<Metric, Diagnostic> {
     let Expr::Call { name, args, span } = e else {
         return Err(
-            Diagnostic::error(Code::TuneMetric, "expected a metric", expr_span(e))
+            Diagnostic::error(Code::TuneMetric, "expected a metric", e.span())
                 .with_label("expected `RMS(signal)`, `PEAK(signal)` or `RATIO(tyre_load)`"),
         );
     };
@@ -243,7 +243,7 @@ fn comparison(
             Diagnostic::error(
                 Code::TuneBound,
                 "LQ is defined for RMS(vertical) only",
-                expr_span(rhs),
+                rhs.span(),
             )
             .with_label("LQ used here")
             .with_note("LQ is the equal-constraints LQ optimum of the body vertical RMS"),
@@ -268,7 +268,7 @@ fn target(args: &[Value], span: Span, diags: &mut Vec<Diagnostic>) -> Option<Tar
                 Diagnostic::error(
                     Code::UnexpectedArgument,
                     "unexpected argument",
-                    value_span(other),
+                    other.span(),
                 )
                 .with_label("expected `WEIGHT w` or the end of the target"),
             );
@@ -349,7 +349,7 @@ fn sum_terms(e: &Expr) -> Result<Vec<Term>, Diagnostic> {
             .with_label("expected `w * METRIC`, `METRIC / PASSIVE` and sums of them")),
         },
         _ => Err(
-            Diagnostic::error(Code::TuneMetric, "expected a metric", expr_span(e))
+            Diagnostic::error(Code::TuneMetric, "expected a metric", e.span())
                 .with_label("expected `RMS(signal)`, `PEAK(signal)` or `RATIO(tyre_load)`"),
         ),
     }

@@ -14,7 +14,7 @@ use crate::ruletable::{
 };
 use fcl_experiment::Experiment;
 use fcl_experiment::block::{Keys, ok};
-use fcl_experiment::values::{value_span, whole_number};
+use fcl_experiment::values::whole_number;
 
 /// The rule-table VARY statements read so far.
 #[derive(Default)]
@@ -64,7 +64,7 @@ impl Cells {
                         Diagnostic::error(
                             Code::UnexpectedArgument,
                             "unexpected argument",
-                            value_span(other),
+                            other.span(),
                         )
                         .with_label(
                             "expected `IN (term, term, ...)`: the terms the cells may take",
@@ -153,7 +153,7 @@ fn search_keys(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> (Option<usize>, 
                     Diagnostic::error(
                         Code::OutOfRange,
                         format!("`EVALUATIONS` must be between 1 and {MAX_EVALUATIONS}"),
-                        value_span(v),
+                        v.span(),
                     )
                     .with_label(format!("{n} evaluations")),
                 );

@@ -11,7 +11,7 @@ use super::vary::Parameters;
 use super::{InFile, term};
 use fcl_experiment::Experiment;
 use fcl_experiment::block::{Keys, ok};
-use fcl_experiment::values::{ident, list, value_span, whole_number};
+use fcl_experiment::values::{ident, list, whole_number};
 
 /// The experiment `EXPERIMENT := name;` names, among the lowered `experiments` (other
 /// blocks of the file are named in the error when `name` is one of them).
@@ -92,7 +92,7 @@ pub(super) fn seeds(
         .collect();
     if items.is_empty() {
         diags.push(
-            Diagnostic::error(Code::MissingKey, "`SEEDS` is empty", value_span(v))
+            Diagnostic::error(Code::MissingKey, "`SEEDS` is empty", v.span())
                 .with_label("give at least one seed"),
         );
     }
@@ -135,7 +135,7 @@ pub(super) fn check_reference(
             Diagnostic::error(
                 Code::TuneReference,
                 "the reference is the tuned controller",
-                keys.get("REFERENCE").map_or(b.name.span, value_span),
+                keys.get("REFERENCE").map_or(b.name.span, Value::span),
             )
             .with_label("the tuned controller")
             .with_note("PASSIVE must name a controller the tuner does not change"),
@@ -156,7 +156,7 @@ pub(super) fn check_reference(
                     "the reference `{}` uses FUNCTION_BLOCK `{}`, whose numbers are tuned",
                     experiment.controllers[r].name, tuned_block
                 ),
-                keys.get("REFERENCE").map_or(b.name.span, value_span),
+                keys.get("REFERENCE").map_or(b.name.span, Value::span),
             )
             .with_label("the reference")
             .with_secondary(used.span, "uses the tuned function block")

@@ -6,7 +6,7 @@ use fcl_lang::diagnostic::{Code, Diagnostic};
 use super::Settings;
 use fcl_compiler::units::Dimension;
 use fcl_experiment::block::{Keys, ok};
-use fcl_experiment::values::{choice, ident, positive, value_span, whole_number};
+use fcl_experiment::values::{choice, ident, positive, whole_number};
 
 /// The solver settings the block writes; `None` (reported) when any is invalid.
 pub(super) fn settings(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> Option<Settings> {
@@ -26,7 +26,7 @@ pub(super) fn settings(keys: &Keys<'_>, diags: &mut Vec<Diagnostic>) -> Option<S
                     Diagnostic::error(
                         Code::OutOfRange,
                         format!("`{key}` must be at most {max}"),
-                        value_span(v),
+                        v.span(),
                     )
                     .with_label("in scaled units: the bounds map to [0, 1]"),
                 );

@@ -16,7 +16,7 @@ use fcl_compiler::units::Dimension;
 use fcl_experiment::Experiment;
 use fcl_experiment::block::{Keys, ok};
 use fcl_experiment::overrides::Tunable;
-use fcl_experiment::values::{quantity, value_span};
+use fcl_experiment::values::quantity;
 
 /// What the VARY statements resolve to.
 pub(super) struct Parameters {
@@ -365,7 +365,7 @@ fn start_and_range(
                     Diagnostic::error(
                         Code::UnexpectedArgument,
                         "unexpected argument",
-                        value_span(other),
+                        other.span(),
                     )
                     .with_label("expected `FROM value` or `IN (low .. high)`"),
                 );
@@ -387,7 +387,7 @@ fn range_arg(
             Diagnostic::error(
                 Code::TypeMismatch,
                 "expected a range after IN",
-                arg.map_or(statement, value_span),
+                arg.map_or(statement, Value::span),
             )
             .with_label("expected `(low .. high)`"),
         );

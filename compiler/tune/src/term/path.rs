@@ -255,10 +255,6 @@ fn literal(e: &Expr) -> Option<(f64, Span)> {
     }
 }
 
-fn expr_span(e: &Expr) -> Span {
-    fcl_experiment::values::expr_span(e)
-}
-
 /// A parameter name `P3` / `X2` / `Y2` as (letter, 1-based index).
 fn parameter_name(param: &Ident) -> Option<(char, usize)> {
     let mut chars = param.name.chars();
@@ -498,7 +494,7 @@ fn resolved(
             Diagnostic::error(
                 Code::TuneParameter,
                 format!("`{}` is not a literal number", param.name),
-                expr_span(slot.expr),
+                slot.expr.span(),
             )
             .with_label("an expression")
             .with_secondary(whole, "varied here")
@@ -583,7 +579,7 @@ fn range(
                 whole,
             )
             .with_label("tuning it would change nothing")
-            .with_secondary(expr_span(expr), "this end")
+            .with_secondary(expr.span(), "this end")
             .with_note(
                 "an input's range does not enter inference unless it places a PARTITION or is `LOCK : RANGE`",
             ),

@@ -381,7 +381,7 @@ fn merge_default(
     if let Some(s) = old {
         match s.value {
             Value::Alternatives { mut items, .. } if items.len() == 2 => {
-                old_nc = Some(super::super::text::value_span(&items[1]));
+                old_nc = Some(items[1].span());
                 old_value = Some(items.remove(0));
             }
             v => old_value = Some(v),
@@ -391,7 +391,7 @@ fn merge_default(
     let nc = nc.or(old_nc);
     let setting_value = match (value, nc) {
         (Some(v), Some(nc)) => {
-            let s = super::super::text::value_span(&v).join(nc);
+            let s = v.span().join(nc);
             Value::Alternatives {
                 items: vec![v, word_value("NC", nc)],
                 span: s,
@@ -449,8 +449,7 @@ fn term(value: Word<'_>, span: Span) -> Result<Term, Diagnostic> {
                     Shape::Points(
                         args.chunks(2)
                             .map(|p| Point {
-                                span: super::super::text::expr_span(&p[0])
-                                    .join(super::super::text::expr_span(&p[1])),
+                                span: p[0].span().join(p[1].span()),
                                 x: p[0].clone(),
                                 y: p[1].clone(),
                             })

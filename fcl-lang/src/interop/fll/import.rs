@@ -514,7 +514,7 @@ impl State {
                 ),
             };
             let nc = word_value("NC", lock_span);
-            let alt_span = text::value_span(&value).join(lock_span);
+            let alt_span = value.span().join(lock_span);
             var.default = Some(setting(
                 "DEFAULT",
                 key_span,
