@@ -45,6 +45,14 @@ fn fll_errors_point_at_the_offending_text() {
     let e = fll::import(&bad).unwrap_err();
     assert_eq!(one_error(&bad, &e), ("import-syntax", (4, 16), "one"));
 
+    let bad = FLL.replace("range: 0.000 1.000", "range: 0.000 1.000 2");
+    let e = fll::import(&bad).unwrap_err();
+    assert_eq!(
+        one_error(&bad, &e),
+        ("import-syntax", (4, 10), "0.000 1.000 2")
+    );
+    assert_eq!(e[0].message, "expected `range: minimum maximum`");
+
     let bad = FLL.replace("Triangle 0 0.5 1\nOutput", "Triangel 0 0.5 1\nOutput");
     let e = fll::import(&bad).unwrap_err();
     assert_eq!(one_error(&bad, &e), ("import-unknown", (5, 13), "Triangel"));
@@ -135,6 +143,12 @@ fn fis_errors_point_at_the_offending_text() {
     let bad = FIS.replace("Range=[0 1]\nNumMFs=2", "Range=[0 1\nNumMFs=2");
     let e = fis::import(&bad).unwrap_err();
     assert_eq!(one_error(&bad, &e), ("import-syntax", (11, 7), "[0 1"));
+
+    // A range of one number: the error covers the bracketed value and says the form.
+    let bad = FIS.replace("Range=[0 1]\nNumMFs=2", "Range=[0]\nNumMFs=2");
+    let e = fis::import(&bad).unwrap_err();
+    assert_eq!(one_error(&bad, &e), ("import-syntax", (11, 7), "[0]"));
+    assert_eq!(e[0].message, "expected `Range=[min max]`");
 
     let bad = FIS.replace("1 , 1 (1) : 1", "1 1 , 1 (1) : 1");
     assert!(fis::import(&bad).is_err());

@@ -174,6 +174,28 @@ pub(crate) fn setting(key: &str, key_span: Span, colon: bool, value: Value, span
     }
 }
 
+/// The `RANGE` setting of a variable from the two numbers its `Range=[min max]` (FIS) or
+/// `range: minimum maximum` (FLL) value holds, or an error saying `expected`, the form
+/// the importer reads.
+pub(crate) fn range_from_words(
+    words: &[Word<'_>],
+    expected: &str,
+    key_span: Span,
+    value_span: Span,
+    span: Span,
+) -> Result<Setting, Diagnostic> {
+    let [lo, hi] = words[..] else {
+        return Err(syntax(expected, value_span, "expected two numbers"));
+    };
+    Ok(range_setting(
+        number_literal(lo)?,
+        number_literal(hi)?,
+        key_span,
+        value_span,
+        span,
+    ))
+}
+
 /// `RANGE := lo .. hi;`, a variable's range as both importers write it, the range
 /// spanning the value's text.
 pub(crate) fn range_setting(

@@ -4,7 +4,7 @@ use super::super::draft::{BlockDraft, EngineDraft, VarDraft};
 use super::super::formula;
 use super::super::text::{
     self, Word, ident, is_name, lines, lock_range_setting, number, number_literal, parse_number,
-    range_setting, setting, syntax, word_value,
+    range_from_words, setting, syntax, word_value,
 };
 use super::HEDGE_CODES;
 use crate::ast::{self, Conclusion, Condition, Expr, Ident, Point, Rule, Shape, Span, Term, Value};
@@ -303,21 +303,13 @@ fn variable_line(
         "NumMFs" => {}
         "Range" => {
             let inner = bracketed(value)?;
-            let words = inner.words();
-            let [lo, hi] = words[..] else {
-                return Err(syntax(
-                    "expected `Range=[min max]`",
-                    value.span,
-                    "expected two numbers",
-                ));
-            };
-            var.range = Some(range_setting(
-                number_literal(lo)?,
-                number_literal(hi)?,
+            var.range = Some(range_from_words(
+                &inner.words(),
+                "expected `Range=[min max]`",
                 key.span,
                 value.span,
                 span,
-            ));
+            )?);
         }
         "Enabled" => {
             var.enabled = (!flag(value)?).then(|| {

@@ -3,7 +3,7 @@
 use super::super::draft::{BlockDraft, EngineDraft, VarDraft};
 use super::super::text::{
     self, Word, ident, is_name, lines, lock_range_setting, number, number_literal, parse_number,
-    range_setting, setting, syntax, word_value,
+    range_from_words, setting, syntax, word_value,
 };
 use super::super::{Imported, formula, rules};
 use super::{Compat, Declared};
@@ -325,21 +325,13 @@ impl State {
         };
         match key.text {
             "range" => {
-                let words = value.words();
-                let [lo, hi] = words[..] else {
-                    return Err(syntax(
-                        "expected `range: minimum maximum`",
-                        value.span,
-                        "expected two numbers",
-                    ));
-                };
-                var.range = Some(range_setting(
-                    number_literal(lo)?,
-                    number_literal(hi)?,
+                var.range = Some(range_from_words(
+                    &value.words(),
+                    "expected `range: minimum maximum`",
                     key.span,
                     value.span,
                     span,
-                ));
+                )?);
             }
             "lock-range" => {
                 var.lock_range =
