@@ -21,23 +21,22 @@ use super::cells::CellPlan;
 use super::defuzzifier::{Defuzzifier, WeightedKind};
 use super::exact::{ActiveTerm, ExactScratch, Polyline};
 use super::exact_pairwise::{self, PairwiseTerms};
-use super::hedge::Hedge;
 use super::norm::{SNorm, TNorm};
 use super::op;
-use super::system::{
-    Activation, Antecedent, Comparison, FuzzySystem, OutputVariable, Rule, RuleBlock, SystemError,
-    VariableRef,
-};
+use super::system::{FuzzySystem, OutputVariable, SystemError};
 use super::term::{Term, TermContext};
 use crate::evaluator::Evaluator;
 
+mod activation;
 mod explain;
+mod rule_index;
 mod weighted8;
 use explain::TraceEvent;
 pub use explain::{
     AGGREGATE_SAMPLES, ActivatedTerm, Aggregate, AggregateSource, Breakpoint, Cell, DefaultReason,
     DefaultTaken, Explanation, OutputExplanation, PropositionDegree, RuleExplanation,
 };
+use rule_index::RuleIndex;
 
 /// Largest number of table entries (terms × resolution) sampled at build time per output.
 const MAX_TABLE_ENTRIES: usize = 1 << 20;
@@ -60,40 +59,6 @@ pub(super) struct SampleTable {
     pub(super) values: Vec<f64>,
     /// Per term, the sample range outside which it is exactly 0.
     pub(super) nonzero: Vec<(usize, usize)>,
-}
-
-/// A rule block whose rules are conjunctions of input propositions under a conjunction
-/// that maps 0 to 0, indexed so that only rules whose propositions are all non-zero are
-/// visited.
-#[derive(Clone, Debug)]
-struct RuleIndex {
-    /// Per rule: `(input, term)` of each proposition.
-    props: Vec<Vec<(usize, usize)>>,
-    /// Per `(input, term)` of a rule's first proposition: the rules, ascending.
-    by_first: Vec<Vec<Vec<usize>>>,
-    /// Per rule: whether its antecedent is exactly `a AND b` of two unhedged input
-    /// propositions, whose degree is then `conjunction(mu_a, mu_b)` read straight from
-    /// the membership cache: the same operations as the recursive evaluation, without it.
-    pair: Vec<bool>,
-    /// When every enabled rule is such a pair over the same two inputs `(i0, i1)` (a rule
-    /// table): `(i0, i1, rules)` with `rules[t0 * n1 + t1]` the rules reading terms `t0`
-    /// and `t1`, ascending, so that the non-zero cells are visited without any check.
-    by_cell: Option<(usize, usize, Vec<Vec<usize>>)>,
-    /// For such a rule table whose rules have no consequent hedges and, per output, come
-    /// in cell order (as a RULETABLE writes them): per cell, what firing its rules does,
-    /// in rule order. Visiting the non-zero cells in order then appends every output's
-    /// activations in rule order, as the general path does, without collecting, sorting
-    /// or re-reading the rules.
-    cell_firings: Option<Vec<Vec<CellFiring>>>,
-}
-
-/// One consequent of a rule-table rule, reduced to what firing it does: push
-/// `weight * conjunction(mu_0, mu_1)` for `term` of `output` when it is positive.
-#[derive(Clone, Copy, Debug)]
-struct CellFiring {
-    weight: f64,
-    output: usize,
-    term: usize,
 }
 
 /// Which of the engine's two algorithms evaluates the system. They agree bit for bit
@@ -462,213 +427,6 @@ impl Engine {
         }
     }
 
-    fn activate_block(&mut self, b: usize, path: EvaluationPath) {
-        let block = &self.system.rule_blocks[b];
-        let rules = &block.rules;
-        macro_rules! degree {
-            ($rule:expr) => {{
-                let rule: &Rule = $rule;
-                let d = RuleContext {
-                    system: &self.system,
-                    inputs: &self.inputs,
-                    values: &self.values,
-                    membership: match path {
-                        EvaluationPath::Fast => Some(&self.membership),
-                        EvaluationPath::Reference => None,
-                    },
-                    input_offset: &self.input_offset,
-                    activated: &self.activated,
-                }
-                .rule_degree(block, rule);
-                if let Some(trace) = &mut self.trace {
-                    trace.push(TraceEvent::degree(b, rules, rule, d));
-                }
-                d
-            }};
-        }
-        macro_rules! trigger {
-            ($rule:expr, $d:expr) => {{
-                let (rule, d): (&Rule, f64) = ($rule, $d);
-                let fired = trigger(&self.system.outputs, &mut self.activated, block, rule, d);
-                if fired && let Some(trace) = &mut self.trace {
-                    trace.push(TraceEvent::fired(b, rules, rule, d));
-                }
-            }};
-        }
-        match block.activation {
-            Activation::General => {
-                if path == EvaluationPath::Fast
-                    && let Some(index) = &self.rule_index[b]
-                    && let (Some((i0, i1, _)), Some(firings)) =
-                        (&index.by_cell, &index.cell_firings)
-                {
-                    let conjunction = block
-                        .conjunction
-                        .expect("validated: `and` has a conjunction");
-                    let n1 = self.system.inputs[*i1].terms.len();
-                    let (base0, base1) = (self.input_offset[*i0], self.input_offset[*i1]);
-                    let mut mask0 = self.nonzero_terms[*i0];
-                    while mask0 != 0 {
-                        let t0 = mask0.trailing_zeros() as usize;
-                        mask0 &= mask0 - 1;
-                        let mu0 = self.membership[base0 + t0];
-                        let mut mask1 = self.nonzero_terms[*i1];
-                        while mask1 != 0 {
-                            let t1 = mask1.trailing_zeros() as usize;
-                            mask1 &= mask1 - 1;
-                            let mu = conjunction.compute(mu0, self.membership[base1 + t1]);
-                            for f in &firings[t0 * n1 + t1] {
-                                let d = f.weight * mu;
-                                if op::is_gt(d, 0.0) {
-                                    self.activated[f.output].push(Activated {
-                                        term: f.term,
-                                        degree: d,
-                                        implication: block.implication,
-                                    });
-                                }
-                            }
-                        }
-                    }
-                } else if path == EvaluationPath::Fast
-                    && let Some(index) = &self.rule_index[b]
-                {
-                    self.order.clear();
-                    if let Some((i0, i1, cells)) = &index.by_cell {
-                        let n1 = self.system.inputs[*i1].terms.len();
-                        let mut mask0 = self.nonzero_terms[*i0];
-                        while mask0 != 0 {
-                            let t0 = mask0.trailing_zeros() as usize;
-                            mask0 &= mask0 - 1;
-                            let mut mask1 = self.nonzero_terms[*i1];
-                            while mask1 != 0 {
-                                let t1 = mask1.trailing_zeros() as usize;
-                                mask1 &= mask1 - 1;
-                                self.order.extend_from_slice(&cells[t0 * n1 + t1]);
-                            }
-                        }
-                    }
-                    for (i, by_term) in index
-                        .by_first
-                        .iter()
-                        .enumerate()
-                        .filter(|_| index.by_cell.is_none())
-                    {
-                        let mut mask = self.nonzero_terms[i];
-                        while mask != 0 {
-                            let t = mask.trailing_zeros() as usize;
-                            mask &= mask - 1;
-                            for &r in &by_term[t] {
-                                if index.props[r][1..]
-                                    .iter()
-                                    .all(|&(vi, vt)| self.nonzero_terms[vi] >> vt & 1 == 1)
-                                {
-                                    self.order.push(r);
-                                }
-                            }
-                        }
-                    }
-                    if !self.order.is_sorted() {
-                        self.order.sort_unstable();
-                    }
-                    for k in 0..self.order.len() {
-                        let r = self.order[k];
-                        let rule = &rules[r];
-                        let d = if index.pair[r] {
-                            let [(i0, t0), (i1, t1)] = [index.props[r][0], index.props[r][1]];
-                            let conjunction = block
-                                .conjunction
-                                .expect("validated: `and` has a conjunction");
-                            rule.weight
-                                * conjunction.compute(
-                                    self.membership[self.input_offset[i0] + t0],
-                                    self.membership[self.input_offset[i1] + t1],
-                                )
-                        } else {
-                            degree!(rule)
-                        };
-                        trigger!(rule, d);
-                    }
-                } else {
-                    for rule in rules.iter().filter(|r| r.enabled) {
-                        let d = degree!(rule);
-                        trigger!(rule, d);
-                    }
-                }
-            }
-            Activation::GeneralExact => {
-                for rule in rules.iter().filter(|r| r.enabled) {
-                    let d = degree!(rule);
-                    // `d > 0.0` exactly: not fuzzylite 6's tolerant comparison.
-                    if d > 0.0 {
-                        fire(&self.system.outputs, &mut self.activated, block, rule, d);
-                        if let Some(trace) = &mut self.trace {
-                            trace.push(TraceEvent::fired(b, rules, rule, d));
-                        }
-                    }
-                }
-            }
-            Activation::Proportional => {
-                let mut sum = 0.0;
-                for (r, rule) in rules.iter().enumerate() {
-                    let d = degree!(rule);
-                    self.degrees[r] = d;
-                    sum += d;
-                }
-                for (r, rule) in rules.iter().enumerate() {
-                    let d = self.degrees[r] / sum;
-                    trigger!(rule, d);
-                }
-            }
-            Activation::Threshold { comparison, value } => {
-                for rule in rules {
-                    let d = degree!(rule);
-                    if compare(comparison, d, value) {
-                        trigger!(rule, d);
-                    }
-                }
-            }
-            Activation::First { n, threshold } | Activation::Last { n, threshold } => {
-                let last = matches!(block.activation, Activation::Last { .. });
-                let mut fired = 0;
-                for k in 0..rules.len() {
-                    let rule = &rules[if last { rules.len() - 1 - k } else { k }];
-                    let d = degree!(rule);
-                    if fired < n && op::is_gt(d, 0.0) && op::is_ge(d, threshold) {
-                        trigger!(rule, d);
-                        fired += 1;
-                    }
-                }
-            }
-            Activation::Highest { n, threshold } | Activation::Lowest { n, threshold } => {
-                let highest = matches!(block.activation, Activation::Highest { .. });
-                self.order.clear();
-                for (r, rule) in rules.iter().enumerate() {
-                    let d = degree!(rule);
-                    self.degrees[r] = d;
-                    if op::is_gt(d, 0.0) && op::is_ge(d, threshold) {
-                        self.order.push(r);
-                    }
-                }
-                let degrees = &self.degrees;
-                // Ties keep rule order; unstable sorting with the index as tie-break does
-                // not allocate.
-                self.order.sort_unstable_by(|&a, &b| {
-                    let (da, db) = (degrees[a], degrees[b]);
-                    let by_degree = if highest {
-                        db.total_cmp(&da)
-                    } else {
-                        da.total_cmp(&db)
-                    };
-                    by_degree.then(a.cmp(&b))
-                });
-                for k in 0..self.order.len().min(n) {
-                    let r = self.order[k];
-                    trigger!(&rules[r], self.degrees[r]);
-                }
-            }
-        }
-    }
-
     /// fuzzylite's `OutputVariable::defuzzify`.
     fn defuzzify(&mut self, o: usize, path: EvaluationPath) {
         let out = &self.system.outputs[o];
@@ -968,114 +726,6 @@ impl Engine {
     }
 }
 
-/// What a rule's antecedent reads while a block is activated.
-struct RuleContext<'a> {
-    system: &'a FuzzySystem,
-    inputs: &'a [f64],
-    values: &'a [f64],
-    /// The per-evaluation membership cache (fast path), or `None` to compute live.
-    membership: Option<&'a [f64]>,
-    input_offset: &'a [usize],
-    activated: &'a [Vec<Activated>],
-}
-
-impl RuleContext<'_> {
-    /// `weight * antecedent`, fuzzylite's `Rule::activateWith`.
-    fn rule_degree(&self, block: &RuleBlock, rule: &Rule) -> f64 {
-        rule.weight * self.degree(block, &rule.antecedent)
-    }
-
-    /// fuzzylite's `Antecedent::activationDegree`.
-    fn degree(&self, block: &RuleBlock, a: &Antecedent) -> f64 {
-        match a {
-            Antecedent::Proposition(p) => {
-                let enabled = match p.variable {
-                    VariableRef::Input(i) => self.system.inputs[i].enabled,
-                    VariableRef::Output(o) => self.system.outputs[o].enabled,
-                };
-                if !enabled {
-                    return 0.0;
-                }
-                if p.hedges.last() == Some(&Hedge::Any) {
-                    return Hedge::apply_all(&p.hedges, f64::NAN);
-                }
-                let t = p
-                    .term
-                    .expect("validated: a term unless the last hedge is any");
-                let mu = match (p.variable, self.membership) {
-                    (VariableRef::Input(i), Some(cache)) => cache[self.input_offset[i] + t],
-                    (VariableRef::Input(i), None) => self.system.inputs[i].terms[t].membership(
-                        self.inputs[i],
-                        TermContext {
-                            inputs: self.inputs,
-                            outputs: self.values,
-                        },
-                    ),
-                    (VariableRef::Output(o), _) => {
-                        let aggregation = self.system.outputs[o].aggregation;
-                        let mut result = 0.0;
-                        for act in self.activated[o].iter().filter(|act| act.term == t) {
-                            result = match aggregation {
-                                Some(s) => s.compute(result, act.degree),
-                                None => result + act.degree,
-                            };
-                        }
-                        result
-                    }
-                };
-                Hedge::apply_all(&p.hedges, mu)
-            }
-            Antecedent::And(l, r) => block
-                .conjunction
-                .expect("validated: `and` has a conjunction")
-                .compute(self.degree(block, l), self.degree(block, r)),
-            Antecedent::Or(l, r) => block
-                .disjunction
-                .expect("validated: `or` has a disjunction")
-                .compute(self.degree(block, l), self.degree(block, r)),
-            Antecedent::Not(e) => 1.0 - self.degree(block, e),
-        }
-    }
-}
-
-/// fuzzylite's `Rule::trigger` and `Consequent::modify`: hedges accumulate along the
-/// consequents, as in fuzzylite. Returns whether the rule fired.
-fn trigger(
-    outputs: &[OutputVariable],
-    activated: &mut [Vec<Activated>],
-    block: &RuleBlock,
-    rule: &Rule,
-    degree: f64,
-) -> bool {
-    if !(rule.enabled && op::is_gt(degree, 0.0)) {
-        return false;
-    }
-    fire(outputs, activated, block, rule, degree);
-    true
-}
-
-/// Fires `rule` at `degree` whatever the degree: its consequents' activated terms, with
-/// the hedges accumulating along them as in fuzzylite.
-fn fire(
-    outputs: &[OutputVariable],
-    activated: &mut [Vec<Activated>],
-    block: &RuleBlock,
-    rule: &Rule,
-    degree: f64,
-) {
-    let mut d = degree;
-    for c in &rule.consequents {
-        if outputs[c.output].enabled {
-            d = Hedge::apply_all(&c.hedges, d);
-            activated[c.output].push(Activated {
-                term: c.term,
-                degree: d,
-                implication: block.implication,
-            });
-        }
-    }
-}
-
 /// Samples the maximum-aggregated activated terms of one output into `y` from its table:
 /// repeated terms merge (exact for min and product implication); for the centroid only
 /// the support of the activated terms is written (and returned), else all of `y`.
@@ -1292,17 +942,6 @@ fn nearest_bisector(resolution: usize, x: impl Fn(usize) -> f64, y: impl Fn(usiz
     sum / count as f64
 }
 
-fn compare(c: Comparison, d: f64, v: f64) -> bool {
-    match c {
-        Comparison::LessThan => op::is_lt(d, v),
-        Comparison::LessThanOrEqual => op::is_le(d, v),
-        Comparison::Equal => op::is_eq(d, v),
-        Comparison::NotEqual => !op::is_eq(d, v),
-        Comparison::GreaterThanOrEqual => op::is_ge(d, v),
-        Comparison::GreaterThan => op::is_gt(d, v),
-    }
-}
-
 impl SampleTable {
     /// The table of `out`, or `None` when it has no resolution, non-static terms, an
     /// infinite range or too many entries.
@@ -1348,162 +987,6 @@ impl SampleTable {
             });
         }
         Some(SampleTable { values, nonzero })
-    }
-}
-
-impl RuleIndex {
-    fn build(system: &FuzzySystem, block: &RuleBlock) -> Option<RuleIndex> {
-        if block.activation != Activation::General
-            || !matches!(
-                block.conjunction,
-                None | Some(TNorm::Minimum | TNorm::AlgebraicProduct)
-            )
-            || system.inputs.iter().any(|v| v.terms.len() > 64)
-        {
-            return None;
-        }
-        let mut props = Vec::with_capacity(block.rules.len());
-        let mut pair = Vec::with_capacity(block.rules.len());
-        let mut by_first: Vec<Vec<Vec<usize>>> = system
-            .inputs
-            .iter()
-            .map(|v| vec![Vec::new(); v.terms.len()])
-            .collect();
-        for (r, rule) in block.rules.iter().enumerate() {
-            let mut p = Vec::new();
-            if !conjunctive_inputs(&rule.antecedent, &mut p) {
-                return None;
-            }
-            if rule.enabled {
-                by_first[p[0].0][p[0].1].push(r);
-            }
-            props.push(p);
-            pair.push(is_unhedged_pair(&rule.antecedent));
-        }
-        let by_cell = cell_index(system, block, &props, &pair);
-        let cell_firings = by_cell
-            .as_ref()
-            .and_then(|(_, _, cells)| cell_firings(system, block, cells));
-        Some(RuleIndex {
-            props,
-            by_first,
-            pair,
-            by_cell,
-            cell_firings,
-        })
-    }
-}
-
-/// The cell index of a block whose enabled rules are all unhedged pairs over the same two
-/// distinct inputs, or `None`.
-fn cell_index(
-    system: &FuzzySystem,
-    block: &RuleBlock,
-    props: &[Vec<(usize, usize)>],
-    pair: &[bool],
-) -> Option<(usize, usize, Vec<Vec<usize>>)> {
-    let first = (0..block.rules.len()).find(|&r| block.rules[r].enabled)?;
-    if !pair[first] {
-        return None;
-    }
-    let (i0, i1) = (props[first][0].0, props[first][1].0);
-    if i0 == i1 {
-        return None;
-    }
-    let n1 = system.inputs[i1].terms.len();
-    let mut cells = vec![Vec::new(); system.inputs[i0].terms.len() * n1];
-    for (r, rule) in block.rules.iter().enumerate() {
-        if !rule.enabled {
-            continue;
-        }
-        let p = &props[r];
-        if !pair[r] || p[0].0 != i0 || p[1].0 != i1 {
-            return None;
-        }
-        cells[p[0].1 * n1 + p[1].1].push(r);
-    }
-    Some((i0, i1, cells))
-}
-
-/// The firings of a cell-indexed block (see [`RuleIndex::cell_firings`]), or `None` when
-/// a consequent has hedges or some output's rules are not in cell order, so that
-/// visiting cells in order would not trigger each output's rules in rule order.
-fn cell_firings(
-    system: &FuzzySystem,
-    block: &RuleBlock,
-    cells: &[Vec<usize>],
-) -> Option<Vec<Vec<CellFiring>>> {
-    // The cell of each rule; per output, the cell of its last rule so far.
-    let mut cell_of = vec![usize::MAX; block.rules.len()];
-    for (c, rules) in cells.iter().enumerate() {
-        for &r in rules {
-            cell_of[r] = c;
-        }
-    }
-    let mut last = vec![0; system.outputs.len()];
-    for (r, rule) in block.rules.iter().enumerate() {
-        if !rule.enabled {
-            continue;
-        }
-        for c in &rule.consequents {
-            if !c.hedges.is_empty() || cell_of[r] < last[c.output] {
-                return None;
-            }
-            last[c.output] = cell_of[r];
-        }
-    }
-    Some(
-        cells
-            .iter()
-            .map(|rules| {
-                rules
-                    .iter()
-                    .flat_map(|&r| {
-                        let rule = &block.rules[r];
-                        rule.consequents
-                            .iter()
-                            .filter(|c| system.outputs[c.output].enabled)
-                            .map(|c| CellFiring {
-                                weight: rule.weight,
-                                output: c.output,
-                                term: c.term,
-                            })
-                    })
-                    .collect()
-            })
-            .collect(),
-    )
-}
-
-/// Whether an antecedent is `a AND b` of two input propositions without hedges.
-fn is_unhedged_pair(a: &Antecedent) -> bool {
-    let plain = |p: &Antecedent| {
-        matches!(p, Antecedent::Proposition(p)
-            if matches!(p.variable, VariableRef::Input(_)) && p.term.is_some() && p.hedges.is_empty())
-    };
-    matches!(a, Antecedent::And(l, r) if plain(l) && plain(r))
-}
-
-/// Collects the `(input, term)` propositions of an `and`-only antecedent whose hedges all
-/// map 0 to 0; false for anything else.
-fn conjunctive_inputs(a: &Antecedent, out: &mut Vec<(usize, usize)>) -> bool {
-    match a {
-        Antecedent::Proposition(p) => match (p.variable, p.term) {
-            (VariableRef::Input(i), Some(t))
-                if p.hedges.iter().all(|h| {
-                    matches!(
-                        h,
-                        Hedge::Very | Hedge::Extremely | Hedge::Somewhat | Hedge::Seldom
-                    )
-                }) =>
-            {
-                out.push((i, t));
-                true
-            }
-            _ => false,
-        },
-        Antecedent::And(l, r) => conjunctive_inputs(l, out) && conjunctive_inputs(r, out),
-        _ => false,
     }
 }
 

@@ -8,9 +8,10 @@
 //! records each degree the block's activation method computed and each rule it fired;
 //! the activated terms are the engine's own list after the evaluation.
 
-use super::{Engine, RuleContext};
+use super::Engine;
+use super::activation::RuleContext;
 use crate::fuzzy::norm::TNorm;
-use crate::fuzzy::system::{Antecedent, Proposition, Rule, VariableRef};
+use crate::fuzzy::system::{Antecedent, Proposition, VariableRef};
 use crate::fuzzy::term::TermContext;
 
 mod aggregate;
@@ -34,35 +35,6 @@ pub(super) enum TraceEvent {
         rule: usize,
         degree: f64,
     },
-}
-
-impl TraceEvent {
-    /// The degree of `rule`, one of `rules` (its block's rules).
-    pub(super) fn degree(block: usize, rules: &[Rule], rule: &Rule, degree: f64) -> TraceEvent {
-        TraceEvent::Degree {
-            block,
-            rule: index_of(rules, rule),
-            degree,
-        }
-    }
-
-    /// The firing of `rule`, one of `rules`.
-    pub(super) fn fired(block: usize, rules: &[Rule], rule: &Rule, degree: f64) -> TraceEvent {
-        TraceEvent::Fired {
-            block,
-            rule: index_of(rules, rule),
-            degree,
-        }
-    }
-}
-
-/// The position of `rule` in `rules`, by identity (the activation loops hand out
-/// references into the block's rules).
-fn index_of(rules: &[Rule], rule: &Rule) -> usize {
-    rules
-        .iter()
-        .position(|r| std::ptr::eq(r, rule))
-        .expect("a rule of the block being activated")
 }
 
 /// Why one evaluation gave its outputs.
