@@ -262,6 +262,15 @@ fn each_diagnostic_class_renders() {
             edit("REAR := EXACT_DELAY;", "REAR := PADE2;"),
         ),
         ("unexpected-argument", edit("PASSIVE;", "PASSIVE gains;")),
+        // A controller without a law, and one with two.
+        (
+            "missing-key-no-control-law",
+            edit("CONTROLLER off\n  PASSIVE;", "CONTROLLER off\n"),
+        ),
+        (
+            "conflicting-keys-two-control-laws",
+            edit("  PASSIVE;", "  PASSIVE;\n  SKYHOOK;"),
+        ),
         ("io", edit("\"profile.csv\"", "\"missing.csv\"")),
         (
             "invalid-profile",
@@ -290,9 +299,15 @@ fn each_diagnostic_class_renders() {
         ),
     ];
     for (class, source) in &cases {
-        let code = ["-function-block", "-negative-tagged", "-empty-speeds"]
-            .iter()
-            .fold(*class, |c, suffix| c.split(suffix).next().unwrap_or(c));
+        let code = [
+            "-function-block",
+            "-negative-tagged",
+            "-empty-speeds",
+            "-no-control-law",
+            "-two-control-laws",
+        ]
+        .iter()
+        .fold(*class, |c, suffix| c.split(suffix).next().unwrap_or(c));
         let got = codes(source);
         assert!(
             got.contains(&code),

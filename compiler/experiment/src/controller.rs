@@ -11,6 +11,7 @@ use fcl_runtime::control::{
     ControllerSpec, FuzzyForce, FuzzyPid, GainIncrementScale, Information, InputScaling,
     LqController, LqWeights, PidGains,
 };
+use fcl_runtime::evaluator::Evaluator;
 
 use super::FunctionBlocks;
 use super::block::{Keys, ok};
@@ -90,11 +91,42 @@ pub fn lower(
     let before = diags.len();
     let keys = Keys::new(block, KEYS, diags);
     keys.report_unknown(diags);
+    let (law, statement) = control_law(block, &keys, diags)?;
+    report_foreign_settings(law, statement, &keys, diags);
+    let spec = law_spec(law, statement, &keys, fuzzy, diags);
+    if diags[before..].iter().any(Diagnostic::is_error) {
+        return None;
+    }
+    let spec = spec?;
+    // An LQ gain is synthesised later, per car, road and speed (`fcl_lq`).
+    let checked = match &spec {
+        ControllerSpec::Lq(c) => c.weights.validate().map_err(|e| e.to_string()),
+        other => other.validate().map_err(|e| e.to_string()),
+    };
+    if let Err(message) = checked {
+        diags.push(Diagnostic::error(
+            Code::OutOfRange,
+            message,
+            block.name.span,
+        ));
+        return None;
+    }
+    Some(spec)
+}
+
+/// The block's one control-law statement and the law it names (one of [`LAWS`]); an
+/// error for none or more than one.
+fn control_law<'b>(
+    block: &DataBlock,
+    keys: &Keys<'b>,
+    diags: &mut Vec<Diagnostic>,
+) -> Option<(&'static str, &'b Statement)> {
+    let is_law = |s: &Statement| LAWS.iter().any(|l| l.eq_ignore_ascii_case(&s.keyword.name));
     let laws: Vec<&Statement> = keys
         .statements()
         .iter()
         .copied()
-        .filter(|s| LAWS.iter().any(|l| l.eq_ignore_ascii_case(&s.keyword.name)))
+        .filter(|s| is_law(s))
         .collect();
     let statement = match laws.as_slice() {
         [one] => *one,
@@ -106,9 +138,7 @@ pub fn lower(
                     block.name.span,
                 )
                 .with_label("no control law in this controller")
-                .with_note(
-                        "write one of `PASSIVE;`, `SKYHOOK;`, `PID;`, `FUZZY USING fb;`, `FUZZY_PID USING fb;`, `LQ;`",
-                    ),
+                .with_note(CONTROL_LAWS_NOTE),
             );
             return None;
         }
@@ -128,9 +158,22 @@ pub fn lower(
     let law = LAWS
         .iter()
         .copied()
-        .find(|l| l.eq_ignore_ascii_case(&statement.keyword.name))
-        .unwrap_or("PASSIVE");
-    // Settings that belong to another law.
+        .find(|l| l.eq_ignore_ascii_case(&statement.keyword.name))?;
+    Some((law, statement))
+}
+
+/// The note of a controller without a law: the statements that choose one.
+const CONTROL_LAWS_NOTE: &str = "write one of `PASSIVE;`, `SKYHOOK;`, `PID;`, \
+    `FUZZY USING fb;`, `FUZZY_PID USING fb;`, `LQ;`";
+
+/// An error for each setting that belongs to another law than `law`, pointing at the
+/// statement that chose it.
+fn report_foreign_settings(
+    law: &str,
+    statement: &Statement,
+    keys: &Keys<'_>,
+    diags: &mut Vec<Diagnostic>,
+) {
     for key in KEYS.iter().filter(|k| !LAWS.contains(k)) {
         if !law_keys(law).contains(key)
             && let Some(s) = keys.setting(key)
@@ -146,81 +189,89 @@ pub fn lower(
             );
         }
     }
-    let using = if matches!(law, "FUZZY" | "FUZZY_PID") {
-        Some(using(statement, fuzzy, diags)?)
-    } else {
-        if let Some(arg) = statement.args.first() {
-            diags.push(
-                Diagnostic::error(
-                    Code::UnexpectedArgument,
-                    format!("`{law}` takes no arguments"),
-                    arg.span(),
-                )
-                .with_label("remove this"),
-            );
-        }
-        None
-    };
-    let spec = match law {
+}
+
+/// The controller `law` with its settings; `None` (with errors in `diags`) where a
+/// setting or the function block it uses is wrong.
+fn law_spec(
+    law: &str,
+    statement: &Statement,
+    keys: &Keys<'_>,
+    fuzzy: &FunctionBlocks,
+    diags: &mut Vec<Diagnostic>,
+) -> Option<ControllerSpec> {
+    if matches!(law, "FUZZY" | "FUZZY_PID") {
+        let (name, evaluator) = using(statement, fuzzy, diags)?;
+        return if law == "FUZZY" {
+            fuzzy_force(keys, &name, evaluator, diags)
+        } else {
+            fuzzy_pid(keys, &name, evaluator, diags)
+        };
+    }
+    if let Some(arg) = statement.args.first() {
+        diags.push(
+            Diagnostic::error(
+                Code::UnexpectedArgument,
+                format!("`{law}` takes no arguments"),
+                arg.span(),
+            )
+            .with_label("remove this"),
+        );
+    }
+    match law {
         "PASSIVE" => Some(ControllerSpec::Passive),
         "SKYHOOK" => keys
             .require("C_SKY", "skyhook damping in N*s/m", diags)
             .and_then(|v| ok(non_negative(v, Dimension::DAMPING), diags))
             .map(|c_sky| ControllerSpec::Skyhook { c_sky }),
-        "PID" => gains(&keys, diags).map(ControllerSpec::Pid),
-        "LQ" => lq(&keys, diags).map(|c| ControllerSpec::Lq(Box::new(c))),
-        "FUZZY" => {
-            let (name, evaluator) = using?;
-            let scaling = scaling(&keys, diags);
-            let output_scale = keys
-                .require("OUTPUT_SCALE", "force per unit fuzzy output, in N", diags)
-                .and_then(|v| ok(quantity(v, Dimension::FORCE), diags));
-            let sign = error_sign(&keys, diags);
-            arity(&name, evaluator.n_inputs(), evaluator.n_outputs(), 1, diags)?;
-            let sign = sign?;
-            let scaling = scaling?;
-            let evaluator = table_evaluator(&keys, evaluator, scaling.input_range, diags)?;
-            Some(ControllerSpec::Fuzzy(FuzzyForce {
-                evaluator,
-                scaling: signed(scaling, sign),
-                output_scale: sign * output_scale?,
-            }))
-        }
-        _ => {
-            let (name, evaluator) = using?;
-            let gains = gains(&keys, diags);
-            let scaling = scaling(&keys, diags);
-            let alpha = alpha(&keys, diags);
-            let sign = error_sign(&keys, diags);
-            arity(&name, evaluator.n_inputs(), evaluator.n_outputs(), 3, diags)?;
-            let scaling = scaling?;
-            let evaluator = table_evaluator(&keys, evaluator, scaling.input_range, diags)?;
-            Some(ControllerSpec::FuzzyPid(FuzzyPid {
-                evaluator,
-                gains: gains?,
-                alpha: alpha?,
-                scaling: signed(scaling, sign?),
-            }))
-        }
-    };
-    if diags[before..].iter().any(Diagnostic::is_error) {
-        return None;
+        "PID" => gains(keys, diags).map(ControllerSpec::Pid),
+        _ => lq(keys, diags).map(|c| ControllerSpec::Lq(Box::new(c))),
     }
-    let spec = spec?;
-    // An LQ gain is synthesised later, per car, road and speed (`fcl_lq`).
-    let checked = match &spec {
-        ControllerSpec::Lq(c) => c.weights.validate().map_err(|e| e.to_string()),
-        other => other.validate().map_err(|e| e.to_string()),
-    };
-    if let Err(message) = checked {
-        diags.push(Diagnostic::error(
-            Code::OutOfRange,
-            message,
-            block.name.span,
-        ));
-        return None;
-    }
-    Some(spec)
+}
+
+/// `FUZZY USING name`: the function block's one output, scaled to a force.
+fn fuzzy_force(
+    keys: &Keys<'_>,
+    name: &Ident,
+    evaluator: Box<dyn Evaluator>,
+    diags: &mut Vec<Diagnostic>,
+) -> Option<ControllerSpec> {
+    let scaling = scaling(keys, diags);
+    let output_scale = keys
+        .require("OUTPUT_SCALE", "force per unit fuzzy output, in N", diags)
+        .and_then(|v| ok(quantity(v, Dimension::FORCE), diags));
+    let sign = error_sign(keys, diags);
+    arity(name, evaluator.n_inputs(), evaluator.n_outputs(), 1, diags)?;
+    let sign = sign?;
+    let scaling = scaling?;
+    let evaluator = table_evaluator(keys, evaluator, scaling.input_range, diags)?;
+    Some(ControllerSpec::Fuzzy(FuzzyForce {
+        evaluator,
+        scaling: signed(scaling, sign),
+        output_scale: sign * output_scale?,
+    }))
+}
+
+/// `FUZZY_PID USING name`: PID gains tuned by the function block's three outputs.
+fn fuzzy_pid(
+    keys: &Keys<'_>,
+    name: &Ident,
+    evaluator: Box<dyn Evaluator>,
+    diags: &mut Vec<Diagnostic>,
+) -> Option<ControllerSpec> {
+    let gains = gains(keys, diags);
+    let scaling = scaling(keys, diags);
+    let alpha = alpha(keys, diags);
+    let sign = error_sign(keys, diags);
+    arity(name, evaluator.n_inputs(), evaluator.n_outputs(), 3, diags)?;
+    let scaling = scaling?;
+    let evaluator = table_evaluator(keys, evaluator, scaling.input_range, diags)?;
+    Some(ControllerSpec::FuzzyPid(FuzzyPid {
+        evaluator,
+        gains: gains?,
+        alpha: alpha?,
+        scaling: signed(scaling, sign?),
+    }))
 }
 
 /// `-1.0` for the textbook `ERROR := SETPOINT_MINUS_MEASURED` (the default), `1.0` for the
@@ -248,7 +299,7 @@ fn using(
     statement: &Statement,
     fuzzy: &FunctionBlocks,
     diags: &mut Vec<Diagnostic>,
-) -> Option<(Ident, Box<dyn fcl_runtime::evaluator::Evaluator>)> {
+) -> Option<(Ident, Box<dyn Evaluator>)> {
     let law = &statement.keyword.name;
     let name = match statement.args.as_slice() {
         [Value::Expr(fcl_lang::ast::Expr::Path(p)), name]
@@ -513,10 +564,10 @@ fn incomplete(
 /// here by [`fcl_codegen::table`] with its default check.
 fn table_evaluator(
     keys: &Keys<'_>,
-    evaluator: Box<dyn fcl_runtime::evaluator::Evaluator>,
+    evaluator: Box<dyn Evaluator>,
     range: (f64, f64),
     diags: &mut Vec<Diagnostic>,
-) -> Option<Box<dyn fcl_runtime::evaluator::Evaluator>> {
+) -> Option<Box<dyn Evaluator>> {
     use fcl_codegen::table::{self, GridSize, TableOptions};
     let Some(v) = keys.get("EVALUATOR") else {
         return Some(evaluator);
