@@ -613,6 +613,11 @@ pub fn scope_ref(scope: &Scope, name: &str) -> Option<crate::expr::VarRef> {
     }
 }
 
+/// Checks a named shape `kind(args)` of `owner`'s term: a known kind, its arity, finite
+/// (or, for shoulders and Binary, infinite) constant parameters or parameters that follow
+/// an input, and ordered vertices. Returns the core parameters that the range checks
+/// read, or nothing where the shape is wrong or follows an input (then the engine checks
+/// it at run time).
 fn check_named(
     term: &Term,
     owner: &Var,
@@ -623,22 +628,56 @@ fn check_named(
     diags: &mut Vec<Diagnostic>,
 ) -> Vec<f64> {
     let Some(name) = vocab::lookup_term(&kind.name, Dialect::Fcl) else {
-        let known: Vec<&str> = TermKind::ALL.iter().map(|k| k.name()).collect();
-        let d = Diagnostic::error(
-            Code::UnresolvedTermKind,
-            format!("unknown membership function `{}`", kind.name),
-            kind.span,
-        )
-        .with_label("expected a membership-function kind");
-        let aliases = TermKind::ALL
-            .iter()
-            .flat_map(|k| k.aliases().iter().copied().chain([k.fcl_name()]));
-        let d = did_you_mean(d, &kind.name, known.iter().copied().chain(aliases));
-        diags.push(d.with_note(format!("known kinds: {}", known.join(", "))));
+        diags.push(unknown_term_kind(kind));
         return Vec::new();
     };
-    let n = args.len();
-    let (ok, expected) = match name.kind.arity() {
+    if let Err(d) = check_arity(term, kind, name.kind, args.len(), n_inputs) {
+        diags.push(d);
+        return Vec::new();
+    }
+    let values = match parameter_values(args, name.kind, owner, scope) {
+        Ok(Some(values)) => values,
+        Ok(None) => return Vec::new(),
+        Err(d) => {
+            diags.push(d);
+            return Vec::new();
+        }
+    };
+    let canonical = name.to_canonical(&values);
+    check_vertex_order(name.kind, &canonical, args, diags);
+    core_params(name.kind)
+        .iter()
+        .filter_map(|&i| canonical.get(i).copied())
+        .collect()
+}
+
+/// The error for a membership-function kind that is none of [`TermKind::ALL`], with the
+/// closest known name or alias.
+fn unknown_term_kind(kind: &Ident) -> Diagnostic {
+    let known: Vec<&str> = TermKind::ALL.iter().map(|k| k.name()).collect();
+    let d = Diagnostic::error(
+        Code::UnresolvedTermKind,
+        format!("unknown membership function `{}`", kind.name),
+        kind.span,
+    )
+    .with_label("expected a membership-function kind");
+    let aliases = TermKind::ALL
+        .iter()
+        .flat_map(|k| k.aliases().iter().copied().chain([k.fcl_name()]));
+    let d = did_you_mean(d, &kind.name, known.iter().copied().chain(aliases));
+    d.with_note(format!("known kinds: {}", known.join(", ")))
+}
+
+/// An error unless `n` parameters fit the arity of `shape` (a `Linear` term takes one
+/// coefficient per input, `n_inputs`, and optionally a constant).
+fn check_arity(
+    term: &Term,
+    kind: &Ident,
+    shape: TermKind,
+    n: usize,
+    n_inputs: usize,
+) -> Result<(), Diagnostic> {
+    let (ok, expected) = match shape.arity() {
         Arity::Fixed { params, height } => (
             n == params || (height && n == params + 1),
             if height {
@@ -657,27 +696,33 @@ fn check_named(
         ),
         Arity::Formula => (true, String::new()),
     };
-    if !ok {
-        diags.push(
-            Diagnostic::error(
-                Code::ShapeArity,
-                format!("`{}` takes {expected}, but {n} are given", kind.name),
-                term.span,
-            )
-            .with_label(format!("{n} parameters"))
-            .with_secondary(kind.span, format!("a {} term", name.kind.name())),
-        );
-        return Vec::new();
+    if ok {
+        return Ok(());
     }
-    let mut values = Vec::with_capacity(n);
-    // fuzzylite's Binary takes an infinite direction; Triangle/Trapezoid feet may be
-    // infinite (shoulders).
+    Err(Diagnostic::error(
+        Code::ShapeArity,
+        format!("`{}` takes {expected}, but {n} are given", kind.name),
+        term.span,
+    )
+    .with_label(format!("{n} parameters"))
+    .with_secondary(kind.span, format!("a {} term", shape.name())))
+}
+
+/// The constant parameters of a `shape` term, `None` when some parameter follows an input
+/// (it has no value to check), or the first parameter's error: NaN, or infinite where
+/// the shape takes no infinite parameter (fuzzylite's Binary takes an infinite
+/// direction; Triangle and Trapezoid feet may be infinite, as shoulders).
+fn parameter_values(
+    args: &[Expr],
+    shape: TermKind,
+    owner: &Var,
+    scope: &Scope,
+) -> Result<Option<Vec<f64>>, Diagnostic> {
     let infinite_ok = matches!(
-        name.kind,
+        shape,
         TermKind::Binary | TermKind::Triangle | TermKind::Trapezoid
     );
-    // A parameter that follows an input has no value to check vertex order or the range
-    // against: the term's other checks are the engine's at run time.
+    let mut values = Vec::with_capacity(args.len());
     let mut follows_input = false;
     for arg in args {
         let value = match number::eval(arg) {
@@ -688,41 +733,38 @@ fn check_named(
         };
         match value {
             Ok(v) => values.push(v),
-            Err(d) => match online::check_parameter(arg, name.kind, owner, scope) {
+            Err(d) => match online::check_parameter(arg, shape, owner, scope) {
                 Some(Ok(())) => follows_input = true,
-                Some(Err(error)) => {
-                    diags.push(error);
-                    return Vec::new();
-                }
-                None => {
-                    diags.push(*d);
-                    return Vec::new();
-                }
+                Some(Err(error)) => return Err(error),
+                None => return Err(*d),
             },
         }
     }
-    if follows_input {
-        return Vec::new();
-    }
-    let canonical = name.to_canonical(&values);
-    let vertices = match name.kind {
-        TermKind::Triangle => 3,
-        TermKind::Trapezoid => 4,
-        _ => 0,
+    Ok((!follows_input).then_some(values))
+}
+
+/// An error where the vertices of a triangle (`a <= b <= c`) or trapezoid (`a <= b <= c
+/// <= d`), in canonical order, are out of order, at the first vertex below its
+/// predecessor.
+fn check_vertex_order(
+    shape: TermKind,
+    canonical: &[f64],
+    args: &[Expr],
+    diags: &mut Vec<Diagnostic>,
+) {
+    let (vertices, names) = match shape {
+        TermKind::Triangle => (3, "a <= b <= c"),
+        TermKind::Trapezoid => (4, "a <= b <= c <= d"),
+        _ => return,
     };
     if let Some(w) = canonical[..vertices.min(canonical.len())]
         .windows(2)
         .position(|w| w[0] > w[1])
     {
-        let names = if vertices == 3 {
-            "a <= b <= c"
-        } else {
-            "a <= b <= c <= d"
-        };
         diags.push(
             Diagnostic::error(
                 Code::UnorderedPoints,
-                format!("the vertices of this {} are out of order", name.kind.name()),
+                format!("the vertices of this {} are out of order", shape.name()),
                 args[w + 1].span(),
             )
             .with_label(format!(
@@ -730,11 +772,7 @@ fn check_named(
                 canonical[w + 1]
             ))
             .with_secondary(args[w].span(), "the vertex before")
-            .with_note(format!("a {} is written {names}", name.kind.name())),
+            .with_note(format!("a {} is written {names}", shape.name())),
         );
     }
-    core_params(name.kind)
-        .iter()
-        .filter_map(|&i| canonical.get(i).copied())
-        .collect()
 }
