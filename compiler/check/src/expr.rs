@@ -21,11 +21,12 @@ pub enum VarRef {
     Output(usize),
 }
 
+/// A variable lookup: what a formula's name refers to, if it is one of the block's
+/// variables.
+pub type Lookup<'a> = &'a dyn Fn(&str) -> Option<VarRef>;
+
 /// Converts a formula, resolving variable names with `lookup`.
-pub fn to_runtime(
-    expr: &ast::Expr,
-    lookup: &dyn Fn(&str) -> Option<VarRef>,
-) -> Result<rt::Expr, Box<Diagnostic>> {
+pub fn to_runtime(expr: &ast::Expr, lookup: Lookup<'_>) -> Result<rt::Expr, Box<Diagnostic>> {
     Ok(match expr {
         ast::Expr::Number {
             value, unit: None, ..
@@ -39,34 +40,7 @@ pub fn to_runtime(
                 "expected a plain number",
             ));
         }
-        ast::Expr::Path(path) => {
-            let [name] = path.segments.as_slice() else {
-                return Err(invalid(
-                    path.span,
-                    "dotted names have no meaning in a formula",
-                    "expected a variable",
-                ));
-            };
-            match lookup(&name.name) {
-                Some(VarRef::Input(i)) => rt::Expr::Input(i),
-                Some(VarRef::Output(i)) => rt::Expr::Output(i),
-                None => match name.name.as_str() {
-                    "x" => rt::Expr::X,
-                    "pi" => rt::Expr::Number(std::f64::consts::PI),
-                    "e" => rt::Expr::Number(std::f64::consts::E),
-                    _ => {
-                        return Err(Box::new(
-                            Diagnostic::error(
-                                Code::UnresolvedVariable,
-                                format!("no variable `{}` in this function block", name.name),
-                                name.span,
-                            )
-                            .with_label("expected a variable, `x`, `pi` or `e`"),
-                        ));
-                    }
-                },
-            }
-        }
+        ast::Expr::Path(path) => name_to_runtime(path, lookup)?,
         ast::Expr::Unary {
             op,
             expr: inner,
@@ -82,73 +56,111 @@ pub fn to_runtime(
                 ));
             }
         },
-        ast::Expr::Binary { op, lhs, rhs, span } => {
-            let op = match op {
-                BinaryOp::Add => rt::BinaryOp::Add,
-                BinaryOp::Sub => rt::BinaryOp::Sub,
-                BinaryOp::Mul => rt::BinaryOp::Mul,
-                BinaryOp::Div => rt::BinaryOp::Div,
-                BinaryOp::Rem => rt::BinaryOp::Rem,
-                BinaryOp::Pow => rt::BinaryOp::Pow,
-                _ => {
-                    return Err(invalid(
-                        *span,
-                        "comparisons and logic have no meaning in a formula",
-                        "expected arithmetic (+ - * / % ^)",
-                    ));
-                }
-            };
-            rt::Expr::Binary(
-                op,
-                Box::new(to_runtime(lhs, lookup)?),
-                Box::new(to_runtime(rhs, lookup)?),
-            )
-        }
-        ast::Expr::Call { name, args, span } => {
-            let lower = name.name.to_ascii_lowercase();
-            match (
-                Function1::from_name(&lower),
-                Function2::from_name(&lower),
-                args.as_slice(),
-            ) {
-                (Some(f), _, [a]) => rt::Expr::Call1(f, Box::new(to_runtime(a, lookup)?)),
-                (_, Some(f), [a, b]) => rt::Expr::Call2(
-                    f,
-                    Box::new(to_runtime(a, lookup)?),
-                    Box::new(to_runtime(b, lookup)?),
-                ),
-                (Some(_), _, _) | (_, Some(_), _) => {
-                    let wanted = if Function1::from_name(&lower).is_some() {
-                        1
-                    } else {
-                        2
-                    };
-                    return Err(invalid(
-                        *span,
-                        format!(
-                            "`{}` takes {wanted} argument(s), not {}",
-                            name.name,
-                            args.len()
-                        ),
-                        format!("expected {wanted} argument(s)"),
-                    ));
-                }
-                (None, None, _) => {
-                    let d = invalid(
+        ast::Expr::Binary { op, lhs, rhs, span } => rt::Expr::Binary(
+            arithmetic(*op, *span)?,
+            Box::new(to_runtime(lhs, lookup)?),
+            Box::new(to_runtime(rhs, lookup)?),
+        ),
+        ast::Expr::Call { name, args, span } => call_to_runtime(name, args, *span, lookup)?,
+    })
+}
+
+/// A name in a formula: one of the block's variables, else `x`, `pi` or `e`.
+fn name_to_runtime(path: &ast::Path, lookup: Lookup<'_>) -> Result<rt::Expr, Box<Diagnostic>> {
+    let [name] = path.segments.as_slice() else {
+        return Err(invalid(
+            path.span,
+            "dotted names have no meaning in a formula",
+            "expected a variable",
+        ));
+    };
+    Ok(match lookup(&name.name) {
+        Some(VarRef::Input(i)) => rt::Expr::Input(i),
+        Some(VarRef::Output(i)) => rt::Expr::Output(i),
+        None => match name.name.as_str() {
+            "x" => rt::Expr::X,
+            "pi" => rt::Expr::Number(std::f64::consts::PI),
+            "e" => rt::Expr::Number(std::f64::consts::E),
+            _ => {
+                return Err(Box::new(
+                    Diagnostic::error(
+                        Code::UnresolvedVariable,
+                        format!("no variable `{}` in this function block", name.name),
                         name.span,
-                        format!("unknown function `{}`", name.name),
-                        "expected a known function",
-                    );
-                    return Err(Box::new(d
-                        .with_note(
-                            "known: abs fabs sin cos tan asin acos atan sinh cosh tanh exp log log10 sqrt floor ceil round, \
-                             and atan2 pow fmod min max",
-                        )));
-                }
+                    )
+                    .with_label("expected a variable, `x`, `pi` or `e`"),
+                ));
             }
+        },
+    })
+}
+
+/// The runtime's arithmetic operator for `op`; comparisons and logic are errors.
+fn arithmetic(op: BinaryOp, span: ast::Span) -> Result<rt::BinaryOp, Box<Diagnostic>> {
+    Ok(match op {
+        BinaryOp::Add => rt::BinaryOp::Add,
+        BinaryOp::Sub => rt::BinaryOp::Sub,
+        BinaryOp::Mul => rt::BinaryOp::Mul,
+        BinaryOp::Div => rt::BinaryOp::Div,
+        BinaryOp::Rem => rt::BinaryOp::Rem,
+        BinaryOp::Pow => rt::BinaryOp::Pow,
+        _ => {
+            return Err(invalid(
+                span,
+                "comparisons and logic have no meaning in a formula",
+                "expected arithmetic (+ - * / % ^)",
+            ));
         }
     })
 }
+
+/// A call of one of fuzzylite's one- or two-argument functions (names case-insensitive).
+fn call_to_runtime(
+    name: &ast::Ident,
+    args: &[ast::Expr],
+    span: ast::Span,
+    lookup: Lookup<'_>,
+) -> Result<rt::Expr, Box<Diagnostic>> {
+    let lower = name.name.to_ascii_lowercase();
+    Ok(
+        match (
+            Function1::from_name(&lower),
+            Function2::from_name(&lower),
+            args,
+        ) {
+            (Some(f), _, [a]) => rt::Expr::Call1(f, Box::new(to_runtime(a, lookup)?)),
+            (_, Some(f), [a, b]) => rt::Expr::Call2(
+                f,
+                Box::new(to_runtime(a, lookup)?),
+                Box::new(to_runtime(b, lookup)?),
+            ),
+            (f1, Some(_), _) | (f1 @ Some(_), _, _) => {
+                let wanted = if f1.is_some() { 1 } else { 2 };
+                return Err(invalid(
+                    span,
+                    format!(
+                        "`{}` takes {wanted} argument(s), not {}",
+                        name.name,
+                        args.len()
+                    ),
+                    format!("expected {wanted} argument(s)"),
+                ));
+            }
+            (None, None, _) => {
+                let d = invalid(
+                    name.span,
+                    format!("unknown function `{}`", name.name),
+                    "expected a known function",
+                );
+                return Err(Box::new(d.with_note(KNOWN_FUNCTIONS)));
+            }
+        },
+    )
+}
+
+/// The note of an unknown function: the functions a formula may call.
+const KNOWN_FUNCTIONS: &str = "known: abs fabs sin cos tan asin acos atan sinh cosh tanh exp \
+    log log10 sqrt floor ceil round, and atan2 pow fmod min max";
 
 fn invalid(
     span: ast::Span,
