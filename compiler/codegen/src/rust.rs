@@ -368,7 +368,8 @@ pub(crate) struct Prepared {
 /// When the system uses a feature the backends do not generate (named in the message),
 /// or a constant the number type cannot represent.
 /// Marks `plan`'s per-cell plan, if it has one, for the unrolled form, or refuses when
-/// its code would exceed [`plan::unrolled::MAX_UNROLLED_OPS`].
+/// its code would exceed [`plan::unrolled::MAX_UNROLLED_OPS`] or an input has more wide
+/// cells than the dispatch's byte tables number ([`plan::unrolled::MAX_WIDE_CELLS`]).
 fn unroll(plan: &mut Plan<f64>) -> Result<(), Unsupported> {
     let outputs = plan.outputs.len();
     let Some(cells) = plan.cells.as_deref_mut() else {
@@ -385,6 +386,13 @@ fn unroll(plan: &mut Plan<f64>) -> Result<(), Unsupported> {
             size.slots,
             size.ops(),
             plan::unrolled::MAX_UNROLLED_OPS
+        )));
+    }
+    if plan::unrolled::WideNumbers::of(cells).is_none() {
+        return Err(Unsupported(format!(
+            "--unroll: an input has more than {} wide cells (open intervals between the \
+             terms' vertices), which the dispatch's byte tables cannot number; use --cell-plan or neither",
+            plan::unrolled::MAX_WIDE_CELLS
         )));
     }
     cells.form = plan::cells::CellForm::Unrolled;

@@ -595,27 +595,23 @@ static unsigned rt_cell_of(F x, const F *breaks, unsigned n) {
 ",
     },
     Helper {
-        name: "grid_cell",
-        deps: &[],
-        code: "/* rt_cell_of by a uniform grid over the breaks: x's bin, floor((x - lo) * inv_h)
-   within [0, bins - 1] (non-decreasing in x), gives from start the first of the width
-   breaks to compare with x; the generator proved that the breaks before it are below
-   every x of the bin and those after the width above it (rust/plan/unrolled/grid.rs).
-   rt_cell_of's 2j + (breaks[j] == x) is the count of breaks below x plus the count at or
-   below it; a break equal to x has x's bin. x is not NaN. */
-static inline unsigned rt_grid_cell(F x, const F *breaks, F lo, F inv_h,
-                                    const unsigned char *start, unsigned bins, unsigned width) {
-    const F top = (F)(bins - 1u);
+        name: "wide_cell",
+        deps: &["cell_of"],
+        code: "/* The wide number of x's cell (x not NaN; the unrolled path's dispatch): the entry
+   of x's bin, floor((x - lo) * inv_h) within [0, bins - 1] (non-decreasing in x), which
+   the generator proved is the number of every input of the bin, or, in a bin that holds a
+   break (entry 255), numbers[] of the cell rt_cell_of finds among the n breaks
+   (rust/plan/unrolled/grid.rs). */
+static inline unsigned rt_wide_cell(F x, const F *breaks, unsigned n, F lo, F inv_h,
+                                    const unsigned char *bins, unsigned nbins,
+                                    const unsigned char *numbers) {
+    const F top = (F)(nbins - 1u);
     F t = (x - lo) * inv_h;
-    unsigned s, c, i;
+    unsigned q;
     t = t > 0.0@ ? t : 0.0@;
     t = t < top ? t : top;
-    s = start[(unsigned)t];
-    c = 2u * s;
-    for (i = 0u; i < width; ++i) {
-        c += (breaks[s + i] < x ? 1u : 0u) + (breaks[s + i] <= x ? 1u : 0u);
-    }
-    return c;
+    q = bins[(unsigned)t];
+    return q != 255u ? q : numbers[rt_cell_of(x, breaks, n)];
 }
 ",
     },

@@ -1010,7 +1010,7 @@ pub fn cell_of(x: F, breaks: &[F]) -> usize {
 
 /// The bin of `x` in a uniform grid from `lo` with `inv_h` bins per unit:
 /// `floor((x - lo) * inv_h)` within `[0, last]`, non-decreasing in `x` (the
-/// precondition of [`grid_cell`]); the generator computes every break's bin with it.
+/// precondition of [`wide_cell`]); the generator computes every break's bin with it.
 #[inline(always)]
 pub fn grid_bin(x: F, lo: F, inv_h: F, last: usize) -> usize {
     let t = (x - lo) * inv_h;
@@ -1022,26 +1022,16 @@ pub fn grid_bin(x: F, lo: F, inv_h: F, last: usize) -> usize {
     (if t < top { t } else { top }) as u32 as usize
 }
 
-/// [`cell_of`] by a uniform grid over the `breaks`: `x`'s [`grid_bin`] gives, from
-/// `start`, the first of the `width` breaks to compare with `x`; the generator proved that
-/// the breaks before it are below every `x` of the bin and those after the `width` above
-/// it, so the count is `cell_of`'s (module rust/plan/unrolled/grid.rs). `x` is not NaN.
+/// The wide number of `x`'s cell (`x` not NaN; the unrolled path's dispatch): the entry
+/// of `x`'s [`grid_bin`] in `bins`, which the generator proved is the number of every
+/// input of the bin, or, in a bin that holds a break (entry 255), `numbers` of the cell
+/// [`cell_of`] finds (module rust/plan/unrolled/grid.rs).
 #[inline(always)]
-pub fn grid_cell(x: F, breaks: &[F], lo: F, inv_h: F, start: &[u8], width: usize) -> usize {
-    let s = match start.get(grid_bin(x, lo, inv_h, start.len().saturating_sub(1))) {
-        Some(&s) => usize::from(s),
-        None => return cell_of(x, breaks),
-    };
-    let Some(near) = breaks.get(s..s + width) else {
-        return cell_of(x, breaks);
-    };
-    // `cell_of`'s `2j + (breaks[j] == x)` is the count of breaks below `x` plus the count
-    // of breaks at or below it; a break equal to `x` has `x`'s bin, so lies in the window.
-    let mut c = 2 * s;
-    for &b in near {
-        c += usize::from(b < x) + usize::from(b <= x);
+pub fn wide_cell(x: F, breaks: &[F], lo: F, inv_h: F, bins: &[u8], numbers: &[u8]) -> usize {
+    match bins.get(grid_bin(x, lo, inv_h, bins.len().saturating_sub(1))) {
+        Some(&q) if q != u8::MAX => usize::from(q),
+        _ => usize::from(numbers.get(cell_of(x, breaks)).copied().unwrap_or(u8::MAX)),
     }
-    c
 }
 
 /// The smaller of two numbers that are not NaN (`a < b ? a : b`): [`t_min`]'s value

@@ -14,7 +14,7 @@ use crate::rust::plan::cells::CellPlan;
 use crate::rust::plan::unrolled::arm::{self, Syntax, Value};
 use crate::rust::plan::unrolled::grid::Grid;
 use crate::rust::plan::unrolled::{
-    UnrolledPair, pair_comment, shared_bodies, unrolled_pairs, unrolled_size,
+    UnrolledPair, WideNumbers, pair_comment, shared_bodies, unrolled_pairs, unrolled_size,
 };
 
 /// The lines at the top of `<p>_evaluate` (after the inputs `x{i}`) that hand inputs
@@ -41,40 +41,52 @@ impl<A: CArith> Emitter<'_, A> {
         self.lane_tables();
         let [a, b] = [cells.axes[0].input, cells.axes[1].input];
         let (n0, n1) = (cells.axes[0].breaks.len(), cells.axes[1].breaks.len());
-        let cells1 = cells.axes[1].listed.len();
+        let numbers =
+            WideNumbers::of(cells).expect("`--unroll` refuses axes with too many wide cells");
         let grids: Vec<Option<Grid<A::T>>> = cells
             .axes
             .iter()
-            .map(|axis| Grid::build::<A>(&axis.breaks))
+            .zip(&numbers.cells)
+            .map(|(axis, w)| Grid::build::<A>(&axis.breaks, w))
             .collect();
         let mut find = Vec::new();
         for (k, (grid, (i, n))) in grids.iter().zip([(a, n0), (b, n1)]).enumerate() {
             find.push(match grid {
                 Some(g) => format!(
-                    "{}(x{i}, B{k}, {}, {}, G{k}, {}u, {}u)",
-                    self.call("grid_cell"),
+                    "{}(x{i}, B{k}, {n}u, {}, {}, G{k}, {}u, W{k})",
+                    self.call("wide_cell"),
                     Self::lit(g.lo),
                     Self::lit(g.inv_h),
-                    g.start.len(),
-                    g.width
+                    g.bins.len(),
                 ),
-                None => format!("{}(x{i}, B{k}, {n}u)", self.call("cell_of")),
+                None => format!("(unsigned)W{k}[{}(x{i}, B{k}, {n}u)]", self.call("cell_of")),
             });
         }
-        for (k, grid) in grids.iter().enumerate() {
-            let Some(g) = grid else { continue };
-            let start: Vec<String> = g.start.iter().map(|s| format!("{s}u")).collect();
+        for (k, w) in numbers.cells.iter().enumerate() {
+            let name = plan.inputs[cells.axes[k].input].name.replace("*/", "* /");
+            let list: Vec<String> = w.iter().map(|q| format!("{q}u")).collect();
             let _ = writeln!(
                 self.consts,
-                "/* Per bin of `{}`'s uniform grid, the first of the {} breaks rt_grid_cell compares. */",
-                plan.inputs[cells.axes[k].input].name.replace("*/", "* /"),
-                g.width
+                "/* Per cell of `{name}`, its wide number: its rank among the {} wide cells, or {0}. */",
+                numbers.wide[k]
+            );
+            let _ = writeln!(
+                self.consts,
+                "static const unsigned char W{k}[{}] = {{{}}};",
+                list.len(),
+                list.join(", ")
+            );
+            let Some(g) = &grids[k] else { continue };
+            let bins: Vec<String> = g.bins.iter().map(|q| format!("{q}u")).collect();
+            let _ = writeln!(
+                self.consts,
+                "/* Per bin of `{name}`'s uniform grid, the wide number of its inputs' cell, or 255 where a break lies. */"
             );
             let _ = writeln!(
                 self.consts,
                 "static const unsigned char G{k}[{}] = {{{}}};",
-                start.len(),
-                start.join(", ")
+                bins.len(),
+                bins.join(", ")
             );
         }
         let bodies: Vec<String> = pairs.iter().map(|p| self.case(cells, p)).collect();
@@ -85,7 +97,7 @@ impl<A: CArith> Emitter<'_, A> {
             }
             let keys: Vec<String> = group
                 .iter()
-                .map(|&i| format!("case {}u:", pairs[i].index))
+                .map(|&i| format!("case {}u:", pairs[i].key))
                 .collect();
             let _ = writeln!(body, "    {} {{", keys.join(" "));
             body.push_str(&bodies[group[0]]);
@@ -111,7 +123,13 @@ impl<A: CArith> Emitter<'_, A> {
             "   general path's operations on them, so the same bits; returns 1 when it wrote y. */"
         );
         let _ = writeln!(o, "static int evaluate_pairs(F x{a}, F x{b}, F y[{m}]) {{");
-        let _ = writeln!(o, "    switch ({} * {cells1}u + {}) {{", find[0], find[1]);
+        let _ = writeln!(
+            o,
+            "    switch ({} * {}u + {}) {{",
+            find[0],
+            numbers.wide[1] + 1,
+            find[1]
+        );
         o.push_str(&body);
         let _ = writeln!(o, "    default: return 0;");
         let _ = writeln!(o, "    }}");
@@ -123,7 +141,8 @@ impl<A: CArith> Emitter<'_, A> {
             .iter()
             .map(|a| a.breaks.len() * size)
             .sum::<usize>()
-            + grids.iter().flatten().map(Grid::bytes).sum::<usize>();
+            + grids.iter().flatten().map(Grid::bytes).sum::<usize>()
+            + numbers.cells.iter().map(Vec::len).sum::<usize>();
         self.footprint.const_bytes += bytes;
         self.footprint.plan_bytes = bytes;
         self.footprint.unrolled = Some(unrolled_size(cells, &pairs));

@@ -13,7 +13,7 @@ use crate::rust::plan::cells::CellPlan;
 use crate::rust::plan::unrolled::arm::{self, Syntax, Value};
 use crate::rust::plan::unrolled::grid::Grid;
 use crate::rust::plan::unrolled::{
-    UnrolledPair, pair_comment, shared_bodies, unrolled_pairs, unrolled_size,
+    UnrolledPair, WideNumbers, pair_comment, shared_bodies, unrolled_pairs, unrolled_size,
 };
 use crate::rust::plan::{Method, Plan};
 
@@ -42,7 +42,6 @@ pub fn module<A: Arith>(
     let m = plan.outputs.len();
     let pairs = unrolled_pairs(cells, m);
     let [a, b] = [cells.axes[0].input, cells.axes[1].input];
-    let cells1 = cells.axes[1].listed.len();
     let mut o = String::new();
     let _ = writeln!(
         o,
@@ -63,10 +62,12 @@ pub fn module<A: Arith>(
         o,
         "fn evaluate_pairs(x{a}: F, x{b}: F) -> Option<[F; {m}]> {{"
     );
+    let numbers = WideNumbers::of(cells).expect("`--unroll` refuses axes with too many wide cells");
     let grids: Vec<Option<Grid<A::T>>> = cells
         .axes
         .iter()
-        .map(|axis| Grid::build::<A>(&axis.breaks))
+        .zip(&numbers.cells)
+        .map(|(axis, w)| Grid::build::<A>(&axis.breaks, w))
         .collect();
     let find: Vec<String> = grids
         .iter()
@@ -74,22 +75,27 @@ pub fn module<A: Arith>(
         .enumerate()
         .map(|(k, (grid, i))| match grid {
             Some(g) => format!(
-                "rt::grid_cell(x{i}, &B{k}, {}, {}, &G{k}, {})",
+                "rt::wide_cell(x{i}, &B{k}, {}, {}, &G{k}, &W{k})",
                 lit::<A>(g.lo),
                 lit::<A>(g.inv_h),
-                g.width
             ),
-            None => format!("rt::cell_of(x{i}, &B{k})"),
+            None => format!("usize::from(W{k}[rt::cell_of(x{i}, &B{k})])"),
         })
         .collect();
-    let _ = writeln!(o, "    let p = {} * {cells1} + {};", find[0], find[1]);
+    let _ = writeln!(
+        o,
+        "    let p = {} * {} + {};",
+        find[0],
+        numbers.wide[1] + 1,
+        find[1]
+    );
     let _ = writeln!(o, "    Some(match p {{");
     let bodies: Vec<String> = pairs.iter().map(|p| arm::<A>(plan, cells, p)).collect();
     for group in shared_bodies(&bodies) {
         for &i in &group {
             let _ = writeln!(o, "        // {}", pair_comment(cells, &pairs[i]));
         }
-        let keys: Vec<String> = group.iter().map(|&i| pairs[i].index.to_string()).collect();
+        let keys: Vec<String> = group.iter().map(|&i| pairs[i].key.to_string()).collect();
         let _ = writeln!(o, "        {} => {{", keys.join(" | "));
         o.push_str(&bodies[group[0]]);
         let _ = writeln!(o, "        }}");
@@ -99,19 +105,31 @@ pub fn module<A: Arith>(
     let _ = writeln!(o, "}}");
     let _ = writeln!(o);
     breaks::<A>(&mut o, plan, cells);
-    for (k, grid) in grids.iter().enumerate() {
-        let Some(g) = grid else { continue };
-        let start: Vec<String> = g.start.iter().map(u8::to_string).collect();
+    for (k, w) in numbers.cells.iter().enumerate() {
+        let name = &plan.inputs[cells.axes[k].input].name;
+        let list: Vec<String> = w.iter().map(u8::to_string).collect();
         let _ = writeln!(
             o,
-            "/// Per bin of `{}`'s uniform grid, the first of the {} breaks `rt::grid_cell` compares.",
-            plan.inputs[cells.axes[k].input].name, g.width
+            "/// Per cell of `{name}`, its wide number: its rank among the {} wide cells, or {0}.",
+            numbers.wide[k]
+        );
+        let _ = writeln!(
+            o,
+            "const W{k}: [u8; {}] = [{}];",
+            list.len(),
+            list.join(", ")
+        );
+        let Some(g) = &grids[k] else { continue };
+        let bins: Vec<String> = g.bins.iter().map(u8::to_string).collect();
+        let _ = writeln!(
+            o,
+            "/// Per bin of `{name}`'s uniform grid, the wide number of its inputs' cell, or 255 where a break lies."
         );
         let _ = writeln!(
             o,
             "const G{k}: [u8; {}] = [{}];",
-            start.len(),
-            start.join(", ")
+            bins.len(),
+            bins.join(", ")
         );
     }
     let _ = writeln!(o);
@@ -121,7 +139,8 @@ pub fn module<A: Arith>(
         .iter()
         .map(|a| a.breaks.len() * size)
         .sum::<usize>()
-        + grids.iter().flatten().map(Grid::bytes).sum::<usize>();
+        + grids.iter().flatten().map(Grid::bytes).sum::<usize>()
+        + numbers.cells.iter().map(Vec::len).sum::<usize>();
     footprint.const_bytes += bytes;
     footprint.plan_bytes = bytes;
     footprint.unrolled = Some(unrolled_size(cells, &pairs));

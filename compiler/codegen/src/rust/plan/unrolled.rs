@@ -14,8 +14,12 @@
 //! module's general path, so no firing table is stored.
 //!
 //! The arm's values after its memberships come from [`arm`] (its conjunctions, slot
-//! degrees and slot sums, in the plain forms its operands allow), and each input's cell
-//! from a uniform [`grid`] over its breaks where they allow one (else the binary search).
+//! degrees and slot sums, in the plain forms its operands allow). The dispatch is dense:
+//! each input's cell has a *wide number* ([`WideNumbers`]: its rank among the axis's wide
+//! cells, or the count of wide cells for any other cell), found by one load from a
+//! uniform [`grid`] of bins that hold no break (a binary search in the few that do), and
+//! the arm's key is `w0 * (wide1 + 1) + w1`, so that `match` and `switch` jump through one
+//! table with a short chain of operations from the inputs to the jump.
 //!
 //! Same bits as the general path: the operations are the tabled per-cell path's
 //! ([`super::cells`]) on the same operands; a slot that cannot fire in the pair has degree
@@ -57,8 +61,11 @@ impl UnrolledSize {
 /// One pair of cells with its own straight-line code.
 #[derive(Clone, Debug, PartialEq)]
 pub struct UnrolledPair {
-    /// The pair's index in [`CellPlan::pairs`]: `c0 * cells1 + c1`, the dispatch's key.
+    /// The pair's index in [`CellPlan::pairs`]: `c0 * cells1 + c1`.
     pub index: usize,
+    /// The dispatch's key: `w0 * (wide1 + 1) + w1` over the cells' wide numbers
+    /// ([`WideNumbers::key`]).
+    pub key: usize,
     /// The two cells.
     pub cells: [usize; 2],
     /// Per input, the positions in its cell's listing that the firings read, ascending.
@@ -132,10 +139,64 @@ fn wide<T>(axis: &Axis<T>, c: usize) -> bool {
     c.is_multiple_of(2) && axis.pieces.get(c).is_some_and(Option::is_some)
 }
 
+/// Most wide cells an axis may have: the wide numbers are bytes, 255 marks a grid bin
+/// that holds a break ([`grid::NEAR`]), and the count of wide cells numbers the others.
+pub const MAX_WIDE_CELLS: usize = 254;
+
+/// Per input of the plan, each cell's wide number: its rank among the axis's wide cells,
+/// or the count of wide cells (`narrow`) for a cell that is not wide, so that the
+/// dispatch's key of a pair with a narrow cell lies beyond every arm's.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct WideNumbers {
+    /// Per axis, per cell, its wide number.
+    pub cells: [Vec<u8>; 2],
+    /// Per axis, the count of wide cells (the narrow cells' number).
+    pub wide: [usize; 2],
+}
+
+impl WideNumbers {
+    /// The wide numbers of `plan`'s axes; `None` when an axis has more than
+    /// [`MAX_WIDE_CELLS`] wide cells.
+    pub fn of<T>(plan: &CellPlan<T>) -> Option<WideNumbers> {
+        let mut cells = [Vec::new(), Vec::new()];
+        let mut wide_count = [0; 2];
+        for (k, axis) in plan.axes.iter().enumerate().take(2) {
+            let n = axis.listed.len();
+            let count = (0..n).filter(|&c| wide(axis, c)).count();
+            if count > MAX_WIDE_CELLS {
+                return None;
+            }
+            let mut rank = 0u8;
+            cells[k] = (0..n)
+                .map(|c| {
+                    if wide(axis, c) {
+                        rank += 1;
+                        rank - 1
+                    } else {
+                        count as u8
+                    }
+                })
+                .collect();
+            wide_count[k] = count;
+        }
+        Some(WideNumbers {
+            cells,
+            wide: wide_count,
+        })
+    }
+
+    /// The dispatch's key of the pair of wide numbers `w0`, `w1`: `w0 * (wide1 + 1) + w1`,
+    /// below `wide0 * (wide1 + 1)` exactly when both cells are wide.
+    pub fn key(&self, w0: usize, w1: usize) -> usize {
+        w0 * (self.wide[1] + 1) + w1
+    }
+}
+
 /// The pairs of `plan` that get their own code (see the module documentation), in
 /// dispatch order, with `outputs` outputs.
 pub fn unrolled_pairs<T>(plan: &CellPlan<T>, outputs: usize) -> Vec<UnrolledPair> {
     let cells1 = plan.axes[1].listed.len();
+    let numbers = WideNumbers::of(plan);
     let mut pairs = Vec::new();
     for (index, firings) in plan.pairs.iter().enumerate() {
         let cells = [index / cells1, index % cells1];
@@ -155,8 +216,15 @@ pub fn unrolled_pairs<T>(plan: &CellPlan<T>, outputs: usize) -> Vec<UnrolledPair
             list.sort_unstable();
             list.dedup();
         }
+        let key = numbers.as_ref().map_or(index, |n| {
+            n.key(
+                usize::from(n.cells[0][cells[0]]),
+                usize::from(n.cells[1][cells[1]]),
+            )
+        });
         pairs.push(UnrolledPair {
             index,
+            key,
             cells,
             read,
             slots,
