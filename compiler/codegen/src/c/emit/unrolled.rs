@@ -276,6 +276,9 @@ impl<A: CArith> Syntax<A::T> for CSyntax<'_, A> {
         self.used.insert(name);
         format!("rt_{name}")
     }
+    fn real(&self, v: A::T) -> f64 {
+        A::real(v)
+    }
 }
 
 /// Prints `values` as `const F` lines.

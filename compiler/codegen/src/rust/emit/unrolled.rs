@@ -164,6 +164,9 @@ impl<A: Arith> Syntax<A::T> for RustSyntax<A> {
     fn call(&mut self, name: &'static str) -> String {
         format!("rt::{name}")
     }
+    fn real(&self, v: A::T) -> f64 {
+        A::real(v)
+    }
 }
 
 /// Prints `values` as `let` lines.

@@ -21,9 +21,12 @@
 //!   behaviour is the flag's;
 //! - the closed-form slot sums (`rt::pairwise_term`, `rt::clip_sums`) expanded with the
 //!   slot's constants as literals: the same operations in the same order, less the
-//!   clamp of the degree to `>= 0`, which is the identity on these degrees, and with the
+//!   clamp of the degree to `>= 0`, which is the identity on these degrees, with the
 //!   lens of a run's first slot, whose previous degree is `0`, clipped at the literal `0`
-//!   (`min(0, d)` is `+0` for `d >= +0`, and so is its cap), which the compilers fold.
+//!   (`min(0, d)` is `+0` for `d >= +0`, and so is its cap), and with the operations on
+//!   exact zeros left out where they cannot change a bit ([`horner`], [`accumulate`]:
+//!   compilers cannot fold `c * 0` or `s + x`, which differ for an infinite, NaN or
+//!   `-0` operand; here the operands are known to be none of those).
 
 use super::UnrolledPair;
 use crate::rust::plan::FiringTest;
@@ -39,6 +42,8 @@ pub trait Syntax<T> {
     fn number(&self, v: f64) -> String;
     /// How the code calls prelude helper `name` (the C emitter also records its use).
     fn call(&mut self, name: &'static str) -> String;
+    /// The value of `v`, to see which constants are zeros, and of which sign.
+    fn real(&self, v: T) -> f64;
 }
 
 /// One named value of an arm.
@@ -188,24 +193,31 @@ pub fn exact_sums<T: Copy>(
                         expr: format!("{min}({min}(w{k}_{p}, w{k}_{t}), {})", syntax.lit(lens.top)),
                         note: None,
                     });
-                    l
+                    Some(l)
                 }
-                None => zero.clone(),
+                None => None,
             };
-            let (ta, tm) = polynomials(&c, term, syntax);
-            let (la, lm) = polynomials(&l, lens, syntax);
-            let (next_area, next_moment) = (format!("area{k}_{t}"), format!("moment{k}_{t}"));
-            out.push(Value {
-                name: next_area.clone(),
-                expr: format!("{area} + ({ta} - {la})"),
-                note: None,
-            });
-            out.push(Value {
-                name: next_moment.clone(),
-                expr: format!("{moment} + ({tm} - {lm})"),
-                note: None,
-            });
-            (area, moment) = (next_area, next_moment);
+            // The folds below need the clip degrees finite and not `-0`: a degree is `+0`
+            // or a fired one, capped at the top; a top with its sign bit set (none is)
+            // would let a clip be `-0`, so its slot keeps every operation.
+            let fold = [term.top, lens.top]
+                .iter()
+                .all(|&v| !syntax.real(v).is_sign_negative());
+            let (ta, tm) = polynomials(Some(&c), term, fold, syntax);
+            let (la, lm) = polynomials(l.as_deref(), lens, fold, syntax);
+            for (sum, clip, lens, name) in [
+                (&mut area, ta, la, format!("area{k}_{t}")),
+                (&mut moment, tm, lm, format!("moment{k}_{t}")),
+            ] {
+                if let Some(expr) = accumulate(sum, &clip, &lens, fold) {
+                    out.push(Value {
+                        name: name.clone(),
+                        expr,
+                        note: None,
+                    });
+                    *sum = name;
+                }
+            }
             previous = Some(t);
         }
     }
@@ -213,17 +225,88 @@ pub fn exact_sums<T: Copy>(
     (out, format!("{moment} / ({three} * {area})"))
 }
 
-/// Twice the area and six times the moment of clip `c` at `w` (already capped):
-/// `w (a0 + w a1)` and `w (m0 + w (m1 + w m2))`, as `rt::clip_sums` computes them.
-fn polynomials<T: Copy>(w: &str, c: &ClipSums<T>, syntax: &impl Syntax<T>) -> (String, String) {
-    let l = |v: T| syntax.lit(v);
+/// A clip's polynomial as the code computes it: an expression, or an exact zero whose
+/// sign the generator knows (the code then computes nothing).
+#[derive(Clone, Debug, PartialEq)]
+enum Term {
+    /// An expression.
+    Expr(String),
+    /// A constant: its literal and value.
+    Const(String, f64),
+}
+
+/// `sum + (clip - lens)`, the next partial sum's expression, or `None` when it is `sum`
+/// itself. `sum` is the literal `+0` or a partial sum, which is never `-0` (in
+/// round-to-nearest `x + y` is `-0` only for `-0 + -0`, and the sums start at `+0`), so
+/// with `fold`: a lens that is a zero of either sign leaves `sum + clip` (`clip - z` is
+/// `clip` or, for `clip = -0` and `z = -0`, `+0`, and `sum + ±0` is `sum`); a clip and lens
+/// that are both zeros leave `sum`.
+fn accumulate(sum: &str, clip: &Term, lens: &Term, fold: bool) -> Option<String> {
+    match (clip, lens) {
+        (Term::Const(..), Term::Const(..)) if fold => None,
+        (Term::Expr(c), Term::Const(..)) if fold => Some(format!("{sum} + {c}")),
+        (c, l) => Some(format!("{sum} + ({} - {})", spell(c), spell(l))),
+    }
+}
+
+/// The code of a [`Term`].
+fn spell(t: &Term) -> String {
+    match t {
+        Term::Expr(e) => e.clone(),
+        Term::Const(lit, _) => lit.clone(),
+    }
+}
+
+/// Twice the area and six times the moment of the clip at `w` (already capped; `None`
+/// for the literal `+0`): `w (a0 + w a1)` and `w (m0 + w (m1 + w m2))`, as
+/// `rt::clip_sums` computes them, each through [`horner`].
+fn polynomials<T: Copy>(
+    w: Option<&str>,
+    c: &ClipSums<T>,
+    fold: bool,
+    syntax: &impl Syntax<T>,
+) -> (Term, Term) {
     (
-        format!("{w} * ({} + {w} * {})", l(c.a0), l(c.a1)),
-        format!(
-            "{w} * ({} + {w} * ({} + {w} * {}))",
-            l(c.m0),
-            l(c.m1),
-            l(c.m2)
-        ),
+        horner(w, &[c.a0, c.a1], fold, syntax),
+        horner(w, &[c.m0, c.m1, c.m2], fold, syntax),
     )
+}
+
+/// `w (k0 + w (k1 + … w kn))` for a clip degree `w` (`None` for the literal `+0`) that is
+/// finite and not `-0`. With `fold`, the operations on zeros are worked out here, in the
+/// order the code would do them: `w · z` for a zero `z` is a zero of `z`'s sign (`w` is
+/// `+0` or positive and finite), `k + z` is `k` for `k != 0` and for zeros the sum's
+/// zero (`-0` only for `-0 + -0`), and `-0 + x` is `x` for every `x`; a degree `+0` makes
+/// every product of constants a zero too. Without `fold`, the expression as written.
+fn horner<T: Copy>(w: Option<&str>, coeffs: &[T], fold: bool, syntax: &impl Syntax<T>) -> Term {
+    let zero_lit = syntax.number(0.0);
+    let degree = w.unwrap_or(&zero_lit);
+    let constant = |v: T| Term::Const(syntax.lit(v), syntax.real(v));
+    let zero = |negative: bool| {
+        let v = if negative { -0.0 } else { 0.0 };
+        Term::Const(syntax.number(v), v)
+    };
+    let times = |acc: Term| -> Term {
+        match acc {
+            Term::Const(_, v) if fold && v == 0.0 => zero(v.is_sign_negative()),
+            Term::Const(_, v) if fold && w.is_none() => zero(v.is_sign_negative()),
+            Term::Const(lit, _) => Term::Expr(format!("{degree} * {lit}")),
+            Term::Expr(e) => Term::Expr(format!("{degree} * ({e})")),
+        }
+    };
+    let Some((&last, rest)) = coeffs.split_last() else {
+        return zero(false);
+    };
+    let mut acc = constant(last);
+    for &k in rest.iter().rev() {
+        let product = times(acc);
+        let k_val = syntax.real(k);
+        acc = match product {
+            Term::Const(..) if fold && k_val != 0.0 => constant(k),
+            Term::Const(_, z) if fold => zero(k_val.is_sign_negative() && z.is_sign_negative()),
+            Term::Expr(e) if fold && k_val == 0.0 && k_val.is_sign_negative() => Term::Expr(e),
+            p => Term::Expr(format!("{} + {}", syntax.lit(k), spell(&p))),
+        };
+    }
+    times(acc)
 }
