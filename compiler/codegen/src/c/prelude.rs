@@ -400,8 +400,39 @@ static F rt_run_level(F w, F peak) { return w < peak ? w : peak; }
    clamped to lo..hi (NaN to lo) before it is truncated, so the conversion is defined.
    inline, as rt_run_sums: gcc 12 -O2 then folds the constants of each call. */
 static inline uint32_t rt_run_index(F v, F base, F inverse_slope, F origin, F lo, F hi) {
-    const F z = origin + (v - base) * inverse_slope;
-    return (uint32_t)(z > hi ? hi : (z >= lo ? z : lo));
+    F z = origin + (v - base) * inverse_slope;
+    z = z > lo ? z : lo;
+    z = z < hi ? z : hi;
+    return (uint32_t)z;
+}
+",
+    },
+    Helper {
+        name: "crossing",
+        deps: &[],
+        code: "/* The crossing of a stretch two terms cover, as the Rust module's rt::crossing: the
+   first sample c of lo..hi (or hi) at which min(r1[c - lo], w1) exceeds min(r0[c - lo],
+   w0), from an estimate on the left row's falling line at w1 and the right row's rising
+   line at w0 (g: the rows' own crossing, then the two lines as base, inverse slope,
+   origin), moved a sample at a time to it: exact, the left row being non-increasing and
+   the right one non-decreasing there. inline, so that gcc folds the constants. */
+static inline uint32_t rt_crossing(F w0, F w1, const F *r0, const F *r1, F x, F fb, F fk, F fo,
+                                   F rb, F rk, F ro, uint32_t lo, uint32_t hi) {
+    const F falls = fo + (w1 - fb) * fk;
+    const F rises = ro + (w0 - rb) * rk;
+    F z = falls > x ? falls : x;
+    uint32_t c;
+    z = (w0 < w1 && rises < z) ? rises : z;
+    z = z > (F)lo ? z : (F)lo;
+    z = z < (F)hi ? z : (F)hi;
+    c = (uint32_t)z;
+    while (c > lo && (r0[c - 1u - lo] < w0 ? r0[c - 1u - lo] : w0) < (r1[c - 1u - lo] < w1 ? r1[c - 1u - lo] : w1)) {
+        --c;
+    }
+    while (c < hi && !((r0[c - lo] < w0 ? r0[c - lo] : w0) < (r1[c - lo] < w1 ? r1[c - lo] : w1))) {
+        ++c;
+    }
+    return c;
 }
 ",
     },
@@ -411,7 +442,8 @@ static inline uint32_t rt_run_index(F v, F base, F inverse_slope, F origin, F lo
         code: "/* Adds a closed-form run's moment and area to r: samples p..q at level v (their
    positions' sum n (x[p] + x[q - 1]) / 2), the others the row, from its cumulative
    entries c[j - start] (area, moment) less the entries at the stretch's ends (o: area
-   and moment at its start, then at its end), as the Rust module's rt::run_sums. inline:
+   and moment at its start, then at its end), as the Rust module's rt::run_sums (an empty
+   clip reads its positions at q - 1, times n = 0). inline:
    gcc 12 -O2 did not inline it otherwise, and inlined it takes 8 % fewer instructions
    and less code on the paper's system (BENCHMARKS.md). */
 static inline void rt_run_sums(F r[2], F v, uint32_t p, uint32_t q, const F (*c)[2], uint32_t start,
@@ -419,7 +451,8 @@ static inline void rt_run_sums(F r[2], F v, uint32_t p, uint32_t q, const F (*c)
     const F n = (F)(q - p);
     const F *before = c[p - start];
     const F *after = c[q - start];
-    const F clip_x = (F)0.5 * n * (x[p] + x[q > 0u ? q - 1u : 0u]);
+    const uint32_t last = q > 0u ? q - 1u : 0u;
+    const F clip_x = (F)0.5 * n * (x[p < last ? p : last] + x[last]);
     r[0] += ((before[1] - o[1]) + v * clip_x) + (after[1] - o[3]);
     r[1] += ((before[0] - o[0]) + v * n) + (after[0] - o[2]);
 }

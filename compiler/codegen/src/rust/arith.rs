@@ -360,11 +360,21 @@ macro_rules! float_arith {
             ) -> $t {
                 let mut sums = [[0.0; 4]; 2];
                 let mut c = [0.0; 2];
+                let mut crossings = Vec::new();
                 for piece in pieces {
                     match piece {
                         Piece::Lanes(s) => {
                             let r = s.samples.clone();
                             $m::lanes_min(&mut sums, [&y[r.clone()]], [<$t>::INFINITY], &x[r]);
+                        }
+                        Piece::Crossing(cr) => {
+                            let [t, u] = cr.slots;
+                            crossings.push($m::crossing(
+                                [w[t], w[u]],
+                                [&cr.rows[0], &cr.rows[1]],
+                                cr.guess,
+                                [cr.samples.start, cr.samples.end],
+                            ));
                         }
                         Piece::Run(run) => {
                             let Some(term) = &runs.terms[run.slot] else {
@@ -385,7 +395,18 @@ macro_rules! float_arith {
                                     [lo, hi],
                                 ),
                             };
-                            let (p, q) = (index(&run.clip_start), index(&run.clip_end));
+                            let (mut p, mut q) = (index(&run.clip_start), index(&run.clip_end));
+                            let mut outer = run.outer;
+                            if let Some(&k) = run.from.and_then(|j| crossings.get(j)) {
+                                p = p.max(k);
+                                let e = term.cumulative[k - term.start];
+                                outer[..2].copy_from_slice(&e);
+                            }
+                            if let Some(&k) = run.to.and_then(|j| crossings.get(j)) {
+                                q = q.min(k);
+                                let e = term.cumulative[k - term.start];
+                                outer[2..].copy_from_slice(&e);
+                            }
                             $m::run_sums(
                                 &mut c,
                                 v,
@@ -393,7 +414,7 @@ macro_rules! float_arith {
                                 q,
                                 &term.cumulative,
                                 term.start,
-                                run.outer,
+                                outer,
                                 x,
                             );
                         }

@@ -125,7 +125,7 @@ impl<T: Copy + Default> UnrolledPairs<T> {
                 .zip(&runs)
                 .enumerate()
                 .map(|(k, (o, r))| match (sampled_output(&o.method, zero), r) {
-                    (Some(s), Some(r)) => pieces(&s, r, &p.slots[k]),
+                    (Some(s), Some(r)) => pieces::<A>(&s, r, &p.slots[k]),
                     _ => Vec::new(),
                 })
                 .collect();

@@ -355,21 +355,50 @@ pub fn run_level(w: F, peak: F) -> F {
 
 /// Where a run's clip starts (ends) at level `v`: the edge's line read backwards,
 /// `origin + (v - base) * inverse_slope`, clamped to `lo..=hi` (a NaN to `lo`) and
-/// truncated (`edge` is `[base, inverse_slope, origin, lo, hi]`), then clamped again as
+/// truncated (`edge` is `[base, inverse_slope, origin, lo, hi]`), then bounded again as
 /// an integer (`range`, the same bounds: a no-op that tells the compiler the index's
-/// range, so that the table reads need no bounds check).
+/// range, so that the table reads need no bounds check). The clamps are the two
+/// comparisons `maxsd` and `minsd` are, and the value converted is within `0..2^32`, so
+/// `as u32` needs no saturation (`as usize` took ~20 instructions more an index).
 #[inline(always)]
 pub fn run_index(v: F, edge: [F; 5], range: [usize; 2]) -> usize {
     let [base, inverse_slope, origin, lo, hi] = edge;
     let z = origin + (v - base) * inverse_slope;
-    let z = if z > hi {
-        hi
-    } else if z >= lo {
-        z
-    } else {
-        lo
+    let z = if z > lo { z } else { lo };
+    let z = if z < hi { z } else { hi };
+    (z as u32 as usize).clamp(range[0], range[1])
+}
+
+/// The crossing of a stretch that two slots cover (the generator's `Crossing`): the
+/// first sample `c` of `range` (`lo..hi`, or `hi`) at which the right slot's clip
+/// `min(rows[1][c - lo], w[1])` exceeds the left one's. The estimate from the left row's
+/// falling line at `w[1]` and the right row's rising line at `w[0]` (`guess`: the first
+/// sample where the rows cross, then the two lines as `[base, inverse_slope, origin]`)
+/// is then moved a sample at a time until it is that sample, which the rows' order on
+/// the range (the left one non-increasing, the right one non-decreasing) makes the only
+/// one: the crossing is exact whatever the estimate.
+#[inline(always)]
+pub fn crossing(w: [F; 2], rows: [&[F]; 2], guess: [F; 7], range: [usize; 2]) -> usize {
+    let [x, fall_base, fall_slope, fall_origin, rise_base, rise_slope, rise_origin] = guess;
+    let falls = fall_origin + (w[1] - fall_base) * fall_slope;
+    let rises = rise_origin + (w[0] - rise_base) * rise_slope;
+    let z = if falls > x { falls } else { x };
+    let z = if w[0] < w[1] && rises < z { rises } else { z };
+    let (lo, hi) = (range[0] as F, range[1] as F);
+    let z = if z > lo { z } else { lo };
+    let z = if z < hi { z } else { hi };
+    let mut c = (z as u32 as usize).clamp(range[0], range[1]);
+    let right_above = |i: usize| match (rows[0].get(i - range[0]), rows[1].get(i - range[0])) {
+        (Some(&l), Some(&r)) => clip(l, w[0]) < clip(r, w[1]),
+        _ => true,
     };
-    (z as usize).clamp(range[0], range[1])
+    while c > range[0] && right_above(c - 1) {
+        c -= 1;
+    }
+    while c < range[1] && !right_above(c) {
+        c += 1;
+    }
+    c
 }
 
 /// Adds a closed-form run's `[moment, area]` to `runs`: its samples `p..q` at the clip
@@ -390,10 +419,13 @@ pub fn run_sums(
     x: &[F],
 ) {
     // The indices lie in the tables by construction (the generator's clamps, which
-    // `run_index` repeats in integers so that the compiler drops the bounds checks).
+    // `run_index` repeats in integers so that the compiler drops the bounds checks). An
+    // empty clip (`p == q`, a run that a crossing leaves empty may have `p` at the end of
+    // the samples) reads its positions at `q - 1`, times `n = 0`.
     let n = q.saturating_sub(p) as F;
     let (before, after) = (cumulative[p - start], cumulative[q - start]);
-    let clip_x = 0.5 * n * (x[p] + x[q.saturating_sub(1)]);
+    let last = q.saturating_sub(1);
+    let clip_x = 0.5 * n * (x[p.min(last)] + x[last]);
     runs[0] += ((before[1] - outer[1]) + v * clip_x) + (after[1] - outer[3]);
     runs[1] += ((before[0] - outer[0]) + v * n) + (after[0] - outer[2]);
 }

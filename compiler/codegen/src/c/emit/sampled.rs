@@ -9,6 +9,7 @@ use std::fmt::Write;
 
 use super::{CArith, Emitter, array_body};
 use crate::rust::plan::Method;
+use crate::rust::plan::sampled::crossing::Crossing;
 use crate::rust::plan::sampled::runs::{Piece, Run, RunIndex, RunTables, pieces, run_tables};
 use crate::rust::plan::sampled::sampled_output;
 use crate::rust::plan::unrolled::UnrolledPair;
@@ -98,12 +99,19 @@ impl<A: CArith> Emitter<'_, A> {
             format!("X{k}")
         };
         let mut s = format!("F l[8] = {{{0}}}; F c[2] = {{{0}}};", Self::lit(A::zero()));
-        for piece in pieces(&out, &runs, &pair.slots[k]) {
+        let mut crossings = 0;
+        for piece in pieces::<A>(&out, &runs, &pair.slots[k]) {
             let stretch = match piece {
                 Piece::Lanes(stretch) => stretch,
                 Piece::Run(run) => {
                     let statement = self.run_statement(k, &run, &runs, &positions);
                     s.push_str(&statement);
+                    continue;
+                }
+                Piece::Crossing(crossing) => {
+                    let statement = self.crossing_statement(k, crossings, &crossing);
+                    s.push_str(&statement);
+                    crossings += 1;
                     continue;
                 }
             };
@@ -140,8 +148,24 @@ impl<A: CArith> Emitter<'_, A> {
         Some(s)
     }
 
+    /// A crossing's statement (the Rust emitter's `crossing_statement`): the local
+    /// `cross{j}` from `rt_crossing`.
+    fn crossing_statement(&mut self, k: usize, j: usize, crossing: &Crossing<A::T>) -> String {
+        let (lo, hi) = (crossing.samples.start, crossing.samples.end);
+        let [t, u] = crossing.slots;
+        let [st, su] = crossing.row_starts;
+        let guess: Vec<String> = crossing.guess.iter().map(|&v| Self::lit(v)).collect();
+        format!(
+            " const uint32_t cross{j} = {}(w{k}_{t}, w{k}_{u}, &Z{k}_{t}[{}], &Z{k}_{u}[{}], {}, {lo}u, {hi}u);",
+            self.call("crossing"),
+            lo - st,
+            lo - su,
+            guess.join(", ")
+        )
+    }
+
     /// A run's statements (the Rust emitter's `run_statement`): its clip level, its two
-    /// indices and its sums into `c`.
+    /// indices (bounded by the crossings it starts or ends at) and its sums into `c`.
     fn run_statement(
         &mut self,
         k: usize,
@@ -164,12 +188,25 @@ impl<A: CArith> Emitter<'_, A> {
                 bound(hi)
             ),
         };
-        let (p, q) = (index(&run.clip_start), index(&run.clip_end));
-        let outer: Vec<String> = run.outer.iter().map(|&v| Self::lit(v)).collect();
+        let (mut p, mut q) = (index(&run.clip_start), index(&run.clip_end));
+        let mut outer: Vec<String> = run.outer.iter().map(|&v| Self::lit(v)).collect();
+        let mut bounds = String::new();
+        if let Some(j) = run.from {
+            let _ = write!(bounds, " const uint32_t p0 = {p};");
+            p = format!("p0 > cross{j} ? p0 : cross{j}");
+            outer[0] = format!("C{k}_{t}[cross{j} - {}u][0]", term.start);
+            outer[1] = format!("C{k}_{t}[cross{j} - {}u][1]", term.start);
+        }
+        if let Some(j) = run.to {
+            let _ = write!(bounds, " const uint32_t q0 = {q};");
+            q = format!("q0 < cross{j} ? q0 : cross{j}");
+            outer[2] = format!("C{k}_{t}[cross{j} - {}u][0]", term.start);
+            outer[3] = format!("C{k}_{t}[cross{j} - {}u][1]", term.start);
+        }
         let level = self.call("run_level");
         let sums = self.call("run_sums");
         format!(
-            " {{ const F v = {level}(w{k}_{t}, {}); const F o[4] = {{{}}}; {sums}(c, v, {p}, {q}, C{k}_{t}, {}u, o, {positions}); }}",
+            " {{ const F v = {level}(w{k}_{t}, {});{bounds} const F o[4] = {{{}}}; {sums}(c, v, {p}, {q}, C{k}_{t}, {}u, o, {positions}); }}",
             Self::lit(term.peak),
             outer.join(", "),
             term.start

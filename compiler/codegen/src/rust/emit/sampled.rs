@@ -11,6 +11,7 @@ use std::fmt::Write;
 
 use super::{Footprint, array_body};
 use crate::rust::arith::Arith;
+use crate::rust::plan::sampled::crossing::Crossing;
 use crate::rust::plan::sampled::runs::{Edge, Piece, Run, RunIndex, RunTables, pieces, run_tables};
 use crate::rust::plan::sampled::{SampledOutput, sampled_output};
 use crate::rust::plan::unrolled::UnrolledPair;
@@ -95,20 +96,27 @@ fn sums<A: Arith>(
     } else {
         format!("X{k}")
     };
-    let pieces = pieces(out, runs, &pair.slots[k]);
+    let pieces = pieces::<A>(out, runs, &pair.slots[k]);
     let is_run = |p: &Piece<A::T>| matches!(p, Piece::Run(_));
+    let is_lanes = |p: &Piece<A::T>| matches!(p, Piece::Lanes(_));
     // Only the sums a piece adds to are mutable (no `unused_mut` in the module).
     let mutable = |m: bool| if m { "mut " } else { "" };
     let mut s = format!(
         "let {}l: [[F; 4]; 2] = [[0.0; 4]; 2]; let {}c: [F; 2] = [0.0; 2];",
-        mutable(!pieces.iter().all(is_run)),
+        mutable(pieces.iter().any(is_lanes)),
         mutable(pieces.iter().any(is_run))
     );
+    let mut crossings = 0;
     for piece in pieces {
         let stretch = match piece {
             Piece::Lanes(stretch) => stretch,
             Piece::Run(run) => {
                 s.push_str(&run_statement::<A>(k, &run, runs, &positions));
+                continue;
+            }
+            Piece::Crossing(crossing) => {
+                s.push_str(&crossing_statement::<A>(k, crossings, &crossing));
+                crossings += 1;
                 continue;
             }
         };
@@ -131,7 +139,25 @@ fn sums<A: Arith>(
     s
 }
 
-/// A run's statements: its clip level, its two indices and its sums into `c`.
+/// A crossing's statement: the local `cross{j}` (`j` its number in the pair) from
+/// `rt::crossing`.
+fn crossing_statement<A: Arith>(k: usize, j: usize, crossing: &Crossing<A::T>) -> String {
+    let (lo, hi) = (crossing.samples.start, crossing.samples.end);
+    let [t, u] = crossing.slots;
+    let [st, su] = crossing.row_starts;
+    let guess: Vec<String> = crossing.guess.iter().map(|&v| A::literal(v)).collect();
+    format!(
+        " let cross{j} = rt::crossing([w{k}_{t}, w{k}_{u}], [&Z{k}_{t}[{}..{}], &Z{k}_{u}[{}..{}]], [{}], [{lo}, {hi}]);",
+        lo - st,
+        hi - st,
+        lo - su,
+        hi - su,
+        guess.join(", ")
+    )
+}
+
+/// A run's statements: its clip level, its two indices (bounded by the crossings it
+/// starts or ends at) and its sums into `c`.
 fn run_statement<A: Arith>(
     k: usize,
     run: &Run<A::T>,
@@ -149,12 +175,24 @@ fn run_statement<A: Arith>(
             )
         }
     };
-    let outer: Vec<String> = run.outer.iter().map(|&v| A::literal(v)).collect();
+    let mut outer: Vec<String> = run.outer.iter().map(|&v| A::literal(v)).collect();
+    let (mut p, mut q) = (index(&run.clip_start), index(&run.clip_end));
+    let mut entries = String::new();
+    if let Some(j) = run.from {
+        p = format!("cross{j}.max({p})");
+        let _ = write!(entries, " let a = C{k}_{t}[cross{j} - {}];", term.start);
+        outer[0] = "a[0]".into();
+        outer[1] = "a[1]".into();
+    }
+    if let Some(j) = run.to {
+        q = format!("cross{j}.min({q})");
+        let _ = write!(entries, " let b = C{k}_{t}[cross{j} - {}];", term.start);
+        outer[2] = "b[0]".into();
+        outer[3] = "b[1]".into();
+    }
     format!(
-        " {{ let v = rt::run_level(w{k}_{t}, {}); let p = {}; let q = {}; rt::run_sums(&mut c, v, p, q, &C{k}_{t}, {}, [{}], &{positions}); }}",
+        " {{ let v = rt::run_level(w{k}_{t}, {}); let p = {p}; let q = {q};{entries} rt::run_sums(&mut c, v, p, q, &C{k}_{t}, {}, [{}], &{positions}); }}",
         A::literal(term.peak),
-        index(&run.clip_start),
-        index(&run.clip_end),
         term.start,
         outer.join(", ")
     )

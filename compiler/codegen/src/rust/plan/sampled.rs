@@ -18,6 +18,7 @@
 
 use std::ops::Range;
 
+pub mod crossing;
 pub mod runs;
 
 use super::Method;

@@ -19,6 +19,7 @@ use std::ops::Range;
 use super::super::cells::CellForm;
 use super::super::unrolled::unrolled_pairs;
 use super::super::{Method, Plan};
+use super::crossing::{Crossing, crossing};
 use super::{SampledOutput, Stretch, sampled_output, stretches};
 use crate::rust::arith::{Arith, F64};
 use crate::rust::proven::RunsProof;
@@ -277,12 +278,16 @@ pub enum RunIndex<T> {
 }
 
 /// A stretch one slot covers, in closed form: its samples `clip_start..clip_end` (the
-/// two indices) are the clip level, the others the row.
+/// two indices) are the clip level, the others the row. A run may start or end at a
+/// crossing found at run time ([`Crossing`]): then its index there is the larger (the
+/// smaller) of the clip's index and the crossing, and the cumulative entry at that end is
+/// read at the crossing.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Run<T> {
     /// The slot (term).
     pub slot: usize,
-    /// The stretch.
+    /// The stretch (from the first sample a crossing at its start can be, to the last
+    /// one a crossing at its end can be).
     pub samples: Range<usize>,
     /// First clipped sample.
     pub clip_start: RunIndex<T>,
@@ -290,42 +295,131 @@ pub struct Run<T> {
     pub clip_end: RunIndex<T>,
     /// The cumulative entries at the stretch's ends as the run reads them: `[area,
     /// moment]` at `max(lo, start)` and at `min(hi, end)`, subtracted from the entries at
-    /// the two indices.
+    /// the two indices (an end at a crossing reads its entry at the crossing instead).
     pub outer: [T; 4],
+    /// The pair's crossing (its number among the pair's crossings) the run starts at.
+    pub from: Option<usize>,
+    /// The pair's crossing the run ends at.
+    pub to: Option<usize>,
 }
 
-/// One part of a pair's sums: lane-wise samples or a closed-form run.
+/// One part of a pair's sums: lane-wise samples, a closed-form run, or the crossing two
+/// runs around it start and end at (before them).
 #[derive(Clone, Debug, PartialEq)]
 pub enum Piece<T> {
     /// Summed sample by sample, lane-wise.
     Lanes(Stretch),
     /// Summed in closed form.
     Run(Run<T>),
+    /// Found at run time, for the runs after it.
+    Crossing(Crossing<T>),
 }
 
-/// The pieces of the samples that `slots` cover, in sample order: a stretch of one slot
-/// whose row has a [`RunTerm`] and at least [`MIN_RUN_SAMPLES`] samples is a run, any
-/// other stretch lane-wise.
-pub fn pieces<T: Copy>(
-    out: &SampledOutput<T>,
-    runs: &RunTables<T>,
+/// A run being gathered by [`pieces`]: its slot, first sample, crossing at its start, and
+/// the end of the samples gathered so far.
+struct OpenRun<'a, T> {
+    slot: usize,
+    term: &'a RunTerm<T>,
+    start: usize,
+    from: Option<usize>,
+    end: usize,
+}
+
+/// The pieces of the samples that `slots` cover, in sample order: a stretch two slots
+/// cover whose [`crossing`] exists splits there into the end of the left slot's run and
+/// the start of the right one's; a stretch of one slot whose row has a [`RunTerm`] is (part
+/// of) a run when the run reaches a crossing or has at least [`MIN_RUN_SAMPLES`] samples;
+/// any other stretch is lane-wise. A crossing precedes the runs it bounds.
+pub fn pieces<A: Arith>(
+    out: &SampledOutput<A::T>,
+    runs: &RunTables<A::T>,
     slots: &[usize],
-) -> Vec<Piece<T>> {
-    stretches(out, slots)
-        .into_iter()
-        .map(
-            |s| match (&s.slots[..], s.samples.len() >= MIN_RUN_SAMPLES) {
-                (&[t], true) => match runs.terms.get(t) {
-                    Some(Some(term)) => Piece::Run(run(t, term, s.samples)),
-                    _ => Piece::Lanes(s),
-                },
-                _ => Piece::Lanes(s),
-            },
-        )
-        .collect()
+) -> Vec<Piece<A::T>> {
+    let mut pieces = Vec::new();
+    let mut open: Option<OpenRun<A::T>> = None;
+    let mut crossings = 0;
+    let close = |pieces: &mut Vec<Piece<A::T>>,
+                 open: Option<OpenRun<A::T>>,
+                 to: Option<(usize, usize)>| {
+        let Some(o) = open else { return };
+        let end = to.map_or(o.end, |(_, hi)| hi);
+        if o.from.is_none() && to.is_none() && o.end - o.start < MIN_RUN_SAMPLES {
+            pieces.push(Piece::Lanes(Stretch {
+                samples: o.start..o.end,
+                slots: vec![o.slot],
+            }));
+            return;
+        }
+        let mut r = run(o.slot, o.term, o.start..end);
+        r.from = o.from;
+        r.to = to.map(|(j, _)| j);
+        pieces.push(Piece::Run(r));
+    };
+    for s in stretches(out, slots) {
+        let continues = |o: &Option<OpenRun<A::T>>, t: usize| {
+            o.as_ref()
+                .is_some_and(|o| o.slot == t && o.end == s.samples.start)
+        };
+        if let &[t] = s.slots.as_slice()
+            && let Some(Some(term)) = runs.terms.get(t)
+        {
+            if continues(&open, t) {
+                if let Some(o) = open.as_mut() {
+                    o.end = s.samples.end;
+                }
+            } else {
+                close(&mut pieces, open.take(), None);
+                open = Some(OpenRun {
+                    slot: t,
+                    term,
+                    start: s.samples.start,
+                    from: None,
+                    end: s.samples.end,
+                });
+            }
+            continue;
+        }
+        let Some(c) = crossing::<A>(out, &runs.terms, &s) else {
+            close(&mut pieces, open.take(), None);
+            pieces.push(Piece::Lanes(s));
+            continue;
+        };
+        let [t, u] = c.slots;
+        let (Some(Some(left_term)), Some(Some(right_term))) = (runs.terms.get(t), runs.terms.get(u))
+        else {
+            close(&mut pieces, open.take(), None);
+            pieces.push(Piece::Lanes(s));
+            continue;
+        };
+        let left = if continues(&open, t) {
+            open.take()
+        } else {
+            close(&mut pieces, open.take(), None);
+            Some(OpenRun {
+                slot: t,
+                term: left_term,
+                start: s.samples.start,
+                from: None,
+                end: s.samples.start,
+            })
+        };
+        let (j, samples) = (crossings, c.samples.clone());
+        crossings += 1;
+        pieces.push(Piece::Crossing(c));
+        close(&mut pieces, left, Some((j, samples.end)));
+        open = Some(OpenRun {
+            slot: u,
+            term: right_term,
+            start: samples.start,
+            from: Some(j),
+            end: s.samples.end,
+        });
+    }
+    close(&mut pieces, open, None);
+    pieces
 }
 
-/// The run of `term` (slot `slot`) over `samples`.
+/// The run of `term` (slot `slot`) over `samples`, without crossings.
 fn run<T: Copy>(slot: usize, term: &RunTerm<T>, samples: Range<usize>) -> Run<T> {
     let (lo, hi) = (samples.start, samples.end);
     // The clip starts on the rising edge or at the peak, and ends after the plateau.
@@ -355,6 +449,8 @@ fn run<T: Copy>(slot: usize, term: &RunTerm<T>, samples: Range<usize>) -> Run<T>
         clip_start,
         clip_end,
         outer: [a[0], a[1], b[0], b[1]],
+        from: None,
+        to: None,
     }
 }
 
@@ -374,7 +470,7 @@ pub fn runs_proof(plan: &Plan<f64>, k: usize) -> Option<RunsProof> {
     let runs_per_pair = unrolled_pairs(cells, plan.outputs.len())
         .iter()
         .map(|p| {
-            pieces(&s, &tables, &p.slots[k])
+            pieces::<F64>(&s, &tables, &p.slots[k])
                 .iter()
                 .filter(|piece| matches!(piece, Piece::Run(_)))
                 .count()
@@ -391,8 +487,8 @@ pub fn runs_proof(plan: &Plan<f64>, k: usize) -> Option<RunsProof> {
 
 /// Every run of `out`'s pieces over the pairs' slot sets, for tests.
 #[cfg(test)]
-fn all_runs<T: Copy>(out: &SampledOutput<T>, runs: &RunTables<T>, slots: &[usize]) -> usize {
-    pieces(out, runs, slots)
+fn all_runs(out: &SampledOutput<f64>, runs: &RunTables<f64>, slots: &[usize]) -> usize {
+    pieces::<F64>(out, runs, slots)
         .iter()
         .filter(|p| matches!(p, Piece::Run(_)))
         .count()
@@ -430,7 +526,7 @@ mod tests {
         let term = tables.terms[0].as_ref().expect("a triangle qualifies");
         assert!(term.misassignment < 1e-12, "{}", term.misassignment);
         assert_eq!(all_runs(&out, &tables, &[0]), 1);
-        let Piece::Run(run) = &pieces(&out, &tables, &[0])[0] else {
+        let Piece::Run(run) = &pieces::<F64>(&out, &tables, &[0])[0] else {
             panic!("a run")
         };
         for degree in [0.05f64, 0.3, 0.5, 0.77, 0.999, 0.0, 2.0] {
