@@ -10,8 +10,10 @@ use std::process::{Command, Stdio};
 use fcl_codegen::rust::{Generated, NumberType, RustOptions, Strategy, generate};
 use fcl_codegen::table::{GridSize, TableOptions};
 use fcl_compiler::lower::compile_source;
-use fcl_runtime::fuzzy::{FuzzySystem, first_disagreement};
+use fcl_runtime::fuzzy::{Engine, FuzzySystem, SAMPLED_SUMS_BOUND, first_disagreement};
 use object::{Object, ObjectSymbol};
+use rand::{RngExt, SeedableRng};
+use rand_pcg::Pcg64Mcg;
 
 use crate::backend_points::{
     EXACT_MODEL, MODEL, cell_edge_points, engine_outputs, exact_firing_points, fuzzylite8_model,
@@ -1149,4 +1151,87 @@ fn unroll_refuses_above_its_code_size_limit() {
     options.unroll = false;
     let g = generate(&system, &options).expect("the general path is generated");
     assert!(!g.code.contains("fn evaluate_pairs("), "no unrolled path");
+}
+
+/// A two-input system whose output terms are uneven (triangles of unequal slopes, a
+/// trapezoid, overlaps that cross below and above one half) on 160 samples, so that the
+/// unrolled sampled centroid's crossings and closed-form runs meet other rows than the
+/// paper's even partition.
+const UNEVEN_COG: &str = "FUNCTION_BLOCK uneven
+VAR_INPUT e : REAL; ec : REAL; END_VAR
+VAR_OUTPUT u : REAL; END_VAR
+FUZZIFY e RANGE := (-3 .. 3); PARTITION := (N, Z, P); END_FUZZIFY
+FUZZIFY ec RANGE := (-3 .. 3); PARTITION := (N, Z, P); END_FUZZIFY
+DEFUZZIFY u
+  RANGE := (-2 .. 2);
+  TERM A := TRIAN -2 -1.7 -0.3;
+  TERM B := TRAPE -1.2 -0.6 -0.2 0.5;
+  TERM C := TRIAN -0.1 0.2 1.4;
+  TERM D := TRIAN 0.6 1.5 2;
+  METHOD : COG; RESOLUTION := 160; DEFAULT := 0;
+END_DEFUZZIFY
+RULEBLOCK r
+  AND : MIN; ACT : MIN; ACCU : MAX;
+  RULETABLE u (e \\ ec)
+        N  Z  P
+    N:  A  A  B;
+    Z:  B  C  C;
+    P:  C  D  D;
+  END_RULETABLE
+END_RULEBLOCK
+END_FUNCTION_BLOCK
+";
+
+/// The header's proven bound holds where it is measured: for the paper's system, the
+/// one-output paper controller and [`UNEVEN_COG`], `--unroll` in `f64` (whose sampled
+/// centroids sum crossings and closed-form runs), the model of the generated arithmetic
+/// (the compiled module's bits, [`per_cell_path_matches_at_breaks_range_ends_infinities_and_nan`])
+/// lies within the stated proven bound of the engine on the cell edges and 20 000 seeded
+/// points of the input box, and so does the header's own measurement; the proven bound
+/// is within the engine's contract.
+#[test]
+fn unrolled_sampled_centroid_stays_within_its_proven_bound() {
+    let paper = model(MODEL);
+    let one = model("models/paper-fuzzy.fcl");
+    let uneven = compile_source("uneven.fcl", UNEVEN_COG).expect("the uneven model compiles");
+    let systems = [
+        (MODEL, paper.0, paper.1),
+        ("models/paper-fuzzy.fcl", one.0, one.1),
+        ("uneven.fcl", UNEVEN_COG.to_string(), uneven.systems[0].clone()),
+    ];
+    let mut rng = Pcg64Mcg::seed_from_u64(0xb0_0d_12);
+    let mut points: Vec<[f64; 2]> = cell_edge_points()
+        .into_iter()
+        .filter(|x| x.iter().all(|v| v.is_finite()))
+        .collect();
+    points.extend((0..20_000).map(|_| [rng.random_range(-3.0..=3.0), rng.random_range(-3.0..=3.0)]));
+    for (label, source, system) in systems {
+        let mut options = RustOptions::new(Strategy::Exact, NumberType::F64, label, &source);
+        options.unroll = true;
+        let g = generate(&system, &options).expect("generated");
+        assert!(
+            g.code.contains("rt::crossing(") && g.code.contains("rt::run_sums("),
+            "{label}: the unrolled sums have crossings and runs"
+        );
+        let mut engine = Engine::new(system.clone());
+        let mut want = vec![0.0; system.outputs.len()];
+        let mut worst = vec![0.0f64; system.outputs.len()];
+        for x in &points {
+            engine.evaluate(x, &mut want);
+            let got = g.model.evaluate_raw(x);
+            for (k, (g, w)) in got.iter().zip(&want).enumerate() {
+                worst[k] = worst[k].max((g - w).abs());
+            }
+        }
+        for (k, out) in system.outputs.iter().enumerate() {
+            let proven = g.proven[k].expect("a proven bound for a COG output in f64");
+            let contract = SAMPLED_SUMS_BOUND * out.min.abs().max(out.max.abs());
+            assert!(
+                worst[k] <= proven && g.max_error[k] <= proven && proven <= contract,
+                "{label} output {k}: measured {:e} here and {:e} by the header, proven {proven:e}, contract {contract:e}",
+                worst[k],
+                g.max_error[k]
+            );
+        }
+    }
 }

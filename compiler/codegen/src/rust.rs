@@ -165,6 +165,9 @@ pub struct Generated {
     pub bound: Vec<f64>,
     /// How many points were measured.
     pub points: usize,
+    /// Per output, the proven bound the header states beside the measured one (a
+    /// sampled centroid of the exact strategy in `f64`; `None` for other outputs).
+    pub proven: Vec<Option<f64>>,
     /// Static and stack sizes.
     pub footprint: Footprint,
     /// The in-process model of the generated code.
@@ -501,11 +504,16 @@ pub fn generate(system: &FuzzySystem, options: &RustOptions) -> Result<Generated
     };
     let mut code = header(system, options, &p, footprint, &target);
     code.push_str(&body);
+    let proven = proven_bounds(system, options, &p.typed)
+        .into_iter()
+        .map(|b| b.map(|b| b.proof))
+        .collect();
     Ok(Generated {
         code,
         max_error: p.max_error,
         bound: p.bound,
         points: p.points,
+        proven,
         footprint,
         model: p.model,
     })

@@ -398,7 +398,8 @@ pub fn crossing(w: [F; 2], rows: [&[F]; 2], guess: [F; 7], range: [usize; 2]) ->
     while c < range[1] && !right_above(c) {
         c += 1;
     }
-    c
+    // A no-op that tells the compiler the range, for the runs' table reads at `c`.
+    c.clamp(range[0], range[1])
 }
 
 /// Adds a closed-form run's `[moment, area]` to `runs`: its samples `p..q` at the clip

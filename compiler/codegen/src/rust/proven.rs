@@ -29,6 +29,10 @@
 //!   `L` the longest edge plus one), each over samples `i` of the slot's edge below the
 //!   level, where the aggregate is at least `row[i]` (less a misassigned sample's error):
 //!   `(2 γ_L + u)(1 + μ) A` each, `R` runs a pair at most (`X` times that in the moment);
+//!   a run that starts or ends at the crossing of a stretch two slots cover
+//!   (`plan/sampled/crossing.rs`) is one of them: the crossing is found exactly on the
+//!   samples, so each of the run's samples is the slot's clip there, as in a stretch the
+//!   slot alone covers, and the crossing adds no term of its own;
 //! - the clip level's `v n` (`u`) and `v n (x[p] + x[q-1]) / 2` against `v Σ x_i`
 //!   (positions within `3.01 u (|min| + (max - min)) ≤ 9.03 u X` of the exact grid, the
 //!   series' own rounding `2.01 u X`: `21.2 u X v n` with the product, `v n ≤ (1 + μ) A`);

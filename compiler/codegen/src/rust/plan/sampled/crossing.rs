@@ -35,10 +35,11 @@ pub struct Crossing<T> {
 }
 
 /// The crossing of `stretch` when it has one: two slots, both with closed-form tables
-/// (`terms`), one slot's row non-increasing and the other's non-decreasing where the
-/// latter is not zero, the first past its peak and the second not yet past its maximum
-/// there, so that the runs on either side read their tables with the crossing as a
-/// bound. `None` otherwise (the stretch stays lane-wise).
+/// (`terms`), one slot's row non-increasing and the other's non-decreasing from the first
+/// sample where the latter is not zero to the end of the former, the first past its peak
+/// and the second not yet past its maximum there, so that the runs on either side read
+/// their tables with the crossing as a bound. `None` otherwise (the stretch stays
+/// lane-wise).
 pub fn crossing<A: Arith>(
     out: &SampledOutput<A::T>,
     terms: &[Option<RunTerm<A::T>>],
@@ -70,12 +71,16 @@ fn oriented<A: Arith>(
     };
     let (lo, hi) = (stretch.samples.start, stretch.samples.end);
     let z = (lo..hi).find(|&i| value(row_u, i) > 0.0)?;
-    let monotone = (z..hi.saturating_sub(1))
-        .all(|i| value(row_t, i) >= value(row_t, i + 1) && value(row_u, i) <= value(row_u, i + 1));
-    if !monotone || z < left.peak_first || z > left.end || hi > right.peak_last + 1 {
+    if z < left.peak_first || z > left.end {
         return None;
     }
+    // From `e` on the left row is zero, so the right clip is the sample there.
     let e = hi.min(left.end);
+    let monotone = (z..e.saturating_sub(1))
+        .all(|i| value(row_t, i) >= value(row_t, i + 1) && value(row_u, i) <= value(row_u, i + 1));
+    if !monotone || e > right.peak_last + 1 {
+        return None;
+    }
     let below = (z..e)
         .find(|&i| value(row_t, i) < value(row_u, i))
         .unwrap_or(e);
