@@ -1197,14 +1197,19 @@ fn unrolled_sampled_centroid_stays_within_its_proven_bound() {
     let systems = [
         (MODEL, paper.0, paper.1),
         ("models/paper-fuzzy.fcl", one.0, one.1),
-        ("uneven.fcl", UNEVEN_COG.to_string(), uneven.systems[0].clone()),
+        (
+            "uneven.fcl",
+            UNEVEN_COG.to_string(),
+            uneven.systems[0].clone(),
+        ),
     ];
     let mut rng = Pcg64Mcg::seed_from_u64(0xb0_0d_12);
     let mut points: Vec<[f64; 2]> = cell_edge_points()
         .into_iter()
         .filter(|x| x.iter().all(|v| v.is_finite()))
         .collect();
-    points.extend((0..20_000).map(|_| [rng.random_range(-3.0..=3.0), rng.random_range(-3.0..=3.0)]));
+    points
+        .extend((0..20_000).map(|_| [rng.random_range(-3.0..=3.0), rng.random_range(-3.0..=3.0)]));
     for (label, source, system) in systems {
         let mut options = RustOptions::new(Strategy::Exact, NumberType::F64, label, &source);
         options.unroll = true;

@@ -407,16 +407,7 @@ macro_rules! float_arith {
                                 let e = term.cumulative[k - term.start];
                                 outer[2..].copy_from_slice(&e);
                             }
-                            $m::run_sums(
-                                &mut c,
-                                v,
-                                p,
-                                q,
-                                &term.cumulative,
-                                term.start,
-                                outer,
-                                x,
-                            );
+                            $m::run_sums(&mut c, v, p, q, &term.cumulative, term.start, outer, x);
                         }
                     }
                 }

@@ -338,23 +338,22 @@ pub fn pieces<A: Arith>(
     let mut pieces = Vec::new();
     let mut open: Option<OpenRun<A::T>> = None;
     let mut crossings = 0;
-    let close = |pieces: &mut Vec<Piece<A::T>>,
-                 open: Option<OpenRun<A::T>>,
-                 to: Option<(usize, usize)>| {
-        let Some(o) = open else { return };
-        let end = to.map_or(o.end, |(_, hi)| hi);
-        if o.from.is_none() && to.is_none() && o.end - o.start < MIN_RUN_SAMPLES {
-            pieces.push(Piece::Lanes(Stretch {
-                samples: o.start..o.end,
-                slots: vec![o.slot],
-            }));
-            return;
-        }
-        let mut r = run(o.slot, o.term, o.start..end);
-        r.from = o.from;
-        r.to = to.map(|(j, _)| j);
-        pieces.push(Piece::Run(r));
-    };
+    let close =
+        |pieces: &mut Vec<Piece<A::T>>, open: Option<OpenRun<A::T>>, to: Option<(usize, usize)>| {
+            let Some(o) = open else { return };
+            let end = to.map_or(o.end, |(_, hi)| hi);
+            if o.from.is_none() && to.is_none() && o.end - o.start < MIN_RUN_SAMPLES {
+                pieces.push(Piece::Lanes(Stretch {
+                    samples: o.start..o.end,
+                    slots: vec![o.slot],
+                }));
+                return;
+            }
+            let mut r = run(o.slot, o.term, o.start..end);
+            r.from = o.from;
+            r.to = to.map(|(j, _)| j);
+            pieces.push(Piece::Run(r));
+        };
     for s in stretches(out, slots) {
         let continues = |o: &Option<OpenRun<A::T>>, t: usize| {
             o.as_ref()
@@ -385,7 +384,8 @@ pub fn pieces<A: Arith>(
             continue;
         };
         let [t, u] = c.slots;
-        let (Some(Some(left_term)), Some(Some(right_term))) = (runs.terms.get(t), runs.terms.get(u))
+        let (Some(Some(left_term)), Some(Some(right_term))) =
+            (runs.terms.get(t), runs.terms.get(u))
         else {
             close(&mut pieces, open.take(), None);
             pieces.push(Piece::Lanes(s));
