@@ -3,7 +3,9 @@
 //! (`Z{k}_{t}`, and `ZX{k}` when the resolution is not a multiple of four), and per pair
 //! and output one `rt_lanes1` / `rt_lanes2` / `rt_lanes_n` call per stretch (by how many terms cover
 //! it: C has no const generics, and gcc 12 `-O2` neither inlines nor unrolls the general one,
-//! which executed 2.3x the instructions of the fixed ones on the paper's system) of samples, then `rt_lanes_centroid`.
+//! which executed 2.3x the instructions of the fixed ones on the paper's system) of samples,
+//! or a closed-form run (`rt_run_sums`) or crossing (`rt_crossing`) as the Rust emitter
+//! prints them, then `rt_lanes_runs_centroid`.
 
 use std::fmt::Write;
 

@@ -3,8 +3,9 @@
 //! resolution is not a multiple of four) and the cumulative sums of the rows that runs
 //! read (`C{k}_{t}`), and per pair and output one piece per stretch of samples
 //! ([`crate::rust::plan::sampled::runs::pieces`]): an `rt::lanes_min` call with the
-//! stretch's rows and degrees, or a closed-form run (`rt::run_level`, `rt::run_index`,
-//! `rt::run_sums`), then `rt::lanes_runs_centroid`. (The per-cell path, hence this, exists
+//! stretch's rows and degrees, a closed-form run (`rt::run_level`, `rt::run_index`,
+//! `rt::run_sums`, bounded by the crossings it starts or ends at), or a crossing (a local
+//! `cross{j}` from `rt::crossing`), then `rt::lanes_runs_centroid`. (The per-cell path, hence this, exists
 //! for the float types only.)
 
 use std::fmt::Write;

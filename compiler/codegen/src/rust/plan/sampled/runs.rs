@@ -10,9 +10,9 @@
 //!
 //! A row takes this form only where the line predicts it well: finite, non-negative,
 //! unimodal samples, each edge so close to its line that a misplaced sample changes the
-//! area by a tiny fraction ([`RunTerm::misassignment`]); other rows, and stretches that
-//! two slots cover,
-//! keep the lane-wise sums ([`super::stretches`]).
+//! area by a tiny fraction ([`RunTerm::misassignment`]); other rows keep the lane-wise
+//! sums ([`super::stretches`]). A stretch two slots cover ends one run and starts the next
+//! at its crossing ([`super::crossing`]) when the two rows allow it.
 
 use std::ops::Range;
 
