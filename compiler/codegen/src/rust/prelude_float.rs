@@ -366,7 +366,16 @@ pub fn run_index(v: F, edge: [F; 5], range: [usize; 2]) -> usize {
     let z = origin + (v - base) * inverse_slope;
     let z = if z > lo { z } else { lo };
     let z = if z < hi { z } else { hi };
-    (z as u32 as usize).clamp(range[0], range[1])
+    bounded(z as u32 as usize, range)
+}
+
+/// `i` within `range` (`[lo, hi]`), by comparisons that need no call: `usize::clamp` is
+/// not always inlined into a large unrolled function, and its bounds are then lost (a
+/// bounds check, and a panic path, at every table read).
+#[inline(always)]
+fn bounded(i: usize, range: [usize; 2]) -> usize {
+    let i = if i > range[1] { range[1] } else { i };
+    if i < range[0] { range[0] } else { i }
 }
 
 /// The crossing of a stretch that two slots cover (the generator's `Crossing`): the
@@ -387,7 +396,7 @@ pub fn crossing(w: [F; 2], rows: [&[F]; 2], guess: [F; 7], range: [usize; 2]) ->
     let (lo, hi) = (range[0] as F, range[1] as F);
     let z = if z > lo { z } else { lo };
     let z = if z < hi { z } else { hi };
-    let mut c = (z as u32 as usize).clamp(range[0], range[1]);
+    let mut c = bounded(z as u32 as usize, range);
     let right_above = |i: usize| match (rows[0].get(i - range[0]), rows[1].get(i - range[0])) {
         (Some(&l), Some(&r)) => clip(l, w[0]) < clip(r, w[1]),
         _ => true,
@@ -399,7 +408,7 @@ pub fn crossing(w: [F; 2], rows: [&[F]; 2], guess: [F; 7], range: [usize; 2]) ->
         c += 1;
     }
     // A no-op that tells the compiler the range, for the runs' table reads at `c`.
-    c.clamp(range[0], range[1])
+    bounded(c, range)
 }
 
 /// Adds a closed-form run's `[moment, area]` to `runs`: its samples `p..q` at the clip
@@ -426,7 +435,8 @@ pub fn run_sums(
     let n = q.saturating_sub(p) as F;
     let (before, after) = (cumulative[p - start], cumulative[q - start]);
     let last = q.saturating_sub(1);
-    let clip_x = 0.5 * n * (x[p.min(last)] + x[last]);
+    let first = if p < last { p } else { last };
+    let clip_x = 0.5 * n * (x[first] + x[last]);
     runs[0] += ((before[1] - outer[1]) + v * clip_x) + (after[1] - outer[3]);
     runs[1] += ((before[0] - outer[0]) + v * n) + (after[0] - outer[2]);
 }

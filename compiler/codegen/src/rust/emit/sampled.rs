@@ -180,13 +180,13 @@ fn run_statement<A: Arith>(
     let (mut p, mut q) = (index(&run.clip_start), index(&run.clip_end));
     let mut entries = String::new();
     if let Some(j) = run.from {
-        p = format!("cross{j}.max({p})");
+        p = format!("{{ let p = {p}; if p > cross{j} {{ p }} else {{ cross{j} }} }}");
         let _ = write!(entries, " let a = C{k}_{t}[cross{j} - {}];", term.start);
         outer[0] = "a[0]".into();
         outer[1] = "a[1]".into();
     }
     if let Some(j) = run.to {
-        q = format!("cross{j}.min({q})");
+        q = format!("{{ let q = {q}; if q < cross{j} {{ q }} else {{ cross{j} }} }}");
         let _ = write!(entries, " let b = C{k}_{t}[cross{j} - {}];", term.start);
         outer[2] = "b[0]".into();
         outer[3] = "b[1]".into();

@@ -99,3 +99,78 @@ fn oriented<A: Arith>(
         guess: [number(below as f64)?, fb, fk, fo, rb, rk, ro],
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::super::{Method, Row};
+    use super::super::runs::{Piece, pieces, run_tables};
+    use super::super::sampled_output;
+    use crate::rust::arith::F64;
+    use crate::rust::arith::float64::crossing;
+    use fcl_runtime::fuzzy::TNorm;
+
+    /// Two triangles of unequal slopes that overlap: their two-slot stretch has a crossing,
+    /// and at seeded degrees (zero, equal, one above the other, beyond the peaks) the
+    /// prelude's crossing is the first sample whose right clip is the larger, searched by
+    /// brute force, and the clips are so ordered around it.
+    #[test]
+    fn the_crossing_is_the_first_sample_the_right_clip_wins() {
+        let n = 80;
+        let xs: Vec<f64> = (0..n).map(|i| (i as f64 + 0.5) / n as f64).collect();
+        let tri = |a: f64, b: f64, c: f64| {
+            move |x: f64| {
+                if x <= a || x >= c {
+                    0.0
+                } else if x <= b {
+                    (x - a) / (b - a)
+                } else {
+                    (c - x) / (c - b)
+                }
+            }
+        };
+        let row = |f: &dyn Fn(f64) -> f64| {
+            let v: Vec<f64> = xs.iter().map(|&x| f(x)).collect();
+            let start = v.iter().position(|&m| m > 0.0).unwrap();
+            let end = v.iter().rposition(|&m| m > 0.0).unwrap() + 1;
+            Some(Row {
+                start,
+                values: v[start..end].to_vec(),
+            })
+        };
+        let method = Method::Centroid {
+            implication: TNorm::Minimum,
+            xs: xs.clone(),
+            rows: vec![row(&tri(0.0, 0.3, 0.6)), row(&tri(0.4, 0.7, 1.0))],
+        };
+        let out = sampled_output(&method, 0.0).unwrap();
+        let tables = run_tables::<F64>(&out, &xs);
+        let all = pieces::<F64>(&out, &tables, &[0, 1]);
+        let Some(Piece::Crossing(c)) = all.iter().find(|p| matches!(p, Piece::Crossing(_))) else {
+            panic!("a crossing in {all:?}")
+        };
+        assert_eq!(c.slots, [0, 1]);
+        let (lo, hi) = (c.samples.start, c.samples.end);
+        let clip = |m: f64, w: f64| if m < w { m } else { w };
+        for (w0, w1) in [
+            (0.0, 0.0),
+            (0.5, 0.5),
+            (0.2, 0.9),
+            (0.9, 0.2),
+            (1.0, 1.0),
+            (0.0, 0.7),
+            (0.6, 0.0),
+            (0.33, 0.34),
+            (2.0, 0.1),
+        ] {
+            let got = crossing([w0, w1], [&c.rows[0], &c.rows[1]], c.guess, [lo, hi]);
+            let want = (lo..hi)
+                .find(|&i| clip(c.rows[0][i - lo], w0) < clip(c.rows[1][i - lo], w1))
+                .unwrap_or(hi);
+            assert_eq!(got, want, "degrees {w0}, {w1}");
+            for i in lo..hi {
+                let (l, r) = (clip(c.rows[0][i - lo], w0), clip(c.rows[1][i - lo], w1));
+                assert!((i < got) == (l >= r), "sample {i} at {w0}, {w1}: {l} {r}");
+            }
+        }
+    }
+}
