@@ -109,7 +109,8 @@ mod tests {
     use crate::rust::arith::float64::crossing;
     use fcl_runtime::fuzzy::TNorm;
 
-    /// Two triangles of unequal slopes that overlap: their two-slot stretch has a crossing,
+    /// Two triangles that overlap, the right one peaking after the left one ends: their
+    /// two-slot stretch has a crossing,
     /// and at seeded degrees (zero, equal, one above the other, beyond the peaks) the
     /// prelude's crossing is the first sample whose right clip is the larger, searched by
     /// brute force, and the clips are so ordered around it.
