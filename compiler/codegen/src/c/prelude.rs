@@ -295,28 +295,14 @@ static F rt_centroid(const F *y, const F *x, uint32_t lo, uint32_t hi) {
 ",
     },
     Helper {
-        name: "always_inline",
-        deps: &[],
-        code: "/* The sampled sums' helpers are inlined wherever the compiler allows it: gcc 12 -O2
-   inlines none of them into the large unrolled function otherwise, and inlined they take
-   15 % fewer instructions on the paper's system (BENCHMARKS.md, \"Generated Centroid 100:
-   crossings\"). */
-#if defined(__GNUC__)
-#define RT_INLINE static inline __attribute__((always_inline))
-#else
-#define RT_INLINE static inline
-#endif
-",
-    },
-    Helper {
         name: "lanes1",
-        deps: &["always_inline"],
+        deps: &[],
         code: "/* Adds a stretch of a sampled centroid's samples that one term covers to its lane
    sums (s[0..4] the moment, s[4..8] the area): sample j is min(r0[j], w0) (rt_imply_min's
    form; the maximum with the +0 the sample starts from changes no bit) at position x[j],
    into lane j % 4; n is a whole number of groups of four and the stretch starts on one,
    as the Rust module's rt::lanes_min. */
-RT_INLINE void rt_lanes1(F s[8], const F *r0, F w0, const F *x, uint32_t n) {
+static inline void rt_lanes1(F s[8], const F *r0, F w0, const F *x, uint32_t n) {
     F m0 = s[0], m1 = s[1], m2 = s[2], m3 = s[3], a0 = s[4], a1 = s[5], a2 = s[6], a3 = s[7];
     uint32_t i;
     for (i = 0u; i + 4u <= n; i += 4u) {
@@ -335,10 +321,10 @@ RT_INLINE void rt_lanes1(F s[8], const F *r0, F w0, const F *x, uint32_t n) {
     },
     Helper {
         name: "lanes2",
-        deps: &["always_inline"],
+        deps: &[],
         code: "/* rt_lanes1 for a stretch two terms cover: sample j is
    max(min(r0[j], w0), min(r1[j], w1)), in that order. */
-RT_INLINE void rt_lanes2(F s[8], const F *r0, F w0, const F *r1, F w1, const F *x, uint32_t n) {
+static inline void rt_lanes2(F s[8], const F *r0, F w0, const F *r1, F w1, const F *x, uint32_t n) {
     F m0 = s[0], m1 = s[1], m2 = s[2], m3 = s[3], a0 = s[4], a1 = s[5], a2 = s[6], a3 = s[7];
     uint32_t i;
     for (i = 0u; i + 4u <= n; i += 4u) {
@@ -359,10 +345,10 @@ RT_INLINE void rt_lanes2(F s[8], const F *r0, F w0, const F *r1, F w1, const F *
     },
     Helper {
         name: "lanes_n",
-        deps: &["always_inline"],
+        deps: &[],
         code: "/* rt_lanes1 for a stretch k terms cover (rows[t], degrees w[t]): sample j is the
    maximum over t < k of min(rows[t][j], w[t]), in that order. */
-RT_INLINE void rt_lanes_n(F s[8], const F *const *rows, const F *w, uint32_t k, const F *x,
+static inline void rt_lanes_n(F s[8], const F *const *rows, const F *w, uint32_t k, const F *x,
                        uint32_t n) {
     uint32_t i, j, t;
     for (i = 0u; i + 4u <= n; i += 4u) {
@@ -391,29 +377,29 @@ static F rt_lanes_centroid(const F s[8]) {
     },
     Helper {
         name: "lanes_runs_centroid",
-        deps: &["always_inline"],
+        deps: &[],
         code: "/* rt_lanes_centroid with the sums of closed-form runs (r[0] the moment, r[1] the
    area, from rt_run_sums) added after the lanes, as the Rust module's
    rt::lanes_runs_centroid. */
-RT_INLINE F rt_lanes_runs_centroid(const F s[8], const F r[2]) {
+static inline F rt_lanes_runs_centroid(const F s[8], const F r[2]) {
     return (((s[0] + s[1]) + (s[2] + s[3])) + r[0]) / (((s[4] + s[5]) + (s[6] + s[7])) + r[1]);
 }
 ",
     },
     Helper {
         name: "run_level",
-        deps: &["always_inline"],
+        deps: &[],
         code: "/* A run's clip level: the degree w, at most the row's maximum. */
-RT_INLINE F rt_run_level(F w, F peak) { return w < peak ? w : peak; }
+static inline F rt_run_level(F w, F peak) { return w < peak ? w : peak; }
 ",
     },
     Helper {
         name: "run_index",
-        deps: &["always_inline"],
+        deps: &[],
         code: "/* Where a run's clip starts (ends) at level v: origin + (v - base) * inverse_slope,
    clamped to lo..hi (NaN to lo) before it is truncated, so the conversion is defined.
    inline, as rt_run_sums: gcc 12 -O2 then folds the constants of each call. */
-RT_INLINE uint32_t rt_run_index(F v, F base, F inverse_slope, F origin, F lo, F hi) {
+static inline uint32_t rt_run_index(F v, F base, F inverse_slope, F origin, F lo, F hi) {
     F z = origin + (v - base) * inverse_slope;
     z = z > lo ? z : lo;
     z = z < hi ? z : hi;
@@ -423,14 +409,14 @@ RT_INLINE uint32_t rt_run_index(F v, F base, F inverse_slope, F origin, F lo, F 
     },
     Helper {
         name: "crossing",
-        deps: &["always_inline"],
+        deps: &[],
         code: "/* The crossing of a stretch two terms cover, as the Rust module's rt::crossing: the
    first sample c of lo..hi (or hi) at which min(r1[c - lo], w1) exceeds min(r0[c - lo],
    w0), from an estimate on the left row's falling line at w1 and the right row's rising
    line at w0 (g: the rows' own crossing, then the two lines as base, inverse slope,
    origin), moved a sample at a time to it: exact, the left row being non-increasing and
    the right one non-decreasing there. inline, so that gcc folds the constants. */
-RT_INLINE uint32_t rt_crossing(F w0, F w1, const F *r0, const F *r1, F x, F fb, F fk, F fo,
+static inline uint32_t rt_crossing(F w0, F w1, const F *r0, const F *r1, F x, F fb, F fk, F fo,
                                    F rb, F rk, F ro, uint32_t lo, uint32_t hi) {
     const F falls = fo + (w1 - fb) * fk;
     const F rises = ro + (w0 - rb) * rk;
@@ -453,7 +439,7 @@ RT_INLINE uint32_t rt_crossing(F w0, F w1, const F *r0, const F *r1, F x, F fb, 
     },
     Helper {
         name: "run_sums",
-        deps: &["always_inline"],
+        deps: &[],
         code: "/* Adds a closed-form run's moment and area to r: samples p..q at level v (their
    positions' sum n (x[p] + x[q - 1]) / 2), the others the row, from its cumulative
    entries c[j - start] (area, moment) less the entries at the stretch's ends (o: area
@@ -461,7 +447,7 @@ RT_INLINE uint32_t rt_crossing(F w0, F w1, const F *r0, const F *r1, F x, F fb, 
    clip reads its positions at q - 1, times n = 0). inline:
    gcc 12 -O2 did not inline it otherwise, and inlined it takes 8 % fewer instructions
    and less code on the paper's system (BENCHMARKS.md). */
-RT_INLINE void rt_run_sums(F r[2], F v, uint32_t p, uint32_t q, const F (*c)[2], uint32_t start,
+static inline void rt_run_sums(F r[2], F v, uint32_t p, uint32_t q, const F (*c)[2], uint32_t start,
                         const F o[4], const F *x) {
     const F n = (F)(q - p);
     const F *before = c[p - start];
