@@ -11,8 +11,10 @@ use super::expr::Expr;
 use super::op;
 
 mod parameters;
+mod shape;
 
 pub use parameters::{ParameterSlot, VariableParameter};
+pub use shape::{trapezoid, triangle};
 
 /// The values a term may read besides its argument: `Linear` and `Function` terms read the
 /// current input and output values.
@@ -255,20 +257,6 @@ pub enum Term {
     },
 }
 
-fn sigmoid(x: f64, slope: f64, inflection: f64) -> f64 {
-    1.0 / (1.0 + (-slope * (x - inflection)).exp())
-}
-
-/// `exp(-(x - mean)² / 2sd²)`. A zero `sd` is the limit of narrowing Gaussians, a spike:
-/// 1 at the mean and 0 elsewhere, as a triangle `m m m` (the formula alone gives `0/0`
-/// at the mean, which would leave the term unable to fire at all).
-fn gaussian(x: f64, mean: f64, sd: f64) -> f64 {
-    if sd == 0.0 && !x.is_nan() {
-        return if x == mean { 1.0 } else { 0.0 };
-    }
-    ((-(x - mean) * (x - mean)) / (2.0 * sd * sd)).exp()
-}
-
 impl Term {
     /// fuzzylite's name for the term type (jFuzzyLogic's for the jFuzzyLogic-only ones).
     pub fn kind_name(&self) -> &'static str {
@@ -342,7 +330,7 @@ impl Term {
     pub fn membership(&self, x: f64, ctx: TermContext<'_>) -> f64 {
         match self {
             Term::Constant { value } => return *value,
-            Term::Linear { coefficients } => return linear(coefficients, ctx.inputs),
+            Term::Linear { coefficients } => return shape::linear(coefficients, ctx.inputs),
             Term::Function { expr } => return expr.eval(x, ctx.inputs, ctx.outputs),
             _ => {}
         }
@@ -354,178 +342,59 @@ impl Term {
                 center,
                 width,
                 slope,
-            } => 1.0 / (1.0 + ((x - center) / width).abs().powf(2.0 * slope)),
-            Term::Binary { start, direction } => {
-                if (direction > start && op::is_ge(x, start))
-                    || (direction < start && op::is_le(x, start))
-                {
-                    1.0
-                } else {
-                    0.0
-                }
-            }
-            Term::Concave { inflection, end } => {
-                if op::is_le(inflection, end) {
-                    if op::is_lt(x, end) {
-                        return (end - inflection) / (2.0 * end - inflection - x);
-                    }
-                } else if op::is_gt(x, end) {
-                    return (inflection - end) / (inflection - 2.0 * end + x);
-                }
-                1.0
-            }
-            Term::Cosine { center, width } => {
-                if op::is_lt(x, center - 0.5 * width) || op::is_gt(x, center + 0.5 * width) {
-                    0.0
-                } else {
-                    let pi = 4.0 * 1.0f64.atan();
-                    0.5 * (1.0 + (2.0 / width * pi * (x - center)).cos())
-                }
-            }
-            Term::Discrete { ref points } => discrete(points, x),
-            Term::Gaussian { mean, std_dev } => gaussian(x, mean, std_dev),
+            } => shape::bell(center, width, slope, x),
+            Term::Binary { start, direction } => shape::binary(start, direction, x),
+            Term::Concave { inflection, end } => shape::concave(inflection, end, x),
+            Term::Cosine { center, width } => shape::cosine(center, width, x),
+            Term::Discrete { ref points } => shape::discrete(points, x),
+            Term::Gaussian { mean, std_dev } => shape::gaussian(x, mean, std_dev),
             Term::GaussianProduct {
                 mean_a,
                 std_dev_a,
                 mean_b,
                 std_dev_b,
-            } => {
-                let a = if op::is_lt(x, mean_a) {
-                    gaussian(x, mean_a, std_dev_a)
-                } else {
-                    1.0
-                };
-                let b = if op::is_gt(x, mean_b) {
-                    gaussian(x, mean_b, std_dev_b)
-                } else {
-                    1.0
-                };
-                a * b
-            }
+            } => shape::gaussian_product(mean_a, std_dev_a, mean_b, std_dev_b, x),
             Term::PiShape {
                 bottom_left,
                 top_left,
                 top_right,
                 bottom_right,
-            } => {
-                let s = if op::is_le(x, bottom_left) {
-                    0.0
-                } else if op::is_le(x, 0.5 * (bottom_left + top_left)) {
-                    2.0 * ((x - bottom_left) / (top_left - bottom_left)).powi(2)
-                } else if op::is_lt(x, top_left) {
-                    1.0 - 2.0 * ((x - top_left) / (top_left - bottom_left)).powi(2)
-                } else {
-                    1.0
-                };
-                let z = if op::is_le(x, top_right) {
-                    1.0
-                } else if op::is_le(x, 0.5 * (top_right + bottom_right)) {
-                    1.0 - 2.0 * ((x - top_right) / (bottom_right - top_right)).powi(2)
-                } else if op::is_lt(x, bottom_right) {
-                    2.0 * ((x - bottom_right) / (bottom_right - top_right)).powi(2)
-                } else {
-                    0.0
-                };
-                s * z
-            }
-            Term::Ramp { start, end } => {
-                if op::is_eq(start, end) {
-                    0.0
-                } else if op::is_lt(start, end) {
-                    if op::is_le(x, start) {
-                        0.0
-                    } else if op::is_ge(x, end) {
-                        1.0
-                    } else {
-                        (x - start) / (end - start)
-                    }
-                } else if op::is_ge(x, start) {
-                    0.0
-                } else if op::is_le(x, end) {
-                    1.0
-                } else {
-                    (start - x) / (start - end)
-                }
-            }
-            Term::Rectangle { start, end } => {
-                if op::is_ge(x, start) && op::is_le(x, end) {
-                    1.0
-                } else {
-                    0.0
-                }
-            }
-            Term::SShape { start, end } => {
-                if op::is_le(x, start) {
-                    0.0
-                } else if op::is_le(x, 0.5 * (start + end)) {
-                    2.0 * ((x - start) / (end - start)).powi(2)
-                } else if op::is_lt(x, end) {
-                    1.0 - 2.0 * ((x - end) / (end - start)).powi(2)
-                } else {
-                    1.0
-                }
-            }
-            Term::Sigmoid { inflection, slope } => sigmoid(x, slope, inflection),
+            } => shape::pi_shape(bottom_left, top_left, top_right, bottom_right, x),
+            Term::Ramp { start, end } => shape::ramp(start, end, x),
+            Term::Rectangle { start, end } => shape::rectangle(start, end, x),
+            Term::SShape { start, end } => shape::s_shape(start, end, x),
+            Term::Sigmoid { inflection, slope } => shape::sigmoid(x, slope, inflection),
             Term::SigmoidDifference {
                 left,
                 rising,
                 falling,
                 right,
-            } => (sigmoid(x, rising, left) - sigmoid(x, falling, right)).abs(),
+            } => (shape::sigmoid(x, rising, left) - shape::sigmoid(x, falling, right)).abs(),
             Term::SigmoidProduct {
                 left,
                 rising,
                 falling,
                 right,
-            } => {
-                let a = 1.0 + (-rising * (x - left)).exp();
-                let b = 1.0 + (-falling * (x - right)).exp();
-                1.0 / (a * b)
-            }
-            Term::Spike { center, width } => (-(10.0 / width * (x - center)).abs()).exp(),
+            } => shape::sigmoid_product(left, rising, falling, right, x),
+            Term::Spike { center, width } => shape::spike(center, width, x),
             Term::Trapezoid { a, b, c, d } => trapezoid(a, b, c, d, x),
             Term::Triangle { a, b, c } => triangle(a, b, c, x),
-            Term::ZShape { start, end } => {
-                if op::is_le(x, start) {
-                    1.0
-                } else if op::is_le(x, 0.5 * (start + end)) {
-                    1.0 - 2.0 * ((x - start) / (end - start)).powi(2)
-                } else if op::is_lt(x, end) {
-                    2.0 * ((x - end) / (end - start)).powi(2)
-                } else {
-                    0.0
-                }
-            }
-            Term::Arc { start, end } => arc(start, end, x),
-            Term::SemiEllipse { start, end } => semi_ellipse(start, end, x),
+            Term::ZShape { start, end } => shape::z_shape(start, end, x),
+            Term::Arc { start, end } => shape::arc(start, end, x),
+            Term::SemiEllipse { start, end } => shape::semi_ellipse(start, end, x),
             Term::Gauss2 {
                 mean1,
                 std_dev1,
                 mean2,
                 std_dev2,
-            } => {
-                if x < mean1 {
-                    gaussian(x, mean1, std_dev1)
-                } else if x > mean2 {
-                    gaussian(x, mean2, std_dev2)
-                } else {
-                    1.0
-                }
-            }
+            } => shape::gauss2(mean1, std_dev1, mean2, std_dev2, x),
             Term::DifferenceSigmoidal {
                 gain1,
                 center1,
                 gain2,
                 center2,
-            } => {
-                // Not `f64::max`, which turns a NaN into 0; Java's `Math.max` keeps NaN.
-                let difference = sigmoid(x, gain1, center1) - sigmoid(x, gain2, center2);
-                if difference < 0.0 { 0.0 } else { difference }
-            }
-            Term::Singletons { ref points } => points
-                .iter()
-                .find(|(px, _)| *px == x)
-                .map_or(0.0, |(_, py)| *py),
+            } => shape::difference_sigmoidal(gain1, center1, gain2, center2, x),
+            Term::Singletons { ref points } => shape::singletons(points, x),
             Term::Constant { .. } | Term::Linear { .. } | Term::Function { .. } => {
                 unreachable!("handled above")
             }
@@ -556,133 +425,11 @@ impl Term {
     }
 }
 
-/// pyfuzzylite 8's `Arc::membership` at unit height, with its operations in its order:
-/// `r = e - s`, `c = s + r`, the root on the closed arc, 1 past `end`, else 0.
-fn arc(start: f64, end: f64, x: f64) -> f64 {
-    let r = end - start;
-    let c = start + r;
-    let (left, right) = (start > end, start < end);
-    if (left && c <= x && x <= start) || (right && start <= x && x <= c) {
-        (r * r - (x - c) * (x - c)).sqrt() / r.abs()
-    } else if (left && x < end) || (right && x > end) {
-        1.0
-    } else {
-        0.0
-    }
-}
-
-/// pyfuzzylite 8's `SemiEllipse::membership` at unit height: `r = (e - s) / 2`,
-/// `c = s + r` over the sorted ends.
-fn semi_ellipse(start: f64, end: f64, x: f64) -> f64 {
-    // Python's min and max: the first argument when they compare equal (or either is NaN).
-    let (s, e) = if end < start {
-        (end, start)
-    } else {
-        (start, end)
-    };
-    let r = (e - s) / 2.0;
-    let c = s + r;
-    if x >= s && x <= e {
-        (r * r - (x - c) * (x - c)).sqrt() / r
-    } else {
-        0.0
-    }
-}
-
 /// How far past a vertex `v` fuzzylite's 1e-6 edge tolerance (and the rounding of `x - v`)
 /// can still change a triangle's or trapezoid's branch: [`NamedTerm::zero_outside`]
 /// widens by it, and the per-cell plan cuts its cells there (`cells/piece.rs`).
 pub(crate) fn edge_margin(v: f64) -> f64 {
     1e-5 + 1e-12 * v.abs()
-}
-
-/// fuzzylite's `Triangle::membership` at unit height.
-#[inline]
-pub fn triangle(a: f64, b: f64, c: f64, x: f64) -> f64 {
-    if x.is_nan() {
-        return f64::NAN;
-    }
-    if op::is_lt(x, a) || op::is_gt(x, c) {
-        return 0.0;
-    }
-    if op::is_eq(x, b) {
-        return 1.0;
-    }
-    if op::is_lt(x, b) {
-        if a == f64::NEG_INFINITY {
-            return 1.0;
-        }
-        return (x - a) / (b - a);
-    }
-    if c == f64::INFINITY {
-        return 1.0;
-    }
-    (c - x) / (c - b)
-}
-
-/// fuzzylite's `Trapezoid::membership` at unit height.
-#[inline]
-pub fn trapezoid(a: f64, b: f64, c: f64, d: f64, x: f64) -> f64 {
-    if x.is_nan() {
-        return f64::NAN;
-    }
-    if op::is_lt(x, a) || op::is_gt(x, d) {
-        return 0.0;
-    }
-    if op::is_lt(x, b) {
-        if a == f64::NEG_INFINITY {
-            return 1.0;
-        }
-        return op::min(1.0, (x - a) / (b - a));
-    }
-    if op::is_le(x, c) {
-        return 1.0;
-    }
-    if op::is_lt(x, d) {
-        if d == f64::INFINITY {
-            return 1.0;
-        }
-        return (d - x) / (d - c);
-    }
-    if d == f64::INFINITY {
-        return 1.0;
-    }
-    0.0
-}
-
-fn discrete(points: &[(f64, f64)], x: f64) -> f64 {
-    let (Some(first), Some(last)) = (points.first(), points.last()) else {
-        return f64::NAN;
-    };
-    if op::is_le(x, first.0) {
-        return first.1;
-    }
-    if op::is_ge(x, last.0) {
-        return last.1;
-    }
-    if points.len() == 2 {
-        // Strictly between the two points: both searches below would give 1.
-        return op::scale(x, first.0, last.0, first.1, last.1);
-    }
-    // First point with px >= x (std::lower_bound), then first with px > x.
-    let lower = points.partition_point(|p| p.0 < x);
-    if op::is_eq(x, points[lower].0) {
-        return points[lower].1;
-    }
-    let upper = points.partition_point(|p| p.0 <= x);
-    let (lo, hi) = (points[lower - 1], points[upper]);
-    op::scale(x, lo.0, hi.0, lo.1, hi.1)
-}
-
-fn linear(coefficients: &[f64], inputs: &[f64]) -> f64 {
-    let mut result = 0.0;
-    for (c, v) in coefficients.iter().zip(inputs) {
-        result += c * v;
-    }
-    if coefficients.len() > inputs.len() {
-        result += coefficients[coefficients.len() - 1];
-    }
-    result
 }
 
 /// A term as declared in a variable: its name, shape and fuzzylite's height factor.
