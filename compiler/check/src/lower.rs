@@ -606,113 +606,9 @@ fn named_shape(kind: TermKind, p: &[f64], n_inputs: usize) -> Option<(Term, f64)
     };
     let shape = match kind.arity() {
         Arity::Fixed { params, .. } => {
+            // The count first: `fixed_shape` reads `params` values.
             let h = height(params)?;
-            let shape = match kind {
-                TermKind::Bell => Term::Bell {
-                    center: p[0],
-                    width: p[1],
-                    slope: p[2],
-                },
-                TermKind::Binary => Term::Binary {
-                    start: p[0],
-                    direction: p[1],
-                },
-                TermKind::Concave => Term::Concave {
-                    inflection: p[0],
-                    end: p[1],
-                },
-                TermKind::Constant => Term::Constant { value: p[0] },
-                TermKind::Cosine => Term::Cosine {
-                    center: p[0],
-                    width: p[1],
-                },
-                TermKind::Gaussian => Term::Gaussian {
-                    mean: p[0],
-                    std_dev: p[1],
-                },
-                TermKind::GaussianProduct => Term::GaussianProduct {
-                    mean_a: p[0],
-                    std_dev_a: p[1],
-                    mean_b: p[2],
-                    std_dev_b: p[3],
-                },
-                TermKind::PiShape => Term::PiShape {
-                    bottom_left: p[0],
-                    top_left: p[1],
-                    top_right: p[2],
-                    bottom_right: p[3],
-                },
-                TermKind::Ramp => Term::Ramp {
-                    start: p[0],
-                    end: p[1],
-                },
-                TermKind::Rectangle => Term::Rectangle {
-                    start: p[0],
-                    end: p[1],
-                },
-                TermKind::SShape => Term::SShape {
-                    start: p[0],
-                    end: p[1],
-                },
-                TermKind::Sigmoid => Term::Sigmoid {
-                    inflection: p[0],
-                    slope: p[1],
-                },
-                TermKind::SigmoidDifference => Term::SigmoidDifference {
-                    left: p[0],
-                    rising: p[1],
-                    falling: p[2],
-                    right: p[3],
-                },
-                TermKind::SigmoidProduct => Term::SigmoidProduct {
-                    left: p[0],
-                    rising: p[1],
-                    falling: p[2],
-                    right: p[3],
-                },
-                TermKind::Spike => Term::Spike {
-                    center: p[0],
-                    width: p[1],
-                },
-                TermKind::Trapezoid => Term::Trapezoid {
-                    a: p[0],
-                    b: p[1],
-                    c: p[2],
-                    d: p[3],
-                },
-                TermKind::Triangle => Term::Triangle {
-                    a: p[0],
-                    b: p[1],
-                    c: p[2],
-                },
-                TermKind::ZShape => Term::ZShape {
-                    start: p[0],
-                    end: p[1],
-                },
-                TermKind::Arc => Term::Arc {
-                    start: p[0],
-                    end: p[1],
-                },
-                TermKind::SemiEllipse => Term::SemiEllipse {
-                    start: p[0],
-                    end: p[1],
-                },
-                TermKind::HalfWidthCosine => Term::Cosine {
-                    center: p[0],
-                    width: 2.0 * p[1],
-                },
-                TermKind::ClampedSigmoidDifference => Term::DifferenceSigmoidal {
-                    gain1: p[0],
-                    center1: p[1],
-                    gain2: p[2],
-                    center2: p[3],
-                },
-                TermKind::Discrete
-                | TermKind::Singletons
-                | TermKind::Linear
-                | TermKind::Function => return None,
-            };
-            (shape, h)
+            (fixed_shape(kind, p)?, h)
         }
         Arity::Pairs { .. } => {
             let h = if p.len() % 2 == 1 {
@@ -734,6 +630,117 @@ fn named_shape(kind: TermKind, p: &[f64], n_inputs: usize) -> Option<(Term, f64)
             1.0,
         ),
         Arity::Coefficients | Arity::Formula => return None,
+    };
+    Some(shape)
+}
+
+/// The runtime shape of a kind with a fixed parameter count, from its canonical
+/// parameters `p` (at least that many: [`named_shape`] checks the count first); `None`
+/// for the kinds whose count is not fixed.
+fn fixed_shape(kind: TermKind, p: &[f64]) -> Option<Term> {
+    let shape = match kind {
+        TermKind::Bell => Term::Bell {
+            center: p[0],
+            width: p[1],
+            slope: p[2],
+        },
+        TermKind::Binary => Term::Binary {
+            start: p[0],
+            direction: p[1],
+        },
+        TermKind::Concave => Term::Concave {
+            inflection: p[0],
+            end: p[1],
+        },
+        TermKind::Constant => Term::Constant { value: p[0] },
+        TermKind::Cosine => Term::Cosine {
+            center: p[0],
+            width: p[1],
+        },
+        TermKind::Gaussian => Term::Gaussian {
+            mean: p[0],
+            std_dev: p[1],
+        },
+        TermKind::GaussianProduct => Term::GaussianProduct {
+            mean_a: p[0],
+            std_dev_a: p[1],
+            mean_b: p[2],
+            std_dev_b: p[3],
+        },
+        TermKind::PiShape => Term::PiShape {
+            bottom_left: p[0],
+            top_left: p[1],
+            top_right: p[2],
+            bottom_right: p[3],
+        },
+        TermKind::Ramp => Term::Ramp {
+            start: p[0],
+            end: p[1],
+        },
+        TermKind::Rectangle => Term::Rectangle {
+            start: p[0],
+            end: p[1],
+        },
+        TermKind::SShape => Term::SShape {
+            start: p[0],
+            end: p[1],
+        },
+        TermKind::Sigmoid => Term::Sigmoid {
+            inflection: p[0],
+            slope: p[1],
+        },
+        TermKind::SigmoidDifference => Term::SigmoidDifference {
+            left: p[0],
+            rising: p[1],
+            falling: p[2],
+            right: p[3],
+        },
+        TermKind::SigmoidProduct => Term::SigmoidProduct {
+            left: p[0],
+            rising: p[1],
+            falling: p[2],
+            right: p[3],
+        },
+        TermKind::Spike => Term::Spike {
+            center: p[0],
+            width: p[1],
+        },
+        TermKind::Trapezoid => Term::Trapezoid {
+            a: p[0],
+            b: p[1],
+            c: p[2],
+            d: p[3],
+        },
+        TermKind::Triangle => Term::Triangle {
+            a: p[0],
+            b: p[1],
+            c: p[2],
+        },
+        TermKind::ZShape => Term::ZShape {
+            start: p[0],
+            end: p[1],
+        },
+        TermKind::Arc => Term::Arc {
+            start: p[0],
+            end: p[1],
+        },
+        TermKind::SemiEllipse => Term::SemiEllipse {
+            start: p[0],
+            end: p[1],
+        },
+        TermKind::HalfWidthCosine => Term::Cosine {
+            center: p[0],
+            width: 2.0 * p[1],
+        },
+        TermKind::ClampedSigmoidDifference => Term::DifferenceSigmoidal {
+            gain1: p[0],
+            center1: p[1],
+            gain2: p[2],
+            center2: p[3],
+        },
+        TermKind::Discrete | TermKind::Singletons | TermKind::Linear | TermKind::Function => {
+            return None;
+        }
     };
     Some(shape)
 }
