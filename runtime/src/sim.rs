@@ -280,23 +280,7 @@ fn run(
         let t = k as f64 * dt;
         if to_control == 0 {
             to_control = control_every;
-            let previous = forces;
-            let x = SVector::<f64, N_STATES>::from_column_slice(&plant.x[..N_STATES]);
-            controllers
-                .update(
-                    &x,
-                    &plant.x[N_STATES..N_STATES + nr],
-                    &previous,
-                    period,
-                    &mut forces,
-                )
-                .map_err(|e| SimError::SingularControlLoop { time: t, kd: e.kd })?;
-            if let Some(i) = forces.iter().position(|f| !f.is_finite()) {
-                return Err(SimError::NonFiniteForce {
-                    time: t,
-                    wheel: i + 1,
-                });
-            }
+            control(&mut controllers, &plant.x, nr, period, t, &mut forces)?;
         }
         to_control -= 1;
         // Outputs at t.
@@ -305,14 +289,7 @@ fn run(
             Some(r) => r.heights(k),
             None => road.heights(t),
         };
-        let sample = Sample {
-            body_accel: [outputs[0], outputs[1], outputs[2]],
-            deflection: [outputs[4], outputs[5], outputs[6], outputs[7]],
-            tyre_load: std::array::from_fn(|i| {
-                model.tyre_stiffness[i] * (z_road[i] - plant.x[3 + i])
-            }),
-            force: forces,
-        };
+        let sample = sample(&model, &outputs, z_road, &plant.x, forces);
         if k >= first_counted {
             metrics.push(&sample);
         } else {
@@ -332,18 +309,8 @@ fn run(
         // One branch on the sum of squares: below (bound/2)² every state is within the
         // bound (each square is at most the sum), and NaN or infinities fail the test. Only
         // then are the states checked one by one, against the bound itself.
-        let surely_within = norm <= half_bound_sq;
-        if !surely_within
-            && let Some((i, value)) = plant.x[..N_STATES]
-                .iter()
-                .enumerate()
-                .find(|(_, v)| !v.is_finite() || v.abs() > bound)
-        {
-            return Err(SimError::Diverged {
-                time: t_next,
-                variable: STATE_NAMES[i],
-                value: *value,
-            });
+        if norm > half_bound_sq || norm.is_nan() {
+            check_bound(&plant.x[..N_STATES], bound, t_next)?;
         }
         if record.is_none() {
             road.advanced(&plant.x);
@@ -361,6 +328,75 @@ fn run(
         metrics: metrics.finish(),
         history: history.map(Recorder::finish),
     })
+}
+
+/// The control step at time `t`: the corner controllers' forces from the vehicle and road
+/// states `x` (the previous forces as their input), held until the next control step.
+/// `Err` for a singular loop or a force that is not finite.
+#[inline]
+fn control(
+    controllers: &mut CornerControllers,
+    x: &[f64],
+    nr: usize,
+    period: f64,
+    t: f64,
+    forces: &mut [f64; 4],
+) -> Result<(), SimError> {
+    let previous = *forces;
+    let vehicle = SVector::<f64, N_STATES>::from_column_slice(&x[..N_STATES]);
+    controllers
+        .update(
+            &vehicle,
+            &x[N_STATES..N_STATES + nr],
+            &previous,
+            period,
+            forces,
+        )
+        .map_err(|e| SimError::SingularControlLoop { time: t, kd: e.kd })?;
+    match forces.iter().position(|f| !f.is_finite()) {
+        Some(i) => Err(SimError::NonFiniteForce {
+            time: t,
+            wheel: i + 1,
+        }),
+        None => Ok(()),
+    }
+}
+
+/// What the metrics and the history see at one step: the body accelerations and
+/// deflections from the output matrix's `outputs`, the dynamic tyre loads from the road
+/// heights `z_road` under the wheels (states 3..7 of `x`), and the held forces.
+#[inline]
+fn sample(
+    model: &FullCarModel,
+    outputs: &[f64; 8],
+    z_road: [f64; 4],
+    x: &[f64],
+    forces: [f64; 4],
+) -> Sample {
+    Sample {
+        body_accel: [outputs[0], outputs[1], outputs[2]],
+        deflection: [outputs[4], outputs[5], outputs[6], outputs[7]],
+        tyre_load: std::array::from_fn(|i| model.tyre_stiffness[i] * (z_road[i] - x[3 + i])),
+        force: forces,
+    }
+}
+
+/// The first of the vehicle's states `x` that is not finite or exceeds `bound` in
+/// magnitude, as the divergence error at `time`; `Ok` when there is none.
+#[cold]
+fn check_bound(x: &[f64], bound: f64, time: f64) -> Result<(), SimError> {
+    match x
+        .iter()
+        .enumerate()
+        .find(|(_, v)| !v.is_finite() || v.abs() > bound)
+    {
+        Some((i, value)) => Err(SimError::Diverged {
+            time,
+            variable: STATE_NAMES[i],
+            value: *value,
+        }),
+        None => Ok(()),
+    }
 }
 
 /// Body accelerations (rows 0..3) and suspension deflections (rows 4..8) as linear
