@@ -28,6 +28,7 @@ use super::term::{Term, TermContext};
 use crate::evaluator::Evaluator;
 
 mod activation;
+mod build;
 mod explain;
 mod rule_index;
 mod weighted8;
@@ -143,19 +144,11 @@ impl Engine {
     /// Builds an engine, or says why the system is invalid.
     pub fn try_new(system: FuzzySystem) -> Result<Engine, SystemError> {
         system.validate()?;
-        let mut input_offset = Vec::with_capacity(system.inputs.len());
-        let mut n = 0;
-        for v in &system.inputs {
-            input_offset.push(n);
-            n += v.terms.len();
-        }
+        let input_offset = build::input_offsets(&system);
+        let n: usize = system.inputs.iter().map(|v| v.terms.len()).sum();
         let max_rules = system.rule_blocks.iter().map(|b| b.rules.len()).max();
-        let mut consequents = vec![0; system.outputs.len()];
-        for rule in system.rule_blocks.iter().flat_map(|b| &b.rules) {
-            for c in &rule.consequents {
-                consequents[c.output] += 1;
-            }
-        }
+        let consequents = build::consequents_per_output(&system);
+        let longest_list = consequents.iter().copied().max().unwrap_or(0);
         let max_resolution = system
             .outputs
             .iter()
@@ -168,42 +161,14 @@ impl Engine {
             .collect();
         let tables: Vec<Option<SampleTable>> =
             system.outputs.iter().map(SampleTable::build).collect();
-        let first_resolution = system
-            .outputs
-            .first()
-            .and_then(|o| o.defuzzifier.resolution());
-        let fused = (2..=MAX_FUSED).contains(&system.outputs.len())
-            && system.outputs.iter().zip(&tables).all(|(o, t)| {
-                o.enabled
-                    && t.is_some()
-                    && matches!(o.defuzzifier, Defuzzifier::Centroid { .. })
-                    && o.defuzzifier.resolution() == first_resolution
-                    && o.aggregation == Some(SNorm::Maximum)
-            });
-        let polylines: Vec<Option<Vec<Polyline>>> = system
-            .outputs
-            .iter()
-            .map(|o| {
-                (o.defuzzifier == Defuzzifier::ExactCentroid).then(|| {
-                    o.terms
-                        .iter()
-                        .map(|t| {
-                            Polyline::of_term(t, o.min, o.max)
-                                .expect("validated: exact centroid terms are piecewise linear")
-                        })
-                        .collect()
-                })
-            })
-            .collect();
+        let fused = build::fused_centroids(&system, &tables);
+        let polylines = build::exact_polylines(&system);
         let pairwise: Vec<Option<PairwiseTerms>> = polylines
             .iter()
             .map(|p| p.as_deref().and_then(PairwiseTerms::build))
             .collect();
         let cells = CellPlan::build(&system, &pairwise, &tables);
-        let exact = ExactScratch::with_capacity(
-            polylines.iter().flatten(),
-            consequents.iter().copied().max().unwrap_or(0),
-        );
+        let exact = ExactScratch::with_capacity(polylines.iter().flatten(), longest_list);
         Ok(Engine {
             inputs: vec![f64::NAN; system.inputs.len()],
             values: vec![f64::NAN; system.outputs.len()],
@@ -216,24 +181,8 @@ impl Engine {
                 .iter()
                 .flat_map(|v| v.terms.iter().map(|t| t.zero_outside()))
                 .collect(),
-            variable_terms: (system.inputs.iter().enumerate())
-                .flat_map(|(v, var)| {
-                    (var.terms.iter().enumerate())
-                        .filter(|(_, t)| t.has_variable_parameters())
-                        .map(move |(t, _)| (v, t))
-                })
-                .collect(),
-            ordered_terms: system
-                .inputs
-                .iter()
-                .map(|v| {
-                    v.terms.len() <= 64
-                        && v.terms.windows(2).all(|w| {
-                            let (l, r) = (w[0].zero_outside(), w[1].zero_outside());
-                            l.0 <= r.0 && l.1 <= r.1
-                        })
-                })
-                .collect(),
+            variable_terms: build::variable_terms(&system),
+            ordered_terms: build::ordered_terms(&system),
             nonzero_terms: vec![0; system.inputs.len()],
             degrees: vec![0.0; max_rules.unwrap_or(0)],
             order: Vec::with_capacity(max_rules.unwrap_or(0)),
@@ -246,14 +195,14 @@ impl Engine {
                 max_resolution.unwrap_or(0) * if fused { system.outputs.len() } else { 1 }
             ],
             fused,
-            merged: Vec::with_capacity(consequents.iter().copied().max().unwrap_or(0)),
+            merged: Vec::with_capacity(longest_list),
             active: vec![
                 ActiveTerm {
                     term: 0,
                     degree: 0.0,
                     implication: TNorm::Minimum,
                 };
-                consequents.iter().copied().max().unwrap_or(0)
+                longest_list
             ],
             active_slot: vec![
                 u32::MAX;
