@@ -520,6 +520,84 @@ fn term_ident(
     }
 }
 
+/// A rule line's input codes joined by its connector (`use_or`: `OR`, else `AND`), in
+/// input order; a code 0 (the input does not take part) is skipped, and `None` is a rule
+/// with no input codes, which never fires.
+fn rule_condition(
+    engine: &EngineDraft,
+    ins: &[Word<'_>],
+    use_or: bool,
+) -> Result<Option<Condition>, Diagnostic> {
+    let mut condition: Option<Condition> = None;
+    for (var, code) in engine.inputs.iter().zip(ins) {
+        let (index, negated, hedges) = decode(*code)?;
+        if parse_number(code.text) == Some(0.0) {
+            continue;
+        }
+        let Some(var_name) = &var.name else { continue };
+        let term = term_ident(&var.terms, index, *code, var_name)?;
+        let is = Condition::Is {
+            var: ident(&var_name.name, code.span),
+            negated,
+            hedges,
+            term,
+            span: code.span,
+        };
+        condition = Some(match condition {
+            None => is,
+            Some(prev) => {
+                let s = super::super::rules::cond_span(&prev).join(code.span);
+                if use_or {
+                    Condition::Or(Box::new(prev), Box::new(is), s)
+                } else {
+                    Condition::And(Box::new(prev), Box::new(is), s)
+                }
+            }
+        });
+    }
+    Ok(condition)
+}
+
+/// A rule line's output codes as conclusions, in output order; a code 0 is skipped and
+/// a negative code is the term under `not` (MATLAB's negated consequent).
+fn rule_conclusions(
+    engine: &EngineDraft,
+    outs: &[Word<'_>],
+) -> Result<Vec<Conclusion>, Diagnostic> {
+    let mut conclusions = Vec::new();
+    for (var, code) in engine.outputs.iter().zip(outs) {
+        if parse_number(code.text) == Some(0.0) {
+            continue;
+        }
+        let (index, negated, mut hedges) = decode(*code)?;
+        let Some(var_name) = &var.name else { continue };
+        if negated {
+            hedges.insert(0, ident("not", code.span));
+        }
+        let term = term_ident(&var.terms, index, *code, var_name)?;
+        conclusions.push(Conclusion {
+            var: ident(&var_name.name, code.span),
+            hedges,
+            term,
+            weight: None,
+            span: code.span,
+        });
+    }
+    Ok(conclusions)
+}
+
+/// A rule line's `(w)` weight as a literal, `None` for weight 1 (the default, so that an
+/// export prints no `WITH`); malformed parentheses are `bad`'s error.
+fn rule_weight(w: Word<'_>, bad: &dyn Fn(&str) -> Diagnostic) -> Result<Option<Expr>, Diagnostic> {
+    let inner = w
+        .text
+        .strip_prefix('(')
+        .and_then(|t| t.strip_suffix(')'))
+        .ok_or_else(|| bad("malformed weight"))?;
+    let v = number_literal(Word::new(inner, w.span.start + 1).trim())?;
+    Ok((super::super::text::literal_value(&v) != Some(1.0)).then_some(v))
+}
+
 /// One `[Rules]` line; `None` for a rule that can never fire.
 fn rule(engine: &EngineDraft, line: Word<'_>) -> Result<Option<Rule>, Diagnostic> {
     let bad = |label: &str| {
@@ -561,64 +639,11 @@ fn rule(engine: &EngineDraft, line: Word<'_>) -> Result<Option<Rule>, Diagnostic
             ));
         }
     };
-    let mut condition: Option<Condition> = None;
-    for (var, code) in engine.inputs.iter().zip(&ins) {
-        let (index, negated, hedges) = decode(*code)?;
-        if parse_number(code.text) == Some(0.0) {
-            continue;
-        }
-        let Some(var_name) = &var.name else { continue };
-        let term = term_ident(&var.terms, index, *code, var_name)?;
-        let is = Condition::Is {
-            var: ident(&var_name.name, code.span),
-            negated,
-            hedges,
-            term,
-            span: code.span,
-        };
-        condition = Some(match condition {
-            None => is,
-            Some(prev) => {
-                let s = super::super::rules::cond_span(&prev).join(code.span);
-                if use_or {
-                    Condition::Or(Box::new(prev), Box::new(is), s)
-                } else {
-                    Condition::And(Box::new(prev), Box::new(is), s)
-                }
-            }
-        });
-    }
-    let mut conclusions = Vec::new();
-    for (var, code) in engine.outputs.iter().zip(&outs) {
-        if parse_number(code.text) == Some(0.0) {
-            continue;
-        }
-        let (index, negated, mut hedges) = decode(*code)?;
-        let Some(var_name) = &var.name else { continue };
-        if negated {
-            hedges.insert(0, ident("not", code.span));
-        }
-        let term = term_ident(&var.terms, index, *code, var_name)?;
-        conclusions.push(Conclusion {
-            var: ident(&var_name.name, code.span),
-            hedges,
-            term,
-            weight: None,
-            span: code.span,
-        });
-    }
+    let condition = rule_condition(engine, &ins, use_or)?;
+    let conclusions = rule_conclusions(engine, &outs)?;
     let weight = match weight {
         None => None,
-        Some(w) => {
-            let inner = w
-                .text
-                .strip_prefix('(')
-                .and_then(|t| t.strip_suffix(')'))
-                .ok_or_else(|| bad("malformed weight"))?;
-            let inner = Word::new(inner, w.span.start + 1).trim();
-            let v = number_literal(inner)?;
-            (super::super::text::literal_value(&v) != Some(1.0)).then_some(v)
-        }
+        Some(w) => rule_weight(w, &bad)?,
     };
     let Some(condition) = condition else {
         return Ok(None);
