@@ -31,47 +31,11 @@ pub const DEFAULT_CONTROL_PERIOD: f64 = 1e-3;
 pub fn lower(keys: &Keys<'_>, at: Span, diags: &mut Vec<Diagnostic>) -> Option<SimSettings> {
     let before = diags.len();
     let defaults = SimSettings::default();
-    let duration = match keys.get("DURATION") {
-        Some(v) => ok(positive(v, Dimension::TIME), diags),
-        None => {
-            diags.push(
-                Diagnostic::error(
-                    Code::MissingKey,
-                    format!(
-                        "{} `{}` has no `DURATION`",
-                        keys.block().kind.name,
-                        keys.block().name.name
-                    ),
-                    at,
-                )
-                .with_label("`DURATION` (simulated time) is required here")
-                .with_note("add `DURATION := 60 s;` or name a SIMULATION block"),
-            );
-            None
-        }
-    };
+    let duration = duration(keys, at, diags);
     let step = keys.get("STEP").map_or(Some(defaults.step), |v| {
         ok(positive(v, Dimension::TIME), diags)
     });
-    let control_step = match (keys.setting("CONTROL_RATE"), keys.setting("CONTROL_STEP")) {
-        (Some(rate), Some(period)) => {
-            diags.push(
-                Diagnostic::error(
-                    Code::ConflictingKeys,
-                    "give either `CONTROL_RATE` or `CONTROL_STEP`",
-                    period.key.span,
-                )
-                .with_label("the control period is already set")
-                .with_secondary(rate.key.span, "by the control rate here"),
-            );
-            None
-        }
-        (Some(rate), None) => {
-            ok(positive(&rate.value, Dimension::FREQUENCY), diags).map(|hz| 1.0 / hz)
-        }
-        (None, Some(period)) => ok(positive(&period.value, Dimension::TIME), diags),
-        (None, None) => step.map(|h| h * (DEFAULT_CONTROL_PERIOD / h).round().max(1.0)),
-    };
+    let control_step = control_period(keys, step, diags);
     let discard = keys.get("DISCARD").map_or(Some(defaults.discard), |v| {
         ok(non_negative(v, Dimension::TIME), diags)
     });
@@ -96,6 +60,66 @@ pub fn lower(keys: &Keys<'_>, at: Span, diags: &mut Vec<Diagnostic>) -> Option<S
         integrator: integrator?,
         ..defaults
     };
+    consistent(&settings, keys, at, diags).then_some(settings)
+}
+
+/// `DURATION`, which every run states: `None` (with an error at `at`) when it is missing
+/// or not a positive time.
+fn duration(keys: &Keys<'_>, at: Span, diags: &mut Vec<Diagnostic>) -> Option<f64> {
+    match keys.get("DURATION") {
+        Some(v) => ok(positive(v, Dimension::TIME), diags),
+        None => {
+            diags.push(
+                Diagnostic::error(
+                    Code::MissingKey,
+                    format!(
+                        "{} `{}` has no `DURATION`",
+                        keys.block().kind.name,
+                        keys.block().name.name
+                    ),
+                    at,
+                )
+                .with_label("`DURATION` (simulated time) is required here")
+                .with_note("add `DURATION := 60 s;` or name a SIMULATION block"),
+            );
+            None
+        }
+    }
+}
+
+/// The control period from `CONTROL_RATE` or `CONTROL_STEP` (not both), else the whole
+/// number of plant steps `step` nearest [`DEFAULT_CONTROL_PERIOD`] (at least one).
+fn control_period(keys: &Keys<'_>, step: Option<f64>, diags: &mut Vec<Diagnostic>) -> Option<f64> {
+    match (keys.setting("CONTROL_RATE"), keys.setting("CONTROL_STEP")) {
+        (Some(rate), Some(period)) => {
+            diags.push(
+                Diagnostic::error(
+                    Code::ConflictingKeys,
+                    "give either `CONTROL_RATE` or `CONTROL_STEP`",
+                    period.key.span,
+                )
+                .with_label("the control period is already set")
+                .with_secondary(rate.key.span, "by the control rate here"),
+            );
+            None
+        }
+        (Some(rate), None) => {
+            ok(positive(&rate.value, Dimension::FREQUENCY), diags).map(|hz| 1.0 / hz)
+        }
+        (None, Some(period)) => ok(positive(&period.value, Dimension::TIME), diags),
+        (None, None) => step.map(|h| h * (DEFAULT_CONTROL_PERIOD / h).round().max(1.0)),
+    }
+}
+
+/// Whether the settings fit together: the control period a whole multiple of the plant
+/// step, the discarded transient shorter than the run, the step no longer than the run.
+/// The first misfit is an error at its key (at `at` when the key was not given).
+fn consistent(
+    settings: &SimSettings,
+    keys: &Keys<'_>,
+    at: Span,
+    diags: &mut Vec<Diagnostic>,
+) -> bool {
     let ratio = settings.control_period / settings.step;
     if ratio < 1.0 - 1e-9 || (ratio - ratio.round()).abs() > 1e-6 * ratio {
         let span = keys
@@ -113,7 +137,7 @@ pub fn lower(keys: &Keys<'_>, at: Span, diags: &mut Vec<Diagnostic>) -> Option<S
                 settings.control_period, settings.step
             )),
         );
-        return None;
+        return false;
     }
     if settings.discard >= settings.duration {
         let span = keys.get("DISCARD").map_or(at, Value::span);
@@ -128,7 +152,7 @@ pub fn lower(keys: &Keys<'_>, at: Span, diags: &mut Vec<Diagnostic>) -> Option<S
                 settings.duration
             )),
         );
-        return None;
+        return false;
     }
     if settings.step > settings.duration {
         diags.push(Diagnostic::error(
@@ -136,7 +160,7 @@ pub fn lower(keys: &Keys<'_>, at: Span, diags: &mut Vec<Diagnostic>) -> Option<S
             "the plant step is longer than the run",
             keys.get("STEP").map_or(at, Value::span),
         ));
-        return None;
+        return false;
     }
-    Some(settings)
+    true
 }
