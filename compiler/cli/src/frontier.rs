@@ -6,7 +6,9 @@ use std::process::ExitCode;
 
 use crate::common::plot::{Figure, Series, render_svg};
 use fcl_experiment::{Experiment, Named};
-use fcl_lq::frontier::{CellReport, ControllerReport, Source, cell_report, sweep_covering};
+use fcl_lq::frontier::{
+    CellReport, ControllerReport, OwnValues, Source, cell_report, sweep_covering,
+};
 use fcl_lq::{LoopRms, LqPlant};
 use fcl_runtime::analysis::stationary_rms;
 use fcl_runtime::metrics::Metrics;
@@ -101,9 +103,42 @@ pub fn run(args: Args) -> ExitCode {
     else {
         return ExitCode::FAILURE;
     };
-    // Keep only the roads with a covariance meaning.
+    let stochastic = stochastic_only(&experiments);
+    if stochastic.is_empty() {
+        STDERR.say("no random road in the selected experiments; nothing to do");
+        return ExitCode::FAILURE;
+    }
+    let Some(own) = own_values(&stochastic) else {
+        return ExitCode::FAILURE;
+    };
+    let cells = match frontier_cells(&stochastic, own, args.force_rms) {
+        Ok(cells) => cells,
+        Err(message) => {
+            STDERR.say(&message);
+            return ExitCode::FAILURE;
+        }
+    };
+    let text = match args.format {
+        Format::Table => table(&cells, args.force_rms),
+        Format::Json => format!("{:#}\n", to_json(&cells)),
+        Format::Csv => csv(&cells),
+    };
+    print!("{text}");
+    if let Some(dir) = &args.out
+        && let Err(message) = write_outputs(dir, &inputs, &cells)
+    {
+        STDERR.say(&message);
+        return ExitCode::FAILURE;
+    }
+    ExitCode::SUCCESS
+}
+
+/// The selected experiments with only their random roads under a rational rear delay,
+/// the roads with a stationary covariance and so an LQ meaning; the others are skipped
+/// with a notice, and an experiment left without roads is dropped.
+fn stochastic_only(experiments: &[Experiment]) -> Vec<Experiment> {
     let mut stochastic = Vec::new();
-    for e in &experiments {
+    for e in experiments {
         let roads: Vec<Named<RoadSpec>> = e
             .roads
             .iter()
@@ -132,75 +167,75 @@ pub fn run(args: Args) -> ExitCode {
             stochastic.push(Experiment { roads, ..e.clone() });
         }
     }
-    if stochastic.is_empty() {
-        STDERR.say("no random road in the selected experiments; nothing to do");
-        return ExitCode::FAILURE;
-    }
-    let Some(own) = own_values(&stochastic) else {
-        return ExitCode::FAILURE;
-    };
+    stochastic
+}
+
+/// The LQ report of every road and speed in `own` (with a progress bar), the force sweep
+/// of each widened to span its controllers; `Err` names the first that fails.
+fn frontier_cells(
+    experiments: &[Experiment],
+    own: Vec<OwnCell>,
+    force_rms: f64,
+) -> Result<Vec<Cell>, String> {
     let bar = bar(
         own.len() as u64,
         "{msg} [{bar:40}] {pos}/{len} {elapsed_precise}",
     );
     bar.set_message("constrained LQ optima");
     let mut cells = Vec::new();
-    for (key, controllers) in own {
-        let (ei, ri, si) = key;
-        let e = &stochastic[ei];
-        let RoadSpec::Random(road) = &e.roads[ri].value else {
+    for OwnCell { at, controllers } in own {
+        let e = &experiments[at.experiment];
+        let RoadSpec::Random(road) = &e.roads[at.road].value else {
             continue;
         };
-        let speed = e.speeds[si];
+        let speed = e.speeds[at.speed];
         // The force sweep reaches below and above every controller's force, so that
         // the plotted curve spans the controllers placed on it.
         let forces: Vec<f64> = controllers
             .iter()
-            .map(|(_, rms, _)| rms.force.iter().copied().fold(0.0, f64::max))
+            .map(|c| c.values.force.iter().copied().fold(0.0, f64::max))
             .collect();
-        let sweep = sweep_covering(args.force_rms, &forces);
+        let sweep = sweep_covering(force_rms, &forces);
         let report = LqPlant::on_road(&e.vehicle.value, road, speed)
-            .and_then(|plant| cell_report(&plant, args.force_rms, controllers, &sweep));
+            .and_then(|plant| cell_report(&plant, force_rms, controllers, &sweep));
         bar.inc(1);
         match report {
             Ok(report) => cells.push(Cell {
                 experiment: e.name.clone(),
-                road: e.roads[ri].name.clone(),
+                road: e.roads[at.road].name.clone(),
                 speed,
                 report,
             }),
             Err(err) => {
                 bar.finish_and_clear();
-                STDERR.say(&format!(
+                return Err(format!(
                     "{} / {} at {speed} m/s: {err}",
-                    e.name, e.roads[ri].name
+                    e.name, e.roads[at.road].name
                 ));
-                return ExitCode::FAILURE;
             }
         }
     }
     bar.finish_and_clear();
-    let text = match args.format {
-        Format::Table => table(&cells, args.force_rms),
-        Format::Json => format!("{:#}\n", to_json(&cells)),
-        Format::Csv => csv(&cells),
-    };
-    print!("{text}");
-    if let Some(dir) = &args.out
-        && let Err(message) = write_outputs(dir, &inputs, &cells)
-    {
-        STDERR.say(&message);
-        return ExitCode::FAILURE;
-    }
-    ExitCode::SUCCESS
+    Ok(cells)
 }
 
-/// `(experiment, road, speed)` indices with every controller's own values.
-type OwnValues = Vec<((usize, usize, usize), Vec<(String, LoopRms, Source)>)>;
+/// One random road and speed of one experiment, as indices into its lists.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct RoadSpeed {
+    experiment: usize,
+    road: usize,
+    speed: usize,
+}
+
+/// Every controller's own values on one road and speed, in the experiment's order.
+struct OwnCell {
+    at: RoadSpeed,
+    controllers: Vec<OwnValues>,
+}
 
 /// Every controller's own values per random road and speed: the Lyapunov analysis for
 /// linear laws, a simulation (with a progress bar) for the others.
-fn own_values(experiments: &[Experiment]) -> Option<OwnValues> {
+fn own_values(experiments: &[Experiment]) -> Option<Vec<OwnCell>> {
     // The cells no exact analysis covers, as one batch of simulations.
     let mut need_sim = Vec::new();
     let mut exact = Vec::new();
@@ -254,20 +289,32 @@ fn own_values(experiments: &[Experiment]) -> Option<OwnValues> {
             }
         }
     }
-    let mut out: OwnValues = Vec::new();
+    let mut out: Vec<OwnCell> = Vec::new();
     for ((ei, cell), value) in exact {
-        let key = (ei, cell.road, cell.speed);
+        let at = RoadSpeed {
+            experiment: ei,
+            road: cell.road,
+            speed: cell.speed,
+        };
         let name = experiments[ei].controllers[cell.controller].name.clone();
-        let (rms, source) = match value {
+        let (values, source) = match value {
             Some(v) => v,
             None => (
                 simulated[&(ei, cell.road, cell.speed, cell.controller)],
                 Source::Simulation,
             ),
         };
-        match out.iter_mut().find(|(k, _)| *k == key) {
-            Some((_, list)) => list.push((name, rms, source)),
-            None => out.push((key, vec![(name, rms, source)])),
+        let own = OwnValues {
+            name,
+            values,
+            source,
+        };
+        match out.iter_mut().find(|c| c.at == at) {
+            Some(c) => c.controllers.push(own),
+            None => out.push(OwnCell {
+                at,
+                controllers: vec![own],
+            }),
         }
     }
     Some(out)

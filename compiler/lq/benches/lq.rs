@@ -45,7 +45,8 @@ fn equal_constraints(c: &mut Criterion) {
     let eq = equal_constraints_on(&plant, 2000.0).unwrap();
     group.bench_function("trade_off_curve_20_points", |b| {
         b.iter(|| {
-            for (_, travel, force) in default_sweep(2000.0) {
+            for point in default_sweep(2000.0) {
+                let (travel, force) = (point.travel_factor, point.force_rms);
                 let mut limits = Limits::equal_to_passive(&eq.passive, force);
                 limits.deflection = eq.passive.deflection.map(|d| d * travel);
                 let _ = constrained_optimum(&plant, &limits, DEFAULT_TOLERANCE, Some(&eq.optimum));

@@ -104,6 +104,30 @@ pub struct CurvePoint {
     pub optimum: Result<Optimum, LqError>,
 }
 
+/// One point of the sweep that traces the trade-off curve: the allowances of one
+/// constrained LQ problem.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SweepPoint {
+    /// Which allowance varies along this part of the sweep.
+    pub sweep: Sweep,
+    /// Travel allowance as a factor on passive.
+    pub travel_factor: f64,
+    /// Force RMS allowance (N).
+    pub force_rms: f64,
+}
+
+/// A controller's own RMS values on one road and speed, to be placed against the LQ
+/// limit, and how they were found.
+#[derive(Debug, Clone)]
+pub struct OwnValues {
+    /// The controller's name.
+    pub name: String,
+    /// Its RMS values.
+    pub values: LoopRms,
+    /// Lyapunov analysis or simulation.
+    pub source: Source,
+}
+
 /// The report of one road and speed.
 #[derive(Debug, Clone)]
 pub struct CellReport {
@@ -116,20 +140,33 @@ pub struct CellReport {
 }
 
 /// The default sweep: travel 0.6×..1.5× passive, force 250..3000 N, ten points each.
-pub fn default_sweep(force_rms: f64) -> Vec<(Sweep, f64, f64)> {
+pub fn default_sweep(force_rms: f64) -> Vec<SweepPoint> {
     let n = 10;
     let lerp = |a: f64, b: f64, i: usize| a + (b - a) * i as f64 / (n - 1) as f64;
     (0..n)
-        .map(|i| (Sweep::Travel, lerp(0.6, 1.5, i), force_rms))
-        .chain((0..n).map(|i| (Sweep::Force, 1.0, lerp(250.0, 3000.0, i))))
+        .map(|i| SweepPoint {
+            sweep: Sweep::Travel,
+            travel_factor: lerp(0.6, 1.5, i),
+            force_rms,
+        })
+        .chain((0..n).map(|i| force_point(lerp(250.0, 3000.0, i))))
         .collect()
+}
+
+/// A point of the force sweep: travel at passive, force allowance `force_rms`.
+fn force_point(force_rms: f64) -> SweepPoint {
+    SweepPoint {
+        sweep: Sweep::Force,
+        travel_factor: 1.0,
+        force_rms,
+    }
 }
 
 /// The default sweep with the force range widened to cover `forces` (each controller's
 /// largest actuator force RMS, N): from 0.8× the smallest non-zero one (if below 250 N) to
 /// 1.1× the largest (if above 3000 N), so that a plot of the curve spans every controller
 /// placed on it.
-pub fn sweep_covering(force_rms: f64, forces: &[f64]) -> Vec<(Sweep, f64, f64)> {
+pub fn sweep_covering(force_rms: f64, forces: &[f64]) -> Vec<SweepPoint> {
     let active = forces.iter().copied().filter(|f| f.is_finite() && *f > 0.0);
     let lo = active.clone().fold(250.0, |lo: f64, f| lo.min(0.8 * f));
     let hi = active.fold(3000.0, |hi: f64, f| hi.max(1.1 * f));
@@ -137,8 +174,8 @@ pub fn sweep_covering(force_rms: f64, forces: &[f64]) -> Vec<(Sweep, f64, f64)> 
     let lerp = |a: f64, b: f64, i: usize| a + (b - a) * i as f64 / (n - 1) as f64;
     default_sweep(force_rms)
         .into_iter()
-        .filter(|(sweep, _, _)| *sweep == Sweep::Travel)
-        .chain((0..n).map(|i| (Sweep::Force, 1.0, lerp(lo, hi, i))))
+        .filter(|p| p.sweep == Sweep::Travel)
+        .chain((0..n).map(|i| force_point(lerp(lo, hi, i))))
         .collect()
 }
 
@@ -176,8 +213,8 @@ pub fn dominance(
 pub fn cell_report(
     plant: &LqPlant,
     force_rms: f64,
-    controllers: Vec<(String, LoopRms, Source)>,
-    sweep: &[(Sweep, f64, f64)],
+    controllers: Vec<OwnValues>,
+    sweep: &[SweepPoint],
 ) -> Result<CellReport, LqError> {
     let equal = equal_constraints_on(plant, force_rms)?;
     let passive = equal.passive;
@@ -189,24 +226,30 @@ pub fn cell_report(
     };
     let controllers = controllers
         .into_par_iter()
-        .map(|(name, values, source)| ControllerReport {
-            travel_ratio_max: ratio(&values.deflection, &passive.deflection),
-            tyre_ratio_max: ratio(&values.tyre_load, &passive.tyre_load),
-            frontier: dominance(plant, &values, Some(&equal.optimum)),
-            name,
-            values,
-            source,
-        })
+        .map(
+            |OwnValues {
+                 name,
+                 values,
+                 source,
+             }| ControllerReport {
+                travel_ratio_max: ratio(&values.deflection, &passive.deflection),
+                tyre_ratio_max: ratio(&values.tyre_load, &passive.tyre_load),
+                frontier: dominance(plant, &values, Some(&equal.optimum)),
+                name,
+                values,
+                source,
+            },
+        )
         .collect();
     let curve = sweep
         .par_iter()
-        .map(|&(sweep, travel_factor, force)| {
-            let mut limits = Limits::equal_to_passive(&passive, force);
-            limits.deflection = passive.deflection.map(|d| d * travel_factor);
+        .map(|point| {
+            let mut limits = Limits::equal_to_passive(&passive, point.force_rms);
+            limits.deflection = passive.deflection.map(|d| d * point.travel_factor);
             CurvePoint {
-                sweep,
-                travel_factor,
-                force_rms: force,
+                sweep: point.sweep,
+                travel_factor: point.travel_factor,
+                force_rms: point.force_rms,
                 optimum: constrained_optimum(
                     plant,
                     &limits,
@@ -229,11 +272,11 @@ mod tests {
 
     #[test]
     fn the_force_sweep_covers_every_controller() {
-        let force = |sweep: &[(Sweep, f64, f64)]| -> Vec<f64> {
+        let force = |sweep: &[SweepPoint]| -> Vec<f64> {
             sweep
                 .iter()
-                .filter(|p| p.0 == Sweep::Force)
-                .map(|p| p.2)
+                .filter(|p| p.sweep == Sweep::Force)
+                .map(|p| p.force_rms)
                 .collect()
         };
         let default = force(&sweep_covering(2000.0, &[0.0, 900.0]));
@@ -245,6 +288,9 @@ mod tests {
             "{wide:?}"
         );
         let travel = sweep_covering(2000.0, &[100.0]);
-        assert_eq!(travel.iter().filter(|p| p.0 == Sweep::Travel).count(), 10);
+        assert_eq!(
+            travel.iter().filter(|p| p.sweep == Sweep::Travel).count(),
+            10
+        );
     }
 }
