@@ -2,8 +2,8 @@
 //! table shapes, weights, and which terms and outputs the rules use.
 
 use fcl_lang::ast::{
-    Conclusion, Condition, Expr, FbMember, FunctionBlock, Ident, RuleBlockItem, RuleTable, Span,
-    VarKind,
+    Conclusion, Condition, Expr, FbMember, FunctionBlock, Ident, RuleBlockItem, RuleTable,
+    RuleTableCell, RuleTableRow, Span, VarKind,
 };
 use fcl_lang::diagnostic::{Code, Diagnostic};
 
@@ -221,21 +221,8 @@ fn check_table(table: &RuleTable, scope: &Scope, usage: &mut Usage, diags: &mut 
         diags,
     );
     for (axis, ident) in [(row_var, &table.row_var), (col_var, &table.col_var)] {
-        if let Some(v) = axis
-            && scope.vars[v].kind == VarKind::Output
-        {
-            diags.push(
-                Diagnostic::error(
-                    Code::RuleReadsOutput,
-                    format!(
-                        "a rule table's rows and columns are inputs, but `{}` is an output",
-                        ident.name
-                    ),
-                    ident.span,
-                )
-                .with_label("an output, read here")
-                .with_secondary(scope.vars[v].decl.name.span, "declared as an output here"),
-            );
+        if let Some(v) = axis {
+            check_axis_is_input(v, ident, scope, diags);
         }
     }
     let outputs: Vec<Option<usize>> = table
@@ -261,50 +248,88 @@ fn check_table(table: &RuleTable, scope: &Scope, usage: &mut Usage, diags: &mut 
         if let Some(r) = row_var {
             resolve_term(r, &row.term, scope, usage, diags);
         }
-        if row.cells.len() != table.columns.len() {
-            let header = table.columns.first().map(|c| c.span).unwrap_or(table.span);
-            let header = table.columns.last().map_or(header, |c| header.join(c.span));
-            diags.push(
-                Diagnostic::error(
-                    Code::RuletableRowLength,
-                    format!(
-                        "row `{}` has {} cells, but the table has {} columns",
-                        row.term.name,
-                        row.cells.len(),
-                        table.columns.len()
-                    ),
-                    row.span,
-                )
-                .with_label(format!("expected {} cells", table.columns.len()))
-                .with_secondary(header, "the columns"),
-            );
-        }
+        check_row_length(table, row, diags);
         for cell in &row.cells {
-            if cell.terms.len() != table.outputs.len() {
-                let names: Vec<&str> = table.outputs.iter().map(|o| o.name.as_str()).collect();
-                diags.push(
-                    Diagnostic::error(
-                        Code::RuletableCellArity,
-                        format!(
-                            "a cell of this table holds {} terms, but the table assigns {} outputs",
-                            cell.terms.len(),
-                            table.outputs.len()
-                        ),
-                        cell.span,
-                    )
-                    .with_label(format!(
-                        "expected one term (or `-`) for each of {}",
-                        names.join(", ")
-                    ))
-                    .with_secondary(outputs_span, "the outputs"),
-                );
-                continue;
-            }
-            for (term, out) in cell.terms.iter().zip(&outputs) {
-                if let (Some(term), Some(v)) = (term, out) {
-                    resolve_term(*v, term, scope, usage, diags);
-                }
-            }
+            check_cell(table, cell, &outputs, outputs_span, scope, usage, diags);
+        }
+    }
+}
+
+/// A rule table's row or column variable `v` (named by `ident`) must be an input.
+fn check_axis_is_input(v: usize, ident: &Ident, scope: &Scope, diags: &mut Vec<Diagnostic>) {
+    if scope.vars[v].kind == VarKind::Output {
+        diags.push(
+            Diagnostic::error(
+                Code::RuleReadsOutput,
+                format!(
+                    "a rule table's rows and columns are inputs, but `{}` is an output",
+                    ident.name
+                ),
+                ident.span,
+            )
+            .with_label("an output, read here")
+            .with_secondary(scope.vars[v].decl.name.span, "declared as an output here"),
+        );
+    }
+}
+
+/// A rule table's row must have one cell per column.
+fn check_row_length(table: &RuleTable, row: &RuleTableRow, diags: &mut Vec<Diagnostic>) {
+    if row.cells.len() == table.columns.len() {
+        return;
+    }
+    let header = table.columns.first().map(|c| c.span).unwrap_or(table.span);
+    let header = table.columns.last().map_or(header, |c| header.join(c.span));
+    diags.push(
+        Diagnostic::error(
+            Code::RuletableRowLength,
+            format!(
+                "row `{}` has {} cells, but the table has {} columns",
+                row.term.name,
+                row.cells.len(),
+                table.columns.len()
+            ),
+            row.span,
+        )
+        .with_label(format!("expected {} cells", table.columns.len()))
+        .with_secondary(header, "the columns"),
+    );
+}
+
+/// A rule table's cell: one term (or `-`) per output of the table (`outputs`, resolved;
+/// `outputs_span` for the message), each a term of its output.
+fn check_cell(
+    table: &RuleTable,
+    cell: &RuleTableCell,
+    outputs: &[Option<usize>],
+    outputs_span: Span,
+    scope: &Scope,
+    usage: &mut Usage,
+    diags: &mut Vec<Diagnostic>,
+) {
+    if cell.terms.len() != table.outputs.len() {
+        let names: Vec<&str> = table.outputs.iter().map(|o| o.name.as_str()).collect();
+        diags.push(
+            Diagnostic::error(
+                Code::RuletableCellArity,
+                format!(
+                    "a cell of this table holds {} terms, but the table assigns {} outputs",
+                    cell.terms.len(),
+                    table.outputs.len()
+                ),
+                cell.span,
+            )
+            .with_label(format!(
+                "expected one term (or `-`) for each of {}",
+                names.join(", ")
+            ))
+            .with_secondary(outputs_span, "the outputs"),
+        );
+        return;
+    }
+    for (term, out) in cell.terms.iter().zip(outputs) {
+        if let (Some(term), Some(v)) = (term, out) {
+            resolve_term(*v, term, scope, usage, diags);
         }
     }
 }
