@@ -689,22 +689,29 @@ fn product(p: Pair<'_, Rule>) -> Result<(Expr, usize)> {
     Ok(acc)
 }
 
-/// Prefix operators with the offsets where they were written.
-type Prefixes = Vec<(UnaryOp, usize)>;
+/// A prefix operator with the offset where it was written (where its expression's
+/// span starts).
+struct Prefix {
+    op: UnaryOp,
+    start: usize,
+}
 
-fn prefix(op: &Pair<'_, Rule>) -> UnaryOp {
-    match op.as_str() {
-        "-" => UnaryOp::Neg,
-        "+" => UnaryOp::Plus,
-        _ => UnaryOp::Not,
+fn prefix(op: &Pair<'_, Rule>) -> Prefix {
+    Prefix {
+        op: match op.as_str() {
+            "-" => UnaryOp::Neg,
+            "+" => UnaryOp::Plus,
+            _ => UnaryOp::Not,
+        },
+        start: span(op).start,
     }
 }
 
 /// Applies prefix operators (written left to right) to an operand, innermost last.
-fn apply_prefixes(ops: Prefixes, operand: (Expr, usize)) -> Result<(Expr, usize)> {
+fn apply_prefixes(ops: Vec<Prefix>, operand: (Expr, usize)) -> Result<(Expr, usize)> {
     let (mut acc, mut depth) = operand;
     let end = Expr::span(&acc).end;
-    for (op, start) in ops.into_iter().rev() {
+    for Prefix { op, start } in ops.into_iter().rev() {
         depth += 1;
         let sp = Span::new(start, end);
         if depth > MAX_TREE_DEPTH {
@@ -724,7 +731,7 @@ fn unary(p: Pair<'_, Rule>) -> Result<(Expr, usize)> {
     let mut operand = None;
     for c in kids(p) {
         match c.as_rule() {
-            Rule::prefix_op => ops.push((prefix(&c), span(&c).start)),
+            Rule::prefix_op => ops.push(prefix(&c)),
             _ => operand = Some(power(c)?),
         }
     }
@@ -736,12 +743,12 @@ fn unary(p: Pair<'_, Rule>) -> Result<(Expr, usize)> {
 fn power(p: Pair<'_, Rule>) -> Result<(Expr, usize)> {
     let mut it = kids(p).peekable();
     let head = atom(it.next().expect("a power has a base"))?;
-    let mut exponents: Vec<(Prefixes, (Expr, usize))> = Vec::new();
+    let mut exponents: Vec<(Vec<Prefix>, (Expr, usize))> = Vec::new();
     while let Some(c) = it.next() {
         if c.as_rule() == Rule::pow_op {
             let mut ops = Vec::new();
             while let Some(op) = it.next_if(|n| n.as_rule() == Rule::prefix_op) {
-                ops.push((prefix(&op), span(&op).start));
+                ops.push(prefix(&op));
             }
             let operand = atom(it.next().expect("`^` has an exponent"))?;
             exponents.push((ops, operand));
