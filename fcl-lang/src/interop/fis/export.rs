@@ -45,87 +45,15 @@ fn shared<T: Copy + PartialEq>(
 /// types are not written (FIS has no place for them).
 pub fn export(file: &ast::File) -> Result<String, Diagnostic> {
     let engine = read::engine(file, "FIS")?;
-    let name_span = engine.name.map_or(Span::default(), |n| n.span);
-    let block_span = |i: usize| engine.blocks[i].rules.first().map_or(name_span, |r| r.span);
-    let and = shared(
-        engine
-            .blocks
-            .iter()
-            .enumerate()
-            .map(|(i, b)| (b.conjunction, block_span(i))),
-        "AND operators",
-    )?;
-    let or = shared(
-        engine
-            .blocks
-            .iter()
-            .enumerate()
-            .map(|(i, b)| (b.disjunction, block_span(i))),
-        "OR operators",
-    )?;
-    let imp = shared(
-        engine
-            .blocks
-            .iter()
-            .enumerate()
-            .map(|(i, b)| (b.implication, block_span(i))),
-        "ACT operators",
-    )?;
-    let agg = shared(
-        engine.outputs.iter().map(|v| (v.aggregation, v.name.span)),
-        "ACCU operators",
-    )?;
-    let defuzz = shared(
-        engine.outputs.iter().map(|v| (v.defuzzifier, v.name.span)),
-        "defuzzifiers",
-    )?;
-    for (i, b) in engine.blocks.iter().enumerate() {
-        if let Some((act, _)) = &b.activation
-            && *act != vocab::Activation::General
-        {
-            return Err(unsupported(
-                format!("the {} activation", act.name()),
-                block_span(i),
-            ));
-        }
-        if !b.enabled {
-            return Err(unsupported("a disabled rule block", block_span(i)));
-        }
-    }
-    let defuzz = defuzz.unwrap_or(DefuzzifierKind::Centroid);
-    let defuzz_name = defuzz
-        .fis_name()
-        .ok_or_else(|| unsupported(format!("the {} defuzzifier", defuzz.name()), name_span))?;
+    let operators = SystemOperators::of(&engine)?;
     let rules: Vec<&Rule> = engine
         .blocks
         .iter()
         .flat_map(|b| b.rules.iter().copied())
         .collect();
-
     let mut out = String::new();
     let w = &mut out;
-    writeln!(w, "[System]").expect("write to String");
-    writeln!(w, "Name='{}'", engine.name.map_or("", |n| n.name.as_str())).expect("write to String");
-    writeln!(w, "Type='{}'", system_type(&engine)).expect("write to String");
-    writeln!(w, "Version=2.0").expect("write to String");
-    writeln!(w, "NumInputs={}", engine.inputs.len()).expect("write to String");
-    writeln!(w, "NumOutputs={}", engine.outputs.len()).expect("write to String");
-    writeln!(w, "NumRules={}", rules.len()).expect("write to String");
-    let t = |n: Option<TNorm>, d| {
-        n.unwrap_or(d)
-            .fis_name()
-            .expect("every T-norm has a FIS name")
-    };
-    let s = |n: Option<SNorm>, d| {
-        n.unwrap_or(d)
-            .fis_name()
-            .expect("every S-norm has a FIS name")
-    };
-    writeln!(w, "AndMethod='{}'", t(and, TNorm::Minimum)).expect("write to String");
-    writeln!(w, "OrMethod='{}'", s(or, SNorm::Maximum)).expect("write to String");
-    writeln!(w, "ImpMethod='{}'", t(imp, TNorm::Minimum)).expect("write to String");
-    writeln!(w, "AggMethod='{}'", s(agg, SNorm::Maximum)).expect("write to String");
-    writeln!(w, "DefuzzMethod='{defuzz_name}'").expect("write to String");
+    write_system(w, &engine, &operators, rules.len());
     for (i, v) in engine.inputs.iter().enumerate() {
         if v.lock_range {
             return Err(unsupported(
@@ -145,6 +73,100 @@ pub fn export(file: &ast::File) -> Result<String, Diagnostic> {
         writeln!(w, "{}", rule(&engine, r)?).expect("write to String");
     }
     Ok(out)
+}
+
+/// The operators FIS holds once for the whole system, agreed by every rule block (AND,
+/// OR, ACT) and every output (ACCU, METHOD); `None` where none states one (MATLAB's
+/// default is then written).
+struct SystemOperators {
+    and: Option<TNorm>,
+    or: Option<SNorm>,
+    implication: Option<TNorm>,
+    aggregation: Option<SNorm>,
+    /// The defuzzifier's FIS name.
+    defuzzifier: &'static str,
+}
+
+impl SystemOperators {
+    /// The system's operators, or the first disagreement (or what FIS cannot hold: an
+    /// activation other than General, a disabled rule block, a defuzzifier without a FIS
+    /// name) as an error at the block or output that differs.
+    fn of(engine: &Engine<'_>) -> Result<SystemOperators, Diagnostic> {
+        let name_span = engine.name.map_or(Span::default(), |n| n.span);
+        let block_span = |i: usize| engine.blocks[i].rules.first().map_or(name_span, |r| r.span);
+        let blocks = || engine.blocks.iter().enumerate();
+        let and = shared(
+            blocks().map(|(i, b)| (b.conjunction, block_span(i))),
+            "AND operators",
+        )?;
+        let or = shared(
+            blocks().map(|(i, b)| (b.disjunction, block_span(i))),
+            "OR operators",
+        )?;
+        let implication = shared(
+            blocks().map(|(i, b)| (b.implication, block_span(i))),
+            "ACT operators",
+        )?;
+        let aggregation = shared(
+            engine.outputs.iter().map(|v| (v.aggregation, v.name.span)),
+            "ACCU operators",
+        )?;
+        let defuzz = shared(
+            engine.outputs.iter().map(|v| (v.defuzzifier, v.name.span)),
+            "defuzzifiers",
+        )?;
+        for (i, b) in engine.blocks.iter().enumerate() {
+            if let Some((act, _)) = &b.activation
+                && *act != vocab::Activation::General
+            {
+                return Err(unsupported(
+                    format!("the {} activation", act.name()),
+                    block_span(i),
+                ));
+            }
+            if !b.enabled {
+                return Err(unsupported("a disabled rule block", block_span(i)));
+            }
+        }
+        let defuzz = defuzz.unwrap_or(DefuzzifierKind::Centroid);
+        let defuzzifier = defuzz
+            .fis_name()
+            .ok_or_else(|| unsupported(format!("the {} defuzzifier", defuzz.name()), name_span))?;
+        Ok(SystemOperators {
+            and,
+            or,
+            implication,
+            aggregation,
+            defuzzifier,
+        })
+    }
+}
+
+/// The `[System]` section: name, type, counts and the system's operators (MATLAB's
+/// defaults min, max, min, max where none is stated).
+fn write_system(w: &mut String, engine: &Engine<'_>, ops: &SystemOperators, n_rules: usize) {
+    let t = |n: Option<TNorm>, d| {
+        n.unwrap_or(d)
+            .fis_name()
+            .expect("every T-norm has a FIS name")
+    };
+    let s = |n: Option<SNorm>, d| {
+        n.unwrap_or(d)
+            .fis_name()
+            .expect("every S-norm has a FIS name")
+    };
+    writeln!(w, "[System]").expect("write to String");
+    writeln!(w, "Name='{}'", engine.name.map_or("", |n| n.name.as_str())).expect("write to String");
+    writeln!(w, "Type='{}'", system_type(engine)).expect("write to String");
+    writeln!(w, "Version=2.0").expect("write to String");
+    writeln!(w, "NumInputs={}", engine.inputs.len()).expect("write to String");
+    writeln!(w, "NumOutputs={}", engine.outputs.len()).expect("write to String");
+    writeln!(w, "NumRules={n_rules}").expect("write to String");
+    writeln!(w, "AndMethod='{}'", t(ops.and, TNorm::Minimum)).expect("write to String");
+    writeln!(w, "OrMethod='{}'", s(ops.or, SNorm::Maximum)).expect("write to String");
+    writeln!(w, "ImpMethod='{}'", t(ops.implication, TNorm::Minimum)).expect("write to String");
+    writeln!(w, "AggMethod='{}'", s(ops.aggregation, SNorm::Maximum)).expect("write to String");
+    writeln!(w, "DefuzzMethod='{}'", ops.defuzzifier).expect("write to String");
 }
 
 /// MATLAB's system type: mamdani when every output integrates, sugeno when every output
