@@ -132,8 +132,9 @@ fn style_of(i: usize) -> (RGBColor, Shape) {
     (COLOURS[i % COLOURS.len()], SHAPES[i % SHAPES.len()])
 }
 
-/// The chart of one panel.
-type Chart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+/// The chart of one panel (or picture) with `f64` axes, drawn as SVG.
+pub(crate) type Chart<'a, 'b> =
+    ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 /// Draws a marker of `shape` at each of `points` on `chart`.
 fn draw_markers(

@@ -10,7 +10,7 @@ use fcl_runtime::fuzzy::TermContext;
 use fcl_runtime::fuzzy::engine::OutputExplanation;
 
 use super::{Point, plan, short};
-use crate::common::plot::{COLOURS, FONT_FAMILY, PlotError, register_embedded_font};
+use crate::common::plot::{COLOURS, Chart, FONT_FAMILY, PlotError, register_embedded_font};
 use crate::common::stderr::Failure;
 
 /// Pixel size of every picture.
@@ -71,26 +71,7 @@ fn draw(p: &Point<'_>, o: usize, x: &OutputExplanation) -> Result<String, PlotEr
             var.name
         )));
     }
-    let inputs: Vec<String> = p
-        .system
-        .inputs
-        .iter()
-        .zip(&p.explanation.inputs)
-        .map(|(v, &x)| format!("{} = {}", v.name, short(x)))
-        .collect();
-    let title = format!(
-        "{}: {} = {}{} at point {} ({})",
-        p.system.name,
-        var.name,
-        short(x.value),
-        if x.default.is_some() {
-            " (DEFAULT)"
-        } else {
-            ""
-        },
-        p.number,
-        inputs.join(", ")
-    );
+    let title = title(p, o, x);
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
@@ -113,51 +94,9 @@ fn draw(p: &Point<'_>, o: usize, x: &OutputExplanation) -> Result<String, PlotEr
             .map_err(|e| err(&e))?;
         if let Some(aggregate) = &x.aggregate {
             let points: Vec<(f64, f64)> = aggregate.points.iter().map(|b| (b.x, b.mu)).collect();
-            let fill = RGBColor(0x99, 0x99, 0x99).mix(0.35);
-            let first = points.first().map_or(lo, |p| p.0);
-            let last = points.last().map_or(hi, |p| p.0);
-            let mut area = points.clone();
-            area.extend([(last, 0.0), (first, 0.0)]);
-            chart
-                .draw_series(std::iter::once(Polygon::new(area, fill.filled())))
-                .map_err(|e| err(&e))?
-                .label("aggregate")
-                .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 18, y + 6)], fill.filled()));
-            chart
-                .draw_series(LineSeries::new(points, BLACK.mix(0.5).stroke_width(1)))
-                .map_err(|e| err(&e))?;
+            draw_aggregate(&mut chart, points, lo, hi)?;
         }
-        for (k, a) in x.activated.iter().enumerate() {
-            // Colour by term, so one term activated by several rules keeps its colour.
-            let first = x
-                .activated
-                .iter()
-                .position(|b| b.term == a.term)
-                .unwrap_or(k);
-            let colour = COLOURS[(1 + distinct_before(x, first)) % COLOURS.len()];
-            let term = &var.terms[a.term];
-            let line: Vec<(f64, f64)> = (0..SAMPLES)
-                .map(|i| {
-                    let at = lo + (hi - lo) * i as f64 / (SAMPLES - 1) as f64;
-                    let m = term.membership(at, TermContext::EMPTY);
-                    let y = a.implication.map_or(m, |imp| imp.compute(m, a.degree));
-                    (at, y)
-                })
-                .filter(|(_, y)| y.is_finite())
-                .collect();
-            chart
-                .draw_series(LineSeries::new(line, colour.stroke_width(2)))
-                .map_err(|e| err(&e))?
-                .label(format!(
-                    "{} {} (rule {})",
-                    term.name,
-                    short(a.degree),
-                    a.rule + 1
-                ))
-                .legend(move |(x, y)| {
-                    PathElement::new([(x, y), (x + 18, y)], colour.stroke_width(2))
-                });
-        }
+        draw_activated(&mut chart, p, o, x)?;
         if x.value.is_finite() && x.value >= lo - pad && x.value <= hi + pad {
             let v = x.value;
             chart
@@ -180,6 +119,97 @@ fn draw(p: &Point<'_>, o: usize, x: &OutputExplanation) -> Result<String, PlotEr
         root.present().map_err(|e| err(&e))?;
     }
     Ok(svg)
+}
+
+/// The picture's caption: system, output and its value (marked when it is the DEFAULT),
+/// the point's number and its inputs.
+fn title(p: &Point<'_>, o: usize, x: &OutputExplanation) -> String {
+    let inputs: Vec<String> = p
+        .system
+        .inputs
+        .iter()
+        .zip(&p.explanation.inputs)
+        .map(|(v, &x)| format!("{} = {}", v.name, short(x)))
+        .collect();
+    format!(
+        "{}: {} = {}{} at point {} ({})",
+        p.system.name,
+        p.system.outputs[o].name,
+        short(x.value),
+        if x.default.is_some() {
+            " (DEFAULT)"
+        } else {
+            ""
+        },
+        p.number,
+        inputs.join(", ")
+    )
+}
+
+/// The aggregate's breakpoints `points` as a shaded area over the axis (from `lo` to
+/// `hi` when it has none) with its outline.
+fn draw_aggregate(
+    chart: &mut Chart<'_, '_>,
+    points: Vec<(f64, f64)>,
+    lo: f64,
+    hi: f64,
+) -> Result<(), PlotError> {
+    let fill = RGBColor(0x99, 0x99, 0x99).mix(0.35);
+    let first = points.first().map_or(lo, |p| p.0);
+    let last = points.last().map_or(hi, |p| p.0);
+    let mut area = points.clone();
+    area.extend([(last, 0.0), (first, 0.0)]);
+    chart
+        .draw_series(std::iter::once(Polygon::new(area, fill.filled())))
+        .map_err(|e| err(&e))?
+        .label("aggregate")
+        .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 18, y + 6)], fill.filled()));
+    chart
+        .draw_series(LineSeries::new(points, BLACK.mix(0.5).stroke_width(1)))
+        .map_err(|e| err(&e))?;
+    Ok(())
+}
+
+/// Each activated term of output `o` as implied by its rule's degree, sampled over the
+/// output's range, coloured by term (so one term activated by several rules keeps its
+/// colour) and labelled with its degree and rule.
+fn draw_activated(
+    chart: &mut Chart<'_, '_>,
+    p: &Point<'_>,
+    o: usize,
+    x: &OutputExplanation,
+) -> Result<(), PlotError> {
+    let var = &p.system.outputs[o];
+    let (lo, hi) = (var.min, var.max);
+    for (k, a) in x.activated.iter().enumerate() {
+        let first = x
+            .activated
+            .iter()
+            .position(|b| b.term == a.term)
+            .unwrap_or(k);
+        let colour = COLOURS[(1 + distinct_before(x, first)) % COLOURS.len()];
+        let term = &var.terms[a.term];
+        let line: Vec<(f64, f64)> = (0..SAMPLES)
+            .map(|i| {
+                let at = lo + (hi - lo) * i as f64 / (SAMPLES - 1) as f64;
+                let m = term.membership(at, TermContext::EMPTY);
+                let y = a.implication.map_or(m, |imp| imp.compute(m, a.degree));
+                (at, y)
+            })
+            .filter(|(_, y)| y.is_finite())
+            .collect();
+        chart
+            .draw_series(LineSeries::new(line, colour.stroke_width(2)))
+            .map_err(|e| err(&e))?
+            .label(format!(
+                "{} {} (rule {})",
+                term.name,
+                short(a.degree),
+                a.rule + 1
+            ))
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 18, y)], colour.stroke_width(2)));
+    }
+    Ok(())
 }
 
 /// How many distinct terms the activated list holds before position `k`.
