@@ -56,6 +56,42 @@ impl PidGains {
     }
 }
 
+/// Table 1 of Chen & Zhou (2018), the fuzzy self-tuning PID's rules:
+/// `PAPER2018_RULE_TABLE[output][e][ec]` for the outputs (ΔK_p, ΔK_i, ΔK_d), with the
+/// terms 0..6 = NB..PB of both inputs and of every output. models/paper-fuzzy-pid.fcl
+/// states it as text; the runtime's tests and benches, which cannot read the language,
+/// build the system from this one copy (tests/src/paper.rs checks that the bench's system
+/// evaluates to the model's bits).
+pub const PAPER2018_RULE_TABLE: [[[usize; 7]; 7]; 3] = [
+    [
+        [6, 6, 5, 5, 4, 3, 3],
+        [6, 6, 5, 4, 4, 3, 2],
+        [5, 5, 5, 4, 3, 2, 2],
+        [5, 5, 4, 3, 2, 1, 1],
+        [4, 4, 3, 2, 2, 1, 1],
+        [4, 3, 2, 1, 1, 1, 0],
+        [3, 3, 1, 1, 1, 0, 0],
+    ],
+    [
+        [0, 0, 1, 1, 2, 3, 3],
+        [0, 0, 1, 2, 2, 3, 3],
+        [0, 1, 2, 2, 3, 4, 4],
+        [1, 1, 2, 3, 4, 5, 5],
+        [1, 2, 3, 4, 4, 5, 5],
+        [3, 3, 4, 4, 5, 6, 6],
+        [3, 3, 4, 5, 5, 6, 6],
+    ],
+    [
+        [4, 2, 0, 0, 0, 1, 4],
+        [4, 2, 1, 1, 1, 2, 3],
+        [3, 2, 1, 1, 2, 2, 3],
+        [3, 2, 2, 2, 2, 2, 3],
+        [3, 3, 3, 3, 3, 3, 3],
+        [5, 2, 4, 4, 4, 4, 6],
+        [6, 5, 5, 5, 4, 4, 6],
+    ],
+];
+
 /// The scaling from physical measurements to the fuzzy inputs: `(k_e e, k_ec ec)`, each
 /// clamped to `input_range` (the universe of discourse, `[-3, 3]` in the paper).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -2,6 +2,7 @@
 //! compiler lowers it, so that the runtime's benches need not depend on the compiler.
 //! Shared by the `fuzzy` and `sim` benches.
 
+use fcl_runtime::control::PAPER2018_RULE_TABLE;
 use fcl_runtime::fuzzy::{
     Activation, Antecedent, Consequent, Defuzzifier, FuzzySystem, InputVariable, NamedTerm,
     OutputVariable, Proposition, Rule, RuleBlock, SNorm, TNorm, Term, VariableRef,
@@ -33,37 +34,6 @@ fn seven_terms(lo: f64, hi: f64) -> Vec<NamedTerm> {
         })
         .collect()
 }
-
-/// Table 1 of Chen & Zhou (2018): `TABLE[output][e][ec]`, terms 0..6 = NB..PB.
-const TABLE: [[[usize; 7]; 7]; 3] = [
-    [
-        [6, 6, 5, 5, 4, 3, 3],
-        [6, 6, 5, 4, 4, 3, 2],
-        [5, 5, 5, 4, 3, 2, 2],
-        [5, 5, 4, 3, 2, 1, 1],
-        [4, 4, 3, 2, 2, 1, 1],
-        [4, 3, 2, 1, 1, 1, 0],
-        [3, 3, 1, 1, 1, 0, 0],
-    ],
-    [
-        [0, 0, 1, 1, 2, 3, 3],
-        [0, 0, 1, 2, 2, 3, 3],
-        [0, 1, 2, 2, 3, 4, 4],
-        [1, 1, 2, 3, 4, 5, 5],
-        [1, 2, 3, 4, 4, 5, 5],
-        [3, 3, 4, 4, 5, 6, 6],
-        [3, 3, 4, 5, 5, 6, 6],
-    ],
-    [
-        [4, 2, 0, 0, 0, 1, 4],
-        [4, 2, 1, 1, 1, 2, 3],
-        [3, 2, 1, 1, 2, 2, 3],
-        [3, 2, 2, 2, 2, 2, 3],
-        [3, 3, 3, 3, 3, 3, 3],
-        [5, 2, 4, 4, 4, 4, 6],
-        [6, 5, 5, 5, 4, 4, 6],
-    ],
-];
 
 /// The three-output system of Table 1 (49 cells per output) with the given defuzzifier
 /// on every output: min/min/max, seven-term partitions on [-3, 3] and [-1, 1]. A test
@@ -105,7 +75,7 @@ pub fn paper_system(defuzzifier: Defuzzifier) -> FuzzySystem {
                 antecedent: Antecedent::And(is(0, e), is(1, ec)),
                 consequents: vec![Consequent {
                     output: o,
-                    term: TABLE[o][e][ec],
+                    term: PAPER2018_RULE_TABLE[o][e][ec],
                     hedges: vec![],
                 }],
                 weight: 1.0,

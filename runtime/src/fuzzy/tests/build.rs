@@ -94,37 +94,6 @@ pub fn seven_terms(lo: f64, hi: f64) -> Vec<NamedTerm> {
         .collect()
 }
 
-/// Table 1 of the paper: `TABLE[output][e][ec]`, terms 0..6 = NB..PB.
-pub const TABLE: [[[usize; 7]; 7]; 3] = [
-    [
-        [6, 6, 5, 5, 4, 3, 3],
-        [6, 6, 5, 4, 4, 3, 2],
-        [5, 5, 5, 4, 3, 2, 2],
-        [5, 5, 4, 3, 2, 1, 1],
-        [4, 4, 3, 2, 2, 1, 1],
-        [4, 3, 2, 1, 1, 1, 0],
-        [3, 3, 1, 1, 1, 0, 0],
-    ],
-    [
-        [0, 0, 1, 1, 2, 3, 3],
-        [0, 0, 1, 2, 2, 3, 3],
-        [0, 1, 2, 2, 3, 4, 4],
-        [1, 1, 2, 3, 4, 5, 5],
-        [1, 2, 3, 4, 4, 5, 5],
-        [3, 3, 4, 4, 5, 6, 6],
-        [3, 3, 4, 5, 5, 6, 6],
-    ],
-    [
-        [4, 2, 0, 0, 0, 1, 4],
-        [4, 2, 1, 1, 1, 2, 3],
-        [3, 2, 1, 1, 2, 2, 3],
-        [3, 2, 2, 2, 2, 2, 3],
-        [3, 3, 3, 3, 3, 3, 3],
-        [5, 2, 4, 4, 4, 4, 6],
-        [6, 5, 5, 5, 4, 4, 6],
-    ],
-];
-
 /// The paper's fuzzy-PID gain scheduler: (e, ec) on [-3, 3] -> (dKp, dKi, dKd) on
 /// [-1, 1], 49 rules, min/max/min.
 pub fn paper_system(defuzzifier: Defuzzifier) -> FuzzySystem {
@@ -146,7 +115,7 @@ pub fn paper_system(defuzzifier: Defuzzifier) -> FuzzySystem {
             let (e, ec) = (k / 7, k % 7);
             rule(
                 and(is(0, e), is(1, ec)),
-                TABLE
+                crate::control::PAPER2018_RULE_TABLE
                     .iter()
                     .enumerate()
                     .map(|(o, t)| then(o, t[e][ec]))
