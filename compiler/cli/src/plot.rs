@@ -15,7 +15,7 @@ use fcl_runtime::evaluator::Evaluator;
 use fcl_runtime::fuzzy::{Engine, FuzzySystem};
 
 use crate::common::compat::CompatArg;
-use crate::common::output::Outputs;
+use crate::common::output::{Outputs, file_name_part};
 use crate::common::stderr::{Failure, Stderr};
 use crate::common::system::load_systems;
 
@@ -107,21 +107,6 @@ fn plot(args: &Args) -> Result<Vec<PathBuf>, Failure> {
         destination.write(&bytes)?;
     }
     Ok(planned.iter().map(|d| d.path().to_path_buf()).collect())
-}
-
-/// A name usable in a file name: the block's (or `block` when it has none), with
-/// anything but letters, digits, `-` and `_` replaced by `_`.
-fn file_name_part(name: &str) -> String {
-    let name = if name.is_empty() { "block" } else { name };
-    name.chars()
-        .map(|c| {
-            if c.is_alphanumeric() || c == '-' || c == '_' {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect()
 }
 
 /// The pictures of one system: its variables' terms, then its outputs' surfaces.

@@ -121,5 +121,21 @@ impl Destination {
     }
 }
 
+/// A name usable in a file name: `name` (or `block` when it is empty), with anything
+/// but letters, digits, `-` and `_` replaced by `_`; the plots name their files
+/// `<block>_<output>…` with it.
+pub fn file_name_part(name: &str) -> String {
+    let name = if name.is_empty() { "block" } else { name };
+    name.chars()
+        .map(|c| {
+            if c.is_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests;

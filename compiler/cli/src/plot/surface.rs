@@ -9,6 +9,7 @@ use plotters::prelude::*;
 
 use fcl_runtime::fuzzy::{Engine, FuzzySystem};
 
+use crate::common::output::file_name_part;
 use crate::common::plot::{FONT_FAMILY, PlotError};
 
 use super::render::{Picture, err};
@@ -67,7 +68,7 @@ pub fn surfaces(system: &FuzzySystem, mut engine: Engine, block: &str) -> Vec<Pi
         let values: Vec<Vec<f64>> = xs.iter().map(|&x| evaluate(&mut engine, &[x])).collect();
         for (k, output) in system.outputs.iter().enumerate() {
             pictures.push(Picture::Curve(Curve {
-                stem: format!("{block}_{}_surface", super::file_name_part(&output.name)),
+                stem: format!("{block}_{}_surface", file_name_part(&output.name)),
                 title: format!("{}: {} over {}", system.name, output.name, inputs[0].name),
                 x_label: inputs[0].name.clone(),
                 y_label: output.name.clone(),
@@ -99,11 +100,11 @@ pub fn surfaces(system: &FuzzySystem, mut engine: Engine, block: &str) -> Vec<Pi
                 .collect();
             for (k, output) in system.outputs.iter().enumerate() {
                 let (an, bn) = (&inputs[a].name, &inputs[b].name);
-                let out = super::file_name_part(&output.name);
+                let out = file_name_part(&output.name);
                 let stem = if others.is_empty() {
                     format!("{block}_{out}_surface")
                 } else {
-                    let (fa, fb) = (super::file_name_part(an), super::file_name_part(bn));
+                    let (fa, fb) = (file_name_part(an), file_name_part(bn));
                     format!("{block}_{out}_{fa}_{fb}")
                 };
                 let mut title = format!("{}: {} over {an}, {bn}", system.name, output.name);

@@ -10,6 +10,7 @@ use fcl_runtime::fuzzy::TermContext;
 use fcl_runtime::fuzzy::engine::OutputExplanation;
 
 use super::{Point, plan, short};
+use crate::common::output::file_name_part;
 use crate::common::plot::{COLOURS, Chart, FONT_FAMILY, PlotError, register_embedded_font};
 use crate::common::stderr::Failure;
 
@@ -27,8 +28,8 @@ pub fn write_all(dir: &Path, model: &Path, points: &[Point<'_>]) -> Result<usize
         for (o, x) in p.explanation.outputs.iter().enumerate() {
             names.push(format!(
                 "{}_{}_point{}.svg",
-                file_part(&p.system.name),
-                file_part(&p.system.outputs[o].name),
+                file_name_part(&p.system.name),
+                file_name_part(&p.system.outputs[o].name),
                 p.number
             ));
             pictures.push(draw(p, o, x).map_err(|e| e.to_string())?);
@@ -39,20 +40,6 @@ pub fn write_all(dir: &Path, model: &Path, points: &[Point<'_>]) -> Result<usize
         destination.write(svg.as_bytes())?;
     }
     Ok(planned.len())
-}
-
-/// A name usable in a file name (anything but letters, digits, `-`, `_` becomes `_`).
-fn file_part(name: &str) -> String {
-    let name = if name.is_empty() { "block" } else { name };
-    name.chars()
-        .map(|c| {
-            if c.is_alphanumeric() || c == '-' || c == '_' {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect()
 }
 
 /// A plotters error as a [`PlotError`].
