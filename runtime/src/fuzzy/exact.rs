@@ -23,67 +23,77 @@ pub struct Polyline {
     pub points: Vec<(f64, f64)>,
 }
 
+/// A piecewise-linear term at unit height on the whole line: its vertices, and its
+/// values left of the first and right of the last one.
+struct LineShape {
+    vertices: Vec<(f64, f64)>,
+    left: f64,
+    right: f64,
+}
+
+impl LineShape {
+    /// A triangle (`tops` = its peak) or trapezoid (`tops` = its plateau's ends) rising
+    /// from `a` and falling to `d`: an infinite `a` or `d` is a shoulder, 1 out to that
+    /// side, as fuzzylite's formulas give.
+    fn peaked(a: f64, tops: &[f64], d: f64) -> LineShape {
+        let mut vertices = Vec::with_capacity(tops.len() + 2);
+        let left = if a == f64::NEG_INFINITY {
+            1.0
+        } else {
+            vertices.push((a, 0.0));
+            0.0
+        };
+        vertices.extend(tops.iter().map(|&t| (t, 1.0)));
+        let right = if d == f64::INFINITY {
+            1.0
+        } else {
+            vertices.push((d, 0.0));
+            0.0
+        };
+        LineShape {
+            vertices,
+            left,
+            right,
+        }
+    }
+}
+
 impl Polyline {
     /// The polyline of a piecewise-linear term over `[lo, hi]` (finite, `lo < hi`), or
     /// `None` when the term is not piecewise linear.
     pub fn of_term(term: &NamedTerm, lo: f64, hi: f64) -> Option<Polyline> {
         let h = term.height;
-        // Vertices on the whole line, with the values to the left of the first and to
-        // the right of the last vertex.
-        let (vertices, left, right): (Vec<(f64, f64)>, f64, f64) = match term.term {
-            Term::Triangle { a, b, c } => {
-                let mut v = Vec::new();
-                let left = if a == f64::NEG_INFINITY {
-                    1.0
-                } else {
-                    v.push((a, 0.0));
-                    0.0
-                };
-                v.push((b, 1.0));
-                let right = if c == f64::INFINITY {
-                    1.0
-                } else {
-                    v.push((c, 0.0));
-                    0.0
-                };
-                (v, left, right)
-            }
-            Term::Trapezoid { a, b, c, d } => {
-                let mut v = Vec::new();
-                let left = if a == f64::NEG_INFINITY {
-                    1.0
-                } else {
-                    v.push((a, 0.0));
-                    0.0
-                };
-                v.push((b, 1.0));
-                v.push((c, 1.0));
-                let right = if d == f64::INFINITY {
-                    1.0
-                } else {
-                    v.push((d, 0.0));
-                    0.0
-                };
-                (v, left, right)
-            }
-            Term::Rectangle { start, end } => (
-                vec![(start, 0.0), (start, 1.0), (end, 1.0), (end, 0.0)],
-                0.0,
-                0.0,
-            ),
+        let LineShape {
+            vertices,
+            left,
+            right,
+        } = match term.term {
+            Term::Triangle { a, b, c } => LineShape::peaked(a, &[b], c),
+            Term::Trapezoid { a, b, c, d } => LineShape::peaked(a, &[b, c], d),
+            Term::Rectangle { start, end } => LineShape {
+                vertices: vec![(start, 0.0), (start, 1.0), (end, 1.0), (end, 0.0)],
+                left: 0.0,
+                right: 0.0,
+            },
             Term::Ramp { start, end } => {
-                if start == end {
+                let (vertices, left, right) = if start == end {
                     (vec![], 0.0, 0.0)
                 } else if start < end {
                     (vec![(start, 0.0), (end, 1.0)], 0.0, 1.0)
                 } else {
                     (vec![(end, 1.0), (start, 0.0)], 1.0, 0.0)
+                };
+                LineShape {
+                    vertices,
+                    left,
+                    right,
                 }
             }
-            Term::Discrete { ref points } => {
-                let (first, last) = (points.first()?.1, points.last()?.1);
-                (points.clone(), first, last)
-            }
+            Term::Discrete { ref points } => LineShape {
+                left: points.first()?.1,
+                right: points.last()?.1,
+                vertices: points.clone(),
+            },
             _ => return None,
         };
         if vertices.iter().any(|p| !p.0.is_finite()) {
