@@ -422,6 +422,46 @@ pub struct CellPlan {
     padded: Option<PaddedPairs>,
 }
 
+/// The one rule block a plan can serve: the only enabled block, with General
+/// activation, minimum implication and a minimum or product conjunction.
+fn planned_block(system: &FuzzySystem) -> Option<&RuleBlock> {
+    let mut enabled = system.rule_blocks.iter().filter(|b| b.enabled);
+    let block = enabled.next()?;
+    let qualifies = enabled.next().is_none()
+        && block.activation == Activation::General
+        && block.implication == Some(TNorm::Minimum)
+        && matches!(
+            block.conjunction,
+            Some(TNorm::Minimum | TNorm::AlgebraicProduct)
+        );
+    qualifies.then_some(block)
+}
+
+/// The two inputs every rule pair reads, first and second, when they are distinct and
+/// enabled and every pair reads them in that order.
+fn table_inputs(system: &FuzzySystem, pairs: &[Option<RulePair>]) -> Option<[usize; 2]> {
+    let [(i0, _), (i1, _)] = pairs.iter().flatten().next()?.props;
+    let same_inputs = pairs
+        .iter()
+        .flatten()
+        .all(|p| p.props[0].0 == i0 && p.props[1].0 == i1);
+    (i0 != i1 && system.inputs[i0].enabled && system.inputs[i1].enabled && same_inputs)
+        .then_some([i0, i1])
+}
+
+/// The plan's bytes besides its firings: the per-pair starts, the inputs' cell tables,
+/// the membership buffer, the listed terms, the `slots` slot degrees and the sampled
+/// outputs' `tables_bytes`; what [`MAX_PLAN_BYTES`] leaves is the firings' budget.
+fn fixed_bytes(inputs: &[InputCells; 2], slots: usize, tables_bytes: usize) -> usize {
+    inputs[0].cells() * inputs[1].cells() * 4
+        + inputs[0].table_bytes()
+        + inputs[1].table_bytes()
+        + MU_SLOTS * 8
+        + (inputs[0].terms.len() + inputs[1].terms.len()) * 4
+        + slots.max(WORD_SLOTS) * 8
+        + tables_bytes
+}
+
 /// The membership buffer's length: both cells' listed terms together fit in it (else the
 /// system gets no plan), so that a firing's `u8` operands index it without a bounds check.
 const MU_SLOTS: usize = 256;
@@ -439,18 +479,8 @@ impl CellPlan {
         pairwise: &[Option<PairwiseTerms>],
         tables: &[Option<SampleTable>],
     ) -> Option<CellPlan> {
-        let mut enabled = system.rule_blocks.iter().filter(|b| b.enabled);
-        let block = enabled.next()?;
-        if enabled.next().is_some()
-            || block.activation != Activation::General
-            || block.implication != Some(TNorm::Minimum)
-        {
-            return None;
-        }
+        let block = planned_block(system)?;
         let conjunction = block.conjunction?;
-        if !matches!(conjunction, TNorm::Minimum | TNorm::AlgebraicProduct) {
-            return None;
-        }
         let outputs: Vec<OutputPlan> = system
             .outputs
             .iter()
@@ -460,17 +490,7 @@ impl CellPlan {
             })
             .collect::<Option<_>>()?;
         let pairs = rule_pairs(block)?;
-        let [(i0, _), (i1, _)] = pairs.iter().flatten().next()?.props;
-        if i0 == i1
-            || !system.inputs[i0].enabled
-            || !system.inputs[i1].enabled
-            || pairs
-                .iter()
-                .flatten()
-                .any(|p| p.props[0].0 != i0 || p.props[1].0 != i1)
-        {
-            return None;
-        }
+        let [i0, i1] = table_inputs(system, &pairs)?;
         let inputs = [
             InputCells::build(i0, &system.inputs[i0]),
             InputCells::build(i1, &system.inputs[i1]),
@@ -486,14 +506,8 @@ impl CellPlan {
             }
         }
         let pairs_of_cells = inputs[0].cells() * inputs[1].cells();
-        let fixed = pairs_of_cells * 4
-            + inputs[0].table_bytes()
-            + inputs[1].table_bytes()
-            + MU_SLOTS * 8
-            + (inputs[0].terms.len() + inputs[1].terms.len()) * 4
-            + slots.max(WORD_SLOTS) * 8
-            + tables_bytes;
-        let budget = MAX_PLAN_BYTES.checked_sub(fixed)? / size_of::<Firing>();
+        let budget = MAX_PLAN_BYTES.checked_sub(fixed_bytes(&inputs, slots, tables_bytes))?
+            / size_of::<Firing>();
         if second + inputs[1].widest() > MU_SLOTS
             || system.outputs.len() > 1 << 16
             || outputs.iter().any(|o| o.slots() > 64)
