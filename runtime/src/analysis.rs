@@ -154,6 +154,85 @@ fn road_state_gain(controller: &ControllerSpec, nr: usize) -> Result<DMatrix<f64
     }
 }
 
+/// The closed loop as a linear system over its states `[x; r]` (vehicle, road filter),
+/// driven by the road filter's white noise, with the rows that give the body
+/// accelerations and the actuator forces from those states.
+struct ClosedLoop {
+    /// State matrix, `n × n` with `n = N_STATES + nr`.
+    a: DMatrix<f64>,
+    /// Noise input matrix, `n × n_noise`.
+    b: DMatrix<f64>,
+    /// Body accelerations `(z̈_s, θ̈, φ̈)`, `3 × n`.
+    body: DMatrix<f64>,
+    /// Actuator forces, `4 × n`.
+    force: DMatrix<f64>,
+}
+
+impl ClosedLoop {
+    /// The loop of `model` under the state feedback `k` (and `road_gain` on the road
+    /// filter's states, for laws that read the road) on `filter`'s road.
+    fn new(
+        model: &FullCarModel,
+        k: &SMatrix<f64, 4, N_STATES>,
+        filter: &RoadFilter,
+        road_gain: &DMatrix<f64>,
+    ) -> ClosedLoop {
+        let nr = filter.n_states();
+        let n = N_STATES + nr;
+        let closed = model.a + model.b_force * *k;
+        let mut a = DMatrix::zeros(n, n);
+        a.view_mut((0, 0), (N_STATES, N_STATES)).copy_from(&closed);
+        let b_road = DMatrix::from_fn(N_STATES, 4, |r, c| model.b_road[(r, c)]);
+        let b_force_dyn = DMatrix::from_fn(N_STATES, 4, |r, c| model.b_force[(r, c)]);
+        a.view_mut((0, N_STATES), (N_STATES, nr))
+            .copy_from(&(b_road * &filter.c + b_force_dyn * road_gain));
+        a.view_mut((N_STATES, N_STATES), (nr, nr))
+            .copy_from(&filter.a);
+        let mut b = DMatrix::zeros(n, filter.n_noise());
+        b.view_mut((N_STATES, 0), (nr, filter.n_noise()))
+            .copy_from(&filter.b_noise);
+        let body_vehicle = model.body_accel_state + model.body_accel_force * *k;
+        let body_force_dyn = DMatrix::from_fn(3, 4, |r, c| model.body_accel_force[(r, c)]);
+        let body_road = body_force_dyn * road_gain;
+        let body = DMatrix::from_fn(3, n, |r, c| {
+            if c < N_STATES {
+                body_vehicle[(r, c)]
+            } else {
+                body_road[(r, c - N_STATES)]
+            }
+        });
+        let force = DMatrix::from_fn(4, n, |r, c| {
+            if c < N_STATES {
+                k[(r, c)]
+            } else {
+                road_gain[(r, c - N_STATES)]
+            }
+        });
+        ClosedLoop { a, b, body, force }
+    }
+
+    /// The state and noise input matrices with the ISO 2631 Wk filter's 8 states
+    /// appended, driven by the body vertical acceleration, so that the covariance also
+    /// gives the weighted acceleration.
+    fn with_wk_filter(&self, wk: &WkStateSpace) -> (DMatrix<f64>, DMatrix<f64>) {
+        let n = self.a.nrows();
+        let total = n + 8;
+        let mut a = DMatrix::zeros(total, total);
+        a.view_mut((0, 0), (n, n)).copy_from(&self.a);
+        for r in 0..8 {
+            for c in 0..n {
+                a[(n + r, c)] = wk.b[r] * self.body[(0, c)];
+            }
+            for c in 0..8 {
+                a[(n + r, n + c)] = wk.a[(r, c)];
+            }
+        }
+        let mut b = DMatrix::zeros(total, self.b.ncols());
+        b.view_mut((0, 0), (n, self.b.ncols())).copy_from(&self.b);
+        (a, b)
+    }
+}
+
 /// The stationary RMS of every metric of `scenario`, exactly, from the Lyapunov equation.
 /// Only the vehicle, road, speed and controller are used (not the numerical settings).
 pub fn stationary_rms(scenario: &Scenario) -> Result<StationaryRms, AnalysisError> {
@@ -165,51 +244,13 @@ pub fn stationary_rms(scenario: &Scenario) -> Result<StationaryRms, AnalysisErro
     let nr = filter.n_states();
     let n = N_STATES + nr;
     let road_gain = road_state_gain(&scenario.controller, nr)?;
-    let closed = model.a + model.b_force * k;
-    let mut a = DMatrix::zeros(n, n);
-    a.view_mut((0, 0), (N_STATES, N_STATES)).copy_from(&closed);
-    let b_road = DMatrix::from_fn(N_STATES, 4, |r, c| model.b_road[(r, c)]);
-    let b_force_dyn = DMatrix::from_fn(N_STATES, 4, |r, c| model.b_force[(r, c)]);
-    a.view_mut((0, N_STATES), (N_STATES, nr))
-        .copy_from(&(b_road * &filter.c + b_force_dyn * &road_gain));
-    a.view_mut((N_STATES, N_STATES), (nr, nr))
-        .copy_from(&filter.a);
-    let mut b = DMatrix::zeros(n, filter.n_noise());
-    b.view_mut((N_STATES, 0), (nr, filter.n_noise()))
-        .copy_from(&filter.b_noise);
-    // Body accelerations and forces over the closed-loop states `[x; r]`.
-    let body_vehicle = model.body_accel_state + model.body_accel_force * k;
-    let body_force_dyn = DMatrix::from_fn(3, 4, |r, c| model.body_accel_force[(r, c)]);
-    let body_road = body_force_dyn * &road_gain;
-    let body = DMatrix::from_fn(3, n, |r, c| {
-        if c < N_STATES {
-            body_vehicle[(r, c)]
-        } else {
-            body_road[(r, c - N_STATES)]
-        }
-    });
-    let force_gain = DMatrix::from_fn(4, n, |r, c| {
-        if c < N_STATES {
-            k[(r, c)]
-        } else {
-            road_gain[(r, c - N_STATES)]
-        }
-    });
+    let closed = ClosedLoop::new(&model, &k, &filter, &road_gain);
+    let body = &closed.body;
+    let force_gain = &closed.force;
     // Append the analog Wk filter driven by the body vertical acceleration.
     let wk = WkStateSpace::new();
     let total = n + 8;
-    let mut a_big = DMatrix::zeros(total, total);
-    a_big.view_mut((0, 0), (n, n)).copy_from(&a);
-    for r in 0..8 {
-        for c in 0..n {
-            a_big[(n + r, c)] = wk.b[r] * body[(0, c)];
-        }
-        for c in 0..8 {
-            a_big[(n + r, n + c)] = wk.a[(r, c)];
-        }
-    }
-    let mut b_big = DMatrix::zeros(total, b.ncols());
-    b_big.view_mut((0, 0), (n, b.ncols())).copy_from(&b);
+    let (a_big, b_big) = closed.with_wk_filter(&wk);
     let q = &b_big * b_big.transpose() * filter.intensity;
     let cov = solve_lyapunov(&a_big, &q).ok_or(AnalysisError::Unstable)?;
     let rms = |row: &DVector<f64>| (row.dot(&(&cov * row))).max(0.0).sqrt();
