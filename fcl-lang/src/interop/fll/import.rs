@@ -125,6 +125,21 @@ struct State {
 
 /// `FCL : NORM;` for an S-norm property (`aggregation`, `disjunction`), or `None` for
 /// fuzzylite's `none`; an unknown norm is an error listing the known ones.
+fn tnorm_setting(
+    fcl: &str,
+    key: Word<'_>,
+    value: Word<'_>,
+    span: Span,
+) -> Result<Option<ast::Setting>, Diagnostic> {
+    if value.text == "none" {
+        return Ok(None);
+    }
+    let norm = TNorm::lookup(value.text)
+        .ok_or_else(|| unknown("T-norm", value, TNorm::ALL.iter().map(|n| n.name())))?;
+    let name = word_value(norm.fcl_name(), value.span);
+    Ok(Some(setting(fcl, key.span, true, name, span)))
+}
+
 fn snorm_setting(
     fcl: &str,
     key: Word<'_>,
@@ -393,6 +408,65 @@ impl State {
         Ok(())
     }
 
+    /// A rule block's `activation:`: fuzzylite's activation method with its parameters,
+    /// `none` (General in fuzzylite 6, refused by fuzzylite 8), or, as fuzzylite 5 wrote
+    /// it, the implication T-norm.
+    fn block_activation(
+        &mut self,
+        i: usize,
+        key: Word<'_>,
+        value: Word<'_>,
+        span: Span,
+    ) -> Result<(), Diagnostic> {
+        let words = value.words();
+        let Some(&first) = words.first() else {
+            return Err(syntax(
+                "expected an activation method",
+                value.span,
+                "missing",
+            ));
+        };
+        if first.text == "none" && self.compat == Compat::Fuzzylite8 {
+            return Err(refused(
+                self.compat,
+                value,
+                "`activation: none`",
+                "fuzzylite 8 needs an activation method (`General` is fuzzylite 6's \
+                 meaning of `none`)",
+            ));
+        } else if first.text == "none" {
+            self.engine.blocks[i].activation = None;
+        } else if let Some(act) = Activation::lookup(first.text) {
+            let act = match self.compat {
+                Compat::Fuzzylite8 => act.as_fuzzylite8(),
+                Compat::Fuzzylite6 => act,
+            };
+            self.engine.blocks[i].activation = Some(setting(
+                "ACTIVATION",
+                key.span,
+                true,
+                activation_value(act, first, &words[1..], value.span)?,
+                span,
+            ));
+        } else if let Some(norm) = TNorm::lookup(first.text) {
+            // fuzzylite 5 called the implication operator "activation".
+            self.engine.blocks[i].act = Some(setting(
+                "ACT",
+                key.span,
+                true,
+                word_value(norm.fcl_name(), first.span),
+                span,
+            ));
+        } else {
+            return Err(unknown(
+                "activation method",
+                first,
+                Activation::ALL.iter().map(|a| a.name()),
+            ));
+        }
+        Ok(())
+    }
+
     fn block_property(
         &mut self,
         i: usize,
@@ -401,85 +475,13 @@ impl State {
         span: Span,
     ) -> Result<(), Diagnostic> {
         let block = &mut self.engine.blocks[i];
-        let tnorm = |value: Word<'_>| {
-            TNorm::lookup(value.text)
-                .ok_or_else(|| unknown("T-norm", value, TNorm::ALL.iter().map(|n| n.name())))
-        };
         match key.text {
-            "conjunction" | "implication" => {
-                let s = if value.text == "none" {
-                    None
-                } else {
-                    let fcl = if key.text == "conjunction" {
-                        "AND"
-                    } else {
-                        "ACT"
-                    };
-                    Some(setting(
-                        fcl,
-                        key.span,
-                        true,
-                        word_value(tnorm(value)?.fcl_name(), value.span),
-                        span,
-                    ))
-                };
-                if key.text == "conjunction" {
-                    block.and = s;
-                } else {
-                    block.act = s;
-                }
-            }
+            "conjunction" => block.and = tnorm_setting("AND", key, value, span)?,
+            "implication" => block.act = tnorm_setting("ACT", key, value, span)?,
             "disjunction" => {
                 block.or = snorm_setting("OR", key, value, span)?;
             }
-            "activation" => {
-                let words = value.words();
-                let Some(&first) = words.first() else {
-                    return Err(syntax(
-                        "expected an activation method",
-                        value.span,
-                        "missing",
-                    ));
-                };
-                if first.text == "none" && self.compat == Compat::Fuzzylite8 {
-                    return Err(refused(
-                        self.compat,
-                        value,
-                        "`activation: none`",
-                        "fuzzylite 8 needs an activation method (`General` is fuzzylite 6's \
-                         meaning of `none`)",
-                    ));
-                } else if first.text == "none" {
-                    block.activation = None;
-                } else if let Some(act) = Activation::lookup(first.text) {
-                    let act = match self.compat {
-                        Compat::Fuzzylite8 => act.as_fuzzylite8(),
-                        Compat::Fuzzylite6 => act,
-                    };
-                    block.activation = Some(setting(
-                        "ACTIVATION",
-                        key.span,
-                        true,
-                        activation_value(act, first, &words[1..], value.span)?,
-                        span,
-                    ));
-                } else if let Some(norm) = TNorm::lookup(first.text) {
-                    // fuzzylite 5 called the implication operator "activation".
-                    block.act = Some(setting(
-                        "ACT",
-                        key.span,
-                        true,
-                        word_value(norm.fcl_name(), first.span),
-                        span,
-                    ));
-                } else {
-                    return Err(unknown(
-                        "activation method",
-                        first,
-                        Activation::ALL.iter().map(|a| a.name()),
-                    ));
-                }
-            }
+            "activation" => self.block_activation(i, key, value, span)?,
             "rule" => block
                 .rules
                 .push(rules::parse(value.text, value.span.start)?),
