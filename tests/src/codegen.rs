@@ -1215,7 +1215,7 @@ fn unrolled_sampled_centroid_stays_within_its_proven_bound() {
         options.unroll = true;
         let g = generate(&system, &options).expect("generated");
         assert!(
-            g.code.contains("rt::crossing(") && g.code.contains("rt::run_sums("),
+            g.code.contains("rt::crossing(") && g.code.contains("rt::closed_run("),
             "{label}: the unrolled sums have crossings and runs"
         );
         let mut engine = Engine::new(system.clone());

@@ -379,7 +379,7 @@ static F rt_lanes_centroid(const F s[8]) {
         name: "lanes_runs_centroid",
         deps: &[],
         code: "/* rt_lanes_centroid with the sums of closed-form runs (r[0] the moment, r[1] the
-   area, from rt_run_sums) added after the lanes, as the Rust module's
+   area, from rt_run) added after the lanes, as the Rust module's
    rt::lanes_runs_centroid. */
 static inline F rt_lanes_runs_centroid(const F s[8], const F r[2]) {
     return (((s[0] + s[1]) + (s[2] + s[3])) + r[0]) / (((s[4] + s[5]) + (s[6] + s[7])) + r[1]);
@@ -387,18 +387,10 @@ static inline F rt_lanes_runs_centroid(const F s[8], const F r[2]) {
 ",
     },
     Helper {
-        name: "run_level",
-        deps: &[],
-        code: "/* A run's clip level: the degree w, at most the row's maximum. */
-static inline F rt_run_level(F w, F peak) { return w < peak ? w : peak; }
-",
-    },
-    Helper {
         name: "run_index",
         deps: &[],
         code: "/* Where a run's clip starts (ends) at level v: origin + (v - base) * inverse_slope,
-   clamped to lo..hi (NaN to lo) before it is truncated, so the conversion is defined.
-   inline, as rt_run_sums: gcc 12 -O2 then folds the constants of each call. */
+   clamped to lo..hi (NaN to lo) before it is truncated, so the conversion is defined. */
 static inline uint32_t rt_run_index(F v, F base, F inverse_slope, F origin, F lo, F hi) {
     F z = origin + (v - base) * inverse_slope;
     z = z > lo ? z : lo;
@@ -408,25 +400,47 @@ static inline uint32_t rt_run_index(F v, F base, F inverse_slope, F origin, F lo
 ",
     },
     Helper {
+        name: "runs_centroid",
+        deps: &[],
+        code: "/* The centre of gravity of a pair's output that closed-form runs alone sum (r[0] the
+   moment, r[1] the area): rt_lanes_runs_centroid without the lanes, the same bits (its
+   lanes are then +0, and +0 + r is r for every r but -0, which a sum from +0 never is),
+   as the Rust module's rt::runs_centroid. */
+static inline F rt_runs_centroid(const F r[2]) { return r[0] / r[1]; }
+",
+    },
+    Helper {
         name: "crossing",
         deps: &[],
-        code: "/* The crossing of a stretch two terms cover, as the Rust module's rt::crossing: the
-   first sample c of lo..hi (or hi) at which min(r1[c - lo], w1) exceeds min(r0[c - lo],
-   w0), from an estimate on the left row's falling line at w1 and the right row's rising
-   line at w0 (g: the rows' own crossing, then the two lines as base, inverse slope,
-   origin), moved a sample at a time to it: exact, the left row being non-increasing and
-   the right one non-decreasing there. inline, so that gcc folds the constants. */
-static inline uint32_t rt_crossing(F w0, F w1, const F *r0, const F *r1, F x, F fb, F fk, F fo,
-                                   F rb, F rk, F ro, uint32_t lo, uint32_t hi) {
-    const F falls = fo + (w1 - fb) * fk;
-    const F rises = ro + (w0 - rb) * rk;
-    F z = falls > x ? falls : x;
+        code: "/* A crossing's constants, one per distinct crossing of the module, shared by the arms
+   that find it (the Rust module's rt::Crossing): the left and the right row from sample
+   lo, the estimate's g (the rows' own crossing, then the left row's falling line and the
+   right row's rising line as base, inverse slope, origin), and the samples lo..hi. */
+typedef struct {
+    const F *r0;
+    const F *r1;
+    F g[7];
+    uint32_t lo;
+    uint32_t hi;
+} rt_crossing_consts;
+
+/* The crossing of a stretch two terms cover at their degrees w0, w1, as the Rust
+   module's rt::crossing: the first sample c of lo..hi (or hi) at which
+   min(r1[c - lo], w1) exceeds min(r0[c - lo], w0), from an estimate on the two lines
+   moved a sample at a time to it: exact, the left row being non-increasing and the right
+   one non-decreasing there. One copy serves every arm, the constants read from d. */
+static uint32_t rt_crossing(F w0, F w1, const rt_crossing_consts *d) {
+    const F *r0 = d->r0, *r1 = d->r1;
+    const uint32_t lo = d->lo, hi = d->hi;
+    const F falls = d->g[3] + (w1 - d->g[1]) * d->g[2];
+    const F rises = d->g[6] + (w0 - d->g[4]) * d->g[5];
+    F z = falls > d->g[0] ? falls : d->g[0];
     uint32_t c;
     z = (w0 < w1 && rises < z) ? rises : z;
     z = z > (F)lo ? z : (F)lo;
     z = z < (F)hi ? z : (F)hi;
     c = (uint32_t)z;
-    c = c < lo ? lo : (c > hi ? hi : c); /* a no-op that tells gcc the range */
+    c = c < lo ? lo : (c > hi ? hi : c);
     while (c > lo && (r0[c - 1u - lo] < w0 ? r0[c - 1u - lo] : w0) < (r1[c - 1u - lo] < w1 ? r1[c - 1u - lo] : w1)) {
         --c;
     }
@@ -438,24 +452,46 @@ static inline uint32_t rt_crossing(F w0, F w1, const F *r0, const F *r1, F x, F 
 ",
     },
     Helper {
-        name: "run_sums",
-        deps: &[],
-        code: "/* Adds a closed-form run's moment and area to r: samples p..q at level v (their
-   positions' sum n (x[p] + x[q - 1]) / 2), the others the row, from its cumulative
-   entries c[j - start] (area, moment) less the entries at the stretch's ends (o: area
-   and moment at its start, then at its end), as the Rust module's rt::run_sums (an empty
-   clip reads its positions at q - 1, times n = 0). inline:
-   gcc 12 -O2 did not inline it otherwise, and inlined it takes 8 % fewer instructions
-   and less code on the paper's system (BENCHMARKS.md). */
-static inline void rt_run_sums(F r[2], F v, uint32_t p, uint32_t q, const F (*c)[2], uint32_t start,
-                        const F o[4], const F *x) {
-    const F n = (F)(q - p);
-    const F *before = c[p - start];
-    const F *after = c[q - start];
-    const uint32_t last = q > 0u ? q - 1u : 0u;
-    const F clip_x = (F)0.5 * n * (x[p < last ? p : last] + x[last]);
-    r[0] += ((before[1] - o[1]) + v * clip_x) + (after[1] - o[3]);
-    r[1] += ((before[0] - o[0]) + v * n) + (after[0] - o[2]);
+        name: "run",
+        deps: &["run_index"],
+        code: "/* A closed-form run's constants, one per distinct run of the module, shared by the arms
+   that sum it (the Rust module's rt::ClosedRun): the row's maximum, where the clip
+   starts and ends as lines (base, inverse slope, origin, lo, hi for rt_run_index; a
+   fixed index s as 0, 0, s, s, s), the row's cumulative entries c[j - start] (area,
+   moment) and the output's positions x. */
+typedef struct {
+    F peak;
+    F rise[5];
+    F fall[5];
+    const F (*c)[2];
+    uint32_t start;
+    const F *x;
+} rt_run_consts;
+
+/* Adds a closed-form run's moment and area to r at its term's degree w, as the Rust
+   module's rt::closed_run: samples p..q at level v = min(w, peak) (their positions' sum
+   n (x[p] + x[q - 1]) / 2), the others the row, from its cumulative entries at p and q
+   less those at the stretch's ends from, to (a crossing the run starts or ends at, else
+   the first sample its clip can start at and one past the last it can end at; p and q
+   are bounded by them). An empty clip reads its positions at q - 1, times n = 0. One
+   copy serves every arm, the constants read from d. */
+static void rt_run(F r[2], F w, const rt_run_consts *d, uint32_t from, uint32_t to) {
+    const F v = w < d->peak ? w : d->peak;
+    uint32_t p = rt_run_index(v, d->rise[0], d->rise[1], d->rise[2], d->rise[3], d->rise[4]);
+    uint32_t q = rt_run_index(v, d->fall[0], d->fall[1], d->fall[2], d->fall[3], d->fall[4]);
+    p = p > from ? p : from;
+    q = q < to ? q : to;
+    {
+        const F n = (F)(q - p);
+        const F *before = d->c[p - d->start];
+        const F *after = d->c[q - d->start];
+        const F *outer_start = d->c[from - d->start];
+        const F *outer_end = d->c[to - d->start];
+        const uint32_t last = q > 0u ? q - 1u : 0u;
+        const F clip_x = (F)0.5 * n * (d->x[p < last ? p : last] + d->x[last]);
+        r[0] += ((before[1] - outer_start[1]) + v * clip_x) + (after[1] - outer_end[1]);
+        r[1] += ((before[0] - outer_start[0]) + v * n) + (after[0] - outer_end[0]);
+    }
 }
 ",
     },

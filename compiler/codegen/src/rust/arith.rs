@@ -31,7 +31,8 @@ pub mod fixed {
 
 use super::plan::FiringTest;
 use super::plan::fixed_exact::FixedExact;
-use super::plan::sampled::runs::{Piece, RunIndex, RunTables};
+use super::plan::sampled::runs::{Piece, RunTables};
+use super::plan::sampled::statics::{default_bounds, run_consts};
 use fcl_runtime::fuzzy::exact_pairwise::{ClipSums, Slot};
 
 /// Why a constant of the system has no value in the generated number type.
@@ -113,8 +114,10 @@ pub trait Arith {
     /// it ([`crate::rust::plan::sampled::runs::pieces`]): the aggregated samples `y` at
     /// positions `x` (both whole groups of four from sample 0) of a lane-wise piece through
     /// the prelude's `lanes_min` (as one term clipped at infinity, which leaves every
-    /// sample as it is), a run through `run_level`, `run_index` and `run_sums` at its
-    /// slot's degree in `w`, then `lanes_runs_centroid`: the unrolled code's operations.
+    /// sample as it is), a crossing through `crossing`, a run through `closed_run` at its
+    /// slot's degree in `w` (the constants the generated statics hold,
+    /// [`crate::rust::plan::sampled::statics`]), then `lanes_runs_centroid`, or
+    /// `runs_centroid` when no piece is lane-wise: the unrolled code's operations.
     fn pieces_centroid(
         y: &[Self::T],
         x: &[Self::T],
@@ -369,47 +372,42 @@ macro_rules! float_arith {
                         }
                         Piece::Crossing(cr) => {
                             let [t, u] = cr.slots;
-                            crossings.push($m::crossing(
-                                [w[t], w[u]],
-                                [&cr.rows[0], &cr.rows[1]],
-                                cr.guess,
-                                [cr.samples.start, cr.samples.end],
-                            ));
+                            let at = $m::Crossing {
+                                rows: [&cr.rows[0], &cr.rows[1]],
+                                guess: cr.guess,
+                                range: [cr.samples.start, cr.samples.end],
+                            };
+                            crossings.push($m::crossing([w[t], w[u]], &at));
                         }
                         Piece::Run(run) => {
-                            let Some(term) = &runs.terms[run.slot] else {
+                            let (Some(term), Some(consts)) =
+                                (&runs.terms[run.slot], run_consts::<Self>(0, run, runs))
+                            else {
                                 continue;
                             };
-                            let v = $m::run_level(w[run.slot], term.peak);
-                            let index = |i: &RunIndex<$t>| match *i {
-                                RunIndex::Fixed(j) => j,
-                                RunIndex::Edge { edge, lo, hi } => $m::run_index(
-                                    v,
-                                    [
-                                        edge.base,
-                                        edge.inverse_slope,
-                                        edge.origin,
-                                        lo as $t,
-                                        hi as $t,
-                                    ],
-                                    [lo, hi],
-                                ),
-                            };
-                            let (mut p, mut q) = (index(&run.clip_start), index(&run.clip_end));
-                            let mut outer = run.outer;
+                            let mut bounds = default_bounds(&consts);
                             if let Some(&k) = run.from.and_then(|j| crossings.get(j)) {
-                                p = p.max(k);
-                                let e = term.cumulative[k - term.start];
-                                outer[..2].copy_from_slice(&e);
+                                bounds[0] = k;
                             }
                             if let Some(&k) = run.to.and_then(|j| crossings.get(j)) {
-                                q = q.min(k);
-                                let e = term.cumulative[k - term.start];
-                                outer[2..].copy_from_slice(&e);
+                                bounds[1] = k;
                             }
-                            $m::run_sums(&mut c, v, p, q, &term.cumulative, term.start, outer, x);
+                            let at = $m::ClosedRun {
+                                peak: consts.peak,
+                                rise: consts.rise,
+                                rise_range: consts.rise_range,
+                                fall: consts.fall,
+                                fall_range: consts.fall_range,
+                                cumulative: &term.cumulative,
+                                start: consts.start,
+                                x,
+                            };
+                            $m::closed_run(&mut c, w[run.slot], &at, bounds);
                         }
                     }
+                }
+                if !pieces.iter().any(|p| matches!(p, Piece::Lanes(_))) {
+                    return $m::runs_centroid(&c);
                 }
                 $m::lanes_runs_centroid(&sums, &c)
             }

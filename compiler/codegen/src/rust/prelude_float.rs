@@ -339,11 +339,20 @@ pub fn lanes_centroid(sums: &[[F; 4]; 2]) -> F {
 }
 
 /// [`lanes_centroid`] with the sums of closed-form runs (`runs`, `[moment, area]`, from
-/// [`run_sums`]) added after the lanes.
+/// [`closed_run`]) added after the lanes.
 #[inline(always)]
 pub fn lanes_runs_centroid(sums: &[[F; 4]; 2], runs: &[F; 2]) -> F {
     let [m, a] = sums;
     (((m[0] + m[1]) + (m[2] + m[3])) + runs[0]) / (((a[0] + a[1]) + (a[2] + a[3])) + runs[1])
+}
+
+/// The centre of gravity of a pair's output that closed-form runs alone sum
+/// (`runs`, `[moment, area]`): [`lanes_runs_centroid`] without the lanes, the same bits,
+/// since its lanes are then `+0` and `+0 + r` is `r` for every `r` but `-0`, which a sum
+/// that starts at `+0` never is.
+#[inline(always)]
+pub fn runs_centroid(runs: &[F; 2]) -> F {
+    runs[0] / runs[1]
 }
 
 /// A run's clip level: its slot's degree `w`, at most the row's maximum `peak` (so that
@@ -378,17 +387,33 @@ fn bounded(i: usize, range: [usize; 2]) -> usize {
     if i < range[0] { range[0] } else { i }
 }
 
-/// The crossing of a stretch that two slots cover (the generator's `Crossing`): the
-/// first sample `c` of `range` (`lo..hi`, or `hi`) at which the right slot's clip
-/// `min(rows[1][c - lo], w[1])` exceeds the left one's. The estimate from the left row's
-/// falling line at `w[1]` and the right row's rising line at `w[0]` (`guess`: the first
-/// sample where the rows cross, then the two lines as `[base, inverse_slope, origin]`)
-/// is then moved a sample at a time until it is that sample, which the rows' order on
-/// the range (the left one non-increasing, the right one non-decreasing) makes the only
-/// one: the crossing is exact whatever the estimate.
+/// A crossing's constants (the generator's `Crossing`; one `static` per distinct
+/// crossing of a module, shared by the arms that find it, as in C, where the helpers are
+/// not inlined): the two rows' samples on
+/// `range`, the estimate's `guess` (the first sample where the rows cross, then the left
+/// row's falling and the right row's rising line as `[base, inverse_slope, origin]`) and
+/// `range` (`lo..hi`).
+pub struct Crossing<'a> {
+    /// The left and the right slot's row on `range`.
+    pub rows: [&'a [F]; 2],
+    /// The estimate's constants.
+    pub guess: [F; 7],
+    /// The samples `lo..hi`; the crossing is one of `lo..=hi`.
+    pub range: [usize; 2],
+}
+
+/// The crossing of a stretch that two slots cover at their degrees `w`: the first sample
+/// `c` of `range` (`lo..hi`, or `hi`) at which the right slot's clip
+/// `min(rows[1][c - lo], w[1])` exceeds the left one's. The estimate from the two lines
+/// is moved a sample at a time until it is that sample, which the rows' order on the
+/// range (the left one non-increasing, the right one non-decreasing) makes the only one:
+/// the crossing is exact whatever the estimate. Inlined, so that the compiler reads the
+/// static's constants at compile time (not inlined, the Rust module took 1 516
+/// instructions an evaluation instead of 902 on the paper's system, and 30 % more time).
 #[inline(always)]
-pub fn crossing(w: [F; 2], rows: [&[F]; 2], guess: [F; 7], range: [usize; 2]) -> usize {
-    let [x, fall_base, fall_slope, fall_origin, rise_base, rise_slope, rise_origin] = guess;
+pub fn crossing(w: [F; 2], at: &Crossing) -> usize {
+    let (rows, range) = (at.rows, at.range);
+    let [x, fall_base, fall_slope, fall_origin, rise_base, rise_slope, rise_origin] = at.guess;
     let falls = fall_origin + (w[1] - fall_base) * fall_slope;
     let rises = rise_origin + (w[0] - rise_base) * rise_slope;
     let z = if falls > x { falls } else { x };
@@ -407,38 +432,66 @@ pub fn crossing(w: [F; 2], rows: [&[F]; 2], guess: [F; 7], range: [usize; 2]) ->
     while c < range[1] && !right_above(c) {
         c += 1;
     }
-    // A no-op that tells the compiler the range, for the runs' table reads at `c`.
     bounded(c, range)
 }
 
-/// Adds a closed-form run's `[moment, area]` to `runs`: its samples `p..q` at the clip
-/// level `v` (their positions' sum the arithmetic series `n (x[p] + x[q - 1]) / 2`),
-/// the others its row, from the row's cumulative entries (`cumulative[j - start]`, see
-/// the generator's `RunTerm`) less the entries at the stretch's ends (`outer`: area and
-/// moment at its start, then at its end).
+/// A closed-form run's constants (the generator's `RunConsts`; one `static` per distinct
+/// run of a module, shared by the arms that sum it): where its clip starts and ends as
+/// lines `[base, inverse_slope, origin, lo, hi]` for [`run_index`] (a fixed index `s` as
+/// `[0, 0, s, s, s]`), the row's maximum, its cumulative entries from its first non-zero
+/// sample `start` (see the generator's `RunTerm`) and the output's positions.
+pub struct ClosedRun<'a> {
+    /// The row's maximum, the clip level's ceiling.
+    pub peak: F,
+    /// The clip's start.
+    pub rise: [F; 5],
+    /// `rise`'s clamp as indices.
+    pub rise_range: [usize; 2],
+    /// The clip's end.
+    pub fall: [F; 5],
+    /// `fall`'s clamp as indices.
+    pub fall_range: [usize; 2],
+    /// `[area, moment]` of the row before (up to the peak) or after (beyond it) each
+    /// sample from `start`.
+    pub cumulative: &'a [[F; 2]],
+    /// The row's first non-zero sample.
+    pub start: usize,
+    /// The output's sample positions.
+    pub x: &'a [F],
+}
+
+/// Adds a closed-form run's `[moment, area]` to `runs` at its slot's degree `w`: its
+/// samples `p..q` at the clip level `v = min(w, peak)` (their positions' sum the
+/// arithmetic series `n (x[p] + x[q - 1]) / 2`), the others its row, from the row's
+/// cumulative entries at the two indices less those at the stretch's ends `bounds`
+/// (`[from, to]`: a crossing the run starts or ends at, else the first sample its clip can
+/// start at and one past the last it can end at; the indices are bounded by them).
+/// Inlined, as [`crossing`]. The indices lie in the tables by construction (the
+/// generator's clamps); a read out of them would give 0, not a panic.
 #[inline(always)]
-#[allow(clippy::too_many_arguments, reason = "each argument a constant of the generated arm")]
-pub fn run_sums(
-    runs: &mut [F; 2],
-    v: F,
-    p: usize,
-    q: usize,
-    cumulative: &[[F; 2]],
-    start: usize,
-    outer: [F; 4],
-    x: &[F],
-) {
-    // The indices lie in the tables by construction (the generator's clamps, which
-    // `run_index` repeats in integers so that the compiler drops the bounds checks). An
-    // empty clip (`p == q`, a run that a crossing leaves empty may have `p` at the end of
-    // the samples) reads its positions at `q - 1`, times `n = 0`.
+pub fn closed_run(runs: &mut [F; 2], w: F, run: &ClosedRun, bounds: [usize; 2]) {
+    let v = run_level(w, run.peak);
+    let p = run_index(v, run.rise, run.rise_range);
+    let q = run_index(v, run.fall, run.fall_range);
+    let p = if p > bounds[0] { p } else { bounds[0] };
+    let q = if q < bounds[1] { q } else { bounds[1] };
+    let entry = |j: usize| {
+        run.cumulative
+            .get(j.wrapping_sub(run.start))
+            .copied()
+            .unwrap_or([0.0; 2])
+    };
+    let position = |j: usize| run.x.get(j).copied().unwrap_or(0.0);
+    let (before, after) = (entry(p), entry(q));
+    let (outer_start, outer_end) = (entry(bounds[0]), entry(bounds[1]));
+    // An empty clip (`p == q`, a run that a crossing leaves empty may have `p` at the end
+    // of the samples) reads its positions at `q - 1`, times `n = 0`.
     let n = q.saturating_sub(p) as F;
-    let (before, after) = (cumulative[p - start], cumulative[q - start]);
     let last = q.saturating_sub(1);
     let first = if p < last { p } else { last };
-    let clip_x = 0.5 * n * (x[first] + x[last]);
-    runs[0] += ((before[1] - outer[1]) + v * clip_x) + (after[1] - outer[3]);
-    runs[1] += ((before[0] - outer[0]) + v * n) + (after[0] - outer[2]);
+    let clip_x = 0.5 * n * (position(first) + position(last));
+    runs[0] += ((before[1] - outer_start[1]) + v * clip_x) + (after[1] - outer_end[1]);
+    runs[1] += ((before[0] - outer_start[0]) + v * n) + (after[0] - outer_end[0]);
 }
 
 /// One step of a linear Takagi-Sugeno term: `acc + c x`.

@@ -4,16 +4,20 @@
 //! and output one `rt_lanes1` / `rt_lanes2` / `rt_lanes_n` call per stretch (by how many terms cover
 //! it: C has no const generics, and gcc 12 `-O2` neither inlines nor unrolls the general one,
 //! which executed 2.3x the instructions of the fixed ones on the paper's system) of samples,
-//! or a closed-form run (`rt_run_sums`) or crossing (`rt_crossing`) as the Rust emitter
-//! prints them, then `rt_lanes_runs_centroid`.
+//! or a closed-form run (`rt_run`) or crossing (`rt_crossing`) over its static
+//! (`rt_run_consts`, `rt_crossing_consts`: [`crate::rust::plan::sampled::statics`]) as the
+//! Rust emitter prints them, then `rt_lanes_runs_centroid`, or `rt_runs_centroid` when no
+//! piece is lane-wise.
 
 use std::fmt::Write;
 
 use super::{CArith, Emitter, array_body};
 use crate::rust::plan::Method;
-use crate::rust::plan::sampled::crossing::Crossing;
-use crate::rust::plan::sampled::runs::{Piece, Run, RunIndex, RunTables, pieces, run_tables};
+use crate::rust::plan::sampled::runs::{Piece, Run, RunTables, pieces, run_tables};
 use crate::rust::plan::sampled::sampled_output;
+use crate::rust::plan::sampled::statics::{
+    crossing_name, default_bounds, module_statics, run_consts,
+};
 use crate::rust::plan::unrolled::UnrolledPair;
 
 impl<A: CArith> Emitter<'_, A> {
@@ -79,6 +83,75 @@ impl<A: CArith> Emitter<'_, A> {
                 let _ = writeln!(o, "}};");
             }
         }
+        self.statics();
+    }
+
+    /// The statics of the module's runs and crossings (see
+    /// [`crate::rust::plan::sampled::statics`]), into the consts.
+    fn statics(&mut self) {
+        let plan = self.plan;
+        let statics = module_statics::<A>(plan);
+        if !statics.runs.is_empty() {
+            self.used.insert("run");
+        }
+        if !statics.crossings.is_empty() {
+            self.used.insert("crossing");
+        }
+        let list = |v: &[A::T]| {
+            v.iter()
+                .map(|&x| Self::lit(x))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let o = &mut self.consts;
+        for (name, r) in &statics.runs {
+            let (k, t) = (r.output, r.slot);
+            let padded = sampled_output(&plan.outputs[k].method, A::zero())
+                .is_some_and(|s| s.padded_positions.is_some());
+            let positions = if padded {
+                format!("ZX{k}")
+            } else {
+                format!("X{k}")
+            };
+            let _ = writeln!(
+                o,
+                "/* `{}` is `{}`: a closed-form run, its clip from samples {}..={} to {}..={}. */",
+                plan.outputs[k].name,
+                plan.outputs[k].terms[t].replace("*/", "* /"),
+                r.rise_range[0],
+                r.rise_range[1],
+                r.fall_range[0],
+                r.fall_range[1]
+            );
+            let _ = writeln!(
+                o,
+                "static const rt_run_consts {name} = {{{}, {{{}}}, {{{}}}, C{k}_{t}, {}u, {positions}}};",
+                Self::lit(r.peak),
+                list(&r.rise),
+                list(&r.fall),
+                r.start
+            );
+        }
+        for (name, c) in &statics.crossings {
+            let (k, x) = (c.output, &c.crossing);
+            let [t, u] = x.slots;
+            let [st, su] = x.row_starts;
+            let (lo, hi) = (x.samples.start, x.samples.end);
+            let _ = writeln!(
+                o,
+                "/* `{}`: where `{}` hands over to `{}`, one of samples {lo}..={hi}. */",
+                plan.outputs[k].name,
+                plan.outputs[k].terms[t].replace("*/", "* /"),
+                plan.outputs[k].terms[u].replace("*/", "* /")
+            );
+            let _ = writeln!(
+                o,
+                "static const rt_crossing_consts {name} = {{&Z{k}_{t}[{}], &Z{k}_{u}[{}], {{{}}}, {lo}u, {hi}u}};",
+                lo - st,
+                lo - su,
+                list(&x.guess)
+            );
+        }
     }
 
     /// The statements that set `y[k]` in `pair` from the slot locals `w{k}_{t}`,
@@ -100,19 +173,33 @@ impl<A: CArith> Emitter<'_, A> {
         } else {
             format!("X{k}")
         };
-        let mut s = format!("F l[8] = {{{0}}}; F c[2] = {{{0}}};", Self::lit(A::zero()));
+        let pieces = pieces::<A>(&out, &runs, &pair.slots[k]);
+        let lanes = pieces.iter().any(|p| matches!(p, Piece::Lanes(_)));
+        let zero = Self::lit(A::zero());
+        // The lanes only when a piece is lane-wise (else `rt_runs_centroid` needs none).
+        let mut s = if lanes {
+            format!("F l[8] = {{{zero}}}; ")
+        } else {
+            String::new()
+        };
+        let _ = write!(s, "F c[2] = {{{zero}}};");
         let mut crossings = 0;
-        for piece in pieces::<A>(&out, &runs, &pair.slots[k]) {
+        for piece in pieces {
             let stretch = match piece {
                 Piece::Lanes(stretch) => stretch,
                 Piece::Run(run) => {
-                    let statement = self.run_statement(k, &run, &runs, &positions);
+                    let statement = Self::run_statement(k, &run, &runs, crossings)?;
                     s.push_str(&statement);
                     continue;
                 }
                 Piece::Crossing(crossing) => {
-                    let statement = self.crossing_statement(k, crossings, &crossing);
-                    s.push_str(&statement);
+                    let [t, u] = crossing.slots;
+                    let call = self.call("crossing");
+                    let _ = write!(
+                        s,
+                        " const uint32_t cross{crossings} = {call}(w{k}_{t}, w{k}_{u}, &{});",
+                        crossing_name(k, &crossing)
+                    );
                     crossings += 1;
                     continue;
                 }
@@ -145,73 +232,37 @@ impl<A: CArith> Emitter<'_, A> {
             };
             let _ = write!(s, " {call}, &{positions}[{lo}], {}u);", hi - lo);
         }
-        let finish = self.call("lanes_runs_centroid");
-        let _ = write!(s, " y[{k}] = {finish}(l, c);");
+        if lanes {
+            let finish = self.call("lanes_runs_centroid");
+            let _ = write!(s, " y[{k}] = {finish}(l, c);");
+        } else {
+            let finish = self.call("runs_centroid");
+            let _ = write!(s, " y[{k}] = {finish}(c);");
+        }
         Some(s)
     }
 
-    /// A crossing's statement (the Rust emitter's `crossing_statement`): the local
-    /// `cross{j}` from `rt_crossing`.
-    fn crossing_statement(&mut self, k: usize, j: usize, crossing: &Crossing<A::T>) -> String {
-        let (lo, hi) = (crossing.samples.start, crossing.samples.end);
-        let [t, u] = crossing.slots;
-        let [st, su] = crossing.row_starts;
-        let guess: Vec<String> = crossing.guess.iter().map(|&v| Self::lit(v)).collect();
-        format!(
-            " const uint32_t cross{j} = {}(w{k}_{t}, w{k}_{u}, &Z{k}_{t}[{}], &Z{k}_{u}[{}], {}, {lo}u, {hi}u);",
-            self.call("crossing"),
-            lo - st,
-            lo - su,
-            guess.join(", ")
-        )
-    }
-
-    /// A run's statements (the Rust emitter's `run_statement`): its clip level, its two
-    /// indices (bounded by the crossings it starts or ends at) and its sums into `c`.
+    /// A run's statement (the Rust emitter's `run_statement`): `rt_run` over its static at
+    /// its term's degree, bounded by the crossings (`cross{j}`, `j` below `crossings`) it
+    /// starts or ends at; `None` when a bound has no value in the number type.
     fn run_statement(
-        &mut self,
         k: usize,
         run: &Run<A::T>,
         runs: &RunTables<A::T>,
-        positions: &str,
-    ) -> String {
-        let t = run.slot;
-        let term = runs.terms[t].as_ref().expect("a run's slot has its tables");
-        let bound = |j: usize| A::constant(j as f64).map_or_else(|_| format!("{j}"), Self::lit);
-        let mut index = |i: &RunIndex<A::T>| match *i {
-            RunIndex::Fixed(j) => format!("{j}u"),
-            RunIndex::Edge { edge, lo, hi } => format!(
-                "{}(v, {}, {}, {}, {}, {})",
-                self.call("run_index"),
-                Self::lit(edge.base),
-                Self::lit(edge.inverse_slope),
-                Self::lit(edge.origin),
-                bound(lo),
-                bound(hi)
-            ),
+        crossings: usize,
+    ) -> Option<String> {
+        let consts = run_consts::<A>(k, run, runs)?;
+        let [from, to] = default_bounds(&consts);
+        let bound = |j: Option<usize>, default: usize| {
+            j.filter(|&j| j < crossings)
+                .map_or_else(|| format!("{default}u"), |j| format!("cross{j}"))
         };
-        let (mut p, mut q) = (index(&run.clip_start), index(&run.clip_end));
-        let mut outer: Vec<String> = run.outer.iter().map(|&v| Self::lit(v)).collect();
-        let mut bounds = String::new();
-        if let Some(j) = run.from {
-            let _ = write!(bounds, " const uint32_t p0 = {p};");
-            p = format!("p0 > cross{j} ? p0 : cross{j}");
-            outer[0] = format!("C{k}_{t}[cross{j} - {}u][0]", term.start);
-            outer[1] = format!("C{k}_{t}[cross{j} - {}u][1]", term.start);
-        }
-        if let Some(j) = run.to {
-            let _ = write!(bounds, " const uint32_t q0 = {q};");
-            q = format!("q0 < cross{j} ? q0 : cross{j}");
-            outer[2] = format!("C{k}_{t}[cross{j} - {}u][0]", term.start);
-            outer[3] = format!("C{k}_{t}[cross{j} - {}u][1]", term.start);
-        }
-        let level = self.call("run_level");
-        let sums = self.call("run_sums");
-        format!(
-            " {{ const F v = {level}(w{k}_{t}, {});{bounds} const F o[4] = {{{}}}; {sums}(c, v, {p}, {q}, C{k}_{t}, {}u, o, {positions}); }}",
-            Self::lit(term.peak),
-            outer.join(", "),
-            term.start
-        )
+        Some(format!(
+            " rt_run(c, w{k}_{}, &{}, {}, {});",
+            run.slot,
+            consts.name(),
+            bound(run.from, from),
+            bound(run.to, to)
+        ))
     }
 }

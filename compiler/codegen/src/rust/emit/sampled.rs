@@ -3,17 +3,22 @@
 //! resolution is not a multiple of four) and the cumulative sums of the rows that runs
 //! read (`C{k}_{t}`), and per pair and output one piece per stretch of samples
 //! ([`crate::rust::plan::sampled::runs::pieces`]): an `rt::lanes_min` call with the
-//! stretch's rows and degrees, a closed-form run (`rt::run_level`, `rt::run_index`,
-//! `rt::run_sums`, bounded by the crossings it starts or ends at), or a crossing (a local
-//! `cross{j}` from `rt::crossing`), then `rt::lanes_runs_centroid`. (The per-cell path, hence this, exists
-//! for the float types only.)
+//! stretch's rows and degrees, a closed-form run (`rt::closed_run` over the run's static,
+//! bounded by the crossings it starts or ends at), or a crossing (a local `cross{j}` from
+//! `rt::crossing` over the crossing's static), then `rt::lanes_runs_centroid`, or
+//! `rt::runs_centroid` when no piece is lane-wise. The statics
+//! ([`crate::rust::plan::sampled::statics`]) follow the tables, one per distinct run and
+//! crossing of the module. (The per-cell path, hence this, exists for the float types
+//! only.)
 
 use std::fmt::Write;
 
 use super::{Footprint, array_body};
 use crate::rust::arith::Arith;
-use crate::rust::plan::sampled::crossing::Crossing;
-use crate::rust::plan::sampled::runs::{Edge, Piece, Run, RunIndex, RunTables, pieces, run_tables};
+use crate::rust::plan::sampled::runs::{Piece, Run, RunTables, pieces, run_tables};
+use crate::rust::plan::sampled::statics::{
+    crossing_name, default_bounds, module_statics, run_consts,
+};
 use crate::rust::plan::sampled::{SampledOutput, sampled_output};
 use crate::rust::plan::unrolled::UnrolledPair;
 use crate::rust::plan::{Method, Plan};
@@ -71,6 +76,75 @@ pub fn tables<A: Arith>(plan: &Plan<A::T>, size: usize, footprint: &mut Footprin
             let _ = writeln!(o, "];");
         }
     }
+    o.push_str(&statics::<A>(plan));
+    o
+}
+
+/// The statics of the module's runs and crossings (see
+/// [`crate::rust::plan::sampled::statics`]).
+fn statics<A: Arith>(plan: &Plan<A::T>) -> String {
+    let mut o = String::new();
+    let statics = module_statics::<A>(plan);
+    let list = |v: &[A::T]| {
+        v.iter()
+            .map(|&x| A::literal(x))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let positions = |k: usize| {
+        let padded = plan
+            .outputs
+            .get(k)
+            .and_then(|out| sampled_output(&out.method, A::zero()));
+        if padded.is_some_and(|s| s.padded_positions.is_some()) {
+            format!("ZX{k}")
+        } else {
+            format!("X{k}")
+        }
+    };
+    for (name, r) in &statics.runs {
+        let (k, t) = (r.output, r.slot);
+        let _ = writeln!(
+            o,
+            "/// `{}` term {t}: a closed-form run, its clip from samples {}..={} to {}..={}.",
+            plan.outputs[k].name,
+            r.rise_range[0],
+            r.rise_range[1],
+            r.fall_range[0],
+            r.fall_range[1]
+        );
+        let _ = writeln!(
+            o,
+            "static {name}: rt::ClosedRun<'static> = rt::ClosedRun {{ peak: {}, rise: [{}], rise_range: [{}, {}], fall: [{}], fall_range: [{}, {}], cumulative: &C{k}_{t}, start: {}, x: &{} }};",
+            A::literal(r.peak),
+            list(&r.rise),
+            r.rise_range[0],
+            r.rise_range[1],
+            list(&r.fall),
+            r.fall_range[0],
+            r.fall_range[1],
+            r.start,
+            positions(k)
+        );
+    }
+    for (name, c) in &statics.crossings {
+        let (k, x) = (c.output, &c.crossing);
+        let [t, u] = x.slots;
+        let [st, su] = x.row_starts;
+        let (lo, hi) = (x.samples.start, x.samples.end);
+        let _ = writeln!(
+            o,
+            "/// `{}`: where term {t} hands over to term {u}, one of samples {lo}..={hi}.",
+            plan.outputs[k].name
+        );
+        let _ = writeln!(
+            o,
+            "static {name}: rt::Crossing<'static> = rt::Crossing {{ rows: [Z{k}_{t}.split_at({}).1, Z{k}_{u}.split_at({}).1], guess: [{}], range: [{lo}, {hi}] }};",
+            lo - st,
+            lo - su,
+            list(&x.guess)
+        );
+    }
     o
 }
 
@@ -82,7 +156,7 @@ pub fn slot_sums<A: Arith>(k: usize, method: &Method<A::T>, pair: &UnrolledPair)
         return None;
     };
     let runs = run_tables::<A>(&out, xs);
-    Some(sums::<A>(k, &out, &runs, pair))
+    sums::<A>(k, &out, &runs, pair)
 }
 
 /// The pieces' statements and the centroid (see [`slot_sums`]).
@@ -91,7 +165,7 @@ fn sums<A: Arith>(
     out: &SampledOutput<A::T>,
     runs: &RunTables<A::T>,
     pair: &UnrolledPair,
-) -> String {
+) -> Option<String> {
     let positions = if out.padded_positions.is_some() {
         format!("ZX{k}")
     } else {
@@ -102,22 +176,34 @@ fn sums<A: Arith>(
     let is_lanes = |p: &Piece<A::T>| matches!(p, Piece::Lanes(_));
     // Only the sums a piece adds to are mutable (no `unused_mut` in the module).
     let mutable = |m: bool| if m { "mut " } else { "" };
-    let mut s = format!(
-        "let {}l: [[F; 4]; 2] = [[0.0; 4]; 2]; let {}c: [F; 2] = [0.0; 2];",
-        mutable(pieces.iter().any(is_lanes)),
+    // The lanes only when a piece is lane-wise (else `runs_centroid` needs none).
+    let mut s = if pieces.iter().any(is_lanes) {
+        "let mut l: [[F; 4]; 2] = [[0.0; 4]; 2]; ".to_string()
+    } else {
+        String::new()
+    };
+    let _ = write!(
+        s,
+        "let {}c: [F; 2] = [0.0; 2];",
         mutable(pieces.iter().any(is_run))
     );
-    let mut crossings = 0;
-    for piece in pieces {
+    let mut crossings = Vec::new();
+    for piece in &pieces {
         let stretch = match piece {
             Piece::Lanes(stretch) => stretch,
             Piece::Run(run) => {
-                s.push_str(&run_statement::<A>(k, &run, runs, &positions));
+                s.push_str(&run_statement::<A>(k, run, runs, &crossings)?);
                 continue;
             }
             Piece::Crossing(crossing) => {
-                s.push_str(&crossing_statement::<A>(k, crossings, &crossing));
-                crossings += 1;
+                let [t, u] = crossing.slots;
+                let j = crossings.len();
+                let _ = write!(
+                    s,
+                    " let cross{j} = rt::crossing([w{k}_{t}, w{k}_{u}], &{});",
+                    crossing_name(k, crossing)
+                );
+                crossings.push(j);
                 continue;
             }
         };
@@ -136,78 +222,34 @@ fn sums<A: Arith>(
             degrees.join(", ")
         );
     }
-    s.push_str(" rt::lanes_runs_centroid(&l, &c)");
-    s
+    if pieces.iter().any(is_lanes) {
+        s.push_str(" rt::lanes_runs_centroid(&l, &c)");
+    } else {
+        s.push_str(" rt::runs_centroid(&c)");
+    }
+    Some(s)
 }
 
-/// A crossing's statement: the local `cross{j}` (`j` its number in the pair) from
-/// `rt::crossing`.
-fn crossing_statement<A: Arith>(k: usize, j: usize, crossing: &Crossing<A::T>) -> String {
-    let (lo, hi) = (crossing.samples.start, crossing.samples.end);
-    let [t, u] = crossing.slots;
-    let [st, su] = crossing.row_starts;
-    let guess: Vec<String> = crossing.guess.iter().map(|&v| A::literal(v)).collect();
-    format!(
-        " let cross{j} = rt::crossing([w{k}_{t}, w{k}_{u}], [&Z{k}_{t}[{}..{}], &Z{k}_{u}[{}..{}]], [{}], [{lo}, {hi}]);",
-        lo - st,
-        hi - st,
-        lo - su,
-        hi - su,
-        guess.join(", ")
-    )
-}
-
-/// A run's statements: its clip level, its two indices (bounded by the crossings it
-/// starts or ends at) and its sums into `c`.
+/// A run's statement: `rt::closed_run` over its static at its slot's degree, bounded by
+/// the crossings (`cross{j}`, `j` among `crossings`) it starts or ends at; `None` when a
+/// bound has no value in the number type.
 fn run_statement<A: Arith>(
     k: usize,
     run: &Run<A::T>,
     runs: &RunTables<A::T>,
-    positions: &str,
-) -> String {
-    let t = run.slot;
-    let term = runs.terms[t].as_ref().expect("a run's slot has its tables");
-    let index = |i: &RunIndex<A::T>| match *i {
-        RunIndex::Fixed(j) => j.to_string(),
-        RunIndex::Edge { edge, lo, hi } => {
-            format!(
-                "rt::run_index(v, {}, [{lo}, {hi}])",
-                edge_literal::<A>(edge, lo, hi)
-            )
-        }
+    crossings: &[usize],
+) -> Option<String> {
+    let consts = run_consts::<A>(k, run, runs)?;
+    let [from, to] = default_bounds(&consts);
+    let bound = |j: Option<usize>, default: usize| {
+        j.filter(|j| crossings.contains(j))
+            .map_or_else(|| default.to_string(), |j| format!("cross{j}"))
     };
-    let mut outer: Vec<String> = run.outer.iter().map(|&v| A::literal(v)).collect();
-    let (mut p, mut q) = (index(&run.clip_start), index(&run.clip_end));
-    let mut entries = String::new();
-    if let Some(j) = run.from {
-        p = format!("{{ let p = {p}; if p > cross{j} {{ p }} else {{ cross{j} }} }}");
-        let _ = write!(entries, " let a = C{k}_{t}[cross{j} - {}];", term.start);
-        outer[0] = "a[0]".into();
-        outer[1] = "a[1]".into();
-    }
-    if let Some(j) = run.to {
-        q = format!("{{ let q = {q}; if q < cross{j} {{ q }} else {{ cross{j} }} }}");
-        let _ = write!(entries, " let b = C{k}_{t}[cross{j} - {}];", term.start);
-        outer[2] = "b[0]".into();
-        outer[3] = "b[1]".into();
-    }
-    format!(
-        " {{ let v = rt::run_level(w{k}_{t}, {}); let p = {p}; let q = {q};{entries} rt::run_sums(&mut c, v, p, q, &C{k}_{t}, {}, [{}], &{positions}); }}",
-        A::literal(term.peak),
-        term.start,
-        outer.join(", ")
-    )
-}
-
-/// An edge and its clamp as `rt::run_index`'s array.
-fn edge_literal<A: Arith>(edge: Edge<A::T>, lo: usize, hi: usize) -> String {
-    let bound = |j: usize| A::constant(j as f64).map_or_else(|_| j.to_string(), A::literal);
-    format!(
-        "[{}, {}, {}, {}, {}]",
-        A::literal(edge.base),
-        A::literal(edge.inverse_slope),
-        A::literal(edge.origin),
-        bound(lo),
-        bound(hi)
-    )
+    Some(format!(
+        " rt::closed_run(&mut c, w{k}_{}, &{}, [{}, {}]);",
+        run.slot,
+        consts.name(),
+        bound(run.from, from),
+        bound(run.to, to)
+    ))
 }

@@ -20,6 +20,7 @@ use std::ops::Range;
 
 pub mod crossing;
 pub mod runs;
+pub mod statics;
 
 use super::Method;
 use fcl_runtime::fuzzy::TNorm;

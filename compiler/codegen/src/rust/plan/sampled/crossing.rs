@@ -106,7 +106,7 @@ mod tests {
     use super::super::runs::{Piece, pieces, run_tables};
     use super::super::sampled_output;
     use crate::rust::arith::F64;
-    use crate::rust::arith::float64::crossing;
+    use crate::rust::arith::float64::{Crossing, crossing};
     use fcl_runtime::fuzzy::TNorm;
 
     /// Two triangles that overlap, the right one peaking after the left one ends: their
@@ -163,7 +163,12 @@ mod tests {
             (0.33, 0.34),
             (2.0, 0.1),
         ] {
-            let got = crossing([w0, w1], [&c.rows[0], &c.rows[1]], c.guess, [lo, hi]);
+            let at = Crossing {
+                rows: [&c.rows[0], &c.rows[1]],
+                guess: c.guess,
+                range: [lo, hi],
+            };
+            let got = crossing([w0, w1], &at);
             let want = (lo..hi)
                 .find(|&i| clip(c.rows[0][i - lo], w0) < clip(c.rows[1][i - lo], w1))
                 .unwrap_or(hi);
