@@ -800,7 +800,8 @@ pub(crate) fn header(
                 String::new()
             } + &if fp.run_bytes > 0 {
                 format!(
-                    ", {} the cumulative sums of its closed-form runs",
+                    ", {} the cumulative sums and constants of its closed-form runs and \
+                     crossings (their statics' addresses and indices aside)",
                     fp.run_bytes
                 )
             } else {

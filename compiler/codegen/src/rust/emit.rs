@@ -140,8 +140,8 @@ pub struct Footprint {
     /// Of `const_bytes`, the unrolled path's padded sample rows (and positions) of its
     /// lane-wise sampled centroids (0 without them).
     pub lane_bytes: usize,
-    /// Of `const_bytes`, the cumulative sums of the unrolled path's closed-form runs (0
-    /// without them).
+    /// Of `const_bytes`, the cumulative sums of the unrolled path's closed-form runs and
+    /// the numbers of its run and crossing statics (0 without them).
     pub run_bytes: usize,
     /// The unrolled per-cell path's size, when the module has one (`--unroll`).
     pub unrolled: Option<super::plan::unrolled::UnrolledSize>,

@@ -87,10 +87,14 @@ impl<A: CArith> Emitter<'_, A> {
     }
 
     /// The statics of the module's runs and crossings (see
-    /// [`crate::rust::plan::sampled::statics`]), into the consts.
+    /// [`crate::rust::plan::sampled::statics`]), into the consts; adds their numbers'
+    /// bytes to the footprint.
     fn statics(&mut self) {
         let plan = self.plan;
         let statics = module_statics::<A>(plan);
+        let bytes = statics.numbers() * super::size::<A>();
+        self.footprint.const_bytes += bytes;
+        self.footprint.run_bytes += bytes;
         if !statics.runs.is_empty() {
             self.used.insert("run");
         }

@@ -76,15 +76,17 @@ pub fn tables<A: Arith>(plan: &Plan<A::T>, size: usize, footprint: &mut Footprin
             let _ = writeln!(o, "];");
         }
     }
-    o.push_str(&statics::<A>(plan));
+    o.push_str(&statics::<A>(plan, size, footprint));
     o
 }
 
 /// The statics of the module's runs and crossings (see
-/// [`crate::rust::plan::sampled::statics`]).
-fn statics<A: Arith>(plan: &Plan<A::T>) -> String {
+/// [`crate::rust::plan::sampled::statics`]); adds their numbers' bytes to `footprint`.
+fn statics<A: Arith>(plan: &Plan<A::T>, size: usize, footprint: &mut Footprint) -> String {
     let mut o = String::new();
     let statics = module_statics::<A>(plan);
+    footprint.const_bytes += statics.numbers() * size;
+    footprint.run_bytes += statics.numbers() * size;
     let list = |v: &[A::T]| {
         v.iter()
             .map(|&x| A::literal(x))

@@ -131,6 +131,14 @@ pub struct ModuleStatics<T> {
     pub crossings: BTreeMap<String, OutputCrossing<T>>,
 }
 
+impl<T> ModuleStatics<T> {
+    /// The numbers the statics hold (a run's 11, a crossing's 7), for the footprint; their
+    /// addresses and indices are not counted.
+    pub fn numbers(&self) -> usize {
+        11 * self.runs.len() + 7 * self.crossings.len()
+    }
+}
+
 /// [`ModuleStatics`] of `plan` in `A`'s number type.
 pub fn module_statics<A: Arith>(plan: &Plan<A::T>) -> ModuleStatics<A::T> {
     let mut statics = ModuleStatics {
