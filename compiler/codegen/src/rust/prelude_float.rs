@@ -389,10 +389,9 @@ fn bounded(i: usize, range: [usize; 2]) -> usize {
 
 /// A crossing's constants (the generator's `Crossing`; one `static` per distinct
 /// crossing of a module, shared by the arms that find it, as in C, where the helpers are
-/// not inlined): the two rows' samples on
-/// `range`, the estimate's `guess` (the first sample where the rows cross, then the left
-/// row's falling and the right row's rising line as `[base, inverse_slope, origin]`) and
-/// `range` (`lo..hi`).
+/// not inlined): the two rows' samples on `range`, the estimate's `guess` (the first
+/// sample where the rows cross, then the left row's falling and the right row's rising
+/// line as `[base, inverse_slope, origin]`) and `range` (`lo..hi`).
 pub struct Crossing<'a> {
     /// The left and the right slot's row on `range`.
     pub rows: [&'a [F]; 2],
