@@ -13,6 +13,7 @@ use crate::rust::plan::Method;
 use crate::rust::plan::cells::CellPlan;
 use crate::rust::plan::unrolled::arm::{self, Syntax, Value};
 use crate::rust::plan::unrolled::grid::Grid;
+use crate::rust::plan::unrolled::shared::{shared_output, shared_outputs};
 use crate::rust::plan::unrolled::{
     UnrolledPair, WideNumbers, pair_comment, shared_bodies, unrolled_pairs, unrolled_size,
 };
@@ -103,6 +104,7 @@ impl<A: CArith> Emitter<'_, A> {
             body.push_str(&bodies[group[0]]);
             let _ = writeln!(body, "    }}");
         }
+        self.shared(&pairs);
         let o = &mut self.out;
         let _ = writeln!(
             o,
@@ -149,6 +151,36 @@ impl<A: CArith> Emitter<'_, A> {
         self.footprint.stack_bytes = self.footprint.stack_bytes.max(3 * size);
     }
 
+    /// The shared exact-centroid outputs the arms of `pairs` call
+    /// ([`crate::rust::plan::unrolled::shared`]), one `static` function each, into the
+    /// code before `evaluate_pairs`.
+    fn shared(&mut self, pairs: &[UnrolledPair]) {
+        let plan = self.plan;
+        let mut syntax = CSyntax::<A>::new(&mut self.used);
+        let mut o = String::new();
+        for f in shared_outputs(plan, pairs) {
+            let body = f.body(plan, &mut syntax);
+            let terms: Vec<String> = f
+                .slots
+                .iter()
+                .map(|&t| plan.outputs[f.output].terms[t].replace("*/", "* /"))
+                .collect();
+            let _ = writeln!(
+                o,
+                "/* `{}` from its largest degree and the degrees of its terms {} (the others +0). */",
+                plan.outputs[f.output].name.replace("*/", "* /"),
+                terms.join(", ")
+            );
+            let params: Vec<String> = body.params.iter().map(|p| format!("F {p}")).collect();
+            let _ = writeln!(o, "static F {}({}) {{", f.name(), params.join(", "));
+            consts(&mut o, "    ", &body.values);
+            let _ = writeln!(o, "    return {};", body.result);
+            let _ = writeln!(o, "}}");
+            let _ = writeln!(o);
+        }
+        self.out.push_str(&o);
+    }
+
     /// The body of one pair's `case` (the lines inside its braces).
     fn case(&mut self, cells: &CellPlan<A::T>, pair: &UnrolledPair) -> String {
         let plan = self.plan;
@@ -179,13 +211,17 @@ impl<A: CArith> Emitter<'_, A> {
             }
         }
         let degrees = arm::degrees(cells, pair, &mut CSyntax::<A>::new(&mut self.used));
-        consts(o, &degrees);
+        consts(o, "        ", &degrees);
         for (k, out) in plan.outputs.iter().enumerate() {
+            if let Some(f) = shared_output(plan, pair, k) {
+                let _ = writeln!(o, "        y[{k}] = {}({});", f.name(), f.arguments().join(", "));
+                continue;
+            }
             let default = Self::lit(out.default);
             if pair.slots[k].is_empty() {
                 let _ = writeln!(o, "        y[{k}] = {default};");
             } else {
-                let sums = self.slot_sums(o, k, &out.method, out.terms.len(), pair, &default);
+                let sums = self.slot_sums(k, &out.method, out.terms.len(), pair, &default);
                 let _ = writeln!(o, "        {sums}");
             }
             if out.clamp {
@@ -203,13 +239,12 @@ impl<A: CArith> Emitter<'_, A> {
     }
 
     /// The statements that set `y[k]` from the pair's slot degrees (`default` when no rule
-    /// fired on the output): the closed form over the pair's slots ([`arm::exact_sums`],
-    /// whose values go to `o`), lane-wise sums over the samples the pair's slots cover
+    /// fired on the output), for an output that does not call a shared one
+    /// ([`shared_output`]): lane-wise sums over the samples the pair's slots cover
     /// ([`Emitter::lane_sums`]), or else the output's own centroid function on its `n`
     /// degrees, the others zero.
     fn slot_sums(
         &mut self,
-        o: &mut String,
         k: usize,
         method: &Method<A::T>,
         n: usize,
@@ -217,17 +252,6 @@ impl<A: CArith> Emitter<'_, A> {
         default: &str,
     ) -> String {
         let zero = Self::lit(A::zero());
-        if let Method::ExactCentroid {
-            pairwise: Some(shapes),
-            ..
-        } = method
-        {
-            let mut syntax = CSyntax::<A>::new(&mut self.used);
-            let (values, centroid) = arm::exact_sums(k, shapes, pair, &mut syntax);
-            let pick = syntax.call("if_fired");
-            consts(o, &values);
-            return format!("y[{k}] = {pick}(m{k}, {centroid}, {default});");
-        }
         if let Some(s) = self.lane_sums(k, method, pair) {
             return format!("if (m{k} > {zero}) {{ {s} }} else {{ y[{k}] = {default}; }}");
         }
@@ -281,14 +305,14 @@ impl<A: CArith> Syntax<A::T> for CSyntax<'_, A> {
     }
 }
 
-/// Prints `values` as `const F` lines.
-fn consts(o: &mut String, values: &[Value]) {
+/// Prints `values` as `const F` lines, indented by `indent`.
+fn consts(o: &mut String, indent: &str, values: &[Value]) {
     for v in values {
         let note = v
             .note
             .as_ref()
             .map(|n| format!(" /* {n} */"))
             .unwrap_or_default();
-        let _ = writeln!(o, "        const F {} = {};{note}", v.name, v.expr);
+        let _ = writeln!(o, "{indent}const F {} = {};{note}", v.name, v.expr);
     }
 }

@@ -12,6 +12,7 @@ use crate::rust::arith::Arith;
 use crate::rust::plan::cells::CellPlan;
 use crate::rust::plan::unrolled::arm::{self, Syntax, Value};
 use crate::rust::plan::unrolled::grid::Grid;
+use crate::rust::plan::unrolled::shared::{shared_output, shared_outputs};
 use crate::rust::plan::unrolled::{
     UnrolledPair, WideNumbers, pair_comment, shared_bodies, unrolled_pairs, unrolled_size,
 };
@@ -104,6 +105,7 @@ pub fn module<A: Arith>(
     let _ = writeln!(o, "    }})");
     let _ = writeln!(o, "}}");
     let _ = writeln!(o);
+    shared::<A>(&mut o, plan, &pairs);
     breaks::<A>(&mut o, plan, cells);
     for (k, w) in numbers.cells.iter().enumerate() {
         let name = &plan.inputs[cells.axes[k].input].name;
@@ -169,6 +171,36 @@ impl<A: Arith> Syntax<A::T> for RustSyntax<A> {
     }
 }
 
+/// The shared exact-centroid outputs the arms of `pairs` call
+/// ([`crate::rust::plan::unrolled::shared`]), one function each, never inlined: the
+/// point is that each is printed, and cached, once.
+fn shared<A: Arith>(o: &mut String, plan: &Plan<A::T>, pairs: &[UnrolledPair]) {
+    let mut syntax = RustSyntax::<A>(std::marker::PhantomData);
+    for f in shared_outputs(plan, pairs) {
+        let body = f.body(plan, &mut syntax);
+        let terms: Vec<&str> = f
+            .slots
+            .iter()
+            .map(|&t| plan.outputs[f.output].terms[t].as_str())
+            .collect();
+        let _ = writeln!(
+            o,
+            "/// `{}` from its largest degree and the degrees of its terms {} (the others `+0`).",
+            plan.outputs[f.output].name,
+            terms.join(", ")
+        );
+        let params: Vec<String> = body.params.iter().map(|p| format!("{p}: F")).collect();
+        let _ = writeln!(o, "#[inline(never)]");
+        let _ = writeln!(o, "fn {}({}) -> F {{", f.name(), params.join(", "));
+        for v in &body.values {
+            let _ = writeln!(o, "    let {}: F = {};", v.name, v.expr);
+        }
+        let _ = writeln!(o, "    {}", body.result);
+        let _ = writeln!(o, "}}");
+        let _ = writeln!(o);
+    }
+}
+
 /// Prints `values` as `let` lines.
 fn lets(o: &mut String, values: &[Value]) {
     for v in values {
@@ -212,11 +244,21 @@ fn arm<A: Arith>(plan: &Plan<A::T>, cells: &CellPlan<A::T>, pair: &UnrolledPair)
     lets(o, &arm::degrees(cells, pair, &mut syntax));
     let mut results = Vec::new();
     for (k, out) in plan.outputs.iter().enumerate() {
+        if let Some(f) = shared_output(plan, pair, k) {
+            let _ = writeln!(
+                o,
+                "            let y{k}: F = {}({});",
+                f.name(),
+                f.arguments().join(", ")
+            );
+            results.push(format!("y{k}"));
+            continue;
+        }
         let default = lit::<A>(out.default);
         let value = if pair.slots[k].is_empty() {
             default
         } else {
-            let sums = slot_sums::<A>(o, k, &out.method, out.terms.len(), pair, &mut syntax);
+            let sums = slot_sums::<A>(k, &out.method, out.terms.len(), pair);
             format!("rt::if_fired(m{k}, {sums}, {default})")
         };
         let value = if out.clamp {
@@ -235,28 +277,12 @@ fn arm<A: Arith>(plan: &Plan<A::T>, cells: &CellPlan<A::T>, pair: &UnrolledPair)
     body
 }
 
-/// Output `k`'s value from the pair's slot degrees, as one expression: the closed form
-/// over the pair's slots ([`arm::exact_sums`], whose values go to `o`), lane-wise sums over
-/// the samples the pair's slots cover ([`sampled::slot_sums`], in a block), or else the
-/// output's own centroid function on its `n` degrees, the others zero.
-fn slot_sums<A: Arith>(
-    o: &mut String,
-    k: usize,
-    method: &Method<A::T>,
-    n: usize,
-    pair: &UnrolledPair,
-    syntax: &mut RustSyntax<A>,
-) -> String {
+/// Output `k`'s value from the pair's slot degrees, as one expression, for an output
+/// that does not call a shared one ([`shared_output`]): lane-wise sums over the samples
+/// the pair's slots cover ([`sampled::slot_sums`], in a block), or else the output's own
+/// centroid function on its `n` degrees, the others zero.
+fn slot_sums<A: Arith>(k: usize, method: &Method<A::T>, n: usize, pair: &UnrolledPair) -> String {
     let zero = lit::<A>(A::zero());
-    if let Method::ExactCentroid {
-        pairwise: Some(shapes),
-        ..
-    } = method
-    {
-        let (values, centroid) = arm::exact_sums(k, shapes, pair, syntax);
-        lets(o, &values);
-        return centroid;
-    }
     if let Some(s) = sampled::slot_sums::<A>(k, method, pair) {
         return format!("{{ {s} }}");
     }

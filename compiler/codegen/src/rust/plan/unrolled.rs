@@ -28,6 +28,7 @@
 
 pub mod arm;
 pub mod grid;
+pub mod shared;
 
 use super::cells::{Axis, CellPlan};
 
@@ -79,17 +80,22 @@ impl UnrolledPair {
     /// of them cannot fire in the pair (its degree is `+0`, so the closed form's previous
     /// degree restarts at 0 there).
     pub fn runs(&self, output: usize) -> Vec<&[usize]> {
-        let slots = &self.slots[output];
-        let mut runs = Vec::new();
-        let mut start = 0;
-        for i in 1..=slots.len() {
-            if i == slots.len() || slots[i] != slots[i - 1] + 1 {
-                runs.push(&slots[start..i]);
-                start = i;
-            }
-        }
-        runs
+        runs(&self.slots[output])
     }
+}
+
+/// The runs of `slots` (ascending terms of one output): split wherever a term between two
+/// of them is missing ([`UnrolledPair::runs`]).
+pub fn runs(slots: &[usize]) -> Vec<&[usize]> {
+    let mut runs = Vec::new();
+    let mut start = 0;
+    for i in 1..=slots.len() {
+        if i == slots.len() || slots[i] != slots[i - 1] + 1 {
+            runs.push(&slots[start..i]);
+            start = i;
+        }
+    }
+    runs
 }
 
 /// The arm's comment for `pair` (of `plan`): its cells and the rules that fire there,

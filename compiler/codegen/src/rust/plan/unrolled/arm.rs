@@ -162,20 +162,20 @@ fn fold(f: &str, xs: impl Iterator<Item = String>) -> String {
         .unwrap_or_default()
 }
 
-/// The closed-form centroid of output `k` over the pair's slots (`shapes`, the output's
-/// exact_pairwise slots): the values `c`, `l`, `area` and `moment` per slot, and the
-/// centroid's expression.
+/// The closed-form centroid of output `k` over the slots `slots` that can fire (ascending
+/// terms; `shapes`, the output's exact_pairwise slots), over the slot degrees `w{k}_{t}`:
+/// the values `c`, `l`, `area` and `moment` per slot, and the centroid's expression.
 pub fn exact_sums<T: Copy>(
     k: usize,
     shapes: &[Slot<T>],
-    pair: &UnrolledPair,
+    slots: &[usize],
     syntax: &mut impl Syntax<T>,
 ) -> (Vec<Value>, String) {
     let min = syntax.call("min_num");
     let zero = syntax.number(0.0);
     let mut out = Vec::new();
     let (mut area, mut moment) = (zero.clone(), zero.clone());
-    for run in pair.runs(k) {
+    for run in super::runs(slots) {
         let mut previous: Option<usize> = None;
         for &t in run {
             let (term, lens) = (&shapes[t].term_sums, &shapes[t].lens_sums);
