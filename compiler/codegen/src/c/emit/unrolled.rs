@@ -167,7 +167,7 @@ impl<A: CArith> Emitter<'_, A> {
                 .collect();
             let _ = writeln!(
                 o,
-                "/* `{}` from its largest degree and the degrees of its terms {} (the others +0). */",
+                "/* `{}` from the degrees of its terms {} (the others +0). */",
                 plan.outputs[f.output].name.replace("*/", "* /"),
                 terms.join(", ")
             );
@@ -211,16 +211,25 @@ impl<A: CArith> Emitter<'_, A> {
             }
         }
         let degrees = arm::degrees(cells, pair, &mut CSyntax::<A>::new(&mut self.used));
-        consts(o, "        ", &degrees);
+        consts(o, "        ", &degrees.conjunctions);
         for (k, out) in plan.outputs.iter().enumerate() {
+            consts(o, "        ", &degrees.slots[k]);
             if let Some(f) = shared_output(plan, pair, k) {
-                let _ = writeln!(o, "        y[{k}] = {}({});", f.name(), f.arguments().join(", "));
+                let _ = writeln!(
+                    o,
+                    "        y[{k}] = {}({});",
+                    f.name(),
+                    f.arguments().join(", ")
+                );
                 continue;
             }
             let default = Self::lit(out.default);
             if pair.slots[k].is_empty() {
                 let _ = writeln!(o, "        y[{k}] = {default};");
             } else {
+                let largest =
+                    arm::largest(k, &pair.slots[k], &mut CSyntax::<A>::new(&mut self.used));
+                consts(o, "        ", &[largest]);
                 let sums = self.slot_sums(k, &out.method, out.terms.len(), pair, &default);
                 let _ = writeln!(o, "        {sums}");
             }

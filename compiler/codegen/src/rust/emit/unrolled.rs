@@ -172,8 +172,12 @@ impl<A: Arith> Syntax<A::T> for RustSyntax<A> {
 }
 
 /// The shared exact-centroid outputs the arms of `pairs` call
-/// ([`crate::rust::plan::unrolled::shared`]), one function each, never inlined: the
-/// point is that each is printed, and cached, once.
+/// ([`crate::rust::plan::unrolled::shared`]), one function each, inlined into every arm:
+/// rustc's arms are already compact (LLVM pairs the slot sums' operations in `mulpd`,
+/// the minima and maxima are `minsd` and `maxsd`), and out of line the calls cost more
+/// than the smaller code saves (every `xmm` register is the caller's to save, so an arm
+/// spills its other outputs' degrees around each call; BENCHMARKS.md, h-gx4). The C
+/// emitter prints the same functions out of line, where they pay.
 fn shared<A: Arith>(o: &mut String, plan: &Plan<A::T>, pairs: &[UnrolledPair]) {
     let mut syntax = RustSyntax::<A>(std::marker::PhantomData);
     for f in shared_outputs(plan, pairs) {
@@ -185,12 +189,12 @@ fn shared<A: Arith>(o: &mut String, plan: &Plan<A::T>, pairs: &[UnrolledPair]) {
             .collect();
         let _ = writeln!(
             o,
-            "/// `{}` from its largest degree and the degrees of its terms {} (the others `+0`).",
+            "/// `{}` from the degrees of its terms {} (the others `+0`).",
             plan.outputs[f.output].name,
             terms.join(", ")
         );
         let params: Vec<String> = body.params.iter().map(|p| format!("{p}: F")).collect();
-        let _ = writeln!(o, "#[inline(never)]");
+        let _ = writeln!(o, "#[inline(always)]");
         let _ = writeln!(o, "fn {}({}) -> F {{", f.name(), params.join(", "));
         for v in &body.values {
             let _ = writeln!(o, "    let {}: F = {};", v.name, v.expr);
@@ -241,9 +245,11 @@ fn arm<A: Arith>(plan: &Plan<A::T>, cells: &CellPlan<A::T>, pair: &UnrolledPair)
             );
         }
     }
-    lets(o, &arm::degrees(cells, pair, &mut syntax));
+    let degrees = arm::degrees(cells, pair, &mut syntax);
+    lets(o, &degrees.conjunctions);
     let mut results = Vec::new();
     for (k, out) in plan.outputs.iter().enumerate() {
+        lets(o, &degrees.slots[k]);
         if let Some(f) = shared_output(plan, pair, k) {
             let _ = writeln!(
                 o,
@@ -258,6 +264,7 @@ fn arm<A: Arith>(plan: &Plan<A::T>, cells: &CellPlan<A::T>, pair: &UnrolledPair)
         let value = if pair.slots[k].is_empty() {
             default
         } else {
+            lets(o, &[arm::largest(k, &pair.slots[k], &mut syntax)]);
             let sums = slot_sums::<A>(k, &out.method, out.terms.len(), pair);
             format!("rt::if_fired(m{k}, {sums}, {default})")
         };

@@ -88,14 +88,37 @@ fn conjunctions<'p, T: Copy>(
     out
 }
 
+/// An arm's degrees, grouped so that an emitter can print each output's slot degrees
+/// right before the output's value (a shared output's call,
+/// [`super::shared`]), which keeps few values alive across the calls.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Degrees {
+    /// Per conjunction `d{i}` and its contribution `v{i}`.
+    pub conjunctions: Vec<Value>,
+    /// Per output, its slot degrees `w{k}_{t}`, in slot order (none when no slot of the
+    /// output can fire in the pair).
+    pub slots: Vec<Vec<Value>>,
+}
+
+/// The largest of output `k`'s slot degrees (`slots`, ascending terms, not empty): `m{k}`,
+/// positive when a rule fired on the output.
+pub fn largest<T>(k: usize, slots: &[usize], syntax: &mut impl Syntax<T>) -> Value {
+    let max = syntax.call("max_num");
+    Value {
+        name: format!("m{k}"),
+        expr: fold(&max, slots.iter().map(|t| format!("w{k}_{t}"))),
+        note: None,
+    }
+}
+
 /// The arm's degrees: per conjunction `d{i}` and its contribution `v{i}`, per slot
-/// `w{k}_{t}`, per output with slots `m{k}` (its largest slot degree, positive when a rule
-/// fired on it), over the memberships `a{pos}` and `b{pos}` the emitter has printed.
+/// `w{k}_{t}`, over the memberships `a{pos}` and `b{pos}` the emitter has printed; the
+/// largest per output is [`largest`].
 pub fn degrees<T: Copy>(
     cells: &CellPlan<T>,
     pair: &UnrolledPair,
     syntax: &mut impl Syntax<T>,
-) -> Vec<Value> {
+) -> Degrees {
     let firings = &cells.pairs[pair.index];
     let groups = conjunctions(firings, syntax);
     let min = syntax.call("min_num");
@@ -104,7 +127,7 @@ pub fn degrees<T: Copy>(
         FiringTest::Exact => "fired_or_zero_exact",
         _ => "fired_or_zero",
     });
-    let mut out = Vec::new();
+    let mut conjunctions = Vec::new();
     for (i, g) in groups.iter().enumerate() {
         let (a, b) = (g.first.a, g.first.b);
         let conj = match cells.conjunction {
@@ -117,18 +140,20 @@ pub fn degrees<T: Copy>(
         };
         let mut rules: Vec<String> = g.firings.iter().map(|f| f.rule.to_string()).collect();
         rules.dedup();
-        out.push(Value {
+        conjunctions.push(Value {
             name: format!("d{i}"),
             expr,
             note: Some(format!("rules {}", rules.join(" "))),
         });
-        out.push(Value {
+        conjunctions.push(Value {
             name: format!("v{i}"),
             expr: format!("{fired}(d{i})"),
             note: None,
         });
     }
+    let mut outputs = Vec::new();
     for (k, slots) in pair.slots.iter().enumerate() {
+        let mut values = Vec::new();
         for &t in slots {
             let mut from: Vec<usize> = (0..groups.len())
                 .filter(|&i| {
@@ -139,21 +164,18 @@ pub fn degrees<T: Copy>(
                 })
                 .collect();
             from.dedup();
-            out.push(Value {
+            values.push(Value {
                 name: format!("w{k}_{t}"),
                 expr: fold(&max, from.iter().map(|i| format!("v{i}"))),
                 note: None,
             });
         }
-        if !slots.is_empty() {
-            out.push(Value {
-                name: format!("m{k}"),
-                expr: fold(&max, slots.iter().map(|t| format!("w{k}_{t}"))),
-                note: None,
-            });
-        }
+        outputs.push(values);
     }
-    out
+    Degrees {
+        conjunctions,
+        slots: outputs,
+    }
 }
 
 /// `f(f(x0, x1), x2)…` over `xs` (at least one).

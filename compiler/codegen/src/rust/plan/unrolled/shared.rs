@@ -1,18 +1,23 @@
 //! The exact-centroid outputs the unrolled arms share: per output and per set of slots
-//! that can fire in some pair, one function (Rust `#[inline(never)] fn`, C `static`
-//! function) that every arm with that set calls with its slot degrees, so that each
-//! output's closed-form slot sums are printed once per set instead of once per arm.
+//! that can fire in some pair, one function that every arm with that set calls with its
+//! slot degrees, so that each output's closed-form slot sums are compiled once per set
+//! instead of once per arm (C: a `static` function, which gcc keeps out of line; Rust:
+//! `#[inline(always)]`, since rustc's arms are compact already and out of line its
+//! calls cost more than they save, see `rust/emit/unrolled.rs`).
 //!
 //! Why: the arms of the paper's system are about 0.85 kB each and random inputs hit 36
 //! of them, more than the 32 kB level-1 instruction cache holds, so every evaluation
-//! decoded its arm afresh (BENCHMARKS.md, h-gx3). The slot sums are three quarters of an
-//! arm's operations but depend only on the output and its slot set, not on the pair:
-//! the paper's system has 100 pairs and a few dozen sets in all. An arm keeps its
-//! memberships, conjunctions and slot maxima (which do depend on the pair) and the calls.
+//! decoded its arm afresh (BENCHMARKS.md, h-gx3). The slot sums are most of an arm's
+//! operations but depend only on the output and its slot set, not on the pair: the
+//! paper's system has 64 arms (100 pairs) and 60 sets over its 3 outputs. An arm keeps its
+//! memberships, conjunctions and slot degrees (which do depend on the pair) and the calls.
 //!
-//! Same bits: a function computes exactly the values [`super::arm::exact_sums`] gives an
-//! arm, over the same operands passed as arguments (`m{k}` and the degrees `w{k}_{t}`),
-//! then the same `if_fired` and `bound`; a call changes no operation.
+//! Same bits: a function computes exactly the values an arm would (the output's largest
+//! degree, [`super::arm::largest`], and the slot sums, [`super::arm::exact_sums`]), over
+//! the same operands passed as arguments (the slot degrees `w{k}_{t}`), then the same
+//! `if_fired` and `bound`; a call changes no operation. The arm prints each output's
+//! slot degrees right before its call, so that few values live across the calls (every
+//! floating-point register is the caller's to save on x86-64).
 
 use std::collections::BTreeSet;
 
@@ -32,10 +37,10 @@ pub struct SharedOutput {
 /// A shared output's printed parts, in the syntax both languages share.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SharedBody {
-    /// The parameters, in order: the output's largest degree `m{k}`, then the slot
-    /// degrees `w{k}_{t}`.
+    /// The parameters, in order: the slot degrees `w{k}_{t}`.
     pub params: Vec<String>,
-    /// The closed-form values, in order.
+    /// The output's largest degree `m{k}` ([`arm::largest`]), then the closed-form
+    /// values, in order.
     pub values: Vec<Value>,
     /// The function's result: the centroid, or the default when no rule fired, within
     /// the range when the output clamps.
@@ -43,7 +48,7 @@ pub struct SharedBody {
 }
 
 impl SharedOutput {
-    /// The function's name: `exact{k}_{t}_{t}…`.
+    /// The function's name: `exact{k}_{t}_{t}…` (output `k`, its slots' terms).
     pub fn name(&self) -> String {
         let terms: Vec<String> = self.slots.iter().map(usize::to_string).collect();
         format!("exact{}_{}", self.output, terms.join("_"))
@@ -52,9 +57,7 @@ impl SharedOutput {
     /// The arguments an arm passes, in the parameters' order (the arm's own names).
     pub fn arguments(&self) -> Vec<String> {
         let k = self.output;
-        std::iter::once(format!("m{k}"))
-            .chain(self.slots.iter().map(|t| format!("w{k}_{t}")))
-            .collect()
+        self.slots.iter().map(|t| format!("w{k}_{t}")).collect()
     }
 
     /// The function's parts for `plan`, whose output must sum its slots in closed form
@@ -69,7 +72,9 @@ impl SharedOutput {
         else {
             unreachable!("a shared output sums its slots in closed form")
         };
-        let (values, centroid) = arm::exact_sums(k, shapes, &self.slots, syntax);
+        let mut values = vec![arm::largest(k, &self.slots, syntax)];
+        let (sums, centroid) = arm::exact_sums(k, shapes, &self.slots, syntax);
+        values.extend(sums);
         let fired = syntax.call("if_fired");
         let mut result = format!("{fired}(m{k}, {centroid}, {})", syntax.lit(out.default));
         if out.clamp {
