@@ -212,9 +212,19 @@ impl<A: CArith> Emitter<'_, A> {
         }
         let degrees = arm::degrees(cells, pair, &mut CSyntax::<A>::new(&mut self.used));
         consts(o, "        ", &degrees.conjunctions);
-        for (k, out) in plan.outputs.iter().enumerate() {
+        // The outputs that sum in the arm first, each its degrees and largest degree (the
+        // order before the shared outputs); a shared output's degrees right before its call.
+        for k in (0..plan.outputs.len()).filter(|&k| shared_output(plan, pair, k).is_none()) {
             consts(o, "        ", &degrees.slots[k]);
+            if !pair.slots[k].is_empty() {
+                let largest =
+                    arm::largest(k, &pair.slots[k], &mut CSyntax::<A>::new(&mut self.used));
+                consts(o, "        ", &[largest]);
+            }
+        }
+        for (k, out) in plan.outputs.iter().enumerate() {
             if let Some(f) = shared_output(plan, pair, k) {
+                consts(o, "        ", &degrees.slots[k]);
                 let _ = writeln!(
                     o,
                     "        y[{k}] = {}({});",
@@ -227,9 +237,6 @@ impl<A: CArith> Emitter<'_, A> {
             if pair.slots[k].is_empty() {
                 let _ = writeln!(o, "        y[{k}] = {default};");
             } else {
-                let largest =
-                    arm::largest(k, &pair.slots[k], &mut CSyntax::<A>::new(&mut self.used));
-                consts(o, "        ", &[largest]);
                 let sums = self.slot_sums(k, &out.method, out.terms.len(), pair, &default);
                 let _ = writeln!(o, "        {sums}");
             }

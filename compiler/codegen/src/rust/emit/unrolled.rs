@@ -247,10 +247,18 @@ fn arm<A: Arith>(plan: &Plan<A::T>, cells: &CellPlan<A::T>, pair: &UnrolledPair)
     }
     let degrees = arm::degrees(cells, pair, &mut syntax);
     lets(o, &degrees.conjunctions);
+    // The outputs that sum in the arm first, each its degrees and largest degree (the
+    // order before the shared outputs); a shared output's degrees right before its call.
+    for k in (0..plan.outputs.len()).filter(|&k| shared_output(plan, pair, k).is_none()) {
+        lets(o, &degrees.slots[k]);
+        if !pair.slots[k].is_empty() {
+            lets(o, &[arm::largest(k, &pair.slots[k], &mut syntax)]);
+        }
+    }
     let mut results = Vec::new();
     for (k, out) in plan.outputs.iter().enumerate() {
-        lets(o, &degrees.slots[k]);
         if let Some(f) = shared_output(plan, pair, k) {
+            lets(o, &degrees.slots[k]);
             let _ = writeln!(
                 o,
                 "            let y{k}: F = {}({});",
@@ -264,7 +272,6 @@ fn arm<A: Arith>(plan: &Plan<A::T>, cells: &CellPlan<A::T>, pair: &UnrolledPair)
         let value = if pair.slots[k].is_empty() {
             default
         } else {
-            lets(o, &[arm::largest(k, &pair.slots[k], &mut syntax)]);
             let sums = slot_sums::<A>(k, &out.method, out.terms.len(), pair);
             format!("rt::if_fired(m{k}, {sums}, {default})")
         };
