@@ -122,3 +122,31 @@ pub fn shared_outputs<T>(plan: &Plan<T>, pairs: &[UnrolledPair]) -> Vec<SharedOu
         .collect();
     set.into_iter().collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::runs;
+    use super::*;
+
+    /// A shared output is named by its output and slots, and an arm passes its slot
+    /// degrees in the slots' order, the parameters' names.
+    #[test]
+    fn name_and_arguments_follow_the_slots() {
+        let f = SharedOutput {
+            output: 2,
+            slots: vec![2, 4, 5],
+        };
+        assert_eq!(f.name(), "exact2_2_4_5");
+        assert_eq!(f.arguments(), vec!["w2_2", "w2_4", "w2_5"]);
+    }
+
+    /// The runs split where a term between two slots is missing (its degree `+0`
+    /// restarts the lens), as the function's sums need.
+    #[test]
+    fn runs_split_at_missing_terms() {
+        let slots = [0, 1, 3, 5, 6];
+        let want: Vec<&[usize]> = vec![&[0, 1], &[3], &[5, 6]];
+        assert_eq!(runs(&slots), want);
+        assert!(runs(&[]).is_empty());
+    }
+}
