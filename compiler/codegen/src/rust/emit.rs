@@ -282,8 +282,33 @@ impl<A: Arith> Emitter<'_, A> {
 
     fn evaluate(&mut self, io: &Io, one: A::T, cells: Option<&super::plan::cells::CellPlan<A::T>>) {
         let p = self.plan;
-        let (n, m) = (p.inputs.len(), p.outputs.len());
+        let n = p.inputs.len();
         let mut o = String::new();
+        Self::evaluate_doc(&mut o);
+        let _ = writeln!(
+            o,
+            "pub fn evaluate(input: &[Num; {n}]) -> [Num; {}] {{",
+            p.outputs.len()
+        );
+        self.evaluate_inputs(&mut o, io);
+        if let Some(c) = cells {
+            o.push_str(&match c.form {
+                CellForm::Tables => cells::dispatch(c),
+                CellForm::Unrolled => unrolled::dispatch(c),
+            });
+        }
+        self.evaluate_memberships(&mut o);
+        self.evaluate_accumulators(&mut o);
+        self.evaluate_rules(&mut o, one);
+        self.evaluate_results(&mut o, io);
+        let _ = writeln!(o, "}}");
+        let _ = writeln!(o);
+        self.out.push_str(&o);
+    }
+
+    /// `evaluate`'s doc comment: the order of its values, and (in floating point) what
+    /// out-of-range and NaN inputs give.
+    fn evaluate_doc(o: &mut String) {
         let _ = writeln!(
             o,
             "/// Evaluates the fuzzy system: one value per input in `INPUTS` order, one per"
@@ -301,7 +326,13 @@ impl<A: Arith> Emitter<'_, A> {
                  /// output no rule fires on is its `DEFAULT`."
             );
         }
-        let _ = writeln!(o, "pub fn evaluate(input: &[Num; {n}]) -> [Num; {m}] {{");
+    }
+
+    /// The inputs unpacked into `x0, x1, …` (from Q15 words, clamped where a range is
+    /// locked).
+    fn evaluate_inputs(&self, o: &mut String, io: &Io) {
+        let p = self.plan;
+        let n = p.inputs.len();
         let raw: Vec<String> = (0..n).map(|i| format!("i{i}")).collect();
         let _ = writeln!(o, "    let [{}] = *input;", raw.join(", "));
         for (i, v) in p.inputs.iter().enumerate() {
@@ -318,12 +349,11 @@ impl<A: Arith> Emitter<'_, A> {
             };
             let _ = writeln!(o, "    let x{i}: F = {x};");
         }
-        if let Some(c) = cells {
-            o.push_str(&match c.form {
-                CellForm::Tables => cells::dispatch(c),
-                CellForm::Unrolled => unrolled::dispatch(c),
-            });
-        }
+    }
+
+    /// Every input term's membership at its input, `m{i}[t]`, named in a comment.
+    fn evaluate_memberships(&self, o: &mut String) {
+        let p = self.plan;
         for (i, v) in p.inputs.iter().enumerate() {
             let _ = writeln!(
                 o,
@@ -347,6 +377,11 @@ impl<A: Arith> Emitter<'_, A> {
             }
             let _ = writeln!(o, "    ];");
         }
+    }
+
+    /// Per output, its accumulator (term degrees or weighted sums) and its `fired` flag.
+    fn evaluate_accumulators(&self, o: &mut String) {
+        let p = self.plan;
         for (k, out) in p.outputs.iter().enumerate() {
             match &out.method {
                 Method::Centroid { rows, .. } => {
@@ -381,6 +416,13 @@ impl<A: Arith> Emitter<'_, A> {
             }
             let _ = writeln!(o, "    let mut fired{k} = false;");
         }
+    }
+
+    /// The rules in order, each as a comment beside its code; runs of rules that read
+    /// the same term share the guard that skips them when that membership is zero.
+    fn evaluate_rules(&self, o: &mut String, one: A::T) {
+        let p = self.plan;
+        let n = p.inputs.len();
         let mut k = 0;
         while k < p.rules.len() {
             let guard = p.rules[k].guard;
@@ -425,6 +467,12 @@ impl<A: Arith> Emitter<'_, A> {
             }
             k = end;
         }
+    }
+
+    /// Each output's value (its `DEFAULT` when no rule fired, clamped where its range is
+    /// locked) and the returned array.
+    fn evaluate_results(&self, o: &mut String, io: &Io) {
+        let p = self.plan;
         let mut results = Vec::new();
         for (k, out) in p.outputs.iter().enumerate() {
             let value = match &out.method {
@@ -453,9 +501,6 @@ impl<A: Arith> Emitter<'_, A> {
             });
         }
         let _ = writeln!(o, "    [{}]", results.join(", "));
-        let _ = writeln!(o, "}}");
-        let _ = writeln!(o);
-        self.out.push_str(&o);
     }
 
     fn centroid(&mut self, k: usize) {
