@@ -123,24 +123,18 @@ struct State {
     warnings: Vec<Diagnostic>,
 }
 
-/// `FCL : NORM;` for an S-norm property (`aggregation`, `disjunction`), or `None` for
-/// fuzzylite's `none`; an unknown norm is an error listing the known ones.
-fn tnorm_setting(
-    fcl: &str,
-    key: Word<'_>,
-    value: Word<'_>,
-    span: Span,
-) -> Result<Option<ast::Setting>, Diagnostic> {
-    if value.text == "none" {
-        return Ok(None);
-    }
-    let norm = TNorm::lookup(value.text)
-        .ok_or_else(|| unknown("T-norm", value, TNorm::ALL.iter().map(|n| n.name())))?;
-    let name = word_value(norm.fcl_name(), value.span);
-    Ok(Some(setting(fcl, key.span, true, name, span)))
+/// The family of norms a fuzzylite property takes: T-norms for `conjunction` and
+/// `implication`, S-norms for `disjunction` and `aggregation`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum NormKind {
+    T,
+    S,
 }
 
-fn snorm_setting(
+/// `FCL : NORM;` for a norm property of `kind`, or `None` for fuzzylite's `none`; an
+/// unknown norm is an error listing the known ones.
+fn norm_setting(
+    kind: NormKind,
     fcl: &str,
     key: Word<'_>,
     value: Word<'_>,
@@ -149,9 +143,15 @@ fn snorm_setting(
     if value.text == "none" {
         return Ok(None);
     }
-    let norm = SNorm::lookup(value.text)
-        .ok_or_else(|| unknown("S-norm", value, SNorm::ALL.iter().map(|n| n.name())))?;
-    let name = word_value(norm.fcl_name(), value.span);
+    let fcl_name = match kind {
+        NormKind::T => TNorm::lookup(value.text)
+            .map(TNorm::fcl_name)
+            .ok_or_else(|| unknown("T-norm", value, TNorm::ALL.iter().map(|n| n.name())))?,
+        NormKind::S => SNorm::lookup(value.text)
+            .map(SNorm::fcl_name)
+            .ok_or_else(|| unknown("S-norm", value, SNorm::ALL.iter().map(|n| n.name())))?,
+    };
+    let name = word_value(fcl_name, value.span);
     Ok(Some(setting(fcl, key.span, true, name, span)))
 }
 
@@ -376,7 +376,7 @@ impl State {
                 if !output {
                     return Err(only_output(key.text));
                 }
-                var.accu = snorm_setting("ACCU", key, value, span)?;
+                var.accu = norm_setting(NormKind::S, "ACCU", key, value, span)?;
             }
             "defuzzifier" => {
                 if !output {
@@ -476,10 +476,10 @@ impl State {
     ) -> Result<(), Diagnostic> {
         let block = &mut self.engine.blocks[i];
         match key.text {
-            "conjunction" => block.and = tnorm_setting("AND", key, value, span)?,
-            "implication" => block.act = tnorm_setting("ACT", key, value, span)?,
+            "conjunction" => block.and = norm_setting(NormKind::T, "AND", key, value, span)?,
+            "implication" => block.act = norm_setting(NormKind::T, "ACT", key, value, span)?,
             "disjunction" => {
-                block.or = snorm_setting("OR", key, value, span)?;
+                block.or = norm_setting(NormKind::S, "OR", key, value, span)?;
             }
             "activation" => self.block_activation(i, key, value, span)?,
             "rule" => block
