@@ -59,6 +59,10 @@ pub trait CArith: Arith {
     const SUFFIX: &'static str;
     /// Whether the module needs `<math.h>` (for `NAN` and `INFINITY`).
     const MATH_H: bool;
+    /// The helper that finds an input's direct bin from the bits of a sum, which a
+    /// union of `F` with the unsigned integer of its width reads (`direct_bin64`,
+    /// `direct_bin32`; fixed point has no unrolled path).
+    const DIRECT_BIN: &'static str;
     /// The C literal of a constant.
     fn c_literal(v: Self::T) -> String;
 }
@@ -77,6 +81,7 @@ impl CArith for F64 {
     const HELPERS: &'static [prelude::Helper] = prelude::FLOAT;
     const SUFFIX: &'static str = "";
     const MATH_H: bool = true;
+    const DIRECT_BIN: &'static str = "direct_bin64";
     fn c_literal(v: f64) -> String {
         let inf = v.is_infinite().then_some(v > 0.0);
         float_literal(format!("{v:e}"), v.is_nan(), inf)
@@ -88,6 +93,7 @@ impl CArith for F32 {
     const HELPERS: &'static [prelude::Helper] = prelude::FLOAT;
     const SUFFIX: &'static str = "f";
     const MATH_H: bool = true;
+    const DIRECT_BIN: &'static str = "direct_bin32";
     fn c_literal(v: f32) -> String {
         let inf = v.is_infinite().then_some(v > 0.0);
         float_literal(format!("{v:e}f"), v.is_nan(), inf)
@@ -99,6 +105,7 @@ impl CArith for Fixed {
     const HELPERS: &'static [prelude::Helper] = prelude::FIXED;
     const SUFFIX: &'static str = "";
     const MATH_H: bool = false;
+    const DIRECT_BIN: &'static str = "";
     fn c_literal(v: i32) -> String {
         if v == i32::MIN {
             "INT32_MIN".to_string()

@@ -365,14 +365,21 @@ impl<A: CArith> Emitter<'_, A> {
         format!("rt_{helper}")
     }
 
+    /// `<p>_evaluate`. With a per-cell path, the general path is a function of its own,
+    /// `evaluate_general`, which `<p>_evaluate` calls for the inputs the per-cell path does
+    /// not answer for: the compilers then keep the general path's frame (its membership
+    /// arrays and spills) off the per-cell path's entry and inline the per-cell path into
+    /// `<p>_evaluate` (gcc 12 `-O2`, the paper's system, random points: 32.4 → 28.2 ns per
+    /// evaluation; BENCHMARKS.md).
     fn evaluate(&mut self, io: &Io, api: &Api, one: A::T) {
         let p = self.plan;
         let upper = api.prefix.to_uppercase();
         let num = interface_type::<A>(io);
+        let signature = format!("{num} output[{upper}_N_OUTPUTS]");
         let mut o = String::new();
         let _ = writeln!(
             o,
-            "void {}_evaluate(const {num} input[{upper}_N_INPUTS], {num} output[{upper}_N_OUTPUTS]) {{",
+            "void {}_evaluate(const {num} input[{upper}_N_INPUTS], {signature}) {{",
             api.prefix
         );
         for (i, v) in p.inputs.iter().enumerate() {
@@ -390,12 +397,47 @@ impl<A: CArith> Emitter<'_, A> {
             };
             let _ = writeln!(o, "    const F x{i} = {x};");
         }
-        if let Some(c) = crate::rust::emit::per_cell::<A>(p, io) {
-            o.push_str(&match c.form {
-                CellForm::Tables => cells::dispatch(c),
-                CellForm::Unrolled => unrolled::dispatch(c),
-            });
-        }
+        let general = self.general(io, one);
+        let Some(c) = crate::rust::emit::per_cell::<A>(p, io) else {
+            o.push_str(&general);
+            let _ = writeln!(o, "}}");
+            self.out.push_str(&o);
+            return;
+        };
+        o.push_str(&match c.form {
+            CellForm::Tables => cells::dispatch(c),
+            CellForm::Unrolled => unrolled::dispatch(c),
+        });
+        let xs: Vec<String> = (0..p.inputs.len()).map(|i| format!("x{i}")).collect();
+        let params: Vec<String> = xs.iter().map(|x| format!("const F {x}")).collect();
+        let _ = writeln!(o, "    evaluate_general({}, output);", xs.join(", "));
+        let _ = writeln!(o, "}}");
+        let _ = writeln!(
+            self.out,
+            "/* `{}_evaluate` for the inputs its per-cell path does not answer for: every",
+            api.prefix
+        );
+        let _ = writeln!(
+            self.out,
+            "   membership, rule and defuzzifier, out of line so that the per-cell path's entry"
+        );
+        let _ = writeln!(self.out, "   stays small. */");
+        let _ = writeln!(
+            self.out,
+            "static void evaluate_general({}, {signature}) {{",
+            params.join(", ")
+        );
+        self.out.push_str(&general);
+        let _ = writeln!(self.out, "}}");
+        let _ = writeln!(self.out);
+        self.out.push_str(&o);
+    }
+
+    /// The general path's body over the inputs `x{i}`: every membership, the rules and
+    /// each output's defuzzifier, written to `output`.
+    fn general(&mut self, io: &Io, one: A::T) -> String {
+        let p = self.plan;
+        let mut o = String::new();
         for (i, v) in p.inputs.iter().enumerate() {
             let _ = writeln!(
                 o,
@@ -464,8 +506,7 @@ impl<A: CArith> Emitter<'_, A> {
             };
             let _ = writeln!(o, "    output[{k}] = {y};");
         }
-        let _ = writeln!(o, "}}");
-        self.out.push_str(&o);
+        o
     }
 
     /// The rules, consecutive ones with one guard under one `if`, each quoted.

@@ -665,24 +665,72 @@ static unsigned rt_cell_of(F x, const F *breaks, unsigned n) {
 ",
     },
     Helper {
+        name: "grid_bin",
+        deps: &[],
+        code: "/* The bin of x (not NaN) in a uniform grid from lo with inv_h bins per unit:
+   floor((x - lo) * inv_h) within [0, last], non-decreasing in x (capped in the float
+   first, so the conversion is one truncation of a value in range). */
+static inline unsigned rt_grid_bin(F x, F lo, F inv_h, unsigned last) {
+    const F top = (F)last;
+    F t = (x - lo) * inv_h;
+    t = t > 0.0@ ? t : 0.0@;
+    t = t < top ? t : top;
+    return (unsigned)t;
+}
+",
+    },
+    Helper {
         name: "wide_cell",
-        deps: &["cell_of"],
+        deps: &["cell_of", "grid_bin"],
         code: "/* The wide number of x's cell (x not NaN; the unrolled path's dispatch): the entry
-   of x's bin, floor((x - lo) * inv_h) within [0, bins - 1] (non-decreasing in x), which
-   the generator proved is the number of every input of the bin, or, in a bin that holds a
-   break (entry 255), numbers[] of the cell rt_cell_of finds among the n breaks
+   of x's bin, rt_grid_bin within [0, nbins - 1], which the generator proved is the
+   number of every input of the bin, or, in a bin that holds a break (entry 255),
+   numbers[] of the cell rt_cell_of finds among the n breaks
    (rust/plan/unrolled/grid.rs). */
 static inline unsigned rt_wide_cell(F x, const F *breaks, unsigned n, F lo, F inv_h,
                                     const unsigned char *bins, unsigned nbins,
                                     const unsigned char *numbers) {
-    const F top = (F)(nbins - 1u);
-    F t = (x - lo) * inv_h;
-    unsigned q;
-    t = t > 0.0@ ? t : 0.0@;
-    t = t < top ? t : top;
-    q = bins[(unsigned)t];
+    const unsigned q = bins[rt_grid_bin(x, lo, inv_h, nbins - 1u)];
     return q != 255u ? q : numbers[rt_cell_of(x, breaks, n)];
 }
+",
+    },
+    Helper {
+        name: "direct_bin64",
+        deps: &[],
+        code: "/* The direct bin of x (the unrolled dispatch's first key; double): (x - origin) *
+   inv_h rounded to an integer by the addition of 1.5 * 2^52, read from the sum's low bits
+   through a union (C99 6.5.2.3) and masked to the table (mask + 1 entries, a power of
+   two). Exact while |(x - origin) * inv_h| < 2^51; beyond, and for an infinite or NaN x,
+   some entry, which rt_in_bin refuses unless x lies in that entry's cell
+   (rust/plan/unrolled/direct.rs). */
+static unsigned rt_direct_bin64(F x, F origin, F inv_h, unsigned mask) {
+    union { F f; uint64_t u; } y;
+    y.f = (x - origin) * inv_h + 6755399441055744.0;
+    return (unsigned)(y.u & mask);
+}
+",
+    },
+    Helper {
+        name: "direct_bin32",
+        deps: &[],
+        code: "/* rt_direct_bin64 for float: rounded by the addition of 1.5 * 2^23, exact while
+   |(x - origin) * inv_h| < 2^22. */
+static unsigned rt_direct_bin32(F x, F origin, F inv_h, unsigned mask) {
+    union { F f; uint32_t u; } y;
+    y.f = (x - origin) * inv_h + 12582912.0f;
+    return (unsigned)(y.u & mask);
+}
+",
+    },
+    Helper {
+        name: "in_bin",
+        deps: &[],
+        code: "/* Whether x lies strictly inside edges, the open interval of the cell a direct bin
+   names (0 for NaN, and for an empty interval): the unrolled dispatch's check that the
+   bin's cell is x's, so that the pair of bins is the arm's key
+   (rust/plan/unrolled/direct.rs). */
+static int rt_in_bin(F x, const F edges[2]) { return edges[0] < x && x < edges[1]; }
 ",
     },
     Helper {

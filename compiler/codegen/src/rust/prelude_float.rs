@@ -1108,13 +1108,13 @@ pub fn cell_of(x: F, breaks: &[F]) -> usize {
 /// precondition of [`wide_cell`]); the generator computes every break's bin with it.
 #[inline(always)]
 pub fn grid_bin(x: F, lo: F, inv_h: F, last: usize) -> usize {
-    let t = (x - lo) * inv_h;
-    // Capped in the float first, so the conversion is one truncation: the same function
-    // as flooring and capping the integer (`t` is not NaN: `x` is not, `lo` and `inv_h`
-    // are finite).
-    let top = last as F;
-    let t = if t > 0.0 { t } else { 0.0 };
-    (if t < top { t } else { top }) as u32 as usize
+    // The saturating conversion floors a non-negative value and takes a negative one
+    // (or NaN, which `x` is not) to 0, and the cap is on the integer, so the chain from
+    // `x` to the bin is a subtraction, a multiplication, the conversion's clamps and a
+    // conditional move: the dispatch's chain to the arm's jump. (Capping in the float
+    // instead made LLVM select the cap by a packed compare and a mask move, several
+    // cycles longer on that chain; BENCHMARKS.md.)
+    (((x - lo) * inv_h) as u32 as usize).min(last)
 }
 
 /// The wide number of `x`'s cell (`x` not NaN; the unrolled path's dispatch): the entry
@@ -1127,6 +1127,28 @@ pub fn wide_cell(x: F, breaks: &[F], lo: F, inv_h: F, bins: &[u8], numbers: &[u8
         Some(&q) if q != u8::MAX => usize::from(q),
         _ => usize::from(numbers.get(cell_of(x, breaks)).copied().unwrap_or(u8::MAX)),
     }
+}
+
+/// The direct bin of `x` (the unrolled dispatch's first key): `(x - origin) * inv_h`
+/// rounded to an integer by the addition of `1.5 · 2^(p - 1)` (`p` the significand's
+/// bits), read from the sum's low bits and masked to the table (`mask + 1` entries, a
+/// power of two). Exact while `|(x - origin) * inv_h| < 2^(p - 2)`; beyond, and for an
+/// infinite or NaN `x`, some entry, which [`in_bin`] refuses unless `x` lies in that
+/// entry's cell (module rust/plan/unrolled/direct.rs). No caps, no conversion: the
+/// shortest chain from the input to the arm's jump.
+#[inline(always)]
+pub fn direct_bin(x: F, origin: F, inv_h: F, mask: usize) -> usize {
+    let round: F = 1.5 * (1u64 << (F::MANTISSA_DIGITS - 1)) as F;
+    (((x - origin) * inv_h + round).to_bits() as usize) & mask
+}
+
+/// Whether `x` lies strictly inside `edges[k]`, the open interval of the cell that direct
+/// bin `k` names (false for NaN, and for an empty interval): the unrolled dispatch's check
+/// that the bin's cell is `x`'s, so that the pair of bins is the arm's key (module
+/// rust/plan/unrolled/direct.rs).
+#[inline(always)]
+pub fn in_bin(x: F, edges: &[[F; 2]], k: usize) -> bool {
+    edges.get(k).is_some_and(|e| e[0] < x && x < e[1])
 }
 
 /// The smaller of two numbers that are not NaN (`a < b ? a : b`): [`t_min`]'s value

@@ -17,7 +17,7 @@ pub fn dispatch<T>(cells: &CellPlan<T>) -> String {
     let [a, b] = [cells.axes[0].input, cells.axes[1].input];
     format!(
         "    /* The per-cell path; a NaN input (whose NaN memberships the minimum ignores)\n       \
-         takes the general path below. */\n    \
+         takes the general path, evaluate_general. */\n    \
          if (!(x{a} != x{a} || x{b} != x{b})) {{\n        \
          evaluate_cells(x{a}, x{b}, output);\n        return;\n    }}\n"
     )

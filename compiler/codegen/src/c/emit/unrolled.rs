@@ -12,10 +12,11 @@ use crate::rust::emit::cells::piece_exprs;
 use crate::rust::plan::Method;
 use crate::rust::plan::cells::CellPlan;
 use crate::rust::plan::unrolled::arm::{self, Syntax, Value};
-use crate::rust::plan::unrolled::grid::Grid;
+use crate::rust::plan::unrolled::direct::DirectBins;
+use crate::rust::plan::unrolled::dispatch::Dispatch;
 use crate::rust::plan::unrolled::shared::{shared_output, shared_outputs};
 use crate::rust::plan::unrolled::{
-    UnrolledPair, WideNumbers, pair_comment, shared_bodies, unrolled_pairs, unrolled_size,
+    UnrolledPair, pair_comment, shared_bodies, unrolled_pairs, unrolled_size,
 };
 
 /// The lines at the top of `<p>_evaluate` (after the inputs `x{i}`) that hand inputs
@@ -24,8 +25,8 @@ pub fn dispatch<T>(cells: &CellPlan<T>) -> String {
     let [a, b] = [cells.axes[0].input, cells.axes[1].input];
     format!(
         "    /* The unrolled per-cell path for a pair of wide cells; a NaN input (whose NaN\n       \
-         memberships the minimum ignores) or a cell around a vertex takes the general path\n       \
-         below. */\n    \
+         memberships the minimum ignores) or a cell around a vertex takes the general path,\n       \
+         evaluate_general. */\n    \
          if (!(x{a} != x{a} || x{b} != x{b}) && evaluate_pairs(x{a}, x{b}, output)) {{\n        \
          return;\n    }}\n"
     )
@@ -41,55 +42,10 @@ impl<A: CArith> Emitter<'_, A> {
         self.cell_breaks(cells);
         self.lane_tables();
         let [a, b] = [cells.axes[0].input, cells.axes[1].input];
-        let (n0, n1) = (cells.axes[0].breaks.len(), cells.axes[1].breaks.len());
-        let numbers =
-            WideNumbers::of(cells).expect("`--unroll` refuses axes with too many wide cells");
-        let grids: Vec<Option<Grid<A::T>>> = cells
-            .axes
-            .iter()
-            .zip(&numbers.cells)
-            .map(|(axis, w)| Grid::build::<A>(&axis.breaks, w))
-            .collect();
-        let mut find = Vec::new();
-        for (k, (grid, (i, n))) in grids.iter().zip([(a, n0), (b, n1)]).enumerate() {
-            find.push(match grid {
-                Some(g) => format!(
-                    "{}(x{i}, B{k}, {n}u, {}, {}, G{k}, {}u, W{k})",
-                    self.call("wide_cell"),
-                    Self::lit(g.lo),
-                    Self::lit(g.inv_h),
-                    g.bins.len(),
-                ),
-                None => format!("(unsigned)W{k}[{}(x{i}, B{k}, {n}u)]", self.call("cell_of")),
-            });
-        }
-        for (k, w) in numbers.cells.iter().enumerate() {
-            let name = plan.inputs[cells.axes[k].input].name.replace("*/", "* /");
-            let list: Vec<String> = w.iter().map(|q| format!("{q}u")).collect();
-            let _ = writeln!(
-                self.consts,
-                "/* Per cell of `{name}`, its wide number: its rank among the {} wide cells, or {0}. */",
-                numbers.wide[k]
-            );
-            let _ = writeln!(
-                self.consts,
-                "static const unsigned char W{k}[{}] = {{{}}};",
-                list.len(),
-                list.join(", ")
-            );
-            let Some(g) = &grids[k] else { continue };
-            let bins: Vec<String> = g.bins.iter().map(|q| format!("{q}u")).collect();
-            let _ = writeln!(
-                self.consts,
-                "/* Per bin of `{name}`'s uniform grid, the wide number of its inputs' cell, or 255 where a break lies. */"
-            );
-            let _ = writeln!(
-                self.consts,
-                "static const unsigned char G{k}[{}] = {{{}}};",
-                bins.len(),
-                bins.join(", ")
-            );
-        }
+        let dispatch =
+            Dispatch::of::<A>(cells).expect("`--unroll` refuses axes with too many wide cells");
+        self.dispatch_tables(cells, &dispatch);
+        let key = self.key(cells, &dispatch, [a, b]);
         let bodies: Vec<String> = pairs.iter().map(|p| self.case(cells, p)).collect();
         let mut body = String::new();
         for group in shared_bodies(&bodies) {
@@ -98,7 +54,8 @@ impl<A: CArith> Emitter<'_, A> {
             }
             let keys: Vec<String> = group
                 .iter()
-                .map(|&i| format!("case {}u:", pairs[i].key))
+                .flat_map(|&i| dispatch.keys(&pairs[i]))
+                .map(|k| format!("case {k}u:"))
                 .collect();
             let _ = writeln!(body, "    {} {{", keys.join(" "));
             body.push_str(&bodies[group[0]]);
@@ -125,13 +82,8 @@ impl<A: CArith> Emitter<'_, A> {
             "   general path's operations on them, so the same bits; returns 1 when it wrote y. */"
         );
         let _ = writeln!(o, "static int evaluate_pairs(F x{a}, F x{b}, F y[{m}]) {{");
-        let _ = writeln!(
-            o,
-            "    switch ({} * {}u + {}) {{",
-            find[0],
-            numbers.wide[1] + 1,
-            find[1]
-        );
+        o.push_str(&key);
+        let _ = writeln!(o, "    switch (p) {{");
         o.push_str(&body);
         let _ = writeln!(o, "    default: return 0;");
         let _ = writeln!(o, "    }}");
@@ -143,12 +95,117 @@ impl<A: CArith> Emitter<'_, A> {
             .iter()
             .map(|a| a.breaks.len() * size)
             .sum::<usize>()
-            + grids.iter().flatten().map(Grid::bytes).sum::<usize>()
-            + numbers.cells.iter().map(Vec::len).sum::<usize>();
+            + dispatch.bytes(size);
         self.footprint.const_bytes += bytes;
         self.footprint.plan_bytes = bytes;
         self.footprint.unrolled = Some(unrolled_size(cells, &pairs));
         self.footprint.stack_bytes = self.footprint.stack_bytes.max(3 * size);
+    }
+
+    /// The lines of `evaluate_pairs` that compute `p`, the key of the inputs' arm
+    /// ([`Dispatch`]), from the inputs `x{a}` and `x{b}` of the two axes.
+    fn key(
+        &mut self,
+        cells: &CellPlan<A::T>,
+        dispatch: &Dispatch<A::T>,
+        [a, b]: [usize; 2],
+    ) -> String {
+        let numbers = &dispatch.numbers;
+        let mut find = Vec::new();
+        for (k, (grid, i)) in dispatch.grids.iter().zip([a, b]).enumerate() {
+            let n = cells.axes[k].breaks.len();
+            find.push(match grid {
+                Some(g) => format!(
+                    "{}(x{i}, B{k}, {n}u, {}, {}, G{k}, {}u, W{k})",
+                    self.call("wide_cell"),
+                    Self::lit(g.lo),
+                    Self::lit(g.inv_h),
+                    g.bins.len(),
+                ),
+                None => format!("(unsigned)W{k}[{}(x{i}, B{k}, {n}u)]", self.call("cell_of")),
+            });
+        }
+        let wide = format!("{} * {}u + {}", find[0], numbers.wide[1] + 1, find[1]);
+        let Some([d0, d1]) = &dispatch.direct else {
+            return format!("    const unsigned p = {wide};\n");
+        };
+        let direct_bin = self.call(A::DIRECT_BIN);
+        let in_bin = self.call("in_bin");
+        let bin = |d: &DirectBins<A::T>, i: usize| {
+            format!(
+                "{direct_bin}(x{i}, {}, {}, {}u)",
+                Self::lit(d.origin),
+                Self::lit(d.inv_h),
+                d.bins.len() - 1
+            )
+        };
+        format!(
+            "    /* The pair of direct bins when both inputs lie in the cells their bins name\n       \
+             (nearly always), else the pair of the cells' wide numbers, past the bins' keys. */\n    \
+             const unsigned k0 = {}, k1 = {};\n    \
+             unsigned p;\n    \
+             if ({in_bin}(x{a}, E0[k0]) && {in_bin}(x{b}, E1[k1])) {{\n        \
+             p = k0 << {}u | k1;\n    \
+             }} else {{\n        \
+             p = {}u + {wide};\n    \
+             }}\n",
+            bin(d0, a),
+            bin(d1, b),
+            d1.bins.len().trailing_zeros(),
+            dispatch.wide_offset(),
+        )
+    }
+
+    /// The dispatch's tables, into the consts: per axis its cells' wide numbers, its fine
+    /// grid and its direct bins' edges.
+    fn dispatch_tables(&mut self, cells: &CellPlan<A::T>, dispatch: &Dispatch<A::T>) {
+        let plan = self.plan;
+        let numbers = &dispatch.numbers;
+        for (k, w) in numbers.cells.iter().enumerate() {
+            let name = plan.inputs[cells.axes[k].input].name.replace("*/", "* /");
+            let list: Vec<String> = w.iter().map(|q| format!("{q}u")).collect();
+            let _ = writeln!(
+                self.consts,
+                "/* Per cell of `{name}`, its wide number: its rank among the {} wide cells, or {0}. */",
+                numbers.wide[k]
+            );
+            let _ = writeln!(
+                self.consts,
+                "static const unsigned char W{k}[{}] = {{{}}};",
+                list.len(),
+                list.join(", ")
+            );
+            if let Some(g) = &dispatch.grids[k] {
+                let bins: Vec<String> = g.bins.iter().map(|q| format!("{q}u")).collect();
+                let _ = writeln!(
+                    self.consts,
+                    "/* Per bin of `{name}`'s uniform grid, the wide number of its inputs' cell, or 255 where a break lies. */"
+                );
+                let _ = writeln!(
+                    self.consts,
+                    "static const unsigned char G{k}[{}] = {{{}}};",
+                    bins.len(),
+                    bins.join(", ")
+                );
+            }
+            if let Some(d) = dispatch.direct.as_ref().map(|d| &d[k]) {
+                let edges: Vec<String> = d
+                    .bins
+                    .iter()
+                    .map(|e| format!("{{{}, {}}}", Self::lit(e.lower), Self::lit(e.upper)))
+                    .collect();
+                let _ = writeln!(
+                    self.consts,
+                    "/* Per direct bin of `{name}`, the open interval of the cell it names (empty where it names none). */"
+                );
+                let _ = writeln!(
+                    self.consts,
+                    "static const F E{k}[{}][2] = {{{}}};",
+                    edges.len(),
+                    edges.join(", ")
+                );
+            }
+        }
     }
 
     /// The shared exact-centroid outputs the arms of `pairs` call

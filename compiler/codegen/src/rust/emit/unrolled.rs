@@ -11,10 +11,11 @@ use super::{Footprint, lit, membership};
 use crate::rust::arith::Arith;
 use crate::rust::plan::cells::CellPlan;
 use crate::rust::plan::unrolled::arm::{self, Syntax, Value};
-use crate::rust::plan::unrolled::grid::Grid;
+use crate::rust::plan::unrolled::direct::DirectBins;
+use crate::rust::plan::unrolled::dispatch::Dispatch;
 use crate::rust::plan::unrolled::shared::{shared_output, shared_outputs};
 use crate::rust::plan::unrolled::{
-    UnrolledPair, WideNumbers, pair_comment, shared_bodies, unrolled_pairs, unrolled_size,
+    UnrolledPair, pair_comment, shared_bodies, unrolled_pairs, unrolled_size,
 };
 use crate::rust::plan::{Method, Plan};
 
@@ -63,14 +64,52 @@ pub fn module<A: Arith>(
         o,
         "fn evaluate_pairs(x{a}: F, x{b}: F) -> Option<[F; {m}]> {{"
     );
-    let numbers = WideNumbers::of(cells).expect("`--unroll` refuses axes with too many wide cells");
-    let grids: Vec<Option<Grid<A::T>>> = cells
+    let dispatch =
+        Dispatch::of::<A>(cells).expect("`--unroll` refuses axes with too many wide cells");
+    o.push_str(&key::<A>(&dispatch, [a, b]));
+    let _ = writeln!(o, "    Some(match p {{");
+    let bodies: Vec<String> = pairs.iter().map(|p| arm::<A>(plan, cells, p)).collect();
+    for group in shared_bodies(&bodies) {
+        for &i in &group {
+            let _ = writeln!(o, "        // {}", pair_comment(cells, &pairs[i]));
+        }
+        let keys: Vec<String> = group
+            .iter()
+            .flat_map(|&i| dispatch.keys(&pairs[i]))
+            .map(|k| k.to_string())
+            .collect();
+        let _ = writeln!(o, "        {} => {{", keys.join(" | "));
+        o.push_str(&bodies[group[0]]);
+        let _ = writeln!(o, "        }}");
+    }
+    let _ = writeln!(o, "        _ => return None,");
+    let _ = writeln!(o, "    }})");
+    let _ = writeln!(o, "}}");
+    let _ = writeln!(o);
+    shared::<A>(&mut o, plan, &pairs);
+    breaks::<A>(&mut o, plan, cells);
+    tables::<A>(&mut o, plan, cells, &dispatch);
+    let _ = writeln!(o);
+    o.push_str(&sampled::tables::<A>(plan, size, footprint));
+    let bytes: usize = cells
         .axes
         .iter()
-        .zip(&numbers.cells)
-        .map(|(axis, w)| Grid::build::<A>(&axis.breaks, w))
-        .collect();
-    let find: Vec<String> = grids
+        .map(|a| a.breaks.len() * size)
+        .sum::<usize>()
+        + dispatch.bytes(size);
+    footprint.const_bytes += bytes;
+    footprint.plan_bytes = bytes;
+    footprint.unrolled = Some(unrolled_size(cells, &pairs));
+    footprint.stack_bytes = footprint.stack_bytes.max(3 * size);
+    o
+}
+
+/// The lines of `evaluate_pairs` that compute `p`, the key of the inputs' arm
+/// ([`Dispatch`]), from the inputs `x{a}` and `x{b}` of the two axes.
+fn key<A: Arith>(dispatch: &Dispatch<A::T>, [a, b]: [usize; 2]) -> String {
+    let numbers = &dispatch.numbers;
+    let find: Vec<String> = dispatch
+        .grids
         .iter()
         .zip([a, b])
         .enumerate()
@@ -83,30 +122,43 @@ pub fn module<A: Arith>(
             None => format!("usize::from(W{k}[rt::cell_of(x{i}, &B{k})])"),
         })
         .collect();
-    let _ = writeln!(
-        o,
-        "    let p = {} * {} + {};",
-        find[0],
-        numbers.wide[1] + 1,
-        find[1]
-    );
-    let _ = writeln!(o, "    Some(match p {{");
-    let bodies: Vec<String> = pairs.iter().map(|p| arm::<A>(plan, cells, p)).collect();
-    for group in shared_bodies(&bodies) {
-        for &i in &group {
-            let _ = writeln!(o, "        // {}", pair_comment(cells, &pairs[i]));
-        }
-        let keys: Vec<String> = group.iter().map(|&i| pairs[i].key.to_string()).collect();
-        let _ = writeln!(o, "        {} => {{", keys.join(" | "));
-        o.push_str(&bodies[group[0]]);
-        let _ = writeln!(o, "        }}");
-    }
-    let _ = writeln!(o, "        _ => return None,");
-    let _ = writeln!(o, "    }})");
-    let _ = writeln!(o, "}}");
-    let _ = writeln!(o);
-    shared::<A>(&mut o, plan, &pairs);
-    breaks::<A>(&mut o, plan, cells);
+    let wide = format!("{} * {} + {}", find[0], numbers.wide[1] + 1, find[1]);
+    let Some([d0, d1]) = &dispatch.direct else {
+        return format!("    let p = {wide};\n");
+    };
+    let bin = |d: &DirectBins<A::T>, i: usize| {
+        format!(
+            "rt::direct_bin(x{i}, {}, {}, {})",
+            lit::<A>(d.origin),
+            lit::<A>(d.inv_h),
+            d.bins.len() - 1
+        )
+    };
+    format!(
+        "    // The pair of direct bins when both inputs lie in the cells their bins name\n    \
+         // (nearly always), else the pair of the cells' wide numbers, past the bins' keys.\n    \
+         let (k0, k1) = ({}, {});\n    \
+         let p = if rt::in_bin(x{a}, &E0, k0) && rt::in_bin(x{b}, &E1, k1) {{\n        \
+         k0 << {} | k1\n    \
+         }} else {{\n        \
+         {} + {wide}\n    \
+         }};\n",
+        bin(d0, a),
+        bin(d1, b),
+        d1.bins.len().trailing_zeros(),
+        dispatch.wide_offset(),
+    )
+}
+
+/// The dispatch's tables: per axis its cells' wide numbers, its fine grid and its direct
+/// bins' edges.
+fn tables<A: Arith>(
+    o: &mut String,
+    plan: &Plan<A::T>,
+    cells: &CellPlan<A::T>,
+    dispatch: &Dispatch<A::T>,
+) {
+    let numbers = &dispatch.numbers;
     for (k, w) in numbers.cells.iter().enumerate() {
         let name = &plan.inputs[cells.axes[k].input].name;
         let list: Vec<String> = w.iter().map(u8::to_string).collect();
@@ -121,33 +173,37 @@ pub fn module<A: Arith>(
             list.len(),
             list.join(", ")
         );
-        let Some(g) = &grids[k] else { continue };
-        let bins: Vec<String> = g.bins.iter().map(u8::to_string).collect();
-        let _ = writeln!(
-            o,
-            "/// Per bin of `{name}`'s uniform grid, the wide number of its inputs' cell, or 255 where a break lies."
-        );
-        let _ = writeln!(
-            o,
-            "const G{k}: [u8; {}] = [{}];",
-            bins.len(),
-            bins.join(", ")
-        );
+        if let Some(g) = &dispatch.grids[k] {
+            let bins: Vec<String> = g.bins.iter().map(u8::to_string).collect();
+            let _ = writeln!(
+                o,
+                "/// Per bin of `{name}`'s uniform grid, the wide number of its inputs' cell, or 255 where a break lies."
+            );
+            let _ = writeln!(
+                o,
+                "const G{k}: [u8; {}] = [{}];",
+                bins.len(),
+                bins.join(", ")
+            );
+        }
+        if let Some(d) = dispatch.direct.as_ref().map(|d| &d[k]) {
+            let edges: Vec<String> = d
+                .bins
+                .iter()
+                .map(|e| format!("[{}, {}]", lit::<A>(e.lower), lit::<A>(e.upper)))
+                .collect();
+            let _ = writeln!(
+                o,
+                "/// Per direct bin of `{name}`, the open interval of the cell it names (empty where it names none)."
+            );
+            let _ = writeln!(
+                o,
+                "const E{k}: [[F; 2]; {}] = [{}];",
+                edges.len(),
+                edges.join(", ")
+            );
+        }
     }
-    let _ = writeln!(o);
-    o.push_str(&sampled::tables::<A>(plan, size, footprint));
-    let bytes: usize = cells
-        .axes
-        .iter()
-        .map(|a| a.breaks.len() * size)
-        .sum::<usize>()
-        + grids.iter().flatten().map(Grid::bytes).sum::<usize>()
-        + numbers.cells.iter().map(Vec::len).sum::<usize>();
-    footprint.const_bytes += bytes;
-    footprint.plan_bytes = bytes;
-    footprint.unrolled = Some(unrolled_size(cells, &pairs));
-    footprint.stack_bytes = footprint.stack_bytes.max(3 * size);
-    o
 }
 
 /// The Rust spelling of an arm's literals and helpers.

@@ -14,12 +14,15 @@
 //! module's general path, so no firing table is stored.
 //!
 //! The arm's values after its memberships come from [`arm`] (its conjunctions, slot
-//! degrees and slot sums, in the plain forms its operands allow). The dispatch is dense:
-//! each input's cell has a *wide number* ([`WideNumbers`]: its rank among the axis's wide
-//! cells, or the count of wide cells for any other cell), found by one load from a
-//! uniform [`grid`] of bins that hold no break (a binary search in the few that do), and
-//! the arm's key is `w0 * (wide1 + 1) + w1`, so that `match` and `switch` jump through one
-//! table with a short chain of operations from the inputs to the jump.
+//! degrees and slot sums, in the plain forms its operands allow). The dispatch is dense
+//! ([`dispatch`]): for nearly every input the key is the pair of coarse [`direct`] bins
+//! the inputs fall in, once two comparisons per input confirm that each lies in the
+//! cell its bin names; otherwise each input's cell has a *wide number* ([`WideNumbers`]:
+//! its rank among the axis's wide cells, or the count of wide cells for any other cell),
+//! found by one load from a fine uniform [`grid`] of bins that hold no break (a binary
+//! search in the few that do), and the key is `w0 * (wide1 + 1) + w1` past the direct
+//! keys. So `match` and `switch` jump through one table, with a short chain of
+//! operations from the inputs to the jump.
 //!
 //! Same bits as the general path: the operations are the tabled per-cell path's
 //! ([`super::cells`]) on the same operands; a slot that cannot fire in the pair has degree
@@ -27,6 +30,8 @@
 //! previous degree, which the code does explicitly at every gap between the pair's slots.
 
 pub mod arm;
+pub mod direct;
+pub mod dispatch;
 pub mod grid;
 pub mod shared;
 
