@@ -39,144 +39,186 @@ impl Api {
         let upper = prefix.to_uppercase();
         let num = interface_type::<A>(&p.io);
         let (n, m) = (system.inputs.len(), system.outputs.len());
-        let mut h = String::new();
-        let _ = writeln!(h, "#ifndef {upper}_H");
-        let _ = writeln!(h, "#define {upper}_H");
-        let _ = writeln!(h);
-        let _ = writeln!(h, "#include <stdint.h>");
-        let _ = writeln!(h);
-        let _ = writeln!(h, "#ifdef __cplusplus");
-        let _ = writeln!(h, "extern \"C\" {{");
-        let _ = writeln!(h, "#endif");
-        let _ = writeln!(h);
-        let _ = writeln!(h, "/* {} */", number_doc(&p.io, num));
-        let _ = writeln!(h, "#define {upper}_N_INPUTS {n}");
-        let _ = writeln!(h, "#define {upper}_N_OUTPUTS {m}");
-        let _ = writeln!(h);
-        let _ = writeln!(h, "/* Input names, in the order evaluate reads them. */");
-        let _ = writeln!(
-            h,
-            "extern const char *const {prefix}_input_names[{upper}_N_INPUTS];"
-        );
-        let _ = writeln!(h, "/* Output names, in the order evaluate writes them. */");
-        let _ = writeln!(
-            h,
-            "extern const char *const {prefix}_output_names[{upper}_N_OUTPUTS];"
-        );
-        let _ = writeln!(h, "/* The ranges, in the interface type. */");
-        for (what, count) in [("input", "INPUTS"), ("output", "OUTPUTS")] {
-            for end in ["min", "max"] {
-                let _ = writeln!(
-                    h,
-                    "extern const {num} {prefix}_{what}_{end}[{upper}_N_{count}];"
-                );
-            }
-        }
-        let mut d = String::new();
-        let names = |v: Vec<&str>| {
-            v.iter()
-                .map(|s| format!("{s:?}"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        };
-        let _ = writeln!(
-            d,
-            "const char *const {prefix}_input_names[{upper}_N_INPUTS] = {{{}}};",
-            names(system.inputs.iter().map(|v| v.name.as_str()).collect())
-        );
-        let _ = writeln!(
-            d,
-            "const char *const {prefix}_output_names[{upper}_N_OUTPUTS] = {{{}}};",
-            names(system.outputs.iter().map(|v| v.name.as_str()).collect())
-        );
-        let inputs: Vec<(f64, f64)> = system.inputs.iter().map(|v| (v.min, v.max)).collect();
-        let outputs: Vec<(f64, f64)> = system.outputs.iter().map(|v| (v.min, v.max)).collect();
-        for (what, count, ranges, input) in [
-            ("input", "INPUTS", &inputs, true),
-            ("output", "OUTPUTS", &outputs, false),
-        ] {
-            for (end, pick) in [("min", 0), ("max", 1)] {
-                let values: Vec<String> = ranges
-                    .iter()
-                    .enumerate()
-                    .map(|(i, r)| {
-                        let real = if pick == 0 { r.0 } else { r.1 };
-                        interface_literal::<A>(&p.io, i, real, input)
-                    })
-                    .collect();
-                let _ = writeln!(
-                    d,
-                    "const {num} {prefix}_{what}_{end}[{upper}_N_{count}] = {{{}}};",
-                    values.join(", ")
-                );
-            }
-        }
+        let mut h = header_open(&upper, &p.io, num, n, m);
+        declare_tables(&mut h, prefix, &upper, num);
+        let mut d = define_tables::<A>(system, p, prefix, &upper, num);
         if let Io::Q15 { inputs, outputs } = &p.io {
-            let join = |v: &[i32]| v.iter().map(i32::to_string).collect::<Vec<_>>().join(", ");
-            let _ = writeln!(
-                h,
-                "/* Per variable, the exponent e of its q15 scale: real = q * 2^(e - 15). */"
-            );
-            let _ = writeln!(
-                h,
-                "extern const int {prefix}_input_exponent[{upper}_N_INPUTS];"
-            );
-            let _ = writeln!(
-                h,
-                "extern const int {prefix}_output_exponent[{upper}_N_OUTPUTS];"
-            );
-            let _ = writeln!(
-                d,
-                "const int {prefix}_input_exponent[{upper}_N_INPUTS] = {{{}}};",
-                join(inputs)
-            );
-            let _ = writeln!(
-                d,
-                "const int {prefix}_output_exponent[{upper}_N_OUTPUTS] = {{{}}};",
-                join(outputs)
-            );
+            exponents(&mut h, &mut d, prefix, &upper, inputs, outputs);
         }
         if !A::MATH_H {
             conversions(&mut h, &mut d, prefix, &upper, num, &p.io, n, m);
         }
-        let _ = writeln!(h);
-        let _ = writeln!(
-            h,
-            "/* Evaluates the fuzzy system: one value per input in input_names order, one per"
-        );
-        let _ = writeln!(
-            h,
-            "   output in output_names order. No allocation, no state, no recursion. */"
-        );
-        let _ = writeln!(
-            h,
-            "void {prefix}_evaluate(const {num} input[{upper}_N_INPUTS], {num} output[{upper}_N_OUTPUTS]);"
-        );
-        let _ = writeln!(h);
-        let _ = writeln!(h, "#ifdef __cplusplus");
-        let _ = writeln!(h, "}}");
-        let _ = writeln!(h, "#endif");
-        let _ = writeln!(h);
-        let _ = writeln!(h, "#endif /* {upper}_H */");
-        let mut pre = String::new();
-        let _ = writeln!(pre, "#include \"{prefix}.h\"");
-        if A::MATH_H {
-            let _ = writeln!(
-                pre,
-                "#include <math.h> /* NAN and INFINITY only, no libm call */"
-            );
-        }
-        let _ = writeln!(pre);
-        let _ = writeln!(pre, "/* The internal number type. */");
-        let _ = writeln!(pre, "typedef {} F;", A::C_TYPE);
-        let _ = writeln!(pre);
+        header_close(&mut h, prefix, &upper, num);
         Api {
             prefix: prefix.to_string(),
             header: h,
             definitions: d,
-            preamble: pre,
+            preamble: preamble::<A>(prefix),
         }
     }
+}
+
+/// The header's guard, include and variable counts.
+fn header_open(upper: &str, io: &Io, num: &str, n: usize, m: usize) -> String {
+    let mut h = String::new();
+    let _ = writeln!(h, "#ifndef {upper}_H");
+    let _ = writeln!(h, "#define {upper}_H");
+    let _ = writeln!(h);
+    let _ = writeln!(h, "#include <stdint.h>");
+    let _ = writeln!(h);
+    let _ = writeln!(h, "#ifdef __cplusplus");
+    let _ = writeln!(h, "extern \"C\" {{");
+    let _ = writeln!(h, "#endif");
+    let _ = writeln!(h);
+    let _ = writeln!(h, "/* {} */", number_doc(io, num));
+    let _ = writeln!(h, "#define {upper}_N_INPUTS {n}");
+    let _ = writeln!(h, "#define {upper}_N_OUTPUTS {m}");
+    let _ = writeln!(h);
+    h
+}
+
+/// The header's declarations of the name and range tables.
+fn declare_tables(h: &mut String, prefix: &str, upper: &str, num: &str) {
+    let _ = writeln!(h, "/* Input names, in the order evaluate reads them. */");
+    let _ = writeln!(
+        h,
+        "extern const char *const {prefix}_input_names[{upper}_N_INPUTS];"
+    );
+    let _ = writeln!(h, "/* Output names, in the order evaluate writes them. */");
+    let _ = writeln!(
+        h,
+        "extern const char *const {prefix}_output_names[{upper}_N_OUTPUTS];"
+    );
+    let _ = writeln!(h, "/* The ranges, in the interface type. */");
+    for (what, count) in [("input", "INPUTS"), ("output", "OUTPUTS")] {
+        for end in ["min", "max"] {
+            let _ = writeln!(
+                h,
+                "extern const {num} {prefix}_{what}_{end}[{upper}_N_{count}];"
+            );
+        }
+    }
+}
+
+/// The definitions of the name and range tables (the ranges in the interface type).
+fn define_tables<A: CArith>(
+    system: &FuzzySystem,
+    p: &Prepared,
+    prefix: &str,
+    upper: &str,
+    num: &str,
+) -> String {
+    let mut d = String::new();
+    let names = |v: Vec<&str>| {
+        v.iter()
+            .map(|s| format!("{s:?}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let _ = writeln!(
+        d,
+        "const char *const {prefix}_input_names[{upper}_N_INPUTS] = {{{}}};",
+        names(system.inputs.iter().map(|v| v.name.as_str()).collect())
+    );
+    let _ = writeln!(
+        d,
+        "const char *const {prefix}_output_names[{upper}_N_OUTPUTS] = {{{}}};",
+        names(system.outputs.iter().map(|v| v.name.as_str()).collect())
+    );
+    let inputs: Vec<[f64; 2]> = system.inputs.iter().map(|v| [v.min, v.max]).collect();
+    let outputs: Vec<[f64; 2]> = system.outputs.iter().map(|v| [v.min, v.max]).collect();
+    for (what, count, ranges, input) in [
+        ("input", "INPUTS", &inputs, true),
+        ("output", "OUTPUTS", &outputs, false),
+    ] {
+        for (end, pick) in [("min", 0), ("max", 1)] {
+            let values: Vec<String> = ranges
+                .iter()
+                .enumerate()
+                .map(|(i, r)| interface_literal::<A>(&p.io, i, r[pick], input))
+                .collect();
+            let _ = writeln!(
+                d,
+                "const {num} {prefix}_{what}_{end}[{upper}_N_{count}] = {{{}}};",
+                values.join(", ")
+            );
+        }
+    }
+    d
+}
+
+/// A q15 module's per-variable scale exponents, declared and defined.
+fn exponents(
+    h: &mut String,
+    d: &mut String,
+    prefix: &str,
+    upper: &str,
+    inputs: &[i32],
+    outputs: &[i32],
+) {
+    let join = |v: &[i32]| v.iter().map(i32::to_string).collect::<Vec<_>>().join(", ");
+    let _ = writeln!(
+        h,
+        "/* Per variable, the exponent e of its q15 scale: real = q * 2^(e - 15). */"
+    );
+    let _ = writeln!(
+        h,
+        "extern const int {prefix}_input_exponent[{upper}_N_INPUTS];"
+    );
+    let _ = writeln!(
+        h,
+        "extern const int {prefix}_output_exponent[{upper}_N_OUTPUTS];"
+    );
+    let _ = writeln!(
+        d,
+        "const int {prefix}_input_exponent[{upper}_N_INPUTS] = {{{}}};",
+        join(inputs)
+    );
+    let _ = writeln!(
+        d,
+        "const int {prefix}_output_exponent[{upper}_N_OUTPUTS] = {{{}}};",
+        join(outputs)
+    );
+}
+
+/// The header's `evaluate` declaration and closing lines.
+fn header_close(h: &mut String, prefix: &str, upper: &str, num: &str) {
+    let _ = writeln!(h);
+    let _ = writeln!(
+        h,
+        "/* Evaluates the fuzzy system: one value per input in input_names order, one per"
+    );
+    let _ = writeln!(
+        h,
+        "   output in output_names order. No allocation, no state, no recursion. */"
+    );
+    let _ = writeln!(
+        h,
+        "void {prefix}_evaluate(const {num} input[{upper}_N_INPUTS], {num} output[{upper}_N_OUTPUTS]);"
+    );
+    let _ = writeln!(h);
+    let _ = writeln!(h, "#ifdef __cplusplus");
+    let _ = writeln!(h, "}}");
+    let _ = writeln!(h, "#endif");
+    let _ = writeln!(h);
+    let _ = writeln!(h, "#endif /* {upper}_H */");
+}
+
+/// The `.c`'s include of its header, `<math.h>` where the type needs it, and `F`.
+fn preamble<A: CArith>(prefix: &str) -> String {
+    let mut pre = String::new();
+    let _ = writeln!(pre, "#include \"{prefix}.h\"");
+    if A::MATH_H {
+        let _ = writeln!(
+            pre,
+            "#include <math.h> /* NAN and INFINITY only, no libm call */"
+        );
+    }
+    let _ = writeln!(pre);
+    let _ = writeln!(pre, "/* The internal number type. */");
+    let _ = writeln!(pre, "typedef {} F;", A::C_TYPE);
+    let _ = writeln!(pre);
+    pre
 }
 
 fn number_doc(io: &Io, num: &str) -> String {
