@@ -102,9 +102,16 @@ pub fn evaluate<A: Arith>(plan: &TablePlan<A::T>, x: &[A::T]) -> Vec<A::T> {
 
 /// Emits the module body of a table plan.
 pub fn module<A: Arith>(plan: &TablePlan<A::T>, io: &Io) -> (String, Footprint) {
-    let (n, m) = (plan.inputs.len(), plan.outputs.len());
-    let size = if A::TYPE == "f64" { 8 } else { 4 };
     let mut o = String::new();
+    interface::<A>(&mut o, plan, io);
+    evaluate_code::<A>(&mut o, plan, io);
+    let footprint = tables::<A>(&mut o, plan);
+    (o, footprint)
+}
+
+/// The module's number types, names, input ranges and (q15) exponents and conversions.
+fn interface<A: Arith>(o: &mut String, plan: &TablePlan<A::T>, io: &Io) {
+    let (n, m) = (plan.inputs.len(), plan.outputs.len());
     let num = match io {
         Io::Direct => A::TYPE,
         Io::Q15 { .. } => "i16",
@@ -160,9 +167,15 @@ pub fn module<A: Arith>(plan: &TablePlan<A::T>, io: &Io) -> (String, Footprint) 
         "pub const INPUT_MAX: [Num; {n}] = [{}];",
         ends(|a| a.last())
     );
-    io.write_exponents(&mut o);
-    io.write_conversions::<A>(&mut o, n, m);
+    io.write_exponents(o);
+    io.write_conversions::<A>(o, n, m);
     let _ = writeln!(o);
+}
+
+/// The printed `evaluate`: each input's cell on its axis, then the interpolation of every
+/// output.
+fn evaluate_code<A: Arith>(o: &mut String, plan: &TablePlan<A::T>, io: &Io) {
+    let (n, m) = (plan.inputs.len(), plan.outputs.len());
     let _ = writeln!(
         o,
         "/// Evaluates the table: one value per input in `INPUTS` order, one per output in"
@@ -210,12 +223,18 @@ pub fn module<A: Arith>(plan: &TablePlan<A::T>, io: &Io) -> (String, Footprint) 
     let _ = writeln!(o, "    [{}]", results.join(", "));
     let _ = writeln!(o, "}}");
     let _ = writeln!(o);
+}
+
+/// The axes, strides and values; their bytes are the module's constant footprint.
+fn tables<A: Arith>(o: &mut String, plan: &TablePlan<A::T>) -> Footprint {
+    let n = plan.inputs.len();
+    let size = if A::TYPE == "f64" { 8 } else { 4 };
     let mut footprint = Footprint::default();
     for (i, a) in plan.axes.iter().enumerate() {
         footprint.const_bytes += size * a.len();
         let _ = writeln!(o, "/// `{}`: the breakpoints.", plan.inputs[i]);
         let _ = writeln!(o, "const AXIS{i}: [F; {}] = [", a.len());
-        body::<A>(&mut o, a);
+        body::<A>(o, a);
         let _ = writeln!(o, "];");
     }
     footprint.const_bytes += size * plan.values.len();
@@ -227,10 +246,10 @@ pub fn module<A: Arith>(plan: &TablePlan<A::T>, io: &Io) -> (String, Footprint) 
         "/// The values: nodes row-major (input 0 slowest), outputs adjacent."
     );
     let _ = writeln!(o, "const VALUES: [F; {}] = [", plan.values.len());
-    body::<A>(&mut o, &plan.values);
+    body::<A>(o, &plan.values);
     let _ = writeln!(o, "];");
     let _ = writeln!(o);
-    (o, footprint)
+    footprint
 }
 
 fn body<A: Arith>(o: &mut String, values: &[A::T]) {
