@@ -143,11 +143,12 @@ pub(crate) fn piece_exprs(
         .collect()
 }
 
+/// `evaluate_cells`: the two cells' searches, their listed memberships, the pair's
+/// firings and the outputs.
 fn evaluate_cells<A: Arith>(o: &mut String, plan: &Plan<A::T>, cells: &CellPlan<A::T>) {
     let m = plan.outputs.len();
     let t = cells.terms;
     let [a, b] = [cells.axes[0].input, cells.axes[1].input];
-    let zero = lit::<A>(A::zero());
     let conjoin = match cells.conjunction {
         TNorm::AlgebraicProduct => "rt::t_prod",
         _ => "rt::t_min",
@@ -179,6 +180,17 @@ fn evaluate_cells<A: Arith>(o: &mut String, plan: &Plan<A::T>, cells: &CellPlan<
         o,
         "    let (mu0, mu1) = (listed0(c0, x{a}), listed1(c1, x{b}));"
     );
+    firings::<A>(o, cells, conjoin, m);
+    results::<A>(o, plan, t);
+    let _ = writeln!(o, "}}");
+    let _ = writeln!(o);
+}
+
+/// `evaluate_cells`' loop over the pair's listed firings: each raises its slot by its
+/// degree when it fires and marks the slot fired.
+fn firings<A: Arith>(o: &mut String, cells: &CellPlan<A::T>, conjoin: &str, m: usize) {
+    let t = cells.terms;
+    let zero = lit::<A>(A::zero());
     let _ = writeln!(o, "    let mut w: [[F; {t}]; {m}] = [[{zero}; {t}]; {m}];");
     let _ = writeln!(o, "    let mut fired: [u64; {m}] = [0; {m}];");
     let _ = writeln!(o, "    let p = c0 * {} + c1;", cells.axes[1].listed.len());
@@ -230,6 +242,11 @@ fn evaluate_cells<A: Arith>(o: &mut String, plan: &Plan<A::T>, cells: &CellPlan<
     let _ = writeln!(o, "            *bits |= u64::from(on) << (t & 63);");
     let _ = writeln!(o, "        }}");
     let _ = writeln!(o, "    }}");
+}
+
+/// `evaluate_cells`' outputs: each fired output's centroid (else its default), capped
+/// where the output clamps, as `[y0, y1, …]`.
+fn results<A: Arith>(o: &mut String, plan: &Plan<A::T>, t: usize) {
     let mut results = Vec::new();
     for (k, out) in plan.outputs.iter().enumerate() {
         let n = out.terms.len();
@@ -259,8 +276,6 @@ fn evaluate_cells<A: Arith>(o: &mut String, plan: &Plan<A::T>, cells: &CellPlan<
         results.push(format!("y{k}"));
     }
     let _ = writeln!(o, "    [{}]", results.join(", "));
-    let _ = writeln!(o, "}}");
-    let _ = writeln!(o);
 }
 
 /// The two inputs' cell breaks `B0`, `B1`, which `rt::cell_of` searches.
