@@ -38,9 +38,10 @@ pub const MAX_DIRECT_BINS: usize = 32;
 /// good enough: 99.9 %, so about one random input in a thousand takes the fine grid.
 const COVERAGE: f64 = 0.999;
 
-/// Below this share of its span covered, an axis gets no direct bins: the check would
-/// fail too often to pay for itself.
-const MIN_COVERAGE: f64 = 0.5;
+/// Below this share of its span covered, an axis gets no direct bins: the check's branch
+/// would fail on one random input in ten or more, each time a mispredicted branch on top
+/// of the fine grid's path, which costs about what a passing check saves.
+const MIN_COVERAGE: f64 = 0.9;
 
 /// One direct bin: the wide cell it names and that cell's open interval.
 #[derive(Clone, Debug, PartialEq)]
