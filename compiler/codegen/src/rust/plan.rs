@@ -418,6 +418,9 @@ impl<T: Copy + std::fmt::Debug> Plan<T> {
     }
 }
 
+/// The quantisation of one constant, naming where it stands when it fails.
+type Quantise<'a, U> = dyn Fn(f64, &str) -> Result<U, Unsupported> + 'a;
+
 impl Plan<f64> {
     /// The same plan with every constant mapped by `q` (quantisation to a number type);
     /// `q` fails on a constant the number type cannot represent.
@@ -429,134 +432,12 @@ impl Plan<f64> {
         let inputs = self
             .inputs
             .iter()
-            .map(|v| {
-                let at = format!("input `{}`", v.name);
-                let terms = v
-                    .terms
-                    .iter()
-                    .map(|t| {
-                        let at = format!("{at} term `{}`", t.name);
-                        let shape = match &t.shape {
-                            Shape::Triangle(a, b, c) => {
-                                Shape::Triangle(q(*a, &at)?, q(*b, &at)?, q(*c, &at)?)
-                            }
-                            Shape::Trapezoid(a, b, c, d) => {
-                                Shape::Trapezoid(q(*a, &at)?, q(*b, &at)?, q(*c, &at)?, q(*d, &at)?)
-                            }
-                            Shape::Rectangle(s, e) => Shape::Rectangle(q(*s, &at)?, q(*e, &at)?),
-                            Shape::Ramp(s, e) => Shape::Ramp(q(*s, &at)?, q(*e, &at)?),
-                            Shape::Discrete(p) => Shape::Discrete(
-                                p.iter()
-                                    .map(|&(x, y)| Ok((q(x, &at)?, q(y, &at)?)))
-                                    .collect::<Result<_, Unsupported>>()?,
-                            ),
-                        };
-                        Ok(InputTerm {
-                            name: t.name.clone(),
-                            shape,
-                            height: t.height.map(|h| q(h, &at)).transpose()?,
-                        })
-                    })
-                    .collect::<Result<_, Unsupported>>()?;
-                Ok(Input {
-                    name: v.name.clone(),
-                    min: q(v.min, &at)?,
-                    max: q(v.max, &at)?,
-                    clamp: v.clamp,
-                    terms,
-                })
-            })
+            .map(|v| v.map(&q))
             .collect::<Result<_, Unsupported>>()?;
         let outputs = self
             .outputs
             .iter()
-            .map(|o| {
-                let at = format!("output `{}`", o.name);
-                let method = match &o.method {
-                    Method::Centroid {
-                        implication,
-                        xs,
-                        rows,
-                    } => Method::Centroid {
-                        implication: *implication,
-                        xs: xs.iter().map(|&x| q(x, &at)).collect::<Result<_, _>>()?,
-                        rows: rows
-                            .iter()
-                            .map(|r| {
-                                r.as_ref()
-                                    .map(|r| {
-                                        Ok(Row {
-                                            start: r.start,
-                                            values: r
-                                                .values
-                                                .iter()
-                                                .map(|&v| q(v, &at))
-                                                .collect::<Result<_, Unsupported>>()?,
-                                        })
-                                    })
-                                    .transpose()
-                            })
-                            .collect::<Result<_, Unsupported>>()?,
-                    },
-                    Method::ExactCentroid {
-                        implication,
-                        polylines,
-                        capacity,
-                        chain,
-                        pairwise,
-                    } => Method::ExactCentroid {
-                        chain: *chain,
-                        pairwise: pairwise
-                            .as_ref()
-                            .map(|shapes| {
-                                shapes
-                                    .iter()
-                                    .map(|slot| slot.try_map(|v| q(v, &at)))
-                                    .collect::<Result<Vec<_>, Unsupported>>()
-                            })
-                            .transpose()?,
-                        implication: *implication,
-                        polylines: polylines
-                            .iter()
-                            .map(|p| {
-                                p.as_ref()
-                                    .map(|p| {
-                                        p.iter()
-                                            .map(|&(x, y)| Ok((q(x, &at)?, q(y, &at)?)))
-                                            .collect::<Result<Vec<_>, Unsupported>>()
-                                    })
-                                    .transpose()
-                            })
-                            .collect::<Result<_, Unsupported>>()?,
-                        capacity: *capacity,
-                    },
-                    Method::FixedExact(fixed) => Method::FixedExact(fixed.clone()),
-                    Method::Weighted { average, values } => Method::Weighted {
-                        average: *average,
-                        values: values
-                            .iter()
-                            .map(|v| {
-                                Ok(match v {
-                                    TsValue::Constant(c) => TsValue::Constant(q(*c, &at)?),
-                                    TsValue::Linear(cs, c) => TsValue::Linear(
-                                        cs.iter().map(|&c| q(c, &at)).collect::<Result<_, _>>()?,
-                                        c.map(|c| q(c, &at)).transpose()?,
-                                    ),
-                                })
-                            })
-                            .collect::<Result<_, Unsupported>>()?,
-                    },
-                };
-                Ok(Output {
-                    name: o.name.clone(),
-                    min: q(o.min, &at)?,
-                    max: q(o.max, &at)?,
-                    clamp: o.clamp,
-                    default: q(o.default, &format!("{at} DEFAULT"))?,
-                    terms: o.terms.clone(),
-                    method,
-                })
-            })
+            .map(|o| o.map(&q))
             .collect::<Result<_, Unsupported>>()?;
         let rules = self
             .rules
@@ -581,6 +462,142 @@ impl Plan<f64> {
                 .as_ref()
                 .and_then(|c| c.map(|v| q(v, "cell break")))
                 .map(Box::new),
+        })
+    }
+}
+
+impl Input<f64> {
+    /// The input with its range and terms mapped by `q` ([`Plan::map`]).
+    fn map<U>(&self, q: &Quantise<'_, U>) -> Result<Input<U>, Unsupported> {
+        let at = format!("input `{}`", self.name);
+        let terms = self
+            .terms
+            .iter()
+            .map(|t| {
+                let at = format!("{at} term `{}`", t.name);
+                Ok(InputTerm {
+                    name: t.name.clone(),
+                    shape: t.shape.map(q, &at)?,
+                    height: t.height.map(|h| q(h, &at)).transpose()?,
+                })
+            })
+            .collect::<Result<_, Unsupported>>()?;
+        Ok(Input {
+            name: self.name.clone(),
+            min: q(self.min, &at)?,
+            max: q(self.max, &at)?,
+            clamp: self.clamp,
+            terms,
+        })
+    }
+}
+
+impl Shape<f64> {
+    /// The shape with its points mapped by `q` ([`Plan::map`]); `at` names the term.
+    fn map<U>(&self, q: &Quantise<'_, U>, at: &str) -> Result<Shape<U>, Unsupported> {
+        Ok(match self {
+            Shape::Triangle(a, b, c) => Shape::Triangle(q(*a, at)?, q(*b, at)?, q(*c, at)?),
+            Shape::Trapezoid(a, b, c, d) => {
+                Shape::Trapezoid(q(*a, at)?, q(*b, at)?, q(*c, at)?, q(*d, at)?)
+            }
+            Shape::Rectangle(s, e) => Shape::Rectangle(q(*s, at)?, q(*e, at)?),
+            Shape::Ramp(s, e) => Shape::Ramp(q(*s, at)?, q(*e, at)?),
+            Shape::Discrete(p) => Shape::Discrete(points(p, q, at)?),
+        })
+    }
+}
+
+/// Points `(x, y)` mapped by `q` ([`Plan::map`]); `at` names where they stand.
+fn points<U>(p: &[(f64, f64)], q: &Quantise<'_, U>, at: &str) -> Result<Vec<(U, U)>, Unsupported> {
+    p.iter().map(|&(x, y)| Ok((q(x, at)?, q(y, at)?))).collect()
+}
+
+impl Output<f64> {
+    /// The output with its range, default and method mapped by `q` ([`Plan::map`]).
+    fn map<U>(&self, q: &Quantise<'_, U>) -> Result<Output<U>, Unsupported> {
+        let at = format!("output `{}`", self.name);
+        Ok(Output {
+            name: self.name.clone(),
+            min: q(self.min, &at)?,
+            max: q(self.max, &at)?,
+            clamp: self.clamp,
+            default: q(self.default, &format!("{at} DEFAULT"))?,
+            terms: self.terms.clone(),
+            method: self.method.map(q, &at)?,
+        })
+    }
+}
+
+impl Method<f64> {
+    /// The defuzzifier with its constants mapped by `q` ([`Plan::map`]); `at` names the
+    /// output.
+    fn map<U>(&self, q: &Quantise<'_, U>, at: &str) -> Result<Method<U>, Unsupported> {
+        Ok(match self {
+            Method::Centroid {
+                implication,
+                xs,
+                rows,
+            } => Method::Centroid {
+                implication: *implication,
+                xs: xs.iter().map(|&x| q(x, at)).collect::<Result<_, _>>()?,
+                rows: rows
+                    .iter()
+                    .map(|r| {
+                        r.as_ref()
+                            .map(|r| {
+                                Ok(Row {
+                                    start: r.start,
+                                    values: r.values.iter().map(|&v| q(v, at)).collect::<Result<
+                                        _,
+                                        Unsupported,
+                                    >>(
+                                    )?,
+                                })
+                            })
+                            .transpose()
+                    })
+                    .collect::<Result<_, Unsupported>>()?,
+            },
+            Method::ExactCentroid {
+                implication,
+                polylines,
+                capacity,
+                chain,
+                pairwise,
+            } => Method::ExactCentroid {
+                chain: *chain,
+                pairwise: pairwise
+                    .as_ref()
+                    .map(|shapes| {
+                        shapes
+                            .iter()
+                            .map(|slot| slot.try_map(|v| q(v, at)))
+                            .collect::<Result<Vec<_>, Unsupported>>()
+                    })
+                    .transpose()?,
+                implication: *implication,
+                polylines: polylines
+                    .iter()
+                    .map(|p| p.as_ref().map(|p| points(p, q, at)).transpose())
+                    .collect::<Result<_, Unsupported>>()?,
+                capacity: *capacity,
+            },
+            Method::FixedExact(fixed) => Method::FixedExact(fixed.clone()),
+            Method::Weighted { average, values } => Method::Weighted {
+                average: *average,
+                values: values
+                    .iter()
+                    .map(|v| {
+                        Ok(match v {
+                            TsValue::Constant(c) => TsValue::Constant(q(*c, at)?),
+                            TsValue::Linear(cs, c) => TsValue::Linear(
+                                cs.iter().map(|&c| q(c, at)).collect::<Result<_, _>>()?,
+                                c.map(|c| q(c, at)).transpose()?,
+                            ),
+                        })
+                    })
+                    .collect::<Result<_, Unsupported>>()?,
+            },
         })
     }
 }
