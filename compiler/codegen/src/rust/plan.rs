@@ -724,94 +724,10 @@ fn output(
         ));
     }
     let method = match o.defuzzifier {
-        Defuzzifier::Centroid { resolution } => {
-            if o.aggregation != Some(SNorm::Maximum) {
-                return unsupported(format!(
-                    "{at}: aggregation {:?} under the centroid (generated: Maximum)",
-                    o.aggregation
-                ));
-            }
-            if !(o.min.is_finite() && o.max.is_finite()) {
-                return unsupported(format!("{at}: an infinite range under the centroid"));
-            }
-            let implication = implication.unwrap_or(TNorm::Minimum);
-            if !matches!(implication, TNorm::Minimum | TNorm::AlgebraicProduct) {
-                return unsupported(format!(
-                    "{at}: implication {implication:?} (generated: Minimum, AlgebraicProduct)"
-                ));
-            }
-            if resolution > 1 << 14 {
-                return unsupported(format!(
-                    "{at}: centroid resolution {resolution} above 16384"
-                ));
-            }
-            let dx = (o.max - o.min) / resolution as f64;
-            let xs: Vec<f64> = (0..resolution)
-                .map(|i| o.min + (i as f64 + 0.5) * dx)
-                .collect();
-            let mut rows = Vec::new();
-            for t in &o.terms {
-                if matches!(
-                    t.term,
-                    Term::Constant { .. } | Term::Linear { .. } | Term::Function { .. }
-                ) {
-                    return unsupported(format!(
-                        "{at} term `{}`: a {} term under the centroid",
-                        t.name,
-                        t.term.kind_name()
-                    ));
-                }
-                let values: Vec<f64> = xs
-                    .iter()
-                    .map(|&x| t.membership(x, TermContext::EMPTY))
-                    .collect();
-                let first = values.iter().position(|&m| m != 0.0);
-                let last = values.iter().rposition(|&m| m != 0.0);
-                rows.push(match (first, last) {
-                    (Some(f), Some(l)) => Some(Row {
-                        start: f,
-                        values: values[f..=l].to_vec(),
-                    }),
-                    _ => None,
-                });
-            }
-            Method::Centroid {
-                implication,
-                xs,
-                rows,
-            }
-        }
+        Defuzzifier::Centroid { resolution } => sampled_centroid(o, implication, resolution, &at)?,
         Defuzzifier::ExactCentroid => exact_centroid(o, implication)?,
         Defuzzifier::WeightedAverage { kind } | Defuzzifier::WeightedSum { kind } => {
-            if !matches!(kind, WeightedKind::Automatic | WeightedKind::TakagiSugeno) {
-                return unsupported(format!(
-                    "{at}: {kind:?} weighting (generated: Takagi-Sugeno)"
-                ));
-            }
-            let values = o
-                .terms
-                .iter()
-                .map(|t| match &t.term {
-                    Term::Constant { value } => Ok(TsValue::Constant(*value)),
-                    Term::Linear { coefficients } => {
-                        let n = system.inputs.len();
-                        let zipped = coefficients.iter().take(n).copied().collect();
-                        let constant =
-                            (coefficients.len() > n).then(|| coefficients[coefficients.len() - 1]);
-                        Ok(TsValue::Linear(zipped, constant))
-                    }
-                    other => unsupported(format!(
-                        "{at} term `{}`: a {} term under a weighted defuzzifier \
-                         (generated: Constant, Linear)",
-                        t.name,
-                        other.kind_name()
-                    )),
-                })
-                .collect::<Result<_, _>>()?;
-            Method::Weighted {
-                average: matches!(o.defuzzifier, Defuzzifier::WeightedAverage { .. }),
-                values,
-            }
+            weighted(system, o, kind, &at)?
         }
         other => {
             return unsupported(format!(
@@ -828,6 +744,112 @@ fn output(
         default: o.default,
         terms: o.terms.iter().map(|t| t.name.clone()).collect(),
         method,
+    })
+}
+
+/// The sampled centroid of output `o` (`at` names it): its samples' positions and, per
+/// term, the row of its non-zero memberships there; refused for what the generated sums
+/// do not do (another aggregation, an infinite range, another implication, more than
+/// 16 384 samples, a term that is not a membership function).
+fn sampled_centroid(
+    o: &fcl_runtime::fuzzy::OutputVariable,
+    implication: Option<TNorm>,
+    resolution: usize,
+    at: &str,
+) -> Result<Method<f64>, Unsupported> {
+    if o.aggregation != Some(SNorm::Maximum) {
+        return unsupported(format!(
+            "{at}: aggregation {:?} under the centroid (generated: Maximum)",
+            o.aggregation
+        ));
+    }
+    if !(o.min.is_finite() && o.max.is_finite()) {
+        return unsupported(format!("{at}: an infinite range under the centroid"));
+    }
+    let implication = implication.unwrap_or(TNorm::Minimum);
+    if !matches!(implication, TNorm::Minimum | TNorm::AlgebraicProduct) {
+        return unsupported(format!(
+            "{at}: implication {implication:?} (generated: Minimum, AlgebraicProduct)"
+        ));
+    }
+    if resolution > 1 << 14 {
+        return unsupported(format!(
+            "{at}: centroid resolution {resolution} above 16384"
+        ));
+    }
+    let dx = (o.max - o.min) / resolution as f64;
+    let xs: Vec<f64> = (0..resolution)
+        .map(|i| o.min + (i as f64 + 0.5) * dx)
+        .collect();
+    let mut rows = Vec::new();
+    for t in &o.terms {
+        if matches!(
+            t.term,
+            Term::Constant { .. } | Term::Linear { .. } | Term::Function { .. }
+        ) {
+            return unsupported(format!(
+                "{at} term `{}`: a {} term under the centroid",
+                t.name,
+                t.term.kind_name()
+            ));
+        }
+        let values: Vec<f64> = xs
+            .iter()
+            .map(|&x| t.membership(x, TermContext::EMPTY))
+            .collect();
+        let first = values.iter().position(|&m| m != 0.0);
+        let last = values.iter().rposition(|&m| m != 0.0);
+        rows.push(match (first, last) {
+            (Some(f), Some(l)) => Some(Row {
+                start: f,
+                values: values[f..=l].to_vec(),
+            }),
+            _ => None,
+        });
+    }
+    Ok(Method::Centroid {
+        implication,
+        xs,
+        rows,
+    })
+}
+
+/// The weighted average or sum of output `o` (`at` names it): each term's constant or
+/// linear value over the `system`'s inputs; refused for another weighting or term kind.
+fn weighted(
+    system: &FuzzySystem,
+    o: &fcl_runtime::fuzzy::OutputVariable,
+    kind: WeightedKind,
+    at: &str,
+) -> Result<Method<f64>, Unsupported> {
+    if !matches!(kind, WeightedKind::Automatic | WeightedKind::TakagiSugeno) {
+        return unsupported(format!(
+            "{at}: {kind:?} weighting (generated: Takagi-Sugeno)"
+        ));
+    }
+    let values = o
+        .terms
+        .iter()
+        .map(|t| match &t.term {
+            Term::Constant { value } => Ok(TsValue::Constant(*value)),
+            Term::Linear { coefficients } => {
+                let n = system.inputs.len();
+                let zipped = coefficients.iter().take(n).copied().collect();
+                let constant =
+                    (coefficients.len() > n).then(|| coefficients[coefficients.len() - 1]);
+                Ok(TsValue::Linear(zipped, constant))
+            }
+            other => unsupported(format!(
+                "{at} term `{}`: a {} term under a weighted defuzzifier \
+                 (generated: Constant, Linear)",
+                t.name,
+                other.kind_name()
+            )),
+        })
+        .collect::<Result<_, _>>()?;
+    Ok(Method::Weighted {
+        average: matches!(o.defuzzifier, Defuzzifier::WeightedAverage { .. }),
+        values,
     })
 }
 
