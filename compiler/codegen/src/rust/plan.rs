@@ -17,8 +17,8 @@ use super::arith::ConstantError;
 use fcl_runtime::fuzzy::exact::Polyline;
 use fcl_runtime::fuzzy::exact_pairwise::{PairwiseTerms, Slot};
 use fcl_runtime::fuzzy::{
-    Activation, Antecedent, Defuzzifier, FuzzySystem, Hedge, NamedTerm, SNorm, TNorm, Term,
-    TermContext, VariableRef, WeightedKind,
+    Activation, Antecedent, Defuzzifier, FuzzySystem, Hedge, InputVariable, NamedTerm, Rule,
+    RuleBlock, SNorm, TNorm, Term, TermContext, VariableRef, WeightedKind,
 };
 
 /// A feature the Rust backend does not generate code for.
@@ -275,23 +275,7 @@ impl Plan<f64> {
         let inputs = system
             .inputs
             .iter()
-            .map(|v| {
-                if !v.enabled {
-                    return unsupported(format!("disabled input `{}`", v.name));
-                }
-                let terms = v
-                    .terms
-                    .iter()
-                    .map(|t| input_term(&v.name, t))
-                    .collect::<Result<_, _>>()?;
-                Ok(Input {
-                    name: v.name.clone(),
-                    min: v.min,
-                    max: v.max,
-                    clamp: v.lock_range,
-                    terms,
-                })
-            })
+            .map(input)
             .collect::<Result<Vec<_>, _>>()?;
         let mut rules = Vec::new();
         let mut implication: Vec<Option<TNorm>> = vec![None; system.outputs.len()];
@@ -306,34 +290,7 @@ impl Plan<f64> {
             };
             for rule in block.rules.iter().filter(|r| r.enabled) {
                 let cond = cond(block.conjunction, block.disjunction, &rule.antecedent)?;
-                let mut consequents = Vec::new();
-                for c in &rule.consequents {
-                    if !c.hedges.is_empty() {
-                        return unsupported(format!(
-                            "rule block `{}`: hedges on a consequent",
-                            block.name
-                        ));
-                    }
-                    if !system.outputs[c.output].enabled {
-                        return unsupported(format!(
-                            "disabled output `{}`",
-                            system.outputs[c.output].name
-                        ));
-                    }
-                    if system.outputs[c.output].defuzzifier.is_integral() {
-                        let imp = block.implication;
-                        match implication[c.output] {
-                            Some(prev) if Some(prev) != imp => {
-                                return unsupported(format!(
-                                    "output `{}`: rule blocks with different implications",
-                                    system.outputs[c.output].name
-                                ));
-                            }
-                            _ => implication[c.output] = imp,
-                        }
-                    }
-                    consequents.push((c.output, c.term));
-                }
+                let consequents = consequents(system, block, rule, &mut implication)?;
                 let guard = guard(&cond);
                 rules.push(PlanRule {
                     cond,
@@ -370,6 +327,63 @@ impl Plan<f64> {
             cells,
         })
     }
+}
+
+/// An enabled input with its terms.
+fn input(v: &InputVariable) -> Result<Input<f64>, Unsupported> {
+    if !v.enabled {
+        return unsupported(format!("disabled input `{}`", v.name));
+    }
+    let terms = v
+        .terms
+        .iter()
+        .map(|t| input_term(&v.name, t))
+        .collect::<Result<_, _>>()?;
+    Ok(Input {
+        name: v.name.clone(),
+        min: v.min,
+        max: v.max,
+        clamp: v.lock_range,
+        terms,
+    })
+}
+
+/// A rule's consequents as (output, term), refused for hedges or a disabled output; an
+/// integral output records `block`'s implication in `implication`, which every block
+/// concluding on it must share.
+fn consequents(
+    system: &FuzzySystem,
+    block: &RuleBlock,
+    rule: &Rule,
+    implication: &mut [Option<TNorm>],
+) -> Result<Vec<(usize, usize)>, Unsupported> {
+    let mut out = Vec::new();
+    for c in &rule.consequents {
+        if !c.hedges.is_empty() {
+            return unsupported(format!(
+                "rule block `{}`: hedges on a consequent",
+                block.name
+            ));
+        }
+        let output = &system.outputs[c.output];
+        if !output.enabled {
+            return unsupported(format!("disabled output `{}`", output.name));
+        }
+        if output.defuzzifier.is_integral() {
+            let imp = block.implication;
+            match implication[c.output] {
+                Some(prev) if Some(prev) != imp => {
+                    return unsupported(format!(
+                        "output `{}`: rule blocks with different implications",
+                        output.name
+                    ));
+                }
+                _ => implication[c.output] = imp,
+            }
+        }
+        out.push((c.output, c.term));
+    }
+    Ok(out)
 }
 
 impl<T: Copy + std::fmt::Debug> Plan<T> {
