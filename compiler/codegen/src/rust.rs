@@ -687,7 +687,6 @@ pub(crate) fn header(
     fp: Footprint,
     target: &HeaderTarget,
 ) -> String {
-    let (bound, points, grid) = (&p.bound, p.points, p.grid);
     let hash = Sha256::digest(o.source_text.as_bytes());
     let hex: String = hash.iter().map(|b| format!("{b:02x}")).collect();
     let mut h = String::new();
@@ -718,6 +717,17 @@ pub(crate) fn header(
             .as_ref()
             .map_or(String::new(), |c| format!(" --compat {c}"))
     );
+    error_lines(&mut h, system, o, p);
+    let _ = writeln!(h, "// memory:  {}", memory_line(fp));
+    let _ = writeln!(h, "// api:     {}", target.api);
+    let _ = writeln!(h);
+    h
+}
+
+/// The header's `error:` lines: how the bound per output was measured and, where one
+/// is proven, the proof's figure beside it.
+fn error_lines(h: &mut String, system: &FuzzySystem, o: &RustOptions, p: &Prepared) {
+    let (bound, points, grid) = (&p.bound, p.points, p.grid);
     let grid_text = vec![grid.to_string(); system.inputs.len()].join("x");
     let _ = writeln!(
         h,
@@ -787,9 +797,15 @@ pub(crate) fn header(
             "//          (proofs: docs/backends.md, \"Number types and the stated bound\")"
         );
     }
+}
+
+/// The header's `memory:` line: the constant tables (and what the per-cell path's are),
+/// the unrolled code's counts and the stack scratch.
+fn memory_line(fp: Footprint) -> String {
     let plan = match (fp.unrolled, fp.plan_bytes) {
         (Some(u), bytes) => format!(
-            " ({bytes} of them the cell breaks{}) and the unrolled per-cell path's code: {} pairs \
+            " ({bytes} of them the cell breaks and dispatch tables{}) and the unrolled per-cell \
+             path's code: {} pairs \
              of cells, {} firings, {} slot sums",
             if fp.lane_bytes > 0 {
                 format!(
@@ -814,14 +830,10 @@ pub(crate) fn header(
         (None, 0) => String::new(),
         (None, bytes) => format!(" ({bytes} of them the per-cell plan)"),
     };
-    let _ = writeln!(
-        h,
-        "// memory:  {} bytes of const tables{plan}, {} bytes of stack scratch per centroid, no heap",
+    format!(
+        "{} bytes of const tables{plan}, {} bytes of stack scratch per centroid, no heap",
         fp.const_bytes, fp.stack_bytes
-    );
-    let _ = writeln!(h, "// api:     {}", target.api);
-    let _ = writeln!(h);
-    h
+    )
 }
 
 /// What the header states beside the measured bound of a sampled centroid (`COG`) of the
