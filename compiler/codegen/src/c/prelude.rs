@@ -452,13 +452,15 @@ static uint32_t rt_crossing(F w0, F w1, const rt_crossing_consts *d) {
 ",
     },
     Helper {
-        name: "run",
+        name: "run_consts",
         deps: &["run_index"],
         code: "/* A closed-form run's constants, one per distinct run of the module, shared by the arms
    that sum it (the Rust module's rt::ClosedRun): the row's maximum, where the clip
    starts and ends as lines (base, inverse slope, origin, lo, hi for rt_run_index; a
    fixed index s as 0, 0, s, s, s), the row's cumulative entries c[j - start] (area,
-   moment) and the output's positions x. */
+   moment), the output's positions x, and the run's default bounds lo, hi (the first
+   sample its clip can start at, one past the last it can end at) with the cumulative
+   entries there, outer (area and moment at lo, then at hi). */
 typedef struct {
     F peak;
     F rise[5];
@@ -466,16 +468,19 @@ typedef struct {
     const F (*c)[2];
     uint32_t start;
     const F *x;
+    uint32_t lo;
+    uint32_t hi;
+    F outer[4];
 } rt_run_consts;
 
 /* Adds a closed-form run's moment and area to r at its term's degree w, as the Rust
    module's rt::closed_run: samples p..q at level v = min(w, peak) (their positions' sum
    n (x[p] + x[q - 1]) / 2), the others the row, from its cumulative entries at p and q
-   less those at the stretch's ends from, to (a crossing the run starts or ends at, else
-   the first sample its clip can start at and one past the last it can end at; p and q
-   are bounded by them). An empty clip reads its positions at q - 1, times n = 0. One
-   copy serves every arm, the constants read from d. */
-static void rt_run(F r[2], F w, const rt_run_consts *d, uint32_t from, uint32_t to) {
+   less those at the stretch's ends from, to (outer_start, outer_end: a crossing the run
+   starts or ends at, else its default bound; p and q are bounded by them). An empty clip
+   reads its positions at q - 1, times n = 0. */
+static inline void rt_run_between(F r[2], F w, const rt_run_consts *d, uint32_t from,
+                                  const F *outer_start, uint32_t to, const F *outer_end) {
     const F v = w < d->peak ? w : d->peak;
     uint32_t p = rt_run_index(v, d->rise[0], d->rise[1], d->rise[2], d->rise[3], d->rise[4]);
     uint32_t q = rt_run_index(v, d->fall[0], d->fall[1], d->fall[2], d->fall[3], d->fall[4]);
@@ -485,13 +490,62 @@ static void rt_run(F r[2], F w, const rt_run_consts *d, uint32_t from, uint32_t 
         const F n = (F)(q - p);
         const F *before = d->c[p - d->start];
         const F *after = d->c[q - d->start];
-        const F *outer_start = d->c[from - d->start];
-        const F *outer_end = d->c[to - d->start];
         const uint32_t last = q > 0u ? q - 1u : 0u;
         const F clip_x = (F)0.5 * n * (d->x[p < last ? p : last] + d->x[last]);
         r[0] += ((before[1] - outer_start[1]) + v * clip_x) + (after[1] - outer_end[1]);
         r[1] += ((before[0] - outer_start[0]) + v * n) + (after[0] - outer_end[0]);
     }
+}
+",
+    },
+    Helper {
+        name: "run",
+        deps: &["run_consts"],
+        code: "/* rt_run_between from sample from to sample to, their cumulative entries read from the
+   run's table. One copy serves every arm, the constants read from d. */
+static void rt_run(F r[2], F w, const rt_run_consts *d, uint32_t from, uint32_t to) {
+    rt_run_between(r, w, d, from, d->c[from - d->start], to, d->c[to - d->start]);
+}
+",
+    },
+    Helper {
+        name: "run_centroid",
+        deps: &["run_consts"],
+        code: "/* The centre of gravity of a pair's output that one run alone sums, at its default
+   bounds (their entries the static's outer), as the Rust module's rt::run_centroid: the
+   bits of rt_run then rt_runs_centroid. */
+static F rt_run_centroid(F w, const rt_run_consts *d) {
+    F r[2] = {0.0@, 0.0@};
+    rt_run_between(r, w, d, d->lo, &d->outer[0], d->hi, &d->outer[2]);
+    return r[0] / r[1];
+}
+",
+    },
+    Helper {
+        name: "crossed_runs",
+        deps: &["crossing", "run_consts"],
+        code: "/* A crossing of two terms at degrees w0, w1 and the two runs it bounds, left from its
+   default start to the crossing and right from the crossing to its default end, added
+   to r in that order, as the Rust module's rt::crossed_runs: the bits of rt_crossing
+   and two rt_run calls, in one call. */
+static void rt_crossed_runs(F r[2], F w0, F w1, const rt_crossing_consts *x,
+                            const rt_run_consts *left, const rt_run_consts *right) {
+    const uint32_t c = rt_crossing(w0, w1, x);
+    rt_run_between(r, w0, left, left->lo, &left->outer[0], c, left->c[c - left->start]);
+    rt_run_between(r, w1, right, c, right->c[c - right->start], right->hi, &right->outer[2]);
+}
+",
+    },
+    Helper {
+        name: "crossed_centroid",
+        deps: &["crossed_runs"],
+        code: "/* The centre of gravity of a pair's output that a crossing and its two runs alone sum,
+   as the Rust module's rt::crossed_centroid: rt_crossed_runs then rt_runs_centroid. */
+static F rt_crossed_centroid(F w0, F w1, const rt_crossing_consts *x,
+                             const rt_run_consts *left, const rt_run_consts *right) {
+    F r[2] = {0.0@, 0.0@};
+    rt_crossed_runs(r, w0, w1, x, left, right);
+    return r[0] / r[1];
 }
 ",
     },

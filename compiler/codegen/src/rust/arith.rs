@@ -31,8 +31,10 @@ pub mod fixed {
 
 use super::plan::FiringTest;
 use super::plan::fixed_exact::FixedExact;
-use super::plan::sampled::runs::{Piece, RunTables};
-use super::plan::sampled::statics::{default_bounds, run_consts};
+use super::plan::sampled::crossing::Crossing;
+use super::plan::sampled::forms::{Crossed, Form, Step, form};
+use super::plan::sampled::runs::{Piece, Run, RunTables};
+use super::plan::sampled::statics::run_consts;
 use fcl_runtime::fuzzy::exact_pairwise::{ClipSums, Slot};
 
 /// Why a constant of the system has no value in the generated number type.
@@ -117,7 +119,9 @@ pub trait Arith {
     /// sample as it is), a crossing through `crossing`, a run through `closed_run` at its
     /// slot's degree in `w` (the constants the generated statics hold,
     /// [`crate::rust::plan::sampled::statics`]), then `lanes_runs_centroid`, or
-    /// `runs_centroid` when no piece is lane-wise: the unrolled code's operations.
+    /// `runs_centroid` when no piece is lane-wise, in the pieces' form as the code calls
+    /// them ([`crate::rust::plan::sampled::forms`]: `run_centroid`, `crossed_centroid`,
+    /// `crossed_runs`): the unrolled code's operations.
     fn pieces_centroid(
         y: &[Self::T],
         x: &[Self::T],
@@ -361,10 +365,59 @@ macro_rules! float_arith {
                 pieces: &[Piece<$t>],
                 runs: &RunTables<$t>,
             ) -> $t {
+                let closed = |run: &Run<$t>| {
+                    let term = runs.terms[run.slot].as_ref()?;
+                    let consts = run_consts::<Self>(0, run, runs)?;
+                    Some($m::ClosedRun {
+                        peak: consts.peak,
+                        rise: consts.rise,
+                        rise_range: consts.rise_range,
+                        fall: consts.fall,
+                        fall_range: consts.fall_range,
+                        cumulative: &term.cumulative,
+                        start: consts.start,
+                        x,
+                        outer: consts.outer,
+                    })
+                };
+                fn crossing(cr: &Crossing<$t>) -> $m::Crossing<'_> {
+                    $m::Crossing {
+                        rows: [&cr.rows[0], &cr.rows[1]],
+                        guess: cr.guess,
+                        range: [cr.samples.start, cr.samples.end],
+                    }
+                }
+                let degrees = |c: &Crossed<$t>| [w[c.crossing.slots[0]], w[c.crossing.slots[1]]];
+                let steps = match form(pieces) {
+                    Form::Run(run) => match closed(run) {
+                        Some(at) => return $m::run_centroid(w[run.slot], &at),
+                        None => Vec::new(),
+                    },
+                    Form::Crossed(c) => match (closed(c.left), closed(c.right)) {
+                        (Some(left), Some(right)) => {
+                            let at = crossing(c.crossing);
+                            return $m::crossed_centroid(degrees(&c), &at, &left, &right);
+                        }
+                        _ => Vec::new(),
+                    },
+                    Form::Steps(steps) => steps,
+                };
                 let mut sums = [[0.0; 4]; 2];
                 let mut c = [0.0; 2];
                 let mut crossings = Vec::new();
-                for piece in pieces {
+                for step in &steps {
+                    let piece = match step {
+                        Step::Piece(piece) => piece,
+                        Step::Crossed(cr) => {
+                            if let (Some(left), Some(right)) = (closed(cr.left), closed(cr.right)) {
+                                let at = crossing(cr.crossing);
+                                $m::crossed_runs(&mut c, degrees(cr), &at, &left, &right);
+                            }
+                            // Numbered as the emitters number it; no other piece names it.
+                            crossings.push(0);
+                            continue;
+                        }
+                    };
                     match piece {
                         Piece::Lanes(s) => {
                             let r = s.samples.clone();
@@ -372,36 +425,19 @@ macro_rules! float_arith {
                         }
                         Piece::Crossing(cr) => {
                             let [t, u] = cr.slots;
-                            let at = $m::Crossing {
-                                rows: [&cr.rows[0], &cr.rows[1]],
-                                guess: cr.guess,
-                                range: [cr.samples.start, cr.samples.end],
-                            };
-                            crossings.push($m::crossing([w[t], w[u]], &at));
+                            crossings.push($m::crossing([w[t], w[u]], &crossing(cr)));
                         }
                         Piece::Run(run) => {
-                            let (Some(term), Some(consts)) =
-                                (&runs.terms[run.slot], run_consts::<Self>(0, run, runs))
-                            else {
+                            let Some(at) = closed(run) else {
                                 continue;
                             };
-                            let mut bounds = default_bounds(&consts);
+                            let mut bounds = [at.rise_range[0], at.fall_range[1]];
                             if let Some(&k) = run.from.and_then(|j| crossings.get(j)) {
                                 bounds[0] = k;
                             }
                             if let Some(&k) = run.to.and_then(|j| crossings.get(j)) {
                                 bounds[1] = k;
                             }
-                            let at = $m::ClosedRun {
-                                peak: consts.peak,
-                                rise: consts.rise,
-                                rise_range: consts.rise_range,
-                                fall: consts.fall,
-                                fall_range: consts.fall_range,
-                                cumulative: &term.cumulative,
-                                start: consts.start,
-                                x,
-                            };
                             $m::closed_run(&mut c, w[run.slot], &at, bounds);
                         }
                     }

@@ -457,6 +457,9 @@ pub struct ClosedRun<'a> {
     pub start: usize,
     /// The output's sample positions.
     pub x: &'a [F],
+    /// The cumulative entries at the run's default bounds (`rise_range[0]` and
+    /// `fall_range[1]`), so that a run that no crossing bounds reads them as constants.
+    pub outer: [[F; 2]; 2],
 }
 
 /// Adds a closed-form run's `[moment, area]` to `runs` at its slot's degree `w`: its
@@ -469,20 +472,32 @@ pub struct ClosedRun<'a> {
 /// generator's clamps); a read out of them would give 0, not a panic.
 #[inline(always)]
 pub fn closed_run(runs: &mut [F; 2], w: F, run: &ClosedRun, bounds: [usize; 2]) {
+    let outer = [run_entry(run, bounds[0]), run_entry(run, bounds[1])];
+    run_between(runs, w, run, bounds, outer);
+}
+
+/// A run's cumulative entry at sample `j` (0 out of its table, which the generator's
+/// clamps never reach).
+#[inline(always)]
+fn run_entry(run: &ClosedRun, j: usize) -> [F; 2] {
+    run.cumulative
+        .get(j.wrapping_sub(run.start))
+        .copied()
+        .unwrap_or([0.0; 2])
+}
+
+/// [`closed_run`] with the cumulative entries at the stretch's ends given (`outer`, at
+/// `bounds`): the static's own at a default bound, the table's at a crossing.
+#[inline(always)]
+fn run_between(runs: &mut [F; 2], w: F, run: &ClosedRun, bounds: [usize; 2], outer: [[F; 2]; 2]) {
     let v = run_level(w, run.peak);
     let p = run_index(v, run.rise, run.rise_range);
     let q = run_index(v, run.fall, run.fall_range);
     let p = if p > bounds[0] { p } else { bounds[0] };
     let q = if q < bounds[1] { q } else { bounds[1] };
-    let entry = |j: usize| {
-        run.cumulative
-            .get(j.wrapping_sub(run.start))
-            .copied()
-            .unwrap_or([0.0; 2])
-    };
     let position = |j: usize| run.x.get(j).copied().unwrap_or(0.0);
-    let (before, after) = (entry(p), entry(q));
-    let (outer_start, outer_end) = (entry(bounds[0]), entry(bounds[1]));
+    let (before, after) = (run_entry(run, p), run_entry(run, q));
+    let [outer_start, outer_end] = outer;
     // An empty clip (`p == q`, a run that a crossing leaves empty may have `p` at the end
     // of the samples) reads its positions at `q - 1`, times `n = 0`.
     let n = q.saturating_sub(p) as F;
@@ -491,6 +506,45 @@ pub fn closed_run(runs: &mut [F; 2], w: F, run: &ClosedRun, bounds: [usize; 2]) 
     let clip_x = 0.5 * n * (position(first) + position(last));
     runs[0] += ((before[1] - outer_start[1]) + v * clip_x) + (after[1] - outer_end[1]);
     runs[1] += ((before[0] - outer_start[0]) + v * n) + (after[0] - outer_end[0]);
+}
+
+/// The centre of gravity of a pair's output that one run alone sums, at its default
+/// bounds: [`closed_run`] then [`runs_centroid`], the same bits, with the run's outer
+/// entries its static's constants. Inlined, as [`crossing`] (one copy over the statics,
+/// as in C, measured slower: BENCHMARKS.md, "Generated Centroid 100: whole-output
+/// helpers").
+#[inline(always)]
+pub fn run_centroid(w: F, run: &ClosedRun) -> F {
+    let mut c = [0.0; 2];
+    run_between(&mut c, w, run, [run.rise_range[0], run.fall_range[1]], run.outer);
+    runs_centroid(&c)
+}
+
+/// A crossing of two slots at degrees `w` and the two runs it bounds, `left` from its
+/// default start to the crossing and `right` from the crossing to its default end, added
+/// to `runs` in that order: [`crossing`] and two [`closed_run`]s, the same bits.
+#[inline(always)]
+fn crossed(runs: &mut [F; 2], w: [F; 2], at: &Crossing, left: &ClosedRun, right: &ClosedRun) {
+    let c = crossing(w, at);
+    let into_left = [left.outer[0], run_entry(left, c)];
+    run_between(runs, w[0], left, [left.rise_range[0], c], into_left);
+    let into_right = [run_entry(right, c), right.outer[1]];
+    run_between(runs, w[1], right, [c, right.fall_range[1]], into_right);
+}
+
+/// [`crossed`] as one call among a pair's pieces (inlined, as [`run_centroid`]).
+#[inline(always)]
+pub fn crossed_runs(runs: &mut [F; 2], w: [F; 2], at: &Crossing, left: &ClosedRun, right: &ClosedRun) {
+    crossed(runs, w, at, left, right);
+}
+
+/// The centre of gravity of a pair's output that a crossing and its two runs alone sum:
+/// [`crossed`] then [`runs_centroid`], the same bits (inlined, as [`run_centroid`]).
+#[inline(always)]
+pub fn crossed_centroid(w: [F; 2], at: &Crossing, left: &ClosedRun, right: &ClosedRun) -> F {
+    let mut c = [0.0; 2];
+    crossed(&mut c, w, at, left, right);
+    runs_centroid(&c)
 }
 
 /// One step of a linear Takagi-Sugeno term: `acc + c x`.

@@ -13,6 +13,7 @@ use std::fmt::Write;
 
 use super::{CArith, Emitter, array_body};
 use crate::rust::plan::Method;
+use crate::rust::plan::sampled::forms::{Crossed, Form, Step, form};
 use crate::rust::plan::sampled::runs::{Piece, Run, RunTables, pieces, run_tables};
 use crate::rust::plan::sampled::sampled_output;
 use crate::rust::plan::sampled::statics::{
@@ -96,7 +97,7 @@ impl<A: CArith> Emitter<'_, A> {
         self.footprint.const_bytes += bytes;
         self.footprint.run_bytes += bytes;
         if !statics.runs.is_empty() {
-            self.used.insert("run");
+            self.used.insert("run_consts");
         }
         if !statics.crossings.is_empty() {
             self.used.insert("crossing");
@@ -127,13 +128,16 @@ impl<A: CArith> Emitter<'_, A> {
                 r.fall_range[0],
                 r.fall_range[1]
             );
+            let [lo, hi] = default_bounds(r);
             let _ = writeln!(
                 o,
-                "static const rt_run_consts {name} = {{{}, {{{}}}, {{{}}}, C{k}_{t}, {}u, {positions}}};",
+                "static const rt_run_consts {name} = {{{}, {{{}}}, {{{}}}, C{k}_{t}, {}u, {positions}, {lo}u, {hi}u, {{{}, {}}}}};",
                 Self::lit(r.peak),
                 list(&r.rise),
                 list(&r.fall),
-                r.start
+                r.start,
+                list(&r.outer[0]),
+                list(&r.outer[1])
             );
         }
         for (name, c) in &statics.crossings {
@@ -159,8 +163,10 @@ impl<A: CArith> Emitter<'_, A> {
     }
 
     /// The statements that set `y[k]` in `pair` from the slot locals `w{k}_{t}`,
-    /// lane-wise over the samples the pair's slots cover; `None` when the output's method
-    /// has no lane-wise form.
+    /// lane-wise over the samples the pair's slots cover, in the pieces' form
+    /// ([`crate::rust::plan::sampled::forms`]: one `rt_run_centroid` or
+    /// `rt_crossed_centroid` call, or step by step); `None` when the output's method has
+    /// no lane-wise form.
     pub(super) fn lane_sums(
         &mut self,
         k: usize,
@@ -178,7 +184,22 @@ impl<A: CArith> Emitter<'_, A> {
             format!("X{k}")
         };
         let pieces = pieces::<A>(&out, &runs, &pair.slots[k]);
-        let lanes = pieces.iter().any(|p| matches!(p, Piece::Lanes(_)));
+        let steps = match form(&pieces) {
+            Form::Run(run) => {
+                let name = run_consts::<A>(k, run, &runs)?.name();
+                let call = self.call("run_centroid");
+                return Some(format!("y[{k}] = {call}(w{k}_{}, &{name});", run.slot));
+            }
+            Form::Crossed(c) => {
+                let args = Self::crossed_args(k, &c, &runs)?;
+                let call = self.call("crossed_centroid");
+                return Some(format!("y[{k}] = {call}({args});"));
+            }
+            Form::Steps(steps) => steps,
+        };
+        let lanes = steps
+            .iter()
+            .any(|s| matches!(s, Step::Piece(Piece::Lanes(_))));
         let zero = Self::lit(A::zero());
         // The lanes only when a piece is lane-wise (else `rt_runs_centroid` needs none).
         let mut s = if lanes {
@@ -188,11 +209,22 @@ impl<A: CArith> Emitter<'_, A> {
         };
         let _ = write!(s, "F c[2] = {{{zero}}};");
         let mut crossings = 0;
-        for piece in pieces {
+        for step in steps {
+            let piece = match step {
+                Step::Piece(piece) => piece,
+                Step::Crossed(c) => {
+                    let args = Self::crossed_args(k, &c, &runs)?;
+                    let call = self.call("crossed_runs");
+                    let _ = write!(s, " {call}(c, {args});");
+                    crossings += 1;
+                    continue;
+                }
+            };
             let stretch = match piece {
                 Piece::Lanes(stretch) => stretch,
                 Piece::Run(run) => {
-                    let statement = Self::run_statement(k, &run, &runs, crossings)?;
+                    let statement = Self::run_statement(k, run, &runs, crossings)?;
+                    self.used.insert("run");
                     s.push_str(&statement);
                     continue;
                 }
@@ -202,7 +234,7 @@ impl<A: CArith> Emitter<'_, A> {
                     let _ = write!(
                         s,
                         " const uint32_t cross{crossings} = {call}(w{k}_{t}, w{k}_{u}, &{});",
-                        crossing_name(k, &crossing)
+                        crossing_name(k, crossing)
                     );
                     crossings += 1;
                     continue;
@@ -244,6 +276,19 @@ impl<A: CArith> Emitter<'_, A> {
             let _ = write!(s, " y[{k}] = {finish}(c);");
         }
         Some(s)
+    }
+
+    /// The arguments of `rt_crossed_runs` and `rt_crossed_centroid` after the sums (the
+    /// Rust emitter's `crossed_args`): the two degrees, the crossing's static and the two
+    /// runs'.
+    fn crossed_args(k: usize, c: &Crossed<A::T>, runs: &RunTables<A::T>) -> Option<String> {
+        let [t, u] = c.crossing.slots;
+        Some(format!(
+            "w{k}_{t}, w{k}_{u}, &{}, &{}, &{}",
+            crossing_name(k, c.crossing),
+            run_consts::<A>(k, c.left, runs)?.name(),
+            run_consts::<A>(k, c.right, runs)?.name()
+        ))
     }
 
     /// A run's statement (the Rust emitter's `run_statement`): `rt_run` over its static at

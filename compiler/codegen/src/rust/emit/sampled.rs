@@ -6,7 +6,10 @@
 //! stretch's rows and degrees, a closed-form run (`rt::closed_run` over the run's static,
 //! bounded by the crossings it starts or ends at), or a crossing (a local `cross{j}` from
 //! `rt::crossing` over the crossing's static), then `rt::lanes_runs_centroid`, or
-//! `rt::runs_centroid` when no piece is lane-wise. The statics
+//! `rt::runs_centroid` when no piece is lane-wise; in the pieces' form
+//! ([`crate::rust::plan::sampled::forms`]), an output that one run or one crossing and its
+//! two runs alone sum is one `rt::run_centroid` / `rt::crossed_centroid` call, and a
+//! crossing with its two runs among other pieces one `rt::crossed_runs`. The statics
 //! ([`crate::rust::plan::sampled::statics`]) follow the tables, one per distinct run and
 //! crossing of the module. (The per-cell path, hence this, exists for the float types
 //! only.)
@@ -15,6 +18,7 @@ use std::fmt::Write;
 
 use super::{Footprint, array_body};
 use crate::rust::arith::Arith;
+use crate::rust::plan::sampled::forms::{Crossed, Form, Step, form};
 use crate::rust::plan::sampled::runs::{Piece, Run, RunTables, pieces, run_tables};
 use crate::rust::plan::sampled::statics::{
     crossing_name, default_bounds, module_statics, run_consts,
@@ -117,7 +121,7 @@ fn statics<A: Arith>(plan: &Plan<A::T>, size: usize, footprint: &mut Footprint) 
         );
         let _ = writeln!(
             o,
-            "static {name}: rt::ClosedRun<'static> = rt::ClosedRun {{ peak: {}, rise: [{}], rise_range: [{}, {}], fall: [{}], fall_range: [{}, {}], cumulative: &C{k}_{t}, start: {}, x: &{} }};",
+            "static {name}: rt::ClosedRun<'static> = rt::ClosedRun {{ peak: {}, rise: [{}], rise_range: [{}, {}], fall: [{}], fall_range: [{}, {}], cumulative: &C{k}_{t}, start: {}, x: &{}, outer: [[{}], [{}]] }};",
             A::literal(r.peak),
             list(&r.rise),
             r.rise_range[0],
@@ -126,7 +130,9 @@ fn statics<A: Arith>(plan: &Plan<A::T>, size: usize, footprint: &mut Footprint) 
             r.fall_range[0],
             r.fall_range[1],
             r.start,
-            positions(k)
+            positions(k),
+            list(&r.outer[0]),
+            list(&r.outer[1])
         );
     }
     for (name, c) in &statics.crossings {
@@ -151,7 +157,8 @@ fn statics<A: Arith>(plan: &Plan<A::T>, size: usize, footprint: &mut Footprint) 
 }
 
 /// Output `k`'s centroid in `pair` from the slot locals `w{k}_{t}`, lane-wise over the
-/// samples the pair's slots cover; `None` when the output's method has no lane-wise form.
+/// samples the pair's slots cover, as one expression (a call or a block); `None` when the
+/// output's method has no lane-wise form.
 pub fn slot_sums<A: Arith>(k: usize, method: &Method<A::T>, pair: &UnrolledPair) -> Option<String> {
     let out = sampled_output(method, A::zero())?;
     let Method::Centroid { xs, .. } = method else {
@@ -161,25 +168,60 @@ pub fn slot_sums<A: Arith>(k: usize, method: &Method<A::T>, pair: &UnrolledPair)
     sums::<A>(k, &out, &runs, pair)
 }
 
-/// The pieces' statements and the centroid (see [`slot_sums`]).
+/// The pieces' statements and the centroid (see [`slot_sums`]), in their
+/// [`Form`]: one call for an output that one run, or one crossing and its two runs, alone
+/// sum; else step by step.
 fn sums<A: Arith>(
     k: usize,
     out: &SampledOutput<A::T>,
     runs: &RunTables<A::T>,
     pair: &UnrolledPair,
 ) -> Option<String> {
+    let pieces = pieces::<A>(out, runs, &pair.slots[k]);
+    match form(&pieces) {
+        Form::Run(run) => {
+            let name = run_consts::<A>(k, run, runs)?.name();
+            Some(format!("rt::run_centroid(w{k}_{}, &{name})", run.slot))
+        }
+        Form::Crossed(c) => Some(format!(
+            "rt::crossed_centroid({})",
+            crossed_args::<A>(k, &c, runs)?
+        )),
+        Form::Steps(steps) => step_sums::<A>(k, out, runs, &steps),
+    }
+}
+
+/// The arguments of `rt::crossed_runs` and `rt::crossed_centroid` after the sums: the two
+/// degrees, the crossing's static and the two runs'.
+fn crossed_args<A: Arith>(k: usize, c: &Crossed<A::T>, runs: &RunTables<A::T>) -> Option<String> {
+    let [t, u] = c.crossing.slots;
+    Some(format!(
+        "[w{k}_{t}, w{k}_{u}], &{}, &{}, &{}",
+        crossing_name(k, c.crossing),
+        run_consts::<A>(k, c.left, runs)?.name(),
+        run_consts::<A>(k, c.right, runs)?.name()
+    ))
+}
+
+/// [`sums`] step by step: the lanes, the runs and the crossings into `l` and `c`, then
+/// the centroid.
+fn step_sums<A: Arith>(
+    k: usize,
+    out: &SampledOutput<A::T>,
+    runs: &RunTables<A::T>,
+    steps: &[Step<A::T>],
+) -> Option<String> {
     let positions = if out.padded_positions.is_some() {
         format!("ZX{k}")
     } else {
         format!("X{k}")
     };
-    let pieces = pieces::<A>(out, runs, &pair.slots[k]);
-    let is_run = |p: &Piece<A::T>| matches!(p, Piece::Run(_));
-    let is_lanes = |p: &Piece<A::T>| matches!(p, Piece::Lanes(_));
+    let is_lanes = |s: &Step<A::T>| matches!(s, Step::Piece(Piece::Lanes(_)));
+    let adds = |s: &Step<A::T>| matches!(s, Step::Piece(Piece::Run(_)) | Step::Crossed(_));
     // Only the sums a piece adds to are mutable (no `unused_mut` in the module).
     let mutable = |m: bool| if m { "mut " } else { "" };
     // The lanes only when a piece is lane-wise (else `runs_centroid` needs none).
-    let mut s = if pieces.iter().any(is_lanes) {
+    let mut s = if steps.iter().any(is_lanes) {
         "let mut l: [[F; 4]; 2] = [[0.0; 4]; 2]; ".to_string()
     } else {
         String::new()
@@ -187,10 +229,23 @@ fn sums<A: Arith>(
     let _ = write!(
         s,
         "let {}c: [F; 2] = [0.0; 2];",
-        mutable(pieces.iter().any(is_run))
+        mutable(steps.iter().any(adds))
     );
     let mut crossings = Vec::new();
-    for piece in &pieces {
+    let mut numbered = 0;
+    for step in steps {
+        let piece = match step {
+            Step::Piece(piece) => piece,
+            Step::Crossed(c) => {
+                let _ = write!(
+                    s,
+                    " rt::crossed_runs(&mut c, {});",
+                    crossed_args::<A>(k, c, runs)?
+                );
+                numbered += 1;
+                continue;
+            }
+        };
         let stretch = match piece {
             Piece::Lanes(stretch) => stretch,
             Piece::Run(run) => {
@@ -199,13 +254,14 @@ fn sums<A: Arith>(
             }
             Piece::Crossing(crossing) => {
                 let [t, u] = crossing.slots;
-                let j = crossings.len();
+                let j = numbered;
                 let _ = write!(
                     s,
                     " let cross{j} = rt::crossing([w{k}_{t}, w{k}_{u}], &{});",
                     crossing_name(k, crossing)
                 );
                 crossings.push(j);
+                numbered += 1;
                 continue;
             }
         };
@@ -224,12 +280,12 @@ fn sums<A: Arith>(
             degrees.join(", ")
         );
     }
-    if pieces.iter().any(is_lanes) {
+    if steps.iter().any(is_lanes) {
         s.push_str(" rt::lanes_runs_centroid(&l, &c)");
     } else {
         s.push_str(" rt::runs_centroid(&c)");
     }
-    Some(s)
+    Some(format!("{{ {s} }}"))
 }
 
 /// A run's statement: `rt::closed_run` over its static at its slot's degree, bounded by

@@ -293,12 +293,12 @@ fn arm<A: Arith>(plan: &Plan<A::T>, cells: &CellPlan<A::T>, pair: &UnrolledPair)
 
 /// Output `k`'s value from the pair's slot degrees, as one expression, for an output
 /// that does not call a shared one ([`shared_output`]): lane-wise sums over the samples
-/// the pair's slots cover ([`sampled::slot_sums`], in a block), or else the output's own
+/// the pair's slots cover ([`sampled::slot_sums`]: one call, or a block), or else the output's own
 /// centroid function on its `n` degrees, the others zero.
 fn slot_sums<A: Arith>(k: usize, method: &Method<A::T>, n: usize, pair: &UnrolledPair) -> String {
     let zero = lit::<A>(A::zero());
     if let Some(s) = sampled::slot_sums::<A>(k, method, pair) {
-        return format!("{{ {s} }}");
+        return s;
     }
     let degrees: Vec<String> = (0..n)
         .map(|t| {

@@ -19,6 +19,7 @@
 use std::ops::Range;
 
 pub mod crossing;
+pub mod forms;
 pub mod runs;
 pub mod statics;
 

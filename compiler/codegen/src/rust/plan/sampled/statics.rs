@@ -45,6 +45,10 @@ pub struct RunConsts<T> {
     pub fall_range: [usize; 2],
     /// The row's first non-zero sample, at which its cumulative table starts.
     pub start: usize,
+    /// The cumulative entries (`[area, moment]`) at the default bounds
+    /// ([`default_bounds`]), which a run that no crossing bounds there reads from its
+    /// static: the run's `outer`, the same values as its table's there.
+    pub outer: [[T; 2]; 2],
 }
 
 impl<T> RunConsts<T> {
@@ -95,6 +99,7 @@ pub fn run_consts<A: Arith>(
         fall,
         fall_range,
         start: term.start,
+        outer: [[run.outer[0], run.outer[1]], [run.outer[2], run.outer[3]]],
     })
 }
 
@@ -132,10 +137,10 @@ pub struct ModuleStatics<T> {
 }
 
 impl<T> ModuleStatics<T> {
-    /// The numbers the statics hold (a run's 11, a crossing's 7), for the footprint; their
+    /// The numbers the statics hold (a run's 15, a crossing's 7), for the footprint; their
     /// addresses and indices are not counted.
     pub fn numbers(&self) -> usize {
-        11 * self.runs.len() + 7 * self.crossings.len()
+        15 * self.runs.len() + 7 * self.crossings.len()
     }
 }
 
