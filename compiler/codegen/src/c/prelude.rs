@@ -439,8 +439,9 @@ static uint32_t rt_crossing(F w0, F w1, const rt_crossing_consts *d) {
     z = (w0 < w1 && rises < z) ? rises : z;
     z = z > (F)lo ? z : (F)lo;
     z = z < (F)hi ? z : (F)hi;
+    /* Within lo..=hi already (a NaN estimate is lo): the Rust module's second bound
+       only tells its compiler so. */
     c = (uint32_t)z;
-    c = c < lo ? lo : (c > hi ? hi : c);
     while (c > lo && (r0[c - 1u - lo] < w0 ? r0[c - 1u - lo] : w0) < (r1[c - 1u - lo] < w1 ? r1[c - 1u - lo] : w1)) {
         --c;
     }
@@ -458,7 +459,8 @@ static uint32_t rt_crossing(F w0, F w1, const rt_crossing_consts *d) {
    that sum it (the Rust module's rt::ClosedRun): the row's maximum, where the clip
    starts and ends as lines (base, inverse slope, origin, lo, hi for rt_run_index; a
    fixed index s as 0, 0, s, s, s), the row's cumulative entries c[j - start] (area,
-   moment), the output's positions x, and the run's default bounds lo, hi (the first
+   moment), the output's positions shifted by one (x[j + 1] is sample j's, the first and
+   the last repeated), and the run's default bounds lo, hi (the first
    sample its clip can start at, one past the last it can end at) with the cumulative
    entries there, outer (area and moment at lo, then at hi). */
 typedef struct {
@@ -477,8 +479,9 @@ typedef struct {
    module's rt::closed_run: samples p..q at level v = min(w, peak) (their positions' sum
    n (x[p] + x[q - 1]) / 2), the others the row, from its cumulative entries at p and q
    less those at the stretch's ends from, to (outer_start, outer_end: a crossing the run
-   starts or ends at, else its default bound; p and q are bounded by them). An empty clip
-   reads its positions at q - 1, times n = 0. */
+   starts or ends at, else its default bound; p and q are bounded by them). Samples p and
+   q - 1 are at x[p + 1] and x[q]; an empty clip (p == q) reads two finite positions
+   there, times n = 0: a zero, which leaves the sums as they are. */
 static inline void rt_run_between(F r[2], F w, const rt_run_consts *d, uint32_t from,
                                   const F *outer_start, uint32_t to, const F *outer_end) {
     const F v = w < d->peak ? w : d->peak;
@@ -490,8 +493,7 @@ static inline void rt_run_between(F r[2], F w, const rt_run_consts *d, uint32_t 
         const F n = (F)(q - p);
         const F *before = d->c[p - d->start];
         const F *after = d->c[q - d->start];
-        const uint32_t last = q > 0u ? q - 1u : 0u;
-        const F clip_x = (F)0.5 * n * (d->x[p < last ? p : last] + d->x[last]);
+        const F clip_x = (F)0.5 * n * (d->x[p + 1u] + d->x[q]);
         r[0] += ((before[1] - outer_start[1]) + v * clip_x) + (after[1] - outer_end[1]);
         r[1] += ((before[0] - outer_start[0]) + v * n) + (after[0] - outer_end[0]);
     }

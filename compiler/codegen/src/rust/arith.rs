@@ -376,7 +376,7 @@ macro_rules! float_arith {
                         fall_range: consts.fall_range,
                         cumulative: &term.cumulative,
                         start: consts.start,
-                        x,
+                        x: &runs.positions,
                         outer: consts.outer,
                     })
                 };

@@ -455,7 +455,8 @@ pub struct ClosedRun<'a> {
     pub cumulative: &'a [[F; 2]],
     /// The row's first non-zero sample.
     pub start: usize,
-    /// The output's sample positions.
+    /// The output's sample positions shifted by one, the first and the last repeated
+    /// (`x[j + 1]` is sample `j`'s; the generator's `RunTables::positions`).
     pub x: &'a [F],
     /// The cumulative entries at the run's default bounds (`rise_range[0]` and
     /// `fall_range[1]`), so that a run that no crossing bounds reads them as constants.
@@ -498,12 +499,12 @@ fn run_between(runs: &mut [F; 2], w: F, run: &ClosedRun, bounds: [usize; 2], out
     let position = |j: usize| run.x.get(j).copied().unwrap_or(0.0);
     let (before, after) = (run_entry(run, p), run_entry(run, q));
     let [outer_start, outer_end] = outer;
-    // An empty clip (`p == q`, a run that a crossing leaves empty may have `p` at the end
-    // of the samples) reads its positions at `q - 1`, times `n = 0`.
+    // Samples `p` and `q - 1` at `p + 1` and `q` of the shifted positions. An empty clip
+    // (`p == q`, a run that a crossing leaves empty may have `p` at the end of the
+    // samples) reads two finite positions there, times `n = 0`: a zero, which leaves the
+    // sum as it is (its other terms are never `-0`).
     let n = q.saturating_sub(p) as F;
-    let last = q.saturating_sub(1);
-    let first = if p < last { p } else { last };
-    let clip_x = 0.5 * n * (position(first) + position(last));
+    let clip_x = 0.5 * n * (position(p + 1) + position(q));
     runs[0] += ((before[1] - outer_start[1]) + v * clip_x) + (after[1] - outer_end[1]);
     runs[1] += ((before[0] - outer_start[0]) + v * n) + (after[0] - outer_end[0]);
 }

@@ -62,6 +62,17 @@ impl<A: CArith> Emitter<'_, A> {
             let runs = run_tables::<A>(&s, xs);
             self.footprint.const_bytes += runs.elements() * size;
             self.footprint.run_bytes += runs.elements() * size;
+            if !runs.positions.is_empty() {
+                let _ = writeln!(
+                    o,
+                    "/* `{}`: the sample points shifted by one, the first and the last repeated \
+                     (the runs' x). */",
+                    out.name
+                );
+                let _ = writeln!(o, "static const F XR{k}[{}] = {{", runs.positions.len());
+                array_body::<A>(o, &runs.positions);
+                let _ = writeln!(o, "}};");
+            }
             for (t, term) in runs.terms.iter().enumerate() {
                 let Some(term) = term else { continue };
                 let _ = writeln!(
@@ -111,13 +122,6 @@ impl<A: CArith> Emitter<'_, A> {
         let o = &mut self.consts;
         for (name, r) in &statics.runs {
             let (k, t) = (r.output, r.slot);
-            let padded = sampled_output(&plan.outputs[k].method, A::zero())
-                .is_some_and(|s| s.padded_positions.is_some());
-            let positions = if padded {
-                format!("ZX{k}")
-            } else {
-                format!("X{k}")
-            };
             let _ = writeln!(
                 o,
                 "/* `{}` is `{}`: a closed-form run, its clip from samples {}..={} to {}..={}. */",
@@ -131,7 +135,7 @@ impl<A: CArith> Emitter<'_, A> {
             let [lo, hi] = default_bounds(r);
             let _ = writeln!(
                 o,
-                "static const rt_run_consts {name} = {{{}, {{{}}}, {{{}}}, C{k}_{t}, {}u, {positions}, {lo}u, {hi}u, {{{}, {}}}}};",
+                "static const rt_run_consts {name} = {{{}, {{{}}}, {{{}}}, C{k}_{t}, {}u, XR{k}, {lo}u, {hi}u, {{{}, {}}}}};",
                 Self::lit(r.peak),
                 list(&r.rise),
                 list(&r.fall),

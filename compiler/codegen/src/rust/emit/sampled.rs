@@ -65,6 +65,17 @@ pub fn tables<A: Arith>(plan: &Plan<A::T>, size: usize, footprint: &mut Footprin
         let runs = run_tables::<A>(&s, xs);
         footprint.const_bytes += runs.elements() * size;
         footprint.run_bytes += runs.elements() * size;
+        if !runs.positions.is_empty() {
+            let _ = writeln!(
+                o,
+                "/// `{}`: the sample points shifted by one, the first and the last repeated (the \
+                 runs' `x`).",
+                out.name
+            );
+            let _ = writeln!(o, "const XR{k}: [F; {}] = [", runs.positions.len());
+            array_body::<A>(&mut o, &runs.positions);
+            let _ = writeln!(o, "];");
+        }
         for (t, term) in runs.terms.iter().enumerate() {
             let Some(term) = term else { continue };
             let _ = writeln!(
@@ -97,17 +108,6 @@ fn statics<A: Arith>(plan: &Plan<A::T>, size: usize, footprint: &mut Footprint) 
             .collect::<Vec<_>>()
             .join(", ")
     };
-    let positions = |k: usize| {
-        let padded = plan
-            .outputs
-            .get(k)
-            .and_then(|out| sampled_output(&out.method, A::zero()));
-        if padded.is_some_and(|s| s.padded_positions.is_some()) {
-            format!("ZX{k}")
-        } else {
-            format!("X{k}")
-        }
-    };
     for (name, r) in &statics.runs {
         let (k, t) = (r.output, r.slot);
         let _ = writeln!(
@@ -130,7 +130,7 @@ fn statics<A: Arith>(plan: &Plan<A::T>, size: usize, footprint: &mut Footprint) 
             r.fall_range[0],
             r.fall_range[1],
             r.start,
-            positions(k),
+            format!("XR{k}"),
             list(&r.outer[0]),
             list(&r.outer[1])
         );

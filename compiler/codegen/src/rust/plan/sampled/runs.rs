@@ -91,27 +91,35 @@ pub struct RunTerm<T> {
 }
 
 /// The closed-form tables of one sampled output: per term, its [`RunTerm`] when its row
-/// qualifies.
+/// qualifies, and the positions as the runs read them.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunTables<T> {
     /// Per term (`None`: summed lane-wise).
     pub terms: Vec<Option<RunTerm<T>>>,
+    /// The output's `n` positions shifted by one, the first and the last repeated
+    /// (`[x_0, x_0, x_1, …, x_{n-1}, x_{n-1}]`): a run's clip `p..q` reads `x_p` at
+    /// `p + 1` and `x_{q-1}` at `q`, with no bound to check for an empty clip (`p == q`,
+    /// either end of the samples), whose positions are then times `n = 0`. Empty when no
+    /// term has a run.
+    pub positions: Vec<T>,
 }
 
 impl<T> RunTables<T> {
-    /// Elements of the cumulative tables, for the footprint.
+    /// Elements of the cumulative tables and the positions, for the footprint.
     pub fn elements(&self) -> usize {
-        self.terms
+        let cumulative: usize = self
+            .terms
             .iter()
             .flatten()
             .map(|t| 2 * t.cumulative.len())
-            .sum()
+            .sum();
+        cumulative + self.positions.len()
     }
 }
 
 /// The closed-form tables of `out` (rows at positions `xs`).
 pub fn run_tables<A: Arith>(out: &SampledOutput<A::T>, xs: &[A::T]) -> RunTables<A::T> {
-    let terms = out
+    let terms: Vec<_> = out
         .rows
         .iter()
         .map(|row| {
@@ -123,7 +131,14 @@ pub fn run_tables<A: Arith>(out: &SampledOutput<A::T>, xs: &[A::T]) -> RunTables
             run_term::<A>(row.start, &values, &positions)
         })
         .collect();
-    RunTables { terms }
+    let positions = match (xs.first(), xs.last()) {
+        (Some(&first), Some(&last)) if terms.iter().any(Option::is_some) => std::iter::once(first)
+            .chain(xs.iter().copied())
+            .chain(std::iter::once(last))
+            .collect(),
+        _ => Vec::new(),
+    };
+    RunTables { terms, positions }
 }
 
 /// The [`RunTerm`] of a padded row `values` from sample `first` (positions `xs`), or
