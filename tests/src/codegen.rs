@@ -1214,8 +1214,10 @@ fn unrolled_sampled_centroid_stays_within_its_proven_bound() {
         let mut options = RustOptions::new(Strategy::Exact, NumberType::F64, label, &source);
         options.unroll = true;
         let g = generate(&system, &options).expect("generated");
+        // Crossings and runs as statics, called one piece at a time or in one call per
+        // output (`rt::crossed_centroid`, `rt::run_centroid`: plan/sampled/forms.rs).
         assert!(
-            g.code.contains("rt::crossing(") && g.code.contains("rt::closed_run("),
+            g.code.contains("rt::Crossing {") && g.code.contains("rt::ClosedRun {"),
             "{label}: the unrolled sums have crossings and runs"
         );
         let mut engine = Engine::new(system.clone());
