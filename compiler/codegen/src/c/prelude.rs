@@ -390,7 +390,9 @@ static inline F rt_lanes_runs_centroid(const F s[8], const F r[2]) {
         name: "run_index",
         deps: &[],
         code: "/* Where a run's clip starts (ends) at level v: origin + (v - base) * inverse_slope,
-   clamped to lo..hi (NaN to lo) before it is truncated, so the conversion is defined. */
+   clamped to lo..hi (NaN to lo) before it is truncated, so the conversion is defined
+   (the Rust module's rt::run_index truncates first, saturating, then clamps the
+   integer: the same index). */
 static inline uint32_t rt_run_index(F v, F base, F inverse_slope, F origin, F lo, F hi) {
     F z = origin + (v - base) * inverse_slope;
     z = z > lo ? z : lo;

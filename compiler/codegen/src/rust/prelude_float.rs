@@ -363,18 +363,19 @@ pub fn run_level(w: F, peak: F) -> F {
 }
 
 /// Where a run's clip starts (ends) at level `v`: the edge's line read backwards,
-/// `origin + (v - base) * inverse_slope`, clamped to `lo..=hi` (a NaN to `lo`) and
-/// truncated (`edge` is `[base, inverse_slope, origin, lo, hi]`), then bounded again as
-/// an integer (`range`, the same bounds: a no-op that tells the compiler the index's
-/// range, so that the table reads need no bounds check). The clamps are the two
-/// comparisons `maxsd` and `minsd` are, and the value converted is within `0..2^32`, so
-/// `as u32` needs no saturation (`as usize` took ~20 instructions more an index).
+/// `origin + (v - base) * inverse_slope`, truncated and clamped to `range` (`lo..=hi`; a
+/// NaN gives `lo`). `as u32` saturates (a NaN and anything below 0 to 0, anything from
+/// 2^32 up to `u32::MAX`), so clamping the integer gives what clamping the value to
+/// `lo..=hi` before truncating it does (C's `rt_run_index`, where the conversion of an
+/// out-of-range value is undefined), with two float comparisons fewer: the integer bounds
+/// are needed anyway, to tell the compiler the index's range so that the table reads need
+/// no bounds check (as the float clamps, 885 instructions an evaluation of the paper's
+/// system instead of 807). `edge` is `[base, inverse_slope, origin, lo, hi]`, its `lo`
+/// and `hi` being `range` as numbers (C's clamps).
 #[inline(always)]
 pub fn run_index(v: F, edge: [F; 5], range: [usize; 2]) -> usize {
-    let [base, inverse_slope, origin, lo, hi] = edge;
+    let [base, inverse_slope, origin, _, _] = edge;
     let z = origin + (v - base) * inverse_slope;
-    let z = if z > lo { z } else { lo };
-    let z = if z < hi { z } else { hi };
     bounded(z as u32 as usize, range)
 }
 
@@ -417,9 +418,7 @@ pub fn crossing(w: [F; 2], at: &Crossing) -> usize {
     let rises = rise_origin + (w[0] - rise_base) * rise_slope;
     let z = if falls > x { falls } else { x };
     let z = if w[0] < w[1] && rises < z { rises } else { z };
-    let (lo, hi) = (range[0] as F, range[1] as F);
-    let z = if z > lo { z } else { lo };
-    let z = if z < hi { z } else { hi };
+    // Truncated and clamped to `range` as an integer, as in `run_index`.
     let mut c = bounded(z as u32 as usize, range);
     let right_above = |i: usize| match (rows[0].get(i - range[0]), rows[1].get(i - range[0])) {
         (Some(&l), Some(&r)) => clip(l, w[0]) < clip(r, w[1]),
