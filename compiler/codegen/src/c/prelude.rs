@@ -526,29 +526,46 @@ static F rt_run_centroid(F w, const rt_run_consts *d) {
 ",
     },
     Helper {
-        name: "crossed_runs",
+        name: "crossed_sums",
         deps: &["crossing", "run_consts"],
         code: "/* A crossing of two terms at degrees w0, w1 and the two runs it bounds, left from its
    default start to the crossing and right from the crossing to its default end, added
-   to r in that order, as the Rust module's rt::crossed_runs: the bits of rt_crossing
-   and two rt_run calls, in one call. */
+   to s in that order: the bits of rt_crossing and two rt_run calls. s is the caller's
+   local (so that the sums stay in registers between the two runs). */
+static inline void rt_crossed_sums(F s[2], F w0, F w1, const rt_crossing_consts *x,
+                                   const rt_run_consts *left, const rt_run_consts *right) {
+    const uint32_t c = rt_crossing(w0, w1, x);
+    rt_run_between(s, w0, left, left->lo, &left->outer[0], c, left->c[c - left->start]);
+    rt_run_between(s, w1, right, c, right->c[c - right->start], right->hi, &right->outer[2]);
+}
+",
+    },
+    Helper {
+        name: "crossed_runs",
+        deps: &["crossed_sums"],
+        code: "/* rt_crossed_sums into a pair's sums r among its other pieces, as the Rust module's
+   rt::crossed_runs, in one call. */
 static void rt_crossed_runs(F r[2], F w0, F w1, const rt_crossing_consts *x,
                             const rt_run_consts *left, const rt_run_consts *right) {
-    const uint32_t c = rt_crossing(w0, w1, x);
-    rt_run_between(r, w0, left, left->lo, &left->outer[0], c, left->c[c - left->start]);
-    rt_run_between(r, w1, right, c, right->c[c - right->start], right->hi, &right->outer[2]);
+    F s[2];
+    s[0] = r[0];
+    s[1] = r[1];
+    rt_crossed_sums(s, w0, w1, x, left, right);
+    r[0] = s[0];
+    r[1] = s[1];
 }
 ",
     },
     Helper {
         name: "crossed_centroid",
-        deps: &["crossed_runs"],
+        deps: &["crossed_sums"],
         code: "/* The centre of gravity of a pair's output that a crossing and its two runs alone sum,
-   as the Rust module's rt::crossed_centroid: rt_crossed_runs then rt_runs_centroid. */
+   as the Rust module's rt::crossed_centroid: rt_crossed_sums from zero, then
+   rt_runs_centroid. */
 static F rt_crossed_centroid(F w0, F w1, const rt_crossing_consts *x,
                              const rt_run_consts *left, const rt_run_consts *right) {
     F r[2] = {0.0@, 0.0@};
-    rt_crossed_runs(r, w0, w1, x, left, right);
+    rt_crossed_sums(r, w0, w1, x, left, right);
     return r[0] / r[1];
 }
 ",
