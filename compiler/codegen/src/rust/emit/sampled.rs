@@ -121,7 +121,7 @@ fn statics<A: Arith>(plan: &Plan<A::T>, size: usize, footprint: &mut Footprint) 
         );
         let _ = writeln!(
             o,
-            "static {name}: rt::ClosedRun<'static> = rt::ClosedRun {{ peak: {}, rise: [{}], rise_range: [{}, {}], fall: [{}], fall_range: [{}, {}], cumulative: &C{k}_{t}, start: {}, x: &{}, outer: [[{}], [{}]] }};",
+            "static {name}: rt::ClosedRun<'static> = rt::ClosedRun {{ peak: {}, rise: [{}], rise_range: [{}, {}], fall: [{}], fall_range: [{}, {}], cumulative: &C{k}_{t}, start: {}, x: &XR{k}, outer: [[{}], [{}]] }};",
             A::literal(r.peak),
             list(&r.rise),
             r.rise_range[0],
@@ -130,7 +130,6 @@ fn statics<A: Arith>(plan: &Plan<A::T>, size: usize, footprint: &mut Footprint) 
             r.fall_range[0],
             r.fall_range[1],
             r.start,
-            format!("XR{k}"),
             list(&r.outer[0]),
             list(&r.outer[1])
         );
