@@ -363,18 +363,19 @@ pub fn run_level(w: F, peak: F) -> F {
 }
 
 /// Where a run's clip starts (ends) at level `v`: the edge's line read backwards,
-/// `origin + (v - base) * inverse_slope`, clamped to `lo..=hi` (a NaN to `lo`) and
-/// truncated (`edge` is `[base, inverse_slope, origin, lo, hi]`), then bounded again as
-/// an integer (`range`, the same bounds: a no-op that tells the compiler the index's
-/// range, so that the table reads need no bounds check). The clamps are the two
-/// comparisons `maxsd` and `minsd` are, and the value converted is within `0..2^32`, so
-/// `as u32` needs no saturation (`as usize` took ~20 instructions more an index).
+/// `origin + (v - base) * inverse_slope`, truncated and clamped to `range` (`lo..=hi`; a
+/// NaN gives `lo`). `as u32` saturates (a NaN and anything below 0 to 0, anything from
+/// 2^32 up to `u32::MAX`), so clamping the integer gives what clamping the value to
+/// `lo..=hi` before truncating it does (C's `rt_run_index`, where the conversion of an
+/// out-of-range value is undefined), with two float comparisons fewer: the integer bounds
+/// are needed anyway, to tell the compiler the index's range so that the table reads need
+/// no bounds check (as the float clamps, 885 instructions an evaluation of the paper's
+/// system instead of 807). `edge` is `[base, inverse_slope, origin, lo, hi]`, its `lo`
+/// and `hi` being `range` as numbers (C's clamps).
 #[inline(always)]
 pub fn run_index(v: F, edge: [F; 5], range: [usize; 2]) -> usize {
-    let [base, inverse_slope, origin, lo, hi] = edge;
+    let [base, inverse_slope, origin, _, _] = edge;
     let z = origin + (v - base) * inverse_slope;
-    let z = if z > lo { z } else { lo };
-    let z = if z < hi { z } else { hi };
     bounded(z as u32 as usize, range)
 }
 
@@ -417,9 +418,7 @@ pub fn crossing(w: [F; 2], at: &Crossing) -> usize {
     let rises = rise_origin + (w[0] - rise_base) * rise_slope;
     let z = if falls > x { falls } else { x };
     let z = if w[0] < w[1] && rises < z { rises } else { z };
-    let (lo, hi) = (range[0] as F, range[1] as F);
-    let z = if z > lo { z } else { lo };
-    let z = if z < hi { z } else { hi };
+    // Truncated and clamped to `range` as an integer, as in `run_index`.
     let mut c = bounded(z as u32 as usize, range);
     let right_above = |i: usize| match (rows[0].get(i - range[0]), rows[1].get(i - range[0])) {
         (Some(&l), Some(&r)) => clip(l, w[0]) < clip(r, w[1]),
@@ -455,8 +454,12 @@ pub struct ClosedRun<'a> {
     pub cumulative: &'a [[F; 2]],
     /// The row's first non-zero sample.
     pub start: usize,
-    /// The output's sample positions.
+    /// The output's sample positions shifted by one, the first and the last repeated
+    /// (`x[j + 1]` is sample `j`'s; the generator's `RunTables::positions`).
     pub x: &'a [F],
+    /// The cumulative entries at the run's default bounds (`rise_range[0]` and
+    /// `fall_range[1]`), so that a run that no crossing bounds reads them as constants.
+    pub outer: [[F; 2]; 2],
 }
 
 /// Adds a closed-form run's `[moment, area]` to `runs` at its slot's degree `w`: its
@@ -469,28 +472,79 @@ pub struct ClosedRun<'a> {
 /// generator's clamps); a read out of them would give 0, not a panic.
 #[inline(always)]
 pub fn closed_run(runs: &mut [F; 2], w: F, run: &ClosedRun, bounds: [usize; 2]) {
+    let outer = [run_entry(run, bounds[0]), run_entry(run, bounds[1])];
+    run_between(runs, w, run, bounds, outer);
+}
+
+/// A run's cumulative entry at sample `j` (0 out of its table, which the generator's
+/// clamps never reach).
+#[inline(always)]
+fn run_entry(run: &ClosedRun, j: usize) -> [F; 2] {
+    run.cumulative
+        .get(j.wrapping_sub(run.start))
+        .copied()
+        .unwrap_or([0.0; 2])
+}
+
+/// [`closed_run`] with the cumulative entries at the stretch's ends given (`outer`, at
+/// `bounds`): the static's own at a default bound, the table's at a crossing.
+#[inline(always)]
+fn run_between(runs: &mut [F; 2], w: F, run: &ClosedRun, bounds: [usize; 2], outer: [[F; 2]; 2]) {
     let v = run_level(w, run.peak);
     let p = run_index(v, run.rise, run.rise_range);
     let q = run_index(v, run.fall, run.fall_range);
     let p = if p > bounds[0] { p } else { bounds[0] };
     let q = if q < bounds[1] { q } else { bounds[1] };
-    let entry = |j: usize| {
-        run.cumulative
-            .get(j.wrapping_sub(run.start))
-            .copied()
-            .unwrap_or([0.0; 2])
-    };
     let position = |j: usize| run.x.get(j).copied().unwrap_or(0.0);
-    let (before, after) = (entry(p), entry(q));
-    let (outer_start, outer_end) = (entry(bounds[0]), entry(bounds[1]));
-    // An empty clip (`p == q`, a run that a crossing leaves empty may have `p` at the end
-    // of the samples) reads its positions at `q - 1`, times `n = 0`.
+    let (before, after) = (run_entry(run, p), run_entry(run, q));
+    let [outer_start, outer_end] = outer;
+    // Samples `p` and `q - 1` at `p + 1` and `q` of the shifted positions. An empty clip
+    // (`p == q`, a run that a crossing leaves empty may have `p` at the end of the
+    // samples) reads two finite positions there, times `n = 0`: a zero, which leaves the
+    // sum as it is (its other terms are never `-0`).
     let n = q.saturating_sub(p) as F;
-    let last = q.saturating_sub(1);
-    let first = if p < last { p } else { last };
-    let clip_x = 0.5 * n * (position(first) + position(last));
+    let clip_x = 0.5 * n * (position(p + 1) + position(q));
     runs[0] += ((before[1] - outer_start[1]) + v * clip_x) + (after[1] - outer_end[1]);
     runs[1] += ((before[0] - outer_start[0]) + v * n) + (after[0] - outer_end[0]);
+}
+
+/// The centre of gravity of a pair's output that one run alone sums, at its default
+/// bounds: [`closed_run`] then [`runs_centroid`], the same bits, with the run's outer
+/// entries its static's constants. Inlined, as [`crossing`] (one copy over the statics,
+/// as in C, measured slower: BENCHMARKS.md, "Generated Centroid 100: whole-output
+/// helpers").
+#[inline(always)]
+pub fn run_centroid(w: F, run: &ClosedRun) -> F {
+    let mut c = [0.0; 2];
+    run_between(&mut c, w, run, [run.rise_range[0], run.fall_range[1]], run.outer);
+    runs_centroid(&c)
+}
+
+/// A crossing of two slots at degrees `w` and the two runs it bounds, `left` from its
+/// default start to the crossing and `right` from the crossing to its default end, added
+/// to `runs` in that order: [`crossing`] and two [`closed_run`]s, the same bits.
+#[inline(always)]
+fn crossed(runs: &mut [F; 2], w: [F; 2], at: &Crossing, left: &ClosedRun, right: &ClosedRun) {
+    let c = crossing(w, at);
+    let into_left = [left.outer[0], run_entry(left, c)];
+    run_between(runs, w[0], left, [left.rise_range[0], c], into_left);
+    let into_right = [run_entry(right, c), right.outer[1]];
+    run_between(runs, w[1], right, [c, right.fall_range[1]], into_right);
+}
+
+/// [`crossed`] as one call among a pair's pieces (inlined, as [`run_centroid`]).
+#[inline(always)]
+pub fn crossed_runs(runs: &mut [F; 2], w: [F; 2], at: &Crossing, left: &ClosedRun, right: &ClosedRun) {
+    crossed(runs, w, at, left, right);
+}
+
+/// The centre of gravity of a pair's output that a crossing and its two runs alone sum:
+/// [`crossed`] then [`runs_centroid`], the same bits (inlined, as [`run_centroid`]).
+#[inline(always)]
+pub fn crossed_centroid(w: [F; 2], at: &Crossing, left: &ClosedRun, right: &ClosedRun) -> F {
+    let mut c = [0.0; 2];
+    crossed(&mut c, w, at, left, right);
+    runs_centroid(&c)
 }
 
 /// One step of a linear Takagi-Sugeno term: `acc + c x`.
