@@ -34,6 +34,8 @@ pub mod direct;
 pub mod dispatch;
 pub mod grid;
 pub mod shared;
+#[cfg(test)]
+mod test_points;
 
 use super::cells::{Axis, CellPlan};
 

@@ -295,23 +295,9 @@ fn coverage(cells: &[WideInterval], first: f64, last: f64, c: Candidate) -> f64 
 
 #[cfg(test)]
 mod tests {
+    use super::super::test_points::{paper_breaks, points};
     use super::*;
     use crate::rust::arith::{F32, F64, float32, float64};
-
-    /// The paper's axes' breaks (as in the fine grid's tests): 7 triangles on [-3, 3],
-    /// each vertex's tolerance band and the zero intervals' ends moved out by a millionth.
-    fn paper_breaks() -> Vec<f64> {
-        let mut b = Vec::new();
-        for v in -3i32..=3 {
-            let v = f64::from(v);
-            b.extend([v - 1.2e-5 - v.abs() * 1e-6, v + 1.2e-5 + v.abs() * 1e-6]);
-            if v != 0.0 && v.abs() != 3.0 {
-                b.push(v + 2e-6 * v.signum());
-            }
-        }
-        b.sort_by(f64::total_cmp);
-        b
-    }
 
     /// Numbers for the cells of `breaks`: the open intervals longer than a thousandth
     /// (and the two outer ones) wide, numbered in order, the rest (the tolerance bands
@@ -338,35 +324,6 @@ mod tests {
             })
             .collect();
         (list, count)
-    }
-
-    /// Breaks, their neighbours, ±inf, the extremes and seeded random points.
-    fn points(breaks: &[f64]) -> Vec<f64> {
-        let mut xs = vec![
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            0.0,
-            -0.0,
-            f64::MAX,
-            f64::MIN,
-        ];
-        for &b in breaks {
-            let (mut x, mut y) = (b, b);
-            for _ in 0..4 {
-                xs.extend([x, y]);
-                x = x.next_up();
-                y = y.next_down();
-            }
-        }
-        let mut state: u64 = 0x2545_F491_4F6C_DD1D;
-        for _ in 0..20_000 {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            let u = (state >> 11) as f64 / (1u64 << 53) as f64;
-            xs.push(-8.0 + 16.0 * u);
-        }
-        xs
     }
 
     #[test]
