@@ -357,21 +357,50 @@ pub fn evaluate_into<A: Arith>(
         }
     }));
     memberships_into::<A>(sp, &s.x, &mut s.m);
-    let (m, x) = (&s.m, &s.x);
-    // The unrolled code answers for inputs that are not NaN in a pair of wide cells.
-    let unrolled = sp.unrolled.as_ref().and_then(|u| {
+    let unrolled = unrolled_pair::<A>(sp, &s.x);
+    fire::<A>(sp, one, s);
+    out.clear();
+    for (o, output) in plan.outputs.iter().enumerate() {
+        let y = if s.fired[o] {
+            defuzzify::<A>(sp, o, unrolled, s)
+        } else {
+            output.default
+        };
+        out.push(if output.clamp {
+            A::bound(y, output.min, output.max)
+        } else {
+            y
+        });
+    }
+}
+
+/// The unrolled code's pair for inputs `x` (and its pair index), when it answers for
+/// them: both of its inputs not NaN, in a pair of wide cells.
+fn unrolled_pair<'a, A: Arith>(
+    sp: &'a Specialised<A::T>,
+    x: &[A::T],
+) -> Option<(&'a UnrolledPairs<A::T>, usize)> {
+    sp.unrolled.as_deref().and_then(|u| {
         let [a, b] = u.inputs.map(|i| x[i]);
         #[allow(clippy::eq_op, reason = "NaN is the one value unequal to itself")]
         let numbers = a == a && b == b;
         let pair = A::cell_of(a, &u.breaks[0]) * u.cells1 + A::cell_of(b, &u.breaks[1]);
         (numbers && u.own_code.get(pair).copied().unwrap_or(false)).then_some((u, pair))
-    });
+    })
+}
+
+/// Fires the rules on the memberships `s.m` of the inputs `s.x`: each output's term
+/// activations (`s.w`, maxima) or weighted sums (`s.sums`), and whether any rule fired
+/// on it (`s.fired`).
+fn fire<A: Arith>(sp: &Specialised<A::T>, one: A::T, s: &mut Scratch<A>) {
+    let plan = &sp.plan;
     s.w.clear();
     s.w.resize(sp.activations, A::zero());
     s.sums.clear();
     s.sums.resize(plan.outputs.len(), A::zero_sums());
     s.fired.clear();
     s.fired.resize(plan.outputs.len(), false);
+    let (m, x) = (&s.m, &s.x);
     let (w, sums, fired) = (&mut s.w, &mut s.sums, &mut s.fired);
     for g in &sp.groups {
         if let Some(k) = g.guard
@@ -411,103 +440,136 @@ pub fn evaluate_into<A: Arith>(
             }
         }
     }
-    out.clear();
-    for (o, output) in plan.outputs.iter().enumerate() {
-        let w = &w[sp.activation_offsets[o]..];
-        let y = if !fired[o] {
-            output.default
-        } else {
-            match &output.method {
-                Method::Centroid {
-                    implication,
-                    xs,
-                    rows,
-                } => {
-                    let y = &mut s.y;
-                    y.clear();
-                    y.resize(xs.len(), A::zero());
-                    let (mut lo, mut hi) = (xs.len(), 0);
-                    for (t, row) in rows.iter().enumerate() {
-                        let Some(row) = row else { continue };
-                        if !A::positive(w[t]) {
-                            continue;
-                        }
-                        let end = row.start + row.values.len();
-                        let ys = &mut y[row.start..end];
-                        match implication {
-                            TNorm::AlgebraicProduct => A::imply_prod(ys, &row.values, w[t]),
-                            _ => A::imply_min(ys, &row.values, w[t]),
-                        }
-                        lo = lo.min(row.start);
-                        hi = hi.max(end);
-                    }
-                    let lanes = unrolled.and_then(|(u, pair)| {
-                        Some((
-                            u.positions[o].as_deref()?,
-                            u.runs[o].as_ref()?,
-                            &u.pieces[pair][o],
-                        ))
-                    });
-                    match lanes {
-                        Some((positions, runs, pieces)) => {
-                            y.resize(positions.len(), A::zero());
-                            A::pieces_centroid(y, positions, w, pieces, runs)
-                        }
-                        None => A::centroid(y, xs, lo, hi, output.default),
-                    }
+}
+
+/// Output `o`'s value from its activations or sums in `s`, by its defuzzifier (some rule
+/// fired on it); `unrolled` is the unrolled code's pair, whose sampled centroids are
+/// summed lane-wise as that code sums them.
+fn defuzzify<A: Arith>(
+    sp: &Specialised<A::T>,
+    o: usize,
+    unrolled: Option<(&UnrolledPairs<A::T>, usize)>,
+    s: &mut Scratch<A>,
+) -> A::T {
+    let output = &sp.plan.outputs[o];
+    let w = &s.w[sp.activation_offsets[o]..];
+    match &output.method {
+        Method::Centroid {
+            implication,
+            xs,
+            rows,
+        } => {
+            let y = &mut s.y;
+            y.clear();
+            y.resize(xs.len(), A::zero());
+            let (mut lo, mut hi) = (xs.len(), 0);
+            for (t, row) in rows.iter().enumerate() {
+                let Some(row) = row else { continue };
+                if !A::positive(w[t]) {
+                    continue;
                 }
-                Method::ExactCentroid {
-                    pairwise: Some(shapes),
-                    ..
-                } => {
-                    // The closed form: every term in order (inactive ones have degree 0).
-                    let (mut sums, mut previous) = ((A::zero(), A::zero()), A::zero());
-                    for (t, slot) in shapes.iter().enumerate() {
-                        A::pairwise_term(&mut sums, &mut previous, w[t], slot);
-                    }
-                    A::pairwise_centroid(sums)
+                let end = row.start + row.values.len();
+                let ys = &mut y[row.start..end];
+                match implication {
+                    TNorm::AlgebraicProduct => A::imply_prod(ys, &row.values, w[t]),
+                    _ => A::imply_min(ys, &row.values, w[t]),
                 }
-                Method::ExactCentroid {
-                    implication,
-                    polylines,
-                    capacity,
-                    chain,
-                    pairwise: None,
-                } => {
-                    // Fixed-size buffers, as the generated code declares them.
-                    let (buf, spans) = (&mut s.vertices, &mut s.spans);
-                    buf.clear();
-                    buf.resize(*capacity, (A::zero(), A::zero()));
-                    spans.clear();
-                    spans.resize(polylines.len(), A::EMPTY_SPAN);
-                    let (mut len, mut n) = (0, 0);
-                    for (t, poly) in polylines.iter().enumerate() {
-                        let Some(poly) = poly else { continue };
-                        if !A::positive(w[t]) {
-                            continue;
-                        }
-                        match implication {
-                            TNorm::AlgebraicProduct => {
-                                A::imply_prod_exact(poly, w[t], buf, &mut len, spans, &mut n);
-                            }
-                            _ => A::imply_min_exact(poly, w[t], buf, &mut len, spans, &mut n),
-                        }
-                    }
-                    if *chain {
-                        A::exact_centroid_chain(buf, spans, n)
-                    } else {
-                        A::exact_centroid(buf, spans, n)
-                    }
-                }
-                Method::FixedExact(c) => A::fixed_exact(c, &w[..c.terms.len()], output.default),
-                Method::Weighted { average: true, .. } => A::weighted_average(sums[o]),
-                Method::Weighted { average: false, .. } => A::weighted_sum(sums[o]),
+                lo = lo.min(row.start);
+                hi = hi.max(end);
             }
-        };
-        out.push(if output.clamp {
-            A::bound(y, output.min, output.max)
+            let lanes = unrolled.and_then(|(u, pair)| {
+                Some((
+                    u.positions[o].as_deref()?,
+                    u.runs[o].as_ref()?,
+                    &u.pieces[pair][o],
+                ))
+            });
+            match lanes {
+                Some((positions, runs, pieces)) => {
+                    y.resize(positions.len(), A::zero());
+                    A::pieces_centroid(y, positions, w, pieces, runs)
+                }
+                None => A::centroid(y, xs, lo, hi, output.default),
+            }
+        }
+        Method::ExactCentroid {
+            pairwise: Some(shapes),
+            ..
+        } => {
+            // The closed form: every term in order (inactive ones have degree 0).
+            let (mut sums, mut previous) = ((A::zero(), A::zero()), A::zero());
+            for (t, slot) in shapes.iter().enumerate() {
+                A::pairwise_term(&mut sums, &mut previous, w[t], slot);
+            }
+            A::pairwise_centroid(sums)
+        }
+        Method::ExactCentroid {
+            implication,
+            polylines,
+            capacity,
+            chain,
+            pairwise: None,
+        } => {
+            let exact = ExactSweep {
+                implication: *implication,
+                polylines,
+                capacity: *capacity,
+                chain: *chain,
+            };
+            exact.centroid::<A>(w, &mut s.vertices, &mut s.spans)
+        }
+        Method::FixedExact(c) => A::fixed_exact(c, &w[..c.terms.len()], output.default),
+        Method::Weighted { average: true, .. } => A::weighted_average(s.sums[o]),
+        Method::Weighted { average: false, .. } => A::weighted_sum(s.sums[o]),
+    }
+}
+
+/// An analytic centroid by its polylines (not the pairwise closed form), as the generated
+/// code runs it: the activated terms' polylines implied into fixed-size buffers, then
+/// integrated over their breakpoints.
+struct ExactSweep<'a, T> {
+    /// Minimum clips, product scales.
+    implication: TNorm,
+    /// Per term, its polyline over the output range, `None` when the term is zero
+    /// throughout.
+    polylines: &'a [Option<Vec<(T, T)>>],
+    /// The size of the vertex buffer (the most vertices the implied polylines can have).
+    capacity: usize,
+    /// Whether the terms overlap only their neighbours, so the integration runs over the
+    /// chain of consecutive pairs instead of sweeping all activated terms at once.
+    chain: bool,
+}
+
+impl<T: Copy> ExactSweep<'_, T> {
+    /// The centroid for activations `w`, in the scratch buffers `buf` and `spans`.
+    fn centroid<A: Arith<T = T>>(
+        &self,
+        w: &[T],
+        buf: &mut Vec<(T, T)>,
+        spans: &mut Vec<A::Span>,
+    ) -> T {
+        // Fixed-size buffers, as the generated code declares them.
+        buf.clear();
+        buf.resize(self.capacity, (A::zero(), A::zero()));
+        spans.clear();
+        spans.resize(self.polylines.len(), A::EMPTY_SPAN);
+        let (mut len, mut n) = (0, 0);
+        for (t, poly) in self.polylines.iter().enumerate() {
+            let Some(poly) = poly else { continue };
+            if !A::positive(w[t]) {
+                continue;
+            }
+            match self.implication {
+                TNorm::AlgebraicProduct => {
+                    A::imply_prod_exact(poly, w[t], buf, &mut len, spans, &mut n);
+                }
+                _ => A::imply_min_exact(poly, w[t], buf, &mut len, spans, &mut n),
+            }
+        }
+        if self.chain {
+            A::exact_centroid_chain(buf, spans, n)
         } else {
-            y
-        });
+            A::exact_centroid(buf, spans, n)
+        }
     }
 }
