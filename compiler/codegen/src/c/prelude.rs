@@ -773,28 +773,28 @@ static inline unsigned rt_wide_cell(F x, const F *breaks, unsigned n, F lo, F in
     Helper {
         name: "direct_bin64",
         deps: &[],
-        code: "/* The direct bin of x (the unrolled dispatch's first key; double): (x - origin) *
-   inv_h rounded to an integer by the addition of 1.5 * 2^52, read from the sum's low bits
-   through a union (C99 6.5.2.3) and masked to the table (mask + 1 entries, a power of
-   two). Exact while |(x - origin) * inv_h| < 2^51; beyond, and for an infinite or NaN x,
-   some entry, which rt_in_bin refuses unless x lies in that entry's cell
-   (rust/plan/unrolled/direct.rs). */
-static unsigned rt_direct_bin64(F x, F origin, F inv_h, unsigned mask) {
+        code: "/* The direct bin of x (the unrolled dispatch's first key; double): floor((x - lo) *
+   inv_h) masked to the table (mask + 1 entries, a power of two), as the bits of the sum
+   x * inv_h + shift (read through a union, C99 6.5.2.3) shifted right by fraction: the
+   generator's shift keeps the sum in one binade, whose rounding to a multiple of
+   2^-fraction places the bins' edges. Beyond 2^(51 - fraction) bins from the grid, and for
+   an infinite or NaN x, some entry, which rt_in_bin refuses unless x lies in that entry's
+   cell (rust/plan/unrolled/direct.rs). */
+static unsigned rt_direct_bin64(F x, F inv_h, F shift, unsigned fraction, unsigned mask) {
     union { F f; uint64_t u; } y;
-    y.f = (x - origin) * inv_h + 6755399441055744.0;
-    return (unsigned)(y.u & mask);
+    y.f = x * inv_h + shift;
+    return (unsigned)(y.u >> fraction) & mask;
 }
 ",
     },
     Helper {
         name: "direct_bin32",
         deps: &[],
-        code: "/* rt_direct_bin64 for float: rounded by the addition of 1.5 * 2^23, exact while
-   |(x - origin) * inv_h| < 2^22. */
-static unsigned rt_direct_bin32(F x, F origin, F inv_h, unsigned mask) {
+        code: "/* rt_direct_bin64 for float: beyond 2^(22 - fraction) bins, some entry. */
+static unsigned rt_direct_bin32(F x, F inv_h, F shift, unsigned fraction, unsigned mask) {
     union { F f; uint32_t u; } y;
-    y.f = (x - origin) * inv_h + 12582912.0f;
-    return (unsigned)(y.u & mask);
+    y.f = x * inv_h + shift;
+    return (unsigned)(y.u >> fraction) & mask;
 }
 ",
     },

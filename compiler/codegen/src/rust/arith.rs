@@ -184,6 +184,9 @@ pub trait Arith {
     /// The prelude's `grid_bin` (the unrolled path's uniform cell grid), `None` for a
     /// number type without one (fixed point has no unrolled path).
     fn grid_bin(x: Self::T, lo: Self::T, inv_h: Self::T, last: usize) -> Option<usize>;
+    /// The bits of the number type's significand (53 for `f64`), from which the direct
+    /// bins size their sum's fraction; `None` for fixed point, which has no unrolled path.
+    fn significand_digits() -> Option<u32>;
     /// See the prelude.
     fn interpolate(
         values: &[Self::T],
@@ -357,6 +360,9 @@ macro_rules! float_arith {
             }
             fn grid_bin(x: $t, lo: $t, inv_h: $t, last: usize) -> Option<usize> {
                 Some($m::grid_bin(x, lo, inv_h, last))
+            }
+            fn significand_digits() -> Option<u32> {
+                Some(<$t>::MANTISSA_DIGITS)
             }
             fn pieces_centroid(
                 y: &[$t],
@@ -629,6 +635,9 @@ impl Arith for Fixed {
         fixed::cell(x, axis)
     }
     fn grid_bin(_: i32, _: i32, _: i32, _: usize) -> Option<usize> {
+        None
+    }
+    fn significand_digits() -> Option<u32> {
         None
     }
     fn cell_uniform(x: i32, axis: &[i32], scale: i32) -> (usize, i32) {

@@ -1183,17 +1183,20 @@ pub fn wide_cell(x: F, breaks: &[F], lo: F, inv_h: F, bins: &[u8], numbers: &[u8
     }
 }
 
-/// The direct bin of `x` (the unrolled dispatch's first key): `(x - origin) * inv_h`
-/// rounded to an integer by the addition of `1.5 · 2^(p - 1)` (`p` the significand's
-/// bits), read from the sum's low bits and masked to the table (`mask + 1` entries, a
-/// power of two). Exact while `|(x - origin) * inv_h| < 2^(p - 2)`; beyond, and for an
-/// infinite or NaN `x`, some entry, which [`in_bin`] refuses unless `x` lies in that
-/// entry's cell (module rust/plan/unrolled/direct.rs). No caps, no conversion: the
-/// shortest chain from the input to the arm's jump.
+/// The direct bin of `x` (the unrolled dispatch's first key): `floor((x - lo) * inv_h)`
+/// masked to the table (`mask + 1` entries, a power of two), computed as one
+/// multiply-add, `x * inv_h + shift`, whose rounding to a multiple of `2^-fraction`
+/// places the bin's edges and whose bits, shifted right by `fraction` and masked, are the
+/// bin. The generator's `shift`, `1.5 · 2^(p - 1 - fraction) - lo * inv_h -
+/// 2^-(fraction + 1)` (`p` the significand's bits), keeps the sum in one binade for every
+/// input within `2^(p - 2 - fraction)` bins of `lo`; beyond, and for an infinite or NaN
+/// `x`, the bin is some entry, which [`in_bin`] refuses unless `x` lies in that entry's
+/// cell (module rust/plan/unrolled/direct.rs). No caps, no conversion, and (with `inv_h`
+/// = 1, which the compilers drop) one addition: the shortest chain from the input to the
+/// arm's jump.
 #[inline(always)]
-pub fn direct_bin(x: F, origin: F, inv_h: F, mask: usize) -> usize {
-    let round: F = 1.5 * (1u64 << (F::MANTISSA_DIGITS - 1)) as F;
-    (((x - origin) * inv_h + round).to_bits() as usize) & mask
+pub fn direct_bin(x: F, inv_h: F, shift: F, fraction: u32, mask: usize) -> usize {
+    (x * inv_h + shift).to_bits().wrapping_shr(fraction) as usize & mask
 }
 
 /// Whether `x` lies strictly inside `edges[k]`, the open interval of the cell that direct

@@ -19,15 +19,15 @@ use crate::rust::plan::unrolled::{
     UnrolledPair, pair_comment, shared_bodies, unrolled_pairs, unrolled_size,
 };
 
-/// The lines at the top of `<p>_evaluate` (after the inputs `x{i}`) that hand inputs
-/// that are not NaN to the unrolled path, which answers for the pairs of wide cells.
+/// The lines at the top of `<p>_evaluate` (after the inputs `x{i}`) that hand the inputs
+/// to the unrolled path, which answers for the pairs of wide cells (and for no NaN input).
 pub fn dispatch<T>(cells: &CellPlan<T>) -> String {
     let [a, b] = [cells.axes[0].input, cells.axes[1].input];
     format!(
         "    /* The unrolled per-cell path for a pair of wide cells; a NaN input (whose NaN\n       \
          memberships the minimum ignores) or a cell around a vertex takes the general path,\n       \
          evaluate_general. */\n    \
-         if (!(x{a} != x{a} || x{b} != x{b}) && evaluate_pairs(x{a}, x{b}, output)) {{\n        \
+         if (evaluate_pairs(x{a}, x{b}, output)) {{\n        \
          return;\n    }}\n"
     )
 }
@@ -65,7 +65,7 @@ impl<A: CArith> Emitter<'_, A> {
         let o = &mut self.out;
         let _ = writeln!(
             o,
-            "/* `{}_evaluate` for inputs that are not NaN in a pair of wide cells (0 elsewhere):",
+            "/* `{}_evaluate` for inputs in a pair of wide cells (0 elsewhere, and for a NaN input):",
             plan.name
         );
         let _ = writeln!(
@@ -126,16 +126,22 @@ impl<A: CArith> Emitter<'_, A> {
             });
         }
         let wide = format!("{} * {}u + {}", find[0], numbers.wide[1] + 1, find[1]);
+        // A NaN input has no cell (and fails every direct bin's check): the test sits on
+        // the path that finds the cells, off the direct bins' path.
+        let nan = format!("x{a} != x{a} || x{b} != x{b}");
         let Some([d0, d1]) = &dispatch.direct else {
-            return format!("    const unsigned p = {wide};\n");
+            return format!(
+                "    if ({nan}) {{\n        return 0;\n    }}\n    const unsigned p = {wide};\n"
+            );
         };
         let direct_bin = self.call(A::DIRECT_BIN);
         let in_bin = self.call("in_bin");
         let bin = |d: &DirectBins<A::T>, i: usize| {
             format!(
-                "{direct_bin}(x{i}, {}, {}, {}u)",
-                Self::lit(d.origin),
+                "{direct_bin}(x{i}, {}, {}, {}u, {}u)",
                 Self::lit(d.inv_h),
+                Self::lit(d.shift),
+                d.fraction,
                 d.bins.len() - 1
             )
         };
@@ -146,6 +152,8 @@ impl<A: CArith> Emitter<'_, A> {
              unsigned p;\n    \
              if ({in_bin}(x{a}, E0[k0]) && {in_bin}(x{b}, E1[k1])) {{\n        \
              p = k0 << {}u | k1;\n    \
+             }} else if ({nan}) {{\n        \
+             return 0;\n    \
              }} else {{\n        \
              p = {}u + {wide};\n    \
              }}\n",
@@ -224,7 +232,7 @@ impl<A: CArith> Emitter<'_, A> {
                 .collect();
             let _ = writeln!(
                 o,
-                "/* `{}` from the degrees of its terms {} (the others +0). */",
+                "/* `{}` from its largest degree and the degrees of its terms {} (the others +0). */",
                 plan.outputs[f.output].name.replace("*/", "* /"),
                 terms.join(", ")
             );
@@ -273,15 +281,12 @@ impl<A: CArith> Emitter<'_, A> {
         // order before the shared outputs); a shared output's degrees right before its call.
         for k in (0..plan.outputs.len()).filter(|&k| shared_output(plan, pair, k).is_none()) {
             consts(o, "        ", &degrees.slots[k]);
-            if !pair.slots[k].is_empty() {
-                let largest =
-                    arm::largest(k, &pair.slots[k], &mut CSyntax::<A>::new(&mut self.used));
-                consts(o, "        ", &[largest]);
-            }
+            consts(o, "        ", degrees.largest[k].as_slice());
         }
         for (k, out) in plan.outputs.iter().enumerate() {
             if let Some(f) = shared_output(plan, pair, k) {
                 consts(o, "        ", &degrees.slots[k]);
+                consts(o, "        ", degrees.largest[k].as_slice());
                 let _ = writeln!(
                     o,
                     "        y[{k}] = {}({});",

@@ -19,17 +19,16 @@ use crate::rust::plan::unrolled::{
 };
 use crate::rust::plan::{Method, Plan};
 
-/// The lines at the top of `evaluate` (after the inputs `x{i}`) that hand inputs that
-/// are not NaN to the unrolled path, which answers for the pairs of wide cells.
+/// The lines at the top of `evaluate` (after the inputs `x{i}`) that hand the inputs to
+/// the unrolled path, which answers for the pairs of wide cells (and for no NaN input).
 pub fn dispatch<T>(cells: &CellPlan<T>) -> String {
     let [a, b] = [cells.axes[0].input, cells.axes[1].input];
     format!(
         "    // The unrolled per-cell path for a pair of wide cells; a NaN input (whose NaN\n    \
          // memberships the minimum ignores) or a cell around a vertex takes the general\n    \
          // path below.\n    \
-         if !(x{a}.is_nan() || x{b}.is_nan()) {{\n        \
-         if let Some(y) = evaluate_pairs(x{a}, x{b}) {{\n            \
-         return y;\n        }}\n    }}\n"
+         if let Some(y) = evaluate_pairs(x{a}, x{b}) {{\n        \
+         return y;\n    }}\n"
     )
 }
 
@@ -47,7 +46,7 @@ pub fn module<A: Arith>(
     let mut o = String::new();
     let _ = writeln!(
         o,
-        "/// `evaluate` for inputs that are not NaN in a pair of wide cells (`None` elsewhere):"
+        "/// `evaluate` for inputs in a pair of wide cells (`None` elsewhere, and for a NaN input):"
     );
     let _ = writeln!(
         o,
@@ -123,14 +122,18 @@ fn key<A: Arith>(dispatch: &Dispatch<A::T>, [a, b]: [usize; 2]) -> String {
         })
         .collect();
     let wide = format!("{} * {} + {}", find[0], numbers.wide[1] + 1, find[1]);
+    // A NaN input has no cell (and fails every direct bin's check): the test sits on the
+    // path that finds the cells, off the direct bins' path.
+    let nan = format!("x{a}.is_nan() || x{b}.is_nan()");
     let Some([d0, d1]) = &dispatch.direct else {
-        return format!("    let p = {wide};\n");
+        return format!("    if {nan} {{\n        return None;\n    }}\n    let p = {wide};\n");
     };
     let bin = |d: &DirectBins<A::T>, i: usize| {
         format!(
-            "rt::direct_bin(x{i}, {}, {}, {})",
-            lit::<A>(d.origin),
+            "rt::direct_bin(x{i}, {}, {}, {}, {})",
             lit::<A>(d.inv_h),
+            lit::<A>(d.shift),
+            d.fraction,
             d.bins.len() - 1
         )
     };
@@ -140,6 +143,8 @@ fn key<A: Arith>(dispatch: &Dispatch<A::T>, [a, b]: [usize; 2]) -> String {
          let (k0, k1) = ({}, {});\n    \
          let p = if rt::in_bin(x{a}, &E0, k0) && rt::in_bin(x{b}, &E1, k1) {{\n        \
          k0 << {} | k1\n    \
+         }} else if {nan} {{\n        \
+         return None;\n    \
          }} else {{\n        \
          {} + {wide}\n    \
          }};\n",
@@ -245,7 +250,7 @@ fn shared<A: Arith>(o: &mut String, plan: &Plan<A::T>, pairs: &[UnrolledPair]) {
             .collect();
         let _ = writeln!(
             o,
-            "/// `{}` from the degrees of its terms {} (the others `+0`).",
+            "/// `{}` from its largest degree and the degrees of its terms {} (the others `+0`).",
             plan.outputs[f.output].name,
             terms.join(", ")
         );
@@ -307,14 +312,13 @@ fn arm<A: Arith>(plan: &Plan<A::T>, cells: &CellPlan<A::T>, pair: &UnrolledPair)
     // order before the shared outputs); a shared output's degrees right before its call.
     for k in (0..plan.outputs.len()).filter(|&k| shared_output(plan, pair, k).is_none()) {
         lets(o, &degrees.slots[k]);
-        if !pair.slots[k].is_empty() {
-            lets(o, &[arm::largest(k, &pair.slots[k], &mut syntax)]);
-        }
+        lets(o, degrees.largest[k].as_slice());
     }
     let mut results = Vec::new();
     for (k, out) in plan.outputs.iter().enumerate() {
         if let Some(f) = shared_output(plan, pair, k) {
             lets(o, &degrees.slots[k]);
+            lets(o, degrees.largest[k].as_slice());
             let _ = writeln!(
                 o,
                 "            let y{k}: F = {}({});",

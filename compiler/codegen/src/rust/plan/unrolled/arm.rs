@@ -98,22 +98,19 @@ pub struct Degrees {
     /// Per output, its slot degrees `w{k}_{t}`, in slot order (none when no slot of the
     /// output can fire in the pair).
     pub slots: Vec<Vec<Value>>,
-}
-
-/// The largest of output `k`'s slot degrees (`slots`, ascending terms, not empty): `m{k}`,
-/// positive when a rule fired on the output.
-pub fn largest<T>(k: usize, slots: &[usize], syntax: &mut impl Syntax<T>) -> Value {
-    let max = syntax.call("max_num");
-    Value {
-        name: format!("m{k}"),
-        expr: fold(&max, slots.iter().map(|t| format!("w{k}_{t}"))),
-        note: None,
-    }
+    /// Per output, the largest of its slot degrees, `m{k}` (positive when a rule fired on
+    /// the output; `None` when no slot can fire): the maximum of the contributions
+    /// `v{i}` its slots take, folded in the order of `i` whatever the slots, so that the
+    /// outputs fed by the same contributions compute the same expression, which the
+    /// compilers then compute once (the maximum is order-free on these values, see the
+    /// module documentation; the slots' own maxima could not be merged, as `max_num(a, b)`
+    /// and `max_num(b, a)` differ for a compiler).
+    pub largest: Vec<Option<Value>>,
 }
 
 /// The arm's degrees: per conjunction `d{i}` and its contribution `v{i}`, per slot
-/// `w{k}_{t}`, over the memberships `a{pos}` and `b{pos}` the emitter has printed; the
-/// largest per output is [`largest`].
+/// `w{k}_{t}` and per output the largest `m{k}`, over the memberships `a{pos}` and `b{pos}`
+/// the emitter has printed.
 pub fn degrees<T: Copy>(
     cells: &CellPlan<T>,
     pair: &UnrolledPair,
@@ -152,8 +149,10 @@ pub fn degrees<T: Copy>(
         });
     }
     let mut outputs = Vec::new();
+    let mut largest = Vec::new();
     for (k, slots) in pair.slots.iter().enumerate() {
         let mut values = Vec::new();
+        let mut sources = std::collections::BTreeSet::new();
         for &t in slots {
             let mut from: Vec<usize> = (0..groups.len())
                 .filter(|&i| {
@@ -164,6 +163,7 @@ pub fn degrees<T: Copy>(
                 })
                 .collect();
             from.dedup();
+            sources.extend(from.iter().copied());
             values.push(Value {
                 name: format!("w{k}_{t}"),
                 expr: fold(&max, from.iter().map(|i| format!("v{i}"))),
@@ -171,10 +171,16 @@ pub fn degrees<T: Copy>(
             });
         }
         outputs.push(values);
+        largest.push((!sources.is_empty()).then(|| Value {
+            name: format!("m{k}"),
+            expr: fold(&max, sources.iter().map(|i| format!("v{i}"))),
+            note: None,
+        }));
     }
     Degrees {
         conjunctions,
         slots: outputs,
+        largest,
     }
 }
 
@@ -196,7 +202,8 @@ pub fn exact_sums<T: Copy>(
     let min = syntax.call("min_num");
     let zero = syntax.number(0.0);
     let mut out = Vec::new();
-    let (mut area, mut moment) = (zero.clone(), zero.clone());
+    // The partial sums' names, `None` while a sum is still the literal `+0`.
+    let (mut area, mut moment): (Option<String>, Option<String>) = (None, None);
     for run in super::runs(slots) {
         let mut previous: Option<usize> = None;
         for &t in run {
@@ -227,23 +234,44 @@ pub fn exact_sums<T: Copy>(
                 .all(|&v| !syntax.real(v).is_sign_negative());
             let (ta, tm) = polynomials(Some(&c), term, fold, syntax);
             let (la, lm) = polynomials(l.as_deref(), lens, fold, syntax);
-            for (sum, clip, lens, name) in [
-                (&mut area, ta, la, format!("area{k}_{t}")),
-                (&mut moment, tm, lm, format!("moment{k}_{t}")),
+            let top = syntax.real(term.top);
+            let real: Vec<f64> = [term.a0, term.a1, term.m0, term.m1, term.m2]
+                .iter()
+                .map(|&v| syntax.real(v))
+                .collect();
+            let signed = |k: &[f64]| fold && never_negative_zero(top, k);
+            for (sum, clip, lens, signed, name) in [
+                (
+                    &mut area,
+                    ta,
+                    la,
+                    signed(&real[..2]),
+                    format!("area{k}_{t}"),
+                ),
+                (
+                    &mut moment,
+                    tm,
+                    lm,
+                    signed(&real[2..]),
+                    format!("moment{k}_{t}"),
+                ),
             ] {
-                if let Some(expr) = accumulate(sum, &clip, &lens, fold) {
+                let partial = sum.as_deref().unwrap_or(&zero);
+                let first = sum.is_none() && signed;
+                if let Some(expr) = accumulate(partial, first, &clip, &lens, fold) {
                     out.push(Value {
                         name: name.clone(),
                         expr,
                         note: None,
                     });
-                    *sum = name;
+                    *sum = Some(name);
                 }
             }
             previous = Some(t);
         }
     }
     let three = syntax.number(3.0);
+    let [area, moment] = [area, moment].map(|sum| sum.unwrap_or_else(|| zero.clone()));
     (out, format!("{moment} / ({three} * {area})"))
 }
 
@@ -261,14 +289,44 @@ enum Term {
 /// itself. `sum` is the literal `+0` or a partial sum, which is never `-0` (in
 /// round-to-nearest `x + y` is `-0` only for `-0 + -0`, and the sums start at `+0`), so
 /// with `fold`: a lens that is a zero of either sign leaves `sum + clip` (`clip - z` is
-/// `clip` or, for `clip = -0` and `z = -0`, `+0`, and `sum + ±0` is `sum`); a clip and lens
-/// that are both zeros leave `sum`.
-fn accumulate(sum: &str, clip: &Term, lens: &Term, fold: bool) -> Option<String> {
+/// `clip` or, for `clip = -0` and `z = -0`, `+0`, and `sum + ±0` is `sum`), and that is
+/// `clip` itself when `sum` is the literal `+0` and `first` says the clip is never `-0`
+/// ([`never_negative_zero`]: `+0 + x` is `x` for every other `x`); a clip and lens that
+/// are both zeros leave `sum`.
+fn accumulate(sum: &str, first: bool, clip: &Term, lens: &Term, fold: bool) -> Option<String> {
     match (clip, lens) {
         (Term::Const(..), Term::Const(..)) if fold => None,
+        (Term::Expr(c), Term::Const(..)) if fold && first => Some(c.clone()),
         (Term::Expr(c), Term::Const(..)) if fold => Some(format!("{sum} + {c}")),
         (c, l) => Some(format!("{sum} + ({} - {})", spell(c), spell(l))),
     }
+}
+
+/// The coefficients' bounds under which [`never_negative_zero`] holds (powers of two, so
+/// that the argument below holds in `f32` as well as in `f64`).
+const SMALLEST_LEAD: f64 = 1.0 / 1_048_576.0;
+
+/// See [`SMALLEST_LEAD`].
+const LARGEST_COEFFICIENT: f64 = 1_048_576.0;
+
+/// See [`SMALLEST_LEAD`].
+const LARGEST_TOP: f64 = 1024.0;
+
+/// Whether a clip's polynomial `w (k0 + w (k1 + …))` ([`horner`]) is never `-0` for a
+/// clip degree `w` that is `+0` or in `(0, top]`: so when `k0 >= 2^-20`, every `|k_i| <=
+/// 2^20` and `top <= 2^10`. At `w = +0` the inner sum is `k0` (`k0 + ±0`, `k0 != 0`) and
+/// the product `+0`. For `w > 0` the inner sum `P` is never `-0` (`k0` is positive), so
+/// the product is `-0` only if `P < 0` and `w P` underflows; but `P < 0` needs `w |k1 + …|
+/// > k0`, so `w > 2^-20 / (3 · 2^20 · 2^20) > 2^-62`, and a non-zero sum of `k0` and a
+/// number of at least its size is at least `2^-20 · 2^-24`, so `|w P| > 2^-106`, a normal
+/// number in `f32` and in `f64`.
+fn never_negative_zero(top: f64, k: &[f64]) -> bool {
+    let Some((&k0, _)) = k.split_first() else {
+        return false;
+    };
+    k0 >= SMALLEST_LEAD
+        && k.iter().all(|v| v.abs() <= LARGEST_COEFFICIENT)
+        && (0.0..=LARGEST_TOP).contains(&top)
 }
 
 /// The code of a [`Term`].
@@ -331,4 +389,56 @@ fn horner<T: Copy>(w: Option<&str>, coeffs: &[T], fold: bool, syntax: &impl Synt
         };
     }
     times(acc)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The clip polynomials `w (k0 + w k1)` and `w (k0 + w (k1 + w k2))` at `w`.
+    fn clip(k: &[f64], w: f64) -> f64 {
+        let inner = k.iter().skip(1).rev().fold(None, |acc: Option<f64>, &c| {
+            Some(match acc {
+                None => c,
+                Some(a) => c + w * a,
+            })
+        });
+        w * inner.map_or(k[0], |i| k[0] + w * i)
+    }
+
+    /// Where [`never_negative_zero`] holds, `+0 + clip` has the bits of `clip` for clip
+    /// degrees `+0`, tiny, the firing tolerance and across `(0, top]`, and where the
+    /// first coefficient is negative the sum's first `+0 +` is kept, since the clip at
+    /// `w = +0` is `-0`.
+    #[test]
+    fn a_first_clip_with_a_positive_lead_is_never_negative_zero() {
+        let sets: [&[f64]; 5] = [
+            &[0.6666666666666665, -0.33333333333333326],
+            &[1.3333333333333333, -0.6666666666666666],
+            &[1.3333333333333328, -0.6666666666666664, 1e-17],
+            &[SMALLEST_LEAD, -LARGEST_COEFFICIENT, LARGEST_COEFFICIENT],
+            &[3.0, -7.0, 2.5],
+        ];
+        let mut state: u64 = 7;
+        for k in sets {
+            assert!(never_negative_zero(1.0, k), "{k:?}");
+            let mut degrees = vec![0.0, 5e-324, 1e-300, 1e-6, 1.0];
+            degrees.extend((0..2000).map(|_| {
+                state = state.wrapping_mul(6364136223846793005).wrapping_add(1);
+                (state >> 11) as f64 / (1u64 << 53) as f64
+            }));
+            for w in degrees {
+                let c = clip(k, w);
+                assert_eq!((0.0 + c).to_bits(), c.to_bits(), "{k:?} at {w:e}");
+            }
+        }
+        let negative = [-1.6666666666666663, 0.6666666666666666, 0.11111111111111106];
+        assert!(!never_negative_zero(1.0, &negative));
+        assert!(clip(&negative, 0.0).is_sign_negative());
+        assert!(!never_negative_zero(1.0, &[0.0, 1.0]));
+        assert!(!never_negative_zero(1.0, &[1e-9, 1.0]));
+        assert!(!never_negative_zero(1.0, &[1.0, 1e9]));
+        assert!(!never_negative_zero(2048.0, &[1.0, 1.0]));
+        assert!(!never_negative_zero(1.0, &[]));
+    }
 }

@@ -7,19 +7,20 @@
 //! operations from the inputs to the jump is paid in full each time. Through the fine
 //! [`super::grid`] that chain is a subtraction, a multiplication, the caps, a conversion,
 //! a byte load (the bin's wide number), the key's multiply-add and the jump table's load.
-//! Through a direct bin it is a subtraction, a multiplication (which the compilers drop
-//! when `inv_h` is 1, as the choice below prefers), the addition of `1.5 · 2^52` (`2^23`
-//! for `f32`), which rounds the value to an integer in the sum's low bits, a move of the
-//! sum's bits, a mask, the key's shift-or and the jump table's load: no caps (whose
-//! compare-and-branch or select sits on the chain), no conversion, no table load. The
+//! Through a direct bin it is a multiply-add, `x * inv_h + shift` (the multiplication
+//! dropped by the compilers when `inv_h` is 1, as the choice below prefers), whose sum lies
+//! in one binade, so that its rounding puts the bin's integer part in the sum's bits above
+//! the lowest `fraction`, then a move of the sum's bits, a shift, a mask, the key's
+//! shift-or and the jump table's load: no caps (whose compare-and-branch or select sits on
+//! the chain), no conversion, no table load, and one floating-point operation. The
 //! check that the input lies in its bin's cell (two comparisons per input, against a
 //! bin's two edges loaded by the same bin number) feeds a branch that is nearly always
 //! taken the same way, so the processor runs the jump without waiting for it.
 //!
 //! The table has a power-of-two number of entries, so the mask is the only cap: entry
-//! `k` holds the inputs whose rounded `(x - origin) * inv_h` is `k` modulo the table's
-//! length, the grid's bins first, then bins just above the span (naming the cell above
-//! every break) and, wrapping round, just below it (the cell below every break).
+//! `k` holds the inputs whose `floor((x - lo) * inv_h)` is `k` modulo the table's length,
+//! the grid's bins first, then bins just above the span (naming the cell above every
+//! break) and, wrapping round, just below it (the cell below every break).
 //!
 //! Why it is exact: a direct bin's edges are the breaks around its cell (`cell_of` finds
 //! cell `2j` exactly for `breaks[j - 1] < x < breaks[j]`), so an input strictly between
@@ -57,14 +58,17 @@ pub struct DirectBin<T> {
 }
 
 /// The direct bins of one axis (see the module documentation): entry `k` holds the
-/// inputs whose `direct_bin(x, origin, inv_h, bins.len() - 1)` is `k`.
+/// inputs whose `direct_bin(x, inv_h, shift, fraction, bins.len() - 1)` is `k`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DirectBins<T> {
-    /// The centre of bin 0, half a bin width below the lowest break (bin 0 is the bin
-    /// below the span).
-    pub origin: T,
     /// Bins per unit of the input.
     pub inv_h: T,
+    /// What `direct_bin` adds to `x * inv_h`: `1.5 · 2^(p - 1 - fraction) - lo * inv_h -
+    /// 2^-(fraction + 1)`, `lo` the lower edge of bin 0 (one bin width below the lowest
+    /// break, bin 0 being the bin below the span) and `p` the significand's bits.
+    pub shift: T,
+    /// The bits of the sum below the bin's integer part ([`fraction_bits`]).
+    pub fraction: u32,
     /// The entries, a power of two of them: the grid's bins, then the wrapped ones.
     pub bins: Vec<DirectBin<T>>,
 }
@@ -99,12 +103,7 @@ impl<T: Copy> DirectBins<T> {
         wide: usize,
     ) -> Option<DirectBins<T>> {
         // Fixed point has no grid (and no unrolled path).
-        A::grid_bin(
-            *breaks.first()?,
-            *breaks.first()?,
-            A::constant(1.0).ok()?,
-            0,
-        )?;
+        let digits = A::significand_digits()?;
         let edges: Vec<f64> = breaks.iter().map(|&b| A::real(b)).collect();
         let (first, last) = (*edges.first()?, *edges.last()?);
         if !(first.is_finite() && last.is_finite()) || numbers.len() != 2 * breaks.len() + 1 {
@@ -142,7 +141,7 @@ impl<T: Copy> DirectBins<T> {
                 c
             }
         };
-        Self::of::<A>(breaks, &cells, first, chosen)
+        Self::of::<A>(breaks, &cells, first, chosen, digits)
     }
 
     /// The entries of `chosen` over `breaks`, each naming its dominant cell of `cells`:
@@ -153,12 +152,16 @@ impl<T: Copy> DirectBins<T> {
         cells: &[WideInterval],
         first: f64,
         chosen: Candidate,
+        digits: u32,
     ) -> Option<DirectBins<T>> {
-        let origin = A::constant(first - chosen.h / 2.0).ok()?;
+        let entries = chosen.entries();
+        let lo_bins = (first - chosen.h) / chosen.h;
+        let fraction = fraction_bits(digits, lo_bins, entries)?;
+        let round = 1.5 * 2f64.powi((digits - 1 - fraction) as i32);
+        let shift = A::constant(round - lo_bins - 2f64.powi(-(fraction as i32) - 1)).ok()?;
         let inv_h = A::constant(1.0 / chosen.h).ok()?;
         let lowest = A::constant(-f64::from(f32::MAX)).ok()?;
         let highest = A::constant(f64::from(f32::MAX)).ok()?;
-        let entries = chosen.entries();
         let above = chosen.bins + (entries - chosen.bins).div_ceil(2);
         let bins = (0..entries)
             .map(|k| {
@@ -183,8 +186,9 @@ impl<T: Copy> DirectBins<T> {
             })
             .collect();
         Some(DirectBins {
-            origin,
             inv_h,
+            shift,
+            fraction,
             bins,
         })
     }
@@ -193,6 +197,36 @@ impl<T: Copy> DirectBins<T> {
     pub fn bytes(&self, size: usize) -> usize {
         2 * size * self.bins.len()
     }
+}
+
+/// Most bits [`fraction_bits`] gives a direct bin's fraction: 25, which places the bins'
+/// edges within `2^-26` of a bin.
+const MAX_FRACTION: u32 = 25;
+
+/// The least room [`fraction_bits`] leaves above the fraction: `2^8` bins, so that an
+/// input up to about eight times the table's extent beyond the grid still gets its bin.
+const MIN_WHOLE: f64 = 8.0;
+
+/// The bits `direct_bin` keeps below the bin's integer part, for a significand of
+/// `digits` bits, a grid whose bin 0 starts at `lo_bins` bins from 0 and a table of
+/// `entries`. The sum `x * inv_h + shift` must stay in one binade, so that it is rounded
+/// to a multiple of `2^-fraction`, which places the bins' edges within that of a bin, and
+/// the bits above the fraction must hold its whole part: `lo_bins` and the table, and at
+/// least [`MIN_WHOLE`] bits, as inputs up to `2^(digits - 2 - fraction)` bins from the
+/// grid get their bin (beyond, the check sends them to the fine grid). At most
+/// [`MAX_FRACTION`]: 25 for `f64`, 14 for `f32` on an axis near 0. `None` when the whole
+/// part leaves no room (an axis millions of bins from 0 in `f32`) or `lo_bins` is not
+/// finite.
+fn fraction_bits(digits: u32, lo_bins: f64, entries: usize) -> Option<u32> {
+    if !lo_bins.is_finite() {
+        return None;
+    }
+    let whole = (lo_bins.abs() + entries as f64 + 1.0)
+        .log2()
+        .ceil()
+        .max(MIN_WHOLE);
+    let room = f64::from(digits) - 2.0 - whole;
+    (room.is_finite() && room >= 0.0).then(|| (room as u32).min(MAX_FRACTION))
 }
 
 /// A wide cell's open interval, with the indices of the breaks around it.
@@ -342,7 +376,7 @@ mod tests {
             };
             let mut passed = 0;
             for x in points(breaks) {
-                let k = float64::direct_bin(x, d.origin, d.inv_h, d.bins.len() - 1);
+                let k = float64::direct_bin(x, d.inv_h, d.shift, d.fraction, d.bins.len() - 1);
                 let bin = &d.bins[k];
                 if bin.lower < x && x < bin.upper {
                     passed += 1;
@@ -366,7 +400,7 @@ mod tests {
         for x in points(&wide) {
             let x = x as f32;
             for x in [x, x.next_up(), x.next_down()] {
-                let k = float32::direct_bin(x, d.origin, d.inv_h, d.bins.len() - 1);
+                let k = float32::direct_bin(x, d.inv_h, d.shift, d.fraction, d.bins.len() - 1);
                 let bin = &d.bins[k];
                 if bin.lower < x && x < bin.upper {
                     assert_eq!(bin.wide, Some(w[float32::cell_of(x, &breaks)]), "x = {x:e}");
@@ -395,7 +429,8 @@ mod tests {
         let passed = inside
             .iter()
             .filter(|&&x| {
-                let bin = &d.bins[float64::direct_bin(x, d.origin, d.inv_h, d.bins.len() - 1)];
+                let bin =
+                    &d.bins[float64::direct_bin(x, d.inv_h, d.shift, d.fraction, d.bins.len() - 1)];
                 bin.lower < x && x < bin.upper
             })
             .count();
@@ -404,6 +439,56 @@ mod tests {
             "{passed} of {}",
             inside.len()
         );
+    }
+
+    /// The fraction keeps the bins' edges within `2^-26` of a bin in `f64` and `2^-15` in
+    /// `f32` near 0, gives up bits as the grid moves away from 0 so that the sum stays in
+    /// its binade, and gives none when the whole part fills the significand.
+    #[test]
+    fn the_fraction_leaves_room_for_the_grid_and_its_offset() {
+        assert_eq!(fraction_bits(53, -4.0, 16), Some(25));
+        assert_eq!(fraction_bits(24, -4.0, 16), Some(14));
+        assert_eq!(fraction_bits(24, 3000.0, 16), Some(10));
+        assert_eq!(fraction_bits(53, -1e12, 32), Some(11));
+        assert_eq!(fraction_bits(24, 1e7, 16), None);
+        assert_eq!(fraction_bits(53, f64::NAN, 16), None);
+        assert_eq!(fraction_bits(53, f64::INFINITY, 16), None);
+    }
+
+    /// Axes far from 0 get bins whose checked inputs are in their cells (the sum's
+    /// binade holds the grid's offset), in `f64` and `f32`.
+    #[test]
+    fn axes_far_from_zero_keep_exact_bins() {
+        for offset in [1e3, -2.5e4, 1e6] {
+            let breaks: Vec<f64> = paper_breaks().iter().map(|b| b + offset).collect();
+            let (w, count) = numbers(&breaks);
+            let d = DirectBins::build::<F64>(&breaks, &w, count).expect("f64 bins");
+            let mut passed = 0;
+            for x in points(&breaks) {
+                let bin =
+                    &d.bins[float64::direct_bin(x, d.inv_h, d.shift, d.fraction, d.bins.len() - 1)];
+                if bin.lower < x && x < bin.upper {
+                    passed += 1;
+                    assert_eq!(bin.wide, Some(w[float64::cell_of(x, &breaks)]), "x = {x:e}");
+                }
+            }
+            assert!(passed > 0, "offset {offset:e}");
+        }
+        let breaks: Vec<f32> = paper_breaks()
+            .iter()
+            .map(|&b| (b + 1000.0) as f32)
+            .collect();
+        let wide: Vec<f64> = breaks.iter().map(|&b| f64::from(b)).collect();
+        let (w, count) = numbers(&wide);
+        let d = DirectBins::build::<F32>(&breaks, &w, count).expect("f32 bins");
+        for x in points(&wide) {
+            let x = x as f32;
+            let bin =
+                &d.bins[float32::direct_bin(x, d.inv_h, d.shift, d.fraction, d.bins.len() - 1)];
+            if bin.lower < x && x < bin.upper {
+                assert_eq!(bin.wide, Some(w[float32::cell_of(x, &breaks)]), "x = {x:e}");
+            }
+        }
     }
 
     /// Cells too narrow for any grid within the limit leave the axis without bins.

@@ -12,9 +12,10 @@
 //! paper's system has 64 arms (100 pairs) and 60 sets over its 3 outputs. An arm keeps its
 //! memberships, conjunctions and slot degrees (which do depend on the pair) and the calls.
 //!
-//! Same bits: a function computes exactly the values an arm would (the output's largest
-//! degree, [`super::arm::largest`], and the slot sums, [`super::arm::exact_sums`]), over
-//! the same operands passed as arguments (the slot degrees `w{k}_{t}`), then the same
+//! Same bits: a function computes exactly the values an arm would (the slot sums,
+//! [`super::arm::exact_sums`]), over the same operands passed as arguments (the output's
+//! largest degree `m{k}`, [`super::arm::Degrees::largest`], which the arm computes so that
+//! outputs fed by the same rules share it, and the slot degrees `w{k}_{t}`), then the same
 //! `if_fired` and `bound`; a call changes no operation. The arm prints each output's
 //! slot degrees right before its call, so that few values live across the calls (every
 //! floating-point register is the caller's to save on x86-64).
@@ -37,10 +38,10 @@ pub struct SharedOutput {
 /// A shared output's printed parts, in the syntax both languages share.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SharedBody {
-    /// The parameters, in order: the slot degrees `w{k}_{t}`.
+    /// The parameters, in order: the output's largest degree `m{k}`
+    /// ([`arm::Degrees::largest`]), then the slot degrees `w{k}_{t}`.
     pub params: Vec<String>,
-    /// The output's largest degree `m{k}` ([`arm::largest`]), then the closed-form
-    /// values, in order.
+    /// The closed-form values, in order.
     pub values: Vec<Value>,
     /// The function's result: the centroid, or the default when no rule fired, within
     /// the range when the output clamps.
@@ -54,10 +55,13 @@ impl SharedOutput {
         format!("exact{}_{}", self.output, terms.join("_"))
     }
 
-    /// The arguments an arm passes, in the parameters' order (the arm's own names).
+    /// The arguments an arm passes, in the parameters' order (the arm's own names): the
+    /// output's largest degree, then its slot degrees.
     pub fn arguments(&self) -> Vec<String> {
         let k = self.output;
-        self.slots.iter().map(|t| format!("w{k}_{t}")).collect()
+        std::iter::once(format!("m{k}"))
+            .chain(self.slots.iter().map(|t| format!("w{k}_{t}")))
+            .collect()
     }
 
     /// The function's parts for `plan`, whose output must sum its slots in closed form
@@ -72,9 +76,7 @@ impl SharedOutput {
         else {
             unreachable!("a shared output sums its slots in closed form")
         };
-        let mut values = vec![arm::largest(k, &self.slots, syntax)];
-        let (sums, centroid) = arm::exact_sums(k, shapes, &self.slots, syntax);
-        values.extend(sums);
+        let (values, centroid) = arm::exact_sums(k, shapes, &self.slots, syntax);
         let fired = syntax.call("if_fired");
         let mut result = format!("{fired}(m{k}, {centroid}, {})", syntax.lit(out.default));
         if out.clamp {
@@ -128,8 +130,8 @@ mod tests {
     use super::super::runs;
     use super::*;
 
-    /// A shared output is named by its output and slots, and an arm passes its slot
-    /// degrees in the slots' order, the parameters' names.
+    /// A shared output is named by its output and slots, and an arm passes the output's
+    /// largest degree, then its slot degrees in the slots' order, the parameters' names.
     #[test]
     fn name_and_arguments_follow_the_slots() {
         let f = SharedOutput {
@@ -137,7 +139,7 @@ mod tests {
             slots: vec![2, 4, 5],
         };
         assert_eq!(f.name(), "exact2_2_4_5");
-        assert_eq!(f.arguments(), vec!["w2_2", "w2_4", "w2_5"]);
+        assert_eq!(f.arguments(), vec!["m2", "w2_2", "w2_4", "w2_5"]);
     }
 
     /// The runs split where a term between two slots is missing (its degree `+0`
