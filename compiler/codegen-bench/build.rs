@@ -215,11 +215,17 @@ pub mod {name} {{
     /// The outputs at `input`, by the compiled `{prefix}_evaluate`.
     pub fn evaluate(input: &[{t}; {inputs}]) -> [{t}; {outputs}] {{
         let mut output = [0.0; {outputs}];
+        evaluate_into(input, &mut output);
+        output
+    }}
+
+    /// The outputs at `input` into `output`, as firmware calls `{prefix}_evaluate`:
+    /// no copy between the C function's stores and the caller's buffer.
+    pub fn evaluate_into(input: &[{t}; {inputs}], output: &mut [{t}; {outputs}]) {{
         // SAFETY: the C function reads {inputs} inputs and writes {outputs} outputs, the
         // lengths of the arrays (its header's N_INPUTS and N_OUTPUTS), and keeps neither
         // pointer.
         unsafe {{ {prefix}_evaluate(input.as_ptr(), output.as_mut_ptr()) }};
-        output
     }}
 }}"#,
         model = v.model,

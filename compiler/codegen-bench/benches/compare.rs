@@ -4,8 +4,11 @@
 //! per-cell plan) and fuzzylite 6.0 (Centroid 100 only: fuzzylite has no analytic
 //! centroid). One group per defuzzifier; each iteration evaluates the same 1024 seeded
 //! points ([`fcl_codegen_bench::points`]), and the throughput is per evaluation.
-//! A third group runs the engine and the unrolled exact-centroid forms on a slowly varying
-//! trajectory ([`fcl_codegen_bench::trajectory`]), where their dispatch is predicted.
+//! Two more groups time the engine and the unrolled `f64` forms writing each point's
+//! outputs into a buffer (`cases::buffer_cases`), as a controller does: the functions'
+//! own time, without the per-result copy of the first groups. A last group runs the
+//! engine and the unrolled exact-centroid forms on a slowly varying trajectory
+//! ([`fcl_codegen_bench::trajectory`]), where their dispatch is predicted.
 //! `tests/agree.rs` checks that the forms compute the same system on those points.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
@@ -21,6 +24,17 @@ fn bench(c: &mut Criterion) {
         let mut g = c.benchmark_group(group);
         g.throughput(Throughput::Elements(POINTS as u64));
         for mut case in cases::cases(centroid) {
+            g.bench_function(case.name, |b| b.iter(&mut case.pass));
+        }
+        g.finish();
+    }
+    for (group, centroid) in [
+        ("exact centroid (COG_EXACT), into a buffer", Centroid::Exact),
+        ("centroid 100 (COG), into a buffer", Centroid::Sampled100),
+    ] {
+        let mut g = c.benchmark_group(group);
+        g.throughput(Throughput::Elements(POINTS as u64));
+        for mut case in cases::buffer_cases(centroid) {
             g.bench_function(case.name, |b| b.iter(&mut case.pass));
         }
         g.finish();

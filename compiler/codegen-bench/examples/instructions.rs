@@ -3,11 +3,13 @@
 //!
 //! ```text
 //! valgrind --tool=callgrind --callgrind-out-file=/dev/null \
-//!     target/release/examples/instructions exact|cog100|trajectory 'c f64' PASSES
+//!     target/release/examples/instructions GROUP 'c f64' PASSES
 //! ```
 //!
-//! The instructions per evaluation are the difference of the counts at PASSES and at 0
-//! passes (which leaves out loading, lowering and setting up), divided by PASSES × 1024.
+//! GROUP is `exact`, `cog100` (the random points), `exact-buffer`, `cog100-buffer` (the
+//! same, each point's outputs written into a buffer) or `trajectory`. The instructions
+//! per evaluation are the difference of the counts at PASSES and at 0 passes (which
+//! leaves out loading, lowering and setting up), divided by PASSES × 1024.
 
 use fcl_codegen_bench::Centroid;
 
@@ -17,25 +19,26 @@ mod cases;
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let [group, name, passes] = args.as_slice() else {
-        eprintln!("usage: instructions exact|cog100|trajectory CASE PASSES");
+        eprintln!("usage: instructions GROUP CASE PASSES");
         std::process::exit(2);
-    };
-    let centroid = match group.as_str() {
-        "exact" => Some(Centroid::Exact),
-        "cog100" => Some(Centroid::Sampled100),
-        "trajectory" => None,
-        other => {
-            eprintln!("instructions: the group is exact, cog100 or trajectory, not {other}");
-            std::process::exit(2);
-        }
     };
     let Ok(passes) = passes.parse::<usize>() else {
         eprintln!("instructions: PASSES must be a count, not {passes}");
         std::process::exit(2);
     };
-    let mut cases = match centroid {
-        Some(centroid) => cases::cases(centroid),
-        None => cases::trajectory_cases(),
+    let mut cases = match group.as_str() {
+        "exact" => cases::cases(Centroid::Exact),
+        "cog100" => cases::cases(Centroid::Sampled100),
+        "exact-buffer" => cases::buffer_cases(Centroid::Exact),
+        "cog100-buffer" => cases::buffer_cases(Centroid::Sampled100),
+        "trajectory" => cases::trajectory_cases(),
+        other => {
+            eprintln!(
+                "instructions: the group is exact, cog100, exact-buffer, cog100-buffer or \
+                 trajectory, not {other}"
+            );
+            std::process::exit(2);
+        }
     };
     let names: Vec<&str> = cases.iter().map(|c| c.name).collect();
     let Some(case) = cases.iter_mut().find(|c| c.name == name.as_str()) else {

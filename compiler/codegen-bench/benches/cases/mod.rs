@@ -35,6 +35,28 @@ fn over<P: 'static, Y>(
     }
 }
 
+/// A case evaluating `evaluate` at each of `pts` per pass into one buffer of outputs, as
+/// a controller writes its outputs, and the buffer kept (`black_box`) after the pass:
+/// the function's own time, without [`over`]'s opaque copy of every result (which costs
+/// every form some nanoseconds per point, and a C form more: its wrapper's copy reads
+/// the outputs back right after the C function's stores).
+fn into<P: 'static, Y: Default + Copy + 'static>(
+    name: &'static str,
+    pts: Vec<P>,
+    mut evaluate: impl FnMut(&P, &mut Y) + 'static,
+) -> Case {
+    let mut out = vec![Y::default(); pts.len()];
+    Case {
+        name,
+        pass: Box::new(move || {
+            for (p, y) in pts.iter().zip(out.iter_mut()) {
+                evaluate(black_box(p), y);
+            }
+            black_box(&mut out);
+        }),
+    }
+}
+
 /// The exact engine of `centroid` as a case, on `pts`.
 fn engine_case(centroid: Centroid, pts: Vec<[f64; 2]>) -> Case {
     let mut engine = engine(centroid);
@@ -110,6 +132,35 @@ pub fn cases(centroid: Centroid) -> Vec<Case> {
             cases.extend(fuzzylite_case(pts));
         }
     }
+    cases
+}
+
+/// The engine and the unrolled forms of `centroid` in `f64`, each writing into a buffer
+/// ([`into`]), on the random points.
+pub fn buffer_cases(centroid: Centroid) -> Vec<Case> {
+    let pts = points();
+    let mut engine = engine(centroid);
+    let mut cases = vec![into("engine", pts.clone(), move |p, y: &mut [f64; 3]| {
+        engine.evaluate(p, y)
+    })];
+    cases.extend(match centroid {
+        Centroid::Exact => [
+            into("rust f64 unrolled", pts.clone(), |p, y: &mut [f64; 3]| {
+                *y = cog_exact_f64_unrolled::evaluate(p)
+            }),
+            into(
+                "c f64 unrolled",
+                pts,
+                c::cog_exact_f64_unrolled::evaluate_into,
+            ),
+        ],
+        Centroid::Sampled100 => [
+            into("rust f64 unrolled", pts.clone(), |p, y: &mut [f64; 3]| {
+                *y = exact_f64_unrolled::evaluate(p)
+            }),
+            into("c f64 unrolled", pts, c::cog100_f64_unrolled::evaluate_into),
+        ],
+    });
     cases
 }
 
