@@ -5,8 +5,8 @@
 //! centroid). One group per defuzzifier; each iteration evaluates the same 1024 seeded
 //! points ([`fcl_codegen_bench::points`]), and the throughput is per evaluation.
 //! Two more groups time the engine and the unrolled `f64` forms writing each point's
-//! outputs into a buffer (`cases::buffer_cases`), as a controller does: the functions'
-//! own time, without the per-result copy of the first groups. A last group runs the
+//! outputs into one output buffer (`cases::buffer_cases`), as a controller does: the
+//! functions' own time, without the per-result copy of the first groups. A last group runs the
 //! engine and the unrolled exact-centroid forms on a slowly varying trajectory
 //! ([`fcl_codegen_bench::trajectory`]), where their dispatch is predicted.
 //! `tests/agree.rs` checks that the forms compute the same system on those points.

@@ -35,24 +35,26 @@ fn over<P: 'static, Y>(
     }
 }
 
-/// A case evaluating `evaluate` at each of `pts` per pass into one buffer of outputs, as
-/// a controller writes its outputs, and the buffer kept (`black_box`) after the pass:
-/// the function's own time, without [`over`]'s opaque copy of every result (which costs
-/// every form some nanoseconds per point, and a C form more: its wrapper's copy reads
-/// the outputs back right after the C function's stores).
-fn into<P: 'static, Y: Default + Copy + 'static>(
+/// A case evaluating `evaluate` at each of `pts` per pass into one output buffer, as a
+/// controller writes its outputs where its actuators read them, the buffer kept
+/// (`black_box` of the reference) after each point: the function's own time, without
+/// [`over`]'s opaque copy of every result (which costs every form some nanoseconds per
+/// point, and a C form more: its wrapper's copy reads the outputs back right after the C
+/// function's stores), and without a buffer per point, whose 24 kB would compete with
+/// the points for the level-1 data cache.
+fn into<P: 'static, Y: Default + 'static>(
     name: &'static str,
     pts: Vec<P>,
     mut evaluate: impl FnMut(&P, &mut Y) + 'static,
 ) -> Case {
-    let mut out = vec![Y::default(); pts.len()];
+    let mut out = Y::default();
     Case {
         name,
         pass: Box::new(move || {
-            for (p, y) in pts.iter().zip(out.iter_mut()) {
-                evaluate(black_box(p), y);
+            for p in &pts {
+                evaluate(black_box(p), &mut out);
+                black_box(&mut out);
             }
-            black_box(&mut out);
         }),
     }
 }
