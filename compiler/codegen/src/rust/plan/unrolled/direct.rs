@@ -203,8 +203,9 @@ impl<T: Copy> DirectBins<T> {
 /// edges within `2^-26` of a bin.
 const MAX_FRACTION: u32 = 25;
 
-/// The least room [`fraction_bits`] leaves above the fraction: `2^8` bins, so that an
-/// input up to about eight times the table's extent beyond the grid still gets its bin.
+/// The least room [`fraction_bits`] leaves above the fraction, in bits: `2^8` bins, so
+/// that an input up to eight times the largest table's extent (32 bins) from the grid
+/// still gets its bin (beyond, the check sends it to the fine grid).
 const MIN_WHOLE: f64 = 8.0;
 
 /// The bits `direct_bin` keeps below the bin's integer part, for a significand of
