@@ -779,7 +779,9 @@ static inline unsigned rt_wide_cell(F x, const F *breaks, unsigned n, F lo, F in
    generator's shift keeps the sum in one binade, whose rounding to a multiple of
    2^-fraction places the bins' edges. Beyond 2^(51 - fraction) bins from the grid, and for
    an infinite or NaN x, some entry, which rt_in_bin refuses unless x lies in that entry's
-   cell (rust/plan/unrolled/direct.rs). */
+   cell (rust/plan/unrolled/direct.rs). With fraction lowered by s and mask raised by s, the
+   bin shifted left by s: how the dispatch reads its first axis's bin, in the key's high
+   bits. */
 static unsigned rt_direct_bin64(F x, F inv_h, F shift, unsigned fraction, unsigned mask) {
     union { F f; uint64_t u; } y;
     y.f = x * inv_h + shift;

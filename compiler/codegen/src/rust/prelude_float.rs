@@ -1193,7 +1193,8 @@ pub fn wide_cell(x: F, breaks: &[F], lo: F, inv_h: F, bins: &[u8], numbers: &[u8
 /// `x`, the bin is some entry, which [`in_bin`] refuses unless `x` lies in that entry's
 /// cell (module rust/plan/unrolled/direct.rs). No caps, no conversion, and (with `inv_h`
 /// = 1, which the compilers drop) one addition: the shortest chain from the input to the
-/// arm's jump.
+/// arm's jump. With `fraction` lowered by `s` and `mask` raised by `s`, the bin shifted left
+/// by `s`: how the dispatch reads its first axis's bin, already in the key's high bits.
 #[inline(always)]
 pub fn direct_bin(x: F, inv_h: F, shift: F, fraction: u32, mask: usize) -> usize {
     (x * inv_h + shift).to_bits().wrapping_shr(fraction) as usize & mask

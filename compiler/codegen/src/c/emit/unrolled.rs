@@ -136,30 +136,36 @@ impl<A: CArith> Emitter<'_, A> {
         };
         let direct_bin = self.call(A::DIRECT_BIN);
         let in_bin = self.call("in_bin");
-        let bin = |d: &DirectBins<A::T>, i: usize| {
+        let Some(first) = dispatch.direct_key() else {
+            unreachable!("a dispatch with direct bins has a direct key")
+        };
+        let bin = |d: &DirectBins<A::T>, i: usize, fraction: u32, mask: usize| {
             format!(
-                "{direct_bin}(x{i}, {}, {}, {}u, {}u)",
+                "{direct_bin}(x{i}, {}, {}, {fraction}u, {mask}u)",
                 Self::lit(d.inv_h),
                 Self::lit(d.shift),
-                d.fraction,
-                d.bins.len() - 1
             )
+        };
+        let shift = first.shift;
+        let (check0, key) = if first.prescaled {
+            (format!("k0 >> {shift}u"), "k0 | k1".to_string())
+        } else {
+            ("k0".to_string(), format!("k0 << {shift}u | k1"))
         };
         format!(
             "    /* The pair of direct bins when both inputs lie in the cells their bins name\n       \
              (nearly always), else the pair of the cells' wide numbers, past the bins' keys. */\n    \
              const unsigned k0 = {}, k1 = {};\n    \
              unsigned p;\n    \
-             if ({in_bin}(x{a}, E0[k0]) && {in_bin}(x{b}, E1[k1])) {{\n        \
-             p = k0 << {}u | k1;\n    \
+             if ({in_bin}(x{a}, E0[{check0}]) && {in_bin}(x{b}, E1[k1])) {{\n        \
+             p = {key};\n    \
              }} else if ({nan}) {{\n        \
              return 0;\n    \
              }} else {{\n        \
              p = {}u + {wide};\n    \
              }}\n",
-            bin(d0, a),
-            bin(d1, b),
-            d1.bins.len().trailing_zeros(),
+            bin(d0, a, first.fraction, first.mask),
+            bin(d1, b, d1.fraction, d1.bins.len() - 1),
             dispatch.wide_offset(),
         )
     }

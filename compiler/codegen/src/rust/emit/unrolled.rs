@@ -128,29 +128,35 @@ fn key<A: Arith>(dispatch: &Dispatch<A::T>, [a, b]: [usize; 2]) -> String {
     let Some([d0, d1]) = &dispatch.direct else {
         return format!("    if {nan} {{\n        return None;\n    }}\n    let p = {wide};\n");
     };
-    let bin = |d: &DirectBins<A::T>, i: usize| {
+    let Some(first) = dispatch.direct_key() else {
+        unreachable!("a dispatch with direct bins has a direct key")
+    };
+    let bin = |d: &DirectBins<A::T>, i: usize, fraction: u32, mask: usize| {
         format!(
-            "rt::direct_bin(x{i}, {}, {}, {}, {})",
+            "rt::direct_bin(x{i}, {}, {}, {fraction}, {mask})",
             lit::<A>(d.inv_h),
             lit::<A>(d.shift),
-            d.fraction,
-            d.bins.len() - 1
         )
+    };
+    let shift = first.shift;
+    let (check0, key) = if first.prescaled {
+        (format!("k0 >> {shift}"), "k0 | k1".to_string())
+    } else {
+        ("k0".to_string(), format!("k0 << {shift} | k1"))
     };
     format!(
         "    // The pair of direct bins when both inputs lie in the cells their bins name\n    \
          // (nearly always), else the pair of the cells' wide numbers, past the bins' keys.\n    \
          let (k0, k1) = ({}, {});\n    \
-         let p = if rt::in_bin(x{a}, &E0, k0) && rt::in_bin(x{b}, &E1, k1) {{\n        \
-         k0 << {} | k1\n    \
+         let p = if rt::in_bin(x{a}, &E0, {check0}) && rt::in_bin(x{b}, &E1, k1) {{\n        \
+         {key}\n    \
          }} else if {nan} {{\n        \
          return None;\n    \
          }} else {{\n        \
          {} + {wide}\n    \
          }};\n",
-        bin(d0, a),
-        bin(d1, b),
-        d1.bins.len().trailing_zeros(),
+        bin(d0, a, first.fraction, first.mask),
+        bin(d1, b, d1.fraction, d1.bins.len() - 1),
         dispatch.wide_offset(),
     )
 }

@@ -492,6 +492,34 @@ mod tests {
         }
     }
 
+    /// Read with the fraction lowered and the mask raised by `s`, as the dispatch reads its
+    /// first axis (`Dispatch::direct_key`), a bin comes shifted left by `s`: the key's high
+    /// bits, for every input, in `f64` and `f32`.
+    #[test]
+    fn a_prescaled_bin_is_the_bin_shifted() {
+        let breaks = paper_breaks();
+        let (w, count) = numbers(&breaks);
+        let d = DirectBins::build::<F64>(&breaks, &w, count).expect("f64 bins");
+        let breaks32: Vec<f32> = breaks.iter().map(|&b| b as f32).collect();
+        let d32 = DirectBins::build::<F32>(&breaks32, &w, count).expect("f32 bins");
+        let mask = d.bins.len() - 1;
+        for x in points(&breaks)
+            .into_iter()
+            .chain([f64::INFINITY, -1e300, f64::NAN])
+        {
+            for s in [1, 4, 5] {
+                let bin = float64::direct_bin(x, d.inv_h, d.shift, d.fraction, mask);
+                let high = float64::direct_bin(x, d.inv_h, d.shift, d.fraction - s, mask << s);
+                assert_eq!(high, bin << s, "x = {x:e}, s = {s}");
+                let x = x as f32;
+                let bin = float32::direct_bin(x, d32.inv_h, d32.shift, d32.fraction, mask);
+                let high =
+                    float32::direct_bin(x, d32.inv_h, d32.shift, d32.fraction - s, mask << s);
+                assert_eq!(high, bin << s, "x = {x:e}, s = {s}");
+            }
+        }
+    }
+
     /// Cells too narrow for any grid within the limit leave the axis without bins.
     #[test]
     fn an_axis_of_cells_too_narrow_for_the_limit_has_no_bins() {

@@ -67,6 +67,27 @@ impl<T: Copy> Dispatch<T> {
         keys
     }
 
+    /// How the key reads the two direct bins ([`DirectKey`]), `None` without direct bins.
+    pub fn direct_key(&self) -> Option<DirectKey> {
+        let [d0, d1] = self.direct.as_ref()?;
+        let shift = d1.bins.len().trailing_zeros();
+        let mask = d0.bins.len() - 1;
+        Some(match d0.fraction.checked_sub(shift) {
+            Some(fraction) => DirectKey {
+                fraction,
+                mask: mask << shift,
+                shift,
+                prescaled: true,
+            },
+            None => DirectKey {
+                fraction: d0.fraction,
+                mask,
+                shift,
+                prescaled: false,
+            },
+        })
+    }
+
     /// The bytes of the dispatch's tables in a number type of `size` bytes: the wide
     /// numbers, the fine grids and the direct bins' edges (the breaks are counted apart).
     pub fn bytes(&self, size: usize) -> usize {
@@ -79,4 +100,21 @@ impl<T: Copy> Dispatch<T> {
                 .map(|d| d.bytes(size))
                 .sum::<usize>()
     }
+}
+
+/// How the dispatch reads the first axis's direct bin for the key `k0 << shift | k1`:
+/// with `prescaled`, `direct_bin` reads it already in the key's high bits (`fraction`
+/// lowered and `mask` raised by `shift`), so that the key is `k0 | k1` and the bin for
+/// the check is `k0 >> shift`, one shift fewer on the chain from the input to the arm's
+/// jump; without (a fraction narrower than `shift`), the bin itself.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct DirectKey {
+    /// The fraction `direct_bin` reads the first bin above.
+    pub fraction: u32,
+    /// Its mask.
+    pub mask: usize,
+    /// The bits of the second axis's bins, by which the first bin shifts.
+    pub shift: u32,
+    /// Whether the first bin comes already shifted.
+    pub prescaled: bool,
 }
