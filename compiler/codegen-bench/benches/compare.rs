@@ -17,31 +17,34 @@ use fcl_codegen_bench::{Centroid, POINTS};
 mod cases;
 
 fn bench(c: &mut Criterion) {
-    for (group, centroid) in [
-        ("exact centroid (COG_EXACT)", Centroid::Exact),
-        ("centroid 100 (COG)", Centroid::Sampled100),
-    ] {
-        let mut g = c.benchmark_group(group);
-        g.throughput(Throughput::Elements(POINTS as u64));
-        for mut case in cases::cases(centroid) {
-            g.bench_function(case.name, |b| b.iter(&mut case.pass));
-        }
-        g.finish();
-    }
-    for (group, centroid) in [
-        ("exact centroid (COG_EXACT), into a buffer", Centroid::Exact),
-        ("centroid 100 (COG), into a buffer", Centroid::Sampled100),
-    ] {
-        let mut g = c.benchmark_group(group);
-        g.throughput(Throughput::Elements(POINTS as u64));
-        for mut case in cases::buffer_cases(centroid) {
-            g.bench_function(case.name, |b| b.iter(&mut case.pass));
-        }
-        g.finish();
-    }
-    let mut g = c.benchmark_group("exact centroid (COG_EXACT), trajectory");
+    group(
+        c,
+        "exact centroid (COG_EXACT)",
+        cases::cases(Centroid::Exact),
+    );
+    group(c, "centroid 100 (COG)", cases::cases(Centroid::Sampled100));
+    group(
+        c,
+        "exact centroid (COG_EXACT), into a buffer",
+        cases::buffer_cases(Centroid::Exact),
+    );
+    group(
+        c,
+        "centroid 100 (COG), into a buffer",
+        cases::buffer_cases(Centroid::Sampled100),
+    );
+    group(
+        c,
+        "exact centroid (COG_EXACT), trajectory",
+        cases::trajectory_cases(),
+    );
+}
+
+/// One criterion group of `cases`, its throughput per evaluation.
+fn group(c: &mut Criterion, name: &str, cases: Vec<cases::Case>) {
+    let mut g = c.benchmark_group(name);
     g.throughput(Throughput::Elements(POINTS as u64));
-    for mut case in cases::trajectory_cases() {
+    for mut case in cases {
         g.bench_function(case.name, |b| b.iter(&mut case.pass));
     }
     g.finish();

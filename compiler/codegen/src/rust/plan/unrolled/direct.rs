@@ -361,6 +361,37 @@ mod tests {
         (list, count)
     }
 
+    /// How many of `breaks`' probe points pass their direct bin's check in `f64`, each
+    /// that does asserted to lie in the bin's cell.
+    fn passing_f64(d: &DirectBins<f64>, breaks: &[f64], w: &[u8]) -> usize {
+        let mask = d.bins.len() - 1;
+        let mut passed = 0;
+        for x in points(breaks) {
+            let bin = &d.bins[float64::direct_bin(x, d.inv_h, d.shift, d.fraction, mask)];
+            if bin.lower < x && x < bin.upper {
+                passed += 1;
+                let cell = w[float64::cell_of(x, breaks)];
+                assert_eq!(bin.wide, Some(cell), "x = {x:e}, breaks {breaks:?}");
+            }
+        }
+        passed
+    }
+
+    /// [`passing_f64`] in `f32`, over the probe points and their `f32` neighbours.
+    fn check_f32(d: &DirectBins<f32>, breaks: &[f32], w: &[u8]) {
+        let mask = d.bins.len() - 1;
+        let wide: Vec<f64> = breaks.iter().map(|&b| f64::from(b)).collect();
+        for x in points(&wide) {
+            let x = x as f32;
+            for x in [x, x.next_up(), x.next_down()] {
+                let bin = &d.bins[float32::direct_bin(x, d.inv_h, d.shift, d.fraction, mask)];
+                if bin.lower < x && x < bin.upper {
+                    assert_eq!(bin.wide, Some(w[float32::cell_of(x, breaks)]), "x = {x:e}");
+                }
+            }
+        }
+    }
+
     #[test]
     fn an_input_that_passes_its_bins_check_is_in_the_bins_cell() {
         let cases = [
@@ -375,19 +406,7 @@ mod tests {
             let Some(d) = DirectBins::build::<F64>(breaks, &w, count) else {
                 continue;
             };
-            let mut passed = 0;
-            for x in points(breaks) {
-                let k = float64::direct_bin(x, d.inv_h, d.shift, d.fraction, d.bins.len() - 1);
-                let bin = &d.bins[k];
-                if bin.lower < x && x < bin.upper {
-                    passed += 1;
-                    assert_eq!(
-                        bin.wide,
-                        Some(w[float64::cell_of(x, breaks)]),
-                        "x = {x:e}, breaks {breaks:?}"
-                    );
-                }
-            }
+            let passed = passing_f64(&d, breaks, &w);
             assert!(passed > 0, "no input passed, breaks {breaks:?}");
         }
     }
@@ -397,17 +416,7 @@ mod tests {
         let (w, count) = numbers(&paper_breaks());
         let breaks: Vec<f32> = paper_breaks().iter().map(|&b| b as f32).collect();
         let d = DirectBins::build::<F32>(&breaks, &w, count).expect("bins");
-        let wide: Vec<f64> = breaks.iter().map(|&b| f64::from(b)).collect();
-        for x in points(&wide) {
-            let x = x as f32;
-            for x in [x, x.next_up(), x.next_down()] {
-                let k = float32::direct_bin(x, d.inv_h, d.shift, d.fraction, d.bins.len() - 1);
-                let bin = &d.bins[k];
-                if bin.lower < x && x < bin.upper {
-                    assert_eq!(bin.wide, Some(w[float32::cell_of(x, &breaks)]), "x = {x:e}");
-                }
-            }
-        }
+        check_f32(&d, &breaks, &w);
     }
 
     /// The paper's axes get unit bins, one per cell between vertices plus the two outer
@@ -464,16 +473,7 @@ mod tests {
             let breaks: Vec<f64> = paper_breaks().iter().map(|b| b + offset).collect();
             let (w, count) = numbers(&breaks);
             let d = DirectBins::build::<F64>(&breaks, &w, count).expect("f64 bins");
-            let mut passed = 0;
-            for x in points(&breaks) {
-                let bin =
-                    &d.bins[float64::direct_bin(x, d.inv_h, d.shift, d.fraction, d.bins.len() - 1)];
-                if bin.lower < x && x < bin.upper {
-                    passed += 1;
-                    assert_eq!(bin.wide, Some(w[float64::cell_of(x, &breaks)]), "x = {x:e}");
-                }
-            }
-            assert!(passed > 0, "offset {offset:e}");
+            assert!(passing_f64(&d, &breaks, &w) > 0, "offset {offset:e}");
         }
         let breaks: Vec<f32> = paper_breaks()
             .iter()
@@ -482,14 +482,7 @@ mod tests {
         let wide: Vec<f64> = breaks.iter().map(|&b| f64::from(b)).collect();
         let (w, count) = numbers(&wide);
         let d = DirectBins::build::<F32>(&breaks, &w, count).expect("f32 bins");
-        for x in points(&wide) {
-            let x = x as f32;
-            let bin =
-                &d.bins[float32::direct_bin(x, d.inv_h, d.shift, d.fraction, d.bins.len() - 1)];
-            if bin.lower < x && x < bin.upper {
-                assert_eq!(bin.wide, Some(w[float32::cell_of(x, &breaks)]), "x = {x:e}");
-            }
-        }
+        check_f32(&d, &breaks, &w);
     }
 
     /// Read with the fraction lowered and the mask raised by `s`, as the dispatch reads its
