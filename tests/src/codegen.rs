@@ -1052,6 +1052,37 @@ fn per_cell_path_matches_at_breaks_range_ends_infinities_and_nan() {
     }
 }
 
+/// The unrolled `f64` module's slot sums as the targets without SSE2 compile them (the
+/// pair of lanes as two numbers, `prelude_lanes.rs`), compiled here with the x86-64
+/// pair's `cfg` made false: the model's bits (the engine's) at the edge points and at
+/// 10 000 seeded ones, as the SSE2 pair gives them in the test above.
+#[test]
+fn unrolled_slot_sums_in_two_numbers_match_the_model() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let (source, system) = model(EXACT_MODEL);
+    let mut points = cell_edge_points();
+    points.extend(harness_points(&system).0);
+    let mut options = RustOptions::new(Strategy::Exact, NumberType::F64, EXACT_MODEL, &source);
+    options.unroll = true;
+    let mut g = generate(&system, &options).expect("generated");
+    let sse2 = "#[cfg(all(target_arch = \"x86_64\", target_feature = \"sse2\"))]";
+    assert!(
+        g.code.contains("let s0_") && g.code.contains(sse2),
+        "lanes in the module"
+    );
+    g.code = g
+        .code
+        .replace("target_arch = \"x86_64\"", "target_arch = \"none\"");
+    check_compiled(
+        &dir.path().join("two_numbers"),
+        "unrolled COG_EXACT f64, two numbers",
+        &g,
+        &points,
+        None,
+        NumberType::F64,
+    );
+}
+
 /// The paper's controller read as pyfuzzylite 8 reads it (`GENERAL_EXACT`: a rule fires
 /// when its degree is above 0, compared exactly), generated in `f64` and `f32`, with and
 /// without the per-cell path, compiled: the module returns its model's bits on seeded

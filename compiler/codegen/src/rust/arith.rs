@@ -15,6 +15,7 @@ pub mod float64 {
     /// The number type.
     pub type F = f64;
     include!("prelude_float.rs");
+    include!("prelude_lanes.rs");
 }
 
 /// The helpers of generated `f32` code.
@@ -57,6 +58,10 @@ pub trait Arith {
     type Sums: Copy;
     /// The prelude source copied into generated code.
     const PRELUDE: &'static str;
+    /// The prelude of the pair of lanes (`Sums`) in which an unrolled arm sums a slot's
+    /// area and moment, for the types that have it (`f64`), also copied into generated
+    /// code.
+    const LANES: Option<&'static str>;
     /// The Rust name of [`Arith::T`].
     const TYPE: &'static str;
     /// The Rust expression of zero.
@@ -197,7 +202,7 @@ pub trait Arith {
 }
 
 macro_rules! float_arith {
-    ($name:ident, $m:ident, $t:ty, $type:literal) => {
+    ($name:ident, $m:ident, $t:ty, $type:literal, $lanes:expr) => {
         /// Floating-point arithmetic of this width, with the engine's formulas.
         #[derive(Clone, Copy, Debug)]
         pub struct $name;
@@ -206,6 +211,7 @@ macro_rules! float_arith {
             type T = $t;
             type Sums = ($t, $t);
             const PRELUDE: &'static str = include_str!("prelude_float.rs");
+            const LANES: Option<&'static str> = $lanes;
             const TYPE: &'static str = $type;
             const ZERO_SUMS: &'static str = "(0.0, 0.0)";
             const CENTROID_FALLBACK: bool = false;
@@ -471,8 +477,14 @@ macro_rules! float_arith {
     };
 }
 
-float_arith!(F64, float64, f64, "f64");
-float_arith!(F32, float32, f32, "f32");
+float_arith!(
+    F64,
+    float64,
+    f64,
+    "f64",
+    Some(include_str!("prelude_lanes.rs"))
+);
+float_arith!(F32, float32, f32, "f32", None);
 
 /// Q16.16 fixed-point arithmetic in `i32` (the inside of both q15 and q16.16 code).
 #[derive(Clone, Copy, Debug)]
@@ -485,6 +497,7 @@ impl Arith for Fixed {
     type T = i32;
     type Sums = (i64, i64);
     const PRELUDE: &'static str = include_str!("prelude_fixed.rs");
+    const LANES: Option<&'static str> = None;
     const TYPE: &'static str = "i32";
     const ZERO_SUMS: &'static str = "(0, 0)";
     const CENTROID_FALLBACK: bool = true;
@@ -645,5 +658,60 @@ impl Arith for Fixed {
     }
     fn interpolate(values: &[i32], strides: &[usize], cells: &[(usize, i32)], out: &mut [i32]) {
         fixed::interpolate(values, strides, cells, out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::float64::{Sums, area, moment, splat, sums};
+
+    /// The same bits, NaN for NaN.
+    fn same(a: f64, b: f64) -> bool {
+        a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
+    }
+
+    /// Each operation on the pair of lanes of `f64` modules gives each lane the scalar
+    /// operation's bits, on zeros of both signs, infinities, NaN, subnormals and seeded
+    /// values, so that a slot's sums computed in lanes are the scalar sums.
+    #[test]
+    fn the_pair_of_lanes_computes_the_scalar_operations() {
+        let mut values = vec![
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            f64::MIN_POSITIVE / 4.0,
+            f64::MAX,
+            1e-300,
+            7.401486830834377e-17,
+        ];
+        let mut state: u64 = 2018;
+        values.extend((0..40).map(|_| {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 8.0
+        }));
+        type Op = (fn(Sums, Sums) -> Sums, fn(f64, f64) -> f64);
+        let ops: [Op; 3] = [
+            (|x, y| x + y, |x, y| x + y),
+            (|x, y| x - y, |x, y| x - y),
+            (|x, y| x * y, |x, y| x * y),
+        ];
+        for &a in &values {
+            assert!(same(area(splat(a)), a) && same(moment(splat(a)), a));
+            for &b in &values {
+                let (p, q) = (sums(a, b), sums(b, a));
+                assert!(same(area(p), a) && same(moment(p), b));
+                for (lanes, scalar) in ops {
+                    let r = lanes(p, q);
+                    assert!(same(area(r), scalar(a, b)), "{a:e} {b:e}");
+                    assert!(same(moment(r), scalar(b, a)), "{b:e} {a:e}");
+                }
+            }
+        }
     }
 }

@@ -810,7 +810,12 @@ pub fn prelude<A: Arith>(io: &Io, code: &str) -> String {
     }
     let mut calling = code.to_string();
     calling.push_str(o);
-    for line in super::prune::prune(A::PRELUDE, &calling).lines() {
+    let mut prelude = A::PRELUDE.to_string();
+    if let Some(lanes) = A::LANES {
+        prelude.push('\n');
+        prelude.push_str(lanes);
+    }
+    for line in super::prune::prune(&prelude, &calling).lines() {
         if line.is_empty() {
             let _ = writeln!(o);
         } else {

@@ -8,10 +8,11 @@ use std::collections::BTreeSet;
 use std::fmt::Write;
 
 use super::{CArith, Emitter};
-use crate::rust::emit::cells::piece_exprs;
+use crate::rust::emit::cells::{piece_exprs, prints_pieces};
 use crate::rust::plan::Method;
 use crate::rust::plan::cells::CellPlan;
 use crate::rust::plan::unrolled::arm::{self, Syntax, Value};
+use crate::rust::plan::unrolled::caps::capped;
 use crate::rust::plan::unrolled::direct::DirectBins;
 use crate::rust::plan::unrolled::dispatch::Dispatch;
 use crate::rust::plan::unrolled::shared::{shared_output, shared_outputs};
@@ -61,7 +62,7 @@ impl<A: CArith> Emitter<'_, A> {
             body.push_str(&bodies[group[0]]);
             let _ = writeln!(body, "    }}");
         }
-        self.shared(&pairs);
+        self.shared(cells, &pairs);
         let o = &mut self.out;
         let _ = writeln!(
             o,
@@ -225,12 +226,13 @@ impl<A: CArith> Emitter<'_, A> {
     /// The shared exact-centroid outputs the arms of `pairs` call
     /// ([`crate::rust::plan::unrolled::shared`]), one `static` function each, into the
     /// code before `evaluate_pairs`.
-    fn shared(&mut self, pairs: &[UnrolledPair]) {
+    fn shared(&mut self, cells: &CellPlan<A::T>, pairs: &[UnrolledPair]) {
         let plan = self.plan;
+        let capped = capped(plan, cells, pairs, prints_pieces::<A>, A::real);
         let mut syntax = CSyntax::<A>::new(&mut self.used);
         let mut o = String::new();
         for f in shared_outputs(plan, pairs) {
-            let body = f.body(plan, &mut syntax);
+            let body = f.body(plan, &capped[f.output], &mut syntax);
             let terms: Vec<String> = f
                 .slots
                 .iter()
@@ -387,9 +389,14 @@ impl<A: CArith> Syntax<A::T> for CSyntax<'_, A> {
     fn real(&self, v: A::T) -> f64 {
         A::real(v)
     }
+    /// C99 has no pair of lanes without a vector extension or an intrinsics header (which
+    /// the module may not include), so the slot sums are two numbers.
+    fn lanes(&mut self, _: &str, _: &str) -> Option<String> {
+        None
+    }
 }
 
-/// Prints `values` as `const F` lines, indented by `indent`.
+/// Prints `values` (numbers: C computes no [`arm::Type::Sums`]) as `const F` lines, indented by `indent`.
 fn consts(o: &mut String, indent: &str, values: &[Value]) {
     for v in values {
         let note = v

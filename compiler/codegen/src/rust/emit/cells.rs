@@ -108,6 +108,15 @@ fn piece_arms<A: Arith>(pieces: &[Option<Vec<Piece>>], i: usize, width: usize) -
     o
 }
 
+/// Whether an unrolled arm of a module in `A`'s numbers computes the memberships of a
+/// cell with these `pieces` by the pieces' formulas ([`piece_exprs`]; the Rust and the C
+/// emitter alike): in `f64`, when every constant has a literal. Elsewhere the arm uses
+/// the general formulas.
+pub(crate) fn prints_pieces<A: Arith>(pieces: &[Piece]) -> bool {
+    A::TYPE == "f64"
+        && piece_exprs(pieces, "x", |v| A::constant(v).ok().map(|_| String::new())).is_some()
+}
+
 /// A cell's pieces as expressions in `x` (the same text in Rust and C: operators and
 /// literals), each literal printed by `num`; `None` when one cannot be.
 pub(crate) fn piece_exprs(

@@ -5,12 +5,13 @@
 
 use std::fmt::Write;
 
-use super::cells::{breaks, piece_exprs};
+use super::cells::{breaks, piece_exprs, prints_pieces};
 use super::sampled;
 use super::{Footprint, lit, membership};
 use crate::rust::arith::Arith;
 use crate::rust::plan::cells::CellPlan;
-use crate::rust::plan::unrolled::arm::{self, Syntax, Value};
+use crate::rust::plan::unrolled::arm::{self, Syntax, Type, Value};
+use crate::rust::plan::unrolled::caps::capped;
 use crate::rust::plan::unrolled::direct::DirectBins;
 use crate::rust::plan::unrolled::dispatch::Dispatch;
 use crate::rust::plan::unrolled::shared::{shared_output, shared_outputs};
@@ -85,7 +86,7 @@ pub fn module<A: Arith>(
     let _ = writeln!(o, "    }})");
     let _ = writeln!(o, "}}");
     let _ = writeln!(o);
-    shared::<A>(&mut o, plan, &pairs);
+    shared::<A>(&mut o, plan, cells, &pairs);
     breaks::<A>(&mut o, plan, cells);
     tables::<A>(&mut o, plan, cells, &dispatch);
     let _ = writeln!(o);
@@ -236,19 +237,42 @@ impl<A: Arith> Syntax<A::T> for RustSyntax<A> {
     fn real(&self, v: A::T) -> f64 {
         A::real(v)
     }
+    /// `rt::sums(area, moment)` in `f64` modules, whose prelude has the pair of lanes
+    /// (`prelude_lanes.rs`: two lanes of an SSE2 register on x86-64, two numbers
+    /// elsewhere); `f32` modules sum two numbers.
+    fn lanes(&mut self, area: &str, moment: &str) -> Option<String> {
+        A::LANES
+            .is_some()
+            .then(|| format!("rt::sums({area}, {moment})"))
+    }
+}
+
+/// The Rust type of a value of an arm.
+fn type_of(ty: Type) -> &'static str {
+    match ty {
+        Type::Number => "F",
+        Type::Sums => "rt::Sums",
+    }
 }
 
 /// The shared exact-centroid outputs the arms of `pairs` call
 /// ([`crate::rust::plan::unrolled::shared`]), one function each, inlined into every arm:
-/// rustc's arms are already compact (LLVM pairs the slot sums' operations in `mulpd`,
-/// the minima and maxima are `minsd` and `maxsd`), and out of line the calls cost more
-/// than the smaller code saves (every `xmm` register is the caller's to save, so an arm
-/// spills its other outputs' degrees around each call; BENCHMARKS.md, h-gx4). The C
-/// emitter prints the same functions out of line, where they pay.
-fn shared<A: Arith>(o: &mut String, plan: &Plan<A::T>, pairs: &[UnrolledPair]) {
+/// rustc's arms are already compact (in `f64` the slot sums are in the pair of lanes
+/// `rt::Sums`, one `mulpd` or `addpd` for both sums, the minima and maxima are `minsd`
+/// and `maxsd`), and out of line the calls cost more than the smaller code saves (every
+/// `xmm` register is the caller's to save, so an arm spills its other outputs' degrees
+/// around each call; BENCHMARKS.md, h-gx4, and again with the lanes, 27.6 against 28.8
+/// ns). The C emitter prints the same functions out of line, where they pay.
+fn shared<A: Arith>(
+    o: &mut String,
+    plan: &Plan<A::T>,
+    cells: &CellPlan<A::T>,
+    pairs: &[UnrolledPair],
+) {
     let mut syntax = RustSyntax::<A>(std::marker::PhantomData);
+    let capped = capped(plan, cells, pairs, prints_pieces::<A>, A::real);
     for f in shared_outputs(plan, pairs) {
-        let body = f.body(plan, &mut syntax);
+        let body = f.body(plan, &capped[f.output], &mut syntax);
         let terms: Vec<&str> = f
             .slots
             .iter()
@@ -264,7 +288,7 @@ fn shared<A: Arith>(o: &mut String, plan: &Plan<A::T>, pairs: &[UnrolledPair]) {
         let _ = writeln!(o, "#[inline(always)]");
         let _ = writeln!(o, "fn {}({}) -> F {{", f.name(), params.join(", "));
         for v in &body.values {
-            let _ = writeln!(o, "    let {}: F = {};", v.name, v.expr);
+            let _ = writeln!(o, "    let {}: {} = {};", v.name, type_of(v.ty), v.expr);
         }
         let _ = writeln!(o, "    {}", body.result);
         let _ = writeln!(o, "}}");
@@ -280,7 +304,13 @@ fn lets(o: &mut String, values: &[Value]) {
             .as_ref()
             .map(|n| format!(" // {n}"))
             .unwrap_or_default();
-        let _ = writeln!(o, "            let {}: F = {};{note}", v.name, v.expr);
+        let _ = writeln!(
+            o,
+            "            let {}: {} = {};{note}",
+            v.name,
+            type_of(v.ty),
+            v.expr
+        );
     }
 }
 

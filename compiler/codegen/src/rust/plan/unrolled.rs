@@ -30,6 +30,7 @@
 //! previous degree, which the code does explicitly at every gap between the pair's slots.
 
 pub mod arm;
+pub mod caps;
 pub mod direct;
 pub mod dispatch;
 pub mod grid;

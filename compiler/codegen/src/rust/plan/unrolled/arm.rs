@@ -26,7 +26,17 @@
 //!   (`min(0, d)` is `+0` for `d >= +0`, and so is its cap), and with the operations on
 //!   exact zeros left out where they cannot change a bit ([`horner`], [`accumulate`]:
 //!   compilers cannot fold `c * 0` or `s + x`, which differ for an infinite, NaN or
-//!   `-0` operand; here the operands are known to be none of those).
+//!   `-0` operand; here the operands are known to be none of those);
+//! - the cap of a slot's degree at its term's top left out where no input of any arm can
+//!   raise the degree above the top ([`super::caps`]: `min(w, top)` is then `w`);
+//! - where the backend has a pair of lanes (Rust's `f64` modules, `rt::Sums`), each
+//!   slot's area and moment sums in its two lanes ([`Type::Sums`], [`lane_sums`]), so
+//!   that one operation computes both: the two polynomials get one length by operations
+//!   that change no bit, so each lane computes the scalar sum's bits. Written as two
+//!   numbers, LLVM paired some of those operations itself and moved the rest between
+//!   lanes with shuffles (a third of an arm's instructions); C99 without an intrinsics
+//!   header has no such pair, and gcc 12 at `-O2` pairs few of those operations (36
+//!   packed against 1 302 scalar ones in the paper's module).
 
 use super::UnrolledPair;
 use crate::rust::plan::FiringTest;
@@ -44,6 +54,20 @@ pub trait Syntax<T> {
     fn call(&mut self, name: &'static str) -> String;
     /// The value of `v`, to see which constants are zeros, and of which sign.
     fn real(&self, v: T) -> f64;
+    /// The pair of lanes holding the literals `area` and `moment` (a slot's two sums in
+    /// one value, [`Type::Sums`]), or `None` when the backend sums a slot's area and moment
+    /// as two numbers.
+    fn lanes(&mut self, area: &str, moment: &str) -> Option<String>;
+}
+
+/// The type of a [`Value`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Type {
+    /// A number of the module's type.
+    Number,
+    /// A slot's two sums, twice its area and six times its moment, in one pair of lanes
+    /// (the Rust prelude's `Sums`), which every operation takes lane by lane.
+    Sums,
 }
 
 /// One named value of an arm.
@@ -53,6 +77,8 @@ pub struct Value {
     pub name: String,
     /// Its expression.
     pub expr: String,
+    /// Its type.
+    pub ty: Type,
     /// A comment for the line (which rules a conjunction serves), if any.
     pub note: Option<String>,
 }
@@ -140,11 +166,13 @@ pub fn degrees<T: Copy>(
         conjunctions.push(Value {
             name: format!("d{i}"),
             expr,
+            ty: Type::Number,
             note: Some(format!("rules {}", rules.join(" "))),
         });
         conjunctions.push(Value {
             name: format!("v{i}"),
             expr: format!("{fired}(d{i})"),
+            ty: Type::Number,
             note: None,
         });
     }
@@ -167,6 +195,7 @@ pub fn degrees<T: Copy>(
             values.push(Value {
                 name: format!("w{k}_{t}"),
                 expr: fold(&max, from.iter().map(|i| format!("v{i}"))),
+                ty: Type::Number,
                 note: None,
             });
         }
@@ -174,6 +203,7 @@ pub fn degrees<T: Copy>(
         largest.push((!sources.is_empty()).then(|| Value {
             name: format!("m{k}"),
             expr: fold(&max, sources.iter().map(|i| format!("v{i}"))),
+            ty: Type::Number,
             note: None,
         }));
     }
@@ -192,11 +222,45 @@ fn fold(f: &str, xs: impl Iterator<Item = String>) -> String {
 
 /// The closed-form centroid of output `k` over the slots `slots` that can fire (ascending
 /// terms; `shapes`, the output's exact_pairwise slots), over the slot degrees `w{k}_{t}`:
-/// the values `c`, `l`, `area` and `moment` per slot, and the centroid's expression.
+/// the values per slot, and the centroid's expression. A slot's clip degree is its degree
+/// capped at the term's top, or, where `capped` (per term) says no degree exceeds the top
+/// ([`super::caps`]), the degree itself. In pairs of lanes where the backend has them
+/// ([`lane_sums`]), else as two numbers ([`scalar_sums`]).
 pub fn exact_sums<T: Copy>(
     k: usize,
     shapes: &[Slot<T>],
     slots: &[usize],
+    capped: &[bool],
+    syntax: &mut impl Syntax<T>,
+) -> (Vec<Value>, String) {
+    match lane_sums(k, shapes, slots, capped, syntax) {
+        Some(sums) => sums,
+        None => scalar_sums(k, shapes, slots, capped, syntax),
+    }
+}
+
+/// The clip degree of slot `w{k}_{t}` (see [`exact_sums`]).
+fn clip_degree<T: Copy>(
+    k: usize,
+    t: usize,
+    top: T,
+    capped: &[bool],
+    syntax: &mut impl Syntax<T>,
+) -> String {
+    if capped.get(t).copied().unwrap_or(true) {
+        format!("{}(w{k}_{t}, {})", syntax.call("min_num"), syntax.lit(top))
+    } else {
+        format!("w{k}_{t}")
+    }
+}
+
+/// [`exact_sums`] as two numbers per slot: the values `c`, `l`, `area` and `moment`, with
+/// the operations on exact zeros left out ([`horner`], [`accumulate`]).
+fn scalar_sums<T: Copy>(
+    k: usize,
+    shapes: &[Slot<T>],
+    slots: &[usize],
+    capped: &[bool],
     syntax: &mut impl Syntax<T>,
 ) -> (Vec<Value>, String) {
     let min = syntax.call("min_num");
@@ -211,7 +275,8 @@ pub fn exact_sums<T: Copy>(
             let c = format!("c{k}_{t}");
             out.push(Value {
                 name: c.clone(),
-                expr: format!("{min}(w{k}_{t}, {})", syntax.lit(term.top)),
+                expr: clip_degree(k, t, term.top, capped, syntax),
+                ty: Type::Number,
                 note: None,
             });
             let l = match previous {
@@ -220,6 +285,7 @@ pub fn exact_sums<T: Copy>(
                     out.push(Value {
                         name: l.clone(),
                         expr: format!("{min}({min}(w{k}_{p}, w{k}_{t}), {})", syntax.lit(lens.top)),
+                        ty: Type::Number,
                         note: None,
                     });
                     Some(l)
@@ -262,6 +328,7 @@ pub fn exact_sums<T: Copy>(
                     out.push(Value {
                         name: name.clone(),
                         expr,
+                        ty: Type::Number,
                         note: None,
                     });
                     *sum = Some(name);
@@ -273,6 +340,150 @@ pub fn exact_sums<T: Copy>(
     let three = syntax.number(3.0);
     let [area, moment] = [area, moment].map(|sum| sum.unwrap_or_else(|| zero.clone()));
     (out, format!("{moment} / ({three} * {area})"))
+}
+
+/// [`exact_sums`] in pairs of lanes, the backend's [`Type::Sums`]: per slot its clip
+/// degree `c` and lens degree `l` in both lanes, then one partial sum `s{k}_{t}` whose
+/// lanes are twice the area and six times the moment. Both lanes take the same
+/// operations, so each slot's two polynomials are given one length ([`lane_coefficients`]),
+/// and a lens is left out only where it is zero in both lanes; each lane then computes
+/// what [`scalar_sums`] computes or an operation more that keeps its bits. `None` where
+/// the backend has no lanes, or where a top with its sign bit set (none is) lets a clip
+/// degree be `-0`, which the scalar form handles.
+fn lane_sums<T: Copy>(
+    k: usize,
+    shapes: &[Slot<T>],
+    slots: &[usize],
+    capped: &[bool],
+    syntax: &mut impl Syntax<T>,
+) -> Option<(Vec<Value>, String)> {
+    let foldable = slots.iter().all(|&t| {
+        [shapes[t].term_sums.top, shapes[t].lens_sums.top]
+            .iter()
+            .all(|&v| !syntax.real(v).is_sign_negative())
+    });
+    let zero = syntax.number(0.0);
+    let zeros = syntax.lanes(&zero, &zero)?;
+    if !foldable {
+        return None;
+    }
+    let min = syntax.call("min_num");
+    let splat = syntax.call("splat");
+    let mut out = Vec::new();
+    let mut sum: Option<String> = None;
+    for run in super::runs(slots) {
+        let mut previous: Option<usize> = None;
+        for &t in run {
+            let (term, lens) = (&shapes[t].term_sums, &shapes[t].lens_sums);
+            let c = format!("c{k}_{t}");
+            out.push(Value {
+                name: c.clone(),
+                expr: format!("{splat}({})", clip_degree(k, t, term.top, capped, syntax)),
+                ty: Type::Sums,
+                note: None,
+            });
+            let clip = lane_horner(&c, term, syntax)?;
+            // A lens that is a zero in both lanes leaves `sum + clip` (see [`accumulate`]);
+            // the first slot of a run has none (its previous degree is `+0`).
+            let lens_is_zero = [lens.a0, lens.a1, lens.m0, lens.m1, lens.m2]
+                .iter()
+                .all(|&v| syntax.real(v) == 0.0);
+            let change = match previous {
+                Some(p) if !lens_is_zero => {
+                    let l = format!("l{k}_{t}");
+                    out.push(Value {
+                        name: l.clone(),
+                        expr: format!(
+                            "{splat}({min}({min}(w{k}_{p}, w{k}_{t}), {}))",
+                            syntax.lit(lens.top)
+                        ),
+                        ty: Type::Sums,
+                        note: None,
+                    });
+                    format!("({clip} - {})", lane_horner(&l, lens, syntax)?)
+                }
+                _ => clip,
+            };
+            let expr = match &sum {
+                Some(s) => format!("{s} + {change}"),
+                None => {
+                    let real = |v: &[T]| v.iter().map(|&x| syntax.real(x)).collect::<Vec<_>>();
+                    let top = syntax.real(term.top);
+                    let signed = never_negative_zero(top, &real(&[term.a0, term.a1]))
+                        && never_negative_zero(top, &real(&[term.m0, term.m1, term.m2]));
+                    if signed {
+                        change
+                    } else {
+                        format!("{zeros} + {change}")
+                    }
+                }
+            };
+            let name = format!("s{k}_{t}");
+            out.push(Value {
+                name: name.clone(),
+                expr,
+                ty: Type::Sums,
+                note: None,
+            });
+            sum = Some(name);
+            previous = Some(t);
+        }
+    }
+    let sum = sum?;
+    let (area, moment) = (syntax.call("area"), syntax.call("moment"));
+    let three = syntax.number(3.0);
+    Some((out, format!("{moment}({sum}) / ({three} * {area}({sum}))")))
+}
+
+/// `w (k0 + w (k1 + …))` over pairs of lanes, `(area, moment)` coefficients of the clip
+/// `c` ([`lane_coefficients`]), at the pair of lanes `w`.
+fn lane_horner<T: Copy>(w: &str, c: &ClipSums<T>, syntax: &mut impl Syntax<T>) -> Option<String> {
+    let (area, moment) = lane_coefficients(c, syntax);
+    let mut pairs = Vec::new();
+    for (a, m) in area.iter().zip(&moment) {
+        pairs.push(syntax.lanes(a, m)?);
+    }
+    let (last, rest) = pairs.split_last()?;
+    // The innermost operand is a pair's literal; every level above it is a sum.
+    let mut acc = last.clone();
+    for (i, k) in rest.iter().rev().enumerate() {
+        acc = if i == 0 {
+            format!("{k} + {w} * {acc}")
+        } else {
+            format!("{k} + {w} * ({acc})")
+        };
+    }
+    Some(if rest.is_empty() {
+        format!("{w} * {acc}")
+    } else {
+        format!("{w} * ({acc})")
+    })
+}
+
+/// The literals of the area's and the moment's coefficients of `c`, lowest first, of one
+/// length: each without its top coefficients that are zeros over a non-zero one (`w z` is
+/// a zero for the degrees `w` here, finite and not `-0`, and `k + z` is `k` for `k != 0`),
+/// then the shorter padded with `-0`, which changes no bit (`w · -0` is `-0`, and `k + -0`
+/// is `k` for every `k`).
+fn lane_coefficients<T: Copy>(
+    c: &ClipSums<T>,
+    syntax: &impl Syntax<T>,
+) -> (Vec<String>, Vec<String>) {
+    let trimmed = |k: &[T]| -> Vec<T> {
+        let mut n = k.len();
+        while n >= 2 && syntax.real(k[n - 1]) == 0.0 && syntax.real(k[n - 2]) != 0.0 {
+            n -= 1;
+        }
+        k[..n].to_vec()
+    };
+    let (area, moment) = (trimmed(&[c.a0, c.a1]), trimmed(&[c.m0, c.m1, c.m2]));
+    let len = area.len().max(moment.len());
+    let spell = |k: &[T]| -> Vec<String> {
+        let mut out: Vec<String> = k.iter().map(|&v| syntax.lit(v)).collect();
+        out.resize(len, syntax.number(-0.0));
+        out
+    };
+    (spell(&area), spell(&moment))
 }
 
 /// A clip's polynomial as the code computes it: an expression, or an exact zero whose
@@ -440,5 +651,112 @@ mod tests {
         assert!(!never_negative_zero(1.0, &[1.0, 1e9]));
         assert!(!never_negative_zero(2048.0, &[1.0, 1.0]));
         assert!(!never_negative_zero(1.0, &[]));
+    }
+
+    /// Literals as Rust's `{:?}`, pairs as `(area, moment)`.
+    struct Plain;
+
+    impl Syntax<f64> for Plain {
+        fn lit(&self, v: f64) -> String {
+            format!("{v:?}")
+        }
+        fn number(&self, v: f64) -> String {
+            format!("{v:?}")
+        }
+        fn call(&mut self, name: &'static str) -> String {
+            name.to_string()
+        }
+        fn real(&self, v: f64) -> f64 {
+            v
+        }
+        fn lanes(&mut self, area: &str, moment: &str) -> Option<String> {
+            Some(format!("({area}, {moment})"))
+        }
+    }
+
+    /// The lanes' coefficients have one length, and Horner's rule over them gives each
+    /// lane the engine's bits (`w (a0 + w a1)`, `w (m0 + w (m1 + w m2))`) at clip degrees
+    /// `+0`, tiny, the firing tolerance and across `(0, 1]`, with top coefficients that are
+    /// zeros of either sign, over zeros or not.
+    #[test]
+    fn lane_coefficients_keep_the_engines_bits() {
+        let z = [0.0, -0.0];
+        let mut sets = vec![
+            (
+                [0.6666666666666665, -0.33333333333333326],
+                [-1.6666666666666663, 0.6666666666666666, 0.11111111111111106],
+            ),
+            (
+                [1.3333333333333335, -0.6666666666666667],
+                [-1.3333333333333335, 0.6666666666666667, 0.0],
+            ),
+        ];
+        for a1 in z {
+            for m1 in [z[0], z[1], 0.5] {
+                for m2 in z {
+                    sets.push(([1.5, a1], [0.25, m1, m2]));
+                    sets.push(([0.0, a1], [-0.0, m1, m2]));
+                }
+            }
+        }
+        let parse = |v: &[String]| -> Vec<f64> { v.iter().map(|s| s.parse().unwrap()).collect() };
+        let horner = |k: &[f64], w: f64| {
+            w * k
+                .iter()
+                .rev()
+                .copied()
+                .reduce(|acc, c| c + w * acc)
+                .unwrap()
+        };
+        let mut state: u64 = 11;
+        let mut degrees = vec![0.0, 5e-324, 1e-300, 1e-6, 1.0];
+        degrees.extend((0..500).map(|_| {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        }));
+        for (a, m) in sets {
+            let c = ClipSums {
+                top: 1.0,
+                a0: a[0],
+                a1: a[1],
+                m0: m[0],
+                m1: m[1],
+                m2: m[2],
+            };
+            let (la, lm) = lane_coefficients(&c, &Plain);
+            assert_eq!(la.len(), lm.len(), "{a:?} {m:?}");
+            let (la, lm) = (parse(&la), parse(&lm));
+            for &w in &degrees {
+                let want = (w * (a[0] + w * a[1]), w * (m[0] + w * (m[1] + w * m[2])));
+                assert_eq!(
+                    horner(&la, w).to_bits(),
+                    want.0.to_bits(),
+                    "area {a:?} as {la:?} at {w:e}"
+                );
+                assert_eq!(
+                    horner(&lm, w).to_bits(),
+                    want.1.to_bits(),
+                    "moment {m:?} as {lm:?} at {w:e}"
+                );
+            }
+        }
+        // A zero top coefficient over a non-zero one goes; the shorter lane gets `-0`.
+        let c = ClipSums {
+            top: 1.0,
+            a0: 1.0,
+            a1: 2.0,
+            m0: 3.0,
+            m1: 4.0,
+            m2: 0.0,
+        };
+        assert_eq!(
+            lane_coefficients(&c, &Plain),
+            (
+                vec!["1.0".into(), "2.0".into()],
+                vec!["3.0".into(), "4.0".into()]
+            )
+        );
+        let c = ClipSums { m2: 5.0, ..c };
+        assert_eq!(lane_coefficients(&c, &Plain).0, vec!["1.0", "2.0", "-0.0"]);
     }
 }

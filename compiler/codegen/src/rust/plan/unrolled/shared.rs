@@ -65,8 +65,14 @@ impl SharedOutput {
     }
 
     /// The function's parts for `plan`, whose output must sum its slots in closed form
-    /// ([`exact_output`]).
-    pub fn body<T: Copy>(&self, plan: &Plan<T>, syntax: &mut impl Syntax<T>) -> SharedBody {
+    /// ([`exact_output`]); `capped` says per term of the output whether a slot's clip
+    /// keeps its cap at the term's top ([`super::caps::capped`]).
+    pub fn body<T: Copy>(
+        &self,
+        plan: &Plan<T>,
+        capped: &[bool],
+        syntax: &mut impl Syntax<T>,
+    ) -> SharedBody {
         let k = self.output;
         let out = &plan.outputs[k];
         let Method::ExactCentroid {
@@ -76,7 +82,7 @@ impl SharedOutput {
         else {
             unreachable!("a shared output sums its slots in closed form")
         };
-        let (values, centroid) = arm::exact_sums(k, shapes, &self.slots, syntax);
+        let (values, centroid) = arm::exact_sums(k, shapes, &self.slots, capped, syntax);
         let fired = syntax.call("if_fired");
         let mut result = format!("{fired}(m{k}, {centroid}, {})", syntax.lit(out.default));
         if out.clamp {
