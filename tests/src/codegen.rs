@@ -1055,7 +1055,8 @@ fn per_cell_path_matches_at_breaks_range_ends_infinities_and_nan() {
 /// The unrolled `f64` module's slot sums as the targets without SSE2 compile them (the
 /// pair of lanes as two numbers, `prelude_lanes.rs`), compiled here with the x86-64
 /// pair's `cfg` made false: the model's bits (the engine's) at the edge points and at
-/// 10 000 seeded ones, as the SSE2 pair gives them in the test above.
+/// 10 000 seeded ones, as the SSE2 pair gives them in the test above. And the module as
+/// generated compiles in a crate that denies unsafe code.
 #[test]
 fn unrolled_slot_sums_in_two_numbers_match_the_model() {
     let dir = tempfile::tempdir().expect("temp dir");
@@ -1070,6 +1071,27 @@ fn unrolled_slot_sums_in_two_numbers_match_the_model() {
         g.code.contains("let s0_") && g.code.contains(sse2),
         "lanes in the module"
     );
+    // A crate that denies unsafe code compiles the module: its `rt` allows the lanes'
+    // intrinsics.
+    let deny = dir.path().join("deny_unsafe");
+    std::fs::create_dir(&deny).unwrap();
+    std::fs::write(deny.join("gen.rs"), &g.code).unwrap();
+    std::fs::write(
+        deny.join("lib.rs"),
+        "#![no_std]\n#![deny(unsafe_code)]\n#[allow(dead_code)]\nmod g {\n    include!(\"gen.rs\");\n}\n",
+    )
+    .unwrap();
+    let mut lib = RUSTC_COMMON.to_vec();
+    lib.extend([
+        "--crate-type",
+        "lib",
+        "--emit",
+        "metadata",
+        "-o",
+        "lib.rmeta",
+        "lib.rs",
+    ]);
+    rustc(&lib, &deny);
     g.code = g
         .code
         .replace("target_arch = \"x86_64\"", "target_arch = \"none\"");
@@ -1081,6 +1103,88 @@ fn unrolled_slot_sums_in_two_numbers_match_the_model() {
         None,
         NumberType::F64,
     );
+}
+
+/// Two inputs and three `COG_EXACT` outputs whose middle terms differ in what bounds
+/// their degrees: `z1`'s is 0.5 high under rules of degree up to 1, so its clips keep
+/// their cap; `z2`'s is 1 high; `z3`'s is 0.5 high under rules weighted 0.4.
+const CAPS_MODEL: &str = "FUNCTION_BLOCK caps
+VAR_INPUT a : REAL; b : REAL; END_VAR
+VAR_OUTPUT z1 : REAL; z2 : REAL; z3 : REAL; END_VAR
+FUZZIFY a RANGE := (-3 .. 3); TERM n := Triangle -3 -3 0; TERM z := Triangle -3 0 3;
+  TERM p := Triangle 0 3 3; END_FUZZIFY
+FUZZIFY b RANGE := (-3 .. 3); TERM n := Triangle -3 -3 0; TERM z := Triangle -3 0 3;
+  TERM p := Triangle 0 3 3; END_FUZZIFY
+DEFUZZIFY z1 RANGE := (-1 .. 1); TERM lo := Ramp 0 -1; TERM mid := Triangle -1 0 1 0.5;
+  TERM hi := Ramp 0 1; METHOD : COG_EXACT; ACCU : MAX; DEFAULT := 0; END_DEFUZZIFY
+DEFUZZIFY z2 RANGE := (-1 .. 1); TERM lo := Ramp 0 -1; TERM mid := Triangle -1 0 1;
+  TERM hi := Ramp 0 1; METHOD : COG_EXACT; ACCU : MAX; DEFAULT := 0; END_DEFUZZIFY
+DEFUZZIFY z3 RANGE := (-1 .. 1); TERM lo := Ramp 0 -1; TERM mid := Triangle -1 0 1 0.5;
+  TERM hi := Ramp 0 1; METHOD : COG_EXACT; ACCU : MAX; DEFAULT := 0; END_DEFUZZIFY
+RULEBLOCK r AND : MIN; ACT : MIN;
+  RULE 1 : IF a IS n AND b IS n THEN z1 IS lo, z2 IS lo, z3 IS lo;
+  RULE 2 : IF a IS n AND b IS z THEN z1 IS mid, z2 IS mid;
+  RULE 3 : IF a IS z AND b IS z THEN z1 IS mid, z2 IS mid;
+  RULE 4 : IF a IS z AND b IS p THEN z1 IS hi, z2 IS hi, z3 IS hi;
+  RULE 5 : IF a IS p AND b IS p THEN z1 IS hi, z2 IS lo, z3 IS hi;
+  RULE 6 : IF a IS p AND b IS n THEN z1 IS lo, z2 IS hi, z3 IS lo;
+  RULE 7 : IF a IS z AND b IS n THEN z3 IS mid WITH 0.4;
+  RULE 8 : IF a IS n AND b IS p THEN z3 IS mid WITH 0.4;
+END_RULEBLOCK
+END_FUNCTION_BLOCK
+";
+
+/// The unrolled `f64` module of [`CAPS_MODEL`] caps the clips of `z1`'s middle term only,
+/// and, compiled, returns the model's bits, which are the engine's, at the edge points
+/// and at 10 000 seeded ones: a cap left out is one no input needs.
+#[test]
+fn unrolled_clips_keep_their_cap_where_a_degree_can_pass_the_top() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let system = compile_source("caps.fcl", CAPS_MODEL)
+        .expect("the model compiles")
+        .systems
+        .remove(0);
+    let mut points = cell_edge_points();
+    points.extend(harness_points(&system).0);
+    let exact = engine_outputs(&system, &points);
+    let mut options = RustOptions::new(Strategy::Exact, NumberType::F64, "caps.fcl", CAPS_MODEL);
+    options.unroll = true;
+    let g = generate(&system, &options).expect("generated");
+    assert!(g.code.contains("fn evaluate_pairs("), "an unrolled path");
+    assert!(
+        g.code.contains("rt::splat(rt::min_num(w0_1, 0.5))"),
+        "z1 keeps its cap"
+    );
+    for k in 0..3 {
+        for t in 0..3 {
+            let (capped, bare) = (
+                format!("rt::splat(rt::min_num(w{k}_{t}, "),
+                format!("rt::splat(w{k}_{t})"),
+            );
+            let cap = (k, t) == (0, 1);
+            assert_eq!(g.code.contains(&capped), cap, "{capped}");
+            assert_eq!(g.code.contains(&bare), !cap, "{bare}");
+        }
+    }
+    check_compiled(
+        &dir.path().join("caps"),
+        "caps f64 unrolled",
+        &g,
+        &points,
+        None,
+        NumberType::F64,
+    );
+    for (x, want) in points.iter().zip(&exact) {
+        let got = g.model.evaluate_raw(&[x[0], x[1]]);
+        for o in 0..3 {
+            assert!(
+                got[o].to_bits() == want[o].to_bits() || (got[o].is_nan() && want[o].is_nan()),
+                "caps: {} != engine {} at {x:?}",
+                got[o],
+                want[o]
+            );
+        }
+    }
 }
 
 /// The paper's controller read as pyfuzzylite 8 reads it (`GENERAL_EXACT`: a rule fires

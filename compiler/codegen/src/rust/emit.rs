@@ -803,11 +803,6 @@ pub fn prelude<A: Arith>(io: &Io, code: &str) -> String {
         o,
         "/// The run-time helpers (the same source the compiler's model runs)."
     );
-    let _ = writeln!(o, "#[allow(dead_code, clippy::all)]");
-    let _ = writeln!(o, "mod rt {{");
-    if A::TYPE != "i32" {
-        let _ = writeln!(o, "    use super::F;");
-    }
     let mut calling = code.to_string();
     calling.push_str(o);
     let mut prelude = A::PRELUDE.to_string();
@@ -815,7 +810,21 @@ pub fn prelude<A: Arith>(io: &Io, code: &str) -> String {
         prelude.push('\n');
         prelude.push_str(lanes);
     }
-    for line in super::prune::prune(&prelude, &calling).lines() {
+    let kept = super::prune::prune(&prelude, &calling);
+    // The pair of lanes of `f64` modules calls SSE2 intrinsics in `unsafe` blocks
+    // (`prelude_lanes.rs`); allowed here, so that a crate that denies unsafe code (though
+    // not one that forbids it) still compiles the module.
+    let unsafe_code = if kept.contains("unsafe {") {
+        ", unsafe_code"
+    } else {
+        ""
+    };
+    let _ = writeln!(o, "#[allow(dead_code{unsafe_code}, clippy::all)]");
+    let _ = writeln!(o, "mod rt {{");
+    if A::TYPE != "i32" {
+        let _ = writeln!(o, "    use super::F;");
+    }
+    for line in kept.lines() {
         if line.is_empty() {
             let _ = writeln!(o);
         } else {
