@@ -367,56 +367,17 @@ fn lane_sums<T: Copy>(
     if !foldable {
         return None;
     }
-    let min = syntax.call("min_num");
-    let splat = syntax.call("splat");
     let mut out = Vec::new();
     let mut sum: Option<String> = None;
     for run in super::runs(slots) {
         let mut previous: Option<usize> = None;
         for &t in run {
-            let (term, lens) = (&shapes[t].term_sums, &shapes[t].lens_sums);
-            let c = format!("c{k}_{t}");
-            out.push(Value {
-                name: c.clone(),
-                expr: format!("{splat}({})", clip_degree(k, t, term.top, capped, syntax)),
-                ty: Type::Sums,
-                note: None,
-            });
-            let clip = lane_horner(&c, term, syntax)?;
-            // A lens that is a zero in both lanes leaves `sum + clip` (see [`accumulate`]);
-            // the first slot of a run has none (its previous degree is `+0`).
-            let lens_is_zero = [lens.a0, lens.a1, lens.m0, lens.m1, lens.m2]
-                .iter()
-                .all(|&v| syntax.real(v) == 0.0);
-            let change = match previous {
-                Some(p) if !lens_is_zero => {
-                    let l = format!("l{k}_{t}");
-                    out.push(Value {
-                        name: l.clone(),
-                        expr: format!(
-                            "{splat}({min}({min}(w{k}_{p}, w{k}_{t}), {}))",
-                            syntax.lit(lens.top)
-                        ),
-                        ty: Type::Sums,
-                        note: None,
-                    });
-                    format!("({clip} - {})", lane_horner(&l, lens, syntax)?)
-                }
-                _ => clip,
-            };
+            let shape = &shapes[t];
+            let change = lane_change(k, t, previous, shape, capped, syntax, &mut out)?;
             let expr = match &sum {
                 Some(s) => format!("{s} + {change}"),
-                None => {
-                    let real = |v: &[T]| v.iter().map(|&x| syntax.real(x)).collect::<Vec<_>>();
-                    let top = syntax.real(term.top);
-                    let signed = never_negative_zero(top, &real(&[term.a0, term.a1]))
-                        && never_negative_zero(top, &real(&[term.m0, term.m1, term.m2]));
-                    if signed {
-                        change
-                    } else {
-                        format!("{zeros} + {change}")
-                    }
-                }
+                None if lanes_never_negative_zero(&shape.term_sums, syntax) => change,
+                None => format!("{zeros} + {change}"),
             };
             let name = format!("s{k}_{t}");
             out.push(Value {
@@ -433,6 +394,60 @@ fn lane_sums<T: Copy>(
     let (area, moment) = (syntax.call("area"), syntax.call("moment"));
     let three = syntax.number(3.0);
     Some((out, format!("{moment}({sum}) / ({three} * {area}({sum}))")))
+}
+
+/// Slot `t`'s values in lanes ([`lane_sums`]), pushed to `out`: its clip degree `c{k}_{t}`
+/// and, when it follows slot `previous` in its run and its lens is not zero in both lanes,
+/// its lens degree `l{k}_{t}`; returns the slot's change to the partial sum, `clip` or
+/// `(clip - lens)`. A lens that is zero in both lanes leaves `sum + clip` (see
+/// [`accumulate`]); the first slot of a run has none (its previous degree is `+0`).
+fn lane_change<T: Copy>(
+    k: usize,
+    t: usize,
+    previous: Option<usize>,
+    shape: &Slot<T>,
+    capped: &[bool],
+    syntax: &mut impl Syntax<T>,
+    out: &mut Vec<Value>,
+) -> Option<String> {
+    let (term, lens) = (&shape.term_sums, &shape.lens_sums);
+    let splat = syntax.call("splat");
+    let c = format!("c{k}_{t}");
+    out.push(Value {
+        name: c.clone(),
+        expr: format!("{splat}({})", clip_degree(k, t, term.top, capped, syntax)),
+        ty: Type::Sums,
+        note: None,
+    });
+    let clip = lane_horner(&c, term, syntax)?;
+    let lens_is_zero = [lens.a0, lens.a1, lens.m0, lens.m1, lens.m2]
+        .iter()
+        .all(|&v| syntax.real(v) == 0.0);
+    let Some(p) = previous.filter(|_| !lens_is_zero) else {
+        return Some(clip);
+    };
+    let min = syntax.call("min_num");
+    let l = format!("l{k}_{t}");
+    out.push(Value {
+        name: l.clone(),
+        expr: format!(
+            "{splat}({min}({min}(w{k}_{p}, w{k}_{t}), {}))",
+            syntax.lit(lens.top)
+        ),
+        ty: Type::Sums,
+        note: None,
+    });
+    Some(format!("({clip} - {})", lane_horner(&l, lens, syntax)?))
+}
+
+/// Whether a sum's first clip `term` is never `-0` in either lane
+/// ([`never_negative_zero`] of the area's and of the moment's polynomial), so that the
+/// pair of sums may start at the clip instead of `+0 +` it.
+fn lanes_never_negative_zero<T: Copy>(term: &ClipSums<T>, syntax: &impl Syntax<T>) -> bool {
+    let real = |v: &[T]| v.iter().map(|&x| syntax.real(x)).collect::<Vec<_>>();
+    let top = syntax.real(term.top);
+    never_negative_zero(top, &real(&[term.a0, term.a1]))
+        && never_negative_zero(top, &real(&[term.m0, term.m1, term.m2]))
 }
 
 /// `w (k0 + w (k1 + …))` over pairs of lanes, `(area, moment)` coefficients of the clip
