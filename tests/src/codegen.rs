@@ -526,9 +526,17 @@ const RUSTC_COMMON: [&str; 6] = [
 
 /// Compiles `dir/gen.rs` as a `no_std` library object, `dir/lib.o`.
 fn no_std_object(dir: &Path) {
+    no_std_object_with(dir, "");
+}
+
+/// [`no_std_object`] in a crate with the inner attributes `crate_attributes` (lines of
+/// `#![…]`) as well.
+fn no_std_object_with(dir: &Path, crate_attributes: &str) {
     std::fs::write(
         dir.join("lib.rs"),
-        "#![no_std]\n#[allow(dead_code)]\nmod g {\n    include!(\"gen.rs\");\n}\npub use g::*;\n",
+        format!(
+            "#![no_std]\n{crate_attributes}#[allow(dead_code)]\nmod g {{\n    include!(\"gen.rs\");\n}}\npub use g::*;\n"
+        ),
     )
     .unwrap();
     let mut lib = RUSTC_COMMON.to_vec();
@@ -1076,22 +1084,7 @@ fn unrolled_slot_sums_in_two_numbers_match_the_model() {
     let deny = dir.path().join("deny_unsafe");
     std::fs::create_dir(&deny).unwrap();
     std::fs::write(deny.join("gen.rs"), &g.code).unwrap();
-    std::fs::write(
-        deny.join("lib.rs"),
-        "#![no_std]\n#![deny(unsafe_code)]\n#[allow(dead_code)]\nmod g {\n    include!(\"gen.rs\");\n}\n",
-    )
-    .unwrap();
-    let mut lib = RUSTC_COMMON.to_vec();
-    lib.extend([
-        "--crate-type",
-        "lib",
-        "--emit",
-        "metadata",
-        "-o",
-        "lib.rmeta",
-        "lib.rs",
-    ]);
-    rustc(&lib, &deny);
+    no_std_object_with(&deny, "#![deny(unsafe_code)]\n");
     g.code = g
         .code
         .replace("target_arch = \"x86_64\"", "target_arch = \"none\"");
